@@ -1,0 +1,98 @@
+# mmsim — build, test, run. On a fresh Debian 12 machine, as root:
+#   make run    install what is missing, build, serve the paper scenario
+#   make test   install what is missing, build, run every test
+SHELL := /bin/bash
+CC ?= cc
+BUILD ?= build
+PORT ?= 8080
+WARN := -std=c11 -Wall -Wextra -pedantic -Wmissing-prototypes -Werror
+OPT ?= -O2 -g
+PKGS := libwebsockets libcjson lapacke openblas cmocka
+PKG_CFLAGS = $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
+PKG_LIBS = $(shell pkg-config --libs $(PKGS) 2>/dev/null)
+# Debian's SUNDIALS 6.4.1 ships no .pc file
+SUNDIALS_LIBS := -lsundials_ida -lsundials_nvecserial -lsundials_sunmatrixdense -lsundials_sunlinsoldense
+CFLAGS_ALL = $(WARN) $(OPT) -D_POSIX_C_SOURCE=200809L -Iserver $(PKG_CFLAGS) $(EXTRA_CFLAGS)
+LDLIBS_ALL = $(SUNDIALS_LIBS) $(PKG_LIBS) -lm $(EXTRA_LDFLAGS)
+
+LAYERS := model sim codec net
+LIB_SRC := $(foreach l,$(LAYERS),$(wildcard server/$(l)/*.c))
+CLI_SRC := $(wildcard server/cli/*.c)
+LIB_OBJ := $(LIB_SRC:%.c=$(BUILD)/%.o)
+CLI_OBJ := $(CLI_SRC:%.c=$(BUILD)/%.o)
+UNIT_SRC := $(wildcard tests/unit/test_*.c)
+UNIT_BIN := $(UNIT_SRC:tests/unit/%.c=$(BUILD)/tests/%)
+BENCH_SRC := $(wildcard bench/bench_*.c)
+BENCH_BIN := $(BENCH_SRC:bench/%.c=$(BUILD)/bench/%)
+MMSIM := $(BUILD)/mmsim
+
+.PHONY: all deps build test unit integration webtest bench run report sanitize fuzz check-layers clean
+all: build
+
+deps:
+	@bash scripts/install-deps.sh
+
+build: deps
+	@$(MAKE) --no-print-directory check-layers $(MMSIM) $(UNIT_BIN)
+
+$(BUILD)/%.o: %.c
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS_ALL) -MMD -MP -c $< -o $@
+
+$(BUILD)/libmmsim.a: $(LIB_OBJ)
+	@rm -f $@
+	ar rcs $@ $^
+
+$(MMSIM): $(CLI_OBJ) $(BUILD)/libmmsim.a
+	$(CC) $(OPT) $(EXTRA_CFLAGS) -o $@ $(CLI_OBJ) $(BUILD)/libmmsim.a $(LDLIBS_ALL)
+
+$(BUILD)/tests/%: tests/unit/%.c $(BUILD)/libmmsim.a tests/unit/testutil.h
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS_ALL) -Itests/unit -o $@ $< $(BUILD)/libmmsim.a $(LDLIBS_ALL)
+
+$(BUILD)/bench/%: bench/%.c $(BUILD)/libmmsim.a
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS_ALL) -O3 -march=native -o $@ $< $(BUILD)/libmmsim.a $(LDLIBS_ALL)
+
+# the pure model must not reach for I/O, the integrator, JSON or the network
+check-layers:
+	@bad=$$(grep -lE '#include *<(stdio|sundials/|ida/|nvector/|cjson/|libwebsockets)' server/model/*.[ch] 2>/dev/null); \
+	if [ -n "$$bad" ]; then echo "layer violation (model includes I/O, IDA, cJSON or lws): $$bad"; exit 1; fi; \
+	bad=$$(grep -lE '#include *<(cjson/|libwebsockets)' server/sim/*.[ch] 2>/dev/null); \
+	if [ -n "$$bad" ]; then echo "layer violation (sim includes cJSON or lws): $$bad"; exit 1; fi; \
+	bad=$$(grep -lE '#include *<(libwebsockets|sundials/|ida/)' server/codec/*.[ch] 2>/dev/null); \
+	if [ -n "$$bad" ]; then echo "layer violation (codec includes lws or IDA): $$bad"; exit 1; fi
+
+unit: build
+	@fail=0; for t in $(UNIT_BIN); do echo "== $$t"; $$t || fail=1; done; exit $$fail
+
+integration: build
+	@bash tests/run-integration.sh $(MMSIM)
+
+webtest: build
+	@bash tests/run-web.sh $(MMSIM)
+
+test: build
+	@$(MAKE) --no-print-directory unit
+	@$(MAKE) --no-print-directory integration
+	@$(MAKE) --no-print-directory webtest
+	@echo "make test: all tests passed"
+
+bench: build $(BENCH_BIN)
+	@for b in $(BENCH_BIN); do $$b || exit 1; done
+	@if [ -f bench/run-bench.sh ]; then bash bench/run-bench.sh $(MMSIM); fi
+
+run: build
+	$(MMSIM) serve --scenario scenarios/paper.json --bind 127.0.0.1 --port $(PORT)
+
+report: build
+	@bash scripts/report.sh $(MMSIM)
+
+sanitize: deps
+	@$(MAKE) --no-print-directory BUILD=build/asan OPT="-O1 -g -fno-omit-frame-pointer" \
+	  EXTRA_CFLAGS="-fsanitize=address,undefined -fno-sanitize-recover=undefined" unit
+
+clean:
+	rm -rf $(BUILD) build
+
+-include $(LIB_OBJ:.o=.d) $(CLI_OBJ:.o=.d)

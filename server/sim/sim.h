@@ -1,0 +1,104 @@
+/* The closed-loop simulator (paper §5.2, Fig. 15): SUNDIALS IDA integrates the implicit
+ * equations of motion (89) with decentralized Cartesian PD control per stage, redundancy
+ * resolution through the total Jacobian, actuator saturation and disturbances.
+ * A stepping object: create from a SimDef, advance to a time, read the frame, change gains or
+ * disturbances between steps, reset. No global state; all allocation happens in sim_create. */
+#ifndef MMSIM_SIM_H
+#define MMSIM_SIM_H
+
+#include <stddef.h>
+#include "model/model.h"
+#include "sim/trajectory.h"
+#include "sim/disturbance.h"
+
+#define SIM_MAX_DIST 16
+
+typedef enum SimStage { SIM_MACRO = 0, SIM_MICRO = 1 } SimStage;
+typedef enum SimResolver { SIM_RESOLVER_PINV = 0, SIM_RESOLVER_FEASIBLE = 1 } SimResolver;
+typedef enum SimEndMode { SIM_END_HOLD = 0, SIM_END_RESTART = 1 } SimEndMode;
+
+/* Cartesian PD gains of one stage: F = kp (X_d - X) + kd (Xd_d - Xd), per axis (x, y, angle):
+ * N/m, N/m, N*m/rad and N*s/m, N*s/m, N*m*s/rad. */
+typedef struct Gains {
+  double kp[3], kd[3];
+} Gains;
+
+/* Everything a run needs; sim_default_def() gives the paper scenario (scenarios/paper.json). */
+typedef struct SimDef {
+  char name[64];
+  ModelParams params;
+  Trajectory traj;
+  int n_dist;
+  Disturbance dist[SIM_MAX_DIST];     /* csv rows are borrowed by sim_create (copied) */
+  Gains gains[2];                     /* [SIM_MACRO], [SIM_MICRO] */
+  SimResolver resolver;
+  double tau_min[2];                  /* N, pretension for the feasible resolver per stage */
+  double rtol, atol;                  /* IDA tolerances */
+  double max_step;                    /* s, 0 = IDA's choice */
+  long max_steps;                     /* IDA steps per advance call before giving up */
+  double duration;                    /* s, length of the run */
+  double output_rate;                 /* Hz, for headless output (run.csv) */
+  SimEndMode end_mode;                /* what the server does at the end of the run */
+  double force_limit;                 /* N, bound on any disturbance a client may inject */
+} SimDef;
+
+/* Solver statistics since creation (or the last reset). */
+typedef struct SimStats {
+  long steps, residual_evals, jacobian_evals, error_test_fails, nonlin_conv_fails, reinits;
+  double last_step;                   /* s */
+  double wall_s;                      /* s spent inside the integrator */
+  double push_time;                   /* s of simulated time some cable was asked to push */
+  double saturated_time;              /* s of simulated time some cable was saturated */
+  double infeasible_time;             /* s (feasible resolver) with no feasible tension */
+} SimStats;
+
+/* The state at the current time. Borrowed from the Sim; valid until the next call that
+ * changes it. */
+typedef struct SimFrame {
+  double t;                           /* s */
+  double q[6], qd[6];                 /* pose, velocity (m, rad) */
+  double q_des[6], qd_des[6];         /* desired pose, velocity */
+  double err[6];                      /* q_des - q */
+  double L[MODEL_NC], alpha[MODEL_NC];   /* macro cables: length (m), angle (rad) */
+  double l[MODEL_NC], beta[MODEL_NC];    /* micro cables */
+  double tau[MODEL_NT];               /* applied tensions after saturation (N) */
+  double tau_cmd[MODEL_NT];           /* tensions asked by the resolver before saturation (N) */
+  unsigned char saturated[MODEL_NT];  /* 1 if |tau_cmd| beyond the limit */
+  unsigned char push[MODEL_NT];       /* 1 if tau_cmd < 0: the resolver asks the cable to push */
+  unsigned char infeasible;           /* feasible resolver found no tension in bounds */
+  double F_D[3], F_d[3];              /* applied disturbances on macro, micro (N, N, N*m) */
+  SimStats stats;
+  int failed;                         /* 1 after a solver failure: sim_error() says why */
+} SimFrame;
+
+typedef struct Sim Sim;
+
+SimDef sim_default_def(void);
+
+/* 0 if valid, else -1 and a message naming the field. */
+int sim_check_def(const SimDef *def, char *err, size_t errlen);
+
+/* NULL on bad definition or solver setup failure, with the reason in err. */
+Sim *sim_create(const SimDef *def, char *err, size_t errlen);
+void sim_destroy(Sim *s);               /* NULL-safe */
+
+/* Integrate to time t (>= current time), stopping exactly at every discontinuity on the way.
+ * 0 ok; -1 on solver failure: the last good state is kept, sim_error() names the IDA flag and
+ * the time, and the sim stays failed until sim_reset() or a gain change. */
+int sim_advance(Sim *s, double t);
+
+/* Back to the initial state of the definition (gains and disturbances back to the def's). */
+int sim_reset(Sim *s);
+
+const SimFrame *sim_frame(const Sim *s);
+const SimDef *sim_def(const Sim *s);    /* the current (possibly changed) definition */
+const char *sim_error(const Sim *s);    /* "" if none */
+
+/* Changes take effect from the current time; each reinitializes IDA. 0 ok, -1 with err. */
+int sim_set_gains(Sim *s, SimStage stage, const Gains *g, char *err, size_t errlen);
+int sim_add_disturbance(Sim *s, const Disturbance *d, char *err, size_t errlen);
+void sim_clear_disturbances(Sim *s);
+int sim_set_trajectory(Sim *s, const Trajectory *tr, char *err, size_t errlen);
+int sim_set_resolver(Sim *s, SimResolver r, char *err, size_t errlen);
+
+#endif
