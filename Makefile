@@ -12,7 +12,7 @@ PKG_CFLAGS = $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
 PKG_LIBS = $(shell pkg-config --libs $(PKGS) 2>/dev/null)
 # Debian's SUNDIALS 6.4.1 ships no .pc file
 SUNDIALS_LIBS := -lsundials_ida -lsundials_nvecserial -lsundials_sunmatrixdense -lsundials_sunlinsoldense
-CFLAGS_ALL = $(WARN) $(OPT) -D_POSIX_C_SOURCE=200809L -Iserver $(PKG_CFLAGS) $(EXTRA_CFLAGS)
+CFLAGS_ALL = $(WARN) $(OPT) -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -Iserver $(PKG_CFLAGS) $(EXTRA_CFLAGS)
 LDLIBS_ALL = $(SUNDIALS_LIBS) $(PKG_LIBS) -lm $(EXTRA_LDFLAGS)
 
 LAYERS := model sim codec net
