@@ -40,11 +40,17 @@ void model_limb_forces(const Model *m, ModelData *d, const double tau[MODEL_NT])
   }
 }
 
-/* eqs (83)–(88) in the residual form of (89) */
+/* eq (89): all stages */
 void model_residual(const Model *m, ModelData *d, const double tau[MODEL_NT],
                     const double F_D[3], const double F_d[3], double r[MODEL_NQ]) {
   model_kinematics(m, d);
   model_velocity(m, d);
+  model_dynamics(m, d, tau, F_D, F_d, r);
+}
+
+/* eqs (83)–(88) in the residual form of (89) */
+void model_dynamics(const Model *m, ModelData *d, const double tau[MODEL_NT],
+                    const double F_D[3], const double F_d[3], double r[MODEL_NQ]) {
   model_acceleration(m, d);
   model_limb_forces(m, d, tau);
   const ModelParams *p = &m->p;

@@ -97,6 +97,11 @@ void model_limb_angles(const ModelData *d, double alpha[MODEL_NC], double beta[M
 void model_residual(const Model *m, ModelData *d, const double tau[MODEL_NT],
                     const double F_D[3], const double F_d[3], double r[MODEL_NQ]);
 
+/* The residual from the velocity stage on: runs model_acceleration and model_limb_forces and
+ * the platform equations. Needs model_kinematics and model_velocity done. */
+void model_dynamics(const Model *m, ModelData *d, const double tau[MODEL_NT],
+                    const double F_D[3], const double F_d[3], double r[MODEL_NQ]);
+
 /* The same physics split as r = Mass qdd + bias + J_t^T tau - F_ext. Needs model_kinematics and
  * model_velocity done; does not read qdd. Mass is row-major 6x6, J_t is row-major 8x6. */
 void model_mass_bias(const Model *m, const ModelData *d, double Mass[MODEL_NQ * MODEL_NQ],

@@ -1,0 +1,456 @@
+/* The closed-loop simulator: SUNDIALS IDA (variable-order BDF, dense direct solver) on
+ * F(t, y, y') = [q' - v; f(q, v, v', tau(t, q, v), F_D(t), F_d(t))] = 0, y = [q, v], the
+ * implicit equations of motion (89) closed by the PD controller of Fig. 15. */
+#include "sim/sim.h"
+
+#include <float.h>
+#include <ida/ida.h>
+#include <lapacke.h>
+#include <math.h>
+#include <nvector/nvector_serial.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+#include <time.h>
+
+#include "sim/controller.h"
+
+#define NY 12
+
+struct Sim {
+  SimDef def;                 /* current definition (gains, disturbances, trajectory change) */
+  SimDef def0;                /* as created, for sim_reset */
+  Model model;
+  ModelData md;               /* scratch for residual evaluations */
+  ResolverWork rw;
+  ControlOut co;
+
+  SUNContext ctx;
+  N_Vector yy, yp;
+  SUNMatrix A;
+  SUNLinearSolver LS;
+  void *ida;
+
+  double t;                   /* time of the current frame */
+  double y_good[NY];          /* state of the current frame, the last good one */
+  SimStats base;              /* counters of IDA runs before the last IDAReInit */
+  long f_evals;               /* evaluations of f (residual and Jacobian columns) */
+  long jac_evals;
+  SimFrame frame;
+
+  double dist_t;              /* cache: disturbances at dist_t */
+  double dist_FD[3], dist_Fd[3];
+
+  int failed;
+  char err[512];
+  char ida_msg[256];
+};
+
+static double wall_now(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+static void disturbances_at(Sim *s, double t, double FD[3], double Fd[3]) {
+  if (t != s->dist_t) {
+    double F[3];
+    memset(s->dist_FD, 0, sizeof s->dist_FD);
+    memset(s->dist_Fd, 0, sizeof s->dist_Fd);
+    for (int i = 0; i < s->def.n_dist; i++) {
+      dist_eval(&s->def.dist[i], t, F);
+      double *acc = s->def.dist[i].target == DIST_MICRO ? s->dist_Fd : s->dist_FD;
+      for (int k = 0; k < 3; k++) acc[k] += F[k];
+    }
+    s->dist_t = t;
+  }
+  memcpy(FD, s->dist_FD, sizeof s->dist_FD);
+  memcpy(Fd, s->dist_Fd, sizeof s->dist_Fd);
+}
+
+/* kinematics, velocity and the controller at state y and time t; 1 if the pose is outside
+ * the workspace (a cable of zero length) or not finite */
+static int control_at(Sim *s, double t, const double *y) {
+  ModelData *d = &s->md;
+  memcpy(d->q, y, sizeof d->q);
+  memcpy(d->qd, y + 6, sizeof d->qd);
+  for (int k = 0; k < NY; k++)
+    if (!isfinite(y[k])) return 1;
+  model_kinematics(&s->model, d);
+  for (int i = 0; i < MODEL_NC; i++)
+    if (!(d->L[i] > 1e-9) || !(d->l[i] > 1e-9)) return 1;
+  model_velocity(&s->model, d);
+  double q_des[6], qd_des[6];
+  traj_eval(&s->def.traj, t, q_des, qd_des, NULL);
+  if (sim_control(&s->model, d, s->def.gains, q_des, qd_des, &s->rw, &s->co) != 0) return 1;
+  return 0;
+}
+
+/* f(q, v, v') of eq (89) with the controller's tensions; 0 ok, 1 recoverable */
+static int eval_f(Sim *s, double t, const double *y, const double *vdot, double f[6]) {
+  if (control_at(s, t, y)) return 1;
+  double FD[3], Fd[3];
+  disturbances_at(s, t, FD, Fd);
+  memcpy(s->md.qdd, vdot, sizeof s->md.qdd);
+  model_dynamics(&s->model, &s->md, s->co.tau, FD, Fd, f);
+  s->f_evals++;
+  for (int k = 0; k < 6; k++)
+    if (!isfinite(f[k])) return 1;
+  return 0;
+}
+
+static int residual(realtype t, N_Vector yy, N_Vector yp, N_Vector rr, void *user) {
+  Sim *s = user;
+  const double *y = N_VGetArrayPointer(yy), *ydot = N_VGetArrayPointer(yp);
+  double *r = N_VGetArrayPointer(rr);
+  for (int k = 0; k < 6; k++) r[k] = ydot[k] - y[6 + k];
+  return eval_f(s, t, y, ydot + 6, r + 6);
+}
+
+/* dF/dy + cj dF/dy': the kinematic rows exactly, df/dv' = Mass(q) from model_mass_bias, and
+ * df/dy by forward differences of f (controller and saturation included) */
+static int jacobian(realtype t, realtype cj, N_Vector yy, N_Vector yp, N_Vector rr, SUNMatrix J,
+                    void *user, N_Vector t1, N_Vector t2, N_Vector t3) {
+  (void)rr; (void)t1; (void)t2; (void)t3;
+  Sim *s = user;
+  const double *y = N_VGetArrayPointer(yy), *ydot = N_VGetArrayPointer(yp);
+  double f0[6], f1[6], yt[NY], Mass[36], bias[6];
+  s->jac_evals++;
+  SUNMatZero(J);
+  for (int k = 0; k < 6; k++) {
+    SM_ELEMENT_D(J, k, k) = cj;
+    SM_ELEMENT_D(J, k, 6 + k) = -1.0;
+  }
+  if (eval_f(s, t, y, ydot + 6, f0)) return 1;
+  model_mass_bias(&s->model, &s->md, Mass, bias);
+  memcpy(yt, y, sizeof yt);
+  for (int j = 0; j < NY; j++) {
+    double h = sqrt(DBL_EPSILON) * fmax(fabs(y[j]), j % 6 < 2 || j % 6 == 3 || j % 6 == 4 ? 1.0 : 0.1);
+    yt[j] = y[j] + h;
+    h = yt[j] - y[j];
+    if (eval_f(s, t, yt, ydot + 6, f1)) return 1;
+    for (int i = 0; i < 6; i++) SM_ELEMENT_D(J, 6 + i, j) = (f1[i] - f0[i]) / h;
+    yt[j] = y[j];
+  }
+  for (int i = 0; i < 6; i++)
+    for (int j = 0; j < 6; j++) SM_ELEMENT_D(J, 6 + i, 6 + j) += cj * Mass[6 * i + j];
+  return 0;
+}
+
+static void error_handler(int code, const char *module, const char *function, char *msg, void *user) {
+  (void)module;
+  Sim *s = user;
+  if (code < 0) snprintf(s->ida_msg, sizeof s->ida_msg, "%s: %s", function, msg);
+}
+
+/* y' consistent with y at t: q' = v and Mass v' = -f(q, v, 0) (f is affine in v') */
+static int consistent_yp(Sim *s, double t, const double *y, double *ydot) {
+  double f0[6], zero[6] = {0}, Mass[36], bias[6];
+  lapack_int ipiv[6];
+  if (eval_f(s, t, y, zero, f0)) return -1;
+  model_mass_bias(&s->model, &s->md, Mass, bias);
+  /* Mass is row-major: solve Mass^T^T, i.e. pass it as column-major transpose with 'T'-free
+   * trick: transpose in place into column-major */
+  double Acm[36];
+  for (int i = 0; i < 6; i++)
+    for (int j = 0; j < 6; j++) Acm[i + 6 * j] = Mass[6 * i + j];
+  double b[6];
+  for (int i = 0; i < 6; i++) b[i] = -f0[i];
+  if (LAPACKE_dgesv_work(LAPACK_COL_MAJOR, 6, 1, Acm, 6, ipiv, b, 6) != 0) return -1;
+  for (int k = 0; k < 6; k++) {
+    ydot[k] = y[6 + k];
+    ydot[6 + k] = b[k];
+  }
+  return 0;
+}
+
+static void accumulate_counters(Sim *s) {
+  long v = 0;
+  if (IDAGetNumSteps(s->ida, &v) == IDA_SUCCESS) s->base.steps += v;
+  if (IDAGetNumResEvals(s->ida, &v) == IDA_SUCCESS) s->base.residual_evals += v;
+  if (IDAGetNumErrTestFails(s->ida, &v) == IDA_SUCCESS) s->base.error_test_fails += v;
+  if (IDAGetNumNonlinSolvConvFails(s->ida, &v) == IDA_SUCCESS) s->base.nonlin_conv_fails += v;
+}
+
+/* (re)start IDA at time t from state y */
+static int restart_at(Sim *s, double t, const double *y) {
+  double *yv = N_VGetArrayPointer(s->yy), *ypv = N_VGetArrayPointer(s->yp);
+  memcpy(yv, y, sizeof(double) * NY);
+  s->dist_t = NAN;
+  if (consistent_yp(s, t, yv, ypv) != 0) {
+    snprintf(s->err, sizeof s->err, "no consistent initial derivative at t = %.6g s (pose outside the workspace?)", t);
+    return -1;
+  }
+  accumulate_counters(s);
+  s->base.reinits++;
+  if (IDAReInit(s->ida, t, s->yy, s->yp) != IDA_SUCCESS) {
+    snprintf(s->err, sizeof s->err, "IDAReInit failed at t = %.6g s", t);
+    return -1;
+  }
+  return 0;
+}
+
+static void fill_frame(Sim *s) {
+  SimFrame *fr = &s->frame;
+  const double *y = s->y_good;
+  fr->t = s->t;
+  memcpy(fr->q, y, sizeof fr->q);
+  memcpy(fr->qd, y + 6, sizeof fr->qd);
+  traj_eval(&s->def.traj, s->t, fr->q_des, fr->qd_des, NULL);
+  for (int k = 0; k < 6; k++) fr->err[k] = fr->q_des[k] - fr->q[k];
+  if (control_at(s, s->t, y) == 0) {
+    memcpy(fr->L, s->md.L, sizeof fr->L);
+    memcpy(fr->l, s->md.l, sizeof fr->l);
+    model_limb_angles(&s->md, fr->alpha, fr->beta);
+    memcpy(fr->tau, s->co.tau, sizeof fr->tau);
+    memcpy(fr->tau_cmd, s->co.tau_cmd, sizeof fr->tau_cmd);
+    memcpy(fr->saturated, s->co.saturated, sizeof fr->saturated);
+    memcpy(fr->push, s->co.push, sizeof fr->push);
+  }
+  disturbances_at(s, s->t, fr->F_D, fr->F_d);
+  fr->stats = s->base;
+  long v = 0;
+  if (IDAGetNumSteps(s->ida, &v) == IDA_SUCCESS) fr->stats.steps += v;
+  if (IDAGetNumResEvals(s->ida, &v) == IDA_SUCCESS) fr->stats.residual_evals += v;
+  if (IDAGetNumErrTestFails(s->ida, &v) == IDA_SUCCESS) fr->stats.error_test_fails += v;
+  if (IDAGetNumNonlinSolvConvFails(s->ida, &v) == IDA_SUCCESS) fr->stats.nonlin_conv_fails += v;
+  fr->stats.jacobian_evals = s->jac_evals;
+  double h = 0;
+  if (IDAGetLastStep(s->ida, &h) == IDA_SUCCESS) fr->stats.last_step = h;
+  fr->failed = s->failed;
+}
+
+/* earliest discontinuity strictly after t: trajectory knots and disturbance start/end */
+static double next_breakpoint(const Sim *s, double t) {
+  double best = INFINITY, eps = 1e-12 * fmax(1.0, fabs(t));
+  for (int k = 0; k < s->def.traj.n; k++)
+    if (s->def.traj.w[k].t > t + eps && s->def.traj.w[k].t < best) best = s->def.traj.w[k].t;
+  for (int i = 0; i < s->def.n_dist; i++) {
+    double bp[2];
+    int n = dist_breakpoints(&s->def.dist[i], bp);
+    for (int j = 0; j < n; j++)
+      if (bp[j] > t + eps && bp[j] < best) best = bp[j];
+  }
+  return best;
+}
+
+static void free_def(SimDef *def) {
+  for (int i = 0; i < def->n_dist; i++) dist_free(&def->dist[i]);
+  def->n_dist = 0;
+}
+
+static int copy_def(SimDef *dst, const SimDef *src) {
+  *dst = *src;
+  for (int i = 0; i < src->n_dist; i++) {
+    memset(&dst->dist[i].csv, 0, sizeof dst->dist[i].csv);
+    if (dist_copy(&dst->dist[i], &src->dist[i]) != 0) {
+      dst->n_dist = i;
+      free_def(dst);
+      return -1;
+    }
+  }
+  return 0;
+}
+
+/* the initial state of the definition: on the trajectory at t = 0 */
+static int start(Sim *s) {
+  double q[6], qd[6];
+  traj_eval(&s->def.traj, 0.0, q, qd, NULL);
+  memcpy(s->y_good, q, sizeof q);
+  memcpy(s->y_good + 6, qd, sizeof qd);
+  s->t = 0;
+  memset(&s->base, 0, sizeof s->base);
+  s->base.reinits = -1;
+  s->jac_evals = 0;
+  s->f_evals = 0;
+  s->failed = 0;
+  s->err[0] = '\0';
+  if (restart_at(s, 0.0, s->y_good) != 0) return -1;
+  memset(&s->base, 0, sizeof s->base);
+  fill_frame(s);
+  return 0;
+}
+
+Sim *sim_create(const SimDef *def, char *err, size_t errlen) {
+  if (sim_check_def(def, err, errlen) != 0) return NULL;
+  Sim *s = calloc(1, sizeof *s);
+  if (!s) { snprintf(err, errlen, "out of memory"); return NULL; }
+  if (copy_def(&s->def, def) != 0 || copy_def(&s->def0, def) != 0) {
+    snprintf(err, errlen, "out of memory");
+    goto fail;
+  }
+  model_init(&s->model, &def->params);
+  if (resolver_init(&s->rw) != 0) { snprintf(err, errlen, "LAPACK workspace query failed"); goto fail; }
+  if (SUNContext_Create(NULL, &s->ctx) != 0) { snprintf(err, errlen, "SUNContext_Create failed"); goto fail; }
+  s->yy = N_VNew_Serial(NY, s->ctx);
+  s->yp = N_VNew_Serial(NY, s->ctx);
+  s->A = SUNDenseMatrix(NY, NY, s->ctx);
+  if (!s->yy || !s->yp || !s->A) { snprintf(err, errlen, "SUNDIALS allocation failed"); goto fail; }
+  s->LS = SUNLinSol_Dense(s->yy, s->A, s->ctx);
+  s->ida = IDACreate(s->ctx);
+  if (!s->LS || !s->ida) { snprintf(err, errlen, "IDACreate failed"); goto fail; }
+  N_VConst(0.0, s->yy);
+  N_VConst(0.0, s->yp);
+  if (IDAInit(s->ida, residual, 0.0, s->yy, s->yp) != IDA_SUCCESS ||
+      IDASetUserData(s->ida, s) != IDA_SUCCESS ||
+      IDASetErrHandlerFn(s->ida, error_handler, s) != IDA_SUCCESS ||
+      IDASStolerances(s->ida, def->rtol, def->atol) != IDA_SUCCESS ||
+      IDASetLinearSolver(s->ida, s->LS, s->A) != IDA_SUCCESS ||
+      IDASetJacFn(s->ida, jacobian) != IDA_SUCCESS ||
+      IDASetMaxNumSteps(s->ida, def->max_steps) != IDA_SUCCESS ||
+      (def->max_step > 0 && IDASetMaxStep(s->ida, def->max_step) != IDA_SUCCESS)) {
+    snprintf(err, errlen, "IDA setup failed: %s", s->ida_msg);
+    goto fail;
+  }
+  if (start(s) != 0) { snprintf(err, errlen, "%s", s->err); goto fail; }
+  return s;
+fail:
+  sim_destroy(s);
+  return NULL;
+}
+
+void sim_destroy(Sim *s) {
+  if (!s) return;
+  if (s->ida) IDAFree(&s->ida);
+  if (s->LS) SUNLinSolFree(s->LS);
+  if (s->A) SUNMatDestroy(s->A);
+  if (s->yp) N_VDestroy(s->yp);
+  if (s->yy) N_VDestroy(s->yy);
+  if (s->ctx) SUNContext_Free(&s->ctx);
+  free_def(&s->def);
+  free_def(&s->def0);
+  free(s);
+}
+
+static void fail_with(Sim *s, int flag, double t) {
+  char *name = IDAGetReturnFlagName(flag);
+  snprintf(s->err, sizeof s->err, "solver failed with %s at t = %.9g s%s%s; last good state kept at t = %.9g s",
+           name ? name : "an unknown flag", t, s->ida_msg[0] ? ": " : "", s->ida_msg, s->t);
+  free(name);
+  s->failed = 1;
+  s->frame.failed = 1;
+}
+
+int sim_advance(Sim *s, double t_end) {
+  if (s->failed) return -1;
+  if (!(t_end >= s->t)) {
+    if (isnan(t_end)) { snprintf(s->err, sizeof s->err, "advance: time is not a number"); return -1; }
+    return 0;
+  }
+  double w0 = wall_now();
+  double t_prev = s->t;
+  while (s->t < t_end) {
+    double stop = next_breakpoint(s, s->t);
+    double tout = fmin(stop, t_end);
+    IDASetStopTime(s->ida, isfinite(stop) ? stop : 1e300);
+    double tret = s->t;
+    s->ida_msg[0] = '\0';
+    int flag = IDASolve(s->ida, tout, &tret, s->yy, s->yp, IDA_NORMAL);
+    if (flag < 0) {
+      fail_with(s, flag, tret);
+      break;
+    }
+    const double *y = N_VGetArrayPointer(s->yy);
+    for (int k = 0; k < NY; k++)
+      if (!isfinite(y[k])) { fail_with(s, IDA_RES_FAIL, tret); break; }
+    if (s->failed) break;
+    memcpy(s->y_good, y, sizeof s->y_good);
+    s->t = tret;
+    if (flag == IDA_TSTOP_RETURN || tret >= stop) {
+      s->t = stop;
+      if (restart_at(s, s->t, s->y_good) != 0) { s->failed = 1; break; }
+    }
+  }
+  s->base.wall_s += wall_now() - w0;
+  fill_frame(s);
+  double dt = s->t - t_prev;
+  int push = 0, sat = 0;
+  for (int i = 0; i < MODEL_NT; i++) {
+    push |= s->frame.push[i];
+    sat |= s->frame.saturated[i];
+  }
+  if (push) s->base.push_time += dt;
+  if (sat) s->base.saturated_time += dt;
+  s->frame.stats.push_time = s->base.push_time;
+  s->frame.stats.saturated_time = s->base.saturated_time;
+  s->frame.stats.wall_s = s->base.wall_s;
+  return s->failed ? -1 : 0;
+}
+
+int sim_reset(Sim *s) {
+  free_def(&s->def);
+  if (copy_def(&s->def, &s->def0) != 0) {
+    snprintf(s->err, sizeof s->err, "out of memory");
+    s->failed = 1;
+    return -1;
+  }
+  model_init(&s->model, &s->def.params);
+  return start(s);
+}
+
+const SimFrame *sim_frame(const Sim *s) { return &s->frame; }
+const SimDef *sim_def(const Sim *s) { return &s->def; }
+const char *sim_error(const Sim *s) { return s->err; }
+
+/* apply a change at the current time: restart IDA from the last good state */
+static int apply_change(Sim *s) {
+  s->failed = 0;
+  s->err[0] = '\0';
+  if (restart_at(s, s->t, s->y_good) != 0) {
+    s->failed = 1;
+    return -1;
+  }
+  fill_frame(s);
+  return 0;
+}
+
+int sim_set_gains(Sim *s, SimStage stage, const Gains *g, char *err, size_t errlen) {
+  if (stage != SIM_MACRO && stage != SIM_MICRO) { snprintf(err, errlen, "stage: must be macro or micro"); return -1; }
+  for (int k = 0; k < 3; k++)
+    if (!isfinite(g->kp[k]) || !isfinite(g->kd[k]) || g->kp[k] < 0 || g->kd[k] < 0) {
+      snprintf(err, errlen, "%s: gains must be finite and >= 0", !isfinite(g->kp[k]) || g->kp[k] < 0 ? "kp" : "kd");
+      return -1;
+    }
+  s->def.gains[stage] = *g;
+  if (apply_change(s) != 0) { snprintf(err, errlen, "%s", s->err); return -1; }
+  return 0;
+}
+
+int sim_add_disturbance(Sim *s, const Disturbance *d, char *err, size_t errlen) {
+  if (s->def.n_dist >= SIM_MAX_DIST) { snprintf(err, errlen, "disturbances: at most %d at once", SIM_MAX_DIST); return -1; }
+  if (dist_check(d, err, errlen) != 0) return -1;
+  for (int k = 0; k < 3; k++)
+    if (fabs(d->F[k]) > s->def.force_limit) {
+      snprintf(err, errlen, "F: |%g| beyond the force limit %g", d->F[k], s->def.force_limit);
+      return -1;
+    }
+  Disturbance *slot = &s->def.dist[s->def.n_dist];
+  memset(slot, 0, sizeof *slot);
+  if (dist_copy(slot, d) != 0) { snprintf(err, errlen, "out of memory"); return -1; }
+  s->def.n_dist++;
+  if (apply_change(s) != 0) { snprintf(err, errlen, "%s", s->err); return -1; }
+  return 0;
+}
+
+void sim_clear_disturbances(Sim *s) {
+  free_def(&s->def);
+  apply_change(s);
+}
+
+int sim_set_trajectory(Sim *s, const Trajectory *tr, char *err, size_t errlen) {
+  if (traj_check(tr, err, errlen) != 0) return -1;
+  s->def.traj = *tr;
+  if (apply_change(s) != 0) { snprintf(err, errlen, "%s", s->err); return -1; }
+  return 0;
+}
+
+int sim_set_resolver(Sim *s, SimResolver r, char *err, size_t errlen) {
+  if (r != SIM_RESOLVER_PINV) {
+    snprintf(err, errlen, "resolver: only \"pinv\" is available");
+    return -1;
+  }
+  s->def.resolver = r;
+  return apply_change(s) == 0 ? 0 : (snprintf(err, errlen, "%s", s->err), -1);
+}
