@@ -44,8 +44,9 @@ struct Sim {
   double dist_FD[3], dist_Fd[3];
 
   int failed;
-  char err[512];
+  char err[1024];
   char ida_msg[256];
+  char ws_msg[160];           /* why the last rejected state was outside the workspace */
 };
 
 static double wall_now(void) {
@@ -70,14 +71,34 @@ static void disturbances_at(Sim *s, double t, double FD[3], double Fd[3]) {
   memcpy(Fd, s->dist_Fd, sizeof s->dist_Fd);
 }
 
-/* kinematics, velocity and the controller at state y and time t; 1 if the pose is outside
- * the workspace (a cable of zero length) or not finite */
+/* The workspace: each platform centre inside the circle its cables leave it (|G| < R_A - R_B,
+ * |g - G| < R_a - R_b) and every cable longer than zero. -1 (and ws_msg) outside: fatal for
+ * IDA, since a recoverable error would only make it creep towards the boundary in ever smaller
+ * steps; 1 for a state that is not finite (recoverable: IDA retries with a smaller step). */
+static int outside_workspace(Sim *s, const double *y) {
+  const ModelParams *p = &s->model.p;
+  for (int k = 0; k < NY; k++)
+    if (!isfinite(y[k])) return 1;
+  double rM = hypot(y[0], y[1]), rm = hypot(y[3] - y[0], y[4] - y[1]);
+  if (rM >= p->R_A - p->R_B) {
+    snprintf(s->ws_msg, sizeof s->ws_msg, "macro platform left the workspace (|G| = %.6g m >= R_A - R_B)", rM);
+    return -1;
+  }
+  if (rm >= p->R_a - p->R_b) {
+    snprintf(s->ws_msg, sizeof s->ws_msg, "micro platform left the workspace (|g - G| = %.6g m >= R_a - R_b)", rm);
+    return -1;
+  }
+  return 0;
+}
+
+/* kinematics, velocity and the controller at state y and time t; nonzero as
+ * outside_workspace, or 1 if the resolver failed */
 static int control_at(Sim *s, double t, const double *y) {
   ModelData *d = &s->md;
   memcpy(d->q, y, sizeof d->q);
   memcpy(d->qd, y + 6, sizeof d->qd);
-  for (int k = 0; k < NY; k++)
-    if (!isfinite(y[k])) return 1;
+  int ws = outside_workspace(s, y);
+  if (ws) return ws;
   model_kinematics(&s->model, d);
   for (int i = 0; i < MODEL_NC; i++)
     if (!(d->L[i] > 1e-9) || !(d->l[i] > 1e-9)) return 1;
@@ -88,9 +109,10 @@ static int control_at(Sim *s, double t, const double *y) {
   return 0;
 }
 
-/* f(q, v, v') of eq (89) with the controller's tensions; 0 ok, 1 recoverable */
+/* f(q, v, v') of eq (89) with the controller's tensions; 0 ok, 1 recoverable, -1 fatal */
 static int eval_f(Sim *s, double t, const double *y, const double *vdot, double f[6]) {
-  if (control_at(s, t, y)) return 1;
+  int rc = control_at(s, t, y);
+  if (rc) return rc;
   double FD[3], Fd[3];
   disturbances_at(s, t, FD, Fd);
   memcpy(s->md.qdd, vdot, sizeof s->md.qdd);
@@ -123,14 +145,15 @@ static int jacobian(realtype t, realtype cj, N_Vector yy, N_Vector yp, N_Vector 
     SM_ELEMENT_D(J, k, k) = cj;
     SM_ELEMENT_D(J, k, 6 + k) = -1.0;
   }
-  if (eval_f(s, t, y, ydot + 6, f0)) return 1;
+  int rc = eval_f(s, t, y, ydot + 6, f0);
+  if (rc) return rc;
   model_mass_bias(&s->model, &s->md, Mass, bias);
   memcpy(yt, y, sizeof yt);
   for (int j = 0; j < NY; j++) {
     double h = sqrt(DBL_EPSILON) * fmax(fabs(y[j]), j % 6 < 2 || j % 6 == 3 || j % 6 == 4 ? 1.0 : 0.1);
     yt[j] = y[j] + h;
     h = yt[j] - y[j];
-    if (eval_f(s, t, yt, ydot + 6, f1)) return 1;
+    if ((rc = eval_f(s, t, yt, ydot + 6, f1)) != 0) return rc;
     for (int i = 0; i < 6; i++) SM_ELEMENT_D(J, 6 + i, j) = (f1[i] - f0[i]) / h;
     yt[j] = y[j];
   }
@@ -326,8 +349,9 @@ void sim_destroy(Sim *s) {
 
 static void fail_with(Sim *s, int flag, double t) {
   char *name = IDAGetReturnFlagName(flag);
-  snprintf(s->err, sizeof s->err, "solver failed with %s at t = %.9g s%s%s; last good state kept at t = %.9g s",
-           name ? name : "an unknown flag", t, s->ida_msg[0] ? ": " : "", s->ida_msg, s->t);
+  snprintf(s->err, sizeof s->err, "solver failed with %s at t = %.9g s%s%s%s%s; last good state kept at t = %.9g s",
+           name ? name : "an unknown flag", t, s->ida_msg[0] ? ": " : "", s->ida_msg,
+           s->ws_msg[0] ? "; " : "", s->ws_msg, s->t);
   free(name);
   s->failed = 1;
   s->frame.failed = 1;
@@ -347,6 +371,7 @@ int sim_advance(Sim *s, double t_end) {
     IDASetStopTime(s->ida, isfinite(stop) ? stop : 1e300);
     double tret = s->t;
     s->ida_msg[0] = '\0';
+    s->ws_msg[0] = '\0';
     int flag = IDASolve(s->ida, tout, &tret, s->yy, s->yp, IDA_NORMAL);
     if (flag < 0) {
       fail_with(s, flag, tret);
@@ -444,6 +469,32 @@ int sim_set_trajectory(Sim *s, const Trajectory *tr, char *err, size_t errlen) {
   s->def.traj = *tr;
   if (apply_change(s) != 0) { snprintf(err, errlen, "%s", s->err); return -1; }
   return 0;
+}
+
+int sim_linearize(Sim *s, double A[144]) {
+  /* dF/dy from the IDA Jacobian with cj = 0, then A = -(dF/dy')^-1 dF/dy, dF/dy' = [I 0; 0 Mass] */
+  double ydot[NY], Mass[36], bias[6];
+  if (consistent_yp(s, s->t, s->y_good, ydot) != 0) return -1;
+  N_Vector y = N_VMake_Serial(NY, s->y_good, s->ctx), yp = N_VMake_Serial(NY, ydot, s->ctx);
+  SUNMatrix J = SUNDenseMatrix(NY, NY, s->ctx);
+  int rc = (y && yp && J) ? jacobian(s->t, 0.0, y, yp, NULL, J, s, NULL, NULL, NULL) : -1;
+  if (rc == 0) model_mass_bias(&s->model, &s->md, Mass, bias);
+  double Mcm[36], B[6 * NY];
+  lapack_int ipiv[6];
+  for (int i = 0; i < 6 && rc == 0; i++)
+    for (int j = 0; j < 6; j++) Mcm[i + 6 * j] = Mass[6 * i + j];
+  for (int i = 0; i < 6 && rc == 0; i++)
+    for (int j = 0; j < NY; j++) B[i + 6 * j] = -SM_ELEMENT_D(J, 6 + i, j);
+  if (rc == 0 && LAPACKE_dgesv_work(LAPACK_COL_MAJOR, 6, NY, Mcm, 6, ipiv, B, 6) != 0) rc = -1;
+  for (int i = 0; i < 6 && rc == 0; i++)
+    for (int j = 0; j < NY; j++) {
+      A[NY * i + j] = -SM_ELEMENT_D(J, i, j);   /* q' = v */
+      A[NY * (6 + i) + j] = B[i + 6 * j];
+    }
+  if (J) SUNMatDestroy(J);
+  if (y) N_VDestroy(y);
+  if (yp) N_VDestroy(yp);
+  return rc == 0 ? 0 : -1;
 }
 
 int sim_set_resolver(Sim *s, SimResolver r, char *err, size_t errlen) {

@@ -101,4 +101,9 @@ void sim_clear_disturbances(Sim *s);
 int sim_set_trajectory(Sim *s, const Trajectory *tr, char *err, size_t errlen);
 int sim_set_resolver(Sim *s, SimResolver r, char *err, size_t errlen);
 
+/* The closed loop linearized at the current state and time: y' = A y with y = [q, v], A
+ * row-major 12x12 (finite differences of f, exact kinematic rows, Mass from the model). Its
+ * eigenvalues show the stiffness. 0 ok, -1 outside the workspace. */
+int sim_linearize(Sim *s, double A[144]);
+
 #endif

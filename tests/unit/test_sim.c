@@ -1,0 +1,283 @@
+/* The closed-loop simulator (paper §5.2): physics checks independent of the controller, the
+ * stepping API (changes between steps, reset, failures) and the stiffness that asks for IDA. */
+#include "model_fixture.h"
+
+#include <lapacke.h>
+#include <string.h>
+
+#include "sim/sim.h"
+
+/* a definition with no control, no disturbance, holding the central pose */
+static SimDef quiet_def(void) {
+  SimDef def = sim_default_def();
+  for (int i = 0; i < def.n_dist; i++) dist_free(&def.dist[i]);
+  def.n_dist = 0;
+  memset(def.gains, 0, sizeof def.gains);
+  def.traj.n = 1;
+  memset(&def.traj.w[0], 0, sizeof def.traj.w[0]);
+  return def;
+}
+
+static Disturbance step_force(DistTarget target, double start, double duration, double fx, double fy, double tz) {
+  Disturbance d;
+  memset(&d, 0, sizeof d);
+  d.kind = duration > 0 ? DIST_PULSE : DIST_STEP;
+  d.target = target;
+  d.start = start;
+  d.duration = duration;
+  d.F[0] = fx;
+  d.F[1] = fy;
+  d.F[2] = tz;
+  d.scale = 1;
+  return d;
+}
+
+static Sim *create(const SimDef *def) {
+  char err[512];
+  Sim *s = sim_create(def, err, sizeof err);
+  if (!s) fail_msg("sim_create: %s", err);
+  return s;
+}
+
+/* At rest, with no load and no control, the machine stays exactly at rest. */
+static void rest_without_load_stays_at_rest(void **state) {
+  (void)state;
+  SimDef def = quiet_def();
+  Sim *s = create(&def);
+  assert_int_equal(sim_advance(s, 5.0), 0);
+  const SimFrame *f = sim_frame(s);
+  assert_close(f->t, 5.0, 1e-15);
+  for (int k = 0; k < 6; k++) {
+    assert_true(fabs(f->q[k]) < 1e-12);
+    assert_true(fabs(f->qd[k]) < 1e-12);
+  }
+  sim_destroy(s);
+}
+
+/* With massless cables and no control, a constant force F from t0 on accelerates the macro
+ * platform as F/M: x = F/(2M) (t - t0)^2 — exact only if IDA stops at the discontinuity. */
+static void massless_platform_accelerates_as_F_over_M(void **state) {
+  (void)state;
+  SimDef def = quiet_def();
+  def.params.rho_M = def.params.rho_m = 0;
+  def.rtol = 1e-10;
+  def.atol = 1e-12;
+  def.dist[def.n_dist++] = step_force(DIST_MACRO, 0.7654321, 0, 250.0, -100.0, 0);
+  def.dist[def.n_dist++] = step_force(DIST_MICRO, 0.25, 1.0, 5.0, 0, 0);   /* a pulse */
+  Sim *s = create(&def);
+  for (int n = 1; n <= 30; n++) {
+    double t = 0.1 * n;
+    assert_int_equal(sim_advance(s, t), 0);
+    const SimFrame *f = sim_frame(s);
+    double dt = fmax(0.0, t - 0.7654321);
+    assert_close(f->q[0], 0.5 * 250.0 / 2500.0 * dt * dt, 1e-8);
+    assert_close(f->q[1], -0.5 * 100.0 / 2500.0 * dt * dt, 1e-8);
+    /* micro: pushed by 5 N during [0.25, 1.25), coasting afterwards */
+    double a = 5.0 / 500.0, t1 = fmin(fmax(t - 0.25, 0.0), 1.0), t2 = fmax(t - 1.25, 0.0);
+    assert_close(f->q[3], 0.5 * a * t1 * t1 + a * 1.0 * t2, 1e-8);
+  }
+  sim_destroy(s);
+}
+
+/* eq (89) solved for q'' as M(q) q'' = F - bias(q, q') with tau = 0 */
+static void free_rhs(const Model *m, const double *y, const double F[6], double *ydot) {
+  ModelData d;
+  memset(&d, 0, sizeof d);
+  memcpy(d.q, y, sizeof d.q);
+  memcpy(d.qd, y + 6, sizeof d.qd);
+  model_kinematics(m, &d);
+  model_velocity(m, &d);
+  double Mass[36], bias[6], b[6];
+  model_mass_bias(m, &d, Mass, bias);
+  for (int i = 0; i < 6; i++) b[i] = F[i] - bias[i];
+  lapack_int ipiv[6];
+  assert_int_equal(LAPACKE_dgesv(LAPACK_ROW_MAJOR, 6, 1, Mass, 6, ipiv, b, 1), 0);
+  for (int i = 0; i < 6; i++) {
+    ydot[i] = y[6 + i];
+    ydot[6 + i] = b[i];
+  }
+}
+
+/* A free motion with heavy cables, integrated by IDA, agrees with a classical RK4 integration
+ * of M(q) q'' = F - bias(q, q') at a tiny fixed step to 1e-6. */
+static void ida_agrees_with_explicit_rk4(void **state) {
+  (void)state;
+  SimDef def = quiet_def();
+  def.params.rho_M *= 20;       /* make the velocity-dependent cable terms matter */
+  def.params.rho_m *= 200;
+  def.rtol = 1e-10;
+  def.atol = 1e-12;
+  double F[6] = {400, -300, 2000, 6, 4, -3};
+  def.dist[def.n_dist++] = step_force(DIST_MACRO, 0, 0, F[0], F[1], F[2]);
+  def.dist[def.n_dist++] = step_force(DIST_MICRO, 0, 0, F[3], F[4], F[5]);
+  Sim *s = create(&def);
+  assert_int_equal(sim_advance(s, 3.0), 0);
+  const SimFrame *f = sim_frame(s);
+
+  Model m;
+  model_init(&m, &def.params);
+  double y[12] = {0}, k1[12], k2[12], k3[12], k4[12], yt[12];
+  const double h = 1e-3;
+  for (int n = 0; n < 3000; n++) {
+    free_rhs(&m, y, F, k1);
+    for (int i = 0; i < 12; i++) yt[i] = y[i] + 0.5 * h * k1[i];
+    free_rhs(&m, yt, F, k2);
+    for (int i = 0; i < 12; i++) yt[i] = y[i] + 0.5 * h * k2[i];
+    free_rhs(&m, yt, F, k3);
+    for (int i = 0; i < 12; i++) yt[i] = y[i] + h * k3[i];
+    free_rhs(&m, yt, F, k4);
+    for (int i = 0; i < 12; i++) y[i] += h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+  }
+  for (int k = 0; k < 6; k++) {
+    assert_close(f->q[k], y[k], 1e-6);
+    assert_close(f->qd[k], y[6 + k], 1e-6);
+  }
+  /* and the motion is not trivial */
+  assert_true(fabs(y[0]) > 0.05 && fabs(y[2]) > 1e-3);
+  sim_destroy(s);
+}
+
+static double macro_err(const SimFrame *f) { return hypot(f->err[0], f->err[1]); }
+
+/* A 2 kN pulse on the macro platform: the error rises while it acts, then decays. */
+static void pulse_disturbance_error_rises_then_decays(void **state) {
+  (void)state;
+  SimDef def = sim_default_def();
+  for (int i = 0; i < def.n_dist; i++) dist_free(&def.dist[i]);
+  def.n_dist = 0;
+  def.traj.n = 1;
+  def.dist[def.n_dist++] = step_force(DIST_MACRO, 1.0, 2.0, 2000, 0, 0);
+  Sim *s = create(&def);
+  assert_int_equal(sim_advance(s, 1.0), 0);
+  double e0 = macro_err(sim_frame(s));
+  assert_int_equal(sim_advance(s, 3.0), 0);
+  double peak = macro_err(sim_frame(s));
+  assert_int_equal(sim_advance(s, 40.0), 0);
+  double later = macro_err(sim_frame(s));
+  assert_true(e0 < 1e-12);
+  assert_true(peak > 1e-5);            /* F/K_D * 2 s = 4e-5 m, under K_D = 1e8 */
+  assert_true(later < 0.8 * peak);     /* decays with K_P/K_D = 0.01 /s */
+  sim_destroy(s);
+}
+
+/* Gains changed mid-run change the response from that moment on, not before. */
+static void gains_changed_mid_run_change_the_response(void **state) {
+  (void)state;
+  SimDef def = sim_default_def();
+  Sim *a = create(&def), *b = create(&def);
+  assert_int_equal(sim_advance(a, 2.0), 0);
+  assert_int_equal(sim_advance(b, 2.0), 0);
+  assert_memory_equal(sim_frame(a)->q, sim_frame(b)->q, sizeof(double) * 6);
+  Gains g = {{1e6, 1e6, 1e6}, {1e7, 1e7, 1e7}};
+  char err[256];
+  assert_int_equal(sim_set_gains(b, SIM_MACRO, &g, err, sizeof err), 0);
+  assert_int_equal(sim_advance(a, 6.0), 0);
+  assert_int_equal(sim_advance(b, 6.0), 0);
+  double ea = macro_err(sim_frame(a)), eb = macro_err(sim_frame(b));
+  assert_true(eb > 3 * ea);            /* a tenth of the damping: the gust pushes it further */
+  /* bad gains are refused and change nothing */
+  Gains bad = {{-1, 0, 0}, {0, 0, 0}};
+  assert_int_equal(sim_set_gains(b, SIM_MICRO, &bad, err, sizeof err), -1);
+  assert_non_null(strstr(err, "kp"));
+  assert_close(sim_def(b)->gains[SIM_MICRO].kp[0], 1e5, 0);
+  sim_destroy(a);
+  sim_destroy(b);
+}
+
+/* Reset returns the exact initial state; two simulators side by side do not interact. */
+static void reset_returns_the_initial_state(void **state) {
+  (void)state;
+  SimDef def = sim_default_def();
+  Sim *s = create(&def), *other = create(&def);
+  SimFrame f0 = *sim_frame(s);
+  assert_int_equal(sim_advance(s, 3.0), 0);
+  assert_int_equal(sim_advance(other, 1.5), 0);
+  SimFrame f3 = *sim_frame(s);
+  assert_int_equal(sim_reset(s), 0);
+  const SimFrame *fr = sim_frame(s);
+  assert_true(fr->t == 0.0);
+  assert_memory_equal(fr->q, f0.q, sizeof f0.q);
+  assert_memory_equal(fr->qd, f0.qd, sizeof f0.qd);
+  assert_int_equal(sim_advance(s, 3.0), 0);
+  assert_memory_equal(sim_frame(s)->q, f3.q, sizeof f3.q);   /* deterministic replay */
+  sim_destroy(s);
+  sim_destroy(other);
+}
+
+/* A step budget that cannot be met ends in a failure that names the flag, keeps the last
+ * good state, and a reset brings the simulator back. */
+static void solver_failure_is_reported_and_recoverable(void **state) {
+  (void)state;
+  SimDef def = sim_default_def();
+  def.max_steps = 3;
+  Sim *s = create(&def);
+  int rc = 0;
+  double t = 0;
+  for (int n = 1; n <= 100 && rc == 0; n++) rc = sim_advance(s, t = 0.5 * n);
+  assert_int_equal(rc, -1);
+  assert_non_null(strstr(sim_error(s), "IDA_TOO_MUCH_WORK"));
+  const SimFrame *f = sim_frame(s);
+  assert_true(f->failed);
+  assert_true(f->t < t);
+  for (int k = 0; k < 6; k++) assert_true(isfinite(f->q[k]));
+  assert_int_equal(sim_advance(s, t + 1), -1);   /* stays failed */
+  assert_int_equal(sim_reset(s), 0);
+  assert_false(sim_frame(s)->failed);
+  assert_true(sim_frame(s)->t == 0.0);
+  assert_string_equal(sim_error(s), "");
+  sim_destroy(s);
+}
+
+/* A force that drives the micro platform onto its anchors ends the run with a message. */
+static void leaving_the_workspace_fails_cleanly(void **state) {
+  (void)state;
+  SimDef def = quiet_def();
+  def.dist[def.n_dist++] = step_force(DIST_MICRO, 0, 0, 1e5, 0, 0);
+  Sim *s = create(&def);
+  int rc = 0;
+  for (int n = 1; n <= 300 && rc == 0; n++) rc = sim_advance(s, 0.1 * n);
+  assert_int_equal(rc, -1);
+  assert_non_null(strstr(sim_error(s), "micro platform left the workspace"));
+  const SimFrame *f = sim_frame(s);
+  assert_true(f->t < 1.0);             /* 8 m at 200 m/s^2 takes 0.28 s */
+  assert_true(hypot(f->q[3], f->q[4]) < 8.0);
+  sim_destroy(s);
+}
+
+/* The printed gains make the closed loop stiff: the linearization at the start has a fast
+ * mode near K_D/M = 4e4 /s and a slow one near K_P/K_D = 1e-2 /s (the reason for an implicit
+ * integrator, §5.2). */
+static void closed_loop_is_stiff(void **state) {
+  (void)state;
+  SimDef def = sim_default_def();
+  Sim *s = create(&def);
+  double A[144], wr[12], wi[12];
+  assert_int_equal(sim_linearize(s, A), 0);
+  assert_int_equal(LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'N', 12, A, 12, wr, wi, NULL, 1, NULL, 1), 0);
+  double fast = 0, slow = INFINITY;
+  for (int i = 0; i < 12; i++) {
+    assert_true(wr[i] < 1e-9);        /* stable */
+    double mag = hypot(wr[i], wi[i]);
+    fast = fmax(fast, mag);
+    slow = fmin(slow, mag);
+  }
+  assert_true(fast > 1e4);
+  assert_true(slow < 2e-2);
+  assert_true(fast / slow > 1e6);
+  sim_destroy(s);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+    cmocka_unit_test(rest_without_load_stays_at_rest),
+    cmocka_unit_test(massless_platform_accelerates_as_F_over_M),
+    cmocka_unit_test(ida_agrees_with_explicit_rk4),
+    cmocka_unit_test(pulse_disturbance_error_rises_then_decays),
+    cmocka_unit_test(gains_changed_mid_run_change_the_response),
+    cmocka_unit_test(reset_returns_the_initial_state),
+    cmocka_unit_test(solver_failure_is_reported_and_recoverable),
+    cmocka_unit_test(leaving_the_workspace_fails_cleanly),
+    cmocka_unit_test(closed_loop_is_stiff),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
