@@ -12,6 +12,7 @@ typedef struct ControlOut {
   double tau[MODEL_NT];               /* applied: tau_cmd clipped to +-tau_max (N) */
   unsigned char saturated[MODEL_NT], push[MODEL_NT];
   unsigned char svd_used;             /* the resolver fell back to the SVD (near-singular pose) */
+  unsigned char infeasible;           /* feasible resolver: bit 0 macro, bit 1 micro had no solution in bounds */
 } ControlOut;
 
 /* Fig. 15: W = [K_P (X_d - X) + K_D (Xd_d - Xd); k_p (x_d - x) + k_d (xd_d - xd)],
@@ -19,5 +20,11 @@ typedef struct ControlOut {
  * and velocity done. 0 ok, -1 if the resolver failed. */
 int sim_control(const Model *m, const ModelData *d, const Gains gains[2], const double q_des[MODEL_NQ],
                 const double qd_des[MODEL_NQ], ResolverWork *w, ControlOut *out);
+
+/* The same with the tension-feasible resolver (resolver_feasible): every cable between its
+ * stage's tau_min and tau_max whenever that is possible. */
+int sim_control_feasible(const Model *m, const ModelData *d, const Gains gains[2], const double tau_min[2],
+                         const double q_des[MODEL_NQ], const double qd_des[MODEL_NQ], ResolverWork *w,
+                         ControlOut *out);
 
 #endif

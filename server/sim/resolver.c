@@ -4,6 +4,7 @@
 #include "sim/resolver.h"
 
 #include <lapacke.h>
+#include <math.h>
 #include <string.h>
 
 int resolver_init(ResolverWork *w) {
@@ -54,4 +55,99 @@ int resolver_min_norm(ResolverWork *w, const double J_t[MODEL_NT * MODEL_NQ], co
     tau[c] = v;
   }
   return 0;
+}
+
+/* minimum-norm tau0 and unit null vector n of J^T (J 4x3, full column rank) from J = QR:
+ * n = Q e4, tau0 = Q [R^-T b; 0] */
+static int stage_qr(ResolverWork *w, const double J[MODEL_NC * 3], const double b[3], double tau0[MODEL_NC],
+                    double n[MODEL_NC]) {
+  double *A = w->qr, *C = w->qr_c;
+  for (int r = 0; r < MODEL_NC; r++)
+    for (int c = 0; c < 3; c++) A[r + MODEL_NC * c] = J[3 * r + c];
+  if (LAPACKE_dgeqrf_work(LAPACK_COL_MAJOR, MODEL_NC, 3, A, MODEL_NC, w->qr_tau, w->work, w->lwork) != 0) return -1;
+  /* z = R^-T b, into the first column of C; e4 into the second */
+  double z[3] = {b[0], b[1], b[2]};
+  if (LAPACKE_dtrtrs_work(LAPACK_COL_MAJOR, 'U', 'T', 'N', 3, 1, A, MODEL_NC, z, 3) != 0) return -1;
+  C[0] = z[0]; C[1] = z[1]; C[2] = z[2]; C[3] = 0;
+  C[4] = 0; C[5] = 0; C[6] = 0; C[7] = 1;
+  if (LAPACKE_dormqr_work(LAPACK_COL_MAJOR, 'L', 'N', MODEL_NC, 2, 3, A, MODEL_NC, w->qr_tau, C, MODEL_NC,
+                          w->work, w->lwork) != 0)
+    return -1;
+  for (int i = 0; i < MODEL_NC; i++) {
+    tau0[i] = C[i];
+    n[i] = C[MODEL_NC + i];
+  }
+  return 0;
+}
+
+/* largest violation of lo <= tau0 + lambda n <= hi */
+static double violation(const double tau0[MODEL_NC], const double n[MODEL_NC], double lambda, double lo, double hi) {
+  double v = 0;
+  for (int i = 0; i < MODEL_NC; i++) {
+    double t = tau0[i] + lambda * n[i];
+    v = fmax(v, fmax(lo - t, t - hi));
+  }
+  return v;
+}
+
+int resolver_stage(ResolverWork *w, const double J[MODEL_NC * 3], const double b[3], double lo, double hi,
+                   double t[MODEL_NC], double tau0[MODEL_NC], double n[MODEL_NC]) {
+  if (stage_qr(w, J, b, tau0, n) != 0) return -1;
+  double lmin = -INFINITY, lmax = INFINITY;
+  for (int i = 0; i < MODEL_NC; i++) {
+    if (fabs(n[i]) < 1e-14) {
+      if (tau0[i] < lo || tau0[i] > hi) lmin = INFINITY;   /* this cable cannot be helped */
+      continue;
+    }
+    double a = (lo - tau0[i]) / n[i], c = (hi - tau0[i]) / n[i];
+    lmin = fmax(lmin, fmin(a, c));
+    lmax = fmin(lmax, fmax(a, c));
+  }
+  int infeasible = !(lmin <= lmax);
+  double lambda = 0;
+  if (!infeasible) {
+    lambda = fmin(fmax(0.0, lmin), lmax);
+  } else {
+    /* each bound's violation is a line a + s lambda; their maximum is convex and piecewise
+     * linear, so its minimum lies where two of the lines cross: try every crossing */
+    double a[2 * MODEL_NC], sl[2 * MODEL_NC], best = INFINITY;
+    for (int i = 0; i < MODEL_NC; i++) {
+      a[2 * i] = lo - tau0[i];     sl[2 * i] = -n[i];       /* lo - t_i */
+      a[2 * i + 1] = tau0[i] - hi; sl[2 * i + 1] = n[i];    /* t_i - hi */
+    }
+    for (int p = 0; p < 2 * MODEL_NC; p++)
+      for (int q = p + 1; q < 2 * MODEL_NC; q++) {
+        if (fabs(sl[p] - sl[q]) < 1e-14) continue;
+        double l = (a[q] - a[p]) / (sl[p] - sl[q]), v = violation(tau0, n, l, lo, hi);
+        if (v < best) { best = v; lambda = l; }
+      }
+  }
+  for (int i = 0; i < MODEL_NC; i++) {
+    double v = tau0[i] + lambda * n[i];
+    t[i] = infeasible ? fmin(fmax(v, lo), hi) : v;
+  }
+  return infeasible;
+}
+
+int resolver_feasible(ResolverWork *w, const double J_t[MODEL_NT * MODEL_NQ], const double W[MODEL_NQ],
+                      const double tau_min[2], const double tau_max[2], double tau[MODEL_NT]) {
+  double Jm[MODEL_NC * 3], JM[MODEL_NC * 3], b[3], tau0[MODEL_NC], n[MODEL_NC];
+  for (int i = 0; i < MODEL_NC; i++)
+    for (int k = 0; k < 3; k++) {
+      JM[3 * i + k] = J_t[MODEL_NQ * i + k];
+      Jm[3 * i + k] = J_t[MODEL_NQ * (MODEL_NC + i) + 3 + k];
+    }
+  /* micro: -J_m^T tau_a = W_m */
+  for (int k = 0; k < 3; k++) b[k] = -W[3 + k];
+  int rm = resolver_stage(w, Jm, b, tau_min[1], tau_max[1], tau + MODEL_NC, tau0, n);
+  if (rm < 0) return -1;
+  /* macro: -J_M^T tau_A + J_Mm^T tau_a = W_M, with -J_Mm = the lower-left block of J_t */
+  for (int k = 0; k < 3; k++) {
+    double v = -W[k];
+    for (int i = 0; i < MODEL_NC; i++) v -= J_t[MODEL_NQ * (MODEL_NC + i) + k] * tau[MODEL_NC + i];
+    b[k] = v;
+  }
+  int rM = resolver_stage(w, JM, b, tau_min[0], tau_max[0], tau, tau0, n);
+  if (rM < 0) return -1;
+  return (rM ? 1 : 0) | (rm ? 2 : 0);
 }

@@ -105,7 +105,10 @@ static int control_at(Sim *s, double t, const double *y) {
   model_velocity(&s->model, d);
   double q_des[6], qd_des[6];
   traj_eval(&s->def.traj, t, q_des, qd_des, NULL);
-  if (sim_control(&s->model, d, s->def.gains, q_des, qd_des, &s->rw, &s->co) != 0) return 1;
+  int rc = s->def.resolver == SIM_RESOLVER_FEASIBLE
+               ? sim_control_feasible(&s->model, d, s->def.gains, s->def.tau_min, q_des, qd_des, &s->rw, &s->co)
+               : sim_control(&s->model, d, s->def.gains, q_des, qd_des, &s->rw, &s->co);
+  if (rc != 0) return 1;
   return 0;
 }
 
@@ -231,6 +234,7 @@ static void fill_frame(Sim *s) {
     memcpy(fr->tau_cmd, s->co.tau_cmd, sizeof fr->tau_cmd);
     memcpy(fr->saturated, s->co.saturated, sizeof fr->saturated);
     memcpy(fr->push, s->co.push, sizeof fr->push);
+    fr->infeasible = s->co.infeasible != 0;
   }
   disturbances_at(s, s->t, fr->F_D, fr->F_d);
   fr->stats = s->base;
@@ -391,15 +395,17 @@ int sim_advance(Sim *s, double t_end) {
   s->base.wall_s += wall_now() - w0;
   fill_frame(s);
   double dt = s->t - t_prev;
-  int push = 0, sat = 0;
+  int push = 0, sat = 0, infeasible = s->frame.infeasible;
   for (int i = 0; i < MODEL_NT; i++) {
     push |= s->frame.push[i];
     sat |= s->frame.saturated[i];
   }
   if (push) s->base.push_time += dt;
   if (sat) s->base.saturated_time += dt;
+  if (infeasible) s->base.infeasible_time += dt;
   s->frame.stats.push_time = s->base.push_time;
   s->frame.stats.saturated_time = s->base.saturated_time;
+  s->frame.stats.infeasible_time = s->base.infeasible_time;
   s->frame.stats.wall_s = s->base.wall_s;
   return s->failed ? -1 : 0;
 }
@@ -498,8 +504,8 @@ int sim_linearize(Sim *s, double A[144]) {
 }
 
 int sim_set_resolver(Sim *s, SimResolver r, char *err, size_t errlen) {
-  if (r != SIM_RESOLVER_PINV) {
-    snprintf(err, errlen, "resolver: only \"pinv\" is available");
+  if (r != SIM_RESOLVER_PINV && r != SIM_RESOLVER_FEASIBLE) {
+    snprintf(err, errlen, "resolver: must be pinv or feasible");
     return -1;
   }
   s->def.resolver = r;

@@ -267,6 +267,38 @@ static void closed_loop_is_stiff(void **state) {
   sim_destroy(s);
 }
 
+/* The paper scenario with the tension-feasible resolver: no cable is ever asked to push, the
+ * tensions stay within [tau_min, tau_max], and the tracking is that of the pseudo-inverse
+ * (both resolvers give the platforms the same PD wrench). With pinv, cables push. */
+static void feasible_resolver_keeps_every_cable_taut(void **state) {
+  (void)state;
+  SimDef def = sim_default_def();
+  Sim *pinv = create(&def);
+  def.resolver = SIM_RESOLVER_FEASIBLE;
+  Sim *feas = create(&def);
+  double max_diff = 0, min_tau[2] = {INFINITY, INFINITY}, max_err = 0;
+  for (int n = 1; n <= 1500; n++) {
+    assert_int_equal(sim_advance(pinv, 0.01 * n), 0);
+    assert_int_equal(sim_advance(feas, 0.01 * n), 0);
+    const SimFrame *a = sim_frame(pinv), *b = sim_frame(feas);
+    for (int k = 0; k < 6; k++) max_diff = fmax(max_diff, fabs(a->q[k] - b->q[k]));
+    for (int i = 0; i < 8; i++) {
+      assert_false(b->push[i]);
+      min_tau[i / 4] = fmin(min_tau[i / 4], b->tau[i]);
+      assert_true(b->tau[i] <= (i < 4 ? 5000.0 : 50.0));
+    }
+    assert_false(b->infeasible);
+    max_err = fmax(max_err, hypot(b->err[3], b->err[4]));
+  }
+  assert_true(sim_frame(feas)->stats.push_time == 0.0);
+  assert_true(sim_frame(pinv)->stats.push_time > 1.0);   /* the paper's resolver pushes */
+  assert_true(min_tau[0] >= 100.0 - 1e-9 && min_tau[1] >= 1.0 - 1e-9);
+  assert_true(max_diff < 1e-7);                          /* same wrench, same motion */
+  assert_true(max_err < 1e-4);                           /* micro error < 0.1 mm, as the paper's */
+  sim_destroy(pinv);
+  sim_destroy(feas);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(rest_without_load_stays_at_rest),
@@ -278,6 +310,7 @@ int main(void) {
     cmocka_unit_test(solver_failure_is_reported_and_recoverable),
     cmocka_unit_test(leaving_the_workspace_fails_cleanly),
     cmocka_unit_test(closed_loop_is_stiff),
+    cmocka_unit_test(feasible_resolver_keeps_every_cable_taut),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
