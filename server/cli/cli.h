@@ -1,0 +1,25 @@
+/* The mmsim subcommands: one function per command, each in its own server/cli/cli_<name>.c,
+ * called by main.c with argv[0] = the command name. Wiring only: the work is in the layers.
+ *
+ * Adding a subcommand: write server/cli/cli_<name>.c defining int cli_<name>(int, char **)
+ * (declared below), then add one line { "<name>", cli_<name>, "<summary>" } to the commands[]
+ * table in main.c. The table lists only commands whose file exists, so the tree always links.
+ *
+ * Every command returns its exit status: 0 ok, 1 failure at run time (solver, I/O), 2 bad
+ * usage or bad input (the message on stderr names the option or the field). "--help" prints
+ * the command's usage on stdout and returns 0. */
+#ifndef MMSIM_CLI_H
+#define MMSIM_CLI_H
+
+#define MMSIM_VERSION "0.1.0"
+
+/* mmsim model [--params FILE] [--state FILE]: the model at one state, JSON in and out. */
+int cli_model(int argc, char **argv);
+/* mmsim run: a headless simulation run (server/cli/cli_run.c). */
+int cli_run(int argc, char **argv);
+/* mmsim inverse: inverse dynamics along a trajectory (server/cli/cli_inverse.c). */
+int cli_inverse(int argc, char **argv);
+/* mmsim serve: the websocket server and viewer (server/cli/cli_serve.c). */
+int cli_serve(int argc, char **argv);
+
+#endif

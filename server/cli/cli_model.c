@@ -1,0 +1,135 @@
+/* `mmsim model`: every stage of the model at one state given as JSON, printed as one JSON
+ * object (a probe for tests, scripts and comparisons with other implementations). */
+#include "cli/cli.h"
+#include "codec/codec.h"
+#include "model/model.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const char usage_text[] =
+  "usage: mmsim model [--params FILE] [--state FILE]\n"
+  "Evaluate the model at one state and print every stage result as one JSON object.\n\n"
+  "  --params FILE  model parameters (JSON, docs/scenario.md \"params\"); default Table 1\n"
+  "  --state FILE   the state (JSON); default: read it from standard input\n\n"
+  "state: {\"q\":[6], \"qd\":[6], \"qdd\":[6], \"tau_A\":[4], \"tau_a\":[4], \"F_D\":[3], \"F_d\":[3]}\n"
+  "  SI units and radians; q = [x_G, y_G, phi, x_g, y_g, psi] is required, the rest default to 0.\n"
+  "output keys: L alpha l beta Ld alphad ld betad Ldd alphadd ldd betadd (4 each), J_M J_m J_Mm\n"
+  "  (4x3 rows), J_t (8x6), residual (6, eq 89), mass_matrix (6x6), bias (6).\n"
+  "exit status: 0 ok, 1 output failed, 2 bad usage or bad input.\n";
+
+/* all of a stream into a NUL-terminated heap buffer; NULL on failure */
+static char *read_stream(FILE *f, size_t *len) {
+  size_t n = 0, cap = 0;
+  char *buf = NULL;
+  for (;;) {
+    if (cap - n < 4096) {
+      char *nb = realloc(buf, (cap = cap ? 2 * cap : 65536) + 1);
+      if (!nb) {
+        free(buf);
+        return NULL;
+      }
+      buf = nb;
+    }
+    size_t got = fread(buf + n, 1, cap - n, f);
+    n += got;
+    if (got == 0) break;
+  }
+  if (ferror(f)) {
+    free(buf);
+    return NULL;
+  }
+  buf[n] = '\0';
+  *len = n;
+  return buf;
+}
+
+/* "--name VALUE" or "--name=VALUE" at argv[*i]; 1 if matched (value in *out), -1 if the value
+ * is missing, 0 if argv[*i] is another option */
+static int option_value(int argc, char **argv, int *i, const char *name, const char **out) {
+  size_t n = strlen(name);
+  if (strncmp(argv[*i], name, n) != 0) return 0;
+  if (argv[*i][n] == '=') {
+    *out = argv[*i] + n + 1;
+    return 1;
+  }
+  if (argv[*i][n] != '\0') return 0;
+  if (*i + 1 >= argc) return -1;
+  *out = argv[++*i];
+  return 1;
+}
+
+int cli_model(int argc, char **argv) {
+  const char *params_path = NULL, *state_path = NULL;
+  ModelParams p = model_default_params();
+  CodecModelState st;
+  CodecModelEval ev;
+  Model m;
+  ModelData d;
+  char err[1024], *text, *out;
+  size_t len = 0;
+  int rc;
+
+  for (int i = 1; i < argc; i++) {
+    int r;
+    if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+      fputs(usage_text, stdout);
+      return 0;
+    }
+    if ((r = option_value(argc, argv, &i, "--params", &params_path)) == 0)
+      r = option_value(argc, argv, &i, "--state", &state_path);
+    if (r < 0) {
+      fprintf(stderr, "mmsim model: %s needs a file name\n", argv[i]);
+      return 2;
+    }
+    if (r == 0) {
+      fprintf(stderr, "mmsim model: unknown option '%s'\n%s", argv[i], usage_text);
+      return 2;
+    }
+  }
+
+  if (params_path && codec_load_params_file(params_path, &p, err, sizeof err)) {
+    fprintf(stderr, "mmsim model: %s\n", err);
+    return 2;
+  }
+  if (state_path) {
+    if (codec_read_file(state_path, state_path, &text, &len, err, sizeof err)) {
+      fprintf(stderr, "mmsim model: %s\n", err);
+      return 2;
+    }
+  } else if (!(text = read_stream(stdin, &len))) {
+    fprintf(stderr, "mmsim model: cannot read the state from standard input\n");
+    return 2;
+  }
+  rc = codec_model_state_parse(text, len, &st, err, sizeof err);
+  free(text);
+  if (rc) {
+    fprintf(stderr, "mmsim model: %s\n", err);
+    return 2;
+  }
+
+  model_init(&m, &p);
+  memset(&d, 0, sizeof d);
+  memcpy(d.q, st.q, sizeof d.q);
+  memcpy(d.qd, st.qd, sizeof d.qd);
+  memcpy(d.qdd, st.qdd, sizeof d.qdd);
+  /* model_residual runs every stage: kinematics, velocity, acceleration, limb forces */
+  model_residual(&m, &d, st.tau, st.F_D, st.F_d, ev.residual);
+  model_limb_angles(&d, ev.alpha, ev.beta);
+  model_mass_bias(&m, &d, ev.mass, ev.bias);
+  model_total_jacobian(&d, ev.J_t);
+  ev.d = &d;
+
+  if (!(out = codec_model_eval_print(&ev))) {
+    fprintf(stderr, "mmsim model: out of memory\n");
+    return 1;
+  }
+  rc = puts(out) == EOF || fflush(stdout) != 0;
+  free(out);
+  if (rc) {
+    fprintf(stderr, "mmsim model: cannot write the result\n");
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,125 @@
+/* JSON <-> structs: model parameters, scenarios (SimDef), a model state and its stage results.
+ * The only layer that uses cJSON. Every reader fills err with a message that names the field
+ * path (`params.M: must be > 0 (got -1)`, `disturbances[1].F: expected an array of 3 numbers`).
+ * File formats: docs/scenario.md. */
+#ifndef MMSIM_CODEC_H
+#define MMSIM_CODEC_H
+
+#include <stddef.h>
+#include <cjson/cJSON.h>
+#include "model/model.h"
+#include "sim/sim.h"
+
+/* ---- model parameters (params_json.c) ----------------------------------------------------
+ * JSON object, SI units, angles in degrees:
+ *   {"R_A","R_B","R_a","R_b": m, "theta_A_deg","theta_B_deg","theta_a_deg","theta_b_deg": [4] deg,
+ *    "M": kg, "I_M": kg m^2, "rho_M": kg/m, "m", "I_m", "rho_m", "tau_A_max", "tau_a_max": N}
+ * Every key is optional; unknown keys, duplicate keys, wrong types and non-finite numbers are
+ * errors. Radii, masses, inertias and force limits must be > 0, densities >= 0; the result
+ * then has to pass model_check_params. Messages start with "params.". */
+
+/* Table 1 defaults overridden by obj. On error returns -1 and leaves *out untouched. */
+int codec_params_from_json(const cJSON *obj, ModelParams *out, char *err, size_t errlen);
+
+/* Override only the keys present in obj on top of *p (all-or-nothing: *p is unchanged on
+ * error). 0 ok, -1 with err. */
+int codec_params_update(const cJSON *obj, ModelParams *p, char *err, size_t errlen);
+
+/* Every key, in the order above. NULL if out of memory; release with cJSON_Delete. */
+cJSON *codec_params_to_json(const ModelParams *p);
+
+/* Read / write a params file (one JSON object). Load messages start with the file name. */
+int codec_load_params_file(const char *path, ModelParams *out, char *err, size_t errlen);
+int codec_save_params_file(const char *path, const ModelParams *p, char *err, size_t errlen);
+
+/* ---- scenarios (scenario_json.c) ---------------------------------------------------------
+ * The full format is in docs/scenario.md. Reading starts from sim_default_def() and overrides
+ * what the object gives ("trajectory" and "disturbances", when given, replace the default
+ * ones as a whole), then checks the result with sim_check_def. */
+
+/* base_dir: folder that csv "file" paths are relative to (NULL = the working directory).
+ * On success *out owns the csv rows of its disturbances: release them with
+ * codec_scenario_free. On error returns -1 and leaves *out untouched. */
+int codec_scenario_from_json(const cJSON *obj, SimDef *out, const char *base_dir, char *err,
+                             size_t errlen);
+
+/* Every field written explicitly; gusts as explicit components, csv records inline as
+ * "rows". codec_scenario_from_json(codec_scenario_to_json(def)) gives def back.
+ * NULL if out of memory; release with cJSON_Delete. */
+cJSON *codec_scenario_to_json(const SimDef *def);
+
+/* Load a scenario file; csv files are looked up next to it. Messages start with the path. */
+int codec_load_scenario_file(const char *path, SimDef *out, char *err, size_t errlen);
+int codec_save_scenario_file(const char *path, const SimDef *def, char *err, size_t errlen);
+
+/* Release the csv rows owned by def's disturbances (dist_free on each). NULL-safe. */
+void codec_scenario_free(SimDef *def);
+
+/* ---- a model state and the stage results, for `mmsim model` (params_json.c) -------------- */
+
+/* One state of the model with its inputs: SI, radians, layouts of model.h. */
+typedef struct CodecModelState {
+  double q[MODEL_NQ], qd[MODEL_NQ], qdd[MODEL_NQ];   /* m, rad; m/s, rad/s; m/s^2, rad/s^2 */
+  double tau[MODEL_NT];                              /* N: tau_A (4) then tau_a (4) */
+  double F_D[3], F_d[3];                             /* N, N, N*m on macro, micro */
+} CodecModelState;
+
+/* {"q":[6], "qd":[6], "qdd":[6], "tau_A":[4], "tau_a":[4], "F_D":[3], "F_d":[3]}: "q" is
+ * required, the rest default to zeros. Messages start with "state.". */
+int codec_model_state_from_json(const cJSON *obj, CodecModelState *out, char *err,
+                                size_t errlen);
+/* The same from JSON text (len bytes, need not be NUL-terminated). */
+int codec_model_state_parse(const char *text, size_t len, CodecModelState *out, char *err,
+                            size_t errlen);
+
+/* Stage results at one state, the way `mmsim model` prints them. */
+typedef struct CodecModelEval {
+  const ModelData *d;                    /* after model_residual (every stage run) */
+  double alpha[MODEL_NC], beta[MODEL_NC];                /* model_limb_angles (rad) */
+  double residual[MODEL_NQ];                             /* model_residual */
+  double mass[MODEL_NQ * MODEL_NQ], bias[MODEL_NQ];      /* model_mass_bias, row-major */
+  double J_t[MODEL_NT * MODEL_NQ];                       /* model_total_jacobian, row-major */
+} CodecModelEval;
+
+/* {"L","alpha","l","beta","Ld","alphad","ld","betad","Ldd","alphadd","ldd","betadd": [4],
+ *  "J_M","J_m","J_Mm": 4x3 rows, "J_t": 8x6 rows, "residual": [6], "mass_matrix": 6x6 rows,
+ *  "bias": [6]}. NULL if out of memory. */
+cJSON *codec_model_eval_to_json(const CodecModelEval *ev);
+/* The same printed on one line (17 significant digits where needed); release with free(). */
+char *codec_model_eval_print(const CodecModelEval *ev);
+
+/* ---- field readers shared by the codec files (params_json.c) ------------------------------
+ * path is the field path used in messages ("disturbances[0].F"); key joins as path.key
+ * (or key alone when path is ""). All return 0 ok, -1 with err. */
+
+/* obj must be an object whose keys (case-sensitive) are all in the NULL-terminated list
+ * allowed, each at most once. */
+int codec_check_keys(const cJSON *obj, const char *path, const char *const allowed[], char *err,
+                     size_t errlen);
+/* A finite number. */
+int codec_read_number(const cJSON *item, const char *path, double *out, char *err,
+                      size_t errlen);
+/* An array of exactly n (<= 64) finite numbers; *out is written only on success. */
+int codec_read_numbers(const cJSON *item, const char *path, double *out, int n, char *err,
+                       size_t errlen);
+/* An integral number in [lo, hi]. */
+int codec_read_long(const cJSON *item, const char *path, long lo, long hi, long *out, char *err,
+                    size_t errlen);
+
+/* Whole file into a NUL-terminated heap buffer (release with free()); the message names
+ * `shown` ("cannot read 'wind.csv': No such file or directory"). */
+int codec_read_file(const char *path, const char *shown, char **text, size_t *len, char *err,
+                    size_t errlen);
+/* Parse JSON text (len bytes, need not be NUL-terminated; trailing non-blank text is an
+ * error): "<what>: malformed JSON at line L, column C". Release *out with cJSON_Delete. */
+int codec_parse(const char *text, size_t len, const char *what, cJSON **out, char *err,
+                size_t errlen);
+/* Print obj (formatted) to a file, with a trailing newline. */
+int codec_write_file(const char *path, const cJSON *obj, char *err, size_t errlen);
+
+/* Degrees <-> radians. codec_deg_from_rad returns the shortest decimal (up to 15 digits) that
+ * converts back to the same radians, so -135 deg is written as -135. */
+double codec_rad_from_deg(double deg);
+double codec_deg_from_rad(double rad);
+
+#endif

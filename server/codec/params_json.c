@@ -1,0 +1,488 @@
+/* JSON for the model layer: ModelParams (Table 1), a model state and its stage results for
+ * `mmsim model`, and the field readers, file helpers and degree conversion every codec file
+ * shares. */
+#include "codec/codec.h"
+
+#include <errno.h>
+#include <float.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const double PI = 3.14159265358979323846;
+#define MAX_FILE_BYTES (64L * 1024 * 1024)
+
+/* snprintf through a function: field paths are truncated on purpose if ever that long */
+static void fmt(char *buf, size_t n, const char *format, ...) {
+  va_list ap;
+  va_start(ap, format);
+  vsnprintf(buf, n, format, ap);
+  va_end(ap);
+}
+
+static void set_err(char *err, size_t errlen, const char *fmt, ...) {
+  va_list ap;
+  if (!err || errlen == 0) return;
+  va_start(ap, fmt);
+  vsnprintf(err, errlen, fmt, ap);
+  va_end(ap);
+}
+
+static void join(char *buf, size_t n, const char *path, const char *key) {
+  if (path && path[0]) fmt(buf, n, "%s.%s", path, key);
+  else fmt(buf, n, "%s", key);
+}
+
+static const char *type_name(const cJSON *item) {
+  if (cJSON_IsNumber(item)) return "a number";
+  if (cJSON_IsString(item)) return "a string";
+  if (cJSON_IsBool(item)) return "a boolean";
+  if (cJSON_IsNull(item)) return "null";
+  if (cJSON_IsArray(item)) return "an array";
+  if (cJSON_IsObject(item)) return "an object";
+  return "invalid JSON";
+}
+
+/* ---- field readers ---------------------------------------------------------------------- */
+
+int codec_check_keys(const cJSON *obj, const char *path, const char *const allowed[], char *err,
+                     size_t errlen) {
+  const char *shown = (path && path[0]) ? path : "root";
+  if (!cJSON_IsObject(obj)) {
+    set_err(err, errlen, "%s: expected an object (got %s)", shown, obj ? type_name(obj) : "nothing");
+    return -1;
+  }
+  for (const cJSON *c = obj->child; c; c = c->next) {
+    char field[256];
+    int known = 0;
+    join(field, sizeof field, path, c->string ? c->string : "");
+    for (int i = 0; allowed[i]; i++)
+      if (c->string && strcmp(c->string, allowed[i]) == 0) known = 1;
+    if (!known) {
+      set_err(err, errlen, "%s: unknown key", field);
+      return -1;
+    }
+    for (const cJSON *p = obj->child; p != c; p = p->next)
+      if (strcmp(p->string, c->string) == 0) {
+        set_err(err, errlen, "%s: duplicate key", field);
+        return -1;
+      }
+  }
+  return 0;
+}
+
+int codec_read_number(const cJSON *item, const char *path, double *out, char *err,
+                      size_t errlen) {
+  if (!item) {
+    set_err(err, errlen, "%s: missing (a number)", path);
+    return -1;
+  }
+  if (!cJSON_IsNumber(item)) {
+    set_err(err, errlen, "%s: expected a number (got %s)", path, type_name(item));
+    return -1;
+  }
+  if (!isfinite(item->valuedouble)) {
+    set_err(err, errlen, "%s: not a finite number", path);
+    return -1;
+  }
+  *out = item->valuedouble;
+  return 0;
+}
+
+int codec_read_numbers(const cJSON *item, const char *path, double *out, int n, char *err,
+                       size_t errlen) {
+  double tmp[64];
+  int i = 0;
+  if (n > (int)(sizeof tmp / sizeof tmp[0])) {
+    set_err(err, errlen, "%s: too many numbers", path);
+    return -1;
+  }
+  if (!item) {
+    set_err(err, errlen, "%s: missing (an array of %d numbers)", path, n);
+    return -1;
+  }
+  if (!cJSON_IsArray(item)) {
+    set_err(err, errlen, "%s: expected an array of %d numbers (got %s)", path, n,
+            type_name(item));
+    return -1;
+  }
+  if (cJSON_GetArraySize(item) != n) {
+    int got = cJSON_GetArraySize(item);
+    set_err(err, errlen, "%s: expected an array of %d numbers (got %d element%s)", path, n, got,
+            got == 1 ? "" : "s");
+    return -1;
+  }
+  for (const cJSON *c = item->child; c; c = c->next, i++) {
+    if (!cJSON_IsNumber(c)) {
+      set_err(err, errlen, "%s: expected an array of %d numbers (element %d is %s)", path, n, i,
+              type_name(c));
+      return -1;
+    }
+    if (!isfinite(c->valuedouble)) {
+      set_err(err, errlen, "%s[%d]: not a finite number", path, i);
+      return -1;
+    }
+    tmp[i] = c->valuedouble;
+  }
+  memcpy(out, tmp, (size_t)n * sizeof *out);
+  return 0;
+}
+
+int codec_read_long(const cJSON *item, const char *path, long lo, long hi, long *out, char *err,
+                    size_t errlen) {
+  double v;
+  if (codec_read_number(item, path, &v, err, errlen)) return -1;
+  if (v != floor(v) || v < (double)lo || v > (double)hi) {
+    set_err(err, errlen, "%s: expected an integer in [%ld, %ld] (got %g)", path, lo, hi, v);
+    return -1;
+  }
+  *out = (long)v;
+  return 0;
+}
+
+/* ---- files ------------------------------------------------------------------------------ */
+
+int codec_read_file(const char *path, const char *shown, char **text, size_t *len, char *err,
+                    size_t errlen) {
+  FILE *f = fopen(path, "rb");
+  char *buf = NULL;
+  size_t n = 0, cap = 0;
+  if (!shown) shown = path;
+  if (!f) {
+    set_err(err, errlen, "cannot read '%s': %s", shown, strerror(errno));
+    return -1;
+  }
+  for (;;) {
+    if (cap - n < 4096) {
+      size_t ncap = cap ? 2 * cap : 65536;
+      char *nb = realloc(buf, ncap + 1);
+      if (!nb) {
+        set_err(err, errlen, "cannot read '%s': out of memory", shown);
+        goto fail;
+      }
+      buf = nb;
+      cap = ncap;
+    }
+    size_t got = fread(buf + n, 1, cap - n, f);
+    n += got;
+    if (got == 0) break;
+    if (n > (size_t)MAX_FILE_BYTES) {
+      set_err(err, errlen, "cannot read '%s': larger than %ld bytes", shown, MAX_FILE_BYTES);
+      goto fail;
+    }
+  }
+  if (ferror(f)) {
+    set_err(err, errlen, "cannot read '%s': %s", shown, strerror(errno));
+    goto fail;
+  }
+  fclose(f);
+  buf[n] = '\0';
+  *text = buf;
+  *len = n;
+  return 0;
+fail:
+  free(buf);
+  fclose(f);
+  return -1;
+}
+
+int codec_parse(const char *text, size_t len, const char *what, cJSON **out, char *err,
+                size_t errlen) {
+  const char *end = NULL;
+  cJSON *root = cJSON_ParseWithLengthOpts(text, len, &end, 0);
+  if (root) {
+    /* cJSON stops after the first value: anything but whitespace after it is an error */
+    while (end < text + len && (*end == ' ' || *end == '\t' || *end == '\n' || *end == '\r'))
+      end++;
+    if (end < text + len) {
+      cJSON_Delete(root);
+      root = NULL;
+    }
+  }
+  if (!root) {
+    int line = 1, col = 1;
+    if (!end || end < text || end > text + len) end = text + len;
+    for (const char *c = text; c < end; c++) {
+      if (*c == '\n') line++, col = 1;
+      else col++;
+    }
+    set_err(err, errlen, "%s: malformed JSON at line %d, column %d", what, line, col);
+    return -1;
+  }
+  *out = root;
+  return 0;
+}
+
+int codec_write_file(const char *path, const cJSON *obj, char *err, size_t errlen) {
+  char *text = cJSON_Print(obj);
+  FILE *f;
+  int bad;
+  if (!text) {
+    set_err(err, errlen, "cannot write '%s': out of memory", path);
+    return -1;
+  }
+  f = fopen(path, "w");
+  if (!f) {
+    set_err(err, errlen, "cannot write '%s': %s", path, strerror(errno));
+    free(text);
+    return -1;
+  }
+  bad = fputs(text, f) == EOF || fputc('\n', f) == EOF;
+  bad = fclose(f) != 0 || bad;
+  free(text);
+  if (bad) {
+    set_err(err, errlen, "cannot write '%s': %s", path, strerror(errno));
+    return -1;
+  }
+  return 0;
+}
+
+/* ---- angles ----------------------------------------------------------------------------- */
+
+double codec_rad_from_deg(double deg) { return deg * (PI / 180.0); }
+
+double codec_deg_from_rad(double rad) {
+  double deg = rad * (180.0 / PI);
+  /* a few ulps of slack: the defaults may have been converted in another order */
+  for (int prec = 1; prec <= 15; prec++) {
+    char buf[40];
+    double v;
+    fmt(buf, sizeof buf, "%.*g", prec, deg);
+    v = strtod(buf, NULL);
+    if (fabs(codec_rad_from_deg(v) - rad) <= 4 * DBL_EPSILON * fabs(rad)) return v;
+  }
+  return deg;
+}
+
+/* ---- model parameters ------------------------------------------------------------------- */
+
+typedef enum Rule { RULE_POSITIVE, RULE_NONNEG, RULE_ANGLES } Rule;
+
+static const struct ParamField {
+  const char *key;
+  size_t off;
+  int n;
+  Rule rule;
+} param_fields[] = {
+  {"R_A", offsetof(ModelParams, R_A), 1, RULE_POSITIVE},
+  {"R_B", offsetof(ModelParams, R_B), 1, RULE_POSITIVE},
+  {"R_a", offsetof(ModelParams, R_a), 1, RULE_POSITIVE},
+  {"R_b", offsetof(ModelParams, R_b), 1, RULE_POSITIVE},
+  {"theta_A_deg", offsetof(ModelParams, theta_A), MODEL_NC, RULE_ANGLES},
+  {"theta_B_deg", offsetof(ModelParams, theta_B), MODEL_NC, RULE_ANGLES},
+  {"theta_a_deg", offsetof(ModelParams, theta_a), MODEL_NC, RULE_ANGLES},
+  {"theta_b_deg", offsetof(ModelParams, theta_b), MODEL_NC, RULE_ANGLES},
+  {"M", offsetof(ModelParams, M), 1, RULE_POSITIVE},
+  {"I_M", offsetof(ModelParams, I_M), 1, RULE_POSITIVE},
+  {"rho_M", offsetof(ModelParams, rho_M), 1, RULE_NONNEG},
+  {"m", offsetof(ModelParams, m), 1, RULE_POSITIVE},
+  {"I_m", offsetof(ModelParams, I_m), 1, RULE_POSITIVE},
+  {"rho_m", offsetof(ModelParams, rho_m), 1, RULE_NONNEG},
+  {"tau_A_max", offsetof(ModelParams, tau_A_max), 1, RULE_POSITIVE},
+  {"tau_a_max", offsetof(ModelParams, tau_a_max), 1, RULE_POSITIVE},
+};
+#define N_PARAM_FIELDS ((int)(sizeof param_fields / sizeof param_fields[0]))
+
+static double *param_slot(ModelParams *p, const struct ParamField *f) {
+  return (double *)((char *)p + f->off);
+}
+
+int codec_params_update(const cJSON *obj, ModelParams *p, char *err, size_t errlen) {
+  const char *allowed[N_PARAM_FIELDS + 1];
+  ModelParams tmp = *p;
+  char msg[256];
+  for (int i = 0; i < N_PARAM_FIELDS; i++) allowed[i] = param_fields[i].key;
+  allowed[N_PARAM_FIELDS] = NULL;
+  if (codec_check_keys(obj, "params", allowed, err, errlen)) return -1;
+  for (int i = 0; i < N_PARAM_FIELDS; i++) {
+    const struct ParamField *f = &param_fields[i];
+    const cJSON *item = cJSON_GetObjectItemCaseSensitive(obj, f->key);
+    double *slot = param_slot(&tmp, f), v;
+    char path[64];
+    if (!item) continue;
+    fmt(path, sizeof path, "params.%s", f->key);
+    if (f->rule == RULE_ANGLES) {
+      double deg[MODEL_NC];
+      if (codec_read_numbers(item, path, deg, f->n, err, errlen)) return -1;
+      for (int k = 0; k < f->n; k++) slot[k] = codec_rad_from_deg(deg[k]);
+      continue;
+    }
+    if (codec_read_number(item, path, &v, err, errlen)) return -1;
+    if (f->rule == RULE_POSITIVE && !(v > 0)) {
+      set_err(err, errlen, "%s: must be > 0 (got %g)", path, v);
+      return -1;
+    }
+    if (f->rule == RULE_NONNEG && !(v >= 0)) {
+      set_err(err, errlen, "%s: must be >= 0 (got %g)", path, v);
+      return -1;
+    }
+    *slot = v;
+  }
+  /* model_check_params names the field without the "params." of the JSON path */
+  if (model_check_params(&tmp, msg, sizeof msg)) {
+    set_err(err, errlen, "params.%s", msg);
+    return -1;
+  }
+  *p = tmp;
+  return 0;
+}
+
+int codec_params_from_json(const cJSON *obj, ModelParams *out, char *err, size_t errlen) {
+  ModelParams p = model_default_params();
+  if (codec_params_update(obj, &p, err, errlen)) return -1;
+  *out = p;
+  return 0;
+}
+
+cJSON *codec_params_to_json(const ModelParams *p) {
+  cJSON *obj = cJSON_CreateObject();
+  if (!obj) return NULL;
+  for (int i = 0; i < N_PARAM_FIELDS; i++) {
+    const struct ParamField *f = &param_fields[i];
+    const double *slot = param_slot((ModelParams *)p, f);
+    cJSON *item;
+    if (f->rule == RULE_ANGLES) {
+      double deg[MODEL_NC];
+      for (int k = 0; k < f->n; k++) deg[k] = codec_deg_from_rad(slot[k]);
+      item = cJSON_CreateDoubleArray(deg, f->n);
+    } else {
+      item = cJSON_CreateNumber(*slot);
+    }
+    if (!item || !cJSON_AddItemToObject(obj, f->key, item)) {
+      cJSON_Delete(item);
+      cJSON_Delete(obj);
+      return NULL;
+    }
+  }
+  return obj;
+}
+
+int codec_load_params_file(const char *path, ModelParams *out, char *err, size_t errlen) {
+  char *text = NULL, msg[512];
+  size_t len = 0;
+  cJSON *root = NULL;
+  int rc = -1;
+  if (codec_read_file(path, path, &text, &len, err, errlen)) return -1;
+  if (codec_parse(text, len, path, &root, err, errlen)) goto done;
+  if (codec_params_from_json(root, out, msg, sizeof msg)) {
+    set_err(err, errlen, "%s: %s", path, msg);
+    goto done;
+  }
+  rc = 0;
+done:
+  cJSON_Delete(root);
+  free(text);
+  return rc;
+}
+
+int codec_save_params_file(const char *path, const ModelParams *p, char *err, size_t errlen) {
+  cJSON *obj = codec_params_to_json(p);
+  int rc;
+  if (!obj) {
+    set_err(err, errlen, "cannot write '%s': out of memory", path);
+    return -1;
+  }
+  rc = codec_write_file(path, obj, err, errlen);
+  cJSON_Delete(obj);
+  return rc;
+}
+
+/* ---- a model state and its stage results ------------------------------------------------ */
+
+int codec_model_state_from_json(const cJSON *obj, CodecModelState *out, char *err,
+                                size_t errlen) {
+  static const char *const keys[] = {"q", "qd", "qdd", "tau_A", "tau_a", "F_D", "F_d", NULL};
+  CodecModelState s;
+  const cJSON *item;
+  memset(&s, 0, sizeof s);
+  if (codec_check_keys(obj, "state", keys, err, errlen)) return -1;
+  item = cJSON_GetObjectItemCaseSensitive(obj, "q");
+  if (!item) {
+    set_err(err, errlen, "state.q: missing (an array of %d numbers)", MODEL_NQ);
+    return -1;
+  }
+  if (codec_read_numbers(item, "state.q", s.q, MODEL_NQ, err, errlen)) return -1;
+#define OPTIONAL(key, dst, n) \
+  if ((item = cJSON_GetObjectItemCaseSensitive(obj, key)) && \
+      codec_read_numbers(item, "state." key, dst, n, err, errlen)) \
+    return -1
+  OPTIONAL("qd", s.qd, MODEL_NQ);
+  OPTIONAL("qdd", s.qdd, MODEL_NQ);
+  OPTIONAL("tau_A", s.tau, MODEL_NC);
+  OPTIONAL("tau_a", s.tau + MODEL_NC, MODEL_NC);
+  OPTIONAL("F_D", s.F_D, 3);
+  OPTIONAL("F_d", s.F_d, 3);
+#undef OPTIONAL
+  *out = s;
+  return 0;
+}
+
+int codec_model_state_parse(const char *text, size_t len, CodecModelState *out, char *err,
+                            size_t errlen) {
+  cJSON *root = NULL;
+  int rc;
+  if (codec_parse(text, len, "state", &root, err, errlen)) return -1;
+  rc = codec_model_state_from_json(root, out, err, errlen);
+  cJSON_Delete(root);
+  return rc;
+}
+
+static int add_vec(cJSON *obj, const char *key, const double *v, int n) {
+  cJSON *a = cJSON_CreateDoubleArray(v, n);
+  if (!a || !cJSON_AddItemToObject(obj, key, a)) {
+    cJSON_Delete(a);
+    return -1;
+  }
+  return 0;
+}
+
+/* a rows x cols row-major matrix as an array of rows */
+static int add_rows(cJSON *obj, const char *key, const double *v, int rows, int cols) {
+  cJSON *a = cJSON_CreateArray();
+  if (!a || !cJSON_AddItemToObject(obj, key, a)) {
+    cJSON_Delete(a);
+    return -1;
+  }
+  for (int i = 0; i < rows; i++) {
+    cJSON *row = cJSON_CreateDoubleArray(v + i * cols, cols);
+    if (!row || !cJSON_AddItemToArray(a, row)) {
+      cJSON_Delete(row);
+      return -1;
+    }
+  }
+  return 0;
+}
+
+cJSON *codec_model_eval_to_json(const CodecModelEval *ev) {
+  const ModelData *d = ev->d;
+  cJSON *obj = cJSON_CreateObject();
+  if (!obj) return NULL;
+  if (add_vec(obj, "L", d->L, MODEL_NC) || add_vec(obj, "alpha", ev->alpha, MODEL_NC) ||
+      add_vec(obj, "l", d->l, MODEL_NC) || add_vec(obj, "beta", ev->beta, MODEL_NC) ||
+      add_vec(obj, "Ld", d->Ld, MODEL_NC) || add_vec(obj, "alphad", d->alphad, MODEL_NC) ||
+      add_vec(obj, "ld", d->ld, MODEL_NC) || add_vec(obj, "betad", d->betad, MODEL_NC) ||
+      add_vec(obj, "Ldd", d->Ldd, MODEL_NC) || add_vec(obj, "alphadd", d->alphadd, MODEL_NC) ||
+      add_vec(obj, "ldd", d->ldd, MODEL_NC) || add_vec(obj, "betadd", d->betadd, MODEL_NC) ||
+      add_rows(obj, "J_M", &d->J_M[0][0], MODEL_NC, 3) ||
+      add_rows(obj, "J_m", &d->J_m[0][0], MODEL_NC, 3) ||
+      add_rows(obj, "J_Mm", &d->J_Mm[0][0], MODEL_NC, 3) ||
+      add_rows(obj, "J_t", ev->J_t, MODEL_NT, MODEL_NQ) ||
+      add_vec(obj, "residual", ev->residual, MODEL_NQ) ||
+      add_rows(obj, "mass_matrix", ev->mass, MODEL_NQ, MODEL_NQ) ||
+      add_vec(obj, "bias", ev->bias, MODEL_NQ)) {
+    cJSON_Delete(obj);
+    return NULL;
+  }
+  return obj;
+}
+
+char *codec_model_eval_print(const CodecModelEval *ev) {
+  cJSON *obj = codec_model_eval_to_json(ev);
+  char *text;
+  if (!obj) return NULL;
+  text = cJSON_PrintUnformatted(obj);
+  cJSON_Delete(obj);
+  return text;
+}

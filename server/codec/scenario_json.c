@@ -1,0 +1,716 @@
+/* Scenario files <-> SimDef (format: docs/scenario.md): reading on top of sim_default_def()
+ * with messages that name the JSON field path, writing every field back explicitly. */
+#include "codec/codec.h"
+
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define MAX_SEED 9007199254740992L   /* 2^53: larger integers are not exact in JSON numbers */
+
+static const char *const kind_names[] = {"step", "pulse", "ramp", "sine", "gust", "csv"};
+static const char *const stage_names[2] = {"macro", "micro"};
+static const char *const axis_names[3] = {"x", "y", "tau"};
+
+/* snprintf through a function: field paths are truncated on purpose if ever that long */
+static void fmt(char *buf, size_t n, const char *format, ...) {
+  va_list ap;
+  va_start(ap, format);
+  vsnprintf(buf, n, format, ap);
+  va_end(ap);
+}
+
+static void set_err(char *err, size_t errlen, const char *fmt, ...) {
+  va_list ap;
+  if (!err || errlen == 0) return;
+  va_start(ap, fmt);
+  vsnprintf(err, errlen, fmt, ap);
+  va_end(ap);
+}
+
+/* sim/ names struct fields; the user wrote JSON paths. Prefixes of sim_check_def's messages
+ * mapped to the path in the file ("rtol: ..." -> "solver.rtol: ..."). */
+static const struct Rename {
+  const char *from, *to;
+} sim_renames[] = {
+  {"traj.n", "trajectory.waypoints"}, {"traj.", "trajectory."},
+  {"tau_min[0]", "tau_min.macro"},    {"tau_min[1]", "tau_min.micro"},
+  {"rtol", "solver.rtol"},            {"atol", "solver.atol"},
+  {"max_steps", "solver.max_steps"},  {"max_step", "solver.max_step"},
+  {"end_mode", "end"},                {"n_dist", "disturbances"},
+  {NULL, NULL},
+}, dist_renames[] = {
+  {"disturbance.freq", "freq_hz"}, {"disturbance.phase", "phase_rad"},
+  {"disturbance.csv", "rows"},     {"disturbance.gust.mean", "mean"},
+  {"disturbance.", ""},
+  {"gust.N", "n"},                 {"gust.", ""},
+  {NULL, NULL},
+};
+
+/* prefix (a path or "") + msg with its leading field renamed by table */
+static void renamed(char *err, size_t errlen, const char *prefix, const struct Rename *table,
+                    const char *msg) {
+  for (int i = 0; table[i].from; i++) {
+    size_t n = strlen(table[i].from);
+    char next = msg[n];
+    if (strncmp(msg, table[i].from, n) != 0) continue;
+    if (table[i].from[n - 1] != '.' && next != ':' && next != '.' && next != '[') continue;
+    set_err(err, errlen, "%s%s%s", prefix, table[i].to, msg + n);
+    return;
+  }
+  set_err(err, errlen, "%s%s", prefix, msg);
+}
+
+/* ---- small readers: absent keys leave *out as it is ------------------------------------- */
+
+static const cJSON *item_of(const cJSON *obj, const char *key) {
+  return cJSON_GetObjectItemCaseSensitive(obj, key);
+}
+
+static void path_join(char *buf, size_t n, const char *path, const char *key) {
+  if (path[0]) fmt(buf, n, "%s.%s", path, key);
+  else fmt(buf, n, "%s", key);
+}
+
+static int opt_number(const cJSON *obj, const char *path, const char *key, double *out,
+                      char *err, size_t errlen) {
+  const cJSON *it = item_of(obj, key);
+  char p[128];
+  if (!it) return 0;
+  path_join(p, sizeof p, path, key);
+  return codec_read_number(it, p, out, err, errlen);
+}
+
+static int opt_numbers(const cJSON *obj, const char *path, const char *key, double *out, int n,
+                       char *err, size_t errlen) {
+  const cJSON *it = item_of(obj, key);
+  char p[128];
+  if (!it) return 0;
+  path_join(p, sizeof p, path, key);
+  return codec_read_numbers(it, p, out, n, err, errlen);
+}
+
+/* a string key: *out = NULL when absent */
+static int opt_string(const cJSON *obj, const char *path, const char *key, const char **out,
+                      char *err, size_t errlen) {
+  const cJSON *it = item_of(obj, key);
+  char p[128];
+  *out = NULL;
+  if (!it) return 0;
+  path_join(p, sizeof p, path, key);
+  if (!cJSON_IsString(it)) {
+    set_err(err, errlen, "%s: expected a string", p);
+    return -1;
+  }
+  *out = it->valuestring;
+  return 0;
+}
+
+/* a string that must be one of names[0..n); *out untouched when absent */
+static int opt_choice(const cJSON *obj, const char *path, const char *key,
+                      const char *const names[], int n, int *out, char *err, size_t errlen) {
+  const char *s;
+  char p[128], list[128] = "";
+  if (opt_string(obj, path, key, &s, err, errlen)) return -1;
+  if (!s) return 0;
+  for (int i = 0; i < n; i++)
+    if (strcmp(s, names[i]) == 0) {
+      *out = i;
+      return 0;
+    }
+  for (int i = 0; i < n; i++) {
+    strncat(list, names[i], sizeof list - strlen(list) - 1);
+    if (i < n - 1) strncat(list, i == n - 2 ? " or " : ", ", sizeof list - strlen(list) - 1);
+  }
+  path_join(p, sizeof p, path, key);
+  set_err(err, errlen, "%s: unknown value '%s' (expected %s)", p, s, list);
+  return -1;
+}
+
+/* an array of 0..max numbers */
+static int read_list(const cJSON *it, const char *path, double *out, int max, int *n,
+                     char *err, size_t errlen) {
+  int size;
+  if (!cJSON_IsArray(it) || (size = cJSON_GetArraySize(it)) > max) {
+    set_err(err, errlen, "%s: expected an array of at most %d numbers", path, max);
+    return -1;
+  }
+  if (codec_read_numbers(it, path, out, size, err, errlen)) return -1;
+  *n = size;
+  return 0;
+}
+
+/* ---- trajectory ------------------------------------------------------------------------- */
+
+static int read_waypoint(const cJSON *obj, const char *path, Waypoint *w, char *err,
+                         size_t errlen) {
+  static const char *const keys[] = {"t", "X", "x", NULL};
+  char p[128];
+  if (codec_check_keys(obj, path, keys, err, errlen)) return -1;
+  fmt(p, sizeof p, "%s.t", path);
+  if (codec_read_number(item_of(obj, "t"), p, &w->t, err, errlen)) return -1;
+  fmt(p, sizeof p, "%s.X", path);
+  if (codec_read_numbers(item_of(obj, "X"), p, w->X, 3, err, errlen)) return -1;
+  w->X[2] = codec_rad_from_deg(w->X[2]);
+  memcpy(w->x, w->X, sizeof w->x);
+  if (item_of(obj, "x")) {
+    if (opt_numbers(obj, path, "x", w->x, 3, err, errlen)) return -1;
+    w->x[2] = codec_rad_from_deg(w->x[2]);
+  }
+  return 0;
+}
+
+static int read_trajectory(const cJSON *obj, Trajectory *tr, char *err, size_t errlen) {
+  static const char *const keys[] = {"waypoints", NULL};
+  const cJSON *wps;
+  int i = 0;
+  if (codec_check_keys(obj, "trajectory", keys, err, errlen)) return -1;
+  wps = item_of(obj, "waypoints");
+  if (!cJSON_IsArray(wps) || cJSON_GetArraySize(wps) < 1 ||
+      cJSON_GetArraySize(wps) > TRAJ_MAX_WAYPOINTS) {
+    set_err(err, errlen, "trajectory.waypoints: expected an array of 1 to %d waypoints",
+            TRAJ_MAX_WAYPOINTS);
+    return -1;
+  }
+  memset(tr, 0, sizeof *tr);
+  for (const cJSON *c = wps->child; c; c = c->next, i++) {
+    char p[64];
+    fmt(p, sizeof p, "trajectory.waypoints[%d]", i);
+    if (read_waypoint(c, p, &tr->w[i], err, errlen)) return -1;
+  }
+  tr->n = i;
+  return 0;
+}
+
+/* ---- disturbances ----------------------------------------------------------------------- */
+
+static const char *const dist_all_keys[] = {
+  "kind", "target", "start", "duration", "F", "freq_hz", "phase_rad", "mean", "components",
+  "sigma", "f_c", "f_min", "f_max", "n", "seed", "file", "rows", "scale", NULL};
+static const char *const keys_force[] = {"kind", "target", "start", "duration", "F", NULL};
+static const char *const keys_sine[] = {"kind", "target", "start", "duration", "F", "freq_hz",
+                                        "phase_rad", NULL};
+static const char *const keys_gust[] = {"kind", "target", "start", "duration", "mean",
+                                        "components", "sigma", "f_c", "f_min", "f_max", "n",
+                                        "seed", NULL};
+static const char *const keys_csv[] = {"kind", "target", "start", "duration", "file", "rows",
+                                       "scale", NULL};
+/* the keys each kind takes, in the order of DistKind */
+static const char *const *const dist_kind_keys[] = {keys_force, keys_force, keys_force,
+                                                    keys_sine, keys_gust, keys_csv};
+
+static int in_list(const char *s, const char *const list[]) {
+  for (int i = 0; list[i]; i++)
+    if (strcmp(s, list[i]) == 0) return 1;
+  return 0;
+}
+
+/* "components": {"x": {"f_hz": [], "amp": [], "phase": []}, "y": ..., "tau": ...} */
+static int read_components(const cJSON *obj, const char *path, Gust *g, char *err,
+                           size_t errlen) {
+  static const char *const axis_keys[] = {"x", "y", "tau", NULL};
+  static const char *const keys[] = {"f_hz", "amp", "phase", NULL};
+  char cpath[128];
+  fmt(cpath, sizeof cpath, "%s.components", path);
+  if (codec_check_keys(obj, cpath, axis_keys, err, errlen)) return -1;
+  for (int j = 0; j < 3; j++) {
+    const cJSON *ax = item_of(obj, axis_names[j]);
+    double *dst[3] = {g->f[j], g->amp[j], g->phase[j]};
+    int n[3] = {0, 0, 0};
+    char apath[160];
+    g->n[j] = 0;
+    if (!ax) continue;
+    fmt(apath, sizeof apath, "%s.%s", cpath, axis_names[j]);
+    if (codec_check_keys(ax, apath, keys, err, errlen)) return -1;
+    for (int k = 0; k < 3; k++) {
+      char p[192];
+      fmt(p, sizeof p, "%s.%s", apath, keys[k]);
+      if (!item_of(ax, keys[k])) {
+        set_err(err, errlen, "%s: missing (an array of at most %d numbers)", p,
+                GUST_MAX_COMPONENTS);
+        return -1;
+      }
+      if (read_list(item_of(ax, keys[k]), p, dst[k], GUST_MAX_COMPONENTS, &n[k], err, errlen))
+        return -1;
+      if (k > 0 && n[k] != n[0]) {
+        set_err(err, errlen, "%s: expected %d numbers, as many as f_hz (got %d)", p, n[0], n[k]);
+        return -1;
+      }
+    }
+    for (int k = 0; k < n[0]; k++)
+      if (!(g->f[j][k] >= 0)) {
+        set_err(err, errlen, "%s.f_hz[%d]: must be >= 0 (got %g)", apath, k, g->f[j][k]);
+        return -1;
+      }
+    g->n[j] = n[0];
+  }
+  return 0;
+}
+
+static int read_gust(const cJSON *obj, const char *path, Disturbance *d, char *err,
+                     size_t errlen) {
+  static const char *const synth_keys[] = {"sigma", "f_c", "f_min", "f_max", "n", "seed", NULL};
+  const cJSON *comp = item_of(obj, "components");
+  double mean[3] = {0, 0, 0}, sigma[3], f_c, f_min, f_max;
+  long n, seed = 1;
+  int synth = 0;
+  char p[128], msg[256];
+  for (int i = 0; synth_keys[i]; i++) synth |= item_of(obj, synth_keys[i]) != NULL;
+  if (opt_numbers(obj, path, "mean", mean, 3, err, errlen)) return -1;
+  if (comp && synth) {
+    set_err(err, errlen, "%s: a gust takes either \"components\" or \"sigma\", \"f_c\", "
+            "\"f_min\", \"f_max\", \"n\", \"seed\", not both", path);
+    return -1;
+  }
+  if (comp) {
+    if (read_components(comp, path, &d->gust, err, errlen)) return -1;
+    memcpy(d->gust.mean, mean, sizeof mean);
+    return 0;
+  }
+  if (!synth) {
+    set_err(err, errlen, "%s: a gust needs \"components\" or \"sigma\", \"f_c\", \"f_min\", "
+            "\"f_max\", \"n\"", path);
+    return -1;
+  }
+  for (int i = 0; i < 5; i++)
+    if (!item_of(obj, synth_keys[i])) {
+      set_err(err, errlen, "%s.%s: missing (needed to synthesize the gust)", path, synth_keys[i]);
+      return -1;
+    }
+  fmt(p, sizeof p, "%s.sigma", path);
+  if (codec_read_numbers(item_of(obj, "sigma"), p, sigma, 3, err, errlen)) return -1;
+  if (opt_number(obj, path, "f_c", &f_c, err, errlen) ||
+      opt_number(obj, path, "f_min", &f_min, err, errlen) ||
+      opt_number(obj, path, "f_max", &f_max, err, errlen))
+    return -1;
+  fmt(p, sizeof p, "%s.n", path);
+  if (codec_read_long(item_of(obj, "n"), p, 1, GUST_MAX_COMPONENTS, &n, err, errlen)) return -1;
+  fmt(p, sizeof p, "%s.seed", path);
+  if (item_of(obj, "seed") &&
+      codec_read_long(item_of(obj, "seed"), p, 0, MAX_SEED, &seed, err, errlen))
+    return -1;
+  if (gust_synthesize(mean, sigma, f_c, f_min, f_max, (int)n, (uint64_t)seed, &d->gust, msg,
+                      sizeof msg)) {
+    char prefix[128];
+    fmt(prefix, sizeof prefix, "%s.", path);
+    renamed(err, errlen, prefix, dist_renames, msg);
+    return -1;
+  }
+  return 0;
+}
+
+/* "rows": [[t, fx, fy, tau], ...] into a heap record */
+static int read_rows(const cJSON *rows, const char *path, ForceSeries *fs, char *err,
+                     size_t errlen) {
+  size_t n, i = 0;
+  if (!cJSON_IsArray(rows) || cJSON_GetArraySize(rows) < 1) {
+    set_err(err, errlen, "%s: expected a non-empty array of [t, fx, fy, tau] rows", path);
+    return -1;
+  }
+  n = (size_t)cJSON_GetArraySize(rows);
+  fs->t = malloc(n * sizeof *fs->t);
+  fs->F = malloc(3 * n * sizeof *fs->F);
+  fs->n = 0;
+  if (!fs->t || !fs->F) {
+    set_err(err, errlen, "%s: out of memory", path);
+    goto fail;
+  }
+  for (const cJSON *c = rows->child; c; c = c->next, i++) {
+    double v[4];
+    char p[128];
+    fmt(p, sizeof p, "%s[%zu]", path, i);
+    if (codec_read_numbers(c, p, v, 4, err, errlen)) goto fail;
+    if (i > 0 && v[0] < fs->t[i - 1]) {
+      set_err(err, errlen, "%s: time goes backwards (%g after %g)", p, v[0], fs->t[i - 1]);
+      goto fail;
+    }
+    fs->t[i] = v[0];
+    memcpy(&fs->F[3 * i], &v[1], 3 * sizeof v[1]);
+  }
+  fs->n = n;
+  return 0;
+fail:
+  forceseries_free(fs);
+  return -1;
+}
+
+static int read_csv_file(const char *file, const char *path, const char *base_dir,
+                         ForceSeries *fs, char *err, size_t errlen) {
+  char full[4096], msg[512], *text = NULL;
+  size_t len = 0;
+  int rc;
+  if (file[0] == '/' || !base_dir || !base_dir[0]) fmt(full, sizeof full, "%s", file);
+  else fmt(full, sizeof full, "%s/%s", base_dir, file);
+  if (codec_read_file(full, file, &text, &len, msg, sizeof msg)) {
+    set_err(err, errlen, "%s: %s", path, msg);
+    return -1;
+  }
+  rc = forceseries_parse(text, len, fs, msg, sizeof msg);
+  free(text);
+  if (rc) {
+    set_err(err, errlen, "%s: '%s': %s", path, file, msg);
+    return -1;
+  }
+  return 0;
+}
+
+static int read_disturbance(const cJSON *obj, const char *path, const char *base_dir,
+                            Disturbance *d, char *err, size_t errlen) {
+  int kind = -1, target = DIST_MACRO;
+  char p[128], msg[256];
+  memset(d, 0, sizeof *d);
+  d->scale = 1.0;
+  if (codec_check_keys(obj, path, dist_all_keys, err, errlen)) return -1;
+  if (!item_of(obj, "kind")) {
+    set_err(err, errlen, "%s.kind: missing (step, pulse, ramp, sine, gust or csv)", path);
+    return -1;
+  }
+  if (opt_choice(obj, path, "kind", kind_names, 6, &kind, err, errlen)) return -1;
+  for (const cJSON *c = obj->child; c; c = c->next)
+    if (!in_list(c->string, dist_kind_keys[kind])) {
+      set_err(err, errlen, "%s.%s: not used by a %s disturbance", path, c->string,
+              kind_names[kind]);
+      return -1;
+    }
+  d->kind = (DistKind)kind;
+  if (opt_choice(obj, path, "target", stage_names, 2, &target, err, errlen)) return -1;
+  d->target = (DistTarget)target;
+  if (opt_number(obj, path, "start", &d->start, err, errlen) ||
+      opt_number(obj, path, "duration", &d->duration, err, errlen))
+    return -1;
+
+  switch (d->kind) {
+  case DIST_PULSE:
+  case DIST_RAMP:
+    if (!(d->duration > 0)) {
+      set_err(err, errlen, "%s.duration: must be > 0 for a %s (got %g)", path, kind_names[kind],
+              d->duration);
+      return -1;
+    }
+    /* fall through */
+  case DIST_STEP:
+  case DIST_SINE:
+    fmt(p, sizeof p, "%s.F", path);
+    if (codec_read_numbers(item_of(obj, "F"), p, d->F, 3, err, errlen)) return -1;
+    if (d->kind != DIST_SINE) break;
+    fmt(p, sizeof p, "%s.freq_hz", path);
+    if (codec_read_number(item_of(obj, "freq_hz"), p, &d->freq, err, errlen)) return -1;
+    if (!(d->freq > 0)) {
+      set_err(err, errlen, "%s: must be > 0 (got %g)", p, d->freq);
+      return -1;
+    }
+    if (opt_number(obj, path, "phase_rad", &d->phase, err, errlen)) return -1;
+    break;
+  case DIST_GUST:
+    if (read_gust(obj, path, d, err, errlen)) return -1;
+    break;
+  case DIST_CSV: {
+    const cJSON *rows = item_of(obj, "rows");
+    const char *file;
+    if (opt_number(obj, path, "scale", &d->scale, err, errlen)) return -1;
+    if (opt_string(obj, path, "file", &file, err, errlen)) return -1;
+    if ((file != NULL) == (rows != NULL)) {
+      set_err(err, errlen, "%s: a csv disturbance takes exactly one of \"file\" or \"rows\"",
+              path);
+      return -1;
+    }
+    if (rows) {
+      fmt(p, sizeof p, "%s.rows", path);
+      if (read_rows(rows, p, &d->csv, err, errlen)) return -1;
+    } else {
+      fmt(p, sizeof p, "%s.file", path);
+      if (read_csv_file(file, p, base_dir, &d->csv, err, errlen)) return -1;
+    }
+    break;
+  }
+  }
+  if (dist_check(d, msg, sizeof msg)) {
+    char prefix[128];
+    fmt(prefix, sizeof prefix, "%s.", path);
+    renamed(err, errlen, prefix, dist_renames, msg);
+    dist_free(d);
+    return -1;
+  }
+  return 0;
+}
+
+static int read_disturbances(const cJSON *arr, const char *base_dir, SimDef *def, char *err,
+                             size_t errlen) {
+  int i = 0;
+  if (!cJSON_IsArray(arr) || cJSON_GetArraySize(arr) > SIM_MAX_DIST) {
+    set_err(err, errlen, "disturbances: expected an array of at most %d disturbances",
+            SIM_MAX_DIST);
+    return -1;
+  }
+  codec_scenario_free(def);
+  def->n_dist = 0;
+  for (const cJSON *c = arr->child; c; c = c->next, i++) {
+    char p[64];
+    fmt(p, sizeof p, "disturbances[%d]", i);
+    if (read_disturbance(c, p, base_dir, &def->dist[i], err, errlen)) return -1;
+    def->n_dist = i + 1;
+  }
+  return 0;
+}
+
+/* ---- the rest --------------------------------------------------------------------------- */
+
+static int read_gains(const cJSON *obj, Gains g[2], char *err, size_t errlen) {
+  static const char *const keys[] = {"macro", "micro", NULL};
+  static const char *const gain_keys[] = {"kp", "kd", NULL};
+  if (codec_check_keys(obj, "gains", keys, err, errlen)) return -1;
+  for (int s = 0; s < 2; s++) {
+    const cJSON *st = item_of(obj, stage_names[s]);
+    char p[32];
+    if (!st) continue;
+    fmt(p, sizeof p, "gains.%s", stage_names[s]);
+    if (codec_check_keys(st, p, gain_keys, err, errlen) ||
+        opt_numbers(st, p, "kp", g[s].kp, 3, err, errlen) ||
+        opt_numbers(st, p, "kd", g[s].kd, 3, err, errlen))
+      return -1;
+  }
+  return 0;
+}
+
+static int read_solver(const cJSON *obj, SimDef *def, char *err, size_t errlen) {
+  static const char *const keys[] = {"rtol", "atol", "max_step", "max_steps", NULL};
+  if (codec_check_keys(obj, "solver", keys, err, errlen) ||
+      opt_number(obj, "solver", "rtol", &def->rtol, err, errlen) ||
+      opt_number(obj, "solver", "atol", &def->atol, err, errlen) ||
+      opt_number(obj, "solver", "max_step", &def->max_step, err, errlen))
+    return -1;
+  if (item_of(obj, "max_steps") &&
+      codec_read_long(item_of(obj, "max_steps"), "solver.max_steps", 1, 1000000000000L,
+                      &def->max_steps, err, errlen))
+    return -1;
+  return 0;
+}
+
+int codec_scenario_from_json(const cJSON *obj, SimDef *out, const char *base_dir, char *err,
+                             size_t errlen) {
+  static const char *const keys[] = {
+    "name", "description", "params", "trajectory", "disturbances", "gains", "resolver",
+    "tau_min", "solver", "duration", "output_rate", "end", "force_limit", NULL};
+  static const char *const tau_keys[] = {"macro", "micro", NULL};
+  static const char *const resolver_names[] = {"pinv", "feasible"};
+  static const char *const end_names[] = {"hold", "restart"};
+  SimDef def = sim_default_def();
+  const cJSON *it;
+  const char *s;
+  int choice;
+  char msg[512];
+
+  if (!cJSON_IsObject(obj)) {
+    set_err(err, errlen, "scenario: expected an object");
+    return -1;
+  }
+  if (codec_check_keys(obj, "", keys, err, errlen)) goto fail;
+  if (opt_string(obj, "", "name", &s, err, errlen)) goto fail;
+  if (s) {
+    if (strlen(s) >= sizeof def.name) {
+      set_err(err, errlen, "name: longer than %zu characters", sizeof def.name - 1);
+      goto fail;
+    }
+    fmt(def.name, sizeof def.name, "%s", s);
+  }
+  if (opt_string(obj, "", "description", &s, err, errlen)) goto fail;
+  if ((it = item_of(obj, "params")) && codec_params_update(it, &def.params, err, errlen))
+    goto fail;
+  if ((it = item_of(obj, "trajectory")) && read_trajectory(it, &def.traj, err, errlen))
+    goto fail;
+  if ((it = item_of(obj, "disturbances")) && read_disturbances(it, base_dir, &def, err, errlen))
+    goto fail;
+  if ((it = item_of(obj, "gains")) && read_gains(it, def.gains, err, errlen)) goto fail;
+  choice = (int)def.resolver;
+  if (opt_choice(obj, "", "resolver", resolver_names, 2, &choice, err, errlen)) goto fail;
+  def.resolver = (SimResolver)choice;
+  if ((it = item_of(obj, "tau_min")) &&
+      (codec_check_keys(it, "tau_min", tau_keys, err, errlen) ||
+       opt_number(it, "tau_min", "macro", &def.tau_min[SIM_MACRO], err, errlen) ||
+       opt_number(it, "tau_min", "micro", &def.tau_min[SIM_MICRO], err, errlen)))
+    goto fail;
+  if ((it = item_of(obj, "solver")) && read_solver(it, &def, err, errlen)) goto fail;
+  if (opt_number(obj, "", "duration", &def.duration, err, errlen) ||
+      opt_number(obj, "", "output_rate", &def.output_rate, err, errlen) ||
+      opt_number(obj, "", "force_limit", &def.force_limit, err, errlen))
+    goto fail;
+  choice = (int)def.end_mode;
+  if (opt_choice(obj, "", "end", end_names, 2, &choice, err, errlen)) goto fail;
+  def.end_mode = (SimEndMode)choice;
+
+  if (sim_check_def(&def, msg, sizeof msg)) {
+    renamed(err, errlen, "", sim_renames, msg);
+    goto fail;
+  }
+  *out = def;
+  return 0;
+fail:
+  codec_scenario_free(&def);
+  return -1;
+}
+
+void codec_scenario_free(SimDef *def) {
+  if (!def) return;
+  for (int i = 0; i < def->n_dist && i < SIM_MAX_DIST; i++) dist_free(&def->dist[i]);
+}
+
+int codec_load_scenario_file(const char *path, SimDef *out, char *err, size_t errlen) {
+  char *text = NULL, msg[768], dir[4096];
+  const char *slash = strrchr(path, '/');
+  size_t len = 0;
+  cJSON *root = NULL;
+  int rc = -1;
+  if (!slash) fmt(dir, sizeof dir, ".");
+  else if (slash == path) fmt(dir, sizeof dir, "/");
+  else fmt(dir, sizeof dir, "%.*s", (int)(slash - path), path);
+  if (codec_read_file(path, path, &text, &len, err, errlen)) return -1;
+  if (codec_parse(text, len, path, &root, err, errlen)) goto done;
+  if (codec_scenario_from_json(root, out, dir, msg, sizeof msg)) {
+    set_err(err, errlen, "%s: %s", path, msg);
+    goto done;
+  }
+  rc = 0;
+done:
+  cJSON_Delete(root);
+  free(text);
+  return rc;
+}
+
+/* ---- writing ---------------------------------------------------------------------------- */
+
+/* builders that remember a failed allocation in *ok */
+static cJSON *add(cJSON *obj, const char *key, cJSON *item, int *ok) {
+  if (!item || !obj || !cJSON_AddItemToObject(obj, key, item)) {
+    cJSON_Delete(item);
+    *ok = 0;
+    return NULL;
+  }
+  return item;
+}
+
+static void add_num(cJSON *obj, const char *key, double v, int *ok) {
+  add(obj, key, cJSON_CreateNumber(v), ok);
+}
+
+static void add_nums(cJSON *obj, const char *key, const double *v, int n, int *ok) {
+  add(obj, key, cJSON_CreateDoubleArray(v, n), ok);
+}
+
+static void push(cJSON *arr, cJSON *item, int *ok) {
+  if (!item || !arr || !cJSON_AddItemToArray(arr, item)) {
+    cJSON_Delete(item);
+    *ok = 0;
+  }
+}
+
+static cJSON *pose_json(const double X[3]) {
+  double v[3] = {X[0], X[1], codec_deg_from_rad(X[2])};
+  return cJSON_CreateDoubleArray(v, 3);
+}
+
+static cJSON *disturbance_json(const Disturbance *d, int *ok) {
+  cJSON *o = cJSON_CreateObject();
+  int kind = (int)d->kind;
+  if (!o) {
+    *ok = 0;
+    return NULL;
+  }
+  add(o, "kind", cJSON_CreateString(kind >= 0 && kind < 6 ? kind_names[kind] : "?"), ok);
+  add(o, "target", cJSON_CreateString(stage_names[d->target == DIST_MICRO]), ok);
+  add_num(o, "start", d->start, ok);
+  add_num(o, "duration", d->duration, ok);
+  switch (d->kind) {
+  case DIST_STEP:
+  case DIST_PULSE:
+  case DIST_RAMP:
+  case DIST_SINE:
+    add_nums(o, "F", d->F, 3, ok);
+    if (d->kind != DIST_SINE) break;
+    add_num(o, "freq_hz", d->freq, ok);
+    add_num(o, "phase_rad", d->phase, ok);
+    break;
+  case DIST_GUST: {
+    cJSON *comp;
+    add_nums(o, "mean", d->gust.mean, 3, ok);
+    comp = add(o, "components", cJSON_CreateObject(), ok);
+    for (int j = 0; j < 3 && comp; j++) {
+      cJSON *ax;
+      if (d->gust.n[j] <= 0) continue;
+      ax = add(comp, axis_names[j], cJSON_CreateObject(), ok);
+      add_nums(ax, "f_hz", d->gust.f[j], d->gust.n[j], ok);
+      add_nums(ax, "amp", d->gust.amp[j], d->gust.n[j], ok);
+      add_nums(ax, "phase", d->gust.phase[j], d->gust.n[j], ok);
+    }
+    break;
+  }
+  case DIST_CSV: {
+    cJSON *rows = add(o, "rows", cJSON_CreateArray(), ok);
+    for (size_t i = 0; i < d->csv.n && rows; i++) {
+      double v[4] = {d->csv.t[i], d->csv.F[3 * i], d->csv.F[3 * i + 1], d->csv.F[3 * i + 2]};
+      push(rows, cJSON_CreateDoubleArray(v, 4), ok);
+    }
+    add_num(o, "scale", d->scale, ok);
+    break;
+  }
+  }
+  return o;
+}
+
+cJSON *codec_scenario_to_json(const SimDef *def) {
+  static const char *const resolver_names[] = {"pinv", "feasible"};
+  static const char *const end_names[] = {"hold", "restart"};
+  cJSON *o = cJSON_CreateObject(), *traj, *wps, *dists, *gains, *tau, *solver;
+  int ok = o != NULL;
+  add(o, "name", cJSON_CreateString(def->name), &ok);
+  add(o, "params", codec_params_to_json(&def->params), &ok);
+  traj = add(o, "trajectory", cJSON_CreateObject(), &ok);
+  wps = add(traj, "waypoints", cJSON_CreateArray(), &ok);
+  for (int i = 0; i < def->traj.n && wps; i++) {
+    const Waypoint *w = &def->traj.w[i];
+    cJSON *wj = cJSON_CreateObject();
+    add_num(wj, "t", w->t, &ok);
+    add(wj, "X", pose_json(w->X), &ok);
+    if (memcmp(w->X, w->x, sizeof w->X) != 0) add(wj, "x", pose_json(w->x), &ok);
+    push(wps, wj, &ok);
+  }
+  dists = add(o, "disturbances", cJSON_CreateArray(), &ok);
+  for (int i = 0; i < def->n_dist && dists; i++) push(dists, disturbance_json(&def->dist[i], &ok), &ok);
+  gains = add(o, "gains", cJSON_CreateObject(), &ok);
+  for (int s = 0; s < 2 && gains; s++) {
+    cJSON *g = add(gains, stage_names[s], cJSON_CreateObject(), &ok);
+    add_nums(g, "kp", def->gains[s].kp, 3, &ok);
+    add_nums(g, "kd", def->gains[s].kd, 3, &ok);
+  }
+  add(o, "resolver", cJSON_CreateString(resolver_names[def->resolver == SIM_RESOLVER_FEASIBLE]),
+      &ok);
+  tau = add(o, "tau_min", cJSON_CreateObject(), &ok);
+  add_num(tau, "macro", def->tau_min[SIM_MACRO], &ok);
+  add_num(tau, "micro", def->tau_min[SIM_MICRO], &ok);
+  solver = add(o, "solver", cJSON_CreateObject(), &ok);
+  add_num(solver, "rtol", def->rtol, &ok);
+  add_num(solver, "atol", def->atol, &ok);
+  add_num(solver, "max_step", def->max_step, &ok);
+  add_num(solver, "max_steps", (double)def->max_steps, &ok);
+  add_num(o, "duration", def->duration, &ok);
+  add_num(o, "output_rate", def->output_rate, &ok);
+  add(o, "end", cJSON_CreateString(end_names[def->end_mode == SIM_END_RESTART]), &ok);
+  add_num(o, "force_limit", def->force_limit, &ok);
+  if (!ok) {
+    cJSON_Delete(o);
+    return NULL;
+  }
+  return o;
+}
+
+int codec_save_scenario_file(const char *path, const SimDef *def, char *err, size_t errlen) {
+  cJSON *obj = codec_scenario_to_json(def);
+  int rc;
+  if (!obj) {
+    set_err(err, errlen, "cannot write '%s': out of memory", path);
+    return -1;
+  }
+  rc = codec_write_file(path, obj, err, errlen);
+  cJSON_Delete(obj);
+  return rc;
+}
