@@ -3,14 +3,16 @@
 # Used by `make deps` (and so by `make run`, `make test`) and by the Dockerfile.
 #   install-deps.sh            build + test dependencies (default)
 #   install-deps.sh --runtime  only the shared libraries the mmsim binary needs at run time
+#   install-deps.sh --print-runtime   print that list and exit (the Dockerfile test reads it)
 set -euo pipefail
 
 build_pkgs=(build-essential pkg-config libwebsockets-dev libcjson-dev libsundials-dev
   liblapacke-dev libopenblas-dev libcmocka-dev python3 python3-websockets python3-jsonschema
   clang libclang-rt-14-dev chromium nodejs npm ca-certificates)
 runtime_pkgs=(libwebsockets17 libcjson1 libsundials-ida6 libsundials-nvecserial6
-  libsundials-sunmatrix4 libsundials-sunlinsol3 liblapacke libopenblas0 ca-certificates)
+  libsundials-sunmatrix4 libsundials-sunlinsol3 liblapacke libopenblas0-pthread ca-certificates)
 
+[ "${1:-}" = "--print-runtime" ] && { printf '%s\n' "${runtime_pkgs[@]}"; exit 0; }
 pkgs=("${build_pkgs[@]}")
 [ "${1:-}" = "--runtime" ] && pkgs=("${runtime_pkgs[@]}")
 

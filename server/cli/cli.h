@@ -22,4 +22,7 @@ int cli_inverse(int argc, char **argv);
 /* mmsim serve: the websocket server and viewer (server/cli/cli_serve.c). */
 int cli_serve(int argc, char **argv);
 
+/* mmsim health: GET /healthz of a running server, exit 0 on 200 (server/cli/cli_health.c). */
+int cli_health(int argc, char **argv);
+
 #endif

@@ -60,4 +60,44 @@ int inverse_sample(Inverse *inv, double t, InverseSample *out);
 int inverse_state(const Model *m, ModelData *d, const double F_ext[MODEL_NQ], ResolverWork *w,
                   double F_t[MODEL_NQ], double tau[MODEL_NT], double J_t[MODEL_NT * MODEL_NQ]);
 
+/* ---- the study: peaks and shares over a run of samples ------------------------------------
+ * Per stage s (0 macro, 1 micro) and axis j (x, y, angle), all without disturbance unless
+ * named _dist; "peak" is the largest absolute value over the samples. */
+typedef struct InverseStudy {
+  long n;                            /* samples added */
+  double F_peak[2][3];               /* peak |F_t| (N, N*m) */
+  double F_peak_no_limb[2][3];       /* peak |F_t_rigid| */
+  double limb_diff_peak[2][3];       /* peak |F_t - F_t_rigid| */
+  double F_peak_dist[2][3];          /* peak |F_t_dist| */
+  double tau_peak[2][MODEL_NC];      /* peak |tau| per cable (N) */
+  double tau_peak_no_limb[2][MODEL_NC];
+  double tau_peak_dist[2][MODEL_NC];
+  long push, push_dist;              /* samples where some tension of tau (tau_dist) is < -INVERSE_PUSH_TOL */
+  long svd_used;                     /* resolves that fell back to the SVD */
+
+  /* computed by inverse_study_finish; NaN where the denominator is zero */
+  double limb_share[2][3];           /* limb_diff_peak / F_peak: limb inertia's share */
+  double dist_share[2][3];           /* F_peak / F_peak_dist: the dynamic forces' share of the total with the disturbance */
+  double push_fraction, push_fraction_dist;   /* push / n, push_dist / n */
+} InverseStudy;
+
+#define INVERSE_PUSH_TOL 1e-6        /* N: a tension below -INVERSE_PUSH_TOL is a push */
+
+/* Zeroes st. */
+void inverse_study_init(InverseStudy *st);
+/* Folds one sample into the peaks and counts. */
+void inverse_study_add(InverseStudy *st, const InverseSample *s);
+/* Fills the shares and fractions from the peaks and counts. */
+void inverse_study_finish(InverseStudy *st);
+
+/* Samples in [0, duration] at rate Hz: t_k = k / rate, k = 0 .. floor(duration rate) (both ends
+ * included when duration rate is whole). 0 if duration < 0 or rate <= 0 or not finite. */
+long inverse_n_samples(double duration, double rate);
+
+/* The whole study at the n times k / rate: each sample into samples[k] (may be NULL), all of
+ * them into st (may be NULL; finished). Returns 0, or -1 if LAPACK failed (at samples[k] when
+ * *failed_k is not NULL). */
+int inverse_run(Inverse *inv, double rate, long n, InverseSample *samples, InverseStudy *st,
+                long *failed_k);
+
 #endif
