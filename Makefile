@@ -27,6 +27,15 @@ BENCH_BIN := $(BENCH_SRC:bench/%.c=$(BUILD)/bench/%)
 MMSIM := $(BUILD)/mmsim
 
 .PHONY: all deps build test unit integration webtest bench run report sanitize fuzz check-layers clean
+
+# libFuzzer targets (tests/fuzz/fuzz_*.c) over the model, sim and codec layers, built with clang
+FUZZ_SECONDS ?= 30
+FUZZ_DIR := $(BUILD)/fuzz
+FUZZ_LIB_SRC := $(foreach l,model sim codec,$(wildcard server/$(l)/*.c))
+FUZZ_FLAGS := -std=c11 -g -O1 -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined \
+  -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -Iserver
+FUZZ_OBJ := $(FUZZ_LIB_SRC:%.c=$(FUZZ_DIR)/%.o)
+FUZZ_BIN := $(patsubst tests/fuzz/%.c,$(FUZZ_DIR)/%,$(wildcard tests/fuzz/fuzz_*.c))
 all: build
 
 deps:
@@ -87,6 +96,23 @@ run: build
 
 report: build
 	@bash scripts/report.sh $(MMSIM)
+
+$(FUZZ_DIR)/%.o: %.c
+	@mkdir -p $(dir $@)
+	clang $(FUZZ_FLAGS) $(PKG_CFLAGS) -c $< -o $@
+
+$(FUZZ_DIR)/fuzz_%: tests/fuzz/fuzz_%.c $(FUZZ_OBJ)
+	clang $(FUZZ_FLAGS) -fsanitize=fuzzer $(PKG_CFLAGS) -o $@ $< $(FUZZ_OBJ) $(SUNDIALS_LIBS) $(PKG_LIBS) -lm
+
+# each target runs FUZZ_SECONDS from its seed corpus (copied, so the repo's corpus stays as is);
+# a crash, leak, UB report or hang (> 5 s per input) fails the run
+fuzz: deps $(FUZZ_BIN)
+	@for b in $(FUZZ_BIN); do n=$${b##*/fuzz_}; work=$(FUZZ_DIR)/corpus-$$n; rm -rf $$work; mkdir -p $$work; \
+	  cp tests/fuzz/corpus/$$n/* $$work/; echo "== fuzz $$n for $(FUZZ_SECONDS) s"; \
+	  $$b -max_total_time=$(FUZZ_SECONDS) -timeout=5 -rss_limit_mb=2048 -print_final_stats=1 \
+	    -artifact_prefix=$(FUZZ_DIR)/crash-$$n- $$work > $(FUZZ_DIR)/fuzz-$$n.log 2>&1 \
+	    || { tail -40 $(FUZZ_DIR)/fuzz-$$n.log; echo "fuzz $$n: FAILED"; exit 1; }; \
+	  grep -E "stat::number_of_executed_units|Done" $(FUZZ_DIR)/fuzz-$$n.log | tail -2; done
 
 sanitize: deps
 	@$(MAKE) --no-print-directory BUILD=build/asan OPT="-O1 -g -fno-omit-frame-pointer" \

@@ -1,0 +1,177 @@
+/* summary.json of `mmsim run`: the fixed list of keys, nested JSON output, --assert parsing. */
+#include "cli/summary.h"
+
+#include <assert.h>
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const struct Key {
+  const char *name, *doc;
+} keys[] = {
+  {"duration_s", "simulated time reached (s)"},
+  {"samples", "output samples written to run.csv"},
+  {"macro.pos_err_max_mm", "max over samples of |(X_d - X, Y_d - Y)| (mm)"},
+  {"macro.rot_err_max_deg", "max over samples of |phi_d - phi| (deg)"},
+  {"macro.pos_err_final_mm", "macro position error at the last sample (mm)"},
+  {"macro.rot_err_final_deg", "macro orientation error at the last sample (deg)"},
+  {"macro.pos_err_rms_mm", "rms over samples of the macro position error (mm)"},
+  {"macro.tau_peak_N", "max |tau_A| applied, after saturation (N)"},
+  {"macro.tau_cmd_peak_N", "max |tau_A| asked by the resolver, before saturation (N)"},
+  {"macro.tau_min_N", "min tau_A applied; negative = a cable pushes (N)"},
+  {"macro.F_D_peak_N", "max |(F_Dx, F_Dy)| of the disturbance on the macro platform (N)"},
+  {"micro.pos_err_max_mm", "max over samples of |(x_d - x, y_d - y)| (mm)"},
+  {"micro.rot_err_max_deg", "max over samples of |psi_d - psi| (deg)"},
+  {"micro.pos_err_final_mm", "micro position error at the last sample (mm)"},
+  {"micro.rot_err_final_deg", "micro orientation error at the last sample (deg)"},
+  {"micro.pos_err_rms_mm", "rms over samples of the micro position error (mm)"},
+  {"micro.tau_peak_N", "max |tau_a| applied, after saturation (N)"},
+  {"micro.tau_cmd_peak_N", "max |tau_a| asked by the resolver, before saturation (N)"},
+  {"micro.tau_min_N", "min tau_a applied; negative = a cable pushes (N)"},
+  {"micro.F_d_peak_N", "max |(F_dx, F_dy)| of the disturbance on the micro platform (N)"},
+  {"improvement_ratio", "macro.pos_err_max_mm / micro.pos_err_max_mm"},
+  {"rot_improvement_ratio", "macro.rot_err_max_deg / micro.rot_err_max_deg"},
+  {"saturated_fraction", "fraction of samples at which some cable is saturated"},
+  {"push_fraction", "fraction of samples at which the resolver asks some cable to push"},
+  {"solver.steps", "IDA steps"},
+  {"solver.residual_evals", "IDA residual evaluations"},
+  {"solver.jacobian_evals", "Jacobian evaluations"},
+  {"solver.error_test_fails", "IDA local error test failures"},
+  {"solver.nonlin_conv_fails", "IDA nonlinear convergence failures"},
+  {"solver.reinits", "IDA restarts at discontinuities"},
+  {"solver.rtol", "relative tolerance"},
+  {"solver.wall_s", "wall time inside the integrator (s)"},
+  {"solver.realtime_factor", "duration_s / solver.wall_s"},
+  {"solver.failed", "1 if the solver could not finish the run"},
+};
+#define N_KEYS ((int)(sizeof keys / sizeof keys[0]))
+
+_Static_assert(sizeof keys / sizeof keys[0] <= SUMMARY_N_KEYS, "SUMMARY_N_KEYS too small");
+
+const char *summary_key(int i) { return i >= 0 && i < N_KEYS ? keys[i].name : NULL; }
+const char *summary_key_doc(int i) { return i >= 0 && i < N_KEYS ? keys[i].doc : NULL; }
+
+int summary_find(const char *key) {
+  for (int i = 0; i < N_KEYS; i++)
+    if (strcmp(keys[i].name, key) == 0) return i;
+  return -1;
+}
+
+void summary_init(Summary *s, const char *scenario) {
+  memset(s, 0, sizeof *s);
+  snprintf(s->scenario, sizeof s->scenario, "%s", scenario);
+  snprintf(s->status, sizeof s->status, "ok");
+  for (int i = 0; i < SUMMARY_N_KEYS; i++) s->value[i] = NAN;
+}
+
+void summary_set(Summary *s, const char *key, double v) {
+  int i = summary_find(key);
+  assert(i >= 0);
+  if (i >= 0) s->value[i] = v;
+}
+
+double summary_get(const Summary *s, const char *key) {
+  int i = summary_find(key);
+  assert(i >= 0);
+  return i >= 0 ? s->value[i] : NAN;
+}
+
+/* a JSON string literal of text */
+static void put_string(FILE *f, const char *text) {
+  fputc('"', f);
+  for (const unsigned char *c = (const unsigned char *)text; *c; c++) {
+    if (*c == '"' || *c == '\\') fprintf(f, "\\%c", *c);
+    else if (*c < 0x20) fprintf(f, "\\u%04x", *c);
+    else fputc(*c, f);
+  }
+  fputc('"', f);
+}
+
+static void put_number(FILE *f, double v) {
+  if (isfinite(v)) fprintf(f, "%.9g", v);
+  else fputs("null", f);
+}
+
+int summary_write_json(const Summary *s, FILE *f) {
+  char group[32] = "";
+  fputs("{\n  \"scenario\": ", f);
+  put_string(f, s->scenario);
+  fputs(",\n  \"status\": ", f);
+  put_string(f, s->status);
+  fputs(",\n  \"message\": ", f);
+  put_string(f, s->message);
+  for (int i = 0; i < N_KEYS; i++) {
+    const char *dot = strchr(keys[i].name, '.');
+    size_t glen = dot ? (size_t)(dot - keys[i].name) : 0;
+    /* keys of a group are contiguous in the table: open or close the group on a change */
+    if (strlen(group) != glen || strncmp(group, keys[i].name, glen) != 0) {
+      if (group[0]) fputs("\n  }", f);
+      snprintf(group, sizeof group, "%.*s", (int)glen, keys[i].name);
+      if (glen) fprintf(f, ",\n  \"%s\": {\n    ", group);
+      else fputs(",\n  ", f);
+    } else {
+      fputs(glen ? ",\n    " : ",\n  ", f);
+    }
+    fprintf(f, "\"%s\": ", dot ? dot + 1 : keys[i].name);
+    put_number(f, s->value[i]);
+  }
+  if (group[0]) fputs("\n  }", f);
+  fputs("\n}\n", f);
+  return ferror(f) ? -1 : 0;
+}
+
+static const char *skip_blanks(const char *p) {
+  while (*p && isspace((unsigned char)*p)) p++;
+  return p;
+}
+
+int assertion_parse(const char *expr, Assertion *a, char *err, size_t errlen) {
+  char key[64];
+  size_t n = 0;
+  const char *p = skip_blanks(expr);
+  memset(a, 0, sizeof *a);
+  snprintf(a->text, sizeof a->text, "%s", expr);
+  while (isalnum((unsigned char)p[n]) || p[n] == '_' || p[n] == '.') n++;
+  if (n == 0 || n >= sizeof key) {
+    snprintf(err, errlen, "--assert '%s': expected KEY OP NUMBER, OP one of < <= > >=", expr);
+    return -1;
+  }
+  memcpy(key, p, n);
+  key[n] = '\0';
+  p = skip_blanks(p + n);
+  if (p[0] == '<' && p[1] == '=') a->op = ASSERT_LE, p += 2;
+  else if (p[0] == '>' && p[1] == '=') a->op = ASSERT_GE, p += 2;
+  else if (p[0] == '<') a->op = ASSERT_LT, p += 1;
+  else if (p[0] == '>') a->op = ASSERT_GT, p += 1;
+  else {
+    snprintf(err, errlen, "--assert '%s': expected an operator < <= > >= after '%s'", expr, key);
+    return -1;
+  }
+  p = skip_blanks(p);
+  char *end;
+  errno = 0;
+  a->bound = strtod(p, &end);
+  if (end == p || errno == ERANGE || !isfinite(a->bound) || *skip_blanks(end) != '\0') {
+    snprintf(err, errlen, "--assert '%s': expected a finite number after the operator", expr);
+    return -1;
+  }
+  if ((a->key = summary_find(key)) < 0) {
+    snprintf(err, errlen, "--assert '%s': unknown key '%s' (see mmsim run --help)", expr, key);
+    return -1;
+  }
+  return 0;
+}
+
+int assertion_holds(const Assertion *a, const Summary *s) {
+  double v = s->value[a->key];
+  if (isnan(v)) return 0;
+  switch (a->op) {
+  case ASSERT_LT: return v < a->bound;
+  case ASSERT_LE: return v <= a->bound;
+  case ASSERT_GT: return v > a->bound;
+  case ASSERT_GE: return v >= a->bound;
+  }
+  return 0;
+}

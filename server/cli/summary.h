@@ -1,0 +1,56 @@
+/* The figures of one `mmsim run` (summary.json) and the --assert expressions checked against
+ * them. Keys are dotted paths ("macro.pos_err_max_mm"); the JSON nests them one level deep
+ * ({"macro": {"pos_err_max_mm": ...}}). Numbers are printed with %.9g, so the file is the same
+ * for the same run except for the wall-clock figures solver.wall_s and solver.realtime_factor. */
+#ifndef MMSIM_SUMMARY_H
+#define MMSIM_SUMMARY_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+/* How many keys the summary has (summary_key(i) for i < SUMMARY_N_KEYS). */
+#define SUMMARY_N_KEYS 40
+
+/* Every value is NaN until set; NaN and infinities are written as null. */
+typedef struct Summary {
+  char scenario[64];                 /* SimDef name */
+  char status[16];                   /* "ok" or "failed" */
+  char message[512];                 /* solver message when failed, else "" */
+  double value[SUMMARY_N_KEYS];
+} Summary;
+
+/* Name and one-line meaning (with unit) of key i; NULL past the end. */
+const char *summary_key(int i);
+const char *summary_key_doc(int i);
+
+/* Index of key, or -1 if there is no such key. */
+int summary_find(const char *key);
+
+/* All values NaN, status "ok". */
+void summary_init(Summary *s, const char *scenario);
+
+/* Set a key that must exist (programmer error otherwise). */
+void summary_set(Summary *s, const char *key, double v);
+double summary_get(const Summary *s, const char *key);
+
+/* Write the nested JSON object with a trailing newline. 0 ok, -1 on a write error. */
+int summary_write_json(const Summary *s, FILE *f);
+
+/* ---- assertions: "KEY OP NUMBER", OP one of < <= > >=, blanks optional ------------------ */
+
+typedef enum AssertOp { ASSERT_LT, ASSERT_LE, ASSERT_GT, ASSERT_GE } AssertOp;
+
+typedef struct Assertion {
+  int key;                           /* index into the summary keys */
+  AssertOp op;
+  double bound;
+  char text[160];                    /* the expression as given, for messages */
+} Assertion;
+
+/* Parse expr; -1 with a message naming the problem (malformed, unknown key, bad number). */
+int assertion_parse(const char *expr, Assertion *a, char *err, size_t errlen);
+
+/* 1 if the summary satisfies a (a NaN value never does), else 0. */
+int assertion_holds(const Assertion *a, const Summary *s);
+
+#endif
