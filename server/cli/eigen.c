@@ -1,5 +1,5 @@
-/* Linearized closed loop and its eigenvalues (`mmsim run --eigen`): central differences of
- * the model with the scenario's controller, LAPACK dgeev on the 12x12 state matrix. */
+/* Linearized closed loop and its eigenvalues (`mmsim run --eigen`): the simulator's
+ * linearization (sim_linearize) at the start state, LAPACK dgeev on the 12x12 state matrix. */
 #include "cli/eigen.h"
 
 #include <lapacke.h>
@@ -7,41 +7,6 @@
 #include <string.h>
 
 #include "model/model.h"
-#include "sim/controller.h"
-
-typedef struct Loop {
-  Model m;
-  ModelData d;
-  ResolverWork rw;
-  ControlOut co;
-  const Gains *gains;
-  double q_des[6], qd_des[6];
-} Loop;
-
-/* ydot = [qd; qdd] at y with the controller closed, no disturbance; 0 ok, -1 outside the
- * workspace or a singular mass matrix */
-static int rhs(Loop *L, const double y[12], double ydot[12]) {
-  double r[6], Mass[36], bias[6], Acm[36];
-  lapack_int ipiv[6];
-  memcpy(L->d.q, y, sizeof L->d.q);
-  memcpy(L->d.qd, y + 6, sizeof L->d.qd);
-  memset(L->d.qdd, 0, sizeof L->d.qdd);
-  model_kinematics(&L->m, &L->d);
-  for (int i = 0; i < MODEL_NC; i++)
-    if (!(L->d.L[i] > 1e-9) || !(L->d.l[i] > 1e-9)) return -1;
-  model_velocity(&L->m, &L->d);
-  if (sim_control(&L->m, &L->d, L->gains, L->q_des, L->qd_des, &L->rw, &L->co) != 0) return -1;
-  /* with qdd = 0 the residual of eq (89) is bias + J_t^T tau - F_ext */
-  model_dynamics(&L->m, &L->d, L->co.tau, NULL, NULL, r);
-  model_mass_bias(&L->m, &L->d, Mass, bias);
-  for (int i = 0; i < 6; i++)
-    for (int j = 0; j < 6; j++) Acm[i + 6 * j] = Mass[6 * i + j];
-  for (int i = 0; i < 6; i++) r[i] = -r[i];
-  if (LAPACKE_dgesv_work(LAPACK_COL_MAJOR, 6, 1, Acm, 6, ipiv, r, 6) != 0) return -1;
-  memcpy(ydot, y + 6, 6 * sizeof *ydot);
-  memcpy(ydot + 6, r, 6 * sizeof *ydot);
-  return 0;
-}
 
 /* roots of a s^2 + b s + c, the one of smaller modulus first */
 static void quadratic_roots(double a, double b, double c, double re[2], double im[2]) {
@@ -61,41 +26,26 @@ static void quadratic_roots(double a, double b, double c, double re[2], double i
 }
 
 int eigen_closed_loop(const SimDef *def, EigenReport *out, char *err, size_t errlen) {
-  static Loop L;   /* large (LAPACK workspaces); this runs once per process */
-  double y0[12], yp[12], ym[12], fp[12], fm[12], Acm[144], wr[12], wi[12], vl[1], vr[1];
-  double Mass[36], bias[6];
+  double Acm[144], wr[12], wi[12], vl[1], vr[1], Mass[36], bias[6];
   memset(out, 0, sizeof *out);
-  memset(&L, 0, sizeof L);
-  model_init(&L.m, &def->params);
-  if (resolver_init(&L.rw) != 0) {
-    snprintf(err, errlen, "eigen: LAPACK workspace query failed");
-    return -1;
-  }
-  L.gains = def->gains;
-  traj_eval(&def->traj, 0.0, L.q_des, NULL, NULL);
-  memcpy(y0, L.q_des, sizeof L.q_des);
-  memset(y0 + 6, 0, 6 * sizeof *y0);
-  memcpy(out->q, y0, sizeof out->q);
-  if (rhs(&L, y0, fp) != 0) {
+  /* the simulator's own linearization at its start state (sim_linearize) */
+  Sim *s = sim_create(def, err, errlen);
+  if (!s) return -1;
+  int rc = sim_linearize(s, out->A);
+  memcpy(out->q, sim_frame(s)->q, sizeof out->q);
+  sim_destroy(s);
+  if (rc != 0) {
     snprintf(err, errlen, "eigen: the start pose is outside the workspace");
     return -1;
   }
-  model_mass_bias(&L.m, &L.d, Mass, bias);
-
-  /* central differences: the controller is linear in the error and the bias quadratic in
-   * qd, so at rest the truncation error is tiny */
-  for (int j = 0; j < 12; j++) {
-    double h = 1e-6 * fmax(1.0, fabs(y0[j]));
-    memcpy(yp, y0, sizeof yp);
-    memcpy(ym, y0, sizeof ym);
-    yp[j] += h;
-    ym[j] -= h;
-    if (rhs(&L, yp, fp) != 0 || rhs(&L, ym, fm) != 0) {
-      snprintf(err, errlen, "eigen: a perturbed pose is outside the workspace");
-      return -1;
-    }
-    for (int i = 0; i < 12; i++) out->A[12 * i + j] = (fp[i] - fm[i]) / (yp[j] - ym[j]);
-  }
+  Model m;
+  ModelData d;
+  memset(&d, 0, sizeof d);
+  model_init(&m, &def->params);
+  memcpy(d.q, out->q, sizeof d.q);
+  model_kinematics(&m, &d);
+  model_velocity(&m, &d);
+  model_mass_bias(&m, &d, Mass, bias);
   for (int i = 0; i < 12; i++)
     for (int j = 0; j < 12; j++) Acm[i + 12 * j] = out->A[12 * i + j];
   if (LAPACKE_dgeev(LAPACK_COL_MAJOR, 'N', 'N', 12, Acm, 12, wr, wi, vl, 1, vr, 1) != 0) {
