@@ -244,6 +244,7 @@ static void fill_frame(Sim *s) {
   if (IDAGetNumErrTestFails(s->ida, &v) == IDA_SUCCESS) fr->stats.error_test_fails += v;
   if (IDAGetNumNonlinSolvConvFails(s->ida, &v) == IDA_SUCCESS) fr->stats.nonlin_conv_fails += v;
   fr->stats.jacobian_evals = s->jac_evals;
+  fr->stats.model_evals = s->f_evals;
   double h = 0;
   if (IDAGetLastStep(s->ida, &h) == IDA_SUCCESS) fr->stats.last_step = h;
   fr->failed = s->failed;

@@ -45,8 +45,10 @@ typedef struct SimDef {
 /* Solver statistics since creation (or the last reset). */
 typedef struct SimStats {
   long steps, residual_evals, jacobian_evals, error_test_fails, nonlin_conv_fails, reinits;
+  long model_evals;                   /* evaluations of f, Jacobian columns included */
   double last_step;                   /* s */
   double wall_s;                      /* s spent inside the integrator */
+  /* judged at the end state of each sim_advance call, so sampled at the caller's rate */
   double push_time;                   /* s of simulated time some cable was asked to push */
   double saturated_time;              /* s of simulated time some cable was saturated */
   double infeasible_time;             /* s (feasible resolver) with no feasible tension */
