@@ -21,7 +21,7 @@
 #define DEG (180.0 / M_PI)
 
 static const char usage_text[] =
-  "usage: mmsim run [--scenario FILE] [--duration S] [--rtol X] [--wind-csv FILE]\n"
+  "usage: mmsim run [--scenario FILE] [--duration S] [--rtol X] [--resolver R] [--wind-csv FILE]\n"
   "                 [--wind-scale K] [--wind-target macro|micro] [--out DIR]\n"
   "                 [--assert EXPR]... [--eigen]\n"
   "Run the closed-loop simulation of a scenario headless (paper section 5.2).\n\n"
@@ -29,6 +29,8 @@ static const char usage_text[] =
   "                   built-in paper scenario when that file is not there\n"
   "  --duration S     simulated time (s), instead of the scenario's duration\n"
   "  --rtol X         IDA relative tolerance, instead of the scenario's solver.rtol\n"
+  "  --resolver R     pinv (the paper's minimum-norm pseudo-inverse) or feasible (cables\n"
+  "                   only pull: tensions within [tau_min, tau_max]), instead of the scenario's\n"
   "  --wind-csv FILE  replace the disturbances on the target platform with the replay of\n"
   "                   a record t,fx,fy,tau (s, N, N, N*m; a header line is allowed)\n"
   "  --wind-scale K   factor on the record (default 1; the paper scales by 27)\n"
@@ -63,6 +65,7 @@ typedef struct RunOpts {
   const char *scenario, *wind_csv, *out_dir;
   double duration, rtol, wind_scale;       /* NaN when not given */
   int wind_target;                         /* -1 when not given */
+  int resolver;                            /* -1 when not given */
   int eigen;
   int n_assert;
   Assertion asserts[MAX_ASSERTS];
@@ -70,7 +73,7 @@ typedef struct RunOpts {
 
 /* running maxima over the samples */
 typedef struct Acc {
-  long n, n_sat, n_push;
+  long n, n_sat, n_push, n_infeasible;
   double pos_max[2], rot_max[2], pos_sq[2], pos_last[2], rot_last[2];
   double tau_peak[2], tau_cmd_peak[2], tau_min[2], F_peak[2];
 } Acc;
@@ -108,6 +111,7 @@ static int parse_args(int argc, char **argv, RunOpts *o) {
   memset(o, 0, sizeof *o);
   o->duration = o->rtol = o->wind_scale = NAN;
   o->wind_target = -1;
+  o->resolver = -1;
   o->out_dir = ".";
   for (int i = 1; i < argc; i++) {
     const char *v = NULL, *opt = argv[i];
@@ -161,6 +165,16 @@ static int parse_args(int argc, char **argv, RunOpts *o) {
       }
       continue;
     }
+    if ((r = option_value(argc, argv, &i, "--resolver", &v)) != 0) {
+      if (r < 0) goto missing;
+      if (strcmp(v, "pinv") == 0) o->resolver = SIM_RESOLVER_PINV;
+      else if (strcmp(v, "feasible") == 0) o->resolver = SIM_RESOLVER_FEASIBLE;
+      else {
+        fprintf(stderr, "mmsim run: --resolver: expected pinv or feasible (got '%s')\n", v);
+        return 2;
+      }
+      continue;
+    }
     if ((r = option_value(argc, argv, &i, "--assert", &v)) != 0) {
       if (r < 0) goto missing;
       if (o->n_assert >= MAX_ASSERTS) {
@@ -202,6 +216,7 @@ static int load_def(const RunOpts *o, SimDef *def) {
   }
   if (!isnan(o->duration)) def->duration = o->duration;
   if (!isnan(o->rtol)) def->rtol = o->rtol;
+  if (o->resolver >= 0) def->resolver = (SimResolver)o->resolver;
 
   if (o->wind_csv) {
     char *text = NULL;
@@ -304,6 +319,7 @@ static void take_sample(const SimFrame *fr, double row[N_COL], Acc *a) {
   }
   a->n_sat += sat;
   a->n_push += push;
+  a->n_infeasible += fr->infeasible;
   a->n++;
 }
 
@@ -334,6 +350,7 @@ static void fill_summary(Summary *s, const Acc *a, const SimFrame *fr, const Sim
   summary_set(s, "rot_improvement_ratio", a->rot_max[1] > 0 ? a->rot_max[0] / a->rot_max[1] : INFINITY);
   summary_set(s, "saturated_fraction", a->n ? (double)a->n_sat / a->n : NAN);
   summary_set(s, "push_fraction", a->n ? (double)a->n_push / a->n : NAN);
+  summary_set(s, "infeasible_fraction", a->n ? (double)a->n_infeasible / a->n : NAN);
   summary_set(s, "solver.steps", (double)fr->stats.steps);
   summary_set(s, "solver.residual_evals", (double)fr->stats.residual_evals);
   summary_set(s, "solver.jacobian_evals", (double)fr->stats.jacobian_evals);

@@ -35,6 +35,7 @@ static const struct Key {
   {"rot_improvement_ratio", "macro.rot_err_max_deg / micro.rot_err_max_deg"},
   {"saturated_fraction", "fraction of samples at which some cable is saturated"},
   {"push_fraction", "fraction of samples at which the resolver asks some cable to push"},
+  {"infeasible_fraction", "fraction of samples with no tension in bounds (feasible resolver)"},
   {"solver.steps", "IDA steps"},
   {"solver.residual_evals", "IDA residual evaluations"},
   {"solver.jacobian_evals", "Jacobian evaluations"},

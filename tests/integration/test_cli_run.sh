@@ -217,5 +217,18 @@ else
   fail "--eigen: $(cat "$tmp/eig.err")"
 fi
 
+# issue 8: with the tension-feasible resolver no cable pushes and the paper's bounds still hold;
+# the pseudo-inverse pushes in almost every sample
+if "$mmsim" run --resolver feasible --out "$tmp/feas" \
+     --assert 'push_fraction <= 0' --assert 'infeasible_fraction <= 0' --assert 'macro.tau_min_N >= 100' \
+     --assert 'micro.tau_min_N >= 1' --assert 'macro.pos_err_max_mm < 1' --assert 'micro.pos_err_max_mm < 0.1' \
+     >"$tmp/feas.out" 2>&1 && "$mmsim" run --resolver pinv --out "$tmp/pinv" --assert 'push_fraction > 0.9' >>"$tmp/feas.out" 2>&1; then
+  pass "--resolver feasible: no cable pushes, tracking within the paper's bounds; pinv pushes"
+else
+  fail "--resolver: $(cat "$tmp/feas.out")"
+fi
+"$mmsim" run --resolver lp --out "$tmp/bad" >/dev/null 2>"$tmp/res.err"; rc=$?
+{ [ $rc = 2 ] && grep -q -- "--resolver" "$tmp/res.err"; } && pass "--resolver lp: exit 2 naming the option" || fail "--resolver lp: rc $rc"
+
 if [ $fails -ne 0 ]; then echo "test_cli_run: $fails failure(s)"; exit 1; fi
 echo "test_cli_run: all passed"
