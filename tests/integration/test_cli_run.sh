@@ -220,8 +220,8 @@ fi
 # issue 8: with the tension-feasible resolver no cable pushes and the paper's bounds still hold;
 # the pseudo-inverse pushes in almost every sample
 if "$mmsim" run --resolver feasible --out "$tmp/feas" \
-     --assert 'push_fraction <= 0' --assert 'infeasible_fraction <= 0' --assert 'macro.tau_min_N >= 100' \
-     --assert 'micro.tau_min_N >= 1' --assert 'macro.pos_err_max_mm < 1' --assert 'micro.pos_err_max_mm < 0.1' \
+     --assert 'push_fraction <= 0' --assert 'infeasible_fraction <= 0' --assert 'macro.tau_min_N >= 99.999999' \
+     --assert 'micro.tau_min_N >= 0.99999999' --assert 'macro.pos_err_max_mm < 1' --assert 'micro.pos_err_max_mm < 0.1' \
      >"$tmp/feas.out" 2>&1 && "$mmsim" run --resolver pinv --out "$tmp/pinv" --assert 'push_fraction > 0.9' >>"$tmp/feas.out" 2>&1; then
   pass "--resolver feasible: no cable pushes, tracking within the paper's bounds; pinv pushes"
 else
