@@ -1,0 +1,326 @@
+// The person's controls: run control, disturbances, gains; the error banner and the event log.
+// Values are sent to the server as typed (connection.typedValue): the server validates them
+// and its error message is shown in words, never a local guess.
+
+import { typedValue, typedNumber, encode } from './connection.js';
+
+const LOG_MAX = 120;
+
+const $ = (id) => document.getElementById(id);
+
+export function fmtGainValue(v) {
+  if (typeof v !== 'number' || !Number.isFinite(v)) return String(v);
+  if (v !== 0 && (Math.abs(v) >= 1e4 || Math.abs(v) < 1e-3)) {
+    return v.toExponential().replace('e+', 'e');
+  }
+  return String(+v.toPrecision(6));
+}
+export function fmtGainArray(a) {
+  if (!Array.isArray(a)) return '–';
+  if (a.length === 3 && a[0] === a[1] && a[1] === a[2]) return fmtGainValue(a[0]);
+  return a.map(fmtGainValue).join(', ');
+}
+function fmtVec(a, unit) {
+  if (!Array.isArray(a)) return '–';
+  return `[${a.map((v) => (typeof v === 'number' ? +v.toPrecision(4) : v)).join(', ')}]${unit ? ' ' + unit : ''}`;
+}
+function fmtT(t) { return typeof t === 'number' && Number.isFinite(t) ? t.toFixed(2) : '?'; }
+
+const REASONS = {
+  command: 'by command', solver_failed: 'the solver failed', end_of_run: 'end of the run',
+  reset: 'after reset', gains_changed: 'after a gain change',
+};
+
+const KIND_HINT = {
+  step: 'constant force F = magnitude along direction, from now on (duration 0 = forever).',
+  pulse: 'force F during duration (must be > 0).',
+  ramp: 'force rising from 0 to F over duration (> 0), then held.',
+  sine: 'F · sin(2π f t); magnitude = amplitude, f = frequency (duration 0 = forever).',
+  gust: 'random wind: mean = magnitude along direction, σ per axis (x, y), f_c 0.1 Hz.',
+};
+
+export class Controls {
+  constructor(conn, state) {
+    this.conn = conn;
+    this.state = state;
+    this.clientId = null;
+    this.dirty = { macro: { kp: false, kd: false }, micro: { kp: false, kd: false } };
+    this.bannerTimer = null;
+    this.lastGains = null;
+    this.bind();
+    this.onKindChange();
+    this.setEnabled(false, null);
+  }
+
+  // ---------------------------------------------------------------- wiring
+  bind() {
+    $('btn-pause').addEventListener('click', () => this.command({ type: 'pause' }, 'run-msg', 'paused'));
+    $('btn-resume').addEventListener('click', () => this.command({ type: 'resume' }, 'run-msg', 'resumed'));
+    $('btn-reset').addEventListener('click', () => this.command({ type: 'reset' }, 'run-msg', 'reset'));
+    $('step-form').addEventListener('submit', (e) => {
+      e.preventDefault();
+      this.command({ type: 'step', dt: typedValue($('step-dt').value) }, 'run-msg', 'stepped');
+    });
+    $('time-scale-form').addEventListener('submit', (e) => {
+      e.preventDefault();
+      this.command({ type: 'set_time_scale', time_scale: typedValue($('time-scale').value) }, 'run-msg', 'time scale set');
+    });
+    $('resolver-form').addEventListener('submit', (e) => {
+      e.preventDefault();
+      this.command({ type: 'set_resolver', resolver: $('resolver').value }, 'run-msg', 'resolver set');
+    });
+    $('dist-kind').addEventListener('change', () => this.onKindChange());
+    $('dist-form').addEventListener('submit', (e) => { e.preventDefault(); this.inject(); });
+    $('btn-clear').addEventListener('click', () => this.command({ type: 'clear_disturbances' }, 'dist-msg', 'disturbances cleared'));
+    for (const stage of ['macro', 'micro']) {
+      $(`gain-form-${stage}`).addEventListener('submit', (e) => { e.preventDefault(); this.applyGains(stage); });
+      for (const k of ['kp', 'kd']) {
+        $(`gain-${stage}-${k}`).addEventListener('input', () => { this.dirty[stage][k] = true; });
+      }
+    }
+    $('error-dismiss').addEventListener('click', () => this.hideBanner());
+  }
+
+  onKindChange() {
+    const kind = $('dist-kind').value;
+    for (const el of document.querySelectorAll('#dist-form .kind-sine')) el.classList.toggle('hidden', kind !== 'sine');
+    for (const el of document.querySelectorAll('#dist-form .kind-gust')) el.classList.toggle('hidden', kind !== 'gust');
+    $('dist-hint').textContent = KIND_HINT[kind] || '';
+    const dur = $('dist-duration');
+    if ((kind === 'pulse' || kind === 'ramp') && dur.value.trim() === '0') dur.value = '1';
+  }
+
+  setEnabled(connected, latest) {
+    const paused = !!(latest && latest.paused);
+    const failed = !!(latest && latest.failed);
+    for (const el of document.querySelectorAll('#controls button[type=submit], #controls button[type=button]')) el.disabled = !connected;
+    if (connected) {
+      $('btn-pause').disabled = paused;
+      $('btn-resume').disabled = !paused || failed;
+      $('btn-step').disabled = !paused || failed;
+    }
+  }
+
+  // ---------------------------------------------------------------- commands
+  /** Send a command; on ack show `okText` in the form's message line, on error the server's words. */
+  async command(msg, msgId, okText) {
+    const out = msgId ? $(msgId) : null;
+    if (out) { out.className = 'form-msg'; out.textContent = `sending ${msg.type}…`; }
+    try {
+      const ack = await this.conn.request(msg);
+      if (out) { out.className = 'form-msg ok'; out.textContent = `${okText} (acknowledged at t = ${fmtT(ack.t)} s)`; }
+      return ack;
+    } catch (err) {
+      if (out) { out.className = 'form-msg bad'; out.textContent = err.server ? err.server.message : err.message; }
+      if (!err.server) this.showBanner(`Could not send ${msg.type}: ${err.message}`, 'client');
+      return null;
+    }
+  }
+
+  inject() {
+    const kind = $('dist-kind').value;
+    const target = $('dist-target').value;
+    const mag = typedValue($('dist-magnitude').value);
+    const dirText = $('dist-direction').value;
+    const dir = typedNumber(typedValue(dirText));
+    const torque = typedValue($('dist-torque').value);
+    const out = $('dist-msg');
+    if (!Number.isFinite(dir)) {
+      // the direction is the page's own input (the protocol wants F components), so this one
+      // check is local: there is nothing the server could be told
+      out.className = 'form-msg bad';
+      out.textContent = `direction: "${dirText}" is not a number of degrees`;
+      return;
+    }
+    let vec;
+    const m = typedNumber(mag);
+    if (Number.isFinite(m)) {
+      const c = Math.cos(dir * Math.PI / 180), s = Math.sin(dir * Math.PI / 180);
+      const fx = Math.abs(c) < 1e-12 ? 0 : m * c, fy = Math.abs(s) < 1e-12 ? 0 : m * s;
+      // keep the typed token when the direction leaves it unchanged (so 1e999 reaches the server)
+      vec = [dir === 0 ? mag : +fx.toPrecision(12), dir === 90 ? mag : +fy.toPrecision(12)];
+    } else {
+      vec = [mag, 0];   // not a number: let the server say so
+    }
+    const msg = { type: 'disturbance', target, kind };
+    if (kind === 'gust') {
+      const sg = typedValue($('dist-sigma').value);
+      msg.mean = [vec[0], vec[1], torque];
+      msg.sigma = [sg, sg, 0];
+    } else {
+      msg.F = [vec[0], vec[1], torque];
+    }
+    if (kind === 'sine') msg.freq_hz = typedValue($('dist-freq').value);
+    const dur = $('dist-duration').value.trim();
+    if (dur !== '') msg.duration = typedValue(dur);
+    const delay = $('dist-delay').value.trim();
+    if (delay !== '' && delay !== '0') msg.delay = typedValue(delay);
+    this.command(msg, 'dist-msg', `${kind} on ${target} added`);
+  }
+
+  applyGains(stage) {
+    const cur = this.state.gains && this.state.gains[stage];
+    const parse = (k) => {
+      const text = $(`gain-${stage}-${k}`).value.trim();
+      if (text === '' && cur) return cur[k];
+      const toks = text.split(/[\s,;]+/).filter((x) => x !== '').map(typedValue);
+      return toks.length === 1 ? [toks[0], toks[0], toks[0]] : toks;
+    };
+    const msg = { type: 'set_gains', stage, kp: parse('kp'), kd: parse('kd') };
+    this.command(msg, `gain-${stage}-msg`, `${stage} gains applied`).then((ack) => {
+      if (ack) { this.dirty[stage].kp = false; this.dirty[stage].kd = false; this.showGains(true); }
+    });
+  }
+
+  // ---------------------------------------------------------------- server → person
+  onHello(h) {
+    this.clientId = h.client_id;
+    $('scenario-name').textContent = h.scenario && h.scenario.name ? h.scenario.name : '–';
+    this.dirty = { macro: { kp: false, kd: false }, micro: { kp: false, kd: false } };
+    this.showGains(true);
+    // messages about commands to the previous connection no longer apply
+    for (const id of ['run-msg', 'dist-msg', 'gain-macro-msg', 'gain-micro-msg']) { $(id).textContent = ''; $(id).className = 'form-msg'; }
+    if (typeof h.time_scale === 'number' && document.activeElement !== $('time-scale')) $('time-scale').value = String(h.time_scale);
+    if (h.resolver) $('resolver').value = h.resolver;
+    const lim = h.limits || {};
+    const hints = [];
+    if (lim.force_limit) hints.push(`force components up to ${lim.force_limit} N`);
+    if (lim.max_disturbances) hints.push(`at most ${lim.max_disturbances} disturbances`);
+    $('dist-magnitude').title = hints.join(', ');
+    if (lim.gain_max) for (const el of document.querySelectorAll('.gain-form input')) el.title = `0 … ${fmtGainValue(lim.gain_max)}`;
+    this.log('conn', `connected to ${h.server || 'mmsim'} (${h.protocol}) as client ${h.client_id}; scenario "${h.scenario && h.scenario.name}", t = ${fmtT(h.t)} s${h.paused ? ', paused' : ''}${h.failed ? ', solver failed' : ''}`, h.t);
+  }
+
+  showGains(force) {
+    const g = this.state.gains;
+    if (!g) return;
+    const key = JSON.stringify(g);
+    if (!force && key === this.lastGains) return;
+    this.lastGains = key;
+    for (const stage of ['macro', 'micro']) {
+      const s = g[stage];
+      if (!s) continue;
+      const P = stage === 'macro' ? 'K_P' : 'k_p', D = stage === 'macro' ? 'K_D' : 'k_d';
+      $(`gain-${stage}-current`).textContent = `${P} = ${fmtGainArray(s.kp)} · ${D} = ${fmtGainArray(s.kd)}`;
+      for (const k of ['kp', 'kd']) {
+        const el = $(`gain-${stage}-${k}`);
+        if (!this.dirty[stage][k] && document.activeElement !== el) el.value = fmtGainArray(s[k]);
+      }
+    }
+  }
+
+  who(source) {
+    if (source === 0) return 'server';
+    if (source === this.clientId) return 'you';
+    return `client ${source}`;
+  }
+
+  onEvent(ev) {
+    const by = ev.source !== undefined ? ` — ${this.who(ev.source)}` : '';
+    let text;
+    switch (ev.event) {
+      case 'disturbance_added': {
+        const d = ev.disturbance || {};
+        const f = d.F ? `F = ${fmtVec(d.F, 'N')}` : d.mean ? `mean ${fmtVec(d.mean, 'N')}, σ ${fmtVec(d.sigma, 'N')}` : '';
+        const dur = d.duration > 0 ? `for ${d.duration} s` : 'no end';
+        text = `disturbance added: ${d.kind} on ${d.target}, ${f}, from t = ${fmtT(d.start)} s, ${dur}`;
+        break;
+      }
+      case 'disturbance_started': text = `disturbance ${ev.index} (${ev.kind} on ${ev.target}) started`; break;
+      case 'disturbance_ended': text = `disturbance ${ev.index} (${ev.kind} on ${ev.target}) ended`; break;
+      case 'disturbances_cleared': text = 'all disturbances cleared'; break;
+      case 'gains_changed': {
+        const P = ev.stage === 'macro' ? 'K_P' : 'k_p', D = ev.stage === 'macro' ? 'K_D' : 'k_d';
+        text = `${ev.stage} gains: ${P} = ${fmtGainArray(ev.kp)}, ${D} = ${fmtGainArray(ev.kd)}`;
+        break;
+      }
+      case 'paused': text = `paused (${REASONS[ev.reason] || ev.reason})`; break;
+      case 'resumed': text = `resumed (${REASONS[ev.reason] || ev.reason})`; break;
+      case 'reset': text = `reset (${REASONS[ev.reason] || ev.reason})`; break;
+      case 'stepped': text = `stepped ${ev.dt} s`; break;
+      case 'time_scale_changed':
+        text = `time scale ${ev.time_scale}${ev.time_scale === 0 ? ' (as fast as possible)' : ''}`;
+        if (document.activeElement !== $('time-scale')) $('time-scale').value = String(ev.time_scale);
+        break;
+      case 'trajectory_changed': {
+        const w = ev.waypoints || [];
+        text = `new trajectory: ${w.length} waypoint${w.length === 1 ? '' : 's'}${w.length ? `, t = ${fmtT(w[0].t)} … ${fmtT(w[w.length - 1].t)} s` : ''}`;
+        break;
+      }
+      case 'resolver_changed':
+        text = `tension resolver: ${ev.resolver}`;
+        if (document.activeElement !== $('resolver')) $('resolver').value = ev.resolver;
+        break;
+      case 'solver_error':
+        text = `solver error: ${ev.message}`;
+        this.showBanner(`The simulation stopped: ${ev.message}. Reset, or change a gain, to go on.`, 'solver');
+        break;
+      default: {
+        const rest = Object.assign({}, ev);
+        for (const k of ['type', 'event', 't', 'source']) delete rest[k];
+        text = `${ev.event} ${JSON.stringify(rest)}`;
+      }
+    }
+    this.log(ev.event === 'solver_error' ? 'error' : 'event', text + by, ev.t);
+    if (ev.event === 'gains_changed') this.showGains(false);
+  }
+
+  /** Every server error, in words: banner + log. */
+  onServerError(msg) {
+    const req = msg._request;
+    const what = req ? `The server refused ${req.type}` : 'The server reported an error';
+    const detail = [msg.code, msg.field ? `field ${msg.field}` : null].filter(Boolean).join(', ');
+    const text = `${what}: ${msg.message}${detail ? ` (${detail})` : ''}`;
+    this.showBanner(text, 'server');
+    this.log('error', text, null, req ? encode(req) : null);
+  }
+
+  onClientError(message) {
+    this.showBanner(message, 'client');
+    this.log('error', message);
+  }
+
+  showBanner(text, kind) {
+    const b = $('error-banner');
+    $('error-text').textContent = text;
+    b.dataset.kind = kind || 'server';
+    b.hidden = false;
+    clearTimeout(this.bannerTimer);
+    if (kind !== 'conn') this.bannerTimer = setTimeout(() => this.hideBanner(), 20000);
+  }
+
+  hideBanner(kind) {
+    const b = $('error-banner');
+    if (kind && b.dataset.kind !== kind) return;
+    b.hidden = true;
+  }
+
+  log(kind, text, t, title) {
+    const ol = $('event-log');
+    const clock = new Date().toLocaleTimeString([], { hour12: false });
+    const stamp = typeof t === 'number' ? `${clock} t=${fmtT(t)}` : clock;
+    // the same line again (e.g. a run restarting many times a second): count it
+    const top = ol.firstElementChild;
+    if (top && top.dataset.kind === kind && top.dataset.text === text) {
+      const n = Number(top.dataset.count || 1) + 1;
+      top.dataset.count = String(n);
+      top.querySelector('.time').textContent = stamp + ' ';
+      top.querySelector('.count').textContent = ` ×${n}`;
+      return;
+    }
+    const li = document.createElement('li');
+    li.dataset.kind = kind;
+    li.dataset.text = text;
+    const time = document.createElement('span');
+    time.className = 'time';
+    time.textContent = stamp + ' ';
+    li.appendChild(time);
+    li.appendChild(document.createTextNode(text));
+    const count = document.createElement('span');
+    count.className = 'count';
+    li.appendChild(count);
+    if (title) li.title = title;
+    ol.insertBefore(li, ol.firstChild);
+    while (ol.children.length > LOG_MAX) ol.removeChild(ol.lastChild);
+  }
+}

@@ -1,0 +1,220 @@
+// Simulation state as received from the server: the hello, the latest state frames (an
+// interpolation buffer placed on the local clock through the frames' wall_time), and 30 s of
+// history in columns ready for uPlot.
+
+export const HISTORY_SECONDS = 30;
+
+const nowMs = () => performance.timeOrigin + performance.now();
+
+// History columns: [name, getter(frame)]. Positions in mm, angles in deg, forces in N.
+const COLUMNS = [
+  ['t', (f) => f.t],
+  ['macro_ex', (f) => mm(f.error?.macro?.x)],
+  ['macro_ey', (f) => mm(f.error?.macro?.y)],
+  ['macro_ephi', (f) => num(f.error?.macro?.phi_deg)],
+  ['macro_e', (f) => norm(mm(f.error?.macro?.x), mm(f.error?.macro?.y))],
+  ['micro_ex', (f) => mm(f.error?.micro?.x)],
+  ['micro_ey', (f) => mm(f.error?.micro?.y)],
+  ['micro_epsi', (f) => num(f.error?.micro?.psi_deg)],
+  ['micro_e', (f) => norm(mm(f.error?.micro?.x), mm(f.error?.micro?.y))],
+  ...[0, 1, 2, 3, 4, 5, 6, 7].map((i) => [`tension${i}`, (f) => num(f.cables?.tension?.[i])]),
+  ['FD_x', (f) => num(f.disturbance?.F_D?.[0])],
+  ['FD_y', (f) => num(f.disturbance?.F_D?.[1])],
+  ['FD_tau', (f) => num(f.disturbance?.F_D?.[2])],
+  ['Fd_x', (f) => num(f.disturbance?.F_d?.[0])],
+  ['Fd_y', (f) => num(f.disturbance?.F_d?.[1])],
+  ['Fd_tau', (f) => num(f.disturbance?.F_d?.[2])],
+];
+
+function num(v) { return typeof v === 'number' && Number.isFinite(v) ? v : null; }
+function mm(v) { return typeof v === 'number' && Number.isFinite(v) ? v * 1000 : null; }
+function norm(a, b) { return a === null || b === null ? null : Math.hypot(a, b); }
+
+export class History {
+  constructor(seconds = HISTORY_SECONDS) {
+    this.seconds = seconds;
+    this.names = COLUMNS.map((c) => c[0]);
+    this.cols = {};
+    for (const n of this.names) this.cols[n] = [];
+    this.version = 0;   // bumps on every change (plots redraw when it moved)
+    this.resets = 0;
+  }
+  get length() { return this.cols.t.length; }
+  get lastT() { const t = this.cols.t; return t.length ? t[t.length - 1] : null; }
+  clear() {
+    for (const n of this.names) this.cols[n].length = 0;
+    this.version++;
+    this.resets++;
+  }
+  push(frame) {
+    const t = frame.t;
+    if (typeof t !== 'number' || !Number.isFinite(t)) return;
+    const last = this.lastT;
+    if (last !== null) {
+      if (t === last) {
+        // paused: same time, keep the newest values (a step/gain change may not move t)
+        const k = this.length - 1;
+        for (const [n, g] of COLUMNS) this.cols[n][k] = g(frame);
+        this.version++;
+        return;
+      }
+      if (t < last) this.clear();   // reset or a new server run: start a new history
+    }
+    for (const [n, g] of COLUMNS) this.cols[n].push(g(frame));
+    // drop what fell out of the window (in batches so the arrays are not shifted every frame)
+    const tmin = t - this.seconds;
+    const tc = this.cols.t;
+    if (tc.length > 16 && tc[16] < tmin) {
+      let k = 0;
+      while (k < tc.length && tc[k] < tmin) k++;
+      for (const n of this.names) this.cols[n].splice(0, k);
+    }
+    this.version++;
+  }
+  /** Columns as an array in the given order (uPlot data). */
+  series(names) { return names.map((n) => this.cols[n]); }
+  /** Index of the first sample with t >= t0. */
+  indexAt(t0) {
+    const tc = this.cols.t;
+    let lo = 0, hi = tc.length;
+    while (lo < hi) { const m = (lo + hi) >> 1; if (tc[m] < t0) lo = m + 1; else hi = m; }
+    return lo;
+  }
+}
+
+// Interpolate two frames: numbers linearly, *_deg angles of cables along the short way,
+// everything else (booleans, strings) from the newer frame.
+function lerpValue(a, b, u, key) {
+  if (typeof a === 'number' && typeof b === 'number') {
+    if (key === 'angle_deg') {
+      let d = b - a;
+      d -= 360 * Math.round(d / 360);
+      return a + u * d;
+    }
+    return a + u * (b - a);
+  }
+  if (Array.isArray(a) && Array.isArray(b) && a.length === b.length) {
+    return b.map((bv, i) => lerpValue(a[i], bv, u, key));
+  }
+  if (a && b && typeof a === 'object' && typeof b === 'object' && !Array.isArray(a) && !Array.isArray(b)) {
+    const out = {};
+    for (const k of Object.keys(b)) out[k] = k in a ? lerpValue(a[k], b[k], u, k) : b[k];
+    return out;
+  }
+  return b;
+}
+
+export class SimState {
+  constructor() {
+    this.hello = null;
+    this.gains = null;          // {macro:{kp,kd}, micro:{kp,kd}} as last told by the server
+    this.timeScale = null;
+    this.resolver = null;
+    this.rateHz = 30;
+    this.latest = null;         // newest state frame
+    this.buffer = [];           // [{frame, at}] at = local display time (ms)
+    this.history = new History();
+    this.offset = null;         // local_ms - server wall_time_ms (lower envelope)
+    this.frameTimes = [];       // arrival times for the frame-rate figure
+    this.framesReceived = 0;
+    this.lastArrival = 0;
+    this.trail = [];            // [{t, macro:[dx,dy], micro:[dx,dy]}] for the error view (mm)
+  }
+
+  onHello(h) {
+    this.hello = h;
+    // the scenario's own trajectory, restored on reset (trajectory_changed replaces it meanwhile)
+    this.scenarioWaypoints = h.scenario && Array.isArray(h.scenario.waypoints) ? h.scenario.waypoints : [];
+    this.gains = h.gains ? JSON.parse(JSON.stringify(h.gains)) : null;
+    this.timeScale = h.time_scale;
+    this.resolver = h.resolver;
+    this.rateHz = (h.rates && h.rates.default_hz) || 30;
+    this.buffer.length = 0;
+    this.offset = null;
+    this.trail.length = 0;
+    this.frameTimes.length = 0;
+    this.latest = null;   // numbers show the new server's frames only
+  }
+
+  onEvent(ev) {
+    if (ev.event === 'gains_changed' && this.gains && (ev.stage === 'macro' || ev.stage === 'micro')) {
+      this.gains[ev.stage] = { kp: ev.kp, kd: ev.kd };
+    } else if (ev.event === 'time_scale_changed') {
+      this.timeScale = ev.time_scale;
+    } else if (ev.event === 'resolver_changed') {
+      this.resolver = ev.resolver;
+    } else if (ev.event === 'trajectory_changed' && Array.isArray(ev.waypoints) && this.hello && this.hello.scenario) {
+      this.hello.scenario.waypoints = ev.waypoints;
+    } else if (ev.event === 'reset') {
+      this.trail.length = 0;
+      if (this.hello && this.hello.scenario) this.hello.scenario.waypoints = this.scenarioWaypoints;
+    }
+  }
+
+  onFrame(f) {
+    const arrival = nowMs();
+    this.framesReceived++;
+    this.lastArrival = arrival;
+    // the server's build times of the frames (wall_time), so bursts in delivery (a busy tab)
+    // do not show as a higher rate
+    const built = typeof f.wall_time === 'number' ? f.wall_time * 1000 : arrival;
+    this.frameTimes.push(built);
+    while (this.frameTimes.length && this.frameTimes[0] < built - 2000) this.frameTimes.shift();
+    if (typeof f.time_scale === 'number') this.timeScale = f.time_scale;
+    const prev = this.latest;
+    this.latest = f;
+
+    // Place the frame on the local clock: wall_time (server) + offset, where offset follows
+    // the lower envelope of (arrival - wall_time) so network jitter does not shake the motion.
+    let at = arrival;
+    if (typeof f.wall_time === 'number') {
+      const sample = arrival - f.wall_time * 1000;
+      if (this.offset === null || sample < this.offset || Math.abs(sample - this.offset) > 1000) this.offset = sample;
+      else this.offset += 0.05;   // creep up slowly to follow drift
+      at = f.wall_time * 1000 + this.offset;
+    }
+    if (prev && typeof prev.t === 'number' && f.t < prev.t) {
+      this.buffer.length = 0;   // time went back (reset): no interpolation across it
+      this.trail.length = 0;
+    }
+    const last = this.buffer[this.buffer.length - 1];
+    if (last && at <= last.at) at = last.at + 0.001;
+    this.buffer.push({ frame: f, at });
+    if (this.buffer.length > 32) this.buffer.splice(0, this.buffer.length - 32);
+
+    this.history.push(f);
+    if (f.error && f.error.macro && f.error.micro) {
+      const tl = this.trail[this.trail.length - 1];
+      if (!tl || f.t !== tl.t) {
+        // actual - desired = -error, in mm
+        this.trail.push({ t: f.t, macro: [-f.error.macro.x * 1000, -f.error.macro.y * 1000], micro: [-f.error.micro.x * 1000, -f.error.micro.y * 1000] });
+        while (this.trail.length && this.trail[0].t < f.t - 3) this.trail.shift();
+      }
+    }
+  }
+
+  /** Frames received per second over the last 2 s (by the server's clock). */
+  frameRate() {
+    const n = this.frameTimes.length;
+    if (n < 2 || nowMs() - this.lastArrival > 1000) return 0;
+    const span = this.frameTimes[n - 1] - this.frameTimes[0];
+    return span > 0 ? ((n - 1) * 1000) / span : 0;
+  }
+
+  /** The state to draw now: interpolated between the two frames around (now - delay). */
+  sample(now = nowMs()) {
+    const b = this.buffer;
+    if (!b.length) return null;
+    const period = 1000 / Math.max(1, this.rateHz);
+    const target = now - (1.5 * period + 5);
+    if (target >= b[b.length - 1].at) return b[b.length - 1].frame;
+    if (target <= b[0].at) return b[0].frame;
+    let k = b.length - 1;
+    while (k > 0 && b[k - 1].at > target) k--;
+    const A = b[k - 1], B = b[k];
+    const u = (target - A.at) / (B.at - A.at);
+    if (!(u > 0)) return A.frame;
+    if (u >= 1) return B.frame;
+    return lerpValue(A.frame, B.frame, u, '');
+  }
+}
