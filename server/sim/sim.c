@@ -18,6 +18,7 @@
 #include "sim/controller.h"
 
 #define NY 12
+#define SIM_INIT_STEP 1e-6   /* s, IDA's first step after every (re)start */
 
 struct Sim {
   SimDef def;                 /* current definition (gains, disturbances, trajectory change) */
@@ -211,7 +212,9 @@ static int restart_at(Sim *s, double t, const double *y) {
   }
   accumulate_counters(s);
   s->base.reinits++;
-  if (IDAReInit(s->ida, t, s->yy, s->yp) != IDA_SUCCESS) {
+  /* a fixed first step: IDA would otherwise guess it from the next output time, and the
+   * solution would depend on how often the caller samples it (live vs replayed runs) */
+  if (IDAReInit(s->ida, t, s->yy, s->yp) != IDA_SUCCESS || IDASetInitStep(s->ida, SIM_INIT_STEP) != IDA_SUCCESS) {
     snprintf(s->err, sizeof s->err, "IDAReInit failed at t = %.6g s", t);
     return -1;
   }

@@ -299,6 +299,21 @@ static void feasible_resolver_keeps_every_cable_taut(void **state) {
   sim_destroy(feas);
 }
 
+/* The solution does not depend on how often it is sampled: 1500 advances of 10 ms and one
+ * advance of 15 s give the same state bit for bit (what makes a live run replayable). */
+static void sampling_does_not_change_the_solution(void **state) {
+  (void)state;
+  SimDef def = sim_default_def();
+  Sim *fine = create(&def), *coarse = create(&def);
+  for (int n = 1; n <= 1500; n++) assert_int_equal(sim_advance(fine, 0.01 * n), 0);
+  assert_int_equal(sim_advance(coarse, 15.0), 0);
+  assert_memory_equal(sim_frame(fine)->q, sim_frame(coarse)->q, sizeof(double) * 6);
+  assert_memory_equal(sim_frame(fine)->qd, sim_frame(coarse)->qd, sizeof(double) * 6);
+  assert_int_equal(sim_frame(fine)->stats.steps, sim_frame(coarse)->stats.steps);
+  sim_destroy(fine);
+  sim_destroy(coarse);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(rest_without_load_stays_at_rest),
@@ -311,6 +326,7 @@ int main(void) {
     cmocka_unit_test(leaving_the_workspace_fails_cleanly),
     cmocka_unit_test(closed_loop_is_stiff),
     cmocka_unit_test(feasible_resolver_keeps_every_cable_taut),
+    cmocka_unit_test(sampling_does_not_change_the_solution),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
