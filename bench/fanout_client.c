@@ -1,0 +1,247 @@
+/* Load client for the fan-out bench (bench/run-bench.sh): N websocket clients of protocol
+ * mmsim.v1 on one lws context, each reading every state frame at the server's default rate,
+ * plus one commanding client that changes the time scale once a second. Measures frames
+ * received, each frame's age (receipt time minus the frame's wall_time: same host, same
+ * clock), the real-time factor the frames report, and how long a command takes to show in
+ * the next frames. Prints one JSON line. Loopback only; bounded in time.
+ *   usage: fanout_client PORT N SECONDS */
+#include <libwebsockets.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#define AGE_BUCKET_US 100
+#define AGE_BUCKETS 20000             /* 2 s */
+#define MSG_MAX 16384
+
+typedef struct Client {
+  struct lws *wsi;
+  int idx;
+  int up, gone;
+  long frames;                        /* inside the measurement window */
+  long skipped;                       /* last "skipped" it was told */
+  size_t len;
+  char buf[MSG_MAX];
+} Client;
+
+static struct {
+  struct lws_context *ctx;
+  int port, n, seconds, connected, failed, done;
+  Client *c;                          /* n watchers + 1 commander at c[n] */
+  double t_start, t_end;              /* measurement window, CLOCK_REALTIME s */
+  long ages[AGE_BUCKETS + 1];
+  long n_ages;
+  double age_max;
+  double sim0, wall0, sim1, wall1;    /* client 0: last t, first and last wall_time, sim s elapsed */
+  double rtf_min;
+  int next_connect;
+  double scale_sent_at, scale_pending;
+  int commands;
+  double lat_max, lat_sum;
+  int lat_n;
+  lws_sorted_usec_list_t sul_connect, sul_command, sul_end;
+} B;
+
+static double now_s(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static double num_after(const char *buf, const char *key, double dflt) {
+  const char *p = strstr(buf, key);
+  return p ? strtod(p + strlen(key), NULL) : dflt;
+}
+
+static void on_message(Client *c) {
+  c->buf[c->len] = '\0';
+  if (strncmp(c->buf, "{\"type\":\"state\"", 15) != 0) return;
+  double now = now_s();
+  if (now < B.t_start || now > B.t_end) return;
+  double wall = num_after(c->buf, "\"wall_time\":", now);
+  double age = now - wall;
+  int b = (int)(age * 1e6 / AGE_BUCKET_US);
+  B.ages[b < 0 ? 0 : b > AGE_BUCKETS ? AGE_BUCKETS : b]++;
+  B.n_ages++;
+  if (age > B.age_max) B.age_max = age;
+  c->frames++;
+  c->skipped = (long)num_after(c->buf, "\"skipped\":", 0);
+  if (c->idx == 0) {
+    double t = num_after(c->buf, "\"t\":", 0), rtf = num_after(c->buf, "\"rtf\":", 0);
+    double scale = num_after(c->buf, "\"time_scale\":", 0);
+    /* simulated time elapsed, across restarts of the run (t jumps back to ~0) */
+    if (B.wall0 == 0) B.wall0 = wall;
+    else B.sim1 += t >= B.sim0 ? t - B.sim0 : t;
+    B.sim0 = t;
+    B.wall1 = wall;
+    if (rtf < B.rtf_min) B.rtf_min = rtf;
+    if (B.scale_sent_at > 0 && fabs(scale - B.scale_pending) < 1e-9) {
+      double lat = now - B.scale_sent_at;
+      B.lat_sum += lat;
+      B.lat_n++;
+      if (lat > B.lat_max) B.lat_max = lat;
+      B.scale_sent_at = 0;
+    }
+  }
+}
+
+static int callback(struct lws *wsi, enum lws_callback_reasons reason, void *user, void *in,
+                    size_t len) {
+  Client *c = user;
+  switch (reason) {
+    case LWS_CALLBACK_CLIENT_ESTABLISHED:
+      c->up = 1;
+      B.connected++;
+      break;
+    case LWS_CALLBACK_CLIENT_CONNECTION_ERROR:
+      fprintf(stderr, "fanout_client: client %d: %s\n", c ? c->idx : -1, in ? (const char *)in : "error");
+      B.failed++;
+      if (c) c->gone = 1;
+      break;
+    case LWS_CALLBACK_CLIENT_CLOSED:
+      if (c) c->gone = 1;
+      break;
+    case LWS_CALLBACK_CLIENT_RECEIVE:
+      if (c->len + len >= MSG_MAX) c->len = 0;   /* not ours to judge; drop it */
+      memcpy(c->buf + c->len, in, len);
+      c->len += len;
+      if (lws_is_final_fragment(wsi) && lws_remaining_packet_payload(wsi) == 0) {
+        on_message(c);
+        c->len = 0;
+      }
+      break;
+    case LWS_CALLBACK_CLIENT_WRITEABLE:
+      if (c->idx == B.n && B.scale_pending > 0 && B.scale_sent_at == 0) {
+        unsigned char msg[LWS_PRE + 128];
+        int n = snprintf((char *)msg + LWS_PRE, 128, "{\"type\":\"set_time_scale\",\"time_scale\":%.4f}",
+                         B.scale_pending);
+        B.scale_sent_at = now_s();
+        if (lws_write(wsi, msg + LWS_PRE, (size_t)n, LWS_WRITE_TEXT) < n) return -1;
+        B.commands++;
+      }
+      break;
+    default:
+      break;
+  }
+  return 0;
+}
+
+static const struct lws_protocols protocols[] = {
+  {"mmsim.v1", callback, 0, MSG_MAX, 0, NULL, 0},
+  {NULL, NULL, 0, 0, 0, NULL, 0}
+};
+
+static void connect_one(int i) {
+  struct lws_client_connect_info ci;
+  memset(&ci, 0, sizeof ci);
+  ci.context = B.ctx;
+  ci.address = "127.0.0.1";
+  ci.port = B.port;
+  ci.path = "/ws";
+  ci.host = "127.0.0.1";
+  ci.origin = "127.0.0.1";
+  ci.protocol = "mmsim.v1";
+  ci.userdata = &B.c[i];
+  ci.pwsi = &B.c[i].wsi;
+  B.c[i].idx = i;
+  if (!lws_client_connect_via_info(&ci)) B.failed++;
+}
+
+/* 50 connections every 20 ms, so the listen backlog never overflows */
+static void connect_some(lws_sorted_usec_list_t *sul) {
+  (void)sul;
+  for (int k = 0; k < 50 && B.next_connect <= B.n; k++) connect_one(B.next_connect++);
+  if (B.next_connect <= B.n) lws_sul_schedule(B.ctx, 0, &B.sul_connect, connect_some, 20000);
+}
+
+/* once a second: flip the time scale between 1 and 0.9999 (no visible change to the run) */
+static void command(lws_sorted_usec_list_t *sul) {
+  (void)sul;
+  Client *cmd = &B.c[B.n];
+  double now = now_s();
+  if (cmd->up && !cmd->gone && now > B.t_start && now < B.t_end - 1.0) {
+    B.scale_pending = B.scale_pending == 1.0 ? 0.9999 : 1.0;
+    B.scale_sent_at = 0;
+    lws_callback_on_writable(cmd->wsi);
+  }
+  lws_sul_schedule(B.ctx, 0, &B.sul_command, command, 1000000);
+}
+
+static void end_run(lws_sorted_usec_list_t *sul) {
+  (void)sul;
+  B.done = 1;
+}
+
+static double age_pct(double p) {
+  long want = (long)ceil(p * (double)B.n_ages), acc = 0;
+  for (int b = 0; b <= AGE_BUCKETS; b++) {
+    acc += B.ages[b];
+    if (acc >= want && want > 0) return (b + 0.5) * AGE_BUCKET_US * 1e-6;
+  }
+  return 0;
+}
+
+int main(int argc, char **argv) {
+  if (argc != 4) {
+    fprintf(stderr, "usage: fanout_client PORT N SECONDS\n");
+    return 2;
+  }
+  B.port = atoi(argv[1]);
+  B.n = atoi(argv[2]);
+  B.seconds = atoi(argv[3]);
+  if (B.port <= 0 || B.n <= 0 || B.seconds < 3) {
+    fprintf(stderr, "fanout_client: bad arguments\n");
+    return 2;
+  }
+  B.c = calloc((size_t)B.n + 1, sizeof *B.c);
+  if (!B.c) return 1;
+  B.rtf_min = 1e9;
+  B.scale_pending = 1.0;
+
+  struct lws_context_creation_info info;
+  memset(&info, 0, sizeof info);
+  info.port = CONTEXT_PORT_NO_LISTEN;
+  info.protocols = protocols;
+  info.fd_limit_per_thread = (unsigned)(B.n + 64);
+  lws_set_log_level(LLL_ERR, NULL);
+  B.ctx = lws_create_context(&info);
+  if (!B.ctx) return 1;
+
+  double t0 = now_s();
+  lws_sul_schedule(B.ctx, 0, &B.sul_connect, connect_some, 1);
+  /* wait for everyone (at most 10 s), then 1 s of warm-up, then measure */
+  while (B.connected + B.failed < B.n + 1 && now_s() - t0 < 10.0)
+    if (lws_service(B.ctx, 0) < 0) break;
+  B.t_start = now_s() + 1.0;
+  B.t_end = B.t_start + B.seconds;
+  lws_sul_schedule(B.ctx, 0, &B.sul_command, command, 1000000);
+  lws_sul_schedule(B.ctx, 0, &B.sul_end, end_run, (lws_usec_t)((B.t_end - now_s() + 0.2) * 1e6));
+  while (!B.done)
+    if (lws_service(B.ctx, 0) < 0) break;
+
+  long total = 0, fmin = -1, fmax = 0, skipped = 0;
+  int gone = 0;
+  for (int i = 0; i < B.n; i++) {
+    total += B.c[i].frames;
+    if (fmin < 0 || B.c[i].frames < fmin) fmin = B.c[i].frames;
+    if (B.c[i].frames > fmax) fmax = B.c[i].frames;
+    skipped += B.c[i].skipped;
+    gone += B.c[i].gone;
+  }
+  double span = B.t_end - B.t_start;
+  double sim_rate = B.wall1 > B.wall0 ? B.sim1 / (B.wall1 - B.wall0) : 0;
+  printf("{\"clients\":%d,\"connected\":%d,\"failed\":%d,\"closed\":%d,\"seconds\":%.1f,"
+         "\"frames\":%ld,\"frames_per_s\":%.1f,\"client_hz_min\":%.2f,\"client_hz_max\":%.2f,"
+         "\"skipped\":%ld,\"age_p50_ms\":%.2f,\"age_p99_ms\":%.2f,\"age_max_ms\":%.2f,"
+         "\"sim_s_per_wall_s\":%.4f,\"rtf_min\":%.3f,\"commands\":%d,\"command_to_frame_ms_mean\":%.2f,"
+         "\"command_to_frame_ms_max\":%.2f}\n",
+         B.n, B.connected - (B.c[B.n].up ? 1 : 0), B.failed, gone, span, total, (double)total / span,
+         (double)fmin / span, (double)fmax / span, skipped, 1e3 * age_pct(0.5), 1e3 * age_pct(0.99),
+         1e3 * B.age_max, sim_rate, B.rtf_min > 1e8 ? 0 : B.rtf_min, B.lat_n,
+         B.lat_n ? 1e3 * B.lat_sum / B.lat_n : 0, 1e3 * B.lat_max);
+  lws_context_destroy(B.ctx);
+  free(B.c);
+  return B.failed ? 1 : 0;
+}

@@ -1,0 +1,80 @@
+#!/usr/bin/env bash
+# Fan-out bench of `mmsim serve` (issue 5), called by `make bench` with the mmsim binary:
+# for each N in BENCH_CLIENTS (default "100 500 1000") start the server on the paper scenario
+# on a free loopback port, connect N websocket clients at the default 30 Hz plus one client
+# that changes the time scale once a second (bench/fanout_client.c, compiled here), and report
+# frames per second sent, p50/p99 frame age (state built -> client receipt), whether the
+# simulation kept real time, how long a command took to show in the frames, server CPU (% of
+# one core) and RSS. Loopback only, bounded: BENCH_SECONDS (default 10) of measurement per N.
+# Fails if a client could not connect or the server died; otherwise it reports.
+# usage: bench/run-bench.sh PATH/TO/mmsim
+set -euo pipefail
+mmsim=${1:?usage: $0 PATH/TO/mmsim}
+case "$mmsim" in /*) ;; *) mmsim="$PWD/$mmsim" ;; esac
+root=$(cd "$(dirname "$0")/.." && pwd)
+cd "$root"
+clients=${BENCH_CLIENTS:-100 500 1000}
+seconds=${BENCH_SECONDS:-10}
+out=$(dirname "$mmsim")/bench
+mkdir -p "$out"
+client=$out/fanout_client
+cc -std=c11 -Wall -Wextra -pedantic -Wmissing-prototypes -Werror -O2 -D_POSIX_C_SOURCE=200809L \
+  bench/fanout_client.c -o "$client" $(pkg-config --libs libwebsockets) -lm
+tmp=$(mktemp -d)
+srv_pid=
+cleanup() { [ -n "$srv_pid" ] && kill "$srv_pid" 2>/dev/null; rm -rf "$tmp"; }
+trap cleanup EXIT
+
+ticks() { awk '{print $14 + $15}' "/proc/$1/stat"; }
+hz=$(getconf CLK_TCK)
+status=0
+echo "fan-out bench: $(nproc) cores, ${seconds} s per run, clients at 30 Hz on the paper scenario"
+printf '%7s %11s %9s %9s %9s %9s %10s %10s %8s %9s\n' clients frames/s "Hz min" "age p50" "age p99" \
+  "sim/wall" "cmd->frame" "CPU %" "RSS MB" "peak MB"
+for n in $clients; do
+  "$mmsim" serve --bind 127.0.0.1 --port 0 >"$tmp/serve.out" 2>"$tmp/serve.err" &
+  srv_pid=$!
+  port=
+  for _ in $(seq 100); do
+    port=$(sed -n 's|^mmsim: serving http://127.0.0.1:\([0-9]*\)/.*|\1|p' "$tmp/serve.out")
+    [ -n "$port" ] && break
+    sleep 0.1
+  done
+  [ -n "$port" ] || { echo "run-bench: server did not start: $(cat "$tmp/serve.err")" >&2; exit 1; }
+  c0=$(ticks "$srv_pid"); w0=$(date +%s%N)
+  if ! "$client" "$port" "$n" "$seconds" >"$tmp/run.json" 2>"$tmp/run.err"; then
+    echo "run-bench: N=$n: $(tail -n 3 "$tmp/run.err")" >&2
+    status=1
+  fi
+  c1=$(ticks "$srv_pid"); w1=$(date +%s%N)
+  rss=$(awk '/^VmRSS/ {print $2}' "/proc/$srv_pid/status")
+  hwm=$(awk '/^VmHWM/ {print $2}' "/proc/$srv_pid/status")
+  kill -TERM "$srv_pid"
+  wait "$srv_pid" || { echo "run-bench: server exited $? (N=$n)" >&2; status=1; }
+  srv_pid=
+  python3 - "$tmp/run.json" "$n" "$c0" "$c1" "$w0" "$w1" "$hz" "$rss" "$hwm" <<'PY' || status=1
+import json, sys
+run, n, c0, c1, w0, w1, hz, rss, hwm = sys.argv[1:]
+r = json.loads(open(run).read())
+cpu = 100.0 * (float(c1) - float(c0)) / float(hz) / ((int(w1) - int(w0)) / 1e9)
+print(f"{int(n):7d} {r['frames_per_s']:11.0f} {r['client_hz_min']:9.2f} {r['age_p50_ms']:7.2f}ms "
+      f"{r['age_p99_ms']:7.2f}ms {r['sim_s_per_wall_s']:9.4f} {r['command_to_frame_ms_max']:8.1f}ms "
+      f"{cpu:8.1f} {int(rss) / 1024:8.1f} {int(hwm) / 1024:9.1f}")
+notes = []
+if r["connected"] < int(n):
+    notes.append(f"only {r['connected']} of {n} connected")
+if r["frames_per_s"] < 0.95 * 30 * int(n):
+    notes.append(f"frames/s below 95% of {30 * int(n)}")
+if abs(r["sim_s_per_wall_s"] - 1) > 0.02:
+    notes.append("simulation not real time")
+if r["command_to_frame_ms_max"] > 1000 / 30 + r["age_p99_ms"]:
+    notes.append("a command took more than one frame to show")
+for x in notes:
+    print(f"        N={n}: {x}")
+sys.exit(1 if r["connected"] < int(n) else 0)
+PY
+done
+echo "frames/s: state frames received by all clients; age: client receipt minus the frame's"
+echo "wall_time; sim/wall: simulated seconds per wall second seen by client 0; cmd->frame: worst"
+echo "time from sending set_time_scale to the first frame showing it (one frame = 33.3 ms)."
+exit $status

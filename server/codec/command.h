@@ -1,0 +1,105 @@
+/* Client messages of the websocket protocol mmsim.v1 (protocol/README.md): parse and validate
+ * one JSON message into a Command, or say precisely what is wrong with it (a stable error code
+ * and a message naming the field). Pure: no I/O, no allocation beyond cJSON's parse tree. */
+#ifndef MMSIM_COMMAND_H
+#define MMSIM_COMMAND_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include "sim/sim.h"
+
+#define CMD_PROTOCOL "mmsim.v1"
+#define CMD_MAX_BYTES 65536          /* larger messages: too_large, close 1009 */
+#define CMD_ID_MAX 64                /* characters of a string id */
+#define CMD_ID_JSON_MAX 400          /* the id as JSON text, escapes and quotes included, + NUL */
+
+typedef enum CommandType {
+  CMD_SUBSCRIBE, CMD_SET_GAINS, CMD_DISTURBANCE, CMD_CLEAR_DISTURBANCES, CMD_PAUSE, CMD_RESUME,
+  CMD_RESET, CMD_STEP, CMD_SET_TIME_SCALE, CMD_SET_TRAJECTORY, CMD_SET_RESOLVER, CMD_GET_STATE,
+  CMD_PING, CMD_COUNT
+} CommandType;
+
+/* The stable error codes of the protocol; codec_error_name() gives the wire name. */
+typedef enum CommandErrorCode {
+  CERR_NONE = 0, CERR_BAD_JSON, CERR_BAD_TYPE, CERR_UNKNOWN_FIELD, CERR_BAD_FIELD, CERR_NOT_FINITE,
+  CERR_OUT_OF_RANGE, CERR_TOO_LARGE, CERR_NOT_PAUSED, CERR_SOLVER_FAILED, CERR_INTERNAL, CERR_COUNT
+} CommandErrorCode;
+
+/* Groups of the state message a client may subscribe to (bit mask). */
+enum {
+  FRAME_F_MACRO = 1u << 0, FRAME_F_MICRO = 1u << 1, FRAME_F_DESIRED = 1u << 2,
+  FRAME_F_ERROR = 1u << 3, FRAME_F_CABLES = 1u << 4, FRAME_F_DISTURBANCE = 1u << 5,
+  FRAME_F_SOLVER = 1u << 6, FRAME_F_COUNT = 7, FRAME_F_ALL = (1u << 7) - 1
+};
+
+/* Bounds a command is checked against; every number is inclusive. */
+typedef struct CommandLimits {
+  double rate_min_hz, rate_max_hz;    /* subscribe.rate_hz: 1, 120 */
+  double gain_max;                    /* kp, kd components (SI per rad): 1e10 */
+  double force_limit;                 /* N or N*m, any disturbance component: SimDef.force_limit */
+  double time_scale_max;              /* 100 */
+  long step_n_max;                    /* 10000 */
+  double step_dt_max;                 /* s, also the cap on n / rate: 60 */
+} CommandLimits;
+
+/* A disturbance as the client described it (SI; the start is relative to the moment the
+ * command takes effect). Kept as given so events can echo it; codec_dist_build makes the
+ * simulator's Disturbance from it. */
+typedef struct DistSpec {
+  DistTarget target;
+  DistKind kind;                      /* DIST_STEP .. DIST_GUST */
+  double delay;                       /* s after the command takes effect, >= 0 */
+  double duration;                    /* s; pulse: length, ramp: rise time; else 0 = forever */
+  double F[3];                        /* step, pulse, ramp: force; sine: amplitude (N, N, N*m) */
+  double freq_hz, phase_deg;          /* sine */
+  double mean[3], sigma[3];           /* gust (N, N, N*m) */
+  double f_c_hz, f_min_hz, f_max_hz;  /* gust spectrum */
+  int n;                              /* gust components per axis */
+  uint64_t seed;                      /* gust phases */
+} DistSpec;
+
+typedef struct Command {
+  CommandType type;
+  int has_id;                         /* the request carried a valid "id" */
+  char id[CMD_ID_JSON_MAX];           /* it, as JSON text ready to echo: "\"p-1\"" or "12" */
+  union {
+    struct { double rate_hz; unsigned fields; } subscribe;     /* fields: FRAME_F_* mask */
+    struct { SimStage stage; Gains g; } gains;
+    DistSpec dist;
+    struct { long n; double dt; } step;                        /* exactly one is > 0 */
+    double time_scale;
+    struct { Trajectory tr; int relative; } traj;              /* angles in rad */
+    SimResolver resolver;
+  } u;
+} Command;
+
+typedef struct CommandError {
+  CommandErrorCode code;
+  char field[128];                    /* path of the offending member ("kp[1]"), "" if none */
+  char message[256];                  /* starts with the field when there is one */
+} CommandError;
+
+/* The defaults listed above, with force_limit from the scenario. */
+CommandLimits codec_command_limits(double force_limit);
+
+/* Parse one message of len bytes (need not be NUL-terminated). 0 ok; -1 with *err filled.
+ * On error out->has_id/out->id still hold the request's id when it could be read, so the
+ * reply can echo it. Ranges are checked against lim; lim->force_limit bounds disturbances. */
+int codec_parse_command(const char *buf, size_t len, const CommandLimits *lim, Command *out,
+                        CommandError *err);
+
+/* The simulator's disturbance for spec, starting at t_now + spec->delay; a gust is
+ * synthesized (gust_synthesize). 0 ok, -1 with a message naming the field. */
+int codec_dist_build(const DistSpec *spec, double t_now, Disturbance *out, char *err,
+                     size_t errlen);
+
+/* Wire names: "set_gains", "out_of_range", "macro", "step", "pinv", "cables"...
+ * NULL for values out of range. */
+const char *codec_command_name(CommandType t);
+const char *codec_error_name(CommandErrorCode c);
+const char *codec_stage_name(int stage);
+const char *codec_dist_kind_name(DistKind k);
+const char *codec_resolver_name(SimResolver r);
+const char *codec_field_name(int bit);              /* bit index 0..FRAME_F_COUNT-1 */
+
+#endif

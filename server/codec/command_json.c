@@ -1,0 +1,606 @@
+/* Parsing and validation of the client messages of mmsim.v1 (protocol/README.md): JSON text
+ * in, a Command or an error code with a message naming the field out. */
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+#include <cjson/cJSON.h>
+#include "codec/command.h"
+
+#define DEG (3.14159265358979323846 / 180.0)
+#define SAFE_INT 9007199254740992.0     /* 2^53 */
+#define POSE_MAX_M 1000.0               /* |x|, |y| of a waypoint (R_A is 900 m) */
+#define ANGLE_MAX_DEG 360.0             /* |phi|, |psi| of a waypoint */
+#define TIME_MAX_S 1e6                  /* |t| of a waypoint, delay, duration */
+#define FREQ_MAX_HZ 100.0
+
+static const char *const command_names[CMD_COUNT] = {
+  "subscribe", "set_gains", "disturbance", "clear_disturbances", "pause", "resume", "reset",
+  "step", "set_time_scale", "set_trajectory", "set_resolver", "get_state", "ping"};
+static const char *const error_names[CERR_COUNT] = {
+  "none", "bad_json", "bad_type", "unknown_field", "bad_field", "not_finite", "out_of_range",
+  "too_large", "not_paused", "solver_failed", "internal"};
+static const char *const stage_names[] = {"macro", "micro", NULL};
+static const char *const kind_names[] = {"step", "pulse", "ramp", "sine", "gust", NULL};
+static const char *const resolver_names[] = {"pinv", "feasible", NULL};
+static const char *const field_names[] = {"macro", "micro", "desired", "error", "cables",
+                                          "disturbance", "solver", NULL};
+
+const char *codec_command_name(CommandType t) {
+  return (t >= 0 && t < CMD_COUNT) ? command_names[t] : NULL;
+}
+const char *codec_error_name(CommandErrorCode c) {
+  return (c >= 0 && c < CERR_COUNT) ? error_names[c] : NULL;
+}
+const char *codec_stage_name(int stage) { return (stage == 0 || stage == 1) ? stage_names[stage] : NULL; }
+const char *codec_dist_kind_name(DistKind k) {
+  if (k == DIST_CSV) return "csv";
+  return (k >= DIST_STEP && k <= DIST_GUST) ? kind_names[k] : NULL;
+}
+const char *codec_resolver_name(SimResolver r) {
+  return (r == SIM_RESOLVER_PINV || r == SIM_RESOLVER_FEASIBLE) ? resolver_names[r] : NULL;
+}
+const char *codec_field_name(int bit) {
+  return (bit >= 0 && bit < FRAME_F_COUNT) ? field_names[bit] : NULL;
+}
+
+CommandLimits codec_command_limits(double force_limit) {
+  CommandLimits l = {1.0, 120.0, 1e10, force_limit, 100.0, 10000, 60.0};
+  return l;
+}
+
+/* ---- errors ------------------------------------------------------------------------------ */
+
+/* copy at most cap-1 bytes of s without cutting a UTF-8 sequence */
+static void copy_utf8(char *dst, size_t cap, const char *s) {
+  size_t n = strlen(s);
+  if (n >= cap) {
+    n = cap - 1;
+    while (n > 0 && ((unsigned char)s[n] & 0xC0) == 0x80) n--;
+  }
+  memcpy(dst, s, n);
+  dst[n] = '\0';
+}
+
+/* append s to the string in dst (capacity cap), truncating at a UTF-8 boundary */
+static void cat_utf8(char *dst, size_t cap, const char *s) {
+  size_t n = strlen(dst);
+  if (n + 1 < cap) copy_utf8(dst + n, cap - n, s);
+}
+
+/* always returns -1; the message is "field: text" (or text alone without a field) */
+static int fail(CommandError *e, CommandErrorCode code, const char *field, const char *fmt, ...) {
+  char text[200];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(text, sizeof text, fmt, ap);
+  va_end(ap);
+  e->code = code;
+  copy_utf8(e->field, sizeof e->field, field ? field : "");
+  e->message[0] = '\0';
+  if (e->field[0]) {
+    cat_utf8(e->message, sizeof e->message, e->field);
+    cat_utf8(e->message, sizeof e->message, ": ");
+  }
+  cat_utf8(e->message, sizeof e->message, text);
+  return -1;
+}
+
+/* path.key, path[i] */
+static void join_key(char *out, size_t cap, const char *path, const char *key) {
+  copy_utf8(out, cap, path);
+  if (path[0]) cat_utf8(out, cap, ".");
+  cat_utf8(out, cap, key);
+}
+static void join_index(char *out, size_t cap, const char *path, int i) {
+  snprintf(out, cap, "%s[%d]", path, i);
+}
+
+/* ---- text checks --------------------------------------------------------------------------- */
+
+/* 1 if the n bytes are well-formed UTF-8 (no overlongs, surrogates or values past U+10FFFF) */
+static int utf8_valid(const unsigned char *s, size_t n) {
+  size_t i = 0;
+  while (i < n) {
+    unsigned c = s[i];
+    if (c < 0x80) { i++; continue; }
+    size_t k;
+    unsigned cp;
+    if (c >= 0xC2 && c <= 0xDF) { k = 1; cp = c & 0x1F; }
+    else if (c >= 0xE0 && c <= 0xEF) { k = 2; cp = c & 0x0F; }
+    else if (c >= 0xF0 && c <= 0xF4) { k = 3; cp = c & 0x07; }
+    else return 0;
+    if (i + k >= n) return 0;
+    for (size_t j = 1; j <= k; j++) {
+      if ((s[i + j] & 0xC0) != 0x80) return 0;
+      cp = (cp << 6) | (s[i + j] & 0x3F);
+    }
+    if ((k == 2 && cp < 0x800) || (k == 3 && (cp < 0x10000 || cp > 0x10FFFF)) ||
+        (cp >= 0xD800 && cp <= 0xDFFF))
+      return 0;
+    i += k + 1;
+  }
+  return 1;
+}
+
+/* a string that spells a non-finite number: NaN, Inf, Infinity with optional sign */
+static int spells_nonfinite(const char *s) {
+  if (*s == '+' || *s == '-') s++;
+  static const char *const words[] = {"nan", "inf", "infinity"};
+  for (size_t w = 0; w < 3; w++) {
+    size_t n = strlen(words[w]), i = 0;
+    while (i < n && s[i] && (s[i] | 0x20) == words[w][i]) i++;
+    if (i == n && s[n] == '\0') return 1;
+  }
+  return 0;
+}
+
+/* where cJSON stopped: does a NaN / Infinity token start there? */
+static int nonfinite_token_at(const char *p, const char *end) {
+  if (p < end && (*p == '-' || *p == '+')) p++;
+  static const char *const words[] = {"nan", "inf"};
+  for (size_t w = 0; w < 2; w++) {
+    size_t i = 0;
+    while (i < 3 && p + i < end && (p[i] | 0x20) == words[w][i]) i++;
+    if (i == 3) return 1;
+  }
+  return 0;
+}
+
+/* the key of the member whose value starts at p ("...\"kp\": [1, NaN" -> kp), or "" */
+static void key_before(const char *buf, const char *p, char *out, size_t cap) {
+  out[0] = '\0';
+  const char *q = p;
+  while (q > buf && (q[-1] == ' ' || q[-1] == '\t' || q[-1] == '\n' || q[-1] == '\r' ||
+                     q[-1] == ',' || q[-1] == '[' || (q[-1] >= '0' && q[-1] <= '9') ||
+                     q[-1] == '.' || q[-1] == '-' || q[-1] == '+' || q[-1] == 'e' || q[-1] == 'E'))
+    q--;
+  if (q <= buf || q[-1] != ':') return;
+  q--;
+  while (q > buf && (q[-1] == ' ' || q[-1] == '\t' || q[-1] == '\n' || q[-1] == '\r')) q--;
+  if (q <= buf || q[-1] != '"') return;
+  const char *kend = --q;
+  while (q > buf && q[-1] != '"') q--;
+  size_t n = (size_t)(kend - q);
+  if (q <= buf || n == 0 || n >= cap) return;
+  for (size_t i = 0; i < n; i++)
+    if (q[i] == '\\' || (unsigned char)q[i] < 0x20) return;
+  memcpy(out, q, n);
+  out[n] = '\0';
+}
+
+/* ---- member readers --------------------------------------------------------------------- */
+
+/* obj's keys must all be in allowed (NULL-terminated), each at most once */
+static int check_keys(const cJSON *obj, const char *path, const char *const allowed[],
+                      const char *what, CommandError *e) {
+  unsigned seen = 0;
+  char field[160];
+  for (const cJSON *c = obj->child; c; c = c->next) {
+    const char *k = c->string ? c->string : "";
+    int idx = -1;
+    for (int i = 0; allowed[i]; i++)
+      if (strcmp(k, allowed[i]) == 0) { idx = i; break; }
+    join_key(field, sizeof field, path, k);
+    if (idx < 0) return fail(e, CERR_UNKNOWN_FIELD, field, "not a member of %s", what);
+    if (seen & (1u << idx)) return fail(e, CERR_BAD_FIELD, field, "given more than once");
+    seen |= 1u << idx;
+  }
+  return 0;
+}
+
+static int read_number(const cJSON *it, const char *field, double *out, CommandError *e) {
+  if (!it) return fail(e, CERR_BAD_FIELD, field, "missing (expected a number)");
+  if (cJSON_IsString(it) && spells_nonfinite(it->valuestring))
+    return fail(e, CERR_NOT_FINITE, field, "must be a finite number (got \"%s\")", it->valuestring);
+  if (!cJSON_IsNumber(it)) return fail(e, CERR_BAD_FIELD, field, "expected a number");
+  if (!isfinite(it->valuedouble)) return fail(e, CERR_NOT_FINITE, field, "must be a finite number");
+  *out = it->valuedouble;
+  return 0;
+}
+
+/* a finite number in [lo, hi] (or (lo, hi] when lo_open) */
+static int read_range(const cJSON *it, const char *field, double lo, double hi, int lo_open,
+                      double *out, CommandError *e) {
+  double v;
+  if (read_number(it, field, &v, e)) return -1;
+  if (lo_open ? !(v > lo && v <= hi) : !(v >= lo && v <= hi))
+    return fail(e, CERR_OUT_OF_RANGE, field, "must be in %c%g, %g] (got %g)", lo_open ? '(' : '[',
+                lo, hi, v);
+  *out = v;
+  return 0;
+}
+
+/* an integral number in [lo, hi] */
+static int read_integer(const cJSON *it, const char *field, double lo, double hi, double *out,
+                        CommandError *e) {
+  double v;
+  if (read_number(it, field, &v, e)) return -1;
+  if (v != floor(v)) return fail(e, CERR_BAD_FIELD, field, "expected an integer (got %g)", v);
+  if (!(v >= lo && v <= hi))
+    return fail(e, CERR_OUT_OF_RANGE, field, "must be in [%.0f, %.0f] (got %.17g)", lo, hi, v);
+  *out = v;
+  return 0;
+}
+
+/* an array of exactly n numbers, each in [lo, hi] */
+static int read_vector(const cJSON *it, const char *field, int n, double lo, double hi,
+                       double *out, CommandError *e) {
+  if (!it) return fail(e, CERR_BAD_FIELD, field, "missing (expected an array of %d numbers)", n);
+  if (!cJSON_IsArray(it)) return fail(e, CERR_BAD_FIELD, field, "expected an array of %d numbers", n);
+  int count = cJSON_GetArraySize(it);
+  if (count != n)
+    return fail(e, CERR_BAD_FIELD, field, "expected an array of %d numbers (got %d elements)", n, count);
+  char sub[160];
+  int i = 0;
+  for (const cJSON *c = it->child; c; c = c->next, i++) {
+    join_index(sub, sizeof sub, field, i);
+    if (read_range(c, sub, lo, hi, 0, &out[i], e)) return -1;
+  }
+  return 0;
+}
+
+/* a string from names (NULL-terminated): its index */
+static int read_enum(const cJSON *it, const char *field, const char *const names[], int *out,
+                     CommandError *e) {
+  char list[160] = "";
+  for (int i = 0; names[i]; i++) {
+    size_t n = strlen(list);
+    snprintf(list + n, sizeof list - n, "%s%s", i ? ", " : "", names[i]);
+  }
+  if (!it) return fail(e, CERR_BAD_FIELD, field, "missing (expected one of %s)", list);
+  if (!cJSON_IsString(it)) return fail(e, CERR_BAD_FIELD, field, "expected a string, one of %s", list);
+  for (int i = 0; names[i]; i++)
+    if (strcmp(it->valuestring, names[i]) == 0) { *out = i; return 0; }
+  char got[64];
+  copy_utf8(got, sizeof got, it->valuestring);
+  return fail(e, CERR_OUT_OF_RANGE, field, "must be one of %s (got \"%s\")", list, got);
+}
+
+/* the request id as JSON text */
+static int read_id(const cJSON *it, Command *out, CommandError *e) {
+  if (cJSON_IsString(it)) {
+    const unsigned char *s = (const unsigned char *)it->valuestring;
+    size_t chars = 0;
+    for (const unsigned char *p = s; *p; p++) chars += (*p & 0xC0) != 0x80;
+    if (chars > CMD_ID_MAX)
+      return fail(e, CERR_BAD_FIELD, "id", "a string id has at most %d characters (got %zu)",
+                  CMD_ID_MAX, chars);
+    char *o = out->id;
+    *o++ = '"';
+    for (const unsigned char *p = s; *p; p++) {
+      if (*p == '"' || *p == '\\') { *o++ = '\\'; *o++ = (char)*p; }
+      else if (*p < 0x20) o += sprintf(o, "\\u%04x", *p);
+      else *o++ = (char)*p;
+    }
+    *o++ = '"';
+    *o = '\0';
+  } else if (cJSON_IsNumber(it)) {
+    double v = it->valuedouble;
+    if (!(isfinite(v) && v == floor(v) && fabs(v) < SAFE_INT))
+      return fail(e, CERR_BAD_FIELD, "id", "a numeric id must be an integer within +-2^53");
+    snprintf(out->id, sizeof out->id, "%.0f", v);
+  } else {
+    return fail(e, CERR_BAD_FIELD, "id", "expected a string or an integer");
+  }
+  out->has_id = 1;
+  return 0;
+}
+
+/* ---- per message ------------------------------------------------------------------------- */
+
+static int parse_subscribe(const cJSON *m, const CommandLimits *lim, Command *out, CommandError *e) {
+  static const char *const keys[] = {"type", "id", "rate_hz", "fields", NULL};
+  if (check_keys(m, "", keys, "subscribe", e)) return -1;
+  if (read_range(cJSON_GetObjectItemCaseSensitive(m, "rate_hz"), "rate_hz", lim->rate_min_hz,
+                 lim->rate_max_hz, 0, &out->u.subscribe.rate_hz, e))
+    return -1;
+  const cJSON *f = cJSON_GetObjectItemCaseSensitive(m, "fields");
+  unsigned mask = FRAME_F_ALL;
+  if (f) {
+    if (!cJSON_IsArray(f)) return fail(e, CERR_BAD_FIELD, "fields", "expected an array of strings");
+    mask = 0;
+    int i = 0;
+    char sub[32];
+    for (const cJSON *c = f->child; c; c = c->next, i++) {
+      int bit;
+      join_index(sub, sizeof sub, "fields", i);
+      if (read_enum(c, sub, field_names, &bit, e)) return -1;
+      if (mask & (1u << bit)) return fail(e, CERR_BAD_FIELD, sub, "\"%s\" given twice", field_names[bit]);
+      mask |= 1u << bit;
+    }
+  }
+  out->u.subscribe.fields = mask;
+  return 0;
+}
+
+static int parse_gains(const cJSON *m, const CommandLimits *lim, Command *out, CommandError *e) {
+  static const char *const keys[] = {"type", "id", "stage", "kp", "kd", NULL};
+  int stage;
+  if (check_keys(m, "", keys, "set_gains", e) ||
+      read_enum(cJSON_GetObjectItemCaseSensitive(m, "stage"), "stage", stage_names, &stage, e) ||
+      read_vector(cJSON_GetObjectItemCaseSensitive(m, "kp"), "kp", 3, 0.0, lim->gain_max,
+                  out->u.gains.g.kp, e) ||
+      read_vector(cJSON_GetObjectItemCaseSensitive(m, "kd"), "kd", 3, 0.0, lim->gain_max,
+                  out->u.gains.g.kd, e))
+    return -1;
+  out->u.gains.stage = stage == 0 ? SIM_MACRO : SIM_MICRO;
+  return 0;
+}
+
+static int parse_disturbance(const cJSON *m, const CommandLimits *lim, Command *out,
+                             CommandError *e) {
+  static const char *const keys[4][10] = {   /* step, pulse, ramp, sine */
+    {"type", "id", "target", "kind", "delay", "duration", "F", NULL},
+    {"type", "id", "target", "kind", "delay", "duration", "F", NULL},
+    {"type", "id", "target", "kind", "delay", "duration", "F", NULL},
+    {"type", "id", "target", "kind", "delay", "duration", "F", "freq_hz", "phase_deg", NULL}};
+  static const char *const gust_keys[] = {"type", "id", "target", "kind", "delay", "duration", "mean",
+                                          "sigma", "f_c_hz", "f_min_hz", "f_max_hz", "n", "seed", NULL};
+  DistSpec *d = &out->u.dist;
+  memset(d, 0, sizeof *d);
+  int kind, target;
+  if (read_enum(cJSON_GetObjectItemCaseSensitive(m, "kind"), "kind", kind_names, &kind, e)) return -1;
+  char what[32];
+  snprintf(what, sizeof what, "a %s disturbance", kind_names[kind]);
+  if (check_keys(m, "", kind == DIST_GUST ? gust_keys : keys[kind], what, e)) return -1;
+  if (read_enum(cJSON_GetObjectItemCaseSensitive(m, "target"), "target", stage_names, &target, e))
+    return -1;
+  d->kind = (DistKind)kind;
+  d->target = target == 0 ? DIST_MACRO : DIST_MICRO;
+
+  const cJSON *it = cJSON_GetObjectItemCaseSensitive(m, "delay");
+  if (it && read_range(it, "delay", 0.0, TIME_MAX_S, 0, &d->delay, e)) return -1;
+  it = cJSON_GetObjectItemCaseSensitive(m, "duration");
+  int need_duration = kind == DIST_PULSE || kind == DIST_RAMP;
+  if (it || need_duration) {
+    if (read_range(it, "duration", 0.0, TIME_MAX_S, need_duration, &d->duration, e)) return -1;
+  }
+  double FL = lim->force_limit;
+  if (kind != DIST_GUST) {
+    if (read_vector(cJSON_GetObjectItemCaseSensitive(m, "F"), "F", 3, -FL, FL, d->F, e)) return -1;
+  }
+  if (kind == DIST_SINE) {
+    if (read_range(cJSON_GetObjectItemCaseSensitive(m, "freq_hz"), "freq_hz", 0.0, FREQ_MAX_HZ, 1,
+                   &d->freq_hz, e))
+      return -1;
+    it = cJSON_GetObjectItemCaseSensitive(m, "phase_deg");
+    if (it && read_range(it, "phase_deg", -1e6, 1e6, 0, &d->phase_deg, e)) return -1;
+  }
+  if (kind == DIST_GUST) {
+    double v;
+    d->f_c_hz = 0.1;
+    d->f_min_hz = 0.01;
+    d->f_max_hz = 2.0;
+    d->n = 32;
+    d->seed = 1;
+    if (read_vector(cJSON_GetObjectItemCaseSensitive(m, "mean"), "mean", 3, -FL, FL, d->mean, e) ||
+        read_vector(cJSON_GetObjectItemCaseSensitive(m, "sigma"), "sigma", 3, 0.0, FL, d->sigma, e))
+      return -1;
+    if ((it = cJSON_GetObjectItemCaseSensitive(m, "f_c_hz")) &&
+        read_range(it, "f_c_hz", 0.0, FREQ_MAX_HZ, 1, &d->f_c_hz, e))
+      return -1;
+    if ((it = cJSON_GetObjectItemCaseSensitive(m, "f_min_hz")) &&
+        read_range(it, "f_min_hz", 0.0, FREQ_MAX_HZ, 1, &d->f_min_hz, e))
+      return -1;
+    if ((it = cJSON_GetObjectItemCaseSensitive(m, "f_max_hz")) &&
+        read_range(it, "f_max_hz", 0.0, FREQ_MAX_HZ, 1, &d->f_max_hz, e))
+      return -1;
+    if (!(d->f_min_hz < d->f_max_hz))
+      return fail(e, CERR_OUT_OF_RANGE, "f_max_hz", "must be greater than f_min_hz = %g (got %g)",
+                  d->f_min_hz, d->f_max_hz);
+    if ((it = cJSON_GetObjectItemCaseSensitive(m, "n"))) {
+      if (read_integer(it, "n", 1, GUST_MAX_COMPONENTS, &v, e)) return -1;
+      d->n = (int)v;
+    }
+    if ((it = cJSON_GetObjectItemCaseSensitive(m, "seed"))) {
+      if (read_integer(it, "seed", 0, SAFE_INT, &v, e)) return -1;
+      d->seed = (uint64_t)v;
+    }
+    static const char *const sigma_field[3] = {"sigma[0]", "sigma[1]", "sigma[2]"};
+    for (int j = 0; j < 3; j++)
+      if (fabs(d->mean[j]) + 3.0 * d->sigma[j] > FL)
+        return fail(e, CERR_OUT_OF_RANGE, sigma_field[j],
+                    "|mean| + 3 sigma must be <= the force limit %g (got %g)", FL,
+                    fabs(d->mean[j]) + 3.0 * d->sigma[j]);
+  }
+  /* what the simulator would refuse, refused here with the same message */
+  Disturbance tmp;
+  char err[200];
+  if (codec_dist_build(d, 0.0, &tmp, err, sizeof err))
+    return fail(e, CERR_OUT_OF_RANGE, "", "%s", err);
+  return 0;
+}
+
+static int parse_step(const cJSON *m, const CommandLimits *lim, Command *out, CommandError *e) {
+  static const char *const keys[] = {"type", "id", "n", "dt", NULL};
+  if (check_keys(m, "", keys, "step", e)) return -1;
+  const cJSON *n = cJSON_GetObjectItemCaseSensitive(m, "n");
+  const cJSON *dt = cJSON_GetObjectItemCaseSensitive(m, "dt");
+  out->u.step.n = 0;
+  out->u.step.dt = 0.0;
+  if (n && dt) return fail(e, CERR_BAD_FIELD, "dt", "give either n or dt, not both");
+  if (!n && !dt) return fail(e, CERR_BAD_FIELD, "n", "missing (give n steps or dt seconds)");
+  if (n) {
+    double v;
+    if (read_integer(n, "n", 1, (double)lim->step_n_max, &v, e)) return -1;
+    out->u.step.n = (long)v;
+    return 0;
+  }
+  return read_range(dt, "dt", 0.0, lim->step_dt_max, 1, &out->u.step.dt, e);
+}
+
+static int parse_pose(const cJSON *it, const char *path, const char *angle_key, double X[3],
+                      CommandError *e) {
+  const char *const keys[] = {"x", "y", angle_key, NULL};
+  char field[160];
+  if (!cJSON_IsObject(it))
+    return fail(e, CERR_BAD_FIELD, path, "expected an object {x, y, %s}", angle_key);
+  if (check_keys(it, path, keys, "a pose", e)) return -1;
+  for (int j = 0; j < 3; j++) {
+    double lim = j < 2 ? POSE_MAX_M : ANGLE_MAX_DEG;
+    join_key(field, sizeof field, path, keys[j]);
+    if (read_range(cJSON_GetObjectItemCaseSensitive(it, keys[j]), field, -lim, lim, 0, &X[j], e))
+      return -1;
+  }
+  X[2] *= DEG;
+  return 0;
+}
+
+static int parse_trajectory(const cJSON *m, Command *out, CommandError *e) {
+  static const char *const keys[] = {"type", "id", "waypoints", "relative", NULL};
+  static const char *const wkeys[] = {"t", "macro", "micro", NULL};
+  if (check_keys(m, "", keys, "set_trajectory", e)) return -1;
+  const cJSON *r = cJSON_GetObjectItemCaseSensitive(m, "relative");
+  out->u.traj.relative = 0;
+  if (r) {
+    if (!cJSON_IsBool(r)) return fail(e, CERR_BAD_FIELD, "relative", "expected true or false");
+    out->u.traj.relative = cJSON_IsTrue(r);
+  }
+  const cJSON *w = cJSON_GetObjectItemCaseSensitive(m, "waypoints");
+  if (!w) return fail(e, CERR_BAD_FIELD, "waypoints", "missing (expected an array of waypoints)");
+  if (!cJSON_IsArray(w)) return fail(e, CERR_BAD_FIELD, "waypoints", "expected an array of waypoints");
+  int n = cJSON_GetArraySize(w);
+  if (n < 1 || n > TRAJ_MAX_WAYPOINTS)
+    return fail(e, CERR_OUT_OF_RANGE, "waypoints", "must hold 1..%d waypoints (got %d)",
+                TRAJ_MAX_WAYPOINTS, n);
+  Trajectory *tr = &out->u.traj.tr;
+  memset(tr, 0, sizeof *tr);
+  tr->n = n;
+  int i = 0;
+  char path[64], field[96];
+  for (const cJSON *c = w->child; c; c = c->next, i++) {
+    Waypoint *wp = &tr->w[i];
+    join_index(path, sizeof path, "waypoints", i);
+    if (!cJSON_IsObject(c)) return fail(e, CERR_BAD_FIELD, path, "expected an object {t, macro, micro}");
+    if (check_keys(c, path, wkeys, "a waypoint", e)) return -1;
+    join_key(field, sizeof field, path, "t");
+    if (read_range(cJSON_GetObjectItemCaseSensitive(c, "t"), field, -TIME_MAX_S, TIME_MAX_S, 0,
+                   &wp->t, e))
+      return -1;
+    if (i > 0 && !(wp->t > tr->w[i - 1].t))
+      return fail(e, CERR_OUT_OF_RANGE, field, "must be greater than the previous waypoint's t = %g (got %g)",
+                  tr->w[i - 1].t, wp->t);
+    const cJSON *mac = cJSON_GetObjectItemCaseSensitive(c, "macro");
+    const cJSON *mic = cJSON_GetObjectItemCaseSensitive(c, "micro");
+    join_key(field, sizeof field, path, "macro");
+    if (!mac) return fail(e, CERR_BAD_FIELD, field, "missing (expected {x, y, phi_deg})");
+    if (parse_pose(mac, field, "phi_deg", wp->X, e)) return -1;
+    if (mic) {
+      join_key(field, sizeof field, path, "micro");
+      if (parse_pose(mic, field, "psi_deg", wp->x, e)) return -1;
+    } else {
+      memcpy(wp->x, wp->X, sizeof wp->x);
+    }
+  }
+  char err[200];
+  if (traj_check(tr, err, sizeof err)) return fail(e, CERR_OUT_OF_RANGE, "waypoints", "%s", err);
+  return 0;
+}
+
+/* ---- entry points -------------------------------------------------------------------------- */
+
+int codec_parse_command(const char *buf, size_t len, const CommandLimits *lim, Command *out,
+                        CommandError *e) {
+  memset(out, 0, offsetof(Command, u));
+  e->code = CERR_NONE;
+  e->field[0] = e->message[0] = '\0';
+  if (len > CMD_MAX_BYTES)
+    return fail(e, CERR_TOO_LARGE, "", "message of %zu bytes is larger than %d bytes", len, CMD_MAX_BYTES);
+  if (!utf8_valid((const unsigned char *)buf, len))
+    return fail(e, CERR_BAD_JSON, "", "message is not valid UTF-8");
+
+  const char *end = NULL;
+  cJSON *root = cJSON_ParseWithLengthOpts(buf, len, &end, 0);
+  if (!root) {
+    size_t at = end && end >= buf && end <= buf + len ? (size_t)(end - buf) : 0;
+    if (end && end >= buf && end < buf + len && nonfinite_token_at(end, buf + len)) {
+      char key[96];
+      key_before(buf, end, key, sizeof key);
+      return fail(e, CERR_NOT_FINITE, key, "NaN and Infinity are not numbers in JSON (at byte %zu)", at);
+    }
+    return fail(e, CERR_BAD_JSON, "", "malformed JSON near byte %zu", at);
+  }
+  /* nothing but whitespace may follow the value */
+  for (const char *p = end; p && p < buf + len; p++) {
+    if (*p != ' ' && *p != '\t' && *p != '\n' && *p != '\r' && *p != '\0') {
+      cJSON_Delete(root);
+      return fail(e, CERR_BAD_JSON, "", "malformed JSON: text after the object at byte %zu",
+                  (size_t)(p - buf));
+    }
+  }
+  int rc = -1;
+  if (!cJSON_IsObject(root)) {
+    fail(e, CERR_BAD_JSON, "", "a message must be a JSON object");
+    goto done;
+  }
+  const cJSON *id = cJSON_GetObjectItemCaseSensitive(root, "id");
+  if (id && read_id(id, out, e)) goto done;
+  const cJSON *type = cJSON_GetObjectItemCaseSensitive(root, "type");
+  if (!type) {
+    fail(e, CERR_BAD_TYPE, "type", "missing (every message has a \"type\")");
+    goto done;
+  }
+  if (!cJSON_IsString(type)) {
+    fail(e, CERR_BAD_TYPE, "type", "expected a string");
+    goto done;
+  }
+  int t = -1;
+  for (int i = 0; i < CMD_COUNT; i++)
+    if (strcmp(type->valuestring, command_names[i]) == 0) { t = i; break; }
+  if (t < 0) {
+    char got[64];
+    copy_utf8(got, sizeof got, type->valuestring);
+    fail(e, CERR_BAD_TYPE, "type", "unknown message type \"%s\"", got);
+    goto done;
+  }
+  out->type = (CommandType)t;
+  static const char *const bare_keys[] = {"type", "id", NULL};
+  switch (out->type) {
+    case CMD_SUBSCRIBE: rc = parse_subscribe(root, lim, out, e); break;
+    case CMD_SET_GAINS: rc = parse_gains(root, lim, out, e); break;
+    case CMD_DISTURBANCE: rc = parse_disturbance(root, lim, out, e); break;
+    case CMD_STEP: rc = parse_step(root, lim, out, e); break;
+    case CMD_SET_TIME_SCALE: {
+      static const char *const keys[] = {"type", "id", "time_scale", NULL};
+      rc = check_keys(root, "", keys, "set_time_scale", e) ||
+           read_range(cJSON_GetObjectItemCaseSensitive(root, "time_scale"), "time_scale", 0.0,
+                      lim->time_scale_max, 0, &out->u.time_scale, e) ? -1 : 0;
+      break;
+    }
+    case CMD_SET_TRAJECTORY: rc = parse_trajectory(root, out, e); break;
+    case CMD_SET_RESOLVER: {
+      static const char *const keys[] = {"type", "id", "resolver", NULL};
+      int r;
+      rc = check_keys(root, "", keys, "set_resolver", e) ||
+           read_enum(cJSON_GetObjectItemCaseSensitive(root, "resolver"), "resolver", resolver_names, &r, e)
+           ? -1 : 0;
+      if (rc == 0) out->u.resolver = r == 0 ? SIM_RESOLVER_PINV : SIM_RESOLVER_FEASIBLE;
+      break;
+    }
+    default: rc = check_keys(root, "", bare_keys, command_names[out->type], e); break;
+  }
+done:
+  cJSON_Delete(root);
+  return rc;
+}
+
+int codec_dist_build(const DistSpec *spec, double t_now, Disturbance *out, char *err,
+                     size_t errlen) {
+  memset(out, 0, sizeof *out);
+  out->kind = spec->kind;
+  out->target = spec->target;
+  out->start = t_now + spec->delay;
+  out->duration = spec->duration;
+  out->scale = 1.0;
+  memcpy(out->F, spec->F, sizeof out->F);
+  if (spec->kind == DIST_SINE) {
+    out->freq = spec->freq_hz;
+    out->phase = spec->phase_deg * DEG;
+  }
+  if (spec->kind == DIST_GUST &&
+      gust_synthesize(spec->mean, spec->sigma, spec->f_c_hz, spec->f_min_hz, spec->f_max_hz,
+                      spec->n, spec->seed, &out->gust, err, errlen))
+    return -1;
+  return dist_check(out, err, errlen);
+}

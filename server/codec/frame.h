@@ -1,0 +1,83 @@
+/* Server messages of the websocket protocol mmsim.v1 (protocol/README.md): state frames from a
+ * SimFrame, hello, event, ack and error, written as JSON text into a caller's buffer with
+ * snprintf (no allocation). Every function returns the length written (the text is also
+ * NUL-terminated) or -1 when cap is too small; the output is always valid UTF-8. */
+#ifndef MMSIM_FRAME_H
+#define MMSIM_FRAME_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include "sim/sim.h"
+#include "codec/command.h"
+
+#define FRAME_STATE_MAX 4096          /* a full state message fits */
+#define FRAME_TAIL_MAX (64 + CMD_ID_JSON_MAX)
+#define FRAME_MSG_MAX 16384           /* hello, event (64 waypoints), ack, error fit */
+
+/* What a state message says besides the SimFrame. */
+typedef struct FrameMeta {
+  uint64_t seq;                       /* server tick counter */
+  double wall_time;                   /* s since the Unix epoch when the frame was built */
+  int paused;
+  double time_scale;
+  double rtf;                         /* measured sim s per wall s */
+} FrameMeta;
+
+/* The state message without its per-client tail: `{"type":"state",...` up to the last group,
+ * no closing brace. fields is a FRAME_F_* mask. */
+int codec_encode_state_head(char *buf, size_t cap, const SimFrame *f, const FrameMeta *m,
+                            unsigned fields);
+/* The tail that completes it: `,"skipped":N,"id":ID}` (id_json NULL: no id). */
+int codec_encode_state_tail(char *buf, size_t cap, uint64_t skipped, const char *id_json);
+
+typedef struct HelloInfo {
+  const SimDef *def;                  /* the current definition (sim_def): gains, trajectory */
+  const CommandLimits *lim;
+  const char *server;                 /* "mmsim 0.1" */
+  int client_id;                      /* >= 1 */
+  double t;                           /* s */
+  int paused, failed;
+  double time_scale;
+  double default_rate_hz;
+} HelloInfo;
+
+int codec_encode_hello(char *buf, size_t cap, const HelloInfo *h);
+
+typedef enum EventKind {
+  EV_DISTURBANCE_ADDED, EV_DISTURBANCE_STARTED, EV_DISTURBANCE_ENDED, EV_DISTURBANCES_CLEARED,
+  EV_GAINS_CHANGED, EV_PAUSED, EV_RESUMED, EV_RESET, EV_STEPPED, EV_TIME_SCALE_CHANGED,
+  EV_TRAJECTORY_CHANGED, EV_RESOLVER_CHANGED, EV_SOLVER_ERROR, EV_COUNT
+} EventKind;
+
+/* One event; only the members its kind uses are read (see protocol/README.md). */
+typedef struct Event {
+  EventKind kind;
+  double t;                           /* s, when it took effect */
+  int source;                         /* client id, 0 = the server */
+  const char *reason;                 /* paused, resumed, reset: "command", "end_of_run", ... */
+  int stage;                          /* gains_changed: SIM_MACRO / SIM_MICRO */
+  const Gains *gains;                 /* gains_changed */
+  const DistSpec *dist;               /* disturbance_added, with its absolute start: */
+  double dist_start;                  /* s */
+  int index;                          /* disturbance_started/_ended: index in the sim's list */
+  DistTarget target;
+  DistKind dist_kind;
+  double dt;                          /* stepped: s */
+  double time_scale;                  /* time_scale_changed */
+  const Trajectory *traj;             /* trajectory_changed (absolute times, rad) */
+  SimResolver resolver;               /* resolver_changed */
+  const char *message;                /* solver_error */
+} Event;
+
+int codec_encode_event(char *buf, size_t cap, const Event *e);
+const char *codec_event_name(EventKind k);
+
+/* ack of command `type` applied at sim time t; wall_time < 0 leaves it out (only ping has it);
+ * id_json NULL: no id. */
+int codec_encode_ack(char *buf, size_t cap, CommandType type, const char *id_json, double t,
+                     double wall_time);
+/* field "" or NULL: no field member. */
+int codec_encode_error(char *buf, size_t cap, CommandErrorCode code, const char *field,
+                       const char *message, const char *id_json);
+
+#endif

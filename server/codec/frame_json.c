@@ -1,0 +1,443 @@
+/* JSON writers for the server messages of mmsim.v1: snprintf into the caller's buffer, one
+ * pass, no allocation (state frames are written tens of times a second). */
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+#include "codec/frame.h"
+
+#define RAD2DEG (180.0 / 3.14159265358979323846)
+
+static const char *const event_names[EV_COUNT] = {
+  "disturbance_added", "disturbance_started", "disturbance_ended", "disturbances_cleared",
+  "gains_changed", "paused", "resumed", "reset", "stepped", "time_scale_changed",
+  "trajectory_changed", "resolver_changed", "solver_error"};
+
+const char *codec_event_name(EventKind k) { return (k >= 0 && k < EV_COUNT) ? event_names[k] : NULL; }
+
+/* ---- output buffer ------------------------------------------------------------------------ */
+
+typedef struct Out {
+  char *p;
+  size_t len, cap;
+  int full;                           /* something did not fit */
+} Out;
+
+static void put(Out *o, const char *s, size_t n) {
+  if (o->full || o->len + n >= o->cap) { o->full = 1; return; }
+  memcpy(o->p + o->len, s, n);
+  o->len += n;
+  o->p[o->len] = '\0';
+}
+static void puts_(Out *o, const char *s) { put(o, s, strlen(s)); }
+
+static void putf(Out *o, const char *fmt, ...) {
+  if (o->full) return;
+  va_list ap;
+  va_start(ap, fmt);
+  int n = vsnprintf(o->p + o->len, o->cap - o->len, fmt, ap);
+  va_end(ap);
+  if (n < 0 || (size_t)n >= o->cap - o->len) { o->full = 1; o->p[o->len] = '\0'; return; }
+  o->len += (size_t)n;
+}
+
+/* a number (JSON has no NaN: null, which the schema rejects, so a test notices) */
+static void put_num(Out *o, double v) {
+  if (isfinite(v)) putf(o, "%.9g", v);
+  else puts_(o, "null");
+}
+static void put_nums(Out *o, const double *v, int n, double scale) {
+  put(o, "[", 1);
+  for (int i = 0; i < n; i++) {
+    if (i) put(o, ",", 1);
+    put_num(o, v[i] * scale);
+  }
+  put(o, "]", 1);
+}
+static void put_bools(Out *o, const unsigned char *v, int n) {
+  put(o, "[", 1);
+  for (int i = 0; i < n; i++) puts_(o, v[i] ? (i ? ",true" : "true") : (i ? ",false" : "false"));
+  put(o, "]", 1);
+}
+
+/* length of the well-formed UTF-8 sequence at s (at most n bytes), 0 if malformed */
+static size_t utf8_seq(const unsigned char *s, size_t n) {
+  unsigned c = s[0];
+  size_t k;
+  unsigned cp;
+  if (c < 0x80) return 1;
+  if (c >= 0xC2 && c <= 0xDF) { k = 1; cp = c & 0x1F; }
+  else if (c >= 0xE0 && c <= 0xEF) { k = 2; cp = c & 0x0F; }
+  else if (c >= 0xF0 && c <= 0xF4) { k = 3; cp = c & 0x07; }
+  else return 0;
+  if (k >= n) return 0;
+  for (size_t j = 1; j <= k; j++) {
+    if ((s[j] & 0xC0) != 0x80) return 0;
+    cp = (cp << 6) | (s[j] & 0x3F);
+  }
+  if ((k == 2 && cp < 0x800) || (k == 3 && (cp < 0x10000 || cp > 0x10FFFF)) ||
+      (cp >= 0xD800 && cp <= 0xDFFF))
+    return 0;
+  return k + 1;
+}
+
+/* a JSON string; malformed UTF-8 becomes U+FFFD so the text frame stays valid */
+static void put_str(Out *o, const char *str) {
+  const unsigned char *s = (const unsigned char *)(str ? str : "");
+  size_t n = strlen((const char *)s);
+  put(o, "\"", 1);
+  for (size_t i = 0; i < n;) {
+    unsigned c = s[i];
+    if (c == '"' || c == '\\') { char b[2] = {'\\', (char)c}; put(o, b, 2); i++; }
+    else if (c < 0x20) { putf(o, "\\u%04x", c); i++; }
+    else {
+      size_t k = utf8_seq(s + i, n - i);
+      if (k == 0) { puts_(o, "\\ufffd"); i++; }
+      else { put(o, (const char *)s + i, k); i += k; }
+    }
+  }
+  put(o, "\"", 1);
+}
+
+static int finish(Out *o) { return o->full ? -1 : (int)o->len; }
+
+static Out out_init(char *buf, size_t cap) {
+  Out o = {buf, 0, cap, cap == 0};
+  if (cap) buf[0] = '\0';
+  return o;
+}
+
+/* ---- pieces ----------------------------------------------------------------------------- */
+
+/* {"x":..,"y":..,"<ang>_deg":..} from X[3] (m, m, rad) */
+static void put_pose(Out *o, const double X[3], const char *ang) {
+  puts_(o, "{\"x\":");
+  put_num(o, X[0]);
+  puts_(o, ",\"y\":");
+  put_num(o, X[1]);
+  putf(o, ",\"%s_deg\":", ang);
+  put_num(o, X[2] * RAD2DEG);
+  put(o, "}", 1);
+}
+
+static void put_pose_vel(Out *o, const double X[3], const double Xd[3], const char *ang) {
+  puts_(o, "{\"x\":");
+  put_num(o, X[0]);
+  puts_(o, ",\"y\":");
+  put_num(o, X[1]);
+  putf(o, ",\"%s_deg\":", ang);
+  put_num(o, X[2] * RAD2DEG);
+  puts_(o, ",\"xd\":");
+  put_num(o, Xd[0]);
+  puts_(o, ",\"yd\":");
+  put_num(o, Xd[1]);
+  putf(o, ",\"%sd_deg\":", ang);
+  put_num(o, Xd[2] * RAD2DEG);
+  put(o, "}", 1);
+}
+
+static void put_stage_poses(Out *o, const double q[6]) {
+  puts_(o, "{\"macro\":");
+  put_pose(o, q, "phi");
+  puts_(o, ",\"micro\":");
+  put_pose(o, q + 3, "psi");
+  put(o, "}", 1);
+}
+
+static void put_waypoints(Out *o, const Trajectory *tr) {
+  put(o, "[", 1);
+  for (int i = 0; i < tr->n; i++) {
+    if (i) put(o, ",", 1);
+    puts_(o, "{\"t\":");
+    put_num(o, tr->w[i].t);
+    puts_(o, ",\"macro\":");
+    put_pose(o, tr->w[i].X, "phi");
+    puts_(o, ",\"micro\":");
+    put_pose(o, tr->w[i].x, "psi");
+    put(o, "}", 1);
+  }
+  put(o, "]", 1);
+}
+
+static void put_gains(Out *o, const Gains *g) {
+  puts_(o, "{\"kp\":");
+  put_nums(o, g->kp, 3, 1.0);
+  puts_(o, ",\"kd\":");
+  put_nums(o, g->kd, 3, 1.0);
+  put(o, "}", 1);
+}
+
+/* ---- state ------------------------------------------------------------------------------ */
+
+int codec_encode_state_head(char *buf, size_t cap, const SimFrame *f, const FrameMeta *m,
+                            unsigned fields) {
+  Out o = out_init(buf, cap);
+  putf(&o, "{\"type\":\"state\",\"seq\":%llu,\"t\":%.9g,\"wall_time\":%.6f,\"paused\":%s,"
+           "\"failed\":%s,\"time_scale\":%.9g,\"rtf\":%.4g",
+       (unsigned long long)m->seq, f->t, m->wall_time, m->paused ? "true" : "false",
+       f->failed ? "true" : "false", m->time_scale, m->rtf > 0.0 ? m->rtf : 0.0);
+  if (fields & FRAME_F_MACRO) {
+    puts_(&o, ",\"macro\":");
+    put_pose_vel(&o, f->q, f->qd, "phi");
+  }
+  if (fields & FRAME_F_MICRO) {
+    puts_(&o, ",\"micro\":");
+    put_pose_vel(&o, f->q + 3, f->qd + 3, "psi");
+  }
+  if (fields & FRAME_F_DESIRED) {
+    puts_(&o, ",\"desired\":");
+    put_stage_poses(&o, f->q_des);
+  }
+  if (fields & FRAME_F_ERROR) {
+    puts_(&o, ",\"error\":");
+    put_stage_poses(&o, f->err);
+  }
+  if (fields & FRAME_F_CABLES) {
+    double len[MODEL_NT], ang[MODEL_NT];
+    for (int i = 0; i < MODEL_NC; i++) {
+      len[i] = f->L[i];
+      len[MODEL_NC + i] = f->l[i];
+      ang[i] = f->alpha[i];
+      ang[MODEL_NC + i] = f->beta[i];
+    }
+    puts_(&o, ",\"cables\":{\"length\":");
+    put_nums(&o, len, MODEL_NT, 1.0);
+    puts_(&o, ",\"angle_deg\":");
+    put_nums(&o, ang, MODEL_NT, RAD2DEG);
+    puts_(&o, ",\"tension\":");
+    put_nums(&o, f->tau, MODEL_NT, 1.0);
+    puts_(&o, ",\"tension_cmd\":");
+    put_nums(&o, f->tau_cmd, MODEL_NT, 1.0);
+    puts_(&o, ",\"saturated\":");
+    put_bools(&o, f->saturated, MODEL_NT);
+    puts_(&o, ",\"push\":");
+    put_bools(&o, f->push, MODEL_NT);
+    putf(&o, ",\"infeasible\":%s}", f->infeasible ? "true" : "false");
+  }
+  if (fields & FRAME_F_DISTURBANCE) {
+    puts_(&o, ",\"disturbance\":{\"F_D\":");
+    put_nums(&o, f->F_D, 3, 1.0);
+    puts_(&o, ",\"F_d\":");
+    put_nums(&o, f->F_d, 3, 1.0);
+    put(&o, "}", 1);
+  }
+  if (fields & FRAME_F_SOLVER) {
+    const SimStats *s = &f->stats;
+    putf(&o, ",\"solver\":{\"steps\":%ld,\"residual_evals\":%ld,\"jacobian_evals\":%ld,"
+             "\"error_test_fails\":%ld,\"nonlin_conv_fails\":%ld,\"reinits\":%ld,\"last_step\":",
+         s->steps, s->residual_evals, s->jacobian_evals, s->error_test_fails,
+         s->nonlin_conv_fails, s->reinits);
+    put_num(&o, s->last_step);
+    puts_(&o, ",\"wall_s\":");
+    put_num(&o, s->wall_s);
+    puts_(&o, ",\"push_time\":");
+    put_num(&o, s->push_time);
+    puts_(&o, ",\"saturated_time\":");
+    put_num(&o, s->saturated_time);
+    puts_(&o, ",\"infeasible_time\":");
+    put_num(&o, s->infeasible_time);
+    put(&o, "}", 1);
+  }
+  return finish(&o);
+}
+
+int codec_encode_state_tail(char *buf, size_t cap, uint64_t skipped, const char *id_json) {
+  Out o = out_init(buf, cap);
+  putf(&o, ",\"skipped\":%llu", (unsigned long long)skipped);
+  if (id_json) {
+    puts_(&o, ",\"id\":");
+    puts_(&o, id_json);
+  }
+  put(&o, "}", 1);
+  return finish(&o);
+}
+
+/* ---- hello ------------------------------------------------------------------------------ */
+
+static void put_params(Out *o, const ModelParams *p) {
+  putf(o, "{\"R_A\":%.15g,\"R_B\":%.15g,\"R_a\":%.15g,\"R_b\":%.15g", p->R_A, p->R_B, p->R_a, p->R_b);
+  const char *names[4] = {"theta_A_deg", "theta_B_deg", "theta_a_deg", "theta_b_deg"};
+  const double *th[4] = {p->theta_A, p->theta_B, p->theta_a, p->theta_b};
+  for (int k = 0; k < 4; k++) {
+    putf(o, ",\"%s\":[", names[k]);
+    for (int i = 0; i < MODEL_NC; i++) {
+      /* 12 digits give -135 back for -135 deg stored in radians */
+      putf(o, "%s%.12g", i ? "," : "", th[k][i] * RAD2DEG);
+    }
+    put(o, "]", 1);
+  }
+  putf(o, ",\"M\":%.15g,\"I_M\":%.15g,\"rho_M\":%.15g,\"m\":%.15g,\"I_m\":%.15g,\"rho_m\":%.15g,"
+          "\"tau_A_max\":%.15g,\"tau_a_max\":%.15g}",
+       p->M, p->I_M, p->rho_M, p->m, p->I_m, p->rho_m, p->tau_A_max, p->tau_a_max);
+}
+
+int codec_encode_hello(char *buf, size_t cap, const HelloInfo *h) {
+  const SimDef *d = h->def;
+  const CommandLimits *l = h->lim;
+  Out o = out_init(buf, cap);
+  puts_(&o, "{\"type\":\"hello\",\"protocol\":\"" CMD_PROTOCOL "\",\"server\":");
+  put_str(&o, h->server);
+  putf(&o, ",\"client_id\":%d,\"t\":%.9g,\"paused\":%s,\"failed\":%s,\"time_scale\":%.9g,"
+           "\"resolver\":\"%s\",\"params\":",
+       h->client_id, h->t, h->paused ? "true" : "false", h->failed ? "true" : "false",
+       h->time_scale, codec_resolver_name(d->resolver) ? codec_resolver_name(d->resolver) : "pinv");
+  put_params(&o, &d->params);
+  puts_(&o, ",\"scenario\":{\"name\":");
+  put_str(&o, d->name);
+  putf(&o, ",\"duration\":%.9g,\"end_mode\":\"%s\",\"waypoints\":", d->duration,
+       d->end_mode == SIM_END_HOLD ? "hold" : "restart");
+  put_waypoints(&o, &d->traj);
+  puts_(&o, ",\"disturbances\":[");
+  for (int i = 0; i < d->n_dist && i < SIM_MAX_DIST; i++) {
+    const Disturbance *x = &d->dist[i];
+    const char *kind = codec_dist_kind_name(x->kind);
+    putf(&o, "%s{\"target\":\"%s\",\"kind\":\"%s\",\"start\":%.9g,\"duration\":%.9g}", i ? "," : "",
+         x->target == DIST_MICRO ? "micro" : "macro", kind ? kind : "step", x->start,
+         x->duration > 0.0 ? x->duration : 0.0);
+  }
+  puts_(&o, "]},\"gains\":{\"macro\":");
+  put_gains(&o, &d->gains[SIM_MACRO]);
+  puts_(&o, ",\"micro\":");
+  put_gains(&o, &d->gains[SIM_MICRO]);
+  putf(&o, "},\"limits\":{\"max_message_bytes\":%d,\"gain_max\":%.9g,\"force_limit\":%.9g,"
+           "\"time_scale_max\":%.9g,\"step_n_max\":%ld,\"step_dt_max\":%.9g,\"max_waypoints\":%d,"
+           "\"max_disturbances\":%d,\"gust_max_components\":%d,\"tau_max\":[%.9g,%.9g],"
+           "\"tau_min\":[%.9g,%.9g]}",
+       CMD_MAX_BYTES, l->gain_max, l->force_limit, l->time_scale_max, l->step_n_max,
+       l->step_dt_max, TRAJ_MAX_WAYPOINTS, SIM_MAX_DIST, GUST_MAX_COMPONENTS,
+       d->params.tau_A_max, d->params.tau_a_max, d->tau_min[0], d->tau_min[1]);
+  putf(&o, ",\"rates\":{\"default_hz\":%.9g,\"min_hz\":%.9g,\"max_hz\":%.9g},\"state_fields\":[",
+       h->default_rate_hz, l->rate_min_hz, l->rate_max_hz);
+  for (int b = 0; b < FRAME_F_COUNT; b++) putf(&o, "%s\"%s\"", b ? "," : "", codec_field_name(b));
+  puts_(&o, "]}");
+  return finish(&o);
+}
+
+/* ---- event ------------------------------------------------------------------------------ */
+
+static void put_dist_spec(Out *o, const DistSpec *d, double start) {
+  const char *kind = codec_dist_kind_name(d->kind);
+  putf(o, "{\"target\":\"%s\",\"kind\":\"%s\",\"start\":", codec_stage_name(d->target),
+       kind ? kind : "step");
+  put_num(o, start);
+  puts_(o, ",\"duration\":");
+  put_num(o, d->duration);
+  if (d->kind == DIST_GUST) {
+    puts_(o, ",\"mean\":");
+    put_nums(o, d->mean, 3, 1.0);
+    puts_(o, ",\"sigma\":");
+    put_nums(o, d->sigma, 3, 1.0);
+    puts_(o, ",\"f_c_hz\":");
+    put_num(o, d->f_c_hz);
+    puts_(o, ",\"f_min_hz\":");
+    put_num(o, d->f_min_hz);
+    puts_(o, ",\"f_max_hz\":");
+    put_num(o, d->f_max_hz);
+    putf(o, ",\"n\":%d,\"seed\":%llu", d->n, (unsigned long long)d->seed);
+  } else {
+    puts_(o, ",\"F\":");
+    put_nums(o, d->F, 3, 1.0);
+    if (d->kind == DIST_SINE) {
+      puts_(o, ",\"freq_hz\":");
+      put_num(o, d->freq_hz);
+      puts_(o, ",\"phase_deg\":");
+      put_num(o, d->phase_deg);
+    }
+  }
+  put(o, "}", 1);
+}
+
+int codec_encode_event(char *buf, size_t cap, const Event *e) {
+  Out o = out_init(buf, cap);
+  const char *name = codec_event_name(e->kind);
+  if (!name) return -1;
+  putf(&o, "{\"type\":\"event\",\"event\":\"%s\",\"t\":", name);
+  put_num(&o, e->t);
+  putf(&o, ",\"source\":%d", e->source > 0 ? e->source : 0);
+  switch (e->kind) {
+    case EV_DISTURBANCE_ADDED:
+      puts_(&o, ",\"disturbance\":");
+      put_dist_spec(&o, e->dist, e->dist_start);
+      break;
+    case EV_DISTURBANCE_STARTED:
+    case EV_DISTURBANCE_ENDED: {
+      const char *kind = codec_dist_kind_name(e->dist_kind);
+      putf(&o, ",\"index\":%d,\"target\":\"%s\",\"kind\":\"%s\"", e->index,
+           e->target == DIST_MICRO ? "micro" : "macro", kind ? kind : "step");
+      break;
+    }
+    case EV_GAINS_CHANGED:
+      putf(&o, ",\"stage\":\"%s\",\"kp\":", e->stage == SIM_MICRO ? "micro" : "macro");
+      put_nums(&o, e->gains->kp, 3, 1.0);
+      puts_(&o, ",\"kd\":");
+      put_nums(&o, e->gains->kd, 3, 1.0);
+      break;
+    case EV_PAUSED:
+    case EV_RESUMED:
+    case EV_RESET:
+      puts_(&o, ",\"reason\":");
+      put_str(&o, e->reason ? e->reason : "command");
+      break;
+    case EV_STEPPED:
+      puts_(&o, ",\"dt\":");
+      put_num(&o, e->dt);
+      break;
+    case EV_TIME_SCALE_CHANGED:
+      puts_(&o, ",\"time_scale\":");
+      put_num(&o, e->time_scale);
+      break;
+    case EV_TRAJECTORY_CHANGED:
+      puts_(&o, ",\"waypoints\":");
+      put_waypoints(&o, e->traj);
+      break;
+    case EV_RESOLVER_CHANGED:
+      putf(&o, ",\"resolver\":\"%s\"", codec_resolver_name(e->resolver) ? codec_resolver_name(e->resolver) : "pinv");
+      break;
+    case EV_SOLVER_ERROR:
+      puts_(&o, ",\"message\":");
+      put_str(&o, e->message);
+      break;
+    default:
+      break;
+  }
+  put(&o, "}", 1);
+  return finish(&o);
+}
+
+/* ---- replies ---------------------------------------------------------------------------- */
+
+int codec_encode_ack(char *buf, size_t cap, CommandType type, const char *id_json, double t,
+                     double wall_time) {
+  Out o = out_init(buf, cap);
+  const char *name = codec_command_name(type);
+  if (!name) return -1;
+  puts_(&o, "{\"type\":\"ack\"");
+  if (id_json) {
+    puts_(&o, ",\"id\":");
+    puts_(&o, id_json);
+  }
+  putf(&o, ",\"command\":\"%s\",\"t\":", name);
+  put_num(&o, t);
+  if (wall_time >= 0.0) putf(&o, ",\"wall_time\":%.6f", wall_time);
+  put(&o, "}", 1);
+  return finish(&o);
+}
+
+int codec_encode_error(char *buf, size_t cap, CommandErrorCode code, const char *field,
+                       const char *message, const char *id_json) {
+  Out o = out_init(buf, cap);
+  const char *name = codec_error_name(code);
+  putf(&o, "{\"type\":\"error\",\"code\":\"%s\"", name && code != CERR_NONE ? name : "internal");
+  if (field && field[0]) {
+    puts_(&o, ",\"field\":");
+    put_str(&o, field);
+  }
+  puts_(&o, ",\"message\":");
+  put_str(&o, message ? message : "");
+  if (id_json) {
+    puts_(&o, ",\"id\":");
+    puts_(&o, id_json);
+  }
+  put(&o, "}", 1);
+  return finish(&o);
+}

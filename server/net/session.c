@@ -1,0 +1,151 @@
+/* Output of one websocket client: its queue of replies and events, and what it writes when
+ * lws says it may (hello, then queued messages in order, then the latest state frame). */
+#include <stdio.h>
+#include <string.h>
+#include <time.h>
+#include "net/net_internal.h"
+
+double net_mono(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+double net_wall(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* ---- the queue: [u32 length][bytes] records in a byte ring ------------------------------- */
+
+static void ring_write(NetSession *s, const void *src, size_t n) {
+  size_t pos = (s->ring_head + s->ring_used) % NET_RING_BYTES;
+  size_t first = NET_RING_BYTES - pos < n ? NET_RING_BYTES - pos : n;
+  memcpy(s->ring + pos, src, first);
+  memcpy(s->ring, (const unsigned char *)src + first, n - first);
+  s->ring_used += n;
+}
+
+static void ring_read(NetSession *s, void *dst, size_t n) {
+  size_t first = NET_RING_BYTES - s->ring_head < n ? NET_RING_BYTES - s->ring_head : n;
+  memcpy(dst, s->ring + s->ring_head, first);
+  memcpy((unsigned char *)dst + first, s->ring, n - first);
+  s->ring_head = (s->ring_head + n) % NET_RING_BYTES;
+  s->ring_used -= n;
+  if (s->ring_used == 0) s->ring_head = 0;   /* reuse the first pages: RSS stays put */
+}
+
+void net_session_close(NetSession *s, int code) {
+  if (s->closing) return;
+  s->closing = 1;
+  s->close_code = code;
+  lws_callback_on_writable(s->wsi);
+}
+
+int net_session_send(NetSession *s, const char *text, size_t len) {
+  uint32_t n = (uint32_t)len;
+  if (!s->ring || s->closing) return -1;
+  if (len > FRAME_MSG_MAX + FRAME_TAIL_MAX || s->ring_used + sizeof n + len > NET_RING_BYTES) {
+    /* a client this far behind on its replies and events is not reading: let it go, and
+     * kill it outright if it does not take the close frame either */
+    lwsl_notice("mmsim: client %d too slow (%zu bytes queued), closing\n", s->id, s->ring_used);
+    s->ring_used = 0;
+    net_session_close(s, LWS_CLOSE_STATUS_POLICY_VIOLATION);
+    lws_set_timeout(s->wsi, PENDING_TIMEOUT_USER_OK, 5);
+    return -1;
+  }
+  ring_write(s, &n, sizeof n);
+  ring_write(s, text, len);
+  lws_callback_on_writable(s->wsi);
+  return 0;
+}
+
+void net_broadcast(NetServer *n, const char *text, size_t len) {
+  for (NetSession *s = n->sessions, *next; s; s = next) {
+    next = s->next;
+    net_session_send(s, text, len);
+  }
+}
+
+void net_send_error(NetSession *s, CommandErrorCode code, const char *field, const char *message,
+                    const char *id_json) {
+  NetServer *n = s->srv;
+  if (code > 0 && code < 16) n->stats.commands_rejected[code]++;
+  int len = codec_encode_error(n->scratch, FRAME_MSG_MAX, code, field, message, id_json);
+  if (len > 0) net_session_send(s, n->scratch, (size_t)len);
+}
+
+/* ---- frames ------------------------------------------------------------------------------- */
+
+const NetFrameCache *net_frame_for(NetServer *n, unsigned fields) {
+  NetFrameCache *slot = NULL;
+  for (int i = 0; i < NET_CACHE; i++) {
+    NetFrameCache *c = &n->cache[i];
+    if (c->seq != 0 && c->fields == fields) {
+      if (c->seq == n->meta.seq) return c;
+      slot = c;
+      break;
+    }
+  }
+  if (!slot) {
+    slot = &n->cache[n->cache_next];
+    n->cache_next = (n->cache_next + 1) % NET_CACHE;
+  }
+  slot->fields = fields;
+  slot->seq = n->meta.seq;
+  slot->len = codec_encode_state_head(slot->buf, sizeof slot->buf, sim_frame(n->sim), &n->meta, fields);
+  if (slot->len < 0) lwsl_err("mmsim: state frame does not fit %zu bytes\n", sizeof slot->buf);
+  return slot;
+}
+
+/* ---- WRITEABLE ------------------------------------------------------------------------------ */
+
+static int write_text(NetSession *s, size_t len) {
+  int w = lws_write(s->wsi, s->srv->tx + LWS_PRE, len, LWS_WRITE_TEXT);
+  return w < (int)len ? -1 : 0;
+}
+
+int net_session_writeable(NetSession *s) {
+  NetServer *n = s->srv;
+  char *out = (char *)n->tx + LWS_PRE;
+  size_t cap = NET_TX_BYTES - LWS_PRE;
+
+  if (s->hello_pending) {
+    const SimFrame *f = sim_frame(n->sim);
+    HelloInfo h = {sim_def(n->sim), &n->lim, n->server_name, s->id, f->t, n->paused, f->failed,
+                   n->time_scale, n->cfg.rate_hz};
+    int len = codec_encode_hello(out, cap, &h);
+    s->hello_pending = 0;
+    if (len < 0) {
+      lwsl_err("mmsim: hello does not fit %zu bytes\n", cap);
+      return -1;
+    }
+    if (write_text(s, (size_t)len)) return -1;
+    n->stats.messages_sent++;
+  } else if (s->ring_used) {
+    uint32_t len;
+    ring_read(s, &len, sizeof len);
+    ring_read(s, out, len);
+    if (write_text(s, len)) return -1;
+    n->stats.messages_sent++;
+  } else if (s->closing) {
+    static const char reason_big[] = "message too large";
+    static const char reason_slow[] = "client too slow";
+    const char *r = s->close_code == LWS_CLOSE_STATUS_MESSAGE_TOO_LARGE ? reason_big : reason_slow;
+    lws_close_reason(s->wsi, (enum lws_close_status)s->close_code, (unsigned char *)(uintptr_t)r,
+                     strlen(r));
+    return -1;
+  } else if (s->frame_due) {
+    const NetFrameCache *c = net_frame_for(n, s->fields);
+    s->frame_due = 0;
+    if (c->len > 0) {
+      memcpy(out, c->buf, (size_t)c->len);
+      int tail = codec_encode_state_tail(out + c->len, cap - (size_t)c->len, s->skipped, NULL);
+      if (tail < 0 || write_text(s, (size_t)c->len + (size_t)tail)) return -1;
+      n->stats.frames_sent++;
+    }
+  }
+  if (s->hello_pending || s->ring_used || s->closing || s->frame_due) lws_callback_on_writable(s->wsi);
+  return 0;
+}

@@ -1,0 +1,225 @@
+"""Shared pieces of the server tests: start `mmsim serve` on a free loopback port, connect
+websocket clients with the mmsim.v1 subprotocol, validate messages against protocol/schema,
+read the server's RSS and open file descriptors. python3-websockets 10.4 (Debian 12)."""
+import asyncio
+import json
+import os
+import pathlib
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+import jsonschema
+import websockets
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+SCHEMA_DIR = ROOT / "protocol" / "schema"
+SUBPROTOCOL = "mmsim.v1"
+
+# a scenario that stands still and runs long: no gust, one waypoint, ends far away
+STILL = {"name": "still", "disturbances": [],
+         "trajectory": {"waypoints": [{"t": 0, "X": [0, 0, 0]}]},
+         "duration": 1000, "end": "hold"}
+# micro gains with a fast, well-damped response (the paper's are overdamped, tau ~ 100 s)
+FAST_MICRO = {"kp": [1e5, 1e5, 1e5], "kd": [1e4, 1e4, 1e4]}
+
+
+def fail(msg):
+    print("FAIL:", msg, flush=True)
+    sys.exit(1)
+
+
+def check(cond, msg):
+    if not cond:
+        fail(msg)
+
+
+def mmsim_path():
+    if len(sys.argv) > 1:
+        return sys.argv[1]
+    return os.environ.get("MMSIM", str(ROOT / "build" / "mmsim"))
+
+
+class Validator:
+    """One jsonschema validator per message type, from protocol/schema/<type>.json."""
+
+    def __init__(self):
+        self.by_type = {}
+        for p in SCHEMA_DIR.glob("*.json"):
+            s = json.loads(p.read_text())
+            jsonschema.Draft7Validator.check_schema(s)
+            self.by_type[p.stem] = jsonschema.Draft7Validator(s)
+
+    def validate(self, msg):
+        t = msg.get("type")
+        if t not in self.by_type:
+            raise AssertionError(f"message of unknown type {t!r}: {msg}")
+        errors = sorted(self.by_type[t].iter_errors(msg), key=str)
+        if errors:
+            raise AssertionError(f"{t} does not match its schema: {errors[0].message} at "
+                                 f"{list(errors[0].absolute_path)}: {json.dumps(msg)[:400]}")
+
+
+class Server:
+    """`mmsim serve` on 127.0.0.1 and a port the kernel picks."""
+
+    def __init__(self, *args, scenario=None, mmsim=None):
+        self.tmp = tempfile.TemporaryDirectory(prefix="mmsim-test-")
+        cmd = [mmsim or mmsim_path(), "serve", "--bind", "127.0.0.1", "--port", "0",
+               "--web", str(ROOT / "web")]
+        if scenario is not None:
+            path = os.path.join(self.tmp.name, "scenario.json")
+            with open(path, "w") as f:
+                json.dump(scenario, f)
+            cmd += ["--scenario", path]
+        cmd += list(args)
+        self.log = open(os.path.join(self.tmp.name, "stderr.txt"), "w+")
+        self.proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=self.log, text=True,
+                                     cwd=str(ROOT))
+        self.port = None
+        deadline = time.time() + 15
+        while time.time() < deadline:
+            line = self.proc.stdout.readline()
+            if not line:
+                break
+            if line.startswith("mmsim: serving http://127.0.0.1:"):
+                self.port = int(line.split(":")[3].split("/")[0])
+                break
+        if self.port is None:
+            self.stop()
+            self.log.seek(0)
+            fail(f"server did not start: {' '.join(cmd)}\n{self.log.read()}")
+        self.url = f"ws://127.0.0.1:{self.port}/ws"
+
+    def alive(self):
+        return self.proc.poll() is None
+
+    def rss_kb(self):
+        with open(f"/proc/{self.proc.pid}/status") as f:
+            for line in f:
+                if line.startswith("VmRSS:"):
+                    return int(line.split()[1])
+        return -1
+
+    def fds(self):
+        return len(os.listdir(f"/proc/{self.proc.pid}/fd"))
+
+    def cpu_s(self):
+        with open(f"/proc/{self.proc.pid}/stat") as f:
+            parts = f.read().rsplit(")", 1)[1].split()
+        return (int(parts[11]) + int(parts[12])) / os.sysconf("SC_CLK_TCK")
+
+    def stderr(self):
+        self.log.flush()
+        self.log.seek(0)
+        return self.log.read()
+
+    def stop(self):
+        """SIGTERM; returns the exit status (it must be 0 after a clean stop)."""
+        if self.proc.poll() is None:
+            self.proc.send_signal(signal.SIGTERM)
+            try:
+                self.proc.wait(10)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
+                self.proc.wait()
+                return -9
+        return self.proc.returncode
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        rc = self.stop()
+        err = self.stderr()
+        self.tmp.cleanup()
+        if exc[0] is None and rc != 0:
+            fail(f"server exited with {rc} after SIGTERM\n{err[-2000:]}")
+        # a sanitizer build of the server reports here
+        if exc[0] is None and ("Sanitizer" in err or "runtime error:" in err):
+            fail(f"server stderr:\n{err[-4000:]}")
+
+
+async def connect(server, **kw):
+    kw.setdefault("subprotocols", [SUBPROTOCOL])
+    kw.setdefault("open_timeout", 10)
+    kw.setdefault("max_size", 2 ** 22)
+    kw.setdefault("compression", None)
+    return await websockets.connect(server.url, **kw)
+
+
+async def recv(ws, timeout=5.0):
+    return json.loads(await asyncio.wait_for(ws.recv(), timeout))
+
+
+async def wait_for(ws, pred, timeout=10.0, seen=None):
+    """Read until pred(msg); returns that message; every message read goes to seen."""
+    deadline = time.monotonic() + timeout
+    while True:
+        left = deadline - time.monotonic()
+        if left <= 0:
+            raise AssertionError("timed out waiting for a message")
+        m = await recv(ws, left)
+        if seen is not None:
+            seen.append(m)
+        if pred(m):
+            return m
+
+
+async def request(ws, msg, timeout=10.0, seen=None):
+    """Send msg (with an id) and wait for the ack, error or state carrying that id."""
+    await ws.send(json.dumps(msg))
+    return await wait_for(ws, lambda m: m.get("id") == msg.get("id") and
+                          m["type"] in ("ack", "error", "state"), timeout, seen)
+
+
+async def hello(ws):
+    m = await recv(ws, 10)
+    if m.get("type") != "hello":
+        raise AssertionError(f"first message is not hello: {m}")
+    return m
+
+
+async def states(ws, seconds, seen=None):
+    """Every state frame received for `seconds` of wall time, with the receive time."""
+    out = []
+    deadline = time.monotonic() + seconds
+    while True:
+        left = deadline - time.monotonic()
+        if left <= 0:
+            return out
+        try:
+            raw = await asyncio.wait_for(ws.recv(), left)
+        except asyncio.TimeoutError:
+            return out
+        m = json.loads(raw)
+        if seen is not None:
+            seen.append(m)
+        if m["type"] == "state":
+            out.append((time.monotonic(), m))
+
+
+def raw_ws_connect(port, rcvbuf=4096):
+    """A websocket client that completes the handshake and then never reads: a plain socket
+    with a small receive buffer, so the server sees it stall. Returns the socket."""
+    import base64
+    import socket
+    s = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
+    s.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, rcvbuf)
+    s.settimeout(5)
+    s.connect(("127.0.0.1", port))
+    key = base64.b64encode(os.urandom(16)).decode()
+    s.sendall((f"GET /ws HTTP/1.1\r\nHost: 127.0.0.1:{port}\r\nUpgrade: websocket\r\n"
+               f"Connection: Upgrade\r\nSec-WebSocket-Key: {key}\r\n"
+               f"Sec-WebSocket-Version: 13\r\nSec-WebSocket-Protocol: {SUBPROTOCOL}\r\n\r\n").encode())
+    head = b""
+    while b"\r\n\r\n" not in head:
+        chunk = s.recv(1)
+        if not chunk:
+            raise AssertionError("raw client: connection closed during the handshake")
+        head += chunk
+    if not head.startswith(b"HTTP/1.1 101"):
+        raise AssertionError(f"raw client: handshake refused: {head[:80]!r}")
+    return s

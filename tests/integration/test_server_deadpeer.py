@@ -1,0 +1,52 @@
+"""Dead peers are closed by the ping/pong timeout: a client that completed the handshake and
+then neither reads nor answers pings is hung up within ~20 s (lws validity policy: ping after
+10 s idle, hang up after 20 s), while a client that only reads (its library answers the pings)
+stays connected and keeps getting frames."""
+import asyncio
+import socket
+import time
+
+from mmsim_harness import Server, check, connect, hello, raw_ws_connect, states
+
+WAIT_S = 27
+
+
+async def main_async(srv):
+    fds0 = srv.fds()
+    dead = raw_ws_connect(srv.port)
+    live = await connect(srv, ping_interval=None)   # never pings itself, only answers
+    await hello(live)
+    check(srv.fds() == fds0 + 2, "two connections not open")
+    t0 = time.monotonic()
+    closed_at = None
+    frames = 0
+    while time.monotonic() - t0 < WAIT_S:
+        frames += len(await states(live, 1.0))
+        if closed_at is None and srv.fds() == fds0 + 1:
+            closed_at = time.monotonic() - t0
+    print(f"dead peer closed after {closed_at} s; live client got {frames} frames in {WAIT_S} s")
+    check(closed_at is not None and 15 <= closed_at <= 26, f"dead peer closed after {closed_at} s")
+    check(frames >= 25 * WAIT_S, f"live client got only {frames} frames")
+    check(live.open, "the live, silent client was closed")
+    # the server's side of the dead connection is gone: reading it ends in EOF
+    dead.settimeout(2)
+    eof = False
+    try:
+        while True:
+            if not dead.recv(1 << 16):
+                eof = True
+                break
+    except socket.timeout:
+        pass
+    check(eof, "dead peer's socket still open")
+    await live.close()
+
+
+def main():
+    with Server() as srv:
+        asyncio.run(main_async(srv))
+    print("ok")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,253 @@
+/* Tests of server/codec/command_json.c: every client example of protocol/examples parses, each
+ * message type's members land in the Command, and a table of bad inputs gets the expected
+ * error code and names the field; input is not NUL-terminated. */
+#include "testutil.h"
+
+#include <dirent.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "codec/command.h"
+
+static const double DEG = 3.14159265358979323846 / 180.0;
+
+/* parse text from a heap copy without a terminating NUL, so reading past len is caught by ASan */
+static int parse(const char *text, Command *c, CommandError *e) {
+  size_t n = strlen(text);
+  char *buf = malloc(n ? n : 1);
+  assert_non_null(buf);
+  memcpy(buf, text, n);
+  CommandLimits lim = codec_command_limits(1e5);
+  int rc = codec_parse_command(buf, n, &lim, c, e);
+  free(buf);
+  return rc;
+}
+
+static char *read_text(const char *path, size_t *len) {
+  FILE *f = fopen(path, "rb");
+  if (!f) return NULL;
+  fseek(f, 0, SEEK_END);
+  long n = ftell(f);
+  fseek(f, 0, SEEK_SET);
+  char *buf = malloc((size_t)n + 1);
+  if (buf && fread(buf, 1, (size_t)n, f) != (size_t)n) { free(buf); buf = NULL; }
+  fclose(f);
+  if (buf) { buf[n] = '\0'; *len = (size_t)n; }
+  return buf;
+}
+
+static void test_examples_parse(void **state) {
+  (void)state;
+  static const char *const server_types[] = {"\"hello\"", "\"state\"", "\"event\"", "\"ack\"", "\"error\""};
+  DIR *d = opendir("protocol/examples");
+  assert_non_null(d);
+  int parsed = 0;
+  struct dirent *ent;
+  while ((ent = readdir(d))) {
+    size_t n = strlen(ent->d_name);
+    if (n < 6 || strcmp(ent->d_name + n - 5, ".json") != 0) continue;
+    char path[512], *text;
+    size_t len = 0;
+    snprintf(path, sizeof path, "protocol/examples/%s", ent->d_name);
+    assert_non_null(text = read_text(path, &len));
+    /* server messages are not commands: they must be refused as bad_type */
+    int is_server = 0;
+    const char *ty = strstr(text, "\"type\": ");
+    assert_non_null(ty);
+    for (size_t i = 0; i < 5; i++)
+      if (strncmp(ty + 8, server_types[i], strlen(server_types[i])) == 0) is_server = 1;
+    Command c;
+    CommandError e;
+    CommandLimits lim = codec_command_limits(1e5);
+    int rc = codec_parse_command(text, len, &lim, &c, &e);
+    if (is_server) {
+      assert_int_equal(rc, -1);
+      assert_int_equal(e.code, CERR_BAD_TYPE);
+    } else {
+      if (rc != 0) fail_msg("%s: %s", path, e.message);
+      parsed++;
+    }
+    free(text);
+  }
+  closedir(d);
+  assert_true(parsed >= 13);
+}
+
+static void test_members_land(void **state) {
+  (void)state;
+  Command c;
+  CommandError e;
+  assert_int_equal(parse("{\"type\":\"set_gains\",\"id\":\"a\\\"b\",\"stage\":\"micro\",\"kp\":[1,2,3],\"kd\":[4,5,6e7]}", &c, &e), 0);
+  assert_int_equal(c.type, CMD_SET_GAINS);
+  assert_int_equal(c.has_id, 1);
+  assert_string_equal(c.id, "\"a\\\"b\"");
+  assert_int_equal(c.u.gains.stage, SIM_MICRO);
+  assert_close(c.u.gains.g.kp[1], 2.0, 0);
+  assert_close(c.u.gains.g.kd[2], 6e7, 0);
+
+  assert_int_equal(parse("{\"type\":\"subscribe\",\"rate_hz\":60,\"fields\":[\"cables\",\"macro\"],\"id\":-12}", &c, &e), 0);
+  assert_string_equal(c.id, "-12");
+  assert_close(c.u.subscribe.rate_hz, 60.0, 0);
+  assert_int_equal(c.u.subscribe.fields, FRAME_F_CABLES | FRAME_F_MACRO);
+  assert_int_equal(parse("{\"type\":\"subscribe\",\"rate_hz\":1}", &c, &e), 0);
+  assert_int_equal(c.has_id, 0);
+  assert_int_equal(c.u.subscribe.fields, FRAME_F_ALL);
+  assert_int_equal(parse("{\"type\":\"subscribe\",\"rate_hz\":120,\"fields\":[]}", &c, &e), 0);
+  assert_int_equal(c.u.subscribe.fields, 0);
+
+  assert_int_equal(parse("{\"type\":\"disturbance\",\"target\":\"macro\",\"kind\":\"sine\",\"F\":[1,0,0],\"freq_hz\":0.5,\"phase_deg\":90,\"delay\":2}", &c, &e), 0);
+  assert_int_equal(c.u.dist.kind, DIST_SINE);
+  assert_int_equal(c.u.dist.target, DIST_MACRO);
+  Disturbance d;
+  char err[200];
+  assert_int_equal(codec_dist_build(&c.u.dist, 3.0, &d, err, sizeof err), 0);
+  assert_close(d.start, 5.0, 1e-15);
+  assert_close(d.phase, 90.0 * DEG, 1e-15);
+  assert_close(d.freq, 0.5, 0);
+
+  assert_int_equal(parse("{\"type\":\"disturbance\",\"target\":\"micro\",\"kind\":\"gust\",\"mean\":[1,2,0],\"sigma\":[3,3,0],\"n\":8,\"seed\":7}", &c, &e), 0);
+  assert_int_equal(codec_dist_build(&c.u.dist, 0.0, &d, err, sizeof err), 0);
+  assert_int_equal(d.gust.n[0], 8);
+  assert_close(d.gust.mean[1], 2.0, 0);
+
+  assert_int_equal(parse("{\"type\":\"step\",\"n\":3}", &c, &e), 0);
+  assert_int_equal(c.u.step.n, 3);
+  assert_int_equal(parse("{\"type\":\"step\",\"dt\":0.25}", &c, &e), 0);
+  assert_close(c.u.step.dt, 0.25, 0);
+
+  assert_int_equal(parse("{\"type\":\"set_trajectory\",\"relative\":true,\"waypoints\":[{\"t\":0,\"macro\":{\"x\":1,\"y\":2,\"phi_deg\":-5}},"
+                         "{\"t\":5,\"macro\":{\"x\":0,\"y\":0,\"phi_deg\":0},\"micro\":{\"x\":0.1,\"y\":0,\"psi_deg\":1}}]}", &c, &e), 0);
+  assert_int_equal(c.u.traj.relative, 1);
+  assert_int_equal(c.u.traj.tr.n, 2);
+  assert_close(c.u.traj.tr.w[0].x[2], -5.0 * DEG, 1e-15);   /* micro defaults to macro */
+  assert_close(c.u.traj.tr.w[1].x[0], 0.1, 0);
+
+  assert_int_equal(parse(" {\"type\":\"set_resolver\",\"resolver\":\"feasible\"}\n", &c, &e), 0);
+  assert_int_equal(c.u.resolver, SIM_RESOLVER_FEASIBLE);
+  assert_int_equal(parse("{\"type\":\"set_time_scale\",\"time_scale\":0}", &c, &e), 0);
+  assert_close(c.u.time_scale, 0.0, 0);
+  assert_int_equal(parse("{\"type\":\"ping\",\"id\":9007199254740991}", &c, &e), 0);
+  assert_string_equal(c.id, "9007199254740991");
+}
+
+typedef struct Bad {
+  const char *text;
+  CommandErrorCode code;
+  const char *field;         /* expected e.field */
+} Bad;
+
+static const Bad bad[] = {
+  {"{\"type\":", CERR_BAD_JSON, ""},
+  {"", CERR_BAD_JSON, ""},
+  {"[1,2]", CERR_BAD_JSON, ""},
+  {"{\"type\":\"ping\"} x", CERR_BAD_JSON, ""},
+  {"{\"type\":\"ping\",\"id\":\"\xff\"}", CERR_BAD_JSON, ""},
+  {"{}", CERR_BAD_TYPE, "type"},
+  {"{\"type\":5}", CERR_BAD_TYPE, "type"},
+  {"{\"type\":\"state\"}", CERR_BAD_TYPE, "type"},
+  {"{\"type\":\"fly\",\"id\":1}", CERR_BAD_TYPE, "type"},
+  {"{\"type\":\"ping\",\"x\":1}", CERR_UNKNOWN_FIELD, "x"},
+  {"{\"type\":\"ping\",\"id\":1.5}", CERR_BAD_FIELD, "id"},
+  {"{\"type\":\"ping\",\"id\":[1]}", CERR_BAD_FIELD, "id"},
+  {"{\"type\":\"ping\",\"id\":\"0123456789012345678901234567890123456789012345678901234567890123456789\"}", CERR_BAD_FIELD, "id"},
+  {"{\"type\":\"set_gains\",\"stage\":\"micro\",\"kp\":[1,2],\"kd\":[1,2,3]}", CERR_BAD_FIELD, "kp"},
+  {"{\"type\":\"set_gains\",\"stage\":\"micro\",\"kp\":[1,\"2\",3],\"kd\":[1,2,3]}", CERR_BAD_FIELD, "kp[1]"},
+  {"{\"type\":\"set_gains\",\"stage\":\"micro\",\"kp\":[1,-2,3],\"kd\":[1,2,3]}", CERR_OUT_OF_RANGE, "kp[1]"},
+  {"{\"type\":\"set_gains\",\"stage\":\"micro\",\"kp\":[1,2,3],\"kd\":[1,2,1e300]}", CERR_OUT_OF_RANGE, "kd[2]"},
+  {"{\"type\":\"set_gains\",\"stage\":\"micro\",\"kp\":[1,2,1e999],\"kd\":[1,2,3]}", CERR_NOT_FINITE, "kp[2]"},
+  {"{\"type\":\"set_gains\",\"stage\":\"micro\",\"kp\":[1,2,\"NaN\"],\"kd\":[1,2,3]}", CERR_NOT_FINITE, "kp[2]"},
+  {"{\"type\":\"set_gains\",\"stage\":\"micro\",\"kp\":[1,2,NaN],\"kd\":[1,2,3]}", CERR_NOT_FINITE, "kp"},
+  {"{\"type\":\"set_gains\",\"stage\":\"micro\",\"kp\":[1,2,3],\"kd\":-Infinity}", CERR_NOT_FINITE, "kd"},
+  {"{\"type\":\"set_gains\",\"stage\":\"nano\",\"kp\":[1,2,3],\"kd\":[1,2,3]}", CERR_OUT_OF_RANGE, "stage"},
+  {"{\"type\":\"set_gains\",\"stage\":1,\"kp\":[1,2,3],\"kd\":[1,2,3]}", CERR_BAD_FIELD, "stage"},
+  {"{\"type\":\"set_gains\",\"stage\":\"micro\",\"kp\":[1,2,3]}", CERR_BAD_FIELD, "kd"},
+  {"{\"type\":\"set_gains\",\"stage\":\"micro\",\"kp\":[1,2,3],\"kp\":[1,2,3],\"kd\":[1,2,3]}", CERR_BAD_FIELD, "kp"},
+  {"{\"type\":\"subscribe\",\"rate_hz\":0}", CERR_OUT_OF_RANGE, "rate_hz"},
+  {"{\"type\":\"subscribe\",\"rate_hz\":121}", CERR_OUT_OF_RANGE, "rate_hz"},
+  {"{\"type\":\"subscribe\",\"rate_hz\":\"30\"}", CERR_BAD_FIELD, "rate_hz"},
+  {"{\"type\":\"subscribe\"}", CERR_BAD_FIELD, "rate_hz"},
+  {"{\"type\":\"subscribe\",\"rate_hz\":30,\"fields\":[\"macro\",\"wind\"]}", CERR_OUT_OF_RANGE, "fields[1]"},
+  {"{\"type\":\"subscribe\",\"rate_hz\":30,\"fields\":[\"macro\",\"macro\"]}", CERR_BAD_FIELD, "fields[1]"},
+  {"{\"type\":\"subscribe\",\"rate_hz\":30,\"fields\":\"macro\"}", CERR_BAD_FIELD, "fields"},
+  {"{\"type\":\"disturbance\",\"target\":\"micro\",\"kind\":\"step\",\"F\":[1e6,0,0]}", CERR_OUT_OF_RANGE, "F[0]"},
+  {"{\"type\":\"disturbance\",\"target\":\"micro\",\"kind\":\"step\"}", CERR_BAD_FIELD, "F"},
+  {"{\"type\":\"disturbance\",\"target\":\"micro\",\"kind\":\"csv\",\"F\":[1,0,0]}", CERR_OUT_OF_RANGE, "kind"},
+  {"{\"type\":\"disturbance\",\"target\":\"base\",\"kind\":\"step\",\"F\":[1,0,0]}", CERR_OUT_OF_RANGE, "target"},
+  {"{\"type\":\"disturbance\",\"target\":\"micro\",\"kind\":\"step\",\"F\":[1,0,0],\"freq_hz\":1}", CERR_UNKNOWN_FIELD, "freq_hz"},
+  {"{\"type\":\"disturbance\",\"target\":\"micro\",\"kind\":\"pulse\",\"F\":[1,0,0]}", CERR_BAD_FIELD, "duration"},
+  {"{\"type\":\"disturbance\",\"target\":\"micro\",\"kind\":\"pulse\",\"F\":[1,0,0],\"duration\":0}", CERR_OUT_OF_RANGE, "duration"},
+  {"{\"type\":\"disturbance\",\"target\":\"micro\",\"kind\":\"step\",\"F\":[1,0,0],\"delay\":-1}", CERR_OUT_OF_RANGE, "delay"},
+  {"{\"type\":\"disturbance\",\"target\":\"micro\",\"kind\":\"sine\",\"F\":[1,0,0]}", CERR_BAD_FIELD, "freq_hz"},
+  {"{\"type\":\"disturbance\",\"target\":\"micro\",\"kind\":\"gust\",\"mean\":[1,0,0],\"sigma\":[5e4,0,0]}", CERR_OUT_OF_RANGE, "sigma[0]"},
+  {"{\"type\":\"disturbance\",\"target\":\"micro\",\"kind\":\"gust\",\"mean\":[1,0,0],\"sigma\":[1,0,0],\"n\":65}", CERR_OUT_OF_RANGE, "n"},
+  {"{\"type\":\"disturbance\",\"target\":\"micro\",\"kind\":\"gust\",\"mean\":[1,0,0],\"sigma\":[1,0,0],\"f_min_hz\":3}", CERR_OUT_OF_RANGE, "f_max_hz"},
+  {"{\"type\":\"step\"}", CERR_BAD_FIELD, "n"},
+  {"{\"type\":\"step\",\"n\":1,\"dt\":1}", CERR_BAD_FIELD, "dt"},
+  {"{\"type\":\"step\",\"n\":0}", CERR_OUT_OF_RANGE, "n"},
+  {"{\"type\":\"step\",\"n\":2.5}", CERR_BAD_FIELD, "n"},
+  {"{\"type\":\"step\",\"dt\":0}", CERR_OUT_OF_RANGE, "dt"},
+  {"{\"type\":\"set_time_scale\",\"time_scale\":-1}", CERR_OUT_OF_RANGE, "time_scale"},
+  {"{\"type\":\"set_time_scale\",\"time_scale\":null}", CERR_BAD_FIELD, "time_scale"},
+  {"{\"type\":\"set_resolver\",\"resolver\":\"lsq\"}", CERR_OUT_OF_RANGE, "resolver"},
+  {"{\"type\":\"set_trajectory\",\"waypoints\":[]}", CERR_OUT_OF_RANGE, "waypoints"},
+  {"{\"type\":\"set_trajectory\",\"waypoints\":{}}", CERR_BAD_FIELD, "waypoints"},
+  {"{\"type\":\"set_trajectory\",\"waypoints\":[{\"t\":0,\"macro\":{\"x\":0,\"y\":0,\"phi_deg\":0}},{\"t\":0,\"macro\":{\"x\":0,\"y\":0,\"phi_deg\":0}}]}", CERR_OUT_OF_RANGE, "waypoints[1].t"},
+  {"{\"type\":\"set_trajectory\",\"waypoints\":[{\"t\":0,\"macro\":{\"x\":0,\"y\":\"a\",\"phi_deg\":0}}]}", CERR_BAD_FIELD, "waypoints[0].macro.y"},
+  {"{\"type\":\"set_trajectory\",\"waypoints\":[{\"t\":0,\"macro\":{\"x\":0,\"y\":0,\"psi_deg\":0}}]}", CERR_UNKNOWN_FIELD, "waypoints[0].macro.psi_deg"},
+  {"{\"type\":\"set_trajectory\",\"waypoints\":[{\"t\":0}]}", CERR_BAD_FIELD, "waypoints[0].macro"},
+  {"{\"type\":\"set_trajectory\",\"relative\":1,\"waypoints\":[{\"t\":0,\"macro\":{\"x\":0,\"y\":0,\"phi_deg\":0}}]}", CERR_BAD_FIELD, "relative"},
+  {"{\"type\":\"set_trajectory\",\"waypoints\":[{\"t\":0,\"macro\":{\"x\":5000,\"y\":0,\"phi_deg\":0}}]}", CERR_OUT_OF_RANGE, "waypoints[0].macro.x"},
+};
+
+static void test_bad_inputs(void **state) {
+  (void)state;
+  for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+    Command c;
+    CommandError e;
+    int rc = parse(bad[i].text, &c, &e);
+    if (rc != -1 || e.code != bad[i].code || strcmp(e.field, bad[i].field) != 0)
+      fail_msg("case %zu %s: rc %d code %s field '%s' message '%s' (want %s '%s')", i, bad[i].text,
+               rc, codec_error_name(e.code), e.field, e.message, codec_error_name(bad[i].code),
+               bad[i].field);
+    /* the message names the field */
+    if (bad[i].field[0]) assert_non_null(strstr(e.message, bad[i].field));
+  }
+}
+
+static void test_id_echoed_on_error(void **state) {
+  (void)state;
+  Command c;
+  CommandError e;
+  assert_int_equal(parse("{\"id\":\"x-1\",\"type\":\"set_time_scale\",\"time_scale\":\"fast\"}", &c, &e), -1);
+  assert_int_equal(e.code, CERR_BAD_FIELD);
+  assert_int_equal(c.has_id, 1);
+  assert_string_equal(c.id, "\"x-1\"");
+}
+
+static void test_too_large_and_fragments(void **state) {
+  (void)state;
+  Command c;
+  CommandError e;
+  size_t n = CMD_MAX_BYTES + 1;
+  char *buf = malloc(n);
+  memset(buf, ' ', n);
+  CommandLimits lim = codec_command_limits(1e5);
+  assert_int_equal(codec_parse_command(buf, n, &lim, &c, &e), -1);
+  assert_int_equal(e.code, CERR_TOO_LARGE);
+  /* the same bytes as the first len of a longer message must not read beyond len */
+  const char *text = "{\"type\":\"ping\"}{\"type\":";
+  assert_int_equal(codec_parse_command(text, 15, &lim, &c, &e), 0);
+  assert_int_equal(c.type, CMD_PING);
+  free(buf);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+    cmocka_unit_test(test_examples_parse),
+    cmocka_unit_test(test_members_land),
+    cmocka_unit_test(test_bad_inputs),
+    cmocka_unit_test(test_id_echoed_on_error),
+    cmocka_unit_test(test_too_large_and_fragments),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
