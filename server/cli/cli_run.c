@@ -324,7 +324,7 @@ static void take_sample(const SimFrame *fr, double row[N_COL], Acc *a) {
 }
 
 static int write_row(FILE *f, const double row[N_COL]) {
-  for (int c = 0; c < N_COL; c++) fprintf(f, c ? ",%.9g" : "%.9g", row[c]);
+  for (int c = 0; c < N_COL; c++) fprintf(f, c ? ",%.15g" : "%.15g", row[c]);
   return fputc('\n', f) == EOF ? -1 : 0;
 }
 

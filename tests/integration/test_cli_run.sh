@@ -73,7 +73,7 @@ assert t[0] == 0 and abs(t[-1] - 15) < 1e-12 and all(abs(t[i] - i / 100) < 1e-12
 last = dict(zip(head, data[-1]))
 assert abs(last["phi_d_deg"] + 5) < 1e-9 and abs(last["psi_d_deg"] + 5) < 1e-9, last
 assert abs(last["x_G_d_m"] - 1) < 1e-12 and abs(last["y_g_d_m"] - 1) < 1e-12
-# the summary's maxima are the maxima over the csv samples (to the csv's 9 digits)
+# the summary's maxima are the maxima over the csv samples (to the csv's 15 digits)
 col = {h: i for i, h in enumerate(head)}
 em = max(math.hypot(r[col["x_G_d_m"]] - r[col["x_G_m"]], r[col["y_G_d_m"]] - r[col["y_G_m"]]) for r in data) * 1e3
 eu = max(math.hypot(r[col["x_g_d_m"]] - r[col["x_g_m"]], r[col["y_g_d_m"]] - r[col["y_g_m"]]) for r in data) * 1e3
