@@ -26,7 +26,8 @@ BENCH_SRC := $(wildcard bench/bench_*.c)
 BENCH_BIN := $(BENCH_SRC:bench/%.c=$(BUILD)/bench/%)
 MMSIM := $(BUILD)/mmsim
 
-.PHONY: all deps build test unit integration webtest bench run report sanitize fuzz check-layers clean
+.SECONDARY:
+.PHONY: all deps build test unit integration webtest bench run report sanitize fuzz fuzz-run check-layers clean
 
 # libFuzzer targets (tests/fuzz/fuzz_*.c) over the model, sim and codec layers, built with clang
 FUZZ_SECONDS ?= 30
@@ -41,8 +42,9 @@ all: build
 deps:
 	@bash scripts/install-deps.sh
 
+JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 build: deps
-	@$(MAKE) --no-print-directory check-layers $(MMSIM) $(UNIT_BIN)
+	@$(MAKE) --no-print-directory -j$(JOBS) check-layers $(MMSIM) $(UNIT_BIN)
 
 $(BUILD)/%.o: %.c
 	@mkdir -p $(dir $@)
@@ -81,8 +83,12 @@ integration: build
 webtest: build
 	@bash tests/run-web.sh $(MMSIM)
 
+# every test: unit, the unit tests again under ASan+UBSan, the fuzzers, the real binary and
+# server on loopback, the viewer in headless Chromium
 test: build
 	@$(MAKE) --no-print-directory unit
+	@$(MAKE) --no-print-directory sanitize
+	@$(MAKE) --no-print-directory fuzz
 	@$(MAKE) --no-print-directory integration
 	@$(MAKE) --no-print-directory webtest
 	@echo "make test: all tests passed"
@@ -106,7 +112,11 @@ $(FUZZ_DIR)/fuzz_%: tests/fuzz/fuzz_%.c $(FUZZ_OBJ)
 
 # each target runs FUZZ_SECONDS from its seed corpus (copied, so the repo's corpus stays as is);
 # a crash, leak, UB report or hang (> 5 s per input) fails the run
-fuzz: deps $(FUZZ_BIN)
+fuzz: deps
+	@$(MAKE) --no-print-directory -j$(JOBS) $(FUZZ_BIN)
+	@$(MAKE) --no-print-directory fuzz-run
+
+fuzz-run:
 	@for b in $(FUZZ_BIN); do n=$${b##*/fuzz_}; work=$(FUZZ_DIR)/corpus-$$n; rm -rf $$work; mkdir -p $$work; \
 	  cp tests/fuzz/corpus/$$n/* $$work/; echo "== fuzz $$n for $(FUZZ_SECONDS) s"; \
 	  $$b -max_total_time=$(FUZZ_SECONDS) -timeout=5 -rss_limit_mb=2048 -print_final_stats=1 \
