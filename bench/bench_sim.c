@@ -49,9 +49,12 @@ int main(void) {
     src = "sim_default_def()";
     def = sim_default_def();
   }
-  def.rtol = 1e-6;
+  /* the target is at rtol 1e-6; the scenario's own (more accurate) 1e-8 is shown too */
+  const double scenario_rtol = def.rtol, rtols[2] = {1e-6, scenario_rtol};
   int ok = 1;
-  for (int sampled = 1; sampled >= 0; sampled--) {
+  for (int case_ = 0; case_ < 3; case_++) {
+    int sampled = case_ != 1;
+    def.rtol = rtols[case_ == 2];
     double best = 1e300, best_ida = 1e300;
     SimStats st = {0};
     for (int r = 0; r < RUNS; r++) {
@@ -66,7 +69,7 @@ int main(void) {
            src, def.duration, def.rtol, sampled ? "sampled at output_rate" : "one advance",
            RUNS, 1e3 * best, rt, 1e3 * best_ida, st.steps, st.residual_evals, st.jacobian_evals,
            st.reinits);
-    if (sampled) {
+    if (case_ == 0) {
       printf("bench_sim: target >= %.0fx real time (<= %.0f ms): %s\n", TARGET_RT,
              1e3 * def.duration / TARGET_RT, rt >= TARGET_RT ? "met" : "MISSED");
       ok = rt >= TARGET_RT;

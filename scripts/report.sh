@@ -41,7 +41,9 @@ run rho0 --scenario "$tmp/scen/paper-rho0.json"
 run exchanged --scenario scenarios/paper-gains-exchanged.json
 run long --scenario "$tmp/scen/paper-300s.json"
 run exchanged_long --scenario "$tmp/scen/paper-gains-exchanged-300s.json"
-run tight --scenario scenarios/paper.json --rtol 1e-9
+run tight --scenario scenarios/paper.json --rtol 1e-10
+run loose --scenario scenarios/paper.json --rtol 1e-6
+run feasible --scenario scenarios/paper.json --resolver feasible
 "$mmsim" run --eigen --scenario scenarios/paper.json >"$tmp/eigen.json"
 "$mmsim" run --eigen --scenario scenarios/paper-gains-exchanged.json >"$tmp/eigen_x.json"
 have_inverse=0
@@ -73,7 +75,7 @@ def g(v, d=3):
 def holds(ok): return "holds" if ok else "**does not hold**"
 
 paper = summary("paper")
-S = {k: summary(k) for k in ["paper", "nodist", "rho0", "exchanged", "long", "exchanged_long", "tight"]}
+S = {k: summary(k) for k in ["paper", "nodist", "rho0", "exchanged", "long", "exchanged_long", "tight", "loose", "feasible"]}
 eig, eigx = (json.load(open(os.path.join(tmp, f))) for f in ["eigen.json", "eigen_x.json"])
 scen = json.load(open("scenarios/paper.json"))
 scen_x = json.load(open("scenarios/paper-gains-exchanged.json"))
@@ -128,13 +130,23 @@ w(f"| macro actuator effort (Fig. 18) | well below 5 kN | peak {g(m['tau_peak_N'
 w(f"| the pseudo-inverse resolver does not keep the cables taut (§5.2) | stated, not measured | a cable is asked "
   f"to push in {100*paper['push_fraction']:.1f} % of the samples; lowest macro tension {g(m['tau_min_N'], 4)} N, micro "
   f"{g(u['tau_min_N'], 3)} N | confirmed | `{P}`: `push_fraction`, `macro.tau_min_N` |")
+fz = S["feasible"]
+w(f"| a resolver that keeps every cable taut is possible (§5.2, Ref. [19]) | proposed, not shown | the "
+  f"tension-feasible resolver (`docs/sim.md`): push in {100*fz['push_fraction']:.1f} % of the samples, tensions "
+  f"{g(fz['macro']['tau_min_N'], 4)}–{g(fz['macro']['tau_peak_N'], 4)} N (macro), {g(fz['micro']['tau_min_N'], 3)}–"
+  f"{g(fz['micro']['tau_peak_N'], 3)} N (micro); errors {g(fz['macro']['pos_err_max_mm'])} mm and "
+  f"{g(fz['micro']['pos_err_max_mm'])} mm, as with the pseudo-inverse | {holds(fz['push_fraction'] == 0 and fz['micro']['pos_err_max_mm'] < 0.1)} | "
+  f"`{P} --resolver feasible --assert 'push_fraction <= 0'` |")
 w("")
 w(f"All the closed-loop figures come from one run (`{P} --out DIR`), which also writes `run.csv`")
 w("and the figures `fig16_tracking.svg`, `fig17_errors.svg` and `fig18_actuator_forces.svg`.")
-t = S["tight"]
-w(f"They do not depend on the solver tolerance: at rtol 1e-9 (`{P} --rtol 1e-9`) the macro error is "
-  f"{g(t['macro']['pos_err_max_mm'], 5)} mm against {g(m['pos_err_max_mm'], 5)} mm at the default 1e-6, the micro "
-  f"error {g(t['micro']['pos_err_max_mm'], 5)} mm against {g(u['pos_err_max_mm'], 5)} mm.\n")
+t, lo = S["tight"], S["loose"]
+w(f"They do not depend on the solver tolerance: at rtol 1e-10 (`{P} --rtol 1e-10`) the macro error is "
+  f"{g(t['macro']['pos_err_max_mm'], 5)} mm against {g(m['pos_err_max_mm'], 5)} mm at the scenario's 1e-8, the micro "
+  f"error {g(t['micro']['pos_err_max_mm'], 5)} mm against {g(u['pos_err_max_mm'], 5)} mm. The errors are 1e-5 to 1e-4 m on")
+w(f"poses of about 1 m, so a relative tolerance of 1e-6 resolves them only to about 1e-6 m: at rtol 1e-6 the macro error")
+w(f"reads {g(lo['macro']['pos_err_max_mm'], 5)} mm ({100 * (lo['macro']['pos_err_max_mm'] / t['macro']['pos_err_max_mm'] - 1):+.1f} %), "
+  f"which is why the scenarios use 1e-8 ({paper['solver']['steps']} steps against {lo['solver']['steps']}).\n")
 w("The claims reproduce, but the 10× ratio is not a property of the macro–micro structure alone;")
 w("the next section shows what it depends on.\n")
 
@@ -150,6 +162,7 @@ variants = [
     ("exchanged", "gains exchanged (15 s)", "`mmsim run --scenario scenarios/paper-gains-exchanged.json`"),
     ("long", "paper, held to 300 s", "F = `{\"duration\": 300}`"),
     ("exchanged_long", "gains exchanged, 300 s", "scenarios/paper-gains-exchanged.json with `\"duration\": 300`"),
+    ("feasible", "tension-feasible resolver", f"`{P} --resolver feasible`"),
 ]
 for key, label, cmd in variants:
     s = S[key]

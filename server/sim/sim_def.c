@@ -95,7 +95,7 @@ SimDef sim_default_def(void) {
   def.resolver = SIM_RESOLVER_PINV;
   def.tau_min[SIM_MACRO] = 100.0;
   def.tau_min[SIM_MICRO] = 1.0;
-  def.rtol = 1e-6;
+  def.rtol = 1e-8;   /* the tracking errors (1e-5..1e-4 m on 1 m poses) converge to 4 digits */
   def.atol = 1e-8;
   def.max_step = 0.0;
   def.max_steps = 500000;

@@ -19,7 +19,7 @@ static void test_default_def_is_valid_paper_scenario(void **state) {
   assert_int_equal(def.resolver, SIM_RESOLVER_PINV);
   assert_int_equal(def.end_mode, SIM_END_RESTART);
   assert_true(def.tau_min[0] == 100.0 && def.tau_min[1] == 1.0);
-  assert_true(def.rtol == 1e-6 && def.atol == 1e-8 && def.max_step == 0.0);
+  assert_true(def.rtol == 1e-8 && def.atol == 1e-8 && def.max_step == 0.0);
   assert_int_equal(def.max_steps, 500000);
   assert_true(def.duration == 15.0 && def.output_rate == 100.0 && def.force_limit == 1e5);
   assert_true(def.params.tau_A_max == 5000.0 && def.params.tau_a_max == 50.0);
