@@ -61,9 +61,9 @@ $(BUILD)/tests/%: tests/unit/%.c $(BUILD)/libmmsim.a tests/unit/testutil.h
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_ALL) -Itests/unit -o $@ $< $(BUILD)/libmmsim.a $(LDLIBS_ALL)
 
-$(BUILD)/bench/%: bench/%.c $(BUILD)/libmmsim.a
+$(BUILD)/bench/%: bench/%.c bench/bench.h $(BUILD)/libmmsim.a
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS_ALL) -O3 -march=native -o $@ $< $(BUILD)/libmmsim.a $(LDLIBS_ALL)
+	$(CC) $(CFLAGS_ALL) -Ibench -O3 -march=native -o $@ $< $(BUILD)/libmmsim.a $(LDLIBS_ALL)
 
 # the pure model must not reach for I/O, the integrator, JSON or the network
 check-layers:

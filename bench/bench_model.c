@@ -3,13 +3,8 @@
 #include "model/model.h"
 
 #include <stdio.h>
-#include <time.h>
 
-static double now_s(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
+#include "bench.h"
 
 int main(void) {
   Model m;

@@ -5,17 +5,12 @@
 #include "sim/sim.h"
 
 #include <stdio.h>
-#include <time.h>
 #include <unistd.h>
+
+#include "bench.h"
 
 #define RUNS 15
 #define TARGET_RT 1000.0
-
-static double now_s(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
 
 /* one run; wall time of create + every advance in *wall, the final statistics in *st */
 static int run_once(const SimDef *def, int sampled, double *wall, SimStats *st) {

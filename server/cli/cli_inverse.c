@@ -1,5 +1,6 @@
 /* `mmsim inverse`: the open-loop inverse dynamics study of paper §5.1 along a scenario's
  * trajectory: inverse.csv (every sample), summary.json (peaks and shares) and Figs 9–14 as SVG. */
+#include "cli/args.h"
 #include "cli/cli.h"
 #include "cli/svg.h"
 #include "codec/codec.h"
@@ -28,21 +29,6 @@ static const char usage_text[] =
   "writes DIR/inverse.csv (one row per sample, header with units), DIR/summary.json (peaks\n"
   "and shares, docs/inverse.md) and DIR/fig09.svg .. DIR/fig14.svg (the paper's Figs 9-14).\n"
   "exit status: 0 ok, 1 run-time failure (LAPACK, I/O), 2 bad usage or bad input.\n";
-
-/* "--name VALUE" or "--name=VALUE" at argv[*i]; 1 if matched (value in *out), -1 if the value
- * is missing, 0 if argv[*i] is another option */
-static int option_value(int argc, char **argv, int *i, const char *name, const char **out) {
-  size_t n = strlen(name);
-  if (strncmp(argv[*i], name, n) != 0) return 0;
-  if (argv[*i][n] == '=') {
-    *out = argv[*i] + n + 1;
-    return 1;
-  }
-  if (argv[*i][n] != '\0') return 0;
-  if (*i + 1 >= argc) return -1;
-  *out = argv[++*i];
-  return 1;
-}
 
 /* ---- csv ---------------------------------------------------------------------------------- */
 
@@ -272,9 +258,9 @@ int cli_inverse(int argc, char **argv) {
       fputs(usage_text, stdout);
       return 0;
     }
-    if ((r = option_value(argc, argv, &i, "--scenario", &scenario)) == 0 &&
-        (r = option_value(argc, argv, &i, "--out", &out_dir)) == 0 &&
-        (r = option_value(argc, argv, &i, "--rate", &rate_s)) == 0) {
+    if ((r = cli_option_value(argc, argv, &i, "--scenario", &scenario)) == 0 &&
+        (r = cli_option_value(argc, argv, &i, "--out", &out_dir)) == 0 &&
+        (r = cli_option_value(argc, argv, &i, "--rate", &rate_s)) == 0) {
       fprintf(stderr, "mmsim inverse: unknown option '%s'\n%s", argv[i], usage_text);
       return 2;
     }

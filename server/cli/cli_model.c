@@ -1,5 +1,6 @@
 /* `mmsim model`: every stage of the model at one state given as JSON, printed as one JSON
  * object (a probe for tests, scripts and comparisons with other implementations). */
+#include "cli/args.h"
 #include "cli/cli.h"
 #include "codec/codec.h"
 #include "model/model.h"
@@ -45,21 +46,6 @@ static char *read_stream(FILE *f, size_t *len) {
   return buf;
 }
 
-/* "--name VALUE" or "--name=VALUE" at argv[*i]; 1 if matched (value in *out), -1 if the value
- * is missing, 0 if argv[*i] is another option */
-static int option_value(int argc, char **argv, int *i, const char *name, const char **out) {
-  size_t n = strlen(name);
-  if (strncmp(argv[*i], name, n) != 0) return 0;
-  if (argv[*i][n] == '=') {
-    *out = argv[*i] + n + 1;
-    return 1;
-  }
-  if (argv[*i][n] != '\0') return 0;
-  if (*i + 1 >= argc) return -1;
-  *out = argv[++*i];
-  return 1;
-}
-
 int cli_model(int argc, char **argv) {
   const char *params_path = NULL, *state_path = NULL;
   ModelParams p = model_default_params();
@@ -77,8 +63,8 @@ int cli_model(int argc, char **argv) {
       fputs(usage_text, stdout);
       return 0;
     }
-    if ((r = option_value(argc, argv, &i, "--params", &params_path)) == 0)
-      r = option_value(argc, argv, &i, "--state", &state_path);
+    if ((r = cli_option_value(argc, argv, &i, "--params", &params_path)) == 0)
+      r = cli_option_value(argc, argv, &i, "--state", &state_path);
     if (r < 0) {
       fprintf(stderr, "mmsim model: %s needs a file name\n", argv[i]);
       return 2;

@@ -92,6 +92,10 @@ char *codec_model_eval_print(const CodecModelEval *ev);
  * path is the field path used in messages ("disturbances[0].F"); key joins as path.key
  * (or key alone when path is ""). All return 0 ok, -1 with err. */
 
+/* snprintf into buf (NULL-safe); field paths are truncated on purpose if ever that long.
+ * Returns -1, so that `return codec_errorf(err, errlen, ...)` reports a failure. */
+int codec_errorf(char *buf, size_t n, const char *format, ...);
+
 /* obj must be an object whose keys (case-sensitive) are all in the NULL-terminated list
  * allowed, each at most once. */
 int codec_check_keys(const cJSON *obj, const char *path, const char *const allowed[], char *err,

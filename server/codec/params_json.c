@@ -14,25 +14,18 @@
 static const double PI = 3.14159265358979323846;
 #define MAX_FILE_BYTES (64L * 1024 * 1024)
 
-/* snprintf through a function: field paths are truncated on purpose if ever that long */
-static void fmt(char *buf, size_t n, const char *format, ...) {
+int codec_errorf(char *buf, size_t n, const char *format, ...) {
   va_list ap;
+  if (!buf || n == 0) return -1;
   va_start(ap, format);
   vsnprintf(buf, n, format, ap);
   va_end(ap);
-}
-
-static void set_err(char *err, size_t errlen, const char *fmt, ...) {
-  va_list ap;
-  if (!err || errlen == 0) return;
-  va_start(ap, fmt);
-  vsnprintf(err, errlen, fmt, ap);
-  va_end(ap);
+  return -1;
 }
 
 static void join(char *buf, size_t n, const char *path, const char *key) {
-  if (path && path[0]) fmt(buf, n, "%s.%s", path, key);
-  else fmt(buf, n, "%s", key);
+  if (path && path[0]) codec_errorf(buf, n, "%s.%s", path, key);
+  else codec_errorf(buf, n, "%s", key);
 }
 
 static const char *type_name(const cJSON *item) {
@@ -51,7 +44,7 @@ int codec_check_keys(const cJSON *obj, const char *path, const char *const allow
                      size_t errlen) {
   const char *shown = (path && path[0]) ? path : "root";
   if (!cJSON_IsObject(obj)) {
-    set_err(err, errlen, "%s: expected an object (got %s)", shown, obj ? type_name(obj) : "nothing");
+    codec_errorf(err, errlen, "%s: expected an object (got %s)", shown, obj ? type_name(obj) : "nothing");
     return -1;
   }
   for (const cJSON *c = obj->child; c; c = c->next) {
@@ -61,12 +54,12 @@ int codec_check_keys(const cJSON *obj, const char *path, const char *const allow
     for (int i = 0; allowed[i]; i++)
       if (c->string && strcmp(c->string, allowed[i]) == 0) known = 1;
     if (!known) {
-      set_err(err, errlen, "%s: unknown key", field);
+      codec_errorf(err, errlen, "%s: unknown key", field);
       return -1;
     }
     for (const cJSON *p = obj->child; p != c; p = p->next)
       if (strcmp(p->string, c->string) == 0) {
-        set_err(err, errlen, "%s: duplicate key", field);
+        codec_errorf(err, errlen, "%s: duplicate key", field);
         return -1;
       }
   }
@@ -76,15 +69,15 @@ int codec_check_keys(const cJSON *obj, const char *path, const char *const allow
 int codec_read_number(const cJSON *item, const char *path, double *out, char *err,
                       size_t errlen) {
   if (!item) {
-    set_err(err, errlen, "%s: missing (a number)", path);
+    codec_errorf(err, errlen, "%s: missing (a number)", path);
     return -1;
   }
   if (!cJSON_IsNumber(item)) {
-    set_err(err, errlen, "%s: expected a number (got %s)", path, type_name(item));
+    codec_errorf(err, errlen, "%s: expected a number (got %s)", path, type_name(item));
     return -1;
   }
   if (!isfinite(item->valuedouble)) {
-    set_err(err, errlen, "%s: not a finite number", path);
+    codec_errorf(err, errlen, "%s: not a finite number", path);
     return -1;
   }
   *out = item->valuedouble;
@@ -96,32 +89,32 @@ int codec_read_numbers(const cJSON *item, const char *path, double *out, int n, 
   double tmp[64];
   int i = 0;
   if (n > (int)(sizeof tmp / sizeof tmp[0])) {
-    set_err(err, errlen, "%s: too many numbers", path);
+    codec_errorf(err, errlen, "%s: too many numbers", path);
     return -1;
   }
   if (!item) {
-    set_err(err, errlen, "%s: missing (an array of %d numbers)", path, n);
+    codec_errorf(err, errlen, "%s: missing (an array of %d numbers)", path, n);
     return -1;
   }
   if (!cJSON_IsArray(item)) {
-    set_err(err, errlen, "%s: expected an array of %d numbers (got %s)", path, n,
+    codec_errorf(err, errlen, "%s: expected an array of %d numbers (got %s)", path, n,
             type_name(item));
     return -1;
   }
   if (cJSON_GetArraySize(item) != n) {
     int got = cJSON_GetArraySize(item);
-    set_err(err, errlen, "%s: expected an array of %d numbers (got %d element%s)", path, n, got,
+    codec_errorf(err, errlen, "%s: expected an array of %d numbers (got %d element%s)", path, n, got,
             got == 1 ? "" : "s");
     return -1;
   }
   for (const cJSON *c = item->child; c; c = c->next, i++) {
     if (!cJSON_IsNumber(c)) {
-      set_err(err, errlen, "%s: expected an array of %d numbers (element %d is %s)", path, n, i,
+      codec_errorf(err, errlen, "%s: expected an array of %d numbers (element %d is %s)", path, n, i,
               type_name(c));
       return -1;
     }
     if (!isfinite(c->valuedouble)) {
-      set_err(err, errlen, "%s[%d]: not a finite number", path, i);
+      codec_errorf(err, errlen, "%s[%d]: not a finite number", path, i);
       return -1;
     }
     tmp[i] = c->valuedouble;
@@ -135,7 +128,7 @@ int codec_read_long(const cJSON *item, const char *path, long lo, long hi, long 
   double v;
   if (codec_read_number(item, path, &v, err, errlen)) return -1;
   if (v != floor(v) || v < (double)lo || v > (double)hi) {
-    set_err(err, errlen, "%s: expected an integer in [%ld, %ld] (got %g)", path, lo, hi, v);
+    codec_errorf(err, errlen, "%s: expected an integer in [%ld, %ld] (got %g)", path, lo, hi, v);
     return -1;
   }
   *out = (long)v;
@@ -151,7 +144,7 @@ int codec_read_file(const char *path, const char *shown, char **text, size_t *le
   size_t n = 0, cap = 0;
   if (!shown) shown = path;
   if (!f) {
-    set_err(err, errlen, "cannot read '%s': %s", shown, strerror(errno));
+    codec_errorf(err, errlen, "cannot read '%s': %s", shown, strerror(errno));
     return -1;
   }
   for (;;) {
@@ -159,7 +152,7 @@ int codec_read_file(const char *path, const char *shown, char **text, size_t *le
       size_t ncap = cap ? 2 * cap : 65536;
       char *nb = realloc(buf, ncap + 1);
       if (!nb) {
-        set_err(err, errlen, "cannot read '%s': out of memory", shown);
+        codec_errorf(err, errlen, "cannot read '%s': out of memory", shown);
         goto fail;
       }
       buf = nb;
@@ -169,12 +162,12 @@ int codec_read_file(const char *path, const char *shown, char **text, size_t *le
     n += got;
     if (got == 0) break;
     if (n > (size_t)MAX_FILE_BYTES) {
-      set_err(err, errlen, "cannot read '%s': larger than %ld bytes", shown, MAX_FILE_BYTES);
+      codec_errorf(err, errlen, "cannot read '%s': larger than %ld bytes", shown, MAX_FILE_BYTES);
       goto fail;
     }
   }
   if (ferror(f)) {
-    set_err(err, errlen, "cannot read '%s': %s", shown, strerror(errno));
+    codec_errorf(err, errlen, "cannot read '%s': %s", shown, strerror(errno));
     goto fail;
   }
   fclose(f);
@@ -208,7 +201,7 @@ int codec_parse(const char *text, size_t len, const char *what, cJSON **out, cha
       if (*c == '\n') line++, col = 1;
       else col++;
     }
-    set_err(err, errlen, "%s: malformed JSON at line %d, column %d", what, line, col);
+    codec_errorf(err, errlen, "%s: malformed JSON at line %d, column %d", what, line, col);
     return -1;
   }
   *out = root;
@@ -220,12 +213,12 @@ int codec_write_file(const char *path, const cJSON *obj, char *err, size_t errle
   FILE *f;
   int bad;
   if (!text) {
-    set_err(err, errlen, "cannot write '%s': out of memory", path);
+    codec_errorf(err, errlen, "cannot write '%s': out of memory", path);
     return -1;
   }
   f = fopen(path, "w");
   if (!f) {
-    set_err(err, errlen, "cannot write '%s': %s", path, strerror(errno));
+    codec_errorf(err, errlen, "cannot write '%s': %s", path, strerror(errno));
     free(text);
     return -1;
   }
@@ -233,7 +226,7 @@ int codec_write_file(const char *path, const cJSON *obj, char *err, size_t errle
   bad = fclose(f) != 0 || bad;
   free(text);
   if (bad) {
-    set_err(err, errlen, "cannot write '%s': %s", path, strerror(errno));
+    codec_errorf(err, errlen, "cannot write '%s': %s", path, strerror(errno));
     return -1;
   }
   return 0;
@@ -249,7 +242,7 @@ double codec_deg_from_rad(double rad) {
   for (int prec = 1; prec <= 15; prec++) {
     char buf[40];
     double v;
-    fmt(buf, sizeof buf, "%.*g", prec, deg);
+    codec_errorf(buf, sizeof buf, "%.*g", prec, deg);
     v = strtod(buf, NULL);
     if (fabs(codec_rad_from_deg(v) - rad) <= 4 * DBL_EPSILON * fabs(rad)) return v;
   }
@@ -302,7 +295,7 @@ int codec_params_update(const cJSON *obj, ModelParams *p, char *err, size_t errl
     double *slot = param_slot(&tmp, f), v;
     char path[64];
     if (!item) continue;
-    fmt(path, sizeof path, "params.%s", f->key);
+    codec_errorf(path, sizeof path, "params.%s", f->key);
     if (f->rule == RULE_ANGLES) {
       double deg[MODEL_NC];
       if (codec_read_numbers(item, path, deg, f->n, err, errlen)) return -1;
@@ -311,18 +304,18 @@ int codec_params_update(const cJSON *obj, ModelParams *p, char *err, size_t errl
     }
     if (codec_read_number(item, path, &v, err, errlen)) return -1;
     if (f->rule == RULE_POSITIVE && !(v > 0)) {
-      set_err(err, errlen, "%s: must be > 0 (got %g)", path, v);
+      codec_errorf(err, errlen, "%s: must be > 0 (got %g)", path, v);
       return -1;
     }
     if (f->rule == RULE_NONNEG && !(v >= 0)) {
-      set_err(err, errlen, "%s: must be >= 0 (got %g)", path, v);
+      codec_errorf(err, errlen, "%s: must be >= 0 (got %g)", path, v);
       return -1;
     }
     *slot = v;
   }
   /* model_check_params names the field without the "params." of the JSON path */
   if (model_check_params(&tmp, msg, sizeof msg)) {
-    set_err(err, errlen, "params.%s", msg);
+    codec_errorf(err, errlen, "params.%s", msg);
     return -1;
   }
   *p = tmp;
@@ -367,7 +360,7 @@ int codec_load_params_file(const char *path, ModelParams *out, char *err, size_t
   if (codec_read_file(path, path, &text, &len, err, errlen)) return -1;
   if (codec_parse(text, len, path, &root, err, errlen)) goto done;
   if (codec_params_from_json(root, out, msg, sizeof msg)) {
-    set_err(err, errlen, "%s: %s", path, msg);
+    codec_errorf(err, errlen, "%s: %s", path, msg);
     goto done;
   }
   rc = 0;
@@ -381,7 +374,7 @@ int codec_save_params_file(const char *path, const ModelParams *p, char *err, si
   cJSON *obj = codec_params_to_json(p);
   int rc;
   if (!obj) {
-    set_err(err, errlen, "cannot write '%s': out of memory", path);
+    codec_errorf(err, errlen, "cannot write '%s': out of memory", path);
     return -1;
   }
   rc = codec_write_file(path, obj, err, errlen);
@@ -400,7 +393,7 @@ int codec_model_state_from_json(const cJSON *obj, CodecModelState *out, char *er
   if (codec_check_keys(obj, "state", keys, err, errlen)) return -1;
   item = cJSON_GetObjectItemCaseSensitive(obj, "q");
   if (!item) {
-    set_err(err, errlen, "state.q: missing (an array of %d numbers)", MODEL_NQ);
+    codec_errorf(err, errlen, "state.q: missing (an array of %d numbers)", MODEL_NQ);
     return -1;
   }
   if (codec_read_numbers(item, "state.q", s.q, MODEL_NQ, err, errlen)) return -1;

@@ -13,21 +13,6 @@ static const char *const kind_names[] = {"step", "pulse", "ramp", "sine", "gust"
 static const char *const stage_names[2] = {"macro", "micro"};
 static const char *const axis_names[3] = {"x", "y", "tau"};
 
-/* snprintf through a function: field paths are truncated on purpose if ever that long */
-static void fmt(char *buf, size_t n, const char *format, ...) {
-  va_list ap;
-  va_start(ap, format);
-  vsnprintf(buf, n, format, ap);
-  va_end(ap);
-}
-
-static void set_err(char *err, size_t errlen, const char *fmt, ...) {
-  va_list ap;
-  if (!err || errlen == 0) return;
-  va_start(ap, fmt);
-  vsnprintf(err, errlen, fmt, ap);
-  va_end(ap);
-}
 
 /* sim/ names struct fields; the user wrote JSON paths. Prefixes of sim_check_def's messages
  * mapped to the path in the file ("rtol: ..." -> "solver.rtol: ..."). */
@@ -56,10 +41,10 @@ static void renamed(char *err, size_t errlen, const char *prefix, const struct R
     char next = msg[n];
     if (strncmp(msg, table[i].from, n) != 0) continue;
     if (table[i].from[n - 1] != '.' && next != ':' && next != '.' && next != '[') continue;
-    set_err(err, errlen, "%s%s%s", prefix, table[i].to, msg + n);
+    codec_errorf(err, errlen, "%s%s%s", prefix, table[i].to, msg + n);
     return;
   }
-  set_err(err, errlen, "%s%s", prefix, msg);
+  codec_errorf(err, errlen, "%s%s", prefix, msg);
 }
 
 /* ---- small readers: absent keys leave *out as it is ------------------------------------- */
@@ -69,8 +54,8 @@ static const cJSON *item_of(const cJSON *obj, const char *key) {
 }
 
 static void path_join(char *buf, size_t n, const char *path, const char *key) {
-  if (path[0]) fmt(buf, n, "%s.%s", path, key);
-  else fmt(buf, n, "%s", key);
+  if (path[0]) codec_errorf(buf, n, "%s.%s", path, key);
+  else codec_errorf(buf, n, "%s", key);
 }
 
 static int opt_number(const cJSON *obj, const char *path, const char *key, double *out,
@@ -100,7 +85,7 @@ static int opt_string(const cJSON *obj, const char *path, const char *key, const
   if (!it) return 0;
   path_join(p, sizeof p, path, key);
   if (!cJSON_IsString(it)) {
-    set_err(err, errlen, "%s: expected a string", p);
+    codec_errorf(err, errlen, "%s: expected a string", p);
     return -1;
   }
   *out = it->valuestring;
@@ -124,7 +109,7 @@ static int opt_choice(const cJSON *obj, const char *path, const char *key,
     if (i < n - 1) strncat(list, i == n - 2 ? " or " : ", ", sizeof list - strlen(list) - 1);
   }
   path_join(p, sizeof p, path, key);
-  set_err(err, errlen, "%s: unknown value '%s' (expected %s)", p, s, list);
+  codec_errorf(err, errlen, "%s: unknown value '%s' (expected %s)", p, s, list);
   return -1;
 }
 
@@ -133,7 +118,7 @@ static int read_list(const cJSON *it, const char *path, double *out, int max, in
                      char *err, size_t errlen) {
   int size;
   if (!cJSON_IsArray(it) || (size = cJSON_GetArraySize(it)) > max) {
-    set_err(err, errlen, "%s: expected an array of at most %d numbers", path, max);
+    codec_errorf(err, errlen, "%s: expected an array of at most %d numbers", path, max);
     return -1;
   }
   if (codec_read_numbers(it, path, out, size, err, errlen)) return -1;
@@ -148,9 +133,9 @@ static int read_waypoint(const cJSON *obj, const char *path, Waypoint *w, char *
   static const char *const keys[] = {"t", "X", "x", NULL};
   char p[128];
   if (codec_check_keys(obj, path, keys, err, errlen)) return -1;
-  fmt(p, sizeof p, "%s.t", path);
+  codec_errorf(p, sizeof p, "%s.t", path);
   if (codec_read_number(item_of(obj, "t"), p, &w->t, err, errlen)) return -1;
-  fmt(p, sizeof p, "%s.X", path);
+  codec_errorf(p, sizeof p, "%s.X", path);
   if (codec_read_numbers(item_of(obj, "X"), p, w->X, 3, err, errlen)) return -1;
   w->X[2] = codec_rad_from_deg(w->X[2]);
   memcpy(w->x, w->X, sizeof w->x);
@@ -169,14 +154,14 @@ static int read_trajectory(const cJSON *obj, Trajectory *tr, char *err, size_t e
   wps = item_of(obj, "waypoints");
   if (!cJSON_IsArray(wps) || cJSON_GetArraySize(wps) < 1 ||
       cJSON_GetArraySize(wps) > TRAJ_MAX_WAYPOINTS) {
-    set_err(err, errlen, "trajectory.waypoints: expected an array of 1 to %d waypoints",
+    codec_errorf(err, errlen, "trajectory.waypoints: expected an array of 1 to %d waypoints",
             TRAJ_MAX_WAYPOINTS);
     return -1;
   }
   memset(tr, 0, sizeof *tr);
   for (const cJSON *c = wps->child; c; c = c->next, i++) {
     char p[64];
-    fmt(p, sizeof p, "trajectory.waypoints[%d]", i);
+    codec_errorf(p, sizeof p, "trajectory.waypoints[%d]", i);
     if (read_waypoint(c, p, &tr->w[i], err, errlen)) return -1;
   }
   tr->n = i;
@@ -212,7 +197,7 @@ static int read_components(const cJSON *obj, const char *path, Gust *g, char *er
   static const char *const axis_keys[] = {"x", "y", "tau", NULL};
   static const char *const keys[] = {"f_hz", "amp", "phase", NULL};
   char cpath[128];
-  fmt(cpath, sizeof cpath, "%s.components", path);
+  codec_errorf(cpath, sizeof cpath, "%s.components", path);
   if (codec_check_keys(obj, cpath, axis_keys, err, errlen)) return -1;
   for (int j = 0; j < 3; j++) {
     const cJSON *ax = item_of(obj, axis_names[j]);
@@ -221,26 +206,26 @@ static int read_components(const cJSON *obj, const char *path, Gust *g, char *er
     char apath[160];
     g->n[j] = 0;
     if (!ax) continue;
-    fmt(apath, sizeof apath, "%s.%s", cpath, axis_names[j]);
+    codec_errorf(apath, sizeof apath, "%s.%s", cpath, axis_names[j]);
     if (codec_check_keys(ax, apath, keys, err, errlen)) return -1;
     for (int k = 0; k < 3; k++) {
       char p[192];
-      fmt(p, sizeof p, "%s.%s", apath, keys[k]);
+      codec_errorf(p, sizeof p, "%s.%s", apath, keys[k]);
       if (!item_of(ax, keys[k])) {
-        set_err(err, errlen, "%s: missing (an array of at most %d numbers)", p,
+        codec_errorf(err, errlen, "%s: missing (an array of at most %d numbers)", p,
                 GUST_MAX_COMPONENTS);
         return -1;
       }
       if (read_list(item_of(ax, keys[k]), p, dst[k], GUST_MAX_COMPONENTS, &n[k], err, errlen))
         return -1;
       if (k > 0 && n[k] != n[0]) {
-        set_err(err, errlen, "%s: expected %d numbers, as many as f_hz (got %d)", p, n[0], n[k]);
+        codec_errorf(err, errlen, "%s: expected %d numbers, as many as f_hz (got %d)", p, n[0], n[k]);
         return -1;
       }
     }
     for (int k = 0; k < n[0]; k++)
       if (!(g->f[j][k] >= 0)) {
-        set_err(err, errlen, "%s.f_hz[%d]: must be >= 0 (got %g)", apath, k, g->f[j][k]);
+        codec_errorf(err, errlen, "%s.f_hz[%d]: must be >= 0 (got %g)", apath, k, g->f[j][k]);
         return -1;
       }
     g->n[j] = n[0];
@@ -259,7 +244,7 @@ static int read_gust(const cJSON *obj, const char *path, Disturbance *d, char *e
   for (int i = 0; synth_keys[i]; i++) synth |= item_of(obj, synth_keys[i]) != NULL;
   if (opt_numbers(obj, path, "mean", mean, 3, err, errlen)) return -1;
   if (comp && synth) {
-    set_err(err, errlen, "%s: a gust takes either \"components\" or \"sigma\", \"f_c\", "
+    codec_errorf(err, errlen, "%s: a gust takes either \"components\" or \"sigma\", \"f_c\", "
             "\"f_min\", \"f_max\", \"n\", \"seed\", not both", path);
     return -1;
   }
@@ -269,31 +254,31 @@ static int read_gust(const cJSON *obj, const char *path, Disturbance *d, char *e
     return 0;
   }
   if (!synth) {
-    set_err(err, errlen, "%s: a gust needs \"components\" or \"sigma\", \"f_c\", \"f_min\", "
+    codec_errorf(err, errlen, "%s: a gust needs \"components\" or \"sigma\", \"f_c\", \"f_min\", "
             "\"f_max\", \"n\"", path);
     return -1;
   }
   for (int i = 0; i < 5; i++)
     if (!item_of(obj, synth_keys[i])) {
-      set_err(err, errlen, "%s.%s: missing (needed to synthesize the gust)", path, synth_keys[i]);
+      codec_errorf(err, errlen, "%s.%s: missing (needed to synthesize the gust)", path, synth_keys[i]);
       return -1;
     }
-  fmt(p, sizeof p, "%s.sigma", path);
+  codec_errorf(p, sizeof p, "%s.sigma", path);
   if (codec_read_numbers(item_of(obj, "sigma"), p, sigma, 3, err, errlen)) return -1;
   if (opt_number(obj, path, "f_c", &f_c, err, errlen) ||
       opt_number(obj, path, "f_min", &f_min, err, errlen) ||
       opt_number(obj, path, "f_max", &f_max, err, errlen))
     return -1;
-  fmt(p, sizeof p, "%s.n", path);
+  codec_errorf(p, sizeof p, "%s.n", path);
   if (codec_read_long(item_of(obj, "n"), p, 1, GUST_MAX_COMPONENTS, &n, err, errlen)) return -1;
-  fmt(p, sizeof p, "%s.seed", path);
+  codec_errorf(p, sizeof p, "%s.seed", path);
   if (item_of(obj, "seed") &&
       codec_read_long(item_of(obj, "seed"), p, 0, MAX_SEED, &seed, err, errlen))
     return -1;
   if (gust_synthesize(mean, sigma, f_c, f_min, f_max, (int)n, (uint64_t)seed, &d->gust, msg,
                       sizeof msg)) {
     char prefix[128];
-    fmt(prefix, sizeof prefix, "%s.", path);
+    codec_errorf(prefix, sizeof prefix, "%s.", path);
     renamed(err, errlen, prefix, dist_renames, msg);
     return -1;
   }
@@ -305,7 +290,7 @@ static int read_rows(const cJSON *rows, const char *path, ForceSeries *fs, char 
                      size_t errlen) {
   size_t n, i = 0;
   if (!cJSON_IsArray(rows) || cJSON_GetArraySize(rows) < 1) {
-    set_err(err, errlen, "%s: expected a non-empty array of [t, fx, fy, tau] rows", path);
+    codec_errorf(err, errlen, "%s: expected a non-empty array of [t, fx, fy, tau] rows", path);
     return -1;
   }
   n = (size_t)cJSON_GetArraySize(rows);
@@ -313,16 +298,16 @@ static int read_rows(const cJSON *rows, const char *path, ForceSeries *fs, char 
   fs->F = malloc(3 * n * sizeof *fs->F);
   fs->n = 0;
   if (!fs->t || !fs->F) {
-    set_err(err, errlen, "%s: out of memory", path);
+    codec_errorf(err, errlen, "%s: out of memory", path);
     goto fail;
   }
   for (const cJSON *c = rows->child; c; c = c->next, i++) {
     double v[4];
     char p[128];
-    fmt(p, sizeof p, "%s[%zu]", path, i);
+    codec_errorf(p, sizeof p, "%s[%zu]", path, i);
     if (codec_read_numbers(c, p, v, 4, err, errlen)) goto fail;
     if (i > 0 && v[0] < fs->t[i - 1]) {
-      set_err(err, errlen, "%s: time goes backwards (%g after %g)", p, v[0], fs->t[i - 1]);
+      codec_errorf(err, errlen, "%s: time goes backwards (%g after %g)", p, v[0], fs->t[i - 1]);
       goto fail;
     }
     fs->t[i] = v[0];
@@ -340,16 +325,16 @@ static int read_csv_file(const char *file, const char *path, const char *base_di
   char full[4096], msg[512], *text = NULL;
   size_t len = 0;
   int rc;
-  if (file[0] == '/' || !base_dir || !base_dir[0]) fmt(full, sizeof full, "%s", file);
-  else fmt(full, sizeof full, "%s/%s", base_dir, file);
+  if (file[0] == '/' || !base_dir || !base_dir[0]) codec_errorf(full, sizeof full, "%s", file);
+  else codec_errorf(full, sizeof full, "%s/%s", base_dir, file);
   if (codec_read_file(full, file, &text, &len, msg, sizeof msg)) {
-    set_err(err, errlen, "%s: %s", path, msg);
+    codec_errorf(err, errlen, "%s: %s", path, msg);
     return -1;
   }
   rc = forceseries_parse(text, len, fs, msg, sizeof msg);
   free(text);
   if (rc) {
-    set_err(err, errlen, "%s: '%s': %s", path, file, msg);
+    codec_errorf(err, errlen, "%s: '%s': %s", path, file, msg);
     return -1;
   }
   return 0;
@@ -363,13 +348,13 @@ static int read_disturbance(const cJSON *obj, const char *path, const char *base
   d->scale = 1.0;
   if (codec_check_keys(obj, path, dist_all_keys, err, errlen)) return -1;
   if (!item_of(obj, "kind")) {
-    set_err(err, errlen, "%s.kind: missing (step, pulse, ramp, sine, gust or csv)", path);
+    codec_errorf(err, errlen, "%s.kind: missing (step, pulse, ramp, sine, gust or csv)", path);
     return -1;
   }
   if (opt_choice(obj, path, "kind", kind_names, 6, &kind, err, errlen)) return -1;
   for (const cJSON *c = obj->child; c; c = c->next)
     if (!in_list(c->string, dist_kind_keys[kind])) {
-      set_err(err, errlen, "%s.%s: not used by a %s disturbance", path, c->string,
+      codec_errorf(err, errlen, "%s.%s: not used by a %s disturbance", path, c->string,
               kind_names[kind]);
       return -1;
     }
@@ -384,20 +369,20 @@ static int read_disturbance(const cJSON *obj, const char *path, const char *base
   case DIST_PULSE:
   case DIST_RAMP:
     if (!(d->duration > 0)) {
-      set_err(err, errlen, "%s.duration: must be > 0 for a %s (got %g)", path, kind_names[kind],
+      codec_errorf(err, errlen, "%s.duration: must be > 0 for a %s (got %g)", path, kind_names[kind],
               d->duration);
       return -1;
     }
     /* fall through */
   case DIST_STEP:
   case DIST_SINE:
-    fmt(p, sizeof p, "%s.F", path);
+    codec_errorf(p, sizeof p, "%s.F", path);
     if (codec_read_numbers(item_of(obj, "F"), p, d->F, 3, err, errlen)) return -1;
     if (d->kind != DIST_SINE) break;
-    fmt(p, sizeof p, "%s.freq_hz", path);
+    codec_errorf(p, sizeof p, "%s.freq_hz", path);
     if (codec_read_number(item_of(obj, "freq_hz"), p, &d->freq, err, errlen)) return -1;
     if (!(d->freq > 0)) {
-      set_err(err, errlen, "%s: must be > 0 (got %g)", p, d->freq);
+      codec_errorf(err, errlen, "%s: must be > 0 (got %g)", p, d->freq);
       return -1;
     }
     if (opt_number(obj, path, "phase_rad", &d->phase, err, errlen)) return -1;
@@ -411,15 +396,15 @@ static int read_disturbance(const cJSON *obj, const char *path, const char *base
     if (opt_number(obj, path, "scale", &d->scale, err, errlen)) return -1;
     if (opt_string(obj, path, "file", &file, err, errlen)) return -1;
     if ((file != NULL) == (rows != NULL)) {
-      set_err(err, errlen, "%s: a csv disturbance takes exactly one of \"file\" or \"rows\"",
+      codec_errorf(err, errlen, "%s: a csv disturbance takes exactly one of \"file\" or \"rows\"",
               path);
       return -1;
     }
     if (rows) {
-      fmt(p, sizeof p, "%s.rows", path);
+      codec_errorf(p, sizeof p, "%s.rows", path);
       if (read_rows(rows, p, &d->csv, err, errlen)) return -1;
     } else {
-      fmt(p, sizeof p, "%s.file", path);
+      codec_errorf(p, sizeof p, "%s.file", path);
       if (read_csv_file(file, p, base_dir, &d->csv, err, errlen)) return -1;
     }
     break;
@@ -427,7 +412,7 @@ static int read_disturbance(const cJSON *obj, const char *path, const char *base
   }
   if (dist_check(d, msg, sizeof msg)) {
     char prefix[128];
-    fmt(prefix, sizeof prefix, "%s.", path);
+    codec_errorf(prefix, sizeof prefix, "%s.", path);
     renamed(err, errlen, prefix, dist_renames, msg);
     dist_free(d);
     return -1;
@@ -439,7 +424,7 @@ static int read_disturbances(const cJSON *arr, const char *base_dir, SimDef *def
                              size_t errlen) {
   int i = 0;
   if (!cJSON_IsArray(arr) || cJSON_GetArraySize(arr) > SIM_MAX_DIST) {
-    set_err(err, errlen, "disturbances: expected an array of at most %d disturbances",
+    codec_errorf(err, errlen, "disturbances: expected an array of at most %d disturbances",
             SIM_MAX_DIST);
     return -1;
   }
@@ -447,7 +432,7 @@ static int read_disturbances(const cJSON *arr, const char *base_dir, SimDef *def
   def->n_dist = 0;
   for (const cJSON *c = arr->child; c; c = c->next, i++) {
     char p[64];
-    fmt(p, sizeof p, "disturbances[%d]", i);
+    codec_errorf(p, sizeof p, "disturbances[%d]", i);
     if (read_disturbance(c, p, base_dir, &def->dist[i], err, errlen)) return -1;
     def->n_dist = i + 1;
   }
@@ -464,7 +449,7 @@ static int read_gains(const cJSON *obj, Gains g[2], char *err, size_t errlen) {
     const cJSON *st = item_of(obj, stage_names[s]);
     char p[32];
     if (!st) continue;
-    fmt(p, sizeof p, "gains.%s", stage_names[s]);
+    codec_errorf(p, sizeof p, "gains.%s", stage_names[s]);
     if (codec_check_keys(st, p, gain_keys, err, errlen) ||
         opt_numbers(st, p, "kp", g[s].kp, 3, err, errlen) ||
         opt_numbers(st, p, "kd", g[s].kd, 3, err, errlen))
@@ -502,17 +487,17 @@ int codec_scenario_from_json(const cJSON *obj, SimDef *out, const char *base_dir
   char msg[512];
 
   if (!cJSON_IsObject(obj)) {
-    set_err(err, errlen, "scenario: expected an object");
+    codec_errorf(err, errlen, "scenario: expected an object");
     return -1;
   }
   if (codec_check_keys(obj, "", keys, err, errlen)) goto fail;
   if (opt_string(obj, "", "name", &s, err, errlen)) goto fail;
   if (s) {
     if (strlen(s) >= sizeof def.name) {
-      set_err(err, errlen, "name: longer than %zu characters", sizeof def.name - 1);
+      codec_errorf(err, errlen, "name: longer than %zu characters", sizeof def.name - 1);
       goto fail;
     }
-    fmt(def.name, sizeof def.name, "%s", s);
+    codec_errorf(def.name, sizeof def.name, "%s", s);
   }
   if (opt_string(obj, "", "description", &s, err, errlen)) goto fail;
   if ((it = item_of(obj, "params")) && codec_params_update(it, &def.params, err, errlen))
@@ -561,13 +546,13 @@ int codec_load_scenario_file(const char *path, SimDef *out, char *err, size_t er
   size_t len = 0;
   cJSON *root = NULL;
   int rc = -1;
-  if (!slash) fmt(dir, sizeof dir, ".");
-  else if (slash == path) fmt(dir, sizeof dir, "/");
-  else fmt(dir, sizeof dir, "%.*s", (int)(slash - path), path);
+  if (!slash) codec_errorf(dir, sizeof dir, ".");
+  else if (slash == path) codec_errorf(dir, sizeof dir, "/");
+  else codec_errorf(dir, sizeof dir, "%.*s", (int)(slash - path), path);
   if (codec_read_file(path, path, &text, &len, err, errlen)) return -1;
   if (codec_parse(text, len, path, &root, err, errlen)) goto done;
   if (codec_scenario_from_json(root, out, dir, msg, sizeof msg)) {
-    set_err(err, errlen, "%s: %s", path, msg);
+    codec_errorf(err, errlen, "%s: %s", path, msg);
     goto done;
   }
   rc = 0;
@@ -707,7 +692,7 @@ int codec_save_scenario_file(const char *path, const SimDef *def, char *err, siz
   cJSON *obj = codec_scenario_to_json(def);
   int rc;
   if (!obj) {
-    set_err(err, errlen, "cannot write '%s': out of memory", path);
+    codec_errorf(err, errlen, "cannot write '%s': out of memory", path);
     return -1;
   }
   rc = codec_write_file(path, obj, err, errlen);

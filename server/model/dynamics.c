@@ -48,23 +48,12 @@ void model_residual(const Model *m, ModelData *d, const double tau[MODEL_NT],
   model_dynamics(m, d, tau, F_D, F_d, r);
 }
 
-/* eqs (83)–(88) in the residual form of (89) */
-void model_dynamics(const Model *m, ModelData *d, const double tau[MODEL_NT],
-                    const double F_D[3], const double F_d[3], double r[MODEL_NQ]) {
-  model_acceleration(m, d);
-  model_limb_forces(m, d, tau);
+/* eqs (65)–(67): the macro platform under its own cables and F_D (limb forces computed) */
+static void macro_rows(const Model *m, const ModelData *d, const double F_D[3], double r[3]) {
   const ModelParams *p = &m->p;
-  const double *qdd = d->qdd;
-  r[0] = p->M * qdd[0];
-  r[1] = p->M * qdd[1];
-  r[2] = p->I_M * qdd[2];
-  r[3] = p->m * qdd[3];
-  r[4] = p->m * qdd[4];
-  r[5] = p->I_m * qdd[5];
-  for (int k = 0; k < 3; k++) {
-    r[k] -= F_D ? F_D[k] : 0.0;
-    r[3 + k] -= F_d ? F_d[k] : 0.0;
-  }
+  r[0] = p->M * d->qdd[0] - (F_D ? F_D[0] : 0.0);
+  r[1] = p->M * d->qdd[1] - (F_D ? F_D[1] : 0.0);
+  r[2] = p->I_M * d->qdd[2] - (F_D ? F_D[2] : 0.0);
   for (int i = 0; i < MODEL_NC; i++) {
     /* force of macro cable i on the macro platform: -(F_BS S + F_BN N), at B_i */
     const double *S = d->S[i];
@@ -72,6 +61,20 @@ void model_dynamics(const Model *m, ModelData *d, const double tau[MODEL_NT],
     r[0] += fM[0];
     r[1] += fM[1];
     r[2] += cross2(d->E[i], fM);
+  }
+}
+
+/* eqs (83)–(88) in the residual form of (89) */
+void model_dynamics(const Model *m, ModelData *d, const double tau[MODEL_NT],
+                    const double F_D[3], const double F_d[3], double r[MODEL_NQ]) {
+  model_acceleration(m, d);
+  model_limb_forces(m, d, tau);
+  const ModelParams *p = &m->p;
+  macro_rows(m, d, F_D, r);
+  r[3] = p->m * d->qdd[3] - (F_d ? F_d[0] : 0.0);
+  r[4] = p->m * d->qdd[4] - (F_d ? F_d[1] : 0.0);
+  r[5] = p->I_m * d->qdd[5] - (F_d ? F_d[2] : 0.0);
+  for (int i = 0; i < MODEL_NC; i++) {
     /* force of micro cable i on the micro platform: -(F_bs s + F_bn n), at b_i */
     const double *s = d->s[i];
     double fm[2] = {d->F_bs[i] * s[0] - d->F_bn[i] * s[1], d->F_bs[i] * s[1] + d->F_bn[i] * s[0]};
@@ -96,15 +99,5 @@ void model_residual_macro(const Model *m, ModelData *d, const double tau_A[MODEL
   model_velocity(m, d);
   model_acceleration(m, d);
   model_limb_forces(m, d, tau);
-  const ModelParams *p = &m->p;
-  r[0] = p->M * d->qdd[0] - (F_D ? F_D[0] : 0.0);
-  r[1] = p->M * d->qdd[1] - (F_D ? F_D[1] : 0.0);
-  r[2] = p->I_M * d->qdd[2] - (F_D ? F_D[2] : 0.0);
-  for (int i = 0; i < MODEL_NC; i++) {
-    const double *S = d->S[i];
-    double fM[2] = {d->F_BS[i] * S[0] - d->F_BN[i] * S[1], d->F_BS[i] * S[1] + d->F_BN[i] * S[0]};
-    r[0] += fM[0];
-    r[1] += fM[1];
-    r[2] += cross2(d->E[i], fM);
-  }
+  macro_rows(m, d, F_D, r);
 }

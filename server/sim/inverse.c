@@ -7,25 +7,9 @@
 #include <string.h>
 
 int inverse_init(Inverse *inv, const SimDef *def, char *err, size_t errlen) {
-  char sub[256];
   ModelParams rigid;
   memset(inv, 0, sizeof *inv);
-  if (model_check_params(&def->params, sub, sizeof sub)) {
-    snprintf(err, errlen, "params.%s", sub);
-    return -1;
-  }
-  if (traj_check(&def->traj, err, errlen)) return -1;
-  if (def->n_dist < 0 || def->n_dist > SIM_MAX_DIST) {
-    snprintf(err, errlen, "n_dist: must be in 0..%d (got %d)", SIM_MAX_DIST, def->n_dist);
-    return -1;
-  }
-  for (int i = 0; i < def->n_dist; i++) {
-    if (dist_check(&def->dist[i], sub, sizeof sub)) {
-      const char *rest = strncmp(sub, "disturbance.", 12) == 0 ? sub + 12 : sub;
-      snprintf(err, errlen, "disturbances[%d].%s", i, rest);
-      return -1;
-    }
-  }
+  if (sim_check_def(def, err, errlen)) return -1;
   if (resolver_init(&inv->rw)) {
     snprintf(err, errlen, "resolver: LAPACK workspace query failed");
     return -1;
