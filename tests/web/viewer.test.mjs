@@ -284,6 +284,25 @@ try {
     return `shown: "${await text(page, '#gain-macro-current')}"`;
   });
 
+  await test('switching the tension resolver to feasible: the server acknowledges, no cable is asked to push', async () => {
+    const nSent = log.sent.length;
+    await page.selectOption('#resolver', 'feasible');
+    await page.click('#btn-resolver');
+    const sent = await waitFor(() => log.sent.slice(nSent).find((m) => m.type === 'set_resolver'), 1000, 'set_resolver sent');
+    assert(sent.resolver === 'feasible', `sent ${JSON.stringify(sent)}`);
+    const reply = await waitFor(() => replyTo(log, sent.id), 2000, 'reply to set_resolver');
+    assert(reply.type === 'ack', `the server answered ${JSON.stringify(reply)}`);
+    const tSwitch = log.lastState.t;
+    const st = await waitFor(() => (log.lastState.t > tSwitch && !log.lastState.cables.push.some((p) => p)) ? log.lastState : null, 2000, 'a frame with no cable pushing');
+    const tens = st.cables.tension;
+    assert(tens.slice(0, 4).every((v) => v >= 99.999) && tens.slice(4).every((v) => v >= 0.99999), `tensions below the pretension: ${JSON.stringify(tens)}`);
+    await waitFor(async () => /tension resolver: feasible/.test(await text(page, '#event-log')), 1000, 'event log shows resolver_changed');
+    await page.selectOption('#resolver', 'pinv');
+    await page.click('#btn-resolver');
+    await waitFor(async () => /tension resolver: pinv/.test(await text(page, '#event-log')), 2000, 'back to pinv');
+    return `tensions ${tens.map((v) => v.toFixed(1)).join(', ')} N`;
+  });
+
   await test('bad values typed in the forms are sent as typed and the server\'s error message is shown', async () => {
     const cases = [
       { what: 'negative K_P', fill: [['#gain-macro-kp', '-5']], click: '#btn-gain-macro', type: 'set_gains', msg: '#gain-macro-msg', check: (m) => m.kp[0] === -5 },
