@@ -1,10 +1,12 @@
 /* Load client for the fan-out bench (bench/run-bench.sh): N websocket clients of protocol
  * mmsim.v1 on one lws context, each reading every state frame at the server's default rate,
- * plus one commanding client that changes the time scale once a second. Measures frames
- * received, each frame's age (receipt time minus the frame's wall_time: same host, same
- * clock), the real-time factor the frames report, and how long a command takes to show in
- * the next frames. Prints one JSON line. Loopback only; bounded in time.
- *   usage: fanout_client PORT N SECONDS */
+ * plus M commanding clients that each send RATE commands a second (set_time_scale, flipping
+ * between 1 and 0.9999: applied at the server's next tick like every command that changes the
+ * simulation, without disturbing the run). Measures frames received, each frame's age
+ * (receipt time minus the frame's wall_time: same host, same clock), the real-time factor the
+ * frames report, and each command's round trip (sent to its ack). Prints one JSON line.
+ * Loopback only; bounded in time.
+ *   usage: fanout_client PORT N SECONDS [M RATE]      (default M = 5, RATE = 10) */
 #include <libwebsockets.h>
 #include <math.h>
 #include <stdio.h>
@@ -15,6 +17,7 @@
 #define AGE_BUCKET_US 100
 #define AGE_BUCKETS 20000             /* 2 s */
 #define MSG_MAX 16384
+#define INFLIGHT 256                  /* commands of one commander awaiting their ack */
 
 typedef struct Client {
   struct lws *wsi;
@@ -22,25 +25,30 @@ typedef struct Client {
   int up, gone;
   long frames;                        /* inside the measurement window */
   long skipped;                       /* last "skipped" it was told */
+  int due;                            /* commander: a command waits for WRITEABLE */
+  long next_id;
+  double sent[INFLIGHT];              /* commander: send time by id % INFLIGHT, 0 = none */
   size_t len;
   char buf[MSG_MAX];
 } Client;
 
+typedef struct Hist {
+  long b[AGE_BUCKETS + 1];
+  long n;
+  double max;
+} Hist;
+
 static struct {
   struct lws_context *ctx;
-  int port, n, seconds, connected, failed, done;
-  Client *c;                          /* n watchers + 1 commander at c[n] */
+  int port, n, m, seconds, connected, failed, done;
+  double rate;                        /* commands per second and commander */
+  Client *c;                          /* n watchers, then m commanders */
   double t_start, t_end;              /* measurement window, CLOCK_REALTIME s */
-  long ages[AGE_BUCKETS + 1];
-  long n_ages;
-  double age_max;
+  Hist age, rtt;
   double sim0, wall0, sim1, wall1;    /* client 0: last t, first and last wall_time, sim s elapsed */
   double rtf_min;
   int next_connect;
-  double scale_sent_at, scale_pending;
-  int commands;
-  double lat_max, lat_sum;
-  int lat_n;
+  long commands, acks, errors;
   lws_sorted_usec_list_t sul_connect, sul_command, sul_end;
 } B;
 
@@ -55,17 +63,35 @@ static double num_after(const char *buf, const char *key, double dflt) {
   return p ? strtod(p + strlen(key), NULL) : dflt;
 }
 
+static void hist_add(Hist *h, double s) {
+  int b = (int)(s * 1e6 / AGE_BUCKET_US);
+  h->b[b < 0 ? 0 : b > AGE_BUCKETS ? AGE_BUCKETS : b]++;
+  h->n++;
+  if (s > h->max) h->max = s;
+}
+
 static void on_message(Client *c) {
   c->buf[c->len] = '\0';
-  if (strncmp(c->buf, "{\"type\":\"state\"", 15) != 0) return;
   double now = now_s();
+  if (c->idx >= B.n) {
+    /* a commander: the round trip of its command */
+    int ack = strncmp(c->buf, "{\"type\":\"ack\"", 13) == 0;
+    if (!ack && strncmp(c->buf, "{\"type\":\"error\"", 15) != 0) return;
+    long id = (long)num_after(c->buf, "\"id\":", -1);
+    if (id < 0) return;
+    double *sent = &c->sent[id % INFLIGHT];
+    if (*sent > 0 && *sent >= B.t_start && now <= B.t_end) {
+      hist_add(&B.rtt, now - *sent);
+      if (ack) B.acks++;
+      else B.errors++;
+    }
+    *sent = 0;
+    return;
+  }
+  if (strncmp(c->buf, "{\"type\":\"state\"", 15) != 0) return;
   if (now < B.t_start || now > B.t_end) return;
   double wall = num_after(c->buf, "\"wall_time\":", now);
-  double age = now - wall;
-  int b = (int)(age * 1e6 / AGE_BUCKET_US);
-  B.ages[b < 0 ? 0 : b > AGE_BUCKETS ? AGE_BUCKETS : b]++;
-  B.n_ages++;
-  if (age > B.age_max) B.age_max = age;
+  hist_add(&B.age, now - wall);
   c->frames++;
   c->skipped = (long)num_after(c->buf, "\"skipped\":", 0);
   if (c->idx == 0) {
@@ -77,13 +103,7 @@ static void on_message(Client *c) {
     B.sim0 = t;
     B.wall1 = wall;
     if (rtf < B.rtf_min) B.rtf_min = rtf;
-    if (B.scale_sent_at > 0 && fabs(scale - B.scale_pending) < 1e-9) {
-      double lat = now - B.scale_sent_at;
-      B.lat_sum += lat;
-      B.lat_n++;
-      if (lat > B.lat_max) B.lat_max = lat;
-      B.scale_sent_at = 0;
-    }
+    (void)scale;
   }
 }
 
@@ -113,11 +133,14 @@ static int callback(struct lws *wsi, enum lws_callback_reasons reason, void *use
       }
       break;
     case LWS_CALLBACK_CLIENT_WRITEABLE:
-      if (c->idx == B.n && B.scale_pending > 0 && B.scale_sent_at == 0) {
+      if (c->idx >= B.n && c->due) {
         unsigned char msg[LWS_PRE + 128];
-        int n = snprintf((char *)msg + LWS_PRE, 128, "{\"type\":\"set_time_scale\",\"time_scale\":%.4f}",
-                         B.scale_pending);
-        B.scale_sent_at = now_s();
+        long id = c->next_id++;
+        int n = snprintf((char *)msg + LWS_PRE, 128,
+                         "{\"type\":\"set_time_scale\",\"id\":%ld,\"time_scale\":%s}", id,
+                         id % 2 ? "0.9999" : "1");
+        c->due = 0;
+        c->sent[id % INFLIGHT] = now_s();
         if (lws_write(wsi, msg + LWS_PRE, (size_t)n, LWS_WRITE_TEXT) < n) return -1;
         B.commands++;
       }
@@ -152,21 +175,25 @@ static void connect_one(int i) {
 /* 50 connections every 20 ms, so the listen backlog never overflows */
 static void connect_some(lws_sorted_usec_list_t *sul) {
   (void)sul;
-  for (int k = 0; k < 50 && B.next_connect <= B.n; k++) connect_one(B.next_connect++);
-  if (B.next_connect <= B.n) lws_sul_schedule(B.ctx, 0, &B.sul_connect, connect_some, 20000);
+  int total = B.n + B.m;
+  for (int k = 0; k < 50 && B.next_connect < total; k++) connect_one(B.next_connect++);
+  if (B.next_connect < total) lws_sul_schedule(B.ctx, 0, &B.sul_connect, connect_some, 20000);
 }
 
-/* once a second: flip the time scale between 1 and 0.9999 (no visible change to the run) */
+/* RATE times a second: every commander sends one command (spread over the period) */
 static void command(lws_sorted_usec_list_t *sul) {
   (void)sul;
-  Client *cmd = &B.c[B.n];
+  static long round;
   double now = now_s();
-  if (cmd->up && !cmd->gone && now > B.t_start && now < B.t_end - 1.0) {
-    B.scale_pending = B.scale_pending == 1.0 ? 0.9999 : 1.0;
-    B.scale_sent_at = 0;
-    lws_callback_on_writable(cmd->wsi);
+  if (now > B.t_start - 0.5 && now < B.t_end - 0.5) {
+    Client *cmd = &B.c[B.n + round % B.m];
+    if (cmd->up && !cmd->gone) {
+      cmd->due = 1;
+      lws_callback_on_writable(cmd->wsi);
+    }
   }
-  lws_sul_schedule(B.ctx, 0, &B.sul_command, command, 1000000);
+  round++;
+  lws_sul_schedule(B.ctx, 0, &B.sul_command, command, (lws_usec_t)(1e6 / (B.rate * B.m)));
 }
 
 static void end_run(lws_sorted_usec_list_t *sul) {
@@ -174,37 +201,38 @@ static void end_run(lws_sorted_usec_list_t *sul) {
   B.done = 1;
 }
 
-static double age_pct(double p) {
-  long want = (long)ceil(p * (double)B.n_ages), acc = 0;
+static double pct(const Hist *h, double p) {
+  long want = (long)ceil(p * (double)h->n), acc = 0;
   for (int b = 0; b <= AGE_BUCKETS; b++) {
-    acc += B.ages[b];
+    acc += h->b[b];
     if (acc >= want && want > 0) return (b + 0.5) * AGE_BUCKET_US * 1e-6;
   }
   return 0;
 }
 
 int main(int argc, char **argv) {
-  if (argc != 4) {
-    fprintf(stderr, "usage: fanout_client PORT N SECONDS\n");
+  if (argc != 4 && argc != 6) {
+    fprintf(stderr, "usage: fanout_client PORT N SECONDS [M RATE]\n");
     return 2;
   }
   B.port = atoi(argv[1]);
   B.n = atoi(argv[2]);
   B.seconds = atoi(argv[3]);
-  if (B.port <= 0 || B.n <= 0 || B.seconds < 3) {
+  B.m = argc == 6 ? atoi(argv[4]) : 5;
+  B.rate = argc == 6 ? atof(argv[5]) : 10.0;
+  if (B.port <= 0 || B.n <= 0 || B.seconds < 3 || B.m < 1 || B.m > 1000 || !(B.rate > 0 && B.rate <= 1000)) {
     fprintf(stderr, "fanout_client: bad arguments\n");
     return 2;
   }
-  B.c = calloc((size_t)B.n + 1, sizeof *B.c);
+  B.c = calloc((size_t)B.n + (size_t)B.m, sizeof *B.c);
   if (!B.c) return 1;
   B.rtf_min = 1e9;
-  B.scale_pending = 1.0;
 
   struct lws_context_creation_info info;
   memset(&info, 0, sizeof info);
   info.port = CONTEXT_PORT_NO_LISTEN;
   info.protocols = protocols;
-  info.fd_limit_per_thread = (unsigned)(B.n + 64);
+  info.fd_limit_per_thread = (unsigned)(B.n + B.m + 64);
   lws_set_log_level(LLL_ERR, NULL);
   B.ctx = lws_create_context(&info);
   if (!B.ctx) return 1;
@@ -212,35 +240,37 @@ int main(int argc, char **argv) {
   double t0 = now_s();
   lws_sul_schedule(B.ctx, 0, &B.sul_connect, connect_some, 1);
   /* wait for everyone (at most 10 s), then 1 s of warm-up, then measure */
-  while (B.connected + B.failed < B.n + 1 && now_s() - t0 < 10.0)
+  while (B.connected + B.failed < B.n + B.m && now_s() - t0 < 10.0)
     if (lws_service(B.ctx, 0) < 0) break;
   B.t_start = now_s() + 1.0;
   B.t_end = B.t_start + B.seconds;
-  lws_sul_schedule(B.ctx, 0, &B.sul_command, command, 1000000);
+  lws_sul_schedule(B.ctx, 0, &B.sul_command, command, 1);
   lws_sul_schedule(B.ctx, 0, &B.sul_end, end_run, (lws_usec_t)((B.t_end - now_s() + 0.2) * 1e6));
   while (!B.done)
     if (lws_service(B.ctx, 0) < 0) break;
 
   long total = 0, fmin = -1, fmax = 0, skipped = 0;
-  int gone = 0;
+  int gone = 0, up = 0;
   for (int i = 0; i < B.n; i++) {
     total += B.c[i].frames;
     if (fmin < 0 || B.c[i].frames < fmin) fmin = B.c[i].frames;
     if (B.c[i].frames > fmax) fmax = B.c[i].frames;
     skipped += B.c[i].skipped;
     gone += B.c[i].gone;
+    up += B.c[i].up;
   }
   double span = B.t_end - B.t_start;
   double sim_rate = B.wall1 > B.wall0 ? B.sim1 / (B.wall1 - B.wall0) : 0;
   printf("{\"clients\":%d,\"connected\":%d,\"failed\":%d,\"closed\":%d,\"seconds\":%.1f,"
          "\"frames\":%ld,\"frames_per_s\":%.1f,\"client_hz_min\":%.2f,\"client_hz_max\":%.2f,"
          "\"skipped\":%ld,\"age_p50_ms\":%.2f,\"age_p99_ms\":%.2f,\"age_max_ms\":%.2f,"
-         "\"sim_s_per_wall_s\":%.4f,\"rtf_min\":%.3f,\"commands\":%d,\"command_to_frame_ms_mean\":%.2f,"
-         "\"command_to_frame_ms_max\":%.2f}\n",
-         B.n, B.connected - (B.c[B.n].up ? 1 : 0), B.failed, gone, span, total, (double)total / span,
-         (double)fmin / span, (double)fmax / span, skipped, 1e3 * age_pct(0.5), 1e3 * age_pct(0.99),
-         1e3 * B.age_max, sim_rate, B.rtf_min > 1e8 ? 0 : B.rtf_min, B.lat_n,
-         B.lat_n ? 1e3 * B.lat_sum / B.lat_n : 0, 1e3 * B.lat_max);
+         "\"sim_s_per_wall_s\":%.4f,\"rtf_min\":%.3f,\"commanders\":%d,\"command_rate\":%g,"
+         "\"commands\":%ld,\"acks\":%ld,\"errors\":%ld,\"rtt_p50_ms\":%.2f,\"rtt_p99_ms\":%.2f,"
+         "\"rtt_max_ms\":%.2f}\n",
+         B.n, up, B.failed, gone, span, total, (double)total / span, (double)fmin / span,
+         (double)fmax / span, skipped, 1e3 * pct(&B.age, 0.5), 1e3 * pct(&B.age, 0.99), 1e3 * B.age.max,
+         sim_rate, B.rtf_min > 1e8 ? 0 : B.rtf_min, B.m, B.rate, B.commands, B.acks, B.errors,
+         1e3 * pct(&B.rtt, 0.5), 1e3 * pct(&B.rtt, 0.99), 1e3 * B.rtt.max);
   lws_context_destroy(B.ctx);
   free(B.c);
   return B.failed ? 1 : 0;

@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
-# Fan-out bench of `mmsim serve` (issue 5), called by `make bench` with the mmsim binary:
+# Load bench of `mmsim serve` (issues 5 and 7), called by `make bench` with the mmsim binary:
 # for each N in BENCH_CLIENTS (default "100 500 1000") start the server on the paper scenario
-# on a free loopback port, connect N websocket clients at the default 30 Hz plus one client
-# that changes the time scale once a second (bench/fanout_client.c, compiled here), and report
-# frames per second sent, p50/p99 frame age (state built -> client receipt), whether the
-# simulation kept real time, how long a command took to show in the frames, server CPU (% of
-# one core) and RSS. Loopback only, bounded: BENCH_SECONDS (default 10) of measurement per N.
+# on a free loopback port, connect N watching websocket clients at the default 30 Hz plus
+# BENCH_COMMANDERS (default 5) commanding clients sending BENCH_RATE (default 10) commands a
+# second each (bench/fanout_client.c, compiled here), and report frames per second received,
+# p50/p99 frame age (state built -> client receipt), whether the simulation kept real time,
+# the command round trip (sent -> ack, p50/p99), server CPU (% of one core) and RSS.
+# Loopback only, bounded: BENCH_SECONDS (default 10) of measurement per N, about 40 s in all.
 # Fails if a client could not connect or the server died; otherwise it reports.
 # usage: bench/run-bench.sh PATH/TO/mmsim
 set -euo pipefail
@@ -15,6 +16,8 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 clients=${BENCH_CLIENTS:-100 500 1000}
 seconds=${BENCH_SECONDS:-10}
+commanders=${BENCH_COMMANDERS:-5}
+rate=${BENCH_RATE:-10}
 out=$(dirname "$mmsim")/bench
 mkdir -p "$out"
 client=$out/fanout_client
@@ -28,9 +31,10 @@ trap cleanup EXIT
 ticks() { awk '{print $14 + $15}' "/proc/$1/stat"; }
 hz=$(getconf CLK_TCK)
 status=0
-echo "fan-out bench: $(nproc) cores, ${seconds} s per run, clients at 30 Hz on the paper scenario"
-printf '%7s %11s %9s %9s %9s %9s %10s %10s %8s %9s\n' clients frames/s "Hz min" "age p50" "age p99" \
-  "sim/wall" "cmd->frame" "CPU %" "RSS MB" "peak MB"
+echo "load bench: $(nproc) cores, ${seconds} s per run, watchers at 30 Hz on the paper scenario," \
+  "plus $commanders commanding clients at $rate commands/s each"
+printf '%7s %11s %9s %9s %9s %9s %9s %9s %8s %8s %9s\n' clients frames/s "Hz min" "age p50" "age p99" \
+  "sim/wall" "rtt p50" "rtt p99" "CPU %" "RSS MB" "peak MB"
 for n in $clients; do
   "$mmsim" serve --bind 127.0.0.1 --port 0 >"$tmp/serve.out" 2>"$tmp/serve.err" &
   srv_pid=$!
@@ -42,7 +46,7 @@ for n in $clients; do
   done
   [ -n "$port" ] || { echo "run-bench: server did not start: $(cat "$tmp/serve.err")" >&2; exit 1; }
   c0=$(ticks "$srv_pid"); w0=$(date +%s%N)
-  if ! "$client" "$port" "$n" "$seconds" >"$tmp/run.json" 2>"$tmp/run.err"; then
+  if ! "$client" "$port" "$n" "$seconds" "$commanders" "$rate" >"$tmp/run.json" 2>"$tmp/run.err"; then
     echo "run-bench: N=$n: $(tail -n 3 "$tmp/run.err")" >&2
     status=1
   fi
@@ -58,8 +62,8 @@ run, n, c0, c1, w0, w1, hz, rss, hwm = sys.argv[1:]
 r = json.loads(open(run).read())
 cpu = 100.0 * (float(c1) - float(c0)) / float(hz) / ((int(w1) - int(w0)) / 1e9)
 print(f"{int(n):7d} {r['frames_per_s']:11.0f} {r['client_hz_min']:9.2f} {r['age_p50_ms']:7.2f}ms "
-      f"{r['age_p99_ms']:7.2f}ms {r['sim_s_per_wall_s']:9.4f} {r['command_to_frame_ms_max']:8.1f}ms "
-      f"{cpu:8.1f} {int(rss) / 1024:8.1f} {int(hwm) / 1024:9.1f}")
+      f"{r['age_p99_ms']:7.2f}ms {r['sim_s_per_wall_s']:9.4f} {r['rtt_p50_ms']:7.2f}ms "
+      f"{r['rtt_p99_ms']:7.2f}ms {cpu:8.1f} {int(rss) / 1024:8.1f} {int(hwm) / 1024:9.1f}")
 notes = []
 if r["connected"] < int(n):
     notes.append(f"only {r['connected']} of {n} connected")
@@ -67,14 +71,17 @@ if r["frames_per_s"] < 0.95 * 30 * int(n):
     notes.append(f"frames/s below 95% of {30 * int(n)}")
 if abs(r["sim_s_per_wall_s"] - 1) > 0.02:
     notes.append("simulation not real time")
-if r["command_to_frame_ms_max"] > 1000 / 30 + r["age_p99_ms"]:
-    notes.append("a command took more than one frame to show")
+if r["acks"] < 0.95 * r["commands"] - r["commanders"] or r["errors"]:
+    notes.append(f"{r['acks']} acks and {r['errors']} errors for {r['commands']} commands")
+if r["rtt_p99_ms"] > 2 * 1000 / 30 + r["age_p99_ms"]:
+    notes.append("command round trip p99 above two frame periods")
 for x in notes:
     print(f"        N={n}: {x}")
 sys.exit(1 if r["connected"] < int(n) else 0)
 PY
 done
-echo "frames/s: state frames received by all clients; age: client receipt minus the frame's"
-echo "wall_time; sim/wall: simulated seconds per wall second seen by client 0; cmd->frame: worst"
-echo "time from sending set_time_scale to the first frame showing it (one frame = 33.3 ms)."
+echo "frames/s: state frames received by the watching clients; age: client receipt minus the"
+echo "frame's wall_time; sim/wall: simulated seconds per wall second seen by client 0; rtt: a"
+echo "command (set_time_scale, applied at the next tick) sent until its ack arrived (one frame"
+echo "period = 33.3 ms); CPU: of one core."
 exit $status

@@ -23,6 +23,8 @@ channels:
     description: >-
       One websocket per client, subprotocol mmsim.v1 (Sec-WebSocket-Protocol), text frames
       holding one JSON object each, at most 65536 bytes (larger: error too_large, close 1009).
+      With mmsim serve --token, the query string ?token=TOKEN (or an auth message) lets a
+      client change the simulation; the server closes every client with 1001 when it stops.
     bindings:
       ws:
         bindingVersion: '0.1.0'
@@ -61,6 +63,7 @@ channels:
           - $ref: '#/components/messages/set_resolver'
           - $ref: '#/components/messages/get_state'
           - $ref: '#/components/messages/ping'
+          - $ref: '#/components/messages/auth'
 components:
   messages:
     hello:
@@ -70,7 +73,7 @@ components:
       payload:
         $ref: './schema/hello.json'
       examples:
-        - payload: {"type": "hello", "protocol": "mmsim.v1", "server": "mmsim 0.1", "client_id": 7, "t": 3.2, "paused": false, "failed": false, "time_scale": 1, "resolver": "pinv", "params": {"R_A": 900, "R_B": 10, "R_a": 10, "R_b": 2, "theta_A_deg": [-135, -45, 45, 135], "theta_B_deg": [-45, -135, 135, 45], "theta_a_deg": [-45, 45, 135, -135], "theta_b_deg": [45, -45, -135, 135], "M": 2500, "I_M": 350000, "rho_M": 0.215, "m": 500, "I_m": 2000, "rho_m": 0.1, "tau_A_max": 5000, "tau_a_max": 50}, "scenario": {"name": "paper", "duration": 15, "end_mode": "restart", "waypoints": [{"t": 0, "macro": {"x": 0, "y": 0, "phi_deg": 0}, "micro": {"x": 0, "y": 0, "psi_deg": 0}}, {"t": 10, "macro": {"x": 1, "y": 1, "phi_deg": -5}, "micro": {"x": 1, "y": 1, "psi_deg": -5}}], "disturbances": [{"target": "macro", "kind": "gust", "start": 0, "duration": 0}]}, "gains": {"macro": {"kp": [1000000.0, 1000000.0, 1000000.0], "kd": [100000000.0, 100000000.0, 100000000.0]}, "micro": {"kp": [100000.0, 100000.0, 100000.0], "kd": [10000000.0, 10000000.0, 10000000.0]}}, "limits": {"max_message_bytes": 65536, "gain_max": 10000000000.0, "force_limit": 100000, "time_scale_max": 100, "step_n_max": 10000, "step_dt_max": 60, "max_waypoints": 64, "max_disturbances": 16, "gust_max_components": 64, "tau_max": [5000, 50], "tau_min": [100, 1]}, "rates": {"default_hz": 30, "min_hz": 1, "max_hz": 120}, "state_fields": ["macro", "micro", "desired", "error", "cables", "disturbance", "solver"]}
+        - payload: {"type": "hello", "protocol": "mmsim.v1", "server": "mmsim 0.1.0", "client_id": 7, "t": 3.2, "paused": false, "failed": false, "time_scale": 1, "resolver": "pinv", "params": {"R_A": 900, "R_B": 10, "R_a": 10, "R_b": 2, "theta_A_deg": [-135, -45, 45, 135], "theta_B_deg": [-45, -135, 135, 45], "theta_a_deg": [-45, 45, 135, -135], "theta_b_deg": [45, -45, -135, 135], "M": 2500, "I_M": 350000, "rho_M": 0.215, "m": 500, "I_m": 2000, "rho_m": 0.1, "tau_A_max": 5000, "tau_a_max": 50}, "scenario": {"name": "paper", "duration": 15, "end_mode": "restart", "waypoints": [{"t": 0, "macro": {"x": 0, "y": 0, "phi_deg": 0}, "micro": {"x": 0, "y": 0, "psi_deg": 0}}, {"t": 10, "macro": {"x": 1, "y": 1, "phi_deg": -5}, "micro": {"x": 1, "y": 1, "psi_deg": -5}}], "disturbances": [{"target": "macro", "kind": "gust", "start": 0, "duration": 0}]}, "gains": {"macro": {"kp": [1000000.0, 1000000.0, 1000000.0], "kd": [100000000.0, 100000000.0, 100000000.0]}, "micro": {"kp": [100000.0, 100000.0, 100000.0], "kd": [10000000.0, 10000000.0, 10000000.0]}}, "limits": {"max_message_bytes": 65536, "gain_max": 10000000000.0, "force_limit": 100000, "time_scale_max": 100, "step_n_max": 10000, "step_dt_max": 60, "max_waypoints": 64, "max_disturbances": 16, "gust_max_components": 64, "tau_max": [5000, 50], "tau_min": [100, 1]}, "rates": {"default_hz": 30, "min_hz": 1, "max_hz": 120}, "state_fields": ["macro", "micro", "desired", "error", "cables", "disturbance", "solver"]}
     state:
       name: state
       title: "state: one simulation frame"
@@ -207,3 +210,11 @@ components:
         $ref: './schema/ping.json'
       examples:
         - payload: {"type": "ping", "id": "p-1"}
+    auth:
+      name: auth
+      title: "auth: present the access token (mmsim serve --token)"
+      schemaFormat: 'application/schema+json;version=draft-07'
+      payload:
+        $ref: './schema/auth.json'
+      examples:
+        - payload: {"type": "auth", "id": "a-1", "token": "correct-horse-battery-staple"}

@@ -1,10 +1,14 @@
 /* `mmsim run`: a headless closed-loop run (paper §5.2) for scripts and CI: run.csv at the
- * scenario's output rate, summary.json, SVG figures like Figs 16-18, --assert checks. */
+ * scenario's output rate, summary.json, SVG figures like Figs 16-18, --assert checks; and
+ * --replay, the headless replay of a `mmsim serve --record` session. */
 #include "cli/cli.h"
 #include "cli/eigen.h"
+#include "cli/runcsv.h"
 #include "cli/summary.h"
 #include "cli/svg.h"
 #include "codec/codec.h"
+#include "codec/command_apply.h"
+#include "codec/command_record.h"
 #include "sim/sim.h"
 
 #include <errno.h>
@@ -24,6 +28,7 @@ static const char usage_text[] =
   "usage: mmsim run [--scenario FILE] [--duration S] [--rtol X] [--resolver R] [--wind-csv FILE]\n"
   "                 [--wind-scale K] [--wind-target macro|micro] [--out DIR]\n"
   "                 [--assert EXPR]... [--eigen]\n"
+  "       mmsim run --replay FILE [--out DIR] [--assert EXPR]...\n"
   "Run the closed-loop simulation of a scenario headless (paper section 5.2).\n\n"
   "  --scenario FILE  scenario (docs/scenario.md); default scenarios/paper.json, or the\n"
   "                   built-in paper scenario when that file is not there\n"
@@ -39,7 +44,11 @@ static const char usage_text[] =
   "  --assert EXPR    'KEY OP NUMBER' with OP one of < <= > >=, KEY a summary key below;\n"
   "                   may be repeated\n"
   "  --eigen          do not run: print the eigenvalues of the closed loop linearized at\n"
-  "                   rest at the start pose (JSON on stdout)\n\n"
+  "                   rest at the start pose (JSON on stdout)\n"
+  "  --replay FILE    replay a session recorded by `mmsim serve --record FILE`: its scenario,\n"
+  "                   then its commands at the simulation times they took effect, to its end;\n"
+  "                   run.csv is byte-identical to the server's --record-csv (rows start over\n"
+  "                   at t = 0 after each reset); writes run.csv and summary.json, no figures\n\n"
   "outputs in DIR:\n"
   "  run.csv          t, X, X_d, x, x_d (3 each), tau_A (4), tau_a (4), F_D (3), F_d (3) at\n"
   "                   the scenario's output_rate; units in the header names, angles in deg\n"
@@ -49,20 +58,15 @@ static const char usage_text[] =
   "  2 bad usage or bad input, 3 the solver could not finish the run.\n\n"
   "summary keys:\n";
 
-/* CSV columns, in order */
+/* CSV columns, in order (runcsv.h) */
 enum {
-  C_T = 0, C_X = 1, C_XD = 4, C_MX = 7, C_MXD = 10, C_TAU_A = 13, C_TAU_a = 17, C_FD = 21,
-  C_Fd = 24, N_COL = 27
+  C_T = RUNCSV_T, C_X = RUNCSV_X, C_XD = RUNCSV_XD, C_MX = RUNCSV_MX, C_MXD = RUNCSV_MXD,
+  C_TAU_A = RUNCSV_TAU_A, C_TAU_a = RUNCSV_TAU_a, C_FD = RUNCSV_FD, C_Fd = RUNCSV_Fd,
+  N_COL = RUNCSV_NCOL
 };
 
-static const char csv_header[] =
-  "t_s,x_G_m,y_G_m,phi_deg,x_G_d_m,y_G_d_m,phi_d_deg,"
-  "x_g_m,y_g_m,psi_deg,x_g_d_m,y_g_d_m,psi_d_deg,"
-  "tau_A1_N,tau_A2_N,tau_A3_N,tau_A4_N,tau_a1_N,tau_a2_N,tau_a3_N,tau_a4_N,"
-  "F_Dx_N,F_Dy_N,tau_D_Nm,F_dx_N,F_dy_N,tau_d_Nm\n";
-
 typedef struct RunOpts {
-  const char *scenario, *wind_csv, *out_dir;
+  const char *scenario, *wind_csv, *out_dir, *replay;
   double duration, rtol, wind_scale;       /* NaN when not given */
   int wind_target;                         /* -1 when not given */
   int resolver;                            /* -1 when not given */
@@ -126,6 +130,7 @@ static int parse_args(int argc, char **argv, RunOpts *o) {
       continue;
     }
     if ((r = option_value(argc, argv, &i, "--scenario", &o->scenario)) != 0 ||
+        (r = option_value(argc, argv, &i, "--replay", &o->replay)) != 0 ||
         (r = option_value(argc, argv, &i, "--wind-csv", &o->wind_csv)) != 0 ||
         (r = option_value(argc, argv, &i, "--out", &o->out_dir)) != 0) {
       if (r < 0) goto missing;
@@ -196,6 +201,12 @@ static int parse_args(int argc, char **argv, RunOpts *o) {
   }
   if (!o->wind_csv && (!isnan(o->wind_scale) || o->wind_target >= 0)) {
     fprintf(stderr, "mmsim run: --wind-scale and --wind-target need --wind-csv\n");
+    return 2;
+  }
+  if (o->replay && (o->scenario || o->wind_csv || o->eigen || o->resolver >= 0 ||
+                    !isnan(o->duration) || !isnan(o->rtol))) {
+    fprintf(stderr, "mmsim run: --replay takes the scenario from the recording: only --out and "
+                    "--assert go with it\n");
     return 2;
   }
   return 0;
@@ -284,20 +295,7 @@ static FILE *open_out(const char *dir, const char *name, char *path, size_t path
 
 /* one sample: the CSV row into row[N_COL] and the running figures */
 static void take_sample(const SimFrame *fr, double row[N_COL], Acc *a) {
-  row[C_T] = fr->t;
-  for (int k = 0; k < 3; k++) {
-    double s = k == 2 ? DEG : 1.0;
-    row[C_X + k] = s * fr->q[k];
-    row[C_XD + k] = s * fr->q_des[k];
-    row[C_MX + k] = s * fr->q[3 + k];
-    row[C_MXD + k] = s * fr->q_des[3 + k];
-    row[C_FD + k] = fr->F_D[k];
-    row[C_Fd + k] = fr->F_d[k];
-  }
-  for (int i = 0; i < MODEL_NC; i++) {
-    row[C_TAU_A + i] = fr->tau[i];
-    row[C_TAU_a + i] = fr->tau[MODEL_NC + i];
-  }
+  runcsv_row(fr, row);
   int sat = 0, push = 0;
   for (int i = 0; i < MODEL_NT; i++) {
     int st = i / MODEL_NC;
@@ -321,11 +319,6 @@ static void take_sample(const SimFrame *fr, double row[N_COL], Acc *a) {
   a->n_push += push;
   a->n_infeasible += fr->infeasible;
   a->n++;
-}
-
-static int write_row(FILE *f, const double row[N_COL]) {
-  for (int c = 0; c < N_COL; c++) fprintf(f, c ? ",%.15g" : "%.15g", row[c]);
-  return fputc('\n', f) == EOF ? -1 : 0;
 }
 
 static void fill_summary(Summary *s, const Acc *a, const SimFrame *fr, const SimDef *def) {
@@ -462,6 +455,147 @@ static int run_eigen(const SimDef *def) {
   return eigen_write_json(&r, def->name, stdout) ? 1 : 0;
 }
 
+/* ---- --replay ---------------------------------------------------------------------------- */
+
+typedef struct ReplayRows {
+  FILE *csv;
+  Acc acc;
+} ReplayRows;
+
+static int replay_row(void *user, const SimFrame *f) {
+  ReplayRows *r = user;
+  double row[N_COL];
+  take_sample(f, row, &r->acc);
+  return runcsv_write_row(r->csv, row);
+}
+
+/* the assertions against the summary; 0 all hold, 1 one failed */
+static int check_asserts(const RunOpts *o, const Summary *sum) {
+  int rc = 0;
+  for (int i = 0; i < o->n_assert; i++) {
+    const Assertion *a = &o->asserts[i];
+    double v = sum->value[a->key];
+    if (assertion_holds(a, sum)) {
+      printf("assert ok: %s (%s = %.9g)\n", a->text, summary_key(a->key), v);
+    } else {
+      fprintf(stderr, "mmsim run: assertion failed: %s (%s = %.9g)\n", a->text, summary_key(a->key), v);
+      rc = 1;
+    }
+  }
+  return rc;
+}
+
+/* the recording's scenario, then its commands at their times, through the same code as the
+ * server (codec_command_apply), so the rows come out as the server's --record-csv did */
+static int run_replay(const RunOpts *o) {
+  static RecordLine rl;          /* a Command: 9 kB */
+  static ReplayRows rows;
+  SimDef def;
+  Sim *sim = NULL;
+  FILE *in = NULL;
+  char *line = NULL, err[1024], path[4200];
+  size_t cap = 0;
+  long lineno = 0, n_commands = 0, n_diverged = 0;
+  int rc = 2, have_def = 0, ended = 0;
+  CommandSampler smp = {0};
+  memset(&rows, 0, sizeof rows);
+
+  if (!(in = fopen(o->replay, "r"))) {
+    fprintf(stderr, "mmsim run: --replay '%s': %s\n", o->replay, strerror(errno));
+    return 2;
+  }
+  ssize_t len = getline(&line, &cap, in);
+  lineno = 1;
+  CommandLimits lim = codec_command_limits(1e300);
+  int prc = len > 0 ? codec_record_parse(line, (size_t)len, &lim, &rl, &def, err, sizeof err) : -1;
+  if (prc != 0 || rl.kind != REC_SCENARIO) {
+    fprintf(stderr, "mmsim run: --replay '%s': line 1: %s\n", o->replay,
+            len <= 0 ? "empty file (expected the scenario line)"
+                     : prc == 0 ? "expected the scenario line" : err);
+    goto done;
+  }
+  have_def = 1;
+  lim = codec_command_limits(def.force_limit);
+  if (make_dirs(o->out_dir) != 0) {
+    fprintf(stderr, "mmsim run: --out '%s': cannot create the directory: %s\n", o->out_dir, strerror(errno));
+    goto done;
+  }
+  if (!(rows.csv = open_out(o->out_dir, "run.csv", path, sizeof path))) {
+    fprintf(stderr, "mmsim run: cannot write '%s': %s\n", path, strerror(errno));
+    goto done;
+  }
+  if (!(sim = sim_create(&def, err, sizeof err))) {
+    fprintf(stderr, "mmsim run: --replay: solver failure: %s\n", err);
+    rc = 3;
+    goto done;
+  }
+  fputs(runcsv_header, rows.csv);
+  smp.rate_hz = def.output_rate;
+  smp.row = replay_row;
+  smp.user = &rows;
+  codec_sampler_restart(&smp, sim);
+  while (!ended && (len = getline(&line, &cap, in)) > 0) {
+    lineno++;
+    if (len == 1 && line[0] == '\n') continue;
+    if (codec_record_parse(line, (size_t)len, &lim, &rl, NULL, err, sizeof err) != 0) {
+      fprintf(stderr, "mmsim run: --replay '%s': line %ld: %s\n", o->replay, lineno, err);
+      goto done;
+    }
+    const SimFrame *f = sim_frame(sim);
+    if (rl.t < f->t) {
+      fprintf(stderr, "mmsim run: --replay '%s': line %ld: t = %.17g is before the simulation's %.17g\n",
+              o->replay, lineno, rl.t, f->t);
+      goto done;
+    }
+    /* a solver failure stops the advance where the server's did: the failure line says where */
+    codec_sampler_advance(&smp, sim, rl.t);
+    if (rl.kind == REC_END) {
+      ended = 1;
+    } else if (rl.kind == REC_COMMAND) {
+      CommandApplied a;
+      CommandError e;
+      n_commands++;
+      if (codec_command_apply(sim, &smp, &rl.cmd, def.output_rate, &lim, &a, &e) != 0 || a.reset_failed) {
+        fprintf(stderr, "mmsim run: --replay: line %ld: %s at t = %.9g failed on replay: %s\n", lineno,
+                codec_command_name(rl.cmd.type), rl.t, e.message[0] ? e.message : sim_error(sim));
+        n_diverged++;
+      }
+    }
+  }
+  if (!ended) fprintf(stderr, "mmsim run: --replay '%s': no end line (the server did not stop cleanly?); "
+                              "replayed up to the last line\n", o->replay);
+  Summary sum;
+  summary_init(&sum, def.name);
+  fill_summary(&sum, &rows.acc, sim_frame(sim), &def);
+  if (sim_frame(sim)->failed) {
+    snprintf(sum.status, sizeof sum.status, "failed");
+    snprintf(sum.message, sizeof sum.message, "%s", sim_error(sim));
+  }
+  int werr = smp.failed | ferror(rows.csv);
+  werr |= fclose(rows.csv) != 0;
+  rows.csv = NULL;
+  FILE *js = open_out(o->out_dir, "summary.json", path, sizeof path);
+  if (werr || !js || summary_write_json(&sum, js) || fclose(js) != 0) {
+    fprintf(stderr, "mmsim run: writing '%s' failed\n", werr ? "run.csv" : path);
+    rc = 1;
+    goto done;
+  }
+  printf("%s: replayed %ld commands of '%s', %ld rows, t = %.9g s at the end\n", def.name, n_commands,
+         o->replay, rows.acc.n, sim_frame(sim)->t);
+  rc = check_asserts(o, &sum);
+  if (n_diverged) {
+    fprintf(stderr, "mmsim run: --replay: %ld commands the server had accepted failed on replay\n", n_diverged);
+    rc = 1;
+  }
+done:
+  if (rows.csv) fclose(rows.csv);
+  free(line);
+  fclose(in);
+  sim_destroy(sim);
+  if (have_def) codec_scenario_free(&def);
+  return rc;
+}
+
 int cli_run(int argc, char **argv) {
   RunOpts o;
   SimDef def;
@@ -471,6 +605,7 @@ int cli_run(int argc, char **argv) {
   char err[1024], path[4200];
   int rc = parse_args(argc, argv, &o);
   if (rc) return rc == 1 ? 0 : rc;
+  if (o.replay) return run_replay(&o);
   if ((rc = load_def(&o, &def)) != 0) return rc;
   if (o.eigen) {
     rc = run_eigen(&def);
@@ -513,7 +648,7 @@ int cli_run(int argc, char **argv) {
   Acc acc;
   memset(&acc, 0, sizeof acc);
   summary_init(&sum, def.name);
-  fputs(csv_header, csv);
+  fputs(runcsv_header, csv);
   int tty = isatty(STDERR_FILENO), last_pct = -1;
   long k = 0;
   for (; k < n_samples; k++) {
@@ -525,7 +660,7 @@ int cli_run(int argc, char **argv) {
     }
     double *row = rows + (size_t)k * N_COL;
     take_sample(sim_frame(sim), row, &acc);
-    write_row(csv, row);
+    runcsv_write_row(csv, row);
     if (tty) progress(t, T, &last_pct);
   }
   if (tty) fputs("\n", stderr);
@@ -565,17 +700,7 @@ int cli_run(int argc, char **argv) {
   printf("  tension peak macro %.5g N, micro %.5g N; saturated %.3g, push %.3g of the samples\n",
          acc.tau_peak[0], acc.tau_peak[1], summary_get(&sum, "saturated_fraction"),
          summary_get(&sum, "push_fraction"));
-  rc = 0;
-  for (int i = 0; i < o.n_assert; i++) {
-    const Assertion *a = &o.asserts[i];
-    double v = sum.value[a->key];
-    if (assertion_holds(a, &sum)) {
-      printf("assert ok: %s (%s = %.9g)\n", a->text, summary_key(a->key), v);
-    } else {
-      fprintf(stderr, "mmsim run: assertion failed: %s (%s = %.9g)\n", a->text, summary_key(a->key), v);
-      rc = 1;
-    }
-  }
+  rc = check_asserts(&o, &sum);
 done:
   if (csv) fclose(csv);
   if (js) fclose(js);

@@ -1,7 +1,10 @@
 /* `mmsim serve`: load a scenario, create the simulator and run the websocket server on it
- * until SIGINT or SIGTERM. Wiring only: the work is in server/net and server/sim. */
+ * until SIGINT or SIGTERM; optionally record the session and its states. Wiring only: the
+ * work is in server/net, server/sim and server/codec. */
 #include "cli/cli.h"
+#include "cli/runcsv.h"
 #include "codec/codec.h"
+#include "codec/command_record.h"
 #include "net/net.h"
 #include "sim/sim.h"
 
@@ -15,17 +18,31 @@
 
 static const char usage_text[] =
   "usage: mmsim serve [--scenario FILE] [--bind ADDR] [--port N] [--rate HZ] [--time-scale S]\n"
-  "                   [--web DIR]\n"
+  "                   [--web DIR] [--token TOKEN] [--insecure] [--allow-origin LIST]\n"
+  "                   [--max-clients N] [--rate-limit N] [--record FILE] [--record-csv FILE]\n"
   "Run the closed-loop simulation in real time and stream it over websockets (protocol\n"
-  "mmsim.v1 at /ws, protocol/README.md); serve the viewer at /.\n\n"
+  "mmsim.v1 at /ws, protocol/README.md); serve the viewer at /, GET /healthz and /metrics.\n\n"
   "  --scenario FILE  scenario JSON (docs/scenario.md); default scenarios/paper.json if it\n"
   "                   exists, else the built-in paper scenario\n"
-  "  --bind ADDR      address to listen on (default 127.0.0.1)\n"
+  "  --bind ADDR      address to listen on (default 127.0.0.1); an address other than\n"
+  "                   loopback needs --token or --insecure\n"
   "  --port N         TCP port, 0 = any free one (default 8080)\n"
   "  --rate HZ        default state frame rate of a client, 1..120 (default 30)\n"
   "  --time-scale S   simulated seconds per wall second, 0 = as fast as possible (default 1)\n"
-  "  --web DIR        directory served at / (default web)\n\n"
+  "  --web DIR        directory served at / (default web)\n"
+  "  --token TOKEN    only clients that present TOKEN (/ws?token=TOKEN or an auth message)\n"
+  "                   may change the simulation; everyone may watch. Default: $MMSIM_TOKEN\n"
+  "  --insecure       allow a non-loopback --bind without a token\n"
+  "  --allow-origin LIST  comma-separated Origin values a browser page may connect from\n"
+  "                   (default any)\n"
+  "  --max-clients N  websocket clients at once; more are refused (default 1024)\n"
+  "  --rate-limit N   messages per second and client, excess refused with rate_limited;\n"
+  "                   0 = no limit (default 50)\n"
+  "  --record FILE    record the session as JSON Lines (replay: mmsim run --replay FILE)\n"
+  "  --record-csv FILE  the states at the scenario's output_rate, in the run.csv format\n\n"
   "Prints \"mmsim: serving http://ADDR:PORT/ (websocket /ws, protocol mmsim.v1)\" when ready.\n"
+  "On SIGINT/SIGTERM: refuses new connections, closes every client with 1001, ends and closes\n"
+  "the recordings, exits 0. A recording that cannot be written is reported, not fatal.\n"
   "exit status: 0 after SIGINT/SIGTERM, 1 server failure, 2 bad usage or bad scenario.\n";
 
 /* the signal handler's only way to reach the server */
@@ -62,13 +79,28 @@ static int parse_double(const char *s, const char *opt, double *out) {
   return 0;
 }
 
+/* --record-csv: the rows of run.csv */
+typedef struct CsvOut {
+  FILE *f;
+  const char *path;
+} CsvOut;
+
+static int csv_row(void *user, const SimFrame *f) {
+  CsvOut *c = user;
+  double row[RUNCSV_NCOL];
+  runcsv_row(f, row);
+  return runcsv_write_row(c->f, row) != 0 || ferror(c->f) ? -1 : 0;
+}
+
 int cli_serve(int argc, char **argv) {
-  const char *scenario = NULL, *v;
+  const char *scenario = NULL, *v, *csv_path = NULL;
   NetConfig cfg = net_default_config();
   char err[1024];
-  SimDef def;
-  int loaded = 0, rc = 1;
+  SimDef def, canon;
+  CsvOut csv = {NULL, NULL};
+  int loaded = 0, canonical = 0, rc = 1;
 
+  cfg.token = getenv("MMSIM_TOKEN");
   for (int i = 1; i < argc; i++) {
     int r;
     if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
@@ -90,6 +122,23 @@ int cli_serve(int argc, char **argv) {
       if (parse_double(v, "--rate", &cfg.rate_hz)) return 2;
     } else if ((r = option_value(argc, argv, &i, "--time-scale", &v)) > 0) {
       if (parse_double(v, "--time-scale", &cfg.time_scale)) return 2;
+    } else if ((r = option_value(argc, argv, &i, "--token", &cfg.token)) != 0) {
+    } else if ((r = option_value(argc, argv, &i, "--allow-origin", &cfg.allow_origin)) != 0) {
+    } else if ((r = option_value(argc, argv, &i, "--record", &cfg.record_path)) != 0) {
+    } else if ((r = option_value(argc, argv, &i, "--record-csv", &csv_path)) != 0) {
+    } else if ((r = option_value(argc, argv, &i, "--max-clients", &v)) > 0) {
+      char *end;
+      long m = strtol(v, &end, 10);
+      if (end == v || *end || m < 1 || m > 100000) {
+        fprintf(stderr, "mmsim serve: --max-clients: expected 1..100000 (got '%s')\n", v);
+        return 2;
+      }
+      cfg.max_clients = (int)m;
+    } else if ((r = option_value(argc, argv, &i, "--rate-limit", &v)) > 0) {
+      if (parse_double(v, "--rate-limit", &cfg.command_rate)) return 2;
+    } else if (strcmp(argv[i], "--insecure") == 0) {
+      cfg.insecure = 1;
+      r = 1;
     } else if (r == 0) {
       fprintf(stderr, "mmsim serve: unknown option '%s' (see mmsim serve --help)\n", argv[i]);
       return 2;
@@ -111,16 +160,40 @@ int cli_serve(int argc, char **argv) {
     def = sim_default_def();
   }
 
-  Sim *sim = sim_create(&def, err, sizeof err);
+  if (cfg.token && !cfg.token[0]) cfg.token = NULL;   /* MMSIM_TOKEN= : none */
+  if (cfg.record_path) {
+    /* the recording starts with the scenario as a replay will read it back: run exactly that */
+    char *line = codec_record_scenario(&def, &canon, err, sizeof err);
+    if (!line) {
+      fprintf(stderr, "mmsim serve: --record: %s\n", err);
+      if (loaded) codec_scenario_free(&def);
+      return 2;
+    }
+    free(line);
+    canonical = 1;
+  }
+  Sim *sim = sim_create(canonical ? &canon : &def, err, sizeof err);
+  NetServer *srv = NULL;
   if (!sim) {
     fprintf(stderr, "mmsim serve: %s\n", err);
-    if (loaded) codec_scenario_free(&def);
-    return 2;
+    rc = 2;
+    goto done;
+  }
+  if (csv_path) {
+    csv.path = csv_path;
+    if (!(csv.f = fopen(csv_path, "w"))) {
+      fprintf(stderr, "mmsim serve: --record-csv '%s': %s\n", csv_path, strerror(errno));
+      rc = 2;
+      goto done;
+    }
+    fputs(runcsv_header, csv.f);
+    cfg.csv_row = csv_row;
+    cfg.csv_user = &csv;
   }
   char name[64];
   snprintf(name, sizeof name, "mmsim %s", MMSIM_VERSION);
   cfg.server_name = name;
-  NetServer *srv = net_create(&cfg, sim, err, sizeof err);
+  srv = net_create(&cfg, sim, err, sizeof err);
   if (!srv) {
     fprintf(stderr, "mmsim serve: %s\n", err);
     rc = strncmp(err, "--", 2) == 0 ? 2 : 1;
@@ -142,9 +215,12 @@ int cli_serve(int argc, char **argv) {
   fflush(stdout);
   rc = net_run(srv) == 0 ? 0 : 1;
   serving = NULL;
-  net_destroy(srv);
 done:
+  if (csv.f && fclose(csv.f) != 0 && srv && net_stats(srv)->record_errors[1] == 0)
+    fprintf(stderr, "mmsim serve: --record-csv '%s': writing failed: %s\n", csv.path, strerror(errno));
+  net_destroy(srv);
   sim_destroy(sim);
+  if (canonical) codec_scenario_free(&canon);
   if (loaded) codec_scenario_free(&def);
   return rc;
 }

@@ -12,17 +12,19 @@
 #define CMD_MAX_BYTES 65536          /* larger messages: too_large, close 1009 */
 #define CMD_ID_MAX 64                /* characters of a string id */
 #define CMD_ID_JSON_MAX 400          /* the id as JSON text, escapes and quotes included, + NUL */
+#define CMD_TOKEN_MAX 256            /* bytes of an access token (auth, --token) */
 
 typedef enum CommandType {
   CMD_SUBSCRIBE, CMD_SET_GAINS, CMD_DISTURBANCE, CMD_CLEAR_DISTURBANCES, CMD_PAUSE, CMD_RESUME,
   CMD_RESET, CMD_STEP, CMD_SET_TIME_SCALE, CMD_SET_TRAJECTORY, CMD_SET_RESOLVER, CMD_GET_STATE,
-  CMD_PING, CMD_COUNT
+  CMD_PING, CMD_AUTH, CMD_COUNT
 } CommandType;
 
 /* The stable error codes of the protocol; codec_error_name() gives the wire name. */
 typedef enum CommandErrorCode {
   CERR_NONE = 0, CERR_BAD_JSON, CERR_BAD_TYPE, CERR_UNKNOWN_FIELD, CERR_BAD_FIELD, CERR_NOT_FINITE,
-  CERR_OUT_OF_RANGE, CERR_TOO_LARGE, CERR_NOT_PAUSED, CERR_SOLVER_FAILED, CERR_INTERNAL, CERR_COUNT
+  CERR_OUT_OF_RANGE, CERR_TOO_LARGE, CERR_NOT_PAUSED, CERR_SOLVER_FAILED, CERR_INTERNAL,
+  CERR_FORBIDDEN, CERR_RATE_LIMITED, CERR_COUNT
 } CommandErrorCode;
 
 /* Groups of the state message a client may subscribe to (bit mask). */
@@ -70,13 +72,14 @@ typedef struct Command {
     double time_scale;
     struct { Trajectory tr; int relative; } traj;              /* angles in rad */
     SimResolver resolver;
+    char token[CMD_TOKEN_MAX + 1];                             /* auth, NUL-terminated */
   } u;
 } Command;
 
 typedef struct CommandError {
   CommandErrorCode code;
   char field[128];                    /* path of the offending member ("kp[1]"), "" if none */
-  char message[256];                  /* starts with the field when there is one */
+  char message[512];                  /* starts with the field when there is one */
 } CommandError;
 
 /* The defaults listed above, with force_limit from the scenario. */
@@ -87,6 +90,16 @@ CommandLimits codec_command_limits(double force_limit);
  * reply can echo it. Ranges are checked against lim; lim->force_limit bounds disturbances. */
 int codec_parse_command(const char *buf, size_t len, const CommandLimits *lim, Command *out,
                         CommandError *err);
+
+/* 1 if a command of this type changes the simulation (everything but subscribe, get_state,
+ * ping and auth): with an access token set, only clients that presented it may send these. */
+int codec_command_changes_sim(CommandType t);
+
+/* c as one line of compact JSON without its id (and without a newline), which
+ * codec_parse_command reads back into the same Command bit for bit (numbers as %.17g, angles
+ * as the degrees that convert back to the same radians). Returns the length, or -1 if cap is
+ * too small. For the recordings of `mmsim serve --record` (codec/command_record.h). */
+int codec_command_to_json(const Command *c, char *buf, size_t cap);
 
 /* The simulator's disturbance for spec, starting at t_now + spec->delay; a gust is
  * synthesized (gust_synthesize). 0 ok, -1 with a message naming the field. */

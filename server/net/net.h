@@ -1,8 +1,10 @@
 /* The simulation server: one libwebsockets context, one service thread. Serves the viewer
- * (a directory, over HTTP at /) and the websocket protocol mmsim.v1 at /ws
- * (protocol/README.md); a self-rescheduling timer advances the simulator to the wall clock,
- * applies the clients' commands and fans the state out to every client at its own rate.
- * The only layer that uses libwebsockets; it drives the simulator through sim/sim.h and
+ * (a directory, over HTTP at /), GET /healthz and /metrics, and the websocket protocol
+ * mmsim.v1 at /ws (protocol/README.md); a self-rescheduling timer advances the simulator to
+ * the wall clock, applies the clients' commands and fans the state out to every client at its
+ * own rate. Optionally records the session (JSON Lines, codec/command_record.h) and hands the
+ * states at the scenario's output rate to a row writer. The only layer that uses
+ * libwebsockets; it drives the simulator through sim/sim.h and codec/command_apply.h and
  * speaks JSON through codec/command.h and codec/frame.h. */
 #ifndef MMSIM_NET_H
 #define MMSIM_NET_H
@@ -10,6 +12,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include "sim/sim.h"
+#include "codec/command.h"
 
 typedef struct NetConfig {
   const char *bind;                 /* address to listen on: "127.0.0.1" */
@@ -18,17 +21,37 @@ typedef struct NetConfig {
   double rate_hz;                   /* default frame rate of a new client, 1..120: 30 */
   double time_scale;                /* sim s per wall s, 0 = as fast as possible: 1 */
   const char *server_name;          /* sent in hello: "mmsim 0.1.0" */
+
+  /* access */
+  const char *token;                /* commands that change the simulation need it; NULL = open */
+  int insecure;                     /* allow a non-loopback bind without a token: 0 */
+  const char *allow_origin;         /* "ORIGIN[,ORIGIN...]" allowed to open /ws; NULL = any */
+  int max_clients;                  /* websocket clients at once, 1..100000: 1024 */
+  double command_rate;              /* messages per second and client (token bucket holding as
+                                       many), 0 = no limit: 50 */
+
+  /* recording */
+  const char *record_path;          /* JSON Lines of the session; NULL = none. The sim must run
+                                       the canonical definition (codec_record_scenario). */
+  /* a row of the states at k / output_rate (codec/command_apply.h); NULL = none. Returns 0,
+   * or -1 when writing failed (reported, and no more rows are handed over). */
+  int (*csv_row)(void *user, const SimFrame *f);
+  void *csv_user;
 } NetConfig;
 
-/* Counters since the server started (the future /metrics). */
+/* Counters since the server started (GET /metrics). */
 typedef struct NetStats {
   uint64_t clients_total;           /* connections accepted */
+  uint64_t clients_refused;         /* upgrades refused: origin, max clients, shutting down */
   uint64_t frames_sent, frames_skipped;
   uint64_t messages_sent;           /* hello, event, ack, error, get_state replies */
-  uint64_t commands_accepted;
+  uint64_t commands_accepted;       /* acked */
   uint64_t commands_rejected[16];   /* by CommandErrorCode */
   uint64_t ticks, overruns;         /* heartbeats; ticks that dropped lag */
+  uint64_t solver_steps;            /* IDA steps, across resets */
   uint64_t solver_failures;
+  uint64_t record_errors[2];        /* failed writes: [0] --record, [1] the csv rows */
+  uint64_t http_requests;           /* /healthz and /metrics */
 } NetStats;
 
 typedef struct NetServer NetServer;
@@ -36,14 +59,19 @@ typedef struct NetServer NetServer;
 NetConfig net_default_config(void);
 
 /* Listen and get ready to serve. sim is borrowed (the caller destroys it after
- * net_destroy). NULL on error (bad option, port in use, web dir missing) with the reason in
- * err naming the option. */
+ * net_destroy). NULL on error (bad option, port in use, web dir missing, a non-loopback bind
+ * without a token, a --record file that cannot be opened) with the reason in err naming the
+ * option ("--bind: ..."). Writing the recording failing later (a full disk) is not an error:
+ * it is reported (stderr, /metrics, /healthz) and the server serves on. */
 NetServer *net_create(const NetConfig *cfg, Sim *sim, char *err, size_t errlen);
 
 /* The port actually listened on. */
 int net_port(const NetServer *n);
 
-/* Serve until net_stop(); 0 on a clean stop, -1 on a service error. */
+/* Serve until net_stop(), then shut down gracefully: refuse new connections, close every
+ * websocket with status 1001 (going away) after what was queued for it (waiting up to 2 s for
+ * the closes), write the end of the recording and close it. 0 on a clean stop, -1 on a
+ * service error. */
 int net_run(NetServer *n);
 
 /* Ask net_run to return. Safe from a signal handler and from other threads. */

@@ -1,13 +1,16 @@
 /* Private to server/net: the server and session structures shared by server.c (lws context,
- * callbacks, receive), session.c (per-client output) and tick.c (the heartbeat). */
+ * callbacks, receive, access), session.c (per-client output), tick.c (the heartbeat and the
+ * commands), http.c (/healthz, /metrics) and record.c (the session recording). */
 #ifndef MMSIM_NET_INTERNAL_H
 #define MMSIM_NET_INTERNAL_H
 
 #include <limits.h>
 #include <signal.h>
+#include <stdio.h>
 #include <libwebsockets.h>
 #include "net/net.h"
 #include "codec/command.h"
+#include "codec/command_apply.h"
 #include "codec/frame.h"
 
 #define NET_RING_BYTES (32 * 1024)   /* per-client queue of replies and events */
@@ -17,6 +20,10 @@
 #define NET_SNDBUF_BYTES 8192        /* SO_SNDBUF of a client socket (Linux doubles it) */
 #define NET_PING_S 10                /* idle seconds before lws pings a client */
 #define NET_HANGUP_S 20              /* idle seconds before it hangs up */
+#define NET_DRAIN_S 2.0              /* shutdown: wait this long for the clients' closes */
+#define NET_HTTP_BODY 8192           /* a /healthz or /metrics reply */
+#define NET_HEADER_BYTES 8192        /* HTTP request headers, the request line included */
+#define NET_ORIGINS 16               /* --allow-origin entries */
 
 typedef struct NetSession NetSession;
 
@@ -29,6 +36,8 @@ struct NetSession {
   NetSession *prev, *next;          /* srv->sessions */
   int id;                           /* client_id, >= 1 */
   int live;                         /* linked into srv->sessions */
+  int authorized;                   /* presented the token (or there is none) */
+  double bucket, bucket_mono;       /* rate limit: messages left, when last refilled */
 
   double rate_hz;                   /* frames per wall second */
   unsigned fields;                  /* FRAME_F_* */
@@ -46,6 +55,13 @@ struct NetSession {
   size_t rx_len, rx_cap;
   int rx_discard;                   /* oversize: drop the rest of this message */
 };
+
+/* An HTTP request on the callback mounts (/healthz, /metrics): its reply. */
+typedef struct NetHttp {
+  int len, status;                  /* status 0: not one of ours */
+  const char *type;                 /* content type */
+  unsigned char buf[LWS_PRE + NET_HTTP_BODY];   /* the body at buf + LWS_PRE */
+} NetHttp;
 
 /* A command waiting for the next tick. */
 typedef struct NetQueued {
@@ -71,11 +87,21 @@ struct NetServer {
   struct lws_vhost *vh;
   int port;
   struct lws_protocols protocols[3];
-  struct lws_http_mount mount;
+  struct lws_http_mount mount, mount_health, mount_metrics;
   struct lws_protocol_vhost_options mime[4];   /* types lws does not know by itself */
   lws_retry_bo_t retry;
   lws_sorted_usec_list_t sul;       /* the heartbeat */
   volatile sig_atomic_t stop;
+  int draining;                     /* shutting down: no new connections */
+  int drain_timeout;                /* the drain's deadline passed */
+  lws_sorted_usec_list_t sul_drain;
+
+  /* access */
+  char token[CMD_TOKEN_MAX + 1];    /* "" = none */
+  size_t token_len;
+  char origin_buf[1024];
+  const char *origins[NET_ORIGINS];
+  int n_origins;                    /* 0 = any origin */
 
   Sim *sim;
   CommandLimits lim;
@@ -87,8 +113,12 @@ struct NetServer {
   int paused;
   int pause_cause;                  /* why paused: NET_PAUSE_* (reset and new gains resume some) */
   int past_end;                     /* held at the end and resumed: no end check until reset */
+  int at_end;                       /* reached the end: restart or hold at the next tick, so a
+                                       frame shows the end first */
   double tick_hz;                   /* max(cfg.rate_hz, clients' rates) */
   double rtf, rtf_mono, rtf_sim;    /* measured real-time factor and its window start */
+  double sim_run;                   /* s of simulated time advanced while running, ever */
+  long steps_seen;                  /* sim_frame()->stats.steps already in stats.solver_steps */
 
   FrameMeta meta;                   /* of the latest tick */
   NetFrameCache cache[NET_CACHE];
@@ -102,6 +132,12 @@ struct NetServer {
 
   unsigned char dist_phase[SIM_MAX_DIST];   /* 0 not started, 1 active, 2 ended */
   int dist_n;
+
+  /* recording: the JSON Lines file, and the rows through the sampler */
+  FILE *rec;
+  char rec_path[PATH_MAX];
+  int rec_failed;
+  CommandSampler sampler;
 
   unsigned char *tx;                /* NET_TX_BYTES, shared by every WRITEABLE */
   char *scratch;                    /* FRAME_MSG_MAX, for building messages */
@@ -127,11 +163,29 @@ void net_session_close(NetSession *s, int code);
 
 /* tick.c */
 void net_tick_start(NetServer *n);
+/* fold the simulator's step count into stats.solver_steps (before a reset, and for /metrics) */
+void net_count_steps(NetServer *n);
 /* a parsed command from s: applied now (client-local ones) or queued for the next tick */
 void net_command(NetServer *n, NetSession *s, const Command *c);
+/* the server's token equals given (constant time in the token's length) */
+int net_token_ok(const NetServer *n, const char *given);
 /* forget s in the command queue (it has gone) */
 void net_queue_forget(NetServer *n, const NetSession *s);
 /* recompute the heartbeat rate after a client came, went or subscribed */
 void net_update_tick_rate(NetServer *n);
+
+/* http.c: LWS_CALLBACK_HTTP and _HTTP_WRITEABLE of the callback mounts; lws return values */
+int net_http_request(NetServer *n, struct lws *wsi, NetHttp *h);
+int net_http_writeable(struct lws *wsi, NetHttp *h);
+
+/* record.c: the session recording (codec/command_record.h); each is a no-op without one and
+ * after a write failed (which is reported once on stderr and counted in stats) */
+/* open and write the scenario line; -1 with err if the file cannot be opened */
+int net_record_open(NetServer *n, const char *path, char *err, size_t errlen);
+void net_record_command(NetServer *n, double t, const Command *c, int end_of_run);
+void net_record_failure(NetServer *n, double t, const char *message);
+void net_record_close(NetServer *n, double t);          /* the end line; closes */
+/* the sampler's row callback failed: report it once */
+void net_record_csv_failed(NetServer *n);
 
 #endif

@@ -1,8 +1,12 @@
-/* The lws context of mmsim serve: listening socket, the web/ mount at /, the mmsim.v1
- * websocket protocol at /ws, its callbacks and the reassembly of incoming messages. */
+/* The lws context of mmsim serve: listening socket, the web/ mount at /, /healthz and
+ * /metrics, the mmsim.v1 websocket protocol at /ws with who may open it (origin, token, max
+ * clients), its callbacks, the rate limit and reassembly of incoming messages, and the
+ * graceful shutdown. */
 #define _XOPEN_SOURCE 700   /* realpath */
+#include <arpa/inet.h>
 #include <errno.h>
 #include <math.h>
+#include <netinet/in.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -11,7 +15,9 @@
 #include "net/net_internal.h"
 
 NetConfig net_default_config(void) {
-  NetConfig c = {"127.0.0.1", 8080, "web", 30.0, 1.0, "mmsim"};
+  NetConfig c = {.bind = "127.0.0.1", .port = 8080, .web_dir = "web", .rate_hz = 30.0,
+                 .time_scale = 1.0, .server_name = "mmsim", .max_clients = 1024,
+                 .command_rate = 50.0};
   return c;
 }
 
@@ -23,7 +29,11 @@ static int session_open(NetServer *n, NetSession *s, struct lws *wsi) {
    * seconds of old frames for it (Linux autotunes this buffer up to megabytes) */
   int fd = (int)lws_get_socket_fd(wsi), sndbuf = NET_SNDBUF_BYTES;
   if (fd >= 0) setsockopt(fd, SOL_SOCKET, SO_SNDBUF, &sndbuf, sizeof sndbuf);
+  int authorized = s->authorized || n->token_len == 0;   /* the filter saw the query's token */
   memset(s, 0, sizeof *s);
+  s->authorized = authorized;
+  s->bucket = fmax(1.0, n->cfg.command_rate);
+  s->bucket_mono = net_mono();
   s->ring = malloc(NET_RING_BYTES);
   if (!s->ring) return -1;
   s->wsi = wsi;
@@ -61,15 +71,34 @@ static void session_gone(NetServer *n, NetSession *s) {
 
 /* ---- receive -------------------------------------------------------------------------------- */
 
+/* token bucket of cfg.command_rate messages per second holding as many (at least 1) */
+static int rate_ok(NetServer *n, NetSession *s) {
+  double r = n->cfg.command_rate, now = net_mono();
+  if (!(r > 0.0)) return 1;
+  s->bucket = fmin(fmax(1.0, r), s->bucket + (now - s->bucket_mono) * r);
+  s->bucket_mono = now;
+  if (s->bucket < 1.0) return 0;
+  s->bucket -= 1.0;
+  return 1;
+}
+
 static void handle_message(NetServer *n, NetSession *s, const char *buf, size_t len, int binary) {
   static Command c;           /* 9 kB, off the stack; one service thread */
   CommandError e;
+  int parsed = !binary && codec_parse_command(buf, len, &n->lim, &c, &e) == 0;
+  const char *id = !binary && c.has_id ? c.id : NULL;
+  if (!rate_ok(n, s)) {
+    char msg[96];
+    snprintf(msg, sizeof msg, "more than %g messages per second: slow down", n->cfg.command_rate);
+    net_send_error(s, CERR_RATE_LIMITED, "", msg, id);
+    return;
+  }
   if (binary) {
     net_send_error(s, CERR_BAD_JSON, "", "binary frames are not accepted: send JSON text", NULL);
     return;
   }
-  if (codec_parse_command(buf, len, &n->lim, &c, &e) != 0) {
-    net_send_error(s, e.code, e.field, e.message, c.has_id ? c.id : NULL);
+  if (!parsed) {
+    net_send_error(s, e.code, e.field, e.message, id);
     return;
   }
   net_command(n, s, &c);
@@ -125,10 +154,83 @@ static void receive(NetServer *n, NetSession *s, const char *in, size_t len) {
 
 /* ---- callbacks ---------------------------------------------------------------------------- */
 
+/* refuse a websocket upgrade with an HTTP status: the client sees a failed handshake */
+static int refuse(NetServer *n, struct lws *wsi, unsigned code, const char *why) {
+  n->stats.clients_refused++;
+  lwsl_notice("mmsim: websocket upgrade refused: %s\n", why);
+  return lws_return_http_status(wsi, code, why) ? -1 : 1;
+}
+
+static int origin_allowed(const NetServer *n, const char *origin) {
+  for (int i = 0; i < n->n_origins; i++)
+    if (strcmp(origin, n->origins[i]) == 0) return 1;
+  return 0;
+}
+
+/* who may upgrade to a websocket (LWS_CALLBACK_HTTP_CONFIRM_UPGRADE): at /ws only, not while
+ * shutting down, from an allowed origin, while there is room, with the right token if any */
+static int confirm_upgrade(NetServer *n, struct lws *wsi) {
+  char uri[32], buf[CMD_TOKEN_MAX + 16];
+  if (lws_hdr_copy(wsi, uri, sizeof uri, WSI_TOKEN_GET_URI) <= 0 || strcmp(uri, "/ws") != 0)
+    return refuse(n, wsi, HTTP_STATUS_NOT_FOUND, "websockets are at /ws");
+  if (n->draining) return refuse(n, wsi, HTTP_STATUS_SERVICE_UNAVAILABLE, "the server is shutting down");
+  if (n->n_origins > 0 && lws_hdr_total_length(wsi, WSI_TOKEN_ORIGIN) > 0) {
+    /* browsers always send Origin; a client that sends none is not a web page */
+    if (lws_hdr_copy(wsi, buf, sizeof buf, WSI_TOKEN_ORIGIN) <= 0 || !origin_allowed(n, buf))
+      return refuse(n, wsi, HTTP_STATUS_FORBIDDEN, "origin not allowed (--allow-origin)");
+  }
+  if (n->n_sessions >= n->cfg.max_clients)
+    return refuse(n, wsi, HTTP_STATUS_SERVICE_UNAVAILABLE, "too many clients (--max-clients)");
+  const char *token = lws_get_urlarg_by_name(wsi, "token=", buf, sizeof buf);
+  if (token && n->token_len > 0 && !net_token_ok(n, token))
+    return refuse(n, wsi, HTTP_STATUS_FORBIDDEN, "wrong token");
+  return 0;
+}
+
+/* the upgrade of a mmsim.v1 client, after confirm_upgrade: whether its query carried the
+ * token (the session's memory exists from here on); the refusals are checked again, cheaply */
+static int filter_upgrade(NetServer *n, NetSession *s, struct lws *wsi) {
+  char uri[32], buf[CMD_TOKEN_MAX + 16];
+  if (lws_hdr_copy(wsi, uri, sizeof uri, WSI_TOKEN_GET_URI) <= 0 || strcmp(uri, "/ws") != 0) return 1;
+  if (n->draining || n->n_sessions >= n->cfg.max_clients) return 1;
+  const char *token = lws_get_urlarg_by_name(wsi, "token=", buf, sizeof buf);
+  if (token && n->token_len > 0) {
+    if (!net_token_ok(n, token)) return 1;
+    s->authorized = 1;
+  }
+  return 0;
+}
+
 static int callback_http(struct lws *wsi, enum lws_callback_reasons reason, void *user, void *in,
                          size_t len) {
-  /* a websocket upgrade that did not ask for mmsim.v1 lands on this first protocol */
-  if (reason == LWS_CALLBACK_FILTER_PROTOCOL_CONNECTION) return 1;
+  NetServer *n = lws_context_user(lws_get_context(wsi));
+  NetHttp *h = user;
+  switch (reason) {
+    case LWS_CALLBACK_FILTER_NETWORK_CONNECTION:
+      return n && n->draining;     /* shutting down: no new connections */
+    case LWS_CALLBACK_HTTP_CONFIRM_UPGRADE:
+      return confirm_upgrade(n, wsi);
+    case LWS_CALLBACK_FILTER_HTTP_CONNECTION: {
+      /* a NUL in the path (raw or %00) would cut it short: refuse rather than serve the cut */
+      static char uri[NET_HEADER_BYTES + 1];   /* one service thread */
+      int total = lws_hdr_copy(wsi, uri, sizeof uri, WSI_TOKEN_GET_URI);
+      if (total > 0 && strlen(uri) != (size_t)total) {
+        lws_return_http_status(wsi, HTTP_STATUS_BAD_REQUEST, "bad path");
+        return 1;
+      }
+      break;
+    }
+    case LWS_CALLBACK_FILTER_PROTOCOL_CONNECTION:
+      return 1;    /* a websocket upgrade that did not ask for mmsim.v1 lands here */
+    case LWS_CALLBACK_HTTP:
+      if (h) return net_http_request(n, wsi, h);
+      break;
+    case LWS_CALLBACK_HTTP_WRITEABLE:
+      if (h && h->status) return net_http_writeable(wsi, h);
+      break;
+    default:
+      break;
+  }
   return lws_callback_http_dummy(wsi, reason, user, in, len);
 }
 
@@ -137,12 +239,8 @@ static int callback_ws(struct lws *wsi, enum lws_callback_reasons reason, void *
   NetSession *s = user;
   NetServer *n = lws_context_user(lws_get_context(wsi));
   switch (reason) {
-    case LWS_CALLBACK_FILTER_PROTOCOL_CONNECTION: {
-      char uri[32];
-      if (lws_hdr_copy(wsi, uri, sizeof uri, WSI_TOKEN_GET_URI) <= 0 || strcmp(uri, "/ws") != 0)
-        return 1;
-      return 0;
-    }
+    case LWS_CALLBACK_FILTER_PROTOCOL_CONNECTION:
+      return filter_upgrade(n, s, wsi);
     case LWS_CALLBACK_ESTABLISHED:
       return session_open(n, s, wsi);
     case LWS_CALLBACK_CLOSED:
@@ -156,6 +254,43 @@ static int callback_ws(struct lws *wsi, enum lws_callback_reasons reason, void *
     default:
       return 0;
   }
+}
+
+/* 127.0.0.0/8, ::1, localhost, lo */
+static int is_loopback(const char *addr) {
+  struct in_addr a4;
+  struct in6_addr a6;
+  if (strcmp(addr, "localhost") == 0 || strcmp(addr, "lo") == 0) return 1;
+  if (inet_pton(AF_INET, addr, &a4) == 1) return (ntohl(a4.s_addr) >> 24) == 127;
+  if (inet_pton(AF_INET6, addr, &a6) == 1) return IN6_IS_ADDR_LOOPBACK(&a6);
+  return 0;
+}
+
+/* "a,b,c" into n->origins; 0 ok */
+static int parse_origins(NetServer *n, const char *list, char *err, size_t errlen) {
+  if (!list) return 0;
+  if (strlen(list) >= sizeof n->origin_buf) {
+    snprintf(err, errlen, "--allow-origin: longer than %zu bytes", sizeof n->origin_buf - 1);
+    return -1;
+  }
+  snprintf(n->origin_buf, sizeof n->origin_buf, "%s", list);
+  for (char *p = n->origin_buf, *next; p; p = next) {
+    next = strchr(p, ',');
+    if (next) *next++ = '\0';
+    while (*p == ' ') p++;
+    size_t k = strlen(p);
+    while (k > 0 && p[k - 1] == ' ') p[--k] = '\0';
+    if (!*p) {
+      snprintf(err, errlen, "--allow-origin: an empty origin in '%s'", list);
+      return -1;
+    }
+    if (n->n_origins == NET_ORIGINS) {
+      snprintf(err, errlen, "--allow-origin: at most %d origins", NET_ORIGINS);
+      return -1;
+    }
+    n->origins[n->n_origins++] = p;
+  }
+  return 0;
 }
 
 /* ---- the server ----------------------------------------------------------------------------- */
@@ -182,6 +317,25 @@ NetServer *net_create(const NetConfig *cfg, Sim *sim, char *err, size_t errlen) 
     snprintf(err, errlen, "--bind: missing or too long");
     return NULL;
   }
+  size_t token_len = cfg->token ? strlen(cfg->token) : 0;
+  if (token_len > CMD_TOKEN_MAX) {
+    snprintf(err, errlen, "--token: at most %d bytes (got %zu)", CMD_TOKEN_MAX, token_len);
+    return NULL;
+  }
+  if (!is_loopback(cfg->bind) && token_len == 0 && !cfg->insecure) {
+    snprintf(err, errlen, "--bind: %s is not a loopback address: anyone who can reach it could "
+             "change the simulation. Give --token TOKEN (or MMSIM_TOKEN), or --insecure to "
+             "serve it without one", cfg->bind);
+    return NULL;
+  }
+  if (cfg->max_clients < 1 || cfg->max_clients > 100000) {
+    snprintf(err, errlen, "--max-clients: must be in 1..100000 (got %d)", cfg->max_clients);
+    return NULL;
+  }
+  if (!(cfg->command_rate >= 0.0 && cfg->command_rate <= 1e6)) {
+    snprintf(err, errlen, "--rate-limit: must be in [0, 1e6] messages per second (got %g)", cfg->command_rate);
+    return NULL;
+  }
 
   NetServer *n = calloc(1, sizeof *n);
   if (!n) { snprintf(err, errlen, "out of memory"); return NULL; }
@@ -198,12 +352,18 @@ NetServer *net_create(const NetConfig *cfg, Sim *sim, char *err, size_t errlen) 
   n->cfg.bind = n->bind;
   n->cfg.web_dir = n->web_dir;
   n->cfg.server_name = n->server_name;
+  if (token_len) memcpy(n->token, cfg->token, token_len + 1);
+  n->token_len = token_len;
+  n->cfg.token = NULL;
+  if (parse_origins(n, cfg->allow_origin, err, errlen) != 0) goto fail;
+  n->cfg.allow_origin = NULL;
+  n->cfg.record_path = NULL;     /* borrowed only until here */
   n->queue = calloc(NET_QUEUE, sizeof *n->queue);
   n->tx = malloc(NET_TX_BYTES);
   n->scratch = malloc(FRAME_MSG_MAX);
   if (!n->queue || !n->tx || !n->scratch) { snprintf(err, errlen, "out of memory"); goto fail; }
 
-  n->protocols[0] = (struct lws_protocols){"http", callback_http, 0, 0, 0, NULL, 0};
+  n->protocols[0] = (struct lws_protocols){"http", callback_http, sizeof(NetHttp), 0, 0, NULL, 0};
   n->protocols[1] = (struct lws_protocols){CMD_PROTOCOL, callback_ws, sizeof(NetSession), 4096, 0, NULL, 0};
   n->protocols[2] = (struct lws_protocols){NULL, NULL, 0, 0, 0, NULL, 0};
   /* lws refuses paths with ".." and serves nothing outside origin */
@@ -219,6 +379,17 @@ NetServer *net_create(const NetConfig *cfg, Sim *sim, char *err, size_t errlen) 
     n->mime[i] = (struct lws_protocol_vhost_options){i < 3 ? &n->mime[i + 1] : NULL, NULL,
                                                      mime[i][0], mime[i][1]};
   n->mount.extra_mimetypes = &n->mime[0];
+  /* /healthz and /metrics: answered by the http protocol's callback (http.c) */
+  n->mount_health.mountpoint = "/healthz";
+  n->mount_metrics.mountpoint = "/metrics";
+  n->mount_health.mount_next = &n->mount_metrics;
+  n->mount_metrics.mount_next = &n->mount;
+  struct lws_http_mount *cb[2] = {&n->mount_health, &n->mount_metrics};
+  for (int i = 0; i < 2; i++) {
+    cb[i]->mountpoint_len = (unsigned char)strlen(cb[i]->mountpoint);
+    cb[i]->origin = "http";
+    cb[i]->origin_protocol = LWSMPRO_CALLBACK;
+  }
   n->retry.secs_since_valid_ping = NET_PING_S;
   n->retry.secs_since_valid_hangup = NET_HANGUP_S;
 
@@ -227,12 +398,13 @@ NetServer *net_create(const NetConfig *cfg, Sim *sim, char *err, size_t errlen) 
   info.port = cfg->port;
   info.iface = n->bind;
   info.protocols = n->protocols;
-  info.mounts = &n->mount;
+  info.mounts = &n->mount_health;
   info.extensions = NULL;                      /* no permessage-deflate */
   info.retry_and_idle_policy = &n->retry;      /* pings after 10 s idle, hangs up after 20 s */
   info.user = n;
   info.server_string = "mmsim";
   info.options = LWS_SERVER_OPTION_FAIL_UPON_UNABLE_TO_BIND;
+  info.max_http_header_data = NET_HEADER_BYTES;   /* longer requests are dropped unanswered */
   if (!strchr(n->bind, ':')) info.options |= LWS_SERVER_OPTION_DISABLE_IPV6;
   lws_set_log_level(LLL_ERR | LLL_WARN, NULL);
   n->ctx = lws_create_context(&info);
@@ -243,6 +415,7 @@ NetServer *net_create(const NetConfig *cfg, Sim *sim, char *err, size_t errlen) 
   }
   n->vh = lws_get_vhost_by_name(n->ctx, "default");
   n->port = n->vh ? lws_get_vhost_listen_port(n->vh) : cfg->port;
+  if (cfg->record_path && net_record_open(n, cfg->record_path, err, errlen) != 0) goto fail;
   net_tick_start(n);
   return n;
 fail:
@@ -254,10 +427,36 @@ int net_port(const NetServer *n) { return n->port; }
 int net_clients(const NetServer *n) { return n->n_sessions; }
 const NetStats *net_stats(const NetServer *n) { return &n->stats; }
 
+static void drain_timeout(lws_sorted_usec_list_t *sul) {
+  NetServer *n = lws_container_of(sul, NetServer, sul_drain);
+  n->drain_timeout = 1;
+  lws_cancel_service(n->ctx);     /* else lws_service goes on waiting for a socket event */
+}
+
 int net_run(NetServer *n) {
+  int rc = 0;
   while (!n->stop)
-    if (lws_service(n->ctx, 0) < 0) return -1;
-  return 0;
+    if (lws_service(n->ctx, 0) < 0) {
+      rc = -1;
+      break;
+    }
+  /* shut down: no new connections, every client gets what was queued for it and a close
+   * with 1001, the recording its end line */
+  n->draining = 1;
+  lws_sul_cancel(&n->sul);
+  net_record_close(n, sim_frame(n->sim)->t);
+  for (NetSession *s = n->sessions; s; s = s->next) net_session_close(s, LWS_CLOSE_STATUS_GOINGAWAY);
+  lws_sul_schedule(n->ctx, 0, &n->sul_drain, drain_timeout, (lws_usec_t)(NET_DRAIN_S * 1e6));
+  while (rc == 0 && n->n_sessions > 0 && !n->drain_timeout)
+    if (lws_service(n->ctx, 0) < 0) rc = -1;
+  lws_sul_cancel(&n->sul_drain);
+  /* clients that did not take their close in time (not reading) are cut off now: otherwise
+   * the context's destruction would wait for their next timer */
+  for (NetSession *s = n->sessions, *next; s; s = next) {
+    next = s->next;
+    lws_set_timeout(s->wsi, PENDING_TIMEOUT_USER_OK, LWS_TO_KILL_SYNC);
+  }
+  return rc;
 }
 
 void net_stop(NetServer *n) {
@@ -269,8 +468,10 @@ void net_destroy(NetServer *n) {
   if (!n) return;
   if (n->ctx) {
     lws_sul_cancel(&n->sul);
+    lws_sul_cancel(&n->sul_drain);
     lws_context_destroy(n->ctx);   /* closes every client: CLOSED frees their buffers */
   }
+  if (n->rec) net_record_close(n, sim_frame(n->sim)->t);
   free(n->scratch);
   free(n->tx);
   free(n->queue);

@@ -130,9 +130,9 @@ int net_session_writeable(NetSession *s) {
     if (write_text(s, len)) return -1;
     n->stats.messages_sent++;
   } else if (s->closing) {
-    static const char reason_big[] = "message too large";
-    static const char reason_slow[] = "client too slow";
-    const char *r = s->close_code == LWS_CLOSE_STATUS_MESSAGE_TOO_LARGE ? reason_big : reason_slow;
+    const char *r = s->close_code == LWS_CLOSE_STATUS_MESSAGE_TOO_LARGE ? "message too large"
+                    : s->close_code == LWS_CLOSE_STATUS_GOINGAWAY     ? "server shutting down"
+                                                                       : "client too slow";
     lws_close_reason(s->wsi, (enum lws_close_status)s->close_code, (unsigned char *)(uintptr_t)r,
                      strlen(r));
     return -1;

@@ -1,6 +1,8 @@
 /* The heartbeat: a self-rescheduling lws_sul timer that applies the queued commands, advances
  * the simulator to the wall clock, reports what changed as events, and marks each client's
- * frame due on its rate grid. Also the commands themselves. */
+ * frame due on its rate grid. Also the commands themselves: the server's side of them (who may
+ * send what, pause and clock, events, recording) around codec_command_apply, which changes
+ * the simulation the same way a replay does. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -8,6 +10,10 @@
 
 #define CHUNK_S 0.05          /* sim s per sim_advance call at time scale 1 */
 #define AFAP_CHUNK_S 0.02     /* sim s per call when running as fast as possible */
+/* as fast as possible is bounded per tick by BUDGET of the tick's wall time, by
+ * time_scale_max / tick_hz of simulated time and by 1/AFAP_RUN_TICKS of the run (so frames
+ * show the run progressing), and by the end of the run (shown in a frame before it restarts) */
+#define AFAP_RUN_TICKS 5
 #define BUDGET 0.6            /* share of a tick period the simulator may use */
 #define LAG_MAX_S 0.25        /* wall s of lag dropped rather than caught up */
 #define RTF_WINDOW_S 1.0
@@ -31,6 +37,7 @@ static void emit_simple(NetServer *n, EventKind kind, int source, const char *re
 }
 
 static void ack(NetServer *n, NetSession *s, const Command *c) {
+  n->stats.commands_accepted++;
   if (!s) return;
   int len = codec_encode_ack(n->scratch, FRAME_MSG_MAX, c->type, c->has_id ? c->id : NULL,
                              sim_frame(n->sim)->t, c->type == CMD_PING ? net_wall() : -1.0);
@@ -44,11 +51,10 @@ static void reply_error(NetSession *s, const Command *c, CommandErrorCode code, 
 
 /* ---- clock -------------------------------------------------------------------------------- */
 
+/* the rtf window is left alone: it counts simulated seconds run (sim_run), across resets */
 static void anchor(NetServer *n) {
   n->anchor_mono = net_mono();
   n->anchor_sim = sim_frame(n->sim)->t;
-  n->rtf_mono = n->anchor_mono;
-  n->rtf_sim = n->anchor_sim;
 }
 
 static void pause_sim(NetServer *n, int source, const char *reason, int cause) {
@@ -72,6 +78,7 @@ static void on_failure(NetServer *n) {
   Event e = {.kind = EV_SOLVER_ERROR, .t = sim_frame(n->sim)->t, .message = sim_error(n->sim)};
   n->stats.solver_failures++;
   lwsl_warn("mmsim: %s\n", e.message);
+  net_record_failure(n, e.t, e.message);
   emit(n, &e);
   pause_sim(n, 0, "solver_failed", NET_PAUSE_FAILURE);
 }
@@ -115,78 +122,125 @@ static void dist_events(NetServer *n) {
 
 /* ---- commands --------------------------------------------------------------------------- */
 
+void net_count_steps(NetServer *n) {
+  long steps = sim_frame(n->sim)->stats.steps;
+  if (steps > n->steps_seen) n->stats.solver_steps += (uint64_t)(steps - n->steps_seen);
+  n->steps_seen = steps;
+}
+
+/* the sampler's row writer failed in the last advance: say so once */
+static void check_rows(NetServer *n) {
+  if (n->sampler.failed && n->stats.record_errors[1] == 0) net_record_csv_failed(n);
+}
+
+/* advance through the row sample times, counting simulated time for the rtf */
+static int advance_to(NetServer *n, double t) {
+  double t0 = sim_frame(n->sim)->t;
+  int rc = codec_sampler_advance(&n->sampler, n->sim, t);
+  n->sim_run += sim_frame(n->sim)->t - t0;
+  check_rows(n);
+  return rc;
+}
+
 /* back to the scenario's start; tell what the reset changed besides time */
-static void do_reset(NetServer *n, int source, const char *reason) {
+static void do_reset(NetServer *n, int source, const char *reason, int end_of_run) {
   const SimDef *def = sim_def(n->sim);
   Gains g[2] = {def->gains[0], def->gains[1]};
   SimResolver r = def->resolver;
   static Trajectory tr;     /* 3.6 kB, kept off the stack; single service thread */
+  static Command reset;     /* 9 kB, likewise */
+  CommandApplied a;
+  CommandError e;
   tr = def->traj;
-  int rc = sim_reset(n->sim);
+  reset.type = CMD_RESET;
+  reset.has_id = 0;
+  net_record_command(n, sim_frame(n->sim)->t, &reset, end_of_run);
+  net_count_steps(n);
+  codec_command_apply(n->sim, &n->sampler, &reset, n->cfg.rate_hz, &n->lim, &a, &e);
+  check_rows(n);
+  n->steps_seen = sim_frame(n->sim)->stats.steps;
   n->past_end = 0;
+  n->at_end = 0;
   anchor(n);
   dist_sync(n);
   emit_simple(n, EV_RESET, source, reason);
-  if (rc != 0) {
+  if (a.reset_failed) {
     on_failure(n);
     return;
   }
   def = sim_def(n->sim);
   for (int s = 0; s < 2; s++)
     if (memcmp(&g[s], &def->gains[s], sizeof g[s]) != 0) {
-      Event e = {.kind = EV_GAINS_CHANGED, .t = 0.0, .source = source, .stage = s, .gains = &def->gains[s]};
-      emit(n, &e);
+      Event ev = {.kind = EV_GAINS_CHANGED, .t = 0.0, .source = source, .stage = s, .gains = &def->gains[s]};
+      emit(n, &ev);
     }
   if (r != def->resolver) {
-    Event e = {.kind = EV_RESOLVER_CHANGED, .source = source, .resolver = def->resolver};
-    emit(n, &e);
+    Event ev = {.kind = EV_RESOLVER_CHANGED, .source = source, .resolver = def->resolver};
+    emit(n, &ev);
   }
   if (memcmp(&tr, &def->traj, sizeof tr) != 0) {
-    Event e = {.kind = EV_TRAJECTORY_CHANGED, .source = source, .traj = &def->traj};
-    emit(n, &e);
+    Event ev = {.kind = EV_TRAJECTORY_CHANGED, .source = source, .traj = &def->traj};
+    emit(n, &ev);
   }
   /* a reset starts over after a failure or the end of a held run; a pause asked for stays */
   if (n->paused && n->pause_cause != NET_PAUSE_COMMAND) resume_sim(n, source, "reset");
 }
 
 static void apply(NetServer *n, NetSession *s, int src, const Command *c) {
+  static Command rec;       /* 9 kB, off the stack; single service thread */
   Sim *sim = n->sim;
   const SimFrame *f = sim_frame(sim);
+  double rate = s ? s->rate_hz : n->cfg.rate_hz;
   char err[512];
+  /* what the server's own state refuses */
+  if (c->type == CMD_STEP && !n->paused) {
+    reply_error(s, c, CERR_NOT_PAUSED, "", "step: only while paused (send pause first)");
+    return;
+  }
+  if ((c->type == CMD_STEP || c->type == CMD_RESUME) && f->failed) {
+    snprintf(err, sizeof err, "the solver failed (%s): send reset or set_gains", sim_error(sim));
+    reply_error(s, c, CERR_SOLVER_FAILED, "", err);
+    return;
+  }
+  if (c->type == CMD_RESET) {
+    do_reset(n, src, "command", 0);
+    ack(n, s, c);
+    return;
+  }
+  /* what it does to the simulation: the code path the replay takes too */
+  double t0 = f->t;
+  CommandApplied a;
+  CommandError e;
+  if (codec_command_apply(sim, &n->sampler, c, rate, &n->lim, &a, &e) != 0) {
+    check_rows(n);
+    if (a.advance_failed) on_failure(n);
+    reply_error(s, c, e.code, e.field, e.message);
+    return;
+  }
+  check_rows(n);
+  rec = *c;
+  if (c->type == CMD_STEP) {
+    /* recorded as the seconds it advanced: a replay knows no client's rate */
+    rec.u.step.n = 0;
+    rec.u.step.dt = codec_step_dt(c, rate, &n->lim);
+  }
+  net_record_command(n, t0, &rec, 0);
+
   switch (c->type) {
     case CMD_SET_GAINS: {
-      if (sim_set_gains(sim, c->u.gains.stage, &c->u.gains.g, err, sizeof err) != 0) {
-        reply_error(s, c, CERR_SOLVER_FAILED, "", err);
-        return;
-      }
-      Event e = {.kind = EV_GAINS_CHANGED, .t = f->t, .source = src, .stage = c->u.gains.stage,
-                 .gains = &sim_def(sim)->gains[c->u.gains.stage]};
-      emit(n, &e);
+      Event ev = {.kind = EV_GAINS_CHANGED, .t = f->t, .source = src, .stage = c->u.gains.stage,
+                  .gains = &sim_def(sim)->gains[c->u.gains.stage]};
+      emit(n, &ev);
       if (n->paused && n->pause_cause == NET_PAUSE_FAILURE) resume_sim(n, src, "gains_changed");
       break;
     }
     case CMD_DISTURBANCE: {
-      Disturbance d;
-      if (sim_def(sim)->n_dist >= SIM_MAX_DIST) {
-        snprintf(err, sizeof err, "at most %d disturbances at once (send clear_disturbances)", SIM_MAX_DIST);
-        reply_error(s, c, CERR_OUT_OF_RANGE, "", err);
-        return;
-      }
-      if (codec_dist_build(&c->u.dist, f->t, &d, err, sizeof err) != 0) {
-        reply_error(s, c, CERR_OUT_OF_RANGE, "", err);
-        return;
-      }
-      if (sim_add_disturbance(sim, &d, err, sizeof err) != 0) {
-        reply_error(s, c, CERR_SOLVER_FAILED, "", err);
-        return;
-      }
-      Event e = {.kind = EV_DISTURBANCE_ADDED, .t = f->t, .source = src, .dist = &c->u.dist,
-                 .dist_start = d.start};
-      emit(n, &e);
+      Event ev = {.kind = EV_DISTURBANCE_ADDED, .t = f->t, .source = src, .dist = &c->u.dist,
+                  .dist_start = a.dist_start};
+      emit(n, &ev);
       break;
     }
     case CMD_CLEAR_DISTURBANCES:
-      sim_clear_disturbances(sim);
       dist_sync(n);
       emit_simple(n, EV_DISTURBANCES_CLEARED, src, NULL);
       break;
@@ -195,37 +249,11 @@ static void apply(NetServer *n, NetSession *s, int src, const Command *c) {
       else pause_sim(n, src, "command", NET_PAUSE_COMMAND);
       break;
     case CMD_RESUME:
-      if (f->failed) {
-        snprintf(err, sizeof err, "the solver failed (%s): send reset or set_gains", sim_error(sim));
-        reply_error(s, c, CERR_SOLVER_FAILED, "", err);
-        return;
-      }
       resume_sim(n, src, "command");
       break;
-    case CMD_RESET:
-      do_reset(n, src, "command");
-      break;
     case CMD_STEP: {
-      if (!n->paused) {
-        reply_error(s, c, CERR_NOT_PAUSED, "", "step: only while paused (send pause first)");
-        return;
-      }
-      if (f->failed) {
-        snprintf(err, sizeof err, "the solver failed (%s): send reset or set_gains", sim_error(sim));
-        reply_error(s, c, CERR_SOLVER_FAILED, "", err);
-        return;
-      }
-      double rate = s ? s->rate_hz : n->cfg.rate_hz;
-      double dt = c->u.step.n > 0 ? (double)c->u.step.n / rate : c->u.step.dt;
-      if (dt > n->lim.step_dt_max) dt = n->lim.step_dt_max;
-      double t0 = f->t;
-      if (sim_advance(sim, t0 + dt) != 0) {
-        on_failure(n);
-        reply_error(s, c, CERR_SOLVER_FAILED, "", sim_error(sim));
-        return;
-      }
-      Event e = {.kind = EV_STEPPED, .t = f->t, .source = src, .dt = f->t - t0};
-      emit(n, &e);
+      Event ev = {.kind = EV_STEPPED, .t = f->t, .source = src, .dt = a.step_dt};
+      emit(n, &ev);
       break;
     }
     case CMD_SET_TIME_SCALE: {
@@ -239,35 +267,22 @@ static void apply(NetServer *n, NetSession *s, int src, const Command *c) {
         anchor(n);
       }
       n->time_scale = c->u.time_scale;
-      Event e = {.kind = EV_TIME_SCALE_CHANGED, .t = f->t, .source = src, .time_scale = n->time_scale};
-      emit(n, &e);
+      Event ev = {.kind = EV_TIME_SCALE_CHANGED, .t = f->t, .source = src, .time_scale = n->time_scale};
+      emit(n, &ev);
       break;
     }
     case CMD_SET_TRAJECTORY: {
-      static Trajectory tr;   /* off the stack; single service thread */
-      tr = c->u.traj.tr;
-      if (c->u.traj.relative)
-        for (int i = 0; i < tr.n; i++) tr.w[i].t += f->t;
-      if (sim_set_trajectory(sim, &tr, err, sizeof err) != 0) {
-        reply_error(s, c, CERR_SOLVER_FAILED, "waypoints", err);
-        return;
-      }
-      Event e = {.kind = EV_TRAJECTORY_CHANGED, .t = f->t, .source = src, .traj = &sim_def(sim)->traj};
-      emit(n, &e);
+      Event ev = {.kind = EV_TRAJECTORY_CHANGED, .t = f->t, .source = src, .traj = &sim_def(sim)->traj};
+      emit(n, &ev);
       break;
     }
     case CMD_SET_RESOLVER: {
-      if (sim_set_resolver(sim, c->u.resolver, err, sizeof err) != 0) {
-        reply_error(s, c, CERR_SOLVER_FAILED, "resolver", err);
-        return;
-      }
-      Event e = {.kind = EV_RESOLVER_CHANGED, .t = f->t, .source = src, .resolver = sim_def(sim)->resolver};
-      emit(n, &e);
+      Event ev = {.kind = EV_RESOLVER_CHANGED, .t = f->t, .source = src, .resolver = sim_def(sim)->resolver};
+      emit(n, &ev);
       break;
     }
     default:
-      reply_error(s, c, CERR_INTERNAL, "type", "command not handled by the tick");
-      return;
+      break;
   }
   ack(n, s, c);
 }
@@ -290,8 +305,19 @@ void net_queue_forget(NetServer *n, const NetSession *s) {
   }
 }
 
+/* constant time in the length of the server's token: no early exit on the first mismatch */
+static int token_ok(const NetServer *n, const char *given) {
+  size_t len = strlen(given);
+  unsigned diff = len != n->token_len;
+  for (size_t i = 0; i < n->token_len; i++)
+    diff |= (unsigned)(unsigned char)n->token[i] ^ (unsigned)(unsigned char)(i < len ? given[i] : 0);
+  return diff == 0;
+}
+
+int net_token_ok(const NetServer *n, const char *given) { return token_ok(n, given); }
+
 void net_command(NetServer *n, NetSession *s, const Command *c) {
-  n->stats.commands_accepted++;
+  const char *id = c->has_id ? c->id : NULL;
   switch (c->type) {
     case CMD_SUBSCRIBE:
       s->rate_hz = c->u.subscribe.rate_hz;
@@ -303,22 +329,39 @@ void net_command(NetServer *n, NetSession *s, const Command *c) {
     case CMD_PING:
       ack(n, s, c);
       return;
+    case CMD_AUTH:
+      if (n->token_len > 0 && !token_ok(n, c->u.token)) {
+        net_send_error(s, CERR_FORBIDDEN, "token", "token: not the server's token", id);
+        return;
+      }
+      s->authorized = 1;
+      ack(n, s, c);
+      return;
     case CMD_GET_STATE: {
       const NetFrameCache *fc = net_frame_for(n, FRAME_F_ALL);
       if (fc->len < 0) {
-        net_send_error(s, CERR_INTERNAL, "", "state frame too large", c->has_id ? c->id : NULL);
+        net_send_error(s, CERR_INTERNAL, "", "state frame too large", id);
         return;
       }
+      n->stats.commands_accepted++;
       memcpy(n->scratch, fc->buf, (size_t)fc->len);
       int tail = codec_encode_state_tail(n->scratch + fc->len, FRAME_MSG_MAX - (size_t)fc->len,
-                                         s->skipped, c->has_id ? c->id : NULL);
+                                         s->skipped, id);
       if (tail > 0) net_session_send(s, n->scratch, (size_t)fc->len + (size_t)tail);
       return;
     }
     default:
       break;
   }
-  /* the rest changes the simulation: at the next tick, in arrival order */
+  /* the rest changes the simulation: only for clients that presented the token */
+  if (!s->authorized) {
+    char msg[128];
+    snprintf(msg, sizeof msg, "%s changes the simulation: present the token first "
+             "(/ws?token=... or an auth message)", codec_command_name(c->type));
+    net_send_error(s, CERR_FORBIDDEN, "", msg, id);
+    return;
+  }
+  /* at the next tick, in arrival order */
   if (n->q_len == NET_QUEUE) apply_queue(n);
   NetQueued *q = &n->queue[(n->q_head + n->q_len) % NET_QUEUE];
   n->q_len++;
@@ -339,7 +382,7 @@ void net_update_tick_rate(NetServer *n) {
 /* the end of the scenario: restart or hold */
 static void end_of_run(NetServer *n) {
   if (sim_def(n->sim)->end_mode == SIM_END_RESTART) {
-    do_reset(n, 0, "end_of_run");
+    do_reset(n, 0, "end_of_run", 1);
   } else {
     pause_sim(n, 0, "end_of_run", NET_PAUSE_END);
     n->past_end = 1;
@@ -350,13 +393,22 @@ static void advance(NetServer *n, double now) {
   const SimFrame *f = sim_frame(n->sim);
   double duration = sim_def(n->sim)->duration;
   int check_end = duration > 0.0 && !n->past_end;
+  if (n->at_end) {
+    /* the last tick ended the run and its frame showed it: now restart or hold */
+    n->at_end = 0;
+    if (check_end && f->t >= duration) {
+      end_of_run(n);
+      if (n->paused) return;
+      check_end = !n->past_end;
+    }
+  }
   double deadline = now + BUDGET / n->tick_hz;
   if (n->time_scale > 0.0) {
     double target = n->anchor_sim + n->time_scale * (now - n->anchor_mono);
     if (check_end && target > duration) target = duration;
     double chunk = CHUNK_S * fmax(1.0, n->time_scale);
     while (f->t < target) {
-      if (sim_advance(n->sim, fmin(target, f->t + chunk)) != 0) {
+      if (advance_to(n, fmin(target, f->t + chunk)) != 0) {
         on_failure(n);
         return;
       }
@@ -369,31 +421,32 @@ static void advance(NetServer *n, double now) {
       n->stats.overruns++;
     }
   } else {
-    while (net_mono() < deadline) {
-      double next = f->t + AFAP_CHUNK_S;
-      if (check_end && next > duration) next = duration;
-      if (!(next > f->t)) break;
-      if (sim_advance(n->sim, next) != 0) {
+    double per_tick = n->lim.time_scale_max / n->tick_hz;
+    if (duration > 0.0) per_tick = fmin(per_tick, duration / AFAP_RUN_TICKS);
+    double cap = f->t + per_tick;
+    if (check_end && cap > duration) cap = duration;
+    while (f->t < cap && net_mono() < deadline) {
+      if (advance_to(n, fmin(cap, f->t + AFAP_CHUNK_S)) != 0) {
         on_failure(n);
         return;
       }
     }
   }
-  if (check_end && f->t >= duration) end_of_run(n);
+  if (check_end && f->t >= duration) n->at_end = 1;
 }
 
 static void measure_rtf(NetServer *n, double now) {
   if (n->paused) {
     n->rtf = 0.0;
     n->rtf_mono = now;
-    n->rtf_sim = sim_frame(n->sim)->t;
+    n->rtf_sim = n->sim_run;
     return;
   }
   double dw = now - n->rtf_mono;
-  if (dw >= 0.2) n->rtf = (sim_frame(n->sim)->t - n->rtf_sim) / dw;
+  if (dw >= 0.2) n->rtf = (n->sim_run - n->rtf_sim) / dw;
   if (dw >= RTF_WINDOW_S) {
     n->rtf_mono = now;
-    n->rtf_sim = sim_frame(n->sim)->t;
+    n->rtf_sim = n->sim_run;
   }
 }
 
@@ -407,6 +460,7 @@ static void schedule(NetServer *n) {
 static void tick(NetServer *n) {
   double now = net_mono();
   n->stats.ticks++;
+  net_count_steps(n);
   apply_queue(n);
   if (!n->paused) advance(n, now);
   dist_events(n);
@@ -441,6 +495,12 @@ void net_tick_start(NetServer *n) {
   n->mono0 = net_mono();
   n->paused = 0;
   anchor(n);
+  n->rtf_mono = n->mono0;
+  n->sampler.rate_hz = n->cfg.csv_row ? sim_def(n->sim)->output_rate : 0.0;
+  n->sampler.row = n->cfg.csv_row;
+  n->sampler.user = n->cfg.csv_user;
+  codec_sampler_restart(&n->sampler, n->sim);
+  check_rows(n);
   dist_sync(n);
   net_update_tick_rate(n);
   n->meta.seq = 0;

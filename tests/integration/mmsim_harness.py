@@ -150,6 +150,21 @@ async def connect(server, **kw):
     return await websockets.connect(server.url, **kw)
 
 
+async def close(ws, timeout=5.0):
+    """Close cleanly also after not reading for a while: python3-websockets 10 stops reading
+    the socket once 32 messages wait in its queue, and would then never see the server's
+    close reply (the close takes 30 s and ends in 1006). Drain while closing."""
+    async def drain():
+        try:
+            while True:
+                await ws.recv()
+        except websockets.ConnectionClosed:
+            pass
+    task = asyncio.ensure_future(drain())
+    await asyncio.wait_for(ws.close(), timeout)
+    await task
+
+
 async def recv(ws, timeout=5.0):
     return json.loads(await asyncio.wait_for(ws.recv(), timeout))
 

@@ -15,12 +15,12 @@ PROTO = ROOT / "protocol"
 SERVER_TYPES = ["hello", "state", "event", "ack", "error"]
 CLIENT_TYPES = ["subscribe", "set_gains", "disturbance", "clear_disturbances", "pause", "resume",
                 "reset", "step", "set_time_scale", "set_trajectory", "set_resolver", "get_state",
-                "ping"]
+                "ping", "auth"]
 EVENTS = ["disturbance_added", "disturbance_started", "disturbance_ended", "disturbances_cleared",
           "gains_changed", "paused", "resumed", "reset", "stepped", "time_scale_changed",
           "trajectory_changed", "resolver_changed", "solver_error"]
 CODES = ["bad_json", "bad_type", "unknown_field", "bad_field", "not_finite", "out_of_range",
-         "too_large", "not_paused", "solver_failed", "internal"]
+         "too_large", "not_paused", "solver_failed", "internal", "forbidden", "rate_limited"]
 
 
 def main():

@@ -1,16 +1,23 @@
-"""200 connect/disconnect cycles, closing cleanly, aborting the TCP connection, or leaving
-in the middle of a fragmented message or right after a command: afterwards the server holds
-no more memory (RSS) or file descriptors (/proc/PID/fd) than after a warm-up, and a client
-that stayed connected throughout still streams and talks."""
+"""1000 connect/disconnect cycles (10 at a time), closing cleanly, aborting the TCP
+connection, or leaving in the middle of a fragmented message or right after a command, and
+100 clients killed mid-frame (they stop reading while frames flow, then their sockets are
+reset): afterwards the server holds no more memory (RSS, within 512 kB) or file descriptors
+(/proc/PID/fd) than after a warm-up that did the same twice, and a client that stayed connected throughout still
+streams and talks."""
 import asyncio
 import json
 import os
+import socket
+import struct
 import time
 
-from mmsim_harness import Server, check, connect, hello, raw_ws_connect, recv, request, states
+from mmsim_harness import (Server, check, close, connect, hello, raw_ws_connect, recv, request,
+                           states)
 
-CYCLES = 200
-WARMUP = 20
+CYCLES = 1000
+AT_ONCE = 10
+WARMUP_ROUNDS = 2
+KILLED = 100
 
 
 async def cycle(srv, i):
@@ -37,6 +44,23 @@ async def cycle(srv, i):
         ws.transport.abort()                 # vanish without a close frame
 
 
+def kill_mid_frame(srv, n):
+    """n clients that stop reading while frames flow, then vanish with a TCP reset"""
+    socks = [raw_ws_connect(srv.port) for _ in range(n)]
+    time.sleep(0.5)                 # frames pile up in their small buffers, mid-frame
+    for k, sk in enumerate(socks):
+        if k % 2 == 0:              # a reset right away (SO_LINGER 0)
+            sk.setsockopt(socket.SOL_SOCKET, socket.SO_LINGER, struct.pack("ii", 1, 0))
+        else:                       # read part of a frame first, then close on unread data
+            sk.recv(100)
+        sk.close()
+
+
+async def cycles(srv, first, count):
+    for i in range(first, first + count, AT_ONCE):
+        await asyncio.gather(*(cycle(srv, k) for k in range(i, min(i + AT_ONCE, first + count))))
+
+
 async def snapshot(srv):
     # let the server notice closed sockets
     for _ in range(50):
@@ -52,28 +76,35 @@ base_fds = [-1]
 async def main_async(srv):
     watcher = await connect(srv)
     await hello(watcher)
-    for i in range(WARMUP):
-        await cycle(srv, i)
-    await asyncio.sleep(0.5)
-    await states(watcher, 0.2)
-    rss0, fds0 = srv.rss_kb(), srv.fds()
+    # the warm-up does it all twice: glibc's heap grows over the first rounds (by ~1 MB, then
+    # ~0.2 MB, then next to nothing: no growth per cycle), and the claim is about a leak
+    for _ in range(WARMUP_ROUNDS):
+        for first in range(0, CYCLES, 100):
+            await cycles(srv, first, 100)
+            await states(watcher, 0.01)
+        kill_mid_frame(srv, KILLED)
+        await asyncio.sleep(0.3)
+        await states(watcher, 0.1)
+    await states(watcher, 0.3)
+    rss0, fds0 = await snapshot(srv)
     base_fds[0] = fds0
     t0 = time.monotonic()
-    for i in range(CYCLES):
-        await cycle(srv, i)
-        if i % 20 == 0:
-            await states(watcher, 0.01)      # keep the watcher drained
+    for first in range(0, CYCLES, 100):
+        await cycles(srv, first, 100)
+        await states(watcher, 0.01)          # keep the watcher drained
     dt = time.monotonic() - t0
+    kill_mid_frame(srv, KILLED)
     await states(watcher, 0.2)
     rss1, fds1 = await snapshot(srv)
-    print(f"{CYCLES} cycles in {dt:.1f} s: RSS {rss0} -> {rss1} kB, fds {fds0} -> {fds1}")
+    print(f"{CYCLES} cycles in {dt:.1f} s and {KILLED} clients killed mid-frame: RSS {rss0} -> "
+          f"{rss1} kB, fds {fds0} -> {fds1}")
     check(fds1 <= fds0, f"file descriptors grew from {fds0} to {fds1}")
     check(rss1 - rss0 < 512, f"RSS grew from {rss0} to {rss1} kB")
     fr = await states(watcher, 1.0)
     check(len(fr) >= 25, f"watcher got {len(fr)} frames in 1 s after the churn")
     r = await request(watcher, {"type": "ping", "id": "end"})
     check(r["type"] == "ack", "watcher cannot talk after the churn")
-    await watcher.close()
+    await close(watcher)
 
 
 def main():

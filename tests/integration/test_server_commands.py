@@ -197,12 +197,8 @@ async def trajectory_resolver(srv):
     check(abs(fr[-1][1]["macro"]["x"] - 0.1) < 0.01, f"macro x {fr[-1][1]['macro']['x']} does not follow")
     r = await req(a, {"type": "set_resolver", "id": 3, "resolver": "pinv"})
     await w.event("resolver_changed", source=me, resolver="pinv")
-    r = await request(a, {"type": "set_resolver", "id": 4, "resolver": "feasible"})
-    V.validate(r)
-    if r["type"] == "ack":
-        await w.event("resolver_changed", source=me, resolver="feasible")
-    else:
-        check(r["code"] == "solver_failed" and "resolver" in r["message"], f"set_resolver feasible {r}")
+    r = await req(a, {"type": "set_resolver", "id": 4, "resolver": "feasible"})
+    await w.event("resolver_changed", source=me, resolver="feasible")
     await a.close()
     await b.close()
 

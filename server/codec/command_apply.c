@@ -1,0 +1,113 @@
+/* Commands applied to the simulator, and its advance through the row sample times: one code
+ * path for the live server and the replay of its recordings (command_apply.h). */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include "codec/command_apply.h"
+
+/* ---- rows ------------------------------------------------------------------------------ */
+
+static double sample_time(const CommandSampler *smp, long k) { return (double)k / smp->rate_hz; }
+
+static void hand_over(CommandSampler *smp, const Sim *sim) {
+  if (!smp->failed && smp->row && smp->row(smp->user, sim_frame(sim)) != 0) smp->failed = 1;
+  smp->next_k++;
+}
+
+void codec_sampler_restart(CommandSampler *smp, const Sim *sim) {
+  if (!smp || !(smp->rate_hz > 0.0)) return;
+  smp->next_k = 0;
+  if (sim_frame(sim)->t == 0.0) hand_over(smp, sim);
+}
+
+int codec_sampler_advance(CommandSampler *smp, Sim *sim, double t) {
+  if (!smp || !(smp->rate_hz > 0.0)) return sim_advance(sim, t);
+  const SimFrame *f = sim_frame(sim);
+  /* rows already passed (a sampler started late) are not written: the rows stay on the grid */
+  while (sample_time(smp, smp->next_k) < f->t) smp->next_k++;
+  for (double s; (s = sample_time(smp, smp->next_k)) <= t;) {
+    if (sim_advance(sim, s) != 0) return -1;
+    hand_over(smp, sim);
+  }
+  return sim_advance(sim, t);
+}
+
+/* ---- commands --------------------------------------------------------------------------- */
+
+static int refuse(CommandError *e, CommandErrorCode code, const char *field, const char *msg) {
+  e->code = code;
+  snprintf(e->field, sizeof e->field, "%s", field);
+  snprintf(e->message, sizeof e->message, "%s", msg);
+  return -1;
+}
+
+double codec_step_dt(const Command *c, double rate_hz, const CommandLimits *lim) {
+  double dt = c->u.step.n > 0 ? (double)c->u.step.n / rate_hz : c->u.step.dt;
+  return dt > lim->step_dt_max ? lim->step_dt_max : dt;
+}
+
+int codec_command_apply(Sim *sim, CommandSampler *smp, const Command *c, double rate_hz,
+                        const CommandLimits *lim, CommandApplied *out, CommandError *e) {
+  const SimFrame *f = sim_frame(sim);
+  char err[512];
+  memset(out, 0, sizeof *out);
+  out->t = f->t;
+  e->code = CERR_NONE;
+  e->field[0] = e->message[0] = '\0';
+  switch (c->type) {
+    case CMD_SET_GAINS:
+      if (sim_set_gains(sim, c->u.gains.stage, &c->u.gains.g, err, sizeof err) != 0)
+        return refuse(e, CERR_SOLVER_FAILED, "", err);
+      return 0;
+    case CMD_DISTURBANCE: {
+      Disturbance d;
+      if (sim_def(sim)->n_dist >= SIM_MAX_DIST) {
+        snprintf(err, sizeof err, "at most %d disturbances at once (send clear_disturbances)", SIM_MAX_DIST);
+        return refuse(e, CERR_OUT_OF_RANGE, "", err);
+      }
+      if (codec_dist_build(&c->u.dist, f->t, &d, err, sizeof err) != 0)
+        return refuse(e, CERR_OUT_OF_RANGE, "", err);
+      int rc = sim_add_disturbance(sim, &d, err, sizeof err);
+      dist_free(&d);
+      if (rc != 0) return refuse(e, CERR_SOLVER_FAILED, "", err);
+      out->dist_start = d.start;
+      return 0;
+    }
+    case CMD_CLEAR_DISTURBANCES:
+      sim_clear_disturbances(sim);
+      return 0;
+    case CMD_RESET:
+      out->reset_failed = sim_reset(sim) != 0;
+      codec_sampler_restart(smp, sim);
+      return 0;
+    case CMD_STEP: {
+      double t0 = f->t;
+      int rc = codec_sampler_advance(smp, sim, t0 + codec_step_dt(c, rate_hz, lim));
+      out->step_dt = f->t - t0;
+      if (rc != 0) {
+        out->advance_failed = 1;
+        return refuse(e, CERR_SOLVER_FAILED, "", sim_error(sim));
+      }
+      return 0;
+    }
+    case CMD_SET_TRAJECTORY: {
+      static Trajectory tr;   /* 3.6 kB, off the stack; callers are single-threaded */
+      tr = c->u.traj.tr;
+      if (c->u.traj.relative)
+        for (int i = 0; i < tr.n; i++) tr.w[i].t += f->t;
+      if (sim_set_trajectory(sim, &tr, err, sizeof err) != 0)
+        return refuse(e, CERR_SOLVER_FAILED, "waypoints", err);
+      return 0;
+    }
+    case CMD_SET_RESOLVER:
+      if (sim_set_resolver(sim, c->u.resolver, err, sizeof err) != 0)
+        return refuse(e, CERR_SOLVER_FAILED, "resolver", err);
+      return 0;
+    case CMD_PAUSE:
+    case CMD_RESUME:
+    case CMD_SET_TIME_SCALE:
+      return 0;
+    default:
+      return refuse(e, CERR_INTERNAL, "type", "not a command that changes the simulation");
+  }
+}

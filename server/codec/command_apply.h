@@ -1,0 +1,59 @@
+/* A parsed Command applied to a Sim, and the sampled advance of a Sim: the part of a command
+ * that changes the simulation, shared by the server's heartbeat (server/net/tick.c) and the
+ * headless replay of a recording (`mmsim run --replay`), so that both change the simulation
+ * the same way, bit for bit. Depends only on sim/ and codec/; no I/O, no allocation.
+ *
+ * Rows: a CommandSampler hands the state to a row callback at the sample times k / rate_hz
+ * (k = 0, 1, ...) as the simulation arrives at them, before any command applied at that same
+ * time; after a reset the rows start over at k = 0. Because the simulator's solution does not
+ * depend on where it is sampled (sim.h), the rows depend only on the commands and the times
+ * they took effect, not on how the caller chopped the advance into calls. */
+#ifndef MMSIM_COMMAND_APPLY_H
+#define MMSIM_COMMAND_APPLY_H
+
+#include "codec/command.h"
+#include "sim/sim.h"
+
+typedef struct CommandSampler {
+  double rate_hz;                     /* samples per simulated second; 0 = no rows */
+  long next_k;                        /* the next sample to hand over */
+  /* one row: the current frame, at t = k / rate_hz; 0 ok, -1 = the writer failed (no more
+   * rows are handed over: failed is set) */
+  int (*row)(void *user, const SimFrame *f);
+  void *user;
+  int failed;
+} CommandSampler;
+
+/* Start the rows over at k = 0 (at creation and after a reset: the sim is at t = 0), handing
+ * over row 0 now. NULL-safe. */
+void codec_sampler_restart(CommandSampler *smp, const Sim *sim);
+
+/* sim_advance(sim, t), stopping at every sample time on the way (t included) to hand the row
+ * over. smp may be NULL (a plain sim_advance). 0 ok, -1 on solver failure (sim_error). */
+int codec_sampler_advance(CommandSampler *smp, Sim *sim, double t);
+
+/* What applying a command did, for the events that announce it. */
+typedef struct CommandApplied {
+  double t;                           /* s, the sim time at which it took effect */
+  double dist_start;                  /* disturbance: its absolute start (s) */
+  double step_dt;                     /* step: s actually advanced */
+  int advance_failed;                 /* step: the solver failed on the way */
+  int reset_failed;                   /* reset: the initial state could not be set up */
+} CommandApplied;
+
+/* The step length of c (CMD_STEP): n frame periods at rate_hz, or dt, capped at
+ * lim->step_dt_max. */
+double codec_step_dt(const Command *c, double rate_hz, const CommandLimits *lim);
+
+/* Apply c to sim at its current time: set_gains, disturbance, clear_disturbances, reset, step
+ * (advancing through smp, rate_hz = the sender's frame rate for `n`), set_trajectory
+ * (relative times made absolute) and set_resolver. pause, resume and set_time_scale do not
+ * change the simulation itself (the caller keeps the clock) and return 0 doing nothing;
+ * subscribe, get_state, ping and auth are not for this function (CERR_INTERNAL).
+ * 0 = applied (*out says how); -1 = refused, with err (code solver_failed or out_of_range,
+ * message naming the reason) and the simulation unchanged, except a step or reset whose
+ * solver failed (out->advance_failed / reset_failed; sim_error says why). */
+int codec_command_apply(Sim *sim, CommandSampler *smp, const Command *c, double rate_hz,
+                        const CommandLimits *lim, CommandApplied *out, CommandError *err);
+
+#endif

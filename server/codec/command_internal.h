@@ -1,0 +1,14 @@
+/* Private to server/codec: the command parser on an already parsed JSON object, shared by
+ * command_json.c (websocket messages) and command_record.c (the command lines of a
+ * recording, whose numbers must be read once from their text to stay exact). */
+#ifndef MMSIM_COMMAND_INTERNAL_H
+#define MMSIM_COMMAND_INTERNAL_H
+
+#include <cjson/cJSON.h>
+#include "codec/command.h"
+
+/* codec_parse_command after the JSON text has been parsed: root is the message. */
+int codec_command_from_json(const cJSON *root, const CommandLimits *lim, Command *out,
+                            CommandError *e);
+
+#endif

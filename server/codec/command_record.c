@@ -1,0 +1,161 @@
+/* The lines of a session recording (command_record.h): written with snprintf and cJSON's
+ * printer, read with cJSON, whose numbers are parsed once from their text (strtod), so the
+ * %.17g times and command members come back bit for bit. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <cjson/cJSON.h>
+#include "codec/codec.h"
+#include "codec/command_internal.h"
+#include "codec/command_record.h"
+
+static const char scenario_head[] = "{\"type\":\"scenario\",\"scenario\":";
+
+/* def printed; NULL if out of memory */
+static char *print_def(const SimDef *def) {
+  cJSON *j = codec_scenario_to_json(def);
+  char *text = j ? cJSON_PrintUnformatted(j) : NULL;
+  cJSON_Delete(j);
+  return text;
+}
+
+char *codec_record_scenario(const SimDef *def, SimDef *canon, char *err, size_t errlen) {
+  /* cJSON prints 15 digits when they read back within an ulp: print, read, print again until
+   * the text reads back into a definition that prints as the same text (at most one more
+   * round: 15 digits survive a round trip through a double) */
+  char *text = print_def(def), *line = NULL;
+  int have = 0, stable = 0;
+  for (int round = 0; text && round < 4; round++) {
+    cJSON *back = NULL;
+    if (have) codec_scenario_free(canon);
+    have = 0;
+    if (codec_parse(text, strlen(text), "scenario", &back, err, errlen) != 0) break;
+    int rc = codec_scenario_from_json(back, canon, NULL, err, errlen);
+    cJSON_Delete(back);
+    if (rc != 0) break;
+    have = 1;
+    char *again = print_def(canon);
+    int same = again && strcmp(again, text) == 0;
+    free(text);
+    text = again;
+    if ((stable = same)) break;
+  }
+  if (!text) snprintf(err, errlen, "out of memory");
+  else if (have && !stable) snprintf(err, errlen, "scenario: its numbers do not print stably");
+  if (!text || !have || !stable) goto fail;
+  size_t n = strlen(text), h = sizeof scenario_head - 1;
+  if (!(line = malloc(h + n + 3))) {
+    snprintf(err, errlen, "out of memory");
+    goto fail;
+  }
+  memcpy(line, scenario_head, h);
+  memcpy(line + h, text, n);
+  memcpy(line + h + n, "}\n", 3);
+  free(text);
+  return line;
+fail:
+  if (have) codec_scenario_free(canon);
+  free(text);
+  return NULL;
+}
+
+static int finish(int n, size_t cap) { return n < 0 || (size_t)n >= cap ? -1 : n; }
+
+int codec_record_command(char *buf, size_t cap, double t, const Command *c, int end_of_run) {
+  int head = snprintf(buf, cap, "{\"type\":\"command\",\"t\":%.17g,\"command\":", t);
+  if (finish(head, cap) < 0) return -1;
+  int body = codec_command_to_json(c, buf + head, cap - (size_t)head);
+  if (body < 0) return -1;
+  size_t at = (size_t)head + (size_t)body;
+  int tail = snprintf(buf + at, cap - at, end_of_run ? ",\"source\":\"end_of_run\"}\n" : "}\n");
+  return finish(tail, cap - at) < 0 ? -1 : (int)at + tail;
+}
+
+int codec_record_failure(char *buf, size_t cap, double t, const char *message) {
+  cJSON *s = cJSON_CreateString(message ? message : "");
+  char *m = s ? cJSON_PrintUnformatted(s) : NULL;   /* the message, quoted and escaped */
+  cJSON_Delete(s);
+  if (!m) return -1;
+  int n = snprintf(buf, cap, "{\"type\":\"failure\",\"t\":%.17g,\"message\":%s}\n", t, m);
+  free(m);
+  return finish(n, cap);
+}
+
+int codec_record_end(char *buf, size_t cap, double t) {
+  return finish(snprintf(buf, cap, "{\"type\":\"end\",\"t\":%.17g}\n", t), cap);
+}
+
+/* "t": a finite number >= 0 */
+static int read_t(const cJSON *root, double *t, char *err, size_t errlen) {
+  const cJSON *it = cJSON_GetObjectItemCaseSensitive(root, "t");
+  if (codec_read_number(it, "t", t, err, errlen)) return -1;
+  if (!(*t >= 0)) {
+    snprintf(err, errlen, "t: must be >= 0 (got %g)", *t);
+    return -1;
+  }
+  return 0;
+}
+
+int codec_record_parse(const char *line, size_t len, const CommandLimits *lim, RecordLine *out,
+                       SimDef *def, char *err, size_t errlen) {
+  cJSON *root = NULL;
+  int rc = -1;
+  memset(out, 0, offsetof(RecordLine, cmd));
+  out->end_of_run = 0;
+  if (codec_parse(line, len, "line", &root, err, errlen) != 0) return -1;
+  const cJSON *type = cJSON_GetObjectItemCaseSensitive(root, "type");
+  if (!cJSON_IsObject(root) || !cJSON_IsString(type)) {
+    snprintf(err, errlen, "type: expected an object with a \"type\" string");
+    goto done;
+  }
+  const char *ty = type->valuestring;
+  if (strcmp(ty, "scenario") == 0) {
+    static const char *const keys[] = {"type", "scenario", NULL};
+    if (!def) {
+      snprintf(err, errlen, "scenario: only the first line may be one");
+      goto done;
+    }
+    if (codec_check_keys(root, "", keys, err, errlen)) goto done;
+    const cJSON *s = cJSON_GetObjectItemCaseSensitive(root, "scenario");
+    if (!cJSON_IsObject(s)) {
+      snprintf(err, errlen, "scenario: expected an object");
+      goto done;
+    }
+    out->kind = REC_SCENARIO;
+    rc = codec_scenario_from_json(s, def, NULL, err, errlen);
+  } else if (strcmp(ty, "command") == 0) {
+    static const char *const keys[] = {"type", "t", "command", "source", NULL};
+    CommandError e;
+    if (codec_check_keys(root, "", keys, err, errlen) || read_t(root, &out->t, err, errlen)) goto done;
+    const cJSON *src = cJSON_GetObjectItemCaseSensitive(root, "source");
+    if (src) {
+      if (!cJSON_IsString(src) || strcmp(src->valuestring, "end_of_run") != 0) {
+        snprintf(err, errlen, "source: expected \"end_of_run\"");
+        goto done;
+      }
+      out->end_of_run = 1;
+    }
+    out->kind = REC_COMMAND;
+    if (codec_command_from_json(cJSON_GetObjectItemCaseSensitive(root, "command"), lim, &out->cmd, &e)) {
+      snprintf(err, errlen, "command: %s", e.message);
+      goto done;
+    }
+    if (!codec_command_changes_sim(out->cmd.type)) {
+      snprintf(err, errlen, "command: %s does not change the simulation", codec_command_name(out->cmd.type));
+      goto done;
+    }
+    rc = 0;
+  } else if (strcmp(ty, "failure") == 0 || strcmp(ty, "end") == 0) {
+    static const char *const fkeys[] = {"type", "t", "message", NULL}, *const ekeys[] = {"type", "t", NULL};
+    int end = ty[0] == 'e';
+    if (codec_check_keys(root, "", end ? ekeys : fkeys, err, errlen) || read_t(root, &out->t, err, errlen))
+      goto done;
+    out->kind = end ? REC_END : REC_FAILURE;
+    rc = 0;
+  } else {
+    snprintf(err, errlen, "type: unknown line type \"%.40s\"", ty);
+  }
+done:
+  cJSON_Delete(root);
+  return rc;
+}

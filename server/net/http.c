@@ -1,0 +1,143 @@
+/* GET /healthz (a small JSON) and GET /metrics (Prometheus text exposition format 0.0.4) on
+ * the callback mounts of the http protocol; every other path is the web/ file mount's. */
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+#include <unistd.h>
+#include "net/net_internal.h"
+
+typedef struct Text {
+  char *p;
+  size_t len, cap;
+  int full;
+} Text;
+
+static void add(Text *t, const char *fmt, ...) {
+  if (t->full) return;
+  va_list ap;
+  va_start(ap, fmt);
+  int n = vsnprintf(t->p + t->len, t->cap - t->len, fmt, ap);
+  va_end(ap);
+  if (n < 0 || (size_t)n >= t->cap - t->len) t->full = 1;
+  else t->len += (size_t)n;
+}
+
+/* one metric with its HELP and TYPE lines */
+static void metric(Text *t, const char *name, const char *type, const char *help, double v) {
+  add(t, "# HELP %s %s\n# TYPE %s %s\n%s %.17g\n", name, help, name, type, name, v);
+}
+
+static const char *status_of(const NetServer *n) {
+  if (sim_frame(n->sim)->failed) return "failed";
+  return n->paused ? "paused" : "ok";
+}
+
+static const char *recording_of(const NetServer *n) {
+  if (!n->rec_path[0] && !n->cfg.csv_row) return "off";
+  return n->stats.record_errors[0] || n->stats.record_errors[1] ? "failed" : "ok";
+}
+
+/* VmRSS from /proc/self/statm (pages); 0 if unreadable */
+static double rss_bytes(void) {
+  long pages_total = 0, pages_rss = 0;
+  FILE *f = fopen("/proc/self/statm", "r");
+  if (!f) return 0;
+  int ok = fscanf(f, "%ld %ld", &pages_total, &pages_rss) == 2;
+  fclose(f);
+  return ok ? (double)pages_rss * (double)sysconf(_SC_PAGESIZE) : 0;
+}
+
+static void healthz(const NetServer *n, Text *t) {
+  add(t, "{\"status\":\"%s\",\"t\":%.9g,\"clients\":%d,\"recording\":\"%s\"}\n", status_of(n),
+      sim_frame(n->sim)->t, n->n_sessions, recording_of(n));
+}
+
+static void metrics(NetServer *n, Text *t) {
+  const NetStats *st = &n->stats;
+  net_count_steps(n);
+  metric(t, "mmsim_clients", "gauge", "Websocket clients connected now.", n->n_sessions);
+  metric(t, "mmsim_clients_total", "counter", "Websocket connections accepted.", (double)st->clients_total);
+  metric(t, "mmsim_clients_refused_total", "counter",
+         "Websocket upgrades refused (origin, token, max clients, shutting down).", (double)st->clients_refused);
+  metric(t, "mmsim_frames_sent_total", "counter", "State frames sent to clients.", (double)st->frames_sent);
+  metric(t, "mmsim_frames_skipped_total", "counter",
+         "State frames replaced by a newer one before a slow client could take them.", (double)st->frames_skipped);
+  metric(t, "mmsim_messages_sent_total", "counter", "hello, event, ack, error and get_state messages sent.",
+         (double)st->messages_sent);
+  add(t, "# HELP mmsim_commands_total Client messages by result (accepted: acknowledged).\n"
+         "# TYPE mmsim_commands_total counter\n");
+  uint64_t rejected = 0;
+  for (int c = 1; c < CERR_COUNT; c++) rejected += st->commands_rejected[c];
+  add(t, "mmsim_commands_total{result=\"accepted\"} %llu\n", (unsigned long long)st->commands_accepted);
+  add(t, "mmsim_commands_total{result=\"rejected\"} %llu\n", (unsigned long long)rejected);
+  add(t, "# HELP mmsim_commands_rejected_total Client messages rejected, by error code.\n"
+         "# TYPE mmsim_commands_rejected_total counter\n");
+  for (int c = 1; c < CERR_COUNT; c++)
+    add(t, "mmsim_commands_rejected_total{code=\"%s\"} %llu\n", codec_error_name((CommandErrorCode)c),
+        (unsigned long long)st->commands_rejected[c]);
+  metric(t, "mmsim_sim_time_seconds", "gauge", "Simulation time.", sim_frame(n->sim)->t);
+  metric(t, "mmsim_realtime_factor", "gauge", "Measured simulated seconds per wall second (0 while paused).",
+         n->rtf > 0 ? n->rtf : 0.0);
+  metric(t, "mmsim_time_scale", "gauge", "Requested simulated seconds per wall second (0: as fast as possible).",
+         n->time_scale);
+  metric(t, "mmsim_paused", "gauge", "1 while the simulation is paused.", n->paused);
+  metric(t, "mmsim_solver_failed", "gauge", "1 while the solver is failed (until reset or set_gains).",
+         sim_frame(n->sim)->failed);
+  metric(t, "mmsim_solver_steps_total", "counter", "IDA integration steps, across resets.", (double)st->solver_steps);
+  metric(t, "mmsim_solver_failures_total", "counter", "Solver failures.", (double)st->solver_failures);
+  metric(t, "mmsim_ticks_total", "counter", "Heartbeats of the server.", (double)st->ticks);
+  metric(t, "mmsim_overruns_total", "counter", "Heartbeats that could not keep up and dropped lag.",
+         (double)st->overruns);
+  add(t, "# HELP mmsim_record_errors_total Failed writes of the recording (--record) and its rows (--record-csv).\n"
+         "# TYPE mmsim_record_errors_total counter\n"
+         "mmsim_record_errors_total{file=\"record\"} %llu\n"
+         "mmsim_record_errors_total{file=\"csv\"} %llu\n",
+      (unsigned long long)st->record_errors[0], (unsigned long long)st->record_errors[1]);
+  metric(t, "mmsim_http_requests_total", "counter", "Requests to /healthz and /metrics.", (double)st->http_requests);
+  metric(t, "process_resident_memory_bytes", "gauge", "Resident memory size in bytes.", rss_bytes());
+}
+
+static int plain_status(struct lws *wsi, unsigned code) {
+  lws_return_http_status(wsi, code, NULL);
+  return lws_http_transaction_completed(wsi) ? -1 : 0;
+}
+
+int net_http_request(NetServer *n, struct lws *wsi, NetHttp *h) {
+  char uri[32];
+  n->stats.http_requests++;
+  if (lws_hdr_total_length(wsi, WSI_TOKEN_GET_URI) <= 0) return plain_status(wsi, HTTP_STATUS_METHOD_NOT_ALLOWED);
+  if (lws_hdr_copy(wsi, uri, sizeof uri, WSI_TOKEN_GET_URI) <= 0) return plain_status(wsi, HTTP_STATUS_NOT_FOUND);
+  Text t = {(char *)h->buf + LWS_PRE, 0, NET_HTTP_BODY, 0};
+  t.p[0] = '\0';
+  if (strcmp(uri, "/healthz") == 0) {
+    healthz(n, &t);
+    h->type = "application/json";
+  } else if (strcmp(uri, "/metrics") == 0) {
+    metrics(n, &t);
+    h->type = "text/plain; version=0.0.4; charset=utf-8";
+  } else {
+    return plain_status(wsi, HTTP_STATUS_NOT_FOUND);
+  }
+  if (t.full) {
+    lwsl_err("mmsim: %s does not fit %d bytes\n", uri, NET_HTTP_BODY);
+    return plain_status(wsi, HTTP_STATUS_INTERNAL_SERVER_ERROR);
+  }
+  h->status = HTTP_STATUS_OK;
+  h->len = (int)t.len;
+  unsigned char head[LWS_PRE + 512], *start = head + LWS_PRE, *p = start, *end = head + sizeof head - 1;
+  static const char no_store[] = "no-store";
+  if (lws_add_http_common_headers(wsi, HTTP_STATUS_OK, h->type, (lws_filepos_t)h->len, &p, end) ||
+      lws_add_http_header_by_token(wsi, WSI_TOKEN_HTTP_CACHE_CONTROL, (const unsigned char *)no_store,
+                                   (int)sizeof no_store - 1, &p, end) ||
+      lws_finalize_write_http_header(wsi, start, &p, end))
+    return 1;
+  lws_callback_on_writable(wsi);
+  return 0;
+}
+
+int net_http_writeable(struct lws *wsi, NetHttp *h) {
+  int len = h->len;
+  h->status = 0;
+  if (lws_write(wsi, h->buf + LWS_PRE, (size_t)len, LWS_WRITE_HTTP_FINAL) != len) return 1;
+  return lws_http_transaction_completed(wsi) ? -1 : 0;
+}
