@@ -1,6 +1,7 @@
 /* `mmsim run`: a headless closed-loop run (paper §5.2) for scripts and CI: run.csv at the
  * scenario's output rate, summary.json, SVG figures like Figs 16-18, --assert checks; and
  * --replay, the headless replay of a `mmsim serve --record` session. */
+#include "cli/args.h"
 #include "cli/cli.h"
 #include "cli/eigen.h"
 #include "cli/runcsv.h"
@@ -87,21 +88,6 @@ static void print_usage(FILE *f) {
   for (int i = 0; summary_key(i); i++) fprintf(f, "  %-26s %s\n", summary_key(i), summary_key_doc(i));
 }
 
-/* "--name VALUE" or "--name=VALUE" at argv[*i]; 1 if matched (value in *out), -1 if the value
- * is missing, 0 if argv[*i] is another option */
-static int option_value(int argc, char **argv, int *i, const char *name, const char **out) {
-  size_t n = strlen(name);
-  if (strncmp(argv[*i], name, n) != 0) return 0;
-  if (argv[*i][n] == '=') {
-    *out = argv[*i] + n + 1;
-    return 1;
-  }
-  if (argv[*i][n] != '\0') return 0;
-  if (*i + 1 >= argc) return -1;
-  *out = argv[++*i];
-  return 1;
-}
-
 /* a finite number, all of text; 0 ok */
 static int parse_number(const char *text, double *out) {
   char *end;
@@ -129,14 +115,14 @@ static int parse_args(int argc, char **argv, RunOpts *o) {
       o->eigen = 1;
       continue;
     }
-    if ((r = option_value(argc, argv, &i, "--scenario", &o->scenario)) != 0 ||
-        (r = option_value(argc, argv, &i, "--replay", &o->replay)) != 0 ||
-        (r = option_value(argc, argv, &i, "--wind-csv", &o->wind_csv)) != 0 ||
-        (r = option_value(argc, argv, &i, "--out", &o->out_dir)) != 0) {
+    if ((r = cli_option_value(argc, argv, &i, "--scenario", &o->scenario)) != 0 ||
+        (r = cli_option_value(argc, argv, &i, "--replay", &o->replay)) != 0 ||
+        (r = cli_option_value(argc, argv, &i, "--wind-csv", &o->wind_csv)) != 0 ||
+        (r = cli_option_value(argc, argv, &i, "--out", &o->out_dir)) != 0) {
       if (r < 0) goto missing;
       continue;
     }
-    if ((r = option_value(argc, argv, &i, "--duration", &v)) != 0) {
+    if ((r = cli_option_value(argc, argv, &i, "--duration", &v)) != 0) {
       if (r < 0) goto missing;
       if (parse_number(v, &o->duration) || !(o->duration > 0)) {
         fprintf(stderr, "mmsim run: --duration: expected a number of seconds > 0 (got '%s')\n", v);
@@ -144,7 +130,7 @@ static int parse_args(int argc, char **argv, RunOpts *o) {
       }
       continue;
     }
-    if ((r = option_value(argc, argv, &i, "--rtol", &v)) != 0) {
+    if ((r = cli_option_value(argc, argv, &i, "--rtol", &v)) != 0) {
       if (r < 0) goto missing;
       if (parse_number(v, &o->rtol) || !(o->rtol > 0) || !(o->rtol < 1)) {
         fprintf(stderr, "mmsim run: --rtol: expected a number in (0, 1) (got '%s')\n", v);
@@ -152,7 +138,7 @@ static int parse_args(int argc, char **argv, RunOpts *o) {
       }
       continue;
     }
-    if ((r = option_value(argc, argv, &i, "--wind-scale", &v)) != 0) {
+    if ((r = cli_option_value(argc, argv, &i, "--wind-scale", &v)) != 0) {
       if (r < 0) goto missing;
       if (parse_number(v, &o->wind_scale)) {
         fprintf(stderr, "mmsim run: --wind-scale: expected a finite number (got '%s')\n", v);
@@ -160,7 +146,7 @@ static int parse_args(int argc, char **argv, RunOpts *o) {
       }
       continue;
     }
-    if ((r = option_value(argc, argv, &i, "--wind-target", &v)) != 0) {
+    if ((r = cli_option_value(argc, argv, &i, "--wind-target", &v)) != 0) {
       if (r < 0) goto missing;
       if (strcmp(v, "macro") == 0) o->wind_target = DIST_MACRO;
       else if (strcmp(v, "micro") == 0) o->wind_target = DIST_MICRO;
@@ -170,7 +156,7 @@ static int parse_args(int argc, char **argv, RunOpts *o) {
       }
       continue;
     }
-    if ((r = option_value(argc, argv, &i, "--resolver", &v)) != 0) {
+    if ((r = cli_option_value(argc, argv, &i, "--resolver", &v)) != 0) {
       if (r < 0) goto missing;
       if (strcmp(v, "pinv") == 0) o->resolver = SIM_RESOLVER_PINV;
       else if (strcmp(v, "feasible") == 0) o->resolver = SIM_RESOLVER_FEASIBLE;
@@ -180,7 +166,7 @@ static int parse_args(int argc, char **argv, RunOpts *o) {
       }
       continue;
     }
-    if ((r = option_value(argc, argv, &i, "--assert", &v)) != 0) {
+    if ((r = cli_option_value(argc, argv, &i, "--assert", &v)) != 0) {
       if (r < 0) goto missing;
       if (o->n_assert >= MAX_ASSERTS) {
         fprintf(stderr, "mmsim run: at most %d --assert options\n", MAX_ASSERTS);

@@ -1,6 +1,7 @@
 /* `mmsim serve`: load a scenario, create the simulator and run the websocket server on it
  * until SIGINT or SIGTERM; optionally record the session and its states. Wiring only: the
  * work is in server/net, server/sim and server/codec. */
+#include "cli/args.h"
 #include "cli/cli.h"
 #include "cli/runcsv.h"
 #include "codec/codec.h"
@@ -53,20 +54,6 @@ static void on_signal(int sig) {
   if (serving) net_stop(serving);
 }
 
-/* "--name VALUE" or "--name=VALUE" at argv[*i]; 1 if matched, -1 if the value is missing */
-static int option_value(int argc, char **argv, int *i, const char *name, const char **out) {
-  size_t n = strlen(name);
-  if (strncmp(argv[*i], name, n) != 0) return 0;
-  if (argv[*i][n] == '=') {
-    *out = argv[*i] + n + 1;
-    return 1;
-  }
-  if (argv[*i][n] != '\0') return 0;
-  if (*i + 1 >= argc) return -1;
-  *out = argv[++*i];
-  return 1;
-}
-
 static int parse_double(const char *s, const char *opt, double *out) {
   char *end;
   errno = 0;
@@ -107,10 +94,10 @@ int cli_serve(int argc, char **argv) {
       fputs(usage_text, stdout);
       return 0;
     }
-    if ((r = option_value(argc, argv, &i, "--scenario", &scenario)) != 0) {
-    } else if ((r = option_value(argc, argv, &i, "--bind", &cfg.bind)) != 0) {
-    } else if ((r = option_value(argc, argv, &i, "--web", &cfg.web_dir)) != 0) {
-    } else if ((r = option_value(argc, argv, &i, "--port", &v)) > 0) {
+    if ((r = cli_option_value(argc, argv, &i, "--scenario", &scenario)) != 0) {
+    } else if ((r = cli_option_value(argc, argv, &i, "--bind", &cfg.bind)) != 0) {
+    } else if ((r = cli_option_value(argc, argv, &i, "--web", &cfg.web_dir)) != 0) {
+    } else if ((r = cli_option_value(argc, argv, &i, "--port", &v)) > 0) {
       char *end;
       long p = strtol(v, &end, 10);
       if (end == v || *end || p < 0 || p > 65535) {
@@ -118,15 +105,15 @@ int cli_serve(int argc, char **argv) {
         return 2;
       }
       cfg.port = (int)p;
-    } else if ((r = option_value(argc, argv, &i, "--rate", &v)) > 0) {
+    } else if ((r = cli_option_value(argc, argv, &i, "--rate", &v)) > 0) {
       if (parse_double(v, "--rate", &cfg.rate_hz)) return 2;
-    } else if ((r = option_value(argc, argv, &i, "--time-scale", &v)) > 0) {
+    } else if ((r = cli_option_value(argc, argv, &i, "--time-scale", &v)) > 0) {
       if (parse_double(v, "--time-scale", &cfg.time_scale)) return 2;
-    } else if ((r = option_value(argc, argv, &i, "--token", &cfg.token)) != 0) {
-    } else if ((r = option_value(argc, argv, &i, "--allow-origin", &cfg.allow_origin)) != 0) {
-    } else if ((r = option_value(argc, argv, &i, "--record", &cfg.record_path)) != 0) {
-    } else if ((r = option_value(argc, argv, &i, "--record-csv", &csv_path)) != 0) {
-    } else if ((r = option_value(argc, argv, &i, "--max-clients", &v)) > 0) {
+    } else if ((r = cli_option_value(argc, argv, &i, "--token", &cfg.token)) != 0) {
+    } else if ((r = cli_option_value(argc, argv, &i, "--allow-origin", &cfg.allow_origin)) != 0) {
+    } else if ((r = cli_option_value(argc, argv, &i, "--record", &cfg.record_path)) != 0) {
+    } else if ((r = cli_option_value(argc, argv, &i, "--record-csv", &csv_path)) != 0) {
+    } else if ((r = cli_option_value(argc, argv, &i, "--max-clients", &v)) > 0) {
       char *end;
       long m = strtol(v, &end, 10);
       if (end == v || *end || m < 1 || m > 100000) {
@@ -134,7 +121,7 @@ int cli_serve(int argc, char **argv) {
         return 2;
       }
       cfg.max_clients = (int)m;
-    } else if ((r = option_value(argc, argv, &i, "--rate-limit", &v)) > 0) {
+    } else if ((r = cli_option_value(argc, argv, &i, "--rate-limit", &v)) > 0) {
       if (parse_double(v, "--rate-limit", &cfg.command_rate)) return 2;
     } else if (strcmp(argv[i], "--insecure") == 0) {
       cfg.insecure = 1;

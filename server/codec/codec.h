@@ -120,6 +120,8 @@ int codec_parse(const char *text, size_t len, const char *what, cJSON **out, cha
                 size_t errlen);
 /* Print obj (formatted) to a file, with a trailing newline. */
 int codec_write_file(const char *path, const cJSON *obj, char *err, size_t errlen);
+/* The same, taking obj (deleted here; NULL means a builder ran out of memory). */
+int codec_write_new_file(const char *path, cJSON *obj, char *err, size_t errlen);
 
 /* Degrees <-> radians. codec_deg_from_rad returns the shortest decimal (up to 15 digits) that
  * converts back to the same radians, so -135 deg is written as -135. */

@@ -370,16 +370,15 @@ done:
   return rc;
 }
 
-int codec_save_params_file(const char *path, const ModelParams *p, char *err, size_t errlen) {
-  cJSON *obj = codec_params_to_json(p);
-  int rc;
-  if (!obj) {
-    codec_errorf(err, errlen, "cannot write '%s': out of memory", path);
-    return -1;
-  }
-  rc = codec_write_file(path, obj, err, errlen);
+int codec_write_new_file(const char *path, cJSON *obj, char *err, size_t errlen) {
+  if (!obj) return codec_errorf(err, errlen, "cannot write '%s': out of memory", path);
+  int rc = codec_write_file(path, obj, err, errlen);
   cJSON_Delete(obj);
   return rc;
+}
+
+int codec_save_params_file(const char *path, const ModelParams *p, char *err, size_t errlen) {
+  return codec_write_new_file(path, codec_params_to_json(p), err, errlen);
 }
 
 /* ---- a model state and its stage results ------------------------------------------------ */

@@ -689,13 +689,5 @@ cJSON *codec_scenario_to_json(const SimDef *def) {
 }
 
 int codec_save_scenario_file(const char *path, const SimDef *def, char *err, size_t errlen) {
-  cJSON *obj = codec_scenario_to_json(def);
-  int rc;
-  if (!obj) {
-    codec_errorf(err, errlen, "cannot write '%s': out of memory", path);
-    return -1;
-  }
-  rc = codec_write_file(path, obj, err, errlen);
-  cJSON_Delete(obj);
-  return rc;
+  return codec_write_new_file(path, codec_scenario_to_json(def), err, errlen);
 }
