@@ -13,6 +13,13 @@ static void random_loads(uint64_t *rng, double tau[8], double FD[3], double Fd[3
   }
 }
 
+/* a random pose of the workspace with zero velocity and acceleration */
+static void random_pose_at_rest(uint64_t *rng, ModelData *d) {
+  fixture_random_state(rng, d);
+  memset(d->qd, 0, sizeof d->qd);
+  memset(d->qdd, 0, sizeof d->qdd);
+}
+
 /* At rest, with no load and no tension, nothing moves: r = 0. */
 static void rest_without_load_is_equilibrium(void **state) {
   (void)state;
@@ -20,9 +27,7 @@ static void rest_without_load_is_equilibrium(void **state) {
   uint64_t rng = 3;
   for (int trial = 0; trial < 50; trial++) {
     ModelData d = {0};
-    fixture_random_state(&rng, &d);
-    memset(d.qd, 0, sizeof d.qd);
-    memset(d.qdd, 0, sizeof d.qdd);
+    random_pose_at_rest(&rng, &d);
     double r[6];
     model_residual(&m, &d, NULL, NULL, NULL, r);
     for (int k = 0; k < 6; k++) assert_true(r[k] == 0.0);
@@ -37,9 +42,7 @@ static void tensions_balancing_a_load_hold_it_still(void **state) {
   uint64_t rng = 9;
   for (int trial = 0; trial < 50; trial++) {
     ModelData d = {0};
-    fixture_random_state(&rng, &d);
-    memset(d.qd, 0, sizeof d.qd);
-    memset(d.qdd, 0, sizeof d.qdd);
+    random_pose_at_rest(&rng, &d);
     double tau[8], FD[3], Fd[3];
     random_loads(&rng, tau, FD, Fd);
     model_kinematics(&m, &d);
