@@ -118,6 +118,8 @@ int codec_read_file(const char *path, const char *shown, char **text, size_t *le
  * error): "<what>: malformed JSON at line L, column C". Release *out with cJSON_Delete. */
 int codec_parse(const char *text, size_t len, const char *what, cJSON **out, char *err,
                 size_t errlen);
+/* A JSON file parsed whole (codec_read_file + codec_parse); release *root with cJSON_Delete. */
+int codec_read_json_file(const char *path, cJSON **root, char *err, size_t errlen);
 /* Print obj (formatted) to a file, with a trailing newline. */
 int codec_write_file(const char *path, const cJSON *obj, char *err, size_t errlen);
 /* The same, taking obj (deleted here; NULL means a builder ran out of memory). */

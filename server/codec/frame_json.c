@@ -109,33 +109,29 @@ static Out out_init(char *buf, size_t cap) {
 
 /* ---- pieces ----------------------------------------------------------------------------- */
 
-/* "x":..,"y":..,"<ang>_deg":.. from X[3] (m, m, rad) */
-static void put_pose_fields(Out *o, const double X[3], const char *ang) {
-  puts_(o, "\"x\":");
+/* "x<sfx>":..,"y<sfx>":..,"<ang><sfx>_deg":.. from X[3] (m, m, rad; or their rates) */
+static void put_pose_fields(Out *o, const double X[3], const char *ang, const char *sfx) {
+  putf(o, "\"x%s\":", sfx);
   put_num(o, X[0]);
-  puts_(o, ",\"y\":");
+  putf(o, ",\"y%s\":", sfx);
   put_num(o, X[1]);
-  putf(o, ",\"%s_deg\":", ang);
+  putf(o, ",\"%s%s_deg\":", ang, sfx);
   put_num(o, X[2] * RAD2DEG);
 }
 
 /* {"x":..,"y":..,"<ang>_deg":..} */
 static void put_pose(Out *o, const double X[3], const char *ang) {
   put(o, "{", 1);
-  put_pose_fields(o, X, ang);
+  put_pose_fields(o, X, ang, "");
   put(o, "}", 1);
 }
 
 /* the pose and its velocity: {"x":..,"y":..,"<ang>_deg":..,"xd":..,"yd":..,"<ang>d_deg":..} */
 static void put_pose_vel(Out *o, const double X[3], const double Xd[3], const char *ang) {
   put(o, "{", 1);
-  put_pose_fields(o, X, ang);
-  puts_(o, ",\"xd\":");
-  put_num(o, Xd[0]);
-  puts_(o, ",\"yd\":");
-  put_num(o, Xd[1]);
-  putf(o, ",\"%sd_deg\":", ang);
-  put_num(o, Xd[2] * RAD2DEG);
+  put_pose_fields(o, X, ang, "");
+  put(o, ",", 1);
+  put_pose_fields(o, Xd, ang, "d");
   put(o, "}", 1);
 }
 

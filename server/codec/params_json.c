@@ -352,21 +352,23 @@ cJSON *codec_params_to_json(const ModelParams *p) {
   return obj;
 }
 
-int codec_load_params_file(const char *path, ModelParams *out, char *err, size_t errlen) {
-  char *text = NULL, msg[512];
+int codec_read_json_file(const char *path, cJSON **root, char *err, size_t errlen) {
+  char *text = NULL;
   size_t len = 0;
-  cJSON *root = NULL;
-  int rc = -1;
+  *root = NULL;
   if (codec_read_file(path, path, &text, &len, err, errlen)) return -1;
-  if (codec_parse(text, len, path, &root, err, errlen)) goto done;
-  if (codec_params_from_json(root, out, msg, sizeof msg)) {
-    codec_errorf(err, errlen, "%s: %s", path, msg);
-    goto done;
-  }
-  rc = 0;
-done:
-  cJSON_Delete(root);
+  int rc = codec_parse(text, len, path, root, err, errlen);
   free(text);
+  return rc;
+}
+
+int codec_load_params_file(const char *path, ModelParams *out, char *err, size_t errlen) {
+  char msg[512];
+  cJSON *root;
+  if (codec_read_json_file(path, &root, err, errlen)) return -1;
+  int rc = codec_params_from_json(root, out, msg, sizeof msg);
+  if (rc) codec_errorf(err, errlen, "%s: %s", path, msg);
+  cJSON_Delete(root);
   return rc;
 }
 

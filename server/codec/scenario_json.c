@@ -541,24 +541,16 @@ void codec_scenario_free(SimDef *def) {
 }
 
 int codec_load_scenario_file(const char *path, SimDef *out, char *err, size_t errlen) {
-  char *text = NULL, msg[768], dir[4096];
+  char msg[768], dir[4096];
   const char *slash = strrchr(path, '/');
-  size_t len = 0;
-  cJSON *root = NULL;
-  int rc = -1;
+  cJSON *root;
   if (!slash) codec_errorf(dir, sizeof dir, ".");
   else if (slash == path) codec_errorf(dir, sizeof dir, "/");
   else codec_errorf(dir, sizeof dir, "%.*s", (int)(slash - path), path);
-  if (codec_read_file(path, path, &text, &len, err, errlen)) return -1;
-  if (codec_parse(text, len, path, &root, err, errlen)) goto done;
-  if (codec_scenario_from_json(root, out, dir, msg, sizeof msg)) {
-    codec_errorf(err, errlen, "%s: %s", path, msg);
-    goto done;
-  }
-  rc = 0;
-done:
+  if (codec_read_json_file(path, &root, err, errlen)) return -1;
+  int rc = codec_scenario_from_json(root, out, dir, msg, sizeof msg);
+  if (rc) codec_errorf(err, errlen, "%s: %s", path, msg);
   cJSON_Delete(root);
-  free(text);
   return rc;
 }
 
