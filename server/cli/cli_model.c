@@ -4,20 +4,26 @@
 #include "cli/cli.h"
 #include "codec/codec.h"
 #include "model/model.h"
+#include "model/spatial.h"
 
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 static const char usage_text[] =
-  "usage: mmsim model [--params FILE] [--state FILE]\n"
+  "usage: mmsim model [--params FILE | --robot FILE] [--state FILE]\n"
   "Evaluate the model at one state and print every stage result as one JSON object.\n\n"
   "  --params FILE  model parameters (JSON, docs/scenario.md \"params\"); default Table 1\n"
+  "  --robot FILE   a robot file (docs/robot.md): dim 2 of the paper's shape runs the planar\n"
+  "                 model with its parameters; dim 3 runs the spatial model\n"
   "  --state FILE   the state (JSON); default: read it from standard input\n\n"
   "state: {\"q\":[6], \"qd\":[6], \"qdd\":[6], \"tau_A\":[4], \"tau_a\":[4], \"F_D\":[3], \"F_d\":[3]}\n"
   "  SI units and radians; q = [x_G, y_G, phi, x_g, y_g, psi] is required, the rest default to 0.\n"
   "output keys: L alpha l beta Ld alphad ld betad Ldd alphadd ldd betadd (4 each), J_M J_m J_Mm\n"
   "  (4x3 rows), J_t (8x6), residual (6, eq 89), mass_matrix (6x6), bias (6).\n"
+  "dim-3 state: {\"bodies\": [{\"p\", \"q\" (w,x,y,z), \"v\", \"w\", \"a\", \"alpha\"}...], \"tau\": [n],\n"
+  "  \"F_ext\": [[fx, fy, fz, mx, my, mz] per body]} (world frame, moments about the CoM);\n"
+  "  output keys: cables (A, B, L, Ld, Ldd each), residual (6 per body), W, mass_matrix, bias.\n"
   "exit status: 0 ok, 1 output failed, 2 bad usage or bad input.\n";
 
 /* all of a stream into a NUL-terminated heap buffer; NULL on failure */
@@ -46,8 +52,67 @@ static char *read_stream(FILE *f, size_t *len) {
   return buf;
 }
 
+/* the state text from a file or standard input; NULL after printing why */
+static char *read_state(const char *state_path, size_t *len) {
+  char err[1024], *text;
+  if (state_path) {
+    if (codec_read_file(state_path, state_path, &text, len, err, sizeof err)) {
+      fprintf(stderr, "mmsim model: %s\n", err);
+      return NULL;
+    }
+    return text;
+  }
+  if (!(text = read_stream(stdin, len))) fprintf(stderr, "mmsim model: cannot read the state from standard input\n");
+  return text;
+}
+
+static int print_json(cJSON *o) {
+  char *out = o ? cJSON_PrintUnformatted(o) : NULL;
+  int rc;
+  cJSON_Delete(o);
+  if (!out) {
+    fprintf(stderr, "mmsim model: out of memory\n");
+    return 1;
+  }
+  rc = puts(out) == EOF || fflush(stdout) != 0;
+  free(out);
+  if (rc) fprintf(stderr, "mmsim model: cannot write the result\n");
+  return rc;
+}
+
+/* the spatial model at one state: the Newton–Euler residual, and M, h, W of the split form */
+static int model_spatial(const Robot *r, const char *state_path) {
+  struct {
+    SpatialData d;
+    double tau[ROBOT_MAX_CABLES], F[ROBOT_MAX_DOF], res[ROBOT_MAX_DOF], h[ROBOT_MAX_DOF];
+    double M[ROBOT_MAX_DOF * ROBOT_MAX_DOF], W[ROBOT_MAX_DOF * ROBOT_MAX_CABLES];
+  } *w = calloc(1, sizeof *w);
+  char err[1024];
+  size_t len = 0;
+  char *text = w ? read_state(state_path, &len) : NULL;
+  int rc = 2;
+  if (!w) return 1;
+  if (!text) goto done;
+  rc = codec_spatial_state_parse(text, len, r, &w->d, w->tau, w->F, err, sizeof err);
+  free(text);
+  if (rc) {
+    fprintf(stderr, "mmsim model: %s\n", err);
+    rc = 2;
+    goto done;
+  }
+  spatial_kinematics(r, &w->d);
+  spatial_velocity(r, &w->d);
+  spatial_residual(r, &w->d, w->tau, w->F, w->res);
+  spatial_mass_bias(r, &w->d, w->M, w->h);
+  spatial_wrench_matrix(r, &w->d, w->W);
+  rc = print_json(codec_spatial_eval_to_json(r, &w->d, w->res, w->M, w->h, w->W));
+done:
+  free(w);
+  return rc;
+}
+
 int cli_model(int argc, char **argv) {
-  const char *params_path = NULL, *state_path = NULL;
+  const char *params_path = NULL, *state_path = NULL, *robot_path = NULL;
   ModelParams p = model_default_params();
   CodecModelState st;
   CodecModelEval ev;
@@ -63,7 +128,8 @@ int cli_model(int argc, char **argv) {
       fputs(usage_text, stdout);
       return 0;
     }
-    if ((r = cli_option_value(argc, argv, &i, "--params", &params_path)) == 0)
+    if ((r = cli_option_value(argc, argv, &i, "--params", &params_path)) == 0 &&
+        (r = cli_option_value(argc, argv, &i, "--robot", &robot_path)) == 0)
       r = cli_option_value(argc, argv, &i, "--state", &state_path);
     if (r < 0) {
       fprintf(stderr, "mmsim model: %s needs a file name\n", argv[i]);
@@ -75,19 +141,35 @@ int cli_model(int argc, char **argv) {
     }
   }
 
+  if (params_path && robot_path) {
+    fprintf(stderr, "mmsim model: --params and --robot exclude each other\n");
+    return 2;
+  }
   if (params_path && codec_load_params_file(params_path, &p, err, sizeof err)) {
     fprintf(stderr, "mmsim model: %s\n", err);
     return 2;
   }
-  if (state_path) {
-    if (codec_read_file(state_path, state_path, &text, &len, err, sizeof err)) {
+  if (robot_path) {
+    Robot *robot = malloc(sizeof *robot);
+    if (!robot) return 1;
+    if (codec_load_robot_file(robot_path, robot, err, sizeof err)) {
       fprintf(stderr, "mmsim model: %s\n", err);
+      free(robot);
       return 2;
     }
-  } else if (!(text = read_stream(stdin, &len))) {
-    fprintf(stderr, "mmsim model: cannot read the state from standard input\n");
-    return 2;
+    if (robot->dim == 3) {
+      rc = model_spatial(robot, state_path);
+      free(robot);
+      return rc;
+    }
+    rc = codec_robot_params(robot, &p, err, sizeof err);
+    free(robot);
+    if (rc) {
+      fprintf(stderr, "mmsim model: %s: %s\n", robot_path, err);
+      return 2;
+    }
   }
+  if (!(text = read_state(state_path, &len))) return 2;
   rc = codec_model_state_parse(text, len, &st, err, sizeof err);
   free(text);
   if (rc) {

@@ -8,6 +8,7 @@
 #include <stddef.h>
 #include <cjson/cJSON.h>
 #include "model/model.h"
+#include "model/spatial.h"
 #include "sim/sim.h"
 
 /* ---- model parameters (params_json.c) ----------------------------------------------------
@@ -129,5 +130,36 @@ int codec_write_new_file(const char *path, cJSON *obj, char *err, size_t errlen)
  * converts back to the same radians, so -135 deg is written as -135. */
 double codec_rad_from_deg(double deg);
 double codec_deg_from_rad(double rad);
+
+/* ---- robot files (robot_json.c) ----------------------------------------------------------
+ * docs/robot.md: {"name", "description", "dim": 2|3, "gravity": [dim], "bodies": [{"name",
+ * "mass", "inertia": number (2-D) or 3 rows (3-D), "position": [dim], "orientation": [w,x,y,z]
+ * (3-D)}], "cables": [{"anchor": "ground" or a body name, "anchor_point": [dim], "body",
+ * "point": [dim], "density", "tension_limits": [min, max]}], "loads": [{"body", "point",
+ * "force"}]}. Unknown or duplicate keys, wrong types, non-finite numbers and impossible robots
+ * are errors naming the field ("cables[3].density: must be >= 0 (got -1)"). */
+int codec_robot_from_json(const cJSON *obj, Robot *out, char *err, size_t errlen);
+/* Messages start with the path. */
+int codec_load_robot_file(const char *path, Robot *out, char *err, size_t errlen);
+/* Every field (no description). NULL if out of memory; release with cJSON_Delete. */
+cJSON *codec_robot_to_json(const Robot *r);
+/* A dim-2 robot of the paper's shape as planar parameters, radii and angles rounded to the
+ * decimals a person writes (15 digits; degrees), so that robots/paper-2x4rpr.json gives
+ * Table 1 exactly. -1 and a message naming the field for any other robot. */
+int codec_robot_params(const Robot *r, ModelParams *p, char *err, size_t errlen);
+
+/* ---- a spatial state and its stage results, for `mmsim model --robot` (spatial_json.c) ----
+ * {"bodies": [{"p": [3], "q": [w, x, y, z], "v", "w", "a", "alpha": [3]}...], "tau": [n_cables],
+ *  "F_ext": [[fx, fy, fz, mx, my, mz] per body]}: world frame, moments about the CoM; p and q
+ * (unit) are required, the rest default to zeros. One body per robot body. Messages start with
+ * "state.". d's inputs, tau (n_cables) and F_ext (6 per body) are written only on success. */
+int codec_spatial_state_from_json(const cJSON *obj, const Robot *r, SpatialData *d, double *tau, double *F_ext,
+                                  char *err, size_t errlen);
+int codec_spatial_state_parse(const char *text, size_t len, const Robot *r, SpatialData *d, double *tau,
+                              double *F_ext, char *err, size_t errlen);
+/* {"cables": [{"A", "B": [3], "L", "Ld", "Ldd"}], "residual": [[6] per body], "W": n rows of
+ * n_cables, "mass_matrix": n rows of n, "bias": [n]}, n = 6 n_bodies. NULL if out of memory. */
+cJSON *codec_spatial_eval_to_json(const Robot *r, const SpatialData *d, const double *res, const double *M,
+                                  const double *h, const double *W);
 
 #endif

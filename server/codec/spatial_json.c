@@ -1,0 +1,111 @@
+/* JSON for `mmsim model --robot` with a dim-3 robot: one spatial state with its inputs, and the
+ * stage results (cables, residual, W, mass matrix, bias) as issue 14 gives them. */
+#include "codec/codec.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const char *const state_keys[] = {"bodies", "tau", "F_ext", NULL};
+static const char *const body_keys[] = {"p", "q", "v", "w", "a", "alpha", NULL};
+
+static int read_opt(const cJSON *o, const char *key, const char *path, double *out, int n, char *err, size_t errlen) {
+  const cJSON *item = cJSON_GetObjectItemCaseSensitive(o, key);
+  char f[96];
+  if (!item) return 0;
+  snprintf(f, sizeof f, "%s.%s", path, key);
+  return codec_read_numbers(item, f, out, n, err, errlen);
+}
+
+int codec_spatial_state_from_json(const cJSON *obj, const Robot *r, SpatialData *d, double *tau, double *F_ext,
+                                  char *err, size_t errlen) {
+  SpatialData *t = calloc(1, sizeof *t);
+  double tt[ROBOT_MAX_CABLES] = {0}, FF[ROBOT_MAX_DOF] = {0};
+  int rc = -1, nb = r->n_bodies;
+  if (!t) return codec_errorf(err, errlen, "state: out of memory");
+  if (codec_check_keys(obj, "state", state_keys, err, errlen)) goto done;
+  const cJSON *bodies = cJSON_GetObjectItemCaseSensitive(obj, "bodies");
+  if (!cJSON_IsArray(bodies) || cJSON_GetArraySize(bodies) != nb) {
+    codec_errorf(err, errlen, "state.bodies: expected a list of %d bodies (the robot's)", nb);
+    goto done;
+  }
+  for (int j = 0; j < nb; j++) {
+    const cJSON *b = cJSON_GetArrayItem(bodies, j);
+    char path[48], f[64];
+    snprintf(path, sizeof path, "state.bodies[%d]", j);
+    if (codec_check_keys(b, path, body_keys, err, errlen)) goto done;
+    snprintf(f, sizeof f, "%s.p", path);
+    if (codec_read_numbers(cJSON_GetObjectItemCaseSensitive(b, "p"), f, t->p[j], 3, err, errlen)) goto done;
+    snprintf(f, sizeof f, "%s.q", path);
+    if (codec_read_numbers(cJSON_GetObjectItemCaseSensitive(b, "q"), f, t->q[j], 4, err, errlen)) goto done;
+    const double *q = t->q[j];
+    double n = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    if (fabs(n - 1.0) > 1e-6) {
+      codec_errorf(err, errlen, "%s: must be a unit quaternion [w, x, y, z] (norm %.9g)", f, n);
+      goto done;
+    }
+    if (read_opt(b, "v", path, t->v[j], 3, err, errlen) || read_opt(b, "w", path, t->w[j], 3, err, errlen) ||
+        read_opt(b, "a", path, t->a[j], 3, err, errlen) || read_opt(b, "alpha", path, t->alpha[j], 3, err, errlen))
+      goto done;
+  }
+  if (read_opt(obj, "tau", "state", tt, r->n_cables, err, errlen)) goto done;
+  const cJSON *F = cJSON_GetObjectItemCaseSensitive(obj, "F_ext");
+  if (F) {
+    if (!cJSON_IsArray(F) || cJSON_GetArraySize(F) != nb) {
+      codec_errorf(err, errlen, "state.F_ext: expected a list of %d wrenches [fx, fy, fz, mx, my, mz]", nb);
+      goto done;
+    }
+    for (int j = 0; j < nb; j++) {
+      char f[48];
+      snprintf(f, sizeof f, "state.F_ext[%d]", j);
+      if (codec_read_numbers(cJSON_GetArrayItem(F, j), f, FF + 6 * j, 6, err, errlen)) goto done;
+    }
+  }
+  *d = *t;
+  memcpy(tau, tt, sizeof(double) * (size_t)r->n_cables);
+  memcpy(F_ext, FF, sizeof(double) * (size_t)(6 * nb));
+  rc = 0;
+done:
+  free(t);
+  return rc;
+}
+
+int codec_spatial_state_parse(const char *text, size_t len, const Robot *r, SpatialData *d, double *tau,
+                              double *F_ext, char *err, size_t errlen) {
+  cJSON *root;
+  if (codec_parse(text, len, "state", &root, err, errlen)) return -1;
+  int rc = codec_spatial_state_from_json(root, r, d, tau, F_ext, err, errlen);
+  cJSON_Delete(root);
+  return rc;
+}
+
+static cJSON *rows(const double *M, int n, int m) {
+  cJSON *a = cJSON_CreateArray();
+  for (int i = 0; a && i < n; i++)
+    if (!cJSON_AddItemToArray(a, cJSON_CreateDoubleArray(M + (size_t)i * (size_t)m, m))) {
+      cJSON_Delete(a);
+      return NULL;
+    }
+  return a;
+}
+
+cJSON *codec_spatial_eval_to_json(const Robot *r, const SpatialData *d, const double *res, const double *M,
+                                  const double *h, const double *W) {
+  cJSON *o = cJSON_CreateObject(), *cables = cJSON_AddArrayToObject(o, "cables");
+  int n = spatial_ndof(r), ok = cables != NULL;
+  for (int i = 0; ok && i < r->n_cables; i++) {
+    cJSON *c = cJSON_CreateObject();
+    ok = cJSON_AddItemToArray(cables, c) && cJSON_AddItemToObject(c, "A", cJSON_CreateDoubleArray(d->A[i], 3)) &&
+         cJSON_AddItemToObject(c, "B", cJSON_CreateDoubleArray(d->B[i], 3)) && cJSON_AddNumberToObject(c, "L", d->L[i]) &&
+         cJSON_AddNumberToObject(c, "Ld", d->Ld[i]) && cJSON_AddNumberToObject(c, "Ldd", d->Ldd[i]);
+  }
+  ok = ok && cJSON_AddItemToObject(o, "residual", rows(res, r->n_bodies, 6)) &&
+       cJSON_AddItemToObject(o, "W", rows(W, n, r->n_cables)) && cJSON_AddItemToObject(o, "mass_matrix", rows(M, n, n)) &&
+       cJSON_AddItemToObject(o, "bias", cJSON_CreateDoubleArray(h, n));
+  if (!ok) {
+    cJSON_Delete(o);
+    return NULL;
+  }
+  return o;
+}

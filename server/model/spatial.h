@@ -1,0 +1,134 @@
+/* The spatial (6-DOF) model of a chain of rigid bodies hung on cables, described by a robot file
+ * (docs/robot.md): the laws of the planar model (docs/model.md) in 3-D. Math only: no I/O, no
+ * globals, no allocation. Robot is constant after robot_check(); SpatialData holds one state and
+ * every stage result computed from it, sized by the compile-time capacities below and filled up
+ * to the robot's counts.
+ *
+ * Frames and signs (docs/model.md, "The spatial model"):
+ *   body j: position p (m, world), unit quaternion q = (w, x, y, z) body -> world, linear velocity
+ *           v and angular velocity w (world frame); accelerations a, alpha (world frame)
+ *   tau    one tension per cable (N, positive pulls): at the winch end A it pulls the attached
+ *          body at B toward A and the anchor body at A toward B
+ *   F_ext  [fx, fy, fz, mx, my, mz] per body, world frame, moment about the CoM
+ *   residual r = M [a; alpha] + h + W tau - F_ext, 6 rows per body (force, then moment about the
+ *          CoM), body-major; the wrench the cables apply is -W tau. */
+#ifndef MMSIM_SPATIAL_H
+#define MMSIM_SPATIAL_H
+
+#include <stddef.h>
+#include "model/model.h"
+
+#define ROBOT_MAX_BODIES 8
+#define ROBOT_MAX_CABLES 64
+#define ROBOT_MAX_LOADS 16
+#define ROBOT_MAX_DOF (6 * ROBOT_MAX_BODIES)
+#define ROBOT_GROUND (-1)
+
+typedef struct RobotBody {
+  char name[32];
+  double mass;                 /* kg */
+  double inertia[9];           /* about the CoM in the body frame, row-major (kg m^2) */
+  double p0[3];                /* home position of the CoM (m, world); the body frame is at the CoM */
+  double q0[4];                /* home orientation (unit quaternion, body -> world) */
+} RobotBody;
+
+typedef struct RobotCable {
+  int anchor;                  /* body index of the winch, or ROBOT_GROUND */
+  double A0[3];                /* winch point A in the anchor's frame (world for the ground) (m) */
+  int body;                    /* body the cable is attached to */
+  double B0[3];                /* attachment point B in that body's frame (m) */
+  double rho;                  /* linear density (kg/m) */
+  double tau_min, tau_max;     /* tension limits (N) */
+} RobotCable;
+
+/* A constant force (world frame) at a point of a body (body frame), e.g. buoyancy. */
+typedef struct RobotLoad {
+  int body;
+  double point[3];             /* m, body frame */
+  double force[3];             /* N, world frame */
+} RobotLoad;
+
+typedef struct Robot {
+  char name[64];
+  int dim;                     /* 2 (the planar model) or 3 */
+  int n_bodies, n_cables, n_loads;
+  RobotBody body[ROBOT_MAX_BODIES];
+  RobotCable cable[ROBOT_MAX_CABLES];
+  RobotLoad load[ROBOT_MAX_LOADS];
+  double gravity[3];           /* m/s^2, world frame */
+} Robot;
+
+/* One state and its stage results. Fill the inputs, then run the stages in order. */
+typedef struct SpatialData {
+  /* inputs, per body (world frame) */
+  double p[ROBOT_MAX_BODIES][3], q[ROBOT_MAX_BODIES][4];
+  double v[ROBOT_MAX_BODIES][3], w[ROBOT_MAX_BODIES][3];
+  double a[ROBOT_MAX_BODIES][3], alpha[ROBOT_MAX_BODIES][3];
+
+  /* computed by spatial_kinematics */
+  double R[ROBOT_MAX_BODIES][9];        /* rotation of the normalized q, row-major */
+  double Iw[ROBOT_MAX_BODIES][9];       /* R I R^T, world-frame inertia about the CoM */
+  double A[ROBOT_MAX_CABLES][3], B[ROBOT_MAX_CABLES][3];   /* cable ends in the world (m) */
+  double rA[ROBOT_MAX_CABLES][3];       /* A - p_anchor (0 for the ground) */
+  double rB[ROBOT_MAX_CABLES][3];       /* B - p_body */
+  double L[ROBOT_MAX_CABLES];           /* |B - A| (m) */
+  double S[ROBOT_MAX_CABLES][3];        /* unit vector A -> B */
+
+  /* computed by spatial_velocity */
+  double vA[ROBOT_MAX_CABLES][3], vB[ROBOT_MAX_CABLES][3];
+  double Ld[ROBOT_MAX_CABLES];          /* m/s */
+  double Om[ROBOT_MAX_CABLES][3];       /* angular velocity of the cable across it, S x (vB - vA) / L */
+
+  /* computed by spatial_residual */
+  double aA[ROBOT_MAX_CABLES][3], aB[ROBOT_MAX_CABLES][3];
+  double Ldd[ROBOT_MAX_CABLES];         /* m/s^2 */
+  double fA[ROBOT_MAX_CABLES][3];       /* force of the winch (anchor body or ground) on the cable at A (N) */
+  double fB[ROBOT_MAX_CABLES][3];       /* force of the attached body on the cable at B (N) */
+} SpatialData;
+
+/* 0 if the robot is physically possible and its bodies form chains that hang on the ground
+ * (every body carried by at least 7 cables of one anchor, anchors earlier in the list); else -1
+ * and a message naming the field ("cables[3].body: ..."). */
+int robot_check(const Robot *r, char *err, size_t errlen);
+
+/* The paper's 2x4RPR as a robot (z = 0, gravity zero, no loads), in the planar model's cable
+ * order: macro cables 0..3 (ground -> body 0), micro cables 4..7 (body 0 -> body 1). */
+void robot_from_params(const ModelParams *p, Robot *r);
+
+/* A dim-2 robot of the paper's shape back to the planar model's parameters; -1 and a message
+ * naming the field when the robot has another shape (the planar model has exactly that one). */
+int robot_to_params(const Robot *r, ModelParams *p, char *err, size_t errlen);
+
+/* 6 * n_bodies. */
+int spatial_ndof(const Robot *r);
+
+/* Inputs at the home pose, at rest. */
+void spatial_home(const Robot *r, SpatialData *d);
+
+/* Stages; each needs the previous ones. */
+void spatial_kinematics(const Robot *r, SpatialData *d);   /* uses p, q */
+void spatial_velocity(const Robot *r, SpatialData *d);     /* uses v, w */
+
+/* The residual the Newton–Euler way: point accelerations -> cable end forces from the cable laws
+ * -> body equations. Uses a, alpha. tau (n_cables) and F_ext (6 per body) may be NULL (zero).
+ * r has 6 * n_bodies rows. */
+void spatial_residual(const Robot *r, SpatialData *d, const double *tau, const double *F_ext,
+                      double *res);
+
+/* The same physics as r = M [a; alpha] + h + W tau - F_ext (an independent route, assembled
+ * from the cable laws in acceleration-affine form). Needs kinematics and velocity done; does
+ * not read a, alpha. M is row-major n x n and h has n rows, n = 6 n_bodies. */
+void spatial_mass_bias(const Robot *r, const SpatialData *d, double *M, double *h);
+
+/* W, row-major n x n_cables: column i is the wrench map of cable i's tension. */
+void spatial_wrench_matrix(const Robot *r, const SpatialData *d, double *W);
+
+/* Quaternion helpers (w, x, y, z). */
+void spatial_quat_to_rot(const double q[4], double R[9]);           /* normalizes q first */
+void spatial_quat_mul(const double a[4], const double b[4], double out[4]);
+/* Rotation vector (axis * angle, |angle| <= pi) of the unit quaternion q. */
+void spatial_quat_to_rotvec(const double q[4], double rv[3]);
+/* Unit quaternion of the rotation vector rv. */
+void spatial_quat_from_rotvec(const double rv[3], double q[4]);
+
+#endif

@@ -1,0 +1,180 @@
+/* Spatial Newton–Euler dynamics with varying-mass cables: the laws (53)–(54), (71)–(72) of the
+ * paper in 3-D, then the body equations; and the same physics split as M [a; alpha] + h + W tau.
+ * Derivation and signs: docs/model.md, "The spatial model".
+ *
+ * Each cable is a uniform straight rod of mass m = rho L between A and B with the uniform-stretch
+ * velocity field v(xi) = vA + xi (vB - vA); its centre C has vC = (vA + vB) / 2, and its angular
+ * momentum about C is I_c Om, I_c = rho L^3 / 12 across it, none about its axis. The laws:
+ *   linear (53), (71) in 3-D:  fA + fB + m g = d/dt (m vC) = m aC + rho Ld vC   (paid-out mass
+ *                              enters at rest in the world, eq 71)
+ *   moment about C (72):       (L/2) S x (fB - fA) = d/dt (I_c Om)
+ * and the axial part of fA is the winch's pull, -tau S. Solving:
+ *   G = m aC + rho Ld vC - m g,   K = d/dt (I_c Om) = rho L^2 Ld Om / 4 + I_c dOm/dt
+ *   fB = S (S.G + tau) + P G / 2 + (K x S) / L,   fA = -tau S + P G / 2 - (K x S) / L
+ * with P = I - S S^T. The attached body feels -fB at B, the anchor body -fA at A.
+ * Om x S = P (vB - vA) / L, so (K x S) / L = rho / 12 [Ld P (vB - vA) + L P (aB - aA)]. */
+#include "model/spatial.h"
+
+#include <string.h>
+
+static inline void cross3(const double u[3], const double w[3], double out[3]) {
+  double x = u[1] * w[2] - u[2] * w[1], y = u[2] * w[0] - u[0] * w[2], z = u[0] * w[1] - u[1] * w[0];
+  out[0] = x; out[1] = y; out[2] = z;
+}
+static inline double dot3(const double u[3], const double w[3]) { return u[0] * w[0] + u[1] * w[1] + u[2] * w[2]; }
+static inline void mat_vec3(const double M[9], const double x[3], double out[3]) {
+  for (int i = 0; i < 3; i++) out[i] = M[3 * i] * x[0] + M[3 * i + 1] * x[1] + M[3 * i + 2] * x[2];
+}
+
+/* acceleration of a point r from the CoM of a body: a + alpha x r + w x (w x r) */
+static void point_acc(const double a[3], const double al[3], const double w[3], const double r[3], double out[3]) {
+  double ar[3], wr = dot3(w, r), ww = dot3(w, w);
+  cross3(al, r, ar);
+  for (int k = 0; k < 3; k++) out[k] = a[k] + ar[k] + w[k] * wr - r[k] * ww;
+}
+
+/* the body rows without cables: m a - m g - loads - F_ext; Iw alpha + w x Iw w - load moments - M_ext */
+static void body_rows(const Robot *r, const SpatialData *d, int use_acc, const double *F_ext, double *res) {
+  for (int j = 0; j < r->n_bodies; j++) {
+    double *f = res + 6 * j, *mo = f + 3, Iw_w[3], gyro[3], Ia[3] = {0, 0, 0};
+    double m = r->body[j].mass;
+    mat_vec3(d->Iw[j], d->w[j], Iw_w);
+    cross3(d->w[j], Iw_w, gyro);
+    if (use_acc) mat_vec3(d->Iw[j], d->alpha[j], Ia);
+    for (int k = 0; k < 3; k++) {
+      f[k] = (use_acc ? m * d->a[j][k] : 0.0) - m * r->gravity[k] - (F_ext ? F_ext[6 * j + k] : 0.0);
+      mo[k] = Ia[k] + gyro[k] - (F_ext ? F_ext[6 * j + 3 + k] : 0.0);
+    }
+  }
+  for (int l = 0; l < r->n_loads; l++) {
+    const RobotLoad *ld = &r->load[l];
+    double rp[3], mom[3];
+    mat_vec3(d->R[ld->body], ld->point, rp);
+    cross3(rp, ld->force, mom);
+    for (int k = 0; k < 3; k++) {
+      res[6 * ld->body + k] -= ld->force[k];
+      res[6 * ld->body + 3 + k] -= mom[k];
+    }
+  }
+}
+
+/* res rows of body j += the reaction of force f applied by the body on a cable at r from its CoM */
+static void add_reaction(double *res, int j, const double r[3], const double f[3]) {
+  double m[3];
+  cross3(r, f, m);
+  for (int k = 0; k < 3; k++) {
+    res[6 * j + k] += f[k];
+    res[6 * j + 3 + k] += m[k];
+  }
+}
+
+void spatial_residual(const Robot *r, SpatialData *d, const double *tau, const double *F_ext, double *res) {
+  body_rows(r, d, 1, F_ext, res);
+  for (int i = 0; i < r->n_cables; i++) {
+    const RobotCable *c = &r->cable[i];
+    const double *S = d->S[i];
+    double L = d->L[i], Ld = d->Ld[i], rho = c->rho, m = rho * L, t = tau ? tau[i] : 0.0;
+    double da[3], dv[3], G[3];
+    if (c->anchor == ROBOT_GROUND) memset(d->aA[i], 0, sizeof d->aA[i]);
+    else point_acc(d->a[c->anchor], d->alpha[c->anchor], d->w[c->anchor], d->rA[i], d->aA[i]);
+    point_acc(d->a[c->body], d->alpha[c->body], d->w[c->body], d->rB[i], d->aB[i]);
+    for (int k = 0; k < 3; k++) {
+      da[k] = d->aB[i][k] - d->aA[i][k];
+      dv[k] = d->vB[i][k] - d->vA[i][k];
+      G[k] = m * 0.5 * (d->aA[i][k] + d->aB[i][k]) + rho * Ld * 0.5 * (d->vA[i][k] + d->vB[i][k]) - m * r->gravity[k];
+    }
+    double Sa = dot3(S, da), GS = dot3(G, S);
+    /* eq (40) in 3-D: Ldd = S.(aB - aA) + (|vB - vA|^2 - Ld^2) / L */
+    d->Ldd[i] = Sa + (dot3(dv, dv) - Ld * Ld) / L;
+    for (int k = 0; k < 3; k++) {
+      /* (K x S) / L with dOm/dt = S x (aB - aA) / L - 2 Ld Om / L and Om x S = P (vB - vA) / L:
+       * rho / 12 [Ld P (vB - vA) + L P (aB - aA)] */
+      double KxS = rho / 12.0 * (Ld * (dv[k] - Ld * S[k]) + L * (da[k] - Sa * S[k]));
+      double Gp = 0.5 * (G[k] - GS * S[k]);
+      d->fB[i][k] = S[k] * (GS + t) + Gp + KxS;
+      d->fA[i][k] = -t * S[k] + Gp - KxS;
+    }
+    add_reaction(res, c->body, d->rB[i], d->fB[i]);
+    if (c->anchor != ROBOT_GROUND) add_reaction(res, c->anchor, d->rA[i], d->fA[i]);
+  }
+}
+
+/* M[row block X, col block Y] += T_X^T C T_Y with T_Z = [I, -[r_Z]x] (point acceleration map) */
+static void add_block(double *M, int n, int X, const double rX[3], int Y, const double rY[3], const double C[9]) {
+  /* CT = C T_Y (3x6): [C, -C [rY]x]; -C [rY]x e_k = -C (rY x e_k) = C (e_k x rY) */
+  double CT[3][6];
+  for (int i = 0; i < 3; i++)
+    for (int k = 0; k < 3; k++) CT[i][k] = C[3 * i + k];
+  for (int k = 0; k < 3; k++) {
+    double e[3] = {0, 0, 0}, ex[3], col[3];
+    e[k] = 1.0;
+    cross3(e, rY, ex);
+    mat_vec3(C, ex, col);
+    for (int i = 0; i < 3; i++) CT[i][3 + k] = col[i];
+  }
+  /* T_X^T CT: force rows CT, moment rows rX x (CT column) */
+  for (int k = 0; k < 6; k++) {
+    double col[3] = {CT[0][k], CT[1][k], CT[2][k]}, mom[3];
+    cross3(rX, col, mom);
+    for (int i = 0; i < 3; i++) {
+      M[(6 * X + i) * n + 6 * Y + k] += col[i];
+      M[(6 * X + 3 + i) * n + 6 * Y + k] += mom[i];
+    }
+  }
+}
+
+/* The end forces are affine in the end accelerations (docs/model.md):
+ *   fB = rho L (S S^T / 2 + P / 6) aA + rho L (S S^T / 2 + P / 3) aB + fB0
+ *   fA = rho L (P / 3) aA + rho L (P / 6) aB + fA0
+ * with fB0, fA0 the terms of G and K free of aA, aB (tau apart: that is W). */
+void spatial_mass_bias(const Robot *r, const SpatialData *d, double *M, double *h) {
+  int n = spatial_ndof(r);
+  memset(M, 0, sizeof(double) * (size_t)n * (size_t)n);
+  body_rows(r, d, 0, NULL, h);
+  for (int j = 0; j < r->n_bodies; j++)
+    for (int i = 0; i < 3; i++) {
+      M[(6 * j + i) * n + 6 * j + i] = r->body[j].mass;
+      for (int k = 0; k < 3; k++) M[(6 * j + 3 + i) * n + 6 * j + 3 + k] = d->Iw[j][3 * i + k];
+    }
+  for (int i = 0; i < r->n_cables; i++) {
+    const RobotCable *c = &r->cable[i];
+    const double *S = d->S[i], *Om = d->Om[i];
+    double L = d->L[i], Ld = d->Ld[i], rho = c->rho, m = rho * L;
+    double CBA[9], CBB[9], CAA[9], CAB[9];
+    for (int a = 0; a < 3; a++)
+      for (int b = 0; b < 3; b++) {
+        double SS = S[a] * S[b], P = (a == b) - SS;
+        CBA[3 * a + b] = m * (0.5 * SS + P / 6.0);
+        CBB[3 * a + b] = m * (0.5 * SS + P / 3.0);
+        CAA[3 * a + b] = m * P / 3.0;
+        CAB[3 * a + b] = m * P / 6.0;
+      }
+    /* velocity parts of the end accelerations: w x (w x r) */
+    double zero[3] = {0, 0, 0}, cA[3] = {0, 0, 0}, cB[3];
+    if (c->anchor != ROBOT_GROUND) point_acc(zero, zero, d->w[c->anchor], d->rA[i], cA);
+    point_acc(zero, zero, d->w[c->body], d->rB[i], cB);
+    /* g0 = rho Ld vC - m g; the K terms free of accelerations: rho L Ld Om / 12 after (x S)/L */
+    double g0[3], OmxS[3], fB0[3], fA0[3], t1[3], t2[3];
+    for (int k = 0; k < 3; k++) g0[k] = rho * Ld * 0.5 * (d->vA[i][k] + d->vB[i][k]) - m * r->gravity[k];
+    cross3(Om, S, OmxS);
+    double gS = dot3(g0, S);
+    for (int k = 0; k < 3; k++) {
+      double gp = 0.5 * (g0[k] - gS * S[k]), kv = rho * L * Ld / 12.0 * OmxS[k];
+      fB0[k] = S[k] * gS + gp + kv;
+      fA0[k] = gp - kv;
+    }
+    mat_vec3(CBA, cA, t1);
+    mat_vec3(CBB, cB, t2);
+    for (int k = 0; k < 3; k++) fB0[k] += t1[k] + t2[k];
+    add_reaction(h, c->body, d->rB[i], fB0);
+    add_block(M, n, c->body, d->rB[i], c->body, d->rB[i], CBB);
+    if (c->anchor == ROBOT_GROUND) continue;
+    mat_vec3(CAA, cA, t1);
+    mat_vec3(CAB, cB, t2);
+    for (int k = 0; k < 3; k++) fA0[k] += t1[k] + t2[k];
+    add_reaction(h, c->anchor, d->rA[i], fA0);
+    add_block(M, n, c->body, d->rB[i], c->anchor, d->rA[i], CBA);
+    add_block(M, n, c->anchor, d->rA[i], c->anchor, d->rA[i], CAA);
+    add_block(M, n, c->anchor, d->rA[i], c->body, d->rB[i], CAB);
+  }
+}

@@ -1,0 +1,134 @@
+/* Spatial kinematics: rotations from quaternions, cable end points, lengths, unit vectors, their
+ * rates and the cables' angular velocities (the 3-D form of eqs 1–39), and the wrench matrix W
+ * (the 3-D J_t^T of eq 37). docs/model.md, "The spatial model". */
+#include "model/spatial.h"
+
+#include <math.h>
+#include <string.h>
+
+static inline void cross3(const double u[3], const double w[3], double out[3]) {
+  double x = u[1] * w[2] - u[2] * w[1], y = u[2] * w[0] - u[0] * w[2], z = u[0] * w[1] - u[1] * w[0];
+  out[0] = x; out[1] = y; out[2] = z;
+}
+static inline double dot3(const double u[3], const double w[3]) { return u[0] * w[0] + u[1] * w[1] + u[2] * w[2]; }
+static inline void mat_vec3(const double M[9], const double x[3], double out[3]) {
+  for (int i = 0; i < 3; i++) out[i] = M[3 * i] * x[0] + M[3 * i + 1] * x[1] + M[3 * i + 2] * x[2];
+}
+
+void spatial_quat_to_rot(const double q[4], double R[9]) {
+  double n = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  double w = q[0] / n, x = q[1] / n, y = q[2] / n, z = q[3] / n;
+  R[0] = 1 - 2 * (y * y + z * z); R[1] = 2 * (x * y - w * z);     R[2] = 2 * (x * z + w * y);
+  R[3] = 2 * (x * y + w * z);     R[4] = 1 - 2 * (x * x + z * z); R[5] = 2 * (y * z - w * x);
+  R[6] = 2 * (x * z - w * y);     R[7] = 2 * (y * z + w * x);     R[8] = 1 - 2 * (x * x + y * y);
+}
+
+void spatial_quat_mul(const double a[4], const double b[4], double o[4]) {
+  double w = a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3];
+  double x = a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2];
+  double y = a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1];
+  double z = a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0];
+  o[0] = w; o[1] = x; o[2] = y; o[3] = z;
+}
+
+void spatial_quat_to_rotvec(const double q[4], double rv[3]) {
+  /* q and -q are the same rotation: take w >= 0, so that the angle is in [0, pi] */
+  double sg = q[0] < 0 ? -1.0 : 1.0;
+  double w = sg * q[0], s = sqrt(q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  double angle = 2.0 * atan2(s, w);
+  double k = s > 1e-300 ? angle / s : 2.0;   /* angle / sin(angle / 2), limit 2 at zero */
+  for (int i = 0; i < 3; i++) rv[i] = sg * k * q[1 + i];
+}
+
+void spatial_quat_from_rotvec(const double rv[3], double q[4]) {
+  double angle = sqrt(dot3(rv, rv));
+  double k = angle > 1e-300 ? sin(0.5 * angle) / angle : 0.5;
+  q[0] = cos(0.5 * angle);
+  for (int i = 0; i < 3; i++) q[1 + i] = k * rv[i];
+}
+
+int spatial_ndof(const Robot *r) { return 6 * r->n_bodies; }
+
+void spatial_home(const Robot *r, SpatialData *d) {
+  memset(d, 0, sizeof *d);
+  for (int j = 0; j < r->n_bodies; j++) {
+    memcpy(d->p[j], r->body[j].p0, sizeof d->p[j]);
+    memcpy(d->q[j], r->body[j].q0, sizeof d->q[j]);
+  }
+}
+
+/* 3-D eqs (1)–(14), (17)–(18): A = p_a + R_a A0, B = p_b + R_b B0, L S = B - A */
+void spatial_kinematics(const Robot *r, SpatialData *d) {
+  for (int j = 0; j < r->n_bodies; j++) {
+    double *R = d->R[j], RI[9];
+    const double *I = r->body[j].inertia;
+    spatial_quat_to_rot(d->q[j], R);
+    for (int i = 0; i < 3; i++)
+      for (int k = 0; k < 3; k++) RI[3 * i + k] = R[3 * i] * I[k] + R[3 * i + 1] * I[3 + k] + R[3 * i + 2] * I[6 + k];
+    for (int i = 0; i < 3; i++)
+      for (int k = 0; k < 3; k++)
+        d->Iw[j][3 * i + k] = RI[3 * i] * R[3 * k] + RI[3 * i + 1] * R[3 * k + 1] + RI[3 * i + 2] * R[3 * k + 2];
+  }
+  for (int i = 0; i < r->n_cables; i++) {
+    const RobotCable *c = &r->cable[i];
+    if (c->anchor == ROBOT_GROUND) {
+      memset(d->rA[i], 0, sizeof d->rA[i]);
+      memcpy(d->A[i], c->A0, sizeof d->A[i]);
+    } else {
+      mat_vec3(d->R[c->anchor], c->A0, d->rA[i]);
+      for (int k = 0; k < 3; k++) d->A[i][k] = d->p[c->anchor][k] + d->rA[i][k];
+    }
+    mat_vec3(d->R[c->body], c->B0, d->rB[i]);
+    double u[3];
+    for (int k = 0; k < 3; k++) {
+      d->B[i][k] = d->p[c->body][k] + d->rB[i][k];
+      u[k] = d->B[i][k] - d->A[i][k];
+    }
+    d->L[i] = sqrt(dot3(u, u));
+    for (int k = 0; k < 3; k++) d->S[i][k] = u[k] / d->L[i];
+  }
+}
+
+/* 3-D eqs (15)–(39): v_X = v + w x r_X, Ld = S.(vB - vA), Om = S x (vB - vA) / L (the rate of
+ * S is Om x S; the cable has no inertia about its own axis, so only Om across it counts) */
+void spatial_velocity(const Robot *r, SpatialData *d) {
+  for (int i = 0; i < r->n_cables; i++) {
+    const RobotCable *c = &r->cable[i];
+    double wx[3], dv[3];
+    if (c->anchor == ROBOT_GROUND) {
+      memset(d->vA[i], 0, sizeof d->vA[i]);
+    } else {
+      cross3(d->w[c->anchor], d->rA[i], wx);
+      for (int k = 0; k < 3; k++) d->vA[i][k] = d->v[c->anchor][k] + wx[k];
+    }
+    cross3(d->w[c->body], d->rB[i], wx);
+    for (int k = 0; k < 3; k++) {
+      d->vB[i][k] = d->v[c->body][k] + wx[k];
+      dv[k] = d->vB[i][k] - d->vA[i][k];
+    }
+    d->Ld[i] = dot3(d->S[i], dv);
+    cross3(d->S[i], dv, d->Om[i]);
+    for (int k = 0; k < 3; k++) d->Om[i][k] /= d->L[i];
+  }
+}
+
+/* eq (37) in 3-D: column i = [S; rB x S] on the attached body, [-S; -rA x S] on the anchor */
+void spatial_wrench_matrix(const Robot *r, const SpatialData *d, double *W) {
+  int n = spatial_ndof(r), nc = r->n_cables;
+  memset(W, 0, sizeof(double) * (size_t)n * (size_t)nc);
+  for (int i = 0; i < nc; i++) {
+    const RobotCable *c = &r->cable[i];
+    double m[3];
+    cross3(d->rB[i], d->S[i], m);
+    for (int k = 0; k < 3; k++) {
+      W[(6 * c->body + k) * nc + i] = d->S[i][k];
+      W[(6 * c->body + 3 + k) * nc + i] = m[k];
+    }
+    if (c->anchor == ROBOT_GROUND) continue;
+    cross3(d->rA[i], d->S[i], m);
+    for (int k = 0; k < 3; k++) {
+      W[(6 * c->anchor + k) * nc + i] -= d->S[i][k];
+      W[(6 * c->anchor + 3 + k) * nc + i] -= m[k];
+    }
+  }
+}

@@ -1,0 +1,156 @@
+/* Tests of server/codec/robot_json.c and server/model/robot.c: the paper's robot file is Table 1
+ * exactly, the LAR file is the issue's robot, bad robot files get messages naming the field, and
+ * a robot survives a JSON round trip. */
+#include "testutil.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#include "codec/codec.h"
+
+static int robot_from_text(const char *text, Robot *r, char *err, size_t errlen) {
+  cJSON *root = NULL;
+  if (codec_parse(text, strlen(text), "robot", &root, err, errlen)) return -1;
+  int rc = codec_robot_from_json(root, r, err, errlen);
+  cJSON_Delete(root);
+  return rc;
+}
+
+static void paper_robot_file_is_table1_exactly(void **state) {
+  (void)state;
+  Robot r;
+  ModelParams p, def = model_default_params();
+  char err[512] = "";
+  if (codec_load_robot_file("robots/paper-2x4rpr.json", &r, err, sizeof err)) fail_msg("%s", err);
+  assert_int_equal(r.dim, 2);
+  if (codec_robot_params(&r, &p, err, sizeof err)) fail_msg("%s", err);
+  assert_memory_equal(&p, &def, sizeof p);
+}
+
+static void paper_params_as_robot_come_back(void **state) {
+  (void)state;
+  Robot r;
+  ModelParams p, def = model_default_params();
+  char err[512] = "";
+  robot_from_params(&def, &r);
+  assert_int_equal(robot_check(&r, err, sizeof err), 0);
+  if (codec_robot_params(&r, &p, err, sizeof err)) fail_msg("%s", err);
+  assert_memory_equal(&p, &def, sizeof p);
+}
+
+/* issue 14's LAR: 2 bodies, 16 cables in k-major order, the lift is 1.2 x the weight of both
+ * platforms and all cables at home */
+static void lar_file_is_the_issues_robot(void **state) {
+  (void)state;
+  Robot r;
+  SpatialData d;
+  char err[512] = "";
+  if (codec_load_robot_file("robots/lar-spatial.json", &r, err, sizeof err)) fail_msg("%s", err);
+  assert_int_equal(r.dim, 3);
+  assert_int_equal(r.n_bodies, 2);
+  assert_int_equal(r.n_cables, 16);
+  assert_int_equal(r.n_loads, 1);
+  spatial_home(&r, &d);
+  spatial_kinematics(&r, &d);
+  double weight = r.body[0].mass + r.body[1].mass;
+  for (int i = 0; i < 16; i++) weight += r.cable[i].rho * d.L[i];
+  assert_close(r.load[0].force[2], 1.2 * 9.81 * weight, 1e-12);
+  /* first tether: ground winch at azimuth 50 deg, radius 900; LCM point at azimuth 0, z = +2 */
+  assert_close(d.A[0][0], 900 * cos(50 * M_PI / 180), 1e-12);
+  assert_close(d.B[0][0], 10.0, 1e-12);
+  assert_close(d.B[0][2], 502.0, 1e-12);
+  /* second one: s = -1, azimuth 40 deg and 90 deg, z = -2 */
+  assert_close(d.A[1][1], 900 * sin(40 * M_PI / 180), 1e-12);
+  assert_close(d.B[1][1], 10.0, 1e-12);
+  assert_close(d.B[1][2], 498.0, 1e-12);
+  for (int i = 8; i < 16; i++) {
+    assert_int_equal(r.cable[i].anchor, 0);
+    assert_int_equal(r.cable[i].body, 1);
+    assert_close(d.A[i][2], 498.0, 1e-12);
+    assert_close(d.B[i][2], 485.5, 1e-12);
+  }
+}
+
+static void robot_round_trips_through_json(void **state) {
+  (void)state;
+  Robot r, back;
+  char err[512] = "";
+  if (codec_load_robot_file("robots/lar-spatial.json", &r, err, sizeof err)) fail_msg("%s", err);
+  cJSON *o = codec_robot_to_json(&r);
+  assert_non_null(o);
+  if (codec_robot_from_json(o, &back, err, sizeof err)) fail_msg("%s", err);
+  cJSON_Delete(o);
+  assert_memory_equal(&r, &back, sizeof r);
+}
+
+#define CABLE3(anchor, body) "{\"anchor\": \"" anchor "\", \"anchor_point\": [1, 0, 0], \"body\": \"" body \
+  "\", \"point\": [0, 0, 0], \"density\": 0.1, \"tension_limits\": [-10, 10]}"
+#define SEVEN(anchor, body) CABLE3(anchor, body) "," CABLE3(anchor, body) "," CABLE3(anchor, body) "," \
+  CABLE3(anchor, body) "," CABLE3(anchor, body) "," CABLE3(anchor, body) "," CABLE3(anchor, body)
+#define BODY3 "{\"name\": \"P\", \"mass\": 1, \"inertia\": [[1, 0, 0], [0, 1, 0], [0, 0, 1]]}"
+
+/* each bad robot with the start of the message it must give */
+static void bad_robots_name_the_field(void **state) {
+  (void)state;
+  static const struct { const char *text, *msg; } cases[] = {
+    {"[]", "root: expected an object"},
+    {"{\"dim\": 3, \"bodies\": [" BODY3 "], \"cables\": [" SEVEN("ground", "P") "], \"colour\": 1}", "colour: unknown key"},
+    {"{\"bodies\": [" BODY3 "], \"cables\": [" SEVEN("ground", "P") "]}", "dim: missing"},
+    {"{\"dim\": 4, \"bodies\": [" BODY3 "], \"cables\": [" SEVEN("ground", "P") "]}", "dim: expected an integer in [2, 3]"},
+    {"{\"dim\": 3, \"cables\": [" SEVEN("ground", "P") "]}", "bodies: missing"},
+    {"{\"dim\": 3, \"bodies\": [{\"name\": \"P\", \"mass\": -1, \"inertia\": [[1, 0, 0], [0, 1, 0], [0, 0, 1]]}], \"cables\": []}", "bodies[0].mass: must be > 0"},
+    {"{\"dim\": 3, \"bodies\": [{\"name\": \"P\", \"mass\": 1, \"inertia\": [[1, 0, 0], [0, 1, 0]]}], \"cables\": []}", "bodies[0].inertia: expected an array of 3 rows"},
+    {"{\"dim\": 3, \"bodies\": [{\"name\": \"P\", \"mass\": 1, \"inertia\": [[1, 0, 0], [0, 1, 0], [0, 0, \"x\"]]}], \"cables\": []}", "bodies[0].inertia[2]: expected an array of 3 numbers"},
+    {"{\"dim\": 3, \"bodies\": [{\"name\": \"P\", \"mass\": 1, \"inertia\": [[1, 0, 0], [0, -1, 0], [0, 0, 1]]}], \"cables\": [" SEVEN("ground", "P") "]}", "bodies[0].inertia: must be positive definite"},
+    {"{\"dim\": 3, \"bodies\": [{\"name\": \"P\", \"mass\": 1, \"inertia\": [[1, 0.5, 0], [0, 1, 0], [0, 0, 1]]}], \"cables\": [" SEVEN("ground", "P") "]}", "bodies[0].inertia: must be symmetric"},
+    {"{\"dim\": 3, \"bodies\": [" BODY3 "," BODY3 "], \"cables\": []}", "bodies[1].name: 'P' is already bodies[0]"},
+    {"{\"dim\": 3, \"bodies\": [" BODY3 "], \"cables\": [" SEVEN("ground", "Q") "]}", "cables[0].body: no body named 'Q'"},
+    {"{\"dim\": 3, \"bodies\": [" BODY3 "], \"cables\": [" SEVEN("P", "P") "]}", "cables[0].anchor: must be the ground or a body listed before"},
+    {"{\"dim\": 3, \"bodies\": [" BODY3 "], \"cables\": [" CABLE3("ground", "P") "]}", "bodies[0]: needs at least 7 cables"},
+    {"{\"dim\": 3, \"bodies\": [" BODY3 "], \"cables\": [{\"anchor\": \"ground\", \"anchor_point\": [1, 0], \"body\": \"P\", \"point\": [0, 0, 0], \"density\": 0.1, \"tension_limits\": [-10, 10]}]}", "cables[0].anchor_point: expected an array of 3 numbers (got 2 elements)"},
+    {"{\"dim\": 3, \"bodies\": [" BODY3 "], \"cables\": [{\"anchor\": \"ground\", \"anchor_point\": [1, 0, 0], \"body\": \"P\", \"point\": [0, 0, 0], \"density\": -0.1, \"tension_limits\": [-10, 10]}]}", "cables[0].density: must be >= 0"},
+    {"{\"dim\": 3, \"bodies\": [" BODY3 "], \"cables\": [{\"anchor\": \"ground\", \"anchor_point\": [1, 0, 0], \"body\": \"P\", \"point\": [0, 0, 0], \"density\": 0.1, \"tension_limits\": [10, -10]}]}", "cables[0].tension_limits: expected [min, max] with min < max"},
+    {"{\"dim\": 3, \"bodies\": [" BODY3 "], \"cables\": [" SEVEN("ground", "P") "], \"loads\": [{\"body\": \"P\", \"point\": [0, 0, 0], \"force\": [0, 0]}]}", "loads[0].force: expected an array of 3 numbers"},
+    {"{\"dim\": 3, \"bodies\": [{\"name\": \"P\", \"mass\": 1, \"inertia\": [[1, 0, 0], [0, 1, 0], [0, 0, 1]], \"orientation\": [1, 1, 0, 0]}], \"cables\": [" SEVEN("ground", "P") "]}", "bodies[0].orientation: must be a unit quaternion"},
+    {"{\"dim\": 2, \"bodies\": [{\"name\": \"P\", \"mass\": 1, \"inertia\": [[1]]}], \"cables\": []}", "bodies[0].inertia: expected a number"},
+  };
+  for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+    Robot r;
+    memset(&r, 0x5a, sizeof r);
+    Robot before = r;
+    char err[512] = "";
+    if (robot_from_text(cases[k].text, &r, err, sizeof err) == 0) fail_msg("case %zu accepted", k);
+    if (strncmp(err, cases[k].msg, strlen(cases[k].msg)) != 0)
+      fail_msg("case %zu: got '%s', want '%s...'", k, err, cases[k].msg);
+    assert_memory_equal(&r, &before, sizeof r);   /* nothing changed */
+  }
+}
+
+/* a dim-2 robot of another shape loads (it is a valid robot) but the planar model refuses it,
+ * saying which shape it takes */
+static void dim2_robot_of_another_shape_is_refused_by_the_planar_model(void **state) {
+  (void)state;
+  Robot r;
+  ModelParams p;
+  char err[512] = "";
+  if (codec_load_robot_file("robots/paper-2x4rpr.json", &r, err, sizeof err)) fail_msg("%s", err);
+  r.cable[2].B0[0] *= 1.5;   /* one macro point off the R_B circle */
+  assert_int_equal(codec_robot_params(&r, &p, err, sizeof err), -1);
+  assert_non_null(strstr(err, "2x4RPR shape"));
+  if (codec_load_robot_file("robots/paper-2x4rpr.json", &r, err, sizeof err)) fail_msg("%s", err);
+  r.cable[5].tau_min = -10;   /* asymmetric limits */
+  assert_int_equal(codec_robot_params(&r, &p, err, sizeof err), -1);
+  assert_non_null(strstr(err, "cables[5].tension_limits"));
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+    cmocka_unit_test(paper_robot_file_is_table1_exactly),
+    cmocka_unit_test(paper_params_as_robot_come_back),
+    cmocka_unit_test(lar_file_is_the_issues_robot),
+    cmocka_unit_test(robot_round_trips_through_json),
+    cmocka_unit_test(bad_robots_name_the_field),
+    cmocka_unit_test(dim2_robot_of_another_shape_is_refused_by_the_planar_model),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
