@@ -5,8 +5,9 @@
 #include "cli/cli.h"
 #include "cli/eigen.h"
 #include "cli/runcsv.h"
+#include "cli/runfig.h"
+#include "cli/runner.h"
 #include "cli/summary.h"
-#include "cli/svg.h"
 #include "codec/codec.h"
 #include "codec/command_apply.h"
 #include "codec/command_record.h"
@@ -22,8 +23,6 @@
 
 #define MAX_ASSERTS 64
 #define MAX_SAMPLES 10000000L       /* run.csv rows; 100 Hz for 27 hours */
-#define PLOT_POINTS 4000            /* at most this many points per figure line */
-#define DEG (180.0 / M_PI)
 
 static const char usage_text[] =
   "usage: mmsim run [--scenario FILE] [--duration S] [--rtol X] [--resolver R] [--wind-csv FILE]\n"
@@ -59,12 +58,7 @@ static const char usage_text[] =
   "  2 bad usage or bad input, 3 the solver could not finish the run.\n\n"
   "summary keys:\n";
 
-/* CSV columns, in order (runcsv.h) */
-enum {
-  C_T = RUNCSV_T, C_X = RUNCSV_X, C_XD = RUNCSV_XD, C_MX = RUNCSV_MX, C_MXD = RUNCSV_MXD,
-  C_TAU_A = RUNCSV_TAU_A, C_TAU_a = RUNCSV_TAU_a, C_FD = RUNCSV_FD, C_Fd = RUNCSV_Fd,
-  N_COL = RUNCSV_NCOL
-};
+enum { N_COL = RUNCSV_NCOL };          /* run.csv columns (runcsv.h) */
 
 typedef struct RunOpts {
   const char *scenario, *wind_csv, *out_dir, *replay;
@@ -75,13 +69,6 @@ typedef struct RunOpts {
   int n_assert;
   Assertion asserts[MAX_ASSERTS];
 } RunOpts;
-
-/* running maxima over the samples */
-typedef struct Acc {
-  long n, n_sat, n_push, n_infeasible;
-  double pos_max[2], rot_max[2], pos_sq[2], pos_last[2], rot_last[2];
-  double tau_peak[2], tau_cmd_peak[2], tau_min[2], F_peak[2];
-} Acc;
 
 static void print_usage(FILE *f) {
   fputs(usage_text, f);
@@ -279,146 +266,6 @@ static FILE *open_out(const char *dir, const char *name, char *path, size_t path
   return fopen(path, "w");
 }
 
-/* one sample: the CSV row into row[N_COL] and the running figures */
-static void take_sample(const SimFrame *fr, double row[N_COL], Acc *a) {
-  runcsv_row(fr, row);
-  int sat = 0, push = 0;
-  for (int i = 0; i < MODEL_NT; i++) {
-    int st = i / MODEL_NC;
-    sat |= fr->saturated[i];
-    push |= fr->push[i];
-    a->tau_peak[st] = fmax(a->tau_peak[st], fabs(fr->tau[i]));
-    a->tau_cmd_peak[st] = fmax(a->tau_cmd_peak[st], fabs(fr->tau_cmd[i]));
-    a->tau_min[st] = a->n == 0 && i % MODEL_NC == 0 ? fr->tau[i] : fmin(a->tau_min[st], fr->tau[i]);
-  }
-  for (int st = 0; st < 2; st++) {
-    const double *e = fr->err + 3 * st, *F = st ? fr->F_d : fr->F_D;
-    double pos = 1e3 * hypot(e[0], e[1]), rot = DEG * fabs(e[2]);
-    a->pos_max[st] = fmax(a->pos_max[st], pos);
-    a->rot_max[st] = fmax(a->rot_max[st], rot);
-    a->pos_sq[st] += pos * pos;
-    a->pos_last[st] = pos;
-    a->rot_last[st] = rot;
-    a->F_peak[st] = fmax(a->F_peak[st], hypot(F[0], F[1]));
-  }
-  a->n_sat += sat;
-  a->n_push += push;
-  a->n_infeasible += fr->infeasible;
-  a->n++;
-}
-
-static void fill_summary(Summary *s, const Acc *a, const SimFrame *fr, const SimDef *def) {
-  static const char *const stage[2] = {"macro", "micro"};
-  char key[64];
-  summary_set(s, "duration_s", fr->t);
-  summary_set(s, "samples", (double)a->n);
-  for (int st = 0; st < 2; st++) {
-#define SET(name, v) (snprintf(key, sizeof key, "%s." name, stage[st]), summary_set(s, key, (v)))
-    SET("pos_err_max_mm", a->pos_max[st]);
-    SET("rot_err_max_deg", a->rot_max[st]);
-    SET("pos_err_final_mm", a->pos_last[st]);
-    SET("rot_err_final_deg", a->rot_last[st]);
-    SET("pos_err_rms_mm", a->n ? sqrt(a->pos_sq[st] / a->n) : NAN);
-    SET("tau_peak_N", a->tau_peak[st]);
-    SET("tau_cmd_peak_N", a->tau_cmd_peak[st]);
-    SET("tau_min_N", a->tau_min[st]);
-#undef SET
-    summary_set(s, st ? "micro.F_d_peak_N" : "macro.F_D_peak_N", a->F_peak[st]);
-  }
-  summary_set(s, "improvement_ratio", a->pos_max[1] > 0 ? a->pos_max[0] / a->pos_max[1] : INFINITY);
-  summary_set(s, "rot_improvement_ratio", a->rot_max[1] > 0 ? a->rot_max[0] / a->rot_max[1] : INFINITY);
-  summary_set(s, "saturated_fraction", a->n ? (double)a->n_sat / a->n : NAN);
-  summary_set(s, "push_fraction", a->n ? (double)a->n_push / a->n : NAN);
-  summary_set(s, "infeasible_fraction", a->n ? (double)a->n_infeasible / a->n : NAN);
-  summary_set(s, "solver.steps", (double)fr->stats.steps);
-  summary_set(s, "solver.residual_evals", (double)fr->stats.residual_evals);
-  summary_set(s, "solver.jacobian_evals", (double)fr->stats.jacobian_evals);
-  summary_set(s, "solver.error_test_fails", (double)fr->stats.error_test_fails);
-  summary_set(s, "solver.nonlin_conv_fails", (double)fr->stats.nonlin_conv_fails);
-  summary_set(s, "solver.reinits", (double)fr->stats.reinits);
-  summary_set(s, "solver.rtol", def->rtol);
-  summary_set(s, "solver.wall_s", fr->stats.wall_s);
-  summary_set(s, "solver.realtime_factor", fr->stats.wall_s > 0 ? fr->t / fr->stats.wall_s : INFINITY);
-  summary_set(s, "solver.failed", fr->failed ? 1.0 : 0.0);
-}
-
-/* ---- figures ----------------------------------------------------------------------------- */
-
-/* extra plot columns after the CSV ones: errors macro x, y (mm), phi (deg), micro the same */
-enum { P_ERR = N_COL, P_COL = N_COL + 6 };
-
-static int add(SvgPlot *p, const char *label, const double *t, const double *P, size_t m, int col,
-               SvgStyle style) {
-  return svg_series_stride(p, label, t, P + col, m, P_COL, style);
-}
-
-/* write the figure p to dir/name and free p; 0 ok */
-static int save(SvgPlot *p, const char *dir, const char *name) {
-  char path[4200];
-  snprintf(path, sizeof path, "%s/%s", dir, name);
-  return svg_plot_save(p, "t (s)", path);
-}
-
-static int write_figures(const char *dir, const double *rows, long n) {
-  long stride = (n + PLOT_POINTS - 1) / PLOT_POINTS;
-  size_t m = (size_t)((n + stride - 1) / stride);
-  double *t = malloc(m * sizeof *t), *P = malloc(m * P_COL * sizeof *P);
-  int rc = 0;
-  if (!t || !P) goto fail;
-  for (size_t i = 0; i < m; i++) {
-    const double *r = rows + (size_t)stride * i * N_COL;
-    double *q = P + i * P_COL;
-    memcpy(q, r, N_COL * sizeof *q);
-    t[i] = r[C_T];
-    for (int k = 0; k < 3; k++) {
-      double s = k == 2 ? 1.0 : 1e3;   /* m -> mm; angles are already in degrees */
-      q[P_ERR + k] = s * (r[C_XD + k] - r[C_X + k]);
-      q[P_ERR + 3 + k] = s * (r[C_MXD + k] - r[C_MX + k]);
-    }
-  }
-
-  static const char *const pos_label[3] = {"x (m)", "y (m)", "orientation (deg)"};
-  static const char *const err_label[3] = {"x error (mm)", "y error (mm)", "orientation error (deg)"};
-  static const char *const tau_A_label[4] = {"tau_A1", "tau_A2", "tau_A3", "tau_A4"};
-  static const char *const tau_a_label[4] = {"tau_a1", "tau_a2", "tau_a3", "tau_a4"};
-  SvgPlot *p = svg_plot_begin("Fig. 16: closed-loop tracking", 3);
-  if (!p) goto fail;
-  for (int k = 0; k < 3; k++) {
-    svg_panel(p, pos_label[k]);
-    rc |= add(p, k == 2 ? "desired (phi_d = psi_d)" : "desired", t, P, m, C_XD + k, SVG_SOLID);
-    rc |= add(p, "macro X", t, P, m, C_X + k, SVG_DASHED);
-    rc |= add(p, "micro x", t, P, m, C_MX + k, SVG_DOTTED);
-  }
-  rc |= save(p, dir, "fig16_tracking.svg");
-
-  if (!(p = svg_plot_begin("Fig. 17: tracking errors, macro (solid) and micro (dashed)", 3))) goto fail;
-  for (int k = 0; k < 3; k++) {
-    svg_panel(p, err_label[k]);
-    rc |= add(p, "macro", t, P, m, P_ERR + k, SVG_SOLID);
-    rc |= add(p, "micro", t, P, m, P_ERR + 3 + k, SVG_DASHED);
-  }
-  rc |= save(p, dir, "fig17_errors.svg");
-
-  if (!(p = svg_plot_begin("Fig. 18: closed-loop actuator forces", 3))) goto fail;
-  svg_panel(p, "tau_A (N)");
-  for (int i = 0; i < 4; i++) rc |= add(p, tau_A_label[i], t, P, m, C_TAU_A + i, SVG_SOLID);
-  svg_panel(p, "tau_a (N)");
-  for (int i = 0; i < 4; i++) rc |= add(p, tau_a_label[i], t, P, m, C_TAU_a + i, SVG_SOLID);
-  svg_panel(p, "disturbance (N)");
-  rc |= add(p, "F_Dx (macro)", t, P, m, C_FD, SVG_SOLID);
-  rc |= add(p, "F_Dy (macro)", t, P, m, C_FD + 1, SVG_SOLID);
-  rc |= add(p, "F_dx (micro)", t, P, m, C_Fd, SVG_DASHED);
-  rc |= add(p, "F_dy (micro)", t, P, m, C_Fd + 1, SVG_DASHED);
-  rc |= save(p, dir, "fig18_actuator_forces.svg");
-  free(t);
-  free(P);
-  return rc ? -1 : 0;
-fail:
-  free(t);
-  free(P);
-  return -1;
-}
-
 /* ---- the run ----------------------------------------------------------------------------- */
 
 static void progress(double t, double T, int *last) {
@@ -445,13 +292,13 @@ static int run_eigen(const SimDef *def) {
 
 typedef struct ReplayRows {
   FILE *csv;
-  Acc acc;
+  RunnerAcc acc;
 } ReplayRows;
 
 static int replay_row(void *user, const SimFrame *f) {
   ReplayRows *r = user;
   double row[N_COL];
-  take_sample(f, row, &r->acc);
+  runner_acc_sample(&r->acc, f, row);
   return runcsv_write_row(r->csv, row);
 }
 
@@ -552,7 +399,7 @@ static int run_replay(const RunOpts *o) {
                               "replayed up to the last line\n", o->replay);
   Summary sum;
   summary_init(&sum, def.name);
-  fill_summary(&sum, &rows.acc, sim_frame(sim), &def);
+  runner_acc_summary(&rows.acc, sim_frame(sim), &def, &sum);
   if (sim_frame(sim)->failed) {
     snprintf(sum.status, sizeof sum.status, "failed");
     snprintf(sum.message, sizeof sum.message, "%s", sim_error(sim));
@@ -582,13 +429,32 @@ done:
   return rc;
 }
 
+/* run.csv and the figures' rows, filled sample by sample by runner_run; the header goes with
+ * the first row, so a run that cannot start leaves run.csv empty */
+typedef struct RunRows {
+  FILE *csv;
+  double *rows;                 /* n x N_COL */
+  long n;
+  int last_pct;                 /* of the progress bar */
+} RunRows;
+
+static int run_row(void *user, const double row[N_COL]) {
+  RunRows *r = user;
+  if (r->n == 0) fputs(runcsv_header, r->csv);
+  memcpy(r->rows + (size_t)r->n * N_COL, row, N_COL * sizeof *row);
+  r->n++;
+  runcsv_write_row(r->csv, row);
+  return 0;
+}
+
+static void run_progress(void *user, double t, double T) { progress(t, T, &((RunRows *)user)->last_pct); }
+
 int cli_run(int argc, char **argv) {
   RunOpts o;
   SimDef def;
-  Sim *sim = NULL;
-  FILE *csv = NULL, *js = NULL;
-  double *rows = NULL;
-  char err[1024], path[4200];
+  FILE *js = NULL;
+  RunRows rr = {0};
+  char path[4200];
   int rc = parse_args(argc, argv, &o);
   if (rc) return rc == 1 ? 0 : rc;
   if (o.replay) return run_replay(&o);
@@ -599,66 +465,48 @@ int cli_run(int argc, char **argv) {
     return rc;
   }
 
-  /* samples at k / output_rate, and the end of the run if it falls between two */
-  double rate = def.output_rate, T = def.duration;
-  double kmax = floor(T * rate + 1e-9);
+  double kmax = floor(def.duration * def.output_rate + 1e-9);
   if (kmax + 2 > (double)MAX_SAMPLES) {
     fprintf(stderr, "mmsim run: duration x output_rate gives more than %ld samples\n", MAX_SAMPLES);
     rc = 2;
     goto done;
   }
-  long n_k = (long)kmax + 1, n_samples = n_k + (kmax / rate < T * (1 - 1e-12) ? 1 : 0);
+  long n_samples = runner_n_samples(&def);
 
   if (make_dirs(o.out_dir) != 0) {
     fprintf(stderr, "mmsim run: --out '%s': cannot create the directory: %s\n", o.out_dir, strerror(errno));
     rc = 2;
     goto done;
   }
-  if (!(csv = open_out(o.out_dir, "run.csv", path, sizeof path))) {
+  if (!(rr.csv = open_out(o.out_dir, "run.csv", path, sizeof path))) {
     fprintf(stderr, "mmsim run: cannot write '%s': %s\n", path, strerror(errno));
     rc = 2;
     goto done;
   }
-  if (!(rows = malloc((size_t)n_samples * N_COL * sizeof *rows))) {
+  if (!(rr.rows = malloc((size_t)n_samples * N_COL * sizeof *rr.rows))) {
     fprintf(stderr, "mmsim run: out of memory for %ld samples\n", n_samples);
     rc = 1;
     goto done;
   }
-  if (!(sim = sim_create(&def, err, sizeof err))) {
-    fprintf(stderr, "mmsim run: solver failure: %s\n", err);
+
+  Summary sum;
+  int tty = isatty(STDERR_FILENO);
+  rr.last_pct = -1;
+  RunnerHooks hooks = {.row = run_row, .progress = tty ? run_progress : NULL, .user = &rr};
+  if (runner_run(&def, &hooks, &sum) == RUNNER_SETUP_FAILED) {
+    fprintf(stderr, "mmsim run: solver failure: %s\n", sum.message);
     rc = 3;
     goto done;
   }
-
-  Summary sum;
-  Acc acc;
-  memset(&acc, 0, sizeof acc);
-  summary_init(&sum, def.name);
-  fputs(runcsv_header, csv);
-  int tty = isatty(STDERR_FILENO), last_pct = -1;
-  long k = 0;
-  for (; k < n_samples; k++) {
-    double t = k < n_k ? (double)k / rate : T;
-    if (k > 0 && sim_advance(sim, t) != 0) {
-      snprintf(sum.status, sizeof sum.status, "failed");
-      snprintf(sum.message, sizeof sum.message, "%s", sim_error(sim));
-      break;
-    }
-    double *row = rows + (size_t)k * N_COL;
-    take_sample(sim_frame(sim), row, &acc);
-    runcsv_write_row(csv, row);
-    if (tty) progress(t, T, &last_pct);
-  }
   if (tty) fputs("\n", stderr);
-  fill_summary(&sum, &acc, sim_frame(sim), &def);
+  FILE *csv = rr.csv;
+  rr.csv = NULL;
   if (ferror(csv) | fclose(csv)) {
-    csv = NULL;
     fprintf(stderr, "mmsim run: writing '%s/run.csv' failed\n", o.out_dir);
     rc = 1;
     goto done;
   }
-  csv = NULL;
-  if (write_figures(o.out_dir, rows, k) != 0) {
+  if (runfig_write(o.out_dir, rr.rows, rr.n) != 0) {
     fprintf(stderr, "mmsim run: writing the figures in '%s' failed\n", o.out_dir);
     rc = 1;
     goto done;
@@ -681,17 +529,18 @@ int cli_run(int argc, char **argv) {
          summary_get(&sum, "duration_s"), summary_get(&sum, "solver.wall_s"),
          summary_get(&sum, "solver.realtime_factor"), (long)summary_get(&sum, "solver.steps"));
   printf("  macro error max %.4g mm, %.4g deg; micro %.4g mm, %.4g deg; ratio %.4g\n",
-         acc.pos_max[0], acc.rot_max[0], acc.pos_max[1], acc.rot_max[1],
+         summary_get(&sum, "macro.pos_err_max_mm"), summary_get(&sum, "macro.rot_err_max_deg"),
+         summary_get(&sum, "micro.pos_err_max_mm"), summary_get(&sum, "micro.rot_err_max_deg"),
          summary_get(&sum, "improvement_ratio"));
   printf("  tension peak macro %.5g N, micro %.5g N; saturated %.3g, push %.3g of the samples\n",
-         acc.tau_peak[0], acc.tau_peak[1], summary_get(&sum, "saturated_fraction"),
+         summary_get(&sum, "macro.tau_peak_N"), summary_get(&sum, "micro.tau_peak_N"),
+         summary_get(&sum, "saturated_fraction"),
          summary_get(&sum, "push_fraction"));
   rc = check_asserts(&o, &sum);
 done:
-  if (csv) fclose(csv);
+  if (rr.csv) fclose(rr.csv);
   if (js) fclose(js);
-  free(rows);
-  sim_destroy(sim);
+  free(rr.rows);
   codec_scenario_free(&def);
   return rc;
 }

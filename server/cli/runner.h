@@ -1,0 +1,64 @@
+/* One headless closed-loop run of a scenario (paper §5.2), the code path of `mmsim run`,
+ * shared by `mmsim run`, `mmsim sweep` and the replay: create the simulator from a SimDef,
+ * sample it at the scenario's output_rate to its duration, and reduce the samples to the
+ * figures of summary.json. Whoever calls runner_run gets, for the same SimDef, exactly the
+ * numbers `mmsim run` prints (same samples, same reductions). */
+#ifndef MMSIM_RUNNER_H
+#define MMSIM_RUNNER_H
+
+#include "cli/runcsv.h"
+#include "cli/summary.h"
+#include "sim/sim.h"
+
+/* Running figures over the samples of a run (maxima, sums, counts per stage). */
+typedef struct RunnerAcc {
+  long n, n_sat, n_push, n_infeasible;
+  double pos_max[2], rot_max[2], pos_sq[2], pos_last[2], rot_last[2];   /* mm, deg */
+  double tau_peak[2], tau_cmd_peak[2], tau_min[2], F_peak[2];          /* N */
+} RunnerAcc;
+
+/* Zero figures, no sample yet. */
+void runner_acc_init(RunnerAcc *a);
+
+/* One sample: its run.csv row into row (runcsv.h) and the running figures. */
+void runner_acc_sample(RunnerAcc *a, const SimFrame *fr, double row[RUNCSV_NCOL]);
+
+/* Every key of the summary from the figures and the frame at the end of the run. */
+void runner_acc_summary(const RunnerAcc *a, const SimFrame *fr, const SimDef *def, Summary *s);
+
+/* How a run ended. */
+typedef enum RunnerStatus {
+  RUNNER_OK = 0,
+  RUNNER_SETUP_FAILED,        /* sim_create refused (no consistent start): no sample taken */
+  RUNNER_SOLVER_FAILED,       /* IDA gave up before the end */
+  RUNNER_OUTSIDE_WORKSPACE,   /* IDA gave up because a platform left its workspace */
+  RUNNER_TIMEOUT,             /* the wall-time limit of the hooks was reached */
+  RUNNER_ROW_FAILED,          /* the row hook returned nonzero (e.g. a write error) */
+  RUNNER_N_STATUS
+} RunnerStatus;
+
+/* "ok", "setup_failed", "solver_failed", "outside_workspace", "timeout", "row_failed". */
+const char *runner_status_name(RunnerStatus st);
+
+/* What the caller wants to see of a run; every member may be 0 / NULL. */
+typedef struct RunnerHooks {
+  /* each sample's row, in time order; nonzero stops the run with RUNNER_ROW_FAILED */
+  int (*row)(void *user, const double row[RUNCSV_NCOL]);
+  /* after each sample: simulated time t (s) of the duration T (s) */
+  void (*progress)(void *user, double t, double T);
+  void *user;
+  /* > 0: wall seconds after which the run stops with RUNNER_TIMEOUT (checked after each
+   * sample, so a single output interval may overshoot it by its own cost) */
+  double wall_limit_s;
+} RunnerHooks;
+
+/* Samples a run of def takes: at k / output_rate for k = 0 .. floor(duration * rate), and at
+ * the duration when it falls between two. */
+long runner_n_samples(const SimDef *def);
+
+/* Run def (checked by the caller with sim_check_def) to its duration. sum is filled with
+ * every key whenever a sample was taken; on a failure its status is "failed" (or "timeout")
+ * and its message says why. On RUNNER_SETUP_FAILED sum holds only the message. */
+RunnerStatus runner_run(const SimDef *def, const RunnerHooks *h, Summary *sum);
+
+#endif
