@@ -19,6 +19,8 @@ int cli_model(int argc, char **argv);
 int cli_run(int argc, char **argv);
 /* mmsim inverse: inverse dynamics along a trajectory (server/cli/cli_inverse.c). */
 int cli_inverse(int argc, char **argv);
+/* mmsim sweep: grids and Monte-Carlo runs of a scenario, on MPI ranks (server/cli/cli_sweep.c). */
+int cli_sweep(int argc, char **argv);
 /* mmsim serve: the websocket server and viewer (server/cli/cli_serve.c). */
 int cli_serve(int argc, char **argv);
 

@@ -131,8 +131,7 @@ RunnerStatus runner_run(const SimDef *def, const RunnerHooks *h, Summary *sum) {
     if (h->wall_limit_s > 0 && k + 1 < n_samples && now_s() - t0 > h->wall_limit_s) {
       st = RUNNER_TIMEOUT;
       snprintf(sum->status, sizeof sum->status, "timeout");
-      snprintf(sum->message, sizeof sum->message, "wall-time limit of %.9g s reached at t = %.9g s",
-               h->wall_limit_s, t);
+      snprintf(sum->message, sizeof sum->message, "wall-time limit of %.9g s reached", h->wall_limit_s);
       break;
     }
   }

@@ -1,0 +1,49 @@
+/* The outputs of `mmsim sweep` (docs/sweep.md): the rows of sweep.csv (also the lines of the
+ * journal a --resume reads back), sweep.json and the figures sweep_<key>.svg. Wiring only: the
+ * spec comes from codec/sweep.h, each run from runner_run. */
+#ifndef MMSIM_CLI_SWEEP_H
+#define MMSIM_CLI_SWEEP_H
+
+#include <stddef.h>
+#include <stdio.h>
+#include "cli/summary.h"
+#include "codec/sweep.h"
+
+/* sweep.csv's columns: index, one per axis and per variable (named by its path), status,
+ * message, every summary key except the two wall-clock ones, then solver.wall_s,
+ * solver.realtime_factor and wall_s: everything before the last three is the same whatever
+ * the number of processes. Numbers as summary.json writes them (%.9g), empty for null. */
+#define SWEEP_WALL_COLUMNS 3
+#define SWEEP_ROW_MAX 8192
+
+/* The header line (with its newline) into buf; its length, or -1 if cap is too small. */
+int sweep_csv_header(const SweepSpec *s, char *buf, size_t cap);
+
+/* The row of run index (with its newline): status name, the summary (values left empty
+ * unless the run took samples and did not time out), wall seconds. Its length, or -1. */
+int sweep_csv_row(const SweepSpec *s, long index, const char *status, const Summary *sum,
+                  double wall_s, char *buf, size_t cap);
+
+/* The index a row starts with; -1 if it does not start with one followed by ','. */
+long sweep_row_index(const char *row);
+
+/* One row read back: status and the summary values (NaN where empty). 0 ok, -1 malformed. */
+typedef struct SweepRowValues {
+  char status[32];
+  double value[SUMMARY_N_KEYS];      /* by summary key index */
+  double wall_s;
+} SweepRowValues;
+int sweep_row_parse(const SweepSpec *s, const char *row, SweepRowValues *out);
+
+/* sweep.json: the spec as run, counts by status, per key min / median / max over the ok
+ * runs, the best run by the objective. rows[i] is run i's row. 0 ok, -1 with err. */
+int sweep_write_json(const SweepSpec *s, char *const *rows, int processes, double wall_s,
+                     const char *path, char *err, size_t errlen);
+
+/* The figures sweep_<key>.svg in dir (the spec's "figures", or the defaults): a heat map for
+ * 2-D grids, lines over the axis for 1-D grids, a histogram for Monte-Carlo alone. Grid points
+ * with several samples show their median. 0 ok, -1 with err. */
+int sweep_write_figures(const SweepSpec *s, char *const *rows, const char *dir, char *err,
+                        size_t errlen);
+
+#endif

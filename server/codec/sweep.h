@@ -1,0 +1,149 @@
+/* Sweep specs (`mmsim sweep`, docs/sweep.md, protocol/sweep.schema.json): a base scenario, grid
+ * axes and Monte-Carlo variables over scenario fields named by path, expanded into runs.
+ * A run's scenario is the base scenario's JSON document with the run's values written at
+ * their paths, read by the normal scenario reader (codec_scenario_from_json): every field the
+ * reader knows can be swept, and new fields need nothing here. Messages name the spec field
+ * (`grid["gains.macro.kq"]: no such scenario field`). JSON <-> structs only: no I/O besides
+ * reading the spec and its scenario file. */
+#ifndef MMSIM_CODEC_SWEEP_H
+#define MMSIM_CODEC_SWEEP_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include <cjson/cJSON.h>
+#include "sim/sim.h"
+
+#define SWEEP_MAX_AXES 8
+#define SWEEP_MAX_VARS 16
+#define SWEEP_MAX_PATH 128
+#define SWEEP_MAX_AXIS_VALUES 100000
+#define SWEEP_MAX_RUNS 10000000L
+#define SWEEP_MAX_FIGURES 16
+
+typedef enum SweepSpacing { SWEEP_LIST = 0, SWEEP_LINSPACE, SWEEP_LOGSPACE } SweepSpacing;
+typedef enum SweepDist { SWEEP_UNIFORM = 0, SWEEP_NORMAL, SWEEP_LOGUNIFORM, SWEEP_INT } SweepDist;
+
+/* One grid axis: the values (any JSON; numbers for linspace / logspace) set at path. */
+typedef struct SweepAxis {
+  char path[SWEEP_MAX_PATH];
+  SweepSpacing spacing;
+  int n;
+  cJSON *values;                     /* array of n values, owned by the spec */
+} SweepAxis;
+
+/* One Monte-Carlo variable: uniform [a, b), normal (mean a, sd b), loguniform [a, b),
+ * int (a..b inclusive). */
+typedef struct SweepVar {
+  char path[SWEEP_MAX_PATH];
+  SweepDist dist;
+  double a, b;
+} SweepVar;
+
+typedef struct SweepSpec {
+  cJSON *spec;                       /* the spec document as given, owned */
+  cJSON *scenario;                   /* the base scenario document (inline or from the file) */
+  cJSON *full;                       /* the base scenario with every field explicit */
+  char scenario_dir[4096];           /* folder that csv "file" paths are relative to */
+  int n_axes;
+  SweepAxis axes[SWEEP_MAX_AXES];    /* axis 0 varies slowest */
+  long samples;                      /* Monte-Carlo draws per grid point; 1 without "random" */
+  uint64_t seed;
+  int n_vars;
+  SweepVar vars[SWEEP_MAX_VARS];
+  char objective_key[64];            /* "" without an objective */
+  int objective_max;                 /* 1: the best run has the largest value */
+  double run_timeout_s;              /* > 0: wall-time limit per run */
+  int n_figures;                     /* summary keys to draw (sweep_<key>.svg); 0: defaults */
+  char figures[SWEEP_MAX_FIGURES][64];
+  long n_grid, n_runs;               /* grid points, runs = n_grid * samples */
+} SweepSpec;
+
+/* Parse a spec (len bytes of JSON text) read from spec_path (a relative "scenario" file is
+ * taken relative to its folder; "-" or NULL: the working directory), load the base scenario,
+ * expand the axes and check every path and every grid value against the scenario reader.
+ * Errors name the spec field; -1 with err, *out then holds nothing to free. */
+int codec_sweep_parse(const char *text, size_t len, const char *spec_path, SweepSpec *out,
+                      char *err, size_t errlen);
+void codec_sweep_free(SweepSpec *s);    /* NULL-safe */
+
+/* Grid point of run index: axis values at index / samples (axis 0 slowest). */
+long codec_sweep_grid_point(const SweepSpec *s, long index);
+/* The value of axis a in run index (borrowed from the spec). */
+const cJSON *codec_sweep_axis_value(const SweepSpec *s, long index, int a);
+/* The draw of variable v in run index: a function of (seed, index, v) only. */
+double codec_sweep_draw(const SweepSpec *s, long index, int v);
+
+/* The scenario document of run index (the base with the run's values at their paths); NULL
+ * with err. Release with cJSON_Delete. */
+cJSON *codec_sweep_run_doc(const SweepSpec *s, long index, char *err, size_t errlen);
+/* The SimDef of run index through codec_scenario_from_json; release with codec_scenario_free.
+ * -1 with err naming the run and the reader's message. */
+int codec_sweep_run_def(const SweepSpec *s, long index, SimDef *def, char *err, size_t errlen);
+
+/* ---- text and reports (sweep_report.c) ------------------------------------------------------ */
+
+/* The spec as run: the spec document with its scenario inlined, formatted. NULL if out of
+ * memory; release with free(). Two starts of a sweep ran the same spec if these are equal. */
+char *codec_sweep_spec_text(const SweepSpec *s);
+
+/* The value of axis a in run index as text: a number as the shortest decimal that reads back
+ * as the same double, a string as is, anything else as compact JSON. Its length, or -1. */
+int codec_sweep_value_text(const SweepSpec *s, long index, int a, char *buf, size_t cap);
+/* Value k of axis a: as text the same way; as a number (0 ok, -1 if it is not one). */
+int codec_sweep_axis_text(const SweepSpec *s, int a, int k, char *buf, size_t cap);
+int codec_sweep_axis_number(const SweepSpec *s, int a, int k, double *v);
+/* A number the same way (shortest of %.15g, %.16g, %.17g that reads back as v). */
+int codec_sweep_number_text(double v, char *buf, size_t cap);
+
+/* The scenario of run index with every field written (codec_scenario_to_json), formatted;
+ * NULL with err. Release with free(). */
+char *codec_sweep_run_scenario_text(const SweepSpec *s, long index, char *err, size_t errlen);
+
+/* The base scenario's number at axis a's path (an array of equal numbers counts as that
+ * number), for marking it in figures: 0 with *v, -1 if there is none. */
+int codec_sweep_axis_base(const SweepSpec *s, int a, double *v);
+
+/* What sweep.json reports besides the spec. */
+#define SWEEP_REPORT_MAX_STATUS 16
+#define SWEEP_REPORT_MAX_KEYS 64
+typedef struct SweepKeyStats {
+  const char *key;
+  long n;                            /* ok runs with a finite value */
+  double min, median, max;           /* NaN when n = 0 */
+} SweepKeyStats;
+typedef struct SweepReport {
+  int processes;
+  double wall_s;                     /* of this start */
+  int n_status;
+  const char *status[SWEEP_REPORT_MAX_STATUS];
+  long count[SWEEP_REPORT_MAX_STATUS];
+  int n_keys;
+  SweepKeyStats keys[SWEEP_REPORT_MAX_KEYS];
+  long best_index;                   /* -1: no objective or no ok run */
+  double best_value;
+} SweepReport;
+
+/* Write sweep.json: {"spec", "runs", "grid_points", "samples", "processes", "wall_s",
+ * "counts": {status: n}, "keys": {key: {"n", "min", "median", "max"}}, "best": {"index",
+ * "key", "goal", "value", "values": {path: value}} or null}. 0 ok, -1 with err. */
+int codec_sweep_write_report(const SweepSpec *s, const SweepReport *r, const char *path,
+                             char *err, size_t errlen);
+
+/* ---- paths into a JSON document (sweep_path.c) ---------------------------------------------
+ * A path is keys joined by '.', each optionally followed by [N] indices: "gains.macro.kp",
+ * "gains.macro.kp[2]", "disturbances[0].seed". */
+
+/* Write value at path in doc. A step missing from doc is copied from full (the same document
+ * with every field explicit; may be NULL); a last key missing from both is created, so that
+ * the scenario reader judges it (*created = 1). A number written to an array of numbers sets
+ * every element. 0 ok, -1 with err ("no such scenario field", "index 4 beyond the 3 elements"). */
+int codec_path_set(cJSON *doc, const cJSON *full, const char *path, const cJSON *value,
+                   int *created, char *err, size_t errlen);
+
+/* The node at path in doc, or NULL. */
+const cJSON *codec_path_get(const cJSON *doc, const char *path);
+
+/* 0 if path is well formed (keys of [A-Za-z0-9_], indices of digits), else -1 with err. */
+int codec_path_check(const char *path, char *err, size_t errlen);
+
+#endif

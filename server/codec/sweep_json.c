@@ -1,0 +1,376 @@
+/* Sweep specs: parse, expand grid axes and Monte-Carlo draws into runs, and build each run's
+ * scenario from the base document through codec_path_set and the scenario reader. */
+#include "codec/sweep.h"
+#include "codec/codec.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define MAX_SEED 9007199254740992.0  /* 2^53: seeds are exact JSON integers */
+
+static const char *const dist_names[] = {"uniform", "normal", "loguniform", "int"};
+
+/* the folder of path ("." without one) */
+static void dir_of(const char *path, char *dir, size_t n) {
+  const char *slash = path ? strrchr(path, '/') : NULL;
+  if (!path || strcmp(path, "-") == 0 || !slash) codec_errorf(dir, n, ".");
+  else if (slash == path) codec_errorf(dir, n, "/");
+  else codec_errorf(dir, n, "%.*s", (int)(slash - path), path);
+}
+
+/* a JSON value in a message, at most ~60 characters */
+static void shown(const cJSON *v, char *buf, size_t n) {
+  char *text = cJSON_PrintUnformatted(v);
+  codec_errorf(buf, n, "%.60s%s", text ? text : "?", text && strlen(text) > 60 ? "..." : "");
+  free(text);
+}
+
+/* base document with value at path, loaded: 0 ok; -1 with err (a message after the field) */
+static int try_value(const SweepSpec *s, const char *path, const cJSON *value, char *err,
+                     size_t errlen) {
+  char msg[768];
+  int created;
+  SimDef def;
+  cJSON *doc = cJSON_Duplicate(s->scenario, 1);
+  if (!doc) return codec_errorf(err, errlen, "out of memory");
+  if (codec_path_set(doc, s->full, path, value, &created, msg, sizeof msg)) {
+    cJSON_Delete(doc);
+    return codec_errorf(err, errlen, "%s", msg);
+  }
+  int rc = codec_scenario_from_json(doc, &def, s->scenario_dir, msg, sizeof msg);
+  cJSON_Delete(doc);
+  if (rc == 0) {
+    codec_scenario_free(&def);
+    return 0;
+  }
+  if (created && strstr(msg, "unknown key")) return codec_errorf(err, errlen, "no such scenario field");
+  char v[80];
+  shown(value, v, sizeof v);
+  return codec_errorf(err, errlen, "the scenario reader refuses %s: %s", v, msg);
+}
+
+/* a path of the spec: well formed and not given twice */
+static int check_path(const SweepSpec *s, const char *where, const char *path, char *err,
+                      size_t errlen) {
+  char msg[256];
+  if (strlen(path) >= SWEEP_MAX_PATH)
+    return codec_errorf(err, errlen, "%s[\"%.40s...\"]: path longer than %d characters", where, path, SWEEP_MAX_PATH - 1);
+  if (codec_path_check(path, msg, sizeof msg)) return codec_errorf(err, errlen, "%s[\"%s\"]: %s", where, path, msg);
+  for (int a = 0; a < s->n_axes; a++)
+    if (strcmp(s->axes[a].path, path) == 0) return codec_errorf(err, errlen, "%s[\"%s\"]: swept twice", where, path);
+  for (int v = 0; v < s->n_vars; v++)
+    if (strcmp(s->vars[v].path, path) == 0) return codec_errorf(err, errlen, "%s[\"%s\"]: swept twice", where, path);
+  return 0;
+}
+
+/* one grid axis: a list of values, or {"linspace"|"logspace": [a, b, n]} */
+static int read_axis(SweepSpec *s, const cJSON *item, char *err, size_t errlen) {
+  char where[SWEEP_MAX_PATH + 16], msg[1024];
+  SweepAxis *ax = &s->axes[s->n_axes];
+  memset(ax, 0, sizeof *ax);
+  if (check_path(s, "grid", item->string, err, errlen)) return -1;
+  snprintf(ax->path, sizeof ax->path, "%s", item->string);
+  snprintf(where, sizeof where, "grid[\"%s\"]", ax->path);
+  if (cJSON_IsArray(item)) {
+    ax->spacing = SWEEP_LIST;
+    ax->n = cJSON_GetArraySize(item);
+    if (ax->n == 0) return codec_errorf(err, errlen, "%s: empty axis", where);
+    if (ax->n > SWEEP_MAX_AXIS_VALUES) return codec_errorf(err, errlen, "%s: more than %d values", where, SWEEP_MAX_AXIS_VALUES);
+    ax->values = cJSON_Duplicate(item, 1);
+  } else if (cJSON_IsObject(item)) {
+    const cJSON *lin = cJSON_GetObjectItemCaseSensitive(item, "linspace");
+    const cJSON *log = cJSON_GetObjectItemCaseSensitive(item, "logspace");
+    static const char *const keys[] = {"linspace", "logspace", NULL};
+    double abn[3];
+    long n;
+    if (codec_check_keys(item, where, keys, err, errlen)) return -1;
+    if (!lin == !log) return codec_errorf(err, errlen, "%s: expected a list of values, {\"linspace\": [a, b, n]} or {\"logspace\": [a, b, n]}", where);
+    snprintf(where + strlen(where), sizeof where - strlen(where), ".%s", lin ? "linspace" : "logspace");
+    if (codec_read_numbers(lin ? lin : log, where, abn, 3, err, errlen)) return -1;
+    const cJSON *cnt = cJSON_GetArrayItem(lin ? lin : log, 2);
+    snprintf(msg, sizeof msg, "%s[2]", where);
+    if (codec_read_long(cnt, msg, 0, SWEEP_MAX_AXIS_VALUES, &n, err, errlen)) return -1;
+    if (n == 0) return codec_errorf(err, errlen, "%s: empty axis (n = 0)", where);
+    if (log && !(abn[0] > 0 && abn[1] > 0)) return codec_errorf(err, errlen, "%s: the end values must be > 0", where);
+    ax->spacing = lin ? SWEEP_LINSPACE : SWEEP_LOGSPACE;
+    ax->n = (int)n;
+    if (!(ax->values = cJSON_CreateArray())) return codec_errorf(err, errlen, "out of memory");
+    for (long k = 0; k < n; k++) {
+      double f = n > 1 ? (double)k / (double)(n - 1) : 0, v;
+      if (k == n - 1 && n > 1) v = abn[1];           /* the end value exactly */
+      else if (lin) v = abn[0] + (abn[1] - abn[0]) * f;
+      else v = pow(10.0, log10(abn[0]) + f * (log10(abn[1]) - log10(abn[0])));
+      cJSON *num = cJSON_CreateNumber(v);
+      if (!num || !cJSON_AddItemToArray(ax->values, num)) return codec_errorf(err, errlen, "out of memory");
+    }
+  } else {
+    return codec_errorf(err, errlen, "%s: expected a list of values, {\"linspace\": [a, b, n]} or {\"logspace\": [a, b, n]}", where);
+  }
+  if (!ax->values) return codec_errorf(err, errlen, "out of memory");
+  s->n_axes++;
+  int k = 0;
+  for (const cJSON *v = ax->values->child; v; v = v->next, k++)
+    if (try_value(s, ax->path, v, msg, sizeof msg))
+      return strncmp(msg, "no such scenario field", 22) == 0 ? codec_errorf(err, errlen, "%s: %s", where, msg)
+                                                              : codec_errorf(err, errlen, "%s[%d]: %s", where, k, msg);
+  return 0;
+}
+
+/* one Monte-Carlo variable: {"uniform"|"normal"|"loguniform": [a, b]} or {"int": [lo, hi]} */
+static int read_var(SweepSpec *s, const cJSON *item, char *err, size_t errlen) {
+  static const char *const keys[] = {"uniform", "normal", "loguniform", "int", NULL};
+  char where[SWEEP_MAX_PATH + 32], msg[1024];
+  SweepVar *v = &s->vars[s->n_vars];
+  memset(v, 0, sizeof *v);
+  if (check_path(s, "random.vars", item->string, err, errlen)) return -1;
+  snprintf(v->path, sizeof v->path, "%s", item->string);
+  snprintf(where, sizeof where, "random.vars[\"%s\"]", v->path);
+  if (codec_check_keys(item, where, keys, err, errlen)) return -1;
+  if (cJSON_GetArraySize(item) != 1)
+    return codec_errorf(err, errlen, "%s: expected one of {\"uniform\"|\"normal\"|\"loguniform\": [a, b]} or {\"int\": [lo, hi]}", where);
+  const cJSON *d = item->child;
+  double ab[2];
+  for (int k = 0; k < 4; k++)
+    if (strcmp(d->string, dist_names[k]) == 0) v->dist = (SweepDist)k;
+  snprintf(where + strlen(where), sizeof where - strlen(where), ".%s", d->string);
+  if (codec_read_numbers(d, where, ab, 2, err, errlen)) return -1;
+  v->a = ab[0];
+  v->b = ab[1];
+  switch (v->dist) {
+  case SWEEP_NORMAL:
+    if (!(ab[1] >= 0)) return codec_errorf(err, errlen, "%s: the standard deviation must be >= 0", where);
+    break;
+  case SWEEP_LOGUNIFORM:
+    if (!(ab[0] > 0 && ab[1] >= ab[0])) return codec_errorf(err, errlen, "%s: expected 0 < a <= b", where);
+    break;
+  case SWEEP_INT:
+    if (ab[0] != floor(ab[0]) || ab[1] != floor(ab[1]) || !(ab[1] >= ab[0]) || fabs(ab[0]) > MAX_SEED || fabs(ab[1]) > MAX_SEED)
+      return codec_errorf(err, errlen, "%s: expected integers lo <= hi within +-2^53", where);
+    break;
+  case SWEEP_UNIFORM:
+    if (!(ab[1] >= ab[0])) return codec_errorf(err, errlen, "%s: expected a <= b", where);
+    break;
+  }
+  s->n_vars++;
+  /* the path and the kind of value, judged by the reader on the draw of run 0 */
+  cJSON *num = cJSON_CreateNumber(codec_sweep_draw(s, 0, s->n_vars - 1));
+  if (!num) return codec_errorf(err, errlen, "out of memory");
+  int rc = try_value(s, v->path, num, msg, sizeof msg);
+  cJSON_Delete(num);
+  if (rc) return codec_errorf(err, errlen, "random.vars[\"%s\"]: %s", v->path, msg);
+  return 0;
+}
+
+static int read_random(SweepSpec *s, const cJSON *r, char *err, size_t errlen) {
+  static const char *const keys[] = {"samples", "seed", "vars", NULL};
+  long samples, seed = 1;
+  if (codec_check_keys(r, "random", keys, err, errlen)) return -1;
+  if (codec_read_long(cJSON_GetObjectItemCaseSensitive(r, "samples"), "random.samples", 1, SWEEP_MAX_RUNS, &samples, err, errlen))
+    return -1;
+  const cJSON *sd = cJSON_GetObjectItemCaseSensitive(r, "seed");
+  if (sd && codec_read_long(sd, "random.seed", 0, (long)MAX_SEED, &seed, err, errlen)) return -1;
+  s->samples = samples;
+  s->seed = (uint64_t)seed;
+  const cJSON *vars = cJSON_GetObjectItemCaseSensitive(r, "vars");
+  if (!vars) return 0;
+  if (!cJSON_IsObject(vars)) return codec_errorf(err, errlen, "random.vars: expected an object {PATH: distribution}");
+  for (const cJSON *v = vars->child; v; v = v->next) {
+    if (s->n_vars >= SWEEP_MAX_VARS) return codec_errorf(err, errlen, "random.vars: at most %d variables", SWEEP_MAX_VARS);
+    if (read_var(s, v, err, errlen)) return -1;
+  }
+  return 0;
+}
+
+static int read_objective(SweepSpec *s, const cJSON *o, char *err, size_t errlen) {
+  static const char *const keys[] = {"key", "goal", NULL};
+  if (codec_check_keys(o, "objective", keys, err, errlen)) return -1;
+  const cJSON *k = cJSON_GetObjectItemCaseSensitive(o, "key"), *g = cJSON_GetObjectItemCaseSensitive(o, "goal");
+  if (!cJSON_IsString(k) || !k->valuestring[0] || strlen(k->valuestring) >= sizeof s->objective_key)
+    return codec_errorf(err, errlen, "objective.key: expected a summary key (a string)");
+  if (!cJSON_IsString(g) || (strcmp(g->valuestring, "min") && strcmp(g->valuestring, "max")))
+    return codec_errorf(err, errlen, "objective.goal: expected \"min\" or \"max\"");
+  snprintf(s->objective_key, sizeof s->objective_key, "%s", k->valuestring);
+  s->objective_max = strcmp(g->valuestring, "max") == 0;
+  return 0;
+}
+
+static int read_figures(SweepSpec *s, const cJSON *f, char *err, size_t errlen) {
+  if (!cJSON_IsArray(f)) return codec_errorf(err, errlen, "figures: expected an array of summary keys");
+  int k = 0;
+  for (const cJSON *e = f->child; e; e = e->next, k++) {
+    if (k >= SWEEP_MAX_FIGURES) return codec_errorf(err, errlen, "figures: at most %d", SWEEP_MAX_FIGURES);
+    if (!cJSON_IsString(e) || !e->valuestring[0] || strlen(e->valuestring) >= sizeof s->figures[0])
+      return codec_errorf(err, errlen, "figures[%d]: expected a summary key (a string)", k);
+    snprintf(s->figures[k], sizeof s->figures[k], "%s", e->valuestring);
+  }
+  s->n_figures = k;
+  return 0;
+}
+
+/* the base scenario: a file relative to the spec, or inline */
+static int read_scenario(SweepSpec *s, const cJSON *sc, const char *spec_dir, char *err, size_t errlen) {
+  char msg[1024], path[4200];
+  SimDef def;
+  if (cJSON_IsString(sc)) {
+    if (sc->valuestring[0] == '/' || strcmp(spec_dir, ".") == 0) snprintf(path, sizeof path, "%s", sc->valuestring);
+    else snprintf(path, sizeof path, "%s/%s", spec_dir, sc->valuestring);
+    if (codec_read_json_file(path, &s->scenario, msg, sizeof msg)) return codec_errorf(err, errlen, "scenario: %s", msg);
+    dir_of(path, s->scenario_dir, sizeof s->scenario_dir);
+  } else if (cJSON_IsObject(sc)) {
+    if (!(s->scenario = cJSON_Duplicate(sc, 1))) return codec_errorf(err, errlen, "out of memory");
+    snprintf(s->scenario_dir, sizeof s->scenario_dir, "%s", spec_dir);
+  } else {
+    return codec_errorf(err, errlen, "scenario: expected a file path (a string) or a scenario object");
+  }
+  if (codec_scenario_from_json(s->scenario, &def, s->scenario_dir, msg, sizeof msg))
+    return codec_errorf(err, errlen, "scenario: %s", msg);
+  s->full = codec_scenario_to_json(&def);
+  codec_scenario_free(&def);
+  return s->full ? 0 : codec_errorf(err, errlen, "out of memory");
+}
+
+int codec_sweep_parse(const char *text, size_t len, const char *spec_path, SweepSpec *out,
+                      char *err, size_t errlen) {
+  static const char *const keys[] = {"description", "scenario", "grid", "random", "objective",
+                                     "run_timeout_s", "figures", NULL};
+  char dir[4096];
+  SweepSpec *s = out;
+  memset(s, 0, sizeof *s);
+  s->samples = 1;
+  dir_of(spec_path, dir, sizeof dir);
+  if (codec_parse(text, len, "spec", &s->spec, err, errlen)) return -1;
+  if (codec_check_keys(s->spec, "", keys, err, errlen)) goto fail;
+  const cJSON *desc = cJSON_GetObjectItemCaseSensitive(s->spec, "description");
+  if (desc && !cJSON_IsString(desc)) {
+    codec_errorf(err, errlen, "description: expected a string");
+    goto fail;
+  }
+  const cJSON *sc = cJSON_GetObjectItemCaseSensitive(s->spec, "scenario");
+  if (!sc) {
+    codec_errorf(err, errlen, "scenario: missing (a file path or a scenario object)");
+    goto fail;
+  }
+  if (read_scenario(s, sc, dir, err, errlen)) goto fail;
+  const cJSON *to = cJSON_GetObjectItemCaseSensitive(s->spec, "run_timeout_s");
+  if (to && (codec_read_number(to, "run_timeout_s", &s->run_timeout_s, err, errlen) ||
+             (!(s->run_timeout_s > 0) && codec_errorf(err, errlen, "run_timeout_s: must be > 0 (got %g)", s->run_timeout_s))))
+    goto fail;
+  const cJSON *obj = cJSON_GetObjectItemCaseSensitive(s->spec, "objective");
+  if (obj && read_objective(s, obj, err, errlen)) goto fail;
+  const cJSON *fig = cJSON_GetObjectItemCaseSensitive(s->spec, "figures");
+  if (fig && read_figures(s, fig, err, errlen)) goto fail;
+  const cJSON *grid = cJSON_GetObjectItemCaseSensitive(s->spec, "grid");
+  if (grid && !cJSON_IsObject(grid)) {
+    codec_errorf(err, errlen, "grid: expected an object {PATH: values}");
+    goto fail;
+  }
+  s->n_grid = 1;
+  for (const cJSON *a = grid ? grid->child : NULL; a; a = a->next) {
+    if (s->n_axes >= SWEEP_MAX_AXES) {
+      codec_errorf(err, errlen, "grid: at most %d axes", SWEEP_MAX_AXES);
+      goto fail;
+    }
+    if (read_axis(s, a, err, errlen)) goto fail;
+    s->n_grid *= s->axes[s->n_axes - 1].n;
+    if (s->n_grid > SWEEP_MAX_RUNS) {
+      codec_errorf(err, errlen, "grid: more than %ld points", SWEEP_MAX_RUNS);
+      goto fail;
+    }
+  }
+  const cJSON *rnd = cJSON_GetObjectItemCaseSensitive(s->spec, "random");
+  if (rnd && read_random(s, rnd, err, errlen)) goto fail;
+  if (!grid && !rnd) {
+    codec_errorf(err, errlen, "spec: needs a \"grid\", a \"random\" or both");
+    goto fail;
+  }
+  if ((double)s->n_grid * (double)s->samples > (double)SWEEP_MAX_RUNS) {
+    codec_errorf(err, errlen, "random.samples: %ld grid points x %ld samples is more than %ld runs", s->n_grid, s->samples, SWEEP_MAX_RUNS);
+    goto fail;
+  }
+  s->n_runs = s->n_grid * s->samples;
+  return 0;
+fail:
+  codec_sweep_free(s);
+  return -1;
+}
+
+void codec_sweep_free(SweepSpec *s) {
+  if (!s) return;
+  for (int a = 0; a < s->n_axes; a++) cJSON_Delete(s->axes[a].values);
+  if (s->n_axes < SWEEP_MAX_AXES) cJSON_Delete(s->axes[s->n_axes].values);   /* one read half-way */
+  cJSON_Delete(s->spec);
+  cJSON_Delete(s->scenario);
+  cJSON_Delete(s->full);
+  memset(s, 0, sizeof *s);
+}
+
+long codec_sweep_grid_point(const SweepSpec *s, long index) { return index / s->samples; }
+
+const cJSON *codec_sweep_axis_value(const SweepSpec *s, long index, int a) {
+  long g = codec_sweep_grid_point(s, index);
+  for (int b = s->n_axes - 1; b > a; b--) g /= s->axes[b].n;
+  return cJSON_GetArrayItem(s->axes[a].values, (int)(g % s->axes[a].n));
+}
+
+/* splitmix64's finalizer */
+static uint64_t mix(uint64_t z) {
+  z += 0x9e3779b97f4a7c15ULL;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+/* a uniform number in (0, 1) from (seed, index, variable, stream j) */
+static double unit(uint64_t seed, long index, int v, int j) {
+  uint64_t h = mix(mix(mix(seed) ^ (uint64_t)index) ^ ((uint64_t)v << 8 | (uint64_t)j));
+  return ((double)(h >> 11) + 0.5) * 0x1.0p-53;
+}
+
+double codec_sweep_draw(const SweepSpec *s, long index, int v) {
+  const SweepVar *x = &s->vars[v];
+  double u = unit(s->seed, index, v, 0);
+  switch (x->dist) {
+  case SWEEP_UNIFORM: return x->a + (x->b - x->a) * u;
+  case SWEEP_NORMAL: return x->a + x->b * sqrt(-2.0 * log(u)) * cos(2.0 * M_PI * unit(s->seed, index, v, 1));
+  case SWEEP_LOGUNIFORM: return exp(log(x->a) + u * (log(x->b) - log(x->a)));
+  case SWEEP_INT: return fmin(x->b, x->a + floor(u * (x->b - x->a + 1.0)));
+  }
+  return NAN;
+}
+
+cJSON *codec_sweep_run_doc(const SweepSpec *s, long index, char *err, size_t errlen) {
+  char msg[768];
+  int created;
+  cJSON *doc = cJSON_Duplicate(s->scenario, 1);
+  if (!doc) return codec_errorf(err, errlen, "out of memory"), NULL;
+  for (int a = 0; a < s->n_axes; a++)
+    if (codec_path_set(doc, s->full, s->axes[a].path, codec_sweep_axis_value(s, index, a), &created, msg, sizeof msg)) {
+      codec_errorf(err, errlen, "run %ld: grid[\"%s\"]: %s", index, s->axes[a].path, msg);
+      goto fail;
+    }
+  for (int v = 0; v < s->n_vars; v++) {
+    cJSON *num = cJSON_CreateNumber(codec_sweep_draw(s, index, v));
+    int rc = num ? codec_path_set(doc, s->full, s->vars[v].path, num, &created, msg, sizeof msg) : -1;
+    cJSON_Delete(num);
+    if (rc) {
+      codec_errorf(err, errlen, "run %ld: random.vars[\"%s\"]: %s", index, s->vars[v].path, num ? msg : "out of memory");
+      goto fail;
+    }
+  }
+  return doc;
+fail:
+  cJSON_Delete(doc);
+  return NULL;
+}
+
+int codec_sweep_run_def(const SweepSpec *s, long index, SimDef *def, char *err, size_t errlen) {
+  char msg[768];
+  cJSON *doc = codec_sweep_run_doc(s, index, err, errlen);
+  if (!doc) return -1;
+  int rc = codec_scenario_from_json(doc, def, s->scenario_dir, msg, sizeof msg);
+  cJSON_Delete(doc);
+  if (rc) codec_errorf(err, errlen, "run %ld: the scenario reader refuses its values: %s", index, msg);
+  return rc;
+}

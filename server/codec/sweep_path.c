@@ -1,0 +1,150 @@
+/* Paths into a JSON document ("gains.macro.kp[2]", "disturbances[0].seed"): parse and write a
+ * value, the mechanism by which a sweep reaches any scenario field (codec/sweep.h). */
+#include "codec/sweep.h"
+#include "codec/codec.h"
+
+#include <ctype.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define MAX_STEPS 32
+
+/* one step: a key (index < 0) or an array index */
+typedef struct Step {
+  char key[SWEEP_MAX_PATH];
+  long index;
+} Step;
+
+/* the steps of path; -1 with err when malformed */
+static int parse(const char *path, Step *steps, int *n, char *err, size_t errlen) {
+  const char *p = path;
+  *n = 0;
+  if (!*p) return codec_errorf(err, errlen, "empty path");
+  while (*p) {
+    size_t k = 0;
+    if (*n > 0 && *p == '.') p++;
+    else if (*n > 0 && *p != '[') return codec_errorf(err, errlen, "'%s': expected '.' or '[' at '%s'", path, p);
+    if (*p != '[') {
+      if (*n >= MAX_STEPS) return codec_errorf(err, errlen, "'%s': more than %d steps", path, MAX_STEPS);
+      while (isalnum((unsigned char)p[k]) || p[k] == '_') k++;
+      if (k == 0 || k >= SWEEP_MAX_PATH) return codec_errorf(err, errlen, "'%s': expected a key at '%s'", path, p);
+      memcpy(steps[*n].key, p, k);
+      steps[*n].key[k] = '\0';
+      steps[(*n)++].index = -1;
+      p += k;
+    }
+    while (*p == '[') {
+      char *end;
+      if (!isdigit((unsigned char)p[1])) return codec_errorf(err, errlen, "'%s': expected an index at '%s'", path, p);
+      long i = strtol(p + 1, &end, 10);
+      if (*end != ']' || i > 1000000) return codec_errorf(err, errlen, "'%s': expected an index ']' at '%s'", path, p);
+      if (*n >= MAX_STEPS) return codec_errorf(err, errlen, "'%s': more than %d steps", path, MAX_STEPS);
+      steps[*n].key[0] = '\0';
+      steps[(*n)++].index = i;
+      p = end + 1;
+    }
+  }
+  return 0;
+}
+
+int codec_path_check(const char *path, char *err, size_t errlen) {
+  Step steps[MAX_STEPS];
+  int n;
+  return parse(path, steps, &n, err, errlen);
+}
+
+static cJSON *child(const cJSON *node, const Step *s) {
+  if (!node) return NULL;
+  if (s->index >= 0) return cJSON_IsArray(node) ? cJSON_GetArrayItem(node, (int)s->index) : NULL;
+  return cJSON_IsObject(node) ? cJSON_GetObjectItemCaseSensitive(node, s->key) : NULL;
+}
+
+/* the path up to and including step k, for messages */
+static void prefix(char *buf, size_t n, const Step *steps, int k) {
+  size_t used = 0;
+  buf[0] = '\0';
+  for (int i = 0; i <= k && used < n; i++) {
+    int w = steps[i].index >= 0 ? snprintf(buf + used, n - used, "[%ld]", steps[i].index)
+                                : snprintf(buf + used, n - used, i ? ".%s" : "%s", steps[i].key);
+    if (w < 0) break;
+    used += (size_t)w;
+  }
+}
+
+/* why step k is missing in node */
+static int missing(const cJSON *node, const Step *steps, int k, char *err, size_t errlen) {
+  char where[512];
+  prefix(where, sizeof where, steps, k - 1);
+  if (steps[k].index >= 0 && cJSON_IsArray(node))
+    return codec_errorf(err, errlen, "no such scenario field (%s has %d elements)", where, cJSON_GetArraySize(node));
+  if (steps[k].index >= 0) return codec_errorf(err, errlen, "no such scenario field (%s is not an array)", where);
+  if (k > 0 && !cJSON_IsObject(node)) return codec_errorf(err, errlen, "no such scenario field (%s is not an object)", where);
+  return codec_errorf(err, errlen, "no such scenario field");
+}
+
+/* replace the child of parent at step s with item (taken) */
+static int replace(cJSON *parent, const Step *s, cJSON *item) {
+  cJSON_bool ok = s->index >= 0 ? cJSON_ReplaceItemInArray(parent, (int)s->index, item)
+                                : cJSON_ReplaceItemInObjectCaseSensitive(parent, s->key, item);
+  if (!ok) cJSON_Delete(item);
+  return ok ? 0 : -1;
+}
+
+const cJSON *codec_path_get(const cJSON *doc, const char *path) {
+  Step steps[MAX_STEPS];
+  int n;
+  char err[8];
+  if (parse(path, steps, &n, err, sizeof err)) return NULL;
+  for (int k = 0; k < n && doc; k++) doc = child(doc, &steps[k]);
+  return doc;
+}
+
+int codec_path_set(cJSON *doc, const cJSON *full, const char *path, const cJSON *value,
+                   int *created, char *err, size_t errlen) {
+  Step steps[MAX_STEPS];
+  int n;
+  *created = 0;
+  if (parse(path, steps, &n, err, errlen)) return -1;
+  cJSON *node = doc;
+  const cJSON *fnode = full;
+  for (int k = 0; k < n; k++) {
+    cJSON *c = child(node, &steps[k]);
+    const cJSON *fc = child(fnode, &steps[k]);
+    if (!c && fc && steps[k].index < 0 && cJSON_IsObject(node)) {
+      /* a field the document leaves at its default: copy the explicit default in */
+      if (!(c = cJSON_Duplicate(fc, 1)) || !cJSON_AddItemToObject(node, steps[k].key, c)) {
+        cJSON_Delete(c);
+        return codec_errorf(err, errlen, "out of memory");
+      }
+    }
+    if (!c && k == n - 1 && steps[k].index < 0 && cJSON_IsObject(node)) {
+      /* unknown to both documents: created, for the scenario reader to accept or refuse */
+      cJSON *v = cJSON_Duplicate(value, 1);
+      if (!v || !cJSON_AddItemToObject(node, steps[k].key, v)) {
+        cJSON_Delete(v);
+        return codec_errorf(err, errlen, "out of memory");
+      }
+      *created = 1;
+      return 0;
+    }
+    if (!c) return missing(node, steps, k, err, errlen);
+    if (k < n - 1) {
+      node = c;
+      fnode = fc;
+      continue;
+    }
+    /* the last step: a number into an array of numbers sets every element */
+    cJSON *parent = node;
+    if (cJSON_IsNumber(value) && cJSON_IsArray(c)) {
+      for (cJSON *e = c->child; e; e = e->next)
+        if (!cJSON_IsNumber(e)) return codec_errorf(err, errlen, "a number cannot set an array of non-numbers");
+      for (cJSON *e = c->child; e; e = e->next) cJSON_SetNumberValue(e, value->valuedouble);
+      return 0;
+    }
+    cJSON *v = cJSON_Duplicate(value, 1);
+    if (!v || replace(parent, &steps[k], v)) return codec_errorf(err, errlen, "out of memory");
+    return 0;
+  }
+  return 0;
+}

@@ -1,0 +1,135 @@
+/* Text of a sweep (codec/sweep.h): the spec as run, swept values, a run's scenario, and
+ * sweep.json. */
+#include "codec/sweep.h"
+#include "codec/codec.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+char *codec_sweep_spec_text(const SweepSpec *s) {
+  cJSON *doc = cJSON_Duplicate(s->spec, 1), *sc = cJSON_Duplicate(s->scenario, 1);
+  char *text = NULL;
+  if (doc && sc && cJSON_ReplaceItemInObjectCaseSensitive(doc, "scenario", sc)) {
+    sc = NULL;
+    text = cJSON_Print(doc);
+  }
+  cJSON_Delete(sc);
+  cJSON_Delete(doc);
+  return text;
+}
+
+int codec_sweep_number_text(double v, char *buf, size_t cap) {
+  int n = -1;
+  for (int prec = 15; prec <= 17; prec++) {
+    n = snprintf(buf, cap, "%.*g", prec, v);
+    if (n < 0 || (size_t)n >= cap) return -1;
+    if (strtod(buf, NULL) == v) break;
+  }
+  return n;
+}
+
+/* v as text: see codec_sweep_value_text */
+static int value_text(const cJSON *v, char *buf, size_t cap) {
+  if (cJSON_IsNumber(v)) return codec_sweep_number_text(v->valuedouble, buf, cap);
+  char *text = cJSON_IsString(v) ? NULL : cJSON_PrintUnformatted(v);
+  const char *t = cJSON_IsString(v) ? v->valuestring : text;
+  int n = t ? snprintf(buf, cap, "%s", t) : -1;
+  free(text);
+  return n >= 0 && (size_t)n < cap ? n : -1;
+}
+
+int codec_sweep_value_text(const SweepSpec *s, long index, int a, char *buf, size_t cap) {
+  return value_text(codec_sweep_axis_value(s, index, a), buf, cap);
+}
+
+int codec_sweep_axis_text(const SweepSpec *s, int a, int k, char *buf, size_t cap) {
+  return value_text(cJSON_GetArrayItem(s->axes[a].values, k), buf, cap);
+}
+
+int codec_sweep_axis_number(const SweepSpec *s, int a, int k, double *v) {
+  const cJSON *n = cJSON_GetArrayItem(s->axes[a].values, k);
+  if (!cJSON_IsNumber(n)) return -1;
+  *v = n->valuedouble;
+  return 0;
+}
+
+char *codec_sweep_run_scenario_text(const SweepSpec *s, long index, char *err, size_t errlen) {
+  SimDef def;
+  if (codec_sweep_run_def(s, index, &def, err, errlen)) return NULL;
+  cJSON *doc = codec_scenario_to_json(&def);
+  char *text = doc ? cJSON_Print(doc) : NULL;
+  if (!text) codec_errorf(err, errlen, "out of memory");
+  cJSON_Delete(doc);
+  codec_scenario_free(&def);
+  return text;
+}
+
+int codec_sweep_axis_base(const SweepSpec *s, int a, double *v) {
+  const cJSON *n = codec_path_get(s->scenario, s->axes[a].path);
+  if (!n) n = codec_path_get(s->full, s->axes[a].path);
+  if (cJSON_IsArray(n) && n->child) {
+    for (const cJSON *e = n->child; e; e = e->next)
+      if (!cJSON_IsNumber(e) || e->valuedouble != n->child->valuedouble) return -1;
+    n = n->child;
+  }
+  if (!cJSON_IsNumber(n)) return -1;
+  *v = n->valuedouble;
+  return 0;
+}
+
+/* a number, or null when not finite */
+static cJSON *number(double v) { return isfinite(v) ? cJSON_CreateNumber(v) : cJSON_CreateNull(); }
+
+/* the swept values of run index: {path: value} */
+static cJSON *run_values(const SweepSpec *s, long index) {
+  cJSON *o = cJSON_CreateObject();
+  for (int a = 0; o && a < s->n_axes; a++)
+    cJSON_AddItemToObject(o, s->axes[a].path, cJSON_Duplicate(codec_sweep_axis_value(s, index, a), 1));
+  for (int v = 0; o && v < s->n_vars; v++)
+    cJSON_AddItemToObject(o, s->vars[v].path, cJSON_CreateNumber(codec_sweep_draw(s, index, v)));
+  return o;
+}
+
+int codec_sweep_write_report(const SweepSpec *s, const SweepReport *r, const char *path,
+                             char *err, size_t errlen) {
+  char *spec_text = codec_sweep_spec_text(s);
+  cJSON *root = cJSON_CreateObject(), *spec = spec_text ? cJSON_Parse(spec_text) : NULL;
+  free(spec_text);
+  if (!root || !spec) {
+    cJSON_Delete(root);
+    cJSON_Delete(spec);
+    return codec_errorf(err, errlen, "out of memory");
+  }
+  cJSON_AddItemToObject(root, "spec", spec);
+  cJSON_AddNumberToObject(root, "runs", (double)s->n_runs);
+  cJSON_AddNumberToObject(root, "grid_points", (double)s->n_grid);
+  cJSON_AddNumberToObject(root, "samples", (double)s->samples);
+  cJSON_AddNumberToObject(root, "processes", r->processes);
+  cJSON_AddItemToObject(root, "wall_s", number(r->wall_s));
+  cJSON *counts = cJSON_AddObjectToObject(root, "counts");
+  for (int k = 0; counts && k < r->n_status; k++) cJSON_AddNumberToObject(counts, r->status[k], (double)r->count[k]);
+  cJSON *keys = cJSON_AddObjectToObject(root, "keys");
+  for (int k = 0; keys && k < r->n_keys; k++) {
+    cJSON *o = cJSON_AddObjectToObject(keys, r->keys[k].key);
+    if (!o) break;
+    cJSON_AddNumberToObject(o, "n", (double)r->keys[k].n);
+    cJSON_AddItemToObject(o, "min", number(r->keys[k].min));
+    cJSON_AddItemToObject(o, "median", number(r->keys[k].median));
+    cJSON_AddItemToObject(o, "max", number(r->keys[k].max));
+  }
+  if (r->best_index >= 0) {
+    cJSON *b = cJSON_AddObjectToObject(root, "best");
+    if (b) {
+      cJSON_AddNumberToObject(b, "index", (double)r->best_index);
+      cJSON_AddStringToObject(b, "key", s->objective_key);
+      cJSON_AddStringToObject(b, "goal", s->objective_max ? "max" : "min");
+      cJSON_AddItemToObject(b, "value", number(r->best_value));
+      cJSON_AddItemToObject(b, "values", run_values(s, r->best_index));
+    }
+  } else {
+    cJSON_AddNullToObject(root, "best");
+  }
+  return codec_write_new_file(path, root, err, errlen);
+}
