@@ -18,6 +18,14 @@ MPI_LIBS = $(shell pkg-config --libs ompi-c 2>/dev/null)
 CFLAGS_ALL = $(WARN) $(OPT) -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -Iserver $(PKG_CFLAGS) $(EXTRA_CFLAGS)
 LDLIBS_ALL = $(SUNDIALS_LIBS) $(PKG_LIBS) -lm $(EXTRA_LDFLAGS)
 
+# Open MPI refuses to run as root (CI, containers) unless both switches are set; mpirun's
+# --allow-run-as-root is the same. The tests of `mmsim sweep` and `make bench`/`make report`
+# run mpirun, so export them when make runs as root.
+ifeq ($(shell id -u),0)
+export OMPI_ALLOW_RUN_AS_ROOT := 1
+export OMPI_ALLOW_RUN_AS_ROOT_CONFIRM := 1
+endif
+
 LAYERS := model sim codec net
 LIB_SRC := $(foreach l,$(LAYERS),$(wildcard server/$(l)/*.c))
 CLI_SRC := $(wildcard server/cli/*.c)

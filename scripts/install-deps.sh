@@ -11,7 +11,8 @@ build_pkgs=(build-essential pkg-config libwebsockets-dev libcjson-dev libsundial
   clang libclang-rt-14-dev chromium nodejs npm ca-certificates
   libopenmpi-dev openmpi-bin libglpk-dev)
 runtime_pkgs=(libwebsockets17 libcjson1 libsundials-ida6 libsundials-nvecserial6
-  libsundials-sunmatrix4 libsundials-sunlinsol3 liblapacke libopenblas0-pthread ca-certificates)
+  libsundials-sunmatrix4 libsundials-sunlinsol3 liblapacke libopenblas0-pthread ca-certificates
+  libopenmpi3)
 
 [ "${1:-}" = "--print-runtime" ] && { printf '%s\n' "${runtime_pkgs[@]}"; exit 0; }
 pkgs=("${build_pkgs[@]}")

@@ -18,11 +18,13 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
 
 #define IN_FLIGHT 2                 /* runs handed to a worker ahead of its results */
+#define LOCK_WAIT_S 10              /* s to wait for the journal of a killed sweep */
 
 static const char usage_text[] =
   "usage: mmsim sweep SPEC.json --out DIR [--resume]\n"
@@ -312,19 +314,25 @@ static int make_dirs(const char *path) {
   return stat(path, &st) == 0 && S_ISDIR(st.st_mode) ? 0 : -1;
 }
 
-/* read the rows of an earlier start from the journal, drop a line a kill cut short; 0 ok */
-static int read_journal(Manager *m, const char *path, char *err, size_t errlen) {
-  FILE *f = fopen(path, "r");
+/* read the rows of an earlier start from the journal (fd, locked), drop a line a kill cut
+ * short; 0 ok */
+static int read_journal(Manager *m, int fd, char *err, size_t errlen) {
+  int dup_fd = dup(fd);
+  FILE *f = dup_fd >= 0 ? fdopen(dup_fd, "r") : NULL;
   char *line = NULL;
   size_t cap = 0;
   ssize_t len;
   off_t good = 0;
-  if (!f) return errno == ENOENT ? 0 : (snprintf(err, errlen, "cannot read '%.1000s': %s", path, strerror(errno)), -1);
+  if (!f) {
+    if (dup_fd >= 0) close(dup_fd);
+    return snprintf(err, errlen, "cannot read the journal: %s", strerror(errno)), -1;
+  }
+  rewind(f);
   while ((len = getline(&line, &cap, f)) > 0) {
     long i = sweep_row_index(line);
     if (line[len - 1] != '\n') break;
     if (i < 0 || i >= m->s->n_runs) {
-      snprintf(err, errlen, "'%.1000s': line with no run index of this sweep: %.60s", path, line);
+      snprintf(err, errlen, "the journal has a line with no run index of this sweep: %.60s", line);
       free(line);
       fclose(f);
       return -1;
@@ -334,7 +342,18 @@ static int read_journal(Manager *m, const char *path, char *err, size_t errlen) 
   }
   free(line);
   fclose(f);
-  return truncate(path, good) == 0 ? 0 : (snprintf(err, errlen, "cannot truncate '%.1000s': %s", path, strerror(errno)), -1);
+  return ftruncate(fd, good) == 0 ? 0 : (snprintf(err, errlen, "cannot truncate the journal: %s", strerror(errno)), -1);
+}
+
+/* an exclusive lock on the journal, waiting LOCK_WAIT_S for a killed sweep's last ranks (an
+ * mpirun killed with SIGKILL leaves its ranks running for a moment); 0 ok */
+static int lock_journal(int fd) {
+  for (int k = 0; k < 10 * LOCK_WAIT_S; k++) {
+    if (flock(fd, LOCK_EX | LOCK_NB) == 0) return 0;
+    if (errno != EWOULDBLOCK) return -1;
+    usleep(100000);
+  }
+  return -1;
 }
 
 /* the folder, the spec record and the journal for this start; 0 ok, 2 with err */
@@ -353,6 +372,16 @@ static int open_out(Manager *m, const SweepOpts *o, char *err, size_t errlen) {
     snprintf(err, errlen, "--out '%s' holds a sweep already: add --resume to finish it, or choose another folder", o->out_dir);
     goto done;
   }
+  snprintf(path, sizeof path, "%s/sweep.journal", o->out_dir);
+  if ((m->journal = open(path, O_RDWR | O_CREAT | O_APPEND, 0666)) < 0) {
+    snprintf(err, errlen, "cannot write '%.1000s': %s", path, strerror(errno));
+    goto done;
+  }
+  if (lock_journal(m->journal)) {
+    snprintf(err, errlen, "'%.1000s' is in use by another sweep (still running after %d s)", path, LOCK_WAIT_S);
+    goto done;
+  }
+  snprintf(path, sizeof path, "%s/sweep.spec.json", o->out_dir);
   if (had) {
     char msg[512];
     if (codec_read_file(path, path, &old, &old_len, msg, sizeof msg)) {
@@ -365,18 +394,12 @@ static int open_out(Manager *m, const SweepOpts *o, char *err, size_t errlen) {
     }
   } else {
     FILE *f = fopen(path, "w");
-    if (!f || fputs(text, f) < 0 || fclose(f) != 0) {
+    if (!f || fputs(text, f) < 0 || fclose(f) != 0 || ftruncate(m->journal, 0) != 0) {
       snprintf(err, errlen, "cannot write '%.1000s'", path);
       goto done;
     }
   }
-  snprintf(path, sizeof path, "%s/sweep.journal", o->out_dir);
-  if (!had) unlink(path);
-  if (read_journal(m, path, err, errlen)) goto done;
-  if ((m->journal = open(path, O_WRONLY | O_CREAT | O_APPEND, 0666)) < 0) {
-    snprintf(err, errlen, "cannot write '%.1000s': %s", path, strerror(errno));
-    goto done;
-  }
+  if (read_journal(m, m->journal, err, errlen)) goto done;
   rc = 0;
 done:
   free(text);

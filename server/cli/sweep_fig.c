@@ -62,7 +62,7 @@ static void head(FILE *f, const char *title) {
 
 static void labels(FILE *f, const char *xlabel, const char *ylabel) {
   fprintf(f, "<text x=\"%g\" y=\"%g\" text-anchor=\"middle\">%s</text>\n", (L + R) / 2, B + 50, xlabel);
-  fprintf(f, "<text transform=\"translate(30 %g) rotate(-90)\" text-anchor=\"middle\">%s</text>\n", (T + B) / 2, ylabel);
+  fprintf(f, "<text transform=\"translate(24 %g) rotate(-90)\" text-anchor=\"middle\">%s</text>\n", (T + B) / 2, ylabel);
 }
 
 /* a value scale: linear or log10 over [lo, hi] */
@@ -127,6 +127,18 @@ static int matches_base(const SweepSpec *s, int a, int k) {
          fabs(v - b) <= 1e-9 * fabs(b);
 }
 
+/* the label of value k of axis a: 3 digits for a number, else its text (at most 16 characters);
+ * 0 if there is none */
+static int tick_text(const SweepSpec *s, int a, int k, char *buf, size_t n) {
+  char t[256];
+  double v;
+  if (codec_sweep_axis_number(s, a, k, &v) == 0) return snprintf(buf, n, "%.3g", v) > 0;
+  if (codec_sweep_axis_text(s, a, k, t, sizeof t) < 0) return 0;
+  for (char *c = t; *c; c++)
+    if (*c == '<' || *c == '>' || *c == '&') *c = ' ';
+  return snprintf(buf, n, "%.16s", t) > 0;
+}
+
 static void heat_map(FILE *f, const SweepSpec *s, const char *key, const double *med, long best) {
   int nx = s->axes[1].n, ny = s->axes[0].n;
   double cw = (R - L) / nx, ch = (B - T) / ny;
@@ -147,11 +159,11 @@ static void heat_map(FILE *f, const SweepSpec *s, const char *key, const double 
         fprintf(f, "<text x=\"%g\" y=\"%g\" fill=\"red\" font-size=\"16\">*</text>\n", x + 4, y + 16);
     }
   for (int i = 0; i < nx; i++)
-    if (codec_sweep_axis_text(s, 1, i, text, sizeof text) >= 0 && (nx <= 12 || i % (nx / 10 + 1) == 0))
-      fprintf(f, "<text x=\"%g\" y=\"%g\" text-anchor=\"middle\" font-size=\"10\">%.10s</text>\n", L + (i + 0.5) * cw, B + 18, text);
+    if (tick_text(s, 1, i, text, sizeof text) && (nx <= 12 || i % (nx / 10 + 1) == 0))
+      fprintf(f, "<text x=\"%g\" y=\"%g\" text-anchor=\"middle\" font-size=\"10\">%s</text>\n", L + (i + 0.5) * cw, B + 18, text);
   for (int j = 0; j < ny; j++)
-    if (codec_sweep_axis_text(s, 0, j, text, sizeof text) >= 0 && (ny <= 12 || j % (ny / 10 + 1) == 0))
-      fprintf(f, "<text x=\"%g\" y=\"%g\" text-anchor=\"end\" font-size=\"10\">%.10s</text>\n", L - 6, B - (j + 0.5) * ch + 4, text);
+    if (tick_text(s, 0, j, text, sizeof text) && (ny <= 12 || j % (ny / 10 + 1) == 0))
+      fprintf(f, "<text x=\"%g\" y=\"%g\" text-anchor=\"end\" font-size=\"10\">%s</text>\n", L - 6, B - (j + 0.5) * ch + 4, text);
   /* the colour bar */
   for (int k = 0; k < 50; k++) {
     colour((k + 0.5) / 50, c);
@@ -196,13 +208,9 @@ static void lines(FILE *f, const SweepSpec *s, const char *key, const double *me
     polyline(f, px, py, n, k ? "#1f77b4" : "#d62728", k ? " stroke-dasharray=\"6 4\"" : "");
   }
   for (int i = 0; i < n; i++) {
-    double v;
-    int num = codec_sweep_axis_number(s, 0, i, &v) == 0;
-    if (n > 12 && i % (n / 10 + 1)) continue;
-    if (codec_sweep_axis_text(s, 0, i, text, sizeof text) < 0) continue;
-    fprintf(f, "<line x1=\"%g\" y1=\"%g\" x2=\"%g\" y2=\"%g\" stroke=\"black\"/><text x=\"%g\" y=\"%g\" text-anchor=\"middle\" font-size=\"10\">", px[i], B, px[i], B + 5, px[i], B + 18);
-    if (num) fprintf(f, "%.4g</text>\n", v);
-    else fprintf(f, "%.10s</text>\n", text);
+    if ((n > 12 && i % (n / 10 + 1)) || !tick_text(s, 0, i, text, sizeof text)) continue;
+    fprintf(f, "<line x1=\"%g\" y1=\"%g\" x2=\"%g\" y2=\"%g\" stroke=\"black\"/><text x=\"%g\" y=\"%g\" "
+               "text-anchor=\"middle\" font-size=\"10\">%s</text>\n", px[i], B, px[i], B + 5, px[i], B + 18, text);
   }
   value_ticks(f, &ys, 1, B, T, L);
   if (s->samples > 1)

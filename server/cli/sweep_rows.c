@@ -185,6 +185,10 @@ int sweep_write_json(const SweepSpec *s, char *const *rows, int processes, doubl
       r.best_value = x;
     }
   }
+  int kept = 0;                     /* statuses that occurred, and "ok" always */
+  for (int st = 0; st < r.n_status; st++)
+    if (st == RUNNER_OK || r.count[st]) r.status[kept] = r.status[st], r.count[kept++] = r.count[st];
+  r.n_status = kept;
   for (int k = 0; summary_key(k) && r.n_keys < SWEEP_REPORT_MAX_KEYS; k++) {
     SweepKeyStats *ks = &r.keys[r.n_keys++];
     long m = 0;

@@ -79,6 +79,10 @@ static int read_axis(SweepSpec *s, const cJSON *item, char *err, size_t errlen) 
     if (ax->n == 0) return codec_errorf(err, errlen, "%s: empty axis", where);
     if (ax->n > SWEEP_MAX_AXIS_VALUES) return codec_errorf(err, errlen, "%s: more than %d values", where, SWEEP_MAX_AXIS_VALUES);
     ax->values = cJSON_Duplicate(item, 1);
+    int k = 0;
+    for (const cJSON *v = item->child; v; v = v->next, k++)
+      if (cJSON_IsNumber(v) && !isfinite(v->valuedouble))
+        return codec_errorf(err, errlen, "%s[%d]: not a finite number", where, k);
   } else if (cJSON_IsObject(item)) {
     const cJSON *lin = cJSON_GetObjectItemCaseSensitive(item, "linspace");
     const cJSON *log = cJSON_GetObjectItemCaseSensitive(item, "logspace");

@@ -1,0 +1,265 @@
+#!/usr/bin/env bash
+# `mmsim sweep` end to end (issue 13): a 3 x 2 grid in one process and under `mpirun -n 1/2/3`
+# gives the same sweep.csv (wall-clock columns aside), every row equals `mmsim run` on that
+# run's scenario, sweep.json and the figures agree with the rows, failing runs are rows with
+# their status, spec errors exit 2 naming the field before any run, and a sweep killed with
+# SIGKILL (the process, one rank, or mpirun) finishes with --resume into the same sweep.csv.
+# usage: test_cli_sweep.sh PATH/TO/mmsim   (run from the repository root)
+set -uo pipefail
+mmsim=${1:?usage: $0 PATH/TO/mmsim}
+tmp=$(mktemp -d)
+bg=""
+cleanup() { [ -n "$bg" ] && kill -9 $bg 2>/dev/null; rm -rf "$tmp"; }
+trap cleanup EXIT
+fails=0
+fail() { echo "FAIL: $*" >&2; fails=$((fails + 1)); }
+pass() { echo "ok: $*"; }
+py=/usr/bin/python3; [ -x "$py" ] || py=python3   # Debian's interpreter, not another on PATH
+
+# Open MPI refuses to start as root (CI, containers) unless told twice; --oversubscribe lets
+# -n 3 start on a 2-core machine
+if [ "$(id -u)" = 0 ]; then export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1; fi
+export OMPI_MCA_btl_vader_single_copy_mechanism=none   # no ptrace-based copies in containers
+mpi() { local n=$1; shift; timeout 120 mpirun --oversubscribe -n "$n" "$@"; }
+
+# the sweep.csv without its last three (wall-clock) columns
+det() { rev "$1" | cut -d, -f4- | rev; }
+
+# ---- a 3 x 2 grid, the scenario a file relative to the spec ----------------------------------
+"$py" - "$tmp/paper.json" <<'PY'
+import json, sys
+s = json.load(open("scenarios/paper.json"))
+s["duration"] = 1.0
+json.dump(s, open(sys.argv[1], "w"))
+PY
+cat >"$tmp/grid.json" <<'EOF'
+{"description": "3 x 2: macro K_P (logspace) x micro K_d of the angle only",
+ "scenario": "paper.json",
+ "grid": {"gains.macro.kp": {"logspace": [1e5, 1e7, 3]}, "gains.micro.kd[2]": [1e6, 1e7]},
+ "objective": {"key": "improvement_ratio", "goal": "max"}}
+EOF
+if "$mmsim" sweep "$tmp/grid.json" --out "$tmp/g0" >"$tmp/g0.out" 2>"$tmp/g0.err"; then
+  pass "3 x 2 grid in one process: $(cat "$tmp/g0.out")"
+else
+  fail "3 x 2 grid in one process: $(cat "$tmp/g0.err")"
+fi
+grep -q '^mmsim sweep: 6/6 runs (100%)' "$tmp/g0.err" && pass "progress on stderr: one line per 10 %, the last at 6/6" ||
+  fail "no progress line for 6/6 runs: $(cat "$tmp/g0.err")"
+
+"$py" - "$tmp/g0" <<'PY' && pass "rows in index order, axis 0 slowest, a number sets every element, [2] one" || fail "grid layout"
+import csv, json, sys
+rows = list(csv.DictReader(open(sys.argv[1] + "/sweep.csv")))
+assert [r["index"] for r in rows] == [str(i) for i in range(6)], [r["index"] for r in rows]
+assert [r["gains.macro.kp"] for r in rows] == ["100000", "100000", "1000000", "1000000", "10000000", "10000000"]
+assert [r["gains.micro.kd[2]"] for r in rows] == ["1000000", "10000000"] * 3
+assert all(r["status"] == "ok" and r["message"] == "" for r in rows)
+cols = list(rows[0].keys())
+assert cols[-3:] == ["solver.wall_s", "solver.realtime_factor", "wall_s"], cols[-3:]
+PY
+
+# every row is `mmsim run` on the run's scenario (--scenario-of prints it)
+ok_rows=0
+for i in 0 1 2 3 4 5; do
+  "$mmsim" sweep "$tmp/grid.json" --scenario-of $i >"$tmp/s$i.json" 2>"$tmp/s.err" &&
+    "$mmsim" run --scenario "$tmp/s$i.json" --out "$tmp/r$i" >/dev/null 2>>"$tmp/s.err" &&
+    "$py" - "$tmp/g0/sweep.csv" $i "$tmp/r$i/summary.json" "$tmp/s$i.json" <<'PY' && ok_rows=$((ok_rows + 1))
+import csv, json, sys
+row = list(csv.DictReader(open(sys.argv[1])))[int(sys.argv[2])]
+summ, scen = json.load(open(sys.argv[3])), json.load(open(sys.argv[4]))
+kp, kd = float(row["gains.macro.kp"]), float(row["gains.micro.kd[2]"])
+assert scen["gains"]["macro"]["kp"] == [kp] * 3, scen["gains"]["macro"]["kp"]
+assert scen["gains"]["micro"]["kd"] == [1e7, 1e7, kd], scen["gains"]["micro"]["kd"]
+n = 0
+for key, text in row.items():
+    if key in ("index", "status", "message", "wall_s", "solver.wall_s", "solver.realtime_factor") or key.startswith("gains."):
+        continue
+    v = summ
+    for part in key.split(".", 1):
+        v = v[part]
+    assert (text == "" and v is None) or (text != "" and float(text) == v), (key, text, v)
+    n += 1
+leaves = sum(len(v) if isinstance(v, dict) else 1 for k, v in summ.items() if k not in ("scenario", "status", "message"))
+assert n == leaves - 2, (n, leaves)   # every summary key but the two wall-clock ones
+PY
+done
+[ $ok_rows -eq 6 ] && pass "each of the 6 rows holds exactly the numbers of mmsim run on its scenario" ||
+  fail "only $ok_rows of 6 rows equal mmsim run: $(cat "$tmp/s.err")"
+
+"$py" - "$tmp/g0" <<'PY' && pass "sweep.json: counts, min/median/max per key and the best run agree with the rows" || fail "sweep.json"
+import csv, json, statistics, sys
+d = sys.argv[1]
+rows = list(csv.DictReader(open(d + "/sweep.csv")))
+j = json.load(open(d + "/sweep.json"))
+assert j["runs"] == 6 and j["grid_points"] == 6 and j["samples"] == 1 and j["counts"] == {"ok": 6}, j["counts"]
+assert j["spec"]["scenario"]["duration"] == 1.0, "the spec as run inlines its scenario"
+for key in ("macro.pos_err_max_mm", "micro.pos_err_max_mm", "improvement_ratio"):
+    vals = [float(r[key]) for r in rows]
+    st = j["keys"][key]
+    assert (st["min"], st["max"], st["n"]) == (min(vals), max(vals), 6), (key, st)
+    assert abs(st["median"] - statistics.median(vals)) <= 1e-12 * abs(st["median"]), (key, st)
+ratios = [float(r["improvement_ratio"]) for r in rows]
+best = max(range(6), key=lambda i: (ratios[i], -i))
+assert j["best"]["index"] == best and j["best"]["value"] == ratios[best], (j["best"], best)
+assert j["best"]["values"]["gains.macro.kp"] == float(rows[best]["gains.macro.kp"])
+PY
+
+"$py" - "$tmp/g0" <<'PY' && pass "figures: a 3 x 2 heat map with a colour bar per default key, the base scenario's K_P outlined" || fail "figures"
+import sys, xml.etree.ElementTree as ET
+d = sys.argv[1]
+ns = "{http://www.w3.org/2000/svg}"
+for key in ("improvement_ratio", "macro.pos_err_max_mm", "micro.pos_err_max_mm"):
+    root = ET.parse(f"{d}/sweep_{key}.svg").getroot()
+    rects = root.findall(f"{ns}rect")
+    cells = [r for r in rects if r.get("fill", "").startswith("#") and float(r.get("width")) > 50]
+    assert len(cells) == 6, (key, len(cells))
+    assert sum(1 for r in rects if r.get("width") == "20") == 50, "colour bar"
+    texts = " ".join(t.text or "" for t in root.iter(f"{ns}text"))
+    assert "gains.macro.kp (N/m), log scale" in texts and key in texts, texts[:200]
+    # K_P = 1e6 is the scenario's own value, and every kd[2] differs from 1e7 but one: 1e7
+    outlined = [r for r in rects if r.get("stroke") == "white"]
+    assert len(outlined) == 1, len(outlined)
+PY
+
+# ---- the same grid under mpirun -n 1, 2, 3: the same rows -------------------------------------
+if ! command -v mpirun >/dev/null; then
+  fail "mpirun not found (openmpi-bin; make deps installs it)"
+else
+  for n in 1 2 3; do
+    if mpi $n "$mmsim" sweep "$tmp/grid.json" --out "$tmp/g$n" >"$tmp/gn.out" 2>"$tmp/gn.err"; then
+      if cmp -s <(det "$tmp/g0/sweep.csv") <(det "$tmp/g$n/sweep.csv"); then
+        pass "mpirun -n $n: sweep.csv byte-identical to one process ($(cat "$tmp/gn.out"))"
+      else
+        fail "mpirun -n $n: sweep.csv differs: $(diff <(det "$tmp/g0/sweep.csv") <(det "$tmp/g$n/sweep.csv") | head -5)"
+      fi
+    else
+      fail "mpirun -n $n: $(tail -5 "$tmp/gn.err")"
+    fi
+  done
+  grep -q '"processes":	3' "$tmp/g3/sweep.json" && pass "sweep.json says 3 processes under -n 3" || fail "sweep.json processes under -n 3"
+fi
+
+# ---- failing runs are rows ---------------------------------------------------------------------
+cat >"$tmp/fail.json" <<'EOF'
+{"scenario": {"duration": 1.2, "disturbances": [{"kind": "step", "target": "micro", "start": 0, "F": [0, 0, 0]}]},
+ "grid": {"disturbances[0].F[0]": [0, 10000], "solver.max_steps": [5, 500000]}}
+EOF
+if "$mmsim" sweep "$tmp/fail.json" --out "$tmp/f" >/dev/null 2>"$tmp/f.err"; then
+  "$py" - "$tmp/f" <<'PY' && pass "a step budget and a push out of the workspace: solver_failed and outside_workspace rows, the sweep goes on" || fail "failing runs"
+import csv, json, sys
+rows = list(csv.DictReader(open(sys.argv[1] + "/sweep.csv")))
+st = [r["status"] for r in rows]
+assert st == ["solver_failed", "ok", "solver_failed", "outside_workspace"], st
+assert "IDA_TOO_MUCH_WORK" in rows[0]["message"] and "left the workspace" in rows[3]["message"]
+assert rows[3]["solver.failed"] == "1" and float(rows[3]["micro.pos_err_max_mm"]) > 100
+j = json.load(open(sys.argv[1] + "/sweep.json"))
+assert j["counts"] == {"ok": 1, "solver_failed": 2, "outside_workspace": 1}, j["counts"]
+PY
+else
+  fail "a sweep with failing runs exited non-zero: $(cat "$tmp/f.err")"
+fi
+cat >"$tmp/slow.json" <<'EOF'
+{"scenario": {}, "grid": {"duration": [15]}, "run_timeout_s": 0.001}
+EOF
+if "$mmsim" sweep "$tmp/slow.json" --out "$tmp/t" >/dev/null 2>"$tmp/t.err"; then
+  "$py" - "$tmp/t/sweep.csv" <<'PY' && pass "run_timeout_s: a run past its wall-time limit is a timeout row without numbers" || fail "timeout row"
+import csv, sys
+(r,) = list(csv.DictReader(open(sys.argv[1])))
+assert r["status"] == "timeout" and r["message"] == "wall-time limit of 0.001 s reached", r
+assert r["macro.pos_err_max_mm"] == "" and r["duration_s"] == "", r
+PY
+else
+  fail "timeout sweep exited non-zero: $(cat "$tmp/t.err")"
+fi
+
+# ---- spec errors: exit 2, the field named, nothing run ---------------------------------------
+check_bad() {   # expected message, spec text
+  printf '%s\n' "$2" >"$tmp/bad.json"
+  "$mmsim" sweep "$tmp/bad.json" --out "$tmp/bad" >/dev/null 2>"$tmp/bad.err"
+  local rc=$?
+  if [ $rc -ne 2 ]; then fail "bad spec ($2): exit $rc, want 2"
+  elif ! grep -qF -- "$1" "$tmp/bad.err"; then fail "bad spec ($2): message lacks '$1': $(cat "$tmp/bad.err")"
+  elif [ -e "$tmp/bad" ]; then fail "bad spec ($2): the output folder was created"
+  else pass "bad spec exit 2: $(cat "$tmp/bad.err")"; fi
+}
+check_bad 'grid["gains.macro.kq"]: no such scenario field' '{"scenario": {}, "grid": {"gains.macro.kq": [1, 2]}}'
+check_bad 'grid["duration"]: empty axis' '{"scenario": {}, "grid": {"duration": []}}'
+check_bad 'grid["params.M"][1]: the scenario reader refuses -1' '{"scenario": {}, "grid": {"params.M": [100, -1]}}'
+check_bad 'random.vars["disturbances[0].seed"]' '{"scenario": "'"$tmp"'/paper.json", "random": {"samples": 2, "vars": {"disturbances[0].seed": {"int": [1, 9]}}}}'
+check_bad 'objective.key' '{"scenario": {}, "grid": {"duration": [1]}, "objective": {"key": "speed", "goal": "max"}}'
+# each value alone is fine, a draw of the combination is not: found before any run
+check_bad 'run 1: the scenario reader refuses its values: params.R_B' '{"scenario": {}, "grid": {"params.R_B": [10, 20]}, "random": {"samples": 1, "vars": {"params.R_A": {"uniform": [15, 16]}}}}'
+printf '{not json' >"$tmp/bad.json"
+"$mmsim" sweep "$tmp/bad.json" --out "$tmp/bad" >/dev/null 2>"$tmp/bad.err"
+[ $? -eq 2 ] && grep -q 'malformed JSON' "$tmp/bad.err" && pass "malformed spec: exit 2" || fail "malformed spec: $(cat "$tmp/bad.err")"
+"$mmsim" sweep "$tmp/grid.json" >/dev/null 2>"$tmp/bad.err"
+[ $? -eq 2 ] && grep -q -- '--out DIR is required' "$tmp/bad.err" && pass "no --out: exit 2" || fail "no --out: $(cat "$tmp/bad.err")"
+"$mmsim" sweep "$tmp/grid.json" --out "$tmp/g0" >/dev/null 2>"$tmp/bad.err"
+[ $? -eq 2 ] && grep -q 'add --resume' "$tmp/bad.err" && pass "an existing sweep folder without --resume: exit 2" || fail "reuse of a sweep folder: $(cat "$tmp/bad.err")"
+sed 's/1e6, 1e7/1e6, 2e7/' "$tmp/grid.json" >"$tmp/grid2.json"
+"$mmsim" sweep "$tmp/grid2.json" --out "$tmp/g0" --resume >/dev/null 2>"$tmp/bad.err"
+[ $? -eq 2 ] && grep -q 'differs from the one' "$tmp/bad.err" && pass "--resume with another spec: exit 2" || fail "--resume with another spec: $(cat "$tmp/bad.err")"
+
+# ---- kill at any moment, --resume, the same sweep.csv ----------------------------------------
+cat >"$tmp/long.json" <<'EOF'
+{"scenario": "paper.json", "grid": {"gains.macro.kp": {"logspace": [1e5, 1e7, 160]}, "duration": [3]}}
+EOF
+"$mmsim" sweep "$tmp/long.json" --out "$tmp/ref" >/dev/null 2>&1 || fail "the uninterrupted long sweep failed"
+
+journal_lines() { [ -f "$1/sweep.journal" ] && wc -l <"$1/sweep.journal" || echo 0; }
+# wait until DIR's journal has N rows (at most 60 s); 0 if it got there
+wait_rows() { for _ in $(seq 3000); do [ "$(journal_lines "$1")" -ge "$2" ] && return 0; sleep 0.02; done; return 1; }
+rank_pid() {   # the child of mpirun $1 with rank $2
+  for c in $(pgrep -P "$1"); do
+    tr '\0' '\n' <"/proc/$c/environ" 2>/dev/null | grep -qx "OMPI_COMM_WORLD_RANK=$2" && { echo "$c"; return; }
+  done
+}
+check_resumed() {   # folder, what was killed, how it was resumed
+  local done_before=$1; shift
+  if [ "$done_before" -ge 160 ]; then fail "$2: the sweep finished before the kill (cannot test the resume)"; return; fi
+  if cmp -s <(det "$tmp/ref/sweep.csv") <(det "$1/sweep.csv"); then
+    pass "$2 after $done_before of 160 rows, $3: the same sweep.csv"
+  else
+    fail "$2, $3: sweep.csv differs from the uninterrupted one: $(diff <(det "$tmp/ref/sweep.csv") <(det "$1/sweep.csv") | head -4)"
+  fi
+}
+
+# one process, SIGKILL; then a row cut in half as a kill during a write would leave it
+"$mmsim" sweep "$tmp/long.json" --out "$tmp/k1" >/dev/null 2>&1 & bg=$!
+wait_rows "$tmp/k1" 5; kill -9 $bg; wait $bg 2>/dev/null; bg=""
+n1=$(journal_lines "$tmp/k1")
+printf '159,10000000,3,ok,,3,301,0.0' >>"$tmp/k1/sweep.journal"
+if "$mmsim" sweep "$tmp/long.json" --out "$tmp/k1" --resume >/dev/null 2>"$tmp/k1.err"; then
+  grep -q "resuming: $n1 of 160 runs done" "$tmp/k1.err" || fail "resume did not report $n1 runs done: $(head -2 "$tmp/k1.err")"
+  check_resumed "$n1" "$tmp/k1" "SIGKILL of the process (and a half-written row)" "--resume in one process"
+else
+  fail "--resume after SIGKILL: $(tail -3 "$tmp/k1.err")"
+fi
+
+if command -v mpirun >/dev/null; then
+  # one rank (a worker) killed: mpirun ends the job; resume on 3 processes
+  mpirun --oversubscribe -n 2 "$mmsim" sweep "$tmp/long.json" --out "$tmp/k2" >/dev/null 2>&1 & bg=$!
+  r1=""   # looked up before the rows come: reading /proc is slow on a loaded machine
+  for _ in $(seq 500); do r1=$(rank_pid $bg 1); [ -n "$r1" ] && break; sleep 0.02; done
+  wait_rows "$tmp/k2" 5
+  [ -n "$r1" ] && kill -9 "$r1" || fail "no rank 1 found among the children of mpirun"
+  wait $bg 2>/dev/null; bg=""
+  n2=$(journal_lines "$tmp/k2")
+  if mpi 3 "$mmsim" sweep "$tmp/long.json" --out "$tmp/k2" --resume >/dev/null 2>"$tmp/k2.err"; then
+    check_resumed "$n2" "$tmp/k2" "SIGKILL of rank 1 under mpirun -n 2" "--resume under mpirun -n 3"
+  else
+    fail "--resume after a killed rank: $(tail -3 "$tmp/k2.err")"
+  fi
+  # mpirun itself killed: its ranks live on for a moment; the resume waits for their lock
+  mpirun --oversubscribe -n 2 "$mmsim" sweep "$tmp/long.json" --out "$tmp/k3" >/dev/null 2>&1 & bg=$!
+  wait_rows "$tmp/k3" 5
+  kill -9 $bg; wait $bg 2>/dev/null; bg=""
+  n3=$(journal_lines "$tmp/k3")
+  if mpi 2 "$mmsim" sweep "$tmp/long.json" --out "$tmp/k3" --resume >/dev/null 2>"$tmp/k3.err"; then
+    check_resumed "$n3" "$tmp/k3" "SIGKILL of mpirun -n 2" "--resume under mpirun -n 2"
+  else
+    fail "--resume after a killed mpirun: $(tail -3 "$tmp/k3.err")"
+  fi
+fi
+
+[ $fails -eq 0 ] && echo "test_cli_sweep: all passed" || echo "test_cli_sweep: $fails failed"
+[ $fails -eq 0 ]
