@@ -120,6 +120,23 @@ for key in ("improvement_ratio", "macro.pos_err_max_mm", "micro.pos_err_max_mm")
     assert len(outlined) == 1, len(outlined)
 PY
 
+# ---- the JSON Schema accepts the specs used here and in make report, and refuses bad ones ------
+"$py" - "$tmp" <<'PY' && pass "docs/sweep.schema.json: a draft-07 schema that takes every spec here and in scenarios/sweeps/, refuses bad ones" || fail "sweep schema"
+import glob, json, sys
+import jsonschema
+schema = json.load(open("docs/sweep.schema.json"))
+jsonschema.Draft7Validator.check_schema(schema)
+v = jsonschema.Draft7Validator(schema)
+specs = [sys.argv[1] + "/grid.json"] + sorted(glob.glob("scenarios/sweeps/*.json"))
+assert len(specs) >= 4, specs
+for p in specs:
+    v.validate(json.load(open(p)))
+for bad in [{"scenario": {}}, {"scenario": {}, "grid": {"a..b": [1]}}, {"scenario": {}, "grid": {"duration": []}},
+            {"scenario": {}, "random": {"samples": 1, "vars": {"a": {"gauss": [1, 2]}}}},
+            {"scenario": {}, "grid": {"duration": [1]}, "objective": {"key": "x", "goal": "most"}}]:
+    assert not v.is_valid(bad), bad
+PY
+
 # ---- the same grid under mpirun -n 1, 2, 3: the same rows -------------------------------------
 if ! command -v mpirun >/dev/null; then
   fail "mpirun not found (openmpi-bin; make deps installs it)"
