@@ -55,6 +55,28 @@ if "$mmsim" inverse --help >/dev/null 2>&1; then
     say "mmsim inverse failed: $(cat "$tmp/inverse.log")"
   fi
 fi
+# the sweeps (docs/sweep.md): under mpirun on every core when it is there, else one process;
+# the rows are the same either way
+if [ "$(id -u)" = 0 ]; then export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1; fi
+launch=()
+command -v mpirun >/dev/null && launch=(mpirun -n "$(nproc)")
+sweep() {   # name, spec
+  say "${launch[*]} mmsim sweep $2"
+  "${launch[@]}" "$mmsim" sweep "$2" --out "$tmp/sw_$1" >"$tmp/sw_$1.log" 2>&1 || {
+    echo "report: mmsim sweep $2 failed:" >&2; tail -20 "$tmp/sw_$1.log" >&2; exit 1; }
+  tail -1 "$tmp/sw_$1.log" >&2
+}
+sweep gain scenarios/sweeps/gain-map.json
+sweep seeds scenarios/sweeps/wind-seeds.json
+sweep scales scenarios/sweeps/wind-scales.json
+mkdir -p docs/figures
+for k in improvement_ratio macro.pos_err_max_mm micro.pos_err_max_mm; do
+  cp "$tmp/sw_gain/sweep_$k.svg" "docs/figures/gain_map_$k.svg"
+  cp "$tmp/sw_seeds/sweep_$k.svg" "docs/figures/wind_seeds_$k.svg"
+done
+cp "$tmp/sw_scales/sweep_improvement_ratio.svg" docs/figures/wind_scales_improvement_ratio.svg
+python3 scripts/report_sweeps.py "$tmp/sw_gain" "$tmp/sw_seeds" "$tmp/sw_scales" "$tmp/paper/summary.json" \
+  "$tmp/exchanged/summary.json" >"$tmp/sweeps.md"
 version=$("$mmsim" --version)
 
 # ---- the document ----------------------------------------------------------------------------
@@ -277,6 +299,8 @@ w(f"{g(dur / h_rk4, 3)} steps for {g(dur)} s; IDA's BDF took {paper['solver']['s
 w(f"integrator (ode15i). With the gains exchanged the ratio is {g(eigx['stiffness_ratio'], 3)}: not stiff, but")
 w(f"oscillatory (ζ ≈ {g(axx['macro.x']['zeta'], 2)} macro, {g(axx['micro.x']['zeta'], 2)} micro, "
   f"{g(axx['macro.phi']['zeta'], 2)} macro rotation), and IDA needs {X['solver']['steps']} steps for the 15 s run.\n")
+
+w(open(os.path.join(tmp, "sweeps.md")).read())
 
 # solver
 w("## Solver\n")
