@@ -64,7 +64,7 @@ sweep() {   # name, spec
   say "${launch[*]} mmsim sweep $2"
   "${launch[@]}" "$mmsim" sweep "$2" --out "$tmp/sw_$1" >"$tmp/sw_$1.log" 2>&1 || {
     echo "report: mmsim sweep $2 failed:" >&2; tail -20 "$tmp/sw_$1.log" >&2; exit 1; }
-  tail -1 "$tmp/sw_$1.log" >&2
+  grep "^sweep:" "$tmp/sw_$1.log" >&2 || true
 }
 sweep gain scenarios/sweeps/gain-map.json
 sweep seeds scenarios/sweeps/wind-seeds.json
