@@ -72,8 +72,8 @@ sweep scales scenarios/sweeps/wind-scales.json
 mkdir -p docs/figures
 for k in improvement_ratio macro.pos_err_max_mm micro.pos_err_max_mm; do
   cp "$tmp/sw_gain/sweep_$k.svg" "docs/figures/gain_map_$k.svg"
-  cp "$tmp/sw_seeds/sweep_$k.svg" "docs/figures/wind_seeds_$k.svg"
 done
+for k in improvement_ratio macro.pos_err_max_mm; do cp "$tmp/sw_seeds/sweep_$k.svg" "docs/figures/wind_seeds_$k.svg"; done
 cp "$tmp/sw_scales/sweep_improvement_ratio.svg" docs/figures/wind_scales_improvement_ratio.svg
 python3 scripts/report_sweeps.py "$tmp/sw_gain" "$tmp/sw_seeds" "$tmp/sw_scales" "$tmp/paper/summary.json" \
   "$tmp/exchanged/summary.json" >"$tmp/sweeps.md"
