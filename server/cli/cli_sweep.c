@@ -64,7 +64,7 @@ typedef struct Manager {
   int *in_flight;                   /* per rank */
   long done, total, failed;         /* this start's runs, of total */
   int tty, last_decile, io_error;
-  double t0;
+  double t0, last_draw;
 } Manager;
 
 static double now_s(void) {
@@ -172,15 +172,12 @@ fail:
 
 /* ---- one run ----------------------------------------------------------------------------- */
 
-typedef struct RunCtx {
-  Manager *m;                       /* the manager serves its workers during its own runs */
-} RunCtx;
-
 static void manager_serve(Manager *m);
 
+/* the manager answers its workers between two samples of its own runs */
 static void serve_hook(void *user, double t, double T) {
   (void)t, (void)T;
-  manager_serve(((RunCtx *)user)->m);
+  manager_serve(user);
 }
 
 /* run index into its CSV row; the length, or -1 */
@@ -188,7 +185,6 @@ static int compute_row(const SweepSpec *s, long index, Manager *m, char *row, si
   char err[1024];
   SimDef def;
   Summary sum;
-  RunCtx ctx = {m};
   double t0 = now_s();
   const char *status;
   if (codec_sweep_run_def(s, index, &def, err, sizeof err)) {
@@ -197,7 +193,7 @@ static int compute_row(const SweepSpec *s, long index, Manager *m, char *row, si
     snprintf(sum.message, sizeof sum.message, "%.511s", err);
     status = "setup_failed";
   } else {
-    RunnerHooks h = {.progress = m && m->w->size > 1 ? serve_hook : NULL, .user = &ctx,
+    RunnerHooks h = {.progress = m && m->w->size > 1 ? serve_hook : NULL, .user = m,
                      .wall_limit_s = s->run_timeout_s};
     status = runner_status_name(runner_run(&def, &h, &sum));
     codec_scenario_free(&def);
@@ -211,6 +207,9 @@ static void progress(Manager *m) {
   double dt = now_s() - m->t0, rate = dt > 0 ? (double)m->done / dt : 0;
   double eta = rate > 0 ? (double)(m->total - m->done) / rate : 0;
   if (m->tty) {
+    double t = now_s();
+    if (m->done < m->total && t - m->last_draw < 0.1) return;   /* at most 10 redraws a second */
+    m->last_draw = t;
     static const char bar[] = "##############################";
     int w = (int)sizeof bar - 1, k = m->total ? (int)(w * m->done / m->total) : w;
     fprintf(stderr, "\r[%.*s%*s] %ld/%ld runs, %.1f runs/s, ETA %.0f s, %ld failed  ", k, bar, w - k, "",
