@@ -40,7 +40,7 @@ BENCH_BIN := $(BENCH_SRC:bench/%.c=$(BUILD)/bench/%)
 MMSIM := $(BUILD)/mmsim
 
 .SECONDARY:
-.PHONY: all deps build test unit integration webtest bench run report sanitize fuzz fuzz-run check-layers clean
+.PHONY: all deps build test unit integration webtest screenshot bench run report sanitize fuzz fuzz-run check-layers clean
 
 # libFuzzer targets (tests/fuzz/fuzz_*.c) over the model, sim and codec layers, built with clang
 FUZZ_SECONDS ?= 30
@@ -103,6 +103,11 @@ integration: build
 
 webtest: build
 	@bash tests/run-web.sh $(MMSIM)
+
+# the README's dashboard picture (docs/screenshot.png): the browser tests, then a picture of the
+# paper run; on purpose only, `make test` writes no tracked file
+screenshot: build
+	@MMSIM_SCREENSHOT=$(CURDIR)/docs/screenshot.png bash tests/run-web.sh $(MMSIM)
 
 # every test: unit, the unit tests again under ASan+UBSan, the fuzzers, the real binary and
 # server on loopback, the viewer in headless Chromium

@@ -58,13 +58,14 @@ echo "run-web: server $url (pid $server_pid, scenario tests/web/webtest.json)"
 export MMSIM_BIN=$mmsim MMSIM_PIDFILE=$pidfile MMSIM_SERVER_LOG=$tmp/server.log
 export MMSIM_SERVER_ARGS_JSON
 MMSIM_SERVER_ARGS_JSON=$(printf '%s\n' "${args[@]}" | node -e 'let s="";process.stdin.on("data",d=>s+=d).on("end",()=>console.log(JSON.stringify(s.split("\n").filter(x=>x!==""))))')
-export MMSIM_SCREENSHOT=${MMSIM_SCREENSHOT:-$root/docs/screenshot.png}
+# the README's screenshot only when asked (make screenshot): make test writes no tracked file
+export MMSIM_SCREENSHOT=${MMSIM_SCREENSHOT:-}
 export MMSIM_PAPER_SCENARIO=$root/scenarios/paper.json
 
-timeout -k 5 240 node "$root/tests/web/viewer.test.mjs" "$url"
+timeout -k 5 300 node "$root/tests/web/viewer.test.mjs" "$url"
 rc=$?
 if [ $rc -ne 0 ]; then
-  [ $rc -eq 124 ] && echo "run-web: the browser test ran over 240 s and was stopped" >&2
+  [ $rc -eq 124 ] && echo "run-web: the browser test ran over 300 s and was stopped" >&2
   echo "run-web: server output (last 40 lines):" >&2
   tail -n 40 "$tmp/server.log" | sed 's/^/  | /' >&2
   echo "run-web: FAILED" >&2

@@ -2,14 +2,19 @@
 //   node tests/web/viewer.test.mjs http://127.0.0.1:PORT/
 // Environment (set by tests/run-web.sh): MMSIM_BIN, MMSIM_SERVER_ARGS_JSON (the server's
 // arguments without --port), MMSIM_PIDFILE (pid of the running server; rewritten when this test
-// restarts it), MMSIM_SERVER_LOG, MMSIM_SCREENSHOT (where the dashboard screenshot goes),
-// MMSIM_PAPER_SCENARIO (the scenario of the restarted server).
+// restarts it), MMSIM_SERVER_LOG,
+// MMSIM_PAPER_SCENARIO (the scenario of the restarted server), MMSIM_SCREENSHOT (if set, the
+// dashboard screenshot is written there: `make screenshot`).
 // Every wait is bounded; one line PASS/FAIL per test, a summary line, exit 1 on any failure.
+// dashboard.mjs and layout.mjs hold the dashboard's further checks, harness.mjs the helpers.
 
 import { spawn } from 'node:child_process';
 import fs from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { results, sleep, test, assert, waitFor, watchPage, text, replyTo, pixelCounts } from './harness.mjs';
+import { dashboardTests } from './dashboard.mjs';
+import { layoutTests } from './layout.mjs';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const root = path.resolve(here, '../..');
@@ -25,7 +30,7 @@ const BIN = process.env.MMSIM_BIN || '';
 const SERVER_ARGS = process.env.MMSIM_SERVER_ARGS_JSON ? JSON.parse(process.env.MMSIM_SERVER_ARGS_JSON) : null;
 const PIDFILE = process.env.MMSIM_PIDFILE || '';
 const SERVER_LOG = process.env.MMSIM_SERVER_LOG || '';
-const SCREENSHOT = process.env.MMSIM_SCREENSHOT || path.join(root, 'docs/screenshot.png');
+const SCREENSHOT = process.env.MMSIM_SCREENSHOT || '';
 const PAPER = process.env.MMSIM_PAPER_SCENARIO || path.join(root, 'scenarios/paper.json');
 
 const LAUNCH = {
@@ -35,46 +40,6 @@ const LAUNCH = {
   timeout: 20000,
 };
 const CANVASES = ['view-overview', 'view-closeup', 'view-error'];
-const BG = [11, 15, 21];   // COLORS.bg of web/js/draw.js
-
-// ------------------------------------------------------------------ tiny harness
-const results = [];
-const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
-
-function withTimeout(p, ms, what) {
-  let timer;
-  return Promise.race([
-    p.finally(() => clearTimeout(timer)),
-    new Promise((_, rej) => { timer = setTimeout(() => rej(new Error(`${what}: timed out after ${ms} ms`)), ms); }),
-  ]);
-}
-
-async function test(name, fn, timeoutMs = 20000) {
-  const t0 = Date.now();
-  try {
-    const note = await withTimeout(Promise.resolve().then(fn), timeoutMs, name);
-    const ms = Date.now() - t0;
-    results.push({ name, ok: true });
-    console.log(`PASS  ${name} (${ms} ms)${note ? ' — ' + note : ''}`);
-  } catch (e) {
-    results.push({ name, ok: false, why: e.message });
-    console.log(`FAIL  ${name}: ${e.message}`);
-  }
-}
-
-function assert(cond, msg) { if (!cond) throw new Error(msg); }
-
-/** Poll `fn` until it returns a truthy value; throws with `what` (and the last value) on timeout. */
-async function waitFor(fn, ms, what, every = 50) {
-  const end = Date.now() + ms;
-  let last;
-  for (;;) {
-    try { last = await fn(); } catch (e) { last = `(${e.message})`; }
-    if (last && !(typeof last === 'object' && last.ok === false)) return last;
-    if (Date.now() >= end) throw new Error(`${what} (not within ${ms} ms; last: ${JSON.stringify(last)})`);
-    await sleep(every);
-  }
-}
 
 // ------------------------------------------------------------------ server control
 let restarted = null;   // the child this test started
@@ -102,36 +67,7 @@ function startServer(args) {
 function processAlive(pid) { try { process.kill(pid, 0); return true; } catch { return false; } }
 
 // ------------------------------------------------------------------ page helpers
-function watchPage(page) {
-  const log = { console: [], pageErrors: [], sent: [], received: [], states: 0 };
-  page.on('console', (m) => { if (m.type() === 'error') log.console.push({ text: m.text(), at: Date.now() }); });
-  page.on('pageerror', (e) => log.pageErrors.push({ text: e.message, at: Date.now() }));
-  page.on('websocket', (ws) => {
-    ws.on('framesent', (f) => { try { log.sent.push(JSON.parse(f.payload)); } catch { log.sent.push({ raw: String(f.payload) }); } });
-    ws.on('framereceived', (f) => {
-      let m;
-      try { m = JSON.parse(f.payload); } catch { return; }
-      if (m.type === 'state') { log.states++; log.lastState = m; } else log.received.push(m);
-    });
-  });
-  return log;
-}
-
-const text = (page, sel) => page.locator(sel).first().textContent({ timeout: 2000 });
-
-async function pixelCounts(page) {
-  return page.evaluate(([ids, bg]) => ids.map((id) => {
-    const c = document.getElementById(id);
-    const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
-    let n = 0;
-    for (let i = 0; i < d.length; i += 4) {
-      if (Math.abs(d[i] - bg[0]) + Math.abs(d[i + 1] - bg[1]) + Math.abs(d[i + 2] - bg[2]) > 24) n++;
-    }
-    return { id, n, total: c.width * c.height, w: c.width, h: c.height };
-  }), [CANVASES, BG]);
-}
-
-/** The plotted macro error: [t, |e| mm] from the uPlot instance's own data. */
+/** The plotted macro error: [t, |e| m, e_x m] from the uPlot instance's own data. */
 async function plottedMacroError(page) {
   return page.evaluate(() => {
     const u = window.__mmsim.plots.macroError;
@@ -142,7 +78,6 @@ async function plottedMacroError(page) {
   });
 }
 
-function replyTo(log, id) { return log.received.find((m) => m.id === id && (m.type === 'ack' || m.type === 'error')); }
 function lastSent(log, type) { for (let i = log.sent.length - 1; i >= 0; i--) if (log.sent[i].type === type) return log.sent[i]; return null; }
 
 // ------------------------------------------------------------------ the tests
@@ -151,7 +86,7 @@ let page, log;
 let exitCode = 0;
 
 try {
-  const context = await browser.newContext({ viewport: { width: 1480, height: 1050 }, deviceScaleFactor: 1 });
+  const context = await browser.newContext({ viewport: { width: 1440, height: 900 }, deviceScaleFactor: 1 });
   page = await context.newPage();
   page.setDefaultTimeout(5000);
   log = watchPage(page);
@@ -164,7 +99,7 @@ try {
     const counts = await waitFor(async () => {
       const frames = await page.evaluate(() => window.__mmsim.state.framesReceived);
       if (frames < 2) return { ok: false, frames };
-      const c = await pixelCounts(page);
+      const c = await pixelCounts(page, CANVASES);
       return c.every((v) => v.total > 0 && v.n > 0.01 * v.total) ? c : { ok: false, c };
     }, Math.max(0, 3000 - (Date.now() - t0)), 'each canvas has > 1 % non-background pixels after the first frames');
     await sleep(500);
@@ -256,14 +191,14 @@ try {
       const after = pts.filter((p) => p[0] > ack.t);
       if (after.length < 2) return { ok: false, n: after.length };
       const peak = Math.max(...after.map((p) => p[1]));
-      const threshold = Math.max(3 * base, base + 0.002);
+      const threshold = Math.max(3 * base, base + 2e-6);
       return peak > threshold && after[after.length - 1][1] > after[0][1] ? { peak, threshold, n: after.length } : { ok: false, peak, threshold };
     }, 1000 - (Date.now() - tClick), 'plotted macro error rises');
     const dt = Date.now() - tClick;
     // the disturbance plot and the log saw it too
     await waitFor(() => page.evaluate(() => { const d = window.__mmsim.plots.disturbance.data; return d[1].length && d[1][d[1].length - 1] === 2000; }), 1500, 'plotted F_D x = 2000 N');
     await waitFor(async () => /disturbance added: step on macro/.test(await text(page, '#event-log')), 1000, 'event log shows "disturbance added"');
-    return `baseline ${base.toExponential(2)} mm → ${rise.peak.toExponential(2)} mm within ${dt} ms of the click (${rise.n} frames)`;
+    return `baseline ${base.toExponential(2)} m → ${rise.peak.toExponential(2)} m within ${dt} ms of the click (${rise.n} frames)`;
   });
 
   await test('changing K_P (macro) in the form is acknowledged and shown', async () => {
@@ -303,7 +238,7 @@ try {
     return `tensions ${tens.map((v) => v.toFixed(1)).join(', ')} N`;
   });
 
-  await test('bad values typed in the forms are sent as typed and the server\'s error message is shown', async () => {
+  await test('bad values typed in the forms are sent as typed and the server\'s error message is shown by the form', async () => {
     const cases = [
       { what: 'negative K_P', fill: [['#gain-macro-kp', '-5']], click: '#btn-gain-macro', type: 'set_gains', msg: '#gain-macro-msg', check: (m) => m.kp[0] === -5 },
       { what: 'K_D that is not a number', fill: [['#gain-micro-kd', 'fast']], click: '#btn-gain-micro', type: 'set_gains', msg: '#gain-micro-msg', check: (m) => m.kd[0] === 'fast' },
@@ -320,12 +255,8 @@ try {
       const reply = await waitFor(() => replyTo(log, sent.id), 2000, `${c.what}: server reply`);
       assert(reply.type === 'error', `${c.what}: the server accepted it: ${JSON.stringify(reply)}`);
       assert(typeof reply.message === 'string' && reply.message.length > 0, `${c.what}: server error without message`);
-      await waitFor(async () => {
-        const visible = await page.locator('#error-banner').isVisible();
-        return visible && (await text(page, '#error-banner')).includes(reply.message);
-      }, 1000, `${c.what}: #error-banner shows the server's message "${reply.message}"`);
       await waitFor(async () => (await text(page, c.msg)).includes(reply.message), 1000, `${c.what}: the form shows the server's message`);
-      await waitFor(async () => (await text(page, '#event-log')).includes(reply.message), 1000, `${c.what}: the event log has it`);
+      assert(!(await text(page, '#event-log')).includes(reply.message) && !(await text(page, '#notices')).includes(reply.message), `${c.what}: the message is repeated outside the form`);
       notes.push(`${c.what} → ${reply.code}: "${reply.message}"`);
     }
     // put the forms back
@@ -333,6 +264,9 @@ try {
     await page.fill('#time-scale', '1');
     return notes.join('; ');
   });
+
+  await dashboardTests({ page, log, BIN });
+  await layoutTests({ browser, URL_ });
 
   await test('pause stops sim time; step advances it by dt; resume restarts it', async () => {
     await page.click('#btn-pause');
@@ -364,7 +298,10 @@ try {
     const tKill = Date.now();
     await waitFor(async () => (await text(page, '#conn-status')) === 'reconnecting…', 3000, 'indicator says "reconnecting…"');
     const tNoticed = Date.now() - tKill;
-    await waitFor(async () => (await page.locator('#error-banner').isVisible()) && /lost/i.test(await text(page, '#error-banner')), 1000, 'the page says the connection was lost');
+    await waitFor(async () => /lost/i.test(await text(page, '#notices')), 1000, 'a notice says the connection was lost');
+    const rs = await text(page, '#run-state');
+    assert(rs !== 'running' && /not connected/.test(rs), `while disconnected the run state says "${rs}"`);
+    assert((await text(page, '#rtf')) === '–', 'while disconnected the real-time factor is still shown');
     await sleep(1500);   // a few failed attempts, so the backoff has grown
     // same arguments and port, but the paper scenario (for the screenshot; a different run)
     const args = [...SERVER_ARGS];
@@ -385,11 +322,11 @@ try {
     const b = Number(await text(page, '#sim-time'));
     assert(b > a + 0.3, `sim time does not advance after reconnecting (${a} → ${b})`);
     await waitFor(async () => /reconnected after/.test(await text(page, '#event-log')), 1000, 'event log says reconnected');
-    assert(!(await page.locator('#error-banner').isVisible()) || !/lost/.test(await text(page, '#error-banner')), 'the "connection lost" banner is still up');
+    await waitFor(async () => (await text(page, '#run-state')) === 'running', 1000, 'run state "running" again');
     return `noticed the loss after ${tNoticed} ms; reconnected ${tBack} ms after the restart`;
   }, 25000);
 
-  await test('dashboard screenshot saved to docs/screenshot.png', async () => {
+  if (SCREENSHOT) await test('dashboard screenshot saved (make screenshot)', async () => {
     // a micro disturbance too, so both arrows show; the paper run moves and has its gust
     await page.selectOption('#dist-target', 'micro');
     await page.selectOption('#dist-kind', 'sine');
@@ -400,12 +337,12 @@ try {
     await page.click('#btn-inject');
     await waitFor(async () => /added/.test(await text(page, '#dist-msg')), 2000, 'sine disturbance acknowledged');
     await waitFor(async () => Number(await text(page, '#sim-time')) > 6, 9000, 'paper run past 6 s');
-    await page.evaluate(() => document.getElementById('error-banner').setAttribute('hidden', ''));
+    await waitFor(async () => (await page.locator('#notices .notice').count()) === 0, 9000, 'no notice left over');
     fs.mkdirSync(path.dirname(SCREENSHOT), { recursive: true });
     await page.screenshot({ path: SCREENSHOT, fullPage: true, timeout: 5000 });
     const size = fs.statSync(SCREENSHOT).size;
     assert(size > 20000, `screenshot only ${size} bytes`);
-    const counts = await pixelCounts(page);
+    const counts = await pixelCounts(page, CANVASES);
     assert(counts.every((v) => v.n > 0.01 * v.total), `a view is blank after reconnecting: ${JSON.stringify(counts)}`);
     return `${path.relative(root, SCREENSHOT)} (${(size / 1024).toFixed(0)} KiB)`;
   }, 20000);

@@ -1,8 +1,10 @@
-// The person's controls: run control, disturbances, gains; the error banner and the event log.
-// Values are sent to the server as typed (connection.typedValue): the server validates them
-// and its error message is shown in words, never a local guess.
+// The person's controls: run control, disturbances, gains, and the event log. Values are sent
+// to the server as typed (connection.typedValue): the server validates them and its error
+// message is shown in words, never a local guess, in one place: the message line of the form
+// that sent the command. Errors with no form are transient notices (ui.js).
 
-import { typedValue, typedNumber, encode } from './connection.js';
+import { typedValue, typedNumber } from './connection.js';
+import { notify } from './ui.js';
 
 const LOG_MAX = 120;
 
@@ -45,7 +47,6 @@ export class Controls {
     this.state = state;
     this.clientId = null;
     this.dirty = { macro: { kp: false, kd: false }, micro: { kp: false, kd: false } };
-    this.bannerTimer = null;
     this.lastGains = null;
     this.bind();
     this.onKindChange();
@@ -78,7 +79,6 @@ export class Controls {
         $(`gain-${stage}-${k}`).addEventListener('input', () => { this.dirty[stage][k] = true; });
       }
     }
-    $('error-dismiss').addEventListener('click', () => this.hideBanner());
   }
 
   onKindChange() {
@@ -102,19 +102,25 @@ export class Controls {
   }
 
   // ---------------------------------------------------------------- commands
-  /** Send a command; on ack show `okText` in the form's message line, on error the server's words. */
+  /** Send a command; on ack show `okText` in the form's message line, on error the server's
+   *  words there (or, for a command without a form, as a notice). */
   async command(msg, msgId, okText) {
     const out = msgId ? $(msgId) : null;
     if (out) { out.className = 'form-msg'; out.textContent = `sending ${msg.type}…`; }
     try {
       const ack = await this.conn.request(msg);
       if (out) { out.className = 'form-msg ok'; out.textContent = `${okText} (acknowledged at t = ${fmtT(ack.t)} s)`; }
+      else notify(`${okText} (t = ${fmtT(ack.t)} s)`, 'ok');
       return ack;
     } catch (err) {
-      if (out) { out.className = 'form-msg bad'; out.textContent = err.server ? err.server.message : err.message; }
-      if (!err.server) this.showBanner(`Could not send ${msg.type}: ${err.message}`, 'client');
+      const text = err.server ? this.errorText(err.server) : `${msg.type} not sent: ${err.message}`;
+      if (out) { out.className = 'form-msg bad'; out.textContent = text; } else notify(text, 'error');
       return null;
     }
+  }
+
+  errorText(e) {
+    return e.field && !e.message.startsWith(e.field) ? `${e.field}: ${e.message}` : e.message;
   }
 
   inject() {
@@ -253,7 +259,6 @@ export class Controls {
         break;
       case 'solver_error':
         text = `solver error: ${ev.message}`;
-        this.showBanner(`The simulation stopped: ${ev.message}. Reset, or change a gain, to go on.`, 'solver');
         break;
       default: {
         const rest = Object.assign({}, ev);
@@ -265,34 +270,15 @@ export class Controls {
     if (ev.event === 'gains_changed') this.showGains(false);
   }
 
-  /** Every server error, in words: banner + log. */
+  /** A server error that answers no request of ours (a reply to a request was shown by the
+   *  form that sent it): a notice. */
   onServerError(msg) {
-    const req = msg._request;
-    const what = req ? `The server refused ${req.type}` : 'The server reported an error';
-    const detail = [msg.code, msg.field ? `field ${msg.field}` : null].filter(Boolean).join(', ');
-    const text = `${what}: ${msg.message}${detail ? ` (${detail})` : ''}`;
-    this.showBanner(text, 'server');
-    this.log('error', text, null, req ? encode(req) : null);
+    if (msg._request) return;
+    notify(`The server reported: ${this.errorText(msg)}${msg.code ? ` (${msg.code})` : ''}`, 'error');
   }
 
   onClientError(message) {
-    this.showBanner(message, 'client');
-    this.log('error', message);
-  }
-
-  showBanner(text, kind) {
-    const b = $('error-banner');
-    $('error-text').textContent = text;
-    b.dataset.kind = kind || 'server';
-    b.hidden = false;
-    clearTimeout(this.bannerTimer);
-    if (kind !== 'conn') this.bannerTimer = setTimeout(() => this.hideBanner(), 20000);
-  }
-
-  hideBanner(kind) {
-    const b = $('error-banner');
-    if (kind && b.dataset.kind !== kind) return;
-    b.hidden = true;
+    notify(message, 'error');
   }
 
   log(kind, text, t, title) {

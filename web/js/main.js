@@ -1,28 +1,34 @@
-// Wiring: connection → state → views, plots, controls; the render loop.
+// Wiring: connection → state → views, plots, controls; the render loop; the header's numbers.
 // URL options: ?ws=ws://host:port/ws (another server), ?rate=60 (subscribe at that rate).
 
 import { Connection } from './connection.js';
 import { SimState } from './state.js';
-import { OverviewView, CloseupView, ErrorView } from './draw.js';
+import { OverviewView, CloseupView, ErrorView, geometry, workspaceUse, fmtLength } from './draw.js';
 import { Plots } from './plots.js';
 import { Controls } from './controls.js';
+import { TrajectoryEditor } from './trajectory.js';
+import { watchTheme, theme } from './theme.js';
+import { notify, setupTabs, setupKeys, download, canvasPng } from './ui.js';
+import { scenarioOf } from './export.js';
 
 const $ = (id) => document.getElementById(id);
 const query = new URLSearchParams(location.search);
 const wsUrl = query.get('ws') || `${location.protocol === 'https:' ? 'wss' : 'ws'}://${location.host}/ws`;
 const wantRate = query.has('rate') ? Number(query.get('rate')) : null;
 
+watchTheme();
 const state = new SimState();
 const views = {
   overview: new OverviewView($('view-overview')),
   closeup: new CloseupView($('view-closeup')),
   error: new ErrorView($('view-error')),
 };
-const plots = new Plots(state.history);
+const plots = new Plots(state);
 
 let controls = null;
 let connState = { state: 'connecting' };
 let lostAt = null;
+let fastRate = false;   // subscribed at the top rate because the time scale is 0
 
 function onStatus(s) {
   connState = s;
@@ -32,10 +38,7 @@ function onStatus(s) {
   if (s.state === 'connected') {
     el.textContent = 'connected';
     det.textContent = s.clientId !== undefined ? `client ${s.clientId}` : '';
-    if (lostAt !== null && controls) {
-      controls.log('conn', `reconnected after ${((performance.now() - lostAt) / 1000).toFixed(1)} s`);
-      controls.hideBanner('conn');
-    }
+    if (lostAt !== null && controls) controls.log('conn', `reconnected after ${((performance.now() - lostAt) / 1000).toFixed(1)} s`);
     lostAt = null;
   } else if (s.state === 'reconnecting') {
     el.textContent = 'reconnecting…';
@@ -46,7 +49,7 @@ function onStatus(s) {
       if (controls) {
         const why = s.reason ? `: ${s.reason}` : s.code ? ` (close code ${s.code})` : '';
         controls.log('conn', `connection lost${why}; reconnecting by itself`);
-        controls.showBanner(`Connection to the server lost${why}. Reconnecting by itself…`, 'conn');
+        notify(`Connection to the server lost${why}. Reconnecting by itself…`, 'error');
       }
     }
   } else if (s.state === 'connecting') {
@@ -57,6 +60,11 @@ function onStatus(s) {
     det.textContent = '';
   }
   if (controls) controls.setEnabled(s.state === 'connected', state.latest);
+  updateStats();
+}
+
+function subscribe(rate) {
+  return conn.request({ type: 'subscribe', rate_hz: rate }).then(() => { state.rateHz = rate; });
 }
 
 function onMessage(msg) {
@@ -64,13 +72,13 @@ function onMessage(msg) {
     case 'hello':
       state.onHello(msg);
       controls.onHello(msg);
-      if (wantRate && Number.isFinite(wantRate)) {
-        conn.request({ type: 'subscribe', rate_hz: wantRate }).then(() => { state.rateHz = wantRate; }).catch(() => {});
-      }
+      fastRate = false;
+      if (wantRate && Number.isFinite(wantRate)) subscribe(wantRate).catch(() => {});
       break;
     case 'state':
       if (msg.id !== undefined) break;   // reply to a get_state of ours: not part of the stream
       state.onFrame(msg);
+      followTimeScale(msg.time_scale);
       break;
     case 'event':
       state.onEvent(msg);
@@ -79,47 +87,89 @@ function onMessage(msg) {
     case 'error':
       controls.onServerError(msg);
       break;
-    case 'ack':
-      break;
     case '_client_error':
       controls.onClientError(msg.message);
       break;
     default:
-      break;   // unknown types are ignored (protocol version rule)
+      break;   // ack, and unknown types (protocol version rule)
   }
+}
+
+/** At time scale 0 a run takes a few ticks: take frames at the top rate to see it. */
+function followTimeScale(ts) {
+  if (!state.hello || !conn.connected) return;
+  const top = (state.hello.rates && state.hello.rates.max_hz) || 120;
+  const normal = wantRate || (state.hello.rates && state.hello.rates.default_hz) || 30;
+  if (ts === 0 && !fastRate) { fastRate = true; subscribe(top).catch(() => { fastRate = false; }); }
+  else if (ts !== 0 && fastRate) { fastRate = false; subscribe(normal).catch(() => {}); }
 }
 
 const conn = new Connection(wsUrl, { onMessage, onStatus });
 controls = new Controls(conn, state);
+const trajectory = new TrajectoryEditor(controls, state);
 
-// ------------------------------------------------------------------ render loop
-let fpsFrames = 0, fpsSince = performance.now(), fps = 0;
-let lastStats = 0;
-let lastEnabledKey = '';
-const perf = { viewsMs: 0, plotMs: 0 };   // smoothed cost of drawing the views / a plot update
-
+// ------------------------------------------------------------------ header
 function fmtSteps(n) { return typeof n === 'number' ? n.toLocaleString('en-US') : '–'; }
+let lastEnabledKey = '';
 
-function updateStats(now) {
+function runState() {
+  const f = state.latest;
+  if (connState.state !== 'connected') return ['unknown', 'unknown (not connected)'];
+  if (!f) return ['unknown', '–'];
+  if (f.failed) return ['failed', 'failed'];
+  return f.paused ? ['paused', 'paused'] : ['running', 'running'];
+}
+
+function updateStats() {
   const f = state.latest;
   $('fps').textContent = fps.toFixed(0);
   $('state-hz').textContent = state.frameRate().toFixed(1);
+  const [run, runText] = runState();
+  const rs = $('run-state');
+  rs.textContent = runText;
+  rs.dataset.state = run;
+  const fail = state.failure;
+  $('run-reason').textContent = run === 'failed' ? (fail && fail.message ? fail.message : 'reason not known (the server did not say)') : '';
   if (!f) {
-    for (const id of ['sim-time', 'rtf', 'time-scale-current', 'solver-steps', 'run-state']) $(id).textContent = '–';
+    for (const id of ['sim-time', 'rtf', 'time-scale-current', 'solver-steps']) $(id).textContent = '–';
     return;
   }
-  $('sim-time').textContent = f.t.toFixed(3);
-  $('rtf').textContent = typeof f.rtf === 'number' ? f.rtf.toFixed(2) : '–';
+  // the newest plotted time (the newest frame's, once the plots caught up), so header and plots agree
+  $('sim-time').textContent = (plots.tShown !== null ? plots.tShown : f.t).toFixed(3);
+  const live = connState.state === 'connected';
+  $('rtf').textContent = live && typeof f.rtf === 'number' ? f.rtf.toFixed(2) : '–';
   $('time-scale-current').textContent = typeof f.time_scale === 'number' ? (f.time_scale === 0 ? '0 (max)' : String(f.time_scale)) : '–';
   $('solver-steps').textContent = fmtSteps(f.solver && f.solver.steps);
   $('skipped').textContent = f.skipped ? `(${f.skipped} skipped)` : '';
-  const rs = $('run-state');
-  const run = f.failed ? 'failed' : f.paused ? 'paused' : 'running';
-  rs.textContent = run;
-  rs.dataset.state = run;
   const key = `${connState.state}|${f.paused}|${f.failed}`;
-  if (key !== lastEnabledKey) { lastEnabledKey = key; controls.setEnabled(connState.state === 'connected', f); }
+  if (key !== lastEnabledKey) { lastEnabledKey = key; controls.setEnabled(live, f); }
   controls.showGains(false);
+  // workspace warnings
+  const warn = [];
+  const geo = geometry(state.hello, f);
+  const use = workspaceUse(geo);
+  if (use.macro > 0.8) warn.push(`macro platform at ${(100 * use.macro).toFixed(0)} % of the base circle`);
+  if (use.micro > 0.8) warn.push(`micro platform at ${(100 * use.micro).toFixed(0)} % of its workspace on the macro platform`);
+  if (f.desired && f.desired.macro) {
+    // where the trajectory asks the platforms to go (warned before they get there)
+    const want = workspaceUse(geometry(state.hello, { macro: f.desired.macro, micro: f.desired.micro || f.desired.macro }));
+    if (want.macro > 0.8 && use.macro <= 0.8) warn.push(`desired macro pose at ${(100 * want.macro).toFixed(0)} % of the base circle`);
+    if (want.micro > 0.8 && use.micro <= 0.8) warn.push(`desired micro pose at ${(100 * want.micro).toFixed(0)} % of its workspace`);
+  }
+  const w = warn.length ? `⚠ ${warn.join('; ')}` : '';
+  if ($('warnings').textContent !== w) $('warnings').textContent = w;
+}
+
+// ------------------------------------------------------------------ render loop
+let fpsFrames = 0, fpsSince = performance.now(), fps = 0;
+let lastStats = 0, lastAria = 0;
+const perf = { viewsMs: 0, plotMs: 0 };   // smoothed cost of drawing the views / a plot update
+
+// keep the loop alive whatever breaks; say so once
+function guard(fn) {
+  try { fn(); } catch (e) {
+    if (!guard.failed) { guard.failed = true; controls.onClientError(`drawing failed: ${e && e.message}`); console.warn(e); }
+  }
 }
 
 function frame() {
@@ -127,29 +177,76 @@ function frame() {
   fpsFrames++;
   if (now - fpsSince >= 1000) { fps = (fpsFrames * 1000) / (now - fpsSince); fpsFrames = 0; fpsSince = now; }
   const st = state.sample();
-  try {
-    views.overview.draw(state.hello, st);
-    views.closeup.draw(state.hello, st);
-    views.error.draw(state.hello, st, state.trail);
-    const drawn = performance.now();
-    if (plots.update(now)) perf.plotMs = perf.plotMs * 0.9 + (performance.now() - drawn) * 0.1;
-    perf.viewsMs = perf.viewsMs * 0.95 + (drawn - now) * 0.05;
-    if (now - lastStats > 100) { lastStats = now; updateStats(now); }
-  } catch (e) {
-    // keep the loop alive; show what broke once
-    if (!frame.failed) { frame.failed = true; controls.onClientError(`drawing failed: ${e && e.message}`); console.warn(e); }
-  }
+  guard(() => {
+    // a view hidden by the phone layout is not drawn
+    if (views.overview.canvas.offsetParent) views.overview.draw(state.hello, st);
+    if (views.closeup.canvas.offsetParent) views.closeup.draw(state.hello, st);
+    if (views.error.canvas.offsetParent) views.error.draw(state.hello, st, state.trail, state.runs);
+  });
+  const drawn = performance.now();
+  perf.viewsMs = perf.viewsMs * 0.95 + (drawn - now) * 0.05;
+  guard(() => {
+    const replotted = plots.update(now);
+    if (replotted) perf.plotMs = perf.plotMs * 0.9 + (performance.now() - drawn) * 0.1;
+    // the header's time changes together with the plots, so the two always agree
+    if (replotted || now - lastStats > 250) { lastStats = now; updateStats(); }
+    if (now - lastAria > 1000) {
+      lastAria = now;
+      for (const v of Object.values(views)) if (v.summary && v.canvas.getAttribute('aria-label') !== v.summary) v.canvas.setAttribute('aria-label', v.summary);
+    }
+  });
   requestAnimationFrame(frame);
 }
+
+// ------------------------------------------------------------------ tabs, keys, export
+setupTabs();
+setupKeys({
+  toggle: () => (state.latest && state.latest.paused ? $('btn-resume') : $('btn-pause')).click(),
+  step: () => { if (state.latest && !state.latest.paused) $('btn-pause').click(); else $('btn-step').click(); },
+  reset: () => $('btn-reset').click(),
+  help: () => {
+    const ul = $('help-scales');
+    const p = geometry(state.hello, state.latest).p;
+    const items = [
+      `Overview: the whole base circle, ${fmtLength(2 * p.R_A)} across; the macro platform (${fmtLength(2 * p.R_B)}) is the small ringed square, the orange box the close-up's window.`,
+      `Close-up: ${fmtLength(2 * (views.closeup.frameFor(state.hello, geometry(state.hello, state.latest)).half))} around the macro platform: its micro cables a1–a4 and the micro platform (${fmtLength(2 * p.R_b)}); dashed outlines are the desired poses.`,
+      `Tracking error: actual minus desired, magnified: the edge of the view is ${fmtLength(views.error.range)} from the desired pose (+); trails show the last 3 s.`,
+    ];
+    ul.textContent = '';
+    for (const t of items) { const li = document.createElement('li'); li.textContent = t; ul.appendChild(li); }
+  },
+});
+$('plot-window').addEventListener('change', (e) => plots.setWindow(Number(e.target.value)));
+
+const stamp = () => (state.latest ? `t${state.latest.t.toFixed(2)}` : 'nostate');
+for (const b of document.querySelectorAll('[data-png]')) {
+  b.addEventListener('click', async () => {
+    const id = b.dataset.png;
+    const el = $(id);
+    const key = Object.keys(plots.instances).find((k) => plots.instances[k].root.parentElement === el);
+    const canvas = el.tagName === 'CANVAS' ? el : plots.instances[key].ctx.canvas;
+    download(`mmsim-${id}-${stamp()}.png`, await canvasPng(canvas));
+  });
+}
+for (const b of document.querySelectorAll('[data-csv]')) {
+  b.addEventListener('click', () => download(`mmsim-${b.dataset.csv}-${stamp()}.csv`, plots.csv(b.dataset.csv), 'text/csv'));
+}
+$('btn-export-csv').addEventListener('click', () => download(`mmsim-plots-${stamp()}.csv`, plots.csvAll(), 'text/csv'));
+$('btn-export-scenario').addEventListener('click', () => {
+  if (!state.hello) { notify('no scenario yet: not connected', 'error'); return; }
+  const sc = scenarioOf(state);
+  download(`${sc.name || 'scenario'}.json`, JSON.stringify(sc, null, 2) + '\n', 'application/json');
+});
 
 conn.start();
 requestAnimationFrame(frame);
 
 // Test and console hook: everything here is read-only use of the real frames.
 window.__mmsim = {
-  conn, state, views, controls,
+  conn, state, views, controls, trajectory, theme, geometry, workspaceUse,
   get history() { return state.history; },
   plots: plots.instances,
+  plotter: plots,
   get fps() { return fps; },
   perf,
   wsUrl,

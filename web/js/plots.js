@@ -1,141 +1,269 @@
-// Live plots (uPlot): macro and micro tracking error (mm, deg), cable tensions, disturbance
-// force. x is simulation time; the last 30 s scroll by. Each update hands uPlot a copy of the
-// History's columns (state.js), so a plot's data (u.data) is exactly what it last drew, taken
-// from the frames the server sent.
+// Live plots (uPlot): macro and micro tracking error, cable tensions, disturbance force, against
+// simulation time. The x window follows the run: the whole run while it fits in the chosen
+// window, else the last `window` seconds. Each plot has two y scales (position and angle, macro
+// and micro force) whose zeros sit at the same height; ticks carry SI prefixes and only the
+// digits their spacing resolves. Event markers (disturbance on/off, gains, resolver, reset,
+// failure) are drawn on every plot. u.data is exactly what a plot last drew (a copy of the
+// History's columns in the window), so tests and the CSV export read the plotted numbers.
 
 import uPlot from '../node_modules/uplot/dist/uPlot.esm.js';
-import { HISTORY_SECONDS } from './state.js';
+import { axisTicks, valueOnSpan } from './format.js';
+import { theme, alpha, CABLE_NAMES } from './theme.js';
 
-const AXIS = { stroke: '#8b96a5', grid: { stroke: '#1f2733', width: 1 }, ticks: { stroke: '#2d3643', width: 1 }, font: '11px system-ui, sans-serif', labelFont: '11px system-ui, sans-serif' };
-const MACRO = ['#58a6ff', '#a5d6ff', '#1f6feb', '#79c0ff'];
-const MICRO = ['#ffa657', '#ffd8b5', '#f0883e', '#ffc680'];
+export const WINDOWS = [10, 30, 60, 120, 300, 600];
+const HEIGHT = 190;
 
-function fmtNum(v, digits = 4) {
-  if (v === null || v === undefined || !Number.isFinite(v)) return '–';
-  const a = Math.abs(v);
-  if (a !== 0 && (a >= 1e5 || a < 1e-3)) return v.toExponential(2);
-  return +v.toPrecision(digits) + '';
-}
-// axis ticks: short ("-1e-4", "2.5e-5", "0.002")
-function fmtTick(v) {
-  if (v === null || !Number.isFinite(v)) return '';
-  const a = Math.abs(v);
-  if (a !== 0 && (a >= 1e5 || a < 1e-3)) return (+v.toExponential(2)).toExponential().replace('e+', 'e');
-  return +v.toPrecision(4) + '';
-}
-// a constant series (e.g. no disturbance, all zeros) gets a range around it, not [0, 100]
-function yRange(u, min, max) {
-  if (min === null || max === null || !Number.isFinite(min) || !Number.isFinite(max)) return [-1, 1];
-  if (min === max) { const d = Math.abs(min) > 0 ? Math.abs(min) * 0.1 : 1; return [min - d, max + d]; }
-  return uPlot.rangeNum(min, max, 0.1, true);
-}
+const stage = (k) => () => theme.colors[k];
+const cable = (i) => () => theme.cables[i];
+const muted = () => theme.colors.muted;
 
 const DEFS = [
   {
-    key: 'macroError', el: 'plot-macro-error',
+    key: 'macroError', el: 'plot-macro-error', title: 'macro tracking error (desired − actual)',
     cols: ['t', 'macro_ex', 'macro_ey', 'macro_ephi'],
     series: [
-      { label: 'e_x', scale: 'mm', stroke: MACRO[0], unit: 'mm' },
-      { label: 'e_y', scale: 'mm', stroke: MACRO[2], unit: 'mm', dash: [5, 3] },
-      { label: 'e_φ', scale: 'deg', stroke: '#d2a8ff', unit: '°' },
+      { label: 'e_x', scale: 'pos', stroke: stage('macro') },
+      { label: 'e_y', scale: 'pos', stroke: stage('macro'), dash: [6, 3] },
+      { label: 'e_φ', scale: 'ang', stroke: muted, dash: [1, 3], width: 2 },
     ],
-    axes: [{ scale: 'mm', label: 'mm' }, { scale: 'deg', label: 'deg', side: 1 }],
+    axes: [{ scale: 'pos', unit: 'm', empty: 1e-6 }, { scale: 'ang', unit: 'deg', empty: 1e-4, side: 1 }],
   },
   {
-    key: 'microError', el: 'plot-micro-error',
+    key: 'microError', el: 'plot-micro-error', title: 'micro tracking error (desired − actual)',
     cols: ['t', 'micro_ex', 'micro_ey', 'micro_epsi'],
     series: [
-      { label: 'e_x', scale: 'mm', stroke: MICRO[0], unit: 'mm' },
-      { label: 'e_y', scale: 'mm', stroke: MICRO[2], unit: 'mm', dash: [5, 3] },
-      { label: 'e_ψ', scale: 'deg', stroke: '#d2a8ff', unit: '°' },
+      { label: 'e_x', scale: 'pos', stroke: stage('micro') },
+      { label: 'e_y', scale: 'pos', stroke: stage('micro'), dash: [6, 3] },
+      { label: 'e_ψ', scale: 'ang', stroke: muted, dash: [1, 3], width: 2 },
     ],
-    axes: [{ scale: 'mm', label: 'mm' }, { scale: 'deg', label: 'deg', side: 1 }],
+    axes: [{ scale: 'pos', unit: 'm', empty: 1e-6 }, { scale: 'ang', unit: 'deg', empty: 1e-4, side: 1 }],
   },
   {
-    key: 'tension', el: 'plot-tension',
+    key: 'tension', el: 'plot-tension', title: 'cable tensions',
     cols: ['t', 'tension0', 'tension1', 'tension2', 'tension3', 'tension4', 'tension5', 'tension6', 'tension7'],
-    series: [
-      ...[0, 1, 2, 3].map((i) => ({ label: `A${i + 1}`, scale: 'N', stroke: MACRO[i], unit: 'N' })),
-      ...[0, 1, 2, 3].map((i) => ({ label: `a${i + 1}`, scale: 'Nm', stroke: MICRO[i], unit: 'N', dash: [4, 3] })),
-    ],
-    axes: [{ scale: 'N', label: 'macro N' }, { scale: 'Nm', label: 'micro N', side: 1 }],
+    series: CABLE_NAMES.map((n, i) => ({ label: n, scale: i < 4 ? 'Nmacro' : 'Nmicro', stroke: cable(i), dash: i < 4 ? null : [6, 3] })),
+    axes: [{ scale: 'Nmacro', unit: 'N', empty: 1, title: 'A' }, { scale: 'Nmicro', unit: 'N', empty: 0.1, side: 1, title: 'a' }],
   },
   {
-    key: 'disturbance', el: 'plot-disturbance',
+    key: 'disturbance', el: 'plot-disturbance', title: 'disturbance force',
     cols: ['t', 'FD_x', 'FD_y', 'Fd_x', 'Fd_y'],
     series: [
-      { label: 'F_D x', scale: 'N', stroke: '#7ee787', unit: 'N' },
-      { label: 'F_D y', scale: 'N', stroke: '#3fb950', unit: 'N', dash: [5, 3] },
-      { label: 'F_d x', scale: 'Nm', stroke: '#f2cc60', unit: 'N' },
-      { label: 'F_d y', scale: 'Nm', stroke: '#bb8009', unit: 'N', dash: [5, 3] },
+      { label: 'F_D x', scale: 'Nmacro', stroke: stage('macro') },
+      { label: 'F_D y', scale: 'Nmacro', stroke: stage('macro'), dash: [6, 3] },
+      { label: 'F_d x', scale: 'Nmicro', stroke: stage('micro') },
+      { label: 'F_d y', scale: 'Nmicro', stroke: stage('micro'), dash: [6, 3] },
     ],
-    axes: [{ scale: 'N', label: 'macro N' }, { scale: 'Nm', label: 'micro N', side: 1 }],
+    axes: [{ scale: 'Nmacro', unit: 'N', empty: 1, title: 'F_D' }, { scale: 'Nmicro', unit: 'N', empty: 0.1, side: 1, title: 'F_d' }],
   },
 ];
 
+/** Ranges for several scales, each containing 0 and its data, with their zeros at the same
+ *  height: zero at fraction z of every axis, z the largest share of negative values.
+ *  extents: [[lo, hi, empty]] with `empty` the half-span shown for an axis with no data. */
+export function alignedRanges(extents, pad = 0.06) {
+  const parts = extents.map(([lo, hi, empty]) => {
+    let neg = Math.max(0, -lo), pos = Math.max(0, hi);
+    // nothing, or only solver noise far below the axis' smallest span: show ± that span
+    if (!(Math.max(neg, pos) > empty * 1e-3)) { neg = empty; pos = empty; }
+    return [neg * (1 + pad), pos * (1 + pad)];
+  });
+  let z = 0;
+  for (const [n, p] of parts) z = Math.max(z, n / (n + p));
+  return parts.map(([n, p]) => {
+    const S = z >= 1 ? n : z <= 0 ? p : Math.max(n / z, p / (1 - z));
+    return [-z * S, (1 - z) * S];
+  });
+}
+
+// room for the widest tick label (measured), the tick and the axis title
+function axisSize(u, values, title) {
+  if (!values || !values.length) return 50;
+  const ctx = u.ctx;
+  ctx.save();
+  ctx.font = `${Math.round(11 * uPlot.pxRatio)}px system-ui, sans-serif`;
+  let w = 0;
+  for (const v of values) w = Math.max(w, ctx.measureText(String(v)).width / uPlot.pxRatio);
+  ctx.restore();
+  return Math.ceil(w + 14 + (title ? 12 : 0));
+}
+
+function extent(data, from, to) {
+  let lo = Infinity, hi = -Infinity;
+  for (const col of data) for (let i = from; i < to; i++) { const v = col[i]; if (v !== null && v !== undefined) { if (v < lo) lo = v; if (v > hi) hi = v; } }
+  return lo <= hi ? [lo, hi] : [0, 0];
+}
+
 export class Plots {
-  constructor(history, root = document) {
-    this.history = history;
+  /** @param state SimState (history and markers) */
+  constructor(state, root = document) {
+    this.state = state;
+    this.history = state.history;
     this.instances = {};
-    this.cols = {};
+    this.defs = {};
+    this.ranges = {};
+    this.drawnMarkers = {};
+    this.window = 30;
+    this.xRange = [0, 1];
+    this.tShown = null;   // simulation time of the newest plotted sample
     this.lastVersion = -1;
+    this.lastMarkers = -1;
     this.lastUpdate = 0;
-    this.tmax = 0;
-    for (const d of DEFS) {
-      const el = root.getElementById(d.el);
-      const width = Math.max(200, el.clientWidth - 12);
-      const opts = {
-        width, height: 170,
-        pxAlign: 0,
-        cursor: { drag: { x: false, y: false } },
-        legend: { live: true },
-        scales: {
-          x: { time: false, auto: false, range: () => [this.tmax - HISTORY_SECONDS, this.tmax] },
-        },
-        series: [
-          { label: 't', value: (u, v) => (v === null || v === undefined ? '–' : v.toFixed(2) + ' s') },
-          ...d.series.map((s) => ({
-            label: s.label, scale: s.scale, stroke: s.stroke, width: 1.5, dash: s.dash, points: { show: false },
-            value: (u, v) => `${fmtNum(v)} ${s.unit}`,
-          })),
-        ],
-        axes: [
-          Object.assign({}, AXIS, { label: 'simulation time (s)', size: 40, labelSize: 14 }),
-          ...d.axes.map((a) => Object.assign({}, AXIS, {
-            scale: a.scale, label: a.label, side: a.side === 1 ? 1 : 3, size: 60, labelSize: 14,
-            grid: a.side === 1 ? { show: false } : AXIS.grid,
-            values: (u, vals) => vals.map(fmtTick),
-          })),
-        ],
-      };
-      for (const a of d.axes) opts.scales[a.scale] = { auto: true, range: yRange };
-      const data = history.series(d.cols).map((a) => a.slice());
-      const u = new uPlot(opts, data, el);
-      this.instances[d.key] = u;
-      this.cols[d.key] = d.cols;
-      const ro = new ResizeObserver(() => {
-        const w = Math.max(200, el.clientWidth - 12);
-        if (Math.abs(w - u.width) > 1) u.setSize({ width: w, height: 170 });
-      });
-      ro.observe(el);
-    }
+    this.dirty = true;
+    for (const d of DEFS) this.create(d, root);
+    theme.onChange(() => { this.dirty = true; for (const u of Object.values(this.instances)) u.redraw(false, true); });
   }
 
-  /** Redraw if the history changed (at most `maxHz` times a second). */
+  create(d, root) {
+    const el = root.getElementById(d.el);
+    const width = Math.max(200, el.clientWidth - 12);
+    this.ranges[d.key] = {};
+    const axisFont = '11px system-ui, sans-serif';
+    const axisStyle = () => ({ stroke: () => theme.colors.muted, ticks: { stroke: () => theme.colors.line, width: 1 }, font: axisFont, labelFont: axisFont });
+    const opts = {
+      width, height: HEIGHT,
+      pxAlign: 0,
+      cursor: { drag: { x: false, y: false }, points: { size: 6 } },
+      legend: { live: true },
+      scales: { x: { time: false, auto: false, range: () => this.xRange } },
+      series: [
+        { label: 't', value: (u, v) => (v === null || v === undefined ? '–' : `${v.toFixed(2)} s`) },
+        ...d.series.map((s) => {
+          const ax = d.axes.find((a) => a.scale === s.scale);
+          return {
+            label: s.label, scale: s.scale, stroke: s.stroke, width: s.width || 1.5, dash: s.dash || undefined, points: { show: false },
+            value: (u, v) => valueOnSpan(v, ax.unit, this.span(d.key, s.scale)),
+          };
+        }),
+      ],
+      axes: [
+        Object.assign(axisStyle(), {
+          grid: { stroke: () => theme.colors.grid, width: 1 }, size: 30, space: 60,
+          values: (u, splits) => axisTicks('s', splits).labels,
+        }),
+        ...d.axes.map((a) => Object.assign(axisStyle(), {
+          scale: a.scale, side: a.side === 1 ? 1 : 3, space: 28,
+          size: (u, values) => axisSize(u, values, a.title),
+          label: a.title, labelSize: a.title ? 12 : 0, labelGap: 0,
+          grid: a.side === 1 ? { show: false } : { stroke: () => theme.colors.grid, width: 1 },
+          values: (u, splits) => axisTicks(a.unit, splits).labels,
+        })),
+      ],
+      hooks: { draw: [(u) => this.drawMarkers(d.key, u)] },
+    };
+    for (const a of d.axes) opts.scales[a.scale] = { auto: false, range: () => this.ranges[d.key][a.scale] || [-a.empty, a.empty] };
+    const u = new uPlot(opts, this.history.series(d.cols), el);
+    u.root.querySelector('.u-over').setAttribute('aria-hidden', 'true');
+    this.instances[d.key] = u;
+    this.defs[d.key] = d;
+    const ro = new ResizeObserver(() => {
+      const w = Math.max(200, el.clientWidth - 12);
+      if (Math.abs(w - u.width) > 1) u.setSize({ width: w, height: HEIGHT });
+    });
+    ro.observe(el);
+  }
+
+  span(key, scale) {
+    const r = this.ranges[key][scale];
+    return r ? r[1] - r[0] : 0;
+  }
+
+  setWindow(seconds) {
+    this.window = seconds;
+    this.dirty = true;
+  }
+
+  /** The x window for the history now: the whole run while it fits, else the last `window` s. */
+  computeX() {
+    const h = this.history;
+    const t1 = h.lastT, t0 = h.firstT;
+    if (t1 === null) return [0, 1];
+    if (t1 - t0 <= this.window) return [t0, t1 > t0 ? t1 : t0 + 1e-3];
+    return [t1 - this.window, t1];
+  }
+
+  drawMarkers(key, u) {
+    const ctx = u.ctx;
+    const { left, top, width, height } = u.bbox;
+    const dpr = uPlot.pxRatio;
+    const drawn = [];
+    ctx.save();
+    ctx.font = `${Math.round(10 * dpr)}px system-ui, sans-serif`;
+    ctx.textBaseline = 'top';
+    let lastLabelX = -Infinity, row = 0;
+    for (const m of this.state.markers) {
+      if (m.t < this.xRange[0] || m.t > this.xRange[1]) continue;
+      const x = Math.round(u.valToPos(m.t, 'x', true)) + 0.5;
+      const color = m.kind === 'failure' ? theme.colors.saturated : m.kind === 'reset' ? theme.colors.warn : theme.colors.text;
+      ctx.strokeStyle = alpha(color.startsWith('#') && color.length === 7 ? color : '#888888', 0.75);
+      ctx.lineWidth = dpr;
+      ctx.setLineDash([3 * dpr, 3 * dpr]);
+      ctx.beginPath(); ctx.moveTo(x, top); ctx.lineTo(x, top + height); ctx.stroke();
+      // labels step down a row when they would overlap the previous one
+      const w = ctx.measureText(m.label).width;
+      row = x - lastLabelX < w + 4 * dpr ? (row + 1) % 3 : 0;
+      lastLabelX = x;
+      ctx.fillStyle = color;
+      ctx.fillText(m.label, Math.min(x + 2 * dpr, left + width - w), top + 2 * dpr + row * 11 * dpr);
+      drawn.push({ t: m.t, kind: m.kind, label: m.label, x: x / dpr });
+    }
+    ctx.restore();
+    this.drawnMarkers[key] = drawn;
+  }
+
+  /** Redraw if the history or the markers changed (at most `maxHz` times a second). */
   update(now = performance.now(), maxHz = 20) {
     const h = this.history;
-    if (h.version === this.lastVersion || now - this.lastUpdate < 1000 / maxHz) return false;
+    const changed = h.version !== this.lastVersion || this.state.markers.length !== this.lastMarkers || this.dirty;
+    if (!changed || now - this.lastUpdate < 1000 / maxHz) return false;
     this.lastVersion = h.version;
+    this.lastMarkers = this.state.markers.length;
     this.lastUpdate = now;
-    const t = h.lastT;
-    this.tmax = t === null ? HISTORY_SECONDS : Math.max(t, HISTORY_SECONDS);
-    for (const k of Object.keys(this.instances)) {
-      const u = this.instances[k];
-      const data = h.series(this.cols[k]).map((a) => a.slice());
-      u.setData(data);
+    this.dirty = false;
+    this.xRange = this.computeX();
+    this.tShown = h.lastT;
+    const from = h.indexAt(this.xRange[0]);
+    for (const [k, u] of Object.entries(this.instances)) {
+      const d = this.defs[k];
+      const data = h.series(d.cols, from);
+      const n = data[0].length;
+      const ext = d.axes.map((a) => {
+        const cols = d.series.map((s, i) => (s.scale === a.scale ? data[i + 1] : null)).filter(Boolean);
+        return [...extent(cols, 0, n), a.empty];
+      });
+      alignedRanges(ext).forEach((r, i) => { this.ranges[k][d.axes[i].scale] = r; });
+      u.batch(() => {
+        u.setData(data, false);
+        u.setScale('x', { min: this.xRange[0], max: this.xRange[1] });
+        for (const a of d.axes) { const r = this.ranges[k][a.scale]; u.setScale(a.scale, { min: r[0], max: r[1] }); }
+      });
       // the legend shows the newest values unless the pointer is over the plot
-      if (!(u.cursor.left >= 0) && data[0].length) u.setLegend({ idx: data[0].length - 1 });
+      if (!(u.cursor.left >= 0) && n) u.setLegend({ idx: n - 1 });
     }
     return true;
+  }
+
+  /** CSV of what a plot shows now: header with units, one row per plotted sample. */
+  csv(key) {
+    const u = this.instances[key], d = this.defs[key];
+    const unitOf = (s) => d.axes.find((a) => a.scale === s.scale).unit;
+    const head = ['t_s', ...d.series.map((s) => `${s.label.replace(/\s+/g, '_')}_${unitOf(s).replace('·', '')}`)];
+    const rows = [head.join(',')];
+    const [t, ...cols] = u.data;
+    for (let i = 0; i < t.length; i++) rows.push([t[i], ...cols.map((c) => (c[i] === null ? '' : c[i]))].map(String).join(','));
+    return rows.join('\n') + '\n';
+  }
+
+  /** One CSV of every plotted series (the plots share their time column). */
+  csvAll() {
+    const keys = Object.keys(this.instances);
+    const parts = keys.map((k) => this.csv(k).trimEnd().split('\n').map((l) => l.split(',')));
+    const n = parts[0].length;
+    const rows = [];
+    for (let i = 0; i < n; i++) {
+      const row = [parts[0][i][0]];
+      parts.forEach((p, j) => row.push(...p[i].slice(1).map((c) => (i === 0 ? `${keys[j]}.${c}` : c))));
+      rows.push(row.join(','));
+    }
+    return rows.join('\n') + '\n';
   }
 }

@@ -1,22 +1,20 @@
 // Simulation state as received from the server: the hello, the latest state frames (an
-// interpolation buffer placed on the local clock through the frames' wall_time), and 30 s of
-// history in columns ready for uPlot.
+// interpolation buffer placed on the local clock through the frames' wall_time), up to
+// HISTORY_SECONDS of history in columns ready for uPlot, and the event markers of the run.
 
-export const HISTORY_SECONDS = 30;
+export const HISTORY_SECONDS = 600;
 
 const nowMs = () => performance.timeOrigin + performance.now();
 
-// History columns: [name, getter(frame)]. Positions in mm, angles in deg, forces in N.
+// History columns: [name, getter(frame)], in the protocol's units: m, deg, N.
 const COLUMNS = [
   ['t', (f) => f.t],
-  ['macro_ex', (f) => mm(f.error?.macro?.x)],
-  ['macro_ey', (f) => mm(f.error?.macro?.y)],
+  ['macro_ex', (f) => num(f.error?.macro?.x)],
+  ['macro_ey', (f) => num(f.error?.macro?.y)],
   ['macro_ephi', (f) => num(f.error?.macro?.phi_deg)],
-  ['macro_e', (f) => norm(mm(f.error?.macro?.x), mm(f.error?.macro?.y))],
-  ['micro_ex', (f) => mm(f.error?.micro?.x)],
-  ['micro_ey', (f) => mm(f.error?.micro?.y)],
+  ['micro_ex', (f) => num(f.error?.micro?.x)],
+  ['micro_ey', (f) => num(f.error?.micro?.y)],
   ['micro_epsi', (f) => num(f.error?.micro?.psi_deg)],
-  ['micro_e', (f) => norm(mm(f.error?.micro?.x), mm(f.error?.micro?.y))],
   ...[0, 1, 2, 3, 4, 5, 6, 7].map((i) => [`tension${i}`, (f) => num(f.cables?.tension?.[i])]),
   ['FD_x', (f) => num(f.disturbance?.F_D?.[0])],
   ['FD_y', (f) => num(f.disturbance?.F_D?.[1])],
@@ -27,8 +25,14 @@ const COLUMNS = [
 ];
 
 function num(v) { return typeof v === 'number' && Number.isFinite(v) ? v : null; }
-function mm(v) { return typeof v === 'number' && Number.isFinite(v) ? v * 1000 : null; }
-function norm(a, b) { return a === null || b === null ? null : Math.hypot(a, b); }
+
+// events drawn as markers on every plot: event name → [kind, short label]
+const MARKERS = {
+  disturbance_started: ['disturbance', 'D on'], disturbance_ended: ['disturbance', 'D off'],
+  disturbances_cleared: ['disturbance', 'D clear'], gains_changed: ['gains', 'gains'],
+  resolver_changed: ['resolver', 'resolver'], reset: ['reset', 'reset'], solver_error: ['failure', 'failed'],
+  trajectory_changed: ['trajectory', 'path'],
+};
 
 export class History {
   constructor(seconds = HISTORY_SECONDS) {
@@ -41,6 +45,7 @@ export class History {
   }
   get length() { return this.cols.t.length; }
   get lastT() { const t = this.cols.t; return t.length ? t[t.length - 1] : null; }
+  get firstT() { const t = this.cols.t; return t.length ? t[0] : null; }
   clear() {
     for (const n of this.names) this.cols[n].length = 0;
     this.version++;
@@ -71,8 +76,8 @@ export class History {
     }
     this.version++;
   }
-  /** Columns as an array in the given order (uPlot data). */
-  series(names) { return names.map((n) => this.cols[n]); }
+  /** Columns as an array in the given order (uPlot data), from index `from` on (copies). */
+  series(names, from = 0) { return names.map((n) => this.cols[n].slice(from)); }
   /** Index of the first sample with t >= t0. */
   indexAt(t0) {
     const tc = this.cols.t;
@@ -118,7 +123,26 @@ export class SimState {
     this.frameTimes = [];       // arrival times for the frame-rate figure
     this.framesReceived = 0;
     this.lastArrival = 0;
-    this.trail = [];            // [{t, macro:[dx,dy], micro:[dx,dy]}] for the error view (mm)
+    this.trail = [];            // [{t, macro:[dx,dy], micro:[dx,dy]}] for the error view (m)
+    this.markers = [];          // [{t, kind, label}] events of this run, drawn on the plots
+    this.runs = 0;              // bumps when a new run starts (reset, new server run)
+    this.failure = null;        // {t, message} while the solver is failed
+  }
+
+  newRun() {
+    this.runs++;
+    this.trail.length = 0;
+    this.markers.length = 0;
+  }
+
+  marker(ev) {
+    const m = MARKERS[ev.event];
+    if (!m || typeof ev.t !== 'number') return;
+    let label = m[1];
+    if (ev.event === 'gains_changed') label = `${ev.stage} gains`;
+    if (ev.event === 'resolver_changed') label = ev.resolver;
+    this.markers.push({ t: ev.t, kind: m[0], label, event: ev.event });
+    if (this.markers.length > 500) this.markers.splice(0, this.markers.length - 500);
   }
 
   onHello(h) {
@@ -134,6 +158,9 @@ export class SimState {
     this.trail.length = 0;
     this.frameTimes.length = 0;
     this.latest = null;   // numbers show the new server's frames only
+    this.newRun();
+    this.failure = h.failed ? { t: h.t, message: h.failure || h.failure_reason || h.failure_message || null } : null;
+    this.resetSeen = false;
   }
 
   onEvent(ev) {
@@ -146,9 +173,16 @@ export class SimState {
     } else if (ev.event === 'trajectory_changed' && Array.isArray(ev.waypoints) && this.hello && this.hello.scenario) {
       this.hello.scenario.waypoints = ev.waypoints;
     } else if (ev.event === 'reset') {
-      this.trail.length = 0;
+      this.newRun();
+      this.resetSeen = true;   // the frames of the new run clear the history without a 2nd newRun
+      this.failure = null;
       if (this.hello && this.hello.scenario) this.hello.scenario.waypoints = this.scenarioWaypoints;
+    } else if (ev.event === 'solver_error') {
+      this.failure = { t: ev.t, message: ev.message };
+    } else if (ev.event === 'resumed') {
+      this.failure = null;
     }
+    this.marker(ev);
   }
 
   onFrame(f) {
@@ -175,8 +209,11 @@ export class SimState {
     }
     if (prev && typeof prev.t === 'number' && f.t < prev.t) {
       this.buffer.length = 0;   // time went back (reset): no interpolation across it
-      this.trail.length = 0;
+      if (!this.resetSeen) this.newRun();
     }
+    if (prev && f.t > 0) this.resetSeen = false;
+    if (!f.failed) this.failure = null;
+    else if (!this.failure) this.failure = { t: f.t, message: null };
     const last = this.buffer[this.buffer.length - 1];
     if (last && at <= last.at) at = last.at + 0.001;
     this.buffer.push({ frame: f, at });
@@ -186,8 +223,8 @@ export class SimState {
     if (f.error && f.error.macro && f.error.micro) {
       const tl = this.trail[this.trail.length - 1];
       if (!tl || f.t !== tl.t) {
-        // actual - desired = -error, in mm
-        this.trail.push({ t: f.t, macro: [-f.error.macro.x * 1000, -f.error.macro.y * 1000], micro: [-f.error.micro.x * 1000, -f.error.micro.y * 1000] });
+        // actual - desired = -error, in m
+        this.trail.push({ t: f.t, macro: [-f.error.macro.x, -f.error.macro.y], micro: [-f.error.micro.x, -f.error.micro.y] });
         while (this.trail.length && this.trail[0].t < f.t - 3) this.trail.shift();
       }
     }
