@@ -15,6 +15,7 @@ import { fileURLToPath } from 'node:url';
 import { results, sleep, test, assert, waitFor, watchPage, text, replyTo, pixelCounts } from './harness.mjs';
 import { dashboardTests } from './dashboard.mjs';
 import { layoutTests } from './layout.mjs';
+import { roomsTests } from './rooms.mjs';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const root = path.resolve(here, '../..');
@@ -267,6 +268,7 @@ try {
 
   await dashboardTests({ page, log, BIN });
   await layoutTests({ browser, URL_ });
+  await roomsTests({ browser, URL_, hello: log.received.find((m) => m.type === 'hello') });
 
   await test('pause stops sim time; step advances it by dt; resume restarts it', async () => {
     await page.click('#btn-pause');

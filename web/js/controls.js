@@ -93,8 +93,12 @@ export class Controls {
   setEnabled(connected, latest) {
     const paused = !!(latest && latest.paused);
     const failed = !!(latest && latest.failed);
-    for (const el of document.querySelectorAll('#controls button[type=submit], #controls button[type=button]')) el.disabled = !connected;
-    if (connected) {
+    for (const el of document.querySelectorAll('#controls button:not(#panel-room button)')) el.disabled = !connected;   // the room panel: rooms.js
+    if (connected && this.state.lockstep) {
+      // a lock-step room advances only with step; pause, resume and time scale do not apply
+      for (const id of ['btn-pause', 'btn-resume', 'btn-time-scale']) $(id).disabled = true;
+      $('btn-step').disabled = failed;
+    } else if (connected) {
       $('btn-pause').disabled = paused;
       $('btn-resume').disabled = !paused || failed;
       $('btn-step').disabled = !paused || failed;
@@ -257,6 +261,12 @@ export class Controls {
         text = `tension resolver: ${ev.resolver}`;
         if (document.activeElement !== $('resolver')) $('resolver').value = ev.resolver;
         break;
+      case 'end_of_run':
+        text = ev.behaviour === 'restart'
+          ? `end of run ${ev.lap}: restarted from t = 0 keeping the gains, resolver and trajectory in force (reset goes back to the scenario's)`
+          : `end of run ${ev.lap}: held at the end (resume goes on, reset starts over)`;
+        break;
+      case 'room_closing': text = `room ${ev.room} closing (${ev.reason})`; break;
       case 'solver_error':
         text = `solver error: ${ev.message}`;
         break;

@@ -10,10 +10,13 @@ import { TrajectoryEditor } from './trajectory.js';
 import { watchTheme, theme } from './theme.js';
 import { notify, setupTabs, setupKeys, download, canvasPng } from './ui.js';
 import { scenarioOf } from './export.js';
+import { Rooms, roomUrl } from './rooms.js';
 
 const $ = (id) => document.getElementById(id);
 const query = new URLSearchParams(location.search);
-const wsUrl = query.get('ws') || `${location.protocol === 'https:' ? 'wss' : 'ws'}://${location.host}/ws`;
+const wsBase = query.get('ws') || `${location.protocol === 'https:' ? 'wss' : 'ws'}://${location.host}/ws`;
+// ?room=ID: that room (the URL a person shares)
+const wsUrl = roomUrl(wsBase, query.get('room'));
 const wantRate = query.has('rate') ? Number(query.get('rate')) : null;
 
 watchTheme();
@@ -72,11 +75,14 @@ function onMessage(msg) {
     case 'hello':
       state.onHello(msg);
       controls.onHello(msg);
+      rooms.onHello(msg);
       fastRate = false;
       if (wantRate && Number.isFinite(wantRate)) subscribe(wantRate).catch(() => {});
       break;
     case 'state':
-      if (msg.id !== undefined) break;   // reply to a get_state of ours: not part of the stream
+      // a reply to a get_state is not part of the stream (a lock-step room's frame after a
+      // step carries the step's id and is)
+      if (msg._request && msg._request.type === 'get_state') break;
       state.onFrame(msg);
       followTimeScale(msg.time_scale);
       break;
@@ -107,6 +113,7 @@ function followTimeScale(ts) {
 const conn = new Connection(wsUrl, { onMessage, onStatus });
 controls = new Controls(conn, state);
 const trajectory = new TrajectoryEditor(controls, state);
+const rooms = new Rooms(conn, controls, wsBase);
 
 // ------------------------------------------------------------------ header
 function fmtSteps(n) { return typeof n === 'number' ? n.toLocaleString('en-US') : '–'; }
@@ -117,6 +124,8 @@ function runState() {
   if (connState.state !== 'connected') return ['unknown', 'unknown (not connected)'];
   if (!f) return ['unknown', '–'];
   if (f.failed) return ['failed', 'failed'];
+  if (state.lockstep) return ['paused', state.pauseReason === 'end_of_run' ? 'ended (lock-step)' : 'lock-step: advances on step'];
+  if (f.paused && state.pauseReason === 'end_of_run') return ['paused', 'ended (held at the end)'];
   return f.paused ? ['paused', 'paused'] : ['running', 'running'];
 }
 
@@ -243,7 +252,7 @@ requestAnimationFrame(frame);
 
 // Test and console hook: everything here is read-only use of the real frames.
 window.__mmsim = {
-  conn, state, views, controls, trajectory, theme, geometry, workspaceUse,
+  conn, state, views, controls, trajectory, rooms, theme, geometry, workspaceUse,
   get history() { return state.history; },
   plots: plots.instances,
   plotter: plots,

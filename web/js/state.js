@@ -31,7 +31,7 @@ const MARKERS = {
   disturbance_started: ['disturbance', 'D on'], disturbance_ended: ['disturbance', 'D off'],
   disturbances_cleared: ['disturbance', 'D clear'], gains_changed: ['gains', 'gains'],
   resolver_changed: ['resolver', 'resolver'], reset: ['reset', 'reset'], solver_error: ['failure', 'failed'],
-  trajectory_changed: ['trajectory', 'path'],
+  trajectory_changed: ['trajectory', 'path'], end_of_run: ['reset', 'end of run'],
 };
 
 export class History {
@@ -141,7 +141,9 @@ export class SimState {
     let label = m[1];
     if (ev.event === 'gains_changed') label = `${ev.stage} gains`;
     if (ev.event === 'resolver_changed') label = ev.resolver;
-    this.markers.push({ t: ev.t, kind: m[0], label, event: ev.event });
+    // a restart at the end of a run is drawn where the new run starts
+    const t = ev.event === 'end_of_run' && ev.behaviour === 'restart' ? 0 : ev.t;
+    this.markers.push({ t, kind: m[0], label, event: ev.event });
     if (this.markers.length > 500) this.markers.splice(0, this.markers.length - 500);
   }
 
@@ -159,7 +161,11 @@ export class SimState {
     this.frameTimes.length = 0;
     this.latest = null;   // numbers show the new server's frames only
     this.newRun();
-    this.failure = h.failed ? { t: h.t, message: h.failure || h.failure_reason || h.failure_message || null } : null;
+    // servers with rooms tell a late joiner the room's run state and the failure's reason
+    this.failure = h.failed ? { t: h.t, message: typeof h.failure === 'string' ? h.failure : null } : null;
+    this.pauseReason = h.pause_reason || (h.run_state === 'ended' ? 'end_of_run' : null);
+    this.lockstep = !!(h.room && h.room.clock === 'lockstep');
+    this.lap = typeof h.lap === 'number' ? h.lap : null;
     this.resetSeen = false;
   }
 
@@ -181,6 +187,13 @@ export class SimState {
       this.failure = { t: ev.t, message: ev.message };
     } else if (ev.event === 'resumed') {
       this.failure = null;
+      this.pauseReason = null;
+    } else if (ev.event === 'paused') {
+      this.pauseReason = ev.reason || null;
+    } else if (ev.event === 'end_of_run') {
+      this.lap = ev.lap;
+      if (ev.behaviour === 'restart') { this.newRun(); this.resetSeen = true; }
+      else this.pauseReason = 'end_of_run';
     }
     this.marker(ev);
   }

@@ -52,8 +52,12 @@ export function setupTabs() {
  */
 export function setupKeys(actions) {
   const help = $('help');
-  const open = () => { actions.help(); help.hidden = false; $('help-close').focus(); };
-  const close = () => { help.hidden = true; };
+  let before = null;   // the element focused before the help opened gets the focus back
+  const open = () => { before = document.activeElement; actions.help(); help.hidden = false; $('help-close').focus(); };
+  const close = () => {
+    help.hidden = true;
+    if (before && before.focus && before !== document.body) before.focus(); else document.activeElement.blur();
+  };
   $('btn-help').addEventListener('click', open);
   $('help-close').addEventListener('click', close);
   help.addEventListener('click', (e) => { if (e.target === help) close(); });
@@ -64,9 +68,13 @@ export function setupKeys(actions) {
     if (t && (t.tagName === 'INPUT' || t.tagName === 'SELECT' || t.tagName === 'TEXTAREA' || t.isContentEditable)) return;
     if (e.key === '?') { if (help.hidden) open(); else close(); e.preventDefault(); return; }
     if (!help.hidden) return;
-    if (e.key === ' ' && !(t && t.tagName === 'BUTTON')) { actions.toggle(); e.preventDefault(); }
+    if (e.key === ' ') { actions.toggle(); e.preventDefault(); }
     else if (e.key === 's') { actions.step(); e.preventDefault(); }
     else if (e.key === 'r') { actions.reset(); e.preventDefault(); }
+  });
+  // space on a focused button would also press it (on key up): the shortcut is all it does
+  document.addEventListener('keyup', (e) => {
+    if (e.key === ' ' && e.target && e.target.tagName === 'BUTTON' && help.hidden) e.preventDefault();
   });
 }
 
