@@ -27,38 +27,52 @@ export OMPI_MCA_btl_vader_single_copy_mechanism=none
 spec() { printf '{"scenario": "%s/scenarios/paper.json", "random": {"samples": %d}}\n' "$PWD" "$1" >"$2"; }
 spec "$runs" "$tmp/bench.json"
 spec "$mpi_runs" "$tmp/mpi.json"
-now() { date +%s.%N; }
 best() { sort -g | head -1; }
 
 echo "sweep bench: $(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg) at the start"
+# wall and CPU (user + sys) seconds of a command, one line "wall cpu" appended to $1
+measure() {
+  local f=$1; shift
+  local TIMEFORMAT='%R %U %S'
+  { time "$@" >/dev/null 2>&1; } 2>"$tmp/time"
+  awk '{ printf "%.3f %.3f\n", $1, $2 + $3 }' "$tmp/time" >>"$f"
+}
 : >"$tmp/bare"; : >"$tmp/sweep"
 for r in $(seq "$reps"); do
-  "$bare" "$runs" | sed -E 's/.* runs in ([0-9.]+) s.*/\1/' >>"$tmp/bare"
+  measure "$tmp/bare" "$bare" "$runs"
   rm -rf "$tmp/o"
-  t0=$(now)
-  "$mmsim" sweep "$tmp/bench.json" --out "$tmp/o" >/dev/null 2>&1
-  t1=$(now)
-  awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.6f\n", b - a }' >>"$tmp/sweep"
+  measure "$tmp/sweep" "$mmsim" sweep "$tmp/bench.json" --out "$tmp/o"
 done
-b=$(best <"$tmp/bare"); s=$(best <"$tmp/sweep")
-awk -v b="$b" -v s="$s" -v n="$runs" -v reps="$reps" 'BEGIN {
-  over = 100 * (s / b - 1)
-  printf "sweep bench: %d runs of the paper scenario, best of %d: bare simulation %.3f s (%.3f ms/run), " \
-         "mmsim sweep %.3f s (%.3f ms/run): overhead %+.1f %% per run (target <= 10 %%: %s)\n",
-         n, reps, b, 1000 * b / n, s, 1000 * s / n, over, over <= 10 ? "met" : "MISSED" }'
+# the best wall and the best CPU time of each, over the repetitions
+bw=$(cut -d' ' -f1 "$tmp/bare" | best); bc=$(cut -d' ' -f2 "$tmp/bare" | best)
+sw=$(cut -d' ' -f1 "$tmp/sweep" | best); sc=$(cut -d' ' -f2 "$tmp/sweep" | best)
+awk -v bw="$bw" -v bc="$bc" -v sw="$sw" -v sc="$sc" -v n="$runs" -v reps="$reps" 'BEGIN {
+  ow = 100 * (sw / bw - 1); oc = 100 * (sc / bc - 1)
+  printf "sweep bench: %d runs of the paper scenario in one process, best of %d: bare simulation %.3f ms/run " \
+         "(CPU %.3f), mmsim sweep %.3f ms/run (CPU %.3f), the whole command from start to exit\n",
+         n, reps, 1000 * bw / n, 1000 * bc / n, 1000 * sw / n, 1000 * sc / n
+  printf "sweep bench: overhead per run %+.1f %% in wall time, %+.1f %% in CPU time (target <= 10 %%: %s)\n",
+         ow, oc, (oc <= 10 ? "met in CPU time" : "MISSED in CPU time") (ow <= 10 ? ", met in wall time" : ", missed in wall time") }'
 
 if ! command -v mpirun >/dev/null; then echo "sweep bench: no mpirun, -n 1/-n 2 not measured"; exit 0; fi
 : >"$tmp/n1"; : >"$tmp/n2"
 for r in $(seq "$reps"); do
   for n in 1 2; do
     rm -rf "$tmp/m"
-    # runs/s as the sweep reports it: from the first run handed out to the last row received
-    mpirun -n $n "$mmsim" sweep "$tmp/mpi.json" --out "$tmp/m" 2>/dev/null |
-      sed -E 's/.*\(([0-9.]+) runs\/s\).*/\1/' >>"$tmp/n$n"
+    # runs/s as the sweep reports it (from the first run handed out to the last row received), and
+    # the CPU seconds of mpirun and its ranks; --bind-to none because on a shared machine a rank
+    # pinned to a busy core cannot move to the idle one
+    TIMEFORMAT='%U %S'
+    { time mpirun --bind-to none -n $n "$mmsim" sweep "$tmp/mpi.json" --out "$tmp/m" >"$tmp/m.out" 2>/dev/null; } 2>"$tmp/time"
+    rate=$(sed -E 's/.*\(([0-9.]+) runs\/s\).*/\1/' "$tmp/m.out")
+    awk -v r="$rate" -v n="$mpi_runs" '{ printf "%s %.6f\n", r, n / ($1 + $2) }' "$tmp/time" >>"$tmp/n$n"
   done
 done
-r1=$(sort -g "$tmp/n1" | tail -1); r2=$(sort -g "$tmp/n2" | tail -1)
-awk -v r1="$r1" -v r2="$r2" -v n="$mpi_runs" -v reps="$reps" 'BEGIN {
+r1=$(cut -d' ' -f1 "$tmp/n1" | sort -g | tail -1); r2=$(cut -d' ' -f1 "$tmp/n2" | sort -g | tail -1)
+c1=$(cut -d' ' -f2 "$tmp/n1" | sort -g | tail -1); c2=$(cut -d' ' -f2 "$tmp/n2" | sort -g | tail -1)
+awk -v r1="$r1" -v r2="$r2" -v c1="$c1" -v c2="$c2" -v n="$mpi_runs" -v reps="$reps" 'BEGIN {
   printf "sweep bench: %d runs under mpirun, best of %d: -n 1 %.1f runs/s, -n 2 %.1f runs/s: scaling %.2f " \
-         "(target >= 1.8 on 2 cores: %s)\n", n, reps, r1, r2, r2 / r1, r2 / r1 >= 1.8 ? "met" : "MISSED" }'
+         "(target >= 1.8 on 2 cores: %s)\n", n, reps, r1, r2, r2 / r1, (r2 / r1 >= 1.8 ? "met" : "MISSED")
+  printf "sweep bench: runs per CPU second (all ranks and mpirun): -n 1 %.1f, -n 2 %.1f (ratio %.2f; 1 = no CPU lost to the distribution)\n",
+         c1, c2, c2 / c1 }'
 echo "sweep bench: load average $(cut -d' ' -f1-3 /proc/loadavg) at the end"

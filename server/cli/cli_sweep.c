@@ -25,6 +25,7 @@
 
 #define IN_FLIGHT 2                 /* runs handed to a worker ahead of its results */
 #define LOCK_WAIT_S 10              /* s to wait for the journal of a killed sweep */
+#define SERVE_EVERY_S 0.0005        /* s between two looks for workers' results during a run */
 
 static const char usage_text[] =
   "usage: mmsim sweep SPEC.json --out DIR [--resume]\n"
@@ -64,7 +65,7 @@ typedef struct Manager {
   int *in_flight;                   /* per rank */
   long done, total, failed;         /* this start's runs, of total */
   int tty, last_decile, io_error;
-  double t0, last_draw;
+  double t0, last_draw, last_serve;
 } Manager;
 
 static double now_s(void) {
@@ -174,10 +175,15 @@ fail:
 
 static void manager_serve(Manager *m);
 
-/* the manager answers its workers between two samples of its own runs */
+/* the manager answers its workers between two samples of its own runs, at most every
+ * SERVE_EVERY_S: each look drives MPI's progress engine, which costs microseconds */
 static void serve_hook(void *user, double t, double T) {
+  Manager *m = user;
+  double now = now_s();
   (void)t, (void)T;
-  manager_serve(user);
+  if (now - m->last_serve < SERVE_EVERY_S) return;
+  m->last_serve = now;
+  manager_serve(m);
 }
 
 /* run index into its CSV row; the length, or -1 */
