@@ -12,6 +12,7 @@
 #include "codec/sweep.h"
 #include "mpi/par.h"
 
+#include <assert.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>
@@ -186,7 +187,7 @@ static void serve_hook(void *user, double t, double T) {
   manager_serve(m);
 }
 
-/* run index into its CSV row; the length, or -1 */
+/* run index into its CSV row; its length */
 static int compute_row(const SweepSpec *s, long index, Manager *m, char *row, size_t cap) {
   char err[1024];
   SimDef def;
@@ -204,7 +205,15 @@ static int compute_row(const SweepSpec *s, long index, Manager *m, char *row, si
     status = runner_status_name(runner_run(&def, &h, &sum));
     codec_scenario_free(&def);
   }
-  return sweep_csv_row(s, index, status, &sum, now_s() - t0, row, cap);
+  int len = sweep_csv_row(s, index, status, &sum, now_s() - t0, row, cap);
+  if (len < 0) {
+    /* SWEEP_ROW_MAX holds any row the spec allows; should that fail, the row says so */
+    summary_init(&sum, "");
+    snprintf(sum.message, sizeof sum.message, "the row did not fit in %d bytes", SWEEP_ROW_MAX);
+    len = sweep_csv_row(s, index, "row_failed", &sum, now_s() - t0, row, cap);
+  }
+  assert(len > 0);
+  return len;
 }
 
 /* ---- the manager ------------------------------------------------------------------------- */

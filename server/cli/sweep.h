@@ -14,7 +14,9 @@
  * solver.realtime_factor and wall_s: everything before the last three is the same whatever
  * the number of processes. Numbers as summary.json writes them (%.9g), empty for null. */
 #define SWEEP_WALL_COLUMNS 3
-#define SWEEP_ROW_MAX 8192
+/* a row always fits: 24 swept values of at most SWEEP_MAX_VALUE_TEXT characters (quoted, quotes
+ * doubled), a message of 512, 38 numbers */
+#define SWEEP_ROW_MAX (64 * 1024)
 
 /* The header line (with its newline) into buf; its length, or -1 if cap is too small. */
 int sweep_csv_header(const SweepSpec *s, char *buf, size_t cap);

@@ -52,7 +52,7 @@ static void put_cell(Buf *b, const char *text) {
 
 /* run index's value of axis a (a < 0: the draw of variable -a - 1) as a cell */
 static void put_value(Buf *b, const SweepSpec *s, long index, int a) {
-  char t[SWEEP_ROW_MAX];
+  static char t[SWEEP_ROW_MAX];
   int n = a >= 0 ? codec_sweep_value_text(s, index, a, t, sizeof t)
                  : codec_sweep_number_text(codec_sweep_draw(s, index, -a - 1), t, sizeof t);
   if (n < 0) b->over = 1;

@@ -19,6 +19,7 @@
 #define SWEEP_MAX_AXIS_VALUES 100000
 #define SWEEP_MAX_RUNS 10000000L
 #define SWEEP_MAX_FIGURES 16
+#define SWEEP_MAX_VALUE_TEXT 1024       /* characters of one grid value written as text */
 
 typedef enum SweepSpacing { SWEEP_LIST = 0, SWEEP_LINSPACE, SWEEP_LOGSPACE } SweepSpacing;
 typedef enum SweepDist { SWEEP_UNIFORM = 0, SWEEP_NORMAL, SWEEP_LOGUNIFORM, SWEEP_INT } SweepDist;

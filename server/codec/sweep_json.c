@@ -80,9 +80,16 @@ static int read_axis(SweepSpec *s, const cJSON *item, char *err, size_t errlen) 
     if (ax->n > SWEEP_MAX_AXIS_VALUES) return codec_errorf(err, errlen, "%s: more than %d values", where, SWEEP_MAX_AXIS_VALUES);
     ax->values = cJSON_Duplicate(item, 1);
     int k = 0;
-    for (const cJSON *v = item->child; v; v = v->next, k++)
+    for (const cJSON *v = item->child; v; v = v->next, k++) {
       if (cJSON_IsNumber(v) && !isfinite(v->valuedouble))
         return codec_errorf(err, errlen, "%s[%d]: not a finite number", where, k);
+      char *text = cJSON_IsString(v) ? NULL : cJSON_PrintUnformatted(v);
+      size_t n = cJSON_IsString(v) ? strlen(v->valuestring) : text ? strlen(text) : 0;
+      free(text);
+      if (n > SWEEP_MAX_VALUE_TEXT)
+        return codec_errorf(err, errlen, "%s[%d]: a value of more than %d characters (it goes into a CSV cell)", where, k,
+                            SWEEP_MAX_VALUE_TEXT);
+    }
   } else if (cJSON_IsObject(item)) {
     const cJSON *lin = cJSON_GetObjectItemCaseSensitive(item, "linspace");
     const cJSON *log = cJSON_GetObjectItemCaseSensitive(item, "logspace");

@@ -171,6 +171,18 @@ static void test_spec_errors_name_the_field(void **state) {
   }
 }
 
+static void test_a_value_too_long_for_a_cell_is_refused(void **state) {
+  (void)state;
+  static char spec[2048], err[1024];
+  char v[1100];
+  memset(v, 'x', sizeof v - 1);
+  v[sizeof v - 1] = '\0';
+  snprintf(spec, sizeof spec, "{\"scenario\": {}, \"grid\": {\"name\": [\"a\", \"%s\"]}}", v);
+  SweepSpec s;
+  assert_int_equal(parse(spec, &s, err, sizeof err), -1);
+  assert_string_equal(err, "grid[\"name\"][1]: a value of more than 1024 characters (it goes into a CSV cell)");
+}
+
 static void test_path_set_on_a_document(void **state) {
   (void)state;
   char err[256];
@@ -200,6 +212,7 @@ int main(void) {
     cmocka_unit_test(test_draws_depend_only_on_seed_and_index),
     cmocka_unit_test(test_grid_and_random_give_samples_per_point),
     cmocka_unit_test(test_spec_errors_name_the_field),
+    cmocka_unit_test(test_a_value_too_long_for_a_cell_is_refused),
     cmocka_unit_test(test_path_set_on_a_document),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
