@@ -15,8 +15,10 @@ SUNDIALS_LIBS := -lsundials_ida -lsundials_nvecserial -lsundials_sunmatrixdense 
 # Open MPI: only server/mpi/ compiles against it, only the mmsim binary links it
 MPI_CFLAGS = $(shell pkg-config --cflags ompi-c 2>/dev/null)
 MPI_LIBS = $(shell pkg-config --libs ompi-c 2>/dev/null)
+# GLPK (no .pc file either): the tension LP of spatial robots, server/sim/tension_lp.c
+GLPK_LIBS := -lglpk
 CFLAGS_ALL = $(WARN) $(OPT) -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -Iserver $(PKG_CFLAGS) $(EXTRA_CFLAGS)
-LDLIBS_ALL = $(SUNDIALS_LIBS) $(PKG_LIBS) -lm $(EXTRA_LDFLAGS)
+LDLIBS_ALL = $(SUNDIALS_LIBS) $(GLPK_LIBS) $(PKG_LIBS) -lm $(EXTRA_LDFLAGS)
 
 # Open MPI refuses to run as root (CI, containers) unless both switches are set; mpirun's
 # --allow-run-as-root is the same. The tests of `mmsim sweep` and `make bench`/`make report`
@@ -135,7 +137,7 @@ $(FUZZ_DIR)/%.o: %.c
 	clang $(FUZZ_FLAGS) $(PKG_CFLAGS) -c $< -o $@
 
 $(FUZZ_DIR)/fuzz_%: tests/fuzz/fuzz_%.c $(FUZZ_OBJ)
-	clang $(FUZZ_FLAGS) -fsanitize=fuzzer $(PKG_CFLAGS) -o $@ $< $(FUZZ_OBJ) $(SUNDIALS_LIBS) $(PKG_LIBS) -lm
+	clang $(FUZZ_FLAGS) -fsanitize=fuzzer $(PKG_CFLAGS) -o $@ $< $(FUZZ_OBJ) $(SUNDIALS_LIBS) $(GLPK_LIBS) $(PKG_LIBS) -lm
 
 # each target runs FUZZ_SECONDS from its seed corpus (copied, so the repo's corpus stays as is);
 # a crash, leak, UB report or hang (> 5 s per input) fails the run

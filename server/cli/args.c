@@ -15,3 +15,11 @@ int cli_option_value(int argc, char **argv, int *i, const char *name, const char
   *out = argv[++*i];
   return 1;
 }
+
+const char *cli_find_option(int argc, char **argv, const char *name) {
+  for (int i = 1; i < argc; i++) {
+    const char *v = NULL;
+    if (cli_option_value(argc, argv, &i, name, &v) == 1) return v;
+  }
+  return NULL;
+}

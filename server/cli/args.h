@@ -6,4 +6,7 @@
  * past it), -1 if the value is missing, 0 if argv[*i] is another option. */
 int cli_option_value(int argc, char **argv, int *i, const char *name, const char **out);
 
+/* The value of the first "--name VALUE" or "--name=VALUE" in argv, or NULL. */
+const char *cli_find_option(int argc, char **argv, const char *name);
+
 #endif

@@ -21,6 +21,10 @@ int cli_run(int argc, char **argv);
 int cli_inverse(int argc, char **argv);
 /* mmsim sweep: grids and Monte-Carlo runs of a scenario, on MPI ranks (server/cli/cli_sweep.c). */
 int cli_sweep(int argc, char **argv);
+/* mmsim run / inverse for a scenario of a dim-3 robot (server/cli/cli_spatial.c); cli_run and
+ * cli_inverse hand such scenarios over. */
+int cli_run_spatial(int argc, char **argv);
+int cli_inverse_spatial(int argc, char **argv);
 /* mmsim serve: the websocket server and viewer (server/cli/cli_serve.c). */
 int cli_serve(int argc, char **argv);
 

@@ -248,6 +248,10 @@ int cli_inverse(int argc, char **argv) {
   cJSON *summary = NULL;
   char err[1024], path[4096];
   double rate;
+
+  /* a scenario of a dim-3 robot is a spatial study (cli_spatial.c) */
+  const char *spatial = cli_find_option(argc, argv, "--scenario");
+  if (spatial && codec_scenario_is_spatial(spatial)) return cli_inverse_spatial(argc, argv);
   long n, failed_k = 0;
   int rc = 1, loaded = 0;
   struct stat sb;

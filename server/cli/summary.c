@@ -46,6 +46,7 @@ static const struct Key {
   {"solver.wall_s", "wall time inside the integrator (s)"},
   {"solver.realtime_factor", "duration_s / solver.wall_s"},
   {"solver.failed", "1 if the solver could not finish the run"},
+  {"solver.quat_norm_drift_max", "spatial runs: max over samples and bodies of | |q| - 1 | (null for planar runs)"},
 };
 #define N_KEYS ((int)(sizeof keys / sizeof keys[0]))
 

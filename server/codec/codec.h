@@ -10,6 +10,7 @@
 #include "model/model.h"
 #include "model/spatial.h"
 #include "sim/sim.h"
+#include "sim/spatial_sim.h"
 
 /* ---- model parameters (params_json.c) ----------------------------------------------------
  * JSON object, SI units, angles in degrees:
@@ -161,5 +162,27 @@ int codec_spatial_state_parse(const char *text, size_t len, const Robot *r, Spat
  * n_cables, "mass_matrix": n rows of n, "bias": [n]}, n = 6 n_bodies. NULL if out of memory. */
 cJSON *codec_spatial_eval_to_json(const Robot *r, const SpatialData *d, const double *res, const double *M,
                                   const double *h, const double *W);
+
+/* ---- spatial scenarios (spatial_scenario_json.c) -----------------------------------------
+ * docs/scenario.md, "Spatial scenarios": {"name", "description", "robot": FILE (dim 3),
+ * "trajectory": {"duration", "bodies": {NAME: {"from", "to": [3] m, "rotation_deg": [3]}}},
+ * "disturbances": [as in planar scenarios; target macro = body 0, micro = body 1],
+ * "gains": {NAME: {"kp": [6], "kd": [6]}} for every body, "resolver", "tau_min": {NAME: N},
+ * "solver", "duration", "output_rate"}. A robot path is looked up next to the scenario file
+ * first, then in the working directory. On success *out owns the csv rows of its
+ * disturbances: release them with codec_spatial_scenario_free. */
+int codec_spatial_scenario_from_json(const cJSON *obj, SpatialDef *out, const char *base_dir, char *err,
+                                     size_t errlen);
+int codec_load_spatial_scenario_file(const char *path, SpatialDef *out, char *err, size_t errlen);
+void codec_spatial_scenario_free(SpatialDef *def);
+/* 1 if the scenario file names a dim-3 robot (a spatial scenario), else 0 (also when it cannot
+ * be read: the planar loader then says why). */
+int codec_scenario_is_spatial(const char *path);
+/* Where a scenario's robot file is: base_dir/file if readable, else file as given. */
+int codec_robot_path(const char *file, const char *base_dir, char *out, size_t n);
+/* One disturbance object of a scenario ("disturbances[i]" as path), csv files relative to
+ * base_dir (scenario_json.c). */
+int codec_disturbance_from_json(const cJSON *obj, const char *path, const char *base_dir, Disturbance *d,
+                                char *err, size_t errlen);
 
 #endif

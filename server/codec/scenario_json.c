@@ -340,8 +340,8 @@ static int read_csv_file(const char *file, const char *path, const char *base_di
   return 0;
 }
 
-static int read_disturbance(const cJSON *obj, const char *path, const char *base_dir,
-                            Disturbance *d, char *err, size_t errlen) {
+int codec_disturbance_from_json(const cJSON *obj, const char *path, const char *base_dir,
+                                Disturbance *d, char *err, size_t errlen) {
   int kind = -1, target = DIST_MACRO;
   char p[128], msg[256];
   memset(d, 0, sizeof *d);
@@ -433,13 +433,31 @@ static int read_disturbances(const cJSON *arr, const char *base_dir, SimDef *def
   for (const cJSON *c = arr->child; c; c = c->next, i++) {
     char p[64];
     codec_errorf(p, sizeof p, "disturbances[%d]", i);
-    if (read_disturbance(c, p, base_dir, &def->dist[i], err, errlen)) return -1;
+    if (codec_disturbance_from_json(c, p, base_dir, &def->dist[i], err, errlen)) return -1;
     def->n_dist = i + 1;
   }
   return 0;
 }
 
 /* ---- the rest --------------------------------------------------------------------------- */
+
+/* "robot": a dim-2 robot file of the paper's shape instead of "params" (docs/robot.md) */
+static int read_planar_robot(const cJSON *obj, const cJSON *it, const char *base_dir, ModelParams *p,
+                             char *err, size_t errlen) {
+  Robot *r = malloc(sizeof *r);
+  char path[4096], msg[768];
+  int rc = -1;
+  if (!r) return codec_errorf(err, errlen, "robot: out of memory");
+  if (item_of(obj, "params")) codec_errorf(err, errlen, "robot: a scenario gives \"robot\" or \"params\", not both");
+  else if (!cJSON_IsString(it)) codec_errorf(err, errlen, "robot: expected a file name");
+  else if (codec_robot_path(it->valuestring, base_dir, path, sizeof path), codec_load_robot_file(path, r, msg, sizeof msg))
+    codec_errorf(err, errlen, "robot: %s", msg);
+  else if (r->dim != 2) codec_errorf(err, errlen, "robot: '%s' is a dim-3 robot (a spatial scenario)", it->valuestring);
+  else if (codec_robot_params(r, p, msg, sizeof msg)) codec_errorf(err, errlen, "robot: %s: %s", it->valuestring, msg);
+  else rc = 0;
+  free(r);
+  return rc;
+}
 
 static int read_gains(const cJSON *obj, Gains g[2], char *err, size_t errlen) {
   static const char *const keys[] = {"macro", "micro", NULL};
@@ -475,7 +493,7 @@ static int read_solver(const cJSON *obj, SimDef *def, char *err, size_t errlen) 
 int codec_scenario_from_json(const cJSON *obj, SimDef *out, const char *base_dir, char *err,
                              size_t errlen) {
   static const char *const keys[] = {
-    "name", "description", "params", "trajectory", "disturbances", "gains", "resolver",
+    "name", "description", "params", "robot", "trajectory", "disturbances", "gains", "resolver",
     "tau_min", "solver", "duration", "output_rate", "end", "force_limit", NULL};
   static const char *const tau_keys[] = {"macro", "micro", NULL};
   static const char *const resolver_names[] = {"pinv", "feasible"};
@@ -501,6 +519,8 @@ int codec_scenario_from_json(const cJSON *obj, SimDef *out, const char *base_dir
   }
   if (opt_string(obj, "", "description", &s, err, errlen)) goto fail;
   if ((it = item_of(obj, "params")) && codec_params_update(it, &def.params, err, errlen))
+    goto fail;
+  if ((it = item_of(obj, "robot")) && read_planar_robot(obj, it, base_dir, &def.params, err, errlen))
     goto fail;
   if ((it = item_of(obj, "trajectory")) && read_trajectory(it, &def.traj, err, errlen))
     goto fail;

@@ -120,6 +120,10 @@ void spatial_residual(const Robot *r, SpatialData *d, const double *tau, const d
  * not read a, alpha. M is row-major n x n and h has n rows, n = 6 n_bodies. */
 void spatial_mass_bias(const Robot *r, const SpatialData *d, double *M, double *h);
 
+/* The static load: r at the pose with zero velocity, acceleration and tension and no F_ext
+ * (weights of bodies and cables, loads). Needs spatial_kinematics only. res has n rows. */
+void spatial_static_load(const Robot *r, const SpatialData *d, double *res);
+
 /* W, row-major n x n_cables: column i is the wrench map of cable i's tension. */
 void spatial_wrench_matrix(const Robot *r, const SpatialData *d, double *W);
 
@@ -128,6 +132,8 @@ void spatial_quat_to_rot(const double q[4], double R[9]);           /* normalize
 void spatial_quat_mul(const double a[4], const double b[4], double out[4]);
 /* Rotation vector (axis * angle, |angle| <= pi) of the unit quaternion q. */
 void spatial_quat_to_rotvec(const double q[4], double rv[3]);
+/* Z-Y-X Euler angles [roll, pitch, yaw] (rad) of q (normalized first): R = Rz(yaw) Ry(pitch) Rx(roll). */
+void spatial_quat_to_euler(const double q[4], double euler[3]);
 /* Unit quaternion of the rotation vector rv. */
 void spatial_quat_from_rotvec(const double rv[3], double q[4]);
 

@@ -34,12 +34,13 @@ static void point_acc(const double a[3], const double al[3], const double w[3], 
 }
 
 /* the body rows without cables: m a - m g - loads - F_ext; Iw alpha + w x Iw w - load moments - M_ext */
-static void body_rows(const Robot *r, const SpatialData *d, int use_acc, const double *F_ext, double *res) {
+static void body_rows(const Robot *r, const SpatialData *d, int use_acc, int use_rates, const double *F_ext, double *res) {
   for (int j = 0; j < r->n_bodies; j++) {
     double *f = res + 6 * j, *mo = f + 3, Iw_w[3], gyro[3], Ia[3] = {0, 0, 0};
     double m = r->body[j].mass;
     mat_vec3(d->Iw[j], d->w[j], Iw_w);
     cross3(d->w[j], Iw_w, gyro);
+    if (!use_rates) gyro[0] = gyro[1] = gyro[2] = 0.0;
     if (use_acc) mat_vec3(d->Iw[j], d->alpha[j], Ia);
     for (int k = 0; k < 3; k++) {
       f[k] = (use_acc ? m * d->a[j][k] : 0.0) - m * r->gravity[k] - (F_ext ? F_ext[6 * j + k] : 0.0);
@@ -69,7 +70,7 @@ static void add_reaction(double *res, int j, const double r[3], const double f[3
 }
 
 void spatial_residual(const Robot *r, SpatialData *d, const double *tau, const double *F_ext, double *res) {
-  body_rows(r, d, 1, F_ext, res);
+  body_rows(r, d, 1, 1, F_ext, res);
   for (int i = 0; i < r->n_cables; i++) {
     const RobotCable *c = &r->cable[i];
     const double *S = d->S[i];
@@ -130,7 +131,7 @@ static void add_block(double *M, int n, int X, const double rX[3], int Y, const 
 void spatial_mass_bias(const Robot *r, const SpatialData *d, double *M, double *h) {
   int n = spatial_ndof(r);
   memset(M, 0, sizeof(double) * (size_t)n * (size_t)n);
-  body_rows(r, d, 0, NULL, h);
+  body_rows(r, d, 0, 1, NULL, h);
   for (int j = 0; j < r->n_bodies; j++)
     for (int i = 0; i < 3; i++) {
       M[(6 * j + i) * n + 6 * j + i] = r->body[j].mass;
@@ -176,5 +177,26 @@ void spatial_mass_bias(const Robot *r, const SpatialData *d, double *M, double *
     add_block(M, n, c->body, d->rB[i], c->anchor, d->rA[i], CBA);
     add_block(M, n, c->anchor, d->rA[i], c->anchor, d->rA[i], CAA);
     add_block(M, n, c->anchor, d->rA[i], c->body, d->rB[i], CAB);
+  }
+}
+
+/* The static load: the residual at the pose with zero velocity, acceleration and tension (no
+ * F_ext): the weights of bodies and cables and the loads as the bodies feel them, sign of r.
+ * Needs spatial_kinematics only. A cable at rest has G = -m g: fB = S (S.G) + P G / 2 and
+ * fA = P G / 2. */
+void spatial_static_load(const Robot *r, const SpatialData *d, double *res) {
+  body_rows(r, d, 0, 0, NULL, res);
+  for (int i = 0; i < r->n_cables; i++) {
+    const RobotCable *c = &r->cable[i];
+    const double *S = d->S[i];
+    double m = c->rho * d->L[i], G[3], fA[3], fB[3];
+    for (int k = 0; k < 3; k++) G[k] = -m * r->gravity[k];
+    double GS = dot3(G, S);
+    for (int k = 0; k < 3; k++) {
+      fA[k] = 0.5 * (G[k] - GS * S[k]);
+      fB[k] = S[k] * GS + fA[k];
+    }
+    add_reaction(res, c->body, d->rB[i], fB);
+    if (c->anchor != ROBOT_GROUND) add_reaction(res, c->anchor, d->rA[i], fA);
   }
 }

@@ -40,6 +40,14 @@ void spatial_quat_to_rotvec(const double q[4], double rv[3]) {
   for (int i = 0; i < 3; i++) rv[i] = sg * k * q[1 + i];
 }
 
+void spatial_quat_to_euler(const double q[4], double e[3]) {
+  double n = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  double w = q[0] / n, x = q[1] / n, y = q[2] / n, z = q[3] / n, sp = 2 * (w * y - z * x);
+  e[0] = atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y));
+  e[1] = asin(sp > 1 ? 1 : (sp < -1 ? -1 : sp));
+  e[2] = atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z));
+}
+
 void spatial_quat_from_rotvec(const double rv[3], double q[4]) {
   double angle = sqrt(dot3(rv, rv));
   double k = angle > 1e-300 ? sin(0.5 * angle) / angle : 0.5;

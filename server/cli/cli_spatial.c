@@ -1,0 +1,522 @@
+/* `mmsim run` and `mmsim inverse` for a scenario whose robot is spatial (a dim-3 robot file):
+ * run.csv / inverse.csv, summary.json with the planar summaries' keys (body 0 is "macro", body
+ * 1 "micro"; errors are 3-D distances and rotation angles) and SVG figures. Wiring only. */
+#include "cli/args.h"
+#include "cli/cli.h"
+#include "cli/summary.h"
+#include "cli/svg.h"
+#include "codec/codec.h"
+#include "sim/spatial_ctrl.h"
+#include "sim/spatial_sim.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#define MAX_ASSERT 32
+#define MAX_SAMPLES 10000000L
+#define RAD2DEG (180.0 / 3.14159265358979323846)
+
+typedef struct SpatialOpts {
+  const char *scenario, *out_dir;
+  double duration, rtol;
+  int resolver;                         /* -1: the scenario's */
+  int n_assert;
+  Assertion asserts[MAX_ASSERT];
+} SpatialOpts;
+
+static const char run_usage[] =
+  "usage: mmsim run --scenario FILE [--duration S] [--rtol X] [--resolver pinv|feasible] [--out DIR]\n"
+  "                 [--assert 'KEY OP NUMBER']...\n"
+  "A spatial scenario (its robot is a dim-3 robot file): run.csv, summary.json and figures in\n"
+  "--out (default out/<scenario name>). Keys as for planar runs; docs/scenario.md.\n";
+static const char inverse_usage[] =
+  "usage: mmsim inverse --scenario FILE --out DIR [--rate HZ]\n"
+  "Open-loop inverse dynamics of a spatial scenario along its desired motion: inverse.csv and\n"
+  "summary.json (the wrench the cables must apply and the pseudo-inverse tensions).\n";
+
+static int parse(int argc, char **argv, SpatialOpts *o, int inverse, double *rate) {
+  memset(o, 0, sizeof *o);
+  o->resolver = -1;
+  for (int i = 1; i < argc; i++) {
+    const char *v;
+    int r;
+    char err[256];
+    if ((r = cli_option_value(argc, argv, &i, "--scenario", &o->scenario)) ||
+        (r = cli_option_value(argc, argv, &i, "--out", &o->out_dir))) {
+      if (r < 0) return fprintf(stderr, "mmsim %s: %s needs a value\n", argv[0], argv[i]), 2;
+      continue;
+    }
+    if (inverse && (r = cli_option_value(argc, argv, &i, "--rate", &v))) {
+      char *end;
+      if (r < 0 || !(*rate = strtod(v, &end), *end == '\0' && *rate > 0 && isfinite(*rate)))
+        return fprintf(stderr, "mmsim inverse: --rate: expected a number of Hz > 0\n"), 2;
+      continue;
+    }
+    if (!inverse && (r = cli_option_value(argc, argv, &i, "--duration", &v))) {
+      char *end;
+      if (r < 0 || !(o->duration = strtod(v, &end), *end == '\0' && o->duration > 0 && isfinite(o->duration)))
+        return fprintf(stderr, "mmsim run: --duration: expected a number of seconds > 0\n"), 2;
+      continue;
+    }
+    if (!inverse && (r = cli_option_value(argc, argv, &i, "--rtol", &v))) {
+      char *end;
+      if (r < 0 || !(o->rtol = strtod(v, &end), *end == '\0' && o->rtol > 0 && o->rtol < 1))
+        return fprintf(stderr, "mmsim run: --rtol: expected a number in (0, 1)\n"), 2;
+      continue;
+    }
+    if (!inverse && (r = cli_option_value(argc, argv, &i, "--resolver", &v))) {
+      if (r < 0 || (strcmp(v, "pinv") != 0 && strcmp(v, "feasible") != 0))
+        return fprintf(stderr, "mmsim run: --resolver: expected pinv or feasible\n"), 2;
+      o->resolver = strcmp(v, "feasible") == 0 ? SIM_RESOLVER_FEASIBLE : SIM_RESOLVER_PINV;
+      continue;
+    }
+    if (!inverse && (r = cli_option_value(argc, argv, &i, "--assert", &v))) {
+      if (r < 0 || o->n_assert >= MAX_ASSERT) return fprintf(stderr, "mmsim run: --assert: expected at most %d expressions\n", MAX_ASSERT), 2;
+      if (assertion_parse(v, &o->asserts[o->n_assert], err, sizeof err)) return fprintf(stderr, "mmsim run: %s\n", err), 2;
+      o->n_assert++;
+      continue;
+    }
+    fprintf(stderr, "mmsim %s: '%s' is not an option for spatial scenarios\n%s", argv[0], argv[i],
+            inverse ? inverse_usage : run_usage);
+    return 2;
+  }
+  if (!o->scenario) return fprintf(stderr, "mmsim %s: --scenario is required\n", argv[0]), 2;
+  if (inverse && !o->out_dir) return fprintf(stderr, "mmsim inverse: --out DIR is required\n"), 2;
+  return 0;
+}
+
+static int make_dirs(const char *path) {
+  char buf[4096];
+  snprintf(buf, sizeof buf, "%s", path);
+  for (char *p = buf + 1; *p; p++)
+    if (*p == '/') {
+      *p = '\0';
+      if (mkdir(buf, 0777) != 0 && errno != EEXIST) return -1;
+      *p = '/';
+    }
+  return mkdir(buf, 0777) != 0 && errno != EEXIST ? -1 : 0;
+}
+
+static FILE *open_out(const char *dir, const char *name) {
+  char path[4200];
+  snprintf(path, sizeof path, "%s/%s", dir, name);
+  FILE *f = fopen(path, "w");
+  if (!f) fprintf(stderr, "mmsim: cannot write '%s': %s\n", path, strerror(errno));
+  return f;
+}
+
+static double norm3(const double x[3]) { return sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]); }
+
+/* per-stage figures over the samples (stage = body 0 "macro", body 1 "micro") */
+typedef struct Acc {
+  long n, n_sat, n_push, n_inf;
+  double pos_max[2], rot_max[2], pos_sq[2], pos_final[2], rot_final[2];
+  double tau_peak[2], cmd_peak[2], tau_min[2], F_peak[2], drift;
+} Acc;
+
+static void header(FILE *f, const Robot *r) {
+  fputs("t_s", f);
+  for (int j = 0; j < r->n_bodies; j++) {
+    const char *b = r->body[j].name;
+    fprintf(f, ",%s.x_m,%s.y_m,%s.z_m,%s.qw,%s.qx,%s.qy,%s.qz,%s.roll_deg,%s.pitch_deg,%s.yaw_deg,"
+               "%s.x_d_m,%s.y_d_m,%s.z_d_m,%s.pos_err_mm,%s.rot_err_deg",
+            b, b, b, b, b, b, b, b, b, b, b, b, b, b, b);
+  }
+  for (int i = 0; i < r->n_cables; i++) fprintf(f, ",tau%d_N", i);
+  for (int j = 0; j < r->n_bodies; j++) fprintf(f, ",%s.F_x_N,%s.F_y_N,%s.M_z_Nm", r->body[j].name, r->body[j].name, r->body[j].name);
+  fputc('\n', f);
+}
+
+static void sample(FILE *f, const Robot *r, const SpatialFrame *fr, Acc *a) {
+  fprintf(f, "%.15g", fr->t);
+  for (int j = 0; j < r->n_bodies; j++) {
+    double eul[3], pe = norm3(fr->err_pos[j]) * 1e3, re = norm3(fr->err_rot[j]) * RAD2DEG;
+    spatial_quat_to_euler(fr->q[j], eul);
+    fprintf(f, ",%.15g,%.15g,%.15g,%.15g,%.15g,%.15g,%.15g,%.15g,%.15g,%.15g,%.15g,%.15g,%.15g,%.15g,%.15g",
+            fr->p[j][0], fr->p[j][1], fr->p[j][2], fr->q[j][0], fr->q[j][1], fr->q[j][2], fr->q[j][3],
+            eul[0] * RAD2DEG, eul[1] * RAD2DEG, eul[2] * RAD2DEG, fr->p_des[j][0], fr->p_des[j][1], fr->p_des[j][2], pe, re);
+    if (j < 2) {
+      a->pos_max[j] = fmax(a->pos_max[j], pe);
+      a->rot_max[j] = fmax(a->rot_max[j], re);
+      a->pos_sq[j] += pe * pe;
+      a->pos_final[j] = pe;
+      a->rot_final[j] = re;
+      a->F_peak[j] = fmax(a->F_peak[j], hypot(fr->F_ext[j][0], fr->F_ext[j][1]));
+    }
+  }
+  int sat = 0, push = 0;
+  for (int i = 0; i < r->n_cables; i++) {
+    int st = r->cable[i].body < 2 ? r->cable[i].body : 1;
+    fprintf(f, ",%.15g", fr->tau[i]);
+    a->tau_peak[st] = fmax(a->tau_peak[st], fabs(fr->tau[i]));
+    a->cmd_peak[st] = fmax(a->cmd_peak[st], fabs(fr->tau_cmd[i]));
+    a->tau_min[st] = fmin(a->tau_min[st], fr->tau[i]);
+    sat |= fr->saturated[i];
+    push |= fr->push[i];
+  }
+  for (int j = 0; j < r->n_bodies; j++) fprintf(f, ",%.15g,%.15g,%.15g", fr->F_ext[j][0], fr->F_ext[j][1], fr->F_ext[j][5]);
+  fputc('\n', f);
+  a->n_sat += sat;
+  a->n_push += push;
+  a->n_inf += fr->infeasible;
+  a->drift = fmax(a->drift, fr->quat_drift);
+  a->n++;
+}
+
+static void fill_summary(Summary *s, const Acc *a, const SpatialFrame *fr, const SpatialDef *def) {
+  static const char *const stage[2] = {"macro", "micro"};
+  char key[64];
+  int ns = def->robot.n_bodies < 2 ? 1 : 2;
+  summary_set(s, "duration_s", fr->t);
+  summary_set(s, "samples", (double)a->n);
+  for (int st = 0; st < ns; st++) {
+#define SET(name, v) (snprintf(key, sizeof key, "%s." name, stage[st]), summary_set(s, key, (v)))
+    SET("pos_err_max_mm", a->pos_max[st]);
+    SET("rot_err_max_deg", a->rot_max[st]);
+    SET("pos_err_final_mm", a->pos_final[st]);
+    SET("rot_err_final_deg", a->rot_final[st]);
+    SET("pos_err_rms_mm", a->n ? sqrt(a->pos_sq[st] / a->n) : NAN);
+    SET("tau_peak_N", a->tau_peak[st]);
+    SET("tau_cmd_peak_N", a->cmd_peak[st]);
+    SET("tau_min_N", a->tau_min[st]);
+#undef SET
+    summary_set(s, st ? "micro.F_d_peak_N" : "macro.F_D_peak_N", a->F_peak[st]);
+  }
+  if (ns == 2) {
+    summary_set(s, "improvement_ratio", a->pos_max[1] > 0 ? a->pos_max[0] / a->pos_max[1] : INFINITY);
+    summary_set(s, "rot_improvement_ratio", a->rot_max[1] > 0 ? a->rot_max[0] / a->rot_max[1] : INFINITY);
+  }
+  summary_set(s, "saturated_fraction", a->n ? (double)a->n_sat / a->n : NAN);
+  summary_set(s, "push_fraction", a->n ? (double)a->n_push / a->n : NAN);
+  summary_set(s, "infeasible_fraction", a->n ? (double)a->n_inf / a->n : NAN);
+  summary_set(s, "solver.steps", (double)fr->stats.steps);
+  summary_set(s, "solver.residual_evals", (double)fr->stats.residual_evals);
+  summary_set(s, "solver.jacobian_evals", (double)fr->stats.jacobian_evals);
+  summary_set(s, "solver.error_test_fails", (double)fr->stats.error_test_fails);
+  summary_set(s, "solver.nonlin_conv_fails", (double)fr->stats.nonlin_conv_fails);
+  summary_set(s, "solver.reinits", (double)fr->stats.reinits);
+  summary_set(s, "solver.rtol", def->rtol);
+  summary_set(s, "solver.wall_s", fr->stats.wall_s);
+  summary_set(s, "solver.realtime_factor", fr->stats.wall_s > 0 ? fr->t / fr->stats.wall_s : INFINITY);
+  summary_set(s, "solver.failed", fr->failed ? 1.0 : 0.0);
+  summary_set(s, "solver.quat_norm_drift_max", a->drift);
+}
+
+static int write_summary(const char *dir, const Summary *s) {
+  FILE *js = open_out(dir, "summary.json");
+  if (!js) return -1;
+  int bad = summary_write_json(s, js);
+  return (fclose(js) != 0 || bad) ? -1 : 0;
+}
+
+/* figures from the rows kept in memory: errors per body, tensions */
+static int figures(const char *dir, const Robot *r, const double *t, const double *pe, const double *re,
+                   const double *tau, long n) {
+  char path[4200], label[48];
+  int rc = 0;
+  SvgPlot *p = svg_plot_begin("Spatial tracking errors (3-D distance and rotation angle)", 2);
+  if (!p) return -1;
+  svg_panel(p, "position error (mm)");
+  for (int j = 0; j < r->n_bodies; j++) rc |= svg_series_stride(p, r->body[j].name, t, pe + j, (size_t)n, (size_t)r->n_bodies, SVG_SOLID);
+  svg_panel(p, "rotation error (deg)");
+  for (int j = 0; j < r->n_bodies; j++) rc |= svg_series_stride(p, r->body[j].name, t, re + j, (size_t)n, (size_t)r->n_bodies, SVG_SOLID);
+  snprintf(path, sizeof path, "%s/spatial_errors.svg", dir);
+  rc |= svg_plot_save(p, "t (s)", path);
+  if (!(p = svg_plot_begin("Spatial cable tensions", r->n_bodies))) return -1;
+  for (int j = 0; j < r->n_bodies; j++) {
+    snprintf(label, sizeof label, "cables of %s (N)", r->body[j].name);
+    svg_panel(p, label);
+    for (int i = 0; i < r->n_cables; i++)
+      if (r->cable[i].body == j) {
+        snprintf(label, sizeof label, "tau%d", i);
+        rc |= svg_series_stride(p, label, t, tau + i, (size_t)n, (size_t)r->n_cables, SVG_SOLID);
+      }
+  }
+  snprintf(path, sizeof path, "%s/spatial_tensions.svg", dir);
+  rc |= svg_plot_save(p, "t (s)", path);
+  return rc ? -1 : 0;
+}
+
+int cli_run_spatial(int argc, char **argv) {
+  SpatialOpts o;
+  SpatialDef *def = calloc(1, sizeof *def);
+  SpatialSim *sim = NULL;
+  FILE *csv = NULL;
+  double *t = NULL, *pe = NULL, *re = NULL, *tau = NULL;
+  char err[2048], dir[4096];
+  int rc = def ? parse(argc, argv, &o, 0, NULL) : 1;
+  if (rc) goto done;
+  if (codec_load_spatial_scenario_file(o.scenario, def, err, sizeof err)) {
+    fprintf(stderr, "mmsim run: %s\n", err);
+    rc = 2;
+    goto done;
+  }
+  if (o.duration > 0) def->duration = o.duration;
+  if (o.rtol > 0) def->rtol = o.rtol;
+  if (o.resolver >= 0) def->resolver = (SimResolver)o.resolver;
+  if (o.out_dir) snprintf(dir, sizeof dir, "%s", o.out_dir);
+  else snprintf(dir, sizeof dir, "out/%s", def->name[0] ? def->name : "spatial");
+  const Robot *r = &def->robot;
+  double rate = def->output_rate, T = def->duration, kmax = floor(T * rate + 1e-9);
+  if (kmax + 2 > (double)MAX_SAMPLES) {
+    fprintf(stderr, "mmsim run: duration x output_rate gives more than %ld samples\n", MAX_SAMPLES);
+    rc = 2;
+    goto done;
+  }
+  long n_k = (long)kmax + 1, n = n_k + (kmax / rate < T * (1 - 1e-12) ? 1 : 0), k = 0;
+  if (make_dirs(dir)) {
+    fprintf(stderr, "mmsim run: --out '%s': cannot create the directory: %s\n", dir, strerror(errno));
+    rc = 2;
+    goto done;
+  }
+  t = malloc(sizeof *t * (size_t)n);
+  pe = malloc(sizeof *pe * (size_t)n * (size_t)r->n_bodies);
+  re = malloc(sizeof *re * (size_t)n * (size_t)r->n_bodies);
+  tau = malloc(sizeof *tau * (size_t)n * (size_t)r->n_cables);
+  if (!t || !pe || !re || !tau) {
+    rc = 1;
+    goto done;
+  }
+  if (!(csv = open_out(dir, "run.csv"))) {
+    rc = 2;
+    goto done;
+  }
+  if (!(sim = ssim_create(def, err, sizeof err))) {
+    fprintf(stderr, "mmsim run: solver failure: %s\n", err);
+    rc = 3;
+    goto done;
+  }
+  Summary sum;
+  Acc acc;
+  memset(&acc, 0, sizeof acc);
+  acc.tau_min[0] = acc.tau_min[1] = INFINITY;
+  summary_init(&sum, def->name);
+  header(csv, r);
+  for (; k < n; k++) {
+    double tk = k < n_k ? (double)k / rate : T;
+    if (k > 0 && ssim_advance(sim, tk) != 0) {
+      snprintf(sum.status, sizeof sum.status, "failed");
+      snprintf(sum.message, sizeof sum.message, "%s", ssim_error(sim));
+      break;
+    }
+    const SpatialFrame *fr = ssim_frame(sim);
+    sample(csv, r, fr, &acc);
+    t[k] = fr->t;
+    for (int j = 0; j < r->n_bodies; j++) {
+      pe[k * r->n_bodies + j] = norm3(fr->err_pos[j]) * 1e3;
+      re[k * r->n_bodies + j] = norm3(fr->err_rot[j]) * RAD2DEG;
+    }
+    memcpy(tau + k * r->n_cables, fr->tau, sizeof(double) * (size_t)r->n_cables);
+  }
+  fill_summary(&sum, &acc, ssim_frame(sim), def);
+  if (ferror(csv) | fclose(csv)) {
+    csv = NULL;
+    fprintf(stderr, "mmsim run: writing '%s/run.csv' failed\n", dir);
+    rc = 1;
+    goto done;
+  }
+  csv = NULL;
+  if (figures(dir, r, t, pe, re, tau, k) || write_summary(dir, &sum)) {
+    fprintf(stderr, "mmsim run: writing the outputs in '%s' failed\n", dir);
+    rc = 1;
+    goto done;
+  }
+  if (sum.message[0]) {
+    fprintf(stderr, "mmsim run: solver failure: %s\n", sum.message);
+    rc = 3;
+    goto done;
+  }
+  printf("%s: %.9g s simulated in %.3g s (%.0fx real time), %ld steps\n", def->name, summary_get(&sum, "duration_s"),
+         summary_get(&sum, "solver.wall_s"), summary_get(&sum, "solver.realtime_factor"), (long)summary_get(&sum, "solver.steps"));
+  printf("  macro error max %.4g mm, %.4g deg; micro %.4g mm, %.4g deg; ratio %.4g\n", acc.pos_max[0], acc.rot_max[0],
+         acc.pos_max[1], acc.rot_max[1], summary_get(&sum, "improvement_ratio"));
+  printf("  tension min macro %.5g N, micro %.5g N; peak %.5g N, %.5g N; |q| drift %.3g\n", acc.tau_min[0], acc.tau_min[1],
+         acc.tau_peak[0], acc.tau_peak[1], acc.drift);
+  rc = 0;
+  for (int i = 0; i < o.n_assert; i++)
+    if (!assertion_holds(&o.asserts[i], &sum)) {
+      fprintf(stderr, "mmsim run: assertion failed: %s (value %.9g)\n", o.asserts[i].text,
+              summary_get(&sum, summary_key(o.asserts[i].key)));
+      rc = 1;
+    }
+done:
+  if (csv) fclose(csv);
+  free(t);
+  free(pe);
+  free(re);
+  free(tau);
+  ssim_destroy(sim);
+  if (def) codec_spatial_scenario_free(def);
+  free(def);
+  return rc;
+}
+
+/* ---- inverse dynamics -------------------------------------------------------------------- */
+
+/* peaks per stage (body 0 macro, body 1 micro) over the samples, as in docs/inverse.md */
+typedef struct InvAcc {
+  long n, push, push_dist;
+  double F_peak[2][6], F_rigid[2][6], limb_diff[2][6], F_dist[2][6];
+  double tau_peak[2][ROBOT_MAX_CABLES], tau_rigid[2][ROBOT_MAX_CABLES], tau_dist[2][ROBOT_MAX_CABLES];
+} InvAcc;
+
+/* F_t = r(tau = 0) at the desired motion (the wrench the cables must apply) and tau = -W^+ F_t */
+static int inverse_at(const Robot *r, SpatialData *d, const double *F_ext, SctlWork *w, double *F_t, double *tau) {
+  spatial_kinematics(r, d);
+  spatial_velocity(r, d);
+  spatial_residual(r, d, NULL, F_ext, F_t);
+  return sctl_min_norm(r, d, F_t, w, tau);
+}
+
+static cJSON *nums(const double *v, int n) {
+  cJSON *a = cJSON_CreateArray();
+  for (int i = 0; a && i < n; i++)
+    if (!cJSON_AddItemToArray(a, isfinite(v[i]) ? cJSON_CreateNumber(v[i]) : cJSON_CreateNull())) {
+      cJSON_Delete(a);
+      return NULL;
+    }
+  return a;
+}
+
+int cli_inverse_spatial(int argc, char **argv) {
+  SpatialOpts o;
+  double rate = 100;
+  SpatialDef *def = calloc(1, sizeof *def);
+  Robot *rigid = calloc(1, sizeof *rigid);
+  SpatialData *d = calloc(1, sizeof *d);
+  SctlWork *w = calloc(1, sizeof *w);
+  InvAcc *acc = calloc(1, sizeof *acc);
+  FILE *csv = NULL;
+  char err[2048];
+  int rc = def && rigid && d && w && acc ? parse(argc, argv, &o, 1, &rate) : 1;
+  if (rc) goto done;
+  if (codec_load_spatial_scenario_file(o.scenario, def, err, sizeof err)) {
+    fprintf(stderr, "mmsim inverse: %s\n", err);
+    rc = 2;
+    goto done;
+  }
+  const Robot *r = &def->robot;
+  int n = spatial_ndof(r), nc = r->n_cables, ns = r->n_bodies < 2 ? 1 : 2;
+  *rigid = *r;
+  for (int i = 0; i < nc; i++) rigid->cable[i].rho = 0;
+  if (make_dirs(o.out_dir) || !(csv = open_out(o.out_dir, "inverse.csv"))) {
+    rc = 2;
+    goto done;
+  }
+  fputs("t_s", csv);
+  for (int j = 0; j < r->n_bodies; j++)
+    for (int k = 0; k < 6; k++) fprintf(csv, ",%s.F_t%d", r->body[j].name, k);
+  for (int i = 0; i < nc; i++) fprintf(csv, ",tau%d_N", i);
+  for (int i = 0; i < nc; i++) fprintf(csv, ",tau%d_dist_N", i);
+  fputc('\n', csv);
+  long n_s = (long)floor(def->duration * rate + 1e-9) + 1;
+  for (long k = 0; k < n_s; k++) {
+    double t = (double)k / rate, F[ROBOT_MAX_DOF], zero[ROBOT_MAX_DOF] = {0};
+    double Ft[ROBOT_MAX_DOF], Fr[ROBOT_MAX_DOF], Fd[ROBOT_MAX_DOF];
+    double tau[ROBOT_MAX_CABLES], taur[ROBOT_MAX_CABLES], taud[ROBOT_MAX_CABLES];
+    SpatialTarget g;
+    memset(d, 0, sizeof *d);
+    ssim_desired(def, t, &g);
+    memcpy(d->p, g.p, sizeof d->p);
+    memcpy(d->q, g.q, sizeof d->q);
+    memcpy(d->v, g.v, sizeof d->v);
+    memcpy(d->w, g.w, sizeof d->w);
+    memcpy(d->a, g.a, sizeof d->a);
+    memcpy(d->alpha, g.alpha, sizeof d->alpha);
+    ssim_disturbances(def, t, F);
+    if (inverse_at(r, d, zero, w, Ft, tau) || inverse_at(rigid, d, zero, w, Fr, taur) || inverse_at(r, d, F, w, Fd, taud)) {
+      fprintf(stderr, "mmsim inverse: singular wrench matrix at t = %.9g s\n", t);
+      rc = 3;
+      goto done;
+    }
+    fprintf(csv, "%.15g", t);
+    for (int a = 0; a < n; a++) fprintf(csv, ",%.15g", Ft[a]);
+    for (int i = 0; i < nc; i++) fprintf(csv, ",%.15g", tau[i]);
+    for (int i = 0; i < nc; i++) fprintf(csv, ",%.15g", taud[i]);
+    fputc('\n', csv);
+    int push = 0, push_d = 0;
+    for (int j = 0; j < ns; j++)
+      for (int c = 0; c < 6; c++) {
+        acc->F_peak[j][c] = fmax(acc->F_peak[j][c], fabs(Ft[6 * j + c]));
+        acc->F_rigid[j][c] = fmax(acc->F_rigid[j][c], fabs(Fr[6 * j + c]));
+        acc->limb_diff[j][c] = fmax(acc->limb_diff[j][c], fabs(Ft[6 * j + c] - Fr[6 * j + c]));
+        acc->F_dist[j][c] = fmax(acc->F_dist[j][c], fabs(Fd[6 * j + c]));
+      }
+    for (int i = 0; i < nc; i++) {
+      int st = r->cable[i].body < 2 ? r->cable[i].body : 1, m = 0;
+      for (int q = 0; q < i; q++) m += r->cable[q].body == r->cable[i].body;
+      acc->tau_peak[st][m] = fmax(acc->tau_peak[st][m], fabs(tau[i]));
+      acc->tau_rigid[st][m] = fmax(acc->tau_rigid[st][m], fabs(taur[i]));
+      acc->tau_dist[st][m] = fmax(acc->tau_dist[st][m], fabs(taud[i]));
+      push |= tau[i] < -1e-6;
+      push_d |= taud[i] < -1e-6;
+    }
+    acc->push += push;
+    acc->push_dist += push_d;
+    acc->n++;
+  }
+  if (ferror(csv) | fclose(csv)) {
+    csv = NULL;
+    fprintf(stderr, "mmsim inverse: writing inverse.csv failed\n");
+    rc = 1;
+    goto done;
+  }
+  csv = NULL;
+  {
+    static const char *const stage[2] = {"macro", "micro"};
+    cJSON *root = cJSON_CreateObject(), *ob;
+    int ok = root && cJSON_AddStringToObject(root, "scenario", def->name) &&
+             cJSON_AddNumberToObject(root, "samples", (double)acc->n) && cJSON_AddNumberToObject(root, "rate_hz", rate) &&
+             cJSON_AddNumberToObject(root, "duration_s", def->duration);
+    for (int j = 0; ok && j < ns; j++) {
+      double share[6];
+      int m = 0;
+      for (int i = 0; i < nc; i++) m += r->cable[i].body == j;
+      for (int c = 0; c < 6; c++) share[c] = acc->F_peak[j][c] > 0 ? acc->limb_diff[j][c] / acc->F_peak[j][c] : NAN;
+      ok = (ob = cJSON_AddObjectToObject(root, stage[j])) && cJSON_AddItemToObject(ob, "F_peak", nums(acc->F_peak[j], 6)) &&
+           cJSON_AddItemToObject(ob, "F_peak_no_limb", nums(acc->F_rigid[j], 6)) &&
+           cJSON_AddItemToObject(ob, "limb_share", nums(share, 6)) &&
+           cJSON_AddItemToObject(ob, "tau_peak", nums(acc->tau_peak[j], m)) &&
+           cJSON_AddItemToObject(ob, "tau_peak_no_limb", nums(acc->tau_rigid[j], m));
+    }
+    if (ok) {
+      double share[6];
+      int m = 0;
+      for (int i = 0; i < nc; i++) m += r->cable[i].body == 0;
+      for (int c = 0; c < 6; c++) share[c] = acc->F_dist[0][c] > 0 ? acc->F_peak[0][c] / acc->F_dist[0][c] : NAN;
+      ok = (ob = cJSON_AddObjectToObject(root, "disturbance")) && cJSON_AddItemToObject(ob, "F_peak", nums(acc->F_dist[0], 6)) &&
+           cJSON_AddItemToObject(ob, "share", nums(share, 6)) && cJSON_AddItemToObject(ob, "tau_peak", nums(acc->tau_dist[0], m)) &&
+           cJSON_AddNumberToObject(ob, "push_fraction", (double)acc->push_dist / (double)acc->n) &&
+           cJSON_AddNumberToObject(root, "push_fraction", (double)acc->push / (double)acc->n) &&
+           cJSON_AddNumberToObject(root, "svd_fallbacks", 0);
+    }
+    char path[4200];
+    snprintf(path, sizeof path, "%s/summary.json", o.out_dir);
+    if (!ok) {
+      cJSON_Delete(root);
+      root = NULL;
+    }
+    /* codec_write_new_file takes root, and reports NULL as out of memory */
+    if (codec_write_new_file(path, root, err, sizeof err)) {
+      fprintf(stderr, "mmsim inverse: %s\n", err);
+      rc = 1;
+      goto done;
+    }
+  }
+  printf("%s: %ld samples; macro F peak |fz| %.6g N, limb share of fz %.3g\n", def->name, acc->n, acc->F_peak[0][2],
+         acc->F_peak[0][2] > 0 ? acc->limb_diff[0][2] / acc->F_peak[0][2] : NAN);
+  rc = 0;
+done:
+  if (csv) fclose(csv);
+  if (def) codec_spatial_scenario_free(def);
+  free(def);
+  free(rigid);
+  free(d);
+  free(w);
+  free(acc);
+  return rc;
+}

@@ -1,0 +1,249 @@
+/* JSON -> SpatialDef: scenarios of dim-3 robots (docs/scenario.md, "Spatial scenarios"). The
+ * disturbance objects are the planar scenario's; everything else names bodies by name. */
+#include "codec/codec.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+static const double PI = 3.14159265358979323846;
+
+int codec_robot_path(const char *file, const char *base_dir, char *out, size_t n) {
+  if (file[0] != '/' && base_dir && base_dir[0]) {
+    snprintf(out, n, "%s/%s", base_dir, file);
+    if (access(out, R_OK) == 0) return 0;
+  }
+  snprintf(out, n, "%s", file);
+  return 0;
+}
+
+static int body_of(const Robot *r, const char *name) {
+  for (int j = 0; j < r->n_bodies; j++)
+    if (strcmp(r->body[j].name, name) == 0) return j;
+  return -1;
+}
+
+/* an object keyed by body names; every key must be a body */
+static int check_body_keys(const cJSON *obj, const char *path, const Robot *r, char *err, size_t errlen) {
+  if (!cJSON_IsObject(obj)) return codec_errorf(err, errlen, "%s: expected an object keyed by body names", path);
+  for (const cJSON *c = obj->child; c; c = c->next) {
+    if (body_of(r, c->string) < 0) return codec_errorf(err, errlen, "%s.%s: no body of that name in the robot", path, c->string);
+    for (const cJSON *p = obj->child; p != c; p = p->next)
+      if (strcmp(p->string, c->string) == 0) return codec_errorf(err, errlen, "%s.%s: duplicate key", path, c->string);
+  }
+  return 0;
+}
+
+static int opt_num(const cJSON *obj, const char *path, const char *key, double *out, char *err, size_t errlen) {
+  const cJSON *it = cJSON_GetObjectItemCaseSensitive(obj, key);
+  char f[128];
+  if (!it) return 0;
+  snprintf(f, sizeof f, "%s%s%s", path, path[0] ? "." : "", key);
+  return codec_read_number(it, f, out, err, errlen);
+}
+
+static int read_move(const cJSON *obj, SpatialDef *def, char *err, size_t errlen) {
+  static const char *const keys[] = {"duration", "bodies", NULL};
+  static const char *const bkeys[] = {"from", "to", "rotation_deg", NULL};
+  const Robot *r = &def->robot;
+  if (codec_check_keys(obj, "trajectory", keys, err, errlen)) return -1;
+  if (opt_num(obj, "trajectory", "duration", &def->move.T, err, errlen)) return -1;
+  if (!(def->move.T > 0)) return codec_errorf(err, errlen, "trajectory.duration: must be > 0 (got %g)", def->move.T);
+  const cJSON *b = cJSON_GetObjectItemCaseSensitive(obj, "bodies");
+  if (!b) return 0;
+  if (check_body_keys(b, "trajectory.bodies", r, err, errlen)) return -1;
+  for (const cJSON *c = b->child; c; c = c->next) {
+    int j = body_of(r, c->string);
+    char p[96], f[128];
+    double deg[3] = {0, 0, 0};
+    snprintf(p, sizeof p, "trajectory.bodies.%s", c->string);
+    if (codec_check_keys(c, p, bkeys, err, errlen)) return -1;
+    snprintf(f, sizeof f, "%s.from", p);
+    if (cJSON_GetObjectItemCaseSensitive(c, "from") &&
+        codec_read_numbers(cJSON_GetObjectItemCaseSensitive(c, "from"), f, def->move.from[j], 3, err, errlen))
+      return -1;
+    memcpy(def->move.to[j], def->move.from[j], sizeof def->move.to[j]);
+    snprintf(f, sizeof f, "%s.to", p);
+    if (cJSON_GetObjectItemCaseSensitive(c, "to") &&
+        codec_read_numbers(cJSON_GetObjectItemCaseSensitive(c, "to"), f, def->move.to[j], 3, err, errlen))
+      return -1;
+    snprintf(f, sizeof f, "%s.rotation_deg", p);
+    if (cJSON_GetObjectItemCaseSensitive(c, "rotation_deg") &&
+        codec_read_numbers(cJSON_GetObjectItemCaseSensitive(c, "rotation_deg"), f, deg, 3, err, errlen))
+      return -1;
+    for (int k = 0; k < 3; k++) def->move.rot[j][k] = deg[k] * (PI / 180.0);
+    if (sqrt(deg[0] * deg[0] + deg[1] * deg[1] + deg[2] * deg[2]) >= 180.0)
+      return codec_errorf(err, errlen, "%s: the rotation must be below 180 degrees", f);
+  }
+  return 0;
+}
+
+static int read_gains(const cJSON *obj, SpatialDef *def, char *err, size_t errlen) {
+  static const char *const keys[] = {"kp", "kd", NULL};
+  const Robot *r = &def->robot;
+  if (check_body_keys(obj, "gains", r, err, errlen)) return -1;
+  for (int j = 0; j < r->n_bodies; j++) {
+    const cJSON *g = cJSON_GetObjectItemCaseSensitive(obj, r->body[j].name);
+    char p[64], f[80];
+    snprintf(p, sizeof p, "gains.%s", r->body[j].name);
+    if (!g) return codec_errorf(err, errlen, "%s: missing (every body needs its gains)", p);
+    if (codec_check_keys(g, p, keys, err, errlen)) return -1;
+    snprintf(f, sizeof f, "%s.kp", p);
+    if (codec_read_numbers(cJSON_GetObjectItemCaseSensitive(g, "kp"), f, def->gains[j].kp, 6, err, errlen)) return -1;
+    snprintf(f, sizeof f, "%s.kd", p);
+    if (codec_read_numbers(cJSON_GetObjectItemCaseSensitive(g, "kd"), f, def->gains[j].kd, 6, err, errlen)) return -1;
+    for (int k = 0; k < 6; k++)
+      if (def->gains[j].kp[k] < 0 || def->gains[j].kd[k] < 0) return codec_errorf(err, errlen, "%s: gains must be >= 0", p);
+  }
+  return 0;
+}
+
+static int read_solver(const cJSON *obj, SpatialDef *def, char *err, size_t errlen) {
+  static const char *const keys[] = {"rtol", "atol", "max_step", "max_steps", NULL};
+  const cJSON *ms;
+  if (codec_check_keys(obj, "solver", keys, err, errlen) || opt_num(obj, "solver", "rtol", &def->rtol, err, errlen) ||
+      opt_num(obj, "solver", "atol", &def->atol, err, errlen) || opt_num(obj, "solver", "max_step", &def->max_step, err, errlen))
+    return -1;
+  if ((ms = cJSON_GetObjectItemCaseSensitive(obj, "max_steps")) &&
+      codec_read_long(ms, "solver.max_steps", 1, 1000000000000L, &def->max_steps, err, errlen))
+    return -1;
+  return 0;
+}
+
+static void spatial_free(SpatialDef *def) {
+  for (int i = 0; i < def->n_dist; i++) dist_free(&def->dist[i]);
+  def->n_dist = 0;
+}
+
+void codec_spatial_scenario_free(SpatialDef *def) {
+  if (def) spatial_free(def);
+}
+
+int codec_spatial_scenario_from_json(const cJSON *obj, SpatialDef *out, const char *base_dir, char *err, size_t errlen) {
+  static const char *const keys[] = {"name", "description", "robot", "trajectory", "disturbances", "gains", "resolver",
+                                     "tau_min", "solver", "duration", "output_rate", NULL};
+  SpatialDef *def = calloc(1, sizeof *def);
+  const cJSON *it;
+  char path[4096], msg[768];
+  int rc = -1;
+  if (!def) return codec_errorf(err, errlen, "scenario: out of memory");
+  if (codec_check_keys(obj, "", keys, err, errlen)) goto done;
+  def->move.T = 10;
+  def->rtol = 1e-8;
+  def->atol = 1e-8;
+  def->max_steps = 500000;
+  def->duration = 15;
+  def->output_rate = 100;
+  if ((it = cJSON_GetObjectItemCaseSensitive(obj, "name"))) {
+    if (!cJSON_IsString(it) || strlen(it->valuestring) >= sizeof def->name) {
+      codec_errorf(err, errlen, "name: expected a string of at most %zu characters", sizeof def->name - 1);
+      goto done;
+    }
+    snprintf(def->name, sizeof def->name, "%s", it->valuestring);
+  }
+  if ((it = cJSON_GetObjectItemCaseSensitive(obj, "description")) && !cJSON_IsString(it)) {
+    codec_errorf(err, errlen, "description: expected a string");
+    goto done;
+  }
+  it = cJSON_GetObjectItemCaseSensitive(obj, "robot");
+  if (!cJSON_IsString(it)) {
+    codec_errorf(err, errlen, "robot: %s", it ? "expected a file name" : "missing (a robot file)");
+    goto done;
+  }
+  codec_robot_path(it->valuestring, base_dir, path, sizeof path);
+  if (codec_load_robot_file(path, &def->robot, msg, sizeof msg)) {
+    codec_errorf(err, errlen, "robot: %s", msg);
+    goto done;
+  }
+  if (def->robot.dim != 3) {
+    codec_errorf(err, errlen, "robot: '%s' is a dim-2 robot (a planar scenario)", it->valuestring);
+    goto done;
+  }
+  for (int j = 0; j < def->robot.n_bodies; j++) {
+    memcpy(def->move.from[j], def->robot.body[j].p0, sizeof def->move.from[j]);
+    memcpy(def->move.to[j], def->robot.body[j].p0, sizeof def->move.to[j]);
+  }
+  if ((it = cJSON_GetObjectItemCaseSensitive(obj, "trajectory")) && read_move(it, def, err, errlen)) goto done;
+  if ((it = cJSON_GetObjectItemCaseSensitive(obj, "disturbances"))) {
+    if (!cJSON_IsArray(it) || cJSON_GetArraySize(it) > SIM_MAX_DIST) {
+      codec_errorf(err, errlen, "disturbances: expected an array of at most %d disturbances", SIM_MAX_DIST);
+      goto done;
+    }
+    int i = 0;
+    for (const cJSON *c = it->child; c; c = c->next, i++) {
+      char p[64];
+      snprintf(p, sizeof p, "disturbances[%d]", i);
+      if (codec_disturbance_from_json(c, p, base_dir, &def->dist[i], err, errlen)) goto done;
+      def->n_dist = i + 1;
+    }
+  }
+  if (!(it = cJSON_GetObjectItemCaseSensitive(obj, "gains"))) {
+    codec_errorf(err, errlen, "gains: missing (an object keyed by body names)");
+    goto done;
+  }
+  if (read_gains(it, def, err, errlen)) goto done;
+  if ((it = cJSON_GetObjectItemCaseSensitive(obj, "resolver"))) {
+    if (cJSON_IsString(it) && strcmp(it->valuestring, "pinv") == 0) def->resolver = SIM_RESOLVER_PINV;
+    else if (cJSON_IsString(it) && strcmp(it->valuestring, "feasible") == 0) def->resolver = SIM_RESOLVER_FEASIBLE;
+    else {
+      codec_errorf(err, errlen, "resolver: expected \"pinv\" or \"feasible\"");
+      goto done;
+    }
+  }
+  if ((it = cJSON_GetObjectItemCaseSensitive(obj, "tau_min"))) {
+    if (check_body_keys(it, "tau_min", &def->robot, err, errlen)) goto done;
+    for (const cJSON *c = it->child; c; c = c->next) {
+      char f[64];
+      snprintf(f, sizeof f, "tau_min.%s", c->string);
+      if (codec_read_number(c, f, &def->tau_pre[body_of(&def->robot, c->string)], err, errlen)) goto done;
+    }
+  }
+  if ((it = cJSON_GetObjectItemCaseSensitive(obj, "solver")) && read_solver(it, def, err, errlen)) goto done;
+  if (opt_num(obj, "", "duration", &def->duration, err, errlen) || opt_num(obj, "", "output_rate", &def->output_rate, err, errlen))
+    goto done;
+  if (ssim_check_def(def, err, errlen)) goto done;
+  *out = *def;
+  def->n_dist = 0;   /* the csv rows now belong to *out */
+  rc = 0;
+done:
+  spatial_free(def);
+  free(def);
+  return rc;
+}
+
+int codec_load_spatial_scenario_file(const char *path, SpatialDef *out, char *err, size_t errlen) {
+  char msg[1024], dir[4096];
+  const char *slash = strrchr(path, '/');
+  cJSON *root;
+  if (!slash) snprintf(dir, sizeof dir, ".");
+  else snprintf(dir, sizeof dir, "%.*s", slash == path ? 1 : (int)(slash - path), path);
+  if (codec_read_json_file(path, &root, err, errlen)) return -1;
+  int rc = codec_spatial_scenario_from_json(root, out, dir, msg, sizeof msg);
+  if (rc) codec_errorf(err, errlen, "%s: %s", path, msg);
+  cJSON_Delete(root);
+  return rc;
+}
+
+int codec_scenario_is_spatial(const char *path) {
+  cJSON *root;
+  char err[512], file[4096], dir[4096];
+  const char *slash = strrchr(path, '/');
+  int spatial = 0;
+  if (!slash) snprintf(dir, sizeof dir, ".");
+  else snprintf(dir, sizeof dir, "%.*s", slash == path ? 1 : (int)(slash - path), path);
+  if (codec_read_json_file(path, &root, err, sizeof err)) return 0;
+  const cJSON *it = cJSON_GetObjectItemCaseSensitive(root, "robot");
+  if (cJSON_IsString(it)) {
+    cJSON *robot;
+    codec_robot_path(it->valuestring, dir, file, sizeof file);
+    if (codec_read_json_file(file, &robot, err, sizeof err) == 0) {
+      const cJSON *dim = cJSON_GetObjectItemCaseSensitive(robot, "dim");
+      spatial = cJSON_IsNumber(dim) && dim->valuedouble == 3;
+      cJSON_Delete(robot);
+    }
+  }
+  cJSON_Delete(root);
+  return spatial;
+}

@@ -1,0 +1,41 @@
+/* Control of a spatial robot, stage by stage (issue 14): PD on the position error and on the
+ * rotation-vector error of q_d (x) q^-1 (world frame), plus the static load (the residual at
+ * the actual pose with zero velocity, acceleration and tension); tensions tau = -W^+ w clipped
+ * to the limits, or the tension LP. Prefix sctl_. */
+#ifndef MMSIM_SPATIAL_CTRL_H
+#define MMSIM_SPATIAL_CTRL_H
+
+#include "sim/spatial_sim.h"
+#include "sim/tension_lp.h"
+
+/* Workspaces sized once; lp is made by sctl_init (NULL if the pinv resolver only). */
+typedef struct SctlWork {
+  double W[ROBOT_MAX_DOF * ROBOT_MAX_CABLES];    /* row-major n x n_cables */
+  double N[ROBOT_MAX_DOF * ROBOT_MAX_DOF];       /* W W^T, column-major */
+  double y[ROBOT_MAX_DOF], b[ROBOT_MAX_DOF];
+  double lo[ROBOT_MAX_CABLES], hi[ROBOT_MAX_CABLES];
+  TensionLP *lp;
+} SctlWork;
+
+typedef struct SctlOut {
+  double wrench[ROBOT_MAX_DOF];                  /* asked of the cables: PD + static load (N, N*m) */
+  double tau_cmd[ROBOT_MAX_CABLES], tau[ROBOT_MAX_CABLES];
+  unsigned char saturated[ROBOT_MAX_CABLES], push[ROBOT_MAX_CABLES];
+  unsigned char infeasible;
+} SctlOut;
+
+/* 0 ok, -1 out of memory (the LP). */
+int sctl_init(SctlWork *w, const Robot *r);
+void sctl_free(SctlWork *w);
+
+/* tau = -W^+ wrench, the least-norm tensions whose wrench -W tau is the one asked (W from d's
+ * kinematics, kept in w->W). 0 ok, -1 if W W^T is singular. */
+int sctl_min_norm(const Robot *r, const SpatialData *d, const double *wrench, SctlWork *w, double *tau);
+
+/* Needs spatial_kinematics and spatial_velocity done on d; g is the desired motion (its
+ * accelerations are not used: no acceleration feedforward, as in the paper). 0 ok, -1 if the
+ * resolver failed (singular W, LP failure). */
+int sctl_control(const Robot *r, const SpatialData *d, const SpatialGains *gains, SimResolver resolver,
+                 const double *tau_pre, const SpatialTarget *g, SctlWork *w, SctlOut *out);
+
+#endif

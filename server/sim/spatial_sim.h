@@ -1,0 +1,89 @@
+/* The closed loop of a spatial robot (a dim-3 robot file): SUNDIALS IDA on the implicit
+ * equations of motion of server/model/spatial.h with quaternion rows, PD control per stage on
+ * position and on the rotation-vector error, a static-load feedforward, tensions by the
+ * pseudo-inverse of W clipped to the limits (the paper's scheme) or by the tension LP
+ * (sim/tension_lp.h), and disturbances. docs/sim.md, "Spatial runs". Prefix ssim_. */
+#ifndef MMSIM_SPATIAL_SIM_H
+#define MMSIM_SPATIAL_SIM_H
+
+#include <stddef.h>
+#include "model/spatial.h"
+#include "sim/sim.h"
+
+/* PD gains of one stage (body): kp, kd along x, y, z (N/m, N*s/m), then about x, y, z
+ * (N*m/rad, N*m*s/rad), world frame. */
+typedef struct SpatialGains {
+  double kp[6], kd[6];
+} SpatialGains;
+
+/* Desired motion: per body, a cubic s = 3u^2 - 2u^3, u = t / T clipped to [0, 1], from the pose
+ * (from, the robot's home orientation q0) to (to, exp(rot) q0), rot a world-frame rotation
+ * vector (rad); held after T. */
+typedef struct SpatialMove {
+  double T;                                   /* s, > 0 */
+  double from[ROBOT_MAX_BODIES][3], to[ROBOT_MAX_BODIES][3];
+  double rot[ROBOT_MAX_BODIES][3];
+} SpatialMove;
+
+typedef struct SpatialDef {
+  char name[64];
+  Robot robot;
+  SpatialMove move;
+  int n_dist;
+  Disturbance dist[SIM_MAX_DIST];             /* target DIST_MACRO = body 0, DIST_MICRO = body 1; [fx, fy, mz] */
+  SpatialGains gains[ROBOT_MAX_BODIES];
+  SimResolver resolver;
+  double tau_pre[ROBOT_MAX_BODIES];           /* N, the feasible resolver's lower bound for the cables of each body */
+  double rtol, atol, max_step;
+  long max_steps;
+  double duration, output_rate;               /* s, Hz */
+} SpatialDef;
+
+/* The state at the current time; borrowed, valid until the next call that changes the sim. */
+typedef struct SpatialFrame {
+  double t;
+  double p[ROBOT_MAX_BODIES][3], q[ROBOT_MAX_BODIES][4];          /* q as integrated (norm drifts) */
+  double v[ROBOT_MAX_BODIES][3], w[ROBOT_MAX_BODIES][3];
+  double p_des[ROBOT_MAX_BODIES][3], q_des[ROBOT_MAX_BODIES][4];
+  double err_pos[ROBOT_MAX_BODIES][3];        /* p_des - p (m) */
+  double err_rot[ROBOT_MAX_BODIES][3];        /* rotation vector of q_des (x) q^-1 (rad, world) */
+  double A[ROBOT_MAX_CABLES][3], B[ROBOT_MAX_CABLES][3], L[ROBOT_MAX_CABLES];
+  double tau[ROBOT_MAX_CABLES], tau_cmd[ROBOT_MAX_CABLES];       /* applied, asked (N) */
+  unsigned char saturated[ROBOT_MAX_CABLES], push[ROBOT_MAX_CABLES];
+  unsigned char infeasible;                   /* the LP found no tension in bounds */
+  double F_ext[ROBOT_MAX_BODIES][6];          /* disturbances (N, N*m) */
+  double quat_drift;                          /* max over bodies of | |q| - 1 | */
+  SimStats stats;
+  int failed;
+} SpatialFrame;
+
+typedef struct SpatialSim SpatialSim;
+
+/* 0 if valid, else -1 and a message naming the field. */
+int ssim_check_def(const SpatialDef *def, char *err, size_t errlen);
+
+/* NULL on a bad definition or a solver setup failure, with the reason in err. */
+SpatialSim *ssim_create(const SpatialDef *def, char *err, size_t errlen);
+void ssim_destroy(SpatialSim *s);              /* NULL-safe */
+
+/* Integrate to t (>= current), stopping at the end of the move and at disturbance breakpoints.
+ * 0 ok; -1 on solver failure (the last good state is kept, ssim_error says why). */
+int ssim_advance(SpatialSim *s, double t);
+const SpatialFrame *ssim_frame(const SpatialSim *s);
+const SpatialDef *ssim_def(const SpatialSim *s);
+const char *ssim_error(const SpatialSim *s);
+
+/* The desired motion of every body at one time (world frame). */
+typedef struct SpatialTarget {
+  double p[ROBOT_MAX_BODIES][3], q[ROBOT_MAX_BODIES][4];
+  double v[ROBOT_MAX_BODIES][3], w[ROBOT_MAX_BODIES][3];
+  double a[ROBOT_MAX_BODIES][3], alpha[ROBOT_MAX_BODIES][3];
+} SpatialTarget;
+
+/* The desired pose, velocity and acceleration of every body at t. */
+void ssim_desired(const SpatialDef *def, double t, SpatialTarget *out);
+
+/* The disturbance wrenches at t, 6 per body. */
+void ssim_disturbances(const SpatialDef *def, double t, double *F_ext);
+
+#endif

@@ -1,0 +1,91 @@
+/* The tension LP of tension_lp.h on GLPK's simplex (glp_simplex), one problem kept per resolver
+ * so that each solve starts from the previous optimal basis. */
+#include "sim/tension_lp.h"
+
+#include <glpk.h>
+#include <math.h>
+#include <stdlib.h>
+
+#define SLACK_WEIGHT 1e3   /* per N or N*m of wrench error; the tension term is at most n */
+
+struct TensionLP {
+  glp_prob *P;
+  glp_smcp parm;
+  int m, n;
+  int *ind;                /* 1-based column indices of one row: tau 1..n, slacks */
+  double *val;
+};
+
+TensionLP *tlp_create(int m, int n) {
+  TensionLP *lp = calloc(1, sizeof *lp);
+  if (!lp) return NULL;
+  lp->m = m;
+  lp->n = n;
+  lp->ind = malloc(sizeof(int) * (size_t)(n + 3));
+  lp->val = malloc(sizeof(double) * (size_t)(n + 3));
+  if (!lp->ind || !lp->val) {
+    tlp_destroy(lp);
+    return NULL;
+  }
+  lp->P = glp_create_prob();
+  glp_set_obj_dir(lp->P, GLP_MIN);
+  glp_add_rows(lp->P, m);
+  /* columns: tau 1..n, then s+ and s- per row */
+  glp_add_cols(lp->P, n + 2 * m);
+  for (int k = 0; k < m; k++) {
+    int cp = n + 1 + 2 * k, cm = cp + 1;
+    glp_set_col_bnds(lp->P, cp, GLP_LO, 0.0, 0.0);
+    glp_set_col_bnds(lp->P, cm, GLP_LO, 0.0, 0.0);
+    glp_set_obj_coef(lp->P, cp, SLACK_WEIGHT);
+    glp_set_obj_coef(lp->P, cm, SLACK_WEIGHT);
+  }
+  glp_init_smcp(&lp->parm);
+  lp->parm.msg_lev = GLP_MSG_OFF;
+  lp->parm.meth = GLP_DUALP;
+  lp->parm.presolve = GLP_OFF;
+  return lp;
+}
+
+void tlp_destroy(TensionLP *lp) {
+  if (!lp) return;
+  if (lp->P) glp_delete_prob(lp->P);
+  free(lp->ind);
+  free(lp->val);
+  free(lp);
+}
+
+int tlp_solve(TensionLP *lp, const double *W, const double *b, const double *lo, const double *hi, double *tau) {
+  int m = lp->m, n = lp->n;
+  double bnorm = 0;
+  for (int i = 0; i < n; i++) {
+    glp_set_col_bnds(lp->P, 1 + i, GLP_DB, lo[i], hi[i]);
+    glp_set_obj_coef(lp->P, 1 + i, 1.0 / (hi[i] - lo[i]));
+  }
+  for (int k = 0; k < m; k++) {
+    int len = 0;
+    for (int i = 0; i < n; i++)
+      if (W[k * n + i] != 0.0) {
+        len++;
+        lp->ind[len] = 1 + i;
+        lp->val[len] = W[k * n + i];
+      }
+    lp->ind[len + 1] = n + 1 + 2 * k;
+    lp->val[len + 1] = 1.0;
+    lp->ind[len + 2] = n + 2 + 2 * k;
+    lp->val[len + 2] = -1.0;
+    glp_set_mat_row(lp->P, 1 + k, len + 2, lp->ind, lp->val);
+    glp_set_row_bnds(lp->P, 1 + k, GLP_FX, b[k], b[k]);
+    bnorm = fmax(bnorm, fabs(b[k]));
+  }
+  int rc = glp_simplex(lp->P, &lp->parm);
+  if (rc != 0 || glp_get_status(lp->P) != GLP_OPT) {
+    /* a stale basis can be singular: start over from the standard basis once */
+    glp_std_basis(lp->P);
+    rc = glp_simplex(lp->P, &lp->parm);
+    if (rc != 0 || glp_get_status(lp->P) != GLP_OPT) return -1;
+  }
+  double slack = 0;
+  for (int k = 0; k < 2 * m; k++) slack = fmax(slack, glp_get_col_prim(lp->P, n + 1 + k));
+  for (int i = 0; i < n; i++) tau[i] = glp_get_col_prim(lp->P, 1 + i);
+  return slack > 1e-6 * (1.0 + bnorm) ? 1 : 0;
+}

@@ -1,0 +1,108 @@
+#!/usr/bin/env bash
+# `mmsim run` / `mmsim inverse` with robot files: the planar paper scenario still gives the run.csv
+# of before the robot files (every 50th row kept in data/paper_run_reference.csv, compared to
+# 1e-12 relative), a scenario naming robots/paper-2x4rpr.json gives the same bytes as its
+# "params", the spatial LAR runs with the summaries' keys and every cable taut, its inverse study
+# writes the planar study's keys, and bad spatial scenarios exit 2 naming the field.
+# Uses Debian's /usr/bin/python3.
+# usage: test_cli_run_spatial.sh PATH/TO/mmsim
+set -uo pipefail
+mmsim=${1:?usage: $0 PATH/TO/mmsim}
+py=/usr/bin/python3
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fails=0
+fail() { echo "FAIL: $*" >&2; fails=$((fails + 1)); }
+root=$(pwd)
+
+"$mmsim" run --scenario scenarios/paper.json --out "$tmp/paper" >/dev/null 2>"$tmp/err" || fail "paper run: $(cat "$tmp/err")"
+$py - "$tmp/paper/run.csv" tests/integration/data/paper_run_reference.csv <<'PY' || fail "paper run.csv differs from the reference"
+import csv, sys
+rows = list(csv.reader(open(sys.argv[1])))
+ref = list(csv.reader(open(sys.argv[2])))
+assert rows[0] == ref[0], "header changed"
+body = rows[1:]
+kept = [body[i] for i in range(0, len(body), 50)]
+assert len(kept) == len(ref) - 1, (len(kept), len(ref) - 1)
+for a, b in zip(kept, ref[1:]):
+    for x, y in zip(map(float, a), map(float, b)):
+        assert abs(x - y) <= 1e-12 * max(abs(x), abs(y)) + 1e-300, (x, y)
+PY
+
+# the same scenario with "robot" instead of "params": identical bytes
+$py - scenarios/paper.json "$tmp/paper-robot.json" "$root/robots/paper-2x4rpr.json" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+del s["params"]
+s["robot"] = sys.argv[3]
+json.dump(s, open(sys.argv[2], "w"))
+PY
+"$mmsim" run --scenario "$tmp/paper-robot.json" --out "$tmp/paper-robot" >/dev/null 2>"$tmp/err" || fail "paper robot-file run: $(cat "$tmp/err")"
+cmp -s "$tmp/paper/run.csv" "$tmp/paper-robot/run.csv" || fail "robots/paper-2x4rpr.json does not give the params' run.csv"
+
+# the LAR: every planar summary key, the lift keeps every cable taut, |q| stays 1
+if ! "$mmsim" run --scenario scenarios/lar-spatial.json --out "$tmp/lar" --assert 'micro.tau_min_N > 0' \
+     --assert 'macro.tau_min_N > 0' --assert 'solver.quat_norm_drift_max < 1e-9' --assert 'saturated_fraction <= 0' \
+     >"$tmp/out" 2>"$tmp/err"; then
+  fail "LAR run: $(cat "$tmp/err")"
+else
+  $py - "$tmp/paper/summary.json" "$tmp/lar/summary.json" "$tmp/lar/run.csv" <<'PY' || fail "LAR summary or run.csv"
+import csv, json, sys
+p, l = (json.load(open(f)) for f in sys.argv[1:3])
+def keys(d, pre=""):
+    return {pre + k for k, v in d.items() if not isinstance(v, dict)} | {x for k, v in d.items() if isinstance(v, dict) for x in keys(v, pre + k + ".")}
+assert keys(p) == keys(l), keys(p) ^ keys(l)
+assert l["status"] == "ok" and l["samples"] == 1501
+assert 0 < l["micro"]["pos_err_max_mm"] < l["macro"]["pos_err_max_mm"]
+rows = list(csv.reader(open(sys.argv[3])))
+assert len(rows) == 1502 and len(rows[0]) == 1 + 2 * 15 + 16 + 2 * 3, len(rows[0])
+assert rows[0][1] == "LCM.x_m" and "CPM.yaw_deg" in rows[0]
+final = dict(zip(rows[0], map(float, rows[-1])))
+assert abs(final["LCM.x_d_m"] - 10) < 1e-12 and abs(final["LCM.y_d_m"] + 5) < 1e-12
+assert abs(final["CPM.yaw_deg"] - 2) < 1e-3, final["CPM.yaw_deg"]
+PY
+fi
+"$mmsim" run --scenario scenarios/lar-spatial.json --out "$tmp/lar2" --duration 1 --assert 'duration_s > 2' >/dev/null 2>&1
+[ $? = 1 ] || fail "a failed --assert on a spatial run does not exit 1"
+
+# the inverse study
+if ! "$mmsim" inverse --scenario scenarios/lar-spatial.json --out "$tmp/inv" >/dev/null 2>"$tmp/err"; then
+  fail "LAR inverse: $(cat "$tmp/err")"
+else
+  $py - "$tmp/inv/summary.json" "$tmp/inv/inverse.csv" <<'PY' || fail "LAR inverse summary"
+import json, sys
+s = json.load(open(sys.argv[1]))
+for st in ("macro", "micro"):
+    for k in ("F_peak", "F_peak_no_limb", "limb_share", "tau_peak", "tau_peak_no_limb"):
+        assert k in s[st], (st, k)
+    assert len(s[st]["F_peak"]) == 6 and len(s[st]["tau_peak"]) == 8
+assert {"F_peak", "share", "tau_peak", "push_fraction"} <= set(s["disturbance"])
+assert s["samples"] == 1501 and s["push_fraction"] == 0
+PY
+fi
+
+# bad spatial scenarios: exit 2, the field named
+bad() {   # expected-substring, python edit of the scenario dict s
+  local want=$1 edit=$2 rc=0
+  $py - scenarios/lar-spatial.json "$tmp/bad.json" "$root" "$edit" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+s["robot"] = sys.argv[3] + "/robots/lar-spatial.json"
+exec(sys.argv[4])
+json.dump(s, open(sys.argv[2], "w"))
+PY
+  "$mmsim" run --scenario "$tmp/bad.json" --out "$tmp/bad" >/dev/null 2>"$tmp/err" || rc=$?
+  [ "$rc" = 2 ] || fail "'$want': exit status $rc, want 2"
+  grep -qF -- "$want" "$tmp/err" || fail "'$want' not in: $(cat "$tmp/err")"
+}
+bad "gains.CPM: missing" 'del s["gains"]["CPM"]'
+bad "gains.LCM.kp: expected an array of 6 numbers" 's["gains"]["LCM"]["kp"] = [1, 2, 3]'
+bad "trajectory.bodies.XYZ: no body of that name" 's["trajectory"]["bodies"]["XYZ"] = {}'
+bad "tau_min.CPM: expected a number" 's["tau_min"]["CPM"] = "x"'
+bad "resolver: expected" 's["resolver"] = "magic"'
+bad "disturbances[0].kind" 's["disturbances"][0]["kind"] = "storm"'
+bad "robot: cannot read" 's["robot"] = "no/such/robot.json"'
+bad "colour: unknown key" 's["colour"] = 1'
+
+[ "$fails" = 0 ] && echo "test_cli_run_spatial: ok"
+exit $((fails > 0))

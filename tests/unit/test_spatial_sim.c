@@ -1,0 +1,136 @@
+/* Tests of server/sim/spatial_sim.c and spatial_ctrl.c on the LAR (robots/lar-spatial.json,
+ * scenarios/lar-spatial.json): the static-load feedforward holds the robot still with zero error,
+ * the quaternion norm stays within 1e-9 of 1, the solution converges with the tolerance, the
+ * feasible resolver keeps every tension in its bounds and gives the same motion as the
+ * pseudo-inverse while both deliver the asked wrench, and PD pulls a displaced robot back. */
+#include "testutil.h"
+
+#include "codec/codec.h"
+#include "sim/spatial_sim.h"
+
+static SpatialDef lar;
+
+static int setup(void **state) {
+  (void)state;
+  char err[2048];
+  if (codec_load_spatial_scenario_file("scenarios/lar-spatial.json", &lar, err, sizeof err)) {
+    fprintf(stderr, "%s\n", err);
+    return -1;
+  }
+  return 0;
+}
+
+static int teardown(void **state) {
+  (void)state;
+  codec_spatial_scenario_free(&lar);
+  return 0;
+}
+
+static double norm3(const double x[3]) { return sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]); }
+
+/* run def to t, sampling at 10 Hz; the largest errors and tension range seen */
+typedef struct Seen {
+  double pos[2], rot[2], tau_lo, tau_hi, drift;
+  SpatialFrame last;
+} Seen;
+
+static void run(const SpatialDef *def, double T, Seen *seen) {
+  char err[1024];
+  SpatialSim *s = ssim_create(def, err, sizeof err);
+  if (!s) fail_msg("%s", err);
+  memset(seen, 0, sizeof *seen);
+  seen->tau_lo = INFINITY;
+  seen->tau_hi = -INFINITY;
+  for (int k = 1; k <= (int)(T * 10 + 0.5); k++) {
+    if (ssim_advance(s, k / 10.0)) fail_msg("%s", ssim_error(s));
+    const SpatialFrame *f = ssim_frame(s);
+    for (int j = 0; j < 2; j++) {
+      seen->pos[j] = fmax(seen->pos[j], norm3(f->err_pos[j]));
+      seen->rot[j] = fmax(seen->rot[j], norm3(f->err_rot[j]));
+    }
+    for (int i = 0; i < def->robot.n_cables; i++) {
+      seen->tau_lo = fmin(seen->tau_lo, f->tau[i]);
+      seen->tau_hi = fmax(seen->tau_hi, f->tau[i]);
+    }
+    seen->drift = fmax(seen->drift, f->quat_drift);
+  }
+  seen->last = *ssim_frame(s);
+  ssim_destroy(s);
+}
+
+static void static_feedforward_holds_the_robot_still(void **state) {
+  (void)state;
+  static SpatialDef def;
+  def = lar;
+  def.n_dist = 0;
+  for (int j = 0; j < 2; j++) memcpy(def.move.to[j], def.move.from[j], sizeof def.move.to[j]), memset(def.move.rot[j], 0, sizeof def.move.rot[j]);
+  Seen seen;
+  run(&def, 5.0, &seen);
+  for (int j = 0; j < 2; j++) {
+    assert_true(seen.pos[j] < 1e-9);
+    assert_true(seen.rot[j] < 1e-12);
+  }
+  assert_true(seen.tau_lo > 0);   /* the lift keeps every cable taut */
+}
+
+static void quaternion_norm_stays_unit_and_tolerance_converges(void **state) {
+  (void)state;
+  static SpatialDef fine;
+  Seen a, b;
+  run(&lar, 15.0, &a);
+  fine = lar;
+  fine.rtol = fine.atol = 1e-10;
+  run(&fine, 15.0, &b);
+  assert_true(a.drift < 1e-9);
+  assert_true(b.drift < 1e-9);
+  for (int j = 0; j < 2; j++) {
+    assert_close(a.pos[j], b.pos[j], 1e-4);
+    for (int k = 0; k < 3; k++) assert_close(a.last.p[j][k], b.last.p[j][k], 1e-9);
+  }
+}
+
+static void feasible_resolver_keeps_bounds_and_the_motion(void **state) {
+  (void)state;
+  static SpatialDef def;
+  Seen p, f;
+  run(&lar, 15.0, &p);
+  def = lar;
+  def.resolver = SIM_RESOLVER_FEASIBLE;
+  run(&def, 15.0, &f);
+  assert_true(f.tau_lo >= fmin(def.tau_pre[0], def.tau_pre[1]) - 1e-6);
+  assert_true(f.tau_hi <= 5e4 + 1e-6);
+  assert_int_equal(f.last.infeasible, 0);
+  /* both resolvers give the asked wrench, so the bodies move alike */
+  for (int j = 0; j < 2; j++)
+    for (int k = 0; k < 3; k++) assert_close(p.last.p[j][k], f.last.p[j][k], 1e-6);
+}
+
+static void pd_pulls_a_displaced_robot_back(void **state) {
+  (void)state;
+  static SpatialDef def;
+  def = lar;
+  def.n_dist = 0;
+  /* desired pose 0.1 m east of where it starts and held from t = 0: a step the PD must close */
+  for (int j = 0; j < 2; j++) {
+    memcpy(def.move.to[j], def.move.from[j], sizeof def.move.to[j]);
+    memset(def.move.rot[j], 0, sizeof def.move.rot[j]);
+  }
+  def.move.T = 0.5;
+  def.move.to[0][0] += 0.1;
+  def.move.to[1][0] += 0.1;
+  Seen seen;
+  run(&def, 15.0, &seen);
+  assert_true(norm3(seen.last.err_pos[0]) < 0.01 * 0.1);
+  assert_true(norm3(seen.last.err_pos[1]) < 0.01 * 0.1);
+  assert_close(seen.last.p[0][0], 0.1, 1e-3);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+    cmocka_unit_test(static_feedforward_holds_the_robot_still),
+    cmocka_unit_test(quaternion_norm_stays_unit_and_tolerance_converges),
+    cmocka_unit_test(feasible_resolver_keeps_bounds_and_the_motion),
+    cmocka_unit_test(pd_pulls_a_displaced_robot_back),
+  };
+  return cmocka_run_group_tests(tests, setup, teardown);
+}
