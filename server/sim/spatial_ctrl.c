@@ -2,7 +2,6 @@
  * (spatial_ctrl.h): the paper's Fig. 15 scheme in 3-D. */
 #include "sim/spatial_ctrl.h"
 
-#include <lapacke.h>
 #include <math.h>
 #include <string.h>
 
@@ -15,6 +14,35 @@ int sctl_init(SctlWork *w, const Robot *r) {
 void sctl_free(SctlWork *w) {
   tlp_destroy(w->lp);
   w->lp = NULL;
+}
+
+/* solve A x = b in place for symmetric positive definite A (n x n, column-major, overwritten by
+ * its Cholesky factor); -1 if A is not positive definite. Written out rather than LAPACK's
+ * dposv: for n <= 48 the call overhead of the threaded BLAS costs more than the arithmetic. */
+static int cholesky_solve(double *A, int n, double *b) {
+  for (int j = 0; j < n; j++) {
+    double d = A[j + n * j];
+    for (int k = 0; k < j; k++) d -= A[j + n * k] * A[j + n * k];
+    if (!(d > 0)) return -1;
+    d = sqrt(d);
+    A[j + n * j] = d;
+    for (int i = j + 1; i < n; i++) {
+      double v = A[i + n * j];
+      for (int k = 0; k < j; k++) v -= A[i + n * k] * A[j + n * k];
+      A[i + n * j] = v / d;
+    }
+  }
+  for (int i = 0; i < n; i++) {
+    double v = b[i];
+    for (int k = 0; k < i; k++) v -= A[i + n * k] * b[k];
+    b[i] = v / A[i + n * i];
+  }
+  for (int i = n - 1; i >= 0; i--) {
+    double v = b[i];
+    for (int k = i + 1; k < n; k++) v -= A[k + n * i] * b[k];
+    b[i] = v / A[i + n * i];
+  }
+  return 0;
 }
 
 /* tau = -W^T (W W^T)^-1 wrench: the least-norm tensions whose wrench -W tau is the one asked */
@@ -33,7 +61,7 @@ static int min_norm(const Robot *r, SctlWork *w, int n, int nc, const double *wr
     }
   }
   for (int a = 0; a < n; a++) w->y[a] = -wrench[a];
-  if (LAPACKE_dposv_work(LAPACK_COL_MAJOR, 'L', n, 1, w->N, n, w->y, n) != 0) return -1;
+  if (cholesky_solve(w->N, n, w->y)) return -1;
   for (int i = 0; i < nc; i++) {
     double v = 0;
     for (int a = 0; a < n; a++) v += w->W[a * nc + i] * w->y[a];

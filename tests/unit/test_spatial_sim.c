@@ -83,9 +83,11 @@ static void quaternion_norm_stays_unit_and_tolerance_converges(void **state) {
   run(&fine, 15.0, &b);
   assert_true(a.drift < 1e-9);
   assert_true(b.drift < 1e-9);
+  /* the scenario's rtol 1e-8, atol 1e-6 against 1e-10: error maxima to 1e-5, positions to 1 um */
   for (int j = 0; j < 2; j++) {
-    assert_close(a.pos[j], b.pos[j], 1e-4);
-    for (int k = 0; k < 3; k++) assert_close(a.last.p[j][k], b.last.p[j][k], 1e-9);
+    assert_close(a.pos[j], b.pos[j], 1e-5);
+    assert_close(a.rot[j], b.rot[j], 1e-5);
+    for (int k = 0; k < 3; k++) assert_true(fabs(a.last.p[j][k] - b.last.p[j][k]) < 1e-6);
   }
 }
 
@@ -125,12 +127,30 @@ static void pd_pulls_a_displaced_robot_back(void **state) {
   assert_close(seen.last.p[0][0], 0.1, 1e-3);
 }
 
+/* 1500 advances of 10 ms and one of 15 s give the same state bit for bit (replayable) */
+static void sampling_does_not_change_the_solution(void **state) {
+  (void)state;
+  char err[1024];
+  SpatialSim *a = ssim_create(&lar, err, sizeof err), *b = ssim_create(&lar, err, sizeof err);
+  assert_non_null(a);
+  assert_non_null(b);
+  for (int k = 1; k <= 1500; k++) assert_int_equal(ssim_advance(a, k / 100.0), 0);
+  assert_int_equal(ssim_advance(b, 15.0), 0);
+  const SpatialFrame *fa = ssim_frame(a), *fb = ssim_frame(b);
+  assert_memory_equal(fa->p, fb->p, sizeof fa->p);
+  assert_memory_equal(fa->q, fb->q, sizeof fa->q);
+  assert_memory_equal(fa->tau, fb->tau, sizeof fa->tau);
+  ssim_destroy(a);
+  ssim_destroy(b);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(static_feedforward_holds_the_robot_still),
     cmocka_unit_test(quaternion_norm_stays_unit_and_tolerance_converges),
     cmocka_unit_test(feasible_resolver_keeps_bounds_and_the_motion),
     cmocka_unit_test(pd_pulls_a_displaced_robot_back),
+    cmocka_unit_test(sampling_does_not_change_the_solution),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }
