@@ -311,5 +311,129 @@ w(f"wall time in this run {g(1e3 * paper['solver']['wall_s'], 3)} ms ({g(paper['
 w("machine-dependent, `make bench` gives the best of several runs).")
 print("\n".join(out))
 PY
+
+# ---- the spatial LAR (issue 14) ---------------------------------------------------------------
+# variants on top of scenarios/lar-spatial.json (robot paths made absolute): no wind, a reference
+# at rtol = atol = 1e-10, and the planar simplification: the paper's planar model with the LAR's
+# gains, motion (10 m, -5 m, +2 deg), gust and tension limits
+python3 - scenarios/lar-spatial.json scenarios/paper.json "$PWD" "$tmp/scen" <<'PY'
+import json, sys
+lar, paper, root, d = json.load(open(sys.argv[1])), json.load(open(sys.argv[2])), sys.argv[3], sys.argv[4]
+lar["robot"] = root + "/robots/lar-spatial.json"
+def save(name, s):
+    s = json.loads(json.dumps(s)); s["name"] = name
+    return s
+v = save("lar-nodist", lar); v["disturbances"] = []; json.dump(v, open(d + "/lar-nodist.json", "w"))
+v = save("lar-ref", lar); v["solver"]["rtol"] = v["solver"]["atol"] = 1e-10; json.dump(v, open(d + "/lar-ref.json", "w"))
+g = lar["gains"]
+p = save("planar-lar", paper)
+p["trajectory"] = {"waypoints": [{"t": 0, "X": [0, 0, 0]}, {"t": 10, "X": [10, -5, 2]}]}
+p["gains"] = {"macro": {"kp": [g["LCM"]["kp"][0], g["LCM"]["kp"][1], g["LCM"]["kp"][5]], "kd": [g["LCM"]["kd"][0], g["LCM"]["kd"][1], g["LCM"]["kd"][5]]},
+              "micro": {"kp": [g["CPM"]["kp"][0], g["CPM"]["kp"][1], g["CPM"]["kp"][5]], "kd": [g["CPM"]["kd"][0], g["CPM"]["kd"][1], g["CPM"]["kd"][5]]}}
+p["params"]["tau_A_max"], p["params"]["tau_a_max"] = 5e4, 5e3
+json.dump(p, open(d + "/planar-lar.json", "w"))
+q = save("planar-lar-nodist", p); q["disturbances"] = []; json.dump(q, open(d + "/planar-lar-nodist.json", "w"))
+PY
+run lar --scenario scenarios/lar-spatial.json
+run lar_feasible --scenario scenarios/lar-spatial.json --resolver feasible
+run lar_nodist --scenario "$tmp/scen/lar-nodist.json"
+run lar_ref --scenario "$tmp/scen/lar-ref.json"
+run planar_lar --scenario "$tmp/scen/planar-lar.json"
+run planar_lar_nodist --scenario "$tmp/scen/planar-lar-nodist.json"
+say "mmsim inverse --scenario scenarios/lar-spatial.json"
+"$mmsim" inverse --scenario scenarios/lar-spatial.json --out "$tmp/lar_inverse" >"$tmp/lar_inverse.log" 2>&1 || {
+  echo "report: mmsim inverse of the LAR failed:" >&2; cat "$tmp/lar_inverse.log" >&2; exit 1; }
+python3 - "$tmp" >>"$out.tmp" <<'PY'
+import csv, json, math, os, sys
+tmp = sys.argv[1]
+def summary(name): return json.load(open(os.path.join(tmp, name, "summary.json")))
+def g(v, d=3):
+    if v is None: return "n/a"
+    if v == 0: return "0"
+    return f"{v:.{d}g}"
+L, F, N, R, P, PN = (summary(k) for k in ["lar", "lar_feasible", "lar_nodist", "lar_ref", "planar_lar", "planar_lar_nodist"])
+inv = summary("lar_inverse")
+scen = json.load(open("scenarios/lar-spatial.json"))
+robot = json.load(open("robots/lar-spatial.json"))
+out = []
+w = out.append
+w("")
+w("## The spatial LAR (issue 14)\n")
+w("`scenarios/lar-spatial.json` on `robots/lar-spatial.json`: both stages 6-DOF, gravity on bodies and")
+w("cables, the aerostat's lift of " + g(robot["loads"][0]["force"][2], 10) + " N at the LCM's CoM, the cubic move of the LCM")
+w("from (0, 0, 500) to (10, −5, 500) m with +2° of yaw in 10 s (the CPM 15 m below), held to 15 s, the")
+w("paper's gust on the LCM; PD per stage on position and rotation vector plus the static-load")
+w("feedforward, pseudo-inverse tensions clipped (`mmsim run --scenario scenarios/lar-spatial.json`).")
+w("Errors are 3-D distances and rotation angles. The planar simplification is the paper's planar")
+w("model (no gravity, no lift) with the same gains (x, y and about z), motion, gust and tension limits.\n")
+w("| figure | 3-D LAR | planar simplification |")
+w("| --- | --- | --- |")
+def row(label, key, d=3, f=lambda s, k: s_get(s, k)):
+    w(f"| {label} | {g(f(L, key), d)} | {g(f(P, key), d)} |")
+def s_get(s, k):
+    a, _, b = k.partition(".")
+    return s[a][b] if b else s[a]
+row("LCM (macro) position error max (mm)", "macro.pos_err_max_mm", 4)
+row("LCM rotation error max (deg)", "macro.rot_err_max_deg", 3)
+row("CPM (micro) position error max (mm)", "micro.pos_err_max_mm", 4)
+row("CPM rotation error max (deg)", "micro.rot_err_max_deg", 3)
+row("improvement ratio, position", "improvement_ratio", 3)
+row("improvement ratio, rotation", "rot_improvement_ratio", 3)
+w(f"| without the gust: LCM / CPM error max (mm) | {g(N['macro']['pos_err_max_mm'], 4)} / {g(N['micro']['pos_err_max_mm'], 4)} | "
+  f"{g(PN['macro']['pos_err_max_mm'], 4)} / {g(PN['micro']['pos_err_max_mm'], 4)} |")
+w(f"| without the gust: improvement ratio | {g(N['improvement_ratio'])} | {g(PN['improvement_ratio'])} |")
+row("lowest tension, LCM tethers (N)", "macro.tau_min_N", 4)
+row("lowest tension, CPM cables (N)", "micro.tau_min_N", 4)
+row("highest tension, LCM tethers (N)", "macro.tau_peak_N", 4)
+row("highest tension, CPM cables (N)", "micro.tau_peak_N", 4)
+row("fraction of samples where a cable is asked to push", "push_fraction", 3)
+row("IDA steps", "solver.steps", 4)
+w("")
+taut = L["macro"]["tau_min_N"] > 0 and L["micro"]["tau_min_N"] > 0
+w("**Does the lift keep every cable taut?** " + ("Yes." if taut else "**No.**") +
+  f" With the pseudo-inverse, the lowest tension over the run is {g(L['macro']['tau_min_N'], 4)} N on the tethers and")
+w(f"{g(L['micro']['tau_min_N'], 4)} N on the CPM cables (push fraction {g(L['push_fraction'])}): the lift's surplus over the weights")
+w("pulls the LCM up against its tethers, and the CPM hangs on its cables, so the minimum-norm solution needs no")
+w("pretension. The planar simplification has neither weight nor lift: its minimum-norm tensions are")
+w(f"negative somewhere at {g(100 * P['push_fraction'])} % of the samples (lowest {g(P['macro']['tau_min_N'], 4)} N on the macro cables),")
+w("so a planar model cannot say whether the cables stay taut; the 3-D model with gravity can.\n")
+w(f"**Improvement ratio.** In 3-D the CPM's error is {g(L['improvement_ratio'])}× smaller than the LCM's in position and")
+w(f"{g(L['rot_improvement_ratio'])}× in rotation; the planar simplification with the same gains gives {g(P['improvement_ratio'])}× and")
+w(f"{g(P['rot_improvement_ratio'])}×. With these soft LCM gains (K_P = {g(scen['gains']['LCM']['kp'][0])} N/m on 2500 kg) the LCM error is mostly")
+w(f"its lag behind the 11 m move ({g(N['macro']['pos_err_max_mm'], 4)} mm without the gust) plus the gust")
+w(f"(mean {g(math.hypot(800, 400), 4)} N / K_P = {g(1e3 * math.hypot(800, 400) / scen['gains']['LCM']['kp'][0], 3)} mm in steady state); the CPM error is its own inertial lag,")
+w(f"the same with and without the gust ({g(N['micro']['pos_err_max_mm'], 4)} mm), because the CPM tracks an absolute")
+w("target and the LCM's motion reaches it only through its cables. Gravity and the vertical dimension change the")
+w(f"LCM's error by {g(100 * (L['macro']['pos_err_max_mm'] / P['macro']['pos_err_max_mm'] - 1), 2)} % and the ratio by "
+  f"{g(100 * (L['improvement_ratio'] / P['improvement_ratio'] - 1), 2)} %: the planar simplification is a fair")
+w("guide to the tracking, not to the tensions.\n")
+w("**Feasible resolver** (`--resolver feasible`, the GLPK tension LP with "
+  f"tau_min {g(scen['tau_min']['LCM'])} N on the tethers, {g(scen['tau_min']['CPM'])} N on the CPM cables): the same motion (both resolvers")
+w(f"deliver the asked wrench), lowest tensions {g(F['macro']['tau_min_N'], 4)} N and {g(F['micro']['tau_min_N'], 4)} N, highest "
+  f"{g(F['macro']['tau_peak_N'], 4)} N and {g(F['micro']['tau_peak_N'], 4)} N, no infeasible sample")
+w(f"(fraction {g(F['infeasible_fraction'])}). The LP puts most cables at their lower bound and loads the others: it")
+w("minimizes the sum of tensions, where the pseudo-inverse spreads them.\n")
+sh = inv["macro"]["limb_share"]
+w(f"**Inverse dynamics** (`mmsim inverse --scenario scenarios/lar-spatial.json --out DIR`): along the desired")
+w(f"motion the LCM's cables must apply at most |f_x|, |f_y|, |f_z| = {g(inv['macro']['F_peak'][0], 4)}, {g(inv['macro']['F_peak'][1], 4)}, "
+  f"{g(inv['macro']['F_peak'][2], 5)} N (f_z is the")
+w(f"lift's surplus over the weights); the cables' own inertia and weight are {g(100 * sh[2], 3)} % of the vertical force and")
+w(f"{g(100 * sh[0], 3)} %, {g(100 * sh[1], 3)} % of the horizontal ones (the planar paper's ~10 % share has no weight in it).\n")
+w("**Tolerance.** The scenario integrates at rtol 1e-8, atol 1e-6. Against a reference at")
+w("rtol = atol = 1e-10:\n")
+w("| figure | rtol 1e-8, atol 1e-6 | reference | relative difference |")
+w("| --- | --- | --- | --- |")
+for label, k in [("LCM error max (mm)", "macro.pos_err_max_mm"), ("CPM error max (mm)", "micro.pos_err_max_mm"),
+                 ("CPM rotation error max (deg)", "micro.rot_err_max_deg"), ("lowest tether tension (N)", "macro.tau_min_N"),
+                 ("improvement ratio", "improvement_ratio"), ("IDA steps", "solver.steps")]:
+    a, b = s_get(L, k), s_get(R, k)
+    w(f"| {label} | {g(a, 9)} | {g(b, 9)} | {g(abs(a - b) / abs(b), 2)} |")
+w("")
+w(f"**Quaternion norm.** Largest | |q| − 1 | over the run: {g(L['solver']['quat_norm_drift_max'], 2)} (no wind: "
+  f"{g(N['solver']['quat_norm_drift_max'], 2)}); the model uses q/|q|, and the stabilizing term of docs/sim.md keeps the norm from drifting.\n")
+w(f"**Speed** in this run: {g(1e3 * L['solver']['wall_s'], 3)} ms for 15 s ({g(L['solver']['realtime_factor'], 3)}× real time, "
+  f"{L['solver']['steps']} steps); `make bench` gives the best of several runs.")
+print("\n".join(out))
+PY
 mv "$out.tmp" "$out"
 say "wrote $out"
