@@ -6,7 +6,7 @@ import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { spawnSync } from 'node:child_process';
-import { test, assert, waitFor, sleep, text, request, deltaE2000, rgbOf } from './harness.mjs';
+import { test, assert, waitFor, sleep, text, request, deltaE2000 } from './harness.mjs';
 
 const PLOTS = ['macroError', 'microError', 'tension', 'disturbance'];
 const VIEWS = ['overview', 'closeup', 'error'];
@@ -54,12 +54,7 @@ export async function dashboardTests({ page, log, BIN }) {
       const u = m.plotter.instances.tension;
       const markers = [...u.root.querySelectorAll('.u-legend .u-series')].slice(1).map((tr) => getComputedStyle(tr.querySelector('.u-marker')).borderColor);
       const strokes = u.series.slice(1).map((s, i) => s._stroke || s.stroke(u, i + 1));
-      // the overview's macro cables: the pixel nearest the cable colour around 40 % of the way from A_i
-      const v = m.views.overview;
-      const ctx = v.canvas.getContext('2d');
-      const dpr = v.dpr;
-      const geo = m.state.latest ? m.state.latest : null;
-      return { cables: m.theme.cables.slice(), markers, strokes, w: v.w, h: v.h, dpr, has: !!geo };
+      return { cables: m.theme.cables.slice(), markers, strokes };
     });
     let worst = Infinity, pair = '';
     for (let i = 0; i < 8; i++) for (let j = i + 1; j < 8; j++) {
@@ -346,7 +341,12 @@ export async function dashboardTests({ page, log, BIN }) {
   await test('after a reset the tracking-error scale starts again from the new run', async () => {
     const before = await page.evaluate(() => window.__mmsim.views.error.range);
     assert(before >= 1e-4, `the error view's range ${before} m before the reset (the 2 kN step should have made it large)`);
+    await page.fill('#gain-micro-kp', '2e5');
+    await page.click('#btn-gain-micro');
+    await waitFor(async () => /applied/.test(await text(page, '#gain-micro-msg')), 2000, 'micro gains applied');
     await page.click('#btn-reset');
+    await waitFor(async () => /reset at t = [0-9.]+ s: the scenario's own values are back/.test(await text(page, '#gain-micro-msg')), 2000, 'after the reset the gain form no longer says "applied"');
+    await waitFor(async () => /k_p = 1e5/.test(await text(page, '#gain-micro-current')), 2000, 'the form shows the scenario\'s micro gains again');
     const after = await waitFor(async () => {
       const r = await page.evaluate(() => ({ range: window.__mmsim.views.error.range, e: window.__mmsim.state.latest.error, t: window.__mmsim.state.latest.t }));
       return r.t < 2 && r.range < before / 20 ? r : null;

@@ -2,9 +2,25 @@
 // stays in room main: the URL names the room, create from the server's scenario folder or an
 // uploaded file, join, lock-step stepping, and a late joiner's view of a failed room.
 
-import { test, assert, waitFor, text, watchPage } from './harness.mjs';
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import { spawnSync } from 'node:child_process';
+import { test, assert, waitFor, sleep, text, watchPage } from './harness.mjs';
 
-export async function roomsTests({ browser, URL_, hello }) {
+// a recording as mmsim serve --record writes it: the scenario, then commands at their times
+const REC_SCENARIO = { name: 'replayed', duration: 8, output_rate: 10, end: 'hold', disturbances: [],
+  trajectory: { waypoints: [{ t: 0, X: [0, 0, 0] }, { t: 4, X: [0.5, 0.2, 1] }] } };
+const REC_COMMANDS = [
+  { t: 1, command: { type: 'disturbance', target: 'macro', kind: 'step', delay: 0, duration: 0, F: [1500, 0, 0] } },
+  { t: 1.5, command: { type: 'pause' } },
+  { t: 1.5, command: { type: 'step', dt: 0.5 } },
+  { t: 2, command: { type: 'resume' } },
+  { t: 2.5, command: { type: 'set_gains', stage: 'micro', kp: [2e5, 2e5, 2e5], kd: [1e7, 1e7, 1e7] } },
+  { t: 3, command: { type: 'disturbance', target: 'micro', kind: 'pulse', delay: 0, duration: 1, F: [0, 10, 0] } },
+];
+
+export async function roomsTests({ browser, URL_, hello, BIN }) {
   if (!hello.room) {
     // a server from before rooms (its hello names no room): nothing to test, and said so
     console.log('SKIP  rooms: this server\'s hello names no room (a server without rooms)');
@@ -67,6 +83,49 @@ export async function roomsTests({ browser, URL_, hello }) {
       assert(l.pageErrors.length === 0, `page errors: ${JSON.stringify(l.pageErrors)}`);
       return `late joiner: "${lateWhy.slice(0, 70)}…"`;
     }, 20000);
+
+    await test('replay: a recording becomes a lock-step room; the slider reproduces mmsim run --replay at that time; play and pause', async () => {
+      const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'mmsim-replay-'));
+      try {
+        const rec = path.join(dir, 'session.jsonl');
+        const lines = [{ type: 'scenario', scenario: REC_SCENARIO }, ...REC_COMMANDS.map((c) => ({ type: 'command', t: c.t, command: c.command })), { type: 'end', t: 6 }];
+        fs.writeFileSync(rec, lines.map((x) => JSON.stringify(x)).join('\n') + '\n');
+        const run = spawnSync(BIN, ['run', '--replay', rec, '--out', dir], { encoding: 'utf8', timeout: 20000 });
+        assert(run.status === 0, `mmsim run --replay: ${run.stderr}`);
+        const csv = fs.readFileSync(path.join(dir, 'run.csv'), 'utf8').trim().split('\n');
+        const head = csv[0].split(',');
+        const rowAt = (t) => { const r = csv.slice(1).map((l) => l.split(',').map(Number)).find((v) => Math.abs(v[0] - t) < 1e-9); assert(r, `run.csv has no row at t = ${t}`); return Object.fromEntries(head.map((h, i) => [h, r[i]])); };
+        await p.setInputFiles('#replay-file', rec);
+        await waitFor(async () => /3 commands up to t = 6 s/.test(await text(p, '#replay-msg')) && (await text(p, '#scenario-name')) === 'replayed', 4000, 'the replay room is open');
+        const seekTo = async (t) => {
+          await p.evaluate((v) => { const s = document.getElementById('replay-slider'); s.value = String(v); s.dispatchEvent(new Event('input')); }, t);
+          return waitFor(() => p.evaluate((v) => { const f = window.__mmsim.state.latest; return f && Math.abs(f.t - v) < 1e-9 ? f : null; }, t), 5000, `the room reaches t = ${t}`);
+        };
+        const cmp = (f, r, what) => {
+          const pairs = [[f.macro.x, r.x_G_m, 'x_G'], [f.macro.y, r.y_G_m, 'y_G'], [f.micro.x, r.x_g_m, 'x_g'], [f.micro.psi_deg, r.psi_deg, 'psi'],
+            [f.cables.tension[0], r.tau_A1_N, 'tau_A1'], [f.cables.tension[5], r.tau_a2_N, 'tau_a2'], [f.disturbance.F_D[0], r.F_Dx_N, 'F_Dx'], [f.disturbance.F_d[1], r.F_dy_N, 'F_dy']];
+          for (const [a, b, n] of pairs) assert(Math.abs(a - b) <= 5e-9 * Math.abs(b) + 1e-12, `${what}: ${n} = ${a} in the browser, ${b} in mmsim run --replay`);
+        };
+        const f35 = await seekTo(3.5);
+        cmp(f35, rowAt(3.5), 't = 3.5 s');
+        assert(f35.disturbance.F_d[1] === 10 && f35.disturbance.F_D[0] === 1500, `the recorded disturbances are not applied: ${JSON.stringify(f35.disturbance)}`);
+        const f15 = await seekTo(1.5);   // backwards: reset, then forwards again
+        cmp(f15, rowAt(1.5), 't = 1.5 s after seeking back');
+        await p.selectOption('#replay-speed', '2');
+        await p.click('#btn-replay-play');
+        await sleep(1000);
+        await p.click('#btn-replay-play');
+        await sleep(300);
+        const tp = await p.evaluate(() => window.__mmsim.state.latest.t);
+        await sleep(500);
+        const tq = await p.evaluate(() => window.__mmsim.state.latest.t);
+        assert(tp > 1.5 + 0.5 && tp < 1.5 + 3.5 && tq === tp, `play at 2× for 1 s went 1.5 → ${tp} s, then ${tq} s after pause`);
+        await p.click('#btn-room-leave');
+        return `t = 3.5 and 1.5 s equal run --replay's rows to the frames' 9 digits; 2× for 1 s: 1.5 → ${tp.toFixed(2)} s`;
+      } finally {
+        fs.rmSync(dir, { recursive: true, force: true });
+      }
+    }, 30000);
   } finally {
     await ctx.close();
   }

@@ -268,7 +268,7 @@ try {
 
   await dashboardTests({ page, log, BIN });
   await layoutTests({ browser, URL_ });
-  await roomsTests({ browser, URL_, hello: log.received.find((m) => m.type === 'hello') });
+  await roomsTests({ browser, URL_, BIN, hello: log.received.find((m) => m.type === 'hello') });
 
   await test('pause stops sim time; step advances it by dt; resume restarts it', async () => {
     await page.click('#btn-pause');

@@ -246,7 +246,13 @@ export class Controls {
       }
       case 'paused': text = `paused (${REASONS[ev.reason] || ev.reason})`; break;
       case 'resumed': text = `resumed (${REASONS[ev.reason] || ev.reason})`; break;
-      case 'reset': text = `reset (${REASONS[ev.reason] || ev.reason})`; break;
+      case 'reset':
+        text = `reset (${REASONS[ev.reason] || ev.reason})`;
+        // what the forms said was applied is undone: say so instead of "applied"
+        for (const id of ['dist-msg', 'gain-macro-msg', 'gain-micro-msg', 'traj-msg']) {
+          if ($(id).classList.contains('ok')) { $(id).className = 'form-msg'; $(id).textContent = `reset at t = ${fmtT(ev.t)} s: the scenario's own values are back`; }
+        }
+        break;
       case 'stepped': text = `stepped ${ev.dt} s`; break;
       case 'time_scale_changed':
         text = `time scale ${ev.time_scale}${ev.time_scale === 0 ? ' (as fast as possible)' : ''}`;

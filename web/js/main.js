@@ -11,6 +11,7 @@ import { watchTheme, theme } from './theme.js';
 import { notify, setupTabs, setupKeys, download, canvasPng } from './ui.js';
 import { scenarioOf } from './export.js';
 import { Rooms, roomUrl } from './rooms.js';
+import { Replay } from './replay.js';
 
 const $ = (id) => document.getElementById(id);
 const query = new URLSearchParams(location.search);
@@ -76,6 +77,7 @@ function onMessage(msg) {
       state.onHello(msg);
       controls.onHello(msg);
       rooms.onHello(msg);
+      replay.onHello(msg);
       fastRate = false;
       if (wantRate && Number.isFinite(wantRate)) subscribe(wantRate).catch(() => {});
       break;
@@ -114,6 +116,7 @@ const conn = new Connection(wsUrl, { onMessage, onStatus });
 controls = new Controls(conn, state);
 const trajectory = new TrajectoryEditor(controls, state);
 const rooms = new Rooms(conn, controls, wsBase);
+const replay = new Replay(conn, controls, state);
 
 // ------------------------------------------------------------------ header
 function fmtSteps(n) { return typeof n === 'number' ? n.toLocaleString('en-US') : '–'; }
@@ -252,7 +255,7 @@ requestAnimationFrame(frame);
 
 // Test and console hook: everything here is read-only use of the real frames.
 window.__mmsim = {
-  conn, state, views, controls, trajectory, rooms, theme, geometry, workspaceUse,
+  conn, state, views, controls, trajectory, rooms, replay, theme, geometry, workspaceUse,
   get history() { return state.history; },
   plots: plots.instances,
   plotter: plots,
