@@ -22,7 +22,7 @@ export async function dashboardTests({ page, log, BIN }) {
         const d = P.defs[k];
         const zeros = d.axes.map((a) => u.valToPos(0, a.scale));
         return { k, ticks: u.axes.map((a) => (a._values || []).filter((v) => v !== '')), x: [u.scales.x.min, u.scales.x.max],
-          t: [u.data[0][0], u.data[0][u.data[0].length - 1]], first: P.history.firstT, zeros, h: u.bbox.height / devicePixelRatio };
+          t: [u.data[0][0], u.data[0][u.data[0].length - 1]], first: P.history.firstT, window: P.window, zeros, h: u.bbox.height / devicePixelRatio };
       });
     }, PLOTS);
     for (const p of r) {
@@ -32,9 +32,11 @@ export async function dashboardTests({ page, log, BIN }) {
         const units = new Set(vals.map((v) => v.split(' ')[1]));
         assert(units.size === 1, `${p.k} axis ${i} mixes units: ${JSON.stringify(vals)}`);
       });
-      // the whole run so far fits in 30 s: the window is exactly the plotted run, no empty part
-      assert(Math.abs(p.x[0] - p.first) < 1e-9 && Math.abs(p.x[0] - p.t[0]) < 1e-9 && Math.abs(p.x[1] - p.t[1]) < 1e-9,
-        `${p.k}: x window ${JSON.stringify(p.x)} is not the plotted run ${JSON.stringify(p.t)}`);
+      // the window ends at the newest sample; it is the whole run while that fits in the window
+      // (30 s), else the last 30 s filled from its start (a frame is 1/30 s)
+      assert(Math.abs(p.x[1] - p.t[1]) < 1e-9, `${p.k}: x window ends at ${p.x[1]}, the newest sample is at ${p.t[1]}`);
+      if (p.t[1] - p.first <= p.window) assert(Math.abs(p.x[0] - p.first) < 1e-9 && Math.abs(p.x[0] - p.t[0]) < 1e-9, `${p.k}: x window ${JSON.stringify(p.x)} is not the whole run ${JSON.stringify([p.first, p.t[1]])}`);
+      else assert(Math.abs(p.x[1] - p.x[0] - p.window) < 1e-9 && p.t[0] >= p.x[0] && p.t[0] - p.x[0] < 0.1, `${p.k}: x window ${JSON.stringify(p.x)} for the last ${p.window} s, plotted from ${p.t[0]}`);
       assert(Math.abs(p.zeros[0] - p.zeros[1]) < 0.5, `${p.k}: the two y axes put 0 at ${p.zeros[0].toFixed(1)} and ${p.zeros[1].toFixed(1)} px`);
     }
     // the micro force is zero while F_D = 2 kN: its line lies on the zero line of the pane
@@ -342,6 +344,7 @@ export async function dashboardTests({ page, log, BIN }) {
     const before = await page.evaluate(() => window.__mmsim.views.error.range);
     assert(before >= 1e-4, `the error view's range ${before} m before the reset (the 2 kN step should have made it large)`);
     await page.fill('#gain-micro-kp', '2e5');
+    await page.fill('#gain-micro-kd', '1e7');
     await page.click('#btn-gain-micro');
     await waitFor(async () => /applied/.test(await text(page, '#gain-micro-msg')), 2000, 'micro gains applied');
     await page.click('#btn-reset');

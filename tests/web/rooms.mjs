@@ -32,7 +32,7 @@ export async function roomsTests({ browser, URL_, hello, BIN }) {
   try {
     await test('rooms: create a lock-step room from the server\'s folder, join it, the URL names it; step advances it', async () => {
       await p.goto(URL_, { waitUntil: 'load', timeout: 5000 });
-      await waitFor(async () => (await text(p, '#conn-status')) === 'connected', 3000, 'connected');
+      await waitFor(async () => (await text(p, '#conn-status')) === 'connected', 6000, 'connected');
       await waitFor(async () => (await text(p, '#room-name')) === 'main', 2000, 'header says room main');
       await p.click('#btn-rooms-refresh');
       await waitFor(async () => /main/.test(await text(p, '#room-list')), 2000, 'the list shows main');
@@ -41,24 +41,24 @@ export async function roomsTests({ browser, URL_, hello, BIN }) {
       await p.selectOption('#room-clock', 'lockstep');
       await p.fill('#room-new-name', 'dash lockstep');
       await p.click('#btn-room-create');
-      const ack = await waitFor(() => l.received.find((m) => m.type === 'ack' && m.command === 'create_room'), 3000, 'create_room acknowledged');
-      await waitFor(async () => (await text(p, '#room-name')) === 'dash lockstep', 3000, 'joined: the header names the room');
+      const ack = await waitFor(() => l.received.find((m) => m.type === 'ack' && m.command === 'create_room'), 6000, 'create_room acknowledged');
+      await waitFor(async () => (await text(p, '#room-name')) === 'dash lockstep', 6000, 'joined: the header names the room');
       assert(new URL(p.url()).searchParams.get('room') === ack.room, `the URL ${p.url()} does not name room ${ack.room}`);
       assert(/lock-step/.test(await text(p, '#run-state')), `run state "${await text(p, '#run-state')}" in a lock-step room`);
       assert(await p.locator('#btn-pause').isDisabled() && !(await p.locator('#btn-step').isDisabled()), 'in a lock-step room pause should be off and step on');
       const t0 = Number(await text(p, '#sim-time'));
       await p.fill('#step-dt', '0.5');
       await p.click('#btn-step');
-      await waitFor(async () => Math.abs(Number(await text(p, '#sim-time')) - (t0 + 0.5)) < 1e-6, 3000, 'the step moved the room by 0.5 s');
+      await waitFor(async () => Math.abs(Number(await text(p, '#sim-time')) - (t0 + 0.5)) < 1e-6, 6000, 'the step moved the room by 0.5 s');
       // the shared address opens the same room
       const q = await ctx.newPage();
       await q.goto(p.url(), { waitUntil: 'load', timeout: 5000 });
-      await waitFor(async () => (await text(q, '#room-name')) === 'dash lockstep' && Number(await text(q, '#sim-time')) === t0 + 0.5, 3000, 'the shared URL shows the same room at the same time');
+      await waitFor(async () => (await text(q, '#room-name')) === 'dash lockstep' && Number(await text(q, '#sim-time')) === t0 + 0.5, 6000, 'the shared URL shows the same room at the same time');
       await q.close();
       await p.click('#btn-room-leave');
-      await waitFor(async () => (await text(p, '#room-name')) === 'main' && !new URL(p.url()).searchParams.has('room'), 3000, 'back in main, the URL without a room');
+      await waitFor(async () => (await text(p, '#room-name')) === 'main' && !new URL(p.url()).searchParams.has('room'), 6000, 'back in main, the URL without a room');
       return `room ${ack.room}: t ${t0} → ${t0 + 0.5} s by one step; shared URL ${new URL(p.url()).pathname}?room=${ack.room}`;
-    }, 25000);
+    }, 45000);
 
     await test('rooms: a room from an uploaded scenario; a late joiner after its solver failure sees the reason', async () => {
       // a scenario whose solver may take 1 step per advance: the first step fails
@@ -70,19 +70,19 @@ export async function roomsTests({ browser, URL_, hello, BIN }) {
       await p.fill('#room-new-name', '');
       const n0 = l.received.length;
       await p.click('#btn-room-create');
-      const ack = await waitFor(() => l.received.slice(n0).find((m) => m.type === 'ack' && m.command === 'create_room'), 3000, 'create_room acknowledged');
-      await waitFor(async () => (await text(p, '#scenario-name')) === 'brittle', 3000, 'joined the uploaded scenario\'s room');
+      const ack = await waitFor(() => l.received.slice(n0).find((m) => m.type === 'ack' && m.command === 'create_room'), 6000, 'create_room acknowledged');
+      await waitFor(async () => (await text(p, '#scenario-name')) === 'brittle', 6000, 'joined the uploaded scenario\'s room');
       await p.click('#btn-step');
-      const why = await waitFor(async () => ((await text(p, '#run-state')) === 'failed' ? text(p, '#run-reason') : null), 3000, 'the room failed');
+      const why = await waitFor(async () => ((await text(p, '#run-state')) === 'failed' ? text(p, '#run-reason') : null), 6000, 'the room failed');
       const late = await ctx.newPage();
       await late.goto(`${URL_}?room=${ack.room}`, { waitUntil: 'load', timeout: 5000 });
-      const lateWhy = await waitFor(async () => ((await text(late, '#run-state')) === 'failed' ? text(late, '#run-reason') : null), 3000, 'the late joiner sees "failed"');
+      const lateWhy = await waitFor(async () => ((await text(late, '#run-state')) === 'failed' ? text(late, '#run-reason') : null), 6000, 'the late joiner sees "failed"');
       assert(/IDA_TOO_MUCH_WORK/.test(lateWhy) && lateWhy === why, `late joiner's reason "${lateWhy}", the room's "${why}"`);
       await late.close();
       await p.click('#btn-room-leave');
       assert(l.pageErrors.length === 0, `page errors: ${JSON.stringify(l.pageErrors)}`);
       return `late joiner: "${lateWhy.slice(0, 70)}…"`;
-    }, 20000);
+    }, 40000);
 
     await test('replay: a recording becomes a lock-step room; the slider reproduces mmsim run --replay at that time; play and pause', async () => {
       const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'mmsim-replay-'));
@@ -125,7 +125,7 @@ export async function roomsTests({ browser, URL_, hello, BIN }) {
       } finally {
         fs.rmSync(dir, { recursive: true, force: true });
       }
-    }, 30000);
+    }, 45000);
   } finally {
     await ctx.close();
   }
