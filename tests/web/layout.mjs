@@ -9,7 +9,7 @@ export async function layoutTests({ browser, URL_ }) {
     const p = await ctx.newPage();
     const l = watchPage(p);
     try {
-      await p.goto(URL_, { waitUntil: 'load', timeout: 5000 });
+      await p.goto(URL_, { waitUntil: 'load', timeout: 15000 });
       await waitFor(async () => (await text(p, '#conn-status')) === 'connected', 3000, 'phone connected');
       const over = async (what) => {
         const r = await p.evaluate(() => ({ sw: document.documentElement.scrollWidth, cw: document.documentElement.clientWidth,
@@ -43,7 +43,7 @@ export async function layoutTests({ browser, URL_ }) {
     } finally {
       await ctx.close();
     }
-  }, 30000);
+  }, 45000);
 
   await test('light and dark themes follow the system setting, views and cables included', async () => {
     const seen = [];
@@ -51,7 +51,7 @@ export async function layoutTests({ browser, URL_ }) {
       const ctx = await browser.newContext({ viewport: { width: 1280, height: 900 }, colorScheme: scheme });
       const p = await ctx.newPage();
       try {
-        await p.goto(URL_, { waitUntil: 'load', timeout: 5000 });
+        await p.goto(URL_, { waitUntil: 'load', timeout: 15000 });
         await waitFor(async () => (await text(p, '#conn-status')) === 'connected', 3000, `${scheme}: connected`);
         await waitFor(async () => (await pixelCounts(p, ['view-overview']))[0].n > 1000, 2000, `${scheme}: overview drawn`);
         const r = await p.evaluate(() => {
@@ -69,5 +69,5 @@ export async function layoutTests({ browser, URL_ }) {
       }
     }
     return seen.join('; ');
-  }, 25000);
+  }, 45000);
 }

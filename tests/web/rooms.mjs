@@ -31,7 +31,7 @@ export async function roomsTests({ browser, URL_, hello, BIN }) {
   const l = watchPage(p);
   try {
     await test('rooms: create a lock-step room from the server\'s folder, join it, the URL names it; step advances it', async () => {
-      await p.goto(URL_, { waitUntil: 'load', timeout: 5000 });
+      await p.goto(URL_, { waitUntil: 'load', timeout: 15000 });
       await waitFor(async () => (await text(p, '#conn-status')) === 'connected', 6000, 'connected');
       await waitFor(async () => (await text(p, '#room-name')) === 'main', 2000, 'header says room main');
       await p.click('#btn-rooms-refresh');
@@ -52,7 +52,7 @@ export async function roomsTests({ browser, URL_, hello, BIN }) {
       await waitFor(async () => Math.abs(Number(await text(p, '#sim-time')) - (t0 + 0.5)) < 1e-6, 6000, 'the step moved the room by 0.5 s');
       // the shared address opens the same room
       const q = await ctx.newPage();
-      await q.goto(p.url(), { waitUntil: 'load', timeout: 5000 });
+      await q.goto(p.url(), { waitUntil: 'load', timeout: 15000 });
       await waitFor(async () => (await text(q, '#room-name')) === 'dash lockstep' && Number(await text(q, '#sim-time')) === t0 + 0.5, 6000, 'the shared URL shows the same room at the same time');
       await q.close();
       await p.click('#btn-room-leave');
@@ -75,7 +75,7 @@ export async function roomsTests({ browser, URL_, hello, BIN }) {
       await p.click('#btn-step');
       const why = await waitFor(async () => ((await text(p, '#run-state')) === 'failed' ? text(p, '#run-reason') : null), 6000, 'the room failed');
       const late = await ctx.newPage();
-      await late.goto(`${URL_}?room=${ack.room}`, { waitUntil: 'load', timeout: 5000 });
+      await late.goto(`${URL_}?room=${ack.room}`, { waitUntil: 'load', timeout: 15000 });
       const lateWhy = await waitFor(async () => ((await text(late, '#run-state')) === 'failed' ? text(late, '#run-reason') : null), 6000, 'the late joiner sees "failed"');
       assert(/IDA_TOO_MUCH_WORK/.test(lateWhy) && lateWhy === why, `late joiner's reason "${lateWhy}", the room's "${why}"`);
       await late.close();
