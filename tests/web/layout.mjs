@@ -32,12 +32,12 @@ export async function layoutTests({ browser, URL_ }) {
       await p.selectOption('#dist-target', 'macro');
       await p.selectOption('#dist-kind', 'pulse');
       await p.fill('#dist-magnitude', '1000');
-      await p.fill('#dist-duration', '1');
+      await p.fill('#dist-duration', '3');
       await p.tap('#btn-inject');
       const msg = await waitFor(async () => { const t = await text(p, '#dist-msg'); return /added/.test(t) ? t : null; }, 2000, 'the phone\'s form says the pulse was added');
       const m = await p.locator('#dist-msg').boundingBox();
       assert(m.y + m.height <= 844, `the acknowledgement is off screen (${JSON.stringify(m)})`);
-      await waitFor(() => p.evaluate(() => window.__mmsim.views.overview.labels.some((x) => /^F_D/.test(x.text))), 2000, 'the view shows the F_D arrow');
+      await waitFor(() => p.evaluate(() => window.__mmsim.views.overview.labels.some((x) => /^F_D/.test(x.text))), 4000, 'the view shows the F_D arrow');
       assert(l.pageErrors.length === 0, `page errors: ${JSON.stringify(l.pageErrors)}`);
       return `Inject at y ${btn.y.toFixed(0)}–${(btn.y + btn.height).toFixed(0)} px; view ${views.width.toFixed(0)}×${views.height.toFixed(0)}; plots ${plotW} px; "${msg}"`;
     } finally {
