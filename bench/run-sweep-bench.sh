@@ -65,14 +65,20 @@ for r in $(seq "$reps"); do
     TIMEFORMAT='%U %S'
     { time mpirun --bind-to none -n $n "$mmsim" sweep "$tmp/mpi.json" --out "$tmp/m" >"$tmp/m.out" 2>/dev/null; } 2>"$tmp/time"
     rate=$(sed -E 's/.*\(([0-9.]+) runs\/s\).*/\1/' "$tmp/m.out")
-    awk -v r="$rate" -v n="$mpi_runs" '{ printf "%s %.6f\n", r, n / ($1 + $2) }' "$tmp/time" >>"$tmp/n$n"
+    # busy fraction: the runs' own wall time over processes x the sweep's wall time (1 = no rank
+    # ever waited for work, whatever else ran on the machine)
+    wall=$(sed -nE 's/.* in ([0-9.e+-]+) s \(.*/\1/p' "$tmp/m.out")
+    busy=$(awk -F, -v n=$n -v w="$wall" 'NR > 1 { s += $NF } END { printf "%.4f", s / (n * w) }' "$tmp/m/sweep.csv")
+    awk -v r="$rate" -v n="$mpi_runs" -v b="$busy" '{ printf "%s %.6f %s\n", r, n / ($1 + $2), b }' "$tmp/time" >>"$tmp/n$n"
   done
 done
 r1=$(cut -d' ' -f1 "$tmp/n1" | sort -g | tail -1); r2=$(cut -d' ' -f1 "$tmp/n2" | sort -g | tail -1)
 c1=$(cut -d' ' -f2 "$tmp/n1" | sort -g | tail -1); c2=$(cut -d' ' -f2 "$tmp/n2" | sort -g | tail -1)
-awk -v r1="$r1" -v r2="$r2" -v c1="$c1" -v c2="$c2" -v n="$mpi_runs" -v reps="$reps" 'BEGIN {
+b2=$(cut -d' ' -f3 "$tmp/n2" | sort -g | tail -1)
+awk -v r1="$r1" -v r2="$r2" -v c1="$c1" -v c2="$c2" -v b2="$b2" -v n="$mpi_runs" -v reps="$reps" 'BEGIN {
   printf "sweep bench: %d runs under mpirun, best of %d: -n 1 %.1f runs/s, -n 2 %.1f runs/s: scaling %.2f " \
          "(target >= 1.8 on 2 cores: %s)\n", n, reps, r1, r2, r2 / r1, (r2 / r1 >= 1.8 ? "met" : "MISSED")
   printf "sweep bench: runs per CPU second (all ranks and mpirun): -n 1 %.1f, -n 2 %.1f (ratio %.2f; 1 = no CPU lost to the distribution)\n",
-         c1, c2, c2 / c1 }'
+         c1, c2, c2 / c1
+  printf "sweep bench: -n 2: the ranks were busy running scenarios %.1f %% of the sweep (best of %d)\n", 100 * b2, reps }'
 echo "sweep bench: load average $(cut -d' ' -f1-3 /proc/loadavg) at the end"

@@ -1,6 +1,6 @@
 /* `mmsim sweep SPEC.json --out DIR [--resume]`: parameter sweeps and Monte-Carlo runs of a
  * scenario (docs/sweep.md), in one process or on the ranks of `mpirun`. Rank 0 is the manager:
- * it hands out run indices one at a time (two in flight per worker), runs scenarios itself
+ * it hands out run indices one at a time (three in flight per worker), runs scenarios itself
  * between messages, appends each finished row to DIR/sweep.journal, and at the end writes
  * sweep.csv in index order, sweep.json and the figures. Every run goes through runner_run,
  * the code path of `mmsim run`. */
@@ -24,7 +24,7 @@
 #include <time.h>
 #include <unistd.h>
 
-#define IN_FLIGHT 2                 /* runs handed to a worker ahead of its results */
+#define IN_FLIGHT 3                 /* runs handed to a worker ahead of its results */
 #define LOCK_WAIT_S 10              /* s to wait for the journal of a killed sweep */
 #define SERVE_EVERY_S 0.0005        /* s between two looks for workers' results during a run */
 
@@ -64,6 +64,8 @@ typedef struct Manager {
   char **rows;                      /* [n_runs], NULL until done */
   long *queue, n_queue, next;       /* indices still to run, ascending */
   int *in_flight;                   /* per rank */
+  long *rank_runs;                  /* per rank: runs done in this start */
+  double *rank_busy_s;              /* per rank: their wall seconds */
   long done, total, failed;         /* this start's runs, of total */
   int tty, last_decile, io_error;
   double t0, last_draw, last_serve;
@@ -241,7 +243,7 @@ static void progress(Manager *m) {
 }
 
 /* a finished row: into the journal (one write, so a kill leaves whole lines) and memory */
-static void manager_record(Manager *m, const char *row, size_t len) {
+static void manager_record(Manager *m, int from, const char *row, size_t len) {
   long i = sweep_row_index(row);
   if (i < 0 || i >= m->s->n_runs || m->rows[i]) {
     fprintf(stderr, "mmsim sweep: ignoring a malformed result: %.80s\n", row);
@@ -249,7 +251,11 @@ static void manager_record(Manager *m, const char *row, size_t len) {
   }
   if (!(m->rows[i] = strdup(row)) || write(m->journal, row, len) != (ssize_t)len) m->io_error = 1;
   SweepRowValues v;
-  if (sweep_row_parse(m->s, row, &v) == 0 && strcmp(v.status, "ok") != 0) m->failed++;
+  if (sweep_row_parse(m->s, row, &v) == 0) {
+    m->failed += strcmp(v.status, "ok") != 0;
+    m->rank_busy_s[from] += v.wall_s;
+  }
+  m->rank_runs[from]++;
   m->done++;
   progress(m);
 }
@@ -266,7 +272,7 @@ static void manager_take(Manager *m, int block) {
   static char row[SWEEP_ROW_MAX];
   int from;
   while (par_recv_result(m->w, block, &from, row, sizeof row) == 1) {
-    manager_record(m, row, strlen(row));
+    manager_record(m, from, row, strlen(row));
     m->in_flight[from]--;
     manager_give(m, from);
     block = 0;
@@ -290,7 +296,7 @@ static void manager_run(Manager *m) {
     if (m->next < m->n_queue) {
       long i = m->queue[m->next++];
       int len = compute_row(m->s, i, m, row, sizeof row);
-      if (len > 0) manager_record(m, row, (size_t)len);
+      if (len > 0) manager_record(m, 0, row, (size_t)len);
     } else if (in_flight(m) > 0) {
       manager_take(m, 1);
     } else {
@@ -438,7 +444,8 @@ static int write_outputs(const Manager *m, const SweepOpts *o, double wall_s) {
   }
   free(header);
   snprintf(path, sizeof path, "%s/sweep.json", o->out_dir);
-  if (sweep_write_json(m->s, m->rows, m->w->size, wall_s, path, err, sizeof err)) {
+  SweepStart start = {m->w->size, wall_s, m->rank_runs, m->rank_busy_s};
+  if (sweep_write_json(m->s, m->rows, &start, path, err, sizeof err)) {
     fprintf(stderr, "mmsim sweep: %s\n", err);
     rc = 1;
   }
@@ -487,7 +494,9 @@ int cli_sweep(int argc, char **argv) {
     m.rows = calloc((size_t)s.n_runs, sizeof *m.rows);
     m.queue = malloc((size_t)s.n_runs * sizeof *m.queue);
     m.in_flight = calloc((size_t)w.size, sizeof *m.in_flight);
-    if (!m.rows || !m.queue || !m.in_flight) {
+    m.rank_runs = calloc((size_t)w.size, sizeof *m.rank_runs);
+    m.rank_busy_s = calloc((size_t)w.size, sizeof *m.rank_busy_s);
+    if (!m.rows || !m.queue || !m.in_flight || !m.rank_runs || !m.rank_busy_s) {
       snprintf(err, sizeof err, "out of memory for %ld runs", s.n_runs);
       rc = 1;
     } else {
@@ -527,6 +536,8 @@ release:
   free(m.rows);
   free(m.queue);
   free(m.in_flight);
+  free(m.rank_runs);
+  free(m.rank_busy_s);
 done:
   codec_sweep_free(&s);
 stop:

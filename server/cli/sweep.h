@@ -37,10 +37,19 @@ typedef struct SweepRowValues {
 } SweepRowValues;
 int sweep_row_parse(const SweepSpec *s, const char *row, SweepRowValues *out);
 
+/* What one start of a sweep did: per rank, the runs and their wall seconds. */
+typedef struct SweepStart {
+  int processes;
+  double wall_s;
+  const long *rank_runs;
+  const double *rank_busy_s;
+} SweepStart;
+
 /* sweep.json: the spec as run, counts by status, per key min / median / max over the ok
- * runs, the best run by the objective. rows[i] is run i's row. 0 ok, -1 with err. */
-int sweep_write_json(const SweepSpec *s, char *const *rows, int processes, double wall_s,
-                     const char *path, char *err, size_t errlen);
+ * runs, the best run by the objective, the ranks of this start. rows[i] is run i's row.
+ * 0 ok, -1 with err. */
+int sweep_write_json(const SweepSpec *s, char *const *rows, const SweepStart *start, const char *path,
+                     char *err, size_t errlen);
 
 /* The figures sweep_<key>.svg in dir (the spec's "figures", or the defaults): a heat map for
  * 2-D grids, lines over the axis for 1-D grids, a histogram for Monte-Carlo alone. Grid points

@@ -146,8 +146,8 @@ static int cmp_double(const void *a, const void *b) {
   return x < y ? -1 : x > y;
 }
 
-int sweep_write_json(const SweepSpec *s, char *const *rows, int processes, double wall_s,
-                     const char *path, char *err, size_t errlen) {
+int sweep_write_json(const SweepSpec *s, char *const *rows, const SweepStart *start, const char *path,
+                     char *err, size_t errlen) {
   static SweepReport r;
   static SweepRowValues v;
   long n = s->n_runs;
@@ -156,8 +156,10 @@ int sweep_write_json(const SweepSpec *s, char *const *rows, int processes, doubl
   unsigned char *ok = malloc((size_t)n);
   int rc = -1;
   memset(&r, 0, sizeof r);
-  r.processes = processes;
-  r.wall_s = wall_s;
+  r.processes = start->processes;
+  r.wall_s = start->wall_s;
+  r.rank_runs = start->rank_runs;
+  r.rank_busy_s = start->rank_busy_s;
   r.best_index = -1;
   if (!vals || !col || !ok) {
     snprintf(err, errlen, "out of memory");

@@ -115,6 +115,8 @@ typedef struct SweepKeyStats {
 typedef struct SweepReport {
   int processes;
   double wall_s;                     /* of this start */
+  const long *rank_runs;             /* [processes]: runs each rank did in this start */
+  const double *rank_busy_s;         /* [processes]: the wall seconds of those runs */
   int n_status;
   const char *status[SWEEP_REPORT_MAX_STATUS];
   long count[SWEEP_REPORT_MAX_STATUS];
@@ -125,6 +127,8 @@ typedef struct SweepReport {
 } SweepReport;
 
 /* Write sweep.json: {"spec", "runs", "grid_points", "samples", "processes", "wall_s",
+ * "ranks": [{"rank", "runs", "busy_s", "busy_fraction"}] (this start's runs; busy_fraction =
+ * busy_s / wall_s),
  * "counts": {status: n}, "keys": {key: {"n", "min", "median", "max"}}, "best": {"index",
  * "key", "goal", "value", "values": {path: value}} or null}. 0 ok, -1 with err. */
 int codec_sweep_write_report(const SweepSpec *s, const SweepReport *r, const char *path,

@@ -108,6 +108,18 @@ int codec_sweep_write_report(const SweepSpec *s, const SweepReport *r, const cha
   cJSON_AddNumberToObject(root, "samples", (double)s->samples);
   cJSON_AddNumberToObject(root, "processes", r->processes);
   cJSON_AddItemToObject(root, "wall_s", number(r->wall_s));
+  cJSON *ranks = cJSON_AddArrayToObject(root, "ranks");
+  for (int k = 0; ranks && k < r->processes; k++) {
+    cJSON *o = cJSON_CreateObject();
+    if (!o || !cJSON_AddItemToArray(ranks, o)) {
+      cJSON_Delete(o);
+      break;
+    }
+    cJSON_AddNumberToObject(o, "rank", k);
+    cJSON_AddNumberToObject(o, "runs", (double)r->rank_runs[k]);
+    cJSON_AddItemToObject(o, "busy_s", number(r->rank_busy_s[k]));
+    cJSON_AddItemToObject(o, "busy_fraction", number(r->wall_s > 0 ? r->rank_busy_s[k] / r->wall_s : NAN));
+  }
   cJSON *counts = cJSON_AddObjectToObject(root, "counts");
   for (int k = 0; counts && k < r->n_status; k++) cJSON_AddNumberToObject(counts, r->status[k], (double)r->count[k]);
   cJSON *keys = cJSON_AddObjectToObject(root, "keys");

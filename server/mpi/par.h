@@ -13,9 +13,12 @@
 
 #include <stddef.h>
 
+typedef struct ParSends ParSends;
+
 typedef struct ParWorld {
   int rank, size;             /* 0 and 1 without MPI */
   int mpi;                    /* 1 if MPI_Init was called */
+  ParSends *sends;            /* a worker's results on their way (par.c) */
 } ParWorld;
 
 /* 1 if the environment says an MPI launcher started this process. */
@@ -23,7 +26,7 @@ int par_launched(void);
 
 /* MPI_Init when launched (else one process); -1 with err. */
 int par_start(ParWorld *w, int *argc, char ***argv, char *err, size_t errlen);
-/* MPI_Finalize when started with MPI. */
+/* Wait for the sends on their way, then MPI_Finalize, when started with MPI. */
 void par_stop(ParWorld *w);
 
 /* The largest rc over all ranks (each rank passes its own), so that all ranks stop together. */
@@ -34,7 +37,9 @@ int par_send_run(const ParWorld *w, int to, long index);
 /* Worker: wait for the next run index from the manager (-1: stop). */
 int par_recv_run(const ParWorld *w, long *index);
 
-/* Worker: send the text of a finished run (len bytes) to the manager. */
+/* Worker: send the text of a finished run (len bytes) to the manager. The text is copied and
+ * sent without waiting for the manager to take it (two sends may be on their way), so the
+ * worker goes on with its next run; par_stop waits for them. */
 int par_send_result(const ParWorld *w, const char *text, size_t len);
 /* Manager: a result if one has arrived (block = 0) or when one arrives (block = 1). Returns 1
  * with the sender in *from and the text in buf (NUL-terminated, at most cap - 1 bytes), 0 if
