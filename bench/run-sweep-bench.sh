@@ -43,6 +43,7 @@ for r in $(seq "$reps"); do
   rm -rf "$tmp/o"
   measure "$tmp/sweep" "$mmsim" sweep "$tmp/bench.json" --out "$tmp/o"
 done
+echo "sweep bench: (wall s, CPU s) of each repetition: bare $(tr '\n' ';' <"$tmp/bare")  sweep $(tr '\n' ';' <"$tmp/sweep")"
 # the best wall and the best CPU time of each, over the repetitions
 bw=$(cut -d' ' -f1 "$tmp/bare" | best); bc=$(cut -d' ' -f2 "$tmp/bare" | best)
 sw=$(cut -d' ' -f1 "$tmp/sweep" | best); sc=$(cut -d' ' -f2 "$tmp/sweep" | best)
@@ -72,6 +73,7 @@ for r in $(seq "$reps"); do
     awk -v r="$rate" -v n="$mpi_runs" -v b="$busy" '{ printf "%s %.6f %s\n", r, n / ($1 + $2), b }' "$tmp/time" >>"$tmp/n$n"
   done
 done
+echo "sweep bench: (runs/s, runs per CPU s, busy fraction) of each repetition: -n 1 $(tr '\n' ';' <"$tmp/n1")  -n 2 $(tr '\n' ';' <"$tmp/n2")"
 r1=$(cut -d' ' -f1 "$tmp/n1" | sort -g | tail -1); r2=$(cut -d' ' -f1 "$tmp/n2" | sort -g | tail -1)
 c1=$(cut -d' ' -f2 "$tmp/n1" | sort -g | tail -1); c2=$(cut -d' ' -f2 "$tmp/n2" | sort -g | tail -1)
 b2=$(cut -d' ' -f3 "$tmp/n2" | sort -g | tail -1)
