@@ -22,17 +22,20 @@ const wantRate = query.has('rate') ? Number(query.get('rate')) : null;
 
 watchTheme();
 const state = new SimState();
+let controls = null;
+let connState = { state: 'connecting' };
+let lostAt = null;
+let fastRate = false;   // subscribed at the top rate because the time scale is 0
+let ready = false;      // the page below is set up (messages are handled only after that anyway)
+// connect first: the handshake and the hello overlap the page's set-up below
+const conn = new Connection(wsUrl, { onMessage, onStatus });
+conn.start();
 const views = {
   overview: new OverviewView($('view-overview')),
   closeup: new CloseupView($('view-closeup')),
   error: new ErrorView($('view-error')),
 };
 const plots = new Plots(state);
-
-let controls = null;
-let connState = { state: 'connecting' };
-let lostAt = null;
-let fastRate = false;   // subscribed at the top rate because the time scale is 0
 
 function onStatus(s) {
   connState = s;
@@ -64,7 +67,7 @@ function onStatus(s) {
     det.textContent = '';
   }
   if (controls) controls.setEnabled(s.state === 'connected', state.latest);
-  updateStats();
+  if (ready) updateStats();
 }
 
 function subscribe(rate) {
@@ -112,7 +115,6 @@ function followTimeScale(ts) {
   else if (ts !== 0 && fastRate) { fastRate = false; subscribe(normal).catch(() => {}); }
 }
 
-const conn = new Connection(wsUrl, { onMessage, onStatus });
 controls = new Controls(conn, state);
 const trajectory = new TrajectoryEditor(controls, state);
 const rooms = new Rooms(conn, controls, wsBase);
@@ -250,7 +252,8 @@ $('btn-export-scenario').addEventListener('click', () => {
   download(`${sc.name || 'scenario'}.json`, JSON.stringify(sc, null, 2) + '\n', 'application/json');
 });
 
-conn.start();
+ready = true;
+updateStats();
 requestAnimationFrame(frame);
 
 // Test and console hook: everything here is read-only use of the real frames.
