@@ -62,7 +62,7 @@ export async function roomsTests({ browser, URL_, hello, BIN }) {
 
     await test('rooms: a room from an uploaded scenario; a late joiner after its solver failure sees the reason', async () => {
       // a scenario whose solver may take 1 step per advance: the first step fails
-      const brittle = { name: 'brittle', duration: 60, disturbances: [], solver: { max_steps: 1, rtol: 1e-12, atol: 1e-12 },
+      const brittle = { name: 'brittle', duration: 60, disturbances: [{ kind: 'step', target: 'micro', start: 5, F: [1, 0, 0] }], solver: { max_steps: 1, rtol: 1e-12, atol: 1e-12 },
         trajectory: { waypoints: [{ t: 0, X: [0, 0, 0] }, { t: 1, X: [1, 1, -5] }] } };
       await p.selectOption('#room-source', 'upload');
       await p.setInputFiles('#room-file', { name: 'brittle.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(brittle)) });
@@ -79,6 +79,11 @@ export async function roomsTests({ browser, URL_, hello, BIN }) {
       const lateWhy = await waitFor(async () => ((await text(late, '#run-state')) === 'failed' ? text(late, '#run-reason') : null), 6000, 'the late joiner sees "failed"');
       assert(/IDA_TOO_MUCH_WORK/.test(lateWhy) && lateWhy === why, `late joiner's reason "${lateWhy}", the room's "${why}"`);
       await late.close();
+      // the scenario export of a room made from an uploaded file carries its disturbances
+      const [dl] = await Promise.all([p.waitForEvent('download', { timeout: 5000 }), p.click('#btn-export-scenario')]);
+      const exported = JSON.parse(fs.readFileSync(await dl.path(), 'utf8'));
+      assert(JSON.stringify(exported.disturbances) === JSON.stringify(brittle.disturbances) && !/left out/.test(exported.description),
+        `exported disturbances ${JSON.stringify(exported.disturbances)}, description "${exported.description}"`);
       await p.click('#btn-room-leave');
       assert(l.pageErrors.length === 0, `page errors: ${JSON.stringify(l.pageErrors)}`);
       return `late joiner: "${lateWhy.slice(0, 70)}…"`;

@@ -1,9 +1,12 @@
 // The running scenario as a scenario file (docs/scenario.md): the server's hello (robot, run
 // length, end mode) with the gains, resolver and trajectory now in force. The hello describes
 // the scenario's own disturbances only by target, kind and times, not their forces, so they
-// cannot be written back; the file says so in its description and lists them there.
+// cannot be written back, unless this page created the room from a scenario it holds; else the
+// file says so in its description and lists them there.
 
-export function scenarioOf(state) {
+/** @param known the scenario object this page created the current room from (an uploaded
+ *  file, a recording's scenario), if any: its disturbances are written back as they were */
+export function scenarioOf(state, known = null) {
   const h = state.hello;
   const sc = h.scenario || {};
   const waypoints = (sc.waypoints || []).map((w) => {
@@ -11,7 +14,7 @@ export function scenarioOf(state) {
     if (w.micro) out.x = [w.micro.x, w.micro.y, w.micro.psi_deg];
     return out;
   });
-  const own = sc.disturbances || [];
+  const own = known && Array.isArray(known.disturbances) ? [] : sc.disturbances || [];
   const desc = own.length
     ? `exported by the mmsim viewer at t = ${state.latest ? state.latest.t.toFixed(3) : '?'} s; the scenario's own disturbances are not in the server's hello and are left out: ${own.map((d) => `${d.kind} on ${d.target} from ${d.start} s${d.duration > 0 ? ` for ${d.duration} s` : ''}`).join('; ')}`
     : `exported by the mmsim viewer at t = ${state.latest ? state.latest.t.toFixed(3) : '?'} s`;
@@ -20,7 +23,7 @@ export function scenarioOf(state) {
     description: desc,
     params: h.params,
     trajectory: { waypoints },
-    disturbances: [],
+    disturbances: known && Array.isArray(known.disturbances) ? known.disturbances : [],
     gains: state.gains || h.gains,
     resolver: state.resolver || h.resolver,
     duration: sc.duration,

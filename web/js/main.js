@@ -118,7 +118,7 @@ function followTimeScale(ts) {
 controls = new Controls(conn, state);
 const trajectory = new TrajectoryEditor(controls, state);
 const rooms = new Rooms(conn, controls, wsBase);
-const replay = new Replay(conn, controls, state);
+const replay = new Replay(conn, controls, state, rooms);
 
 // ------------------------------------------------------------------ header
 function fmtSteps(n) { return typeof n === 'number' ? n.toLocaleString('en-US') : '–'; }
@@ -248,7 +248,7 @@ for (const b of document.querySelectorAll('[data-csv]')) {
 $('btn-export-csv').addEventListener('click', () => download(`mmsim-plots-${stamp()}.csv`, plots.csvAll(), 'text/csv'));
 $('btn-export-scenario').addEventListener('click', () => {
   if (!state.hello) { notify('no scenario yet: not connected', 'error'); return; }
-  const sc = scenarioOf(state);
+  const sc = scenarioOf(state, rooms.knownScenario());
   download(`${sc.name || 'scenario'}.json`, JSON.stringify(sc, null, 2) + '\n', 'application/json');
 });
 

@@ -30,7 +30,9 @@ export function parseRecording(text) {
 }
 
 export class Replay {
-  constructor(conn, controls, state) {
+  /** @param rooms rooms.js's Rooms (it learns the scenario of the replay room) */
+  constructor(conn, controls, state, rooms) {
+    this.rooms = rooms;
     this.conn = conn;
     this.controls = controls;
     this.state = state;
@@ -68,6 +70,7 @@ export class Replay {
     if (!Number.isFinite(rec.end)) { this.msg(`${file.name}: the recording's scenario has no duration`, 'bad'); return; }
     const ack = await this.controls.command({ type: 'create_room', scenario: rec.scenario, clock: 'lockstep', name: `replay ${file.name}`.slice(0, 63) }, 'replay-msg', 'replay room created');
     if (!ack || !ack.room) return;
+    this.rooms.created[ack.room] = rec.scenario;
     const joined = await this.controls.command({ type: 'join_room', room: ack.room }, 'replay-msg', `replaying ${file.name}`);
     if (!joined) return;
     this.rec = rec;

@@ -18,6 +18,7 @@ export class Rooms {
     this.baseUrl = baseUrl;
     this.room = null;     // hello.room of the room we are in ({id, name, clock}), if the server has rooms
     this.list = [];
+    this.created = {};    // room id → the scenario object this page created it from
     $('btn-rooms-refresh').addEventListener('click', () => this.refresh());
     $('room-create-form').addEventListener('submit', (e) => { e.preventDefault(); this.create(); });
     $('room-source').addEventListener('change', () => this.onSource());
@@ -46,6 +47,11 @@ export class Rooms {
     history.replaceState(null, '', `${location.pathname}${s ? `?${s}` : ''}${location.hash}`);
     this.conn.url = roomUrl(this.baseUrl, id);
     if (this.room) this.refresh();
+  }
+
+  /** The scenario object the current room was created from by this page, if any. */
+  knownScenario() {
+    return this.room ? this.created[this.room.id] || null : null;
   }
 
   async refresh() {
@@ -98,6 +104,7 @@ export class Rooms {
     const name = $('room-new-name').value.trim();
     if (name) msg.name = name;
     const ack = await this.controls.command(msg, 'room-msg', 'room created');
+    if (ack && ack.room && typeof scenario === 'object') this.created[ack.room] = scenario;
     if (ack && ack.room) await this.join(ack.room);
   }
 }
