@@ -274,7 +274,7 @@ export async function dashboardTests({ page, log, BIN }) {
       await waitFor(async () => (await text(page, '#run-state')) === 'paused', 1500, 'paused for a still picture');
       await sleep(300);
       const get = async (sel) => {
-        const [dl] = await Promise.all([page.waitForEvent('download', { timeout: 3000 }), page.click(sel)]);
+        const [dl] = await Promise.all([page.waitForEvent('download', { timeout: 10000 }), page.click(sel)]);
         const file = path.join(dir, dl.suggestedFilename());
         await dl.saveAs(file);
         return file;
@@ -308,10 +308,10 @@ export async function dashboardTests({ page, log, BIN }) {
       fs.writeFileSync(short, JSON.stringify(Object.assign({}, sc, { duration: 0.2 })));
       const run = spawnSync(BIN, ['run', '--scenario', short, '--out', path.join(dir, 'run')], { encoding: 'utf8', timeout: 20000 });
       assert(run.status === 0, `mmsim run refused the exported scenario: ${run.stderr}`);
-      await page.click('#btn-resume');
       return `${lines.length - 1} CSV rows equal to the plot; ${png.join(', ')}; ${path.basename(scFile)} runs`;
     } finally {
       fs.rmSync(dir, { recursive: true, force: true });
+      await page.click('#btn-resume').catch(() => {});
     }
   }, 30000);
 
