@@ -28,7 +28,7 @@ export OMPI_ALLOW_RUN_AS_ROOT := 1
 export OMPI_ALLOW_RUN_AS_ROOT_CONFIRM := 1
 endif
 
-LAYERS := model sim codec net
+LAYERS := model sim codec room net
 LIB_SRC := $(foreach l,$(LAYERS),$(wildcard server/$(l)/*.c))
 CLI_SRC := $(wildcard server/cli/*.c)
 LIB_OBJ := $(LIB_SRC:%.c=$(BUILD)/%.o)
@@ -95,7 +95,9 @@ check-layers:
 	bad=$$(grep -lE '#include *<mpi\.h>' $$(find server -name '*.[ch]' -not -path 'server/mpi/*') 2>/dev/null); \
 	if [ -n "$$bad" ]; then echo "layer violation (MPI outside server/mpi): $$bad"; exit 1; fi; \
 	bad=$$(grep -lE '#include *"mpi/' $$(find server -name '*.[ch]' -not -path 'server/mpi/*' -not -name 'cli_sweep.c') 2>/dev/null); \
-	if [ -n "$$bad" ]; then echo "layer violation (only mmsim sweep may call server/mpi): $$bad"; exit 1; fi
+	if [ -n "$$bad" ]; then echo "layer violation (only mmsim sweep may call server/mpi): $$bad"; exit 1; fi; \
+	bad=$$(grep -lE '#include *<(libwebsockets|sundials/|ida/)' server/room/*.[ch] 2>/dev/null); \
+	if [ -n "$$bad" ]; then echo "layer violation (room includes lws or IDA): $$bad"; exit 1; fi
 
 unit: build
 	@fail=0; for t in $(UNIT_BIN); do echo "== $$t"; $$t || fail=1; done; exit $$fail

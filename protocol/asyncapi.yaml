@@ -25,6 +25,7 @@ channels:
       holding one JSON object each, at most 65536 bytes (larger: error too_large, close 1009).
       With mmsim serve --token, the query string ?token=TOKEN (or an auth message) lets a
       client change the simulation; the server closes every client with 1001 when it stops.
+      /ws joins the room main; /ws?room=ID joins room ID (404 if there is none).
     bindings:
       ws:
         bindingVersion: '0.1.0'
@@ -45,6 +46,7 @@ channels:
           - $ref: '#/components/messages/event'
           - $ref: '#/components/messages/ack'
           - $ref: '#/components/messages/error'
+          - $ref: '#/components/messages/rooms'
     publish:
       operationId: sendToServer
       summary: Requests a client may send; each may carry an id echoed by the reply.
@@ -64,6 +66,11 @@ channels:
           - $ref: '#/components/messages/get_state'
           - $ref: '#/components/messages/ping'
           - $ref: '#/components/messages/auth'
+          - $ref: '#/components/messages/create_room'
+          - $ref: '#/components/messages/join_room'
+          - $ref: '#/components/messages/leave_room'
+          - $ref: '#/components/messages/list_rooms'
+          - $ref: '#/components/messages/close_room'
 components:
   messages:
     hello:
@@ -218,3 +225,51 @@ components:
         $ref: './schema/auth.json'
       examples:
         - payload: {"type": "auth", "id": "a-1", "token": "correct-horse-battery-staple"}
+    rooms:
+      name: rooms
+      title: "rooms: the rooms of the server (reply to list_rooms)"
+      schemaFormat: 'application/schema+json;version=draft-07'
+      payload:
+        $ref: './schema/rooms.json'
+      examples:
+        - payload: {"type": "rooms", "id": "ls-1", "rooms": [{"id": "main", "name": "main", "clock": "realtime", "t": 7.25, "clients": 2, "failed": false, "run_state": "running", "failure": null, "lap": 3}, {"id": "r1", "name": "gain study", "clock": "lockstep", "t": 0.5, "clients": 1, "failed": false, "run_state": "ready", "failure": null, "lap": 0}]}
+    create_room:
+      name: create_room
+      title: "create_room: a room with its own simulation, realtime or lock-step"
+      schemaFormat: 'application/schema+json;version=draft-07'
+      payload:
+        $ref: './schema/create_room.json'
+      examples:
+        - payload: {"type": "create_room", "id": "c-1", "scenario": "paper", "clock": "lockstep", "name": "gain study"}
+    join_room:
+      name: join_room
+      title: "join_room: watch and command another room"
+      schemaFormat: 'application/schema+json;version=draft-07'
+      payload:
+        $ref: './schema/join_room.json'
+      examples:
+        - payload: {"type": "join_room", "id": "j-1", "room": "r1"}
+    leave_room:
+      name: leave_room
+      title: "leave_room: back to main"
+      schemaFormat: 'application/schema+json;version=draft-07'
+      payload:
+        $ref: './schema/leave_room.json'
+      examples:
+        - payload: {"type": "leave_room", "id": "l-1"}
+    list_rooms:
+      name: list_rooms
+      title: "list_rooms: ask for the room list"
+      schemaFormat: 'application/schema+json;version=draft-07'
+      payload:
+        $ref: './schema/list_rooms.json'
+      examples:
+        - payload: {"type": "list_rooms", "id": "ls-1"}
+    close_room:
+      name: close_room
+      title: "close_room: close a room (not main)"
+      schemaFormat: 'application/schema+json;version=draft-07'
+      payload:
+        $ref: './schema/close_room.json'
+      examples:
+        - payload: {"type": "close_room", "id": "x-1", "room": "r1"}

@@ -9,7 +9,7 @@
 #include "cli/runner.h"
 #include "cli/summary.h"
 #include "codec/codec.h"
-#include "codec/command_apply.h"
+#include "room/apply.h"
 #include "codec/command_record.h"
 #include "sim/sim.h"
 
@@ -319,7 +319,7 @@ static int check_asserts(const RunOpts *o, const Summary *sum) {
 }
 
 /* the recording's scenario, then its commands at their times, through the same code as the
- * server (codec_command_apply), so the rows come out as the server's --record-csv did */
+ * server (room_apply), so the rows come out as the server's --record-csv did */
 static int run_replay(const RunOpts *o) {
   static RecordLine rl;          /* a Command: 9 kB */
   static ReplayRows rows;
@@ -366,7 +366,7 @@ static int run_replay(const RunOpts *o) {
   smp.rate_hz = def.output_rate;
   smp.row = replay_row;
   smp.user = &rows;
-  codec_sampler_restart(&smp, sim);
+  room_sampler_restart(&smp, sim);
   while (!ended && (len = getline(&line, &cap, in)) > 0) {
     lineno++;
     if (len == 1 && line[0] == '\n') continue;
@@ -380,19 +380,15 @@ static int run_replay(const RunOpts *o) {
               o->replay, lineno, rl.t, f->t);
       goto done;
     }
-    /* a solver failure stops the advance where the server's did: the failure line says where */
-    codec_sampler_advance(&smp, sim, rl.t);
-    if (rl.kind == REC_END) {
-      ended = 1;
-    } else if (rl.kind == REC_COMMAND) {
-      CommandApplied a;
-      CommandError e;
-      n_commands++;
-      if (codec_command_apply(sim, &smp, &rl.cmd, def.output_rate, &lim, &a, &e) != 0 || a.reset_failed) {
-        fprintf(stderr, "mmsim run: --replay: line %ld: %s at t = %.9g failed on replay: %s\n", lineno,
-                codec_command_name(rl.cmd.type), rl.t, e.message[0] ? e.message : sim_error(sim));
-        n_diverged++;
-      }
+    /* the room's own replay of a line: advance to its time, then its command or restart */
+    CommandError e;
+    if (rl.kind == REC_END) ended = 1;
+    if (rl.kind == REC_COMMAND) n_commands++;
+    if (room_replay_line(sim, &smp, &rl, def.output_rate, &lim, &e) != 0) {
+      fprintf(stderr, "mmsim run: --replay: line %ld: %s at t = %.9g failed on replay: %s\n", lineno,
+              rl.kind == REC_RESTART ? "restart" : codec_command_name(rl.cmd.type), rl.t,
+              e.message[0] ? e.message : sim_error(sim));
+      n_diverged++;
     }
   }
   if (!ended) fprintf(stderr, "mmsim run: --replay '%s': no end line (the server did not stop cleanly?); "

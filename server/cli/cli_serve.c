@@ -20,7 +20,8 @@
 static const char usage_text[] =
   "usage: mmsim serve [--scenario FILE] [--bind ADDR] [--port N] [--rate HZ] [--time-scale S]\n"
   "                   [--web DIR] [--token TOKEN] [--insecure] [--allow-origin LIST]\n"
-  "                   [--max-clients N] [--rate-limit N] [--record FILE] [--record-csv FILE]\n"
+  "                   [--max-clients N] [--rate-limit N] [--record FILE|DIR] [--record-csv FILE]\n"
+  "                   [--max-rooms N] [--room-idle S] [--scenario-dir DIR]\n"
   "Run the closed-loop simulation in real time and stream it over websockets (protocol\n"
   "mmsim.v1 at /ws, protocol/README.md); serve the viewer at /, GET /healthz and /metrics.\n\n"
   "  --scenario FILE  scenario JSON (docs/scenario.md); default scenarios/paper.json if it\n"
@@ -39,8 +40,13 @@ static const char usage_text[] =
   "  --max-clients N  websocket clients at once; more are refused (default 1024)\n"
   "  --rate-limit N   messages per second and client, excess refused with rate_limited;\n"
   "                   0 = no limit (default 50)\n"
-  "  --record FILE    record the session as JSON Lines (replay: mmsim run --replay FILE)\n"
-  "  --record-csv FILE  the states at the scenario's output_rate, in the run.csv format\n\n"
+  "  --record FILE    record room main as JSON Lines (replay: mmsim run --replay FILE);\n"
+  "                   an existing directory: every room into DIR/ROOM_ID.jsonl\n"
+  "  --record-csv FILE  main's states at the scenario's output_rate, in the run.csv format\n"
+  "  --max-rooms N    rooms clients may create besides main, 0..64 (default 16)\n"
+  "  --room-idle S    a created room without clients for S seconds is closed (default 600)\n"
+  "  --scenario-dir DIR  where create_room finds scenario files by name (default: the\n"
+  "                   folder of --scenario, else scenarios)\n\n"
   "Prints \"mmsim: serving http://ADDR:PORT/ (websocket /ws, protocol mmsim.v1)\" when ready.\n"
   "On SIGINT/SIGTERM: refuses new connections, closes every client with 1001, ends and closes\n"
   "the recordings, exits 0. A recording that cannot be written is reported, not fatal.\n"
@@ -83,9 +89,10 @@ int cli_serve(int argc, char **argv) {
   const char *scenario = NULL, *v, *csv_path = NULL;
   NetConfig cfg = net_default_config();
   char err[1024];
-  SimDef def, canon;
+  SimDef def;
   CsvOut csv = {NULL, NULL};
-  int loaded = 0, canonical = 0, rc = 1;
+  int loaded = 0, rc = 1, scenario_dir_given = 0;
+  char scenario_dir[PATH_MAX];
 
   cfg.token = getenv("MMSIM_TOKEN");
   for (int i = 1; i < argc; i++) {
@@ -121,6 +128,18 @@ int cli_serve(int argc, char **argv) {
         return 2;
       }
       cfg.max_clients = (int)m;
+    } else if ((r = cli_option_value(argc, argv, &i, "--max-rooms", &v)) > 0) {
+      char *end;
+      long m = strtol(v, &end, 10);
+      if (end == v || *end || m < 0 || m > 64) {
+        fprintf(stderr, "mmsim serve: --max-rooms: expected 0..64 (got '%s')\n", v);
+        return 2;
+      }
+      cfg.max_rooms = (int)m;
+    } else if ((r = cli_option_value(argc, argv, &i, "--room-idle", &v)) > 0) {
+      if (parse_double(v, "--room-idle", &cfg.room_idle_s)) return 2;
+    } else if ((r = cli_option_value(argc, argv, &i, "--scenario-dir", &cfg.scenario_dir)) != 0) {
+      scenario_dir_given = 1;
     } else if ((r = cli_option_value(argc, argv, &i, "--rate-limit", &v)) > 0) {
       if (parse_double(v, "--rate-limit", &cfg.command_rate)) return 2;
     } else if (strcmp(argv[i], "--insecure") == 0) {
@@ -148,20 +167,16 @@ int cli_serve(int argc, char **argv) {
   }
 
   if (cfg.token && !cfg.token[0]) cfg.token = NULL;   /* MMSIM_TOKEN= : none */
-  if (cfg.record_path) {
-    /* the recording starts with the scenario as a replay will read it back: run exactly that */
-    char *line = codec_record_scenario(&def, &canon, err, sizeof err);
-    if (!line) {
-      fprintf(stderr, "mmsim serve: --record: %s\n", err);
-      if (loaded) codec_scenario_free(&def);
-      return 2;
-    }
-    free(line);
-    canonical = 1;
+  if (!scenario_dir_given && scenario) {
+    /* the folder of --scenario */
+    snprintf(scenario_dir, sizeof scenario_dir, "%s", scenario);
+    char *slash = strrchr(scenario_dir, '/');
+    if (slash) *slash = '\0';
+    else snprintf(scenario_dir, sizeof scenario_dir, ".");
+    cfg.scenario_dir = scenario_dir;
   }
-  Sim *sim = sim_create(canonical ? &canon : &def, err, sizeof err);
   NetServer *srv = NULL;
-  if (!sim) {
+  if (sim_check_def(&def, err, sizeof err) != 0) {
     fprintf(stderr, "mmsim serve: %s\n", err);
     rc = 2;
     goto done;
@@ -180,7 +195,7 @@ int cli_serve(int argc, char **argv) {
   char name[64];
   snprintf(name, sizeof name, "mmsim %s", MMSIM_VERSION);
   cfg.server_name = name;
-  srv = net_create(&cfg, sim, err, sizeof err);
+  srv = net_create(&cfg, &def, err, sizeof err);
   if (!srv) {
     fprintf(stderr, "mmsim serve: %s\n", err);
     rc = strncmp(err, "--", 2) == 0 ? 2 : 1;
@@ -202,12 +217,11 @@ int cli_serve(int argc, char **argv) {
   fflush(stdout);
   rc = net_run(srv) == 0 ? 0 : 1;
   serving = NULL;
-done:
-  if (csv.f && fclose(csv.f) != 0 && srv && net_stats(srv)->record_errors[1] == 0)
-    fprintf(stderr, "mmsim serve: --record-csv '%s': writing failed: %s\n", csv.path, strerror(errno));
+done:;
+  int csv_reported = srv && net_stats(srv)->room.record_errors[1] != 0;
   net_destroy(srv);
-  sim_destroy(sim);
-  if (canonical) codec_scenario_free(&canon);
+  if (csv.f && fclose(csv.f) != 0 && srv && !csv_reported)
+    fprintf(stderr, "mmsim serve: --record-csv '%s': writing failed: %s\n", csv.path, strerror(errno));
   if (loaded) codec_scenario_free(&def);
   return rc;
 }

@@ -13,18 +13,23 @@
 #define CMD_ID_MAX 64                /* characters of a string id */
 #define CMD_ID_JSON_MAX 400          /* the id as JSON text, escapes and quotes included, + NUL */
 #define CMD_TOKEN_MAX 256            /* bytes of an access token (auth, --token) */
+#define CMD_ROOM_ID_MAX 32           /* bytes of a room id, NUL included */
+#define CMD_ROOM_NAME_MAX 64         /* bytes of a room name, NUL included */
+#define CMD_FILE_MAX 128             /* bytes of a scenario file name, NUL included */
 
 typedef enum CommandType {
   CMD_SUBSCRIBE, CMD_SET_GAINS, CMD_DISTURBANCE, CMD_CLEAR_DISTURBANCES, CMD_PAUSE, CMD_RESUME,
   CMD_RESET, CMD_STEP, CMD_SET_TIME_SCALE, CMD_SET_TRAJECTORY, CMD_SET_RESOLVER, CMD_GET_STATE,
-  CMD_PING, CMD_AUTH, CMD_COUNT
+  CMD_PING, CMD_AUTH, CMD_CREATE_ROOM, CMD_JOIN_ROOM, CMD_LEAVE_ROOM, CMD_LIST_ROOMS,
+  CMD_CLOSE_ROOM, CMD_COUNT
 } CommandType;
 
 /* The stable error codes of the protocol; codec_error_name() gives the wire name. */
 typedef enum CommandErrorCode {
   CERR_NONE = 0, CERR_BAD_JSON, CERR_BAD_TYPE, CERR_UNKNOWN_FIELD, CERR_BAD_FIELD, CERR_NOT_FINITE,
   CERR_OUT_OF_RANGE, CERR_TOO_LARGE, CERR_NOT_PAUSED, CERR_SOLVER_FAILED, CERR_INTERNAL,
-  CERR_FORBIDDEN, CERR_RATE_LIMITED, CERR_COUNT
+  CERR_FORBIDDEN, CERR_RATE_LIMITED, CERR_NOT_FOUND, CERR_LIMIT_REACHED, CERR_WRONG_CLOCK,
+  CERR_END_OF_RUN, CERR_COUNT
 } CommandErrorCode;
 
 /* Groups of the state message a client may subscribe to (bit mask). */
@@ -73,6 +78,15 @@ typedef struct Command {
     struct { Trajectory tr; int relative; } traj;              /* angles in rad */
     SimResolver resolver;
     char token[CMD_TOKEN_MAX + 1];                             /* auth, NUL-terminated */
+    /* create_room: scenario (heap, owned: codec_command_release) or file, clock, name;
+     * join_room, close_room: room */
+    struct {
+      char room[CMD_ROOM_ID_MAX];
+      char name[CMD_ROOM_NAME_MAX];
+      char file[CMD_FILE_MAX];       /* "" = the scenario object below */
+      SimDef *scenario;              /* NULL with a file */
+      int lockstep;
+    } room;
   } u;
 } Command;
 
@@ -91,8 +105,12 @@ CommandLimits codec_command_limits(double force_limit);
 int codec_parse_command(const char *buf, size_t len, const CommandLimits *lim, Command *out,
                         CommandError *err);
 
+/* Frees what a parsed create_room owns (its scenario). NULL-safe, idempotent. */
+void codec_command_release(Command *c);
+
 /* 1 if a command of this type changes the simulation (everything but subscribe, get_state,
- * ping and auth): with an access token set, only clients that presented it may send these. */
+ * ping and auth, join_room, leave_room and list_rooms): with an access token set, only
+ * clients that presented it may send these. */
 int codec_command_changes_sim(CommandType t);
 
 /* c as one line of compact JSON without its id (and without a newline), which

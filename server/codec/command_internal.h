@@ -11,4 +11,7 @@
 int codec_command_from_json(const cJSON *root, const CommandLimits *lim, Command *out,
                             CommandError *e);
 
+/* create_room, join_room, close_room (room_json.c): the members after type and id. */
+int codec_parse_room_command(const cJSON *root, Command *out, CommandError *e);
+
 #endif

@@ -17,10 +17,12 @@
 
 static const char *const command_names[CMD_COUNT] = {
   "subscribe", "set_gains", "disturbance", "clear_disturbances", "pause", "resume", "reset",
-  "step", "set_time_scale", "set_trajectory", "set_resolver", "get_state", "ping", "auth"};
+  "step", "set_time_scale", "set_trajectory", "set_resolver", "get_state", "ping", "auth",
+  "create_room", "join_room", "leave_room", "list_rooms", "close_room"};
 static const char *const error_names[CERR_COUNT] = {
   "none", "bad_json", "bad_type", "unknown_field", "bad_field", "not_finite", "out_of_range",
-  "too_large", "not_paused", "solver_failed", "internal", "forbidden", "rate_limited"};
+  "too_large", "not_paused", "solver_failed", "internal", "forbidden", "rate_limited",
+  "not_found", "limit_reached", "wrong_clock", "end_of_run"};
 static const char *const stage_names[] = {"macro", "micro", NULL};
 static const char *const kind_names[] = {"step", "pulse", "ramp", "sine", "gust", NULL};
 static const char *const resolver_names[] = {"pinv", "feasible", NULL};
@@ -594,6 +596,9 @@ int codec_command_from_json(const cJSON *root, const CommandLimits *lim, Command
     }
     case CMD_SET_TRAJECTORY: rc = parse_trajectory(root, out, e); break;
     case CMD_AUTH: rc = parse_auth(root, out, e); break;
+    case CMD_CREATE_ROOM:
+    case CMD_JOIN_ROOM:
+    case CMD_CLOSE_ROOM: rc = codec_parse_room_command(root, out, e); break;
     case CMD_SET_RESOLVER: {
       static const char *const keys[] = {"type", "id", "resolver", NULL};
       int r;
@@ -631,7 +636,7 @@ int codec_dist_build(const DistSpec *spec, double t_now, Disturbance *out, char 
 
 int codec_command_changes_sim(CommandType t) {
   return t != CMD_SUBSCRIBE && t != CMD_GET_STATE && t != CMD_PING && t != CMD_AUTH &&
-         t >= 0 && t < CMD_COUNT;
+         t != CMD_JOIN_ROOM && t != CMD_LEAVE_ROOM && t != CMD_LIST_ROOMS && t >= 0 && t < CMD_COUNT;
 }
 
 /* ---- writing a command back (recordings) -------------------------------------------------- */

@@ -85,6 +85,10 @@ int codec_record_end(char *buf, size_t cap, double t) {
   return finish(snprintf(buf, cap, "{\"type\":\"end\",\"t\":%.17g}\n", t), cap);
 }
 
+int codec_record_restart(char *buf, size_t cap, double t) {
+  return finish(snprintf(buf, cap, "{\"type\":\"restart\",\"t\":%.17g}\n", t), cap);
+}
+
 /* "t": a finite number >= 0 */
 static int read_t(const cJSON *root, double *t, char *err, size_t errlen) {
   const cJSON *it = cJSON_GetObjectItemCaseSensitive(root, "t");
@@ -145,12 +149,12 @@ int codec_record_parse(const char *line, size_t len, const CommandLimits *lim, R
       goto done;
     }
     rc = 0;
-  } else if (strcmp(ty, "failure") == 0 || strcmp(ty, "end") == 0) {
+  } else if (strcmp(ty, "failure") == 0 || strcmp(ty, "end") == 0 || strcmp(ty, "restart") == 0) {
     static const char *const fkeys[] = {"type", "t", "message", NULL}, *const ekeys[] = {"type", "t", NULL};
-    int end = ty[0] == 'e';
-    if (codec_check_keys(root, "", end ? ekeys : fkeys, err, errlen) || read_t(root, &out->t, err, errlen))
+    int fail = ty[0] == 'f';
+    if (codec_check_keys(root, "", fail ? fkeys : ekeys, err, errlen) || read_t(root, &out->t, err, errlen))
       goto done;
-    out->kind = end ? REC_END : REC_FAILURE;
+    out->kind = fail ? REC_FAILURE : ty[0] == 'e' ? REC_END : REC_RESTART;
     rc = 0;
   } else {
     snprintf(err, errlen, "type: unknown line type \"%.40s\"", ty);

@@ -3,6 +3,9 @@
  *   {"type":"scenario","scenario":{...}}                       line 1: codec_scenario_to_json
  *   {"type":"command","t":T,"command":{...}}                   an accepted command, at sim time T
  *   {"type":"command","t":T,"command":{"type":"reset"},"source":"end_of_run"}
+ *   {"type":"restart","t":T}                                   end of run: back to t = 0 keeping
+ *                                                              the gains, resolver, trajectory and
+ *                                                              disturbances in force (sim_restart)
  *   {"type":"failure","t":T,"message":"..."}                   the solver failed; T = last good state
  *   {"type":"end","t":T}                                       the server stopped
  * Times are written with %.17g and commands with codec_command_to_json, so a replay applies
@@ -14,7 +17,7 @@
 #include "codec/command.h"
 #include "sim/sim.h"
 
-typedef enum RecordKind { REC_SCENARIO, REC_COMMAND, REC_FAILURE, REC_END } RecordKind;
+typedef enum RecordKind { REC_SCENARIO, REC_COMMAND, REC_RESTART, REC_FAILURE, REC_END } RecordKind;
 
 typedef struct RecordLine {
   RecordKind kind;
@@ -34,6 +37,7 @@ char *codec_record_scenario(const SimDef *def, SimDef *canon, char *err, size_t 
 int codec_record_command(char *buf, size_t cap, double t, const Command *c, int end_of_run);
 int codec_record_failure(char *buf, size_t cap, double t, const char *message);
 int codec_record_end(char *buf, size_t cap, double t);
+int codec_record_restart(char *buf, size_t cap, double t);
 
 /* Read one line (len bytes, no newline needed). A scenario line fills *def (which then owns
  * its csv rows: codec_scenario_free; def NULL: a scenario line is an error); commands are

@@ -39,6 +39,12 @@ typedef struct HelloInfo {
   int paused, failed;
   double time_scale;
   double default_rate_hz;
+  /* rooms and honest state (NULL members are left out) */
+  const char *room_id, *room_name, *clock;  /* "main", "main", "realtime" | "lockstep" */
+  const char *run_state;              /* "running", "paused", "ended", "failed", "ready", "stepping" */
+  const char *pause_reason;           /* while paused: "command", "solver_failed", "end_of_run" */
+  const char *failure;                /* the solver's message while failed */
+  int lap;                            /* runs completed in the room */
 } HelloInfo;
 
 int codec_encode_hello(char *buf, size_t cap, const HelloInfo *h);
@@ -46,7 +52,8 @@ int codec_encode_hello(char *buf, size_t cap, const HelloInfo *h);
 typedef enum EventKind {
   EV_DISTURBANCE_ADDED, EV_DISTURBANCE_STARTED, EV_DISTURBANCE_ENDED, EV_DISTURBANCES_CLEARED,
   EV_GAINS_CHANGED, EV_PAUSED, EV_RESUMED, EV_RESET, EV_STEPPED, EV_TIME_SCALE_CHANGED,
-  EV_TRAJECTORY_CHANGED, EV_RESOLVER_CHANGED, EV_SOLVER_ERROR, EV_COUNT
+  EV_TRAJECTORY_CHANGED, EV_RESOLVER_CHANGED, EV_SOLVER_ERROR, EV_END_OF_RUN, EV_STEP_PROGRESS,
+  EV_ROOM_CLOSING, EV_COUNT
 } EventKind;
 
 /* One event; only the members its kind uses are read (see protocol/README.md). */
@@ -54,7 +61,9 @@ typedef struct Event {
   EventKind kind;
   double t;                           /* s, when it took effect */
   int source;                         /* client id, 0 = the server */
-  const char *reason;                 /* paused, resumed, reset: "command", "end_of_run", ... */
+  const char *reason;                 /* paused, resumed, reset: "command", "end_of_run", ...;
+                                         end_of_run: the behaviour, "restart" or "hold";
+                                         room_closing: "closed", "idle" */
   int stage;                          /* gains_changed: SIM_MACRO / SIM_MICRO */
   const Gains *gains;                 /* gains_changed */
   const DistSpec *dist;               /* disturbance_added, with its absolute start: */
@@ -67,6 +76,9 @@ typedef struct Event {
   const Trajectory *traj;             /* trajectory_changed (absolute times, rad) */
   SimResolver resolver;               /* resolver_changed */
   const char *message;                /* solver_error */
+  int lap;                            /* end_of_run: runs completed in the room */
+  double step_target;                 /* step_progress: s the step is going to */
+  const char *room;                   /* room_closing: its id */
 } Event;
 
 int codec_encode_event(char *buf, size_t cap, const Event *e);
@@ -79,5 +91,24 @@ int codec_encode_ack(char *buf, size_t cap, CommandType type, const char *id_jso
 /* field "" or NULL: no field member. */
 int codec_encode_error(char *buf, size_t cap, CommandErrorCode code, const char *field,
                        const char *message, const char *id_json);
+
+/* ---- rooms (room_frame.c) ------------------------------------------------------------- */
+
+/* One room as GET /rooms and list_rooms tell it. */
+typedef struct RoomSummary {
+  const char *id, *name, *clock, *run_state;
+  const char *failure;                /* the solver's message, "" if none */
+  double t;                           /* s */
+  int clients, failed, lap;
+} RoomSummary;
+
+/* {"rooms":[...]} (GET /rooms; id_json NULL) or, with type_rooms, the list_rooms reply
+ * {"type":"rooms","id":ID,"rooms":[...]}. Length or -1. */
+int codec_encode_rooms(char *buf, size_t cap, const RoomSummary *rooms, int n, int type_rooms,
+                       const char *id_json);
+/* the ack of create_room / join_room / leave_room / close_room, naming the room:
+ * {"type":"ack","id":ID,"command":"create_room","t":T,"room":"r1","name":"...","clock":"..."} */
+int codec_encode_room_ack(char *buf, size_t cap, CommandType type, const char *id_json, double t,
+                          const RoomSummary *room);
 
 #endif

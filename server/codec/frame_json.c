@@ -11,7 +11,8 @@
 static const char *const event_names[EV_COUNT] = {
   "disturbance_added", "disturbance_started", "disturbance_ended", "disturbances_cleared",
   "gains_changed", "paused", "resumed", "reset", "stepped", "time_scale_changed",
-  "trajectory_changed", "resolver_changed", "solver_error"};
+  "trajectory_changed", "resolver_changed", "solver_error", "end_of_run", "step_progress",
+  "room_closing"};
 
 const char *codec_event_name(EventKind k) { return (k >= 0 && k < EV_COUNT) ? event_names[k] : NULL; }
 
@@ -308,7 +309,28 @@ int codec_encode_hello(char *buf, size_t cap, const HelloInfo *h) {
   putf(&o, ",\"rates\":{\"default_hz\":%.9g,\"min_hz\":%.9g,\"max_hz\":%.9g},\"state_fields\":[",
        h->default_rate_hz, l->rate_min_hz, l->rate_max_hz);
   for (int b = 0; b < FRAME_F_COUNT; b++) putf(&o, "%s\"%s\"", b ? "," : "", codec_field_name(b));
-  puts_(&o, "]}");
+  puts_(&o, "]");
+  if (h->room_id) {
+    puts_(&o, ",\"room\":{\"id\":");
+    put_str(&o, h->room_id);
+    puts_(&o, ",\"name\":");
+    put_str(&o, h->room_name ? h->room_name : h->room_id);
+    puts_(&o, ",\"clock\":");
+    put_str(&o, h->clock ? h->clock : "realtime");
+    puts_(&o, "}");
+  }
+  if (h->run_state) {
+    puts_(&o, ",\"run_state\":");
+    put_str(&o, h->run_state);
+    puts_(&o, ",\"pause_reason\":");
+    if (h->pause_reason) put_str(&o, h->pause_reason);
+    else puts_(&o, "null");
+    puts_(&o, ",\"failure\":");
+    if (h->failure && h->failure[0]) put_str(&o, h->failure);
+    else puts_(&o, "null");
+    putf(&o, ",\"lap\":%d", h->lap);
+  }
+  puts_(&o, "}");
   return finish(&o);
 }
 
@@ -395,6 +417,21 @@ int codec_encode_event(char *buf, size_t cap, const Event *e) {
     case EV_SOLVER_ERROR:
       puts_(&o, ",\"message\":");
       put_str(&o, e->message);
+      break;
+    case EV_END_OF_RUN:
+      puts_(&o, ",\"behaviour\":");
+      put_str(&o, e->reason ? e->reason : "hold");
+      putf(&o, ",\"lap\":%d", e->lap);
+      break;
+    case EV_STEP_PROGRESS:
+      puts_(&o, ",\"target\":");
+      put_num(&o, e->step_target);
+      break;
+    case EV_ROOM_CLOSING:
+      puts_(&o, ",\"room\":");
+      put_str(&o, e->room ? e->room : "");
+      puts_(&o, ",\"reason\":");
+      put_str(&o, e->reason ? e->reason : "closed");
       break;
     default:
       break;

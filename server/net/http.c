@@ -27,14 +27,19 @@ static void metric(Text *t, const char *name, const char *type, const char *help
   add(t, "# HELP %s %s\n# TYPE %s %s\n%s %.17g\n", name, help, name, type, name, v);
 }
 
+/* /healthz and the gauges speak of main, the room /ws joins */
+static const Sim *main_sim(const NetServer *n) { return room_sim(n->rooms[0]); }
+
 static const char *status_of(const NetServer *n) {
-  if (sim_frame(n->sim)->failed) return "failed";
-  return n->paused ? "paused" : "ok";
+  if (sim_frame(main_sim(n))->failed) return "failed";
+  return room_paused(n->rooms[0]) ? "paused" : "ok";
 }
 
 static const char *recording_of(const NetServer *n) {
-  if (!n->rec_path[0] && !n->cfg.csv_row) return "off";
-  return n->stats.record_errors[0] || n->stats.record_errors[1] ? "failed" : "ok";
+  int any = 0;
+  for (int i = 0; i < n->n_rooms; i++) any |= room_recording(n->rooms[i]) != 0;
+  if (!any && !n->stats.room.record_errors[0] && !n->stats.room.record_errors[1]) return "off";
+  return n->stats.room.record_errors[0] || n->stats.room.record_errors[1] ? "failed" : "ok";
 }
 
 /* VmRSS from /proc/self/statm (pages); 0 if unreadable */
@@ -49,12 +54,12 @@ static double rss_bytes(void) {
 
 static void healthz(const NetServer *n, Text *t) {
   add(t, "{\"status\":\"%s\",\"t\":%.9g,\"clients\":%d,\"recording\":\"%s\"}\n", status_of(n),
-      sim_frame(n->sim)->t, n->n_sessions, recording_of(n));
+      sim_frame(main_sim(n))->t, n->n_sessions, recording_of(n));
 }
 
 static void metrics(NetServer *n, Text *t) {
   const NetStats *st = &n->stats;
-  net_count_steps(n);
+  const RoomStats *rs = &st->room;
   metric(t, "mmsim_clients", "gauge", "Websocket clients connected now.", n->n_sessions);
   metric(t, "mmsim_clients_total", "counter", "Websocket connections accepted.", (double)st->clients_total);
   metric(t, "mmsim_clients_refused_total", "counter",
@@ -67,32 +72,41 @@ static void metrics(NetServer *n, Text *t) {
   add(t, "# HELP mmsim_commands_total Client messages by result (accepted: acknowledged).\n"
          "# TYPE mmsim_commands_total counter\n");
   uint64_t rejected = 0;
-  for (int c = 1; c < CERR_COUNT; c++) rejected += st->commands_rejected[c];
-  add(t, "mmsim_commands_total{result=\"accepted\"} %llu\n", (unsigned long long)st->commands_accepted);
+  for (int c = 1; c < CERR_COUNT; c++) rejected += rs->commands_rejected[c];
+  add(t, "mmsim_commands_total{result=\"accepted\"} %llu\n", (unsigned long long)rs->commands_accepted);
   add(t, "mmsim_commands_total{result=\"rejected\"} %llu\n", (unsigned long long)rejected);
   add(t, "# HELP mmsim_commands_rejected_total Client messages rejected, by error code.\n"
          "# TYPE mmsim_commands_rejected_total counter\n");
   for (int c = 1; c < CERR_COUNT; c++)
     add(t, "mmsim_commands_rejected_total{code=\"%s\"} %llu\n", codec_error_name((CommandErrorCode)c),
-        (unsigned long long)st->commands_rejected[c]);
-  metric(t, "mmsim_sim_time_seconds", "gauge", "Simulation time.", sim_frame(n->sim)->t);
-  metric(t, "mmsim_realtime_factor", "gauge", "Measured simulated seconds per wall second (0 while paused).",
-         n->rtf > 0 ? n->rtf : 0.0);
-  metric(t, "mmsim_time_scale", "gauge", "Requested simulated seconds per wall second (0: as fast as possible).",
-         n->time_scale);
-  metric(t, "mmsim_paused", "gauge", "1 while the simulation is paused.", n->paused);
-  metric(t, "mmsim_solver_failed", "gauge", "1 while the solver is failed (until reset or set_gains).",
-         sim_frame(n->sim)->failed);
-  metric(t, "mmsim_solver_steps_total", "counter", "IDA integration steps, across resets.", (double)st->solver_steps);
-  metric(t, "mmsim_solver_failures_total", "counter", "Solver failures.", (double)st->solver_failures);
+        (unsigned long long)rs->commands_rejected[c]);
+  const Room *m = n->rooms[0];
+  metric(t, "mmsim_sim_time_seconds", "gauge", "Simulation time of main.", sim_frame(main_sim(n))->t);
+  metric(t, "mmsim_realtime_factor", "gauge", "Measured simulated seconds per wall second of main (0 while paused).",
+         room_rtf(m) > 0 ? room_rtf(m) : 0.0);
+  metric(t, "mmsim_time_scale", "gauge", "Requested simulated seconds per wall second of main (0: as fast as possible).",
+         room_time_scale(m));
+  metric(t, "mmsim_paused", "gauge", "1 while main is paused.", room_paused(m));
+  metric(t, "mmsim_solver_failed", "gauge", "1 while main's solver is failed (until reset or set_gains).",
+         sim_frame(main_sim(n))->failed);
+  metric(t, "mmsim_solver_steps_total", "counter", "IDA integration steps, across resets and rooms.",
+         (double)rs->solver_steps);
+  metric(t, "mmsim_solver_failures_total", "counter", "Solver failures, all rooms.", (double)rs->solver_failures);
   metric(t, "mmsim_ticks_total", "counter", "Heartbeats of the server.", (double)st->ticks);
+  metric(t, "mmsim_tick_max_seconds", "gauge", "The longest heartbeat (all rooms' work in one tick), wall s.",
+         st->tick_max_s);
   metric(t, "mmsim_overruns_total", "counter", "Heartbeats that could not keep up and dropped lag.",
-         (double)st->overruns);
+         (double)rs->overruns);
+  metric(t, "mmsim_step_jobs_continued_total", "counter",
+         "Ticks on which a step longer than the tick's budget went on.", (double)rs->jobs_continued);
+  metric(t, "mmsim_rooms", "gauge", "Rooms open now, main included.", n->n_rooms);
+  metric(t, "mmsim_rooms_created_total", "counter", "Rooms created by clients.", (double)st->rooms_created);
+  metric(t, "mmsim_rooms_closed_total", "counter", "Rooms closed (close_room or idle).", (double)st->rooms_closed);
   add(t, "# HELP mmsim_record_errors_total Failed writes of the recording (--record) and its rows (--record-csv).\n"
          "# TYPE mmsim_record_errors_total counter\n"
          "mmsim_record_errors_total{file=\"record\"} %llu\n"
          "mmsim_record_errors_total{file=\"csv\"} %llu\n",
-      (unsigned long long)st->record_errors[0], (unsigned long long)st->record_errors[1]);
+      (unsigned long long)rs->record_errors[0], (unsigned long long)rs->record_errors[1]);
   metric(t, "mmsim_http_requests_total", "counter", "Requests to /healthz and /metrics.", (double)st->http_requests);
   metric(t, "process_resident_memory_bytes", "gauge", "Resident memory size in bytes.", rss_bytes());
 }
@@ -111,6 +125,11 @@ int net_http_request(NetServer *n, struct lws *wsi, NetHttp *h) {
   t.p[0] = '\0';
   if (strcmp(uri, "/healthz") == 0) {
     healthz(n, &t);
+    h->type = "application/json";
+  } else if (strcmp(uri, "/rooms") == 0) {
+    int len = net_rooms_json(n, t.p, t.cap);
+    if (len < 0) t.full = 1;
+    else t.len = (size_t)len;
     h->type = "application/json";
   } else if (strcmp(uri, "/metrics") == 0) {
     metrics(n, &t);

@@ -4,7 +4,7 @@
  * the wall clock, applies the clients' commands and fans the state out to every client at its
  * own rate. Optionally records the session (JSON Lines, codec/command_record.h) and hands the
  * states at the scenario's output rate to a row writer. The only layer that uses
- * libwebsockets; it drives the simulator through sim/sim.h and codec/command_apply.h and
+ * libwebsockets; it drives the simulator through sim/sim.h and room/apply.h and
  * speaks JSON through codec/command.h and codec/frame.h. */
 #ifndef MMSIM_NET_H
 #define MMSIM_NET_H
@@ -13,6 +13,7 @@
 #include <stdint.h>
 #include "sim/sim.h"
 #include "codec/command.h"
+#include "room/room.h"
 
 typedef struct NetConfig {
   const char *bind;                 /* address to listen on: "127.0.0.1" */
@@ -30,10 +31,15 @@ typedef struct NetConfig {
   double command_rate;              /* messages per second and client (token bucket holding as
                                        many), 0 = no limit: 50 */
 
+  /* rooms */
+  int max_rooms;                    /* rooms clients may create besides main, 0..64: 16 */
+  double room_idle_s;               /* a created room without clients this long is closed: 600 */
+  const char *scenario_dir;         /* where create_room finds scenario files: "scenarios" */
+
   /* recording */
-  const char *record_path;          /* JSON Lines of the session; NULL = none. The sim must run
-                                       the canonical definition (codec_record_scenario). */
-  /* a row of the states at k / output_rate (codec/command_apply.h); NULL = none. Returns 0,
+  const char *record_path;          /* JSON Lines of main; NULL = none. A directory: every room
+                                       records into DIR/ROOM_ID.jsonl. */
+  /* a row of the states at k / output_rate (room/apply.h); NULL = none. Returns 0,
    * or -1 when writing failed (reported, and no more rows are handed over). */
   int (*csv_row)(void *user, const SimFrame *f);
   void *csv_user;
@@ -45,25 +51,23 @@ typedef struct NetStats {
   uint64_t clients_refused;         /* upgrades refused: origin, max clients, shutting down */
   uint64_t frames_sent, frames_skipped;
   uint64_t messages_sent;           /* hello, event, ack, error, get_state replies */
-  uint64_t commands_accepted;       /* acked */
-  uint64_t commands_rejected[16];   /* by CommandErrorCode */
-  uint64_t ticks, overruns;         /* heartbeats; ticks that dropped lag */
-  uint64_t solver_steps;            /* IDA steps, across resets */
-  uint64_t solver_failures;
-  uint64_t record_errors[2];        /* failed writes: [0] --record, [1] the csv rows */
-  uint64_t http_requests;           /* /healthz and /metrics */
+  uint64_t ticks;                   /* heartbeats */
+  uint64_t http_requests;           /* /healthz, /metrics and /rooms */
+  uint64_t rooms_created, rooms_closed;
+  double tick_max_s;                /* the longest heartbeat, wall s */
+  RoomStats room;                   /* commands, solver, recording: all rooms together */
 } NetStats;
 
 typedef struct NetServer NetServer;
 
 NetConfig net_default_config(void);
 
-/* Listen and get ready to serve. sim is borrowed (the caller destroys it after
- * net_destroy). NULL on error (bad option, port in use, web dir missing, a non-loopback bind
- * without a token, a --record file that cannot be opened) with the reason in err naming the
- * option ("--bind: ..."). Writing the recording failing later (a full disk) is not an error:
- * it is reported (stderr, /metrics, /healthz) and the server serves on. */
-NetServer *net_create(const NetConfig *cfg, Sim *sim, char *err, size_t errlen);
+/* Listen and get ready to serve, with the room main on def (copied). NULL on error (bad
+ * option, port in use, web dir missing, a non-loopback bind without a token, a bad scenario,
+ * a --record file that cannot be opened) with the reason in err naming the option
+ * ("--bind: ..."). Writing a recording failing later (a full disk) is not an error: it is
+ * reported (stderr, /metrics, /healthz) and the server serves on. */
+NetServer *net_create(const NetConfig *cfg, const SimDef *def, char *err, size_t errlen);
 
 /* The port actually listened on. */
 int net_port(const NetServer *n);

@@ -17,7 +17,8 @@
 NetConfig net_default_config(void) {
   NetConfig c = {.bind = "127.0.0.1", .port = 8080, .web_dir = "web", .rate_hz = 30.0,
                  .time_scale = 1.0, .server_name = "mmsim", .max_clients = 1024,
-                 .command_rate = 50.0};
+                 .command_rate = 50.0, .max_rooms = 16, .room_idle_s = 600.0,
+                 .scenario_dir = "scenarios"};
   return c;
 }
 
@@ -30,6 +31,8 @@ static int session_open(NetServer *n, NetSession *s, struct lws *wsi) {
   int fd = (int)lws_get_socket_fd(wsi), sndbuf = NET_SNDBUF_BYTES;
   if (fd >= 0) setsockopt(fd, SOL_SOCKET, SO_SNDBUF, &sndbuf, sizeof sndbuf);
   int authorized = s->authorized || n->token_len == 0;   /* the filter saw the query's token */
+  char room_query[CMD_ROOM_ID_MAX];
+  memcpy(room_query, s->room_query, sizeof room_query);
   memset(s, 0, sizeof *s);
   s->authorized = authorized;
   s->bucket = fmax(1.0, n->cfg.command_rate);
@@ -50,7 +53,8 @@ static int session_open(NetServer *n, NetSession *s, struct lws *wsi) {
   n->n_sessions++;
   n->stats.clients_total++;
   net_update_tick_rate(n);
-  lws_callback_on_writable(wsi);
+  Room *r = room_query[0] ? net_room_find(n, room_query) : n->rooms[0];
+  net_session_join(n, s, r ? r : n->rooms[0]);
   return 0;
 }
 
@@ -61,7 +65,8 @@ static void session_gone(NetServer *n, NetSession *s) {
   if (s->next) s->next->prev = s->prev;
   s->live = 0;
   n->n_sessions--;
-  net_queue_forget(n, s);
+  for (int i = 0; i < n->n_rooms; i++) room_forget(n->rooms[i], s);
+  net_session_join(n, s, NULL);
   free(s->ring);
   free(s->rx);
   s->ring = NULL;
@@ -85,12 +90,15 @@ static int rate_ok(NetServer *n, NetSession *s) {
 static void handle_message(NetServer *n, NetSession *s, const char *buf, size_t len, int binary) {
   static Command c;           /* 9 kB, off the stack; one service thread */
   CommandError e;
-  int parsed = !binary && codec_parse_command(buf, len, &n->lim, &c, &e) == 0;
+  /* checked against the limits of the room it goes to (force_limit is the scenario's) */
+  const CommandLimits *lim = room_limits(s->room ? s->room : n->rooms[0]);
+  int parsed = !binary && codec_parse_command(buf, len, lim, &c, &e) == 0;
   const char *id = !binary && c.has_id ? c.id : NULL;
   if (!rate_ok(n, s)) {
     char msg[96];
     snprintf(msg, sizeof msg, "more than %g messages per second: slow down", n->cfg.command_rate);
     net_send_error(s, CERR_RATE_LIMITED, "", msg, id);
+    if (parsed) codec_command_release(&c);
     return;
   }
   if (binary) {
@@ -102,6 +110,7 @@ static void handle_message(NetServer *n, NetSession *s, const char *buf, size_t 
     return;
   }
   net_command(n, s, &c);
+  codec_command_release(&c);
 }
 
 static void too_large(NetSession *s, size_t len) {
@@ -184,6 +193,8 @@ static int confirm_upgrade(NetServer *n, struct lws *wsi) {
   const char *token = lws_get_urlarg_by_name(wsi, "token=", buf, sizeof buf);
   if (token && n->token_len > 0 && !net_token_ok(n, token))
     return refuse(n, wsi, HTTP_STATUS_FORBIDDEN, "wrong token");
+  const char *room = lws_get_urlarg_by_name(wsi, "room=", buf, sizeof buf);
+  if (room && !net_room_find(n, room)) return refuse(n, wsi, HTTP_STATUS_NOT_FOUND, "no such room (GET /rooms)");
   return 0;
 }
 
@@ -197,6 +208,12 @@ static int filter_upgrade(NetServer *n, NetSession *s, struct lws *wsi) {
   if (token && n->token_len > 0) {
     if (!net_token_ok(n, token)) return 1;
     s->authorized = 1;
+  }
+  const char *room = lws_get_urlarg_by_name(wsi, "room=", buf, sizeof buf);
+  s->room_query[0] = '\0';
+  if (room) {
+    if (strlen(room) >= sizeof s->room_query || !net_room_find(n, room)) return 1;
+    memcpy(s->room_query, room, strlen(room) + 1);
   }
   return 0;
 }
@@ -295,7 +312,7 @@ static int parse_origins(NetServer *n, const char *list, char *err, size_t errle
 
 /* ---- the server ----------------------------------------------------------------------------- */
 
-NetServer *net_create(const NetConfig *cfg, Sim *sim, char *err, size_t errlen) {
+NetServer *net_create(const NetConfig *cfg, const SimDef *def, char *err, size_t errlen) {
   struct stat st;
   if (!cfg->web_dir || stat(cfg->web_dir, &st) != 0 || !S_ISDIR(st.st_mode)) {
     snprintf(err, errlen, "--web: '%s' is not a directory", cfg->web_dir ? cfg->web_dir : "");
@@ -332,6 +349,18 @@ NetServer *net_create(const NetConfig *cfg, Sim *sim, char *err, size_t errlen) 
     snprintf(err, errlen, "--max-clients: must be in 1..100000 (got %d)", cfg->max_clients);
     return NULL;
   }
+  if (cfg->max_rooms < 0 || cfg->max_rooms > NET_ROOMS_MAX - 1) {
+    snprintf(err, errlen, "--max-rooms: must be in 0..%d (got %d)", NET_ROOMS_MAX - 1, cfg->max_rooms);
+    return NULL;
+  }
+  if (!(cfg->room_idle_s > 0.0 && cfg->room_idle_s <= 1e9)) {
+    snprintf(err, errlen, "--room-idle: must be > 0 s (got %g)", cfg->room_idle_s);
+    return NULL;
+  }
+  if (!cfg->scenario_dir || strlen(cfg->scenario_dir) >= PATH_MAX - CMD_FILE_MAX - 8) {
+    snprintf(err, errlen, "--scenario-dir: missing or too long");
+    return NULL;
+  }
   if (!(cfg->command_rate >= 0.0 && cfg->command_rate <= 1e6)) {
     snprintf(err, errlen, "--rate-limit: must be in [0, 1e6] messages per second (got %g)", cfg->command_rate);
     return NULL;
@@ -340,9 +369,9 @@ NetServer *net_create(const NetConfig *cfg, Sim *sim, char *err, size_t errlen) 
   NetServer *n = calloc(1, sizeof *n);
   if (!n) { snprintf(err, errlen, "out of memory"); return NULL; }
   n->cfg = *cfg;
-  n->sim = sim;
-  n->lim = codec_command_limits(sim_def(sim)->force_limit);
-  n->time_scale = cfg->time_scale;
+  snprintf(n->scenario_dir, sizeof n->scenario_dir, "%s", cfg->scenario_dir);
+  n->cfg.scenario_dir = n->scenario_dir;
+  net_host_init(n);
   snprintf(n->bind, sizeof n->bind, "%s", cfg->bind);
   snprintf(n->server_name, sizeof n->server_name, "%s", cfg->server_name ? cfg->server_name : "mmsim");
   if (!realpath(cfg->web_dir, n->web_dir)) {
@@ -357,11 +386,9 @@ NetServer *net_create(const NetConfig *cfg, Sim *sim, char *err, size_t errlen) 
   n->cfg.token = NULL;
   if (parse_origins(n, cfg->allow_origin, err, errlen) != 0) goto fail;
   n->cfg.allow_origin = NULL;
-  n->cfg.record_path = NULL;     /* borrowed only until here */
-  n->queue = calloc(NET_QUEUE, sizeof *n->queue);
   n->tx = malloc(NET_TX_BYTES);
   n->scratch = malloc(FRAME_MSG_MAX);
-  if (!n->queue || !n->tx || !n->scratch) { snprintf(err, errlen, "out of memory"); goto fail; }
+  if (!n->tx || !n->scratch) { snprintf(err, errlen, "out of memory"); goto fail; }
 
   n->protocols[0] = (struct lws_protocols){"http", callback_http, sizeof(NetHttp), 0, 0, NULL, 0};
   n->protocols[1] = (struct lws_protocols){CMD_PROTOCOL, callback_ws, sizeof(NetSession), 4096, 0, NULL, 0};
@@ -382,10 +409,12 @@ NetServer *net_create(const NetConfig *cfg, Sim *sim, char *err, size_t errlen) 
   /* /healthz and /metrics: answered by the http protocol's callback (http.c) */
   n->mount_health.mountpoint = "/healthz";
   n->mount_metrics.mountpoint = "/metrics";
+  n->mount_rooms.mountpoint = "/rooms";
   n->mount_health.mount_next = &n->mount_metrics;
-  n->mount_metrics.mount_next = &n->mount;
-  struct lws_http_mount *cb[2] = {&n->mount_health, &n->mount_metrics};
-  for (int i = 0; i < 2; i++) {
+  n->mount_metrics.mount_next = &n->mount_rooms;
+  n->mount_rooms.mount_next = &n->mount;
+  struct lws_http_mount *cb[3] = {&n->mount_health, &n->mount_metrics, &n->mount_rooms};
+  for (int i = 0; i < 3; i++) {
     cb[i]->mountpoint_len = (unsigned char)strlen(cb[i]->mountpoint);
     cb[i]->origin = "http";
     cb[i]->origin_protocol = LWSMPRO_CALLBACK;
@@ -415,7 +444,8 @@ NetServer *net_create(const NetConfig *cfg, Sim *sim, char *err, size_t errlen) 
   }
   n->vh = lws_get_vhost_by_name(n->ctx, "default");
   n->port = n->vh ? lws_get_vhost_listen_port(n->vh) : cfg->port;
-  if (cfg->record_path && net_record_open(n, cfg->record_path, err, errlen) != 0) goto fail;
+  if (net_rooms_start(n, def, err, errlen) != 0) goto fail;
+  n->cfg.record_path = NULL;     /* borrowed only until here */
   net_tick_start(n);
   return n;
 fail:
@@ -444,7 +474,7 @@ int net_run(NetServer *n) {
    * with 1001, the recording its end line */
   n->draining = 1;
   lws_sul_cancel(&n->sul);
-  net_record_close(n, sim_frame(n->sim)->t);
+  net_rooms_destroy(n);          /* each ends its recording */
   for (NetSession *s = n->sessions; s; s = s->next) net_session_close(s, LWS_CLOSE_STATUS_GOINGAWAY);
   lws_sul_schedule(n->ctx, 0, &n->sul_drain, drain_timeout, (lws_usec_t)(NET_DRAIN_S * 1e6));
   while (rc == 0 && n->n_sessions > 0 && !n->drain_timeout)
@@ -471,9 +501,8 @@ void net_destroy(NetServer *n) {
     lws_sul_cancel(&n->sul_drain);
     lws_context_destroy(n->ctx);   /* closes every client: CLOSED frees their buffers */
   }
-  if (n->rec) net_record_close(n, sim_frame(n->sim)->t);
+  net_rooms_destroy(n);
   free(n->scratch);
   free(n->tx);
-  free(n->queue);
   free(n);
 }

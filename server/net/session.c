@@ -71,32 +71,10 @@ void net_broadcast(NetServer *n, const char *text, size_t len) {
 void net_send_error(NetSession *s, CommandErrorCode code, const char *field, const char *message,
                     const char *id_json) {
   NetServer *n = s->srv;
-  if (code > 0 && code < 16) n->stats.commands_rejected[code]++;
+  if (code > 0 && code < (int)(sizeof n->stats.room.commands_rejected / sizeof n->stats.room.commands_rejected[0]))
+    n->stats.room.commands_rejected[code]++;
   int len = codec_encode_error(n->scratch, FRAME_MSG_MAX, code, field, message, id_json);
   if (len > 0) net_session_send(s, n->scratch, (size_t)len);
-}
-
-/* ---- frames ------------------------------------------------------------------------------- */
-
-const NetFrameCache *net_frame_for(NetServer *n, unsigned fields) {
-  NetFrameCache *slot = NULL;
-  for (int i = 0; i < NET_CACHE; i++) {
-    NetFrameCache *c = &n->cache[i];
-    if (c->seq != 0 && c->fields == fields) {
-      if (c->seq == n->meta.seq) return c;
-      slot = c;
-      break;
-    }
-  }
-  if (!slot) {
-    slot = &n->cache[n->cache_next];
-    n->cache_next = (n->cache_next + 1) % NET_CACHE;
-  }
-  slot->fields = fields;
-  slot->seq = n->meta.seq;
-  slot->len = codec_encode_state_head(slot->buf, sizeof slot->buf, sim_frame(n->sim), &n->meta, fields);
-  if (slot->len < 0) lwsl_err("mmsim: state frame does not fit %zu bytes\n", sizeof slot->buf);
-  return slot;
 }
 
 /* ---- WRITEABLE ------------------------------------------------------------------------------ */
@@ -111,11 +89,8 @@ int net_session_writeable(NetSession *s) {
   char *out = (char *)n->tx + LWS_PRE;
   size_t cap = NET_TX_BYTES - LWS_PRE;
 
-  if (s->hello_pending) {
-    const SimFrame *f = sim_frame(n->sim);
-    HelloInfo h = {sim_def(n->sim), &n->lim, n->server_name, s->id, f->t, n->paused, f->failed,
-                   n->time_scale, n->cfg.rate_hz};
-    int len = codec_encode_hello(out, cap, &h);
+  if (s->hello_pending && s->room) {
+    int len = room_hello(s->room, out, cap, n->server_name, s->id);
     s->hello_pending = 0;
     if (len < 0) {
       lwsl_err("mmsim: hello does not fit %zu bytes\n", cap);
@@ -136,9 +111,10 @@ int net_session_writeable(NetSession *s) {
     lws_close_reason(s->wsi, (enum lws_close_status)s->close_code, (unsigned char *)(uintptr_t)r,
                      strlen(r));
     return -1;
-  } else if (s->frame_due) {
-    const NetFrameCache *c = net_frame_for(n, s->fields);
+  } else if (s->frame_due && s->room) {
+    const RoomFrame *c = room_frame(s->room, s->fields);
     s->frame_due = 0;
+    s->last_seq = c->seq;
     if (c->len > 0) {
       memcpy(out, c->buf, (size_t)c->len);
       int tail = codec_encode_state_tail(out + c->len, cap - (size_t)c->len, s->skipped, NULL);
@@ -146,6 +122,7 @@ int net_session_writeable(NetSession *s) {
       n->stats.frames_sent++;
     }
   }
-  if (s->hello_pending || s->ring_used || s->closing || s->frame_due) lws_callback_on_writable(s->wsi);
+  if ((s->hello_pending && s->room) || s->ring_used || s->closing || (s->frame_due && s->room))
+    lws_callback_on_writable(s->wsi);
   return 0;
 }

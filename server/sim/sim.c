@@ -35,6 +35,9 @@ struct Sim {
   void *ida;
 
   double t;                   /* time of the current frame */
+  double t_judged;            /* end of the last completed advance: push/saturation time */
+  double tout;                /* output time IDA is working toward (sim_advance_until) */
+  long tout_steps;            /* IDA steps taken toward tout, across interrupted calls */
   double y_good[NY];          /* state of the current frame, the last good one */
   SimStats base;              /* counters of IDA runs before the last IDAReInit */
   long f_evals;               /* evaluations of f (residual and Jacobian columns) */
@@ -292,6 +295,8 @@ static int start(Sim *s) {
   memcpy(s->y_good, q, sizeof q);
   memcpy(s->y_good + 6, qd, sizeof qd);
   s->t = 0;
+  s->t_judged = 0;
+  s->tout = NAN;
   memset(&s->base, 0, sizeof s->base);
   s->base.reinits = -1;
   s->jac_evals = 0;
@@ -365,22 +370,45 @@ static void fail_with(Sim *s, int flag, double t) {
   s->frame.failed = 1;
 }
 
-int sim_advance(Sim *s, double t_end) {
+/* IDA steps per IDASolve call: between calls the wall clock is looked at. IDA returns
+ * IDA_TOO_MUCH_WORK after that many steps with its state untouched, so calling it again goes
+ * on exactly as one longer call would (SUNDIALS IDA guide, IDASetMaxNumSteps). */
+#define SIM_SLICE_STEPS 20
+
+int sim_advance(Sim *s, double t_end) { return sim_advance_until(s, t_end, INFINITY); }
+
+int sim_advance_until(Sim *s, double t_end, double deadline) {
   if (s->failed) return -1;
   if (!(t_end >= s->t)) {
     if (isnan(t_end)) { snprintf(s->err, sizeof s->err, "advance: time is not a number"); return -1; }
     return 0;
   }
   double w0 = wall_now();
-  double t_prev = s->t;
+  int interrupted = 0;
   while (s->t < t_end) {
     double stop = next_breakpoint(s, s->t);
     double tout = fmin(stop, t_end);
+    if (tout != s->tout) {
+      s->tout = tout;
+      s->tout_steps = 0;
+    }
+    /* the def's max_steps bounds the steps toward one output time, as one IDASolve would */
+    long slice = s->def.max_steps - s->tout_steps;
+    if (slice > SIM_SLICE_STEPS) slice = SIM_SLICE_STEPS;
+    IDASetMaxNumSteps(s->ida, slice);
     IDASetStopTime(s->ida, isfinite(stop) ? stop : 1e300);
     double tret = s->t;
+    long nst0 = 0, nst1 = 0;
+    IDAGetNumSteps(s->ida, &nst0);
     s->ida_msg[0] = '\0';
     s->ws_msg[0] = '\0';
     int flag = IDASolve(s->ida, tout, &tret, s->yy, s->yp, IDA_NORMAL);
+    IDAGetNumSteps(s->ida, &nst1);
+    s->tout_steps += nst1 - nst0;
+    if (flag == IDA_TOO_MUCH_WORK && s->tout_steps < s->def.max_steps) flag = IDA_SUCCESS;
+    else if (flag == IDA_TOO_MUCH_WORK)
+      snprintf(s->ida_msg, sizeof s->ida_msg, "%ld steps (max_steps) taken before reaching t = %.9g s",
+               s->tout_steps, tout);
     if (flag < 0) {
       fail_with(s, flag, tret);
       break;
@@ -393,12 +421,23 @@ int sim_advance(Sim *s, double t_end) {
     s->t = tret;
     if (flag == IDA_TSTOP_RETURN || tret >= stop) {
       s->t = stop;
+      s->tout = NAN;
       if (restart_at(s, s->t, s->y_good) != 0) { s->failed = 1; break; }
+    } else if (tret >= tout) {
+      s->tout = NAN;
+    }
+    if (s->t < t_end && wall_now() > deadline) {
+      interrupted = 1;
+      break;
     }
   }
   s->base.wall_s += wall_now() - w0;
   fill_frame(s);
-  double dt = s->t - t_prev;
+  s->frame.stats.wall_s = s->base.wall_s;
+  if (interrupted) return 1;
+  /* judged once per completed advance, so an interrupted one counts as the uninterrupted */
+  double dt = s->t - s->t_judged;
+  s->t_judged = s->t;
   int push = 0, sat = 0, infeasible = s->frame.infeasible;
   for (int i = 0; i < MODEL_NT; i++) {
     push |= s->frame.push[i];
@@ -410,7 +449,6 @@ int sim_advance(Sim *s, double t_end) {
   s->frame.stats.push_time = s->base.push_time;
   s->frame.stats.saturated_time = s->base.saturated_time;
   s->frame.stats.infeasible_time = s->base.infeasible_time;
-  s->frame.stats.wall_s = s->base.wall_s;
   return s->failed ? -1 : 0;
 }
 
@@ -424,6 +462,8 @@ int sim_reset(Sim *s) {
   model_init(&s->model, &s->def.params);
   return start(s);
 }
+
+int sim_restart(Sim *s) { return start(s); }
 
 const SimFrame *sim_frame(const Sim *s) { return &s->frame; }
 const SimDef *sim_def(const Sim *s) { return &s->def; }

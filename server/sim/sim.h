@@ -89,8 +89,19 @@ void sim_destroy(Sim *s);               /* NULL-safe */
  * the time, and the sim stays failed until sim_reset() or a gain change. */
 int sim_advance(Sim *s, double t);
 
+/* sim_advance with a wall-clock budget: returns 1 when CLOCK_MONOTONIC (s) passes deadline
+ * before t is reached, with the state at the last IDA step on the way (the frame shows this
+ * progress). Calling it again with the same t continues exactly where it stopped, so an
+ * advance cut into any number of calls gives the same solution, bit for bit, as one call
+ * (the step limit max_steps counts across the calls). 0 at t, -1 on solver failure. */
+int sim_advance_until(Sim *s, double t, double deadline);
+
 /* Back to the initial state of the definition (gains and disturbances back to the def's). */
 int sim_reset(Sim *s);
+
+/* Back to t = 0 and the initial state, keeping the definition now in force: the gains,
+ * resolver, trajectory and disturbances as changed since creation. 0 ok, -1 (sim_error). */
+int sim_restart(Sim *s);
 
 const SimFrame *sim_frame(const Sim *s);
 const SimDef *sim_def(const Sim *s);    /* the current (possibly changed) definition */

@@ -12,15 +12,17 @@ import jsonschema
 from mmsim_harness import ROOT, Validator, check
 
 PROTO = ROOT / "protocol"
-SERVER_TYPES = ["hello", "state", "event", "ack", "error"]
+SERVER_TYPES = ["hello", "state", "event", "ack", "error", "rooms"]
 CLIENT_TYPES = ["subscribe", "set_gains", "disturbance", "clear_disturbances", "pause", "resume",
                 "reset", "step", "set_time_scale", "set_trajectory", "set_resolver", "get_state",
-                "ping", "auth"]
+                "ping", "auth", "create_room", "join_room", "leave_room", "list_rooms", "close_room"]
 EVENTS = ["disturbance_added", "disturbance_started", "disturbance_ended", "disturbances_cleared",
           "gains_changed", "paused", "resumed", "reset", "stepped", "time_scale_changed",
-          "trajectory_changed", "resolver_changed", "solver_error"]
+          "trajectory_changed", "resolver_changed", "solver_error", "end_of_run", "step_progress",
+          "room_closing"]
 CODES = ["bad_json", "bad_type", "unknown_field", "bad_field", "not_finite", "out_of_range",
-         "too_large", "not_paused", "solver_failed", "internal", "forbidden", "rate_limited"]
+         "too_large", "not_paused", "solver_failed", "internal", "forbidden", "rate_limited",
+         "not_found", "limit_reached", "wrong_clock", "end_of_run"]
 
 
 def main():

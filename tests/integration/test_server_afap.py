@@ -20,7 +20,7 @@ async def restart(srv):
     for m in seen:
         V.validate(m)
     ts = [m["t"] for _, m in fr]
-    resets = [m for m in seen if m["type"] == "event" and m["event"] == "reset"]
+    resets = [m for m in seen if m["type"] == "event" and m["event"] == "end_of_run"]
     # simulated seconds run, across restarts (t jumps back to the start of a new run)
     run = sum(b - a if b >= a else b for a, b in zip(ts, ts[1:]))
     wall = fr[-1][0] - fr[0][0]
@@ -43,7 +43,9 @@ async def restart(srv):
     check(ts.count(15.0) >= 2, "the end of the run (t = 15) never shows in a frame")
     check(len(resets) <= 3.0 * 100 / 15 + 2, f"{len(resets)} restarts in 3 s")
     check(len(resets) >= 3, f"only {len(resets)} restarts in 3 s at time scale 0")
-    check(all(r["reason"] == "end_of_run" and r["source"] == 0 for r in resets), f"{resets[:2]}")
+    check(all(r["behaviour"] == "restart" and r["source"] == 0 for r in resets), f"{resets[:2]}")
+    check([r["lap"] for r in resets] == list(range(resets[0]["lap"], resets[0]["lap"] + len(resets))),
+          f"laps {[r['lap'] for r in resets]}")
     ups = sum(1 for a, b in zip(ts, ts[1:]) if b > a)
     check(ups >= 0.6 * len(ts), f"t grows in only {ups} of {len(ts)} frame steps")
     check(run / wall > 10, f"as fast as possible runs {run / wall:.1f}x real time")

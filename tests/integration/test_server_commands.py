@@ -218,6 +218,12 @@ async def solver_failure(srv):
     fr = await states(a, 0.5)     # the first ones may predate the failure: a was not read
     check(len(fr) > 8 and all(m["failed"] and m["paused"] and m["t"] == ev["t"] for _, m in fr[-5:]),
           "frames after the failure do not hold the last good state")
+    # a client that joins after the failure learns it, and why, from its hello
+    late = await connect(srv)
+    hl = await hello(late)
+    check(hl["failed"] and hl["run_state"] == "failed" and hl["pause_reason"] == "solver_failed"
+          and hl["failure"] == ev["message"], f"late joiner's hello after a failure: {hl}")
+    await late.close()
     r = await req(a, {"type": "resume", "id": 3}, expect="error")
     check(r["code"] == "solver_failed", f"resume after failure {r}")
     r = await req(a, {"type": "step", "id": 4, "n": 1}, expect="error")
@@ -250,6 +256,9 @@ async def end_of_run(restart):
         a = await connect(srv)
         h = await hello(a)
         check(h["scenario"]["end_mode"] == ("restart" if restart else "hold"), "hello end_mode")
+        check(h["run_state"] == "running" and h["lap"] == 0 and h["failure"] is None, f"hello state {h}")
+        # a user's gains survive the end of the run
+        await req(a, {"type": "set_gains", "id": 0, "stage": "micro", **FAST_MICRO})
         seen = []
         fr = await states(a, 1.8, seen)
         for m in seen:
@@ -258,12 +267,24 @@ async def end_of_run(restart):
         check(max(ts) <= 1.0 + 1e-9, f"t went past the duration: {max(ts)}")
         ev = [m for m in seen if m["type"] == "event"]
         if restart:
-            check(any(e["event"] == "reset" and e["reason"] == "end_of_run" for e in ev), f"events {ev}")
+            check(any(e["event"] == "end_of_run" and e["behaviour"] == "restart" and e["lap"] == 1
+                      for e in ev), f"events {ev}")
+            check(not any(e["event"] in ("reset", "gains_changed") for e in ev),
+                  f"the restart announced a reset or changed gains: {ev}")
             check(ts[-1] < 0.9 and min(ts[len(ts) // 2:]) < 0.5, "run did not restart")
             check(not fr[-1][1]["paused"], "paused after a restart")
         else:
+            check(any(e["event"] == "end_of_run" and e["behaviour"] == "hold" for e in ev), f"events {ev}")
             check(any(e["event"] == "paused" and e["reason"] == "end_of_run" for e in ev), f"events {ev}")
             check(fr[-1][1]["t"] == 1.0 and fr[-1][1]["paused"], f"hold: t {fr[-1][1]['t']}")
+        # a late joiner learns the run state and sees the user's gains still in force
+        late = await connect(srv)
+        hl = await hello(late)
+        check(hl["gains"]["micro"]["kp"] == FAST_MICRO["kp"], f"gains after the end of the run {hl['gains']}")
+        check(hl["lap"] == 1 and hl["run_state"] == ("running" if restart else "ended"), f"late hello {hl}")
+        check(restart or hl["pause_reason"] == "end_of_run", f"late hello {hl}")
+        await late.close()
+        if not restart:
             await req(a, {"type": "resume", "id": 1})
             fr = await states(a, 0.6)
             check(fr[-1][1]["t"] > 1.3 and not fr[-1][1]["paused"], "resume after hold does not go on")

@@ -66,7 +66,7 @@ async def session(srv):
     await req({"type": "reset"})
     await req({"type": "set_time_scale", "time_scale": 8})
     # through at least one end of the run (15 s of simulated time)
-    await wait_for(ws, lambda m: m.get("event") == "reset" and m.get("reason") == "end_of_run", 10, seen)
+    await wait_for(ws, lambda m: m.get("event") == "end_of_run" and m.get("behaviour") == "restart", 10, seen)
     await states(ws, 0.3, seen)
     for m in seen:
         V.validate(m)
@@ -109,10 +109,9 @@ def replay_matches(rec, live, acked, tmp):
     check(lines[-1]["type"] == "end", f"last line {lines[-1]}")
     cmds = [x for x in lines if x["type"] == "command"]
     mine = [x["command"]["type"] for x in cmds if "source" not in x]
-    eor = [x for x in cmds if x.get("source") == "end_of_run"]
+    eor = [x for x in lines if x["type"] == "restart"]
     check(mine == acked, f"recorded commands {mine}\n  acked {acked}")
-    check(eor and all(x["command"] == {"type": "reset"} and x["t"] == 15 for x in eor),
-          f"end-of-run resets {eor}")
+    check(eor and all(x["t"] == 15 for x in eor), f"end-of-run restarts {eor}")
     check(any(x["type"] == "failure" for x in lines), "no failure line")
     check(all(x["type"] != "command" or "id" not in x["command"] for x in lines), "ids recorded")
     ts = [x["t"] for x in lines[1:]]
@@ -130,7 +129,7 @@ def replay_matches(rec, live, acked, tmp):
         check(False, f"replayed run.csv differs from the live one at line {first + 1} "
                      f"({len(a)} vs {len(b)} lines):\n  {a[first][:150] if first < len(a) else ''}\n"
                      f"  {b[first][:150] if first < len(b) else ''}")
-    print(f"replay of {len(cmds)} commands ({len(eor)} end-of-run resets, t up to {max(ts):.3f}): "
+    print(f"replay of {len(cmds)} commands ({len(eor)} end-of-run restarts, t up to {max(ts):.3f}): "
           f"run.csv byte-identical to the live {n_live} lines")
 
 

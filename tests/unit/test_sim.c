@@ -314,8 +314,49 @@ static void sampling_does_not_change_the_solution(void **state) {
   sim_destroy(coarse);
 }
 
+/* An advance cut by its wall-clock budget after every slice of IDA steps, continued until it
+ * arrives, gives the same state, step count and push time as one uninterrupted advance, and
+ * the frames on the way show it progressing. */
+static void interrupted_advance_equals_one_advance(void **state) {
+  (void)state;
+  SimDef def = sim_default_def();
+  Sim *cut = create(&def), *whole = create(&def);
+  int calls = 0, rc;
+  double t_prev = 0.0;
+  while ((rc = sim_advance_until(cut, 15.0, 0.0)) == 1) {
+    assert_true(sim_frame(cut)->t > t_prev && sim_frame(cut)->t < 15.0);
+    t_prev = sim_frame(cut)->t;
+    calls++;
+  }
+  assert_int_equal(rc, 0);
+  assert_true(calls > 10);
+  assert_int_equal(sim_advance(whole, 15.0), 0);
+  assert_memory_equal(sim_frame(cut)->q, sim_frame(whole)->q, sizeof(double) * 6);
+  assert_memory_equal(sim_frame(cut)->qd, sim_frame(whole)->qd, sizeof(double) * 6);
+  assert_int_equal(sim_frame(cut)->stats.steps, sim_frame(whole)->stats.steps);
+  assert_true(sim_frame(cut)->stats.push_time == sim_frame(whole)->stats.push_time);
+  sim_destroy(cut);
+  sim_destroy(whole);
+}
+
+/* max_steps still bounds the steps toward one output time when the advance is cut into calls. */
+static void max_steps_bounds_an_interrupted_advance(void **state) {
+  (void)state;
+  SimDef def = sim_default_def();
+  def.max_steps = 50;
+  Sim *s = create(&def);
+  int rc;
+  while ((rc = sim_advance_until(s, 15.0, 0.0)) == 1) {}
+  assert_int_equal(rc, -1);
+  assert_non_null(strstr(sim_error(s), "IDA_TOO_MUCH_WORK"));
+  assert_non_null(strstr(sim_error(s), "50 steps"));
+  sim_destroy(s);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
+    cmocka_unit_test(interrupted_advance_equals_one_advance),
+    cmocka_unit_test(max_steps_bounds_an_interrupted_advance),
     cmocka_unit_test(rest_without_load_stays_at_rest),
     cmocka_unit_test(massless_platform_accelerates_as_F_over_M),
     cmocka_unit_test(ida_agrees_with_explicit_rk4),

@@ -1,4 +1,4 @@
-/* Tests of server/codec/command_apply.c: the rows a sampler hands over depend only on the
+/* Tests of server/room/apply.c: the rows a sampler hands over depend only on the
  * commands and their times, not on how the advance was chopped (the server's ticks vs a
  * replay's straight runs), bit for bit; rows come at k / rate, before the commands of that
  * time, and start over at t = 0 after a reset; refused commands change nothing. */
@@ -8,7 +8,7 @@
 #include <string.h>
 
 #include "codec/command.h"
-#include "codec/command_apply.h"
+#include "room/apply.h"
 #include "sim/sim.h"
 
 #define MAX_ROWS 4000
@@ -63,18 +63,18 @@ static void session(Rows *rows, int chunked) {
   CommandSampler smp = {.rate_hz = 100.0, .row = take, .user = rows};
   CommandLimits lim = codec_command_limits(1e5);
   rows->n = 0;
-  codec_sampler_restart(&smp, sim);
+  room_sampler_restart(&smp, sim);
   for (size_t i = 0; i <= sizeof script / sizeof script[0]; i++) {
     double t = i < sizeof script / sizeof script[0] ? script[i].t : end_t;
     const SimFrame *f = sim_frame(sim);
     if (chunked)
-      while (f->t < t) assert_int_equal(codec_sampler_advance(&smp, sim, fmin(t, f->t + test_uniform(&rng, 1e-4, 0.07))), 0);
-    assert_int_equal(codec_sampler_advance(&smp, sim, t), 0);
+      while (f->t < t) assert_int_equal(room_sampler_advance(&smp, sim, fmin(t, f->t + test_uniform(&rng, 1e-4, 0.07))), 0);
+    assert_int_equal(room_sampler_advance(&smp, sim, t), 0);
     if (i == sizeof script / sizeof script[0]) break;
     Command c = parse(script[i].cmd);
     CommandApplied a;
     CommandError e;
-    assert_int_equal(codec_command_apply(sim, &smp, &c, 30.0, &lim, &a, &e), 0);
+    assert_int_equal(room_apply(sim, &smp, &c, 30.0, &lim, &a, &e), 0);
     assert_true(a.t == t);
   }
   assert_false(smp.failed);
@@ -109,29 +109,29 @@ static void row_comes_before_the_commands_of_its_time(void **state) {
   CommandApplied a;
   CommandError e;
   r.n = 0;
-  codec_sampler_restart(&smp, sim);
+  room_sampler_restart(&smp, sim);
   assert_int_equal(r.n, 1);
-  assert_int_equal(codec_sampler_advance(&smp, sim, 0.2), 0);
+  assert_int_equal(room_sampler_advance(&smp, sim, 0.2), 0);
   assert_int_equal(r.n, 3);                         /* 0, 0.1, 0.2 */
   double tau_before = r.tau[2][4];
   Command c = parse("{\"type\":\"set_gains\",\"stage\":\"micro\",\"kp\":[9e5,9e5,9e5],\"kd\":[1e7,1e7,1e7]}");
-  assert_int_equal(codec_command_apply(sim, &smp, &c, 30.0, &lim, &a, &e), 0);
-  assert_int_equal(codec_sampler_advance(&smp, sim, 0.2), 0);    /* no row twice */
+  assert_int_equal(room_apply(sim, &smp, &c, 30.0, &lim, &a, &e), 0);
+  assert_int_equal(room_sampler_advance(&smp, sim, 0.2), 0);    /* no row twice */
   assert_int_equal(r.n, 3);
   assert_true(r.tau[2][4] == tau_before);
   /* a step through sample times hands them over */
   c = parse("{\"type\":\"step\",\"n\":9}");
-  assert_int_equal(codec_command_apply(sim, &smp, &c, 30.0, &lim, &a, &e), 0);
+  assert_int_equal(room_apply(sim, &smp, &c, 30.0, &lim, &a, &e), 0);
   assert_close(a.step_dt, 0.3, 1e-12);
   assert_int_equal(r.n, 6);                         /* 0.3, 0.4, 0.5 */
   /* reset: row 0 again, now */
   c = parse("{\"type\":\"reset\"}");
-  assert_int_equal(codec_command_apply(sim, &smp, &c, 30.0, &lim, &a, &e), 0);
+  assert_int_equal(room_apply(sim, &smp, &c, 30.0, &lim, &a, &e), 0);
   assert_false(a.reset_failed);
   assert_int_equal(r.n, 7);
   assert_true(r.t[6] == 0.0);
   /* no sampler: a plain advance */
-  assert_int_equal(codec_sampler_advance(NULL, sim, 0.05), 0);
+  assert_int_equal(room_sampler_advance(NULL, sim, 0.05), 0);
   assert_true(sim_frame(sim)->t == 0.05);
   sim_destroy(sim);
 }
@@ -145,24 +145,24 @@ static void refused_commands_change_nothing(void **state) {
   assert_int_equal(sim_advance(sim, 0.1), 0);
   int n0 = sim_def(sim)->n_dist;
   Command c = parse("{\"type\":\"disturbance\",\"target\":\"micro\",\"kind\":\"step\",\"F\":[1,0,0]}");
-  for (int i = n0; i < SIM_MAX_DIST; i++) assert_int_equal(codec_command_apply(sim, NULL, &c, 30, &lim, &a, &e), 0);
-  assert_int_equal(codec_command_apply(sim, NULL, &c, 30, &lim, &a, &e), -1);
+  for (int i = n0; i < SIM_MAX_DIST; i++) assert_int_equal(room_apply(sim, NULL, &c, 30, &lim, &a, &e), 0);
+  assert_int_equal(room_apply(sim, NULL, &c, 30, &lim, &a, &e), -1);
   assert_int_equal(e.code, CERR_OUT_OF_RANGE);
   assert_non_null(strstr(e.message, "at most"));
   assert_int_equal(sim_def(sim)->n_dist, SIM_MAX_DIST);
   c = parse("{\"type\":\"ping\"}");
-  assert_int_equal(codec_command_apply(sim, NULL, &c, 30, &lim, &a, &e), -1);
+  assert_int_equal(room_apply(sim, NULL, &c, 30, &lim, &a, &e), -1);
   assert_int_equal(e.code, CERR_INTERNAL);
   /* pause, resume and time scale are the caller's clock: nothing changes */
   double t = sim_frame(sim)->t;
   c = parse("{\"type\":\"set_time_scale\",\"time_scale\":3}");
-  assert_int_equal(codec_command_apply(sim, NULL, &c, 30, &lim, &a, &e), 0);
+  assert_int_equal(room_apply(sim, NULL, &c, 30, &lim, &a, &e), 0);
   assert_true(sim_frame(sim)->t == t);
   /* step lengths */
   c = parse("{\"type\":\"step\",\"n\":3}");
-  assert_close(codec_step_dt(&c, 30.0, &lim), 0.1, 1e-15);
+  assert_close(room_step_dt(&c, 30.0, &lim), 0.1, 1e-15);
   c = parse("{\"type\":\"step\",\"n\":10000}");
-  assert_true(codec_step_dt(&c, 1.0, &lim) == lim.step_dt_max);
+  assert_true(room_step_dt(&c, 1.0, &lim) == lim.step_dt_max);
   sim_destroy(sim);
 }
 
@@ -172,8 +172,8 @@ static void a_failing_writer_stops_the_rows_not_the_sim(void **state) {
   Sim *sim = create();
   CommandSampler smp = {.rate_hz = 1000.0, .row = take, .user = &r};
   r.n = MAX_ROWS - 5;
-  codec_sampler_restart(&smp, sim);
-  assert_int_equal(codec_sampler_advance(&smp, sim, 0.05), 0);
+  room_sampler_restart(&smp, sim);
+  assert_int_equal(room_sampler_advance(&smp, sim, 0.05), 0);
   assert_true(smp.failed);
   assert_int_equal(r.n, MAX_ROWS);
   assert_true(sim_frame(sim)->t == 0.05);

@@ -1,17 +1,18 @@
 /* A parsed Command applied to a Sim, and the sampled advance of a Sim: the part of a command
- * that changes the simulation, shared by the server's heartbeat (server/net/tick.c) and the
- * headless replay of a recording (`mmsim run --replay`), so that both change the simulation
- * the same way, bit for bit. Depends only on sim/ and codec/; no I/O, no allocation.
+ * that changes the simulation, shared by the rooms of the server (room.h) and the headless
+ * replay of a recording (`mmsim run --replay`), so that both change the simulation the same
+ * way, bit for bit. Depends only on sim/ and codec/; no I/O, no allocation.
  *
  * Rows: a CommandSampler hands the state to a row callback at the sample times k / rate_hz
  * (k = 0, 1, ...) as the simulation arrives at them, before any command applied at that same
  * time; after a reset the rows start over at k = 0. Because the simulator's solution does not
  * depend on where it is sampled (sim.h), the rows depend only on the commands and the times
  * they took effect, not on how the caller chopped the advance into calls. */
-#ifndef MMSIM_COMMAND_APPLY_H
-#define MMSIM_COMMAND_APPLY_H
+#ifndef MMSIM_ROOM_APPLY_H
+#define MMSIM_ROOM_APPLY_H
 
 #include "codec/command.h"
+#include "codec/command_record.h"
 #include "sim/sim.h"
 
 typedef struct CommandSampler {
@@ -26,11 +27,16 @@ typedef struct CommandSampler {
 
 /* Start the rows over at k = 0 (at creation and after a reset: the sim is at t = 0), handing
  * over row 0 now. NULL-safe. */
-void codec_sampler_restart(CommandSampler *smp, const Sim *sim);
+void room_sampler_restart(CommandSampler *smp, const Sim *sim);
 
 /* sim_advance(sim, t), stopping at every sample time on the way (t included) to hand the row
  * over. smp may be NULL (a plain sim_advance). 0 ok, -1 on solver failure (sim_error). */
-int codec_sampler_advance(CommandSampler *smp, Sim *sim, double t);
+int room_sampler_advance(CommandSampler *smp, Sim *sim, double t);
+
+/* The same within a wall-clock budget (sim_advance_until): 1 when the deadline (s,
+ * CLOCK_MONOTONIC) passed first; calling it again with the same t goes on where it stopped,
+ * with the same rows and solution as one uninterrupted call. */
+int room_sampler_advance_until(CommandSampler *smp, Sim *sim, double t, double deadline);
 
 /* What applying a command did, for the events that announce it. */
 typedef struct CommandApplied {
@@ -43,17 +49,25 @@ typedef struct CommandApplied {
 
 /* The step length of c (CMD_STEP): n frame periods at rate_hz, or dt, capped at
  * lim->step_dt_max. */
-double codec_step_dt(const Command *c, double rate_hz, const CommandLimits *lim);
+double room_step_dt(const Command *c, double rate_hz, const CommandLimits *lim);
 
 /* Apply c to sim at its current time: set_gains, disturbance, clear_disturbances, reset, step
- * (advancing through smp, rate_hz = the sender's frame rate for `n`), set_trajectory
+ * (advancing through smp, rate_hz = the sender's frame rate for `n`; a long step is better
+ * started with room_step_begin and continued with room_sampler_advance_until), set_trajectory
  * (relative times made absolute) and set_resolver. pause, resume and set_time_scale do not
  * change the simulation itself (the caller keeps the clock) and return 0 doing nothing;
  * subscribe, get_state, ping and auth are not for this function (CERR_INTERNAL).
  * 0 = applied (*out says how); -1 = refused, with err (code solver_failed or out_of_range,
  * message naming the reason) and the simulation unchanged, except a step or reset whose
  * solver failed (out->advance_failed / reset_failed; sim_error says why). */
-int codec_command_apply(Sim *sim, CommandSampler *smp, const Command *c, double rate_hz,
+int room_apply(Sim *sim, CommandSampler *smp, const Command *c, double rate_hz,
                         const CommandLimits *lim, CommandApplied *out, CommandError *err);
+
+/* One line of a recording (command_record.h) replayed on sim: advance to its time, then
+ * apply its command (rate_hz for a step's `n`) or restart the run. Scenario, failure and end
+ * lines only advance. 0 ok; -1 when the command failed on replay (err says why) or the
+ * restart failed (sim_error). The headless `mmsim run --replay` and tests use it. */
+int room_replay_line(Sim *sim, CommandSampler *smp, const RecordLine *rl, double rate_hz,
+                     const CommandLimits *lim, CommandError *err);
 
 #endif

@@ -1,9 +1,9 @@
 /* Commands applied to the simulator, and its advance through the row sample times: one code
- * path for the live server and the replay of its recordings (command_apply.h). */
+ * path for the live server and the replay of its recordings (room/apply.h). */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
-#include "codec/command_apply.h"
+#include "room/apply.h"
 
 /* ---- rows ------------------------------------------------------------------------------ */
 
@@ -14,22 +14,27 @@ static void hand_over(CommandSampler *smp, const Sim *sim) {
   smp->next_k++;
 }
 
-void codec_sampler_restart(CommandSampler *smp, const Sim *sim) {
+void room_sampler_restart(CommandSampler *smp, const Sim *sim) {
   if (!smp || !(smp->rate_hz > 0.0)) return;
   smp->next_k = 0;
   if (sim_frame(sim)->t == 0.0) hand_over(smp, sim);
 }
 
-int codec_sampler_advance(CommandSampler *smp, Sim *sim, double t) {
-  if (!smp || !(smp->rate_hz > 0.0)) return sim_advance(sim, t);
+int room_sampler_advance(CommandSampler *smp, Sim *sim, double t) {
+  return room_sampler_advance_until(smp, sim, t, INFINITY);
+}
+
+int room_sampler_advance_until(CommandSampler *smp, Sim *sim, double t, double deadline) {
+  if (!smp || !(smp->rate_hz > 0.0)) return sim_advance_until(sim, t, deadline);
   const SimFrame *f = sim_frame(sim);
   /* rows already passed (a sampler started late) are not written: the rows stay on the grid */
   while (sample_time(smp, smp->next_k) < f->t) smp->next_k++;
   for (double s; (s = sample_time(smp, smp->next_k)) <= t;) {
-    if (sim_advance(sim, s) != 0) return -1;
+    int rc = sim_advance_until(sim, s, deadline);
+    if (rc != 0) return rc;
     hand_over(smp, sim);
   }
-  return sim_advance(sim, t);
+  return sim_advance_until(sim, t, deadline);
 }
 
 /* ---- commands --------------------------------------------------------------------------- */
@@ -41,12 +46,12 @@ static int refuse(CommandError *e, CommandErrorCode code, const char *field, con
   return -1;
 }
 
-double codec_step_dt(const Command *c, double rate_hz, const CommandLimits *lim) {
+double room_step_dt(const Command *c, double rate_hz, const CommandLimits *lim) {
   double dt = c->u.step.n > 0 ? (double)c->u.step.n / rate_hz : c->u.step.dt;
   return dt > lim->step_dt_max ? lim->step_dt_max : dt;
 }
 
-int codec_command_apply(Sim *sim, CommandSampler *smp, const Command *c, double rate_hz,
+int room_apply(Sim *sim, CommandSampler *smp, const Command *c, double rate_hz,
                         const CommandLimits *lim, CommandApplied *out, CommandError *e) {
   const SimFrame *f = sim_frame(sim);
   char err[512];
@@ -78,11 +83,11 @@ int codec_command_apply(Sim *sim, CommandSampler *smp, const Command *c, double 
       return 0;
     case CMD_RESET:
       out->reset_failed = sim_reset(sim) != 0;
-      codec_sampler_restart(smp, sim);
+      room_sampler_restart(smp, sim);
       return 0;
     case CMD_STEP: {
       double t0 = f->t;
-      int rc = codec_sampler_advance(smp, sim, t0 + codec_step_dt(c, rate_hz, lim));
+      int rc = room_sampler_advance(smp, sim, t0 + room_step_dt(c, rate_hz, lim));
       out->step_dt = f->t - t0;
       if (rc != 0) {
         out->advance_failed = 1;
@@ -110,4 +115,23 @@ int codec_command_apply(Sim *sim, CommandSampler *smp, const Command *c, double 
     default:
       return refuse(e, CERR_INTERNAL, "type", "not a command that changes the simulation");
   }
+}
+
+int room_replay_line(Sim *sim, CommandSampler *smp, const RecordLine *rl, double rate_hz,
+                     const CommandLimits *lim, CommandError *e) {
+  CommandApplied a;
+  e->code = CERR_NONE;
+  e->field[0] = e->message[0] = '\0';
+  /* a solver failure stops the advance where the server's did: the failure line says where */
+  room_sampler_advance(smp, sim, rl->t);
+  if (rl->kind == REC_RESTART) {
+    int rc = sim_restart(sim);
+    room_sampler_restart(smp, sim);
+    if (rc != 0) return refuse(e, CERR_SOLVER_FAILED, "", sim_error(sim));
+    return 0;
+  }
+  if (rl->kind != REC_COMMAND) return 0;
+  if (room_apply(sim, smp, &rl->cmd, rate_hz, lim, &a, e) != 0) return -1;
+  if (a.reset_failed) return refuse(e, CERR_SOLVER_FAILED, "", sim_error(sim));
+  return 0;
 }

@@ -1,0 +1,161 @@
+/* A room's life and what it tells: creation on a definition (canonical when recorded), the
+ * state frames encoded once per field set and tick, hello, the run state, destruction. */
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include "codec/codec.h"
+#include "codec/command_record.h"
+#include "room/room_internal.h"
+
+double room_mono(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+double room_wall(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+const char *room_clock_name(RoomClock c) { return c == ROOM_LOCKSTEP ? "lockstep" : "realtime"; }
+
+Room *room_create(const RoomConfig *cfg, const SimDef *def, const RoomHost *host, double now,
+                  char *err, size_t errlen) {
+  SimDef *canon = NULL;
+  Room *r = calloc(1, sizeof *r);
+  if (!r) {
+    snprintf(err, errlen, "out of memory");
+    return NULL;
+  }
+  r->cfg = *cfg;
+  if (!r->cfg.name[0]) snprintf(r->cfg.name, sizeof r->cfg.name, "%s", cfg->id);
+  r->cfg.record_path = NULL;     /* borrowed only until here */
+  r->host = *host;
+  r->st = cfg->stats ? cfg->stats : &r->own_stats;
+  r->time_scale = cfg->clock == ROOM_LOCKSTEP ? 1.0 : cfg->time_scale;
+  r->tick_hz = cfg->rate_hz;
+  r->queue = calloc(ROOM_QUEUE, sizeof *r->queue);
+  r->scratch = malloc(FRAME_MSG_MAX);
+  if (!r->queue || !r->scratch) {
+    snprintf(err, errlen, "out of memory");
+    goto fail;
+  }
+  if (cfg->record_path) {
+    /* the recording starts with the scenario as a replay will read it back: run exactly that */
+    char msg[512];
+    canon = malloc(sizeof *canon);
+    char *line = canon ? codec_record_scenario(def, canon, msg, sizeof msg) : NULL;
+    if (!line) {
+      snprintf(err, errlen, "--record: %s", canon ? msg : "out of memory");
+      free(canon);
+      canon = NULL;
+      goto fail;
+    }
+    free(line);
+  }
+  if (!(r->sim = sim_create(canon ? canon : def, err, errlen))) goto fail;
+  r->lim = codec_command_limits(sim_def(r->sim)->force_limit);
+  if (cfg->record_path && room_record_open(r, cfg->record_path, err, errlen) != 0) goto fail;
+  if (canon) {
+    codec_scenario_free(canon);
+    free(canon);
+  }
+  room_start_clock(r, now);
+  r->idle_since = now;
+  return r;
+fail:
+  if (canon) {
+    codec_scenario_free(canon);
+    free(canon);
+  }
+  room_destroy(r);
+  return NULL;
+}
+
+void room_destroy(Room *r) {
+  if (!r) return;
+  if (r->sim) room_record_close(r, sim_frame(r->sim)->t);
+  else if (r->rec) fclose(r->rec);
+  sim_destroy(r->sim);
+  free(r->scratch);
+  free(r->queue);
+  free(r);
+}
+
+const RoomFrame *room_frame(Room *r, unsigned fields) {
+  RoomFrame *slot = NULL;
+  for (int i = 0; i < ROOM_CACHE; i++) {
+    RoomFrame *c = &r->cache[i];
+    if (c->seq != 0 && c->fields == fields) {
+      if (c->seq == r->meta.seq) return c;
+      slot = c;
+      break;
+    }
+  }
+  if (!slot) {
+    slot = &r->cache[r->cache_next];
+    r->cache_next = (r->cache_next + 1) % ROOM_CACHE;
+  }
+  slot->fields = fields;
+  slot->seq = r->meta.seq;
+  slot->len = codec_encode_state_head(slot->buf, sizeof slot->buf, sim_frame(r->sim), &r->meta, fields);
+  if (slot->len < 0) fprintf(stderr, "mmsim: state frame does not fit %zu bytes\n", sizeof slot->buf);
+  return slot;
+}
+
+uint64_t room_seq(const Room *r) { return r->meta.seq; }
+
+/* what the room is doing, in one word (hello, GET /rooms) */
+static const char *run_state(const Room *r) {
+  if (sim_frame(r->sim)->failed) return "failed";
+  if (r->cfg.clock == ROOM_LOCKSTEP) return r->ended ? "ended" : r->job.active ? "stepping" : "ready";
+  if (r->paused) return r->pause_cause == ROOM_PAUSE_END ? "ended" : "paused";
+  return "running";
+}
+
+static const char *pause_reason(const Room *r) {
+  if (!r->paused) return NULL;
+  return r->pause_cause == ROOM_PAUSE_FAILURE ? "solver_failed"
+         : r->pause_cause == ROOM_PAUSE_END   ? "end_of_run"
+                                              : "command";
+}
+
+int room_hello(Room *r, char *buf, size_t cap, const char *server, int client_id) {
+  const SimFrame *f = sim_frame(r->sim);
+  HelloInfo h = {sim_def(r->sim), &r->lim, server, client_id, f->t, r->paused, f->failed,
+                 r->time_scale, r->cfg.rate_hz,
+                 r->cfg.id, r->cfg.name, room_clock_name(r->cfg.clock), run_state(r),
+                 pause_reason(r), f->failed ? sim_error(r->sim) : NULL, r->lap};
+  return codec_encode_hello(buf, cap, &h);
+}
+
+void room_clients_changed(Room *r, int clients, double now) {
+  if (clients == 0 && r->clients > 0) r->idle_since = now;
+  r->clients = clients;
+}
+
+double room_idle_s(const Room *r, double now) { return r->clients > 0 ? 0.0 : now - r->idle_since; }
+
+RoomSummary room_info(const Room *r) {
+  const SimFrame *f = sim_frame(r->sim);
+  RoomSummary i = {r->cfg.id, r->cfg.name, room_clock_name(r->cfg.clock), run_state(r),
+                   f->failed ? sim_error(r->sim) : "", f->t, r->clients, f->failed, r->lap};
+  return i;
+}
+
+const char *room_id(const Room *r) { return r->cfg.id; }
+RoomClock room_clock(const Room *r) { return r->cfg.clock; }
+const Sim *room_sim(const Room *r) { return r->sim; }
+const CommandLimits *room_limits(const Room *r) { return &r->lim; }
+double room_time_scale(const Room *r) { return r->time_scale; }
+int room_paused(const Room *r) { return r->paused; }
+double room_rtf(const Room *r) { return r->rtf; }
+
+int room_recording(const Room *r) {
+  if (!r->rec_path[0] && !r->cfg.csv_row) return 0;
+  return r->rec_failed || r->sampler.failed ? -1 : 1;
+}
+
+void room_set_tick_hz(Room *r, double hz) { r->tick_hz = hz; }

@@ -1,0 +1,91 @@
+/* Private to server/room: the room structure shared by room.c (life, queries, frames, hello),
+ * room_tick.c (clock, commands, events, end of run, the bounded jobs) and room_record.c (the
+ * room's recording). */
+#ifndef MMSIM_ROOM_INTERNAL_H
+#define MMSIM_ROOM_INTERNAL_H
+
+#include <limits.h>
+#include <stdio.h>
+#include "room/room.h"
+#include "room/apply.h"
+
+enum { ROOM_PAUSE_COMMAND = 0, ROOM_PAUSE_FAILURE = 1, ROOM_PAUSE_END = 2 };
+
+/* A command waiting in the room. */
+typedef struct RoomQueued {
+  Command cmd;
+  void *client;                     /* NULL once that client has gone */
+  int client_id;
+  double rate_hz;                   /* the client's frame rate (a step's n) */
+} RoomQueued;
+
+/* A step that takes longer than one slice of wall time: continued on later ticks. */
+typedef struct RoomJob {
+  int active;
+  RoomQueued q;                     /* the step and who asked */
+  double t0, target;                /* s */
+  double progress_mono;             /* when progress was last announced */
+} RoomJob;
+
+struct Room {
+  RoomConfig cfg;
+  RoomHost host;
+  RoomStats *st;
+  RoomStats own_stats;              /* when the config gave none */
+  Sim *sim;
+  CommandLimits lim;
+
+  /* clock: sim time = anchor_sim + time_scale * (mono - anchor_mono) while running */
+  double anchor_mono, anchor_sim;
+  double time_scale;
+  int paused;
+  int pause_cause;                  /* why paused: ROOM_PAUSE_* */
+  int past_end;                     /* held at the end and resumed: no end check until reset */
+  int at_end;                       /* reached the end: restart or hold at the next tick */
+  int ended;                        /* lock-step: stepped to the end; steps refused */
+  int lap;                          /* runs completed (end of run) */
+  double rtf, rtf_mono, rtf_sim;    /* measured real-time factor and its window start */
+  double sim_run;                   /* s of simulated time advanced while running, ever */
+  double tick_hz;                   /* the host's heartbeat rate (room_tick's caller) */
+  long steps_seen;                  /* sim_frame()->stats.steps already in st->solver_steps */
+  int changed;                      /* lock-step: the state changed since the last frame */
+
+  FrameMeta meta;
+  RoomFrame cache[ROOM_CACHE];
+  int cache_next;
+
+  RoomQueued *queue;                /* ROOM_QUEUE, ring */
+  int q_head, q_len;
+  RoomJob job;
+
+  unsigned char dist_phase[SIM_MAX_DIST];   /* 0 not started, 1 active, 2 ended */
+  int dist_n;
+
+  int clients;
+  double idle_since;                /* mono s when the last client left */
+
+  /* recording */
+  FILE *rec;
+  char rec_path[PATH_MAX];
+  int rec_failed;
+  CommandSampler sampler;
+
+  char *scratch;                    /* FRAME_MSG_MAX, for building messages */
+};
+
+double room_mono(void);
+double room_wall(void);
+
+/* room_tick.c */
+void room_start_clock(Room *r, double now);
+void room_count_steps(Room *r);
+
+/* room_record.c: each is a no-op without a recording and after a write failed */
+int room_record_open(Room *r, const char *path, char *err, size_t errlen);
+void room_record_command(Room *r, double t, const Command *c);
+void room_record_restart(Room *r, double t);
+void room_record_failure(Room *r, double t, const char *message);
+void room_record_close(Room *r, double t);
+void room_record_csv_failed(Room *r);
+
+#endif
