@@ -25,6 +25,7 @@
 #define NET_HEADER_BYTES 8192        /* HTTP request headers, the request line included */
 #define NET_ORIGINS 16               /* --allow-origin entries */
 #define NET_BUDGET 0.6               /* share of a tick period the rooms may use together */
+#define NET_RX_BUDGET 0.3            /* share of a tick period for lock-step commands on arrival */
 #define NET_MIN_SLICE_S 0.002        /* wall s every room gets per tick, however busy the rest */
 
 typedef struct NetSession NetSession;
@@ -101,7 +102,7 @@ struct NetServer {
   char record_dir[PATH_MAX];        /* "" = --record names main's file, or no recording */
   double mono0;                     /* s, epoch of the rate grids */
   double tick_hz;                   /* max(cfg.rate_hz, clients' rates) */
-  int csv_row_failed_reported;
+  double rx_spent;                  /* s of lock-step work on arrival since the last tick */
 
   NetSession *sessions;
   int n_sessions, next_id;

@@ -79,11 +79,16 @@ void net_session_join(NetServer *n, NetSession *s, Room *room) {
   s->last_seq = 0;
   s->frame_due = 0;
   if (was && was != room) room_clients_changed(was, net_room_clients(n, was), now);
-  if (room) {
-    room_clients_changed(room, net_room_clients(n, room), now);
-    s->hello_pending = 1;
+  if (!room) return;
+  room_clients_changed(room, net_room_clients(n, room), now);
+  if (!was) {
+    s->hello_pending = 1;            /* the first message of a connection */
     lws_callback_on_writable(s->wsi);
+    return;
   }
+  /* a change of room: the new room's hello after what is already queued (the ack) */
+  int len = room_hello(room, n->scratch, FRAME_MSG_MAX, n->server_name, s->id);
+  if (len > 0) net_session_send(s, n->scratch, (size_t)len);
 }
 
 static void reply_room(NetServer *n, NetSession *s, const Command *c, Room *r) {

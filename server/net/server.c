@@ -80,6 +80,8 @@ static void session_gone(NetServer *n, NetSession *s) {
 static int rate_ok(NetServer *n, NetSession *s) {
   double r = n->cfg.command_rate, now = net_mono();
   if (!(r > 0.0)) return 1;
+  /* a lock-step room is paced by its replies and bounded by its queue and the budgets */
+  if (s->room && room_clock(s->room) == ROOM_LOCKSTEP) return 1;
   s->bucket = fmin(fmax(1.0, r), s->bucket + (now - s->bucket_mono) * r);
   s->bucket_mono = now;
   if (s->bucket < 1.0) return 0;

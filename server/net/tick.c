@@ -114,12 +114,21 @@ static void local_command(NetServer *n, NetSession *s, const Command *c) {
   }
 }
 
+/* a lock-step room's command, applied as it arrives, out of the time between ticks that the
+ * tick's own budget leaves (NET_RX_BUDGET of the period): what exceeds it waits for the tick */
+static void to_room(NetServer *n, NetSession *s, const Command *c) {
+  double now = net_mono();
+  double left = NET_RX_BUDGET / n->tick_hz - n->rx_spent;
+  room_command(s->room, s, s->id, s->rate_hz, c, now, now + left);
+  n->rx_spent += net_mono() - now;
+}
+
 void net_command(NetServer *n, NetSession *s, const Command *c) {
   const char *id = c->has_id ? c->id : NULL;
   int room_request = c->type >= CMD_CREATE_ROOM && c->type <= CMD_CLOSE_ROOM;
   if (!codec_command_changes_sim(c->type) && !room_request) {
     /* behind the client's own commands still waiting in its room: replies stay in order */
-    if (s->room && room_busy_for(s->room, s)) room_command(s->room, s, s->id, s->rate_hz, c, net_mono());
+    if (s->room && room_busy_for(s->room, s)) to_room(n, s, c);
     else local_command(n, s, c);
     return;
   }
@@ -141,7 +150,7 @@ void net_command(NetServer *n, NetSession *s, const Command *c) {
     net_send_error(s, CERR_NOT_FOUND, "room", msg, id);
     return;
   }
-  room_command(s->room, s, s->id, s->rate_hz, c, net_mono());
+  to_room(n, s, c);
 }
 
 /* ---- the heartbeat ------------------------------------------------------------------------ */
@@ -180,6 +189,7 @@ static void tick_rooms(NetServer *n, double start) {
 static void tick(NetServer *n) {
   double start = net_mono();
   n->stats.ticks++;
+  n->rx_spent = 0.0;
   net_rooms_idle(n, start);
   tick_rooms(n, start);
   double now = net_mono();

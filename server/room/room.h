@@ -84,11 +84,13 @@ Room *room_create(const RoomConfig *cfg, const SimDef *def, const RoomHost *host
 void room_destroy(Room *r);
 
 /* A command from client (its id, its frame rate for a step's `n`). A realtime room queues it
- * for its next tick; a lock-step room applies it now, within a slice of wall time (a longer
- * step goes on in room_tick). Commands after one still waiting wait too, in arrival order;
- * with ROOM_QUEUE waiting it is refused (rate_limited). The client must be allowed to send
- * it (the host checks the token). Client-local commands go here only while room_busy_for(). */
-void room_command(Room *r, void *client, int client_id, double rate_hz, const Command *c, double now);
+ * for its next tick; a lock-step room applies it now if the deadline (s, CLOCK_MONOTONIC) has
+ * not passed (a longer step goes on in room_tick), else at its next tick. Commands after one
+ * still waiting wait too, in arrival order; with ROOM_QUEUE waiting it is refused
+ * (rate_limited). The client must be allowed to send it (the host checks the token).
+ * Client-local commands go here only while room_busy_for(). */
+void room_command(Room *r, void *client, int client_id, double rate_hz, const Command *c, double now,
+                  double deadline);
 /* 1 while client has a command waiting or in progress in r */
 int room_busy_for(const Room *r, const void *client);
 /* client has gone: its waiting commands are still applied, their replies dropped */

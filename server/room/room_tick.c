@@ -431,7 +431,8 @@ static void apply_queue(Room *r, double deadline) {
   if (r->q_len == 0) r->q_head = 0;    /* refill from the first slot: its pages stay warm */
 }
 
-void room_command(Room *r, void *client, int client_id, double rate_hz, const Command *c, double now) {
+void room_command(Room *r, void *client, int client_id, double rate_hz, const Command *c, double now,
+                  double deadline) {
   RoomQueued q = {.client = client, .client_id = client_id, .rate_hz = rate_hz};
   if (r->q_len == ROOM_QUEUE) {
     char msg[128];
@@ -447,8 +448,8 @@ void room_command(Room *r, void *client, int client_id, double rate_hz, const Co
   slot->cmd = *c;
   r->q_len++;
   /* a lock-step room answers now, within a slice; a realtime one at its next tick */
-  if (r->cfg.clock == ROOM_LOCKSTEP && !r->job.active) {
-    apply_queue(r, now + LOCKSTEP_SLICE_S);
+  if (r->cfg.clock == ROOM_LOCKSTEP && !r->job.active && deadline > now) {
+    apply_queue(r, fmin(deadline, now + LOCKSTEP_SLICE_S));
     dist_events(r);
   }
 }
@@ -532,6 +533,12 @@ static void measure_rtf(Room *r, double now) {
   }
 }
 
+static void set_meta(Room *r) {
+  r->meta.paused = r->paused || r->cfg.clock == ROOM_LOCKSTEP;
+  r->meta.time_scale = r->time_scale;
+  r->meta.rtf = r->rtf;
+}
+
 int room_tick(Room *r, double now, double deadline) {
   room_count_steps(r);
   if (r->job.active) continue_step(r, deadline);
@@ -545,9 +552,7 @@ int room_tick(Room *r, double now, double deadline) {
     r->meta.wall_time = room_wall();
     r->changed = 0;
   }
-  r->meta.paused = r->paused || r->cfg.clock == ROOM_LOCKSTEP;
-  r->meta.time_scale = r->time_scale;
-  r->meta.rtf = r->rtf;
+  set_meta(r);
   return fresh;
 }
 
@@ -564,4 +569,5 @@ void room_start_clock(Room *r, double now) {
   dist_sync(r);
   r->meta.seq = 1;
   r->meta.wall_time = room_wall();
+  set_meta(r);
 }

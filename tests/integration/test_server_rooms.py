@@ -1,0 +1,237 @@
+"""Rooms on one server: create / join / list / close, GET /rooms, /ws?room=ID; isolation (a gust
+or a solver failure in one room changes nothing in another: its frames equal a solo run);
+lock-step rooms (each step's ack is followed by the state at the new time, the run equals
+`mmsim run` on the same scenario, the end of the run holds); closing a room with clients in
+it, the idle timeout, the 17th create_room and bad room ids."""
+import asyncio
+import csv
+import http.client
+import json
+import os
+import subprocess
+import tempfile
+import urllib.request
+
+import websockets
+
+from mmsim_harness import (STILL, SUBPROTOCOL, Server, Validator, check, close, connect, hello, mmsim_path,
+                           recv, request, wait_for)
+
+V = Validator()
+GUST = {"type": "disturbance", "target": "macro", "kind": "gust", "mean": [300, 100, 0],
+        "sigma": [80, 80, 0], "n": 8, "seed": 3}
+
+
+def get_json(srv, path):
+    with urllib.request.urlopen(f"http://127.0.0.1:{srv.port}{path}", timeout=5) as r:
+        return json.loads(r.read())
+
+
+async def req(ws, msg, expect="ack"):
+    await ws.send(json.dumps(msg))
+    r = await wait_for(ws, lambda m: m.get("id") == msg["id"] and m["type"] in ("ack", "error", "state", "rooms"))
+    V.validate(r)
+    check(r["type"] == expect, f"{msg['type']}: expected {expect}, got {r}")
+    return r
+
+
+async def lockstep_room(ws, scenario="paper", rid=1):
+    r = await req(ws, {"type": "create_room", "id": f"c{rid}", "scenario": scenario, "clock": "lockstep"})
+    check(r["clock"] == "lockstep" and r["room"].startswith("r"), f"create_room ack {r}")
+    await req(ws, {"type": "join_room", "id": f"j{rid}", "room": r["room"]})
+    h = await hello(ws)
+    V.validate(h)
+    check(h["room"] == {"id": r["room"], "name": r["room"], "clock": "lockstep"} and h["run_state"] == "ready"
+          and h["t"] == 0, f"hello in the lock-step room {h}")
+    return r["room"]
+
+
+async def step(ws, i, dt=0.01):
+    """one step: the ack, then the state at the new time with the step's id, nothing between"""
+    await ws.send(json.dumps({"type": "step", "id": i, "dt": dt}))
+    got = []
+    while True:
+        m = await recv(ws, 10)
+        # events, and the room's frame of the state before this step (on joining) may come first
+        if m["type"] == "event" or (not got and m["type"] == "state" and "id" not in m):
+            continue
+        got.append(m)
+        if m["type"] == "state" or m["type"] == "error":
+            break
+    check(len(got) == 2 and got[0]["type"] == "ack" and got[0]["id"] == i and got[1]["id"] == i,
+          f"step {i}: replies {[(m['type'], m.get('id')) for m in got]}")
+    check(got[1]["t"] == got[0]["t"], f"step {i}: state at {got[1]['t']}, ack at {got[0]['t']}")
+    return got[1]
+
+
+async def lockstep_vs_run(srv, tmp):
+    ws = await connect(srv)
+    await hello(ws)
+    rid = await lockstep_room(ws)
+    frames = [await step(ws, i) for i in range(1, 301)]          # 3 s of the paper scenario
+    ts = [f["t"] for f in frames]
+    check(all(abs(t - 0.01 * k) < 1e-12 for k, t in zip(range(1, 301), ts)), f"step times {ts[:5]}")
+    out = os.path.join(tmp, "run")
+    p = subprocess.run([mmsim_path(), "run", "--scenario", "scenarios/paper.json", "--out", out],
+                       capture_output=True, text=True, timeout=120)
+    check(p.returncode == 0, f"mmsim run: {p.stderr}")
+    rows = {round(float(r["t_s"]), 9): r for r in csv.DictReader(open(os.path.join(out, "run.csv")))}
+    compared = 0
+    for f in frames:
+        r = rows.get(round(f["t"], 9))
+        if r is None:
+            continue
+        for key, val in (("x_G_m", f["macro"]["x"]), ("y_G_m", f["macro"]["y"]), ("x_g_m", f["micro"]["x"]),
+                         ("y_g_m", f["micro"]["y"]), ("tau_a1_N", f["cables"]["tension"][4])):
+            # frames carry 9 significant digits, run.csv 15: equal to the frame's digits
+            check(float(f"{float(r[key]):.9g}") == val, f"t = {f['t']}: {key} {val} in the frame, {r[key]} in run.csv")
+        compared += 1
+    check(compared >= 150, f"only {compared} frames matched run.csv rows")
+    # the end of the run holds: steps stop at the duration, then end_of_run
+    r = await request(ws, {"type": "step", "id": "long", "dt": 60})
+    check(r["type"] == "ack", f"long step {r}")
+    st = await wait_for(ws, lambda m: m.get("id") == "long" and m["type"] == "state", 60)
+    check(st["t"] == 15, f"a lock-step run holds at its duration, t = {st['t']}")
+    r = await req(ws, {"type": "step", "id": "more", "dt": 0.01}, expect="error")
+    check(r["code"] == "end_of_run", f"step after the end {r}")
+    r = await req(ws, {"type": "resume", "id": "res"}, expect="error")
+    check(r["code"] == "wrong_clock", f"resume in a lock-step room {r}")
+    print(f"lock-step room {rid}: 300 steps, ack then state each; {compared} frames equal mmsim run's "
+          f"rows to their 9 digits; holds at t = 15, then end_of_run; resume is wrong_clock")
+    await req(ws, {"type": "close_room", "id": "x", "room": rid})
+    await close(ws)
+
+
+async def isolation(srv):
+    """a gust in room A; room B's frames equal those of room C stepped alone later"""
+    a, b = await connect(srv), await connect(srv)
+    await hello(a)
+    await hello(b)
+    ra = await lockstep_room(a, rid=11)
+    rb = await lockstep_room(b, rid=12)
+    fb = []
+    for i in range(1, 101):
+        if i == 20:
+            await req(a, dict(GUST, id="g"))
+            await req(a, {"type": "set_gains", "id": "k", "stage": "micro", "kp": [1e3] * 3, "kd": [1e3] * 3})
+        fa = await step(a, i)
+        fb.append(await step(b, i))
+    check(fa["disturbance"]["F_D"] != fb[-1]["disturbance"]["F_D"], "the gust did not act in room A")
+    await req(a, {"type": "close_room", "id": "xa", "room": ra})
+    await req(b, {"type": "close_room", "id": "xb", "room": rb})
+    for ws in (a, b):
+        h = await wait_for(ws, lambda m: m["type"] == "hello", 5)
+        check(h["room"]["id"] == "main", f"back in {h['room']}")
+    c = await connect(srv)
+    await hello(c)
+    await lockstep_room(c, rid=13)
+    fc = [await step(c, i) for i in range(1, 101)]
+    strip = lambda f: {k: v for k, v in f.items() if k not in ("seq", "wall_time", "skipped", "solver")}
+    diff = next((i for i, (x, y) in enumerate(zip(fb, fc)) if strip(x) != strip(y)), None)
+    check(diff is None, f"room B's frames differ from a solo run at step {diff}: "
+          f"{[(k, strip(fb[diff])[k], strip(fc[diff])[k]) for k in strip(fb[diff]) if strip(fb[diff])[k] != strip(fc[diff])[k]] if diff is not None else ''}")
+    print("isolation: a gust and new gains in room A left room B's 100 frames identical to a solo run")
+    for ws in (a, b, c):
+        await close(ws)
+
+
+async def management(srv):
+    ws = await connect(srv)
+    h = await hello(ws)
+    check(h["room"]["id"] == "main", f"/ws joins main: {h.get('room')}")
+    rooms = get_json(srv, "/rooms")
+    V.validate(dict(rooms, type="rooms"))
+    check([r["id"] for r in rooms["rooms"]] == ["main"], f"GET /rooms {rooms}")
+    # bad ids and requests
+    r = await req(ws, {"type": "join_room", "id": 1, "room": "nope"}, expect="error")
+    check(r["code"] == "not_found" and r["field"] == "room", f"join_room nope {r}")
+    r = await req(ws, {"type": "join_room", "id": 2, "room": "../x"}, expect="error")
+    check(r["code"] == "bad_field" and r["field"] == "room", f"join_room ../x {r}")
+    r = await req(ws, {"type": "close_room", "id": 3, "room": "main"}, expect="error")
+    check(r["code"] == "bad_field", f"close main {r}")
+    r = await req(ws, {"type": "create_room", "id": 4, "scenario": "../etc/passwd"}, expect="error")
+    check(r["code"] == "bad_field" and r["field"] == "scenario", f"create_room ../ {r}")
+    r = await req(ws, {"type": "create_room", "id": 5, "scenario": "absent"}, expect="error")
+    check(r["code"] == "not_found", f"create_room absent {r}")
+    r = await req(ws, {"type": "create_room", "id": 6, "scenario": {"duration": -1}}, expect="error")
+    check(r["code"] == "out_of_range" and "duration" in r["message"], f"create_room bad scenario {r}")
+    r = await req(ws, {"type": "create_room", "id": 7, "scenario": "paper", "clock": "fast"}, expect="error")
+    check(r["code"] == "bad_field" and r["field"] == "clock", f"create_room clock {r}")
+    conn = http.client.HTTPConnection("127.0.0.1", srv.port, timeout=5)
+    conn.request("GET", "/ws?room=nope", headers={
+        "Connection": "Upgrade", "Upgrade": "websocket", "Sec-WebSocket-Version": "13",
+        "Sec-WebSocket-Key": "dGhlIHNhbXBsZSBub25jZQ==", "Sec-WebSocket-Protocol": SUBPROTOCOL})
+    status = conn.getresponse().status
+    conn.close()
+    check(status == 404, f"/ws?room=nope: {status}")
+    # 16 rooms besides main, then limit_reached
+    made = []
+    for i in range(16):
+        r = await req(ws, {"type": "create_room", "id": 100 + i, "scenario": dict(STILL, name=f"s{i}")})
+        made.append(r["room"])
+    r = await req(ws, {"type": "create_room", "id": 117, "scenario": "paper"}, expect="error")
+    check(r["code"] == "limit_reached", f"the 17th create_room {r}")
+    listed = await req(ws, {"type": "list_rooms", "id": 118}, expect="rooms")
+    check([x["id"] for x in listed["rooms"]] == ["main"] + made, f"list_rooms {listed}")
+    # a client in a room that closes goes back to main
+    other = await websockets.connect(srv.url + f"?room={made[0]}", subprotocols=[SUBPROTOCOL],
+                                     open_timeout=5, compression=None)
+    ho = await hello(other)
+    check(ho["room"]["id"] == made[0], f"/ws?room= joined {ho.get('room')}")
+    await req(ws, {"type": "close_room", "id": 119, "room": made[0]})
+    ev = await wait_for(other, lambda m: m.get("event") == "room_closing", 5)
+    check(ev["room"] == made[0] and ev["reason"] == "closed", f"room_closing {ev}")
+    h2 = await wait_for(other, lambda m: m["type"] == "hello", 5)
+    check(h2["room"]["id"] == "main", f"after its room closed: {h2['room']}")
+    for i, rid in enumerate(made[1:]):
+        await req(ws, {"type": "close_room", "id": 200 + i, "room": rid})
+    check([x["id"] for x in get_json(srv, "/rooms")["rooms"]] == ["main"], "rooms left open")
+    await close(other)
+    await close(ws)
+    print("rooms: GET /rooms, /ws?room=ID (404 if none), bad ids, 16 rooms then limit_reached, "
+          "closing a room moves its clients to main")
+
+
+async def failure_and_idle(srv):
+    ws = await connect(srv)
+    await hello(ws)
+    r = await req(ws, {"type": "create_room", "id": 1, "scenario": STILL})
+    rid = r["room"]
+    await req(ws, {"type": "join_room", "id": 2, "room": rid})
+    await hello(ws)
+    await req(ws, {"type": "disturbance", "id": 3, "target": "micro", "kind": "step", "F": [1e5, 0, 0]})
+    err = await wait_for(ws, lambda m: m.get("event") == "solver_error", 10)
+    watcher = await connect(srv)
+    hm = await hello(watcher)
+    check(not hm["failed"] and hm["run_state"] == "running", f"main after a failure in {rid}: {hm['run_state']}")
+    late = await websockets.connect(srv.url + f"?room={rid}", subprotocols=[SUBPROTOCOL], open_timeout=5)
+    hl = await hello(late)
+    check(hl["failed"] and hl["run_state"] == "failed" and hl["failure"] == err["message"], f"late joiner {hl}")
+    room = next(x for x in get_json(srv, "/rooms")["rooms"] if x["id"] == rid)
+    check(room["failed"] and room["failure"] == err["message"], f"GET /rooms {room}")
+    frames = [m for m in [await recv(watcher) for _ in range(20)] if m["type"] == "state"]
+    check(frames and all(not f["failed"] and not f["paused"] for f in frames), "main's frames changed")
+    await close(late)
+    await req(ws, {"type": "leave_room", "id": 4})
+    await wait_for(ws, lambda m: m["type"] == "hello", 5)
+    # nobody in it now: closed after --room-idle (1 s), announced to everyone
+    ev = await wait_for(watcher, lambda m: m.get("event") == "room_closing", 5)
+    check(ev["room"] == rid and ev["reason"] == "idle", f"idle close {ev}")
+    check([x["id"] for x in get_json(srv, "/rooms")["rooms"]] == ["main"], "idle room still listed")
+    await close(watcher)
+    await close(ws)
+    print("a solver failure in a room leaves main running; a late joiner learns it; idle room closed")
+
+
+def main():
+    with tempfile.TemporaryDirectory() as tmp:
+        with Server("--scenario", "scenarios/paper.json") as srv:
+            asyncio.run(management(srv))
+            asyncio.run(lockstep_vs_run(srv, tmp))
+            asyncio.run(isolation(srv))
+        with Server("--room-idle", "1") as srv:
+            asyncio.run(failure_and_idle(srv))
+
+
+if __name__ == "__main__":
+    main()
