@@ -105,6 +105,10 @@ CommandLimits codec_command_limits(double force_limit);
 int codec_parse_command(const char *buf, size_t len, const CommandLimits *lim, Command *out,
                         CommandError *err);
 
+/* 1 for create_room, join_room, leave_room, list_rooms and close_room: requests about rooms,
+ * handled by the server, never applied to a simulation or recorded. */
+int codec_command_is_room_request(CommandType t);
+
 /* Frees what a parsed create_room owns (its scenario). NULL-safe, idempotent. */
 void codec_command_release(Command *c);
 

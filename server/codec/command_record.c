@@ -144,7 +144,8 @@ int codec_record_parse(const char *line, size_t len, const CommandLimits *lim, R
       snprintf(err, errlen, "command: %s", e.message);
       goto done;
     }
-    if (!codec_command_changes_sim(out->cmd.type)) {
+    if (!codec_command_changes_sim(out->cmd.type) || codec_command_is_room_request(out->cmd.type)) {
+      codec_command_release(&out->cmd);
       snprintf(err, errlen, "command: %s does not change the simulation", codec_command_name(out->cmd.type));
       goto done;
     }

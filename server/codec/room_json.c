@@ -121,3 +121,5 @@ void codec_command_release(Command *c) {
   free(c->u.room.scenario);
   c->u.room.scenario = NULL;
 }
+
+int codec_command_is_room_request(CommandType t) { return t >= CMD_CREATE_ROOM && t <= CMD_CLOSE_ROOM; }

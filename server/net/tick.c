@@ -125,7 +125,7 @@ static void to_room(NetServer *n, NetSession *s, const Command *c) {
 
 void net_command(NetServer *n, NetSession *s, const Command *c) {
   const char *id = c->has_id ? c->id : NULL;
-  int room_request = c->type >= CMD_CREATE_ROOM && c->type <= CMD_CLOSE_ROOM;
+  int room_request = codec_command_is_room_request(c->type);
   if (!codec_command_changes_sim(c->type) && !room_request) {
     /* behind the client's own commands still waiting in its room: replies stay in order */
     if (s->room && room_busy_for(s->room, s)) to_room(n, s, c);

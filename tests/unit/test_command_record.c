@@ -122,10 +122,12 @@ static void examples_round_trip(void **state) {
     assert_non_null(text = read_text(path));
     CommandLimits l = lim();
     CommandError e;
-    if (codec_parse_command(text, strlen(text), &l, &c, &e) == 0 && codec_command_changes_sim(c.type)) {
+    if (codec_parse_command(text, strlen(text), &l, &c, &e) == 0 && codec_command_changes_sim(c.type) &&
+        !codec_command_is_room_request(c.type)) {
       round_trip(&c);
       n++;
     }
+    codec_command_release(&c);
     free(text);
   }
   closedir(d);
