@@ -119,10 +119,21 @@ class Client:
     async def request(self, msg, wants_state=False):
         """Send msg with a fresh id; the reply (ack, rooms or state), or MmsimError."""
         msg = dict(msg, id=next(self._ids))
-        fut = asyncio.get_running_loop().create_future()
+        loop = asyncio.get_running_loop()
+        fut = loop.create_future()
         self._pending[msg["id"]] = [fut, wants_state]
         await self._ws.send(json.dumps(msg))
-        return await asyncio.wait_for(fut, self.timeout)
+        # a timer rather than asyncio.wait_for: no task per request (lock-step scripts step fast)
+        timer = loop.call_later(self.timeout, self._expire, msg["id"])
+        try:
+            return await fut
+        finally:
+            timer.cancel()
+
+    def _expire(self, rid):
+        p = self._pending.pop(rid, None)
+        if p and not p[0].done():
+            p[0].set_exception(TimeoutError(f"no reply to request {rid} in {self.timeout} s"))
 
     # rooms
     async def create_room(self, scenario="paper", clock="realtime", name=None):
