@@ -18,6 +18,8 @@
 #define RTF_WINDOW_S 1.0
 #define LOCKSTEP_SLICE_S 0.01 /* wall s a lock-step command may take at once */
 #define PROGRESS_S 0.5        /* wall s between step_progress events of a long step */
+#define JOB_SHARE 0.25        /* share of a tick period a long step may take: the frames, the
+                                 other rooms and HTTP keep the rest even on a loaded machine */
 
 /* ---- events and replies ------------------------------------------------------------------ */
 
@@ -541,7 +543,7 @@ static void set_meta(Room *r) {
 
 int room_tick(Room *r, double now, double deadline) {
   room_count_steps(r);
-  if (r->job.active) continue_step(r, deadline);
+  if (r->job.active) continue_step(r, fmin(deadline, now + JOB_SHARE / r->tick_hz));
   apply_queue(r, deadline);
   if (r->cfg.clock == ROOM_REALTIME && !r->paused && !r->job.active) advance_realtime(r, now, deadline);
   dist_events(r);
