@@ -77,7 +77,7 @@ void net_session_join(NetServer *n, NetSession *s, Room *room) {
   double now = net_mono();
   s->room = room;
   s->last_seq = 0;
-  s->frame_due = 0;
+  s->frame_due = room != NULL;      /* the room's state right after its hello */
   if (was && was != room) room_clients_changed(was, net_room_clients(n, was), now);
   if (!room) return;
   room_clients_changed(room, net_room_clients(n, room), now);

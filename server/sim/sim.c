@@ -36,6 +36,7 @@ struct Sim {
 
   double t;                   /* time of the current frame */
   double t_judged;            /* end of the last completed advance: push/saturation time */
+  double bp_done;             /* the last breakpoint (or change) IDA was restarted at, s */
   double tout;                /* output time IDA is working toward (sim_advance_until) */
   long tout_steps;            /* IDA steps taken toward tout, across interrupted calls */
   double y_good[NY];          /* state of the current frame, the last good one */
@@ -257,15 +258,19 @@ static void fill_frame(Sim *s) {
 }
 
 /* earliest discontinuity strictly after t: trajectory knots and disturbance start/end */
-static double next_breakpoint(const Sim *s, double t) {
-  double best = INFINITY, eps = 1e-12 * fmax(1.0, fabs(t));
+/* the first discontinuity after the last one IDA was restarted at (or the last change): by
+ * that rather than by the current time, so that an advance ending a hair before a
+ * breakpoint (steps of 0.01 s added up to 9.99999999999983) still stops and restarts there,
+ * as an advance straight across it does */
+static double next_breakpoint(const Sim *s) {
+  double best = INFINITY, done = s->bp_done;
   for (int k = 0; k < s->def.traj.n; k++)
-    if (s->def.traj.w[k].t > t + eps && s->def.traj.w[k].t < best) best = s->def.traj.w[k].t;
+    if (s->def.traj.w[k].t > done && s->def.traj.w[k].t < best) best = s->def.traj.w[k].t;
   for (int i = 0; i < s->def.n_dist; i++) {
     double bp[2];
     int n = dist_breakpoints(&s->def.dist[i], bp);
     for (int j = 0; j < n; j++)
-      if (bp[j] > t + eps && bp[j] < best) best = bp[j];
+      if (bp[j] > done && bp[j] < best) best = bp[j];
   }
   return best;
 }
@@ -296,6 +301,7 @@ static int start(Sim *s) {
   memcpy(s->y_good + 6, qd, sizeof qd);
   s->t = 0;
   s->t_judged = 0;
+  s->bp_done = 0;
   s->tout = NAN;
   memset(&s->base, 0, sizeof s->base);
   s->base.reinits = -1;
@@ -386,7 +392,7 @@ int sim_advance_until(Sim *s, double t_end, double deadline) {
   double w0 = wall_now();
   int interrupted = 0;
   while (s->t < t_end) {
-    double stop = next_breakpoint(s, s->t);
+    double stop = next_breakpoint(s);
     double tout = fmin(stop, t_end);
     if (tout != s->tout) {
       s->tout = tout;
@@ -420,7 +426,7 @@ int sim_advance_until(Sim *s, double t_end, double deadline) {
     memcpy(s->y_good, y, sizeof s->y_good);
     s->t = tret;
     if (flag == IDA_TSTOP_RETURN || tret >= stop) {
-      s->t = stop;
+      s->t = s->bp_done = stop;
       s->tout = NAN;
       if (restart_at(s, s->t, s->y_good) != 0) { s->failed = 1; break; }
     } else if (tret >= tout) {
@@ -471,6 +477,7 @@ const char *sim_error(const Sim *s) { return s->err; }
 
 /* apply a change at the current time: restart IDA from the last good state */
 static int apply_change(Sim *s) {
+  s->bp_done = s->t;
   s->failed = 0;
   s->err[0] = '\0';
   if (restart_at(s, s->t, s->y_good) != 0) {

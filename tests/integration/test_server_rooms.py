@@ -1,7 +1,7 @@
 """Rooms on one server: create / join / list / close, GET /rooms, /ws?room=ID; isolation (a gust
 or a solver failure in one room changes nothing in another: its frames equal a solo run);
 lock-step rooms (each step's ack is followed by the state at the new time, the run equals
-`mmsim run` on the same scenario, the end of the run holds); closing a room with clients in
+`mmsim run` on the same scenario bit for bit, the end of the run holds); --record DIR; closing a room with clients in
 it, the idle timeout, the 17th create_room and bad room ids."""
 import asyncio
 import csv
@@ -223,8 +223,50 @@ async def failure_and_idle(srv):
     print("a solver failure in a room leaves main running; a late joiner learns it; idle room closed")
 
 
+async def lockstep_bit_for_bit(srv, tmp, rec):
+    """--record DIR records every room into its own file; the lock-step room stepped to its end
+    in steps of 10 ms (the last one stops at the duration) replays to a run.csv byte for byte
+    that of `mmsim run` on the scenario the room ran (the recording's first line)"""
+    ws = await connect(srv)
+    await hello(ws)
+    rid = await lockstep_room(ws, rid=21)
+    n = 0
+    while True:
+        await ws.send(json.dumps({"type": "step", "id": n, "dt": 0.01}))
+        m = await wait_for(ws, lambda m: m.get("id") == n and m["type"] in ("state", "error"), 10)
+        if m["type"] == "error":
+            check(m["code"] == "end_of_run", f"step {n}: {m}")
+            break
+        last = m["t"]
+        n += 1
+    check(n == 1501 and last == 15, f"{n} steps to t = {last}")
+    await req(ws, {"type": "close_room", "id": "x", "room": rid})
+    await close(ws)
+    path = os.path.join(rec, f"{rid}.jsonl")
+    check(os.path.exists(os.path.join(rec, "main.jsonl")) and os.path.exists(path), f"recordings {os.listdir(rec)}")
+    with open(path) as f:
+        scen = json.loads(f.readline())["scenario"]
+    sfile = os.path.join(tmp, "room-scenario.json")
+    with open(sfile, "w") as f:
+        json.dump(scen, f)
+    outs = []
+    for args in (["--replay", path], ["--scenario", sfile]):
+        out = os.path.join(tmp, "bb-" + args[0].strip("-"))
+        p = subprocess.run([mmsim_path(), "run", *args, "--out", out], capture_output=True, text=True, timeout=120)
+        check(p.returncode == 0, f"mmsim run {args}: {p.stderr}")
+        outs.append(open(os.path.join(out, "run.csv"), "rb").read())
+    check(outs[0] == outs[1], "the lock-step room's replayed run.csv differs from mmsim run's")
+    lines = outs[0].count(b"\n")
+    print(f"lock-step room {rid}: {n} steps of 10 ms to t = 15, recorded by --record DIR; its replay's "
+          f"run.csv is byte-identical to mmsim run's ({lines} lines)")
+
+
 def main():
     with tempfile.TemporaryDirectory() as tmp:
+        rec = os.path.join(tmp, "rec")
+        os.mkdir(rec)
+        with Server("--record", rec) as srv:
+            asyncio.run(lockstep_bit_for_bit(srv, tmp, rec))
         with Server("--scenario", "scenarios/paper.json") as srv:
             asyncio.run(management(srv))
             asyncio.run(lockstep_vs_run(srv, tmp))

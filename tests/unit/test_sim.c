@@ -339,6 +339,24 @@ static void interrupted_advance_equals_one_advance(void **state) {
   sim_destroy(whole);
 }
 
+/* Steps of 0.01 s added up (t = 9.99999999999983 where 10 was meant, a hair before the
+ * trajectory's breakpoint at 10 s) still stop and restart at the breakpoint: the same state
+ * as one advance across it. */
+static void summed_steps_still_stop_at_a_breakpoint(void **state) {
+  (void)state;
+  SimDef def = sim_default_def();
+  Sim *summed = create(&def), *whole = create(&def);
+  double t = 0.0;
+  for (int k = 0; k < 1500; k++) assert_int_equal(sim_advance(summed, t += 0.01), 0);
+  assert_true(t != 15.0);
+  assert_int_equal(sim_advance(summed, 15.0), 0);
+  assert_int_equal(sim_advance(whole, 15.0), 0);
+  assert_memory_equal(sim_frame(summed)->q, sim_frame(whole)->q, sizeof(double) * 6);
+  assert_memory_equal(sim_frame(summed)->qd, sim_frame(whole)->qd, sizeof(double) * 6);
+  sim_destroy(summed);
+  sim_destroy(whole);
+}
+
 /* max_steps still bounds the steps toward one output time when the advance is cut into calls. */
 static void max_steps_bounds_an_interrupted_advance(void **state) {
   (void)state;
@@ -357,6 +375,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(interrupted_advance_equals_one_advance),
     cmocka_unit_test(max_steps_bounds_an_interrupted_advance),
+    cmocka_unit_test(summed_steps_still_stop_at_a_breakpoint),
     cmocka_unit_test(rest_without_load_stays_at_rest),
     cmocka_unit_test(massless_platform_accelerates_as_F_over_M),
     cmocka_unit_test(ida_agrees_with_explicit_rk4),
