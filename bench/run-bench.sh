@@ -6,7 +6,10 @@
 # second each (bench/fanout_client.c, compiled here), and report frames per second received,
 # p50/p99 frame age (state built -> client receipt), whether the simulation kept real time,
 # the command round trip (sent -> ack, p50/p99), server CPU (% of one core) and RSS.
-# Loopback only, bounded: BENCH_SECONDS (default 10) of measurement per N, about 40 s in all.
+# Then the rooms: lock-step round trips with bench/lockstep_client.c and bench/python_lockstep.py,
+# and 16 realtime rooms plus a lock-step room at once (bench/rooms_bench.py: frame rate, real
+# time, CPU per room).
+# Loopback only, bounded: BENCH_SECONDS (default 10) of measurement per N, about 80 s in all.
 # Fails if a client could not connect or the server died; otherwise it reports.
 # usage: bench/run-bench.sh PATH/TO/mmsim
 set -euo pipefail
@@ -84,4 +87,34 @@ echo "frames/s: state frames received by the watching clients; age: client recei
 echo "frame's wall_time; sim/wall: simulated seconds per wall second seen by client 0; rtt: a"
 echo "command (set_time_scale, applied at the next tick) sent until its ack arrived (one frame"
 echo "period = 33.3 ms); CPU: of one core."
+
+# rooms (issue 12): lock-step round trips with a C client and through the Python client, then
+# 16 realtime paper rooms plus a stepped lock-step room at once
+lockstep=$out/lockstep_client
+cc -std=c11 -Wall -Wextra -pedantic -Wmissing-prototypes -Werror -O2 bench/lockstep_client.c -o "$lockstep"
+py=python3
+for cand in /usr/bin/python3 python3; do
+  if "$cand" -c 'import websockets' 2>/dev/null; then py=$cand; break; fi
+done
+"$mmsim" serve --bind 127.0.0.1 --port 0 >"$tmp/serve.out" 2>"$tmp/serve.err" &
+srv_pid=$!
+port=
+for _ in $(seq 100); do
+  port=$(sed -n 's|^mmsim: serving http://127.0.0.1:\([0-9]*\)/.*|\1|p' "$tmp/serve.out")
+  [ -n "$port" ] && break
+  sleep 0.1
+done
+[ -n "$port" ] || { echo "run-bench: server did not start: $(cat "$tmp/serve.err")" >&2; exit 1; }
+echo
+echo "lock-step step round trips (dt = 10 ms, paper scenario, one client, ${seconds} s; targets:"
+echo "C client >= 5000/s, Python client >= 1000/s):"
+"$lockstep" "$port" "$seconds" | sed 's/^/  C client:      /' || status=1
+"$py" bench/python_lockstep.py "$port" "$seconds" | sed 's/^/  Python client: /' || status=1
+echo "16 realtime rooms (main + 15 created, a 30 Hz watcher each) + 1 lock-step room stepped:"
+"$py" bench/rooms_bench.py "$port" "$srv_pid" "$seconds" | sed 's/^/  /' || status=1
+rss=$(awk '/^VmRSS/ {print $2}' "/proc/$srv_pid/status")
+echo "  server RSS after closing them: $((rss / 1024)) MB"
+kill -TERM "$srv_pid"
+wait "$srv_pid" || { echo "run-bench: server exited $? (rooms)" >&2; status=1; }
+srv_pid=
 exit $status
