@@ -189,7 +189,8 @@ async def trajectory_resolver(srv):
         {"t": 0, "macro": {"x": 0, "y": 0, "phi_deg": 0}},
         {"t": 1.5, "macro": {"x": 0.1, "y": -0.05, "phi_deg": 1}}]})
     ev = await w.event("trajectory_changed", source=me)
-    check(abs(ev["waypoints"][1]["t"] - (r["t"] + 1.5)) < 1e-9, f"absolute times {ev['waypoints']}")
+    # both numbers carry 9 significant digits (%.9g): 1.5 + t is exact to 5e-9 only
+    check(abs(ev["waypoints"][1]["t"] - (r["t"] + 1.5)) < 1e-8, f"absolute times {ev['waypoints']}, ack {r}")
     check(ev["waypoints"][1]["micro"] == {"x": 0.1, "y": -0.05, "psi_deg": 1}, "micro defaults to macro")
     fr = await states(a, 2.0)
     d = fr[-1][1]["desired"]["macro"]
