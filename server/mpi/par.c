@@ -8,7 +8,7 @@
 
 enum { TAG_RUN = 1, TAG_RESULT = 2 };
 
-#define RUN_SLOTS 64
+#define RUN_SLOTS 1024              /* run indices on their way to the workers */
 
 /* Sends that do not wait for the receiver: a blocking MPI_Send over shared memory can wait
  * until the other side calls MPI, and the other side is in the middle of a run. A worker has
