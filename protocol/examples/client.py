@@ -1,60 +1,59 @@
 #!/usr/bin/env python3
-"""A scripted mmsim.v1 client (protocol/README.md): connect, inject a step disturbance on the
-micro platform, change the micro gains, record the micro platform's tracking error for a few
-seconds and print its maximum.
+"""A scripted mmsim.v1 client (protocol/README.md) on the Python client library
+(clients/python/mmsim_client): connect, inject a step disturbance on the micro platform,
+change the micro gains, record the micro platform's tracking error for a few seconds and
+print its maximum.
 
-    python3 protocol/examples/client.py [--url ws://127.0.0.1:8080/ws] [--seconds 4]
-                                        [--force 20] [--kp 2e5] [--kd 1e7]
+    /usr/bin/python3 protocol/examples/client.py [--url ws://127.0.0.1:8080/ws] [--seconds 4]
+                                                 [--force 20] [--kp 2e5] [--kd 1e7]
 
-Needs python3-websockets (Debian 12: apt install python3-websockets). Exit status 0 on
-success, 1 if the server refuses a command or goes away."""
+Needs Debian's python3-websockets (apt install python3-websockets; run it with Debian's
+/usr/bin/python3). Exit status 0 on success, 1 if the server refuses a command, the solver
+fails (the server's reason is printed) or the server goes away."""
 import argparse
 import asyncio
-import json
 import math
+import pathlib
 import sys
 import time
 
 import websockets
 
-
-async def request(ws, msg):
-    """send msg and return the ack or error that echoes its id (events and states are skipped)"""
-    await ws.send(json.dumps(msg))
-    while True:
-        m = json.loads(await ws.recv())
-        if m.get("id") == msg["id"] and m["type"] in ("ack", "error"):
-            return m
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "clients" / "python"))
+from mmsim_client import Client, MmsimError  # noqa: E402
 
 
 async def run(args):
-    async with websockets.connect(args.url, subprotocols=["mmsim.v1"], compression=None) as ws:
-        hello = json.loads(await ws.recv())
-        print(f"connected to {hello['server']} as client {hello['client_id']}, scenario "
-              f"'{hello['scenario']['name']}', t = {hello['t']:.3f} s")
-        steps = [
-            {"type": "subscribe", "id": 1, "rate_hz": 30, "fields": ["error"]},
-            {"type": "disturbance", "id": 2, "target": "micro", "kind": "step",
-             "F": [args.force, 0, 0]},
-            {"type": "set_gains", "id": 3, "stage": "micro", "kp": [args.kp] * 3,
-             "kd": [args.kd] * 3},
-        ]
-        for msg in steps:
-            reply = await request(ws, msg)
-            if reply["type"] == "error":
-                print(f"{msg['type']} refused: {reply['code']}: {reply['message']}", file=sys.stderr)
-                return 1
-            print(f"{msg['type']} applied at t = {reply['t']:.3f} s")
+    async with Client(args.url, keep_states=True) as c:
+        h = c.hello
+        print(f"connected to {h['server']} as client {h['client_id']}, scenario "
+              f"'{h['scenario']['name']}', t = {h['t']:.3f} s")
+        if h.get("failed"):
+            print(f"the simulation has failed: {h.get('failure') or 'no reason given'}", file=sys.stderr)
+            return 1
+        try:
+            await c.subscribe(rate_hz=30, fields=["error"])
+            r = await c.disturbance("micro", "step", F=[args.force, 0, 0])
+            print(f"disturbance applied at t = {r['t']:.3f} s")
+            r = await c.set_gains("micro", [args.kp] * 3, [args.kd] * 3)
+            print(f"set_gains applied at t = {r['t']:.3f} s")
+        except MmsimError as e:
+            print(f"refused: {e.code}: {e.message}", file=sys.stderr)
+            return 1
         max_pos, max_ang, n, t0, t1 = 0.0, 0.0, 0, None, None
         deadline = time.monotonic() + args.seconds
         while time.monotonic() < deadline:
+            while not c.events.empty():
+                ev = c.events.get_nowait()
+                print(f"event {ev['event']} at t = {ev['t']:.3f} s")
+                if ev["event"] == "solver_error":
+                    print(f"the solver failed: {ev['message']}", file=sys.stderr)
+                    return 1
             try:
-                m = json.loads(await asyncio.wait_for(ws.recv(), deadline - time.monotonic()))
+                m = await asyncio.wait_for(c.states.get(), max(0.01, deadline - time.monotonic()))
             except asyncio.TimeoutError:
                 break
-            if m["type"] == "event":
-                print(f"event {m['event']} at t = {m['t']:.3f} s")
-            if m["type"] != "state":
+            if m.get("failed"):
                 continue
             e = m["error"]["micro"]
             max_pos = max(max_pos, math.hypot(e["x"], e["y"]))
@@ -62,8 +61,8 @@ async def run(args):
             t0 = m["t"] if t0 is None else t0
             t1 = m["t"]
             n += 1
-        if n == 0:
-            print("no state frames received", file=sys.stderr)
+        if n == 0 or t1 == t0:
+            print("no state frames over a time range received", file=sys.stderr)
             return 1
         print(f"recorded {n} frames, t = {t0:.3f} .. {t1:.3f} s")
         print(f"max micro error: {max_pos:.6e} m, {max_ang:.6e} deg")
@@ -80,7 +79,7 @@ def main():
     args = p.parse_args()
     try:
         return asyncio.run(run(args))
-    except (OSError, websockets.WebSocketException) as e:
+    except (OSError, ConnectionError, asyncio.TimeoutError, websockets.WebSocketException) as e:
         print(f"client: {e}", file=sys.stderr)
         return 1
 

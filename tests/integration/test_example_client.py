@@ -1,11 +1,22 @@
 """protocol/examples/client.py runs against a live server: it connects, injects a step
 disturbance on the micro platform, changes the micro gains, records the micro error and prints
-a finite, plausible maximum (the 20 N step moves the micro platform, but by less than 1 cm)."""
+a finite, plausible maximum (the 20 N step moves the micro platform, but by less than 1 cm).
+After a solver failure it fails with the server's reason instead of printing a maximum."""
+import asyncio
 import re
 import subprocess
 import sys
 
-from mmsim_harness import ROOT, STILL, Server, check
+from mmsim_harness import ROOT, STILL, Server, check, connect, hello, request, wait_for
+
+
+async def break_solver(srv):
+    ws = await connect(srv)
+    await hello(ws)
+    await request(ws, {"type": "disturbance", "id": 1, "target": "micro", "kind": "step", "F": [1e5, 0, 0]})
+    ev = await wait_for(ws, lambda m: m.get("event") == "solver_error", 10)
+    await ws.close()
+    return ev["message"]
 
 
 def run_client(srv, *extra):
@@ -29,6 +40,14 @@ def main():
     with Server(scenario=STILL) as srv:
         err, _ = run_client(srv, "--kd", "2e4")
         check(1e-6 < err < 1.2e-4, f"max micro error {err} m standing still")
+    # after a solver failure: exit 1 with the server's reason, no maximum
+    with Server(scenario=STILL) as srv:
+        reason = asyncio.run(break_solver(srv))
+        cmd = [sys.executable, str(ROOT / "protocol" / "examples" / "client.py"), "--url", srv.url, "--seconds", "1"]
+        p = subprocess.run(cmd, capture_output=True, text=True, timeout=60)
+        check(p.returncode == 1 and reason in p.stderr and "max micro error" not in p.stdout,
+              f"client.py after a failure: exit {p.returncode}\n{p.stdout}{p.stderr}")
+        print(f"after a solver failure client.py exits 1: {p.stderr.strip()[:120]}")
     print("ok")
 
 

@@ -40,7 +40,8 @@ class MmsimError(Exception):
 class Client:
     """One websocket connection to the server (asyncio). Use `async with Client(url) as c`."""
 
-    def __init__(self, url="ws://127.0.0.1:8080/ws", token=None, room=None, timeout=30.0):
+    def __init__(self, url="ws://127.0.0.1:8080/ws", token=None, room=None, timeout=30.0,
+                 keep_states=False):
         q = [f"token={token}"] if token else []
         q += [f"room={room}"] if room else []
         self.url = url + ("?" + "&".join(q) if q else "")
@@ -48,6 +49,8 @@ class Client:
         self.hello = None               # the latest hello (a new one after join/leave)
         self.latest = None              # the latest state frame
         self.events = asyncio.Queue()   # every event, in order
+        # keep_states: every state frame that answers no request, in order (else only latest)
+        self.states = asyncio.Queue() if keep_states else None
         self._ws = None
         self._ids = itertools.count(1)
         self._pending = {}              # id -> [future, wants_state]
@@ -104,6 +107,8 @@ class Client:
             return
         if t == "state":
             self.latest = m
+            if self.states is not None and "id" not in m:
+                self.states.put_nowait(m)
         p = self._pending.get(m.get("id")) if "id" in m else None
         if p is None:
             return
