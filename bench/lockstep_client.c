@@ -167,6 +167,9 @@ int main(int argc, char **argv) {
     if (strstr(msg, "\"type\":\"error\"")) die(msg);
   }
   double wall = mono() - t0;
+  snprintf(req, sizeof req, "{\"type\":\"close_room\",\"id\":\"x\",\"room\":\"%s\"}", rid);
+  send_text(req);
+  wait_for(msg, sizeof msg, "\"id\":\"x\"", NULL);
   qsort(rtt, n, sizeof *rtt, cmp);
   printf("{\"round_trips\":%zu,\"per_s\":%.0f,\"rtt_p50_ms\":%.3f,\"rtt_p99_ms\":%.3f,\"t\":%.4f}\n", n,
          (double)n / wall, 1e3 * rtt[n / 2], 1e3 * rtt[(size_t)(0.99 * (double)n)], last_t);

@@ -14,7 +14,8 @@ from mmsim_client import Client  # noqa: E402
 
 async def main(port, seconds):
     async with Client(f"ws://127.0.0.1:{port}/ws") as c:
-        await c.join_room(await c.create_room("paper", clock="lockstep"))
+        room = await c.create_room("paper", clock="lockstep")
+        await c.join_room(room)
         await c.subscribe(rate_hz=1, fields=["macro", "micro"])
         n, t0 = 0, time.monotonic()
         while time.monotonic() - t0 < seconds:
@@ -23,6 +24,7 @@ async def main(port, seconds):
             await c.step(dt=0.01)
             n += 1
         wall = time.monotonic() - t0
+        await c.close_room(room)
     print(json.dumps({"round_trips": n, "per_s": round(n / wall)}))
 
 

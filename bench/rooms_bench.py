@@ -27,7 +27,7 @@ async def watch(url, seconds, out):
     async with websockets.connect(url, subprotocols=["mmsim.v1"], compression=None, max_size=2 ** 22) as ws:
         # small frames: the bench measures the server, not this one Python process decoding them
         await ws.send(json.dumps({"type": "subscribe", "rate_hz": 30, "fields": ["macro"]}))
-        frames, t_first, t_last, w_first, w_last = 0, None, None, None, None
+        frames, sim, t_prev, w_first, w_last = 0, 0.0, None, None, None
         end = time.monotonic() + seconds
         while time.monotonic() < end:
             try:
@@ -38,15 +38,18 @@ async def watch(url, seconds, out):
                 continue
             frames += 1
             now = time.monotonic()
-            if t_first is None:
-                t_first, w_first = m["t"], now
-            t_last, w_last = m["t"], now
-        out.append({"hz": (frames - 1) / (w_last - w_first), "sim_per_wall": (t_last - t_first) / (w_last - w_first)})
+            if t_prev is None:
+                w_first = now
+            else:       # simulated time run, across the restarts at the end of the 15 s run
+                sim += m["t"] - t_prev if m["t"] >= t_prev else m["t"]
+            t_prev, w_last = m["t"], now
+        out.append({"hz": (frames - 1) / (w_last - w_first), "sim_per_wall": sim / (w_last - w_first)})
 
 
 async def stepper(url, seconds, out):
     async with Client(url) as c:
-        await c.join_room(await c.create_room("paper", clock="lockstep"))
+        room = await c.create_room("paper", clock="lockstep")
+        await c.join_room(room)
         await c.subscribe(rate_hz=1, fields=["macro"])
         n, t0 = 0, time.monotonic()
         while time.monotonic() - t0 < seconds:
@@ -55,6 +58,7 @@ async def stepper(url, seconds, out):
             await c.step(dt=0.01)
             n += 1
         out.append(n / (time.monotonic() - t0))
+        await c.close_room(room)
 
 
 async def main(port, pid, seconds):
