@@ -261,7 +261,88 @@ async def lockstep_bit_for_bit(srv, tmp, rec):
           f"run.csv is byte-identical to mmsim run's ({lines} lines)")
 
 
+async def token(srv):
+    """with a token: creating and closing rooms and commanding any room need it; joining,
+    leaving and listing do not"""
+    anon = await connect(srv)
+    await hello(anon)
+    r = await req(anon, {"type": "create_room", "id": 1, "scenario": "paper"}, expect="error")
+    check(r["code"] == "forbidden", f"create_room without the token {r}")
+    await req(anon, {"type": "auth", "id": 2, "token": "sesame"})
+    rid = (await req(anon, {"type": "create_room", "id": 3, "scenario": "paper", "clock": "lockstep"}))["room"]
+    other = await connect(srv)
+    await hello(other)
+    await req(other, {"type": "join_room", "id": 4, "room": rid})
+    await req(other, {"type": "list_rooms", "id": 5}, expect="rooms")
+    for msg in ({"type": "step", "id": 6, "dt": 0.01}, {"type": "close_room", "id": 7, "room": rid}):
+        r = await req(other, msg, expect="error")
+        check(r["code"] == "forbidden", f"{msg['type']} without the token {r}")
+    await req(anon, {"type": "close_room", "id": 8, "room": rid})
+    await close(other)
+    await close(anon)
+    print("token: create_room, close_room and step need it; join_room and list_rooms do not")
+
+
+async def many_rooms(srv):
+    """16 realtime rooms of the paper scenario and a lock-step room being stepped, at once:
+    every realtime room keeps its 30 Hz frames and real time"""
+    ctl = await connect(srv)
+    await hello(ctl)
+    rooms = ["main"] + [(await req(ctl, {"type": "create_room", "id": i, "scenario": "paper"}))["room"]
+                        for i in range(15)]
+    seconds, results = 3.0, []
+
+    async def watch(rid):
+        ws = await websockets.connect(f"{srv.url}?room={rid}", subprotocols=[SUBPROTOCOL], compression=None)
+        await hello(ws)
+        await ws.send(json.dumps({"type": "subscribe", "id": "s", "rate_hz": 30, "fields": ["macro"]}))
+        n, sim, prev, w0 = 0, 0.0, None, None
+        end = asyncio.get_event_loop().time() + seconds
+        while asyncio.get_event_loop().time() < end:
+            m = await recv(ws, 5)
+            if m["type"] != "state":
+                continue
+            now = asyncio.get_event_loop().time()
+            if prev is None:
+                w0 = now
+            else:
+                sim += m["t"] - prev if m["t"] >= prev else m["t"]
+                n += 1
+            prev, w1 = m["t"], now
+        results.append((rid, n / (w1 - w0), sim / (w1 - w0)))
+        await close(ws)
+
+    async def stepper():
+        ws = await connect(srv)
+        await hello(ws)
+        await lockstep_room(ws, rid=99)
+        i, end = 0, asyncio.get_event_loop().time() + seconds
+        while asyncio.get_event_loop().time() < end:
+            i += 1
+            if i % 1400 == 0:      # the run holds at its 15 s: start over
+                await req(ws, {"type": "reset", "id": f"r{i}"})
+            await step(ws, i)
+        results.append(("lockstep", i / seconds, None))
+        await close(ws)
+
+    await asyncio.gather(*[watch(r) for r in rooms], stepper())
+    rt = [x for x in results if x[2] is not None]
+    print(f"16 realtime rooms + a lock-step room: frame rates {min(x[1] for x in rt):.1f}..{max(x[1] for x in rt):.1f} Hz, "
+          f"sim/wall {min(x[2] for x in rt):.3f}..{max(x[2] for x in rt):.3f}; lock-step "
+          f"{[x[1] for x in results if x[2] is None][0]:.0f} steps/s")
+    for rid, hz, rtf in rt:
+        check(hz > 27, f"room {rid}: {hz:.1f} Hz")
+        check(0.95 < rtf < 1.05, f"room {rid}: {rtf:.3f} simulated s per wall s")
+    for i, rid in enumerate(rooms[1:]):
+        await req(ctl, {"type": "close_room", "id": 100 + i, "room": rid})
+    await close(ctl)
+
+
 def main():
+    with Server("--token", "sesame") as srv:
+        asyncio.run(token(srv))
+    with Server() as srv:
+        asyncio.run(many_rooms(srv))
     with tempfile.TemporaryDirectory() as tmp:
         rec = os.path.join(tmp, "rec")
         os.mkdir(rec)
