@@ -189,7 +189,7 @@ export class Controls {
     this.dirty = { macro: { kp: false, kd: false }, micro: { kp: false, kd: false } };
     this.showGains(true);
     // messages about commands to the previous connection no longer apply
-    for (const id of ['run-msg', 'dist-msg', 'gain-macro-msg', 'gain-micro-msg']) { $(id).textContent = ''; $(id).className = 'form-msg'; }
+    for (const id of ['run-msg', 'dist-msg', 'gain-macro-msg', 'gain-micro-msg', 'traj-msg']) { $(id).textContent = ''; $(id).className = 'form-msg'; }
     if (typeof h.time_scale === 'number' && document.activeElement !== $('time-scale')) $('time-scale').value = String(h.time_scale);
     if (h.resolver) $('resolver').value = h.resolver;
     const lim = h.limits || {};
