@@ -260,8 +260,11 @@ static void manager_record(Manager *m, int from, const char *row, size_t len) {
   progress(m);
 }
 
+/* one more run for rank `to`; near the end (fewer runs left than ranks) only to a rank with
+ * none in flight, so that the runs left are spread and the manager keeps some for itself */
 static void manager_give(Manager *m, int to) {
-  if (m->next >= m->n_queue) return;
+  long left = m->n_queue - m->next;
+  if (left <= 0 || (m->in_flight[to] > 0 && left < m->w->size)) return;
   if (par_send_run(m->w, to, m->queue[m->next]) == 0) {
     m->next++;
     m->in_flight[to]++;

@@ -152,11 +152,12 @@ else
       fail "mpirun -n $n: $(tail -5 "$tmp/gn.err")"
     fi
   done
-  "$py" - "$tmp/g3/sweep.json" <<'PY' && pass "sweep.json under -n 3: 3 processes, the ranks' runs add up to 6" || fail "sweep.json ranks under -n 3"
+  "$py" - "$tmp/g3/sweep.json" <<'PY' && pass "sweep.json under -n 3: 3 processes, each ran some of the 6 runs" || fail "sweep.json ranks under -n 3"
 import json, sys
 j = json.load(open(sys.argv[1]))
 assert j["processes"] == 3 and [r["rank"] for r in j["ranks"]] == [0, 1, 2], j["ranks"]
 assert sum(r["runs"] for r in j["ranks"]) == 6, j["ranks"]
+assert all(r["runs"] >= 1 for r in j["ranks"]), f"a rank ran nothing: {j['ranks']}"   # the manager too
 assert all(0 <= r["busy_fraction"] <= 1 for r in j["ranks"]), j["ranks"]
 PY
 fi
