@@ -156,6 +156,11 @@ int cli_serve(int argc, char **argv) {
   }
 
   if (!scenario && access("scenarios/paper.json", R_OK) == 0) scenario = "scenarios/paper.json";
+  if (scenario && codec_scenario_is_spatial(scenario)) {
+    fprintf(stderr, "mmsim serve: '%s' is a spatial scenario (a dim-3 robot): not served live yet; "
+                    "mmsim run and mmsim inverse take it, and protocol/README.md specifies its frames\n", scenario);
+    return 2;
+  }
   if (scenario) {
     if (codec_load_scenario_file(scenario, &def, err, sizeof err) != 0) {
       fprintf(stderr, "mmsim serve: %s\n", err);

@@ -8,11 +8,13 @@
 #include <stddef.h>
 #include <stdint.h>
 #include "sim/sim.h"
+#include "sim/spatial_sim.h"
 #include "codec/command.h"
 
 #define FRAME_STATE_MAX 4096          /* a full state message fits */
 #define FRAME_TAIL_MAX (64 + CMD_ID_JSON_MAX)
 #define FRAME_MSG_MAX 16384           /* hello, event (64 waypoints), ack, error fit */
+#define FRAME_SPATIAL_MAX 65536       /* a spatial state message of up to 8 bodies and 64 cables fits */
 
 /* What a state message says besides the SimFrame. */
 typedef struct FrameMeta {
@@ -45,9 +47,15 @@ typedef struct HelloInfo {
   const char *pause_reason;           /* while paused: "command", "solver_failed", "end_of_run" */
   const char *failure;                /* the solver's message while failed */
   int lap;                            /* runs completed in the room */
+  const Robot *robot;                 /* the room's robot; NULL: the paper's, from def->params */
 } HelloInfo;
 
 int codec_encode_hello(char *buf, size_t cap, const HelloInfo *h);
+
+/* A state message of a spatial room (protocol/README.md, "Robots and spatial rooms"): the
+ * always-present members, then "bodies", "cables" (with end points A, B), "disturbance" (F_ext)
+ * and "solver", complete with "skipped":0. r is the room's robot, f its frame. */
+int codec_encode_spatial_state(char *buf, size_t cap, const Robot *r, const SpatialFrame *f, const FrameMeta *m);
 
 typedef enum EventKind {
   EV_DISTURBANCE_ADDED, EV_DISTURBANCE_STARTED, EV_DISTURBANCE_ENDED, EV_DISTURBANCES_CLEARED,

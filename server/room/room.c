@@ -127,7 +127,7 @@ int room_hello(Room *r, char *buf, size_t cap, const char *server, int client_id
   HelloInfo h = {sim_def(r->sim), &r->lim, server, client_id, f->t, r->paused, f->failed,
                  r->time_scale, r->cfg.rate_hz,
                  r->cfg.id, r->cfg.name, room_clock_name(r->cfg.clock), run_state(r),
-                 pause_reason(r), f->failed ? sim_error(r->sim) : NULL, r->lap};
+                 pause_reason(r), f->failed ? sim_error(r->sim) : NULL, r->lap, NULL};
   return codec_encode_hello(buf, cap, &h);
 }
 

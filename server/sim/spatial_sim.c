@@ -245,6 +245,8 @@ static int restart(SpatialSim *s) {
   return IDASetInitStep(s->ida, INIT_STEP) == IDA_SUCCESS ? 0 : -1;
 }
 
+static void fill_stats(SpatialSim *s);
+
 /* the frame at the current time and state */
 static void fill_frame(SpatialSim *s) {
   SpatialFrame *f = &s->frame;
@@ -280,6 +282,12 @@ static void fill_frame(SpatialSim *s) {
   }
   f->infeasible = s->co.infeasible;
   f->failed = s->failed;
+  fill_stats(s);
+}
+
+/* the solver statistics of the frame */
+static void fill_stats(SpatialSim *s) {
+  SpatialFrame *f = &s->frame;
   f->stats = s->base;
   long v = 0;
   if (IDAGetNumSteps(s->ida, &v) == IDA_SUCCESS) f->stats.steps += v;
@@ -288,6 +296,8 @@ static void fill_frame(SpatialSim *s) {
   if (IDAGetNumNonlinSolvConvFails(s->ida, &v) == IDA_SUCCESS) f->stats.nonlin_conv_fails += v;
   if (IDAGetNumJacEvals(s->ida, &v) == IDA_SUCCESS) f->stats.jacobian_evals += v;
   f->stats.model_evals = s->f_evals;
+  double h = 0;
+  if (IDAGetLastStep(s->ida, &h) == IDA_SUCCESS) f->stats.last_step = h;
 }
 
 SpatialSim *ssim_create(const SpatialDef *def, char *err, size_t errlen) {
@@ -390,7 +400,19 @@ int ssim_advance(SpatialSim *s, double t_target) {
     }
   }
   s->base.wall_s += wall_now() - w0;
+  double t_prev = s->frame.t;
   fill_frame(s);
+  /* push, saturation and infeasibility judged at the end state of each call, as for planar runs */
+  int push = 0, sat = 0;
+  for (int i = 0; i < s->def.robot.n_cables; i++) {
+    push |= s->co.push[i];
+    sat |= s->co.saturated[i];
+  }
+  double dt = s->t - t_prev;
+  if (push) s->base.push_time += dt;
+  if (sat) s->base.saturated_time += dt;
+  if (s->co.infeasible) s->base.infeasible_time += dt;
+  fill_stats(s);
   return 0;
 }
 
