@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <string.h>
 #include "codec/frame.h"
+#include "codec/frame_out.h"
 
 #define RAD2DEG (180.0 / 3.14159265358979323846)
 
@@ -15,98 +16,6 @@ static const char *const event_names[EV_COUNT] = {
   "room_closing"};
 
 const char *codec_event_name(EventKind k) { return (k >= 0 && k < EV_COUNT) ? event_names[k] : NULL; }
-
-/* ---- output buffer ------------------------------------------------------------------------ */
-
-typedef struct Out {
-  char *p;
-  size_t len, cap;
-  int full;                           /* something did not fit */
-} Out;
-
-static void put(Out *o, const char *s, size_t n) {
-  if (o->full || o->len + n >= o->cap) { o->full = 1; return; }
-  memcpy(o->p + o->len, s, n);
-  o->len += n;
-  o->p[o->len] = '\0';
-}
-static void puts_(Out *o, const char *s) { put(o, s, strlen(s)); }
-
-static void putf(Out *o, const char *fmt, ...) {
-  if (o->full) return;
-  va_list ap;
-  va_start(ap, fmt);
-  int n = vsnprintf(o->p + o->len, o->cap - o->len, fmt, ap);
-  va_end(ap);
-  if (n < 0 || (size_t)n >= o->cap - o->len) { o->full = 1; o->p[o->len] = '\0'; return; }
-  o->len += (size_t)n;
-}
-
-/* a number (JSON has no NaN: null, which the schema rejects, so a test notices) */
-static void put_num(Out *o, double v) {
-  if (isfinite(v)) putf(o, "%.9g", v);
-  else puts_(o, "null");
-}
-static void put_nums(Out *o, const double *v, int n, double scale) {
-  put(o, "[", 1);
-  for (int i = 0; i < n; i++) {
-    if (i) put(o, ",", 1);
-    put_num(o, v[i] * scale);
-  }
-  put(o, "]", 1);
-}
-static void put_bools(Out *o, const unsigned char *v, int n) {
-  put(o, "[", 1);
-  for (int i = 0; i < n; i++) puts_(o, v[i] ? (i ? ",true" : "true") : (i ? ",false" : "false"));
-  put(o, "]", 1);
-}
-
-/* length of the well-formed UTF-8 sequence at s (at most n bytes), 0 if malformed */
-static size_t utf8_seq(const unsigned char *s, size_t n) {
-  unsigned c = s[0];
-  size_t k;
-  unsigned cp;
-  if (c < 0x80) return 1;
-  if (c >= 0xC2 && c <= 0xDF) { k = 1; cp = c & 0x1F; }
-  else if (c >= 0xE0 && c <= 0xEF) { k = 2; cp = c & 0x0F; }
-  else if (c >= 0xF0 && c <= 0xF4) { k = 3; cp = c & 0x07; }
-  else return 0;
-  if (k >= n) return 0;
-  for (size_t j = 1; j <= k; j++) {
-    if ((s[j] & 0xC0) != 0x80) return 0;
-    cp = (cp << 6) | (s[j] & 0x3F);
-  }
-  if ((k == 2 && cp < 0x800) || (k == 3 && (cp < 0x10000 || cp > 0x10FFFF)) ||
-      (cp >= 0xD800 && cp <= 0xDFFF))
-    return 0;
-  return k + 1;
-}
-
-/* a JSON string; malformed UTF-8 becomes U+FFFD so the text frame stays valid */
-static void put_str(Out *o, const char *str) {
-  const unsigned char *s = (const unsigned char *)(str ? str : "");
-  size_t n = strlen((const char *)s);
-  put(o, "\"", 1);
-  for (size_t i = 0; i < n;) {
-    unsigned c = s[i];
-    if (c == '"' || c == '\\') { char b[2] = {'\\', (char)c}; put(o, b, 2); i++; }
-    else if (c < 0x20) { putf(o, "\\u%04x", c); i++; }
-    else {
-      size_t k = utf8_seq(s + i, n - i);
-      if (k == 0) { puts_(o, "\\ufffd"); i++; }
-      else { put(o, (const char *)s + i, k); i += k; }
-    }
-  }
-  put(o, "\"", 1);
-}
-
-static int finish(Out *o) { return o->full ? -1 : (int)o->len; }
-
-static Out out_init(char *buf, size_t cap) {
-  Out o = {buf, 0, cap, cap == 0};
-  if (cap) buf[0] = '\0';
-  return o;
-}
 
 /* ---- pieces ----------------------------------------------------------------------------- */
 
@@ -273,82 +182,6 @@ static void put_params(Out *o, const ModelParams *p) {
 
 /* the robot as its file describes it (docs/robot.md, no description); NULL: the paper's robot
  * from the planar parameters */
-static void put_exact(Out *o, const double *v, int n) {
-  put(o, "[", 1);
-  for (int i = 0; i < n; i++) putf(o, i ? ",%.17g" : "%.17g", v[i]);
-  put(o, "]", 1);
-}
-
-static void put_robot(Out *o, const Robot *given, const ModelParams *p) {
-  Robot paper;
-  const Robot *r = given;
-  if (!r) {
-    robot_from_params(p, &paper);
-    r = &paper;
-  }
-  int d = r->dim;
-  puts_(o, "{\"name\":");
-  put_str(o, r->name);
-  putf(o, ",\"dim\":%d,\"gravity\":", d);
-  put_nums(o, r->gravity, d, 1.0);
-  puts_(o, ",\"bodies\":[");
-  for (int j = 0; j < r->n_bodies; j++) {
-    const RobotBody *b = &r->body[j];
-    puts_(o, j ? ",{\"name\":" : "{\"name\":");
-    put_str(o, b->name);
-    puts_(o, ",\"mass\":");
-    put_num(o, b->mass);
-    puts_(o, ",\"inertia\":");
-    if (d == 2) {
-      put_num(o, b->inertia[8]);
-    } else {
-      put(o, "[", 1);
-      for (int i = 0; i < 3; i++) {
-        if (i) put(o, ",", 1);
-        put_exact(o, b->inertia + 3 * i, 3);
-      }
-      put(o, "]", 1);
-    }
-    puts_(o, ",\"position\":");
-    put_exact(o, b->p0, d);
-    if (d == 3) {
-      puts_(o, ",\"orientation\":");
-      put_exact(o, b->q0, 4);
-    }
-    put(o, "}", 1);
-  }
-  puts_(o, "],\"cables\":[");
-  for (int i = 0; i < r->n_cables; i++) {
-    const RobotCable *c = &r->cable[i];
-    double lim[2] = {c->tau_min, c->tau_max};
-    puts_(o, i ? ",{\"anchor\":" : "{\"anchor\":");
-    put_str(o, c->anchor == ROBOT_GROUND ? "ground" : r->body[c->anchor].name);
-    puts_(o, ",\"anchor_point\":");
-    put_exact(o, c->A0, d);
-    puts_(o, ",\"body\":");
-    put_str(o, r->body[c->body].name);
-    puts_(o, ",\"point\":");
-    put_exact(o, c->B0, d);
-    puts_(o, ",\"density\":");
-    put_num(o, c->rho);
-    puts_(o, ",\"tension_limits\":");
-    put_nums(o, lim, 2, 1.0);
-    put(o, "}", 1);
-  }
-  puts_(o, "],\"loads\":[");
-  for (int l = 0; l < r->n_loads; l++) {
-    const RobotLoad *ld = &r->load[l];
-    puts_(o, l ? ",{\"body\":" : "{\"body\":");
-    put_str(o, r->body[ld->body].name);
-    puts_(o, ",\"point\":");
-    put_exact(o, ld->point, d);
-    puts_(o, ",\"force\":");
-    put_exact(o, ld->force, d);
-    put(o, "}", 1);
-  }
-  puts_(o, "]}");
-}
-
 int codec_encode_hello(char *buf, size_t cap, const HelloInfo *h) {
   const SimDef *d = h->def;
   const CommandLimits *l = h->lim;
@@ -361,7 +194,7 @@ int codec_encode_hello(char *buf, size_t cap, const HelloInfo *h) {
        h->time_scale, codec_resolver_name(d->resolver) ? codec_resolver_name(d->resolver) : "pinv");
   put_params(&o, &d->params);
   puts_(&o, ",\"robot\":");
-  put_robot(&o, h->robot, &d->params);
+  codec_put_robot(&o, h->robot, &d->params);
   puts_(&o, ",\"scenario\":{\"name\":");
   put_str(&o, d->name);
   putf(&o, ",\"duration\":%.9g,\"end_mode\":\"%s\",\"waypoints\":", d->duration,
@@ -555,100 +388,5 @@ int codec_encode_error(char *buf, size_t cap, CommandErrorCode code, const char 
     puts_(&o, id_json);
   }
   put(&o, "}", 1);
-  return finish(&o);
-}
-
-/* ---- spatial rooms (protocol/README.md, "Spatial rooms") ---------------------------------- */
-
-/* {"name":..,"p":[3],"q":[4],"euler_deg":[3],"v":[3],"w":[3],"p_des":[3],"q_des":[4],
- *  "err_mm":..,"rot_err_deg":..} of body j */
-static void put_body(Out *o, const Robot *r, const SpatialFrame *f, int j) {
-  double eul[3], e2 = 0, r2 = 0;
-  spatial_quat_to_euler(f->q[j], eul);
-  for (int k = 0; k < 3; k++) {
-    e2 += f->err_pos[j][k] * f->err_pos[j][k];
-    r2 += f->err_rot[j][k] * f->err_rot[j][k];
-  }
-  puts_(o, "{\"name\":");
-  put_str(o, r->body[j].name);
-  puts_(o, ",\"p\":");
-  put_nums(o, f->p[j], 3, 1.0);
-  puts_(o, ",\"q\":");
-  put_nums(o, f->q[j], 4, 1.0);
-  puts_(o, ",\"euler_deg\":");
-  put_nums(o, eul, 3, RAD2DEG);
-  puts_(o, ",\"v\":");
-  put_nums(o, f->v[j], 3, 1.0);
-  puts_(o, ",\"w\":");
-  put_nums(o, f->w[j], 3, 1.0);
-  puts_(o, ",\"p_des\":");
-  put_nums(o, f->p_des[j], 3, 1.0);
-  puts_(o, ",\"q_des\":");
-  put_nums(o, f->q_des[j], 4, 1.0);
-  puts_(o, ",\"err_mm\":");
-  put_num(o, 1e3 * sqrt(e2));
-  puts_(o, ",\"rot_err_deg\":");
-  put_num(o, RAD2DEG * sqrt(r2));
-  put(o, "}", 1);
-}
-
-int codec_encode_spatial_state(char *buf, size_t cap, const Robot *r, const SpatialFrame *f, const FrameMeta *m) {
-  Out o = out_init(buf, cap);
-  int nc = r->n_cables;
-  putf(&o, "{\"type\":\"state\",\"seq\":%llu,\"t\":", (unsigned long long)m->seq);
-  put_num(&o, f->t);
-  puts_(&o, ",\"wall_time\":");
-  putf(&o, "%.6f", m->wall_time);
-  putf(&o, ",\"paused\":%s,\"failed\":%s,\"time_scale\":", m->paused ? "true" : "false", f->failed ? "true" : "false");
-  put_num(&o, m->time_scale);
-  puts_(&o, ",\"rtf\":");
-  put_num(&o, m->rtf);
-  puts_(&o, ",\"bodies\":[");
-  for (int j = 0; j < r->n_bodies; j++) {
-    if (j) put(&o, ",", 1);
-    put_body(&o, r, f, j);
-  }
-  puts_(&o, "],\"cables\":{\"A\":[");
-  for (int i = 0; i < nc; i++) {
-    if (i) put(&o, ",", 1);
-    put_nums(&o, f->A[i], 3, 1.0);
-  }
-  puts_(&o, "],\"B\":[");
-  for (int i = 0; i < nc; i++) {
-    if (i) put(&o, ",", 1);
-    put_nums(&o, f->B[i], 3, 1.0);
-  }
-  puts_(&o, "],\"length\":");
-  put_nums(&o, f->L, nc, 1.0);
-  puts_(&o, ",\"tension\":");
-  put_nums(&o, f->tau, nc, 1.0);
-  puts_(&o, ",\"tension_cmd\":");
-  put_nums(&o, f->tau_cmd, nc, 1.0);
-  puts_(&o, ",\"saturated\":");
-  put_bools(&o, f->saturated, nc);
-  puts_(&o, ",\"push\":");
-  put_bools(&o, f->push, nc);
-  putf(&o, ",\"infeasible\":%s},\"disturbance\":{\"F_ext\":[", f->infeasible ? "true" : "false");
-  for (int j = 0; j < r->n_bodies; j++) {
-    if (j) put(&o, ",", 1);
-    put_nums(&o, f->F_ext[j], 6, 1.0);
-  }
-  puts_(&o, "]},\"solver\":{");
-  const SimStats *st = &f->stats;
-  putf(&o, "\"steps\":%ld,\"residual_evals\":%ld,\"jacobian_evals\":%ld,\"error_test_fails\":%ld,"
-           "\"nonlin_conv_fails\":%ld,\"reinits\":%ld,\"last_step\":",
-       st->steps, st->residual_evals, st->jacobian_evals, st->error_test_fails, st->nonlin_conv_fails, st->reinits);
-  put_num(&o, st->last_step);
-  puts_(&o, ",\"wall_s\":");
-  put_num(&o, st->wall_s);
-  puts_(&o, ",\"push_time\":");
-  put_num(&o, st->push_time);
-  puts_(&o, ",\"saturated_time\":");
-  put_num(&o, st->saturated_time);
-  puts_(&o, ",\"infeasible_time\":");
-  put_num(&o, st->infeasible_time);
-  puts_(&o, ",\"quat_drift\":");
-  put_num(&o, f->quat_drift);
-  puts_(&o, "},\"skipped\":0}");
   return finish(&o);
 }
