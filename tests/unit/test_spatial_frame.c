@@ -65,7 +65,7 @@ static void hello_carries_the_robot(void **state) {
   char err[1024];
   def = sim_default_def();
   CommandLimits lim = codec_command_limits(1e5);
-  HelloInfo h = {&def, &lim, "mmsim test", 1, 0.0, 0, 0, 1.0, 30.0, NULL};
+  HelloInfo h = {.def = &def, .lim = &lim, .server = "mmsim test", .client_id = 1, .time_scale = 1.0, .default_rate_hz = 30.0};
   assert_true(codec_encode_hello(buf, sizeof buf, &h) > 0);
   cJSON *o = cJSON_Parse(buf), *r = cJSON_GetObjectItem(o, "robot");
   assert_non_null(r);
