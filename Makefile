@@ -42,12 +42,13 @@ BENCH_BIN := $(BENCH_SRC:bench/%.c=$(BUILD)/bench/%)
 MMSIM := $(BUILD)/mmsim
 
 .SECONDARY:
-.PHONY: all deps build test unit integration webtest screenshot bench run report sanitize fuzz fuzz-run check-layers clean
+.PHONY: all deps build test unit integration integration-asan webtest screenshot bench run report sanitize fuzz fuzz-run check-layers clean
 
-# libFuzzer targets (tests/fuzz/fuzz_*.c) over the model, sim and codec layers, built with clang
+# libFuzzer targets (tests/fuzz/fuzz_*.c) over the model, sim and codec layers and the socket-free
+# part of the net layer (net/wire.c), built with clang
 FUZZ_SECONDS ?= 30
 FUZZ_DIR := $(BUILD)/fuzz
-FUZZ_LIB_SRC := $(foreach l,model sim codec,$(wildcard server/$(l)/*.c))
+FUZZ_LIB_SRC := $(foreach l,model sim codec,$(wildcard server/$(l)/*.c)) server/net/wire.c
 FUZZ_FLAGS := -std=c11 -g -O1 -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined \
   -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -Iserver
 FUZZ_OBJ := $(FUZZ_LIB_SRC:%.c=$(FUZZ_DIR)/%.o)
@@ -114,12 +115,13 @@ screenshot: build
 	@MMSIM_SCREENSHOT=$(CURDIR)/docs/screenshot.png bash tests/run-web.sh $(MMSIM)
 
 # every test: unit, the unit tests again under ASan+UBSan, the fuzzers, the real binary and
-# server on loopback, the viewer in headless Chromium
+# server on loopback (release, then ASan+UBSan), the viewer in headless Chromium
 test: build
 	@$(MAKE) --no-print-directory unit
 	@$(MAKE) --no-print-directory sanitize
 	@$(MAKE) --no-print-directory fuzz
 	@$(MAKE) --no-print-directory integration
+	@$(MAKE) --no-print-directory integration-asan
 	@$(MAKE) --no-print-directory webtest
 	@echo "make test: all tests passed"
 
@@ -127,6 +129,7 @@ bench: build $(BENCH_BIN)
 	@for b in $(BENCH_BIN); do $$b || exit 1; done
 	@bash bench/run-sweep-bench.sh $(MMSIM) $(BUILD)/bench/bench_sweep
 	@if [ -f bench/run-bench.sh ]; then bash bench/run-bench.sh $(MMSIM); fi
+	@/usr/bin/python3 bench/churn.py $(MMSIM)
 
 run: build
 	$(MMSIM) serve --scenario scenarios/paper.json --bind 127.0.0.1 --port $(PORT)
@@ -155,9 +158,27 @@ fuzz-run:
 	    || { tail -40 $(FUZZ_DIR)/fuzz-$$n.log; echo "fuzz $$n: FAILED"; exit 1; }; \
 	  grep -E "stat::number_of_executed_units|Done" $(FUZZ_DIR)/fuzz-$$n.log | tail -2; done
 
+ASAN_MAKE = $(MAKE) --no-print-directory BUILD=build/asan OPT="-O1 -g -fno-omit-frame-pointer" \
+  EXTRA_CFLAGS="-fsanitize=address,undefined -fno-sanitize-recover=undefined"
 sanitize: deps
-	@$(MAKE) --no-print-directory BUILD=build/asan OPT="-O1 -g -fno-omit-frame-pointer" \
-	  EXTRA_CFLAGS="-fsanitize=address,undefined -fno-sanitize-recover=undefined" unit
+	@$(ASAN_MAKE) unit
+
+# the integration suite against a binary built with ASan + UBSan: a report on the server's
+# stderr fails the test that started it (tests/integration/mmsim_harness.py). Left out: the
+# packaging test (about the release binary's libraries) and the tests whose claims are rates
+# and real-time factors of the release build (stream, load, afap, commands, budget: a sanitized
+# binary is 2-3 times slower, and these fail under load without any memory error), and the
+# sweep under mpirun (LeakSanitizer counts Open MPI's allocations as leaks, so every rank exits
+# 1; with detect_leaks=0 it passes). A small quarantine of freed memory keeps the RSS checks
+# meaningful (ASan's default holds 256 MB); tests/lsan.supp names the leaks that are
+# libwebsockets' own.
+ASAN_SKIP := test_dockerfile.sh test_server_load.py test_server_stream.py test_server_afap.py \
+  test_server_commands.py test_server_budget.py test_cli_sweep.sh
+integration-asan: deps
+	@$(ASAN_MAKE) build
+	@ASAN_OPTIONS="quarantine_size_mb=1:thread_local_quarantine_size_kb=64$${ASAN_OPTIONS:+:$$ASAN_OPTIONS}" \
+	  LSAN_OPTIONS="suppressions=$(CURDIR)/tests/lsan.supp$${LSAN_OPTIONS:+:$$LSAN_OPTIONS}" \
+	  SKIP="$(ASAN_SKIP)" bash tests/run-integration.sh build/asan/mmsim
 
 clean:
 	rm -rf $(BUILD) build

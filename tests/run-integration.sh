@@ -3,6 +3,7 @@
 # the binary's path as its only argument, from the repository root; prints one line per test
 # and a summary, and fails if any test failed. Called by `make integration`.
 # usage: tests/run-integration.sh PATH/TO/mmsim [NAME_FILTER]
+# SKIP="a.sh b.py" leaves those tests out (the packaging test, for a sanitizer build).
 set -uo pipefail
 mmsim=${1:?usage: $0 PATH/TO/mmsim [NAME_FILTER]}
 filter=${2:-}
@@ -26,6 +27,7 @@ for t in tests/integration/test_*.sh tests/integration/test_*.py; do
   [ -e "$t" ] || continue
   name=$(basename "$t")
   [ -n "$filter" ] && [[ "$name" != *"$filter"* ]] && continue
+  [[ " ${SKIP:-} " == *" $name "* ]] && continue
   start=$(date +%s%N)
   case "$t" in
     *.sh) timeout 600 bash "$t" "$mmsim" >"$logdir/$name.log" 2>&1 ;;

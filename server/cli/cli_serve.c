@@ -31,7 +31,8 @@ static const char usage_text[] =
   "  --port N         TCP port, 0 = any free one (default 8080)\n"
   "  --rate HZ        default state frame rate of a client, 1..120 (default 30)\n"
   "  --time-scale S   simulated seconds per wall second, 0 = as fast as possible (default 1)\n"
-  "  --web DIR        directory served at / (default web)\n"
+  "  --web DIR        directory served at / (default: web, else the web/ of the tree\n"
+  "                   mmsim was built in)\n"
   "  --token TOKEN    only clients that present TOKEN (/ws?token=TOKEN or an auth message)\n"
   "                   may change the simulation; everyone may watch. Default: $MMSIM_TOKEN\n"
   "  --insecure       allow a non-loopback --bind without a token\n"
@@ -85,13 +86,38 @@ static int csv_row(void *user, const SimFrame *f) {
   return runcsv_write_row(c->f, row) != 0 || ferror(c->f) ? -1 : 0;
 }
 
+/* the viewer without --web: web/ in the working directory, else the web/ of the tree the
+ * binary was built in (build/mmsim, build/asan/mmsim -> web) or installed beside
+ * (bin/mmsim -> share/mmsim/web) */
+static const char *default_web_dir(char *buf, size_t cap) {
+  if (access("web/index.html", R_OK) == 0) return "web";
+  char dir[PATH_MAX];
+  ssize_t n = readlink("/proc/self/exe", dir, sizeof dir - 1);
+  if (n <= 0) return "web";
+  dir[n] = '\0';
+  for (int up = 0; up < 3; up++) {
+    char *slash = strrchr(dir, '/');
+    if (!slash || slash == dir) break;
+    *slash = '\0';
+    static const char *const beside[] = {"/web", "/share/mmsim/web"};
+    for (int i = 0; i < 2; i++) {
+      int w = snprintf(buf, cap, "%s%s/index.html", dir, beside[i]);
+      if (w > 0 && (size_t)w < cap && access(buf, R_OK) == 0) {
+        buf[strlen(buf) - strlen("/index.html")] = '\0';
+        return buf;
+      }
+    }
+  }
+  return "web";
+}
+
 int cli_serve(int argc, char **argv) {
   const char *scenario = NULL, *v, *csv_path = NULL;
   NetConfig cfg = net_default_config();
   char err[1024];
   SimDef def;
   CsvOut csv = {NULL, NULL};
-  int loaded = 0, rc = 1, scenario_dir_given = 0;
+  int loaded = 0, rc = 1, scenario_dir_given = 0, web_given = 0;
   char scenario_dir[PATH_MAX];
 
   cfg.token = getenv("MMSIM_TOKEN");
@@ -104,6 +130,7 @@ int cli_serve(int argc, char **argv) {
     if ((r = cli_option_value(argc, argv, &i, "--scenario", &scenario)) != 0) {
     } else if ((r = cli_option_value(argc, argv, &i, "--bind", &cfg.bind)) != 0) {
     } else if ((r = cli_option_value(argc, argv, &i, "--web", &cfg.web_dir)) != 0) {
+      web_given = 1;
     } else if ((r = cli_option_value(argc, argv, &i, "--port", &v)) > 0) {
       char *end;
       long p = strtol(v, &end, 10);
@@ -155,6 +182,8 @@ int cli_serve(int argc, char **argv) {
     }
   }
 
+  char web[PATH_MAX];
+  if (!web_given) cfg.web_dir = default_web_dir(web, sizeof web);
   if (!scenario && access("scenarios/paper.json", R_OK) == 0) scenario = "scenarios/paper.json";
   if (scenario && codec_scenario_is_spatial(scenario)) {
     fprintf(stderr, "mmsim serve: '%s' is a spatial scenario (a dim-3 robot): not served live yet; "

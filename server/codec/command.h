@@ -112,6 +112,17 @@ int codec_command_is_room_request(CommandType t);
 /* Frees what a parsed create_room owns (its scenario). NULL-safe, idempotent. */
 void codec_command_release(Command *c);
 
+/* 1 if the n bytes are well-formed UTF-8 (no overlong forms, surrogates or values past
+ * U+10FFFF). */
+int codec_utf8_valid(const unsigned char *s, size_t n);
+
+/* 0 if the len bytes are one JSON value exactly as RFC 8259 writes it, surrounded by nothing
+ * but JSON whitespace; else -1 with *err: bad_json (a byte order mark, a leading zero, "1.",
+ * a NUL or other text after the value, a raw control character or \u0000 in a string, a
+ * lone surrogate, nesting deeper than 32) or not_finite (NaN, Infinity), naming the member
+ * ("waypoints[1].t") where the text goes wrong. Assumes valid UTF-8. */
+int codec_json_check(const char *buf, size_t len, CommandError *err);
+
 /* 1 if a command of this type changes the simulation (everything but subscribe, get_state,
  * ping and auth, join_room, leave_room and list_rooms): with an access token set, only
  * clients that presented it may send these. */

@@ -1,6 +1,7 @@
 /* Private to server/codec: the command parser on an already parsed JSON object, shared by
  * command_json.c (websocket messages) and command_record.c (the command lines of a
- * recording, whose numbers must be read once from their text to stay exact). */
+ * recording, whose numbers must be read once from their text to stay exact); the error
+ * filler shared with json_text.c (the text checks before cJSON). */
 #ifndef MMSIM_COMMAND_INTERNAL_H
 #define MMSIM_COMMAND_INTERNAL_H
 
@@ -13,5 +14,8 @@ int codec_command_from_json(const cJSON *root, const CommandLimits *lim, Command
 
 /* create_room, join_room, close_room (room_json.c): the members after type and id. */
 int codec_parse_room_command(const cJSON *root, Command *out, CommandError *e);
+
+/* fill e: code, field (may be "" or NULL) and the message "field: text"; returns -1 */
+int codec_command_error(CommandError *e, CommandErrorCode code, const char *field, const char *text);
 
 #endif

@@ -71,13 +71,7 @@ static void cat_utf8(char *dst, size_t cap, const char *s) {
   if (n + 1 < cap) copy_utf8(dst + n, cap - n, s);
 }
 
-/* always returns -1; the message is "field: text" (or text alone without a field) */
-static int fail(CommandError *e, CommandErrorCode code, const char *field, const char *fmt, ...) {
-  char text[200];
-  va_list ap;
-  va_start(ap, fmt);
-  vsnprintf(text, sizeof text, fmt, ap);
-  va_end(ap);
+int codec_command_error(CommandError *e, CommandErrorCode code, const char *field, const char *text) {
   e->code = code;
   copy_utf8(e->field, sizeof e->field, field ? field : "");
   e->message[0] = '\0';
@@ -87,6 +81,16 @@ static int fail(CommandError *e, CommandErrorCode code, const char *field, const
   }
   cat_utf8(e->message, sizeof e->message, text);
   return -1;
+}
+
+/* always returns -1; the message is "field: text" (or text alone without a field) */
+static int fail(CommandError *e, CommandErrorCode code, const char *field, const char *fmt, ...) {
+  char text[200];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(text, sizeof text, fmt, ap);
+  va_end(ap);
+  return codec_command_error(e, code, field, text);
 }
 
 /* path.key, path[i] */
@@ -101,31 +105,6 @@ static void join_index(char *out, size_t cap, const char *path, int i) {
 
 /* ---- text checks --------------------------------------------------------------------------- */
 
-/* 1 if the n bytes are well-formed UTF-8 (no overlongs, surrogates or values past U+10FFFF) */
-static int utf8_valid(const unsigned char *s, size_t n) {
-  size_t i = 0;
-  while (i < n) {
-    unsigned c = s[i];
-    if (c < 0x80) { i++; continue; }
-    size_t k;
-    unsigned cp;
-    if (c >= 0xC2 && c <= 0xDF) { k = 1; cp = c & 0x1F; }
-    else if (c >= 0xE0 && c <= 0xEF) { k = 2; cp = c & 0x0F; }
-    else if (c >= 0xF0 && c <= 0xF4) { k = 3; cp = c & 0x07; }
-    else return 0;
-    if (i + k >= n) return 0;
-    for (size_t j = 1; j <= k; j++) {
-      if ((s[i + j] & 0xC0) != 0x80) return 0;
-      cp = (cp << 6) | (s[i + j] & 0x3F);
-    }
-    if ((k == 2 && cp < 0x800) || (k == 3 && (cp < 0x10000 || cp > 0x10FFFF)) ||
-        (cp >= 0xD800 && cp <= 0xDFFF))
-      return 0;
-    i += k + 1;
-  }
-  return 1;
-}
-
 /* a string that spells a non-finite number: NaN, Inf, Infinity with optional sign */
 static int spells_nonfinite(const char *s) {
   if (*s == '+' || *s == '-') s++;
@@ -136,40 +115,6 @@ static int spells_nonfinite(const char *s) {
     if (i == n && s[n] == '\0') return 1;
   }
   return 0;
-}
-
-/* where cJSON stopped: does a NaN / Infinity token start there? */
-static int nonfinite_token_at(const char *p, const char *end) {
-  if (p < end && (*p == '-' || *p == '+')) p++;
-  static const char *const words[] = {"nan", "inf"};
-  for (size_t w = 0; w < 2; w++) {
-    size_t i = 0;
-    while (i < 3 && p + i < end && (p[i] | 0x20) == words[w][i]) i++;
-    if (i == 3) return 1;
-  }
-  return 0;
-}
-
-/* the key of the member whose value starts at p ("...\"kp\": [1, NaN" -> kp), or "" */
-static void key_before(const char *buf, const char *p, char *out, size_t cap) {
-  out[0] = '\0';
-  const char *q = p;
-  while (q > buf && (q[-1] == ' ' || q[-1] == '\t' || q[-1] == '\n' || q[-1] == '\r' ||
-                     q[-1] == ',' || q[-1] == '[' || (q[-1] >= '0' && q[-1] <= '9') ||
-                     q[-1] == '.' || q[-1] == '-' || q[-1] == '+' || q[-1] == 'e' || q[-1] == 'E'))
-    q--;
-  if (q <= buf || q[-1] != ':') return;
-  q--;
-  while (q > buf && (q[-1] == ' ' || q[-1] == '\t' || q[-1] == '\n' || q[-1] == '\r')) q--;
-  if (q <= buf || q[-1] != '"') return;
-  const char *kend = --q;
-  while (q > buf && q[-1] != '"') q--;
-  size_t n = (size_t)(kend - q);
-  if (q <= buf || n == 0 || n >= cap) return;
-  for (size_t i = 0; i < n; i++)
-    if (q[i] == '\\' || (unsigned char)q[i] < 0x20) return;
-  memcpy(out, q, n);
-  out[n] = '\0';
 }
 
 /* ---- member readers --------------------------------------------------------------------- */
@@ -523,28 +468,11 @@ int codec_parse_command(const char *buf, size_t len, const CommandLimits *lim, C
   e->field[0] = e->message[0] = '\0';
   if (len > CMD_MAX_BYTES)
     return fail(e, CERR_TOO_LARGE, "", "message of %zu bytes is larger than %d bytes", len, CMD_MAX_BYTES);
-  if (!utf8_valid((const unsigned char *)buf, len))
+  if (!codec_utf8_valid((const unsigned char *)buf, len))
     return fail(e, CERR_BAD_JSON, "", "message is not valid UTF-8");
-
-  const char *end = NULL;
-  cJSON *root = cJSON_ParseWithLengthOpts(buf, len, &end, 0);
-  if (!root) {
-    size_t at = end && end >= buf && end <= buf + len ? (size_t)(end - buf) : 0;
-    if (end && end >= buf && end < buf + len && nonfinite_token_at(end, buf + len)) {
-      char key[96];
-      key_before(buf, end, key, sizeof key);
-      return fail(e, CERR_NOT_FINITE, key, "NaN and Infinity are not numbers in JSON (at byte %zu)", at);
-    }
-    return fail(e, CERR_BAD_JSON, "", "malformed JSON near byte %zu", at);
-  }
-  /* nothing but whitespace may follow the value */
-  for (const char *p = end; p && p < buf + len; p++) {
-    if (*p != ' ' && *p != '\t' && *p != '\n' && *p != '\r' && *p != '\0') {
-      cJSON_Delete(root);
-      return fail(e, CERR_BAD_JSON, "", "malformed JSON: text after the object at byte %zu",
-                  (size_t)(p - buf));
-    }
-  }
+  if (codec_json_check(buf, len, e)) return -1;
+  cJSON *root = cJSON_ParseWithLength(buf, len);
+  if (!root) return fail(e, CERR_INTERNAL, "", "out of memory reading the message");
   int rc = codec_command_from_json(root, lim, out, e);
   cJSON_Delete(root);
   return rc;

@@ -1,4 +1,4 @@
-/* GET /healthz (a small JSON) and GET /metrics (Prometheus text exposition format 0.0.4) on
+/* GET and HEAD /healthz (a small JSON), /rooms and /metrics (Prometheus text exposition format 0.0.4) on
  * the callback mounts of the http protocol; every other path is the web/ file mount's. */
 #include <stdarg.h>
 #include <stdio.h>
@@ -117,46 +117,47 @@ static int plain_status(struct lws *wsi, unsigned code) {
 }
 
 int net_http_request(NetServer *n, struct lws *wsi, NetHttp *h) {
-  char uri[32];
+  static const char *const methods[] = {"GET", "POST", "OPTIONS", "PUT", "PATCH", "DELETE", "CONNECT", "HEAD"};
+  char *uri = NULL;
+  int uri_len = 0;
   n->stats.http_requests++;
-  if (lws_hdr_total_length(wsi, WSI_TOKEN_GET_URI) <= 0) return plain_status(wsi, HTTP_STATUS_METHOD_NOT_ALLOWED);
-  if (lws_hdr_copy(wsi, uri, sizeof uri, WSI_TOKEN_GET_URI) <= 0) return plain_status(wsi, HTTP_STATUS_NOT_FOUND);
+  int m = lws_http_get_uri_and_method(wsi, &uri, &uri_len);
+  const char *method = m >= 0 && m < 8 ? methods[m] : "";
+  NetRoute route = uri ? net_wire_route(method, uri, (size_t)uri_len) : NET_ROUTE_BAD_PATH;
+  if (route == NET_ROUTE_BAD_METHOD) return plain_status(wsi, HTTP_STATUS_METHOD_NOT_ALLOWED);
+  if (route == NET_ROUTE_BAD_PATH) return plain_status(wsi, HTTP_STATUS_BAD_REQUEST);
   Text t = {(char *)h->buf + LWS_PRE, 0, NET_HTTP_BODY, 0};
   t.p[0] = '\0';
-  if (strcmp(uri, "/healthz") == 0) {
+  const char *what = route == NET_ROUTE_HEALTHZ ? "/healthz" : route == NET_ROUTE_ROOMS ? "/rooms" : "/metrics", *type;
+  if (route == NET_ROUTE_HEALTHZ) {
     healthz(n, &t);
-    h->type = "application/json";
-  } else if (strcmp(uri, "/rooms") == 0) {
+    type = "application/json";
+  } else if (route == NET_ROUTE_ROOMS) {
     int len = net_rooms_json(n, t.p, t.cap);
     if (len < 0) t.full = 1;
     else t.len = (size_t)len;
-    h->type = "application/json";
-  } else if (strcmp(uri, "/metrics") == 0) {
+    type = "application/json";
+  } else if (route == NET_ROUTE_METRICS) {
     metrics(n, &t);
-    h->type = "text/plain; version=0.0.4; charset=utf-8";
+    type = "text/plain; version=0.0.4; charset=utf-8";
   } else {
     return plain_status(wsi, HTTP_STATUS_NOT_FOUND);
   }
   if (t.full) {
-    lwsl_err("mmsim: %s does not fit %d bytes\n", uri, NET_HTTP_BODY);
+    lwsl_err("mmsim: %s does not fit %d bytes\n", what, NET_HTTP_BODY);
     return plain_status(wsi, HTTP_STATUS_INTERNAL_SERVER_ERROR);
   }
-  h->status = HTTP_STATUS_OK;
-  h->len = (int)t.len;
+  int len = (int)t.len;
   unsigned char head[LWS_PRE + 512], *start = head + LWS_PRE, *p = start, *end = head + sizeof head - 1;
   static const char no_store[] = "no-store";
-  if (lws_add_http_common_headers(wsi, HTTP_STATUS_OK, h->type, (lws_filepos_t)h->len, &p, end) ||
+  if (lws_add_http_common_headers(wsi, HTTP_STATUS_OK, type, (lws_filepos_t)len, &p, end) ||
       lws_add_http_header_by_token(wsi, WSI_TOKEN_HTTP_CACHE_CONTROL, (const unsigned char *)no_store,
                                    (int)sizeof no_store - 1, &p, end) ||
       lws_finalize_write_http_header(wsi, start, &p, end))
     return 1;
-  lws_callback_on_writable(wsi);
-  return 0;
-}
-
-int net_http_writeable(struct lws *wsi, NetHttp *h) {
-  int len = h->len;
-  h->status = 0;
-  if (lws_write(wsi, h->buf + LWS_PRE, (size_t)len, LWS_WRITE_HTTP_FINAL) != len) return 1;
+  /* the body at once, not in a later WRITEABLE: libwebsockets 4.1 then goes on to the next of
+   * pipelined requests (after a deferred body it answers two and drops the rest) */
+  if (strcmp(method, "HEAD") != 0 && lws_write(wsi, h->buf + LWS_PRE, (size_t)len, LWS_WRITE_HTTP_FINAL) != len)
+    return 1;
   return lws_http_transaction_completed(wsi) ? -1 : 0;
 }

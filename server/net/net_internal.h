@@ -10,6 +10,7 @@
 #include <stdio.h>
 #include <libwebsockets.h>
 #include "net/net.h"
+#include "net/wire.h"
 #include "codec/command.h"
 #include "room/apply.h"
 #include "codec/frame.h"
@@ -56,15 +57,11 @@ struct NetSession {
   int closing;                      /* send what is queued, then close with close_code */
   int close_code;
 
-  char *rx;                         /* reassembly of a fragmented message (heap) */
-  size_t rx_len, rx_cap;
-  int rx_discard;                   /* oversize: drop the rest of this message */
+  NetInbox inbox;                   /* reassembly of a fragmented message */
 };
 
-/* An HTTP request on the callback mounts (/healthz, /metrics): its reply. */
+/* An HTTP request on the callback mounts (/healthz, /metrics, /rooms): its reply. */
 typedef struct NetHttp {
-  int len, status;                  /* status 0: not one of ours */
-  const char *type;                 /* content type */
   unsigned char buf[LWS_PRE + NET_HTTP_BODY];   /* the body at buf + LWS_PRE */
 } NetHttp;
 
@@ -154,8 +151,7 @@ void net_rooms_destroy(NetServer *n);
 /* the clients in room r */
 int net_room_clients(const NetServer *n, const Room *r);
 
-/* http.c: LWS_CALLBACK_HTTP and _HTTP_WRITEABLE of the callback mounts; lws return values */
+/* http.c: LWS_CALLBACK_HTTP of the callback mounts, answered at once; an lws return value */
 int net_http_request(NetServer *n, struct lws *wsi, NetHttp *h);
-int net_http_writeable(struct lws *wsi, NetHttp *h);
 
 #endif

@@ -68,9 +68,8 @@ static void session_gone(NetServer *n, NetSession *s) {
   for (int i = 0; i < n->n_rooms; i++) room_forget(n->rooms[i], s);
   net_session_join(n, s, NULL);
   free(s->ring);
-  free(s->rx);
+  net_inbox_clear(&s->inbox);
   s->ring = NULL;
-  s->rx = NULL;
   net_update_tick_rate(n);
 }
 
@@ -115,52 +114,33 @@ static void handle_message(NetServer *n, NetSession *s, const char *buf, size_t 
   codec_command_release(&c);
 }
 
-static void too_large(NetSession *s, size_t len) {
-  char msg[128];
-  snprintf(msg, sizeof msg, "message of more than %zu bytes is larger than %d bytes", len, CMD_MAX_BYTES);
-  net_send_error(s, CERR_TOO_LARGE, "", msg, NULL);
-  net_session_close(s, LWS_CLOSE_STATUS_MESSAGE_TOO_LARGE);
-  free(s->rx);
-  s->rx = NULL;
-  s->rx_len = s->rx_cap = 0;
-}
-
 /* one piece of a message; lws hands a message over in pieces (frames, and buffer-sized
  * parts of a frame) */
 static void receive(NetServer *n, NetSession *s, const char *in, size_t len) {
   if (s->closing) return;
-  int complete = lws_is_final_fragment(s->wsi) && lws_remaining_packet_payload(s->wsi) == 0;
-  int binary = lws_frame_is_binary(s->wsi);
-  if (complete && s->rx_len == 0) {
-    if (len > CMD_MAX_BYTES) too_large(s, len);
-    else handle_message(n, s, in, len, binary);
-    return;
-  }
-  if (s->rx_len + len > CMD_MAX_BYTES) {
-    too_large(s, s->rx_len + len);
-    return;
-  }
-  if (s->rx_len + len > s->rx_cap) {
-    size_t cap = s->rx_cap ? s->rx_cap : 4096;
-    while (cap < s->rx_len + len) cap *= 2;
-    if (cap > CMD_MAX_BYTES) cap = CMD_MAX_BYTES;
-    char *p = realloc(s->rx, cap);
-    if (!p) {
-      net_send_error(s, CERR_INTERNAL, "", "out of memory", NULL);
-      net_session_close(s, LWS_CLOSE_STATUS_UNEXPECTED_CONDITION);
-      return;
+  lws_validity_confirmed(s->wsi);      /* a client that talks is alive, pongs or not */
+  int last = lws_is_final_fragment(s->wsi) && lws_remaining_packet_payload(s->wsi) == 0;
+  NetTaken t = net_inbox_take(&s->inbox, in, len, last, lws_frame_is_binary(s->wsi), CMD_MAX_BYTES);
+  if (t.what == NET_TAKE_MESSAGE) {
+    handle_message(n, s, t.msg, t.len, t.binary);
+    net_inbox_clear(&s->inbox);       /* fragmented messages are rare: hold no memory between them */
+  } else if (t.what == NET_TAKE_CLOSE) {
+    if (t.code == LWS_CLOSE_STATUS_MESSAGE_TOO_LARGE) {
+      char msg[128];
+      snprintf(msg, sizeof msg, "message of more than %zu bytes is larger than %d bytes", t.size, CMD_MAX_BYTES);
+      net_send_error(s, CERR_TOO_LARGE, "", msg, NULL);
     }
-    s->rx = p;
-    s->rx_cap = cap;
+    net_session_close(s, t.code);
   }
-  memcpy(s->rx + s->rx_len, in, len);
-  s->rx_len += len;
-  if (complete) {
-    handle_message(n, s, s->rx, s->rx_len, binary);
-    free(s->rx);     /* fragmented messages are rare: hold no memory between them */
-    s->rx = NULL;
-    s->rx_len = s->rx_cap = 0;
-  }
+}
+
+/* a close frame from the client: a bad payload gets 1002 instead of its echo */
+static int peer_close(struct lws *wsi, const unsigned char *in, size_t len) {
+  const char *why = "";
+  int code = net_wire_close_check(in, len, &why);
+  if (code == 0) return 0;
+  lws_close_reason(wsi, (enum lws_close_status)code, (unsigned char *)(uintptr_t)why, strlen(why));
+  return -1;
 }
 
 /* ---- callbacks ---------------------------------------------------------------------------- */
@@ -178,10 +158,40 @@ static int origin_allowed(const NetServer *n, const char *origin) {
   return 0;
 }
 
-/* who may upgrade to a websocket (LWS_CALLBACK_HTTP_CONFIRM_UPGRADE): at /ws only, not while
- * shutting down, from an allowed origin, while there is room, with the right token if any */
-static int confirm_upgrade(NetServer *n, struct lws *wsi) {
+/* a header's value into buf (NULL when absent or longer than cap - 1) */
+static const char *header(struct lws *wsi, enum lws_token_indexes h, char *buf, int cap) {
+  if (lws_hdr_total_length(wsi, h) <= 0) return NULL;
+  return lws_hdr_copy(wsi, buf, cap, h) < 0 ? NULL : buf;
+}
+
+/* the query's token= into buf (CMD_TOKEN_MAX + 1 bytes): 1 given, 0 none, -1 given but longer
+ * than any token (so it cannot be the right one) */
+static int query_token(struct lws *wsi, char *buf) {
+  static char arg[NET_HEADER_BYTES + 1];     /* one service thread */
+  for (int i = 0;; i++) {
+    int len = lws_hdr_copy_fragment(wsi, arg, sizeof arg, WSI_TOKEN_HTTP_URI_ARGS, i);
+    if (len < 0) return 0;
+    if (len < 6 || strncmp(arg, "token=", 6) != 0) continue;
+    if (len - 6 > CMD_TOKEN_MAX) return -1;
+    memcpy(buf, arg + 6, (size_t)len - 5);
+    return 1;
+  }
+}
+
+/* who may upgrade to a websocket (LWS_CALLBACK_HTTP_CONFIRM_UPGRADE): a well-formed RFC 6455
+ * upgrade (never h2c), at /ws only, not while shutting down, from an allowed origin, while
+ * there is room, with the right token if any */
+static int confirm_upgrade(NetServer *n, struct lws *wsi, const char *upgrade) {
   char uri[32], buf[CMD_TOKEN_MAX + 16];
+  char conn[128], version[16], key[64], protocols[256], host[256];
+  NetWireUpgrade u = {upgrade, header(wsi, WSI_TOKEN_CONNECTION, conn, sizeof conn),
+                      header(wsi, WSI_TOKEN_VERSION, version, sizeof version),
+                      header(wsi, WSI_TOKEN_KEY, key, sizeof key),
+                      header(wsi, WSI_TOKEN_PROTOCOL, protocols, sizeof protocols),
+                      header(wsi, WSI_TOKEN_HOST, host, sizeof host)};
+  const char *why = "";
+  unsigned status = (unsigned)net_wire_upgrade_check(&u, &why);
+  if (status) return refuse(n, wsi, status, why);
   if (lws_hdr_copy(wsi, uri, sizeof uri, WSI_TOKEN_GET_URI) <= 0 || strcmp(uri, "/ws") != 0)
     return refuse(n, wsi, HTTP_STATUS_NOT_FOUND, "websockets are at /ws");
   if (n->draining) return refuse(n, wsi, HTTP_STATUS_SERVICE_UNAVAILABLE, "the server is shutting down");
@@ -192,8 +202,8 @@ static int confirm_upgrade(NetServer *n, struct lws *wsi) {
   }
   if (n->n_sessions >= n->cfg.max_clients)
     return refuse(n, wsi, HTTP_STATUS_SERVICE_UNAVAILABLE, "too many clients (--max-clients)");
-  const char *token = lws_get_urlarg_by_name(wsi, "token=", buf, sizeof buf);
-  if (token && n->token_len > 0 && !net_token_ok(n, token))
+  int given = query_token(wsi, buf);
+  if (given && n->token_len > 0 && (given < 0 || !net_token_ok(n, buf)))
     return refuse(n, wsi, HTTP_STATUS_FORBIDDEN, "wrong token");
   const char *room = lws_get_urlarg_by_name(wsi, "room=", buf, sizeof buf);
   if (room && !net_room_find(n, room)) return refuse(n, wsi, HTTP_STATUS_NOT_FOUND, "no such room (GET /rooms)");
@@ -206,9 +216,9 @@ static int filter_upgrade(NetServer *n, NetSession *s, struct lws *wsi) {
   char uri[32], buf[CMD_TOKEN_MAX + 16];
   if (lws_hdr_copy(wsi, uri, sizeof uri, WSI_TOKEN_GET_URI) <= 0 || strcmp(uri, "/ws") != 0) return 1;
   if (n->draining || n->n_sessions >= n->cfg.max_clients) return 1;
-  const char *token = lws_get_urlarg_by_name(wsi, "token=", buf, sizeof buf);
-  if (token && n->token_len > 0) {
-    if (!net_token_ok(n, token)) return 1;
+  int given = query_token(wsi, buf);
+  if (given && n->token_len > 0) {
+    if (given < 0 || !net_token_ok(n, buf)) return 1;
     s->authorized = 1;
   }
   const char *room = lws_get_urlarg_by_name(wsi, "room=", buf, sizeof buf);
@@ -228,24 +238,18 @@ static int callback_http(struct lws *wsi, enum lws_callback_reasons reason, void
     case LWS_CALLBACK_FILTER_NETWORK_CONNECTION:
       return n && n->draining;     /* shutting down: no new connections */
     case LWS_CALLBACK_HTTP_CONFIRM_UPGRADE:
-      return confirm_upgrade(n, wsi);
-    case LWS_CALLBACK_FILTER_HTTP_CONNECTION: {
+      return confirm_upgrade(n, wsi, in ? (const char *)in : "");
+    case LWS_CALLBACK_FILTER_HTTP_CONNECTION:
       /* a NUL in the path (raw or %00) would cut it short: refuse rather than serve the cut */
-      static char uri[NET_HEADER_BYTES + 1];   /* one service thread */
-      int total = lws_hdr_copy(wsi, uri, sizeof uri, WSI_TOKEN_GET_URI);
-      if (total > 0 && strlen(uri) != (size_t)total) {
+      if (net_wire_route("GET", in, len) == NET_ROUTE_BAD_PATH) {
         lws_return_http_status(wsi, HTTP_STATUS_BAD_REQUEST, "bad path");
         return 1;
       }
       break;
-    }
     case LWS_CALLBACK_FILTER_PROTOCOL_CONNECTION:
       return 1;    /* a websocket upgrade that did not ask for mmsim.v1 lands here */
     case LWS_CALLBACK_HTTP:
       if (h) return net_http_request(n, wsi, h);
-      break;
-    case LWS_CALLBACK_HTTP_WRITEABLE:
-      if (h && h->status) return net_http_writeable(wsi, h);
       break;
     default:
       break;
@@ -268,6 +272,8 @@ static int callback_ws(struct lws *wsi, enum lws_callback_reasons reason, void *
     case LWS_CALLBACK_RECEIVE:
       if (s->live) receive(n, s, in, len);
       return 0;
+    case LWS_CALLBACK_WS_PEER_INITIATED_CLOSE:
+      return peer_close(wsi, in, len);
     case LWS_CALLBACK_SERVER_WRITEABLE:
       return s->live ? net_session_writeable(s) : -1;
     default:
@@ -313,6 +319,24 @@ static int parse_origins(NetServer *n, const char *list, char *err, size_t errle
 }
 
 /* ---- the server ----------------------------------------------------------------------------- */
+
+/* what lws logs while the context is created: held back, so that our own message about a
+ * port in use comes first (one service thread, one context at a time) */
+static char lws_held[512];
+static size_t lws_held_len;
+
+static void hold_lws_log(int level, const char *line) {
+  (void)level;
+  size_t n = strcspn(line, "\n");
+  if (lws_held_len && lws_held_len + 2 < sizeof lws_held) {
+    memcpy(lws_held + lws_held_len, "; ", 2);
+    lws_held_len += 2;
+  }
+  if (n > sizeof lws_held - 1 - lws_held_len) n = sizeof lws_held - 1 - lws_held_len;
+  memcpy(lws_held + lws_held_len, line, n);
+  lws_held_len += n;
+  lws_held[lws_held_len] = '\0';
+}
 
 NetServer *net_create(const NetConfig *cfg, const SimDef *def, char *err, size_t errlen) {
   struct stat st;
@@ -427,7 +451,7 @@ NetServer *net_create(const NetConfig *cfg, const SimDef *def, char *err, size_t
   struct lws_context_creation_info info;
   memset(&info, 0, sizeof info);
   info.port = cfg->port;
-  info.iface = n->bind;
+  info.iface = strcmp(n->bind, "localhost") == 0 ? "127.0.0.1" : n->bind;   /* lws takes no names */
   info.protocols = n->protocols;
   info.mounts = &n->mount_health;
   info.extensions = NULL;                      /* no permessage-deflate */
@@ -437,13 +461,17 @@ NetServer *net_create(const NetConfig *cfg, const SimDef *def, char *err, size_t
   info.options = LWS_SERVER_OPTION_FAIL_UPON_UNABLE_TO_BIND;
   info.max_http_header_data = NET_HEADER_BYTES;   /* longer requests are dropped unanswered */
   if (!strchr(n->bind, ':')) info.options |= LWS_SERVER_OPTION_DISABLE_IPV6;
-  lws_set_log_level(LLL_ERR | LLL_WARN, NULL);
+  lws_held_len = 0;
+  lws_held[0] = '\0';
+  lws_set_log_level(LLL_ERR | LLL_WARN, hold_lws_log);
   n->ctx = lws_create_context(&info);
+  lws_set_log_level(LLL_ERR | LLL_WARN, lwsl_emit_stderr);
   if (!n->ctx) {
-    snprintf(err, errlen, "--bind/--port: cannot listen on %s:%d (address in use or not local?)",
-             n->bind, cfg->port);
+    snprintf(err, errlen, "--bind/--port: cannot listen on %s:%d (address in use or not local?)%s%s",
+             n->bind, cfg->port, lws_held_len ? "\n  libwebsockets: " : "", lws_held);
     goto fail;
   }
+  if (lws_held_len) fprintf(stderr, "libwebsockets: %s\n", lws_held);
   n->vh = lws_get_vhost_by_name(n->ctx, "default");
   n->port = n->vh ? lws_get_vhost_listen_port(n->vh) : cfg->port;
   if (net_rooms_start(n, def, err, errlen) != 0) goto fail;

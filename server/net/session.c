@@ -107,6 +107,8 @@ int net_session_writeable(NetSession *s) {
   } else if (s->closing) {
     const char *r = s->close_code == LWS_CLOSE_STATUS_MESSAGE_TOO_LARGE ? "message too large"
                     : s->close_code == LWS_CLOSE_STATUS_GOINGAWAY     ? "server shutting down"
+                    : s->close_code == LWS_CLOSE_STATUS_INVALID_PAYLOAD ? "text message is not valid UTF-8"
+                    : s->close_code == LWS_CLOSE_STATUS_UNEXPECTED_CONDITION ? "out of memory"
                                                                        : "client too slow";
     lws_close_reason(s->wsi, (enum lws_close_status)s->close_code, (unsigned char *)(uintptr_t)r,
                      strlen(r));

@@ -31,7 +31,7 @@ CASES = [
     ('{"type": "ping", "id": 4, "extra": true}', "unknown_field", "extra", 4),
     (gains(id=5, kp=[1, 2]), "bad_field", "kp", 5),
     (gains(id=6, kp=["1e5", 1, 1]), "bad_field", "kp[0]", 6),
-    (gains(id=7).replace('"kd": [10000000.0', '"kd": [NaN'), "not_finite", "kd", None),   # malformed JSON: no id to echo
+    (gains(id=7).replace('"kd": [10000000.0', '"kd": [NaN'), "not_finite", "kd[0]", None),   # malformed JSON: no id to echo
     (gains(id=8, kp=[1, "Infinity", 1]), "not_finite", "kp[1]", 8),
     (gains(id=9).replace("100000.0]", "1e999]", 1), "not_finite", "kp[2]", 9),
     (gains(id=10, kp=[1, -5, 1]), "out_of_range", "kp[1]", 10),

@@ -1,12 +1,14 @@
 """Dead peers are closed by the ping/pong timeout: a client that completed the handshake and
 then neither reads nor answers pings is hung up within ~20 s (lws validity policy: ping after
 10 s idle, hang up after 20 s), while a client that only reads (its library answers the pings)
-stays connected and keeps getting frames."""
+stays connected and keeps getting frames, and so does one that never answers a ping but sends
+a message every 4 s (a message counts as a sign of life, as protocol/README.md says)."""
 import asyncio
 import socket
 import time
 
 from mmsim_harness import Server, check, connect, hello, raw_ws_connect, states
+from wsraw import RawWs, frame
 
 WAIT_S = 27
 
@@ -16,18 +18,27 @@ async def main_async(srv):
     dead = raw_ws_connect(srv.port)
     live = await connect(srv, ping_interval=None)   # never pings itself, only answers
     await hello(live)
-    check(srv.fds() == fds0 + 2, "two connections not open")
+    talker = RawWs(srv.port)                        # answers no ping, sends a ping command
+    check(srv.fds() == fds0 + 3, "three connections not open")
+    talked = 0
     t0 = time.monotonic()
     closed_at = None
     frames = 0
     while time.monotonic() - t0 < WAIT_S:
         frames += len(await states(live, 1.0))
-        if closed_at is None and srv.fds() == fds0 + 1:
+        if time.monotonic() - t0 > 4 * talked:
+            talker.send(frame(1, b'{"type":"ping"}'))
+            talker.messages(0.05)                   # read, but never answer a ping
+            talked += 1
+        if closed_at is None and srv.fds() == fds0 + 2:
             closed_at = time.monotonic() - t0
     print(f"dead peer closed after {closed_at} s; live client got {frames} frames in {WAIT_S} s")
     check(closed_at is not None and 15 <= closed_at <= 26, f"dead peer closed after {closed_at} s")
     check(frames >= 25 * WAIT_S, f"live client got only {frames} frames")
     check(live.open, "the live, silent client was closed")
+    check(talker.outcome(0.2)[0] == "open" and srv.fds() == fds0 + 2,
+          "a client that talks but answers no ping was closed")
+    talker.close()
     # the server's side of the dead connection is gone: reading it ends in EOF
     dead.settimeout(2)
     eof = False

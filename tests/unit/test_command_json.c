@@ -139,7 +139,7 @@ typedef struct Bad {
 } Bad;
 
 static const Bad bad[] = {
-  {"{\"type\":", CERR_BAD_JSON, ""},
+  {"{\"type\":", CERR_BAD_JSON, "type"},
   {"", CERR_BAD_JSON, ""},
   {"[1,2]", CERR_BAD_JSON, ""},
   {"{\"type\":\"ping\"} x", CERR_BAD_JSON, ""},
@@ -158,7 +158,7 @@ static const Bad bad[] = {
   {"{\"type\":\"set_gains\",\"stage\":\"micro\",\"kp\":[1,2,3],\"kd\":[1,2,1e300]}", CERR_OUT_OF_RANGE, "kd[2]"},
   {"{\"type\":\"set_gains\",\"stage\":\"micro\",\"kp\":[1,2,1e999],\"kd\":[1,2,3]}", CERR_NOT_FINITE, "kp[2]"},
   {"{\"type\":\"set_gains\",\"stage\":\"micro\",\"kp\":[1,2,\"NaN\"],\"kd\":[1,2,3]}", CERR_NOT_FINITE, "kp[2]"},
-  {"{\"type\":\"set_gains\",\"stage\":\"micro\",\"kp\":[1,2,NaN],\"kd\":[1,2,3]}", CERR_NOT_FINITE, "kp"},
+  {"{\"type\":\"set_gains\",\"stage\":\"micro\",\"kp\":[1,2,NaN],\"kd\":[1,2,3]}", CERR_NOT_FINITE, "kp[2]"},
   {"{\"type\":\"set_gains\",\"stage\":\"micro\",\"kp\":[1,2,3],\"kd\":-Infinity}", CERR_NOT_FINITE, "kd"},
   {"{\"type\":\"set_gains\",\"stage\":\"nano\",\"kp\":[1,2,3],\"kd\":[1,2,3]}", CERR_OUT_OF_RANGE, "stage"},
   {"{\"type\":\"set_gains\",\"stage\":1,\"kp\":[1,2,3],\"kd\":[1,2,3]}", CERR_BAD_FIELD, "stage"},
