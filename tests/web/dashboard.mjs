@@ -323,13 +323,13 @@ export async function dashboardTests({ page, log, BIN }) {
     const hello = log.received.filter((m) => m.type === 'hello').pop();
     assert(sub.rate_hz === hello.rates.max_hz, `subscribed at ${sub.rate_hz} Hz, the server's top rate is ${hello.rates.max_hz}`);
     await sleep(800);
-    const s0 = log.states;
+    const s0 = log.states, w0 = Date.now();
     const samples = [];
     for (let k = 0; k < 10; k++) {
       samples.push(await page.evaluate(() => ({ head: Number(document.getElementById('sim-time').textContent), plot: window.__mmsim.plotter.xRange[1] })));
       await sleep(100);
     }
-    const rate = (log.states - s0) / 1.0;
+    const rate = (log.states - s0) / ((Date.now() - w0) / 1000);
     for (const s of samples) assert(Math.abs(s.head - s.plot) < 0.0015, `header t = ${s.head} while the plot ends at ${s.plot}`);
     const n1 = log.sent.length;
     await page.fill('#time-scale', '1');
