@@ -178,6 +178,10 @@ void codec_spatial_scenario_free(SpatialDef *def);
 /* 1 if the scenario file names a dim-3 robot (a spatial scenario), else 0 (also when it cannot
  * be read: the planar loader then says why). */
 int codec_scenario_is_spatial(const char *path);
+/* A scenario's "robot": a file name (looked up as codec_robot_path says) or the robot object
+ * itself, inline, so that paths into the scenario ("robot.bodies[0].mass", as sweeps use them)
+ * reach its fields. Messages start with "robot". */
+int codec_scenario_robot(const cJSON *it, const char *base_dir, Robot *out, char *err, size_t errlen);
 /* Where a scenario's robot file is: base_dir/file if readable, else file as given. */
 int codec_robot_path(const char *file, const char *base_dir, char *out, size_t n);
 /* One disturbance object of a scenario ("disturbances[i]" as path), csv files relative to

@@ -203,6 +203,18 @@ int codec_load_robot_file(const char *path, Robot *out, char *err, size_t errlen
   return 0;
 }
 
+int codec_scenario_robot(const cJSON *it, const char *base_dir, Robot *out, char *err, size_t errlen) {
+  char path[4096], msg[768];
+  if (cJSON_IsObject(it)) {
+    if (codec_robot_from_json(it, out, msg, sizeof msg)) return codec_errorf(err, errlen, "robot.%s", msg);
+    return 0;
+  }
+  if (!cJSON_IsString(it)) return codec_errorf(err, errlen, "robot: expected a file name or a robot object");
+  codec_robot_path(it->valuestring, base_dir, path, sizeof path);
+  if (codec_load_robot_file(path, out, msg, sizeof msg)) return codec_errorf(err, errlen, "robot: %s", msg);
+  return 0;
+}
+
 static cJSON *vec(const double *x, int n) { return cJSON_CreateDoubleArray(x, n); }
 
 cJSON *codec_robot_to_json(const Robot *r) {

@@ -445,15 +445,13 @@ static int read_disturbances(const cJSON *arr, const char *base_dir, SimDef *def
 static int read_planar_robot(const cJSON *obj, const cJSON *it, const char *base_dir, ModelParams *p,
                              char *err, size_t errlen) {
   Robot *r = malloc(sizeof *r);
-  char path[4096], msg[768];
+  char msg[768];
   int rc = -1;
   if (!r) return codec_errorf(err, errlen, "robot: out of memory");
   if (item_of(obj, "params")) codec_errorf(err, errlen, "robot: a scenario gives \"robot\" or \"params\", not both");
-  else if (!cJSON_IsString(it)) codec_errorf(err, errlen, "robot: expected a file name");
-  else if (codec_robot_path(it->valuestring, base_dir, path, sizeof path), codec_load_robot_file(path, r, msg, sizeof msg))
-    codec_errorf(err, errlen, "robot: %s", msg);
-  else if (r->dim != 2) codec_errorf(err, errlen, "robot: '%s' is a dim-3 robot (a spatial scenario)", it->valuestring);
-  else if (codec_robot_params(r, p, msg, sizeof msg)) codec_errorf(err, errlen, "robot: %s: %s", it->valuestring, msg);
+  else if (codec_scenario_robot(it, base_dir, r, err, errlen)) rc = -1;
+  else if (r->dim != 2) codec_errorf(err, errlen, "robot: a dim-3 robot (a spatial scenario)");
+  else if (codec_robot_params(r, p, msg, sizeof msg)) codec_errorf(err, errlen, "robot: %s", msg);
   else rc = 0;
   free(r);
   return rc;

@@ -126,7 +126,6 @@ int codec_spatial_scenario_from_json(const cJSON *obj, SpatialDef *out, const ch
                                      "tau_min", "solver", "duration", "output_rate", NULL};
   SpatialDef *def = calloc(1, sizeof *def);
   const cJSON *it;
-  char path[4096], msg[768];
   int rc = -1;
   if (!def) return codec_errorf(err, errlen, "scenario: out of memory");
   if (codec_check_keys(obj, "", keys, err, errlen)) goto done;
@@ -148,17 +147,13 @@ int codec_spatial_scenario_from_json(const cJSON *obj, SpatialDef *out, const ch
     goto done;
   }
   it = cJSON_GetObjectItemCaseSensitive(obj, "robot");
-  if (!cJSON_IsString(it)) {
-    codec_errorf(err, errlen, "robot: %s", it ? "expected a file name" : "missing (a robot file)");
+  if (!it) {
+    codec_errorf(err, errlen, "robot: missing (a robot file or a robot object)");
     goto done;
   }
-  codec_robot_path(it->valuestring, base_dir, path, sizeof path);
-  if (codec_load_robot_file(path, &def->robot, msg, sizeof msg)) {
-    codec_errorf(err, errlen, "robot: %s", msg);
-    goto done;
-  }
+  if (codec_scenario_robot(it, base_dir, &def->robot, err, errlen)) goto done;
   if (def->robot.dim != 3) {
-    codec_errorf(err, errlen, "robot: '%s' is a dim-2 robot (a planar scenario)", it->valuestring);
+    codec_errorf(err, errlen, "robot: a dim-2 robot (a planar scenario)");
     goto done;
   }
   for (int j = 0; j < def->robot.n_bodies; j++) {
@@ -235,7 +230,10 @@ int codec_scenario_is_spatial(const char *path) {
   else snprintf(dir, sizeof dir, "%.*s", slash == path ? 1 : (int)(slash - path), path);
   if (codec_read_json_file(path, &root, err, sizeof err)) return 0;
   const cJSON *it = cJSON_GetObjectItemCaseSensitive(root, "robot");
-  if (cJSON_IsString(it)) {
+  if (cJSON_IsObject(it)) {
+    const cJSON *dim = cJSON_GetObjectItemCaseSensitive(it, "dim");
+    spatial = cJSON_IsNumber(dim) && dim->valuedouble == 3;
+  } else if (cJSON_IsString(it)) {
     cJSON *robot;
     codec_robot_path(it->valuestring, dir, file, sizeof file);
     if (codec_read_json_file(file, &robot, err, sizeof err) == 0) {

@@ -40,6 +40,33 @@ PY
 "$mmsim" run --scenario "$tmp/paper-robot.json" --out "$tmp/paper-robot" >/dev/null 2>"$tmp/err" || fail "paper robot-file run: $(cat "$tmp/err")"
 cmp -s "$tmp/paper/run.csv" "$tmp/paper-robot/run.csv" || fail "robots/paper-2x4rpr.json does not give the params' run.csv"
 
+# the robot inline instead of a file name: the same run, and a sweep reaches its fields by path
+$py - "$tmp/paper-robot.json" "$root/robots/paper-2x4rpr.json" "$tmp/paper-inline.json" "$tmp/sweep.json" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+s["robot"] = json.load(open(sys.argv[2]))
+json.dump(s, open(sys.argv[3], "w"))
+s["duration"] = 1.0
+json.dump(s, open(sys.argv[3].replace(".json", "-1s.json"), "w"))
+json.dump({"description": "the macro platform's mass, a robot field reached by path",
+           "scenario": sys.argv[3].replace(".json", "-1s.json"),
+           "grid": {"robot.bodies[0].mass": [2500, 5000]}}, open(sys.argv[4], "w"))
+PY
+"$mmsim" run --scenario "$tmp/paper-inline.json" --out "$tmp/paper-inline" >/dev/null 2>"$tmp/err" || fail "inline robot run: $(cat "$tmp/err")"
+cmp -s "$tmp/paper/run.csv" "$tmp/paper-inline/run.csv" || fail "an inline robot does not give the file's run.csv"
+if "$mmsim" sweep "$tmp/sweep.json" --out "$tmp/sw" >/dev/null 2>"$tmp/err"; then
+  "$mmsim" sweep "$tmp/sweep.json" --scenario-of 1 >"$tmp/sw1.json" 2>"$tmp/err" || fail "--scenario-of: $(cat "$tmp/err")"
+  $py - "$tmp/sw/sweep.csv" "$tmp/sw1.json" <<'PY' || fail "the sweep over robot.bodies[0].mass"
+import csv, json, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert [r["status"] for r in rows] == ["ok", "ok"], rows
+assert json.load(open(sys.argv[2]))["params"]["M"] == 5000   # the run's scenario, resolved
+assert rows[0]["macro.pos_err_max_mm"] != rows[1]["macro.pos_err_max_mm"], "the mass changed nothing"
+PY
+else
+  fail "sweep over robot.bodies[0].mass: $(cat "$tmp/err")"
+fi
+
 # the LAR: every planar summary key, the lift keeps every cable taut, |q| stays 1
 if ! "$mmsim" run --scenario scenarios/lar-spatial.json --out "$tmp/lar" --assert 'micro.tau_min_N > 0' \
      --assert 'macro.tau_min_N > 0' --assert 'solver.quat_norm_drift_max < 1e-9' --assert 'saturated_fraction <= 0' \
