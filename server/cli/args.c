@@ -1,7 +1,10 @@
 /* Command-line option helpers shared by the mmsim subcommands. */
 #include "cli/args.h"
 
+#include <errno.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <sys/types.h>
 
 int cli_option_value(int argc, char **argv, int *i, const char *name, const char **out) {
   size_t n = strlen(name);
@@ -22,4 +25,20 @@ const char *cli_find_option(int argc, char **argv, const char *name) {
     if (cli_option_value(argc, argv, &i, name, &v) == 1) return v;
   }
   return NULL;
+}
+
+int cli_make_dirs(const char *path) {
+  char buf[4096];
+  size_t n = strlen(path);
+  if (n == 0 || n >= sizeof buf) return -1;
+  memcpy(buf, path, n + 1);
+  for (size_t i = 1; i <= n; i++) {
+    if (buf[i] != '/' && buf[i] != '\0') continue;
+    char c = buf[i];
+    buf[i] = '\0';
+    if (mkdir(buf, 0777) != 0 && errno != EEXIST) return -1;
+    buf[i] = c;
+  }
+  struct stat st;
+  return stat(path, &st) == 0 && S_ISDIR(st.st_mode) ? 0 : -1;
 }

@@ -9,4 +9,7 @@ int cli_option_value(int argc, char **argv, int *i, const char *name, const char
 /* The value of the first "--name VALUE" or "--name=VALUE" in argv, or NULL. */
 const char *cli_find_option(int argc, char **argv, const char *name);
 
+/* mkdir -p: 0 if path is (now) a directory, -1 otherwise (errno set). */
+int cli_make_dirs(const char *path);
+
 #endif

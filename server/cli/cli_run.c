@@ -244,23 +244,6 @@ fail:
   return 2;
 }
 
-/* mkdir -p; 0 ok */
-static int make_dirs(const char *path) {
-  char buf[4096];
-  size_t n = strlen(path);
-  if (n == 0 || n >= sizeof buf) return -1;
-  memcpy(buf, path, n + 1);
-  for (size_t i = 1; i <= n; i++) {
-    if (buf[i] != '/' && buf[i] != '\0') continue;
-    char c = buf[i];
-    buf[i] = '\0';
-    if (mkdir(buf, 0777) != 0 && errno != EEXIST) return -1;
-    buf[i] = c;
-  }
-  struct stat st;
-  return stat(path, &st) == 0 && S_ISDIR(st.st_mode) ? 0 : -1;
-}
-
 static FILE *open_out(const char *dir, const char *name, char *path, size_t pathlen) {
   snprintf(path, pathlen, "%s/%s", dir, name);
   return fopen(path, "w");
@@ -349,7 +332,7 @@ static int run_replay(const RunOpts *o) {
   }
   have_def = 1;
   lim = codec_command_limits(def.force_limit);
-  if (make_dirs(o->out_dir) != 0) {
+  if (cli_make_dirs(o->out_dir) != 0) {
     fprintf(stderr, "mmsim run: --out '%s': cannot create the directory: %s\n", o->out_dir, strerror(errno));
     goto done;
   }
@@ -472,7 +455,7 @@ int cli_run(int argc, char **argv) {
   }
   long n_samples = runner_n_samples(&def);
 
-  if (make_dirs(o.out_dir) != 0) {
+  if (cli_make_dirs(o.out_dir) != 0) {
     fprintf(stderr, "mmsim run: --out '%s': cannot create the directory: %s\n", o.out_dir, strerror(errno));
     rc = 2;
     goto done;

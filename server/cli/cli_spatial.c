@@ -89,18 +89,6 @@ static int parse(int argc, char **argv, SpatialOpts *o, int inverse, double *rat
   return 0;
 }
 
-static int make_dirs(const char *path) {
-  char buf[4096];
-  snprintf(buf, sizeof buf, "%s", path);
-  for (char *p = buf + 1; *p; p++)
-    if (*p == '/') {
-      *p = '\0';
-      if (mkdir(buf, 0777) != 0 && errno != EEXIST) return -1;
-      *p = '/';
-    }
-  return mkdir(buf, 0777) != 0 && errno != EEXIST ? -1 : 0;
-}
-
 static FILE *open_out(const char *dir, const char *name) {
   char path[4200];
   snprintf(path, sizeof path, "%s/%s", dir, name);
@@ -268,7 +256,7 @@ int cli_run_spatial(int argc, char **argv) {
     goto done;
   }
   long n_k = (long)kmax + 1, n = n_k + (kmax / rate < T * (1 - 1e-12) ? 1 : 0), k = 0;
-  if (make_dirs(dir)) {
+  if (cli_make_dirs(dir)) {
     fprintf(stderr, "mmsim run: --out '%s': cannot create the directory: %s\n", dir, strerror(errno));
     rc = 2;
     goto done;
@@ -403,7 +391,7 @@ int cli_inverse_spatial(int argc, char **argv) {
   int n = spatial_ndof(r), nc = r->n_cables, ns = r->n_bodies < 2 ? 1 : 2;
   *rigid = *r;
   for (int i = 0; i < nc; i++) rigid->cable[i].rho = 0;
-  if (make_dirs(o.out_dir) || !(csv = open_out(o.out_dir, "inverse.csv"))) {
+  if (cli_make_dirs(o.out_dir) || !(csv = open_out(o.out_dir, "inverse.csv"))) {
     rc = 2;
     goto done;
   }

@@ -320,23 +320,6 @@ static void worker_run(const ParWorld *w, const SweepSpec *s) {
 
 /* ---- the output folder ------------------------------------------------------------------- */
 
-/* mkdir -p; 0 ok */
-static int make_dirs(const char *path) {
-  char buf[4096];
-  size_t n = strlen(path);
-  if (n == 0 || n >= sizeof buf) return -1;
-  memcpy(buf, path, n + 1);
-  for (size_t i = 1; i <= n; i++) {
-    if (buf[i] != '/' && buf[i] != '\0') continue;
-    char c = buf[i];
-    buf[i] = '\0';
-    if (mkdir(buf, 0777) != 0 && errno != EEXIST) return -1;
-    buf[i] = c;
-  }
-  struct stat st;
-  return stat(path, &st) == 0 && S_ISDIR(st.st_mode) ? 0 : -1;
-}
-
 /* read the rows of an earlier start from the journal (fd, locked), drop a line a kill cut
  * short; 0 ok */
 static int read_journal(Manager *m, int fd, char *err, size_t errlen) {
@@ -385,7 +368,7 @@ static int open_out(Manager *m, const SweepOpts *o, char *err, size_t errlen) {
   size_t old_len = 0;
   int rc = 2;
   if (!text) return snprintf(err, errlen, "out of memory"), 2;
-  if (make_dirs(o->out_dir) != 0) {
+  if (cli_make_dirs(o->out_dir) != 0) {
     snprintf(err, errlen, "--out '%s': cannot create the directory: %s", o->out_dir, strerror(errno));
     goto done;
   }
