@@ -44,7 +44,8 @@ export async function roomsTests({ browser, URL_, hello, BIN }) {
       const ack = await waitFor(() => l.received.find((m) => m.type === 'ack' && m.command === 'create_room'), 6000, 'create_room acknowledged');
       await waitFor(async () => (await text(p, '#room-name')) === 'dash lockstep', 6000, 'joined: the header names the room');
       assert(new URL(p.url()).searchParams.get('room') === ack.room, `the URL ${p.url()} does not name room ${ack.room}`);
-      assert(/lock-step/.test(await text(p, '#run-state')), `run state "${await text(p, '#run-state')}" in a lock-step room`);
+      // the header refreshes at least every 250 ms; hello already said the clock
+      await waitFor(async () => /lock-step/.test(await text(p, '#run-state')), 2000, 'the run state says lock-step');
       assert(await p.locator('#btn-pause').isDisabled() && !(await p.locator('#btn-step').isDisabled()), 'in a lock-step room pause should be off and step on');
       const t0 = Number(await text(p, '#sim-time'));
       await p.fill('#step-dt', '0.5');

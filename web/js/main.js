@@ -127,8 +127,9 @@ let lastEnabledKey = '';
 function runState() {
   const f = state.latest;
   if (connState.state !== 'connected') return ['unknown', 'unknown (not connected)'];
-  if (!f) return ['unknown', '–'];
-  if (f.failed) return ['failed', 'failed'];
+  // before the room's first frame, what hello said (a lock-step room may send none until a step)
+  if (f ? f.failed : state.failure) return ['failed', 'failed'];
+  if (!f && !state.lockstep) return ['unknown', '–'];
   if (state.lockstep) return ['paused', state.pauseReason === 'end_of_run' ? 'ended (lock-step)' : 'lock-step: advances on step'];
   if (f.paused && state.pauseReason === 'end_of_run') return ['paused', 'ended (held at the end)'];
   return f.paused ? ['paused', 'paused'] : ['running', 'running'];
