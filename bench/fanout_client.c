@@ -5,8 +5,10 @@
  * simulation, without disturbing the run). Measures frames received, each frame's age
  * (receipt time minus the frame's wall_time: same host, same clock), the real-time factor the
  * frames report, and each command's round trip (sent to its ack). Prints one JSON line.
+ * With SETS > 0 each watcher first subscribes at HZ to one of SETS distinct field sets
+ * (watcher i: every field but the bits of i % SETS), so the server encodes SETS frames a tick.
  * Loopback only; bounded in time.
- *   usage: fanout_client PORT N SECONDS [M RATE]      (default M = 5, RATE = 10) */
+ *   usage: fanout_client PORT N SECONDS [M RATE [SETS HZ]]   (default M = 5, RATE = 10, SETS = 0) */
 #include <libwebsockets.h>
 #include <math.h>
 #include <stdio.h>
@@ -42,6 +44,8 @@ static struct {
   struct lws_context *ctx;
   int port, n, m, seconds, connected, failed, done;
   double rate;                        /* commands per second and commander */
+  int sets;                           /* distinct subscriptions of the watchers, 0 = none */
+  double sub_hz;                      /* their rate */
   Client *c;                          /* n watchers, then m commanders */
   double t_start, t_end;              /* measurement window, CLOCK_REALTIME s */
   Hist age, rtt;
@@ -114,6 +118,10 @@ static int callback(struct lws *wsi, enum lws_callback_reasons reason, void *use
     case LWS_CALLBACK_CLIENT_ESTABLISHED:
       c->up = 1;
       B.connected++;
+      if (c->idx < B.n && B.sets > 0) {
+        c->due = 1;
+        lws_callback_on_writable(wsi);
+      }
       break;
     case LWS_CALLBACK_CLIENT_CONNECTION_ERROR:
       fprintf(stderr, "fanout_client: client %d: %s\n", c ? c->idx : -1, in ? (const char *)in : "error");
@@ -133,7 +141,21 @@ static int callback(struct lws *wsi, enum lws_callback_reasons reason, void *use
       }
       break;
     case LWS_CALLBACK_CLIENT_WRITEABLE:
-      if (c->idx >= B.n && c->due) {
+      if (c->idx < B.n && c->due) {
+        static const char *const names[] = {"macro", "micro", "desired", "error", "cables",
+                                            "disturbance", "solver"};
+        char msg[LWS_PRE + 256], *p = msg + LWS_PRE;
+        unsigned fields = 127u - (unsigned)(c->idx % B.sets);
+        int n = snprintf(p, 256, "{\"type\":\"subscribe\",\"rate_hz\":%g,\"fields\":[", B.sub_hz);
+        for (int b = 0, first = 1; b < 7; b++)
+          if (fields & (1u << b)) {
+            n += snprintf(p + n, 256 - (size_t)n, "%s\"%s\"", first ? "" : ",", names[b]);
+            first = 0;
+          }
+        n += snprintf(p + n, 256 - (size_t)n, "]}");
+        c->due = 0;
+        if (lws_write(wsi, (unsigned char *)p, (size_t)n, LWS_WRITE_TEXT) < n) return -1;
+      } else if (c->idx >= B.n && c->due) {
         unsigned char msg[LWS_PRE + 128];
         long id = c->next_id++;
         int n = snprintf((char *)msg + LWS_PRE, 128,
@@ -211,16 +233,19 @@ static double pct(const Hist *h, double p) {
 }
 
 int main(int argc, char **argv) {
-  if (argc != 4 && argc != 6) {
-    fprintf(stderr, "usage: fanout_client PORT N SECONDS [M RATE]\n");
+  if (argc != 4 && argc != 6 && argc != 8) {
+    fprintf(stderr, "usage: fanout_client PORT N SECONDS [M RATE [SETS HZ]]\n");
     return 2;
   }
   B.port = atoi(argv[1]);
   B.n = atoi(argv[2]);
   B.seconds = atoi(argv[3]);
-  B.m = argc == 6 ? atoi(argv[4]) : 5;
-  B.rate = argc == 6 ? atof(argv[5]) : 10.0;
-  if (B.port <= 0 || B.n <= 0 || B.seconds < 3 || B.m < 1 || B.m > 1000 || !(B.rate > 0 && B.rate <= 1000)) {
+  B.m = argc >= 6 ? atoi(argv[4]) : 5;
+  B.rate = argc >= 6 ? atof(argv[5]) : 10.0;
+  B.sets = argc == 8 ? atoi(argv[6]) : 0;
+  B.sub_hz = argc == 8 ? atof(argv[7]) : 30.0;
+  if (B.port <= 0 || B.n <= 0 || B.seconds < 3 || B.m < 1 || B.m > 1000 || !(B.rate > 0 && B.rate <= 1000) ||
+      B.sets < 0 || B.sets > 127 || !(B.sub_hz >= 1 && B.sub_hz <= 120)) {
     fprintf(stderr, "fanout_client: bad arguments\n");
     return 2;
   }

@@ -88,6 +88,54 @@ echo "frame's wall_time; sim/wall: simulated seconds per wall second seen by cli
 echo "command (set_time_scale, applied at the next tick) sent until its ack arrived (one frame"
 echo "period = 33.3 ms); CPU: of one core."
 
+# distinct subscriptions (issue 11): BENCH_FANOUT_N (default 300) watchers at 120 Hz split
+# over 1..32 distinct field sets; a state frame is encoded once per set and tick, so CPU should
+# barely grow with the number of sets
+fan_n=${BENCH_FANOUT_N:-300}
+echo
+echo "fan-out at 120 Hz: $fan_n watchers (--rate 120) over SETS distinct subscriptions, ${seconds} s each:"
+printf '%7s %11s %9s %9s %8s %14s\n' sets frames/s "Hz min" "age p99" "CPU %" "encodes/tick"
+for sets in ${BENCH_FANOUT_SETS:-1 8 16 32}; do
+  "$mmsim" serve --bind 127.0.0.1 --port 0 --rate 120 >"$tmp/serve.out" 2>"$tmp/serve.err" &
+  srv_pid=$!
+  port=
+  for _ in $(seq 100); do
+    port=$(sed -n 's|^mmsim: serving http://127.0.0.1:\([0-9]*\)/.*|\1|p' "$tmp/serve.out")
+    [ -n "$port" ] && break
+    sleep 0.1
+  done
+  [ -n "$port" ] || { echo "run-bench: server did not start: $(cat "$tmp/serve.err")" >&2; exit 1; }
+  m0=$(curl -s "http://127.0.0.1:$port/metrics")
+  c0=$(ticks "$srv_pid"); w0=$(date +%s%N)
+  if ! "$client" "$port" "$fan_n" "$seconds" 1 1 "$sets" 120 >"$tmp/run.json" 2>"$tmp/run.err"; then
+    echo "run-bench: sets=$sets: $(tail -n 3 "$tmp/run.err")" >&2
+    status=1
+  fi
+  c1=$(ticks "$srv_pid"); w1=$(date +%s%N)
+  m1=$(curl -s "http://127.0.0.1:$port/metrics")
+  kill -TERM "$srv_pid"
+  wait "$srv_pid" || { echo "run-bench: server exited $? (sets=$sets)" >&2; status=1; }
+  srv_pid=
+  /usr/bin/python3 - "$tmp/run.json" "$sets" "$c0" "$c1" "$w0" "$w1" "$hz" "$m0" "$m1" <<'PY' || status=1
+import json, sys
+run, sets, c0, c1, w0, w1, hz, m0, m1 = sys.argv[1:]
+r = json.loads(open(run).read())
+cpu = 100.0 * (float(c1) - float(c0)) / float(hz) / ((int(w1) - int(w0)) / 1e9)
+def metric(text, name):
+    for line in text.splitlines():
+        if line.startswith(name + " "):
+            return float(line.split()[1])
+    return None
+e0, e1 = metric(m0, "mmsim_frames_encoded_total"), metric(m1, "mmsim_frames_encoded_total")
+t0, t1 = metric(m0, "mmsim_ticks_total"), metric(m1, "mmsim_ticks_total")
+per_tick = f"{(e1 - e0) / (t1 - t0):14.2f}" if e0 is not None and t1 > t0 else f"{'-':>14}"
+print(f"{int(sets):7d} {r['frames_per_s']:11.0f} {r['client_hz_min']:9.2f} {r['age_p99_ms']:7.2f}ms "
+      f"{cpu:8.1f} {per_tick}")
+PY
+done
+echo "encodes/tick: mmsim_frames_encoded_total over mmsim_ticks_total across the run (connects"
+echo "and the warm-up included)."
+
 # rooms (issue 12): lock-step round trips with a C client and through the Python client, then
 # 16 realtime paper rooms plus a stepped lock-step room at once
 lockstep=$out/lockstep_client

@@ -99,6 +99,8 @@ static void metrics(NetServer *n, Text *t) {
          (double)rs->overruns);
   metric(t, "mmsim_step_jobs_continued_total", "counter",
          "Ticks on which a step longer than the tick's budget went on.", (double)rs->jobs_continued);
+  metric(t, "mmsim_frames_encoded_total", "counter",
+         "State frames encoded, at most one per field set and tick in each room.", (double)rs->frames_encoded);
   metric(t, "mmsim_rooms", "gauge", "Rooms open now, main included.", n->n_rooms);
   metric(t, "mmsim_rooms_created_total", "counter", "Rooms created by clients.", (double)st->rooms_created);
   metric(t, "mmsim_rooms_closed_total", "counter", "Rooms closed (close_room or idle).", (double)st->rooms_closed);

@@ -1,5 +1,6 @@
 /* A room's life and what it tells: creation on a definition (canonical when recorded), the
  * state frames encoded once per field set and tick, hello, the run state, destruction. */
+#include <assert.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -79,28 +80,22 @@ void room_destroy(Room *r) {
   if (r->sim) room_record_close(r, sim_frame(r->sim)->t);
   else if (r->rec) fclose(r->rec);
   sim_destroy(r->sim);
+  for (int i = 0; i < ROOM_CACHE; i++) free(r->cache[i]);
   free(r->scratch);
   free(r->queue);
   free(r);
 }
 
 const RoomFrame *room_frame(Room *r, unsigned fields) {
-  RoomFrame *slot = NULL;
-  for (int i = 0; i < ROOM_CACHE; i++) {
-    RoomFrame *c = &r->cache[i];
-    if (c->seq != 0 && c->fields == fields) {
-      if (c->seq == r->meta.seq) return c;
-      slot = c;
-      break;
-    }
-  }
-  if (!slot) {
-    slot = &r->cache[r->cache_next];
-    r->cache_next = (r->cache_next + 1) % ROOM_CACHE;
-  }
+  assert(fields < ROOM_CACHE);
+  RoomFrame *slot = r->cache[fields];
+  if (!slot) slot = r->cache[fields] = calloc(1, sizeof *slot);
+  if (!slot) slot = &r->cache_spare;
+  else if (slot->seq == r->meta.seq) return slot;
   slot->fields = fields;
   slot->seq = r->meta.seq;
   slot->len = codec_encode_state_head(slot->buf, sizeof slot->buf, sim_frame(r->sim), &r->meta, fields);
+  r->st->frames_encoded++;
   if (slot->len < 0) fprintf(stderr, "mmsim: state frame does not fit %zu bytes\n", sizeof slot->buf);
   return slot;
 }

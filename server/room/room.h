@@ -19,7 +19,7 @@
 #define ROOM_ID_MAX 32               /* bytes of a room id, NUL included */
 #define ROOM_NAME_MAX 64             /* bytes of a room name, NUL included */
 #define ROOM_QUEUE 64                /* commands waiting in one room */
-#define ROOM_CACHE 8                 /* encoded state frames kept, one per field set */
+#define ROOM_CACHE (FRAME_F_ALL + 1)  /* encoded state frames kept: one slot per field set */
 
 typedef enum RoomClock { ROOM_REALTIME = 0, ROOM_LOCKSTEP = 1 } RoomClock;
 
@@ -50,6 +50,8 @@ typedef struct RoomStats {
   uint64_t solver_failures;
   uint64_t record_errors[2];          /* failed writes: [0] --record, [1] the csv rows */
   uint64_t jobs_continued;            /* ticks on which a long step went on */
+  uint64_t frames_encoded;            /* state frame heads encoded (at most one per field set
+                                         and tick) */
 } RoomStats;
 
 typedef struct RoomConfig {
@@ -101,7 +103,8 @@ void room_forget(Room *r, const void *client);
  * Returns 1 if the state changed (a new frame is worth sending). */
 int room_tick(Room *r, double now, double deadline);
 
-/* The latest state encoded for fields (cached per tick), and the frame's seq. */
+/* The latest state encoded for fields (a FRAME_F_* mask), and the frame's seq: encoded at most
+ * once per field set and tick, however many sets the clients ask for. */
 const RoomFrame *room_frame(Room *r, unsigned fields);
 uint64_t room_seq(const Room *r);
 

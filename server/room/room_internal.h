@@ -51,8 +51,8 @@ struct Room {
   int changed;                      /* lock-step: the state changed since the last frame */
 
   FrameMeta meta;
-  RoomFrame cache[ROOM_CACHE];
-  int cache_next;
+  RoomFrame *cache[ROOM_CACHE];      /* by field set; allocated on first use */
+  RoomFrame cache_spare;            /* when that allocation fails: encoded on every call */
 
   RoomQueued *queue;                /* ROOM_QUEUE, ring */
   int q_head, q_len;

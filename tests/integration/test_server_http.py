@@ -22,7 +22,7 @@ DOCUMENTED = {
     "mmsim_commands_rejected_total": "counter", "mmsim_sim_time_seconds": "gauge",
     "mmsim_realtime_factor": "gauge", "mmsim_solver_steps_total": "counter",
     "mmsim_solver_failures_total": "counter", "process_resident_memory_bytes": "gauge",
-    "mmsim_record_errors_total": "counter",
+    "mmsim_record_errors_total": "counter", "mmsim_frames_encoded_total": "counter",
 }
 CODES = ["bad_json", "bad_type", "unknown_field", "bad_field", "not_finite", "out_of_range",
          "too_large", "not_paused", "solver_failed", "internal", "forbidden", "rate_limited"]
