@@ -16,6 +16,7 @@ import { results, sleep, test, assert, waitFor, watchPage, text, replyTo, pixelC
 import { dashboardTests } from './dashboard.mjs';
 import { layoutTests } from './layout.mjs';
 import { roomsTests } from './rooms.mjs';
+import { spatialUnitTests } from './spatial.mjs';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const root = path.resolve(here, '../..');
@@ -268,6 +269,7 @@ try {
 
   await dashboardTests({ page, log, BIN });
   await layoutTests({ browser, URL_ });
+  await spatialUnitTests({ browser, URL_, root });
   await roomsTests({ browser, URL_, BIN, hello: log.received.find((m) => m.type === 'hello') });
 
   await test('pause stops sim time; step advances it by dt; resume restarts it', async () => {

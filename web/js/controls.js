@@ -19,7 +19,7 @@ export function fmtGainValue(v) {
 }
 export function fmtGainArray(a) {
   if (!Array.isArray(a)) return '–';
-  if (a.length === 3 && a[0] === a[1] && a[1] === a[2]) return fmtGainValue(a[0]);
+  if (a.length >= 3 && a.every((v) => v === a[0])) return fmtGainValue(a[0]);
   return a.map(fmtGainValue).join(', ');
 }
 function fmtVec(a, unit) {
@@ -103,6 +103,8 @@ export class Controls {
       $('btn-resume').disabled = !paused || failed;
       $('btn-step').disabled = !paused || failed;
     }
+    // planar waypoints have no meaning for a spatial robot (the panel says so)
+    if (this.state.spatial) for (const el of document.querySelectorAll('#traj-form button')) el.disabled = true;
   }
 
   // ---------------------------------------------------------------- commands
@@ -174,7 +176,8 @@ export class Controls {
       const text = $(`gain-${stage}-${k}`).value.trim();
       if (text === '' && cur) return cur[k];
       const toks = text.split(/[\s,;]+/).filter((x) => x !== '').map(typedValue);
-      return toks.length === 1 ? [toks[0], toks[0], toks[0]] : toks;
+      // one number: every axis (3 of a planar stage, 6 of a spatial body)
+      return toks.length === 1 ? new Array(this.state.spatial ? 6 : 3).fill(toks[0]) : toks;
     };
     const msg = { type: 'set_gains', stage, kp: parse('kp'), kd: parse('kd') };
     this.command(msg, `gain-${stage}-msg`, `${stage} gains applied`).then((ack) => {

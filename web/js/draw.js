@@ -266,9 +266,13 @@ export class ErrorView extends CanvasView {
     if (!c) return;
     const C = theme.colors;
     // current offsets actual - desired (m)
-    const cur = st && st.error && st.error.macro && st.error.micro
-      ? { macro: [-st.error.macro.x, -st.error.macro.y], micro: [-st.error.micro.x, -st.error.micro.y] }
-      : null;
+    // a spatial frame: actual − desired in the world's x-y plane (a top view of the error)
+    const sb = st && Array.isArray(st.bodies) && st.bodies.length >= 2 && st.bodies.every((b) => b.p && b.p_des) ? st.bodies : null;
+    const xy = (b) => [b.p[0] - b.p_des[0], b.p[1] - b.p_des[1]];
+    const cur = sb ? { macro: xy(sb[0]), micro: xy(sb[1]) }
+      : st && st.error && st.error.macro && st.error.micro
+        ? { macro: [-st.error.macro.x, -st.error.macro.y], micro: [-st.error.micro.x, -st.error.micro.y] }
+        : null;
     let m = 0;
     for (const q of trail) m = Math.max(m, Math.hypot(q.macro[0], q.macro[1]), Math.hypot(q.micro[0], q.micro[1]));
     if (cur) m = Math.max(m, Math.hypot(...cur.macro), Math.hypot(...cur.micro));
@@ -285,7 +289,10 @@ export class ErrorView extends CanvasView {
     this.setFrame(0, 0, s);
     this.note('+ desired', 10, 16, { color: C.desired });
     const fx = (v, unit) => quantity(v, unit, 3);
-    if (st && st.error) {
+    if (sb) {
+      sb.slice(0, 2).forEach((b, j) => this.note(`● ${b.name} |e| ${fx(b.err_mm / 1000, 'm')} (3-D), rotation ${fx(b.rot_err_deg, 'deg')}`, 10, 30 + 14 * j, { color: j ? C.micro : C.macro }));
+      this.note('top view: x right, y up', 10, 58, { color: C.muted, size: 10 });
+    } else if (st && st.error) {
       const em = st.error.macro, eu = st.error.micro;
       if (em) this.note(`● macro |e| ${fx(Math.hypot(em.x, em.y), 'm')}, φ ${fx(em.phi_deg, 'deg')}`, 10, 30, { color: C.macro });
       if (eu) this.note(`● micro |e| ${fx(Math.hypot(eu.x, eu.y), 'm')}, ψ ${fx(eu.psi_deg, 'deg')}`, 10, 44, { color: C.micro });

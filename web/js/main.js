@@ -12,6 +12,7 @@ import { notify, setupTabs, setupKeys, download, canvasPng } from './ui.js';
 import { scenarioOf } from './export.js';
 import { Rooms, roomUrl } from './rooms.js';
 import { Replay } from './replay.js';
+import { Camera, SpatialView, isSpatial } from './space.js';
 
 const $ = (id) => document.getElementById(id);
 const query = new URLSearchParams(location.search);
@@ -35,6 +36,13 @@ const views = {
   closeup: new CloseupView($('view-closeup')),
   error: new ErrorView($('view-error')),
 };
+// the 3-D views of a spatial room share one camera
+const camera = new Camera();
+const space = {
+  whole: new SpatialView($('view-space'), camera, 'whole'),
+  close: new SpatialView($('view-space-close'), camera, 'close'),
+};
+let shownKind = null;   // 'planar' or 'spatial': which views the page shows
 const plots = new Plots(state);
 
 function onStatus(s) {
@@ -78,6 +86,7 @@ function onMessage(msg) {
   switch (msg.type) {
     case 'hello':
       state.onHello(msg);
+      showKind();
       controls.onHello(msg);
       rooms.onHello(msg);
       replay.onHello(msg);
@@ -120,6 +129,39 @@ const trajectory = new TrajectoryEditor(controls, state);
 const rooms = new Rooms(conn, controls, wsBase);
 const replay = new Replay(conn, controls, state, rooms);
 
+// ------------------------------------------------------------------ planar or spatial
+/** Show the views of the room's robot: 2-D for planar robots, 3-D for spatial ones. */
+function showKind() {
+  const kind = isSpatial(state.hello) ? 'spatial' : 'planar';
+  if (kind === shownKind) return;
+  shownKind = kind;
+  const spatial = kind === 'spatial';
+  for (const el of document.querySelectorAll('#views [data-spatial]')) el.hidden = !spatial;
+  for (const el of document.querySelectorAll('#views [data-planar]')) el.hidden = spatial;
+  // the phone's picker: keep a view that exists here selected
+  const sel = document.querySelector('#view-picker [aria-selected="true"]');
+  if (sel && sel.hidden) document.querySelector(`#view-picker [data-view="${spatial ? 'space' : 'overview'}"]`).click();
+  $('gains-hint').textContent = spatial
+    ? 'One number for all six axes (along x, y, z, then about x, y, z, world frame) or six separated by commas. SI, angles per radian.'
+    : 'One number for all three axes (x, y, angle) or three separated by commas. SI, angles per radian.';
+  $('traj-spatial').hidden = !spatial;
+  const names = spatial ? state.hello.robot.bodies.map((b) => b.name) : ['macro', 'micro'];
+  $('dist-target').options[0].textContent = spatial ? `${names[0]} (body 0)` : 'macro (F_D)';
+  $('dist-target').options[1].textContent = spatial ? `${names[1]} (body 1)` : 'micro (F_d)';
+  $('dist-torque-label').textContent = spatial ? 'moment z' : 'torque';
+  if (controls) controls.setEnabled(conn.connected, state.latest);
+}
+
+function camButtons() {
+  for (const b of document.querySelectorAll('[data-cam]')) if (b.dataset.cam !== 'fit') b.setAttribute('aria-pressed', String(camera.view === b.dataset.cam));
+}
+for (const b of document.querySelectorAll('[data-cam]')) {
+  b.addEventListener('click', () => {
+    if (b.dataset.cam === 'fit') { space.whole.setZoom(1); space.close.setZoom(1); } else camera.setView(b.dataset.cam);
+  });
+}
+camera.listeners.push(camButtons);
+
 // ------------------------------------------------------------------ header
 function fmtSteps(n) { return typeof n === 'number' ? n.toLocaleString('en-US') : '–'; }
 let lastEnabledKey = '';
@@ -159,8 +201,9 @@ function updateStats() {
   const key = `${connState.state}|${f.paused}|${f.failed}`;
   if (key !== lastEnabledKey) { lastEnabledKey = key; controls.setEnabled(live, f); }
   controls.showGains(false);
-  // workspace warnings
+  // workspace warnings (of the planar robot)
   const warn = [];
+  if (state.spatial) { $('warnings').textContent = ''; return; }
   const geo = geometry(state.hello, f);
   const use = workspaceUse(geo);
   if (use.macro > 0.8) warn.push(`macro platform at ${(100 * use.macro).toFixed(0)} % of the base circle`);
@@ -193,9 +236,14 @@ function frame() {
   if (now - fpsSince >= 1000) { fps = (fpsFrames * 1000) / (now - fpsSince); fpsFrames = 0; fpsSince = now; }
   const st = state.sample();
   guard(() => {
-    // a view hidden by the phone layout is not drawn
-    if (views.overview.canvas.offsetParent) views.overview.draw(state.hello, st);
-    if (views.closeup.canvas.offsetParent) views.closeup.draw(state.hello, st);
+    // a view hidden by the phone layout (or by the room's kind of robot) is not drawn
+    if (state.spatial) {
+      if (space.whole.canvas.offsetParent) space.whole.draw(state.hello, st);
+      if (space.close.canvas.offsetParent) space.close.draw(state.hello, st);
+    } else {
+      if (views.overview.canvas.offsetParent) views.overview.draw(state.hello, st);
+      if (views.closeup.canvas.offsetParent) views.closeup.draw(state.hello, st);
+    }
     if (views.error.canvas.offsetParent) views.error.draw(state.hello, st, state.trail, state.runs);
   });
   const drawn = performance.now();
@@ -207,7 +255,7 @@ function frame() {
     if (replotted || now - lastStats > 250) { lastStats = now; updateStats(); }
     if (now - lastAria > 1000) {
       lastAria = now;
-      for (const v of Object.values(views)) if (v.summary && v.canvas.getAttribute('aria-label') !== v.summary) v.canvas.setAttribute('aria-label', v.summary);
+      for (const v of [...Object.values(views), ...Object.values(space)]) if (v.summary && v.canvas.getAttribute('aria-label') !== v.summary) v.canvas.setAttribute('aria-label', v.summary);
     }
   });
   requestAnimationFrame(frame);
@@ -222,7 +270,11 @@ setupKeys({
   help: () => {
     const ul = $('help-scales');
     const p = geometry(state.hello, state.latest).p;
-    const items = [
+    const items = state.spatial ? [
+      '3-D: the whole machine (ground winches, tethers, both platforms), fitted to the view; drag or the arrow keys orbit, the wheel, a pinch or +/− zoom, 0 fits again; Top, Front, Side and Iso set the camera of both 3-D views.',
+      'Platforms: the same camera close to the two platforms: boxes around their cable points with their frames (x solid, y dashed, z dotted); dashed boxes are the desired poses.',
+      `Tracking error: actual minus desired in the x-y plane (a top view), magnified: the edge of the view is ${fmtLength(views.error.range)} from the desired pose (+); the notes give the 3-D distance and the rotation angle.`,
+    ] : [
       `Overview: the whole base circle, ${fmtLength(2 * p.R_A)} across; the macro platform (${fmtLength(2 * p.R_B)}) is the small ringed square, the orange box the close-up's window.`,
       `Close-up: ${fmtLength(2 * (views.closeup.frameFor(state.hello, geometry(state.hello, state.latest)).half))} around the macro platform: its micro cables a1–a4 and the micro platform (${fmtLength(2 * p.R_b)}); dashed outlines are the desired poses.`,
       `Tracking error: actual minus desired, magnified: the edge of the view is ${fmtLength(views.error.range)} from the desired pose (+); trails show the last 3 s.`,
@@ -259,7 +311,7 @@ requestAnimationFrame(frame);
 
 // Test and console hook: everything here is read-only use of the real frames.
 window.__mmsim = {
-  conn, state, views, controls, trajectory, rooms, replay, theme, geometry, workspaceUse,
+  conn, state, views, space, camera, controls, trajectory, rooms, replay, theme, geometry, workspaceUse,
   get history() { return state.history; },
   plots: plots.instances,
   plotter: plots,

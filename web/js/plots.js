@@ -9,6 +9,7 @@
 import uPlot from '../node_modules/uplot/dist/uPlot.esm.js';
 import { axisTicks, valueOnSpan } from './format.js';
 import { theme, alpha, CABLE_NAMES } from './theme.js';
+import { spatialCables } from './space.js';
 
 export const WINDOWS = [10, 30, 60, 120, 300, 600];
 const HEIGHT = 190;
@@ -57,6 +58,54 @@ const DEFS = [
   },
 ];
 
+/** The plots of a spatial room: per body |e|, e_x, e_y, e_z and the rotation error; the
+ *  tensions of every cable (one axis per stage, the second stage dashed); per body f_x, f_y.
+ *  The keys stay those of the planar plots (their CSV and PNG buttons). */
+export function spatialDefs(robot) {
+  const names = robot.bodies.map((b) => b.name);
+  const info = spatialCables(robot);
+  const err = (j, key, el) => {
+    const col = stage(j === 0 ? 'macro' : 'micro');
+    const b = `b${j}`;
+    return {
+      key, el, title: `${names[j]} tracking error (desired − actual)`, heading: `${names[j]} error`,
+      cols: ['t', `${b}_err`, `${b}_ex`, `${b}_ey`, `${b}_ez`, `${b}_rot`],
+      series: [
+        { label: '|e|', scale: 'pos', stroke: col, width: 2.5 },
+        { label: 'e_x', scale: 'pos', stroke: col, dash: [6, 3] },
+        { label: 'e_y', scale: 'pos', stroke: col, dash: [2, 3] },
+        { label: 'e_z', scale: 'pos', stroke: col, dash: [10, 3, 2, 3] },
+        { label: 'rot', scale: 'ang', stroke: muted, dash: [1, 3], width: 2 },
+      ],
+      axes: [{ scale: 'pos', unit: 'm', empty: 1e-6 }, { scale: 'ang', unit: 'deg', empty: 1e-4, side: 1 }],
+    };
+  };
+  const ini = (j) => (names[j] || '?')[0];
+  return [
+    err(0, 'macroError', 'plot-macro-error'),
+    err(1, 'microError', 'plot-micro-error'),
+    {
+      key: 'tension', el: 'plot-tension', title: 'cable tensions', heading: `Cable tensions (${info.length})`,
+      cols: ['t', ...info.map((c, i) => `tension${i}`)],
+      series: info.map((c) => ({ label: c.name, scale: c.stage === 0 ? 'Nmacro' : 'Nmicro', stroke: cable(c.color), dash: c.stage === 0 ? null : [6, 3] })),
+      axes: [{ scale: 'Nmacro', unit: 'N', empty: 1, title: ini(0) }, { scale: 'Nmicro', unit: 'N', empty: 0.1, side: 1, title: ini(1) }],
+    },
+    {
+      key: 'disturbance', el: 'plot-disturbance', title: 'disturbance force', heading: 'Disturbance force',
+      cols: ['t', 'F0_x', 'F0_y', 'F1_x', 'F1_y'],
+      series: [
+        { label: `${names[0]} f_x`, scale: 'Nmacro', stroke: stage('macro') },
+        { label: `${names[0]} f_y`, scale: 'Nmacro', stroke: stage('macro'), dash: [6, 3] },
+        { label: `${names[1]} f_x`, scale: 'Nmicro', stroke: stage('micro') },
+        { label: `${names[1]} f_y`, scale: 'Nmicro', stroke: stage('micro'), dash: [6, 3] },
+      ],
+      axes: [{ scale: 'Nmacro', unit: 'N', empty: 1, title: ini(0) }, { scale: 'Nmicro', unit: 'N', empty: 0.1, side: 1, title: ini(1) }],
+    },
+  ];
+}
+
+const HEADINGS = { macroError: 'Macro error', microError: 'Micro error', tension: 'Cable tensions', disturbance: 'Disturbance force' };
+
 /** Ranges for several scales, each containing 0 and its data, with their zeros at the same
  *  height: zero at fraction z of every axis, z the largest share of negative values.
  *  extents: [[lo, hi, empty]] with `empty` the half-span shown for an axis with no data. */
@@ -97,7 +146,8 @@ export class Plots {
   /** @param state SimState (history and markers) */
   constructor(state, root = document) {
     this.state = state;
-    this.history = state.history;
+    this.root = root;
+    this.kind = '2';
     this.instances = {};
     this.defs = {};
     this.ranges = {};
@@ -109,8 +159,29 @@ export class Plots {
     this.lastMarkers = -1;
     this.lastUpdate = 0;
     this.dirty = true;
+    this.observers = [];
     for (const d of DEFS) this.create(d, root);
     theme.onChange(() => { this.dirty = true; for (const u of Object.values(this.instances)) u.redraw(false, true); });
+  }
+
+  get history() { return this.state.history; }
+
+  /** Planar or spatial plots, following the room's robot (the state's history kind). */
+  follow() {
+    const st = this.state;
+    if (st.kind === this.kind) return;
+    this.kind = st.kind;
+    for (const u of Object.values(this.instances)) u.destroy();
+    for (const ro of this.observers) ro.disconnect();
+    this.instances = {}; this.defs = {}; this.ranges = {}; this.drawnMarkers = {}; this.observers = [];
+    const defs = st.spatial ? spatialDefs(st.hello.robot) : DEFS;
+    for (const d of defs) {
+      this.create(d, this.root);
+      const h = this.root.getElementById(d.el).querySelector('h2 > span:first-child');
+      if (h) h.textContent = d.heading || HEADINGS[d.key];
+    }
+    this.dirty = true;
+    this.lastVersion = -1;
   }
 
   create(d, root) {
@@ -160,6 +231,7 @@ export class Plots {
       if (Math.abs(w - u.width) > 1) u.setSize({ width: w, height: HEIGHT });
     });
     ro.observe(el);
+    this.observers.push(ro);
   }
 
   span(key, scale) {
@@ -212,6 +284,7 @@ export class Plots {
 
   /** Redraw if the history or the markers changed (at most `maxHz` times a second). */
   update(now = performance.now(), maxHz = 20) {
+    this.follow();
     const h = this.history;
     const changed = h.version !== this.lastVersion || this.state.markers.length !== this.lastMarkers || this.dirty;
     if (!changed || now - this.lastUpdate < 1000 / maxHz) return false;

@@ -26,6 +26,22 @@ const COLUMNS = [
 
 function num(v) { return typeof v === 'number' && Number.isFinite(v) ? v : null; }
 
+/** History columns of a spatial room: per body b the error |e| (m), e = p_des − p (m) and the
+ *  rotation error (deg); every cable's tension; per body the disturbance's f_x, f_y (N). */
+export function spatialColumns(robot) {
+  const nb = robot.bodies.length, nc = robot.cables.length;
+  const cols = [['t', (f) => f.t]];
+  for (let j = 0; j < nb; j++) {
+    const b = (f) => (f.bodies ? f.bodies[j] : null);
+    const e = (k) => (f) => { const x = b(f); return x && x.p && x.p_des ? num(x.p_des[k] - x.p[k]) : null; };
+    cols.push([`b${j}_err`, (f) => { const x = b(f); return x && typeof x.err_mm === 'number' ? num(x.err_mm / 1000) : null; }],
+      [`b${j}_ex`, e(0)], [`b${j}_ey`, e(1)], [`b${j}_ez`, e(2)], [`b${j}_rot`, (f) => num(b(f)?.rot_err_deg)]);
+  }
+  for (let i = 0; i < nc; i++) cols.push([`tension${i}`, (f) => num(f.cables?.tension?.[i])]);
+  for (let j = 0; j < nb; j++) for (const [k, ax] of [[0, 'x'], [1, 'y']]) cols.push([`F${j}_${ax}`, (f) => num(f.disturbance?.F_ext?.[j]?.[k])]);
+  return cols;
+}
+
 // events drawn as markers on every plot: event name → [kind, short label]
 const MARKERS = {
   disturbance_started: ['disturbance', 'D on'], disturbance_ended: ['disturbance', 'D off'],
@@ -35,9 +51,10 @@ const MARKERS = {
 };
 
 export class History {
-  constructor(seconds = HISTORY_SECONDS) {
+  constructor(seconds = HISTORY_SECONDS, columns = COLUMNS) {
     this.seconds = seconds;
-    this.names = COLUMNS.map((c) => c[0]);
+    this.columns = columns;
+    this.names = columns.map((c) => c[0]);
     this.cols = {};
     for (const n of this.names) this.cols[n] = [];
     this.version = 0;   // bumps on every change (plots redraw when it moved)
@@ -59,13 +76,13 @@ export class History {
       if (t === last) {
         // paused: same time, keep the newest values (a step/gain change may not move t)
         const k = this.length - 1;
-        for (const [n, g] of COLUMNS) this.cols[n][k] = g(frame);
+        for (const [n, g] of this.columns) this.cols[n][k] = g(frame);
         this.version++;
         return;
       }
       if (t < last) this.clear();   // reset or a new server run: start a new history
     }
-    for (const [n, g] of COLUMNS) this.cols[n].push(g(frame));
+    for (const [n, g] of this.columns) this.cols[n].push(g(frame));
     // drop what fell out of the window (in batches so the arrays are not shifted every frame)
     const tmin = t - this.seconds;
     const tc = this.cols.t;
@@ -119,6 +136,8 @@ export class SimState {
     this.latest = null;         // newest state frame
     this.buffer = [];           // [{frame, at}] at = local display time (ms)
     this.history = new History();
+    this.kind = '2';            // '2' planar, '3:bodies:cables' spatial (the history's columns)
+    this.spatial = false;
     this.offset = null;         // local_ms - server wall_time_ms (lower envelope)
     this.frameTimes = [];       // arrival times for the frame-rate figure
     this.framesReceived = 0;
@@ -149,6 +168,14 @@ export class SimState {
 
   onHello(h) {
     this.hello = h;
+    // a spatial room (a dim-3 robot) keeps other columns; a new kind of room starts a new history
+    const spatial = !!(h.robot && h.robot.dim === 3);
+    const kind = spatial ? `3:${h.robot.bodies.length}:${h.robot.cables.length}` : '2';
+    if (kind !== this.kind) {
+      this.kind = kind;
+      this.spatial = spatial;
+      this.history = new History(HISTORY_SECONDS, spatial ? spatialColumns(h.robot) : COLUMNS);
+    }
     // the scenario's own trajectory, restored on reset (trajectory_changed replaces it meanwhile)
     this.scenarioWaypoints = h.scenario && Array.isArray(h.scenario.waypoints) ? h.scenario.waypoints : [];
     this.gains = h.gains ? JSON.parse(JSON.stringify(h.gains)) : null;
@@ -233,7 +260,16 @@ export class SimState {
     if (this.buffer.length > 32) this.buffer.splice(0, this.buffer.length - 32);
 
     this.history.push(f);
-    if (f.error && f.error.macro && f.error.micro) {
+    const sb = f.bodies;
+    if (Array.isArray(sb) && sb.length >= 2 && sb[1].p && sb[1].p_des) {
+      // spatial: actual − desired in the world's x-y plane (the error view is a top view)
+      const tl = this.trail[this.trail.length - 1];
+      if (!tl || f.t !== tl.t) {
+        const d = (b) => [b.p[0] - b.p_des[0], b.p[1] - b.p_des[1]];
+        this.trail.push({ t: f.t, macro: d(sb[0]), micro: d(sb[1]) });
+        while (this.trail.length && this.trail[0].t < f.t - 3) this.trail.shift();
+      }
+    } else if (f.error && f.error.macro && f.error.micro) {
       const tl = this.trail[this.trail.length - 1];
       if (!tl || f.t !== tl.t) {
         // actual - desired = -error, in m

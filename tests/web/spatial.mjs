@@ -1,0 +1,127 @@
+// Browser tests of the 3-D renderer (web/js/space.js) fed the documented frames: the LAR robot
+// as a hello carries it (robots/lar-spatial.json) and protocol/examples/state_spatial.json (the
+// codec's own output). They run in the page the real server serves, on a canvas of their own.
+
+import fs from 'node:fs';
+import path from 'node:path';
+import { test, assert, deltaE2000 } from './harness.mjs';
+
+export async function spatialUnitTests({ browser, URL_, root }) {
+  const robot = JSON.parse(fs.readFileSync(path.join(root, 'robots/lar-spatial.json'), 'utf8'));
+  delete robot.description;
+  const frame = JSON.parse(fs.readFileSync(path.join(root, 'protocol/examples/state_spatial.json'), 'utf8'));
+  const ctx = await browser.newContext({ viewport: { width: 1200, height: 900 }, deviceScaleFactor: 1 });
+  const p = await ctx.newPage();
+  const errors = [];
+  p.on('pageerror', (e) => errors.push(e.message));
+  p.on('console', (m) => { if (m.type() === 'error' && !/WebSocket/.test(m.text())) errors.push(m.text()); });
+  try {
+    await p.goto(URL_, { waitUntil: 'load', timeout: 15000 });
+    // a 480 px canvas of the test's own, on top of the page, and the renderer module
+    await p.evaluate(async () => {
+      const c = document.createElement('canvas');
+      c.id = 'sp-test';
+      c.style.cssText = 'position:fixed;left:0;top:0;width:480px;height:480px;z-index:99;touch-action:none';
+      c.tabIndex = 0;
+      document.body.appendChild(c);
+      window.__sp = await import('/js/space.js');
+    });
+    const draw = (mode, setup) => p.evaluate(({ robot, frame, mode, setup }) => {
+      const { Camera, SpatialView } = window.__sp;
+      if (!window.__spView || window.__spView.mode !== mode) {
+        window.__spCam = new Camera();
+        window.__spView = new SpatialView(document.getElementById('sp-test'), window.__spCam, mode);
+      }
+      const v = window.__spView, cam = window.__spCam;
+      if (setup && setup.view) cam.setView(setup.view);
+      if (setup && setup.orbit) cam.orbit(setup.orbit[0], setup.orbit[1]);
+      v.resize();
+      v.draw({ robot }, frame);
+      const c = v.canvas;
+      const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+      const hex = window.__mmsim.theme.colors.bg;
+      const n0 = parseInt(hex.slice(1), 16), bg = [(n0 >> 16) & 255, (n0 >> 8) & 255, n0 & 255];
+      let ink = 0;
+      for (let i = 0; i < d.length; i += 4) if (Math.abs(d[i] - bg[0]) + Math.abs(d[i + 1] - bg[1]) + Math.abs(d[i + 2] - bg[2]) > 24) ink++;
+      return { projected: v.projected, basis: cam.basis(), yaw: cam.yaw, pitch: cam.pitch, view: cam.view, zoom: v.zoom, w: v.w, h: v.h, ink, total: c.width * c.height, cables: window.__mmsim.theme.cables.slice(), summary: v.summary };
+    }, { robot, frame, mode, setup });
+
+    await test('3-D view (documented frame): the LAR is drawn, every projected point inside the canvas', async () => {
+      const r = await draw('whole', { view: 'iso' });
+      const pr = r.projected;
+      const pts = [...pr.A, ...pr.B, ...pr.bodies.map((b) => b.p)];
+      assert(pr.A.length === 16 && pr.B.length === 16 && pr.bodies.length === 2, `projected ${pr.A.length} winch points, ${pr.B.length} attachments, ${pr.bodies.length} bodies`);
+      const out = pts.filter(([x, y]) => !(x >= 0 && x <= r.w && y >= 0 && y <= r.h));
+      assert(out.length === 0, `${out.length} projected points outside the ${r.w}×${r.h} canvas: ${JSON.stringify(out.slice(0, 3))}`);
+      assert(r.ink > 0.02 * r.total, `only ${(100 * r.ink / r.total).toFixed(2)} % of the canvas is drawn`);
+      assert(/LCM/.test(r.summary) && /C8/.test(r.summary), `summary "${r.summary.slice(0, 80)}"`);
+      // the close-up fits the platforms: the CPM spans a fair part of it
+      const c = await draw('close', { view: 'iso' });
+      const [lcm, cpm] = c.projected.bodies.map((b) => b.p);
+      const sep = Math.hypot(lcm[0] - cpm[0], lcm[1] - cpm[1]);
+      assert(sep > 0.15 * c.w, `in the close-up LCM and CPM are only ${sep.toFixed(1)} px apart`);
+      const sepWhole = Math.hypot(pr.bodies[0].p[0] - pr.bodies[1].p[0], pr.bodies[0].p[1] - pr.bodies[1].p[1]);
+      return `${(100 * r.ink / r.total).toFixed(1)} % drawn; LCM–CPM ${sepWhole.toFixed(1)} px in the whole view, ${sep.toFixed(0)} px in the close-up`;
+    });
+
+    await test('3-D view: orbiting changes the projection; top view puts the LCM\'s z axis toward the viewer', async () => {
+      const a = await draw('whole', { view: 'iso' });
+      const b = await draw('whole', { orbit: [40, 0] });
+      const moved = a.projected.A.map((q, i) => Math.hypot(q[0] - b.projected.A[i][0], q[1] - b.projected.A[i][1]));
+      assert(Math.max(...moved) > 20 && b.view === null, `an orbit of 40° moved the winch points by at most ${Math.max(...moved).toFixed(1)} px (view ${b.view})`);
+      const t = await draw('whole', { view: 'top' });
+      const e = t.basis.e;
+      assert(Math.abs(e[0]) < 1e-9 && Math.abs(e[1]) < 1e-9 && Math.abs(e[2] - 1) < 1e-9, `top view eye direction ${JSON.stringify(e)}`);
+      const lcm = t.projected.bodies[0];
+      const z = lcm.axes[2];
+      const zlen = Math.hypot(z[0] - lcm.p[0], z[1] - lcm.p[1]);
+      const xlen = Math.hypot(lcm.axes[0][0] - lcm.p[0], lcm.axes[0][1] - lcm.p[1]);
+      assert(zlen < 0.05 * xlen && z[2] > lcm.p[2], `top view: the LCM's z axis spans ${zlen.toFixed(2)} px on screen (x: ${xlen.toFixed(1)}), depth ${z[2]} vs ${lcm.p[2]}`);
+      // top view: world x to the right, y up
+      const [A0, A1] = [t.projected.A[0], t.projected.A[1]];
+      assert(A1[0] > A0[0] && A1[1] > A0[1], 'top view: winch 2 (more +x, less +y) should be right of and below winch 1');
+      const s = await draw('whole', { view: 'side' });
+      const zs = s.projected.bodies[0].axes[2];
+      assert(zs[1] < s.projected.bodies[0].p[1] - 1, 'side view: the LCM\'s z axis should point up the screen');
+      return `orbit moved points up to ${Math.max(...moved).toFixed(0)} px; top view z axis ${zlen.toFixed(2)} px long, x axis ${xlen.toFixed(1)} px`;
+    });
+
+    await test('3-D view: cable colours are the tension palette (cable i → colour i mod 8), also in the pixels', async () => {
+      const r = await draw('whole', { view: 'top' });
+      const want = r.projected.cableColors.map((c, i) => r.cables[i % 8]);
+      assert(JSON.stringify(r.projected.cableColors) === JSON.stringify(want), `drawn ${JSON.stringify(r.projected.cableColors)}`);
+      // the tension plot of a spatial room uses the same colours for the same cables
+      const strokes = await p.evaluate((robot) => import('/js/plots.js').then((m) => m.spatialDefs(robot).find((d) => d.key === 'tension').series.map((s) => s.stroke())), robot);
+      assert(JSON.stringify(strokes) === JSON.stringify(want), `tension plot colours ${JSON.stringify(strokes)}`);
+      // pixels: 30 % of the way from each ground winch to the LCM, the tether's colour
+      const px = await p.evaluate((pts) => {
+        const c = document.getElementById('sp-test'), g = c.getContext('2d');
+        return pts.map(([x, y]) => { const d = g.getImageData(Math.round(x), Math.round(y), 1, 1).data; return `rgb(${d[0]},${d[1]},${d[2]})`; });
+      }, r.projected.A.slice(0, 8).map((A, i) => { const B = r.projected.B[i]; return [A[0] + 0.3 * (B[0] - A[0]), A[1] + 0.3 * (B[1] - A[1])]; }));
+      const dE = px.map((c, i) => deltaE2000(c, want[i]));
+      const good = dE.filter((d) => d < 12).length;
+      assert(good >= 7, `only ${good} of 8 tethers show their colour on the canvas (ΔE ${dE.map((d) => d.toFixed(1)).join(', ')})`);
+      return `ΔE of the tether pixels to their palette colour: ${dE.map((d) => d.toFixed(1)).join(', ')}`;
+    });
+
+    await test('3-D view: drag orbits, the wheel zooms, arrow keys orbit', async () => {
+      await draw('whole', { view: 'iso' });
+      const before = await p.evaluate(() => ({ yaw: window.__spCam.yaw, pitch: window.__spCam.pitch, zoom: window.__spView.zoom }));
+      await p.mouse.move(200, 240);
+      await p.mouse.down();
+      await p.mouse.move(260, 260, { steps: 5 });
+      await p.mouse.up();
+      await p.mouse.wheel(0, -300);
+      await p.focus('#sp-test');
+      await p.keyboard.press('ArrowUp');
+      const after = await p.evaluate(() => ({ yaw: window.__spCam.yaw, pitch: window.__spCam.pitch, zoom: window.__spView.zoom, view: window.__spCam.view }));
+      assert(Math.abs(after.yaw - (before.yaw - 24)) < 1e-6, `a 60 px drag should turn the yaw by −24°: ${before.yaw} → ${after.yaw}`);
+      assert(Math.abs(after.pitch - (before.pitch + 8 + 5)) < 1e-6, `drag 20 px down and ArrowUp should raise the elevation by 13°: ${before.pitch} → ${after.pitch}`);
+      assert(after.zoom > before.zoom * 1.2, `the wheel did not zoom in: ${before.zoom} → ${after.zoom}`);
+      assert(errors.length === 0, `page errors: ${JSON.stringify(errors)}`);
+      return `yaw ${before.yaw} → ${after.yaw}°, elevation ${before.pitch} → ${after.pitch}°, zoom ${before.zoom} → ${after.zoom.toFixed(2)}`;
+    });
+  } finally {
+    await ctx.close();
+  }
+}
