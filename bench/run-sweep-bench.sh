@@ -5,7 +5,9 @@
 #     bench_sweep's loop of sim_create + sim_advance at 100 Hz + sim_destroy of the same runs;
 #     target <= 10 %;
 #  2. runs/s of a sweep of the paper scenario under `mpirun -n 1` and `-n 2`, and their ratio;
-#     target >= 1.8 on 2 cores.
+#     target >= 1.8 on 2 cores;
+#  3. runs/s of a spatial sweep (the LAR scenario, 2 s simulated, a Monte-Carlo draw of the
+#     LCM's mass per run) in one process and under `mpirun -n 1` and `-n 2` (issue 14).
 # Each measurement is repeated REPS times (default 3), alternating, and the best is kept: the
 # machine may be shared, so the load average is printed with the figures. Reports; fails only
 # if a run fails.
@@ -83,4 +85,25 @@ awk -v r1="$r1" -v r2="$r2" -v c1="$c1" -v c2="$c2" -v b2="$b2" -v n="$mpi_runs"
   printf "sweep bench: runs per CPU second (all ranks and mpirun): -n 1 %.1f, -n 2 %.1f (ratio %.2f; 1 = no CPU lost to the distribution)\n",
          c1, c2, c2 / c1
   printf "sweep bench: -n 2: the ranks were busy running scenarios %.1f %% of the sweep (best of %d)\n", 100 * b2, reps }'
+
+# ---- 3. a spatial sweep ---------------------------------------------------------------------
+sp_runs=${BENCH_SPATIAL_RUNS:-300}
+printf '{"scenario": "%s/scenarios/lar-spatial.json", "grid": {"duration": [2]}, "random": {"samples": %d, "vars": {"robot.bodies[0].mass": {"uniform": [2400, 2600]}}}}\n' \
+  "$PWD" "$sp_runs" >"$tmp/spatial.json"
+echo "sweep bench: spatial sweep, load average $(cut -d' ' -f1-3 /proc/loadavg) at its start"
+: >"$tmp/s0"; : >"$tmp/s1"; : >"$tmp/s2"
+for r in $(seq "$reps"); do
+  rm -rf "$tmp/s"
+  "$mmsim" sweep "$tmp/spatial.json" --out "$tmp/s" 2>/dev/null | sed -E 's/.*\(([0-9.]+) runs\/s\).*/\1/' >>"$tmp/s0"
+  for n in 1 2; do
+    rm -rf "$tmp/s"
+    mpirun --bind-to none -n $n "$mmsim" sweep "$tmp/spatial.json" --out "$tmp/s" 2>/dev/null |
+      sed -E 's/.*\(([0-9.]+) runs\/s\).*/\1/' >>"$tmp/s$n"
+  done
+done
+echo "sweep bench: spatial runs/s of each repetition: one process $(tr '\n' ';' <"$tmp/s0")  -n 1 $(tr '\n' ';' <"$tmp/s1")  -n 2 $(tr '\n' ';' <"$tmp/s2")"
+s0=$(sort -g "$tmp/s0" | tail -1); s1=$(sort -g "$tmp/s1" | tail -1); s2=$(sort -g "$tmp/s2" | tail -1)
+awk -v s0="$s0" -v s1="$s1" -v s2="$s2" -v n="$sp_runs" -v reps="$reps" 'BEGIN {
+  printf "sweep bench: %d spatial runs (LAR, 2 s simulated each), best of %d: one process %.1f runs/s, " \
+         "mpirun -n 1 %.1f runs/s, -n 2 %.1f runs/s: scaling %.2f\n", n, reps, s0, s1, s2, s2 / s1 }'
 echo "sweep bench: load average $(cut -d' ' -f1-3 /proc/loadavg) at the end"

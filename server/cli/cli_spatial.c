@@ -1,8 +1,10 @@
 /* `mmsim run` and `mmsim inverse` for a scenario whose robot is spatial (a dim-3 robot file):
  * run.csv / inverse.csv, summary.json with the planar summaries' keys (body 0 is "macro", body
- * 1 "micro"; errors are 3-D distances and rotation angles) and SVG figures. Wiring only. */
+ * 1 "micro"; errors are 3-D distances and rotation angles) and SVG figures. Each run goes
+ * through srunner_run (spatial_runner.h), as the runs of a spatial sweep do. Wiring only. */
 #include "cli/args.h"
 #include "cli/cli.h"
+#include "cli/spatial_runner.h"
 #include "cli/summary.h"
 #include "cli/svg.h"
 #include "codec/codec.h"
@@ -99,13 +101,6 @@ static FILE *open_out(const char *dir, const char *name) {
 
 static double norm3(const double x[3]) { return sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]); }
 
-/* per-stage figures over the samples (stage = body 0 "macro", body 1 "micro") */
-typedef struct Acc {
-  long n, n_sat, n_push, n_inf;
-  double pos_max[2], rot_max[2], pos_sq[2], pos_final[2], rot_final[2];
-  double tau_peak[2], cmd_peak[2], tau_min[2], F_peak[2], drift;
-} Acc;
-
 static void header(FILE *f, const Robot *r) {
   fputs("t_s", f);
   for (int j = 0; j < r->n_bodies; j++) {
@@ -119,79 +114,36 @@ static void header(FILE *f, const Robot *r) {
   fputc('\n', f);
 }
 
-static void sample(FILE *f, const Robot *r, const SpatialFrame *fr, Acc *a) {
+/* a run.csv row, and the errors and tensions kept for the figures */
+typedef struct Rows {
+  FILE *csv;
+  const Robot *r;
+  long k, n;
+  double *t, *pe, *re, *tau;
+} Rows;
+
+static int sample(void *user, const SpatialFrame *fr) {
+  Rows *w = user;
+  const Robot *r = w->r;
+  FILE *f = w->csv;
+  if (w->k >= w->n) return -1;
   fprintf(f, "%.15g", fr->t);
+  w->t[w->k] = fr->t;
   for (int j = 0; j < r->n_bodies; j++) {
     double eul[3], pe = norm3(fr->err_pos[j]) * 1e3, re = norm3(fr->err_rot[j]) * RAD2DEG;
     spatial_quat_to_euler(fr->q[j], eul);
     fprintf(f, ",%.15g,%.15g,%.15g,%.15g,%.15g,%.15g,%.15g,%.15g,%.15g,%.15g,%.15g,%.15g,%.15g,%.15g,%.15g",
             fr->p[j][0], fr->p[j][1], fr->p[j][2], fr->q[j][0], fr->q[j][1], fr->q[j][2], fr->q[j][3],
             eul[0] * RAD2DEG, eul[1] * RAD2DEG, eul[2] * RAD2DEG, fr->p_des[j][0], fr->p_des[j][1], fr->p_des[j][2], pe, re);
-    if (j < 2) {
-      a->pos_max[j] = fmax(a->pos_max[j], pe);
-      a->rot_max[j] = fmax(a->rot_max[j], re);
-      a->pos_sq[j] += pe * pe;
-      a->pos_final[j] = pe;
-      a->rot_final[j] = re;
-      a->F_peak[j] = fmax(a->F_peak[j], hypot(fr->F_ext[j][0], fr->F_ext[j][1]));
-    }
+    w->pe[w->k * r->n_bodies + j] = pe;
+    w->re[w->k * r->n_bodies + j] = re;
   }
-  int sat = 0, push = 0;
-  for (int i = 0; i < r->n_cables; i++) {
-    int st = r->cable[i].body < 2 ? r->cable[i].body : 1;
-    fprintf(f, ",%.15g", fr->tau[i]);
-    a->tau_peak[st] = fmax(a->tau_peak[st], fabs(fr->tau[i]));
-    a->cmd_peak[st] = fmax(a->cmd_peak[st], fabs(fr->tau_cmd[i]));
-    a->tau_min[st] = fmin(a->tau_min[st], fr->tau[i]);
-    sat |= fr->saturated[i];
-    push |= fr->push[i];
-  }
+  for (int i = 0; i < r->n_cables; i++) fprintf(f, ",%.15g", fr->tau[i]);
   for (int j = 0; j < r->n_bodies; j++) fprintf(f, ",%.15g,%.15g,%.15g", fr->F_ext[j][0], fr->F_ext[j][1], fr->F_ext[j][5]);
   fputc('\n', f);
-  a->n_sat += sat;
-  a->n_push += push;
-  a->n_inf += fr->infeasible;
-  a->drift = fmax(a->drift, fr->quat_drift);
-  a->n++;
-}
-
-static void fill_summary(Summary *s, const Acc *a, const SpatialFrame *fr, const SpatialDef *def) {
-  static const char *const stage[2] = {"macro", "micro"};
-  char key[64];
-  int ns = def->robot.n_bodies < 2 ? 1 : 2;
-  summary_set(s, "duration_s", fr->t);
-  summary_set(s, "samples", (double)a->n);
-  for (int st = 0; st < ns; st++) {
-#define SET(name, v) (snprintf(key, sizeof key, "%s." name, stage[st]), summary_set(s, key, (v)))
-    SET("pos_err_max_mm", a->pos_max[st]);
-    SET("rot_err_max_deg", a->rot_max[st]);
-    SET("pos_err_final_mm", a->pos_final[st]);
-    SET("rot_err_final_deg", a->rot_final[st]);
-    SET("pos_err_rms_mm", a->n ? sqrt(a->pos_sq[st] / a->n) : NAN);
-    SET("tau_peak_N", a->tau_peak[st]);
-    SET("tau_cmd_peak_N", a->cmd_peak[st]);
-    SET("tau_min_N", a->tau_min[st]);
-#undef SET
-    summary_set(s, st ? "micro.F_d_peak_N" : "macro.F_D_peak_N", a->F_peak[st]);
-  }
-  if (ns == 2) {
-    summary_set(s, "improvement_ratio", a->pos_max[1] > 0 ? a->pos_max[0] / a->pos_max[1] : INFINITY);
-    summary_set(s, "rot_improvement_ratio", a->rot_max[1] > 0 ? a->rot_max[0] / a->rot_max[1] : INFINITY);
-  }
-  summary_set(s, "saturated_fraction", a->n ? (double)a->n_sat / a->n : NAN);
-  summary_set(s, "push_fraction", a->n ? (double)a->n_push / a->n : NAN);
-  summary_set(s, "infeasible_fraction", a->n ? (double)a->n_inf / a->n : NAN);
-  summary_set(s, "solver.steps", (double)fr->stats.steps);
-  summary_set(s, "solver.residual_evals", (double)fr->stats.residual_evals);
-  summary_set(s, "solver.jacobian_evals", (double)fr->stats.jacobian_evals);
-  summary_set(s, "solver.error_test_fails", (double)fr->stats.error_test_fails);
-  summary_set(s, "solver.nonlin_conv_fails", (double)fr->stats.nonlin_conv_fails);
-  summary_set(s, "solver.reinits", (double)fr->stats.reinits);
-  summary_set(s, "solver.rtol", def->rtol);
-  summary_set(s, "solver.wall_s", fr->stats.wall_s);
-  summary_set(s, "solver.realtime_factor", fr->stats.wall_s > 0 ? fr->t / fr->stats.wall_s : INFINITY);
-  summary_set(s, "solver.failed", fr->failed ? 1.0 : 0.0);
-  summary_set(s, "solver.quat_norm_drift_max", a->drift);
+  memcpy(w->tau + w->k * r->n_cables, fr->tau, sizeof(double) * (size_t)r->n_cables);
+  w->k++;
+  return 0;
 }
 
 static int write_summary(const char *dir, const Summary *s) {
@@ -232,7 +184,6 @@ static int figures(const char *dir, const Robot *r, const double *t, const doubl
 int cli_run_spatial(int argc, char **argv) {
   SpatialOpts o;
   SpatialDef *def = calloc(1, sizeof *def);
-  SpatialSim *sim = NULL;
   FILE *csv = NULL;
   double *t = NULL, *pe = NULL, *re = NULL, *tau = NULL;
   char err[2048], dir[4096];
@@ -249,13 +200,12 @@ int cli_run_spatial(int argc, char **argv) {
   if (o.out_dir) snprintf(dir, sizeof dir, "%s", o.out_dir);
   else snprintf(dir, sizeof dir, "out/%s", def->name[0] ? def->name : "spatial");
   const Robot *r = &def->robot;
-  double rate = def->output_rate, T = def->duration, kmax = floor(T * rate + 1e-9);
-  if (kmax + 2 > (double)MAX_SAMPLES) {
+  if (floor(def->duration * def->output_rate + 1e-9) + 2 > (double)MAX_SAMPLES) {
     fprintf(stderr, "mmsim run: duration x output_rate gives more than %ld samples\n", MAX_SAMPLES);
     rc = 2;
     goto done;
   }
-  long n_k = (long)kmax + 1, n = n_k + (kmax / rate < T * (1 - 1e-12) ? 1 : 0), k = 0;
+  long n = srunner_n_samples(def);
   if (cli_make_dirs(dir)) {
     fprintf(stderr, "mmsim run: --out '%s': cannot create the directory: %s\n", dir, strerror(errno));
     rc = 2;
@@ -273,34 +223,15 @@ int cli_run_spatial(int argc, char **argv) {
     rc = 2;
     goto done;
   }
-  if (!(sim = ssim_create(def, err, sizeof err))) {
-    fprintf(stderr, "mmsim run: solver failure: %s\n", err);
+  Summary sum;
+  Rows rows = {csv, r, 0, n, t, pe, re, tau};
+  SrunnerHooks hooks = {.row = sample, .user = &rows};
+  header(csv, r);
+  if (srunner_run(def, &hooks, &sum) == RUNNER_SETUP_FAILED) {
+    fprintf(stderr, "mmsim run: solver failure: %s\n", sum.message);
     rc = 3;
     goto done;
   }
-  Summary sum;
-  Acc acc;
-  memset(&acc, 0, sizeof acc);
-  acc.tau_min[0] = acc.tau_min[1] = INFINITY;
-  summary_init(&sum, def->name);
-  header(csv, r);
-  for (; k < n; k++) {
-    double tk = k < n_k ? (double)k / rate : T;
-    if (k > 0 && ssim_advance(sim, tk) != 0) {
-      snprintf(sum.status, sizeof sum.status, "failed");
-      snprintf(sum.message, sizeof sum.message, "%s", ssim_error(sim));
-      break;
-    }
-    const SpatialFrame *fr = ssim_frame(sim);
-    sample(csv, r, fr, &acc);
-    t[k] = fr->t;
-    for (int j = 0; j < r->n_bodies; j++) {
-      pe[k * r->n_bodies + j] = norm3(fr->err_pos[j]) * 1e3;
-      re[k * r->n_bodies + j] = norm3(fr->err_rot[j]) * RAD2DEG;
-    }
-    memcpy(tau + k * r->n_cables, fr->tau, sizeof(double) * (size_t)r->n_cables);
-  }
-  fill_summary(&sum, &acc, ssim_frame(sim), def);
   if (ferror(csv) | fclose(csv)) {
     csv = NULL;
     fprintf(stderr, "mmsim run: writing '%s/run.csv' failed\n", dir);
@@ -308,7 +239,7 @@ int cli_run_spatial(int argc, char **argv) {
     goto done;
   }
   csv = NULL;
-  if (figures(dir, r, t, pe, re, tau, k) || write_summary(dir, &sum)) {
+  if (figures(dir, r, t, pe, re, tau, rows.k) || write_summary(dir, &sum)) {
     fprintf(stderr, "mmsim run: writing the outputs in '%s' failed\n", dir);
     rc = 1;
     goto done;
@@ -320,10 +251,12 @@ int cli_run_spatial(int argc, char **argv) {
   }
   printf("%s: %.9g s simulated in %.3g s (%.0fx real time), %ld steps\n", def->name, summary_get(&sum, "duration_s"),
          summary_get(&sum, "solver.wall_s"), summary_get(&sum, "solver.realtime_factor"), (long)summary_get(&sum, "solver.steps"));
-  printf("  macro error max %.4g mm, %.4g deg; micro %.4g mm, %.4g deg; ratio %.4g\n", acc.pos_max[0], acc.rot_max[0],
-         acc.pos_max[1], acc.rot_max[1], summary_get(&sum, "improvement_ratio"));
-  printf("  tension min macro %.5g N, micro %.5g N; peak %.5g N, %.5g N; |q| drift %.3g\n", acc.tau_min[0], acc.tau_min[1],
-         acc.tau_peak[0], acc.tau_peak[1], acc.drift);
+  printf("  macro error max %.4g mm, %.4g deg; micro %.4g mm, %.4g deg; ratio %.4g\n", summary_get(&sum, "macro.pos_err_max_mm"),
+         summary_get(&sum, "macro.rot_err_max_deg"), summary_get(&sum, "micro.pos_err_max_mm"),
+         summary_get(&sum, "micro.rot_err_max_deg"), summary_get(&sum, "improvement_ratio"));
+  printf("  tension min macro %.5g N, micro %.5g N; peak %.5g N, %.5g N; |q| drift %.3g\n", summary_get(&sum, "macro.tau_min_N"),
+         summary_get(&sum, "micro.tau_min_N"), summary_get(&sum, "macro.tau_peak_N"), summary_get(&sum, "micro.tau_peak_N"),
+         summary_get(&sum, "solver.quat_norm_drift_max"));
   rc = 0;
   for (int i = 0; i < o.n_assert; i++)
     if (!assertion_holds(&o.asserts[i], &sum)) {
@@ -337,7 +270,6 @@ done:
   free(pe);
   free(re);
   free(tau);
-  ssim_destroy(sim);
   if (def) codec_spatial_scenario_free(def);
   free(def);
   return rc;

@@ -2,11 +2,12 @@
  * scenario (docs/sweep.md), in one process or on the ranks of `mpirun`. Rank 0 is the manager:
  * it hands out run indices one at a time (three in flight per worker), runs scenarios itself
  * between messages, appends each finished row to DIR/sweep.journal, and at the end writes
- * sweep.csv in index order, sweep.json and the figures. Every run goes through runner_run,
- * the code path of `mmsim run`. */
+ * sweep.csv in index order, sweep.json and the figures. Every run goes through runner_run
+ * (srunner_run for a spatial scenario), the code path of `mmsim run`. */
 #include "cli/args.h"
 #include "cli/cli.h"
 #include "cli/runner.h"
+#include "cli/spatial_runner.h"
 #include "cli/sweep.h"
 #include "codec/codec.h"
 #include "codec/sweep.h"
@@ -160,14 +161,11 @@ static int load_spec(const SweepOpts *o, SweepSpec *s, char *err, size_t errlen)
     goto fail;
   }
   /* combinations and draws the reader refuses: errors before any run starts */
-  for (long i = 0; i < s->n_runs; i++) {
-    SimDef def;
-    if (codec_sweep_run_def(s, i, &def, msg, sizeof msg)) {
+  for (long i = 0; i < s->n_runs; i++)
+    if (codec_sweep_check_run(s, i, msg, sizeof msg)) {
       snprintf(err, errlen, "%s: %s", o->spec, msg);
       goto fail;
     }
-    codec_scenario_free(&def);
-  }
   return 0;
 fail:
   codec_sweep_free(s);
@@ -189,24 +187,39 @@ static void serve_hook(void *user, double t, double T) {
   manager_serve(m);
 }
 
-/* run index into its CSV row; its length */
-static int compute_row(const SweepSpec *s, long index, Manager *m, char *row, size_t cap) {
+/* run index's summary through the runner of its kind (planar or spatial); its status name */
+static const char *run_one(const SweepSpec *s, long index, Manager *m, Summary *sum) {
   char err[1024];
-  SimDef def;
-  Summary sum;
-  double t0 = now_s();
+  void (*serve)(void *, double, double) = m && m->w->size > 1 ? serve_hook : NULL;
   const char *status;
-  if (codec_sweep_run_def(s, index, &def, err, sizeof err)) {
+  SimDef def;
+  SpatialDef *sdef = s->spatial ? calloc(1, sizeof *sdef) : NULL;
+  if (s->spatial ? !sdef || codec_sweep_run_spatial_def(s, index, sdef, err, sizeof err)
+                 : codec_sweep_run_def(s, index, &def, err, sizeof err)) {
     /* checked before the start, so only out of memory gets here */
-    summary_init(&sum, "");
-    snprintf(sum.message, sizeof sum.message, "%.511s", err);
-    status = "setup_failed";
+    summary_init(sum, "");
+    snprintf(sum->message, sizeof sum->message, "%.511s", sdef || !s->spatial ? err : "out of memory");
+    free(sdef);
+    return "setup_failed";
+  }
+  if (s->spatial) {
+    SrunnerHooks h = {.progress = serve, .user = m, .wall_limit_s = s->run_timeout_s};
+    status = runner_status_name(srunner_run(sdef, &h, sum));
+    codec_spatial_scenario_free(sdef);
+    free(sdef);
   } else {
-    RunnerHooks h = {.progress = m && m->w->size > 1 ? serve_hook : NULL, .user = m,
-                     .wall_limit_s = s->run_timeout_s};
-    status = runner_status_name(runner_run(&def, &h, &sum));
+    RunnerHooks h = {.progress = serve, .user = m, .wall_limit_s = s->run_timeout_s};
+    status = runner_status_name(runner_run(&def, &h, sum));
     codec_scenario_free(&def);
   }
+  return status;
+}
+
+/* run index into its CSV row; its length */
+static int compute_row(const SweepSpec *s, long index, Manager *m, char *row, size_t cap) {
+  Summary sum;
+  double t0 = now_s();
+  const char *status = run_one(s, index, m, &sum);
   int len = sweep_csv_row(s, index, status, &sum, now_s() - t0, row, cap);
   if (len < 0) {
     /* SWEEP_ROW_MAX holds any row the spec allows; should that fail, the row says so */

@@ -97,7 +97,7 @@ RunnerStatus runner_run(const SimDef *def, const RunnerHooks *h, Summary *sum) {
   static const RunnerHooks none;
   char err[512];
   if (!h) h = &none;
-  double t0 = h->wall_limit_s > 0 ? now_s() : 0;
+  double t0 = now_s();
   summary_init(sum, def->name);
   Sim *sim = sim_create(def, err, sizeof err);
   if (!sim) {
@@ -113,13 +113,21 @@ RunnerStatus runner_run(const SimDef *def, const RunnerHooks *h, Summary *sum) {
   RunnerAcc acc;
   double row[RUNCSV_NCOL];
   runner_acc_init(&acc);
+  double deadline = h->wall_limit_s > 0 ? t0 + h->wall_limit_s : INFINITY;
   for (long k = 0; k < n_samples; k++) {
     double t = k < n_k ? (double)k / rate : T;
-    if (k > 0 && sim_advance(sim, t) != 0) {
+    int adv = k > 0 ? sim_advance_until(sim, t, deadline) : 0;
+    if (adv < 0) {
       const char *msg = sim_error(sim);
       st = strstr(msg, "left the workspace") ? RUNNER_OUTSIDE_WORKSPACE : RUNNER_SOLVER_FAILED;
       snprintf(sum->status, sizeof sum->status, "failed");
       snprintf(sum->message, sizeof sum->message, "%s", msg);
+      break;
+    }
+    if (adv > 0) {
+      st = RUNNER_TIMEOUT;
+      snprintf(sum->status, sizeof sum->status, "timeout");
+      snprintf(sum->message, sizeof sum->message, "wall-time limit of %.9g s reached", h->wall_limit_s);
       break;
     }
     runner_acc_sample(&acc, sim_frame(sim), row);
@@ -128,12 +136,6 @@ RunnerStatus runner_run(const SimDef *def, const RunnerHooks *h, Summary *sum) {
       break;
     }
     if (h->progress) h->progress(h->user, t, T);
-    if (h->wall_limit_s > 0 && k + 1 < n_samples && now_s() - t0 > h->wall_limit_s) {
-      st = RUNNER_TIMEOUT;
-      snprintf(sum->status, sizeof sum->status, "timeout");
-      snprintf(sum->message, sizeof sum->message, "wall-time limit of %.9g s reached", h->wall_limit_s);
-      break;
-    }
   }
   runner_acc_summary(&acc, sim_frame(sim), def, sum);
   sim_destroy(sim);

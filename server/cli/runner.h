@@ -47,8 +47,8 @@ typedef struct RunnerHooks {
   /* after each sample: simulated time t (s) of the duration T (s) */
   void (*progress)(void *user, double t, double T);
   void *user;
-  /* > 0: wall seconds after which the run stops with RUNNER_TIMEOUT (checked after each
-   * sample, so a single output interval may overshoot it by its own cost) */
+  /* > 0: wall seconds after which the run stops with RUNNER_TIMEOUT (looked at every few
+   * solver steps inside an output interval, sim_advance_until) */
   double wall_limit_s;
 } RunnerHooks;
 

@@ -188,5 +188,15 @@ int codec_robot_path(const char *file, const char *base_dir, char *out, size_t n
  * base_dir (scenario_json.c). */
 int codec_disturbance_from_json(const cJSON *obj, const char *path, const char *base_dir, Disturbance *d,
                                 char *err, size_t errlen);
+/* One disturbance with every field written (csv records inline as "rows"); NULL if out of
+ * memory. */
+cJSON *codec_disturbance_to_json(const Disturbance *d);
+/* Every field of a spatial scenario written explicitly, the robot inline:
+ * codec_spatial_scenario_from_json(codec_spatial_scenario_to_json(def)) gives def back. NULL
+ * if out of memory; release with cJSON_Delete. */
+cJSON *codec_spatial_scenario_to_json(const SpatialDef *def);
+/* 1 if the scenario document names (or holds) a dim-3 robot, else 0; a robot file is looked
+ * up as codec_robot_path says. */
+int codec_scenario_doc_is_spatial(const cJSON *doc, const char *base_dir);
 
 #endif

@@ -221,7 +221,7 @@ cJSON *codec_robot_to_json(const Robot *r) {
   cJSON *o = cJSON_CreateObject(), *bodies, *cables, *loads;
   int d = r->dim;
   if (!o) return NULL;
-  cJSON_AddStringToObject(o, "name", r->name);
+  if (r->name[0]) cJSON_AddStringToObject(o, "name", r->name);
   cJSON_AddNumberToObject(o, "dim", d);
   cJSON_AddItemToObject(o, "gravity", vec(r->gravity, d));
   cJSON_AddItemToObject(o, "bodies", bodies = cJSON_CreateArray());

@@ -87,6 +87,16 @@ static cJSON *disturbance_json(const Disturbance *d, int *ok) {
   return o;
 }
 
+cJSON *codec_disturbance_to_json(const Disturbance *d) {
+  int ok = 1;
+  cJSON *o = disturbance_json(d, &ok);
+  if (!ok) {
+    cJSON_Delete(o);
+    return NULL;
+  }
+  return o;
+}
+
 cJSON *codec_scenario_to_json(const SimDef *def) {
   static const char *const resolver_names[] = {"pinv", "feasible"};
   static const char *const end_names[] = {"hold", "restart"};

@@ -221,27 +221,110 @@ int codec_load_spatial_scenario_file(const char *path, SpatialDef *out, char *er
   return rc;
 }
 
-int codec_scenario_is_spatial(const char *path) {
-  cJSON *root;
-  char err[512], file[4096], dir[4096];
-  const char *slash = strrchr(path, '/');
+int codec_scenario_doc_is_spatial(const cJSON *doc, const char *base_dir) {
+  char err[512], file[4096];
+  const cJSON *it = cJSON_GetObjectItemCaseSensitive(doc, "robot");
   int spatial = 0;
-  if (!slash) snprintf(dir, sizeof dir, ".");
-  else snprintf(dir, sizeof dir, "%.*s", slash == path ? 1 : (int)(slash - path), path);
-  if (codec_read_json_file(path, &root, err, sizeof err)) return 0;
-  const cJSON *it = cJSON_GetObjectItemCaseSensitive(root, "robot");
   if (cJSON_IsObject(it)) {
     const cJSON *dim = cJSON_GetObjectItemCaseSensitive(it, "dim");
     spatial = cJSON_IsNumber(dim) && dim->valuedouble == 3;
   } else if (cJSON_IsString(it)) {
     cJSON *robot;
-    codec_robot_path(it->valuestring, dir, file, sizeof file);
+    codec_robot_path(it->valuestring, base_dir, file, sizeof file);
     if (codec_read_json_file(file, &robot, err, sizeof err) == 0) {
       const cJSON *dim = cJSON_GetObjectItemCaseSensitive(robot, "dim");
       spatial = cJSON_IsNumber(dim) && dim->valuedouble == 3;
       cJSON_Delete(robot);
     }
   }
+  return spatial;
+}
+
+int codec_scenario_is_spatial(const char *path) {
+  cJSON *root;
+  char err[512], dir[4096];
+  const char *slash = strrchr(path, '/');
+  if (!slash) snprintf(dir, sizeof dir, ".");
+  else snprintf(dir, sizeof dir, "%.*s", slash == path ? 1 : (int)(slash - path), path);
+  if (codec_read_json_file(path, &root, err, sizeof err)) return 0;
+  int spatial = codec_scenario_doc_is_spatial(root, dir);
   cJSON_Delete(root);
   return spatial;
+}
+
+/* ---- writing ---------------------------------------------------------------------------- */
+
+/* builders that remember a failed allocation in *ok */
+static cJSON *add(cJSON *obj, const char *key, cJSON *item, int *ok) {
+  if (!item || !obj || !cJSON_AddItemToObject(obj, key, item)) {
+    cJSON_Delete(item);
+    *ok = 0;
+    return NULL;
+  }
+  return item;
+}
+
+static void add_num(cJSON *obj, const char *key, double v, int *ok) { add(obj, key, cJSON_CreateNumber(v), ok); }
+
+static void add_nums(cJSON *obj, const char *key, const double *v, int n, int *ok) {
+  add(obj, key, cJSON_CreateDoubleArray(v, n), ok);
+}
+
+/* degrees that the reader turns back into exactly rad (deg * pi / 180) */
+static double deg_of(double rad) {
+  double deg = rad * (180.0 / PI);
+  for (int prec = 15; prec <= 17; prec++) {
+    char buf[40];
+    snprintf(buf, sizeof buf, "%.*g", prec, deg);
+    double v = strtod(buf, NULL);
+    if (v * (PI / 180.0) == rad) return v;
+  }
+  return deg;
+}
+
+cJSON *codec_spatial_scenario_to_json(const SpatialDef *def) {
+  const Robot *r = &def->robot;
+  cJSON *o = cJSON_CreateObject(), *traj, *bodies, *dists, *gains, *tau, *solver;
+  int ok = o != NULL;
+  add(o, "name", cJSON_CreateString(def->name), &ok);
+  add(o, "robot", codec_robot_to_json(r), &ok);
+  traj = add(o, "trajectory", cJSON_CreateObject(), &ok);
+  add_num(traj, "duration", def->move.T, &ok);
+  bodies = add(traj, "bodies", cJSON_CreateObject(), &ok);
+  for (int j = 0; j < r->n_bodies && bodies; j++) {
+    cJSON *b = add(bodies, r->body[j].name, cJSON_CreateObject(), &ok);
+    double deg[3] = {deg_of(def->move.rot[j][0]), deg_of(def->move.rot[j][1]), deg_of(def->move.rot[j][2])};
+    add_nums(b, "from", def->move.from[j], 3, &ok);
+    add_nums(b, "to", def->move.to[j], 3, &ok);
+    add_nums(b, "rotation_deg", deg, 3, &ok);
+  }
+  dists = add(o, "disturbances", cJSON_CreateArray(), &ok);
+  for (int i = 0; i < def->n_dist && dists; i++) {
+    cJSON *d = codec_disturbance_to_json(&def->dist[i]);
+    if (!d || !cJSON_AddItemToArray(dists, d)) {
+      cJSON_Delete(d);
+      ok = 0;
+    }
+  }
+  gains = add(o, "gains", cJSON_CreateObject(), &ok);
+  for (int j = 0; j < r->n_bodies && gains; j++) {
+    cJSON *g = add(gains, r->body[j].name, cJSON_CreateObject(), &ok);
+    add_nums(g, "kp", def->gains[j].kp, 6, &ok);
+    add_nums(g, "kd", def->gains[j].kd, 6, &ok);
+  }
+  add(o, "resolver", cJSON_CreateString(def->resolver == SIM_RESOLVER_FEASIBLE ? "feasible" : "pinv"), &ok);
+  tau = add(o, "tau_min", cJSON_CreateObject(), &ok);
+  for (int j = 0; j < r->n_bodies && tau; j++) add_num(tau, r->body[j].name, def->tau_pre[j], &ok);
+  solver = add(o, "solver", cJSON_CreateObject(), &ok);
+  add_num(solver, "rtol", def->rtol, &ok);
+  add_num(solver, "atol", def->atol, &ok);
+  add_num(solver, "max_step", def->max_step, &ok);
+  add_num(solver, "max_steps", (double)def->max_steps, &ok);
+  add_num(o, "duration", def->duration, &ok);
+  add_num(o, "output_rate", def->output_rate, &ok);
+  if (!ok) {
+    cJSON_Delete(o);
+    return NULL;
+  }
+  return o;
 }

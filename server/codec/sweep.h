@@ -1,7 +1,8 @@
 /* Sweep specs (`mmsim sweep`, docs/sweep.md, protocol/sweep.schema.json): a base scenario, grid
  * axes and Monte-Carlo variables over scenario fields named by path, expanded into runs.
  * A run's scenario is the base scenario's JSON document with the run's values written at
- * their paths, read by the normal scenario reader (codec_scenario_from_json): every field the
+ * their paths, read by the normal scenario reader (codec_scenario_from_json, or
+ * codec_spatial_scenario_from_json when the base scenario's robot is dim 3): every field the
  * reader knows can be swept, and new fields need nothing here. Messages name the spec field
  * (`grid["gains.macro.kq"]: no such scenario field`). JSON <-> structs only: no I/O besides
  * reading the spec and its scenario file. */
@@ -12,6 +13,7 @@
 #include <stdint.h>
 #include <cjson/cJSON.h>
 #include "sim/sim.h"
+#include "sim/spatial_sim.h"
 
 #define SWEEP_MAX_AXES 8
 #define SWEEP_MAX_VARS 16
@@ -44,6 +46,7 @@ typedef struct SweepSpec {
   cJSON *spec;                       /* the spec document as given, owned */
   cJSON *scenario;                   /* the base scenario document (inline or from the file) */
   cJSON *full;                       /* the base scenario with every field explicit */
+  int spatial;                       /* 1: the base scenario's robot is dim 3 (SpatialDef runs) */
   char scenario_dir[4096];           /* folder that csv "file" paths are relative to */
   int n_axes;
   SweepAxis axes[SWEEP_MAX_AXES];    /* axis 0 varies slowest */
@@ -80,6 +83,12 @@ cJSON *codec_sweep_run_doc(const SweepSpec *s, long index, char *err, size_t err
 /* The SimDef of run index through codec_scenario_from_json; release with codec_scenario_free.
  * -1 with err naming the run and the reader's message. */
 int codec_sweep_run_def(const SweepSpec *s, long index, SimDef *def, char *err, size_t errlen);
+/* The same for a spatial sweep (s->spatial): through codec_spatial_scenario_from_json; release
+ * with codec_spatial_scenario_free. */
+int codec_sweep_run_spatial_def(const SweepSpec *s, long index, SpatialDef *def, char *err, size_t errlen);
+/* Whether the reader (planar or spatial, as the base) takes run index's scenario: 0, or -1
+ * with err as codec_sweep_run_def's. */
+int codec_sweep_check_run(const SweepSpec *s, long index, char *err, size_t errlen);
 
 /* ---- text and reports (sweep_report.c) ------------------------------------------------------ */
 

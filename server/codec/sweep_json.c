@@ -27,24 +27,37 @@ static void shown(const cJSON *v, char *buf, size_t n) {
   free(text);
 }
 
+/* doc through the reader of the base scenario's kind (planar or spatial): 0 ok, -1 with the
+ * reader's message */
+static int read_doc(const SweepSpec *s, const cJSON *doc, char *msg, size_t n) {
+  if (s->spatial) {
+    SpatialDef *d = calloc(1, sizeof *d);
+    if (!d) return codec_errorf(msg, n, "out of memory");
+    int rc = codec_spatial_scenario_from_json(doc, d, s->scenario_dir, msg, n);
+    if (rc == 0) codec_spatial_scenario_free(d);
+    free(d);
+    return rc;
+  }
+  SimDef def;
+  int rc = codec_scenario_from_json(doc, &def, s->scenario_dir, msg, n);
+  if (rc == 0) codec_scenario_free(&def);
+  return rc;
+}
+
 /* base document with value at path, loaded: 0 ok; -1 with err (a message after the field) */
 static int try_value(const SweepSpec *s, const char *path, const cJSON *value, char *err,
                      size_t errlen) {
   char msg[768];
   int created;
-  SimDef def;
   cJSON *doc = cJSON_Duplicate(s->scenario, 1);
   if (!doc) return codec_errorf(err, errlen, "out of memory");
   if (codec_path_set(doc, s->full, path, value, &created, msg, sizeof msg)) {
     cJSON_Delete(doc);
     return codec_errorf(err, errlen, "%s", msg);
   }
-  int rc = codec_scenario_from_json(doc, &def, s->scenario_dir, msg, sizeof msg);
+  int rc = read_doc(s, doc, msg, sizeof msg);
   cJSON_Delete(doc);
-  if (rc == 0) {
-    codec_scenario_free(&def);
-    return 0;
-  }
+  if (rc == 0) return 0;
   if (created && strstr(msg, "unknown key")) return codec_errorf(err, errlen, "no such scenario field");
   char v[80];
   shown(value, v, sizeof v);
@@ -220,10 +233,9 @@ static int read_figures(SweepSpec *s, const cJSON *f, char *err, size_t errlen) 
   return 0;
 }
 
-/* the base scenario: a file relative to the spec, or inline */
+/* the base scenario: a file relative to the spec, or inline; planar or spatial (a dim-3 robot) */
 static int read_scenario(SweepSpec *s, const cJSON *sc, const char *spec_dir, char *err, size_t errlen) {
   char msg[1024], path[4200];
-  SimDef def;
   if (cJSON_IsString(sc)) {
     if (sc->valuestring[0] == '/' || strcmp(spec_dir, ".") == 0) snprintf(path, sizeof path, "%s", sc->valuestring);
     else snprintf(path, sizeof path, "%s/%s", spec_dir, sc->valuestring);
@@ -235,10 +247,24 @@ static int read_scenario(SweepSpec *s, const cJSON *sc, const char *spec_dir, ch
   } else {
     return codec_errorf(err, errlen, "scenario: expected a file path (a string) or a scenario object");
   }
-  if (codec_scenario_from_json(s->scenario, &def, s->scenario_dir, msg, sizeof msg))
-    return codec_errorf(err, errlen, "scenario: %s", msg);
-  s->full = codec_scenario_to_json(&def);
-  codec_scenario_free(&def);
+  s->spatial = codec_scenario_doc_is_spatial(s->scenario, s->scenario_dir);
+  if (s->spatial) {
+    SpatialDef *def = calloc(1, sizeof *def);
+    if (!def) return codec_errorf(err, errlen, "out of memory");
+    int rc = codec_spatial_scenario_from_json(s->scenario, def, s->scenario_dir, msg, sizeof msg);
+    if (rc == 0) {
+      s->full = codec_spatial_scenario_to_json(def);
+      codec_spatial_scenario_free(def);
+    }
+    free(def);
+    if (rc) return codec_errorf(err, errlen, "scenario: %s", msg);
+  } else {
+    SimDef def;
+    if (codec_scenario_from_json(s->scenario, &def, s->scenario_dir, msg, sizeof msg))
+      return codec_errorf(err, errlen, "scenario: %s", msg);
+    s->full = codec_scenario_to_json(&def);
+    codec_scenario_free(&def);
+  }
   return s->full ? 0 : codec_errorf(err, errlen, "out of memory");
 }
 
@@ -378,9 +404,31 @@ fail:
 
 int codec_sweep_run_def(const SweepSpec *s, long index, SimDef *def, char *err, size_t errlen) {
   char msg[768];
+  if (s->spatial) return codec_errorf(err, errlen, "run %ld: a spatial scenario (codec_sweep_run_spatial_def)", index);
   cJSON *doc = codec_sweep_run_doc(s, index, err, errlen);
   if (!doc) return -1;
   int rc = codec_scenario_from_json(doc, def, s->scenario_dir, msg, sizeof msg);
+  cJSON_Delete(doc);
+  if (rc) codec_errorf(err, errlen, "run %ld: the scenario reader refuses its values: %s", index, msg);
+  return rc;
+}
+
+int codec_sweep_run_spatial_def(const SweepSpec *s, long index, SpatialDef *def, char *err, size_t errlen) {
+  char msg[768];
+  if (!s->spatial) return codec_errorf(err, errlen, "run %ld: a planar scenario (codec_sweep_run_def)", index);
+  cJSON *doc = codec_sweep_run_doc(s, index, err, errlen);
+  if (!doc) return -1;
+  int rc = codec_spatial_scenario_from_json(doc, def, s->scenario_dir, msg, sizeof msg);
+  cJSON_Delete(doc);
+  if (rc) codec_errorf(err, errlen, "run %ld: the scenario reader refuses its values: %s", index, msg);
+  return rc;
+}
+
+int codec_sweep_check_run(const SweepSpec *s, long index, char *err, size_t errlen) {
+  char msg[768];
+  cJSON *doc = codec_sweep_run_doc(s, index, err, errlen);
+  if (!doc) return -1;
+  int rc = read_doc(s, doc, msg, sizeof msg);
   cJSON_Delete(doc);
   if (rc) codec_errorf(err, errlen, "run %ld: the scenario reader refuses its values: %s", index, msg);
   return rc;

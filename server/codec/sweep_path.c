@@ -129,6 +129,13 @@ int codec_path_set(cJSON *doc, const cJSON *full, const char *path, const cJSON 
       return 0;
     }
     if (!c) return missing(node, steps, k, err, errlen);
+    if (k < n - 1 && fc && (cJSON_IsObject(fc) || cJSON_IsArray(fc)) && !cJSON_IsObject(c) && !cJSON_IsArray(c)) {
+      /* a field the document gives by reference (a robot file's name) and full inline: a path
+       * into it inlines full's copy */
+      cJSON *dup = cJSON_Duplicate(fc, 1);
+      if (!dup || replace(node, &steps[k], dup)) return codec_errorf(err, errlen, "out of memory");
+      c = child(node, &steps[k]);
+    }
     if (k < n - 1) {
       node = c;
       fnode = fc;

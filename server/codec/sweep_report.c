@@ -55,13 +55,45 @@ int codec_sweep_axis_number(const SweepSpec *s, int a, int k, double *v) {
   return 0;
 }
 
-char *codec_sweep_run_scenario_text(const SweepSpec *s, long index, char *err, size_t errlen) {
-  SimDef def;
-  if (codec_sweep_run_def(s, index, &def, err, errlen)) return NULL;
-  cJSON *doc = codec_scenario_to_json(&def);
-  char *text = doc ? cJSON_Print(doc) : NULL;
+/* cJSON prints a number with 15 digits when they read back within an epsilon, not exactly:
+ * each finite number of the tree becomes raw text that reads back as the same double, so that
+ * `mmsim run` on the printed scenario runs exactly the sweep's run */
+static int exact_numbers(cJSON *node) {
+  for (cJSON *c = node->child; c; c = c->next) {
+    if (cJSON_IsNumber(c) && isfinite(c->valuedouble)) {
+      char buf[40];
+      if (codec_sweep_number_text(c->valuedouble, buf, sizeof buf) < 0 || !(c->valuestring = strdup(buf))) return -1;
+      c->type = cJSON_Raw;
+    } else if (c->child && exact_numbers(c)) {
+      return -1;
+    }
+  }
+  return 0;
+}
+
+static char *print_exact(cJSON *doc, char *err, size_t errlen) {
+  char *text = doc && exact_numbers(doc) == 0 ? cJSON_Print(doc) : NULL;
   if (!text) codec_errorf(err, errlen, "out of memory");
   cJSON_Delete(doc);
+  return text;
+}
+
+char *codec_sweep_run_scenario_text(const SweepSpec *s, long index, char *err, size_t errlen) {
+  SimDef def;
+  if (s->spatial) {
+    SpatialDef *sd = calloc(1, sizeof *sd);
+    if (!sd) return codec_errorf(err, errlen, "out of memory"), NULL;
+    if (codec_sweep_run_spatial_def(s, index, sd, err, errlen)) {
+      free(sd);
+      return NULL;
+    }
+    char *text = print_exact(codec_spatial_scenario_to_json(sd), err, errlen);
+    codec_spatial_scenario_free(sd);
+    free(sd);
+    return text;
+  }
+  if (codec_sweep_run_def(s, index, &def, err, errlen)) return NULL;
+  char *text = print_exact(codec_scenario_to_json(&def), err, errlen);
   codec_scenario_free(&def);
   return text;
 }

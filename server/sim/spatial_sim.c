@@ -41,6 +41,8 @@ struct SpatialSim {
   void *ida;
 
   double t;
+  double tout;                /* the stop IDA is working toward (NAN: none) */
+  long tout_steps;            /* steps taken toward it, over the calls */
   double y_good[NYB * ROBOT_MAX_BODIES];
   SimStats base;
   long f_evals;
@@ -308,6 +310,7 @@ SpatialSim *ssim_create(const SpatialDef *def, char *err, size_t errlen) {
   s->nb = def->robot.n_bodies;
   s->ny = NYB * s->nb;
   s->dist_t = NAN;
+  s->tout = NAN;
   for (int i = 0; i < def->n_dist; i++) memset(&s->def.dist[i].csv, 0, sizeof s->def.dist[i].csv);
   for (int i = 0; i < def->n_dist; i++)
     if (dist_copy(&s->def.dist[i], &def->dist[i])) goto nomem;
@@ -377,13 +380,44 @@ static double next_break(const SpatialSim *s, double t) {
   return next;
 }
 
-int ssim_advance(SpatialSim *s, double t_target) {
+/* IDA steps per IDASolve call: between calls the wall clock is looked at. IDA returns
+ * IDA_TOO_MUCH_WORK after that many steps with its state untouched, so calling it again goes
+ * on exactly as one longer call would (as in sim.c). */
+#define SLICE_STEPS 20
+
+int ssim_advance(SpatialSim *s, double t_target) { return ssim_advance_until(s, t_target, INFINITY); }
+
+int ssim_advance_until(SpatialSim *s, double t_target, double deadline) {
   if (s->failed) return -1;
   double w0 = wall_now();
   while (s->t < t_target) {
     double brk = next_break(s, s->t), stop = fmin(brk, t_target), tret = s->t;
-    if (IDASetStopTime(s->ida, brk < INFINITY ? brk : t_target + 1.0) != IDA_SUCCESS) return -1;
+    long nst0 = 0, nst1 = 0;
+    if (stop != s->tout) {
+      s->tout = stop;
+      s->tout_steps = 0;
+    }
+    /* the def's max_steps bounds the steps toward one stop, as one IDASolve would */
+    long slice = s->def.max_steps - s->tout_steps;
+    if (slice > SLICE_STEPS) slice = SLICE_STEPS;
+    if (IDASetStopTime(s->ida, brk < INFINITY ? brk : t_target + 1.0) != IDA_SUCCESS ||
+        IDASetMaxNumSteps(s->ida, slice) != IDA_SUCCESS)
+      return -1;
+    IDAGetNumSteps(s->ida, &nst0);
+    s->ida_msg[0] = '\0';
     int flag = IDASolve(s->ida, stop, &tret, s->yy, s->yp, IDA_NORMAL);
+    IDAGetNumSteps(s->ida, &nst1);
+    s->tout_steps += nst1 - nst0;
+    if (flag == IDA_TOO_MUCH_WORK && s->tout_steps < s->def.max_steps) {
+      if (wall_now() > deadline) {
+        s->base.wall_s += wall_now() - w0;
+        fill_stats(s);
+        return 1;
+      }
+      continue;
+    }
+    if (flag == IDA_TOO_MUCH_WORK)
+      snprintf(s->ida_msg, sizeof s->ida_msg, "%ld steps (solver.max_steps) taken before reaching t = %.9g s", s->tout_steps, stop);
     if (flag < 0) {
       s->failed = 1;
       snprintf(s->err, sizeof s->err, "IDA failed at t = %.9g s: %s", tret, s->ida_msg[0] ? s->ida_msg : "solver error");
@@ -392,11 +426,17 @@ int ssim_advance(SpatialSim *s, double t_target) {
       return -1;
     }
     s->t = stop;
+    s->tout = NAN;
     memcpy(s->y_good, N_VGetArrayPointer(s->yy), sizeof(double) * (size_t)s->ny);
     if (stop == brk && restart(s)) {
       s->failed = 1;
       s->frame.failed = 1;
       return -1;
+    }
+    if (s->t < t_target && wall_now() > deadline) {
+      s->base.wall_s += wall_now() - w0;
+      fill_stats(s);
+      return 1;
     }
   }
   s->base.wall_s += wall_now() - w0;

@@ -69,6 +69,11 @@ void ssim_destroy(SpatialSim *s);              /* NULL-safe */
 /* Integrate to t (>= current), stopping at the end of the move and at disturbance breakpoints.
  * 0 ok; -1 on solver failure (the last good state is kept, ssim_error says why). */
 int ssim_advance(SpatialSim *s, double t);
+/* The same, giving up once the wall clock (CLOCK_MONOTONIC, s) passes deadline: looked at
+ * every few IDA steps, so a long output interval does not overshoot it. 1 when it gave up
+ * before t (the frame stays at the last time reached; calling again with the same t goes on
+ * where it stopped), 0 at t, -1 on solver failure. */
+int ssim_advance_until(SpatialSim *s, double t, double deadline);
 const SpatialFrame *ssim_frame(const SpatialSim *s);
 const SpatialDef *ssim_def(const SpatialSim *s);
 const char *ssim_error(const SpatialSim *s);

@@ -204,6 +204,62 @@ static void test_path_set_on_a_document(void **state) {
   cJSON_Delete(doc);
 }
 
+/* the spatial scenario with every field written reads back as the same definition, bit for bit */
+static void test_spatial_scenario_round_trips(void **state) {
+  (void)state;
+  char err[1024];
+  SpatialDef *a = calloc(1, sizeof *a), *b = calloc(1, sizeof *b);
+  assert_non_null(a);
+  assert_non_null(b);
+  if (codec_load_spatial_scenario_file("scenarios/lar-spatial.json", a, err, sizeof err)) fail_msg("%s", err);
+  cJSON *doc = codec_spatial_scenario_to_json(a);
+  assert_non_null(doc);
+  if (codec_spatial_scenario_from_json(doc, b, ".", err, sizeof err)) fail_msg("%s", err);
+  assert_memory_equal(&a->robot, &b->robot, sizeof a->robot);
+  assert_memory_equal(&a->move, &b->move, sizeof a->move);
+  assert_memory_equal(a->gains, b->gains, sizeof a->gains);
+  assert_memory_equal(a->tau_pre, b->tau_pre, sizeof a->tau_pre);
+  assert_int_equal(a->n_dist, b->n_dist);
+  for (int i = 0; i < a->n_dist; i++) {
+    assert_int_equal(a->dist[i].kind, b->dist[i].kind);
+    assert_memory_equal(&a->dist[i].gust, &b->dist[i].gust, sizeof a->dist[i].gust);
+  }
+  assert_true(a->rtol == b->rtol && a->atol == b->atol && a->max_step == b->max_step && a->max_steps == b->max_steps);
+  assert_true(a->duration == b->duration && a->output_rate == b->output_rate && a->resolver == b->resolver);
+  assert_string_equal(a->name, b->name);
+  cJSON_Delete(doc);
+  codec_spatial_scenario_free(a);
+  codec_spatial_scenario_free(b);
+  free(a);
+  free(b);
+}
+
+/* a spatial sweep: robot fields by path through the robot file (inlined on the way) */
+static void test_spatial_sweep_reaches_robot_fields(void **state) {
+  (void)state;
+  char err[1024];
+  SweepSpec *s = parse_ok("{\"scenario\": \"../../scenarios/lar-spatial.json\", \"grid\": {\"robot.bodies[0].mass\": [2400, 2600],"
+                          " \"robot.cables[3].density\": [0.3], \"gains.CPM.kd[5]\": [9]}}");
+  SpatialDef *d = calloc(1, sizeof *d);
+  SimDef planar;
+  assert_non_null(d);
+  assert_int_equal(s->spatial, 1);
+  assert_int_equal(s->n_runs, 2);
+  assert_int_equal(codec_sweep_run_spatial_def(s, 1, d, err, sizeof err), 0);
+  assert_true(d->robot.body[0].mass == 2600 && d->robot.body[1].mass == 500);
+  assert_true(d->robot.cable[3].rho == 0.3 && d->robot.cable[2].rho == 0.215);
+  assert_true(d->gains[1].kd[5] == 9 && d->gains[1].kd[4] == 4e4);
+  codec_spatial_scenario_free(d);
+  assert_int_equal(codec_sweep_check_run(s, 0, err, sizeof err), 0);
+  assert_int_equal(codec_sweep_run_def(s, 0, &planar, err, sizeof err), -1);
+  char *text = codec_sweep_run_scenario_text(s, 0, err, sizeof err);
+  assert_non_null(text);
+  assert_non_null(strstr(text, "\"mass\":\t2400"));
+  free(text);
+  free(d);
+  codec_sweep_free(s);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(test_grid_is_the_cartesian_product_axis_0_slowest),
@@ -214,6 +270,8 @@ int main(void) {
     cmocka_unit_test(test_spec_errors_name_the_field),
     cmocka_unit_test(test_a_value_too_long_for_a_cell_is_refused),
     cmocka_unit_test(test_path_set_on_a_document),
+    cmocka_unit_test(test_spatial_scenario_round_trips),
+    cmocka_unit_test(test_spatial_sweep_reaches_robot_fields),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

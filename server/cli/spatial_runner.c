@@ -1,0 +1,142 @@
+/* One closed-loop run of a spatial scenario, sampled at its output rate and reduced to the
+ * figures of summary.json (spatial_runner.h): the loop `mmsim run` and `mmsim sweep` share. */
+#include "cli/spatial_runner.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include <time.h>
+
+#define RAD2DEG (180.0 / 3.14159265358979323846)
+
+/* per-stage figures over the samples (stage = body 0 "macro", body 1 "micro") */
+typedef struct Acc {
+  long n, n_sat, n_push, n_inf;
+  double pos_max[2], rot_max[2], pos_sq[2], pos_final[2], rot_final[2];
+  double tau_peak[2], cmd_peak[2], tau_min[2], F_peak[2], drift;
+} Acc;
+
+static double norm3(const double x[3]) { return sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]); }
+
+static void acc_sample(Acc *a, const Robot *r, const SpatialFrame *fr) {
+  for (int j = 0; j < r->n_bodies && j < 2; j++) {
+    double pe = norm3(fr->err_pos[j]) * 1e3, re = norm3(fr->err_rot[j]) * RAD2DEG;
+    a->pos_max[j] = fmax(a->pos_max[j], pe);
+    a->rot_max[j] = fmax(a->rot_max[j], re);
+    a->pos_sq[j] += pe * pe;
+    a->pos_final[j] = pe;
+    a->rot_final[j] = re;
+    a->F_peak[j] = fmax(a->F_peak[j], hypot(fr->F_ext[j][0], fr->F_ext[j][1]));
+  }
+  int sat = 0, push = 0;
+  for (int i = 0; i < r->n_cables; i++) {
+    int st = r->cable[i].body < 2 ? r->cable[i].body : 1;
+    a->tau_peak[st] = fmax(a->tau_peak[st], fabs(fr->tau[i]));
+    a->cmd_peak[st] = fmax(a->cmd_peak[st], fabs(fr->tau_cmd[i]));
+    a->tau_min[st] = fmin(a->tau_min[st], fr->tau[i]);
+    sat |= fr->saturated[i];
+    push |= fr->push[i];
+  }
+  a->n_sat += sat;
+  a->n_push += push;
+  a->n_inf += fr->infeasible;
+  a->drift = fmax(a->drift, fr->quat_drift);
+  a->n++;
+}
+
+static void acc_summary(Summary *s, const Acc *a, const SpatialFrame *fr, const SpatialDef *def) {
+  static const char *const stage[2] = {"macro", "micro"};
+  char key[64];
+  int ns = def->robot.n_bodies < 2 ? 1 : 2;
+  summary_set(s, "duration_s", fr->t);
+  summary_set(s, "samples", (double)a->n);
+  for (int st = 0; st < ns; st++) {
+#define SET(name, v) (snprintf(key, sizeof key, "%s." name, stage[st]), summary_set(s, key, (v)))
+    SET("pos_err_max_mm", a->pos_max[st]);
+    SET("rot_err_max_deg", a->rot_max[st]);
+    SET("pos_err_final_mm", a->pos_final[st]);
+    SET("rot_err_final_deg", a->rot_final[st]);
+    SET("pos_err_rms_mm", a->n ? sqrt(a->pos_sq[st] / a->n) : NAN);
+    SET("tau_peak_N", a->tau_peak[st]);
+    SET("tau_cmd_peak_N", a->cmd_peak[st]);
+    SET("tau_min_N", a->tau_min[st]);
+#undef SET
+    summary_set(s, st ? "micro.F_d_peak_N" : "macro.F_D_peak_N", a->F_peak[st]);
+  }
+  if (ns == 2) {
+    summary_set(s, "improvement_ratio", a->pos_max[1] > 0 ? a->pos_max[0] / a->pos_max[1] : INFINITY);
+    summary_set(s, "rot_improvement_ratio", a->rot_max[1] > 0 ? a->rot_max[0] / a->rot_max[1] : INFINITY);
+  }
+  summary_set(s, "saturated_fraction", a->n ? (double)a->n_sat / a->n : NAN);
+  summary_set(s, "push_fraction", a->n ? (double)a->n_push / a->n : NAN);
+  summary_set(s, "infeasible_fraction", a->n ? (double)a->n_inf / a->n : NAN);
+  summary_set(s, "solver.steps", (double)fr->stats.steps);
+  summary_set(s, "solver.residual_evals", (double)fr->stats.residual_evals);
+  summary_set(s, "solver.jacobian_evals", (double)fr->stats.jacobian_evals);
+  summary_set(s, "solver.error_test_fails", (double)fr->stats.error_test_fails);
+  summary_set(s, "solver.nonlin_conv_fails", (double)fr->stats.nonlin_conv_fails);
+  summary_set(s, "solver.reinits", (double)fr->stats.reinits);
+  summary_set(s, "solver.rtol", def->rtol);
+  summary_set(s, "solver.wall_s", fr->stats.wall_s);
+  summary_set(s, "solver.realtime_factor", fr->stats.wall_s > 0 ? fr->t / fr->stats.wall_s : INFINITY);
+  summary_set(s, "solver.failed", fr->failed ? 1.0 : 0.0);
+  summary_set(s, "solver.quat_norm_drift_max", a->drift);
+}
+
+long srunner_n_samples(const SpatialDef *def) {
+  double rate = def->output_rate, T = def->duration;
+  double kmax = floor(T * rate + 1e-9);
+  return (long)kmax + 1 + (kmax / rate < T * (1 - 1e-12) ? 1 : 0);
+}
+
+static double now_s(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+RunnerStatus srunner_run(const SpatialDef *def, const SrunnerHooks *h, Summary *sum) {
+  static const SrunnerHooks none;
+  char err[512];
+  if (!h) h = &none;
+  double deadline = h->wall_limit_s > 0 ? now_s() + h->wall_limit_s : INFINITY;
+  summary_init(sum, def->name);
+  SpatialSim *sim = ssim_create(def, err, sizeof err);
+  if (!sim) {
+    snprintf(sum->status, sizeof sum->status, "failed");
+    snprintf(sum->message, sizeof sum->message, "%s", err);
+    return RUNNER_SETUP_FAILED;
+  }
+  double rate = def->output_rate, T = def->duration;
+  long n_k = (long)floor(T * rate + 1e-9) + 1, n_samples = srunner_n_samples(def);
+  RunnerStatus st = RUNNER_OK;
+  Acc acc;
+  memset(&acc, 0, sizeof acc);
+  acc.tau_min[0] = acc.tau_min[1] = INFINITY;
+  for (long k = 0; k < n_samples; k++) {
+    double t = k < n_k ? (double)k / rate : T;
+    int adv = k > 0 ? ssim_advance_until(sim, t, deadline) : 0;
+    if (adv < 0) {
+      st = RUNNER_SOLVER_FAILED;
+      snprintf(sum->status, sizeof sum->status, "failed");
+      snprintf(sum->message, sizeof sum->message, "%s", ssim_error(sim));
+      break;
+    }
+    if (adv > 0) {
+      st = RUNNER_TIMEOUT;
+      snprintf(sum->status, sizeof sum->status, "timeout");
+      snprintf(sum->message, sizeof sum->message, "wall-time limit of %.9g s reached", h->wall_limit_s);
+      break;
+    }
+    const SpatialFrame *fr = ssim_frame(sim);
+    acc_sample(&acc, &def->robot, fr);
+    if (h->row && h->row(h->user, fr) != 0) {
+      st = RUNNER_ROW_FAILED;
+      break;
+    }
+    if (h->progress) h->progress(h->user, t, T);
+  }
+  acc_summary(sum, &acc, ssim_frame(sim), def);
+  ssim_destroy(sim);
+  return st;
+}

@@ -1,0 +1,35 @@
+/* One headless closed-loop run of a spatial scenario (a SpatialDef), the code path of
+ * `mmsim run` on a spatial scenario and of `mmsim sweep` over one: create the simulator,
+ * sample it at the scenario's output_rate to its duration, and reduce the samples to the
+ * figures of summary.json (the planar keys: body 0 is "macro", body 1 "micro", errors are 3-D
+ * distances and rotation angles). Whoever calls srunner_run gets, for the same SpatialDef,
+ * exactly the numbers `mmsim run` prints. Statuses as runner.h's. */
+#ifndef MMSIM_SPATIAL_RUNNER_H
+#define MMSIM_SPATIAL_RUNNER_H
+
+#include "cli/runner.h"
+#include "cli/summary.h"
+#include "sim/spatial_sim.h"
+
+/* What the caller wants to see of a run; every member may be 0 / NULL. */
+typedef struct SrunnerHooks {
+  /* each sample's frame, in time order; nonzero stops the run with RUNNER_ROW_FAILED */
+  int (*row)(void *user, const SpatialFrame *fr);
+  /* after each sample: simulated time t (s) of the duration T (s) */
+  void (*progress)(void *user, double t, double T);
+  void *user;
+  /* > 0: wall seconds after which the run stops with RUNNER_TIMEOUT (looked at every few
+   * solver steps, ssim_advance_until) */
+  double wall_limit_s;
+} SrunnerHooks;
+
+/* Samples a run of def takes: at k / output_rate for k = 0 .. floor(duration * rate), and at
+ * the duration when it falls between two. */
+long srunner_n_samples(const SpatialDef *def);
+
+/* Run def to its duration. sum is filled with every key whenever a sample was taken; on a
+ * failure its status is "failed" (or "timeout") and its message says why. On
+ * RUNNER_SETUP_FAILED sum holds only the message. */
+RunnerStatus srunner_run(const SpatialDef *def, const SrunnerHooks *h, Summary *sum);
+
+#endif
