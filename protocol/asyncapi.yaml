@@ -47,6 +47,7 @@ channels:
           - $ref: '#/components/messages/ack'
           - $ref: '#/components/messages/error'
           - $ref: '#/components/messages/rooms'
+          - $ref: '#/components/messages/scenario'
     publish:
       operationId: sendToServer
       summary: Requests a client may send; each may carry an id echoed by the reply.
@@ -71,6 +72,7 @@ channels:
           - $ref: '#/components/messages/leave_room'
           - $ref: '#/components/messages/list_rooms'
           - $ref: '#/components/messages/close_room'
+          - $ref: '#/components/messages/get_scenario'
 components:
   messages:
     hello:
@@ -209,6 +211,22 @@ components:
         $ref: './schema/get_state.json'
       examples:
         - payload: {"type": "get_state", "id": 13}
+    get_scenario:
+      name: get_scenario
+      title: "get_scenario: the room's scenario as it runs now (reply: scenario)"
+      schemaFormat: 'application/schema+json;version=draft-07'
+      payload:
+        $ref: './schema/get_scenario.json'
+      examples:
+        - payload: {"type": "get_scenario", "id": "gs-1"}
+    scenario:
+      name: scenario
+      title: "scenario: the room's scenario file as it runs now (reply to get_scenario)"
+      schemaFormat: 'application/schema+json;version=draft-07'
+      payload:
+        $ref: './schema/scenario.json'
+      examples:
+        - payload: {"type": "scenario", "id": "gs-1", "room": "main", "t": 7.25, "scenario": {"name": "still", "trajectory": {"waypoints": [{"t": 0, "X": [0, 0, 0]}]}, "disturbances": [{"kind": "step", "target": "micro", "start": 1, "duration": 0, "F": [20, 0, 0]}], "gains": {"macro": {"kp": [1e6, 1e6, 1e6], "kd": [1e8, 1e8, 1e8]}, "micro": {"kp": [1e5, 1e5, 1e5], "kd": [1e7, 1e7, 1e7]}}, "resolver": "pinv", "duration": 15, "end": "restart"}}
     ping:
       name: ping
       title: "ping: round-trip check"

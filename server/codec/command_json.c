@@ -18,7 +18,7 @@
 static const char *const command_names[CMD_COUNT] = {
   "subscribe", "set_gains", "disturbance", "clear_disturbances", "pause", "resume", "reset",
   "step", "set_time_scale", "set_trajectory", "set_resolver", "get_state", "ping", "auth",
-  "create_room", "join_room", "leave_room", "list_rooms", "close_room"};
+  "create_room", "join_room", "leave_room", "list_rooms", "close_room", "get_scenario"};
 static const char *const error_names[CERR_COUNT] = {
   "none", "bad_json", "bad_type", "unknown_field", "bad_field", "not_finite", "out_of_range",
   "too_large", "not_paused", "solver_failed", "internal", "forbidden", "rate_limited",
@@ -564,5 +564,6 @@ int codec_dist_build(const DistSpec *spec, double t_now, Disturbance *out, char 
 
 int codec_command_changes_sim(CommandType t) {
   return t != CMD_SUBSCRIBE && t != CMD_GET_STATE && t != CMD_PING && t != CMD_AUTH &&
-         t != CMD_JOIN_ROOM && t != CMD_LEAVE_ROOM && t != CMD_LIST_ROOMS && t >= 0 && t < CMD_COUNT;
+         t != CMD_JOIN_ROOM && t != CMD_LEAVE_ROOM && t != CMD_LIST_ROOMS && t != CMD_GET_SCENARIO &&
+         t >= 0 && t < CMD_COUNT;
 }

@@ -1,6 +1,7 @@
 /* The lines of a session recording (command_record.h): written with snprintf and cJSON's
  * printer, read with cJSON, whose numbers are parsed once from their text (strtod), so the
  * %.17g times and command members come back bit for bit. */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -57,6 +58,48 @@ fail:
   if (have) codec_scenario_free(canon);
   free(text);
   return NULL;
+}
+
+/* numbers as the shortest text that reads back to the same double (cJSON prints 15 digits
+ * when they come back within an ulp: an export must run the very bits the room runs) */
+static int exact_numbers(cJSON *item) {
+  for (cJSON *it = item; it; it = it->next) {
+    if (cJSON_IsNumber(it) && isfinite(it->valuedouble)) {
+      char buf[32];
+      for (int prec = 1; prec <= 17; prec++) {
+        snprintf(buf, sizeof buf, "%.*g", prec, it->valuedouble);
+        if (strtod(buf, NULL) == it->valuedouble) break;
+      }
+      char *text = malloc(strlen(buf) + 1);
+      if (!text) return -1;
+      memcpy(text, buf, strlen(buf) + 1);
+      it->type = cJSON_Raw;
+      it->valuestring = text;
+    }
+    if (it->child && exact_numbers(it->child) != 0) return -1;
+  }
+  return 0;
+}
+
+char *codec_encode_scenario_reply(const SimDef *def, const char *room, double t,
+                                  const char *id_json, char *err, size_t errlen) {
+  cJSON *msg = cJSON_CreateObject(), *sc = codec_scenario_to_json(def);
+  char *out = NULL;
+  if (msg && sc && cJSON_AddStringToObject(msg, "type", "scenario")) {
+    cJSON *id = id_json ? cJSON_CreateRaw(id_json) : NULL;   /* the id as the client wrote it */
+    if ((!id_json || (id && cJSON_AddItemToObject(msg, "id", id))) &&
+        cJSON_AddStringToObject(msg, "room", room ? room : "") && cJSON_AddNumberToObject(msg, "t", t) &&
+        cJSON_AddItemToObject(msg, "scenario", sc)) {
+      sc = NULL;
+      if (exact_numbers(msg->child) == 0) out = cJSON_PrintUnformatted(msg);
+    } else if (id && !cJSON_GetObjectItemCaseSensitive(msg, "id")) {
+      cJSON_Delete(id);
+    }
+  }
+  cJSON_Delete(sc);
+  cJSON_Delete(msg);
+  if (!out) snprintf(err, errlen, "out of memory");
+  return out;
 }
 
 static int finish(int n, size_t cap) { return n < 0 || (size_t)n >= cap ? -1 : n; }

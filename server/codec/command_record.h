@@ -32,6 +32,14 @@ typedef struct RecordLine {
  * bits. *canon owns its csv rows (codec_scenario_free). NULL with err on failure. */
 char *codec_record_scenario(const SimDef *def, SimDef *canon, char *err, size_t errlen);
 
+/* The reply to get_scenario (protocol/README.md): {"type":"scenario","id":...,"room":ROOM,
+ * "t":T,"scenario":{...}} with def written as codec_scenario_to_json writes it and every number
+ * as the shortest text that reads back to the same double, so the scenario parses back to def
+ * bit for bit; in a heap string (free()); id_json (the id as JSON text) may be NULL. NULL with
+ * err on failure. */
+char *codec_encode_scenario_reply(const SimDef *def, const char *room, double t,
+                                  const char *id_json, char *err, size_t errlen);
+
 /* One line each, with the newline, into buf; the length, or -1 if cap is too small.
  * end_of_run marks the server's own reset at the end of a run. */
 int codec_record_command(char *buf, size_t cap, double t, const Command *c, int end_of_run);

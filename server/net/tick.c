@@ -5,7 +5,9 @@
  * which a room reaches its clients. */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+#include "codec/command_record.h"
 #include "net/net_internal.h"
 
 static void tick_cb(lws_sorted_usec_list_t *sul);
@@ -107,6 +109,31 @@ static void local_command(NetServer *n, NetSession *s, const Command *c) {
       int tail = codec_encode_state_tail(n->scratch + fc->len, FRAME_MSG_MAX - (size_t)fc->len,
                                          s->skipped, id);
       if (tail > 0) net_session_send(s, n->scratch, (size_t)fc->len + (size_t)tail);
+      return;
+    }
+    case CMD_GET_SCENARIO: {
+      if (!s->room) {
+        net_send_error(s, CERR_NOT_FOUND, "room", "get_scenario: not in a room (send join_room)", id);
+        return;
+      }
+      char err[512];
+      const Sim *sim = room_sim(s->room);
+      char *text = codec_encode_scenario_reply(sim_def(sim), room_id(s->room), sim_frame(sim)->t,
+                                               id, err, sizeof err);
+      if (!text) {
+        net_send_error(s, CERR_INTERNAL, "", err, id);
+        return;
+      }
+      size_t len = strlen(text);
+      if (len > FRAME_MSG_MAX + FRAME_TAIL_MAX) {
+        snprintf(err, sizeof err, "get_scenario: the scenario takes %zu bytes, more than a message "
+                 "may (%d): its csv disturbances are too long to send", len, FRAME_MSG_MAX + FRAME_TAIL_MAX);
+        net_send_error(s, CERR_INTERNAL, "", err, id);
+      } else {
+        n->stats.room.commands_accepted++;
+        net_session_send(s, text, len);
+      }
+      free(text);
       return;
     }
     default:

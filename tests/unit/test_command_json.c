@@ -39,7 +39,7 @@ static char *read_text(const char *path, size_t *len) {
 static void test_examples_parse(void **state) {
   (void)state;
   static const char *const server_types[] = {"\"hello\"", "\"state\"", "\"event\"", "\"ack\"", "\"error\"",
-                                             "\"rooms\""};
+                                             "\"rooms\"", "\"scenario\""};
   DIR *d = opendir("protocol/examples");
   assert_non_null(d);
   int parsed = 0;
@@ -55,7 +55,7 @@ static void test_examples_parse(void **state) {
     int is_server = 0;
     const char *ty = strstr(text, "\"type\": ");
     assert_non_null(ty);
-    for (size_t i = 0; i < 6; i++)
+    for (size_t i = 0; i < sizeof server_types / sizeof server_types[0]; i++)
       if (strncmp(ty + 8, server_types[i], strlen(server_types[i])) == 0) is_server = 1;
     Command c;
     CommandError e;

@@ -83,8 +83,9 @@ export async function roomsTests({ browser, URL_, hello, BIN }) {
       // the scenario export of a room made from an uploaded file carries its disturbances
       const [dl] = await Promise.all([p.waitForEvent('download', { timeout: 5000 }), p.click('#btn-export-scenario')]);
       const exported = JSON.parse(fs.readFileSync(await dl.path(), 'utf8'));
-      assert(JSON.stringify(exported.disturbances) === JSON.stringify(brittle.disturbances) && !/left out/.test(exported.description),
-        `exported disturbances ${JSON.stringify(exported.disturbances)}, description "${exported.description}"`);
+      const d = exported.disturbances;
+      assert(d.length === 1 && d[0].kind === 'step' && d[0].target === 'micro' && d[0].start === 5 && JSON.stringify(d[0].F) === '[1,0,0]' && !/left out/.test(exported.description),
+        `exported disturbances ${JSON.stringify(d)}, description "${exported.description}"`);
       await p.click('#btn-room-leave');
       assert(l.pageErrors.length === 0, `page errors: ${JSON.stringify(l.pageErrors)}`);
       return `late joiner: "${lateWhy.slice(0, 70)}…"`;

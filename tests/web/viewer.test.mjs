@@ -8,8 +8,9 @@
 // Every wait is bounded; one line PASS/FAIL per test, a summary line, exit 1 on any failure.
 // dashboard.mjs and layout.mjs hold the dashboard's further checks, harness.mjs the helpers.
 
-import { spawn } from 'node:child_process';
+import { spawn, spawnSync } from 'node:child_process';
 import fs from 'node:fs';
+import os from 'node:os';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { results, sleep, test, assert, waitFor, watchPage, text, replyTo, pixelCounts } from './harness.mjs';
@@ -329,6 +330,28 @@ try {
     await waitFor(async () => (await text(page, '#run-state')) === 'running', 1000, 'run state "running" again');
     return `noticed the loss after ${tNoticed} ms; reconnected ${tBack} ms after the restart`;
   }, 25000);
+
+  await test('scenario export of main (the server\'s get_scenario): the paper gust with its components; mmsim run of it gives paper.json\'s run.csv byte for byte', async () => {
+    const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'mmsim-export-main-'));
+    try {
+      const [dl] = await Promise.all([page.waitForEvent('download', { timeout: 10000 }), page.click('#btn-export-scenario')]);
+      const file = path.join(dir, 'export.json');
+      await dl.saveAs(file);
+      const sc = JSON.parse(fs.readFileSync(file, 'utf8'));
+      const gust = sc.disturbances.find((d) => d.kind === 'gust');
+      assert(gust && JSON.stringify(gust.mean) === '[800,400,0]' && gust.components.x.amp.length > 0, `the export lacks main's gust: ${JSON.stringify(sc.disturbances).slice(0, 200)}`);
+      const runOf = (scenario, out) => {
+        const r = spawnSync(BIN, ['run', '--scenario', scenario, '--duration', '2', '--out', out], { encoding: 'utf8', timeout: 30000 });
+        assert(r.status === 0, `mmsim run ${scenario}: ${r.stderr}`);
+        return fs.readFileSync(path.join(out, 'run.csv'), 'utf8');
+      };
+      const a = runOf(file, path.join(dir, 'a')), b = runOf(PAPER, path.join(dir, 'b'));
+      assert(a === b, 'mmsim run of the export differs from mmsim run of scenarios/paper.json');
+      return `${sc.disturbances.length} disturbance(s); ${a.trim().split('\n').length - 1} identical rows over 2 s`;
+    } finally {
+      fs.rmSync(dir, { recursive: true, force: true });
+    }
+  }, 40000);
 
   if (SCREENSHOT) await test('dashboard screenshot saved (make screenshot)', async () => {
     // a micro disturbance too, so both arrows show; the paper run moves and has its gust

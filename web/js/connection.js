@@ -1,7 +1,7 @@
 // Websocket connection to `mmsim serve` (protocol mmsim.v1, protocol/README.md).
 // Reconnects by itself with a capped exponential backoff, and says so through onStatus.
 // request() sends a command with a fresh id and resolves with the server's ack (or the
-// state reply of get_state, the rooms reply of list_rooms), rejects with the server's error (an Error carrying
+// state reply of get_state, the rooms reply of list_rooms, the scenario reply of get_scenario), rejects with the server's error (an Error carrying
 // .server = the error message object).
 
 export const SUBPROTOCOL = 'mmsim.v1';
@@ -133,7 +133,7 @@ export class Connection {
         this.attempt = 0;
         this._setStatus({ state: 'connected', clientId: msg.client_id });
       }
-      if ((msg.type === 'ack' || msg.type === 'error' || msg.type === 'state' || msg.type === 'rooms') && msg.id !== undefined && this.pending.has(msg.id)) {
+      if ((msg.type === 'ack' || msg.type === 'error' || msg.type === 'state' || msg.type === 'rooms' || msg.type === 'scenario') && msg.id !== undefined && this.pending.has(msg.id)) {
         const p = this.pending.get(msg.id);
         this.pending.delete(msg.id);
         clearTimeout(p.timer);

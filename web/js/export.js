@@ -1,8 +1,9 @@
-// The running scenario as a scenario file (docs/scenario.md): the server's hello (robot, run
-// length, end mode) with the gains, resolver and trajectory now in force. The hello describes
-// the scenario's own disturbances only by target, kind and times, not their forces, so they
-// cannot be written back, unless this page created the room from a scenario it holds; else the
-// file says so in its description and lists them there.
+// The running scenario as a scenario file (docs/scenario.md), for servers from before
+// get_scenario (which gives the room's own file, main.js asks for it first): the server's hello
+// (robot, run length, end mode) with the gains, resolver and trajectory now in force. The hello
+// describes the scenario's own disturbances only by target, kind and times, not their forces, so
+// they cannot be written back, unless this page created the room from a scenario it holds; else
+// the file says so in its description and lists them there.
 
 /** @param known the scenario object this page created the current room from (an uploaded
  *  file, a recording's scenario), if any: its disturbances are written back as they were */

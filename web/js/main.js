@@ -299,9 +299,18 @@ for (const b of document.querySelectorAll('[data-csv]')) {
   b.addEventListener('click', () => download(`mmsim-${b.dataset.csv}-${stamp()}.csv`, plots.csv(b.dataset.csv), 'text/csv'));
 }
 $('btn-export-csv').addEventListener('click', () => download(`mmsim-plots-${stamp()}.csv`, plots.csvAll(), 'text/csv'));
-$('btn-export-scenario').addEventListener('click', () => {
+$('btn-export-scenario').addEventListener('click', async () => {
   if (!state.hello) { notify('no scenario yet: not connected', 'error'); return; }
-  const sc = scenarioOf(state, rooms.knownScenario());
+  let sc;
+  try {
+    // the server's own scenario file of the room, everything in force (get_scenario)
+    const r = await conn.request({ type: 'get_scenario' });
+    sc = Object.assign({ name: r.scenario.name, description: `exported by the mmsim viewer from room ${r.room} at t = ${r.t.toFixed(3)} s: the scenario as the room runs it, with the gains, resolver, trajectory and disturbances in force` }, r.scenario);
+  } catch (e) {
+    // a server from before get_scenario: built from its hello (without the scenario's own disturbances)
+    if (!(e.server && e.server.code === 'bad_type') || state.spatial) { notify(`scenario export: ${e.server ? e.server.message : e.message}`, 'error'); return; }
+    sc = scenarioOf(state, rooms.knownScenario());
+  }
   download(`${sc.name || 'scenario'}.json`, JSON.stringify(sc, null, 2) + '\n', 'application/json');
 });
 

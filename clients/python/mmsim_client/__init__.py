@@ -205,6 +205,10 @@ class Client:
     async def get_state(self):
         return await self.request({"type": "get_state"})
 
+    async def get_scenario(self):
+        """The room's scenario file as it runs now (the reply's "scenario" object)."""
+        return (await self.request({"type": "get_scenario"}))["scenario"]
+
     async def ping(self):
         return await self.request({"type": "ping"})
 
