@@ -20,6 +20,22 @@ const REC_COMMANDS = [
   { t: 3, command: { type: 'disturbance', target: 'micro', kind: 'pulse', delay: 0, duration: 1, F: [0, 10, 0] } },
 ];
 
+// a recording of three runs: a restart at the end of the first (keeping the micro disturbance
+// and gains it set), a reset in the second (back to the scenario's own step on macro)
+const LAPS_SCENARIO = { name: 'laps', duration: 3, output_rate: 10, end: 'restart',
+  disturbances: [{ kind: 'step', target: 'macro', start: 0.5, F: [300, 0, 0] }],
+  trajectory: { waypoints: [{ t: 0, X: [0, 0, 0] }, { t: 2, X: [0.2, 0.1, 0.5] }] } };
+const LAPS_LINES = [
+  { type: 'command', t: 1, command: { type: 'disturbance', target: 'micro', kind: 'step', delay: 0, duration: 0, F: [0, 5, 0] } },
+  { type: 'command', t: 2, command: { type: 'set_gains', stage: 'micro', kp: [2e5, 2e5, 2e5], kd: [1e7, 1e7, 1e7] } },
+  { type: 'restart', t: 3 },
+  { type: 'command', t: 0.5, command: { type: 'disturbance', target: 'macro', kind: 'step', delay: 0, duration: 0, F: [0, 400, 0] } },
+  { type: 'command', t: 1.2, command: { type: 'clear_disturbances' } },
+  { type: 'command', t: 2, command: { type: 'reset' } },
+  { type: 'command', t: 0.5, command: { type: 'set_resolver', resolver: 'feasible' } },
+  { type: 'end', t: 1.5 },
+];
+
 export async function roomsTests({ browser, URL_, hello, BIN }) {
   if (!hello.room) {
     // a server from before rooms (its hello names no room): nothing to test, and said so
@@ -103,7 +119,7 @@ export async function roomsTests({ browser, URL_, hello, BIN }) {
         const head = csv[0].split(',');
         const rowAt = (t) => { const r = csv.slice(1).map((l) => l.split(',').map(Number)).find((v) => Math.abs(v[0] - t) < 1e-9); assert(r, `run.csv has no row at t = ${t}`); return Object.fromEntries(head.map((h, i) => [h, r[i]])); };
         await p.setInputFiles('#replay-file', rec);
-        await waitFor(async () => /3 commands up to t = 6 s/.test(await text(p, '#replay-msg')) && (await text(p, '#scenario-name')) === 'replayed', 4000, 'the replay room is open');
+        await waitFor(async () => /3 commands in 1 run, 6 s in all/.test(await text(p, '#replay-msg')) && (await text(p, '#scenario-name')) === 'replayed', 4000, 'the replay room is open');
         const seekTo = async (t) => {
           await p.evaluate((v) => { const s = document.getElementById('replay-slider'); s.value = String(v); s.dispatchEvent(new Event('input')); }, t);
           return waitFor(() => p.evaluate((v) => { const f = window.__mmsim.state.latest; return f && Math.abs(f.t - v) < 1e-9 ? f : null; }, t), 5000, `the room reaches t = ${t}`);
@@ -133,6 +149,61 @@ export async function roomsTests({ browser, URL_, hello, BIN }) {
         fs.rmSync(dir, { recursive: true, force: true });
       }
     }, 45000);
+
+    await test('replay: every run of a recording (a restart keeping what was in force, then a reset) equals mmsim run --replay', async () => {
+      const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'mmsim-replay-laps-'));
+      try {
+        const rec = path.join(dir, 'laps.jsonl');
+        fs.writeFileSync(rec, [{ type: 'scenario', scenario: LAPS_SCENARIO }, ...LAPS_LINES].map((x) => JSON.stringify(x)).join('\n') + '\n');
+        const run = spawnSync(BIN, ['run', '--replay', rec, '--out', dir], { encoding: 'utf8', timeout: 20000 });
+        assert(run.status === 0, `mmsim run --replay: ${run.stderr}`);
+        const csv = fs.readFileSync(path.join(dir, 'run.csv'), 'utf8').trim().split('\n');
+        const head = csv[0].split(',');
+        // run.csv starts again at t = 0 after a restart or a reset: its runs, in order
+        const laps = [[]];
+        for (const l of csv.slice(1)) {
+          const v = l.split(',').map(Number);
+          const lap = laps[laps.length - 1];
+          if (lap.length && v[0] < lap[lap.length - 1][0]) laps.push([]);
+          laps[laps.length - 1].push(v);
+        }
+        assert(laps.length === 3, `run --replay wrote ${laps.length} runs`);
+        const rowAt = (k, t) => { const r = laps[k].find((v) => Math.abs(v[0] - t) < 1e-9); assert(r, `run ${k + 1} of run.csv has no row at t = ${t}`); return Object.fromEntries(head.map((h, i) => [h, r[i]])); };
+        await p.setInputFiles('#replay-file', rec);
+        await waitFor(async () => /5 commands in 3 runs, 6.5 s in all/.test(await text(p, '#replay-msg')) && (await text(p, '#scenario-name')) === 'laps', 6000, 'the replay room is open');
+        // slider time g; the frame of run k at its time t, in run k's own room
+        const seekTo = async (g, k, t) => {
+          await p.evaluate((v) => { const s = document.getElementById('replay-slider'); s.value = String(v); s.dispatchEvent(new Event('input')); }, g);
+          return waitFor(() => p.evaluate(([k, t]) => {
+            const m = window.__mmsim, f = m.state.latest, r = m.replay;
+            return r.inflight === 0 && r.run === k && m.state.hello.room.id === r.room && f && Math.abs(f.t - t) < 1e-9 ? f : null;
+          }, [k, t]), 15000, `run ${k + 1} reaches t = ${t}`);
+        };
+        const cmp = (f, r, what) => {
+          const pairs = [[f.macro.x, r.x_G_m, 'x_G'], [f.micro.y, r.y_g_m, 'y_g'], [f.micro.psi_deg, r.psi_deg, 'psi'],
+            [f.cables.tension[1], r.tau_A2_N, 'tau_A2'], [f.cables.tension[6], r.tau_a3_N, 'tau_a3'],
+            [f.disturbance.F_D[0], r.F_Dx_N, 'F_Dx'], [f.disturbance.F_D[1], r.F_Dy_N, 'F_Dy'], [f.disturbance.F_d[1], r.F_dy_N, 'F_dy']];
+          for (const [a, b, n] of pairs) assert(Math.abs(a - b) <= 5e-9 * Math.abs(b) + 1e-12, `${what}: ${n} = ${a} in the browser, ${b} in mmsim run --replay`);
+        };
+        const a = await seekTo(4.0, 1, 1.0);   // run 2: the first run's micro step and gains kept, its own macro step
+        cmp(a, rowAt(1, 1.0), 'run 2 at t = 1 s');
+        assert(a.disturbance.F_d[1] === 5 && a.disturbance.F_D[0] === 300 && a.disturbance.F_D[1] === 400, `run 2 at 1 s: disturbances ${JSON.stringify(a.disturbance)}`);
+        const b = await seekTo(4.5, 1, 1.5);   // after its clear_disturbances
+        cmp(b, rowAt(1, 1.5), 'run 2 at t = 1.5 s');
+        const c = await seekTo(6.0, 2, 1.0);   // run 3, after the reset: the scenario's own step only
+        cmp(c, rowAt(2, 1.0), 'run 3 at t = 1 s');
+        assert(c.disturbance.F_D[0] === 300 && c.disturbance.F_d[1] === 0, `run 3 at 1 s: disturbances ${JSON.stringify(c.disturbance)}`);
+        const d = await seekTo(2.5, 0, 2.5);   // back to the first run
+        cmp(d, rowAt(0, 2.5), 'run 1 at t = 2.5 s after seeking back');
+        await waitFor(async () => /run 1 of 3/.test(await text(p, '#replay-time')), 2000, 'the time readout names the run');
+        await p.click('#btn-room-leave');
+        const rooms = await p.evaluate(() => window.__mmsim.conn.request({ type: 'list_rooms' }).then((r) => r.rooms.filter((x) => /^replay laps/.test(x.name)).length));
+        assert(rooms <= 1, `${rooms} replay rooms left open (each run's room should close when the next opens)`);
+        return `runs 2 and 3 and back to run 1 equal run --replay's rows to the frames' 9 digits (${laps.map((l) => l.length).join(' + ')} rows)`;
+      } finally {
+        fs.rmSync(dir, { recursive: true, force: true });
+      }
+    }, 60000);
   } finally {
     await ctx.close();
   }
