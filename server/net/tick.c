@@ -7,7 +7,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include "codec/command_record.h"
 #include "net/net_internal.h"
 
 static void tick_cb(lws_sorted_usec_list_t *sul);
@@ -117,9 +116,7 @@ static void local_command(NetServer *n, NetSession *s, const Command *c) {
         return;
       }
       char err[512];
-      const Sim *sim = room_sim(s->room);
-      char *text = codec_encode_scenario_reply(sim_def(sim), room_id(s->room), sim_frame(sim)->t,
-                                               id, err, sizeof err);
+      char *text = room_scenario_reply(s->room, id, err, sizeof err);
       if (!text) {
         net_send_error(s, CERR_INTERNAL, "", err, id);
         return;

@@ -126,6 +126,10 @@ int room_hello(Room *r, char *buf, size_t cap, const char *server, int client_id
   return codec_encode_hello(buf, cap, &h);
 }
 
+char *room_scenario_reply(const Room *r, const char *id_json, char *err, size_t errlen) {
+  return codec_encode_scenario_reply(sim_def(r->sim), r->cfg.id, sim_frame(r->sim)->t, id_json, err, errlen);
+}
+
 void room_clients_changed(Room *r, int clients, double now) {
   if (clients == 0 && r->clients > 0) r->idle_since = now;
   r->clients = clients;

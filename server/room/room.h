@@ -110,6 +110,9 @@ uint64_t room_seq(const Room *r);
 
 /* hello for a new client of the room; length or -1 */
 int room_hello(Room *r, char *buf, size_t cap, const char *server, int client_id);
+/* the reply to get_scenario (codec_encode_scenario_reply: the definition in force now) in a heap
+ * string (free()), or NULL with the reason in err; id_json may be NULL */
+char *room_scenario_reply(const Room *r, const char *id_json, char *err, size_t errlen);
 
 /* Clients in the room (the host counts joins and leaves); wall s since it had none. */
 void room_clients_changed(Room *r, int clients, double now);
