@@ -158,6 +158,9 @@ static int origin_allowed(const NetServer *n, const char *origin) {
   return 0;
 }
 
+/* one header or query part at a time (one service thread) */
+static char header_buf[NET_HEADER_BYTES + 1];
+
 /* a header's value into buf (NULL when absent or longer than cap - 1) */
 static const char *header(struct lws *wsi, enum lws_token_indexes h, char *buf, int cap) {
   if (lws_hdr_total_length(wsi, h) <= 0) return NULL;
@@ -167,15 +170,30 @@ static const char *header(struct lws *wsi, enum lws_token_indexes h, char *buf, 
 /* the query's token= into buf (CMD_TOKEN_MAX + 1 bytes): 1 given, 0 none, -1 given but longer
  * than any token (so it cannot be the right one) */
 static int query_token(struct lws *wsi, char *buf) {
-  static char arg[NET_HEADER_BYTES + 1];     /* one service thread */
+  char *arg = header_buf;
   for (int i = 0;; i++) {
-    int len = lws_hdr_copy_fragment(wsi, arg, sizeof arg, WSI_TOKEN_HTTP_URI_ARGS, i);
+    int len = lws_hdr_copy_fragment(wsi, arg, sizeof header_buf, WSI_TOKEN_HTTP_URI_ARGS, i);
     if (len < 0) return 0;
     if (len < 6 || strncmp(arg, "token=", 6) != 0) continue;
     if (len - 6 > CMD_TOKEN_MAX) return -1;
     memcpy(buf, arg + 6, (size_t)len - 5);
     return 1;
   }
+}
+
+/* 1 if lws cut the path short while decoding it. libwebsockets 4.1 decodes %XX in place: a
+ * decoded NUL right after a slash is stored but not counted ("/%00" reads as "/"), and a
+ * decoded CR or LF ends the request line ("/%0a" reads as "/", with no HTTP version). What it
+ * stored gives it away: after the path, its NUL, then each query part after a NUL and one
+ * skipped byte, then the HTTP version; a NUL it did not count moves the version on. */
+static int path_cut(struct lws *wsi, const char *uri, size_t len) {
+  char version[16];
+  int vlen = lws_hdr_copy(wsi, version, sizeof version, WSI_TOKEN_HTTP);
+  if (vlen <= 0) return 1;
+  size_t at = len + 1;
+  for (int i = 0, q; (q = lws_hdr_copy_fragment(wsi, header_buf, sizeof header_buf, WSI_TOKEN_HTTP_URI_ARGS, i)) >= 0; i++)
+    at += 1 + (size_t)q + 1;
+  return memcmp(uri + at, version, (size_t)vlen) != 0;
 }
 
 /* who may upgrade to a websocket (LWS_CALLBACK_HTTP_CONFIRM_UPGRADE): a well-formed RFC 6455
@@ -192,6 +210,11 @@ static int confirm_upgrade(NetServer *n, struct lws *wsi, const char *upgrade) {
   const char *why = "";
   unsigned status = (unsigned)net_wire_upgrade_check(&u, &why);
   if (status) return refuse(n, wsi, status, why);
+  char *path = NULL;
+  int path_len = 0;
+  if (lws_http_get_uri_and_method(wsi, &path, &path_len) < 0 ||
+      net_wire_route("GET", path, (size_t)path_len) == NET_ROUTE_BAD_PATH || path_cut(wsi, path, (size_t)path_len))
+    return refuse(n, wsi, HTTP_STATUS_BAD_REQUEST, "bad path");
   if (lws_hdr_copy(wsi, uri, sizeof uri, WSI_TOKEN_GET_URI) <= 0 || strcmp(uri, "/ws") != 0)
     return refuse(n, wsi, HTTP_STATUS_NOT_FOUND, "websockets are at /ws");
   if (n->draining) return refuse(n, wsi, HTTP_STATUS_SERVICE_UNAVAILABLE, "the server is shutting down");
@@ -240,8 +263,9 @@ static int callback_http(struct lws *wsi, enum lws_callback_reasons reason, void
     case LWS_CALLBACK_HTTP_CONFIRM_UPGRADE:
       return confirm_upgrade(n, wsi, in ? (const char *)in : "");
     case LWS_CALLBACK_FILTER_HTTP_CONNECTION:
-      /* a NUL in the path (raw or %00) would cut it short: refuse rather than serve the cut */
-      if (net_wire_route("GET", in, len) == NET_ROUTE_BAD_PATH) {
+      /* a control byte in the path (raw or %-encoded) would cut it short or worse: refuse
+       * rather than serve the cut */
+      if (net_wire_route("GET", in, len) == NET_ROUTE_BAD_PATH || path_cut(wsi, in, len)) {
         lws_return_http_status(wsi, HTTP_STATUS_BAD_REQUEST, "bad path");
         return 1;
       }

@@ -57,7 +57,9 @@ int net_wire_upgrade_check(const NetWireUpgrade *u, const char **why) {
 /* ---- HTTP routes ----------------------------------------------------------------------------- */
 
 NetRoute net_wire_route(const char *method, const char *path, size_t len) {
-  if (len == 0 || memchr(path, '\0', len)) return NET_ROUTE_BAD_PATH;
+  if (len == 0) return NET_ROUTE_BAD_PATH;
+  for (size_t i = 0; i < len; i++)
+    if ((unsigned char)path[i] < 0x20 || path[i] == 0x7f) return NET_ROUTE_BAD_PATH;
   NetRoute r;
   if (len == 8 && memcmp(path, "/healthz", 8) == 0) r = NET_ROUTE_HEALTHZ;
   else if (len == 8 && memcmp(path, "/metrics", 8) == 0) r = NET_ROUTE_METRICS;

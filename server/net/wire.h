@@ -29,7 +29,8 @@ typedef enum NetRoute {
   NET_ROUTE_HEALTHZ,                /* GET or HEAD /healthz */
   NET_ROUTE_METRICS,                /* GET or HEAD /metrics */
   NET_ROUTE_ROOMS,                  /* GET or HEAD /rooms */
-  NET_ROUTE_BAD_PATH,               /* 400: a NUL in the path (raw or %00), or no path */
+  NET_ROUTE_BAD_PATH,               /* 400: a control byte in the path (NUL, CR, LF, DEL...,
+                                       raw or %-encoded), or no path */
   NET_ROUTE_BAD_METHOD              /* 405 on /healthz, /metrics, /rooms: neither GET nor HEAD */
 } NetRoute;
 

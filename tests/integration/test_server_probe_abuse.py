@@ -2,11 +2,12 @@
 that must keep its rate and hear of no change: slowloris (headers a byte at a time), half-open
 connections (TCP only, half a handshake, a client that shuts down its sending side), a reader
 that never reads while asking for replies, ping floods (read and unread), h2c and HTTP/2
-prior knowledge, pipelined HTTP requests, churn of every kind of connection with the server's
+prior knowledge, pipelined HTTP requests, paths with %-encoded control bytes, churn of every kind of connection with the server's
 fds and RSS flat afterwards, and every command that changes the simulation from a client
 without the token (forbidden, nothing changed)."""
 import json
 import os
+import re
 import socket
 import struct
 import time
@@ -147,6 +148,33 @@ def http_case(port, raw, want, count=1, body=None):
         check(out.split(b"\r\n\r\n", 1)[1] == body, f"{raw[:40]!r}: a body {out[-40:]!r}")
 
 
+def statuses(out):
+    """the status of each answer in out (a body does not end with a line break)"""
+    return [int(m) for m in re.findall(rb"HTTP/1\.[01] (\d{3}) ", out)]
+
+
+def bad_path(port, path, want):
+    """a path with a %-encoded control byte: 400, or (lws drops these itself) no answer"""
+    raw = f"GET {path} HTTP/1.1\r\nHost: x\r\n\r\n".encode()
+    st, out, closed = http_exchange(port, raw)
+    check(st == want and (st is not None or closed), f"GET {path}: {out[:60]!r} (closed {closed}), want {want}")
+    if st is None:
+        return
+    up = handshake_request(port, path=path.replace("/", "/ws/", 1))
+    st, out, _ = http_exchange(port, up)
+    check(st == 400, f"upgrade at {path}: {out[:60]!r}")
+
+
+def pipelined_after_file(port):
+    """libwebsockets 4.1.6 refuses with 403 the requests pipelined behind one for a file it serves
+    from web/ (its parser's "uri sanitation" fails on the buffered rest); ours pipeline"""
+    get = lambda path: f"GET {path} HTTP/1.1\r\nHost: x\r\n\r\n".encode()
+    _, out, _ = http_exchange(port, get("/style.css") + get("/healthz") + get("/style.css"), settle=1.0)
+    check(statuses(out) == [200, 403], f"file, then pipelined: {statuses(out)}")
+    _, out, _ = http_exchange(port, get("/healthz") + get("/rooms") + get("/style.css"), settle=1.0)
+    check(statuses(out) == [200, 200, 200], f"ours, then a file, pipelined: {statuses(out)}")
+
+
 def churn(srv, kind):
     p = srv.port
     for _ in range(CHURN):
@@ -229,6 +257,14 @@ def main():
         run("http", "POST /healthz", lambda: http_case(p, b"POST /healthz HTTP/1.1\r\nHost: x\r\nContent-Length: 0\r\n\r\n", 405))
         pipelined = b"GET /healthz HTTP/1.1\r\nHost: x\r\n\r\n" * 4
         run("http", "4 pipelined requests", lambda: http_case(p, pipelined, 200, count=4))
+        for path in ("/%00", "/a/%00", "/%00?a=b&c=d", "/.%00", "/%01", "/%0a", "/%0d", "/%1f", "/%7f",
+                     "/js/%09x"):
+            run("http", f"GET {path}", lambda q=path: bad_path(p, q, 400))
+        for path in ("/a%00", "/index.html%00"):
+            run("http", f"GET {path} (lws hangs up)", lambda q=path: bad_path(p, q, None))
+        for path in ("/?a=b&c=d", "/?", "/healthz?x=%41", "/a/../style.css", "/."):
+            run("http", f"GET {path}", lambda q=path: http_case(p, f"GET {q} HTTP/1.1\r\nHost: x\r\n\r\n".encode(), 200))
+        run("http", "pipelined behind a file", lambda: pipelined_after_file(p))
         # churn twice: the first round warms the allocators up, the second must not grow RSS
         kinds = ("websocket, clean close", "websocket, reset", "http", "h2c", "refused upgrade", "tcp only")
         fds0, rss = srv.fds(), [srv.rss_kb()]

@@ -1,6 +1,6 @@
 /* Tests of server/net/wire.c: the upgrade check accepts a browser's request and refuses h2c,
  * other versions, bad keys and missing pieces with 400; the router sends GET and HEAD of
- * /healthz and /metrics to their handlers and NUL paths to 400; close payloads are judged as
+ * /healthz and /metrics to their handlers and paths with control bytes to 400; close payloads are judged as
  * RFC 6455 7.4 says; reassembly survives empty fragments, refuses oversize and non-UTF-8
  * messages with 1009 and 1007, and holds no memory afterwards. */
 #include "testutil.h"
@@ -55,6 +55,11 @@ static void test_route(void **state) {
   assert_int_equal(net_wire_route("GET", "/", 1), NET_ROUTE_FILES);
   assert_int_equal(net_wire_route("GET", "/\0x", 3), NET_ROUTE_BAD_PATH);
   assert_int_equal(net_wire_route("GET", "/healthz\0", 9), NET_ROUTE_BAD_PATH);
+  assert_int_equal(net_wire_route("GET", "/\x01", 2), NET_ROUTE_BAD_PATH);
+  assert_int_equal(net_wire_route("GET", "/a\nb", 4), NET_ROUTE_BAD_PATH);
+  assert_int_equal(net_wire_route("GET", "/a\x1f", 3), NET_ROUTE_BAD_PATH);
+  assert_int_equal(net_wire_route("GET", "/\x7f", 2), NET_ROUTE_BAD_PATH);
+  assert_int_equal(net_wire_route("GET", "/a b~\xc3\xa9", 7), NET_ROUTE_FILES);
   assert_int_equal(net_wire_route("GET", "", 0), NET_ROUTE_BAD_PATH);
 }
 
