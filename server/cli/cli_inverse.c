@@ -249,7 +249,7 @@ int cli_inverse(int argc, char **argv) {
   char err[1024], path[4096];
   double rate;
 
-  /* a scenario of a dim-3 robot is a spatial study (cli_spatial.c) */
+  /* a dim-3 robot or a dim-2 robot of another shape than the paper's: a spatial study (cli_spatial.c) */
   const char *spatial = cli_find_option(argc, argv, "--scenario");
   if (spatial && codec_scenario_is_spatial(spatial)) return cli_inverse_spatial(argc, argv);
   long n, failed_k = 0;

@@ -15,7 +15,7 @@ static const char usage_text[] =
   "Evaluate the model at one state and print every stage result as one JSON object.\n\n"
   "  --params FILE  model parameters (JSON, docs/scenario.md \"params\"); default Table 1\n"
   "  --robot FILE   a robot file (docs/robot.md): dim 2 of the paper's shape runs the planar\n"
-  "                 model with its parameters; dim 3 runs the spatial model\n"
+  "                 model with its parameters; dim 3 and other dim-2 robots the spatial model\n"
   "  --state FILE   the state (JSON); default: read it from standard input\n\n"
   "state: {\"q\":[6], \"qd\":[6], \"qdd\":[6], \"tau_A\":[4], \"tau_a\":[4], \"F_D\":[3], \"F_d\":[3]}\n"
   "  SI units and radians; q = [x_G, y_G, phi, x_g, y_g, psi] is required, the rest default to 0.\n"
@@ -24,6 +24,8 @@ static const char usage_text[] =
   "dim-3 state: {\"bodies\": [{\"p\", \"q\" (w,x,y,z), \"v\", \"w\", \"a\", \"alpha\"}...], \"tau\": [n],\n"
   "  \"F_ext\": [[fx, fy, fz, mx, my, mz] per body]} (world frame, moments about the CoM);\n"
   "  output keys: cables (A, B, L, Ld, Ldd each), residual (6 per body), W, mass_matrix, bias.\n"
+  "other dim-2 robots: {\"q\": [x, y, phi per body], \"qd\", \"qdd\", \"tau\": [n], \"F_ext\": [[fx, fy, mz]\n"
+  "  per body]}; the same output keys, over fx, fy, mz per body (3 rows each).\n"
   "exit status: 0 ok, 1 output failed, 2 bad usage or bad input.\n";
 
 /* all of a stream into a NUL-terminated heap buffer; NULL on failure */
@@ -157,17 +159,13 @@ int cli_model(int argc, char **argv) {
       free(robot);
       return 2;
     }
-    if (robot->dim == 3) {
+    /* the paper's shape in 2-D keeps the planar model; any other robot the spatial one */
+    if (robot->dim == 3 || codec_robot_params(robot, &p, err, sizeof err)) {
       rc = model_spatial(robot, state_path);
       free(robot);
       return rc;
     }
-    rc = codec_robot_params(robot, &p, err, sizeof err);
     free(robot);
-    if (rc) {
-      fprintf(stderr, "mmsim model: %s: %s\n", robot_path, err);
-      return 2;
-    }
   }
   if (!(text = read_state(state_path, &len))) return 2;
   rc = codec_model_state_parse(text, len, &st, err, sizeof err);

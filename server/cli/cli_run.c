@@ -434,7 +434,7 @@ int cli_run(int argc, char **argv) {
   FILE *js = NULL;
   RunRows rr = {0};
   char path[4200];
-  /* a scenario of a dim-3 robot is a spatial run (cli_spatial.c) */
+  /* a dim-3 robot or a dim-2 robot of another shape than the paper's: a spatial run (cli_spatial.c) */
   const char *scenario = cli_find_option(argc, argv, "--scenario");
   if (scenario && codec_scenario_is_spatial(scenario)) return cli_run_spatial(argc, argv);
   int rc = parse_args(argc, argv, &o);

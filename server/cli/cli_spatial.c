@@ -1,4 +1,5 @@
-/* `mmsim run` and `mmsim inverse` for a scenario whose robot is spatial (a dim-3 robot file):
+/* `mmsim run` and `mmsim inverse` for a scenario whose robot runs on the spatial machinery (a
+ * dim-3 robot, or a dim-2 robot of another shape than the paper's, restricted to its plane):
  * run.csv / inverse.csv, summary.json with the planar summaries' keys (body 0 is "macro", body
  * 1 "micro"; errors are 3-D distances and rotation angles) and SVG figures. Each run goes
  * through srunner_run (spatial_runner.h), as the runs of a spatial sweep do. Wiring only. */
@@ -33,8 +34,9 @@ typedef struct SpatialOpts {
 static const char run_usage[] =
   "usage: mmsim run --scenario FILE [--duration S] [--rtol X] [--resolver pinv|feasible] [--out DIR]\n"
   "                 [--assert 'KEY OP NUMBER']...\n"
-  "A spatial scenario (its robot is a dim-3 robot file): run.csv, summary.json and figures in\n"
-  "--out (default out/<scenario name>). Keys as for planar runs; docs/scenario.md.\n";
+  "A spatial scenario (a dim-3 robot, or a dim-2 robot of another shape than the paper's): run.csv,\n"
+  "summary.json and figures in --out (default out/<scenario name>). Keys as for planar runs;\n"
+  "docs/scenario.md.\n";
 static const char inverse_usage[] =
   "usage: mmsim inverse --scenario FILE --out DIR [--rate HZ]\n"
   "Open-loop inverse dynamics of a spatial scenario along its desired motion: inverse.csv and\n"
@@ -320,7 +322,9 @@ int cli_inverse_spatial(int argc, char **argv) {
     goto done;
   }
   const Robot *r = &def->robot;
-  int n = spatial_ndof(r), nc = r->n_cables, ns = r->n_bodies < 2 ? 1 : 2;
+  /* the rows the robot moves in: 6 per body in 3-D; fx, fy, mz in 2-D */
+  int at[ROBOT_MAX_DOF], na = spatial_dof_rows(r, at), nk = na / r->n_bodies, nc = r->n_cables;
+  int ns = r->n_bodies < 2 ? 1 : 2;
   *rigid = *r;
   for (int i = 0; i < nc; i++) rigid->cable[i].rho = 0;
   if (cli_make_dirs(o.out_dir) || !(csv = open_out(o.out_dir, "inverse.csv"))) {
@@ -329,7 +333,7 @@ int cli_inverse_spatial(int argc, char **argv) {
   }
   fputs("t_s", csv);
   for (int j = 0; j < r->n_bodies; j++)
-    for (int k = 0; k < 6; k++) fprintf(csv, ",%s.F_t%d", r->body[j].name, k);
+    for (int k = 0; k < nk; k++) fprintf(csv, ",%s.F_t%d", r->body[j].name, k);
   for (int i = 0; i < nc; i++) fprintf(csv, ",tau%d_N", i);
   for (int i = 0; i < nc; i++) fprintf(csv, ",tau%d_dist_N", i);
   fputc('\n', csv);
@@ -354,17 +358,18 @@ int cli_inverse_spatial(int argc, char **argv) {
       goto done;
     }
     fprintf(csv, "%.15g", t);
-    for (int a = 0; a < n; a++) fprintf(csv, ",%.15g", Ft[a]);
+    for (int a = 0; a < na; a++) fprintf(csv, ",%.15g", Ft[at[a]]);
     for (int i = 0; i < nc; i++) fprintf(csv, ",%.15g", tau[i]);
     for (int i = 0; i < nc; i++) fprintf(csv, ",%.15g", taud[i]);
     fputc('\n', csv);
     int push = 0, push_d = 0;
     for (int j = 0; j < ns; j++)
-      for (int c = 0; c < 6; c++) {
-        acc->F_peak[j][c] = fmax(acc->F_peak[j][c], fabs(Ft[6 * j + c]));
-        acc->F_rigid[j][c] = fmax(acc->F_rigid[j][c], fabs(Fr[6 * j + c]));
-        acc->limb_diff[j][c] = fmax(acc->limb_diff[j][c], fabs(Ft[6 * j + c] - Fr[6 * j + c]));
-        acc->F_dist[j][c] = fmax(acc->F_dist[j][c], fabs(Fd[6 * j + c]));
+      for (int c = 0; c < nk; c++) {
+        int a = at[nk * j + c];
+        acc->F_peak[j][c] = fmax(acc->F_peak[j][c], fabs(Ft[a]));
+        acc->F_rigid[j][c] = fmax(acc->F_rigid[j][c], fabs(Fr[a]));
+        acc->limb_diff[j][c] = fmax(acc->limb_diff[j][c], fabs(Ft[a] - Fr[a]));
+        acc->F_dist[j][c] = fmax(acc->F_dist[j][c], fabs(Fd[a]));
       }
     for (int i = 0; i < nc; i++) {
       int st = r->cable[i].body < 2 ? r->cable[i].body : 1, m = 0;
@@ -396,10 +401,10 @@ int cli_inverse_spatial(int argc, char **argv) {
       double share[6];
       int m = 0;
       for (int i = 0; i < nc; i++) m += r->cable[i].body == j;
-      for (int c = 0; c < 6; c++) share[c] = acc->F_peak[j][c] > 0 ? acc->limb_diff[j][c] / acc->F_peak[j][c] : NAN;
-      ok = (ob = cJSON_AddObjectToObject(root, stage[j])) && cJSON_AddItemToObject(ob, "F_peak", nums(acc->F_peak[j], 6)) &&
-           cJSON_AddItemToObject(ob, "F_peak_no_limb", nums(acc->F_rigid[j], 6)) &&
-           cJSON_AddItemToObject(ob, "limb_share", nums(share, 6)) &&
+      for (int c = 0; c < nk; c++) share[c] = acc->F_peak[j][c] > 0 ? acc->limb_diff[j][c] / acc->F_peak[j][c] : NAN;
+      ok = (ob = cJSON_AddObjectToObject(root, stage[j])) && cJSON_AddItemToObject(ob, "F_peak", nums(acc->F_peak[j], nk)) &&
+           cJSON_AddItemToObject(ob, "F_peak_no_limb", nums(acc->F_rigid[j], nk)) &&
+           cJSON_AddItemToObject(ob, "limb_share", nums(share, nk)) &&
            cJSON_AddItemToObject(ob, "tau_peak", nums(acc->tau_peak[j], m)) &&
            cJSON_AddItemToObject(ob, "tau_peak_no_limb", nums(acc->tau_rigid[j], m));
     }
@@ -407,9 +412,9 @@ int cli_inverse_spatial(int argc, char **argv) {
       double share[6];
       int m = 0;
       for (int i = 0; i < nc; i++) m += r->cable[i].body == 0;
-      for (int c = 0; c < 6; c++) share[c] = acc->F_dist[0][c] > 0 ? acc->F_peak[0][c] / acc->F_dist[0][c] : NAN;
-      ok = (ob = cJSON_AddObjectToObject(root, "disturbance")) && cJSON_AddItemToObject(ob, "F_peak", nums(acc->F_dist[0], 6)) &&
-           cJSON_AddItemToObject(ob, "share", nums(share, 6)) && cJSON_AddItemToObject(ob, "tau_peak", nums(acc->tau_dist[0], m)) &&
+      for (int c = 0; c < nk; c++) share[c] = acc->F_dist[0][c] > 0 ? acc->F_peak[0][c] / acc->F_dist[0][c] : NAN;
+      ok = (ob = cJSON_AddObjectToObject(root, "disturbance")) && cJSON_AddItemToObject(ob, "F_peak", nums(acc->F_dist[0], nk)) &&
+           cJSON_AddItemToObject(ob, "share", nums(share, nk)) && cJSON_AddItemToObject(ob, "tau_peak", nums(acc->tau_dist[0], m)) &&
            cJSON_AddNumberToObject(ob, "push_fraction", (double)acc->push_dist / (double)acc->n) &&
            cJSON_AddNumberToObject(root, "push_fraction", (double)acc->push / (double)acc->n) &&
            cJSON_AddNumberToObject(root, "svd_fallbacks", 0);
@@ -427,8 +432,9 @@ int cli_inverse_spatial(int argc, char **argv) {
       goto done;
     }
   }
-  printf("%s: %ld samples; macro F peak |fz| %.6g N, limb share of fz %.3g\n", def->name, acc->n, acc->F_peak[0][2],
-         acc->F_peak[0][2] > 0 ? acc->limb_diff[0][2] / acc->F_peak[0][2] : NAN);
+  /* component 2: fz in 3-D, the moment about z in 2-D */
+  printf("%s: %ld samples; macro F peak |%s| %.6g %s, limb share of it %.3g\n", def->name, acc->n, nk == 3 ? "mz" : "fz",
+         acc->F_peak[0][2], nk == 3 ? "N m" : "N", acc->F_peak[0][2] > 0 ? acc->limb_diff[0][2] / acc->F_peak[0][2] : NAN);
   rc = 0;
 done:
   if (csv) fclose(csv);

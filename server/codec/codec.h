@@ -156,18 +156,26 @@ int codec_robot_params(const Robot *r, ModelParams *p, char *err, size_t errlen)
  * "state.". d's inputs, tau (n_cables) and F_ext (6 per body) are written only on success. */
 int codec_spatial_state_from_json(const cJSON *obj, const Robot *r, SpatialData *d, double *tau, double *F_ext,
                                   char *err, size_t errlen);
+/* The text form; for a dim-2 robot it reads the planar state instead: {"q": [x, y, phi per
+ * body], "qd", "qdd": [3 per body], "tau": [n_cables], "F_ext": [[fx, fy, mz] per body]} (m,
+ * rad; "q" required), a pose in the plane (z = 0, a rotation phi about z). */
 int codec_spatial_state_parse(const char *text, size_t len, const Robot *r, SpatialData *d, double *tau,
                               double *F_ext, char *err, size_t errlen);
 /* {"cables": [{"A", "B": [3], "L", "Ld", "Ldd"}], "residual": [[6] per body], "W": n rows of
- * n_cables, "mass_matrix": n rows of n, "bias": [n]}, n = 6 n_bodies. NULL if out of memory. */
+ * n_cables, "mass_matrix": n rows of n, "bias": [n]}, n = 6 n_bodies. For a dim-2 robot the
+ * rows and columns of the plane only (spatial_dof_rows: fx, fy, mz per body; n = 3 n_bodies)
+ * and 2-D points. NULL if out of memory. */
 cJSON *codec_spatial_eval_to_json(const Robot *r, const SpatialData *d, const double *res, const double *M,
                                   const double *h, const double *W);
 
 /* ---- spatial scenarios (spatial_scenario_json.c) -----------------------------------------
- * docs/scenario.md, "Spatial scenarios": {"name", "description", "robot": FILE (dim 3),
+ * docs/scenario.md, "Spatial scenarios": {"name", "description", "robot": FILE (dim 3, or a
+ * dim-2 robot of another shape than the paper's),
  * "trajectory": {"duration", "bodies": {NAME: {"from", "to": [3] m, "rotation_deg": [3]}}},
  * "disturbances": [as in planar scenarios; target macro = body 0, micro = body 1],
  * "gains": {NAME: {"kp": [6], "kd": [6]}} for every body, "resolver", "tau_min": {NAME: N},
+ * (dim 2: "from", "to": [2], "rotation_deg": one number about z, "kp", "kd": [3] for x, y and
+ * the angle),
  * "solver", "duration", "output_rate"}. A robot path is looked up next to the scenario file
  * first, then in the working directory. On success *out owns the csv rows of its
  * disturbances: release them with codec_spatial_scenario_free. */
@@ -175,8 +183,8 @@ int codec_spatial_scenario_from_json(const cJSON *obj, SpatialDef *out, const ch
                                      size_t errlen);
 int codec_load_spatial_scenario_file(const char *path, SpatialDef *out, char *err, size_t errlen);
 void codec_spatial_scenario_free(SpatialDef *def);
-/* 1 if the scenario file names a dim-3 robot (a spatial scenario), else 0 (also when it cannot
- * be read: the planar loader then says why). */
+/* codec_scenario_doc_is_spatial of a scenario file (0 when it cannot be read: the planar
+ * loader then says why). */
 int codec_scenario_is_spatial(const char *path);
 /* A scenario's "robot": a file name (looked up as codec_robot_path says) or the robot object
  * itself, inline, so that paths into the scenario ("robot.bodies[0].mass", as sweeps use them)
@@ -195,8 +203,10 @@ cJSON *codec_disturbance_to_json(const Disturbance *d);
  * codec_spatial_scenario_from_json(codec_spatial_scenario_to_json(def)) gives def back. NULL
  * if out of memory; release with cJSON_Delete. */
 cJSON *codec_spatial_scenario_to_json(const SpatialDef *def);
-/* 1 if the scenario document names (or holds) a dim-3 robot, else 0; a robot file is looked
- * up as codec_robot_path says. */
+/* 1 if the scenario document names (or holds) a robot that runs on the spatial machinery (a
+ * dim-3 robot, or a dim-2 robot of another shape than the paper's 2x4RPR), else 0 (also when
+ * the robot does not load: the planar reader then says why); a robot file is looked up as
+ * codec_robot_path says. */
 int codec_scenario_doc_is_spatial(const cJSON *doc, const char *base_dir);
 
 #endif

@@ -1,5 +1,6 @@
-/* JSON for `mmsim model --robot` with a dim-3 robot: one spatial state with its inputs, and the
- * stage results (cables, residual, W, mass matrix, bias) as issue 14 gives them. */
+/* JSON for `mmsim model --robot` with a dim-3 robot (or a dim-2 robot of another shape than the
+ * paper's): one state with its inputs, and the stage results (cables, residual, W, mass
+ * matrix, bias) as issue 14 gives them, in 2-D reduced to the plane's rows. */
 #include "codec/codec.h"
 
 #include <math.h>
@@ -71,11 +72,46 @@ done:
   return rc;
 }
 
+/* a dim-2 robot's state: x, y, phi per body in the plane (z = 0, rotation about z) */
+static int planar_state_from_json(const cJSON *obj, const Robot *r, SpatialData *d, double *tau, double *F_ext,
+                                  char *err, size_t errlen) {
+  static const char *const keys[] = {"q", "qd", "qdd", "tau", "F_ext", NULL};
+  double q[3 * ROBOT_MAX_BODIES] = {0}, qd[3 * ROBOT_MAX_BODIES] = {0}, qdd[3 * ROBOT_MAX_BODIES] = {0};
+  double tt[ROBOT_MAX_CABLES] = {0}, FF[3 * ROBOT_MAX_BODIES] = {0};
+  int nb = r->n_bodies;
+  if (codec_check_keys(obj, "state", keys, err, errlen)) return -1;
+  if (codec_read_numbers(cJSON_GetObjectItemCaseSensitive(obj, "q"), "state.q", q, 3 * nb, err, errlen) ||
+      read_opt(obj, "qd", "state", qd, 3 * nb, err, errlen) || read_opt(obj, "qdd", "state", qdd, 3 * nb, err, errlen) ||
+      read_opt(obj, "tau", "state", tt, r->n_cables, err, errlen))
+    return -1;
+  const cJSON *F = cJSON_GetObjectItemCaseSensitive(obj, "F_ext");
+  if (F && (!cJSON_IsArray(F) || cJSON_GetArraySize(F) != nb))
+    return codec_errorf(err, errlen, "state.F_ext: expected a list of %d wrenches [fx, fy, mz]", nb);
+  for (int j = 0; F && j < nb; j++) {
+    char f[48];
+    snprintf(f, sizeof f, "state.F_ext[%d]", j);
+    if (codec_read_numbers(cJSON_GetArrayItem(F, j), f, FF + 3 * j, 3, err, errlen)) return -1;
+  }
+  memset(d, 0, sizeof *d);
+  memset(F_ext, 0, sizeof(double) * (size_t)(6 * nb));
+  for (int j = 0; j < nb; j++) {
+    const double *x = q + 3 * j, *xd = qd + 3 * j, *xdd = qdd + 3 * j;
+    d->p[j][0] = x[0], d->p[j][1] = x[1];
+    d->q[j][0] = cos(0.5 * x[2]), d->q[j][3] = sin(0.5 * x[2]);
+    d->v[j][0] = xd[0], d->v[j][1] = xd[1], d->w[j][2] = xd[2];
+    d->a[j][0] = xdd[0], d->a[j][1] = xdd[1], d->alpha[j][2] = xdd[2];
+    F_ext[6 * j] = FF[3 * j], F_ext[6 * j + 1] = FF[3 * j + 1], F_ext[6 * j + 5] = FF[3 * j + 2];
+  }
+  memcpy(tau, tt, sizeof(double) * (size_t)r->n_cables);
+  return 0;
+}
+
 int codec_spatial_state_parse(const char *text, size_t len, const Robot *r, SpatialData *d, double *tau,
                               double *F_ext, char *err, size_t errlen) {
   cJSON *root;
   if (codec_parse(text, len, "state", &root, err, errlen)) return -1;
-  int rc = codec_spatial_state_from_json(root, r, d, tau, F_ext, err, errlen);
+  int rc = r->dim == 2 ? planar_state_from_json(root, r, d, tau, F_ext, err, errlen)
+                       : codec_spatial_state_from_json(root, r, d, tau, F_ext, err, errlen);
   cJSON_Delete(root);
   return rc;
 }
@@ -92,17 +128,26 @@ static cJSON *rows(const double *M, int n, int m) {
 
 cJSON *codec_spatial_eval_to_json(const Robot *r, const SpatialData *d, const double *res, const double *M,
                                   const double *h, const double *W) {
+  /* the rows the robot moves in: all in 3-D, x, y and the moment about z per body in 2-D */
+  static double Wr[ROBOT_MAX_DOF * ROBOT_MAX_CABLES], Mr[ROBOT_MAX_DOF * ROBOT_MAX_DOF], hr[ROBOT_MAX_DOF], rr[ROBOT_MAX_DOF];
+  int at[ROBOT_MAX_DOF], n = spatial_dof_rows(r, at), nc = r->n_cables, N = spatial_ndof(r);
+  for (int a = 0; a < n; a++) {
+    rr[a] = res[at[a]];
+    hr[a] = h[at[a]];
+    for (int i = 0; i < nc; i++) Wr[a * nc + i] = W[at[a] * nc + i];
+    for (int b = 0; b < n; b++) Mr[a * n + b] = M[at[a] * N + at[b]];
+  }
   cJSON *o = cJSON_CreateObject(), *cables = cJSON_AddArrayToObject(o, "cables");
-  int n = spatial_ndof(r), ok = cables != NULL;
-  for (int i = 0; ok && i < r->n_cables; i++) {
+  int ok = cables != NULL;
+  for (int i = 0; ok && i < nc; i++) {
     cJSON *c = cJSON_CreateObject();
-    ok = cJSON_AddItemToArray(cables, c) && cJSON_AddItemToObject(c, "A", cJSON_CreateDoubleArray(d->A[i], 3)) &&
-         cJSON_AddItemToObject(c, "B", cJSON_CreateDoubleArray(d->B[i], 3)) && cJSON_AddNumberToObject(c, "L", d->L[i]) &&
+    ok = cJSON_AddItemToArray(cables, c) && cJSON_AddItemToObject(c, "A", cJSON_CreateDoubleArray(d->A[i], r->dim)) &&
+         cJSON_AddItemToObject(c, "B", cJSON_CreateDoubleArray(d->B[i], r->dim)) && cJSON_AddNumberToObject(c, "L", d->L[i]) &&
          cJSON_AddNumberToObject(c, "Ld", d->Ld[i]) && cJSON_AddNumberToObject(c, "Ldd", d->Ldd[i]);
   }
-  ok = ok && cJSON_AddItemToObject(o, "residual", rows(res, r->n_bodies, 6)) &&
-       cJSON_AddItemToObject(o, "W", rows(W, n, r->n_cables)) && cJSON_AddItemToObject(o, "mass_matrix", rows(M, n, n)) &&
-       cJSON_AddItemToObject(o, "bias", cJSON_CreateDoubleArray(h, n));
+  ok = ok && cJSON_AddItemToObject(o, "residual", rows(rr, r->n_bodies, n / r->n_bodies)) &&
+       cJSON_AddItemToObject(o, "W", rows(Wr, n, nc)) && cJSON_AddItemToObject(o, "mass_matrix", rows(Mr, n, n)) &&
+       cJSON_AddItemToObject(o, "bias", cJSON_CreateDoubleArray(hr, n));
   if (!ok) {
     cJSON_Delete(o);
     return NULL;

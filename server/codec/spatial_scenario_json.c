@@ -1,5 +1,6 @@
-/* JSON -> SpatialDef: scenarios of dim-3 robots (docs/scenario.md, "Spatial scenarios"). The
- * disturbance objects are the planar scenario's; everything else names bodies by name. */
+/* JSON <-> SpatialDef: scenarios of dim-3 robots and of dim-2 robots of other shapes than the
+ * paper's (docs/scenario.md, "Spatial scenarios"). The disturbance objects are the planar
+ * scenario's; everything else names bodies by name. */
 #include "codec/codec.h"
 
 #include <math.h>
@@ -60,23 +61,36 @@ static int read_move(const cJSON *obj, SpatialDef *def, char *err, size_t errlen
     double deg[3] = {0, 0, 0};
     snprintf(p, sizeof p, "trajectory.bodies.%s", c->string);
     if (codec_check_keys(c, p, bkeys, err, errlen)) return -1;
+    /* 3 numbers in 3-D; in 2-D, [x, y] (z = 0) and one angle about z */
     snprintf(f, sizeof f, "%s.from", p);
     if (cJSON_GetObjectItemCaseSensitive(c, "from") &&
-        codec_read_numbers(cJSON_GetObjectItemCaseSensitive(c, "from"), f, def->move.from[j], 3, err, errlen))
+        codec_read_numbers(cJSON_GetObjectItemCaseSensitive(c, "from"), f, def->move.from[j], r->dim, err, errlen))
       return -1;
     memcpy(def->move.to[j], def->move.from[j], sizeof def->move.to[j]);
     snprintf(f, sizeof f, "%s.to", p);
     if (cJSON_GetObjectItemCaseSensitive(c, "to") &&
-        codec_read_numbers(cJSON_GetObjectItemCaseSensitive(c, "to"), f, def->move.to[j], 3, err, errlen))
+        codec_read_numbers(cJSON_GetObjectItemCaseSensitive(c, "to"), f, def->move.to[j], r->dim, err, errlen))
       return -1;
     snprintf(f, sizeof f, "%s.rotation_deg", p);
-    if (cJSON_GetObjectItemCaseSensitive(c, "rotation_deg") &&
-        codec_read_numbers(cJSON_GetObjectItemCaseSensitive(c, "rotation_deg"), f, deg, 3, err, errlen))
-      return -1;
+    const cJSON *rd = cJSON_GetObjectItemCaseSensitive(c, "rotation_deg");
+    if (rd && r->dim == 2 && codec_read_number(rd, f, &deg[2], err, errlen)) return -1;
+    if (rd && r->dim == 3 && codec_read_numbers(rd, f, deg, 3, err, errlen)) return -1;
     for (int k = 0; k < 3; k++) def->move.rot[j][k] = deg[k] * (PI / 180.0);
     if (sqrt(deg[0] * deg[0] + deg[1] * deg[1] + deg[2] * deg[2]) >= 180.0)
       return codec_errorf(err, errlen, "%s: the rotation must be below 180 degrees", f);
   }
+  return 0;
+}
+
+/* 6 gains (x, y, z, about x, y, z) in 3-D; in 2-D 3 (x, y, the angle), the others 0 */
+static int read_gain(const cJSON *it, const char *path, int dim, double k[6], char *err, size_t errlen) {
+  double v[6] = {0, 0, 0, 0, 0, 0};
+  if (codec_read_numbers(it, path, v, dim == 2 ? 3 : 6, err, errlen)) return -1;
+  if (dim == 2) {
+    v[5] = v[2];
+    v[2] = 0;
+  }
+  memcpy(k, v, sizeof v);
   return 0;
 }
 
@@ -91,9 +105,9 @@ static int read_gains(const cJSON *obj, SpatialDef *def, char *err, size_t errle
     if (!g) return codec_errorf(err, errlen, "%s: missing (every body needs its gains)", p);
     if (codec_check_keys(g, p, keys, err, errlen)) return -1;
     snprintf(f, sizeof f, "%s.kp", p);
-    if (codec_read_numbers(cJSON_GetObjectItemCaseSensitive(g, "kp"), f, def->gains[j].kp, 6, err, errlen)) return -1;
+    if (read_gain(cJSON_GetObjectItemCaseSensitive(g, "kp"), f, r->dim, def->gains[j].kp, err, errlen)) return -1;
     snprintf(f, sizeof f, "%s.kd", p);
-    if (codec_read_numbers(cJSON_GetObjectItemCaseSensitive(g, "kd"), f, def->gains[j].kd, 6, err, errlen)) return -1;
+    if (read_gain(cJSON_GetObjectItemCaseSensitive(g, "kd"), f, r->dim, def->gains[j].kd, err, errlen)) return -1;
     for (int k = 0; k < 6; k++)
       if (def->gains[j].kp[k] < 0 || def->gains[j].kd[k] < 0) return codec_errorf(err, errlen, "%s: gains must be >= 0", p);
   }
@@ -152,9 +166,14 @@ int codec_spatial_scenario_from_json(const cJSON *obj, SpatialDef *out, const ch
     goto done;
   }
   if (codec_scenario_robot(it, base_dir, &def->robot, err, errlen)) goto done;
-  if (def->robot.dim != 3) {
-    codec_errorf(err, errlen, "robot: a dim-2 robot (a planar scenario)");
-    goto done;
+  if (def->robot.dim == 2) {
+    ModelParams p;
+    char msg[512];
+    if (codec_robot_params(&def->robot, &p, msg, sizeof msg) == 0) {
+      codec_errorf(err, errlen, "robot: a dim-2 robot of the paper's shape runs on the planar model: its scenario "
+                                "has planar gains (\"gains\": {\"macro\", \"micro\"}, docs/scenario.md)");
+      goto done;
+    }
   }
   for (int j = 0; j < def->robot.n_bodies; j++) {
     memcpy(def->move.from[j], def->robot.body[j].p0, sizeof def->move.from[j]);
@@ -222,21 +241,16 @@ int codec_load_spatial_scenario_file(const char *path, SpatialDef *out, char *er
 }
 
 int codec_scenario_doc_is_spatial(const cJSON *doc, const char *base_dir) {
-  char err[512], file[4096];
+  char err[1024];
   const cJSON *it = cJSON_GetObjectItemCaseSensitive(doc, "robot");
+  Robot *r = it ? calloc(1, sizeof *r) : NULL;
   int spatial = 0;
-  if (cJSON_IsObject(it)) {
-    const cJSON *dim = cJSON_GetObjectItemCaseSensitive(it, "dim");
-    spatial = cJSON_IsNumber(dim) && dim->valuedouble == 3;
-  } else if (cJSON_IsString(it)) {
-    cJSON *robot;
-    codec_robot_path(it->valuestring, base_dir, file, sizeof file);
-    if (codec_read_json_file(file, &robot, err, sizeof err) == 0) {
-      const cJSON *dim = cJSON_GetObjectItemCaseSensitive(robot, "dim");
-      spatial = cJSON_IsNumber(dim) && dim->valuedouble == 3;
-      cJSON_Delete(robot);
-    }
+  /* a robot that does not load is the planar reader's to report */
+  if (r && codec_scenario_robot(it, base_dir, r, err, sizeof err) == 0) {
+    ModelParams p;
+    spatial = r->dim == 3 || codec_robot_params(r, &p, err, sizeof err) != 0;
   }
+  free(r);
   return spatial;
 }
 
@@ -294,9 +308,10 @@ cJSON *codec_spatial_scenario_to_json(const SpatialDef *def) {
   for (int j = 0; j < r->n_bodies && bodies; j++) {
     cJSON *b = add(bodies, r->body[j].name, cJSON_CreateObject(), &ok);
     double deg[3] = {deg_of(def->move.rot[j][0]), deg_of(def->move.rot[j][1]), deg_of(def->move.rot[j][2])};
-    add_nums(b, "from", def->move.from[j], 3, &ok);
-    add_nums(b, "to", def->move.to[j], 3, &ok);
-    add_nums(b, "rotation_deg", deg, 3, &ok);
+    add_nums(b, "from", def->move.from[j], r->dim, &ok);
+    add_nums(b, "to", def->move.to[j], r->dim, &ok);
+    if (r->dim == 2) add_num(b, "rotation_deg", deg[2], &ok);
+    else add_nums(b, "rotation_deg", deg, 3, &ok);
   }
   dists = add(o, "disturbances", cJSON_CreateArray(), &ok);
   for (int i = 0; i < def->n_dist && dists; i++) {
@@ -309,8 +324,10 @@ cJSON *codec_spatial_scenario_to_json(const SpatialDef *def) {
   gains = add(o, "gains", cJSON_CreateObject(), &ok);
   for (int j = 0; j < r->n_bodies && gains; j++) {
     cJSON *g = add(gains, r->body[j].name, cJSON_CreateObject(), &ok);
-    add_nums(g, "kp", def->gains[j].kp, 6, &ok);
-    add_nums(g, "kd", def->gains[j].kd, 6, &ok);
+    const double *kp = def->gains[j].kp, *kd = def->gains[j].kd;
+    double kp2[3] = {kp[0], kp[1], kp[5]}, kd2[3] = {kd[0], kd[1], kd[5]};
+    add_nums(g, "kp", r->dim == 2 ? kp2 : kp, r->dim == 2 ? 3 : 6, &ok);
+    add_nums(g, "kd", r->dim == 2 ? kd2 : kd, r->dim == 2 ? 3 : 6, &ok);
   }
   add(o, "resolver", cJSON_CreateString(def->resolver == SIM_RESOLVER_FEASIBLE ? "feasible" : "pinv"), &ok);
   tau = add(o, "tau_min", cJSON_CreateObject(), &ok);

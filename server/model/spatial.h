@@ -102,6 +102,14 @@ int robot_to_params(const Robot *r, ModelParams *p, char *err, size_t errlen);
 /* 6 * n_bodies. */
 int spatial_ndof(const Robot *r);
 
+/* The rows of the residual in which a robot moves: all 6 per body in 3-D; for dim 2, the
+ * force along x, y and the moment about z (rows 6j + 0, 1, 5), the plane's three degrees of
+ * freedom. A dim-2 robot has every point, force and the gravity in z = 0, so at a pose in the
+ * plane the other three rows of W, of the static load and of the residual of a planar motion
+ * are zero (docs/model.md, "Other planar robots"). Fills rows (up to ROBOT_MAX_DOF), returns
+ * their number: 6 or 3 per body. */
+int spatial_dof_rows(const Robot *r, int *rows);
+
 /* Inputs at the home pose, at rest. */
 void spatial_home(const Robot *r, SpatialData *d);
 

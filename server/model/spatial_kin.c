@@ -57,6 +57,14 @@ void spatial_quat_from_rotvec(const double rv[3], double q[4]) {
 
 int spatial_ndof(const Robot *r) { return 6 * r->n_bodies; }
 
+int spatial_dof_rows(const Robot *r, int *rows) {
+  static const int plane[3] = {0, 1, 5};
+  int n = 0;
+  for (int j = 0; j < r->n_bodies; j++)
+    for (int k = 0; k < (r->dim == 2 ? 3 : 6); k++) rows[n++] = 6 * j + (r->dim == 2 ? plane[k] : k);
+  return n;
+}
+
 void spatial_home(const Robot *r, SpatialData *d) {
   memset(d, 0, sizeof *d);
   for (int j = 0; j < r->n_bodies; j++) {

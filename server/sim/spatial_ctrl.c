@@ -7,7 +7,8 @@
 
 int sctl_init(SctlWork *w, const Robot *r) {
   memset(w, 0, sizeof *w);
-  w->lp = tlp_create(spatial_ndof(r), r->n_cables);
+  w->n_rows = spatial_dof_rows(r, w->rows);
+  w->lp = tlp_create(w->n_rows, r->n_cables);
   return w->lp ? 0 : -1;
 }
 
@@ -45,26 +46,33 @@ static int cholesky_solve(double *A, int n, double *b) {
   return 0;
 }
 
-/* tau = -W^T (W W^T)^-1 wrench: the least-norm tensions whose wrench -W tau is the one asked */
-static int min_norm(const Robot *r, SctlWork *w, int n, int nc, const double *wrench, double *tau) {
+/* tau = -W^T (W W^T)^-1 wrench: the least-norm tensions whose wrench -W tau is the one asked,
+ * over the rows the robot moves in (spatial_dof_rows: all of them in 3-D, x, y and the moment
+ * about z per body in 2-D, where the other rows of W are zero) */
+static int min_norm(const Robot *r, SctlWork *w, int nc, const double *wrench, double *tau) {
   /* (the paper's pseudo-inverse scheme, Fig. 15, with W for J_t^T). W W^T cable by cable: a
    * column is nonzero only in the rows of its two bodies */
+  int n = w->n_rows, at[ROBOT_MAX_DOF];
+  for (int a = 0; a < spatial_ndof(r); a++) at[a] = -1;
+  for (int a = 0; a < n; a++) at[w->rows[a]] = a;
   memset(w->N, 0, sizeof(double) * (size_t)n * (size_t)n);
   for (int i = 0; i < nc; i++) {
     int rows[12], m = 0;
-    for (int k = 0; k < 6; k++) rows[m++] = 6 * r->cable[i].body + k;
+    for (int k = 0; k < 6; k++)
+      if (at[6 * r->cable[i].body + k] >= 0) rows[m++] = 6 * r->cable[i].body + k;
     if (r->cable[i].anchor != ROBOT_GROUND)
-      for (int k = 0; k < 6; k++) rows[m++] = 6 * r->cable[i].anchor + k;
+      for (int k = 0; k < 6; k++)
+        if (at[6 * r->cable[i].anchor + k] >= 0) rows[m++] = 6 * r->cable[i].anchor + k;
     for (int x = 0; x < m; x++) {
       double wa = w->W[rows[x] * nc + i];
-      for (int y = 0; y < m; y++) w->N[rows[x] + n * rows[y]] += wa * w->W[rows[y] * nc + i];
+      for (int y = 0; y < m; y++) w->N[at[rows[x]] + n * at[rows[y]]] += wa * w->W[rows[y] * nc + i];
     }
   }
-  for (int a = 0; a < n; a++) w->y[a] = -wrench[a];
+  for (int a = 0; a < n; a++) w->y[a] = -wrench[w->rows[a]];
   if (cholesky_solve(w->N, n, w->y)) return -1;
   for (int i = 0; i < nc; i++) {
     double v = 0;
-    for (int a = 0; a < n; a++) v += w->W[a * nc + i] * w->y[a];
+    for (int a = 0; a < n; a++) v += w->W[w->rows[a] * nc + i] * w->y[a];
     tau[i] = v;
   }
   return 0;
@@ -72,12 +80,13 @@ static int min_norm(const Robot *r, SctlWork *w, int n, int nc, const double *wr
 
 int sctl_min_norm(const Robot *r, const SpatialData *d, const double *wrench, SctlWork *w, double *tau) {
   spatial_wrench_matrix(r, d, w->W);
-  return min_norm(r, w, spatial_ndof(r), r->n_cables, wrench, tau);
+  w->n_rows = spatial_dof_rows(r, w->rows);
+  return min_norm(r, w, r->n_cables, wrench, tau);
 }
 
 int sctl_control(const Robot *r, const SpatialData *d, const SpatialGains *gains, SimResolver resolver,
                  const double *tau_pre, const SpatialTarget *des, SctlWork *w, SctlOut *out) {
-  int n = spatial_ndof(r), nc = r->n_cables;
+  int nc = r->n_cables;
   spatial_static_load(r, d, out->wrench);
   for (int j = 0; j < r->n_bodies; j++) {
     const SpatialGains *g = &gains[j];
@@ -99,11 +108,15 @@ int sctl_control(const Robot *r, const SpatialData *d, const SpatialGains *gains
       w->lo[i] = fmax(c->tau_min, tau_pre[c->body]);
       w->hi[i] = c->tau_max;
     }
-    for (int a = 0; a < n; a++) w->b[a] = -out->wrench[a];
-    int rc = tlp_solve(w->lp, w->W, w->b, w->lo, w->hi, out->tau_cmd);
+    /* the rows the robot moves in, packed (the same W for a spatial robot) */
+    for (int a = 0; a < w->n_rows; a++) {
+      w->b[a] = -out->wrench[w->rows[a]];
+      memcpy(w->Wr + a * nc, w->W + w->rows[a] * nc, sizeof(double) * (size_t)nc);
+    }
+    int rc = tlp_solve(w->lp, w->Wr, w->b, w->lo, w->hi, out->tau_cmd);
     if (rc < 0) return -1;
     out->infeasible = rc == 1;
-  } else if (min_norm(r, w, n, nc, out->wrench, out->tau_cmd)) {
+  } else if (min_norm(r, w, nc, out->wrench, out->tau_cmd)) {
     return -1;
   }
   for (int i = 0; i < nc; i++) {

@@ -11,6 +11,8 @@
 /* Workspaces sized once; lp is made by sctl_init (NULL if the pinv resolver only). */
 typedef struct SctlWork {
   double W[ROBOT_MAX_DOF * ROBOT_MAX_CABLES];    /* row-major n x n_cables */
+  int n_rows, rows[ROBOT_MAX_DOF];               /* the rows the robot moves in (spatial_dof_rows) */
+  double Wr[ROBOT_MAX_DOF * ROBOT_MAX_CABLES];   /* those rows of W, packed (the tension LP's) */
   double N[ROBOT_MAX_DOF * ROBOT_MAX_DOF];       /* W W^T, column-major */
   double y[ROBOT_MAX_DOF], b[ROBOT_MAX_DOF];
   double lo[ROBOT_MAX_CABLES], hi[ROBOT_MAX_CABLES];
@@ -29,7 +31,8 @@ int sctl_init(SctlWork *w, const Robot *r);
 void sctl_free(SctlWork *w);
 
 /* tau = -W^+ wrench, the least-norm tensions whose wrench -W tau is the one asked (W from d's
- * kinematics, kept in w->W). 0 ok, -1 if W W^T is singular. */
+ * kinematics, kept in w->W), over the rows the robot moves in (spatial_dof_rows; w from
+ * zeroed or from sctl_init). 0 ok, -1 if W W^T is singular. */
 int sctl_min_norm(const Robot *r, const SpatialData *d, const double *wrench, SctlWork *w, double *tau);
 
 /* Needs spatial_kinematics and spatial_velocity done on d; g is the desired motion (its

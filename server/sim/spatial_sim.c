@@ -62,7 +62,7 @@ void ssim_desired(const SpatialDef *def, double t, SpatialTarget *o) {
   double u = t / mv->T;
   if (u < 0) u = 0;
   if (u > 1) u = 1;
-  int moving = t > 0 && t < mv->T;
+  int moving = t >= 0 && t < mv->T;   /* the segment from t = 0 on, as the planar trajectory */
   double s = u * u * (3 - 2 * u), sd = moving ? 6 * u * (1 - u) / mv->T : 0.0;
   double sdd = moving ? (6 - 12 * u) / (mv->T * mv->T) : 0.0;
   for (int j = 0; j < def->robot.n_bodies; j++) {
@@ -96,7 +96,11 @@ void ssim_disturbances(const SpatialDef *def, double t, double *F_ext) {
 int ssim_check_def(const SpatialDef *def, char *err, size_t errlen) {
   const Robot *r = &def->robot;
   char msg[256];
-  if (r->dim != 3) return snprintf(err, errlen, "robot: a spatial run needs a dim-3 robot"), -1;
+  /* a dim-2 robot moves in its plane: its points (robot_check: 2-D in the file) and the move
+   * stay in z = 0, rotations about z only */
+  for (int j = 0; r->dim == 2 && j < r->n_bodies; j++)
+    if (def->move.from[j][2] != 0 || def->move.to[j][2] != 0 || def->move.rot[j][0] != 0 || def->move.rot[j][1] != 0)
+      return snprintf(err, errlen, "trajectory.bodies.%s: a dim-2 robot moves in z = 0 about z", r->body[j].name), -1;
   if (robot_check(r, msg, sizeof msg)) return snprintf(err, errlen, "robot: %s", msg), -1;
   if (!(def->move.T > 0) || !isfinite(def->move.T)) return snprintf(err, errlen, "trajectory.duration: must be > 0"), -1;
   for (int j = 0; j < r->n_bodies; j++) {

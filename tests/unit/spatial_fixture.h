@@ -1,5 +1,6 @@
-/* A generic two-stage spatial robot with heavy cables, gravity and an off-centre load, and random
- * states of it: the fixture of test_spatial.c and test_spatial_sim.c. */
+/* A generic two-stage spatial robot with heavy cables, gravity and an off-centre load, dim-2
+ * chains of other shapes than the paper's, and random states of them: the fixture of
+ * test_spatial.c and test_spatial_sim.c. */
 #ifndef MMSIM_SPATIAL_FIXTURE_H
 #define MMSIM_SPATIAL_FIXTURE_H
 
@@ -62,6 +63,42 @@ static inline void fixture_state(const Robot *r, SpatialData *d, uint64_t *rng) 
     }
     spatial_quat_from_rotvec(rv, dq);
     spatial_quat_mul(dq, q0, d->q[j]);
+  }
+}
+
+/* a dim-2 robot of another shape than the paper's: a chain of n_bodies bodies, stage j carrying
+ * cables[j] crossed cables from the ground (j = 0) or body j - 1, heavy, with in-plane gravity */
+static inline void fixture_planar_chain(Robot *r, int n_bodies, const int *cables, uint64_t *rng) {
+  memset(r, 0, sizeof *r);
+  r->dim = 2;
+  r->n_bodies = n_bodies;
+  for (int j = 0; j < n_bodies; j++) {
+    RobotBody *b = &r->body[j];
+    b->name[0] = (char)('A' + j);
+    b->mass = 2500.0 / (1 + 4 * j);
+    b->inertia[0] = b->inertia[4] = b->inertia[8] = 3.5e5 / (1 + 100 * j);
+    b->q0[0] = 1.0;
+    double R0 = j ? 10.0 / j : 900.0, R1 = 8.0 / (1 + j);
+    for (int k = 0; k < cables[j]; k++) {
+      RobotCable *c = &r->cable[r->n_cables++];
+      double th = 2 * M_PI * k / cables[j] + test_uniform(rng, -0.2, 0.2), cross = k % 2 ? -M_PI / 2 : M_PI / 2;
+      *c = (RobotCable){.anchor = j ? j - 1 : ROBOT_GROUND, .body = j, .rho = j ? 10.0 : 20.0, .tau_min = -1e5, .tau_max = 1e5};
+      c->A0[0] = R0 * cos(th), c->A0[1] = R0 * sin(th);
+      c->B0[0] = R1 * cos(th + cross), c->B0[1] = R1 * sin(th + cross);
+    }
+  }
+  r->gravity[1] = -9.81;
+}
+
+/* a random pose in the plane (yaw only), random planar velocities and accelerations */
+static inline void fixture_planar_state(const Robot *r, SpatialData *d, uint64_t *rng) {
+  memset(d, 0, sizeof *d);
+  for (int j = 0; j < r->n_bodies; j++) {
+    d->p[j][0] = test_uniform(rng, -2, 2), d->p[j][1] = test_uniform(rng, -2, 2);
+    double psi = test_uniform(rng, -0.3, 0.3);
+    d->q[j][0] = cos(0.5 * psi), d->q[j][3] = sin(0.5 * psi);
+    d->v[j][0] = test_uniform(rng, -1, 1), d->v[j][1] = test_uniform(rng, -1, 1), d->w[j][2] = test_uniform(rng, -0.5, 0.5);
+    d->a[j][0] = test_uniform(rng, -1, 1), d->a[j][1] = test_uniform(rng, -1, 1), d->alpha[j][2] = test_uniform(rng, -1, 1);
   }
 }
 

@@ -389,6 +389,53 @@ static void rotation_vector_round_trips(void **state) {
   }
 }
 
+/* docs/model.md, "Other planar robots": for dim-2 robots of other shapes (2 x 6 cables, a chain
+ * of three bodies on 5, 4 and 4 cables), at poses in the plane the rows out of it (fz, mx, my)
+ * of W, of the static load and of the residual are zero, spatial_dof_rows picks x, y and the
+ * moment about z of each body, and in those rows dr/dtau = W by central differences */
+static void other_planar_robots_move_in_their_plane_rows(void **state) {
+  (void)state;
+  static const int shapes[2][3] = {{6, 6, 0}, {5, 4, 4}};
+  uint64_t rng = 21;
+  for (int sh = 0; sh < 2; sh++) {
+    Robot r;
+    int nb = sh ? 3 : 2, rows[ROBOT_MAX_DOF];
+    char err[256];
+    fixture_planar_chain(&r, nb, shapes[sh], &rng);
+    if (robot_check(&r, err, sizeof err)) fail_msg("%s", err);
+    assert_int_equal(spatial_dof_rows(&r, rows), 3 * nb);
+    for (int j = 0; j < nb; j++) {
+      assert_int_equal(rows[3 * j], 6 * j);
+      assert_int_equal(rows[3 * j + 1], 6 * j + 1);
+      assert_int_equal(rows[3 * j + 2], 6 * j + 5);
+    }
+    for (int trial = 0; trial < 30; trial++) {
+      SpatialData d;
+      double tau[ROBOT_MAX_CABLES], W[ROBOT_MAX_DOF * ROBOT_MAX_CABLES], rp[ROBOT_MAX_DOF], rm[ROBOT_MAX_DOF], st[ROBOT_MAX_DOF];
+      int nc = r.n_cables;
+      fixture_planar_state(&r, &d, &rng);
+      for (int i = 0; i < nc; i++) tau[i] = test_uniform(&rng, 0, 5000);
+      eval(&r, &d, tau, NULL, rp);
+      spatial_wrench_matrix(&r, &d, W);
+      spatial_static_load(&r, &d, st);
+      for (int j = 0; j < nb; j++)
+        for (int k = 2; k < 5; k++) {
+          assert_true(rp[6 * j + k] == 0.0 && st[6 * j + k] == 0.0);
+          for (int i = 0; i < nc; i++) assert_true(W[(6 * j + k) * nc + i] == 0.0);
+        }
+      for (int i = 0; i < nc; i++) {
+        double t0 = tau[i], h = 10.0;
+        tau[i] = t0 + h;
+        eval(&r, &d, tau, NULL, rp);
+        tau[i] = t0 - h;
+        eval(&r, &d, tau, NULL, rm);
+        tau[i] = t0;
+        for (int a = 0; a < 3 * nb; a++) assert_close((rp[rows[a]] - rm[rows[a]]) / (2 * h), W[rows[a] * nc + i], 1e-9);
+      }
+    }
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(planar_robot_in_z0_reproduces_planar_rows),
@@ -399,6 +446,7 @@ int main(void) {
     cmocka_unit_test(whole_machine_obeys_momentum_balance),
     cmocka_unit_test(massless_cables_leave_rigid_bodies),
     cmocka_unit_test(rotation_vector_round_trips),
+    cmocka_unit_test(other_planar_robots_move_in_their_plane_rows),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -2,11 +2,15 @@
  * scenarios/lar-spatial.json): the static-load feedforward holds the robot still with zero error,
  * the quaternion norm stays within 1e-9 of 1, the solution converges with the tolerance, the
  * feasible resolver keeps every tension in its bounds and gives the same motion as the
- * pseudo-inverse while both deliver the asked wrench, and PD pulls a displaced robot back. */
+ * pseudo-inverse while both deliver the asked wrench, PD pulls a displaced robot back, an
+ * advance cut by a deadline goes on exactly, and dim-2 robots of other shapes are resolved in
+ * the plane's rows. */
 #include "testutil.h"
 
 #include "codec/codec.h"
+#include "sim/spatial_ctrl.h"
 #include "sim/spatial_sim.h"
+#include "spatial_fixture.h"
 
 static SpatialDef lar;
 
@@ -144,6 +148,86 @@ static void sampling_does_not_change_the_solution(void **state) {
   ssim_destroy(b);
 }
 
+/* an advance cut by deadlines already passed (every few steps) goes on where it stopped: the
+ * same state bit for bit as one uninterrupted advance */
+static void an_interrupted_advance_goes_on_exactly(void **state) {
+  (void)state;
+  char err[1024];
+  SpatialSim *a = ssim_create(&lar, err, sizeof err), *b = ssim_create(&lar, err, sizeof err);
+  int rc, cuts = 0;
+  assert_non_null(a);
+  assert_non_null(b);
+  while ((rc = ssim_advance_until(a, 15.0, 0.0)) == 1) {
+    assert_true(ssim_frame(a)->t < 15.0);
+    cuts++;
+  }
+  assert_int_equal(rc, 0);
+  assert_true(cuts > 10);
+  assert_int_equal(ssim_advance(b, 15.0), 0);
+  const SpatialFrame *fa = ssim_frame(a), *fb = ssim_frame(b);
+  assert_true(fa->t == 15.0);
+  assert_memory_equal(fa->p, fb->p, sizeof fa->p);
+  assert_memory_equal(fa->q, fb->q, sizeof fa->q);
+  assert_memory_equal(fa->tau, fb->tau, sizeof fa->tau);
+  assert_int_equal(fa->stats.steps, fb->stats.steps);
+  ssim_destroy(a);
+  ssim_destroy(b);
+}
+
+/* dim-2 robots of other shapes (2 x 6, a chain of three): the resolvers work in the plane's rows
+ * (fx, fy, mz per body) where W W^T over all six rows would be singular: the pseudo-inverse
+ * and the tension LP both give tensions whose wrench -W tau is the one asked, the LP's within
+ * the bounds */
+static void planar_robots_resolve_in_their_rows(void **state) {
+  (void)state;
+  static const int shapes[2][3] = {{6, 6, 0}, {5, 4, 4}};
+  uint64_t rng = 5;
+  int solved_lp = 0;
+  for (int sh = 0; sh < 2; sh++) {
+    static Robot r;
+    static SpatialData d;
+    static SctlWork w;
+    static SctlOut out;
+    int nb = sh ? 3 : 2, rows[ROBOT_MAX_DOF], na;
+    fixture_planar_chain(&r, nb, shapes[sh], &rng);
+    for (int i = 0; i < r.n_cables; i++) r.cable[i].rho = 0.1;   /* cables the bounds can carry */
+    na = spatial_dof_rows(&r, rows);
+    assert_int_equal(sctl_init(&w, &r), 0);
+    for (int trial = 0; trial < 20; trial++) {
+      SpatialGains g[ROBOT_MAX_BODIES];
+      SpatialTarget des;
+      double tau_pre[ROBOT_MAX_BODIES] = {0}, Wm[ROBOT_MAX_DOF * ROBOT_MAX_CABLES];
+      int nc = r.n_cables;
+      fixture_planar_state(&r, &d, &rng);
+      spatial_kinematics(&r, &d);
+      spatial_velocity(&r, &d);
+      spatial_wrench_matrix(&r, &d, Wm);
+      memset(&des, 0, sizeof des);
+      for (int j = 0; j < nb; j++) {
+        memset(&g[j], 0, sizeof g[j]);
+        g[j].kp[0] = g[j].kp[1] = 100, g[j].kp[5] = 1000;
+        for (int k = 0; k < 3; k++) des.p[j][k] = d.p[j][k] + (k < 2 ? test_uniform(&rng, -1, 1) : 0);
+        des.q[j][0] = 1.0;
+      }
+      for (int res = 0; res < 2; res++) {
+        SimResolver which = res ? SIM_RESOLVER_FEASIBLE : SIM_RESOLVER_PINV;
+        for (int i = 0; i < nc; i++) r.cable[i].tau_min = res ? 0 : -1e5;
+        assert_int_equal(sctl_control(&r, &d, g, which, tau_pre, &des, &w, &out), 0);
+        if (res && out.infeasible) continue;
+        solved_lp += res;
+        for (int a = 0; a < na; a++) {
+          double v = 0;
+          for (int i = 0; i < nc; i++) v -= Wm[rows[a] * nc + i] * out.tau_cmd[i];
+          assert_close(v, out.wrench[rows[a]], 1e-8);
+        }
+        for (int i = 0; res && i < nc; i++) assert_true(out.tau_cmd[i] >= -1e-6 && out.tau_cmd[i] <= 1e5 + 1e-6);
+      }
+    }
+    sctl_free(&w);
+  }
+  assert_true(solved_lp >= 20);   /* most poses have tensions >= 0 in bounds */
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(static_feedforward_holds_the_robot_still),
@@ -151,6 +235,8 @@ int main(void) {
     cmocka_unit_test(feasible_resolver_keeps_bounds_and_the_motion),
     cmocka_unit_test(pd_pulls_a_displaced_robot_back),
     cmocka_unit_test(sampling_does_not_change_the_solution),
+    cmocka_unit_test(an_interrupted_advance_goes_on_exactly),
+    cmocka_unit_test(planar_robots_resolve_in_their_rows),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }
