@@ -75,7 +75,10 @@ static void request(const uint8_t *p, size_t size) {
     path_len = stop ? (size_t)(stop - path) : size - m - 1;
   }
   NetRoute r = net_wire_route(method, path, path_len);
-  if (r == NET_ROUTE_BAD_PATH && path_len && !memchr(path, '\0', path_len)) __builtin_trap();
+  int control = 0;           /* 400 exactly for an empty path or a control byte in it */
+  for (size_t i = 0; i < path_len; i++)
+    if ((unsigned char)path[i] < 0x20 || path[i] == 0x7f) control = 1;
+  if ((r == NET_ROUTE_BAD_PATH) != (path_len == 0 || control)) __builtin_trap();
   char up[64], conn[64], ver[16], key[64], prot[128], host[64];
   NetWireUpgrade u = {header(text, "Upgrade", up, sizeof up), header(text, "Connection", conn, sizeof conn),
                       header(text, "Sec-WebSocket-Version", ver, sizeof ver),
