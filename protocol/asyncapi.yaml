@@ -115,6 +115,8 @@ components:
         $ref: './schema/error.json'
       examples:
         - payload: {"type": "error", "code": "out_of_range", "field": "kp[0]", "message": "kp[0]: must be in [0, 1e+10] (got -5)", "id": 12}
+        - summary: set_trajectory in a spatial room
+          payload: {"type": "error", "code": "unsupported", "field": "waypoints", "message": "waypoints: a spatial room follows its scenario's trajectory (per body: from, to, rotation_deg); set_trajectory is for planar rooms", "id": 22}
     subscribe:
       name: subscribe
       title: "subscribe: set this client's frame rate and fields"
@@ -131,6 +133,8 @@ components:
         $ref: './schema/set_gains.json'
       examples:
         - payload: {"type": "set_gains", "id": 2, "stage": "micro", "kp": [200000.0, 200000.0, 200000.0], "kd": [10000000.0, 10000000.0, 10000000.0]}
+        - summary: a spatial room (kp, kd of 6 per body, by stage or body name)
+          payload: {"type": "set_gains", "id": 21, "body": "CPM", "kp": [50000, 50000, 50000, 200000, 200000, 200000], "kd": [10000, 10000, 10000, 40000, 40000, 40000]}
     disturbance:
       name: disturbance
       title: "disturbance: add a force/torque on a platform"

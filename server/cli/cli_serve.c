@@ -15,6 +15,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 static const char usage_text[] =
@@ -116,6 +117,7 @@ int cli_serve(int argc, char **argv) {
   NetConfig cfg = net_default_config();
   char err[1024];
   SimDef def;
+  SpatialDef *sdef = NULL;              /* a spatial --scenario */
   CsvOut csv = {NULL, NULL};
   int loaded = 0, rc = 1, scenario_dir_given = 0, web_given = 0;
   char scenario_dir[PATH_MAX];
@@ -186,11 +188,20 @@ int cli_serve(int argc, char **argv) {
   if (!web_given) cfg.web_dir = default_web_dir(web, sizeof web);
   if (!scenario && access("scenarios/paper.json", R_OK) == 0) scenario = "scenarios/paper.json";
   if (scenario && codec_scenario_is_spatial(scenario)) {
-    fprintf(stderr, "mmsim serve: '%s' is a spatial scenario (a dim-3 robot): not served live yet; "
-                    "mmsim run and mmsim inverse take it, and protocol/README.md specifies its frames\n", scenario);
-    return 2;
-  }
-  if (scenario) {
+    struct stat st;
+    if (csv_path || (cfg.record_path && !(stat(cfg.record_path, &st) == 0 && S_ISDIR(st.st_mode)))) {
+      fprintf(stderr, "mmsim serve: %s: '%s' is a spatial scenario, and spatial rooms are not recorded yet\n",
+              csv_path ? "--record-csv" : "--record", scenario);
+      return 2;
+    }
+    if (!(sdef = calloc(1, sizeof *sdef)) || codec_load_spatial_scenario_file(scenario, sdef, err, sizeof err) != 0) {
+      fprintf(stderr, "mmsim serve: %s\n", sdef ? err : "out of memory");
+      free(sdef);
+      return 2;
+    }
+    cfg.spatial = sdef;
+    def = sim_default_def();
+  } else if (scenario) {
     if (codec_load_scenario_file(scenario, &def, err, sizeof err) != 0) {
       fprintf(stderr, "mmsim serve: %s\n", err);
       return 2;
@@ -257,5 +268,7 @@ done:;
   if (csv.f && fclose(csv.f) != 0 && srv && !csv_reported)
     fprintf(stderr, "mmsim serve: --record-csv '%s': writing failed: %s\n", csv.path, strerror(errno));
   if (loaded) codec_scenario_free(&def);
+  codec_spatial_scenario_free(sdef);
+  free(sdef);
   return rc;
 }

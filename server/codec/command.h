@@ -7,6 +7,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include "sim/sim.h"
+#include "sim/spatial_sim.h"
 
 #define CMD_PROTOCOL "mmsim.v1"
 #define CMD_MAX_BYTES 65536          /* larger messages: too_large, close 1009 */
@@ -29,7 +30,7 @@ typedef enum CommandErrorCode {
   CERR_NONE = 0, CERR_BAD_JSON, CERR_BAD_TYPE, CERR_UNKNOWN_FIELD, CERR_BAD_FIELD, CERR_NOT_FINITE,
   CERR_OUT_OF_RANGE, CERR_TOO_LARGE, CERR_NOT_PAUSED, CERR_SOLVER_FAILED, CERR_INTERNAL,
   CERR_FORBIDDEN, CERR_RATE_LIMITED, CERR_NOT_FOUND, CERR_LIMIT_REACHED, CERR_WRONG_CLOCK,
-  CERR_END_OF_RUN, CERR_COUNT
+  CERR_END_OF_RUN, CERR_UNSUPPORTED, CERR_COUNT
 } CommandErrorCode;
 
 /* Groups of the state message a client may subscribe to (bit mask). */
@@ -71,7 +72,9 @@ typedef struct Command {
   char id[CMD_ID_JSON_MAX];           /* it, as JSON text ready to echo: "\"p-1\"" or "12" */
   union {
     struct { double rate_hz; unsigned fields; } subscribe;     /* fields: FRAME_F_* mask */
-    struct { SimStage stage; Gains g; } gains;
+    /* planar: stage and g (kp, kd of 3); spatial rooms (six = 1): kp, kd of 6 in sg, for the
+     * stage (macro = body 0, micro = body 1) or, with body[0] != 0, the body of that name */
+    struct { SimStage stage; Gains g; int six; SpatialGains sg; char body[32]; } gains;
     DistSpec dist;
     struct { long n; double dt; } step;                        /* exactly one is > 0 */
     double time_scale;
@@ -84,7 +87,8 @@ typedef struct Command {
       char room[CMD_ROOM_ID_MAX];
       char name[CMD_ROOM_NAME_MAX];
       char file[CMD_FILE_MAX];       /* "" = the scenario object below */
-      SimDef *scenario;              /* NULL with a file */
+      SimDef *scenario;              /* NULL with a file or a spatial scenario */
+      SpatialDef *spatial;           /* a scenario object naming a dim-3 robot; else NULL */
       int lockstep;
     } room;
   } u;

@@ -22,7 +22,7 @@ static const char *const command_names[CMD_COUNT] = {
 static const char *const error_names[CERR_COUNT] = {
   "none", "bad_json", "bad_type", "unknown_field", "bad_field", "not_finite", "out_of_range",
   "too_large", "not_paused", "solver_failed", "internal", "forbidden", "rate_limited",
-  "not_found", "limit_reached", "wrong_clock", "end_of_run"};
+  "not_found", "limit_reached", "wrong_clock", "end_of_run", "unsupported"};
 static const char *const stage_names[] = {"macro", "micro", NULL};
 static const char *const kind_names[] = {"step", "pulse", "ramp", "sine", "gust", NULL};
 static const char *const resolver_names[] = {"pinv", "feasible", NULL};
@@ -262,18 +262,31 @@ static int parse_subscribe(const cJSON *m, const CommandLimits *lim, Command *ou
   return 0;
 }
 
+/* kp and kd: 3 numbers (planar) or 6 (spatial rooms: x, y, z, about x, y, z); the stage, or a
+ * body by name (spatial rooms) */
 static int parse_gains(const cJSON *m, const CommandLimits *lim, Command *out, CommandError *e) {
-  static const char *const keys[] = {"type", "id", "stage", "kp", "kd", NULL};
-  int stage;
-  if (check_keys(m, "", keys, "set_gains", e) ||
-      read_enum(cJSON_GetObjectItemCaseSensitive(m, "stage"), "stage", stage_names, &stage, e) ||
-      read_vector(cJSON_GetObjectItemCaseSensitive(m, "kp"), "kp", 3, 0.0, lim->gain_max,
-                  out->u.gains.g.kp, e) ||
-      read_vector(cJSON_GetObjectItemCaseSensitive(m, "kd"), "kd", 3, 0.0, lim->gain_max,
-                  out->u.gains.g.kd, e))
+  static const char *const keys[] = {"type", "id", "stage", "body", "kp", "kd", NULL};
+  const cJSON *kp = cJSON_GetObjectItemCaseSensitive(m, "kp"), *kd = cJSON_GetObjectItemCaseSensitive(m, "kd");
+  const cJSON *body = cJSON_GetObjectItemCaseSensitive(m, "body");
+  int stage = 0;
+  if (check_keys(m, "", keys, "set_gains", e)) return -1;
+  if (body) {
+    if (cJSON_GetObjectItemCaseSensitive(m, "stage"))
+      return fail(e, CERR_BAD_FIELD, "body", "give stage or body, not both");
+    if (!cJSON_IsString(body) || !body->valuestring[0] || strlen(body->valuestring) >= sizeof out->u.gains.body)
+      return fail(e, CERR_BAD_FIELD, "body", "expected the name of a body of the robot (at most %zu characters)",
+                  sizeof out->u.gains.body - 1);
+    snprintf(out->u.gains.body, sizeof out->u.gains.body, "%s", body->valuestring);
+  } else if (read_enum(cJSON_GetObjectItemCaseSensitive(m, "stage"), "stage", stage_names, &stage, e)) {
     return -1;
+  }
   out->u.gains.stage = stage == 0 ? SIM_MACRO : SIM_MICRO;
-  return 0;
+  out->u.gains.six = cJSON_IsArray(kp) && cJSON_GetArraySize(kp) == 6;
+  if (out->u.gains.six)
+    return read_vector(kp, "kp", 6, 0.0, lim->gain_max, out->u.gains.sg.kp, e) ||
+           read_vector(kd, "kd", 6, 0.0, lim->gain_max, out->u.gains.sg.kd, e) ? -1 : 0;
+  return read_vector(kp, "kp", 3, 0.0, lim->gain_max, out->u.gains.g.kp, e) ||
+         read_vector(kd, "kd", 3, 0.0, lim->gain_max, out->u.gains.g.kd, e) ? -1 : 0;
 }
 
 static int parse_disturbance(const cJSON *m, const CommandLimits *lim, Command *out,

@@ -81,9 +81,9 @@ static int exact_numbers(cJSON *item) {
   return 0;
 }
 
-char *codec_encode_scenario_reply(const SimDef *def, const char *room, double t,
-                                  const char *id_json, char *err, size_t errlen) {
-  cJSON *msg = cJSON_CreateObject(), *sc = codec_scenario_to_json(def);
+/* the reply around sc (owned) */
+static char *scenario_reply(cJSON *sc, const char *room, double t, const char *id_json, char *err, size_t errlen) {
+  cJSON *msg = cJSON_CreateObject();
   char *out = NULL;
   if (msg && sc && cJSON_AddStringToObject(msg, "type", "scenario")) {
     cJSON *id = id_json ? cJSON_CreateRaw(id_json) : NULL;   /* the id as the client wrote it */
@@ -100,6 +100,16 @@ char *codec_encode_scenario_reply(const SimDef *def, const char *room, double t,
   cJSON_Delete(msg);
   if (!out) snprintf(err, errlen, "out of memory");
   return out;
+}
+
+char *codec_encode_scenario_reply(const SimDef *def, const char *room, double t,
+                                  const char *id_json, char *err, size_t errlen) {
+  return scenario_reply(codec_scenario_to_json(def), room, t, id_json, err, errlen);
+}
+
+char *codec_encode_spatial_scenario_reply(const SpatialDef *def, const char *room, double t,
+                                          const char *id_json, char *err, size_t errlen) {
+  return scenario_reply(codec_spatial_scenario_to_json(def), room, t, id_json, err, errlen);
 }
 
 static int finish(int n, size_t cap) { return n < 0 || (size_t)n >= cap ? -1 : n; }

@@ -39,6 +39,9 @@ char *codec_record_scenario(const SimDef *def, SimDef *canon, char *err, size_t 
  * err on failure. */
 char *codec_encode_scenario_reply(const SimDef *def, const char *room, double t,
                                   const char *id_json, char *err, size_t errlen);
+/* The same for a spatial room (codec_spatial_scenario_to_json: the robot inline). */
+char *codec_encode_spatial_scenario_reply(const SpatialDef *def, const char *room, double t,
+                                          const char *id_json, char *err, size_t errlen);
 
 /* One line each, with the newline, into buf; the length, or -1 if cap is too small.
  * end_of_run marks the server's own reset at the end of a run. */

@@ -30,6 +30,17 @@ static void bnums(Buf *b, const char *key, const double *v, int n) {
   bputf(b, "]");
 }
 
+/* a JSON string (a body name: UTF-8 passes through, quotes, backslashes, controls escaped) */
+static void bstr(Buf *b, const char *str) {
+  bputf(b, "\"");
+  for (const unsigned char *c = (const unsigned char *)str; *c; c++) {
+    if (*c == '"' || *c == '\\') bputf(b, "\\%c", *c);
+    else if (*c < 0x20) bputf(b, "\\u%04x", *c);
+    else bputf(b, "%c", *c);
+  }
+  bputf(b, "\"");
+}
+
 /* the degrees that the parser's `deg * DEG` turns back into exactly rad */
 static double exact_deg(double rad) {
   double d0 = rad / DEG, up = d0, down = d0;
@@ -66,9 +77,14 @@ int codec_command_to_json(const Command *c, char *buf, size_t cap) {
       break;
     }
     case CMD_SET_GAINS:
-      bputf(&b, ",\"stage\":\"%s\"", codec_stage_name(c->u.gains.stage));
-      bnums(&b, "kp", c->u.gains.g.kp, 3);
-      bnums(&b, "kd", c->u.gains.g.kd, 3);
+      if (c->u.gains.body[0]) {
+        bputf(&b, ",\"body\":");
+        bstr(&b, c->u.gains.body);
+      } else {
+        bputf(&b, ",\"stage\":\"%s\"", codec_stage_name(c->u.gains.stage));
+      }
+      bnums(&b, "kp", c->u.gains.six ? c->u.gains.sg.kp : c->u.gains.g.kp, c->u.gains.six ? 6 : 3);
+      bnums(&b, "kd", c->u.gains.six ? c->u.gains.sg.kd : c->u.gains.g.kd, c->u.gains.six ? 6 : 3);
       break;
     case CMD_DISTURBANCE: {
       const DistSpec *d = &c->u.dist;

@@ -48,6 +48,8 @@ typedef struct HelloInfo {
   const char *failure;                /* the solver's message while failed */
   int lap;                            /* runs completed in the room */
   const Robot *robot;                 /* the room's robot; NULL: the paper's, from def->params */
+  /* a spatial room: its current definition (def is then NULL; robot is spatial->robot) */
+  const SpatialDef *spatial;
 } HelloInfo;
 
 int codec_encode_hello(char *buf, size_t cap, const HelloInfo *h);
@@ -56,6 +58,11 @@ int codec_encode_hello(char *buf, size_t cap, const HelloInfo *h);
  * always-present members, then "bodies", "cables" (with end points A, B), "disturbance" (F_ext)
  * and "solver", complete with "skipped":0. r is the room's robot, f its frame. */
 int codec_encode_spatial_state(char *buf, size_t cap, const Robot *r, const SpatialFrame *f, const FrameMeta *m);
+/* The same without its per-client tail (as codec_encode_state_head), with the groups of the
+ * FRAME_F_* mask fields: "bodies" for any of macro, micro, desired and error (each body carries
+ * its pose, desired pose and error), "cables", "disturbance", "solver". */
+int codec_encode_spatial_state_head(char *buf, size_t cap, const Robot *r, const SpatialFrame *f, const FrameMeta *m,
+                                    unsigned fields);
 
 typedef enum EventKind {
   EV_DISTURBANCE_ADDED, EV_DISTURBANCE_STARTED, EV_DISTURBANCE_ENDED, EV_DISTURBANCES_CLEARED,
@@ -72,8 +79,10 @@ typedef struct Event {
   const char *reason;                 /* paused, resumed, reset: "command", "end_of_run", ...;
                                          end_of_run: the behaviour, "restart" or "hold";
                                          room_closing: "closed", "idle" */
-  int stage;                          /* gains_changed: SIM_MACRO / SIM_MICRO */
+  int stage;                          /* gains_changed: SIM_MACRO / SIM_MICRO (spatial: the body) */
   const Gains *gains;                 /* gains_changed */
+  const SpatialGains *sgains;         /* gains_changed in a spatial room (gains NULL), of body: */
+  const char *body;
   const DistSpec *dist;               /* disturbance_added, with its absolute start: */
   double dist_start;                  /* s */
   int index;                          /* disturbance_started/_ended: index in the sim's list */

@@ -182,7 +182,37 @@ static void put_params(Out *o, const ModelParams *p) {
 
 /* the robot as its file describes it (docs/robot.md, no description); NULL: the paper's robot
  * from the planar parameters */
+/* from "rates" to the run state, without the closing brace (the spatial hello shares it) */
+void codec_put_hello_tail(Out *o, const HelloInfo *h) {
+  const CommandLimits *l = h->lim;
+  putf(o, ",\"rates\":{\"default_hz\":%.9g,\"min_hz\":%.9g,\"max_hz\":%.9g},\"state_fields\":[",
+       h->default_rate_hz, l->rate_min_hz, l->rate_max_hz);
+  for (int b = 0; b < FRAME_F_COUNT; b++) putf(o, "%s\"%s\"", b ? "," : "", codec_field_name(b));
+  puts_(o, "]");
+  if (h->room_id) {
+    puts_(o, ",\"room\":{\"id\":");
+    put_str(o, h->room_id);
+    puts_(o, ",\"name\":");
+    put_str(o, h->room_name ? h->room_name : h->room_id);
+    puts_(o, ",\"clock\":");
+    put_str(o, h->clock ? h->clock : "realtime");
+    puts_(o, "}");
+  }
+  if (h->run_state) {
+    puts_(o, ",\"run_state\":");
+    put_str(o, h->run_state);
+    puts_(o, ",\"pause_reason\":");
+    if (h->pause_reason) put_str(o, h->pause_reason);
+    else puts_(o, "null");
+    puts_(o, ",\"failure\":");
+    if (h->failure && h->failure[0]) put_str(o, h->failure);
+    else puts_(o, "null");
+    putf(o, ",\"lap\":%d", h->lap);
+  }
+}
+
 int codec_encode_hello(char *buf, size_t cap, const HelloInfo *h) {
+  if (h->spatial) return codec_encode_spatial_hello(buf, cap, h);
   const SimDef *d = h->def;
   const CommandLimits *l = h->lim;
   Out o = out_init(buf, cap);
@@ -219,30 +249,7 @@ int codec_encode_hello(char *buf, size_t cap, const HelloInfo *h) {
        CMD_MAX_BYTES, l->gain_max, l->force_limit, l->time_scale_max, l->step_n_max,
        l->step_dt_max, TRAJ_MAX_WAYPOINTS, SIM_MAX_DIST, GUST_MAX_COMPONENTS,
        d->params.tau_A_max, d->params.tau_a_max, d->tau_min[0], d->tau_min[1]);
-  putf(&o, ",\"rates\":{\"default_hz\":%.9g,\"min_hz\":%.9g,\"max_hz\":%.9g},\"state_fields\":[",
-       h->default_rate_hz, l->rate_min_hz, l->rate_max_hz);
-  for (int b = 0; b < FRAME_F_COUNT; b++) putf(&o, "%s\"%s\"", b ? "," : "", codec_field_name(b));
-  puts_(&o, "]");
-  if (h->room_id) {
-    puts_(&o, ",\"room\":{\"id\":");
-    put_str(&o, h->room_id);
-    puts_(&o, ",\"name\":");
-    put_str(&o, h->room_name ? h->room_name : h->room_id);
-    puts_(&o, ",\"clock\":");
-    put_str(&o, h->clock ? h->clock : "realtime");
-    puts_(&o, "}");
-  }
-  if (h->run_state) {
-    puts_(&o, ",\"run_state\":");
-    put_str(&o, h->run_state);
-    puts_(&o, ",\"pause_reason\":");
-    if (h->pause_reason) put_str(&o, h->pause_reason);
-    else puts_(&o, "null");
-    puts_(&o, ",\"failure\":");
-    if (h->failure && h->failure[0]) put_str(&o, h->failure);
-    else puts_(&o, "null");
-    putf(&o, ",\"lap\":%d", h->lap);
-  }
+  codec_put_hello_tail(&o, h);
   puts_(&o, "}");
   return finish(&o);
 }
@@ -301,6 +308,10 @@ int codec_encode_event(char *buf, size_t cap, const Event *e) {
       break;
     }
     case EV_GAINS_CHANGED:
+      if (e->sgains) {
+        codec_put_spatial_gains_event(&o, e);
+        break;
+      }
       putf(&o, ",\"stage\":\"%s\",\"kp\":", e->stage == SIM_MICRO ? "micro" : "macro");
       put_nums(&o, e->gains->kp, 3, 1.0);
       puts_(&o, ",\"kd\":");

@@ -104,5 +104,11 @@ static inline Out out_init(char *buf, size_t cap) {
 
 /* the robot of a hello (frame_spatial.c): given, or the paper's from the planar parameters */
 void codec_put_robot(Out *o, const Robot *given, const ModelParams *p);
+/* the hello of a spatial room (frame_spatial.c; codec_encode_hello calls it for h->spatial) */
+int codec_encode_spatial_hello(char *buf, size_t cap, const HelloInfo *h);
+/* hello from "rates" to the room's run state, no closing brace (frame_json.c) */
+void codec_put_hello_tail(Out *o, const HelloInfo *h);
+/* the members of a spatial room's gains_changed event (frame_spatial.c) */
+void codec_put_spatial_gains_event(Out *o, const Event *e);
 
 #endif

@@ -115,7 +115,8 @@ static void put_body(Out *o, const Robot *r, const SpatialFrame *f, int j) {
   put(o, "}", 1);
 }
 
-int codec_encode_spatial_state(char *buf, size_t cap, const Robot *r, const SpatialFrame *f, const FrameMeta *m) {
+int codec_encode_spatial_state_head(char *buf, size_t cap, const Robot *r, const SpatialFrame *f, const FrameMeta *m,
+                                    unsigned fields) {
   Out o = out_init(buf, cap);
   int nc = r->n_cables;
   putf(&o, "{\"type\":\"state\",\"seq\":%llu,\"t\":", (unsigned long long)m->seq);
@@ -126,52 +127,153 @@ int codec_encode_spatial_state(char *buf, size_t cap, const Robot *r, const Spat
   put_num(&o, m->time_scale);
   puts_(&o, ",\"rtf\":");
   put_num(&o, m->rtf);
-  puts_(&o, ",\"bodies\":[");
-  for (int j = 0; j < r->n_bodies; j++) {
-    if (j) put(&o, ",", 1);
-    put_body(&o, r, f, j);
+  if (fields & (FRAME_F_MACRO | FRAME_F_MICRO | FRAME_F_DESIRED | FRAME_F_ERROR)) {
+    puts_(&o, ",\"bodies\":[");
+    for (int j = 0; j < r->n_bodies; j++) {
+      if (j) put(&o, ",", 1);
+      put_body(&o, r, f, j);
+    }
+    put(&o, "]", 1);
   }
-  puts_(&o, "],\"cables\":{\"A\":[");
-  for (int i = 0; i < nc; i++) {
-    if (i) put(&o, ",", 1);
-    put_nums(&o, f->A[i], 3, 1.0);
+  if (fields & FRAME_F_CABLES) {
+    puts_(&o, ",\"cables\":{\"A\":[");
+    for (int i = 0; i < nc; i++) {
+      if (i) put(&o, ",", 1);
+      put_nums(&o, f->A[i], 3, 1.0);
+    }
+    puts_(&o, "],\"B\":[");
+    for (int i = 0; i < nc; i++) {
+      if (i) put(&o, ",", 1);
+      put_nums(&o, f->B[i], 3, 1.0);
+    }
+    puts_(&o, "],\"length\":");
+    put_nums(&o, f->L, nc, 1.0);
+    puts_(&o, ",\"tension\":");
+    put_nums(&o, f->tau, nc, 1.0);
+    puts_(&o, ",\"tension_cmd\":");
+    put_nums(&o, f->tau_cmd, nc, 1.0);
+    puts_(&o, ",\"saturated\":");
+    put_bools(&o, f->saturated, nc);
+    puts_(&o, ",\"push\":");
+    put_bools(&o, f->push, nc);
+    putf(&o, ",\"infeasible\":%s}", f->infeasible ? "true" : "false");
   }
-  puts_(&o, "],\"B\":[");
-  for (int i = 0; i < nc; i++) {
-    if (i) put(&o, ",", 1);
-    put_nums(&o, f->B[i], 3, 1.0);
+  if (fields & FRAME_F_DISTURBANCE) {
+    puts_(&o, ",\"disturbance\":{\"F_ext\":[");
+    for (int j = 0; j < r->n_bodies; j++) {
+      if (j) put(&o, ",", 1);
+      put_nums(&o, f->F_ext[j], 6, 1.0);
+    }
+    puts_(&o, "]}");
   }
-  puts_(&o, "],\"length\":");
-  put_nums(&o, f->L, nc, 1.0);
-  puts_(&o, ",\"tension\":");
-  put_nums(&o, f->tau, nc, 1.0);
-  puts_(&o, ",\"tension_cmd\":");
-  put_nums(&o, f->tau_cmd, nc, 1.0);
-  puts_(&o, ",\"saturated\":");
-  put_bools(&o, f->saturated, nc);
-  puts_(&o, ",\"push\":");
-  put_bools(&o, f->push, nc);
-  putf(&o, ",\"infeasible\":%s},\"disturbance\":{\"F_ext\":[", f->infeasible ? "true" : "false");
-  for (int j = 0; j < r->n_bodies; j++) {
-    if (j) put(&o, ",", 1);
-    put_nums(&o, f->F_ext[j], 6, 1.0);
+  if (fields & FRAME_F_SOLVER) {
+    const SimStats *st = &f->stats;
+    putf(&o, ",\"solver\":{\"steps\":%ld,\"residual_evals\":%ld,\"jacobian_evals\":%ld,\"error_test_fails\":%ld,"
+             "\"nonlin_conv_fails\":%ld,\"reinits\":%ld,\"last_step\":",
+         st->steps, st->residual_evals, st->jacobian_evals, st->error_test_fails, st->nonlin_conv_fails, st->reinits);
+    put_num(&o, st->last_step);
+    puts_(&o, ",\"wall_s\":");
+    put_num(&o, st->wall_s);
+    puts_(&o, ",\"push_time\":");
+    put_num(&o, st->push_time);
+    puts_(&o, ",\"saturated_time\":");
+    put_num(&o, st->saturated_time);
+    puts_(&o, ",\"infeasible_time\":");
+    put_num(&o, st->infeasible_time);
+    puts_(&o, ",\"quat_drift\":");
+    put_num(&o, f->quat_drift);
+    put(&o, "}", 1);
   }
-  puts_(&o, "]},\"solver\":{");
-  const SimStats *st = &f->stats;
-  putf(&o, "\"steps\":%ld,\"residual_evals\":%ld,\"jacobian_evals\":%ld,\"error_test_fails\":%ld,"
-           "\"nonlin_conv_fails\":%ld,\"reinits\":%ld,\"last_step\":",
-       st->steps, st->residual_evals, st->jacobian_evals, st->error_test_fails, st->nonlin_conv_fails, st->reinits);
-  put_num(&o, st->last_step);
-  puts_(&o, ",\"wall_s\":");
-  put_num(&o, st->wall_s);
-  puts_(&o, ",\"push_time\":");
-  put_num(&o, st->push_time);
-  puts_(&o, ",\"saturated_time\":");
-  put_num(&o, st->saturated_time);
-  puts_(&o, ",\"infeasible_time\":");
-  put_num(&o, st->infeasible_time);
-  puts_(&o, ",\"quat_drift\":");
-  put_num(&o, f->quat_drift);
-  puts_(&o, "},\"skipped\":0}");
   return finish(&o);
+}
+
+int codec_encode_spatial_state(char *buf, size_t cap, const Robot *r, const SpatialFrame *f, const FrameMeta *m) {
+  int len = codec_encode_spatial_state_head(buf, cap, r, f, m, FRAME_F_ALL);
+  if (len < 0) return -1;
+  int tail = snprintf(buf + len, cap - (size_t)len, ",\"skipped\":0}");
+  return tail < 0 || (size_t)tail >= cap - (size_t)len ? -1 : len + tail;
+}
+
+/* ---- hello of a spatial room ---------------------------------------------------------------- */
+
+/* bodies 0 and 1 are the stages macro and micro; others go by their body name */
+static const char *stage_key(const Robot *r, int j) { return j == 0 ? "macro" : j == 1 ? "micro" : r->body[j].name; }
+
+static void put_sgains(Out *o, const SpatialGains *g) {
+  puts_(o, "{\"kp\":");
+  put_nums(o, g->kp, 6, 1.0);
+  puts_(o, ",\"kd\":");
+  put_nums(o, g->kd, 6, 1.0);
+  put(o, "}", 1);
+}
+
+int codec_encode_spatial_hello(char *buf, size_t cap, const HelloInfo *h) {
+  const SpatialDef *d = h->spatial;
+  const Robot *r = &d->robot;
+  const CommandLimits *l = h->lim;
+  Out o = out_init(buf, cap);
+  puts_(&o, "{\"type\":\"hello\",\"protocol\":\"" CMD_PROTOCOL "\",\"server\":");
+  put_str(&o, h->server);
+  putf(&o, ",\"client_id\":%d,\"t\":%.9g,\"paused\":%s,\"failed\":%s,\"time_scale\":%.9g,\"resolver\":\"%s\",\"robot\":",
+       h->client_id, h->t, h->paused ? "true" : "false", h->failed ? "true" : "false", h->time_scale,
+       d->resolver == SIM_RESOLVER_FEASIBLE ? "feasible" : "pinv");
+  codec_put_robot(&o, r, NULL);
+  puts_(&o, ",\"scenario\":{\"name\":");
+  put_str(&o, d->name);
+  putf(&o, ",\"duration\":%.9g,\"end_mode\":\"%s\",\"trajectory\":{\"duration\":%.9g,\"bodies\":{", d->duration,
+       d->end_mode == SIM_END_HOLD ? "hold" : "restart", d->move.T);
+  for (int j = 0; j < r->n_bodies; j++) {
+    if (j) put(&o, ",", 1);
+    put_str(&o, r->body[j].name);
+    puts_(&o, ":{\"from\":");
+    put_nums(&o, d->move.from[j], 3, 1.0);
+    puts_(&o, ",\"to\":");
+    put_nums(&o, d->move.to[j], 3, 1.0);
+    puts_(&o, ",\"rotation_deg\":");
+    put_nums(&o, d->move.rot[j], 3, RAD2DEG);
+    put(&o, "}", 1);
+  }
+  puts_(&o, "}},\"disturbances\":[");
+  for (int i = 0; i < d->n_dist && i < SIM_MAX_DIST; i++) {
+    const Disturbance *x = &d->dist[i];
+    const char *kind = codec_dist_kind_name(x->kind);
+    putf(&o, "%s{\"target\":\"%s\",\"kind\":\"%s\",\"start\":%.9g,\"duration\":%.9g}", i ? "," : "",
+         x->target == DIST_MICRO ? "micro" : "macro", kind ? kind : "step", x->start, x->duration > 0.0 ? x->duration : 0.0);
+  }
+  puts_(&o, "]},\"gains\":{");
+  for (int j = 0; j < r->n_bodies; j++) {
+    if (j) put(&o, ",", 1);
+    put_str(&o, stage_key(r, j));
+    put(&o, ":", 1);
+    put_sgains(&o, &d->gains[j]);
+  }
+  putf(&o, "},\"limits\":{\"max_message_bytes\":%d,\"gain_max\":%.9g,\"force_limit\":%.9g,"
+           "\"time_scale_max\":%.9g,\"step_n_max\":%ld,\"step_dt_max\":%.9g,\"max_waypoints\":0,"
+           "\"max_disturbances\":%d,\"gust_max_components\":%d,\"tau_max\":[",
+       CMD_MAX_BYTES, l->gain_max, l->force_limit, l->time_scale_max, l->step_n_max, l->step_dt_max, SIM_MAX_DIST,
+       GUST_MAX_COMPONENTS);
+  /* per body: the largest tension limit of its cables, and the feasible resolver's floor */
+  for (int j = 0; j < r->n_bodies; j++) {
+    double hi = 0;
+    for (int i = 0; i < r->n_cables; i++)
+      if (r->cable[i].body == j && r->cable[i].tau_max > hi) hi = r->cable[i].tau_max;
+    putf(&o, j ? ",%.9g" : "%.9g", hi);
+  }
+  puts_(&o, "],\"tau_min\":");
+  put_nums(&o, d->tau_pre, r->n_bodies, 1.0);
+  put(&o, "}", 1);
+  codec_put_hello_tail(&o, h);
+  puts_(&o, "}");
+  return finish(&o);
+}
+
+/* gains_changed of a spatial room: the stage (bodies 0 and 1 only), the body, and kp, kd of 6 */
+void codec_put_spatial_gains_event(Out *o, const Event *e) {
+  if (e->stage == 0 || e->stage == 1) putf(o, ",\"stage\":\"%s\"", e->stage ? "micro" : "macro");
+  puts_(o, ",\"body\":");
+  put_str(o, e->body);
+  puts_(o, ",\"kp\":");
+  put_nums(o, e->sgains->kp, 6, 1.0);
+  puts_(o, ",\"kd\":");
+  put_nums(o, e->sgains->kd, 6, 1.0);
 }

@@ -94,9 +94,19 @@ static int parse_create(const cJSON *root, Command *out, CommandError *e) {
   if (!cJSON_IsObject(sc)) return fail(e, CERR_BAD_FIELD, "scenario", "expected a scenario object or a file name");
   if (names_a_file(sc))
     return fail(e, CERR_BAD_FIELD, "scenario.disturbances", "a scenario sent over the network may not name files on the server: give the csv rows inline");
+  char err[400];
+  if (codec_scenario_doc_is_spatial(sc, NULL)) {
+    SpatialDef *sd = malloc(sizeof *sd);
+    if (!sd) return fail(e, CERR_INTERNAL, "", "out of memory");
+    if (codec_spatial_scenario_from_json(sc, sd, NULL, err, sizeof err) != 0) {
+      free(sd);
+      return fail(e, CERR_OUT_OF_RANGE, "scenario", "%s", err);
+    }
+    out->u.room.spatial = sd;
+    return 0;
+  }
   SimDef *def = malloc(sizeof *def);
   if (!def) return fail(e, CERR_INTERNAL, "", "out of memory");
-  char err[400];
   if (codec_scenario_from_json(sc, def, NULL, err, sizeof err) != 0) {
     free(def);
     return fail(e, CERR_OUT_OF_RANGE, "scenario", "%s", err);
@@ -116,10 +126,17 @@ int codec_parse_room_command(const cJSON *root, Command *out, CommandError *e) {
 }
 
 void codec_command_release(Command *c) {
-  if (!c || c->type != CMD_CREATE_ROOM || !c->u.room.scenario) return;
-  codec_scenario_free(c->u.room.scenario);
-  free(c->u.room.scenario);
-  c->u.room.scenario = NULL;
+  if (!c || c->type != CMD_CREATE_ROOM) return;
+  if (c->u.room.scenario) {
+    codec_scenario_free(c->u.room.scenario);
+    free(c->u.room.scenario);
+    c->u.room.scenario = NULL;
+  }
+  if (c->u.room.spatial) {
+    codec_spatial_scenario_free(c->u.room.spatial);
+    free(c->u.room.spatial);
+    c->u.room.spatial = NULL;
+  }
 }
 
 int codec_command_is_room_request(CommandType t) { return t >= CMD_CREATE_ROOM && t <= CMD_CLOSE_ROOM; }

@@ -137,7 +137,7 @@ void codec_spatial_scenario_free(SpatialDef *def) {
 
 int codec_spatial_scenario_from_json(const cJSON *obj, SpatialDef *out, const char *base_dir, char *err, size_t errlen) {
   static const char *const keys[] = {"name", "description", "robot", "trajectory", "disturbances", "gains", "resolver",
-                                     "tau_min", "solver", "duration", "output_rate", NULL};
+                                     "tau_min", "solver", "duration", "output_rate", "end", "force_limit", NULL};
   SpatialDef *def = calloc(1, sizeof *def);
   const cJSON *it;
   int rc = -1;
@@ -149,6 +149,8 @@ int codec_spatial_scenario_from_json(const cJSON *obj, SpatialDef *out, const ch
   def->max_steps = 500000;
   def->duration = 15;
   def->output_rate = 100;
+  def->end_mode = SIM_END_RESTART;
+  def->force_limit = 1e5;
   if ((it = cJSON_GetObjectItemCaseSensitive(obj, "name"))) {
     if (!cJSON_IsString(it) || strlen(it->valuestring) >= sizeof def->name) {
       codec_errorf(err, errlen, "name: expected a string of at most %zu characters", sizeof def->name - 1);
@@ -215,8 +217,17 @@ int codec_spatial_scenario_from_json(const cJSON *obj, SpatialDef *out, const ch
     }
   }
   if ((it = cJSON_GetObjectItemCaseSensitive(obj, "solver")) && read_solver(it, def, err, errlen)) goto done;
-  if (opt_num(obj, "", "duration", &def->duration, err, errlen) || opt_num(obj, "", "output_rate", &def->output_rate, err, errlen))
+  if (opt_num(obj, "", "duration", &def->duration, err, errlen) || opt_num(obj, "", "output_rate", &def->output_rate, err, errlen) ||
+      opt_num(obj, "", "force_limit", &def->force_limit, err, errlen))
     goto done;
+  if ((it = cJSON_GetObjectItemCaseSensitive(obj, "end"))) {
+    if (cJSON_IsString(it) && strcmp(it->valuestring, "hold") == 0) def->end_mode = SIM_END_HOLD;
+    else if (cJSON_IsString(it) && strcmp(it->valuestring, "restart") == 0) def->end_mode = SIM_END_RESTART;
+    else {
+      codec_errorf(err, errlen, "end: expected \"hold\" or \"restart\"");
+      goto done;
+    }
+  }
   if (ssim_check_def(def, err, errlen)) goto done;
   *out = *def;
   def->n_dist = 0;   /* the csv rows now belong to *out */
@@ -339,6 +350,8 @@ cJSON *codec_spatial_scenario_to_json(const SpatialDef *def) {
   add_num(solver, "max_steps", (double)def->max_steps, &ok);
   add_num(o, "duration", def->duration, &ok);
   add_num(o, "output_rate", def->output_rate, &ok);
+  add(o, "end", cJSON_CreateString(def->end_mode == SIM_END_HOLD ? "hold" : "restart"), &ok);
+  add_num(o, "force_limit", def->force_limit, &ok);
   if (!ok) {
     cJSON_Delete(o);
     return NULL;

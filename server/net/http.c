@@ -28,10 +28,9 @@ static void metric(Text *t, const char *name, const char *type, const char *help
 }
 
 /* /healthz and the gauges speak of main, the room /ws joins */
-static const Sim *main_sim(const NetServer *n) { return room_sim(n->rooms[0]); }
 
 static const char *status_of(const NetServer *n) {
-  if (sim_frame(main_sim(n))->failed) return "failed";
+  if (room_failed(n->rooms[0])) return "failed";
   return room_paused(n->rooms[0]) ? "paused" : "ok";
 }
 
@@ -54,7 +53,7 @@ static double rss_bytes(void) {
 
 static void healthz(const NetServer *n, Text *t) {
   add(t, "{\"status\":\"%s\",\"t\":%.9g,\"clients\":%d,\"recording\":\"%s\"}\n", status_of(n),
-      sim_frame(main_sim(n))->t, n->n_sessions, recording_of(n));
+      room_t(n->rooms[0]), n->n_sessions, recording_of(n));
 }
 
 static void metrics(NetServer *n, Text *t) {
@@ -81,14 +80,14 @@ static void metrics(NetServer *n, Text *t) {
     add(t, "mmsim_commands_rejected_total{code=\"%s\"} %llu\n", codec_error_name((CommandErrorCode)c),
         (unsigned long long)rs->commands_rejected[c]);
   const Room *m = n->rooms[0];
-  metric(t, "mmsim_sim_time_seconds", "gauge", "Simulation time of main.", sim_frame(main_sim(n))->t);
+  metric(t, "mmsim_sim_time_seconds", "gauge", "Simulation time of main.", room_t(n->rooms[0]));
   metric(t, "mmsim_realtime_factor", "gauge", "Measured simulated seconds per wall second of main (0 while paused).",
          room_rtf(m) > 0 ? room_rtf(m) : 0.0);
   metric(t, "mmsim_time_scale", "gauge", "Requested simulated seconds per wall second of main (0: as fast as possible).",
          room_time_scale(m));
   metric(t, "mmsim_paused", "gauge", "1 while main is paused.", room_paused(m));
   metric(t, "mmsim_solver_failed", "gauge", "1 while main's solver is failed (until reset or set_gains).",
-         sim_frame(main_sim(n))->failed);
+         room_failed(n->rooms[0]));
   metric(t, "mmsim_solver_steps_total", "counter", "IDA integration steps, across resets and rooms.",
          (double)rs->solver_steps);
   metric(t, "mmsim_solver_failures_total", "counter", "Solver failures, all rooms.", (double)rs->solver_failures);

@@ -20,8 +20,9 @@ static int record_path_for(const NetServer *n, const char *id, char *path, size_
   return 0;
 }
 
+/* a room on def, or on sdef when that is not NULL (a spatial scenario) */
 static Room *make_room(NetServer *n, const char *id, const char *name, RoomClock clock,
-                       const SimDef *def, char *err, size_t errlen) {
+                       const SimDef *def, const SpatialDef *sdef, char *err, size_t errlen) {
   char path[PATH_MAX + 64];
   RoomConfig rc;
   memset(&rc, 0, sizeof rc);
@@ -40,6 +41,12 @@ static Room *make_room(NetServer *n, const char *id, const char *name, RoomClock
     rc.csv_row = n->cfg.csv_row;
     rc.csv_user = n->cfg.csv_user;
   }
+  if (sdef) {
+    /* --record DIR records the rooms that can be: spatial ones are not, and the log says so */
+    if (rc.record_path) fprintf(stderr, "mmsim: room %s is spatial: not recorded (spatial rooms are not recorded yet)\n", id);
+    rc.record_path = NULL;
+    return room_create_spatial(&rc, sdef, &n->host, net_mono(), err, errlen);
+  }
   return room_create(&rc, def, &n->host, net_mono(), err, errlen);
 }
 
@@ -53,7 +60,7 @@ int net_rooms_start(NetServer *n, const SimDef *def, char *err, size_t errlen) {
     }
     snprintf(n->record_dir, sizeof n->record_dir, "%s", rec);
   }
-  Room *main = make_room(n, "main", "main", ROOM_REALTIME, def, err, errlen);
+  Room *main = make_room(n, "main", "main", ROOM_REALTIME, def, n->cfg.spatial, err, errlen);
   if (!main) return -1;
   n->rooms[0] = main;
   n->n_rooms = 1;
@@ -102,7 +109,7 @@ static void reply_room(NetServer *n, NetSession *s, const Command *c, Room *r) {
 /* every client of the server hears it; those in r go back to main */
 static void close_room(NetServer *n, int index, int source, const char *reason) {
   Room *r = n->rooms[index];
-  Event e = {.kind = EV_ROOM_CLOSING, .t = sim_frame(room_sim(r))->t, .source = source,
+  Event e = {.kind = EV_ROOM_CLOSING, .t = room_t(r), .source = source,
              .room = room_id(r), .reason = reason};
   int len = codec_encode_event(n->scratch, FRAME_MSG_MAX, &e);
   if (len > 0) net_broadcast(n, n->scratch, (size_t)len);
@@ -126,30 +133,40 @@ static void create(NetServer *n, NetSession *s, const Command *c) {
     return;
   }
   SimDef *def = c->u.room.scenario, *loaded = NULL;
-  if (!def) {
+  const SpatialDef *sdef = c->u.room.spatial;
+  SpatialDef *sloaded = NULL;
+  if (!def && !sdef) {
     const char *f = c->u.room.file;
     size_t len = strlen(f);
     snprintf(path, sizeof path, "%s/%s%s", n->scenario_dir, f,
              len > 5 && strcmp(f + len - 5, ".json") == 0 ? "" : ".json");
-    if (!(loaded = malloc(sizeof *loaded))) {
+    int spatial = codec_scenario_is_spatial(path);
+    if (spatial ? !(sloaded = malloc(sizeof *sloaded)) : !(loaded = malloc(sizeof *loaded))) {
       net_send_error(s, CERR_INTERNAL, "", "out of memory", id);
       return;
     }
-    if (codec_load_scenario_file(path, loaded, err, sizeof err) != 0) {
+    if (spatial ? codec_load_spatial_scenario_file(path, sloaded, err, sizeof err) != 0
+                : codec_load_scenario_file(path, loaded, err, sizeof err) != 0) {
       char msg[1200];
       snprintf(msg, sizeof msg, "scenario: '%s' in the server's scenario folder: %s", f, err);
       free(loaded);
+      free(sloaded);
       net_send_error(s, CERR_NOT_FOUND, "scenario", msg, id);
       return;
     }
     def = loaded;
+    sdef = sloaded;
   }
   snprintf(rid, sizeof rid, "r%d", ++n->next_room);
   Room *r = make_room(n, rid, c->u.room.name[0] ? c->u.room.name : NULL,
-                      c->u.room.lockstep ? ROOM_LOCKSTEP : ROOM_REALTIME, def, err, sizeof err);
+                      c->u.room.lockstep ? ROOM_LOCKSTEP : ROOM_REALTIME, def, sdef, err, sizeof err);
   if (loaded) {
     codec_scenario_free(loaded);
     free(loaded);
+  }
+  if (sloaded) {
+    codec_spatial_scenario_free(sloaded);
+    free(sloaded);
   }
   if (!r) {
     char msg[1100];

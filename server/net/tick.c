@@ -56,7 +56,7 @@ void net_host_init(NetServer *n) {
 
 static void ack(NetServer *n, NetSession *s, const Command *c) {
   n->stats.room.commands_accepted++;
-  double t = s->room ? sim_frame(room_sim(s->room))->t : 0.0;
+  double t = s->room ? room_t(s->room) : 0.0;
   int len = codec_encode_ack(n->scratch, FRAME_MSG_MAX, c->type, c->has_id ? c->id : NULL, t,
                              c->type == CMD_PING ? net_wall() : -1.0);
   if (len > 0) net_session_send(s, n->scratch, (size_t)len);

@@ -61,6 +61,10 @@ int room_apply(Sim *sim, CommandSampler *smp, const Command *c, double rate_hz,
   e->field[0] = e->message[0] = '\0';
   switch (c->type) {
     case CMD_SET_GAINS:
+      if (c->u.gains.body[0])
+        return refuse(e, CERR_BAD_FIELD, "body", "body: a planar room's gains go by stage (macro or micro)");
+      if (c->u.gains.six)
+        return refuse(e, CERR_BAD_FIELD, "kp", "kp: a planar room takes 3 gains per stage (x, y, angle); 6 are for spatial rooms");
       if (sim_set_gains(sim, c->u.gains.stage, &c->u.gains.g, err, sizeof err) != 0)
         return refuse(e, CERR_SOLVER_FAILED, "", err);
       return 0;

@@ -22,9 +22,8 @@ double room_wall(void) {
 
 const char *room_clock_name(RoomClock c) { return c == ROOM_LOCKSTEP ? "lockstep" : "realtime"; }
 
-Room *room_create(const RoomConfig *cfg, const SimDef *def, const RoomHost *host, double now,
-                  char *err, size_t errlen) {
-  SimDef *canon = NULL;
+/* the room around an engine still to be made; NULL with err */
+static Room *room_new(const RoomConfig *cfg, const RoomHost *host, char *err, size_t errlen) {
   Room *r = calloc(1, sizeof *r);
   if (!r) {
     snprintf(err, errlen, "out of memory");
@@ -41,8 +40,23 @@ Room *room_create(const RoomConfig *cfg, const SimDef *def, const RoomHost *host
   r->scratch = malloc(FRAME_MSG_MAX);
   if (!r->queue || !r->scratch) {
     snprintf(err, errlen, "out of memory");
-    goto fail;
+    room_destroy(r);
+    return NULL;
   }
+  return r;
+}
+
+static void room_begin(Room *r, double now) {
+  r->lim = codec_command_limits(r->eng.ops->force_limit(r->eng.sim));
+  room_start_clock(r, now);
+  r->idle_since = now;
+}
+
+Room *room_create(const RoomConfig *cfg, const SimDef *def, const RoomHost *host, double now,
+                  char *err, size_t errlen) {
+  SimDef *canon = NULL;
+  Room *r = room_new(cfg, host, err, errlen);
+  if (!r) return NULL;
   if (cfg->record_path) {
     /* the recording starts with the scenario as a replay will read it back: run exactly that */
     char msg[512];
@@ -56,15 +70,13 @@ Room *room_create(const RoomConfig *cfg, const SimDef *def, const RoomHost *host
     }
     free(line);
   }
-  if (!(r->sim = sim_create(canon ? canon : def, err, errlen))) goto fail;
-  r->lim = codec_command_limits(sim_def(r->sim)->force_limit);
-  if (cfg->record_path && room_record_open(r, cfg->record_path, err, errlen) != 0) goto fail;
+  if (engine_planar(&r->eng, canon ? canon : def, err, errlen) != 0) goto fail;
+  if (cfg->record_path && room_record_open(r, cfg->record_path, sim_def(r->eng.sim), err, errlen) != 0) goto fail;
   if (canon) {
     codec_scenario_free(canon);
     free(canon);
   }
-  room_start_clock(r, now);
-  r->idle_since = now;
+  room_begin(r, now);
   return r;
 fail:
   if (canon) {
@@ -75,11 +87,27 @@ fail:
   return NULL;
 }
 
+Room *room_create_spatial(const RoomConfig *cfg, const SpatialDef *def, const RoomHost *host, double now,
+                          char *err, size_t errlen) {
+  if (cfg->record_path || cfg->csv_row) {
+    snprintf(err, errlen, "%s: spatial rooms are not recorded yet", cfg->record_path ? "--record" : "--record-csv");
+    return NULL;
+  }
+  Room *r = room_new(cfg, host, err, errlen);
+  if (!r) return NULL;
+  if (engine_spatial(&r->eng, def, err, errlen) != 0) {
+    room_destroy(r);
+    return NULL;
+  }
+  room_begin(r, now);
+  return r;
+}
+
 void room_destroy(Room *r) {
   if (!r) return;
-  if (r->sim) room_record_close(r, sim_frame(r->sim)->t);
+  if (r->eng.sim) room_record_close(r, eng_t(r));
   else if (r->rec) fclose(r->rec);
-  sim_destroy(r->sim);
+  if (r->eng.sim) r->eng.ops->destroy(r->eng.sim);
   for (int i = 0; i < ROOM_CACHE; i++) free(r->cache[i]);
   free(r->scratch);
   free(r->queue);
@@ -94,7 +122,7 @@ const RoomFrame *room_frame(Room *r, unsigned fields) {
   else if (slot->seq == r->meta.seq) return slot;
   slot->fields = fields;
   slot->seq = r->meta.seq;
-  slot->len = codec_encode_state_head(slot->buf, sizeof slot->buf, sim_frame(r->sim), &r->meta, fields);
+  slot->len = r->eng.ops->encode_head(r->eng.sim, slot->buf, sizeof slot->buf, &r->meta, fields);
   r->st->frames_encoded++;
   if (slot->len < 0) fprintf(stderr, "mmsim: state frame does not fit %zu bytes\n", sizeof slot->buf);
   return slot;
@@ -104,7 +132,7 @@ uint64_t room_seq(const Room *r) { return r->meta.seq; }
 
 /* what the room is doing, in one word (hello, GET /rooms) */
 static const char *run_state(const Room *r) {
-  if (sim_frame(r->sim)->failed) return "failed";
+  if (eng_failed(r)) return "failed";
   if (r->cfg.clock == ROOM_LOCKSTEP) return r->ended ? "ended" : r->job.active ? "stepping" : "ready";
   if (r->paused) return r->pause_cause == ROOM_PAUSE_END ? "ended" : "paused";
   return "running";
@@ -118,16 +146,17 @@ static const char *pause_reason(const Room *r) {
 }
 
 int room_hello(Room *r, char *buf, size_t cap, const char *server, int client_id) {
-  const SimFrame *f = sim_frame(r->sim);
-  HelloInfo h = {sim_def(r->sim), &r->lim, server, client_id, f->t, r->paused, f->failed,
+  int failed = eng_failed(r);
+  HelloInfo h = {NULL, &r->lim, server, client_id, eng_t(r), r->paused, failed,
                  r->time_scale, r->cfg.rate_hz,
                  r->cfg.id, r->cfg.name, room_clock_name(r->cfg.clock), run_state(r),
-                 pause_reason(r), f->failed ? sim_error(r->sim) : NULL, r->lap, NULL};
+                 pause_reason(r), failed ? eng_error(r) : NULL, r->lap, NULL, NULL};
+  r->eng.ops->hello(r->eng.sim, &h);
   return codec_encode_hello(buf, cap, &h);
 }
 
 char *room_scenario_reply(const Room *r, const char *id_json, char *err, size_t errlen) {
-  return codec_encode_scenario_reply(sim_def(r->sim), r->cfg.id, sim_frame(r->sim)->t, id_json, err, errlen);
+  return r->eng.ops->scenario_reply(r->eng.sim, r->cfg.id, id_json, err, errlen);
 }
 
 void room_clients_changed(Room *r, int clients, double now) {
@@ -138,15 +167,17 @@ void room_clients_changed(Room *r, int clients, double now) {
 double room_idle_s(const Room *r, double now) { return r->clients > 0 ? 0.0 : now - r->idle_since; }
 
 RoomSummary room_info(const Room *r) {
-  const SimFrame *f = sim_frame(r->sim);
+  int failed = eng_failed(r);
   RoomSummary i = {r->cfg.id, r->cfg.name, room_clock_name(r->cfg.clock), run_state(r),
-                   f->failed ? sim_error(r->sim) : "", f->t, r->clients, f->failed, r->lap};
+                   failed ? eng_error(r) : "", eng_t(r), r->clients, failed, r->lap};
   return i;
 }
 
 const char *room_id(const Room *r) { return r->cfg.id; }
 RoomClock room_clock(const Room *r) { return r->cfg.clock; }
-const Sim *room_sim(const Room *r) { return r->sim; }
+double room_t(const Room *r) { return eng_t(r); }
+int room_failed(const Room *r) { return eng_failed(r); }
+int room_spatial(const Room *r) { return r->eng.ops->spatial; }
 const CommandLimits *room_limits(const Room *r) { return &r->lim; }
 double room_time_scale(const Room *r) { return r->time_scale; }
 int room_paused(const Room *r) { return r->paused; }

@@ -20,6 +20,7 @@
 #define ROOM_NAME_MAX 64             /* bytes of a room name, NUL included */
 #define ROOM_QUEUE 64                /* commands waiting in one room */
 #define ROOM_CACHE (FRAME_F_ALL + 1)  /* encoded state frames kept: one slot per field set */
+#define ROOM_FRAME_BYTES (FRAME_MSG_MAX - FRAME_TAIL_MAX)   /* an encoded state frame, planar or spatial */
 
 typedef enum RoomClock { ROOM_REALTIME = 0, ROOM_LOCKSTEP = 1 } RoomClock;
 
@@ -75,13 +76,18 @@ typedef struct RoomFrame {
   unsigned fields;
   uint64_t seq;                       /* 0 = empty */
   int len;                            /* < 0: did not fit */
-  char buf[FRAME_STATE_MAX];
+  char buf[ROOM_FRAME_BYTES];
 } RoomFrame;
 
 /* A room on def (copied; with a recording the canonical definition of def). NULL with the
  * reason in err (a bad definition, a recording that cannot be opened). now: CLOCK_MONOTONIC s. */
 Room *room_create(const RoomConfig *cfg, const SimDef *def, const RoomHost *host, double now,
                   char *err, size_t errlen);
+/* A room on a spatial scenario (a dim-3 robot; copied): the same clocks, commands, events and
+ * end of run, with the commands' spatial meanings (protocol/README.md, "Spatial rooms"). It is
+ * not recorded (cfg->record_path and cfg->csv_row must be NULL). */
+Room *room_create_spatial(const RoomConfig *cfg, const SpatialDef *def, const RoomHost *host, double now,
+                          char *err, size_t errlen);
 /* Ends the recording (its end line) and frees the room. NULL-safe. */
 void room_destroy(Room *r);
 
@@ -127,7 +133,9 @@ RoomSummary room_info(const Room *r);
 void room_set_tick_hz(Room *r, double hz);
 const char *room_id(const Room *r);
 RoomClock room_clock(const Room *r);
-const Sim *room_sim(const Room *r);
+double room_t(const Room *r);            /* s, the simulation's time */
+int room_failed(const Room *r);          /* 1 after a solver failure */
+int room_spatial(const Room *r);         /* 1 for a spatial room */
 const CommandLimits *room_limits(const Room *r);
 double room_time_scale(const Room *r);
 int room_paused(const Room *r);

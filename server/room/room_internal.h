@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include "room/room.h"
 #include "room/apply.h"
+#include "room/engine.h"
 
 enum { ROOM_PAUSE_COMMAND = 0, ROOM_PAUSE_FAILURE = 1, ROOM_PAUSE_END = 2 };
 
@@ -32,7 +33,7 @@ struct Room {
   RoomHost host;
   RoomStats *st;
   RoomStats own_stats;              /* when the config gave none */
-  Sim *sim;
+  Engine eng;                       /* its simulation, planar or spatial */
   CommandLimits lim;
 
   /* clock: sim time = anchor_sim + time_scale * (mono - anchor_mono) while running */
@@ -73,6 +74,14 @@ struct Room {
   char *scratch;                    /* FRAME_MSG_MAX, for building messages */
 };
 
+/* the simulation's state, through its engine */
+static inline double eng_t(const Room *r) { return r->eng.ops->t(r->eng.sim); }
+static inline int eng_failed(const Room *r) { return r->eng.ops->failed(r->eng.sim); }
+static inline long eng_steps(const Room *r) { return r->eng.ops->steps(r->eng.sim); }
+static inline const char *eng_error(const Room *r) { return r->eng.ops->error(r->eng.sim); }
+static inline double eng_duration(const Room *r) { return r->eng.ops->duration(r->eng.sim); }
+static inline SimEndMode eng_end_mode(const Room *r) { return r->eng.ops->end_mode(r->eng.sim); }
+
 double room_mono(void);
 double room_wall(void);
 
@@ -81,7 +90,8 @@ void room_start_clock(Room *r, double now);
 void room_count_steps(Room *r);
 
 /* room_record.c: each is a no-op without a recording and after a write failed */
-int room_record_open(Room *r, const char *path, char *err, size_t errlen);
+/* def: the room's running definition (planar: spatial rooms are not recorded) */
+int room_record_open(Room *r, const char *path, const SimDef *def, char *err, size_t errlen);
 void room_record_command(Room *r, double t, const Command *c);
 void room_record_restart(Room *r, double t);
 void room_record_failure(Room *r, double t, const char *message);

@@ -30,7 +30,7 @@ static void put_line(Room *r, const char *line, size_t len) {
   }
 }
 
-int room_record_open(Room *r, const char *path, char *err, size_t errlen) {
+int room_record_open(Room *r, const char *path, const SimDef *def, char *err, size_t errlen) {
   snprintf(r->rec_path, sizeof r->rec_path, "%s", path);
   if (!(r->rec = fopen(path, "w"))) {
     snprintf(err, errlen, "--record '%s': cannot open: %s", path, strerror(errno));
@@ -39,7 +39,7 @@ int room_record_open(Room *r, const char *path, char *err, size_t errlen) {
   /* the scenario line from the running definition, which room_create made canonical */
   SimDef *canon = malloc(sizeof *canon);
   char msg[512];
-  char *line = canon ? codec_record_scenario(sim_def(r->sim), canon, msg, sizeof msg) : NULL;
+  char *line = canon ? codec_record_scenario(def, canon, msg, sizeof msg) : NULL;
   if (!line) {
     snprintf(err, errlen, "--record: %s", canon ? msg : "out of memory");
     free(canon);

@@ -35,7 +35,7 @@ static void emit(Room *r, const Event *e) {
 void room_broadcast_event(Room *r, const Event *e) { emit(r, e); }
 
 static void emit_simple(Room *r, EventKind kind, int source, const char *reason) {
-  Event e = {.kind = kind, .t = sim_frame(r->sim)->t, .source = source, .reason = reason};
+  Event e = {.kind = kind, .t = eng_t(r), .source = source, .reason = reason};
   emit(r, &e);
 }
 
@@ -51,7 +51,7 @@ static void ack(Room *r, const RoomQueued *q) {
   r->st->commands_accepted++;
   reply(r, q->client, r->scratch,
         codec_encode_ack(r->scratch, FRAME_MSG_MAX, c->type, c->has_id ? c->id : NULL,
-                         sim_frame(r->sim)->t, c->type == CMD_PING ? room_wall() : -1.0));
+                         eng_t(r), c->type == CMD_PING ? room_wall() : -1.0));
 }
 
 static void reply_error(Room *r, const RoomQueued *q, CommandErrorCode code, const char *field,
@@ -67,7 +67,7 @@ static void reply_error(Room *r, const RoomQueued *q, CommandErrorCode code, con
 /* the rtf window is left alone: it counts simulated seconds run (sim_run), across resets */
 static void anchor(Room *r) {
   r->anchor_mono = room_mono();
-  r->anchor_sim = sim_frame(r->sim)->t;
+  r->anchor_sim = eng_t(r);
 }
 
 static void pause_room(Room *r, int source, const char *reason, int cause) {
@@ -88,7 +88,7 @@ static void resume_room(Room *r, int source, const char *reason) {
 }
 
 static void on_failure(Room *r) {
-  Event e = {.kind = EV_SOLVER_ERROR, .t = sim_frame(r->sim)->t, .message = sim_error(r->sim)};
+  Event e = {.kind = EV_SOLVER_ERROR, .t = eng_t(r), .message = eng_error(r)};
   r->st->solver_failures++;
   fprintf(stderr, "mmsim: room %s: %s\n", r->cfg.id, e.message);
   room_record_failure(r, e.t, e.message);
@@ -106,20 +106,22 @@ static int dist_phase(const Disturbance *d, double t) {
 
 /* silent: after a reset or clear, what is active now is taken as known */
 static void dist_sync(Room *r) {
-  const SimDef *def = sim_def(r->sim);
-  double t = sim_frame(r->sim)->t;
-  r->dist_n = def->n_dist;
-  for (int i = 0; i < def->n_dist; i++) r->dist_phase[i] = (unsigned char)dist_phase(&def->dist[i], t);
+  int n;
+  const Disturbance *dist = r->eng.ops->dists(r->eng.sim, &n);
+  double t = eng_t(r);
+  r->dist_n = n;
+  for (int i = 0; i < n; i++) r->dist_phase[i] = (unsigned char)dist_phase(&dist[i], t);
 }
 
 static void dist_events(Room *r) {
-  const SimDef *def = sim_def(r->sim);
-  double t = sim_frame(r->sim)->t;
-  if (def->n_dist < r->dist_n) dist_sync(r);
-  for (int i = 0; i < def->n_dist; i++) {
+  int n;
+  const Disturbance *dist = r->eng.ops->dists(r->eng.sim, &n);
+  double t = eng_t(r);
+  if (n < r->dist_n) dist_sync(r);
+  for (int i = 0; i < n; i++) {
     int was = i < r->dist_n ? r->dist_phase[i] : 0;
-    int now = dist_phase(&def->dist[i], t);
-    Event e = {.t = t, .index = i, .target = def->dist[i].target, .dist_kind = def->dist[i].kind};
+    int now = dist_phase(&dist[i], t);
+    Event e = {.t = t, .index = i, .target = dist[i].target, .dist_kind = dist[i].kind};
     if (was == 0 && now >= 1) {
       e.kind = EV_DISTURBANCE_STARTED;
       emit(r, &e);
@@ -130,13 +132,13 @@ static void dist_events(Room *r) {
     }
     r->dist_phase[i] = (unsigned char)now;
   }
-  r->dist_n = def->n_dist;
+  r->dist_n = n;
 }
 
 /* ---- advancing ---------------------------------------------------------------------------- */
 
 void room_count_steps(Room *r) {
-  long steps = sim_frame(r->sim)->stats.steps;
+  long steps = eng_steps(r);
   if (steps > r->steps_seen) r->st->solver_steps += (uint64_t)(steps - r->steps_seen);
   r->steps_seen = steps;
 }
@@ -149,49 +151,49 @@ static void check_rows(Room *r) {
 /* advance through the row sample times until t or the deadline, counting simulated time for
  * the rtf; 0 arrived, 1 deadline, -1 failed */
 static int advance_to(Room *r, double t, double deadline) {
-  double t0 = sim_frame(r->sim)->t;
-  int rc = room_sampler_advance_until(&r->sampler, r->sim, t, deadline);
-  r->sim_run += sim_frame(r->sim)->t - t0;
+  double t0 = eng_t(r);
+  int rc = r->eng.ops->advance(r->eng.sim, &r->sampler, t, deadline);
+  r->sim_run += eng_t(r) - t0;
   r->changed = 1;
   check_rows(r);
   return rc;
 }
 
 /* what a reset changed besides time, announced */
-static void announce_changes(Room *r, int source, const Gains g[2], SimResolver res, const Trajectory *tr) {
-  const SimDef *def = sim_def(r->sim);
-  for (int s = 0; s < 2; s++)
-    if (memcmp(&g[s], &def->gains[s], sizeof g[s]) != 0) {
-      Event ev = {.kind = EV_GAINS_CHANGED, .t = 0.0, .source = source, .stage = s, .gains = &def->gains[s]};
+static void announce_changes(Room *r, int source, const EngineSaved *before) {
+  const EngineOps *op = r->eng.ops;
+  unsigned stages = op->gains_changed(r->eng.sim, before);
+  for (int s = 0; s < ROBOT_MAX_BODIES; s++)
+    if (stages & (1u << s)) {
+      Event ev = {.kind = EV_GAINS_CHANGED, .t = 0.0, .source = source};
+      op->gains_event(r->eng.sim, s, &ev);
       emit(r, &ev);
     }
-  if (res != def->resolver) {
-    Event ev = {.kind = EV_RESOLVER_CHANGED, .source = source, .resolver = def->resolver};
+  if (before->resolver != op->resolver(r->eng.sim)) {
+    Event ev = {.kind = EV_RESOLVER_CHANGED, .source = source, .resolver = op->resolver(r->eng.sim)};
     emit(r, &ev);
   }
-  if (memcmp(tr, &def->traj, sizeof *tr) != 0) {
-    Event ev = {.kind = EV_TRAJECTORY_CHANGED, .source = source, .traj = &def->traj};
+  const Trajectory *tr = op->traj(r->eng.sim);
+  if (tr && memcmp(&before->traj, tr, sizeof *tr) != 0) {
+    Event ev = {.kind = EV_TRAJECTORY_CHANGED, .source = source, .traj = tr};
     emit(r, &ev);
   }
 }
 
 /* back to the scenario's start and its own values */
 static void do_reset(Room *r, int source) {
-  static Trajectory tr;     /* 3.6 kB, kept off the stack; rooms are served by one thread */
+  static EngineSaved before;   /* 3.6 kB of trajectory, kept off the stack; rooms are served by one thread */
   static Command reset;
-  const SimDef *def = sim_def(r->sim);
-  Gains g[2] = {def->gains[0], def->gains[1]};
-  SimResolver res = def->resolver;
   CommandApplied a;
   CommandError e;
-  tr = def->traj;
+  r->eng.ops->save(r->eng.sim, &before);
   reset.type = CMD_RESET;
   reset.has_id = 0;
-  room_record_command(r, sim_frame(r->sim)->t, &reset);
+  room_record_command(r, eng_t(r), &reset);
   room_count_steps(r);
-  room_apply(r->sim, &r->sampler, &reset, r->cfg.rate_hz, &r->lim, &a, &e);
+  r->eng.ops->apply(r->eng.sim, &r->sampler, &reset, r->cfg.rate_hz, &r->lim, &a, &e);
   check_rows(r);
-  r->steps_seen = sim_frame(r->sim)->stats.steps;
+  r->steps_seen = eng_steps(r);
   r->past_end = r->at_end = r->ended = 0;
   r->changed = 1;
   anchor(r);
@@ -201,7 +203,7 @@ static void do_reset(Room *r, int source) {
     on_failure(r);
     return;
   }
-  announce_changes(r, source, g, res, &tr);
+  announce_changes(r, source, &before);
   /* a reset starts over after a failure or the end of a held run; a pause asked for stays */
   if (r->paused && r->pause_cause != ROOM_PAUSE_COMMAND) resume_room(r, source, "reset");
 }
@@ -209,16 +211,15 @@ static void do_reset(Room *r, int source) {
 /* the end of the scenario in a realtime room: restart from t = 0 keeping everything a user
  * set (gains, resolver, trajectory, disturbances), or hold */
 static void end_of_run(Room *r) {
-  Event e = {.kind = EV_END_OF_RUN, .t = sim_frame(r->sim)->t, .lap = ++r->lap};
-  if (sim_def(r->sim)->end_mode == SIM_END_RESTART) {
+  Event e = {.kind = EV_END_OF_RUN, .t = eng_t(r), .lap = ++r->lap};
+  if (eng_end_mode(r) == SIM_END_RESTART) {
     e.reason = "restart";
     emit(r, &e);
     room_record_restart(r, e.t);
     room_count_steps(r);
-    int rc = sim_restart(r->sim);
-    room_sampler_restart(&r->sampler, r->sim);
+    int rc = r->eng.ops->restart(r->eng.sim, &r->sampler);
     check_rows(r);
-    r->steps_seen = sim_frame(r->sim)->stats.steps;
+    r->steps_seen = eng_steps(r);
     r->at_end = 0;
     r->changed = 1;
     anchor(r);
@@ -238,12 +239,11 @@ static void end_of_run(Room *r) {
 static void finish_step(Room *r, int rc) {
   RoomJob *j = &r->job;
   static Command rec;       /* 4 kB, off the stack */
-  const SimFrame *f = sim_frame(r->sim);
   j->active = 0;
   r->changed = 1;
   if (rc != 0) {
     on_failure(r);
-    reply_error(r, &j->q, CERR_SOLVER_FAILED, "", sim_error(r->sim));
+    reply_error(r, &j->q, CERR_SOLVER_FAILED, "", eng_error(r));
     return;
   }
   /* recorded as the seconds it advanced: a replay knows no client's rate */
@@ -251,11 +251,11 @@ static void finish_step(Room *r, int rc) {
   rec.u.step.n = 0;
   rec.u.step.dt = j->target - j->t0;
   room_record_command(r, j->t0, &rec);
-  Event ev = {.kind = EV_STEPPED, .t = f->t, .source = j->q.client_id, .dt = f->t - j->t0};
+  Event ev = {.kind = EV_STEPPED, .t = eng_t(r), .source = j->q.client_id, .dt = eng_t(r) - j->t0};
   emit(r, &ev);
-  double duration = sim_def(r->sim)->duration;
-  if (r->cfg.clock == ROOM_LOCKSTEP && duration > 0.0 && f->t >= duration && !r->ended) {
-    Event end = {.kind = EV_END_OF_RUN, .t = f->t, .lap = ++r->lap, .reason = "hold"};
+  double duration = eng_duration(r);
+  if (r->cfg.clock == ROOM_LOCKSTEP && duration > 0.0 && eng_t(r) >= duration && !r->ended) {
+    Event end = {.kind = EV_END_OF_RUN, .t = eng_t(r), .lap = ++r->lap, .reason = "hold"};
     r->ended = 1;
     emit(r, &end);
   }
@@ -276,7 +276,7 @@ static int continue_step(Room *r, double deadline) {
     double now = room_mono();
     r->st->jobs_continued++;
     if (now - j->progress_mono >= PROGRESS_S) {
-      Event ev = {.kind = EV_STEP_PROGRESS, .t = sim_frame(r->sim)->t, .source = j->q.client_id,
+      Event ev = {.kind = EV_STEP_PROGRESS, .t = eng_t(r), .source = j->q.client_id,
                   .step_target = j->target};
       j->progress_mono = now;
       emit(r, &ev);
@@ -289,13 +289,12 @@ static int continue_step(Room *r, double deadline) {
 
 static void start_step(Room *r, const RoomQueued *q, double deadline) {
   RoomJob *j = &r->job;
-  const SimFrame *f = sim_frame(r->sim);
   double dt = room_step_dt(&q->cmd, q->rate_hz, &r->lim);
-  double duration = sim_def(r->sim)->duration;
+  double duration = eng_duration(r);
   j->active = 1;
   j->q = *q;
-  j->t0 = f->t;
-  j->target = f->t + dt;
+  j->t0 = eng_t(r);
+  j->target = eng_t(r) + dt;
   /* a lock-step room holds at the end of the run: the step that crosses it stops there */
   if (r->cfg.clock == ROOM_LOCKSTEP && duration > 0.0 && j->target > duration) j->target = duration;
   j->progress_mono = room_mono();
@@ -315,7 +314,7 @@ static int refused(Room *r, const RoomQueued *q) {
     }
     if (c->type == CMD_STEP && r->ended) {
       snprintf(err, sizeof err, "step: the run ended at t = %.9g s (the scenario's duration): send reset",
-               sim_frame(r->sim)->t);
+               eng_t(r));
       reply_error(r, q, CERR_END_OF_RUN, "", err);
       return 1;
     }
@@ -323,8 +322,8 @@ static int refused(Room *r, const RoomQueued *q) {
     reply_error(r, q, CERR_NOT_PAUSED, "", "step: only while paused (send pause first)");
     return 1;
   }
-  if ((c->type == CMD_STEP || c->type == CMD_RESUME) && sim_frame(r->sim)->failed) {
-    snprintf(err, sizeof err, "the solver failed (%s): send reset or set_gains", sim_error(r->sim));
+  if ((c->type == CMD_STEP || c->type == CMD_RESUME) && eng_failed(r)) {
+    snprintf(err, sizeof err, "the solver failed (%s): send reset or set_gains", eng_error(r));
     reply_error(r, q, CERR_SOLVER_FAILED, "", err);
     return 1;
   }
@@ -332,18 +331,17 @@ static int refused(Room *r, const RoomQueued *q) {
 }
 
 static void set_time_scale(Room *r, int src, double scale) {
-  const SimFrame *f = sim_frame(r->sim);
   if (!r->paused && r->time_scale > 0.0) {
     /* continue from where the clock says the sim is now, not from the last tick's t
      * (that would lose up to a tick per change) */
     double now = room_mono();
-    r->anchor_sim = fmax(f->t, r->anchor_sim + r->time_scale * (now - r->anchor_mono));
+    r->anchor_sim = fmax(eng_t(r), r->anchor_sim + r->time_scale * (now - r->anchor_mono));
     r->anchor_mono = now;
   } else {
     anchor(r);
   }
   r->time_scale = scale;
-  Event ev = {.kind = EV_TIME_SCALE_CHANGED, .t = f->t, .source = src, .time_scale = scale};
+  Event ev = {.kind = EV_TIME_SCALE_CHANGED, .t = eng_t(r), .source = src, .time_scale = scale};
   emit(r, &ev);
 }
 
@@ -366,11 +364,10 @@ static void apply(Room *r, const RoomQueued *q, double deadline) {
     return;
   }
   /* what it does to the simulation: the code path the replay takes too */
-  const SimFrame *f = sim_frame(r->sim);
-  double t0 = f->t;
+  double t0 = eng_t(r);
   CommandApplied a;
   CommandError e;
-  if (room_apply(r->sim, &r->sampler, c, q->rate_hz, &r->lim, &a, &e) != 0) {
+  if (r->eng.ops->apply(r->eng.sim, &r->sampler, c, q->rate_hz, &r->lim, &a, &e) != 0) {
     check_rows(r);
     reply_error(r, q, e.code, e.field, e.message);
     return;
@@ -379,14 +376,14 @@ static void apply(Room *r, const RoomQueued *q, double deadline) {
   room_record_command(r, t0, c);
   switch (c->type) {
     case CMD_SET_GAINS: {
-      Event ev = {.kind = EV_GAINS_CHANGED, .t = f->t, .source = src, .stage = c->u.gains.stage,
-                  .gains = &sim_def(r->sim)->gains[c->u.gains.stage]};
+      Event ev = {.kind = EV_GAINS_CHANGED, .t = eng_t(r), .source = src};
+      r->eng.ops->gains_event(r->eng.sim, r->eng.ops->stage_of(r->eng.sim, c), &ev);
       emit(r, &ev);
       if (r->paused && r->pause_cause == ROOM_PAUSE_FAILURE) resume_room(r, src, "gains_changed");
       break;
     }
     case CMD_DISTURBANCE: {
-      Event ev = {.kind = EV_DISTURBANCE_ADDED, .t = f->t, .source = src, .dist = &c->u.dist,
+      Event ev = {.kind = EV_DISTURBANCE_ADDED, .t = eng_t(r), .source = src, .dist = &c->u.dist,
                   .dist_start = a.dist_start};
       emit(r, &ev);
       break;
@@ -406,12 +403,12 @@ static void apply(Room *r, const RoomQueued *q, double deadline) {
       set_time_scale(r, src, c->u.time_scale);
       break;
     case CMD_SET_TRAJECTORY: {
-      Event ev = {.kind = EV_TRAJECTORY_CHANGED, .t = f->t, .source = src, .traj = &sim_def(r->sim)->traj};
+      Event ev = {.kind = EV_TRAJECTORY_CHANGED, .t = eng_t(r), .source = src, .traj = r->eng.ops->traj(r->eng.sim)};
       emit(r, &ev);
       break;
     }
     case CMD_SET_RESOLVER: {
-      Event ev = {.kind = EV_RESOLVER_CHANGED, .t = f->t, .source = src, .resolver = sim_def(r->sim)->resolver};
+      Event ev = {.kind = EV_RESOLVER_CHANGED, .t = eng_t(r), .source = src, .resolver = r->eng.ops->resolver(r->eng.sim)};
       emit(r, &ev);
       break;
     }
@@ -474,13 +471,12 @@ void room_forget(Room *r, const void *client) {
 /* ---- the heartbeat ------------------------------------------------------------------------ */
 
 static void advance_realtime(Room *r, double now, double deadline) {
-  const SimFrame *f = sim_frame(r->sim);
-  double duration = sim_def(r->sim)->duration;
+  double duration = eng_duration(r);
   int check_end = duration > 0.0 && !r->past_end;
   if (r->at_end) {
     /* the last tick ended the run and its frame showed it: now restart or hold */
     r->at_end = 0;
-    if (check_end && f->t >= duration) {
+    if (check_end && eng_t(r) >= duration) {
       end_of_run(r);
       if (r->paused) return;
       check_end = !r->past_end;
@@ -490,34 +486,34 @@ static void advance_realtime(Room *r, double now, double deadline) {
     double target = r->anchor_sim + r->time_scale * (now - r->anchor_mono);
     if (check_end && target > duration) target = duration;
     double chunk = CHUNK_S * fmax(1.0, r->time_scale);
-    while (f->t < target) {
-      int rc = advance_to(r, fmin(target, f->t + chunk), deadline);
+    while (eng_t(r) < target) {
+      int rc = advance_to(r, fmin(target, eng_t(r) + chunk), deadline);
       if (rc < 0) {
         on_failure(r);
         return;
       }
       if (rc == 1 || room_mono() > deadline) break;
     }
-    if (target - f->t > LAG_MAX_S * r->time_scale) {
+    if (target - eng_t(r) > LAG_MAX_S * r->time_scale) {
       /* cannot keep up: drop the lag instead of queueing it */
-      r->anchor_sim = f->t;
+      r->anchor_sim = eng_t(r);
       r->anchor_mono = room_mono();
       r->st->overruns++;
     }
   } else {
     double per_tick = r->lim.time_scale_max / r->tick_hz;
     if (duration > 0.0) per_tick = fmin(per_tick, duration / AFAP_RUN_TICKS);
-    double cap = f->t + per_tick;
+    double cap = eng_t(r) + per_tick;
     if (check_end && cap > duration) cap = duration;
-    while (f->t < cap && room_mono() < deadline) {
-      int rc = advance_to(r, fmin(cap, f->t + AFAP_CHUNK_S), deadline);
+    while (eng_t(r) < cap && room_mono() < deadline) {
+      int rc = advance_to(r, fmin(cap, eng_t(r) + AFAP_CHUNK_S), deadline);
       if (rc < 0) {
         on_failure(r);
         return;
       }
     }
   }
-  if (check_end && f->t >= duration) r->at_end = 1;
+  if (check_end && eng_t(r) >= duration) r->at_end = 1;
 }
 
 static void measure_rtf(Room *r, double now) {
@@ -563,10 +559,10 @@ void room_start_clock(Room *r, double now) {
   r->paused = 0;
   anchor(r);
   r->rtf_mono = room_mono();
-  r->sampler.rate_hz = r->cfg.csv_row ? sim_def(r->sim)->output_rate : 0.0;
+  r->sampler.rate_hz = r->cfg.csv_row ? r->eng.ops->output_rate(r->eng.sim) : 0.0;
   r->sampler.row = r->cfg.csv_row;
   r->sampler.user = r->cfg.csv_user;
-  room_sampler_restart(&r->sampler, r->sim);
+  r->eng.ops->rows_start(r->eng.sim, &r->sampler);
   check_rows(r);
   dist_sync(r);
   r->meta.seq = 1;

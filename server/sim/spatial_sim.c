@@ -26,6 +26,7 @@
 
 struct SpatialSim {
   SpatialDef def;
+  SpatialDef def0;            /* as created, for ssim_reset (owns its csv rows too) */
   SpatialData d;
   SctlWork cw;
   SctlOut co;
@@ -41,8 +42,9 @@ struct SpatialSim {
   void *ida;
 
   double t;
-  double tout;                /* the stop IDA is working toward (NAN: none) */
-  long tout_steps;            /* steps taken toward it, over the calls */
+  double t_judged;            /* push, saturation: judged up to here (the last arrival) */
+  double tout;                /* output time IDA is working toward (ssim_advance_until) */
+  long tout_steps;            /* IDA steps taken toward tout, across interrupted calls */
   double y_good[NYB * ROBOT_MAX_BODIES];
   SimStats base;
   long f_evals;
@@ -123,6 +125,8 @@ int ssim_check_def(const SpatialDef *def, char *err, size_t errlen) {
   if (def->max_steps < 1) return snprintf(err, errlen, "solver.max_steps: must be >= 1"), -1;
   if (!(def->duration > 0) || !isfinite(def->duration)) return snprintf(err, errlen, "duration: must be > 0"), -1;
   if (!(def->output_rate > 0) || !isfinite(def->output_rate)) return snprintf(err, errlen, "output_rate: must be > 0"), -1;
+  if (!(def->force_limit > 0) || !isfinite(def->force_limit)) return snprintf(err, errlen, "force_limit: must be > 0"), -1;
+  if (def->end_mode != SIM_END_HOLD && def->end_mode != SIM_END_RESTART) return snprintf(err, errlen, "end: must be hold or restart"), -1;
   return 0;
 }
 
@@ -315,9 +319,13 @@ SpatialSim *ssim_create(const SpatialDef *def, char *err, size_t errlen) {
   s->ny = NYB * s->nb;
   s->dist_t = NAN;
   s->tout = NAN;
-  for (int i = 0; i < def->n_dist; i++) memset(&s->def.dist[i].csv, 0, sizeof s->def.dist[i].csv);
+  s->def0 = *def;
+  for (int i = 0; i < def->n_dist; i++) {
+    memset(&s->def.dist[i].csv, 0, sizeof s->def.dist[i].csv);
+    memset(&s->def0.dist[i].csv, 0, sizeof s->def0.dist[i].csv);
+  }
   for (int i = 0; i < def->n_dist; i++)
-    if (dist_copy(&s->def.dist[i], &def->dist[i])) goto nomem;
+    if (dist_copy(&s->def.dist[i], &def->dist[i]) || dist_copy(&s->def0.dist[i], &def->dist[i])) goto nomem;
   if (sctl_init(&s->cw, &def->robot)) goto nomem;
   if (SUNContext_Create(NULL, &s->ctx)) goto nomem;
   s->yy = N_VNew_Serial(s->ny, s->ctx);
@@ -368,6 +376,7 @@ void ssim_destroy(SpatialSim *s) {
   if (s->ctx) SUNContext_Free(&s->ctx);
   sctl_free(&s->cw);
   for (int i = 0; i < s->def.n_dist; i++) dist_free(&s->def.dist[i]);
+  for (int i = 0; i < s->def0.n_dist; i++) dist_free(&s->def0.dist[i]);
   free(s);
 }
 
@@ -384,80 +393,191 @@ static double next_break(const SpatialSim *s, double t) {
   return next;
 }
 
-/* IDA steps per IDASolve call: between calls the wall clock is looked at. IDA returns
- * IDA_TOO_MUCH_WORK after that many steps with its state untouched, so calling it again goes
- * on exactly as one longer call would (as in sim.c). */
-#define SLICE_STEPS 20
-
 int ssim_advance(SpatialSim *s, double t_target) { return ssim_advance_until(s, t_target, INFINITY); }
 
-int ssim_advance_until(SpatialSim *s, double t_target, double deadline) {
-  if (s->failed) return -1;
-  double w0 = wall_now();
-  while (s->t < t_target) {
-    double brk = next_break(s, s->t), stop = fmin(brk, t_target), tret = s->t;
-    long nst0 = 0, nst1 = 0;
-    if (stop != s->tout) {
-      s->tout = stop;
-      s->tout_steps = 0;
-    }
-    /* the def's max_steps bounds the steps toward one stop, as one IDASolve would */
-    long slice = s->def.max_steps - s->tout_steps;
-    if (slice > SLICE_STEPS) slice = SLICE_STEPS;
-    if (IDASetStopTime(s->ida, brk < INFINITY ? brk : t_target + 1.0) != IDA_SUCCESS ||
-        IDASetMaxNumSteps(s->ida, slice) != IDA_SUCCESS)
-      return -1;
-    IDAGetNumSteps(s->ida, &nst0);
-    s->ida_msg[0] = '\0';
-    int flag = IDASolve(s->ida, stop, &tret, s->yy, s->yp, IDA_NORMAL);
-    IDAGetNumSteps(s->ida, &nst1);
-    s->tout_steps += nst1 - nst0;
-    if (flag == IDA_TOO_MUCH_WORK && s->tout_steps < s->def.max_steps) {
-      if (wall_now() > deadline) {
-        s->base.wall_s += wall_now() - w0;
-        fill_stats(s);
-        return 1;
-      }
-      continue;
-    }
-    if (flag == IDA_TOO_MUCH_WORK)
-      snprintf(s->ida_msg, sizeof s->ida_msg, "%ld steps (solver.max_steps) taken before reaching t = %.9g s", s->tout_steps, stop);
-    if (flag < 0) {
-      s->failed = 1;
-      snprintf(s->err, sizeof s->err, "IDA failed at t = %.9g s: %s", tret, s->ida_msg[0] ? s->ida_msg : "solver error");
-      s->frame.failed = 1;
-      s->base.wall_s += wall_now() - w0;
-      return -1;
-    }
-    s->t = stop;
-    s->tout = NAN;
-    memcpy(s->y_good, N_VGetArrayPointer(s->yy), sizeof(double) * (size_t)s->ny);
-    if (stop == brk && restart(s)) {
-      s->failed = 1;
-      s->frame.failed = 1;
-      return -1;
-    }
-    if (s->t < t_target && wall_now() > deadline) {
-      s->base.wall_s += wall_now() - w0;
-      fill_stats(s);
-      return 1;
-    }
-  }
-  s->base.wall_s += wall_now() - w0;
-  double t_prev = s->frame.t;
-  fill_frame(s);
-  /* push, saturation and infeasibility judged at the end state of each call, as for planar runs */
+static int fail_at(SpatialSim *s, double t) {
+  s->failed = 1;
+  s->frame.failed = 1;
+  snprintf(s->err, sizeof s->err, "IDA failed at t = %.9g s: %s", t, s->ida_msg[0] ? s->ida_msg : "solver error");
+  return -1;
+}
+
+/* push, saturation and infeasibility judged at the state of each arrival, as for planar runs */
+static void judge(SpatialSim *s) {
   int push = 0, sat = 0;
   for (int i = 0; i < s->def.robot.n_cables; i++) {
     push |= s->co.push[i];
     sat |= s->co.saturated[i];
   }
-  double dt = s->t - t_prev;
+  double dt = s->t - s->t_judged;
   if (push) s->base.push_time += dt;
   if (sat) s->base.saturated_time += dt;
   if (s->co.infeasible) s->base.infeasible_time += dt;
-  fill_stats(s);
+  s->t_judged = s->t;
+}
+
+int ssim_advance_until(SpatialSim *s, double t_target, double deadline) {
+  if (s->failed) return -1;
+  if (!(t_target >= s->t)) {
+    if (isnan(t_target)) return snprintf(s->err, sizeof s->err, "advance: time is not a number"), -1;
+    return 0;
+  }
+  double w0 = wall_now();
+  int rc = 0;
+  while (s->t < t_target) {
+    /* the stop time depends only on the breakpoints, never on where the caller samples */
+    double brk = next_break(s, s->t), stop = fmin(brk, t_target), tret = s->t;
+    if (stop != s->tout) {
+      s->tout = stop;
+      s->tout_steps = 0;
+    }
+    /* the def's max_steps bounds the steps toward one output time, as one IDASolve would */
+    long slice = s->def.max_steps - s->tout_steps, n0 = 0, n1 = 0;
+    if (slice > SSIM_SLICE_STEPS) slice = SSIM_SLICE_STEPS;
+    if (IDASetMaxNumSteps(s->ida, slice) != IDA_SUCCESS || IDASetStopTime(s->ida, brk < INFINITY ? brk : 1e300) != IDA_SUCCESS) {
+      rc = fail_at(s, s->t);
+      break;
+    }
+    IDAGetNumSteps(s->ida, &n0);
+    s->ida_msg[0] = '\0';
+    int flag = IDASolve(s->ida, stop, &tret, s->yy, s->yp, IDA_NORMAL);
+    IDAGetNumSteps(s->ida, &n1);
+    s->tout_steps += n1 - n0;
+    if (flag == IDA_TOO_MUCH_WORK && s->tout_steps < s->def.max_steps) flag = IDA_SUCCESS;
+    else if (flag == IDA_TOO_MUCH_WORK)
+      snprintf(s->ida_msg, sizeof s->ida_msg, "%ld steps (max_steps) taken before reaching t = %.9g s", s->tout_steps, stop);
+    if (flag < 0) {
+      rc = fail_at(s, tret);
+      break;
+    }
+    memcpy(s->y_good, N_VGetArrayPointer(s->yy), sizeof(double) * (size_t)s->ny);
+    if (tret >= stop) {
+      s->t = stop;
+      s->tout = NAN;
+      if (stop == brk && restart(s)) {
+        s->failed = 1;
+        s->frame.failed = 1;
+        rc = -1;
+        break;
+      }
+    } else {
+      s->t = tret;     /* the slice's steps ended before stop: go on from IDA's own state */
+    }
+    if (s->t < t_target && wall_now() > deadline) {
+      rc = 1;
+      break;
+    }
+  }
+  s->base.wall_s += wall_now() - w0;
+  if (rc < 0) return -1;
+  fill_frame(s);
+  if (rc == 0) {
+    judge(s);
+    fill_stats(s);
+  }
+  return rc;
+}
+
+/* t = 0, at rest on the trajectory, statistics from zero */
+static int start(SpatialSim *s) {
+  ssim_desired(&s->def, 0.0, &s->target);
+  memset(s->y_good, 0, sizeof s->y_good);
+  for (int j = 0; j < s->nb; j++) {
+    memcpy(s->y_good + NYB * j, s->target.p[j], sizeof s->target.p[j]);
+    memcpy(s->y_good + NYB * j + 3, s->target.q[j], sizeof s->target.q[j]);
+  }
+  s->t = s->t_judged = 0;
+  s->tout = NAN;
+  s->dist_t = NAN;
+  s->failed = 0;
+  s->err[0] = '\0';
+  if (restart(s)) {
+    s->failed = 1;
+    fill_frame(s);
+    return -1;
+  }
+  memset(&s->base, 0, sizeof s->base);
+  s->f_evals = 0;
+  fill_frame(s);
   return 0;
+}
+
+static void free_dists(SpatialDef *d) {
+  for (int i = 0; i < d->n_dist; i++) dist_free(&d->dist[i]);
+  d->n_dist = 0;
+}
+
+int ssim_reset(SpatialSim *s) {
+  free_dists(&s->def);
+  s->def = s->def0;
+  s->def.n_dist = 0;
+  for (int i = 0; i < s->def0.n_dist; i++) {
+    memset(&s->def.dist[i], 0, sizeof s->def.dist[i]);
+    if (dist_copy(&s->def.dist[i], &s->def0.dist[i])) {
+      snprintf(s->err, sizeof s->err, "out of memory");
+      s->failed = s->frame.failed = 1;
+      return -1;
+    }
+    s->def.n_dist = i + 1;
+  }
+  return start(s);
+}
+
+int ssim_restart(SpatialSim *s) { return start(s); }
+
+/* a change at the current time: IDA restarts from the last good state */
+static int apply_change(SpatialSim *s, char *err, size_t errlen) {
+  s->failed = 0;
+  s->err[0] = '\0';
+  s->dist_t = NAN;
+  s->tout = NAN;
+  if (restart(s)) {
+    s->failed = s->frame.failed = 1;
+    snprintf(err, errlen, "%s", s->err);
+    return -1;
+  }
+  fill_frame(s);
+  return 0;
+}
+
+int ssim_set_gains(SpatialSim *s, int body, const SpatialGains *g, char *err, size_t errlen) {
+  if (body < 0 || body >= s->nb) return snprintf(err, errlen, "stage: the robot has no body %d", body), -1;
+  for (int k = 0; k < 6; k++)
+    if (!isfinite(g->kp[k]) || !isfinite(g->kd[k]) || g->kp[k] < 0 || g->kd[k] < 0)
+      return snprintf(err, errlen, "%s: gains must be finite and >= 0", !isfinite(g->kp[k]) || g->kp[k] < 0 ? "kp" : "kd"), -1;
+  s->def.gains[body] = *g;
+  return apply_change(s, err, errlen);
+}
+
+int ssim_set_resolver(SpatialSim *s, SimResolver r, char *err, size_t errlen) {
+  if (r != SIM_RESOLVER_PINV && r != SIM_RESOLVER_FEASIBLE) return snprintf(err, errlen, "resolver: must be pinv or feasible"), -1;
+  SimResolver was = s->def.resolver;
+  s->def.resolver = r;
+  if (ssim_check_def(&s->def, err, errlen)) {
+    s->def.resolver = was;
+    return -1;
+  }
+  return apply_change(s, err, errlen);
+}
+
+int ssim_add_disturbance(SpatialSim *s, const Disturbance *d, char *err, size_t errlen) {
+  if (s->def.n_dist >= SIM_MAX_DIST) return snprintf(err, errlen, "disturbances: at most %d at once", SIM_MAX_DIST), -1;
+  if (dist_check(d, err, errlen)) return -1;
+  if (d->target == DIST_MICRO && s->nb < 2) return snprintf(err, errlen, "target: the robot has one body"), -1;
+  for (int k = 0; k < 3; k++)
+    if (fabs(d->F[k]) > s->def.force_limit)
+      return snprintf(err, errlen, "F: |%g| beyond the force limit %g", d->F[k], s->def.force_limit), -1;
+  Disturbance *slot = &s->def.dist[s->def.n_dist];
+  memset(slot, 0, sizeof *slot);
+  if (dist_copy(slot, d)) return snprintf(err, errlen, "out of memory"), -1;
+  s->def.n_dist++;
+  return apply_change(s, err, errlen);
+}
+
+void ssim_clear_disturbances(SpatialSim *s) {
+  char err[sizeof s->err];
+  free_dists(&s->def);
+  apply_change(s, err, sizeof err);
 }
 
 const SpatialFrame *ssim_frame(const SpatialSim *s) { return &s->frame; }

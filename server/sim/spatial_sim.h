@@ -37,6 +37,8 @@ typedef struct SpatialDef {
   double rtol, atol, max_step;
   long max_steps;
   double duration, output_rate;               /* s, Hz */
+  SimEndMode end_mode;                        /* what a realtime room does at the end of the run */
+  double force_limit;                         /* N or N*m, bound on any disturbance a client injects */
 } SpatialDef;
 
 /* The state at the current time; borrowed, valid until the next call that changes the sim. */
@@ -67,13 +69,31 @@ SpatialSim *ssim_create(const SpatialDef *def, char *err, size_t errlen);
 void ssim_destroy(SpatialSim *s);              /* NULL-safe */
 
 /* Integrate to t (>= current), stopping at the end of the move and at disturbance breakpoints.
- * 0 ok; -1 on solver failure (the last good state is kept, ssim_error says why). */
+ * 0 ok; -1 on solver failure (the last good state is kept, ssim_error says why; the sim stays
+ * failed until ssim_reset, ssim_restart or a change below). */
 int ssim_advance(SpatialSim *s, double t);
-/* The same, giving up once the wall clock (CLOCK_MONOTONIC, s) passes deadline: looked at
- * every few IDA steps, so a long output interval does not overshoot it. 1 when it gave up
- * before t (the frame stays at the last time reached; calling again with the same t goes on
- * where it stopped), 0 at t, -1 on solver failure. */
+
+/* ssim_advance with a wall-clock budget: IDA is called for at most SSIM_SLICE_STEPS steps at a
+ * time, and when CLOCK_MONOTONIC (s) passes deadline before t is reached it returns 1 with the
+ * state at the last IDA step (the frame shows it). Calling it again with the same t goes on
+ * where it stopped: an advance cut into any number of calls is the same solution, bit for bit,
+ * as one call (max_steps counts across the calls). 0 at t, -1 on solver failure. */
+#define SSIM_SLICE_STEPS 20
 int ssim_advance_until(SpatialSim *s, double t, double deadline);
+
+/* Back to t = 0 and the initial state with the definition given to ssim_create (ssim_reset),
+ * or keeping the one now in force: gains, resolver and disturbances as changed (ssim_restart).
+ * Solver statistics start over. 0 ok, -1 (ssim_error). */
+int ssim_reset(SpatialSim *s);
+int ssim_restart(SpatialSim *s);
+
+/* Changes from the current time on; each restarts IDA at the current state and clears a
+ * failure. 0 ok; -1 with a message naming the field (nothing changed), or when IDA cannot
+ * restart (ssim_error; the sim is failed). body: 0 .. n_bodies - 1. */
+int ssim_set_gains(SpatialSim *s, int body, const SpatialGains *g, char *err, size_t errlen);
+int ssim_set_resolver(SpatialSim *s, SimResolver r, char *err, size_t errlen);
+int ssim_add_disturbance(SpatialSim *s, const Disturbance *d, char *err, size_t errlen);
+void ssim_clear_disturbances(SpatialSim *s);
 const SpatialFrame *ssim_frame(const SpatialSim *s);
 const SpatialDef *ssim_def(const SpatialSim *s);
 const char *ssim_error(const SpatialSim *s);

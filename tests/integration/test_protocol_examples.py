@@ -23,7 +23,7 @@ EVENTS = ["disturbance_added", "disturbance_started", "disturbance_ended", "dist
           "room_closing"]
 CODES = ["bad_json", "bad_type", "unknown_field", "bad_field", "not_finite", "out_of_range",
          "too_large", "not_paused", "solver_failed", "internal", "forbidden", "rate_limited",
-         "not_found", "limit_reached", "wrong_clock", "end_of_run"]
+         "not_found", "limit_reached", "wrong_clock", "end_of_run", "unsupported"]
 
 
 def main():

@@ -1,15 +1,13 @@
 """hello carries the room's robot (issue 14): on the paper scenario the real server's hello has
 a dim-2 robot whose points are Table 1 (radius 900 m at the printed angles, 8 cables, macro
 then micro), it validates against protocol/schema/hello.json, and a scenario naming
-robots/paper-2x4rpr.json gives the same robot. `mmsim serve` refuses a spatial scenario with a
-message saying so (spatial rooms wait for the room module; their frames are specified)."""
+robots/paper-2x4rpr.json gives the same robot. A spatial scenario's hello carries its dim-3 robot
+(test_server_spatial.py serves it further)."""
 import asyncio
 import json
 import math
-import os
-import subprocess
 
-from mmsim_harness import ROOT, Server, Validator, check, close, connect, hello, mmsim_path
+from mmsim_harness import ROOT, Server, Validator, check, close, connect, hello
 
 V = Validator()
 
@@ -48,10 +46,10 @@ def main():
     with Server(scenario=scen) as srv:
         r2 = asyncio.run(robot_of(srv))
         check(r2 == r, "the robot file's scenario sends another robot")
-    p = subprocess.run([mmsim_path(), "serve", "--bind", "127.0.0.1", "--port", "0", "--scenario",
-                        str(ROOT / "scenarios" / "lar-spatial.json")], capture_output=True, text=True, timeout=20)
-    check(p.returncode == 2, f"serve on a spatial scenario: exit {p.returncode}")
-    check("spatial" in p.stderr, f"serve on a spatial scenario says: {p.stderr!r}")
+    with Server("--scenario", str(ROOT / "scenarios" / "lar-spatial.json")) as srv:
+        r3 = asyncio.run(robot_of(srv))
+        check(r3["dim"] == 3 and [b["name"] for b in r3["bodies"]] == ["LCM", "CPM"], f"spatial robot {r3['name']}")
+        check(len(r3["cables"]) == 16 and len(r3["loads"]) == 1, "the LAR's 16 cables and its lift")
     print("ok")
 
 

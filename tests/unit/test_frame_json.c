@@ -173,7 +173,7 @@ static void test_hello(void **state) {
   def.duration = 15;
   def.end_mode = SIM_END_HOLD;
   CommandLimits lim = codec_command_limits(1e5);
-  HelloInfo h = {&def, &lim, "mmsim 0.1", 3, 1.5, 0, 0, 1.0, 30.0, NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL};
+  HelloInfo h = {&def, &lim, "mmsim 0.1", 3, 1.5, 0, 0, 1.0, 30.0, NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL, NULL};
   char buf[FRAME_MSG_MAX];
   int n = codec_encode_hello(buf, sizeof buf, &h);
   cJSON *j = parse_ok(buf, n);

@@ -4,7 +4,8 @@
  * feasible resolver keeps every tension in its bounds and gives the same motion as the
  * pseudo-inverse while both deliver the asked wrench, PD pulls a displaced robot back, an
  * advance cut by a deadline goes on exactly, and dim-2 robots of other shapes are resolved in
- * the plane's rows. */
+ * the plane's rows, and reset / restart go back to t = 0 without / with the changes
+ * made. */
 #include "testutil.h"
 
 #include "codec/codec.h"
@@ -168,6 +169,7 @@ static void an_interrupted_advance_goes_on_exactly(void **state) {
   assert_true(fa->t == 15.0);
   assert_memory_equal(fa->p, fb->p, sizeof fa->p);
   assert_memory_equal(fa->q, fb->q, sizeof fa->q);
+  assert_memory_equal(fa->v, fb->v, sizeof fa->v);
   assert_memory_equal(fa->tau, fb->tau, sizeof fa->tau);
   assert_int_equal(fa->stats.steps, fb->stats.steps);
   ssim_destroy(a);
@@ -228,6 +230,36 @@ static void planar_robots_resolve_in_their_rows(void **state) {
   assert_true(solved_lp >= 20);   /* most poses have tensions >= 0 in bounds */
 }
 
+/* new gains, the LP, a disturbance, then reset: the run is a fresh one's; restart keeps them */
+static void reset_and_restart(void **state) {
+  (void)state;
+  char err[1024];
+  SpatialSim *a = ssim_create(&lar, err, sizeof err), *b = ssim_create(&lar, err, sizeof err);
+  assert_non_null(a);
+  assert_non_null(b);
+  SpatialGains g = lar.gains[1];
+  g.kp[0] *= 2;
+  Disturbance d = {.kind = DIST_STEP, .target = DIST_MICRO, .start = 0.5, .scale = 1, .F = {50, 0, 0}};
+  assert_int_equal(ssim_advance(a, 1.0), 0);
+  assert_int_equal(ssim_set_gains(a, 1, &g, err, sizeof err), 0);
+  assert_int_equal(ssim_set_resolver(a, SIM_RESOLVER_FEASIBLE, err, sizeof err), 0);
+  assert_int_equal(ssim_add_disturbance(a, &d, err, sizeof err), 0);
+  assert_int_equal(ssim_set_gains(a, 2, &g, err, sizeof err), -1);     /* no body 2 */
+  assert_int_equal(ssim_advance(a, 1.5), 0);
+  assert_int_equal(ssim_restart(a), 0);
+  assert_true(ssim_frame(a)->t == 0.0);
+  assert_int_equal(ssim_def(a)->n_dist, lar.n_dist + 1);
+  assert_true(ssim_def(a)->resolver == SIM_RESOLVER_FEASIBLE && ssim_def(a)->gains[1].kp[0] == g.kp[0]);
+  assert_int_equal(ssim_reset(a), 0);
+  assert_int_equal(ssim_def(a)->n_dist, lar.n_dist);
+  assert_int_equal(ssim_advance(a, 1.0), 0);
+  assert_int_equal(ssim_advance(b, 1.0), 0);
+  assert_memory_equal(ssim_frame(a)->p, ssim_frame(b)->p, sizeof ssim_frame(a)->p);
+  assert_memory_equal(ssim_frame(a)->tau, ssim_frame(b)->tau, sizeof ssim_frame(a)->tau);
+  ssim_destroy(a);
+  ssim_destroy(b);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(static_feedforward_holds_the_robot_still),
@@ -237,6 +269,7 @@ int main(void) {
     cmocka_unit_test(sampling_does_not_change_the_solution),
     cmocka_unit_test(an_interrupted_advance_goes_on_exactly),
     cmocka_unit_test(planar_robots_resolve_in_their_rows),
+    cmocka_unit_test(reset_and_restart),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }

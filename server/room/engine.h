@@ -1,0 +1,69 @@
+/* Private to server/room: the simulation a room runs, whichever kind it is, behind one table of
+ * operations: the planar Sim (engine_planar.c) or the SpatialSim of a dim-3 robot
+ * (engine_spatial.c). The room's clock, commands, events, end of run and bounded jobs
+ * (room_tick.c) are written once against it. */
+#ifndef MMSIM_ROOM_ENGINE_H
+#define MMSIM_ROOM_ENGINE_H
+
+#include "codec/command.h"
+#include "codec/frame.h"
+#include "room/apply.h"
+#include "sim/spatial_sim.h"
+
+/* What a reset may change besides time, kept to announce the difference (engine_changes). */
+typedef struct EngineSaved {
+  Gains gains[2];
+  SpatialGains sgains[ROBOT_MAX_BODIES];
+  SimResolver resolver;
+  Trajectory traj;
+} EngineSaved;
+
+typedef struct EngineOps {
+  void (*destroy)(void *sim);
+  const char *(*error)(const void *sim);
+  double (*t)(const void *sim);
+  int (*failed)(const void *sim);
+  long (*steps)(const void *sim);                  /* IDA steps since the last (re)start */
+  double (*duration)(const void *sim);             /* s */
+  double (*output_rate)(const void *sim);          /* Hz, the rows of --record-csv */
+  double (*force_limit)(const void *sim);
+  SimEndMode (*end_mode)(const void *sim);
+  SimResolver (*resolver)(const void *sim);
+  const Trajectory *(*traj)(const void *sim);      /* NULL: no waypoint trajectory */
+  const Disturbance *(*dists)(const void *sim, int *n);
+  /* through the sample times of smp (planar; a spatial room has no rows) to t within
+   * deadline (s, CLOCK_MONOTONIC): 0 arrived, 1 deadline, -1 failed */
+  int (*advance)(void *sim, CommandSampler *smp, double t, double deadline);
+  /* the rows start over at k = 0 (room_sampler_restart) */
+  void (*rows_start)(const void *sim, CommandSampler *smp);
+  /* t = 0 keeping the definition in force, the rows started over: 0 ok, -1 failed */
+  int (*restart)(void *sim, CommandSampler *smp);
+  /* as room_apply (apply.h) */
+  int (*apply)(void *sim, CommandSampler *smp, const Command *c, double rate_hz, const CommandLimits *lim,
+               CommandApplied *out, CommandError *err);
+  void (*save)(const void *sim, EngineSaved *out);
+  /* the stage (spatial: the body) an applied set_gains changed */
+  int (*stage_of)(const void *sim, const Command *c);
+  /* gains_changed of stage (its gains now) */
+  void (*gains_event)(const void *sim, int stage, Event *ev);
+  /* stages whose gains differ from before (bit mask) */
+  unsigned (*gains_changed)(const void *sim, const EngineSaved *before);
+  int (*encode_head)(const void *sim, char *buf, size_t cap, const FrameMeta *m, unsigned fields);
+  /* the definition members of hello */
+  void (*hello)(const void *sim, HelloInfo *h);
+  /* the get_scenario reply (command_record.h), heap; NULL with err */
+  char *(*scenario_reply)(const void *sim, const char *room, const char *id_json, char *err, size_t errlen);
+  int spatial;                                     /* 1 for the SpatialSim */
+} EngineOps;
+
+typedef struct Engine {
+  const EngineOps *ops;
+  void *sim;                          /* Sim or SpatialSim, owned */
+} Engine;
+
+/* 0 and *e on a new simulation of def, or -1 with the reason in err (a spatial robot whose
+ * state frames would not fit a RoomFrame is refused). */
+int engine_planar(Engine *e, const SimDef *def, char *err, size_t errlen);
+int engine_spatial(Engine *e, const SpatialDef *def, char *err, size_t errlen);
+
+#endif

@@ -1,0 +1,228 @@
+"""Spatial rooms served live (issue 14): `mmsim serve --scenario scenarios/lar-spatial.json` sends a
+dim-3 hello and frames with bodies (unit quaternions) and cable end points A, B, all valid against
+protocol/schema; a lock-step LAR room stepped to t equals `mmsim run --scenario
+scenarios/lar-spatial.json`'s run.csv at the same times to the frame's 9 digits, with bad spatial
+commands (3 gains, an unknown body, set_trajectory) refused with named errors between the steps
+and changing nothing; a planar room beside it works as before; spatial set_gains, set_resolver
+and disturbance have their spatial meaning; subscribe field sets select spatial groups; a late
+joiner after a spatial failure sees the reason; GET /rooms, /metrics and /healthz tell of it."""
+import asyncio
+import csv
+import json
+import math
+import os
+import subprocess
+import tempfile
+import urllib.request
+
+from mmsim_harness import ROOT, Server, Validator, check, close, connect, hello, mmsim_path, recv, wait_for
+
+V = Validator()
+LAR = ROOT / "scenarios" / "lar-spatial.json"
+
+
+def get(srv, path):
+    with urllib.request.urlopen(f"http://127.0.0.1:{srv.port}{path}", timeout=5) as r:
+        return r.read().decode()
+
+
+async def req(ws, msg, expect="ack"):
+    await ws.send(json.dumps(msg))
+    r = await wait_for(ws, lambda m: m.get("id") == msg["id"] and m["type"] in ("ack", "error", "state"), 60)
+    V.validate(r)
+    check(r["type"] == expect, f"{msg['type']}: expected {expect}, got {r}")
+    return r
+
+
+async def step(ws, i, dt):
+    """the ack, then the state at the new time with the step's id"""
+    await ws.send(json.dumps({"type": "step", "id": i, "dt": dt}))
+    ack = await wait_for(ws, lambda m: m.get("id") == i, 60)
+    check(ack["type"] == "ack", f"step {i}: {ack}")
+    st = await wait_for(ws, lambda m: m.get("id") == i, 60)
+    check(st["type"] == "state" and st["t"] == ack["t"], f"step {i}: {st.get('type')} at {st.get('t')}")
+    V.validate(st)
+    return st
+
+
+async def join(ws, room, rid):
+    await req(ws, {"type": "join_room", "id": f"j{rid}", "room": room})
+    h = await wait_for(ws, lambda m: m["type"] == "hello", 10)
+    V.validate(h)
+    return h
+
+
+def check_spatial_frame(f, n_cables=16):
+    check([b["name"] for b in f["bodies"]] == ["LCM", "CPM"], f"bodies {[b['name'] for b in f['bodies']]}")
+    for b in f["bodies"]:
+        n = math.sqrt(sum(x * x for x in b["q"]))
+        check(abs(n - 1) < 1e-6, f"{b['name']}: |q| = {n}")
+    check(len(f["cables"]["A"]) == n_cables and len(f["cables"]["B"]) == n_cables, "cable end points")
+    check(all(len(p) == 3 for p in f["cables"]["A"] + f["cables"]["B"]), "A, B are 3-D points")
+
+
+async def realtime_main(srv):
+    ws = await connect(srv)
+    h = await hello(ws)
+    V.validate(h)
+    check(h["robot"]["dim"] == 3 and len(h["robot"]["cables"]) == 16, f"hello robot dim {h['robot']['dim']}")
+    check(h["run_state"] == "running" and "params" not in h, f"hello {h['run_state']}")
+    check(len(h["gains"]["macro"]["kp"]) == 6 and h["scenario"]["trajectory"]["duration"] == 10, "spatial hello")
+    frames = []
+    while len(frames) < 20:
+        m = await recv(ws, 5)
+        if m["type"] == "state":
+            V.validate(m)
+            frames.append(m)
+    for f in frames:
+        check_spatial_frame(f)
+    dt = frames[-1]["t"] - frames[0]["t"]
+    check(0.3 < dt < 1.0, f"20 frames at 30 Hz span {dt} s of a realtime room")
+    # the LCM's lift pulls its tethers taut: it is held in the air, far above the ground winches
+    check(frames[-1]["bodies"][0]["p"][2] > 499, f"LCM z {frames[-1]['bodies'][0]['p'][2]}")
+    # field sets: only the cables group (and the always-present members)
+    await ws.send(json.dumps({"type": "subscribe", "rate_hz": 10, "fields": ["cables"]}))
+    f = await wait_for(ws, lambda m: m["type"] == "state" and "bodies" not in m, 5)
+    V.validate(f)
+    check("cables" in f and "solver" not in f and "disturbance" not in f, f"fields cables: {sorted(f)}")
+    await ws.send(json.dumps({"type": "subscribe", "rate_hz": 10, "fields": ["macro", "solver"]}))
+    f = await wait_for(ws, lambda m: m["type"] == "state" and "solver" in m, 5)
+    check("bodies" in f and "cables" not in f and "quat_drift" in f["solver"], f"fields macro, solver: {sorted(f)}")
+    await ws.send(json.dumps({"type": "subscribe", "rate_hz": 30}))
+    # pause, step, resume, time scale
+    await req(ws, {"type": "pause", "id": "p"})
+    t0 = (await req(ws, {"type": "get_state", "id": "g0"}, expect="state"))["t"]
+    await req(ws, {"type": "step", "id": "s", "dt": 0.5})
+    t1 = (await req(ws, {"type": "get_state", "id": "g1"}, expect="state"))["t"]
+    check(abs(t1 - t0 - 0.5) < 1e-6, f"step 0.5 s while paused: {t0} -> {t1}")
+    await req(ws, {"type": "set_time_scale", "id": "ts", "time_scale": 4})
+    await req(ws, {"type": "resume", "id": "r"})
+    # spatial meanings: gains per body, the LP, a wrench on the CPM
+    await ws.send(json.dumps({"type": "set_gains", "id": "k", "body": "CPM", "kp": [6e4] * 6, "kd": [1e4] * 6}))
+    ev = await wait_for(ws, lambda m: m.get("event") == "gains_changed", 5)
+    V.validate(ev)
+    check(ev["body"] == "CPM" and ev["stage"] == "micro" and ev["kp"] == [6e4] * 6, f"gains_changed {ev}")
+    await req(ws, {"type": "set_resolver", "id": "lp", "resolver": "feasible"})
+    await req(ws, {"type": "disturbance", "id": "d", "target": "micro", "kind": "step", "F": [200, -100, 50]})
+    f = await wait_for(ws, lambda m: m["type"] == "state" and m["disturbance"]["F_ext"][1][0] == 200, 5)
+    check(f["disturbance"]["F_ext"][1] == [200, -100, 0, 0, 0, 50], f"F_ext of the CPM {f['disturbance']['F_ext'][1]}")
+    await req(ws, {"type": "reset", "id": "rs"})
+    h2 = await connect(srv)
+    hh = await hello(h2)
+    check(hh["resolver"] == "pinv" and hh["gains"]["micro"]["kp"][0] == 5e4, "reset restores the scenario's values")
+    await close(h2)
+    print(f"realtime LAR room: dim-3 hello, 20 frames over {dt:.3f} s with unit quaternions and 16 cables; "
+          f"field sets; pause/step/resume/time scale; set_gains by body, feasible resolver, a wrench; reset")
+    await close(ws)
+
+
+async def lockstep_vs_run(srv, tmp):
+    ws = await connect(srv)
+    await hello(ws)
+    r = await req(ws, {"type": "create_room", "id": "c", "scenario": "lar-spatial", "clock": "lockstep"})
+    h = await join(ws, r["room"], 1)
+    check(h["run_state"] == "ready" and h["t"] == 0 and h["robot"]["dim"] == 3, f"hello {h['run_state']}")
+    bad = [({"type": "set_gains", "stage": "macro", "kp": [1, 2, 3], "kd": [1, 2, 3]}, "bad_field", "kp"),
+           ({"type": "set_gains", "body": "nope", "kp": [1] * 6, "kd": [1] * 6}, "bad_field", "body"),
+           ({"type": "set_trajectory", "waypoints": [{"t": 1, "macro": {"x": 0, "y": 0, "phi_deg": 0},
+                                                      "micro": {"x": 0, "y": 0, "psi_deg": 0}}]}, "unsupported", "waypoints")]
+    frames = []
+    for i in range(1, 31):
+        if i % 10 == 5:
+            for k, (msg, code, field) in enumerate(bad):
+                e = await req(ws, dict(msg, id=f"b{i}-{k}"), expect="error")
+                check(e["code"] == code and e["field"] == field and field in e["message"], f"{msg['type']}: {e}")
+        frames.append(await step(ws, i, 0.1))
+    for f in frames:
+        check_spatial_frame(f)
+    out = os.path.join(tmp, "run")
+    p = subprocess.run([mmsim_path(), "run", "--scenario", str(LAR), "--duration", "3.5", "--out", out],
+                       capture_output=True, text=True, timeout=300)
+    check(p.returncode == 0, f"mmsim run: {p.stderr}")
+    rows = {round(float(x["t_s"]), 9): x for x in csv.DictReader(open(os.path.join(out, "run.csv")))}
+    compared = 0
+    for f in frames:
+        row = rows.get(round(f["t"], 9))
+        check(row is not None, f"no run.csv row at t = {f['t']}")
+        for j, b in enumerate(f["bodies"]):
+            for key, val in zip(("x_m", "y_m", "z_m"), b["p"]):
+                c = float(f"{float(row[b['name'] + '.' + key]):.9g}")
+                check(c == val, f"t = {f['t']}: {b['name']}.{key} {val} in the frame, {row[b['name'] + '.' + key]} in run.csv")
+            for key, val in zip(("qw", "qx", "qy", "qz"), b["q"]):
+                c = float(f"{float(row[b['name'] + '.' + key]):.9g}")
+                check(c == val, f"t = {f['t']}: {b['name']}.{key} {val} in the frame, {row[b['name'] + '.' + key]}")
+        for i, val in enumerate(f["cables"]["tension"]):
+            check(float(f"{float(row[f'tau{i}_N']):.9g}") == val, f"t = {f['t']}: tau{i} {val} vs {row[f'tau{i}_N']}")
+        compared += 1
+    print(f"lock-step LAR room: {compared} frames (0.1 s steps to 3 s) equal mmsim run's rows to their 9 digits "
+          f"(positions, quaternions, 16 tensions), with 9 bad commands refused on the way")
+    await req(ws, {"type": "close_room", "id": "x", "room": r["room"]})
+    await close(ws)
+
+
+async def side_by_side(srv):
+    """a planar room next to the spatial main room works as before"""
+    ws = await connect(srv)
+    await hello(ws)
+    r = await req(ws, {"type": "create_room", "id": "cp", "scenario": "paper", "clock": "lockstep"})
+    h = await join(ws, r["room"], 2)
+    check(h["robot"]["dim"] == 2 and "params" in h and len(h["gains"]["macro"]["kp"]) == 3, "planar hello")
+    f = await step(ws, "p1", 0.05)
+    check("macro" in f and "bodies" not in f and len(f["cables"]["tension"]) == 8, f"planar frame {sorted(f)}")
+    e = await req(ws, {"type": "set_gains", "id": "g6", "stage": "macro", "kp": [1] * 6, "kd": [1] * 6}, expect="error")
+    check(e["code"] == "bad_field" and e["field"] == "kp", f"6 gains in a planar room: {e}")
+    await req(ws, {"type": "set_gains", "id": "g3", "stage": "macro", "kp": [1e4] * 3, "kd": [1e4] * 3})
+    rooms = json.loads(get(srv, "/rooms"))["rooms"]
+    check([x["id"] for x in rooms] == ["main", r["room"]], f"GET /rooms {rooms}")
+    metrics = get(srv, "/metrics")
+    check("mmsim_sim_time_seconds" in metrics and "mmsim_solver_steps_total" in metrics, "metrics")
+    health = json.loads(get(srv, "/healthz"))
+    check(health["status"] == "ok" and health["t"] > 0, f"healthz {health}")
+    await req(ws, {"type": "close_room", "id": "xp", "room": r["room"]})
+    print("a planar lock-step room beside the spatial main room: planar hello and frames, 6 gains refused; "
+          "GET /rooms, /metrics, /healthz")
+    await close(ws)
+
+
+async def late_joiner_after_failure(srv):
+    scen = json.load(open(LAR))
+    scen["robot"] = json.load(open(ROOT / "robots" / "lar-spatial.json"))
+    scen["solver"]["max_steps"] = 5
+    scen["name"] = "lar-starved"
+    a = await connect(srv)
+    await hello(a)
+    r = await req(a, {"type": "create_room", "id": "cf", "scenario": scen, "clock": "lockstep"})
+    await join(a, r["room"], 3)
+    await a.send(json.dumps({"type": "step", "id": "f", "dt": 0.5}))
+    e = await wait_for(a, lambda m: m.get("id") == "f" and m["type"] == "error", 30)
+    check(e["code"] == "solver_failed" and "max_steps" in e["message"], f"the starved step: {e}")
+    b = await connect(srv)
+    await hello(b)
+    h = await join(b, r["room"], 4)
+    check(h["run_state"] == "failed" and h["failed"] and "max_steps" in (h["failure"] or ""), f"late hello {h}")
+    rooms = json.loads(get(srv, "/rooms"))["rooms"]
+    mine = next(x for x in rooms if x["id"] == r["room"])
+    check(mine["failed"] and "max_steps" in mine["failure"], f"GET /rooms {mine}")
+    e = await req(b, {"type": "step", "id": "again", "dt": 0.1}, expect="error")
+    check(e["code"] == "solver_failed", f"step after the failure {e}")
+    await req(b, {"type": "close_room", "id": "xf", "room": r["room"]})
+    print(f"a late joiner of a failed spatial room sees run_state failed and '{h['failure'][:60]}...'")
+    for ws in (a, b):
+        await close(ws)
+
+
+def main():
+    with tempfile.TemporaryDirectory(prefix="mmsim-spatial-") as tmp, Server("--scenario", str(LAR)) as srv:
+        asyncio.run(realtime_main(srv))
+        asyncio.run(lockstep_vs_run(srv, tmp))
+        asyncio.run(side_by_side(srv))
+        asyncio.run(late_joiner_after_failure(srv))
+        check(srv.alive(), "server died")
+    p = subprocess.run([mmsim_path(), "serve", "--port", "0", "--scenario", str(LAR), "--record-csv", "/dev/null"],
+                       capture_output=True, text=True, timeout=20)
+    check(p.returncode == 2 and "not recorded" in p.stderr, f"--record-csv on a spatial scenario: {p.returncode} {p.stderr}")
+    print("ok")
+
+
+if __name__ == "__main__":
+    main()
