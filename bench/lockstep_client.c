@@ -4,8 +4,9 @@
  * time, not counted, as the run holds at its 15 s), for SECONDS of wall time. Prints
  * one JSON line: round trips, round trips per second, p50/p99 round trip (ms), final t.
  * A plain blocking socket and a hand-made RFC 6455 client: nothing between the bench and the
- * server's own latency.
- *   usage: lockstep_client PORT SECONDS */
+ * server's own latency. SCENARIO (default paper) names another file of the server's scenario
+ * folder, e.g. lar-spatial for a spatial room.
+ *   usage: lockstep_client PORT SECONDS [SCENARIO] */
 #define _GNU_SOURCE   /* memmem */
 #include <arpa/inet.h>
 #include <netinet/in.h>
@@ -107,10 +108,13 @@ static int cmp(const void *a, const void *b) {
 }
 
 int main(int argc, char **argv) {
-  if (argc != 3) {
-    fprintf(stderr, "usage: lockstep_client PORT SECONDS\n");
+  const char *scenario = argc == 4 ? argv[3] : "paper";
+  if (argc != 3 && argc != 4) {
+    fprintf(stderr, "usage: lockstep_client PORT SECONDS [SCENARIO]\n");
     return 2;
   }
+  for (const char *c = scenario; *c; c++)
+    if (!(*c == '-' || *c == '_' || (*c >= 'a' && *c <= 'z') || (*c >= '0' && *c <= '9'))) die("bad scenario name");
   int port = atoi(argv[1]);
   double seconds = atof(argv[2]);
   struct sockaddr_in a = {.sin_family = AF_INET, .sin_port = htons((uint16_t)port)};
@@ -134,7 +138,9 @@ int main(int argc, char **argv) {
 
   static char msg[1 << 16];
   wait_for(msg, sizeof msg, "\"hello\"", NULL);
-  send_text("{\"type\":\"create_room\",\"id\":\"c\",\"scenario\":\"paper\",\"clock\":\"lockstep\"}");
+  snprintf(req, sizeof req, "{\"type\":\"create_room\",\"id\":\"c\",\"scenario\":\"%s\",\"clock\":\"lockstep\"}",
+           scenario);
+  send_text(req);
   wait_for(msg, sizeof msg, "\"id\":\"c\"", NULL);
   char *room = strstr(msg, "\"room\":\"");
   if (!room) die(msg);

@@ -8,7 +8,8 @@
 # the command round trip (sent -> ack, p50/p99), server CPU (% of one core) and RSS.
 # Then the rooms: lock-step round trips with bench/lockstep_client.c and bench/python_lockstep.py,
 # and 16 realtime rooms plus a lock-step room at once (bench/rooms_bench.py: frame rate, real
-# time, CPU per room).
+# time, CPU per room); a realtime spatial LAR room (bench/spatial_room_bench.py: rate, real time,
+# CPU) and lock-step LAR round trips (lockstep_client.c).
 # Loopback only, bounded: BENCH_SECONDS (default 10) of measurement per N, about 80 s in all.
 # Fails if a client could not connect or the server died; otherwise it reports.
 # usage: bench/run-bench.sh PATH/TO/mmsim
@@ -164,5 +165,24 @@ rss=$(awk '/^VmRSS/ {print $2}' "/proc/$srv_pid/status")
 echo "  server RSS after closing them: $((rss / 1024)) MB"
 kill -TERM "$srv_pid"
 wait "$srv_pid" || { echo "run-bench: server exited $? (rooms)" >&2; status=1; }
+srv_pid=
+
+# spatial rooms (issue 14): the LAR realtime in main with one 30 Hz watcher, then a lock-step
+# LAR room stepped by the C client beside it
+"$mmsim" serve --bind 127.0.0.1 --port 0 --scenario scenarios/lar-spatial.json >"$tmp/serve.out" 2>"$tmp/serve.err" &
+srv_pid=$!
+port=
+for _ in $(seq 100); do
+  port=$(sed -n 's|^mmsim: serving http://127.0.0.1:\([0-9]*\)/.*|\1|p' "$tmp/serve.out")
+  [ -n "$port" ] && break
+  sleep 0.1
+done
+[ -n "$port" ] || { echo "run-bench: server did not start: $(cat "$tmp/serve.err")" >&2; exit 1; }
+echo
+echo "spatial LAR (scenarios/lar-spatial.json, 2 bodies, 16 cables), ${seconds} s each:"
+"$py" bench/spatial_room_bench.py "$port" "$srv_pid" "$seconds" | sed 's/^/  realtime main room, 30 Hz watcher: /' || status=1
+"$lockstep" "$port" "$seconds" lar-spatial | sed 's/^/  lock-step LAR room, C client:      /' || status=1
+kill -TERM "$srv_pid"
+wait "$srv_pid" || { echo "run-bench: server exited $? (spatial)" >&2; status=1; }
 srv_pid=
 exit $status

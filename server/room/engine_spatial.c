@@ -185,9 +185,13 @@ int engine_spatial(Engine *e, const SpatialDef *def, char *err, size_t errlen) {
   /* a frame of this robot must fit a RoomFrame with room to spare for longer numbers later */
   FrameMeta m = {.seq = UINT64_MAX, .wall_time = 1e10, .time_scale = 100, .rtf = 100};
   int len = codec_encode_spatial_state_head(probe, sizeof probe, &def->robot, ssim_frame(s), &m, FRAME_F_ALL);
-  if (len < 0 || (size_t)len > ROOM_FRAME_BYTES * 3 / 4) {
-    snprintf(err, errlen, "robot: %d bodies and %d cables make state frames larger than a room holds (%d bytes)",
-             def->robot.n_bodies, def->robot.n_cables, ROOM_FRAME_BYTES * 3 / 4);
+  /* and its hello, with room for the room's names and a failure message */
+  CommandLimits lim = codec_command_limits(def->force_limit);
+  HelloInfo h = {.lim = &lim, .server = "", .client_id = 1, .spatial = ssim_def(s), .robot = &def->robot};
+  int hello_len = codec_encode_hello(probe, sizeof probe, &h);
+  if (len < 0 || (size_t)len > ROOM_FRAME_BYTES * 3 / 4 || hello_len < 0 || hello_len > FRAME_MSG_MAX - 2048) {
+    snprintf(err, errlen, "robot: %d bodies and %d cables make state frames or hello larger than a room sends "
+             "(%d bytes)", def->robot.n_bodies, def->robot.n_cables, ROOM_FRAME_BYTES * 3 / 4);
     ssim_destroy(s);
     return -1;
   }
