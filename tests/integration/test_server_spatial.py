@@ -4,7 +4,7 @@ protocol/schema; a lock-step LAR room stepped to t equals `mmsim run --scenario
 scenarios/lar-spatial.json`'s run.csv at the same times to the frame's 9 digits, with bad spatial
 commands (3 gains, an unknown body, set_trajectory) refused with named errors between the steps
 and changing nothing; a planar room beside it works as before; spatial set_gains, set_resolver
-and disturbance have their spatial meaning; subscribe field sets select spatial groups; a late
+and disturbance have their spatial meaning (get_scenario shows them); subscribe field sets select spatial groups; a late
 joiner after a spatial failure sees the reason; GET /rooms, /metrics and /healthz tell of it."""
 import asyncio
 import csv
@@ -28,7 +28,7 @@ def get(srv, path):
 
 async def req(ws, msg, expect="ack"):
     await ws.send(json.dumps(msg))
-    r = await wait_for(ws, lambda m: m.get("id") == msg["id"] and m["type"] in ("ack", "error", "state"), 60)
+    r = await wait_for(ws, lambda m: m.get("id") == msg["id"] and m["type"] in ("ack", "error", "state", "scenario"), 60)
     V.validate(r)
     check(r["type"] == expect, f"{msg['type']}: expected {expect}, got {r}")
     return r
@@ -106,13 +106,17 @@ async def realtime_main(srv):
     await req(ws, {"type": "disturbance", "id": "d", "target": "micro", "kind": "step", "F": [200, -100, 50]})
     f = await wait_for(ws, lambda m: m["type"] == "state" and m["disturbance"]["F_ext"][1][0] == 200, 5)
     check(f["disturbance"]["F_ext"][1] == [200, -100, 0, 0, 0, 50], f"F_ext of the CPM {f['disturbance']['F_ext'][1]}")
+    sc = await req(ws, {"type": "get_scenario", "id": "sc"}, expect="scenario")
+    check(sc["scenario"]["robot"]["dim"] == 3 and sc["scenario"]["resolver"] == "feasible"
+          and sc["scenario"]["gains"]["CPM"]["kp"] == [6e4] * 6 and len(sc["scenario"]["disturbances"]) == 2,
+          f"get_scenario of the spatial room: {str(sc)[:300]}")
     await req(ws, {"type": "reset", "id": "rs"})
     h2 = await connect(srv)
     hh = await hello(h2)
     check(hh["resolver"] == "pinv" and hh["gains"]["micro"]["kp"][0] == 5e4, "reset restores the scenario's values")
     await close(h2)
     print(f"realtime LAR room: dim-3 hello, 20 frames over {dt:.3f} s with unit quaternions and 16 cables; "
-          f"field sets; pause/step/resume/time scale; set_gains by body, feasible resolver, a wrench; reset")
+          f"field sets; pause/step/resume/time scale; set_gains by body, feasible resolver, a wrench; get_scenario; reset")
     await close(ws)
 
 
