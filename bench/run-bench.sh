@@ -89,6 +89,38 @@ echo "frame's wall_time; sim/wall: simulated seconds per wall second seen by cli
 echo "command (set_time_scale, applied at the next tick) sent until its ack arrived (one frame"
 echo "period = 33.3 ms); CPU: of one core."
 
+# SIGTERM under load (issue 11): BENCH_SIGTERM_N (default 1000) watchers and 5 commanders on
+# the server, then SIGTERM: how long until it exited, and its exit status (0 expected)
+sig_n=${BENCH_SIGTERM_N:-1000}
+"$mmsim" serve --bind 127.0.0.1 --port 0 >"$tmp/serve.out" 2>"$tmp/serve.err" &
+srv_pid=$!
+port=
+for _ in $(seq 100); do
+  port=$(sed -n 's|^mmsim: serving http://127.0.0.1:\([0-9]*\)/.*|\1|p' "$tmp/serve.out")
+  [ -n "$port" ] && break
+  sleep 0.1
+done
+[ -n "$port" ] || { echo "run-bench: server did not start: $(cat "$tmp/serve.err")" >&2; exit 1; }
+"$client" "$port" "$sig_n" 10 5 10 >"$tmp/sig.json" 2>"$tmp/sig.err" &
+client_pid=$!
+for _ in $(seq 150); do
+  [ "$(curl -s "http://127.0.0.1:$port/healthz" | sed -n 's/.*"clients":\([0-9]*\).*/\1/p')" = "$((sig_n + 5))" ] && break
+  sleep 0.1
+done
+sleep 2
+clients=$(curl -s "http://127.0.0.1:$port/healthz" | sed -n 's/.*"clients":\([0-9]*\).*/\1/p')
+t0=$(date +%s%N)
+kill -TERM "$srv_pid"
+rc=0
+wait "$srv_pid" || rc=$?
+t1=$(date +%s%N)
+srv_pid=
+wait "$client_pid" || true
+echo
+echo "SIGTERM with $clients clients connected (load average $(cut -d' ' -f1 /proc/loadavg)):" \
+  "exit $rc after $(( (t1 - t0) / 1000000 )) ms"
+[ "$rc" = 0 ] || status=1
+
 # distinct subscriptions (issue 11): BENCH_FANOUT_N (default 300) watchers at 120 Hz split
 # over 1..32 distinct field sets; a state frame is encoded once per set and tick, so CPU should
 # barely grow with the number of sets

@@ -78,9 +78,10 @@ async def freeze(srv):
                          probes(until), flood())
     progress = [m for m in seen_same if m["type"] == "event" and m["event"] == "step_progress"]
     ts = [m["t"] for m in seen_same if m["type"] == "state"]
-    print(f"during a 60 s step at gains 1e10: same room {len(gaps_same)} frames, gap p99 "
+    print(f"during a 60 s step at gains 1e10 (load average {os.getloadavg()[0]:.1f}): same room "
+          f"{len(gaps_same)} frames ({len(gaps_same) / 5.0:.1f}/s), gap p99 "
           f"{1000 * p99(gaps_same):.0f} ms, max {1000 * max(gaps_same):.0f} ms, t {ts[0]:.4f} -> {ts[-1]:.4f}; "
-          f"other room gap p99 {1000 * p99(gaps_other):.0f} ms, max {1000 * max(gaps_other):.0f} ms; "
+          f"other room {len(gaps_other) / 5.0:.1f}/s, gap p99 {1000 * p99(gaps_other):.0f} ms, max {1000 * max(gaps_other):.0f} ms; "
           f"/healthz max {max(probe):.1f} ms over {len(probe)}; {len(progress)} step_progress events")
     for m in seen_same[:50] + seen_other[:50]:
         V.validate(m)

@@ -180,9 +180,11 @@ def churn(srv, kind):
     for _ in range(CHURN):
         if kind == "websocket, clean close":
             ws = RawWs(p)
-            ws.messages(0.01)
+            hello = ws.message(5)
+            check(hello is not None and hello.startswith('{"type":"hello"'), f"churn: no hello but {hello!r}")
             ws.send(frame(8, close_payload(1000)))
-            ws.outcome(2)
+            out = ws.outcome(5)
+            check(out[:2] == ("close", 1000), f"churn: a clean close answered {out}")
             ws.close()
         elif kind == "websocket, reset":
             ws = RawWs(p)

@@ -128,6 +128,19 @@ class RawWs:
                 return None
             self.buf += chunk
 
+    def message(self, timeout):
+        """the next text payload (decoded), or None after a close, EOF or timeout s"""
+        deadline = time.monotonic() + timeout
+        while True:
+            try:
+                f = self._frame(deadline)
+            except TimeoutError:
+                return None
+            if f is None or f[0] == 8:
+                return None
+            if f[0] == 1:
+                return f[1].decode()
+
     def messages(self, seconds):
         """text payloads (decoded) received within seconds, until a close or EOF"""
         out, deadline = [], time.monotonic() + seconds
