@@ -324,6 +324,12 @@ static int run_replay(const RunOpts *o) {
   lineno = 1;
   CommandLimits lim = codec_command_limits(1e300);
   int prc = len > 0 ? codec_record_parse(line, (size_t)len, &lim, &rl, &def, err, sizeof err) : -1;
+  if (prc != 0 && codec_record_is_spatial(line, (size_t)len)) {
+    fprintf(stderr, "mmsim run: --replay '%s': the recording of a spatial room: replay it in a lock-step room "
+                    "(create_room with its scenario line's scenario, then its commands at their times); "
+                    "mmsim run --replay takes planar recordings\n", o->replay);
+    goto done;
+  }
   if (prc != 0 || rl.kind != REC_SCENARIO) {
     fprintf(stderr, "mmsim run: --replay '%s': line 1: %s\n", o->replay,
             len <= 0 ? "empty file (expected the scenario line)"

@@ -15,7 +15,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 #include <unistd.h>
 
 static const char usage_text[] =
@@ -188,10 +187,9 @@ int cli_serve(int argc, char **argv) {
   if (!web_given) cfg.web_dir = default_web_dir(web, sizeof web);
   if (!scenario && access("scenarios/paper.json", R_OK) == 0) scenario = "scenarios/paper.json";
   if (scenario && codec_scenario_is_spatial(scenario)) {
-    struct stat st;
-    if (csv_path || (cfg.record_path && !(stat(cfg.record_path, &st) == 0 && S_ISDIR(st.st_mode)))) {
-      fprintf(stderr, "mmsim serve: %s: '%s' is a spatial scenario, and spatial rooms are not recorded yet\n",
-              csv_path ? "--record-csv" : "--record", scenario);
+    if (csv_path) {
+      fprintf(stderr, "mmsim serve: --record-csv: '%s' is a spatial scenario, and run.csv rows of spatial rooms are not "
+                      "written live yet (--record records it)\n", scenario);
       return 2;
     }
     if (!(sdef = calloc(1, sizeof *sdef)) || codec_load_spatial_scenario_file(scenario, sdef, err, sizeof err) != 0) {

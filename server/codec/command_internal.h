@@ -18,4 +18,8 @@ int codec_parse_room_command(const cJSON *root, Command *out, CommandError *e);
 /* fill e: code, field (may be "" or NULL) and the message "field: text"; returns -1 */
 int codec_command_error(CommandError *e, CommandErrorCode code, const char *field, const char *text);
 
+/* every number under item (siblings and children) as the shortest text that reads back to the
+ * same double, as cJSON raw items; 0 ok, -1 out of memory (command_record.c) */
+int codec_exact_numbers(cJSON *item);
+
 #endif

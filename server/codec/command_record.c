@@ -60,9 +60,62 @@ fail:
   return NULL;
 }
 
+/* the spatial scenario's line; canon: what a reader of it gets, printed again to the same text */
+char *codec_record_spatial_scenario(const SpatialDef *def, SpatialDef *canon, char *err, size_t errlen) {
+  const SpatialDef *from = def;
+  char *text = NULL, *line = NULL;
+  int have = 0, stable = 0;
+  /* degrees of the rotations read back within an ulp: print, read, print again until stable */
+  for (int round = 0; round < 4; round++) {
+    cJSON *j = codec_spatial_scenario_to_json(from), *back = NULL;
+    char *again = j && codec_exact_numbers(j) == 0 ? cJSON_PrintUnformatted(j) : NULL;
+    cJSON_Delete(j);
+    if (!again) break;
+    stable = text && strcmp(again, text) == 0;
+    free(text);
+    text = again;
+    if (stable) break;
+    if (have) codec_spatial_scenario_free(canon);
+    have = 0;
+    if (codec_parse(text, strlen(text), "scenario", &back, err, errlen) != 0) break;
+    int rc = codec_spatial_scenario_from_json(back, canon, NULL, err, errlen);
+    cJSON_Delete(back);
+    if (rc != 0) break;
+    have = 1;
+    from = canon;
+  }
+  if (!text) snprintf(err, errlen, "out of memory");
+  else if (have && !stable) snprintf(err, errlen, "scenario: its numbers do not print stably");
+  if (!text || !have || !stable) goto fail;
+  size_t n = strlen(text), h = sizeof scenario_head - 1;
+  if (!(line = malloc(h + n + 3))) {
+    snprintf(err, errlen, "out of memory");
+    goto fail;
+  }
+  memcpy(line, scenario_head, h);
+  memcpy(line + h, text, n);
+  memcpy(line + h + n, "}\n", 3);
+  free(text);
+  return line;
+fail:
+  if (have) codec_spatial_scenario_free(canon);
+  free(text);
+  return NULL;
+}
+
+int codec_record_is_spatial(const char *line, size_t len) {
+  cJSON *root = NULL;
+  char err[64];
+  if (codec_parse(line, len, "line", &root, err, sizeof err) != 0) return 0;
+  const cJSON *sc = cJSON_GetObjectItemCaseSensitive(root, "scenario");
+  int spatial = cJSON_IsObject(sc) && codec_scenario_doc_is_spatial(sc, NULL);
+  cJSON_Delete(root);
+  return spatial;
+}
+
 /* numbers as the shortest text that reads back to the same double (cJSON prints 15 digits
  * when they come back within an ulp: an export must run the very bits the room runs) */
-static int exact_numbers(cJSON *item) {
+int codec_exact_numbers(cJSON *item) {
   for (cJSON *it = item; it; it = it->next) {
     if (cJSON_IsNumber(it) && isfinite(it->valuedouble)) {
       char buf[32];
@@ -76,7 +129,7 @@ static int exact_numbers(cJSON *item) {
       it->type = cJSON_Raw;
       it->valuestring = text;
     }
-    if (it->child && exact_numbers(it->child) != 0) return -1;
+    if (it->child && codec_exact_numbers(it->child) != 0) return -1;
   }
   return 0;
 }
@@ -91,7 +144,7 @@ static char *scenario_reply(cJSON *sc, const char *room, double t, const char *i
         cJSON_AddStringToObject(msg, "room", room ? room : "") && cJSON_AddNumberToObject(msg, "t", t) &&
         cJSON_AddItemToObject(msg, "scenario", sc)) {
       sc = NULL;
-      if (exact_numbers(msg->child) == 0) out = cJSON_PrintUnformatted(msg);
+      if (codec_exact_numbers(msg->child) == 0) out = cJSON_PrintUnformatted(msg);
     } else if (id && !cJSON_GetObjectItemCaseSensitive(msg, "id")) {
       cJSON_Delete(id);
     }

@@ -1,6 +1,7 @@
 /* The recording of a server session, JSON Lines (protocol/README.md, "Recording"), written by
  * `mmsim serve --record FILE` and read by `mmsim run --replay FILE`:
  *   {"type":"scenario","scenario":{...}}                       line 1: codec_scenario_to_json
+ *                                                              (a spatial room's: codec_spatial_scenario_to_json)
  *   {"type":"command","t":T,"command":{...}}                   an accepted command, at sim time T
  *   {"type":"command","t":T,"command":{"type":"reset"},"source":"end_of_run"}
  *   {"type":"restart","t":T}                                   end of run: back to t = 0 keeping
@@ -31,6 +32,11 @@ typedef struct RecordLine {
  * printed numbers round-trip to within an ulp only, and both sides must start from the same
  * bits. *canon owns its csv rows (codec_scenario_free). NULL with err on failure. */
 char *codec_record_scenario(const SimDef *def, SimDef *canon, char *err, size_t errlen);
+/* The same for a spatial scenario (codec_spatial_scenario_to_json, the robot inline): *canon
+ * owns its csv rows (codec_spatial_scenario_free). */
+char *codec_record_spatial_scenario(const SpatialDef *def, SpatialDef *canon, char *err, size_t errlen);
+/* 1 if line is a scenario line of a spatial room, else 0 */
+int codec_record_is_spatial(const char *line, size_t len);
 
 /* The reply to get_scenario (protocol/README.md): {"type":"scenario","id":...,"room":ROOM,
  * "t":T,"scenario":{...}} with def written as codec_scenario_to_json writes it and every number

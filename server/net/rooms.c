@@ -42,9 +42,7 @@ static Room *make_room(NetServer *n, const char *id, const char *name, RoomClock
     rc.csv_user = n->cfg.csv_user;
   }
   if (sdef) {
-    /* --record DIR records the rooms that can be: spatial ones are not, and the log says so */
-    if (rc.record_path) fprintf(stderr, "mmsim: room %s is spatial: not recorded (spatial rooms are not recorded yet)\n", id);
-    rc.record_path = NULL;
+    rc.csv_row = NULL;     /* --record-csv is refused for a spatial main (cli_serve) */
     return room_create_spatial(&rc, sdef, &n->host, net_mono(), err, errlen);
   }
   return room_create(&rc, def, &n->host, net_mono(), err, errlen);

@@ -55,27 +55,28 @@ static void room_begin(Room *r, double now) {
 Room *room_create(const RoomConfig *cfg, const SimDef *def, const RoomHost *host, double now,
                   char *err, size_t errlen) {
   SimDef *canon = NULL;
+  char *line = NULL;
   Room *r = room_new(cfg, host, err, errlen);
   if (!r) return NULL;
   if (cfg->record_path) {
     /* the recording starts with the scenario as a replay will read it back: run exactly that */
     char msg[512];
     canon = malloc(sizeof *canon);
-    char *line = canon ? codec_record_scenario(def, canon, msg, sizeof msg) : NULL;
+    line = canon ? codec_record_scenario(def, canon, msg, sizeof msg) : NULL;
     if (!line) {
       snprintf(err, errlen, "--record: %s", canon ? msg : "out of memory");
       free(canon);
       canon = NULL;
       goto fail;
     }
-    free(line);
   }
   if (engine_planar(&r->eng, canon ? canon : def, err, errlen) != 0) goto fail;
-  if (cfg->record_path && room_record_open(r, cfg->record_path, sim_def(r->eng.sim), err, errlen) != 0) goto fail;
+  if (cfg->record_path && room_record_open(r, cfg->record_path, line, err, errlen) != 0) goto fail;
   if (canon) {
     codec_scenario_free(canon);
     free(canon);
   }
+  free(line);
   room_begin(r, now);
   return r;
 fail:
@@ -83,24 +84,49 @@ fail:
     codec_scenario_free(canon);
     free(canon);
   }
+  free(line);
   room_destroy(r);
   return NULL;
 }
 
 Room *room_create_spatial(const RoomConfig *cfg, const SpatialDef *def, const RoomHost *host, double now,
                           char *err, size_t errlen) {
-  if (cfg->record_path || cfg->csv_row) {
-    snprintf(err, errlen, "%s: spatial rooms are not recorded yet", cfg->record_path ? "--record" : "--record-csv");
+  SpatialDef *canon = NULL;
+  char *line = NULL;
+  if (cfg->csv_row) {
+    snprintf(err, errlen, "--record-csv: the rows of run.csv are planar; a spatial room has none yet");
     return NULL;
   }
   Room *r = room_new(cfg, host, err, errlen);
   if (!r) return NULL;
-  if (engine_spatial(&r->eng, def, err, errlen) != 0) {
-    room_destroy(r);
-    return NULL;
+  if (cfg->record_path) {
+    char msg[512];
+    canon = malloc(sizeof *canon);
+    line = canon ? codec_record_spatial_scenario(def, canon, msg, sizeof msg) : NULL;
+    if (!line) {
+      snprintf(err, errlen, "--record: %s", canon ? msg : "out of memory");
+      free(canon);
+      canon = NULL;
+      goto fail;
+    }
   }
+  if (engine_spatial(&r->eng, canon ? canon : def, err, errlen) != 0) goto fail;
+  if (cfg->record_path && room_record_open(r, cfg->record_path, line, err, errlen) != 0) goto fail;
+  if (canon) {
+    codec_spatial_scenario_free(canon);
+    free(canon);
+  }
+  free(line);
   room_begin(r, now);
   return r;
+fail:
+  if (canon) {
+    codec_spatial_scenario_free(canon);
+    free(canon);
+  }
+  free(line);
+  room_destroy(r);
+  return NULL;
 }
 
 void room_destroy(Room *r) {

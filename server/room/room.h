@@ -83,9 +83,10 @@ typedef struct RoomFrame {
  * reason in err (a bad definition, a recording that cannot be opened). now: CLOCK_MONOTONIC s. */
 Room *room_create(const RoomConfig *cfg, const SimDef *def, const RoomHost *host, double now,
                   char *err, size_t errlen);
-/* A room on a spatial scenario (a dim-3 robot; copied): the same clocks, commands, events and
- * end of run, with the commands' spatial meanings (protocol/README.md, "Spatial rooms"). It is
- * not recorded (cfg->record_path and cfg->csv_row must be NULL). */
+/* A room on a spatial scenario (a dim-3 robot, or a dim-2 robot of another shape than the
+ * paper's; copied, canonical when recorded): the same clocks, commands, events, end of run and
+ * recording, with the commands' spatial meanings (protocol/README.md, "Spatial rooms"). It hands
+ * over no csv rows (cfg->csv_row must be NULL). */
 Room *room_create_spatial(const RoomConfig *cfg, const SpatialDef *def, const RoomHost *host, double now,
                           char *err, size_t errlen);
 /* Ends the recording (its end line) and frees the room. NULL-safe. */

@@ -90,8 +90,9 @@ void room_start_clock(Room *r, double now);
 void room_count_steps(Room *r);
 
 /* room_record.c: each is a no-op without a recording and after a write failed */
-/* def: the room's running definition (planar: spatial rooms are not recorded) */
-int room_record_open(Room *r, const char *path, const SimDef *def, char *err, size_t errlen);
+/* the recording starts with the scenario line of the room's running definition (which
+ * room_create made canonical: codec_record_scenario, codec_record_spatial_scenario) */
+int room_record_open(Room *r, const char *path, const char *scenario_line, char *err, size_t errlen);
 void room_record_command(Room *r, double t, const Command *c);
 void room_record_restart(Room *r, double t);
 void room_record_failure(Room *r, double t, const char *message);

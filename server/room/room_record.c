@@ -30,25 +30,13 @@ static void put_line(Room *r, const char *line, size_t len) {
   }
 }
 
-int room_record_open(Room *r, const char *path, const SimDef *def, char *err, size_t errlen) {
+int room_record_open(Room *r, const char *path, const char *scenario_line, char *err, size_t errlen) {
   snprintf(r->rec_path, sizeof r->rec_path, "%s", path);
   if (!(r->rec = fopen(path, "w"))) {
     snprintf(err, errlen, "--record '%s': cannot open: %s", path, strerror(errno));
     return -1;
   }
-  /* the scenario line from the running definition, which room_create made canonical */
-  SimDef *canon = malloc(sizeof *canon);
-  char msg[512];
-  char *line = canon ? codec_record_scenario(def, canon, msg, sizeof msg) : NULL;
-  if (!line) {
-    snprintf(err, errlen, "--record: %s", canon ? msg : "out of memory");
-    free(canon);
-    return -1;
-  }
-  codec_scenario_free(canon);
-  free(canon);
-  put_line(r, line, strlen(line));    /* a write failure is reported, and the room goes on */
-  free(line);
+  put_line(r, scenario_line, strlen(scenario_line));    /* a write failure is reported, and the room goes on */
   return 0;
 }
 

@@ -5,7 +5,9 @@ scenarios/lar-spatial.json`'s run.csv at the same times to the frame's 9 digits,
 commands (3 gains, an unknown body, set_trajectory) refused with named errors between the steps
 and changing nothing; a planar room beside it works as before; spatial set_gains, set_resolver
 and disturbance have their spatial meaning (get_scenario shows them); subscribe field sets select spatial groups; a late
-joiner after a spatial failure sees the reason; GET /rooms, /metrics and /healthz tell of it."""
+joiner after a spatial failure sees the reason; GET /rooms, /metrics and /healthz tell of it;
+--record DIR records a spatial room, and its recording replayed in a lock-step room gives the
+same frames."""
 import asyncio
 import csv
 import json
@@ -215,6 +217,54 @@ async def late_joiner_after_failure(srv):
         await close(ws)
 
 
+async def recorded_and_replayed(srv, rec_dir):
+    """--record DIR records a spatial room: its scenario line (the robot inline) and commands;
+    a lock-step room made from that scenario, given the commands at their recorded times,
+    reproduces the room's frames"""
+    ws = await connect(srv)
+    await hello(ws)
+    r = await req(ws, {"type": "create_room", "id": "cr", "scenario": "lar-spatial", "clock": "lockstep"})
+    await join(ws, r["room"], 5)
+    frames = []
+    for i in range(1, 21):
+        if i == 5:
+            await req(ws, {"type": "set_gains", "id": "rg", "body": "LCM", "kp": [2e4] * 3 + [1.6e6] * 3,
+                           "kd": [1.25e4] * 3 + [1.6e6] * 3})
+        if i == 9:
+            await req(ws, {"type": "disturbance", "id": "rd", "target": "micro", "kind": "pulse", "F": [300, 0, 20],
+                           "duration": 0.4})
+        if i == 13:
+            await req(ws, {"type": "set_resolver", "id": "rr", "resolver": "feasible"})
+        frames.append(await step(ws, f"r{i}", 0.1))
+    await req(ws, {"type": "close_room", "id": "xr", "room": r["room"]})
+    await wait_for(ws, lambda m: m["type"] == "hello", 5)
+    lines = [json.loads(x) for x in open(os.path.join(rec_dir, r["room"] + ".jsonl"))]
+    check(lines[0]["type"] == "scenario" and lines[0]["scenario"]["robot"]["dim"] == 3, "scenario line")
+    cmds = [x for x in lines if x["type"] == "command"]
+    check([c["command"]["type"] for c in cmds].count("step") == 20 and lines[-1]["type"] == "end",
+          f"recorded {[c['command']['type'] for c in cmds]}")
+    # the replay: the recorded scenario inline, every command at its time
+    r2 = await req(ws, {"type": "create_room", "id": "cr2", "scenario": lines[0]["scenario"], "clock": "lockstep"})
+    await join(ws, r2["room"], 6)
+    replayed = []
+    for k, c in enumerate(cmds):
+        m = dict(c["command"], id=f"p{k}")
+        if m["type"] == "step":
+            replayed.append(await step(ws, m["id"], m["dt"]))
+        else:
+            await req(ws, m)
+    strip = lambda f: {k: v for k, v in f.items() if k not in ("seq", "wall_time", "skipped", "solver", "id")}
+    diff = next((i for i, (a, b) in enumerate(zip(frames, replayed)) if strip(a) != strip(b)), None)
+    check(len(replayed) == 20 and diff is None, f"the replay differs at step {diff}")
+    await req(ws, {"type": "close_room", "id": "xr2", "room": r2["room"]})
+    p = subprocess.run([mmsim_path(), "run", "--replay", os.path.join(rec_dir, r["room"] + ".jsonl"), "--out",
+                        os.path.join(rec_dir, "out")], capture_output=True, text=True, timeout=30)
+    check(p.returncode == 2 and "lock-step room" in p.stderr, f"mmsim run --replay of it: {p.returncode} {p.stderr}")
+    print(f"--record DIR: a spatial room's recording ({len(lines)} lines) replayed in a lock-step room from its "
+          f"scenario line gives the same 20 frames")
+    await close(ws)
+
+
 def main():
     with tempfile.TemporaryDirectory(prefix="mmsim-spatial-") as tmp, Server("--scenario", str(LAR)) as srv:
         asyncio.run(realtime_main(srv))
@@ -222,9 +272,11 @@ def main():
         asyncio.run(side_by_side(srv))
         asyncio.run(late_joiner_after_failure(srv))
         check(srv.alive(), "server died")
+    with tempfile.TemporaryDirectory(prefix="mmsim-spatial-rec-") as rec, Server("--record", rec) as srv:
+        asyncio.run(recorded_and_replayed(srv, rec))
     p = subprocess.run([mmsim_path(), "serve", "--port", "0", "--scenario", str(LAR), "--record-csv", "/dev/null"],
                        capture_output=True, text=True, timeout=20)
-    check(p.returncode == 2 and "not recorded" in p.stderr, f"--record-csv on a spatial scenario: {p.returncode} {p.stderr}")
+    check(p.returncode == 2 and "--record-csv" in p.stderr, f"--record-csv on a spatial scenario: {p.returncode} {p.stderr}")
     print("ok")
 
 
