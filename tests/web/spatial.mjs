@@ -4,7 +4,7 @@
 
 import fs from 'node:fs';
 import path from 'node:path';
-import { test, assert, deltaE2000 } from './harness.mjs';
+import { test, assert, deltaE2000, waitFor, text, pixelCounts } from './harness.mjs';
 
 export async function spatialUnitTests({ browser, URL_, root }) {
   const robot = JSON.parse(fs.readFileSync(path.join(root, 'robots/lar-spatial.json'), 'utf8'));
@@ -121,6 +121,121 @@ export async function spatialUnitTests({ browser, URL_, root }) {
       assert(errors.length === 0, `page errors: ${JSON.stringify(errors)}`);
       return `yaw ${before.yaw} → ${after.yaw}°, elevation ${before.pitch} → ${after.pitch}°, zoom ${before.zoom} → ${after.zoom.toFixed(2)}`;
     });
+  } finally {
+    await ctx.close();
+  }
+}
+
+/**
+ * The dashboard in a spatial room of the real server: a room made from the LAR scenario (its robot
+ * inline), uploaded in the Room panel. The 3-D views replace the planar ones, orbit and the preset
+ * views change the projection, the cables carry the tension plot's colours, planar-only controls
+ * are off with a reason, and back in the planar main room everything is as before.
+ */
+export async function spatialRoomTests({ browser, URL_, root, hello }) {
+  if (!hello.room) { console.log('SKIP  spatial rooms: this server has no rooms'); return; }
+  const scenario = JSON.parse(fs.readFileSync(path.join(root, 'scenarios/lar-spatial.json'), 'utf8'));
+  scenario.robot = JSON.parse(fs.readFileSync(path.join(root, 'robots/lar-spatial.json'), 'utf8'));
+  scenario.name = 'lar-live';
+  const ctx = await browser.newContext({ viewport: { width: 1440, height: 900 }, deviceScaleFactor: 1 });
+  const p = await ctx.newPage();
+  const errors = [];
+  p.on('pageerror', (e) => errors.push(e.message));
+  p.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+  const state = () => p.evaluate(() => {
+    const m = window.__mmsim, v = m.space.whole;
+    const vis = (id) => !!document.getElementById(id).offsetParent;
+    return { spatial: m.state.spatial, t: m.state.latest && m.state.latest.t, projected: v.projected, w: v.w, h: v.h,
+      yaw: m.camera.yaw, pitch: m.camera.pitch, view: m.camera.view, e: m.camera.basis().e, drawn: !!v.projected && v.projected.camera === m.camera.version && !!m.space.close.projected && m.space.close.projected.camera === m.camera.version,
+      close: m.space.close.projected,
+      visible: Object.fromEntries(['view-space', 'view-space-close', 'view-error', 'view-overview', 'view-closeup'].map((id) => [id, vis(id)])),
+      cables: m.theme.cables.slice(), tension: m.plots.tension.series.slice(1).map((s) => ({ label: s.label, stroke: s.stroke() })),
+      plottedT: m.plots.tension.data[1].length ? m.plots.tension.data[1][m.plots.tension.data[1].length - 1] : null,
+      heading: document.querySelector('#plot-macro-error h2 span').textContent };
+  });
+  try {
+    await test('spatial room (real server): the LAR scenario uploaded, the page draws it in 3-D, every projected point inside the canvas, no console errors', async () => {
+      await p.goto(URL_, { waitUntil: 'load', timeout: 15000 });
+      await waitFor(async () => (await text(p, '#conn-status')) === 'connected', 6000, 'connected');
+      await p.selectOption('#room-source', 'upload');
+      await p.setInputFiles('#room-file', { name: 'lar-live.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(scenario)) });
+      await p.selectOption('#room-clock', 'realtime');
+      await p.click('#btn-room-create');
+      await waitFor(async () => (await text(p, '#scenario-name')) === 'lar-live', 8000, 'joined the spatial room');
+      const s = await waitFor(async () => { const s = await state(); return s.spatial && s.t > 0.3 && s.projected ? s : { ok: false, t: s.t }; }, 8000, 'spatial frames drawn');
+      assert(s.visible['view-space'] && s.visible['view-space-close'] && s.visible['view-error'] && !s.visible['view-overview'] && !s.visible['view-closeup'], `views shown: ${JSON.stringify(s.visible)}`);
+      const pts = [...s.projected.A, ...s.projected.B, ...s.projected.bodies.map((b) => b.p)];
+      const out = pts.filter(([x, y]) => !(x >= 0 && x <= s.w && y >= 0 && y <= s.h));
+      assert(pts.length === 34 && out.length === 0, `${out.length} of ${pts.length} projected points outside the canvas`);
+      const counts = await pixelCounts(p, ['view-space', 'view-space-close', 'view-error']);
+      assert(counts.every((c) => c.n > 0.01 * c.total), `a 3-D view is blank: ${JSON.stringify(counts.map((c) => [c.id, c.n]))}`);
+      assert(/LCM error/.test(s.heading), `the first plot is headed "${s.heading}"`);
+      assert(errors.length === 0, `console errors: ${JSON.stringify(errors)}`);
+      return `t = ${s.t.toFixed(2)} s; ink ${counts.map((c) => `${c.id} ${(100 * c.n / c.total).toFixed(1)} %`).join(', ')}`;
+    }, 30000);
+
+    await test('spatial room: dragging orbits, Top puts the LCM\'s z axis toward the viewer, Side stands it up, keys orbit', async () => {
+      await p.locator('#view-space').scrollIntoViewIfNeeded();
+      const a = await state();
+      const box = await p.locator('#view-space').boundingBox();
+      await p.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+      await p.mouse.down();
+      await p.mouse.move(box.x + box.width / 2 + 80, box.y + box.height / 2, { steps: 4 });
+      await p.mouse.up();
+      const b = await waitFor(async () => { const s = await state(); return s.drawn ? s : null; }, 2000, 'drawn after the drag');
+      const moved = Math.max(...a.projected.A.map((q, i) => Math.hypot(q[0] - b.projected.A[i][0], q[1] - b.projected.A[i][1])));
+      assert(Math.abs(b.yaw - (a.yaw - 32)) < 1e-6 && moved > 20, `drag of 80 px: yaw ${a.yaw} → ${b.yaw}, winch points moved ${moved.toFixed(1)} px`);
+      await p.click('[data-cam="top"]');
+      const t = await waitFor(async () => { const s = await state(); return s.view === 'top' && s.drawn && Math.abs(s.e[2] - 1) < 1e-12 ? s : null; }, 2000, 'top view');
+      const lcm = t.close.bodies[0], z = lcm.axes[2], x = lcm.axes[0];   // the close-up: the LCM is large there
+      const zl = Math.hypot(z[0] - lcm.p[0], z[1] - lcm.p[1]), xl = Math.hypot(x[0] - lcm.p[0], x[1] - lcm.p[1]);
+      assert(zl < 0.05 * Math.max(xl, 1) && z[2] > lcm.p[2], `top view: LCM z axis ${zl.toFixed(2)} px on screen, depth ${z[2].toFixed(2)} vs ${lcm.p[2].toFixed(2)}`);
+      assert(await p.getAttribute('[data-cam="top"]', 'aria-pressed') === 'true', 'the Top button is not marked pressed');
+      await p.click('[data-cam="side"]');
+      const sd = await waitFor(async () => { const s = await state(); return s.view === 'side' && s.drawn ? s : null; }, 2000, 'side view');
+      const sl = sd.close.bodies[0];
+      assert(sl.axes[2][1] < sl.p[1] - 20 && Math.abs(sl.axes[2][0] - sl.p[0]) < 2, 'side view: the LCM\'s z axis does not point up the screen');
+      await p.focus('#view-space');
+      await p.keyboard.press('ArrowLeft');
+      const k = await state();
+      assert(Math.abs(k.yaw - (sd.yaw - 5)) < 1e-6 && k.view === null, `ArrowLeft: yaw ${sd.yaw} → ${k.yaw}`);
+      await p.click('[data-cam="iso"]');
+      return `drag: yaw ${a.yaw} → ${b.yaw}° (points moved ${moved.toFixed(0)} px); top: z axis ${zl.toFixed(2)} px, x axis ${xl.toFixed(1)} px`;
+    }, 20000);
+
+    await test('spatial room: cable colours match the tension plot (16 series, L1–L8 solid, C1–C8 dashed) and its data the frames\'', async () => {
+      const s = await state();
+      assert(s.tension.length === 16 && s.tension[0].label === 'L1' && s.tension[15].label === 'C8', `tension series ${s.tension.map((x) => x.label).join(',')}`);
+      const bad = s.tension.map((x, i) => [i, x.stroke, s.projected.cableColors[i], s.cables[i % 8]]).filter(([, a, b, c]) => a !== b || b !== c);
+      assert(bad.length === 0, `cable colour mismatches (plot, view, palette): ${JSON.stringify(bad)}`);
+      const last = await p.evaluate(() => { const u = window.__mmsim.plots.tension; const n = u.data[0].length; return { t: u.data[0][n - 1], v: u.data.slice(1).map((c) => c[n - 1]) }; });
+      const f = await p.evaluate((t) => { const h = window.__mmsim.state.history; return h.lastT; }, last.t);
+      assert(last.v.every((v) => typeof v === 'number' && v > 0) && f >= last.t, `plotted tensions ${JSON.stringify(last.v)}`);
+      return `16 cables; tensions at t = ${last.t.toFixed(2)} s from ${Math.min(...last.v).toFixed(0)} to ${Math.max(...last.v).toFixed(0)} N`;
+    });
+
+    await test('spatial room: the planar trajectory editor is off and says why; a gain typed once is sent for all six axes and acknowledged', async () => {
+      assert(await p.locator('#btn-traj-send').isDisabled() && await p.locator('#traj-spatial').isVisible(), 'the trajectory editor should be off with its reason shown');
+      const n0 = await p.evaluate(() => window.__mmsim.conn.nextId);
+      await p.fill('#gain-micro-kp', '6e4');
+      await p.click('#btn-gain-micro');
+      await waitFor(async () => /acknowledged/.test(await text(p, '#gain-micro-msg')), 4000, 'micro gains acknowledged');
+      await waitFor(async () => /k_p = 6e4 ·/.test(await text(p, '#gain-micro-current')), 3000, 'the server\'s gains show kp 6e4 on every axis');
+      assert(await p.evaluate((n) => window.__mmsim.conn.nextId > n, n0), 'no request was sent');
+      return `"${await text(p, '#gain-micro-current')}"`;
+    }, 15000);
+
+    await test('planar rooms unchanged after a spatial one: back in main the 2-D views and 8-cable plots return', async () => {
+      await p.click('#btn-room-leave');
+      const s = await waitFor(async () => { const s = await state(); return !s.spatial && s.t !== null && s.visible['view-overview'] ? s : null; }, 8000, 'back in the planar main room');
+      assert(!s.visible['view-space'] && s.visible['view-closeup'] && s.tension.length === 8 && s.tension[0].label === 'A1' && /Macro error/.test(s.heading),
+        `after leaving: views ${JSON.stringify(s.visible)}, ${s.tension.length} tension series, heading "${s.heading}"`);
+      const counts = await pixelCounts(p, ['view-overview', 'view-closeup', 'view-error']);
+      assert(counts.every((c) => c.n > 0.01 * c.total), `a planar view is blank: ${JSON.stringify(counts.map((c) => [c.id, c.n]))}`);
+      assert(!(await p.locator('#btn-traj-send').isDisabled()) && !(await p.locator('#traj-spatial').isVisible()), 'the trajectory editor is still off in a planar room');
+      assert(errors.length === 0, `console errors: ${JSON.stringify(errors)}`);
+      return `planar again at t = ${s.t.toFixed(2)} s`;
+    }, 15000);
   } finally {
     await ctx.close();
   }

@@ -322,7 +322,7 @@ requestAnimationFrame(frame);
 window.__mmsim = {
   conn, state, views, space, camera, controls, trajectory, rooms, replay, theme, geometry, workspaceUse,
   get history() { return state.history; },
-  plots: plots.instances,
+  get plots() { return plots.instances; },   // replaced when a room of the other kind is joined
   plotter: plots,
   get fps() { return fps; },
   perf,

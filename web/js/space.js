@@ -218,7 +218,7 @@ export class SpatialView extends CanvasView {
     const { center, radius } = this.fit(geo);
     this.center = center;
     this.s = ((Math.min(this.w, this.h) / 2 - 14) / radius) * this.zoom;
-    const out = { anchors: [], A: [], B: [], bodies: [], cableColors: [], center: this.proj(center) };
+    const out = { anchors: [], A: [], B: [], bodies: [], cableColors: [], center: this.proj(center), camera: this.camera.version };
     this.ground(geo, C);
     // cables back to front
     const order = geo.cables.map((cb, i) => i).sort((i, j) => this.proj(mid(geo.cables[i]))[2] - this.proj(mid(geo.cables[j]))[2]);
@@ -255,7 +255,7 @@ export class SpatialView extends CanvasView {
     this.forces(hello, st, geo, C);
     this.labels3d(geo, info, out, C);
     this.gizmo(C);
-    this.note(this.mode === 'whole' ? `view ${fmtLength(2 * radius / this.zoom)} across · drag to orbit, wheel to zoom` : `platforms · view ${fmtLength(2 * radius / this.zoom)} across`, 10, 16, { color: C.muted });
+    this.note(`${this.mode === 'whole' ? 'whole machine' : 'platforms'} · view ${fmtLength(2 * radius / this.zoom)} across`, 10, 16, { color: C.muted });
     this.note(`${this.camera.view || 'orbit'} · yaw ${this.camera.yaw.toFixed(0)}°, elevation ${this.camera.pitch.toFixed(0)}°`, 10, 30, { color: C.muted, size: 10 });
     if (this.mode === 'close') this.note('- - desired pose', 10, 44, { color: C.desired, size: 10 });
     const bar = niceBelow((this.w * 0.28) / this.s);
