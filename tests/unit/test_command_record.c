@@ -2,10 +2,11 @@
  * changes the simulation, the protocol's examples and randomized ones, is written back and
  * read again into the same members bit for bit (times at %.17g, angles through degrees);
  * record lines round-trip; the scenario line reads back into the definition it hands out as
- * canonical, and that prints as the same text. */
+ * canonical, and that prints as the same text; get_scenario's reply reads back bit for bit. */
 #include "testutil.h"
 
 #include <dirent.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -273,6 +274,57 @@ static void scenario_line_is_canonical(void **state) {
   codec_scenario_free(&def);
 }
 
+/* the reply's "scenario" object (and checks its other members) */
+static cJSON *reply_scenario(const char *text, const char *room) {
+  cJSON *msg = cJSON_Parse(text);
+  assert_non_null(msg);
+  assert_string_equal(cJSON_GetObjectItem(msg, "type")->valuestring, "scenario");
+  assert_string_equal(cJSON_GetObjectItem(msg, "id")->valuestring, "gs-1");
+  assert_string_equal(cJSON_GetObjectItem(msg, "room")->valuestring, room);
+  assert_true(cJSON_GetObjectItem(msg, "t")->valuedouble == 2.5);
+  cJSON *sc = cJSON_DetachItemFromObject(msg, "scenario");
+  cJSON_Delete(msg);
+  assert_non_null(sc);
+  return sc;
+}
+
+static void scenario_reply_is_exact(void **state) {
+  (void)state;
+  static SimDef def, back;
+  static SpatialDef sdef, sback;
+  char err[512];
+  /* numbers whose last bit cJSON's 15 digits would lose */
+  assert_int_equal(codec_load_scenario_file("scenarios/paper.json", &def, err, sizeof err), 0);
+  def.dist[0].gust.amp[0][3] = nextafter(def.dist[0].gust.amp[0][3], 1e9);
+  def.gains[SIM_MICRO].kp[1] *= 1 + 3e-16;
+  char *text = codec_encode_scenario_reply(&def, "r7", 2.5, "\"gs-1\"", err, sizeof err);
+  assert_non_null(text);
+  cJSON *sc = reply_scenario(text, "r7");
+  assert_int_equal(codec_scenario_from_json(sc, &back, NULL, err, sizeof err), 0);
+  same_doubles(back.dist[0].gust.amp[0], def.dist[0].gust.amp[0], GUST_MAX_COMPONENTS, "gust amp");
+  same_doubles(back.gains[SIM_MICRO].kp, def.gains[SIM_MICRO].kp, 3, "micro kp");
+  assert_memory_equal(&back.params, &def.params, sizeof back.params);
+  cJSON_Delete(sc);
+  free(text);
+  /* the same for a spatial room's definition */
+  assert_int_equal(codec_load_spatial_scenario_file("scenarios/lar-spatial.json", &sdef, err, sizeof err), 0);
+  sdef.gains[1].kd[4] *= 1 + 3e-16;
+  sdef.robot.body[0].mass = nextafter(sdef.robot.body[0].mass, 0);
+  text = codec_encode_spatial_scenario_reply(&sdef, "main", 2.5, "\"gs-1\"", err, sizeof err);
+  assert_non_null(text);
+  sc = reply_scenario(text, "main");
+  assert_int_equal(codec_spatial_scenario_from_json(sc, &sback, NULL, err, sizeof err), 0);
+  same_doubles(sback.gains[1].kd, sdef.gains[1].kd, 6, "CPM kd");
+  same_doubles(&sback.robot.body[0].mass, &sdef.robot.body[0].mass, 1, "LCM mass");
+  same_doubles(sback.dist[0].gust.amp[1], sdef.dist[0].gust.amp[1], GUST_MAX_COMPONENTS, "gust amp");
+  cJSON_Delete(sc);
+  free(text);
+  codec_spatial_scenario_free(&sback);
+  codec_spatial_scenario_free(&sdef);
+  codec_scenario_free(&back);
+  codec_scenario_free(&def);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(examples_round_trip),
@@ -280,6 +332,7 @@ int main(void) {
     cmocka_unit_test(auth_is_never_written),
     cmocka_unit_test(record_lines_round_trip),
     cmocka_unit_test(scenario_line_is_canonical),
+    cmocka_unit_test(scenario_reply_is_exact),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
