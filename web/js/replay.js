@@ -97,11 +97,8 @@ export class Replay {
     try { rec = parseRecording(await file.text()); } catch (e) { this.msg(`${file.name}: ${e.message}`, 'bad'); return; }
     if (!Number.isFinite(rec.end)) { this.msg(`${file.name}: the recording's scenario has no duration`, 'bad'); return; }
     this.name = file.name;
-    const old = this.room;
-    this.rec = null;
     this.starts = [rec.scenario];
-    if (!(await this.enter(0, rec))) return;
-    if (old) this.conn.request({ type: 'close_room', room: old }).catch(() => {});
+    if (!(await this.enter(0, rec))) return;   // (the previous replay's room is closed)
     const s = $('replay-slider');
     s.min = '0'; s.max = String(rec.end); s.step = 'any'; s.value = '0';
     const runs = rec.runs.length;
