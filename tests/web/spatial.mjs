@@ -3,7 +3,9 @@
 // codec's own output). They run in the page the real server serves, on a canvas of their own.
 
 import fs from 'node:fs';
+import os from 'node:os';
 import path from 'node:path';
+import { spawnSync } from 'node:child_process';
 import { test, assert, deltaE2000, waitFor, text, pixelCounts } from './harness.mjs';
 
 export async function spatialUnitTests({ browser, URL_, root }) {
@@ -132,7 +134,7 @@ export async function spatialUnitTests({ browser, URL_, root }) {
  * views change the projection, the cables carry the tension plot's colours, planar-only controls
  * are off with a reason, and back in the planar main room everything is as before.
  */
-export async function spatialRoomTests({ browser, URL_, root, hello }) {
+export async function spatialRoomTests({ browser, URL_, root, hello, BIN }) {
   if (!hello.room) { console.log('SKIP  spatial rooms: this server has no rooms'); return; }
   const scenario = JSON.parse(fs.readFileSync(path.join(root, 'scenarios/lar-spatial.json'), 'utf8'));
   scenario.robot = JSON.parse(fs.readFileSync(path.join(root, 'robots/lar-spatial.json'), 'utf8'));
@@ -225,9 +227,27 @@ export async function spatialRoomTests({ browser, URL_, root, hello }) {
       return `"${await text(p, '#gain-micro-current')}"`;
     }, 15000);
 
+    await test('spatial room: Scenario JSON is the server\'s spatial scenario (robot inline, the gains in force), and mmsim run runs it', async () => {
+      const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'mmsim-export-spatial-'));
+      try {
+        const [dl] = await Promise.all([p.waitForEvent('download', { timeout: 10000 }), p.click('#btn-export-scenario')]);
+        const file = path.join(dir, 'export.json');
+        await dl.saveAs(file);
+        const sc = JSON.parse(fs.readFileSync(file, 'utf8'));
+        assert(sc.robot && sc.robot.dim === 3 && sc.robot.cables.length === 16, `exported robot ${JSON.stringify(sc.robot).slice(0, 120)}`);
+        assert(sc.gains.CPM && sc.gains.CPM.kp.every((v) => v === 6e4) && sc.disturbances.some((d) => d.kind === 'gust' && d.components), `exported gains ${JSON.stringify(sc.gains)}, disturbances ${JSON.stringify(sc.disturbances).slice(0, 120)}`);
+        fs.writeFileSync(file, JSON.stringify(Object.assign(sc, { duration: 0.2 })));
+        const r = spawnSync(BIN, ['run', '--scenario', file, '--out', path.join(dir, 'run')], { encoding: 'utf8', timeout: 30000 });
+        assert(r.status === 0, `mmsim run of the spatial export: ${r.stderr}`);
+        return `${sc.name}: ${sc.robot.bodies.length} bodies, ${sc.robot.cables.length} cables; mmsim run took it`;
+      } finally {
+        fs.rmSync(dir, { recursive: true, force: true });
+      }
+    }, 40000);
+
     await test('planar rooms unchanged after a spatial one: back in main the 2-D views and 8-cable plots return', async () => {
       await p.click('#btn-room-leave');
-      const s = await waitFor(async () => { const s = await state(); return !s.spatial && s.t !== null && s.visible['view-overview'] ? s : null; }, 8000, 'back in the planar main room');
+      const s = await waitFor(async () => { const s = await state(); return !s.spatial && s.t !== null && s.visible['view-overview'] && s.tension.length === 8 ? s : { ok: false, views: s.visible, series: s.tension.length }; }, 8000, 'back in the planar main room, its plots redrawn');
       assert(!s.visible['view-space'] && s.visible['view-closeup'] && s.tension.length === 8 && s.tension[0].label === 'A1' && /Macro error/.test(s.heading),
         `after leaving: views ${JSON.stringify(s.visible)}, ${s.tension.length} tension series, heading "${s.heading}"`);
       const counts = await pixelCounts(p, ['view-overview', 'view-closeup', 'view-error']);

@@ -17,7 +17,7 @@ import { results, sleep, test, assert, waitFor, watchPage, text, replyTo, pixelC
 import { dashboardTests } from './dashboard.mjs';
 import { layoutTests } from './layout.mjs';
 import { roomsTests } from './rooms.mjs';
-import { spatialUnitTests } from './spatial.mjs';
+import { spatialUnitTests, spatialRoomTests } from './spatial.mjs';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const root = path.resolve(here, '../..');
@@ -272,6 +272,7 @@ try {
   await layoutTests({ browser, URL_ });
   await spatialUnitTests({ browser, URL_, root });
   await roomsTests({ browser, URL_, BIN, hello: log.received.find((m) => m.type === 'hello') });
+  await spatialRoomTests({ browser, URL_, root, BIN, hello: log.received.find((m) => m.type === 'hello') });
 
   await test('pause stops sim time; step advances it by dt; resume restarts it', async () => {
     await page.click('#btn-pause');
