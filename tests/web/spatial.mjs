@@ -106,7 +106,7 @@ export async function spatialUnitTests({ browser, URL_, root }) {
       return `ΔE of the tether pixels to their palette colour: ${dE.map((d) => d.toFixed(1)).join(', ')}`;
     });
 
-    await test('3-D view: drag orbits, the wheel zooms, arrow keys orbit', async () => {
+    await test('3-D view: drag orbits, the wheel and a pinch zoom, arrow keys orbit', async () => {
       await draw('whole', { view: 'iso' });
       const before = await p.evaluate(() => ({ yaw: window.__spCam.yaw, pitch: window.__spCam.pitch, zoom: window.__spView.zoom }));
       await p.mouse.move(200, 240);
@@ -120,8 +120,18 @@ export async function spatialUnitTests({ browser, URL_, root }) {
       assert(Math.abs(after.yaw - (before.yaw - 24)) < 1e-6, `a 60 px drag should turn the yaw by −24°: ${before.yaw} → ${after.yaw}`);
       assert(Math.abs(after.pitch - (before.pitch + 8 + 5)) < 1e-6, `drag 20 px down and ArrowUp should raise the elevation by 13°: ${before.pitch} → ${after.pitch}`);
       assert(after.zoom > before.zoom * 1.2, `the wheel did not zoom in: ${before.zoom} → ${after.zoom}`);
+      // a pinch: two touch pointers moving apart from 100 to 200 px zoom in by 2
+      const pinch = await p.evaluate(() => {
+        const c = document.getElementById('sp-test'), v = window.__spView, z0 = v.zoom, yaw0 = window.__spCam.yaw;
+        const ev = (type, id, x) => c.dispatchEvent(new PointerEvent(type, { pointerId: id, pointerType: 'touch', clientX: x, clientY: 200, bubbles: true }));
+        ev('pointerdown', 11, 190); ev('pointerdown', 12, 290);
+        for (let k = 1; k <= 5; k++) { ev('pointermove', 11, 190 - 10 * k); ev('pointermove', 12, 290 + 10 * k); }
+        ev('pointerup', 11, 140); ev('pointerup', 12, 340);
+        return { ratio: v.zoom / z0, yaw: window.__spCam.yaw - yaw0 };
+      });
+      assert(Math.abs(pinch.ratio - 2) < 1e-9 && pinch.yaw === 0, `a pinch from 100 to 200 px zoomed by ${pinch.ratio} and turned the yaw by ${pinch.yaw}°`);
       assert(errors.length === 0, `page errors: ${JSON.stringify(errors)}`);
-      return `yaw ${before.yaw} → ${after.yaw}°, elevation ${before.pitch} → ${after.pitch}°, zoom ${before.zoom} → ${after.zoom.toFixed(2)}`;
+      return `yaw ${before.yaw} → ${after.yaw}°, elevation ${before.pitch} → ${after.pitch}°, zoom ${before.zoom} → ${after.zoom.toFixed(2)}; pinch ×${pinch.ratio}`;
     });
   } finally {
     await ctx.close();

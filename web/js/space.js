@@ -153,7 +153,7 @@ export class SpatialView extends CanvasView {
     const ptrs = new Map();
     let pinch = null;
     cv.addEventListener('pointerdown', (e) => {
-      cv.setPointerCapture(e.pointerId);
+      try { cv.setPointerCapture(e.pointerId); } catch { /* a pointer already gone */ }
       ptrs.set(e.pointerId, [e.clientX, e.clientY]);
       if (ptrs.size === 2) { const [a, b] = [...ptrs.values()]; pinch = { d: Math.hypot(a[0] - b[0], a[1] - b[1]), zoom: this.zoom }; }
     });
