@@ -92,18 +92,26 @@ printf '{"scenario": "%s/scenarios/lar-spatial.json", "grid": {"duration": [2]},
   "$PWD" "$sp_runs" >"$tmp/spatial.json"
 echo "sweep bench: spatial sweep, load average $(cut -d' ' -f1-3 /proc/loadavg) at its start"
 : >"$tmp/s0"; : >"$tmp/s1"; : >"$tmp/s2"
-for r in $(seq "$reps"); do
+# one line "runs/s runs-per-CPU-second" per repetition: the rate the sweep reports, and its runs
+# over the CPU seconds of every process (steadier than wall time on a shared machine)
+spatial_run() {
+  local f=$1; shift
   rm -rf "$tmp/s"
-  "$mmsim" sweep "$tmp/spatial.json" --out "$tmp/s" 2>/dev/null | sed -E 's/.*\(([0-9.]+) runs\/s\).*/\1/' >>"$tmp/s0"
-  for n in 1 2; do
-    rm -rf "$tmp/s"
-    mpirun --bind-to none -n $n "$mmsim" sweep "$tmp/spatial.json" --out "$tmp/s" 2>/dev/null |
-      sed -E 's/.*\(([0-9.]+) runs\/s\).*/\1/' >>"$tmp/s$n"
-  done
+  TIMEFORMAT='%U %S'
+  { time "$@" sweep "$tmp/spatial.json" --out "$tmp/s" >"$tmp/s.out" 2>/dev/null; } 2>"$tmp/time"
+  rate=$(sed -E 's/.*\(([0-9.]+) runs\/s\).*/\1/' "$tmp/s.out")
+  awk -v r="$rate" -v n="$sp_runs" '{ printf "%s %.1f\n", r, n / ($1 + $2) }' "$tmp/time" >>"$f"
+}
+for r in $(seq "$reps"); do
+  spatial_run "$tmp/s0" "$mmsim"
+  spatial_run "$tmp/s1" mpirun --bind-to none -n 1 "$mmsim"
+  spatial_run "$tmp/s2" mpirun --bind-to none -n 2 "$mmsim"
 done
-echo "sweep bench: spatial runs/s of each repetition: one process $(tr '\n' ';' <"$tmp/s0")  -n 1 $(tr '\n' ';' <"$tmp/s1")  -n 2 $(tr '\n' ';' <"$tmp/s2")"
-s0=$(sort -g "$tmp/s0" | tail -1); s1=$(sort -g "$tmp/s1" | tail -1); s2=$(sort -g "$tmp/s2" | tail -1)
-awk -v s0="$s0" -v s1="$s1" -v s2="$s2" -v n="$sp_runs" -v reps="$reps" 'BEGIN {
+echo "sweep bench: spatial (runs/s, runs per CPU s) of each repetition: one process $(tr '\n' ';' <"$tmp/s0")  -n 1 $(tr '\n' ';' <"$tmp/s1")  -n 2 $(tr '\n' ';' <"$tmp/s2")"
+s0=$(cut -d' ' -f1 "$tmp/s0" | sort -g | tail -1); s1=$(cut -d' ' -f1 "$tmp/s1" | sort -g | tail -1); s2=$(cut -d' ' -f1 "$tmp/s2" | sort -g | tail -1)
+c0=$(cut -d' ' -f2 "$tmp/s0" | sort -g | tail -1); c1=$(cut -d' ' -f2 "$tmp/s1" | sort -g | tail -1); c2=$(cut -d' ' -f2 "$tmp/s2" | sort -g | tail -1)
+awk -v s0="$s0" -v s1="$s1" -v s2="$s2" -v c0="$c0" -v c1="$c1" -v c2="$c2" -v n="$sp_runs" -v reps="$reps" 'BEGIN {
   printf "sweep bench: %d spatial runs (LAR, 2 s simulated each), best of %d: one process %.1f runs/s, " \
-         "mpirun -n 1 %.1f runs/s, -n 2 %.1f runs/s: scaling %.2f\n", n, reps, s0, s1, s2, s2 / s1 }'
+         "mpirun -n 1 %.1f runs/s, -n 2 %.1f runs/s: scaling %.2f\n", n, reps, s0, s1, s2, s2 / s1
+  printf "sweep bench: spatial runs per CPU second (all processes): one process %.1f, -n 1 %.1f, -n 2 %.1f\n", c0, c1, c2 }'
 echo "sweep bench: load average $(cut -d' ' -f1-3 /proc/loadavg) at the end"
