@@ -78,7 +78,8 @@ int ssim_advance(SpatialSim *s, double t);
  * state at the last IDA step (the frame shows it). Calling it again with the same t goes on
  * where it stopped: an advance cut into any number of calls is the same solution, bit for bit,
  * as one call (max_steps counts across the calls). 0 at t, -1 on solver failure. */
-#define SSIM_SLICE_STEPS 20
+#define SSIM_SLICE_STEPS 2     /* a stiff robot with the tension LP takes ~4 ms a step (26 LP solves
+                                  for the Jacobian): 20 would overrun a tick's budget tenfold */
 int ssim_advance_until(SpatialSim *s, double t, double deadline);
 
 /* Back to t = 0 and the initial state with the definition given to ssim_create (ssim_reset),

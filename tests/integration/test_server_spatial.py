@@ -4,7 +4,8 @@ protocol/schema; a lock-step LAR room stepped to t equals `mmsim run --scenario
 scenarios/lar-spatial.json`'s run.csv at the same times to the frame's 9 digits, with bad spatial
 commands (3 gains, an unknown body, set_trajectory) refused with named errors between the steps
 and changing nothing; a planar room beside it works as before; spatial set_gains, set_resolver
-and disturbance have their spatial meaning (get_scenario shows them); subscribe field sets select spatial groups; a late
+and disturbance have their spatial meaning (get_scenario shows them); a long stiff step is cut by
+the tick budget (step_progress) while main keeps its frames; subscribe field sets select spatial groups; a late
 joiner after a spatial failure sees the reason; GET /rooms, /metrics and /healthz tell of it;
 --record DIR records a spatial room, and its recording replayed in a lock-step room gives the
 same frames."""
@@ -265,12 +266,54 @@ async def recorded_and_replayed(srv, rec_dir):
     await close(ws)
 
 
+async def long_step_is_cut(srv):
+    """a 60 s step of a stiff spatial room (gains 1e10, the LP; lock-step: it stops at 15 s) is cut by the tick budget: it
+    goes on over later ticks with step_progress events while main's realtime LAR keeps its frames"""
+    a, w = await connect(srv), await connect(srv)
+    await hello(a)
+    await hello(w)
+    r = await req(a, {"type": "create_room", "id": "cs", "scenario": "lar-spatial", "clock": "lockstep"})
+    await join(a, r["room"], 7)
+    for b in ("LCM", "CPM"):
+        await req(a, {"type": "set_gains", "id": f"s{b}", "body": b, "kp": [1e10] * 6, "kd": [1e10] * 6})
+    await req(a, {"type": "set_resolver", "id": "slp", "resolver": "feasible"})
+    await a.send(json.dumps({"type": "step", "id": "long", "dt": 60}))
+    progress, frames = [], 0
+
+    async def read_progress():
+        while len(progress) < 3:
+            m = await recv(a, 10)
+            if m.get("event") == "step_progress":
+                V.validate(m)
+                progress.append(m)
+
+    async def watch():
+        nonlocal frames
+        end = asyncio.get_running_loop().time() + 3
+        while asyncio.get_running_loop().time() < end:
+            try:
+                m = await asyncio.wait_for(w.recv(), end - asyncio.get_running_loop().time())
+            except asyncio.TimeoutError:
+                break
+            frames += json.loads(m)["type"] == "state"
+    await asyncio.gather(read_progress(), watch())
+    ts = [m["t"] for m in progress]
+    check(ts == sorted(ts) and ts[-1] > ts[0] and all(m["target"] == 15 for m in progress), f"step_progress {progress}")
+    check(frames >= 45, f"main's watcher got {frames} frames in 3 s during the long step")
+    await req(w, {"type": "close_room", "id": "xs", "room": r["room"]})
+    print(f"a 60 s step of a stiff spatial room: {len(progress)} step_progress events (t {ts[0]:.3g} .. {ts[-1]:.3g} s), "
+          f"main's watcher {frames} frames in 3 s meanwhile; the room closes mid-step")
+    for ws in (a, w):
+        await close(ws)
+
+
 def main():
     with tempfile.TemporaryDirectory(prefix="mmsim-spatial-") as tmp, Server("--scenario", str(LAR)) as srv:
         asyncio.run(realtime_main(srv))
         asyncio.run(lockstep_vs_run(srv, tmp))
         asyncio.run(side_by_side(srv))
         asyncio.run(late_joiner_after_failure(srv))
+        asyncio.run(long_step_is_cut(srv))
         check(srv.alive(), "server died")
     with tempfile.TemporaryDirectory(prefix="mmsim-spatial-rec-") as rec, Server("--record", rec) as srv:
         asyncio.run(recorded_and_replayed(srv, rec))
