@@ -117,6 +117,7 @@ typedef struct RoomSummary {
   const char *failure;                /* the solver's message, "" if none */
   double t;                           /* s */
   int clients, failed, lap;
+  const char *kind;                   /* "planar" or "spatial" (its simulator); NULL: left out */
 } RoomSummary;
 
 /* {"rooms":[...]} (GET /rooms; id_json NULL) or, with type_rooms, the list_rooms reply

@@ -19,6 +19,7 @@ static cJSON *room_json(const RoomSummary *r) {
   if (r->failure && r->failure[0]) cJSON_AddStringToObject(o, "failure", r->failure);
   else cJSON_AddNullToObject(o, "failure");
   cJSON_AddNumberToObject(o, "lap", r->lap);
+  if (r->kind) cJSON_AddStringToObject(o, "kind", r->kind);
   return o;
 }
 

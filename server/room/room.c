@@ -195,7 +195,8 @@ double room_idle_s(const Room *r, double now) { return r->clients > 0 ? 0.0 : no
 RoomSummary room_info(const Room *r) {
   int failed = eng_failed(r);
   RoomSummary i = {r->cfg.id, r->cfg.name, room_clock_name(r->cfg.clock), run_state(r),
-                   failed ? eng_error(r) : "", eng_t(r), r->clients, failed, r->lap};
+                   failed ? eng_error(r) : "", eng_t(r), r->clients, failed, r->lap,
+                   r->eng.ops->spatial ? "spatial" : "planar"};
   return i;
 }
 
@@ -203,7 +204,6 @@ const char *room_id(const Room *r) { return r->cfg.id; }
 RoomClock room_clock(const Room *r) { return r->cfg.clock; }
 double room_t(const Room *r) { return eng_t(r); }
 int room_failed(const Room *r) { return eng_failed(r); }
-int room_spatial(const Room *r) { return r->eng.ops->spatial; }
 const CommandLimits *room_limits(const Room *r) { return &r->lim; }
 double room_time_scale(const Room *r) { return r->time_scale; }
 int room_paused(const Room *r) { return r->paused; }

@@ -136,7 +136,6 @@ const char *room_id(const Room *r);
 RoomClock room_clock(const Room *r);
 double room_t(const Room *r);            /* s, the simulation's time */
 int room_failed(const Room *r);          /* 1 after a solver failure */
-int room_spatial(const Room *r);         /* 1 for a spatial room */
 const CommandLimits *room_limits(const Room *r);
 double room_time_scale(const Room *r);
 int room_paused(const Room *r);

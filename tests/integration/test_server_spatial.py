@@ -180,7 +180,7 @@ async def side_by_side(srv):
     check(e["code"] == "bad_field" and e["field"] == "kp", f"6 gains in a planar room: {e}")
     await req(ws, {"type": "set_gains", "id": "g3", "stage": "macro", "kp": [1e4] * 3, "kd": [1e4] * 3})
     rooms = json.loads(get(srv, "/rooms"))["rooms"]
-    check([x["id"] for x in rooms] == ["main", r["room"]], f"GET /rooms {rooms}")
+    check([(x["id"], x["kind"]) for x in rooms] == [("main", "spatial"), (r["room"], "planar")], f"GET /rooms {rooms}")
     metrics = get(srv, "/metrics")
     check("mmsim_sim_time_seconds" in metrics and "mmsim_solver_steps_total" in metrics, "metrics")
     health = json.loads(get(srv, "/healthz"))
