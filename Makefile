@@ -139,7 +139,7 @@ report: build
 
 $(FUZZ_DIR)/%.o: %.c
 	@mkdir -p $(dir $@)
-	clang $(FUZZ_FLAGS) $(PKG_CFLAGS) -c $< -o $@
+	clang $(FUZZ_FLAGS) $(PKG_CFLAGS) -MMD -MP -c $< -o $@
 
 $(FUZZ_DIR)/fuzz_%: tests/fuzz/fuzz_%.c $(FUZZ_OBJ)
 	clang $(FUZZ_FLAGS) -fsanitize=fuzzer $(PKG_CFLAGS) -o $@ $< $(FUZZ_OBJ) $(SUNDIALS_LIBS) $(GLPK_LIBS) $(PKG_LIBS) -lm
@@ -183,4 +183,4 @@ integration-asan: deps
 clean:
 	rm -rf $(BUILD) build
 
--include $(LIB_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(MPI_OBJ:.o=.d)
+-include $(LIB_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(MPI_OBJ:.o=.d) $(FUZZ_OBJ:.o=.d)
