@@ -6,11 +6,13 @@
 # second each (bench/fanout_client.c, compiled here), and report frames per second received,
 # p50/p99 frame age (state built -> client receipt), whether the simulation kept real time,
 # the command round trip (sent -> ack, p50/p99), server CPU (% of one core) and RSS.
+# Then SIGTERM with 1000 clients connected (the time to exit), and 300 watchers at 120 Hz over
+# 1..32 distinct subscriptions (server CPU, encodes per tick).
 # Then the rooms: lock-step round trips with bench/lockstep_client.c and bench/python_lockstep.py,
 # and 16 realtime rooms plus a lock-step room at once (bench/rooms_bench.py: frame rate, real
 # time, CPU per room); a realtime spatial LAR room (bench/spatial_room_bench.py: rate, real time,
 # CPU) and lock-step LAR round trips (lockstep_client.c).
-# Loopback only, bounded: BENCH_SECONDS (default 10) of measurement per N, about 80 s in all.
+# Loopback only, bounded: BENCH_SECONDS (default 10) of measurement per run, about 3 minutes in all.
 # Fails if a client could not connect or the server died; otherwise it reports.
 # usage: bench/run-bench.sh PATH/TO/mmsim
 set -euo pipefail
