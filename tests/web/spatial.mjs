@@ -160,6 +160,14 @@ export async function spatialRoomTests({ browser, URL_, root, hello, BIN }) {
     return { spatial: m.state.spatial, t: m.state.latest && m.state.latest.t, projected: v.projected, w: v.w, h: v.h,
       yaw: m.camera.yaw, pitch: m.camera.pitch, view: m.camera.view, e: m.camera.basis().e, drawn: !!v.projected && v.projected.camera === m.camera.version && !!m.space.close.projected && m.space.close.projected.camera === m.camera.version,
       close: m.space.close.projected,
+      overlaps: ['whole', 'close'].flatMap((k) => {
+        const ls = m.space[k].labels, bad = [];
+        for (let i = 0; i < ls.length; i++) for (let j = i + 1; j < ls.length; j++) {
+          const a = ls[i], b = ls[j];
+          if (a.x < b.x + b.w - 0.5 && b.x < a.x + a.w - 0.5 && a.y < b.y + b.h - 0.5 && b.y < a.y + a.h - 0.5) bad.push(`${k}: "${a.text}" over "${b.text}"`);
+        }
+        return bad;
+      }),
       visible: Object.fromEntries(['view-space', 'view-space-close', 'view-error', 'view-overview', 'view-closeup'].map((id) => [id, vis(id)])),
       cables: m.theme.cables.slice(), tension: m.plots.tension.series.slice(1).map((s) => ({ label: s.label, stroke: s.stroke() })),
       plottedT: m.plots.tension.data[1].length ? m.plots.tension.data[1][m.plots.tension.data[1].length - 1] : null,
@@ -186,7 +194,7 @@ export async function spatialRoomTests({ browser, URL_, root, hello, BIN }) {
       return `t = ${s.t.toFixed(2)} s; ink ${counts.map((c) => `${c.id} ${(100 * c.n / c.total).toFixed(1)} %`).join(', ')}`;
     }, 30000);
 
-    await test('spatial room: dragging orbits, Top puts the LCM\'s z axis toward the viewer, Side stands it up, keys orbit', async () => {
+    await test('spatial room: dragging orbits, Top puts the LCM\'s z axis toward the viewer, Side stands it up, keys orbit; no two labels overlap', async () => {
       await p.locator('#view-space').scrollIntoViewIfNeeded();
       const a = await state();
       const box = await p.locator('#view-space').boundingBox();
@@ -203,9 +211,11 @@ export async function spatialRoomTests({ browser, URL_, root, hello, BIN }) {
       const zl = Math.hypot(z[0] - lcm.p[0], z[1] - lcm.p[1]), xl = Math.hypot(x[0] - lcm.p[0], x[1] - lcm.p[1]);
       assert(zl < 0.05 * Math.max(xl, 1) && z[2] > lcm.p[2], `top view: LCM z axis ${zl.toFixed(2)} px on screen, depth ${z[2].toFixed(2)} vs ${lcm.p[2].toFixed(2)}`);
       assert(await p.getAttribute('[data-cam="top"]', 'aria-pressed') === 'true', 'the Top button is not marked pressed');
+      assert(t.overlaps.length === 0 && b.overlaps.length === 0, `labels overlap in the 3-D views: ${[...t.overlaps, ...b.overlaps].join('; ')}`);
       await p.click('[data-cam="side"]');
       const sd = await waitFor(async () => { const s = await state(); return s.view === 'side' && s.drawn ? s : null; }, 2000, 'side view');
       const sl = sd.close.bodies[0];
+      assert(sd.overlaps.length === 0, `labels overlap in the side views: ${sd.overlaps.join('; ')}`);
       assert(sl.axes[2][1] < sl.p[1] - 20 && Math.abs(sl.axes[2][0] - sl.p[0]) < 2, 'side view: the LCM\'s z axis does not point up the screen');
       await p.focus('#view-space');
       await p.keyboard.press('ArrowLeft');
