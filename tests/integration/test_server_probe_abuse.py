@@ -273,6 +273,11 @@ def main():
         for round in (1, 2):
             for kind in kinds:
                 run("churn", f"{CHURN} x {kind}, round {round}", lambda k=kind: churn(srv, k))
+            # RSS in the steady state: once the server has closed every churned connection
+            for _ in range(100):
+                if srv.fds() == fds0:
+                    break
+                time.sleep(0.05)
             rss.append(srv.rss_kb())
         fds1 = srv.fds()
         print(f"churn: 2 x {CHURN} cycles of each of {len(kinds)} kinds: RSS {rss[0]} -> {rss[1]} -> "
