@@ -265,6 +265,22 @@ export async function spatialRoomTests({ browser, URL_, root, hello, BIN }) {
       }
     }, 40000);
 
+    await test('spatial room: a 100 kN push on the LCM: the header warns of cables asked to push or at their limit, by name', async () => {
+      assert((await text(p, '#warnings')) === '', `a warning before the push: "${await text(p, '#warnings')}"`);
+      await p.selectOption('#dist-target', 'macro');
+      await p.selectOption('#dist-kind', 'step');
+      await p.fill('#dist-magnitude', '100000');
+      await p.fill('#dist-direction', '0');
+      await p.fill('#dist-duration', '0');
+      await p.click('#btn-inject');
+      await waitFor(async () => /added/.test(await text(p, '#dist-msg')), 4000, 'the push acknowledged');
+      const w = await waitFor(async () => { const w = await text(p, '#warnings'); return /cables? [LC]\d.* (asked to push|at the tension limit)/.test(w) ? w : null; }, 8000, 'a warning naming cables');
+      const f = await p.evaluate(() => window.__mmsim.state.latest.cables);
+      const named = [...w.matchAll(/\b([LC]\d)\b/g)].map((m) => m[1]);
+      assert(f.push.some(Boolean) || f.saturated.some(Boolean), `the warning "${w}" but no cable pushes or saturates in the latest frame`);
+      return `"${w}" (${named.length} cables named)`;
+    }, 20000);
+
     await test('planar rooms unchanged after a spatial one: back in main the 2-D views and 8-cable plots return', async () => {
       await p.click('#btn-room-leave');
       const s = await waitFor(async () => { const s = await state(); return !s.spatial && s.t !== null && s.visible['view-overview'] && s.tension.length === 8 ? s : { ok: false, views: s.visible, series: s.tension.length }; }, 8000, 'back in the planar main room, its plots redrawn');
@@ -273,6 +289,7 @@ export async function spatialRoomTests({ browser, URL_, root, hello, BIN }) {
       const counts = await pixelCounts(p, ['view-overview', 'view-closeup', 'view-error']);
       assert(counts.every((c) => c.n > 0.01 * c.total), `a planar view is blank: ${JSON.stringify(counts.map((c) => [c.id, c.n]))}`);
       assert(!(await p.locator('#btn-traj-send').isDisabled()) && !(await p.locator('#traj-spatial').isVisible()), 'the trajectory editor is still off in a planar room');
+      assert(!/asked to push|tension limit/.test(await text(p, '#warnings')), `the spatial room's warning is still shown: "${await text(p, '#warnings')}"`);
       assert(errors.length === 0, `console errors: ${JSON.stringify(errors)}`);
       return `planar again at t = ${s.t.toFixed(2)} s`;
     }, 15000);

@@ -12,7 +12,7 @@ import { notify, setupTabs, setupKeys, download, canvasPng } from './ui.js';
 import { scenarioOf } from './export.js';
 import { Rooms, roomUrl } from './rooms.js';
 import { Replay } from './replay.js';
-import { Camera, SpatialView, isSpatial } from './space.js';
+import { Camera, SpatialView, isSpatial, spatialCables } from './space.js';
 
 const $ = (id) => document.getElementById(id);
 const query = new URLSearchParams(location.search);
@@ -203,7 +203,7 @@ function updateStats() {
   controls.showGains(false);
   // workspace warnings (of the planar robot)
   const warn = [];
-  if (state.spatial) { $('warnings').textContent = ''; return; }
+  if (state.spatial) { showWarnings(spatialWarnings(f)); return; }
   const geo = geometry(state.hello, f);
   const use = workspaceUse(geo);
   if (use.macro > 0.8) warn.push(`macro platform at ${(100 * use.macro).toFixed(0)} % of the base circle`);
@@ -214,8 +214,26 @@ function updateStats() {
     if (want.macro > 0.8 && use.macro <= 0.8) warn.push(`desired macro pose at ${(100 * want.macro).toFixed(0)} % of the base circle`);
     if (want.micro > 0.8 && use.micro <= 0.8) warn.push(`desired micro pose at ${(100 * want.micro).toFixed(0)} % of its workspace`);
   }
+  showWarnings(warn);
+}
+
+function showWarnings(warn) {
   const w = warn.length ? `⚠ ${warn.join('; ')}` : '';
   if ($('warnings').textContent !== w) $('warnings').textContent = w;
+}
+
+/** A spatial robot's cables: at their tension limit, asked to push, or no feasible tensions. */
+function spatialWarnings(f) {
+  const cab = f.cables;
+  if (!cab || !Array.isArray(cab.tension)) return [];
+  const info = spatialCables(state.hello.robot);
+  const names = (flags) => info.filter((c, i) => flags && flags[i]).map((c) => c.name);
+  const warn = [];
+  const sat = names(cab.saturated), push = names(cab.push);
+  if (sat.length) warn.push(`${sat.length === 1 ? 'cable' : 'cables'} ${sat.join(', ')} at the tension limit`);
+  if (push.length) warn.push(`${push.length === 1 ? 'cable' : 'cables'} ${push.join(', ')} asked to push`);
+  if (cab.infeasible) warn.push('no feasible tensions (the tension LP is infeasible)');
+  return warn;
 }
 
 // ------------------------------------------------------------------ render loop
