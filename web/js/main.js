@@ -88,6 +88,10 @@ function onMessage(msg) {
       state.onHello(msg);
       showKind();
       controls.onHello(msg);
+      // the room's clock decides the run controls at once, not at its first frame (a lock-step
+      // room may send none before a step)
+      lastEnabledKey = '';
+      controls.setEnabled(conn.connected, null);
       rooms.onHello(msg);
       replay.onHello(msg);
       fastRate = false;
@@ -149,7 +153,6 @@ function showKind() {
   $('dist-target').options[0].textContent = spatial ? `${names[0]} (body 0)` : 'macro (F_D)';
   $('dist-target').options[1].textContent = spatial ? `${names[1]} (body 1)` : 'micro (F_d)';
   $('dist-torque-label').textContent = spatial ? 'moment z' : 'torque';
-  if (controls) controls.setEnabled(conn.connected, state.latest);
 }
 
 function camButtons() {
