@@ -123,6 +123,36 @@ async def realtime_main(srv):
     await close(ws)
 
 
+async def end_of_run_restarts(srv):
+    """a realtime spatial room at time scale 50 reaches its 15 s end, restarts from t = 0 keeping
+    the gains set (lap 1), and a reset brings the scenario's gains back"""
+    ws = await connect(srv)
+    await hello(ws)
+    r = await req(ws, {"type": "create_room", "id": "ce", "scenario": "lar-spatial"})
+    await join(ws, r["room"], 8)
+    await req(ws, {"type": "set_gains", "id": "eg", "stage": "micro", "kp": [7e4] * 6, "kd": [1e4] * 6})
+    await req(ws, {"type": "set_time_scale", "id": "ets", "time_scale": 50})
+    ev = await wait_for(ws, lambda m: m.get("event") == "end_of_run", 20)
+    V.validate(ev)
+    check(ev["behaviour"] == "restart" and ev["lap"] == 1 and ev["t"] == 15, f"end_of_run {ev}")
+    f = await wait_for(ws, lambda m: m["type"] == "state" and m["t"] < 5, 10)
+    check_spatial_frame(f)
+    b = await connect(srv)
+    await hello(b)
+    h = await join(b, r["room"], 9)
+    check(h["lap"] == 1 and h["gains"]["micro"]["kp"] == [7e4] * 6, f"after the restart: lap {h['lap']}, gains {h['gains']['micro']}")
+    seen = []
+    await ws.send(json.dumps({"type": "reset", "id": "er"}))
+    await wait_for(ws, lambda m: m.get("id") == "er", 5, seen)
+    ev = next((m for m in seen if m.get("event") == "gains_changed"), {})
+    check(ev["body"] == "CPM" and ev["kp"] == [5e4] * 3 + [2e5] * 3, f"reset announces the scenario's gains: {ev}")
+    await req(ws, {"type": "close_room", "id": "xe", "room": r["room"]})
+    print("a realtime spatial room at time scale 50: end_of_run at 15 s, restart with the gains kept (lap 1), "
+          "reset announces the scenario's gains")
+    for w in (ws, b):
+        await close(w)
+
+
 async def lockstep_vs_run(srv, tmp):
     ws = await connect(srv)
     await hello(ws)
@@ -310,6 +340,7 @@ async def long_step_is_cut(srv):
 def main():
     with tempfile.TemporaryDirectory(prefix="mmsim-spatial-") as tmp, Server("--scenario", str(LAR)) as srv:
         asyncio.run(realtime_main(srv))
+        asyncio.run(end_of_run_restarts(srv))
         asyncio.run(lockstep_vs_run(srv, tmp))
         asyncio.run(side_by_side(srv))
         asyncio.run(late_joiner_after_failure(srv))
