@@ -293,6 +293,34 @@ export async function spatialRoomTests({ browser, URL_, root, hello, BIN }) {
       assert(errors.length === 0, `console errors: ${JSON.stringify(errors)}`);
       return `planar again at t = ${s.t.toFixed(2)} s`;
     }, 15000);
+
+    await test('a dim-2 robot of another shape (planar-2x6, served as a spatial room): the 3-D views from the top, 12 cables M1–M6 and m1–m6, gains in the plane', async () => {
+      const sc = JSON.parse(fs.readFileSync(path.join(root, 'scenarios/planar-2x6.json'), 'utf8'));
+      sc.robot = JSON.parse(fs.readFileSync(path.join(root, 'robots/planar-2x6.json'), 'utf8'));
+      sc.name = 'plane-live';
+      await p.selectOption('#room-source', 'upload');
+      await p.setInputFiles('#room-file', { name: 'plane-live.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(sc)) });
+      await p.selectOption('#room-clock', 'realtime');
+      await p.click('#btn-room-create');
+      await waitFor(async () => (await text(p, '#scenario-name')) === 'plane-live', 8000, 'joined the planar-2x6 room');
+      const s = await waitFor(async () => { const s = await state(); return s.spatial && s.t > 0.2 && s.drawn && s.tension.length === 12 ? s : { ok: false, t: s.t, n: s.tension.length }; }, 8000, 'its frames drawn in the 3-D views');
+      assert(s.view === 'top' && s.visible['view-space'] && !s.visible['view-overview'], `camera ${s.view}, views ${JSON.stringify(s.visible)}`);
+      const labels = s.tension.map((x) => x.label).join(',');
+      assert(labels === 'M1,M2,M3,M4,M5,M6,m1,m2,m3,m4,m5,m6', `tension series ${labels}`);
+      // gains in the plane: one number is x, y and the angle
+      await p.fill('#gain-macro-kd', '2e7');
+      await p.click('#btn-gain-macro');
+      await waitFor(async () => /acknowledged/.test(await text(p, '#gain-macro-msg')), 4000, 'macro gains acknowledged');
+      const kd = await p.evaluate(() => window.__mmsim.state.gains.macro.kd);
+      assert(JSON.stringify(kd) === '[20000000,20000000,0,0,0,20000000]', `macro kd in force ${JSON.stringify(kd)}`);
+      const pts = [...s.projected.A, ...s.projected.B, ...s.projected.bodies.map((b) => b.p)];
+      const out = pts.filter(([x, y]) => !(x >= 0 && x <= s.w && y >= 0 && y <= s.h));
+      assert(pts.length === 26 && out.length === 0 && s.overlaps.length === 0, `${out.length} of ${pts.length} points outside the canvas; overlaps ${s.overlaps.join('; ')}`);
+      await p.click('#btn-room-leave');
+      await waitFor(async () => { const s = await state(); return !s.spatial && s.visible['view-overview'] && s.tension.length === 8; }, 8000, 'back in the planar main room');
+      assert(errors.length === 0, `console errors: ${JSON.stringify(errors)}`);
+      return `t = ${s.t.toFixed(2)} s, top view, 12 cables; K_D 2e7 sent as ${JSON.stringify(kd)}`;
+    }, 30000);
   } finally {
     await ctx.close();
   }

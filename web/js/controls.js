@@ -170,13 +170,24 @@ export class Controls {
     this.command(msg, 'dist-msg', `${kind} on ${target} added`);
   }
 
+  /** A room of a dim-2 robot file: spatial frames and gains, in the plane. */
+  plane() { return !!(this.state.spatial && this.state.hello && this.state.hello.robot.dim === 2); }
+
+  /** Gains as shown: a dim-2 robot file's x, y and angle (its 6 with the out-of-plane ones 0). */
+  shown(a) { return this.plane() && Array.isArray(a) && a.length === 6 ? [a[0], a[1], a[5]] : a; }
+
   applyGains(stage) {
     const cur = this.state.gains && this.state.gains[stage];
     const parse = (k) => {
       const text = $(`gain-${stage}-${k}`).value.trim();
       if (text === '' && cur) return cur[k];
       const toks = text.split(/[\s,;]+/).filter((x) => x !== '').map(typedValue);
-      // one number: every axis (3 of a planar stage, 6 of a spatial body)
+      // one number: every axis (3 of a planar stage, 6 of a spatial body); a dim-2 robot file's
+      // room takes 6 with the out-of-plane ones 0 (x, y, 0, 0, 0, angle)
+      if (this.plane()) {
+        if (toks.length === 1) return [toks[0], toks[0], 0, 0, 0, toks[0]];
+        if (toks.length === 3) return [toks[0], toks[1], 0, 0, 0, toks[2]];
+      }
       return toks.length === 1 ? new Array(this.state.spatial ? 6 : 3).fill(toks[0]) : toks;
     };
     const msg = { type: 'set_gains', stage, kp: parse('kp'), kd: parse('kd') };
@@ -214,10 +225,10 @@ export class Controls {
       const s = g[stage];
       if (!s) continue;
       const P = stage === 'macro' ? 'K_P' : 'k_p', D = stage === 'macro' ? 'K_D' : 'k_d';
-      $(`gain-${stage}-current`).textContent = `${P} = ${fmtGainArray(s.kp)} · ${D} = ${fmtGainArray(s.kd)}`;
+      $(`gain-${stage}-current`).textContent = `${P} = ${fmtGainArray(this.shown(s.kp))} · ${D} = ${fmtGainArray(this.shown(s.kd))}`;
       for (const k of ['kp', 'kd']) {
         const el = $(`gain-${stage}-${k}`);
-        if (!this.dirty[stage][k] && document.activeElement !== el) el.value = fmtGainArray(s[k]);
+        if (!this.dirty[stage][k] && document.activeElement !== el) el.value = fmtGainArray(this.shown(s[k]));
       }
     }
   }
@@ -244,7 +255,7 @@ export class Controls {
       case 'disturbances_cleared': text = 'all disturbances cleared'; break;
       case 'gains_changed': {
         const P = ev.stage === 'macro' ? 'K_P' : 'k_p', D = ev.stage === 'macro' ? 'K_D' : 'k_d';
-        text = `${ev.stage} gains: ${P} = ${fmtGainArray(ev.kp)}, ${D} = ${fmtGainArray(ev.kd)}`;
+        text = `${ev.stage} gains: ${P} = ${fmtGainArray(this.shown(ev.kp))}, ${D} = ${fmtGainArray(this.shown(ev.kd))}`;
         break;
       }
       case 'paused': text = `paused (${REASONS[ev.reason] || ev.reason})`; break;

@@ -42,7 +42,7 @@ const space = {
   whole: new SpatialView($('view-space'), camera, 'whole'),
   close: new SpatialView($('view-space-close'), camera, 'close'),
 };
-let shownKind = null;   // 'planar' or 'spatial': which views the page shows
+let shownKind = null;   // 'planar', 'spatial3' or 'spatial2' (a dim-2 robot file): which views show
 const plots = new Plots(state);
 
 function onStatus(s) {
@@ -136,17 +136,19 @@ const replay = new Replay(conn, controls, state, rooms);
 // ------------------------------------------------------------------ planar or spatial
 /** Show the views of the room's robot: 2-D for planar robots, 3-D for spatial ones. */
 function showKind() {
-  const kind = isSpatial(state.hello) ? 'spatial' : 'planar';
+  const kind = isSpatial(state.hello) ? `spatial${state.hello.robot.dim}` : 'planar';
   if (kind === shownKind) return;
   shownKind = kind;
-  const spatial = kind === 'spatial';
+  const spatial = kind !== 'planar';
+  if (spatial && state.hello.robot.dim === 2) camera.setView('top');   // a planar robot: its plane
   for (const el of document.querySelectorAll('#views [data-spatial]')) el.hidden = !spatial;
   for (const el of document.querySelectorAll('#views [data-planar]')) el.hidden = spatial;
   // the phone's picker: keep a view that exists here selected
   const sel = document.querySelector('#view-picker [aria-selected="true"]');
   if (sel && sel.hidden) document.querySelector(`#view-picker [data-view="${spatial ? 'space' : 'overview'}"]`).click();
-  $('gains-hint').textContent = spatial
-    ? 'One number for all six axes (along x, y, z, then about x, y, z, world frame) or six separated by commas. SI, angles per radian.'
+  $('gains-hint').textContent = kind === 'spatial2'
+    ? 'One number for x, y and the angle, or three separated by commas (this robot moves in its plane). SI, angles per radian.'
+    : spatial ? 'One number for all six axes (along x, y, z, then about x, y, z, world frame) or six separated by commas. SI, angles per radian.'
     : 'One number for all three axes (x, y, angle) or three separated by commas. SI, angles per radian.';
   $('traj-spatial').hidden = !spatial;
   const names = spatial ? state.hello.robot.bodies.map((b) => b.name) : ['macro', 'micro'];

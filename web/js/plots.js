@@ -80,7 +80,7 @@ export function spatialDefs(robot) {
       axes: [{ scale: 'pos', unit: 'm', empty: 1e-6 }, { scale: 'ang', unit: 'deg', empty: 1e-4, side: 1 }],
     };
   };
-  const ini = (j) => (names[j] || '?')[0];
+  const ini = (j) => names[j] || '?';   // the axis titles: the bodies' names
   return [
     err(0, 'macroError', 'plot-macro-error'),
     err(1, 'microError', 'plot-micro-error'),

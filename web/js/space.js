@@ -37,25 +37,32 @@ export function quatRotate(q, v) {
   return add(add(v, scale(t, w)), cross(u, t));
 }
 
-/** True when the hello describes a spatial robot. */
+/** True when the room sends the frames of robot files (bodies, cable end points): a dim-3 robot,
+ *  or a dim-2 robot of another shape than the paper's (a spatial room without `params`). */
 export function isSpatial(hello) {
-  return !!(hello && hello.robot && hello.robot.dim === 3);
+  return !!(hello && hello.robot && (hello.robot.dim === 3 || !hello.params));
 }
+
+const xyz = (v) => [v[0], v[1], v.length > 2 ? v[2] : 0];   // a dim-2 robot's points lie in z = 0
 
 /**
  * The cables of a robot for people: name (the attached body's initial and its number there:
- * L1..L8 on the LCM, C1..C8 on the CPM), stage (index of the attached body), colour index and
- * the larger tension limit (N).
+ * L1..L8 on the LCM, C1..C8 on the CPM; bodies of one initial: M1.. on macro, m1.. on micro, as
+ * the paper's A and a; else the body's name), stage (index of the attached body), colour index
+ * and the larger tension limit (N).
  */
 export function spatialCables(robot) {
   const bodies = (robot && robot.bodies) || [];
   const count = bodies.map(() => 0);
+  const names = bodies.map((b) => (b.name || '?')[0].toUpperCase());
+  const seen = new Set();
+  const tags = names.map((n) => { const t = seen.has(n) ? n.toLowerCase() : n; seen.add(t); return t; });
+  const tag = new Set(tags).size === tags.length ? tags : bodies.map((b) => b.name);
   return ((robot && robot.cables) || []).map((c, i) => {
     const stage = Math.max(0, bodies.findIndex((b) => b.name === c.body));
     count[stage]++;
     const lim = Array.isArray(c.tension_limits) ? Math.max(Math.abs(c.tension_limits[0]), Math.abs(c.tension_limits[1])) : 0;
-    const initial = (bodies[stage] && bodies[stage].name ? bodies[stage].name[0] : 'c').toUpperCase();
-    return { name: `${initial}${count[stage]}`, stage, color: i % 8, tmax: lim > 0 ? lim : 1 };
+    return { name: `${tag[stage] || 'c'}${count[stage]}`, stage, color: i % 8, tmax: lim > 0 ? lim : 1 };
   });
 }
 
@@ -106,14 +113,14 @@ export function spatialGeometry(hello, st) {
   const boxes = bodyBoxes(robot);
   const bodies = robot.bodies.map((b, j) => {
     const f = st && st.bodies && st.bodies[j];
-    const p = f && Array.isArray(f.p) ? f.p : b.position;
+    const p = f && Array.isArray(f.p) ? f.p : xyz(b.position);
     const q = f && Array.isArray(f.q) ? f.q : b.orientation || [1, 0, 0, 0];
     return { name: b.name, p, q, pd: f && f.p_des, qd: f && f.q_des, half: boxes[j], err_mm: f && f.err_mm, rot_err_deg: f && f.rot_err_deg };
   });
   const at = (name, point) => {
-    if (name === 'ground') return point;
+    if (name === 'ground') return xyz(point);
     const b = bodies.find((x) => x.name === name);
-    return b ? add(b.p, quatRotate(b.q, point)) : point;
+    return b ? add(b.p, quatRotate(b.q, xyz(point))) : xyz(point);
   };
   const cab = st && st.cables;
   const cables = robot.cables.map((c, i) => ({

@@ -2,6 +2,8 @@
 // interpolation buffer placed on the local clock through the frames' wall_time), up to
 // HISTORY_SECONDS of history in columns ready for uPlot, and the event markers of the run.
 
+import { isSpatial } from './space.js';
+
 export const HISTORY_SECONDS = 600;
 
 const nowMs = () => performance.timeOrigin + performance.now();
@@ -136,7 +138,7 @@ export class SimState {
     this.latest = null;         // newest state frame
     this.buffer = [];           // [{frame, at}] at = local display time (ms)
     this.history = new History();
-    this.kind = '2';            // '2' planar, '3:bodies:cables' spatial (the history's columns)
+    this.kind = '2';            // '2' planar, 'dim:bodies:cables' spatial (the history's columns)
     this.spatial = false;
     this.offset = null;         // local_ms - server wall_time_ms (lower envelope)
     this.frameTimes = [];       // arrival times for the frame-rate figure
@@ -168,9 +170,10 @@ export class SimState {
 
   onHello(h) {
     this.hello = h;
-    // a spatial room (a dim-3 robot) keeps other columns; a new kind of room starts a new history
-    const spatial = !!(h.robot && h.robot.dim === 3);
-    const kind = spatial ? `3:${h.robot.bodies.length}:${h.robot.cables.length}` : '2';
+    // a spatial room (the frames of a robot file) keeps other columns; a new kind of room starts
+    // a new history
+    const spatial = isSpatial(h);
+    const kind = spatial ? `${h.robot.dim}:${h.robot.bodies.length}:${h.robot.cables.length}` : '2';
     if (kind !== this.kind) {
       this.kind = kind;
       this.spatial = spatial;
