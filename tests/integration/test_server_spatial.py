@@ -109,9 +109,12 @@ async def realtime_main(srv):
     await req(ws, {"type": "disturbance", "id": "d", "target": "micro", "kind": "step", "F": [200, -100, 50]})
     f = await wait_for(ws, lambda m: m["type"] == "state" and m["disturbance"]["F_ext"][1][0] == 200, 5)
     check(f["disturbance"]["F_ext"][1] == [200, -100, 0, 0, 0, 50], f"F_ext of the CPM {f['disturbance']['F_ext'][1]}")
+    await req(ws, {"type": "clear_disturbances", "id": "cd"})
+    f = await wait_for(ws, lambda m: m["type"] == "state" and "disturbance" in m, 5)
+    check(f["disturbance"]["F_ext"] == [[0] * 6, [0] * 6], f"F_ext after clear_disturbances {f['disturbance']['F_ext']}")
     sc = await req(ws, {"type": "get_scenario", "id": "sc"}, expect="scenario")
     check(sc["scenario"]["robot"]["dim"] == 3 and sc["scenario"]["resolver"] == "feasible"
-          and sc["scenario"]["gains"]["CPM"]["kp"] == [6e4] * 6 and len(sc["scenario"]["disturbances"]) == 2,
+          and sc["scenario"]["gains"]["CPM"]["kp"] == [6e4] * 6 and sc["scenario"]["disturbances"] == [],
           f"get_scenario of the spatial room: {str(sc)[:300]}")
     await req(ws, {"type": "reset", "id": "rs"})
     h2 = await connect(srv)
@@ -119,7 +122,7 @@ async def realtime_main(srv):
     check(hh["resolver"] == "pinv" and hh["gains"]["micro"]["kp"][0] == 5e4, "reset restores the scenario's values")
     await close(h2)
     print(f"realtime LAR room: dim-3 hello, 20 frames over {dt:.3f} s with unit quaternions and 16 cables; "
-          f"field sets; pause/step/resume/time scale; set_gains by body, feasible resolver, a wrench; get_scenario; reset")
+          f"field sets; pause/step/resume/time scale; set_gains by body, feasible resolver, a wrench, cleared; get_scenario; reset")
     await close(ws)
 
 
