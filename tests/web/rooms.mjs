@@ -63,7 +63,8 @@ export async function roomsTests({ browser, URL_, hello, BIN }) {
       // the header refreshes at least every 250 ms; hello already said the clock
       await waitFor(async () => /lock-step/.test(await text(p, '#run-state')), 2000, 'the run state says lock-step');
       assert(await p.locator('#btn-pause').isDisabled() && !(await p.locator('#btn-step').isDisabled()), 'in a lock-step room pause should be off and step on');
-      const t0 = Number(await text(p, '#sim-time'));
+      // the room's time once its first state has arrived (the header shows '–' before)
+      const t0 = await waitFor(async () => { const t = Number(await text(p, '#sim-time')); return Number.isFinite(t) ? { t } : null; }, 6000, 'the header shows the room\'s time').then((r) => r.t);
       await p.fill('#step-dt', '0.5');
       await p.click('#btn-step');
       await waitFor(async () => Math.abs(Number(await text(p, '#sim-time')) - (t0 + 0.5)) < 1e-6, 6000, 'the step moved the room by 0.5 s');
