@@ -325,9 +325,13 @@ static int run_replay(const RunOpts *o) {
   CommandLimits lim = codec_command_limits(1e300);
   int prc = len > 0 ? codec_record_parse(line, (size_t)len, &lim, &rl, &def, err, sizeof err) : -1;
   if (prc != 0 && codec_record_is_spatial(line, (size_t)len)) {
-    fprintf(stderr, "mmsim run: --replay '%s': the recording of a spatial room: replay it in a lock-step room "
-                    "(create_room with its scenario line's scenario, then its commands at their times); "
-                    "mmsim run --replay takes planar recordings\n", o->replay);
+    if (o->n_assert) {
+      fprintf(stderr, "mmsim run: --replay '%s': a spatial room's recording: --assert is for planar replays\n", o->replay);
+      goto done;
+    }
+    fclose(in);
+    in = NULL;
+    rc = cli_replay_spatial(o->replay, o->out_dir);
     goto done;
   }
   if (prc != 0 || rl.kind != REC_SCENARIO) {
@@ -408,7 +412,7 @@ static int run_replay(const RunOpts *o) {
 done:
   if (rows.csv) fclose(rows.csv);
   free(line);
-  fclose(in);
+  if (in) fclose(in);
   sim_destroy(sim);
   if (have_def) codec_scenario_free(&def);
   return rc;

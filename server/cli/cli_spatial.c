@@ -9,6 +9,8 @@
 #include "cli/summary.h"
 #include "cli/svg.h"
 #include "codec/codec.h"
+#include "codec/command_record.h"
+#include "room/apply.h"
 #include "sim/spatial_ctrl.h"
 #include "sim/spatial_sim.h"
 
@@ -124,25 +126,30 @@ typedef struct Rows {
   double *t, *pe, *re, *tau;
 } Rows;
 
-static int sample(void *user, const SpatialFrame *fr) {
-  Rows *w = user;
-  const Robot *r = w->r;
-  FILE *f = w->csv;
-  if (w->k >= w->n) return -1;
+/* one run.csv row of fr; its 3-D errors (mm) and rotation errors (deg) per body into pe, re
+ * (NULL: not kept) */
+static void write_row(FILE *f, const Robot *r, const SpatialFrame *fr, double *pe_out, double *re_out) {
   fprintf(f, "%.15g", fr->t);
-  w->t[w->k] = fr->t;
   for (int j = 0; j < r->n_bodies; j++) {
     double eul[3], pe = norm3(fr->err_pos[j]) * 1e3, re = norm3(fr->err_rot[j]) * RAD2DEG;
     spatial_quat_to_euler(fr->q[j], eul);
     fprintf(f, ",%.15g,%.15g,%.15g,%.15g,%.15g,%.15g,%.15g,%.15g,%.15g,%.15g,%.15g,%.15g,%.15g,%.15g,%.15g",
             fr->p[j][0], fr->p[j][1], fr->p[j][2], fr->q[j][0], fr->q[j][1], fr->q[j][2], fr->q[j][3],
             eul[0] * RAD2DEG, eul[1] * RAD2DEG, eul[2] * RAD2DEG, fr->p_des[j][0], fr->p_des[j][1], fr->p_des[j][2], pe, re);
-    w->pe[w->k * r->n_bodies + j] = pe;
-    w->re[w->k * r->n_bodies + j] = re;
+    if (pe_out) pe_out[j] = pe;
+    if (re_out) re_out[j] = re;
   }
   for (int i = 0; i < r->n_cables; i++) fprintf(f, ",%.15g", fr->tau[i]);
   for (int j = 0; j < r->n_bodies; j++) fprintf(f, ",%.15g,%.15g,%.15g", fr->F_ext[j][0], fr->F_ext[j][1], fr->F_ext[j][5]);
   fputc('\n', f);
+}
+
+static int sample(void *user, const SpatialFrame *fr) {
+  Rows *w = user;
+  const Robot *r = w->r;
+  if (w->k >= w->n) return -1;
+  w->t[w->k] = fr->t;
+  write_row(w->csv, r, fr, w->pe + w->k * r->n_bodies, w->re + w->k * r->n_bodies);
   memcpy(w->tau + w->k * r->n_cables, fr->tau, sizeof(double) * (size_t)r->n_cables);
   w->k++;
   return 0;
@@ -302,6 +309,98 @@ static cJSON *nums(const double *v, int n) {
       return NULL;
     }
   return a;
+}
+
+/* ---- mmsim run --replay of a spatial room's recording --------------------------------------- */
+
+typedef struct ReplayRows {
+  FILE *csv;
+  const Robot *r;
+  long n;
+} ReplayRows;
+
+static int replay_row(void *user, const SpatialFrame *fr) {
+  ReplayRows *w = user;
+  write_row(w->csv, w->r, fr, NULL, NULL);
+  w->n++;
+  return ferror(w->csv) ? -1 : 0;
+}
+
+int cli_replay_spatial(const char *path, const char *out_dir) {
+  static RecordLine rl;          /* a Command: 9 kB */
+  SpatialDef *def = calloc(1, sizeof *def);
+  SpatialSim *sim = NULL;
+  FILE *in = fopen(path, "r"), *csv = NULL;
+  char *line = NULL, err[2048];
+  size_t cap = 0;
+  long lineno = 1, n_commands = 0, n_diverged = 0;
+  int rc = 2, have_def = 0, ended = 0;
+  ReplayRows rows = {NULL, NULL, 0};
+  if (!in || !def) {
+    fprintf(stderr, "mmsim run: --replay '%s': %s\n", path, def ? strerror(errno) : "out of memory");
+    goto done;
+  }
+  ssize_t len = getline(&line, &cap, in);
+  if (len <= 0 || codec_record_parse_spatial_scenario(line, (size_t)len, def, err, sizeof err) != 0) {
+    fprintf(stderr, "mmsim run: --replay '%s': line 1: %s\n", path, len <= 0 ? "empty file" : err);
+    goto done;
+  }
+  have_def = 1;
+  CommandLimits lim = codec_command_limits(def->force_limit);
+  if (cli_make_dirs(out_dir) || !(csv = open_out(out_dir, "run.csv"))) goto done;
+  if (!(sim = ssim_create(def, err, sizeof err))) {
+    fprintf(stderr, "mmsim run: --replay: solver failure: %s\n", err);
+    rc = 3;
+    goto done;
+  }
+  rows.csv = csv;
+  rows.r = &def->robot;
+  header(csv, &def->robot);
+  SpatialSampler smp = {def->output_rate, 0, replay_row, &rows, 0};
+  room_ssampler_restart(&smp, sim);
+  while (!ended && (len = getline(&line, &cap, in)) > 0) {
+    CommandError e;
+    lineno++;
+    if (len == 1 && line[0] == '\n') continue;
+    if (codec_record_parse(line, (size_t)len, &lim, &rl, NULL, err, sizeof err) != 0) {
+      fprintf(stderr, "mmsim run: --replay '%s': line %ld: %s\n", path, lineno, err);
+      goto done;
+    }
+    if (rl.t < ssim_frame(sim)->t) {
+      fprintf(stderr, "mmsim run: --replay '%s': line %ld: t = %.17g is before the simulation's %.17g\n", path,
+              lineno, rl.t, ssim_frame(sim)->t);
+      goto done;
+    }
+    if (rl.kind == REC_END) ended = 1;
+    if (rl.kind == REC_COMMAND) n_commands++;
+    if (room_replay_line_spatial(sim, &smp, &rl, def->output_rate, &lim, &e) != 0) {
+      fprintf(stderr, "mmsim run: --replay: line %ld: %s at t = %.9g failed on replay: %s\n", lineno,
+              rl.kind == REC_RESTART ? "restart" : codec_command_name(rl.cmd.type), rl.t,
+              e.message[0] ? e.message : ssim_error(sim));
+      n_diverged++;
+    }
+  }
+  if (!ended) fprintf(stderr, "mmsim run: --replay '%s': no end line; replayed up to the last line\n", path);
+  int werr = smp.failed | ferror(csv);
+  werr |= fclose(csv) != 0;
+  csv = NULL;
+  if (werr) {
+    fprintf(stderr, "mmsim run: writing '%s/run.csv' failed\n", out_dir);
+    rc = 1;
+    goto done;
+  }
+  printf("%s: replayed %ld commands of '%s', %ld rows, t = %.9g s at the end\n", def->name, n_commands, path, rows.n,
+         ssim_frame(sim)->t);
+  rc = n_diverged ? 1 : 0;
+  if (n_diverged) fprintf(stderr, "mmsim run: --replay: %ld commands the server had accepted failed on replay\n", n_diverged);
+done:
+  if (csv) fclose(csv);
+  if (in) fclose(in);
+  ssim_destroy(sim);
+  if (have_def) codec_spatial_scenario_free(def);
+  free(def);
+  free(line);
+  return rc;
 }
 
 int cli_inverse_spatial(int argc, char **argv) {

@@ -103,6 +103,22 @@ fail:
   return NULL;
 }
 
+int codec_record_parse_spatial_scenario(const char *line, size_t len, SpatialDef *def, char *err, size_t errlen) {
+  static const char *const keys[] = {"type", "scenario", NULL};
+  cJSON *root = NULL;
+  int rc = -1;
+  if (codec_parse(line, len, "line", &root, err, errlen) != 0) return -1;
+  const cJSON *type = cJSON_GetObjectItemCaseSensitive(root, "type");
+  const cJSON *sc = cJSON_GetObjectItemCaseSensitive(root, "scenario");
+  if (!cJSON_IsString(type) || strcmp(type->valuestring, "scenario") != 0) snprintf(err, errlen, "type: expected the scenario line");
+  else if (!codec_check_keys(root, "", keys, err, errlen)) {
+    if (!cJSON_IsObject(sc)) snprintf(err, errlen, "scenario: expected an object");
+    else rc = codec_spatial_scenario_from_json(sc, def, NULL, err, errlen);
+  }
+  cJSON_Delete(root);
+  return rc;
+}
+
 int codec_record_is_spatial(const char *line, size_t len) {
   cJSON *root = NULL;
   char err[64];

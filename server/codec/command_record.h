@@ -37,6 +37,9 @@ char *codec_record_scenario(const SimDef *def, SimDef *canon, char *err, size_t 
 char *codec_record_spatial_scenario(const SpatialDef *def, SpatialDef *canon, char *err, size_t errlen);
 /* 1 if line is a scenario line of a spatial room, else 0 */
 int codec_record_is_spatial(const char *line, size_t len);
+/* That line read into *def (which then owns its csv rows: codec_spatial_scenario_free). 0 ok, -1
+ * with err naming the member. */
+int codec_record_parse_spatial_scenario(const char *line, size_t len, SpatialDef *def, char *err, size_t errlen);
 
 /* The reply to get_scenario (protocol/README.md): {"type":"scenario","id":...,"room":ROOM,
  * "t":T,"scenario":{...}} with def written as codec_scenario_to_json writes it and every number

@@ -14,6 +14,7 @@
 #include "codec/command.h"
 #include "codec/command_record.h"
 #include "sim/sim.h"
+#include "sim/spatial_sim.h"
 
 typedef struct CommandSampler {
   double rate_hz;                     /* samples per simulated second; 0 = no rows */
@@ -69,5 +70,32 @@ int room_apply(Sim *sim, CommandSampler *smp, const Command *c, double rate_hz,
  * restart failed (sim_error). The headless `mmsim run --replay` and tests use it. */
 int room_replay_line(Sim *sim, CommandSampler *smp, const RecordLine *rl, double rate_hz,
                      const CommandLimits *lim, CommandError *err);
+
+/* ---- spatial simulators (apply_spatial.c) ------------------------------------------------ */
+
+/* Rows of a spatial run at k / rate_hz, as CommandSampler's. */
+typedef struct SpatialSampler {
+  double rate_hz;                     /* 0 = no rows */
+  long next_k;
+  int (*row)(void *user, const SpatialFrame *f);   /* 0 ok, -1: failed is set */
+  void *user;
+  int failed;
+} SpatialSampler;
+
+/* As room_sampler_restart and room_sampler_advance_until; smp may be NULL. */
+void room_ssampler_restart(SpatialSampler *smp, const SpatialSim *sim);
+int room_ssampler_advance_until(SpatialSampler *smp, SpatialSim *sim, double t, double deadline);
+
+/* The body a set_gains names in robot r (stage macro = body 0, micro = body 1, or body by name),
+ * or -1 with err (bad_field, body or stage). */
+int room_spatial_gains_body(const Robot *r, const Command *c, CommandError *err);
+
+/* As room_apply with the commands' spatial meanings (set_trajectory: unsupported). */
+int room_apply_spatial(SpatialSim *sim, SpatialSampler *smp, const Command *c, double rate_hz,
+                       const CommandLimits *lim, CommandApplied *out, CommandError *err);
+
+/* As room_replay_line on a spatial simulator. */
+int room_replay_line_spatial(SpatialSim *sim, SpatialSampler *smp, const RecordLine *rl, double rate_hz,
+                             const CommandLimits *lim, CommandError *err);
 
 #endif

@@ -7,6 +7,7 @@
  * The model uses q / |q|, so the drift of |q| never reaches the physics. */
 #include "sim/spatial_sim.h"
 
+#include <float.h>
 #include <ida/ida.h>
 #include <lapacke.h>
 #include <math.h>
@@ -440,7 +441,11 @@ int ssim_advance_until(SpatialSim *s, double t_target, double deadline) {
     }
     IDAGetNumSteps(s->ida, &n0);
     s->ida_msg[0] = '\0';
-    int flag = IDASolve(s->ida, stop, &tret, s->yy, s->yp, IDA_NORMAL);
+    int flag = IDA_SUCCESS;
+    /* IDA refuses a first output a rounding error after its (re)start ("tout too close to t0",
+     * a sample time 1e-16 s after a command): that time is reached as it stands, IDA untouched */
+    if (n0 == 0 && stop - s->t <= 4 * DBL_EPSILON * (fabs(s->t) + fabs(stop))) tret = stop;
+    else flag = IDASolve(s->ida, stop, &tret, s->yy, s->yp, IDA_NORMAL);
     IDAGetNumSteps(s->ida, &n1);
     s->tout_steps += n1 - n0;
     if (flag == IDA_TOO_MUCH_WORK && s->tout_steps < s->def.max_steps) flag = IDA_SUCCESS;

@@ -7,8 +7,8 @@ and changing nothing; a planar room beside it works as before; spatial set_gains
 and disturbance have their spatial meaning (get_scenario shows them); a long stiff step is cut by
 the tick budget (step_progress) while main keeps its frames; subscribe field sets select spatial groups; a late
 joiner after a spatial failure sees the reason; GET /rooms, /metrics and /healthz tell of it;
---record DIR records a spatial room, and its recording replayed in a lock-step room gives the
-same frames."""
+--record DIR records a spatial room, and its recording replayed in a lock-step room, or by
+`mmsim run --replay`, gives the same frames."""
 import asyncio
 import csv
 import json
@@ -291,11 +291,24 @@ async def recorded_and_replayed(srv, rec_dir):
     diff = next((i for i, (a, b) in enumerate(zip(frames, replayed)) if strip(a) != strip(b)), None)
     check(len(replayed) == 20 and diff is None, f"the replay differs at step {diff}")
     await req(ws, {"type": "close_room", "id": "xr2", "room": r2["room"]})
-    p = subprocess.run([mmsim_path(), "run", "--replay", os.path.join(rec_dir, r["room"] + ".jsonl"), "--out",
-                        os.path.join(rec_dir, "out")], capture_output=True, text=True, timeout=30)
-    check(p.returncode == 2 and "lock-step room" in p.stderr, f"mmsim run --replay of it: {p.returncode} {p.stderr}")
+    # and headless: mmsim run --replay writes the rows of mmsim run, equal to the room's frames
+    out = os.path.join(rec_dir, "out")
+    p = subprocess.run([mmsim_path(), "run", "--replay", os.path.join(rec_dir, r["room"] + ".jsonl"), "--out", out],
+                       capture_output=True, text=True, timeout=60)
+    check(p.returncode == 0, f"mmsim run --replay of it: {p.returncode} {p.stderr}")
+    rows = {round(float(x["t_s"]), 9): x for x in csv.DictReader(open(os.path.join(out, "run.csv")))}
+    for f in frames:
+        row = rows.get(round(f["t"], 9))
+        check(row is not None, f"no replayed row at t = {f['t']}")
+        for b in f["bodies"]:
+            for key, val in zip(("x_m", "y_m", "z_m", "qw", "qx", "qy", "qz"), b["p"] + b["q"]):
+                c = float(f"{float(row[b['name'] + '.' + key]):.9g}")
+                check(c == val, f"replay, t = {f['t']}: {b['name']}.{key} {val} in the frame, {row[b['name'] + '.' + key]}")
+        for i, val in enumerate(f["cables"]["tension"]):
+            check(float(f"{float(row[f'tau{i}_N']):.9g}") == val, f"replay, t = {f['t']}: tau{i} {val} vs {row[f'tau{i}_N']}")
     print(f"--record DIR: a spatial room's recording ({len(lines)} lines) replayed in a lock-step room from its "
-          f"scenario line gives the same 20 frames")
+          f"scenario line gives the same 20 frames; mmsim run --replay of it, {len(rows)} rows equal to them at "
+          f"their 9 digits")
     await close(ws)
 
 

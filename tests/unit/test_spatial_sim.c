@@ -260,6 +260,24 @@ static void reset_and_restart(void **state) {
   ssim_destroy(b);
 }
 
+/* a change at t = 0.1 + ... + 0.1 (0.7999999999999999), then an advance to the sample time 0.8:
+ * IDA refuses an output a rounding error after its restart; the advance still arrives */
+static void an_advance_a_rounding_error_after_a_change_arrives(void **state) {
+  (void)state;
+  char err[1024];
+  SpatialSim *a = ssim_create(&lar, err, sizeof err);
+  assert_non_null(a);
+  double t = 0;
+  for (int k = 0; k < 8; k++) assert_int_equal(ssim_advance(a, t += 0.1), 0);
+  assert_true(t < 0.8);
+  assert_int_equal(ssim_set_resolver(a, SIM_RESOLVER_FEASIBLE, err, sizeof err), 0);
+  assert_int_equal(ssim_advance(a, 0.8), 0);
+  assert_true(ssim_frame(a)->t == 0.8);
+  assert_int_equal(ssim_advance(a, 0.9), 0);
+  assert_false(ssim_frame(a)->failed);
+  ssim_destroy(a);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(static_feedforward_holds_the_robot_still),
@@ -270,6 +288,7 @@ int main(void) {
     cmocka_unit_test(an_interrupted_advance_goes_on_exactly),
     cmocka_unit_test(planar_robots_resolve_in_their_rows),
     cmocka_unit_test(reset_and_restart),
+    cmocka_unit_test(an_advance_a_rounding_error_after_a_change_arrives),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -1,0 +1,155 @@
+/* Commands applied to a spatial simulator (apply.h): the spatial meanings of the commands, one
+ * code path for spatial rooms (engine_spatial.c) and the headless replay of their recordings.
+ * set_gains takes kp, kd of 6 (x, y, z, about x, y, z, world frame) per stage or body,
+ * set_resolver pinv or the tension LP, disturbance [fx, fy, mz] acts as a world force along x, y
+ * and a moment about z at the CoM of body 0 (macro) or 1 (micro); set_trajectory is refused
+ * (unsupported). Rows at k / rate_hz as the planar sampler hands them over. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include "room/apply.h"
+
+/* ---- rows ------------------------------------------------------------------------------ */
+
+static double sample_time(const SpatialSampler *smp, long k) { return (double)k / smp->rate_hz; }
+
+static void hand_over(SpatialSampler *smp, const SpatialSim *sim) {
+  if (!smp->failed && smp->row && smp->row(smp->user, ssim_frame(sim)) != 0) smp->failed = 1;
+  smp->next_k++;
+}
+
+void room_ssampler_restart(SpatialSampler *smp, const SpatialSim *sim) {
+  if (!smp || !(smp->rate_hz > 0.0)) return;
+  smp->next_k = 0;
+  if (ssim_frame(sim)->t == 0.0) hand_over(smp, sim);
+}
+
+int room_ssampler_advance_until(SpatialSampler *smp, SpatialSim *sim, double t, double deadline) {
+  if (!smp || !(smp->rate_hz > 0.0)) return ssim_advance_until(sim, t, deadline);
+  const SpatialFrame *f = ssim_frame(sim);
+  while (sample_time(smp, smp->next_k) < f->t) smp->next_k++;
+  for (double s; (s = sample_time(smp, smp->next_k)) <= t;) {
+    int rc = ssim_advance_until(sim, s, deadline);
+    if (rc != 0) return rc;
+    hand_over(smp, sim);
+  }
+  return ssim_advance_until(sim, t, deadline);
+}
+
+/* ---- commands --------------------------------------------------------------------------- */
+
+static int refuse(CommandError *e, CommandErrorCode code, const char *field, const char *msg) {
+  e->code = code;
+  snprintf(e->field, sizeof e->field, "%s", field);
+  snprintf(e->message, sizeof e->message, "%s", msg);
+  return -1;
+}
+
+/* the body a set_gains names (stage macro = body 0, micro = body 1, or body by name); -1 with e */
+
+/* the body a set_gains names (stage macro = body 0, micro = body 1, or body by name); -1 with e */
+int room_spatial_gains_body(const Robot *r, const Command *c, CommandError *e) {
+  char msg[512];
+  if (c->u.gains.body[0]) {
+    for (int j = 0; j < r->n_bodies; j++)
+      if (strcmp(r->body[j].name, c->u.gains.body) == 0) return j;
+    int n = snprintf(msg, sizeof msg, "body: the robot has no body '%s' (its bodies:", c->u.gains.body);
+    for (int j = 0; j < r->n_bodies && n > 0 && (size_t)n < sizeof msg; j++)
+      n += snprintf(msg + n, sizeof msg - (size_t)n, "%s %s", j ? "," : "", r->body[j].name);
+    if (n > 0 && (size_t)n < sizeof msg) snprintf(msg + n, sizeof msg - (size_t)n, ")");
+    return refuse(e, CERR_BAD_FIELD, "body", msg);
+  }
+  int j = c->u.gains.stage == SIM_MICRO ? 1 : 0;
+  if (j >= r->n_bodies) return refuse(e, CERR_BAD_FIELD, "stage", "stage: the robot has one body (macro)");
+  return j;
+}
+
+
+int room_apply_spatial(SpatialSim *s, SpatialSampler *smp, const Command *c, double rate_hz, const CommandLimits *lim,
+                       CommandApplied *out, CommandError *e) {
+  const SpatialFrame *f = ssim_frame(s);
+  char err[512];
+  memset(out, 0, sizeof *out);
+  out->t = f->t;
+  e->code = CERR_NONE;
+  e->field[0] = e->message[0] = '\0';
+  switch (c->type) {
+    case CMD_SET_GAINS: {
+      if (!c->u.gains.six)
+        return refuse(e, CERR_BAD_FIELD, "kp", "kp: a spatial room takes 6 gains per stage, kp and kd as "
+                                               "[x, y, z, about x, about y, about z]");
+      int j = room_spatial_gains_body(&ssim_def(s)->robot, c, e);
+      if (j < 0) return -1;
+      if (ssim_set_gains(s, j, &c->u.gains.sg, err, sizeof err) != 0) return refuse(e, CERR_SOLVER_FAILED, "", err);
+      return 0;
+    }
+    case CMD_DISTURBANCE: {
+      Disturbance d;
+      if (ssim_def(s)->n_dist >= SIM_MAX_DIST) {
+        snprintf(err, sizeof err, "at most %d disturbances at once (send clear_disturbances)", SIM_MAX_DIST);
+        return refuse(e, CERR_OUT_OF_RANGE, "", err);
+      }
+      if (c->u.dist.target == DIST_MICRO && ssim_def(s)->robot.n_bodies < 2)
+        return refuse(e, CERR_BAD_FIELD, "target", "target: the robot has one body (macro)");
+      if (codec_dist_build(&c->u.dist, f->t, &d, err, sizeof err) != 0) return refuse(e, CERR_OUT_OF_RANGE, "", err);
+      int rc = ssim_add_disturbance(s, &d, err, sizeof err);
+      dist_free(&d);
+      if (rc != 0) return refuse(e, CERR_SOLVER_FAILED, "", err);
+      out->dist_start = d.start;
+      return 0;
+    }
+    case CMD_CLEAR_DISTURBANCES:
+      ssim_clear_disturbances(s);
+      return 0;
+    case CMD_RESET:
+      out->reset_failed = ssim_reset(s) != 0;
+      room_ssampler_restart(smp, s);
+      return 0;
+    case CMD_STEP: {
+      double t0 = f->t;
+      int rc = room_ssampler_advance_until(smp, s, t0 + room_step_dt(c, rate_hz, lim), INFINITY);
+      out->step_dt = f->t - t0;
+      if (rc != 0) {
+        out->advance_failed = 1;
+        return refuse(e, CERR_SOLVER_FAILED, "", ssim_error(s));
+      }
+      return 0;
+    }
+    case CMD_SET_TRAJECTORY:
+      return refuse(e, CERR_UNSUPPORTED, "waypoints",
+                    "waypoints: a spatial room follows its scenario's trajectory (per body: from, to, rotation_deg); "
+                    "set_trajectory is for planar rooms");
+    case CMD_SET_RESOLVER: {
+      SimResolver was = ssim_def(s)->resolver;
+      if (ssim_set_resolver(s, c->u.resolver, err, sizeof err) != 0)
+        return refuse(e, ssim_def(s)->resolver == was && !ssim_frame(s)->failed ? CERR_OUT_OF_RANGE : CERR_SOLVER_FAILED,
+                      "resolver", err);
+      return 0;
+    }
+    case CMD_PAUSE:
+    case CMD_RESUME:
+    case CMD_SET_TIME_SCALE:
+      return 0;
+    default:
+      return refuse(e, CERR_INTERNAL, "type", "not a command that changes the simulation");
+  }
+}
+
+
+int room_replay_line_spatial(SpatialSim *sim, SpatialSampler *smp, const RecordLine *rl, double rate_hz,
+                             const CommandLimits *lim, CommandError *e) {
+  CommandApplied a;
+  e->code = CERR_NONE;
+  e->field[0] = e->message[0] = '\0';
+  room_ssampler_advance_until(smp, sim, rl->t, INFINITY);
+  if (rl->kind == REC_RESTART) {
+    int rc = ssim_restart(sim);
+    room_ssampler_restart(smp, sim);
+    if (rc != 0) return refuse(e, CERR_SOLVER_FAILED, "", ssim_error(sim));
+    return 0;
+  }
+  if (rl->kind != REC_COMMAND) return 0;
+  if (room_apply_spatial(sim, smp, &rl->cmd, rate_hz, lim, &a, e) != 0) return -1;
+  if (a.reset_failed) return refuse(e, CERR_SOLVER_FAILED, "", ssim_error(sim));
+  return 0;
+}
