@@ -408,7 +408,11 @@ int sim_advance_until(Sim *s, double t_end, double deadline) {
     IDAGetNumSteps(s->ida, &nst0);
     s->ida_msg[0] = '\0';
     s->ws_msg[0] = '\0';
-    int flag = IDASolve(s->ida, tout, &tret, s->yy, s->yp, IDA_NORMAL);
+    int flag = IDA_SUCCESS;
+    /* IDA refuses a first output a rounding error after its (re)start ("tout too close to t0",
+     * a row's sample time 1e-16 s after a command): that time is reached as it stands */
+    if (nst0 == 0 && tout - s->t <= 4 * DBL_EPSILON * (fabs(s->t) + fabs(tout))) tret = tout;
+    else flag = IDASolve(s->ida, tout, &tret, s->yy, s->yp, IDA_NORMAL);
     IDAGetNumSteps(s->ida, &nst1);
     s->tout_steps += nst1 - nst0;
     if (flag == IDA_TOO_MUCH_WORK && s->tout_steps < s->def.max_steps) flag = IDA_SUCCESS;

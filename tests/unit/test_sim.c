@@ -371,6 +371,28 @@ static void max_steps_bounds_an_interrupted_advance(void **state) {
   sim_destroy(s);
 }
 
+/* a change at t = 0.1 + ... + 0.1 (0.7999999999999999), then an advance to 0.8 (a row's sample
+ * time in a room with --record-csv): IDA refuses an output a rounding error after its restart,
+ * and the advance still arrives */
+static void an_advance_a_rounding_error_after_a_change_arrives(void **state) {
+  (void)state;
+  char err[1024];
+  SimDef d = sim_default_def();
+  Sim *s = sim_create(&d, err, sizeof err);
+  assert_non_null(s);
+  double t = 0;
+  for (int k = 0; k < 8; k++) assert_int_equal(sim_advance(s, t += 0.1), 0);
+  assert_true(t < 0.8);
+  Gains g = d.gains[SIM_MICRO];
+  g.kp[0] *= 2;
+  assert_int_equal(sim_set_gains(s, SIM_MICRO, &g, err, sizeof err), 0);
+  assert_int_equal(sim_advance(s, 0.8), 0);
+  assert_true(sim_frame(s)->t == 0.8);
+  assert_int_equal(sim_advance(s, 0.9), 0);
+  assert_false(sim_frame(s)->failed);
+  sim_destroy(s);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(interrupted_advance_equals_one_advance),
@@ -387,6 +409,7 @@ int main(void) {
     cmocka_unit_test(closed_loop_is_stiff),
     cmocka_unit_test(feasible_resolver_keeps_every_cable_taut),
     cmocka_unit_test(sampling_does_not_change_the_solution),
+    cmocka_unit_test(an_advance_a_rounding_error_after_a_change_arrives),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
