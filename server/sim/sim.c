@@ -409,9 +409,10 @@ int sim_advance_until(Sim *s, double t_end, double deadline) {
     s->ida_msg[0] = '\0';
     s->ws_msg[0] = '\0';
     int flag = IDA_SUCCESS;
-    /* IDA refuses a first output a rounding error after its (re)start ("tout too close to t0",
-     * a row's sample time 1e-16 s after a command): that time is reached as it stands */
-    if (nst0 == 0 && tout - s->t <= 4 * DBL_EPSILON * (fabs(s->t) + fabs(tout))) tret = tout;
+    /* IDA refuses a first output within 2 u (|t0| + |tout|) of its (re)start (its own test in
+     * IDASolve, "tout too close to t0": a row's sample time 1e-16 s after a command):
+     * that time is reached as it stands */
+    if (nst0 == 0 && tout - s->t < 2 * DBL_EPSILON * (fabs(s->t) + fabs(tout))) tret = tout;
     else flag = IDASolve(s->ida, tout, &tret, s->yy, s->yp, IDA_NORMAL);
     IDAGetNumSteps(s->ida, &nst1);
     s->tout_steps += nst1 - nst0;

@@ -442,9 +442,10 @@ int ssim_advance_until(SpatialSim *s, double t_target, double deadline) {
     IDAGetNumSteps(s->ida, &n0);
     s->ida_msg[0] = '\0';
     int flag = IDA_SUCCESS;
-    /* IDA refuses a first output a rounding error after its (re)start ("tout too close to t0",
-     * a sample time 1e-16 s after a command): that time is reached as it stands, IDA untouched */
-    if (n0 == 0 && stop - s->t <= 4 * DBL_EPSILON * (fabs(s->t) + fabs(stop))) tret = stop;
+    /* IDA refuses a first output within 2 u (|t0| + |tout|) of its (re)start (its own test in
+     * IDASolve, "tout too close to t0": a sample time 1e-16 s after a command):
+     * that time is reached as it stands */
+    if (n0 == 0 && stop - s->t < 2 * DBL_EPSILON * (fabs(s->t) + fabs(stop))) tret = stop;
     else flag = IDASolve(s->ida, stop, &tret, s->yy, s->yp, IDA_NORMAL);
     IDAGetNumSteps(s->ida, &n1);
     s->tout_steps += n1 - n0;
