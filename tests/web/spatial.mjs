@@ -321,6 +321,50 @@ export async function spatialRoomTests({ browser, URL_, root, hello, BIN }) {
       assert(errors.length === 0, `console errors: ${JSON.stringify(errors)}`);
       return `t = ${s.t.toFixed(2)} s, top view, 12 cables; K_D 2e7 sent as ${JSON.stringify(kd)}`;
     }, 30000);
+
+    await test('replay of a spatial recording: the LAR replayed in a lock-step room; the slider reproduces mmsim run --replay at that time', async () => {
+      const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'mmsim-replay-lar-'));
+      try {
+        const sc = JSON.parse(JSON.stringify(scenario));
+        Object.assign(sc, { name: 'lar-replayed', duration: 3, output_rate: 10, disturbances: [] });
+        const rec = path.join(dir, 'lar.jsonl');
+        const lines = [{ type: 'scenario', scenario: sc },
+          { type: 'command', t: 0.5, command: { type: 'disturbance', target: 'macro', kind: 'step', delay: 0, duration: 0, F: [2000, -1000, 0] } },
+          { type: 'command', t: 1, command: { type: 'set_gains', body: 'CPM', kp: [2e5, 2e5, 2e5, 4e5, 4e5, 4e5], kd: [2e4, 2e4, 2e4, 8e4, 8e4, 8e4] } },
+          { type: 'end', t: 2.5 }];
+        fs.writeFileSync(rec, lines.map((x) => JSON.stringify(x)).join('\n') + '\n');
+        const run = spawnSync(BIN, ['run', '--replay', rec, '--out', dir], { encoding: 'utf8', timeout: 30000 });
+        assert(run.status === 0, `mmsim run --replay: ${run.stderr}`);
+        const csv = fs.readFileSync(path.join(dir, 'run.csv'), 'utf8').trim().split('\n');
+        const head = csv[0].split(',');
+        const rowAt = (t) => { const r = csv.slice(1).map((l) => l.split(',').map(Number)).find((v) => Math.abs(v[0] - t) < 1e-9); assert(r, `run.csv has no row at t = ${t}`); return Object.fromEntries(head.map((h, i) => [h, r[i]])); };
+        await p.setInputFiles('#replay-file', rec);
+        await waitFor(async () => /in 1 run/.test(await text(p, '#replay-msg')) && (await text(p, '#scenario-name')) === 'lar-replayed', 8000, 'the spatial replay room is open');
+        const seekTo = async (t) => {
+          await p.evaluate((v) => { const el = document.getElementById('replay-slider'); el.value = String(v); el.dispatchEvent(new Event('input')); }, t);
+          return waitFor(() => p.evaluate((v) => { const f = window.__mmsim.state.latest; return f && f.bodies && Math.abs(f.t - v) < 1e-9 ? f : null; }, t), 8000, `the room reaches t = ${t}`);
+        };
+        const cmp = (f, r, what) => {
+          const pairs = [];
+          for (const [j, b] of [[0, 'LCM'], [1, 'CPM']]) {
+            ['x_m', 'y_m', 'z_m'].forEach((k, i) => pairs.push([f.bodies[j].p[i], r[`${b}.${k}`], `${b}.${k}`]));
+            ['qw', 'qx', 'qy', 'qz'].forEach((k, i) => pairs.push([f.bodies[j].q[i], r[`${b}.${k}`], `${b}.${k}`]));
+          }
+          for (const [a, b, n] of pairs) assert(Number.isFinite(b) && Math.abs(a - b) <= 5e-9 * Math.abs(b) + 1e-12, `${what}: ${n} = ${a} in the browser, ${b} in mmsim run --replay`);
+        };
+        const f2 = await seekTo(2);
+        cmp(f2, rowAt(2), 't = 2 s');
+        const f08 = await seekTo(0.8);      // backwards: the room starts over, then forwards again
+        cmp(f08, rowAt(0.8), 't = 0.8 s after seeking back');
+        const s = await state();
+        assert(s.spatial && s.drawn, 'the replayed spatial room is not drawn in 3-D');
+        await p.click('#btn-room-leave');
+        assert(errors.length === 0, `console errors: ${JSON.stringify(errors)}`);
+        return 't = 2 and 0.8 s equal run --replay\'s LCM and CPM poses and quaternions to the frames\' 9 digits';
+      } finally {
+        fs.rmSync(dir, { recursive: true, force: true });
+      }
+    }, 45000);
   } finally {
     await ctx.close();
   }
