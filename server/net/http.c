@@ -1,5 +1,6 @@
 /* GET and HEAD /healthz (a small JSON), /rooms and /metrics (Prometheus text exposition format 0.0.4) on
  * the callback mounts of the http protocol; every other path is the web/ file mount's. */
+#include <malloc.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
@@ -110,6 +111,13 @@ static void metrics(NetServer *n, Text *t) {
       (unsigned long long)rs->record_errors[0], (unsigned long long)rs->record_errors[1]);
   metric(t, "mmsim_http_requests_total", "counter", "Requests to /healthz and /metrics.", (double)st->http_requests);
   metric(t, "process_resident_memory_bytes", "gauge", "Resident memory size in bytes.", rss_bytes());
+#ifndef __SANITIZE_ADDRESS__
+  /* what is allocated and not freed (RSS also holds what the allocator keeps for reuse);
+   * not under ASan, whose allocator glibc's counters do not see */
+  struct mallinfo2 mi = mallinfo2();
+  metric(t, "mmsim_heap_in_use_bytes", "gauge", "Heap bytes allocated and not freed (glibc mallinfo2).",
+         (double)(mi.uordblks + mi.hblkhd));
+#endif
 }
 
 static int plain_status(struct lws *wsi, unsigned code) {

@@ -1,9 +1,11 @@
 """1000 connect/disconnect cycles (10 at a time), closing cleanly, aborting the TCP
 connection, or leaving in the middle of a fragmented message or right after a command, and
 100 clients killed mid-frame (they stop reading while frames flow, then their sockets are
-reset): afterwards the server holds no more memory (RSS, within 512 kB) or file descriptors
-(/proc/PID/fd) than after a warm-up that did the same twice, and a client that stayed connected throughout still
-streams and talks."""
+reset): afterwards the server holds no more memory or file descriptors (/proc/PID/fd) than
+after a warm-up that did the same twice, and a client that stayed connected throughout still
+streams and talks. Memory is the heap in use (/metrics mmsim_heap_in_use_bytes, within 64 kB:
+what a leak would grow), or RSS within 512 kB for a sanitizer build, which has no heap gauge
+(RSS alone also moves when glibc keeps freed memory for reuse)."""
 import asyncio
 import json
 import os
@@ -61,13 +63,29 @@ async def cycles(srv, first, count):
         await asyncio.gather(*(cycle(srv, k) for k in range(i, min(i + AT_ONCE, first + count))))
 
 
+def heap_bytes(port):
+    """mmsim_heap_in_use_bytes from /metrics, or None when the server has no such gauge"""
+    with socket.create_connection(("127.0.0.1", port), timeout=5) as sk:
+        sk.sendall(b"GET /metrics HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n")
+        data = b""
+        while True:
+            chunk = sk.recv(65536)
+            if not chunk:
+                break
+            data += chunk
+    for line in data.decode(errors="replace").splitlines():
+        if line.startswith("mmsim_heap_in_use_bytes "):
+            return float(line.split()[1])
+    return None
+
+
 async def snapshot(srv):
     # let the server notice closed sockets
     for _ in range(50):
         await asyncio.sleep(0.1)
         if srv.fds() <= base_fds[0] or base_fds[0] < 0:
             break
-    return srv.rss_kb(), srv.fds()
+    return srv.rss_kb(), srv.fds(), heap_bytes(srv.port)
 
 
 base_fds = [-1]
@@ -86,7 +104,7 @@ async def main_async(srv):
         await asyncio.sleep(0.3)
         await states(watcher, 0.1)
     await states(watcher, 0.3)
-    rss0, fds0 = await snapshot(srv)
+    rss0, fds0, heap0 = await snapshot(srv)
     base_fds[0] = fds0
     t0 = time.monotonic()
     for first in range(0, CYCLES, 100):
@@ -95,11 +113,15 @@ async def main_async(srv):
     dt = time.monotonic() - t0
     kill_mid_frame(srv, KILLED)
     await states(watcher, 0.2)
-    rss1, fds1 = await snapshot(srv)
+    rss1, fds1, heap1 = await snapshot(srv)
+    heap = f", heap in use {heap0 / 1024:.0f} -> {heap1 / 1024:.0f} kB" if heap0 is not None else ""
     print(f"{CYCLES} cycles in {dt:.1f} s and {KILLED} clients killed mid-frame: RSS {rss0} -> "
-          f"{rss1} kB, fds {fds0} -> {fds1}")
+          f"{rss1} kB, fds {fds0} -> {fds1}{heap}")
     check(fds1 <= fds0, f"file descriptors grew from {fds0} to {fds1}")
-    check(rss1 - rss0 < 512, f"RSS grew from {rss0} to {rss1} kB")
+    if heap0 is not None:
+        check(heap1 - heap0 < 64 * 1024, f"heap in use grew from {heap0:.0f} to {heap1:.0f} bytes")
+    else:
+        check(rss1 - rss0 < 512, f"RSS grew from {rss0} to {rss1} kB")
     fr = await states(watcher, 1.0)
     check(len(fr) >= 25, f"watcher got {len(fr)} frames in 1 s after the churn")
     r = await request(watcher, {"type": "ping", "id": "end"})
