@@ -69,16 +69,20 @@ void runner_acc_summary(const RunnerAcc *a, const SimFrame *fr, const SimDef *de
   summary_set(s, "saturated_fraction", a->n ? (double)a->n_sat / a->n : NAN);
   summary_set(s, "push_fraction", a->n ? (double)a->n_push / a->n : NAN);
   summary_set(s, "infeasible_fraction", a->n ? (double)a->n_infeasible / a->n : NAN);
-  summary_set(s, "solver.steps", (double)fr->stats.steps);
-  summary_set(s, "solver.residual_evals", (double)fr->stats.residual_evals);
-  summary_set(s, "solver.jacobian_evals", (double)fr->stats.jacobian_evals);
-  summary_set(s, "solver.error_test_fails", (double)fr->stats.error_test_fails);
-  summary_set(s, "solver.nonlin_conv_fails", (double)fr->stats.nonlin_conv_fails);
-  summary_set(s, "solver.reinits", (double)fr->stats.reinits);
-  summary_set(s, "solver.rtol", def->rtol);
-  summary_set(s, "solver.wall_s", fr->stats.wall_s);
-  summary_set(s, "solver.realtime_factor", fr->stats.wall_s > 0 ? fr->t / fr->stats.wall_s : INFINITY);
-  summary_set(s, "solver.failed", fr->failed ? 1.0 : 0.0);
+  runner_summary_solver(s, &fr->stats, fr->t, def->rtol, fr->failed);
+}
+
+void runner_summary_solver(Summary *s, const SimStats *st, double t, double rtol, int failed) {
+  summary_set(s, "solver.steps", (double)st->steps);
+  summary_set(s, "solver.residual_evals", (double)st->residual_evals);
+  summary_set(s, "solver.jacobian_evals", (double)st->jacobian_evals);
+  summary_set(s, "solver.error_test_fails", (double)st->error_test_fails);
+  summary_set(s, "solver.nonlin_conv_fails", (double)st->nonlin_conv_fails);
+  summary_set(s, "solver.reinits", (double)st->reinits);
+  summary_set(s, "solver.rtol", rtol);
+  summary_set(s, "solver.wall_s", st->wall_s);
+  summary_set(s, "solver.realtime_factor", st->wall_s > 0 ? t / st->wall_s : INFINITY);
+  summary_set(s, "solver.failed", failed ? 1.0 : 0.0);
 }
 
 long runner_n_samples(const SimDef *def) {

@@ -26,6 +26,9 @@ void runner_acc_sample(RunnerAcc *a, const SimFrame *fr, double row[RUNCSV_NCOL]
 /* Every key of the summary from the figures and the frame at the end of the run. */
 void runner_acc_summary(const RunnerAcc *a, const SimFrame *fr, const SimDef *def, Summary *s);
 
+/* The solver.* keys of the summary from a run's solver statistics at its end (time t, s). */
+void runner_summary_solver(Summary *s, const SimStats *st, double t, double rtol, int failed);
+
 /* How a run ended. */
 typedef enum RunnerStatus {
   RUNNER_OK = 0,

@@ -70,16 +70,7 @@ static void acc_summary(Summary *s, const Acc *a, const SpatialFrame *fr, const 
   summary_set(s, "saturated_fraction", a->n ? (double)a->n_sat / a->n : NAN);
   summary_set(s, "push_fraction", a->n ? (double)a->n_push / a->n : NAN);
   summary_set(s, "infeasible_fraction", a->n ? (double)a->n_inf / a->n : NAN);
-  summary_set(s, "solver.steps", (double)fr->stats.steps);
-  summary_set(s, "solver.residual_evals", (double)fr->stats.residual_evals);
-  summary_set(s, "solver.jacobian_evals", (double)fr->stats.jacobian_evals);
-  summary_set(s, "solver.error_test_fails", (double)fr->stats.error_test_fails);
-  summary_set(s, "solver.nonlin_conv_fails", (double)fr->stats.nonlin_conv_fails);
-  summary_set(s, "solver.reinits", (double)fr->stats.reinits);
-  summary_set(s, "solver.rtol", def->rtol);
-  summary_set(s, "solver.wall_s", fr->stats.wall_s);
-  summary_set(s, "solver.realtime_factor", fr->stats.wall_s > 0 ? fr->t / fr->stats.wall_s : INFINITY);
-  summary_set(s, "solver.failed", fr->failed ? 1.0 : 0.0);
+  runner_summary_solver(s, &fr->stats, fr->t, def->rtol, fr->failed);
   summary_set(s, "solver.quat_norm_drift_max", a->drift);
 }
 

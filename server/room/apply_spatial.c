@@ -46,8 +46,6 @@ static int refuse(CommandError *e, CommandErrorCode code, const char *field, con
 }
 
 /* the body a set_gains names (stage macro = body 0, micro = body 1, or body by name); -1 with e */
-
-/* the body a set_gains names (stage macro = body 0, micro = body 1, or body by name); -1 with e */
 int room_spatial_gains_body(const Robot *r, const Command *c, CommandError *e) {
   char msg[512];
   if (c->u.gains.body[0]) {
