@@ -21,7 +21,7 @@ static const char usage_text[] =
   "usage: mmsim serve [--scenario FILE] [--bind ADDR] [--port N] [--rate HZ] [--time-scale S]\n"
   "                   [--web DIR] [--token TOKEN] [--insecure] [--allow-origin LIST]\n"
   "                   [--max-clients N] [--rate-limit N] [--record FILE|DIR] [--record-csv FILE]\n"
-  "                   [--max-rooms N] [--room-idle S] [--scenario-dir DIR]\n"
+  "                   [--max-rooms N] [--room-idle S] [--scenario-dir DIR] [--robot-dir DIR]\n"
   "Run the closed-loop simulation in real time and stream it over websockets (protocol\n"
   "mmsim.v1 at /ws, protocol/README.md); serve the viewer at /, GET /healthz and /metrics.\n\n"
   "  --scenario FILE  scenario JSON (docs/scenario.md); default scenarios/paper.json if it\n"
@@ -47,7 +47,10 @@ static const char usage_text[] =
   "  --max-rooms N    rooms clients may create besides main, 0..64 (default 16)\n"
   "  --room-idle S    a created room without clients for S seconds is closed (default 600)\n"
   "  --scenario-dir DIR  where create_room finds scenario files by name (default: the\n"
-  "                   folder of --scenario, else scenarios)\n\n"
+  "                   folder of --scenario, else scenarios)\n"
+  "  --robot-dir DIR  where a served scenario's robot by name is (\"robot\": \"lar-spatial\");\n"
+  "                   clients name robots only by plain names in it, or give them inline\n"
+  "                   (default: robots beside the scenario folder)\n\n"
   "Prints \"mmsim: serving http://ADDR:PORT/ (websocket /ws, protocol mmsim.v1)\" when ready.\n"
   "On SIGINT/SIGTERM: refuses new connections, closes every client with 1001, ends and closes\n"
   "the recordings, exits 0. A recording that cannot be written is reported, not fatal.\n"
@@ -168,6 +171,7 @@ int cli_serve(int argc, char **argv) {
       if (parse_double(v, "--room-idle", &cfg.room_idle_s)) return 2;
     } else if ((r = cli_option_value(argc, argv, &i, "--scenario-dir", &cfg.scenario_dir)) != 0) {
       scenario_dir_given = 1;
+    } else if ((r = cli_option_value(argc, argv, &i, "--robot-dir", &cfg.robot_dir)) != 0) {
     } else if ((r = cli_option_value(argc, argv, &i, "--rate-limit", &v)) > 0) {
       if (parse_double(v, "--rate-limit", &cfg.command_rate)) return 2;
     } else if (strcmp(argv[i], "--insecure") == 0) {

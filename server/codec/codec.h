@@ -113,15 +113,39 @@ int codec_read_long(const cJSON *item, const char *path, long lo, long hi, long 
                     size_t errlen);
 
 /* Whole file into a NUL-terminated heap buffer (release with free()); the message names
- * `shown` ("cannot read 'wind.csv': No such file or directory"). */
+ * `shown` ("cannot read 'wind.csv': No such file or directory"). Only a regular file of at
+ * most 64 MB (codec_read_file) or max bytes is read; both are checked by fstat before any
+ * byte is read, so a device, a FIFO or /proc never blocks (served_file.c). */
 int codec_read_file(const char *path, const char *shown, char **text, size_t *len, char *err,
                     size_t errlen);
+int codec_read_file_max(const char *path, const char *shown, size_t max, char **text, size_t *len,
+                        char *err, size_t errlen);
 /* Parse JSON text (len bytes, need not be NUL-terminated; trailing non-blank text is an
  * error): "<what>: malformed JSON at line L, column C". Release *out with cJSON_Delete. */
 int codec_parse(const char *text, size_t len, const char *what, cJSON **out, char *err,
                 size_t errlen);
 /* A JSON file parsed whole (codec_read_file + codec_parse); release *root with cJSON_Delete. */
 int codec_read_json_file(const char *path, cJSON **root, char *err, size_t errlen);
+int codec_read_json_file_max(const char *path, const char *shown, size_t max, cJSON **root, char *err,
+                             size_t errlen);
+
+/* ---- files a client names (served_file.c) ------------------------------------------------
+ * A client names a file only by a plain name in one of the server's folders: letters, digits,
+ * '-', '_' and '.', not starting with '.', 1..127 bytes (no '/', so no way out of the folder).
+ * What it names is read only if it is a regular file of at most CODEC_SERVED_MAX bytes. */
+#define CODEC_NAME_MAX 128                 /* bytes of a plain file name, NUL included */
+#define CODEC_SERVED_MAX 65536             /* bytes of a file a client names (a message's cap) */
+#define CODEC_SERVED_ROBOT_RULE                                                                  \
+  "robot: a scenario sent to the server names its robot by a plain file name in the server's "    \
+  "robot folder (letters, digits, '-', '_', '.', not starting with '.', 1..127 bytes, \".json\" " \
+  "optional) or gives the robot object inline"
+/* 1 if s is a plain file name by the rule above. */
+int codec_plain_name_ok(const char *s);
+/* A scenario document that will run on the server: a "robot" string must be a plain name,
+ * read from robot_dir/NAME(.json) and put inline in place of the string; a name that breaks the
+ * rule (or any name when robot_dir is NULL) is refused with CODEC_SERVED_ROBOT_RULE before any
+ * file is opened. Other "robot" values are left to the scenario readers. 0 ok, -1 with err. */
+int codec_served_robot(cJSON *scenario, const char *robot_dir, char *err, size_t errlen);
 /* Print obj (formatted) to a file, with a trailing newline. */
 int codec_write_file(const char *path, const cJSON *obj, char *err, size_t errlen);
 /* The same, taking obj (deleted here; NULL means a builder ran out of memory). */
@@ -176,8 +200,7 @@ cJSON *codec_spatial_eval_to_json(const Robot *r, const SpatialData *d, const do
  * "gains": {NAME: {"kp": [6], "kd": [6]}} for every body, "resolver", "tau_min": {NAME: N},
  * (dim 2: "from", "to": [2], "rotation_deg": one number about z, "kp", "kd": [3] for x, y and
  * the angle),
- * "solver", "duration", "output_rate"}. A robot path is looked up next to the scenario file
- * first, then in the working directory. On success *out owns the csv rows of its
+ * "solver", "duration", "output_rate"}. A robot file is looked up as codec_robot_path says. On success *out owns the csv rows of its
  * disturbances: release them with codec_spatial_scenario_free. */
 int codec_spatial_scenario_from_json(const cJSON *obj, SpatialDef *out, const char *base_dir, char *err,
                                      size_t errlen);
@@ -190,7 +213,9 @@ int codec_scenario_is_spatial(const char *path);
  * itself, inline, so that paths into the scenario ("robot.bodies[0].mass", as sweeps use them)
  * reach its fields. Messages start with "robot". */
 int codec_scenario_robot(const cJSON *it, const char *base_dir, Robot *out, char *err, size_t errlen);
-/* Where a scenario's robot file is: base_dir/file if readable, else file as given. */
+/* Where a scenario's robot file is (the command line; a server reads only codec_served_robot's
+ * names): a plain name (codec_plain_name_ok) is base_dir/../robots/NAME(.json) if readable;
+ * else base_dir/file if readable, else file as given. */
 int codec_robot_path(const char *file, const char *base_dir, char *out, size_t n);
 /* One disturbance object of a scenario ("disturbances[i]" as path), csv files relative to
  * base_dir (scenario_json.c). */

@@ -48,6 +48,8 @@ typedef struct CommandLimits {
   double time_scale_max;              /* 100 */
   long step_n_max;                    /* 10000 */
   double step_dt_max;                 /* s, also the cap on n / rate: 60 */
+  const char *robot_dir;              /* create_room's robots by name: the server's --robot-dir;
+                                         NULL (codec_command_limits): robot objects only */
 } CommandLimits;
 
 /* A disturbance as the client described it (SI; the start is relative to the moment the

@@ -48,7 +48,7 @@ const char *codec_field_name(int bit) {
 }
 
 CommandLimits codec_command_limits(double force_limit) {
-  CommandLimits l = {1.0, 120.0, 1e10, force_limit, 100.0, 10000, 60.0};
+  CommandLimits l = {1.0, 120.0, 1e10, force_limit, 100.0, 10000, 60.0, NULL};
   return l;
 }
 
@@ -539,7 +539,7 @@ int codec_command_from_json(const cJSON *root, const CommandLimits *lim, Command
     case CMD_AUTH: rc = parse_auth(root, out, e); break;
     case CMD_CREATE_ROOM:
     case CMD_JOIN_ROOM:
-    case CMD_CLOSE_ROOM: rc = codec_parse_room_command(root, out, e); break;
+    case CMD_CLOSE_ROOM: rc = codec_parse_room_command(root, lim, out, e); break;
     case CMD_SET_RESOLVER: {
       static const char *const keys[] = {"type", "id", "resolver", NULL};
       int r;

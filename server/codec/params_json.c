@@ -139,46 +139,7 @@ int codec_read_long(const cJSON *item, const char *path, long lo, long hi, long 
 
 int codec_read_file(const char *path, const char *shown, char **text, size_t *len, char *err,
                     size_t errlen) {
-  FILE *f = fopen(path, "rb");
-  char *buf = NULL;
-  size_t n = 0, cap = 0;
-  if (!shown) shown = path;
-  if (!f) {
-    codec_errorf(err, errlen, "cannot read '%s': %s", shown, strerror(errno));
-    return -1;
-  }
-  for (;;) {
-    if (cap - n < 4096) {
-      size_t ncap = cap ? 2 * cap : 65536;
-      char *nb = realloc(buf, ncap + 1);
-      if (!nb) {
-        codec_errorf(err, errlen, "cannot read '%s': out of memory", shown);
-        goto fail;
-      }
-      buf = nb;
-      cap = ncap;
-    }
-    size_t got = fread(buf + n, 1, cap - n, f);
-    n += got;
-    if (got == 0) break;
-    if (n > (size_t)MAX_FILE_BYTES) {
-      codec_errorf(err, errlen, "cannot read '%s': larger than %ld bytes", shown, MAX_FILE_BYTES);
-      goto fail;
-    }
-  }
-  if (ferror(f)) {
-    codec_errorf(err, errlen, "cannot read '%s': %s", shown, strerror(errno));
-    goto fail;
-  }
-  fclose(f);
-  buf[n] = '\0';
-  *text = buf;
-  *len = n;
-  return 0;
-fail:
-  free(buf);
-  fclose(f);
-  return -1;
+  return codec_read_file_max(path, shown, (size_t)MAX_FILE_BYTES, text, len, err, errlen);
 }
 
 int codec_parse(const char *text, size_t len, const char *what, cJSON **out, char *err,

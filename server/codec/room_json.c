@@ -67,7 +67,9 @@ static int names_a_file(const cJSON *scenario) {
   return one && cJSON_GetObjectItemCaseSensitive(one, "file") != NULL;
 }
 
-static int parse_create(const cJSON *root, Command *out, CommandError *e) {
+static int read_scenario(const cJSON *sc, Command *out, char *err, size_t errlen, CommandError *e);
+
+static int parse_create(const cJSON *root, const CommandLimits *lim, Command *out, CommandError *e) {
   static const char *const keys[] = {"type", "id", "scenario", "clock", "name", NULL};
   if (check_keys(root, keys, "create_room", e)) return -1;
   const cJSON *clock = cJSON_GetObjectItemCaseSensitive(root, "clock");
@@ -95,10 +97,27 @@ static int parse_create(const cJSON *root, Command *out, CommandError *e) {
   if (names_a_file(sc))
     return fail(e, CERR_BAD_FIELD, "scenario.disturbances", "a scenario sent over the network may not name files on the server: give the csv rows inline");
   char err[400];
+  cJSON *copy = NULL;
+  if (cJSON_IsString(cJSON_GetObjectItemCaseSensitive(sc, "robot"))) {
+    /* a robot by name: from the server's robot folder, put inline in a copy */
+    if (!(copy = cJSON_Duplicate(sc, 1))) return fail(e, CERR_INTERNAL, "", "out of memory");
+    if (codec_served_robot(copy, lim->robot_dir, err, sizeof err) != 0) {
+      cJSON_Delete(copy);
+      return fail(e, CERR_BAD_FIELD, "robot", "%s", err + strlen("robot: "));
+    }
+    sc = copy;
+  }
+  int rc = read_scenario(sc, out, err, sizeof err, e);
+  cJSON_Delete(copy);
+  return rc;
+}
+
+/* an inline scenario (files already refused) into the Command */
+static int read_scenario(const cJSON *sc, Command *out, char *err, size_t errlen, CommandError *e) {
   if (codec_scenario_doc_is_spatial(sc, NULL)) {
     SpatialDef *sd = malloc(sizeof *sd);
     if (!sd) return fail(e, CERR_INTERNAL, "", "out of memory");
-    if (codec_spatial_scenario_from_json(sc, sd, NULL, err, sizeof err) != 0) {
+    if (codec_spatial_scenario_from_json(sc, sd, NULL, err, errlen) != 0) {
       free(sd);
       return fail(e, CERR_OUT_OF_RANGE, "scenario", "%s", err);
     }
@@ -107,7 +126,7 @@ static int parse_create(const cJSON *root, Command *out, CommandError *e) {
   }
   SimDef *def = malloc(sizeof *def);
   if (!def) return fail(e, CERR_INTERNAL, "", "out of memory");
-  if (codec_scenario_from_json(sc, def, NULL, err, sizeof err) != 0) {
+  if (codec_scenario_from_json(sc, def, NULL, err, errlen) != 0) {
     free(def);
     return fail(e, CERR_OUT_OF_RANGE, "scenario", "%s", err);
   }
@@ -115,9 +134,9 @@ static int parse_create(const cJSON *root, Command *out, CommandError *e) {
   return 0;
 }
 
-int codec_parse_room_command(const cJSON *root, Command *out, CommandError *e) {
+int codec_parse_room_command(const cJSON *root, const CommandLimits *lim, Command *out, CommandError *e) {
   memset(&out->u.room, 0, sizeof out->u.room);
-  if (out->type == CMD_CREATE_ROOM) return parse_create(root, out, e);
+  if (out->type == CMD_CREATE_ROOM) return parse_create(root, lim, out, e);
   static const char *const keys[] = {"type", "id", "room", NULL};
   const char *type = out->type == CMD_JOIN_ROOM ? "join_room" : "close_room";
   if (check_keys(root, keys, type, e)) return -1;

@@ -12,6 +12,13 @@
 static const double PI = 3.14159265358979323846;
 
 int codec_robot_path(const char *file, const char *base_dir, char *out, size_t n) {
+  const char *dir = base_dir && base_dir[0] ? base_dir : ".";
+  size_t len = strlen(file);
+  /* a plain name: the robot folder beside the scenario's folder, as the server looks it up */
+  if (codec_plain_name_ok(file)) {
+    snprintf(out, n, "%s/../robots/%s%s", dir, file, len > 5 && strcmp(file + len - 5, ".json") == 0 ? "" : ".json");
+    if (access(out, R_OK) == 0) return 0;
+  }
   if (file[0] != '/' && base_dir && base_dir[0]) {
     snprintf(out, n, "%s/%s", base_dir, file);
     if (access(out, R_OK) == 0) return 0;

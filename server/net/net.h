@@ -35,6 +35,8 @@ typedef struct NetConfig {
   int max_rooms;                    /* rooms clients may create besides main, 0..64: 16 */
   double room_idle_s;               /* a created room without clients this long is closed: 600 */
   const char *scenario_dir;         /* where create_room finds scenario files: "scenarios" */
+  const char *robot_dir;            /* where a served scenario's robot by name is: NULL = the
+                                       folder robots beside scenario_dir */
   const SpatialDef *spatial;        /* main's scenario when it is spatial (net_create's def is
                                        then not used); NULL = planar */
 

@@ -96,6 +96,7 @@ struct NetServer {
   int rr;                           /* the room the next tick starts with (fairness) */
   RoomHost host;
   char scenario_dir[PATH_MAX];
+  char robot_dir[PATH_MAX];
   char record_dir[PATH_MAX];        /* "" = --record names main's file, or no recording */
   double mono0;                     /* s, epoch of the rate grids */
   double tick_hz;                   /* max(cfg.rate_hz, clients' rates) */

@@ -120,10 +120,37 @@ static void close_room(NetServer *n, int index, int source, const char *reason) 
   room_destroy(r);
 }
 
+/* a scenario of the server's folder as a client names it: a regular file of at most a
+ * message's size, its robot by a plain name in the robot folder (codec_served_robot) */
+static int load_served(NetServer *n, const char *f, SimDef **def, SpatialDef **sdef, char *err, size_t errlen) {
+  char path[PATH_MAX + CMD_FILE_MAX + 8];
+  cJSON *doc;
+  size_t len = strlen(f);
+  int rc = -1;
+  snprintf(path, sizeof path, "%s/%s%s", n->scenario_dir, f, len > 5 && strcmp(f + len - 5, ".json") == 0 ? "" : ".json");
+  if (codec_read_json_file_max(path, f, CODEC_SERVED_MAX, &doc, err, errlen)) return -1;
+  if (codec_served_robot(doc, n->robot_dir, err, errlen)) goto done;
+  if (codec_scenario_doc_is_spatial(doc, n->scenario_dir)) {
+    if (!(*sdef = malloc(sizeof **sdef))) goto oom;
+    if (codec_spatial_scenario_from_json(doc, *sdef, n->scenario_dir, err, errlen) == 0) rc = 0;
+    else free(*sdef), *sdef = NULL;
+  } else {
+    if (!(*def = malloc(sizeof **def))) goto oom;
+    if (codec_scenario_from_json(doc, *def, n->scenario_dir, err, errlen) == 0) rc = 0;
+    else free(*def), *def = NULL;
+  }
+  goto done;
+oom:
+  snprintf(err, errlen, "out of memory");
+done:
+  cJSON_Delete(doc);
+  return rc;
+}
+
 /* create_room: the scenario inline or from the server's folder */
 static void create(NetServer *n, NetSession *s, const Command *c) {
   const char *id = c->has_id ? c->id : NULL;
-  char err[1024], path[PATH_MAX + CMD_FILE_MAX + 8], rid[CMD_ROOM_ID_MAX];
+  char err[1024], rid[CMD_ROOM_ID_MAX];
   if (n->n_rooms - 1 >= n->cfg.max_rooms) {
     snprintf(err, sizeof err, "create_room: the server holds its %d rooms besides main (--max-rooms): "
              "close one first", n->cfg.max_rooms);
@@ -135,21 +162,12 @@ static void create(NetServer *n, NetSession *s, const Command *c) {
   SpatialDef *sloaded = NULL;
   if (!def && !sdef) {
     const char *f = c->u.room.file;
-    size_t len = strlen(f);
-    snprintf(path, sizeof path, "%s/%s%s", n->scenario_dir, f,
-             len > 5 && strcmp(f + len - 5, ".json") == 0 ? "" : ".json");
-    int spatial = codec_scenario_is_spatial(path);
-    if (spatial ? !(sloaded = malloc(sizeof *sloaded)) : !(loaded = malloc(sizeof *loaded))) {
-      net_send_error(s, CERR_INTERNAL, "", "out of memory", id);
-      return;
-    }
-    if (spatial ? codec_load_spatial_scenario_file(path, sloaded, err, sizeof err) != 0
-                : codec_load_scenario_file(path, loaded, err, sizeof err) != 0) {
+    if (load_served(n, f, &loaded, &sloaded, err, sizeof err) != 0) {
       char msg[1200];
       snprintf(msg, sizeof msg, "scenario: '%s' in the server's scenario folder: %s", f, err);
-      free(loaded);
-      free(sloaded);
-      net_send_error(s, CERR_NOT_FOUND, "scenario", msg, id);
+      fprintf(stderr, "mmsim: client %d: %s\n", s->id, msg);
+      net_send_error(s, strncmp(err, "robot:", 6) == 0 ? CERR_BAD_FIELD : CERR_NOT_FOUND,
+                     strncmp(err, "robot:", 6) == 0 ? "robot" : "scenario", msg, id);
       return;
     }
     def = loaded;

@@ -88,12 +88,27 @@ static int rate_ok(NetServer *n, NetSession *s) {
   return 1;
 }
 
+/* the robot folder: given, or robots beside the scenario folder ("a/scenarios" -> "a/robots") */
+static void robot_dir_of(NetServer *n, const char *given) {
+  const char *d = n->scenario_dir;
+  size_t len = strlen(d);
+  while (len > 1 && d[len - 1] == '/') len--;           /* "scenarios/" */
+  while (len > 0 && d[len - 1] != '/') len--;           /* up to and with the last '/' */
+  if (given) snprintf(n->robot_dir, sizeof n->robot_dir, "%s", given);
+  else snprintf(n->robot_dir, sizeof n->robot_dir, "%.*srobots", (int)len, d);
+  n->cfg.robot_dir = n->robot_dir;
+}
+
 static void handle_message(NetServer *n, NetSession *s, const char *buf, size_t len, int binary) {
   static Command c;           /* 9 kB, off the stack; one service thread */
   CommandError e;
-  /* checked against the limits of the room it goes to (force_limit is the scenario's) */
-  const CommandLimits *lim = room_limits(s->room ? s->room : n->rooms[0]);
-  int parsed = !binary && codec_parse_command(buf, len, lim, &c, &e) == 0;
+  /* checked against the limits of the room it goes to (force_limit is the scenario's);
+   * robots by name come from the server's robot folder */
+  CommandLimits lim = *room_limits(s->room ? s->room : n->rooms[0]);
+  lim.robot_dir = n->robot_dir;
+  int parsed = !binary && codec_parse_command(buf, len, &lim, &c, &e) == 0;
+  if (!parsed && !binary && strcmp(e.field, "robot") == 0)
+    fprintf(stderr, "mmsim: client %d: robot refused: %s\n", s->id, e.message);
   const char *id = !binary && c.has_id ? c.id : NULL;
   if (!rate_ok(n, s)) {
     char msg[96];
@@ -411,6 +426,10 @@ NetServer *net_create(const NetConfig *cfg, const SimDef *def, char *err, size_t
     snprintf(err, errlen, "--scenario-dir: missing or too long");
     return NULL;
   }
+  if (cfg->robot_dir && strlen(cfg->robot_dir) >= PATH_MAX - CMD_FILE_MAX - 8) {
+    snprintf(err, errlen, "--robot-dir: too long");
+    return NULL;
+  }
   if (!(cfg->command_rate >= 0.0 && cfg->command_rate <= 1e6)) {
     snprintf(err, errlen, "--rate-limit: must be in [0, 1e6] messages per second (got %g)", cfg->command_rate);
     return NULL;
@@ -421,6 +440,7 @@ NetServer *net_create(const NetConfig *cfg, const SimDef *def, char *err, size_t
   n->cfg = *cfg;
   snprintf(n->scenario_dir, sizeof n->scenario_dir, "%s", cfg->scenario_dir);
   n->cfg.scenario_dir = n->scenario_dir;
+  robot_dir_of(n, cfg->robot_dir);
   net_host_init(n);
   snprintf(n->bind, sizeof n->bind, "%s", cfg->bind);
   snprintf(n->server_name, sizeof n->server_name, "%s", cfg->server_name ? cfg->server_name : "mmsim");

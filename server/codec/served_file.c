@@ -1,0 +1,105 @@
+/* Files the server reads: a regular file checked by its size (fstat) before any byte is read,
+ * the rule for file names a client gives (a plain name in one of the server's folders), and a
+ * served scenario's robot looked up in the server's robot folder (protocol/README.md, "Rooms"). */
+#include "codec/codec.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+static int name_char(int c) {
+  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '-' ||
+         c == '_' || c == '.';
+}
+
+int codec_plain_name_ok(const char *s) {
+  size_t n = strlen(s);
+  if (n < 1 || n >= CODEC_NAME_MAX || s[0] == '.') return 0;
+  for (size_t i = 0; i < n; i++)
+    if (!name_char((unsigned char)s[i])) return 0;
+  return 1;
+}
+
+int codec_read_file_max(const char *path, const char *shown, size_t max, char **text, size_t *len,
+                        char *err, size_t errlen) {
+  struct stat st;
+  /* O_NONBLOCK: opening a FIFO must not wait for a writer (it is refused by fstat next) */
+  int fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  char *buf = NULL;
+  size_t n = 0;
+  if (!shown) shown = path;
+  if (fd < 0) return codec_errorf(err, errlen, "cannot read '%s': %s", shown, strerror(errno));
+  if (fstat(fd, &st) != 0) {
+    codec_errorf(err, errlen, "cannot read '%s': %s", shown, strerror(errno));
+    goto fail;
+  }
+  if (!S_ISREG(st.st_mode)) {
+    codec_errorf(err, errlen, "cannot read '%s': not a regular file", shown);
+    goto fail;
+  }
+  if (st.st_size < 0 || (unsigned long long)st.st_size > max) {
+    codec_errorf(err, errlen, "cannot read '%s': larger than %zu bytes", shown, max);
+    goto fail;
+  }
+  /* one byte more than fstat said: a file that grew since is refused, not cut */
+  size_t cap = (size_t)st.st_size + 1;
+  if (!(buf = malloc(cap + 1))) {
+    codec_errorf(err, errlen, "cannot read '%s': out of memory", shown);
+    goto fail;
+  }
+  while (n < cap) {
+    ssize_t got = read(fd, buf + n, cap - n);
+    if (got < 0 && errno == EINTR) continue;
+    if (got < 0) {
+      codec_errorf(err, errlen, "cannot read '%s': %s", shown, strerror(errno));
+      goto fail;
+    }
+    if (got == 0) break;
+    n += (size_t)got;
+  }
+  if (n > max || n == cap) {
+    codec_errorf(err, errlen, "cannot read '%s': larger than %zu bytes", shown, n == cap ? (size_t)st.st_size : max);
+    goto fail;
+  }
+  close(fd);
+  buf[n] = '\0';
+  *text = buf;
+  *len = n;
+  return 0;
+fail:
+  free(buf);
+  close(fd);
+  return -1;
+}
+
+int codec_read_json_file_max(const char *path, const char *shown, size_t max, cJSON **root, char *err,
+                             size_t errlen) {
+  char *text = NULL;
+  size_t len = 0;
+  *root = NULL;
+  if (codec_read_file_max(path, shown, max, &text, &len, err, errlen)) return -1;
+  int rc = codec_parse(text, len, shown ? shown : path, root, err, errlen);
+  free(text);
+  return rc;
+}
+
+int codec_served_robot(cJSON *scenario, const char *robot_dir, char *err, size_t errlen) {
+  cJSON *it = cJSON_GetObjectItemCaseSensitive(scenario, "robot"), *robot = NULL;
+  char path[4200], msg[512];
+  if (!cJSON_IsString(it)) return 0;         /* an object, or the reader's error */
+  const char *f = it->valuestring;
+  if (!codec_plain_name_ok(f) || !robot_dir)
+    return codec_errorf(err, errlen, "%s", CODEC_SERVED_ROBOT_RULE);
+  size_t len = strlen(f);
+  snprintf(path, sizeof path, "%s/%s%s", robot_dir, f, len > 5 && strcmp(f + len - 5, ".json") == 0 ? "" : ".json");
+  if (access(path, F_OK) != 0)
+    return codec_errorf(err, errlen, "robot: no robot '%s' in the server's robot folder", f);
+  if (codec_read_json_file_max(path, f, CODEC_SERVED_MAX, &robot, msg, sizeof msg))
+    return codec_errorf(err, errlen, "robot: %s", msg);
+  cJSON_ReplaceItemInObjectCaseSensitive(scenario, "robot", robot);
+  return 0;
+}
