@@ -22,7 +22,6 @@
 #include <unistd.h>
 
 #define MAX_ASSERTS 64
-#define MAX_SAMPLES 10000000L       /* run.csv rows; 100 Hz for 27 hours */
 
 static const char usage_text[] =
   "usage: mmsim run [--scenario FILE] [--duration S] [--rtol X] [--resolver R] [--wind-csv FILE]\n"
@@ -457,12 +456,7 @@ int cli_run(int argc, char **argv) {
     return rc;
   }
 
-  double kmax = floor(def.duration * def.output_rate + 1e-9);
-  if (kmax + 2 > (double)MAX_SAMPLES) {
-    fprintf(stderr, "mmsim run: duration x output_rate gives more than %ld samples\n", MAX_SAMPLES);
-    rc = 2;
-    goto done;
-  }
+  /* at most SIM_MAX_SAMPLES: sim_check_def */
   long n_samples = runner_n_samples(&def);
 
   if (cli_make_dirs(o.out_dir) != 0) {

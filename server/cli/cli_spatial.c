@@ -22,7 +22,6 @@
 #include <sys/stat.h>
 
 #define MAX_ASSERT 32
-#define MAX_SAMPLES 10000000L
 #define RAD2DEG (180.0 / 3.14159265358979323846)
 
 typedef struct SpatialOpts {
@@ -206,14 +205,15 @@ int cli_run_spatial(int argc, char **argv) {
   if (o.duration > 0) def->duration = o.duration;
   if (o.rtol > 0) def->rtol = o.rtol;
   if (o.resolver >= 0) def->resolver = (SimResolver)o.resolver;
-  if (o.out_dir) snprintf(dir, sizeof dir, "%s", o.out_dir);
-  else snprintf(dir, sizeof dir, "out/%s", def->name[0] ? def->name : "spatial");
-  const Robot *r = &def->robot;
-  if (floor(def->duration * def->output_rate + 1e-9) + 2 > (double)MAX_SAMPLES) {
-    fprintf(stderr, "mmsim run: duration x output_rate gives more than %ld samples\n", MAX_SAMPLES);
+  if (ssim_check_def(def, err, sizeof err)) {       /* the options' values: the scenario's limits */
+    fprintf(stderr, "mmsim run: %s\n", err);
     rc = 2;
     goto done;
   }
+  if (o.out_dir) snprintf(dir, sizeof dir, "%s", o.out_dir);
+  else snprintf(dir, sizeof dir, "out/%s", def->name[0] ? def->name : "spatial");
+  const Robot *r = &def->robot;
+  /* at most SIM_MAX_SAMPLES: ssim_check_def */
   long n = srunner_n_samples(def);
   if (cli_make_dirs(dir)) {
     fprintf(stderr, "mmsim run: --out '%s': cannot create the directory: %s\n", dir, strerror(errno));

@@ -160,8 +160,8 @@ static int load_spec(const SweepOpts *o, SweepSpec *s, char *err, size_t errlen)
     snprintf(err, errlen, "--scenario-of %ld: the sweep has runs 0..%ld", o->scenario_of, s->n_runs - 1);
     goto fail;
   }
-  /* combinations and draws the reader refuses: errors before any run starts */
-  for (long i = 0; i < s->n_runs; i++)
+  /* grid combinations the reader refuses: errors before any run starts (draws: rows) */
+  for (long i = 0; i < s->n_runs; i += s->samples)
     if (codec_sweep_check_run(s, i, msg, sizeof msg)) {
       snprintf(err, errlen, "%s: %s", o->spec, msg);
       goto fail;
@@ -196,7 +196,7 @@ static const char *run_one(const SweepSpec *s, long index, Manager *m, Summary *
   SpatialDef *sdef = s->spatial ? calloc(1, sizeof *sdef) : NULL;
   if (s->spatial ? !sdef || codec_sweep_run_spatial_def(s, index, sdef, err, sizeof err)
                  : codec_sweep_run_def(s, index, &def, err, sizeof err)) {
-    /* checked before the start, so only out of memory gets here */
+    /* grid values are checked before the start: a random draw the reader refuses, or out of memory */
     summary_init(sum, "");
     snprintf(sum->message, sizeof sum->message, "%.511s", sdef || !s->spatial ? err : "out of memory");
     free(sdef);

@@ -120,7 +120,10 @@ RunnerStatus runner_run(const SimDef *def, const RunnerHooks *h, Summary *sum) {
   double deadline = h->wall_limit_s > 0 ? t0 + h->wall_limit_s : INFINITY;
   for (long k = 0; k < n_samples; k++) {
     double t = k < n_k ? (double)k / rate : T;
+    /* the deadline inside each advance (every few solver steps) and between samples, where
+     * short output intervals would never let the advance see it */
     int adv = k > 0 ? sim_advance_until(sim, t, deadline) : 0;
+    if (adv == 0 && k + 1 < n_samples && now_s() > deadline) adv = 1;
     if (adv < 0) {
       const char *msg = sim_error(sim);
       st = strstr(msg, "left the workspace") ? RUNNER_OUTSIDE_WORKSPACE : RUNNER_SOLVER_FAILED;

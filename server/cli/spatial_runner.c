@@ -106,7 +106,10 @@ RunnerStatus srunner_run(const SpatialDef *def, const SrunnerHooks *h, Summary *
   acc.tau_min[0] = acc.tau_min[1] = INFINITY;
   for (long k = 0; k < n_samples; k++) {
     double t = k < n_k ? (double)k / rate : T;
+    /* the deadline inside each advance (every few solver steps) and between samples, where
+     * short output intervals would never let the advance see it */
     int adv = k > 0 ? ssim_advance_until(sim, t, deadline) : 0;
+    if (adv == 0 && k + 1 < n_samples && now_s() > deadline) adv = 1;
     if (adv < 0) {
       st = RUNNER_SOLVER_FAILED;
       snprintf(sum->status, sizeof sum->status, "failed");

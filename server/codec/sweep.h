@@ -17,6 +17,7 @@
 
 #define SWEEP_MAX_AXES 8
 #define SWEEP_MAX_VARS 16
+#define SWEEP_TRUNC_MASS_MIN 1e-3         /* share of a normal a "truncated" interval must hold */
 #define SWEEP_MAX_PATH 128
 #define SWEEP_MAX_AXIS_VALUES 100000
 #define SWEEP_MAX_RUNS 10000000L
@@ -24,7 +25,7 @@
 #define SWEEP_MAX_VALUE_TEXT 1024       /* characters of one grid value written as text */
 
 typedef enum SweepSpacing { SWEEP_LIST = 0, SWEEP_LINSPACE, SWEEP_LOGSPACE } SweepSpacing;
-typedef enum SweepDist { SWEEP_UNIFORM = 0, SWEEP_NORMAL, SWEEP_LOGUNIFORM, SWEEP_INT } SweepDist;
+typedef enum SweepDist { SWEEP_UNIFORM = 0, SWEEP_NORMAL, SWEEP_LOGUNIFORM, SWEEP_INT, SWEEP_LOGNORMAL } SweepDist;
 
 /* One grid axis: the values (any JSON; numbers for linspace / logspace) set at path. */
 typedef struct SweepAxis {
@@ -40,6 +41,8 @@ typedef struct SweepVar {
   char path[SWEEP_MAX_PATH];
   SweepDist dist;
   double a, b;
+  int truncated;                     /* normal: draws outside [lo, hi] are drawn again */
+  double lo, hi;
 } SweepVar;
 
 typedef struct SweepSpec {
@@ -86,8 +89,9 @@ int codec_sweep_run_def(const SweepSpec *s, long index, SimDef *def, char *err, 
 /* The same for a spatial sweep (s->spatial): through codec_spatial_scenario_from_json; release
  * with codec_spatial_scenario_free. */
 int codec_sweep_run_spatial_def(const SweepSpec *s, long index, SpatialDef *def, char *err, size_t errlen);
-/* Whether the reader (planar or spatial, as the base) takes run index's scenario: 0, or -1
- * with err as codec_sweep_run_def's. */
+/* Whether the reader (planar or spatial, as the base) takes run index's grid values (its
+ * random draws left out: a draw the reader refuses makes a setup_failed row, not a refusal of
+ * the spec): 0, or -1 with err as codec_sweep_run_def's. */
 int codec_sweep_check_run(const SweepSpec *s, long index, char *err, size_t errlen);
 
 /* ---- text and reports (sweep_report.c) ------------------------------------------------------ */

@@ -10,7 +10,7 @@
 
 #define MAX_SEED 9007199254740992.0  /* 2^53: seeds are exact JSON integers */
 
-static const char *const dist_names[] = {"uniform", "normal", "loguniform", "int"};
+static const char *const dist_names[] = {"uniform", "normal", "loguniform", "int", "lognormal"};
 
 /* the folder of path ("." without one) */
 static void dir_of(const char *path, char *dir, size_t n) {
@@ -142,9 +142,28 @@ static int read_axis(SweepSpec *s, const cJSON *item, char *err, size_t errlen) 
   return 0;
 }
 
-/* one Monte-Carlo variable: {"uniform"|"normal"|"loguniform": [a, b]} or {"int": [lo, hi]} */
+/* a value of v's distribution the reader must accept for the path to be sweepable: its middle */
+static double middle(const SweepVar *v) {
+  switch (v->dist) {
+  case SWEEP_UNIFORM: return 0.5 * (v->a + v->b);
+  case SWEEP_NORMAL: return v->truncated ? fmin(v->hi, fmax(v->lo, v->a)) : v->a;
+  case SWEEP_LOGUNIFORM: return sqrt(v->a) * sqrt(v->b);
+  case SWEEP_INT: return v->a;
+  case SWEEP_LOGNORMAL: return v->a;
+  }
+  return NAN;
+}
+
+/* the share of a normal (mean, sd) inside [lo, hi] */
+static double normal_mass(double mean, double sd, double lo, double hi) {
+  if (sd == 0) return mean >= lo && mean <= hi ? 1.0 : 0.0;
+  return 0.5 * (erfc((lo - mean) / (sd * M_SQRT2)) - erfc((hi - mean) / (sd * M_SQRT2)));
+}
+
+/* one Monte-Carlo variable: {"uniform"|"normal"|"loguniform"|"lognormal": [a, b]} or
+ * {"int": [lo, hi]}; a normal may add "truncated": [lo, hi] */
 static int read_var(SweepSpec *s, const cJSON *item, char *err, size_t errlen) {
-  static const char *const keys[] = {"uniform", "normal", "loguniform", "int", NULL};
+  static const char *const keys[] = {"uniform", "normal", "loguniform", "int", "lognormal", "truncated", NULL};
   char where[SWEEP_MAX_PATH + 32], msg[1024];
   SweepVar *v = &s->vars[s->n_vars];
   memset(v, 0, sizeof *v);
@@ -152,19 +171,26 @@ static int read_var(SweepSpec *s, const cJSON *item, char *err, size_t errlen) {
   snprintf(v->path, sizeof v->path, "%s", item->string);
   snprintf(where, sizeof where, "random.vars[\"%s\"]", v->path);
   if (codec_check_keys(item, where, keys, err, errlen)) return -1;
-  if (cJSON_GetArraySize(item) != 1)
-    return codec_errorf(err, errlen, "%s: expected one of {\"uniform\"|\"normal\"|\"loguniform\": [a, b]} or {\"int\": [lo, hi]}", where);
+  const cJSON *tr = cJSON_GetObjectItemCaseSensitive(item, "truncated");
+  if (cJSON_GetArraySize(item) != (tr ? 2 : 1) || (tr && !cJSON_GetObjectItemCaseSensitive(item, "normal")))
+    return codec_errorf(err, errlen, "%s: expected one of {\"uniform\"|\"normal\"|\"loguniform\"|\"lognormal\": [a, b]} "
+                        "or {\"int\": [lo, hi]}; \"truncated\": [lo, hi] goes with \"normal\"", where);
   const cJSON *d = item->child;
+  if (d == tr) d = d->next;
   double ab[2];
-  for (int k = 0; k < 4; k++)
+  for (int k = 0; k < 5; k++)
     if (strcmp(d->string, dist_names[k]) == 0) v->dist = (SweepDist)k;
-  snprintf(where + strlen(where), sizeof where - strlen(where), ".%s", d->string);
+  size_t wl = strlen(where);
+  snprintf(where + wl, sizeof where - wl, ".%s", d->string);
   if (codec_read_numbers(d, where, ab, 2, err, errlen)) return -1;
   v->a = ab[0];
   v->b = ab[1];
   switch (v->dist) {
   case SWEEP_NORMAL:
     if (!(ab[1] >= 0)) return codec_errorf(err, errlen, "%s: the standard deviation must be >= 0", where);
+    break;
+  case SWEEP_LOGNORMAL:
+    if (!(ab[0] > 0 && ab[1] >= 0)) return codec_errorf(err, errlen, "%s: expected [median > 0, sigma of the log >= 0]", where);
     break;
   case SWEEP_LOGUNIFORM:
     if (!(ab[0] > 0 && ab[1] >= ab[0])) return codec_errorf(err, errlen, "%s: expected 0 < a <= b", where);
@@ -177,9 +203,23 @@ static int read_var(SweepSpec *s, const cJSON *item, char *err, size_t errlen) {
     if (!(ab[1] >= ab[0])) return codec_errorf(err, errlen, "%s: expected a <= b", where);
     break;
   }
+  if (tr) {
+    double lh[2];
+    snprintf(where + wl, sizeof where - wl, ".truncated");
+    if (codec_read_numbers(tr, where, lh, 2, err, errlen)) return -1;
+    if (!(lh[1] >= lh[0])) return codec_errorf(err, errlen, "%s: expected lo <= hi", where);
+    /* drawn again until inside: the interval must hold a fair share of the normal */
+    if (!(normal_mass(v->a, v->b, lh[0], lh[1]) >= SWEEP_TRUNC_MASS_MIN))
+      return codec_errorf(err, errlen, "%s: [%.17g, %.17g] holds less than %g of the normal's draws", where, lh[0], lh[1],
+                          SWEEP_TRUNC_MASS_MIN);
+    v->truncated = 1;
+    v->lo = lh[0];
+    v->hi = lh[1];
+  }
   s->n_vars++;
-  /* the path and the kind of value, judged by the reader on the draw of run 0 */
-  cJSON *num = cJSON_CreateNumber(codec_sweep_draw(s, 0, s->n_vars - 1));
+  /* the path and the kind of value, judged by the reader on the distribution's middle (a draw
+   * the reader refuses makes that run a setup_failed row, not a refusal of the sweep) */
+  cJSON *num = cJSON_CreateNumber(middle(v));
   if (!num) return codec_errorf(err, errlen, "out of memory");
   int rc = try_value(s, v->path, num, msg, sizeof msg);
   cJSON_Delete(num);
@@ -361,8 +401,16 @@ static uint64_t mix(uint64_t z) {
 
 /* a uniform number in (0, 1) from (seed, index, variable, stream j) */
 static double unit(uint64_t seed, long index, int v, int j) {
-  uint64_t h = mix(mix(mix(seed) ^ (uint64_t)index) ^ ((uint64_t)v << 8 | (uint64_t)j));
+  /* streams 0..255 keep the key of the first sweeps; later ones (truncated normals) above */
+  uint64_t key = (uint64_t)v << 8 | (j < 256 ? (uint64_t)j : (uint64_t)j << 24);
+  uint64_t h = mix(mix(mix(seed) ^ (uint64_t)index) ^ key);
   return ((double)(h >> 11) + 0.5) * 0x1.0p-53;
+}
+
+/* a standard normal (Box-Muller) from streams 2 try and 2 try + 1 */
+static double gauss(const SweepSpec *s, long index, int v, int try) {
+  double u = unit(s->seed, index, v, 2 * try);
+  return sqrt(-2.0 * log(u)) * cos(2.0 * M_PI * unit(s->seed, index, v, 2 * try + 1));
 }
 
 double codec_sweep_draw(const SweepSpec *s, long index, int v) {
@@ -370,14 +418,29 @@ double codec_sweep_draw(const SweepSpec *s, long index, int v) {
   double u = unit(s->seed, index, v, 0);
   switch (x->dist) {
   case SWEEP_UNIFORM: return x->a + (x->b - x->a) * u;
-  case SWEEP_NORMAL: return x->a + x->b * sqrt(-2.0 * log(u)) * cos(2.0 * M_PI * unit(s->seed, index, v, 1));
+  case SWEEP_NORMAL:
+    /* truncated: drawn again until inside (the interval holds >= SWEEP_TRUNC_MASS_MIN of the
+     * draws, so 2e4 tries miss with probability < 1e-8; then NaN, a setup_failed row) */
+    for (int k = 0; k < (x->truncated ? 20000 : 1); k++) {
+      double g = x->a + x->b * gauss(s, index, v, k);
+      if (!x->truncated || (g >= x->lo && g <= x->hi)) return g;
+    }
+    return NAN;
   case SWEEP_LOGUNIFORM: return exp(log(x->a) + u * (log(x->b) - log(x->a)));
   case SWEEP_INT: return fmin(x->b, x->a + floor(u * (x->b - x->a + 1.0)));
+  case SWEEP_LOGNORMAL: return x->a * exp(x->b * gauss(s, index, v, 0));
   }
   return NAN;
 }
 
+/* run index's document: the base with its grid values and, with draws, its random draws */
+static cJSON *run_doc(const SweepSpec *s, long index, int draws, char *err, size_t errlen);
+
 cJSON *codec_sweep_run_doc(const SweepSpec *s, long index, char *err, size_t errlen) {
+  return run_doc(s, index, 1, err, errlen);
+}
+
+static cJSON *run_doc(const SweepSpec *s, long index, int draws, char *err, size_t errlen) {
   char msg[768];
   int created;
   cJSON *doc = cJSON_Duplicate(s->scenario, 1);
@@ -387,8 +450,13 @@ cJSON *codec_sweep_run_doc(const SweepSpec *s, long index, char *err, size_t err
       codec_errorf(err, errlen, "run %ld: grid[\"%s\"]: %s", index, s->axes[a].path, msg);
       goto fail;
     }
-  for (int v = 0; v < s->n_vars; v++) {
-    cJSON *num = cJSON_CreateNumber(codec_sweep_draw(s, index, v));
+  for (int v = 0; v < s->n_vars && draws; v++) {
+    double x = codec_sweep_draw(s, index, v);
+    if (!isfinite(x)) {
+      codec_errorf(err, errlen, "run %ld: random.vars[\"%s\"]: the draw is not a finite number (%.17g)", index, s->vars[v].path, x);
+      goto fail;
+    }
+    cJSON *num = cJSON_CreateNumber(x);
     int rc = num ? codec_path_set(doc, s->full, s->vars[v].path, num, &created, msg, sizeof msg) : -1;
     cJSON_Delete(num);
     if (rc) {
@@ -426,7 +494,7 @@ int codec_sweep_run_spatial_def(const SweepSpec *s, long index, SpatialDef *def,
 
 int codec_sweep_check_run(const SweepSpec *s, long index, char *err, size_t errlen) {
   char msg[768];
-  cJSON *doc = codec_sweep_run_doc(s, index, err, errlen);
+  cJSON *doc = run_doc(s, index, 0, err, errlen);
   if (!doc) return -1;
   int rc = read_doc(s, doc, msg, sizeof msg);
   cJSON_Delete(doc);

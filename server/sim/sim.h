@@ -80,6 +80,23 @@ SimDef sim_default_def(void);
 /* 0 if valid, else -1 and a message naming the field. */
 int sim_check_def(const SimDef *def, char *err, size_t errlen);
 
+/* The limits of a run shared by planar and spatial definitions and so by every entry point
+ * (run_check.c). Messages start with the field: "rtol", "atol", "max_step", "max_steps",
+ * "duration" (also for more than SIM_MAX_SAMPLES samples), "output_rate". */
+#define SIM_MAX_SAMPLES 10000000L     /* samples of a run (run.csv rows): 100 Hz for 27 hours */
+#define SIM_OUTPUT_RATE_MAX 10000.0   /* Hz */
+#define SIM_RTOL_MIN 1e-14
+#define SIM_RTOL_MAX 0.5
+#define SIM_ATOL_MIN 1e-16
+#define SIM_ATOL_MAX 1.0
+#define SIM_MAX_STEPS_MAX 1000000000L
+typedef struct SimRunLimits {
+  double duration, output_rate;       /* s, Hz */
+  double rtol, atol, max_step;        /* IDA; max_step 0 = no bound (s) */
+  long max_steps;                     /* IDA steps toward one output time */
+} SimRunLimits;
+int sim_check_run(const SimRunLimits *r, char *err, size_t errlen);
+
 /* NULL on bad definition or solver setup failure, with the reason in err. */
 Sim *sim_create(const SimDef *def, char *err, size_t errlen);
 void sim_destroy(Sim *s);               /* NULL-safe */

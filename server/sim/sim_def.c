@@ -162,18 +162,8 @@ int sim_check_def(const SimDef *def, char *err, size_t errlen) {
       return -1;
     }
   }
-  if (check_num(def->rtol, 0, "rtol", err, errlen) || check_num(def->atol, 0, "atol", err, errlen) ||
-      check_num(def->max_step, 1, "max_step", err, errlen))
-    return -1;
-  if (def->max_steps < 1) {
-    snprintf(err, errlen, "max_steps: must be >= 1 (got %ld)", def->max_steps);
-    return -1;
-  }
-  if (check_num(def->duration, 0, "duration", err, errlen)) return -1;
-  if (!(isfinite(def->output_rate) && def->output_rate > 0.0 && def->output_rate <= 10000.0)) {
-    snprintf(err, errlen, "output_rate: must be in (0, 10000] Hz (got %g)", def->output_rate);
-    return -1;
-  }
+  SimRunLimits run = {def->duration, def->output_rate, def->rtol, def->atol, def->max_step, def->max_steps};
+  if (sim_check_run(&run, err, errlen)) return -1;
   if (def->end_mode != SIM_END_HOLD && def->end_mode != SIM_END_RESTART) {
     snprintf(err, errlen, "end_mode: unknown end mode %d", (int)def->end_mode);
     return -1;

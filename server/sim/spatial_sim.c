@@ -121,11 +121,12 @@ int ssim_check_def(const SpatialDef *def, char *err, size_t errlen) {
     if (def->dist[i].target == DIST_MICRO && r->n_bodies < 2)
       return snprintf(err, errlen, "disturbances[%d].target: the robot has one body", i), -1;
   }
-  if (!(def->rtol > 0) || !(def->atol > 0)) return snprintf(err, errlen, "solver: rtol and atol must be > 0"), -1;
-  if (!(def->max_step >= 0)) return snprintf(err, errlen, "solver.max_step: must be >= 0"), -1;
-  if (def->max_steps < 1) return snprintf(err, errlen, "solver.max_steps: must be >= 1"), -1;
-  if (!(def->duration > 0) || !isfinite(def->duration)) return snprintf(err, errlen, "duration: must be > 0"), -1;
-  if (!(def->output_rate > 0) || !isfinite(def->output_rate)) return snprintf(err, errlen, "output_rate: must be > 0"), -1;
+  SimRunLimits run = {def->duration, def->output_rate, def->rtol, def->atol, def->max_step, def->max_steps};
+  if (sim_check_run(&run, msg, sizeof msg)) {
+    /* the solver's fields are under "solver" in a scenario */
+    int solver = msg[0] != 'd' && msg[0] != 'o';
+    return snprintf(err, errlen, "%s%s", solver ? "solver." : "", msg), -1;
+  }
   if (!(def->force_limit > 0) || !isfinite(def->force_limit)) return snprintf(err, errlen, "force_limit: must be > 0"), -1;
   if (def->end_mode != SIM_END_HOLD && def->end_mode != SIM_END_RESTART) return snprintf(err, errlen, "end: must be hold or restart"), -1;
   return 0;

@@ -210,8 +210,14 @@ check_bad 'grid["duration"]: empty axis' '{"scenario": {}, "grid": {"duration": 
 check_bad 'grid["params.M"][1]: the scenario reader refuses -1' '{"scenario": {}, "grid": {"params.M": [100, -1]}}'
 check_bad 'random.vars["disturbances[0].seed"]' '{"scenario": "'"$tmp"'/paper.json", "random": {"samples": 2, "vars": {"disturbances[0].seed": {"int": [1, 9]}}}}'
 check_bad 'objective.key' '{"scenario": {}, "grid": {"duration": [1]}, "objective": {"key": "speed", "goal": "max"}}'
-# each value alone is fine, a draw of the combination is not: found before any run
-check_bad 'run 1: the scenario reader refuses its values: params.R_B' '{"scenario": {}, "grid": {"params.R_B": [10, 20]}, "random": {"samples": 1, "vars": {"params.R_A": {"uniform": [15, 16]}}}}'
+# each value alone is fine, a draw of the combination is not: that run is a setup_failed row
+# (issue 19), the others run
+printf '%s\n' '{"scenario": {"duration": 0.2}, "grid": {"params.R_B": [10, 20]}, "random": {"samples": 1, "vars": {"params.R_A": {"uniform": [15, 16]}}}}' >"$tmp/draw.json"
+if ! "$mmsim" sweep "$tmp/draw.json" --out "$tmp/draw" >/dev/null 2>"$tmp/draw.err"; then fail "draw refused: $(cat "$tmp/draw.err")"
+elif ! sed -n 2p "$tmp/draw/sweep.csv" | grep -q '^0,10,[0-9.]*,ok,'; then fail "draw: run 0 $(sed -n 2p "$tmp/draw/sweep.csv" | cut -c1-200)"
+elif ! sed -n 3p "$tmp/draw/sweep.csv" | grep -q '^1,20,[0-9.]*,setup_failed,.*the scenario reader refuses its values: params.R_B'; then
+  fail "draw: run 1 $(sed -n 3p "$tmp/draw/sweep.csv" | cut -c1-200)"
+else pass "a draw the reader refuses: a setup_failed row, the sweep goes on"; fi
 printf '{not json' >"$tmp/bad.json"
 "$mmsim" sweep "$tmp/bad.json" --out "$tmp/bad" >/dev/null 2>"$tmp/bad.err"
 [ $? -eq 2 ] && grep -q 'malformed JSON' "$tmp/bad.err" && pass "malformed spec: exit 2" || fail "malformed spec: $(cat "$tmp/bad.err")"
