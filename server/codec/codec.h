@@ -136,7 +136,8 @@ double codec_deg_from_rad(double rad);
  * docs/robot.md: {"name", "description", "dim": 2|3, "gravity": [dim], "bodies": [{"name",
  * "mass", "inertia": number (2-D) or 3 rows (3-D), "position": [dim], "orientation": [w,x,y,z]
  * (3-D)}], "cables": [{"anchor": "ground" or a body name, "anchor_point": [dim], "body",
- * "point": [dim], "density", "tension_limits": [min, max]}], "loads": [{"body", "point",
+ * "point": [dim], "density", "tension_limits": [min, max], "model": "rigid" (default) or
+ * "catenary", "EA" (N, > 0, required for catenary)}], "loads": [{"body", "point",
  * "force"}]}. Unknown or duplicate keys, wrong types, non-finite numbers and impossible robots
  * are errors naming the field ("cables[3].density: must be >= 0 (got -1)"). */
 int codec_robot_from_json(const cJSON *obj, Robot *out, char *err, size_t errlen);

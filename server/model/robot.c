@@ -75,6 +75,10 @@ int robot_check(const Robot *r, char *err, size_t errlen) {
     if (!isfinite(c->rho) || c->rho < 0) return set_err(err, errlen, "cables[%d].density", i, "must be a finite number >= 0");
     if (!isfinite(c->tau_min) || !isfinite(c->tau_max) || !(c->tau_min < c->tau_max))
       return set_err(err, errlen, "cables[%d].tension_limits", i, "must be finite with min < max");
+    if (c->model != ROBOT_CABLE_RIGID && c->model != ROBOT_CABLE_CATENARY)
+      return set_err(err, errlen, "cables[%d].model", i, "must be \"rigid\" or \"catenary\"");
+    if (c->model == ROBOT_CABLE_CATENARY && (!isfinite(c->EA) || !(c->EA > 0)))
+      return set_err(err, errlen, "cables[%d].EA", i, "a catenary cable needs a finite EA > 0 (N)");
   }
   for (int j = 0; j < r->n_bodies; j++)
     if (count[j] < dof + 1)
@@ -151,6 +155,7 @@ int robot_to_params(const Robot *r, ModelParams *p, char *err, size_t errlen) {
     int macro = i < MODEL_NC;
     if (c->anchor != (macro ? ROBOT_GROUND : 0) || c->body != (macro ? 0 : 1)) return set_err(err, errlen, "cables[%d]", i, shape);
     if (c->rho != c0->rho) return set_err(err, errlen, "cables[%d].density", i, shape);
+    if (c->model != ROBOT_CABLE_RIGID) return set_err(err, errlen, "cables[%d].model", i, "the planar model has rigid cables only");
     if (c->tau_min != -c->tau_max || c->tau_max != c0->tau_max) return set_err(err, errlen, "cables[%d].tension_limits", i, shape);
   }
   ModelParams q = model_default_params();

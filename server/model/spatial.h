@@ -32,6 +32,10 @@ typedef struct RobotBody {
   double q0[4];                /* home orientation (unit quaternion, body -> world) */
 } RobotBody;
 
+/* How a cable behaves: a straight rigid rod (the paper's law, spatial_dyn.c) or Irvine's elastic
+ * catenary (model/catenary.h: quasi-static, sags under its weight, stretches by EA). */
+typedef enum RobotCableModel { ROBOT_CABLE_RIGID = 0, ROBOT_CABLE_CATENARY = 1 } RobotCableModel;
+
 typedef struct RobotCable {
   int anchor;                  /* body index of the winch, or ROBOT_GROUND */
   double A0[3];                /* winch point A in the anchor's frame (world for the ground) (m) */
@@ -39,6 +43,8 @@ typedef struct RobotCable {
   double B0[3];                /* attachment point B in that body's frame (m) */
   double rho;                  /* linear density (kg/m) */
   double tau_min, tau_max;     /* tension limits (N) */
+  RobotCableModel model;
+  double EA;                   /* axial stiffness (N), > 0 for a catenary cable; 0 for a rigid one */
 } RobotCable;
 
 /* A constant force (world frame) at a point of a body (body frame), e.g. buoyancy. */

@@ -89,6 +89,38 @@ static void robot_round_trips_through_json(void **state) {
   CABLE3(anchor, body) "," CABLE3(anchor, body) "," CABLE3(anchor, body) "," CABLE3(anchor, body)
 #define BODY3 "{\"name\": \"P\", \"mass\": 1, \"inertia\": [[1, 0, 0], [0, 1, 0], [0, 0, 1]]}"
 
+#define CABLEC(extra) "{\"anchor\": \"ground\", \"anchor_point\": [1, 0, 0], \"body\": \"P\", \"point\": [0, 0, 0], " \
+  "\"density\": 0.1, \"tension_limits\": [-10, 10]" extra "}," CABLE3("ground", "P") "," CABLE3("ground", "P") "," \
+  CABLE3("ground", "P") "," CABLE3("ground", "P") "," CABLE3("ground", "P") "," CABLE3("ground", "P")
+
+/* the catenary LAR file is the rigid one with model and EA on the eight tethers, and both survive
+ * the JSON round trip */
+static void catenary_file_round_trips(void **state) {
+  (void)state;
+  Robot r, rigid, back;
+  char err[512] = "";
+  if (codec_load_robot_file("robots/lar-catenary.json", &r, err, sizeof err)) fail_msg("%s", err);
+  if (codec_load_robot_file("robots/lar-spatial.json", &rigid, err, sizeof err)) fail_msg("%s", err);
+  assert_int_equal(r.n_cables, 16);
+  for (int i = 0; i < r.n_cables; i++) {
+    int tether = r.cable[i].anchor == ROBOT_GROUND;
+    assert_int_equal(r.cable[i].model, tether ? ROBOT_CABLE_CATENARY : ROBOT_CABLE_RIGID);
+    assert_true(r.cable[i].EA == (tether ? 1e7 : 0.0));
+    assert_int_equal(rigid.cable[i].model, ROBOT_CABLE_RIGID);
+    rigid.cable[i].model = r.cable[i].model;
+    rigid.cable[i].EA = r.cable[i].EA;
+  }
+  memcpy(rigid.name, r.name, sizeof r.name);
+  assert_memory_equal(&r, &rigid, sizeof r);
+  cJSON *o = codec_robot_to_json(&r);
+  assert_non_null(o);
+  if (codec_robot_from_json(o, &back, err, sizeof err)) fail_msg("%s", err);
+  assert_string_equal(cJSON_GetObjectItem(cJSON_GetArrayItem(cJSON_GetObjectItem(o, "cables"), 0), "model")->valuestring, "catenary");
+  assert_null(cJSON_GetObjectItem(cJSON_GetArrayItem(cJSON_GetObjectItem(o, "cables"), 8), "model"));
+  cJSON_Delete(o);
+  assert_memory_equal(&r, &back, sizeof r);
+}
+
 /* each bad robot with the start of the message it must give */
 static void bad_robots_name_the_field(void **state) {
   (void)state;
@@ -113,6 +145,13 @@ static void bad_robots_name_the_field(void **state) {
     {"{\"dim\": 3, \"bodies\": [" BODY3 "], \"cables\": [" SEVEN("ground", "P") "], \"loads\": [{\"body\": \"P\", \"point\": [0, 0, 0], \"force\": [0, 0]}]}", "loads[0].force: expected an array of 3 numbers"},
     {"{\"dim\": 3, \"bodies\": [{\"name\": \"P\", \"mass\": 1, \"inertia\": [[1, 0, 0], [0, 1, 0], [0, 0, 1]], \"orientation\": [1, 1, 0, 0]}], \"cables\": [" SEVEN("ground", "P") "]}", "bodies[0].orientation: must be a unit quaternion"},
     {"{\"dim\": 2, \"bodies\": [{\"name\": \"P\", \"mass\": 1, \"inertia\": [[1]]}], \"cables\": []}", "bodies[0].inertia: expected a number"},
+    {"{\"dim\": 3, \"bodies\": [" BODY3 "], \"cables\": [" CABLEC(", \"model\": \"catenary\"") "]}", "cables[0].EA: missing"},
+    {"{\"dim\": 3, \"bodies\": [" BODY3 "], \"cables\": [" CABLEC(", \"model\": \"catenary\", \"EA\": 0") "]}", "cables[0].EA: must be > 0"},
+    {"{\"dim\": 3, \"bodies\": [" BODY3 "], \"cables\": [" CABLEC(", \"model\": \"catenary\", \"EA\": -5") "]}", "cables[0].EA: must be > 0"},
+    {"{\"dim\": 3, \"bodies\": [" BODY3 "], \"cables\": [" CABLEC(", \"model\": \"catenary\", \"EA\": 1e999") "]}", "cables[0].EA:"},
+    {"{\"dim\": 3, \"bodies\": [" BODY3 "], \"cables\": [" CABLEC(", \"model\": \"catenary\", \"EA\": \"NaN\"") "]}", "cables[0].EA: expected a number"},
+    {"{\"dim\": 3, \"bodies\": [" BODY3 "], \"cables\": [" CABLEC(", \"model\": \"rope\", \"EA\": 1") "]}", "cables[0].model: expected \"rigid\" or \"catenary\" (got 'rope')"},
+    {"{\"dim\": 3, \"bodies\": [" BODY3 "], \"cables\": [" CABLEC(", \"model\": 1") "]}", "cables[0].model: expected \"rigid\" or \"catenary\""},
   };
   for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
     Robot r;
@@ -141,6 +180,11 @@ static void dim2_robot_of_another_shape_is_refused_by_the_planar_model(void **st
   r.cable[5].tau_min = -10;   /* asymmetric limits */
   assert_int_equal(codec_robot_params(&r, &p, err, sizeof err), -1);
   assert_non_null(strstr(err, "cables[5].tension_limits"));
+  if (codec_load_robot_file("robots/paper-2x4rpr.json", &r, err, sizeof err)) fail_msg("%s", err);
+  r.cable[1].model = ROBOT_CABLE_CATENARY;   /* the planar model has rigid cables only */
+  r.cable[1].EA = 1e7;
+  assert_int_equal(codec_robot_params(&r, &p, err, sizeof err), -1);
+  assert_non_null(strstr(err, "cables[1].model"));
 }
 
 int main(void) {
@@ -149,6 +193,7 @@ int main(void) {
     cmocka_unit_test(paper_params_as_robot_come_back),
     cmocka_unit_test(lar_file_is_the_issues_robot),
     cmocka_unit_test(robot_round_trips_through_json),
+    cmocka_unit_test(catenary_file_round_trips),
     cmocka_unit_test(bad_robots_name_the_field),
     cmocka_unit_test(dim2_robot_of_another_shape_is_refused_by_the_planar_model),
   };
