@@ -6,6 +6,7 @@
 #include "cli/args.h"
 #include "cli/cli.h"
 #include "cli/spatial_runner.h"
+#include "cli/cli_catenary.h"
 #include "cli/summary.h"
 #include "cli/svg.h"
 #include "codec/codec.h"
@@ -115,6 +116,7 @@ static void header(FILE *f, const Robot *r) {
   }
   for (int i = 0; i < r->n_cables; i++) fprintf(f, ",tau%d_N", i);
   for (int j = 0; j < r->n_bodies; j++) fprintf(f, ",%s.F_x_N,%s.F_y_N,%s.M_z_Nm", r->body[j].name, r->body[j].name, r->body[j].name);
+  catcsv_header(f, r);
   fputc('\n', f);
 }
 
@@ -123,7 +125,7 @@ typedef struct Rows {
   FILE *csv;
   const Robot *r;
   long k, n;
-  double *t, *pe, *re, *tau;
+  double *t, *pe, *re, *tau, *tb;   /* tb: T_B per cable (0 for rigid ones) */
 } Rows;
 
 /* one run.csv row of fr; its 3-D errors (mm) and rotation errors (deg) per body into pe, re
@@ -141,6 +143,7 @@ static void write_row(FILE *f, const Robot *r, const SpatialFrame *fr, double *p
   }
   for (int i = 0; i < r->n_cables; i++) fprintf(f, ",%.15g", fr->tau[i]);
   for (int j = 0; j < r->n_bodies; j++) fprintf(f, ",%.15g,%.15g,%.15g", fr->F_ext[j][0], fr->F_ext[j][1], fr->F_ext[j][5]);
+  catcsv_row(f, r, fr);
   fputc('\n', f);
 }
 
@@ -151,20 +154,21 @@ static int sample(void *user, const SpatialFrame *fr) {
   w->t[w->k] = fr->t;
   write_row(w->csv, r, fr, w->pe + w->k * r->n_bodies, w->re + w->k * r->n_bodies);
   memcpy(w->tau + w->k * r->n_cables, fr->tau, sizeof(double) * (size_t)r->n_cables);
+  for (int i = 0; i < r->n_cables; i++) w->tb[w->k * r->n_cables + i] = fr->cat[i].T_B;
   w->k++;
   return 0;
 }
 
-static int write_summary(const char *dir, const Summary *s) {
+static int write_summary(const char *dir, const Summary *s, const SrunnerCat *cat, const Robot *r) {
   FILE *js = open_out(dir, "summary.json");
   if (!js) return -1;
-  int bad = summary_write_json(s, js);
+  int bad = catsum_write(js, s, cat, r);
   return (fclose(js) != 0 || bad) ? -1 : 0;
 }
 
 /* figures from the rows kept in memory: errors per body, tensions */
 static int figures(const char *dir, const Robot *r, const double *t, const double *pe, const double *re,
-                   const double *tau, long n) {
+                   const double *tau, const double *tb, long n) {
   char path[4200], label[48];
   int rc = 0;
   SvgPlot *p = svg_plot_begin("Spatial tracking errors (3-D distance and rotation angle)", 2);
@@ -183,6 +187,9 @@ static int figures(const char *dir, const Robot *r, const double *t, const doubl
       if (r->cable[i].body == j) {
         snprintf(label, sizeof label, "tau%d", i);
         rc |= svg_series_stride(p, label, t, tau + i, (size_t)n, (size_t)r->n_cables, SVG_SOLID);
+        if (r->cable[i].model != ROBOT_CABLE_CATENARY) continue;
+        snprintf(label, sizeof label, "T_B%d", i);   /* a catenary's tension at B, beside T_A = tau */
+        rc |= svg_series_stride(p, label, t, tb + i, (size_t)n, (size_t)r->n_cables, SVG_DASHED);
       }
   }
   snprintf(path, sizeof path, "%s/spatial_tensions.svg", dir);
@@ -194,7 +201,7 @@ int cli_run_spatial(int argc, char **argv) {
   SpatialOpts o;
   SpatialDef *def = calloc(1, sizeof *def);
   FILE *csv = NULL;
-  double *t = NULL, *pe = NULL, *re = NULL, *tau = NULL;
+  double *t = NULL, *pe = NULL, *re = NULL, *tau = NULL, *tb = NULL;
   char err[2048], dir[4096];
   int rc = def ? parse(argc, argv, &o, 0, NULL) : 1;
   if (rc) goto done;
@@ -224,7 +231,8 @@ int cli_run_spatial(int argc, char **argv) {
   pe = malloc(sizeof *pe * (size_t)n * (size_t)r->n_bodies);
   re = malloc(sizeof *re * (size_t)n * (size_t)r->n_bodies);
   tau = malloc(sizeof *tau * (size_t)n * (size_t)r->n_cables);
-  if (!t || !pe || !re || !tau) {
+  tb = malloc(sizeof *tb * (size_t)n * (size_t)r->n_cables);
+  if (!t || !pe || !re || !tau || !tb) {
     rc = 1;
     goto done;
   }
@@ -233,8 +241,9 @@ int cli_run_spatial(int argc, char **argv) {
     goto done;
   }
   Summary sum;
-  Rows rows = {csv, r, 0, n, t, pe, re, tau};
-  SrunnerHooks hooks = {.row = sample, .user = &rows};
+  Rows rows = {csv, r, 0, n, t, pe, re, tau, tb};
+  SrunnerCat cat;
+  SrunnerHooks hooks = {.row = sample, .user = &rows, .cat = &cat};
   header(csv, r);
   if (srunner_run(def, &hooks, &sum) == RUNNER_SETUP_FAILED) {
     fprintf(stderr, "mmsim run: solver failure: %s\n", sum.message);
@@ -248,7 +257,7 @@ int cli_run_spatial(int argc, char **argv) {
     goto done;
   }
   csv = NULL;
-  if (figures(dir, r, t, pe, re, tau, rows.k) || write_summary(dir, &sum)) {
+  if (figures(dir, r, t, pe, re, tau, tb, rows.k) || write_summary(dir, &sum, &cat, r)) {
     fprintf(stderr, "mmsim run: writing the outputs in '%s' failed\n", dir);
     rc = 1;
     goto done;
@@ -279,6 +288,7 @@ done:
   free(pe);
   free(re);
   free(tau);
+  free(tb);
   if (def) codec_spatial_scenario_free(def);
   free(def);
   return rc;

@@ -44,6 +44,19 @@ static void acc_sample(Acc *a, const Robot *r, const SpatialFrame *fr) {
   a->n++;
 }
 
+/* the catenary figures of one sample */
+static void cat_sample(SrunnerCat *c, const Robot *r, const SpatialFrame *fr, long *n_slack) {
+  int slack = 0;
+  for (int i = 0; i < r->n_cables; i++) {
+    if (r->cable[i].model != ROBOT_CABLE_CATENARY) continue;
+    c->sag_max_m = fmax(c->sag_max_m, catenary_sag(&fr->cat[i]));
+    c->T_B_max_N = fmax(c->T_B_max_N, fr->cat[i].T_B);
+    slack |= fr->cat[i].slack;
+  }
+  *n_slack += slack;
+  c->newton_iterations_max = fr->cat_iterations_max;
+}
+
 static void acc_summary(Summary *s, const Acc *a, const SpatialFrame *fr, const SpatialDef *def) {
   static const char *const stage[2] = {"macro", "micro"};
   char key[64];
@@ -104,6 +117,14 @@ RunnerStatus srunner_run(const SpatialDef *def, const SrunnerHooks *h, Summary *
   Acc acc;
   memset(&acc, 0, sizeof acc);
   acc.tau_min[0] = acc.tau_min[1] = INFINITY;
+  long n_slack = 0;
+  if (h->cat) {
+    memset(h->cat, 0, sizeof *h->cat);
+    if (ssim_start_state(sim, h->cat->start_offset_mm, h->cat->start_tau_N)) {
+      h->cat->n_cat = ssim_frame(sim)->n_cat;
+      for (int j = 0; j < def->robot.n_bodies; j++) h->cat->start_offset_mm[j] *= 1e3;
+    }
+  }
   for (long k = 0; k < n_samples; k++) {
     double t = k < n_k ? (double)k / rate : T;
     int adv = k > 0 ? ssim_advance_until(sim, t, deadline) : 0;
@@ -121,6 +142,7 @@ RunnerStatus srunner_run(const SpatialDef *def, const SrunnerHooks *h, Summary *
     }
     const SpatialFrame *fr = ssim_frame(sim);
     acc_sample(&acc, &def->robot, fr);
+    if (h->cat && h->cat->n_cat) cat_sample(h->cat, &def->robot, fr, &n_slack);
     if (h->row && h->row(h->user, fr) != 0) {
       st = RUNNER_ROW_FAILED;
       break;
@@ -128,6 +150,7 @@ RunnerStatus srunner_run(const SpatialDef *def, const SrunnerHooks *h, Summary *
     if (h->progress) h->progress(h->user, t, T);
   }
   acc_summary(sum, &acc, ssim_frame(sim), def);
+  if (h->cat && h->cat->n_cat) h->cat->slack_fraction = acc.n ? (double)n_slack / (double)acc.n : NAN;
   ssim_destroy(sim);
   return st;
 }

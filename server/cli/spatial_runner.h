@@ -11,6 +11,16 @@
 #include "cli/summary.h"
 #include "sim/spatial_sim.h"
 
+/* The catenary cables of a run (issue 21): figures over the samples and the start. */
+typedef struct SrunnerCat {
+  int n_cat;                                  /* catenary cables; 0: nothing below is set */
+  double sag_max_m, T_B_max_N;                /* over samples and catenary cables */
+  double slack_fraction;                      /* samples at which some catenary cable is slack */
+  int newton_iterations_max;                  /* the largest Newton count of a catenary solve */
+  double start_offset_mm[ROBOT_MAX_BODIES];   /* the equilibrium start's distance from the desired pose */
+  double start_tau_N[ROBOT_MAX_CABLES];       /* the tensions there */
+} SrunnerCat;
+
 /* What the caller wants to see of a run; every member may be 0 / NULL. */
 typedef struct SrunnerHooks {
   /* each sample's frame, in time order; nonzero stops the run with RUNNER_ROW_FAILED */
@@ -21,6 +31,8 @@ typedef struct SrunnerHooks {
   /* > 0: wall seconds after which the run stops with RUNNER_TIMEOUT (looked at every few
    * solver steps, ssim_advance_until) */
   double wall_limit_s;
+  /* filled for a robot with catenary cables (n_cat 0 otherwise) */
+  SrunnerCat *cat;
 } SrunnerHooks;
 
 /* Samples a run of def takes: at k / output_rate for k = 0 .. floor(duration * rate), and at

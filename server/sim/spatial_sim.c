@@ -20,6 +20,7 @@
 #include <time.h>
 
 #include "sim/spatial_ctrl.h"
+#include "sim/spatial_plant.h"
 
 #define GAMMA 1.0          /* 1/s: |q|^2 - 1 decays as exp(-2 GAMMA t) on top of the integration error */
 #define NYB 13             /* state per body */
@@ -50,6 +51,9 @@ struct SpatialSim {
   SimStats base;
   long f_evals;
   SpatialFrame frame;
+  SpatialPlant cat;           /* catenary cables (spatial_plant.h); cat.n_cat == 0: rigid robot */
+  int cat_fail;               /* 1 + the catenary cable whose last solve failed, else 0 */
+  double start_offset[ROBOT_MAX_BODIES], start_tau[ROBOT_MAX_CABLES];   /* m, N */
   int failed;
   char err[512], ida_msg[256];
 };
@@ -167,10 +171,21 @@ static int control_at(SpatialSim *s, double t, const double *y) {
   return 0;
 }
 
-static int residual(realtype t, N_Vector yy, N_Vector yp, N_Vector rr, void *user) {
-  SpatialSim *s = user;
-  const double *y = N_VGetArrayPointer(yy), *ydot = N_VGetArrayPointer(yp);
-  double *res = N_VGetArrayPointer(rr), f[ROBOT_MAX_DOF];
+/* the body rows: the robot's cable laws, or the plant's rigid cables and the catenaries */
+static int body_rows(SpatialSim *s, double t, double *f) {
+  if (!s->cat.n_cat) {
+    spatial_residual(&s->def.robot, &s->d, s->co.tau, disturbances_at(s, t), f);
+    return 0;
+  }
+  if (splant_residual(&s->cat, &s->def.robot, &s->d, s->co.tau, disturbances_at(s, t), f)) {
+    s->cat_fail = 1 + s->cat.bad;
+    return 1;
+  }
+  return 0;
+}
+
+static int eval(SpatialSim *s, double t, const double *y, const double *ydot, double *res) {
+  double f[ROBOT_MAX_DOF];
   int rc = control_at(s, t, y);
   if (rc) return rc;
   for (int j = 0; j < s->nb; j++) {
@@ -183,7 +198,7 @@ static int residual(realtype t, N_Vector yy, N_Vector yp, N_Vector rr, void *use
     memcpy(s->d.a[j], dj + 7, sizeof s->d.a[j]);
     memcpy(s->d.alpha[j], dj + 10, sizeof s->d.alpha[j]);
   }
-  spatial_residual(&s->def.robot, &s->d, s->co.tau, disturbances_at(s, t), f);
+  if (body_rows(s, t, f)) return 1;
   s->f_evals++;
   for (int j = 0; j < s->nb; j++)
     for (int k = 0; k < 6; k++) {
@@ -191,6 +206,10 @@ static int residual(realtype t, N_Vector yy, N_Vector yp, N_Vector rr, void *use
       if (!isfinite(f[6 * j + k])) return 1;
     }
   return 0;
+}
+
+static int residual(realtype t, N_Vector yy, N_Vector yp, N_Vector rr, void *user) {
+  return eval(user, t, N_VGetArrayPointer(yy), N_VGetArrayPointer(yp), N_VGetArrayPointer(rr));
 }
 
 static void error_handler(int code, const char *module, const char *function, char *msg, void *user) {
@@ -205,17 +224,27 @@ static int consistent_yp(SpatialSim *s, double t, const double *y, double *ydot)
   double M[ROBOT_MAX_DOF * ROBOT_MAX_DOF], Mc[ROBOT_MAX_DOF * ROBOT_MAX_DOF], h[ROBOT_MAX_DOF];
   double W[ROBOT_MAX_DOF * ROBOT_MAX_CABLES], b[ROBOT_MAX_DOF];
   lapack_int ipiv[ROBOT_MAX_DOF];
-  const Robot *r = &s->def.robot;
+  const Robot *r = s->cat.n_cat ? &s->cat.plant : &s->def.robot;
+  const double *tau = s->co.tau;
   if (control_at(s, t, y)) return -1;
+  if (s->cat.n_cat) {
+    spatial_cat_rigid_tau(r, s->co.tau, s->cat.tau);
+    tau = s->cat.tau;
+  }
   spatial_mass_bias(r, &s->d, M, h);
   spatial_wrench_matrix(r, &s->d, W);
   const double *F = disturbances_at(s, t);
   for (int a = 0; a < n; a++) {
     double v = h[a] - F[a];
-    for (int i = 0; i < r->n_cables; i++) v += W[a * r->n_cables + i] * s->co.tau[i];
-    b[a] = -v;
+    for (int i = 0; i < r->n_cables; i++) v += W[a * r->n_cables + i] * tau[i];
+    b[a] = v;
     for (int c = 0; c < n; c++) Mc[a + n * c] = M[a * n + c];
   }
+  if (s->cat.n_cat && splant_forces(&s->cat, &s->def.robot, &s->d, s->co.tau, b)) {
+    s->cat_fail = 1 + s->cat.bad;
+    return -1;
+  }
+  for (int a = 0; a < n; a++) b[a] = -b[a];
   if (LAPACKE_dgesv_work(LAPACK_COL_MAJOR, n, 1, Mc, n, ipiv, b, n) != 0) return -1;
   for (int j = 0; j < s->nb; j++) {
     const double *yj = y + NYB * j, *q = yj + 3, *w = yj + 10;
@@ -258,6 +287,63 @@ static int restart(SpatialSim *s) {
 
 static void fill_stats(SpatialSim *s);
 
+/* the static rows at pose x (per body, the moving rows of [dp, rotation vector] from the desired
+ * pose of t = 0), at rest, with the controller's tensions */
+static int static_rows(void *user, const double *x, double *fx) {
+  SpatialSim *s = user;
+  double y[NYB * ROBOT_MAX_BODIES] = {0}, ydot[NYB * ROBOT_MAX_BODIES] = {0}, res[NYB * ROBOT_MAX_BODIES];
+  int rows[ROBOT_MAX_DOF], nr = spatial_dof_rows(&s->def.robot, rows);
+  double dx[ROBOT_MAX_DOF] = {0};
+  for (int k = 0; k < nr; k++) dx[rows[k]] = x[k];
+  for (int j = 0; j < s->nb; j++) {
+    double dq[4];
+    spatial_quat_from_rotvec(dx + 6 * j + 3, dq);
+    for (int k = 0; k < 3; k++) y[NYB * j + k] = s->target.p[j][k] + dx[6 * j + k];
+    spatial_quat_mul(dq, s->target.q[j], y + NYB * j + 3);
+  }
+  if (eval(s, 0.0, y, ydot, res)) return 1;
+  for (int k = 0; k < nr; k++) fx[k] = res[NYB * (rows[k] / 6) + 7 + rows[k] % 6];
+  return 0;
+}
+
+/* the state of t = 0: at rest on the trajectory; with catenary cables at the pose near it where
+ * the controller and the real cables balance the loads of t = 0 (issue 21) */
+static int start_pose(SpatialSim *s, char *err, size_t errlen) {
+  ssim_desired(&s->def, 0.0, &s->target);
+  memset(s->y_good, 0, sizeof s->y_good);
+  for (int j = 0; j < s->nb; j++) {
+    memcpy(s->y_good + NYB * j, s->target.p[j], sizeof s->target.p[j]);
+    memcpy(s->y_good + NYB * j + 3, s->target.q[j], sizeof s->target.q[j]);
+  }
+  s->dist_t = NAN;
+  s->cat_fail = 0;
+  s->cat.warm = 0;
+  s->cat.iters_max = 0;
+  if (!s->cat.n_cat) return 0;
+  int rows[ROBOT_MAX_DOF], nr = spatial_dof_rows(&s->def.robot, rows);
+  double x[ROBOT_MAX_DOF] = {0}, h[ROBOT_MAX_DOF], f[ROBOT_MAX_DOF], scale = 0.0;
+  for (int k = 0; k < nr; k++) h[k] = rows[k] % 6 < 3 ? 1e-6 : 1e-8;
+  if (static_rows(s, x, f)) {
+    if (s->cat_fail) return snprintf(err, errlen, "start: the catenary of cables[%d] did not solve", s->cat_fail - 1), -1;
+    return snprintf(err, errlen, "start: the controller failed at the desired pose"), -1;
+  }
+  for (int j = 0; j < s->nb; j++) scale = fmax(scale, s->def.robot.body[j].mass * 10.0);
+  if (splant_newton(nr, x, h, 1e-9 * scale, static_rows, s))
+    return snprintf(err, errlen, "start: no equilibrium of the closed loop near the desired pose of t = 0 (Newton)"), -1;
+  double dx[ROBOT_MAX_DOF] = {0};
+  for (int k = 0; k < nr; k++) dx[rows[k]] = x[k];
+  for (int j = 0; j < s->nb; j++) {
+    double dq[4];
+    spatial_quat_from_rotvec(dx + 6 * j + 3, dq);
+    for (int k = 0; k < 3; k++) s->y_good[NYB * j + k] = s->target.p[j][k] + dx[6 * j + k];
+    spatial_quat_mul(dq, s->target.q[j], s->y_good + NYB * j + 3);
+    s->start_offset[j] = sqrt(dx[6 * j] * dx[6 * j] + dx[6 * j + 1] * dx[6 * j + 1] + dx[6 * j + 2] * dx[6 * j + 2]);
+  }
+  static_rows(s, x, f);
+  memcpy(s->start_tau, s->co.tau, sizeof s->start_tau);
+  return 0;
+}
+
 /* the frame at the current time and state */
 static void fill_frame(SpatialSim *s) {
   SpatialFrame *f = &s->frame;
@@ -292,6 +378,11 @@ static void fill_frame(SpatialSim *s) {
     f->push[i] = s->co.push[i];
   }
   f->infeasible = s->co.infeasible;
+  f->n_cat = s->cat.n_cat;
+  if (s->cat.n_cat) {   /* the catenaries at this state, for the frame's shapes and tensions */
+    if (splant_solve_cold(&s->cat, &s->def.robot, &s->d, s->co.tau, f->cat)) memset(f->cat, 0, sizeof f->cat);
+    f->cat_iterations_max = s->cat.iters_max;
+  }
   f->failed = s->failed;
   fill_stats(s);
 }
@@ -336,13 +427,10 @@ SpatialSim *ssim_create(const SpatialDef *def, char *err, size_t errlen) {
   s->LS = SUNLinSol_Dense(s->yy, s->A, s->ctx);
   s->ida = IDACreate(s->ctx);
   if (!s->LS || !s->ida) goto nomem;
-  /* start at rest on the trajectory */
-  {
-    ssim_desired(def, 0.0, &s->target);
-    for (int j = 0; j < s->nb; j++) {
-      memcpy(s->y_good + NYB * j, s->target.p[j], sizeof s->target.p[j]);
-      memcpy(s->y_good + NYB * j + 3, s->target.q[j], sizeof s->target.q[j]);
-    }
+  splant_init(&s->cat, &def->robot);
+  if (start_pose(s, err, errlen)) {
+    ssim_destroy(s);
+    return NULL;
   }
   memcpy(N_VGetArrayPointer(s->yy), s->y_good, sizeof(double) * (size_t)s->ny);
   if (consistent_yp(s, 0.0, s->y_good, N_VGetArrayPointer(s->yp))) {
@@ -400,6 +488,10 @@ static int fail_at(SpatialSim *s, double t) {
   s->failed = 1;
   s->frame.failed = 1;
   snprintf(s->err, sizeof s->err, "IDA failed at t = %.9g s: %s", t, s->ida_msg[0] ? s->ida_msg : "solver error");
+  if (s->cat_fail) {
+    size_t n = strlen(s->err);
+    snprintf(s->err + n, sizeof s->err - n, " (the catenary of cables[%d] did not solve)", s->cat_fail - 1);
+  }
   return -1;
 }
 
@@ -484,13 +576,13 @@ int ssim_advance_until(SpatialSim *s, double t_target, double deadline) {
   return rc;
 }
 
-/* t = 0, at rest on the trajectory, statistics from zero */
+/* t = 0, at rest on the trajectory (or at the closed loop's equilibrium near it), statistics
+ * from zero */
 static int start(SpatialSim *s) {
-  ssim_desired(&s->def, 0.0, &s->target);
-  memset(s->y_good, 0, sizeof s->y_good);
-  for (int j = 0; j < s->nb; j++) {
-    memcpy(s->y_good + NYB * j, s->target.p[j], sizeof s->target.p[j]);
-    memcpy(s->y_good + NYB * j + 3, s->target.q[j], sizeof s->target.q[j]);
+  if (start_pose(s, s->err, sizeof s->err)) {
+    s->failed = 1;
+    fill_frame(s);
+    return -1;
   }
   s->t = s->t_judged = 0;
   s->tout = NAN;
@@ -587,5 +679,12 @@ void ssim_clear_disturbances(SpatialSim *s) {
 }
 
 const SpatialFrame *ssim_frame(const SpatialSim *s) { return &s->frame; }
+
+int ssim_start_state(const SpatialSim *s, double *offset_m, double *tau) {
+  if (!s->cat.n_cat) return 0;
+  memcpy(offset_m, s->start_offset, sizeof(double) * (size_t)s->nb);
+  memcpy(tau, s->start_tau, sizeof(double) * (size_t)s->def.robot.n_cables);
+  return 1;
+}
 const SpatialDef *ssim_def(const SpatialSim *s) { return &s->def; }
 const char *ssim_error(const SpatialSim *s) { return s->err; }

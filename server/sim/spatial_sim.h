@@ -7,6 +7,7 @@
 #define MMSIM_SPATIAL_SIM_H
 
 #include <stddef.h>
+#include "model/catenary.h"
 #include "model/spatial.h"
 #include "sim/sim.h"
 
@@ -55,6 +56,9 @@ typedef struct SpatialFrame {
   unsigned char infeasible;                   /* the LP found no tension in bounds */
   double F_ext[ROBOT_MAX_BODIES][6];          /* disturbances (N, N*m) */
   double quat_drift;                          /* max over bodies of | |q| - 1 | */
+  int n_cat;                                  /* catenary cables of the robot (0: none; cat unused) */
+  CatenarySol cat[ROBOT_MAX_CABLES];          /* their solutions at this state (the others zero) */
+  int cat_iterations_max;                     /* the largest Newton count of a catenary solve so far */
   SimStats stats;
   int failed;
 } SpatialFrame;
@@ -98,6 +102,12 @@ void ssim_clear_disturbances(SpatialSim *s);
 const SpatialFrame *ssim_frame(const SpatialSim *s);
 const SpatialDef *ssim_def(const SpatialSim *s);
 const char *ssim_error(const SpatialSim *s);
+
+/* With catenary cables the run starts at rest at the closed loop's equilibrium near the desired
+ * pose of t = 0 (the controller of that pose and the real cables balance the loads of t = 0):
+ * fills each body's distance from the desired pose (m, n_bodies) and the cables' tensions there
+ * (N, n_cables) and returns 1; 0 for a robot of rigid cables (it starts on the trajectory). */
+int ssim_start_state(const SpatialSim *s, double *offset_m, double *tau);
 
 /* The desired motion of every body at one time (world frame). */
 typedef struct SpatialTarget {

@@ -1,0 +1,56 @@
+/* run.csv columns and summary.json groups of catenary cables (cli_catenary.h). */
+#include "cli/cli_catenary.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+void catcsv_header(FILE *f, const Robot *r) {
+  for (int i = 0; i < r->n_cables; i++)
+    if (r->cable[i].model == ROBOT_CABLE_CATENARY) fprintf(f, ",L0_%d_m,T_B_%d_N,sag_%d_m", i, i, i);
+}
+
+void catcsv_row(FILE *f, const Robot *r, const SpatialFrame *fr) {
+  for (int i = 0; i < r->n_cables; i++)
+    if (r->cable[i].model == ROBOT_CABLE_CATENARY)
+      fprintf(f, ",%.15g,%.15g,%.15g", fr->cat[i].L0, fr->cat[i].T_B, catenary_sag(&fr->cat[i]));
+}
+
+static void put_num(FILE *f, double v) {
+  if (isfinite(v)) fprintf(f, "%.9g", v);
+  else fputs("null", f);
+}
+
+int catsum_write(FILE *f, const Summary *s, const SrunnerCat *c, const Robot *r) {
+  if (!c || !c->n_cat) return summary_write_json(s, f);
+  /* the summary's object without its closing brace, then the two groups */
+  char *buf = NULL;
+  size_t len = 0;
+  FILE *m = open_memstream(&buf, &len);
+  if (!m) return -1;
+  int bad = summary_write_json(s, m);
+  if (fclose(m) != 0 || bad || len < 3) {
+    free(buf);
+    return -1;
+  }
+  fwrite(buf, 1, len - 3, f);   /* drop "\n}\n" */
+  free(buf);
+  fputs(",\n  \"cables\": {\n    \"sag_max_m\": ", f);
+  put_num(f, c->sag_max_m);
+  fputs(",\n    \"T_B_max_N\": ", f);
+  put_num(f, c->T_B_max_N);
+  fputs(",\n    \"slack_fraction\": ", f);
+  put_num(f, c->slack_fraction);
+  fprintf(f, ",\n    \"newton_iterations_max\": %d\n  },\n  \"start\": {\n    \"offset_mm\": [", c->newton_iterations_max);
+  for (int j = 0; j < r->n_bodies; j++) {
+    if (j) fputs(", ", f);
+    put_num(f, c->start_offset_mm[j]);
+  }
+  fputs("],\n    \"tau_N\": [", f);
+  for (int i = 0; i < r->n_cables; i++) {
+    if (i) fputs(", ", f);
+    put_num(f, c->start_tau_N[i]);
+  }
+  fputs("]\n  }\n}\n", f);
+  return ferror(f) ? -1 : 0;
+}

@@ -1,0 +1,38 @@
+/* Catenary cables in the spatial model (issue 21): the cables of a robot with "model":
+ * "catenary" act on their bodies through Irvine's end forces (model/catenary.h) instead of the
+ * rigid rod's law; the body equations keep their form, r = M a + h - sum of the wrenches of F_B
+ * (and F_A on a body anchor) - loads - F_ext, with the rod terms of spatial_dyn.c for the rigid
+ * cables only. The "plant" robot is the robot with every catenary cable a massless rod, so that
+ * spatial_residual and spatial_mass_bias on it, with zero tension on those cables, give exactly
+ * the rigid cables' terms. Math only: no I/O, no globals, no allocation. Prefix spatial_cat_. */
+#ifndef MMSIM_SPATIAL_CAT_H
+#define MMSIM_SPATIAL_CAT_H
+
+#include "model/catenary.h"
+#include "model/spatial.h"
+
+/* The number of catenary cables of r. */
+int spatial_cat_count(const Robot *r);
+
+/* plant = r with every catenary cable massless (its rod terms vanish at zero tension). */
+void spatial_cat_plant(const Robot *r, Robot *plant);
+
+/* tau_plant = tau with 0 on the catenary cables (n_cables entries). */
+void spatial_cat_rigid_tau(const Robot *r, const double *tau, double *tau_plant);
+
+/* Solve every catenary cable i at the kinematics of d (spatial_kinematics done) for the tension
+ * tau[i] at its winch (a push, tau < 0, is a slack cable at T_min); sol[i] for those cables (the
+ * others untouched). warm: the previous solutions or NULL (a cold start from the chord: the
+ * result is then a function of the state alone). 0 ok; -1 when a cable did not solve, with its
+ * index in *bad. *iters (may be NULL) gets the largest Newton count of the cables. */
+int spatial_cat_solve(const Robot *r, const SpatialData *d, const double *tau, const CatenarySol *warm,
+                      CatenarySol *sol, int *bad, int *iters);
+
+/* res (6 n_bodies rows, sign of the residual) -= the wrenches about the CoMs of F_B on each
+ * catenary cable's body and of F_A on its anchor body (none for the ground). */
+void spatial_cat_wrench(const Robot *r, const SpatialData *d, const CatenarySol *sol, double *res);
+
+/* The cable's plane: e_x, e_z for cable i at d's kinematics. */
+void spatial_cat_frame(const Robot *r, const SpatialData *d, int i, double ex[3], double ez[3]);
+
+#endif

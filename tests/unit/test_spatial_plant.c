@@ -1,0 +1,139 @@
+/* Catenary cables in the body equations (server/model/spatial_cat.c, server/sim/spatial_plant.c)
+ * and the equilibrium start of the closed loop (server/sim/spatial_sim.c): a weightless, nearly
+ * inextensible catenary acts as the massless rigid rod; the wrenches of a heavy one carry its
+ * weight; the LAR catenary run starts at rest where the controller and the real cables balance. */
+#include "spatial_fixture.h"
+
+#include "codec/codec.h"
+#include "model/spatial_cat.h"
+#include "sim/spatial_ctrl.h"
+#include "sim/spatial_plant.h"
+
+/* with no weight and EA -> infinity the catenary is the straight inextensible cable: the plant's
+ * residual equals the rigid model's with massless cables at the same tensions */
+static void weightless_catenary_is_the_massless_rod(void **state) {
+  (void)state;
+  uint64_t rng = 7;
+  Robot r, rod;
+  SpatialData d;
+  fixture_robot(&r, &rng);
+  r.gravity[0] = r.gravity[1] = r.gravity[2] = 0.0;
+  for (int i = 0; i < r.n_cables; i++) {
+    r.cable[i].rho = 0.0;
+    if (i % 3 == 0) { r.cable[i].model = ROBOT_CABLE_CATENARY; r.cable[i].EA = 1e15; }
+  }
+  rod = r;
+  for (int i = 0; i < r.n_cables; i++) { rod.cable[i].model = ROBOT_CABLE_RIGID; rod.cable[i].EA = 0; }
+  char err[256];
+  assert_int_equal(robot_check(&r, err, sizeof err), 0);
+  for (int k = 0; k < 5; k++) {
+    fixture_state(&r, &d, &rng);
+    spatial_kinematics(&r, &d);
+    spatial_velocity(&r, &d);
+    double tau[ROBOT_MAX_CABLES], F[ROBOT_MAX_DOF] = {0}, a[ROBOT_MAX_DOF], b[ROBOT_MAX_DOF];
+    for (int i = 0; i < r.n_cables; i++) tau[i] = test_uniform(&rng, 100.0, 5000.0);
+    SpatialPlant p;
+    splant_init(&p, &r);
+    assert_int_equal(p.n_cat, 6);
+    assert_int_equal(splant_residual(&p, &r, &d, tau, F, a), 0);
+    spatial_residual(&rod, &d, tau, F, b);
+    for (int m = 0; m < 12; m++) assert_close(a[m], b[m], 1e-9);
+  }
+}
+
+/* a heavy catenary from the ground: its wrench on the body is -F_B, and the ground takes F_A; the
+ * sum is the cable's weight (the vertical body row gains w L0 less the ground's share) */
+static void heavy_catenary_wrench_is_minus_F_B(void **state) {
+  (void)state;
+  uint64_t rng = 11;
+  Robot r;
+  SpatialData d;
+  fixture_robot(&r, &rng);
+  r.cable[0].model = ROBOT_CABLE_CATENARY;
+  r.cable[0].EA = 1e6;
+  r.cable[0].rho = 2.0;
+  spatial_home(&r, &d);
+  spatial_kinematics(&r, &d);
+  double tau[ROBOT_MAX_CABLES] = {0}, res[ROBOT_MAX_DOF] = {0};
+  tau[0] = 3000.0;
+  CatenarySol sol[ROBOT_MAX_CABLES];
+  int bad = -1, it = 0;
+  assert_int_equal(spatial_cat_solve(&r, &d, tau, NULL, sol, &bad, &it), 0);
+  spatial_cat_wrench(&r, &d, sol, res);
+  double ex[3], ez[3], F_A[3], F_B[3];
+  spatial_cat_frame(&r, &d, 0, ex, ez);
+  catenary_forces(&sol[0], ex, ez, F_A, F_B);
+  for (int k = 0; k < 3; k++) assert_close(res[k], -F_B[k], 1e-12);
+  double m[3] = {d.rB[0][1] * F_B[2] - d.rB[0][2] * F_B[1], d.rB[0][2] * F_B[0] - d.rB[0][0] * F_B[2],
+                 d.rB[0][0] * F_B[1] - d.rB[0][1] * F_B[0]};
+  for (int k = 0; k < 3; k++) assert_close(res[3 + k], -m[k], 1e-12);
+  for (int k = 6; k < 12; k++) assert_true(res[k] == 0.0);   /* the other body: not touched */
+  assert_close(hypot(sol[0].H, sol[0].V_A), 3000.0, 1e-12);
+  /* a push is a slack cable at its least tension, no failure */
+  tau[0] = -50.0;
+  assert_int_equal(spatial_cat_solve(&r, &d, tau, NULL, sol, &bad, &it), 0);
+  assert_int_equal(sol[0].slack, 1);
+}
+
+/* the LAR on catenaries starts at rest at the closed loop's own equilibrium: there the static
+ * residual with the controller's tensions of t = 0 vanishes; a rigid robot starts on the
+ * trajectory */
+static void lar_catenary_starts_at_equilibrium(void **state) {
+  (void)state;
+  static SpatialDef def;
+  char err[512] = "";
+  if (codec_load_spatial_scenario_file("scenarios/lar-catenary.json", &def, err, sizeof err)) fail_msg("%s", err);
+  SpatialSim *s = ssim_create(&def, err, sizeof err);
+  if (!s) fail_msg("%s", err);
+  double off[ROBOT_MAX_BODIES], tau0[ROBOT_MAX_CABLES];
+  assert_int_equal(ssim_start_state(s, off, tau0), 1);
+  const SpatialFrame *fr = ssim_frame(s);
+  const Robot *r = &def.robot;
+  SpatialData d;
+  memset(&d, 0, sizeof d);
+  for (int j = 0; j < r->n_bodies; j++) {
+    memcpy(d.p[j], fr->p[j], sizeof d.p[j]);
+    memcpy(d.q[j], fr->q[j], sizeof d.q[j]);
+    assert_close(off[j], sqrt(fr->err_pos[j][0] * fr->err_pos[j][0] + fr->err_pos[j][1] * fr->err_pos[j][1] +
+                              fr->err_pos[j][2] * fr->err_pos[j][2]), 1e-12);
+  }
+  spatial_kinematics(r, &d);
+  spatial_velocity(r, &d);
+  SpatialTarget g;
+  static SctlWork w;
+  SctlOut co;
+  ssim_desired(&def, 0.0, &g);
+  assert_int_equal(sctl_init(&w, r), 0);
+  assert_int_equal(sctl_control(r, &d, def.gains, def.resolver, def.tau_pre, &g, &w, &co), 0);
+  double F[ROBOT_MAX_DOF], res[ROBOT_MAX_DOF];
+  ssim_disturbances(&def, 0.0, F);
+  SpatialPlant p;
+  splant_init(&p, r);
+  assert_int_equal(splant_residual(&p, r, &d, co.tau, F, res), 0);
+  for (int k = 0; k < 6 * r->n_bodies; k++) assert_true(fabs(res[k]) < 1e-3);   /* N, N m; weights ~3e4 N */
+  for (int i = 0; i < r->n_cables; i++) assert_close(tau0[i], co.tau[i], 1e-9);
+  /* the LCM leaves its desired pose (the gust's mean and the sag), a few cm, not metres */
+  assert_true(off[0] > 1e-3 && off[0] < 1.0);
+  /* the frame has every tether's solution, taut, its tension at A the applied one */
+  for (int i = 0; i < r->n_cables; i++) {
+    if (r->cable[i].model != ROBOT_CABLE_CATENARY) continue;
+    assert_close(fr->cat[i].T_A, fr->tau[i], 1e-9);
+    assert_true(fr->cat[i].T_B > fr->cat[i].T_A && !fr->cat[i].slack);
+  }
+  sctl_free(&w);
+  ssim_destroy(s);
+  if (codec_load_spatial_scenario_file("scenarios/lar-spatial.json", &def, err, sizeof err)) fail_msg("%s", err);
+  if (!(s = ssim_create(&def, err, sizeof err))) fail_msg("%s", err);
+  assert_int_equal(ssim_start_state(s, off, tau0), 0);
+  assert_true(ssim_frame(s)->n_cat == 0);
+  ssim_destroy(s);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(weightless_catenary_is_the_massless_rod),
+      cmocka_unit_test(heavy_catenary_wrench_is_minus_F_B),
+      cmocka_unit_test(lar_catenary_starts_at_equilibrium),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
