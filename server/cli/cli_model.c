@@ -5,6 +5,7 @@
 #include "codec/codec.h"
 #include "model/model.h"
 #include "model/spatial.h"
+#include "sim/spatial_plant.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -23,7 +24,8 @@ static const char usage_text[] =
   "  (4x3 rows), J_t (8x6), residual (6, eq 89), mass_matrix (6x6), bias (6).\n"
   "dim-3 state: {\"bodies\": [{\"p\", \"q\" (w,x,y,z), \"v\", \"w\", \"a\", \"alpha\"}...], \"tau\": [n],\n"
   "  \"F_ext\": [[fx, fy, fz, mx, my, mz] per body]} (world frame, moments about the CoM);\n"
-  "  output keys: cables (A, B, L, Ld, Ldd each), residual (6 per body), W, mass_matrix, bias.\n"
+  "  output keys: cables (A, B, L, Ld, Ldd, model each; a catenary cable also L0, H, V_A, V_B,\n"
+  "  T_A, T_B, F_A, F_B, T_min, slack, sag, K_B, shape), residual (6 per body), W, mass_matrix, bias.\n"
   "other dim-2 robots: {\"q\": [x, y, phi per body], \"qd\", \"qdd\", \"tau\": [n], \"F_ext\": [[fx, fy, mz]\n"
   "  per body]}; the same output keys, over fx, fy, mz per body (3 rows each).\n"
   "exit status: 0 ok, 1 output failed, 2 bad usage or bad input.\n";
@@ -88,6 +90,7 @@ static int model_spatial(const Robot *r, const char *state_path) {
     SpatialData d;
     double tau[ROBOT_MAX_CABLES], F[ROBOT_MAX_DOF], res[ROBOT_MAX_DOF], h[ROBOT_MAX_DOF];
     double M[ROBOT_MAX_DOF * ROBOT_MAX_DOF], W[ROBOT_MAX_DOF * ROBOT_MAX_CABLES];
+    SpatialPlant plant;
   } *w = calloc(1, sizeof *w);
   char err[1024];
   size_t len = 0;
@@ -104,10 +107,23 @@ static int model_spatial(const Robot *r, const char *state_path) {
   }
   spatial_kinematics(r, &w->d);
   spatial_velocity(r, &w->d);
-  spatial_residual(r, &w->d, w->tau, w->F, w->res);
+  /* catenary cables: the residual with Irvine's end forces at the tensions tau (T_A); M, h and
+   * W stay the rigid model's (what the controller uses) */
+  splant_init(&w->plant, r);
+  if (!w->plant.n_cat) spatial_residual(r, &w->d, w->tau, w->F, w->res);
+  else if (splant_residual(&w->plant, r, &w->d, w->tau, w->F, w->res)) {
+    fprintf(stderr, "mmsim model: cables[%d]: the catenary did not solve at this state\n", w->plant.bad);
+    rc = 1;
+    goto done;
+  }
   spatial_mass_bias(r, &w->d, w->M, w->h);
   spatial_wrench_matrix(r, &w->d, w->W);
-  rc = print_json(codec_spatial_eval_to_json(r, &w->d, w->res, w->M, w->h, w->W));
+  cJSON *o = codec_spatial_eval_to_json(r, &w->d, w->res, w->M, w->h, w->W);
+  if (o && codec_catenary_eval_add(o, r, &w->d, w->plant.sol)) {
+    cJSON_Delete(o);
+    o = NULL;
+  }
+  rc = print_json(o);
 done:
   free(w);
   return rc;

@@ -168,6 +168,11 @@ int codec_spatial_state_parse(const char *text, size_t len, const Robot *r, Spat
  * and 2-D points. NULL if out of memory. */
 cJSON *codec_spatial_eval_to_json(const Robot *r, const SpatialData *d, const double *res, const double *M,
                                   const double *h, const double *W);
+/* Adds to every cable of such an evaluation its "model" ("rigid" or "catenary") and, for a
+ * catenary cable i, Irvine's solution sol[i]: "L0", "H", "V_A", "V_B", "T_A", "T_B", "F_A",
+ * "F_B" (world), "T_min", "slack", "sag", "K_B" (3 rows, dF_B/dB at fixed L0, N/m) and "shape"
+ * (17 world points at s = k L0 / 16). 0 ok, -1 out of memory. */
+int codec_catenary_eval_add(cJSON *eval, const Robot *r, const SpatialData *d, const CatenarySol *sol);
 
 /* ---- spatial scenarios (spatial_scenario_json.c) -----------------------------------------
  * docs/scenario.md, "Spatial scenarios": {"name", "description", "robot": FILE (dim 3, or a

@@ -65,6 +65,10 @@ void codec_put_robot(Out *o, const Robot *given, const ModelParams *p) {
     put_num(o, c->rho);
     puts_(o, ",\"tension_limits\":");
     put_nums(o, lim, 2, 1.0);
+    if (c->model == ROBOT_CABLE_CATENARY) {
+      puts_(o, ",\"model\":\"catenary\",\"EA\":");
+      put_num(o, c->EA);
+    }
     put(o, "}", 1);
   }
   puts_(o, "],\"loads\":[");
@@ -156,7 +160,9 @@ int codec_encode_spatial_state_head(char *buf, size_t cap, const Robot *r, const
     put_bools(&o, f->saturated, nc);
     puts_(&o, ",\"push\":");
     put_bools(&o, f->push, nc);
-    putf(&o, ",\"infeasible\":%s}", f->infeasible ? "true" : "false");
+    putf(&o, ",\"infeasible\":%s", f->infeasible ? "true" : "false");
+    codec_put_catenary_frame(&o, r, f);
+    put(&o, "}", 1);
   }
   if (fields & FRAME_F_DISTURBANCE) {
     puts_(&o, ",\"disturbance\":{\"F_ext\":[");

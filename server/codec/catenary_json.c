@@ -1,0 +1,76 @@
+/* Catenary cables in the JSON the server and `mmsim model` write (issue 21): the per-cable
+ * solution of a model evaluation and the curves of a spatial state frame. */
+#include "codec/codec.h"
+#include "codec/frame_out.h"
+#include "model/spatial_cat.h"
+
+static cJSON *rows3(const double *M) {
+  cJSON *a = cJSON_CreateArray();
+  for (int i = 0; a && i < 3; i++)
+    if (!cJSON_AddItemToArray(a, cJSON_CreateDoubleArray(M + 3 * i, 3))) {
+      cJSON_Delete(a);
+      return NULL;
+    }
+  return a;
+}
+
+int codec_catenary_eval_add(cJSON *eval, const Robot *r, const SpatialData *d, const CatenarySol *sol) {
+  cJSON *cables = cJSON_GetObjectItemCaseSensitive(eval, "cables");
+  for (int i = 0; i < r->n_cables; i++) {
+    cJSON *c = cJSON_GetArrayItem(cables, i);
+    int cat = r->cable[i].model == ROBOT_CABLE_CATENARY;
+    if (!c || !cJSON_AddStringToObject(c, "model", cat ? "catenary" : "rigid")) return -1;
+    if (!cat) continue;
+    const CatenarySol *s = &sol[i];
+    double ex[3], ez[3], F_A[3], F_B[3], K[9], pts[CATENARY_SHAPE_POINTS][3];
+    spatial_cat_frame(r, d, i, ex, ez);
+    catenary_forces(s, ex, ez, F_A, F_B);
+    catenary_stiffness(s, ex, ez, K);
+    catenary_shape(s, d->A[i], ex, ez, pts);
+    cJSON *shape = cJSON_CreateArray();
+    for (int k = 0; shape && k < CATENARY_SHAPE_POINTS; k++)
+      if (!cJSON_AddItemToArray(shape, cJSON_CreateDoubleArray(pts[k], r->dim))) {
+        cJSON_Delete(shape);
+        shape = NULL;
+      }
+    double FA[3], FB[3];
+    for (int k = 0; k < 3; k++) { FA[k] = F_A[k]; FB[k] = F_B[k]; }
+    int ok = cJSON_AddNumberToObject(c, "L0", s->L0) && cJSON_AddNumberToObject(c, "H", s->H) &&
+             cJSON_AddNumberToObject(c, "V_A", s->V_A) && cJSON_AddNumberToObject(c, "V_B", s->V_B) &&
+             cJSON_AddNumberToObject(c, "T_A", s->T_A) && cJSON_AddNumberToObject(c, "T_B", s->T_B) &&
+             cJSON_AddItemToObject(c, "F_A", cJSON_CreateDoubleArray(FA, r->dim)) &&
+             cJSON_AddItemToObject(c, "F_B", cJSON_CreateDoubleArray(FB, r->dim)) &&
+             cJSON_AddNumberToObject(c, "T_min", s->T_min) && cJSON_AddBoolToObject(c, "slack", s->slack) &&
+             cJSON_AddNumberToObject(c, "sag", catenary_sag(s)) && cJSON_AddItemToObject(c, "K_B", rows3(K)) &&
+             shape && cJSON_AddItemToObject(c, "shape", shape);
+    if (!ok) return -1;
+  }
+  return 0;
+}
+
+void codec_put_catenary_frame(Out *o, const Robot *r, const SpatialFrame *f) {
+  int first = 1;
+  if (!f->n_cat) return;
+  puts_(o, ",\"catenary\":[");
+  for (int i = 0; i < r->n_cables; i++) {
+    if (r->cable[i].model != ROBOT_CABLE_CATENARY) continue;
+    const CatenarySol *s = &f->cat[i];
+    double ex[3], ez[3], x, z, pts[CATENARY_SHAPE_POINTS][3];
+    catenary_frame(f->A[i], f->B[i], r->gravity, ex, ez, &x, &z);
+    catenary_shape(s, f->A[i], ex, ez, pts);
+    putf(o, "%s{\"cable\":%d,\"shape\":[", first ? "" : ",", i);
+    first = 0;
+    for (int k = 0; k < CATENARY_SHAPE_POINTS; k++) {
+      if (k) put(o, ",", 1);
+      put_nums(o, pts[k], 3, 1.0);
+    }
+    puts_(o, "],\"sag\":");
+    put_num(o, catenary_sag(s));
+    puts_(o, ",\"T_B\":");
+    put_num(o, s->T_B);
+    puts_(o, ",\"L0\":");
+    put_num(o, s->L0);
+    putf(o, ",\"slack\":%s}", s->slack ? "true" : "false");
+  }
+  put(o, "]", 1);
+}
