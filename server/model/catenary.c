@@ -26,7 +26,7 @@ typedef struct Arc {
 
 static void arc_eval(double H, double VA, double w, double EA, double s, Arc *a) {
   double uA = VA / H, delta = w * s / H, uB = uA + delta, D;
-  double sA = hypot(1.0, uA), sB = hypot(1.0, uB);
+  double sA = sqrt(1.0 + uA * uA), sB = sqrt(1.0 + uB * uB);   /* |u| <= 1e9 (theta is kept off +-pi/2) */
   /* asinh uB - asinh uA = asinh D, D = uB sA - uA sB, written without cancellation */
   if (uA < 0.0 && uB > 0.0) {
     D = uB * sA - uA * sB;

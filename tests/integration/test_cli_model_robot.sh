@@ -48,7 +48,7 @@ import json, math, sys
 st, out = (json.load(open(p)) for p in sys.argv[1:3])
 assert len(out["cables"]) == 16
 for c in out["cables"]:
-    assert set(c) == {"A", "B", "L", "Ld", "Ldd"}, c.keys()
+    assert set(c) == {"A", "B", "L", "Ld", "Ldd", "model"} and c["model"] == "rigid", c.keys()
     assert abs(math.dist(c["A"], c["B"]) - c["L"]) <= 1e-9 * c["L"]
 assert len(out["residual"]) == 2 and all(len(r) == 6 for r in out["residual"])
 W, M, h = out["W"], out["mass_matrix"], out["bias"]
