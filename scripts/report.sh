@@ -435,5 +435,8 @@ w(f"**Speed** in this run: {g(1e3 * L['solver']['wall_s'], 3)} ms for 15 s ({g(L
   f"{L['solver']['steps']} steps); `make bench` gives the best of several runs.")
 print("\n".join(out))
 PY
+# ---- the tethers: the LAR on rigid rods beside elastic catenaries (issue 21) ------------------
+say "the LAR on catenary tethers (scripts/report_tethers.py)"
+python3 scripts/report_tethers.py "$mmsim" "$tmp" >>"$out.tmp"
 mv "$out.tmp" "$out"
 say "wrote $out"
