@@ -361,7 +361,9 @@ void catenary_stiffness(const CatenarySol *c, const double ex[3], const double e
 
 /* at fixed tension: [F c; (H, V_A)/T 0] d(H, V_A, L0) = (dx, dz, 0), dV_B = dV_A + w dL0; a slack
  * cable follows its T_min configuration, which at a fold is the fixed-L0 law */
-void catenary_stiffness_tau(const CatenarySol *c, const double ex[3], const double ez[3], double K[9]) {
+void catenary_stiffness_tau(const CatenarySol *c, const double ex[3], const double ez[3], double K[9],
+                            double dL0[3]) {
+  if (dL0) dL0[0] = dL0[1] = dL0[2] = 0.0;
   if (c->slack || c->H == 0.0 || c->w == 0.0) {
     if (c->w == 0.0 && !c->slack) {   /* straight cable at fixed tension: the string term only */
       double d[3], L = hypot(c->x, c->z);
@@ -389,6 +391,8 @@ void catenary_stiffness_tau(const CatenarySol *c, const double ex[3], const doub
   /* d(H, V_B) = [[inv0 inv1] [inv3 + w inv6, inv4 + w inv7]] d(x, z) */
   double K2[4] = {inv[0], inv[1], inv[3] + c->w * inv[6], inv[4] + c->w * inv[7]};
   assemble(K2, lateral(c), ex, ez, K);
+  if (dL0)
+    for (int k = 0; k < 3; k++) dL0[k] = inv[6] * ex[k] + inv[7] * ez[k];
 }
 
 void catenary_point(const CatenarySol *c, double s, double *x, double *z) {

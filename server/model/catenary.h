@@ -57,8 +57,10 @@ void catenary_forces(const CatenarySol *c, const double ex[3], const double ez[3
  * semidefinite. */
 void catenary_stiffness(const CatenarySol *c, const double ex[3], const double ez[3], double K[9]);
 
-/* dF_B/dB at fixed tension T_A (the winch's law), 3x3 row-major, world frame. */
-void catenary_stiffness_tau(const CatenarySol *c, const double ex[3], const double ez[3], double K[9]);
+/* dF_B/dB at fixed tension T_A (the winch's law), 3x3 row-major, world frame; dL0 (may be NULL)
+ * gets dL0/dB at fixed tension (m/m, world; zero for a slack or weightless cable). */
+void catenary_stiffness_tau(const CatenarySol *c, const double ex[3], const double ez[3], double K[9],
+                            double dL0[3]);
 
 /* The largest distance of the curve from the chord (m). */
 double catenary_sag(const CatenarySol *c);

@@ -66,3 +66,62 @@ void spatial_cat_wrench(const Robot *r, const SpatialData *d, const CatenarySol 
     if (c->anchor != ROBOT_GROUND) sub_wrench(res, c->anchor, d->rA[i], F_A);
   }
 }
+
+static void skew(const double v[3], double S[9]) {
+  S[0] = 0; S[1] = -v[2]; S[2] = v[1];
+  S[3] = v[2]; S[4] = 0; S[5] = -v[0];
+  S[6] = -v[1]; S[7] = v[0]; S[8] = 0;
+}
+
+/* J rows of body j -= [I; [r]x] KF T_b + (moment rows, theta_j columns) [F]x [r]x, and += the
+ * same through T_a for the anchor body a (a force F(B - A) at point r of body j, T_z = [I, -[r_z]x]) */
+static void add_force(double *J, int n, int j, const double r[3], const double F[3], const double KF[9], int b,
+                      const double rB[3], int a, const double rA[3]) {
+  double Rj[9], Fx[9];
+  skew(r, Rj);
+  skew(F, Fx);
+  for (int side = 0; side < 2; side++) {
+    int body = side ? a : b;
+    if (body == ROBOT_GROUND) continue;
+    const double *rp = side ? rA : rB;
+    double Rp[9], T[3][6], PKT[6][6];
+    skew(rp, Rp);
+    for (int i = 0; i < 3; i++)
+      for (int k = 0; k < 6; k++) {
+        double t = 0.0;   /* (KF T)[i][k] */
+        for (int m = 0; m < 3; m++) t += KF[3 * i + m] * (k < 3 ? (m == k) : -Rp[3 * m + k - 3]);
+        T[i][k] = t;
+      }
+    for (int k = 0; k < 6; k++)
+      for (int i = 0; i < 3; i++) {
+        PKT[i][k] = T[i][k];
+        PKT[3 + i][k] = Rj[3 * i] * T[0][k] + Rj[3 * i + 1] * T[1][k] + Rj[3 * i + 2] * T[2][k];
+      }
+    double sgn = side ? 1.0 : -1.0;
+    for (int i = 0; i < 6; i++)
+      for (int k = 0; k < 6; k++) J[(6 * j + i) * n + 6 * body + k] += sgn * PKT[i][k];
+  }
+  for (int i = 0; i < 3; i++)
+    for (int k = 0; k < 3; k++) {
+      double FR = Fx[3 * i] * Rj[k] + Fx[3 * i + 1] * Rj[3 + k] + Fx[3 * i + 2] * Rj[6 + k];
+      J[(6 * j + 3 + i) * n + 6 * j + 3 + k] -= FR;
+    }
+}
+
+void spatial_cat_jacobian(const Robot *r, const SpatialData *d, const CatenarySol *sol, double *J) {
+  int n = spatial_ndof(r);
+  for (int i = 0; i < r->n_cables; i++) {
+    const RobotCable *c = &r->cable[i];
+    if (c->model != ROBOT_CABLE_CATENARY) continue;
+    double ex[3], ez[3], F_A[3], F_B[3], K[9], dL0[3], KA[9];
+    spatial_cat_frame(r, d, i, ex, ez);
+    catenary_forces(&sol[i], ex, ez, F_A, F_B);
+    catenary_stiffness_tau(&sol[i], ex, ez, K, dL0);
+    add_force(J, n, c->body, d->rB[i], F_B, K, c->body, d->rB[i], c->anchor, d->rA[i]);
+    if (c->anchor == ROBOT_GROUND) continue;
+    /* F_A = -F_B - w L0 e_z */
+    for (int a = 0; a < 3; a++)
+      for (int b = 0; b < 3; b++) KA[3 * a + b] = -K[3 * a + b] - sol[i].w * ez[a] * dL0[b];
+    add_force(J, n, c->anchor, d->rA[i], F_A, KA, c->body, d->rB[i], c->anchor, d->rA[i]);
+  }
+}

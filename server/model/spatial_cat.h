@@ -32,6 +32,13 @@ int spatial_cat_solve(const Robot *r, const SpatialData *d, const double *tau, c
  * catenary cable's body and of F_A on its anchor body (none for the ground). */
 void spatial_cat_wrench(const Robot *r, const SpatialData *d, const CatenarySol *sol, double *res);
 
+/* The catenaries' part of the Jacobian of the residual's body rows with respect to the poses,
+ * at fixed tensions: J (row-major n x n, n = 6 n_bodies) += d(-wrenches)/d(dp, dtheta) per body,
+ * dtheta a world-frame rotation vector at the CoM. From catenary_stiffness_tau (K_B at fixed
+ * tension and dL0/dB) and the moment arms; for IDA's Jacobian or a stiffness study
+ * (K = -J). Needs d's kinematics and the solutions of spatial_cat_solve. */
+void spatial_cat_jacobian(const Robot *r, const SpatialData *d, const CatenarySol *sol, double *J);
+
 /* The cable's plane: e_x, e_z for cable i at d's kinematics. */
 void spatial_cat_frame(const Robot *r, const SpatialData *d, int i, double ex[3], double ez[3]);
 

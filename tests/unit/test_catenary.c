@@ -91,7 +91,7 @@ static void test_stiffness_fd(void **state) {
     catenary_frame(A, Bs[c], g, ex, ez, &x, &z);
     assert_int_equal(catenary_solve(x, z, 0.215 * G0, LAR_EA, taus[c], NULL, &s), 0);
     catenary_stiffness(&s, ex, ez, K);
-    catenary_stiffness_tau(&s, ex, ez, Kt);
+    catenary_stiffness_tau(&s, ex, ez, Kt, NULL);
     for (int j = 0; j < 3; j++) {
       double Bp[3], Bm[3], Fp[3], Fm[3], h = 1e-3;
       memcpy(Bp, Bs[c], sizeof Bp);

@@ -75,6 +75,53 @@ static void heavy_catenary_wrench_is_minus_F_B(void **state) {
   assert_int_equal(sol[0].slack, 1);
 }
 
+/* the structured Jacobian of the catenary wrenches (fixed tensions) equals central differences
+ * over both bodies' positions and rotation vectors, for a ground-anchored and a body-anchored
+ * catenary */
+static void catenary_jacobian_is_the_finite_difference(void **state) {
+  (void)state;
+  uint64_t rng = 5;
+  Robot r;
+  SpatialData d, e;
+  fixture_robot(&r, &rng);
+  int cats[2] = {0, 9};
+  for (int k = 0; k < 2; k++) {
+    r.cable[cats[k]].model = ROBOT_CABLE_CATENARY;
+    r.cable[cats[k]].EA = 2e5;
+    r.cable[cats[k]].rho = 1.5;
+  }
+  spatial_home(&r, &d);
+  spatial_kinematics(&r, &d);
+  double tau[ROBOT_MAX_CABLES] = {0}, J[ROBOT_MAX_DOF * ROBOT_MAX_DOF] = {0};
+  tau[0] = 3000.0;
+  tau[9] = 400.0;
+  CatenarySol sol[ROBOT_MAX_CABLES];
+  int bad, it, n = 12;
+  assert_int_equal(spatial_cat_solve(&r, &d, tau, NULL, sol, &bad, &it), 0);
+  assert_true(!sol[0].slack && !sol[9].slack);
+  spatial_cat_jacobian(&r, &d, sol, J);
+  for (int c = 0; c < n; c++) {
+    double rp[ROBOT_MAX_DOF], rm[ROBOT_MAX_DOF], h = 1e-5;
+    for (int sgn = 0; sgn < 2; sgn++) {
+      double *out = sgn ? rm : rp, step = sgn ? -h : h, dq[4], rv[3] = {0, 0, 0};
+      e = d;
+      int j = c / 6, k = c % 6;
+      if (k < 3) e.p[j][k] += step;
+      else {
+        rv[k - 3] = step;
+        spatial_quat_from_rotvec(rv, dq);
+        spatial_quat_mul(dq, d.q[j], e.q[j]);
+      }
+      spatial_kinematics(&r, &e);
+      CatenarySol s2[ROBOT_MAX_CABLES];
+      assert_int_equal(spatial_cat_solve(&r, &e, tau, sol, s2, &bad, &it), 0);
+      memset(out, 0, sizeof(double) * (size_t)n);
+      spatial_cat_wrench(&r, &e, s2, out);
+    }
+    for (int a = 0; a < n; a++) assert_close((rp[a] - rm[a]) / (2 * h), J[a * n + c], 1e-5 * 3000.0);
+  }
+}
+
 /* the LAR on catenaries starts at rest at the closed loop's own equilibrium: there the static
  * residual with the controller's tensions of t = 0 vanishes; a rigid robot starts on the
  * trajectory */
@@ -133,6 +180,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(weightless_catenary_is_the_massless_rod),
       cmocka_unit_test(heavy_catenary_wrench_is_minus_F_B),
+      cmocka_unit_test(catenary_jacobian_is_the_finite_difference),
       cmocka_unit_test(lar_catenary_starts_at_equilibrium),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
