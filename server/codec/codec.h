@@ -160,7 +160,8 @@ double codec_deg_from_rad(double rad);
  * docs/robot.md: {"name", "description", "dim": 2|3, "gravity": [dim], "bodies": [{"name",
  * "mass", "inertia": number (2-D) or 3 rows (3-D), "position": [dim], "orientation": [w,x,y,z]
  * (3-D)}], "cables": [{"anchor": "ground" or a body name, "anchor_point": [dim], "body",
- * "point": [dim], "density", "tension_limits": [min, max]}], "loads": [{"body", "point",
+ * "point": [dim], "density", "tension_limits": [min, max], "model": "rigid" (default) or
+ * "catenary", "EA" (N, > 0, required for catenary)}], "loads": [{"body", "point",
  * "force"}]}. Unknown or duplicate keys, wrong types, non-finite numbers and impossible robots
  * are errors naming the field ("cables[3].density: must be >= 0 (got -1)"). */
 int codec_robot_from_json(const cJSON *obj, Robot *out, char *err, size_t errlen);
@@ -191,6 +192,11 @@ int codec_spatial_state_parse(const char *text, size_t len, const Robot *r, Spat
  * and 2-D points. NULL if out of memory. */
 cJSON *codec_spatial_eval_to_json(const Robot *r, const SpatialData *d, const double *res, const double *M,
                                   const double *h, const double *W);
+/* Adds to every cable of such an evaluation its "model" ("rigid" or "catenary") and, for a
+ * catenary cable i, Irvine's solution sol[i]: "L0", "H", "V_A", "V_B", "T_A", "T_B", "F_A",
+ * "F_B" (world), "T_min", "slack", "sag", "K_B" (3 rows, dF_B/dB at fixed L0, N/m) and "shape"
+ * (17 world points at s = k L0 / 16). 0 ok, -1 out of memory. */
+int codec_catenary_eval_add(cJSON *eval, const Robot *r, const SpatialData *d, const CatenarySol *sol);
 
 /* ---- spatial scenarios (spatial_scenario_json.c) -----------------------------------------
  * docs/scenario.md, "Spatial scenarios": {"name", "description", "robot": FILE (dim 3, or a
