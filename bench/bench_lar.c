@@ -1,9 +1,14 @@
-/* make bench: the spatial LAR scenario (scenarios/lar-spatial.json, 15 s simulated) in closed
- * loop, sampled at its output rate the way `mmsim run` does it: wall time of create + every
- * advance (best of several runs, the machine is shared), times real time, IDA steps, residual
- * and Jacobian evaluations, for both resolvers; also the best CPU time of the process, which
- * other agents' load does not inflate. Target (issue 14): >= 500x real time. */
+/* make bench: every shipped example in closed loop, 15 s simulated, sampled at its output rate
+ * the way `mmsim run` does it, side by side in one run (the rounds interleave the cases, so the
+ * other agents' load falls on all alike): the spatial LAR (scenarios/lar-spatial.json) with
+ * both resolvers, the three-body chain (chain-3.json), the 2x6 planar robot (planar-2x6.json),
+ * and the paper's run on the generic stack (paper-bodies.json, the paper robot as a robot file)
+ * next to the same run on the planar stack (paper.json). Wall time of create + every advance,
+ * best of RUNS; times real time; best CPU time of the process; IDA steps, residual and Jacobian
+ * evaluations. Targets (issues 14, 20): every example >= 500x real time, the paper robot on
+ * the generic stack at least as fast as on the planar stack. */
 #include "codec/codec.h"
+#include "sim/sim.h"
 #include "sim/spatial_sim.h"
 
 #include <stdio.h>
@@ -15,15 +20,24 @@
 #define RUNS 9
 #define TARGET_RT 500.0
 
+typedef struct Case {
+  const char *file, *label;
+  int resolver;                /* -1: the scenario's own, else a SimResolver */
+  int planar;                  /* the planar stack (sim.h) */
+  SpatialDef sdef;
+  SimDef pdef;
+  double best, best_cpu;
+  SimStats st;
+} Case;
+
 static double cpu_s(void) {
   struct timespec ts;
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
   return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
-static int run_once(const SpatialDef *def, double *wall, double *cpu, SpatialFrame *last) {
+static int run_spatial(const SpatialDef *def, SimStats *st) {
   char err[1024];
-  double t0 = now_s(), c0 = cpu_s();
   SpatialSim *s = ssim_create(def, err, sizeof err);
   if (!s) return fprintf(stderr, "bench_lar: %s\n", err), -1;
   long n = (long)(def->duration * def->output_rate + 1e-9);
@@ -33,39 +47,70 @@ static int run_once(const SpatialDef *def, double *wall, double *cpu, SpatialFra
       ssim_destroy(s);
       return -1;
     }
-  *wall = now_s() - t0;
-  *cpu = cpu_s() - c0;
-  *last = *ssim_frame(s);
+  *st = ssim_frame(s)->stats;
   ssim_destroy(s);
   return 0;
 }
 
-int main(void) {
-  static SpatialDef def;
-  static SpatialFrame last;
-  char err[2048];
-  if (codec_load_spatial_scenario_file("scenarios/lar-spatial.json", &def, err, sizeof err)) {
-    fprintf(stderr, "bench_lar: %s\n", err);
-    return 1;
-  }
-  int ok = 1;
-  for (int res = 0; res < 2; res++) {
-    double best = 1e300, best_cpu = 1e300;
-    def.resolver = res ? SIM_RESOLVER_FEASIBLE : SIM_RESOLVER_PINV;
-    for (int r = 0; r < RUNS; r++) {
-      double w, c;
-      if (run_once(&def, &w, &c, &last)) return 1;
-      if (w < best) best = w;
-      if (c < best_cpu) best_cpu = c;
+static int run_planar(const SimDef *def, SimStats *st) {
+  char err[1024];
+  Sim *s = sim_create(def, err, sizeof err);
+  if (!s) return fprintf(stderr, "bench_lar: %s\n", err), -1;
+  long n = (long)(def->duration * def->output_rate + 1e-9);
+  for (long k = 1; k <= n; k++)
+    if (sim_advance(s, (double)k / def->output_rate) != 0) {
+      fprintf(stderr, "bench_lar: %s\n", sim_error(s));
+      sim_destroy(s);
+      return -1;
     }
-    double rt = def.duration / best;
-    printf("bench_lar: LAR scenario %s, %.0f s simulated at rtol %g, sampled at %.0f Hz: %.1f ms wall, %.0fx real time "
-           "(CPU %.1f ms, %.0fx; %ld steps, %ld residual evals, %ld Jacobians)%s\n",
-           res ? "feasible (GLPK LP)" : "pinv", def.duration, def.rtol, def.output_rate, best * 1e3, rt, best_cpu * 1e3,
-           def.duration / best_cpu, last.stats.steps,
-           last.stats.residual_evals, last.stats.jacobian_evals, res ? "" : (rt >= TARGET_RT ? " (target >= 500x)" : " BELOW the 500x target"));
-    if (!res && rt < TARGET_RT) ok = 0;
+  *st = sim_frame(s)->stats;
+  sim_destroy(s);
+  return 0;
+}
+
+static double duration_of(const Case *c) { return c->planar ? c->pdef.duration : c->sdef.duration; }
+
+int main(void) {
+  static Case cases[] = {
+      {.file = "scenarios/lar-spatial.json", .label = "LAR, pinv", .resolver = SIM_RESOLVER_PINV},
+      {.file = "scenarios/lar-spatial.json", .label = "LAR, feasible (GLPK LP)", .resolver = SIM_RESOLVER_FEASIBLE},
+      {.file = "scenarios/chain-3.json", .label = "chain-3 (3 bodies, 24 cables)", .resolver = -1},
+      {.file = "scenarios/planar-2x6.json", .label = "planar-2x6 (dim 2, LP)", .resolver = -1},
+      {.file = "scenarios/paper-bodies.json", .label = "paper robot, generic stack", .resolver = -1},
+      {.file = "scenarios/paper.json", .label = "paper robot, planar stack", .resolver = -1, .planar = 1},
+  };
+  const int nc = (int)(sizeof cases / sizeof cases[0]);
+  char err[2048];
+  for (int i = 0; i < nc; i++) {
+    Case *c = &cases[i];
+    int rc = c->planar ? codec_load_scenario_file(c->file, &c->pdef, err, sizeof err)
+                       : codec_load_spatial_scenario_file(c->file, &c->sdef, err, sizeof err);
+    if (rc) return fprintf(stderr, "bench_lar: %s\n", err), 1;
+    if (!c->planar && c->resolver >= 0) c->sdef.resolver = (SimResolver)c->resolver;
+    c->best = c->best_cpu = 1e300;
   }
-  codec_spatial_scenario_free(&def);
-  return ok ? 0 : 0;   /* a figure, not a test: make bench reports it */
+  for (int r = 0; r < RUNS; r++)
+    for (int i = 0; i < nc; i++) {
+      Case *c = &cases[i];
+      double t0 = now_s(), c0 = cpu_s();
+      if (c->planar ? run_planar(&c->pdef, &c->st) : run_spatial(&c->sdef, &c->st)) return 1;
+      double w = now_s() - t0, cpu = cpu_s() - c0;
+      if (w < c->best) c->best = w;
+      if (cpu < c->best_cpu) c->best_cpu = cpu;
+    }
+  for (int i = 0; i < nc; i++) {
+    const Case *c = &cases[i];
+    double T = duration_of(c), rt = T / c->best;
+    printf("bench_lar: %-30s %.0f s simulated, %s: %6.2f ms wall, %5.0fx real time (CPU %6.2f ms, %5.0fx; "
+           "%ld steps, %ld residual evals, %ld Jacobians)%s\n",
+           c->label, T, c->file, c->best * 1e3, rt, c->best_cpu * 1e3, T / c->best_cpu, c->st.steps,
+           c->st.residual_evals, c->st.jacobian_evals, rt >= TARGET_RT ? "" : " BELOW the 500x target");
+  }
+  const Case *g = &cases[nc - 2], *p = &cases[nc - 1];
+  printf("bench_lar: paper robot, generic / planar stack wall time: %.2f (CPU %.2f; target <= 1)\n", g->best / p->best,
+         g->best_cpu / p->best_cpu);
+  for (int i = 0; i < nc; i++)
+    if (cases[i].planar) codec_scenario_free(&cases[i].pdef);
+    else codec_spatial_scenario_free(&cases[i].sdef);
+  return 0;   /* figures, not a test */
 }

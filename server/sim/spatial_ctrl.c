@@ -17,10 +17,11 @@ void sctl_free(SctlWork *w) {
   w->lp = NULL;
 }
 
-/* solve A x = b in place for symmetric positive definite A (n x n, column-major, overwritten by
- * its Cholesky factor); -1 if A is not positive definite. Written out rather than LAPACK's
- * dposv: for n <= 48 the call overhead of the threaded BLAS costs more than the arithmetic. */
-static int cholesky_solve(double *A, int n, double *b) {
+/* A = L L^T in place for symmetric positive definite A (n x n, column-major, lower triangle
+ * read and overwritten by L); -1 if A is not positive definite. Written out rather than
+ * LAPACK's dpotrf: for n <= 48 the call overhead of the threaded BLAS costs more than the
+ * arithmetic. */
+static int cholesky(double *A, int n) {
   for (int j = 0; j < n; j++) {
     double d = A[j + n * j];
     for (int k = 0; k < j; k++) d -= A[j + n * k] * A[j + n * k];
@@ -33,46 +34,69 @@ static int cholesky_solve(double *A, int n, double *b) {
       A[i + n * j] = v / d;
     }
   }
-  for (int i = 0; i < n; i++) {
-    double v = b[i];
-    for (int k = 0; k < i; k++) v -= A[i + n * k] * b[k];
-    b[i] = v / A[i + n * i];
-  }
-  for (int i = n - 1; i >= 0; i--) {
-    double v = b[i];
-    for (int k = i + 1; k < n; k++) v -= A[k + n * i] * b[k];
-    b[i] = v / A[i + n * i];
-  }
   return 0;
 }
 
-/* tau = -W^T (W W^T)^-1 wrench: the least-norm tensions whose wrench -W tau is the one asked,
- * over the rows the robot moves in (spatial_dof_rows: all of them in 3-D, x, y and the moment
- * about z per body in 2-D, where the other rows of W are zero) */
-static int min_norm(const Robot *r, SctlWork *w, int nc, const double *wrench, double *tau) {
-  /* (the paper's pseudo-inverse scheme, Fig. 15, with W for J_t^T). W W^T cable by cable: a
-   * column is nonzero only in the rows of its two bodies */
-  int n = w->n_rows, at[ROBOT_MAX_DOF];
-  for (int a = 0; a < spatial_ndof(r); a++) at[a] = -1;
-  for (int a = 0; a < n; a++) at[w->rows[a]] = a;
-  memset(w->N, 0, sizeof(double) * (size_t)n * (size_t)n);
-  for (int i = 0; i < nc; i++) {
-    int rows[12], m = 0;
-    for (int k = 0; k < 6; k++)
-      if (at[6 * r->cable[i].body + k] >= 0) rows[m++] = 6 * r->cable[i].body + k;
-    if (r->cable[i].anchor != ROBOT_GROUND)
-      for (int k = 0; k < 6; k++)
-        if (at[6 * r->cable[i].anchor + k] >= 0) rows[m++] = 6 * r->cable[i].anchor + k;
-    for (int x = 0; x < m; x++) {
-      double wa = w->W[rows[x] * nc + i];
-      for (int y = 0; y < m; y++) w->N[at[rows[x]] + n * at[rows[y]]] += wa * w->W[rows[y] * nc + i];
+/* b = (L L^T)^-1 b with L from cholesky */
+static void cholesky_solve(const double *L, int n, double *b) {
+  for (int i = 0; i < n; i++) {
+    double v = b[i];
+    for (int k = 0; k < i; k++) v -= L[i + n * k] * b[k];
+    b[i] = v / L[i + n * i];
+  }
+  for (int i = n - 1; i >= 0; i--) {
+    double v = b[i];
+    for (int k = i + 1; k < n; k++) v -= L[k + n * i] * b[k];
+    b[i] = v / L[i + n * i];
+  }
+}
+
+/* W_r: the rows of w->W the robot moves in (spatial_dof_rows: all of them in 3-D, x, y and the
+ * moment about z per body in 2-D, where the other rows of W are zero), packed */
+static void pack_rows(SctlWork *w, int nc) {
+  for (int a = 0; a < w->n_rows; a++) memcpy(w->Wr + a * nc, w->W + w->rows[a] * nc, sizeof(double) * (size_t)nc);
+  w->factored = 0;
+}
+
+/* tau = -W_r^T (W_r W_r^T)^-1 wrench_r: the least-norm tensions whose wrench -W tau is the one
+ * asked (the paper's pseudo-inverse scheme, Fig. 15, with W for J_t^T); the factor of
+ * W_r W_r^T is kept for the next wrench at the same pose */
+static int min_norm(SctlWork *w, int nc, const double *wrench, double *tau) {
+  int n = w->n_rows;
+  if (!w->factored) {
+    /* the lower triangle, four entries of a column at a time (each summed in cable order) */
+    for (int a = 0; a < n; a++) {
+      const double *x = w->Wr + a * nc;
+      int b = a;
+      for (; b + 3 < n; b += 4) {
+        const double *y0 = w->Wr + b * nc, *y1 = y0 + nc, *y2 = y1 + nc, *y3 = y2 + nc;
+        double v0 = 0, v1 = 0, v2 = 0, v3 = 0;
+        for (int i = 0; i < nc; i++) {
+          v0 += x[i] * y0[i];
+          v1 += x[i] * y1[i];
+          v2 += x[i] * y2[i];
+          v3 += x[i] * y3[i];
+        }
+        w->N[b + n * a] = v0;
+        w->N[b + 1 + n * a] = v1;
+        w->N[b + 2 + n * a] = v2;
+        w->N[b + 3 + n * a] = v3;
+      }
+      for (; b < n; b++) {
+        const double *y = w->Wr + b * nc;
+        double v = 0;
+        for (int i = 0; i < nc; i++) v += x[i] * y[i];
+        w->N[b + n * a] = v;
+      }
     }
+    if (cholesky(w->N, n)) return -1;
+    w->factored = 1;
   }
   for (int a = 0; a < n; a++) w->y[a] = -wrench[w->rows[a]];
-  if (cholesky_solve(w->N, n, w->y)) return -1;
+  cholesky_solve(w->N, n, w->y);
   for (int i = 0; i < nc; i++) {
     double v = 0;
-    for (int a = 0; a < n; a++) v += w->W[w->rows[a] * nc + i] * w->y[a];
+    for (int a = 0; a < n; a++) v += w->Wr[a * nc + i] * w->y[a];
     tau[i] = v;
   }
   return 0;
@@ -81,13 +105,24 @@ static int min_norm(const Robot *r, SctlWork *w, int nc, const double *wrench, d
 int sctl_min_norm(const Robot *r, const SpatialData *d, const double *wrench, SctlWork *w, double *tau) {
   spatial_wrench_matrix(r, d, w->W);
   w->n_rows = spatial_dof_rows(r, w->rows);
-  return min_norm(r, w, r->n_cables, wrench, tau);
+  w->pose_ok = 0;
+  pack_rows(w, r->n_cables);
+  return min_norm(w, r->n_cables, wrench, tau);
 }
 
 int sctl_control(const Robot *r, const SpatialData *d, const SpatialGains *gains, SimResolver resolver,
                  const double *tau_pre, const SpatialTarget *des, SctlWork *w, SctlOut *out) {
   int nc = r->n_cables;
-  spatial_static_load(r, d, out->wrench);
+  size_t np = sizeof(double) * 3 * (size_t)r->n_bodies, nq = sizeof(double) * 4 * (size_t)r->n_bodies;
+  if (!w->pose_ok || memcmp(w->p, d->p, np) || memcmp(w->q, d->q, nq)) {
+    spatial_static_load(r, d, w->load);
+    spatial_wrench_matrix(r, d, w->W);
+    pack_rows(w, nc);
+    memcpy(w->p, d->p, np);
+    memcpy(w->q, d->q, nq);
+    w->pose_ok = 1;
+  }
+  memcpy(out->wrench, w->load, sizeof(double) * (size_t)spatial_ndof(r));
   for (int j = 0; j < r->n_bodies; j++) {
     const SpatialGains *g = &gains[j];
     const double *q = d->q[j];
@@ -100,7 +135,6 @@ int sctl_control(const Robot *r, const SpatialData *d, const SpatialGains *gains
       out->wrench[6 * j + 3 + k] += g->kp[3 + k] * er[k] + g->kd[3 + k] * (des->w[j][k] - d->w[j][k]);
     }
   }
-  spatial_wrench_matrix(r, d, w->W);
   out->infeasible = 0;
   if (resolver == SIM_RESOLVER_FEASIBLE) {
     for (int i = 0; i < nc; i++) {
@@ -108,15 +142,11 @@ int sctl_control(const Robot *r, const SpatialData *d, const SpatialGains *gains
       w->lo[i] = fmax(c->tau_min, tau_pre[c->body]);
       w->hi[i] = c->tau_max;
     }
-    /* the rows the robot moves in, packed (the same W for a spatial robot) */
-    for (int a = 0; a < w->n_rows; a++) {
-      w->b[a] = -out->wrench[w->rows[a]];
-      memcpy(w->Wr + a * nc, w->W + w->rows[a] * nc, sizeof(double) * (size_t)nc);
-    }
+    for (int a = 0; a < w->n_rows; a++) w->b[a] = -out->wrench[w->rows[a]];
     int rc = tlp_solve(w->lp, w->Wr, w->b, w->lo, w->hi, out->tau_cmd);
     if (rc < 0) return -1;
     out->infeasible = rc == 1;
-  } else if (min_norm(r, w, nc, out->wrench, out->tau_cmd)) {
+  } else if (min_norm(w, nc, out->wrench, out->tau_cmd)) {
     return -1;
   }
   for (int i = 0; i < nc; i++) {

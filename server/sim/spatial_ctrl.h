@@ -13,9 +13,14 @@ typedef struct SctlWork {
   double W[ROBOT_MAX_DOF * ROBOT_MAX_CABLES];    /* row-major n x n_cables */
   int n_rows, rows[ROBOT_MAX_DOF];               /* the rows the robot moves in (spatial_dof_rows) */
   double Wr[ROBOT_MAX_DOF * ROBOT_MAX_CABLES];   /* those rows of W, packed (the tension LP's) */
-  double N[ROBOT_MAX_DOF * ROBOT_MAX_DOF];       /* W W^T, column-major */
+  double N[ROBOT_MAX_DOF * ROBOT_MAX_DOF];       /* W_r W_r^T, column-major, then its Cholesky factor */
   double y[ROBOT_MAX_DOF], b[ROBOT_MAX_DOF];
   double lo[ROBOT_MAX_CABLES], hi[ROBOT_MAX_CABLES];
+  double load[ROBOT_MAX_DOF];                    /* the static load at the pose */
+  /* Cache of what depends on the pose only (the static load, W, W_r and N's factor), valid
+   * for the pose p, q when pose_ok: a Jacobian column that moves only velocities reuses them. */
+  double p[ROBOT_MAX_BODIES][3], q[ROBOT_MAX_BODIES][4];
+  int pose_ok, factored;
   TensionLP *lp;
 } SctlWork;
 
@@ -36,8 +41,8 @@ void sctl_free(SctlWork *w);
 int sctl_min_norm(const Robot *r, const SpatialData *d, const double *wrench, SctlWork *w, double *tau);
 
 /* Needs spatial_kinematics and spatial_velocity done on d; g is the desired motion (its
- * accelerations are not used: no acceleration feedforward, as in the paper). 0 ok, -1 if the
- * resolver failed (singular W, LP failure). */
+ * accelerations are not used: no acceleration feedforward, as in the paper). Reuses w's pose
+ * cache when d has its pose (above). 0 ok, -1 if the resolver failed (singular W, LP failure). */
 int sctl_control(const Robot *r, const SpatialData *d, const SpatialGains *gains, SimResolver resolver,
                  const double *tau_pre, const SpatialTarget *g, SctlWork *w, SctlOut *out);
 

@@ -9,7 +9,6 @@
 
 #include <float.h>
 #include <ida/ida.h>
-#include <lapacke.h>
 #include <math.h>
 #include <nvector/nvector_serial.h>
 #include <stdio.h>
@@ -34,6 +33,7 @@ struct SpatialSim {
   SpatialTarget target;       /* of the last control_at */
   double dist_t;              /* cache: disturbances at dist_t (a Jacobian evaluates one t many times) */
   double dist_F[ROBOT_MAX_DOF];
+  int kin_ok;                 /* d's kinematics are those of its pose p, q (control_at) */
   int nb, ny;
 
   SUNContext ctx;
@@ -148,18 +148,28 @@ static int control_at(SpatialSim *s, double t, const double *y) {
   SpatialTarget *g = &s->target;
   for (int k = 0; k < s->ny; k++)
     if (!isfinite(y[k])) return 1;
+  /* the pose of the last call again (a Jacobian column that moves a velocity, or a frame):
+   * its kinematics, and the controller's pose cache, stand */
+  int same = s->kin_ok;
+  for (int j = 0; same && j < s->nb; j++)
+    same = memcmp(d->p[j], y + NYB * j, sizeof d->p[j]) == 0 && memcmp(d->q[j], y + NYB * j + 3, sizeof d->q[j]) == 0;
   for (int j = 0; j < s->nb; j++) {
     const double *yj = y + NYB * j;
     memcpy(d->p[j], yj, sizeof d->p[j]);
     memcpy(d->q[j], yj + 3, sizeof d->q[j]);
     memcpy(d->v[j], yj + 7, sizeof d->v[j]);
     memcpy(d->w[j], yj + 10, sizeof d->w[j]);
-    if (!(d->q[j][0] * d->q[j][0] + d->q[j][1] * d->q[j][1] + d->q[j][2] * d->q[j][2] + d->q[j][3] * d->q[j][3] > 0.25))
-      return 1;
   }
-  spatial_kinematics(r, d);
-  for (int i = 0; i < r->n_cables; i++)
-    if (!(d->L[i] > 1e-9)) return 1;
+  if (!same) {
+    s->kin_ok = 0;
+    for (int j = 0; j < s->nb; j++)
+      if (!(d->q[j][0] * d->q[j][0] + d->q[j][1] * d->q[j][1] + d->q[j][2] * d->q[j][2] + d->q[j][3] * d->q[j][3] > 0.25))
+        return 1;
+    spatial_kinematics(r, d);
+    for (int i = 0; i < r->n_cables; i++)
+      if (!(d->L[i] > 1e-9)) return 1;
+    s->kin_ok = 1;
+  }
   spatial_velocity(r, d);
   ssim_desired(&s->def, t, g);
   if (sctl_control(r, d, s->def.gains, s->def.resolver, s->def.tau_pre, g, &s->cw, &s->co))
@@ -199,12 +209,45 @@ static void error_handler(int code, const char *module, const char *function, ch
   if (code < 0) snprintf(s->ida_msg, sizeof s->ida_msg, "%s: %s", function, msg);
 }
 
+/* x = A^-1 b by Gaussian elimination with partial pivoting (A n x n row-major, overwritten; b
+ * overwritten by x); -1 if A is singular. Written out rather than LAPACK's dgesv: the threaded
+ * OpenBLAS keeps a second thread spinning for a while after each call, a core's worth of CPU
+ * on a 2-core machine for a 12 x 12 system. */
+static int lu_solve(double *A, int n, double *b) {
+  for (int k = 0; k < n; k++) {
+    int p = k;
+    for (int i = k + 1; i < n; i++)
+      if (fabs(A[i * n + k]) > fabs(A[p * n + k])) p = i;
+    if (!(A[p * n + k] != 0)) return -1;
+    if (p != k) {
+      for (int c = 0; c < n; c++) {
+        double t = A[k * n + c];
+        A[k * n + c] = A[p * n + c];
+        A[p * n + c] = t;
+      }
+      double t = b[k];
+      b[k] = b[p];
+      b[p] = t;
+    }
+    for (int i = k + 1; i < n; i++) {
+      double f = A[i * n + k] / A[k * n + k];
+      for (int c = k + 1; c < n; c++) A[i * n + c] -= f * A[k * n + c];
+      b[i] -= f * b[k];
+    }
+  }
+  for (int i = n - 1; i >= 0; i--) {
+    double v = b[i];
+    for (int c = i + 1; c < n; c++) v -= A[i * n + c] * b[c];
+    b[i] = v / A[i * n + i];
+  }
+  return 0;
+}
+
 /* y' consistent with y at t: p' = v, q' = (1/2) w (x) q, M [a; alpha] = -(h + W tau - F_ext) */
 static int consistent_yp(SpatialSim *s, double t, const double *y, double *ydot) {
   int n = 6 * s->nb;
-  double M[ROBOT_MAX_DOF * ROBOT_MAX_DOF], Mc[ROBOT_MAX_DOF * ROBOT_MAX_DOF], h[ROBOT_MAX_DOF];
+  double M[ROBOT_MAX_DOF * ROBOT_MAX_DOF], h[ROBOT_MAX_DOF];
   double W[ROBOT_MAX_DOF * ROBOT_MAX_CABLES], b[ROBOT_MAX_DOF];
-  lapack_int ipiv[ROBOT_MAX_DOF];
   const Robot *r = &s->def.robot;
   if (control_at(s, t, y)) return -1;
   spatial_mass_bias(r, &s->d, M, h);
@@ -214,9 +257,8 @@ static int consistent_yp(SpatialSim *s, double t, const double *y, double *ydot)
     double v = h[a] - F[a];
     for (int i = 0; i < r->n_cables; i++) v += W[a * r->n_cables + i] * s->co.tau[i];
     b[a] = -v;
-    for (int c = 0; c < n; c++) Mc[a + n * c] = M[a * n + c];
   }
-  if (LAPACKE_dgesv_work(LAPACK_COL_MAJOR, n, 1, Mc, n, ipiv, b, n) != 0) return -1;
+  if (lu_solve(M, n, b)) return -1;
   for (int j = 0; j < s->nb; j++) {
     const double *yj = y + NYB * j, *q = yj + 3, *w = yj + 10;
     double *dj = ydot + NYB * j, wq[4], wv[4] = {0, w[0], w[1], w[2]};
