@@ -8,6 +8,8 @@
 int sctl_init(SctlWork *w, const Robot *r) {
   memset(w, 0, sizeof *w);
   w->n_rows = spatial_dof_rows(r, w->rows);
+  /* each cable weighted by the span of its own limits, not of the bounds a tau_min raises */
+  for (int i = 0; i < r->n_cables; i++) w->weight[i] = 1.0 / (r->cable[i].tau_max - r->cable[i].tau_min);
   w->lp = tlp_create(w->n_rows, r->n_cables);
   return w->lp ? 0 : -1;
 }
@@ -143,7 +145,7 @@ int sctl_control(const Robot *r, const SpatialData *d, const SpatialGains *gains
       w->hi[i] = c->tau_max;
     }
     for (int a = 0; a < w->n_rows; a++) w->b[a] = -out->wrench[w->rows[a]];
-    int rc = tlp_solve(w->lp, w->Wr, w->b, w->lo, w->hi, out->tau_cmd);
+    int rc = tlp_solve(w->lp, w->Wr, w->b, w->lo, w->hi, w->weight, out->tau_cmd);
     if (rc < 0) return -1;
     out->infeasible = rc == 1;
   } else if (min_norm(w, nc, out->wrench, out->tau_cmd)) {

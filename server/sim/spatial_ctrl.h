@@ -16,6 +16,7 @@ typedef struct SctlWork {
   double N[ROBOT_MAX_DOF * ROBOT_MAX_DOF];       /* W_r W_r^T, column-major, then its Cholesky factor */
   double y[ROBOT_MAX_DOF], b[ROBOT_MAX_DOF];
   double lo[ROBOT_MAX_CABLES], hi[ROBOT_MAX_CABLES];
+  double weight[ROBOT_MAX_CABLES];               /* the LP's 1 / (tau_max,i - tau_min,i), docs/sim.md */
   double load[ROBOT_MAX_DOF];                    /* the static load at the pose */
   /* Cache of what depends on the pose only (the static load, W, W_r and N's factor), valid
    * for the pose p, q when pose_ok: a Jacobian column that moves only velocities reuses them. */

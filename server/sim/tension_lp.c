@@ -54,12 +54,13 @@ void tlp_destroy(TensionLP *lp) {
   free(lp);
 }
 
-int tlp_solve(TensionLP *lp, const double *W, const double *b, const double *lo, const double *hi, double *tau) {
+int tlp_solve(TensionLP *lp, const double *W, const double *b, const double *lo, const double *hi, const double *weight,
+              double *tau) {
   int m = lp->m, n = lp->n;
   double bnorm = 0;
   for (int i = 0; i < n; i++) {
     glp_set_col_bnds(lp->P, 1 + i, GLP_DB, lo[i], hi[i]);
-    glp_set_obj_coef(lp->P, 1 + i, 1.0 / (hi[i] - lo[i]));
+    glp_set_obj_coef(lp->P, 1 + i, weight[i]);
   }
   for (int k = 0; k < m; k++) {
     int len = 0;

@@ -1,7 +1,7 @@
 /* Tension-feasible redundancy resolution for any number of cables as a linear program (GLPK):
  * the tensions tau with W tau = b lie in a polytope of dimension n - rank W, not on an interval,
  * so the planar resolver's interval does not carry over. Solve
- *   minimize   sum_i tau_i / (hi_i - lo_i) + K sum_k (s+_k + s-_k)
+ *   minimize   sum_i weight_i tau_i + K sum_k (s+_k + s-_k)
  *   subject to W tau + s+ - s- = b,  lo <= tau <= hi,  s+, s- >= 0
  * with the simplex method, warm-started from the previous basis. The slacks make the LP always
  * solvable: when no tension in bounds gives b exactly, it returns the tensions of least weighted
@@ -15,9 +15,11 @@ typedef struct TensionLP TensionLP;
 TensionLP *tlp_create(int m, int n);
 void tlp_destroy(TensionLP *lp);   /* NULL-safe */
 
-/* W row-major m x n, b (m), bounds lo, hi (n, lo < hi). Writes tau (n). Returns 0 if W tau = b
+/* W row-major m x n, b (m), bounds lo, hi (n, lo < hi), objective weights (n, > 0: the
+ * resolvers give 1 / (tau_max,i - tau_min,i) of each cable's own limits). Writes tau (n). Returns 0 if W tau = b
  * holds in bounds (to 1e-6 relative), 1 if not (tau then minimizes the weighted wrench error),
  * -1 if GLPK failed (tau untouched). GLPK allocates inside the simplex. */
-int tlp_solve(TensionLP *lp, const double *W, const double *b, const double *lo, const double *hi, double *tau);
+int tlp_solve(TensionLP *lp, const double *W, const double *b, const double *lo, const double *hi, const double *weight,
+              double *tau);
 
 #endif
