@@ -1,0 +1,78 @@
+/* The definition side of the spatial closed loop (spatial_sim.h): the desired motion of every
+ * body, the disturbance wrenches at a time, and the checks of a SpatialDef. */
+#include "sim/spatial_sim.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+void ssim_desired(const SpatialDef *def, double t, SpatialTarget *o) {
+  const SpatialMove *mv = &def->move;
+  double u = t / mv->T;
+  if (u < 0) u = 0;
+  if (u > 1) u = 1;
+  int moving = t >= 0 && t < mv->T;   /* the segment from t = 0 on, as the planar trajectory */
+  double s = u * u * (3 - 2 * u), sd = moving ? 6 * u * (1 - u) / mv->T : 0.0;
+  double sdd = moving ? (6 - 12 * u) / (mv->T * mv->T) : 0.0;
+  for (int j = 0; j < def->robot.n_bodies; j++) {
+    double rv[3], dq[4];
+    for (int k = 0; k < 3; k++) {
+      double dx = mv->to[j][k] - mv->from[j][k];
+      o->p[j][k] = mv->from[j][k] + s * dx;
+      o->v[j][k] = sd * dx;
+      o->a[j][k] = sdd * dx;
+      rv[k] = s * mv->rot[j][k];
+      o->w[j][k] = sd * mv->rot[j][k];   /* rotation about a fixed world axis */
+      o->alpha[j][k] = sdd * mv->rot[j][k];
+    }
+    spatial_quat_from_rotvec(rv, dq);
+    spatial_quat_mul(dq, def->robot.body[j].q0, o->q[j]);
+  }
+}
+
+void ssim_disturbances(const SpatialDef *def, double t, double *F_ext) {
+  memset(F_ext, 0, sizeof(double) * (size_t)spatial_ndof(&def->robot));
+  for (int i = 0; i < def->n_dist; i++) {
+    double F[3];
+    int j = def->dist[i].target == DIST_MICRO ? 1 : 0;
+    dist_eval(&def->dist[i], t, F);
+    F_ext[6 * j] += F[0];
+    F_ext[6 * j + 1] += F[1];
+    F_ext[6 * j + 5] += F[2];
+  }
+}
+
+int ssim_check_def(const SpatialDef *def, char *err, size_t errlen) {
+  const Robot *r = &def->robot;
+  char msg[256];
+  /* a dim-2 robot moves in its plane: its points (robot_check: 2-D in the file) and the move
+   * stay in z = 0, rotations about z only */
+  for (int j = 0; r->dim == 2 && j < r->n_bodies; j++)
+    if (def->move.from[j][2] != 0 || def->move.to[j][2] != 0 || def->move.rot[j][0] != 0 || def->move.rot[j][1] != 0)
+      return snprintf(err, errlen, "trajectory.bodies.%s: a dim-2 robot moves in z = 0 about z", r->body[j].name), -1;
+  if (robot_check(r, msg, sizeof msg)) return snprintf(err, errlen, "robot: %s", msg), -1;
+  if (!(def->move.T > 0) || !isfinite(def->move.T)) return snprintf(err, errlen, "trajectory.duration: must be > 0"), -1;
+  for (int j = 0; j < r->n_bodies; j++) {
+    for (int k = 0; k < 6; k++)
+      if (!(def->gains[j].kp[k] >= 0) || !(def->gains[j].kd[k] >= 0) || !isfinite(def->gains[j].kp[k]) ||
+          !isfinite(def->gains[j].kd[k]))
+        return snprintf(err, errlen, "gains.%s: kp and kd must be finite and >= 0", r->body[j].name), -1;
+    if (!isfinite(def->tau_pre[j])) return snprintf(err, errlen, "tau_min.%s: not finite", r->body[j].name), -1;
+  }
+  for (int i = 0; i < r->n_cables; i++)
+    if (def->resolver == SIM_RESOLVER_FEASIBLE && !(fmax(r->cable[i].tau_min, def->tau_pre[r->cable[i].body]) < r->cable[i].tau_max))
+      return snprintf(err, errlen, "tau_min.%s: must be below the tension limit of cables[%d]", r->body[r->cable[i].body].name, i), -1;
+  for (int i = 0; i < def->n_dist; i++) {
+    if (dist_check(&def->dist[i], msg, sizeof msg)) return snprintf(err, errlen, "disturbances[%d].%s", i, msg), -1;
+    if (def->dist[i].target == DIST_MICRO && r->n_bodies < 2)
+      return snprintf(err, errlen, "disturbances[%d].target: the robot has one body", i), -1;
+  }
+  if (!(def->rtol > 0) || !(def->atol > 0)) return snprintf(err, errlen, "solver: rtol and atol must be > 0"), -1;
+  if (!(def->max_step >= 0)) return snprintf(err, errlen, "solver.max_step: must be >= 0"), -1;
+  if (def->max_steps < 1) return snprintf(err, errlen, "solver.max_steps: must be >= 1"), -1;
+  if (!(def->duration > 0) || !isfinite(def->duration)) return snprintf(err, errlen, "duration: must be > 0"), -1;
+  if (!(def->output_rate > 0) || !isfinite(def->output_rate)) return snprintf(err, errlen, "output_rate: must be > 0"), -1;
+  if (!(def->force_limit > 0) || !isfinite(def->force_limit)) return snprintf(err, errlen, "force_limit: must be > 0"), -1;
+  if (def->end_mode != SIM_END_HOLD && def->end_mode != SIM_END_RESTART) return snprintf(err, errlen, "end: must be hold or restart"), -1;
+  return 0;
+}
