@@ -168,15 +168,6 @@ int codec_spatial_scenario_from_json(const cJSON *obj, SpatialDef *out, const ch
     goto done;
   }
   if (codec_scenario_robot(it, base_dir, &def->robot, err, errlen)) goto done;
-  if (def->robot.dim == 2) {
-    ModelParams p;
-    char msg[512];
-    if (codec_robot_params(&def->robot, &p, msg, sizeof msg) == 0) {
-      codec_errorf(err, errlen, "robot: a dim-2 robot of the paper's shape runs on the planar model: its scenario "
-                                "has planar gains (\"gains\": {\"macro\", \"micro\"}, docs/scenario.md)");
-      goto done;
-    }
-  }
   for (int j = 0; j < def->robot.n_bodies; j++) {
     memcpy(def->move.from[j], def->robot.body[j].p0, sizeof def->move.from[j]);
     memcpy(def->move.to[j], def->robot.body[j].p0, sizeof def->move.to[j]);
@@ -259,7 +250,10 @@ int codec_scenario_doc_is_spatial(const cJSON *doc, const char *base_dir) {
   /* a robot that does not load is the planar reader's to report */
   if (r && codec_scenario_robot(it, base_dir, r, err, sizeof err) == 0) {
     ModelParams p;
-    spatial = r->dim == 3 || codec_robot_params(r, &p, err, sizeof err) != 0;
+    const cJSON *tr = cJSON_GetObjectItemCaseSensitive(doc, "trajectory");
+    /* the body-named form (trajectory.bodies) is the generic stack's for every robot */
+    spatial = r->dim == 3 || codec_robot_params(r, &p, err, sizeof err) != 0 ||
+              (cJSON_IsObject(tr) && cJSON_GetObjectItemCaseSensitive(tr, "bodies"));
   }
   free(r);
   return spatial;

@@ -4,7 +4,9 @@
  *   q' - (1/2) [0, w] (x) q + GAMMA (|q|^2 - 1) q = 0      (world-frame w; the last term pulls
  *                                                           the norm back to 1, docs/sim.md)
  *   r(q, v, a = v', alpha = w', tau(t, y), F_ext(t)) = 0   (server/model/spatial.h)
- * The model uses q / |q|, so the drift of |q| never reaches the physics. */
+ * The model uses q / |q|, so the drift of |q| never reaches the physics. A dim-2 robot moves in
+ * z = 0 about z (docs/model.md, "Other planar robots"): y = [x, y, phi, vx, vy, wz] per body and
+ * the rows x, y, m_z of r, so IDA's Jacobian has 6 columns a body, not 13. */
 #include "sim/spatial_sim.h"
 
 #include <float.h>
@@ -21,7 +23,8 @@
 #include "sim/spatial_ctrl.h"
 
 #define GAMMA 1.0          /* 1/s: |q|^2 - 1 decays as exp(-2 GAMMA t) on top of the integration error */
-#define NYB 13             /* state per body */
+#define NYB3 13            /* state per body in 3-D */
+#define NYB2 6             /* and in 2-D */
 #define INIT_STEP 1e-6     /* s, IDA's first step after every (re)start */
 
 struct SpatialSim {
@@ -33,8 +36,10 @@ struct SpatialSim {
   SpatialTarget target;       /* of the last control_at */
   double dist_t;              /* cache: disturbances at dist_t (a Jacobian evaluates one t many times) */
   double dist_F[ROBOT_MAX_DOF];
-  int kin_ok;                 /* d's kinematics are those of its pose p, q (control_at) */
-  int nb, ny;
+  int kin_ok;                 /* d's kinematics are those of the pose in y_kin (control_at) */
+  double y_kin[NYB3 * ROBOT_MAX_BODIES];
+  int nb, ny, nyb, npose, ndof;   /* bodies, states, states per body, of its pose, its degrees of freedom */
+  int rows[ROBOT_MAX_DOF];        /* the rows of r the robot moves in (spatial_dof_rows) */
 
   SUNContext ctx;
   N_Vector yy, yp;
@@ -46,7 +51,7 @@ struct SpatialSim {
   double t_judged;            /* push, saturation: judged up to here (the last arrival) */
   double tout;                /* output time IDA is working toward (ssim_advance_until) */
   long tout_steps;            /* IDA steps taken toward tout, across interrupted calls */
-  double y_good[NYB * ROBOT_MAX_BODIES];
+  double y_good[NYB3 * ROBOT_MAX_BODIES];
   SimStats base;
   long f_evals;
   SpatialFrame frame;
@@ -69,6 +74,36 @@ static const double *disturbances_at(SpatialSim *s, double t) {
   return s->dist_F;
 }
 
+/* body j of the state yj into d's inputs */
+static void load_body(const SpatialSim *s, const double *yj, SpatialData *d, int j) {
+  if (s->nyb == NYB3) {
+    memcpy(d->p[j], yj, sizeof d->p[j]);
+    memcpy(d->q[j], yj + 3, sizeof d->q[j]);
+    memcpy(d->v[j], yj + 7, sizeof d->v[j]);
+    memcpy(d->w[j], yj + 10, sizeof d->w[j]);
+    return;
+  }
+  double p[3] = {yj[0], yj[1], 0}, q[4] = {cos(0.5 * yj[2]), 0, 0, sin(0.5 * yj[2])};
+  double v[3] = {yj[3], yj[4], 0}, w[3] = {0, 0, yj[5]};
+  memcpy(d->p[j], p, sizeof p);
+  memcpy(d->q[j], q, sizeof q);
+  memcpy(d->v[j], v, sizeof v);
+  memcpy(d->w[j], w, sizeof w);
+}
+
+/* the state of body j at rest at the pose (p, q) */
+static void rest_state(const SpatialSim *s, const double p[3], const double q[4], double *yj) {
+  memset(yj, 0, sizeof(double) * (size_t)s->nyb);
+  if (s->nyb == NYB3) {
+    memcpy(yj, p, sizeof(double) * 3);
+    memcpy(yj + 3, q, sizeof(double) * 4);
+  } else {
+    yj[0] = p[0];
+    yj[1] = p[1];
+    yj[2] = 2.0 * atan2(q[3], q[0]);
+  }
+}
+
 /* kinematics, velocities and the controller at (t, y): 0 ok, 1 not finite or a zero-length
  * cable (recoverable), 1 if the resolver failed */
 static int control_at(SpatialSim *s, double t, const double *y) {
@@ -80,15 +115,9 @@ static int control_at(SpatialSim *s, double t, const double *y) {
   /* the pose of the last call again (a Jacobian column that moves a velocity, or a frame):
    * its kinematics, and the controller's pose cache, stand */
   int same = s->kin_ok;
-  for (int j = 0; same && j < s->nb; j++)
-    same = memcmp(d->p[j], y + NYB * j, sizeof d->p[j]) == 0 && memcmp(d->q[j], y + NYB * j + 3, sizeof d->q[j]) == 0;
-  for (int j = 0; j < s->nb; j++) {
-    const double *yj = y + NYB * j;
-    memcpy(d->p[j], yj, sizeof d->p[j]);
-    memcpy(d->q[j], yj + 3, sizeof d->q[j]);
-    memcpy(d->v[j], yj + 7, sizeof d->v[j]);
-    memcpy(d->w[j], yj + 10, sizeof d->w[j]);
-  }
+  size_t np = sizeof(double) * (size_t)s->npose;
+  for (int j = 0; same && j < s->nb; j++) same = memcmp(s->y_kin + s->nyb * j, y + s->nyb * j, np) == 0;
+  for (int j = 0; j < s->nb; j++) load_body(s, y + s->nyb * j, d, j);
   if (!same) {
     s->kin_ok = 0;
     for (int j = 0; j < s->nb; j++)
@@ -97,6 +126,7 @@ static int control_at(SpatialSim *s, double t, const double *y) {
     spatial_kinematics(r, d);
     for (int i = 0; i < r->n_cables; i++)
       if (!(d->L[i] > 1e-9)) return 1;
+    memcpy(s->y_kin, y, sizeof(double) * (size_t)s->ny);
     s->kin_ok = 1;
   }
   spatial_velocity(r, d);
@@ -113,9 +143,17 @@ static int residual(realtype t, N_Vector yy, N_Vector yp, N_Vector rr, void *use
   int rc = control_at(s, t, y);
   if (rc) return rc;
   for (int j = 0; j < s->nb; j++) {
-    const double *yj = y + NYB * j, *q = yj + 3, *w = yj + 10, *dj = ydot + NYB * j;
-    double *rj = res + NYB * j, wq[4], wv[4] = {0, w[0], w[1], w[2]};
-    double n2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
+    const double *yj = y + s->nyb * j, *dj = ydot + s->nyb * j;
+    double *rj = res + s->nyb * j;
+    if (s->nyb == NYB2) {
+      double a[3] = {dj[3], dj[4], 0}, alpha[3] = {0, 0, dj[5]};
+      for (int k = 0; k < 3; k++) rj[k] = dj[k] - yj[3 + k];
+      memcpy(s->d.a[j], a, sizeof a);
+      memcpy(s->d.alpha[j], alpha, sizeof alpha);
+      continue;
+    }
+    const double *q = yj + 3, *w = yj + 10;
+    double wq[4], wv[4] = {0, w[0], w[1], w[2]}, n2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
     spatial_quat_mul(wv, q, wq);
     for (int k = 0; k < 3; k++) rj[k] = dj[k] - yj[7 + k];
     for (int k = 0; k < 4; k++) rj[3 + k] = dj[3 + k] - 0.5 * wq[k] + GAMMA * (n2 - 1.0) * q[k];
@@ -125,9 +163,10 @@ static int residual(realtype t, N_Vector yy, N_Vector yp, N_Vector rr, void *use
   spatial_residual(&s->def.robot, &s->d, s->co.tau, disturbances_at(s, t), f);
   s->f_evals++;
   for (int j = 0; j < s->nb; j++)
-    for (int k = 0; k < 6; k++) {
-      res[NYB * j + 7 + k] = f[6 * j + k];
-      if (!isfinite(f[6 * j + k])) return 1;
+    for (int k = 0; k < s->ndof; k++) {
+      double v = f[s->rows[s->ndof * j + k]];
+      res[s->nyb * j + s->npose + k] = v;
+      if (!isfinite(v)) return 1;
     }
   return 0;
 }
@@ -138,10 +177,8 @@ static void error_handler(int code, const char *module, const char *function, ch
   if (code < 0) snprintf(s->ida_msg, sizeof s->ida_msg, "%s: %s", function, msg);
 }
 
-/* x = A^-1 b by Gaussian elimination with partial pivoting (A n x n row-major, overwritten; b
- * overwritten by x); -1 if A is singular. Written out rather than LAPACK's dgesv: the threaded
- * OpenBLAS keeps a second thread spinning for a while after each call, a core's worth of CPU
- * on a 2-core machine for a 12 x 12 system. */
+/* b = A^-1 b by partial pivoting (A n x n row-major, overwritten); -1 if singular. Not LAPACK's
+ * dgesv: after each call the threaded OpenBLAS keeps a second thread spinning for a while. */
 static int lu_solve(double *A, int n, double *b) {
   for (int k = 0; k < n; k++) {
     int p = k;
@@ -182,33 +219,41 @@ static int consistent_yp(SpatialSim *s, double t, const double *y, double *ydot)
   spatial_mass_bias(r, &s->d, M, h);
   spatial_wrench_matrix(r, &s->d, W);
   const double *F = disturbances_at(s, t);
-  for (int a = 0; a < n; a++) {
-    double v = h[a] - F[a];
-    for (int i = 0; i < r->n_cables; i++) v += W[a * r->n_cables + i] * s->co.tau[i];
+  /* in the rows (and for M the columns) the robot moves in */
+  int m = s->ndof * s->nb;
+  for (int a = 0; a < m; a++) {
+    int ra = s->rows[a];
+    double v = h[ra] - F[ra];
+    for (int i = 0; i < r->n_cables; i++) v += W[ra * r->n_cables + i] * s->co.tau[i];
     b[a] = -v;
+    for (int c = 0; c < m; c++) M[a * m + c] = M[ra * n + s->rows[c]];   /* row a <= ra: read before written */
   }
-  if (lu_solve(M, n, b)) return -1;
+  if (lu_solve(M, m, b)) return -1;
   for (int j = 0; j < s->nb; j++) {
-    const double *yj = y + NYB * j, *q = yj + 3, *w = yj + 10;
-    double *dj = ydot + NYB * j, wq[4], wv[4] = {0, w[0], w[1], w[2]};
-    spatial_quat_mul(wv, q, wq);
-    for (int k = 0; k < 3; k++) {
-      dj[k] = yj[7 + k];
-      dj[7 + k] = b[6 * j + k];
-      dj[10 + k] = b[6 * j + 3 + k];
+    const double *yj = y + s->nyb * j;
+    double *dj = ydot + s->nyb * j;
+    for (int k = 0; k < s->ndof; k++) dj[s->npose + k] = b[s->ndof * j + k];
+    if (s->nyb == NYB2) {
+      for (int k = 0; k < 3; k++) dj[k] = yj[3 + k];
+      continue;
     }
+    const double *q = yj + 3, *w = yj + 10;
+    double wq[4], wv[4] = {0, w[0], w[1], w[2]};
+    spatial_quat_mul(wv, q, wq);
+    for (int k = 0; k < 3; k++) dj[k] = yj[7 + k];
     for (int k = 0; k < 4; k++) dj[3 + k] = 0.5 * wq[k];
   }
   return 0;
 }
 
-static void accumulate_counters(SpatialSim *s) {
+/* st += IDA's counters since its last (re)start */
+static void add_counters(const SpatialSim *s, SimStats *st) {
   long v = 0;
-  if (IDAGetNumSteps(s->ida, &v) == IDA_SUCCESS) s->base.steps += v;
-  if (IDAGetNumResEvals(s->ida, &v) == IDA_SUCCESS) s->base.residual_evals += v;
-  if (IDAGetNumErrTestFails(s->ida, &v) == IDA_SUCCESS) s->base.error_test_fails += v;
-  if (IDAGetNumNonlinSolvConvFails(s->ida, &v) == IDA_SUCCESS) s->base.nonlin_conv_fails += v;
-  if (IDAGetNumJacEvals(s->ida, &v) == IDA_SUCCESS) s->base.jacobian_evals += v;
+  if (IDAGetNumSteps(s->ida, &v) == IDA_SUCCESS) st->steps += v;
+  if (IDAGetNumResEvals(s->ida, &v) == IDA_SUCCESS) st->residual_evals += v;
+  if (IDAGetNumErrTestFails(s->ida, &v) == IDA_SUCCESS) st->error_test_fails += v;
+  if (IDAGetNumNonlinSolvConvFails(s->ida, &v) == IDA_SUCCESS) st->nonlin_conv_fails += v;
+  if (IDAGetNumJacEvals(s->ida, &v) == IDA_SUCCESS) st->jacobian_evals += v;
 }
 
 /* (re)start IDA at the current time and state */
@@ -220,7 +265,7 @@ static int restart(SpatialSim *s) {
     return -1;
   }
   if (s->ida) {
-    accumulate_counters(s);
+    add_counters(s, &s->base);
     s->base.reinits++;
     if (IDAReInit(s->ida, s->t, s->yy, s->yp) != IDA_SUCCESS) return -1;
   }
@@ -271,12 +316,7 @@ static void fill_frame(SpatialSim *s) {
 static void fill_stats(SpatialSim *s) {
   SpatialFrame *f = &s->frame;
   f->stats = s->base;
-  long v = 0;
-  if (IDAGetNumSteps(s->ida, &v) == IDA_SUCCESS) f->stats.steps += v;
-  if (IDAGetNumResEvals(s->ida, &v) == IDA_SUCCESS) f->stats.residual_evals += v;
-  if (IDAGetNumErrTestFails(s->ida, &v) == IDA_SUCCESS) f->stats.error_test_fails += v;
-  if (IDAGetNumNonlinSolvConvFails(s->ida, &v) == IDA_SUCCESS) f->stats.nonlin_conv_fails += v;
-  if (IDAGetNumJacEvals(s->ida, &v) == IDA_SUCCESS) f->stats.jacobian_evals += v;
+  add_counters(s, &f->stats);
   f->stats.model_evals = s->f_evals;
   double h = 0;
   if (IDAGetLastStep(s->ida, &h) == IDA_SUCCESS) f->stats.last_step = h;
@@ -288,7 +328,11 @@ SpatialSim *ssim_create(const SpatialDef *def, char *err, size_t errlen) {
   if (!(s = calloc(1, sizeof *s))) return snprintf(err, errlen, "out of memory"), NULL;
   s->def = *def;
   s->nb = def->robot.n_bodies;
-  s->ny = NYB * s->nb;
+  s->nyb = def->robot.dim == 2 ? NYB2 : NYB3;
+  s->npose = def->robot.dim == 2 ? 3 : 7;
+  s->ndof = def->robot.dim == 2 ? 3 : 6;
+  spatial_dof_rows(&def->robot, s->rows);
+  s->ny = s->nyb * s->nb;
   s->dist_t = NAN;
   s->tout = NAN;
   s->def0 = *def;
@@ -310,10 +354,7 @@ SpatialSim *ssim_create(const SpatialDef *def, char *err, size_t errlen) {
   /* start at rest on the trajectory */
   {
     ssim_desired(def, 0.0, &s->target);
-    for (int j = 0; j < s->nb; j++) {
-      memcpy(s->y_good + NYB * j, s->target.p[j], sizeof s->target.p[j]);
-      memcpy(s->y_good + NYB * j + 3, s->target.q[j], sizeof s->target.q[j]);
-    }
+    for (int j = 0; j < s->nb; j++) rest_state(s, s->target.p[j], s->target.q[j], s->y_good + s->nyb * j);
   }
   memcpy(N_VGetArrayPointer(s->yy), s->y_good, sizeof(double) * (size_t)s->ny);
   if (consistent_yp(s, 0.0, s->y_good, N_VGetArrayPointer(s->yp))) {
@@ -459,10 +500,7 @@ int ssim_advance_until(SpatialSim *s, double t_target, double deadline) {
 static int start(SpatialSim *s) {
   ssim_desired(&s->def, 0.0, &s->target);
   memset(s->y_good, 0, sizeof s->y_good);
-  for (int j = 0; j < s->nb; j++) {
-    memcpy(s->y_good + NYB * j, s->target.p[j], sizeof s->target.p[j]);
-    memcpy(s->y_good + NYB * j + 3, s->target.q[j], sizeof s->target.q[j]);
-  }
+  for (int j = 0; j < s->nb; j++) rest_state(s, s->target.p[j], s->target.q[j], s->y_good + s->nyb * j);
   s->t = s->t_judged = 0;
   s->tout = NAN;
   s->dist_t = NAN;

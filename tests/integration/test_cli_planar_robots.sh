@@ -194,15 +194,29 @@ check_err 's["trajectory"]["bodies"]["b"]["rotation_deg"] = [0, 0, 3]' 'trajecto
 check_err 's["gains"]["c"]["kp"] = [1, 2, 3, 4, 5, 6]' 'gains.c.kp: expected an array of 3 numbers'
 check_err 's["robot"]["cables"][3]["point"] = [1, 2, 3]' 'robot.cables[3].point: expected an array of 2 numbers'
 check_err 's["robot"]["bodies"][1]["orientation"] = [1, 0, 0, 0]' 'robot.bodies[1].orientation: only for dim 3'
-# the paper's shape keeps the planar model, and so the planar scenario form: the body-named form
-# is refused at its first key
-"$py" - "$tmp/generic.json" "$tmp/bad.json" <<'PY'
+# the paper's robot in the body-named form (issue 20) runs on the generic stack, which integrates
+# a dim-2 robot's plane (x, y, phi per body) as the planar stack does: every summary figure equals
+# the planar form's to 1e-6 relative, and the step counts agree within 10 % (at the scenario's
+# rtol 1e-8 they are equal: 474 steps; at 1e-11 round-off moves a few: 745 vs 737)
+"$py" - "$tmp/generic.json" "$tmp/paper-bodies.json" <<'PY'
 import json, sys
 s = json.load(open(sys.argv[1])); s["robot"] = "robots/paper-2x4rpr.json"; json.dump(s, open(sys.argv[2], "w"))
 PY
-"$mmsim" run --scenario "$tmp/bad.json" --out "$tmp/bad" >/dev/null 2>"$tmp/bad.err"
-[ $? -eq 2 ] && grep -qF "trajectory.duration: unknown key" "$tmp/bad.err" && pass "the paper's shape in a body-named scenario: exit 2 ($(cat "$tmp/bad.err"))" ||
-  fail "paper shape in the generic form: $(cat "$tmp/bad.err")"
+"$mmsim" run --scenario "$tmp/paper-bodies.json" --out "$tmp/pb" >/dev/null 2>"$tmp/pb.err" &&
+  "$mmsim" run --scenario "$tmp/planar.json" --out "$tmp/pp" >/dev/null 2>>"$tmp/pb.err" &&
+  "$py" - "$tmp/pb" "$tmp/pp" <<'PY' && pass "the paper's robot in the body-named form: the generic stack's run.csv (macro.qw), every summary figure equals the planar form's" ||
+import json, sys
+g, p = (json.load(open(d + "/summary.json")) for d in sys.argv[1:3])
+assert "macro.qw" in open(sys.argv[1] + "/run.csv").readline().split(","), "not the generic stack's run.csv"
+for stage in ("macro", "micro"):
+    for k, v in p[stage].items():
+        assert abs(g[stage][k] - v) <= 1e-6 * max(abs(v), 1e-12), (stage, k, g[stage][k], v)
+for k in ("improvement_ratio", "rot_improvement_ratio"):
+    assert abs(g[k] - p[k]) <= 1e-6 * abs(p[k]), (k, g[k], p[k])
+for k in ("steps", "residual_evals"):
+    assert abs(g["solver"][k] - p["solver"][k]) <= 0.1 * p["solver"][k], (k, g["solver"][k], p["solver"][k])
+PY
+  fail "paper shape in the generic form: $(cat "$tmp/pb.err")"
 
 echo "test_cli_planar_robots: $fails failure(s)"
 [ "$fails" -eq 0 ]
