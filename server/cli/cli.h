@@ -31,6 +31,9 @@ int cli_replay_spatial(const char *path, const char *out_dir);
 /* mmsim serve: the websocket server and viewer (server/cli/cli_serve.c). */
 int cli_serve(int argc, char **argv);
 
+/* mmsim scenario --normalize FILE: the body-named form of a scenario (cli_scenario.c). */
+int cli_scenario(int argc, char **argv);
+
 /* mmsim health: GET /healthz of a running server, exit 0 on 200 (server/cli/cli_health.c). */
 int cli_health(int argc, char **argv);
 

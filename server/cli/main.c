@@ -15,6 +15,7 @@ static const struct Command {
   {"sweep", cli_sweep, "parameter sweeps and Monte-Carlo runs, one process or under mpirun"},
   {"serve", cli_serve, "real-time simulation server: websocket /ws (mmsim.v1) and the viewer"},
   {"health", cli_health, "GET /healthz of a running server (the container's HEALTHCHECK)"},
+  {"scenario", cli_scenario, "--normalize FILE: the body-named form of a scenario"},
 };
 #define N_COMMANDS ((int)(sizeof commands / sizeof commands[0]))
 

@@ -112,4 +112,11 @@ void ssim_desired(const SpatialDef *def, double t, SpatialTarget *out);
 /* The disturbance wrenches at t, 6 per body. */
 void ssim_disturbances(const SpatialDef *def, double t, double *F_ext);
 
+/* The body-named definition of a planar one (the paper's robot of p->params as a dim-2 robot,
+ * robot_from_params): the same gains, resolver, tau_min, solver, disturbances (deep copies of
+ * csv rows: release with dist_free) and clocks. The trajectory must be one the body-named form
+ * holds: one pose, or one segment from t = 0 out of the start pose at angle 0; else -1 and a
+ * message naming the waypoint. 0 ok. */
+int ssim_def_from_planar(const SimDef *p, SpatialDef *out, char *err, size_t errlen);
+
 #endif

@@ -1,5 +1,6 @@
 /* The definition side of the spatial closed loop (spatial_sim.h): the desired motion of every
- * body, the disturbance wrenches at a time, and the checks of a SpatialDef. */
+ * body, the disturbance wrenches at a time, the checks of a SpatialDef, and the body-named
+ * definition of a planar one. */
 #include "sim/spatial_sim.h"
 
 #include <math.h>
@@ -74,5 +75,50 @@ int ssim_check_def(const SpatialDef *def, char *err, size_t errlen) {
   if (!(def->output_rate > 0) || !isfinite(def->output_rate)) return snprintf(err, errlen, "output_rate: must be > 0"), -1;
   if (!(def->force_limit > 0) || !isfinite(def->force_limit)) return snprintf(err, errlen, "force_limit: must be > 0"), -1;
   if (def->end_mode != SIM_END_HOLD && def->end_mode != SIM_END_RESTART) return snprintf(err, errlen, "end: must be hold or restart"), -1;
+  return 0;
+}
+
+/* the planar short form's fields to the body-named ones (docs/scenario.md) */
+int ssim_def_from_planar(const SimDef *p, SpatialDef *out, char *err, size_t errlen) {
+  const Trajectory *tr = &p->traj;
+  const Waypoint *w0 = &tr->w[0], *w1 = &tr->w[tr->n - 1];
+  if (tr->n > 2) return snprintf(err, errlen, "trajectory.waypoints: %d waypoints; the body-named form holds one segment", tr->n), -1;
+  if (tr->n == 2 && w0->t != 0)
+    return snprintf(err, errlen, "trajectory.waypoints[0].t: the body-named segment starts at t = 0 (got %g)", w0->t), -1;
+  if (w0->X[2] != 0 || w0->x[2] != 0)
+    return snprintf(err, errlen, "trajectory.waypoints[0]: the body-named move starts at angle 0 (the home orientation)"), -1;
+  memset(out, 0, sizeof *out);
+  snprintf(out->name, sizeof out->name, "%s", p->name);
+  robot_from_params(&p->params, &out->robot);
+  out->move.T = tr->n == 2 ? w1->t : 10;
+  for (int j = 0; j < 2; j++) {
+    const double *a = j ? w0->x : w0->X, *b = j ? w1->x : w1->X;
+    out->move.from[j][0] = a[0];
+    out->move.from[j][1] = a[1];
+    out->move.to[j][0] = b[0];
+    out->move.to[j][1] = b[1];
+    out->move.rot[j][2] = b[2];
+    for (int k = 0; k < 3; k++) {
+      out->gains[j].kp[k < 2 ? k : 5] = p->gains[j].kp[k];
+      out->gains[j].kd[k < 2 ? k : 5] = p->gains[j].kd[k];
+    }
+    out->tau_pre[j] = p->tau_min[j];
+  }
+  for (int i = 0; i < p->n_dist; i++) {
+    if (dist_copy(&out->dist[i], &p->dist[i])) {
+      for (int k = 0; k < i; k++) dist_free(&out->dist[k]);
+      return snprintf(err, errlen, "out of memory"), -1;
+    }
+  }
+  out->n_dist = p->n_dist;
+  out->resolver = p->resolver;
+  out->rtol = p->rtol;
+  out->atol = p->atol;
+  out->max_step = p->max_step;
+  out->max_steps = p->max_steps;
+  out->duration = p->duration;
+  out->output_rate = p->output_rate;
+  out->end_mode = p->end_mode;
+  out->force_limit = p->force_limit;
   return 0;
 }
