@@ -5,6 +5,7 @@
 #include <glpk.h>
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #define SLACK_WEIGHT 1e3   /* per N or N*m of wrench error; the tension term is at most n */
 
@@ -14,6 +15,7 @@ struct TensionLP {
   int m, n;
   int *ind;                /* 1-based column indices of one row: tau 1..n, slacks */
   double *val;
+  double *W;               /* the W of the loaded rows (m x n), NAN before the first solve */
 };
 
 TensionLP *tlp_create(int m, int n) {
@@ -23,10 +25,12 @@ TensionLP *tlp_create(int m, int n) {
   lp->n = n;
   lp->ind = malloc(sizeof(int) * (size_t)(n + 3));
   lp->val = malloc(sizeof(double) * (size_t)(n + 3));
-  if (!lp->ind || !lp->val) {
+  lp->W = malloc(sizeof(double) * (size_t)m * (size_t)n);
+  if (!lp->ind || !lp->val || !lp->W) {
     tlp_destroy(lp);
     return NULL;
   }
+  for (int k = 0; k < m * n; k++) lp->W[k] = NAN;
   lp->P = glp_create_prob();
   glp_set_obj_dir(lp->P, GLP_MIN);
   glp_add_rows(lp->P, m);
@@ -51,6 +55,7 @@ void tlp_destroy(TensionLP *lp) {
   if (lp->P) glp_delete_prob(lp->P);
   free(lp->ind);
   free(lp->val);
+  free(lp->W);
   free(lp);
 }
 
@@ -62,7 +67,14 @@ int tlp_solve(TensionLP *lp, const double *W, const double *b, const double *lo,
     glp_set_col_bnds(lp->P, 1 + i, GLP_DB, lo[i], hi[i]);
     glp_set_obj_coef(lp->P, 1 + i, weight[i]);
   }
+  /* the rows again only when W changed: loading them costs more than the warm-started simplex,
+   * and a new matrix voids GLPK's factorization of the basis */
+  int same = memcmp(lp->W, W, sizeof(double) * (size_t)m * (size_t)n) == 0;
+  if (!same) memcpy(lp->W, W, sizeof(double) * (size_t)m * (size_t)n);
   for (int k = 0; k < m; k++) {
+    glp_set_row_bnds(lp->P, 1 + k, GLP_FX, b[k], b[k]);
+    bnorm = fmax(bnorm, fabs(b[k]));
+    if (same) continue;
     int len = 0;
     for (int i = 0; i < n; i++)
       if (W[k * n + i] != 0.0) {
@@ -75,8 +87,6 @@ int tlp_solve(TensionLP *lp, const double *W, const double *b, const double *lo,
     lp->ind[len + 2] = n + 2 + 2 * k;
     lp->val[len + 2] = -1.0;
     glp_set_mat_row(lp->P, 1 + k, len + 2, lp->ind, lp->val);
-    glp_set_row_bnds(lp->P, 1 + k, GLP_FX, b[k], b[k]);
-    bnorm = fmax(bnorm, fabs(b[k]));
   }
   int rc = glp_simplex(lp->P, &lp->parm);
   if (rc != 0 || glp_get_status(lp->P) != GLP_OPT) {
