@@ -4,12 +4,13 @@
  *   q' - (1/2) [0, w] (x) q + GAMMA (|q|^2 - 1) q = 0      (world-frame w; the last term pulls
  *                                                           the norm back to 1, docs/sim.md)
  *   r(q, v, a = v', alpha = w', tau(t, y), F_ext(t)) = 0   (server/model/spatial.h)
- * The model uses q / |q|, so the drift of |q| never reaches the physics. */
+ * The model uses q / |q|, so the drift of |q| never reaches the physics. A dim-2 robot moves in
+ * z = 0 about z (docs/model.md, "Other planar robots"): y = [x, y, phi, vx, vy, wz] per body and
+ * the rows x, y, m_z of r, so IDA's Jacobian has 6 columns a body, not 13. */
 #include "sim/spatial_sim.h"
 
 #include <float.h>
 #include <ida/ida.h>
-#include <lapacke.h>
 #include <math.h>
 #include <nvector/nvector_serial.h>
 #include <stdio.h>
@@ -23,7 +24,8 @@
 #include "sim/spatial_plant.h"
 
 #define GAMMA 1.0          /* 1/s: |q|^2 - 1 decays as exp(-2 GAMMA t) on top of the integration error */
-#define NYB 13             /* state per body */
+#define NYB3 13            /* state per body in 3-D */
+#define NYB2 6             /* and in 2-D */
 #define INIT_STEP 1e-6     /* s, IDA's first step after every (re)start */
 
 struct SpatialSim {
@@ -35,7 +37,10 @@ struct SpatialSim {
   SpatialTarget target;       /* of the last control_at */
   double dist_t;              /* cache: disturbances at dist_t (a Jacobian evaluates one t many times) */
   double dist_F[ROBOT_MAX_DOF];
-  int nb, ny;
+  int kin_ok;                 /* d's kinematics are those of the pose in y_kin (control_at) */
+  double y_kin[NYB3 * ROBOT_MAX_BODIES];
+  int nb, ny, nyb, npose, ndof;   /* bodies, states, states per body, of its pose, its degrees of freedom */
+  int rows[ROBOT_MAX_DOF];        /* the rows of r the robot moves in (spatial_dof_rows) */
 
   SUNContext ctx;
   N_Vector yy, yp;
@@ -47,7 +52,7 @@ struct SpatialSim {
   double t_judged;            /* push, saturation: judged up to here (the last arrival) */
   double tout;                /* output time IDA is working toward (ssim_advance_until) */
   long tout_steps;            /* IDA steps taken toward tout, across interrupted calls */
-  double y_good[NYB * ROBOT_MAX_BODIES];
+  double y_good[NYB3 * ROBOT_MAX_BODIES];
   SimStats base;
   long f_evals;
   SpatialFrame frame;
@@ -64,78 +69,6 @@ static double wall_now(void) {
   return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
-void ssim_desired(const SpatialDef *def, double t, SpatialTarget *o) {
-  const SpatialMove *mv = &def->move;
-  double u = t / mv->T;
-  if (u < 0) u = 0;
-  if (u > 1) u = 1;
-  int moving = t >= 0 && t < mv->T;   /* the segment from t = 0 on, as the planar trajectory */
-  double s = u * u * (3 - 2 * u), sd = moving ? 6 * u * (1 - u) / mv->T : 0.0;
-  double sdd = moving ? (6 - 12 * u) / (mv->T * mv->T) : 0.0;
-  for (int j = 0; j < def->robot.n_bodies; j++) {
-    double rv[3], dq[4];
-    for (int k = 0; k < 3; k++) {
-      double dx = mv->to[j][k] - mv->from[j][k];
-      o->p[j][k] = mv->from[j][k] + s * dx;
-      o->v[j][k] = sd * dx;
-      o->a[j][k] = sdd * dx;
-      rv[k] = s * mv->rot[j][k];
-      o->w[j][k] = sd * mv->rot[j][k];   /* rotation about a fixed world axis */
-      o->alpha[j][k] = sdd * mv->rot[j][k];
-    }
-    spatial_quat_from_rotvec(rv, dq);
-    spatial_quat_mul(dq, def->robot.body[j].q0, o->q[j]);
-  }
-}
-
-void ssim_disturbances(const SpatialDef *def, double t, double *F_ext) {
-  memset(F_ext, 0, sizeof(double) * (size_t)spatial_ndof(&def->robot));
-  for (int i = 0; i < def->n_dist; i++) {
-    double F[3];
-    int j = def->dist[i].target == DIST_MICRO ? 1 : 0;
-    dist_eval(&def->dist[i], t, F);
-    F_ext[6 * j] += F[0];
-    F_ext[6 * j + 1] += F[1];
-    F_ext[6 * j + 5] += F[2];
-  }
-}
-
-int ssim_check_def(const SpatialDef *def, char *err, size_t errlen) {
-  const Robot *r = &def->robot;
-  char msg[256];
-  /* a dim-2 robot moves in its plane: its points (robot_check: 2-D in the file) and the move
-   * stay in z = 0, rotations about z only */
-  for (int j = 0; r->dim == 2 && j < r->n_bodies; j++)
-    if (def->move.from[j][2] != 0 || def->move.to[j][2] != 0 || def->move.rot[j][0] != 0 || def->move.rot[j][1] != 0)
-      return snprintf(err, errlen, "trajectory.bodies.%s: a dim-2 robot moves in z = 0 about z", r->body[j].name), -1;
-  if (robot_check(r, msg, sizeof msg)) return snprintf(err, errlen, "robot: %s", msg), -1;
-  if (!(def->move.T > 0) || !isfinite(def->move.T)) return snprintf(err, errlen, "trajectory.duration: must be > 0"), -1;
-  for (int j = 0; j < r->n_bodies; j++) {
-    for (int k = 0; k < 6; k++)
-      if (!(def->gains[j].kp[k] >= 0) || !(def->gains[j].kd[k] >= 0) || !isfinite(def->gains[j].kp[k]) ||
-          !isfinite(def->gains[j].kd[k]))
-        return snprintf(err, errlen, "gains.%s: kp and kd must be finite and >= 0", r->body[j].name), -1;
-    if (!isfinite(def->tau_pre[j])) return snprintf(err, errlen, "tau_min.%s: not finite", r->body[j].name), -1;
-  }
-  for (int i = 0; i < r->n_cables; i++)
-    if (def->resolver == SIM_RESOLVER_FEASIBLE && !(fmax(r->cable[i].tau_min, def->tau_pre[r->cable[i].body]) < r->cable[i].tau_max))
-      return snprintf(err, errlen, "tau_min.%s: must be below the tension limit of cables[%d]", r->body[r->cable[i].body].name, i), -1;
-  for (int i = 0; i < def->n_dist; i++) {
-    if (dist_check(&def->dist[i], msg, sizeof msg)) return snprintf(err, errlen, "disturbances[%d].%s", i, msg), -1;
-    if (def->dist[i].target == DIST_MICRO && r->n_bodies < 2)
-      return snprintf(err, errlen, "disturbances[%d].target: the robot has one body", i), -1;
-  }
-  SimRunLimits run = {def->duration, def->output_rate, def->rtol, def->atol, def->max_step, def->max_steps};
-  if (sim_check_run(&run, msg, sizeof msg)) {
-    /* the solver's fields are under "solver" in a scenario */
-    int solver = msg[0] != 'd' && msg[0] != 'o';
-    return snprintf(err, errlen, "%s%s", solver ? "solver." : "", msg), -1;
-  }
-  if (!(def->force_limit > 0) || !isfinite(def->force_limit)) return snprintf(err, errlen, "force_limit: must be > 0"), -1;
-  if (def->end_mode != SIM_END_HOLD && def->end_mode != SIM_END_RESTART) return snprintf(err, errlen, "end: must be hold or restart"), -1;
-  return 0;
-}
-
 /* ssim_disturbances at t, remembered for the next call at the same t */
 static const double *disturbances_at(SpatialSim *s, double t) {
   if (t != s->dist_t) {
@@ -143,6 +76,36 @@ static const double *disturbances_at(SpatialSim *s, double t) {
     s->dist_t = t;
   }
   return s->dist_F;
+}
+
+/* body j of the state yj into d's inputs */
+static void load_body(const SpatialSim *s, const double *yj, SpatialData *d, int j) {
+  if (s->nyb == NYB3) {
+    memcpy(d->p[j], yj, sizeof d->p[j]);
+    memcpy(d->q[j], yj + 3, sizeof d->q[j]);
+    memcpy(d->v[j], yj + 7, sizeof d->v[j]);
+    memcpy(d->w[j], yj + 10, sizeof d->w[j]);
+    return;
+  }
+  double p[3] = {yj[0], yj[1], 0}, q[4] = {cos(0.5 * yj[2]), 0, 0, sin(0.5 * yj[2])};
+  double v[3] = {yj[3], yj[4], 0}, w[3] = {0, 0, yj[5]};
+  memcpy(d->p[j], p, sizeof p);
+  memcpy(d->q[j], q, sizeof q);
+  memcpy(d->v[j], v, sizeof v);
+  memcpy(d->w[j], w, sizeof w);
+}
+
+/* the state of body j at rest at the pose (p, q) */
+static void rest_state(const SpatialSim *s, const double p[3], const double q[4], double *yj) {
+  memset(yj, 0, sizeof(double) * (size_t)s->nyb);
+  if (s->nyb == NYB3) {
+    memcpy(yj, p, sizeof(double) * 3);
+    memcpy(yj + 3, q, sizeof(double) * 4);
+  } else {
+    yj[0] = p[0];
+    yj[1] = p[1];
+    yj[2] = 2.0 * atan2(q[3], q[0]);
+  }
 }
 
 /* kinematics, velocities and the controller at (t, y): 0 ok, 1 not finite or a zero-length
@@ -153,18 +116,23 @@ static int control_at(SpatialSim *s, double t, const double *y) {
   SpatialTarget *g = &s->target;
   for (int k = 0; k < s->ny; k++)
     if (!isfinite(y[k])) return 1;
-  for (int j = 0; j < s->nb; j++) {
-    const double *yj = y + NYB * j;
-    memcpy(d->p[j], yj, sizeof d->p[j]);
-    memcpy(d->q[j], yj + 3, sizeof d->q[j]);
-    memcpy(d->v[j], yj + 7, sizeof d->v[j]);
-    memcpy(d->w[j], yj + 10, sizeof d->w[j]);
-    if (!(d->q[j][0] * d->q[j][0] + d->q[j][1] * d->q[j][1] + d->q[j][2] * d->q[j][2] + d->q[j][3] * d->q[j][3] > 0.25))
-      return 1;
+  /* the pose of the last call again (a Jacobian column that moves a velocity, or a frame):
+   * its kinematics, and the controller's pose cache, stand */
+  int same = s->kin_ok;
+  size_t np = sizeof(double) * (size_t)s->npose;
+  for (int j = 0; same && j < s->nb; j++) same = memcmp(s->y_kin + s->nyb * j, y + s->nyb * j, np) == 0;
+  for (int j = 0; j < s->nb; j++) load_body(s, y + s->nyb * j, d, j);
+  if (!same) {
+    s->kin_ok = 0;
+    for (int j = 0; j < s->nb; j++)
+      if (!(d->q[j][0] * d->q[j][0] + d->q[j][1] * d->q[j][1] + d->q[j][2] * d->q[j][2] + d->q[j][3] * d->q[j][3] > 0.25))
+        return 1;
+    spatial_kinematics(r, d);
+    for (int i = 0; i < r->n_cables; i++)
+      if (!(d->L[i] > 1e-9)) return 1;
+    memcpy(s->y_kin, y, sizeof(double) * (size_t)s->ny);
+    s->kin_ok = 1;
   }
-  spatial_kinematics(r, d);
-  for (int i = 0; i < r->n_cables; i++)
-    if (!(d->L[i] > 1e-9)) return 1;
   spatial_velocity(r, d);
   ssim_desired(&s->def, t, g);
   if (sctl_control(r, d, s->def.gains, s->def.resolver, s->def.tau_pre, g, &s->cw, &s->co))
@@ -190,9 +158,17 @@ static int eval(SpatialSim *s, double t, const double *y, const double *ydot, do
   int rc = control_at(s, t, y);
   if (rc) return rc;
   for (int j = 0; j < s->nb; j++) {
-    const double *yj = y + NYB * j, *q = yj + 3, *w = yj + 10, *dj = ydot + NYB * j;
-    double *rj = res + NYB * j, wq[4], wv[4] = {0, w[0], w[1], w[2]};
-    double n2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
+    const double *yj = y + s->nyb * j, *dj = ydot + s->nyb * j;
+    double *rj = res + s->nyb * j;
+    if (s->nyb == NYB2) {
+      double a[3] = {dj[3], dj[4], 0}, alpha[3] = {0, 0, dj[5]};
+      for (int k = 0; k < 3; k++) rj[k] = dj[k] - yj[3 + k];
+      memcpy(s->d.a[j], a, sizeof a);
+      memcpy(s->d.alpha[j], alpha, sizeof alpha);
+      continue;
+    }
+    const double *q = yj + 3, *w = yj + 10;
+    double wq[4], wv[4] = {0, w[0], w[1], w[2]}, n2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
     spatial_quat_mul(wv, q, wq);
     for (int k = 0; k < 3; k++) rj[k] = dj[k] - yj[7 + k];
     for (int k = 0; k < 4; k++) rj[3 + k] = dj[3 + k] - 0.5 * wq[k] + GAMMA * (n2 - 1.0) * q[k];
@@ -202,9 +178,10 @@ static int eval(SpatialSim *s, double t, const double *y, const double *ydot, do
   if (body_rows(s, t, f)) return 1;
   s->f_evals++;
   for (int j = 0; j < s->nb; j++)
-    for (int k = 0; k < 6; k++) {
-      res[NYB * j + 7 + k] = f[6 * j + k];
-      if (!isfinite(f[6 * j + k])) return 1;
+    for (int k = 0; k < s->ndof; k++) {
+      double v = f[s->rows[s->ndof * j + k]];
+      res[s->nyb * j + s->npose + k] = v;
+      if (!isfinite(v)) return 1;
     }
   return 0;
 }
@@ -219,12 +196,44 @@ static void error_handler(int code, const char *module, const char *function, ch
   if (code < 0) snprintf(s->ida_msg, sizeof s->ida_msg, "%s: %s", function, msg);
 }
 
+/* b = A^-1 b by partial pivoting (A n x n row-major, overwritten); -1 if singular. Not LAPACK's
+ * dgesv: after each call the threaded OpenBLAS keeps a second thread spinning for a while. */
+static int lu_solve(double *A, int n, double *b) {
+  for (int k = 0; k < n; k++) {
+    int p = k;
+    for (int i = k + 1; i < n; i++)
+      if (fabs(A[i * n + k]) > fabs(A[p * n + k])) p = i;
+    if (!(A[p * n + k] != 0)) return -1;
+    if (p != k) {
+      for (int c = 0; c < n; c++) {
+        double t = A[k * n + c];
+        A[k * n + c] = A[p * n + c];
+        A[p * n + c] = t;
+      }
+      double t = b[k];
+      b[k] = b[p];
+      b[p] = t;
+    }
+    for (int i = k + 1; i < n; i++) {
+      double f = A[i * n + k] / A[k * n + k];
+      for (int c = k + 1; c < n; c++) A[i * n + c] -= f * A[k * n + c];
+      b[i] -= f * b[k];
+    }
+  }
+  for (int i = n - 1; i >= 0; i--) {
+    double v = b[i];
+    for (int c = i + 1; c < n; c++) v -= A[i * n + c] * b[c];
+    b[i] = v / A[i * n + i];
+  }
+  return 0;
+}
+
 /* y' consistent with y at t: p' = v, q' = (1/2) w (x) q, M [a; alpha] = -(h + W tau - F_ext) */
 static int consistent_yp(SpatialSim *s, double t, const double *y, double *ydot) {
   int n = 6 * s->nb;
-  double M[ROBOT_MAX_DOF * ROBOT_MAX_DOF], Mc[ROBOT_MAX_DOF * ROBOT_MAX_DOF], h[ROBOT_MAX_DOF];
+  double M[ROBOT_MAX_DOF * ROBOT_MAX_DOF], h[ROBOT_MAX_DOF];
   double W[ROBOT_MAX_DOF * ROBOT_MAX_CABLES], b[ROBOT_MAX_DOF];
-  lapack_int ipiv[ROBOT_MAX_DOF];
+  double bf[ROBOT_MAX_DOF];
   const Robot *r = s->cat.n_cat ? &s->cat.plant : &s->def.robot;
   const double *tau = s->co.tau;
   if (control_at(s, t, y)) return -1;
@@ -238,36 +247,45 @@ static int consistent_yp(SpatialSim *s, double t, const double *y, double *ydot)
   for (int a = 0; a < n; a++) {
     double v = h[a] - F[a];
     for (int i = 0; i < r->n_cables; i++) v += W[a * r->n_cables + i] * tau[i];
-    b[a] = v;
-    for (int c = 0; c < n; c++) Mc[a + n * c] = M[a * n + c];
+    bf[a] = v;
   }
-  if (s->cat.n_cat && splant_forces(&s->cat, &s->def.robot, &s->d, s->co.tau, b)) {
+  if (s->cat.n_cat && splant_forces(&s->cat, &s->def.robot, &s->d, s->co.tau, bf)) {
     s->cat_fail = 1 + s->cat.bad;
     return -1;
   }
-  for (int a = 0; a < n; a++) b[a] = -b[a];
-  if (LAPACKE_dgesv_work(LAPACK_COL_MAJOR, n, 1, Mc, n, ipiv, b, n) != 0) return -1;
+  /* in the rows (and for M the columns) the robot moves in */
+  int m = s->ndof * s->nb;
+  for (int a = 0; a < m; a++) {
+    int ra = s->rows[a];
+    b[a] = -bf[ra];
+    for (int c = 0; c < m; c++) M[a * m + c] = M[ra * n + s->rows[c]];   /* row a <= ra: read before written */
+  }
+  if (lu_solve(M, m, b)) return -1;
   for (int j = 0; j < s->nb; j++) {
-    const double *yj = y + NYB * j, *q = yj + 3, *w = yj + 10;
-    double *dj = ydot + NYB * j, wq[4], wv[4] = {0, w[0], w[1], w[2]};
-    spatial_quat_mul(wv, q, wq);
-    for (int k = 0; k < 3; k++) {
-      dj[k] = yj[7 + k];
-      dj[7 + k] = b[6 * j + k];
-      dj[10 + k] = b[6 * j + 3 + k];
+    const double *yj = y + s->nyb * j;
+    double *dj = ydot + s->nyb * j;
+    for (int k = 0; k < s->ndof; k++) dj[s->npose + k] = b[s->ndof * j + k];
+    if (s->nyb == NYB2) {
+      for (int k = 0; k < 3; k++) dj[k] = yj[3 + k];
+      continue;
     }
+    const double *q = yj + 3, *w = yj + 10;
+    double wq[4], wv[4] = {0, w[0], w[1], w[2]};
+    spatial_quat_mul(wv, q, wq);
+    for (int k = 0; k < 3; k++) dj[k] = yj[7 + k];
     for (int k = 0; k < 4; k++) dj[3 + k] = 0.5 * wq[k];
   }
   return 0;
 }
 
-static void accumulate_counters(SpatialSim *s) {
+/* st += IDA's counters since its last (re)start */
+static void add_counters(const SpatialSim *s, SimStats *st) {
   long v = 0;
-  if (IDAGetNumSteps(s->ida, &v) == IDA_SUCCESS) s->base.steps += v;
-  if (IDAGetNumResEvals(s->ida, &v) == IDA_SUCCESS) s->base.residual_evals += v;
-  if (IDAGetNumErrTestFails(s->ida, &v) == IDA_SUCCESS) s->base.error_test_fails += v;
-  if (IDAGetNumNonlinSolvConvFails(s->ida, &v) == IDA_SUCCESS) s->base.nonlin_conv_fails += v;
-  if (IDAGetNumJacEvals(s->ida, &v) == IDA_SUCCESS) s->base.jacobian_evals += v;
+  if (IDAGetNumSteps(s->ida, &v) == IDA_SUCCESS) st->steps += v;
+  if (IDAGetNumResEvals(s->ida, &v) == IDA_SUCCESS) st->residual_evals += v;
+  if (IDAGetNumErrTestFails(s->ida, &v) == IDA_SUCCESS) st->error_test_fails += v;
+  if (IDAGetNumNonlinSolvConvFails(s->ida, &v) == IDA_SUCCESS) st->nonlin_conv_fails += v;
+  if (IDAGetNumJacEvals(s->ida, &v) == IDA_SUCCESS) st->jacobian_evals += v;
 }
 
 /* (re)start IDA at the current time and state */
@@ -279,7 +297,7 @@ static int restart(SpatialSim *s) {
     return -1;
   }
   if (s->ida) {
-    accumulate_counters(s);
+    add_counters(s, &s->base);
     s->base.reinits++;
     if (IDAReInit(s->ida, s->t, s->yy, s->yp) != IDA_SUCCESS) return -1;
   }
@@ -288,22 +306,27 @@ static int restart(SpatialSim *s) {
 
 static void fill_stats(SpatialSim *s);
 
+/* the state of body j at rest at the desired pose of t = 0 moved by dx (its 6 rows: dp, rotation
+ * vector) */
+static void moved_state(const SpatialSim *s, int j, const double *dx, double *yj) {
+  double dq[4], p[3], q[4];
+  spatial_quat_from_rotvec(dx + 3, dq);
+  for (int k = 0; k < 3; k++) p[k] = s->target.p[j][k] + dx[k];
+  spatial_quat_mul(dq, s->target.q[j], q);
+  rest_state(s, p, q, yj);
+}
+
 /* the static rows at pose x (per body, the moving rows of [dp, rotation vector] from the desired
  * pose of t = 0), at rest, with the controller's tensions */
 static int static_rows(void *user, const double *x, double *fx) {
   SpatialSim *s = user;
-  double y[NYB * ROBOT_MAX_BODIES] = {0}, ydot[NYB * ROBOT_MAX_BODIES] = {0}, res[NYB * ROBOT_MAX_BODIES];
-  int rows[ROBOT_MAX_DOF], nr = spatial_dof_rows(&s->def.robot, rows);
+  double y[NYB3 * ROBOT_MAX_BODIES] = {0}, ydot[NYB3 * ROBOT_MAX_BODIES] = {0}, res[NYB3 * ROBOT_MAX_BODIES];
+  int nr = s->ndof * s->nb;
   double dx[ROBOT_MAX_DOF] = {0};
-  for (int k = 0; k < nr; k++) dx[rows[k]] = x[k];
-  for (int j = 0; j < s->nb; j++) {
-    double dq[4];
-    spatial_quat_from_rotvec(dx + 6 * j + 3, dq);
-    for (int k = 0; k < 3; k++) y[NYB * j + k] = s->target.p[j][k] + dx[6 * j + k];
-    spatial_quat_mul(dq, s->target.q[j], y + NYB * j + 3);
-  }
+  for (int k = 0; k < nr; k++) dx[s->rows[k]] = x[k];
+  for (int j = 0; j < s->nb; j++) moved_state(s, j, dx + 6 * j, y + s->nyb * j);
   if (eval(s, 0.0, y, ydot, res)) return 1;
-  for (int k = 0; k < nr; k++) fx[k] = res[NYB * (rows[k] / 6) + 7 + rows[k] % 6];
+  for (int k = 0; k < nr; k++) fx[k] = res[s->nyb * (k / s->ndof) + s->npose + k % s->ndof];
   return 0;
 }
 
@@ -312,18 +335,15 @@ static int static_rows(void *user, const double *x, double *fx) {
 static int start_pose(SpatialSim *s, char *err, size_t errlen) {
   ssim_desired(&s->def, 0.0, &s->target);
   memset(s->y_good, 0, sizeof s->y_good);
-  for (int j = 0; j < s->nb; j++) {
-    memcpy(s->y_good + NYB * j, s->target.p[j], sizeof s->target.p[j]);
-    memcpy(s->y_good + NYB * j + 3, s->target.q[j], sizeof s->target.q[j]);
-  }
+  for (int j = 0; j < s->nb; j++) rest_state(s, s->target.p[j], s->target.q[j], s->y_good + s->nyb * j);
   s->dist_t = NAN;
   s->cat_fail = 0;
   s->cat.warm = 0;
   s->cat.iters_max = 0;
   if (!s->cat.n_cat) return 0;
-  int rows[ROBOT_MAX_DOF], nr = spatial_dof_rows(&s->def.robot, rows);
+  int nr = s->ndof * s->nb;
   double x[ROBOT_MAX_DOF] = {0}, h[ROBOT_MAX_DOF], f[ROBOT_MAX_DOF], scale = 0.0;
-  for (int k = 0; k < nr; k++) h[k] = rows[k] % 6 < 3 ? 1e-6 : 1e-8;
+  for (int k = 0; k < nr; k++) h[k] = s->rows[k] % 6 < 3 ? 1e-6 : 1e-8;
   if (static_rows(s, x, f)) {
     if (s->cat_fail) return snprintf(err, errlen, "start: the catenary of cables[%d] did not solve", s->cat_fail - 1), -1;
     return snprintf(err, errlen, "start: the controller failed at the desired pose"), -1;
@@ -332,12 +352,9 @@ static int start_pose(SpatialSim *s, char *err, size_t errlen) {
   if (splant_newton(nr, x, h, 1e-9 * scale, static_rows, s))
     return snprintf(err, errlen, "start: no equilibrium of the closed loop near the desired pose of t = 0 (Newton)"), -1;
   double dx[ROBOT_MAX_DOF] = {0};
-  for (int k = 0; k < nr; k++) dx[rows[k]] = x[k];
+  for (int k = 0; k < nr; k++) dx[s->rows[k]] = x[k];
   for (int j = 0; j < s->nb; j++) {
-    double dq[4];
-    spatial_quat_from_rotvec(dx + 6 * j + 3, dq);
-    for (int k = 0; k < 3; k++) s->y_good[NYB * j + k] = s->target.p[j][k] + dx[6 * j + k];
-    spatial_quat_mul(dq, s->target.q[j], s->y_good + NYB * j + 3);
+    moved_state(s, j, dx + 6 * j, s->y_good + s->nyb * j);
     s->start_offset[j] = sqrt(dx[6 * j] * dx[6 * j] + dx[6 * j + 1] * dx[6 * j + 1] + dx[6 * j + 2] * dx[6 * j + 2]);
   }
   static_rows(s, x, f);
@@ -392,12 +409,7 @@ static void fill_frame(SpatialSim *s) {
 static void fill_stats(SpatialSim *s) {
   SpatialFrame *f = &s->frame;
   f->stats = s->base;
-  long v = 0;
-  if (IDAGetNumSteps(s->ida, &v) == IDA_SUCCESS) f->stats.steps += v;
-  if (IDAGetNumResEvals(s->ida, &v) == IDA_SUCCESS) f->stats.residual_evals += v;
-  if (IDAGetNumErrTestFails(s->ida, &v) == IDA_SUCCESS) f->stats.error_test_fails += v;
-  if (IDAGetNumNonlinSolvConvFails(s->ida, &v) == IDA_SUCCESS) f->stats.nonlin_conv_fails += v;
-  if (IDAGetNumJacEvals(s->ida, &v) == IDA_SUCCESS) f->stats.jacobian_evals += v;
+  add_counters(s, &f->stats);
   f->stats.model_evals = s->f_evals;
   double h = 0;
   if (IDAGetLastStep(s->ida, &h) == IDA_SUCCESS) f->stats.last_step = h;
@@ -409,7 +421,11 @@ SpatialSim *ssim_create(const SpatialDef *def, char *err, size_t errlen) {
   if (!(s = calloc(1, sizeof *s))) return snprintf(err, errlen, "out of memory"), NULL;
   s->def = *def;
   s->nb = def->robot.n_bodies;
-  s->ny = NYB * s->nb;
+  s->nyb = def->robot.dim == 2 ? NYB2 : NYB3;
+  s->npose = def->robot.dim == 2 ? 3 : 7;
+  s->ndof = def->robot.dim == 2 ? 3 : 6;
+  spatial_dof_rows(&def->robot, s->rows);
+  s->ny = s->nyb * s->nb;
   s->dist_t = NAN;
   s->tout = NAN;
   s->def0 = *def;
