@@ -90,6 +90,9 @@ typedef struct Command {
       SimDef *scenario;              /* NULL with a file or a spatial scenario */
       SpatialDef *spatial;           /* a scenario object naming a dim-3 robot; else NULL */
       int lockstep;
+      double duration;               /* create_room's "duration": > 0 replaces the scenario's,
+                                        0 = the run never ends, < 0 = not given */
+      int end;                       /* create_room's "end": a SimEndMode, -1 = not given */
     } room;
   } u;
 } Command;

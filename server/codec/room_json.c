@@ -67,9 +67,30 @@ static int names_a_file(const cJSON *scenario) {
   return one && cJSON_GetObjectItemCaseSensitive(one, "file") != NULL;
 }
 
+/* "duration" (s, >= 0; 0 = no end) and "end" ("hold" | "restart") override the scenario's */
+static int read_overrides(const cJSON *root, Command *out, CommandError *e) {
+  const cJSON *d = cJSON_GetObjectItemCaseSensitive(root, "duration");
+  const cJSON *end = cJSON_GetObjectItemCaseSensitive(root, "end");
+  out->u.room.duration = -1.0;
+  out->u.room.end = -1;
+  if (d) {
+    if (!cJSON_IsNumber(d)) return fail(e, CERR_BAD_FIELD, "duration", "expected a number of seconds (0 = no end)");
+    if (!(d->valuedouble >= 0.0 && d->valuedouble <= 1e9))
+      return fail(e, CERR_OUT_OF_RANGE, "duration", "must be in [0, 1e9] s, 0 = no end (got %g)", d->valuedouble);
+    out->u.room.duration = d->valuedouble;
+  }
+  if (end) {
+    if (!cJSON_IsString(end) || (strcmp(end->valuestring, "hold") != 0 && strcmp(end->valuestring, "restart") != 0))
+      return fail(e, CERR_BAD_FIELD, "end", "expected \"hold\" or \"restart\"");
+    out->u.room.end = end->valuestring[0] == 'h' ? SIM_END_HOLD : SIM_END_RESTART;
+  }
+  return 0;
+}
+
 static int parse_create(const cJSON *root, Command *out, CommandError *e) {
-  static const char *const keys[] = {"type", "id", "scenario", "clock", "name", NULL};
+  static const char *const keys[] = {"type", "id", "scenario", "clock", "name", "duration", "end", NULL};
   if (check_keys(root, keys, "create_room", e)) return -1;
+  if (read_overrides(root, out, e)) return -1;
   const cJSON *clock = cJSON_GetObjectItemCaseSensitive(root, "clock");
   if (clock) {
     if (!cJSON_IsString(clock) || (strcmp(clock->valuestring, "realtime") != 0 &&

@@ -21,7 +21,7 @@ static int record_path_for(const NetServer *n, const char *id, char *path, size_
 }
 
 /* a room on def, or on sdef when that is not NULL (a spatial scenario) */
-static Room *make_room(NetServer *n, const char *id, const char *name, RoomClock clock,
+static Room *make_room(NetServer *n, const char *id, const char *name, RoomClock clock, int no_end,
                        const SimDef *def, const SpatialDef *sdef, char *err, size_t errlen) {
   char path[PATH_MAX + 64];
   RoomConfig rc;
@@ -29,6 +29,7 @@ static Room *make_room(NetServer *n, const char *id, const char *name, RoomClock
   snprintf(rc.id, sizeof rc.id, "%s", id);
   snprintf(rc.name, sizeof rc.name, "%s", name ? name : "");
   rc.clock = clock;
+  rc.no_end = no_end;
   rc.rate_hz = n->cfg.rate_hz;
   rc.time_scale = n->cfg.time_scale;
   rc.stats = &n->stats.room;
@@ -58,7 +59,7 @@ int net_rooms_start(NetServer *n, const SimDef *def, char *err, size_t errlen) {
     }
     snprintf(n->record_dir, sizeof n->record_dir, "%s", rec);
   }
-  Room *main = make_room(n, "main", "main", ROOM_REALTIME, def, n->cfg.spatial, err, errlen);
+  Room *main = make_room(n, "main", "main", ROOM_REALTIME, 0, def, n->cfg.spatial, err, errlen);
   if (!main) return -1;
   n->rooms[0] = main;
   n->n_rooms = 1;
@@ -131,7 +132,7 @@ static void create(NetServer *n, NetSession *s, const Command *c) {
     return;
   }
   SimDef *def = c->u.room.scenario, *loaded = NULL;
-  const SpatialDef *sdef = c->u.room.spatial;
+  SpatialDef *sdef = c->u.room.spatial;
   SpatialDef *sloaded = NULL;
   if (!def && !sdef) {
     const char *f = c->u.room.file;
@@ -155,9 +156,14 @@ static void create(NetServer *n, NetSession *s, const Command *c) {
     def = loaded;
     sdef = sloaded;
   }
+  /* the request's duration and end replace the scenario's (duration 0: no end) */
+  double duration = c->u.room.duration;
+  if (duration > 0.0) *(sdef ? &sdef->duration : &def->duration) = duration;
+  if (c->u.room.end >= 0) *(sdef ? &sdef->end_mode : &def->end_mode) = (SimEndMode)c->u.room.end;
   snprintf(rid, sizeof rid, "r%d", ++n->next_room);
   Room *r = make_room(n, rid, c->u.room.name[0] ? c->u.room.name : NULL,
-                      c->u.room.lockstep ? ROOM_LOCKSTEP : ROOM_REALTIME, def, sdef, err, sizeof err);
+                      c->u.room.lockstep ? ROOM_LOCKSTEP : ROOM_REALTIME, duration == 0.0, def, sdef,
+                      err, sizeof err);
   if (loaded) {
     codec_scenario_free(loaded);
     free(loaded);

@@ -59,6 +59,7 @@ typedef struct RoomConfig {
   char id[ROOM_ID_MAX];               /* "main", "r2", ... */
   char name[ROOM_NAME_MAX];           /* free text; "" = the id */
   RoomClock clock;
+  int no_end;                         /* 1: the run never ends (create_room's duration 0) */
   double rate_hz;                     /* default frame rate of the server (a step's `n` without
                                          a client rate) */
   double time_scale;                  /* realtime: sim s per wall s, 0 = as fast as possible */

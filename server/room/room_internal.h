@@ -79,7 +79,10 @@ static inline double eng_t(const Room *r) { return r->eng.ops->t(r->eng.sim); }
 static inline int eng_failed(const Room *r) { return r->eng.ops->failed(r->eng.sim); }
 static inline long eng_steps(const Room *r) { return r->eng.ops->steps(r->eng.sim); }
 static inline const char *eng_error(const Room *r) { return r->eng.ops->error(r->eng.sim); }
-static inline double eng_duration(const Room *r) { return r->eng.ops->duration(r->eng.sim); }
+/* the run's length; 0 = it never ends */
+static inline double eng_duration(const Room *r) {
+  return r->cfg.no_end ? 0.0 : r->eng.ops->duration(r->eng.sim);
+}
 static inline SimEndMode eng_end_mode(const Room *r) { return r->eng.ops->end_mode(r->eng.sim); }
 
 double room_mono(void);

@@ -1,0 +1,124 @@
+"""mmsim_client against the real server: create_room's overrides (duration past the scenario's
+and 0 = no end, end, robot), gains of any body, disturbances, the planar set_trajectory, frames(),
+the Recorder, typed errors with code and field."""
+from __future__ import annotations
+
+import asyncio
+import json
+import math
+import pathlib
+
+import pytest
+
+import mmsim_client
+from mmsim_client import BlockingClient, Client, MmsimError, Recorder, read_csv, waypoint
+
+
+def test_installed_not_from_the_source_tree(root: pathlib.Path) -> None:
+    # the tests run against the package pip installed (tests/integration/test_python_package.sh)
+    if "MMSIM_CLIENT_INSTALLED" in __import__("os").environ:
+        assert pathlib.Path(mmsim_client.__file__).resolve().parents[1] != root / "clients" / "python"
+        assert (pathlib.Path(mmsim_client.__file__).parent / "py.typed").exists()
+
+
+def test_lockstep_past_the_scenarios_duration(server) -> None:
+    with BlockingClient(server.url) as c:
+        short = {"name": "short", "duration": 1, "end": "hold", "disturbances": []}
+        ended = c.create_room(short, clock="lockstep")
+        c.join_room(ended)
+        assert c.step(dt=0.6)["t"] == pytest.approx(0.6)
+        assert c.step(dt=0.6)["t"] == pytest.approx(1.0)      # stops at the scenario's duration
+        with pytest.raises(MmsimError) as e:
+            c.step(dt=0.1)
+        assert e.value.code == "end_of_run"
+        longer = c.create_room(short, clock="lockstep", duration=2.5)
+        c.join_room(longer)
+        ts = [c.step(dt=1.0)["t"] for _ in range(3)]
+        assert ts == pytest.approx([1.0, 2.0, 2.5])
+        endless = c.create_room("paper", clock="lockstep", duration=0)   # the paper's 15 s
+        c.join_room(endless)
+        ts = [c.step(dt=6.0)["t"] for _ in range(4)]
+        assert ts == pytest.approx([6.0, 12.0, 18.0, 24.0])
+        for room in (ended, longer, endless):
+            c.close_room(room)
+
+
+def test_create_room_refuses_bad_overrides(server) -> None:
+    with BlockingClient(server.url) as c:
+        for kw, field in (({"duration": -1}, "duration"), ({"end": "stop"}, "end")):
+            with pytest.raises(MmsimError) as e:
+                c.create_room("paper", clock="lockstep", **kw)      # type: ignore[arg-type]
+            assert e.value.field == field, e.value.message
+        with pytest.raises(MmsimError) as e:
+            c.create_room("paper", robot="robots/paper-2x4rpr.json")
+        assert e.value.field == "robot"
+        assert [r["id"] for r in c.list_rooms()] == ["main"]        # nothing was created
+
+
+def test_robot_override_and_gains_of_any_body(server, root: pathlib.Path) -> None:
+    with BlockingClient(server.url) as c:
+        doc = json.loads((root / "scenarios" / "lar-spatial.json").read_text())
+        room = c.create_room(doc, clock="lockstep", robot=str(root / "robots" / "lar-spatial.json"))
+        h = c.join_room(room)
+        assert h["robot"]["dim"] == 3
+        ack = c.set_gains("CPM", 6e4, 1.2e4)                        # one number: all six axes
+        assert ack["command"] == "set_gains"
+        ev = [e for e in c.events() if e["event"] == "gains_changed"]
+        c.step(dt=0.05)
+        ev += [e for e in c.events() if e["event"] == "gains_changed"]
+        assert ev and ev[-1]["kp"] == [6e4] * 6 and ev[-1]["body"] == "CPM"
+        with pytest.raises(MmsimError) as e:
+            c.set_gains("nope", 1.0, 1.0)
+        assert (e.value.code, e.value.field) == ("bad_field", "body")
+        c.close_room(room)
+
+
+def test_disturbance_trajectory_and_recorder(server, tmp_path: pathlib.Path) -> None:
+    async def study() -> Recorder:
+        rec = Recorder()
+        async with Client(server.url) as c:
+            room = await c.create_room({"name": "still", "disturbances": [], "duration": 5}, clock="lockstep")
+            await c.join_room(room)
+            await c.disturbance("micro", "step", F=[20, 0, 0], duration=0.2)
+            # the planar form the server takes today; the body-named form (waypoint()) goes as given
+            await c.set_trajectory([{"t": 0, "macro": {"x": 0, "y": 0, "phi_deg": 0}},
+                                    {"t": 1, "macro": {"x": 0.1, "y": 0, "phi_deg": 0}}], relative=True)
+            for _ in range(20):
+                rec.add(await c.step(dt=0.05))
+            await c.close_room(room)
+        return rec
+    rec = asyncio.run(study())
+    assert len(rec) == 20
+    arr = rec.to_numpy()
+    assert arr["t"][-1] == pytest.approx(1.0)
+    assert arr["disturbance.F_d[0]"][0] == 20 and arr["disturbance.F_d[0]"][-1] == 0
+    assert arr["desired.macro.x"][-1] == pytest.approx(0.1)
+    assert "cables.tension[3]" in rec.columns
+    path = tmp_path / "rec.csv"
+    rec.to_csv(path)
+    back = read_csv(path)
+    assert back.columns == rec.columns and back["error.micro.x"] == rec["error.micro.x"]
+    assert waypoint(5, LCM={"p": [5, 0, 500]}) == {"t": 5, "bodies": {"LCM": {"p": [5, 0, 500]}}}
+    try:
+        import pandas  # noqa: F401
+    except ImportError:
+        print("pandas not installed: to_pandas not checked")
+    else:
+        assert list(rec.to_pandas()["t"]) == rec["t"]
+
+
+def test_frames_of_a_realtime_room(server) -> None:
+    with BlockingClient(server.url) as c:
+        c.subscribe(rate_hz=60, fields=["error"])
+        ts = [f["t"] for f in c.frames(limit=10)]
+        assert len(ts) == 10 and ts == sorted(ts) and ts[-1] > ts[0]
+
+
+def test_errors_carry_code_and_field(server) -> None:
+    with BlockingClient(server.url) as c:
+        with pytest.raises(MmsimError) as e:
+            c.set_gains("micro", [-5, 0, 0], [0, 0, 0])
+        assert (e.value.code, e.value.field) == ("out_of_range", "kp[0]")
+        with pytest.raises(MmsimError) as e:
+            c.disturbance("micro", "step", F=[math.nan, 0, 0])
+        assert (e.value.code, e.value.field) == ("not_finite", "F[0]")   # refused before sending

@@ -1,0 +1,45 @@
+"""run() and sweep() drive the mmsim binary headless; their summary and CSV come back as tables."""
+from __future__ import annotations
+
+import json
+import pathlib
+
+import pytest
+
+from mmsim_client import MmsimError, run, sweep
+
+
+def test_run_with_overrides(root: pathlib.Path) -> None:
+    r = run(root / "scenarios" / "paper.json", duration=1, gains={"micro": {"kp": [2e5] * 3}})
+    assert r.summary["duration_s"] == 1 and r.summary["samples"] == 101
+    assert len(r.data) == 101 and r.data["t_s"][-1] == pytest.approx(1.0)
+    assert r.data.to_numpy()["x_g_m"].shape == (101,)
+    plain = run(root / "scenarios" / "paper.json", duration=1)
+    assert plain.summary["micro"]["pos_err_max_mm"] != r.summary["micro"]["pos_err_max_mm"]
+
+
+def test_run_of_a_spatial_scenario_with_a_relative_robot(root: pathlib.Path) -> None:
+    doc = json.loads((root / "scenarios" / "lar-spatial.json").read_text())
+    r = run(root / "scenarios" / "lar-spatial.json", duration=0.5, disturbances=doc["disturbances"])
+    assert r.summary["status"] == "ok" and len(r.data) == 51
+
+
+def test_run_errors_name_the_field(root: pathlib.Path) -> None:
+    with pytest.raises(MmsimError) as e:
+        run(root / "scenarios" / "paper.json", duration=-1)
+    assert (e.value.code, e.value.field) == ("bad_input", "duration")
+    with pytest.raises(MmsimError) as e:
+        run(root / "scenarios" / "paper.json", duration=1, asserts=["micro.pos_err_max_mm < 1e-9"])
+    assert e.value.code == "assertion_failed"
+
+
+def test_sweep(root: pathlib.Path, tmp_path: pathlib.Path) -> None:
+    spec = {"scenario": str(root / "scenarios" / "paper.json"),
+            "grid": {"gains.micro.kp": [1e5, 2e5, 4e5], "duration": [1]},
+            "objective": {"key": "micro.pos_err_max_mm", "goal": "min"}}
+    s = sweep(spec, out=str(tmp_path / "sw"))
+    assert len(s.rows) == 3 and s.rows["gains.micro.kp"] == [1e5, 2e5, 4e5]
+    assert s.text["status"] == ["ok"] * 3
+    assert (tmp_path / "sw" / "sweep.csv").exists()
+    one = run(root / "scenarios" / "paper.json", duration=1, gains={"micro": {"kp": [2e5] * 3}})
+    assert s.rows["micro.pos_err_max_mm"][1] == pytest.approx(one.summary["micro"]["pos_err_max_mm"], rel=1e-8)
