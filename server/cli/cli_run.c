@@ -41,7 +41,7 @@ static const char usage_text[] =
   "  --wind-scale K   factor on the record (default 1; the paper scales by 27)\n"
   "  --wind-target P  macro (default) or micro\n"
   "  --out DIR        where the outputs go (created if missing); default .\n"
-  "  --assert EXPR    'KEY OP NUMBER' with OP one of < <= > >=, KEY a summary key below;\n"
+  "  --assert EXPR    'KEY OP NUMBER' with OP one of < <= > >= ==, KEY a summary key below;\n"
   "                   may be repeated\n"
   "  --eigen          do not run: print the eigenvalues of the closed loop linearized at\n"
   "                   rest at the start pose (JSON on stdout)\n"

@@ -137,7 +137,7 @@ int assertion_parse(const char *expr, Assertion *a, char *err, size_t errlen) {
   snprintf(a->text, sizeof a->text, "%s", expr);
   while (isalnum((unsigned char)p[n]) || p[n] == '_' || p[n] == '.') n++;
   if (n == 0 || n >= sizeof key) {
-    snprintf(err, errlen, "--assert '%s': expected KEY OP NUMBER, OP one of < <= > >=", expr);
+    snprintf(err, errlen, "--assert '%s': expected KEY OP NUMBER, OP one of < <= > >= ==", expr);
     return -1;
   }
   memcpy(key, p, n);
@@ -147,8 +147,9 @@ int assertion_parse(const char *expr, Assertion *a, char *err, size_t errlen) {
   else if (p[0] == '>' && p[1] == '=') a->op = ASSERT_GE, p += 2;
   else if (p[0] == '<') a->op = ASSERT_LT, p += 1;
   else if (p[0] == '>') a->op = ASSERT_GT, p += 1;
+  else if (p[0] == '=' && p[1] == '=') a->op = ASSERT_EQ, p += 2;
   else {
-    snprintf(err, errlen, "--assert '%s': expected an operator < <= > >= after '%s'", expr, key);
+    snprintf(err, errlen, "--assert '%s': expected an operator < <= > >= == after '%s'", expr, key);
     return -1;
   }
   p = skip_blanks(p);
@@ -174,6 +175,7 @@ int assertion_holds(const Assertion *a, const Summary *s) {
   case ASSERT_LE: return v <= a->bound;
   case ASSERT_GT: return v > a->bound;
   case ASSERT_GE: return v >= a->bound;
+  case ASSERT_EQ: return v == a->bound;       /* exact: counts, flags, bit-for-bit values */
   }
   return 0;
 }

@@ -36,9 +36,9 @@ double summary_get(const Summary *s, const char *key);
 /* Write the nested JSON object with a trailing newline. 0 ok, -1 on a write error. */
 int summary_write_json(const Summary *s, FILE *f);
 
-/* ---- assertions: "KEY OP NUMBER", OP one of < <= > >=, blanks optional ------------------ */
+/* ---- assertions: "KEY OP NUMBER", OP one of < <= > >= ==, blanks optional --------------- */
 
-typedef enum AssertOp { ASSERT_LT, ASSERT_LE, ASSERT_GT, ASSERT_GE } AssertOp;
+typedef enum AssertOp { ASSERT_LT, ASSERT_LE, ASSERT_GT, ASSERT_GE, ASSERT_EQ } AssertOp;
 
 typedef struct Assertion {
   int key;                           /* index into the summary keys */

@@ -123,7 +123,8 @@ static int read_axis(SweepSpec *s, const cJSON *item, char *err, size_t errlen) 
     if (!(ax->values = cJSON_CreateArray())) return codec_errorf(err, errlen, "out of memory");
     for (long k = 0; k < n; k++) {
       double f = n > 1 ? (double)k / (double)(n - 1) : 0, v;
-      if (k == n - 1 && n > 1) v = abn[1];           /* the end value exactly */
+      if (k == 0) v = abn[0];                        /* both end values exactly */
+      else if (k == n - 1) v = abn[1];
       else if (lin) v = abn[0] + (abn[1] - abn[0]) * f;
       else v = pow(10.0, log10(abn[0]) + f * (log10(abn[1]) - log10(abn[0])));
       cJSON *num = cJSON_CreateNumber(v);

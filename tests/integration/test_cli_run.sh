@@ -42,6 +42,17 @@ print(f"   measured: macro {m['pos_err_max_mm']:.4g} mm {m['rot_err_max_deg']:.4
       f"ratio {s['improvement_ratio']:.4g}, tau_A peak {m['tau_peak_N']:.5g} N")
 PY
 
+# ---- --assert KEY == NUMBER: exact (a count, a flag, a value read back from summary.json) ------
+samples=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["samples"])' "$tmp/paper/summary.json")
+"$mmsim" run --scenario scenarios/paper.json --duration 1 --out "$tmp/eq" --assert 'samples == 101' \
+  --assert 'solver.failed == 0' >"$tmp/eq.out" 2>&1 && pass "--assert ==: samples == 101, solver.failed == 0 hold" \
+  || fail "--assert == (exit $?): $(cat "$tmp/eq.out")"
+"$mmsim" run --scenario scenarios/paper.json --duration 1 --out "$tmp/eq" --assert 'samples == 100' >"$tmp/eq.out" 2>&1
+rc=$?
+{ [ $rc = 1 ] && grep -q "assertion failed: samples == 100" "$tmp/eq.out"; } && pass "--assert 'samples == 100' fails (exit 1)" \
+  || fail "--assert 'samples == 100': exit $rc: $(cat "$tmp/eq.out")"
+[ "$samples" = 1501 ] || fail "paper samples $samples"
+
 # ---- outputs: layout of summary.json, run.csv and the figures ---------------------------------
 python3 - "$tmp/paper" <<'PY' || fail "output layout"
 import csv, json, math, os, sys

@@ -27,6 +27,16 @@ static double axis_num(const SweepSpec *s, long index, int a) {
   return strtod(t, NULL);
 }
 
+/* pow(10, log10(5000)) is 4999.999999999999: the first value is the one given, too */
+static void test_logspace_both_ends_exact(void **state) {
+  (void)state;
+  SweepSpec *s = parse_ok("{\"scenario\": {}, \"grid\": {\"disturbances[0].mean[0]\": {\"logspace\": [5000, 50000, 3]}}}");
+  assert_int_equal(s->n_runs, 3);
+  assert_true(axis_num(s, 0, 0) == 5000.0);
+  assert_true(axis_num(s, 2, 0) == 50000.0);
+  codec_sweep_free(s);
+}
+
 static void test_grid_is_the_cartesian_product_axis_0_slowest(void **state) {
   (void)state;
   SweepSpec *s = parse_ok("{\"scenario\": {}, \"grid\": {\"gains.macro.kp\": {\"logspace\": [1e5, 1e7, 3]},"
@@ -263,6 +273,7 @@ static void test_spatial_sweep_reaches_robot_fields(void **state) {
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(test_grid_is_the_cartesian_product_axis_0_slowest),
+    cmocka_unit_test(test_logspace_both_ends_exact),
     cmocka_unit_test(test_an_index_sets_one_element_and_defaults_are_reachable),
     cmocka_unit_test(test_strings_are_values_too),
     cmocka_unit_test(test_draws_depend_only_on_seed_and_index),
