@@ -7,9 +7,13 @@ BUILD ?= build
 PORT ?= 8080
 WARN := -std=c11 -Wall -Wextra -pedantic -Wmissing-prototypes -Werror
 OPT ?= -O2 -g
-PKGS := libwebsockets libcjson lapacke openblas cmocka
+PKGS := libwebsockets libcjson lapacke openblas
 PKG_CFLAGS = $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
 PKG_LIBS = $(shell pkg-config --libs $(PKGS) 2>/dev/null)
+# only the unit tests use cmocka, so that `make run` needs no cmocka
+TEST_PKGS := cmocka
+TEST_CFLAGS = $(shell pkg-config --cflags $(TEST_PKGS) 2>/dev/null)
+TEST_LIBS = $(shell pkg-config --libs $(TEST_PKGS) 2>/dev/null)
 # Debian's SUNDIALS 6.4.1 ships no .pc file
 SUNDIALS_LIBS := -lsundials_ida -lsundials_nvecserial -lsundials_sunmatrixdense -lsundials_sunlinsoldense
 # Open MPI: only server/mpi/ compiles against it, only the mmsim binary links it
@@ -79,7 +83,7 @@ $(MMSIM): $(CLI_OBJ) $(MPI_OBJ) $(BUILD)/libmmsim.a
 
 $(BUILD)/tests/%: tests/unit/%.c $(BUILD)/libmmsim.a tests/unit/testutil.h
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS_ALL) -Itests/unit -o $@ $< $(BUILD)/libmmsim.a $(LDLIBS_ALL)
+	$(CC) $(CFLAGS_ALL) $(TEST_CFLAGS) -Itests/unit -o $@ $< $(BUILD)/libmmsim.a $(LDLIBS_ALL) $(TEST_LIBS)
 
 $(BUILD)/bench/%: bench/%.c bench/bench.h $(BUILD)/libmmsim.a
 	@mkdir -p $(dir $@)
@@ -131,7 +135,9 @@ bench: build $(BENCH_BIN)
 	@if [ -f bench/run-bench.sh ]; then bash bench/run-bench.sh $(MMSIM); fi
 	@/usr/bin/python3 bench/churn.py $(MMSIM)
 
-run: build
+# builds only the server it runs (no unit tests, no cmocka)
+run: deps
+	@$(MAKE) --no-print-directory -j$(JOBS) check-layers $(MMSIM)
 	$(MMSIM) serve --scenario scenarios/paper.json --bind 127.0.0.1 --port $(PORT)
 
 report: build
