@@ -297,7 +297,8 @@ static int parse_disturbance(const cJSON *m, const CommandLimits *lim, Command *
     {"type", "id", "target", "kind", "delay", "duration", "F", NULL},
     {"type", "id", "target", "kind", "delay", "duration", "F", "freq_hz", "phase_deg", NULL}};
   static const char *const gust_keys[] = {"type", "id", "target", "kind", "delay", "duration", "mean",
-                                          "sigma", "f_c_hz", "f_min_hz", "f_max_hz", "n", "seed", NULL};
+                                          "sigma", "f_c_hz", "f_min_hz", "f_max_hz", "f_c", "f_min", "f_max",
+                                          "n", "seed", NULL};
   DistSpec *d = &out->u.dist;
   memset(d, 0, sizeof *d);
   int kind, target;
@@ -338,15 +339,17 @@ static int parse_disturbance(const cJSON *m, const CommandLimits *lim, Command *
     if (read_vector(cJSON_GetObjectItemCaseSensitive(m, "mean"), "mean", 3, -FL, FL, d->mean, e) ||
         read_vector(cJSON_GetObjectItemCaseSensitive(m, "sigma"), "sigma", 3, 0.0, FL, d->sigma, e))
       return -1;
-    if ((it = cJSON_GetObjectItemCaseSensitive(m, "f_c_hz")) &&
-        read_range(it, "f_c_hz", 0.0, FREQ_MAX_HZ, 1, &d->f_c_hz, e))
-      return -1;
-    if ((it = cJSON_GetObjectItemCaseSensitive(m, "f_min_hz")) &&
-        read_range(it, "f_min_hz", 0.0, FREQ_MAX_HZ, 1, &d->f_min_hz, e))
-      return -1;
-    if ((it = cJSON_GetObjectItemCaseSensitive(m, "f_max_hz")) &&
-        read_range(it, "f_max_hz", 0.0, FREQ_MAX_HZ, 1, &d->f_max_hz, e))
-      return -1;
+    /* f_c_hz, f_min_hz, f_max_hz, or the scenario files' older f_c, f_min, f_max */
+    static const char *const fkeys[3][2] = {{"f_c_hz", "f_c"}, {"f_min_hz", "f_min"}, {"f_max_hz", "f_max"}};
+    double *fdst[3] = {&d->f_c_hz, &d->f_min_hz, &d->f_max_hz};
+    for (int k = 0; k < 3; k++) {
+      const cJSON *a = cJSON_GetObjectItemCaseSensitive(m, fkeys[k][0]);
+      const cJSON *b = cJSON_GetObjectItemCaseSensitive(m, fkeys[k][1]);
+      if (a && b) return fail(e, CERR_BAD_FIELD, fkeys[k][1], "given twice, as %s and %s (one is enough)",
+                              fkeys[k][0], fkeys[k][1]);
+      if ((it = a ? a : b) && read_range(it, a ? fkeys[k][0] : fkeys[k][1], 0.0, FREQ_MAX_HZ, 1, fdst[k], e))
+        return -1;
+    }
     if (!(d->f_min_hz < d->f_max_hz))
       return fail(e, CERR_OUT_OF_RANGE, "f_max_hz", "must be greater than f_min_hz = %g (got %g)",
                   d->f_min_hz, d->f_max_hz);

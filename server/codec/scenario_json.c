@@ -172,13 +172,14 @@ static int read_trajectory(const cJSON *obj, Trajectory *tr, char *err, size_t e
 
 static const char *const dist_all_keys[] = {
   "kind", "target", "start", "duration", "F", "freq_hz", "phase_rad", "mean", "components",
-  "sigma", "f_c", "f_min", "f_max", "n", "seed", "file", "rows", "scale", NULL};
+  "sigma", "f_c", "f_min", "f_max", "f_c_hz", "f_min_hz", "f_max_hz", "n", "seed", "file", "rows",
+  "scale", NULL};
 static const char *const keys_force[] = {"kind", "target", "start", "duration", "F", NULL};
 static const char *const keys_sine[] = {"kind", "target", "start", "duration", "F", "freq_hz",
                                         "phase_rad", NULL};
 static const char *const keys_gust[] = {"kind", "target", "start", "duration", "mean",
-                                        "components", "sigma", "f_c", "f_min", "f_max", "n",
-                                        "seed", NULL};
+                                        "components", "sigma", "f_c", "f_min", "f_max", "f_c_hz",
+                                        "f_min_hz", "f_max_hz", "n", "seed", NULL};
 static const char *const keys_csv[] = {"kind", "target", "start", "duration", "file", "rows",
                                        "scale", NULL};
 /* the keys each kind takes, in the order of DistKind */
@@ -233,19 +234,38 @@ static int read_components(const cJSON *obj, const char *path, Gust *g, char *er
   return 0;
 }
 
+/* the gust's frequencies are f_c_hz, f_min_hz, f_max_hz (documented) or f_c, f_min, f_max
+ * (the older scenario names), as on the websocket; both forms of one is an error */
+static const char *const synth_keys[] = {"sigma", "f_c_hz", "f_min_hz", "f_max_hz", "n", "seed", NULL};
+static const char *const synth_alias[] = {NULL, "f_c", "f_min", "f_max", NULL, NULL};
+
+static const cJSON *synth_item(const cJSON *obj, int i, const char **name) {
+  const cJSON *it = item_of(obj, synth_keys[i]);
+  *name = synth_keys[i];
+  if (!it && synth_alias[i] && (it = item_of(obj, synth_alias[i]))) *name = synth_alias[i];
+  return it;
+}
+
 static int read_gust(const cJSON *obj, const char *path, Disturbance *d, char *err,
                      size_t errlen) {
-  static const char *const synth_keys[] = {"sigma", "f_c", "f_min", "f_max", "n", "seed", NULL};
   const cJSON *comp = item_of(obj, "components");
-  double mean[3] = {0, 0, 0}, sigma[3], f_c, f_min, f_max;
+  double mean[3] = {0, 0, 0}, sigma[3], f[3];
   long n, seed = 1;
   int synth = 0;
+  const char *name;
   char p[128], msg[256];
-  for (int i = 0; synth_keys[i]; i++) synth |= item_of(obj, synth_keys[i]) != NULL;
+  for (int i = 0; synth_keys[i]; i++) {
+    synth |= synth_item(obj, i, &name) != NULL;
+    if (synth_alias[i] && item_of(obj, synth_keys[i]) && item_of(obj, synth_alias[i])) {
+      codec_errorf(err, errlen, "%s.%s: given twice, as \"%s\" and \"%s\" (one name, %s, is enough)", path,
+                   synth_alias[i], synth_keys[i], synth_alias[i], synth_keys[i]);
+      return -1;
+    }
+  }
   if (opt_numbers(obj, path, "mean", mean, 3, err, errlen)) return -1;
   if (comp && synth) {
-    codec_errorf(err, errlen, "%s: a gust takes either \"components\" or \"sigma\", \"f_c\", "
-            "\"f_min\", \"f_max\", \"n\", \"seed\", not both", path);
+    codec_errorf(err, errlen, "%s: a gust takes either \"components\" or \"sigma\", \"f_c_hz\", "
+            "\"f_min_hz\", \"f_max_hz\", \"n\", \"seed\", not both", path);
     return -1;
   }
   if (comp) {
@@ -254,28 +274,28 @@ static int read_gust(const cJSON *obj, const char *path, Disturbance *d, char *e
     return 0;
   }
   if (!synth) {
-    codec_errorf(err, errlen, "%s: a gust needs \"components\" or \"sigma\", \"f_c\", \"f_min\", "
-            "\"f_max\", \"n\"", path);
+    codec_errorf(err, errlen, "%s: a gust needs \"components\" or \"sigma\", \"f_c_hz\", \"f_min_hz\", "
+            "\"f_max_hz\", \"n\"", path);
     return -1;
   }
   for (int i = 0; i < 5; i++)
-    if (!item_of(obj, synth_keys[i])) {
+    if (!synth_item(obj, i, &name)) {
       codec_errorf(err, errlen, "%s.%s: missing (needed to synthesize the gust)", path, synth_keys[i]);
       return -1;
     }
   codec_errorf(p, sizeof p, "%s.sigma", path);
   if (codec_read_numbers(item_of(obj, "sigma"), p, sigma, 3, err, errlen)) return -1;
-  if (opt_number(obj, path, "f_c", &f_c, err, errlen) ||
-      opt_number(obj, path, "f_min", &f_min, err, errlen) ||
-      opt_number(obj, path, "f_max", &f_max, err, errlen))
-    return -1;
+  for (int i = 1; i < 4; i++) {
+    synth_item(obj, i, &name);
+    if (opt_number(obj, path, name, &f[i - 1], err, errlen)) return -1;
+  }
   codec_errorf(p, sizeof p, "%s.n", path);
   if (codec_read_long(item_of(obj, "n"), p, 1, GUST_MAX_COMPONENTS, &n, err, errlen)) return -1;
   codec_errorf(p, sizeof p, "%s.seed", path);
   if (item_of(obj, "seed") &&
       codec_read_long(item_of(obj, "seed"), p, 0, MAX_SEED, &seed, err, errlen))
     return -1;
-  if (gust_synthesize(mean, sigma, f_c, f_min, f_max, (int)n, (uint64_t)seed, &d->gust, msg,
+  if (gust_synthesize(mean, sigma, f[0], f[1], f[2], (int)n, (uint64_t)seed, &d->gust, msg,
                       sizeof msg)) {
     char prefix[128];
     codec_errorf(prefix, sizeof prefix, "%s.", path);

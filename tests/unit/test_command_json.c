@@ -36,6 +36,23 @@ static char *read_text(const char *path, size_t *len) {
   return buf;
 }
 
+/* a gust's frequencies by the scenario files' names f_c, f_min, f_max as well; both is an error */
+static void test_gust_frequency_names(void **state) {
+  (void)state;
+  Command a, b;
+  CommandError e;
+  assert_int_equal(parse("{\"type\": \"disturbance\", \"target\": \"macro\", \"kind\": \"gust\", \"mean\": [1, 0, 0],"
+                         " \"sigma\": [1, 1, 0], \"f_c_hz\": 0.2, \"f_min_hz\": 0.02, \"f_max_hz\": 3}", &a, &e), 0);
+  assert_int_equal(parse("{\"type\": \"disturbance\", \"target\": \"macro\", \"kind\": \"gust\", \"mean\": [1, 0, 0],"
+                         " \"sigma\": [1, 1, 0], \"f_c\": 0.2, \"f_min\": 0.02, \"f_max\": 3}", &b, &e), 0);
+  assert_true(a.u.dist.f_c_hz == 0.2 && b.u.dist.f_c_hz == 0.2);
+  assert_true(a.u.dist.f_min_hz == b.u.dist.f_min_hz && a.u.dist.f_max_hz == b.u.dist.f_max_hz);
+  assert_true(b.u.dist.f_max_hz == 3.0);
+  assert_int_equal(parse("{\"type\": \"disturbance\", \"target\": \"macro\", \"kind\": \"gust\", \"mean\": [1, 0, 0],"
+                         " \"sigma\": [1, 1, 0], \"f_c\": 0.2, \"f_c_hz\": 0.2}", &b, &e), -1);
+  assert_string_equal(e.field, "f_c");
+}
+
 static void test_examples_parse(void **state) {
   (void)state;
   static const char *const server_types[] = {"\"hello\"", "\"state\"", "\"event\"", "\"ack\"", "\"error\"",
@@ -246,6 +263,7 @@ static void test_too_large_and_fragments(void **state) {
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(test_examples_parse),
+    cmocka_unit_test(test_gust_frequency_names),
     cmocka_unit_test(test_members_land),
     cmocka_unit_test(test_bad_inputs),
     cmocka_unit_test(test_id_echoed_on_error),

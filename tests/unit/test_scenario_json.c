@@ -222,7 +222,8 @@ static const struct BadScenario {
   {"{\"disturbances\": [{\"kind\": \"gust\", \"components\": {\"x\": {\"f_hz\": [1, 2], \"amp\": [1], \"phase\": [0, 0]}}}]}", "disturbances[0].components.x.amp: expected 2 numbers, as many as f_hz (got 1)"},
   {"{\"disturbances\": [{\"kind\": \"gust\", \"components\": {\"y\": {\"f_hz\": [1], \"amp\": [1]}}}]}", "disturbances[0].components.y.phase: missing"},
   {"{\"disturbances\": [{\"kind\": \"gust\", \"components\": {\"tau\": {\"f_hz\": [-1], \"amp\": [1], \"phase\": [0]}}}]}", "disturbances[0].components.tau.f_hz[0]: must be >= 0 (got -1)"},
-  {"{\"disturbances\": [{\"kind\": \"gust\", \"sigma\": [1, 1, 0], \"f_min\": 0.01, \"f_max\": 2, \"n\": 10}]}", "disturbances[0].f_c: missing"},
+  {"{\"disturbances\": [{\"kind\": \"gust\", \"sigma\": [1, 1, 0], \"f_min\": 0.01, \"f_max\": 2, \"n\": 10}]}", "disturbances[0].f_c_hz: missing"},
+  {"{\"disturbances\": [{\"kind\": \"gust\", \"sigma\": [1, 1, 0], \"f_c\": 0.1, \"f_c_hz\": 0.1, \"f_min\": 0.01, \"f_max\": 2, \"n\": 10}]}", "disturbances[0].f_c: given twice"},
   {"{\"disturbances\": [{\"kind\": \"gust\", \"sigma\": [1, 1, 0], \"f_c\": 0.1, \"f_min\": 2, \"f_max\": 1, \"n\": 10}]}", "disturbances[0].f_max: must be finite and >= f_min"},
   {"{\"disturbances\": [{\"kind\": \"gust\", \"sigma\": [1, 1, 0], \"f_c\": 0.1, \"f_min\": 0.1, \"f_max\": 1, \"n\": 65}]}", "disturbances[0].n: expected an integer in [1, 64] (got 65)"},
   {"{\"disturbances\": [{\"kind\": \"gust\", \"sigma\": [-1, 1, 0], \"f_c\": 0.1, \"f_min\": 0.1, \"f_max\": 1, \"n\": 5}]}", "disturbances[0].sigma[0]: must be finite and >= 0"},
@@ -340,6 +341,13 @@ static void test_gust_synthesis_matches_gust_synthesize(void **state) {
                                       &s, NULL, err, sizeof err), 0);
   assert_gust_equal(&s.dist[0].gust, &g, 0);
   assert_int_equal(s.dist[0].gust.n[2], 0);
+  /* the websocket's names f_c_hz, f_min_hz, f_max_hz (documented) give the same gust */
+  SimDef h;
+  assert_int_equal(scenario_from_text("{\"disturbances\": [{\"kind\": \"gust\", \"mean\": [800, 400, 0],"
+                                      " \"sigma\": [300, 300, 0], \"f_c_hz\": 0.1, \"f_min_hz\": 0.01,"
+                                      " \"f_max_hz\": 2, \"n\": 20, \"seed\": 7}]}",
+                                      &h, NULL, err, sizeof err), 0);
+  assert_gust_equal(&h.dist[0].gust, &g, 0);
 }
 
 static void test_round_trip(void **state) {
