@@ -528,6 +528,7 @@ int cli_run(int argc, char **argv) {
          summary_get(&sum, "macro.tau_peak_N"), summary_get(&sum, "micro.tau_peak_N"),
          summary_get(&sum, "saturated_fraction"),
          summary_get(&sum, "push_fraction"));
+  summary_print_warnings(&sum, stdout);
   rc = check_asserts(&o, &sum);
 done:
   if (rr.csv) fclose(rr.csv);

@@ -266,6 +266,7 @@ int cli_run_spatial(int argc, char **argv) {
   printf("  tension min macro %.5g N, micro %.5g N; peak %.5g N, %.5g N; |q| drift %.3g\n", summary_get(&sum, "macro.tau_min_N"),
          summary_get(&sum, "micro.tau_min_N"), summary_get(&sum, "macro.tau_peak_N"), summary_get(&sum, "micro.tau_peak_N"),
          summary_get(&sum, "solver.quat_norm_drift_max"));
+  summary_print_warnings(&sum, stdout);
   rc = 0;
   for (int i = 0; i < o.n_assert; i++)
     if (!assertion_holds(&o.asserts[i], &sum)) {

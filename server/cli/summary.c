@@ -96,14 +96,64 @@ static void put_number(FILE *f, double v) {
   else fputs("null", f);
 }
 
+#define N_WARNINGS 4
+
+int summary_warning(const Summary *s, int k, char *buf, size_t cap) {
+  static const char *const stage[2] = {"macro", "micro"};
+  double tmin[2] = {summary_get(s, "macro.tau_min_N"), summary_get(s, "micro.tau_min_N")};
+  double push = summary_get(s, "push_fraction"), inf = summary_get(s, "infeasible_fraction");
+  if (k < 0 || k >= N_WARNINGS) return -1;
+  buf[0] = '\0';
+  if (k < 2) {
+    if (!(tmin[k] < 0.0)) return 0;
+    snprintf(buf, cap, "%s cables pushed: the lowest tension applied is %.5g N, but a cable cannot push "
+             "(tension limits [0, max] or the feasible resolver keep it taut or slack)", stage[k], tmin[k]);
+    return 1;
+  }
+  if (k == 2) {
+    if (!(push > 0.0) || tmin[0] < 0.0 || tmin[1] < 0.0) return 0;
+    snprintf(buf, cap, "the resolver asked cables to push at %.3g of the samples; their lower tension limits "
+             "held them there (slack cables, the wrench not fully applied)", push);
+    return 1;
+  }
+  if (!(inf > 0.0)) return 0;
+  snprintf(buf, cap, "no tensions within the cables' limits balance the wrench at %.3g of the samples", inf);
+  return 1;
+}
+
+void summary_print_warnings(const Summary *s, FILE *f) {
+  char one[256];
+  for (int k = 0; summary_warning(s, k, one, sizeof one) >= 0; k++)
+    if (one[0]) fprintf(f, "  warning: %s\n", one);
+}
+
+void summary_warnings_text(const Summary *s, char *buf, size_t cap) {
+  char one[256];
+  size_t len = 0;
+  buf[0] = '\0';
+  for (int k = 0; summary_warning(s, k, one, sizeof one) >= 0; k++)
+    if (one[0] && len < cap) {
+      int n = snprintf(buf + len, cap - len, "%s%s", len ? "; " : "", one);
+      if (n > 0) len += (size_t)n;
+    }
+}
+
 int summary_write_json(const Summary *s, FILE *f) {
-  char group[32] = "";
+  char group[32] = "", w[256];
+  int nw = 0;
   fputs("{\n  \"scenario\": ", f);
   put_string(f, s->scenario);
   fputs(",\n  \"status\": ", f);
   put_string(f, s->status);
   fputs(",\n  \"message\": ", f);
   put_string(f, s->message);
+  fputs(",\n  \"warnings\": [", f);
+  for (int k = 0; summary_warning(s, k, w, sizeof w) >= 0; k++)
+    if (w[0]) {
+      fputs(nw++ ? ",\n    " : "\n    ", f);
+      put_string(f, w);
+    }
+  fputs(nw ? "\n  ]" : "]", f);
   for (int i = 0; i < N_KEYS; i++) {
     const char *dot = strchr(keys[i].name, '.');
     size_t glen = dot ? (size_t)(dot - keys[i].name) : 0;

@@ -33,7 +33,19 @@ void summary_init(Summary *s, const char *scenario);
 void summary_set(Summary *s, const char *key, double v);
 double summary_get(const Summary *s, const char *key);
 
-/* Write the nested JSON object with a trailing newline. 0 ok, -1 on a write error. */
+/* Warning k (0, 1, ...) the values call for, as one sentence in buf: cables that pushed (a
+ * negative tension applied), a resolver that asked cables to push while their limits held them
+ * slack, samples without feasible tensions. 1 if warning k applies, 0 if not, -1 past the last. */
+int summary_warning(const Summary *s, int k, char *buf, size_t cap);
+
+/* Every warning that applies, one line "  warning: ..." each, to f. */
+void summary_print_warnings(const Summary *s, FILE *f);
+
+/* Every warning that applies, joined by "; " into buf ("" for none). */
+void summary_warnings_text(const Summary *s, char *buf, size_t cap);
+
+/* Write the nested JSON object with a trailing newline, "warnings" (a list of the warnings'
+ * sentences) after "message". 0 ok, -1 on a write error. */
 int summary_write_json(const Summary *s, FILE *f);
 
 /* ---- assertions: "KEY OP NUMBER", OP one of < <= > >= ==, blanks optional --------------- */

@@ -64,7 +64,7 @@ int sweep_csv_header(const SweepSpec *s, char *buf, size_t cap) {
   put(&b, "index");
   for (int a = 0; a < s->n_axes; a++) put(&b, ",%s", s->axes[a].path);
   for (int v = 0; v < s->n_vars; v++) put(&b, ",%s", s->vars[v].path);
-  put(&b, ",status,message");
+  put(&b, ",status,message,warnings");
   for (int c = 0; key_at(c) >= 0; c++) put(&b, ",%s", summary_key(key_at(c)));
   put(&b, ",wall_s\n");
   return b.over ? -1 : (int)b.len;
@@ -85,6 +85,12 @@ int sweep_csv_row(const SweepSpec *s, long index, const char *status, const Summ
   }
   put(&b, ",%s,", status);
   put_cell(&b, sum->message);
+  put(&b, ",");
+  if (!timed_out) {
+    static char warn[1200];
+    summary_warnings_text(sum, warn, sizeof warn);
+    put_cell(&b, warn);
+  }
   for (int c = 0; key_at(c) >= 0; c++) {
     double v = sum->value[key_at(c)];
     /* a run cut by the wall clock stopped at a time that depends on the machine */
@@ -131,6 +137,7 @@ int sweep_row_parse(const SweepSpec *s, const char *row, SweepRowValues *out) {
   if (next_cell(&p, cell, sizeof cell)) return -1;
   snprintf(out->status, sizeof out->status, "%.31s", cell);
   if (next_cell(&p, cell, sizeof cell)) return -1;   /* message */
+  if (next_cell(&p, cell, sizeof cell)) return -1;   /* warnings */
   for (int k = 0; k < SUMMARY_N_KEYS; k++) out->value[k] = NAN;
   for (int c = 0; key_at(c) >= 0; c++) {
     if (next_cell(&p, cell, sizeof cell)) return -1;

@@ -42,6 +42,22 @@ print(f"   measured: macro {m['pos_err_max_mm']:.4g} mm {m['rot_err_max_deg']:.4
       f"ratio {s['improvement_ratio']:.4g}, tau_A peak {m['tau_peak_N']:.5g} N")
 PY
 
+# ---- cables that push: summary.json "warnings", printed by run --------------------------------
+python3 - "$tmp/paper/summary.json" <<'PY' && pass "paper (pinv, no lower limit): warnings name the cables that pushed" || fail "warnings of the paper run"
+import json, sys
+s = json.load(open(sys.argv[1]))
+w = s["warnings"]
+assert s["macro"]["tau_min_N"] < 0 and any(x.startswith("macro cables pushed") for x in w), w
+assert s["micro"]["tau_min_N"] < 0 and any(x.startswith("micro cables pushed") for x in w), w
+PY
+grep -q "^  warning: macro cables pushed" "$tmp/paper.out" && pass "run prints the warnings" || fail "no warning printed: $(cat "$tmp/paper.out")"
+"$mmsim" run --scenario scenarios/paper.json --duration 2 --resolver feasible --out "$tmp/feas" >"$tmp/feas.out" 2>&1
+python3 - "$tmp/feas/summary.json" <<'PY' && pass "feasible resolver: no cable pushes, no warning" || fail "warnings of a run that does not push"
+import json, sys
+s = json.load(open(sys.argv[1]))
+assert s["macro"]["tau_min_N"] >= 0 and s["micro"]["tau_min_N"] >= 0 and s["warnings"] == [], s["warnings"]
+PY
+
 # ---- --assert KEY == NUMBER: exact (a count, a flag, a value read back from summary.json) ------
 samples=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["samples"])' "$tmp/paper/summary.json")
 "$mmsim" run --scenario scenarios/paper.json --duration 1 --out "$tmp/eq" --assert 'samples == 101' \

@@ -131,5 +131,51 @@ bad "disturbances[0].kind" 's["disturbances"][0]["kind"] = "storm"'
 bad "robot: cannot read" 's["robot"] = "no/such/robot.json"'
 bad "colour: unknown key" 's["colour"] = 1'
 
+# cables that cannot push: the LAR's tethers [0, 5e4] N, its CPM cables [0, 5e3] N. The shipped
+# run never pushes, so it is byte for byte the run with the bilateral limits of before; with a
+# fifth of the aerostat's lift the tethers go slack, and the summary says so (with bilateral
+# limits the same run has cables pushing, and says that)
+$py - "$root/robots/lar-spatial.json" "$root/scenarios/lar-spatial.json" "$tmp" <<'PY' || fail "LAR tension limits"
+import json, sys, copy
+robot, scen, tmp = json.load(open(sys.argv[1])), json.load(open(sys.argv[2])), sys.argv[3]
+lims = [c["tension_limits"] for c in robot["cables"]]
+assert lims == [[0, 5e4]] * 8 + [[0, 5e3]] * 8, lims
+def write(name, robot, lift):
+    r = copy.deepcopy(robot)
+    r["loads"][0]["force"][2] *= lift
+    s = dict(scen, robot=r, name=name)
+    json.dump(s, open(f"{tmp}/{name}.json", "w"))
+bilateral = copy.deepcopy(robot)
+for c in bilateral["cables"]:
+    c["tension_limits"] = [-c["tension_limits"][1], c["tension_limits"][1]]
+write("lar-bilateral", bilateral, 1.0)
+write("lar-lowlift", robot, 0.2)
+write("lar-lowlift-bilateral", bilateral, 0.2)
+PY
+"$mmsim" run --scenario scenarios/lar-spatial.json --out "$tmp/lar-u" >"$tmp/lar-u.out" 2>"$tmp/err" || fail "LAR: $(cat "$tmp/err")"
+for v in lar-bilateral lar-lowlift lar-lowlift-bilateral; do
+  "$mmsim" run --scenario "$tmp/$v.json" --duration 5 --out "$tmp/$v" >"$tmp/$v.out" 2>"$tmp/err" || fail "$v: $(cat "$tmp/err")"
+done
+"$mmsim" run --scenario "$tmp/lar-bilateral.json" --out "$tmp/lar-bilateral" >/dev/null 2>"$tmp/err" || fail "lar-bilateral: $(cat "$tmp/err")"
+cmp -s "$tmp/lar-u/run.csv" "$tmp/lar-bilateral/run.csv" || fail "LAR run.csv changed with the tension limits [0, max]"
+$py - "$tmp" <<'PY' || fail "LAR summaries and warnings"
+import json, sys
+d = sys.argv[1]
+u, b = (json.load(open(f"{d}/{n}/summary.json")) for n in ("lar-u", "lar-bilateral"))
+for s in (u, b):
+    for k in ("solver", ):
+        s[k].pop("wall_s"), s[k].pop("realtime_factor")
+assert u == dict(b, scenario=u["scenario"]), "LAR summary changed with the tension limits [0, max]"
+assert u["warnings"] == [] and u["macro"]["tau_min_N"] > 0 and u["micro"]["tau_min_N"] > 0, u["warnings"]
+slack, push = (json.load(open(f"{d}/{n}/summary.json")) for n in ("lar-lowlift", "lar-lowlift-bilateral"))
+assert slack["macro"]["tau_min_N"] >= 0 and slack["push_fraction"] > 0, (slack["macro"], slack["push_fraction"])
+assert any("held them there (slack" in w for w in slack["warnings"]), slack["warnings"]
+assert push["macro"]["tau_min_N"] < 0 and any(w.startswith("macro cables pushed") for w in push["warnings"]), push["warnings"]
+print(f"LAR: tension limits [0, max] leave the run as it was (run.csv identical, lowest tensions "
+      f"{u['macro']['tau_min_N']:.5g} N, {u['micro']['tau_min_N']:.5g} N); at 20 % lift: slack at "
+      f"{slack['push_fraction']:.3g} of the samples, bilateral: tension down to {push['macro']['tau_min_N']:.5g} N")
+PY
+grep -q "warning: the resolver asked cables to push" "$tmp/lar-lowlift.out" || fail "the low-lift run prints no warning: $(cat "$tmp/lar-lowlift.out")"
+
 [ "$fails" = 0 ] && echo "test_cli_run_spatial: ok"
 exit $((fails > 0))

@@ -71,14 +71,15 @@ assert scen["gains"]["macro"]["kp"] == [kp] * 3, scen["gains"]["macro"]["kp"]
 assert scen["gains"]["micro"]["kd"] == [1e7, 1e7, kd], scen["gains"]["micro"]["kd"]
 n = 0
 for key, text in row.items():
-    if key in ("index", "status", "message", "wall_s", "solver.wall_s", "solver.realtime_factor") or key.startswith("gains."):
+    if key in ("index", "status", "message", "warnings", "wall_s", "solver.wall_s", "solver.realtime_factor") or key.startswith("gains."):
         continue
     v = summ
     for part in key.split(".", 1):
         v = v[part]
     assert (text == "" and v is None) or (text != "" and float(text) == v), (key, text, v)
     n += 1
-leaves = sum(len(v) if isinstance(v, dict) else 1 for k, v in summ.items() if k not in ("scenario", "status", "message"))
+assert row["warnings"] == "; ".join(summ["warnings"]), (row["warnings"], summ["warnings"])
+leaves = sum(len(v) if isinstance(v, dict) else 1 for k, v in summ.items() if k not in ("scenario", "status", "message", "warnings"))
 assert n == leaves - 2, (n, leaves)   # every summary key but the two wall-clock ones
 PY
 done

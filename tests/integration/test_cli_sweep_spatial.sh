@@ -56,7 +56,7 @@ assert scen["robot"]["cables"][2]["density"] == 0.215     # the other cables kee
 assert scen["gains"]["CPM"]["kp"] == [float(row["gains.CPM.kp"])] * 6, scen["gains"]["CPM"]["kp"]
 n = 0
 for key, text in row.items():
-    if key in ("index", "status", "message", "wall_s", "solver.wall_s", "solver.realtime_factor") or "[" in key or key.startswith("gains."):
+    if key in ("index", "status", "message", "warnings", "wall_s", "solver.wall_s", "solver.realtime_factor") or "[" in key or key.startswith("gains."):
         continue
     v = summ
     for part in key.split(".", 1):
