@@ -52,6 +52,43 @@ static const struct Key {
 
 _Static_assert(sizeof keys / sizeof keys[0] <= SUMMARY_N_KEYS, "SUMMARY_N_KEYS too small");
 
+/* the 3-D definitions of the per-body keys of a spatial run (spatial_runner.c); %s = the body */
+static const struct Key spatial_keys[] = {
+  {"pos_err_max_mm", "max over samples of the 3-D distance |p_d - p| of %s (mm)"},
+  {"rot_err_max_deg", "max over samples of the rotation angle from q to q_d of %s (deg)"},
+  {"pos_err_final_mm", "3-D distance |p_d - p| of %s at the last sample (mm)"},
+  {"rot_err_final_deg", "rotation angle from q to q_d of %s at the last sample (deg)"},
+  {"pos_err_rms_mm", "rms over samples of the 3-D distance |p_d - p| of %s (mm)"},
+  {"tau_peak_N", "max |tension| applied to the cables of %s (N)"},
+  {"tau_cmd_peak_N", "max |tension| asked of the cables of %s, before the limits (N)"},
+  {"tau_min_N", "min tension applied to the cables of %s; negative = a cable pushes (N)"},
+  {"F_D_peak_N", "max |(F_x, F_y)| of the disturbance on %s (N)"},
+  {"F_d_peak_N", "max |(F_x, F_y)| of the disturbance on %s (N)"},
+};
+
+void summary_key_title(int i, const char *const body[2], char *buf, size_t n) {
+  const char *name = summary_key(i), *doc = summary_key_doc(i);
+  if (!name) {
+    snprintf(buf, n, "?");
+    return;
+  }
+  int st = strncmp(name, "macro.", 6) == 0 ? 0 : strncmp(name, "micro.", 6) == 0 ? 1 : -1;
+  if (body && st >= 0)
+    for (size_t k = 0; k < sizeof spatial_keys / sizeof spatial_keys[0]; k++)
+      if (strcmp(name + 6, spatial_keys[k].name) == 0) {
+        char who[80];
+        snprintf(who, sizeof who, "body %d (%s)", st, body[st]);
+        snprintf(buf, n, spatial_keys[k].doc, who);
+        return;
+      }
+  if (body && strcmp(name, "improvement_ratio") == 0)
+    snprintf(buf, n, "3-D position error of %s / that of %s (max over samples)", body[0], body[1]);
+  else if (body && strcmp(name, "rot_improvement_ratio") == 0)
+    snprintf(buf, n, "rotation error of %s / that of %s (max over samples)", body[0], body[1]);
+  else
+    snprintf(buf, n, "%s", doc);
+}
+
 const char *summary_key(int i) { return i >= 0 && i < N_KEYS ? keys[i].name : NULL; }
 const char *summary_key_doc(int i) { return i >= 0 && i < N_KEYS ? keys[i].doc : NULL; }
 

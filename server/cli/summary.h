@@ -23,6 +23,10 @@ typedef struct Summary {
 const char *summary_key(int i);
 const char *summary_key_doc(int i);
 
+/* The meaning of key i for a figure's title: the planar doc, or with body[0] and body[1] the
+ * names of a spatial run's bodies 0 and 1, its 3-D definition naming the body. */
+void summary_key_title(int i, const char *const body[2], char *buf, size_t n);
+
 /* Index of key, or -1 if there is no such key. */
 int summary_find(const char *key);
 

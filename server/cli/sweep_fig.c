@@ -1,7 +1,9 @@
 /* The figures of a sweep, sweep_<key>.svg (cli/sweep.h): a heat map with a colour bar over a
- * 2-D grid, lines over a 1-D grid, a histogram of a Monte-Carlo sweep. Plain SVG 1.1. Cells of
- * a logspace axis are equally wide, so that axis is logarithmic; the base scenario's values
- * are outlined in white, the best run (objective) gets a star. */
+ * 2-D grid, lines over a 1-D grid, a histogram of a Monte-Carlo sweep or of more than two axes,
+ * and then one line plot per axis, sweep_<key>_by_<axis>.svg (median and range of the key
+ * against that axis's values). Plain SVG 1.1. Cells of a logspace axis are equally wide, so that
+ * axis is logarithmic; the base scenario's values are outlined in white, the best run
+ * (objective) gets a red ring at its cell's centre. */
 #include "cli/sweep.h"
 
 #include <math.h>
@@ -92,17 +94,45 @@ static double unfrac(const Scale *sc, double f) {
   return sc->log ? pow(10, x) : x;
 }
 
-/* ticks of a value axis along [p0, p1] px; vertical: y axis at x = L, else x axis at y = B */
-static void value_ticks(FILE *f, const Scale *sc, int vertical, double p0, double p1, double at) {
-  for (int k = 0; k <= 5; k++) {
-    double fr = k / 5.0, p = p0 + fr * (p1 - p0);
-    if (vertical)
-      fprintf(f, "<line x1=\"%g\" y1=\"%g\" x2=\"%g\" y2=\"%g\" stroke=\"black\"/><text x=\"%g\" y=\"%g\" text-anchor=\"%s\">%.3g</text>\n",
-              at, p, at + (at == L ? -5 : 5), p, at + (at == L ? -8 : 8), p + 4, at == L ? "end" : "start", unfrac(sc, fr));
-    else
-      fprintf(f, "<line x1=\"%g\" y1=\"%g\" x2=\"%g\" y2=\"%g\" stroke=\"black\"/><text x=\"%g\" y=\"%g\" text-anchor=\"middle\">%.3g</text>\n",
-              p, at, p, at + 5, p, at + 20, unfrac(sc, fr));
+/* ticks of a value axis along [p0, p1] px; vertical: y axis at x = L, else x axis at y = B;
+ * `steps` ticks after the first (5; a count axis: its integer steps). Labels get the digits it
+ * takes for neighbours to differ; past 6 significant digits (a narrow range far from zero) they
+ * are offsets from the axis's first value, which goes to `offset` (else "") for the axis title.
+ * Returns the widest label's length in characters. */
+static int value_ticks(FILE *f, const Scale *sc, int vertical, double p0, double p1, double at, int steps,
+                       char *offset, size_t olen) {
+  char t[7][32];
+  int widest = 0, distinct = 0, n = steps < 6 ? steps : 6;
+  double base = 0;
+  for (int pass = 0; pass < 2 && !distinct; pass++) {
+    base = pass ? unfrac(sc, 0) : 0;
+    for (int prec = 3; prec <= (pass ? 12 : 6) && !distinct; prec++) {
+      distinct = 1;
+      for (int k = 0; k <= n; k++) {
+        snprintf(t[k], sizeof t[k], pass ? "%+.*g" : "%.*g", prec, unfrac(sc, (double)k / steps) - base);
+        if (k && strcmp(t[k], t[k - 1]) == 0) distinct = 0;
+      }
+    }
   }
+  if (offset) snprintf(offset, olen, base != 0 ? "%.12g" : "", base);
+  if (base != 0) snprintf(t[0], sizeof t[0], "0");
+  for (int k = 0; k <= n; k++) {
+    double fr = (double)k / steps, p = p0 + fr * (p1 - p0);
+    int len = (int)strlen(t[k]);
+    widest = len > widest ? len : widest;
+    if (vertical)
+      fprintf(f, "<line x1=\"%g\" y1=\"%g\" x2=\"%g\" y2=\"%g\" stroke=\"black\"/><text x=\"%g\" y=\"%g\" text-anchor=\"%s\">%s</text>\n",
+              at, p, at + (at == L ? -5 : 5), p, at + (at == L ? -8 : 8), p + 4, at == L ? "end" : "start", t[k]);
+    else
+      fprintf(f, "<line x1=\"%g\" y1=\"%g\" x2=\"%g\" y2=\"%g\" stroke=\"black\"/><text x=\"%g\" y=\"%g\" text-anchor=\"middle\">%s</text>\n",
+              p, at, p, at + 5, p, at + 20, t[k]);
+  }
+  return widest;
+}
+
+/* "key" or "key - OFFSET" (ticks as offsets) with a suffix */
+static void value_title(char *buf, size_t n, const char *key, const char *offset, const char *suffix) {
+  snprintf(buf, n, "%s%s%s%s", key, offset[0] ? " - " : "", offset, suffix);
 }
 
 /* the median of the ok values of key over the samples of grid point g; NaN if none */
@@ -156,7 +186,8 @@ static void heat_map(FILE *f, const SweepSpec *s, const char *key, const double 
         fprintf(f, "<rect x=\"%g\" y=\"%g\" width=\"%g\" height=\"%g\" fill=\"none\" stroke=\"white\" stroke-width=\"3\"/>\n",
                 x + 2, y + 2, cw - 4, ch - 4);
       if (best >= 0 && best / s->samples == (long)j * nx + i)
-        fprintf(f, "<text x=\"%g\" y=\"%g\" fill=\"red\" font-size=\"16\">*</text>\n", x + 4, y + 16);
+        fprintf(f, "<circle class=\"best\" cx=\"%g\" cy=\"%g\" r=\"%g\" fill=\"none\" stroke=\"red\" stroke-width=\"3\"/>\n",
+                x + cw / 2, y + ch / 2, 0.42 * fmin(cw, ch));
     }
   for (int i = 0; i < nx; i++)
     if (tick_text(s, 1, i, text, sizeof text) && (nx <= 12 || i % (nx / 10 + 1) == 0))
@@ -169,9 +200,13 @@ static void heat_map(FILE *f, const SweepSpec *s, const char *key, const double 
     colour((k + 0.5) / 50, c);
     fprintf(f, "<rect x=\"%g\" y=\"%g\" width=\"20\" height=\"%g\" fill=\"%s\"/>\n", R + 30, B - (k + 1) * (B - T) / 50, (B - T) / 50 + 0.5, c);
   }
-  value_ticks(f, &sc, 1, B, T, R + 50);
-  fprintf(f, "<text transform=\"translate(%g %g) rotate(90)\" text-anchor=\"middle\">%s%s</text>\n", R + 110, (T + B) / 2, key,
-          sc.log ? " (log colour scale)" : "");
+  char off[32], ct[160];
+  int widest = value_ticks(f, &sc, 1, B, T, R + 50, 5, off, sizeof off);
+  value_title(ct, sizeof ct, key, off, sc.log ? " (log colour scale)" : "");
+  /* the title right of the widest tick label (12 px sans-serif: at most 7 px a character); its
+   * glyphs rise to the right of its baseline, rotated by 90 degrees */
+  fprintf(f, "<text class=\"cbar-title\" transform=\"translate(%g %g) rotate(90)\" text-anchor=\"middle\">%s</text>\n",
+          fmin(W - 16, R + 58 + 7.0 * widest + 6), (T + B) / 2, ct);
   axis_label(s, 1, xl, sizeof xl);
   axis_label(s, 0, yl, sizeof yl);
   labels(f, xl, yl);
@@ -193,8 +228,10 @@ static void polyline(FILE *f, const double *px, const double *py, int n, const c
   if (open) fputs("\"/>\n", f);
 }
 
-static void lines(FILE *f, const SweepSpec *s, const char *key, const double *med, const double *lo, const double *hi) {
-  int n = s->axes[0].n;
+/* med, lo, hi of key against the n values of axis a, `per` runs or samples behind each point */
+static void lines(FILE *f, const SweepSpec *s, int a, const char *key, const double *med, const double *lo, const double *hi,
+                  long per) {
+  int n = s->axes[a].n;
   double *px = calloc(5 * (size_t)n, sizeof *px);
   char xl[200], text[64];
   if (!px) return;
@@ -203,21 +240,23 @@ static void lines(FILE *f, const SweepSpec *s, const char *key, const double *me
   Scale ys = scale_of(all, 3L * n);
   for (int i = 0; i < n; i++) px[i] = L + (n > 1 ? (double)i / (n - 1) : 0.5) * (R - L);
   const double *series[3] = {med, lo, hi};
-  for (int k = 0; k < (s->samples > 1 ? 3 : 1); k++) {
+  for (int k = 0; k < (per > 1 ? 3 : 1); k++) {
     for (int i = 0; i < n; i++) py[i] = B - frac(&ys, series[k][i]) * (B - T);
     polyline(f, px, py, n, k ? "#1f77b4" : "#d62728", k ? " stroke-dasharray=\"6 4\"" : "");
   }
   for (int i = 0; i < n; i++) {
-    if ((n > 12 && i % (n / 10 + 1)) || !tick_text(s, 0, i, text, sizeof text)) continue;
+    if ((n > 12 && i % (n / 10 + 1)) || !tick_text(s, a, i, text, sizeof text)) continue;
     fprintf(f, "<line x1=\"%g\" y1=\"%g\" x2=\"%g\" y2=\"%g\" stroke=\"black\"/><text x=\"%g\" y=\"%g\" "
                "text-anchor=\"middle\" font-size=\"10\">%s</text>\n", px[i], B, px[i], B + 5, px[i], B + 18, text);
   }
-  value_ticks(f, &ys, 1, B, T, L);
-  if (s->samples > 1)
-    fprintf(f, "<text x=\"%g\" y=\"%g\">median (solid), min and max (dashed) of %ld samples per point</text>\n", L, T - 8, s->samples);
-  axis_label(s, 0, xl, sizeof xl);
-  char yl[100];
-  snprintf(yl, sizeof yl, "%s%s", key, ys.log ? " (log scale)" : "");
+  char off[32];
+  value_ticks(f, &ys, 1, B, T, L, 5, off, sizeof off);
+  if (per > 1)
+    fprintf(f, "<text x=\"%g\" y=\"%g\">median (solid), min and max (dashed) of the %ld %s per point</text>\n", L, T - 8, per,
+            s->n_axes == 1 ? "samples" : "runs");
+  axis_label(s, a, xl, sizeof xl);
+  char yl[160];
+  value_title(yl, sizeof yl, key, off, ys.log ? " (log scale)" : "");
   labels(f, xl, yl);
   free(px);
 }
@@ -234,23 +273,92 @@ static void histogram(FILE *f, const char *key, const double *vals, long n) {
     top = ++count[b] > top ? count[b] : top;
   }
   double bw = (R - L) / bins;
+  char off[32];
+  value_ticks(f, &sc, 0, L, R, B, 5, off, sizeof off);
+  /* counts: integer ticks, at most 6 */
+  long step = (top + 4) / 5;
+  int steps = (int)((top + step - 1) / step);
+  Scale ys = {0, (double)(step * steps), 0};
   for (int b = 0; b < bins; b++) {
-    double h = (B - T) * (double)count[b] / (double)top;
+    double h = (B - T) * (double)count[b] / ys.hi;
     fprintf(f, "<rect x=\"%g\" y=\"%g\" width=\"%g\" height=\"%g\" fill=\"#1f77b4\" stroke=\"white\"/>\n", L + b * bw, B - h, bw, h);
   }
-  value_ticks(f, &sc, 0, L, R, B);
-  Scale ys = {0, (double)top, 0};
-  value_ticks(f, &ys, 1, B, T, L);
-  char xl[100], yl[100];
-  snprintf(xl, sizeof xl, "%s%s", key, sc.log ? " (log scale)" : "");
+  value_ticks(f, &ys, 1, B, T, L, steps, NULL, 0);
+  char xl[160], yl[100];
+  value_title(xl, sizeof xl, key, off, sc.log ? " (log scale)" : "");
   snprintf(yl, sizeof yl, "runs (of %ld with a value)", m);
   labels(f, xl, yl);
+}
+
+/* the title of key's figures: its meaning, in 3-D with the body names for a spatial sweep */
+static void title_of(const SweepSpec *s, int k, const char *key, const char *what, char *title, size_t n) {
+  char b0[64], b1[64], doc[240];
+  const char *const body[2] = {b0, b1};
+  int spatial = codec_sweep_body_name(s, 0, b0, sizeof b0) == 0;
+  if (spatial && codec_sweep_body_name(s, 1, b1, sizeof b1)) snprintf(b1, sizeof b1, "body 1");
+  summary_key_title(k, spatial ? body : NULL, doc, sizeof doc);
+  snprintf(title, n, "%s: %s%s", key, doc, what);
+  for (char *c = title; *c; c++)
+    if (*c == '<' || *c == '>' || *c == '&') *c = ' ';
+}
+
+/* one SVG file: head, the plot drawn by the caller between, the frame */
+static FILE *open_figure(const char *path, const char *title) {
+  FILE *f = fopen(path, "w");
+  if (f) head(f, title);
+  return f;
+}
+
+static int close_figure(FILE *f) {
+  fprintf(f, "<rect x=\"%g\" y=\"%g\" width=\"%g\" height=\"%g\" fill=\"none\" stroke=\"black\"/>\n</svg>\n", L, T, R - L, B - T);
+  int rc = ferror(f) ? -1 : 0;
+  return fclose(f) != 0 ? -1 : rc;
+}
+
+static int cmp_double(const void *x, const void *y) {
+  double p = *(const double *)x, q = *(const double *)y;
+  return p < q ? -1 : p > q;
+}
+
+/* with more than two axes: key's median, min and max over the runs at each value of axis a */
+static int axis_figure(const SweepSpec *s, int k, const char *key, int a, const double *vals, const char *dir) {
+  int n = s->axes[a].n, rc = -1;
+  long stride = 1, runs = s->n_runs;
+  for (int b = a + 1; b < s->n_axes; b++) stride *= s->axes[b].n;
+  double *med = malloc((size_t)(3 * n + runs) * sizeof *med);
+  if (!med) return -1;
+  double *lo = med + n, *hi = lo + n, *tmp = hi + n;
+  for (int v = 0; v < n; v++) {
+    long m = 0;
+    for (long i = 0; i < runs; i++)
+      if ((i / s->samples / stride) % n == v && isfinite(vals[i])) tmp[m++] = vals[i];
+    lo[v] = INFINITY, hi[v] = -INFINITY;
+    for (long j = 0; j < m; j++) lo[v] = fmin(lo[v], tmp[j]), hi[v] = fmax(hi[v], tmp[j]);
+    qsort(tmp, (size_t)m, sizeof *tmp, cmp_double);
+    med[v] = !m ? NAN : m % 2 ? tmp[m / 2] : 0.5 * (tmp[m / 2 - 1] + tmp[m / 2]);
+    if (!m) lo[v] = hi[v] = NAN;
+  }
+  char path[4400], title[400], name[200], what[260];
+  snprintf(name, sizeof name, "%s", s->axes[a].path);
+  for (char *c = name; *c; c++)
+    if (!((*c >= 'a' && *c <= 'z') || (*c >= 'A' && *c <= 'Z') || (*c >= '0' && *c <= '9') || *c == '.' || *c == '_' || *c == '-'))
+      *c = '_';
+  snprintf(path, sizeof path, "%s/sweep_%s_by_%s.svg", dir, key, name);
+  snprintf(what, sizeof what, ", against %s (%ld runs)", s->axes[a].path, runs);
+  title_of(s, k, key, what, title, sizeof title);
+  FILE *f = open_figure(path, title);
+  if (f) {
+    lines(f, s, a, key, med, lo, hi, runs / n);
+    rc = close_figure(f);
+  }
+  free(med);
+  return rc;
 }
 
 static int figure(const SweepSpec *s, const SweepRowValues *rv, const char *key, long best, const char *dir) {
   int k = summary_find(key), rc = -1;
   long n = s->n_runs, g = s->n_grid;
-  char path[4300], title[200];
+  char path[4300], title[400], what[64];
   double *vals = malloc((size_t)(n + 4 * g + s->samples) * sizeof *vals);
   if (!vals) return -1;
   double *med = vals + n, *lo = med + g, *hi = lo + g, *tmp = hi + g;
@@ -265,19 +373,16 @@ static int figure(const SweepSpec *s, const SweepRowValues *rv, const char *key,
     if (!isfinite(lo[p])) lo[p] = hi[p] = NAN;
   }
   snprintf(path, sizeof path, "%s/sweep_%s.svg", dir, key);
-  FILE *f = fopen(path, "w");
+  snprintf(what, sizeof what, " over %ld runs", n);
+  title_of(s, k, key, what, title, sizeof title);
+  FILE *f = open_figure(path, title);
   if (f) {
-    snprintf(title, sizeof title, "%s: %s over %ld runs", key, summary_key_doc(k), n);
-    for (char *c = title; *c; c++)
-      if (*c == '<' || *c == '>' || *c == '&') *c = ' ';
-    head(f, title);
     if (s->n_axes == 2) heat_map(f, s, key, med, best);
-    else if (s->n_axes == 1) lines(f, s, key, med, lo, hi);
+    else if (s->n_axes == 1) lines(f, s, 0, key, med, lo, hi, s->samples);
     else histogram(f, key, vals, n);
-    fprintf(f, "<rect x=\"%g\" y=\"%g\" width=\"%g\" height=\"%g\" fill=\"none\" stroke=\"black\"/>\n</svg>\n", L, T, R - L, B - T);
-    rc = ferror(f) ? -1 : 0;
-    rc |= fclose(f) != 0 ? -1 : 0;
+    rc = close_figure(f);
   }
+  for (int a = 0; s->n_axes > 2 && a < s->n_axes && rc == 0; a++) rc = axis_figure(s, k, key, a, vals, dir);
   free(vals);
   return rc;
 }

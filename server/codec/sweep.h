@@ -113,6 +113,10 @@ char *codec_sweep_run_scenario_text(const SweepSpec *s, long index, char *err, s
  * number), for marking it in figures: 0 with *v, -1 if there is none. */
 int codec_sweep_axis_base(const SweepSpec *s, int a, double *v);
 
+/* The name of body j of a spatial sweep's robot (robot.bodies[j].name) into buf; -1 when the
+ * sweep is planar or has no such body. */
+int codec_sweep_body_name(const SweepSpec *s, int j, char *buf, size_t n);
+
 /* What sweep.json reports besides the spec. */
 #define SWEEP_REPORT_MAX_STATUS 16
 #define SWEEP_REPORT_MAX_KEYS 64

@@ -111,6 +111,15 @@ int codec_sweep_axis_base(const SweepSpec *s, int a, double *v) {
   return 0;
 }
 
+int codec_sweep_body_name(const SweepSpec *s, int j, char *buf, size_t n) {
+  char path[64];
+  snprintf(path, sizeof path, "robot.bodies[%d].name", j);
+  const cJSON *name = s->spatial ? codec_path_get(s->full, path) : NULL;
+  if (!cJSON_IsString(name)) return -1;
+  snprintf(buf, n, "%s", name->valuestring);
+  return 0;
+}
+
 /* a number, or null when not finite */
 static cJSON *number(double v) { return isfinite(v) ? cJSON_CreateNumber(v) : cJSON_CreateNull(); }
 

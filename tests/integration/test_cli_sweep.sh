@@ -121,6 +121,60 @@ for key in ("improvement_ratio", "macro.pos_err_max_mm", "micro.pos_err_max_mm")
     assert len(outlined) == 1, len(outlined)
 PY
 
+"$py" - "$tmp/g0" <<'PY' && pass "heat map: the best run's ring at its cell's centre, the colour-bar title right of its widest tick" || fail "heat-map marks"
+import json, sys, xml.etree.ElementTree as ET
+d = sys.argv[1]
+ns = "{http://www.w3.org/2000/svg}"
+best = json.load(open(f"{d}/sweep.json"))["best"]["index"]
+L, R, T, B, nx, ny = 110, 680, 60, 500, 2, 3          # the plot frame, 2 kd[2] x 3 K_P cells
+root = ET.parse(f"{d}/sweep_improvement_ratio.svg").getroot()
+frame = [r for r in root.findall(f"{ns}rect") if r.get("stroke") == "black"][-1]
+for key in ("improvement_ratio", "macro.pos_err_max_mm", "micro.pos_err_max_mm"):
+    svg = ET.parse(f"{d}/sweep_{key}.svg").getroot()
+    ticks = [t for t in svg.iter(f"{ns}text") if t.get("x") == str(R + 58) and t.get("text-anchor") == "start"]
+    labels = [t.text for t in ticks]
+    assert len(ticks) == 6 and len(set(labels)) == 6, (key, labels)     # the micro error spans 1e-7 mm
+    right = max(float(t.get("x")) + 7 * len(t.text) for t in ticks)   # 12 px sans-serif: < 7 px a character
+    title = [t for t in svg.iter(f"{ns}text") if t.get("class") == "cbar-title"][0]
+    tx = float(title.get("transform").split("(")[1].split()[0])
+    assert right < tx < 820, (key, tx, right)
+assert [float(frame.get(k)) for k in ("x", "y", "width", "height")] == [L, T, R - L, B - T]
+ring = [c for c in root.findall(f"{ns}circle") if c.get("class") == "best"]
+assert len(ring) == 1, "no best-run marker"
+j, i = divmod(best, nx)                                  # axis 0 (K_P) slowest, drawn upwards
+cx, cy = L + (i + 0.5) * (R - L) / nx, B - (j + 0.5) * (B - T) / ny
+assert abs(float(ring[0].get("cx")) - cx) < 0.01 and abs(float(ring[0].get("cy")) - cy) < 0.01, (ring[0].attrib, cx, cy)
+PY
+
+cat >"$tmp/three.json" <<'EOF'
+{"scenario": "paper.json", "grid": {"gains.macro.kp": [1e5, 1e6], "gains.micro.kp[0]": [1e5, 2e5, 4e5], "duration": [0.5, 1]},
+ "random": {"samples": 1, "vars": {}}, "figures": ["micro.pos_err_max_mm"]}
+EOF
+"$mmsim" sweep "$tmp/three.json" --out "$tmp/axes3" >/dev/null 2>"$tmp/axes3.err" || fail "three axes: $(tail -2 "$tmp/axes3.err")"
+"$py" - "$tmp/axes3" <<'PY' && pass "three axes: a histogram with integer count ticks and one plot per axis (median, min, max)" || fail "figures of three axes"
+import csv, statistics, sys, xml.etree.ElementTree as ET
+d = sys.argv[1]
+ns = "{http://www.w3.org/2000/svg}"
+root = ET.parse(f"{d}/sweep_micro.pos_err_max_mm.svg").getroot()
+counts = [t.text for t in root.iter(f"{ns}text") if t.get("text-anchor") == "end"]
+assert counts and all(c.isdigit() for c in counts), counts
+rows = list(csv.DictReader(open(f"{d}/sweep.csv")))
+for axis, name, n in (("gains.macro.kp", "gains.macro.kp", 2), ("gains.micro.kp[0]", "gains.micro.kp_0_", 3), ("duration", "duration", 2)):
+    root = ET.parse(f"{d}/sweep_micro.pos_err_max_mm_by_{name}.svg").getroot()
+    lines = root.findall(f"{ns}polyline")
+    assert len(lines) == 3 and all(len(l.get("points").split()) == n for l in lines), (axis, len(lines))
+    texts = " ".join(t.text or "" for t in root.iter(f"{ns}text"))
+    assert f"against {axis}" in texts and f"of the {12 // n} runs per point" in texts, texts[:300]
+    # the median line follows the medians of the rows at each value (higher value, higher point)
+    vals = sorted({float(r[axis]) for r in rows})
+    med = [statistics.median(float(r["micro.pos_err_max_mm"]) for r in rows if float(r[axis]) == v) for v in vals]
+    ys = [float(p.split(",")[1]) for p in lines[0].get("points").split()]
+    for a in range(n):
+        for b in range(n):
+            if med[a] < med[b] * (1 - 1e-3):
+                assert ys[a] > ys[b], (axis, ys, med)
+PY
+
 # ---- the JSON Schema accepts the specs used here and in make report, and refuses bad ones ------
 "$py" - "$tmp" <<'PY' && pass "docs/sweep.schema.json: a draft-07 schema that takes every spec here and in scenarios/sweeps/, refuses bad ones" || fail "sweep schema"
 import glob, json, sys

@@ -101,6 +101,19 @@ PY
 then pass "inline robot: Monte-Carlo over robot.bodies[1].mass and robot.cables[12].density, row 2 = mmsim run"
 else fail "inline-robot Monte-Carlo: $(tail -3 "$tmp/mc.err")"; fi
 
+"$py" - "$tmp/g1" <<'PY' && pass "spatial figure titles: 3-D definitions naming the bodies" || fail "spatial figure titles"
+import glob, sys, xml.etree.ElementTree as ET
+ns = "{http://www.w3.org/2000/svg}"
+titles = {}
+for p in glob.glob(sys.argv[1] + "/sweep_*.svg"):
+    t = [x for x in ET.parse(p).getroot().iter(f"{ns}text") if x.get("font-size") == "15"][0].text
+    titles[p.rsplit("/", 1)[1]] = t
+t = titles["sweep_micro.pos_err_max_mm.svg"]
+assert "3-D distance |p_d - p| of body 1 (CPM)" in t, t
+assert "X_d" not in " ".join(titles.values()), titles
+assert "LCM" in titles["sweep_macro.pos_err_max_mm.svg"], titles
+PY
+
 # ---- mpirun -n 2: the same rows --------------------------------------------------------------
 if ! command -v mpirun >/dev/null; then
   fail "mpirun not found (openmpi-bin; make deps installs it)"

@@ -14,6 +14,7 @@ def test_run_with_overrides(root: pathlib.Path) -> None:
     assert r.summary["duration_s"] == 1 and r.summary["samples"] == 101
     assert len(r.data) == 101 and r.data["t_s"][-1] == pytest.approx(1.0)
     assert r.data.to_numpy()["x_g_m"].shape == (101,)
+    assert any(w.startswith("macro cables pushed") for w in r.warnings), r.warnings   # the paper's pinv
     plain = run(root / "scenarios" / "paper.json", duration=1)
     assert plain.summary["micro"]["pos_err_max_mm"] != r.summary["micro"]["pos_err_max_mm"]
 
