@@ -40,7 +40,7 @@ static const char usage_text[] =
   "  --wind-scale K   factor on the record (default 1; the paper scales by 27)\n"
   "  --wind-target P  macro (default) or micro\n"
   "  --out DIR        where the outputs go (created if missing); default .\n"
-  "  --assert EXPR    'KEY OP NUMBER' with OP one of < <= > >=, KEY a summary key below;\n"
+  "  --assert EXPR    'KEY OP NUMBER' with OP one of < <= > >= ==, KEY a summary key below;\n"
   "                   may be repeated\n"
   "  --eigen          do not run: print the eigenvalues of the closed loop linearized at\n"
   "                   rest at the start pose (JSON on stdout)\n"
@@ -522,6 +522,7 @@ int cli_run(int argc, char **argv) {
          summary_get(&sum, "macro.tau_peak_N"), summary_get(&sum, "micro.tau_peak_N"),
          summary_get(&sum, "saturated_fraction"),
          summary_get(&sum, "push_fraction"));
+  summary_print_warnings(&sum, stdout);
   rc = check_asserts(&o, &sum);
 done:
   if (rr.csv) fclose(rr.csv);

@@ -52,6 +52,43 @@ static const struct Key {
 
 _Static_assert(sizeof keys / sizeof keys[0] <= SUMMARY_N_KEYS, "SUMMARY_N_KEYS too small");
 
+/* the 3-D definitions of the per-body keys of a spatial run (spatial_runner.c); %s = the body */
+static const struct Key spatial_keys[] = {
+  {"pos_err_max_mm", "max over samples of the 3-D distance |p_d - p| of %s (mm)"},
+  {"rot_err_max_deg", "max over samples of the rotation angle from q to q_d of %s (deg)"},
+  {"pos_err_final_mm", "3-D distance |p_d - p| of %s at the last sample (mm)"},
+  {"rot_err_final_deg", "rotation angle from q to q_d of %s at the last sample (deg)"},
+  {"pos_err_rms_mm", "rms over samples of the 3-D distance |p_d - p| of %s (mm)"},
+  {"tau_peak_N", "max |tension| applied to the cables of %s (N)"},
+  {"tau_cmd_peak_N", "max |tension| asked of the cables of %s, before the limits (N)"},
+  {"tau_min_N", "min tension applied to the cables of %s; negative = a cable pushes (N)"},
+  {"F_D_peak_N", "max |(F_x, F_y)| of the disturbance on %s (N)"},
+  {"F_d_peak_N", "max |(F_x, F_y)| of the disturbance on %s (N)"},
+};
+
+void summary_key_title(int i, const char *const body[2], char *buf, size_t n) {
+  const char *name = summary_key(i), *doc = summary_key_doc(i);
+  if (!name) {
+    snprintf(buf, n, "?");
+    return;
+  }
+  int st = strncmp(name, "macro.", 6) == 0 ? 0 : strncmp(name, "micro.", 6) == 0 ? 1 : -1;
+  if (body && st >= 0)
+    for (size_t k = 0; k < sizeof spatial_keys / sizeof spatial_keys[0]; k++)
+      if (strcmp(name + 6, spatial_keys[k].name) == 0) {
+        char who[80];
+        snprintf(who, sizeof who, "body %d (%s)", st, body[st]);
+        snprintf(buf, n, spatial_keys[k].doc, who);
+        return;
+      }
+  if (body && strcmp(name, "improvement_ratio") == 0)
+    snprintf(buf, n, "3-D position error of %s / that of %s (max over samples)", body[0], body[1]);
+  else if (body && strcmp(name, "rot_improvement_ratio") == 0)
+    snprintf(buf, n, "rotation error of %s / that of %s (max over samples)", body[0], body[1]);
+  else
+    snprintf(buf, n, "%s", doc);
+}
+
 const char *summary_key(int i) { return i >= 0 && i < N_KEYS ? keys[i].name : NULL; }
 const char *summary_key_doc(int i) { return i >= 0 && i < N_KEYS ? keys[i].doc : NULL; }
 
@@ -96,14 +133,64 @@ static void put_number(FILE *f, double v) {
   else fputs("null", f);
 }
 
+#define N_WARNINGS 4
+
+int summary_warning(const Summary *s, int k, char *buf, size_t cap) {
+  static const char *const stage[2] = {"macro", "micro"};
+  double tmin[2] = {summary_get(s, "macro.tau_min_N"), summary_get(s, "micro.tau_min_N")};
+  double push = summary_get(s, "push_fraction"), inf = summary_get(s, "infeasible_fraction");
+  if (k < 0 || k >= N_WARNINGS) return -1;
+  buf[0] = '\0';
+  if (k < 2) {
+    if (!(tmin[k] < 0.0)) return 0;
+    snprintf(buf, cap, "%s cables pushed: the lowest tension applied is %.5g N, but a cable cannot push "
+             "(tension limits [0, max] or the feasible resolver keep it taut or slack)", stage[k], tmin[k]);
+    return 1;
+  }
+  if (k == 2) {
+    if (!(push > 0.0) || tmin[0] < 0.0 || tmin[1] < 0.0) return 0;
+    snprintf(buf, cap, "the resolver asked cables to push at %.3g of the samples; their lower tension limits "
+             "held them there (slack cables, the wrench not fully applied)", push);
+    return 1;
+  }
+  if (!(inf > 0.0)) return 0;
+  snprintf(buf, cap, "no tensions within the cables' limits balance the wrench at %.3g of the samples", inf);
+  return 1;
+}
+
+void summary_print_warnings(const Summary *s, FILE *f) {
+  char one[256];
+  for (int k = 0; summary_warning(s, k, one, sizeof one) >= 0; k++)
+    if (one[0]) fprintf(f, "  warning: %s\n", one);
+}
+
+void summary_warnings_text(const Summary *s, char *buf, size_t cap) {
+  char one[256];
+  size_t len = 0;
+  buf[0] = '\0';
+  for (int k = 0; summary_warning(s, k, one, sizeof one) >= 0; k++)
+    if (one[0] && len < cap) {
+      int n = snprintf(buf + len, cap - len, "%s%s", len ? "; " : "", one);
+      if (n > 0) len += (size_t)n;
+    }
+}
+
 int summary_write_json(const Summary *s, FILE *f) {
-  char group[32] = "";
+  char group[32] = "", w[256];
+  int nw = 0;
   fputs("{\n  \"scenario\": ", f);
   put_string(f, s->scenario);
   fputs(",\n  \"status\": ", f);
   put_string(f, s->status);
   fputs(",\n  \"message\": ", f);
   put_string(f, s->message);
+  fputs(",\n  \"warnings\": [", f);
+  for (int k = 0; summary_warning(s, k, w, sizeof w) >= 0; k++)
+    if (w[0]) {
+      fputs(nw++ ? ",\n    " : "\n    ", f);
+      put_string(f, w);
+    }
+  fputs(nw ? "\n  ]" : "]", f);
   for (int i = 0; i < N_KEYS; i++) {
     const char *dot = strchr(keys[i].name, '.');
     size_t glen = dot ? (size_t)(dot - keys[i].name) : 0;
@@ -137,7 +224,7 @@ int assertion_parse(const char *expr, Assertion *a, char *err, size_t errlen) {
   snprintf(a->text, sizeof a->text, "%s", expr);
   while (isalnum((unsigned char)p[n]) || p[n] == '_' || p[n] == '.') n++;
   if (n == 0 || n >= sizeof key) {
-    snprintf(err, errlen, "--assert '%s': expected KEY OP NUMBER, OP one of < <= > >=", expr);
+    snprintf(err, errlen, "--assert '%s': expected KEY OP NUMBER, OP one of < <= > >= ==", expr);
     return -1;
   }
   memcpy(key, p, n);
@@ -147,8 +234,9 @@ int assertion_parse(const char *expr, Assertion *a, char *err, size_t errlen) {
   else if (p[0] == '>' && p[1] == '=') a->op = ASSERT_GE, p += 2;
   else if (p[0] == '<') a->op = ASSERT_LT, p += 1;
   else if (p[0] == '>') a->op = ASSERT_GT, p += 1;
+  else if (p[0] == '=' && p[1] == '=') a->op = ASSERT_EQ, p += 2;
   else {
-    snprintf(err, errlen, "--assert '%s': expected an operator < <= > >= after '%s'", expr, key);
+    snprintf(err, errlen, "--assert '%s': expected an operator < <= > >= == after '%s'", expr, key);
     return -1;
   }
   p = skip_blanks(p);
@@ -174,6 +262,7 @@ int assertion_holds(const Assertion *a, const Summary *s) {
   case ASSERT_LE: return v <= a->bound;
   case ASSERT_GT: return v > a->bound;
   case ASSERT_GE: return v >= a->bound;
+  case ASSERT_EQ: return v == a->bound;       /* exact: counts, flags, bit-for-bit values */
   }
   return 0;
 }
