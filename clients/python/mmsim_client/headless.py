@@ -71,6 +71,18 @@ def _rebase(ref: str, folder: str) -> str:
     return os.path.abspath(near if os.path.exists(near) else ref)
 
 
+def _robot_ref(ref: str, folder: str) -> str:
+    """A scenario's robot file, absolute, found as mmsim run finds it: a plain name is
+    ``FOLDER/../robots/NAME(.json)`` when that exists, else the file next to the scenario."""
+    if "/" not in ref and not ref.startswith("."):
+        robots = os.path.join(folder, os.pardir, "robots")
+        for name in (ref, ref + ".json"):
+            cand = os.path.join(robots, name)
+            if os.path.isfile(cand):
+                return os.path.abspath(cand)
+    return _rebase(ref, folder)
+
+
 def _scenario_doc(scenario: PathOrDict, overrides: Mapping[str, Any]) -> Dict[str, Any]:
     folder = os.getcwd()
     if isinstance(scenario, Mapping):
@@ -81,7 +93,7 @@ def _scenario_doc(scenario: PathOrDict, overrides: Mapping[str, Any]) -> Dict[st
             doc = json.load(f)
         folder = os.path.dirname(os.path.abspath(path))
     if isinstance(doc.get("robot"), str):
-        doc["robot"] = _rebase(doc["robot"], folder)
+        doc["robot"] = _robot_ref(doc["robot"], folder)
     for d in doc.get("disturbances", []) or []:
         if isinstance(d, dict) and isinstance(d.get("file"), str):
             d["file"] = _rebase(d["file"], folder)

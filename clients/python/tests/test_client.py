@@ -58,7 +58,7 @@ def test_create_room_refuses_bad_overrides(server) -> None:
 def test_robot_override_and_gains_of_any_body(server, root: pathlib.Path) -> None:
     with BlockingClient(server.url) as c:
         doc = json.loads((root / "scenarios" / "lar-spatial.json").read_text())
-        room = c.create_room(doc, clock="lockstep", robot=str(root / "robots" / "lar-spatial.json"))
+        room = c.create_room(doc, clock="lockstep", robot="lar-spatial")
         h = c.join_room(room)
         assert h["robot"]["dim"] == 3
         ack = c.set_gains("CPM", 6e4, 1.2e4)                        # one number: all six axes
