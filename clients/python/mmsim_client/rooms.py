@@ -27,7 +27,7 @@ class Rooms(Connection):
             duration: replaces the scenario's duration (s); ``0`` = the run never ends, so a
                 lock-step room steps on past the scenario's end.
             end: ``"hold"`` or ``"restart"``: what happens at the end of the run.
-            robot: a robot object or the path of a robot file on the server (docs/robot.md)
+            robot: a robot object or the plain name of a file in the server's robot folder (docs/robot.md)
                 replacing the scenario's robot; needs ``scenario`` as an object.
         """
         msg: Dict[str, Any] = {"type": "create_room", "clock": clock}
