@@ -9,7 +9,7 @@
 
 static const char *const robot_keys[] = {"name", "description", "dim", "gravity", "bodies", "cables", "loads", NULL};
 static const char *const body_keys[] = {"name", "mass", "inertia", "position", "orientation", NULL};
-static const char *const cable_keys[] = {"anchor", "anchor_point", "body", "point", "density", "tension_limits", NULL};
+static const char *const cable_keys[] = {"anchor", "anchor_point", "body", "point", "density", "tension_limits", "EA", NULL};
 static const char *const load_keys[] = {"body", "point", "force", NULL};
 
 /* a point of `dim` numbers into x[3] (z = 0 in 2-D) */
@@ -103,6 +103,10 @@ static int read_cable(const cJSON *o, const char *path, Robot *r, RobotCable *c,
   if (!(lim[0] < lim[1])) return codec_errorf(err, errlen, "%s: expected [min, max] with min < max (got [%g, %g])", f, lim[0], lim[1]);
   c->tau_min = lim[0];
   c->tau_max = lim[1];
+  const cJSON *ea = cJSON_GetObjectItemCaseSensitive(o, "EA");
+  snprintf(f, sizeof f, "%s.EA", path);
+  if (ea && codec_read_number(ea, f, &c->EA, err, errlen)) return -1;
+  if (ea && !(c->EA > 0)) return codec_errorf(err, errlen, "%s: must be > 0 N (got %g)", f, c->EA);
   return 0;
 }
 
@@ -253,6 +257,7 @@ cJSON *codec_robot_to_json(const Robot *r) {
     cJSON_AddItemToObject(co, "point", vec(c->B0, d));
     cJSON_AddNumberToObject(co, "density", c->rho);
     cJSON_AddItemToObject(co, "tension_limits", vec(lim, 2));
+    if (c->EA > 0) cJSON_AddNumberToObject(co, "EA", c->EA);
   }
   cJSON_AddItemToObject(o, "loads", loads = cJSON_CreateArray());
   for (int l = 0; l < r->n_loads; l++) {

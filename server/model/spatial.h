@@ -39,6 +39,8 @@ typedef struct RobotCable {
   double B0[3];                /* attachment point B in that body's frame (m) */
   double rho;                  /* linear density (kg/m) */
   double tau_min, tau_max;     /* tension limits (N) */
+  double EA;                   /* axial stiffness (N) for statics (the workspace's stiffness); the
+                                  rigid cable's dynamics ignore it; 0 when the file gives none */
 } RobotCable;
 
 /* A constant force (world frame) at a point of a body (body frame), e.g. buoyancy. */

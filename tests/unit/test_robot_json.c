@@ -50,6 +50,7 @@ static void lar_file_is_the_issues_robot(void **state) {
   assert_int_equal(r.n_bodies, 2);
   assert_int_equal(r.n_cables, 16);
   assert_int_equal(r.n_loads, 1);
+  for (int i = 0; i < 16; i++) assert_close(r.cable[i].EA, i < 8 ? 1e7 : 1e6, 0);   /* assumed (docs/robot.md) */
   spatial_home(&r, &d);
   spatial_kinematics(&r, &d);
   double weight = r.body[0].mass + r.body[1].mass;
@@ -113,6 +114,8 @@ static void bad_robots_name_the_field(void **state) {
     {"{\"dim\": 3, \"bodies\": [" BODY3 "], \"cables\": [" SEVEN("ground", "P") "], \"loads\": [{\"body\": \"P\", \"point\": [0, 0, 0], \"force\": [0, 0]}]}", "loads[0].force: expected an array of 3 numbers"},
     {"{\"dim\": 3, \"bodies\": [{\"name\": \"P\", \"mass\": 1, \"inertia\": [[1, 0, 0], [0, 1, 0], [0, 0, 1]], \"orientation\": [1, 1, 0, 0]}], \"cables\": [" SEVEN("ground", "P") "]}", "bodies[0].orientation: must be a unit quaternion"},
     {"{\"dim\": 2, \"bodies\": [{\"name\": \"P\", \"mass\": 1, \"inertia\": [[1]]}], \"cables\": []}", "bodies[0].inertia: expected a number"},
+    {"{\"dim\": 3, \"bodies\": [" BODY3 "], \"cables\": [{\"anchor\": \"ground\", \"anchor_point\": [1, 0, 0], \"body\": \"P\", \"point\": [0, 0, 0], \"density\": 0.1, \"tension_limits\": [-10, 10], \"EA\": 0}]}", "cables[0].EA: must be > 0 N"},
+    {"{\"dim\": 3, \"bodies\": [" BODY3 "], \"cables\": [{\"anchor\": \"ground\", \"anchor_point\": [1, 0, 0], \"body\": \"P\", \"point\": [0, 0, 0], \"density\": 0.1, \"tension_limits\": [-10, 10], \"EA\": \"stiff\"}]}", "cables[0].EA: expected a number"},
   };
   for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
     Robot r;
