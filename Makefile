@@ -95,8 +95,9 @@ check-layers:
 	if [ -n "$$bad" ]; then echo "layer violation (codec includes lws or IDA): $$bad"; exit 1; fi; \
 	bad=$$(grep -lE '#include *<mpi\.h>' $$(find server -name '*.[ch]' -not -path 'server/mpi/*') 2>/dev/null); \
 	if [ -n "$$bad" ]; then echo "layer violation (MPI outside server/mpi): $$bad"; exit 1; fi; \
-	bad=$$(grep -lE '#include *"mpi/' $$(find server -name '*.[ch]' -not -path 'server/mpi/*' -not -name 'cli_sweep.c') 2>/dev/null); \
-	if [ -n "$$bad" ]; then echo "layer violation (only mmsim sweep may call server/mpi): $$bad"; exit 1; fi; \
+	bad=$$(grep -lE '#include *"mpi/' $$(find server -name '*.[ch]' -not -path 'server/mpi/*' -not -name 'sweep_engine.[ch]' \
+	  -not -name 'cli_sweep.c' -not -name 'cli_workspace.c') 2>/dev/null); \
+	if [ -n "$$bad" ]; then echo "layer violation (only the sweep engine and its commands may call server/mpi): $$bad"; exit 1; fi; \
 	bad=$$(grep -lE '#include *<(libwebsockets|sundials/|ida/)' server/room/*.[ch] 2>/dev/null); \
 	if [ -n "$$bad" ]; then echo "layer violation (room includes lws or IDA): $$bad"; exit 1; fi
 

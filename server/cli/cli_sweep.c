@@ -1,33 +1,27 @@
 /* `mmsim sweep SPEC.json --out DIR [--resume]`: parameter sweeps and Monte-Carlo runs of a
- * scenario (docs/sweep.md), in one process or on the ranks of `mpirun`. Rank 0 is the manager:
- * it hands out run indices one at a time (three in flight per worker), runs scenarios itself
- * between messages, appends each finished row to DIR/sweep.journal, and at the end writes
- * sweep.csv in index order, sweep.json and the figures. Every run goes through runner_run
- * (srunner_run for a spatial scenario), the code path of `mmsim run`. */
+ * scenario (docs/sweep.md), in one process or on the ranks of `mpirun`, on the sweep engine
+ * (cli/sweep_engine.h: rank 0 hands out run indices, journals each finished row in
+ * DIR/sweep.journal); at the end rank 0 writes sweep.csv in index order, sweep.json and the
+ * figures. Every run goes through runner_run (srunner_run for a spatial scenario), the code
+ * path of `mmsim run`. */
 #include "cli/args.h"
 #include "cli/cli.h"
 #include "cli/runner.h"
 #include "cli/spatial_runner.h"
 #include "cli/sweep.h"
+#include "cli/sweep_engine.h"
 #include "codec/codec.h"
 #include "codec/sweep.h"
-#include "mpi/par.h"
 
 #include <assert.h>
 #include <errno.h>
-#include <fcntl.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/file.h>
 #include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
-
-#define IN_FLIGHT 3                 /* runs handed to a worker ahead of its results */
-#define LOCK_WAIT_S 10              /* s to wait for the journal of a killed sweep */
-#define SERVE_EVERY_S 0.0005        /* s between two looks for workers' results during a run */
 
 static const char usage_text[] =
   "usage: mmsim sweep SPEC.json --out DIR [--resume]\n"
@@ -56,21 +50,6 @@ typedef struct SweepOpts {
   int resume;
   long scenario_of;                 /* -1 when not given */
 } SweepOpts;
-
-/* the manager's state */
-typedef struct Manager {
-  const SweepSpec *s;
-  const ParWorld *w;
-  int journal;                      /* fd, O_APPEND */
-  char **rows;                      /* [n_runs], NULL until done */
-  long *queue, n_queue, next;       /* indices still to run, ascending */
-  int *in_flight;                   /* per rank */
-  long *rank_runs;                  /* per rank: runs done in this start */
-  double *rank_busy_s;              /* per rank: their wall seconds */
-  long done, total, failed;         /* this start's runs, of total */
-  int tty, last_decile, io_error;
-  double t0, last_draw, last_serve;
-} Manager;
 
 static double now_s(void) {
   struct timespec ts;
@@ -174,23 +153,9 @@ fail:
 
 /* ---- one run ----------------------------------------------------------------------------- */
 
-static void manager_serve(Manager *m);
-
-/* the manager answers its workers between two samples of its own runs, at most every
- * SERVE_EVERY_S: each look drives MPI's progress engine, which costs microseconds */
-static void serve_hook(void *user, double t, double T) {
-  Manager *m = user;
-  double now = now_s();
-  (void)t, (void)T;
-  if (now - m->last_serve < SERVE_EVERY_S) return;
-  m->last_serve = now;
-  manager_serve(m);
-}
-
 /* run index's summary through the runner of its kind (planar or spatial); its status name */
-static const char *run_one(const SweepSpec *s, long index, Manager *m, Summary *sum) {
+static const char *run_one(const SweepSpec *s, long index, SweepManager *m, Summary *sum) {
   char err[1024];
-  void (*serve)(void *, double, double) = m && m->w->size > 1 ? serve_hook : NULL;
   const char *status;
   SimDef def;
   SpatialDef *sdef = s->spatial ? calloc(1, sizeof *sdef) : NULL;
@@ -203,20 +168,21 @@ static const char *run_one(const SweepSpec *s, long index, Manager *m, Summary *
     return "setup_failed";
   }
   if (s->spatial) {
-    SrunnerHooks h = {.progress = serve, .user = m, .wall_limit_s = s->run_timeout_s};
+    SrunnerHooks h = {.progress = sweep_engine_serve, .user = m, .wall_limit_s = s->run_timeout_s};
     status = runner_status_name(srunner_run(sdef, &h, sum));
     codec_spatial_scenario_free(sdef);
     free(sdef);
   } else {
-    RunnerHooks h = {.progress = serve, .user = m, .wall_limit_s = s->run_timeout_s};
+    RunnerHooks h = {.progress = sweep_engine_serve, .user = m, .wall_limit_s = s->run_timeout_s};
     status = runner_status_name(runner_run(&def, &h, sum));
     codec_scenario_free(&def);
   }
   return status;
 }
 
-/* run index into its CSV row; its length */
-static int compute_row(const SweepSpec *s, long index, Manager *m, char *row, size_t cap) {
+/* run index into its CSV row (the engine's compute); its length */
+static int compute_row(void *user, long index, SweepManager *m, char *row, size_t cap) {
+  const SweepSpec *s = user;
   Summary sum;
   double t0 = now_s();
   const char *status = run_one(s, index, m, &sum);
@@ -231,211 +197,26 @@ static int compute_row(const SweepSpec *s, long index, Manager *m, char *row, si
   return len;
 }
 
-/* ---- the manager ------------------------------------------------------------------------- */
-
-static void progress(Manager *m) {
-  double dt = now_s() - m->t0, rate = dt > 0 ? (double)m->done / dt : 0;
-  double eta = rate > 0 ? (double)(m->total - m->done) / rate : 0;
-  if (m->tty) {
-    double t = now_s();
-    if (m->done < m->total && t - m->last_draw < 0.1) return;   /* at most 10 redraws a second */
-    m->last_draw = t;
-    static const char bar[] = "##############################";
-    int w = (int)sizeof bar - 1, k = m->total ? (int)(w * m->done / m->total) : w;
-    fprintf(stderr, "\r[%.*s%*s] %ld/%ld runs, %.1f runs/s, ETA %.0f s, %ld failed  ", k, bar, w - k, "",
-            m->done, m->total, rate, eta, m->failed);
-    if (m->done == m->total) fputc('\n', stderr);
-  } else {
-    int decile = m->total ? (int)(10 * m->done / m->total) : 10;
-    if (decile == m->last_decile) return;
-    m->last_decile = decile;
-    fprintf(stderr, "mmsim sweep: %ld/%ld runs (%.0f%%), %.1f runs/s, ETA %.0f s, %ld failed\n", m->done, m->total,
-            100.0 * (double)m->done / (double)m->total, rate, eta, m->failed);
-  }
-  fflush(stderr);
-}
-
-/* a finished row: into the journal (one write, so a kill leaves whole lines) and memory */
-static void manager_record(Manager *m, int from, const char *row, size_t len) {
-  long i = sweep_row_index(row);
-  if (i < 0 || i >= m->s->n_runs || m->rows[i]) {
-    fprintf(stderr, "mmsim sweep: ignoring a malformed result: %.80s\n", row);
-    return;
-  }
-  if (!(m->rows[i] = strdup(row)) || write(m->journal, row, len) != (ssize_t)len) m->io_error = 1;
+/* the engine's row_failed: status other than ok, and the row's wall seconds */
+static int row_failed(void *user, const char *row, double *wall_s) {
   SweepRowValues v;
-  if (sweep_row_parse(m->s, row, &v) == 0) {
-    m->failed += strcmp(v.status, "ok") != 0;
-    m->rank_busy_s[from] += v.wall_s;
-  }
-  m->rank_runs[from]++;
-  m->done++;
-  progress(m);
-}
-
-/* one more run for rank `to`; near the end (fewer runs left than ranks) only to a rank with
- * none in flight, so that the runs left are spread and the manager keeps some for itself */
-static void manager_give(Manager *m, int to) {
-  long left = m->n_queue - m->next;
-  if (left <= 0 || (m->in_flight[to] > 0 && left < m->w->size)) return;
-  if (par_send_run(m->w, to, m->queue[m->next]) == 0) {
-    m->next++;
-    m->in_flight[to]++;
-  }
-}
-
-static void manager_take(Manager *m, int block) {
-  static char row[SWEEP_ROW_MAX];
-  int from;
-  while (par_recv_result(m->w, block, &from, row, sizeof row) == 1) {
-    manager_record(m, from, row, strlen(row));
-    m->in_flight[from]--;
-    manager_give(m, from);
-    block = 0;
-  }
-}
-
-static void manager_serve(Manager *m) { manager_take(m, 0); }
-
-static long in_flight(const Manager *m) {
-  long n = 0;
-  for (int r = 1; r < m->w->size; r++) n += m->in_flight[r];
-  return n;
-}
-
-static void manager_run(Manager *m) {
-  static char row[SWEEP_ROW_MAX];
-  for (int k = 0; k < IN_FLIGHT; k++)
-    for (int r = 1; r < m->w->size; r++) manager_give(m, r);
-  for (;;) {
-    manager_serve(m);
-    if (m->next < m->n_queue) {
-      long i = m->queue[m->next++];
-      int len = compute_row(m->s, i, m, row, sizeof row);
-      if (len > 0) manager_record(m, 0, row, (size_t)len);
-    } else if (in_flight(m) > 0) {
-      manager_take(m, 1);
-    } else {
-      break;
-    }
-  }
-  for (int r = 1; r < m->w->size; r++) par_send_run(m->w, r, -1);
-}
-
-static void worker_run(const ParWorld *w, const SweepSpec *s) {
-  static char row[SWEEP_ROW_MAX];
-  long i;
-  while (par_recv_run(w, &i) == 0 && i >= 0) {
-    int len = compute_row(s, i, NULL, row, sizeof row);
-    if (len > 0) par_send_result(w, row, (size_t)len);
-  }
+  if (sweep_row_parse(user, row, &v) != 0) return 1;
+  *wall_s = v.wall_s;
+  return strcmp(v.status, "ok") != 0;
 }
 
 /* ---- the output folder ------------------------------------------------------------------- */
 
-/* read the rows of an earlier start from the journal (fd, locked), drop a line a kill cut
- * short; 0 ok */
-static int read_journal(Manager *m, int fd, char *err, size_t errlen) {
-  int dup_fd = dup(fd);
-  FILE *f = dup_fd >= 0 ? fdopen(dup_fd, "r") : NULL;
-  char *line = NULL;
-  size_t cap = 0;
-  ssize_t len;
-  off_t good = 0;
-  if (!f) {
-    if (dup_fd >= 0) close(dup_fd);
-    return snprintf(err, errlen, "cannot read the journal: %s", strerror(errno)), -1;
-  }
-  rewind(f);
-  while ((len = getline(&line, &cap, f)) > 0) {
-    long i = sweep_row_index(line);
-    if (line[len - 1] != '\n') break;
-    if (i < 0 || i >= m->s->n_runs) {
-      snprintf(err, errlen, "the journal has a line with no run index of this sweep: %.60s", line);
-      free(line);
-      fclose(f);
-      return -1;
-    }
-    good += len;
-    if (!m->rows[i] && !(m->rows[i] = strdup(line))) break;
-  }
-  free(line);
-  fclose(f);
-  return ftruncate(fd, good) == 0 ? 0 : (snprintf(err, errlen, "cannot truncate the journal: %s", strerror(errno)), -1);
-}
-
-/* an exclusive lock on the journal, waiting LOCK_WAIT_S for a killed sweep's last ranks (an
- * mpirun killed with SIGKILL leaves its ranks running for a moment); 0 ok */
-static int lock_journal(int fd) {
-  for (int k = 0; k < 10 * LOCK_WAIT_S; k++) {
-    if (flock(fd, LOCK_EX | LOCK_NB) == 0) return 0;
-    if (errno != EWOULDBLOCK) return -1;
-    usleep(100000);
-  }
-  return -1;
-}
-
-/* the folder, the spec record and the journal for this start; 0 ok, 2 with err */
-static int open_out(Manager *m, const SweepOpts *o, char *err, size_t errlen) {
-  char path[4200], *text = codec_sweep_spec_text(m->s), *old = NULL;
-  size_t old_len = 0;
-  int rc = 2;
-  if (!text) return snprintf(err, errlen, "out of memory"), 2;
-  if (cli_make_dirs(o->out_dir) != 0) {
-    snprintf(err, errlen, "--out '%s': cannot create the directory: %s", o->out_dir, strerror(errno));
-    goto done;
-  }
-  snprintf(path, sizeof path, "%s/sweep.spec.json", o->out_dir);
-  int had = access(path, F_OK) == 0;
-  if (had && !o->resume) {
-    snprintf(err, errlen, "--out '%s' holds a sweep already: add --resume to finish it, or choose another folder", o->out_dir);
-    goto done;
-  }
-  snprintf(path, sizeof path, "%s/sweep.journal", o->out_dir);
-  if ((m->journal = open(path, O_RDWR | O_CREAT | O_APPEND, 0666)) < 0) {
-    snprintf(err, errlen, "cannot write '%.1000s': %s", path, strerror(errno));
-    goto done;
-  }
-  if (lock_journal(m->journal)) {
-    snprintf(err, errlen, "'%.1000s' is in use by another sweep (still running after %d s)", path, LOCK_WAIT_S);
-    goto done;
-  }
-  snprintf(path, sizeof path, "%s/sweep.spec.json", o->out_dir);
-  if (had) {
-    char msg[512];
-    if (codec_read_file(path, path, &old, &old_len, msg, sizeof msg)) {
-      snprintf(err, errlen, "--resume: %s", msg);
-      goto done;
-    }
-    if (strcmp(old, text) != 0) {
-      snprintf(err, errlen, "--resume: the spec (or its scenario) differs from the one the sweep in '%s' started with", o->out_dir);
-      goto done;
-    }
-  } else {
-    FILE *f = fopen(path, "w");
-    if (!f || fputs(text, f) < 0 || fclose(f) != 0 || ftruncate(m->journal, 0) != 0) {
-      snprintf(err, errlen, "cannot write '%.1000s'", path);
-      goto done;
-    }
-  }
-  if (read_journal(m, m->journal, err, errlen)) goto done;
-  rc = 0;
-done:
-  free(text);
-  free(old);
-  return rc;
-}
-
 /* sweep.csv in index order (through a temporary file and a rename), sweep.json, figures */
-static int write_outputs(const Manager *m, const SweepOpts *o, double wall_s) {
+static int write_outputs(const SweepSpec *s, const SweepResult *res, const ParWorld *w, const SweepOpts *o) {
   char path[4200], tmp[4300], err[1024], *header = malloc(SWEEP_ROW_MAX);
   int rc = 0;
   snprintf(path, sizeof path, "%s/sweep.csv", o->out_dir);
   snprintf(tmp, sizeof tmp, "%s.tmp", path);
   FILE *f = fopen(tmp, "w");
-  if (!header || !f || sweep_csv_header(m->s, header, SWEEP_ROW_MAX) < 0 || fputs(header, f) < 0) rc = 1;
-  for (long i = 0; f && !rc && i < m->s->n_runs; i++)
-    if (fputs(m->rows[i], f) < 0) rc = 1;
+  if (!header || !f || sweep_csv_header(s, header, SWEEP_ROW_MAX) < 0 || fputs(header, f) < 0) rc = 1;
+  for (long i = 0; f && !rc && i < s->n_runs; i++)
+    if (fputs(res->rows[i], f) < 0) rc = 1;
   if (f && fclose(f) != 0) rc = 1;
   if (rc || rename(tmp, path) != 0) {
     fprintf(stderr, "mmsim sweep: cannot write '%s'\n", path);
@@ -443,12 +224,12 @@ static int write_outputs(const Manager *m, const SweepOpts *o, double wall_s) {
   }
   free(header);
   snprintf(path, sizeof path, "%s/sweep.json", o->out_dir);
-  SweepStart start = {m->w->size, wall_s, m->rank_runs, m->rank_busy_s};
-  if (sweep_write_json(m->s, m->rows, &start, path, err, sizeof err)) {
+  SweepStart start = {w->size, res->wall_s, res->rank_runs, res->rank_busy_s};
+  if (sweep_write_json(s, res->rows, &start, path, err, sizeof err)) {
     fprintf(stderr, "mmsim sweep: %s\n", err);
     rc = 1;
   }
-  if (sweep_write_figures(m->s, m->rows, o->out_dir, err, sizeof err)) {
+  if (sweep_write_figures(s, res->rows, o->out_dir, err, sizeof err)) {
     fprintf(stderr, "mmsim sweep: %s\n", err);
     rc = 1;
   }
@@ -488,55 +269,25 @@ int cli_sweep(int argc, char **argv) {
     goto done;
   }
 
-  Manager m = {.s = &s, .w = &w, .journal = -1, .last_decile = -1, .tty = isatty(STDERR_FILENO)};
-  if (w.rank == 0) {
-    m.rows = calloc((size_t)s.n_runs, sizeof *m.rows);
-    m.queue = malloc((size_t)s.n_runs * sizeof *m.queue);
-    m.in_flight = calloc((size_t)w.size, sizeof *m.in_flight);
-    m.rank_runs = calloc((size_t)w.size, sizeof *m.rank_runs);
-    m.rank_busy_s = calloc((size_t)w.size, sizeof *m.rank_busy_s);
-    if (!m.rows || !m.queue || !m.in_flight || !m.rank_runs || !m.rank_busy_s) {
-      snprintf(err, sizeof err, "out of memory for %ld runs", s.n_runs);
-      rc = 1;
-    } else {
-      rc = open_out(&m, &o, err, sizeof err);
-    }
-    if (rc) fprintf(stderr, "mmsim sweep: %s\n", err);
+  char *text = codec_sweep_spec_text(&s);
+  SweepJobs jobs = {.prog = "mmsim sweep", .unit = "runs", .spec_file = "sweep.spec.json", .journal_file = "sweep.journal",
+                    .spec_text = text, .n = s.n_runs, .compute = compute_row, .row_failed = row_failed, .user = &s,
+                    .row_max = SWEEP_ROW_MAX};
+  SweepResult res = {0};
+  rc = text ? 0 : 1;
+  if (!text) fprintf(stderr, "mmsim sweep: out of memory\n");
+  if ((rc = par_agree_max(&w, rc)) == 0 && (rc = sweep_engine_run(&jobs, &w, o.out_dir, o.resume, &res, err, sizeof err)) != 0 &&
+      w.rank == 0)
+    fprintf(stderr, "mmsim sweep: %s\n", err);
+  if (rc == 0 && w.rank == 0) {
+    rc = write_outputs(&s, &res, &w, &o);
+    if (rc == 0)
+      printf("sweep: %ld runs (%ld now, %ld failed) on %d process%s in %.3g s (%.1f runs/s); %s/sweep.csv\n", s.n_runs,
+             res.total, res.failed, w.size, w.size > 1 ? "es" : "", res.wall_s, res.wall_s > 0 ? (double)res.total / res.wall_s : 0.0,
+             o.out_dir);
   }
-  if ((rc = par_agree_max(&w, rc)) != 0) goto release;
-  if (w.rank != 0) {
-    worker_run(&w, &s);
-    goto release;
-  }
-
-  for (long i = 0; i < s.n_runs; i++)
-    if (!m.rows[i]) m.queue[m.n_queue++] = i;
-  m.total = m.n_queue;
-  m.t0 = now_s();
-  if (o.resume)
-    fprintf(stderr, "mmsim sweep: resuming: %ld of %ld runs done, %ld to go\n", s.n_runs - m.n_queue, s.n_runs, m.n_queue);
-  if (m.total == 0) m.last_decile = 10;
-  manager_run(&m);
-  double wall = now_s() - m.t0;
-  if (m.io_error) {
-    fprintf(stderr, "mmsim sweep: writing '%s/sweep.journal' failed\n", o.out_dir);
-    rc = 1;
-  } else {
-    rc = write_outputs(&m, &o, wall);
-  }
-  if (rc == 0)
-    printf("sweep: %ld runs (%ld now, %ld failed) on %d process%s in %.3g s (%.1f runs/s); %s/sweep.csv\n",
-           s.n_runs, m.total, m.failed, w.size, w.size > 1 ? "es" : "", wall, wall > 0 ? (double)m.total / wall : 0.0,
-           o.out_dir);
-release:
-  if (m.journal >= 0) close(m.journal);
-  if (m.rows)
-    for (long i = 0; i < s.n_runs; i++) free(m.rows[i]);
-  free(m.rows);
-  free(m.queue);
-  free(m.in_flight);
-  free(m.rank_runs);
-  free(m.rank_busy_s);
+  sweep_result_free(&res, s.n_runs);
+  free(text);
 done:
   codec_sweep_free(&s);
 stop:

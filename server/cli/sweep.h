@@ -57,4 +57,8 @@ int sweep_write_json(const SweepSpec *s, char *const *rows, const SweepStart *st
 int sweep_write_figures(const SweepSpec *s, char *const *rows, const char *dir, char *err,
                         size_t errlen);
 
+/* Viridis at f in [0, 1] (clamped; NaN gives 0) as "#rrggbb" (the colour scale of the sweep's
+ * and the workspace's maps). */
+void sweep_colour(double f, char out[8]);
+
 #endif

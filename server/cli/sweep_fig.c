@@ -43,8 +43,7 @@ static void axis_label(const SweepSpec *s, int a, char *buf, size_t n) {
            s->axes[a].spacing == SWEEP_LOGSPACE ? ", log scale" : "");
 }
 
-/* viridis at f in [0, 1] */
-static void colour(double f, char out[8]) {
+void sweep_colour(double f, char out[8]) {
   static const int stops[5][3] = {{68, 1, 84}, {59, 82, 139}, {33, 145, 140}, {94, 201, 98}, {253, 231, 37}};
   f = isfinite(f) ? fmin(1, fmax(0, f)) * 4 : 0;
   int i = f >= 4 ? 3 : (int)f;
@@ -147,7 +146,7 @@ static void heat_map(FILE *f, const SweepSpec *s, const char *key, const double 
   for (int j = 0; j < ny; j++)
     for (int i = 0; i < nx; i++) {
       double v = med[(long)j * nx + i], x = L + i * cw, y = B - (j + 1) * ch;
-      colour(frac(&sc, v), c);
+      sweep_colour(frac(&sc, v), c);
       fprintf(f, "<rect x=\"%g\" y=\"%g\" width=\"%g\" height=\"%g\" fill=\"%s\"/>\n", x, y, cw, ch, isfinite(v) ? c : "#cccccc");
       if (nx <= 12 && ny <= 12)
         fprintf(f, "<text x=\"%g\" y=\"%g\" text-anchor=\"middle\" fill=\"%s\" font-size=\"11\">%.3g</text>\n", x + cw / 2,
@@ -166,7 +165,7 @@ static void heat_map(FILE *f, const SweepSpec *s, const char *key, const double 
       fprintf(f, "<text x=\"%g\" y=\"%g\" text-anchor=\"end\" font-size=\"10\">%s</text>\n", L - 6, B - (j + 0.5) * ch + 4, text);
   /* the colour bar */
   for (int k = 0; k < 50; k++) {
-    colour((k + 0.5) / 50, c);
+    sweep_colour((k + 0.5) / 50, c);
     fprintf(f, "<rect x=\"%g\" y=\"%g\" width=\"20\" height=\"%g\" fill=\"%s\"/>\n", R + 30, B - (k + 1) * (B - T) / 50, (B - T) / 50 + 0.5, c);
   }
   value_ticks(f, &sc, 1, B, T, R + 50);
