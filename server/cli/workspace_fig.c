@@ -70,12 +70,14 @@ static void sector(FILE *f, double cx, double cy, double r0, double r1, double a
   fprintf(f, " Z\" fill=\"%s\" stroke=\"white\" stroke-width=\"0.5\"/>\n", fill);
 }
 
+/* an x, black on a white halo so that it shows on any colour */
 static void cross_at(FILE *f, double x, double y) {
-  fprintf(f, "<path d=\"M%.1f %.1f l6 6 m0 -6 l-6 6\" stroke=\"black\" stroke-width=\"1.5\"/>\n", x - 3, y - 3);
+  fprintf(f, "<path d=\"M%.1f %.1f l6 6 m0 -6 l-6 6\" stroke=\"white\" stroke-width=\"3\"/>"
+             "<path d=\"M%.1f %.1f l6 6 m0 -6 l-6 6\" stroke=\"black\" stroke-width=\"1.3\"/>\n", x - 3, y - 3, x - 3, y - 3);
 }
 
 static void sky_map(FILE *f, const WorkspaceSpec *s, const WsRow *rows, int k, const Scale *sc) {
-  const double cx = 340, cy = 330, R = 250;
+  const double cx = 340, cy = 345, R = 235;
   const WorkspaceAxis *za = &s->zenith, *aa = &s->azimuth;
   double zmax = za->to > 0 ? za->to : 1;
   double dz = za->count > 1 ? (za->to - za->from) / (double)(za->count - 1) : zmax;
