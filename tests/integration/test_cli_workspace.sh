@@ -184,4 +184,18 @@ else
   fail "paper box: $(tail -3 "$tmp/err")"
 fi
 
+# ---- the JSON Schema: the examples validate, a bad check and a sky with a box do not ---------
+"$py" - docs/workspace.schema.json scenarios/workspace/*.json "$tmp/sky.json" <<'PY' && pass "docs/workspace.schema.json: the examples validate, bad specs do not" || fail "schema"
+import json, sys, jsonschema
+schema = json.load(open(sys.argv[1]))
+jsonschema.Draft7Validator.check_schema(schema)
+v = jsonschema.Draft7Validator(schema)
+for path in sys.argv[2:]:
+    v.validate(json.load(open(path)))
+spec = json.load(open(sys.argv[-1]))
+for edit in ({"checks": ["wind"]}, {"box": {"x": [0, 1, 2], "y": [0, 1, 2]}}, {"hold_s": -1}, {"colour": 1}):
+    bad = dict(spec, **edit)
+    assert not v.is_valid(bad), edit
+PY
+
 [ $fails -eq 0 ] && echo "test_cli_workspace: all passed" || { echo "test_cli_workspace: $fails failed" >&2; exit 1; }
