@@ -12,6 +12,7 @@ import { notify, setupTabs, setupKeys, download, canvasPng } from './ui.js';
 import { scenarioOf } from './export.js';
 import { Rooms, roomUrl } from './rooms.js';
 import { Replay } from './replay.js';
+import { WorkspacePanel } from './workspace.js';
 import { Camera, SpatialView, isSpatial, spatialCables } from './space.js';
 
 const $ = (id) => document.getElementById(id);
@@ -132,6 +133,7 @@ controls = new Controls(conn, state);
 const trajectory = new TrajectoryEditor(controls, state);
 const rooms = new Rooms(conn, controls, wsBase);
 const replay = new Replay(conn, controls, state, rooms);
+const workspace = new WorkspacePanel(controls, rooms);
 
 // ------------------------------------------------------------------ planar or spatial
 /** Show the views of the room's robot: 2-D for planar robots, 3-D for spatial ones. */
@@ -343,7 +345,7 @@ requestAnimationFrame(frame);
 
 // Test and console hook: everything here is read-only use of the real frames.
 window.__mmsim = {
-  conn, state, views, space, camera, controls, trajectory, rooms, replay, theme, geometry, workspaceUse,
+  conn, state, views, space, camera, controls, trajectory, rooms, replay, workspace, theme, geometry, workspaceUse,
   get history() { return state.history; },
   get plots() { return plots.instances; },   // replaced when a room of the other kind is joined
   plotter: plots,
