@@ -175,7 +175,7 @@ sanitize: deps
 # meaningful (ASan's default holds 256 MB); tests/lsan.supp names the leaks that are
 # libwebsockets' own.
 ASAN_SKIP := test_dockerfile.sh test_server_load.py test_server_stream.py test_server_afap.py \
-  test_server_commands.py test_server_budget.py test_cli_sweep.sh test_cli_sweep_spatial.sh
+  test_server_commands.py test_server_budget.py test_cli_sweep.sh test_cli_sweep_spatial.sh test_cli_workspace_mpi.sh
 integration-asan: deps
 	@$(ASAN_MAKE) build
 	@ASAN_OPTIONS="quarantine_size_mb=1:thread_local_quarantine_size_kb=64$${ASAN_OPTIONS:+:$$ASAN_OPTIONS}" \

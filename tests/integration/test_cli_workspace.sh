@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # `mmsim workspace` (issue 24): the home pose's static tensions are mmsim run's first row; a pose
 # outside the anchor circle is infeasible and one inside feasible; the LAR's map repeats every
-# 90 deg of azimuth as the robot does; the same workspace.csv in one process, under mpirun -n 1
-# and -n 2, and after --resume of a cut journal; a failed point is a row with its status; bad
-# specs exit 2 naming the field and write nothing. Small grids and a 1 s hold.
+# 90 deg of azimuth as the robot does; the same workspace.csv after --resume of a cut journal (under
+# mpirun: test_cli_workspace_mpi.sh); a failed point is a row with its status; bad specs exit 2
+# naming the field and write nothing; the schema. Small grids and a 1 s hold.
 # usage: test_cli_workspace.sh PATH/TO/mmsim   (run from the repository root)
 set -uo pipefail
 mmsim=${1:?usage: $0 PATH/TO/mmsim}
@@ -13,9 +13,6 @@ fails=0
 fail() { echo "FAIL: $*" >&2; fails=$((fails + 1)); }
 pass() { echo "ok: $*"; }
 py=/usr/bin/python3; [ -x "$py" ] || py=python3   # Debian's interpreter, not another on PATH
-if [ "$(id -u)" = 0 ]; then export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1; fi
-export OMPI_MCA_btl_vader_single_copy_mechanism=none
-mpi() { local n=$1; shift; timeout 120 mpirun --oversubscribe -n "$n" "$@"; }
 root=$PWD
 
 # ---- the home pose: the static tensions are mmsim run's first row ----------------------------
@@ -90,17 +87,6 @@ PY
   ls "$tmp/s0"/workspace_margin_N.svg "$tmp/s0"/workspace_pos_err_max_mm.svg >/dev/null 2>&1 && grep -q '<path d="M' "$tmp/s0/workspace_margin_N.svg" &&
     pass "the polar maps are written" || fail "maps missing"
   cp "$tmp/s0/workspace.csv" "$tmp/ref.csv"
-  if ! command -v mpirun >/dev/null; then
-    fail "mpirun not found (openmpi-bin; make deps installs it)"
-  else
-    for n in 1 2; do
-      if mpi $n "$mmsim" workspace "$tmp/sky.json" --out "$tmp/m$n" >/dev/null 2>"$tmp/err"; then
-        cmp -s "$tmp/ref.csv" "$tmp/m$n/workspace.csv" && pass "mpirun -n $n: workspace.csv byte-identical" || fail "mpirun -n $n: workspace.csv differs"
-      else
-        fail "mpirun -n $n: $(tail -3 "$tmp/err")"
-      fi
-    done
-  fi
   # a cut journal (6 whole rows and half a line), --resume: the same bytes
   mkdir -p "$tmp/r"
   cp "$tmp/s0/workspace.spec.json" "$tmp/r/"
