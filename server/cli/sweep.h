@@ -61,4 +61,15 @@ int sweep_write_figures(const SweepSpec *s, char *const *rows, const char *dir, 
  * and the workspace's maps). */
 void sweep_colour(double f, char out[8]);
 
+/* A value scale over the finite values of v (n): linear over [min, max], or log10 when all are
+ * positive and span more than 100x (then lo, hi are log10); a single value gets +-0.5. */
+typedef struct SweepScale {
+  double lo, hi;
+  int log;
+} SweepScale;
+SweepScale sweep_scale_of(const double *v, long n);
+/* Where v falls on the scale, 0 .. 1 (NaN for v <= 0 on a log scale); and back. */
+double sweep_scale_frac(const SweepScale *sc, double v);
+double sweep_scale_value(const SweepScale *sc, double f);
+
 #endif

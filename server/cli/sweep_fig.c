@@ -64,13 +64,9 @@ static void labels(FILE *f, const char *xlabel, const char *ylabel) {
   fprintf(f, "<text transform=\"translate(24 %g) rotate(-90)\" text-anchor=\"middle\">%s</text>\n", (T + B) / 2, ylabel);
 }
 
-/* a value scale: linear or log10 over [lo, hi] */
-typedef struct Scale {
-  double lo, hi;
-  int log;
-} Scale;
+typedef SweepScale Scale;
 
-static Scale scale_of(const double *v, long n) {
+SweepScale sweep_scale_of(const double *v, long n) {
   Scale sc = {INFINITY, -INFINITY, 0};
   for (long i = 0; i < n; i++)
     if (isfinite(v[i])) sc.lo = fmin(sc.lo, v[i]), sc.hi = fmax(sc.hi, v[i]);
@@ -81,12 +77,12 @@ static Scale scale_of(const double *v, long n) {
   return sc;
 }
 
-static double frac(const Scale *sc, double v) {
+double sweep_scale_frac(const SweepScale *sc, double v) {
   double x = sc->log ? (v > 0 ? log10(v) : NAN) : v;
   return (x - sc->lo) / (sc->hi - sc->lo);
 }
 
-static double unfrac(const Scale *sc, double f) {
+double sweep_scale_value(const SweepScale *sc, double f) {
   double x = sc->lo + f * (sc->hi - sc->lo);
   return sc->log ? pow(10, x) : x;
 }
@@ -97,10 +93,10 @@ static void value_ticks(FILE *f, const Scale *sc, int vertical, double p0, doubl
     double fr = k / 5.0, p = p0 + fr * (p1 - p0);
     if (vertical)
       fprintf(f, "<line x1=\"%g\" y1=\"%g\" x2=\"%g\" y2=\"%g\" stroke=\"black\"/><text x=\"%g\" y=\"%g\" text-anchor=\"%s\">%.3g</text>\n",
-              at, p, at + (at == L ? -5 : 5), p, at + (at == L ? -8 : 8), p + 4, at == L ? "end" : "start", unfrac(sc, fr));
+              at, p, at + (at == L ? -5 : 5), p, at + (at == L ? -8 : 8), p + 4, at == L ? "end" : "start", sweep_scale_value(sc, fr));
     else
       fprintf(f, "<line x1=\"%g\" y1=\"%g\" x2=\"%g\" y2=\"%g\" stroke=\"black\"/><text x=\"%g\" y=\"%g\" text-anchor=\"middle\">%.3g</text>\n",
-              p, at, p, at + 5, p, at + 20, unfrac(sc, fr));
+              p, at, p, at + 5, p, at + 20, sweep_scale_value(sc, fr));
   }
 }
 
@@ -142,15 +138,15 @@ static void heat_map(FILE *f, const SweepSpec *s, const char *key, const double 
   int nx = s->axes[1].n, ny = s->axes[0].n;
   double cw = (R - L) / nx, ch = (B - T) / ny;
   char c[8], text[64], xl[200], yl[200];
-  Scale sc = scale_of(med, s->n_grid);
+  Scale sc = sweep_scale_of(med, s->n_grid);
   for (int j = 0; j < ny; j++)
     for (int i = 0; i < nx; i++) {
       double v = med[(long)j * nx + i], x = L + i * cw, y = B - (j + 1) * ch;
-      sweep_colour(frac(&sc, v), c);
+      sweep_colour(sweep_scale_frac(&sc, v), c);
       fprintf(f, "<rect x=\"%g\" y=\"%g\" width=\"%g\" height=\"%g\" fill=\"%s\"/>\n", x, y, cw, ch, isfinite(v) ? c : "#cccccc");
       if (nx <= 12 && ny <= 12)
         fprintf(f, "<text x=\"%g\" y=\"%g\" text-anchor=\"middle\" fill=\"%s\" font-size=\"11\">%.3g</text>\n", x + cw / 2,
-                y + ch / 2 + 4, frac(&sc, v) > 0.6 ? "black" : "white", v);
+                y + ch / 2 + 4, sweep_scale_frac(&sc, v) > 0.6 ? "black" : "white", v);
       if (matches_base(s, 0, j) && matches_base(s, 1, i))
         fprintf(f, "<rect x=\"%g\" y=\"%g\" width=\"%g\" height=\"%g\" fill=\"none\" stroke=\"white\" stroke-width=\"3\"/>\n",
                 x + 2, y + 2, cw - 4, ch - 4);
@@ -199,11 +195,11 @@ static void lines(FILE *f, const SweepSpec *s, const char *key, const double *me
   if (!px) return;
   double *py = px + n, *all = px + 2 * n;
   for (int i = 0; i < n; i++) all[i] = med[i], all[n + i] = lo[i], all[2 * n + i] = hi[i];
-  Scale ys = scale_of(all, 3L * n);
+  Scale ys = sweep_scale_of(all, 3L * n);
   for (int i = 0; i < n; i++) px[i] = L + (n > 1 ? (double)i / (n - 1) : 0.5) * (R - L);
   const double *series[3] = {med, lo, hi};
   for (int k = 0; k < (s->samples > 1 ? 3 : 1); k++) {
-    for (int i = 0; i < n; i++) py[i] = B - frac(&ys, series[k][i]) * (B - T);
+    for (int i = 0; i < n; i++) py[i] = B - sweep_scale_frac(&ys, series[k][i]) * (B - T);
     polyline(f, px, py, n, k ? "#1f77b4" : "#d62728", k ? " stroke-dasharray=\"6 4\"" : "");
   }
   for (int i = 0; i < n; i++) {
@@ -223,11 +219,11 @@ static void lines(FILE *f, const SweepSpec *s, const char *key, const double *me
 
 static void histogram(FILE *f, const char *key, const double *vals, long n) {
   long count[MAX_BINS] = {0}, m = 0, top = 1;
-  Scale sc = scale_of(vals, n);
+  Scale sc = sweep_scale_of(vals, n);
   for (long i = 0; i < n; i++) m += isfinite(vals[i]) != 0;
   int bins = (int)fmin(MAX_BINS, fmax(5, ceil(sqrt((double)m))));
   for (long i = 0; i < n; i++) {
-    double fr = frac(&sc, vals[i]);
+    double fr = sweep_scale_frac(&sc, vals[i]);
     if (!isfinite(fr)) continue;
     int b = (int)fmin(bins - 1, fmax(0, floor(fr * bins)));
     top = ++count[b] > top ? count[b] : top;

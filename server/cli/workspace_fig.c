@@ -7,6 +7,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #define PI 3.14159265358979323846
@@ -16,33 +17,18 @@
 #define TOP 80.0
 #define BOTTOM 580.0
 
-typedef struct Scale {
-  double lo, hi;
-  int log;
-} Scale;
+typedef SweepScale Scale;
 
-static Scale scale_of(const WorkspaceSpec *s, const WsRow *rows, int k) {
-  Scale sc = {INFINITY, -INFINITY, 0};
-  for (long i = 0; i < s->n_points; i++) {
-    double v = rows[i].v[k];
-    if (strcmp(rows[i].status, "ok") == 0 && isfinite(v)) sc.lo = fmin(sc.lo, v), sc.hi = fmax(sc.hi, v);
-  }
-  if (!(sc.lo <= sc.hi)) sc.lo = 0, sc.hi = 1;
-  sc.log = sc.lo > 0 && sc.hi / sc.lo > 100;
-  if (sc.log) sc.lo = log10(sc.lo), sc.hi = log10(sc.hi);
-  if (sc.hi - sc.lo < 1e-12 * (1 + fabs(sc.lo))) sc.lo -= 0.5, sc.hi += 0.5;
-  return sc;
-}
-
-static double frac(const Scale *sc, double v) {
-  double x = sc->log ? (v > 0 ? log10(v) : NAN) : v;
-  return (x - sc->lo) / (sc->hi - sc->lo);
+/* the scale of column k over the ok points */
+static Scale scale_of(const WorkspaceSpec *s, const WsRow *rows, int k, double *tmp) {
+  for (long i = 0; i < s->n_points; i++) tmp[i] = strcmp(rows[i].status, "ok") == 0 ? rows[i].v[k] : NAN;
+  return sweep_scale_of(tmp, s->n_points);
 }
 
 /* a cell's fill: grey for a failed point or no value */
 static void fill_of(const Scale *sc, const WsRow *r, int k, char out[8]) {
   if (strcmp(r->status, "ok") != 0 || !isfinite(r->v[k])) snprintf(out, 8, "#bbbbbb");
-  else sweep_colour(frac(sc, r->v[k]), out);
+  else sweep_colour(sweep_scale_frac(sc, r->v[k]), out);
 }
 
 static int crossed(const WsRow *r) { return isfinite(r->v[WS_FEASIBLE]) && r->v[WS_FEASIBLE] < 0.5; }
@@ -55,8 +41,8 @@ static void colour_bar(FILE *f, const Scale *sc) {
     fprintf(f, "<rect x=\"%g\" y=\"%.2f\" width=\"20\" height=\"%.2f\" fill=\"%s\"/>\n", BAR_X, BOTTOM - (k + 1) * h, h + 0.5, c);
   }
   for (int k = 0; k <= 5; k++) {
-    double fr = k / 5.0, x = sc->lo + fr * (sc->hi - sc->lo), y = BOTTOM - fr * (BOTTOM - TOP);
-    fprintf(f, "<text x=\"%g\" y=\"%.1f\">%.3g</text>\n", BAR_X + 26, y + 4, sc->log ? pow(10, x) : x);
+    double fr = k / 5.0, y = BOTTOM - fr * (BOTTOM - TOP);
+    fprintf(f, "<text x=\"%g\" y=\"%.1f\">%.3g</text>\n", BAR_X + 26, y + 4, sweep_scale_value(sc, fr));
   }
   if (sc->log) fprintf(f, "<text x=\"%g\" y=\"%g\">log scale</text>\n", BAR_X, BOTTOM + 20);
 }
@@ -139,6 +125,8 @@ static void box_map(FILE *f, const WorkspaceSpec *s, const WsRow *rows, int k, c
 }
 
 int ws_write_maps(const WorkspaceSpec *s, const WsRow *rows, const char *dir, char *err, size_t errlen) {
+  double *tmp = malloc((size_t)s->n_points * sizeof *tmp);
+  if (!tmp) return snprintf(err, errlen, "out of memory"), -1;
   for (int k = 0; k < WS_N_VALUES; k++) {
     int any = 0;
     for (long i = 0; i < s->n_points && !any; i++) any = isfinite(rows[i].v[k]);
@@ -146,8 +134,8 @@ int ws_write_maps(const WorkspaceSpec *s, const WsRow *rows, const char *dir, ch
     char path[4200];
     snprintf(path, sizeof path, "%s/workspace_%s.svg", dir, ws_value_names[k]);
     FILE *f = fopen(path, "w");
-    if (!f) return snprintf(err, errlen, "cannot write '%.4000s'", path), -1;
-    Scale sc = scale_of(s, rows, k);
+    if (!f) return free(tmp), snprintf(err, errlen, "cannot write '%.4000s'", path), -1;
+    Scale sc = scale_of(s, rows, k, tmp);
     fprintf(f, "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%g\" height=\"%g\" viewBox=\"0 0 %g %g\" "
                "font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n", W, H, W, H);
     fprintf(f, "<text x=\"%g\" y=\"30\" text-anchor=\"middle\" font-size=\"15\">%s of %s over the %s</text>\n", W / 2,
@@ -157,7 +145,8 @@ int ws_write_maps(const WorkspaceSpec *s, const WsRow *rows, const char *dir, ch
     else box_map(f, s, rows, k, &sc);
     colour_bar(f, &sc);
     fputs("</svg>\n", f);
-    if (fclose(f) != 0) return snprintf(err, errlen, "cannot write '%.4000s'", path), -1;
+    if (fclose(f) != 0) return free(tmp), snprintf(err, errlen, "cannot write '%.4000s'", path), -1;
   }
+  free(tmp);
   return 0;
 }
