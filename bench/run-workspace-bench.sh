@@ -34,7 +34,7 @@ best() { sort -g | head -1; }
 measure() {   # file, command...: one line "wall cpu" appended
   local f=$1; shift
   local TIMEFORMAT='%R %U %S'
-  { time "$@" >/dev/null 2>&1; } 2>"$tmp/time"
+  { time "$@" >"$tmp/out.txt" 2>/dev/null; } 2>"$tmp/time"
   awk '{ printf "%.3f %.3f\n", $1, $2 + $3 }' "$tmp/time" >>"$f"
 }
 echo "workspace bench: $(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg) at the start"
@@ -55,11 +55,14 @@ for r in $(seq "$cl_reps"); do
   for n in 1 2; do
     rm -rf "$tmp/c$n"
     measure "$tmp/n$n" timeout 900 mpirun --oversubscribe -n "$n" "$mmsim" workspace "$tmp/cl.json" --out "$tmp/c$n"
+    [ "$n" = 2 ] && sed -n 's/.*points per rank: //p' "$tmp/out.txt" >"$tmp/ranks"
   done
 done
 cmp -s "$tmp/c1/workspace.csv" "$tmp/c2/workspace.csv" || { echo "workspace bench: -n 1 and -n 2 maps differ"; exit 1; }
-w1=$(cut -d' ' -f1 "$tmp/n1" | best); w2=$(cut -d' ' -f1 "$tmp/n2" | best); c2=$(cut -d' ' -f2 "$tmp/n2" | best)
-awk -v w1="$w1" -v w2="$w2" -v c2="$c2" -v hold="$hold" -v la="$(cut -d' ' -f1-3 /proc/loadavg)" 'BEGIN {
-  printf "workspace bench: 13 x 24 LAR sky with closed_loop (%g s hold per point): mpirun -n 1 %.1f s, -n 2 %.1f s (CPU %.1f s), speed-up %.2fx; " \
-         "targets < 60 s on 2 ranks: %s, >= 1.8x: %s (load average %s at the end)\n",
-         hold, w1, w2, c2, w1 / w2, (w2 < 60 ? "met" : "MISSED"), (w1 / w2 >= 1.8 ? "met" : "MISSED"), la }'
+w1=$(cut -d' ' -f1 "$tmp/n1" | best); w2=$(cut -d' ' -f1 "$tmp/n2" | best)
+c1=$(cut -d' ' -f2 "$tmp/n1" | best); c2=$(cut -d' ' -f2 "$tmp/n2" | best)
+awk -v w1="$w1" -v w2="$w2" -v c1="$c1" -v c2="$c2" -v hold="$hold" -v ranks="$(cat "$tmp/ranks")" -v la="$(cut -d' ' -f1-3 /proc/loadavg)" 'BEGIN {
+  printf "workspace bench: 13 x 24 LAR sky with closed_loop (%g s hold per point): mpirun -n 1 %.1f s wall (CPU %.1f s), -n 2 %.1f s wall " \
+         "(CPU %.1f s), speed-up %.2fx; targets < 60 s on 2 ranks: %s, >= 1.8x: %s (points per rank %s; load average %s at the end: on a shared " \
+         "machine the wall times are mostly the others\047 load; the CPU times are the steadier measure)\n",
+         hold, w1, c1, w2, c2, w1 / w2, (w2 < 60 ? "met" : "MISSED"), (w1 / w2 >= 1.8 ? "met" : "MISSED"), ranks, la }'

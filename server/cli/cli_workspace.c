@@ -249,9 +249,12 @@ int cli_workspace(int argc, char **argv) {
   if ((rc = par_agree_max(&w, rc)) == 0 && (rc = sweep_engine_run(&jobs, &w, o.out_dir, o.resume, &res, err, sizeof err)) != 0 &&
       w.rank == 0)
     fprintf(stderr, "mmsim workspace: %s\n", err);
-  if (rc == 0 && w.rank == 0 && (rc = write_all(&s, &res, o.out_dir)) == 0)
-    printf("workspace: %ld points (%ld now, %ld failed) on %d process%s in %.3g s; %s/workspace.csv\n", s.n_points, res.total,
+  if (rc == 0 && w.rank == 0 && (rc = write_all(&s, &res, o.out_dir)) == 0) {
+    printf("workspace: %ld points (%ld now, %ld failed) on %d process%s in %.3g s; %s/workspace.csv", s.n_points, res.total,
            res.failed, w.size, w.size > 1 ? "es" : "", res.wall_s, o.out_dir);
+    for (int r = 0; w.size > 1 && r < w.size; r++) printf("%s%ld", r ? ", " : "; points per rank: ", res.rank_runs[r]);
+    printf("\n");
+  }
   sweep_result_free(&res, s.n_points);
   free(ctx.work);
   free(ctx.hold);
