@@ -99,8 +99,9 @@ check-layers:
 	if [ -n "$$bad" ]; then echo "layer violation (codec includes lws or IDA): $$bad"; exit 1; fi; \
 	bad=$$(grep -lE '#include *<mpi\.h>' $$(find server -name '*.[ch]' -not -path 'server/mpi/*') 2>/dev/null); \
 	if [ -n "$$bad" ]; then echo "layer violation (MPI outside server/mpi): $$bad"; exit 1; fi; \
-	bad=$$(grep -lE '#include *"mpi/' $$(find server -name '*.[ch]' -not -path 'server/mpi/*' -not -name 'cli_sweep.c') 2>/dev/null); \
-	if [ -n "$$bad" ]; then echo "layer violation (only mmsim sweep may call server/mpi): $$bad"; exit 1; fi; \
+	bad=$$(grep -lE '#include *"mpi/' $$(find server -name '*.[ch]' -not -path 'server/mpi/*' -not -name 'sweep_engine.[ch]' \
+	  -not -name 'cli_sweep.c' -not -name 'cli_workspace.c') 2>/dev/null); \
+	if [ -n "$$bad" ]; then echo "layer violation (only the sweep engine and its commands may call server/mpi): $$bad"; exit 1; fi; \
 	bad=$$(grep -lE '#include *<(libwebsockets|sundials/|ida/)' server/room/*.[ch] 2>/dev/null); \
 	if [ -n "$$bad" ]; then echo "layer violation (room includes lws or IDA): $$bad"; exit 1; fi
 
@@ -132,6 +133,7 @@ test: build
 bench: build $(BENCH_BIN)
 	@for b in $(BENCH_BIN); do $$b || exit 1; done
 	@bash bench/run-sweep-bench.sh $(MMSIM) $(BUILD)/bench/bench_sweep
+	@bash bench/run-workspace-bench.sh $(MMSIM)
 	@if [ -f bench/run-bench.sh ]; then bash bench/run-bench.sh $(MMSIM); fi
 	@/usr/bin/python3 bench/churn.py $(MMSIM)
 
@@ -179,7 +181,7 @@ sanitize: deps
 # meaningful (ASan's default holds 256 MB); tests/lsan.supp names the leaks that are
 # libwebsockets' own.
 ASAN_SKIP := test_dockerfile.sh test_server_load.py test_server_stream.py test_server_afap.py \
-  test_server_commands.py test_server_budget.py test_cli_sweep.sh test_cli_sweep_spatial.sh
+  test_server_commands.py test_server_budget.py test_cli_sweep.sh test_cli_sweep_spatial.sh test_cli_workspace_mpi.sh
 integration-asan: deps
 	@$(ASAN_MAKE) build
 	@ASAN_OPTIONS="quarantine_size_mb=1:thread_local_quarantine_size_kb=64$${ASAN_OPTIONS:+:$$ASAN_OPTIONS}" \

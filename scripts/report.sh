@@ -438,5 +438,7 @@ PY
 # ---- the tethers: the LAR on rigid rods beside elastic catenaries (issue 21) ------------------
 say "the LAR on catenary tethers (scripts/report_tethers.py)"
 python3 scripts/report_tethers.py "$mmsim" "$tmp" >>"$out.tmp"
+# ---- sky coverage (issue 24): scripts/report_workspace.sh -------------------------------------
+bash scripts/report_workspace.sh "$mmsim" "$tmp" >>"$out.tmp"
 mv "$out.tmp" "$out"
 say "wrote $out"

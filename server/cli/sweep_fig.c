@@ -45,8 +45,7 @@ static void axis_label(const SweepSpec *s, int a, char *buf, size_t n) {
            s->axes[a].spacing == SWEEP_LOGSPACE ? ", log scale" : "");
 }
 
-/* viridis at f in [0, 1] */
-static void colour(double f, char out[8]) {
+void sweep_colour(double f, char out[8]) {
   static const int stops[5][3] = {{68, 1, 84}, {59, 82, 139}, {33, 145, 140}, {94, 201, 98}, {253, 231, 37}};
   f = isfinite(f) ? fmin(1, fmax(0, f)) * 4 : 0;
   int i = f >= 4 ? 3 : (int)f;
@@ -67,13 +66,9 @@ static void labels(FILE *f, const char *xlabel, const char *ylabel) {
   fprintf(f, "<text transform=\"translate(24 %g) rotate(-90)\" text-anchor=\"middle\">%s</text>\n", (T + B) / 2, ylabel);
 }
 
-/* a value scale: linear or log10 over [lo, hi] */
-typedef struct Scale {
-  double lo, hi;
-  int log;
-} Scale;
+typedef SweepScale Scale;
 
-static Scale scale_of(const double *v, long n) {
+SweepScale sweep_scale_of(const double *v, long n) {
   Scale sc = {INFINITY, -INFINITY, 0};
   for (long i = 0; i < n; i++)
     if (isfinite(v[i])) sc.lo = fmin(sc.lo, v[i]), sc.hi = fmax(sc.hi, v[i]);
@@ -84,12 +79,12 @@ static Scale scale_of(const double *v, long n) {
   return sc;
 }
 
-static double frac(const Scale *sc, double v) {
+double sweep_scale_frac(const SweepScale *sc, double v) {
   double x = sc->log ? (v > 0 ? log10(v) : NAN) : v;
   return (x - sc->lo) / (sc->hi - sc->lo);
 }
 
-static double unfrac(const Scale *sc, double f) {
+double sweep_scale_value(const SweepScale *sc, double f) {
   double x = sc->lo + f * (sc->hi - sc->lo);
   return sc->log ? pow(10, x) : x;
 }
@@ -105,11 +100,11 @@ static int value_ticks(FILE *f, const Scale *sc, int vertical, double p0, double
   int widest = 0, distinct = 0, n = steps < 6 ? steps : 6;
   double base = 0;
   for (int pass = 0; pass < 2 && !distinct; pass++) {
-    base = pass ? unfrac(sc, 0) : 0;
+    base = pass ? sweep_scale_value(sc, 0) : 0;
     for (int prec = 3; prec <= (pass ? 12 : 6) && !distinct; prec++) {
       distinct = 1;
       for (int k = 0; k <= n; k++) {
-        snprintf(t[k], sizeof t[k], pass ? "%+.*g" : "%.*g", prec, unfrac(sc, (double)k / steps) - base);
+        snprintf(t[k], sizeof t[k], pass ? "%+.*g" : "%.*g", prec, sweep_scale_value(sc, (double)k / steps) - base);
         if (k && strcmp(t[k], t[k - 1]) == 0) distinct = 0;
       }
     }
@@ -173,15 +168,15 @@ static void heat_map(FILE *f, const SweepSpec *s, const char *key, const double 
   int nx = s->axes[1].n, ny = s->axes[0].n;
   double cw = (R - L) / nx, ch = (B - T) / ny;
   char c[8], text[64], xl[200], yl[200];
-  Scale sc = scale_of(med, s->n_grid);
+  Scale sc = sweep_scale_of(med, s->n_grid);
   for (int j = 0; j < ny; j++)
     for (int i = 0; i < nx; i++) {
       double v = med[(long)j * nx + i], x = L + i * cw, y = B - (j + 1) * ch;
-      colour(frac(&sc, v), c);
+      sweep_colour(sweep_scale_frac(&sc, v), c);
       fprintf(f, "<rect x=\"%g\" y=\"%g\" width=\"%g\" height=\"%g\" fill=\"%s\"/>\n", x, y, cw, ch, isfinite(v) ? c : "#cccccc");
       if (nx <= 12 && ny <= 12)
         fprintf(f, "<text x=\"%g\" y=\"%g\" text-anchor=\"middle\" fill=\"%s\" font-size=\"11\">%.3g</text>\n", x + cw / 2,
-                y + ch / 2 + 4, frac(&sc, v) > 0.6 ? "black" : "white", v);
+                y + ch / 2 + 4, sweep_scale_frac(&sc, v) > 0.6 ? "black" : "white", v);
       if (matches_base(s, 0, j) && matches_base(s, 1, i))
         fprintf(f, "<rect x=\"%g\" y=\"%g\" width=\"%g\" height=\"%g\" fill=\"none\" stroke=\"white\" stroke-width=\"3\"/>\n",
                 x + 2, y + 2, cw - 4, ch - 4);
@@ -197,7 +192,7 @@ static void heat_map(FILE *f, const SweepSpec *s, const char *key, const double 
       fprintf(f, "<text x=\"%g\" y=\"%g\" text-anchor=\"end\" font-size=\"10\">%s</text>\n", L - 6, B - (j + 0.5) * ch + 4, text);
   /* the colour bar */
   for (int k = 0; k < 50; k++) {
-    colour((k + 0.5) / 50, c);
+    sweep_colour((k + 0.5) / 50, c);
     fprintf(f, "<rect x=\"%g\" y=\"%g\" width=\"20\" height=\"%g\" fill=\"%s\"/>\n", R + 30, B - (k + 1) * (B - T) / 50, (B - T) / 50 + 0.5, c);
   }
   char off[32], ct[160];
@@ -237,11 +232,11 @@ static void lines(FILE *f, const SweepSpec *s, int a, const char *key, const dou
   if (!px) return;
   double *py = px + n, *all = px + 2 * n;
   for (int i = 0; i < n; i++) all[i] = med[i], all[n + i] = lo[i], all[2 * n + i] = hi[i];
-  Scale ys = scale_of(all, 3L * n);
+  Scale ys = sweep_scale_of(all, 3L * n);
   for (int i = 0; i < n; i++) px[i] = L + (n > 1 ? (double)i / (n - 1) : 0.5) * (R - L);
   const double *series[3] = {med, lo, hi};
   for (int k = 0; k < (per > 1 ? 3 : 1); k++) {
-    for (int i = 0; i < n; i++) py[i] = B - frac(&ys, series[k][i]) * (B - T);
+    for (int i = 0; i < n; i++) py[i] = B - sweep_scale_frac(&ys, series[k][i]) * (B - T);
     polyline(f, px, py, n, k ? "#1f77b4" : "#d62728", k ? " stroke-dasharray=\"6 4\"" : "");
   }
   for (int i = 0; i < n; i++) {
@@ -263,11 +258,11 @@ static void lines(FILE *f, const SweepSpec *s, int a, const char *key, const dou
 
 static void histogram(FILE *f, const char *key, const double *vals, long n) {
   long count[MAX_BINS] = {0}, m = 0, top = 1;
-  Scale sc = scale_of(vals, n);
+  Scale sc = sweep_scale_of(vals, n);
   for (long i = 0; i < n; i++) m += isfinite(vals[i]) != 0;
   int bins = (int)fmin(MAX_BINS, fmax(5, ceil(sqrt((double)m))));
   for (long i = 0; i < n; i++) {
-    double fr = frac(&sc, vals[i]);
+    double fr = sweep_scale_frac(&sc, vals[i]);
     if (!isfinite(fr)) continue;
     int b = (int)fmin(bins - 1, fmax(0, floor(fr * bins)));
     top = ++count[b] > top ? count[b] : top;

@@ -117,7 +117,7 @@ static int read_cable(const cJSON *o, const char *path, Robot *r, RobotCable *c,
   c->EA = 0.0;
   if (ea) {
     if (codec_read_number(ea, f, &c->EA, err, errlen)) return -1;
-    if (!(c->EA > 0)) return codec_errorf(err, errlen, "%s: must be > 0 (got %g)", f, c->EA);
+    if (!(c->EA > 0)) return codec_errorf(err, errlen, "%s: must be > 0 N (got %.17g)", f, c->EA);
   } else if (c->model == ROBOT_CABLE_CATENARY) {
     return codec_errorf(err, errlen, "%s: missing (a catenary cable needs its axial stiffness, N)", f);
   }

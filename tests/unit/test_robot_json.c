@@ -50,6 +50,7 @@ static void lar_file_is_the_issues_robot(void **state) {
   assert_int_equal(r.n_bodies, 2);
   assert_int_equal(r.n_cables, 16);
   assert_int_equal(r.n_loads, 1);
+  for (int i = 0; i < 16; i++) assert_close(r.cable[i].EA, i < 8 ? 1e7 : 1e6, 0);   /* assumed (docs/robot.md) */
   spatial_home(&r, &d);
   spatial_kinematics(&r, &d);
   double weight = r.body[0].mass + r.body[1].mass;
@@ -105,7 +106,7 @@ static void catenary_file_round_trips(void **state) {
   for (int i = 0; i < r.n_cables; i++) {
     int tether = r.cable[i].anchor == ROBOT_GROUND;
     assert_int_equal(r.cable[i].model, tether ? ROBOT_CABLE_CATENARY : ROBOT_CABLE_RIGID);
-    assert_true(r.cable[i].EA == (tether ? 1e7 : 0.0));
+    assert_true(r.cable[i].EA == (tether ? 1e7 : 1e6));
     assert_int_equal(rigid.cable[i].model, ROBOT_CABLE_RIGID);
     rigid.cable[i].model = r.cable[i].model;
     rigid.cable[i].EA = r.cable[i].EA;
@@ -152,6 +153,8 @@ static void bad_robots_name_the_field(void **state) {
     {"{\"dim\": 3, \"bodies\": [" BODY3 "], \"cables\": [" CABLEC(", \"model\": \"catenary\", \"EA\": \"NaN\"") "]}", "cables[0].EA: expected a number"},
     {"{\"dim\": 3, \"bodies\": [" BODY3 "], \"cables\": [" CABLEC(", \"model\": \"rope\", \"EA\": 1") "]}", "cables[0].model: expected \"rigid\" or \"catenary\" (got 'rope')"},
     {"{\"dim\": 3, \"bodies\": [" BODY3 "], \"cables\": [" CABLEC(", \"model\": 1") "]}", "cables[0].model: expected \"rigid\" or \"catenary\""},
+    {"{\"dim\": 3, \"bodies\": [" BODY3 "], \"cables\": [{\"anchor\": \"ground\", \"anchor_point\": [1, 0, 0], \"body\": \"P\", \"point\": [0, 0, 0], \"density\": 0.1, \"tension_limits\": [-10, 10], \"EA\": 0}]}", "cables[0].EA: must be > 0 N"},
+    {"{\"dim\": 3, \"bodies\": [" BODY3 "], \"cables\": [{\"anchor\": \"ground\", \"anchor_point\": [1, 0, 0], \"body\": \"P\", \"point\": [0, 0, 0], \"density\": 0.1, \"tension_limits\": [-10, 10], \"EA\": \"stiff\"}]}", "cables[0].EA: expected a number"},
   };
   for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
     Robot r;
