@@ -209,4 +209,12 @@ cJSON *codec_spatial_scenario_to_json(const SpatialDef *def);
  * codec_robot_path says. */
 int codec_scenario_doc_is_spatial(const cJSON *doc, const char *base_dir);
 
+/* A scenario's "controller" or a set_controller command's (path "controller" or the command's
+ * field), controller_json.c: -1 with err naming the field, *out unchanged. */
+int codec_controller_from_json(const cJSON *obj, const char *path, const Robot *r, SpatialController *out, char *err,
+                               size_t errlen);
+/* {"law"[, "omega_n", "zeta" keyed by body]}; NULL if out of memory. */
+cJSON *codec_controller_to_json(const Robot *r, const SpatialController *c);
+const char *codec_controller_law_name(SpatialLaw law);
+
 #endif

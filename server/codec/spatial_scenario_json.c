@@ -137,7 +137,7 @@ void codec_spatial_scenario_free(SpatialDef *def) {
 
 int codec_spatial_scenario_from_json(const cJSON *obj, SpatialDef *out, const char *base_dir, char *err, size_t errlen) {
   static const char *const keys[] = {"name", "description", "robot", "trajectory", "disturbances", "gains", "resolver",
-                                     "tau_min", "solver", "duration", "output_rate", "end", "force_limit", NULL};
+                                     "tau_min", "solver", "duration", "output_rate", "end", "force_limit", "controller", NULL};
   SpatialDef *def = calloc(1, sizeof *def);
   const cJSON *it;
   int rc = -1;
@@ -168,7 +168,8 @@ int codec_spatial_scenario_from_json(const cJSON *obj, SpatialDef *out, const ch
     goto done;
   }
   if (codec_scenario_robot(it, base_dir, &def->robot, err, errlen)) goto done;
-  if (def->robot.dim == 2) {
+  /* a scenario with a controller runs here whatever its robot (the planar model has pd only) */
+  if (def->robot.dim == 2 && !cJSON_GetObjectItemCaseSensitive(obj, "controller")) {
     ModelParams p;
     char msg[512];
     if (codec_robot_params(&def->robot, &p, msg, sizeof msg) == 0) {
@@ -200,6 +201,9 @@ int codec_spatial_scenario_from_json(const cJSON *obj, SpatialDef *out, const ch
     goto done;
   }
   if (read_gains(it, def, err, errlen)) goto done;
+  if ((it = cJSON_GetObjectItemCaseSensitive(obj, "controller")) &&
+      codec_controller_from_json(it, "controller", &def->robot, &def->ctrl, err, errlen))
+    goto done;
   if ((it = cJSON_GetObjectItemCaseSensitive(obj, "resolver"))) {
     if (cJSON_IsString(it) && strcmp(it->valuestring, "pinv") == 0) def->resolver = SIM_RESOLVER_PINV;
     else if (cJSON_IsString(it) && strcmp(it->valuestring, "feasible") == 0) def->resolver = SIM_RESOLVER_FEASIBLE;
@@ -259,7 +263,8 @@ int codec_scenario_doc_is_spatial(const cJSON *doc, const char *base_dir) {
   /* a robot that does not load is the planar reader's to report */
   if (r && codec_scenario_robot(it, base_dir, r, err, sizeof err) == 0) {
     ModelParams p;
-    spatial = r->dim == 3 || codec_robot_params(r, &p, err, sizeof err) != 0;
+    spatial = r->dim == 3 || codec_robot_params(r, &p, err, sizeof err) != 0 ||
+              cJSON_GetObjectItemCaseSensitive(doc, "controller") != NULL;
   }
   free(r);
   return spatial;
@@ -339,6 +344,13 @@ cJSON *codec_spatial_scenario_to_json(const SpatialDef *def) {
     double kp2[3] = {kp[0], kp[1], kp[5]}, kd2[3] = {kd[0], kd[1], kd[5]};
     add_nums(g, "kp", r->dim == 2 ? kp2 : kp, r->dim == 2 ? 3 : 6, &ok);
     add_nums(g, "kd", r->dim == 2 ? kd2 : kd, r->dim == 2 ? 3 : 6, &ok);
+  }
+  {
+    /* the paper's shape keeps its controller so that it reads back onto this model */
+    ModelParams p;
+    char msg[256];
+    if (def->ctrl.law != SPATIAL_LAW_PD || (r->dim == 2 && codec_robot_params(r, &p, msg, sizeof msg) == 0))
+      add(o, "controller", codec_controller_to_json(r, &def->ctrl), &ok);
   }
   add(o, "resolver", cJSON_CreateString(def->resolver == SIM_RESOLVER_FEASIBLE ? "feasible" : "pinv"), &ok);
   tau = add(o, "tau_min", cJSON_CreateObject(), &ok);

@@ -84,24 +84,83 @@ int sctl_min_norm(const Robot *r, const SpatialData *d, const double *wrench, Sc
   return min_norm(r, w, r->n_cables, wrench, tau);
 }
 
-int sctl_control(const Robot *r, const SpatialData *d, const SpatialGains *gains, SimResolver resolver,
-                 const double *tau_pre, const SpatialTarget *des, SctlWork *w, SctlOut *out) {
-  int nc = r->n_cables;
-  spatial_static_load(r, d, out->wrench);
+void sctl_forget(SctlWork *w) { w->have_last = 0; }
+
+/* the rotation-vector error of q_d (x) q^-1 (world frame) of body j */
+static void rot_error(const SpatialData *d, const SpatialTarget *des, int j, double er[3]) {
+  const double *q = d->q[j];
+  double qn = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  double qinv[4] = {q[0] / qn, -q[1] / qn, -q[2] / qn, -q[3] / qn}, dq[4];
+  spatial_quat_mul(des->q[j], qinv, dq);
+  spatial_quat_to_rotvec(dq, er);
+}
+
+/* out = M acc + h, M row-major n x n */
+static void mass_times(const double *M, const double *h, const double *acc, int n, double *out) {
+  for (int a = 0; a < n; a++) {
+    double v = h[a];
+    for (int c = 0; c < n; c++) v += M[a * n + c] * acc[c];
+    out[a] = v;
+  }
+}
+
+/* The wrench asked of the cables by the law (spatial_sim.h, SpatialController): pd and pd_ff
+ * add the PD terms to the static load at q (pd, Fig. 15) or to the inverse dynamics of the
+ * desired motion (pd_ff); ctc is the computed torque of CASPR's ComputedTorqueController. */
+static void law_wrench(const Robot *r, const SpatialData *d, const SpatialGains *gains, const SpatialController *ctl,
+                       const SpatialTarget *des, SctlWork *w, double *wrench) {
+  int n = spatial_ndof(r);
+  if (ctl->law == SPATIAL_LAW_CTC) {
+    for (int j = 0; j < r->n_bodies; j++) {
+      double er[3];
+      rot_error(d, des, j, er);
+      for (int k = 0; k < 6; k++) {
+        double wn = ctl->omega_n[j][k], kp = wn * wn, kd = 2 * ctl->zeta[j][k] * wn;
+        double e = k < 3 ? des->p[j][k] - d->p[j][k] : er[k - 3];
+        double ed = k < 3 ? des->v[j][k] - d->v[j][k] : des->w[j][k - 3] - d->w[j][k - 3];
+        double ad = k < 3 ? des->a[j][k] : des->alpha[j][k - 3];
+        w->acc[6 * j + k] = ad + kd * ed + kp * e;
+      }
+    }
+    spatial_mass_bias(r, d, w->M, w->h);
+    mass_times(w->M, w->h, w->acc, n, wrench);
+    return;
+  }
+  if (ctl->law == SPATIAL_LAW_PD_FF) {
+    SpatialData *dd = &w->dd;
+    for (int j = 0; j < r->n_bodies; j++) {
+      memcpy(dd->p[j], des->p[j], sizeof dd->p[j]);
+      memcpy(dd->q[j], des->q[j], sizeof dd->q[j]);
+      memcpy(dd->v[j], des->v[j], sizeof dd->v[j]);
+      memcpy(dd->w[j], des->w[j], sizeof dd->w[j]);
+      memcpy(w->acc + 6 * j, des->a[j], sizeof des->a[j]);
+      memcpy(w->acc + 6 * j + 3, des->alpha[j], sizeof des->alpha[j]);
+    }
+    spatial_kinematics(r, dd);
+    spatial_velocity(r, dd);
+    spatial_mass_bias(r, dd, w->M, w->h);
+    mass_times(w->M, w->h, w->acc, n, wrench);
+  } else {
+    spatial_static_load(r, d, wrench);
+  }
   for (int j = 0; j < r->n_bodies; j++) {
     const SpatialGains *g = &gains[j];
-    const double *q = d->q[j];
-    double qn = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-    double qinv[4] = {q[0] / qn, -q[1] / qn, -q[2] / qn, -q[3] / qn}, dq[4], er[3];
-    spatial_quat_mul(des->q[j], qinv, dq);
-    spatial_quat_to_rotvec(dq, er);
+    double er[3];
+    rot_error(d, des, j, er);
     for (int k = 0; k < 3; k++) {
-      out->wrench[6 * j + k] += g->kp[k] * (des->p[j][k] - d->p[j][k]) + g->kd[k] * (des->v[j][k] - d->v[j][k]);
-      out->wrench[6 * j + 3 + k] += g->kp[3 + k] * er[k] + g->kd[3 + k] * (des->w[j][k] - d->w[j][k]);
+      wrench[6 * j + k] += g->kp[k] * (des->p[j][k] - d->p[j][k]) + g->kd[k] * (des->v[j][k] - d->v[j][k]);
+      wrench[6 * j + 3 + k] += g->kp[3 + k] * er[k] + g->kd[3 + k] * (des->w[j][k] - d->w[j][k]);
     }
   }
+}
+
+int sctl_control(const Robot *r, const SpatialData *d, const SpatialGains *gains, const SpatialController *ctl,
+                 SimResolver resolver, const double *tau_pre, const SpatialTarget *des, SctlWork *w, SctlOut *out) {
+  int nc = r->n_cables, failed = 0;
+  law_wrench(r, d, gains, ctl, des, w, out->wrench);
   spatial_wrench_matrix(r, d, w->W);
   out->infeasible = 0;
+  out->held = 0;
   if (resolver == SIM_RESOLVER_FEASIBLE) {
     for (int i = 0; i < nc; i++) {
       const RobotCable *c = &r->cable[i];
@@ -114,9 +173,22 @@ int sctl_control(const Robot *r, const SpatialData *d, const SpatialGains *gains
       memcpy(w->Wr + a * nc, w->W + w->rows[a] * nc, sizeof(double) * (size_t)nc);
     }
     int rc = tlp_solve(w->lp, w->Wr, w->b, w->lo, w->hi, out->tau_cmd);
-    if (rc < 0) return -1;
+    failed = rc < 0;
     out->infeasible = rc == 1;
-  } else if (min_norm(r, w, nc, out->wrench, out->tau_cmd)) {
+  } else {
+    failed = min_norm(r, w, nc, out->wrench, out->tau_cmd) != 0;
+  }
+  if (ctl->law == SPATIAL_LAW_CTC) {
+    /* a tension-distribution failure keeps the last feasible tensions (counted by the sim) */
+    if (failed || out->infeasible) {
+      if (!w->have_last) return -1;
+      memcpy(out->tau_cmd, w->tau_last, sizeof(double) * (size_t)nc);
+      out->held = 1;
+    } else {
+      memcpy(w->tau_last, out->tau_cmd, sizeof(double) * (size_t)nc);
+      w->have_last = 1;
+    }
+  } else if (failed) {
     return -1;
   }
   for (int i = 0; i < nc; i++) {

@@ -16,6 +16,10 @@ typedef struct SctlWork {
   double N[ROBOT_MAX_DOF * ROBOT_MAX_DOF];       /* W W^T, column-major */
   double y[ROBOT_MAX_DOF], b[ROBOT_MAX_DOF];
   double lo[ROBOT_MAX_CABLES], hi[ROBOT_MAX_CABLES];
+  double M[ROBOT_MAX_DOF * ROBOT_MAX_DOF], h[ROBOT_MAX_DOF], acc[ROBOT_MAX_DOF];   /* pd_ff, ctc */
+  SpatialData dd;                                /* pd_ff: the desired state */
+  double tau_last[ROBOT_MAX_CABLES];             /* ctc: the last feasible tensions */
+  int have_last;
   TensionLP *lp;
 } SctlWork;
 
@@ -24,6 +28,7 @@ typedef struct SctlOut {
   double tau_cmd[ROBOT_MAX_CABLES], tau[ROBOT_MAX_CABLES];
   unsigned char saturated[ROBOT_MAX_CABLES], push[ROBOT_MAX_CABLES];
   unsigned char infeasible;
+  unsigned char held;                            /* ctc: the resolver failed, tau_last applied */
 } SctlOut;
 
 /* 0 ok, -1 out of memory (the LP). */
@@ -36,9 +41,13 @@ void sctl_free(SctlWork *w);
 int sctl_min_norm(const Robot *r, const SpatialData *d, const double *wrench, SctlWork *w, double *tau);
 
 /* Needs spatial_kinematics and spatial_velocity done on d; g is the desired motion (its
- * accelerations are not used: no acceleration feedforward, as in the paper). 0 ok, -1 if the
- * resolver failed (singular W, LP failure). */
-int sctl_control(const Robot *r, const SpatialData *d, const SpatialGains *gains, SimResolver resolver,
-                 const double *tau_pre, const SpatialTarget *g, SctlWork *w, SctlOut *out);
+ * accelerations are used by pd_ff and ctc only; pd has no acceleration feedforward, as in the
+ * paper). 0 ok, -1 if the resolver failed (singular W, LP failure) and, under ctc, no feasible
+ * tensions were found before to hold. */
+int sctl_control(const Robot *r, const SpatialData *d, const SpatialGains *gains, const SpatialController *ctl,
+                 SimResolver resolver, const double *tau_pre, const SpatialTarget *g, SctlWork *w, SctlOut *out);
+
+/* Forget the tensions ctc holds on a failure (a restart from t = 0). */
+void sctl_forget(SctlWork *w);
 
 #endif

@@ -128,6 +128,21 @@ int ssim_check_def(const SpatialDef *def, char *err, size_t errlen) {
   if (!(def->output_rate > 0) || !isfinite(def->output_rate)) return snprintf(err, errlen, "output_rate: must be > 0"), -1;
   if (!(def->force_limit > 0) || !isfinite(def->force_limit)) return snprintf(err, errlen, "force_limit: must be > 0"), -1;
   if (def->end_mode != SIM_END_HOLD && def->end_mode != SIM_END_RESTART) return snprintf(err, errlen, "end: must be hold or restart"), -1;
+  return ssim_check_controller(r, &def->ctrl, err, errlen);
+}
+
+int ssim_check_controller(const Robot *r, const SpatialController *c, char *err, size_t errlen) {
+  if (c->law != SPATIAL_LAW_PD && c->law != SPATIAL_LAW_PD_FF && c->law != SPATIAL_LAW_CTC)
+    return snprintf(err, errlen, "controller.law: must be pd, pd_ff or ctc"), -1;
+  if (c->law != SPATIAL_LAW_CTC) return 0;
+  int rows[ROBOT_MAX_DOF], n = spatial_dof_rows(r, rows);
+  for (int a = 0; a < n; a++) {
+    int j = rows[a] / 6, k = rows[a] % 6;
+    if (!(c->omega_n[j][k] > 0) || !isfinite(c->omega_n[j][k]))
+      return snprintf(err, errlen, "controller.omega_n.%s: must be finite and > 0", r->body[j].name), -1;
+    if (!(c->zeta[j][k] >= 0) || !isfinite(c->zeta[j][k]))
+      return snprintf(err, errlen, "controller.zeta.%s: must be finite and >= 0", r->body[j].name), -1;
+  }
   return 0;
 }
 
@@ -162,7 +177,7 @@ static int control_at(SpatialSim *s, double t, const double *y) {
     if (!(d->L[i] > 1e-9)) return 1;
   spatial_velocity(r, d);
   ssim_desired(&s->def, t, g);
-  if (sctl_control(r, d, s->def.gains, s->def.resolver, s->def.tau_pre, g, &s->cw, &s->co))
+  if (sctl_control(r, d, s->def.gains, &s->def.ctrl, s->def.resolver, s->def.tau_pre, g, &s->cw, &s->co))
     return 1;
   return 0;
 }
@@ -292,6 +307,7 @@ static void fill_frame(SpatialSim *s) {
     f->push[i] = s->co.push[i];
   }
   f->infeasible = s->co.infeasible;
+  f->held = s->co.held;
   f->failed = s->failed;
   fill_stats(s);
 }
@@ -414,6 +430,7 @@ static void judge(SpatialSim *s) {
   if (push) s->base.push_time += dt;
   if (sat) s->base.saturated_time += dt;
   if (s->co.infeasible) s->base.infeasible_time += dt;
+  s->frame.held_samples += s->co.held;
   s->t_judged = s->t;
 }
 
@@ -497,6 +514,8 @@ static int start(SpatialSim *s) {
   s->dist_t = NAN;
   s->failed = 0;
   s->err[0] = '\0';
+  s->frame.held_samples = 0;
+  sctl_forget(&s->cw);
   if (restart(s)) {
     s->failed = 1;
     fill_frame(s);
@@ -563,6 +582,12 @@ int ssim_set_resolver(SpatialSim *s, SimResolver r, char *err, size_t errlen) {
     s->def.resolver = was;
     return -1;
   }
+  return apply_change(s, err, errlen);
+}
+
+int ssim_set_controller(SpatialSim *s, const SpatialController *c, char *err, size_t errlen) {
+  if (ssim_check_controller(&s->def.robot, c, err, errlen)) return -1;
+  s->def.ctrl = *c;
   return apply_change(s, err, errlen);
 }
 

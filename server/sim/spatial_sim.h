@@ -16,6 +16,17 @@ typedef struct SpatialGains {
   double kp[6], kd[6];
 } SpatialGains;
 
+/* The control law (docs/sim.md, "Control laws"): pd, today's PD per body plus the static-load
+ * feedforward; pd_ff, PD plus the inverse-dynamics feedforward M(q_d) a_d + h(q_d, v_d);
+ * ctc, computed torque M(q) (a_d + K_D e' + K_P e) + h(q, v) with K_P = omega_n^2 and
+ * K_D = 2 zeta omega_n per body and axis (x, y, z, about x, y, z). */
+typedef enum SpatialLaw { SPATIAL_LAW_PD = 0, SPATIAL_LAW_PD_FF, SPATIAL_LAW_CTC } SpatialLaw;
+typedef struct SpatialController {
+  SpatialLaw law;
+  double omega_n[ROBOT_MAX_BODIES][6];        /* rad/s, ctc only */
+  double zeta[ROBOT_MAX_BODIES][6];           /* 1, ctc only */
+} SpatialController;
+
 /* Desired motion: per body, a cubic s = 3u^2 - 2u^3, u = t / T clipped to [0, 1], from the pose
  * (from, the robot's home orientation q0) to (to, exp(rot) q0), rot a world-frame rotation
  * vector (rad); held after T. */
@@ -32,6 +43,7 @@ typedef struct SpatialDef {
   int n_dist;
   Disturbance dist[SIM_MAX_DIST];             /* target DIST_MACRO = body 0, DIST_MICRO = body 1; [fx, fy, mz] */
   SpatialGains gains[ROBOT_MAX_BODIES];
+  SpatialController ctrl;                     /* zeroed: pd */
   SimResolver resolver;
   double tau_pre[ROBOT_MAX_BODIES];           /* N, the feasible resolver's lower bound for the cables of each body */
   double rtol, atol, max_step;
@@ -53,6 +65,8 @@ typedef struct SpatialFrame {
   double tau[ROBOT_MAX_CABLES], tau_cmd[ROBOT_MAX_CABLES];       /* applied, asked (N) */
   unsigned char saturated[ROBOT_MAX_CABLES], push[ROBOT_MAX_CABLES];
   unsigned char infeasible;                   /* the LP found no tension in bounds */
+  unsigned char held;                         /* ctc: the resolver failed, the last feasible tensions held */
+  long held_samples;                          /* arrivals (ssim_advance) at which held was set */
   double F_ext[ROBOT_MAX_BODIES][6];          /* disturbances (N, N*m) */
   double quat_drift;                          /* max over bodies of | |q| - 1 | */
   SimStats stats;
@@ -93,6 +107,9 @@ int ssim_restart(SpatialSim *s);
  * restart (ssim_error; the sim is failed). body: 0 .. n_bodies - 1. */
 int ssim_set_gains(SpatialSim *s, int body, const SpatialGains *g, char *err, size_t errlen);
 int ssim_set_resolver(SpatialSim *s, SimResolver r, char *err, size_t errlen);
+int ssim_set_controller(SpatialSim *s, const SpatialController *c, char *err, size_t errlen);
+/* 0 if c is a valid law for robot r, else -1 and a message naming the field ("controller.omega_n.LCM"). */
+int ssim_check_controller(const Robot *r, const SpatialController *c, char *err, size_t errlen);
 int ssim_add_disturbance(SpatialSim *s, const Disturbance *d, char *err, size_t errlen);
 void ssim_clear_disturbances(SpatialSim *s);
 const SpatialFrame *ssim_frame(const SpatialSim *s);

@@ -214,7 +214,8 @@ static void planar_robots_resolve_in_their_rows(void **state) {
       for (int res = 0; res < 2; res++) {
         SimResolver which = res ? SIM_RESOLVER_FEASIBLE : SIM_RESOLVER_PINV;
         for (int i = 0; i < nc; i++) r.cable[i].tau_min = res ? 0 : -1e5;
-        assert_int_equal(sctl_control(&r, &d, g, which, tau_pre, &des, &w, &out), 0);
+        static const SpatialController pd;
+        assert_int_equal(sctl_control(&r, &d, g, &pd, which, tau_pre, &des, &w, &out), 0);
         if (res && out.infeasible) continue;
         solved_lp += res;
         for (int a = 0; a < na; a++) {

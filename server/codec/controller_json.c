@@ -1,0 +1,108 @@
+/* JSON <-> SpatialController: the scenario key `controller` and the command set_controller
+ * (docs/scenario.md, "Control laws"): {"law": "pd"}, {"law": "pd_ff"}, {"law": "ctc",
+ * "omega_n": X, "zeta": Y} with X, Y a number (every body and axis), an array of the axes of
+ * one body (x, y, angle in 2-D; x, y, z, about x, y, z in 3-D; every body) or an object keyed
+ * by body names of such numbers or arrays. */
+#include "codec/codec.h"
+
+#include <stdio.h>
+#include <string.h>
+
+/* one body's axes from a number or an array (dim 2: x, y, angle -> axes 0, 1, 5) */
+static int read_axes(const cJSON *it, const char *path, int dim, double k[6], char *err, size_t errlen) {
+  double v[6] = {0, 0, 0, 0, 0, 0};
+  int n = dim == 2 ? 3 : 6;
+  if (cJSON_IsNumber(it)) {
+    double x;
+    if (codec_read_number(it, path, &x, err, errlen)) return -1;
+    for (int a = 0; a < n; a++) v[a] = x;
+  } else if (codec_read_numbers(it, path, v, n, err, errlen)) {
+    return -1;
+  }
+  if (dim == 2) {
+    v[5] = v[2];
+    v[2] = 0;
+  }
+  memcpy(k, v, sizeof v);
+  return 0;
+}
+
+static int read_gain_set(const cJSON *it, const char *path, const Robot *r, double (*k)[6], char *err, size_t errlen) {
+  char p[128];
+  if (!it) return codec_errorf(err, errlen, "%s: missing (ctc needs omega_n and zeta)", path);
+  if (!cJSON_IsObject(it)) {
+    for (int j = 0; j < r->n_bodies; j++)
+      if (read_axes(it, path, r->dim, k[j], err, errlen)) return -1;
+    return 0;
+  }
+  for (const cJSON *c = it->child; c; c = c->next) {
+    int found = 0;
+    for (int j = 0; j < r->n_bodies; j++) found |= strcmp(r->body[j].name, c->string) == 0;
+    if (!found) return codec_errorf(err, errlen, "%s.%s: no body of that name in the robot", path, c->string);
+  }
+  for (int j = 0; j < r->n_bodies; j++) {
+    snprintf(p, sizeof p, "%s.%s", path, r->body[j].name);
+    const cJSON *b = cJSON_GetObjectItemCaseSensitive(it, r->body[j].name);
+    if (!b) return codec_errorf(err, errlen, "%s: missing (every body needs its own)", p);
+    if (read_axes(b, p, r->dim, k[j], err, errlen)) return -1;
+  }
+  return 0;
+}
+
+int codec_controller_from_json(const cJSON *obj, const char *path, const Robot *r, SpatialController *out, char *err,
+                               size_t errlen) {
+  static const char *const keys[] = {"law", "omega_n", "zeta", NULL};
+  SpatialController c;
+  char p[128], msg[512];
+  memset(&c, 0, sizeof c);
+  if (!cJSON_IsObject(obj)) return codec_errorf(err, errlen, "%s: expected an object {\"law\": \"pd\" | \"pd_ff\" | \"ctc\"}", path);
+  if (codec_check_keys(obj, path, keys, err, errlen)) return -1;
+  const cJSON *law = cJSON_GetObjectItemCaseSensitive(obj, "law");
+  snprintf(p, sizeof p, "%s.law", path);
+  if (!cJSON_IsString(law)) return codec_errorf(err, errlen, "%s: expected \"pd\", \"pd_ff\" or \"ctc\"", p);
+  if (strcmp(law->valuestring, "pd") == 0) c.law = SPATIAL_LAW_PD;
+  else if (strcmp(law->valuestring, "pd_ff") == 0) c.law = SPATIAL_LAW_PD_FF;
+  else if (strcmp(law->valuestring, "ctc") == 0) c.law = SPATIAL_LAW_CTC;
+  else return codec_errorf(err, errlen, "%s: expected \"pd\", \"pd_ff\" or \"ctc\" (got \"%.32s\")", p, law->valuestring);
+  const cJSON *wn = cJSON_GetObjectItemCaseSensitive(obj, "omega_n"), *z = cJSON_GetObjectItemCaseSensitive(obj, "zeta");
+  if (c.law != SPATIAL_LAW_CTC && (wn || z))
+    return codec_errorf(err, errlen, "%s.%s: only the ctc law takes omega_n and zeta", path, wn ? "omega_n" : "zeta");
+  if (c.law == SPATIAL_LAW_CTC) {
+    snprintf(p, sizeof p, "%s.omega_n", path);
+    if (read_gain_set(wn, p, r, c.omega_n, err, errlen)) return -1;
+    snprintf(p, sizeof p, "%s.zeta", path);
+    if (read_gain_set(z, p, r, c.zeta, err, errlen)) return -1;
+    if (ssim_check_controller(r, &c, msg, sizeof msg)) {
+      /* the sim's message names controller.*; say it with this path */
+      const char *rest = strncmp(msg, "controller", 10) == 0 ? msg + 10 : msg;
+      return codec_errorf(err, errlen, "%s%s", path, rest);
+    }
+  }
+  *out = c;
+  return 0;
+}
+
+const char *codec_controller_law_name(SpatialLaw law) {
+  return law == SPATIAL_LAW_CTC ? "ctc" : law == SPATIAL_LAW_PD_FF ? "pd_ff" : "pd";
+}
+
+cJSON *codec_controller_to_json(const Robot *r, const SpatialController *c) {
+  cJSON *o = cJSON_CreateObject();
+  int ok = o && cJSON_AddStringToObject(o, "law", codec_controller_law_name(c->law));
+  for (int s = 0; ok && c->law == SPATIAL_LAW_CTC && s < 2; s++) {
+    cJSON *set = cJSON_AddObjectToObject(o, s ? "zeta" : "omega_n");
+    ok = set != NULL;
+    for (int j = 0; ok && j < r->n_bodies; j++) {
+      const double *k = s ? c->zeta[j] : c->omega_n[j];
+      double k2[3] = {k[0], k[1], k[5]};
+      cJSON *a = cJSON_CreateDoubleArray(r->dim == 2 ? k2 : k, r->dim == 2 ? 3 : 6);
+      ok = a && cJSON_AddItemToObject(set, r->body[j].name, a);
+      if (!ok) cJSON_Delete(a);
+    }
+  }
+  if (!ok) {
+    cJSON_Delete(o);
+    return NULL;
+  }
+  return o;
+}
