@@ -64,6 +64,7 @@ channels:
           - $ref: '#/components/messages/set_time_scale'
           - $ref: '#/components/messages/set_trajectory'
           - $ref: '#/components/messages/set_resolver'
+          - $ref: '#/components/messages/set_controller'
           - $ref: '#/components/messages/get_state'
           - $ref: '#/components/messages/ping'
           - $ref: '#/components/messages/auth'
@@ -207,6 +208,14 @@ components:
         $ref: './schema/set_resolver.json'
       examples:
         - payload: {"type": "set_resolver", "id": 12, "resolver": "feasible"}
+    set_controller:
+      name: set_controller
+      title: "set_controller: the control law of a room on the generic model"
+      schemaFormat: 'application/schema+json;version=draft-07'
+      payload:
+        $ref: './schema/set_controller.json'
+      examples:
+        - payload: {"type": "set_controller", "id": "ctl-1", "controller": {"law": "ctc", "omega_n": {"LCM": [1, 1, 1, 2, 2, 2], "CPM": 4}, "zeta": 1}}
     get_state:
       name: get_state
       title: "get_state: ask for the latest state"

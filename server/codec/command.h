@@ -17,12 +17,13 @@
 #define CMD_ROOM_ID_MAX 32           /* bytes of a room id, NUL included */
 #define CMD_ROOM_NAME_MAX 64         /* bytes of a room name, NUL included */
 #define CMD_FILE_MAX 128             /* bytes of a scenario file name, NUL included */
+#define CMD_CONTROLLER_MAX 2048      /* bytes of a set_controller's controller as compact JSON, NUL included */
 
 typedef enum CommandType {
   CMD_SUBSCRIBE, CMD_SET_GAINS, CMD_DISTURBANCE, CMD_CLEAR_DISTURBANCES, CMD_PAUSE, CMD_RESUME,
   CMD_RESET, CMD_STEP, CMD_SET_TIME_SCALE, CMD_SET_TRAJECTORY, CMD_SET_RESOLVER, CMD_GET_STATE,
   CMD_PING, CMD_AUTH, CMD_CREATE_ROOM, CMD_JOIN_ROOM, CMD_LEAVE_ROOM, CMD_LIST_ROOMS,
-  CMD_CLOSE_ROOM, CMD_GET_SCENARIO, CMD_COUNT
+  CMD_CLOSE_ROOM, CMD_GET_SCENARIO, CMD_SET_CONTROLLER, CMD_COUNT
 } CommandType;
 
 /* The stable error codes of the protocol; codec_error_name() gives the wire name. */
@@ -80,6 +81,9 @@ typedef struct Command {
     double time_scale;
     struct { Trajectory tr; int relative; } traj;              /* angles in rad */
     SimResolver resolver;
+    /* set_controller: the controller object as compact JSON (exact numbers), read against the
+     * room's robot when applied (codec_controller_from_json) */
+    char controller[CMD_CONTROLLER_MAX];
     char token[CMD_TOKEN_MAX + 1];                             /* auth, NUL-terminated */
     /* create_room: scenario (heap, owned: codec_command_release) or file, clock, name;
      * join_room, close_room: room */

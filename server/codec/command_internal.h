@@ -15,6 +15,9 @@ int codec_command_from_json(const cJSON *root, const CommandLimits *lim, Command
 /* create_room, join_room, close_room (room_json.c): the members after type and id. */
 int codec_parse_room_command(const cJSON *root, Command *out, CommandError *e);
 
+/* set_controller (command_controller.c): the members after type and id. */
+int codec_parse_controller_command(const cJSON *root, Command *out, CommandError *e);
+
 /* fill e: code, field (may be "" or NULL) and the message "field: text"; returns -1 */
 int codec_command_error(CommandError *e, CommandErrorCode code, const char *field, const char *text);
 

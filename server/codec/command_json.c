@@ -18,7 +18,7 @@
 static const char *const command_names[CMD_COUNT] = {
   "subscribe", "set_gains", "disturbance", "clear_disturbances", "pause", "resume", "reset",
   "step", "set_time_scale", "set_trajectory", "set_resolver", "get_state", "ping", "auth",
-  "create_room", "join_room", "leave_room", "list_rooms", "close_room", "get_scenario"};
+  "create_room", "join_room", "leave_room", "list_rooms", "close_room", "get_scenario", "set_controller"};
 static const char *const error_names[CERR_COUNT] = {
   "none", "bad_json", "bad_type", "unknown_field", "bad_field", "not_finite", "out_of_range",
   "too_large", "not_paused", "solver_failed", "internal", "forbidden", "rate_limited",
@@ -540,6 +540,7 @@ int codec_command_from_json(const cJSON *root, const CommandLimits *lim, Command
     case CMD_CREATE_ROOM:
     case CMD_JOIN_ROOM:
     case CMD_CLOSE_ROOM: rc = codec_parse_room_command(root, out, e); break;
+    case CMD_SET_CONTROLLER: rc = codec_parse_controller_command(root, out, e); break;
     case CMD_SET_RESOLVER: {
       static const char *const keys[] = {"type", "id", "resolver", NULL};
       int r;

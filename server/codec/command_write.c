@@ -125,6 +125,9 @@ int codec_command_to_json(const Command *c, char *buf, size_t cap) {
     case CMD_SET_RESOLVER:
       bputf(&b, ",\"resolver\":\"%s\"", codec_resolver_name(c->u.resolver));
       break;
+    case CMD_SET_CONTROLLER:
+      bputf(&b, ",\"controller\":%s", c->u.controller);
+      break;
     case CMD_AUTH:
       return -1;     /* a secret: never written anywhere */
     default:

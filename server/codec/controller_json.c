@@ -106,3 +106,11 @@ cJSON *codec_controller_to_json(const Robot *r, const SpatialController *c) {
   }
   return o;
 }
+
+int codec_controller_parse(const char *text, const Robot *r, SpatialController *out, char *err, size_t errlen) {
+  cJSON *o = cJSON_Parse(text);
+  if (!o) return codec_errorf(err, errlen, "controller: not JSON");
+  int rc = codec_controller_from_json(o, "controller", r, out, err, errlen);
+  cJSON_Delete(o);
+  return rc;
+}

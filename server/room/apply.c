@@ -112,6 +112,10 @@ int room_apply(Sim *sim, CommandSampler *smp, const Command *c, double rate_hz,
       if (sim_set_resolver(sim, c->u.resolver, err, sizeof err) != 0)
         return refuse(e, CERR_SOLVER_FAILED, "resolver", err);
       return 0;
+    case CMD_SET_CONTROLLER:
+      return refuse(e, CERR_UNSUPPORTED, "controller",
+                    "controller: a planar room runs the paper's pd; other laws run in rooms of scenarios with a "
+                    "\"controller\" (the generic model)");
     case CMD_PAUSE:
     case CMD_RESUME:
     case CMD_SET_TIME_SCALE:

@@ -7,6 +7,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
+#include "codec/codec.h"
 #include "room/apply.h"
 
 /* ---- rows ------------------------------------------------------------------------------ */
@@ -122,6 +123,18 @@ int room_apply_spatial(SpatialSim *s, SpatialSampler *smp, const Command *c, dou
       if (ssim_set_resolver(s, c->u.resolver, err, sizeof err) != 0)
         return refuse(e, ssim_def(s)->resolver == was && !ssim_frame(s)->failed ? CERR_OUT_OF_RANGE : CERR_SOLVER_FAILED,
                       "resolver", err);
+      return 0;
+    }
+    case CMD_SET_CONTROLLER: {
+      const Robot *r = &ssim_def(s)->robot;
+      SpatialController ctl;
+      if (codec_controller_parse(c->u.controller, r, &ctl, err, sizeof err)) {
+        /* the field is the path before the first ':' of the message */
+        char field[128];
+        snprintf(field, sizeof field, "%.*s", (int)strcspn(err, ":"), err);
+        return refuse(e, CERR_BAD_FIELD, field, err);
+      }
+      if (ssim_set_controller(s, &ctl, err, sizeof err) != 0) return refuse(e, CERR_SOLVER_FAILED, "controller", err);
       return 0;
     }
     case CMD_PAUSE:

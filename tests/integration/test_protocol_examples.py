@@ -16,7 +16,7 @@ SERVER_TYPES = ["hello", "state", "event", "ack", "error", "rooms", "scenario"]
 CLIENT_TYPES = ["subscribe", "set_gains", "disturbance", "clear_disturbances", "pause", "resume",
                 "reset", "step", "set_time_scale", "set_trajectory", "set_resolver", "get_state",
                 "ping", "auth", "create_room", "join_room", "leave_room", "list_rooms", "close_room",
-                "get_scenario"]
+                "get_scenario", "set_controller"]
 EVENTS = ["disturbance_added", "disturbance_started", "disturbance_ended", "disturbances_cleared",
           "gains_changed", "paused", "resumed", "reset", "stepped", "time_scale_changed",
           "trajectory_changed", "resolver_changed", "solver_error", "end_of_run", "step_progress",
