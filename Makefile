@@ -17,6 +17,8 @@ MPI_CFLAGS = $(shell pkg-config --cflags ompi-c 2>/dev/null)
 MPI_LIBS = $(shell pkg-config --libs ompi-c 2>/dev/null)
 # GLPK (no .pc file either): the tension LP of spatial robots, server/sim/tension_lp.c
 GLPK_LIBS := -lglpk
+# NLopt (no .pc file used): the optimizer of mmsim tune, only server/cli/tune_opt.c includes it
+NLOPT_LIBS := -lnlopt
 CFLAGS_ALL = $(WARN) $(OPT) -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -Iserver $(PKG_CFLAGS) $(EXTRA_CFLAGS)
 LDLIBS_ALL = $(SUNDIALS_LIBS) $(GLPK_LIBS) $(PKG_LIBS) -lm $(EXTRA_LDFLAGS)
 
@@ -75,7 +77,7 @@ $(BUILD)/libmmsim.a: $(LIB_OBJ)
 	ar rcs $@ $^
 
 $(MMSIM): $(CLI_OBJ) $(MPI_OBJ) $(BUILD)/libmmsim.a
-	$(CC) $(OPT) $(EXTRA_CFLAGS) -o $@ $(CLI_OBJ) $(MPI_OBJ) $(BUILD)/libmmsim.a $(LDLIBS_ALL) $(MPI_LIBS)
+	$(CC) $(OPT) $(EXTRA_CFLAGS) -o $@ $(CLI_OBJ) $(MPI_OBJ) $(BUILD)/libmmsim.a $(LDLIBS_ALL) $(NLOPT_LIBS) $(MPI_LIBS)
 
 $(BUILD)/tests/%: tests/unit/%.c $(BUILD)/libmmsim.a tests/unit/testutil.h
 	@mkdir -p $(dir $@)
@@ -95,8 +97,10 @@ check-layers:
 	if [ -n "$$bad" ]; then echo "layer violation (codec includes lws or IDA): $$bad"; exit 1; fi; \
 	bad=$$(grep -lE '#include *<mpi\.h>' $$(find server -name '*.[ch]' -not -path 'server/mpi/*') 2>/dev/null); \
 	if [ -n "$$bad" ]; then echo "layer violation (MPI outside server/mpi): $$bad"; exit 1; fi; \
-	bad=$$(grep -lE '#include *"mpi/' $$(find server -name '*.[ch]' -not -path 'server/mpi/*' -not -name 'cli_sweep.c') 2>/dev/null); \
-	if [ -n "$$bad" ]; then echo "layer violation (only mmsim sweep may call server/mpi): $$bad"; exit 1; fi; \
+	bad=$$(grep -lE '#include *"mpi/' $$(find server -name '*.[ch]' -not -path 'server/mpi/*' -not -name 'cli_sweep.c' -not -name 'cli_tune.c') 2>/dev/null); \
+	if [ -n "$$bad" ]; then echo "layer violation (only mmsim sweep and tune may call server/mpi): $$bad"; exit 1; fi; \
+	bad=$$(grep -lE '#include *<nlopt\.h>' $$(find server -name '*.[ch]' -not -name 'tune_opt.c') 2>/dev/null); \
+	if [ -n "$$bad" ]; then echo "layer violation (NLopt outside server/cli/tune_opt.c): $$bad"; exit 1; fi; \
 	bad=$$(grep -lE '#include *<(libwebsockets|sundials/|ida/)' server/room/*.[ch] 2>/dev/null); \
 	if [ -n "$$bad" ]; then echo "layer violation (room includes lws or IDA): $$bad"; exit 1; fi
 

@@ -28,6 +28,8 @@ int cli_inverse_spatial(int argc, char **argv);
 /* mmsim run --replay FILE [--out DIR] for the recording of a spatial room: run.csv (the rows of
  * mmsim run on a spatial scenario) from its scenario line and commands (cli_spatial.c) */
 int cli_replay_spatial(const char *path, const char *out_dir);
+/* mmsim tune: scenario fields tuned with NLopt, on MPI ranks (server/cli/cli_tune.c). */
+int cli_tune(int argc, char **argv);
 /* mmsim serve: the websocket server and viewer (server/cli/cli_serve.c). */
 int cli_serve(int argc, char **argv);
 

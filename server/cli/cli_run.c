@@ -290,11 +290,15 @@ static int check_asserts(const RunOpts *o, const Summary *sum) {
   int rc = 0;
   for (int i = 0; i < o->n_assert; i++) {
     const Assertion *a = &o->asserts[i];
-    double v = sum->value[a->key];
-    if (assertion_holds(a, sum)) {
-      printf("assert ok: %s (%s = %.9g)\n", a->text, summary_key(a->key), v);
+    if (a->key < 0 && assertion_holds(a, sum)) {
+      printf("assert ok: %s\n", a->text);
+    } else if (a->key < 0) {
+      fprintf(stderr, "mmsim run: assertion failed: %s (status %s)\n", a->text, sum->status);
+      rc = 1;
+    } else if (assertion_holds(a, sum)) {
+      printf("assert ok: %s (%s = %.9g)\n", a->text, summary_key(a->key), sum->value[a->key]);
     } else {
-      fprintf(stderr, "mmsim run: assertion failed: %s (%s = %.9g)\n", a->text, summary_key(a->key), v);
+      fprintf(stderr, "mmsim run: assertion failed: %s (%s = %.9g)\n", a->text, summary_key(a->key), sum->value[a->key]);
       rc = 1;
     }
   }

@@ -269,8 +269,8 @@ int cli_run_spatial(int argc, char **argv) {
   rc = 0;
   for (int i = 0; i < o.n_assert; i++)
     if (!assertion_holds(&o.asserts[i], &sum)) {
-      fprintf(stderr, "mmsim run: assertion failed: %s (value %.9g)\n", o.asserts[i].text,
-              summary_get(&sum, summary_key(o.asserts[i].key)));
+      if (o.asserts[i].key < 0) fprintf(stderr, "mmsim run: assertion failed: %s (status %s)\n", o.asserts[i].text, sum.status);
+      else fprintf(stderr, "mmsim run: assertion failed: %s (value %.9g)\n", o.asserts[i].text, sum.value[o.asserts[i].key]);
       rc = 1;
     }
 done:

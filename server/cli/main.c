@@ -13,6 +13,7 @@ static const struct Command {
   {"run", cli_run, "a headless closed-loop run: run.csv, summary.json, figures, --assert"},
   {"inverse", cli_inverse, "inverse dynamics along the trajectory (paper 5.1, Figs 9-14)"},
   {"sweep", cli_sweep, "parameter sweeps and Monte-Carlo runs, one process or under mpirun"},
+  {"tune", cli_tune, "tune scenario fields (gains, controller) on the simulation with NLopt, under mpirun too"},
   {"serve", cli_serve, "real-time simulation server: websocket /ws (mmsim.v1) and the viewer"},
   {"health", cli_health, "GET /healthz of a running server (the container's HEALTHCHECK)"},
 };

@@ -137,7 +137,7 @@ int assertion_parse(const char *expr, Assertion *a, char *err, size_t errlen) {
   snprintf(a->text, sizeof a->text, "%s", expr);
   while (isalnum((unsigned char)p[n]) || p[n] == '_' || p[n] == '.') n++;
   if (n == 0 || n >= sizeof key) {
-    snprintf(err, errlen, "--assert '%s': expected KEY OP NUMBER, OP one of < <= > >=", expr);
+    snprintf(err, errlen, "--assert '%s': expected KEY OP NUMBER, OP one of < <= > >= ==, or status == ok", expr);
     return -1;
   }
   memcpy(key, p, n);
@@ -145,13 +145,22 @@ int assertion_parse(const char *expr, Assertion *a, char *err, size_t errlen) {
   p = skip_blanks(p + n);
   if (p[0] == '<' && p[1] == '=') a->op = ASSERT_LE, p += 2;
   else if (p[0] == '>' && p[1] == '=') a->op = ASSERT_GE, p += 2;
+  else if (p[0] == '=' && p[1] == '=') a->op = ASSERT_EQ, p += 2;
   else if (p[0] == '<') a->op = ASSERT_LT, p += 1;
   else if (p[0] == '>') a->op = ASSERT_GT, p += 1;
   else {
-    snprintf(err, errlen, "--assert '%s': expected an operator < <= > >= after '%s'", expr, key);
+    snprintf(err, errlen, "--assert '%s': expected an operator < <= > >= == after '%s'", expr, key);
     return -1;
   }
   p = skip_blanks(p);
+  if (strcmp(key, "status") == 0) {
+    if (a->op != ASSERT_EQ || strncmp(p, "ok", 2) != 0 || *skip_blanks(p + 2) != '\0') {
+      snprintf(err, errlen, "--assert '%s': the status takes only 'status == ok'", expr);
+      return -1;
+    }
+    a->key = -1;
+    return 0;
+  }
   char *end;
   errno = 0;
   a->bound = strtod(p, &end);
@@ -167,6 +176,7 @@ int assertion_parse(const char *expr, Assertion *a, char *err, size_t errlen) {
 }
 
 int assertion_holds(const Assertion *a, const Summary *s) {
+  if (a->key < 0) return strcmp(s->status, "ok") == 0;
   double v = s->value[a->key];
   if (isnan(v)) return 0;
   switch (a->op) {
@@ -174,6 +184,7 @@ int assertion_holds(const Assertion *a, const Summary *s) {
   case ASSERT_LE: return v <= a->bound;
   case ASSERT_GT: return v > a->bound;
   case ASSERT_GE: return v >= a->bound;
+  case ASSERT_EQ: return v == a->bound;
   }
   return 0;
 }

@@ -36,12 +36,12 @@ double summary_get(const Summary *s, const char *key);
 /* Write the nested JSON object with a trailing newline. 0 ok, -1 on a write error. */
 int summary_write_json(const Summary *s, FILE *f);
 
-/* ---- assertions: "KEY OP NUMBER", OP one of < <= > >=, blanks optional ------------------ */
+/* ---- assertions: "KEY OP NUMBER", OP one of < <= > >= ==, blanks optional; or "status == ok" */
 
-typedef enum AssertOp { ASSERT_LT, ASSERT_LE, ASSERT_GT, ASSERT_GE } AssertOp;
+typedef enum AssertOp { ASSERT_LT, ASSERT_LE, ASSERT_GT, ASSERT_GE, ASSERT_EQ } AssertOp;
 
 typedef struct Assertion {
-  int key;                           /* index into the summary keys */
+  int key;                           /* index into the summary keys; -1 for "status == ok" */
   AssertOp op;
   double bound;
   char text[160];                    /* the expression as given, for messages */
@@ -50,7 +50,7 @@ typedef struct Assertion {
 /* Parse expr; -1 with a message naming the problem (malformed, unknown key, bad number). */
 int assertion_parse(const char *expr, Assertion *a, char *err, size_t errlen);
 
-/* 1 if the summary satisfies a (a NaN value never does), else 0. */
+/* 1 if the summary satisfies a (a NaN value never does; "status == ok": its status is "ok"), else 0. */
 int assertion_holds(const Assertion *a, const Summary *s);
 
 #endif

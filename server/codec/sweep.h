@@ -145,7 +145,8 @@ int codec_sweep_write_report(const SweepSpec *s, const SweepReport *r, const cha
 
 /* ---- paths into a JSON document (sweep_path.c) ---------------------------------------------
  * A path is keys joined by '.', each optionally followed by [N] indices: "gains.macro.kp",
- * "gains.macro.kp[2]", "disturbances[0].seed". */
+ * "gains.macro.kp[2]", "disturbances[0].seed", and may end in a slice [a:b], elements a .. b - 1
+ * ("gains.LCM.kp[0:3]"), which a number sets all of and an array of b - a numbers one by one. */
 
 /* Write value at path in doc. A step missing from doc is copied from full (the same document
  * with every field explicit; may be NULL); a last key missing from both is created, so that

@@ -14,6 +14,7 @@
 typedef struct Step {
   char key[SWEEP_MAX_PATH];
   long index;
+  long end;         /* a slice [index:end] (elements index .. end - 1), else -1 */
 } Step;
 
 /* the steps of path; -1 with err when malformed */
@@ -31,18 +32,27 @@ static int parse(const char *path, Step *steps, int *n, char *err, size_t errlen
       if (k == 0 || k >= SWEEP_MAX_PATH) return codec_errorf(err, errlen, "'%s': expected a key at '%s'", path, p);
       memcpy(steps[*n].key, p, k);
       steps[*n].key[k] = '\0';
+      steps[*n].end = -1;
       steps[(*n)++].index = -1;
       p += k;
     }
     while (*p == '[') {
       char *end;
       if (!isdigit((unsigned char)p[1])) return codec_errorf(err, errlen, "'%s': expected an index at '%s'", path, p);
-      long i = strtol(p + 1, &end, 10);
+      long i = strtol(p + 1, &end, 10), j = -1;
+      if (*end == ':') {
+        const char *b = end + 1;
+        if (!isdigit((unsigned char)*b)) return codec_errorf(err, errlen, "'%s': expected a slice [a:b] at '%s'", path, p);
+        j = strtol(b, &end, 10);
+        if (j <= i || j > 1000000) return codec_errorf(err, errlen, "'%s': a slice [a:b] needs a < b at '%s'", path, p);
+      }
       if (*end != ']' || i > 1000000) return codec_errorf(err, errlen, "'%s': expected an index ']' at '%s'", path, p);
       if (*n >= MAX_STEPS) return codec_errorf(err, errlen, "'%s': more than %d steps", path, MAX_STEPS);
       steps[*n].key[0] = '\0';
+      steps[*n].end = j;
       steps[(*n)++].index = i;
       p = end + 1;
+      if (j >= 0 && *p) return codec_errorf(err, errlen, "'%s': a slice [a:b] must end the path", path);
     }
   }
   return 0;
@@ -91,11 +101,30 @@ static int replace(cJSON *parent, const Step *s, cJSON *item) {
   return ok ? 0 : -1;
 }
 
+/* the last step k is a slice [a:b] of the array node: a number sets elements a .. b - 1, an
+ * array of b - a numbers sets them one by one */
+static int set_slice(cJSON *node, const Step *steps, int k, const cJSON *value, char *err, size_t errlen) {
+  long a = steps[k].index, b = steps[k].end;
+  if (!cJSON_IsArray(node)) return missing(node, steps, k, err, errlen);
+  if (b > cJSON_GetArraySize(node))
+    return codec_errorf(err, errlen, "no such scenario field (slice [%ld:%ld] beyond the %d elements)", a, b, cJSON_GetArraySize(node));
+  if (cJSON_IsArray(value) && cJSON_GetArraySize(value) != b - a)
+    return codec_errorf(err, errlen, "the slice [%ld:%ld] takes a number or %ld numbers", a, b, b - a);
+  if (!cJSON_IsNumber(value) && !cJSON_IsArray(value)) return codec_errorf(err, errlen, "a slice takes a number or an array of numbers");
+  for (long i = a; i < b; i++) {
+    cJSON *e = cJSON_GetArrayItem(node, (int)i);
+    const cJSON *v = cJSON_IsArray(value) ? cJSON_GetArrayItem(value, (int)(i - a)) : value;
+    if (!cJSON_IsNumber(e) || !cJSON_IsNumber(v)) return codec_errorf(err, errlen, "a slice sets numbers only");
+    cJSON_SetNumberValue(e, v->valuedouble);
+  }
+  return 0;
+}
+
 const cJSON *codec_path_get(const cJSON *doc, const char *path) {
   Step steps[MAX_STEPS];
   int n;
   char err[8];
-  if (parse(path, steps, &n, err, sizeof err)) return NULL;
+  if (parse(path, steps, &n, err, sizeof err) || steps[n - 1].end >= 0) return NULL;
   for (int k = 0; k < n && doc; k++) doc = child(doc, &steps[k]);
   return doc;
 }
@@ -109,6 +138,7 @@ int codec_path_set(cJSON *doc, const cJSON *full, const char *path, const cJSON 
   cJSON *node = doc;
   const cJSON *fnode = full;
   for (int k = 0; k < n; k++) {
+    if (steps[k].end >= 0) return set_slice(node, steps, k, value, err, errlen);
     cJSON *c = child(node, &steps[k]);
     const cJSON *fc = child(fnode, &steps[k]);
     if (!c && fc && steps[k].index < 0 && cJSON_IsObject(node)) {

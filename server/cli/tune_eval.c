@@ -1,0 +1,176 @@
+/* One evaluation of `mmsim tune` (tune_run.h): the scenario at the parameters in every case,
+ * through runner_run / srunner_run (the code path of `mmsim run`), judged by the objective and
+ * the constraints into a score; and the CSV row that records it. */
+#include "cli/tune_run.h"
+#include "cli/runner.h"
+#include "cli/spatial_runner.h"
+#include "codec/codec.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+static double now_s(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+int tune_judge_init(TuneJudge *j, const TuneSpec *s, char *err, size_t errlen) {
+  char msg[512];
+  memset(j, 0, sizeof *j);
+  j->s = s;
+  for (int t = 0; t < s->n_terms; t++)
+    if ((j->term_key[t] = summary_find(s->terms[t].key)) < 0)
+      return snprintf(err, errlen, "objective.minimize[\"%s\"]: not a summary key (see mmsim run --help)", s->terms[t].key), -1;
+  for (int c = 0; c < s->n_constraints; c++)
+    if (assertion_parse(s->constraints[c], &j->cons[c], msg, sizeof msg))
+      return snprintf(err, errlen, "constraints[%d]: %s", c, strncmp(msg, "--assert ", 9) == 0 ? msg + 9 : msg), -1;
+  return 0;
+}
+
+/* case c of values through the runner of the scenario's kind; its status name */
+static const char *run_case(const TuneSpec *s, const double *values, int c, Summary *sum) {
+  char err[1024];
+  if (s->base.spatial) {
+    SpatialDef *d = calloc(1, sizeof *d);
+    if (!d || codec_tune_spatial_def(s, values, c, d, err, sizeof err)) {
+      summary_init(sum, "");
+      snprintf(sum->status, sizeof sum->status, "failed");
+      snprintf(sum->message, sizeof sum->message, "%.500s", d ? err : "out of memory");
+      free(d);
+      return "setup_failed";
+    }
+    SrunnerHooks h = {.wall_limit_s = s->run_timeout_s};
+    const char *st = runner_status_name(srunner_run(d, &h, sum));
+    codec_spatial_scenario_free(d);
+    free(d);
+    return st;
+  }
+  SimDef def;
+  if (codec_tune_planar_def(s, values, c, &def, err, sizeof err)) {
+    summary_init(sum, "");
+    snprintf(sum->status, sizeof sum->status, "failed");
+    return "setup_failed";
+  }
+  RunnerHooks h = {.wall_limit_s = s->run_timeout_s};
+  const char *st = runner_status_name(runner_run(&def, &h, sum));
+  codec_scenario_free(&def);
+  return st;
+}
+
+typedef struct Buf {
+  char *p;
+  size_t cap, len;
+  int full;
+} Buf;
+
+static void put(Buf *b, const char *fmt, ...) {
+  va_list ap;
+  va_start(ap, fmt);
+  int n = b->full ? -1 : vsnprintf(b->p + b->len, b->cap - b->len, fmt, ap);
+  va_end(ap);
+  if (n < 0 || (size_t)n >= b->cap - b->len) b->full = 1;
+  else b->len += (size_t)n;
+}
+
+static void put_num(Buf *b, double v) {
+  if (isfinite(v)) put(b, ",%.17g", v);
+  else put(b, ",");
+}
+
+double tune_evaluate(const TuneJudge *j, int st, long k, const double *values, char *row, size_t cap) {
+  const TuneSpec *s = j->s;
+  int n_cases = s->n_cases ? s->n_cases : 1, failed = 0, feasible = 1;
+  double t0 = now_s(), objective = s->cases_worst ? -INFINITY : 0, viol = 0;
+  double cval[TUNE_MAX_CONSTRAINTS];
+  const char *status = "ok";
+  for (int c = 0; c < s->n_constraints; c++) cval[c] = NAN;
+  for (int c = 0; c < n_cases && !failed; c++) {
+    Summary sum;
+    const char *stc = run_case(s, values, s->n_cases ? c : -1, &sum);
+    if (strcmp(stc, "ok") != 0) {
+      status = stc;
+      failed = 1;
+      break;
+    }
+    double o = 0;
+    for (int t = 0; t < s->n_terms; t++) o += s->terms[t].weight * sum.value[j->term_key[t]];
+    if (!isfinite(o)) {
+      status = "no_objective";   /* a key the run does not have (null), or an overflow */
+      failed = 1;
+      break;
+    }
+    objective = s->cases_worst ? fmax(objective, o) : objective + o / n_cases;
+    /* a constraint holds when it holds in every case; its column is the worst value seen */
+    for (int q = 0; q < s->n_constraints; q++) {
+      const Assertion *a = &j->cons[q];
+      int holds = assertion_holds(a, &sum);
+      double v = a->key < 0 ? (double)holds : sum.value[a->key];
+      int upper = a->op == ASSERT_LT || a->op == ASSERT_LE;
+      if (isnan(cval[q]) || (a->key >= 0 && (upper ? v > cval[q] : v < cval[q])) || (a->key < 0 && !holds)) cval[q] = v;
+      if (!holds) {
+        feasible = 0;
+        viol += a->key < 0 || !isfinite(v) ? 1.0 : fabs(v - a->bound) / fmax(fabs(a->bound), 1.0);
+      }
+    }
+  }
+  double score = failed ? TUNE_PENALTY_FAILED : objective + (feasible ? 0 : TUNE_PENALTY_VIOLATED * (1 + viol));
+  if (failed) objective = NAN, feasible = 0;
+  Buf b = {row, cap, 0, 0};
+  put(&b, "%d,%ld", st, k);
+  for (int p = 0; p < s->n_params; p++) put_num(&b, values ? values[p] : NAN);
+  put_num(&b, objective);
+  put_num(&b, score);
+  put(&b, ",%d", feasible);
+  for (int q = 0; q < s->n_constraints; q++) put_num(&b, cval[q]);
+  put(&b, ",%s,%.6f\n", status, now_s() - t0);
+  if (b.full) snprintf(row, cap, "%d,%ld,row_too_long\n", st, k);
+  return score;
+}
+
+/* the next comma-separated field of *p as a number (empty: NaN); -1 at the end of the line */
+static int field(const char **p, double *v) {
+  const char *q = *p;
+  char *end;
+  if (!*q || *q == '\n') return -1;
+  if (*q == ',' || *q == '\n' || !*q) *v = NAN, end = (char *)q;
+  else *v = strtod(q, &end);
+  if (*end != ',' && *end != '\n' && *end) return -1;
+  *p = *end == ',' ? end + 1 : end;
+  return 0;
+}
+
+int tune_row_parse(const TuneSpec *s, const char *line, TuneRow *out) {
+  const char *p = line;
+  double v, skip;
+  memset(out, 0, sizeof *out);
+  if (field(&p, &v) || v != floor(v)) return -1;
+  out->start = (int)v;
+  if (field(&p, &v) || v != floor(v) || v < 0) return -1;
+  out->eval = (long)v;
+  for (int q = 0; q < s->n_params; q++)
+    if (field(&p, &out->values[q])) return -1;
+  if (field(&p, &out->objective) || field(&p, &out->score) || field(&p, &v) || !isfinite(out->score)) return -1;
+  out->feasible = v == 1;
+  for (int q = 0; q < s->n_constraints; q++)
+    if (field(&p, &skip)) return -1;
+  size_t n = strcspn(p, ",\n");
+  if (n == 0 || n >= sizeof out->status || p[n] != ',') return -1;
+  memcpy(out->status, p, n);
+  out->status[n] = '\0';
+  return 0;
+}
+
+int tune_csv_header(const TuneJudge *j, char *buf, size_t cap) {
+  Buf b = {buf, cap, 0, 0};
+  put(&b, "start,evaluation");
+  for (int p = 0; p < j->s->n_params; p++) put(&b, ",\"%s\"", j->s->params[p].path);
+  put(&b, ",objective,score,feasible");
+  for (int q = 0; q < j->s->n_constraints; q++) put(&b, ",\"%s\"", j->s->constraints[q]);
+  put(&b, ",status,wall_s\n");
+  return b.full ? -1 : (int)b.len;
+}
