@@ -172,12 +172,12 @@ sanitize: deps
 # packaging test (about the release binary's libraries) and the tests whose claims are rates
 # and real-time factors of the release build (stream, load, afap, commands, budget: a sanitized
 # binary is 2-3 times slower, and these fail under load without any memory error), and the
-# sweeps under mpirun (LeakSanitizer counts Open MPI's allocations as leaks, so every rank exits
+# sweeps and tunes under mpirun (LeakSanitizer counts Open MPI's allocations as leaks, so every rank exits
 # 1; with detect_leaks=0 it passes). A small quarantine of freed memory keeps the RSS checks
 # meaningful (ASan's default holds 256 MB); tests/lsan.supp names the leaks that are
 # libwebsockets' own.
 ASAN_SKIP := test_dockerfile.sh test_server_load.py test_server_stream.py test_server_afap.py \
-  test_server_commands.py test_server_budget.py test_cli_sweep.sh test_cli_sweep_spatial.sh
+  test_server_commands.py test_server_budget.py test_cli_sweep.sh test_cli_sweep_spatial.sh test_cli_tune.sh
 integration-asan: deps
 	@$(ASAN_MAKE) build
 	@ASAN_OPTIONS="quarantine_size_mb=1:thread_local_quarantine_size_kb=64$${ASAN_OPTIONS:+:$$ASAN_OPTIONS}" \

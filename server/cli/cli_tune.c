@@ -189,6 +189,18 @@ static int read_journal(const Tuner *t, int slots, char ***rows, char *err, size
   return 0;
 }
 
+/* cut the file at path after its last newline; 0 ok */
+static int cut_journal(const char *path) {
+  FILE *f = fopen(path, "r");
+  long good = 0, at = 0;
+  int c;
+  if (!f) return -1;
+  while ((c = getc(f)) != EOF)
+    if (at++, c == '\n') good = at;
+  fclose(f);
+  return truncate(path, (off_t)good);
+}
+
 /* the folder, the spec record and the journal; 0 ok, 2 with err (rank 0) */
 static int open_out(const TuneOpts *o, const TuneSpec *s, char *err, size_t errlen) {
   char path[4200], *text = codec_tune_spec_text(s), *old = NULL, msg[512];
@@ -212,6 +224,12 @@ static int open_out(const TuneOpts *o, const TuneSpec *s, char *err, size_t errl
     }
     if (strcmp(old, text) != 0) {
       snprintf(err, errlen, "--resume: the spec (or its scenario) differs from the one the tune in '%s' started with", o->out_dir);
+      goto done;
+    }
+    /* a line a kill cut short goes, so that the rows appended now start on a line of their own */
+    snprintf(path, sizeof path, "%s/tune.journal", o->out_dir);
+    if (cut_journal(path)) {
+      snprintf(err, errlen, "--resume: cannot read or cut '%.1000s'", path);
       goto done;
     }
   } else {

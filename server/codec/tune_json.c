@@ -216,8 +216,8 @@ int codec_tune_parse(const char *text, size_t len, const char *spec_path, TuneSp
         cJSON_Delete(doc);
       }
       if (rc) {
-        codec_errorf(err, errlen, "%s%s at every parameter's %s: the scenario reader refuses it: %s",
-                     c >= 0 ? "cases.each" : "parameters", c >= 0 ? "" : "", end ? "max" : "min", msg);
+        if (c >= 0) codec_errorf(err, errlen, "cases.each[%d] (every parameter at its %s): %s", c, end ? "max" : "min", msg);
+        else codec_errorf(err, errlen, "%s (every parameter at its %s)", msg, end ? "max" : "min");
         goto fail;
       }
     }
