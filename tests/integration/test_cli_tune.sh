@@ -134,6 +134,19 @@ assert len(rows) == 7 and all(r["status"] == "timeout" and float(r["score"]) == 
 assert json.load(open(sys.argv[1] + "/summary.json"))["best"]["feasible"] is False
 PY
 
+# ---- the schema takes every spec here and in scenarios/tune/, refuses bad ones ----------------
+if "$py" - "$tmp" <<'PY'; then pass "docs/tune.schema.json takes every good spec, refuses 4 bad ones"; else fail "tune schema"; fi
+import glob, json, sys, jsonschema
+schema = json.load(open("docs/tune.schema.json"))
+jsonschema.Draft7Validator.check_schema(schema)
+v = jsonschema.Draft7Validator(schema)
+for f in [sys.argv[1] + "/spec.json", sys.argv[1] + "/timeout.json"] + glob.glob("scenarios/tune/*.json"):
+    errs = list(v.iter_errors(json.load(open(f))))
+    assert not errs, (f, errs[0].message)
+for name in ("objective", "algorithm", "cases", "unknown"):
+    assert list(v.iter_errors(json.load(open(f"{sys.argv[1]}/bad-{name}.json")))), name
+PY
+
 # ---- slices in sweeps ----------------------------------------------------------------------------
 cat >"$tmp/sweep.json" <<'EOF'
 {"scenario": "lar.json", "grid": {"gains.LCM.kp[3:6]": [2e6], "gains.CPM.kd[0:2]": [[11, 12]]}}
