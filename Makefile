@@ -132,6 +132,7 @@ test: build
 bench: build $(BENCH_BIN)
 	@for b in $(BENCH_BIN); do $$b || exit 1; done
 	@bash bench/run-sweep-bench.sh $(MMSIM) $(BUILD)/bench/bench_sweep
+	@bash bench/run-tune-bench.sh $(MMSIM)
 	@if [ -f bench/run-bench.sh ]; then bash bench/run-bench.sh $(MMSIM); fi
 	@/usr/bin/python3 bench/churn.py $(MMSIM)
 
