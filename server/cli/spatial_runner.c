@@ -14,6 +14,8 @@ typedef struct Acc {
   long n, n_sat, n_push, n_inf;
   double pos_max[2], rot_max[2], pos_sq[2], pos_final[2], rot_final[2];
   double tau_peak[2], cmd_peak[2], tau_min[2], F_peak[2], drift;
+  double winch_power;
+  long n_winch_limited;
 } Acc;
 
 static double norm3(const double x[3]) { return sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]); }
@@ -41,6 +43,8 @@ static void acc_sample(Acc *a, const Robot *r, const SpatialFrame *fr) {
   a->n_push += push;
   a->n_inf += fr->infeasible;
   a->drift = fmax(a->drift, fr->quat_drift);
+  a->winch_power = fmax(a->winch_power, fr->winch_power_W);
+  a->n_winch_limited += fr->winch_limited;
   a->n++;
 }
 
@@ -72,6 +76,12 @@ static void acc_summary(Summary *s, const Acc *a, const SpatialFrame *fr, const 
   summary_set(s, "infeasible_fraction", a->n ? (double)a->n_inf / a->n : NAN);
   runner_summary_solver(s, &fr->stats, fr->t, def->rtol, fr->failed);
   summary_set(s, "solver.quat_norm_drift_max", a->drift);
+  int winches = 0;
+  for (int i = 0; i < def->robot.n_cables; i++) winches |= def->robot.cable[i].winch.bandwidth_hz > 0;
+  if (winches) {
+    summary_set(s, "winch.power_peak_W", a->winch_power);
+    summary_set(s, "winch.limited_fraction", a->n ? (double)a->n_winch_limited / a->n : NAN);
+  }
 }
 
 long srunner_n_samples(const SpatialDef *def) {

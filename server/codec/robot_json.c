@@ -9,7 +9,7 @@
 
 static const char *const robot_keys[] = {"name", "description", "dim", "gravity", "bodies", "cables", "loads", NULL};
 static const char *const body_keys[] = {"name", "mass", "inertia", "position", "orientation", NULL};
-static const char *const cable_keys[] = {"anchor", "anchor_point", "body", "point", "density", "tension_limits", NULL};
+static const char *const cable_keys[] = {"anchor", "anchor_point", "body", "point", "density", "tension_limits", "winch", NULL};
 static const char *const load_keys[] = {"body", "point", "force", NULL};
 
 /* a point of `dim` numbers into x[3] (z = 0 in 2-D) */
@@ -83,6 +83,24 @@ static int read_body(const cJSON *o, const char *path, int dim, RobotBody *b, ch
   return 0;
 }
 
+/* {"bandwidth_hz" (required), "rate_max_N_per_s", "power_max_W"}: a limit not given is absent */
+static int read_winch(const cJSON *o, const char *path, RobotWinch *w, char *err, size_t errlen) {
+  static const char *const keys[] = {"bandwidth_hz", "rate_max_N_per_s", "power_max_W", NULL};
+  double *v[3] = {&w->bandwidth_hz, &w->rate_max, &w->power_max};
+  char f[128];
+  if (!cJSON_IsObject(o)) return codec_errorf(err, errlen, "%s: expected {\"bandwidth_hz\", \"rate_max_N_per_s\", \"power_max_W\"}", path);
+  if (codec_check_keys(o, path, keys, err, errlen)) return -1;
+  for (int k = 0; k < 3; k++) {
+    const cJSON *it = cJSON_GetObjectItemCaseSensitive(o, keys[k]);
+    snprintf(f, sizeof f, "%s.%s", path, keys[k]);
+    *v[k] = INFINITY;
+    if (!it && k == 0) return codec_errorf(err, errlen, "%s: missing", f);
+    if (it && codec_read_number(it, f, v[k], err, errlen)) return -1;
+    if (!(*v[k] > 0)) return codec_errorf(err, errlen, "%s: must be > 0 (got %g)", f, *v[k]);
+  }
+  return 0;
+}
+
 static int read_cable(const cJSON *o, const char *path, Robot *r, RobotCable *c, char *err, size_t errlen) {
   char f[96];
   double lim[2];
@@ -103,7 +121,9 @@ static int read_cable(const cJSON *o, const char *path, Robot *r, RobotCable *c,
   if (!(lim[0] < lim[1])) return codec_errorf(err, errlen, "%s: expected [min, max] with min < max (got [%g, %g])", f, lim[0], lim[1]);
   c->tau_min = lim[0];
   c->tau_max = lim[1];
-  return 0;
+  const cJSON *w = cJSON_GetObjectItemCaseSensitive(o, "winch");
+  snprintf(f, sizeof f, "%s.winch", path);
+  return w ? read_winch(w, f, &c->winch, err, errlen) : 0;
 }
 
 static int read_list(const cJSON *root, const char *key, int required, int max, int *n, char *err, size_t errlen) {
@@ -253,6 +273,12 @@ cJSON *codec_robot_to_json(const Robot *r) {
     cJSON_AddItemToObject(co, "point", vec(c->B0, d));
     cJSON_AddNumberToObject(co, "density", c->rho);
     cJSON_AddItemToObject(co, "tension_limits", vec(lim, 2));
+    if (c->winch.bandwidth_hz > 0) {
+      cJSON *w = cJSON_AddObjectToObject(co, "winch");
+      cJSON_AddNumberToObject(w, "bandwidth_hz", c->winch.bandwidth_hz);
+      if (isfinite(c->winch.rate_max)) cJSON_AddNumberToObject(w, "rate_max_N_per_s", c->winch.rate_max);
+      if (isfinite(c->winch.power_max)) cJSON_AddNumberToObject(w, "power_max_W", c->winch.power_max);
+    }
   }
   cJSON_AddItemToObject(o, "loads", loads = cJSON_CreateArray());
   for (int l = 0; l < r->n_loads; l++) {

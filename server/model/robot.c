@@ -75,6 +75,13 @@ int robot_check(const Robot *r, char *err, size_t errlen) {
     if (!isfinite(c->rho) || c->rho < 0) return set_err(err, errlen, "cables[%d].density", i, "must be a finite number >= 0");
     if (!isfinite(c->tau_min) || !isfinite(c->tau_max) || !(c->tau_min < c->tau_max))
       return set_err(err, errlen, "cables[%d].tension_limits", i, "must be finite with min < max");
+    const RobotWinch *w = &c->winch;
+    if (w->bandwidth_hz == 0 && (w->rate_max != 0 || w->power_max != 0))
+      return set_err(err, errlen, "cables[%d].winch.bandwidth_hz", i, "a winch needs its bandwidth");
+    if (w->bandwidth_hz != 0 && (!(w->bandwidth_hz > 0) || !isfinite(w->bandwidth_hz)))
+      return set_err(err, errlen, "cables[%d].winch.bandwidth_hz", i, "must be finite and > 0");
+    if (w->bandwidth_hz != 0 && !(w->rate_max > 0)) return set_err(err, errlen, "cables[%d].winch.rate_max_N_per_s", i, "must be > 0");
+    if (w->bandwidth_hz != 0 && !(w->power_max > 0)) return set_err(err, errlen, "cables[%d].winch.power_max_W", i, "must be > 0");
   }
   for (int j = 0; j < r->n_bodies; j++)
     if (count[j] < dof + 1)
@@ -152,6 +159,7 @@ int robot_to_params(const Robot *r, ModelParams *p, char *err, size_t errlen) {
     if (c->anchor != (macro ? ROBOT_GROUND : 0) || c->body != (macro ? 0 : 1)) return set_err(err, errlen, "cables[%d]", i, shape);
     if (c->rho != c0->rho) return set_err(err, errlen, "cables[%d].density", i, shape);
     if (c->tau_min != -c->tau_max || c->tau_max != c0->tau_max) return set_err(err, errlen, "cables[%d].tension_limits", i, shape);
+    if (c->winch.bandwidth_hz != 0) return set_err(err, errlen, "cables[%d].winch", i, "the planar model has no winches");
   }
   ModelParams q = model_default_params();
   if (polar4(r, 0, 0, &q.R_A, q.theta_A) || polar4(r, 0, 1, &q.R_B, q.theta_B) ||

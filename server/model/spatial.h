@@ -32,6 +32,16 @@ typedef struct RobotBody {
   double q0[4];                /* home orientation (unit quaternion, body -> world) */
 } RobotBody;
 
+/* A winch that cannot deliver any tension at once (issue 23, docs/robot.md): the delivered
+ * tension follows the command through a first-order lag of bandwidth_hz, its rate limited to
+ * rate_max and its power |tau L'| to power_max. bandwidth_hz 0: no winch model (the tension is
+ * applied as commanded; rate_max and power_max then 0). INFINITY: that limit is absent. */
+typedef struct RobotWinch {
+  double bandwidth_hz;         /* Hz, > 0 */
+  double rate_max;             /* N/s, > 0 */
+  double power_max;            /* W, > 0 */
+} RobotWinch;
+
 typedef struct RobotCable {
   int anchor;                  /* body index of the winch, or ROBOT_GROUND */
   double A0[3];                /* winch point A in the anchor's frame (world for the ground) (m) */
@@ -39,6 +49,7 @@ typedef struct RobotCable {
   double B0[3];                /* attachment point B in that body's frame (m) */
   double rho;                  /* linear density (kg/m) */
   double tau_min, tau_max;     /* tension limits (N) */
+  RobotWinch winch;            /* zero: none */
 } RobotCable;
 
 /* A constant force (world frame) at a point of a body (body frame), e.g. buoyancy. */

@@ -20,6 +20,7 @@
 #include <time.h>
 
 #include "sim/spatial_ctrl.h"
+#include "sim/winch.h"
 
 #define GAMMA 1.0          /* 1/s: |q|^2 - 1 decays as exp(-2 GAMMA t) on top of the integration error */
 #define NYB 13             /* state per body */
@@ -35,6 +36,10 @@ struct SpatialSim {
   double dist_t;              /* cache: disturbances at dist_t (a Jacobian evaluates one t many times) */
   double dist_F[ROBOT_MAX_DOF];
   int nb, ny;
+  int nw, wcab[ROBOT_MAX_CABLES];   /* winches: their cables; their tension states follow the bodies' in y */
+  double tau_app[ROBOT_MAX_CABLES]; /* the tensions delivered (the command's without winches) */
+  double wrate[ROBOT_MAX_CABLES];   /* the winch states' rates */
+  int wlimited;                     /* a winch limit acted at the last control_at */
 
   SUNContext ctx;
   N_Vector yy, yp;
@@ -46,7 +51,7 @@ struct SpatialSim {
   double t_judged;            /* push, saturation: judged up to here (the last arrival) */
   double tout;                /* output time IDA is working toward (ssim_advance_until) */
   long tout_steps;            /* IDA steps taken toward tout, across interrupted calls */
-  double y_good[NYB * ROBOT_MAX_BODIES];
+  double y_good[NYB * ROBOT_MAX_BODIES + ROBOT_MAX_CABLES];
   SimStats base;
   long f_evals;
   SpatialFrame frame;
@@ -179,6 +184,23 @@ static int control_at(SpatialSim *s, double t, const double *y) {
   ssim_desired(&s->def, t, g);
   if (sctl_control(r, d, s->def.gains, &s->def.ctrl, s->def.resolver, s->def.tau_pre, g, &s->cw, &s->co))
     return 1;
+  /* the winches deliver their states, within their power */
+  memcpy(s->tau_app, s->co.tau, sizeof(double) * (size_t)r->n_cables);
+  s->wlimited = 0;
+  for (int k = 0; k < s->nw; k++) {
+    int i = s->wcab[k], lim;
+    s->tau_app[i] = winch_step(&r->cable[i].winch, s->co.tau[i], y[NYB * s->nb + k], d->Ld[i], &s->wrate[k], &lim);
+    s->wlimited |= lim;
+  }
+  return 0;
+}
+
+/* the winch states at the tensions commanded at the current state (a start without a lag
+ * transient) */
+static int init_winches(SpatialSim *s, double t) {
+  if (s->nw == 0) return 0;
+  if (control_at(s, t, s->y_good)) return -1;
+  for (int k = 0; k < s->nw; k++) s->y_good[NYB * s->nb + k] = s->co.tau[s->wcab[k]];
   return 0;
 }
 
@@ -198,7 +220,8 @@ static int residual(realtype t, N_Vector yy, N_Vector yp, N_Vector rr, void *use
     memcpy(s->d.a[j], dj + 7, sizeof s->d.a[j]);
     memcpy(s->d.alpha[j], dj + 10, sizeof s->d.alpha[j]);
   }
-  spatial_residual(&s->def.robot, &s->d, s->co.tau, disturbances_at(s, t), f);
+  spatial_residual(&s->def.robot, &s->d, s->tau_app, disturbances_at(s, t), f);
+  for (int k = 0; k < s->nw; k++) res[NYB * s->nb + k] = ydot[NYB * s->nb + k] - s->wrate[k];
   s->f_evals++;
   for (int j = 0; j < s->nb; j++)
     for (int k = 0; k < 6; k++) {
@@ -227,7 +250,7 @@ static int consistent_yp(SpatialSim *s, double t, const double *y, double *ydot)
   const double *F = disturbances_at(s, t);
   for (int a = 0; a < n; a++) {
     double v = h[a] - F[a];
-    for (int i = 0; i < r->n_cables; i++) v += W[a * r->n_cables + i] * s->co.tau[i];
+    for (int i = 0; i < r->n_cables; i++) v += W[a * r->n_cables + i] * s->tau_app[i];
     b[a] = -v;
     for (int c = 0; c < n; c++) Mc[a + n * c] = M[a * n + c];
   }
@@ -243,6 +266,7 @@ static int consistent_yp(SpatialSim *s, double t, const double *y, double *ydot)
     }
     for (int k = 0; k < 4; k++) dj[3 + k] = 0.5 * wq[k];
   }
+  for (int k = 0; k < s->nw; k++) ydot[NYB * s->nb + k] = s->wrate[k];
   return 0;
 }
 
@@ -301,13 +325,16 @@ static void fill_frame(SpatialSim *s) {
     memcpy(f->A[i], s->d.A[i], sizeof f->A[i]);
     memcpy(f->B[i], s->d.B[i], sizeof f->B[i]);
     f->L[i] = s->d.L[i];
-    f->tau[i] = s->co.tau[i];
+    f->tau[i] = s->tau_app[i];
     f->tau_cmd[i] = s->co.tau_cmd[i];
     f->saturated[i] = s->co.saturated[i];
     f->push[i] = s->co.push[i];
   }
   f->infeasible = s->co.infeasible;
   f->held = s->co.held;
+  f->winch_power_W = 0;
+  for (int k = 0; k < s->nw; k++) f->winch_power_W = fmax(f->winch_power_W, fabs(s->tau_app[s->wcab[k]] * s->d.Ld[s->wcab[k]]));
+  f->winch_limited = (unsigned char)s->wlimited;
   f->failed = s->failed;
   fill_stats(s);
 }
@@ -333,7 +360,8 @@ SpatialSim *ssim_create(const SpatialDef *def, char *err, size_t errlen) {
   if (!(s = calloc(1, sizeof *s))) return snprintf(err, errlen, "out of memory"), NULL;
   s->def = *def;
   s->nb = def->robot.n_bodies;
-  s->ny = NYB * s->nb;
+  s->nw = winch_list(&def->robot, s->wcab);
+  s->ny = NYB * s->nb + s->nw;
   s->dist_t = NAN;
   s->tout = NAN;
   s->def0 = *def;
@@ -359,6 +387,11 @@ SpatialSim *ssim_create(const SpatialDef *def, char *err, size_t errlen) {
       memcpy(s->y_good + NYB * j, s->target.p[j], sizeof s->target.p[j]);
       memcpy(s->y_good + NYB * j + 3, s->target.q[j], sizeof s->target.q[j]);
     }
+  }
+  if (init_winches(s, 0.0)) {
+    snprintf(err, errlen, "no consistent initial tensions for the winches");
+    ssim_destroy(s);
+    return NULL;
   }
   memcpy(N_VGetArrayPointer(s->yy), s->y_good, sizeof(double) * (size_t)s->ny);
   if (consistent_yp(s, 0.0, s->y_good, N_VGetArrayPointer(s->yp))) {
@@ -516,7 +549,7 @@ static int start(SpatialSim *s) {
   s->err[0] = '\0';
   s->frame.held_samples = 0;
   sctl_forget(&s->cw);
-  if (restart(s)) {
+  if (init_winches(s, 0.0) || restart(s)) {
     s->failed = 1;
     fill_frame(s);
     return -1;

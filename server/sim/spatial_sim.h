@@ -67,6 +67,8 @@ typedef struct SpatialFrame {
   unsigned char infeasible;                   /* the LP found no tension in bounds */
   unsigned char held;                         /* ctc: the resolver failed, the last feasible tensions held */
   long held_samples;                          /* arrivals (ssim_advance) at which held was set */
+  double winch_power_W;                       /* max over the winches of |tau L'| (0 without winches) */
+  unsigned char winch_limited;                /* a winch's rate or power limit acts */
   double F_ext[ROBOT_MAX_BODIES][6];          /* disturbances (N, N*m) */
   double quat_drift;                          /* max over bodies of | |q| - 1 | */
   SimStats stats;

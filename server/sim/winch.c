@@ -1,0 +1,22 @@
+/* Winches (winch.h): a first-order lag with a rate limit and a power limit. */
+#include "sim/winch.h"
+
+#include <math.h>
+
+int winch_list(const Robot *r, int *cables) {
+  int n = 0;
+  for (int i = 0; i < r->n_cables; i++)
+    if (r->cable[i].winch.bandwidth_hz > 0) cables[n++] = i;
+  return n;
+}
+
+static double clamp(double x, double lo, double hi) { return x < lo ? lo : (x > hi ? hi : x); }
+
+double winch_step(const RobotWinch *w, double tau_c, double tau_s, double Ld, double *rate, int *limited) {
+  double v = fabs(Ld), cap = v > 0 && isfinite(w->power_max) ? w->power_max / v : INFINITY;
+  double target = clamp(tau_c, -cap, cap), want = 2 * M_PI * w->bandwidth_hz * (target - tau_s);
+  double out = clamp(tau_s, -cap, cap);
+  *rate = clamp(want, -w->rate_max, w->rate_max);
+  *limited = target != tau_c || *rate != want || out != tau_s;
+  return out;
+}

@@ -1,0 +1,18 @@
+/* Winches of a robot's cables (RobotWinch, issue 23): the delivered tension tau_s is a state
+ * that follows the command tau_c (after the tension limits) through a first-order lag,
+ *   tau_s' = clamp(2 pi f (clamp(tau_c, -P/|L'|, P/|L'|) - tau_s), -r, r),
+ * and is delivered as clamp(tau_s, -P/|L'|, P/|L'|): the rate limit r and the power limit
+ * |tau L'| <= P of a motor. Prefix winch_. */
+#ifndef MMSIM_WINCH_H
+#define MMSIM_WINCH_H
+
+#include "model/spatial.h"
+
+/* The cables that have a winch (bandwidth_hz > 0), in order; their number. */
+int winch_list(const Robot *r, int *cables);
+
+/* Winch w at state tau_s, command tau_c, cable rate Ld (m/s): the tension delivered; the
+ * state's rate in *rate; *limited = 1 when the rate or the power limit acts. */
+double winch_step(const RobotWinch *w, double tau_c, double tau_s, double Ld, double *rate, int *limited);
+
+#endif
