@@ -435,5 +435,6 @@ w(f"**Speed** in this run: {g(1e3 * L['solver']['wall_s'], 3)} ms for 15 s ({g(L
   f"{L['solver']['steps']} steps); `make bench` gives the best of several runs.")
 print("\n".join(out))
 PY
+bash scripts/report_control.sh "$mmsim" "$tmp" >>"$out.tmp"
 mv "$out.tmp" "$out"
 say "wrote $out"

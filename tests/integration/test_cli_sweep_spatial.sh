@@ -63,7 +63,7 @@ for key, text in row.items():
         v = v[part]
     assert (text == "" and v is None) or (text != "" and float(text) == v), (key, text, v)
     n += 1
-assert n == 34, n
+assert n == 36, n     # 34 + winch.power_peak_W, winch.limited_fraction (null here)
 PY
 done
 [ "$ok_rows" -eq 4 ] && pass "rows 0, 3, 5, 6 equal \`mmsim run\` on --scenario-of (every summary key, the values at their paths)" ||
