@@ -303,7 +303,13 @@ static void fill_frame(SpatialSim *s) {
   const Robot *r = &s->def.robot;
   const double *F = disturbances_at(s, s->t);
   f->t = s->t;
+  /* a look at the state must not change what ctc holds (the run would depend on its sampling) */
+  double held[ROBOT_MAX_CABLES];
+  int have = s->cw.have_last;
+  memcpy(held, s->cw.tau_last, sizeof held);
   control_at(s, s->t, s->y_good);
+  s->cw.have_last = have;
+  memcpy(s->cw.tau_last, held, sizeof held);
   memcpy(f->p_des, s->target.p, sizeof f->p_des);
   memcpy(f->q_des, s->target.q, sizeof f->q_des);
   f->quat_drift = 0;

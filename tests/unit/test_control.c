@@ -5,7 +5,7 @@
  * integration tolerance (and closer at a tighter one); ctc's error after a step force is the
  * second-order response of its omega_n and zeta (overshoot, time to peak, 2 % settling time
  * within 5 %); a tension-distribution failure under ctc holds the last feasible tensions
- * and is counted; the codec reads and writes every law and names wrong fields. */
+ * and is counted, the same however the run is sampled; the codec reads and writes every law and names wrong fields. */
 #include "testutil.h"
 
 #include <stdlib.h>
@@ -183,6 +183,14 @@ static void ctc_holds_the_last_feasible_tensions(void **state) {
   assert_true(f->held_samples > 0);
   assert_int_equal(f->held_samples, held_in);
   for (int i = 0; i < 8; i++) assert_true(tau_at[i] >= 100 - 1e-6 || (i >= 4 && tau_at[i] >= 1 - 1e-6));
+  /* what is held does not depend on where the run is looked at: sampled at 25 Hz, the same state */
+  SpatialSim *s2 = ssim_create(&def, err, sizeof err);
+  if (!s2) fail_msg("%s", err);
+  for (int k = 1; k <= 75; k++)
+    if (ssim_advance(s2, k / 25.0)) fail_msg("%s", ssim_error(s2));
+  assert_memory_equal(ssim_frame(s2)->p, f->p, sizeof f->p);
+  assert_memory_equal(ssim_frame(s2)->tau, f->tau, sizeof f->tau);
+  ssim_destroy(s2);
   ssim_destroy(s);
   codec_spatial_scenario_free(&def);
 }
