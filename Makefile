@@ -21,6 +21,8 @@ MPI_CFLAGS = $(shell pkg-config --cflags ompi-c 2>/dev/null)
 MPI_LIBS = $(shell pkg-config --libs ompi-c 2>/dev/null)
 # GLPK (no .pc file either): the tension LP of spatial robots, server/sim/tension_lp.c
 GLPK_LIBS := -lglpk
+# NLopt (no .pc file used): the optimizer of mmsim tune, only server/cli/tune_opt.c includes it
+NLOPT_LIBS := -lnlopt
 CFLAGS_ALL = $(WARN) $(OPT) -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -Iserver $(PKG_CFLAGS) $(EXTRA_CFLAGS)
 LDLIBS_ALL = $(SUNDIALS_LIBS) $(GLPK_LIBS) $(PKG_LIBS) -lm $(EXTRA_LDFLAGS)
 
@@ -79,7 +81,7 @@ $(BUILD)/libmmsim.a: $(LIB_OBJ)
 	ar rcs $@ $^
 
 $(MMSIM): $(CLI_OBJ) $(MPI_OBJ) $(BUILD)/libmmsim.a
-	$(CC) $(OPT) $(EXTRA_CFLAGS) -o $@ $(CLI_OBJ) $(MPI_OBJ) $(BUILD)/libmmsim.a $(LDLIBS_ALL) $(MPI_LIBS)
+	$(CC) $(OPT) $(EXTRA_CFLAGS) -o $@ $(CLI_OBJ) $(MPI_OBJ) $(BUILD)/libmmsim.a $(LDLIBS_ALL) $(NLOPT_LIBS) $(MPI_LIBS)
 
 $(BUILD)/tests/%: tests/unit/%.c $(BUILD)/libmmsim.a tests/unit/testutil.h
 	@mkdir -p $(dir $@)
@@ -100,8 +102,10 @@ check-layers:
 	bad=$$(grep -lE '#include *<mpi\.h>' $$(find server -name '*.[ch]' -not -path 'server/mpi/*') 2>/dev/null); \
 	if [ -n "$$bad" ]; then echo "layer violation (MPI outside server/mpi): $$bad"; exit 1; fi; \
 	bad=$$(grep -lE '#include *"mpi/' $$(find server -name '*.[ch]' -not -path 'server/mpi/*' -not -name 'sweep_engine.[ch]' \
-	  -not -name 'cli_sweep.c' -not -name 'cli_workspace.c') 2>/dev/null); \
+	  -not -name 'cli_sweep.c' -not -name 'cli_workspace.c' -not -name 'cli_tune.c') 2>/dev/null); \
 	if [ -n "$$bad" ]; then echo "layer violation (only the sweep engine and its commands may call server/mpi): $$bad"; exit 1; fi; \
+	bad=$$(grep -lE '#include *<nlopt\.h>' $$(find server -name '*.[ch]' -not -name 'tune_opt.c') 2>/dev/null); \
+	if [ -n "$$bad" ]; then echo "layer violation (NLopt outside server/cli/tune_opt.c): $$bad"; exit 1; fi; \
 	bad=$$(grep -lE '#include *<(libwebsockets|sundials/|ida/)' server/room/*.[ch] 2>/dev/null); \
 	if [ -n "$$bad" ]; then echo "layer violation (room includes lws or IDA): $$bad"; exit 1; fi
 
@@ -134,6 +138,7 @@ bench: build $(BENCH_BIN)
 	@for b in $(BENCH_BIN); do $$b || exit 1; done
 	@bash bench/run-sweep-bench.sh $(MMSIM) $(BUILD)/bench/bench_sweep
 	@bash bench/run-workspace-bench.sh $(MMSIM)
+	@bash bench/run-tune-bench.sh $(MMSIM)
 	@if [ -f bench/run-bench.sh ]; then bash bench/run-bench.sh $(MMSIM); fi
 	@/usr/bin/python3 bench/churn.py $(MMSIM)
 
@@ -176,12 +181,13 @@ sanitize: deps
 # packaging test (about the release binary's libraries) and the tests whose claims are rates
 # and real-time factors of the release build (stream, load, afap, commands, budget: a sanitized
 # binary is 2-3 times slower, and these fail under load without any memory error), and the
-# sweeps under mpirun (LeakSanitizer counts Open MPI's allocations as leaks, so every rank exits
+# sweeps and tunes under mpirun (LeakSanitizer counts Open MPI's allocations as leaks, so every rank exits
 # 1; with detect_leaks=0 it passes). A small quarantine of freed memory keeps the RSS checks
 # meaningful (ASan's default holds 256 MB); tests/lsan.supp names the leaks that are
 # libwebsockets' own.
 ASAN_SKIP := test_dockerfile.sh test_server_load.py test_server_stream.py test_server_afap.py \
-  test_server_commands.py test_server_budget.py test_cli_sweep.sh test_cli_sweep_spatial.sh test_cli_workspace_mpi.sh
+  test_server_commands.py test_server_budget.py test_cli_sweep.sh test_cli_sweep_spatial.sh test_cli_workspace_mpi.sh \
+  test_cli_tune.sh
 integration-asan: deps
 	@$(ASAN_MAKE) build
 	@ASAN_OPTIONS="quarantine_size_mb=1:thread_local_quarantine_size_kb=64$${ASAN_OPTIONS:+:$$ASAN_OPTIONS}" \

@@ -440,5 +440,7 @@ say "the LAR on catenary tethers (scripts/report_tethers.py)"
 python3 scripts/report_tethers.py "$mmsim" "$tmp" >>"$out.tmp"
 # ---- sky coverage (issue 24): scripts/report_workspace.sh -------------------------------------
 bash scripts/report_workspace.sh "$mmsim" "$tmp" >>"$out.tmp"
+# ---- control design (issue 23): scripts/report_control.sh -------------------------------------
+bash scripts/report_control.sh "$mmsim" "$tmp" >>"$out.tmp"
 mv "$out.tmp" "$out"
 say "wrote $out"

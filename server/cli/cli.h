@@ -30,6 +30,8 @@ int cli_inverse_spatial(int argc, char **argv);
 int cli_replay_spatial(const char *path, const char *out_dir);
 /* mmsim workspace: sky-coverage and workspace maps, on the sweep engine (server/cli/cli_workspace.c). */
 int cli_workspace(int argc, char **argv);
+/* mmsim tune: scenario fields tuned with NLopt, on MPI ranks (server/cli/cli_tune.c). */
+int cli_tune(int argc, char **argv);
 /* mmsim serve: the websocket server and viewer (server/cli/cli_serve.c). */
 int cli_serve(int argc, char **argv);
 

@@ -14,6 +14,7 @@ static const struct Command {
   {"inverse", cli_inverse, "inverse dynamics along the trajectory (paper 5.1, Figs 9-14)"},
   {"sweep", cli_sweep, "parameter sweeps and Monte-Carlo runs, one process or under mpirun"},
   {"workspace", cli_workspace, "where the robot holds a body: sky or box maps of tensions, stiffness, errors"},
+  {"tune", cli_tune, "tune scenario fields (gains, controller) on the simulation with NLopt, under mpirun too"},
   {"serve", cli_serve, "real-time simulation server: websocket /ws (mmsim.v1) and the viewer"},
   {"health", cli_health, "GET /healthz of a running server (the container's HEALTHCHECK)"},
   {"scenario", cli_scenario, "--normalize FILE: the body-named form of a scenario"},

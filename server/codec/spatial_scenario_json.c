@@ -144,7 +144,7 @@ void codec_spatial_scenario_free(SpatialDef *def) {
 
 int codec_spatial_scenario_from_json(const cJSON *obj, SpatialDef *out, const char *base_dir, char *err, size_t errlen) {
   static const char *const keys[] = {"name", "description", "robot", "trajectory", "disturbances", "gains", "resolver",
-                                     "tau_min", "solver", "duration", "output_rate", "end", "force_limit", NULL};
+                                     "tau_min", "solver", "duration", "output_rate", "end", "force_limit", "controller", NULL};
   SpatialDef *def = calloc(1, sizeof *def);
   const cJSON *it;
   int rc = -1;
@@ -198,6 +198,9 @@ int codec_spatial_scenario_from_json(const cJSON *obj, SpatialDef *out, const ch
     goto done;
   }
   if (read_gains(it, def, err, errlen)) goto done;
+  if ((it = cJSON_GetObjectItemCaseSensitive(obj, "controller")) &&
+      codec_controller_from_json(it, "controller", &def->robot, &def->ctrl, err, errlen))
+    goto done;
   if ((it = cJSON_GetObjectItemCaseSensitive(obj, "resolver"))) {
     if (cJSON_IsString(it) && strcmp(it->valuestring, "pinv") == 0) def->resolver = SIM_RESOLVER_PINV;
     else if (cJSON_IsString(it) && strcmp(it->valuestring, "feasible") == 0) def->resolver = SIM_RESOLVER_FEASIBLE;
@@ -260,7 +263,8 @@ int codec_scenario_doc_is_spatial(const cJSON *doc, const char *base_dir) {
     const cJSON *tr = cJSON_GetObjectItemCaseSensitive(doc, "trajectory");
     /* the body-named form (trajectory.bodies) is the generic stack's for every robot */
     spatial = r->dim == 3 || codec_robot_params(r, &p, err, sizeof err) != 0 ||
-              (cJSON_IsObject(tr) && cJSON_GetObjectItemCaseSensitive(tr, "bodies"));
+              (cJSON_IsObject(tr) && cJSON_GetObjectItemCaseSensitive(tr, "bodies")) ||
+              cJSON_GetObjectItemCaseSensitive(doc, "controller") != NULL;
   }
   free(r);
   return spatial;
@@ -340,6 +344,13 @@ cJSON *codec_spatial_scenario_to_json(const SpatialDef *def) {
     double kp2[3] = {kp[0], kp[1], kp[5]}, kd2[3] = {kd[0], kd[1], kd[5]};
     add_nums(g, "kp", r->dim == 2 ? kp2 : kp, r->dim == 2 ? 3 : 6, &ok);
     add_nums(g, "kd", r->dim == 2 ? kd2 : kd, r->dim == 2 ? 3 : 6, &ok);
+  }
+  {
+    /* the paper's shape keeps its controller so that it reads back onto this model */
+    ModelParams p;
+    char msg[256];
+    if (def->ctrl.law != SPATIAL_LAW_PD || (r->dim == 2 && codec_robot_params(r, &p, msg, sizeof msg) == 0))
+      add(o, "controller", codec_controller_to_json(r, &def->ctrl), &ok);
   }
   add(o, "resolver", cJSON_CreateString(def->resolver == SIM_RESOLVER_FEASIBLE ? "feasible" : "pinv"), &ok);
   tau = add(o, "tau_min", cJSON_CreateObject(), &ok);

@@ -79,6 +79,13 @@ int robot_check(const Robot *r, char *err, size_t errlen) {
       return set_err(err, errlen, "cables[%d].model", i, "must be \"rigid\" or \"catenary\"");
     if (c->model == ROBOT_CABLE_CATENARY && (!isfinite(c->EA) || !(c->EA > 0)))
       return set_err(err, errlen, "cables[%d].EA", i, "a catenary cable needs a finite EA > 0 (N)");
+    const RobotWinch *w = &c->winch;
+    if (w->bandwidth_hz == 0 && (w->rate_max != 0 || w->power_max != 0))
+      return set_err(err, errlen, "cables[%d].winch.bandwidth_hz", i, "a winch needs its bandwidth");
+    if (w->bandwidth_hz != 0 && (!(w->bandwidth_hz > 0) || !isfinite(w->bandwidth_hz)))
+      return set_err(err, errlen, "cables[%d].winch.bandwidth_hz", i, "must be finite and > 0");
+    if (w->bandwidth_hz != 0 && !(w->rate_max > 0)) return set_err(err, errlen, "cables[%d].winch.rate_max_N_per_s", i, "must be > 0");
+    if (w->bandwidth_hz != 0 && !(w->power_max > 0)) return set_err(err, errlen, "cables[%d].winch.power_max_W", i, "must be > 0");
   }
   for (int j = 0; j < r->n_bodies; j++)
     if (count[j] < dof + 1)
@@ -157,6 +164,7 @@ int robot_to_params(const Robot *r, ModelParams *p, char *err, size_t errlen) {
     if (c->rho != c0->rho) return set_err(err, errlen, "cables[%d].density", i, shape);
     if (c->model != ROBOT_CABLE_RIGID) return set_err(err, errlen, "cables[%d].model", i, "the planar model has rigid cables only");
     if (c->tau_min != -c->tau_max || c->tau_max != c0->tau_max) return set_err(err, errlen, "cables[%d].tension_limits", i, shape);
+    if (c->winch.bandwidth_hz != 0) return set_err(err, errlen, "cables[%d].winch", i, "the planar model has no winches");
   }
   ModelParams q = model_default_params();
   if (polar4(r, 0, 0, &q.R_A, q.theta_A) || polar4(r, 0, 1, &q.R_B, q.theta_B) ||

@@ -35,6 +35,15 @@ typedef struct RobotBody {
 /* How a cable behaves: a straight rigid rod (the paper's law, spatial_dyn.c) or Irvine's elastic
  * catenary (model/catenary.h: quasi-static, sags under its weight, stretches by EA). */
 typedef enum RobotCableModel { ROBOT_CABLE_RIGID = 0, ROBOT_CABLE_CATENARY = 1 } RobotCableModel;
+/* A winch that cannot deliver any tension at once (issue 23, docs/robot.md): the delivered
+ * tension follows the command through a first-order lag of bandwidth_hz, its rate limited to
+ * rate_max and its power |tau L'| to power_max. bandwidth_hz 0: no winch model (the tension is
+ * applied as commanded; rate_max and power_max then 0). INFINITY: that limit is absent. */
+typedef struct RobotWinch {
+  double bandwidth_hz;         /* Hz, > 0 */
+  double rate_max;             /* N/s, > 0 */
+  double power_max;            /* W, > 0 */
+} RobotWinch;
 
 typedef struct RobotCable {
   int anchor;                  /* body index of the winch, or ROBOT_GROUND */
@@ -47,6 +56,7 @@ typedef struct RobotCable {
   double EA;                   /* axial stiffness (N): > 0 for a catenary cable; a rigid cable's
                                   dynamics ignore it (the workspace's stiffness uses it); 0 when
                                   the file gives none */
+  RobotWinch winch;            /* zero: none */
 } RobotCable;
 
 /* A constant force (world frame) at a point of a body (body frame), e.g. buoyancy. */

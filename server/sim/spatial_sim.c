@@ -22,6 +22,7 @@
 
 #include "sim/spatial_ctrl.h"
 #include "sim/spatial_plant.h"
+#include "sim/winch.h"
 
 #define GAMMA 1.0          /* 1/s: |q|^2 - 1 decays as exp(-2 GAMMA t) on top of the integration error */
 #define NYB3 13            /* state per body in 3-D */
@@ -38,9 +39,13 @@ struct SpatialSim {
   double dist_t;              /* cache: disturbances at dist_t (a Jacobian evaluates one t many times) */
   double dist_F[ROBOT_MAX_DOF];
   int kin_ok;                 /* d's kinematics are those of the pose in y_kin (control_at) */
-  double y_kin[NYB3 * ROBOT_MAX_BODIES];
+  double y_kin[NYB3 * ROBOT_MAX_BODIES + ROBOT_MAX_CABLES];
   int nb, ny, nyb, npose, ndof;   /* bodies, states, states per body, of its pose, its degrees of freedom */
   int rows[ROBOT_MAX_DOF];        /* the rows of r the robot moves in (spatial_dof_rows) */
+  int nw, wcab[ROBOT_MAX_CABLES];   /* winches: their cables; their tension states follow the bodies' in y */
+  double tau_app[ROBOT_MAX_CABLES]; /* the tensions delivered (the command's without winches) */
+  double wrate[ROBOT_MAX_CABLES];   /* the winch states' rates */
+  int wlimited;                     /* a winch limit acted at the last control_at */
 
   SUNContext ctx;
   N_Vector yy, yp;
@@ -52,7 +57,7 @@ struct SpatialSim {
   double t_judged;            /* push, saturation: judged up to here (the last arrival) */
   double tout;                /* output time IDA is working toward (ssim_advance_until) */
   long tout_steps;            /* IDA steps taken toward tout, across interrupted calls */
-  double y_good[NYB3 * ROBOT_MAX_BODIES];
+  double y_good[NYB3 * ROBOT_MAX_BODIES + ROBOT_MAX_CABLES];
   SimStats base;
   long f_evals;
   SpatialFrame frame;
@@ -135,18 +140,35 @@ static int control_at(SpatialSim *s, double t, const double *y) {
   }
   spatial_velocity(r, d);
   ssim_desired(&s->def, t, g);
-  if (sctl_control(r, d, s->def.gains, s->def.resolver, s->def.tau_pre, g, &s->cw, &s->co))
+  if (sctl_control(r, d, s->def.gains, &s->def.ctrl, s->def.resolver, s->def.tau_pre, g, &s->cw, &s->co))
     return 1;
+  /* the winches deliver their states, within their power */
+  memcpy(s->tau_app, s->co.tau, sizeof(double) * (size_t)r->n_cables);
+  s->wlimited = 0;
+  for (int k = 0; k < s->nw; k++) {
+    int i = s->wcab[k], lim;
+    s->tau_app[i] = winch_step(&r->cable[i].winch, s->co.tau[i], y[s->nyb * s->nb + k], d->Ld[i], &s->wrate[k], &lim);
+    s->wlimited |= lim;
+  }
+  return 0;
+}
+
+/* the winch states at the tensions commanded at the current state (a start without a lag
+ * transient) */
+static int init_winches(SpatialSim *s, double t) {
+  if (s->nw == 0) return 0;
+  if (control_at(s, t, s->y_good)) return -1;
+  for (int k = 0; k < s->nw; k++) s->y_good[s->nyb * s->nb + k] = s->co.tau[s->wcab[k]];
   return 0;
 }
 
 /* the body rows: the robot's cable laws, or the plant's rigid cables and the catenaries */
 static int body_rows(SpatialSim *s, double t, double *f) {
   if (!s->cat.n_cat) {
-    spatial_residual(&s->def.robot, &s->d, s->co.tau, disturbances_at(s, t), f);
+    spatial_residual(&s->def.robot, &s->d, s->tau_app, disturbances_at(s, t), f);
     return 0;
   }
-  if (splant_residual(&s->cat, &s->def.robot, &s->d, s->co.tau, disturbances_at(s, t), f)) {
+  if (splant_residual(&s->cat, &s->def.robot, &s->d, s->tau_app, disturbances_at(s, t), f)) {
     s->cat_fail = 1 + s->cat.bad;
     return 1;
   }
@@ -176,6 +198,7 @@ static int eval(SpatialSim *s, double t, const double *y, const double *ydot, do
     memcpy(s->d.alpha[j], dj + 10, sizeof s->d.alpha[j]);
   }
   if (body_rows(s, t, f)) return 1;
+  for (int k = 0; k < s->nw; k++) res[s->nyb * s->nb + k] = ydot[s->nyb * s->nb + k] - s->wrate[k];
   s->f_evals++;
   for (int j = 0; j < s->nb; j++)
     for (int k = 0; k < s->ndof; k++) {
@@ -235,10 +258,10 @@ static int consistent_yp(SpatialSim *s, double t, const double *y, double *ydot)
   double W[ROBOT_MAX_DOF * ROBOT_MAX_CABLES], b[ROBOT_MAX_DOF];
   double bf[ROBOT_MAX_DOF];
   const Robot *r = s->cat.n_cat ? &s->cat.plant : &s->def.robot;
-  const double *tau = s->co.tau;
+  const double *tau = s->tau_app;
   if (control_at(s, t, y)) return -1;
   if (s->cat.n_cat) {
-    spatial_cat_rigid_tau(r, s->co.tau, s->cat.tau);
+    spatial_cat_rigid_tau(r, s->tau_app, s->cat.tau);
     tau = s->cat.tau;
   }
   spatial_mass_bias(r, &s->d, M, h);
@@ -249,7 +272,7 @@ static int consistent_yp(SpatialSim *s, double t, const double *y, double *ydot)
     for (int i = 0; i < r->n_cables; i++) v += W[a * r->n_cables + i] * tau[i];
     bf[a] = v;
   }
-  if (s->cat.n_cat && splant_forces(&s->cat, &s->def.robot, &s->d, s->co.tau, bf)) {
+  if (s->cat.n_cat && splant_forces(&s->cat, &s->def.robot, &s->d, s->tau_app, bf)) {
     s->cat_fail = 1 + s->cat.bad;
     return -1;
   }
@@ -275,6 +298,7 @@ static int consistent_yp(SpatialSim *s, double t, const double *y, double *ydot)
     for (int k = 0; k < 3; k++) dj[k] = yj[7 + k];
     for (int k = 0; k < 4; k++) dj[3 + k] = 0.5 * wq[k];
   }
+  for (int k = 0; k < s->nw; k++) ydot[s->nyb * s->nb + k] = s->wrate[k];
   return 0;
 }
 
@@ -320,11 +344,16 @@ static void moved_state(const SpatialSim *s, int j, const double *dx, double *yj
  * pose of t = 0), at rest, with the controller's tensions */
 static int static_rows(void *user, const double *x, double *fx) {
   SpatialSim *s = user;
-  double y[NYB3 * ROBOT_MAX_BODIES] = {0}, ydot[NYB3 * ROBOT_MAX_BODIES] = {0}, res[NYB3 * ROBOT_MAX_BODIES];
+  double y[NYB3 * ROBOT_MAX_BODIES + ROBOT_MAX_CABLES] = {0}, ydot[NYB3 * ROBOT_MAX_BODIES + ROBOT_MAX_CABLES] = {0};
+  double res[NYB3 * ROBOT_MAX_BODIES + ROBOT_MAX_CABLES];
   int nr = s->ndof * s->nb;
   double dx[ROBOT_MAX_DOF] = {0};
   for (int k = 0; k < nr; k++) dx[s->rows[k]] = x[k];
   for (int j = 0; j < s->nb; j++) moved_state(s, j, dx + 6 * j, y + s->nyb * j);
+  if (s->nw) {   /* the winches at rest deliver what is commanded */
+    if (control_at(s, 0.0, y)) return 1;
+    for (int k = 0; k < s->nw; k++) y[s->nyb * s->nb + k] = s->co.tau[s->wcab[k]];
+  }
   if (eval(s, 0.0, y, ydot, res)) return 1;
   for (int k = 0; k < nr; k++) fx[k] = res[s->nyb * (k / s->ndof) + s->npose + k % s->ndof];
   return 0;
@@ -368,7 +397,13 @@ static void fill_frame(SpatialSim *s) {
   const Robot *r = &s->def.robot;
   const double *F = disturbances_at(s, s->t);
   f->t = s->t;
+  /* a look at the state must not change what ctc holds (the run would depend on its sampling) */
+  double held[ROBOT_MAX_CABLES];
+  int have = s->cw.have_last;
+  memcpy(held, s->cw.tau_last, sizeof held);
   control_at(s, s->t, s->y_good);
+  s->cw.have_last = have;
+  memcpy(s->cw.tau_last, held, sizeof held);
   memcpy(f->p_des, s->target.p, sizeof f->p_des);
   memcpy(f->q_des, s->target.q, sizeof f->q_des);
   f->quat_drift = 0;
@@ -390,7 +425,7 @@ static void fill_frame(SpatialSim *s) {
     memcpy(f->A[i], s->d.A[i], sizeof f->A[i]);
     memcpy(f->B[i], s->d.B[i], sizeof f->B[i]);
     f->L[i] = s->d.L[i];
-    f->tau[i] = s->co.tau[i];
+    f->tau[i] = s->tau_app[i];
     f->tau_cmd[i] = s->co.tau_cmd[i];
     f->saturated[i] = s->co.saturated[i];
     f->push[i] = s->co.push[i];
@@ -398,9 +433,13 @@ static void fill_frame(SpatialSim *s) {
   f->infeasible = s->co.infeasible;
   f->n_cat = s->cat.n_cat;
   if (s->cat.n_cat) {   /* the catenaries at this state, for the frame's shapes and tensions */
-    if (splant_solve_cold(&s->cat, &s->def.robot, &s->d, s->co.tau, f->cat)) memset(f->cat, 0, sizeof f->cat);
+    if (splant_solve_cold(&s->cat, &s->def.robot, &s->d, s->tau_app, f->cat)) memset(f->cat, 0, sizeof f->cat);
     f->cat_iterations_max = s->cat.iters_max;
   }
+  f->held = s->co.held;
+  f->winch_power_W = 0;
+  for (int k = 0; k < s->nw; k++) f->winch_power_W = fmax(f->winch_power_W, fabs(s->tau_app[s->wcab[k]] * s->d.Ld[s->wcab[k]]));
+  f->winch_limited = (unsigned char)s->wlimited;
   f->failed = s->failed;
   fill_stats(s);
 }
@@ -425,7 +464,8 @@ SpatialSim *ssim_create(const SpatialDef *def, char *err, size_t errlen) {
   s->npose = def->robot.dim == 2 ? 3 : 7;
   s->ndof = def->robot.dim == 2 ? 3 : 6;
   spatial_dof_rows(&def->robot, s->rows);
-  s->ny = s->nyb * s->nb;
+  s->nw = winch_list(&def->robot, s->wcab);
+  s->ny = s->nyb * s->nb + s->nw;
   s->dist_t = NAN;
   s->tout = NAN;
   s->def0 = *def;
@@ -446,6 +486,11 @@ SpatialSim *ssim_create(const SpatialDef *def, char *err, size_t errlen) {
   if (!s->LS || !s->ida) goto nomem;
   splant_init(&s->cat, &def->robot);
   if (start_pose(s, err, errlen)) {
+    ssim_destroy(s);
+    return NULL;
+  }
+  if (init_winches(s, 0.0)) {
+    snprintf(err, errlen, "no consistent initial tensions for the winches");
     ssim_destroy(s);
     return NULL;
   }
@@ -523,6 +568,7 @@ static void judge(SpatialSim *s) {
   if (push) s->base.push_time += dt;
   if (sat) s->base.saturated_time += dt;
   if (s->co.infeasible) s->base.infeasible_time += dt;
+  s->frame.held_samples += s->co.held;
   s->t_judged = s->t;
 }
 
@@ -606,7 +652,9 @@ static int start(SpatialSim *s) {
   s->dist_t = NAN;
   s->failed = 0;
   s->err[0] = '\0';
-  if (restart(s)) {
+  s->frame.held_samples = 0;
+  sctl_forget(&s->cw);
+  if (init_winches(s, 0.0) || restart(s)) {
     s->failed = 1;
     fill_frame(s);
     return -1;
@@ -672,6 +720,12 @@ int ssim_set_resolver(SpatialSim *s, SimResolver r, char *err, size_t errlen) {
     s->def.resolver = was;
     return -1;
   }
+  return apply_change(s, err, errlen);
+}
+
+int ssim_set_controller(SpatialSim *s, const SpatialController *c, char *err, size_t errlen) {
+  if (ssim_check_controller(&s->def.robot, c, err, errlen)) return -1;
+  s->def.ctrl = *c;
   return apply_change(s, err, errlen);
 }
 

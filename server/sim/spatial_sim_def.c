@@ -76,6 +76,21 @@ int ssim_check_def(const SpatialDef *def, char *err, size_t errlen) {
   }
   if (!(def->force_limit > 0) || !isfinite(def->force_limit)) return snprintf(err, errlen, "force_limit: must be > 0"), -1;
   if (def->end_mode != SIM_END_HOLD && def->end_mode != SIM_END_RESTART) return snprintf(err, errlen, "end: must be hold or restart"), -1;
+  return ssim_check_controller(r, &def->ctrl, err, errlen);
+}
+
+int ssim_check_controller(const Robot *r, const SpatialController *c, char *err, size_t errlen) {
+  if (c->law != SPATIAL_LAW_PD && c->law != SPATIAL_LAW_PD_FF && c->law != SPATIAL_LAW_CTC)
+    return snprintf(err, errlen, "controller.law: must be pd, pd_ff or ctc"), -1;
+  if (c->law != SPATIAL_LAW_CTC) return 0;
+  int rows[ROBOT_MAX_DOF], n = spatial_dof_rows(r, rows);
+  for (int a = 0; a < n; a++) {
+    int j = rows[a] / 6, k = rows[a] % 6;
+    if (!(c->omega_n[j][k] > 0) || !isfinite(c->omega_n[j][k]))
+      return snprintf(err, errlen, "controller.omega_n.%s: must be finite and > 0", r->body[j].name), -1;
+    if (!(c->zeta[j][k] >= 0) || !isfinite(c->zeta[j][k]))
+      return snprintf(err, errlen, "controller.zeta.%s: must be finite and >= 0", r->body[j].name), -1;
+  }
   return 0;
 }
 

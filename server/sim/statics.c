@@ -55,8 +55,9 @@ int statics_tensions(const SpatialDef *def, const SpatialData *d, SctlWork *w, S
     snprintf(err, errlen, "out of memory for the tension LP");
     return -1;
   }
-  /* at zero error and velocity the controller asks the static load alone (sctl_control) */
-  if (sctl_control(r, d, def->gains, def->resolver, def->tau_pre, &g, w, &o)) {
+  /* at zero error and velocity the pd law asks the static load alone (sctl_control) */
+  const SpatialController pd = {.law = SPATIAL_LAW_PD};
+  if (sctl_control(r, d, def->gains, &pd, def->resolver, def->tau_pre, &g, w, &o)) {
     snprintf(err, errlen, "the %s resolver failed (a singular pose)", def->resolver == SIM_RESOLVER_FEASIBLE ? "feasible" : "pinv");
     goto done;
   }
@@ -64,7 +65,7 @@ int statics_tensions(const SpatialDef *def, const SpatialData *d, SctlWork *w, S
   out->feasible = !o.infeasible;
   if (def->resolver != SIM_RESOLVER_FEASIBLE) {
     SctlOut lp;
-    if (sctl_control(r, d, def->gains, SIM_RESOLVER_FEASIBLE, def->tau_pre, &g, w, &lp)) {
+    if (sctl_control(r, d, def->gains, &pd, SIM_RESOLVER_FEASIBLE, def->tau_pre, &g, w, &lp)) {
       snprintf(err, errlen, "the tension LP failed");
       goto done;
     }

@@ -18,7 +18,7 @@ static void control(const Robot *r, SpatialData *d, SimResolver res, SctlWork *w
     memcpy(des.q[j], r->body[j].q0, sizeof des.q[j]);
   }
   spatial_velocity(r, d);
-  assert_int_equal(sctl_control(r, d, g, res, tau_pre, &des, w, out), 0);
+  assert_int_equal(sctl_control(r, d, g, &(SpatialController){.law = SPATIAL_LAW_PD}, res, tau_pre, &des, w, out), 0);
 }
 
 static void cached_tensions_equal_fresh_ones(void **state) {

@@ -151,7 +151,7 @@ static void lar_catenary_starts_at_equilibrium(void **state) {
   SctlOut co;
   ssim_desired(&def, 0.0, &g);
   assert_int_equal(sctl_init(&w, r), 0);
-  assert_int_equal(sctl_control(r, &d, def.gains, def.resolver, def.tau_pre, &g, &w, &co), 0);
+  assert_int_equal(sctl_control(r, &d, def.gains, &def.ctrl, def.resolver, def.tau_pre, &g, &w, &co), 0);
   double F[ROBOT_MAX_DOF], res[ROBOT_MAX_DOF];
   ssim_disturbances(&def, 0.0, F);
   SpatialPlant p;

@@ -58,7 +58,7 @@ static void controller_lp_uses_the_own_limits(void **state) {
     }
     spatial_kinematics(&r, &d);
     spatial_velocity(&r, &d);
-    assert_int_equal(sctl_control(&r, &d, g, SIM_RESOLVER_FEASIBLE, tau_pre, &des, &w, &out), 0);
+    assert_int_equal(sctl_control(&r, &d, g, &(SpatialController){.law = SPATIAL_LAW_PD}, SIM_RESOLVER_FEASIBLE, tau_pre, &des, &w, &out), 0);
     if (out.infeasible) continue;
     solved++;
     for (int i = 0; i < nc; i++) {
