@@ -220,9 +220,12 @@ int codec_scenario_is_spatial(const char *path);
  * reach its fields. Messages start with "robot". */
 int codec_scenario_robot(const cJSON *it, const char *base_dir, Robot *out, char *err, size_t errlen);
 /* Where a scenario's robot file is (the command line; a server reads only codec_served_robot's
- * names): a plain name (codec_plain_name_ok) is base_dir/../robots/NAME(.json) if readable;
+ * names): a plain name (codec_plain_name_ok) is NAME(.json) in codec_robots_dir(base_dir) if readable;
  * else base_dir/file if readable, else file as given. */
 int codec_robot_path(const char *file, const char *base_dir, char *out, size_t n);
+/* The robot folder of a scenario folder: DIR/../robots ("a/scenarios" -> "a/robots"), or
+ * DIR/../../robots when only that exists (a group of scenarios: "a/scenarios/control"). */
+int codec_robots_dir(const char *scenario_dir, char *out, size_t n);
 /* One disturbance object of a scenario ("disturbances[i]" as path), csv files relative to
  * base_dir (scenario_json.c). */
 int codec_disturbance_from_json(const cJSON *obj, const char *path, const char *base_dir, Disturbance *d,

@@ -11,12 +11,26 @@
 
 static const double PI = 3.14159265358979323846;
 
+int codec_robots_dir(const char *scenario_dir, char *out, size_t n) {
+  const char *dir = scenario_dir && scenario_dir[0] ? scenario_dir : ".";
+  snprintf(out, n, "%s/../../robots", dir);
+  if (access(out, R_OK | X_OK) == 0) {
+    char near[4096];
+    snprintf(near, sizeof near, "%s/../robots", dir);
+    if (access(near, R_OK | X_OK) != 0) return 0;   /* a scenario group's folder: scenarios/control */
+  }
+  snprintf(out, n, "%s/../robots", dir);
+  return 0;
+}
+
 int codec_robot_path(const char *file, const char *base_dir, char *out, size_t n) {
   const char *dir = base_dir && base_dir[0] ? base_dir : ".";
   size_t len = strlen(file);
-  /* a plain name: the robot folder beside the scenario's folder, as the server looks it up */
+  /* a plain name: the robot folder of the scenario's folder, as the server looks it up */
   if (codec_plain_name_ok(file)) {
-    snprintf(out, n, "%s/../robots/%s%s", dir, file, len > 5 && strcmp(file + len - 5, ".json") == 0 ? "" : ".json");
+    char robots[4096];
+    codec_robots_dir(dir, robots, sizeof robots);
+    snprintf(out, n, "%s/%s%s", robots, file, len > 5 && strcmp(file + len - 5, ".json") == 0 ? "" : ".json");
     if (access(out, R_OK) == 0) return 0;
   }
   if (file[0] != '/' && base_dir && base_dir[0]) {

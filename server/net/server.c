@@ -13,6 +13,7 @@
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include "net/net_internal.h"
+#include "codec/codec.h"
 
 NetConfig net_default_config(void) {
   NetConfig c = {.bind = "127.0.0.1", .port = 8080, .web_dir = "web", .rate_hz = 30.0,
@@ -88,14 +89,10 @@ static int rate_ok(NetServer *n, NetSession *s) {
   return 1;
 }
 
-/* the robot folder: given, or robots beside the scenario folder ("a/scenarios" -> "a/robots") */
+/* the robot folder: given, or the scenario folder's (codec_robots_dir: "a/scenarios" -> "a/robots") */
 static void robot_dir_of(NetServer *n, const char *given) {
-  const char *d = n->scenario_dir;
-  size_t len = strlen(d);
-  while (len > 1 && d[len - 1] == '/') len--;           /* "scenarios/" */
-  while (len > 0 && d[len - 1] != '/') len--;           /* up to and with the last '/' */
   if (given) snprintf(n->robot_dir, sizeof n->robot_dir, "%s", given);
-  else snprintf(n->robot_dir, sizeof n->robot_dir, "%.*srobots", (int)len, d);
+  else codec_robots_dir(n->scenario_dir, n->robot_dir, sizeof n->robot_dir);
   n->cfg.robot_dir = n->robot_dir;
 }
 
