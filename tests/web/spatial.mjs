@@ -133,6 +133,46 @@ export async function spatialUnitTests({ browser, URL_, root }) {
       assert(errors.length === 0, `page errors: ${JSON.stringify(errors)}`);
       return `yaw ${before.yaw} → ${after.yaw}°, elevation ${before.pitch} → ${after.pitch}°, zoom ${before.zoom} → ${after.zoom.toFixed(2)}; pinch ×${pinch.ratio}`;
     });
+
+    await test('3-D and side views of catenary tethers (protocol/examples/state_spatial_catenary.json): the curves hang below their chords, a slack one is flagged', async () => {
+      const catRobot = JSON.parse(fs.readFileSync(path.join(root, 'robots/lar-catenary.json'), 'utf8'));
+      delete catRobot.description;
+      const catFrame = JSON.parse(fs.readFileSync(path.join(root, 'protocol/examples/state_spatial_catenary.json'), 'utf8'));
+      const drawCat = (frameIn, view) => p.evaluate(({ robot, frame, view }) => {
+        const { Camera, SpatialView } = window.__sp;
+        const cam = new Camera();
+        const v = new SpatialView(document.getElementById('sp-test'), cam, 'whole');
+        cam.setView(view);
+        v.resize();
+        v.draw({ robot }, frame);
+        return { projected: v.projected, summary: v.summary, w: v.w, h: v.h };
+      }, { robot: catRobot, frame: frameIn, view });
+      const s = await drawCat(catFrame, 'side');
+      const curves = s.projected.curves.filter((c) => c);
+      assert(curves.length === 8 && curves.every((c) => c.length === 17), `side view: ${curves.length} curves of ${curves.map((c) => c.length)} points`);
+      // from the side (z up the screen) the middle of each tether's curve lies below its chord's middle
+      let lowest = Infinity;
+      for (let i = 0; i < 8; i++) {
+        const c = s.projected.curves[i], A = s.projected.A[i], B = s.projected.B[i];
+        assert(Math.hypot(c[0][0] - A[0], c[0][1] - A[1]) < 0.5 && Math.hypot(c[16][0] - B[0], c[16][1] - B[1]) < 0.5, `curve ${i} does not run from A to B`);
+        const drop = c[8][1] - 0.5 * (A[1] + B[1]);   // screen y grows downward
+        assert(drop > 1, `side view: tether ${i}'s middle is only ${drop.toFixed(2)} px below its chord`);
+        lowest = Math.min(lowest, drop);
+      }
+      assert(s.projected.slack.length === 0 && /Sag /.test(s.summary), `slack ${s.projected.slack}, summary "${s.summary.slice(-120)}"`);
+      const rigidCables = s.projected.curves.slice(8).filter((c) => c);
+      assert(rigidCables.length === 0, `${rigidCables.length} curves for the rigid CPM cables`);
+      // one tether slack: flagged in the drawing and the summary
+      const slackFrame = JSON.parse(JSON.stringify(catFrame));
+      slackFrame.cables.catenary[2].slack = true;
+      const t = await drawCat(slackFrame, 'iso');
+      assert(t.projected.slack.length === 1 && t.projected.slack[0] === 2 && /\(slack\)/.test(t.summary), `slack ${JSON.stringify(t.projected.slack)}, summary "${t.summary.slice(-160)}"`);
+      const pts = [...t.projected.curves.filter((c) => c).flat()];
+      const out = pts.filter(([x, y]) => !(x >= 0 && x <= t.w && y >= 0 && y <= t.h));
+      assert(out.length === 0, `${out.length} curve points outside the canvas`);
+      assert(errors.length === 0, `page errors: ${JSON.stringify(errors)}`);
+      return `8 curves of 17 points; the side view shows each middle ≥ ${lowest.toFixed(1)} px below its chord; a slack tether flagged`;
+    });
   } finally {
     await ctx.close();
   }

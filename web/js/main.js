@@ -238,6 +238,8 @@ function spatialWarnings(f) {
   if (sat.length) warn.push(`${sat.length === 1 ? 'cable' : 'cables'} ${sat.join(', ')} at the tension limit`);
   if (push.length) warn.push(`${push.length === 1 ? 'cable' : 'cables'} ${push.join(', ')} asked to push`);
   if (cab.infeasible) warn.push('no feasible tensions (the tension LP is infeasible)');
+  const slack = info.filter((c, i) => (cab.catenary || []).some((e) => e.cable === i && e.slack)).map((c) => c.name);
+  if (slack.length) warn.push(`${slack.length === 1 ? 'cable' : 'cables'} ${slack.join(', ')} slack (below the least tension of the curve)`);
   return warn;
 }
 

@@ -107,7 +107,8 @@ export class Camera {
   orbit(dyaw, dpitch) { this.set(this.yaw + dyaw, this.pitch + dpitch); }
 }
 
-/** The machine at one state: bodies (pose, desired pose, box) and cables (A, B in world). */
+/** The machine at one state: bodies (pose, desired pose, box) and cables (A, B in world; for a
+ * catenary cable its curve, 17 world points from A to B, and whether it is slack). */
 export function spatialGeometry(hello, st) {
   const robot = hello.robot;
   const boxes = bodyBoxes(robot);
@@ -123,10 +124,15 @@ export function spatialGeometry(hello, st) {
     return b ? add(b.p, quatRotate(b.q, xyz(point))) : xyz(point);
   };
   const cab = st && st.cables;
+  const curves = {};
+  for (const e of (cab && Array.isArray(cab.catenary) ? cab.catenary : [])) curves[e.cable] = e;
   const cables = robot.cables.map((c, i) => ({
     A: cab && cab.A && cab.A[i] ? cab.A[i] : at(c.anchor, c.anchor_point),
     B: cab && cab.B && cab.B[i] ? cab.B[i] : at(c.body, c.point),
     ground: c.anchor === 'ground',
+    shape: curves[i] && Array.isArray(curves[i].shape) ? curves[i].shape : null,
+    slack: !!(curves[i] && curves[i].slack),
+    sag: curves[i] ? curves[i].sag : null,
   }));
   return { bodies, cables };
 }
@@ -207,7 +213,7 @@ export class SpatialView extends CanvasView {
   fit(geo) {
     const pts = [];
     for (const b of geo.bodies) pts.push(...corners(b.p, b.q, b.half));
-    if (this.mode === 'whole') for (const c of geo.cables) pts.push(c.A, c.B);
+    if (this.mode === 'whole') for (const c of geo.cables) pts.push(c.A, c.B, ...(c.shape || []));
     const lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
     for (const p of pts) for (let k = 0; k < 3; k++) { lo[k] = Math.min(lo[k], p[k]); hi[k] = Math.max(hi[k], p[k]); }
     const center = scale(add(lo, hi), 0.5);
@@ -225,7 +231,7 @@ export class SpatialView extends CanvasView {
     const { center, radius } = this.fit(geo);
     this.center = center;
     this.s = ((Math.min(this.w, this.h) / 2 - 14) / radius) * this.zoom;
-    const out = { anchors: [], A: [], B: [], bodies: [], cableColors: [], center: this.proj(center), camera: this.camera.version };
+    const out = { anchors: [], A: [], B: [], bodies: [], cableColors: [], curves: [], slack: [], center: this.proj(center), camera: this.camera.version };
     this.ground(geo, C);
     // cables back to front
     const order = geo.cables.map((cb, i) => i).sort((i, j) => this.proj(mid(geo.cables[i]))[2] - this.proj(mid(geo.cables[j]))[2]);
@@ -233,8 +239,11 @@ export class SpatialView extends CanvasView {
     for (const i of order) {
       const cb = geo.cables[i];
       const A = this.proj(cb.A), B = this.proj(cb.B);
-      out.cableColors[i] = this.cable(A, B, cab, i, info[i]);
+      const curve = cb.shape ? cb.shape.map((q) => this.proj(q)) : null;
+      out.cableColors[i] = this.cable(A, B, cab, i, info[i], curve, cb.slack);
       out.A[i] = A; out.B[i] = B;
+      if (curve) out.curves[i] = curve;
+      if (cb.slack) out.slack.push(i);
       if (cb.ground) { this.dot(A, 3.5, theme.cables[info[i].color]); out.anchors.push(A); }
     }
     // bodies: ghost of the desired pose, then the box, its frame and its name
@@ -292,14 +301,33 @@ export class SpatialView extends CanvasView {
     this.line(this.proj([0, -R, 0]), this.proj([0, R, 0]), C.grid, 1);
   }
 
-  /** Cable i between screen points A and B; returns the colour it was drawn in. */
-  cable(A, B, cab, i, info) {
+  /** Cable i between screen points A and B (along its curve, screen points, for a catenary; a slack
+   * one dotted, haloed and labelled); returns the colour it was drawn in. */
+  cable(A, B, cab, i, info, curve, slack) {
     const T = cab && cab.tension ? cab.tension[i] : NaN;
     const r = Math.abs(T) / info.tmax;
     const sat = !!(cab && cab.saturated && cab.saturated[i]);
     const push = !!(cab && cab.push && cab.push[i]);
     const width = 2 * (0.8 + 2.2 * Math.min(1, Number.isFinite(r) ? r : 0));
     const color = theme.cables[info.color];
+    if (curve) {
+      const c = this.ctx;
+      const path = () => { c.beginPath(); curve.forEach((P, k) => (k ? c.lineTo(P[0], P[1]) : c.moveTo(P[0], P[1]))); };
+      if (sat || slack) {
+        path();
+        c.strokeStyle = alpha(theme.colors.saturated, 0.35);
+        c.lineWidth = width + 6; c.setLineDash([]); c.stroke();
+      }
+      path();
+      c.strokeStyle = color; c.lineWidth = width; c.setLineDash(slack ? [2, 4] : push ? [7, 5] : []);
+      c.stroke();
+      c.setLineDash([]);
+      if (slack) {
+        const M = curve[curve.length >> 1];
+        this.label('slack', M[0], M[1], { color: theme.colors.saturated, bold: true, size: 10, offsets: [[6, -6], [-6, -6], [6, 14], [-6, 14]] });
+      }
+      return color;
+    }
     if (sat) this.line(A, B, alpha(theme.colors.saturated, 0.35), width + 6);
     this.line(A, B, color, width, push ? [7, 5] : null);
     return color;
@@ -380,7 +408,8 @@ export class SpatialView extends CanvasView {
     const bodies = geo.bodies.map((b) => `${b.name} at (${b.p.map((v) => fmtLength(v)).join(', ')})${typeof b.err_mm === 'number' ? `, error ${fmtLength(b.err_mm / 1000)}` : ''}`).join('; ');
     const T = st.cables && st.cables.tension;
     const ten = T ? info.map((c, i) => `${c.name} ${fmtForce(T[i])}`).join(', ') : '';
-    return `3-D view (${this.mode === 'whole' ? 'whole machine' : 'platforms'}, ${this.camera.view || 'orbit'}): ${bodies}. Tensions ${ten}.`;
+    const sag = geo.cables.map((cb, i) => (cb.shape ? `${info[i].name} ${fmtLength(cb.sag)}${cb.slack ? ' (slack)' : ''}` : null)).filter((x) => x);
+    return `3-D view (${this.mode === 'whole' ? 'whole machine' : 'platforms'}, ${this.camera.view || 'orbit'}): ${bodies}. Tensions ${ten}.${sag.length ? ` Sag ${sag.join(', ')}.` : ''}`;
   }
 }
 
