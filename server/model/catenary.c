@@ -57,20 +57,33 @@ static void arc_flex(const Arc *a, double H, double VB, double EA, double L0, do
 static double dT_dL0(const double F[4], const double c[2], double H, double VA) {
   double det = F[0] * F[3] - F[1] * F[2];
   double dH = -(F[3] * c[0] - F[1] * c[1]) / det, dV = -(-F[2] * c[0] + F[0] * c[1]) / det;
-  return (H * dH + VA * dV) / hypot(H, VA);
+  return (H * dH + VA * dV) / sqrt(H * H + VA * VA);
 }
 
-/* Newton on (theta, L0) at tension tau; 0 when the closure is within tol */
-static int newton_tau(double X, double Z, double w, double EA, double tau, double tol, double *th,
-                      double *L0, int *it) {
-  double lo = -M_PI / 2 + CAT_EDGE, hi = M_PI / 2 - CAT_EDGE;
+/* (H, V_A) on the circle of radius tau, H kept at least tau sin(CAT_EDGE) > 0 */
+static void on_circle(double tau, double *H, double *VA) {
+  double n = sqrt(*H * *H + *VA * *VA), Hmin = tau * CAT_EDGE;
+  *H *= tau / n;
+  *VA *= tau / n;
+  if (!(*H >= Hmin)) {
+    *H = Hmin;
+    *VA = copysign(sqrt(tau * tau - Hmin * Hmin), *VA);
+  }
+}
+
+/* Newton on (theta, L0) at tension tau, (H, V_A) = tau (cos theta, sin theta): the step in theta
+ * moves (H, V_A) along the circle's tangent, then back onto it (no trigonometry); 0 when the
+ * closure is within tol */
+static int newton_tau(double X, double Z, double w, double EA, double tau, double tol, double *Hp,
+                      double *VAp, double *L0, int *it) {
   Arc a;
-  arc_eval(tau * cos(*th), tau * sin(*th), w, EA, *L0, &a);
-  double f0 = a.x - X, f1 = a.z - Z, nf = hypot(f0, f1);
+  on_circle(tau, Hp, VAp);
+  arc_eval(*Hp, *VAp, w, EA, *L0, &a);
+  double f0 = a.x - X, f1 = a.z - Z, nf = sqrt(f0 * f0 + f1 * f1);
   for (int k = 0; k < CAT_NEWTON_MAX; k++) {
     if (nf <= tol) return 0;
     (*it)++;
-    double H = tau * cos(*th), VA = tau * sin(*th), F[4], c[2];
+    double H = *Hp, VA = *VAp, F[4], c[2];
     arc_flex(&a, H, VA + w * *L0, EA, *L0, F, c);
     /* columns: d/dtheta = F (-V_A, H), d/dL0 = c */
     double j00 = -F[0] * VA + F[1] * H, j10 = -F[2] * VA + F[3] * H, j01 = c[0], j11 = c[1];
@@ -80,12 +93,13 @@ static int newton_tau(double X, double Z, double w, double EA, double tau, doubl
     double lam = 1.0;
     int ok = 0;
     for (int b = 0; b < 30 && !ok; b++, lam *= 0.5) {
-      double th2 = fmin(hi, fmax(lo, *th + lam * dth)), L2 = fmax(*L0 + lam * dL, 0.5 * *L0);
+      double H2 = H - lam * dth * VA, V2 = VA + lam * dth * H, L2 = fmax(*L0 + lam * dL, 0.5 * *L0);
+      on_circle(tau, &H2, &V2);
       Arc a2;
-      arc_eval(tau * cos(th2), tau * sin(th2), w, EA, L2, &a2);
-      double g0 = a2.x - X, g1 = a2.z - Z, ng = hypot(g0, g1);
+      arc_eval(H2, V2, w, EA, L2, &a2);
+      double g0 = a2.x - X, g1 = a2.z - Z, ng = sqrt(g0 * g0 + g1 * g1);
       if (isfinite(ng) && ng < nf) {
-        *th = th2; *L0 = L2; a = a2; f0 = g0; f1 = g1; nf = ng; ok = 1;
+        *Hp = H2; *VAp = V2; *L0 = L2; a = a2; f0 = g0; f1 = g1; nf = ng; ok = 1;
       }
     }
     if (!ok) return -1;
@@ -153,8 +167,8 @@ static int probe(double X, double Z, double w, double EA, double tol, double L0,
 static void finish(CatenarySol *o, double H, double VA, double L0) {
   o->H = H; o->V_A = VA; o->L0 = L0;
   o->V_B = VA + o->w * L0;
-  o->T_A = hypot(H, VA);
-  o->T_B = hypot(H, o->V_B);
+  o->T_A = sqrt(H * H + VA * VA);
+  o->T_B = sqrt(H * H + o->V_B * o->V_B);
   if (H > 0.0) {
     Arc a;
     double c[2];
@@ -203,9 +217,9 @@ static int fallback(double X, double Z, double w, double EA, double tau, double 
     return 0;
   }
   /* polish at T_A = tau exactly from the bracketed root */
-  double th = atan2(lo.VA, lo.H), L0 = lo.L0;
-  if (newton_tau(X, Z, w, EA, tau, tol, &th, &L0, it) != 0) return -1;
-  finish(o, tau * cos(th), tau * sin(th), L0);
+  double H = lo.H, VA = lo.VA, L0 = lo.L0;
+  if (newton_tau(X, Z, w, EA, tau, tol, &H, &VA, &L0, it) != 0) return -1;
+  finish(o, H, VA, L0);
   return 0;
 }
 
@@ -247,7 +261,7 @@ int catenary_solve(double x, double z, double w, double EA, double tau, const Ca
   if (!isfinite(x) || !isfinite(z) || !isfinite(w) || !isfinite(tau) || !isfinite(EA) || x < 0.0 ||
       w < 0.0 || tau < 0.0 || !(EA > 0.0))
     return -1;
-  double chord = hypot(x, z), tol = CAT_TOL * chord;
+  double chord = sqrt(x * x + z * z), tol = CAT_TOL * chord;
   if (!(chord > 0.0)) return -1;
   if (w == 0.0) {   /* the straight elastic cable: L0 = chord / (1 + tau / EA) */
     out->L0 = chord / (1.0 + tau / EA);
@@ -262,18 +276,21 @@ int catenary_solve(double x, double z, double w, double EA, double tau, const Ca
   }
   if (x <= 1e-12 * chord) return vertical(z, w, EA, tau, out);
   if (tau > 0.0) {
-    double th, L0;
-    if (warm && warm->L0 > 0.0 && isfinite(warm->L0) && (warm->H > 0.0 || warm->V_A != 0.0)) {
-      th = atan2(warm->V_A, warm->H);
+    double H, VA, L0;
+    if (warm && warm->L0 > 0.0 && isfinite(warm->L0) && warm->H >= 0.0 && isfinite(warm->V_A) &&
+        (warm->H > 0.0 || warm->V_A != 0.0)) {   /* the previous direction and length */
+      H = warm->H;
+      VA = warm->V_A;
       L0 = warm->L0;
     } else {   /* parabolic guess: the chord's angle less the sag's end slope */
       double phi = atan2(z, x), wx = w * x / tau;
       L0 = chord * (1.0 + fmin(wx * wx / 24.0, 0.5)) / (1.0 + tau / EA);
-      th = phi - atan(0.5 * w * L0 * cos(phi) / tau);
+      double th = fmin(M_PI / 2 - CAT_EDGE, fmax(-M_PI / 2 + CAT_EDGE, phi - atan(0.5 * w * L0 * cos(phi) / tau)));
+      H = tau * cos(th);
+      VA = tau * sin(th);
     }
-    th = fmin(M_PI / 2 - CAT_EDGE, fmax(-M_PI / 2 + CAT_EDGE, th));
-    if (newton_tau(x, z, w, EA, tau, tol, &th, &L0, &out->iterations) == 0) {
-      double H = tau * cos(th), VA = tau * sin(th), F[4], c[2];
+    if (newton_tau(x, z, w, EA, tau, tol, &H, &VA, &L0, &out->iterations) == 0) {
+      double F[4], c[2];
       Arc a;
       arc_eval(H, VA, w, EA, L0, &a);
       arc_flex(&a, H, VA + w * L0, EA, L0, F, c);
