@@ -11,7 +11,8 @@
 # Then the rooms: lock-step round trips with bench/lockstep_client.c and bench/python_lockstep.py,
 # and 16 realtime rooms plus a lock-step room at once (bench/rooms_bench.py: frame rate, real
 # time, CPU per room); a realtime spatial LAR room (bench/spatial_room_bench.py: rate, real time,
-# CPU) and lock-step LAR round trips (lockstep_client.c).
+# CPU) and lock-step LAR round trips (lockstep_client.c); the LAR on catenary tethers with 100
+# watchers (server CPU).
 # Loopback only, bounded: BENCH_SECONDS (default 10) of measurement per run, about 3 minutes in all.
 # Fails if a client could not connect or the server died; otherwise it reports.
 # usage: bench/run-bench.sh PATH/TO/mmsim
@@ -219,4 +220,31 @@ echo "spatial LAR (scenarios/lar-spatial.json, 2 bodies, 16 cables), ${seconds} 
 kill -TERM "$srv_pid"
 wait "$srv_pid" || { echo "run-bench: server exited $? (spatial)" >&2; status=1; }
 srv_pid=
+
+# the LAR on catenary tethers (issue 21): a realtime room whose every frame carries the eight
+# curves, 100 watchers at 30 Hz and one commanding client; target within 10 % of one core
+"$mmsim" serve --bind 127.0.0.1 --port 0 --scenario scenarios/lar-catenary.json >"$tmp/serve.out" 2>"$tmp/serve.err" &
+srv_pid=$!
+port=
+for _ in $(seq 100); do
+  port=$(sed -n 's|^mmsim: serving http://127.0.0.1:\([0-9]*\)/.*|\1|p' "$tmp/serve.out")
+  [ -n "$port" ] && break
+  sleep 0.1
+done
+[ -n "$port" ] || { echo "run-bench: server did not start: $(cat "$tmp/serve.err")" >&2; exit 1; }
+c0=$(ticks "$srv_pid"); w0=$(date +%s%N)
+"$client" "$port" 100 "$seconds" 1 1 >"$tmp/cat.json" 2>"$tmp/cat.err" || { echo "run-bench: catenary room: $(tail -n 3 "$tmp/cat.err")" >&2; status=1; }
+c1=$(ticks "$srv_pid"); w1=$(date +%s%N)
+kill -TERM "$srv_pid"
+wait "$srv_pid" || { echo "run-bench: server exited $? (catenary)" >&2; status=1; }
+srv_pid=
+python3 - "$tmp/cat.json" "$c0" "$c1" "$w0" "$w1" "$hz" <<'PY' || status=1
+import json, sys
+run, c0, c1, w0, w1, hz = sys.argv[1:]
+r = json.loads(open(run).read())
+cpu = 100.0 * (float(c1) - float(c0)) / float(hz) / ((int(w1) - int(w0)) / 1e9)
+print(f"\nLAR on catenary tethers (scenarios/lar-catenary.json, curves in every frame): 100 watchers at 30 Hz: "
+      f"{r['frames_per_s']:.0f} frames/s, slowest {r['client_hz_min']:.2f} Hz, {r['sim_s_per_wall_s']:.4f} simulated s per wall s, "
+      f"server {cpu:.1f} % of one core (target <= 10 %)")
+PY
 exit $status
