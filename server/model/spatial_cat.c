@@ -36,7 +36,8 @@ int spatial_cat_solve(const Robot *r, const SpatialData *d, const double *tau, c
     if (c->model != ROBOT_CABLE_CATENARY) continue;
     double ex[3], ez[3], x, z;
     catenary_frame(d->A[i], d->B[i], r->gravity, ex, ez, &x, &z);
-    if (catenary_solve(x, z, c->rho * gn, c->EA, fmax(tau[i], 0.0), warm ? &warm[i] : NULL, &sol[i])) {
+    double t = tau[i] < 0.0 ? 0.0 : tau[i];   /* a push is slack; NaN stays NaN (an error) */
+    if (catenary_solve(x, z, c->rho * gn, c->EA, t, warm ? &warm[i] : NULL, &sol[i])) {
       *bad = i;
       return -1;
     }

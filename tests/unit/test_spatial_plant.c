@@ -73,6 +73,16 @@ static void heavy_catenary_wrench_is_minus_F_B(void **state) {
   tau[0] = -50.0;
   assert_int_equal(spatial_cat_solve(&r, &d, tau, NULL, sol, &bad, &it), 0);
   assert_int_equal(sol[0].slack, 1);
+  /* a tension that is not a number: a failure naming the cable, not a value */
+  r.cable[5].model = ROBOT_CABLE_CATENARY;
+  r.cable[5].EA = 1e6;
+  tau[0] = 3000.0;
+  tau[5] = NAN;
+  SpatialPlant p;
+  splant_init(&p, &r);
+  double res2[ROBOT_MAX_DOF];
+  assert_int_equal(splant_residual(&p, &r, &d, tau, NULL, res2), -1);
+  assert_int_equal(p.bad, 5);
 }
 
 /* the structured Jacobian of the catenary wrenches (fixed tensions) equals central differences
@@ -168,6 +178,19 @@ static void lar_catenary_starts_at_equilibrium(void **state) {
     assert_true(fr->cat[i].T_B > fr->cat[i].T_A && !fr->cat[i].slack);
   }
   sctl_free(&w);
+  /* deterministic: a reset starts over at the same equilibrium and gives the same run, bit for bit */
+  assert_int_equal(ssim_advance(s, 0.5), 0);
+  SpatialFrame first = *ssim_frame(s);
+  assert_int_equal(ssim_reset(s), 0);
+  double off2[ROBOT_MAX_BODIES], tau2[ROBOT_MAX_CABLES];
+  assert_int_equal(ssim_start_state(s, off2, tau2), 1);
+  assert_memory_equal(off, off2, sizeof(double) * (size_t)r->n_bodies);
+  assert_int_equal(ssim_advance(s, 0.5), 0);
+  const SpatialFrame *again = ssim_frame(s);
+  assert_memory_equal(first.p, again->p, sizeof first.p);
+  assert_memory_equal(first.tau, again->tau, sizeof first.tau);
+  assert_memory_equal(first.cat, again->cat, sizeof first.cat);
+  assert_true(first.stats.steps == again->stats.steps && first.cat_iterations_max == again->cat_iterations_max);
   ssim_destroy(s);
   if (codec_load_spatial_scenario_file("scenarios/lar-spatial.json", &def, err, sizeof err)) fail_msg("%s", err);
   if (!(s = ssim_create(&def, err, sizeof err))) fail_msg("%s", err);
