@@ -15,8 +15,10 @@ typedef struct SpatialPlant {
   CatenarySol sol[ROBOT_MAX_CABLES];  /* of the last solve */
   int warm;                           /* 1: sol starts the next solve of the integration (same call
                                          sequence -> same numbers; the frames solve cold) */
-  int iters_max;                      /* the largest Newton count of any solve since splant_init */
+  int iters_max;                      /* the largest Newton count of any solve since the start */
   int bad;                            /* the cable of the last failure */
+  int failed;                         /* 1 + the cable of the last failure since the start, else 0 */
+  double start_offset[ROBOT_MAX_BODIES], start_tau[ROBOT_MAX_CABLES];   /* of splant_start (m, N) */
 } SpatialPlant;
 
 void splant_init(SpatialPlant *p, const Robot *r);
@@ -34,10 +36,25 @@ int splant_forces(SpatialPlant *p, const Robot *r, const SpatialData *d, const d
 /* The catenaries at d for tau from a cold start (a function of the state alone), into sol. */
 int splant_solve_cold(SpatialPlant *p, const Robot *r, const SpatialData *d, const double *tau, CatenarySol *sol);
 
-/* A damped Newton on n unknowns with a forward-difference Jacobian (steps h), LAPACK's dgesv:
- * f(user, x, fx) returns 0 ok, nonzero when x is not admissible. Stops when max |fx| <= ftol.
- * 0 ok, -1 no convergence within 50 steps. */
-typedef int (*SplantFn)(void *user, const double *x, double *fx);
-int splant_newton(int n, double *x, const double *h, double ftol, SplantFn f, void *user);
+/* The accelerations [a; alpha] (6 n_bodies) at d (kinematics and velocities done) for tensions
+ * tau and F_ext: M [a; alpha] = -(h + W tau - F_ext), with the plant's rigid terms and the
+ * catenaries' forces when p->n_cat (else the robot's own laws, exactly as before). 0 ok, -1 a
+ * singular mass matrix, -2 a catenary that did not solve (p->bad). */
+int splant_accelerations(SpatialPlant *p, const Robot *r, const SpatialData *d, const double *tau,
+                         const double *F_ext, double *acc);
+
+/* The body rows at rest (6 n_bodies, zero velocities and accelerations) at the pose p, q, with
+ * the tensions the caller's controller gives there; 0 ok, nonzero when they cannot be had. */
+typedef int (*SplantRestFn)(void *user, const double (*p)[3], const double (*q)[4], double *res);
+
+/* The start of a run: p, q = the desired pose (p0, q0), and with catenary cables the closed
+ * loop's equilibrium near it: a damped Newton (forward differences, LAPACK's dgesv) on the rows
+ * the robot moves in (spatial_dof_rows) over each body's position and rotation vector from
+ * (p0, q0), until every row is within 1e-9 of ten times the heaviest body's mass (N, N m); the
+ * offsets go to p->start_offset, and tau (the controller's tensions at the last call of f, that
+ * is at the equilibrium) to p->start_tau. Resets the warm start and the counters. 0 ok; -1 with
+ * a message in err (a catenary that did not solve, the controller, no convergence). */
+int splant_start(SpatialPlant *p, const Robot *r, const double (*p0)[3], const double (*q0)[4], SplantRestFn f,
+                 void *user, const double *tau, double (*pos)[3], double (*q)[4], char *err, size_t errlen);
 
 #endif

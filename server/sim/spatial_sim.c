@@ -9,7 +9,6 @@
 
 #include <float.h>
 #include <ida/ida.h>
-#include <lapacke.h>
 #include <math.h>
 #include <nvector/nvector_serial.h>
 #include <stdio.h>
@@ -52,8 +51,6 @@ struct SpatialSim {
   long f_evals;
   SpatialFrame frame;
   SpatialPlant cat;           /* catenary cables (spatial_plant.h); cat.n_cat == 0: rigid robot */
-  int cat_fail;               /* 1 + the catenary cable whose last solve failed, else 0 */
-  double start_offset[ROBOT_MAX_BODIES], start_tau[ROBOT_MAX_CABLES];   /* m, N */
   int failed;
   char err[512], ida_msg[256];
 };
@@ -62,30 +59,6 @@ static double wall_now(void) {
   struct timespec ts;
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
-void ssim_desired(const SpatialDef *def, double t, SpatialTarget *o) {
-  const SpatialMove *mv = &def->move;
-  double u = t / mv->T;
-  if (u < 0) u = 0;
-  if (u > 1) u = 1;
-  int moving = t >= 0 && t < mv->T;   /* the segment from t = 0 on, as the planar trajectory */
-  double s = u * u * (3 - 2 * u), sd = moving ? 6 * u * (1 - u) / mv->T : 0.0;
-  double sdd = moving ? (6 - 12 * u) / (mv->T * mv->T) : 0.0;
-  for (int j = 0; j < def->robot.n_bodies; j++) {
-    double rv[3], dq[4];
-    for (int k = 0; k < 3; k++) {
-      double dx = mv->to[j][k] - mv->from[j][k];
-      o->p[j][k] = mv->from[j][k] + s * dx;
-      o->v[j][k] = sd * dx;
-      o->a[j][k] = sdd * dx;
-      rv[k] = s * mv->rot[j][k];
-      o->w[j][k] = sd * mv->rot[j][k];   /* rotation about a fixed world axis */
-      o->alpha[j][k] = sdd * mv->rot[j][k];
-    }
-    spatial_quat_from_rotvec(rv, dq);
-    spatial_quat_mul(dq, def->robot.body[j].q0, o->q[j]);
-  }
 }
 
 void ssim_disturbances(const SpatialDef *def, double t, double *F_ext) {
@@ -171,19 +144,6 @@ static int control_at(SpatialSim *s, double t, const double *y) {
   return 0;
 }
 
-/* the body rows: the robot's cable laws, or the plant's rigid cables and the catenaries */
-static int body_rows(SpatialSim *s, double t, double *f) {
-  if (!s->cat.n_cat) {
-    spatial_residual(&s->def.robot, &s->d, s->co.tau, disturbances_at(s, t), f);
-    return 0;
-  }
-  if (splant_residual(&s->cat, &s->def.robot, &s->d, s->co.tau, disturbances_at(s, t), f)) {
-    s->cat_fail = 1 + s->cat.bad;
-    return 1;
-  }
-  return 0;
-}
-
 static int eval(SpatialSim *s, double t, const double *y, const double *ydot, double *res) {
   double f[ROBOT_MAX_DOF];
   int rc = control_at(s, t, y);
@@ -198,7 +158,9 @@ static int eval(SpatialSim *s, double t, const double *y, const double *ydot, do
     memcpy(s->d.a[j], dj + 7, sizeof s->d.a[j]);
     memcpy(s->d.alpha[j], dj + 10, sizeof s->d.alpha[j]);
   }
-  if (body_rows(s, t, f)) return 1;
+  /* the robot's cable laws, or the plant's rigid cables and the catenaries */
+  if (!s->cat.n_cat) spatial_residual(&s->def.robot, &s->d, s->co.tau, disturbances_at(s, t), f);
+  else if (splant_residual(&s->cat, &s->def.robot, &s->d, s->co.tau, disturbances_at(s, t), f)) return 1;
   s->f_evals++;
   for (int j = 0; j < s->nb; j++)
     for (int k = 0; k < 6; k++) {
@@ -220,32 +182,9 @@ static void error_handler(int code, const char *module, const char *function, ch
 
 /* y' consistent with y at t: p' = v, q' = (1/2) w (x) q, M [a; alpha] = -(h + W tau - F_ext) */
 static int consistent_yp(SpatialSim *s, double t, const double *y, double *ydot) {
-  int n = 6 * s->nb;
-  double M[ROBOT_MAX_DOF * ROBOT_MAX_DOF], Mc[ROBOT_MAX_DOF * ROBOT_MAX_DOF], h[ROBOT_MAX_DOF];
-  double W[ROBOT_MAX_DOF * ROBOT_MAX_CABLES], b[ROBOT_MAX_DOF];
-  lapack_int ipiv[ROBOT_MAX_DOF];
-  const Robot *r = s->cat.n_cat ? &s->cat.plant : &s->def.robot;
-  const double *tau = s->co.tau;
+  double b[ROBOT_MAX_DOF];
   if (control_at(s, t, y)) return -1;
-  if (s->cat.n_cat) {
-    spatial_cat_rigid_tau(r, s->co.tau, s->cat.tau);
-    tau = s->cat.tau;
-  }
-  spatial_mass_bias(r, &s->d, M, h);
-  spatial_wrench_matrix(r, &s->d, W);
-  const double *F = disturbances_at(s, t);
-  for (int a = 0; a < n; a++) {
-    double v = h[a] - F[a];
-    for (int i = 0; i < r->n_cables; i++) v += W[a * r->n_cables + i] * tau[i];
-    b[a] = v;
-    for (int c = 0; c < n; c++) Mc[a + n * c] = M[a * n + c];
-  }
-  if (s->cat.n_cat && splant_forces(&s->cat, &s->def.robot, &s->d, s->co.tau, b)) {
-    s->cat_fail = 1 + s->cat.bad;
-    return -1;
-  }
-  for (int a = 0; a < n; a++) b[a] = -b[a];
-  if (LAPACKE_dgesv_work(LAPACK_COL_MAJOR, n, 1, Mc, n, ipiv, b, n) != 0) return -1;
+  if (splant_accelerations(&s->cat, &s->def.robot, &s->d, s->co.tau, disturbances_at(s, t), b)) return -1;
   for (int j = 0; j < s->nb; j++) {
     const double *yj = y + NYB * j, *q = yj + 3, *w = yj + 10;
     double *dj = ydot + NYB * j, wq[4], wv[4] = {0, w[0], w[1], w[2]};
@@ -287,60 +226,33 @@ static int restart(SpatialSim *s) {
 
 static void fill_stats(SpatialSim *s);
 
-/* the static rows at pose x (per body, the moving rows of [dp, rotation vector] from the desired
- * pose of t = 0), at rest, with the controller's tensions */
-static int static_rows(void *user, const double *x, double *fx) {
+/* the body rows at rest at a pose, with the controller's tensions of t = 0 (splant_start) */
+static int rest_rows(void *user, const double (*p)[3], const double (*q)[4], double *res) {
   SpatialSim *s = user;
-  double y[NYB * ROBOT_MAX_BODIES] = {0}, ydot[NYB * ROBOT_MAX_BODIES] = {0}, res[NYB * ROBOT_MAX_BODIES];
-  int rows[ROBOT_MAX_DOF], nr = spatial_dof_rows(&s->def.robot, rows);
-  double dx[ROBOT_MAX_DOF] = {0};
-  for (int k = 0; k < nr; k++) dx[rows[k]] = x[k];
+  double y[NYB * ROBOT_MAX_BODIES] = {0}, ydot[NYB * ROBOT_MAX_BODIES] = {0}, r[NYB * ROBOT_MAX_BODIES];
   for (int j = 0; j < s->nb; j++) {
-    double dq[4];
-    spatial_quat_from_rotvec(dx + 6 * j + 3, dq);
-    for (int k = 0; k < 3; k++) y[NYB * j + k] = s->target.p[j][k] + dx[6 * j + k];
-    spatial_quat_mul(dq, s->target.q[j], y + NYB * j + 3);
+    memcpy(y + NYB * j, p[j], sizeof p[j]);
+    memcpy(y + NYB * j + 3, q[j], sizeof q[j]);
   }
-  if (eval(s, 0.0, y, ydot, res)) return 1;
-  for (int k = 0; k < nr; k++) fx[k] = res[NYB * (rows[k] / 6) + 7 + rows[k] % 6];
+  if (eval(s, 0.0, y, ydot, r)) return 1;
+  for (int j = 0; j < s->nb; j++) memcpy(res + 6 * j, r + NYB * j + 7, 6 * sizeof *res);
   return 0;
 }
 
-/* the state of t = 0: at rest on the trajectory; with catenary cables at the pose near it where
- * the controller and the real cables balance the loads of t = 0 (issue 21) */
+/* the state of t = 0: at rest on the trajectory, or with catenary cables at the closed loop's
+ * equilibrium near it (issue 21) */
 static int start_pose(SpatialSim *s, char *err, size_t errlen) {
+  double p[ROBOT_MAX_BODIES][3], q[ROBOT_MAX_BODIES][4];
   ssim_desired(&s->def, 0.0, &s->target);
   memset(s->y_good, 0, sizeof s->y_good);
-  for (int j = 0; j < s->nb; j++) {
-    memcpy(s->y_good + NYB * j, s->target.p[j], sizeof s->target.p[j]);
-    memcpy(s->y_good + NYB * j + 3, s->target.q[j], sizeof s->target.q[j]);
-  }
   s->dist_t = NAN;
-  s->cat_fail = 0;
-  s->cat.warm = 0;
-  s->cat.iters_max = 0;
-  if (!s->cat.n_cat) return 0;
-  int rows[ROBOT_MAX_DOF], nr = spatial_dof_rows(&s->def.robot, rows);
-  double x[ROBOT_MAX_DOF] = {0}, h[ROBOT_MAX_DOF], f[ROBOT_MAX_DOF], scale = 0.0;
-  for (int k = 0; k < nr; k++) h[k] = rows[k] % 6 < 3 ? 1e-6 : 1e-8;
-  if (static_rows(s, x, f)) {
-    if (s->cat_fail) return snprintf(err, errlen, "start: the catenary of cables[%d] did not solve", s->cat_fail - 1), -1;
-    return snprintf(err, errlen, "start: the controller failed at the desired pose"), -1;
-  }
-  for (int j = 0; j < s->nb; j++) scale = fmax(scale, s->def.robot.body[j].mass * 10.0);
-  if (splant_newton(nr, x, h, 1e-9 * scale, static_rows, s))
-    return snprintf(err, errlen, "start: no equilibrium of the closed loop near the desired pose of t = 0 (Newton)"), -1;
-  double dx[ROBOT_MAX_DOF] = {0};
-  for (int k = 0; k < nr; k++) dx[rows[k]] = x[k];
+  if (splant_start(&s->cat, &s->def.robot, (const double (*)[3])s->target.p, (const double (*)[4])s->target.q,
+                   rest_rows, s, s->co.tau, p, q, err, errlen))
+    return -1;
   for (int j = 0; j < s->nb; j++) {
-    double dq[4];
-    spatial_quat_from_rotvec(dx + 6 * j + 3, dq);
-    for (int k = 0; k < 3; k++) s->y_good[NYB * j + k] = s->target.p[j][k] + dx[6 * j + k];
-    spatial_quat_mul(dq, s->target.q[j], s->y_good + NYB * j + 3);
-    s->start_offset[j] = sqrt(dx[6 * j] * dx[6 * j] + dx[6 * j + 1] * dx[6 * j + 1] + dx[6 * j + 2] * dx[6 * j + 2]);
+    memcpy(s->y_good + NYB * j, p[j], sizeof p[j]);
+    memcpy(s->y_good + NYB * j + 3, q[j], sizeof q[j]);
   }
-  static_rows(s, x, f);
-  memcpy(s->start_tau, s->co.tau, sizeof s->start_tau);
   return 0;
 }
 
@@ -488,10 +400,8 @@ static int fail_at(SpatialSim *s, double t) {
   s->failed = 1;
   s->frame.failed = 1;
   snprintf(s->err, sizeof s->err, "IDA failed at t = %.9g s: %s", t, s->ida_msg[0] ? s->ida_msg : "solver error");
-  if (s->cat_fail) {
-    size_t n = strlen(s->err);
-    snprintf(s->err + n, sizeof s->err - n, " (the catenary of cables[%d] did not solve)", s->cat_fail - 1);
-  }
+  size_t n = strlen(s->err);
+  if (s->cat.failed) snprintf(s->err + n, sizeof s->err - n, " (the catenary of cables[%d] did not solve)", s->cat.failed - 1);
   return -1;
 }
 
@@ -682,8 +592,8 @@ const SpatialFrame *ssim_frame(const SpatialSim *s) { return &s->frame; }
 
 int ssim_start_state(const SpatialSim *s, double *offset_m, double *tau) {
   if (!s->cat.n_cat) return 0;
-  memcpy(offset_m, s->start_offset, sizeof(double) * (size_t)s->nb);
-  memcpy(tau, s->start_tau, sizeof(double) * (size_t)s->def.robot.n_cables);
+  memcpy(offset_m, s->cat.start_offset, sizeof(double) * (size_t)s->nb);
+  memcpy(tau, s->cat.start_tau, sizeof(double) * (size_t)s->def.robot.n_cables);
   return 1;
 }
 const SpatialDef *ssim_def(const SpatialSim *s) { return &s->def; }
