@@ -2,6 +2,7 @@
 #include "sim/winch.h"
 
 #include <math.h>
+#include <string.h>
 
 int winch_list(const Robot *r, int *cables) {
   int n = 0;
@@ -19,4 +20,16 @@ double winch_step(const RobotWinch *w, double tau_c, double tau_s, double Ld, do
   *rate = clamp(want, -w->rate_max, w->rate_max);
   *limited = target != tau_c || *rate != want || out != tau_s;
   return out;
+}
+
+int winch_deliver(const Robot *r, int nw, const int *wcab, const double *tau_cmd, const double *x, const double *Ld,
+                  double *tau_app, double *rates) {
+  int any = 0;
+  memcpy(tau_app, tau_cmd, sizeof(double) * (size_t)r->n_cables);
+  for (int k = 0; k < nw; k++) {
+    int i = wcab[k], lim;
+    tau_app[i] = winch_step(&r->cable[i].winch, tau_cmd[i], x[k], Ld[i], &rates[k], &lim);
+    any |= lim;
+  }
+  return any;
 }

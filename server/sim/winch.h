@@ -15,4 +15,9 @@ int winch_list(const Robot *r, int *cables);
  * state's rate in *rate; *limited = 1 when the rate or the power limit acts. */
 double winch_step(const RobotWinch *w, double tau_c, double tau_s, double Ld, double *rate, int *limited);
 
+/* The tensions delivered to every cable: tau_cmd's, and for the nw winches (cables wcab[k],
+ * states x[k]) winch_step's, with the states' rates in rates[k]; 1 if a winch limit acted. */
+int winch_deliver(const Robot *r, int nw, const int *wcab, const double *tau_cmd, const double *x, const double *Ld,
+                  double *tau_app, double *rates);
+
 #endif
