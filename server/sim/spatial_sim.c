@@ -143,13 +143,7 @@ static int control_at(SpatialSim *s, double t, const double *y) {
   if (sctl_control(r, d, s->def.gains, &s->def.ctrl, s->def.resolver, s->def.tau_pre, g, &s->cw, &s->co))
     return 1;
   /* the winches deliver their states, within their power */
-  memcpy(s->tau_app, s->co.tau, sizeof(double) * (size_t)r->n_cables);
-  s->wlimited = 0;
-  for (int k = 0; k < s->nw; k++) {
-    int i = s->wcab[k], lim;
-    s->tau_app[i] = winch_step(&r->cable[i].winch, s->co.tau[i], y[s->nyb * s->nb + k], d->Ld[i], &s->wrate[k], &lim);
-    s->wlimited |= lim;
-  }
+  s->wlimited = winch_deliver(r, s->nw, s->wcab, s->co.tau, y + s->nyb * s->nb, d->Ld, s->tau_app, s->wrate);
   return 0;
 }
 
