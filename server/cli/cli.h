@@ -25,9 +25,12 @@ int cli_sweep(int argc, char **argv);
  * cli_inverse hand such scenarios over. */
 int cli_run_spatial(int argc, char **argv);
 int cli_inverse_spatial(int argc, char **argv);
-/* mmsim run --replay FILE [--out DIR] for the recording of a spatial room: run.csv (the rows of
- * mmsim run on a spatial scenario) from its scenario line and commands (cli_spatial.c) */
-int cli_replay_spatial(const char *path, const char *out_dir);
+/* mmsim run --replay FILE [--out DIR] [--assert EXPR]... for the recording of a spatial room:
+ * run.csv (the rows of mmsim run on a spatial scenario) and summary.json from its scenario line
+ * and commands, the n_assert assertions of asserts (cli/summary.h's Assertion) checked against
+ * the summary (cli_spatial.c) */
+struct Assertion;
+int cli_replay_spatial(const char *path, const char *out_dir, const struct Assertion *asserts, int n_assert);
 /* mmsim serve: the websocket server and viewer (server/cli/cli_serve.c). */
 int cli_serve(int argc, char **argv);
 

@@ -325,13 +325,9 @@ static int run_replay(const RunOpts *o) {
   CommandLimits lim = codec_command_limits(1e300);
   int prc = len > 0 ? codec_record_parse(line, (size_t)len, &lim, &rl, &def, err, sizeof err) : -1;
   if (prc != 0 && codec_record_is_spatial(line, (size_t)len)) {
-    if (o->n_assert) {
-      fprintf(stderr, "mmsim run: --replay '%s': a spatial room's recording: --assert is for planar replays\n", o->replay);
-      goto done;
-    }
     fclose(in);
     in = NULL;
-    rc = cli_replay_spatial(o->replay, o->out_dir);
+    rc = cli_replay_spatial(o->replay, o->out_dir, o->asserts, o->n_assert);
     goto done;
   }
   if (prc != 0 || rl.kind != REC_SCENARIO) {

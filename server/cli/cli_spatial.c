@@ -317,16 +317,18 @@ typedef struct ReplayRows {
   FILE *csv;
   const Robot *r;
   long n;
+  SrunnerAcc acc;   /* summary.json's figures over the rows, as mmsim run reduces them */
 } ReplayRows;
 
 static int replay_row(void *user, const SpatialFrame *fr) {
   ReplayRows *w = user;
   write_row(w->csv, w->r, fr, NULL, NULL);
+  srunner_acc_sample(&w->acc, w->r, fr);
   w->n++;
   return ferror(w->csv) ? -1 : 0;
 }
 
-int cli_replay_spatial(const char *path, const char *out_dir) {
+int cli_replay_spatial(const char *path, const char *out_dir, const Assertion *asserts, int n_assert) {
   static RecordLine rl;          /* a Command: 9 kB */
   SpatialDef *def = calloc(1, sizeof *def);
   SpatialSim *sim = NULL;
@@ -335,7 +337,7 @@ int cli_replay_spatial(const char *path, const char *out_dir) {
   size_t cap = 0;
   long lineno = 1, n_commands = 0, n_diverged = 0;
   int rc = 2, have_def = 0, ended = 0;
-  ReplayRows rows = {NULL, NULL, 0};
+  ReplayRows rows = {NULL, NULL, 0, {0}};
   if (!in || !def) {
     fprintf(stderr, "mmsim run: --replay '%s': %s\n", path, def ? strerror(errno) : "out of memory");
     goto done;
@@ -355,6 +357,7 @@ int cli_replay_spatial(const char *path, const char *out_dir) {
   }
   rows.csv = csv;
   rows.r = &def->robot;
+  srunner_acc_init(&rows.acc);
   header(csv, &def->robot);
   SpatialSampler smp = {def->output_rate, 0, replay_row, &rows, 0};
   room_ssampler_restart(&smp, sim);
@@ -389,10 +392,27 @@ int cli_replay_spatial(const char *path, const char *out_dir) {
     rc = 1;
     goto done;
   }
+  Summary sum;
+  summary_init(&sum, def->name);
+  srunner_acc_summary(&sum, &rows.acc, ssim_frame(sim), def);
+  if (write_summary(out_dir, &sum)) {
+    fprintf(stderr, "mmsim run: writing '%s/summary.json' failed\n", out_dir);
+    rc = 1;
+    goto done;
+  }
   printf("%s: replayed %ld commands of '%s', %ld rows, t = %.9g s at the end\n", def->name, n_commands, path, rows.n,
          ssim_frame(sim)->t);
   rc = n_diverged ? 1 : 0;
   if (n_diverged) fprintf(stderr, "mmsim run: --replay: %ld commands the server had accepted failed on replay\n", n_diverged);
+  for (int i = 0; i < n_assert; i++) {
+    double v = summary_get(&sum, summary_key(asserts[i].key));
+    if (assertion_holds(&asserts[i], &sum)) {
+      printf("assert ok: %s (%s = %.9g)\n", asserts[i].text, summary_key(asserts[i].key), v);
+    } else {
+      fprintf(stderr, "mmsim run: assertion failed: %s (%s = %.9g)\n", asserts[i].text, summary_key(asserts[i].key), v);
+      rc = 1;
+    }
+  }
 done:
   if (csv) fclose(csv);
   if (in) fclose(in);

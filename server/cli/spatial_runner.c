@@ -10,15 +10,16 @@
 #define RAD2DEG (180.0 / 3.14159265358979323846)
 
 /* per-stage figures over the samples (stage = body 0 "macro", body 1 "micro") */
-typedef struct Acc {
-  long n, n_sat, n_push, n_inf;
-  double pos_max[2], rot_max[2], pos_sq[2], pos_final[2], rot_final[2];
-  double tau_peak[2], cmd_peak[2], tau_min[2], F_peak[2], drift;
-} Acc;
+typedef SrunnerAcc Acc;
+
+void srunner_acc_init(Acc *a) {
+  memset(a, 0, sizeof *a);
+  a->tau_min[0] = a->tau_min[1] = INFINITY;
+}
 
 static double norm3(const double x[3]) { return sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]); }
 
-static void acc_sample(Acc *a, const Robot *r, const SpatialFrame *fr) {
+void srunner_acc_sample(Acc *a, const Robot *r, const SpatialFrame *fr) {
   for (int j = 0; j < r->n_bodies && j < 2; j++) {
     double pe = norm3(fr->err_pos[j]) * 1e3, re = norm3(fr->err_rot[j]) * RAD2DEG;
     a->pos_max[j] = fmax(a->pos_max[j], pe);
@@ -44,7 +45,7 @@ static void acc_sample(Acc *a, const Robot *r, const SpatialFrame *fr) {
   a->n++;
 }
 
-static void acc_summary(Summary *s, const Acc *a, const SpatialFrame *fr, const SpatialDef *def) {
+void srunner_acc_summary(Summary *s, const Acc *a, const SpatialFrame *fr, const SpatialDef *def) {
   static const char *const stage[2] = {"macro", "micro"};
   char key[64];
   int ns = def->robot.n_bodies < 2 ? 1 : 2;
@@ -102,8 +103,7 @@ RunnerStatus srunner_run(const SpatialDef *def, const SrunnerHooks *h, Summary *
   long n_k = (long)floor(T * rate + 1e-9) + 1, n_samples = srunner_n_samples(def);
   RunnerStatus st = RUNNER_OK;
   Acc acc;
-  memset(&acc, 0, sizeof acc);
-  acc.tau_min[0] = acc.tau_min[1] = INFINITY;
+  srunner_acc_init(&acc);
   for (long k = 0; k < n_samples; k++) {
     double t = k < n_k ? (double)k / rate : T;
     int adv = k > 0 ? ssim_advance_until(sim, t, deadline) : 0;
@@ -120,14 +120,14 @@ RunnerStatus srunner_run(const SpatialDef *def, const SrunnerHooks *h, Summary *
       break;
     }
     const SpatialFrame *fr = ssim_frame(sim);
-    acc_sample(&acc, &def->robot, fr);
+    srunner_acc_sample(&acc, &def->robot, fr);
     if (h->row && h->row(h->user, fr) != 0) {
       st = RUNNER_ROW_FAILED;
       break;
     }
     if (h->progress) h->progress(h->user, t, T);
   }
-  acc_summary(sum, &acc, ssim_frame(sim), def);
+  srunner_acc_summary(sum, &acc, ssim_frame(sim), def);
   ssim_destroy(sim);
   return st;
 }

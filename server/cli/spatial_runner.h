@@ -23,6 +23,18 @@ typedef struct SrunnerHooks {
   double wall_limit_s;
 } SrunnerHooks;
 
+/* The reduction of samples to the summary's figures, for callers that sample a run their own
+ * way (mmsim run --replay): srunner_acc_init, srunner_acc_sample per sample in time order,
+ * srunner_acc_summary at the end with the last frame. srunner_run uses the same. */
+typedef struct SrunnerAcc {
+  long n, n_sat, n_push, n_inf;
+  double pos_max[2], rot_max[2], pos_sq[2], pos_final[2], rot_final[2];
+  double tau_peak[2], cmd_peak[2], tau_min[2], F_peak[2], drift;
+} SrunnerAcc;
+void srunner_acc_init(SrunnerAcc *a);
+void srunner_acc_sample(SrunnerAcc *a, const Robot *r, const SpatialFrame *fr);
+void srunner_acc_summary(Summary *s, const SrunnerAcc *a, const SpatialFrame *fr, const SpatialDef *def);
+
 /* Samples a run of def takes: at k / output_rate for k = 0 .. floor(duration * rate), and at
  * the duration when it falls between two. */
 long srunner_n_samples(const SpatialDef *def);

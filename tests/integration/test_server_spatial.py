@@ -307,9 +307,24 @@ async def recorded_and_replayed(srv, rec_dir):
                 check(c == val, f"replay, t = {f['t']}: {b['name']}.{key} {val} in the frame, {row[b['name'] + '.' + key]}")
         for i, val in enumerate(f["cables"]["tension"]):
             check(float(f"{float(row[f'tau{i}_N']):.9g}") == val, f"replay, t = {f['t']}: tau{i} {val} vs {row[f'tau{i}_N']}")
+    # summary.json of the replay (issue 20): mmsim run's keys over the replayed rows; --assert on it
+    sm = json.load(open(os.path.join(out, "summary.json")))
+    check(sm["samples"] == len(rows), f"summary.json samples {sm['samples']} vs {len(rows)} rows")
+    worst = max(float(x["LCM.pos_err_mm"]) for x in rows.values())
+    check(abs(sm["macro"]["pos_err_max_mm"] - worst) <= 1e-6 * worst,
+          f"summary macro.pos_err_max_mm {sm['macro']['pos_err_max_mm']} vs the rows' {worst}")
+    check(sm["solver"]["steps"] > 0 and sm["status"] == "ok", f"summary solver/status {sm['solver']} {sm['status']}")
+    bound = sm["macro"]["pos_err_max_mm"]
+    rec = os.path.join(rec_dir, r["room"] + ".jsonl")
+    ok = subprocess.run([mmsim_path(), "run", "--replay", rec, "--out", out, "--assert", f"macro.pos_err_max_mm <= {bound * 1.001}"],
+                        capture_output=True, text=True, timeout=60)
+    bad = subprocess.run([mmsim_path(), "run", "--replay", rec, "--out", out, "--assert", f"macro.pos_err_max_mm < {bound * 0.999}"],
+                         capture_output=True, text=True, timeout=60)
+    check(ok.returncode == 0 and "assert ok" in ok.stdout, f"--assert that holds: {ok.returncode} {ok.stderr}")
+    check(bad.returncode == 1 and "assertion failed" in bad.stderr, f"--assert that fails: {bad.returncode} {bad.stderr}")
     print(f"--record DIR: a spatial room's recording ({len(lines)} lines) replayed in a lock-step room from its "
           f"scenario line gives the same 20 frames; mmsim run --replay of it, {len(rows)} rows equal to them at "
-          f"their 9 digits")
+          f"their 9 digits, summary.json over them (macro error max {bound:.4g} mm), --assert holds / fails")
     await close(ws)
 
 
