@@ -5,6 +5,7 @@
  * through srunner_run (spatial_runner.h), as the runs of a spatial sweep do. Wiring only. */
 #include "cli/args.h"
 #include "cli/cli.h"
+#include "cli/eigen.h"
 #include "cli/spatial_runner.h"
 #include "cli/summary.h"
 #include "cli/svg.h"
@@ -29,15 +30,17 @@ typedef struct SpatialOpts {
   const char *scenario, *out_dir;
   double duration, rtol;
   int resolver;                         /* -1: the scenario's */
+  int eigen;                            /* --eigen: print the linearized loop's eigenvalues, no run */
   int n_assert;
   Assertion asserts[MAX_ASSERT];
 } SpatialOpts;
 
 static const char run_usage[] =
   "usage: mmsim run --scenario FILE [--duration S] [--rtol X] [--resolver pinv|feasible] [--out DIR]\n"
-  "                 [--assert 'KEY OP NUMBER']...\n"
+  "                 [--assert 'KEY OP NUMBER']... [--eigen]\n"
   "A spatial scenario (a dim-3 robot, or a dim-2 robot of another shape than the paper's): run.csv,\n"
   "summary.json and figures in --out (default out/<scenario name>). Keys as for planar runs;\n"
+  "--eigen prints the eigenvalues of the closed loop linearized at rest at the start pose instead.\n"
   "docs/scenario.md.\n";
 static const char inverse_usage[] =
   "usage: mmsim inverse --scenario FILE --out DIR [--rate HZ]\n"
@@ -78,6 +81,10 @@ static int parse(int argc, char **argv, SpatialOpts *o, int inverse, double *rat
       if (r < 0 || (strcmp(v, "pinv") != 0 && strcmp(v, "feasible") != 0))
         return fprintf(stderr, "mmsim run: --resolver: expected pinv or feasible\n"), 2;
       o->resolver = strcmp(v, "feasible") == 0 ? SIM_RESOLVER_FEASIBLE : SIM_RESOLVER_PINV;
+      continue;
+    }
+    if (!inverse && strcmp(argv[i], "--eigen") == 0) {
+      o->eigen = 1;
       continue;
     }
     if (!inverse && (r = cli_option_value(argc, argv, &i, "--assert", &v))) {
@@ -206,6 +213,17 @@ int cli_run_spatial(int argc, char **argv) {
   if (o.duration > 0) def->duration = o.duration;
   if (o.rtol > 0) def->rtol = o.rtol;
   if (o.resolver >= 0) def->resolver = (SimResolver)o.resolver;
+  if (o.eigen) {
+    EigenReport *er = calloc(1, sizeof *er);
+    if (!er || eigen_closed_loop_spatial(def, er, err, sizeof err)) {
+      fprintf(stderr, "mmsim run: %s\n", er ? err : "out of memory");
+      rc = 3;
+    } else {
+      rc = eigen_write_json(er, def->name, stdout) ? 1 : 0;
+    }
+    free(er);
+    goto done;
+  }
   if (o.out_dir) snprintf(dir, sizeof dir, "%s", o.out_dir);
   else snprintf(dir, sizeof dir, "out/%s", def->name[0] ? def->name : "spatial");
   const Robot *r = &def->robot;

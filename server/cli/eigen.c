@@ -1,9 +1,11 @@
 /* Linearized closed loop and its eigenvalues (`mmsim run --eigen`): the simulator's
- * linearization (sim_linearize) at the start state, LAPACK dgeev on the 12x12 state matrix. */
+ * linearization (sim_linearize, ssim_linearize) at the start state, LAPACK dgeev on the state
+ * matrix. */
 #include "cli/eigen.h"
 
 #include <lapacke.h>
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "model/model.h"
@@ -25,14 +27,49 @@ static void quadratic_roots(double a, double b, double c, double re[2], double i
   }
 }
 
+/* the eigenvalues of out->A (2 n_axes square), sorted, the stiffness ratio, and the per-axis
+ * damping and roots from mass, kp, kd */
+static int finish(EigenReport *out, char *err, size_t errlen) {
+  int m = 2 * out->n_axes;
+  double *Acm = malloc(sizeof(double) * (size_t)m * (size_t)m), vl[1], vr[1];
+  if (!Acm) return snprintf(err, errlen, "eigen: out of memory"), -1;
+  for (int i = 0; i < m; i++)
+    for (int j = 0; j < m; j++) Acm[i + m * j] = out->A[m * i + j];
+  int info = LAPACKE_dgeev(LAPACK_COL_MAJOR, 'N', 'N', m, Acm, m, out->re, out->im, vl, 1, vr, 1);
+  free(Acm);
+  if (info != 0) return snprintf(err, errlen, "eigen: dgeev failed"), -1;
+  /* sort by modulus (insertion sort), then by imaginary part for determinism */
+  for (int i = 1; i < m; i++) {
+    double r = out->re[i], im = out->im[i], mod = hypot(r, im);
+    int k = i - 1;
+    while (k >= 0 && (hypot(out->re[k], out->im[k]) > mod ||
+                      (hypot(out->re[k], out->im[k]) == mod && out->im[k] < im))) {
+      out->re[k + 1] = out->re[k];
+      out->im[k + 1] = out->im[k];
+      k--;
+    }
+    out->re[k + 1] = r;
+    out->im[k + 1] = im;
+  }
+  double lo = hypot(out->re[0], out->im[0]), hi = hypot(out->re[m - 1], out->im[m - 1]);
+  out->stiffness_ratio = lo > 0 ? hi / lo : INFINITY;
+  for (int k = 0; k < out->n_axes; k++) {
+    out->zeta[k] = out->kp[k] > 0 ? out->kd[k] / (2 * sqrt(out->kp[k] * out->mass[k])) : INFINITY;
+    quadratic_roots(out->mass[k], out->kd[k], out->kp[k], out->root_re[k], out->root_im[k]);
+  }
+  return 0;
+}
+
 int eigen_closed_loop(const SimDef *def, EigenReport *out, char *err, size_t errlen) {
-  double Acm[144], wr[12], wi[12], vl[1], vr[1], Mass[36], bias[6];
+  static const char *const axis[6] = {"macro.x", "macro.y", "macro.phi", "micro.x", "micro.y", "micro.psi"};
+  double Mass[36], bias[6];
   memset(out, 0, sizeof *out);
+  out->n_axes = 6;
   /* the simulator's own linearization at its start state (sim_linearize) */
   Sim *s = sim_create(def, err, errlen);
   if (!s) return -1;
   int rc = sim_linearize(s, out->A);
-  memcpy(out->q, sim_frame(s)->q, sizeof out->q);
+  memcpy(out->q, sim_frame(s)->q, sizeof(double) * 6);
   sim_destroy(s);
   if (rc != 0) {
     snprintf(err, errlen, "eigen: the start pose is outside the workspace");
@@ -46,41 +83,33 @@ int eigen_closed_loop(const SimDef *def, EigenReport *out, char *err, size_t err
   model_kinematics(&m, &d);
   model_velocity(&m, &d);
   model_mass_bias(&m, &d, Mass, bias);
-  for (int i = 0; i < 12; i++)
-    for (int j = 0; j < 12; j++) Acm[i + 12 * j] = out->A[12 * i + j];
-  if (LAPACKE_dgeev(LAPACK_COL_MAJOR, 'N', 'N', 12, Acm, 12, wr, wi, vl, 1, vr, 1) != 0) {
-    snprintf(err, errlen, "eigen: dgeev failed");
-    return -1;
-  }
-  /* sort by modulus (insertion sort on 12 values), then by imaginary part for determinism */
-  for (int i = 0; i < 12; i++) {
-    out->re[i] = wr[i];
-    out->im[i] = wi[i];
-  }
-  for (int i = 1; i < 12; i++) {
-    double r = out->re[i], im = out->im[i], mod = hypot(r, im);
-    int k = i - 1;
-    while (k >= 0 && (hypot(out->re[k], out->im[k]) > mod ||
-                      (hypot(out->re[k], out->im[k]) == mod && out->im[k] < im))) {
-      out->re[k + 1] = out->re[k];
-      out->im[k + 1] = out->im[k];
-      k--;
-    }
-    out->re[k + 1] = r;
-    out->im[k + 1] = im;
-  }
-  double lo = hypot(out->re[0], out->im[0]), hi = hypot(out->re[11], out->im[11]);
-  out->stiffness_ratio = lo > 0 ? hi / lo : INFINITY;
-
   for (int k = 0; k < 6; k++) {
     const Gains *g = &def->gains[k / 3];
+    snprintf(out->axis[k], sizeof out->axis[k], "%s", axis[k]);
     out->mass[k] = Mass[7 * k];
     out->kp[k] = g->kp[k % 3];
     out->kd[k] = g->kd[k % 3];
-    out->zeta[k] = out->kp[k] > 0 ? out->kd[k] / (2 * sqrt(out->kp[k] * out->mass[k])) : INFINITY;
-    quadratic_roots(out->mass[k], out->kd[k], out->kp[k], out->root_re[k], out->root_im[k]);
   }
-  return 0;
+  return finish(out, err, errlen);
+}
+
+int eigen_closed_loop_spatial(const SpatialDef *def, EigenReport *out, char *err, size_t errlen) {
+  static const char *const axis3[6] = {"x", "y", "z", "rx", "ry", "rz"}, *const axis2[3] = {"x", "y", "angle"};
+  const Robot *r = &def->robot;
+  int rows[ROBOT_MAX_DOF], dof = r->dim == 2 ? 3 : 6;
+  memset(out, 0, sizeof *out);
+  out->n_axes = spatial_dof_rows(r, rows);
+  if (ssim_linearize(def, out->A, out->mass, err, errlen)) return -1;
+  SpatialTarget g;
+  ssim_desired(def, 0.0, &g);
+  for (int k = 0; k < out->n_axes; k++) {
+    int j = k / dof, c = rows[k] - 6 * j;
+    snprintf(out->axis[k], sizeof out->axis[k], "%s.%s", r->body[j].name, dof == 3 ? axis2[k % 3] : axis3[c]);
+    out->q[k] = c < 3 ? g.p[j][c] : 0.0;
+    out->kp[k] = def->gains[j].kp[c];
+    out->kd[k] = def->gains[j].kd[c];
+  }
+  return finish(out, err, errlen);
 }
 
 /* name as a JSON string: quotes, backslashes and control characters escaped */
@@ -100,16 +129,16 @@ static void put(FILE *f, double v) {
 }
 
 int eigen_write_json(const EigenReport *r, const char *scenario, FILE *f) {
-  static const char *const axis[6] = {"macro.x", "macro.y", "macro.phi", "micro.x", "micro.y", "micro.psi"};
+  int m = 2 * r->n_axes;
   fputs("{\n  \"scenario\": ", f);
   put_string(f, scenario);
   fputs(",\n  \"pose\": [", f);
-  for (int k = 0; k < 6; k++) {
+  for (int k = 0; k < r->n_axes; k++) {
     if (k) fputs(", ", f);
     put(f, r->q[k]);
   }
   fputs("],\n  \"eigenvalues\": [", f);
-  for (int i = 0; i < 12; i++) {
+  for (int i = 0; i < m; i++) {
     fprintf(f, "%s\n    {\"re\": ", i ? "," : "");
     put(f, r->re[i]);
     fputs(", \"im\": ", f);
@@ -119,8 +148,10 @@ int eigen_write_json(const EigenReport *r, const char *scenario, FILE *f) {
   fputs("\n  ],\n  \"stiffness_ratio\": ", f);
   put(f, r->stiffness_ratio);
   fputs(",\n  \"axes\": [", f);
-  for (int k = 0; k < 6; k++) {
-    fprintf(f, "%s\n    {\"axis\": \"%s\", \"mass\": ", k ? "," : "", axis[k]);
+  for (int k = 0; k < r->n_axes; k++) {
+    fprintf(f, "%s\n    {\"axis\": ", k ? "," : "");
+    put_string(f, r->axis[k]);
+    fputs(", \"mass\": ", f);
     put(f, r->mass[k]);
     fputs(", \"kp\": ", f);
     put(f, r->kp[k]);

@@ -1,4 +1,5 @@
-/* The closed loop of a scenario linearized at rest at its start pose, for `mmsim run --eigen`:
+/* The closed loop of a scenario linearized at rest at its start pose, for `mmsim run --eigen`
+ * (planar and spatial scenarios; for a spatial one the same with its degrees of freedom):
  * y = [q, qd] (12), y' = A y with A = d[qd; qdd(q, qd)]/dy, qdd from M(q) qdd = -(bias +
  * J_t^T tau(q, qd)) with the scenario's PD gains and resolver, no disturbance and no saturation
  * (at rest every tension command is zero). Its eigenvalues show how stiff the system is; the
@@ -9,21 +10,32 @@
 
 #include <stddef.h>
 #include <stdio.h>
+#include "model/spatial.h"
 #include "sim/sim.h"
+#include "sim/spatial_sim.h"
+
+#define EIGEN_MAX_AXES ROBOT_MAX_DOF
+#define EIGEN_MAX_N (2 * EIGEN_MAX_AXES)
 
 typedef struct EigenReport {
-  double q[6];                     /* linearization pose (m, rad) */
-  double A[12 * 12];               /* row-major */
-  double re[12], im[12];           /* eigenvalues (1/s), sorted by increasing modulus */
+  int n_axes;                      /* degrees of freedom; the state has 2 n_axes */
+  char axis[EIGEN_MAX_AXES][48];   /* "macro.x", "macro.phi" (planar); "LCM.rz", "macro.angle" (spatial) */
+  double q[EIGEN_MAX_AXES];        /* linearization pose (m, rad; a spatial robot's rotations: 0, about its start) */
+  double A[EIGEN_MAX_N * EIGEN_MAX_N];   /* row-major, 2 n_axes square */
+  double re[EIGEN_MAX_N], im[EIGEN_MAX_N];   /* eigenvalues (1/s), sorted by increasing modulus */
   double stiffness_ratio;          /* max |lambda| / min |lambda| */
-  double mass[6];                  /* M_ii (kg, kg m^2) */
-  double kp[6], kd[6];             /* gains per axis */
-  double zeta[6];                  /* K_D / (2 sqrt(K_P M_ii)) */
-  double root_re[6][2], root_im[6][2];  /* roots of M_ii s^2 + K_D s + K_P, slow one first */
+  double mass[EIGEN_MAX_AXES];     /* M_ii (kg, kg m^2) */
+  double kp[EIGEN_MAX_AXES], kd[EIGEN_MAX_AXES];   /* gains per axis */
+  double zeta[EIGEN_MAX_AXES];     /* K_D / (2 sqrt(K_P M_ii)) */
+  double root_re[EIGEN_MAX_AXES][2], root_im[EIGEN_MAX_AXES][2];  /* roots of M_ii s^2 + K_D s + K_P, slow one first */
 } EigenReport;
 
 /* 0 ok; -1 with a message (pose outside the workspace, LAPACK failure). */
 int eigen_closed_loop(const SimDef *def, EigenReport *out, char *err, size_t errlen);
+
+/* The same for a spatial scenario (ssim_linearize): axes per body x, y, z, rx, ry, rz in 3-D
+ * (rotations about world axes), x, y, angle in 2-D. */
+int eigen_closed_loop_spatial(const SpatialDef *def, EigenReport *out, char *err, size_t errlen);
 
 /* One JSON object, numbers with %.9g. 0 ok, -1 on a write error. */
 int eigen_write_json(const EigenReport *r, const char *scenario, FILE *f);

@@ -112,6 +112,13 @@ void ssim_desired(const SpatialDef *def, double t, SpatialTarget *out);
 /* The disturbance wrenches at t, 6 per body. */
 void ssim_disturbances(const SpatialDef *def, double t, double *F_ext);
 
+/* The closed loop linearized at rest at its start pose (t = 0, on the trajectory, no
+ * disturbance; spatial_lin.c): x = the robot's degrees of freedom (spatial_dof_rows' order: per
+ * body dp and the world rotation vector of q = exp(dtheta) q_0 in 3-D, dx, dy, dphi in 2-D),
+ * y = [x, x'], y' = A y with A row-major 2n x 2n (n = 6 or 3 per body); mass (n) gets the
+ * diagonal of the mass matrix in those rows. 0 ok; -1 with a message. */
+int ssim_linearize(const SpatialDef *def, double *A, double *mass, char *err, size_t errlen);
+
 /* The body-named definition of a planar one (the paper's robot of p->params as a dim-2 robot,
  * robot_from_params): the same gains, resolver, tau_min, solver, disturbances (deep copies of
  * csv rows: release with dist_free) and clocks. The trajectory must be one the body-named form
