@@ -11,6 +11,8 @@
 #ifndef MMSIM_CLI_H
 #define MMSIM_CLI_H
 
+#include <stdio.h>
+
 #define MMSIM_VERSION "0.1.0"
 
 /* mmsim model [--params FILE] [--state FILE]: the model at one state, JSON in and out. */
@@ -31,6 +33,12 @@ int cli_inverse_spatial(int argc, char **argv);
  * the summary (cli_spatial.c) */
 struct Assertion;
 int cli_replay_spatial(const char *path, const char *out_dir, const struct Assertion *asserts, int n_assert);
+/* The run.csv of a spatial run (cli_spatial.c), for mmsim serve --record-csv: the header, and
+ * one row (0 ok, -1 write error). */
+struct Robot;
+struct SpatialFrame;
+void cli_spatial_csv_header(FILE *f, const struct Robot *r);
+int cli_spatial_csv_row(FILE *f, const struct Robot *r, const struct SpatialFrame *fr);
 /* mmsim serve: the websocket server and viewer (server/cli/cli_serve.c). */
 int cli_serve(int argc, char **argv);
 

@@ -44,6 +44,7 @@ static const char usage_text[] =
   "  --record FILE    record room main as JSON Lines (replay: mmsim run --replay FILE);\n"
   "                   an existing directory: every room into DIR/ROOM_ID.jsonl\n"
   "  --record-csv FILE  main's states at the scenario's output_rate, in the run.csv format\n"
+  "                   (a spatial scenario: mmsim run's spatial columns)\n"
   "  --max-rooms N    rooms clients may create besides main, 0..64 (default 16)\n"
   "  --room-idle S    a created room without clients for S seconds is closed (default 600)\n"
   "  --scenario-dir DIR  where create_room finds scenario files by name (default: the\n"
@@ -77,7 +78,13 @@ static int parse_double(const char *s, const char *opt, double *out) {
 typedef struct CsvOut {
   FILE *f;
   const char *path;
+  const Robot *robot;     /* a spatial main's */
 } CsvOut;
+
+static int scsv_row(void *user, const SpatialFrame *f) {
+  CsvOut *c = user;
+  return cli_spatial_csv_row(c->f, c->robot, f);
+}
 
 static int csv_row(void *user, const SimFrame *f) {
   CsvOut *c = user;
@@ -117,7 +124,7 @@ int cli_serve(int argc, char **argv) {
   char err[1024];
   SimDef def;
   SpatialDef *sdef = NULL;              /* a spatial --scenario */
-  CsvOut csv = {NULL, NULL};
+  CsvOut csv = {NULL, NULL, NULL};
   int loaded = 0, rc = 1, scenario_dir_given = 0, web_given = 0;
   char scenario_dir[PATH_MAX];
 
@@ -187,11 +194,6 @@ int cli_serve(int argc, char **argv) {
   if (!web_given) cfg.web_dir = default_web_dir(web, sizeof web);
   if (!scenario && access("scenarios/paper.json", R_OK) == 0) scenario = "scenarios/paper.json";
   if (scenario && codec_scenario_is_spatial(scenario)) {
-    if (csv_path) {
-      fprintf(stderr, "mmsim serve: --record-csv: '%s' is a spatial scenario, and run.csv rows of spatial rooms are not "
-                      "written live yet (--record records it)\n", scenario);
-      return 2;
-    }
     if (!(sdef = calloc(1, sizeof *sdef)) || codec_load_spatial_scenario_file(scenario, sdef, err, sizeof err) != 0) {
       fprintf(stderr, "mmsim serve: %s\n", sdef ? err : "out of memory");
       free(sdef);
@@ -231,9 +233,16 @@ int cli_serve(int argc, char **argv) {
       rc = 2;
       goto done;
     }
-    fputs(runcsv_header, csv.f);
-    cfg.csv_row = csv_row;
-    cfg.csv_user = &csv;
+    if (cfg.spatial) {
+      csv.robot = &cfg.spatial->robot;
+      cli_spatial_csv_header(csv.f, csv.robot);
+      cfg.scsv_row = scsv_row;
+      cfg.scsv_user = &csv;
+    } else {
+      fputs(runcsv_header, csv.f);
+      cfg.csv_row = csv_row;
+      cfg.csv_user = &csv;
+    }
   }
   char name[64];
   snprintf(name, sizeof name, "mmsim %s", MMSIM_VERSION);

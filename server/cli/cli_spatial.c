@@ -329,6 +329,13 @@ static cJSON *nums(const double *v, int n) {
   return a;
 }
 
+void cli_spatial_csv_header(FILE *f, const Robot *r) { header(f, r); }
+
+int cli_spatial_csv_row(FILE *f, const Robot *r, const SpatialFrame *fr) {
+  write_row(f, r, fr, NULL, NULL);
+  return ferror(f) ? -1 : 0;
+}
+
 /* ---- mmsim run --replay of a spatial room's recording --------------------------------------- */
 
 typedef struct ReplayRows {

@@ -45,6 +45,9 @@ typedef struct NetConfig {
    * or -1 when writing failed (reported, and no more rows are handed over). */
   int (*csv_row)(void *user, const SimFrame *f);
   void *csv_user;
+  /* the same for a spatial main room (mmsim run's spatial rows) */
+  int (*scsv_row)(void *user, const SpatialFrame *f);
+  void *scsv_user;
 } NetConfig;
 
 /* Counters since the server started (GET /metrics). */

@@ -42,7 +42,11 @@ static Room *make_room(NetServer *n, const char *id, const char *name, RoomClock
     rc.csv_user = n->cfg.csv_user;
   }
   if (sdef) {
-    rc.csv_row = NULL;     /* --record-csv is refused for a spatial main (cli_serve) */
+    rc.csv_row = NULL;     /* a spatial main's rows are spatial ones */
+    if (strcmp(id, "main") == 0) {
+      rc.scsv_row = n->cfg.scsv_row;
+      rc.scsv_user = n->cfg.scsv_user;
+    }
     return room_create_spatial(&rc, sdef, &n->host, net_mono(), err, errlen);
   }
   return room_create(&rc, def, &n->host, net_mono(), err, errlen);

@@ -58,12 +58,15 @@ typedef struct EngineOps {
 
 typedef struct Engine {
   const EngineOps *ops;
-  void *sim;                          /* Sim or SpatialSim, owned */
+  void *sim;                          /* the engine's state (a Sim; a SpatialSim and its rows), owned */
 } Engine;
 
 /* 0 and *e on a new simulation of def, or -1 with the reason in err (a spatial robot whose
  * state frames would not fit a RoomFrame is refused). */
 int engine_planar(Engine *e, const SimDef *def, char *err, size_t errlen);
-int engine_spatial(Engine *e, const SpatialDef *def, char *err, size_t errlen);
+/* row (may be NULL): the rows of --record-csv of a spatial room, at the rate the room's
+ * sampler sets (rows_start); 0 ok, -1 failed (then no more rows) */
+int engine_spatial(Engine *e, const SpatialDef *def, int (*row)(void *user, const SpatialFrame *f), void *user,
+                   char *err, size_t errlen);
 
 #endif

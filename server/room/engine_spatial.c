@@ -1,69 +1,93 @@
-/* The engine of a spatial room (engine.h): the SpatialSim of a dim-3 robot (or a dim-2 robot of
- * another shape than the paper's), its commands applied by room_apply_spatial (apply.h), the
- * code path the replay of its recordings takes too. A spatial room hands over no rows live
- * (--record-csv is planar). */
+/* The engine of a spatial room (engine.h): the SpatialSim of a robot file, its commands applied
+ * by room_apply_spatial (apply.h), the code path the replay of its recordings takes too. The
+ * rows of --record-csv come from its own SpatialSampler at the rate the room's sampler sets
+ * (rows_start), handed to the row function given to engine_spatial. */
 #include <stdio.h>
 #include <string.h>
 #include "codec/command_record.h"
+#include <stdlib.h>
 #include "room/engine.h"
 #include "room/room.h"
 
-static void destroy(void *s) { ssim_destroy(s); }
-static const char *error(const void *s) { return ssim_error(s); }
-static double t(const void *s) { return ssim_frame(s)->t; }
-static int failed(const void *s) { return ssim_frame(s)->failed; }
-static long steps(const void *s) { return ssim_frame(s)->stats.steps; }
-static double duration(const void *s) { return ssim_def(s)->duration; }
-static double output_rate(const void *s) { return ssim_def(s)->output_rate; }
-static double force_limit(const void *s) { return ssim_def(s)->force_limit; }
-static SimEndMode end_mode(const void *s) { return ssim_def(s)->end_mode; }
-static SimResolver resolver(const void *s) { return ssim_def(s)->resolver; }
+typedef struct SpatialEngine {
+  SpatialSim *s;
+  SpatialSampler smp;
+} SpatialEngine;
+
+#define SIM(e) (((const SpatialEngine *)(e))->s)
+
+static void destroy(void *e) {
+  if (!e) return;
+  ssim_destroy(((SpatialEngine *)e)->s);
+  free(e);
+}
+static const char *error(const void *s) { return ssim_error(SIM(s)); }
+static double t(const void *s) { return ssim_frame(SIM(s))->t; }
+static int failed(const void *s) { return ssim_frame(SIM(s))->failed; }
+static long steps(const void *s) { return ssim_frame(SIM(s))->stats.steps; }
+static double duration(const void *s) { return ssim_def(SIM(s))->duration; }
+static double output_rate(const void *s) { return ssim_def(SIM(s))->output_rate; }
+static double force_limit(const void *s) { return ssim_def(SIM(s))->force_limit; }
+static SimEndMode end_mode(const void *s) { return ssim_def(SIM(s))->end_mode; }
+static SimResolver resolver(const void *s) { return ssim_def(SIM(s))->resolver; }
 static const Trajectory *traj(const void *s) { (void)s; return NULL; }
 
 static const Disturbance *dists(const void *s, int *n) {
-  *n = ssim_def(s)->n_dist;
-  return ssim_def(s)->dist;
+  *n = ssim_def(SIM(s))->n_dist;
+  return ssim_def(SIM(s))->dist;
 }
 
-static int advance(void *s, CommandSampler *smp, double to, double deadline) {
+/* the room's sampler says whether rows are written and sees a failed row writer */
+static int advance(void *e, CommandSampler *smp, double to, double deadline) {
+  SpatialEngine *x = e;
+  int rc = room_ssampler_advance_until(&x->smp, x->s, to, deadline);
+  smp->failed |= x->smp.failed;
+  return rc;
+}
+
+static void rows_start(const void *e, CommandSampler *smp) {
+  SpatialEngine *x = (SpatialEngine *)e;
+  x->smp.rate_hz = x->smp.row ? smp->rate_hz : 0.0;
+  room_ssampler_restart(&x->smp, x->s);
+}
+
+static int restart(void *e, CommandSampler *smp) {
+  SpatialEngine *x = e;
   (void)smp;
-  return ssim_advance_until(s, to, deadline);
+  int rc = ssim_restart(x->s);
+  room_ssampler_restart(&x->smp, x->s);
+  return rc;
 }
 
-static void rows_start(const void *s, CommandSampler *smp) { (void)s; (void)smp; }
-
-static int restart(void *s, CommandSampler *smp) {
-  (void)smp;
-  return ssim_restart(s);
-}
-
-static int apply(void *s, CommandSampler *smp, const Command *c, double rate_hz, const CommandLimits *lim,
+static int apply(void *e, CommandSampler *smp, const Command *c, double rate_hz, const CommandLimits *lim,
                  CommandApplied *out, CommandError *err) {
-  (void)smp;      /* no rows live */
-  return room_apply_spatial(s, NULL, c, rate_hz, lim, out, err);
+  SpatialEngine *x = e;
+  int rc = room_apply_spatial(x->s, &x->smp, c, rate_hz, lim, out, err);
+  smp->failed |= x->smp.failed;
+  return rc;
 }
 
 static int stage_of(const void *s, const Command *c) {
   CommandError e;
-  int j = room_spatial_gains_body(&ssim_def(s)->robot, c, &e);
+  int j = room_spatial_gains_body(&ssim_def(SIM(s))->robot, c, &e);
   return j < 0 ? 0 : j;
 }
 
 static void save(const void *s, EngineSaved *out) {
-  const SpatialDef *d = ssim_def(s);
+  const SpatialDef *d = ssim_def(SIM(s));
   memcpy(out->sgains, d->gains, sizeof out->sgains);
   out->resolver = d->resolver;
 }
 
 static void gains_event(const void *s, int stage, Event *ev) {
-  const SpatialDef *d = ssim_def(s);
+  const SpatialDef *d = ssim_def(SIM(s));
   ev->stage = stage;
   ev->sgains = &d->gains[stage];
   ev->body = d->robot.body[stage].name;
 }
 
 static unsigned gains_changed(const void *s, const EngineSaved *before) {
-  const SpatialDef *d = ssim_def(s);
+  const SpatialDef *d = ssim_def(SIM(s));
   unsigned m = 0;
   for (int j = 0; j < d->robot.n_bodies; j++)
     if (memcmp(&before->sgains[j], &d->gains[j], sizeof d->gains[j]) != 0) m |= 1u << j;
@@ -71,27 +95,32 @@ static unsigned gains_changed(const void *s, const EngineSaved *before) {
 }
 
 static int encode_head(const void *s, char *buf, size_t cap, const FrameMeta *m, unsigned fields) {
-  return codec_encode_spatial_state_head(buf, cap, &ssim_def(s)->robot, ssim_frame(s), m, fields);
+  return codec_encode_spatial_state_head(buf, cap, &ssim_def(SIM(s))->robot, ssim_frame(SIM(s)), m, fields);
 }
 
 static void hello(const void *s, HelloInfo *h) {
   h->def = NULL;
-  h->spatial = ssim_def(s);
-  h->robot = &ssim_def(s)->robot;
+  h->spatial = ssim_def(SIM(s));
+  h->robot = &ssim_def(SIM(s))->robot;
 }
 
 static char *scenario_reply(const void *s, const char *room, const char *id_json, char *err, size_t errlen) {
-  return codec_encode_spatial_scenario_reply(ssim_def(s), room, ssim_frame(s)->t, id_json, err, errlen);
+  return codec_encode_spatial_scenario_reply(ssim_def(SIM(s)), room, ssim_frame(SIM(s))->t, id_json, err, errlen);
 }
 
 static const EngineOps ops = {destroy, error, t, failed, steps, duration, output_rate, force_limit, end_mode,
                               resolver, traj, dists, advance, rows_start, restart, apply, save, stage_of, gains_event, gains_changed,
                               encode_head, hello, scenario_reply, 1};
 
-int engine_spatial(Engine *e, const SpatialDef *def, char *err, size_t errlen) {
+int engine_spatial(Engine *e, const SpatialDef *def, int (*row)(void *user, const SpatialFrame *f), void *user,
+                   char *err, size_t errlen) {
   static char probe[FRAME_MSG_MAX];   /* rooms are created by one thread */
-  SpatialSim *s = ssim_create(def, err, errlen);
-  if (!s) return -1;
+  SpatialEngine *x = calloc(1, sizeof *x);
+  if (!x) return snprintf(err, errlen, "out of memory"), -1;
+  SpatialSim *s = x->s = ssim_create(def, err, errlen);
+  if (!s) return free(x), -1;
+  x->smp.row = row;
+  x->smp.user = user;
   /* a frame of this robot must fit a RoomFrame with room to spare for longer numbers later */
   FrameMeta m = {.seq = UINT64_MAX, .wall_time = 1e10, .time_scale = 100, .rtf = 100};
   int len = codec_encode_spatial_state_head(probe, sizeof probe, &def->robot, ssim_frame(s), &m, FRAME_F_ALL);
@@ -102,10 +131,10 @@ int engine_spatial(Engine *e, const SpatialDef *def, char *err, size_t errlen) {
   if (len < 0 || (size_t)len > ROOM_FRAME_BYTES * 3 / 4 || hello_len < 0 || hello_len > FRAME_MSG_MAX - 2048) {
     snprintf(err, errlen, "robot: %d bodies and %d cables make state frames or hello larger than a room sends "
              "(%d bytes)", def->robot.n_bodies, def->robot.n_cables, ROOM_FRAME_BYTES * 3 / 4);
-    ssim_destroy(s);
+    destroy(x);
     return -1;
   }
   e->ops = &ops;
-  e->sim = s;
+  e->sim = x;
   return 0;
 }

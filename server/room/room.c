@@ -94,7 +94,7 @@ Room *room_create_spatial(const RoomConfig *cfg, const SpatialDef *def, const Ro
   SpatialDef *canon = NULL;
   char *line = NULL;
   if (cfg->csv_row) {
-    snprintf(err, errlen, "--record-csv: the rows of run.csv are planar; a spatial room has none yet");
+    snprintf(err, errlen, "--record-csv: a spatial room writes spatial rows (scsv_row), not planar ones");
     return NULL;
   }
   Room *r = room_new(cfg, host, err, errlen);
@@ -110,7 +110,7 @@ Room *room_create_spatial(const RoomConfig *cfg, const SpatialDef *def, const Ro
       goto fail;
     }
   }
-  if (engine_spatial(&r->eng, canon ? canon : def, err, errlen) != 0) goto fail;
+  if (engine_spatial(&r->eng, canon ? canon : def, cfg->scsv_row, cfg->scsv_user, err, errlen) != 0) goto fail;
   if (cfg->record_path && room_record_open(r, cfg->record_path, line, err, errlen) != 0) goto fail;
   if (canon) {
     codec_spatial_scenario_free(canon);
@@ -210,7 +210,7 @@ int room_paused(const Room *r) { return r->paused; }
 double room_rtf(const Room *r) { return r->rtf; }
 
 int room_recording(const Room *r) {
-  if (!r->rec_path[0] && !r->cfg.csv_row) return 0;
+  if (!r->rec_path[0] && !r->cfg.csv_row && !r->cfg.scsv_row) return 0;
   return r->rec_failed || r->sampler.failed ? -1 : 1;
 }
 

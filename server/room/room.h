@@ -68,6 +68,9 @@ typedef struct RoomConfig {
    * writing failed (reported, and no more rows are handed over). */
   int (*csv_row)(void *user, const SimFrame *f);
   void *csv_user;
+  /* the same for a spatial room (its run.csv rows: mmsim run's on a spatial scenario) */
+  int (*scsv_row)(void *user, const SpatialFrame *f);
+  void *scsv_user;
   RoomStats *stats;                   /* where to count; borrowed */
 } RoomConfig;
 
