@@ -380,9 +380,6 @@ def main():
         check(srv.alive(), "server died")
     with tempfile.TemporaryDirectory(prefix="mmsim-spatial-rec-") as rec, Server("--record", rec) as srv:
         asyncio.run(recorded_and_replayed(srv, rec))
-    p = subprocess.run([mmsim_path(), "serve", "--port", "0", "--scenario", str(LAR), "--record-csv", "/dev/null"],
-                       capture_output=True, text=True, timeout=20)
-    check(p.returncode == 2 and "--record-csv" in p.stderr, f"--record-csv on a spatial scenario: {p.returncode} {p.stderr}")
     print("ok")
 
 

@@ -69,6 +69,10 @@ def one(path, body, kp, tmp):
     a, b = open(os.path.join(out, "run.csv")).readlines(), open(live).readlines()
     if not filecmp.cmp(os.path.join(out, "run.csv"), live, shallow=False):
         first = next((i for i, (x, y) in enumerate(zip(a, b)) if x != y), min(len(a), len(b)))
+        hdr = a[0].strip().split(",")
+        if first < min(len(a), len(b)):
+            cols = [f"{hdr[k]}: {x} vs {y}" for k, (x, y) in enumerate(zip(a[first].split(","), b[first].split(","))) if x != y]
+            print(f"{name}: differing columns at line {first + 1}: {cols[:6]}")
         check(False, f"{name}: replayed run.csv differs from the live one at line {first + 1} ({len(a)} vs {len(b)} "
                      f"lines):\n  {a[first][:150] if first < len(a) else ''}\n  {b[first][:150] if first < len(b) else ''}")
     print(f"{name}: {n} commands, {rows} live rows with mmsim run's header, the replay's run.csv byte-identical")
