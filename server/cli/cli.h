@@ -11,6 +11,8 @@
 #ifndef MMSIM_CLI_H
 #define MMSIM_CLI_H
 
+#include <stdio.h>
+
 #define MMSIM_VERSION "0.1.0"
 
 /* mmsim model [--params FILE] [--state FILE]: the model at one state, JSON in and out. */
@@ -25,9 +27,18 @@ int cli_sweep(int argc, char **argv);
  * cli_inverse hand such scenarios over. */
 int cli_run_spatial(int argc, char **argv);
 int cli_inverse_spatial(int argc, char **argv);
-/* mmsim run --replay FILE [--out DIR] for the recording of a spatial room: run.csv (the rows of
- * mmsim run on a spatial scenario) from its scenario line and commands (cli_spatial.c) */
-int cli_replay_spatial(const char *path, const char *out_dir);
+/* mmsim run --replay FILE [--out DIR] [--assert EXPR]... for the recording of a spatial room:
+ * run.csv (the rows of mmsim run on a spatial scenario) and summary.json from its scenario line
+ * and commands, the n_assert assertions of asserts (cli/summary.h's Assertion) checked against
+ * the summary (cli_spatial.c) */
+struct Assertion;
+int cli_replay_spatial(const char *path, const char *out_dir, const struct Assertion *asserts, int n_assert);
+/* The run.csv of a spatial run (cli_spatial.c), for mmsim serve --record-csv: the header, and
+ * one row (0 ok, -1 write error). */
+struct Robot;
+struct SpatialFrame;
+void cli_spatial_csv_header(FILE *f, const struct Robot *r);
+int cli_spatial_csv_row(FILE *f, const struct Robot *r, const struct SpatialFrame *fr);
 /* mmsim workspace: sky-coverage and workspace maps, on the sweep engine (server/cli/cli_workspace.c). */
 int cli_workspace(int argc, char **argv);
 /* mmsim tune: scenario fields tuned with NLopt, on MPI ranks (server/cli/cli_tune.c). */

@@ -5,6 +5,7 @@
  * through srunner_run (spatial_runner.h), as the runs of a spatial sweep do. Wiring only. */
 #include "cli/args.h"
 #include "cli/cli.h"
+#include "cli/eigen.h"
 #include "cli/spatial_runner.h"
 #include "cli/cli_catenary.h"
 #include "cli/summary.h"
@@ -29,15 +30,17 @@ typedef struct SpatialOpts {
   const char *scenario, *out_dir;
   double duration, rtol;
   int resolver;                         /* -1: the scenario's */
+  int eigen;                            /* --eigen: print the linearized loop's eigenvalues, no run */
   int n_assert;
   Assertion asserts[MAX_ASSERT];
 } SpatialOpts;
 
 static const char run_usage[] =
   "usage: mmsim run --scenario FILE [--duration S] [--rtol X] [--resolver pinv|feasible] [--out DIR]\n"
-  "                 [--assert 'KEY OP NUMBER']...\n"
+  "                 [--assert 'KEY OP NUMBER']... [--eigen]\n"
   "A spatial scenario (a dim-3 robot, or a dim-2 robot of another shape than the paper's): run.csv,\n"
   "summary.json and figures in --out (default out/<scenario name>). Keys as for planar runs;\n"
+  "--eigen prints the eigenvalues of the closed loop linearized at rest at the start pose instead.\n"
   "docs/scenario.md.\n";
 static const char inverse_usage[] =
   "usage: mmsim inverse --scenario FILE --out DIR [--rate HZ]\n"
@@ -78,6 +81,10 @@ static int parse(int argc, char **argv, SpatialOpts *o, int inverse, double *rat
       if (r < 0 || (strcmp(v, "pinv") != 0 && strcmp(v, "feasible") != 0))
         return fprintf(stderr, "mmsim run: --resolver: expected pinv or feasible\n"), 2;
       o->resolver = strcmp(v, "feasible") == 0 ? SIM_RESOLVER_FEASIBLE : SIM_RESOLVER_PINV;
+      continue;
+    }
+    if (!inverse && strcmp(argv[i], "--eigen") == 0) {
+      o->eigen = 1;
       continue;
     }
     if (!inverse && (r = cli_option_value(argc, argv, &i, "--assert", &v))) {
@@ -212,6 +219,17 @@ int cli_run_spatial(int argc, char **argv) {
   if (o.duration > 0) def->duration = o.duration;
   if (o.rtol > 0) def->rtol = o.rtol;
   if (o.resolver >= 0) def->resolver = (SimResolver)o.resolver;
+  if (o.eigen) {
+    EigenReport *er = calloc(1, sizeof *er);
+    if (!er || eigen_closed_loop_spatial(def, er, err, sizeof err)) {
+      fprintf(stderr, "mmsim run: %s\n", er ? err : "out of memory");
+      rc = 3;
+    } else {
+      rc = eigen_write_json(er, def->name, stdout) ? 1 : 0;
+    }
+    free(er);
+    goto done;
+  }
   if (ssim_check_def(def, err, sizeof err)) {       /* the options' values: the scenario's limits */
     fprintf(stderr, "mmsim run: %s\n", err);
     rc = 2;
@@ -322,22 +340,31 @@ static cJSON *nums(const double *v, int n) {
   return a;
 }
 
+void cli_spatial_csv_header(FILE *f, const Robot *r) { header(f, r); }
+
+int cli_spatial_csv_row(FILE *f, const Robot *r, const SpatialFrame *fr) {
+  write_row(f, r, fr, NULL, NULL);
+  return ferror(f) ? -1 : 0;
+}
+
 /* ---- mmsim run --replay of a spatial room's recording --------------------------------------- */
 
 typedef struct ReplayRows {
   FILE *csv;
   const Robot *r;
   long n;
+  SrunnerAcc acc;   /* summary.json's figures over the rows, as mmsim run reduces them */
 } ReplayRows;
 
 static int replay_row(void *user, const SpatialFrame *fr) {
   ReplayRows *w = user;
   write_row(w->csv, w->r, fr, NULL, NULL);
+  srunner_acc_sample(&w->acc, w->r, fr);
   w->n++;
   return ferror(w->csv) ? -1 : 0;
 }
 
-int cli_replay_spatial(const char *path, const char *out_dir) {
+int cli_replay_spatial(const char *path, const char *out_dir, const Assertion *asserts, int n_assert) {
   static RecordLine rl;          /* a Command: 9 kB */
   SpatialDef *def = calloc(1, sizeof *def);
   SpatialSim *sim = NULL;
@@ -346,7 +373,7 @@ int cli_replay_spatial(const char *path, const char *out_dir) {
   size_t cap = 0;
   long lineno = 1, n_commands = 0, n_diverged = 0;
   int rc = 2, have_def = 0, ended = 0;
-  ReplayRows rows = {NULL, NULL, 0};
+  ReplayRows rows = {NULL, NULL, 0, {0}};
   if (!in || !def) {
     fprintf(stderr, "mmsim run: --replay '%s': %s\n", path, def ? strerror(errno) : "out of memory");
     goto done;
@@ -366,6 +393,7 @@ int cli_replay_spatial(const char *path, const char *out_dir) {
   }
   rows.csv = csv;
   rows.r = &def->robot;
+  srunner_acc_init(&rows.acc);
   header(csv, &def->robot);
   SpatialSampler smp = {def->output_rate, 0, replay_row, &rows, 0};
   room_ssampler_restart(&smp, sim);
@@ -400,10 +428,27 @@ int cli_replay_spatial(const char *path, const char *out_dir) {
     rc = 1;
     goto done;
   }
+  Summary sum;
+  summary_init(&sum, def->name);
+  srunner_acc_summary(&sum, &rows.acc, ssim_frame(sim), def);
+  if (write_summary(out_dir, &sum, NULL, &def->robot)) {   /* the catenary groups: mmsim run only */
+    fprintf(stderr, "mmsim run: writing '%s/summary.json' failed\n", out_dir);
+    rc = 1;
+    goto done;
+  }
   printf("%s: replayed %ld commands of '%s', %ld rows, t = %.9g s at the end\n", def->name, n_commands, path, rows.n,
          ssim_frame(sim)->t);
   rc = n_diverged ? 1 : 0;
   if (n_diverged) fprintf(stderr, "mmsim run: --replay: %ld commands the server had accepted failed on replay\n", n_diverged);
+  for (int i = 0; i < n_assert; i++) {
+    double v = summary_get(&sum, summary_key(asserts[i].key));
+    if (assertion_holds(&asserts[i], &sum)) {
+      printf("assert ok: %s (%s = %.9g)\n", asserts[i].text, summary_key(asserts[i].key), v);
+    } else {
+      fprintf(stderr, "mmsim run: assertion failed: %s (%s = %.9g)\n", asserts[i].text, summary_key(asserts[i].key), v);
+      rc = 1;
+    }
+  }
 done:
   if (csv) fclose(csv);
   if (in) fclose(in);
