@@ -18,6 +18,7 @@ import { dashboardTests } from './dashboard.mjs';
 import { layoutTests } from './layout.mjs';
 import { roomsTests } from './rooms.mjs';
 import { spatialUnitTests, spatialRoomTests } from './spatial.mjs';
+import { plotRangeTests } from './plotrange.mjs';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const root = path.resolve(here, '../..');
@@ -273,6 +274,7 @@ try {
   await spatialUnitTests({ browser, URL_, root });
   await roomsTests({ browser, URL_, BIN, hello: log.received.find((m) => m.type === 'hello') });
   await spatialRoomTests({ browser, URL_, root, BIN, hello: log.received.find((m) => m.type === 'hello') });
+  await plotRangeTests({ browser, URL_, root });
 
   await test('pause stops sim time; step advances it by dt; resume restarts it', async () => {
     await page.click('#btn-pause');

@@ -41,6 +41,7 @@ export class CanvasView {
     c.lineJoin = 'round';
     this.labels = [];
     this.obstacles = [];
+    this.markers = [];
     return this.w < 40 || this.h < 40 ? null : c;   // not laid out yet: nothing to draw
   }
   // world (m or mm) → CSS px, y up
@@ -51,6 +52,10 @@ export class CanvasView {
 
   /** Keep labels off a region (CSS px box around a point). */
   avoid(x, y, r) { this.obstacles.push({ x: x - r, y: y - r, w: 2 * r, h: 2 * r }); }
+
+  /** A drawn mark (a cable's end, a saturation or push ring): labels keep off it as off other
+   *  labels. `markers` holds their boxes for the tests. */
+  marker(x, y, r) { this.markers.push({ x: x - r, y: y - r, w: 2 * r, h: 2 * r }); }
 
   box(str, x, y, align, size) {
     const c = this.ctx;
@@ -75,6 +80,7 @@ export class CanvasView {
       const b = this.box(str, x + o[0], y + o[1], al, size);
       let cost = inside(b) ? 0 : 1000;
       for (const l of this.labels) if (overlaps(b, l)) cost += 100;
+      for (const l of this.markers) if (overlaps(b, l)) cost += 100;
       for (const l of this.obstacles) if (overlaps(b, l)) cost += 1;
       if (cost < bestCost) { best = { b, o, al }; bestCost = cost; }
       if (cost === 0) break;

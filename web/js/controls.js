@@ -17,10 +17,10 @@ export function fmtGainValue(v) {
   }
   return String(+v.toPrecision(6));
 }
-export function fmtGainArray(a) {
+export function fmtGainArray(a, sep = ', ') {
   if (!Array.isArray(a)) return '–';
   if (a.length >= 3 && a.every((v) => v === a[0])) return fmtGainValue(a[0]);
-  return a.map(fmtGainValue).join(', ');
+  return a.map(fmtGainValue).join(sep);
 }
 function fmtVec(a, unit) {
   if (!Array.isArray(a)) return '–';
@@ -228,7 +228,8 @@ export class Controls {
       $(`gain-${stage}-current`).textContent = `${P} = ${fmtGainArray(this.shown(s.kp))} · ${D} = ${fmtGainArray(this.shown(s.kd))}`;
       for (const k of ['kp', 'kd']) {
         const el = $(`gain-${stage}-${k}`);
-        if (!this.dirty[stage][k] && document.activeElement !== el) el.value = fmtGainArray(this.shown(s[k]));
+        // the field: six gains of a spatial body without the spaces, so that they fit it
+        if (!this.dirty[stage][k] && document.activeElement !== el) el.value = fmtGainArray(this.shown(s[k]), ',');
       }
     }
   }

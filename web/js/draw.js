@@ -113,6 +113,7 @@ class MechanismView extends CanvasView {
       const col = sat ? theme.colors.saturated : theme.colors.push;
       c.lineWidth = 2; c.strokeStyle = col;
       c.beginPath(); c.arc(m[0], m[1], 6, 0, 2 * Math.PI); c.stroke();
+      this.marker(m[0], m[1], 7);
       this.label(sat && push ? 'sat+push' : sat ? 'sat' : 'push', m[0], m[1], { color: col, bold: true, offsets: [[9, -4], [9, 12], [-9, -4], [-9, 12]] });
     }
   }
@@ -145,9 +146,10 @@ export class OverviewView extends MechanismView {
     const Gp = this.P(geo.G);
     const ringR = Math.max(10, p.R_B * s * 1.8);
     this.avoid(Gp[0], Gp[1], ringR + 2);
+    // the winches first, so that no cable's name covers another's winch
+    geo.A.forEach((q, i) => { const P = this.P(q); this.dot(P, 4, theme.cables[i]); this.marker(P[0], P[1], 5); });
     geo.A.forEach((q, i) => {
       const P = this.P(q);
-      this.dot(P, 4, theme.cables[i]);
       const ox = q[0] >= 0 ? -8 : 8, oy = q[1] >= 0 ? 16 : -8;
       this.label(CABLE_NAMES[i], P[0], P[1], { color: theme.cables[i], bold: true, offsets: [[ox, oy], [ox, -oy + 8], [ox * 2.5, oy]] });
     });
@@ -226,7 +228,7 @@ export class CloseupView extends MechanismView {
       const q = [geo.a[i][0] + 0.4 * (geo.b[i][0] - geo.a[i][0]), geo.a[i][1] + 0.4 * (geo.b[i][1] - geo.a[i][1])];
       this.cable(this.P(geo.a[i]), this.P(geo.b[i]), cab, 4 + i, p.tau_a_max, 1.6, this.P(q));
     }
-    geo.a.forEach((q, i) => this.dot(this.P(q), 3.5, theme.cables[4 + i]));
+    geo.a.forEach((q, i) => { const P = this.P(q); this.dot(P, 3.5, theme.cables[4 + i]); this.marker(P[0], P[1], 4.5); });
     if (geo.bd) this.poly(outline(geo.bd).map((q) => this.P(q)), { stroke: alpha(C.desired, 0.55), width: 1, dash: [3, 3] });
     this.poly(outline(geo.b).map((q) => this.P(q)), { fill: alpha(C.micro, 0.35), stroke: C.micro, width: 2 });
     this.dot(G, 2.5, C.macro);

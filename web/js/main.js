@@ -87,6 +87,7 @@ function onMessage(msg) {
     case 'hello':
       state.onHello(msg);
       showKind();
+      showRobotTitle();
       controls.onHello(msg);
       // the room's clock decides the run controls at once, not at its first frame (a lock-step
       // room may send none before a step)
@@ -155,6 +156,21 @@ function showKind() {
   $('dist-target').options[0].textContent = spatial ? `${names[0]} (body 0)` : 'macro (F_D)';
   $('dist-target').options[1].textContent = spatial ? `${names[1]} (body 1)` : 'micro (F_d)';
   $('dist-torque-label').textContent = spatial ? 'moment z' : 'torque';
+}
+
+/** The header's subtitle and the resolver's wording name the paper only in a room of the
+ *  paper's robot (a planar room with its params); other robots are named by their file. */
+function showRobotTitle() {
+  const h = state.hello, r = h && h.robot;
+  const paper = !isSpatial(h);
+  const bodies = r && Array.isArray(r.bodies) ? r.bodies.map((b) => b.name).join(', ') : '';
+  const cables = r && Array.isArray(r.cables) ? r.cables.length : 0;
+  document.querySelector('h1 .sub').textContent = paper ? 'macro–micro cable robot · Taghirad & Nahon 2008'
+    : `cable robot · ${(r && r.name) || (h.scenario && h.scenario.name) || 'robot file'}: ${bodies} on ${cables} cables`;
+  const pinv = document.querySelector('#resolver option[value="pinv"]');
+  pinv.textContent = paper ? 'pinv (paper)' : 'pinv (pseudo-inverse)';
+  $('resolver').title = paper ? "pinv: pseudo-inverse of J_t, the paper's choice; feasible: tensions kept within [τ_min, τ_max]"
+    : 'pinv: pseudo-inverse of the wrench matrix, clipped to the tension limits; feasible: the tension LP within the limits';
 }
 
 function camButtons() {

@@ -43,7 +43,7 @@ const DEFS = [
     key: 'tension', el: 'plot-tension', title: 'cable tensions',
     cols: ['t', 'tension0', 'tension1', 'tension2', 'tension3', 'tension4', 'tension5', 'tension6', 'tension7'],
     series: CABLE_NAMES.map((n, i) => ({ label: n, scale: i < 4 ? 'Nmacro' : 'Nmicro', stroke: cable(i), dash: i < 4 ? null : [6, 3] })),
-    axes: [{ scale: 'Nmacro', unit: 'N', empty: 1, title: 'A' }, { scale: 'Nmicro', unit: 'N', empty: 0.1, side: 1, title: 'a' }],
+    axes: [{ scale: 'Nmacro', unit: 'N', empty: 1, title: 'macro cables' }, { scale: 'Nmicro', unit: 'N', empty: 0.1, side: 1, title: 'micro cables' }],
   },
   {
     key: 'disturbance', el: 'plot-disturbance', title: 'disturbance force',
@@ -54,7 +54,7 @@ const DEFS = [
       { label: 'F_d x', scale: 'Nmicro', stroke: stage('micro') },
       { label: 'F_d y', scale: 'Nmicro', stroke: stage('micro'), dash: [6, 3] },
     ],
-    axes: [{ scale: 'Nmacro', unit: 'N', empty: 1, title: 'F_D' }, { scale: 'Nmicro', unit: 'N', empty: 0.1, side: 1, title: 'F_d' }],
+    axes: [{ scale: 'Nmacro', unit: 'N', empty: 1, title: 'F_D on macro' }, { scale: 'Nmicro', unit: 'N', empty: 0.1, side: 1, title: 'F_d on micro' }],
   },
 ];
 
@@ -80,7 +80,7 @@ export function spatialDefs(robot) {
       axes: [{ scale: 'pos', unit: 'm', empty: 1e-6 }, { scale: 'ang', unit: 'deg', empty: 1e-4, side: 1 }],
     };
   };
-  const ini = (j) => names[j] || '?';   // the axis titles: the bodies' names
+  const ini = (j, what) => `${what} ${names[j] || '?'}`;   // the axis titles name the bodies
   return [
     err(0, 'macroError', 'plot-macro-error'),
     err(1, 'microError', 'plot-micro-error'),
@@ -88,7 +88,7 @@ export function spatialDefs(robot) {
       key: 'tension', el: 'plot-tension', title: 'cable tensions', heading: `Cable tensions (${info.length})`,
       cols: ['t', ...info.map((c, i) => `tension${i}`)],
       series: info.map((c) => ({ label: c.name, scale: c.stage === 0 ? 'Nmacro' : 'Nmicro', stroke: cable(c.color), dash: c.stage === 0 ? null : [6, 3] })),
-      axes: [{ scale: 'Nmacro', unit: 'N', empty: 1, title: ini(0) }, { scale: 'Nmicro', unit: 'N', empty: 0.1, side: 1, title: ini(1) }],
+      axes: [{ scale: 'Nmacro', unit: 'N', empty: 1, title: ini(0, 'cables to') }, { scale: 'Nmicro', unit: 'N', empty: 0.1, side: 1, title: ini(1, 'cables to') }],
     },
     {
       key: 'disturbance', el: 'plot-disturbance', title: 'disturbance force', heading: 'Disturbance force',
@@ -99,7 +99,7 @@ export function spatialDefs(robot) {
         { label: `${names[1]} f_x`, scale: 'Nmicro', stroke: stage('micro') },
         { label: `${names[1]} f_y`, scale: 'Nmicro', stroke: stage('micro'), dash: [6, 3] },
       ],
-      axes: [{ scale: 'Nmacro', unit: 'N', empty: 1, title: ini(0) }, { scale: 'Nmicro', unit: 'N', empty: 0.1, side: 1, title: ini(1) }],
+      axes: [{ scale: 'Nmacro', unit: 'N', empty: 1, title: ini(0, 'force on') }, { scale: 'Nmicro', unit: 'N', empty: 0.1, side: 1, title: ini(1, 'force on') }],
     },
   ];
 }
@@ -107,7 +107,9 @@ export function spatialDefs(robot) {
 const HEADINGS = { macroError: 'Macro error', microError: 'Micro error', tension: 'Cable tensions', disturbance: 'Disturbance force' };
 
 /** Ranges for several scales, each containing 0 and its data, with their zeros at the same
- *  height: zero at fraction z of every axis, z the largest share of negative values.
+ *  height: zero at the fraction z of every axis that keeps each axis's data on as large a share
+ *  of it as possible (the worst axis first): an axis only above zero and one only below share
+ *  the height half and half rather than one of them being squeezed to nothing.
  *  extents: [[lo, hi, empty]] with `empty` the half-span shown for an axis with no data. */
 export function alignedRanges(extents, pad = 0.06) {
   const parts = extents.map(([lo, hi, empty]) => {
@@ -116,10 +118,17 @@ export function alignedRanges(extents, pad = 0.06) {
     if (!(Math.max(neg, pos) > empty * 1e-3)) { neg = empty; pos = empty; }
     return [neg * (1 + pad), pos * (1 + pad)];
   });
-  let z = 0;
-  for (const [n, p] of parts) z = Math.max(z, n / (n + p));
+  const span = (n, p, z) => Math.max(n > 0 ? (z > 0 ? n / z : Infinity) : 0, p > 0 ? (z < 1 ? p / (1 - z) : Infinity) : 0);
+  const candidates = [0, 1, ...parts.map(([n, p]) => n / (n + p))];
+  for (let k = 1; k < 50; k++) candidates.push(k / 50);
+  let z = 0, best = [-1, -1];
+  for (const c of candidates) {
+    const use = parts.map(([n, p]) => (n + p) / span(n, p, c));
+    const score = [Math.min(...use), use.reduce((a, b) => a + b, 0)];
+    if (score[0] > best[0] + 1e-12 || (Math.abs(score[0] - best[0]) <= 1e-12 && score[1] > best[1] + 1e-12)) { best = score; z = c; }
+  }
   return parts.map(([n, p]) => {
-    const S = z >= 1 ? n : z <= 0 ? p : Math.max(n / z, p / (1 - z));
+    const S = span(n, p, z);
     return [-z * S, (1 - z) * S];
   });
 }
