@@ -507,6 +507,10 @@ int cli_inverse_spatial(int argc, char **argv) {
            cJSON_AddItemToObject(ob, "limb_share", nums(share, nk)) &&
            cJSON_AddItemToObject(ob, "tau_peak", nums(acc->tau_peak[j], m)) &&
            cJSON_AddItemToObject(ob, "tau_peak_no_limb", nums(acc->tau_rigid[j], m));
+      /* the cables of tau_peak, by name */
+      cJSON *names = ok ? cJSON_AddArrayToObject(ob, "cables") : NULL;
+      for (int i = 0; ok && i < nc; i++)
+        if (r->cable[i].body == j) ok = names && cJSON_AddItemToArray(names, cJSON_CreateString(r->cable[i].name));
     }
     if (ok) {
       double share[6];

@@ -53,7 +53,9 @@ void codec_put_robot(Out *o, const Robot *given, const ModelParams *p) {
   for (int i = 0; i < r->n_cables; i++) {
     const RobotCable *c = &r->cable[i];
     double lim[2] = {c->tau_min, c->tau_max};
-    puts_(o, i ? ",{\"anchor\":" : "{\"anchor\":");
+    puts_(o, i ? ",{\"name\":" : "{\"name\":");
+    put_str(o, c->name);
+    puts_(o, ",\"anchor\":");
     put_str(o, c->anchor == ROBOT_GROUND ? "ground" : r->body[c->anchor].name);
     puts_(o, ",\"anchor_point\":");
     put_exact(o, c->A0, d);
@@ -136,7 +138,12 @@ int codec_encode_spatial_state_head(char *buf, size_t cap, const Robot *r, const
     put(&o, "]", 1);
   }
   if (fields & FRAME_F_CABLES) {
-    puts_(&o, ",\"cables\":{\"A\":[");
+    puts_(&o, ",\"cables\":{\"name\":[");
+    for (int i = 0; i < nc; i++) {
+      if (i) put(&o, ",", 1);
+      put_str(&o, r->cable[i].name);
+    }
+    puts_(&o, "],\"A\":[");
     for (int i = 0; i < nc; i++) {
       if (i) put(&o, ",", 1);
       put_nums(&o, f->A[i], 3, 1.0);

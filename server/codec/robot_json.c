@@ -3,13 +3,15 @@
 #include "codec/codec.h"
 
 #include <math.h>
+#include <ctype.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 static const char *const robot_keys[] = {"name", "description", "dim", "gravity", "bodies", "cables", "loads", NULL};
 static const char *const body_keys[] = {"name", "mass", "inertia", "position", "orientation", NULL};
-static const char *const cable_keys[] = {"anchor", "anchor_point", "body", "point", "density", "tension_limits", NULL};
+static const char *const cable_keys[] = {"name", "anchor", "anchor_point", "body", "point", "density", "tension_limits",
+                                         NULL};
 static const char *const load_keys[] = {"body", "point", "force", NULL};
 
 /* a point of `dim` numbers into x[3] (z = 0 in 2-D) */
@@ -87,6 +89,9 @@ static int read_cable(const cJSON *o, const char *path, Robot *r, RobotCable *c,
   char f[96];
   double lim[2];
   if (codec_check_keys(o, path, cable_keys, err, errlen)) return -1;
+  const cJSON *name = cJSON_GetObjectItemCaseSensitive(o, "name");
+  snprintf(f, sizeof f, "%s.name", path);
+  if (name && read_string(name, f, c->name, sizeof c->name, err, errlen)) return -1;
   snprintf(f, sizeof f, "%s.anchor", path);
   if (body_index(r, cJSON_GetObjectItemCaseSensitive(o, "anchor"), f, 1, &c->anchor, err, errlen)) return -1;
   snprintf(f, sizeof f, "%s.anchor_point", path);
@@ -113,6 +118,37 @@ static int read_list(const cJSON *root, const char *key, int required, int max, 
   if (!cJSON_IsArray(a)) return codec_errorf(err, errlen, "%s: expected a list", key);
   *n = cJSON_GetArraySize(a);
   if (*n > max) return codec_errorf(err, errlen, "%s: at most %d (got %d)", key, max, *n);
+  return 0;
+}
+
+/* Cables without a name get their stage's tag and a count per stage, as the dashboard names
+ * them: the attached body's initial (upper case, lower case for the second body with that
+ * initial: L1..L8 and C1..C8 on the LAR, M1.. and m1.. for macro and micro), the body's name
+ * when three share an initial. Names must differ. */
+static int name_cables(Robot *r, char *err, size_t errlen) {
+  char tag[ROBOT_MAX_BODIES][32];
+  int count[ROBOT_MAX_BODIES] = {0}, unique = 1;
+  for (int j = 0; j < r->n_bodies; j++) {
+    char up = (char)toupper((unsigned char)r->body[j].name[0]);
+    int seen = 0;
+    for (int k = 0; k < j; k++) seen |= tag[k][0] == up && tag[k][1] == '\0';
+    snprintf(tag[j], sizeof tag[j], "%c", seen ? (char)tolower((unsigned char)up) : up);
+    for (int k = 0; k < j; k++) unique &= strcmp(tag[k], tag[j]) != 0;
+  }
+  for (int i = 0; i < r->n_cables; i++) {
+    RobotCable *c = &r->cable[i];
+    int n = ++count[c->body];
+    if (!c->name[0]) {
+      char buf[48];
+      size_t len = (size_t)snprintf(buf, sizeof buf, "%.12s%d", unique ? tag[c->body] : r->body[c->body].name, n);
+      len = len < sizeof c->name ? len : sizeof c->name - 1;
+      memcpy(c->name, buf, len);
+      c->name[len] = '\0';
+    }
+    for (int k = 0; k < i; k++)
+      if (strcmp(r->cable[k].name, c->name) == 0)
+        return codec_errorf(err, errlen, "cables[%d].name: '%s' is already the name of cables[%d]", i, c->name, k);
+  }
   return 0;
 }
 
@@ -146,6 +182,7 @@ int codec_robot_from_json(const cJSON *obj, Robot *out, char *err, size_t errlen
     snprintf(f, sizeof f, "cables[%d]", i);
     if (read_cable(cJSON_GetArrayItem(cJSON_GetObjectItemCaseSensitive(obj, "cables"), i), f, r, &r->cable[i], err, errlen)) goto done;
   }
+  if (name_cables(r, err, errlen)) goto done;
   if (read_list(obj, "loads", 0, ROBOT_MAX_LOADS, &r->n_loads, err, errlen)) goto done;
   for (int l = 0; l < r->n_loads; l++) {
     const cJSON *o = cJSON_GetArrayItem(cJSON_GetObjectItemCaseSensitive(obj, "loads"), l);
@@ -247,6 +284,7 @@ cJSON *codec_robot_to_json(const Robot *r) {
     cJSON *co = cJSON_CreateObject();
     double lim[2] = {c->tau_min, c->tau_max};
     cJSON_AddItemToArray(cables, co);
+    cJSON_AddStringToObject(co, "name", c->name);
     cJSON_AddStringToObject(co, "anchor", c->anchor == ROBOT_GROUND ? "ground" : r->body[c->anchor].name);
     cJSON_AddItemToObject(co, "anchor_point", vec(c->A0, d));
     cJSON_AddStringToObject(co, "body", r->body[c->body].name);

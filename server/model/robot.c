@@ -109,8 +109,10 @@ void robot_from_params(const ModelParams *p, Robot *r) {
   identity_body(&r->body[1], "micro", p->m, p->I_m);
   for (int i = 0; i < MODEL_NC; i++) {
     RobotCable *M = &r->cable[i], *c = &r->cable[MODEL_NC + i];
-    *M = (RobotCable){.anchor = ROBOT_GROUND, .body = 0, .rho = p->rho_M, .tau_min = -p->tau_A_max, .tau_max = p->tau_A_max};
-    *c = (RobotCable){.anchor = 0, .body = 1, .rho = p->rho_m, .tau_min = -p->tau_a_max, .tau_max = p->tau_a_max};
+    *M = (RobotCable){.name = {'A', (char)('1' + i)}, .anchor = ROBOT_GROUND, .body = 0, .rho = p->rho_M,
+                      .tau_min = -p->tau_A_max, .tau_max = p->tau_A_max};   /* the paper's A_i, a_i */
+    *c = (RobotCable){.name = {'a', (char)('1' + i)}, .anchor = 0, .body = 1, .rho = p->rho_m,
+                      .tau_min = -p->tau_a_max, .tau_max = p->tau_a_max};
     for (int k = 0; k < 2; k++) {
       M->A0[k] = m.A[i][k];
       M->B0[k] = m.E0[i][k];

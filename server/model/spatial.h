@@ -32,7 +32,10 @@ typedef struct RobotBody {
   double q0[4];                /* home orientation (unit quaternion, body -> world) */
 } RobotBody;
 
+#define ROBOT_CABLE_NAME 16
+
 typedef struct RobotCable {
+  char name[ROBOT_CABLE_NAME]; /* "L1", ...: the robot file's, or its stage's initial and count */
   int anchor;                  /* body index of the winch, or ROBOT_GROUND */
   double A0[3];                /* winch point A in the anchor's frame (world for the ground) (m) */
   int body;                    /* body the cable is attached to */

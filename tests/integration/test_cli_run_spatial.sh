@@ -103,6 +103,8 @@ for st in ("macro", "micro"):
     for k in ("F_peak", "F_peak_no_limb", "limb_share", "tau_peak", "tau_peak_no_limb"):
         assert k in s[st], (st, k)
     assert len(s[st]["F_peak"]) == 6 and len(s[st]["tau_peak"]) == 8
+    # the cables of tau_peak by name: the robot file has none, so its bodies' initials and counts
+    assert s[st]["cables"] == [("L" if st == "macro" else "C") + str(k) for k in range(1, 9)], s[st]["cables"]
 assert {"F_peak", "share", "tau_peak", "push_fraction"} <= set(s["disturbance"])
 assert s["samples"] == 1501 and s["push_fraction"] == 0
 PY

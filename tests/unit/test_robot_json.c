@@ -113,6 +113,9 @@ static void bad_robots_name_the_field(void **state) {
     {"{\"dim\": 3, \"bodies\": [" BODY3 "], \"cables\": [" SEVEN("ground", "P") "], \"loads\": [{\"body\": \"P\", \"point\": [0, 0, 0], \"force\": [0, 0]}]}", "loads[0].force: expected an array of 3 numbers"},
     {"{\"dim\": 3, \"bodies\": [{\"name\": \"P\", \"mass\": 1, \"inertia\": [[1, 0, 0], [0, 1, 0], [0, 0, 1]], \"orientation\": [1, 1, 0, 0]}], \"cables\": [" SEVEN("ground", "P") "]}", "bodies[0].orientation: must be a unit quaternion"},
     {"{\"dim\": 2, \"bodies\": [{\"name\": \"P\", \"mass\": 1, \"inertia\": [[1]]}], \"cables\": []}", "bodies[0].inertia: expected a number"},
+    {"{\"dim\": 3, \"bodies\": [" BODY3 "], \"cables\": [{\"name\": \"P2\", \"anchor\": \"ground\", \"anchor_point\": [1, 0, 0], \"body\": \"P\", \"point\": [0, 0, 0], \"density\": 0.1, \"tension_limits\": [0, 10]}, " SEVEN("ground", "P") "]}", "cables[1].name: 'P2' is already the name of cables[0]"},
+    {"{\"dim\": 3, \"bodies\": [" BODY3 "], \"cables\": [{\"name\": \"a-very-long-cable-name\", \"anchor\": \"ground\", \"anchor_point\": [1, 0, 0], \"body\": \"P\", \"point\": [0, 0, 0], \"density\": 0.1, \"tension_limits\": [0, 10]}]}", "cables[0].name: expected 1 to 15 characters"},
+    {"{\"dim\": 3, \"bodies\": [" BODY3 "], \"cables\": [{\"name\": 7, \"anchor\": \"ground\", \"anchor_point\": [1, 0, 0], \"body\": \"P\", \"point\": [0, 0, 0], \"density\": 0.1, \"tension_limits\": [0, 10]}]}", "cables[0].name: expected a string"},
   };
   for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
     Robot r;
@@ -128,6 +131,40 @@ static void bad_robots_name_the_field(void **state) {
 
 /* a dim-2 robot of another shape loads (it is a valid robot) but the planar model refuses it,
  * saying which shape it takes */
+/* cables without a name are named per body as the dashboard names them: L1..L8, C1..C8 on the
+ * LAR, M1..M6 and m1..m6 on the planar 2x6 (macro, micro); the paper's A1..A4, a1..a4; a name
+ * in the file is kept */
+static void cables_are_named(void **state) {
+  (void)state;
+  Robot r, p;
+  ModelParams def = model_default_params();
+  char err[512] = "", want[16];
+  if (codec_load_robot_file("robots/lar-spatial.json", &r, err, sizeof err)) fail_msg("%s", err);
+  for (int i = 0; i < 16; i++) {
+    snprintf(want, sizeof want, "%c%d", i < 8 ? 'L' : 'C', i % 8 + 1);
+    assert_string_equal(r.cable[i].name, want);
+  }
+  if (codec_load_robot_file("robots/planar-2x6.json", &r, err, sizeof err)) fail_msg("%s", err);
+  for (int i = 0; i < 12; i++) {
+    snprintf(want, sizeof want, "%c%d", i < 6 ? 'M' : 'm', i % 6 + 1);
+    assert_string_equal(r.cable[i].name, want);
+  }
+  robot_from_params(&def, &p);
+  if (codec_load_robot_file("robots/paper-2x4rpr.json", &r, err, sizeof err)) fail_msg("%s", err);
+  for (int i = 0; i < 8; i++) {
+    snprintf(want, sizeof want, "%c%d", i < 4 ? 'A' : 'a', i % 4 + 1);
+    assert_string_equal(r.cable[i].name, want);
+    assert_string_equal(p.cable[i].name, want);
+  }
+  if (robot_from_text("{\"dim\": 3, \"bodies\": [" BODY3 "], \"cables\": [{\"name\": \"north\", \"anchor\": \"ground\","
+                      " \"anchor_point\": [1, 0, 0], \"body\": \"P\", \"point\": [0, 0, 0], \"density\": 0.1,"
+                      " \"tension_limits\": [0, 10]}, " SEVEN("ground", "P") "]}", &r, err, sizeof err))
+    fail_msg("%s", err);
+  assert_string_equal(r.cable[0].name, "north");
+  assert_string_equal(r.cable[1].name, "P2");
+  assert_string_equal(r.cable[7].name, "P8");
+}
+
 static void dim2_robot_of_another_shape_is_refused_by_the_planar_model(void **state) {
   (void)state;
   Robot r;
@@ -151,6 +188,7 @@ int main(void) {
     cmocka_unit_test(robot_round_trips_through_json),
     cmocka_unit_test(bad_robots_name_the_field),
     cmocka_unit_test(dim2_robot_of_another_shape_is_refused_by_the_planar_model),
+    cmocka_unit_test(cables_are_named),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

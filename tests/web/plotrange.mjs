@@ -107,6 +107,7 @@ export async function plotRangeTests({ browser, URL_, root }) {
     const lar = JSON.parse(fs.readFileSync(path.join(root, 'scenarios/lar-spatial.json'), 'utf8'));
     lar.robot = JSON.parse(fs.readFileSync(path.join(root, 'robots/lar-spatial.json'), 'utf8'));
     lar.name = 'lar-plots';
+    lar.robot.cables[0].name = 'T-north';   // a cable named in the robot file; the others by default
     await p.goto(URL_, { waitUntil: 'load', timeout: 15000 });
     await waitFor(async () => (await text(p, '#conn-status')) === 'connected', 5000, 'connected');
     const lack = await request(p, { type: 'create_room', scenario: lar, clock: 'realtime', name: 'lar plots' });
@@ -115,7 +116,7 @@ export async function plotRangeTests({ browser, URL_, root }) {
     await p.goto(`${URL_}?room=${room}`, { waitUntil: 'load', timeout: 15000 });
     await waitFor(async () => (await p.evaluate(() => window.__mmsim.state.spatial)) && (await p.evaluate(() => window.__mmsim.plotter.tShown)) > 1.5, 10000, 'LAR frames plotted to 1.5 s');
 
-    await test('LAR room: its header and resolver do not name the paper; the six gains fit their fields; every series inside its axis and visible', async () => {
+    await test('LAR room: the robot file\'s cable names (and the default L2…, C1…) in the frames and the tension legend; its header and resolver do not name the paper; the six gains fit their fields; every series inside its axis and visible', async () => {
       const h = await text(p, 'h1 .sub');
       assert(!/Taghirad|Nahon|2008|paper/i.test(h) && /LCM/.test(h), `header "${h}"`);
       const r = await p.evaluate(() => { const s = document.getElementById('resolver'); return { text: s.options[0].textContent, title: s.title }; });
@@ -129,8 +130,13 @@ export async function plotRangeTests({ browser, URL_, root }) {
         assert(f.value.split(',').length === 6, `${f.id} shows "${f.value}", not six gains`);
         assert(f.cw > 0 && f.sw <= f.cw, `${f.id}: "${f.value}" needs ${f.sw} px, the field shows ${f.cw} px`);
       }
+      const legend = await p.evaluate(() => window.__mmsim.plots.tension.series.slice(1).map((x) => x.label));
+      const want = ['T-north', ...[2, 3, 4, 5, 6, 7, 8].map((k) => `L${k}`), ...[1, 2, 3, 4, 5, 6, 7, 8].map((k) => `C${k}`)];
+      assert(JSON.stringify(legend) === JSON.stringify(want), `tension legend ${JSON.stringify(legend)}`);
+      const named = await p.evaluate(() => window.__mmsim.state.latest.cables.name);
+      assert(JSON.stringify(named) === JSON.stringify(want), `the frames' cable names ${JSON.stringify(named)}`);
       const note = checkSeries(await seriesOnAxes(p), 'LAR');
-      return `header "${h}"; resolver "${r.text}"; gains ${fields.map((f) => `${f.cw}/${f.sw} px`).join(', ')}; ${note}`;
+      return `legend and frames name the cables ${want.slice(0, 3).join(', ')}…; header "${h}"; resolver "${r.text}"; gains ${fields.map((f) => `${f.cw}/${f.sw} px`).join(', ')}; ${note}`;
     }, 20000);
   } finally {
     if (room) await request(p, { type: 'close_room', room }).catch(() => {});

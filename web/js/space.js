@@ -62,7 +62,8 @@ export function spatialCables(robot) {
     const stage = Math.max(0, bodies.findIndex((b) => b.name === c.body));
     count[stage]++;
     const lim = Array.isArray(c.tension_limits) ? Math.max(Math.abs(c.tension_limits[0]), Math.abs(c.tension_limits[1])) : 0;
-    return { name: `${tag[stage] || 'c'}${count[stage]}`, stage, color: i % 8, tmax: lim > 0 ? lim : 1 };
+    // the robot file's name (the server fills in the same default for a cable without one)
+    return { name: c.name || `${tag[stage] || 'c'}${count[stage]}`, stage, color: i % 8, tmax: lim > 0 ? lim : 1 };
   });
 }
 

@@ -61,6 +61,11 @@ def test_robot_override_and_gains_of_any_body(server, root: pathlib.Path) -> Non
         room = c.create_room(doc, clock="lockstep", robot=str(root / "robots" / "lar-spatial.json"))
         h = c.join_room(room)
         assert h["robot"]["dim"] == 3
+        st = c.step(dt=0.05)
+        assert st["cables"]["name"][:2] == ["L1", "L2"] and st["cables"]["name"][8] == "C1"   # default names
+        rec = Recorder()
+        rec.add(st)
+        assert "cables.tension[C8]" in rec.columns and "bodies[LCM].err_mm" in rec.columns
         ack = c.set_gains("CPM", 6e4, 1.2e4)                        # one number: all six axes
         assert ack["command"] == "set_gains"
         ev = [e for e in c.events() if e["event"] == "gains_changed"]
