@@ -72,7 +72,7 @@ class Connection:
 
     async def connect(self) -> Hello:
         """Open the connection and wait for the server's hello (returned)."""
-        # websockets 10.4 (Debian 12) to 15: connect(uri, subprotocols=, max_size=,
+        # websockets 10.4 (Debian 12) to 16: connect(uri, subprotocols=, max_size=,
         # compression=, open_timeout=), send, close and async iteration exist in all of them
         # (typed Any: the two implementations' type hints differ)
         ws_lib: Any = websockets
