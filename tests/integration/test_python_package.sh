@@ -25,6 +25,8 @@ left=$(cd "$root/clients/python" && ls -d build *.egg-info 2>/dev/null || true)
 [ -z "$left" ] || { echo "FAIL: the install left $left in clients/python"; exit 1; }
 # mypy --strict: the package's source, and the examples against the installed package
 /usr/bin/python3 -m mypy --strict --cache-dir "$tmp/mypy-src" "$root/clients/python/mmsim_client"
+# the oldest Python the package declares (requires-python >= 3.9): typed as 3.9 sees it
+/usr/bin/python3 -m mypy --strict --python-version 3.9 --cache-dir "$tmp/mypy-39" "$root/clients/python/mmsim_client"
 v/bin/python -m mypy --strict --cache-dir "$tmp/mypy-inst" "$root/clients/python/examples"
 MMSIM_CLIENT_INSTALLED=1 MMSIM="$mmsim" PYTHONDONTWRITEBYTECODE=1 \
   v/bin/python -m pytest -q -p no:cacheprovider "$root/clients/python/tests"
