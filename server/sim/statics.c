@@ -2,7 +2,6 @@
  * and the tension LP, and the condensed stiffness of one body (docs/workspace.md). */
 #include "sim/statics.h"
 
-#include <lapacke.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -86,16 +85,72 @@ done:
   return rc;
 }
 
-/* A x = B for n x n A (column-major, overwritten) and m right-hand sides; 0 ok */
+/* A X = B for n x n A (column-major, overwritten by its LU factors) and m right-hand sides, by
+ * Gaussian elimination with partial pivoting; -1 if A is singular. Written out rather than
+ * LAPACK's dgesv, as sctl's Cholesky: for n <= 48 the threaded OpenBLAS costs more than the
+ * arithmetic, and its threads spin after each call, taking a core from the closed loop that a
+ * point runs next (measured: 3.5 s of system time over the LAR's 312-point map) */
 static int solve(double *A, int n, double *B, int m) {
-  lapack_int ipiv[ROBOT_MAX_DOF];
-  return LAPACKE_dgesv(LAPACK_COL_MAJOR, n, m, A, n, ipiv, B, n) == 0 ? 0 : -1;
+  for (int k = 0; k < n; k++) {
+    int p = k;
+    for (int i = k + 1; i < n; i++)
+      if (fabs(A[i + n * k]) > fabs(A[p + n * k])) p = i;
+    if (!(fabs(A[p + n * k]) > 0)) return -1;
+    if (p != k) {
+      for (int j = 0; j < n; j++) { double t = A[k + n * j]; A[k + n * j] = A[p + n * j]; A[p + n * j] = t; }
+      for (int j = 0; j < m; j++) { double t = B[k + n * j]; B[k + n * j] = B[p + n * j]; B[p + n * j] = t; }
+    }
+    for (int i = k + 1; i < n; i++) {
+      double f = A[i + n * k] / A[k + n * k];
+      for (int j = k + 1; j < n; j++) A[i + n * j] -= f * A[k + n * j];
+      for (int j = 0; j < m; j++) B[i + n * j] -= f * B[k + n * j];
+    }
+  }
+  for (int j = 0; j < m; j++)
+    for (int i = n - 1; i >= 0; i--) {
+      double v = B[i + n * j];
+      for (int k = i + 1; k < n; k++) v -= A[i + n * k] * B[k + n * j];
+      B[i + n * j] = v / A[i + n * i];
+    }
+  return 0;
+}
+
+/* the smallest eigenvalue of the symmetric m x m A (m <= 3, column-major, destroyed): cyclic
+ * Jacobi rotations (Numerical Recipes' jacobi) until the off-diagonal part is below round-off */
+static double sym_min_eigenvalue(double *A, int m) {
+  for (int sweep = 0; sweep < 50; sweep++) {
+    double off = 0, diag = 0;
+    for (int p = 0; p < m; p++) {
+      diag += A[p + m * p] * A[p + m * p];
+      for (int q = p + 1; q < m; q++) off += A[p + m * q] * A[p + m * q];
+    }
+    if (!(off > 1e-32 * diag)) break;
+    for (int p = 0; p < m; p++)
+      for (int q = p + 1; q < m; q++) {
+        double apq = A[p + m * q];
+        if (apq == 0) continue;
+        double th = (A[q + m * q] - A[p + m * p]) / (2 * apq);
+        double t = (th >= 0 ? 1.0 : -1.0) / (fabs(th) + sqrt(th * th + 1)), c = 1 / sqrt(t * t + 1), sn = t * c;
+        A[p + m * p] -= t * apq;
+        A[q + m * q] += t * apq;
+        A[p + m * q] = A[q + m * p] = 0;
+        for (int r = 0; r < m; r++) {
+          if (r == p || r == q) continue;
+          double arp = A[r + m * p], arq = A[r + m * q];
+          A[r + m * p] = A[p + m * r] = c * arp - sn * arq;
+          A[r + m * q] = A[q + m * r] = sn * arp + c * arq;
+        }
+      }
+  }
+  double lo = A[0];
+  for (int p = 1; p < m; p++) lo = fmin(lo, A[p + m * p]);
+  return lo;
 }
 
 /* the smallest eigenvalue of the symmetric part of the inverse of the m x m block of C (n x n,
  * column-major) at rows and columns idx; 0 ok */
 static int block_stiffness_min(const double *C, int n, const int *idx, int m, double *out) {
-  double A[9], Ki[9] = {0}, ev[3];
+  double A[9], Ki[9] = {0};
   for (int a = 0; a < m; a++) {
     Ki[a + m * a] = 1.0;
     for (int b = 0; b < m; b++) A[a + m * b] = C[idx[a] + n * idx[b]];
@@ -103,8 +158,7 @@ static int block_stiffness_min(const double *C, int n, const int *idx, int m, do
   if (solve(A, m, Ki, m)) return -1;
   for (int a = 0; a < m; a++)
     for (int b = 0; b < a; b++) Ki[a + m * b] = Ki[b + m * a] = 0.5 * (Ki[a + m * b] + Ki[b + m * a]);
-  if (LAPACKE_dsyev(LAPACK_COL_MAJOR, 'N', 'U', m, Ki, m, ev) != 0) return -1;
-  *out = ev[0];
+  *out = sym_min_eigenvalue(Ki, m);
   return 0;
 }
 

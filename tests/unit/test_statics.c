@@ -106,6 +106,24 @@ static void the_condensed_compliance_is_the_full_inverse(void **state) {
   for (int c = 0; c < 3; c++) x[c] = los[c];
   assert_int_equal(LAPACKE_dgesv(LAPACK_COL_MAJOR, n, 1, A, n, ipiv, x, n), 0);
   assert_close(k.compliance_los, x[0] * los[0] + x[1] * los[1] + x[2] * los[2], 1e-9);
+  /* k_trans_min, k_rot_min: the smallest eigenvalues of the inverses of C's blocks, by LAPACK */
+  double C[ROBOT_MAX_DOF * ROBOT_MAX_DOF] = {0};
+  for (int a = 0; a < n; a++) {
+    C[a + n * a] = 1;
+    for (int b = 0; b < n; b++) A[a + n * b] = K[a * n + b];
+  }
+  assert_int_equal(LAPACKE_dgesv(LAPACK_COL_MAJOR, n, n, A, n, ipiv, C, n), 0);
+  for (int blk = 0; blk < 2; blk++) {
+    double B[9], Id[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, ev[3];
+    lapack_int piv[3];
+    for (int a = 0; a < 3; a++)
+      for (int b = 0; b < 3; b++) B[a + 3 * b] = C[3 * blk + a + n * (3 * blk + b)];
+    assert_int_equal(LAPACKE_dgesv(LAPACK_COL_MAJOR, 3, 3, B, 3, piv, Id, 3), 0);
+    for (int a = 0; a < 3; a++)
+      for (int b = 0; b < a; b++) Id[a + 3 * b] = Id[b + 3 * a] = 0.5 * (Id[a + 3 * b] + Id[b + 3 * a]);
+    assert_int_equal(LAPACKE_dsyev(LAPACK_COL_MAJOR, 'N', 'U', 3, Id, 3, ev), 0);
+    assert_close(blk ? k.k_rot_min : k.k_trans_min, ev[0], 1e-9);
+  }
   assert_true(k.compliance_los > 0 && k.k_trans_min > 0 && k.k_rot_min > 0);
   /* the smallest translational stiffness bounds the compliance along any direction */
   assert_true(k.compliance_los <= 1 / k.k_trans_min * (1 + 1e-9));
