@@ -21,7 +21,8 @@ static const char usage_text[] =
   "usage: mmsim serve [--scenario FILE] [--bind ADDR] [--port N] [--rate HZ] [--time-scale S]\n"
   "                   [--web DIR] [--token TOKEN] [--insecure] [--allow-origin LIST]\n"
   "                   [--max-clients N] [--rate-limit N] [--record FILE|DIR] [--record-csv FILE]\n"
-  "                   [--max-rooms N] [--room-idle S] [--scenario-dir DIR] [--robot-dir DIR]\n"
+  "                   [--max-rooms N] [--room-idle S] [--room-grace S] [--scenario-dir DIR]\n"
+  "                   [--robot-dir DIR]\n"
   "Run the closed-loop simulation in real time and stream it over websockets (protocol\n"
   "mmsim.v1 at /ws, protocol/README.md); serve the viewer at /, GET /healthz and /metrics.\n\n"
   "  --scenario FILE  scenario JSON (docs/scenario.md); default scenarios/paper.json if it\n"
@@ -46,6 +47,8 @@ static const char usage_text[] =
   "  --record-csv FILE  main's states at the scenario's output_rate, in the run.csv format\n"
   "  --max-rooms N    rooms clients may create besides main, 0..64 (default 16)\n"
   "  --room-idle S    a created room without clients for S seconds is closed (default 600)\n"
+  "  --room-grace S   ... or for S seconds once the client that created it has disconnected\n"
+  "                   (default 30)\n"
   "  --scenario-dir DIR  where create_room finds scenario files by name (default: the\n"
   "                   folder of --scenario, else scenarios)\n"
   "  --robot-dir DIR  where a served scenario's robot by name is (\"robot\": \"lar-spatial\");\n"
@@ -169,6 +172,8 @@ int cli_serve(int argc, char **argv) {
       cfg.max_rooms = (int)m;
     } else if ((r = cli_option_value(argc, argv, &i, "--room-idle", &v)) > 0) {
       if (parse_double(v, "--room-idle", &cfg.room_idle_s)) return 2;
+    } else if ((r = cli_option_value(argc, argv, &i, "--room-grace", &v)) > 0) {
+      if (parse_double(v, "--room-grace", &cfg.room_grace_s)) return 2;
     } else if ((r = cli_option_value(argc, argv, &i, "--scenario-dir", &cfg.scenario_dir)) != 0) {
       scenario_dir_given = 1;
     } else if ((r = cli_option_value(argc, argv, &i, "--robot-dir", &cfg.robot_dir)) != 0) {

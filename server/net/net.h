@@ -34,6 +34,7 @@ typedef struct NetConfig {
   /* rooms */
   int max_rooms;                    /* rooms clients may create besides main, 0..64: 16 */
   double room_idle_s;               /* a created room without clients this long is closed: 600 */
+  double room_grace_s;              /* ... or this long once its creator has disconnected: 30 */
   const char *scenario_dir;         /* where create_room finds scenario files: "scenarios" */
   const char *robot_dir;            /* where a served scenario's robot by name is: NULL = the
                                        folder robots beside scenario_dir */

@@ -15,7 +15,14 @@
 #include "room/apply.h"
 #include "codec/frame.h"
 
-#define NET_RING_BYTES (32 * 1024)   /* per-client queue of replies and events */
+#define NET_RING_BYTES (32 * 1024)   /* per-client queue of replies and events, to start with */
+/* A client's queue grows as its socket refuses bytes (Redis' client output buffer limits): a
+ * client whose queue stays above the soft limit for NET_SLOW_GRACE_S, or passes the hard limit,
+ * is closed as too slow. 64 lock-step replies (an ack and a state each) fit under the hard
+ * limit at their largest. */
+#define NET_QUEUE_SOFT (64 * 1024)
+#define NET_QUEUE_HARD (2 * 1024 * 1024)
+#define NET_SLOW_GRACE_S 5.0
 #define NET_ROOMS_MAX 65             /* main + --max-rooms (at most 64) */
 #define NET_TX_BYTES (LWS_PRE + FRAME_MSG_MAX + FRAME_TAIL_MAX)
 #define NET_SNDBUF_BYTES 8192        /* SO_SNDBUF of a client socket (Linux doubles it) */
@@ -52,8 +59,9 @@ struct NetSession {
   uint64_t skipped;                 /* due frames replaced by a newer one before sent */
 
   int hello_pending;
-  unsigned char *ring;              /* NET_RING_BYTES: [u32 len][bytes]... */
-  size_t ring_head, ring_used;
+  unsigned char *ring;              /* ring_cap bytes: [u32 len][bytes]... */
+  size_t ring_head, ring_used, ring_cap;
+  double over_soft_since;           /* net_mono() when the queue passed NET_QUEUE_SOFT; 0 below */
   int closing;                      /* send what is queued, then close with close_code */
   int close_code;
 
@@ -92,6 +100,8 @@ struct NetServer {
 
   /* rooms: rooms[0] is main; the others in creation order */
   Room *rooms[NET_ROOMS_MAX];
+  int creator[NET_ROOMS_MAX];       /* client id that created rooms[i] (0 for main) */
+  double creator_gone[NET_ROOMS_MAX];   /* net_mono() when that client left; 0 while connected */
   int n_rooms, next_room;
   int rr;                           /* the room the next tick starts with (fairness) */
   RoomHost host;
@@ -115,8 +125,12 @@ double net_mono(void);
 double net_wall(void);
 
 /* session.c: queue a message for one client or all; returns 0, or -1 if it did not fit
- * (the client is then closed as too slow). Text is copied. */
+ * (the client is then closed as too slow: NET_QUEUE_HARD, or above NET_QUEUE_SOFT for
+ * NET_SLOW_GRACE_S). Text is copied. */
 int net_session_send(NetSession *s, const char *text, size_t len);
+/* close s as too slow if its queue has been above NET_QUEUE_SOFT for NET_SLOW_GRACE_S (the tick
+ * looks at every client, so one that is sent nothing more is judged too) */
+void net_session_check_slow(NetSession *s, double now);
 void net_broadcast(NetServer *n, const char *text, size_t len);
 /* queue an error reply */
 void net_send_error(NetSession *s, CommandErrorCode code, const char *field, const char *message,
@@ -144,8 +158,11 @@ Room *net_room_find(const NetServer *n, const char *id);
 void net_session_join(NetServer *n, NetSession *s, Room *room);
 /* create_room, join_room, leave_room, list_rooms, close_room from s */
 void net_room_request(NetServer *n, NetSession *s, const Command *c);
-/* close created rooms idle longer than --room-idle */
+/* close created rooms idle longer than --room-idle, or without clients for --room-grace
+ * after their creator left */
 void net_rooms_idle(NetServer *n, double now);
+/* client id has gone: the rooms it created start their grace */
+void net_rooms_creator_gone(NetServer *n, int id, double now);
 /* {"rooms":[...]} into buf; length or -1 */
 int net_rooms_json(NetServer *n, char *buf, size_t cap);
 void net_rooms_destroy(NetServer *n);

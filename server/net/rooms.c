@@ -114,7 +114,10 @@ static void close_room(NetServer *n, int index, int source, const char *reason) 
   fprintf(stderr, "mmsim: room %s closed (%s)\n", room_id(r), reason);
   for (NetSession *s = n->sessions; s; s = s->next)
     if (s->room == r) net_session_join(n, s, n->rooms[0]);
-  memmove(&n->rooms[index], &n->rooms[index + 1], sizeof n->rooms[0] * (size_t)(n->n_rooms - index - 1));
+  size_t after = (size_t)(n->n_rooms - index - 1);
+  memmove(&n->rooms[index], &n->rooms[index + 1], sizeof n->rooms[0] * after);
+  memmove(&n->creator[index], &n->creator[index + 1], sizeof n->creator[0] * after);
+  memmove(&n->creator_gone[index], &n->creator_gone[index + 1], sizeof n->creator_gone[0] * after);
   n->n_rooms--;
   n->stats.rooms_closed++;
   room_destroy(r);
@@ -190,6 +193,8 @@ static void create(NetServer *n, NetSession *s, const Command *c) {
     net_send_error(s, CERR_OUT_OF_RANGE, "scenario", msg, id);
     return;
   }
+  n->creator[n->n_rooms] = s->id;
+  n->creator_gone[n->n_rooms] = 0.0;
   n->rooms[n->n_rooms++] = r;
   n->stats.rooms_created++;
   reply_room(n, s, c, r);
@@ -259,8 +264,18 @@ void net_room_request(NetServer *n, NetSession *s, const Command *c) {
 }
 
 void net_rooms_idle(NetServer *n, double now) {
-  for (int i = n->n_rooms - 1; i >= 1; i--)
-    if (room_idle_s(n->rooms[i], now) > n->cfg.room_idle_s) close_room(n, i, 0, "idle");
+  for (int i = n->n_rooms - 1; i >= 1; i--) {
+    double idle = room_idle_s(n->rooms[i], now), gone = n->creator_gone[i];
+    if (idle > n->cfg.room_idle_s) close_room(n, i, 0, "idle");
+    /* no clients, and its creator left: empty since the later of the two, for the grace */
+    else if (gone > 0 && idle > n->cfg.room_grace_s && now - gone > n->cfg.room_grace_s)
+      close_room(n, i, 0, "abandoned");
+  }
+}
+
+void net_rooms_creator_gone(NetServer *n, int id, double now) {
+  for (int i = 1; i < n->n_rooms; i++)
+    if (n->creator[i] == id) n->creator_gone[i] = now;
 }
 
 int net_rooms_json(NetServer *n, char *buf, size_t cap) {

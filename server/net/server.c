@@ -17,7 +17,7 @@
 NetConfig net_default_config(void) {
   NetConfig c = {.bind = "127.0.0.1", .port = 8080, .web_dir = "web", .rate_hz = 30.0,
                  .time_scale = 1.0, .server_name = "mmsim", .max_clients = 1024,
-                 .command_rate = 50.0, .max_rooms = 16, .room_idle_s = 600.0,
+                 .command_rate = 50.0, .max_rooms = 16, .room_idle_s = 600.0, .room_grace_s = 30.0,
                  .scenario_dir = "scenarios"};
   return c;
 }
@@ -39,6 +39,7 @@ static int session_open(NetServer *n, NetSession *s, struct lws *wsi) {
   s->bucket_mono = net_mono();
   s->ring = malloc(NET_RING_BYTES);
   if (!s->ring) return -1;
+  s->ring_cap = NET_RING_BYTES;
   s->wsi = wsi;
   s->srv = n;
   s->id = ++n->next_id;
@@ -67,6 +68,7 @@ static void session_gone(NetServer *n, NetSession *s) {
   n->n_sessions--;
   for (int i = 0; i < n->n_rooms; i++) room_forget(n->rooms[i], s);
   net_session_join(n, s, NULL);
+  net_rooms_creator_gone(n, s->id, net_mono());
   free(s->ring);
   net_inbox_clear(&s->inbox);
   s->ring = NULL;
@@ -420,6 +422,10 @@ NetServer *net_create(const NetConfig *cfg, const SimDef *def, char *err, size_t
   }
   if (!(cfg->room_idle_s > 0.0 && cfg->room_idle_s <= 1e9)) {
     snprintf(err, errlen, "--room-idle: must be > 0 s (got %g)", cfg->room_idle_s);
+    return NULL;
+  }
+  if (!(cfg->room_grace_s > 0.0 && cfg->room_grace_s <= 1e9)) {
+    snprintf(err, errlen, "--room-grace: must be > 0 s (got %.17g)", cfg->room_grace_s);
     return NULL;
   }
   if (!cfg->scenario_dir || strlen(cfg->scenario_dir) >= PATH_MAX - CMD_FILE_MAX - 8) {

@@ -20,20 +20,37 @@ double net_wall(void) {
 /* ---- the queue: [u32 length][bytes] records in a byte ring ------------------------------- */
 
 static void ring_write(NetSession *s, const void *src, size_t n) {
-  size_t pos = (s->ring_head + s->ring_used) % NET_RING_BYTES;
-  size_t first = NET_RING_BYTES - pos < n ? NET_RING_BYTES - pos : n;
+  size_t pos = (s->ring_head + s->ring_used) % s->ring_cap;
+  size_t first = s->ring_cap - pos < n ? s->ring_cap - pos : n;
   memcpy(s->ring + pos, src, first);
   memcpy(s->ring, (const unsigned char *)src + first, n - first);
   s->ring_used += n;
 }
 
 static void ring_read(NetSession *s, void *dst, size_t n) {
-  size_t first = NET_RING_BYTES - s->ring_head < n ? NET_RING_BYTES - s->ring_head : n;
+  size_t first = s->ring_cap - s->ring_head < n ? s->ring_cap - s->ring_head : n;
   memcpy(dst, s->ring + s->ring_head, first);
   memcpy((unsigned char *)dst + first, s->ring, n - first);
-  s->ring_head = (s->ring_head + n) % NET_RING_BYTES;
+  s->ring_head = (s->ring_head + n) % s->ring_cap;
   s->ring_used -= n;
   if (s->ring_used == 0) s->ring_head = 0;   /* reuse the first pages: RSS stays put */
+}
+
+/* room for need bytes: the queue doubled, its records moved to the front; -1 out of memory */
+static int ring_grow(NetSession *s, size_t need) {
+  size_t cap = s->ring_cap;
+  while (cap < need) cap *= 2;
+  if (cap > NET_QUEUE_HARD) cap = NET_QUEUE_HARD;
+  unsigned char *nb = malloc(cap);
+  if (!nb) return -1;
+  size_t used = s->ring_used;
+  ring_read(s, nb, used);
+  free(s->ring);
+  s->ring = nb;
+  s->ring_cap = cap;
+  s->ring_head = 0;
+  s->ring_used = used;
+  return 0;
 }
 
 void net_session_close(NetSession *s, int code) {
@@ -43,22 +60,40 @@ void net_session_close(NetSession *s, int code) {
   lws_callback_on_writable(s->wsi);
 }
 
+/* a client this far behind on its replies and events is not reading: let it go, and kill it
+ * outright if it does not take the close frame either */
+static void too_slow(NetSession *s, const char *why) {
+  fprintf(stderr, "mmsim: client %d too slow (%zu bytes queued, %s), closing\n", s->id, s->ring_used, why);
+  s->ring_used = 0;
+  s->ring_head = 0;
+  s->over_soft_since = 0;
+  net_session_close(s, LWS_CLOSE_STATUS_POLICY_VIOLATION);
+  lws_set_timeout(s->wsi, PENDING_TIMEOUT_USER_OK, 5);
+}
+
+void net_session_check_slow(NetSession *s, double now) {
+  if (!s->closing && s->over_soft_since > 0 && now - s->over_soft_since > NET_SLOW_GRACE_S)
+    too_slow(s, "above the soft limit for too long");
+}
+
 int net_session_send(NetSession *s, const char *text, size_t len) {
   uint32_t n = (uint32_t)len;
   if (!s->ring || s->closing) return -1;
-  if (len > FRAME_MSG_MAX + FRAME_TAIL_MAX || s->ring_used + sizeof n + len > NET_RING_BYTES) {
-    /* a client this far behind on its replies and events is not reading: let it go, and
-     * kill it outright if it does not take the close frame either */
-    lwsl_notice("mmsim: client %d too slow (%zu bytes queued), closing\n", s->id, s->ring_used);
-    s->ring_used = 0;
-    net_session_close(s, LWS_CLOSE_STATUS_POLICY_VIOLATION);
-    lws_set_timeout(s->wsi, PENDING_TIMEOUT_USER_OK, 5);
+  size_t need = s->ring_used + sizeof n + len;
+  if (len > FRAME_MSG_MAX + FRAME_TAIL_MAX || need > NET_QUEUE_HARD) {
+    too_slow(s, "hard limit");
+    return -1;
+  }
+  if (need > s->ring_cap && ring_grow(s, need) != 0) {
+    too_slow(s, "out of memory");
     return -1;
   }
   ring_write(s, &n, sizeof n);
   ring_write(s, text, len);
+  if (s->ring_used > NET_QUEUE_SOFT && s->over_soft_since == 0) s->over_soft_since = net_mono();
+  net_session_check_slow(s, net_mono());
   lws_callback_on_writable(s->wsi);
-  return 0;
+  return s->closing ? -1 : 0;
 }
 
 void net_broadcast(NetServer *n, const char *text, size_t len) {
@@ -102,6 +137,16 @@ int net_session_writeable(NetSession *s) {
     uint32_t len;
     ring_read(s, &len, sizeof len);
     ring_read(s, out, len);
+    if (s->ring_used <= NET_QUEUE_SOFT) s->over_soft_since = 0;
+    if (s->ring_used == 0 && s->ring_cap > NET_RING_BYTES) {
+      /* drained: back to the first size (a failure keeps the large one) */
+      unsigned char *small = malloc(NET_RING_BYTES);
+      if (small) {
+        free(s->ring);
+        s->ring = small;
+        s->ring_cap = NET_RING_BYTES;
+      }
+    }
     if (write_text(s, len)) return -1;
     n->stats.messages_sent++;
   } else if (s->closing) {

@@ -219,6 +219,7 @@ static void tick(NetServer *n) {
   double now = net_mono();
   if (now - start > n->stats.tick_max_s) n->stats.tick_max_s = now - start;
   for (NetSession *s = n->sessions; s; s = s->next) {
+    net_session_check_slow(s, now);
     long long k = (long long)floor((now - n->mono0) * s->rate_hz);
     if (k == s->slot || !s->room) continue;
     s->slot = k;
