@@ -1,6 +1,7 @@
 /* JSON <-> Robot: robot files (docs/robot.md, schema docs/robot.schema.json). Every message
  * names the field ("cables[3].density: must be >= 0 (got -1)"); file loads prefix the path. */
 #include "codec/codec.h"
+#include "sim/robot_sanity.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -159,7 +160,7 @@ int codec_robot_from_json(const cJSON *obj, Robot *out, char *err, size_t errlen
     snprintf(fk, sizeof fk, "%s.force", f);
     if (read_point(cJSON_GetObjectItemCaseSensitive(o, "force"), fk, r->dim, r->load[l].force, err, errlen)) goto done;
   }
-  if (robot_check(r, msg, sizeof msg)) { codec_errorf(err, errlen, "%s", msg); goto done; }
+  if (robot_check(r, msg, sizeof msg) || ssim_robot_bounds(r, msg, sizeof msg)) { codec_errorf(err, errlen, "%s", msg); goto done; }
   *out = *r;
   rc = 0;
 done:

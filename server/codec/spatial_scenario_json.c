@@ -2,6 +2,7 @@
  * paper's (docs/scenario.md, "Spatial scenarios"). The disturbance objects are the planar
  * scenario's; everything else names bodies by name. */
 #include "codec/codec.h"
+#include "sim/robot_sanity.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -235,7 +236,7 @@ int codec_spatial_scenario_from_json(const cJSON *obj, SpatialDef *out, const ch
       goto done;
     }
   }
-  if (ssim_check_def(def, err, errlen)) goto done;
+  if (ssim_check_def(def, err, errlen) || ssim_check_start(def, err, errlen)) goto done;
   *out = *def;
   def->n_dist = 0;   /* the csv rows now belong to *out */
   rc = 0;

@@ -51,6 +51,21 @@ int model_check_params(const ModelParams *p, char *err, size_t errlen) {
       check_positive(p->tau_A_max, "tau_A_max", err, errlen) ||
       check_positive(p->tau_a_max, "tau_a_max", err, errlen))
     return -1;
+  /* physical bounds, as for robot files (docs/robot.schema.json) */
+  static const char *const len_msg = "beyond the physical bound of 1e5 m", *const mass_msg = "must be in [1e-6, 1e9] kg",
+                           *const inertia_msg = "beyond the physical bound of 1e15 kg m^2",
+                           *const force_msg = "beyond the physical bound of 1e12 N",
+                           *const rho_msg = "beyond the physical bound of 1e5 kg/m";
+  const struct { double v, lo, hi; const char *field, *msg; } bound[] = {
+    {p->R_A, 0, 1e5, "R_A", len_msg},         {p->R_B, 0, 1e5, "R_B", len_msg},
+    {p->R_a, 0, 1e5, "R_a", len_msg},         {p->R_b, 0, 1e5, "R_b", len_msg},
+    {p->M, 1e-6, 1e9, "M", mass_msg},         {p->m, 1e-6, 1e9, "m", mass_msg},
+    {p->I_M, 0, 1e15, "I_M", inertia_msg},    {p->I_m, 0, 1e15, "I_m", inertia_msg},
+    {p->tau_A_max, 0, 1e12, "tau_A_max", force_msg}, {p->tau_a_max, 0, 1e12, "tau_a_max", force_msg},
+    {p->rho_M, 0, 1e5, "rho_M", rho_msg},     {p->rho_m, 0, 1e5, "rho_m", rho_msg},
+  };
+  for (size_t k = 0; k < sizeof bound / sizeof bound[0]; k++)
+    if (bound[k].v < bound[k].lo || bound[k].v > bound[k].hi) { set_err(err, errlen, bound[k].field, bound[k].msg); return -1; }
   if (check_angles(p->theta_A, "theta_A", err, errlen) || check_angles(p->theta_B, "theta_B", err, errlen) ||
       check_angles(p->theta_a, "theta_a", err, errlen) || check_angles(p->theta_b, "theta_b", err, errlen))
     return -1;

@@ -366,11 +366,33 @@ void sim_destroy(Sim *s) {
   free(s);
 }
 
+/* the largest row of the residual at IDA's last state, as stage and axis */
+static void worst_row(Sim *s, double t, char *out, size_t n) {
+  static const char *const row[NY] = {"macro x'", "macro y'", "macro phi'", "micro x'", "micro y'", "micro psi'",
+                                      "macro fx", "macro fy", "macro mz", "micro fx", "micro fy", "micro mz"};
+  N_Vector rr = N_VClone(s->yy);
+  out[0] = '\0';
+  if (!rr) return;
+  long evals = s->f_evals;          /* a look, not a step: the counters stay IDA's */
+  int rc = residual(t, s->yy, s->yp, rr, s);
+  s->f_evals = evals;
+  const double *v = N_VGetArrayPointer(rr);
+  int worst = 0;
+  for (int i = 1; i < NY; i++)
+    if (!(fabs(v[i]) <= fabs(v[worst]))) worst = i;
+  if (rc == 0) snprintf(out, n, "; largest residual row: %s (%.3g)", row[worst], v[worst]);
+  else snprintf(out, n, "; the residual cannot be evaluated at IDA's last state (outside the workspace or not finite)");
+  N_VDestroy(rr);
+}
+
 static void fail_with(Sim *s, int flag, double t) {
-  char *name = IDAGetReturnFlagName(flag);
-  snprintf(s->err, sizeof s->err, "solver failed with %s at t = %.9g s%s%s%s%s; last good state kept at t = %.9g s",
+  char *name = IDAGetReturnFlagName(flag), worst[160];
+  const double *y = s->y_good;
+  worst_row(s, t, worst, sizeof worst);
+  snprintf(s->err, sizeof s->err, "solver failed with %s at t = %.9g s%s%s%s%s; last good state kept at t = %.9g s: "
+           "macro [%.6g m, %.6g m, %.6g rad], micro [%.6g m, %.6g m, %.6g rad]%s",
            name ? name : "an unknown flag", t, s->ida_msg[0] ? ": " : "", s->ida_msg,
-           s->ws_msg[0] ? "; " : "", s->ws_msg, s->t);
+           s->ws_msg[0] ? "; " : "", s->ws_msg, s->t, y[0], y[1], y[2], y[3], y[4], y[5], worst);
   free(name);
   s->failed = 1;
   s->frame.failed = 1;

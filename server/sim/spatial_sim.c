@@ -51,7 +51,7 @@ struct SpatialSim {
   long f_evals;
   SpatialFrame frame;
   int failed;
-  char err[512], ida_msg[256];
+  char err[1024], ida_msg[256];
 };
 
 static double wall_now(void) {
@@ -397,10 +397,41 @@ static double next_break(const SpatialSim *s, double t) {
 
 int ssim_advance(SpatialSim *s, double t_target) { return ssim_advance_until(s, t_target, INFINITY); }
 
+/* where it failed: the last good state (positions) and the largest row of the residual at IDA's
+ * last state, as body and axis */
+static void diagnose(SpatialSim *s, double t, char *out, size_t n) {
+  static const char *const axis[NYB] = {"x'", "y'", "z'", "qw'", "qx'", "qy'", "qz'", "fx", "fy", "fz", "mx", "my", "mz"};
+  const Robot *r = &s->def.robot;
+  size_t len = (size_t)snprintf(out, n, "; last good state at t = %.9g s:", s->t);
+  for (int j = 0; j < s->nb && len < n; j++)
+    len += (size_t)snprintf(out + len, n - len, " %s p = [%.6g, %.6g, %.6g]", r->body[j].name, s->y_good[NYB * j],
+                            s->y_good[NYB * j + 1], s->y_good[NYB * j + 2]);
+  N_Vector rr = N_VClone(s->yy);
+  if (!rr || len >= n) {
+    if (rr) N_VDestroy(rr);
+    return;
+  }
+  long evals = s->f_evals;          /* a look, not a step: the counters stay IDA's */
+  int rc = residual(t, s->yy, s->yp, rr, s);
+  s->f_evals = evals;
+  const double *v = N_VGetArrayPointer(rr);
+  int worst = -1;
+  for (int i = 0; i < s->ny && rc >= 0; i++)
+    if (worst < 0 || !(fabs(v[i]) <= fabs(v[worst]))) worst = i;
+  if (worst >= 0 && rc == 0)
+    snprintf(out + len, n - len, "; largest residual row: %s %s (%.3g)", r->body[worst / NYB].name, axis[worst % NYB], v[worst]);
+  else if (rc != 0)
+    snprintf(out + len, n - len, "; the residual cannot be evaluated at IDA's last state (a cable of zero length, "
+                                 "a pose the controller refuses or a value that is not finite)");
+  N_VDestroy(rr);
+}
+
 static int fail_at(SpatialSim *s, double t) {
+  char where[400];
   s->failed = 1;
   s->frame.failed = 1;
-  snprintf(s->err, sizeof s->err, "IDA failed at t = %.9g s: %s", t, s->ida_msg[0] ? s->ida_msg : "solver error");
+  diagnose(s, t, where, sizeof where);
+  snprintf(s->err, sizeof s->err, "IDA failed at t = %.9g s: %s%s", t, s->ida_msg[0] ? s->ida_msg : "solver error", where);
   return -1;
 }
 
