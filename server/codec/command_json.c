@@ -153,8 +153,8 @@ static int read_range(const cJSON *it, const char *field, double lo, double hi, 
   double v;
   if (read_number(it, field, &v, e)) return -1;
   if (lo_open ? !(v > lo && v <= hi) : !(v >= lo && v <= hi))
-    return fail(e, CERR_OUT_OF_RANGE, field, "must be in %c%g, %g] (got %g)", lo_open ? '(' : '[',
-                lo, hi, v);
+    return fail(e, CERR_OUT_OF_RANGE, field, "must be in %c%g, %g] (got %s)", lo_open ? '(' : '[',
+                lo, hi, sim_num(v).s);
   *out = v;
   return 0;
 }
@@ -164,9 +164,9 @@ static int read_integer(const cJSON *it, const char *field, double lo, double hi
                         CommandError *e) {
   double v;
   if (read_number(it, field, &v, e)) return -1;
-  if (v != floor(v)) return fail(e, CERR_BAD_FIELD, field, "expected an integer (got %g)", v);
+  if (v != floor(v)) return fail(e, CERR_BAD_FIELD, field, "expected an integer (got %s)", sim_num(v).s);
   if (!(v >= lo && v <= hi))
-    return fail(e, CERR_OUT_OF_RANGE, field, "must be in [%.0f, %.0f] (got %.17g)", lo, hi, v);
+    return fail(e, CERR_OUT_OF_RANGE, field, "must be in [%.0f, %.0f] (got %s)", lo, hi, sim_num(v).s);
   *out = v;
   return 0;
 }
@@ -348,8 +348,8 @@ static int parse_disturbance(const cJSON *m, const CommandLimits *lim, Command *
         read_range(it, "f_max_hz", 0.0, FREQ_MAX_HZ, 1, &d->f_max_hz, e))
       return -1;
     if (!(d->f_min_hz < d->f_max_hz))
-      return fail(e, CERR_OUT_OF_RANGE, "f_max_hz", "must be greater than f_min_hz = %g (got %g)",
-                  d->f_min_hz, d->f_max_hz);
+      return fail(e, CERR_OUT_OF_RANGE, "f_max_hz", "must be greater than f_min_hz = %g (got %s)",
+                  d->f_min_hz, sim_num(d->f_max_hz).s);
     if ((it = cJSON_GetObjectItemCaseSensitive(m, "n"))) {
       if (read_integer(it, "n", 1, GUST_MAX_COMPONENTS, &v, e)) return -1;
       d->n = (int)v;
@@ -362,8 +362,8 @@ static int parse_disturbance(const cJSON *m, const CommandLimits *lim, Command *
     for (int j = 0; j < 3; j++)
       if (fabs(d->mean[j]) + 3.0 * d->sigma[j] > FL)
         return fail(e, CERR_OUT_OF_RANGE, sigma_field[j],
-                    "|mean| + 3 sigma must be <= the force limit %g (got %g)", FL,
-                    fabs(d->mean[j]) + 3.0 * d->sigma[j]);
+                    "|mean| + 3 sigma must be <= the force limit %g (got %s)", FL,
+                    sim_num(fabs(d->mean[j]) + 3.0 * d->sigma[j]).s);
   }
   /* what the simulator would refuse, refused here with the same message */
   Disturbance tmp;
@@ -440,8 +440,8 @@ static int parse_trajectory(const cJSON *m, Command *out, CommandError *e) {
                    &wp->t, e))
       return -1;
     if (i > 0 && !(wp->t > tr->w[i - 1].t))
-      return fail(e, CERR_OUT_OF_RANGE, field, "must be greater than the previous waypoint's t = %g (got %g)",
-                  tr->w[i - 1].t, wp->t);
+      return fail(e, CERR_OUT_OF_RANGE, field, "must be greater than the previous waypoint's t = %g (got %s)",
+                  tr->w[i - 1].t, sim_num(wp->t).s);
     const cJSON *mac = cJSON_GetObjectItemCaseSensitive(c, "macro");
     const cJSON *mic = cJSON_GetObjectItemCaseSensitive(c, "micro");
     join_key(field, sizeof field, path, "macro");

@@ -216,7 +216,7 @@ static int read_t(const cJSON *root, double *t, char *err, size_t errlen) {
   const cJSON *it = cJSON_GetObjectItemCaseSensitive(root, "t");
   if (codec_read_number(it, "t", t, err, errlen)) return -1;
   if (!(*t >= 0)) {
-    snprintf(err, errlen, "t: must be >= 0 (got %g)", *t);
+    snprintf(err, errlen, "t: must be >= 0 (got %s)", sim_num(*t).s);
     return -1;
   }
   return 0;

@@ -128,7 +128,7 @@ int codec_read_long(const cJSON *item, const char *path, long lo, long hi, long 
   double v;
   if (codec_read_number(item, path, &v, err, errlen)) return -1;
   if (v != floor(v) || v < (double)lo || v > (double)hi) {
-    codec_errorf(err, errlen, "%s: expected an integer in [%ld, %ld] (got %g)", path, lo, hi, v);
+    codec_errorf(err, errlen, "%s: expected an integer in [%ld, %ld] (got %s)", path, lo, hi, sim_num(v).s);
     return -1;
   }
   *out = (long)v;
@@ -265,11 +265,11 @@ int codec_params_update(const cJSON *obj, ModelParams *p, char *err, size_t errl
     }
     if (codec_read_number(item, path, &v, err, errlen)) return -1;
     if (f->rule == RULE_POSITIVE && !(v > 0)) {
-      codec_errorf(err, errlen, "%s: must be > 0 (got %g)", path, v);
+      codec_errorf(err, errlen, "%s: must be > 0 (got %s)", path, sim_num(v).s);
       return -1;
     }
     if (f->rule == RULE_NONNEG && !(v >= 0)) {
-      codec_errorf(err, errlen, "%s: must be >= 0 (got %g)", path, v);
+      codec_errorf(err, errlen, "%s: must be >= 0 (got %s)", path, sim_num(v).s);
       return -1;
     }
     *slot = v;

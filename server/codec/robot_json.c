@@ -55,13 +55,13 @@ static int read_body(const cJSON *o, const char *path, int dim, RobotBody *b, ch
   if (strcmp(b->name, "ground") == 0) return codec_errorf(err, errlen, "%s: \"ground\" is reserved", f);
   snprintf(f, sizeof f, "%s.mass", path);
   if (codec_read_number(cJSON_GetObjectItemCaseSensitive(o, "mass"), f, &b->mass, err, errlen)) return -1;
-  if (!(b->mass > 0)) return codec_errorf(err, errlen, "%s: must be > 0 (got %g)", f, b->mass);
+  if (!(b->mass > 0)) return codec_errorf(err, errlen, "%s: must be > 0 (got %s)", f, sim_num(b->mass).s);
   snprintf(f, sizeof f, "%s.inertia", path);
   const cJSON *in = cJSON_GetObjectItemCaseSensitive(o, "inertia");
   if (dim == 2) {
     double I;
     if (codec_read_number(in, f, &I, err, errlen)) return -1;
-    if (!(I > 0)) return codec_errorf(err, errlen, "%s: must be > 0 (got %g)", f, I);
+    if (!(I > 0)) return codec_errorf(err, errlen, "%s: must be > 0 (got %s)", f, sim_num(I).s);
     b->inertia[0] = b->inertia[4] = b->inertia[8] = I;
   } else {
     if (!cJSON_IsArray(in) || cJSON_GetArraySize(in) != 3)
@@ -98,7 +98,7 @@ static int read_cable(const cJSON *o, const char *path, Robot *r, RobotCable *c,
   if (read_point(cJSON_GetObjectItemCaseSensitive(o, "point"), f, r->dim, c->B0, err, errlen)) return -1;
   snprintf(f, sizeof f, "%s.density", path);
   if (codec_read_number(cJSON_GetObjectItemCaseSensitive(o, "density"), f, &c->rho, err, errlen)) return -1;
-  if (!(c->rho >= 0)) return codec_errorf(err, errlen, "%s: must be >= 0 (got %g)", f, c->rho);
+  if (!(c->rho >= 0)) return codec_errorf(err, errlen, "%s: must be >= 0 (got %s)", f, sim_num(c->rho).s);
   snprintf(f, sizeof f, "%s.tension_limits", path);
   if (codec_read_numbers(cJSON_GetObjectItemCaseSensitive(o, "tension_limits"), f, lim, 2, err, errlen)) return -1;
   if (!(lim[0] < lim[1])) return codec_errorf(err, errlen, "%s: expected [min, max] with min < max (got [%g, %g])", f, lim[0], lim[1]);

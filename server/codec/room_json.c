@@ -45,8 +45,10 @@ static int read_name(const cJSON *it, const char *field, char *out, size_t cap, 
   if (n < 1 || n >= cap) return fail(e, CERR_OUT_OF_RANGE, field, "must have 1..%zu bytes (got %zu)", cap - 1, n);
   for (size_t i = 0; i < n; i++) {
     unsigned char c = (unsigned char)it->valuestring[i];
-    if (ok ? !ok(c) : c < 0x20 || c == 0x7f)
-      return fail(e, CERR_BAD_FIELD, field, "expected %s (byte %zu is not allowed)", what, i);
+    if (ok ? !ok(c) : c < 0x20 || c == 0x7f) {
+      if (c >= 0x20 && c < 0x7f) return fail(e, CERR_BAD_FIELD, field, "expected %s ('%c' at offset %zu is not allowed)", what, c, i);
+      return fail(e, CERR_BAD_FIELD, field, "expected %s (byte 0x%02x at offset %zu is not allowed)", what, c, i);
+    }
   }
   memcpy(out, it->valuestring, n + 1);
   return 0;

@@ -225,7 +225,7 @@ static int read_components(const cJSON *obj, const char *path, Gust *g, char *er
     }
     for (int k = 0; k < n[0]; k++)
       if (!(g->f[j][k] >= 0)) {
-        codec_errorf(err, errlen, "%s.f_hz[%d]: must be >= 0 (got %g)", apath, k, g->f[j][k]);
+        codec_errorf(err, errlen, "%s.f_hz[%d]: must be >= 0 (got %s)", apath, k, sim_num(g->f[j][k]).s);
         return -1;
       }
     g->n[j] = n[0];
@@ -369,8 +369,8 @@ int codec_disturbance_from_json(const cJSON *obj, const char *path, const char *
   case DIST_PULSE:
   case DIST_RAMP:
     if (!(d->duration > 0)) {
-      codec_errorf(err, errlen, "%s.duration: must be > 0 for a %s (got %g)", path, kind_names[kind],
-              d->duration);
+      codec_errorf(err, errlen, "%s.duration: must be > 0 for a %s (got %s)", path, kind_names[kind],
+              sim_num(d->duration).s);
       return -1;
     }
     /* fall through */
@@ -382,7 +382,7 @@ int codec_disturbance_from_json(const cJSON *obj, const char *path, const char *
     codec_errorf(p, sizeof p, "%s.freq_hz", path);
     if (codec_read_number(item_of(obj, "freq_hz"), p, &d->freq, err, errlen)) return -1;
     if (!(d->freq > 0)) {
-      codec_errorf(err, errlen, "%s: must be > 0 (got %g)", p, d->freq);
+      codec_errorf(err, errlen, "%s: must be > 0 (got %s)", p, sim_num(d->freq).s);
       return -1;
     }
     if (opt_number(obj, path, "phase_rad", &d->phase, err, errlen)) return -1;

@@ -59,7 +59,7 @@ static int read_move(const cJSON *obj, SpatialDef *def, char *err, size_t errlen
   const Robot *r = &def->robot;
   if (codec_check_keys(obj, "trajectory", keys, err, errlen)) return -1;
   if (opt_num(obj, "trajectory", "duration", &def->move.T, err, errlen)) return -1;
-  if (!(def->move.T > 0)) return codec_errorf(err, errlen, "trajectory.duration: must be > 0 (got %g)", def->move.T);
+  if (!(def->move.T > 0)) return codec_errorf(err, errlen, "trajectory.duration: must be > 0 (got %s)", sim_num(def->move.T).s);
   const cJSON *b = cJSON_GetObjectItemCaseSensitive(obj, "bodies");
   if (!b) return 0;
   if (check_body_keys(b, "trajectory.bodies", r, err, errlen)) return -1;

@@ -210,7 +210,7 @@ static int read_var(SweepSpec *s, const cJSON *item, char *err, size_t errlen) {
     if (!(lh[1] >= lh[0])) return codec_errorf(err, errlen, "%s: expected lo <= hi", where);
     /* drawn again until inside: the interval must hold a fair share of the normal */
     if (!(normal_mass(v->a, v->b, lh[0], lh[1]) >= SWEEP_TRUNC_MASS_MIN))
-      return codec_errorf(err, errlen, "%s: [%.17g, %.17g] holds less than %g of the normal's draws", where, lh[0], lh[1],
+      return codec_errorf(err, errlen, "%s: [%s, %s] holds less than %g of the normal's draws", where, sim_num(lh[0]).s, sim_num(lh[1]).s,
                           SWEEP_TRUNC_MASS_MIN);
     v->truncated = 1;
     v->lo = lh[0];
@@ -332,7 +332,7 @@ int codec_sweep_parse(const char *text, size_t len, const char *spec_path, Sweep
   if (read_scenario(s, sc, dir, err, errlen)) goto fail;
   const cJSON *to = cJSON_GetObjectItemCaseSensitive(s->spec, "run_timeout_s");
   if (to && (codec_read_number(to, "run_timeout_s", &s->run_timeout_s, err, errlen) ||
-             (!(s->run_timeout_s > 0) && codec_errorf(err, errlen, "run_timeout_s: must be > 0 (got %g)", s->run_timeout_s))))
+             (!(s->run_timeout_s > 0) && codec_errorf(err, errlen, "run_timeout_s: must be > 0 (got %s)", sim_num(s->run_timeout_s).s))))
     goto fail;
   const cJSON *obj = cJSON_GetObjectItemCaseSensitive(s->spec, "objective");
   if (obj && read_objective(s, obj, err, errlen)) goto fail;

@@ -213,6 +213,28 @@ static int path_cut(struct lws *wsi, const char *uri, size_t len) {
   return memcmp(uri + at, version, (size_t)vlen) != 0;
 }
 
+/* 414 when the request line's target (path and query) is longer than NET_URI_MAX, 431 when the
+ * headers lws knows add up to more than NET_HEADER_BYTES; 0 for a request of a fair size. lws
+ * keeps NET_HEADER_LWS bytes of a request: beyond that it closes the connection unanswered. */
+static unsigned too_long(struct lws *wsi) {
+  int uri = 0, all = 0;
+  for (int t = 0; t < (int)WSI_TOKEN_COUNT; t++) {
+    int len = lws_hdr_total_length(wsi, (enum lws_token_indexes)t);
+    if (len <= 0) continue;
+    all += len;
+    if (t == WSI_TOKEN_GET_URI || t == WSI_TOKEN_POST_URI || t == WSI_TOKEN_OPTIONS_URI || t == WSI_TOKEN_HTTP_URI_ARGS)
+      uri += len;
+  }
+  if (uri > NET_URI_MAX) return HTTP_STATUS_REQ_URI_TOO_LONG;
+  if (all > NET_HEADER_BYTES) return 431;
+  return 0;
+}
+
+static int refuse_too_long(struct lws *wsi, unsigned status) {
+  lws_return_http_status(wsi, status, status == 431 ? "request header fields too large" : "URI too long");
+  return 1;
+}
+
 /* who may upgrade to a websocket (LWS_CALLBACK_HTTP_CONFIRM_UPGRADE): a well-formed RFC 6455
  * upgrade (never h2c), at /ws only, not while shutting down, from an allowed origin, while
  * there is room, with the right token if any */
@@ -225,7 +247,9 @@ static int confirm_upgrade(NetServer *n, struct lws *wsi, const char *upgrade) {
                       header(wsi, WSI_TOKEN_PROTOCOL, protocols, sizeof protocols),
                       header(wsi, WSI_TOKEN_HOST, host, sizeof host)};
   const char *why = "";
-  unsigned status = (unsigned)net_wire_upgrade_check(&u, &why);
+  unsigned status = too_long(wsi);
+  if (status) return refuse(n, wsi, status, status == 431 ? "request header fields too large" : "URI too long");
+  status = (unsigned)net_wire_upgrade_check(&u, &why);
   if (status) return refuse(n, wsi, status, why);
   char *path = NULL;
   int path_len = 0;
@@ -280,6 +304,7 @@ static int callback_http(struct lws *wsi, enum lws_callback_reasons reason, void
     case LWS_CALLBACK_HTTP_CONFIRM_UPGRADE:
       return confirm_upgrade(n, wsi, in ? (const char *)in : "");
     case LWS_CALLBACK_FILTER_HTTP_CONNECTION:
+      if (too_long(wsi)) return refuse_too_long(wsi, too_long(wsi));
       /* a control byte in the path (raw or %-encoded) would cut it short or worse: refuse
        * rather than serve the cut */
       if (net_wire_route("GET", in, len) == NET_ROUTE_BAD_PATH || path_cut(wsi, in, len)) {
@@ -386,11 +411,11 @@ NetServer *net_create(const NetConfig *cfg, const SimDef *def, char *err, size_t
     return NULL;
   }
   if (!(cfg->rate_hz >= 1.0 && cfg->rate_hz <= 120.0)) {
-    snprintf(err, errlen, "--rate: must be in [1, 120] Hz (got %g)", cfg->rate_hz);
+    snprintf(err, errlen, "--rate: must be in [1, 120] Hz (got %s)", sim_num(cfg->rate_hz).s);
     return NULL;
   }
   if (!(cfg->time_scale >= 0.0 && cfg->time_scale <= 100.0)) {
-    snprintf(err, errlen, "--time-scale: must be in [0, 100] (got %g)", cfg->time_scale);
+    snprintf(err, errlen, "--time-scale: must be in [0, 100] (got %s)", sim_num(cfg->time_scale).s);
     return NULL;
   }
   if (cfg->port < 0 || cfg->port > 65535) {
@@ -421,11 +446,11 @@ NetServer *net_create(const NetConfig *cfg, const SimDef *def, char *err, size_t
     return NULL;
   }
   if (!(cfg->room_idle_s > 0.0 && cfg->room_idle_s <= 1e9)) {
-    snprintf(err, errlen, "--room-idle: must be > 0 s (got %g)", cfg->room_idle_s);
+    snprintf(err, errlen, "--room-idle: must be > 0 s (got %s)", sim_num(cfg->room_idle_s).s);
     return NULL;
   }
   if (!(cfg->room_grace_s > 0.0 && cfg->room_grace_s <= 1e9)) {
-    snprintf(err, errlen, "--room-grace: must be > 0 s (got %.17g)", cfg->room_grace_s);
+    snprintf(err, errlen, "--room-grace: must be > 0 s (got %s)", sim_num(cfg->room_grace_s).s);
     return NULL;
   }
   if (!cfg->scenario_dir || strlen(cfg->scenario_dir) >= PATH_MAX - CMD_FILE_MAX - 8) {
@@ -437,7 +462,7 @@ NetServer *net_create(const NetConfig *cfg, const SimDef *def, char *err, size_t
     return NULL;
   }
   if (!(cfg->command_rate >= 0.0 && cfg->command_rate <= 1e6)) {
-    snprintf(err, errlen, "--rate-limit: must be in [0, 1e6] messages per second (got %g)", cfg->command_rate);
+    snprintf(err, errlen, "--rate-limit: must be in [0, 1e6] messages per second (got %s)", sim_num(cfg->command_rate).s);
     return NULL;
   }
 
@@ -509,7 +534,7 @@ NetServer *net_create(const NetConfig *cfg, const SimDef *def, char *err, size_t
   info.user = n;
   info.server_string = "mmsim";
   info.options = LWS_SERVER_OPTION_FAIL_UPON_UNABLE_TO_BIND;
-  info.max_http_header_data = NET_HEADER_BYTES;   /* longer requests are dropped unanswered */
+  info.max_http_header_data = NET_HEADER_LWS;     /* longer requests are dropped unanswered */
   if (!strchr(n->bind, ':')) info.options |= LWS_SERVER_OPTION_DISABLE_IPV6;
   lws_held_len = 0;
   lws_held[0] = '\0';

@@ -60,9 +60,9 @@ int ssim_robot_bounds(const Robot *r, char *err, size_t errlen) {
       int ok = f[k].lo < 0 ? fabs(x) <= f[k].hi : x >= f[k].lo && x <= f[k].hi;
       if (ok) continue;
       if (f[k].lo < 0)
-        return snprintf(err, errlen, "%s: %s beyond the physical bound |x| <= %g %s (got %.17g)", f[k].path,
-                        f[k].n > 1 ? "a component is" : "is", f[k].hi, f[k].unit, x), -1;
-      return snprintf(err, errlen, "%s: must be in [%g, %g] %s (got %.17g)", f[k].path, f[k].lo, f[k].hi, f[k].unit, x), -1;
+        return snprintf(err, errlen, "%s: %s beyond the physical bound |x| <= %g %s (got %s)", f[k].path,
+                        f[k].n > 1 ? "a component is" : "is", f[k].hi, f[k].unit, sim_num(x).s), -1;
+      return snprintf(err, errlen, "%s: must be in [%g, %g] %s (got %s)", f[k].path, f[k].lo, f[k].hi, f[k].unit, sim_num(x).s), -1;
     }
   return 0;
 }
@@ -96,7 +96,7 @@ static int blame(const Robot *r, char *err, size_t errlen, const char *what) {
   double v;
   ssim_robot_suspect(r, path, sizeof path, &v);
   return snprintf(err, errlen, "robot.%s: the model at the start state gives %s (the largest input, "
-                  "relative to its bound, is %s = %.17g)", path, what, path, v), -1;
+                  "relative to its bound, is %s = %s)", path, what, path, sim_num(v).s), -1;
 }
 
 int ssim_check_start(const SpatialDef *def, char *err, size_t errlen) {

@@ -80,6 +80,11 @@ SimDef sim_default_def(void);
 /* 0 if valid, else -1 and a message naming the field. */
 int sim_check_def(const SimDef *def, char *err, size_t errlen);
 
+/* v as text for a message, as given: the shortest of %.15g, %.16g, %.17g that reads back as v
+ * (num_text.c). Use it within one expression: snprintf(..., "(got %s)", sim_num(v).s). */
+typedef struct SimNum { char s[32]; } SimNum;
+SimNum sim_num(double v);
+
 /* The limits of a run shared by planar and spatial definitions and so by every entry point
  * (run_check.c). Messages start with the field: "rtol", "atol", "max_step", "max_steps",
  * "duration" (also for more than SIM_MAX_SAMPLES samples), "output_rate". */

@@ -109,7 +109,7 @@ SimDef sim_default_def(void) {
 /* v finite and > 0 (or >= 0 when zero_ok), else a message naming field */
 static int check_num(double v, int zero_ok, const char *field, char *err, size_t errlen) {
   if (isfinite(v) && (v > 0.0 || (zero_ok && v == 0.0))) return 0;
-  snprintf(err, errlen, "%s: must be finite and %s (got %g)", field, zero_ok ? ">= 0" : "> 0", v);
+  snprintf(err, errlen, "%s: must be finite and %s (got %s)", field, zero_ok ? ">= 0" : "> 0", sim_num(v).s);
   return -1;
 }
 
@@ -157,8 +157,8 @@ int sim_check_def(const SimDef *def, char *err, size_t errlen) {
     snprintf(field, sizeof field, "tau_min[%d]", s);
     if (check_num(def->tau_min[s], 1, field, err, errlen)) return -1;
     if (!(def->tau_min[s] < tau_max[s])) {
-      snprintf(err, errlen, "tau_min[%d]: must be below the %s force limit %s = %g N (got %g)", s,
-               stage_name[s], s == 0 ? "tau_A_max" : "tau_a_max", tau_max[s], def->tau_min[s]);
+      snprintf(err, errlen, "tau_min[%d]: must be below the %s force limit %s = %g N (got %s)", s,
+               stage_name[s], s == 0 ? "tau_A_max" : "tau_a_max", tau_max[s], sim_num(def->tau_min[s]).s);
       return -1;
     }
   }
