@@ -10,7 +10,8 @@
 # 1..32 distinct subscriptions (server CPU, encodes per tick).
 # Then the rooms: lock-step round trips with bench/lockstep_client.c and bench/python_lockstep.py,
 # and 16 realtime rooms plus a lock-step room at once (bench/rooms_bench.py: frame rate, real
-# time, CPU per room); a realtime spatial LAR room (bench/spatial_room_bench.py: rate, real time,
+# time, CPU per room); /healthz under a flood of "/dev/zero" robots (bench/robot_flood_bench.py);
+# a realtime spatial LAR room (bench/spatial_room_bench.py: rate, real time,
 # CPU) and lock-step LAR round trips (lockstep_client.c).
 # Loopback only, bounded: BENCH_SECONDS (default 10) of measurement per run, about 3 minutes in all.
 # Fails if a client could not connect or the server died; otherwise it reports.
@@ -197,6 +198,8 @@ echo "16 realtime rooms (main + 15 created, a 30 Hz watcher each) + 1 lock-step 
 "$py" bench/rooms_bench.py "$port" "$srv_pid" "$seconds" | sed 's/^/  /' || status=1
 rss=$(awk '/^VmRSS/ {print $2}' "/proc/$srv_pid/status")
 echo "  server RSS after closing them: $((rss / 1024)) MB"
+echo "/healthz while a client sends robot \"/dev/zero\" at the rate limit (issue 19; target <= 50 ms):"
+"$py" bench/robot_flood_bench.py "$port" "$seconds" | sed 's/^/  /' || status=1
 kill -TERM "$srv_pid"
 wait "$srv_pid" || { echo "run-bench: server exited $? (rooms)" >&2; status=1; }
 srv_pid=
