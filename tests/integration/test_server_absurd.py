@@ -72,6 +72,7 @@ def main():
     with Server() as srv:
         asyncio.run(rooms(srv))
         check(srv.alive(), "server died")
+        check("largest residual row: " in srv.stderr(), f"the failure is not in the log:\n{srv.stderr()[-1000:]}")
     for change, field in ABSURD:
         p, _ = run(tmp, dict(LAR, robot=robot_with(change)))
         check(p.returncode == 2 and f"robot.{field}:" in p.stderr, f"mmsim run {field}: {p.returncode} {p.stderr}")
