@@ -32,7 +32,8 @@
 #define NET_HTTP_BODY 16384          /* a /healthz or /metrics reply */
 #define NET_HEADER_BYTES 8192        /* HTTP request headers, the request line included: 431 */
 #define NET_URI_MAX 8192             /* the request target, path and query: 414 beyond */
-#define NET_HEADER_LWS 32768         /* what lws keeps of a request; more is closed unanswered */
+#define NET_HEADER_LWS 16384         /* what lws keeps of a request (an lws header table per pending
+                                        connection: 2x the 8 kB of the limits); more is closed unanswered */
 #define NET_ORIGINS 16               /* --allow-origin entries */
 #define NET_BUDGET 0.6               /* share of a tick period the rooms may use together */
 #define NET_RX_BUDGET 0.3            /* share of a tick period for lock-step commands on arrival */

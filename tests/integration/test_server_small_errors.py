@@ -1,6 +1,6 @@
 """Small ones of issue 19 (part 5): error messages echo a number as it was given
 (60.000001 is not 60; -0.1 is not -0.10000000000000001); a request target longer than 8 kB
-gets 414 and headers over 8 kB get 431, not a silent close (beyond lws' 32 kB buffer it still
+gets 414 and headers over 8 kB get 431, not a silent close (beyond lws' 16 kB buffer it still
 closes); a name refused for a character says which one and where ("'.' at offset 0")."""
 import asyncio
 import json
@@ -49,7 +49,7 @@ def main():
         ok = http(p, b"GET /healthz?" + b"a" * 4000 + b" HTTP/1.1\r\nHost: x\r\n\r\n")
         check(ok.startswith("HTTP/1.1 200"), f"a 4 kB query: {ok}")
         for what, req in [("path", b"GET /" + b"a" * 9000 + b" HTTP/1.1\r\nHost: x\r\n\r\n"),
-                          ("query", b"GET /healthz?" + b"a" * 20000 + b" HTTP/1.1\r\nHost: x\r\n\r\n"),
+                          ("query", b"GET /healthz?" + b"a" * 12000 + b" HTTP/1.1\r\nHost: x\r\n\r\n"),
                           ("ws query", b"GET /ws?" + b"a" * 9000 + b" HTTP/1.1\r\nHost: x\r\nUpgrade: websocket\r\n"
                            b"Connection: Upgrade\r\nSec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\n"
                            b"Sec-WebSocket-Version: 13\r\nSec-WebSocket-Protocol: mmsim.v1\r\n\r\n")]:
