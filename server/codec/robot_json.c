@@ -1,6 +1,7 @@
 /* JSON <-> Robot: robot files (docs/robot.md, schema docs/robot.schema.json). Every message
  * names the field ("cables[3].density: must be >= 0 (got -1)"); file loads prefix the path. */
 #include "codec/codec.h"
+#include "sim/robot_sanity.h"
 
 #include <math.h>
 #include <ctype.h>
@@ -56,13 +57,13 @@ static int read_body(const cJSON *o, const char *path, int dim, RobotBody *b, ch
   if (strcmp(b->name, "ground") == 0) return codec_errorf(err, errlen, "%s: \"ground\" is reserved", f);
   snprintf(f, sizeof f, "%s.mass", path);
   if (codec_read_number(cJSON_GetObjectItemCaseSensitive(o, "mass"), f, &b->mass, err, errlen)) return -1;
-  if (!(b->mass > 0)) return codec_errorf(err, errlen, "%s: must be > 0 (got %g)", f, b->mass);
+  if (!(b->mass > 0)) return codec_errorf(err, errlen, "%s: must be > 0 (got %s)", f, sim_num(b->mass).s);
   snprintf(f, sizeof f, "%s.inertia", path);
   const cJSON *in = cJSON_GetObjectItemCaseSensitive(o, "inertia");
   if (dim == 2) {
     double I;
     if (codec_read_number(in, f, &I, err, errlen)) return -1;
-    if (!(I > 0)) return codec_errorf(err, errlen, "%s: must be > 0 (got %g)", f, I);
+    if (!(I > 0)) return codec_errorf(err, errlen, "%s: must be > 0 (got %s)", f, sim_num(I).s);
     b->inertia[0] = b->inertia[4] = b->inertia[8] = I;
   } else {
     if (!cJSON_IsArray(in) || cJSON_GetArraySize(in) != 3)
@@ -120,7 +121,7 @@ static int read_cable(const cJSON *o, const char *path, Robot *r, RobotCable *c,
   if (read_point(cJSON_GetObjectItemCaseSensitive(o, "point"), f, r->dim, c->B0, err, errlen)) return -1;
   snprintf(f, sizeof f, "%s.density", path);
   if (codec_read_number(cJSON_GetObjectItemCaseSensitive(o, "density"), f, &c->rho, err, errlen)) return -1;
-  if (!(c->rho >= 0)) return codec_errorf(err, errlen, "%s: must be >= 0 (got %g)", f, c->rho);
+  if (!(c->rho >= 0)) return codec_errorf(err, errlen, "%s: must be >= 0 (got %s)", f, sim_num(c->rho).s);
   snprintf(f, sizeof f, "%s.tension_limits", path);
   if (codec_read_numbers(cJSON_GetObjectItemCaseSensitive(o, "tension_limits"), f, lim, 2, err, errlen)) return -1;
   if (!(lim[0] < lim[1])) return codec_errorf(err, errlen, "%s: expected [min, max] with min < max (got [%g, %g])", f, lim[0], lim[1]);
@@ -233,7 +234,7 @@ int codec_robot_from_json(const cJSON *obj, Robot *out, char *err, size_t errlen
     snprintf(fk, sizeof fk, "%s.force", f);
     if (read_point(cJSON_GetObjectItemCaseSensitive(o, "force"), fk, r->dim, r->load[l].force, err, errlen)) goto done;
   }
-  if (robot_check(r, msg, sizeof msg)) { codec_errorf(err, errlen, "%s", msg); goto done; }
+  if (robot_check(r, msg, sizeof msg) || ssim_robot_bounds(r, msg, sizeof msg)) { codec_errorf(err, errlen, "%s", msg); goto done; }
   *out = *r;
   rc = 0;
 done:

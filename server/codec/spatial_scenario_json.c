@@ -2,6 +2,7 @@
  * paper's (docs/scenario.md, "Spatial scenarios"). The disturbance objects are the planar
  * scenario's; everything else names bodies by name. */
 #include "codec/codec.h"
+#include "sim/robot_sanity.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -72,7 +73,7 @@ static int read_move(const cJSON *obj, SpatialDef *def, char *err, size_t errlen
   const Robot *r = &def->robot;
   if (codec_check_keys(obj, "trajectory", keys, err, errlen)) return -1;
   if (opt_num(obj, "trajectory", "duration", &def->move.T, err, errlen)) return -1;
-  if (!(def->move.T > 0)) return codec_errorf(err, errlen, "trajectory.duration: must be > 0 (got %g)", def->move.T);
+  if (!(def->move.T > 0)) return codec_errorf(err, errlen, "trajectory.duration: must be > 0 (got %s)", sim_num(def->move.T).s);
   const cJSON *b = cJSON_GetObjectItemCaseSensitive(obj, "bodies");
   if (!b) return 0;
   if (check_body_keys(b, "trajectory.bodies", r, err, errlen)) return -1;
@@ -243,7 +244,7 @@ int codec_spatial_scenario_from_json(const cJSON *obj, SpatialDef *out, const ch
       goto done;
     }
   }
-  if (ssim_check_def(def, err, errlen)) goto done;
+  if (ssim_check_def(def, err, errlen) || ssim_check_start(def, err, errlen)) goto done;
   *out = *def;
   def->n_dist = 0;   /* the csv rows now belong to *out */
   rc = 0;

@@ -65,7 +65,7 @@ struct SpatialSim {
   int cat_fail;               /* 1 + the catenary cable whose last solve failed, else 0 */
   double start_offset[ROBOT_MAX_BODIES], start_tau[ROBOT_MAX_CABLES];   /* m, N */
   int failed;
-  char err[512], ida_msg[256];
+  char err[1024], ida_msg[256];
 };
 
 static double wall_now(void) {
@@ -540,10 +540,48 @@ static double next_break(const SpatialSim *s, double t) {
 
 int ssim_advance(SpatialSim *s, double t_target) { return ssim_advance_until(s, t_target, INFINITY); }
 
+/* where it failed: the last good state (positions) and the largest row of the residual at IDA's
+ * last state, as body and axis */
+static void diagnose(SpatialSim *s, double t, char *out, size_t n) {
+  static const char *const axis3[NYB3] = {"x'", "y'", "z'", "qw'", "qx'", "qy'", "qz'", "fx", "fy", "fz", "mx", "my", "mz"};
+  static const char *const axis2[NYB2] = {"x'", "y'", "phi'", "fx", "fy", "mz"};
+  const Robot *r = &s->def.robot;
+  size_t len = (size_t)snprintf(out, n, "; last good state at t = %.9g s:", s->t);
+  for (int j = 0; j < s->nb && len < n; j++) {
+    const double *yj = s->y_good + s->nyb * j;
+    len += (size_t)snprintf(out + len, n - len, " %s p = [%.6g, %.6g, %.6g]", r->body[j].name, yj[0], yj[1],
+                            s->nyb == NYB3 ? yj[2] : 0.0);
+  }
+  N_Vector rr = N_VClone(s->yy);
+  if (!rr || len >= n) {
+    if (rr) N_VDestroy(rr);
+    return;
+  }
+  long evals = s->f_evals;          /* a look, not a step: the counters stay IDA's */
+  int rc = residual(t, s->yy, s->yp, rr, s);
+  s->f_evals = evals;
+  const double *v = N_VGetArrayPointer(rr);
+  int worst = -1;
+  for (int i = 0; i < s->ny && rc >= 0; i++)
+    if (worst < 0 || !(fabs(v[i]) <= fabs(v[worst]))) worst = i;
+  if (worst >= s->nyb * s->nb && rc == 0)
+    snprintf(out + len, n - len, "; largest residual row: the winch of cables[%d] (%.3g)", s->wcab[worst - s->nyb * s->nb],
+             v[worst]);
+  else if (worst >= 0 && rc == 0)
+    snprintf(out + len, n - len, "; largest residual row: %s %s (%.3g)", r->body[worst / s->nyb].name,
+             (s->nyb == NYB3 ? axis3 : axis2)[worst % s->nyb], v[worst]);
+  else if (rc != 0)
+    snprintf(out + len, n - len, "; the residual cannot be evaluated at IDA's last state (a cable of zero length, "
+                                 "a pose the controller refuses or a value that is not finite)");
+  N_VDestroy(rr);
+}
+
 static int fail_at(SpatialSim *s, double t) {
+  char where[400];
   s->failed = 1;
   s->frame.failed = 1;
-  snprintf(s->err, sizeof s->err, "IDA failed at t = %.9g s: %s", t, s->ida_msg[0] ? s->ida_msg : "solver error");
+  diagnose(s, t, where, sizeof where);
+  snprintf(s->err, sizeof s->err, "IDA failed at t = %.9g s: %s%s", t, s->ida_msg[0] ? s->ida_msg : "solver error", where);
   if (s->cat_fail) {
     size_t n = strlen(s->err);
     snprintf(s->err + n, sizeof s->err - n, " (the catenary of cables[%d] did not solve)", s->cat_fail - 1);
