@@ -127,7 +127,7 @@ static void closed_loop(WsCtx *c, const SpatialData *d, SweepManager *m, WsRow *
     spatial_quat_to_rotvec(dq, h->move.rot[j]);
   }
   HoldAcc acc = {.s = s, .m = m};
-  SrunnerHooks hooks = {.row = hold_row, .progress = hold_progress, .user = &acc};
+  SrunnerHooks hooks = {.row = hold_row, .progress = hold_progress, .user = &acc, .wall_limit_s = s->run_timeout_s};
   Summary sum;
   RunnerStatus st = srunner_run(h, &hooks, &sum);
   if (st != RUNNER_OK) {

@@ -31,6 +31,7 @@ typedef struct WorkspaceSpec {
   WorkspaceAxis axis[3];        /* box: x, y, z (m) */
   int checks;                   /* WS_CHECK_* bits */
   double hold_s;                /* s, closed_loop */
+  double run_timeout_s;         /* wall s one closed-loop hold may take (0: no limit) */
   long n_points;                /* sky: index = i_zenith * azimuth.count + i_azimuth; box: x fastest,
                                    index = (i_z * ny + i_y) * nx + i_x */
   char *text;                   /* the spec with the scenario written whole (what --resume compares) */

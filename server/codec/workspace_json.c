@@ -173,7 +173,7 @@ static int read_checks(WorkspaceSpec *s, const cJSON *a, char *err, size_t errle
 
 int codec_workspace_parse(const char *text, size_t len, const char *spec_path, WorkspaceSpec *out, char *err,
                           size_t errlen) {
-  static const char *const keys[] = {"description", "scenario", "body", "sky", "box", "checks", "hold_s", NULL};
+  static const char *const keys[] = {"description", "scenario", "body", "sky", "box", "checks", "hold_s", "run_timeout_s", NULL};
   char dir[4096];
   cJSON *root = NULL, *full = NULL, *norm = NULL;
   const cJSON *it;
@@ -223,7 +223,14 @@ int codec_workspace_parse(const char *text, size_t len, const char *spec_path, W
   if ((it = cJSON_GetObjectItemCaseSensitive(root, "hold_s"))) {
     if (codec_read_number(it, "hold_s", &s.hold_s, err, errlen)) goto fail;
     if (!(s.hold_s > 0 && s.hold_s <= 1e5)) {
-      codec_errorf(err, errlen, "hold_s: must be in (0, 1e5] s (got %g)", s.hold_s);
+      codec_errorf(err, errlen, "hold_s: must be in (0, 1e5] s (got %.17g)", s.hold_s);
+      goto fail;
+    }
+  }
+  if ((it = cJSON_GetObjectItemCaseSensitive(root, "run_timeout_s"))) {
+    if (codec_read_number(it, "run_timeout_s", &s.run_timeout_s, err, errlen)) goto fail;
+    if (!(s.run_timeout_s > 0 && s.run_timeout_s <= 1e9)) {
+      codec_errorf(err, errlen, "run_timeout_s: must be in (0, 1e9] s (got %.17g)", s.run_timeout_s);
       goto fail;
     }
   }

@@ -170,6 +170,30 @@ else
   fail "paper box: $(tail -3 "$tmp/err")"
 fi
 
+# ---- run_timeout_s: a hold that cannot finish in time ends as a timeout row (issue 19) -------
+cat >"$tmp/slow.json" <<EOF
+{"scenario": "$root/scenarios/lar-spatial.json", "body": "LCM",
+ "sky": {"radius": 500, "centre": [0, 0, 0], "zenith_deg": [0, 10, 2], "azimuth_deg": [0, 0, 1]},
+ "checks": ["static", "closed_loop"], "hold_s": 3000, "run_timeout_s": 0.3}
+EOF
+if "$mmsim" workspace "$tmp/slow.json" --out "$tmp/slow" >/dev/null 2>"$tmp/err"; then
+  "$py" - "$tmp/slow/workspace.csv" <<'PY' && pass "a 3000 s hold with run_timeout_s 0.3 is a timeout row at each point, the statics still given" || fail "timeout rows"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert [r["status"] for r in rows] == ["timeout", "timeout"], [r["status"] for r in rows]
+assert all(r["feasible"] == "1" and float(r["tau_max_N"]) > 0 for r in rows), rows
+assert all(r["pos_err_max_mm"] in ("", "nan", "NaN") for r in rows), [r["pos_err_max_mm"] for r in rows]
+PY
+else
+  fail "run_timeout_s: $(tail -3 "$tmp/err")"
+fi
+sed 's/"run_timeout_s": 0.3/"run_timeout_s": -1/' "$tmp/slow.json" >"$tmp/slow-bad.json"
+if "$mmsim" workspace "$tmp/slow-bad.json" --out "$tmp/slow-bad" >/dev/null 2>"$tmp/err"; then
+  fail "run_timeout_s -1 accepted"
+else
+  grep -q "run_timeout_s" "$tmp/err" && [ ! -e "$tmp/slow-bad" ] && pass "run_timeout_s -1 is refused naming the field, nothing written" || fail "run_timeout_s -1: $(cat "$tmp/err")"
+fi
+
 # ---- the JSON Schema: the examples validate, a bad check and a sky with a box do not ---------
 "$py" - docs/workspace.schema.json scenarios/workspace/*.json "$tmp/sky.json" <<'PY' && pass "docs/workspace.schema.json: the examples validate, bad specs do not" || fail "schema"
 import json, sys, jsonschema
