@@ -16,14 +16,25 @@ void catcsv_row(FILE *f, const Robot *r, const SpatialFrame *fr) {
       fprintf(f, ",%.15g,%.15g,%.15g", fr->cat[i].L0, fr->cat[i].T_B, catenary_sag(&fr->cat[i]));
 }
 
+/* s as a JSON string */
+static void put_str(FILE *f, const char *s) {
+  fputc('"', f);
+  for (const unsigned char *p = (const unsigned char *)s; *p; p++) {
+    if (*p == '"' || *p == '\\') fprintf(f, "\\%c", *p);
+    else if (*p < 0x20) fprintf(f, "\\u%04x", *p);
+    else fputc(*p, f);
+  }
+  fputc('"', f);
+}
+
 static void put_num(FILE *f, double v) {
   if (isfinite(v)) fprintf(f, "%.9g", v);
   else fputs("null", f);
 }
 
 int catsum_write(FILE *f, const Summary *s, const SrunnerCat *c, const Robot *r) {
-  if (!c || !c->n_cat) return summary_write_json(s, f);
-  /* the summary's object without its closing brace, then the two groups */
+  /* the summary's object without its closing brace, then the cables' names and, for catenary
+   * cables, the two groups */
   char *buf = NULL;
   size_t len = 0;
   FILE *m = open_memstream(&buf, &len);
@@ -35,6 +46,16 @@ int catsum_write(FILE *f, const Summary *s, const SrunnerCat *c, const Robot *r)
   }
   fwrite(buf, 1, len - 3, f);   /* drop "\n}\n" */
   free(buf);
+  fputs(",\n  \"cable_names\": [", f);
+  for (int i = 0; i < r->n_cables; i++) {
+    if (i) fputs(", ", f);
+    put_str(f, r->cable[i].name);
+  }
+  fputs("]", f);
+  if (!c || !c->n_cat) {
+    fputs("\n}\n", f);
+    return ferror(f) ? -1 : 0;
+  }
   fputs(",\n  \"cables\": {\n    \"sag_max_m\": ", f);
   put_num(f, c->sag_max_m);
   fputs(",\n    \"T_B_max_N\": ", f);

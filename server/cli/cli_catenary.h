@@ -10,7 +10,8 @@
 void catcsv_header(FILE *f, const Robot *r);
 void catcsv_row(FILE *f, const Robot *r, const SpatialFrame *fr);
 
-/* summary.json: the summary's keys, then for a run with catenary cables (c->n_cat > 0)
+/* summary.json: the summary's keys, "cable_names" (per cable, the robot file's order), then for
+ * a run with catenary cables (c->n_cat > 0)
  * "cables": {"sag_max_m", "T_B_max_N", "slack_fraction", "newton_iterations_max"} and
  * "start": {"offset_mm": [per body], "tau_N": [per cable]}. 0 ok, -1 on a write error. */
 int catsum_write(FILE *f, const Summary *s, const SrunnerCat *c, const Robot *r);

@@ -78,7 +78,7 @@ import csv, json, sys
 p, l = (json.load(open(f)) for f in sys.argv[1:3])
 def keys(d, pre=""):
     return {pre + k for k, v in d.items() if not isinstance(v, dict)} | {x for k, v in d.items() if isinstance(v, dict) for x in keys(v, pre + k + ".")}
-assert keys(p) == keys(l), keys(p) ^ keys(l)
+assert keys(p) == keys(l) - {"cable_names"}, keys(p) ^ keys(l)   # plus the cables' names (a list)
 assert l["status"] == "ok" and l["samples"] == 1501
 assert 0 < l["micro"]["pos_err_max_mm"] < l["macro"]["pos_err_max_mm"]
 rows = list(csv.reader(open(sys.argv[3])))
@@ -178,6 +178,27 @@ print(f"LAR: tension limits [0, max] leave the run as it was (run.csv identical,
       f"{slack['push_fraction']:.3g} of the samples, bilateral: tension down to {push['macro']['tau_min_N']:.5g} N")
 PY
 grep -q "warning: the resolver asked cables to push" "$tmp/lar-lowlift.out" || fail "the low-lift run prints no warning: $(cat "$tmp/lar-lowlift.out")"
+
+# summary.json names the cables as the robot file does (issue 25): the LAR's default L1..L8,
+# C1..C8, and a name given in the file
+"$mmsim" run --scenario scenarios/lar-spatial.json --duration 0.05 --out "$tmp/names" >/dev/null 2>"$tmp/err" || fail "names run: $(cat "$tmp/err")"
+$py - "$tmp/names/summary.json" robots/lar-spatial.json "$tmp" <<'PY' || fail "summary.json cable_names"
+import json, sys, subprocess, os
+names = json.load(open(sys.argv[1]))["cable_names"]
+assert names == [f"L{i}" for i in range(1, 9)] + [f"C{i}" for i in range(1, 9)], names
+robot = json.load(open(sys.argv[2]))
+robot["cables"][3]["name"] = 'tether "4"'
+tmp = sys.argv[3]
+json.dump(robot, open(os.path.join(tmp, "named.json"), "w"))
+sc = json.load(open("scenarios/lar-spatial.json"))
+sc["robot"] = os.path.join(tmp, "named.json")
+sc["duration"] = 0.05
+json.dump(sc, open(os.path.join(tmp, "named-sc.json"), "w"))
+subprocess.run([os.environ.get("MMSIM", "build/mmsim"), "run", "--scenario", os.path.join(tmp, "named-sc.json"),
+                "--out", os.path.join(tmp, "named")], check=True, capture_output=True)
+got = json.load(open(os.path.join(tmp, "named", "summary.json")))["cable_names"]
+assert got[3] == 'tether "4"' and got[4] == "L5", got
+PY
 
 [ "$fails" = 0 ] && echo "test_cli_run_spatial: ok"
 exit $((fails > 0))
