@@ -138,12 +138,14 @@ components:
           payload: {"type": "set_gains", "id": 21, "body": "CPM", "kp": [50000, 50000, 50000, 200000, 200000, 200000], "kd": [10000, 10000, 10000, 40000, 40000, 40000]}
     disturbance:
       name: disturbance
-      title: "disturbance: add a force/torque on a platform"
+      title: "disturbance: add a force/torque (a wrench) on a body"
+      summary: "target: macro, micro (bodies 0 and 1) or, in a spatial room, any body's name; F, mean, sigma: [fx, fy, tau], or in a room of a 3-D robot the full wrench [fx, fy, fz, mx, my, mz] (3 numbers are refused there, field F or mean)"
       schemaFormat: 'application/schema+json;version=draft-07'
       payload:
         $ref: './schema/disturbance.json'
       examples:
         - payload: {"type": "disturbance", "id": 3, "target": "micro", "kind": "step", "F": [20, 0, 0]}
+        - payload: {"type": "disturbance", "id": 4, "target": "LCM", "kind": "step", "F": [0, 0, 500, 0, 0, 20]}
     clear_disturbances:
       name: clear_disturbances
       title: "clear_disturbances: remove every disturbance"

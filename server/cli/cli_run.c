@@ -210,7 +210,7 @@ static int load_def(const RunOpts *o, SimDef *def) {
       fprintf(stderr, "mmsim run: --wind-csv: %s\n", err);
       goto fail;
     }
-    int rc = forceseries_parse(text, len, &w.csv, err, sizeof err);
+    int rc = forceseries_parse(text, len, 3, &w.csv, err, sizeof err);
     free(text);
     if (rc) {
       fprintf(stderr, "mmsim run: --wind-csv '%s': %s\n", o->wind_csv, err);

@@ -121,7 +121,9 @@ static void header(FILE *f, const Robot *r) {
             b, b, b, b, b, b, b, b, b, b, b, b, b, b, b);
   }
   for (int i = 0; i < r->n_cables; i++) fprintf(f, ",tau%d_N", i);
-  for (int j = 0; j < r->n_bodies; j++) fprintf(f, ",%s.F_x_N,%s.F_y_N,%s.M_z_Nm", r->body[j].name, r->body[j].name, r->body[j].name);
+  static const char *const wrench[6] = {"F_x_N", "F_y_N", "F_z_N", "M_x_Nm", "M_y_Nm", "M_z_Nm"};
+  for (int j = 0; j < r->n_bodies; j++)   /* the disturbance: [fx, fy, mz] in 2-D, all six in 3-D */
+    for (int k = 0; k < 6; k++) if (r->dim == 3 || k < 2 || k == 5) fprintf(f, ",%s.%s", r->body[j].name, wrench[k]);
   catcsv_header(f, r);
   fputc('\n', f);
 }
@@ -148,7 +150,8 @@ static void write_row(FILE *f, const Robot *r, const SpatialFrame *fr, double *p
     if (re_out) re_out[j] = re;
   }
   for (int i = 0; i < r->n_cables; i++) fprintf(f, ",%.15g", fr->tau[i]);
-  for (int j = 0; j < r->n_bodies; j++) fprintf(f, ",%.15g,%.15g,%.15g", fr->F_ext[j][0], fr->F_ext[j][1], fr->F_ext[j][5]);
+  for (int j = 0; j < r->n_bodies; j++)
+    for (int k = 0; k < 6; k++) if (r->dim == 3 || k < 2 || k == 5) fprintf(f, ",%.15g", fr->F_ext[j][k]);
   catcsv_row(f, r, fr);
   fputc('\n', f);
 }

@@ -230,9 +230,16 @@ int codec_robots_dir(const char *scenario_dir, char *out, size_t n);
  * base_dir (scenario_json.c). */
 int codec_disturbance_from_json(const cJSON *obj, const char *path, const char *base_dir, Disturbance *d,
                                 char *err, size_t errlen);
+/* The same against a robot file's robot: "target" names any body (macro, micro: bodies 0, 1); a
+ * dim-3 robot takes the full wrench, F, mean, sigma of [fx, fy, fz, mx, my, mz], gust components
+ * keyed x, y, z, mx, my, mz, csv rows of t and 6 components. */
+int codec_body_disturbance_from_json(const cJSON *obj, const char *path, const char *base_dir, const Robot *r,
+                                     Disturbance *d, char *err, size_t errlen);
 /* One disturbance with every field written (csv records inline as "rows"); NULL if out of
  * memory. */
 cJSON *codec_disturbance_to_json(const Disturbance *d);
+/* The same with the target written as the body's name in r. */
+cJSON *codec_body_disturbance_to_json(const Disturbance *d, const Robot *r);
 /* Every field of a spatial scenario written explicitly, the robot inline:
  * codec_spatial_scenario_from_json(codec_spatial_scenario_to_json(def)) gives def back. NULL
  * if out of memory; release with cJSON_Delete. */

@@ -57,13 +57,15 @@ typedef struct CommandLimits {
  * command takes effect). Kept as given so events can echo it; codec_dist_build makes the
  * simulator's Disturbance from it. */
 typedef struct DistSpec {
-  DistTarget target;
+  int target;                         /* macro (0) or micro (1) when body is "" */
+  char body[32];                      /* "target" naming another body (spatial rooms), else "" */
+  int six;                            /* F, mean, sigma given as [fx, fy, fz, mx, my, mz] */
   DistKind kind;                      /* DIST_STEP .. DIST_GUST */
   double delay;                       /* s after the command takes effect, >= 0 */
   double duration;                    /* s; pulse: length, ramp: rise time; else 0 = forever */
-  double F[3];                        /* step, pulse, ramp: force; sine: amplitude (N, N, N*m) */
+  double F[DIST_MAX_AXES];            /* step, pulse, ramp: force; sine: amplitude (N, N, N*m) */
   double freq_hz, phase_deg;          /* sine */
-  double mean[3], sigma[3];           /* gust (N, N, N*m) */
+  double mean[DIST_MAX_AXES], sigma[DIST_MAX_AXES];   /* gust (N, N*m) */
   double f_c_hz, f_min_hz, f_max_hz;  /* gust spectrum */
   int n;                              /* gust components per axis */
   uint64_t seed;                      /* gust phases */

@@ -306,10 +306,23 @@ static int parse_disturbance(const cJSON *m, const CommandLimits *lim, Command *
   char what[32];
   snprintf(what, sizeof what, "a %s disturbance", kind_names[kind]);
   if (check_keys(m, "", kind == DIST_GUST ? gust_keys : keys[kind], what, e)) return -1;
-  if (read_enum(cJSON_GetObjectItemCaseSensitive(m, "target"), "target", stage_names, &target, e))
+  const cJSON *tg = cJSON_GetObjectItemCaseSensitive(m, "target");
+  if (cJSON_IsString(tg) && strcmp(tg->valuestring, "macro") != 0 && strcmp(tg->valuestring, "micro") != 0) {
+    /* another body's name, resolved against the room's robot when applied */
+    size_t len = strlen(tg->valuestring);
+    if (len == 0 || len >= sizeof d->body) return fail(e, CERR_OUT_OF_RANGE, "target", "expected macro, micro or a body's name "
+                                                       "of at most %zu characters", sizeof d->body - 1);
+    memcpy(d->body, tg->valuestring, len + 1);
+    target = -1;
+  } else if (read_enum(tg, "target", stage_names, &target, e)) {
     return -1;
+  }
   d->kind = (DistKind)kind;
-  d->target = target == 0 ? DIST_MACRO : DIST_MICRO;
+  d->target = target;
+  /* F, mean, sigma: [fx, fy, tau] or the full wrench [fx, fy, fz, mx, my, mz] (3-D rooms) */
+  const cJSON *first = cJSON_GetObjectItemCaseSensitive(m, kind == DIST_GUST ? "mean" : "F");
+  d->six = cJSON_IsArray(first) && cJSON_GetArraySize(first) == 6;
+  int axes = d->six ? 6 : 3;
 
   const cJSON *it = cJSON_GetObjectItemCaseSensitive(m, "delay");
   if (it && read_range(it, "delay", 0.0, TIME_MAX_S, 0, &d->delay, e)) return -1;
@@ -320,7 +333,7 @@ static int parse_disturbance(const cJSON *m, const CommandLimits *lim, Command *
   }
   double FL = lim->force_limit;
   if (kind != DIST_GUST) {
-    if (read_vector(cJSON_GetObjectItemCaseSensitive(m, "F"), "F", 3, -FL, FL, d->F, e)) return -1;
+    if (read_vector(cJSON_GetObjectItemCaseSensitive(m, "F"), "F", axes, -FL, FL, d->F, e)) return -1;
   }
   if (kind == DIST_SINE) {
     if (read_range(cJSON_GetObjectItemCaseSensitive(m, "freq_hz"), "freq_hz", 0.0, FREQ_MAX_HZ, 1,
@@ -336,8 +349,8 @@ static int parse_disturbance(const cJSON *m, const CommandLimits *lim, Command *
     d->f_max_hz = 2.0;
     d->n = 32;
     d->seed = 1;
-    if (read_vector(cJSON_GetObjectItemCaseSensitive(m, "mean"), "mean", 3, -FL, FL, d->mean, e) ||
-        read_vector(cJSON_GetObjectItemCaseSensitive(m, "sigma"), "sigma", 3, 0.0, FL, d->sigma, e))
+    if (read_vector(cJSON_GetObjectItemCaseSensitive(m, "mean"), "mean", axes, -FL, FL, d->mean, e) ||
+        read_vector(cJSON_GetObjectItemCaseSensitive(m, "sigma"), "sigma", axes, 0.0, FL, d->sigma, e))
       return -1;
     /* f_c_hz, f_min_hz, f_max_hz, or the scenario files' older f_c, f_min, f_max */
     static const char *const fkeys[3][2] = {{"f_c_hz", "f_c"}, {"f_min_hz", "f_min"}, {"f_max_hz", "f_max"}};
@@ -361,8 +374,8 @@ static int parse_disturbance(const cJSON *m, const CommandLimits *lim, Command *
       if (read_integer(it, "seed", 0, SAFE_INT, &v, e)) return -1;
       d->seed = (uint64_t)v;
     }
-    static const char *const sigma_field[3] = {"sigma[0]", "sigma[1]", "sigma[2]"};
-    for (int j = 0; j < 3; j++)
+    static const char *const sigma_field[6] = {"sigma[0]", "sigma[1]", "sigma[2]", "sigma[3]", "sigma[4]", "sigma[5]"};
+    for (int j = 0; j < axes; j++)
       if (fabs(d->mean[j]) + 3.0 * d->sigma[j] > FL)
         return fail(e, CERR_OUT_OF_RANGE, sigma_field[j],
                     "|mean| + 3 sigma must be <= the force limit %g (got %s)", FL,
@@ -370,8 +383,10 @@ static int parse_disturbance(const cJSON *m, const CommandLimits *lim, Command *
   }
   /* what the simulator would refuse, refused here with the same message */
   Disturbance tmp;
+  DistSpec probe = *d;
   char err[200];
-  if (codec_dist_build(d, 0.0, &tmp, err, sizeof err))
+  probe.target = d->body[0] ? DIST_MACRO : d->target;   /* the body is the room's to resolve */
+  if (codec_dist_build(&probe, 0.0, &tmp, err, sizeof err))
     return fail(e, CERR_OUT_OF_RANGE, "", "%s", err);
   return 0;
 }
@@ -564,6 +579,7 @@ int codec_dist_build(const DistSpec *spec, double t_now, Disturbance *out, char 
   memset(out, 0, sizeof *out);
   out->kind = spec->kind;
   out->target = spec->target;
+  out->six = spec->six;
   out->start = t_now + spec->delay;
   out->duration = spec->duration;
   out->scale = 1.0;
@@ -573,7 +589,7 @@ int codec_dist_build(const DistSpec *spec, double t_now, Disturbance *out, char 
     out->phase = spec->phase_deg * DEG;
   }
   if (spec->kind == DIST_GUST &&
-      gust_synthesize(spec->mean, spec->sigma, spec->f_c_hz, spec->f_min_hz, spec->f_max_hz,
+      gust_synthesize(spec->six ? 6 : 3, spec->mean, spec->sigma, spec->f_c_hz, spec->f_min_hz, spec->f_max_hz,
                       spec->n, spec->seed, &out->gust, err, errlen))
     return -1;
   return dist_check(out, err, errlen);

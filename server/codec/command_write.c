@@ -90,15 +90,16 @@ int codec_command_to_json(const Command *c, char *buf, size_t cap) {
       const DistSpec *d = &c->u.dist;
       const char *kind = codec_dist_kind_name(d->kind);
       if (d->kind < DIST_STEP || d->kind > DIST_GUST || !kind) return -1;
-      bputf(&b, ",\"target\":\"%s\",\"kind\":\"%s\",\"delay\":%.17g,\"duration\":%.17g",
-            d->target == DIST_MICRO ? "micro" : "macro", kind, d->delay, d->duration);
+      bputf(&b, ",\"target\":");
+      bstr(&b, d->body[0] ? d->body : d->target == DIST_MICRO ? "micro" : "macro");
+      bputf(&b, ",\"kind\":\"%s\",\"delay\":%.17g,\"duration\":%.17g", kind, d->delay, d->duration);
       if (d->kind == DIST_GUST) {
-        bnums(&b, "mean", d->mean, 3);
-        bnums(&b, "sigma", d->sigma, 3);
+        bnums(&b, "mean", d->mean, d->six ? 6 : 3);
+        bnums(&b, "sigma", d->sigma, d->six ? 6 : 3);
         bputf(&b, ",\"f_c_hz\":%.17g,\"f_min_hz\":%.17g,\"f_max_hz\":%.17g,\"n\":%d,\"seed\":%llu",
               d->f_c_hz, d->f_min_hz, d->f_max_hz, d->n, (unsigned long long)d->seed);
       } else {
-        bnums(&b, "F", d->F, 3);
+        bnums(&b, "F", d->F, d->six ? 6 : 3);
         if (d->kind == DIST_SINE) bputf(&b, ",\"freq_hz\":%.17g,\"phase_deg\":%.17g", d->freq_hz, d->phase_deg);
       }
       break;

@@ -86,7 +86,8 @@ typedef struct Event {
   const DistSpec *dist;               /* disturbance_added, with its absolute start: */
   double dist_start;                  /* s */
   int index;                          /* disturbance_started/_ended: index in the sim's list */
-  DistTarget target;
+  int target;                         /* the body index */
+  const char *target_name;            /* its name past micro (spatial rooms) */
   DistKind dist_kind;
   double dt;                          /* stepped: s */
   double time_scale;                  /* time_scale_changed */

@@ -303,8 +303,9 @@ int codec_encode_event(char *buf, size_t cap, const Event *e) {
     case EV_DISTURBANCE_STARTED:
     case EV_DISTURBANCE_ENDED: {
       const char *kind = codec_dist_kind_name(e->dist_kind);
-      putf(&o, ",\"index\":%d,\"target\":\"%s\",\"kind\":\"%s\"", e->index,
-           e->target == DIST_MICRO ? "micro" : "macro", kind ? kind : "step");
+      putf(&o, ",\"index\":%d,\"target\":", e->index);
+      put_str(&o, e->target == DIST_MACRO ? "macro" : e->target == DIST_MICRO || !e->target_name ? "micro" : e->target_name);
+      putf(&o, ",\"kind\":\"%s\"", kind ? kind : "step");
       break;
     }
     case EV_GAINS_CHANGED:

@@ -250,8 +250,10 @@ int codec_encode_spatial_hello(char *buf, size_t cap, const HelloInfo *h) {
   for (int i = 0; i < d->n_dist && i < SIM_MAX_DIST; i++) {
     const Disturbance *x = &d->dist[i];
     const char *kind = codec_dist_kind_name(x->kind);
-    putf(&o, "%s{\"target\":\"%s\",\"kind\":\"%s\",\"start\":%.9g,\"duration\":%.9g}", i ? "," : "",
-         x->target == DIST_MICRO ? "micro" : "macro", kind ? kind : "step", x->start, x->duration > 0.0 ? x->duration : 0.0);
+    putf(&o, "%s{\"target\":", i ? "," : "");
+    put_str(&o, stage_key(r, x->target));
+    putf(&o, ",\"kind\":\"%s\",\"start\":%.9g,\"duration\":%.9g}", kind ? kind : "step", x->start,
+         x->duration > 0.0 ? x->duration : 0.0);
   }
   puts_(&o, "]},\"gains\":{");
   for (int j = 0; j < r->n_bodies; j++) {

@@ -11,7 +11,8 @@
 
 static const char *const kind_names[] = {"step", "pulse", "ramp", "sine", "gust", "csv"};
 static const char *const stage_names[2] = {"macro", "micro"};
-static const char *const axis_names[3] = {"x", "y", "tau"};
+/* a wrench's components: [fx, fy, tau] (planar) and [fx, fy, fz, mx, my, mz] (3-D) */
+static const char *const axis_names[2][7] = {{"x", "y", "tau", NULL}, {"x", "y", "z", "mx", "my", "mz", NULL}};
 
 
 /* sim/ names struct fields; the user wrote JSON paths. Prefixes of sim_check_def's messages
@@ -192,22 +193,23 @@ static int in_list(const char *s, const char *const list[]) {
   return 0;
 }
 
-/* "components": {"x": {"f_hz": [], "amp": [], "phase": []}, "y": ..., "tau": ...} */
-static int read_components(const cJSON *obj, const char *path, Gust *g, char *err,
+/* "components": {"x": {"f_hz": [], "amp": [], "phase": []}, "y": ..., "tau": ...} (m = 3) or keyed
+ * x, y, z, mx, my, mz (m = 6) */
+static int read_components(const cJSON *obj, const char *path, int m, Gust *g, char *err,
                            size_t errlen) {
-  static const char *const axis_keys[] = {"x", "y", "tau", NULL};
+  const char *const *axes = axis_names[m == 6];
   static const char *const keys[] = {"f_hz", "amp", "phase", NULL};
   char cpath[128];
   codec_errorf(cpath, sizeof cpath, "%s.components", path);
-  if (codec_check_keys(obj, cpath, axis_keys, err, errlen)) return -1;
-  for (int j = 0; j < 3; j++) {
-    const cJSON *ax = item_of(obj, axis_names[j]);
+  if (codec_check_keys(obj, cpath, axes, err, errlen)) return -1;
+  for (int j = 0; j < m; j++) {
+    const cJSON *ax = item_of(obj, axes[j]);
     double *dst[3] = {g->f[j], g->amp[j], g->phase[j]};
     int n[3] = {0, 0, 0};
     char apath[160];
     g->n[j] = 0;
     if (!ax) continue;
-    codec_errorf(apath, sizeof apath, "%s.%s", cpath, axis_names[j]);
+    codec_errorf(apath, sizeof apath, "%s.%s", cpath, axes[j]);
     if (codec_check_keys(ax, apath, keys, err, errlen)) return -1;
     for (int k = 0; k < 3; k++) {
       char p[192];
@@ -249,7 +251,8 @@ static const cJSON *synth_item(const cJSON *obj, int i, const char **name) {
 static int read_gust(const cJSON *obj, const char *path, Disturbance *d, char *err,
                      size_t errlen) {
   const cJSON *comp = item_of(obj, "components");
-  double mean[3] = {0, 0, 0}, sigma[3], f[3];
+  int m = dist_axes(d);
+  double mean[DIST_MAX_AXES] = {0}, sigma[DIST_MAX_AXES], f[3];
   long n, seed = 1;
   int synth = 0;
   const char *name;
@@ -262,14 +265,14 @@ static int read_gust(const cJSON *obj, const char *path, Disturbance *d, char *e
       return -1;
     }
   }
-  if (opt_numbers(obj, path, "mean", mean, 3, err, errlen)) return -1;
+  if (opt_numbers(obj, path, "mean", mean, m, err, errlen)) return -1;
   if (comp && synth) {
     codec_errorf(err, errlen, "%s: a gust takes either \"components\" or \"sigma\", \"f_c_hz\", "
             "\"f_min_hz\", \"f_max_hz\", \"n\", \"seed\", not both", path);
     return -1;
   }
   if (comp) {
-    if (read_components(comp, path, &d->gust, err, errlen)) return -1;
+    if (read_components(comp, path, m, &d->gust, err, errlen)) return -1;
     memcpy(d->gust.mean, mean, sizeof mean);
     return 0;
   }
@@ -284,7 +287,7 @@ static int read_gust(const cJSON *obj, const char *path, Disturbance *d, char *e
       return -1;
     }
   codec_errorf(p, sizeof p, "%s.sigma", path);
-  if (codec_read_numbers(item_of(obj, "sigma"), p, sigma, 3, err, errlen)) return -1;
+  if (codec_read_numbers(item_of(obj, "sigma"), p, sigma, m, err, errlen)) return -1;
   for (int i = 1; i < 4; i++) {
     synth_item(obj, i, &name);
     if (opt_number(obj, path, name, &f[i - 1], err, errlen)) return -1;
@@ -295,7 +298,7 @@ static int read_gust(const cJSON *obj, const char *path, Disturbance *d, char *e
   if (item_of(obj, "seed") &&
       codec_read_long(item_of(obj, "seed"), p, 0, MAX_SEED, &seed, err, errlen))
     return -1;
-  if (gust_synthesize(mean, sigma, f[0], f[1], f[2], (int)n, (uint64_t)seed, &d->gust, msg,
+  if (gust_synthesize(m, mean, sigma, f[0], f[1], f[2], (int)n, (uint64_t)seed, &d->gust, msg,
                       sizeof msg)) {
     char prefix[128];
     codec_errorf(prefix, sizeof prefix, "%s.", path);
@@ -305,33 +308,36 @@ static int read_gust(const cJSON *obj, const char *path, Disturbance *d, char *e
   return 0;
 }
 
-/* "rows": [[t, fx, fy, tau], ...] into a heap record */
-static int read_rows(const cJSON *rows, const char *path, ForceSeries *fs, char *err,
+/* "rows": [[t, fx, fy, tau], ...] (m = 3) or [[t, fx, fy, fz, mx, my, mz], ...] (m = 6) into a
+ * heap record */
+static int read_rows(const cJSON *rows, const char *path, int m, ForceSeries *fs, char *err,
                      size_t errlen) {
   size_t n, i = 0;
   if (!cJSON_IsArray(rows) || cJSON_GetArraySize(rows) < 1) {
-    codec_errorf(err, errlen, "%s: expected a non-empty array of [t, fx, fy, tau] rows", path);
+    codec_errorf(err, errlen, "%s: expected a non-empty array of %s rows", path,
+                 m == 6 ? "[t, fx, fy, fz, mx, my, mz]" : "[t, fx, fy, tau]");
     return -1;
   }
   n = (size_t)cJSON_GetArraySize(rows);
   fs->t = malloc(n * sizeof *fs->t);
-  fs->F = malloc(3 * n * sizeof *fs->F);
+  fs->F = malloc((size_t)m * n * sizeof *fs->F);
   fs->n = 0;
+  fs->m = m;
   if (!fs->t || !fs->F) {
     codec_errorf(err, errlen, "%s: out of memory", path);
     goto fail;
   }
   for (const cJSON *c = rows->child; c; c = c->next, i++) {
-    double v[4];
+    double v[1 + DIST_MAX_AXES];
     char p[128];
     codec_errorf(p, sizeof p, "%s[%zu]", path, i);
-    if (codec_read_numbers(c, p, v, 4, err, errlen)) goto fail;
+    if (codec_read_numbers(c, p, v, m + 1, err, errlen)) goto fail;
     if (i > 0 && v[0] < fs->t[i - 1]) {
       codec_errorf(err, errlen, "%s: time goes backwards (%g after %g)", p, v[0], fs->t[i - 1]);
       goto fail;
     }
     fs->t[i] = v[0];
-    memcpy(&fs->F[3 * i], &v[1], 3 * sizeof v[1]);
+    memcpy(&fs->F[(size_t)m * i], &v[1], (size_t)m * sizeof v[1]);
   }
   fs->n = n;
   return 0;
@@ -340,7 +346,7 @@ fail:
   return -1;
 }
 
-static int read_csv_file(const char *file, const char *path, const char *base_dir,
+static int read_csv_file(const char *file, const char *path, const char *base_dir, int m,
                          ForceSeries *fs, char *err, size_t errlen) {
   char full[4096], msg[512], *text = NULL;
   size_t len = 0;
@@ -351,7 +357,7 @@ static int read_csv_file(const char *file, const char *path, const char *base_di
     codec_errorf(err, errlen, "%s: %s", path, msg);
     return -1;
   }
-  rc = forceseries_parse(text, len, fs, msg, sizeof msg);
+  rc = forceseries_parse(text, len, m, fs, msg, sizeof msg);
   free(text);
   if (rc) {
     codec_errorf(err, errlen, "%s: '%s': %s", path, file, msg);
@@ -360,8 +366,39 @@ static int read_csv_file(const char *file, const char *path, const char *base_di
   return 0;
 }
 
+/* the target: macro or micro; with a robot any body's name (macro, micro: bodies 0, 1) */
+static int read_target(const cJSON *obj, const char *path, const Robot *r, int *target, char *err, size_t errlen) {
+  const char *name;
+  if (!r) return opt_choice(obj, path, "target", stage_names, 2, target, err, errlen);
+  if (opt_string(obj, path, "target", &name, err, errlen)) return -1;
+  if (!name) return 0;
+  for (int j = 0; j < r->n_bodies; j++)
+    if (strcmp(r->body[j].name, name) == 0) return *target = j, 0;
+  for (int j = 0; j < 2 && j < r->n_bodies; j++)
+    if (strcmp(stage_names[j], name) == 0) return *target = j, 0;
+  codec_errorf(err, errlen, "%s.target: the robot has no body '%s' (a body's name; macro, micro: bodies 0, 1)", path, name);
+  return -1;
+}
+
+/* a 3-D wrench is 6 numbers: a 3-number F, mean or sigma is refused, not read as [fx, fy, mz] */
+static int check_six(const cJSON *obj, const char *path, char *err, size_t errlen) {
+  static const char *const keys[] = {"F", "mean", "sigma"};
+  for (int i = 0; i < 3; i++) {
+    const cJSON *it = item_of(obj, keys[i]);
+    if (it && cJSON_IsArray(it) && cJSON_GetArraySize(it) != 6)
+      return codec_errorf(err, errlen, "%s.%s: a 3-D robot takes the full wrench of 6 numbers [fx, fy, fz, mx, my, mz] "
+                          "(N, N*m; got %d numbers)", path, keys[i], cJSON_GetArraySize(it)), -1;
+  }
+  return 0;
+}
+
 int codec_disturbance_from_json(const cJSON *obj, const char *path, const char *base_dir,
                                 Disturbance *d, char *err, size_t errlen) {
+  return codec_body_disturbance_from_json(obj, path, base_dir, NULL, d, err, errlen);
+}
+
+int codec_body_disturbance_from_json(const cJSON *obj, const char *path, const char *base_dir, const Robot *r,
+                                     Disturbance *d, char *err, size_t errlen) {
   int kind = -1, target = DIST_MACRO;
   char p[128], msg[256];
   memset(d, 0, sizeof *d);
@@ -379,8 +416,10 @@ int codec_disturbance_from_json(const cJSON *obj, const char *path, const char *
       return -1;
     }
   d->kind = (DistKind)kind;
-  if (opt_choice(obj, path, "target", stage_names, 2, &target, err, errlen)) return -1;
-  d->target = (DistTarget)target;
+  if (read_target(obj, path, r, &target, err, errlen)) return -1;
+  d->target = target;
+  d->six = r && r->dim == 3;
+  if (d->six && check_six(obj, path, err, errlen)) return -1;
   if (opt_number(obj, path, "start", &d->start, err, errlen) ||
       opt_number(obj, path, "duration", &d->duration, err, errlen))
     return -1;
@@ -397,7 +436,7 @@ int codec_disturbance_from_json(const cJSON *obj, const char *path, const char *
   case DIST_STEP:
   case DIST_SINE:
     codec_errorf(p, sizeof p, "%s.F", path);
-    if (codec_read_numbers(item_of(obj, "F"), p, d->F, 3, err, errlen)) return -1;
+    if (codec_read_numbers(item_of(obj, "F"), p, d->F, dist_axes(d), err, errlen)) return -1;
     if (d->kind != DIST_SINE) break;
     codec_errorf(p, sizeof p, "%s.freq_hz", path);
     if (codec_read_number(item_of(obj, "freq_hz"), p, &d->freq, err, errlen)) return -1;
@@ -422,10 +461,10 @@ int codec_disturbance_from_json(const cJSON *obj, const char *path, const char *
     }
     if (rows) {
       codec_errorf(p, sizeof p, "%s.rows", path);
-      if (read_rows(rows, p, &d->csv, err, errlen)) return -1;
+      if (read_rows(rows, p, dist_axes(d), &d->csv, err, errlen)) return -1;
     } else {
       codec_errorf(p, sizeof p, "%s.file", path);
-      if (read_csv_file(file, p, base_dir, &d->csv, err, errlen)) return -1;
+      if (read_csv_file(file, p, base_dir, dist_axes(d), &d->csv, err, errlen)) return -1;
     }
     break;
   }

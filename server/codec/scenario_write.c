@@ -7,7 +7,7 @@
 
 static const char *const kind_names[] = {"step", "pulse", "ramp", "sine", "gust", "csv"};
 static const char *const stage_names[2] = {"macro", "micro"};
-static const char *const axis_names[3] = {"x", "y", "tau"};
+static const char *const axis_names[2][6] = {{"x", "y", "tau"}, {"x", "y", "z", "mx", "my", "mz"}};
 
 /* builders that remember a failed allocation in *ok */
 static cJSON *add(cJSON *obj, const char *key, cJSON *item, int *ok) {
@@ -39,15 +39,15 @@ static cJSON *pose_json(const double X[3]) {
   return cJSON_CreateDoubleArray(v, 3);
 }
 
-static cJSON *disturbance_json(const Disturbance *d, int *ok) {
+static cJSON *disturbance_json(const Disturbance *d, const Robot *r, int *ok) {
   cJSON *o = cJSON_CreateObject();
-  int kind = (int)d->kind;
+  int kind = (int)d->kind, m = dist_axes(d);
   if (!o) {
     *ok = 0;
     return NULL;
   }
   add(o, "kind", cJSON_CreateString(kind >= 0 && kind < 6 ? kind_names[kind] : "?"), ok);
-  add(o, "target", cJSON_CreateString(stage_names[d->target == DIST_MICRO]), ok);
+  add(o, "target", cJSON_CreateString(r && d->target < r->n_bodies ? r->body[d->target].name : stage_names[d->target == DIST_MICRO]), ok);
   add_num(o, "start", d->start, ok);
   add_num(o, "duration", d->duration, ok);
   switch (d->kind) {
@@ -55,19 +55,19 @@ static cJSON *disturbance_json(const Disturbance *d, int *ok) {
   case DIST_PULSE:
   case DIST_RAMP:
   case DIST_SINE:
-    add_nums(o, "F", d->F, 3, ok);
+    add_nums(o, "F", d->F, m, ok);
     if (d->kind != DIST_SINE) break;
     add_num(o, "freq_hz", d->freq, ok);
     add_num(o, "phase_rad", d->phase, ok);
     break;
   case DIST_GUST: {
     cJSON *comp;
-    add_nums(o, "mean", d->gust.mean, 3, ok);
+    add_nums(o, "mean", d->gust.mean, m, ok);
     comp = add(o, "components", cJSON_CreateObject(), ok);
-    for (int j = 0; j < 3 && comp; j++) {
+    for (int j = 0; j < m && comp; j++) {
       cJSON *ax;
       if (d->gust.n[j] <= 0) continue;
-      ax = add(comp, axis_names[j], cJSON_CreateObject(), ok);
+      ax = add(comp, axis_names[d->six][j], cJSON_CreateObject(), ok);
       add_nums(ax, "f_hz", d->gust.f[j], d->gust.n[j], ok);
       add_nums(ax, "amp", d->gust.amp[j], d->gust.n[j], ok);
       add_nums(ax, "phase", d->gust.phase[j], d->gust.n[j], ok);
@@ -77,8 +77,9 @@ static cJSON *disturbance_json(const Disturbance *d, int *ok) {
   case DIST_CSV: {
     cJSON *rows = add(o, "rows", cJSON_CreateArray(), ok);
     for (size_t i = 0; i < d->csv.n && rows; i++) {
-      double v[4] = {d->csv.t[i], d->csv.F[3 * i], d->csv.F[3 * i + 1], d->csv.F[3 * i + 2]};
-      push(rows, cJSON_CreateDoubleArray(v, 4), ok);
+      double v[1 + DIST_MAX_AXES] = {d->csv.t[i]};
+      for (int j = 0; j < m; j++) v[1 + j] = d->csv.F[(size_t)m * i + (size_t)j];
+      push(rows, cJSON_CreateDoubleArray(v, 1 + m), ok);
     }
     add_num(o, "scale", d->scale, ok);
     break;
@@ -88,8 +89,12 @@ static cJSON *disturbance_json(const Disturbance *d, int *ok) {
 }
 
 cJSON *codec_disturbance_to_json(const Disturbance *d) {
+  return codec_body_disturbance_to_json(d, NULL);
+}
+
+cJSON *codec_body_disturbance_to_json(const Disturbance *d, const Robot *r) {
   int ok = 1;
-  cJSON *o = disturbance_json(d, &ok);
+  cJSON *o = disturbance_json(d, r, &ok);
   if (!ok) {
     cJSON_Delete(o);
     return NULL;
@@ -115,7 +120,7 @@ cJSON *codec_scenario_to_json(const SimDef *def) {
     push(wps, wj, &ok);
   }
   dists = add(o, "disturbances", cJSON_CreateArray(), &ok);
-  for (int i = 0; i < def->n_dist && dists; i++) push(dists, disturbance_json(&def->dist[i], &ok), &ok);
+  for (int i = 0; i < def->n_dist && dists; i++) push(dists, disturbance_json(&def->dist[i], NULL, &ok), &ok);
   gains = add(o, "gains", cJSON_CreateObject(), &ok);
   for (int s = 0; s < 2 && gains; s++) {
     cJSON *g = add(gains, stage_names[s], cJSON_CreateObject(), &ok);

@@ -1,6 +1,6 @@
 /* JSON <-> SpatialDef: scenarios of dim-3 robots and of dim-2 robots of other shapes than the
- * paper's (docs/scenario.md, "Spatial scenarios"). The disturbance objects are the planar
- * scenario's; everything else names bodies by name. */
+ * paper's (docs/scenario.md, "Spatial scenarios"). Everything names bodies by name; a disturbance is
+ * the planar scenario's object with a body as target and, in 3-D, the full wrench. */
 #include "codec/codec.h"
 #include "sim/robot_sanity.h"
 
@@ -204,7 +204,7 @@ int codec_spatial_scenario_from_json(const cJSON *obj, SpatialDef *out, const ch
     for (const cJSON *c = it->child; c; c = c->next, i++) {
       char p[64];
       snprintf(p, sizeof p, "disturbances[%d]", i);
-      if (codec_disturbance_from_json(c, p, base_dir, &def->dist[i], err, errlen)) goto done;
+      if (codec_body_disturbance_from_json(c, p, base_dir, &def->robot, &def->dist[i], err, errlen)) goto done;
       def->n_dist = i + 1;
     }
   }
@@ -346,7 +346,7 @@ cJSON *codec_spatial_scenario_to_json(const SpatialDef *def) {
   }
   dists = add(o, "disturbances", cJSON_CreateArray(), &ok);
   for (int i = 0; i < def->n_dist && dists; i++) {
-    cJSON *d = codec_disturbance_to_json(&def->dist[i]);
+    cJSON *d = codec_body_disturbance_to_json(&def->dist[i], &def->robot);
     if (!d || !cJSON_AddItemToArray(dists, d)) {
       cJSON_Delete(d);
       ok = 0;

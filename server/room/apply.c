@@ -74,6 +74,8 @@ int room_apply(Sim *sim, CommandSampler *smp, const Command *c, double rate_hz,
         snprintf(err, sizeof err, "at most %d disturbances at once (send clear_disturbances)", SIM_MAX_DIST);
         return refuse(e, CERR_OUT_OF_RANGE, "", err);
       }
+      if (c->u.dist.body[0]) return refuse(e, CERR_OUT_OF_RANGE, "target", "target: a planar room takes macro or micro");
+      if (c->u.dist.six) return refuse(e, CERR_BAD_FIELD, "F", "F: a planar room takes [fx, fy, tau]");
       if (codec_dist_build(&c->u.dist, f->t, &d, err, sizeof err) != 0)
         return refuse(e, CERR_OUT_OF_RANGE, "", err);
       int rc = sim_add_disturbance(sim, &d, err, sizeof err);

@@ -47,20 +47,29 @@ static int refuse(CommandError *e, CommandErrorCode code, const char *field, con
 }
 
 /* the body a set_gains names (stage macro = body 0, micro = body 1, or body by name); -1 with e */
-int room_spatial_gains_body(const Robot *r, const Command *c, CommandError *e) {
+/* the body a command names: by name, else the stage's body (macro 0, micro 1); -1 and refused if none */
+static int room_spatial_body(const Robot *r, const char *name, int stage, const char *field, CommandErrorCode code,
+                             CommandError *e) {
   char msg[512];
-  if (c->u.gains.body[0]) {
+  if (name[0]) {
     for (int j = 0; j < r->n_bodies; j++)
-      if (strcmp(r->body[j].name, c->u.gains.body) == 0) return j;
-    int n = snprintf(msg, sizeof msg, "body: the robot has no body '%s' (its bodies:", c->u.gains.body);
+      if (strcmp(r->body[j].name, name) == 0) return j;
+    int n = snprintf(msg, sizeof msg, "%s: the robot has no body '%s' (its bodies:", field, name);
     for (int j = 0; j < r->n_bodies && n > 0 && (size_t)n < sizeof msg; j++)
       n += snprintf(msg + n, sizeof msg - (size_t)n, "%s %s", j ? "," : "", r->body[j].name);
     if (n > 0 && (size_t)n < sizeof msg) snprintf(msg + n, sizeof msg - (size_t)n, ")");
-    return refuse(e, CERR_BAD_FIELD, "body", msg);
+    return refuse(e, code, field, msg);
   }
-  int j = c->u.gains.stage == SIM_MICRO ? 1 : 0;
-  if (j >= r->n_bodies) return refuse(e, CERR_BAD_FIELD, "stage", "stage: the robot has one body (macro)");
-  return j;
+  if (stage >= r->n_bodies) {
+    snprintf(msg, sizeof msg, "%s: the robot has one body (macro)", field);
+    return refuse(e, CERR_BAD_FIELD, field, msg);
+  }
+  return stage;
+}
+
+int room_spatial_gains_body(const Robot *r, const Command *c, CommandError *e) {
+  return c->u.gains.body[0] ? room_spatial_body(r, c->u.gains.body, 0, "body", CERR_BAD_FIELD, e)
+                            : room_spatial_body(r, "", c->u.gains.stage == SIM_MICRO ? 1 : 0, "stage", CERR_BAD_FIELD, e);
 }
 
 
@@ -88,9 +97,17 @@ int room_apply_spatial(SpatialSim *s, SpatialSampler *smp, const Command *c, dou
         snprintf(err, sizeof err, "at most %d disturbances at once (send clear_disturbances)", SIM_MAX_DIST);
         return refuse(e, CERR_OUT_OF_RANGE, "", err);
       }
-      if (c->u.dist.target == DIST_MICRO && ssim_def(s)->robot.n_bodies < 2)
-        return refuse(e, CERR_BAD_FIELD, "target", "target: the robot has one body (macro)");
-      if (codec_dist_build(&c->u.dist, f->t, &d, err, sizeof err) != 0) return refuse(e, CERR_OUT_OF_RANGE, "", err);
+      const Robot *r = &ssim_def(s)->robot;
+      DistSpec spec = c->u.dist;
+      spec.target = room_spatial_body(r, spec.body, spec.target, "target", CERR_OUT_OF_RANGE, e);
+      if (spec.target < 0) return -1;
+      if (spec.six != (r->dim == 3)) {
+        const char *field = spec.kind == DIST_GUST ? "mean" : "F";
+        snprintf(err, sizeof err, "%s: %s", field, r->dim == 3 ? "a 3-D robot takes the full wrench of 6 numbers "
+                 "[fx, fy, fz, mx, my, mz] (N, N*m)" : "a dim-2 robot takes 3 numbers [fx, fy, tau]");
+        return refuse(e, CERR_BAD_FIELD, field, err);
+      }
+      if (codec_dist_build(&spec, f->t, &d, err, sizeof err) != 0) return refuse(e, CERR_OUT_OF_RANGE, "", err);
       int rc = ssim_add_disturbance(s, &d, err, sizeof err);
       dist_free(&d);
       if (rc != 0) return refuse(e, CERR_SOLVER_FAILED, "", err);

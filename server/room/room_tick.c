@@ -122,6 +122,11 @@ static void dist_events(Room *r) {
     int was = i < r->dist_n ? r->dist_phase[i] : 0;
     int now = dist_phase(&dist[i], t);
     Event e = {.t = t, .index = i, .target = dist[i].target, .dist_kind = dist[i].kind};
+    if (dist[i].target > DIST_MICRO && now != was) {   /* a body past micro goes by its name */
+      HelloInfo h = {0};
+      r->eng.ops->hello(r->eng.sim, &h);
+      if (h.robot && dist[i].target < h.robot->n_bodies) e.target_name = h.robot->body[dist[i].target].name;
+    }
     if (was == 0 && now >= 1) {
       e.kind = EV_DISTURBANCE_STARTED;
       emit(r, &e);

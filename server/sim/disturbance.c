@@ -10,7 +10,7 @@
 
 #define TWO_PI 6.28318530717958647692
 
-static const char *const column_name[4] = {"t", "fx", "fy", "tau"};
+static const char *const column_name[2][7] = {{"t", "fx", "fy", "tau"}, {"t", "fx", "fy", "fz", "mx", "my", "mz"}};
 
 /* end of an open-ended kind (duration <= 0 means forever) */
 static double dist_end(const Disturbance *d) {
@@ -18,18 +18,18 @@ static double dist_end(const Disturbance *d) {
 }
 
 /* record value at time s since start: first row held before it, last row held after it */
-static void csv_interp(const ForceSeries *fs, double s, double out[3]) {
-  size_t n = fs->n;
+static void csv_interp(const ForceSeries *fs, double s, double *out) {
+  size_t n = fs->n, m = (size_t)fs->m;
   if (n == 0 || !fs->t || !fs->F) {
-    out[0] = out[1] = out[2] = 0.0;
+    for (size_t j = 0; j < m; j++) out[j] = 0.0;
     return;
   }
   if (s <= fs->t[0]) {
-    memcpy(out, &fs->F[0], 3 * sizeof out[0]);
+    memcpy(out, &fs->F[0], m * sizeof out[0]);
     return;
   }
   if (s >= fs->t[n - 1]) {
-    memcpy(out, &fs->F[3 * (n - 1)], 3 * sizeof out[0]);
+    memcpy(out, &fs->F[m * (n - 1)], m * sizeof out[0]);
     return;
   }
   /* last row lo with t[lo] <= s; then t[lo + 1] > s >= t[lo] */
@@ -40,35 +40,40 @@ static void csv_interp(const ForceSeries *fs, double s, double out[3]) {
     else hi = mid;
   }
   double w = (s - fs->t[lo]) / (fs->t[lo + 1] - fs->t[lo]);
-  for (int j = 0; j < 3; j++)
-    out[j] = (1.0 - w) * fs->F[3 * lo + j] + w * fs->F[3 * (lo + 1) + j];
+  for (size_t j = 0; j < m; j++)
+    out[j] = (1.0 - w) * fs->F[m * lo + j] + w * fs->F[m * (lo + 1) + j];
 }
 
 /* §5.1: F_D, F_d of eq (89); the paper applies a measured wind record scaled by 27. */
-void dist_eval(const Disturbance *d, double t, double F[3]) {
-  F[0] = F[1] = F[2] = 0.0;
+int dist_axes(const Disturbance *d) {
+  return d->six ? 6 : 3;
+}
+
+void dist_eval(const Disturbance *d, double t, double *F) {
+  int m = dist_axes(d);
+  for (int j = 0; j < m; j++) F[j] = 0.0;
   if (!(t >= d->start)) return;
   double s = t - d->start;
   switch (d->kind) {
   case DIST_STEP:
   case DIST_PULSE:
     if (t >= dist_end(d)) return;
-    memcpy(F, d->F, 3 * sizeof F[0]);
+    memcpy(F, d->F, (size_t)m * sizeof F[0]);
     return;
   case DIST_RAMP: {
     double w = (d->duration > 0.0 && s < d->duration) ? s / d->duration : 1.0;
-    for (int j = 0; j < 3; j++) F[j] = w * d->F[j];
+    for (int j = 0; j < m; j++) F[j] = w * d->F[j];
     return;
   }
   case DIST_SINE: {
     if (t >= dist_end(d)) return;
     double v = sin(TWO_PI * d->freq * s + d->phase);
-    for (int j = 0; j < 3; j++) F[j] = d->F[j] * v;
+    for (int j = 0; j < m; j++) F[j] = d->F[j] * v;
     return;
   }
   case DIST_GUST:
     if (t >= dist_end(d)) return;
-    for (int j = 0; j < 3; j++) {
+    for (int j = 0; j < m; j++) {
       double v = d->gust.mean[j];
       for (int k = 0; k < d->gust.n[j]; k++)
         v += d->gust.amp[j][k] * sin(TWO_PI * d->gust.f[j][k] * s + d->gust.phase[j][k]);
@@ -78,7 +83,7 @@ void dist_eval(const Disturbance *d, double t, double F[3]) {
   case DIST_CSV:
     if (t >= dist_end(d)) return;
     csv_interp(&d->csv, s, F);
-    for (int j = 0; j < 3; j++) F[j] *= d->scale;
+    for (int j = 0; j < m; j++) F[j] *= d->scale;
     return;
   }
 }
@@ -97,9 +102,9 @@ static int check_finite(double v, const char *field, char *err, size_t errlen) {
   return -1;
 }
 
-static int check_gust(const Gust *g, char *err, size_t errlen) {
+static int check_gust(const Gust *g, int m, char *err, size_t errlen) {
   char field[64];
-  for (int j = 0; j < 3; j++) {
+  for (int j = 0; j < m; j++) {
     snprintf(field, sizeof field, "gust.mean[%d]", j);
     if (check_finite(g->mean[j], field, err, errlen)) return -1;
     if (g->n[j] < 0 || g->n[j] > GUST_MAX_COMPONENTS) {
@@ -124,8 +129,13 @@ static int check_gust(const Gust *g, char *err, size_t errlen) {
 
 static int check_csv(const Disturbance *d, char *err, size_t errlen) {
   const ForceSeries *fs = &d->csv;
+  int m = dist_axes(d);
   if (fs->n < 1 || !fs->t || !fs->F) {
     snprintf(err, errlen, "disturbance.csv: the record has no rows");
+    return -1;
+  }
+  if (fs->m != m) {
+    snprintf(err, errlen, "disturbance.csv: the record has %d components per row, the disturbance %d", fs->m, m);
     return -1;
   }
   for (size_t i = 0; i < fs->n; i++) {
@@ -137,9 +147,9 @@ static int check_csv(const Disturbance *d, char *err, size_t errlen) {
       snprintf(err, errlen, "disturbance.csv: row %zu: time goes backwards", i);
       return -1;
     }
-    for (int j = 0; j < 3; j++) {
-      if (!isfinite(fs->F[3 * i + j])) {
-        snprintf(err, errlen, "disturbance.csv: row %zu: %s must be finite", i, column_name[1 + j]);
+    for (int j = 0; j < m; j++) {
+      if (!isfinite(fs->F[(size_t)m * i + j])) {
+        snprintf(err, errlen, "disturbance.csv: row %zu: %s must be finite", i, column_name[d->six][1 + j]);
         return -1;
       }
     }
@@ -153,9 +163,8 @@ int dist_check(const Disturbance *d, char *err, size_t errlen) {
     snprintf(err, errlen, "disturbance.kind: unknown kind %d", (int)d->kind);
     return -1;
   }
-  if (d->target != DIST_MACRO && d->target != DIST_MICRO) {
-    snprintf(err, errlen, "disturbance.target: must be macro (0) or micro (1), got %d",
-             (int)d->target);
+  if (d->target < 0) {
+    snprintf(err, errlen, "disturbance.target: must be a body index >= 0, got %d", d->target);
     return -1;
   }
   if (check_finite(d->start, "start", err, errlen)) return -1;
@@ -170,7 +179,7 @@ int dist_check(const Disturbance *d, char *err, size_t errlen) {
   case DIST_PULSE:
   case DIST_RAMP:
   case DIST_SINE:
-    for (int j = 0; j < 3; j++) {
+    for (int j = 0; j < dist_axes(d); j++) {
       snprintf(field, sizeof field, "F[%d]", j);
       if (check_finite(d->F[j], field, err, errlen)) return -1;
     }
@@ -181,7 +190,7 @@ int dist_check(const Disturbance *d, char *err, size_t errlen) {
     }
     return check_finite(d->phase, "phase", err, errlen);
   case DIST_GUST:
-    return check_gust(&d->gust, err, errlen);
+    return check_gust(&d->gust, dist_axes(d), err, errlen);
   case DIST_CSV:
     return check_csv(d, err, errlen);
   }
@@ -197,11 +206,11 @@ static uint64_t splitmix64(uint64_t *state) {
 }
 
 /* Wind turbulence of §5.1 as a sum of sines: von Karman-like spectrum S(f) = (1 + (f/f_c)^2)^(-5/6).
- * Phases are drawn N per axis in the order x, y, torque, also for an axis with sigma = 0, so
+ * Phases are drawn N per axis in the order x, y, torque (x, y, z, mx, my, mz), also for an axis with sigma = 0, so
  * the phases of one axis do not depend on the sigma of another. */
-int gust_synthesize(const double mean[3], const double sigma[3], double f_c, double f_min,
+int gust_synthesize(int m, const double *mean, const double *sigma, double f_c, double f_min,
                     double f_max, int N, uint64_t seed, Gust *out, char *err, size_t errlen) {
-  for (int j = 0; j < 3; j++) {
+  for (int j = 0; j < m; j++) {
     if (!isfinite(mean[j])) {
       snprintf(err, errlen, "gust.mean[%d]: must be finite", j);
       return -1;
@@ -241,7 +250,7 @@ int gust_synthesize(const double mean[3], const double sigma[3], double f_c, dou
     sum2 += shape[k] * shape[k];
   }
   uint64_t state = seed;
-  for (int j = 0; j < 3; j++) {
+  for (int j = 0; j < m; j++) {
     out->mean[j] = mean[j];
     out->n[j] = sigma[j] > 0.0 ? N : 0;
     double c = sigma[j] * sqrt(2.0 / sum2);   /* sum amp^2 / 2 = sigma^2 */
@@ -265,14 +274,15 @@ int dist_copy(Disturbance *dst, const Disturbance *src) {
   if (src->csv.n == 0 || !src->csv.t || !src->csv.F) return 0;
   size_t n = src->csv.n;
   double *t = malloc(n * sizeof *t);
-  double *F = malloc(3 * n * sizeof *F);
+  size_t m = (size_t)src->csv.m;
+  double *F = malloc(m * n * sizeof *F);
   if (!t || !F) {
     free(t);
     free(F);
     return -1;
   }
   memcpy(t, src->csv.t, n * sizeof *t);
-  memcpy(F, src->csv.F, 3 * n * sizeof *F);
+  memcpy(F, src->csv.F, m * n * sizeof *F);
   dst->csv.n = n;
   dst->csv.t = t;
   dst->csv.F = F;
@@ -297,12 +307,12 @@ static int is_blank(const char *s) {
   return 1;
 }
 
-/* Parse "a,b,c,d" (spaces allowed around the numbers) into v. 0 ok, -1 malformed. Sets
+/* Parse "a,b,c,..." of k numbers (spaces allowed around them) into v. 0 ok, -1 malformed. Sets
  * *no_number if the first field is not a number at all (a header). */
-static int parse_row(const char *s, double v[4], int *no_number) {
+static int parse_row(const char *s, int k, double *v, int *no_number) {
   char *end;
   *no_number = 0;
-  for (int i = 0; i < 4; i++) {
+  for (int i = 0; i < k; i++) {
     while (*s == ' ' || *s == '\t') s++;
     v[i] = strtod(s, &end);
     if (end == s) {
@@ -311,7 +321,7 @@ static int parse_row(const char *s, double v[4], int *no_number) {
     }
     s = end;
     while (*s == ' ' || *s == '\t' || *s == '\r') s++;
-    if (i < 3) {
+    if (i < k - 1) {
       if (*s != ',') return -1;
       s++;
     }
@@ -319,8 +329,12 @@ static int parse_row(const char *s, double v[4], int *no_number) {
   return *s == '\0' ? 0 : -1;
 }
 
-int forceseries_parse(const char *text, size_t len, ForceSeries *out, char *err, size_t errlen) {
+int forceseries_parse(const char *text, size_t len, int m, ForceSeries *out, char *err, size_t errlen) {
+  const char *const *col = column_name[m == 6];
+  const char *cols = m == 6 ? "7 numbers t,fx,fy,fz,mx,my,mz" : "4 numbers t,fx,fy,tau";
   memset(out, 0, sizeof *out);
+  out->m = m == 6 ? 6 : 3;
+  m = out->m;
   /* rows <= lines; one NUL-terminated copy of the longest line is enough scratch */
   size_t lines = 1, longest = 0, cur = 0;
   for (size_t i = 0; i < len; i++) {
@@ -333,7 +347,7 @@ int forceseries_parse(const char *text, size_t len, ForceSeries *out, char *err,
   }
   char *buf = malloc(longest + 1);
   out->t = malloc(lines * sizeof *out->t);
-  out->F = malloc(3 * lines * sizeof *out->F);
+  out->F = malloc((size_t)m * lines * sizeof *out->F);
   if (!buf || !out->t || !out->F) {
     snprintf(err, errlen, "csv: out of memory");
     goto fail;
@@ -354,21 +368,21 @@ int forceseries_parse(const char *text, size_t len, ForceSeries *out, char *err,
     pos += n + 1;
     if (is_blank(buf)) continue;
 
-    double v[4];
+    double v[1 + DIST_MAX_AXES];
     int no_number;
-    int rc = parse_row(buf, v, &no_number);
+    int rc = parse_row(buf, m + 1, v, &no_number);
     if (rc != 0 && no_number && !seen_content) {   /* header */
       seen_content = 1;
       continue;
     }
     seen_content = 1;
     if (rc != 0) {
-      snprintf(err, errlen, "line %zu: expected 4 numbers t,fx,fy,tau", lineno);
+      snprintf(err, errlen, "line %zu: expected %s", lineno, cols);
       goto fail;
     }
-    for (int i = 0; i < 4; i++) {
+    for (int i = 0; i <= m; i++) {
       if (!isfinite(v[i])) {
-        snprintf(err, errlen, "line %zu: %s is not finite", lineno, column_name[i]);
+        snprintf(err, errlen, "line %zu: %s is not finite", lineno, col[i]);
         goto fail;
       }
     }
@@ -378,11 +392,11 @@ int forceseries_parse(const char *text, size_t len, ForceSeries *out, char *err,
       goto fail;
     }
     out->t[out->n] = v[0];
-    memcpy(&out->F[3 * out->n], &v[1], 3 * sizeof v[1]);
+    memcpy(&out->F[(size_t)m * out->n], &v[1], (size_t)m * sizeof v[1]);
     out->n++;
   }
   if (out->n == 0) {
-    snprintf(err, errlen, "csv: no data rows (expected lines t,fx,fy,tau)");
+    snprintf(err, errlen, "csv: no data rows (expected lines of %s)", cols);
     goto fail;
   }
   free(buf);

@@ -530,6 +530,7 @@ int sim_set_gains(Sim *s, SimStage stage, const Gains *g, char *err, size_t errl
 int sim_add_disturbance(Sim *s, const Disturbance *d, char *err, size_t errlen) {
   if (s->def.n_dist >= SIM_MAX_DIST) { snprintf(err, errlen, "disturbances: at most %d at once", SIM_MAX_DIST); return -1; }
   if (dist_check(d, err, errlen) != 0) return -1;
+  if (d->target > DIST_MICRO || d->six) { snprintf(err, errlen, "target: [fx, fy, tau] on macro or micro"); return -1; }
   for (int k = 0; k < 3; k++)
     if (fabs(d->F[k]) > s->def.force_limit) {
       snprintf(err, errlen, "F: |%g| beyond the force limit %g", d->F[k], s->def.force_limit);

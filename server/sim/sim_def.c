@@ -138,6 +138,10 @@ int sim_check_def(const SimDef *def, char *err, size_t errlen) {
       snprintf(err, errlen, "disturbances[%d].%s", i, rest);
       return -1;
     }
+    if (def->dist[i].target > DIST_MICRO || def->dist[i].six) {
+      snprintf(err, errlen, "disturbances[%d].target: the planar form takes [fx, fy, tau] on macro or micro", i);
+      return -1;
+    }
   }
 
   for (int s = 0; s < 2; s++) {

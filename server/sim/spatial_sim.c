@@ -764,8 +764,10 @@ int ssim_set_controller(SpatialSim *s, const SpatialController *c, char *err, si
 int ssim_add_disturbance(SpatialSim *s, const Disturbance *d, char *err, size_t errlen) {
   if (s->def.n_dist >= SIM_MAX_DIST) return snprintf(err, errlen, "disturbances: at most %d at once", SIM_MAX_DIST), -1;
   if (dist_check(d, err, errlen)) return -1;
-  if (d->target == DIST_MICRO && s->nb < 2) return snprintf(err, errlen, "target: the robot has one body"), -1;
-  for (int k = 0; k < 3; k++)
+  if (d->target >= s->nb) return snprintf(err, errlen, "target: body %d, the robot has %d", d->target, s->nb), -1;
+  if (d->six != (s->def.robot.dim == 3))
+    return snprintf(err, errlen, "F: a dim-%d robot takes %s", s->def.robot.dim, d->six ? "[fx, fy, tau]" : "[fx, fy, fz, mx, my, mz]"), -1;
+  for (int k = 0; k < dist_axes(d); k++)
     if (fabs(d->F[k]) > s->def.force_limit)
       return snprintf(err, errlen, "F: |%g| beyond the force limit %g", d->F[k], s->def.force_limit), -1;
   Disturbance *slot = &s->def.dist[s->def.n_dist];

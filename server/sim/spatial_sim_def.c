@@ -33,13 +33,14 @@ void ssim_desired(const SpatialDef *def, double t, SpatialTarget *o) {
 
 void ssim_disturbances(const SpatialDef *def, double t, double *F_ext) {
   memset(F_ext, 0, sizeof(double) * (size_t)spatial_ndof(&def->robot));
+  /* [fx, fy, tau] on rows x, y, about z; a full wrench on all six */
+  static const int planar_rows[3] = {0, 1, 5}, full_rows[6] = {0, 1, 2, 3, 4, 5};
   for (int i = 0; i < def->n_dist; i++) {
-    double F[3];
-    int j = def->dist[i].target == DIST_MICRO ? 1 : 0;
-    dist_eval(&def->dist[i], t, F);
-    F_ext[6 * j] += F[0];
-    F_ext[6 * j + 1] += F[1];
-    F_ext[6 * j + 5] += F[2];
+    double F[DIST_MAX_AXES];
+    const Disturbance *d = &def->dist[i];
+    const int *rows = d->six ? full_rows : planar_rows;
+    dist_eval(d, t, F);
+    for (int k = 0; k < dist_axes(d); k++) F_ext[6 * d->target + rows[k]] += F[k];
   }
 }
 
@@ -65,8 +66,11 @@ int ssim_check_def(const SpatialDef *def, char *err, size_t errlen) {
       return snprintf(err, errlen, "tau_min.%s: must be below the tension limit of cables[%d]", r->body[r->cable[i].body].name, i), -1;
   for (int i = 0; i < def->n_dist; i++) {
     if (dist_check(&def->dist[i], msg, sizeof msg)) return snprintf(err, errlen, "disturbances[%d].%s", i, msg), -1;
-    if (def->dist[i].target == DIST_MICRO && r->n_bodies < 2)
-      return snprintf(err, errlen, "disturbances[%d].target: the robot has one body", i), -1;
+    if (def->dist[i].target >= r->n_bodies)
+      return snprintf(err, errlen, "disturbances[%d].target: body %d, the robot has %d", i, def->dist[i].target, r->n_bodies), -1;
+    if (def->dist[i].six != (r->dim == 3))
+      return snprintf(err, errlen, "disturbances[%d].F: a dim-%d robot takes %s", i, r->dim,
+                      r->dim == 3 ? "[fx, fy, fz, mx, my, mz]" : "[fx, fy, tau]"), -1;
   }
   SimRunLimits run = {def->duration, def->output_rate, def->rtol, def->atol, def->max_step, def->max_steps};
   if (sim_check_run(&run, msg, sizeof msg)) {

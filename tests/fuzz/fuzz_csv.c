@@ -9,7 +9,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   ForceSeries fs;
   char err[256];
-  if (forceseries_parse((const char *)data, size, &fs, err, sizeof err) == 0) {
+  if (forceseries_parse((const char *)data, size, 3, &fs, err, sizeof err) == 0) {
     Disturbance d = {0};
     d.kind = DIST_CSV;
     d.scale = 27;

@@ -107,7 +107,7 @@ async def room_and_replay(srv, rec):
     frames = []
     for i in range(1, 11):
         if i == 4:
-            await req(ws, {"type": "disturbance", "id": "rd", "target": "macro", "kind": "pulse", "F": [3000, 0, 0],
+            await req(ws, {"type": "disturbance", "id": "rd", "target": "macro", "kind": "pulse", "F": [3000, 0, 0, 0, 0, 0],
                            "duration": 0.3})
         frames.append(await step(ws, f"s{i}", 0.1))
     for f in frames:

@@ -82,7 +82,7 @@ assert keys(p) == keys(l), keys(p) ^ keys(l)
 assert l["status"] == "ok" and l["samples"] == 1501
 assert 0 < l["micro"]["pos_err_max_mm"] < l["macro"]["pos_err_max_mm"]
 rows = list(csv.reader(open(sys.argv[3])))
-assert len(rows) == 1502 and len(rows[0]) == 1 + 2 * 15 + 16 + 2 * 3, len(rows[0])
+assert len(rows) == 1502 and len(rows[0]) == 1 + 2 * 15 + 16 + 2 * 6, len(rows[0])   # 3-D: the full wrench per body
 assert rows[0][1] == "LCM.x_m" and "CPM.yaw_deg" in rows[0]
 final = dict(zip(rows[0], map(float, rows[-1])))
 assert abs(final["LCM.x_d_m"] - 10) < 1e-12 and abs(final["LCM.y_d_m"] + 5) < 1e-12

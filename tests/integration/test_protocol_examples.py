@@ -86,6 +86,7 @@ def main():
         ({"type": "disturbance", "target": "micro", "kind": "pulse", "F": [1, 0, 0]}, "pulse without duration"),
         ({"type": "disturbance", "target": "micro", "kind": "step", "F": [1, 0, 0], "freq_hz": 2}, "step with freq"),
         ({"type": "disturbance", "target": "micro", "kind": "step", "F": [1e6, 0, 0]}, "force too big"),
+        ({"type": "disturbance", "target": "LCM", "kind": "step", "F": [1, 0, 0, 0]}, "F of 4 numbers"),
         ({"type": "step", "n": 1, "dt": 0.1}, "both n and dt"),
         ({"type": "step"}, "neither n nor dt"),
         ({"type": "ping", "id": 1.5}, "fractional id"),

@@ -107,9 +107,19 @@ async def realtime_main(srv):
     V.validate(ev)
     check(ev["body"] == "CPM" and ev["stage"] == "micro" and ev["kp"] == [6e4] * 6, f"gains_changed {ev}")
     await req(ws, {"type": "set_resolver", "id": "lp", "resolver": "feasible"})
-    await req(ws, {"type": "disturbance", "id": "d", "target": "micro", "kind": "step", "F": [200, -100, 50]})
+    # in 3-D a 3-number F is refused, naming the full wrench; a body by name takes all six
+    r = await req(ws, {"type": "disturbance", "id": "d3", "target": "micro", "kind": "step", "F": [200, -100, 50]},
+                  expect="error")
+    check(r["field"] == "F" and "[fx, fy, fz, mx, my, mz]" in r["message"], f"3-number F in 3-D: {r}")
+    r = await req(ws, {"type": "disturbance", "id": "dg", "target": "LCM", "kind": "gust", "mean": [1, 2, 3],
+                       "sigma": [1, 1, 1]}, expect="error")
+    check(r["field"] == "mean" and "6 numbers" in r["message"], f"3-number gust mean in 3-D: {r}")
+    r = await req(ws, {"type": "disturbance", "id": "dn", "target": "moon", "kind": "step", "F": [0] * 6}, expect="error")
+    check(r["field"] == "target" and "LCM" in r["message"] and "CPM" in r["message"], f"unknown body: {r}")
+    await req(ws, {"type": "disturbance", "id": "d", "target": "CPM", "kind": "step", "F": [200, -100, 30, 5, -7, 50]})
     f = await wait_for(ws, lambda m: m["type"] == "state" and m["disturbance"]["F_ext"][1][0] == 200, 5)
-    check(f["disturbance"]["F_ext"][1] == [200, -100, 0, 0, 0, 50], f"F_ext of the CPM {f['disturbance']['F_ext'][1]}")
+    check(f["disturbance"]["F_ext"][1] == [200, -100, 30, 5, -7, 50] and f["disturbance"]["F_ext"][0][2:] == [0] * 4,
+          f"F_ext {f['disturbance']['F_ext']}")
     await req(ws, {"type": "clear_disturbances", "id": "cd"})
     f = await wait_for(ws, lambda m: m["type"] == "state" and "disturbance" in m, 5)
     check(f["disturbance"]["F_ext"] == [[0] * 6, [0] * 6], f"F_ext after clear_disturbances {f['disturbance']['F_ext']}")
@@ -266,7 +276,7 @@ async def recorded_and_replayed(srv, rec_dir):
             await req(ws, {"type": "set_gains", "id": "rg", "body": "LCM", "kp": [2e4] * 3 + [1.6e6] * 3,
                            "kd": [1.25e4] * 3 + [1.6e6] * 3})
         if i == 9:
-            await req(ws, {"type": "disturbance", "id": "rd", "target": "micro", "kind": "pulse", "F": [300, 0, 20],
+            await req(ws, {"type": "disturbance", "id": "rd", "target": "micro", "kind": "pulse", "F": [300, 0, 0, 0, 0, 20],
                            "duration": 0.4})
         if i == 13:
             await req(ws, {"type": "set_resolver", "id": "rr", "resolver": "feasible"})

@@ -13,12 +13,14 @@ import tempfile
 
 from mmsim_harness import Server, check, close, connect, hello, mmsim_path, request, states
 
-CASES = [("scenarios/lar-spatial.json", "LCM", [2e4] * 3 + [1.6e6] * 3),
-         ("scenarios/chain-3.json", "tip", [2e4] * 6),
-         ("scenarios/planar-2x6.json", "micro", [2e5, 2e5, 0, 0, 0, 2e5])]   # dim 2: 6 gains, x, y, about z used
+# the robot, a body to tune, its gains; a disturbance's target (any body by name) and its F: the full
+# wrench [fx, fy, fz, mx, my, mz] in 3-D, [fx, fy, tau] in 2-D
+CASES = [("scenarios/lar-spatial.json", "LCM", [2e4] * 3 + [1.6e6] * 3, "CPM", [300, 0, 80, 20, -15, 20]),
+         ("scenarios/chain-3.json", "tip", [2e4] * 6, "tip", [30, -20, 40, 2, 3, -1]),
+         ("scenarios/planar-2x6.json", "micro", [2e5, 2e5, 0, 0, 0, 2e5], "micro", [300, 0, 20])]   # dim 2: 6 gains, x, y, about z used
 
 
-async def session(srv, body, kp):
+async def session(srv, body, kp, target, F):
     ws = await connect(srv)
     await hello(ws)
     n = 0
@@ -31,7 +33,7 @@ async def session(srv, body, kp):
 
     await states(ws, 0.3)
     await req({"type": "set_gains", "body": body, "kp": kp, "kd": kp})
-    await req({"type": "disturbance", "target": "micro", "kind": "pulse", "F": [300, 0, 20], "duration": 0.4})
+    await req({"type": "disturbance", "target": target, "kind": "pulse", "F": F, "duration": 0.4})
     await states(ws, 0.3)
     await req({"type": "pause"})
     await req({"type": "step", "n": 3})
@@ -44,12 +46,12 @@ async def session(srv, body, kp):
     return n
 
 
-def one(path, body, kp, tmp):
+def one(path, body, kp, target, F, tmp):
     name = os.path.basename(path)[:-5]
     rec, live = os.path.join(tmp, name + ".jsonl"), os.path.join(tmp, name + ".csv")
     srv = Server("--scenario", path, "--time-scale", "10", "--record", rec, "--record-csv", live)
     try:
-        n = asyncio.run(session(srv, body, kp))
+        n = asyncio.run(session(srv, body, kp, target, F))
     finally:
         srv.stop()
         err = srv.stderr()
@@ -101,8 +103,8 @@ def full_disk():
 
 def main():
     with tempfile.TemporaryDirectory() as tmp:
-        for path, body, kp in CASES:
-            one(path, body, kp, tmp)
+        for path, body, kp, target, F in CASES:
+            one(path, body, kp, target, F, tmp)
     full_disk()
     print("ok")
 

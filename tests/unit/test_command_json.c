@@ -124,6 +124,17 @@ static void test_members_land(void **state) {
   assert_close(d.phase, 90.0 * DEG, 1e-15);
   assert_close(d.freq, 0.5, 0);
 
+  /* a body by name and the full wrench: the name kept for the room to resolve, six components */
+  assert_int_equal(parse("{\"type\":\"disturbance\",\"target\":\"LCM\",\"kind\":\"step\",\"F\":[1,2,3,4,5,6]}", &c, &e), 0);
+  assert_string_equal(c.u.dist.body, "LCM");
+  assert_int_equal(c.u.dist.six, 1);
+  assert_close(c.u.dist.F[5], 6.0, 0);
+  assert_int_equal(parse("{\"type\":\"disturbance\",\"target\":\"tip\",\"kind\":\"gust\",\"mean\":[1,2,3,4,5,6],\"sigma\":[1,1,1,1,1,2],\"n\":4}", &c, &e), 0);
+  assert_int_equal(codec_dist_build(&(DistSpec){.kind = DIST_GUST, .six = 1, .target = 2, .sigma = {0, 0, 0, 0, 0, 2},
+                                                .f_c_hz = 0.1, .f_min_hz = 0.01, .f_max_hz = 2, .n = 4, .seed = 1},
+                                    0.0, &d, err, sizeof err), 0);
+  assert_int_equal(d.gust.n[5], 4);
+  assert_int_equal(d.gust.n[2], 0);
   assert_int_equal(parse("{\"type\":\"disturbance\",\"target\":\"micro\",\"kind\":\"gust\",\"mean\":[1,2,0],\"sigma\":[3,3,0],\"n\":8,\"seed\":7}", &c, &e), 0);
   assert_int_equal(codec_dist_build(&c.u.dist, 0.0, &d, err, sizeof err), 0);
   assert_int_equal(d.gust.n[0], 8);
@@ -194,7 +205,9 @@ static const Bad bad[] = {
   {"{\"type\":\"disturbance\",\"target\":\"micro\",\"kind\":\"step\",\"F\":[1e6,0,0]}", CERR_OUT_OF_RANGE, "F[0]"},
   {"{\"type\":\"disturbance\",\"target\":\"micro\",\"kind\":\"step\"}", CERR_BAD_FIELD, "F"},
   {"{\"type\":\"disturbance\",\"target\":\"micro\",\"kind\":\"csv\",\"F\":[1,0,0]}", CERR_OUT_OF_RANGE, "kind"},
-  {"{\"type\":\"disturbance\",\"target\":\"base\",\"kind\":\"step\",\"F\":[1,0,0]}", CERR_OUT_OF_RANGE, "target"},
+  {"{\"type\":\"disturbance\",\"target\":\"a-body-name-longer-than-31-characters\",\"kind\":\"step\",\"F\":[1,0,0]}", CERR_OUT_OF_RANGE, "target"},
+  {"{\"type\":\"disturbance\",\"target\":\"LCM\",\"kind\":\"step\",\"F\":[1,0,0,0]}", CERR_BAD_FIELD, "F"},
+  {"{\"type\":\"disturbance\",\"target\":\"LCM\",\"kind\":\"gust\",\"mean\":[1,0,0,0,0,0],\"sigma\":[1,0,0]}", CERR_BAD_FIELD, "sigma"},
   {"{\"type\":\"disturbance\",\"target\":\"micro\",\"kind\":\"step\",\"F\":[1,0,0],\"freq_hz\":1}", CERR_UNKNOWN_FIELD, "freq_hz"},
   {"{\"type\":\"disturbance\",\"target\":\"micro\",\"kind\":\"pulse\",\"F\":[1,0,0]}", CERR_BAD_FIELD, "duration"},
   {"{\"type\":\"disturbance\",\"target\":\"micro\",\"kind\":\"pulse\",\"F\":[1,0,0],\"duration\":0}", CERR_OUT_OF_RANGE, "duration"},

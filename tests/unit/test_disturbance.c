@@ -143,7 +143,7 @@ static void test_gust_synthesize_reproduces_paper_spectrum(void **state) {
   const double mean[3] = {800, 400, 0}, sigma[3] = {300, 300, 0};
   Gust g;
   char err[128];
-  assert_int_equal(gust_synthesize(mean, sigma, 0.1, 0.01, 2.0, 20, 1, &g, err, sizeof err), 0);
+  assert_int_equal(gust_synthesize(3, mean, sigma, 0.1, 0.01, 2.0, 20, 1, &g, err, sizeof err), 0);
   SimDef def = sim_default_def();
   const Gust *p = &def.dist[0].gust;
   assert_int_equal(g.n[0], 20);
@@ -164,7 +164,7 @@ static void test_gust_synthesize_amplitudes_and_phases(void **state) {
   const uint64_t seed = 0x5eedull;
   Gust g;
   char err[128];
-  assert_int_equal(gust_synthesize(mean, sigma, 0.2, 0.02, 3.0, 24, seed, &g, err, sizeof err), 0);
+  assert_int_equal(gust_synthesize(3, mean, sigma, 0.2, 0.02, 3.0, 24, seed, &g, err, sizeof err), 0);
   uint64_t rng = seed;
   for (int j = 0; j < 3; j++) {
     assert_int_equal(g.n[j], 24);
@@ -188,7 +188,7 @@ static void test_gust_synthesize_statistics(void **state) {
   const double mean[3] = {800, -400, 60}, sigma[3] = {300, 150, 20};
   Disturbance d = make(DIST_GUST, 0.0, 0.0);
   char err[128];
-  assert_int_equal(gust_synthesize(mean, sigma, 0.1, 0.01, 2.0, 20, 42, &d.gust, err, sizeof err), 0);
+  assert_int_equal(gust_synthesize(3, mean, sigma, 0.1, 0.01, 2.0, 20, 42, &d.gust, err, sizeof err), 0);
   /* 20000 s at 10 Hz */
   const long n = 200000;
   double s1[3] = {0}, s2[3] = {0};
@@ -214,10 +214,10 @@ static void test_gust_synthesize_seeds(void **state) {
   char err[128];
   memset(&a, 0x55, sizeof a);
   memset(&b, 0xaa, sizeof b);
-  assert_int_equal(gust_synthesize(mean, sigma, 0.1, 0.01, 2.0, 16, 99, &a, err, sizeof err), 0);
-  assert_int_equal(gust_synthesize(mean, sigma, 0.1, 0.01, 2.0, 16, 99, &b, err, sizeof err), 0);
+  assert_int_equal(gust_synthesize(3, mean, sigma, 0.1, 0.01, 2.0, 16, 99, &a, err, sizeof err), 0);
+  assert_int_equal(gust_synthesize(3, mean, sigma, 0.1, 0.01, 2.0, 16, 99, &b, err, sizeof err), 0);
   assert_memory_equal(&a, &b, sizeof a);
-  assert_int_equal(gust_synthesize(mean, sigma, 0.1, 0.01, 2.0, 16, 100, &c, err, sizeof err), 0);
+  assert_int_equal(gust_synthesize(3, mean, sigma, 0.1, 0.01, 2.0, 16, 100, &c, err, sizeof err), 0);
   int differ = 0;
   for (int j = 0; j < 2; j++)
     for (int k = 0; k < 16; k++) {
@@ -230,7 +230,7 @@ static void test_gust_synthesize_seeds(void **state) {
   for (int k = 0; k < GUST_MAX_COMPONENTS; k++) assert_true(a.amp[2][k] == 0.0);
   /* a silent x axis leaves the y phases where they were */
   const double sigma_y[3] = {0, 2, 0};
-  assert_int_equal(gust_synthesize(mean, sigma_y, 0.1, 0.01, 2.0, 16, 99, &c, err, sizeof err), 0);
+  assert_int_equal(gust_synthesize(3, mean, sigma_y, 0.1, 0.01, 2.0, 16, 99, &c, err, sizeof err), 0);
   assert_int_equal(c.n[0], 0);
   for (int k = 0; k < 16; k++) assert_true(c.phase[1][k] == a.phase[1][k]);
 }
@@ -254,12 +254,12 @@ static void test_gust_synthesize_rejects_bad_input(void **state) {
   };
   for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
     err[0] = '\0';
-    assert_int_equal(gust_synthesize(cases[c].m, cases[c].s, cases[c].fc, cases[c].fmin, cases[c].fmax,
+    assert_int_equal(gust_synthesize(3, cases[c].m, cases[c].s, cases[c].fc, cases[c].fmin, cases[c].fmax,
                                      cases[c].N, 1, &g, err, sizeof err), -1);
     if (!strstr(err, cases[c].expect)) fail_msg("case %zu: got \"%s\", want \"%s\"", c, err, cases[c].expect);
   }
   /* one component at f_min is fine */
-  assert_int_equal(gust_synthesize(mean, sigma, 0.1, 0.5, 0.5, 1, 1, &g, err, sizeof err), 0);
+  assert_int_equal(gust_synthesize(3, mean, sigma, 0.1, 0.5, 0.5, 1, 1, &g, err, sizeof err), 0);
   assert_close(g.amp[0][0], sqrt(2.0), 1e-15);
 }
 
@@ -270,7 +270,7 @@ static void test_csv_parse_good(void **state) {
   size_t len = strlen(text) - strlen("GARBAGE");
   ForceSeries fs;
   char err[128];
-  if (forceseries_parse(text, len, &fs, err, sizeof err) != 0) fail_msg("%s", err);
+  if (forceseries_parse(text, len, 3, &fs, err, sizeof err) != 0) fail_msg("%s", err);
   assert_int_equal(fs.n, 4);
   const double t[4] = {0, 0.5, 0.5, 2};
   const double F[12] = {1, 2, 3, 4, 5, 6, 7, 8, 9, -10, 0, 1.5};
@@ -281,7 +281,7 @@ static void test_csv_parse_good(void **state) {
   assert_null(fs.t);
   assert_null(fs.F);
   /* no header, no final newline */
-  if (forceseries_parse("1,2,3,4", 7, &fs, err, sizeof err) != 0) fail_msg("%s", err);
+  if (forceseries_parse("1,2,3,4", 7, 3, &fs, err, sizeof err) != 0) fail_msg("%s", err);
   assert_int_equal(fs.n, 1);
   assert_true(fs.t[0] == 1.0 && fs.F[2] == 4.0);
   forceseries_free(&fs);
@@ -306,7 +306,7 @@ static void test_csv_parse_errors(void **state) {
   for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
     ForceSeries fs;
     char err[128] = "";
-    assert_int_equal(forceseries_parse(cases[c].text, strlen(cases[c].text), &fs, err, sizeof err), -1);
+    assert_int_equal(forceseries_parse(cases[c].text, strlen(cases[c].text), 3, &fs, err, sizeof err), -1);
     if (!strstr(err, cases[c].expect)) fail_msg("case %zu: got \"%s\", want \"%s\"", c, err, cases[c].expect);
     assert_int_equal(fs.n, 0);
     assert_null(fs.t);
@@ -315,7 +315,7 @@ static void test_csv_parse_errors(void **state) {
   static const char nul[] = "0,1,2,3\n1,2\0,3,4\n";
   ForceSeries fs;
   char err[128] = "";
-  assert_int_equal(forceseries_parse(nul, sizeof nul - 1, &fs, err, sizeof err), -1);
+  assert_int_equal(forceseries_parse(nul, sizeof nul - 1, 3, &fs, err, sizeof err), -1);
   assert_non_null(strstr(err, "line 2"));
 }
 
@@ -324,7 +324,7 @@ static void test_csv_replay(void **state) {
   const char text[] = "t,fx,fy,tau\n1,10,0,-2\n3,30,-4,2\n4,0,0,0\n";
   Disturbance d = make(DIST_CSV, 5.0, 0.0);
   char err[128];
-  assert_int_equal(forceseries_parse(text, strlen(text), &d.csv, err, sizeof err), 0);
+  assert_int_equal(forceseries_parse(text, strlen(text), 3, &d.csv, err, sizeof err), 0);
   d.scale = 27.0;
   assert_int_equal(dist_check(&d, err, sizeof err), 0);
   expect_F(&d, 4.99, 0, 0, 0, 0);                       /* zero before start */
@@ -371,6 +371,7 @@ static void test_dist_check(void **state) {
     d.csv.n = 2;
     d.csv.t = rec_t;
     d.csv.F = rec_F;
+    d.csv.m = 3;
     if (dist_check(&d, err, sizeof err) != 0) fail_msg("kind %d: %s", k, err);
   }
   struct { DistKind kind; int which; const char *expect; } cases[] = {
@@ -398,6 +399,7 @@ static void test_dist_check(void **state) {
     d.csv.n = 2;
     d.csv.t = rec_t;
     d.csv.F = rec_F;
+    d.csv.m = 3;
     rec_F[4] = 1;
     switch (cases[c].which) {
     case 0: d.duration = 0.0; break;
@@ -405,7 +407,7 @@ static void test_dist_check(void **state) {
     case 2: d.F[1] = NAN; break;
     case 3: d.start = INFINITY; break;
     case 4: d.kind = (DistKind)42; break;
-    case 5: d.target = (DistTarget)2; break;
+    case 5: d.target = -1; break;
     case 6: d.freq = 0.0; break;
     case 7: d.phase = NAN; break;
     case 8: d.gust.n[1] = GUST_MAX_COMPONENTS + 1; break;

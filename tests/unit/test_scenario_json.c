@@ -334,7 +334,7 @@ static void test_gust_synthesis_matches_gust_synthesize(void **state) {
   SimDef s;
   Gust g;
   char err[512] = "";
-  assert_int_equal(gust_synthesize(mean, sigma, 0.1, 0.01, 2.0, 20, 7, &g, err, sizeof err), 0);
+  assert_int_equal(gust_synthesize(3, mean, sigma, 0.1, 0.01, 2.0, 20, 7, &g, err, sizeof err), 0);
   assert_int_equal(scenario_from_text("{\"disturbances\": [{\"kind\": \"gust\", \"mean\": [800, 400, 0],"
                                       " \"sigma\": [300, 300, 0], \"f_c\": 0.1, \"f_min\": 0.01,"
                                       " \"f_max\": 2, \"n\": 20, \"seed\": 7}]}",

@@ -240,7 +240,7 @@ static void reset_and_restart(void **state) {
   assert_non_null(b);
   SpatialGains g = lar.gains[1];
   g.kp[0] *= 2;
-  Disturbance d = {.kind = DIST_STEP, .target = DIST_MICRO, .start = 0.5, .scale = 1, .F = {50, 0, 0}};
+  Disturbance d = {.kind = DIST_STEP, .target = DIST_MICRO, .six = 1, .start = 0.5, .scale = 1, .F = {50, 0, 0}};
   assert_int_equal(ssim_advance(a, 1.0), 0);
   assert_int_equal(ssim_set_gains(a, 1, &g, err, sizeof err), 0);
   assert_int_equal(ssim_set_resolver(a, SIM_RESOLVER_FEASIBLE, err, sizeof err), 0);
