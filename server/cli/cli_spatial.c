@@ -8,6 +8,7 @@
 #include "cli/eigen.h"
 #include "cli/spatial_runner.h"
 #include "cli/cli_catenary.h"
+#include "cli/cli_wind.h"
 #include "cli/summary.h"
 #include "cli/svg.h"
 #include "codec/codec.h"
@@ -33,14 +34,16 @@ typedef struct SpatialOpts {
   int eigen;                            /* --eigen: print the linearized loop's eigenvalues, no run */
   int n_assert;
   Assertion asserts[MAX_ASSERT];
+  CliWind wind;                         /* --wind-csv, --wind-scale, --wind-target */
 } SpatialOpts;
 
 static const char run_usage[] =
   "usage: mmsim run --scenario FILE [--duration S] [--rtol X] [--resolver pinv|feasible] [--out DIR]\n"
-  "                 [--assert 'KEY OP NUMBER']... [--eigen]\n"
+  "                 [--assert 'KEY OP NUMBER']... [--eigen] [--wind-csv FILE [--wind-scale K] [--wind-target BODY]]\n"
   "A spatial scenario (a dim-3 robot, or a dim-2 robot of another shape than the paper's): run.csv,\n"
   "summary.json and figures in --out (default out/<scenario name>). Keys as for planar runs;\n"
   "--eigen prints the eigenvalues of the closed loop linearized at rest at the start pose instead.\n"
+  "--wind-csv replays a record t,fx,fy,tau (dim 2) or t,fx,fy,fz,mx,my,mz (dim 3) on BODY (default body 0).\n"
   "docs/scenario.md.\n";
 static const char inverse_usage[] =
   "usage: mmsim inverse --scenario FILE --out DIR [--rate HZ]\n"
@@ -50,6 +53,7 @@ static const char inverse_usage[] =
 static int parse(int argc, char **argv, SpatialOpts *o, int inverse, double *rate) {
   memset(o, 0, sizeof *o);
   o->resolver = -1;
+  o->wind.scale = NAN;
   for (int i = 1; i < argc; i++) {
     const char *v;
     int r;
@@ -91,6 +95,10 @@ static int parse(int argc, char **argv, SpatialOpts *o, int inverse, double *rat
       if (r < 0 || o->n_assert >= MAX_ASSERT) return fprintf(stderr, "mmsim run: --assert: expected at most %d expressions\n", MAX_ASSERT), 2;
       if (assertion_parse(v, &o->asserts[o->n_assert], err, sizeof err)) return fprintf(stderr, "mmsim run: %s\n", err), 2;
       o->n_assert++;
+      continue;
+    }
+    if (!inverse && (r = cli_wind_option(argc, argv, &i, &o->wind))) {
+      if (r < 0) return 2;
       continue;
     }
     fprintf(stderr, "mmsim %s: '%s' is not an option for spatial scenarios\n%s", argv[0], argv[i],
@@ -214,7 +222,7 @@ int cli_run_spatial(int argc, char **argv) {
   char err[2048], dir[4096];
   int rc = def ? parse(argc, argv, &o, 0, NULL) : 1;
   if (rc) goto done;
-  if (codec_load_spatial_scenario_file(o.scenario, def, err, sizeof err)) {
+  if (codec_load_spatial_scenario_file(o.scenario, def, err, sizeof err) || cli_wind_apply(&o.wind, def, err, sizeof err)) {
     fprintf(stderr, "mmsim run: %s\n", err);
     rc = 2;
     goto done;

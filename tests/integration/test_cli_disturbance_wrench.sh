@@ -128,6 +128,38 @@ assert len(cols) == 12 and len(ra) == len(rb) and all(x[c] == y[c] for x, y in z
 print(f"normalize: 7 disturbances by body name, {len(cols)} wrench columns identical in its run")
 PY
 
+# --wind-csv FILE --wind-target BODY: a record of 6 components (3-D) or 3 (2-D) on a body by name,
+# in place of the scenario's disturbances on that body
+printf 't,fx,fy,tau\n0,0,0,0\n0.2,40,-20,8\n' >"$tmp/wind3.csv"
+"$mmsim" run --scenario "$tmp/chain.json" --wind-csv "$tmp/wind6.csv" --wind-target tip --wind-scale 2 --out "$tmp/chain-w" \
+  >/dev/null 2>"$tmp/err" || fail "chain --wind-csv: $(cat "$tmp/err")"
+"$mmsim" run --scenario "$tmp/planar.json" --wind-csv "$tmp/wind3.csv" --wind-target macro --out "$tmp/planar-w" \
+  >/dev/null 2>"$tmp/err" || fail "planar-2x6 --wind-csv: $(cat "$tmp/err")"
+$py - "$tmp" <<'PY' || fail "the --wind-csv replay"
+import csv, sys
+tmp = sys.argv[1]
+W = ["F_x_N", "F_y_N", "F_z_N", "M_x_Nm", "M_y_Nm", "M_z_Nm"]
+rec = [60, -60, 120, 6, -6, 12]
+n = 0
+for r in csv.DictReader(open(f"{tmp}/chain-w/run.csv")):
+    t = float(r["t_s"])
+    want = [2 * v * min(t / 0.2, 1.0) for v in rec]   # the scenario's step on the tip is replaced
+    got = [float(r[f"tip.{w}"]) for w in W]
+    assert all(abs(x - y) <= 1e-9 * (1 + abs(y)) for x, y in zip(got, want)), (t, got, want)
+    n += 1
+for r in csv.DictReader(open(f"{tmp}/planar-w/run.csv")):
+    t = float(r["t_s"])
+    k = min(t / 0.2, 1.0)
+    got = [float(r[f"macro.{w}"]) for w in ("F_x_N", "F_y_N", "M_z_Nm")]
+    assert all(abs(x - y) <= 1e-9 * (1 + abs(y)) for x, y in zip(got, [40 * k, -20 * k, 8 * k])), (t, got)
+    if t > 0.06: assert float(r["micro.F_x_N"]) == 5, "the micro's own step went"
+print(f"--wind-csv: {n} rows of a 6-component record on the chain's tip, a 3-component one on planar-2x6's macro")
+PY
+"$mmsim" run --scenario "$tmp/lar.json" --wind-csv "$tmp/wind3.csv" --out "$tmp/lar-w3" >/dev/null 2>"$tmp/err"
+[ $? = 2 ] && grep -qF "expected 7 numbers t,fx,fy,fz,mx,my,mz" "$tmp/err" || fail "a 3-component record in 3-D: $(cat "$tmp/err")"
+"$mmsim" run --scenario "$tmp/lar.json" --wind-csv "$tmp/wind6.csv" --wind-target moon --out "$tmp/lar-wm" >/dev/null 2>"$tmp/err"
+[ $? = 2 ] && grep -qF "wind-target: the robot has no body 'moon'" "$tmp/err" || fail "an unknown --wind-target: $(cat "$tmp/err")"
+
 expect_refused() {   # name, text the message must hold
   "$mmsim" run --scenario "$tmp/$1.json" --out "$tmp/$1" >/dev/null 2>"$tmp/err"
   local rc=$?

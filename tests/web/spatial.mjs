@@ -307,13 +307,21 @@ export async function spatialRoomTests({ browser, URL_, root, hello, BIN }) {
 
     await test('spatial room: a 100 kN push on the LCM: the header warns of cables asked to push or at their limit, by name', async () => {
       assert((await text(p, '#warnings')) === '', `a warning before the push: "${await text(p, '#warnings')}"`);
-      await p.selectOption('#dist-target', 'macro');
+      // the panel of a 3-D room: a target per body by name, the full wrench [fx, fy, fz, mx, my, mz]
+      const targets = await p.evaluate(() => [...document.querySelectorAll('#dist-target option')].map((o) => o.value));
+      assert(JSON.stringify(targets) === '["LCM","CPM"]', `disturbance targets ${JSON.stringify(targets)}`);
+      assert(await p.locator('#dist-fz').isVisible() && await p.locator('#dist-mxy').isVisible(), 'no fz or mx, my inputs in a 3-D room');
+      await p.selectOption('#dist-target', 'LCM');
       await p.selectOption('#dist-kind', 'step');
       await p.fill('#dist-magnitude', '100000');
       await p.fill('#dist-direction', '0');
+      await p.fill('#dist-fz', '20000');
+      await p.fill('#dist-mxy', '0, 500');
       await p.fill('#dist-duration', '0');
       await p.click('#btn-inject');
       await waitFor(async () => /added/.test(await text(p, '#dist-msg')), 4000, 'the push acknowledged');
+      const Fx = await waitFor(async () => { const F = await p.evaluate(() => window.__mmsim.state.latest?.disturbance?.F_ext?.[0]); return F && F[2] === 20000 ? F : null; }, 4000, 'the wrench in a frame');
+      assert(JSON.stringify(Fx.slice(2)) === '[20000,0,500,0]', `F_ext of the LCM ${JSON.stringify(Fx)}`);
       const w = await waitFor(async () => { const w = await text(p, '#warnings'); return /cables? [LC]\d.* (asked to push|at the tension limit)/.test(w) ? w : null; }, 8000, 'a warning naming cables');
       const f = await p.evaluate(() => window.__mmsim.state.latest.cables);
       const named = [...w.matchAll(/\b([LC]\d)\b/g)].map((m) => m[1]);

@@ -155,12 +155,16 @@ export class Controls {
       vec = [mag, 0];   // not a number: let the server say so
     }
     const msg = { type: 'disturbance', target, kind };
+    // a 3-D robot takes the full wrench [fx, fy, fz, mx, my, mz]; the others [fx, fy, tau]
+    const full = this.full();
+    const mxy = $('dist-mxy').value.split(/[\s,;]+/).filter((x) => x !== '').map(typedValue);
+    const F = full ? [vec[0], vec[1], typedValue($('dist-fz').value), mxy[0] ?? 0, mxy[1] ?? 0, torque] : [vec[0], vec[1], torque];
     if (kind === 'gust') {
       const sg = typedValue($('dist-sigma').value);
-      msg.mean = [vec[0], vec[1], torque];
-      msg.sigma = [sg, sg, 0];
+      msg.mean = F;
+      msg.sigma = full ? [sg, sg, 0, 0, 0, 0] : [sg, sg, 0];
     } else {
-      msg.F = [vec[0], vec[1], torque];
+      msg.F = F;
     }
     if (kind === 'sine') msg.freq_hz = typedValue($('dist-freq').value);
     const dur = $('dist-duration').value.trim();
@@ -168,6 +172,20 @@ export class Controls {
     const delay = $('dist-delay').value.trim();
     if (delay !== '' && delay !== '0') msg.delay = typedValue(delay);
     this.command(msg, 'dist-msg', `${kind} on ${target} added`);
+  }
+
+  /** A room of a dim-3 robot: disturbances are full wrenches. */
+  full() { return !!(this.state.spatial && this.state.hello && this.state.hello.robot && this.state.hello.robot.dim === 3); }
+
+  /** The disturbance panel for the room's robot: a target per body, the wrench's inputs. */
+  distForm(h) {
+    const sel = $('dist-target'), was = sel.value;
+    const bodies = this.state.spatial && h.robot && Array.isArray(h.robot.bodies) ? h.robot.bodies.map((b) => b.name) : null;
+    const opts = bodies ? bodies.map((n) => [n, n]) : [['macro', 'macro (F_D)'], ['micro', 'micro (F_d)']];
+    sel.replaceChildren(...opts.map(([v, t]) => { const o = document.createElement('option'); o.value = v; o.textContent = t; return o; }));
+    if (opts.some(([v]) => v === was)) sel.value = was;
+    for (const el of document.querySelectorAll('#dist-form .dim3')) el.classList.toggle('hidden', !this.full());
+    $('dist-torque-label').textContent = this.full() ? 'moment z' : 'torque';
   }
 
   /** A room of a dim-2 robot file: spatial frames and gains, in the plane. */
@@ -206,6 +224,7 @@ export class Controls {
     for (const id of ['run-msg', 'dist-msg', 'gain-macro-msg', 'gain-micro-msg', 'traj-msg']) { $(id).textContent = ''; $(id).className = 'form-msg'; }
     if (typeof h.time_scale === 'number' && document.activeElement !== $('time-scale')) $('time-scale').value = String(h.time_scale);
     if (h.resolver) $('resolver').value = h.resolver;
+    this.distForm(h);
     const lim = h.limits || {};
     const hints = [];
     if (lim.force_limit) hints.push(`force components up to ${lim.force_limit} N`);
