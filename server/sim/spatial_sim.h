@@ -42,7 +42,7 @@ typedef struct SpatialDef {
   Robot robot;
   SpatialMove move;
   int n_dist;
-  Disturbance dist[SIM_MAX_DIST];             /* target DIST_MACRO = body 0, DIST_MICRO = body 1; [fx, fy, mz] */
+  Disturbance dist[SIM_MAX_DIST];             /* target: a body index; [fx, fy, mz], or six: the full wrench */
   SpatialGains gains[ROBOT_MAX_BODIES];
   SpatialController ctrl;                     /* zeroed: pd */
   SimResolver resolver;

@@ -1,12 +1,18 @@
 """clients/python/mmsim_client against the real server: a lock-step room created, joined and
 stepped (each step returns the state at the new time), replies matched by id when requests
 overlap, typed errors with the server's code and field, a disturbance and gains in a room,
-the blocking wrapper."""
+the blocking wrapper; on the LAR and the three-body chain a full wrench on a body by name,
+and a lock-step room of a scenario with body-named disturbances equal to `mmsim run` of it."""
 import asyncio
+import csv
+import json
+import os
 import pathlib
+import subprocess
 import sys
+import tempfile
 
-from mmsim_harness import ROOT, Server, check
+from mmsim_harness import ROOT, Server, check, mmsim_path
 
 sys.path.insert(0, str(ROOT / "clients" / "python"))
 from mmsim_client import BlockingClient, Client, MmsimError  # noqa: E402
@@ -58,10 +64,54 @@ def blocking(srv):
     print("blocking client ok")
 
 
+async def wrench(srv):
+    async with Client(srv.url) as c:
+        # the LAR: a 3-number F is refused naming the 6-number form; six on the CPM by name act
+        room = await c.create_room("lar-spatial", clock="lockstep")
+        await c.join_room(room)
+        try:
+            await c.disturbance("CPM", "step", F=[20, 0, 0])
+            check(False, "a 3-number F accepted in 3-D")
+        except MmsimError as e:
+            check(e.field == "F" and "[fx, fy, fz, mx, my, mz]" in str(e), f"error {e.code} {e.field} {e}")
+        await c.disturbance("CPM", "step", F=[0, 0, 300, 10, -20, 5])
+        st = await c.step(dt=0.05)
+        check(st["disturbance"]["F_ext"][1] == [0, 0, 300, 10, -20, 5], f"F_ext {st['disturbance']['F_ext']}")
+        await c.close_room(room)
+        # chain-3: a lock-step room of a scenario with wrenches on its third body equals mmsim run
+        sc = json.load(open(ROOT / "scenarios" / "chain-3.json"))
+        sc.update(duration=0.3, disturbances=[
+            {"kind": "pulse", "target": "tip", "start": 0.05, "duration": 0.1, "F": [30, -20, 40, 2, 3, -1]},
+            {"kind": "sine", "target": "CPM", "F": [0, 0, 50, 0, 4, 0], "freq_hz": 3}])
+        room = await c.create_room(sc, clock="lockstep")
+        await c.join_room(room)
+        frames = [await c.step(dt=0.1) for _ in range(3)]
+        await c.close_room(room)
+    with tempfile.TemporaryDirectory() as tmp:
+        sc["robot"] = str(ROOT / "robots" / "chain-3.json")
+        path = os.path.join(tmp, "chain.json")
+        json.dump(sc, open(path, "w"))
+        p = subprocess.run([mmsim_path(), "run", "--scenario", path, "--out", tmp], capture_output=True, text=True, timeout=120)
+        check(p.returncode == 0, f"mmsim run: {p.stderr}")
+        rows = {round(float(r["t_s"]), 9): r for r in csv.DictReader(open(os.path.join(tmp, "run.csv")))}
+    worst = 0.0
+    for f in frames:
+        r = rows[round(f["t"], 9)]
+        for b in f["bodies"]:
+            for k, ax in enumerate("xyz"):
+                x, y = b["p"][k], float(r[f"{b['name']}.{ax}_m"])
+                worst = max(worst, abs(x - y) / (1e-3 + abs(y)))
+    # the frames' numbers are rounded for the wire
+    check(worst < 1e-6, f"lock-step room vs mmsim run: worst relative difference {worst:.3g}")
+    print(f"python client: full wrench on the LAR's CPM; chain-3 lock-step room = mmsim run at {len(frames)} "
+          f"times (worst relative difference {worst:.2g})")
+
+
 def main():
     with Server("--scenario", "scenarios/paper.json") as srv:
         asyncio.run(lockstep(srv))
         blocking(srv)
+        asyncio.run(wrench(srv))
 
 
 if __name__ == "__main__":

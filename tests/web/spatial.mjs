@@ -377,7 +377,7 @@ export async function spatialRoomTests({ browser, URL_, root, hello, BIN }) {
         Object.assign(sc, { name: 'lar-replayed', duration: 3, output_rate: 10, disturbances: [] });
         const rec = path.join(dir, 'lar.jsonl');
         const lines = [{ type: 'scenario', scenario: sc },
-          { type: 'command', t: 0.5, command: { type: 'disturbance', target: 'macro', kind: 'step', delay: 0, duration: 0, F: [2000, -1000, 0] } },
+          { type: 'command', t: 0.5, command: { type: 'disturbance', target: 'macro', kind: 'step', delay: 0, duration: 0, F: [2000, -1000, 0, 0, 0, 0] } },
           { type: 'command', t: 1, command: { type: 'set_gains', body: 'CPM', kp: [2e5, 2e5, 2e5, 4e5, 4e5, 4e5], kd: [2e4, 2e4, 2e4, 8e4, 8e4, 8e4] } },
           { type: 'end', t: 2.5 }];
         fs.writeFileSync(rec, lines.map((x) => JSON.stringify(x)).join('\n') + '\n');
