@@ -78,33 +78,39 @@ async def wrench(srv):
         st = await c.step(dt=0.05)
         check(st["disturbance"]["F_ext"][1] == [0, 0, 300, 10, -20, 5], f"F_ext {st['disturbance']['F_ext']}")
         await c.close_room(room)
-        # chain-3: a lock-step room of a scenario with wrenches on its third body equals mmsim run
-        sc = json.load(open(ROOT / "scenarios" / "chain-3.json"))
-        sc.update(duration=0.3, disturbances=[
-            {"kind": "pulse", "target": "tip", "start": 0.05, "duration": 0.1, "F": [30, -20, 40, 2, 3, -1]},
-            {"kind": "sine", "target": "CPM", "F": [0, 0, 50, 0, 4, 0], "freq_hz": 3}])
-        room = await c.create_room(sc, clock="lockstep")
-        await c.join_room(room)
-        frames = [await c.step(dt=0.1) for _ in range(3)]
-        await c.close_room(room)
-    with tempfile.TemporaryDirectory() as tmp:
-        sc["robot"] = str(ROOT / "robots" / "chain-3.json")
-        path = os.path.join(tmp, "chain.json")
-        json.dump(sc, open(path, "w"))
-        p = subprocess.run([mmsim_path(), "run", "--scenario", path, "--out", tmp], capture_output=True, text=True, timeout=120)
-        check(p.returncode == 0, f"mmsim run: {p.stderr}")
-        rows = {round(float(r["t_s"]), 9): r for r in csv.DictReader(open(os.path.join(tmp, "run.csv")))}
-    worst = 0.0
-    for f in frames:
-        r = rows[round(f["t"], 9)]
-        for b in f["bodies"]:
-            for k, ax in enumerate("xyz"):
-                x, y = b["p"][k], float(r[f"{b['name']}.{ax}_m"])
-                worst = max(worst, abs(x - y) / (1e-3 + abs(y)))
-    # the frames' numbers are rounded for the wire
-    check(worst < 1e-6, f"lock-step room vs mmsim run: worst relative difference {worst:.3g}")
-    print(f"python client: full wrench on the LAR's CPM; chain-3 lock-step room = mmsim run at {len(frames)} "
-          f"times (worst relative difference {worst:.2g})")
+    # a lock-step room of a scenario with wrenches on bodies by name equals mmsim run of it
+    cases = [("chain-3", [{"kind": "pulse", "target": "tip", "start": 0.05, "duration": 0.1, "F": [30, -20, 40, 2, 3, -1]},
+                          {"kind": "sine", "target": "CPM", "F": [0, 0, 50, 0, 4, 0], "freq_hz": 3}]),
+             ("lar-spatial", [{"kind": "ramp", "target": "CPM", "duration": 0.2, "F": [0, 50, -80, 5, 0, 0]}]),
+             ("planar-2x6", [{"kind": "step", "target": "micro", "start": 0.05, "F": [40, -30, 6]}])]
+    worst = {}
+    for name, dists in cases:
+        sc = json.load(open(ROOT / "scenarios" / f"{name}.json"))
+        sc.update(duration=0.3, disturbances=dists)
+        async with Client(srv.url) as c:
+            room = await c.create_room(sc, clock="lockstep")
+            await c.join_room(room)
+            frames = [await c.step(dt=0.1) for _ in range(3)]
+            await c.close_room(room)
+        with tempfile.TemporaryDirectory() as tmp:
+            sc["robot"] = str(ROOT / "robots" / f"{name}.json")
+            path = os.path.join(tmp, "sc.json")
+            json.dump(sc, open(path, "w"))
+            p = subprocess.run([mmsim_path(), "run", "--scenario", path, "--out", tmp], capture_output=True, text=True, timeout=120)
+            check(p.returncode == 0, f"{name}: mmsim run: {p.stderr}")
+            rows = {round(float(r["t_s"]), 9): r for r in csv.DictReader(open(os.path.join(tmp, "run.csv")))}
+        w = 0.0
+        for f in frames:
+            r = rows[round(f["t"], 9)]
+            for b in f["bodies"]:
+                for k, ax in enumerate("xyz"):
+                    x, y = b["p"][k], float(r[f"{b['name']}.{ax}_m"])
+                    w = max(w, abs(x - y) / (1e-3 + abs(y)))
+        # the frames' numbers are rounded for the wire
+        check(w < 1e-6, f"{name}: lock-step room vs mmsim run: worst relative difference {w:.3g}")
+        worst[name] = f"{w:.2g}"
+    print(f"python client: full wrench on the LAR's CPM; lock-step rooms = mmsim run at 3 times, worst relative "
+          f"differences {worst}")
 
 
 def main():
