@@ -230,6 +230,11 @@ int codec_robots_dir(const char *scenario_dir, char *out, size_t n);
  * base_dir (scenario_json.c). */
 int codec_disturbance_from_json(const cJSON *obj, const char *path, const char *base_dir, Disturbance *d,
                                 char *err, size_t errlen);
+/* A force record of m (3 or 6) components per row: "rows" [[t, ...], ...] of a scenario, or the csv
+ * file (relative to base_dir); 0 ok, -1 with a message naming path (force_record_json.c). */
+int codec_force_rows_from_json(const cJSON *rows, const char *path, int m, ForceSeries *fs, char *err, size_t errlen);
+int codec_force_file_read(const char *file, const char *path, const char *base_dir, int m, ForceSeries *fs, char *err,
+                          size_t errlen);
 /* The same against a robot file's robot: "target" names any body (macro, micro: bodies 0, 1); a
  * dim-3 robot takes the full wrench, F, mean, sigma of [fx, fy, fz, mx, my, mz], gust components
  * keyed x, y, z, mx, my, mz, csv rows of t and 6 components. */

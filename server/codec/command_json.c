@@ -307,11 +307,10 @@ static int parse_disturbance(const cJSON *m, const CommandLimits *lim, Command *
   snprintf(what, sizeof what, "a %s disturbance", kind_names[kind]);
   if (check_keys(m, "", kind == DIST_GUST ? gust_keys : keys[kind], what, e)) return -1;
   const cJSON *tg = cJSON_GetObjectItemCaseSensitive(m, "target");
-  if (cJSON_IsString(tg) && strcmp(tg->valuestring, "macro") != 0 && strcmp(tg->valuestring, "micro") != 0) {
-    /* another body's name, resolved against the room's robot when applied */
+  if (cJSON_IsString(tg) && strcmp(tg->valuestring, "macro") != 0 && strcmp(tg->valuestring, "micro") != 0) {   /* a body */
     size_t len = strlen(tg->valuestring);
-    if (len == 0 || len >= sizeof d->body) return fail(e, CERR_OUT_OF_RANGE, "target", "expected macro, micro or a body's name "
-                                                       "of at most %zu characters", sizeof d->body - 1);
+    if (len == 0 || len >= sizeof d->body)
+      return fail(e, CERR_OUT_OF_RANGE, "target", "expected macro, micro or a body's name of at most %zu characters", sizeof d->body - 1);
     memcpy(d->body, tg->valuestring, len + 1);
     target = -1;
   } else if (read_enum(tg, "target", stage_names, &target, e)) {
@@ -320,8 +319,7 @@ static int parse_disturbance(const cJSON *m, const CommandLimits *lim, Command *
   d->kind = (DistKind)kind;
   d->target = target;
   /* F, mean, sigma: [fx, fy, tau] or the full wrench [fx, fy, fz, mx, my, mz] (3-D rooms) */
-  const cJSON *first = cJSON_GetObjectItemCaseSensitive(m, kind == DIST_GUST ? "mean" : "F");
-  d->six = cJSON_IsArray(first) && cJSON_GetArraySize(first) == 6;
+  d->six = cJSON_GetArraySize(cJSON_GetObjectItemCaseSensitive(m, kind == DIST_GUST ? "mean" : "F")) == 6;
   int axes = d->six ? 6 : 3;
 
   const cJSON *it = cJSON_GetObjectItemCaseSensitive(m, "delay");
@@ -383,9 +381,9 @@ static int parse_disturbance(const cJSON *m, const CommandLimits *lim, Command *
   }
   /* what the simulator would refuse, refused here with the same message */
   Disturbance tmp;
-  DistSpec probe = *d;
+  DistSpec probe = *d;   /* a body by name is the room's to resolve */
   char err[200];
-  probe.target = d->body[0] ? DIST_MACRO : d->target;   /* the body is the room's to resolve */
+  if (d->body[0]) probe.target = DIST_MACRO;
   if (codec_dist_build(&probe, 0.0, &tmp, err, sizeof err))
     return fail(e, CERR_OUT_OF_RANGE, "", "%s", err);
   return 0;

@@ -308,64 +308,6 @@ static int read_gust(const cJSON *obj, const char *path, Disturbance *d, char *e
   return 0;
 }
 
-/* "rows": [[t, fx, fy, tau], ...] (m = 3) or [[t, fx, fy, fz, mx, my, mz], ...] (m = 6) into a
- * heap record */
-static int read_rows(const cJSON *rows, const char *path, int m, ForceSeries *fs, char *err,
-                     size_t errlen) {
-  size_t n, i = 0;
-  if (!cJSON_IsArray(rows) || cJSON_GetArraySize(rows) < 1) {
-    codec_errorf(err, errlen, "%s: expected a non-empty array of %s rows", path,
-                 m == 6 ? "[t, fx, fy, fz, mx, my, mz]" : "[t, fx, fy, tau]");
-    return -1;
-  }
-  n = (size_t)cJSON_GetArraySize(rows);
-  fs->t = malloc(n * sizeof *fs->t);
-  fs->F = malloc((size_t)m * n * sizeof *fs->F);
-  fs->n = 0;
-  fs->m = m;
-  if (!fs->t || !fs->F) {
-    codec_errorf(err, errlen, "%s: out of memory", path);
-    goto fail;
-  }
-  for (const cJSON *c = rows->child; c; c = c->next, i++) {
-    double v[1 + DIST_MAX_AXES];
-    char p[128];
-    codec_errorf(p, sizeof p, "%s[%zu]", path, i);
-    if (codec_read_numbers(c, p, v, m + 1, err, errlen)) goto fail;
-    if (i > 0 && v[0] < fs->t[i - 1]) {
-      codec_errorf(err, errlen, "%s: time goes backwards (%g after %g)", p, v[0], fs->t[i - 1]);
-      goto fail;
-    }
-    fs->t[i] = v[0];
-    memcpy(&fs->F[(size_t)m * i], &v[1], (size_t)m * sizeof v[1]);
-  }
-  fs->n = n;
-  return 0;
-fail:
-  forceseries_free(fs);
-  return -1;
-}
-
-static int read_csv_file(const char *file, const char *path, const char *base_dir, int m,
-                         ForceSeries *fs, char *err, size_t errlen) {
-  char full[4096], msg[512], *text = NULL;
-  size_t len = 0;
-  int rc;
-  if (file[0] == '/' || !base_dir || !base_dir[0]) codec_errorf(full, sizeof full, "%s", file);
-  else codec_errorf(full, sizeof full, "%s/%s", base_dir, file);
-  if (codec_read_file(full, file, &text, &len, msg, sizeof msg)) {
-    codec_errorf(err, errlen, "%s: %s", path, msg);
-    return -1;
-  }
-  rc = forceseries_parse(text, len, m, fs, msg, sizeof msg);
-  free(text);
-  if (rc) {
-    codec_errorf(err, errlen, "%s: '%s': %s", path, file, msg);
-    return -1;
-  }
-  return 0;
-}
-
 /* the target: macro or micro; with a robot any body's name (macro, micro: bodies 0, 1) */
 static int read_target(const cJSON *obj, const char *path, const Robot *r, int *target, char *err, size_t errlen) {
   const char *name;
@@ -461,10 +403,10 @@ int codec_body_disturbance_from_json(const cJSON *obj, const char *path, const c
     }
     if (rows) {
       codec_errorf(p, sizeof p, "%s.rows", path);
-      if (read_rows(rows, p, dist_axes(d), &d->csv, err, errlen)) return -1;
+      if (codec_force_rows_from_json(rows, p, dist_axes(d), &d->csv, err, errlen)) return -1;
     } else {
       codec_errorf(p, sizeof p, "%s.file", path);
-      if (read_csv_file(file, p, base_dir, dist_axes(d), &d->csv, err, errlen)) return -1;
+      if (codec_force_file_read(file, p, base_dir, dist_axes(d), &d->csv, err, errlen)) return -1;
     }
     break;
   }
