@@ -425,6 +425,39 @@ static void test_dist_check(void **state) {
   }
 }
 
+/* the full wrench: a record of 6 components, a step of 6, a gust of 6 axes in x, y, z, mx, my, mz order */
+static void test_full_wrench(void **state) {
+  (void)state;
+  ForceSeries fs;
+  char err[256];
+  const char *text = "t,fx,fy,fz,mx,my,mz\n0,0,0,0,0,0,0\n2,2,4,6,8,10,12\n";
+  if (forceseries_parse(text, strlen(text), 6, &fs, err, sizeof err) != 0) fail_msg("%s", err);
+  assert_int_equal(fs.n, 2);
+  assert_int_equal(fs.m, 6);
+  Disturbance d = {.kind = DIST_CSV, .six = 1, .scale = 2, .csv = fs};
+  double F[DIST_MAX_AXES];
+  assert_int_equal(dist_check(&d, err, sizeof err), 0);
+  dist_eval(&d, 1.0, F);
+  for (int j = 0; j < 6; j++) assert_true(F[j] == 2.0 * (j + 1));
+  d.six = 0;   /* a 6-component record on a 3-component disturbance */
+  assert_int_equal(dist_check(&d, err, sizeof err), -1);
+  assert_non_null(strstr(err, "6 components per row"));
+  forceseries_free(&fs);
+  assert_int_equal(forceseries_parse("0,1,2,3\n", 8, 6, &fs, err, sizeof err), -1);
+  assert_non_null(strstr(err, "expected 7 numbers t,fx,fy,fz,mx,my,mz"));
+  Disturbance s = {.kind = DIST_STEP, .six = 1, .start = 1, .F = {1, 2, 3, 4, 5, 6}};
+  dist_eval(&s, 2.0, F);
+  for (int j = 0; j < 6; j++) assert_true(F[j] == j + 1);
+  s.F[4] = NAN;
+  assert_int_equal(dist_check(&s, err, sizeof err), -1);
+  assert_non_null(strstr(err, "F[4]"));
+  double mean[6] = {0}, sigma[6] = {0, 0, 0, 0, 0, 3};
+  Gust g;
+  assert_int_equal(gust_synthesize(6, mean, sigma, 0.1, 0.01, 2.0, 8, 1, &g, err, sizeof err), 0);
+  assert_int_equal(g.n[5], 8);
+  assert_int_equal(g.n[2], 0);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(test_step),
@@ -433,6 +466,7 @@ int main(void) {
     cmocka_unit_test(test_sine),
     cmocka_unit_test(test_explicit_gust),
     cmocka_unit_test(test_paper_gust_check_values),
+    cmocka_unit_test(test_full_wrench),
     cmocka_unit_test(test_gust_synthesize_reproduces_paper_spectrum),
     cmocka_unit_test(test_gust_synthesize_amplitudes_and_phases),
     cmocka_unit_test(test_gust_synthesize_statistics),
