@@ -9,6 +9,7 @@
 #include "cli/spatial_runner.h"
 #include "cli/cli_catenary.h"
 #include "cli/cli_wind.h"
+#include "cli/spatial_csv.h"
 #include "cli/summary.h"
 #include "cli/svg.h"
 #include "codec/codec.h"
@@ -118,24 +119,6 @@ static FILE *open_out(const char *dir, const char *name) {
   return f;
 }
 
-static double norm3(const double x[3]) { return sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]); }
-
-static void header(FILE *f, const Robot *r) {
-  fputs("t_s", f);
-  for (int j = 0; j < r->n_bodies; j++) {
-    const char *b = r->body[j].name;
-    fprintf(f, ",%s.x_m,%s.y_m,%s.z_m,%s.qw,%s.qx,%s.qy,%s.qz,%s.roll_deg,%s.pitch_deg,%s.yaw_deg,"
-               "%s.x_d_m,%s.y_d_m,%s.z_d_m,%s.pos_err_mm,%s.rot_err_deg",
-            b, b, b, b, b, b, b, b, b, b, b, b, b, b, b);
-  }
-  for (int i = 0; i < r->n_cables; i++) fprintf(f, ",tau%d_N", i);
-  static const char *const wrench[6] = {"F_x_N", "F_y_N", "F_z_N", "M_x_Nm", "M_y_Nm", "M_z_Nm"};
-  for (int j = 0; j < r->n_bodies; j++)   /* the disturbance: [fx, fy, mz] in 2-D, all six in 3-D */
-    for (int k = 0; k < 6; k++) if (r->dim == 3 || k < 2 || k == 5) fprintf(f, ",%s.%s", r->body[j].name, wrench[k]);
-  catcsv_header(f, r);
-  fputc('\n', f);
-}
-
 /* a run.csv row, and the errors and tensions kept for the figures */
 typedef struct Rows {
   FILE *csv;
@@ -144,32 +127,12 @@ typedef struct Rows {
   double *t, *pe, *re, *tau, *tb;   /* tb: T_B per cable (0 for rigid ones) */
 } Rows;
 
-/* one run.csv row of fr; its 3-D errors (mm) and rotation errors (deg) per body into pe, re
- * (NULL: not kept) */
-static void write_row(FILE *f, const Robot *r, const SpatialFrame *fr, double *pe_out, double *re_out) {
-  fprintf(f, "%.15g", fr->t);
-  for (int j = 0; j < r->n_bodies; j++) {
-    double eul[3], pe = norm3(fr->err_pos[j]) * 1e3, re = norm3(fr->err_rot[j]) * RAD2DEG;
-    spatial_quat_to_euler(fr->q[j], eul);
-    fprintf(f, ",%.15g,%.15g,%.15g,%.15g,%.15g,%.15g,%.15g,%.15g,%.15g,%.15g,%.15g,%.15g,%.15g,%.15g,%.15g",
-            fr->p[j][0], fr->p[j][1], fr->p[j][2], fr->q[j][0], fr->q[j][1], fr->q[j][2], fr->q[j][3],
-            eul[0] * RAD2DEG, eul[1] * RAD2DEG, eul[2] * RAD2DEG, fr->p_des[j][0], fr->p_des[j][1], fr->p_des[j][2], pe, re);
-    if (pe_out) pe_out[j] = pe;
-    if (re_out) re_out[j] = re;
-  }
-  for (int i = 0; i < r->n_cables; i++) fprintf(f, ",%.15g", fr->tau[i]);
-  for (int j = 0; j < r->n_bodies; j++)
-    for (int k = 0; k < 6; k++) if (r->dim == 3 || k < 2 || k == 5) fprintf(f, ",%.15g", fr->F_ext[j][k]);
-  catcsv_row(f, r, fr);
-  fputc('\n', f);
-}
-
 static int sample(void *user, const SpatialFrame *fr) {
   Rows *w = user;
   const Robot *r = w->r;
   if (w->k >= w->n) return -1;
   w->t[w->k] = fr->t;
-  write_row(w->csv, r, fr, w->pe + w->k * r->n_bodies, w->re + w->k * r->n_bodies);
+  cli_spatial_csv_write(w->csv, r, fr, w->pe + w->k * r->n_bodies, w->re + w->k * r->n_bodies);
   memcpy(w->tau + w->k * r->n_cables, fr->tau, sizeof(double) * (size_t)r->n_cables);
   for (int i = 0; i < r->n_cables; i++) w->tb[w->k * r->n_cables + i] = fr->cat[i].T_B;
   w->k++;
@@ -273,7 +236,7 @@ int cli_run_spatial(int argc, char **argv) {
   Rows rows = {csv, r, 0, n, t, pe, re, tau, tb};
   SrunnerCat cat;
   SrunnerHooks hooks = {.row = sample, .user = &rows, .cat = &cat};
-  header(csv, r);
+  cli_spatial_csv_header(csv, r);
   if (srunner_run(def, &hooks, &sum) == RUNNER_SETUP_FAILED) {
     fprintf(stderr, "mmsim run: solver failure: %s\n", sum.message);
     rc = 3;
@@ -351,13 +314,6 @@ static cJSON *nums(const double *v, int n) {
   return a;
 }
 
-void cli_spatial_csv_header(FILE *f, const Robot *r) { header(f, r); }
-
-int cli_spatial_csv_row(FILE *f, const Robot *r, const SpatialFrame *fr) {
-  write_row(f, r, fr, NULL, NULL);
-  return ferror(f) ? -1 : 0;
-}
-
 /* ---- mmsim run --replay of a spatial room's recording --------------------------------------- */
 
 typedef struct ReplayRows {
@@ -369,7 +325,7 @@ typedef struct ReplayRows {
 
 static int replay_row(void *user, const SpatialFrame *fr) {
   ReplayRows *w = user;
-  write_row(w->csv, w->r, fr, NULL, NULL);
+  cli_spatial_csv_write(w->csv, w->r, fr, NULL, NULL);
   srunner_acc_sample(&w->acc, w->r, fr);
   w->n++;
   return ferror(w->csv) ? -1 : 0;
@@ -405,7 +361,7 @@ int cli_replay_spatial(const char *path, const char *out_dir, const Assertion *a
   rows.csv = csv;
   rows.r = &def->robot;
   srunner_acc_init(&rows.acc);
-  header(csv, &def->robot);
+  cli_spatial_csv_header(csv, &def->robot);
   SpatialSampler smp = {def->output_rate, 0, replay_row, &rows, 0};
   room_ssampler_restart(&smp, sim);
   while (!ended && (len = getline(&line, &cap, in)) > 0) {
