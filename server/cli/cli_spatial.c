@@ -8,6 +8,8 @@
 #include "cli/eigen.h"
 #include "cli/spatial_runner.h"
 #include "cli/cli_catenary.h"
+#include "cli/cli_wind.h"
+#include "cli/spatial_csv.h"
 #include "cli/summary.h"
 #include "cli/svg.h"
 #include "codec/codec.h"
@@ -33,14 +35,16 @@ typedef struct SpatialOpts {
   int eigen;                            /* --eigen: print the linearized loop's eigenvalues, no run */
   int n_assert;
   Assertion asserts[MAX_ASSERT];
+  CliWind wind;                         /* --wind-csv, --wind-scale, --wind-target */
 } SpatialOpts;
 
 static const char run_usage[] =
   "usage: mmsim run --scenario FILE [--duration S] [--rtol X] [--resolver pinv|feasible] [--out DIR]\n"
-  "                 [--assert 'KEY OP NUMBER']... [--eigen]\n"
+  "                 [--assert 'KEY OP NUMBER']... [--eigen] [--wind-csv FILE [--wind-scale K] [--wind-target BODY]]\n"
   "A spatial scenario (a dim-3 robot, or a dim-2 robot of another shape than the paper's): run.csv,\n"
   "summary.json and figures in --out (default out/<scenario name>). Keys as for planar runs;\n"
   "--eigen prints the eigenvalues of the closed loop linearized at rest at the start pose instead.\n"
+  "--wind-csv replays a record t,fx,fy,tau (dim 2) or t,fx,fy,fz,mx,my,mz (dim 3) on BODY (default body 0).\n"
   "docs/scenario.md.\n";
 static const char inverse_usage[] =
   "usage: mmsim inverse --scenario FILE --out DIR [--rate HZ]\n"
@@ -50,6 +54,7 @@ static const char inverse_usage[] =
 static int parse(int argc, char **argv, SpatialOpts *o, int inverse, double *rate) {
   memset(o, 0, sizeof *o);
   o->resolver = -1;
+  o->wind.scale = NAN;
   for (int i = 1; i < argc; i++) {
     const char *v;
     int r;
@@ -93,6 +98,10 @@ static int parse(int argc, char **argv, SpatialOpts *o, int inverse, double *rat
       o->n_assert++;
       continue;
     }
+    if (!inverse && (r = cli_wind_option(argc, argv, &i, &o->wind))) {
+      if (r < 0) return 2;
+      continue;
+    }
     fprintf(stderr, "mmsim %s: '%s' is not an option for spatial scenarios\n%s", argv[0], argv[i],
             inverse ? inverse_usage : run_usage);
     return 2;
@@ -110,22 +119,6 @@ static FILE *open_out(const char *dir, const char *name) {
   return f;
 }
 
-static double norm3(const double x[3]) { return sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]); }
-
-static void header(FILE *f, const Robot *r) {
-  fputs("t_s", f);
-  for (int j = 0; j < r->n_bodies; j++) {
-    const char *b = r->body[j].name;
-    fprintf(f, ",%s.x_m,%s.y_m,%s.z_m,%s.qw,%s.qx,%s.qy,%s.qz,%s.roll_deg,%s.pitch_deg,%s.yaw_deg,"
-               "%s.x_d_m,%s.y_d_m,%s.z_d_m,%s.pos_err_mm,%s.rot_err_deg",
-            b, b, b, b, b, b, b, b, b, b, b, b, b, b, b);
-  }
-  for (int i = 0; i < r->n_cables; i++) fprintf(f, ",tau%d_N", i);
-  for (int j = 0; j < r->n_bodies; j++) fprintf(f, ",%s.F_x_N,%s.F_y_N,%s.M_z_Nm", r->body[j].name, r->body[j].name, r->body[j].name);
-  catcsv_header(f, r);
-  fputc('\n', f);
-}
-
 /* a run.csv row, and the errors and tensions kept for the figures */
 typedef struct Rows {
   FILE *csv;
@@ -134,31 +127,12 @@ typedef struct Rows {
   double *t, *pe, *re, *tau, *tb;   /* tb: T_B per cable (0 for rigid ones) */
 } Rows;
 
-/* one run.csv row of fr; its 3-D errors (mm) and rotation errors (deg) per body into pe, re
- * (NULL: not kept) */
-static void write_row(FILE *f, const Robot *r, const SpatialFrame *fr, double *pe_out, double *re_out) {
-  fprintf(f, "%.15g", fr->t);
-  for (int j = 0; j < r->n_bodies; j++) {
-    double eul[3], pe = norm3(fr->err_pos[j]) * 1e3, re = norm3(fr->err_rot[j]) * RAD2DEG;
-    spatial_quat_to_euler(fr->q[j], eul);
-    fprintf(f, ",%.15g,%.15g,%.15g,%.15g,%.15g,%.15g,%.15g,%.15g,%.15g,%.15g,%.15g,%.15g,%.15g,%.15g,%.15g",
-            fr->p[j][0], fr->p[j][1], fr->p[j][2], fr->q[j][0], fr->q[j][1], fr->q[j][2], fr->q[j][3],
-            eul[0] * RAD2DEG, eul[1] * RAD2DEG, eul[2] * RAD2DEG, fr->p_des[j][0], fr->p_des[j][1], fr->p_des[j][2], pe, re);
-    if (pe_out) pe_out[j] = pe;
-    if (re_out) re_out[j] = re;
-  }
-  for (int i = 0; i < r->n_cables; i++) fprintf(f, ",%.15g", fr->tau[i]);
-  for (int j = 0; j < r->n_bodies; j++) fprintf(f, ",%.15g,%.15g,%.15g", fr->F_ext[j][0], fr->F_ext[j][1], fr->F_ext[j][5]);
-  catcsv_row(f, r, fr);
-  fputc('\n', f);
-}
-
 static int sample(void *user, const SpatialFrame *fr) {
   Rows *w = user;
   const Robot *r = w->r;
   if (w->k >= w->n) return -1;
   w->t[w->k] = fr->t;
-  write_row(w->csv, r, fr, w->pe + w->k * r->n_bodies, w->re + w->k * r->n_bodies);
+  cli_spatial_csv_write(w->csv, r, fr, w->pe + w->k * r->n_bodies, w->re + w->k * r->n_bodies);
   memcpy(w->tau + w->k * r->n_cables, fr->tau, sizeof(double) * (size_t)r->n_cables);
   for (int i = 0; i < r->n_cables; i++) w->tb[w->k * r->n_cables + i] = fr->cat[i].T_B;
   w->k++;
@@ -211,7 +185,7 @@ int cli_run_spatial(int argc, char **argv) {
   char err[2048], dir[4096];
   int rc = def ? parse(argc, argv, &o, 0, NULL) : 1;
   if (rc) goto done;
-  if (codec_load_spatial_scenario_file(o.scenario, def, err, sizeof err)) {
+  if (codec_load_spatial_scenario_file(o.scenario, def, err, sizeof err) || cli_wind_apply(&o.wind, def, err, sizeof err)) {
     fprintf(stderr, "mmsim run: %s\n", err);
     rc = 2;
     goto done;
@@ -262,7 +236,7 @@ int cli_run_spatial(int argc, char **argv) {
   Rows rows = {csv, r, 0, n, t, pe, re, tau, tb};
   SrunnerCat cat;
   SrunnerHooks hooks = {.row = sample, .user = &rows, .cat = &cat};
-  header(csv, r);
+  cli_spatial_csv_header(csv, r);
   if (srunner_run(def, &hooks, &sum) == RUNNER_SETUP_FAILED) {
     fprintf(stderr, "mmsim run: solver failure: %s\n", sum.message);
     rc = 3;
@@ -340,13 +314,6 @@ static cJSON *nums(const double *v, int n) {
   return a;
 }
 
-void cli_spatial_csv_header(FILE *f, const Robot *r) { header(f, r); }
-
-int cli_spatial_csv_row(FILE *f, const Robot *r, const SpatialFrame *fr) {
-  write_row(f, r, fr, NULL, NULL);
-  return ferror(f) ? -1 : 0;
-}
-
 /* ---- mmsim run --replay of a spatial room's recording --------------------------------------- */
 
 typedef struct ReplayRows {
@@ -358,7 +325,7 @@ typedef struct ReplayRows {
 
 static int replay_row(void *user, const SpatialFrame *fr) {
   ReplayRows *w = user;
-  write_row(w->csv, w->r, fr, NULL, NULL);
+  cli_spatial_csv_write(w->csv, w->r, fr, NULL, NULL);
   srunner_acc_sample(&w->acc, w->r, fr);
   w->n++;
   return ferror(w->csv) ? -1 : 0;
@@ -394,7 +361,7 @@ int cli_replay_spatial(const char *path, const char *out_dir, const Assertion *a
   rows.csv = csv;
   rows.r = &def->robot;
   srunner_acc_init(&rows.acc);
-  header(csv, &def->robot);
+  cli_spatial_csv_header(csv, &def->robot);
   SpatialSampler smp = {def->output_rate, 0, replay_row, &rows, 0};
   room_ssampler_restart(&smp, sim);
   while (!ended && (len = getline(&line, &cap, in)) > 0) {
