@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The "Sky coverage" section of docs/findings.md (issue 24), from real runs of `mmsim workspace`:
-# the LAR's sky map of scenarios/workspace/lar-sky.json (all three checks), then the same robot
+# the LAR's sky map of scenarios/workspace/lar-sky.json (all three checks), the same on sagging
+# tethers (scenarios/workspace/lar-sky-catenary.json) beside it, then the rigid robot
 # over a wider sky (zenith 0-85 deg, static only) with its lift, winch radius and tether limits
 # varied, to see what extends the coverage. Prints markdown on stdout; scripts/report.sh appends it.
 # usage: scripts/report_workspace.sh PATH/TO/mmsim TMPDIR
@@ -15,6 +16,10 @@ say() { echo "report: $*" >&2; }
 say "mmsim workspace scenarios/workspace/lar-sky.json"
 "$mmsim" workspace scenarios/workspace/lar-sky.json --out "$tmp/sky" >"$tmp/sky.log" 2>&1 || {
   echo "report: mmsim workspace failed:" >&2; cat "$tmp/sky.log" >&2; exit 1; }
+
+say "mmsim workspace scenarios/workspace/lar-sky-catenary.json"
+"$mmsim" workspace scenarios/workspace/lar-sky-catenary.json --out "$tmp/skycat" >"$tmp/skycat.log" 2>&1 || {
+  echo "report: mmsim workspace (catenary) failed:" >&2; cat "$tmp/skycat.log" >&2; exit 1; }
 
 # the variants: a robot file and a scenario each, a 0-85 deg sky with static only
 python3 - "$PWD" "$tmp" <<'PY'
@@ -116,7 +121,46 @@ w(f"**Closed loop.** Holding each pose {g(spec['hold_s'])} s under the gust, the
   f"{g(e['worst'], 4)} mm at {at(e['worst_at'])}) and the CPM's {g(b['median'], 3)} mm (worst {g(b['worst'], 3)} mm): nearly the same "
   "everywhere, as expected of the rigid-cable model, which applies the commanded tensions exactly: the PD gains, not the "
   f"geometry, set the error (the gust's mean {g(gm, 3)} N over K_P {g(kp, 3)} N/m is {g(1e3 * gm / kp, 3)} mm). Where the cables' stiffness would matter (sag, stretch) the rigid model "
-  "cannot show it; the catenary tethers are the next step.\n")
+  "cannot show it: the sagging tethers below do.\n")
+# rigid vs sagging tethers: the same grid on robots/lar-catenary.json
+cat, SC = rows("skycat"), json.load(open(os.path.join(tmp, "skycat", "summary.json")))
+cok = [r for r in cat if r["status"] == "ok"]
+cfe = [r for r in cok if r["feasible"] == "1"]
+cin = [r for r in cok if num(r, "margin_N") is not None and num(r, "margin_N") >= 0]
+def pct(a, b): return g(100 * len(a) / max(len(b), 1), 3)
+w("**Rigid vs sagging tethers** (`mmsim workspace scenarios/workspace/lar-sky-catenary.json`: the same grid and checks on "
+  "`robots/lar-catenary.json`, the tethers as elastic catenaries of 0.215 kg/m, EA 1e7 N; the static tensions are the winch "
+  "tensions whose catenary end forces hold the robot at rest, the stiffness is each catenary's K_B at its locked length, the "
+  "closed loop runs the scenario's controller, which assumes rigid cables):\n")
+w("| | rigid tethers | sagging tethers |")
+w("| --- | --- | --- |")
+w(f"| wrench-feasible (tension LP) | {len(feas)} of {len(ok)} ({pct(feas, ok)} %) | {len(cfe)} of {len(cok)} ({pct(cfe, cok)} %) |")
+w(f"| pseudo-inverse within bounds | {len(inside)} ({pct(inside, ok)} %) | {len(cin)} ({pct(cin, cok)} %) |")
+for key, label, scale, d in (("tau_max_N", "highest tension, worst (N)", 1, 4), ("margin_N", "margin, worst (N)", 1, 4),
+                             ("k_trans_min_N_per_m", "k_trans min: median / worst (N/m)", 1, 3),
+                             ("compliance_los_m_per_kN", "compliance along the line of sight: median / worst (mm/kN)", 1e3, 3),
+                             ("pos_err_max_mm", "LCM error max: median / worst (mm)", 1, 4),
+                             ("below_pos_err_max_mm", "CPM error max: median / worst (mm)", 1, 3)):
+    def cell(Sm):
+        f = Sm.get(key) or {}
+        if f.get("worst") is None: return "n/a"
+        if key in ("tau_max_N", "margin_N"): return f"{g(scale * f['worst'], d)} at {at(f.get('worst_at'))}"
+        return f"{g(scale * f['median'], d)} / {g(scale * f['worst'], d)} ({at(f.get('worst_at'))})"
+    w(f"| {label} | {cell(S)} | {cell(SC)} |")
+h0 = [r for r in sky if float(r["zenith_deg"]) == 0][0]; c0 = [r for r in cat if float(r["zenith_deg"]) == 0][0]
+czf = by_zenith("feasible", cok); cz_in = by_zenith("margin_N", cok)
+zbad = min((z for z in czf if min(czf[z]) < 1), default=None)
+zpin = min((z for z in cz_in if min(cz_in[z]) < 0), default=None)
+w("")
+w(f"At the zenith the tethers' pseudo-inverse tension rises from {g(num(h0, 'tau_max_N'), 5)} N (rigid) to "
+  f"{g(num(c0, 'tau_max_N'), 5)} N (sagging: each tether also carries its own weight to the LCM), and the LCM's smallest "
+  f"stiffness falls from {g(num(h0, 'k_trans_min_N_per_m'), 4)} to {g(num(c0, 'k_trans_min_N_per_m'), 4)} N/m: a tether sagging "
+  "under a few kN is far softer than its EA/L. "
+  + (f"With sag, points stop being wrench-feasible from zenith {g(zbad)}° (a tether's least tension that holds it, T_min, "
+     "rises with its horizontal span, and the LP keeps each at 1.25 T_min or more)" if zbad is not None else "With sag the whole sky stays wrench-feasible")
+  + (f"; the pseudo-inverse leaves the bounds from zenith {g(zpin)}° (a slack tether)" if zpin is not None else "")
+  + ". The closed-loop errors are those of a PD that assumes straight cables on the catenary plant; "
+  "`cable_model: robot` in the scenario's `controller` compensates the sag in the tension distribution (issue 23).\n")
 # the variants
 names = json.load(open(os.path.join(tmp, "variants.json")))
 labels = {"base": "as shipped", "lift-0.9": "lift × 0.9", "lift-1.5": "lift × 1.5", "lift-2": "lift × 2",

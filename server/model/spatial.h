@@ -158,13 +158,16 @@ void spatial_wrench_matrix(const Robot *r, const SpatialData *d, double *W);
 /* Statics with the winches locked (spatial_stiff.c, docs/workspace.md). The 3x3 end stiffnesses
  * of cable i at rest under tension tau: KB = dF_B/du, KA = dF_A/du, u = B - A, where F_B and F_A
  * are the forces the attached body and the anchor apply on the cable at B and A (the residual's
- * sign: spatial_static_load's end forces plus +tau S at B, -tau S at A). One function per cable
- * model; a rigid cable's tension changes by EA / L per metre of stretch (cable[i].EA; 0 gives the
- * geometric part alone). Needs spatial_kinematics. */
+ * sign: spatial_static_load's end forces plus +tau S at B, -tau S at A; for a catenary minus
+ * Irvine's end forces, model/catenary.h). One case per cable model: a rigid cable's tension
+ * changes by EA / L per metre of stretch (cable[i].EA; 0 gives the geometric part alone); a
+ * catenary (solved for the winch tension tau) keeps its unstretched length: KB = -K_B of
+ * catenary_stiffness, KA = -KB (NaN when it does not solve). Needs spatial_kinematics. */
 void spatial_cable_stiffness(const Robot *r, const SpatialData *d, int i, double tau, double KB[9], double KA[9]);
 
 /* K = d res / d x at the pose in d, res = static load + W tau (spatial_static_load,
- * spatial_wrench_matrix), x = [dp; dtheta] per body (world frame; a small rotation dtheta turns
+ * spatial_wrench_matrix; a catenary cable's rod terms replaced by its end forces, as in
+ * spatial_cat.h's plant), x = [dp; dtheta] per body (world frame; a small rotation dtheta turns
  * R into exp([dtheta]x) R), each cable's tension following spatial_cable_stiffness from tau.
  * K is row-major n x n, n = 6 n_bodies; an equilibrium is stable where K is positive definite
  * (the wrench on the bodies is -K x). Needs spatial_kinematics. */

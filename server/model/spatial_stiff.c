@@ -1,10 +1,13 @@
 /* The stiffness of a spatial robot at rest with its winches locked (docs/workspace.md,
  * "Stiffness"): the derivative of the static residual r = static load + W tau with respect to
  * small displacements of the bodies, each cable's tension following its cable model. One
- * function per cable model gives the 3x3 end stiffness (spatial_cable_stiffness); the assembly
- * over bodies is the same for every model. */
+ * function per cable model gives the end forces and the 3x3 end stiffnesses (cable_ends: rigid
+ * rods with EA, Irvine's catenary at fixed L0); the assembly over bodies is the same for every
+ * model. */
+#include "model/catenary.h"
 #include "model/spatial.h"
 
+#include <math.h>
 #include <string.h>
 
 static inline double dot3(const double u[3], const double w[3]) { return u[0] * w[0] + u[1] * w[1] + u[2] * w[2]; }
@@ -34,12 +37,35 @@ static void rigid_stiffness(const Robot *r, const SpatialData *d, int i, double 
     }
 }
 
-void spatial_cable_stiffness(const Robot *r, const SpatialData *d, int i, double tau, double KB[9], double KA[9]) {
-  /* the cable models: rigid (EA for the locked winch); a new model adds its case here */
-  rigid_stiffness(r, d, i, tau, KB, KA);
+/* a catenary cable at rest (model/catenary.h) under winch tension tau (a push: slack at T_min),
+ * solved from the chord: the residual's F_B = -(Irvine's force on the body), F_A = -(the force
+ * on the anchor); with the winch locked its unstretched length is held, so KB = -K_B of
+ * catenary_stiffness and, F_A + F_B = w L0 e_z being constant, KA = -KB. A catenary that does
+ * not solve gives NaN (the stiffness is then singular, not a number). */
+static void catenary_ends(const Robot *r, const SpatialData *d, int i, double tau, double FB[3], double FA[3],
+                          double KB[9], double KA[9]) {
+  const RobotCable *c = &r->cable[i];
+  double ex[3], ez[3], x, z, gn = sqrt(dot3(r->gravity, r->gravity)), K[9], fa[3], fb[3];
+  CatenarySol sol;
+  catenary_frame(d->A[i], d->B[i], r->gravity, ex, ez, &x, &z);
+  if (catenary_solve(x, z, c->rho * gn, c->EA, tau > 0.0 ? tau : 0.0, NULL, &sol)) {
+    for (int k = 0; k < 9; k++) KB[k] = KA[k] = NAN;
+    for (int k = 0; k < 3; k++) FB[k] = FA[k] = NAN;
+    return;
+  }
+  catenary_forces(&sol, ex, ez, fa, fb);
+  catenary_stiffness(&sol, ex, ez, K);
+  for (int k = 0; k < 9; k++) {
+    KB[k] = -K[k];
+    KA[k] = K[k];
+  }
+  for (int k = 0; k < 3; k++) {
+    FB[k] = -fb[k];
+    FA[k] = -fa[k];
+  }
 }
 
-/* the end forces F_B, F_A of cable i at rest under tension tau (residual sign, as above) */
+/* the end forces F_B, F_A of rigid cable i at rest under tension tau (residual sign, as above) */
 static void end_forces(const Robot *r, const SpatialData *d, int i, double tau, double FB[3], double FA[3]) {
   const double *S = d->S[i];
   double G[3], m = r->cable[i].rho * d->L[i];
@@ -49,6 +75,22 @@ static void end_forces(const Robot *r, const SpatialData *d, int i, double tau, 
     FB[k] = 0.5 * (G[k] + S[k] * GS) + tau * S[k];
     FA[k] = 0.5 * (G[k] - S[k] * GS) - tau * S[k];
   }
+}
+
+/* the end forces and end stiffnesses of cable i by its model: one case per cable model */
+static void cable_ends(const Robot *r, const SpatialData *d, int i, double tau, double FB[3], double FA[3], double KB[9],
+                       double KA[9]) {
+  if (r->cable[i].model == ROBOT_CABLE_CATENARY) {
+    catenary_ends(r, d, i, tau, FB, FA, KB, KA);
+    return;
+  }
+  rigid_stiffness(r, d, i, tau, KB, KA);
+  end_forces(r, d, i, tau, FB, FA);
+}
+
+void spatial_cable_stiffness(const Robot *r, const SpatialData *d, int i, double tau, double KB[9], double KA[9]) {
+  double FB[3], FA[3];
+  cable_ends(r, d, i, tau, FB, FA, KB, KA);
 }
 
 /* [a]x [b]x, row-major */
@@ -91,8 +133,7 @@ void spatial_stiffness(const Robot *r, const SpatialData *d, const double *tau, 
   for (int i = 0; i < r->n_cables; i++) {
     const RobotCable *c = &r->cable[i];
     double KB[9], KA[9], FB[3], FA[3], M[9];
-    spatial_cable_stiffness(r, d, i, tau[i], KB, KA);
-    end_forces(r, d, i, tau[i], FB, FA);
+    cable_ends(r, d, i, tau[i], FB, FA, KB, KA);
     /* du = T_B x_b - T_A x_a; the body feels [F; r x F] at B, the anchor at A */
     add_end(K, n, c->body, d->rB[i], c->body, d->rB[i], KB, 1.0);
     cross_cross(FB, d->rB[i], M);

@@ -2,6 +2,8 @@
  * (spatial_ctrl.h): the paper's Fig. 15 scheme in 3-D. */
 #include "sim/spatial_ctrl.h"
 
+#include "model/spatial_cat.h"
+
 #include <math.h>
 #include <string.h>
 
@@ -10,6 +12,7 @@ int sctl_init(SctlWork *w, const Robot *r) {
   w->n_rows = spatial_dof_rows(r, w->rows);
   /* each cable weighted by the span of its own limits, not of the bounds a tau_min raises */
   for (int i = 0; i < r->n_cables; i++) w->weight[i] = 1.0 / (r->cable[i].tau_max - r->cable[i].tau_min);
+  w->n_cat = spatial_cat_count(r);
   w->lp = tlp_create(w->n_rows, r->n_cables);
   return w->lp ? 0 : -1;
 }
@@ -63,15 +66,16 @@ static void pack_rows(SctlWork *w, int nc) {
 /* tau = -W_r^T (W_r W_r^T)^-1 wrench_r: the least-norm tensions whose wrench -W tau is the one
  * asked (the paper's pseudo-inverse scheme, Fig. 15, with W for J_t^T); the factor of
  * W_r W_r^T is kept for the next wrench at the same pose */
-static int min_norm(SctlWork *w, int nc, const double *wrench, double *tau) {
+static int min_norm_on(SctlWork *w, const double *Wr, double *N, int *factored, int nc, const double *wrench,
+                       double *tau) {
   int n = w->n_rows;
-  if (!w->factored) {
+  if (!*factored) {
     /* the lower triangle, four entries of a column at a time (each summed in cable order) */
     for (int a = 0; a < n; a++) {
-      const double *x = w->Wr + a * nc;
+      const double *x = Wr + a * nc;
       int b = a;
       for (; b + 3 < n; b += 4) {
-        const double *y0 = w->Wr + b * nc, *y1 = y0 + nc, *y2 = y1 + nc, *y3 = y2 + nc;
+        const double *y0 = Wr + b * nc, *y1 = y0 + nc, *y2 = y1 + nc, *y3 = y2 + nc;
         double v0 = 0, v1 = 0, v2 = 0, v3 = 0;
         for (int i = 0; i < nc; i++) {
           v0 += x[i] * y0[i];
@@ -79,29 +83,33 @@ static int min_norm(SctlWork *w, int nc, const double *wrench, double *tau) {
           v2 += x[i] * y2[i];
           v3 += x[i] * y3[i];
         }
-        w->N[b + n * a] = v0;
-        w->N[b + 1 + n * a] = v1;
-        w->N[b + 2 + n * a] = v2;
-        w->N[b + 3 + n * a] = v3;
+        N[b + n * a] = v0;
+        N[b + 1 + n * a] = v1;
+        N[b + 2 + n * a] = v2;
+        N[b + 3 + n * a] = v3;
       }
       for (; b < n; b++) {
-        const double *y = w->Wr + b * nc;
+        const double *y = Wr + b * nc;
         double v = 0;
         for (int i = 0; i < nc; i++) v += x[i] * y[i];
-        w->N[b + n * a] = v;
+        N[b + n * a] = v;
       }
     }
-    if (cholesky(w->N, n)) return -1;
-    w->factored = 1;
+    if (cholesky(N, n)) return -1;
+    *factored = 1;
   }
   for (int a = 0; a < n; a++) w->y[a] = -wrench[w->rows[a]];
-  cholesky_solve(w->N, n, w->y);
+  cholesky_solve(N, n, w->y);
   for (int i = 0; i < nc; i++) {
     double v = 0;
-    for (int a = 0; a < n; a++) v += w->Wr[a * nc + i] * w->y[a];
+    for (int a = 0; a < n; a++) v += Wr[a * nc + i] * w->y[a];
     tau[i] = v;
   }
   return 0;
+}
+
+static int min_norm(SctlWork *w, int nc, const double *wrench, double *tau) {
+  return min_norm_on(w, w->Wr, w->N, &w->factored, nc, wrench, tau);
 }
 
 int sctl_min_norm(const Robot *r, const SpatialData *d, const double *wrench, SctlWork *w, double *tau) {
@@ -183,6 +191,67 @@ static void law_wrench(const Robot *r, const SpatialData *d, const SpatialGains 
   }
 }
 
+/* tau for the asked wrench with the resolver on the map Wr (its Gram factor N): the tension LP
+ * within w->lo, w->hi, or the least-norm tensions; 1 if the resolver failed */
+static int resolve(SctlWork *w, int nc, const double *Wr, double *N, int *factored, SimResolver resolver,
+                   const double *wrench, double *tau, unsigned char *infeasible) {
+  if (resolver != SIM_RESOLVER_FEASIBLE) return min_norm_on(w, Wr, N, factored, nc, wrench, tau) != 0;
+  for (int a = 0; a < w->n_rows; a++) w->b[a] = -wrench[w->rows[a]];
+  int rc = tlp_solve(w->lp, Wr, w->b, w->lo, w->hi, w->weight, tau);
+  *infeasible = rc == 1;
+  return rc < 0;
+}
+
+#define SCTL_NEWTON_MAX 8        /* Newton steps of cable_model robot */
+#define SCTL_NEWTON_TOL 1e-10    /* converged: max row error <= this times the largest asked row */
+#define SCTL_NEWTON_ACCEPT 1e-6  /* else held to the tension LP's own accuracy (tension_lp.h) */
+
+/* cable_model robot: the tensions whose cables, each by its own model, deliver the asked wrench
+ * (model/cable_deliver.h), by Newton from the straight-cable solution in tau: each step is the
+ * resolver on the linearized map delivered(tau_k) + D (tau - tau_k) = wrench, so the LP keeps its
+ * bounds and the pseudo-inverse its least-norm choice. A Newton that does not reach the wrench
+ * (slack catenaries, a singular linearized map, the LP out of bounds) keeps its last tensions
+ * and sets *infeasible. 0 ok; -1 when a catenary did not solve. */
+static int robot_cables(const Robot *r, const SpatialData *d, SimResolver resolver, const double *wrench, SctlWork *w,
+                        double *tau, unsigned char *infeasible) {
+  int n = spatial_ndof(r), nc = r->n_cables, bad, cur = 0;
+  double scale = 0.0, err = INFINITY;
+  for (int a = 0; a < w->n_rows; a++) scale = fmax(scale, fabs(wrench[w->rows[a]]));
+  for (int k = 0;; k++) {
+    if (cdeliver_wrench(r, d, w->W, tau, k ? w->cat[1 - cur] : NULL, w->cat[cur], w->dw, w->D, &bad)) return -1;
+    err = 0.0;
+    for (int a = 0; a < w->n_rows; a++) err = fmax(err, fabs(wrench[w->rows[a]] - w->dw[w->rows[a]]));
+    if (err <= SCTL_NEWTON_TOL * scale) return 0;
+    if (k == SCTL_NEWTON_MAX || *infeasible) break;
+    for (int a = 0; a < n; a++) {
+      double v = wrench[a] - w->dw[a];
+      for (int i = 0; i < nc; i++) v += w->D[a * nc + i] * tau[i];
+      w->rhs[a] = v;
+    }
+    for (int a = 0; a < w->n_rows; a++)
+      for (int i = 0; i < nc; i++) w->Dr[a * nc + i] = -w->D[w->rows[a] * nc + i];
+    int factored = 0;
+    if (resolve(w, nc, w->Dr, w->Nd, &factored, resolver, w->rhs, tau, infeasible)) break;   /* tau untouched */
+    w->newton_steps = k + 1;
+    cur = 1 - cur;
+  }
+  if (!(err <= SCTL_NEWTON_ACCEPT * scale)) *infeasible = 1;
+  return 0;
+}
+
+#define SCTL_TAUT 1.25   /* a catenary's least tension under the LP, in T_min of its chord */
+
+/* cable_model robot, the tension LP: a catenary's lower bound at least SCTL_TAUT T_min (the
+ * least tension that holds it at this chord): below T_min a winch tension is a slack cable whose
+ * end forces no tension moves, and at T_min they move with an infinite slope (dL0/dtau, the
+ * fold), so Newton needs the LP's bounds a little above it. 0 ok, -1 if a catenary did not solve. */
+static int taut_bounds(const Robot *r, const SpatialData *d, SctlWork *w) {
+  int bad;
+  if (cdeliver_tmin(r, d, w->dw, &bad)) return -1;
+  for (int i = 0; i < r->n_cables; i++) w->lo[i] = fmax(w->lo[i], SCTL_TAUT * w->dw[i]);
+  return 0;
+}
+
 int sctl_control(const Robot *r, const SpatialData *d, const SpatialGains *gains, const SpatialController *ctl,
                  SimResolver resolver, const double *tau_pre, const SpatialTarget *des, SctlWork *w, SctlOut *out) {
   int nc = r->n_cables, failed = 0;
@@ -198,19 +267,19 @@ int sctl_control(const Robot *r, const SpatialData *d, const SpatialGains *gains
   law_wrench(r, d, gains, ctl, des, w, out->wrench);
   out->infeasible = 0;
   out->held = 0;
+  w->newton_steps = 0;
+  int robot = ctl->cable_model == SPATIAL_CABLES_ROBOT && w->n_cat;
   if (resolver == SIM_RESOLVER_FEASIBLE) {
     for (int i = 0; i < nc; i++) {
       const RobotCable *c = &r->cable[i];
       w->lo[i] = fmax(c->tau_min, tau_pre[c->body]);
       w->hi[i] = c->tau_max;
     }
-    for (int a = 0; a < w->n_rows; a++) w->b[a] = -out->wrench[w->rows[a]];
-    int rc = tlp_solve(w->lp, w->Wr, w->b, w->lo, w->hi, w->weight, out->tau_cmd);
-    failed = rc < 0;
-    out->infeasible = rc == 1;
-  } else {
-    failed = min_norm(w, nc, out->wrench, out->tau_cmd) != 0;
+    if (robot && taut_bounds(r, d, w)) return -1;
   }
+  failed = resolve(w, nc, w->Wr, w->N, &w->factored, resolver, out->wrench, out->tau_cmd, &out->infeasible);
+  if (!failed && robot)
+    failed = robot_cables(r, d, resolver, out->wrench, w, out->tau_cmd, &out->infeasible) != 0;
   if (ctl->law == SPATIAL_LAW_CTC) {
     /* a tension-distribution failure keeps the last feasible tensions (counted by the sim) */
     if (failed || out->infeasible) {

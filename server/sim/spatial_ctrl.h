@@ -7,6 +7,7 @@
 
 #include "sim/spatial_sim.h"
 #include "sim/tension_lp.h"
+#include "model/cable_deliver.h"
 
 /* Workspaces sized once; lp is made by sctl_init (NULL if the pinv resolver only). */
 typedef struct SctlWork {
@@ -26,6 +27,14 @@ typedef struct SctlWork {
   SpatialData dd;                                /* pd_ff: the desired state */
   double tau_last[ROBOT_MAX_CABLES];             /* ctc: the last feasible tensions */
   int have_last;
+  /* cable_model robot (catenary cables): the Newton on the delivered wrench (model/cable_deliver.h) */
+  int n_cat;
+  CatenarySol cat[2][ROBOT_MAX_CABLES];          /* the catenaries of the last two Newton iterates */
+  double D[ROBOT_MAX_DOF * ROBOT_MAX_CABLES];    /* d delivered / d tau, row-major n x n_cables */
+  double Dr[ROBOT_MAX_DOF * ROBOT_MAX_CABLES];   /* -D's rows the robot moves in (the resolver's matrix) */
+  double Nd[ROBOT_MAX_DOF * ROBOT_MAX_DOF];      /* Dr Dr^T's factor */
+  double dw[ROBOT_MAX_DOF], rhs[ROBOT_MAX_DOF];
+  int newton_steps;                              /* of the last call (0: rigid) */
   TensionLP *lp;
 } SctlWork;
 

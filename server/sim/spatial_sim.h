@@ -22,8 +22,13 @@ typedef struct SpatialGains {
  * ctc, computed torque M(q) (a_d + K_D e' + K_P e) + h(q, v) with K_P = omega_n^2 and
  * K_D = 2 zeta omega_n per body and axis (x, y, z, about x, y, z). */
 typedef enum SpatialLaw { SPATIAL_LAW_PD = 0, SPATIAL_LAW_PD_FF, SPATIAL_LAW_CTC } SpatialLaw;
+/* The cables the tension distribution assumes (issue 23): rigid, the straight rods of W (the
+ * default); robot, each cable by its own model (catenaries: the tensions whose end forces deliver
+ * the wrench, sim/spatial_ctrl.c). The same for a robot of rigid cables. */
+typedef enum SpatialCableModel { SPATIAL_CABLES_RIGID = 0, SPATIAL_CABLES_ROBOT } SpatialCableModel;
 typedef struct SpatialController {
   SpatialLaw law;
+  SpatialCableModel cable_model;
   double omega_n[ROBOT_MAX_BODIES][6];        /* rad/s, ctc only */
   double zeta[ROBOT_MAX_BODIES][6];           /* 1, ctc only */
 } SpatialController;

@@ -54,8 +54,9 @@ int statics_tensions(const SpatialDef *def, const SpatialData *d, SctlWork *w, S
     snprintf(err, errlen, "out of memory for the tension LP");
     return -1;
   }
-  /* at zero error and velocity the pd law asks the static load alone (sctl_control) */
-  const SpatialController pd = {.law = SPATIAL_LAW_PD};
+  /* at zero error and velocity the pd law asks the static load alone (sctl_control); the cables
+   * by their own models (catenaries: Newton from the straight-cable tensions, issue 24) */
+  const SpatialController pd = {.law = SPATIAL_LAW_PD, .cable_model = SPATIAL_CABLES_ROBOT};
   if (sctl_control(r, d, def->gains, &pd, def->resolver, def->tau_pre, &g, w, &o)) {
     snprintf(err, errlen, "the %s resolver failed (a singular pose)", def->resolver == SIM_RESOLVER_FEASIBLE ? "feasible" : "pinv");
     goto done;

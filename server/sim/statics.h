@@ -29,7 +29,9 @@ typedef struct StaticsTensions {
 
 /* The tensions holding the robot at rest at the pose of d (after statics_place): the
  * controller's own computation (sctl_control) at zero error and velocity, so the static load
- * alone, with def's resolver, gains and tau_pre; bounds lo = max(tau_min, tau_pre of the
+ * alone, with def's resolver, gains and tau_pre, and the robot's own cable models (cable_model
+ * robot: a catenary robot's tensions at the winches whose end forces hold it; the LP's
+ * feasibility on the map linearized there); bounds lo = max(tau_min, tau_pre of the
  * cable's body), hi = tau_max, as the feasible resolver has them. w is a workspace (its LP is
  * made and freed here, so that every pose is solved from scratch). 0 ok; -1 resolver failure
  * (singular W, LP failure, out of memory) with the reason in err. */
