@@ -442,5 +442,6 @@ python3 scripts/report_tethers.py "$mmsim" "$tmp" >>"$out.tmp"
 bash scripts/report_workspace.sh "$mmsim" "$tmp" >>"$out.tmp"
 # ---- control design (issue 23): scripts/report_control.sh -------------------------------------
 bash scripts/report_control.sh "$mmsim" "$tmp" >>"$out.tmp"
+bash scripts/report_cable_model.sh "$mmsim" "$tmp" >>"$out.tmp"
 mv "$out.tmp" "$out"
 say "wrote $out"

@@ -1,5 +1,5 @@
 /* set_controller (protocol/README.md): {"type": "set_controller", "controller": {"law": "pd" |
- * "pd_ff" | "ctc", "omega_n", "zeta"}}. The shape is checked here; the numbers per body are
+ * "pd_ff" | "ctc", "omega_n", "zeta", "cable_model": "rigid" | "robot"}}. The shape is checked here; the numbers per body are
  * read against the room's robot when the command is applied (codec_controller_from_json), since
  * the codec does not know the robot. */
 #include <stdio.h>
@@ -49,11 +49,15 @@ int codec_parse_controller_command(const cJSON *root, Command *out, CommandError
   if (!ctl) return codec_command_error(e, CERR_BAD_FIELD, "controller", "missing ({\"law\": \"pd\" | \"pd_ff\" | \"ctc\", ...})");
   if (!cJSON_IsObject(ctl)) return codec_command_error(e, CERR_BAD_FIELD, "controller", "expected an object");
   for (const cJSON *c = ctl->child; c; c = c->next)
-    if (strcmp(c->string, "law") && strcmp(c->string, "omega_n") && strcmp(c->string, "zeta")) {
+    if (strcmp(c->string, "law") && strcmp(c->string, "omega_n") && strcmp(c->string, "zeta") &&
+        strcmp(c->string, "cable_model")) {
       char got[48];
       snprintf(got, sizeof got, "controller.%.32s", c->string);
-      return codec_command_error(e, CERR_UNKNOWN_FIELD, got, "not a field of a controller (law, omega_n, zeta)");
+      return codec_command_error(e, CERR_UNKNOWN_FIELD, got, "not a field of a controller (law, omega_n, zeta, cable_model)");
     }
+  const cJSON *cm = cJSON_GetObjectItemCaseSensitive(ctl, "cable_model");
+  if (cm && !(cJSON_IsString(cm) && (strcmp(cm->valuestring, "rigid") == 0 || strcmp(cm->valuestring, "robot") == 0)))
+    return codec_command_error(e, CERR_BAD_FIELD, "controller.cable_model", "expected \"rigid\" or \"robot\"");
   const cJSON *law = cJSON_GetObjectItemCaseSensitive(ctl, "law");
   int known = 0;
   for (int i = 0; cJSON_IsString(law) && laws[i]; i++) known |= strcmp(law->valuestring, laws[i]) == 0;

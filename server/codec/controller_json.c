@@ -2,7 +2,8 @@
  * (docs/scenario.md, "Control laws"): {"law": "pd"}, {"law": "pd_ff"}, {"law": "ctc",
  * "omega_n": X, "zeta": Y} with X, Y a number (every body and axis), an array of the axes of
  * one body (x, y, angle in 2-D; x, y, z, about x, y, z in 3-D; every body) or an object keyed
- * by body names of such numbers or arrays. */
+ * by body names of such numbers or arrays; every law takes "cable_model": "rigid" (the default)
+ * or "robot" (the tension distribution on the robot's own cable models). */
 #include "codec/codec.h"
 
 #include <stdio.h>
@@ -51,7 +52,7 @@ static int read_gain_set(const cJSON *it, const char *path, const Robot *r, doub
 
 int codec_controller_from_json(const cJSON *obj, const char *path, const Robot *r, SpatialController *out, char *err,
                                size_t errlen) {
-  static const char *const keys[] = {"law", "omega_n", "zeta", NULL};
+  static const char *const keys[] = {"law", "omega_n", "zeta", "cable_model", NULL};
   SpatialController c;
   char p[128], msg[512];
   memset(&c, 0, sizeof c);
@@ -64,6 +65,14 @@ int codec_controller_from_json(const cJSON *obj, const char *path, const Robot *
   else if (strcmp(law->valuestring, "pd_ff") == 0) c.law = SPATIAL_LAW_PD_FF;
   else if (strcmp(law->valuestring, "ctc") == 0) c.law = SPATIAL_LAW_CTC;
   else return codec_errorf(err, errlen, "%s: expected \"pd\", \"pd_ff\" or \"ctc\" (got \"%.32s\")", p, law->valuestring);
+  const cJSON *cm = cJSON_GetObjectItemCaseSensitive(obj, "cable_model");
+  if (cm) {
+    snprintf(p, sizeof p, "%s.cable_model", path);
+    if (!cJSON_IsString(cm)) return codec_errorf(err, errlen, "%s: expected \"rigid\" or \"robot\"", p);
+    if (strcmp(cm->valuestring, "robot") == 0) c.cable_model = SPATIAL_CABLES_ROBOT;
+    else if (strcmp(cm->valuestring, "rigid") != 0)
+      return codec_errorf(err, errlen, "%s: expected \"rigid\" or \"robot\" (got \"%.32s\")", p, cm->valuestring);
+  }
   const cJSON *wn = cJSON_GetObjectItemCaseSensitive(obj, "omega_n"), *z = cJSON_GetObjectItemCaseSensitive(obj, "zeta");
   if (c.law != SPATIAL_LAW_CTC && (wn || z))
     return codec_errorf(err, errlen, "%s.%s: only the ctc law takes omega_n and zeta", path, wn ? "omega_n" : "zeta");
@@ -89,6 +98,8 @@ const char *codec_controller_law_name(SpatialLaw law) {
 cJSON *codec_controller_to_json(const Robot *r, const SpatialController *c) {
   cJSON *o = cJSON_CreateObject();
   int ok = o && cJSON_AddStringToObject(o, "law", codec_controller_law_name(c->law));
+  /* the default (rigid) is left out, so that a controller without the key writes as before */
+  if (ok && c->cable_model == SPATIAL_CABLES_ROBOT) ok = cJSON_AddStringToObject(o, "cable_model", "robot") != NULL;
   for (int s = 0; ok && c->law == SPATIAL_LAW_CTC && s < 2; s++) {
     cJSON *set = cJSON_AddObjectToObject(o, s ? "zeta" : "omega_n");
     ok = set != NULL;

@@ -11,6 +11,7 @@
 #include "spatial_fixture.h"
 
 #include <stdlib.h>
+#include <string.h>
 
 static void dtau_is_the_finite_difference(void **state) {
   (void)state;
@@ -211,6 +212,65 @@ static void robot_cables_deliver_the_commanded_wrench(void **state) {
     }
 }
 
+/* the scenario key: read, written back (the default left out), a wrong value named; on a robot of
+ * rigid cables robot is rigid bit for bit, on the LAR's catenaries a run under robot asks other
+ * tensions than under rigid and holds the LCM */
+static void cable_model_in_scenarios_and_runs(void **state) {
+  (void)state;
+  static SpatialDef def, rig;
+  char err[1024];
+  SpatialController c;
+  if (codec_load_spatial_scenario_file("scenarios/lar-spatial.json", &rig, err, sizeof err)) fail_msg("%s", err);
+  assert_int_equal(codec_controller_parse("{\"law\": \"pd\", \"cable_model\": \"robot\"}", &rig.robot, &c, err, sizeof err), 0);
+  assert_int_equal(c.cable_model, SPATIAL_CABLES_ROBOT);
+  cJSON *j = codec_controller_to_json(&rig.robot, &c);
+  char *t = cJSON_PrintUnformatted(j);
+  assert_string_equal(t, "{\"law\":\"pd\",\"cable_model\":\"robot\"}");
+  cJSON_free(t);
+  cJSON_Delete(j);
+  j = codec_controller_to_json(&rig.robot, &rig.ctrl);
+  t = cJSON_PrintUnformatted(j);
+  assert_string_equal(t, "{\"law\":\"pd\"}");
+  cJSON_free(t);
+  cJSON_Delete(j);
+  assert_int_equal(codec_controller_parse("{\"law\": \"pd\", \"cable_model\": \"sagging\"}", &rig.robot, &c, err, sizeof err), -1);
+  assert_non_null(strstr(err, "controller.cable_model"));
+  assert_int_equal(codec_controller_parse("{\"law\": \"ctc\", \"omega_n\": 1, \"zeta\": 1, \"cable_model\": \"rigid\"}", &rig.robot, &c, err, sizeof err), 0);
+  assert_int_equal(c.cable_model, SPATIAL_CABLES_RIGID);
+  /* rigid cables: robot changes nothing */
+  static SpatialDef rig2;
+  rig2 = rig;
+  rig2.ctrl.cable_model = SPATIAL_CABLES_ROBOT;
+  SpatialSim *a = ssim_create(&rig, err, sizeof err), *b = ssim_create(&rig2, err, sizeof err);
+  assert_non_null(a);
+  assert_non_null(b);
+  assert_int_equal(ssim_advance(a, 2.0), 0);
+  assert_int_equal(ssim_advance(b, 2.0), 0);
+  assert_memory_equal(ssim_frame(a)->p, ssim_frame(b)->p, sizeof ssim_frame(a)->p);
+  assert_memory_equal(ssim_frame(a)->tau, ssim_frame(b)->tau, sizeof ssim_frame(a)->tau);
+  ssim_destroy(a);
+  ssim_destroy(b);
+  /* catenaries: the run under robot asks other tensions and holds the LCM */
+  if (codec_load_spatial_scenario_file("scenarios/lar-catenary.json", &def, err, sizeof err)) fail_msg("%s", err);
+  static SpatialDef def2;
+  def2 = def;
+  def2.ctrl.cable_model = SPATIAL_CABLES_ROBOT;
+  a = ssim_create(&def, err, sizeof err);
+  b = ssim_create(&def2, err, sizeof err);
+  if (!a || !b) fail_msg("%s", err);
+  assert_int_equal(ssim_advance(a, 2.0), 0);
+  assert_int_equal(ssim_advance(b, 2.0), 0);
+  const SpatialFrame *fa = ssim_frame(a), *fb = ssim_frame(b);
+  double dt = 0, eb = 0;
+  for (int i = 0; i < def.robot.n_cables; i++) dt = fmax(dt, fabs(fa->tau_cmd[i] - fb->tau_cmd[i]));
+  for (int k = 0; k < 3; k++) eb = fmax(eb, fabs(fb->err_pos[0][k]));
+  print_message("at 2 s: tensions differ by up to %.1f N; the LCM's error under robot %.1f mm\n", dt, 1e3 * eb);
+  assert_true(dt > 1.0);
+  assert_true(eb < 0.5);
+  ssim_destroy(a);
+  ssim_destroy(b);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(dtau_is_the_finite_difference),
@@ -218,6 +278,7 @@ int main(void) {
     cmocka_unit_test(catenaries_deliver_load_less_the_residual),
     cmocka_unit_test(lar_catenary_static_tensions_hold_it),
     cmocka_unit_test(robot_cables_deliver_the_commanded_wrench),
+    cmocka_unit_test(cable_model_in_scenarios_and_runs),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

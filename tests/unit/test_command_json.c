@@ -146,6 +146,8 @@ static void test_members_land(void **state) {
   assert_int_equal(parse("{\"type\":\"set_controller\",\"controller\":{\"law\":\"ctc\",\"omega_n\":{\"LCM\":[1,2,3,4,5,6]},\"zeta\":0.5}}", &c, &e), 0);
   assert_int_equal(c.type, CMD_SET_CONTROLLER);
   assert_string_equal(c.u.controller, "{\"law\":\"ctc\",\"omega_n\":{\"LCM\":[1,2,3,4,5,6]},\"zeta\":0.5}");
+  assert_int_equal(parse("{\"type\":\"set_controller\",\"controller\":{\"law\":\"pd\",\"cable_model\":\"robot\"}}", &c, &e), 0);
+  assert_string_equal(c.u.controller, "{\"law\":\"pd\",\"cable_model\":\"robot\"}");
   assert_int_equal(parse("{\"type\":\"set_time_scale\",\"time_scale\":0}", &c, &e), 0);
   assert_close(c.u.time_scale, 0.0, 0);
   assert_int_equal(parse("{\"type\":\"ping\",\"id\":9007199254740991}", &c, &e), 0);
@@ -214,6 +216,8 @@ static const Bad bad[] = {
   {"{\"type\":\"set_controller\"}", CERR_BAD_FIELD, "controller"},
   {"{\"type\":\"set_controller\",\"controller\":{\"law\":\"lqr\"}}", CERR_BAD_FIELD, "controller.law"},
   {"{\"type\":\"set_controller\",\"controller\":{\"law\":\"ctc\",\"omega_n\":[1,2,3,4,5,6,7],\"zeta\":1}}", CERR_BAD_FIELD, "controller.omega_n"},
+  {"{\"type\":\"set_controller\",\"controller\":{\"law\":\"pd\",\"cable_model\":\"sagging\"}}", CERR_BAD_FIELD, "controller.cable_model"},
+  {"{\"type\":\"set_controller\",\"controller\":{\"law\":\"pd\",\"cable_model\":1}}", CERR_BAD_FIELD, "controller.cable_model"},
   {"{\"type\":\"set_controller\",\"controller\":{\"law\":\"ctc\",\"omega_n\":{\"A\":[1,\"x\"]},\"zeta\":1}}", CERR_BAD_FIELD, "controller.omega_n.A[1]"},
   {"{\"type\":\"set_controller\",\"controller\":{\"law\":\"pd\",\"kp\":1}}", CERR_UNKNOWN_FIELD, "controller.kp"},
   {"{\"type\":\"set_controller\",\"controller\":{\"law\":\"pd\"},\"x\":1}", CERR_UNKNOWN_FIELD, "x"},
