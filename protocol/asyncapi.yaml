@@ -100,6 +100,7 @@ components:
         $ref: './schema/event.json'
       examples:
         - payload: {"type": "event", "event": "gains_changed", "t": 5.1, "source": 7, "stage": "micro", "kp": [200000.0, 200000.0, 200000.0], "kd": [10000000.0, 10000000.0, 10000000.0]}
+        - payload: {"type": "event", "event": "controller_changed", "t": 9.0, "source": 7, "controller": {"law": "pd", "cable_model": "robot"}}
     ack:
       name: ack
       title: "ack: reply to an accepted command"
@@ -210,12 +211,13 @@ components:
         - payload: {"type": "set_resolver", "id": 12, "resolver": "feasible"}
     set_controller:
       name: set_controller
-      title: "set_controller: the control law of a room on the generic model"
+      title: "set_controller: the control law of a room on the generic model (announced as the event controller_changed)"
       schemaFormat: 'application/schema+json;version=draft-07'
       payload:
         $ref: './schema/set_controller.json'
       examples:
         - payload: {"type": "set_controller", "id": "ctl-1", "controller": {"law": "ctc", "omega_n": {"LCM": [1, 1, 1, 2, 2, 2], "CPM": 4}, "zeta": 1}}
+        - payload: {"type": "set_controller", "id": "ctl-2", "controller": {"law": "pd", "cable_model": "robot"}}
     get_state:
       name: get_state
       title: "get_state: ask for the latest state"

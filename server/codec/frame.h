@@ -68,7 +68,7 @@ typedef enum EventKind {
   EV_DISTURBANCE_ADDED, EV_DISTURBANCE_STARTED, EV_DISTURBANCE_ENDED, EV_DISTURBANCES_CLEARED,
   EV_GAINS_CHANGED, EV_PAUSED, EV_RESUMED, EV_RESET, EV_STEPPED, EV_TIME_SCALE_CHANGED,
   EV_TRAJECTORY_CHANGED, EV_RESOLVER_CHANGED, EV_SOLVER_ERROR, EV_END_OF_RUN, EV_STEP_PROGRESS,
-  EV_ROOM_CLOSING, EV_COUNT
+  EV_ROOM_CLOSING, EV_CONTROLLER_CHANGED, EV_COUNT
 } EventKind;
 
 /* One event; only the members its kind uses are read (see protocol/README.md). */
@@ -92,6 +92,7 @@ typedef struct Event {
   double time_scale;                  /* time_scale_changed */
   const Trajectory *traj;             /* trajectory_changed (absolute times, rad) */
   SimResolver resolver;               /* resolver_changed */
+  const char *controller;             /* controller_changed: the law set, compact JSON (set_controller's object) */
   const char *message;                /* solver_error */
   int lap;                            /* end_of_run: runs completed in the room */
   double step_target;                 /* step_progress: s the step is going to */

@@ -13,7 +13,7 @@ static const char *const event_names[EV_COUNT] = {
   "disturbance_added", "disturbance_started", "disturbance_ended", "disturbances_cleared",
   "gains_changed", "paused", "resumed", "reset", "stepped", "time_scale_changed",
   "trajectory_changed", "resolver_changed", "solver_error", "end_of_run", "step_progress",
-  "room_closing"};
+  "room_closing", "controller_changed"};
 
 const char *codec_event_name(EventKind k) { return (k >= 0 && k < EV_COUNT) ? event_names[k] : NULL; }
 
@@ -337,6 +337,10 @@ int codec_encode_event(char *buf, size_t cap, const Event *e) {
       break;
     case EV_RESOLVER_CHANGED:
       putf(&o, ",\"resolver\":\"%s\"", codec_resolver_name(e->resolver) ? codec_resolver_name(e->resolver) : "pinv");
+      break;
+    case EV_CONTROLLER_CHANGED:   /* the command's object, printed by cJSON when it was parsed */
+      puts_(&o, ",\"controller\":");
+      puts_(&o, e->controller ? e->controller : "null");
       break;
     case EV_SOLVER_ERROR:
       puts_(&o, ",\"message\":");

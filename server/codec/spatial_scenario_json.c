@@ -364,7 +364,8 @@ cJSON *codec_spatial_scenario_to_json(const SpatialDef *def) {
     /* the paper's shape keeps its controller so that it reads back onto this model */
     ModelParams p;
     char msg[256];
-    if (def->ctrl.law != SPATIAL_LAW_PD || (r->dim == 2 && codec_robot_params(r, &p, msg, sizeof msg) == 0))
+    if (def->ctrl.law != SPATIAL_LAW_PD || def->ctrl.cable_model != SPATIAL_CABLES_RIGID ||
+        (r->dim == 2 && codec_robot_params(r, &p, msg, sizeof msg) == 0))
       add(o, "controller", codec_controller_to_json(r, &def->ctrl), &ok);
   }
   add(o, "resolver", cJSON_CreateString(def->resolver == SIM_RESOLVER_FEASIBLE ? "feasible" : "pinv"), &ok);

@@ -412,6 +412,11 @@ static void apply(Room *r, const RoomQueued *q, double deadline) {
       emit(r, &ev);
       break;
     }
+    case CMD_SET_CONTROLLER: {
+      Event ev = {.kind = EV_CONTROLLER_CHANGED, .t = eng_t(r), .source = src, .controller = c->u.controller};
+      emit(r, &ev);
+      break;
+    }
     default:
       break;
   }

@@ -20,7 +20,7 @@ CLIENT_TYPES = ["subscribe", "set_gains", "disturbance", "clear_disturbances", "
 EVENTS = ["disturbance_added", "disturbance_started", "disturbance_ended", "disturbances_cleared",
           "gains_changed", "paused", "resumed", "reset", "stepped", "time_scale_changed",
           "trajectory_changed", "resolver_changed", "solver_error", "end_of_run", "step_progress",
-          "room_closing"]
+          "room_closing", "controller_changed"]
 CODES = ["bad_json", "bad_type", "unknown_field", "bad_field", "not_finite", "out_of_range",
          "too_large", "not_paused", "solver_failed", "internal", "forbidden", "rate_limited",
          "not_found", "limit_reached", "wrong_clock", "end_of_run", "unsupported"]

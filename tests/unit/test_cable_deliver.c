@@ -250,6 +250,13 @@ static void cable_model_in_scenarios_and_runs(void **state) {
   assert_memory_equal(ssim_frame(a)->tau, ssim_frame(b)->tau, sizeof ssim_frame(a)->tau);
   ssim_destroy(a);
   ssim_destroy(b);
+  /* the scenario written back keeps it (pd with robot is not the default) */
+  j = codec_spatial_scenario_to_json(&rig2);
+  static SpatialDef back;
+  assert_int_equal(codec_spatial_scenario_from_json(j, &back, ".", err, sizeof err), 0);
+  assert_int_equal(back.ctrl.cable_model, SPATIAL_CABLES_ROBOT);
+  codec_spatial_scenario_free(&back);
+  cJSON_Delete(j);
   /* catenaries: the run under robot asks other tensions and holds the LCM */
   if (codec_load_spatial_scenario_file("scenarios/lar-catenary.json", &def, err, sizeof err)) fail_msg("%s", err);
   static SpatialDef def2;
