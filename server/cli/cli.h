@@ -27,6 +27,12 @@ int cli_sweep(int argc, char **argv);
  * cli_inverse hand such scenarios over. */
 int cli_run_spatial(int argc, char **argv);
 int cli_inverse_spatial(int argc, char **argv);
+/* `mmsim run --robot FILE` (cli_robot.c): def's robot replaced by the robot file FILE (a path, or
+ * a name in the robots folder beside the scenario's, base_dir), which must have the same bodies,
+ * by name and in order, so that the scenario's trajectory, gains and disturbances apply. 0 ok,
+ * -1 and a message naming --robot. */
+struct SpatialDef;
+int cli_swap_robot(struct SpatialDef *def, const char *file, const char *base_dir, char *err, size_t errlen);
 /* mmsim run --replay FILE [--out DIR] [--assert EXPR]... for the recording of a spatial room:
  * run.csv (the rows of mmsim run on a spatial scenario) and summary.json from its scenario line
  * and commands, the n_assert assertions of asserts (cli/summary.h's Assertion) checked against

@@ -27,7 +27,7 @@
 #define RAD2DEG (180.0 / 3.14159265358979323846)
 
 typedef struct SpatialOpts {
-  const char *scenario, *out_dir;
+  const char *scenario, *out_dir, *robot;   /* robot: --robot FILE, or NULL */
   double duration, rtol;
   int resolver;                         /* -1: the scenario's */
   int eigen;                            /* --eigen: print the linearized loop's eigenvalues, no run */
@@ -37,10 +37,11 @@ typedef struct SpatialOpts {
 
 static const char run_usage[] =
   "usage: mmsim run --scenario FILE [--duration S] [--rtol X] [--resolver pinv|feasible] [--out DIR]\n"
-  "                 [--assert 'KEY OP NUMBER']... [--eigen]\n"
+  "                 [--assert 'KEY OP NUMBER']... [--eigen] [--robot FILE]\n"
   "A spatial scenario (a dim-3 robot, or a dim-2 robot of another shape than the paper's): run.csv,\n"
   "summary.json and figures in --out (default out/<scenario name>). Keys as for planar runs;\n"
   "--eigen prints the eigenvalues of the closed loop linearized at rest at the start pose instead.\n"
+  "--robot runs the scenario on another robot file with the same bodies.\n"
   "docs/scenario.md.\n";
 static const char inverse_usage[] =
   "usage: mmsim inverse --scenario FILE --out DIR [--rate HZ]\n"
@@ -69,6 +70,10 @@ static int parse(int argc, char **argv, SpatialOpts *o, int inverse, double *rat
       char *end;
       if (r < 0 || !(o->duration = strtod(v, &end), *end == '\0' && o->duration > 0 && isfinite(o->duration)))
         return fprintf(stderr, "mmsim run: --duration: expected a number of seconds > 0\n"), 2;
+      continue;
+    }
+    if (!inverse && (r = cli_option_value(argc, argv, &i, "--robot", &o->robot))) {
+      if (r < 0) return fprintf(stderr, "mmsim run: --robot: expected a robot file\n"), 2;
       continue;
     }
     if (!inverse && (r = cli_option_value(argc, argv, &i, "--rtol", &v))) {
@@ -215,6 +220,18 @@ int cli_run_spatial(int argc, char **argv) {
     fprintf(stderr, "mmsim run: %s\n", err);
     rc = 2;
     goto done;
+  }
+  if (o.robot) {
+    char base[4096];
+    snprintf(base, sizeof base, "%s", o.scenario);
+    char *slash = strrchr(base, '/');
+    if (slash) *slash = '\0';
+    else snprintf(base, sizeof base, ".");
+    if (cli_swap_robot(def, o.robot, base, err, sizeof err)) {
+      fprintf(stderr, "mmsim run: %s\n", err);
+      rc = 2;
+      goto done;
+    }
   }
   if (o.duration > 0) def->duration = o.duration;
   if (o.rtol > 0) def->rtol = o.rtol;

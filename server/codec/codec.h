@@ -233,6 +233,11 @@ int codec_disturbance_from_json(const cJSON *obj, const char *path, const char *
 /* One disturbance with every field written (csv records inline as "rows"); NULL if out of
  * memory. */
 cJSON *codec_disturbance_to_json(const Disturbance *d);
+/* The wind disturbance (wind_json.c, docs/scenario.md "Wind"): obj into d (kind DIST_WIND, the
+ * other fields of d left as they are: zero them first), messages naming path's fields; and d's
+ * fields into the object o. 0 ok, -1. */
+int codec_wind_from_json(const cJSON *obj, const char *path, Disturbance *d, char *err, size_t errlen);
+int codec_wind_to_json(const Disturbance *d, cJSON *o);
 /* Every field of a spatial scenario written explicitly, the robot inline:
  * codec_spatial_scenario_from_json(codec_spatial_scenario_to_json(def)) gives def back. NULL
  * if out of memory; release with cJSON_Delete. */

@@ -9,8 +9,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-static const char *const robot_keys[] = {"name", "description", "dim", "gravity", "bodies", "cables", "loads", NULL};
-static const char *const body_keys[] = {"name", "mass", "inertia", "position", "orientation", NULL};
+static const char *const robot_keys[] = {"name", "description", "dim", "gravity", "air_density", "bodies", "cables",
+                                          "loads", NULL};
+static const char *const body_keys[] = {"name", "mass", "inertia", "position", "orientation", "drag", NULL};
 static const char *const cable_keys[] = {"name", "anchor", "anchor_point", "body", "point", "density", "tension_limits",
                                           "model", "EA", "winch", NULL};
 static const char *const load_keys[] = {"body", "point", "force", NULL};
@@ -45,6 +46,24 @@ static int body_index(const Robot *r, const cJSON *item, const char *path, int g
       return 0;
     }
   return codec_errorf(err, errlen, "%s: no body named '%s'", path, item->valuestring);
+}
+
+/* "drag": {"area": m^2, "cd": x} (sim/wind.h), both required when given, both >= 0 */
+static int read_drag(const cJSON *o, const char *path, RobotBody *b, char *err, size_t errlen) {
+  static const char *const keys[] = {"area", "cd", NULL};
+  char f[112];
+  if (!o) return 0;
+  snprintf(f, sizeof f, "%s.drag", path);
+  if (!cJSON_IsObject(o)) return codec_errorf(err, errlen, "%s: expected an object {\"area\", \"cd\"}", f);
+  if (codec_check_keys(o, f, keys, err, errlen)) return -1;
+  double *dst[2] = {&b->drag_area, &b->drag_cd};
+  for (int k = 0; k < 2; k++) {
+    char fk[128];
+    snprintf(fk, sizeof fk, "%s.%s", f, keys[k]);
+    if (codec_read_number(cJSON_GetObjectItemCaseSensitive(o, keys[k]), fk, dst[k], err, errlen)) return -1;
+    if (!(*dst[k] >= 0)) return codec_errorf(err, errlen, "%s: must be >= 0 (got %s)", fk, sim_num(*dst[k]).s);
+  }
+  return 0;
 }
 
 static int read_body(const cJSON *o, const char *path, int dim, RobotBody *b, char *err, size_t errlen) {
@@ -83,7 +102,7 @@ static int read_body(const cJSON *o, const char *path, int dim, RobotBody *b, ch
     if (dim == 2) return codec_errorf(err, errlen, "%s: only for dim 3 (the planar model starts unrotated)", f);
     if (codec_read_numbers(ori, f, b->q0, 4, err, errlen)) return -1;
   }
-  return 0;
+  return read_drag(cJSON_GetObjectItemCaseSensitive(o, "drag"), path, b, err, errlen);
 }
 
 /* {"bandwidth_hz" (required), "rate_max_N_per_s", "power_max_W"}: a limit not given is absent */
@@ -205,6 +224,10 @@ int codec_robot_from_json(const cJSON *obj, Robot *out, char *err, size_t errlen
   r->dim = (int)dim;
   const cJSON *g = cJSON_GetObjectItemCaseSensitive(obj, "gravity");
   if (g && read_point(g, "gravity", r->dim, r->gravity, err, errlen)) goto done;
+  const cJSON *rho = cJSON_GetObjectItemCaseSensitive(obj, "air_density");
+  r->air_density = 1.225;   /* ISA sea level */
+  if (rho && codec_read_number(rho, "air_density", &r->air_density, err, errlen)) goto done;
+  if (!(r->air_density >= 0)) { codec_errorf(err, errlen, "air_density: must be >= 0 (got %s)", sim_num(r->air_density).s); goto done; }
 
   if (read_list(obj, "bodies", 1, ROBOT_MAX_BODIES, &n, err, errlen)) goto done;
   if (n == 0) { codec_errorf(err, errlen, "bodies: need at least one body"); goto done; }
@@ -299,6 +322,7 @@ cJSON *codec_robot_to_json(const Robot *r) {
   if (r->name[0]) cJSON_AddStringToObject(o, "name", r->name);
   cJSON_AddNumberToObject(o, "dim", d);
   cJSON_AddItemToObject(o, "gravity", vec(r->gravity, d));
+  if (r->air_density != 1.225) cJSON_AddNumberToObject(o, "air_density", r->air_density);   /* the default */
   cJSON_AddItemToObject(o, "bodies", bodies = cJSON_CreateArray());
   for (int j = 0; j < r->n_bodies; j++) {
     const RobotBody *b = &r->body[j];
@@ -315,6 +339,12 @@ cJSON *codec_robot_to_json(const Robot *r) {
     }
     cJSON_AddItemToObject(bo, "position", vec(b->p0, d));
     if (d == 3) cJSON_AddItemToObject(bo, "orientation", vec(b->q0, 4));
+    if (b->drag_area > 0 || b->drag_cd > 0) {
+      cJSON *dr = cJSON_CreateObject();
+      cJSON_AddNumberToObject(dr, "area", b->drag_area);
+      cJSON_AddNumberToObject(dr, "cd", b->drag_cd);
+      cJSON_AddItemToObject(bo, "drag", dr);
+    }
   }
   cJSON_AddItemToObject(o, "cables", cables = cJSON_CreateArray());
   for (int i = 0; i < r->n_cables; i++) {

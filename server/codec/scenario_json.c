@@ -9,7 +9,7 @@
 
 #define MAX_SEED 9007199254740992L   /* 2^53: larger integers are not exact in JSON numbers */
 
-static const char *const kind_names[] = {"step", "pulse", "ramp", "sine", "gust", "csv"};
+static const char *const kind_names[] = {"step", "pulse", "ramp", "sine", "gust", "csv", "wind"};
 static const char *const stage_names[2] = {"macro", "micro"};
 static const char *const axis_names[3] = {"x", "y", "tau"};
 
@@ -173,7 +173,7 @@ static int read_trajectory(const cJSON *obj, Trajectory *tr, char *err, size_t e
 static const char *const dist_all_keys[] = {
   "kind", "target", "start", "duration", "F", "freq_hz", "phase_rad", "mean", "components",
   "sigma", "f_c", "f_min", "f_max", "f_c_hz", "f_min_hz", "f_max_hz", "n", "seed", "file", "rows",
-  "scale", NULL};
+  "scale", "velocity", "gust", "shear", NULL};
 static const char *const keys_force[] = {"kind", "target", "start", "duration", "F", NULL};
 static const char *const keys_sine[] = {"kind", "target", "start", "duration", "F", "freq_hz",
                                         "phase_rad", NULL};
@@ -368,10 +368,11 @@ int codec_disturbance_from_json(const cJSON *obj, const char *path, const char *
   d->scale = 1.0;
   if (codec_check_keys(obj, path, dist_all_keys, err, errlen)) return -1;
   if (!item_of(obj, "kind")) {
-    codec_errorf(err, errlen, "%s.kind: missing (step, pulse, ramp, sine, gust or csv)", path);
+    codec_errorf(err, errlen, "%s.kind: missing (step, pulse, ramp, sine, gust, csv or wind)", path);
     return -1;
   }
-  if (opt_choice(obj, path, "kind", kind_names, 6, &kind, err, errlen)) return -1;
+  if (opt_choice(obj, path, "kind", kind_names, 7, &kind, err, errlen)) return -1;
+  if (kind == DIST_WIND) return codec_wind_from_json(obj, path, d, err, errlen);
   for (const cJSON *c = obj->child; c; c = c->next)
     if (!in_list(c->string, dist_kind_keys[kind])) {
       codec_errorf(err, errlen, "%s.%s: not used by a %s disturbance", path, c->string,
@@ -409,6 +410,8 @@ int codec_disturbance_from_json(const cJSON *obj, const char *path, const char *
     break;
   case DIST_GUST:
     if (read_gust(obj, path, d, err, errlen)) return -1;
+    break;
+  case DIST_WIND:   /* read above */
     break;
   case DIST_CSV: {
     const cJSON *rows = item_of(obj, "rows");

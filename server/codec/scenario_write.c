@@ -46,6 +46,10 @@ static cJSON *disturbance_json(const Disturbance *d, int *ok) {
     *ok = 0;
     return NULL;
   }
+  if (d->kind == DIST_WIND) {
+    if (codec_wind_to_json(d, o)) *ok = 0;
+    return o;
+  }
   add(o, "kind", cJSON_CreateString(kind >= 0 && kind < 6 ? kind_names[kind] : "?"), ok);
   add(o, "target", cJSON_CreateString(stage_names[d->target == DIST_MICRO]), ok);
   add_num(o, "start", d->start, ok);
@@ -74,6 +78,8 @@ static cJSON *disturbance_json(const Disturbance *d, int *ok) {
     }
     break;
   }
+  case DIST_WIND:   /* written above */
+    break;
   case DIST_CSV: {
     cJSON *rows = add(o, "rows", cJSON_CreateArray(), ok);
     for (size_t i = 0; i < d->csv.n && rows; i++) {

@@ -40,10 +40,16 @@ int robot_check(const Robot *r, char *err, size_t errlen) {
   if (r->n_cables > ROBOT_MAX_CABLES) return set_err(err, errlen, "cables", 0, "at most 64 cables");
   if (r->n_loads < 0 || r->n_loads > ROBOT_MAX_LOADS) return set_err(err, errlen, "loads", 0, "at most 16 loads");
   if (!finite_n(r->gravity, 3)) return set_err(err, errlen, "gravity", 0, "not finite");
+  if (!(r->air_density >= 0) || !isfinite(r->air_density))
+    return set_err(err, errlen, "air_density", 0, "must be a finite number >= 0");
   for (int j = 0; j < r->n_bodies; j++) {
     const RobotBody *b = &r->body[j];
     if (!(b->mass > 0) || !isfinite(b->mass)) return set_err(err, errlen, "bodies[%d].mass", j, "must be a finite number > 0");
     if (!finite_n(b->inertia, 9)) return set_err(err, errlen, "bodies[%d].inertia", j, "not finite");
+    if (!(b->drag_area >= 0) || !isfinite(b->drag_area))
+      return set_err(err, errlen, "bodies[%d].drag.area", j, "must be a finite number >= 0");
+    if (!(b->drag_cd >= 0) || !isfinite(b->drag_cd))
+      return set_err(err, errlen, "bodies[%d].drag.cd", j, "must be a finite number >= 0");
     /* symmetric positive definite (Sylvester's criterion) */
     const double *I = b->inertia;
     double s = fabs(I[0]) + fabs(I[4]) + fabs(I[8]);

@@ -30,6 +30,8 @@ typedef struct RobotBody {
   double inertia[9];           /* about the CoM in the body frame, row-major (kg m^2) */
   double p0[3];                /* home position of the CoM (m, world); the body frame is at the CoM */
   double q0[4];                /* home orientation (unit quaternion, body -> world) */
+  double drag_area, drag_cd;   /* "drag": {"area" (m^2), "cd"}: 1/2 rho_air cd A |u| u at the CoM in a
+                                  wind (sim/wind.h); 0: none */
 } RobotBody;
 
 /* How a cable behaves: a straight rigid rod (the paper's law, spatial_dyn.c) or Irvine's elastic
@@ -76,6 +78,7 @@ typedef struct Robot {
   RobotCable cable[ROBOT_MAX_CABLES];
   RobotLoad load[ROBOT_MAX_LOADS];
   double gravity[3];           /* m/s^2, world frame */
+  double air_density;          /* kg/m^3, for drag in a wind (robot files: default 1.225) */
 } Robot;
 
 /* One state and its stage results. Fill the inputs, then run the stages in order. */

@@ -1,6 +1,7 @@
 /* External disturbances on either platform: evaluation, breakpoints and validation of each kind,
  * synthesis of gust components, and the CSV force record (parse, copy, release). */
 #include "sim/disturbance.h"
+#include "sim/wind.h"
 
 #include <ctype.h>
 #include <math.h>
@@ -80,6 +81,8 @@ void dist_eval(const Disturbance *d, double t, double F[3]) {
     csv_interp(&d->csv, s, F);
     for (int j = 0; j < 3; j++) F[j] *= d->scale;
     return;
+  case DIST_WIND:   /* its drag depends on the state: sim/wind.h */
+    return;
   }
 }
 
@@ -149,7 +152,7 @@ static int check_csv(const Disturbance *d, char *err, size_t errlen) {
 
 int dist_check(const Disturbance *d, char *err, size_t errlen) {
   char field[16];
-  if (d->kind < DIST_STEP || d->kind > DIST_CSV) {
+  if (d->kind < DIST_STEP || d->kind > DIST_WIND) {
     snprintf(err, errlen, "disturbance.kind: unknown kind %d", (int)d->kind);
     return -1;
   }
@@ -184,6 +187,8 @@ int dist_check(const Disturbance *d, char *err, size_t errlen) {
     return check_gust(&d->gust, err, errlen);
   case DIST_CSV:
     return check_csv(d, err, errlen);
+  case DIST_WIND:
+    return check_gust(&d->gust, err, errlen) || wind_check(d, err, errlen) ? -1 : 0;
   }
   return 0;
 }

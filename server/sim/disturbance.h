@@ -9,7 +9,9 @@
 
 #define GUST_MAX_COMPONENTS 64
 
-typedef enum DistKind { DIST_STEP, DIST_PULSE, DIST_RAMP, DIST_SINE, DIST_GUST, DIST_CSV } DistKind;
+/* DIST_WIND: a wind field, no force of its own (dist_eval gives zero); its drag on the bodies
+ * depends on the state (sim/wind.h). */
+typedef enum DistKind { DIST_STEP, DIST_PULSE, DIST_RAMP, DIST_SINE, DIST_GUST, DIST_CSV, DIST_WIND } DistKind;
 typedef enum DistTarget { DIST_MACRO = 0, DIST_MICRO = 1 } DistTarget;
 
 /* Explicit gust components per axis (x, y, torque):
@@ -40,6 +42,9 @@ typedef struct Disturbance {
   Gust gust;         /* gust */
   ForceSeries csv;   /* csv: the record (heap, owned) */
   double scale;      /* csv: factor on the record (the paper scales by 27) */
+  /* wind: gust.mean is the mean velocity (m/s, world), gust's axes x, y, z its gusts (m/s);
+   * shear U(z) = U (z / shear_z_ref)^shear_alpha when shear_z_ref > 0 (sim/wind.h) */
+  double shear_z_ref, shear_alpha;
 } Disturbance;
 
 /* Force of one disturbance at time t (zero before start and after it ends). */

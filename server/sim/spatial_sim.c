@@ -23,6 +23,7 @@
 #include "sim/spatial_ctrl.h"
 #include "sim/spatial_plant.h"
 #include "sim/winch.h"
+#include "sim/wind.h"
 
 #define GAMMA 1.0          /* 1/s: |q|^2 - 1 decays as exp(-2 GAMMA t) on top of the integration error */
 #define NYB3 13            /* state per body in 3-D */
@@ -81,6 +82,17 @@ static const double *disturbances_at(SpatialSim *s, double t) {
     s->dist_t = t;
   }
   return s->dist_F;
+}
+
+/* the external wrenches at t on the state in s->d: the disturbances, plus the wind's drag on the
+ * bodies when a wind blows (sim/wind.h); out is F itself when none does (the run of a robot
+ * without wind stays what it was, bit for bit) */
+static const double *external_at(SpatialSim *s, double t, double *buf) {
+  const double *F = disturbances_at(s, t);
+  if (!wind_any(s->def.dist, s->def.n_dist)) return F;
+  memcpy(buf, F, sizeof(double) * (size_t)(6 * s->nb));
+  wind_body_drag(&s->def.robot, s->def.dist, s->def.n_dist, t, &s->d, buf);
+  return buf;
 }
 
 /* body j of the state yj into d's inputs */
@@ -158,11 +170,13 @@ static int init_winches(SpatialSim *s, double t) {
 
 /* the body rows: the robot's cable laws, or the plant's rigid cables and the catenaries */
 static int body_rows(SpatialSim *s, double t, double *f) {
+  double buf[ROBOT_MAX_DOF];
+  const double *F = external_at(s, t, buf);
   if (!s->cat.n_cat) {
-    spatial_residual(&s->def.robot, &s->d, s->tau_app, disturbances_at(s, t), f);
+    spatial_residual(&s->def.robot, &s->d, s->tau_app, F, f);
     return 0;
   }
-  if (splant_residual(&s->cat, &s->def.robot, &s->d, s->tau_app, disturbances_at(s, t), f)) {
+  if (splant_residual(&s->cat, &s->def.robot, &s->d, s->tau_app, F, f)) {
     s->cat_fail = 1 + s->cat.bad;
     return 1;
   }
@@ -260,7 +274,8 @@ static int consistent_yp(SpatialSim *s, double t, const double *y, double *ydot)
   }
   spatial_mass_bias(r, &s->d, M, h);
   spatial_wrench_matrix(r, &s->d, W);
-  const double *F = disturbances_at(s, t);
+  double Fbuf[ROBOT_MAX_DOF];
+  const double *F = external_at(s, t, Fbuf);
   for (int a = 0; a < n; a++) {
     double v = h[a] - F[a];
     for (int i = 0; i < r->n_cables; i++) v += W[a * r->n_cables + i] * tau[i];
@@ -389,7 +404,7 @@ static int start_pose(SpatialSim *s, char *err, size_t errlen) {
 static void fill_frame(SpatialSim *s) {
   SpatialFrame *f = &s->frame;
   const Robot *r = &s->def.robot;
-  const double *F = disturbances_at(s, s->t);
+  double Fbuf[ROBOT_MAX_DOF];
   f->t = s->t;
   /* a look at the state must not change what ctc holds (the run would depend on its sampling) */
   double held[ROBOT_MAX_CABLES];
@@ -398,6 +413,7 @@ static void fill_frame(SpatialSim *s) {
   control_at(s, s->t, s->y_good);
   s->cw.have_last = have;
   memcpy(s->cw.tau_last, held, sizeof held);
+  const double *F = external_at(s, s->t, Fbuf);
   memcpy(f->p_des, s->target.p, sizeof f->p_des);
   memcpy(f->q_des, s->target.q, sizeof f->q_des);
   f->quat_drift = 0;

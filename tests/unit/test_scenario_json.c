@@ -44,6 +44,10 @@ static void assert_dist_equal(const Disturbance *a, const Disturbance *b, double
   case DIST_RAMP:
     for (int j = 0; j < 3; j++) assert_rel(a->F[j], b->F[j], tol);
     break;
+  case DIST_WIND:
+    assert_rel(a->shear_z_ref, b->shear_z_ref, tol);
+    assert_rel(a->shear_alpha, b->shear_alpha, tol);
+    /* fall through */
   case DIST_GUST:
     assert_gust_equal(&a->gust, &b->gust, tol);
     break;

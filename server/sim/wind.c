@@ -1,0 +1,59 @@
+/* The wind field and its drag on bodies (wind.h). */
+#include "sim/wind.h"
+
+#include <math.h>
+#include <stdio.h>
+
+#define TWO_PI 6.28318530717958647692
+
+int wind_check(const Disturbance *d, char *err, size_t errlen) {
+  if (d->shear_z_ref == 0.0 && d->shear_alpha == 0.0) return 0;
+  if (!(isfinite(d->shear_z_ref) && d->shear_z_ref > 0.0)) {
+    snprintf(err, errlen, "disturbance.shear.z_ref: must be finite and > 0");
+    return -1;
+  }
+  if (!isfinite(d->shear_alpha)) {
+    snprintf(err, errlen, "disturbance.shear.alpha: must be finite");
+    return -1;
+  }
+  return 0;
+}
+
+int wind_any(const Disturbance *dist, int n) {
+  for (int i = 0; i < n; i++)
+    if (dist[i].kind == DIST_WIND) return 1;
+  return 0;
+}
+
+/* one wind at t and height z: (mean + sum amp sin(2 pi f (t - start) + phase)) (z / z_ref)^alpha */
+static void one_wind(const Disturbance *d, double t, double z, double U[3]) {
+  if (!(t >= d->start) || (d->duration > 0.0 && t >= d->start + d->duration)) return;
+  double s = t - d->start, k = 1.0;
+  if (d->shear_z_ref > 0.0) k = z > 0.0 ? pow(z / d->shear_z_ref, d->shear_alpha) : 0.0;
+  for (int j = 0; j < 3; j++) {
+    double v = d->gust.mean[j];
+    for (int c = 0; c < d->gust.n[j]; c++)
+      v += d->gust.amp[j][c] * sin(TWO_PI * d->gust.f[j][c] * s + d->gust.phase[j][c]);
+    U[j] += k * v;
+  }
+}
+
+void wind_velocity(const Disturbance *dist, int n, double t, const double x[3], double U[3]) {
+  U[0] = U[1] = U[2] = 0.0;
+  for (int i = 0; i < n; i++)
+    if (dist[i].kind == DIST_WIND) one_wind(&dist[i], t, x[2], U);
+}
+
+/* quadratic drag 1/2 rho cd A |u| u, u = U(p) - v (issue 22; MoorDyn's node drag law, Line.cpp) */
+void wind_body_drag(const Robot *r, const Disturbance *dist, int n, double t, const SpatialData *d,
+                    double *F_ext) {
+  for (int j = 0; j < r->n_bodies; j++) {
+    const RobotBody *b = &r->body[j];
+    double c = 0.5 * r->air_density * b->drag_cd * b->drag_area, U[3], u[3];
+    if (!(c > 0.0)) continue;
+    wind_velocity(dist, n, t, d->p[j], U);
+    for (int k = 0; k < 3; k++) u[k] = U[k] - d->v[j][k];
+    double un = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+    for (int k = 0; k < 3; k++) F_ext[6 * j + k] += c * un * u[k];
+  }
+}
