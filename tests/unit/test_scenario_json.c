@@ -210,7 +210,15 @@ static const struct BadScenario {
   {"{\"disturbances\": {}}", "disturbances: expected an array of at most 16 disturbances"},
   {"{\"disturbances\": [{\"kind\": \"step\", \"F\": [1, 2, 3]}, {\"kind\": \"pulse\", \"duration\": 1, \"F\": [1, 2]}]}", "disturbances[1].F: expected an array of 3 numbers"},
   {"{\"disturbances\": [{\"F\": [1, 2, 3]}]}", "disturbances[0].kind: missing"},
-  {"{\"disturbances\": [{\"kind\": \"wind\"}]}", "disturbances[0].kind: unknown value 'wind' (expected step, pulse, ramp, sine, gust or csv)"},
+  {"{\"disturbances\": [{\"kind\": \"tornado\"}]}", "disturbances[0].kind: unknown value 'tornado' (expected step, pulse, ramp, sine, gust, csv or wind)"},
+  {"{\"disturbances\": [{\"kind\": \"wind\"}]}", "disturbances[0].velocity: missing (an array of 3 numbers)"},
+  {"{\"disturbances\": [{\"kind\": \"wind\", \"velocity\": [10, 0, 0], \"F\": [1, 0, 0]}]}", "disturbances[0].F: unknown key"},
+  {"{\"disturbances\": [{\"kind\": \"wind\", \"velocity\": [10, 0]}]}", "disturbances[0].velocity: expected an array of 3 numbers"},
+  {"{\"disturbances\": [{\"kind\": \"wind\", \"velocity\": [10, 0, 0], \"shear\": {\"z_ref\": -1, \"alpha\": 0.14}}]}", "disturbances[0].shear.z_ref: must be > 0 (got -1)"},
+  {"{\"disturbances\": [{\"kind\": \"wind\", \"velocity\": [10, 0, 0], \"shear\": {\"z_ref\": 10}}]}", "disturbances[0].shear.alpha: missing"},
+  {"{\"disturbances\": [{\"kind\": \"wind\", \"velocity\": [10, 0, 0], \"gust\": {\"tau\": {}}}]}", "disturbances[0].gust.tau: unknown key"},
+  {"{\"disturbances\": [{\"kind\": \"wind\", \"velocity\": [10, 0, 0], \"gust\": {\"z\": {\"f_hz\": [1, 2], \"amp\": [1], \"phase\": [0, 0]}}}]}", "disturbances[0].gust.z.amp: expected 2 numbers, as many as f_hz (got 1)"},
+  {"{\"disturbances\": [{\"kind\": \"wind\", \"velocity\": [10, 0, 0], \"gust\": {\"x\": {\"f_hz\": [-1], \"amp\": [1], \"phase\": [0]}}}]}", "disturbances[0].gust.x.f_hz[0]: must be >= 0 (got -1)"},
   {"{\"disturbances\": [{\"kind\": \"step\", \"F\": [1, 2, 3], \"target\": \"base\"}]}", "disturbances[0].target: unknown value 'base' (expected macro or micro)"},
   {"{\"disturbances\": [{\"kind\": \"step\", \"F\": [1, 2, 3], \"freq_hz\": 2}]}", "disturbances[0].freq_hz: not used by a step disturbance"},
   {"{\"disturbances\": [{\"kind\": \"step\", \"F\": [1, 2, 3], \"force\": 2}]}", "disturbances[0].force: unknown key"},
@@ -376,7 +384,9 @@ static void test_round_trip(void **state) {
       "  {\"kind\": \"ramp\", \"duration\": 3, \"F\": [100, 0, 0]},"
       "  {\"kind\": \"sine\", \"F\": [5, 5, 0], \"freq_hz\": 0.3, \"phase_rad\": 1.2, \"duration\": 9},"
       "  {\"kind\": \"gust\", \"sigma\": [10, 0, 3], \"f_c\": 0.2, \"f_min\": 0.05, \"f_max\": 1, \"n\": 6},"
-      "  {\"kind\": \"csv\", \"scale\": 0.5, \"rows\": [[0, 1, 2, 3], [1.25, 4, 5, 6]]}]}",
+      "  {\"kind\": \"csv\", \"scale\": 0.5, \"rows\": [[0, 1, 2, 3], [1.25, 4, 5, 6]]},"
+      "  {\"kind\": \"wind\", \"start\": 2, \"velocity\": [10, -1, 0.5], \"shear\": {\"z_ref\": 10, \"alpha\": 0.14},"
+      "   \"gust\": {\"x\": {\"f_hz\": [0.1, 0.3], \"amp\": [2.5, 1], \"phase\": [0, 1.5]}}}]}",
       &rich, NULL, err, sizeof err), 0);
   fd = mkstemp(path);
   assert_true(fd >= 0);
