@@ -58,12 +58,13 @@ typedef struct CommandLimits {
  * simulator's Disturbance from it. */
 typedef struct DistSpec {
   DistTarget target;
-  DistKind kind;                      /* DIST_STEP .. DIST_GUST */
+  DistKind kind;                      /* DIST_STEP .. DIST_GUST, DIST_WIND (no target: macro) */
   double delay;                       /* s after the command takes effect, >= 0 */
   double duration;                    /* s; pulse: length, ramp: rise time; else 0 = forever */
   double F[3];                        /* step, pulse, ramp: force; sine: amplitude (N, N, N*m) */
   double freq_hz, phase_deg;          /* sine */
-  double mean[3], sigma[3];           /* gust (N, N, N*m) */
+  double mean[3], sigma[3];           /* gust (N, N, N*m); wind: velocity and gust sigma (m/s) */
+  double shear_z_ref, shear_alpha;    /* wind: U (z / z_ref)^alpha; z_ref 0: no shear */
   double f_c_hz, f_min_hz, f_max_hz;  /* gust spectrum */
   int n;                              /* gust components per axis */
   uint64_t seed;                      /* gust phases */

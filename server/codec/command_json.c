@@ -25,6 +25,10 @@ static const char *const error_names[CERR_COUNT] = {
   "not_found", "limit_reached", "wrong_clock", "end_of_run", "unsupported"};
 static const char *const stage_names[] = {"macro", "micro", NULL};
 static const char *const kind_names[] = {"step", "pulse", "ramp", "sine", "gust", NULL};
+/* the kinds a client may send, in this order: kind_names, then the wind (no csv on the wire) */
+static const char *const live_kind_names[] = {"step", "pulse", "ramp", "sine", "gust", "wind", NULL};
+static const DistKind live_kinds[] = {DIST_STEP, DIST_PULSE, DIST_RAMP, DIST_SINE, DIST_GUST, DIST_WIND};
+#define WIND_MAX_MS 150.0   /* m/s, bound on |velocity| + 3 sigma of a live wind */
 static const char *const resolver_names[] = {"pinv", "feasible", NULL};
 static const char *const field_names[] = {"macro", "micro", "desired", "error", "cables",
                                           "disturbance", "solver", NULL};
@@ -38,6 +42,7 @@ const char *codec_error_name(CommandErrorCode c) {
 const char *codec_stage_name(int stage) { return (stage == 0 || stage == 1) ? stage_names[stage] : NULL; }
 const char *codec_dist_kind_name(DistKind k) {
   if (k == DIST_CSV) return "csv";
+  if (k == DIST_WIND) return "wind";
   return (k >= DIST_STEP && k <= DIST_GUST) ? kind_names[k] : NULL;
 }
 const char *codec_resolver_name(SimResolver r) {
@@ -299,14 +304,18 @@ static int parse_disturbance(const cJSON *m, const CommandLimits *lim, Command *
   static const char *const gust_keys[] = {"type", "id", "target", "kind", "delay", "duration", "mean",
                                           "sigma", "f_c_hz", "f_min_hz", "f_max_hz", "f_c", "f_min", "f_max",
                                           "n", "seed", NULL};
+  static const char *const wind_keys[] = {"type", "id", "kind", "delay", "duration", "velocity", "sigma", "f_c_hz",
+                                          "f_min_hz", "f_max_hz", "n", "seed", "shear", NULL};
   DistSpec *d = &out->u.dist;
   memset(d, 0, sizeof *d);
-  int kind, target;
-  if (read_enum(cJSON_GetObjectItemCaseSensitive(m, "kind"), "kind", kind_names, &kind, e)) return -1;
+  int kind, target = 0;
+  if (read_enum(cJSON_GetObjectItemCaseSensitive(m, "kind"), "kind", live_kind_names, &kind, e)) return -1;
   char what[32];
-  snprintf(what, sizeof what, "a %s disturbance", kind_names[kind]);
-  if (check_keys(m, "", kind == DIST_GUST ? gust_keys : keys[kind], what, e)) return -1;
-  if (read_enum(cJSON_GetObjectItemCaseSensitive(m, "target"), "target", stage_names, &target, e))
+  snprintf(what, sizeof what, "a %s disturbance", live_kind_names[kind]);
+  kind = (int)live_kinds[kind];
+  int wind = kind == DIST_WIND;
+  if (check_keys(m, "", wind ? wind_keys : kind == DIST_GUST ? gust_keys : keys[kind], what, e)) return -1;
+  if (!wind && read_enum(cJSON_GetObjectItemCaseSensitive(m, "target"), "target", stage_names, &target, e))
     return -1;
   d->kind = (DistKind)kind;
   d->target = target == 0 ? DIST_MACRO : DIST_MICRO;
@@ -318,8 +327,8 @@ static int parse_disturbance(const cJSON *m, const CommandLimits *lim, Command *
   if (it || need_duration) {
     if (read_range(it, "duration", 0.0, TIME_MAX_S, need_duration, &d->duration, e)) return -1;
   }
-  double FL = lim->force_limit;
-  if (kind != DIST_GUST) {
+  double FL = wind ? WIND_MAX_MS : lim->force_limit;   /* a wind's bound is on its speed */
+  if (kind != DIST_GUST && !wind) {
     if (read_vector(cJSON_GetObjectItemCaseSensitive(m, "F"), "F", 3, -FL, FL, d->F, e)) return -1;
   }
   if (kind == DIST_SINE) {
@@ -329,16 +338,26 @@ static int parse_disturbance(const cJSON *m, const CommandLimits *lim, Command *
     it = cJSON_GetObjectItemCaseSensitive(m, "phase_deg");
     if (it && read_range(it, "phase_deg", -1e6, 1e6, 0, &d->phase_deg, e)) return -1;
   }
-  if (kind == DIST_GUST) {
+  if (kind == DIST_GUST || wind) {
     double v;
     d->f_c_hz = 0.1;
     d->f_min_hz = 0.01;
     d->f_max_hz = 2.0;
     d->n = 32;
     d->seed = 1;
-    if (read_vector(cJSON_GetObjectItemCaseSensitive(m, "mean"), "mean", 3, -FL, FL, d->mean, e) ||
-        read_vector(cJSON_GetObjectItemCaseSensitive(m, "sigma"), "sigma", 3, 0.0, FL, d->sigma, e))
+    const char *mean = wind ? "velocity" : "mean";
+    const cJSON *sg = cJSON_GetObjectItemCaseSensitive(m, "sigma");
+    if (read_vector(cJSON_GetObjectItemCaseSensitive(m, mean), mean, 3, -FL, FL, d->mean, e) ||
+        ((sg || !wind) && read_vector(sg, "sigma", 3, 0.0, FL, d->sigma, e)))   /* a wind's gust is optional */
       return -1;
+    if (wind && (it = cJSON_GetObjectItemCaseSensitive(m, "shear"))) {
+      static const char *const shear_keys[] = {"z_ref", "alpha", NULL};
+      if (!cJSON_IsObject(it)) return fail(e, CERR_BAD_FIELD, "shear", "expected an object {z_ref, alpha}");
+      if (check_keys(it, "shear", shear_keys, "shear", e) ||
+          read_range(cJSON_GetObjectItemCaseSensitive(it, "z_ref"), "shear.z_ref", 0.0, 1e5, 1, &d->shear_z_ref, e) ||
+          read_range(cJSON_GetObjectItemCaseSensitive(it, "alpha"), "shear.alpha", -10.0, 10.0, 0, &d->shear_alpha, e))
+        return -1;
+    }
     /* f_c_hz, f_min_hz, f_max_hz, or the scenario files' older f_c, f_min, f_max */
     static const char *const fkeys[3][2] = {{"f_c_hz", "f_c"}, {"f_min_hz", "f_min"}, {"f_max_hz", "f_max"}};
     double *fdst[3] = {&d->f_c_hz, &d->f_min_hz, &d->f_max_hz};
@@ -365,7 +384,7 @@ static int parse_disturbance(const cJSON *m, const CommandLimits *lim, Command *
     for (int j = 0; j < 3; j++)
       if (fabs(d->mean[j]) + 3.0 * d->sigma[j] > FL)
         return fail(e, CERR_OUT_OF_RANGE, sigma_field[j],
-                    "|mean| + 3 sigma must be <= the force limit %g (got %s)", FL,
+                    wind ? "|velocity| + 3 sigma must be <= %g m/s (got %s)" : "|mean| + 3 sigma must be <= the force limit %g (got %s)", FL,
                     sim_num(fabs(d->mean[j]) + 3.0 * d->sigma[j]).s);
   }
   /* what the simulator would refuse, refused here with the same message */
@@ -572,7 +591,9 @@ int codec_dist_build(const DistSpec *spec, double t_now, Disturbance *out, char 
     out->freq = spec->freq_hz;
     out->phase = spec->phase_deg * DEG;
   }
-  if (spec->kind == DIST_GUST &&
+  out->shear_z_ref = spec->shear_z_ref;
+  out->shear_alpha = spec->shear_alpha;
+  if ((spec->kind == DIST_GUST || spec->kind == DIST_WIND) &&
       gust_synthesize(spec->mean, spec->sigma, spec->f_c_hz, spec->f_min_hz, spec->f_max_hz,
                       spec->n, spec->seed, &out->gust, err, errlen))
     return -1;

@@ -89,11 +89,14 @@ int codec_command_to_json(const Command *c, char *buf, size_t cap) {
     case CMD_DISTURBANCE: {
       const DistSpec *d = &c->u.dist;
       const char *kind = codec_dist_kind_name(d->kind);
-      if (d->kind < DIST_STEP || d->kind > DIST_GUST || !kind) return -1;
-      bputf(&b, ",\"target\":\"%s\",\"kind\":\"%s\",\"delay\":%.17g,\"duration\":%.17g",
-            d->target == DIST_MICRO ? "micro" : "macro", kind, d->delay, d->duration);
-      if (d->kind == DIST_GUST) {
-        bnums(&b, "mean", d->mean, 3);
+      if (!(d->kind >= DIST_STEP && d->kind <= DIST_GUST) && d->kind != DIST_WIND) return -1;
+      if (!kind) return -1;
+      if (d->kind != DIST_WIND) bputf(&b, ",\"target\":\"%s\"", d->target == DIST_MICRO ? "micro" : "macro");
+      bputf(&b, ",\"kind\":\"%s\",\"delay\":%.17g,\"duration\":%.17g", kind, d->delay, d->duration);
+      if (d->kind == DIST_WIND && d->shear_z_ref > 0)
+        bputf(&b, ",\"shear\":{\"z_ref\":%.17g,\"alpha\":%.17g}", d->shear_z_ref, d->shear_alpha);
+      if (d->kind == DIST_GUST || d->kind == DIST_WIND) {
+        bnums(&b, d->kind == DIST_WIND ? "velocity" : "mean", d->mean, 3);
         bnums(&b, "sigma", d->sigma, 3);
         bputf(&b, ",\"f_c_hz\":%.17g,\"f_min_hz\":%.17g,\"f_max_hz\":%.17g,\"n\":%d,\"seed\":%llu",
               d->f_c_hz, d->f_min_hz, d->f_max_hz, d->n, (unsigned long long)d->seed);

@@ -263,8 +263,15 @@ static void put_dist_spec(Out *o, const DistSpec *d, double start) {
   put_num(o, start);
   puts_(o, ",\"duration\":");
   put_num(o, d->duration);
-  if (d->kind == DIST_GUST) {
-    puts_(o, ",\"mean\":");
+  if (d->kind == DIST_WIND && d->shear_z_ref > 0) {
+    puts_(o, ",\"shear\":{\"z_ref\":");
+    put_num(o, d->shear_z_ref);
+    puts_(o, ",\"alpha\":");
+    put_num(o, d->shear_alpha);
+    puts_(o, "}");
+  }
+  if (d->kind == DIST_GUST || d->kind == DIST_WIND) {
+    puts_(o, d->kind == DIST_WIND ? ",\"velocity\":" : ",\"mean\":");
     put_nums(o, d->mean, 3, 1.0);
     puts_(o, ",\"sigma\":");
     put_nums(o, d->sigma, 3, 1.0);

@@ -44,7 +44,7 @@ def main():
     got_events = {m["event"] for m in examples["event"]}
     check(got_events == set(EVENTS), f"event examples {sorted(got_events)}")
     kinds = {m["kind"] for m in examples["disturbance"]}
-    check(kinds == {"step", "pulse", "ramp", "sine", "gust"}, f"disturbance examples {kinds}")
+    check(kinds == {"step", "pulse", "ramp", "sine", "gust", "wind"}, f"disturbance examples {kinds}")
 
     # the README documents every message, event and error code
     readme = (PROTO / "README.md").read_text()

@@ -129,6 +129,26 @@ static void test_members_land(void **state) {
   assert_int_equal(d.gust.n[0], 8);
   assert_close(d.gust.mean[1], 2.0, 0);
 
+  /* a live wind: velocity, a synthesized gust, shear; the recording writes it back the same */
+  assert_int_equal(parse("{\"type\":\"disturbance\",\"kind\":\"wind\",\"velocity\":[10,0,0],\"sigma\":[2.5,0,0],\"n\":20,\"seed\":22,"
+                         "\"shear\":{\"z_ref\":10,\"alpha\":0.14},\"delay\":1}", &c, &e), 0);
+  assert_int_equal(codec_dist_build(&c.u.dist, 2.0, &d, err, sizeof err), 0);
+  assert_int_equal(d.kind, DIST_WIND);
+  assert_close(d.start, 3.0, 0);
+  assert_close(d.gust.mean[0], 10.0, 0);
+  assert_int_equal(d.gust.n[0], 20);
+  assert_int_equal(d.gust.n[1], 0);
+  assert_close(d.shear_z_ref, 10.0, 0);
+  assert_close(d.shear_alpha, 0.14, 0);
+  char line[2048];
+  Command back;
+  assert_true(codec_command_to_json(&c, line, sizeof line) > 0);
+  assert_int_equal(parse(line, &back, &e), 0);
+  assert_memory_equal(&back.u.dist, &c.u.dist, sizeof c.u.dist);
+  assert_int_equal(parse("{\"type\":\"disturbance\",\"kind\":\"wind\",\"velocity\":[0,5,0]}", &c, &e), 0);   /* no gust */
+  assert_int_equal(codec_dist_build(&c.u.dist, 0.0, &d, err, sizeof err), 0);
+  assert_int_equal(d.gust.n[0] + d.gust.n[1] + d.gust.n[2], 0);
+
   assert_int_equal(parse("{\"type\":\"step\",\"n\":3}", &c, &e), 0);
   assert_int_equal(c.u.step.n, 3);
   assert_int_equal(parse("{\"type\":\"step\",\"dt\":0.25}", &c, &e), 0);
@@ -203,6 +223,13 @@ static const Bad bad[] = {
   {"{\"type\":\"disturbance\",\"target\":\"micro\",\"kind\":\"gust\",\"mean\":[1,0,0],\"sigma\":[5e4,0,0]}", CERR_OUT_OF_RANGE, "sigma[0]"},
   {"{\"type\":\"disturbance\",\"target\":\"micro\",\"kind\":\"gust\",\"mean\":[1,0,0],\"sigma\":[1,0,0],\"n\":65}", CERR_OUT_OF_RANGE, "n"},
   {"{\"type\":\"disturbance\",\"target\":\"micro\",\"kind\":\"gust\",\"mean\":[1,0,0],\"sigma\":[1,0,0],\"f_min_hz\":3}", CERR_OUT_OF_RANGE, "f_max_hz"},
+  {"{\"type\":\"disturbance\",\"kind\":\"wind\"}", CERR_BAD_FIELD, "velocity"},
+  {"{\"type\":\"disturbance\",\"kind\":\"wind\",\"target\":\"macro\",\"velocity\":[1,0,0]}", CERR_UNKNOWN_FIELD, "target"},
+  {"{\"type\":\"disturbance\",\"kind\":\"wind\",\"velocity\":[200,0,0]}", CERR_OUT_OF_RANGE, "velocity[0]"},
+  {"{\"type\":\"disturbance\",\"kind\":\"wind\",\"velocity\":[100,0,0],\"sigma\":[20,0,0]}", CERR_OUT_OF_RANGE, "sigma[0]"},
+  {"{\"type\":\"disturbance\",\"kind\":\"wind\",\"velocity\":[1,0,0],\"shear\":{\"z_ref\":0,\"alpha\":0.1}}", CERR_OUT_OF_RANGE, "shear.z_ref"},
+  {"{\"type\":\"disturbance\",\"kind\":\"wind\",\"velocity\":[1,0,0],\"shear\":{\"z_ref\":10,\"beta\":0.1}}", CERR_UNKNOWN_FIELD, "shear.beta"},
+  {"{\"type\":\"disturbance\",\"kind\":\"wind\",\"velocity\":[1,0,0],\"F\":[1,0,0]}", CERR_UNKNOWN_FIELD, "F"},
   {"{\"type\":\"step\"}", CERR_BAD_FIELD, "n"},
   {"{\"type\":\"step\",\"n\":1,\"dt\":1}", CERR_BAD_FIELD, "dt"},
   {"{\"type\":\"step\",\"n\":0}", CERR_OUT_OF_RANGE, "n"},
