@@ -13,7 +13,7 @@ static const char *const robot_keys[] = {"name", "description", "dim", "gravity"
                                           "loads", NULL};
 static const char *const body_keys[] = {"name", "mass", "inertia", "position", "orientation", "drag", NULL};
 static const char *const cable_keys[] = {"name", "anchor", "anchor_point", "body", "point", "density", "tension_limits",
-                                          "model", "EA", "winch", NULL};
+                                          "model", "EA", "winch", "diameter", "drag_coefficients", NULL};
 static const char *const load_keys[] = {"body", "point", "force", NULL};
 
 /* a point of `dim` numbers into x[3] (z = 0 in 2-D) */
@@ -163,6 +163,16 @@ static int read_cable(const cJSON *o, const char *path, Robot *r, RobotCable *c,
   } else if (c->model == ROBOT_CABLE_CATENARY) {
     return codec_errorf(err, errlen, "%s: missing (a catenary cable needs its axial stiffness, N)", f);
   }
+  const cJSON *dia = cJSON_GetObjectItemCaseSensitive(o, "diameter"), *cd = cJSON_GetObjectItemCaseSensitive(o, "drag_coefficients");
+  c->cd[0] = 1.2;     /* MoorDyn's usual C_dn and C_dt (issue 22) */
+  c->cd[1] = 0.008;
+  snprintf(f, sizeof f, "%s.diameter", path);
+  if (dia && codec_read_number(dia, f, &c->diameter, err, errlen)) return -1;
+  if (!(c->diameter >= 0)) return codec_errorf(err, errlen, "%s: must be >= 0 m (got %s)", f, sim_num(c->diameter).s);
+  snprintf(f, sizeof f, "%s.drag_coefficients", path);
+  if (cd && codec_read_numbers(cd, f, c->cd, 2, err, errlen)) return -1;
+  if (!(c->cd[0] >= 0 && c->cd[1] >= 0))
+    return codec_errorf(err, errlen, "%s: expected [C_dn, C_dt], both >= 0 (got [%s, %s])", f, sim_num(c->cd[0]).s, sim_num(c->cd[1]).s);
   const cJSON *w = cJSON_GetObjectItemCaseSensitive(o, "winch");
   snprintf(f, sizeof f, "%s.winch", path);
   return w ? read_winch(w, f, &c->winch, err, errlen) : 0;
@@ -361,6 +371,10 @@ cJSON *codec_robot_to_json(const Robot *r) {
     cJSON_AddItemToObject(co, "tension_limits", vec(lim, 2));
     if (c->model == ROBOT_CABLE_CATENARY) cJSON_AddStringToObject(co, "model", "catenary");
     if (c->EA > 0) cJSON_AddNumberToObject(co, "EA", c->EA);
+    if (c->diameter > 0) {
+      cJSON_AddNumberToObject(co, "diameter", c->diameter);
+      cJSON_AddItemToObject(co, "drag_coefficients", vec(c->cd, 2));
+    }
     if (c->winch.bandwidth_hz > 0) {
       cJSON *w = cJSON_AddObjectToObject(co, "winch");
       cJSON_AddNumberToObject(w, "bandwidth_hz", c->winch.bandwidth_hz);

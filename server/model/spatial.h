@@ -61,6 +61,8 @@ typedef struct RobotCable {
                                   dynamics ignore it (the workspace's stiffness uses it); 0 when
                                   the file gives none */
   RobotWinch winch;            /* zero: none */
+  double diameter;             /* m, for a wind's drag on the cable (issue 22); 0: none */
+  double cd[2];                /* drag coefficients [normal C_dn, tangential C_dt]; default [1.2, 0.008] */
 } RobotCable;
 
 /* A constant force (world frame) at a point of a body (body frame), e.g. buoyancy. */

@@ -27,17 +27,29 @@ void spatial_cat_frame(const Robot *r, const SpatialData *d, int i, double ex[3]
   catenary_frame(d->A[i], d->B[i], r->gravity, ex, ez, &x, &z);
 }
 
-int spatial_cat_solve(const Robot *r, const SpatialData *d, const double *tau, const CatenarySol *warm,
-                      CatenarySol *sol, int *bad, int *iters) {
+/* the load direction ("gravity" of catenary_frame) and w of cable i: its weight, or q[i] */
+static double cable_load(const Robot *r, const double (*q)[3], int i, double gn, const double **g) {
+  if (!q) {
+    *g = r->gravity;
+    return r->cable[i].rho * gn;
+  }
+  *g = q[i];
+  return sqrt(q[i][0] * q[i][0] + q[i][1] * q[i][1] + q[i][2] * q[i][2]);
+}
+
+int spatial_cat_solve_q(const Robot *r, const SpatialData *d, const double (*q)[3], const double *tau,
+                        const CatenarySol *warm, CatenarySol *sol, int *bad, int *iters) {
   double gn = sqrt(r->gravity[0] * r->gravity[0] + r->gravity[1] * r->gravity[1] + r->gravity[2] * r->gravity[2]);
   int most = 0;
   for (int i = 0; i < r->n_cables; i++) {
     const RobotCable *c = &r->cable[i];
     if (c->model != ROBOT_CABLE_CATENARY) continue;
     double ex[3], ez[3], x, z;
-    catenary_frame(d->A[i], d->B[i], r->gravity, ex, ez, &x, &z);
+    const double *g;
+    double w = cable_load(r, q, i, gn, &g);
+    catenary_frame(d->A[i], d->B[i], g, ex, ez, &x, &z);
     double t = tau[i] < 0.0 ? 0.0 : tau[i];   /* a push is slack; NaN stays NaN (an error) */
-    if (catenary_solve(x, z, c->rho * gn, c->EA, t, warm ? &warm[i] : NULL, &sol[i])) {
+    if (catenary_solve(x, z, w, c->EA, t, warm ? &warm[i] : NULL, &sol[i])) {
       *bad = i;
       return -1;
     }
@@ -45,6 +57,11 @@ int spatial_cat_solve(const Robot *r, const SpatialData *d, const double *tau, c
   }
   if (iters) *iters = most;
   return 0;
+}
+
+int spatial_cat_solve(const Robot *r, const SpatialData *d, const double *tau, const CatenarySol *warm,
+                      CatenarySol *sol, int *bad, int *iters) {
+  return spatial_cat_solve_q(r, d, NULL, tau, warm, sol, bad, iters);
 }
 
 /* res rows of body j -= the wrench of force f at r from its CoM */
@@ -56,16 +73,21 @@ static void sub_wrench(double *res, int j, const double r[3], const double f[3])
   }
 }
 
-void spatial_cat_wrench(const Robot *r, const SpatialData *d, const CatenarySol *sol, double *res) {
+void spatial_cat_wrench_q(const Robot *r, const SpatialData *d, const double (*q)[3], const CatenarySol *sol,
+                          double *res) {
   for (int i = 0; i < r->n_cables; i++) {
     const RobotCable *c = &r->cable[i];
     if (c->model != ROBOT_CABLE_CATENARY) continue;
-    double ex[3], ez[3], F_A[3], F_B[3];
-    spatial_cat_frame(r, d, i, ex, ez);
+    double ex[3], ez[3], F_A[3], F_B[3], x, z;
+    catenary_frame(d->A[i], d->B[i], q ? q[i] : r->gravity, ex, ez, &x, &z);
     catenary_forces(&sol[i], ex, ez, F_A, F_B);
     sub_wrench(res, c->body, d->rB[i], F_B);
     if (c->anchor != ROBOT_GROUND) sub_wrench(res, c->anchor, d->rA[i], F_A);
   }
+}
+
+void spatial_cat_wrench(const Robot *r, const SpatialData *d, const CatenarySol *sol, double *res) {
+  spatial_cat_wrench_q(r, d, NULL, sol, res);
 }
 
 static void skew(const double v[3], double S[9]) {

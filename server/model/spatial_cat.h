@@ -28,6 +28,15 @@ void spatial_cat_rigid_tau(const Robot *r, const double *tau, double *tau_plant)
 int spatial_cat_solve(const Robot *r, const SpatialData *d, const double *tau, const CatenarySol *warm,
                       CatenarySol *sol, int *bad, int *iters);
 
+/* spatial_cat_solve and spatial_cat_wrench with a uniform load per unstretched length q[i] (N/m,
+ * world) on catenary cable i in place of its weight rho g: a wind's normal drag plus the weight
+ * (FRyDoM's vector catenary, issue 22). The cable lies in the plane of its chord and q, with
+ * w = |q| and e_z = -q / |q|. q NULL: the weight (the functions without _q, bit for bit). */
+int spatial_cat_solve_q(const Robot *r, const SpatialData *d, const double (*q)[3], const double *tau,
+                        const CatenarySol *warm, CatenarySol *sol, int *bad, int *iters);
+void spatial_cat_wrench_q(const Robot *r, const SpatialData *d, const double (*q)[3], const CatenarySol *sol,
+                          double *res);
+
 /* res (6 n_bodies rows, sign of the residual) -= the wrenches about the CoMs of F_B on each
  * catenary cable's body and of F_A on its anchor body (none for the ground). */
 void spatial_cat_wrench(const Robot *r, const SpatialData *d, const CatenarySol *sol, double *res);

@@ -14,18 +14,19 @@ void splant_init(SpatialPlant *p, const Robot *r) {
 int splant_forces(SpatialPlant *p, const Robot *r, const SpatialData *d, const double *tau, double *v) {
   int it = 0;
   CatenarySol out[ROBOT_MAX_CABLES];
-  if (spatial_cat_solve(r, d, tau, p->warm ? p->sol : NULL, out, &p->bad, &it)) return -1;
+  const double (*q)[3] = p->wind ? (const double (*)[3])p->q : NULL;
+  if (spatial_cat_solve_q(r, d, q, tau, p->warm ? p->sol : NULL, out, &p->bad, &it)) return -1;
   if (it > p->iters_max) p->iters_max = it;
   for (int i = 0; i < r->n_cables; i++)
     if (r->cable[i].model == ROBOT_CABLE_CATENARY) p->sol[i] = out[i];
   p->warm = 1;
-  spatial_cat_wrench(r, d, p->sol, v);
+  spatial_cat_wrench_q(r, d, q, p->sol, v);
   return 0;
 }
 
 int splant_solve_cold(SpatialPlant *p, const Robot *r, const SpatialData *d, const double *tau, CatenarySol *sol) {
   int it = 0;
-  if (spatial_cat_solve(r, d, tau, NULL, sol, &p->bad, &it)) return -1;
+  if (spatial_cat_solve_q(r, d, p->wind ? (const double (*)[3])p->q : NULL, tau, NULL, sol, &p->bad, &it)) return -1;
   if (it > p->iters_max) p->iters_max = it;
   return 0;
 }

@@ -17,6 +17,9 @@ typedef struct SpatialPlant {
                                          sequence -> same numbers; the frames solve cold) */
   int iters_max;                      /* the largest Newton count of any solve since splant_init */
   int bad;                            /* the cable of the last failure */
+  int wind;                           /* 1: the catenaries carry q below instead of their weight */
+  double q[ROBOT_MAX_CABLES][3];      /* load per length (N/m, world): weight + the wind's normal drag
+                                         (sim/wind.h wind_cable_load), set by the caller per state */
 } SpatialPlant;
 
 void splant_init(SpatialPlant *p, const Robot *r);

@@ -168,10 +168,21 @@ static int init_winches(SpatialSim *s, double t) {
   return 0;
 }
 
+/* the catenaries' loads at t on the state in s->d: their weights, or with a wind the weights plus
+ * the wind's drag (sim/wind.h) */
+static void cable_loads(SpatialSim *s, double t) {
+  const Robot *r = &s->def.robot;
+  s->cat.wind = s->cat.n_cat && wind_any(s->def.dist, s->def.n_dist);
+  if (!s->cat.wind) return;
+  for (int i = 0; i < r->n_cables; i++)
+    if (r->cable[i].model == ROBOT_CABLE_CATENARY) wind_cable_load(r, s->def.dist, s->def.n_dist, t, &s->d, i, s->cat.q[i]);
+}
+
 /* the body rows: the robot's cable laws, or the plant's rigid cables and the catenaries */
 static int body_rows(SpatialSim *s, double t, double *f) {
   double buf[ROBOT_MAX_DOF];
   const double *F = external_at(s, t, buf);
+  cable_loads(s, t);
   if (!s->cat.n_cat) {
     spatial_residual(&s->def.robot, &s->d, s->tau_app, F, f);
     return 0;
@@ -281,6 +292,7 @@ static int consistent_yp(SpatialSim *s, double t, const double *y, double *ydot)
     for (int i = 0; i < r->n_cables; i++) v += W[a * r->n_cables + i] * tau[i];
     bf[a] = v;
   }
+  cable_loads(s, t);
   if (s->cat.n_cat && splant_forces(&s->cat, &s->def.robot, &s->d, s->tau_app, bf)) {
     s->cat_fail = 1 + s->cat.bad;
     return -1;
@@ -442,6 +454,7 @@ static void fill_frame(SpatialSim *s) {
   }
   f->infeasible = s->co.infeasible;
   f->n_cat = s->cat.n_cat;
+  cable_loads(s, s->t);
   if (s->cat.n_cat) {   /* the catenaries at this state, for the frame's shapes and tensions */
     if (splant_solve_cold(&s->cat, &s->def.robot, &s->d, s->tau_app, f->cat)) memset(f->cat, 0, sizeof f->cat);
     f->cat_iterations_max = s->cat.iters_max;

@@ -57,3 +57,28 @@ void wind_body_drag(const Robot *r, const Disturbance *dist, int n, double t, co
     for (int k = 0; k < 3; k++) F_ext[6 * j + k] += c * un * u[k];
   }
 }
+
+/* q = w(-e_g) + 1/2 rho_air d C_dn |u_n| u_n (issue 22; MoorDyn's normal drag, Line.cpp) */
+void wind_cable_load(const Robot *r, const Disturbance *dist, int n, double t, const SpatialData *d, int i,
+                     double q[3]) {
+  const RobotCable *c = &r->cable[i];
+  double mid[3], s[3], U[3], L = 0.0, us = 0.0;
+  for (int k = 0; k < 3; k++) {
+    q[k] = c->rho * r->gravity[k];
+    mid[k] = 0.5 * (d->A[i][k] + d->B[i][k]);
+    s[k] = d->B[i][k] - d->A[i][k];
+    L += s[k] * s[k];
+  }
+  double k_n = 0.5 * r->air_density * c->diameter * c->cd[0];
+  if (!(k_n > 0.0) || !(L > 0.0)) return;
+  L = sqrt(L);
+  wind_velocity(dist, n, t, mid, U);
+  for (int k = 0; k < 3; k++) us += U[k] * s[k] / L;
+  double un[3], nn = 0.0;
+  for (int k = 0; k < 3; k++) {
+    un[k] = U[k] - us * s[k] / L;
+    nn += un[k] * un[k];
+  }
+  nn = sqrt(nn);
+  for (int k = 0; k < 3; k++) q[k] += k_n * nn * un[k];
+}

@@ -26,4 +26,11 @@ void wind_velocity(const Disturbance *dist, int n, double t, const double x[3], 
 void wind_body_drag(const Robot *r, const Disturbance *dist, int n, double t, const SpatialData *d,
                     double *F_ext);
 
+/* The uniform load per unstretched length on cable i of a catenary in the wind at t (issue 22,
+ * FRyDoM's vector catenary): q = rho g + 1/2 rho_air d C_dn |u_n| u_n, u_n the wind at the
+ * chord's midpoint normal to the chord A -> B of d's kinematics (the cable at rest: its own
+ * velocity is not in it). d = 0 or no wind: the weight rho g alone. */
+void wind_cable_load(const Robot *r, const Disturbance *dist, int n, double t, const SpatialData *d, int i,
+                     double q[3]);
+
 #endif

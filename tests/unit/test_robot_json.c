@@ -94,7 +94,7 @@ static void robot_round_trips_through_json(void **state) {
   "\"density\": 0.1, \"tension_limits\": [-10, 10]" extra "}," CABLE3("ground", "P") "," CABLE3("ground", "P") "," \
   CABLE3("ground", "P") "," CABLE3("ground", "P") "," CABLE3("ground", "P") "," CABLE3("ground", "P")
 
-/* the catenary LAR file is the rigid one with model and EA on the eight tethers, and both survive
+/* the catenary LAR file is the rigid one with model, EA and diameter on the eight tethers, and they survive
  * the JSON round trip */
 static void catenary_file_round_trips(void **state) {
   (void)state;
@@ -110,6 +110,8 @@ static void catenary_file_round_trips(void **state) {
     assert_int_equal(rigid.cable[i].model, ROBOT_CABLE_RIGID);
     rigid.cable[i].model = r.cable[i].model;
     rigid.cable[i].EA = r.cable[i].EA;
+    assert_true(r.cable[i].diameter == (tether ? 0.014 : 0.0));   /* the tethers feel a wind (issue 22) */
+    rigid.cable[i].diameter = r.cable[i].diameter;
   }
   memcpy(rigid.name, r.name, sizeof r.name);
   assert_memory_equal(&r, &rigid, sizeof r);

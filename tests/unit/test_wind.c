@@ -7,6 +7,7 @@
 
 #include "codec/codec.h"
 #include "sim/spatial_sim.h"
+#include "model/spatial_cat.h"
 #include "sim/wind.h"
 
 #define TWO_PI 6.28318530717958647692
@@ -185,12 +186,75 @@ static void bad_robot_fields_are_named(void **state) {
   assert_true(r.air_density == 0.9);
 }
 
+
+/* the catenary's load in a wind, by hand; the vector catenary under a sideways load is the
+ * catenary of the same cable turned so that the load is its weight (FRyDoM's form, issue 22) */
+static void catenary_in_the_wind(void **state) {
+  (void)state;
+  static Robot r;
+  static SpatialData d;
+  memset(&r, 0, sizeof r);
+  memset(&d, 0, sizeof d);
+  r.n_bodies = 1;
+  r.n_cables = 1;
+  r.gravity[2] = -9.81;
+  r.air_density = 1.225;
+  RobotCable *c = &r.cable[0];
+  c->model = ROBOT_CABLE_CATENARY;
+  c->rho = 0.215;
+  c->EA = 1e7;
+  c->diameter = 0.014;
+  c->cd[0] = 1.2;
+  c->cd[1] = 0.008;
+  double B[3] = {800, 0, 500};
+  memcpy(d.B[0], B, sizeof B);
+  Disturbance w;
+  memset(&w, 0, sizeof w);
+  w.kind = DIST_WIND;
+  w.gust.mean[0] = 10.0;
+  w.gust.mean[1] = 4.0;
+  double q[3];
+  wind_cable_load(&r, &w, 1, 0.0, &d, 0, q);
+  /* u_n: the wind less its part along the chord (800, 0, 500) / |.|; k = 1/2 rho_air d C_dn */
+  double L = sqrt(800.0 * 800 + 500 * 500), s[3] = {800 / L, 0, 500 / L}, us = 10.0 * s[0];
+  double un[3] = {10.0 - us * s[0], 4.0, -us * s[2]}, nn = norm3(un), k = 0.5 * 1.225 * 0.014 * 1.2;
+  double want[3] = {k * nn * un[0], k * nn * un[1], -0.215 * 9.81 + k * nn * un[2]};
+  for (int i = 0; i < 3; i++) assert_close(q[i], want[i], 1e-14);
+  c->diameter = 0;   /* no diameter: the weight alone */
+  wind_cable_load(&r, &w, 1, 0.0, &d, 0, q);
+  assert_true(q[0] == 0 && q[1] == 0 && q[2] == -0.215 * 9.81);
+
+  /* gravity on chord (80, 0, 60) = a load (-w, 0, 0) on the chord turned about y, (60, 0, -80) */
+  double tau[1] = {5000}, B1[3] = {80, 0, 60}, B2[3] = {60, 0, -80}, load[1][3] = {{-0.215 * 9.81, 0, 0}};
+  CatenarySol s1[1], s2[1];
+  int bad, it;
+  memcpy(d.B[0], B1, sizeof B1);
+  assert_int_equal(spatial_cat_solve(&r, &d, tau, NULL, s1, &bad, &it), 0);
+  memcpy(d.B[0], B2, sizeof B2);
+  assert_int_equal(spatial_cat_solve_q(&r, &d, (const double (*)[3])load, tau, NULL, s2, &bad, &it), 0);
+  assert_close(s1[0].H, s2[0].H, 1e-9);
+  assert_close(s1[0].V_B, s2[0].V_B, 1e-9);
+  assert_close(s1[0].L0, s2[0].L0, 1e-12);
+  assert_close(s1[0].T_B, s2[0].T_B, 1e-9);
+  /* and the end force at B turns with it */
+  double F1[6] = {0}, F2[6] = {0};
+  r.cable[0].body = 0;
+  memcpy(d.B[0], B1, sizeof B1);
+  spatial_cat_wrench(&r, &d, s1, F1);
+  memcpy(d.B[0], B2, sizeof B2);
+  spatial_cat_wrench_q(&r, &d, (const double (*)[3])load, s2, F2);
+  assert_close(F2[0], F1[2], 1e-9);    /* R (x, y, z) = (z, y, -x) */
+  assert_close(F2[2], -F1[0], 1e-9);
+  printf("  wind-loaded catenary: T_B %.3f N in both frames, L0 %.9f m\n", s2[0].T_B, s2[0].L0);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(drag_matches_the_hand_computation),
     cmocka_unit_test(no_wind_is_the_run_of_before_bit_for_bit),
     cmocka_unit_test(the_lar_in_its_design_wind),
     cmocka_unit_test(bad_robot_fields_are_named),
+    cmocka_unit_test(catenary_in_the_wind),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
