@@ -1,0 +1,81 @@
+/* make bench (issue 22): the LAR's design wind (scenarios/lar-wind.json: 10 m/s along x with
+ * 2.5 m/s RMS gusts, holding home) on the rigid, catenary and winch robot files, sampled as
+ * `mmsim run` does: wall and CPU time (best of RUNS), the real-time factor, and the largest LCM
+ * and CPM errors; and the same rigid run without the wind, for the cost of the drag. The issue's
+ * targets: the wind scenario on lar-catenary >= 500x real time. Figures, not a test. */
+#include "codec/codec.h"
+#include "sim/spatial_sim.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include <time.h>
+
+#include "bench.h"
+
+#define RUNS 3
+#define DURATION 10.0   /* s of the 60 s scenario: the catenary run loses the LCM after a few seconds */
+
+static double cpu_s(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+static double norm3(const double x[3]) { return sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]); }
+
+/* def run to DURATION at its output rate, best of RUNS; -1 on a failure */
+static int bench_one(const char *label, const SpatialDef *def) {
+  char err[2048];
+  double best = 1e300, best_cpu = 1e300, e_lcm = 0, e_cpm = 0;
+  long steps = 0;
+  for (int r = 0; r < RUNS; r++) {
+    double t0 = now_s(), c0 = cpu_s();
+    SpatialSim *s = ssim_create(def, err, sizeof err);
+    if (!s) return fprintf(stderr, "bench_wind: %s: %s\n", label, err), -1;
+    long n = (long)(DURATION * def->output_rate + 1e-9);
+    e_lcm = e_cpm = 0;
+    for (long k = 1; k <= n; k++) {
+      if (ssim_advance(s, (double)k / def->output_rate) != 0) {
+        fprintf(stderr, "bench_wind: %s: %s\n", label, ssim_error(s));
+        ssim_destroy(s);
+        return -1;
+      }
+      const SpatialFrame *f = ssim_frame(s);
+      e_lcm = fmax(e_lcm, norm3(f->err_pos[0]));
+      e_cpm = fmax(e_cpm, norm3(f->err_pos[1]));
+    }
+    double w = now_s() - t0, c = cpu_s() - c0;
+    steps = ssim_frame(s)->stats.steps;
+    ssim_destroy(s);
+    if (w < best) best = w;
+    if (c < best_cpu) best_cpu = c;
+  }
+  printf("bench_wind: %-34s %.0f s: %8.1f ms wall, %6.0fx real time (CPU %.1f ms, %.0fx), %ld steps; "
+         "max error LCM %.3f m, CPM %.3f m\n",
+         label, DURATION, best * 1e3, DURATION / best, best_cpu * 1e3, DURATION / best_cpu, steps, e_lcm, e_cpm);
+  return 0;
+}
+
+int main(void) {
+  static SpatialDef def, other;
+  static Robot robots[3];
+  static const char *const files[3] = {"robots/lar-spatial.json", "robots/lar-catenary.json", "robots/lar-winches.json"};
+  static const char *const labels[3] = {"lar-wind on lar-spatial (rigid)", "lar-wind on lar-catenary (tether drag)",
+                                        "lar-wind on lar-winches"};
+  char err[2048];
+  if (codec_load_spatial_scenario_file("scenarios/lar-wind.json", &def, err, sizeof err))
+    return fprintf(stderr, "bench_wind: %s\n", err), 1;
+  int rc = 0;
+  for (int i = 0; i < 3 && !rc; i++) {
+    if (codec_load_robot_file(files[i], &robots[i], err, sizeof err)) return fprintf(stderr, "bench_wind: %s\n", err), 1;
+    other = def;
+    other.robot = robots[i];
+    rc = bench_one(labels[i], &other);
+  }
+  other = def;
+  other.n_dist = 0;
+  if (!rc) rc = bench_one("no wind on lar-spatial (holding home)", &other);
+  codec_spatial_scenario_free(&def);
+  return rc ? 1 : 0;
+}
