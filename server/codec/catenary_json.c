@@ -56,7 +56,7 @@ void codec_put_catenary_frame(Out *o, const Robot *r, const SpatialFrame *f) {
     if (r->cable[i].model != ROBOT_CABLE_CATENARY) continue;
     const CatenarySol *s = &f->cat[i];
     double ex[3], ez[3], x, z, pts[CATENARY_SHAPE_POINTS][3];
-    catenary_frame(f->A[i], f->B[i], r->gravity, ex, ez, &x, &z);
+    catenary_frame(f->A[i], f->B[i], f->cat_load[i], ex, ez, &x, &z);   /* gravity, or the wind's load */
     catenary_shape(s, f->A[i], ex, ez, pts);
     putf(o, "%s{\"cable\":%d,\"shape\":[", first ? "" : ",", i);
     first = 0;

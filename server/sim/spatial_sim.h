@@ -74,6 +74,9 @@ typedef struct SpatialFrame {
   double quat_drift;                          /* max over bodies of | |q| - 1 | */
   int n_cat;                                  /* catenary cables of the robot (0: none; cat unused) */
   CatenarySol cat[ROBOT_MAX_CABLES];          /* their solutions at this state (the others zero) */
+  double cat_load[ROBOT_MAX_CABLES][3];       /* the load each one carries, the "gravity" of its plane
+                                                 (catenary_frame): the robot's gravity, or in a wind
+                                                 its load per length q (N/m, sim/wind.h) */
   int cat_iterations_max;                     /* the largest Newton count of a catenary solve so far */
   SimStats stats;
   int failed;

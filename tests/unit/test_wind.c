@@ -248,6 +248,36 @@ static void catenary_in_the_wind(void **state) {
   printf("  wind-loaded catenary: T_B %.3f N in both frames, L0 %.9f m\n", s2[0].T_B, s2[0].L0);
 }
 
+/* lar-wind on lar-catenary: the frames give each tether's load, the wind's on the frame's chord */
+static void catenary_frames_carry_the_wind_load(void **state) {
+  (void)state;
+  static SpatialDef def;
+  static SpatialData d;
+  char err[2048];
+  if (codec_load_spatial_scenario_file("scenarios/lar-wind.json", &def, err, sizeof err)) fail_msg("%s", err);
+  if (codec_load_robot_file("robots/lar-catenary.json", &def.robot, err, sizeof err)) fail_msg("%s", err);
+  SpatialSim *s = ssim_create(&def, err, sizeof err);
+  if (!s) fail_msg("%s", err);
+  if (ssim_advance(s, 0.5)) fail_msg("%s", ssim_error(s));
+  const SpatialFrame *f = ssim_frame(s);
+  memcpy(d.A, f->A, sizeof d.A);
+  memcpy(d.B, f->B, sizeof d.B);
+  for (int i = 0; i < def.robot.n_cables; i++) {
+    double q[3];
+    if (def.robot.cable[i].model != ROBOT_CABLE_CATENARY) continue;
+    wind_cable_load(&def.robot, def.dist, def.n_dist, f->t, &d, i, q);
+    for (int k = 0; k < 3; k++) assert_true(f->cat_load[i][k] == q[k]);
+    /* the drag, q less the weight: downwind, ~0.5-1 N/m, normal to the chord */
+    double dq[3], ch[3], L = 0, along = 0;
+    for (int k = 0; k < 3; k++) dq[k] = q[k] - def.robot.cable[i].rho * def.robot.gravity[k], ch[k] = d.B[i][k] - d.A[i][k], L += ch[k] * ch[k];
+    for (int k = 0; k < 3; k++) along += dq[k] * ch[k] / sqrt(L);
+    assert_true(dq[0] > 0.3 && norm3(dq) < 1.5);
+    assert_true(fabs(along) < 1e-12 * norm3(dq) + 1e-15);
+  }
+  ssim_destroy(s);
+  codec_spatial_scenario_free(&def);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(drag_matches_the_hand_computation),
@@ -255,6 +285,7 @@ int main(void) {
     cmocka_unit_test(the_lar_in_its_design_wind),
     cmocka_unit_test(bad_robot_fields_are_named),
     cmocka_unit_test(catenary_in_the_wind),
+    cmocka_unit_test(catenary_frames_carry_the_wind_load),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
