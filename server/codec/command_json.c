@@ -578,28 +578,6 @@ done:
   return rc;
 }
 
-int codec_dist_build(const DistSpec *spec, double t_now, Disturbance *out, char *err,
-                     size_t errlen) {
-  memset(out, 0, sizeof *out);
-  out->kind = spec->kind;
-  out->target = spec->target;
-  out->start = t_now + spec->delay;
-  out->duration = spec->duration;
-  out->scale = 1.0;
-  memcpy(out->F, spec->F, sizeof out->F);
-  if (spec->kind == DIST_SINE) {
-    out->freq = spec->freq_hz;
-    out->phase = spec->phase_deg * DEG;
-  }
-  out->shear_z_ref = spec->shear_z_ref;
-  out->shear_alpha = spec->shear_alpha;
-  if ((spec->kind == DIST_GUST || spec->kind == DIST_WIND) &&
-      gust_synthesize(spec->mean, spec->sigma, spec->f_c_hz, spec->f_min_hz, spec->f_max_hz,
-                      spec->n, spec->seed, &out->gust, err, errlen))
-    return -1;
-  return dist_check(out, err, errlen);
-}
-
 int codec_command_changes_sim(CommandType t) {
   return t != CMD_SUBSCRIBE && t != CMD_GET_STATE && t != CMD_PING && t != CMD_AUTH &&
          t != CMD_JOIN_ROOM && t != CMD_LEAVE_ROOM && t != CMD_LIST_ROOMS && t != CMD_GET_SCENARIO &&
