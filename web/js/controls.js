@@ -246,7 +246,8 @@ export class Controls {
     switch (ev.event) {
       case 'disturbance_added': {
         const d = ev.disturbance || {};
-        const f = d.F ? `F = ${fmtVec(d.F, 'N')}` : d.mean ? `mean ${fmtVec(d.mean, 'N')}, σ ${fmtVec(d.sigma, 'N')}` : '';
+        const f = d.F ? `F = ${fmtVec(d.F, 'N')}` : d.mean ? `mean ${fmtVec(d.mean, 'N')}, σ ${fmtVec(d.sigma, 'N')}`
+          : d.velocity ? `wind ${fmtVec(d.velocity, 'm/s')}, σ ${fmtVec(d.sigma, 'm/s')}` : '';
         const dur = d.duration > 0 ? `for ${d.duration} s` : 'no end';
         text = `disturbance added: ${d.kind} on ${d.target}, ${f}, from t = ${fmtT(d.start)} s, ${dur}`;
         break;
