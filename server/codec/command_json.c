@@ -275,6 +275,7 @@ static int parse_gains(const cJSON *m, const CommandLimits *lim, Command *out, C
   const cJSON *body = cJSON_GetObjectItemCaseSensitive(m, "body");
   int stage = 0;
   if (check_keys(m, "", keys, "set_gains", e)) return -1;
+  out->u.gains.body[0] = '\0';   /* the union may hold an earlier command's bytes (a disturbance's) */
   if (body) {
     if (cJSON_GetObjectItemCaseSensitive(m, "stage"))
       return fail(e, CERR_BAD_FIELD, "body", "give stage or body, not both");

@@ -148,6 +148,10 @@ static void test_members_land(void **state) {
   assert_int_equal(parse("{\"type\":\"disturbance\",\"kind\":\"wind\",\"velocity\":[0,5,0]}", &c, &e), 0);   /* no gust */
   assert_int_equal(codec_dist_build(&c.u.dist, 0.0, &d, err, sizeof err), 0);
   assert_int_equal(d.gust.n[0] + d.gust.n[1] + d.gust.n[2], 0);
+  /* a set_gains parsed into the same Command after a disturbance goes by its stage, not by stale bytes */
+  memset(&c, 0x41, sizeof c);
+  assert_int_equal(parse("{\"type\":\"set_gains\",\"stage\":\"micro\",\"kp\":[1,2,3],\"kd\":[4,5,6]}", &c, &e), 0);
+  assert_int_equal(c.u.gains.body[0], '\0');
 
   assert_int_equal(parse("{\"type\":\"step\",\"n\":3}", &c, &e), 0);
   assert_int_equal(c.u.step.n, 3);
