@@ -60,12 +60,13 @@ typedef struct DistSpec {
   int target;                         /* macro (0) or micro (1) when body is "" */
   char body[32];                      /* "target" naming another body (spatial rooms), else "" */
   int six;                            /* F, mean, sigma given as [fx, fy, fz, mx, my, mz] */
-  DistKind kind;                      /* DIST_STEP .. DIST_GUST */
+  DistKind kind;                      /* DIST_STEP .. DIST_GUST, DIST_WIND (no target) */
   double delay;                       /* s after the command takes effect, >= 0 */
   double duration;                    /* s; pulse: length, ramp: rise time; else 0 = forever */
   double F[DIST_MAX_AXES];            /* step, pulse, ramp: force; sine: amplitude (N, N, N*m) */
   double freq_hz, phase_deg;          /* sine */
-  double mean[DIST_MAX_AXES], sigma[DIST_MAX_AXES];   /* gust (N, N*m) */
+  double mean[DIST_MAX_AXES], sigma[DIST_MAX_AXES];   /* gust (N, N*m); wind: velocity and gust sigma (m/s) */
+  double shear_z_ref, shear_alpha;    /* wind: U (z / z_ref)^alpha; z_ref 0: no shear */
   double f_c_hz, f_min_hz, f_max_hz;  /* gust spectrum */
   int n;                              /* gust components per axis */
   uint64_t seed;                      /* gust phases */

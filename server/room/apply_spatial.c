@@ -101,7 +101,7 @@ int room_apply_spatial(SpatialSim *s, SpatialSampler *smp, const Command *c, dou
       DistSpec spec = c->u.dist;
       spec.target = room_spatial_body(r, spec.body, spec.target, "target", CERR_OUT_OF_RANGE, e);
       if (spec.target < 0) return -1;
-      if (spec.six != (r->dim == 3)) {
+      if (spec.kind != DIST_WIND && spec.six != (r->dim == 3)) {   /* a wind is a velocity [ux, uy, uz] */
         const char *field = spec.kind == DIST_GUST ? "mean" : "F";
         snprintf(err, sizeof err, "%s: %s", field, r->dim == 3 ? "a 3-D robot takes the full wrench of 6 numbers "
                  "[fx, fy, fz, mx, my, mz] (N, N*m)" : "a dim-2 robot takes 3 numbers [fx, fy, tau]");

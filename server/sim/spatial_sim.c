@@ -23,6 +23,7 @@
 #include "sim/spatial_ctrl.h"
 #include "sim/spatial_plant.h"
 #include "sim/winch.h"
+#include "sim/wind.h"
 
 #define GAMMA 1.0          /* 1/s: |q|^2 - 1 decays as exp(-2 GAMMA t) on top of the integration error */
 #define NYB3 13            /* state per body in 3-D */
@@ -81,6 +82,17 @@ static const double *disturbances_at(SpatialSim *s, double t) {
     s->dist_t = t;
   }
   return s->dist_F;
+}
+
+/* the external wrenches at t on the state in s->d: the disturbances, plus the wind's drag on the
+ * bodies when a wind blows (sim/wind.h); out is F itself when none does (the run of a robot
+ * without wind stays what it was, bit for bit) */
+static const double *external_at(SpatialSim *s, double t, double *buf) {
+  const double *F = disturbances_at(s, t);
+  if (!wind_any(s->def.dist, s->def.n_dist)) return F;
+  memcpy(buf, F, sizeof(double) * (size_t)(6 * s->nb));
+  wind_body_drag(&s->def.robot, s->def.dist, s->def.n_dist, t, &s->d, buf);
+  return buf;
 }
 
 /* body j of the state yj into d's inputs */
@@ -156,13 +168,26 @@ static int init_winches(SpatialSim *s, double t) {
   return 0;
 }
 
+/* the catenaries' loads at t on the state in s->d: their weights, or with a wind the weights plus
+ * the wind's drag (sim/wind.h) */
+static void cable_loads(SpatialSim *s, double t) {
+  const Robot *r = &s->def.robot;
+  s->cat.wind = s->cat.n_cat && wind_any(s->def.dist, s->def.n_dist);
+  if (!s->cat.wind) return;
+  for (int i = 0; i < r->n_cables; i++)
+    if (r->cable[i].model == ROBOT_CABLE_CATENARY) wind_cable_load(r, s->def.dist, s->def.n_dist, t, &s->d, i, s->cat.q[i]);
+}
+
 /* the body rows: the robot's cable laws, or the plant's rigid cables and the catenaries */
 static int body_rows(SpatialSim *s, double t, double *f) {
+  double buf[ROBOT_MAX_DOF];
+  const double *F = external_at(s, t, buf);
+  cable_loads(s, t);
   if (!s->cat.n_cat) {
-    spatial_residual(&s->def.robot, &s->d, s->tau_app, disturbances_at(s, t), f);
+    spatial_residual(&s->def.robot, &s->d, s->tau_app, F, f);
     return 0;
   }
-  if (splant_residual(&s->cat, &s->def.robot, &s->d, s->tau_app, disturbances_at(s, t), f)) {
+  if (splant_residual(&s->cat, &s->def.robot, &s->d, s->tau_app, F, f)) {
     s->cat_fail = 1 + s->cat.bad;
     return 1;
   }
@@ -260,12 +285,14 @@ static int consistent_yp(SpatialSim *s, double t, const double *y, double *ydot)
   }
   spatial_mass_bias(r, &s->d, M, h);
   spatial_wrench_matrix(r, &s->d, W);
-  const double *F = disturbances_at(s, t);
+  double Fbuf[ROBOT_MAX_DOF];
+  const double *F = external_at(s, t, Fbuf);
   for (int a = 0; a < n; a++) {
     double v = h[a] - F[a];
     for (int i = 0; i < r->n_cables; i++) v += W[a * r->n_cables + i] * tau[i];
     bf[a] = v;
   }
+  cable_loads(s, t);
   if (s->cat.n_cat && splant_forces(&s->cat, &s->def.robot, &s->d, s->tau_app, bf)) {
     s->cat_fail = 1 + s->cat.bad;
     return -1;
@@ -389,7 +416,7 @@ static int start_pose(SpatialSim *s, char *err, size_t errlen) {
 static void fill_frame(SpatialSim *s) {
   SpatialFrame *f = &s->frame;
   const Robot *r = &s->def.robot;
-  const double *F = disturbances_at(s, s->t);
+  double Fbuf[ROBOT_MAX_DOF];
   f->t = s->t;
   /* a look at the state must not change what ctc holds (the run would depend on its sampling) */
   double held[ROBOT_MAX_CABLES];
@@ -398,6 +425,7 @@ static void fill_frame(SpatialSim *s) {
   control_at(s, s->t, s->y_good);
   s->cw.have_last = have;
   memcpy(s->cw.tau_last, held, sizeof held);
+  const double *F = external_at(s, s->t, Fbuf);
   memcpy(f->p_des, s->target.p, sizeof f->p_des);
   memcpy(f->q_des, s->target.q, sizeof f->q_des);
   f->quat_drift = 0;
@@ -426,8 +454,10 @@ static void fill_frame(SpatialSim *s) {
   }
   f->infeasible = s->co.infeasible;
   f->n_cat = s->cat.n_cat;
+  cable_loads(s, s->t);
   if (s->cat.n_cat) {   /* the catenaries at this state, for the frame's shapes and tensions */
     if (splant_solve_cold(&s->cat, &s->def.robot, &s->d, s->tau_app, f->cat)) memset(f->cat, 0, sizeof f->cat);
+    for (int i = 0; i < r->n_cables; i++) memcpy(f->cat_load[i], s->cat.wind ? s->cat.q[i] : r->gravity, sizeof f->cat_load[i]);
     f->cat_iterations_max = s->cat.iters_max;
   }
   f->held = s->co.held;
@@ -765,7 +795,7 @@ int ssim_add_disturbance(SpatialSim *s, const Disturbance *d, char *err, size_t 
   if (s->def.n_dist >= SIM_MAX_DIST) return snprintf(err, errlen, "disturbances: at most %d at once", SIM_MAX_DIST), -1;
   if (dist_check(d, err, errlen)) return -1;
   if (d->target >= s->nb) return snprintf(err, errlen, "target: body %d, the robot has %d", d->target, s->nb), -1;
-  if (d->six != (s->def.robot.dim == 3))
+  if (d->kind != DIST_WIND && d->six != (s->def.robot.dim == 3))
     return snprintf(err, errlen, "F: a dim-%d robot takes %s", s->def.robot.dim, d->six ? "[fx, fy, tau]" : "[fx, fy, fz, mx, my, mz]"), -1;
   for (int k = 0; k < dist_axes(d); k++)
     if (fabs(d->F[k]) > s->def.force_limit)

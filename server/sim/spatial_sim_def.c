@@ -68,7 +68,7 @@ int ssim_check_def(const SpatialDef *def, char *err, size_t errlen) {
     if (dist_check(&def->dist[i], msg, sizeof msg)) return snprintf(err, errlen, "disturbances[%d].%s", i, msg), -1;
     if (def->dist[i].target >= r->n_bodies)
       return snprintf(err, errlen, "disturbances[%d].target: body %d, the robot has %d", i, def->dist[i].target, r->n_bodies), -1;
-    if (def->dist[i].six != (r->dim == 3))
+    if (def->dist[i].kind != DIST_WIND && def->dist[i].six != (r->dim == 3))   /* a wind is a velocity */
       return snprintf(err, errlen, "disturbances[%d].F: a dim-%d robot takes %s", i, r->dim,
                       r->dim == 3 ? "[fx, fy, fz, mx, my, mz]" : "[fx, fy, tau]"), -1;
   }
