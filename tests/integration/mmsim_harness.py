@@ -238,3 +238,21 @@ def raw_ws_connect(port, rcvbuf=4096):
     if not head.startswith(b"HTTP/1.1 101"):
         raise AssertionError(f"raw client: handshake refused: {head[:80]!r}")
     return s
+
+
+def sim_rate(frames):
+    """State frames per simulated second, from the frames' own t (frames as states() returns
+    them): the rate a client gets, measured in the server's time, not by this process's clock.
+    At time scale 1 a realtime room's t follows the server's clock (lag beyond 250 ms dropped)."""
+    ts = [m["t"] for _, m in frames]
+    return (len(ts) - 1) / (ts[-1] - ts[0])
+
+
+def sim_per_wall(frames):
+    """Simulated seconds per second of the server's own clock: the least-squares slope of the
+    frames' t over their wall_time (the server's build time of each frame), so neither this
+    process's read delays nor one late frame decide it."""
+    w = [m["wall_time"] for _, m in frames]
+    t = [m["t"] for _, m in frames]
+    wm, tm = sum(w) / len(w), sum(t) / len(t)
+    return sum((a - wm) * (b - tm) for a, b in zip(w, t)) / sum((a - wm) ** 2 for a in w)
