@@ -12,7 +12,8 @@
 # and 16 realtime rooms plus a lock-step room at once (bench/rooms_bench.py: frame rate, real
 # time, CPU per room); /healthz under a flood of "/dev/zero" robots (bench/robot_flood_bench.py);
 # a realtime spatial LAR room (bench/spatial_room_bench.py: rate, real time, CPU) and lock-step
-# LAR round trips (lockstep_client.c); the LAR on catenary tethers with 100 watchers (server CPU).
+# LAR round trips (lockstep_client.c); the LAR on catenary tethers with 100 watchers (server CPU);
+# frame gaps, /healthz and SIGTERM during a 60 s step at gains 1e10 (bench/budget_bench.py).
 # Loopback only, bounded: BENCH_SECONDS (default 10) of measurement per run, about 3 minutes in all.
 # Fails if a client could not connect or the server died; otherwise it reports.
 # usage: bench/run-bench.sh PATH/TO/mmsim
@@ -249,4 +250,11 @@ print(f"\nLAR on catenary tethers (scenarios/lar-catenary.json, curves in every 
       f"{r['frames_per_s']:.0f} frames/s, slowest {r['client_hz_min']:.2f} Hz, {r['sim_s_per_wall_s']:.4f} simulated s per wall s, "
       f"server {cpu:.1f} % of one core (target <= 10 %)")
 PY
+
+# the worst legal command sequence (issue 11, item 1): frame gaps, /healthz and SIGTERM during a
+# 60 s step at gains 1e10; the test (tests/integration/test_server_budget.py) asserts its counts
+echo
+echo "a 60 s step at gains 1e10 with --record-csv (targets: frame gap p99 < 100 ms, max < 250 ms;"
+echo "/healthz < 50 ms; SIGTERM < 2 s):"
+"$py" bench/budget_bench.py "$mmsim" | sed 's/^/  /' || status=1
 exit $status
