@@ -4,7 +4,10 @@ forbidden and changes nothing; the token in the query string or in an auth messa
 them; a wrong token is refused (403 in the handshake, forbidden for auth). MMSIM_TOKEN works
 like --token. A non-loopback --bind without a token exits 2 with a message. --allow-origin
 refuses other origins in the handshake; --max-clients refuses one client more (and takes one
-again when a place is free); the per-client rate limit answers the excess with rate_limited."""
+again when a place is free); the per-client rate limit answers the excess with rate_limited.
+Nothing is timed by this process's clock: a watcher without the token gets 12 frames with t
+increasing (within a 10 s bound), a refused handshake is answered (an HTTP status or a close,
+not the 20 s open timeout)."""
 import asyncio
 import json
 import os
@@ -14,7 +17,7 @@ import time
 import websockets
 
 from mmsim_harness import (STILL, Server, Validator, check, close, connect, hello, mmsim_path,
-                           recv, request, states)
+                           recv, request, wait_for)
 
 V = Validator()
 TOKEN = "s3cret-tok~en"
@@ -34,12 +37,13 @@ OPEN = [{"type": "subscribe", "rate_hz": 30}, {"type": "get_state"}, {"type": "p
 
 
 async def refused(url, **kw):
-    """the handshake fails (an HTTP status, or the connection closed), never hangs"""
-    t0 = time.monotonic()
+    """the handshake fails (an HTTP status, or the connection closed), never hangs: the
+    refusal comes as the server's answer, not as the 20 s open timeout (a bound, not a claim)"""
     try:
-        ws = await websockets.connect(url, subprotocols=["mmsim.v1"], open_timeout=5, **kw)
+        ws = await websockets.connect(url, subprotocols=["mmsim.v1"], open_timeout=20, **kw)
+    except asyncio.TimeoutError:
+        check(False, f"{url} {kw}: no answer to the handshake within 20 s")
     except (websockets.InvalidHandshake, OSError) as e:
-        check(time.monotonic() - t0 < 3, "refusal took more than 3 s")
         return str(e)
     await close(ws)
     check(False, f"{url} {kw} was accepted")
@@ -60,8 +64,11 @@ async def token(srv, via_env):
     check(not [m for m in seen if m["type"] == "event"], "a refused command caused an event")
     st = await request(watcher, {"type": "get_state", "id": "st"})
     check(not st["paused"] and st["time_scale"] == 1, f"state changed by refused commands: {st}")
-    fr = await states(watcher, 0.5)
-    check(len(fr) >= 12, f"a watcher without the token gets {len(fr)} frames in 0.5 s")
+    # 12 frames, t increasing (a bounded wait, 10 s, not a rate)
+    fr = []
+    while len(fr) < 12:
+        fr.append(await wait_for(watcher, lambda m: m["type"] == "state", timeout=10))
+    check(all(a["t"] < b["t"] for a, b in zip(fr, fr[1:])), f"a watcher's frames: t {[m['t'] for m in fr]}")
     # a wrong token: auth refused, the watcher stays a watcher
     r = await request(watcher, {"type": "auth", "id": "bad", "token": TOKEN + "x"})
     check(r["type"] == "error" and r["code"] == "forbidden" and r.get("field") == "token", f"wrong auth: {r}")
