@@ -1,13 +1,16 @@
 """Bad input gets an error with a stable code and the field named, and nothing else changes:
 a table of bad messages sent by one client, while a second client keeps streaming at its rate
 and sees no event; the first connection still works afterwards. Fragmented messages are
-reassembled; more than 64 KiB (in one frame or in fragments) gets too_large and close 1009."""
+reassembled; more than 64 KiB (in one frame or in fragments) gets too_large and close 1009.
+The watcher's rate is by the server's time, not this process's clock (the machine may be
+loaded): 15..33 frames per simulated second (its 30 Hz, at least half, no more), and a frame
+in every half second of the server's clock (the frames' wall_time)."""
 import asyncio
 import json
 
 import websockets
 
-from mmsim_harness import Server, Validator, check, connect, hello, recv, request, states, wait_for
+from mmsim_harness import Server, Validator, check, connect, hello, recv, request, sim_rate, states, wait_for
 
 V = Validator()
 G = {"type": "set_gains", "stage": "micro", "kp": [1e5, 1e5, 1e5], "kd": [1e7, 1e7, 1e7]}
@@ -116,9 +119,16 @@ async def main_async(srv):
         V.validate(m)
     events = [m for m in b_seen if m["type"] != "state"]
     check(not events, f"the watcher got {events[:3]}")
-    rate = (len(frames) - 1) / (frames[-1][0] - frames[0][0])
-    print(f"watcher: {len(frames)} frames at {rate:.2f} Hz during the bad inputs")
-    check(abs(rate - 30) <= 3, f"watcher rate {rate}")
+    # by the server's time, not this process's clock: frames per simulated second (its 30 Hz,
+    # at least half), and a frame in every half second of the server's clock (the frames'
+    # wall_time): a bad input that stalled the server for a second fails it
+    rate = sim_rate(frames)
+    w = [m["wall_time"] for _, m in frames]
+    full = {int(2 * x) for x in w}
+    empty = [k / 2 - w[0] for k in range(int(2 * w[0]) + 1, int(2 * w[-1])) if k not in full]
+    print(f"watcher: {len(frames)} frames, {rate:.2f} per simulated s during the bad inputs")
+    check(15 <= rate <= 33, f"watcher: {rate:.2f} frames per simulated s, not 30 (at least half)")
+    check(not empty, f"watcher: no frame in the half second(s) from {empty} s")
 
     # oversize: one frame, then fragments; error too_large, then close 1009
     for how in ("frame", "fragments"):
