@@ -240,12 +240,16 @@ def raw_ws_connect(port, rcvbuf=4096):
     return s
 
 
+def sim_elapsed(ts):
+    """simulated seconds over a list of frame times t, across restarts (t back to the start)"""
+    return sum(b - a if b >= a else b for a, b in zip(ts, ts[1:]))
+
+
 def sim_rate(frames):
     """State frames per simulated second, from the frames' own t (frames as states() returns
     them): the rate a client gets, measured in the server's time, not by this process's clock.
     At time scale 1 a realtime room's t follows the server's clock (lag beyond 250 ms dropped)."""
-    ts = [m["t"] for _, m in frames]
-    return (len(ts) - 1) / (ts[-1] - ts[0])
+    return (len(frames) - 1) / sim_elapsed([m["t"] for _, m in frames])
 
 
 def sim_per_wall(frames):
