@@ -316,6 +316,17 @@ export async function dashboardTests({ page, log, BIN }) {
   }, 30000);
 
   await test('time scale 0: frames at the top rate, the header\'s time is the plot\'s', async () => {
+    // the frame rates are counts in the same sampling loop before (time scale 1) and after
+    // (time scale 0), not frames per second of the page's clock: the machine may be loaded
+    const sampleLoop = async () => {
+      const s0 = log.states, samples = [];
+      for (let k = 0; k < 10; k++) {
+        samples.push(await page.evaluate(() => ({ head: Number(document.getElementById('sim-time').textContent), plot: window.__mmsim.plotter.xRange[1] })));
+        await sleep(100);
+      }
+      return { frames: log.states - s0, samples };
+    };
+    const before = await sampleLoop();
     const n0 = log.sent.length;
     await page.fill('#time-scale', '0');
     await page.click('#btn-time-scale');
@@ -323,21 +334,16 @@ export async function dashboardTests({ page, log, BIN }) {
     const hello = log.received.filter((m) => m.type === 'hello').pop();
     assert(sub.rate_hz === hello.rates.max_hz, `subscribed at ${sub.rate_hz} Hz, the server's top rate is ${hello.rates.max_hz}`);
     await sleep(800);
-    const s0 = log.states, w0 = Date.now();
-    const samples = [];
-    for (let k = 0; k < 10; k++) {
-      samples.push(await page.evaluate(() => ({ head: Number(document.getElementById('sim-time').textContent), plot: window.__mmsim.plotter.xRange[1] })));
-      await sleep(100);
-    }
-    const rate = (log.states - s0) / ((Date.now() - w0) / 1000);
+    const { frames, samples } = await sampleLoop();
     for (const s of samples) assert(Math.abs(s.head - s.plot) < 0.0015, `header t = ${s.head} while the plot ends at ${s.plot}`);
     const n1 = log.sent.length;
     await page.fill('#time-scale', '1');
     await page.click('#btn-time-scale');
     const back = await waitFor(() => log.sent.slice(n1).find((m) => m.type === 'subscribe'), 2000, 'back to the normal rate');
     assert(back.rate_hz === hello.rates.default_hz, `subscribed back at ${back.rate_hz} Hz`);
-    assert(rate > hello.rates.default_hz * 1.3, `only ${rate.toFixed(0)} frames/s at time scale 0`);
-    return `${rate.toFixed(0)} frames/s at time scale 0; header = plot end in 10 samples (t ≈ ${samples[9].head})`;
+    assert(before.frames > 0 && frames > 1.3 * before.frames,
+      `${frames} frames in the sampling loop at time scale 0, ${before.frames} at time scale 1`);
+    return `${frames} frames in the sampling loop at time scale 0, ${before.frames} at 1; header = plot end in 10 samples (t ≈ ${samples[9].head})`;
   });
 
   await test('after a reset the tracking-error scale starts again from the new run', async () => {
