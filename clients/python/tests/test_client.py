@@ -104,12 +104,10 @@ def test_disturbance_trajectory_and_recorder(server, tmp_path: pathlib.Path) -> 
     back = read_csv(path)
     assert back.columns == rec.columns and back["error.micro.x"] == rec["error.micro.x"]
     assert waypoint(5, LCM={"p": [5, 0, 500]}) == {"t": 5, "bodies": {"LCM": {"p": [5, 0, 500]}}}
-    try:
-        import pandas  # noqa: F401
-    except ImportError:
-        print("pandas not installed: to_pandas not checked")
-    else:
-        assert list(rec.to_pandas()["t"]) == rec["t"]
+    # make test installs Debian's python3-pandas (scripts/install-deps.sh), so the extra is checked
+    df = rec.to_pandas()
+    assert list(df["t"]) == rec["t"] and list(df.columns) == rec.columns
+    assert list(df["error.micro.x"]) == rec["error.micro.x"]
 
 
 def test_frames_of_a_realtime_room(server) -> None:
