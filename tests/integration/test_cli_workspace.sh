@@ -194,6 +194,14 @@ else
   grep -q "run_timeout_s" "$tmp/err" && [ ! -e "$tmp/slow-bad" ] && pass "run_timeout_s -1 is refused naming the field, nothing written" || fail "run_timeout_s -1: $(cat "$tmp/err")"
 fi
 
+# ---- --progress: the bar on stderr counts the points up to all of them -----------------------
+if "$mmsim" workspace "$tmp/home.json" --out "$tmp/prog" --progress >/dev/null 2>"$tmp/prog.err"; then
+  grep -q "1/1 points" "$tmp/prog.err" && grep -q "ETA" "$tmp/prog.err" &&
+    pass "--progress: points done, their share and the time left on stderr" || fail "--progress: $(cat "$tmp/prog.err")"
+else
+  fail "--progress run: $(tail -3 "$tmp/prog.err")"
+fi
+
 # ---- the JSON Schema: the examples validate, a bad check and a sky with a box do not ---------
 "$py" - docs/workspace.schema.json scenarios/workspace/*.json "$tmp/sky.json" <<'PY' && pass "docs/workspace.schema.json: the examples validate, bad specs do not" || fail "schema"
 import json, sys, jsonschema
