@@ -6,6 +6,7 @@ import json
 import os
 import pathlib
 import signal
+import socket
 import subprocess
 import sys
 import tempfile
@@ -105,6 +106,22 @@ class Server:
 
     def fds(self):
         return len(os.listdir(f"/proc/{self.proc.pid}/fd"))
+
+    def heap_bytes(self):
+        """mmsim_heap_in_use_bytes from /metrics, or None when the server has no such gauge
+        (a sanitizer build)"""
+        with socket.create_connection(("127.0.0.1", self.port), timeout=5) as sk:
+            sk.sendall(b"GET /metrics HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n")
+            data = b""
+            while True:
+                chunk = sk.recv(65536)
+                if not chunk:
+                    break
+                data += chunk
+        for line in data.decode(errors="replace").splitlines():
+            if line.startswith("mmsim_heap_in_use_bytes "):
+                return float(line.split()[1])
+        return None
 
     def cpu_s(self):
         with open(f"/proc/{self.proc.pid}/stat") as f:

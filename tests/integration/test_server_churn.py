@@ -63,29 +63,13 @@ async def cycles(srv, first, count):
         await asyncio.gather(*(cycle(srv, k) for k in range(i, min(i + AT_ONCE, first + count))))
 
 
-def heap_bytes(port):
-    """mmsim_heap_in_use_bytes from /metrics, or None when the server has no such gauge"""
-    with socket.create_connection(("127.0.0.1", port), timeout=5) as sk:
-        sk.sendall(b"GET /metrics HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n")
-        data = b""
-        while True:
-            chunk = sk.recv(65536)
-            if not chunk:
-                break
-            data += chunk
-    for line in data.decode(errors="replace").splitlines():
-        if line.startswith("mmsim_heap_in_use_bytes "):
-            return float(line.split()[1])
-    return None
-
-
 async def snapshot(srv):
     # let the server notice closed sockets
     for _ in range(50):
         await asyncio.sleep(0.1)
         if srv.fds() <= base_fds[0] or base_fds[0] < 0:
             break
-    return srv.rss_kb(), srv.fds(), heap_bytes(srv.port)
+    return srv.rss_kb(), srv.fds(), srv.heap_bytes()
 
 
 base_fds = [-1]

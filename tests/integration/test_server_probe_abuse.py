@@ -3,7 +3,7 @@ that must keep its rate and hear of no change: slowloris (headers a byte at a ti
 connections (TCP only, half a handshake, a client that shuts down its sending side), a reader
 that never reads while asking for replies, ping floods (read and unread), h2c and HTTP/2
 prior knowledge, pipelined HTTP requests, paths with %-encoded control bytes, churn of every kind of connection with the server's
-fds and RSS flat afterwards, and every command that changes the simulation from a client
+fds and memory flat afterwards, and every command that changes the simulation from a client
 without the token (forbidden, nothing changed)."""
 import json
 import os
@@ -267,23 +267,39 @@ def main():
         for path in ("/?a=b&c=d", "/?", "/healthz?x=%41", "/a/../style.css", "/."):
             run("http", f"GET {path}", lambda q=path: http_case(p, f"GET {q} HTTP/1.1\r\nHost: x\r\n\r\n".encode(), 200))
         run("http", "pipelined behind a file", lambda: pipelined_after_file(p))
-        # churn twice: the first round warms the allocators up, the second must not grow RSS
+        # churn in rounds: the first warms the allocators up; a leak grows the memory in every
+        # later round, so one later round that does not grow it clears the server (allocator
+        # warm-up under ASan can take more than one round). Memory is the heap in use from
+        # /metrics (within 64 kB), or RSS within 1 MB for a sanitizer build without that gauge.
         kinds = ("websocket, clean close", "websocket, reset", "http", "h2c", "refused upgrade", "tcp only")
-        fds0, rss = srv.fds(), [srv.rss_kb()]
-        for round in (1, 2):
-            for kind in kinds:
-                run("churn", f"{CHURN} x {kind}, round {round}", lambda k=kind: churn(srv, k))
-            # RSS in the steady state: once the server has closed every churned connection
+        fds0 = srv.fds()
+        heap = srv.heap_bytes() is not None
+        memory = (lambda: srv.heap_bytes() / 1024) if heap else srv.rss_kb
+        limit_kb = 64 if heap else 1024
+
+        def settle():
+            """the steady state: once the server has closed every churned connection"""
             for _ in range(100):
                 if srv.fds() == fds0:
                     break
                 time.sleep(0.05)
-            rss.append(srv.rss_kb())
+        mem, flat = [memory()], False
+        for round in range(1, 5):
+            for kind in kinds:
+                run("churn", f"{CHURN} x {kind}, round {round}", lambda k=kind: churn(srv, k))
+            settle()
+            mem.append(memory())
+            if round >= 2 and mem[-1] - mem[-2] < limit_kb:
+                flat = True
+                break
+        settle()                     # the /metrics connection closed too
         fds1 = srv.fds()
-        print(f"churn: 2 x {CHURN} cycles of each of {len(kinds)} kinds: RSS {rss[0]} -> {rss[1]} -> "
-              f"{rss[2]} kB, fds {fds0} -> {fds1}")
+        trace = " -> ".join(f"{m:.0f}" for m in mem)
+        print(f"churn: {len(mem) - 1} x {CHURN} cycles of each of {len(kinds)} kinds: "
+              f"{'heap in use' if heap else 'RSS'} {trace} kB, fds {fds0} -> {fds1}")
         check(fds1 == fds0, f"fds {fds0} -> {fds1} after churn")
-        check(rss[2] - rss[1] < 1024, f"RSS grew from {rss[1]} to {rss[2]} kB in the second round of churn")
+        check(flat, f"{'heap in use' if heap else 'RSS'} grew by {limit_kb} kB or more in every round "
+                    f"after the first: {trace} kB")
         run("access", "every changing command without the token", lambda: forbidden(p))
         cases.finish()
     print("ok")
