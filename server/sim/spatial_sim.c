@@ -6,8 +6,9 @@
  *   r(q, v, a = v', alpha = w', tau(t, y), F_ext(t)) = 0   (server/model/spatial.h)
  * The model uses q / |q|, so the drift of |q| never reaches the physics. A dim-2 robot moves in
  * z = 0 about z (docs/model.md, "Other planar robots"): y = [x, y, phi, vx, vy, wz] per body and
- * the rows x, y, m_z of r, so IDA's Jacobian has 6 columns a body, not 13. */
-#include "sim/spatial_sim.h"
+ * the rows x, y, m_z of r, so IDA's Jacobian has 6 columns a body, not 13. The state of t = 0,
+ * the frame and the commands are in spatial_sim_start.c, _frame.c and _cmd.c (spatial_sim_impl.h). */
+#include "sim/spatial_sim_impl.h"
 
 #include <float.h>
 #include <ida/ida.h>
@@ -24,50 +25,6 @@
 #include "sim/spatial_plant.h"
 #include "sim/winch.h"
 #include "sim/wind.h"
-
-#define GAMMA 1.0          /* 1/s: |q|^2 - 1 decays as exp(-2 GAMMA t) on top of the integration error */
-#define NYB3 13            /* state per body in 3-D */
-#define NYB2 6             /* and in 2-D */
-#define INIT_STEP 1e-6     /* s, IDA's first step after every (re)start */
-
-struct SpatialSim {
-  SpatialDef def;
-  SpatialDef def0;            /* as created, for ssim_reset (owns its csv rows too) */
-  SpatialData d;
-  SctlWork cw;
-  SctlOut co;
-  SpatialTarget target;       /* of the last control_at */
-  double dist_t;              /* cache: disturbances at dist_t (a Jacobian evaluates one t many times) */
-  double dist_F[ROBOT_MAX_DOF];
-  int kin_ok;                 /* d's kinematics are those of the pose in y_kin (control_at) */
-  double y_kin[NYB3 * ROBOT_MAX_BODIES + ROBOT_MAX_CABLES];
-  int nb, ny, nyb, npose, ndof;   /* bodies, states, states per body, of its pose, its degrees of freedom */
-  int rows[ROBOT_MAX_DOF];        /* the rows of r the robot moves in (spatial_dof_rows) */
-  int nw, wcab[ROBOT_MAX_CABLES];   /* winches: their cables; their tension states follow the bodies' in y */
-  double tau_app[ROBOT_MAX_CABLES]; /* the tensions delivered (the command's without winches) */
-  double wrate[ROBOT_MAX_CABLES];   /* the winch states' rates */
-  int wlimited;                     /* a winch limit acted at the last control_at */
-
-  SUNContext ctx;
-  N_Vector yy, yp;
-  SUNMatrix A;
-  SUNLinearSolver LS;
-  void *ida;
-
-  double t;
-  double t_judged;            /* push, saturation: judged up to here (the last arrival) */
-  double tout;                /* output time IDA is working toward (ssim_advance_until) */
-  long tout_steps;            /* IDA steps taken toward tout, across interrupted calls */
-  double y_good[NYB3 * ROBOT_MAX_BODIES + ROBOT_MAX_CABLES];
-  SimStats base;
-  long f_evals;
-  SpatialFrame frame;
-  SpatialPlant cat;           /* catenary cables (spatial_plant.h); cat.n_cat == 0: rigid robot */
-  int cat_fail;               /* 1 + the catenary cable whose last solve failed, else 0 */
-  double start_offset[ROBOT_MAX_BODIES], start_tau[ROBOT_MAX_CABLES];   /* m, N */
-  int failed;
-  char err[1024], ida_msg[256];
-};
 
 static double wall_now(void) {
   struct timespec ts;
@@ -87,7 +44,7 @@ static const double *disturbances_at(SpatialSim *s, double t) {
 /* the external wrenches at t on the state in s->d: the disturbances, plus the wind's drag on the
  * bodies when a wind blows (sim/wind.h); out is F itself when none does (the run of a robot
  * without wind stays what it was, bit for bit) */
-static const double *external_at(SpatialSim *s, double t, double *buf) {
+const double *ssim_external_at(SpatialSim *s, double t, double *buf) {
   const double *F = disturbances_at(s, t);
   if (!wind_any(s->def.dist, s->def.n_dist)) return F;
   memcpy(buf, F, sizeof(double) * (size_t)(6 * s->nb));
@@ -113,7 +70,7 @@ static void load_body(const SpatialSim *s, const double *yj, SpatialData *d, int
 }
 
 /* the state of body j at rest at the pose (p, q) */
-static void rest_state(const SpatialSim *s, const double p[3], const double q[4], double *yj) {
+void  ssim_rest_state(const SpatialSim *s, const double p[3], const double q[4], double *yj) {
   memset(yj, 0, sizeof(double) * (size_t)s->nyb);
   if (s->nyb == NYB3) {
     memcpy(yj, p, sizeof(double) * 3);
@@ -127,7 +84,7 @@ static void rest_state(const SpatialSim *s, const double p[3], const double q[4]
 
 /* kinematics, velocities and the controller at (t, y): 0 ok, 1 not finite or a zero-length
  * cable (recoverable), 1 if the resolver failed */
-static int control_at(SpatialSim *s, double t, const double *y) {
+int ssim_control_at(SpatialSim *s, double t, const double *y) {
   SpatialData *d = &s->d;
   const Robot *r = &s->def.robot;
   SpatialTarget *g = &s->target;
@@ -163,14 +120,14 @@ static int control_at(SpatialSim *s, double t, const double *y) {
  * transient) */
 static int init_winches(SpatialSim *s, double t) {
   if (s->nw == 0) return 0;
-  if (control_at(s, t, s->y_good)) return -1;
+  if (ssim_control_at(s, t, s->y_good)) return -1;
   for (int k = 0; k < s->nw; k++) s->y_good[s->nyb * s->nb + k] = s->co.tau[s->wcab[k]];
   return 0;
 }
 
 /* the catenaries' loads at t on the state in s->d: their weights, or with a wind the weights plus
  * the wind's drag (sim/wind.h) */
-static void cable_loads(SpatialSim *s, double t) {
+void  ssim_cable_loads(SpatialSim *s, double t) {
   const Robot *r = &s->def.robot;
   s->cat.wind = s->cat.n_cat && wind_any(s->def.dist, s->def.n_dist);
   if (!s->cat.wind) return;
@@ -181,8 +138,8 @@ static void cable_loads(SpatialSim *s, double t) {
 /* the body rows: the robot's cable laws, or the plant's rigid cables and the catenaries */
 static int body_rows(SpatialSim *s, double t, double *f) {
   double buf[ROBOT_MAX_DOF];
-  const double *F = external_at(s, t, buf);
-  cable_loads(s, t);
+  const double *F = ssim_external_at(s, t, buf);
+  ssim_cable_loads(s, t);
   if (!s->cat.n_cat) {
     spatial_residual(&s->def.robot, &s->d, s->tau_app, F, f);
     return 0;
@@ -194,9 +151,9 @@ static int body_rows(SpatialSim *s, double t, double *f) {
   return 0;
 }
 
-static int eval(SpatialSim *s, double t, const double *y, const double *ydot, double *res) {
+int ssim_eval(SpatialSim *s, double t, const double *y, const double *ydot, double *res) {
   double f[ROBOT_MAX_DOF];
-  int rc = control_at(s, t, y);
+  int rc = ssim_control_at(s, t, y);
   if (rc) return rc;
   for (int j = 0; j < s->nb; j++) {
     const double *yj = y + s->nyb * j, *dj = ydot + s->nyb * j;
@@ -229,7 +186,7 @@ static int eval(SpatialSim *s, double t, const double *y, const double *ydot, do
 }
 
 static int residual(realtype t, N_Vector yy, N_Vector yp, N_Vector rr, void *user) {
-  return eval(user, t, N_VGetArrayPointer(yy), N_VGetArrayPointer(yp), N_VGetArrayPointer(rr));
+  return ssim_eval(user, t, N_VGetArrayPointer(yy), N_VGetArrayPointer(yp), N_VGetArrayPointer(rr));
 }
 
 static void error_handler(int code, const char *module, const char *function, char *msg, void *user) {
@@ -278,7 +235,7 @@ static int consistent_yp(SpatialSim *s, double t, const double *y, double *ydot)
   double bf[ROBOT_MAX_DOF];
   const Robot *r = s->cat.n_cat ? &s->cat.plant : &s->def.robot;
   const double *tau = s->tau_app;
-  if (control_at(s, t, y)) return -1;
+  if (ssim_control_at(s, t, y)) return -1;
   if (s->cat.n_cat) {
     spatial_cat_rigid_tau(r, s->tau_app, s->cat.tau);
     tau = s->cat.tau;
@@ -286,13 +243,13 @@ static int consistent_yp(SpatialSim *s, double t, const double *y, double *ydot)
   spatial_mass_bias(r, &s->d, M, h);
   spatial_wrench_matrix(r, &s->d, W);
   double Fbuf[ROBOT_MAX_DOF];
-  const double *F = external_at(s, t, Fbuf);
+  const double *F = ssim_external_at(s, t, Fbuf);
   for (int a = 0; a < n; a++) {
     double v = h[a] - F[a];
     for (int i = 0; i < r->n_cables; i++) v += W[a * r->n_cables + i] * tau[i];
     bf[a] = v;
   }
-  cable_loads(s, t);
+  ssim_cable_loads(s, t);
   if (s->cat.n_cat && splant_forces(&s->cat, &s->def.robot, &s->d, s->tau_app, bf)) {
     s->cat_fail = 1 + s->cat.bad;
     return -1;
@@ -323,18 +280,8 @@ static int consistent_yp(SpatialSim *s, double t, const double *y, double *ydot)
   return 0;
 }
 
-/* st += IDA's counters since its last (re)start */
-static void add_counters(const SpatialSim *s, SimStats *st) {
-  long v = 0;
-  if (IDAGetNumSteps(s->ida, &v) == IDA_SUCCESS) st->steps += v;
-  if (IDAGetNumResEvals(s->ida, &v) == IDA_SUCCESS) st->residual_evals += v;
-  if (IDAGetNumErrTestFails(s->ida, &v) == IDA_SUCCESS) st->error_test_fails += v;
-  if (IDAGetNumNonlinSolvConvFails(s->ida, &v) == IDA_SUCCESS) st->nonlin_conv_fails += v;
-  if (IDAGetNumJacEvals(s->ida, &v) == IDA_SUCCESS) st->jacobian_evals += v;
-}
-
 /* (re)start IDA at the current time and state */
-static int restart(SpatialSim *s) {
+int ssim_restart_ida(SpatialSim *s) {
   double *y = N_VGetArrayPointer(s->yy), *yp = N_VGetArrayPointer(s->yp);
   memcpy(y, s->y_good, sizeof(double) * (size_t)s->ny);
   if (consistent_yp(s, s->t, y, yp)) {
@@ -342,140 +289,11 @@ static int restart(SpatialSim *s) {
     return -1;
   }
   if (s->ida) {
-    add_counters(s, &s->base);
+    ssim_add_counters(s, &s->base);
     s->base.reinits++;
     if (IDAReInit(s->ida, s->t, s->yy, s->yp) != IDA_SUCCESS) return -1;
   }
   return IDASetInitStep(s->ida, INIT_STEP) == IDA_SUCCESS ? 0 : -1;
-}
-
-static void fill_stats(SpatialSim *s);
-
-/* the state of body j at rest at the desired pose of t = 0 moved by dx (its 6 rows: dp, rotation
- * vector) */
-static void moved_state(const SpatialSim *s, int j, const double *dx, double *yj) {
-  double dq[4], p[3], q[4];
-  spatial_quat_from_rotvec(dx + 3, dq);
-  for (int k = 0; k < 3; k++) p[k] = s->target.p[j][k] + dx[k];
-  spatial_quat_mul(dq, s->target.q[j], q);
-  rest_state(s, p, q, yj);
-}
-
-/* the static rows at pose x (per body, the moving rows of [dp, rotation vector] from the desired
- * pose of t = 0), at rest, with the controller's tensions */
-static int static_rows(void *user, const double *x, double *fx) {
-  SpatialSim *s = user;
-  double y[NYB3 * ROBOT_MAX_BODIES + ROBOT_MAX_CABLES] = {0}, ydot[NYB3 * ROBOT_MAX_BODIES + ROBOT_MAX_CABLES] = {0};
-  double res[NYB3 * ROBOT_MAX_BODIES + ROBOT_MAX_CABLES];
-  int nr = s->ndof * s->nb;
-  double dx[ROBOT_MAX_DOF] = {0};
-  for (int k = 0; k < nr; k++) dx[s->rows[k]] = x[k];
-  for (int j = 0; j < s->nb; j++) moved_state(s, j, dx + 6 * j, y + s->nyb * j);
-  if (s->nw) {   /* the winches at rest deliver what is commanded */
-    if (control_at(s, 0.0, y)) return 1;
-    for (int k = 0; k < s->nw; k++) y[s->nyb * s->nb + k] = s->co.tau[s->wcab[k]];
-  }
-  if (eval(s, 0.0, y, ydot, res)) return 1;
-  for (int k = 0; k < nr; k++) fx[k] = res[s->nyb * (k / s->ndof) + s->npose + k % s->ndof];
-  return 0;
-}
-
-/* the state of t = 0: at rest on the trajectory; with catenary cables at the pose near it where
- * the controller and the real cables balance the loads of t = 0 (issue 21) */
-static int start_pose(SpatialSim *s, char *err, size_t errlen) {
-  ssim_desired(&s->def, 0.0, &s->target);
-  memset(s->y_good, 0, sizeof s->y_good);
-  for (int j = 0; j < s->nb; j++) rest_state(s, s->target.p[j], s->target.q[j], s->y_good + s->nyb * j);
-  s->dist_t = NAN;
-  s->cat_fail = 0;
-  s->cat.warm = 0;
-  s->cat.iters_max = 0;
-  if (!s->cat.n_cat) return 0;
-  int nr = s->ndof * s->nb;
-  double x[ROBOT_MAX_DOF] = {0}, h[ROBOT_MAX_DOF], f[ROBOT_MAX_DOF], scale = 0.0;
-  for (int k = 0; k < nr; k++) h[k] = s->rows[k] % 6 < 3 ? 1e-6 : 1e-8;
-  if (static_rows(s, x, f)) {
-    if (s->cat_fail) return snprintf(err, errlen, "start: the catenary of cables[%d] did not solve", s->cat_fail - 1), -1;
-    return snprintf(err, errlen, "start: the controller failed at the desired pose"), -1;
-  }
-  for (int j = 0; j < s->nb; j++) scale = fmax(scale, s->def.robot.body[j].mass * 10.0);
-  if (splant_newton(nr, x, h, 1e-9 * scale, static_rows, s))
-    return snprintf(err, errlen, "start: no equilibrium of the closed loop near the desired pose of t = 0 (Newton)"), -1;
-  double dx[ROBOT_MAX_DOF] = {0};
-  for (int k = 0; k < nr; k++) dx[s->rows[k]] = x[k];
-  for (int j = 0; j < s->nb; j++) {
-    moved_state(s, j, dx + 6 * j, s->y_good + s->nyb * j);
-    s->start_offset[j] = sqrt(dx[6 * j] * dx[6 * j] + dx[6 * j + 1] * dx[6 * j + 1] + dx[6 * j + 2] * dx[6 * j + 2]);
-  }
-  static_rows(s, x, f);
-  memcpy(s->start_tau, s->co.tau, sizeof s->start_tau);
-  return 0;
-}
-
-/* the frame at the current time and state */
-static void fill_frame(SpatialSim *s) {
-  SpatialFrame *f = &s->frame;
-  const Robot *r = &s->def.robot;
-  double Fbuf[ROBOT_MAX_DOF];
-  f->t = s->t;
-  /* a look at the state must not change what ctc holds (the run would depend on its sampling) */
-  double held[ROBOT_MAX_CABLES];
-  int have = s->cw.have_last;
-  memcpy(held, s->cw.tau_last, sizeof held);
-  control_at(s, s->t, s->y_good);
-  s->cw.have_last = have;
-  memcpy(s->cw.tau_last, held, sizeof held);
-  const double *F = external_at(s, s->t, Fbuf);
-  memcpy(f->p_des, s->target.p, sizeof f->p_des);
-  memcpy(f->q_des, s->target.q, sizeof f->q_des);
-  f->quat_drift = 0;
-  for (int j = 0; j < s->nb; j++) {
-    const double *q = s->d.q[j];
-    double qn = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-    double qinv[4] = {q[0] / qn, -q[1] / qn, -q[2] / qn, -q[3] / qn}, dq[4];
-    memcpy(f->p[j], s->d.p[j], sizeof f->p[j]);
-    memcpy(f->q[j], q, sizeof f->q[j]);
-    memcpy(f->v[j], s->d.v[j], sizeof f->v[j]);
-    memcpy(f->w[j], s->d.w[j], sizeof f->w[j]);
-    for (int k = 0; k < 3; k++) f->err_pos[j][k] = f->p_des[j][k] - s->d.p[j][k];
-    spatial_quat_mul(f->q_des[j], qinv, dq);
-    spatial_quat_to_rotvec(dq, f->err_rot[j]);
-    memcpy(f->F_ext[j], F + 6 * j, sizeof f->F_ext[j]);
-    f->quat_drift = fmax(f->quat_drift, fabs(qn - 1.0));
-  }
-  for (int i = 0; i < r->n_cables; i++) {
-    memcpy(f->A[i], s->d.A[i], sizeof f->A[i]);
-    memcpy(f->B[i], s->d.B[i], sizeof f->B[i]);
-    f->L[i] = s->d.L[i];
-    f->tau[i] = s->tau_app[i];
-    f->tau_cmd[i] = s->co.tau_cmd[i];
-    f->saturated[i] = s->co.saturated[i];
-    f->push[i] = s->co.push[i];
-  }
-  f->infeasible = s->co.infeasible;
-  f->n_cat = s->cat.n_cat;
-  cable_loads(s, s->t);
-  if (s->cat.n_cat) {   /* the catenaries at this state, for the frame's shapes and tensions */
-    if (splant_solve_cold(&s->cat, &s->def.robot, &s->d, s->tau_app, f->cat)) memset(f->cat, 0, sizeof f->cat);
-    for (int i = 0; i < r->n_cables; i++) memcpy(f->cat_load[i], s->cat.wind ? s->cat.q[i] : r->gravity, sizeof f->cat_load[i]);
-    f->cat_iterations_max = s->cat.iters_max;
-  }
-  f->held = s->co.held;
-  f->winch_power_W = 0;
-  for (int k = 0; k < s->nw; k++) f->winch_power_W = fmax(f->winch_power_W, fabs(s->tau_app[s->wcab[k]] * s->d.Ld[s->wcab[k]]));
-  f->winch_limited = (unsigned char)s->wlimited;
-  f->failed = s->failed;
-  fill_stats(s);
-}
-
-/* the solver statistics of the frame */
-static void fill_stats(SpatialSim *s) {
-  SpatialFrame *f = &s->frame;
-  f->stats = s->base;
-  add_counters(s, &f->stats);
-  f->stats.model_evals = s->f_evals;
-  double h = 0;
-  if (IDAGetLastStep(s->ida, &h) == IDA_SUCCESS) f->stats.last_step = h;
 }
 
 SpatialSim *ssim_create(const SpatialDef *def, char *err, size_t errlen) {
@@ -509,7 +327,7 @@ SpatialSim *ssim_create(const SpatialDef *def, char *err, size_t errlen) {
   s->ida = IDACreate(s->ctx);
   if (!s->LS || !s->ida) goto nomem;
   splant_init(&s->cat, &def->robot);
-  if (start_pose(s, err, errlen)) {
+  if (ssim_start_pose(s, err, errlen)) {
     ssim_destroy(s);
     return NULL;
   }
@@ -533,7 +351,7 @@ SpatialSim *ssim_create(const SpatialDef *def, char *err, size_t errlen) {
     ssim_destroy(s);
     return NULL;
   }
-  fill_frame(s);
+  ssim_fill_frame(s);
   return s;
 nomem:
   snprintf(err, errlen, "out of memory");
@@ -677,7 +495,7 @@ int ssim_advance_until(SpatialSim *s, double t_target, double deadline) {
     if (tret >= stop) {
       s->t = stop;
       s->tout = NAN;
-      if (stop == brk && restart(s)) {
+      if (stop == brk && ssim_restart_ida(s)) {
         s->failed = 1;
         s->frame.failed = 1;
         rc = -1;
@@ -693,20 +511,20 @@ int ssim_advance_until(SpatialSim *s, double t_target, double deadline) {
   }
   s->base.wall_s += wall_now() - w0;
   if (rc < 0) return -1;
-  fill_frame(s);
+  ssim_fill_frame(s);
   if (rc == 0) {
     judge(s);
-    fill_stats(s);
+    ssim_fill_stats(s);
   }
   return rc;
 }
 
 /* t = 0, at rest on the trajectory (or at the closed loop's equilibrium near it), statistics
  * from zero */
-static int start(SpatialSim *s) {
-  if (start_pose(s, s->err, sizeof s->err)) {
+int ssim_restart(SpatialSim *s) {
+  if (ssim_start_pose(s, s->err, sizeof s->err)) {
     s->failed = 1;
-    fill_frame(s);
+    ssim_fill_frame(s);
     return -1;
   }
   s->t = s->t_judged = 0;
@@ -716,110 +534,13 @@ static int start(SpatialSim *s) {
   s->err[0] = '\0';
   s->frame.held_samples = 0;
   sctl_forget(&s->cw);
-  if (init_winches(s, 0.0) || restart(s)) {
+  if (init_winches(s, 0.0) || ssim_restart_ida(s)) {
     s->failed = 1;
-    fill_frame(s);
+    ssim_fill_frame(s);
     return -1;
   }
   memset(&s->base, 0, sizeof s->base);
   s->f_evals = 0;
-  fill_frame(s);
+  ssim_fill_frame(s);
   return 0;
 }
-
-static void free_dists(SpatialDef *d) {
-  for (int i = 0; i < d->n_dist; i++) dist_free(&d->dist[i]);
-  d->n_dist = 0;
-}
-
-int ssim_reset(SpatialSim *s) {
-  free_dists(&s->def);
-  s->def = s->def0;
-  s->def.n_dist = 0;
-  for (int i = 0; i < s->def0.n_dist; i++) {
-    memset(&s->def.dist[i], 0, sizeof s->def.dist[i]);
-    if (dist_copy(&s->def.dist[i], &s->def0.dist[i])) {
-      snprintf(s->err, sizeof s->err, "out of memory");
-      s->failed = s->frame.failed = 1;
-      return -1;
-    }
-    s->def.n_dist = i + 1;
-  }
-  return start(s);
-}
-
-int ssim_restart(SpatialSim *s) { return start(s); }
-
-/* a change at the current time: IDA restarts from the last good state */
-static int apply_change(SpatialSim *s, char *err, size_t errlen) {
-  s->failed = 0;
-  s->err[0] = '\0';
-  s->dist_t = NAN;
-  s->tout = NAN;
-  if (restart(s)) {
-    s->failed = s->frame.failed = 1;
-    snprintf(err, errlen, "%s", s->err);
-    return -1;
-  }
-  fill_frame(s);
-  return 0;
-}
-
-int ssim_set_gains(SpatialSim *s, int body, const SpatialGains *g, char *err, size_t errlen) {
-  if (body < 0 || body >= s->nb) return snprintf(err, errlen, "stage: the robot has no body %d", body), -1;
-  for (int k = 0; k < 6; k++)
-    if (!isfinite(g->kp[k]) || !isfinite(g->kd[k]) || g->kp[k] < 0 || g->kd[k] < 0)
-      return snprintf(err, errlen, "%s: gains must be finite and >= 0", !isfinite(g->kp[k]) || g->kp[k] < 0 ? "kp" : "kd"), -1;
-  s->def.gains[body] = *g;
-  return apply_change(s, err, errlen);
-}
-
-int ssim_set_resolver(SpatialSim *s, SimResolver r, char *err, size_t errlen) {
-  if (r != SIM_RESOLVER_PINV && r != SIM_RESOLVER_FEASIBLE) return snprintf(err, errlen, "resolver: must be pinv or feasible"), -1;
-  SimResolver was = s->def.resolver;
-  s->def.resolver = r;
-  if (ssim_check_def(&s->def, err, errlen)) {
-    s->def.resolver = was;
-    return -1;
-  }
-  return apply_change(s, err, errlen);
-}
-
-int ssim_set_controller(SpatialSim *s, const SpatialController *c, char *err, size_t errlen) {
-  if (ssim_check_controller(&s->def.robot, c, err, errlen)) return -1;
-  s->def.ctrl = *c;
-  return apply_change(s, err, errlen);
-}
-
-int ssim_add_disturbance(SpatialSim *s, const Disturbance *d, char *err, size_t errlen) {
-  if (s->def.n_dist >= SIM_MAX_DIST) return snprintf(err, errlen, "disturbances: at most %d at once", SIM_MAX_DIST), -1;
-  if (dist_check(d, err, errlen)) return -1;
-  if (d->target >= s->nb) return snprintf(err, errlen, "target: body %d, the robot has %d", d->target, s->nb), -1;
-  if (d->kind != DIST_WIND && d->six != (s->def.robot.dim == 3))
-    return snprintf(err, errlen, "F: a dim-%d robot takes %s", s->def.robot.dim, d->six ? "[fx, fy, tau]" : "[fx, fy, fz, mx, my, mz]"), -1;
-  for (int k = 0; k < dist_axes(d); k++)
-    if (fabs(d->F[k]) > s->def.force_limit)
-      return snprintf(err, errlen, "F: |%g| beyond the force limit %g", d->F[k], s->def.force_limit), -1;
-  Disturbance *slot = &s->def.dist[s->def.n_dist];
-  memset(slot, 0, sizeof *slot);
-  if (dist_copy(slot, d)) return snprintf(err, errlen, "out of memory"), -1;
-  s->def.n_dist++;
-  return apply_change(s, err, errlen);
-}
-
-void ssim_clear_disturbances(SpatialSim *s) {
-  char err[sizeof s->err];
-  free_dists(&s->def);
-  apply_change(s, err, sizeof err);
-}
-
-const SpatialFrame *ssim_frame(const SpatialSim *s) { return &s->frame; }
-
-int ssim_start_state(const SpatialSim *s, double *offset_m, double *tau) {
-  if (!s->cat.n_cat) return 0;
-  memcpy(offset_m, s->start_offset, sizeof(double) * (size_t)s->nb);
-  memcpy(tau, s->start_tau, sizeof(double) * (size_t)s->def.robot.n_cables);
-  return 1;
-}
-const SpatialDef *ssim_def(const SpatialSim *s) { return &s->def; }
-const char *ssim_error(const SpatialSim *s) { return s->err; }

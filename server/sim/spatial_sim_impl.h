@@ -1,0 +1,74 @@
+/* The spatial closed loop's state and the functions its files share (spatial_sim.c: IDA and the
+ * residual; spatial_sim_start.c: the state of t = 0; spatial_sim_frame.c: the frame;
+ * spatial_sim_cmd.c: the changes a client makes). Private to server/sim/spatial_sim*.c. */
+#ifndef MMSIM_SIM_SPATIAL_SIM_IMPL_H
+#define MMSIM_SIM_SPATIAL_SIM_IMPL_H
+
+#include <ida/ida.h>
+#include <nvector/nvector_serial.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include "sim/spatial_ctrl.h"
+#include "sim/spatial_plant.h"
+#include "sim/spatial_sim.h"
+
+#define GAMMA 1.0          /* 1/s: |q|^2 - 1 decays as exp(-2 GAMMA t) on top of the integration error */
+#define NYB3 13            /* state per body in 3-D */
+#define NYB2 6             /* and in 2-D */
+#define INIT_STEP 1e-6     /* s, IDA's first step after every (re)start */
+
+struct SpatialSim {
+  SpatialDef def;
+  SpatialDef def0;            /* as created, for ssim_reset (owns its csv rows too) */
+  SpatialData d;
+  SctlWork cw;
+  SctlOut co;
+  SpatialTarget target;       /* of the last control_at */
+  double dist_t;              /* cache: disturbances at dist_t (a Jacobian evaluates one t many times) */
+  double dist_F[ROBOT_MAX_DOF];
+  int kin_ok;                 /* d's kinematics are those of the pose in y_kin (control_at) */
+  double y_kin[NYB3 * ROBOT_MAX_BODIES + ROBOT_MAX_CABLES];
+  int nb, ny, nyb, npose, ndof;   /* bodies, states, states per body, of its pose, its degrees of freedom */
+  int rows[ROBOT_MAX_DOF];        /* the rows of r the robot moves in (spatial_dof_rows) */
+  int nw, wcab[ROBOT_MAX_CABLES];   /* winches: their cables; their tension states follow the bodies' in y */
+  double tau_app[ROBOT_MAX_CABLES]; /* the tensions delivered (the command's without winches) */
+  double wrate[ROBOT_MAX_CABLES];   /* the winch states' rates */
+  int wlimited;                     /* a winch limit acted at the last control_at */
+
+  SUNContext ctx;
+  N_Vector yy, yp;
+  SUNMatrix A;
+  SUNLinearSolver LS;
+  void *ida;
+
+  double t;
+  double t_judged;            /* push, saturation: judged up to here (the last arrival) */
+  double tout;                /* output time IDA is working toward (ssim_advance_until) */
+  long tout_steps;            /* IDA steps taken toward tout, across interrupted calls */
+  double y_good[NYB3 * ROBOT_MAX_BODIES + ROBOT_MAX_CABLES];
+  SimStats base;
+  long f_evals;
+  SpatialFrame frame;
+  SpatialPlant cat;           /* catenary cables (spatial_plant.h); cat.n_cat == 0: rigid robot */
+  int cat_fail;               /* 1 + the catenary cable whose last solve failed, else 0 */
+  double start_offset[ROBOT_MAX_BODIES], start_tau[ROBOT_MAX_CABLES];   /* m, N */
+  int failed;
+  char err[1024], ida_msg[256];
+};
+
+/* spatial_sim.c */
+int ssim_control_at(SpatialSim *s, double t, const double *y);
+const double *ssim_external_at(SpatialSim *s, double t, double *buf);
+void ssim_cable_loads(SpatialSim *s, double t);
+int ssim_eval(SpatialSim *s, double t, const double *y, const double *ydot, double *res);
+void ssim_rest_state(const SpatialSim *s, const double p[3], const double q[4], double *yj);
+int ssim_restart_ida(SpatialSim *s);
+/* spatial_sim_start.c */
+int ssim_start_pose(SpatialSim *s, char *err, size_t errlen);
+/* spatial_sim_frame.c */
+void ssim_add_counters(const SpatialSim *s, SimStats *st);
+void ssim_fill_frame(SpatialSim *s);
+void ssim_fill_stats(SpatialSim *s);
+
+#endif

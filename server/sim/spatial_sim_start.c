@@ -1,0 +1,70 @@
+/* The spatial closed loop's state of t = 0 (issue 21: the closed loop's equilibrium near the
+ * desired start pose when a robot has catenary cables). */
+#include "sim/spatial_sim_impl.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+void  ssim_fill_stats(SpatialSim *s);
+
+/* the state of body j at rest at the desired pose of t = 0 moved by dx (its 6 rows: dp, rotation
+ * vector) */
+static void moved_state(const SpatialSim *s, int j, const double *dx, double *yj) {
+  double dq[4], p[3], q[4];
+  spatial_quat_from_rotvec(dx + 3, dq);
+  for (int k = 0; k < 3; k++) p[k] = s->target.p[j][k] + dx[k];
+  spatial_quat_mul(dq, s->target.q[j], q);
+  ssim_rest_state(s, p, q, yj);
+}
+
+/* the static rows at pose x (per body, the moving rows of [dp, rotation vector] from the desired
+ * pose of t = 0), at rest, with the controller's tensions */
+static int static_rows(void *user, const double *x, double *fx) {
+  SpatialSim *s = user;
+  double y[NYB3 * ROBOT_MAX_BODIES + ROBOT_MAX_CABLES] = {0}, ydot[NYB3 * ROBOT_MAX_BODIES + ROBOT_MAX_CABLES] = {0};
+  double res[NYB3 * ROBOT_MAX_BODIES + ROBOT_MAX_CABLES];
+  int nr = s->ndof * s->nb;
+  double dx[ROBOT_MAX_DOF] = {0};
+  for (int k = 0; k < nr; k++) dx[s->rows[k]] = x[k];
+  for (int j = 0; j < s->nb; j++) moved_state(s, j, dx + 6 * j, y + s->nyb * j);
+  if (s->nw) {   /* the winches at rest deliver what is commanded */
+    if (ssim_control_at(s, 0.0, y)) return 1;
+    for (int k = 0; k < s->nw; k++) y[s->nyb * s->nb + k] = s->co.tau[s->wcab[k]];
+  }
+  if (ssim_eval(s, 0.0, y, ydot, res)) return 1;
+  for (int k = 0; k < nr; k++) fx[k] = res[s->nyb * (k / s->ndof) + s->npose + k % s->ndof];
+  return 0;
+}
+
+/* the state of t = 0: at rest on the trajectory; with catenary cables at the pose near it where
+ * the controller and the real cables balance the loads of t = 0 (issue 21) */
+int ssim_start_pose(SpatialSim *s, char *err, size_t errlen) {
+  ssim_desired(&s->def, 0.0, &s->target);
+  memset(s->y_good, 0, sizeof s->y_good);
+  for (int j = 0; j < s->nb; j++) ssim_rest_state(s, s->target.p[j], s->target.q[j], s->y_good + s->nyb * j);
+  s->dist_t = NAN;
+  s->cat_fail = 0;
+  s->cat.warm = 0;
+  s->cat.iters_max = 0;
+  if (!s->cat.n_cat) return 0;
+  int nr = s->ndof * s->nb;
+  double x[ROBOT_MAX_DOF] = {0}, h[ROBOT_MAX_DOF], f[ROBOT_MAX_DOF], scale = 0.0;
+  for (int k = 0; k < nr; k++) h[k] = s->rows[k] % 6 < 3 ? 1e-6 : 1e-8;
+  if (static_rows(s, x, f)) {
+    if (s->cat_fail) return snprintf(err, errlen, "start: the catenary of cables[%d] did not solve", s->cat_fail - 1), -1;
+    return snprintf(err, errlen, "start: the controller failed at the desired pose"), -1;
+  }
+  for (int j = 0; j < s->nb; j++) scale = fmax(scale, s->def.robot.body[j].mass * 10.0);
+  if (splant_newton(nr, x, h, 1e-9 * scale, static_rows, s))
+    return snprintf(err, errlen, "start: no equilibrium of the closed loop near the desired pose of t = 0 (Newton)"), -1;
+  double dx[ROBOT_MAX_DOF] = {0};
+  for (int k = 0; k < nr; k++) dx[s->rows[k]] = x[k];
+  for (int j = 0; j < s->nb; j++) {
+    moved_state(s, j, dx + 6 * j, s->y_good + s->nyb * j);
+    s->start_offset[j] = sqrt(dx[6 * j] * dx[6 * j] + dx[6 * j + 1] * dx[6 * j + 1] + dx[6 * j + 2] * dx[6 * j + 2]);
+  }
+  static_rows(s, x, f);
+  memcpy(s->start_tau, s->co.tau, sizeof s->start_tau);
+  return 0;
+}
