@@ -41,10 +41,19 @@ hz=$(getconf CLK_TCK)
 status=0
 echo "load bench: $(nproc) cores, ${seconds} s per run, watchers at 30 Hz on the paper scenario," \
   "plus $commanders commanding clients at $rate commands/s each"
+echo "(the rows marked LAR room: the same on scenarios/lar-spatial.json, 16 cables and two 6-DOF bodies a frame)"
 printf '%7s %11s %9s %9s %9s %9s %9s %9s %8s %8s %9s\n' clients frames/s "Hz min" "age p50" "age p99" \
   "sim/wall" "rtt p50" "rtt p99" "CPU %" "RSS MB" "peak MB"
-for n in $clients; do
-  "$mmsim" serve --bind 127.0.0.1 --port 0 >"$tmp/serve.out" 2>"$tmp/serve.err" &
+# the paper room at each N, then the LAR room (issue 20: 1000 clients at 30 Hz within one core)
+lar_clients=${BENCH_LAR_CLIENTS:-1000}
+runs=""
+for n in $clients; do runs="$runs paper:$n"; done
+for n in $lar_clients; do runs="$runs lar:$n"; done
+for run in $runs; do
+  n=${run#*:}
+  scen=()
+  [ "${run%%:*}" = lar ] && scen=(--scenario scenarios/lar-spatial.json)
+  "$mmsim" serve --bind 127.0.0.1 --port 0 "${scen[@]}" >"$tmp/serve.out" 2>"$tmp/serve.err" &
   srv_pid=$!
   port=
   for _ in $(seq 100); do
@@ -64,14 +73,15 @@ for n in $clients; do
   kill -TERM "$srv_pid"
   wait "$srv_pid" || { echo "run-bench: server exited $? (N=$n)" >&2; status=1; }
   srv_pid=
-  python3 - "$tmp/run.json" "$n" "$c0" "$c1" "$w0" "$w1" "$hz" "$rss" "$hwm" <<'PY' || status=1
+  python3 - "$tmp/run.json" "$n" "$c0" "$c1" "$w0" "$w1" "$hz" "$rss" "$hwm" "${run%%:*}" <<'PY' || status=1
 import json, sys
-run, n, c0, c1, w0, w1, hz, rss, hwm = sys.argv[1:]
+run, n, c0, c1, w0, w1, hz, rss, hwm, room = sys.argv[1:]
 r = json.loads(open(run).read())
 cpu = 100.0 * (float(c1) - float(c0)) / float(hz) / ((int(w1) - int(w0)) / 1e9)
 print(f"{int(n):7d} {r['frames_per_s']:11.0f} {r['client_hz_min']:9.2f} {r['age_p50_ms']:7.2f}ms "
       f"{r['age_p99_ms']:7.2f}ms {r['sim_s_per_wall_s']:9.4f} {r['rtt_p50_ms']:7.2f}ms "
-      f"{r['rtt_p99_ms']:7.2f}ms {cpu:8.1f} {int(rss) / 1024:8.1f} {int(hwm) / 1024:9.1f}")
+      f"{r['rtt_p99_ms']:7.2f}ms {cpu:8.1f} {int(rss) / 1024:8.1f} {int(hwm) / 1024:9.1f}"
+      f"{'  (LAR room)' if room == 'lar' else ''}")
 notes = []
 if r["connected"] < int(n):
     notes.append(f"only {r['connected']} of {n} connected")
@@ -131,6 +141,7 @@ echo "SIGTERM with $clients clients connected (load average $(cut -d' ' -f1 /pro
 fan_n=${BENCH_FANOUT_N:-300}
 echo
 echo "fan-out at 120 Hz: $fan_n watchers (--rate 120) over SETS distinct subscriptions, ${seconds} s each:"
+echo "(the rows marked LAR room: the same on scenarios/lar-spatial.json, 16 cables and two 6-DOF bodies a frame)"
 printf '%7s %11s %9s %9s %8s %14s\n' sets frames/s "Hz min" "age p99" "CPU %" "encodes/tick"
 for sets in ${BENCH_FANOUT_SETS:-1 8 16 32}; do
   "$mmsim" serve --bind 127.0.0.1 --port 0 --rate 120 >"$tmp/serve.out" 2>"$tmp/serve.err" &
