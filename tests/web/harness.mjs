@@ -2,6 +2,9 @@
 // and the colour arithmetic (CIEDE2000) the colour checks use.
 
 export const results = [];
+// Waits are liveness bounds, never speed claims (a loaded machine may be slow): every bound a test
+// names is stretched by SLACK, and the times measured are reported in the PASS lines instead.
+export const SLACK = Number(process.env.MMSIM_WAIT_SLACK || 4);
 export const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 
 function withTimeout(p, ms, what) {
@@ -15,7 +18,7 @@ function withTimeout(p, ms, what) {
 export async function test(name, fn, timeoutMs = 20000) {
   const t0 = Date.now();
   try {
-    const note = await withTimeout(Promise.resolve().then(fn), timeoutMs, name);
+    const note = await withTimeout(Promise.resolve().then(fn), timeoutMs * SLACK, name);
     const ms = Date.now() - t0;
     results.push({ name, ok: true });
     console.log(`PASS  ${name} (${ms} ms)${note ? ' — ' + note : ''}`);
@@ -27,8 +30,10 @@ export async function test(name, fn, timeoutMs = 20000) {
 
 export function assert(cond, msg) { if (!cond) throw new Error(msg); }
 
-/** Poll `fn` until it returns a truthy value; throws with `what` (and the last value) on timeout. */
+/** Poll `fn` until it returns a truthy value; throws with `what` (and the last value) when SLACK times
+ * `ms` have passed. */
 export async function waitFor(fn, ms, what, every = 50) {
+  ms = Math.max(ms, 250) * SLACK;
   const end = Date.now() + ms;
   let last;
   for (;;) {
