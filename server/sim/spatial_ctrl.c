@@ -17,6 +17,18 @@ int sctl_init(SctlWork *w, const Robot *r) {
   return w->lp ? 0 : -1;
 }
 
+void sctl_look_begin(SctlWork *w, SctlLook *k) {
+  k->have_last = w->have_last;
+  memcpy(k->tau_last, w->tau_last, sizeof k->tau_last);
+  if (w->lp) tlp_save_basis(w->lp);
+}
+
+void sctl_look_end(SctlWork *w, const SctlLook *k) {
+  w->have_last = k->have_last;
+  memcpy(w->tau_last, k->tau_last, sizeof k->tau_last);
+  if (w->lp) tlp_restore_basis(w->lp);
+}
+
 void sctl_free(SctlWork *w) {
   tlp_destroy(w->lp);
   w->lp = NULL;

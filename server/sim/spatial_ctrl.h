@@ -62,6 +62,15 @@ int sctl_min_norm(const Robot *r, const SpatialData *d, const double *wrench, Sc
 int sctl_control(const Robot *r, const SpatialData *d, const SpatialGains *gains, const SpatialController *ctl,
                  SimResolver resolver, const double *tau_pre, const SpatialTarget *g, SctlWork *w, SctlOut *out);
 
+/* A look at another state (a frame between the integrator's evaluations) that leaves w as the
+ * next sctl_control would have found it: ctc's held tensions and the tension LP's basis. */
+typedef struct SctlLook {
+  double tau_last[ROBOT_MAX_CABLES];
+  int have_last;
+} SctlLook;
+void sctl_look_begin(SctlWork *w, SctlLook *k);
+void sctl_look_end(SctlWork *w, const SctlLook *k);
+
 /* Forget the tensions ctc holds on a failure (a restart from t = 0). */
 void sctl_forget(SctlWork *w);
 

@@ -20,13 +20,12 @@ void  ssim_fill_frame(SpatialSim *s) {
   const Robot *r = &s->def.robot;
   double Fbuf[ROBOT_MAX_DOF];
   f->t = s->t;
-  /* a look at the state must not change what ctc holds (the run would depend on its sampling) */
-  double held[ROBOT_MAX_CABLES];
-  int have = s->cw.have_last;
-  memcpy(held, s->cw.tau_last, sizeof held);
+  /* a look at the state must not change what ctc holds or where the LP starts from (the run
+   * would depend on its sampling) */
+  SctlLook look;
+  sctl_look_begin(&s->cw, &look);
   ssim_control_at(s, s->t, s->y_good);
-  s->cw.have_last = have;
-  memcpy(s->cw.tau_last, held, sizeof held);
+  sctl_look_end(&s->cw, &look);
   const double *F = ssim_external_at(s, s->t, Fbuf);
   memcpy(f->p_des, s->target.p, sizeof f->p_des);
   memcpy(f->q_des, s->target.q, sizeof f->q_des);

@@ -16,6 +16,7 @@ struct TensionLP {
   int *ind;                /* 1-based column indices of one row: tau 1..n, slacks */
   double *val;
   double *W;               /* the W of the loaded rows (m x n), NAN before the first solve */
+  int *stat;               /* tlp_save_basis: the rows' statuses, then the columns' */
 };
 
 TensionLP *tlp_create(int m, int n) {
@@ -26,7 +27,8 @@ TensionLP *tlp_create(int m, int n) {
   lp->ind = malloc(sizeof(int) * (size_t)(n + 3));
   lp->val = malloc(sizeof(double) * (size_t)(n + 3));
   lp->W = malloc(sizeof(double) * (size_t)m * (size_t)n);
-  if (!lp->ind || !lp->val || !lp->W) {
+  lp->stat = calloc((size_t)(3 * m + n), sizeof(int));
+  if (!lp->ind || !lp->val || !lp->W || !lp->stat) {
     tlp_destroy(lp);
     return NULL;
   }
@@ -56,6 +58,7 @@ void tlp_destroy(TensionLP *lp) {
   free(lp->ind);
   free(lp->val);
   free(lp->W);
+  free(lp->stat);
   free(lp);
 }
 
@@ -88,6 +91,9 @@ int tlp_solve(TensionLP *lp, const double *W, const double *b, const double *lo,
     lp->val[len + 2] = -1.0;
     glp_set_mat_row(lp->P, 1 + k, len + 2, lp->ind, lp->val);
   }
+  /* the previous basis factorized afresh: GLPK's updated factors of it would make the result
+   * depend on the solves before (and so a run on how often it is sampled) */
+  if (glp_factorize(lp->P) != 0) glp_std_basis(lp->P);
   int rc = glp_simplex(lp->P, &lp->parm);
   if (rc != 0 || glp_get_status(lp->P) != GLP_OPT) {
     /* a stale basis can be singular: start over from the standard basis once */
@@ -99,4 +105,14 @@ int tlp_solve(TensionLP *lp, const double *W, const double *b, const double *lo,
   for (int k = 0; k < 2 * m; k++) slack = fmax(slack, glp_get_col_prim(lp->P, n + 1 + k));
   for (int i = 0; i < n; i++) tau[i] = glp_get_col_prim(lp->P, 1 + i);
   return slack > 1e-6 * (1.0 + bnorm) ? 1 : 0;
+}
+
+void tlp_save_basis(TensionLP *lp) {
+  for (int k = 0; k < lp->m; k++) lp->stat[k] = glp_get_row_stat(lp->P, 1 + k);
+  for (int j = 0; j < lp->n + 2 * lp->m; j++) lp->stat[lp->m + j] = glp_get_col_stat(lp->P, 1 + j);
+}
+
+void tlp_restore_basis(TensionLP *lp) {
+  for (int k = 0; k < lp->m; k++) glp_set_row_stat(lp->P, 1 + k, lp->stat[k]);
+  for (int j = 0; j < lp->n + 2 * lp->m; j++) glp_set_col_stat(lp->P, 1 + j, lp->stat[lp->m + j]);
 }

@@ -3,7 +3,9 @@
  * so the planar resolver's interval does not carry over. Solve
  *   minimize   sum_i weight_i tau_i + K sum_k (s+_k + s-_k)
  *   subject to W tau + s+ - s- = b,  lo <= tau <= hi,  s+, s- >= 0
- * with the simplex method, warm-started from the previous basis. The slacks make the LP always
+ * with the simplex method, warm-started from the previous basis (its factorization computed afresh
+ * each time, so that a solve depends on the basis and the data only, not on how GLPK's updated
+ * factors got there). The slacks make the LP always
  * solvable: when no tension in bounds gives b exactly, it returns the tensions of least weighted
  * wrench error and says so. Prefix tlp_. */
 #ifndef MMSIM_TENSION_LP_H
@@ -21,5 +23,10 @@ void tlp_destroy(TensionLP *lp);   /* NULL-safe */
  * -1 if GLPK failed (tau untouched). GLPK allocates inside the simplex. */
 int tlp_solve(TensionLP *lp, const double *W, const double *b, const double *lo, const double *hi, const double *weight,
               double *tau);
+
+/* Keep the basis (tlp_save_basis) and go back to it (tlp_restore_basis): a solve in between, a
+ * look at another state, then leaves the next solve where it would have been without it. */
+void tlp_save_basis(TensionLP *lp);
+void tlp_restore_basis(TensionLP *lp);
 
 #endif
