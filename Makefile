@@ -123,12 +123,14 @@ webtest: build
 screenshot: build
 	@MMSIM_SCREENSHOT=$(CURDIR)/docs/screenshot.png bash tests/run-web.sh $(MMSIM)
 
-# every test: unit, the unit tests again under ASan+UBSan, the fuzzers, the real binary and
+# every test: unit, the unit tests again under ASan+UBSan, the fuzzers (TEST_FUZZ_SECONDS each:
+# a smoke run from the seed corpora; `make fuzz` runs FUZZ_SECONDS), the real binary and
 # server on loopback (release, then ASan+UBSan), the viewer in headless Chromium
+TEST_FUZZ_SECONDS ?= 10
 test: build
 	@$(MAKE) --no-print-directory unit
 	@$(MAKE) --no-print-directory sanitize
-	@$(MAKE) --no-print-directory fuzz
+	@$(MAKE) --no-print-directory fuzz FUZZ_SECONDS=$(TEST_FUZZ_SECONDS)
 	@$(MAKE) --no-print-directory integration
 	@$(MAKE) --no-print-directory integration-asan
 	@$(MAKE) --no-print-directory webtest
