@@ -17,6 +17,7 @@ struct TensionLP {
   double *val;
   double *W;               /* the W of the loaded rows (m x n), NAN before the first solve */
   int *stat;               /* tlp_save_basis: the rows' statuses, then the columns' */
+  int solved, saved;       /* a solve has set a basis; tlp_save_basis kept it */
 };
 
 TensionLP *tlp_create(int m, int n) {
@@ -45,6 +46,7 @@ TensionLP *tlp_create(int m, int n) {
     glp_set_obj_coef(lp->P, cp, SLACK_WEIGHT);
     glp_set_obj_coef(lp->P, cm, SLACK_WEIGHT);
   }
+  glp_std_basis(lp->P);      /* the basis tlp_restore_basis goes back to before any solve */
   glp_init_smcp(&lp->parm);
   lp->parm.msg_lev = GLP_MSG_OFF;
   lp->parm.meth = GLP_DUALP;
@@ -94,6 +96,7 @@ int tlp_solve(TensionLP *lp, const double *W, const double *b, const double *lo,
   /* the previous basis factorized afresh: GLPK's updated factors of it would make the result
    * depend on the solves before (and so a run on how often it is sampled) */
   if (glp_factorize(lp->P) != 0) glp_std_basis(lp->P);
+  lp->solved = 1;
   int rc = glp_simplex(lp->P, &lp->parm);
   if (rc != 0 || glp_get_status(lp->P) != GLP_OPT) {
     /* a stale basis can be singular: start over from the standard basis once */
@@ -108,11 +111,18 @@ int tlp_solve(TensionLP *lp, const double *W, const double *b, const double *lo,
 }
 
 void tlp_save_basis(TensionLP *lp) {
+  lp->saved = lp->solved;     /* never solved: GLPK's initial basis, nothing to keep */
+  if (!lp->saved) return;
   for (int k = 0; k < lp->m; k++) lp->stat[k] = glp_get_row_stat(lp->P, 1 + k);
   for (int j = 0; j < lp->n + 2 * lp->m; j++) lp->stat[lp->m + j] = glp_get_col_stat(lp->P, 1 + j);
 }
 
 void tlp_restore_basis(TensionLP *lp) {
+  if (!lp->saved) {
+    if (lp->solved) glp_std_basis(lp->P);    /* the look was the first solve */
+    lp->solved = 0;
+    return;
+  }
   for (int k = 0; k < lp->m; k++) glp_set_row_stat(lp->P, 1 + k, lp->stat[k]);
   for (int j = 0; j < lp->n + 2 * lp->m; j++) glp_set_col_stat(lp->P, 1 + j, lp->stat[lp->m + j]);
 }
