@@ -1,7 +1,9 @@
 /* make bench (issue 21): one catenary solve at the LAR geometry, warm-started from the solution
  * of a nearby state (the integration's case) and cold (from the chord); and the LAR on catenary
  * tethers (scenarios/lar-catenary.json, 15 s) in closed loop, sampled as `mmsim run` does, best
- * of several runs (wall and CPU). Targets: warm <= 2 us, cold <= 20 us, the run >= 500x real time. */
+ * of several runs (wall and CPU), with IDA's own difference-quotient Jacobian and with the
+ * structured one (sim/spatial_jac.c). Targets: warm <= 2 us, cold <= 20 us, the run >= 500x real
+ * time. */
 #include "codec/codec.h"
 #include "model/catenary.h"
 #include "sim/spatial_sim.h"
@@ -55,30 +57,34 @@ int main(void) {
     fprintf(stderr, "bench_catenary: %s\n", err);
     return 1;
   }
-  double best = 1e300, best_cpu = 1e300;
-  SpatialFrame last;
-  for (int r = 0; r < RUNS; r++) {
-    double t0 = now_s(), c0 = cpu_s();
-    SpatialSim *s = ssim_create(&def, err, sizeof err);
-    if (!s) return fprintf(stderr, "bench_catenary: %s\n", err), 1;
-    long n = (long)(def.duration * def.output_rate + 1e-9);
-    for (long k = 1; k <= n; k++)
-      if (ssim_advance(s, (double)k / def.output_rate) != 0) {
-        fprintf(stderr, "bench_catenary: %s\n", ssim_error(s));
-        ssim_destroy(s);
-        return 1;
-      }
-    double w = now_s() - t0, c = cpu_s() - c0;
-    last = *ssim_frame(s);
-    ssim_destroy(s);
-    if (w < best) best = w;
-    if (c < best_cpu) best_cpu = c;
+  for (int structured = 0; structured < 2; structured++) {
+    double best = 1e300, best_cpu = 1e300;
+    SpatialFrame last;
+    for (int r = 0; r < RUNS; r++) {
+      double t0 = now_s(), c0 = cpu_s();
+      SpatialSim *s = ssim_create(&def, err, sizeof err);
+      if (!s || ssim_use_jacobian(s, structured)) return fprintf(stderr, "bench_catenary: %s\n", err), 1;
+      long n = (long)(def.duration * def.output_rate + 1e-9);
+      for (long k = 1; k <= n; k++)
+        if (ssim_advance(s, (double)k / def.output_rate) != 0) {
+          fprintf(stderr, "bench_catenary: %s\n", ssim_error(s));
+          ssim_destroy(s);
+          return 1;
+        }
+      double w = now_s() - t0, c = cpu_s() - c0;
+      last = *ssim_frame(s);
+      ssim_destroy(s);
+      if (w < best) best = w;
+      if (c < best_cpu) best_cpu = c;
+    }
+    printf("bench_catenary: LAR on catenary tethers, %.0f s simulated at rtol %g, sampled at %.0f Hz (frames with the "
+           "curves), %s: %.1f ms wall, %.0fx real time (CPU %.1f ms, %.0fx; %ld steps, %ld residual evals by IDA, %ld "
+           "in all with the Jacobians' columns, %ld of them solving the catenaries; %ld Jacobians; target >= 500x)\n",
+           def.duration, def.rtol, def.output_rate,
+           structured ? "structured Jacobian (K_B, dF/dT_A)" : "IDA's difference-quotient Jacobian", best * 1e3,
+           def.duration / best, best_cpu * 1e3, def.duration / best_cpu, last.stats.steps, last.stats.residual_evals,
+           last.stats.model_evals, last.cat_solves, last.stats.jacobian_evals);
   }
-  printf("bench_catenary: LAR on catenary tethers, %.0f s simulated at rtol %g, sampled at %.0f Hz (frames with the "
-         "curves): %.1f ms wall, %.0fx real time (CPU %.1f ms, %.0fx; %ld steps, %ld residual evals, %ld Jacobians; "
-         "target >= 500x)\n",
-         def.duration, def.rtol, def.output_rate, best * 1e3, def.duration / best, best_cpu * 1e3,
-         def.duration / best_cpu, last.stats.steps, last.stats.residual_evals, last.stats.jacobian_evals);
   codec_spatial_scenario_free(&def);
   return 0;   /* figures, not a test */
 }

@@ -376,8 +376,28 @@ void catenary_stiffness(const CatenarySol *c, const double ex[3], const double e
   assemble(K2, lateral(c), ex, ez, K);
 }
 
-/* at fixed tension: [F c; (H, V_A)/T 0] d(H, V_A, L0) = (dx, dz, 0), dV_B = dV_A + w dL0; a slack
- * cable follows its T_min configuration, which at a fold is the fixed-L0 law */
+/* the inverse of the fixed-tension system [F c; (H, V_A)/T 0] (row-major 3x3): d(H, V_A, L0) =
+ * inv (dx, dz, dT_A) */
+static void tau_system(const CatenarySol *c, double inv[9]) {
+  Arc a;
+  double F[4], cc[2];
+  arc_eval(c->H, c->V_A, c->w, c->EA, c->L0, &a);
+  arc_flex(&a, c->H, c->V_B, c->EA, c->L0, F, cc);
+  double nH = c->H / c->T_A, nV = c->V_A / c->T_A;
+  double M[9] = {F[0], F[1], cc[0], F[2], F[3], cc[1], nH, nV, 0.0};
+  double det = M[0] * (M[4] * M[8] - M[5] * M[7]) - M[1] * (M[3] * M[8] - M[5] * M[6]) +
+               M[2] * (M[3] * M[7] - M[4] * M[6]);
+  inv[0] = (M[4] * M[8] - M[5] * M[7]) / det; inv[1] = (M[2] * M[7] - M[1] * M[8]) / det;
+  inv[2] = (M[1] * M[5] - M[2] * M[4]) / det;
+  inv[3] = (M[5] * M[6] - M[3] * M[8]) / det; inv[4] = (M[0] * M[8] - M[2] * M[6]) / det;
+  inv[5] = (M[2] * M[3] - M[0] * M[5]) / det;
+  inv[6] = (M[3] * M[7] - M[4] * M[6]) / det; inv[7] = (M[1] * M[6] - M[0] * M[7]) / det;
+  inv[8] = (M[0] * M[4] - M[1] * M[3]) / det;
+}
+
+/* at fixed tension: [F c; (H, V_A)/T 0] d(H, V_A, L0) = (dx, dz, 0), dV_B = dV_A + w dL0; for a
+ * slack cable the fixed-L0 law of its T_min configuration, an approximation: that configuration
+ * moves L0 too (off by ~1e-3 of a LAR Jacobian column; sim/spatial_jac.c solves slack cables) */
 void catenary_stiffness_tau(const CatenarySol *c, const double ex[3], const double ez[3], double K[9],
                             double dL0[3]) {
   if (dL0) dL0[0] = dL0[1] = dL0[2] = 0.0;
@@ -392,24 +412,44 @@ void catenary_stiffness_tau(const CatenarySol *c, const double ex[3], const doub
     catenary_stiffness(c, ex, ez, K);
     return;
   }
-  Arc a;
-  double F[4], cc[2];
-  arc_eval(c->H, c->V_A, c->w, c->EA, c->L0, &a);
-  arc_flex(&a, c->H, c->V_B, c->EA, c->L0, F, cc);
-  double nH = c->H / c->T_A, nV = c->V_A / c->T_A;
-  /* M = [[F0 F1 c0] [F2 F3 c1] [nH nV 0]]; columns of M^-1 for the unit right-hand sides e1, e2 */
-  double M[9] = {F[0], F[1], cc[0], F[2], F[3], cc[1], nH, nV, 0.0};
-  double det = M[0] * (M[4] * M[8] - M[5] * M[7]) - M[1] * (M[3] * M[8] - M[5] * M[6]) +
-               M[2] * (M[3] * M[7] - M[4] * M[6]);
   double inv[9];
-  inv[0] = (M[4] * M[8] - M[5] * M[7]) / det; inv[1] = (M[2] * M[7] - M[1] * M[8]) / det;
-  inv[3] = (M[5] * M[6] - M[3] * M[8]) / det; inv[4] = (M[0] * M[8] - M[2] * M[6]) / det;
-  inv[6] = (M[3] * M[7] - M[4] * M[6]) / det; inv[7] = (M[1] * M[6] - M[0] * M[7]) / det;
+  tau_system(c, inv);
   /* d(H, V_B) = [[inv0 inv1] [inv3 + w inv6, inv4 + w inv7]] d(x, z) */
   double K2[4] = {inv[0], inv[1], inv[3] + c->w * inv[6], inv[4] + c->w * inv[7]};
   assemble(K2, lateral(c), ex, ez, K);
   if (dL0)
     for (int k = 0; k < 3; k++) dL0[k] = inv[6] * ex[k] + inv[7] * ez[k];
+}
+
+/* the third column of the fixed-tension system (the chord held); the straight cable L0 = chord /
+ * (1 + T/EA); a vertical one z = +-L0 + (V_A L0 + w L0^2/2)/EA with V_A = +-T */
+void catenary_tension_rate(const CatenarySol *c, const double ex[3], const double ez[3], double dF_B[3],
+                           double dF_A[3], double *dL0) {
+  double dH = 0.0, dVA = 0.0, dL = 0.0;
+  if (c->w == 0.0) {
+    double L = hypot(c->x, c->z), b = 1.0 + c->T_A / c->EA;
+    dH = c->x / L;
+    dVA = c->z / L;
+    dL = -L / (c->EA * b * b);
+  } else if (c->slack) {
+    dH = dVA = dL = 0.0;
+  } else if (c->H == 0.0) {
+    double up = c->V_A > 0.0 ? 1.0 : -1.0;
+    dVA = up;
+    dL = -(c->L0 / c->EA) / (1.0 + (c->T_A + up * c->w * c->L0) / c->EA);
+  } else {
+    double inv[9];
+    tau_system(c, inv);
+    dH = inv[2];
+    dVA = inv[5];
+    dL = inv[8];
+  }
+  double dVB = dVA + c->w * dL;
+  for (int k = 0; k < 3; k++) {
+    dF_B[k] = -(dH * ex[k] + dVB * ez[k]);
+    dF_A[k] = dH * ex[k] + dVA * ez[k];
+  }
+  if (dL0) *dL0 = dL;
 }
 
 void catenary_point(const CatenarySol *c, double s, double *x, double *z) {

@@ -58,9 +58,17 @@ void catenary_forces(const CatenarySol *c, const double ex[3], const double ez[3
 void catenary_stiffness(const CatenarySol *c, const double ex[3], const double ez[3], double K[9]);
 
 /* dF_B/dB at fixed tension T_A (the winch's law), 3x3 row-major, world frame; dL0 (may be NULL)
- * gets dL0/dB at fixed tension (m/m, world; zero for a slack or weightless cable). */
+ * gets dL0/dB at fixed tension (m/m, world; zero for a slack or weightless cable). For a slack
+ * cable K is the fixed-L0 law of its T_min configuration, not the derivative of that
+ * configuration (which moves L0 as well). */
 void catenary_stiffness_tau(const CatenarySol *c, const double ex[3], const double ez[3], double K[9],
                             double dL0[3]);
+
+/* The end forces' rates with the winch's tension at a fixed chord (the third column of
+ * catenary_stiffness_tau's system): dF_B/dT_A, dF_A/dT_A (world, per N) and dL0/dT_A (m/N; may be
+ * NULL). Zero for a slack cable (it holds its T_min configuration). */
+void catenary_tension_rate(const CatenarySol *c, const double ex[3], const double ez[3], double dF_B[3],
+                           double dF_A[3], double *dL0);
 
 /* The largest distance of the curve from the chord (m). */
 double catenary_sag(const CatenarySol *c);

@@ -90,6 +90,63 @@ void spatial_cat_wrench(const Robot *r, const SpatialData *d, const CatenarySol 
   spatial_cat_wrench_q(r, d, NULL, sol, res);
 }
 
+void spatial_cat_linearize_q(const Robot *r, const SpatialData *d, const double (*q)[3], const CatenarySol *sol,
+                             const double *tau, SpatialCatLin *lin) {
+  for (int i = 0; i < r->n_cables; i++) {
+    if (r->cable[i].model != ROBOT_CABLE_CATENARY) continue;
+    SpatialCatLin *l = &lin[i];
+    double ex[3], ez[3], x, z, dL0[3], dL0T;
+    catenary_frame(d->A[i], d->B[i], q ? q[i] : r->gravity, ex, ez, &x, &z);
+    catenary_forces(&sol[i], ex, ez, l->F_A, l->F_B);
+    catenary_stiffness_tau(&sol[i], ex, ez, l->K_B, dL0);
+    catenary_tension_rate(&sol[i], ex, ez, l->g_B, l->g_A, &dL0T);
+    for (int a = 0; a < 3; a++) {
+      l->d0[a] = d->B[i][a] - d->A[i][a];
+      for (int b = 0; b < 3; b++) l->K_A[3 * a + b] = -l->K_B[3 * a + b] - sol[i].w * ez[a] * dL0[b];
+    }
+    l->T0 = tau[i] < 0.0 ? 0.0 : tau[i];
+    l->solve = sol[i].slack;
+  }
+}
+
+int spatial_cat_wrench_lin(const Robot *r, const SpatialData *d, const double (*q)[3], const SpatialCatLin *lin,
+                           const CatenarySol *sol, const double *tau, double *res, int *bad) {
+  double gn = sqrt(r->gravity[0] * r->gravity[0] + r->gravity[1] * r->gravity[1] + r->gravity[2] * r->gravity[2]);
+  for (int i = 0; i < r->n_cables; i++) {
+    const RobotCable *c = &r->cable[i];
+    if (c->model != ROBOT_CABLE_CATENARY) continue;
+    const SpatialCatLin *l = &lin[i];
+    double dd[3], dT = (tau[i] < 0.0 ? 0.0 : tau[i]) - l->T0, F_B[3], F_A[3];
+    if (l->solve) {
+      double ex[3], ez[3], x, z;
+      const double *g;
+      CatenarySol out;
+      double w = cable_load(r, q, i, gn, &g);
+      catenary_frame(d->A[i], d->B[i], g, ex, ez, &x, &z);
+      if (catenary_solve(x, z, w, c->EA, l->T0 + dT, &sol[i], &out)) {
+        *bad = i;
+        return -1;
+      }
+      catenary_forces(&out, ex, ez, F_A, F_B);
+      sub_wrench(res, c->body, d->rB[i], F_B);
+      if (c->anchor != ROBOT_GROUND) sub_wrench(res, c->anchor, d->rA[i], F_A);
+      continue;
+    }
+    for (int k = 0; k < 3; k++) dd[k] = d->B[i][k] - d->A[i][k] - l->d0[k];
+    for (int a = 0; a < 3; a++) {
+      F_B[a] = l->F_B[a] + l->g_B[a] * dT;
+      F_A[a] = l->F_A[a] + l->g_A[a] * dT;
+      for (int b = 0; b < 3; b++) {
+        F_B[a] += l->K_B[3 * a + b] * dd[b];
+        F_A[a] += l->K_A[3 * a + b] * dd[b];
+      }
+    }
+    sub_wrench(res, c->body, d->rB[i], F_B);
+    if (c->anchor != ROBOT_GROUND) sub_wrench(res, c->anchor, d->rA[i], F_A);
+  }
+  return 0;
+}
+
 static void skew(const double v[3], double S[9]) {
   S[0] = 0; S[1] = -v[2]; S[2] = v[1];
   S[3] = v[2]; S[4] = 0; S[5] = -v[0];

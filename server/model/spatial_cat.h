@@ -48,6 +48,31 @@ void spatial_cat_wrench(const Robot *r, const SpatialData *d, const CatenarySol 
  * (K = -J). Needs d's kinematics and the solutions of spatial_cat_solve. */
 void spatial_cat_jacobian(const Robot *r, const SpatialData *d, const CatenarySol *sol, double *J);
 
+/* A catenary cable's end forces linearised about a solution, as functions of the chord d = B - A
+ * and the winch's tension T (>= 0; a push is T = 0): F = F0 + K (d - d0) + g (T - T0) at B and at
+ * A, K from catenary_stiffness_tau (K_A = -K_B - w e_z dL0/dd^T) and g from catenary_tension_rate.
+ * Exact to first order in the poses of both ends and in T; for IDA's Jacobian (issue 21). A cable
+ * slack at the solution is solved instead (its T_min configuration moves with both L0 and the
+ * chord: the fixed-L0 law is not its derivative). */
+typedef struct SpatialCatLin {
+  int solve;                      /* 1: slack at the solution, solved from it (sol[i]) */
+  double d0[3], T0;               /* m, N */
+  double F_B[3], F_A[3];          /* N, at (d0, T0) */
+  double K_B[9], K_A[9];          /* N/m, row-major */
+  double g_B[3], g_A[3];          /* N/N */
+} SpatialCatLin;
+
+/* lin[i] for every catenary cable i at d's kinematics, the solutions sol for the tensions tau and
+ * the loads q (as spatial_cat_solve_q; NULL: the weight). */
+void spatial_cat_linearize_q(const Robot *r, const SpatialData *d, const double (*q)[3], const CatenarySol *sol,
+                             const double *tau, SpatialCatLin *lin);
+
+/* spatial_cat_wrench_q with the linearised end forces of lin at d's kinematics and the tensions
+ * tau: res -= the wrenches (moment arms of d); the cables with lin[i].solve solved warm from sol[i]
+ * under the loads q. 0 ok, -1 when one of those did not solve (*bad names it). */
+int spatial_cat_wrench_lin(const Robot *r, const SpatialData *d, const double (*q)[3], const SpatialCatLin *lin,
+                           const CatenarySol *sol, const double *tau, double *res, int *bad);
+
 /* The cable's plane: e_x, e_z for cable i at d's kinematics. */
 void spatial_cat_frame(const Robot *r, const SpatialData *d, int i, double ex[3], double ez[3]);
 

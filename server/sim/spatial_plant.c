@@ -15,6 +15,8 @@ int splant_forces(SpatialPlant *p, const Robot *r, const SpatialData *d, const d
   int it = 0;
   CatenarySol out[ROBOT_MAX_CABLES];
   const double (*q)[3] = p->wind ? (const double (*)[3])p->q : NULL;
+  if (p->lin) return spatial_cat_wrench_lin(r, d, q, p->L, p->sol, tau, v, &p->bad);
+  p->solves++;
   if (spatial_cat_solve_q(r, d, q, tau, p->warm ? p->sol : NULL, out, &p->bad, &it)) return -1;
   if (it > p->iters_max) p->iters_max = it;
   for (int i = 0; i < r->n_cables; i++)
@@ -22,6 +24,10 @@ int splant_forces(SpatialPlant *p, const Robot *r, const SpatialData *d, const d
   p->warm = 1;
   spatial_cat_wrench_q(r, d, q, p->sol, v);
   return 0;
+}
+
+void splant_linearize(SpatialPlant *p, const Robot *r, const SpatialData *d, const double *tau) {
+  spatial_cat_linearize_q(r, d, p->wind ? (const double (*)[3])p->q : NULL, p->sol, tau, p->L);
 }
 
 int splant_solve_cold(SpatialPlant *p, const Robot *r, const SpatialData *d, const double *tau, CatenarySol *sol) {

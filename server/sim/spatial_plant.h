@@ -20,6 +20,10 @@ typedef struct SpatialPlant {
   int wind;                           /* 1: the catenaries carry q below instead of their weight */
   double q[ROBOT_MAX_CABLES][3];      /* load per length (N/m, world): weight + the wind's normal drag
                                          (sim/wind.h wind_cable_load), set by the caller per state */
+  int lin;                            /* 1: splant_forces uses the end forces linearised in L (IDA's
+                                         Jacobian columns, sim/spatial_jac.c), no solve */
+  SpatialCatLin L[ROBOT_MAX_CABLES];  /* of splant_linearize */
+  long solves;                        /* splant_forces calls that solved the catenaries */
 } SpatialPlant;
 
 void splant_init(SpatialPlant *p, const Robot *r);
@@ -31,8 +35,12 @@ int splant_residual(SpatialPlant *p, const Robot *r, SpatialData *d, const doubl
                     double *res);
 
 /* v (6 n_bodies) -= the catenary wrenches for tau at d, solved from p->sol when p->warm (then
- * warm stays set); for the accelerations of a restart. */
+ * warm stays set); for the accelerations of a restart. With p->lin the linearised end forces of
+ * p->L instead, no solve. */
 int splant_forces(SpatialPlant *p, const Robot *r, const SpatialData *d, const double *tau, double *v);
+
+/* L about the last solutions (sol) at d for tau (those of the last splant_forces). */
+void splant_linearize(SpatialPlant *p, const Robot *r, const SpatialData *d, const double *tau);
 
 /* The catenaries at d for tau from a cold start (a function of the state alone), into sol. */
 int splant_solve_cold(SpatialPlant *p, const Robot *r, const SpatialData *d, const double *tau, CatenarySol *sol);

@@ -6,7 +6,8 @@
  *   r(q, v, a = v', alpha = w', tau(t, y), F_ext(t)) = 0   (server/model/spatial.h)
  * The model uses q / |q|, so the drift of |q| never reaches the physics. A dim-2 robot moves in
  * z = 0 about z (docs/model.md, "Other planar robots"): y = [x, y, phi, vx, vy, wz] per body and
- * the rows x, y, m_z of r, so IDA's Jacobian has 6 columns a body, not 13. The state of t = 0,
+ * the rows x, y, m_z of r, so IDA's Jacobian has 6 columns a body, not 13 (with catenary cables it
+ * is spatial_jac.c's, else IDA's own difference quotients). The state of t = 0,
  * the frame and the commands are in spatial_sim_start.c, _frame.c and _cmd.c (spatial_sim_impl.h). */
 #include "sim/spatial_sim_impl.h"
 
@@ -346,7 +347,7 @@ SpatialSim *ssim_create(const SpatialDef *def, char *err, size_t errlen) {
       IDASStolerances(s->ida, def->rtol, def->atol) != IDA_SUCCESS ||
       IDASetLinearSolver(s->ida, s->LS, s->A) != IDA_SUCCESS || IDASetMaxNumSteps(s->ida, def->max_steps) != IDA_SUCCESS ||
       IDASetErrHandlerFn(s->ida, error_handler, s) != IDA_SUCCESS || IDASetInitStep(s->ida, INIT_STEP) != IDA_SUCCESS ||
-      (def->max_step > 0 && IDASetMaxStep(s->ida, def->max_step) != IDA_SUCCESS)) {
+      (def->max_step > 0 && IDASetMaxStep(s->ida, def->max_step) != IDA_SUCCESS) || ssim_use_jacobian(s, 1)) {
     snprintf(err, errlen, "IDA setup failed");
     ssim_destroy(s);
     return NULL;
@@ -541,6 +542,7 @@ int ssim_restart(SpatialSim *s) {
   }
   memset(&s->base, 0, sizeof s->base);
   s->f_evals = 0;
+  s->cat.solves = 0;
   ssim_fill_frame(s);
   return 0;
 }

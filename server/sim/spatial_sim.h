@@ -83,6 +83,8 @@ typedef struct SpatialFrame {
                                                  (catenary_frame): the robot's gravity, or in a wind
                                                  its load per length q (N/m, sim/wind.h) */
   int cat_iterations_max;                     /* the largest Newton count of a catenary solve so far */
+  long cat_solves;                            /* residual evaluations that solved the catenaries (since
+                                                 the last restart; IDA's Jacobian columns do not) */
   SimStats stats;
   int failed;
 } SpatialFrame;
@@ -135,6 +137,19 @@ const char *ssim_error(const SpatialSim *s);
  * fills each body's distance from the desired pose (m, n_bodies) and the cables' tensions there
  * (N, n_cables) and returns 1; 0 for a robot of rigid cables (it starts on the trajectory). */
 int ssim_start_state(const SpatialSim *s, double *offset_m, double *tau);
+
+/* IDA's system (for tests and benches): the state y and y' of the current time into y, yp (may be
+ * NULL), returning the state size; the residual F(t, y, y') at any state (0 ok, 1 not admissible,
+ * as for IDA); and the Jacobian dF/dy + cj dF/dy' (column-major, size^2) IDA gets on a robot with
+ * catenary cables: IDA's own difference quotients (step h, error weights ewt) with every
+ * catenary's end forces linearised about the state (K_B at the winch's tension, dF/dT_A) instead
+ * of solved again per column (docs/sim.md, "IDA's Jacobian"). ssim_use_jacobian(s, 0) makes IDA
+ * difference the residual itself, as it always does for rigid robots (a no-op there); 0 ok. */
+int ssim_state(const SpatialSim *s, double *y, double *yp);
+int ssim_residual(SpatialSim *s, double t, const double *y, const double *yp, double *res);
+int ssim_jacobian(SpatialSim *s, double t, const double *y, const double *yp, double cj, double h,
+                  const double *ewt, double *J);
+int ssim_use_jacobian(SpatialSim *s, int structured);
 
 /* The desired motion of every body at one time (world frame). */
 typedef struct SpatialTarget {

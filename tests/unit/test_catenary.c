@@ -1,6 +1,7 @@
 /* Irvine's elastic catenary (server/model/catenary.c): the limits, the symmetry of the
  * flexibility, stiffness against finite differences, the end-force balance, shooting, the
- * LAR table of /work/shared/TETHERS.md §1.4 against an independent bisection solve. */
+ * LAR table of /work/shared/TETHERS.md §1.4 against an independent bisection solve, the rates
+ * with the tension. */
 #include "testutil.h"
 
 #include "model/catenary.h"
@@ -270,6 +271,42 @@ static void test_vertical(void **state) {
   assert_close(s.V_B, 0.0, 1e-9);
 }
 
+/* the end forces' and L0's rates with the winch's tension at a fixed chord against central
+ * differences of the solve: the LAR tether, a chord below A, a weightless cable, a vertical chord
+ * (above and below A); a slack cable's are zero */
+static void test_tension_rate(void **state) {
+  (void)state;
+  struct { double x, z, w, tau; } c[] = {{LAR_X, 0.0, LAR_W, 5e3}, {300.0, -200.0, LAR_W, 2e3},
+                                         {300.0, 120.0, 0.0, 2e3}, {0.0, 500.0, LAR_W, 4e3},
+                                         {0.0, -500.0, LAR_W, 4e3}};
+  c[0].z = lar_z();
+  double ex[3] = {0.6, 0.8, 0.0}, ez[3] = {0.0, 0.0, 1.0};
+  for (int k = 0; k < 5; k++) {
+    CatenarySol s, p, m;
+    double dFB[3], dFA[3], dL, h = 1e-4 * c[k].tau, FAp[3], FBp[3], FAm[3], FBm[3];
+    assert_int_equal(catenary_solve(c[k].x, c[k].z, c[k].w, LAR_EA, c[k].tau, NULL, &s), 0);
+    assert_int_equal(s.slack, 0);
+    catenary_tension_rate(&s, ex, ez, dFB, dFA, &dL);
+    assert_int_equal(catenary_solve(c[k].x, c[k].z, c[k].w, LAR_EA, c[k].tau + h, NULL, &p), 0);
+    assert_int_equal(catenary_solve(c[k].x, c[k].z, c[k].w, LAR_EA, c[k].tau - h, NULL, &m), 0);
+    catenary_forces(&p, ex, ez, FAp, FBp);
+    catenary_forces(&m, ex, ez, FAm, FBm);
+    for (int i = 0; i < 3; i++) {
+      assert_close((FBp[i] - FBm[i]) / (2 * h), dFB[i], 1e-6);
+      assert_close((FAp[i] - FAm[i]) / (2 * h), dFA[i], 1e-6);
+    }
+    assert_close((p.L0 - m.L0) / (2 * h) * 1e6, dL * 1e6, 1e-6);
+    assert_true(fabs(dFB[0]) + fabs(dFB[2]) > 0.5);   /* a tension moves the end force */
+  }
+  CatenarySol s;
+  double dFB[3], dFA[3], dL;
+  assert_int_equal(catenary_solve(0.0, -500.0, LAR_W, LAR_EA, 100.0, NULL, &s), 0);
+  assert_int_equal(s.slack, 1);
+  catenary_tension_rate(&s, ex, ez, dFB, dFA, &dL);
+  for (int i = 0; i < 3; i++) assert_true(dFB[i] == 0.0 && dFA[i] == 0.0);
+  assert_true(dL == 0.0);
+}
+
 static void test_bad_input(void **state) {
   (void)state;
   CatenarySol s;
@@ -286,6 +323,7 @@ int main(void) {
       cmocka_unit_test(test_balance_and_shooting), cmocka_unit_test(test_lar_table),
       cmocka_unit_test(test_slack_and_branch),   cmocka_unit_test(test_warm_start),
       cmocka_unit_test(test_vertical),           cmocka_unit_test(test_bad_input),
+      cmocka_unit_test(test_tension_rate),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -132,6 +132,63 @@ static void catenary_jacobian_is_the_finite_difference(void **state) {
   }
 }
 
+/* the linearised end forces (IDA's Jacobian columns) are exact to first order in both bodies' poses
+ * and the tensions, for a ground-anchored and a body-anchored catenary: moving along a random
+ * direction by e, the error against solving again falls as e^2 (a tenth of e, a hundredth of the
+ * error) */
+static void linearised_wrench_is_first_order_exact(void **state) {
+  (void)state;
+  uint64_t rng = 9;
+  Robot r;
+  SpatialData d, e;
+  fixture_robot(&r, &rng);
+  int cats[2] = {0, 9};
+  for (int k = 0; k < 2; k++) {
+    r.cable[cats[k]].model = ROBOT_CABLE_CATENARY;
+    r.cable[cats[k]].EA = 2e5;
+    r.cable[cats[k]].rho = 1.5;
+  }
+  assert_true(r.cable[9].anchor != ROBOT_GROUND);
+  spatial_home(&r, &d);
+  spatial_kinematics(&r, &d);
+  double tau[ROBOT_MAX_CABLES] = {0}, dir[12], dtau[2];
+  tau[0] = 3000.0;
+  tau[9] = 400.0;
+  CatenarySol sol[ROBOT_MAX_CABLES], s2[ROBOT_MAX_CABLES];
+  SpatialCatLin lin[ROBOT_MAX_CABLES];
+  int bad = -1, it;
+  assert_int_equal(spatial_cat_solve(&r, &d, tau, NULL, sol, &bad, &it), 0);
+  spatial_cat_linearize_q(&r, &d, NULL, sol, tau, lin);
+  for (int k = 0; k < 12; k++) dir[k] = test_uniform(&rng, -1.0, 1.0);
+  dtau[0] = test_uniform(&rng, -1.0, 1.0);
+  dtau[1] = test_uniform(&rng, -1.0, 1.0);
+  double err[2];
+  for (int m = 0; m < 2; m++) {
+    double step = m ? 1e-3 : 1e-2, t2[ROBOT_MAX_CABLES], a[12] = {0}, b[12] = {0};
+    e = d;
+    for (int j = 0; j < 2; j++) {
+      double rv[3], dq[4];
+      for (int k = 0; k < 3; k++) {
+        e.p[j][k] += step * dir[6 * j + k];
+        rv[k] = 0.01 * step * dir[6 * j + 3 + k];
+      }
+      spatial_quat_from_rotvec(rv, dq);
+      spatial_quat_mul(dq, d.q[j], e.q[j]);
+    }
+    spatial_kinematics(&r, &e);
+    memcpy(t2, tau, sizeof t2);
+    t2[0] += 100.0 * step * dtau[0];
+    t2[9] += 100.0 * step * dtau[1];
+    assert_int_equal(spatial_cat_solve(&r, &e, t2, sol, s2, &bad, &it), 0);
+    spatial_cat_wrench(&r, &e, s2, a);
+    assert_int_equal(spatial_cat_wrench_lin(&r, &e, NULL, lin, sol, t2, b, &bad), 0);
+    err[m] = 0.0;
+    for (int k = 0; k < 12; k++) err[m] = fmax(err[m], fabs(a[k] - b[k]));
+    assert_true(b[6] != 0.0 || b[7] != 0.0);   /* the anchor body carries F_A */
+  }
+  assert_true(err[0] > 0.0 && err[1] < 0.02 * err[0]);
+}
+
 /* the LAR on catenaries starts at rest at the closed loop's own equilibrium: there the static
  * residual with the controller's tensions of t = 0 vanishes; a rigid robot starts on the
  * trajectory */
@@ -204,6 +261,7 @@ int main(void) {
       cmocka_unit_test(weightless_catenary_is_the_massless_rod),
       cmocka_unit_test(heavy_catenary_wrench_is_minus_F_B),
       cmocka_unit_test(catenary_jacobian_is_the_finite_difference),
+      cmocka_unit_test(linearised_wrench_is_first_order_exact),
       cmocka_unit_test(lar_catenary_starts_at_equilibrium),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
