@@ -1,7 +1,6 @@
 /* run.csv columns and summary.json groups of catenary cables (cli_catenary.h). */
 #include "cli/cli_catenary.h"
 
-#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -27,14 +26,8 @@ static void put_str(FILE *f, const char *s) {
   fputc('"', f);
 }
 
-static void put_num(FILE *f, double v) {
-  if (isfinite(v)) fprintf(f, "%.9g", v);
-  else fputs("null", f);
-}
-
-int catsum_write(FILE *f, const Summary *s, const SrunnerCat *c, const Robot *r) {
-  /* the summary's object without its closing brace, then the cables' names and, for catenary
-   * cables, the two groups */
+int catsum_write(FILE *f, const Summary *s, const Robot *r) {
+  /* the summary's object without its closing brace, then the cables' names */
   char *buf = NULL;
   size_t len = 0;
   FILE *m = open_memstream(&buf, &len);
@@ -51,27 +44,6 @@ int catsum_write(FILE *f, const Summary *s, const SrunnerCat *c, const Robot *r)
     if (i) fputs(", ", f);
     put_str(f, r->cable[i].name);
   }
-  fputs("]", f);
-  if (!c || !c->n_cat) {
-    fputs("\n}\n", f);
-    return ferror(f) ? -1 : 0;
-  }
-  fputs(",\n  \"cables\": {\n    \"sag_max_m\": ", f);
-  put_num(f, c->sag_max_m);
-  fputs(",\n    \"T_B_max_N\": ", f);
-  put_num(f, c->T_B_max_N);
-  fputs(",\n    \"slack_fraction\": ", f);
-  put_num(f, c->slack_fraction);
-  fprintf(f, ",\n    \"newton_iterations_max\": %d\n  },\n  \"start\": {\n    \"offset_mm\": [", c->newton_iterations_max);
-  for (int j = 0; j < r->n_bodies; j++) {
-    if (j) fputs(", ", f);
-    put_num(f, c->start_offset_mm[j]);
-  }
-  fputs("],\n    \"tau_N\": [", f);
-  for (int i = 0; i < r->n_cables; i++) {
-    if (i) fputs(", ", f);
-    put_num(f, c->start_tau_N[i]);
-  }
-  fputs("]\n  }\n}\n", f);
+  fputs("]\n}\n", f);
   return ferror(f) ? -1 : 0;
 }

@@ -72,6 +72,8 @@ typedef struct RunOpts {
 static void print_usage(FILE *f) {
   fputs(usage_text, f);
   for (int i = 0; summary_key(i); i++) fprintf(f, "  %-26s %s\n", summary_key(i), summary_key_doc(i));
+  fputs("keys of runs on robots with catenary cables (spatial scenarios; a list takes KEY[I], I from 0):\n", f);
+  for (int i = 0; summary_run_key(i); i++) fprintf(f, "  %-26s %s\n", summary_run_key(i), summary_run_key_doc(i));
 }
 
 /* a finite number, all of text; 0 ok */
@@ -289,15 +291,14 @@ static int check_asserts(const RunOpts *o, const Summary *sum) {
   int rc = 0;
   for (int i = 0; i < o->n_assert; i++) {
     const Assertion *a = &o->asserts[i];
-    if (a->key < 0 && assertion_holds(a, sum)) {
+    char what[160];
+    assertion_describe(a, sum, what, sizeof what);
+    if (a->key == ASSERT_STATUS && assertion_holds(a, sum)) {
       printf("assert ok: %s\n", a->text);
-    } else if (a->key < 0) {
-      fprintf(stderr, "mmsim run: assertion failed: %s (status %s)\n", a->text, sum->status);
-      rc = 1;
     } else if (assertion_holds(a, sum)) {
-      printf("assert ok: %s (%s = %.9g)\n", a->text, summary_key(a->key), sum->value[a->key]);
+      printf("assert ok: %s (%s)\n", a->text, what);
     } else {
-      fprintf(stderr, "mmsim run: assertion failed: %s (%s = %.9g)\n", a->text, summary_key(a->key), sum->value[a->key]);
+      fprintf(stderr, "mmsim run: assertion failed: %s (%s)\n", a->text, what);
       rc = 1;
     }
   }

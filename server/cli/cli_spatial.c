@@ -145,10 +145,10 @@ static int sample(void *user, const SpatialFrame *fr) {
   return 0;
 }
 
-static int write_summary(const char *dir, const Summary *s, const SrunnerCat *cat, const Robot *r) {
+static int write_summary(const char *dir, const Summary *s, const Robot *r) {
   FILE *js = open_out(dir, "summary.json");
   if (!js) return -1;
-  int bad = catsum_write(js, s, cat, r);
+  int bad = catsum_write(js, s, r);
   return (fclose(js) != 0 || bad) ? -1 : 0;
 }
 
@@ -252,8 +252,7 @@ int cli_run_spatial(int argc, char **argv) {
   }
   Summary sum;
   Rows rows = {csv, r, 0, n, t, pe, re, tau, tb};
-  SrunnerCat cat;
-  SrunnerHooks hooks = {.row = sample, .user = &rows, .cat = &cat};
+  SrunnerHooks hooks = {.row = sample, .user = &rows};
   cli_spatial_csv_header(csv, r);
   if (srunner_run(def, &hooks, &sum) == RUNNER_SETUP_FAILED) {
     fprintf(stderr, "mmsim run: solver failure: %s\n", sum.message);
@@ -267,7 +266,7 @@ int cli_run_spatial(int argc, char **argv) {
     goto done;
   }
   csv = NULL;
-  if (figures(dir, r, t, pe, re, tau, tb, rows.k) || write_summary(dir, &sum, &cat, r)) {
+  if (figures(dir, r, t, pe, re, tau, tb, rows.k) || write_summary(dir, &sum, r)) {
     fprintf(stderr, "mmsim run: writing the outputs in '%s' failed\n", dir);
     rc = 1;
     goto done;
@@ -289,8 +288,9 @@ int cli_run_spatial(int argc, char **argv) {
   rc = 0;
   for (int i = 0; i < o.n_assert; i++)
     if (!assertion_holds(&o.asserts[i], &sum)) {
-      if (o.asserts[i].key < 0) fprintf(stderr, "mmsim run: assertion failed: %s (status %s)\n", o.asserts[i].text, sum.status);
-      else fprintf(stderr, "mmsim run: assertion failed: %s (value %.9g)\n", o.asserts[i].text, sum.value[o.asserts[i].key]);
+      char what[160];
+      assertion_describe(&o.asserts[i], &sum, what, sizeof what);
+      fprintf(stderr, "mmsim run: assertion failed: %s (%s)\n", o.asserts[i].text, what);
       rc = 1;
     }
 done:
@@ -378,7 +378,7 @@ int cli_replay_spatial(const char *path, const char *out_dir, const Assertion *a
   }
   rows.csv = csv;
   rows.r = &def->robot;
-  srunner_acc_init(&rows.acc);
+  srunner_acc_init(&rows.acc, sim);
   cli_spatial_csv_header(csv, &def->robot);
   SpatialSampler smp = {def->output_rate, 0, replay_row, &rows, 0};
   room_ssampler_restart(&smp, sim);
@@ -416,7 +416,7 @@ int cli_replay_spatial(const char *path, const char *out_dir, const Assertion *a
   Summary sum;
   summary_init(&sum, def->name);
   srunner_acc_summary(&sum, &rows.acc, ssim_frame(sim), def);
-  if (write_summary(out_dir, &sum, NULL, &def->robot)) {   /* the catenary groups: mmsim run only */
+  if (write_summary(out_dir, &sum, &def->robot)) {
     fprintf(stderr, "mmsim run: writing '%s/summary.json' failed\n", out_dir);
     rc = 1;
     goto done;
@@ -426,11 +426,12 @@ int cli_replay_spatial(const char *path, const char *out_dir, const Assertion *a
   rc = n_diverged ? 1 : 0;
   if (n_diverged) fprintf(stderr, "mmsim run: --replay: %ld commands the server had accepted failed on replay\n", n_diverged);
   for (int i = 0; i < n_assert; i++) {
-    double v = summary_get(&sum, summary_key(asserts[i].key));
+    char what[160];
+    assertion_describe(&asserts[i], &sum, what, sizeof what);
     if (assertion_holds(&asserts[i], &sum)) {
-      printf("assert ok: %s (%s = %.9g)\n", asserts[i].text, summary_key(asserts[i].key), v);
+      printf("assert ok: %s (%s)\n", asserts[i].text, what);
     } else {
-      fprintf(stderr, "mmsim run: assertion failed: %s (%s = %.9g)\n", asserts[i].text, summary_key(asserts[i].key), v);
+      fprintf(stderr, "mmsim run: assertion failed: %s (%s)\n", asserts[i].text, what);
       rc = 1;
     }
   }

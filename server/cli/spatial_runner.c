@@ -12,9 +12,15 @@
 /* per-stage figures over the samples (stage = body 0 "macro", body 1 "micro") */
 typedef SrunnerAcc Acc;
 
-void srunner_acc_init(Acc *a) {
+_Static_assert(ROBOT_MAX_CABLES <= SUMMARY_LIST_MAX && ROBOT_MAX_BODIES <= SUMMARY_LIST_MAX, "SUMMARY_LIST_MAX");
+
+void srunner_acc_init(Acc *a, const SpatialSim *sim) {
   memset(a, 0, sizeof *a);
   a->tau_min[0] = a->tau_min[1] = INFINITY;
+  if (ssim_start_state(sim, a->start_offset_mm, a->start_tau_N)) {
+    a->n_cat = ssim_frame(sim)->n_cat;
+    for (int j = 0; j < ROBOT_MAX_BODIES; j++) a->start_offset_mm[j] *= 1e3;
+  }
 }
 
 static double norm3(const double x[3]) { return sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]); }
@@ -45,19 +51,16 @@ void srunner_acc_sample(Acc *a, const Robot *r, const SpatialFrame *fr) {
   a->winch_power = fmax(a->winch_power, fr->winch_power_W);
   a->n_winch_limited += fr->winch_limited;
   a->n++;
-}
-
-/* the catenary figures of one sample */
-static void cat_sample(SrunnerCat *c, const Robot *r, const SpatialFrame *fr, long *n_slack) {
+  if (!a->n_cat) return;
   int slack = 0;
   for (int i = 0; i < r->n_cables; i++) {
     if (r->cable[i].model != ROBOT_CABLE_CATENARY) continue;
-    c->sag_max_m = fmax(c->sag_max_m, catenary_sag(&fr->cat[i]));
-    c->T_B_max_N = fmax(c->T_B_max_N, fr->cat[i].T_B);
+    a->sag_max_m = fmax(a->sag_max_m, catenary_sag(&fr->cat[i]));
+    a->T_B_max_N = fmax(a->T_B_max_N, fr->cat[i].T_B);
     slack |= fr->cat[i].slack;
   }
-  *n_slack += slack;
-  c->newton_iterations_max = fr->cat_iterations_max;
+  a->n_slack += slack;
+  a->newton_iterations_max = fr->cat_iterations_max;
 }
 
 void srunner_acc_summary(Summary *s, const Acc *a, const SpatialFrame *fr, const SpatialDef *def) {
@@ -94,6 +97,14 @@ void srunner_acc_summary(Summary *s, const Acc *a, const SpatialFrame *fr, const
     summary_set(s, "winch.power_peak_W", a->winch_power);
     summary_set(s, "winch.limited_fraction", a->n ? (double)a->n_winch_limited / a->n : NAN);
   }
+  if (!a->n_cat) return;
+  double slack = a->n ? (double)a->n_slack / (double)a->n : NAN, it = a->newton_iterations_max;
+  summary_set_run(s, "cables.sag_max_m", &a->sag_max_m, 1);
+  summary_set_run(s, "cables.T_B_max_N", &a->T_B_max_N, 1);
+  summary_set_run(s, "cables.slack_fraction", &slack, 1);
+  summary_set_run(s, "cables.newton_iterations_max", &it, 1);
+  summary_set_run(s, "start.offset_mm", a->start_offset_mm, def->robot.n_bodies);
+  summary_set_run(s, "start.tau_N", a->start_tau_N, def->robot.n_cables);
 }
 
 long srunner_n_samples(const SpatialDef *def) {
@@ -124,15 +135,7 @@ RunnerStatus srunner_run(const SpatialDef *def, const SrunnerHooks *h, Summary *
   long n_k = (long)floor(T * rate + 1e-9) + 1, n_samples = srunner_n_samples(def);
   RunnerStatus st = RUNNER_OK;
   Acc acc;
-  srunner_acc_init(&acc);
-  long n_slack = 0;
-  if (h->cat) {
-    memset(h->cat, 0, sizeof *h->cat);
-    if (ssim_start_state(sim, h->cat->start_offset_mm, h->cat->start_tau_N)) {
-      h->cat->n_cat = ssim_frame(sim)->n_cat;
-      for (int j = 0; j < def->robot.n_bodies; j++) h->cat->start_offset_mm[j] *= 1e3;
-    }
-  }
+  srunner_acc_init(&acc, sim);
   for (long k = 0; k < n_samples; k++) {
     double t = k < n_k ? (double)k / rate : T;
     /* the deadline inside each advance (every few solver steps) and between samples, where
@@ -153,7 +156,6 @@ RunnerStatus srunner_run(const SpatialDef *def, const SrunnerHooks *h, Summary *
     }
     const SpatialFrame *fr = ssim_frame(sim);
     srunner_acc_sample(&acc, &def->robot, fr);
-    if (h->cat && h->cat->n_cat) cat_sample(h->cat, &def->robot, fr, &n_slack);
     if (h->row && h->row(h->user, fr) != 0) {
       st = RUNNER_ROW_FAILED;
       break;
@@ -161,7 +163,6 @@ RunnerStatus srunner_run(const SpatialDef *def, const SrunnerHooks *h, Summary *
     if (h->progress) h->progress(h->user, t, T);
   }
   srunner_acc_summary(sum, &acc, ssim_frame(sim), def);
-  if (h->cat && h->cat->n_cat) h->cat->slack_fraction = acc.n ? (double)n_slack / (double)acc.n : NAN;
   ssim_destroy(sim);
   return st;
 }

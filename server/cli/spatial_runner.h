@@ -11,16 +11,6 @@
 #include "cli/summary.h"
 #include "sim/spatial_sim.h"
 
-/* The catenary cables of a run (issue 21): figures over the samples and the start. */
-typedef struct SrunnerCat {
-  int n_cat;                                  /* catenary cables; 0: nothing below is set */
-  double sag_max_m, T_B_max_N;                /* over samples and catenary cables */
-  double slack_fraction;                      /* samples at which some catenary cable is slack */
-  int newton_iterations_max;                  /* the largest Newton count of a catenary solve */
-  double start_offset_mm[ROBOT_MAX_BODIES];   /* the equilibrium start's distance from the desired pose */
-  double start_tau_N[ROBOT_MAX_CABLES];       /* the tensions there */
-} SrunnerCat;
-
 /* What the caller wants to see of a run; every member may be 0 / NULL. */
 typedef struct SrunnerHooks {
   /* each sample's frame, in time order; nonzero stops the run with RUNNER_ROW_FAILED */
@@ -31,21 +21,28 @@ typedef struct SrunnerHooks {
   /* > 0: wall seconds after which the run stops with RUNNER_TIMEOUT (looked at every few
    * solver steps, ssim_advance_until) */
   double wall_limit_s;
-  /* filled for a robot with catenary cables (n_cat 0 otherwise) */
-  SrunnerCat *cat;
 } SrunnerHooks;
 
 /* The reduction of samples to the summary's figures, for callers that sample a run their own
  * way (mmsim run --replay): srunner_acc_init, srunner_acc_sample per sample in time order,
- * srunner_acc_summary at the end with the last frame. srunner_run uses the same. */
+ * srunner_acc_summary at the end with the last frame (the summary's keys, and for a robot with
+ * catenary cables its run keys "cables.*" and "start.*"). srunner_run uses the same. */
 typedef struct SrunnerAcc {
   long n, n_sat, n_push, n_inf;
   double pos_max[2], rot_max[2], pos_sq[2], pos_final[2], rot_final[2];
   double tau_peak[2], cmd_peak[2], tau_min[2], F_peak[2], drift;
   double winch_power;
   long n_winch_limited;
+  /* catenary cables (issue 21): the run keys "cables.*" over the samples and "start.*" */
+  int n_cat;
+  double sag_max_m, T_B_max_N;
+  long n_slack;
+  int newton_iterations_max;
+  double start_offset_mm[ROBOT_MAX_BODIES], start_tau_N[ROBOT_MAX_CABLES];
 } SrunnerAcc;
-void srunner_acc_init(SrunnerAcc *a);
+/* init also takes the start of sim (ssim_start_state: with catenary cables, the closed loop's
+ * equilibrium), before its first advance */
+void srunner_acc_init(SrunnerAcc *a, const SpatialSim *sim);
 void srunner_acc_sample(SrunnerAcc *a, const Robot *r, const SpatialFrame *fr);
 void srunner_acc_summary(Summary *s, const SrunnerAcc *a, const SpatialFrame *fr, const SpatialDef *def);
 

@@ -54,6 +54,22 @@ static const struct Key {
 
 _Static_assert(sizeof keys / sizeof keys[0] <= SUMMARY_N_KEYS, "SUMMARY_N_KEYS too small");
 
+/* the keys only some runs have (summary.h); list: one value per body or cable */
+static const struct RunKey {
+  const char *name, *doc;
+  int list;
+} run_keys[] = {
+  {"cables.sag_max_m", "catenary cables: max over samples and cables of the curve's distance from its chord (m)", 0},
+  {"cables.T_B_max_N", "catenary cables: max over samples and cables of the tension at the body's end B (N)", 0},
+  {"cables.slack_fraction", "catenary cables: fraction of samples at which some catenary cable is slack", 0},
+  {"cables.newton_iterations_max", "catenary cables: the largest Newton count of a catenary solve", 0},
+  {"start.offset_mm", "catenary cables: per body, the equilibrium start's distance from the desired pose (mm; [i])", 1},
+  {"start.tau_N", "catenary cables: per cable, the tensions of the equilibrium start (N; [i])", 1},
+};
+#define N_RUN_KEYS ((int)(sizeof run_keys / sizeof run_keys[0]))
+
+_Static_assert(sizeof run_keys / sizeof run_keys[0] == SUMMARY_N_RUN_KEYS, "SUMMARY_N_RUN_KEYS");
+
 /* the 3-D definitions of the per-body keys of a spatial run (spatial_runner.c); %s = the body */
 static const struct Key spatial_keys[] = {
   {"pos_err_max_mm", "max over samples of the 3-D distance |p_d - p| of %s (mm)"},
@@ -98,6 +114,24 @@ int summary_find(const char *key) {
   for (int i = 0; i < N_KEYS; i++)
     if (strcmp(keys[i].name, key) == 0) return i;
   return -1;
+}
+
+const char *summary_run_key(int i) { return i >= 0 && i < N_RUN_KEYS ? run_keys[i].name : NULL; }
+const char *summary_run_key_doc(int i) { return i >= 0 && i < N_RUN_KEYS ? run_keys[i].doc : NULL; }
+int summary_run_key_is_list(int i) { return i >= 0 && i < N_RUN_KEYS ? run_keys[i].list : 0; }
+
+int summary_run_find(const char *key) {
+  for (int i = 0; i < N_RUN_KEYS; i++)
+    if (strcmp(run_keys[i].name, key) == 0) return i;
+  return -1;
+}
+
+void summary_set_run(Summary *s, const char *key, const double *v, int n) {
+  int i = summary_run_find(key);
+  assert(i >= 0 && n >= 0 && n <= SUMMARY_LIST_MAX && (run_keys[i].list || n == 1));
+  if (i < 0 || n < 0 || n > SUMMARY_LIST_MAX) return;
+  memcpy(s->run_value[i], v, sizeof(double) * (size_t)n);
+  s->run_n[i] = n;
 }
 
 void summary_init(Summary *s, const char *scenario) {
@@ -209,6 +243,27 @@ int summary_write_json(const Summary *s, FILE *f) {
     put_number(f, s->value[i]);
   }
   if (group[0]) fputs("\n  }", f);
+  group[0] = '\0';
+  for (int i = 0; i < N_RUN_KEYS; i++) {   /* the run keys that are set, in their groups */
+    if (!s->run_n[i]) continue;
+    const char *dot = strchr(run_keys[i].name, '.');
+    size_t glen = (size_t)(dot - run_keys[i].name);
+    if (strlen(group) != glen || strncmp(group, run_keys[i].name, glen) != 0) {
+      if (group[0]) fputs("\n  }", f);
+      snprintf(group, sizeof group, "%.*s", (int)glen, run_keys[i].name);
+      fprintf(f, ",\n  \"%s\": {\n    ", group);
+    } else {
+      fputs(",\n    ", f);
+    }
+    fprintf(f, "\"%s\": ", dot + 1);
+    if (run_keys[i].list) fputc('[', f);
+    for (int k = 0; k < s->run_n[i]; k++) {
+      if (k) fputs(", ", f);
+      put_number(f, s->run_value[i][k]);
+    }
+    if (run_keys[i].list) fputc(']', f);
+  }
+  if (group[0]) fputs("\n  }", f);
   fputs("\n}\n", f);
   return ferror(f) ? -1 : 0;
 }
@@ -232,22 +287,35 @@ int assertion_parse(const char *expr, Assertion *a, char *err, size_t errlen) {
   memcpy(key, p, n);
   key[n] = '\0';
   p = skip_blanks(p + n);
+  long item = -1;
+  if (*p == '[') {   /* an entry of a list: KEY[I] */
+    char *end;
+    errno = 0;
+    item = strtol(p + 1, &end, 10);
+    if (end == p + 1 || !isdigit((unsigned char)p[1]) || *end != ']' || errno == ERANGE || item >= SUMMARY_LIST_MAX) {
+      snprintf(err, errlen, "--assert '%s': expected an index 0..%d in '%s[I]'", expr, SUMMARY_LIST_MAX - 1, key);
+      return -1;
+    }
+    p = skip_blanks(end + 1);
+  }
+  if (item >= 0) snprintf(a->name, sizeof a->name, "%s[%ld]", key, item);
+  else snprintf(a->name, sizeof a->name, "%s", key);
   if (p[0] == '<' && p[1] == '=') a->op = ASSERT_LE, p += 2;
   else if (p[0] == '>' && p[1] == '=') a->op = ASSERT_GE, p += 2;
   else if (p[0] == '=' && p[1] == '=') a->op = ASSERT_EQ, p += 2;
   else if (p[0] == '<') a->op = ASSERT_LT, p += 1;
   else if (p[0] == '>') a->op = ASSERT_GT, p += 1;
   else {
-    snprintf(err, errlen, "--assert '%s': expected an operator < <= > >= == after '%s'", expr, key);
+    snprintf(err, errlen, "--assert '%s': expected an operator < <= > >= == after '%s'", expr, a->name);
     return -1;
   }
   p = skip_blanks(p);
-  if (strcmp(key, "status") == 0) {
+  if (strcmp(key, "status") == 0 && item < 0) {
     if (a->op != ASSERT_EQ || strncmp(p, "ok", 2) != 0 || *skip_blanks(p + 2) != '\0') {
       snprintf(err, errlen, "--assert '%s': the status takes only 'status == ok'", expr);
       return -1;
     }
-    a->key = -1;
+    a->key = ASSERT_STATUS;
     return 0;
   }
   char *end;
@@ -257,16 +325,35 @@ int assertion_parse(const char *expr, Assertion *a, char *err, size_t errlen) {
     snprintf(err, errlen, "--assert '%s': expected a finite number after the operator", expr);
     return -1;
   }
-  if ((a->key = summary_find(key)) < 0) {
+  int rk = summary_run_find(key);
+  if ((a->key = summary_find(key)) < 0 && rk < 0) {
     snprintf(err, errlen, "--assert '%s': unknown key '%s' (see mmsim run --help)", expr, key);
     return -1;
+  }
+  int list = rk >= 0 && run_keys[rk].list;
+  if (list != (item >= 0)) {
+    snprintf(err, errlen, list ? "--assert '%s': '%s' is a list: give an entry, '%s[0]'"
+                               : "--assert '%s': '%s' is a number, not a list: no index",
+             expr, key, key);
+    return -1;
+  }
+  if (rk >= 0) {
+    a->key = ASSERT_RUN_KEY;
+    a->run_key = rk;
+    a->item = item < 0 ? 0 : (int)item;
   }
   return 0;
 }
 
+double assertion_value(const Assertion *a, const Summary *s) {
+  if (a->key == ASSERT_STATUS) return NAN;
+  if (a->key != ASSERT_RUN_KEY) return s->value[a->key];
+  return a->item < s->run_n[a->run_key] ? s->run_value[a->run_key][a->item] : NAN;
+}
+
 int assertion_holds(const Assertion *a, const Summary *s) {
-  if (a->key < 0) return strcmp(s->status, "ok") == 0;
-  double v = s->value[a->key];
+  if (a->key == ASSERT_STATUS) return strcmp(s->status, "ok") == 0;
+  double v = assertion_value(a, s);
   if (isnan(v)) return 0;
   switch (a->op) {
   case ASSERT_LT: return v < a->bound;
@@ -276,4 +363,13 @@ int assertion_holds(const Assertion *a, const Summary *s) {
   case ASSERT_EQ: return v == a->bound;       /* exact: counts, flags, bit-for-bit values */
   }
   return 0;
+}
+
+void assertion_describe(const Assertion *a, const Summary *s, char *buf, size_t n) {
+  if (a->key == ASSERT_STATUS) snprintf(buf, n, "status %s", s->status);
+  else if (a->key == ASSERT_RUN_KEY && s->run_n[a->run_key] == 0)
+    snprintf(buf, n, "%s: not in this run's summary", a->name);
+  else if (a->key == ASSERT_RUN_KEY && a->item >= s->run_n[a->run_key])
+    snprintf(buf, n, "%s: the list has %d values", a->name, s->run_n[a->run_key]);
+  else snprintf(buf, n, "%s = %.9g", a->name, assertion_value(a, s));
 }

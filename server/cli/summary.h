@@ -11,12 +11,21 @@
 /* How many keys the summary has (summary_key(i) for i < SUMMARY_N_KEYS). */
 #define SUMMARY_N_KEYS 40
 
+/* The keys only some runs have (summary_run_key(i)): those of robots with catenary cables
+ * (issue 21: "cables.*", "start.*"), some of them lists (one value per body or per cable, in the
+ * robot file's order; at most SUMMARY_LIST_MAX). Written after the others, in their groups, only
+ * when set; not columns of sweep.csv. */
+#define SUMMARY_N_RUN_KEYS 6
+#define SUMMARY_LIST_MAX 64
+
 /* Every value is NaN until set; NaN and infinities are written as null. */
 typedef struct Summary {
   char scenario[64];                 /* SimDef name */
   char status[16];                   /* "ok" or "failed" */
   char message[512];                 /* solver message when failed, else "" */
   double value[SUMMARY_N_KEYS];
+  int run_n[SUMMARY_N_RUN_KEYS];     /* values set of each run key: 0 not set (not written) */
+  double run_value[SUMMARY_N_RUN_KEYS][SUMMARY_LIST_MAX];
 } Summary;
 
 /* Name and one-line meaning (with unit) of key i; NULL past the end. */
@@ -29,6 +38,14 @@ void summary_key_title(int i, const char *const body[2], char *buf, size_t n);
 
 /* Index of key, or -1 if there is no such key. */
 int summary_find(const char *key);
+
+/* The run keys: name, meaning, 1 if a list (NULL / 0 past the end); index of a name or -1; set
+ * one (n values, n = 1 for a scalar key; a key that must exist). */
+const char *summary_run_key(int i);
+const char *summary_run_key_doc(int i);
+int summary_run_key_is_list(int i);
+int summary_run_find(const char *key);
+void summary_set_run(Summary *s, const char *key, const double *v, int n);
 
 /* All values NaN, status "ok". */
 void summary_init(Summary *s, const char *scenario);
@@ -52,21 +69,37 @@ void summary_warnings_text(const Summary *s, char *buf, size_t cap);
  * sentences) after "message". 0 ok, -1 on a write error. */
 int summary_write_json(const Summary *s, FILE *f);
 
-/* ---- assertions: "KEY OP NUMBER", OP one of < <= > >= ==, blanks optional; or "status == ok" */
+/* ---- assertions: "KEY OP NUMBER", OP one of < <= > >= ==, blanks optional; or "status == ok".
+ * KEY is a summary key or a run key; a list run key takes an index, KEY[I] (I from 0, the body
+ * or cable in file order: "start.offset_mm[0] < 100"). */
 
 typedef enum AssertOp { ASSERT_LT, ASSERT_LE, ASSERT_GT, ASSERT_GE, ASSERT_EQ } AssertOp;
 
+#define ASSERT_STATUS (-1)           /* Assertion.key of "status == ok" */
+#define ASSERT_RUN_KEY (-2)          /* Assertion.key of a run key (run_key, item) */
+
 typedef struct Assertion {
-  int key;                           /* index into the summary keys; -1 for "status == ok" */
+  int key;                           /* index into the summary keys, or ASSERT_STATUS, ASSERT_RUN_KEY */
+  int run_key, item;                 /* ASSERT_RUN_KEY: the run key and its entry (0 for a scalar) */
   AssertOp op;
   double bound;
+  char name[80];                     /* the key as written, with its index */
   char text[160];                    /* the expression as given, for messages */
 } Assertion;
 
-/* Parse expr; -1 with a message naming the problem (malformed, unknown key, bad number). */
+/* Parse expr; -1 with a message naming the problem (malformed, unknown key, a list without an
+ * index or a scalar with one, bad number). */
 int assertion_parse(const char *expr, Assertion *a, char *err, size_t errlen);
+
+/* The value a judges (NaN for the status, or a run key the run has not set or an index past the
+ * list's end). */
+double assertion_value(const Assertion *a, const Summary *s);
 
 /* 1 if the summary satisfies a (a NaN value never does; "status == ok": its status is "ok"), else 0. */
 int assertion_holds(const Assertion *a, const Summary *s);
+
+/* What a judged, for a message: "KEY = VALUE", "status STATUS", or "KEY: not in this run's
+ * summary" / "KEY: the list has N values". */
+void assertion_describe(const Assertion *a, const Summary *s, char *buf, size_t n);
 
 #endif

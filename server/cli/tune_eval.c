@@ -108,13 +108,13 @@ double tune_evaluate(const TuneJudge *j, int st, long k, const double *values, c
     /* a constraint holds when it holds in every case; its column is the worst value seen */
     for (int q = 0; q < s->n_constraints; q++) {
       const Assertion *a = &j->cons[q];
-      int holds = assertion_holds(a, &sum);
-      double v = a->key < 0 ? (double)holds : sum.value[a->key];
+      int holds = assertion_holds(a, &sum), status = a->key == ASSERT_STATUS;
+      double v = status ? (double)holds : assertion_value(a, &sum);
       int upper = a->op == ASSERT_LT || a->op == ASSERT_LE;
-      if (isnan(cval[q]) || (a->key >= 0 && (upper ? v > cval[q] : v < cval[q])) || (a->key < 0 && !holds)) cval[q] = v;
+      if (isnan(cval[q]) || (!status && (upper ? v > cval[q] : v < cval[q])) || (status && !holds)) cval[q] = v;
       if (!holds) {
         feasible = 0;
-        viol += a->key < 0 || !isfinite(v) ? 1.0 : fabs(v - a->bound) / fmax(fabs(a->bound), 1.0);
+        viol += status || !isfinite(v) ? 1.0 : fabs(v - a->bound) / fmax(fabs(a->bound), 1.0);
       }
     }
   }

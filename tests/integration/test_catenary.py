@@ -3,7 +3,8 @@ of scenarios/lar-catenary.json is deterministic (run.csv byte-identical twice) w
 columns and summary groups, a rigid robot's run.csv has none; `mmsim model --robot` gives each
 tether's solution (forces balance the weight, the shape runs from A to B); a lock-step room of
 the scenario sends each tether's curve in its frames (schema-valid), and its recording replayed
-by `mmsim run --replay` twice is byte-identical and equal to the frames."""
+by `mmsim run --replay` twice is byte-identical and equal to the frames, its summary with the
+catenary groups; `--assert` and tune's constraints take the run keys cables.* and start.*[i]."""
 import asyncio
 import csv
 import json
@@ -22,6 +23,48 @@ def run(args, timeout=120):
     p = subprocess.run([mmsim_path()] + args, capture_output=True, text=True, timeout=timeout, cwd=str(ROOT))
     check(p.returncode == 0, f"mmsim {' '.join(args)}: {p.returncode} {p.stderr}")
     return p
+
+
+def run_rc(args, timeout=120):
+    return subprocess.run([mmsim_path()] + args, capture_output=True, text=True, timeout=timeout, cwd=str(ROOT))
+
+
+def cli_asserts(tmp, s):
+    """--assert takes the run keys cables.* and start.* (start's lists by index), as tune's
+    constraints do; a key the run lacks or an index past the list fails the assertion; a list
+    without an index, or a number with one, is bad usage"""
+    sag, off, t15 = s["cables"]["sag_max_m"], s["start"]["offset_mm"][0], s["start"]["tau_N"][15]
+    out = os.path.join(tmp, "asserts")
+    base = ["run", "--scenario", str(CAT), "--out", out]
+    run(base + ["--assert", f"cables.sag_max_m <= {sag * 1.001}", "--assert", f"start.offset_mm[0] < {off * 1.001}",
+                "--assert", f"start.tau_N[15] >= {t15 * 0.999}", "--assert", "cables.slack_fraction == 0",
+                "--assert", "cables.newton_iterations_max<=200"])
+    p = run_rc(base + ["--assert", f"cables.sag_max_m <= {sag * 0.999}", "--assert", f"start.offset_mm[0] > {off * 1.001}"])
+    check(p.returncode == 1 and f"cables.sag_max_m = {sag:.9g}" in p.stderr and f"start.offset_mm[0] = {off:.9g}" in p.stderr,
+          f"failing run-key assertions: {p.returncode} {p.stderr}")
+    p = run_rc(base + ["--assert", "start.offset_mm[2] < 1"])
+    check(p.returncode == 1 and "the list has 2 values" in p.stderr, f"an index past the list: {p.returncode} {p.stderr}")
+    for bad, why in (("start.offset_mm < 1", "is a list"), ("cables.sag_max_m[0] < 1", "not a list"),
+                     ("start.tau_N[x] < 1", "expected an index"), ("cables.sag < 1", "unknown key")):
+        p = run_rc(base + ["--assert", bad])
+        check(p.returncode == 2 and why in p.stderr, f"--assert '{bad}': {p.returncode} {p.stderr}")
+    p = run_rc(["run", "--scenario", str(ROOT / "scenarios" / "lar-spatial.json"), "--out", os.path.join(tmp, "ra"),
+                "--assert", "cables.sag_max_m <= 1000"])
+    check(p.returncode == 1 and "not in this run's summary" in p.stderr, f"a rigid robot's run: {p.returncode} {p.stderr}")
+    check("cables.sag_max_m" in run(["run", "--help"]).stdout, "run --help lists the run keys")
+    spec = {"scenario": str(CAT), "parameters": {"gains.LCM.kp[0:3]": {"min": 1e3, "max": 1e6, "scale": "log"}},
+            "objective": {"minimize": {"macro.pos_err_max_mm": 1.0}}, "algorithm": "bobyqa", "max_evals": 2, "starts": 1,
+            "constraints": [f"cables.sag_max_m <= {sag * 0.999}", "start.offset_mm[0] < 1000"]}
+    path = os.path.join(tmp, "tune.json")
+    json.dump(spec, open(path, "w"))
+    run(["tune", path, "--out", os.path.join(tmp, "tune")])
+    rows = list(csv.DictReader(open(os.path.join(tmp, "tune", "tune.csv"))))
+    base_row = rows[0]   # the scenario's own gains: the run above
+    check(float(base_row[spec["constraints"][0]]) == float(f"{sag:.17g}") or
+          abs(float(base_row[spec["constraints"][0]]) - sag) <= 1e-8 * sag, f"tune's sag column {base_row}")
+    check(base_row["feasible"] == "0" and abs(float(base_row[spec["constraints"][1]]) - off) <= 1e-8 * off,
+          f"tune judged the run keys: {base_row}")
+    print(f"--assert and tune constraints on cables.sag_max_m ({sag:.2f} m) and start.offset_mm[0] ({off:.2f} mm)")
 
 
 def cli_runs(tmp):
@@ -55,6 +98,7 @@ def cli_runs(tmp):
     check("cables" not in rs and "start" not in rs, "a rigid robot's summary has no cables/start groups")
     print(f"lar-catenary: deterministic, sag max {c['sag_max_m']:.1f} m, T_B max {c['T_B_max_N']:.0f} N, "
           f"start offset {st['offset_mm'][0]:.1f} mm, Newton <= {c['newton_iterations_max']}")
+    return s
 
 
 def cli_model(tmp):
@@ -96,7 +140,7 @@ async def req(ws, msg):
     return r
 
 
-async def room_and_replay(srv, rec):
+async def room_and_replay(srv, rec, live):
     ws = await connect(srv)
     await hello(ws)
     r = await req(ws, {"type": "create_room", "id": "cr", "scenario": "lar-catenary", "clock": "lockstep"})
@@ -126,6 +170,19 @@ async def room_and_replay(srv, rec):
         run(["run", "--replay", path, "--out", o])
     a, b = (open(os.path.join(o, "run.csv"), "rb").read() for o in outs)
     check(a == b, "two replays of the catenary room differ")
+    # the replay's summary has the catenary groups as a run's: the start of the scenario's run,
+    # and the cables' figures over the replayed rows
+    rs = json.load(open(os.path.join(outs[0], "summary.json")))
+    check(rs["start"] == live["start"], f"replay start {rs.get('start')} vs the run's {live['start']}")
+    replayed = list(csv.DictReader(open(os.path.join(outs[0], "run.csv"))))
+    sag = max(float(x[f"sag_{k}_m"]) for x in replayed for k in range(8))
+    tb = max(float(x[f"T_B_{k}_N"]) for x in replayed for k in range(8))
+    c = rs["cables"]
+    check(abs(c["sag_max_m"] - sag) <= 1e-8 * sag and abs(c["T_B_max_N"] - tb) <= 1e-8 * tb and c["slack_fraction"] == 0,
+          f"replay cables {c} vs rows: sag {sag}, T_B {tb}")
+    p = run_rc(["run", "--replay", path, "--out", os.path.join(rec, "out2"), "--assert", f"cables.sag_max_m <= {sag * 1.001}",
+                "--assert", f"start.tau_N[0] >= {live['start']['tau_N'][0] * (1 - 1e-8)}"])
+    check(p.returncode == 0 and "assert ok: cables.sag_max_m" in p.stdout, f"replay --assert: {p.returncode} {p.stdout} {p.stderr}")
     rows = {round(float(x["t_s"]), 9): x for x in csv.DictReader(open(os.path.join(outs[0], "run.csv")))}
     # the recording ends at the last step's time less an ulp or so (0.99999999999999989): the
     # replay's rows stop at the sample before it, so the last frame may have no row
@@ -145,10 +202,11 @@ async def room_and_replay(srv, rec):
 
 def main():
     with tempfile.TemporaryDirectory(prefix="mmsim-cat-") as tmp:
-        cli_runs(tmp)
+        live = cli_runs(tmp)
+        cli_asserts(tmp, live)
         cli_model(tmp)
     with tempfile.TemporaryDirectory(prefix="mmsim-cat-rec-") as rec, Server("--record", rec) as srv:
-        asyncio.run(room_and_replay(srv, rec))
+        asyncio.run(room_and_replay(srv, rec, live))
         check(srv.alive(), "server died")
     print("ok")
 
