@@ -172,6 +172,16 @@ void net_rooms_destroy(NetServer *n);
 /* the clients in room r */
 int net_room_clients(const NetServer *n, const Room *r);
 
+/* upgrade.c: 414 or 431 for a request too long, else 0; answer it with that status (returns 1);
+ * 1 if lws cut the decoded path short (a control byte in it); LWS_CALLBACK_HTTP_CONFIRM_UPGRADE
+ * (0 lets it on, else an lws return value after a refusal); LWS_CALLBACK_FILTER_PROTOCOL_CONNECTION
+ * of a mmsim.v1 client (0 on, 1 refused; sets s->authorized and s->room_query) */
+unsigned net_request_too_long(struct lws *wsi);
+int net_refuse_too_long(struct lws *wsi, unsigned status);
+int net_path_cut(struct lws *wsi, const char *uri, size_t len);
+int net_upgrade_confirm(NetServer *n, struct lws *wsi, const char *upgrade);
+int net_upgrade_filter(NetServer *n, NetSession *s, struct lws *wsi);
+
 /* http.c: LWS_CALLBACK_HTTP of the callback mounts, answered at once; an lws return value */
 int net_http_request(NetServer *n, struct lws *wsi, NetHttp *h);
 
