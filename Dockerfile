@@ -10,11 +10,13 @@ COPY server server
 COPY tests tests
 COPY bench bench
 COPY scenarios scenarios
+COPY robots robots
 COPY protocol protocol
 COPY web web
 RUN make build BUILD=build
 
-# Runtime stage: the binary, the viewer, the protocol and the scenarios, runtime libraries only.
+# Runtime stage: the binary, the viewer, the protocol, the scenarios and the robot files they name
+# (robots/ beside scenarios/, where the server looks for a plain robot name), runtime libraries only.
 FROM debian:bookworm-slim
 COPY scripts/install-deps.sh /tmp/install-deps.sh
 RUN bash /tmp/install-deps.sh --runtime && rm -rf /var/lib/apt/lists/* /tmp/install-deps.sh \
@@ -26,6 +28,7 @@ COPY --from=build /src/web/js web/js
 COPY --from=build /src/web/node_modules/uplot/dist web/node_modules/uplot/dist
 COPY --from=build /src/protocol protocol
 COPY --from=build /src/scenarios scenarios
+COPY --from=build /src/robots robots
 USER mmsim
 EXPOSE 8080
 HEALTHCHECK --interval=10s --timeout=3s --start-period=5s --retries=3 \

@@ -18,6 +18,16 @@ grep -q '^EXPOSE 8080' Dockerfile || fail "no EXPOSE 8080"
 sed -e ':a' -e '/\\$/N; s/\\\n//; ta' Dockerfile | grep -q '^HEALTHCHECK.*/healthz' || fail "no HEALTHCHECK on /healthz"
 grep -q '^ENTRYPOINT \["mmsim", "serve", "--bind", "0.0.0.0"' Dockerfile || fail "entrypoint is not mmsim serve --bind 0.0.0.0"
 
+# the image serves every shipped scenario: the robot files they name by plain name are found in
+# robots/ beside scenarios/ (codec_robots_dir), so both are copied into the image's working dir
+for d in scenarios robots; do
+  grep -q "^COPY --from=build /src/$d $d\$" Dockerfile || fail "the runtime image lacks $d/"
+done
+named=$(grep -rhoE '"robot": *"[^"/]+"' scenarios | sed -E 's/.*"([^"]+)"$/\1/' | sort -u)
+for r in $named; do
+  [ -f "robots/$r" ] || [ -f "robots/$r.json" ] || fail "a shipped scenario names robot '$r', not in robots/"
+done
+
 # every COPY source exists (build-context paths, and /src/... paths of the build stage)
 while read -r src; do
   p=${src#/src/}
