@@ -116,16 +116,15 @@ static void closed_loop(WsCtx *c, const SpatialData *d, SweepManager *m, WsRow *
   const Robot *r = &s->def->robot;
   SpatialDef *h = c->hold;
   *h = *s->def;                     /* the disturbances' csv rows stay borrowed */
-  h->move.T = s->hold_s;
   h->duration = s->hold_s;
+  double rot[ROBOT_MAX_BODIES][3];
   for (int j = 0; j < r->n_bodies; j++) {
     const double *q0 = r->body[j].q0;
     double qinv[4] = {q0[0], -q0[1], -q0[2], -q0[3]}, dq[4];
-    memcpy(h->move.from[j], d->p[j], sizeof h->move.from[j]);
-    memcpy(h->move.to[j], d->p[j], sizeof h->move.to[j]);
     spatial_quat_mul(d->q[j], qinv, dq);
-    spatial_quat_to_rotvec(dq, h->move.rot[j]);
+    spatial_quat_to_rotvec(dq, rot[j]);
   }
+  ssim_move_segment(&h->move, r->n_bodies, s->hold_s, d->p, d->p, (const double(*)[3])rot);
   HoldAcc acc = {.s = s, .m = m};
   SrunnerHooks hooks = {.row = hold_row, .progress = hold_progress, .user = &acc, .wall_limit_s = s->run_timeout_s};
   Summary sum;

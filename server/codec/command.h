@@ -72,6 +72,24 @@ typedef struct DistSpec {
   uint64_t seed;                      /* gust phases */
 } DistSpec;
 
+/* set_trajectory's body-named form (protocol/README.md): waypoints {t, bodies: {NAME: {p,
+ * rotation_deg}}} as given (metres, degrees, times as sent), the names read against the room's
+ * robot when applied (codec_body_traj_resolve). Also the scenario's trajectory.waypoints. */
+#define CMD_TRAJ_MAX_POSES 128        /* body poses over all waypoints */
+typedef struct BodyPose {
+  int wp, name;                       /* waypoint, index in names */
+  int np, nrot;                       /* numbers given: p 0, 2 or 3; rotation_deg 0, 1 or 3 */
+  double p[3], rot_deg[3];
+} BodyPose;
+typedef struct BodyTraj {
+  int n;                              /* waypoints, 1..TRAJ_MAX_WAYPOINTS */
+  double t[TRAJ_MAX_WAYPOINTS];
+  int n_names;
+  char names[ROBOT_MAX_BODIES][32];
+  int n_poses;
+  BodyPose pose[CMD_TRAJ_MAX_POSES];  /* by waypoint, then as given */
+} BodyTraj;
+
 typedef struct Command {
   CommandType type;
   int has_id;                         /* the request carried a valid "id" */
@@ -84,7 +102,8 @@ typedef struct Command {
     DistSpec dist;
     struct { long n; double dt; } step;                        /* exactly one is > 0 */
     double time_scale;
-    struct { Trajectory tr; int relative; } traj;              /* angles in rad */
+    /* the planar form (tr, angles in rad) or, with bodies, the body-named one (bt) */
+    struct { int relative, bodies; union { Trajectory tr; BodyTraj bt; }; } traj;
     SimResolver resolver;
     /* set_controller: the controller object as compact JSON (exact numbers), read against the
      * room's robot when applied (codec_controller_from_json) */
@@ -124,6 +143,17 @@ int codec_parse_command(const char *buf, size_t len, const CommandLimits *lim, C
 /* 1 for create_room, join_room, leave_room, list_rooms and close_room: requests about rooms,
  * handled by the server, never applied to a simulation or recorded. */
 int codec_command_is_room_request(CommandType t);
+
+/* waypoints (the array of a body-named set_trajectory or of a scenario's trajectory) into out;
+ * 0 ok, -1 with *e naming the member under "waypoints". */
+struct cJSON;
+int codec_body_traj_read(const struct cJSON *waypoints, BodyTraj *out, CommandError *e);
+/* bt against robot r as the motion from t0 (s, added to every t): a body a waypoint does not
+ * name holds its pose of the waypoint before, at the first one hold_p / hold_rot (m, rad; per
+ * body). 0 ok; -1 with *e naming the field (an unknown body, a 3-number rotation in 2-D,
+ * ssim_move_check), out unspecified. */
+int codec_body_traj_resolve(const BodyTraj *bt, const Robot *r, const double (*hold_p)[3], const double (*hold_rot)[3],
+                            double t0, SpatialMove *out, CommandError *e);
 
 /* Frees what a parsed create_room owns (its scenario). NULL-safe, idempotent. */
 void codec_command_release(Command *c);

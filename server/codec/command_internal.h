@@ -18,6 +18,15 @@ int codec_parse_room_command(const cJSON *root, const CommandLimits *lim, Comman
 /* set_controller (command_controller.c): the members after type and id. */
 int codec_parse_controller_command(const cJSON *root, Command *out, CommandError *e);
 
+/* set_trajectory (command_traj.c): the members after type and id, either form. */
+int codec_parse_trajectory_command(const cJSON *root, Command *out, CommandError *e);
+
+/* command_json.c's readers: obj's keys all in allowed (NULL-terminated), each once; a finite
+ * number in [lo, hi] (not_finite, out_of_range naming field). 0 ok, -1 with *e. */
+int codec_command_check_keys(const cJSON *obj, const char *path, const char *const allowed[], const char *what,
+                             CommandError *e);
+int codec_command_read_range(const cJSON *it, const char *field, double lo, double hi, CommandError *e, double *out);
+
 /* fill e: code, field (may be "" or NULL) and the message "field: text"; returns -1 */
 int codec_command_error(CommandError *e, CommandErrorCode code, const char *field, const char *text);
 

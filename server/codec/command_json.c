@@ -8,10 +8,7 @@
 #include "codec/command.h"
 #include "codec/command_internal.h"
 
-#define DEG (3.14159265358979323846 / 180.0)
 #define SAFE_INT 9007199254740992.0     /* 2^53 */
-#define POSE_MAX_M 1000.0               /* |x|, |y| of a waypoint (R_A is 900 m) */
-#define ANGLE_MAX_DEG 360.0             /* |phi|, |psi| of a waypoint */
 #define TIME_MAX_S 1e6                  /* |t| of a waypoint, delay, duration */
 #define FREQ_MAX_HZ 100.0
 
@@ -162,6 +159,14 @@ static int read_range(const cJSON *it, const char *field, double lo, double hi, 
                 lo, hi, sim_num(v).s);
   *out = v;
   return 0;
+}
+
+int codec_command_check_keys(const cJSON *obj, const char *path, const char *const allowed[], const char *what,
+                             CommandError *e) {
+  return check_keys(obj, path, allowed, what, e);
+}
+int codec_command_read_range(const cJSON *it, const char *field, double lo, double hi, CommandError *e, double *out) {
+  return read_range(it, field, lo, hi, 0, out, e);
 }
 
 /* an integral number in [lo, hi] */
@@ -429,74 +434,6 @@ static int parse_step(const cJSON *m, const CommandLimits *lim, Command *out, Co
   return read_range(dt, "dt", 0.0, lim->step_dt_max, 1, &out->u.step.dt, e);
 }
 
-static int parse_pose(const cJSON *it, const char *path, const char *angle_key, double X[3],
-                      CommandError *e) {
-  const char *const keys[] = {"x", "y", angle_key, NULL};
-  char field[160];
-  if (!cJSON_IsObject(it))
-    return fail(e, CERR_BAD_FIELD, path, "expected an object {x, y, %s}", angle_key);
-  if (check_keys(it, path, keys, "a pose", e)) return -1;
-  for (int j = 0; j < 3; j++) {
-    double lim = j < 2 ? POSE_MAX_M : ANGLE_MAX_DEG;
-    join_key(field, sizeof field, path, keys[j]);
-    if (read_range(cJSON_GetObjectItemCaseSensitive(it, keys[j]), field, -lim, lim, 0, &X[j], e))
-      return -1;
-  }
-  X[2] *= DEG;
-  return 0;
-}
-
-static int parse_trajectory(const cJSON *m, Command *out, CommandError *e) {
-  static const char *const keys[] = {"type", "id", "waypoints", "relative", NULL};
-  static const char *const wkeys[] = {"t", "macro", "micro", NULL};
-  if (check_keys(m, "", keys, "set_trajectory", e)) return -1;
-  const cJSON *r = cJSON_GetObjectItemCaseSensitive(m, "relative");
-  out->u.traj.relative = 0;
-  if (r) {
-    if (!cJSON_IsBool(r)) return fail(e, CERR_BAD_FIELD, "relative", "expected true or false");
-    out->u.traj.relative = cJSON_IsTrue(r);
-  }
-  const cJSON *w = cJSON_GetObjectItemCaseSensitive(m, "waypoints");
-  if (!w) return fail(e, CERR_BAD_FIELD, "waypoints", "missing (expected an array of waypoints)");
-  if (!cJSON_IsArray(w)) return fail(e, CERR_BAD_FIELD, "waypoints", "expected an array of waypoints");
-  int n = cJSON_GetArraySize(w);
-  if (n < 1 || n > TRAJ_MAX_WAYPOINTS)
-    return fail(e, CERR_OUT_OF_RANGE, "waypoints", "must hold 1..%d waypoints (got %d)",
-                TRAJ_MAX_WAYPOINTS, n);
-  Trajectory *tr = &out->u.traj.tr;
-  memset(tr, 0, sizeof *tr);
-  tr->n = n;
-  int i = 0;
-  char path[64], field[96];
-  for (const cJSON *c = w->child; c; c = c->next, i++) {
-    Waypoint *wp = &tr->w[i];
-    join_index(path, sizeof path, "waypoints", i);
-    if (!cJSON_IsObject(c)) return fail(e, CERR_BAD_FIELD, path, "expected an object {t, macro, micro}");
-    if (check_keys(c, path, wkeys, "a waypoint", e)) return -1;
-    join_key(field, sizeof field, path, "t");
-    if (read_range(cJSON_GetObjectItemCaseSensitive(c, "t"), field, -TIME_MAX_S, TIME_MAX_S, 0,
-                   &wp->t, e))
-      return -1;
-    if (i > 0 && !(wp->t > tr->w[i - 1].t))
-      return fail(e, CERR_OUT_OF_RANGE, field, "must be greater than the previous waypoint's t = %g (got %s)",
-                  tr->w[i - 1].t, sim_num(wp->t).s);
-    const cJSON *mac = cJSON_GetObjectItemCaseSensitive(c, "macro");
-    const cJSON *mic = cJSON_GetObjectItemCaseSensitive(c, "micro");
-    join_key(field, sizeof field, path, "macro");
-    if (!mac) return fail(e, CERR_BAD_FIELD, field, "missing (expected {x, y, phi_deg})");
-    if (parse_pose(mac, field, "phi_deg", wp->X, e)) return -1;
-    if (mic) {
-      join_key(field, sizeof field, path, "micro");
-      if (parse_pose(mic, field, "psi_deg", wp->x, e)) return -1;
-    } else {
-      memcpy(wp->x, wp->X, sizeof wp->x);
-    }
-  }
-  char err[200];
-  if (traj_check(tr, err, sizeof err)) return fail(e, CERR_OUT_OF_RANGE, "waypoints", "%s", err);
-  return 0;
-}
-
 static int parse_auth(const cJSON *m, Command *out, CommandError *e) {
   static const char *const keys[] = {"type", "id", "token", NULL};
   if (check_keys(m, "", keys, "auth", e)) return -1;
@@ -573,7 +510,7 @@ int codec_command_from_json(const cJSON *root, const CommandLimits *lim, Command
                       lim->time_scale_max, 0, &out->u.time_scale, e) ? -1 : 0;
       break;
     }
-    case CMD_SET_TRAJECTORY: rc = parse_trajectory(root, out, e); break;
+    case CMD_SET_TRAJECTORY: rc = codec_parse_trajectory_command(root, out, e); break;
     case CMD_AUTH: rc = parse_auth(root, out, e); break;
     case CMD_CREATE_ROOM:
     case CMD_JOIN_ROOM:

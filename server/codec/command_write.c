@@ -58,6 +58,30 @@ static void bpose(Buf *b, const char *key, const double X[3], const char *ang) {
   bputf(b, ",\"%s\":{\"x\":%.17g,\"y\":%.17g,\"%s_deg\":%.17g}", key, X[0], X[1], ang, exact_deg(X[2]));
 }
 
+/* the body-named waypoints as given (the "[" is written), "]" closed */
+static void bbody_traj(Buf *b, const BodyTraj *bt) {
+  int at = 0;
+  for (int i = 0; i < bt->n; i++) {
+    bputf(b, "%s{\"t\":%.17g,\"bodies\":{", i ? "," : "", bt->t[i]);
+    for (int first = 1; at < bt->n_poses && bt->pose[at].wp == i; at++, first = 0) {
+      const BodyPose *ps = &bt->pose[at];
+      if (!first) bputf(b, ",");
+      bstr(b, bt->names[ps->name]);
+      bputf(b, ":{");
+      if (ps->np) {
+        bputf(b, "\"p\":[");
+        for (int k = 0; k < ps->np; k++) bputf(b, k ? ",%.17g" : "%.17g", ps->p[k]);
+        bputf(b, "]%s", ps->nrot ? "," : "");
+      }
+      if (ps->nrot == 1) bputf(b, "\"rotation_deg\":%.17g", ps->rot_deg[0]);
+      if (ps->nrot == 3) bputf(b, "\"rotation_deg\":[%.17g,%.17g,%.17g]", ps->rot_deg[0], ps->rot_deg[1], ps->rot_deg[2]);
+      bputf(b, "}");
+    }
+    bputf(b, "}}");
+  }
+  bputf(b, "]");
+}
+
 int codec_command_to_json(const Command *c, char *buf, size_t cap) {
   Buf b = {buf, 0, cap, cap == 0};
   const char *name = codec_command_name(c->type);
@@ -119,6 +143,10 @@ int codec_command_to_json(const Command *c, char *buf, size_t cap) {
     case CMD_SET_TRAJECTORY: {
       const Trajectory *tr = &c->u.traj.tr;
       bputf(&b, ",\"relative\":%s,\"waypoints\":[", c->u.traj.relative ? "true" : "false");
+      if (c->u.traj.bodies) {
+        bbody_traj(&b, &c->u.traj.bt);
+        break;
+      }
       for (int i = 0; i < tr->n; i++) {
         bputf(&b, "%s{\"t\":%.17g", i ? "," : "", tr->w[i].t);
         bpose(&b, "macro", tr->w[i].X, "phi");

@@ -91,7 +91,10 @@ typedef struct Event {
   DistKind dist_kind;
   double dt;                          /* stepped: s */
   double time_scale;                  /* time_scale_changed */
-  const Trajectory *traj;             /* trajectory_changed (absolute times, rad) */
+  const Trajectory *traj;             /* trajectory_changed (absolute times, rad); or in a spatial
+                                         room (traj NULL) the move of the robot: */
+  const SpatialMove *move;
+  const Robot *robot;
   SimResolver resolver;               /* resolver_changed */
   const char *controller;             /* controller_changed: the law set, compact JSON (set_controller's object) */
   const char *message;                /* solver_error */

@@ -341,7 +341,8 @@ int codec_encode_event(char *buf, size_t cap, const Event *e) {
       break;
     case EV_TRAJECTORY_CHANGED:
       puts_(&o, ",\"waypoints\":");
-      put_waypoints(&o, e->traj);
+      if (e->move) codec_put_body_waypoints(&o, e->move, e->robot);
+      else put_waypoints(&o, e->traj);
       break;
     case EV_RESOLVER_CHANGED:
       putf(&o, ",\"resolver\":\"%s\"", codec_resolver_name(e->resolver) ? codec_resolver_name(e->resolver) : "pinv");

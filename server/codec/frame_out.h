@@ -111,6 +111,10 @@ void codec_put_hello_tail(Out *o, const HelloInfo *h);
 /* ,"catenary":[{"cable", "shape": 17 points, "sag", "T_B", "L0", "slack"}] of a frame's
  * catenary cables, inside its "cables" object; nothing for a robot without them (catenary_json.c) */
 void codec_put_catenary_frame(Out *o, const Robot *r, const SpatialFrame *f);
+/* the waypoints of a spatial move by body, as set_trajectory's body-named form: p [x, y(, z)] (m)
+ * and rotation_deg (a number about z in 2-D, the rotation vector in 3-D) of every body
+ * (frame_spatial.c) */
+void codec_put_body_waypoints(Out *o, const SpatialMove *mv, const Robot *r);
 /* the members of a spatial room's gains_changed event (frame_spatial.c) */
 void codec_put_spatial_gains_event(Out *o, const Event *e);
 

@@ -234,16 +234,17 @@ int codec_encode_spatial_hello(char *buf, size_t cap, const HelloInfo *h) {
   puts_(&o, ",\"scenario\":{\"name\":");
   put_str(&o, d->name);
   putf(&o, ",\"duration\":%.9g,\"end_mode\":\"%s\",\"trajectory\":{\"duration\":%.9g,\"bodies\":{", d->duration,
-       d->end_mode == SIM_END_HOLD ? "hold" : "restart", d->move.T);
-  for (int j = 0; j < r->n_bodies; j++) {
+       d->end_mode == SIM_END_HOLD ? "hold" : "restart", d->move.t[d->move.n - 1]);
+  /* the first and the last waypoint (the scenario's one segment); the rest is in get_scenario */
+  for (int j = 0, last = d->move.n - 1; j < r->n_bodies; j++) {
     if (j) put(&o, ",", 1);
     put_str(&o, r->body[j].name);
     puts_(&o, ":{\"from\":");
-    put_nums(&o, d->move.from[j], 3, 1.0);
+    put_nums(&o, d->move.p[0][j], 3, 1.0);
     puts_(&o, ",\"to\":");
-    put_nums(&o, d->move.to[j], 3, 1.0);
+    put_nums(&o, d->move.p[last][j], 3, 1.0);
     puts_(&o, ",\"rotation_deg\":");
-    put_nums(&o, d->move.rot[j], 3, RAD2DEG);
+    put_nums(&o, d->move.rot[last][j], 3, RAD2DEG);
     put(&o, "}", 1);
   }
   puts_(&o, "}},\"disturbances\":[");
@@ -291,4 +292,25 @@ void codec_put_spatial_gains_event(Out *o, const Event *e) {
   put_nums(o, e->sgains->kp, 6, 1.0);
   puts_(o, ",\"kd\":");
   put_nums(o, e->sgains->kd, 6, 1.0);
+}
+
+void codec_put_body_waypoints(Out *o, const SpatialMove *mv, const Robot *r) {
+  put(o, "[", 1);
+  for (int i = 0; i < mv->n; i++) {
+    puts_(o, i ? ",{\"t\":" : "{\"t\":");
+    put_num(o, mv->t[i]);
+    puts_(o, ",\"bodies\":{");
+    for (int j = 0; j < r->n_bodies; j++) {
+      if (j) put(o, ",", 1);
+      put_str(o, r->body[j].name);
+      puts_(o, ":{\"p\":");
+      put_nums(o, mv->p[i][j], r->dim, 1.0);
+      puts_(o, ",\"rotation_deg\":");
+      if (r->dim == 2) put_num(o, mv->rot[i][j][2] * RAD2DEG);
+      else put_nums(o, mv->rot[i][j], 3, RAD2DEG);
+      put(o, "}", 1);
+    }
+    puts_(o, "}}");
+  }
+  put(o, "]", 1);
 }

@@ -2,6 +2,7 @@
  * paper's (docs/scenario.md, "Spatial scenarios"). Everything names bodies by name; a disturbance is
  * the planar scenario's object with a body as target and, in 3-D, the full wrench. */
 #include "codec/codec.h"
+#include "codec/command.h"
 #include "sim/robot_sanity.h"
 
 #include <math.h>
@@ -67,17 +68,42 @@ static int opt_num(const cJSON *obj, const char *path, const char *key, double *
   return codec_read_number(it, f, out, err, errlen);
 }
 
+/* the body-named waypoints (codec_body_traj_read, the form of set_trajectory): a body a waypoint
+ * does not name holds its pose of the waypoint before, at the first its home pose */
+static int read_waypoints(const cJSON *w, SpatialDef *def, char *err, size_t errlen) {
+  static BodyTraj bt;   /* 9 kB, off the stack; scenarios are read by one thread */
+  double p[ROBOT_MAX_BODIES][3], rot[ROBOT_MAX_BODIES][3];
+  CommandError e;
+  memset(rot, 0, sizeof rot);
+  for (int j = 0; j < def->robot.n_bodies; j++) memcpy(p[j], def->robot.body[j].p0, sizeof p[j]);
+  if (codec_body_traj_read(w, &bt, &e) ||
+      codec_body_traj_resolve(&bt, &def->robot, (const double(*)[3])p, (const double(*)[3])rot, 0.0, &def->move, &e))
+    return codec_errorf(err, errlen, "trajectory.%s", e.message);
+  return 0;
+}
+
+/* the one segment of the short form: duration, bodies {from, to, rotation_deg}; or waypoints.
+ * obj NULL: the home poses held for 10 s */
 static int read_move(const cJSON *obj, SpatialDef *def, char *err, size_t errlen) {
-  static const char *const keys[] = {"duration", "bodies", NULL};
+  static const char *const keys[] = {"duration", "bodies", "waypoints", NULL};
   static const char *const bkeys[] = {"from", "to", "rotation_deg", NULL};
   const Robot *r = &def->robot;
-  if (codec_check_keys(obj, "trajectory", keys, err, errlen)) return -1;
-  if (opt_num(obj, "trajectory", "duration", &def->move.T, err, errlen)) return -1;
-  if (!(def->move.T > 0)) return codec_errorf(err, errlen, "trajectory.duration: must be > 0 (got %s)", sim_num(def->move.T).s);
-  const cJSON *b = cJSON_GetObjectItemCaseSensitive(obj, "bodies");
-  if (!b) return 0;
-  if (check_body_keys(b, "trajectory.bodies", r, err, errlen)) return -1;
-  for (const cJSON *c = b->child; c; c = c->next) {
+  double T = 10, from[ROBOT_MAX_BODIES][3], to[ROBOT_MAX_BODIES][3], rot[ROBOT_MAX_BODIES][3];
+  if (obj && codec_check_keys(obj, "trajectory", keys, err, errlen)) return -1;
+  const cJSON *w = cJSON_GetObjectItemCaseSensitive(obj, "waypoints");
+  if (w && (cJSON_GetObjectItemCaseSensitive(obj, "duration") || cJSON_GetObjectItemCaseSensitive(obj, "bodies")))
+    return codec_errorf(err, errlen, "trajectory.waypoints: give waypoints or duration and bodies, not both");
+  if (w) return read_waypoints(w, def, err, errlen);
+  if (opt_num(obj, "trajectory", "duration", &T, err, errlen)) return -1;
+  if (!(T > 0)) return codec_errorf(err, errlen, "trajectory.duration: must be > 0 (got %s)", sim_num(T).s);
+  memset(rot, 0, sizeof rot);
+  for (int j = 0; j < r->n_bodies; j++) {
+    memcpy(from[j], r->body[j].p0, sizeof from[j]);
+    memcpy(to[j], r->body[j].p0, sizeof to[j]);
+  }
+  const cJSON *b = cJSON_GetObjectItemCaseSensitive(obj, "bodies");   /* NULL-safe */
+  if (b && check_body_keys(b, "trajectory.bodies", r, err, errlen)) return -1;
+  for (const cJSON *c = b ? b->child : NULL; c; c = c->next) {
     int j = body_of(r, c->string);
     char p[96], f[128];
     double deg[3] = {0, 0, 0};
@@ -86,21 +112,22 @@ static int read_move(const cJSON *obj, SpatialDef *def, char *err, size_t errlen
     /* 3 numbers in 3-D; in 2-D, [x, y] (z = 0) and one angle about z */
     snprintf(f, sizeof f, "%s.from", p);
     if (cJSON_GetObjectItemCaseSensitive(c, "from") &&
-        codec_read_numbers(cJSON_GetObjectItemCaseSensitive(c, "from"), f, def->move.from[j], r->dim, err, errlen))
+        codec_read_numbers(cJSON_GetObjectItemCaseSensitive(c, "from"), f, from[j], r->dim, err, errlen))
       return -1;
-    memcpy(def->move.to[j], def->move.from[j], sizeof def->move.to[j]);
+    memcpy(to[j], from[j], sizeof to[j]);
     snprintf(f, sizeof f, "%s.to", p);
     if (cJSON_GetObjectItemCaseSensitive(c, "to") &&
-        codec_read_numbers(cJSON_GetObjectItemCaseSensitive(c, "to"), f, def->move.to[j], r->dim, err, errlen))
+        codec_read_numbers(cJSON_GetObjectItemCaseSensitive(c, "to"), f, to[j], r->dim, err, errlen))
       return -1;
     snprintf(f, sizeof f, "%s.rotation_deg", p);
     const cJSON *rd = cJSON_GetObjectItemCaseSensitive(c, "rotation_deg");
     if (rd && r->dim == 2 && codec_read_number(rd, f, &deg[2], err, errlen)) return -1;
     if (rd && r->dim == 3 && codec_read_numbers(rd, f, deg, 3, err, errlen)) return -1;
-    for (int k = 0; k < 3; k++) def->move.rot[j][k] = deg[k] * (PI / 180.0);
+    for (int k = 0; k < 3; k++) rot[j][k] = deg[k] * (PI / 180.0);
     if (sqrt(deg[0] * deg[0] + deg[1] * deg[1] + deg[2] * deg[2]) >= 180.0)
       return codec_errorf(err, errlen, "%s: the rotation must be below 180 degrees", f);
   }
+  ssim_move_segment(&def->move, r->n_bodies, T, (const double(*)[3])from, (const double(*)[3])to, (const double(*)[3])rot);
   return 0;
 }
 
@@ -165,7 +192,6 @@ int codec_spatial_scenario_from_json(const cJSON *obj, SpatialDef *out, const ch
   int rc = -1;
   if (!def) return codec_errorf(err, errlen, "scenario: out of memory");
   if (codec_check_keys(obj, "", keys, err, errlen)) goto done;
-  def->move.T = 10;
   def->rtol = 1e-8;
   def->atol = 1e-8;
   def->max_steps = 500000;
@@ -190,11 +216,7 @@ int codec_spatial_scenario_from_json(const cJSON *obj, SpatialDef *out, const ch
     goto done;
   }
   if (codec_scenario_robot(it, base_dir, &def->robot, err, errlen)) goto done;
-  for (int j = 0; j < def->robot.n_bodies; j++) {
-    memcpy(def->move.from[j], def->robot.body[j].p0, sizeof def->move.from[j]);
-    memcpy(def->move.to[j], def->robot.body[j].p0, sizeof def->move.to[j]);
-  }
-  if ((it = cJSON_GetObjectItemCaseSensitive(obj, "trajectory")) && read_move(it, def, err, errlen)) goto done;
+  if (read_move(cJSON_GetObjectItemCaseSensitive(obj, "trajectory"), def, err, errlen)) goto done;
   if ((it = cJSON_GetObjectItemCaseSensitive(obj, "disturbances"))) {
     if (!cJSON_IsArray(it) || cJSON_GetArraySize(it) > SIM_MAX_DIST) {
       codec_errorf(err, errlen, "disturbances: expected an array of at most %d disturbances", SIM_MAX_DIST);
@@ -334,15 +356,33 @@ cJSON *codec_spatial_scenario_to_json(const SpatialDef *def) {
   add(o, "name", cJSON_CreateString(def->name), &ok);
   add(o, "robot", codec_robot_to_json(r), &ok);
   traj = add(o, "trajectory", cJSON_CreateObject(), &ok);
-  add_num(traj, "duration", def->move.T, &ok);
-  bodies = add(traj, "bodies", cJSON_CreateObject(), &ok);
-  for (int j = 0; j < r->n_bodies && bodies; j++) {
-    cJSON *b = add(bodies, r->body[j].name, cJSON_CreateObject(), &ok);
-    double deg[3] = {deg_of(def->move.rot[j][0]), deg_of(def->move.rot[j][1]), deg_of(def->move.rot[j][2])};
-    add_nums(b, "from", def->move.from[j], r->dim, &ok);
-    add_nums(b, "to", def->move.to[j], r->dim, &ok);
-    if (r->dim == 2) add_num(b, "rotation_deg", deg[2], &ok);
-    else add_nums(b, "rotation_deg", deg, 3, &ok);
+  const SpatialMove *mv = &def->move;
+  int segment = mv->n == 2 && mv->t[0] == 0;   /* the short form holds it: out of the home orientation */
+  for (int j = 0; segment && j < r->n_bodies; j++)
+    segment = mv->rot[0][j][0] == 0 && mv->rot[0][j][1] == 0 && mv->rot[0][j][2] == 0;
+  if (segment) add_num(traj, "duration", mv->t[1], &ok);
+  cJSON *wps = segment ? NULL : add(traj, "waypoints", cJSON_CreateArray(), &ok);
+  for (int i = 0; i < (segment ? 1 : mv->n) && (segment || wps); i++) {
+    cJSON *w = NULL;
+    if (!segment) {
+      w = cJSON_CreateObject();
+      if (!w || !cJSON_AddItemToArray(wps, w)) {
+        cJSON_Delete(w);
+        ok = 0;
+        break;
+      }
+      add_num(w, "t", mv->t[i], &ok);
+    }
+    bodies = add(segment ? traj : w, "bodies", cJSON_CreateObject(), &ok);
+    for (int j = 0; j < r->n_bodies && bodies; j++) {
+      cJSON *b = add(bodies, r->body[j].name, cJSON_CreateObject(), &ok);
+      const double *rv = mv->rot[segment ? 1 : i][j];
+      double deg[3] = {deg_of(rv[0]), deg_of(rv[1]), deg_of(rv[2])};
+      add_nums(b, segment ? "from" : "p", mv->p[i][j], r->dim, &ok);
+      if (segment) add_nums(b, "to", mv->p[1][j], r->dim, &ok);
+      if (r->dim == 2) add_num(b, "rotation_deg", deg[2], &ok);
+      else add_nums(b, "rotation_deg", deg, 3, &ok);
+    }
   }
   dists = add(o, "disturbances", cJSON_CreateArray(), &ok);
   for (int i = 0; i < def->n_dist && dists; i++) {

@@ -28,10 +28,10 @@ static void spatial_of_planar(const SimDef *p, SpatialDef *def) {
   memset(def, 0, sizeof *def);
   snprintf(def->name, sizeof def->name, "%s", p->name);
   robot_from_params(&p->params, &def->robot);
-  def->move.T = 1.0;
+  double p0[2][3], rot[2][3] = {{0, 0, 0}, {0, 0, 0}};
+  for (int j = 0; j < 2; j++) memcpy(p0[j], def->robot.body[j].p0, sizeof p0[j]);
+  ssim_move_segment(&def->move, 2, 1.0, (const double(*)[3])p0, (const double(*)[3])p0, (const double(*)[3])rot);
   for (int j = 0; j < 2; j++) {
-    memcpy(def->move.from[j], def->robot.body[j].p0, sizeof def->move.from[j]);
-    memcpy(def->move.to[j], def->robot.body[j].p0, sizeof def->move.to[j]);
     static const int row[3] = {0, 1, 5};
     for (int k = 0; k < 3; k++) {
       def->gains[j].kp[row[k]] = p->gains[j].kp[k];

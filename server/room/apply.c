@@ -51,6 +51,37 @@ double room_step_dt(const Command *c, double rate_hz, const CommandLimits *lim) 
   return dt > lim->step_dt_max ? lim->step_dt_max : dt;
 }
 
+/* the body-named set_trajectory on the paper's robot (robot_from_params: bodies macro and micro,
+ * dim 2) as the planar stack's waypoints; a body not named holds its desired pose of now */
+static int body_named(const Sim *sim, const Command *c, double now, Trajectory *tr, CommandError *e) {
+  static Robot r;          /* off the stack, as tr; callers are single-threaded */
+  static SpatialMove mv;
+  const SimDef *d = sim_def(sim);
+  double q[6], p[2][3] = {{0, 0, 0}, {0, 0, 0}}, rot[2][3] = {{0, 0, 0}, {0, 0, 0}};
+  robot_from_params(&d->params, &r);
+  traj_eval(&d->traj, now, q, NULL, NULL);
+  for (int j = 0; j < 2; j++) {
+    p[j][0] = q[3 * j];
+    p[j][1] = q[3 * j + 1];
+    rot[j][2] = q[3 * j + 2];
+  }
+  if (codec_body_traj_resolve(&c->u.traj.bt, &r, (const double(*)[3])p, (const double(*)[3])rot,
+                              c->u.traj.relative ? now : 0.0, &mv, e))
+    return -1;
+  memset(tr, 0, sizeof *tr);
+  tr->n = mv.n;
+  for (int i = 0; i < mv.n; i++) {
+    tr->w[i].t = mv.t[i];
+    for (int j = 0; j < 2; j++) {
+      double *X = j ? tr->w[i].x : tr->w[i].X;
+      X[0] = mv.p[i][j][0];
+      X[1] = mv.p[i][j][1];
+      X[2] = mv.rot[i][j][2];
+    }
+  }
+  return 0;
+}
+
 int room_apply(Sim *sim, CommandSampler *smp, const Command *c, double rate_hz,
                         const CommandLimits *lim, CommandApplied *out, CommandError *e) {
   const SimFrame *f = sim_frame(sim);
@@ -103,9 +134,13 @@ int room_apply(Sim *sim, CommandSampler *smp, const Command *c, double rate_hz,
     }
     case CMD_SET_TRAJECTORY: {
       static Trajectory tr;   /* 3.6 kB, off the stack; callers are single-threaded */
-      tr = c->u.traj.tr;
-      if (c->u.traj.relative)
-        for (int i = 0; i < tr.n; i++) tr.w[i].t += f->t;
+      if (c->u.traj.bodies) {
+        if (body_named(sim, c, f->t, &tr, e)) return -1;
+      } else {
+        tr = c->u.traj.tr;
+        if (c->u.traj.relative)
+          for (int i = 0; i < tr.n; i++) tr.w[i].t += f->t;
+      }
       if (sim_set_trajectory(sim, &tr, err, sizeof err) != 0)
         return refuse(e, CERR_SOLVER_FAILED, "waypoints", err);
       return 0;

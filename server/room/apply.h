@@ -88,6 +88,9 @@ int room_ssampler_advance_until(SpatialSampler *smp, SpatialSim *sim, double t, 
 
 /* The body a set_gains names in robot r (stage macro = body 0, micro = body 1, or body by name),
  * or -1 with err (bad_field, body or stage). */
+/* 0 if the trajectory_changed event of mv (robot r) fits in one message, else -1 and *e
+ * (out_of_range, "waypoints") */
+int room_traj_fits(const SpatialMove *mv, const Robot *r, CommandError *e);
 int room_spatial_gains_body(const Robot *r, const Command *c, CommandError *err);
 
 /* As room_apply with the commands' spatial meanings (set_trajectory: unsupported). */

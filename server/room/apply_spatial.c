@@ -2,12 +2,13 @@
  * code path for spatial rooms (engine_spatial.c) and the headless replay of their recordings.
  * set_gains takes kp, kd of 6 (x, y, z, about x, y, z, world frame) per stage or body,
  * set_resolver pinv or the tension LP, disturbance [fx, fy, mz] acts as a world force along x, y
- * and a moment about z at the CoM of body 0 (macro) or 1 (micro); set_trajectory is refused
- * (unsupported). Rows at k / rate_hz as the planar sampler hands them over. */
+ * and a moment about z at the CoM of body 0 (macro) or 1 (micro); set_trajectory takes the
+ * body-named waypoints (codec_body_traj_resolve). Rows at k / rate_hz as the planar sampler hands them over. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 #include "codec/codec.h"
+#include "codec/frame.h"
 #include "room/apply.h"
 
 /* ---- rows ------------------------------------------------------------------------------ */
@@ -38,6 +39,18 @@ int room_ssampler_advance_until(SpatialSampler *smp, SpatialSim *sim, double t, 
 }
 
 /* ---- commands --------------------------------------------------------------------------- */
+
+int room_traj_fits(const SpatialMove *mv, const Robot *r, CommandError *e) {
+  static char buf[FRAME_MSG_MAX];   /* callers are single-threaded */
+  Event ev = {.kind = EV_TRAJECTORY_CHANGED, .move = mv, .robot = r};
+  if (codec_encode_event(buf, sizeof buf, &ev) >= 0) return 0;
+  snprintf(e->message, sizeof e->message,
+           "waypoints: %d waypoints of %d bodies do not fit in one trajectory_changed event (%d bytes); send fewer",
+           mv->n, r->n_bodies, FRAME_MSG_MAX);
+  e->code = CERR_OUT_OF_RANGE;
+  snprintf(e->field, sizeof e->field, "waypoints");
+  return -1;
+}
 
 static int refuse(CommandError *e, CommandErrorCode code, const char *field, const char *msg) {
   e->code = code;
@@ -131,10 +144,23 @@ int room_apply_spatial(SpatialSim *s, SpatialSampler *smp, const Command *c, dou
       }
       return 0;
     }
-    case CMD_SET_TRAJECTORY:
-      return refuse(e, CERR_UNSUPPORTED, "waypoints",
-                    "waypoints: a spatial room follows its scenario's trajectory (per body: from, to, rotation_deg); "
-                    "set_trajectory is for planar rooms");
+    case CMD_SET_TRAJECTORY: {
+      static SpatialMove mv;   /* 24 kB, off the stack; callers are single-threaded */
+      double p[ROBOT_MAX_BODIES][3], rot[ROBOT_MAX_BODIES][3];
+      const Robot *r = &ssim_def(s)->robot;
+      if (!c->u.traj.bodies)
+        return refuse(e, CERR_BAD_FIELD, "waypoints[0].bodies",
+                      "waypoints[0].bodies: missing; this room's robot takes the body-named waypoints "
+                      "{t, bodies: {NAME: {p, rotation_deg}}} (macro/micro poses are for the paper's planar rooms)");
+      ssim_move_hold(ssim_def(s), f->t, p, rot);
+      if (codec_body_traj_resolve(&c->u.traj.bt, r, (const double(*)[3])p, (const double(*)[3])rot,
+                                  c->u.traj.relative ? f->t : 0.0, &mv, e))
+        return -1;
+      if (room_traj_fits(&mv, r, e)) return -1;
+      if (ssim_set_trajectory(s, &mv, err, sizeof err) != 0)
+        return refuse(e, CERR_SOLVER_FAILED, "waypoints", err);
+      return 0;
+    }
     case CMD_SET_RESOLVER: {
       SimResolver was = ssim_def(s)->resolver;
       if (ssim_set_resolver(s, c->u.resolver, err, sizeof err) != 0)

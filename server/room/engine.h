@@ -16,6 +16,7 @@ typedef struct EngineSaved {
   SpatialGains sgains[ROBOT_MAX_BODIES];
   SimResolver resolver;
   Trajectory traj;
+  SpatialMove move;                   /* a spatial room's */
 } EngineSaved;
 
 typedef struct EngineOps {
@@ -29,7 +30,9 @@ typedef struct EngineOps {
   double (*force_limit)(const void *sim);
   SimEndMode (*end_mode)(const void *sim);
   SimResolver (*resolver)(const void *sim);
-  const Trajectory *(*traj)(const void *sim);      /* NULL: no waypoint trajectory */
+  /* the trajectory_changed members of ev (the trajectory in force); 1 if it differs from
+   * before's (before NULL: 1) */
+  int (*traj_event)(const void *sim, const EngineSaved *before, Event *ev);
   const Disturbance *(*dists)(const void *sim, int *n);
   /* through the sample times of smp (planar; a spatial room has no rows) to t within
    * deadline (s, CLOCK_MONOTONIC): 0 arrived, 1 deadline, -1 failed */

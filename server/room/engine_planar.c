@@ -14,7 +14,10 @@ static double output_rate(const void *s) { return sim_def(s)->output_rate; }
 static double force_limit(const void *s) { return sim_def(s)->force_limit; }
 static SimEndMode end_mode(const void *s) { return sim_def(s)->end_mode; }
 static SimResolver resolver(const void *s) { return sim_def(s)->resolver; }
-static const Trajectory *traj(const void *s) { return &sim_def(s)->traj; }
+static int traj_event(const void *s, const EngineSaved *before, Event *ev) {
+  ev->traj = &sim_def(s)->traj;
+  return !before || memcmp(&before->traj, ev->traj, sizeof *ev->traj) != 0;
+}
 
 static const Disturbance *dists(const void *s, int *n) {
   *n = sim_def(s)->n_dist;
@@ -71,7 +74,7 @@ static char *scenario_reply(const void *s, const char *room, const char *id_json
 }
 
 static const EngineOps ops = {destroy, error, t, failed, steps, duration, output_rate, force_limit, end_mode,
-                              resolver, traj, dists, advance, rows_start, restart, apply, save, stage_of, gains_event, gains_changed,
+                              resolver, traj_event, dists, advance, rows_start, restart, apply, save, stage_of, gains_event, gains_changed,
                               encode_head, hello, scenario_reply, 0};
 
 int engine_planar(Engine *e, const SimDef *def, char *err, size_t errlen) {

@@ -30,7 +30,12 @@ static double output_rate(const void *s) { return ssim_def(SIM(s))->output_rate;
 static double force_limit(const void *s) { return ssim_def(SIM(s))->force_limit; }
 static SimEndMode end_mode(const void *s) { return ssim_def(SIM(s))->end_mode; }
 static SimResolver resolver(const void *s) { return ssim_def(SIM(s))->resolver; }
-static const Trajectory *traj(const void *s) { (void)s; return NULL; }
+static int traj_event(const void *s, const EngineSaved *before, Event *ev) {
+  const SpatialDef *d = ssim_def(SIM(s));
+  ev->move = &d->move;
+  ev->robot = &d->robot;
+  return !before || memcmp(&before->move, &d->move, sizeof d->move) != 0;
+}
 
 static const Disturbance *dists(const void *s, int *n) {
   *n = ssim_def(SIM(s))->n_dist;
@@ -77,6 +82,7 @@ static void save(const void *s, EngineSaved *out) {
   const SpatialDef *d = ssim_def(SIM(s));
   memcpy(out->sgains, d->gains, sizeof out->sgains);
   out->resolver = d->resolver;
+  out->move = d->move;
 }
 
 static void gains_event(const void *s, int stage, Event *ev) {
@@ -109,7 +115,7 @@ static char *scenario_reply(const void *s, const char *room, const char *id_json
 }
 
 static const EngineOps ops = {destroy, error, t, failed, steps, duration, output_rate, force_limit, end_mode,
-                              resolver, traj, dists, advance, rows_start, restart, apply, save, stage_of, gains_event, gains_changed,
+                              resolver, traj_event, dists, advance, rows_start, restart, apply, save, stage_of, gains_event, gains_changed,
                               encode_head, hello, scenario_reply, 1};
 
 int engine_spatial(Engine *e, const SpatialDef *def, int (*row)(void *user, const SpatialFrame *f), void *user,

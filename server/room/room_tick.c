@@ -178,16 +178,13 @@ static void announce_changes(Room *r, int source, const EngineSaved *before) {
     Event ev = {.kind = EV_RESOLVER_CHANGED, .source = source, .resolver = op->resolver(r->eng.sim)};
     emit(r, &ev);
   }
-  const Trajectory *tr = op->traj(r->eng.sim);
-  if (tr && memcmp(&before->traj, tr, sizeof *tr) != 0) {
-    Event ev = {.kind = EV_TRAJECTORY_CHANGED, .source = source, .traj = tr};
-    emit(r, &ev);
-  }
+  Event ev = {.kind = EV_TRAJECTORY_CHANGED, .source = source};
+  if (op->traj_event(r->eng.sim, before, &ev)) emit(r, &ev);
 }
 
 /* back to the scenario's start and its own values */
 static void do_reset(Room *r, int source) {
-  static EngineSaved before;   /* 3.6 kB of trajectory, kept off the stack; rooms are served by one thread */
+  static EngineSaved before;   /* 28 kB of trajectories, kept off the stack; rooms are served by one thread */
   static Command reset;
   CommandApplied a;
   CommandError e;
@@ -408,7 +405,8 @@ static void apply(Room *r, const RoomQueued *q, double deadline) {
       set_time_scale(r, src, c->u.time_scale);
       break;
     case CMD_SET_TRAJECTORY: {
-      Event ev = {.kind = EV_TRAJECTORY_CHANGED, .t = eng_t(r), .source = src, .traj = r->eng.ops->traj(r->eng.sim)};
+      Event ev = {.kind = EV_TRAJECTORY_CHANGED, .t = eng_t(r), .source = src};
+      r->eng.ops->traj_event(r->eng.sim, NULL, &ev);
       emit(r, &ev);
       break;
     }

@@ -108,7 +108,7 @@ int ssim_check_start(const SpatialDef *def, char *err, size_t errlen) {
   int rows[ROBOT_MAX_DOF], at = 0;
   char what[160];
   spatial_home(r, &d);
-  for (int j = 0; j < r->n_bodies; j++) memcpy(d.p[j], def->move.from[j], sizeof d.p[j]);
+  for (int j = 0; j < r->n_bodies; j++) memcpy(d.p[j], def->move.p[0][j], sizeof d.p[j]);
   spatial_kinematics(r, &d);
   spatial_velocity(r, &d);
   int n = spatial_ndof(r), nr = spatial_dof_rows(r, rows), nc = r->n_cables;

@@ -373,10 +373,11 @@ void ssim_destroy(SpatialSim *s) {
   free(s);
 }
 
-/* the first discontinuity after t: the end of the move, a disturbance's start or end */
+/* the first discontinuity after t: a waypoint of the move, a disturbance's start or end */
 static double next_break(const SpatialSim *s, double t) {
   double next = INFINITY;
-  if (s->def.move.T > t) next = s->def.move.T;
+  for (int i = 0; i < s->def.move.n && next == INFINITY; i++)
+    if (s->def.move.t[i] > t) next = s->def.move.t[i];
   for (int i = 0; i < s->def.n_dist; i++) {
     double bp[2];
     int n = dist_breakpoints(&s->def.dist[i], bp);

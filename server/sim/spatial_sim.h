@@ -33,14 +33,28 @@ typedef struct SpatialController {
   double zeta[ROBOT_MAX_BODIES][6];           /* 1, ctc only */
 } SpatialController;
 
-/* Desired motion: per body, a cubic s = 3u^2 - 2u^3, u = t / T clipped to [0, 1], from the pose
- * (from, the robot's home orientation q0) to (to, exp(rot) q0), rot a world-frame rotation
- * vector (rad); held after T. */
+/* Desired motion (docs/scenario.md, "Trajectory"): timed waypoints, each with the pose of every
+ * body, p (m, world) and rot, the world-frame rotation vector (rad) of the orientation
+ * exp(rot) q0 from the body's home orientation q0. Between waypoints i and i + 1 each body moves
+ * by the planar trajectory's law (sim/trajectory.h, the paper's §5.1), the cubic
+ * s = 3u^2 - 2u^3 of u = (t - t_i) / (t_i+1 - t_i), rest to rest: p = p_i + s (p_i+1 - p_i), and
+ * the orientation turns about one world axis, exp(s d_i) exp(rot_i) q0, d_i the rotation vector
+ * of exp(rot_i+1) exp(rot_i)^-1 (rot_i+1 - rot_i when the two are parallel). Before the first
+ * waypoint it holds the first pose, from the last one on the last. */
+#define SSIM_MAX_WAYPOINTS TRAJ_MAX_WAYPOINTS
 typedef struct SpatialMove {
-  double T;                                   /* s, > 0 */
-  double from[ROBOT_MAX_BODIES][3], to[ROBOT_MAX_BODIES][3];
-  double rot[ROBOT_MAX_BODIES][3];
+  int n;                                                /* 1..SSIM_MAX_WAYPOINTS */
+  double t[SSIM_MAX_WAYPOINTS];                         /* s, strictly increasing */
+  double p[SSIM_MAX_WAYPOINTS][ROBOT_MAX_BODIES][3];    /* m */
+  double rot[SSIM_MAX_WAYPOINTS][ROBOT_MAX_BODIES][3];  /* rad, |rot| < pi */
 } SpatialMove;
+
+/* The one-segment move of the short form: from (rotation 0) at t = 0 to (to, rot) at T. */
+void ssim_move_segment(SpatialMove *mv, int n_bodies, double T, const double (*from)[3], const double (*to)[3],
+                       const double (*rot)[3]);
+/* 0 if mv is a valid move of robot r (n, times, finite poses, |rot| < pi; a dim-2 robot in
+ * z = 0 about z), else -1 and a message naming the field after prefix ("trajectory." or ""). */
+int ssim_move_check(const Robot *r, const SpatialMove *mv, const char *prefix, char *err, size_t errlen);
 
 typedef struct SpatialDef {
   char name[64];
@@ -122,6 +136,8 @@ int ssim_restart(SpatialSim *s);
 int ssim_set_gains(SpatialSim *s, int body, const SpatialGains *g, char *err, size_t errlen);
 int ssim_set_resolver(SpatialSim *s, SimResolver r, char *err, size_t errlen);
 int ssim_set_controller(SpatialSim *s, const SpatialController *c, char *err, size_t errlen);
+/* the desired motion from now on (absolute times; ssim_move_check without a prefix) */
+int ssim_set_trajectory(SpatialSim *s, const SpatialMove *mv, char *err, size_t errlen);
 /* 0 if c is a valid law for robot r, else -1 and a message naming the field ("controller.omega_n.LCM"). */
 int ssim_check_controller(const Robot *r, const SpatialController *c, char *err, size_t errlen);
 int ssim_add_disturbance(SpatialSim *s, const Disturbance *d, char *err, size_t errlen);
@@ -146,6 +162,10 @@ typedef struct SpatialTarget {
 /* The desired pose, velocity and acceleration of every body at t. */
 void ssim_desired(const SpatialDef *def, double t, SpatialTarget *out);
 
+/* The desired pose of every body at t as waypoint values: p (m) and the world rotation vector
+ * from the home orientation (rad), n_bodies each. */
+void ssim_move_hold(const SpatialDef *def, double t, double (*p)[3], double (*rot)[3]);
+
 /* The disturbance wrenches at t, 6 per body. */
 void ssim_disturbances(const SpatialDef *def, double t, double *F_ext);
 
@@ -157,10 +177,9 @@ void ssim_disturbances(const SpatialDef *def, double t, double *F_ext);
 int ssim_linearize(const SpatialDef *def, double *A, double *mass, char *err, size_t errlen);
 
 /* The body-named definition of a planar one (the paper's robot of p->params as a dim-2 robot,
- * robot_from_params): the same gains, resolver, tau_min, solver, disturbances (deep copies of
- * csv rows: release with dist_free) and clocks. The trajectory must be one the body-named form
- * holds: one pose, or one segment from t = 0 out of the start pose at angle 0; else -1 and a
- * message naming the waypoint. 0 ok. */
+ * robot_from_params): the same trajectory (waypoints of bodies 0 and 1), gains, resolver,
+ * tau_min, solver, disturbances (deep copies of csv rows: release with dist_free) and clocks.
+ * 0 ok; -1 and a message (out of memory). */
 int ssim_def_from_planar(const SimDef *p, SpatialDef *out, char *err, size_t errlen);
 
 #endif

@@ -69,6 +69,12 @@ int ssim_set_controller(SpatialSim *s, const SpatialController *c, char *err, si
   return apply_change(s, err, errlen);
 }
 
+int ssim_set_trajectory(SpatialSim *s, const SpatialMove *mv, char *err, size_t errlen) {
+  if (ssim_move_check(&s->def.robot, mv, "", err, errlen)) return -1;
+  s->def.move = *mv;
+  return apply_change(s, err, errlen);
+}
+
 int ssim_add_disturbance(SpatialSim *s, const Disturbance *d, char *err, size_t errlen) {
   if (s->def.n_dist >= SIM_MAX_DIST) return snprintf(err, errlen, "disturbances: at most %d at once", SIM_MAX_DIST), -1;
   if (dist_check(d, err, errlen)) return -1;

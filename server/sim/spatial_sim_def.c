@@ -1,35 +1,11 @@
-/* The definition side of the spatial closed loop (spatial_sim.h): the desired motion of every
- * body, the disturbance wrenches at a time, the checks of a SpatialDef, and the body-named
+/* The definition side of the spatial closed loop (spatial_sim.h): the disturbance wrenches at a
+ * time, the checks of a SpatialDef, and the body-named
  * definition of a planar one. */
 #include "sim/spatial_sim.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
-
-void ssim_desired(const SpatialDef *def, double t, SpatialTarget *o) {
-  const SpatialMove *mv = &def->move;
-  double u = t / mv->T;
-  if (u < 0) u = 0;
-  if (u > 1) u = 1;
-  int moving = t >= 0 && t < mv->T;   /* the segment from t = 0 on, as the planar trajectory */
-  double s = u * u * (3 - 2 * u), sd = moving ? 6 * u * (1 - u) / mv->T : 0.0;
-  double sdd = moving ? (6 - 12 * u) / (mv->T * mv->T) : 0.0;
-  for (int j = 0; j < def->robot.n_bodies; j++) {
-    double rv[3], dq[4];
-    for (int k = 0; k < 3; k++) {
-      double dx = mv->to[j][k] - mv->from[j][k];
-      o->p[j][k] = mv->from[j][k] + s * dx;
-      o->v[j][k] = sd * dx;
-      o->a[j][k] = sdd * dx;
-      rv[k] = s * mv->rot[j][k];
-      o->w[j][k] = sd * mv->rot[j][k];   /* rotation about a fixed world axis */
-      o->alpha[j][k] = sdd * mv->rot[j][k];
-    }
-    spatial_quat_from_rotvec(rv, dq);
-    spatial_quat_mul(dq, def->robot.body[j].q0, o->q[j]);
-  }
-}
 
 void ssim_disturbances(const SpatialDef *def, double t, double *F_ext) {
   memset(F_ext, 0, sizeof(double) * (size_t)spatial_ndof(&def->robot));
@@ -47,13 +23,8 @@ void ssim_disturbances(const SpatialDef *def, double t, double *F_ext) {
 int ssim_check_def(const SpatialDef *def, char *err, size_t errlen) {
   const Robot *r = &def->robot;
   char msg[256];
-  /* a dim-2 robot moves in its plane: its points (robot_check: 2-D in the file) and the move
-   * stay in z = 0, rotations about z only */
-  for (int j = 0; r->dim == 2 && j < r->n_bodies; j++)
-    if (def->move.from[j][2] != 0 || def->move.to[j][2] != 0 || def->move.rot[j][0] != 0 || def->move.rot[j][1] != 0)
-      return snprintf(err, errlen, "trajectory.bodies.%s: a dim-2 robot moves in z = 0 about z", r->body[j].name), -1;
   if (robot_check(r, msg, sizeof msg)) return snprintf(err, errlen, "robot: %s", msg), -1;
-  if (!(def->move.T > 0) || !isfinite(def->move.T)) return snprintf(err, errlen, "trajectory.duration: must be > 0"), -1;
+  if (ssim_move_check(r, &def->move, "trajectory.", err, errlen)) return -1;
   for (int j = 0; j < r->n_bodies; j++) {
     for (int k = 0; k < 6; k++)
       if (!(def->gains[j].kp[k] >= 0) || !(def->gains[j].kd[k] >= 0) || !isfinite(def->gains[j].kp[k]) ||
@@ -101,23 +72,21 @@ int ssim_check_controller(const Robot *r, const SpatialController *c, char *err,
 /* the planar short form's fields to the body-named ones (docs/scenario.md) */
 int ssim_def_from_planar(const SimDef *p, SpatialDef *out, char *err, size_t errlen) {
   const Trajectory *tr = &p->traj;
-  const Waypoint *w0 = &tr->w[0], *w1 = &tr->w[tr->n - 1];
-  if (tr->n > 2) return snprintf(err, errlen, "trajectory.waypoints: %d waypoints; the body-named form holds one segment", tr->n), -1;
-  if (tr->n == 2 && w0->t != 0)
-    return snprintf(err, errlen, "trajectory.waypoints[0].t: the body-named segment starts at t = 0 (got %g)", w0->t), -1;
-  if (w0->X[2] != 0 || w0->x[2] != 0)
-    return snprintf(err, errlen, "trajectory.waypoints[0]: the body-named move starts at angle 0 (the home orientation)"), -1;
   memset(out, 0, sizeof *out);
   snprintf(out->name, sizeof out->name, "%s", p->name);
   robot_from_params(&p->params, &out->robot);
-  out->move.T = tr->n == 2 ? w1->t : 10;
+  /* the waypoints of bodies 0 and 1: [x, y] in z = 0, the angle about z */
+  out->move.n = tr->n;
+  for (int i = 0; i < tr->n; i++) {
+    out->move.t[i] = tr->w[i].t;
+    for (int j = 0; j < 2; j++) {
+      const double *X = j ? tr->w[i].x : tr->w[i].X;
+      out->move.p[i][j][0] = X[0];
+      out->move.p[i][j][1] = X[1];
+      out->move.rot[i][j][2] = X[2];
+    }
+  }
   for (int j = 0; j < 2; j++) {
-    const double *a = j ? w0->x : w0->X, *b = j ? w1->x : w1->X;
-    out->move.from[j][0] = a[0];
-    out->move.from[j][1] = a[1];
-    out->move.to[j][0] = b[0];
-    out->move.to[j][1] = b[1];
-    out->move.rot[j][2] = b[2];
     for (int k = 0; k < 3; k++) {
       out->gains[j].kp[k < 2 ? k : 5] = p->gains[j].kp[k];
       out->gains[j].kd[k < 2 ? k : 5] = p->gains[j].kd[k];

@@ -123,7 +123,7 @@ static void ctc_step_response_matches_omega_and_zeta(void **state) {
     double wn = wn_s[c], z = z_s[c], T = 1.0 + 12.0 / (z * wn);
     load("scenarios/control/paper-ctc.json", &def);
     no_disturbance(&def);
-    memset(def.move.to, 0, sizeof def.move.to);
+    memset(def.move.p[1], 0, sizeof def.move.p[1]);
     memset(def.move.rot, 0, sizeof def.move.rot);
     for (int k = 0; k < 6; k++) def.ctrl.omega_n[0][k] = wn, def.ctrl.zeta[0][k] = z;
     def.dist[0] = (Disturbance){.kind = DIST_STEP, .target = DIST_MACRO, .start = 1.0, .F = {1000, 0, 0}};

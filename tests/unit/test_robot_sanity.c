@@ -49,7 +49,7 @@ static void test_start_state(void **state) {
   SpatialDef *def = calloc(1, sizeof *def);
   char err[512];
   fixture_robot(&def->robot, &rng);
-  for (int j = 0; j < def->robot.n_bodies; j++) memcpy(def->move.from[j], def->robot.body[j].p0, sizeof def->move.from[j]);
+  for (int j = 0; j < def->robot.n_bodies; j++) memcpy(def->move.p[0][j], def->robot.body[j].p0, sizeof def->move.p[0][j]);
   assert_int_equal(ssim_check_start(def, err, sizeof err), 0);
   /* a feather with a huge inertia: the mass matrix spans > 1e14 */
   def->robot.body[1].mass = 1e-6;
@@ -61,7 +61,7 @@ static void test_start_state(void **state) {
   int cables[2] = {6, 6};
   memset(def, 0, sizeof *def);
   fixture_planar_chain(&def->robot, 2, cables, &rng);
-  for (int j = 0; j < def->robot.n_bodies; j++) memcpy(def->move.from[j], def->robot.body[j].p0, sizeof def->move.from[j]);
+  for (int j = 0; j < def->robot.n_bodies; j++) memcpy(def->move.p[0][j], def->robot.body[j].p0, sizeof def->move.p[0][j]);
   assert_int_equal(ssim_check_start(def, err, sizeof err), 0);
   free(def);
 }

@@ -68,7 +68,7 @@ static void static_feedforward_holds_the_robot_still(void **state) {
   static SpatialDef def;
   def = lar;
   def.n_dist = 0;
-  for (int j = 0; j < 2; j++) memcpy(def.move.to[j], def.move.from[j], sizeof def.move.to[j]), memset(def.move.rot[j], 0, sizeof def.move.rot[j]);
+  for (int j = 0; j < 2; j++) memcpy(def.move.p[1][j], def.move.p[0][j], sizeof def.move.p[1][j]), memset(def.move.rot[1][j], 0, sizeof def.move.rot[1][j]);
   Seen seen;
   run(&def, 5.0, &seen);
   for (int j = 0; j < 2; j++) {
@@ -119,12 +119,12 @@ static void pd_pulls_a_displaced_robot_back(void **state) {
   def.n_dist = 0;
   /* desired pose 0.1 m east of where it starts and held from t = 0: a step the PD must close */
   for (int j = 0; j < 2; j++) {
-    memcpy(def.move.to[j], def.move.from[j], sizeof def.move.to[j]);
-    memset(def.move.rot[j], 0, sizeof def.move.rot[j]);
+    memcpy(def.move.p[1][j], def.move.p[0][j], sizeof def.move.p[1][j]);
+    memset(def.move.rot[1][j], 0, sizeof def.move.rot[1][j]);
   }
-  def.move.T = 0.5;
-  def.move.to[0][0] += 0.1;
-  def.move.to[1][0] += 0.1;
+  def.move.t[1] = 0.5;
+  def.move.p[1][0][0] += 0.1;
+  def.move.p[1][1][0] += 0.1;
   Seen seen;
   run(&def, 15.0, &seen);
   assert_true(norm3(seen.last.err_pos[0]) < 0.01 * 0.1);
