@@ -100,6 +100,8 @@ components:
         $ref: './schema/event.json'
       examples:
         - payload: {"type": "event", "event": "gains_changed", "t": 5.1, "source": 7, "stage": "micro", "kp": [200000.0, 200000.0, 200000.0], "kd": [10000000.0, 10000000.0, 10000000.0]}
+        - summary: trajectory_changed in a spatial room (every body by name, absolute times)
+          payload: {"type": "event", "event": "trajectory_changed", "t": 2.0, "source": 3, "waypoints": [{"t": 2, "bodies": {"LCM": {"p": [0, 0, 500], "rotation_deg": [0, 0, 0]}, "CPM": {"p": [0, 0, 500], "rotation_deg": [0, 0, 0]}}}, {"t": 7, "bodies": {"LCM": {"p": [5, 0, 500], "rotation_deg": [0, 0, 2]}, "CPM": {"p": [0, 0, 500], "rotation_deg": [0, 0, 0]}}}]}
         - payload: {"type": "event", "event": "controller_changed", "t": 9.0, "source": 7, "controller": {"law": "pd", "cable_model": "robot"}}
     ack:
       name: ack
@@ -117,8 +119,10 @@ components:
         $ref: './schema/error.json'
       examples:
         - payload: {"type": "error", "code": "out_of_range", "field": "kp[0]", "message": "kp[0]: must be in [0, 1e+10] (got -5)", "id": 12}
-        - summary: set_trajectory in a spatial room
-          payload: {"type": "error", "code": "unsupported", "field": "waypoints", "message": "waypoints: a spatial room follows its scenario's trajectory (per body: from, to, rotation_deg); set_trajectory is for planar rooms", "id": 22}
+        - summary: set_controller in a planar room
+          payload: {"type": "error", "code": "unsupported", "field": "controller", "message": "controller: a planar room runs the paper's pd; other laws run in rooms of scenarios with a \"controller\" (the generic model)", "id": 22}
+        - summary: set_trajectory naming a body the robot does not have
+          payload: {"type": "error", "code": "bad_field", "field": "waypoints[0].bodies.LXM", "message": "waypoints[0].bodies.LXM: the robot has no body of that name (bodies: LCM CPM)", "id": 23}
     subscribe:
       name: subscribe
       title: "subscribe: set this client's frame rate and fields"
@@ -198,10 +202,13 @@ components:
     set_trajectory:
       name: set_trajectory
       title: "set_trajectory: new desired motion"
+      summary: "waypoints of the paper's stages (macro, micro: planar rooms) or body-named ones for any robot: {t, bodies: {NAME: {p, rotation_deg}}}, p in m (world; [x, y] in 2-D), rotation_deg the world rotation vector from the home orientation (one angle about z in 2-D); a body a waypoint does not name holds its pose of the waypoint before (at the first one, its desired pose of now); between waypoints the cubic rest-to-rest law of the scenario's trajectory; relative: t from now"
       schemaFormat: 'application/schema+json;version=draft-07'
       payload:
         $ref: './schema/set_trajectory.json'
       examples:
+        - summary: body-named (every robot)
+          payload: {"type": "set_trajectory", "id": 12, "relative": true, "waypoints": [{"t": 0, "bodies": {"LCM": {"p": [0, 0, 500], "rotation_deg": [0, 0, 0]}}}, {"t": 5, "bodies": {"LCM": {"p": [5, 0, 500], "rotation_deg": [0, 0, 2]}}}]}
         - payload: {"type": "set_trajectory", "id": 11, "relative": true, "waypoints": [{"t": 0, "macro": {"x": 1, "y": 1, "phi_deg": -5}}, {"t": 5, "macro": {"x": 0, "y": 0, "phi_deg": 0}, "micro": {"x": 0, "y": 0, "psi_deg": 0}}]}
     set_resolver:
       name: set_resolver

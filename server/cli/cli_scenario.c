@@ -13,8 +13,8 @@
 static const char *usage_text =
     "usage: mmsim scenario --normalize FILE\n"
     "Print the body-named form of the scenario FILE (a planar-form scenario of the paper's robot\n"
-    "is translated: params -> an inline robot, waypoints -> trajectory.bodies, gains and tau_min by\n"
-    "body). Exit 2 on bad input or a trajectory the body-named form cannot hold.\n";
+    "is translated: params -> an inline robot, waypoints -> trajectory.bodies (one segment from\n"
+    "t = 0) or trajectory.waypoints by body, gains and tau_min by body). Exit 2 on bad input.\n";
 
 int cli_scenario(int argc, char **argv) {
   const char *file = NULL;

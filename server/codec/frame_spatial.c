@@ -264,9 +264,9 @@ int codec_encode_spatial_hello(char *buf, size_t cap, const HelloInfo *h) {
     put_sgains(&o, &d->gains[j]);
   }
   putf(&o, "},\"limits\":{\"max_message_bytes\":%d,\"gain_max\":%.9g,\"force_limit\":%.9g,"
-           "\"time_scale_max\":%.9g,\"step_n_max\":%ld,\"step_dt_max\":%.9g,\"max_waypoints\":0,"
+           "\"time_scale_max\":%.9g,\"step_n_max\":%ld,\"step_dt_max\":%.9g,\"max_waypoints\":%d,"
            "\"max_disturbances\":%d,\"gust_max_components\":%d,\"tau_max\":[",
-       CMD_MAX_BYTES, l->gain_max, l->force_limit, l->time_scale_max, l->step_n_max, l->step_dt_max, SIM_MAX_DIST,
+       CMD_MAX_BYTES, l->gain_max, l->force_limit, l->time_scale_max, l->step_n_max, l->step_dt_max, SSIM_MAX_WAYPOINTS, SIM_MAX_DIST,
        GUST_MAX_COMPONENTS);
   /* per body: the largest tension limit of its cables, and the feasible resolver's floor */
   for (int j = 0; j < r->n_bodies; j++) {

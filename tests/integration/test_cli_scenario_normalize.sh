@@ -2,7 +2,8 @@
 # mmsim scenario --normalize FILE (issue 20): the body-named form of a planar-form scenario of the
 # paper's robot runs on the generic stack and gives the planar run's figures (to 1e-6 relative)
 # and scenarios/paper-bodies.json's; a body-named scenario comes back as itself (same figures); a
-# trajectory the body-named form cannot hold, a missing file and bad usage exit 2 naming them.
+# planar trajectory of several waypoints becomes body-named waypoints and runs the same to 1e-9; a
+# missing file and bad usage exit 2 naming them.
 # usage: test_cli_scenario_normalize.sh PATH/TO/mmsim   (run from the repository root)
 set -uo pipefail
 mmsim=${1:?usage: $0 PATH/TO/mmsim}
@@ -56,16 +57,53 @@ done
   "$mmsim" run --scenario "$tmp/lar.json" --out "$tmp/l1" >/dev/null 2>&1 && same_figures "$tmp/l0" "$tmp/l1" &&
   pass "lar-spatial: normalized, the same figures" || fail "lar-spatial normalize: $(cat "$tmp/err")"
 
-# errors
-"$py" - "$tmp/three.json" <<'PY'
+# a planar trajectory of several waypoints (angles, a micro pose of its own at one of them) becomes
+# the body-named waypoints form; its run on the generic stack equals the planar run: run.csv to
+# 1e-9 of each column's largest value, the summary's figures to 1e-9 relative (no cable
+# saturates in it: where cables saturate, the two stacks' step sequences part by round-off)
+"$py" - "$tmp/multi.json" <<'PY'
 import json, sys
 s = json.load(open("scenarios/paper.json"))
-s["trajectory"]["waypoints"].append({"t": 12, "X": [0, 0, 0]})
+s["trajectory"]["waypoints"] = [{"t": 0, "X": [0, 0, 0]}, {"t": 6, "X": [0.5, 0.4, -2]},
+                                {"t": 12, "X": [1, 1, -5], "x": [1.0005, 0.9995, -4.95]}, {"t": 14.5, "X": [1, 1.05, -5]}]
 json.dump(s, open(sys.argv[1], "w"))
 PY
-"$mmsim" scenario --normalize "$tmp/three.json" >/dev/null 2>"$tmp/err"; rc=$?
-[ $rc -eq 2 ] && grep -qF "trajectory.waypoints: 3 waypoints" "$tmp/err" && pass "three waypoints: exit 2 ($(cat "$tmp/err"))" ||
-  fail "three waypoints: exit $rc: $(cat "$tmp/err")"
+if "$mmsim" scenario --normalize "$tmp/multi.json" >"$tmp/multi_n.json" 2>"$tmp/err" &&
+   "$mmsim" run --scenario "$tmp/multi.json" --out "$tmp/mp" >/dev/null 2>&1 &&
+   "$mmsim" run --scenario "$tmp/multi_n.json" --out "$tmp/mg" >/dev/null 2>&1; then
+  "$py" - "$tmp/multi_n.json" "$tmp/mp" "$tmp/mg" <<'PY' && pass "four waypoints: normalized to body-named waypoints, the same run to 1e-9" || fail "four waypoints"
+import csv, json, sys
+n = json.load(open(sys.argv[1]))["trajectory"]
+w = n["waypoints"]
+assert "bodies" not in n and [x["t"] for x in w] == [0, 6, 12, 14.5], n
+assert w[2]["bodies"]["micro"] == {"p": [1.0005, 0.9995], "rotation_deg": -4.95}, w[2]
+assert w[1]["bodies"]["macro"] == {"p": [0.5, 0.4], "rotation_deg": -2} == w[1]["bodies"]["micro"], w[1]
+a = list(csv.DictReader(open(sys.argv[2] + "/run.csv")))
+b = list(csv.DictReader(open(sys.argv[3] + "/run.csv")))
+assert len(a) == len(b) == 1501
+cols = {"x_G_m": "macro.x_m", "y_G_m": "macro.y_m", "phi_deg": "macro.yaw_deg", "x_G_d_m": "macro.x_d_m",
+        "y_G_d_m": "macro.y_d_m", "x_g_m": "micro.x_m", "y_g_m": "micro.y_m", "psi_deg": "micro.yaw_deg",
+        "x_g_d_m": "micro.x_d_m", "y_g_d_m": "micro.y_d_m"}
+worst = 0
+for pa, pb in cols.items():
+    ref = max(abs(float(r[pa])) for r in a)
+    d = max(abs(float(r[pa]) - float(s[pb])) for r, s in zip(a, b))
+    worst = max(worst, d / ref)
+    assert d <= 1e-9 * ref, (pa, d, ref)
+sa, sb = (json.load(open(d + "/summary.json")) for d in sys.argv[2:4])
+wsum = 0
+for stage in ("macro", "micro"):
+    for k, v in sa[stage].items():
+        ref = max(abs(v), abs(sa[stage].get(k.replace("_final_", "_max_"), 0)), 1e-12)
+        wsum = max(wsum, abs(sb[stage][k] - v) / ref)
+assert wsum <= 1e-9, wsum
+print(f"four waypoints: run.csv within {worst:.2g} of the column maxima, summary within {wsum:.2g}")
+PY
+else
+  fail "four waypoints: $(cat "$tmp/err")"
+fi
+
+# errors
 "$mmsim" scenario --normalize "$tmp/missing.json" >/dev/null 2>"$tmp/err"; rc=$?
 [ $rc -eq 2 ] && grep -qF "missing.json" "$tmp/err" && pass "missing file: exit 2" || fail "missing file: exit $rc: $(cat "$tmp/err")"
 "$mmsim" scenario >/dev/null 2>"$tmp/err"; rc=$?

@@ -2,7 +2,7 @@
 dim-3 hello and frames with bodies (unit quaternions) and cable end points A, B, all valid against
 protocol/schema; a lock-step LAR room stepped to t equals `mmsim run --scenario
 scenarios/lar-spatial.json`'s run.csv at the same times to the frame's 9 digits, with bad spatial
-commands (3 gains, an unknown body, set_trajectory) refused with named errors between the steps
+commands (3 gains, an unknown body, set_trajectory's planar form) refused with named errors between the steps
 and changing nothing; a planar room beside it works as before; spatial set_gains, set_resolver
 and disturbance have their spatial meaning (get_scenario shows them); a long stiff step is cut by
 the tick budget (step_progress) while main keeps its frames; subscribe field sets select spatial groups; a late
@@ -176,7 +176,7 @@ async def lockstep_vs_run(srv, tmp):
     bad = [({"type": "set_gains", "stage": "macro", "kp": [1, 2, 3], "kd": [1, 2, 3]}, "bad_field", "kp"),
            ({"type": "set_gains", "body": "nope", "kp": [1] * 6, "kd": [1] * 6}, "bad_field", "body"),
            ({"type": "set_trajectory", "waypoints": [{"t": 1, "macro": {"x": 0, "y": 0, "phi_deg": 0},
-                                                      "micro": {"x": 0, "y": 0, "psi_deg": 0}}]}, "unsupported", "waypoints")]
+                                                      "micro": {"x": 0, "y": 0, "psi_deg": 0}}]}, "bad_field", "waypoints[0].bodies")]
     frames = []
     for i in range(1, 31):
         if i % 10 == 5:
