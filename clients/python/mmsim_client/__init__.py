@@ -16,7 +16,7 @@
         rec.to_csv("paper.csv")
 """
 from .client import BlockingClient, Client
-from .commands import Gains, waypoint
+from .commands import BodyPose, BodyWaypoint, Gains, pose, waypoint
 from .connection import SUBPROTOCOL
 from .errors import MmsimError
 from .frames import Ack, BodyState, Cables, ErrorReply, Event, Hello, Pose, RoomInfo, Rooms, State, flatten
@@ -26,7 +26,7 @@ from .recorder import Recorder, Table, read_csv
 __version__ = "0.2.0"
 """The package's version."""
 
-__all__ = ["Ack", "BlockingClient", "BodyState", "Cables", "Client", "ErrorReply", "Event", "Gains",
+__all__ = ["Ack", "BlockingClient", "BodyPose", "BodyState", "BodyWaypoint", "Cables", "Client", "ErrorReply", "Event", "Gains",
            "Hello", "MmsimError", "Pose", "Recorder", "RoomInfo", "Rooms", "RunResult", "State",
-           "SUBPROTOCOL", "SweepResult", "Table", "find_mmsim", "flatten", "read_csv", "run", "sweep",
+           "SUBPROTOCOL", "SweepResult", "Table", "find_mmsim", "flatten", "pose", "read_csv", "run", "sweep",
            "waypoint"]

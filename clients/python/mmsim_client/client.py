@@ -5,7 +5,7 @@ import asyncio
 import threading
 from typing import Any, Coroutine, Dict, Iterable, Iterator, List, Mapping, Optional, Sequence, TypeVar, Union
 
-from .commands import Commands, Gains
+from .commands import BodyWaypoint, Commands, Gains
 from .frames import Ack, Event, Hello, Message, RoomInfo, State
 
 __all__ = ["Client", "BlockingClient"]
@@ -141,8 +141,10 @@ class BlockingClient:
         """Client.clear_disturbances."""
         return self._call(self.client.clear_disturbances())
 
-    def set_trajectory(self, waypoints: Sequence[Mapping[str, Any]], relative: bool = False) -> Ack:
-        """Client.set_trajectory."""
+    def set_trajectory(self, waypoints: Sequence[Union[BodyWaypoint, Mapping[str, Any]]],
+                       relative: bool = False) -> Ack:
+        """Client.set_trajectory: waypoints by body (``waypoint``, ``pose``), times from now with
+        ``relative``; ``MmsimError`` naming the field when refused."""
         return self._call(self.client.set_trajectory(waypoints, relative))
 
     def set_resolver(self, resolver: str) -> Ack:

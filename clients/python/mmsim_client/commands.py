@@ -1,12 +1,12 @@
 """The commands that drive a room's simulation (protocol/README.md, "Client → server")."""
 from __future__ import annotations
 
-from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Union, cast
+from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, TypedDict, Union, cast
 
 from .frames import Ack, State
 from .rooms import Rooms
 
-__all__ = ["Commands", "Gains", "waypoint"]
+__all__ = ["BodyPose", "BodyWaypoint", "Commands", "Gains", "pose", "waypoint"]
 
 Gains = Union[float, Sequence[float]]
 """One gain for every axis of a body, or one per axis (3 planar, 6 spatial)."""
@@ -14,10 +14,47 @@ Gains = Union[float, Sequence[float]]
 STAGES = ("macro", "micro")
 
 
-def waypoint(t: float, **bodies: Mapping[str, Any]) -> Dict[str, Any]:
+class BodyPose(TypedDict, total=False):
+    """A body's pose at a waypoint (protocol/README.md, "set_trajectory"): ``p`` the position (m,
+    world frame; ``[x, y, z]``, or ``[x, y]`` for a dim-2 robot) and ``rotation_deg`` the world-frame
+    rotation vector from the body's home orientation (degrees, below 180 in norm; one number, the
+    angle about z, for a dim-2 robot). A member left out holds its value of the waypoint before."""
+    p: List[float]
+    rotation_deg: Union[float, List[float]]
+
+
+class BodyWaypoint(TypedDict):
+    """A body-named waypoint: the time ``t`` (s) and the poses of the bodies it names; a body it
+    does not name holds its pose of the waypoint before (at the first one, its desired pose of the
+    moment the command takes effect)."""
+    t: float
+    bodies: Dict[str, BodyPose]
+
+
+def pose(p: Optional[Sequence[float]] = None, rotation_deg: Union[None, float, Sequence[float]] = None) -> BodyPose:
+    """A ``BodyPose`` of the members given: ``pose([5, 0, 500], [0, 0, 2])``, ``pose(rotation_deg=3)``."""
+    out: BodyPose = {}
+    if p is not None:
+        out["p"] = [float(x) for x in p]
+    if rotation_deg is not None:
+        out["rotation_deg"] = (float(rotation_deg) if isinstance(rotation_deg, (int, float))
+                               else [float(x) for x in rotation_deg])
+    return out
+
+
+def waypoint(t: float, bodies: Optional[Mapping[str, Mapping[str, Any]]] = None,
+             **named: Mapping[str, Any]) -> BodyWaypoint:
     """A body-named waypoint: ``waypoint(5, LCM={"p": [5, 0, 500], "rotation_deg": [0, 0, 2]})``
-    gives ``{"t": 5, "bodies": {"LCM": {...}}}`` (a body not named holds its desired pose)."""
-    return {"t": t, "bodies": {k: dict(v) for k, v in bodies.items()}}
+    or ``waypoint(5, LCM=pose([5, 0, 500], [0, 0, 2]))`` gives ``{"t": 5, "bodies": {"LCM":
+    {...}}}``; ``bodies`` takes names that are no Python identifiers. A body not named holds its
+    desired pose."""
+    poses: Dict[str, BodyPose] = {}
+    for name, given in list((bodies or {}).items()) + list(named.items()):
+        unknown = set(given) - {"p", "rotation_deg"}
+        if unknown:
+            raise TypeError(f"waypoint: {name}: unknown members {sorted(unknown)} (p, rotation_deg)")
+        poses[name] = pose(given.get("p"), given.get("rotation_deg"))
+    return {"t": float(t), "bodies": poses}
 
 
 class Commands(Rooms):
@@ -78,12 +115,17 @@ class Commands(Rooms):
         """Remove every disturbance, the scenario's included."""
         return cast(Ack, await self.request({"type": "clear_disturbances"}))
 
-    async def set_trajectory(self, waypoints: Sequence[Mapping[str, Any]], relative: bool = False) -> Ack:
-        """A new desired trajectory: waypoints with ``t`` and the poses by body.
+    async def set_trajectory(self, waypoints: Sequence[Union[BodyWaypoint, Mapping[str, Any]]],
+                             relative: bool = False) -> Ack:
+        """A new desired trajectory (every room): waypoints with ``t`` and the poses by body.
 
-        The body-named form is ``[waypoint(0, LCM={"p": [...], "rotation_deg": [...]}), ...]``
-        (``{"t", "bodies": {NAME: pose}}``); the planar form ``{"t", "macro": {"x", "y",
-        "phi_deg"}, "micro": {...}}`` is sent as given too. ``relative``: times from now.
+        ``[waypoint(0, LCM=pose([0, 0, 500], [0, 0, 0])), waypoint(5, LCM=pose([5, 0, 500], [0, 0, 2]))]``
+        sends ``{"t", "bodies": {NAME: {"p", "rotation_deg"}}}`` per waypoint; between waypoints
+        the server moves each body by the cubic rest-to-rest law of the scenario's trajectory. The
+        planar form ``{"t", "macro": {"x", "y", "phi_deg"}, "micro": {...}}`` (planar rooms) goes as
+        given. ``relative``: every ``t`` from the moment the command takes effect. A refused
+        trajectory (an unknown body, times out of order, a rotation of the wrong shape) raises
+        ``MmsimError`` with the server's field (``waypoints[1].bodies.LXM``) and changes nothing.
         """
         return cast(Ack, await self.request({"type": "set_trajectory", "relative": relative,
                                              "waypoints": [dict(w) for w in waypoints]}))

@@ -9,9 +9,10 @@ import math
 import pathlib
 
 import pytest
+from typing import Any, cast
 
 import mmsim_client
-from mmsim_client import BlockingClient, Client, MmsimError, Recorder, read_csv, waypoint
+from mmsim_client import BlockingClient, Client, MmsimError, Recorder, State, pose, read_csv, waypoint
 
 
 def test_installed_not_from_the_source_tree(root: pathlib.Path) -> None:
@@ -85,7 +86,7 @@ def test_disturbance_trajectory_and_recorder(server, tmp_path: pathlib.Path) -> 
             room = await c.create_room({"name": "still", "disturbances": [], "duration": 5}, clock="lockstep")
             await c.join_room(room)
             await c.disturbance("micro", "step", F=[20, 0, 0], duration=0.2)
-            # the planar form the server takes today; the body-named form (waypoint()) goes as given
+            # the planar form, which planar rooms take besides the body-named one
             await c.set_trajectory([{"t": 0, "macro": {"x": 0, "y": 0, "phi_deg": 0}},
                                     {"t": 1, "macro": {"x": 0.1, "y": 0, "phi_deg": 0}}], relative=True)
             for _ in range(20):
@@ -108,6 +109,52 @@ def test_disturbance_trajectory_and_recorder(server, tmp_path: pathlib.Path) -> 
     df = rec.to_pandas()
     assert list(df["t"]) == rec["t"] and list(df.columns) == rec.columns
     assert list(df["error.micro.x"]) == rec["error.micro.x"]
+
+
+def test_set_trajectory_by_body(server) -> None:
+    """set_trajectory(waypoints by body), blocking on the LAR and async on the paper robot: the
+    named body reaches its waypoint, the others hold, a refused one names the field."""
+    with BlockingClient(server.url) as c:
+        room = c.create_room("lar-spatial", clock="lockstep")
+        c.join_room(room)
+        st = c.step(dt=0.5)
+        start = {b["name"]: b["p_des"] for b in st["bodies"]}
+        p1 = [start["LCM"][0] + 2, start["LCM"][1], start["LCM"][2] - 1]
+        ack = c.set_trajectory([waypoint(0, LCM=pose(start["LCM"])), waypoint(1, LCM=pose(p1, [0, 0, 1]))],
+                               relative=True)
+        assert ack["command"] == "set_trajectory"
+        ev = [e for e in c.events() if e["event"] == "trajectory_changed"]
+        for _ in range(15):
+            st = c.step(dt=0.1)
+        ev += [e for e in c.events() if e["event"] == "trajectory_changed"]
+        assert ev and [w["t"] for w in ev[-1]["waypoints"]] == pytest.approx([0.5, 1.5])
+        got = {b["name"]: b["p_des"] for b in st["bodies"]}
+        assert st["t"] == pytest.approx(2.0)
+        assert got["LCM"] == pytest.approx(p1, rel=1e-8) and got["CPM"] == pytest.approx(start["CPM"], rel=1e-8)
+        with pytest.raises(MmsimError) as e:
+            c.set_trajectory([waypoint(0), waypoint(1, bodies={"LXM": {"p": [0, 0, 500]}})])
+        assert (e.value.code, e.value.field) == ("bad_field", "waypoints[1].bodies.LXM")
+        with pytest.raises(MmsimError) as e:
+            c.set_trajectory([waypoint(0, LCM=pose(rotation_deg=2))])   # one angle: a dim-2 robot's
+        assert (e.value.code, e.value.field) == ("bad_field", "waypoints[0].bodies.LCM.rotation_deg")
+        c.close_room(room)
+
+    async def paper() -> State:
+        async with Client(server.url) as c:
+            room = await c.create_room("paper", clock="lockstep")
+            await c.join_room(room)
+            await c.set_trajectory([waypoint(0), waypoint(2, macro=pose([0.3, -0.2], -3))], relative=True)
+            st: Any = None
+            for _ in range(25):
+                st = await c.step(dt=0.1)
+            await c.close_room(room)
+            return cast(State, st)
+    st = asyncio.run(paper())
+    assert st["desired"]["macro"]["x"] == pytest.approx(0.3) and st["desired"]["macro"]["phi_deg"] == pytest.approx(-3)
+    assert st["desired"]["micro"]["x"] == pytest.approx(0.0, abs=1e-12)   # held at its pose of t = 0
+    assert waypoint(1, bodies={"A-1": {"p": [1, 2]}}) == {"t": 1.0, "bodies": {"A-1": {"p": [1.0, 2.0]}}}
+    with pytest.raises(TypeError):
+        waypoint(1, LCM={"q": [1, 0, 0, 0]})
 
 
 def test_frames_of_a_realtime_room(server) -> None:
