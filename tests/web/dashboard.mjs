@@ -7,6 +7,7 @@ import os from 'node:os';
 import path from 'node:path';
 import { spawnSync } from 'node:child_process';
 import { test, assert, waitFor, sleep, text, request, deltaE2000 } from './harness.mjs';
+import { editorMoves } from './trajectory.mjs';
 
 const PLOTS = ['macroError', 'microError', 'tension', 'disturbance'];
 const VIEWS = ['overview', 'closeup', 'error'];
@@ -220,33 +221,9 @@ export async function dashboardTests({ page, log, BIN }) {
     return `paused at ${t1}, s → ${t2}; help: "${items[2].slice(0, 60)}…"`;
   });
 
-  await test('trajectory editor: waypoints sent with set_trajectory are followed; the server\'s error marks the field', async () => {
-    await page.click('#btn-traj-load');
-    const rows = await page.locator('#traj-rows tr').count();
-    assert(rows === 1, `the current trajectory has ${rows} rows in the editor (webtest has 1 waypoint)`);
-    await page.click('#btn-traj-add');
-    await page.check('#traj-relative');
-    const cells = page.locator('#traj-rows tr').nth(1).locator('input');
-    const row0 = page.locator('#traj-rows tr').nth(0).locator('input');
-    await row0.nth(0).fill('0');
-    for (const [i, v] of [[0, '1'], [1, '0.3'], [2, '-0.2'], [3, '2']]) await cells.nth(i).fill(v);
-    const n0 = log.sent.length;
-    await page.click('#btn-traj-send');
-    const sent = await waitFor(() => log.sent.slice(n0).find((m) => m.type === 'set_trajectory'), 1000, 'set_trajectory sent');
-    assert(sent.relative === true && sent.waypoints.length === 2 && sent.waypoints[1].macro.x === 0.3 && sent.waypoints[1].macro.phi_deg === 2 && !sent.waypoints[1].micro,
-      `sent ${JSON.stringify(sent)}`);
-    await waitFor(async () => /sent \(acknowledged/.test(await text(page, '#traj-msg')), 2000, 'editor says acknowledged');
-    const ev = await waitFor(() => log.received.find((m) => m.type === 'event' && m.event === 'trajectory_changed' && m.waypoints.length === 2), 2000, 'trajectory_changed event');
-    const d = await waitFor(() => (log.lastState.desired.macro.x > 0.29 ? log.lastState.desired : null), 3000, 'desired macro x reaches 0.3 m');
-    assert(Math.abs(d.micro.x - d.macro.x) < 1e-9, 'micro waypoint left empty should follow the macro pose');
-    // a bad time: not increasing
-    await cells.nth(0).fill('0');
-    await page.click('#btn-traj-send');
-    const msg = await waitFor(async () => { const t = await text(page, '#traj-msg'); return /waypoints\[1\]\.t/.test(t) ? t : null; }, 2000, 'the server\'s error names waypoints[1].t');
-    const invalid = await cells.nth(0).getAttribute('aria-invalid');
-    assert(invalid === 'true', 'the offending t field is not marked');
-    await cells.nth(0).fill('1');
-    return `followed to x ${d.macro.x.toFixed(3)} m (event at t = ${ev.t.toFixed(2)}); bad t: "${msg}"`;
+  await test('trajectory editor (paper robot): rows by body sent as the body-named set_trajectory are followed; the server\'s error marks the field', async () => {
+    // webtest has one waypoint: a row for macro and one for micro
+    return editorMoves(page, { body: 'macro', j: 0, loadRows: 2, move: [0.3, -0.2], rot: [2], badRot: 200 });
   });
 
   await test('warning when the micro platform nears its workspace limit', async () => {

@@ -7,6 +7,7 @@ import os from 'node:os';
 import path from 'node:path';
 import { spawnSync } from 'node:child_process';
 import { test, assert, deltaE2000, waitFor, text, pixelCounts } from './harness.mjs';
+import { editorMoves } from './trajectory.mjs';
 
 export async function spatialUnitTests({ browser, URL_, root }) {
   const robot = JSON.parse(fs.readFileSync(path.join(root, 'robots/lar-spatial.json'), 'utf8'));
@@ -276,8 +277,7 @@ export async function spatialRoomTests({ browser, URL_, root, hello, BIN }) {
       return `16 cables; tensions at t = ${last.t.toFixed(2)} s from ${Math.min(...last.v).toFixed(0)} to ${Math.max(...last.v).toFixed(0)} N`;
     });
 
-    await test('spatial room: the planar trajectory editor is off and says why; a gain typed once is sent for all six axes and acknowledged', async () => {
-      assert(await p.locator('#btn-traj-send').isDisabled() && await p.locator('#traj-spatial').isVisible(), 'the trajectory editor should be off with its reason shown');
+    await test('spatial room: a gain typed once is sent for all six axes and acknowledged', async () => {
       const n0 = await p.evaluate(() => window.__mmsim.conn.nextId);
       await p.fill('#gain-micro-kp', '6e4');
       await p.click('#btn-gain-micro');
@@ -329,6 +329,11 @@ export async function spatialRoomTests({ browser, URL_, root, hello, BIN }) {
       return `"${w}" (${named.length} cables named)`;
     }, 20000);
 
+    // after the push test: a moved CPM would change what the push asks of the cables
+    await test('spatial room (LAR): the trajectory editor moves the CPM by rows of x, y, z and a rotation vector; refusals mark the field', async () => {
+      return editorMoves(p, { body: 'CPM', j: 1, loadRows: 4, move: [2, -1, 0.5], rot: [0, 1, 2], badRot: 200 });
+    }, 30000);
+
     await test('planar rooms unchanged after a spatial one: back in main the 2-D views and 8-cable plots return', async () => {
       await p.click('#btn-room-leave');
       const s = await waitFor(async () => { const s = await state(); return !s.spatial && s.t !== null && s.visible['view-overview'] && s.tension.length === 8 ? s : { ok: false, views: s.visible, series: s.tension.length }; }, 8000, 'back in the planar main room, its plots redrawn');
@@ -336,13 +341,14 @@ export async function spatialRoomTests({ browser, URL_, root, hello, BIN }) {
         `after leaving: views ${JSON.stringify(s.visible)}, ${s.tension.length} tension series, heading "${s.heading}"`);
       const counts = await pixelCounts(p, ['view-overview', 'view-closeup', 'view-error']);
       assert(counts.every((c) => c.n > 0.01 * c.total), `a planar view is blank: ${JSON.stringify(counts.map((c) => [c.id, c.n]))}`);
-      assert(!(await p.locator('#btn-traj-send').isDisabled()) && !(await p.locator('#traj-spatial').isVisible()), 'the trajectory editor is still off in a planar room');
+      const heads = await p.evaluate(() => [...document.querySelectorAll('#traj-head th')].map((th) => th.textContent).join(' '));
+      assert(!(await p.locator('#btn-traj-send').isDisabled()) && heads === 't body x y φ° ', `the planar room's editor: columns "${heads}"`);
       assert(!/asked to push|tension limit/.test(await text(p, '#warnings')), `the spatial room's warning is still shown: "${await text(p, '#warnings')}"`);
       assert(errors.length === 0, `console errors: ${JSON.stringify(errors)}`);
       return `planar again at t = ${s.t.toFixed(2)} s`;
     }, 15000);
 
-    await test('a dim-2 robot of another shape (planar-2x6, served as a spatial room): the 3-D views from the top, 12 cables M1–M6 and m1–m6, gains in the plane', async () => {
+    await test('a dim-2 robot of another shape (planar-2x6, served as a spatial room): the 3-D views from the top, 12 cables M1–M6 and m1–m6, gains in the plane, the trajectory editor in the plane', async () => {
       const sc = JSON.parse(fs.readFileSync(path.join(root, 'scenarios/planar-2x6.json'), 'utf8'));
       sc.robot = JSON.parse(fs.readFileSync(path.join(root, 'robots/planar-2x6.json'), 'utf8'));
       sc.name = 'plane-live';
@@ -361,14 +367,15 @@ export async function spatialRoomTests({ browser, URL_, root, hello, BIN }) {
       await waitFor(async () => /acknowledged/.test(await text(p, '#gain-macro-msg')), 4000, 'macro gains acknowledged');
       const kd = await p.evaluate(() => window.__mmsim.state.gains.macro.kd);
       assert(JSON.stringify(kd) === '[20000000,20000000,0,0,0,20000000]', `macro kd in force ${JSON.stringify(kd)}`);
+      const traj = await editorMoves(p, { body: 'macro', j: 0, loadRows: 4, move: [0.5, 0.3], rot: [3], badRot: 190 });
       const pts = [...s.projected.A, ...s.projected.B, ...s.projected.bodies.map((b) => b.p)];
       const out = pts.filter(([x, y]) => !(x >= 0 && x <= s.w && y >= 0 && y <= s.h));
       assert(pts.length === 26 && out.length === 0 && s.overlaps.length === 0, `${out.length} of ${pts.length} points outside the canvas; overlaps ${s.overlaps.join('; ')}`);
       await p.click('#btn-room-leave');
       await waitFor(async () => { const s = await state(); return !s.spatial && s.visible['view-overview'] && s.tension.length === 8; }, 8000, 'back in the planar main room');
       assert(errors.length === 0, `console errors: ${JSON.stringify(errors)}`);
-      return `t = ${s.t.toFixed(2)} s, top view, 12 cables; K_D 2e7 sent as ${JSON.stringify(kd)}`;
-    }, 30000);
+      return `t = ${s.t.toFixed(2)} s, top view, 12 cables; K_D 2e7 sent as ${JSON.stringify(kd)}; editor: ${traj}`;
+    }, 50000);
 
     await test('replay of a spatial recording: the LAR replayed in a lock-step room; the slider reproduces mmsim run --replay at that time', async () => {
       const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'mmsim-replay-lar-'));

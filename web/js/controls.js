@@ -103,8 +103,6 @@ export class Controls {
       $('btn-resume').disabled = !paused || failed;
       $('btn-step').disabled = !paused || failed;
     }
-    // planar waypoints have no meaning for a spatial robot (the panel says so)
-    if (this.state.spatial) for (const el of document.querySelectorAll('#traj-form button')) el.disabled = true;
   }
 
   // ---------------------------------------------------------------- commands

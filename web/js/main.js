@@ -140,6 +140,7 @@ const workspace = new WorkspacePanel(controls, rooms);
 /** Show the views of the room's robot: 2-D for planar robots, 3-D for spatial ones. */
 function showKind() {
   const kind = isSpatial(state.hello) ? `spatial${state.hello.robot.dim}` : 'planar';
+  trajectory.setup();
   if (kind === shownKind) return;
   shownKind = kind;
   const spatial = kind !== 'planar';
@@ -153,7 +154,6 @@ function showKind() {
     ? 'One number for x, y and the angle, or three separated by commas (this robot moves in its plane). SI, angles per radian.'
     : spatial ? 'One number for all six axes (along x, y, z, then about x, y, z, world frame) or six separated by commas. SI, angles per radian.'
     : 'One number for all three axes (x, y, angle) or three separated by commas. SI, angles per radian.';
-  $('traj-spatial').hidden = !spatial;
   const names = spatial ? state.hello.robot.bodies.map((b) => b.name) : ['macro', 'micro'];
   $('dist-target').options[0].textContent = spatial ? `${names[0]} (body 0)` : 'macro (F_D)';
   $('dist-target').options[1].textContent = spatial ? `${names[1]} (body 1)` : 'micro (F_d)';
