@@ -298,9 +298,12 @@ int codec_scenario_doc_is_spatial(const cJSON *doc, const char *base_dir) {
   if (r && codec_scenario_robot(it, base_dir, r, err, sizeof err) == 0) {
     ModelParams p;
     const cJSON *tr = cJSON_GetObjectItemCaseSensitive(doc, "trajectory");
-    /* the body-named form (trajectory.bodies) is the generic stack's for every robot */
+    /* the body-named form (trajectory.bodies, or waypoints of bodies) is the generic stack's for
+     * every robot */
+    const cJSON *w = cJSON_IsObject(tr) ? cJSON_GetObjectItemCaseSensitive(tr, "waypoints") : NULL;
     spatial = r->dim == 3 || codec_robot_params(r, &p, err, sizeof err) != 0 ||
               (cJSON_IsObject(tr) && cJSON_GetObjectItemCaseSensitive(tr, "bodies")) ||
+              (cJSON_IsArray(w) && cJSON_IsObject(w->child) && cJSON_GetObjectItemCaseSensitive(w->child, "bodies")) ||
               cJSON_GetObjectItemCaseSensitive(doc, "controller") != NULL;
   }
   free(r);

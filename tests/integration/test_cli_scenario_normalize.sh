@@ -99,8 +99,43 @@ for stage in ("macro", "micro"):
 assert wsum <= 1e-9, wsum
 print(f"four waypoints: run.csv within {worst:.2g} of the column maxima, summary within {wsum:.2g}")
 PY
+  # written by hand without a controller, body-named waypoints alone make it a generic-stack run
+  "$py" -c 'import json, sys; s = json.load(open(sys.argv[1])); s.pop("controller"); json.dump(s, open(sys.argv[2], "w"))' \
+    "$tmp/multi_n.json" "$tmp/multi_h.json"
+  "$mmsim" run --scenario "$tmp/multi_h.json" --out "$tmp/mh" >/dev/null 2>&1 && cmp -s "$tmp/mh/run.csv" "$tmp/mg/run.csv" &&
+    pass "body-named waypoints of the paper robot without a controller: the generic run, byte for byte" ||
+    fail "body-named waypoints without a controller: $(head -c 300 "$tmp/mh/run.csv" 2>&1)"
 else
   fail "four waypoints: $(cat "$tmp/err")"
+fi
+
+# a LAR scenario of body-named waypoints: the desired poses hit the waypoints (a body not named
+# holds), and it normalizes to itself (the same figures)
+"$py" - "$tmp/larw.json" <<'PY'
+import json, sys
+s = json.load(open("scenarios/lar-spatial.json"))
+s["robot"] = json.load(open("robots/lar-spatial.json"))
+s["trajectory"] = {"waypoints": [
+    {"t": 0, "bodies": {"LCM": {"p": [0, 0, 500], "rotation_deg": [0, 0, 0]}}},
+    {"t": 5, "bodies": {"LCM": {"p": [5, 0, 500], "rotation_deg": [0, 0, 2]}}},
+    {"t": 9, "bodies": {"LCM": {"p": [5, 3, 500]}, "CPM": {"p": [5, 3, 485], "rotation_deg": [1, 0, 2]}}}]}
+json.dump(s, open(sys.argv[1], "w"))
+PY
+if "$mmsim" run --scenario "$tmp/larw.json" --out "$tmp/w0" >/dev/null 2>&1 &&
+   "$mmsim" scenario --normalize "$tmp/larw.json" >"$tmp/larw_n.json" 2>"$tmp/err" &&
+   "$mmsim" run --scenario "$tmp/larw_n.json" --out "$tmp/w1" >/dev/null 2>&1 && same_figures "$tmp/w0" "$tmp/w1"; then
+  "$py" - "$tmp/w0/run.csv" <<'PY' && pass "LAR waypoints by body: reached at 5 and 9 s, the CPM held, normalized the same" || fail "LAR waypoints: desired poses"
+import csv, sys
+rows = {r["t_s"]: r for r in csv.DictReader(open(sys.argv[1]))}
+want = {"5": {"LCM": (5, 0, 500), "CPM": (0, 0, 485)}, "9": {"LCM": (5, 3, 500), "CPM": (5, 3, 485)},
+        "2.5": {"LCM": (2.5, 0, 500), "CPM": (0, 0, 485)}}
+for t, bodies in want.items():
+    for b, p in bodies.items():
+        got = [float(rows[t][f"{b}.{k}_d_m"]) for k in "xyz"]
+        assert all(abs(g - w) < 1e-9 for g, w in zip(got, p)), (t, b, got, p)
+PY
+else
+  fail "LAR waypoints by body: $(cat "$tmp/err")"
 fi
 
 # errors

@@ -150,6 +150,15 @@ static void random_commands_round_trip(void **state) {
              k % 2 ? "true" : "false", t0, b, a, t0 + 1.5, a / 7, -a / 3);
     assert_int_equal(parse_text(text, &c), 0);
     round_trip(&c);
+    /* the body-named form: a lone angle (2-D), a rotation vector, a pose without p, a name to escape */
+    snprintf(text, sizeof text,
+             "{\"type\":\"set_trajectory\",\"relative\":%s,\"waypoints\":[{\"t\":%.17g,\"bodies\":{\"macro\":"
+             "{\"p\":[%.17g,0.1],\"rotation_deg\":%.17g},\"mi\\\"cro\":{}}},{\"t\":%.17g,\"bodies\":{\"LCM\":{\"p\":"
+             "[0.3,-0.7,%.17g],\"rotation_deg\":[%.17g,0,%.3f]},\"CPM\":{\"rotation_deg\":[1,2,3]}}}]}",
+             k % 2 ? "true" : "false", t0, b, a / 2, t0 + 1.5, b / 3, a / 7, -a / 3);
+    assert_int_equal(parse_text(text, &c), 0);
+    assert_true(c.u.traj.bodies && c.u.traj.bt.n == 2 && c.u.traj.bt.n_poses == 4 && c.u.traj.bt.n_names == 4);
+    round_trip(&c);
     snprintf(text, sizeof text, "{\"type\":\"set_gains\",\"stage\":\"%s\",\"kp\":[%.17g,1e5,0.1],\"kd\":[3,%.17g,0]}",
              k % 2 ? "macro" : "micro", g, g / 3);
     assert_int_equal(parse_text(text, &c), 0);
