@@ -15,8 +15,9 @@ static double clamp(double x, double lo, double hi) { return x < lo ? lo : (x > 
 
 double winch_step(const RobotWinch *w, double tau_c, double tau_s, double Ld, double *rate, int *limited) {
   double v = fabs(Ld), cap = v > 0 && isfinite(w->power_max) ? w->power_max / v : INFINITY;
-  double target = clamp(tau_c, -cap, cap), want = 2 * M_PI * w->bandwidth_hz * (target - tau_s);
-  double out = clamp(tau_s, -cap, cap);
+  /* a winch pulls and never pushes: the target and the delivered tension are within [0, cap] */
+  double target = clamp(tau_c, 0, cap), want = 2 * M_PI * w->bandwidth_hz * (target - tau_s);
+  double out = clamp(tau_s, 0, cap);
   *rate = clamp(want, -w->rate_max, w->rate_max);
   *limited = target != tau_c || *rate != want || out != tau_s;
   return out;

@@ -1,8 +1,9 @@
 /* Winches of a robot's cables (RobotWinch, issue 23): the delivered tension tau_s is a state
  * that follows the command tau_c (after the tension limits) through a first-order lag,
- *   tau_s' = clamp(2 pi f (clamp(tau_c, -P/|L'|, P/|L'|) - tau_s), -r, r),
- * and is delivered as clamp(tau_s, -P/|L'|, P/|L'|): the rate limit r and the power limit
- * |tau L'| <= P of a motor. Prefix winch_. */
+ *   tau_s' = clamp(2 pi f (clamp(tau_c, 0, P/|L'|) - tau_s), -r, r),
+ * and is delivered as clamp(tau_s, 0, P/|L'|): the rate limit r and the power limit
+ * |tau L'| <= P of a motor, and a winch pulls but cannot push (a negative command delivers 0).
+ * Prefix winch_. */
 #ifndef MMSIM_WINCH_H
 #define MMSIM_WINCH_H
 

@@ -32,6 +32,16 @@ static void one_winch_lags_and_limits(void **state) {
   assert_close(rate, 2 * M_PI * 2.0 * (2.5e4 - 3e4), 1e-6);
   out = winch_step(&w, 1e4, 1e4, 0.0, &rate, &lim);   /* at rest: no power drawn, no limit */
   assert_true(out == 1e4 && rate == 0 && lim == 0);
+  /* a winch cannot push: a negative command is held at 0 (the state falls to 0, no further),
+   * and a state below 0 (never reached from a start >= 0) delivers 0 */
+  w = (RobotWinch){2.0, INFINITY, INFINITY};
+  out = winch_step(&w, -3e3, 1e3, 0.5, &rate, &lim);
+  assert_true(out == 1e3 && lim == 1);
+  assert_close(rate, 2 * M_PI * 2.0 * (0 - 1e3), 1e-9);
+  out = winch_step(&w, -3e3, 0.0, 0.5, &rate, &lim);
+  assert_true(out == 0 && rate == 0 && lim == 1);
+  out = winch_step(&w, 5e2, -1e2, 0.5, &rate, &lim);
+  assert_true(out == 0 && rate > 0 && lim == 1);
 }
 
 static void lar_winches_file(void **state) {
