@@ -1,10 +1,13 @@
 /* `mmsim tune SPEC --out DIR [--resume] [--progress]`: gains (any scenario fields) tuned on the
- * simulation with NLopt (docs/tune.md), in one process or on the ranks of `mpirun`. Start s
- * (a point of a seeded low-discrepancy sequence, then the optimizer's own path) runs whole on
- * rank s mod K, so its evaluations are the same for any K; every rank appends each evaluation's
- * row to DIR/tune.journal as it finishes (one write per line), and at the end rank 0 writes the
- * outputs from it in (start, evaluation) order. --resume replays each start: evaluations the
- * journal holds give the optimizer their recorded score, bit for bit, and only the rest run. */
+ * simulation with NLopt (docs/tune.md), in one process or on the ranks of `mpirun`. The ranks
+ * form groups (one rank each, or with cases and more ranks than starts, ranks that share an
+ * evaluation's cases); a group's leader draws the next start from a shared counter when it is
+ * free (the baseline first) and runs it whole (a point of a seeded low-discrepancy sequence,
+ * then the optimizer's own path), so a start's evaluations are the same for any K. Every
+ * leader appends each evaluation's row to DIR/tune.journal as it finishes (one write per
+ * line), and at the end rank 0 writes the outputs from it in (start, evaluation) order.
+ * --resume replays each start: evaluations the journal holds give the optimizer their
+ * recorded score, bit for bit, and only the rest run. */
 #include "cli/args.h"
 #include "cli/cli.h"
 #include "cli/tune_opt.h"
@@ -31,18 +34,29 @@ static const char usage_text[] =
   "  --progress    evaluations done, best so far, time left (default when stderr is a terminal)\n\n"
   "outputs in DIR: tune.csv (every evaluation), summary.json, best.json (the tuned scenario,\n"
   "runnable), convergence.svg, tune.spec.json and tune.journal (what --resume reads).\n"
-  "Under mpirun the starts run on the ranks (start s on rank s mod N); the outputs are the same\n"
-  "for any N. exit status: 0 ok (failed evaluations are rows), 1 an output could not be\n"
-  "written, 2 bad usage or a bad spec (the message names the field).\n";
+  "Under mpirun each free rank takes the next start (with cases and more ranks than starts,\n"
+  "groups of ranks share each evaluation's cases); the outputs are the same for any N.\n"
+  "exit status: 0 ok (failed evaluations are rows), 1 an output could not be written, 2 bad\n"
+  "usage or a bad spec (the message names the field).\n";
 
 typedef struct TuneOpts {
   const char *spec, *out_dir;
   int resume, progress;
 } TuneOpts;
 
+/* what a group's leader sends its members: an evaluation's parameters (baseline: the
+ * scenario's own), or stop */
+typedef struct TuneOrder {
+  int stop, baseline;
+  double values[TUNE_MAX_PARAMS];
+} TuneOrder;
+
 /* one process's state while it runs its starts */
 typedef struct Tuner {
   TuneJudge j;
+  ParGroup g;                       /* the ranks that share each evaluation's cases */
+  TuneCase *mine, *all;             /* [n_cases]: this rank's cases; [g.size][n_cases] on the leader */
+  int n_cases;
   const char *dir;
   int journal;                      /* fd, O_APPEND */
   char ***cache;                    /* [starts + 1][budget]: rows of an earlier start, or NULL */
@@ -51,14 +65,8 @@ typedef struct Tuner {
   long eval;
   long done, total;                 /* this process's evaluations, for --progress */
   double best, t0;
-  int progress, io_error;
+  int progress, io_error, groups;
 } Tuner;
-
-static double now_s(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 static int parse_args(int argc, char **argv, TuneOpts *o) {
   memset(o, 0, sizeof *o);
@@ -133,16 +141,46 @@ static void start_point(const TuneSpec *s, int st, double *u) {
 
 static void progress(Tuner *t) {
   if (!t->progress) return;
-  double dt = now_s() - t->t0, eta = t->done ? dt / (double)t->done * (double)(t->total - t->done) : 0;
-  fprintf(stderr, "\rmmsim tune: %ld/%ld evaluations, best score %.6g, %.0f s left   ", t->done, t->total, t->best, eta);
-  if (t->done == t->total) fputc('\n', stderr);
+  double dt = tune_now_s() - t->t0, eta = t->done ? dt / (double)t->done * (double)(t->total - t->done) : 0;
+  fprintf(stderr, "\rmmsim tune: %ld/~%ld evaluations here, best score %.6g, %.0f s left   ", t->done, t->total, t->best, eta);
+  if (t->done >= t->total) fputc('\n', stderr);
   fflush(stderr);
+}
+
+/* this rank's share of an evaluation's cases (c mod the group's size), gathered on the leader */
+static int share_cases(Tuner *t, const double *values) {
+  memset(t->mine, 0, sizeof *t->mine * (size_t)t->n_cases);
+  for (int c = t->g.rank; c < t->n_cases; c += t->g.size) tune_case(&t->j, values, c, &t->mine[c]);
+  return par_group_gather(&t->g, t->mine, t->all, sizeof *t->mine * (size_t)t->n_cases);
+}
+
+static char row[TUNE_ROW_MAX];
+
+/* evaluation k of t->start at values into row: alone the cases one after the other, in a
+ * group of ranks each member its share at once; the same row either way */
+static double group_evaluate(Tuner *t, long k, const double *values) {
+  double t0 = tune_now_s();
+  if (t->g.size == 1) return tune_evaluate(&t->j, t->start, k, values, NULL, t0, row, sizeof row);
+  TuneOrder o = {0, values == NULL, {0}};
+  if (values) memcpy(o.values, values, sizeof *values * (size_t)t->j.s->n_params);
+  if (par_group_bcast(&t->g, &o, sizeof o) || share_cases(t, values)) t->io_error = 1;
+  for (int c = 0; c < t->n_cases; c++) t->mine[c] = t->all[(size_t)(c % t->g.size) * (size_t)t->n_cases + (size_t)c];
+  return tune_evaluate(&t->j, t->start, k, values, t->mine, t0, row, sizeof row);
+}
+
+/* a member of a group: its share of every evaluation its leader orders, until stop */
+static int serve_leader(Tuner *t) {
+  TuneOrder o;
+  for (;;) {
+    if (par_group_bcast(&t->g, &o, sizeof o)) return 1;
+    if (o.stop) return 0;
+    if (share_cases(t, o.baseline ? NULL : o.values)) return 1;
+  }
 }
 
 /* evaluation t->eval of t->start at the parameters (values; NULL: the baseline): the cached
  * row's score on --resume, else run it and journal its row */
 static double evaluate(Tuner *t, const double *values) {
-  static char row[TUNE_ROW_MAX];
   int slot = t->start + 1;
   long k = t->eval++;
   const char *cached = k < t->budget[slot] && t->cache[slot] ? t->cache[slot][k] : NULL;
@@ -151,7 +189,7 @@ static double evaluate(Tuner *t, const double *values) {
   if (cached && tune_row_parse(t->j.s, cached, &r) == 0) {
     score = r.score;
   } else {
-    score = tune_evaluate(&t->j, t->start, k, values, row, sizeof row);
+    score = group_evaluate(t, k, values);
     size_t n = strlen(row);
     if (write(t->journal, row, n) != (ssize_t)n) t->io_error = 1;
   }
@@ -259,25 +297,55 @@ static void free_rows(char ***rows, const long *budget, int slots) {
   free(rows);
 }
 
-/* every start of this rank, and the baseline on rank 0; 0 ok, 1 on a journal write error */
+/* the group of world rank r of K: with cases and more ranks than starts, the ranks r, r + G,
+ * r + 2G ... (G = K / the ranks per start, at most one per case) share each evaluation's
+ * cases; else every rank is a group of its own */
+static int group_of(const TuneSpec *s, int n_cases, int rank, int size, int *groups) {
+  int per = n_cases > 1 && size > s->starts ? size / s->starts : 1;
+  if (per > n_cases) per = n_cases;
+  *groups = size / per;
+  return rank % *groups;
+}
+
+/* the starts this rank's group draws (the baseline is unit 0), run by its leader with the
+ * members' help; 0 ok, 1 on a journal or message error */
 static int run_starts(Tuner *t, const TuneSpec *s, const ParWorld *w) {
   double u0[TUNE_MAX_PARAMS];
-  for (int st = -1; st < s->starts; st++)
-    if ((st < 0 && w->rank == 0) || (st >= 0 && st % w->size == w->rank)) t->total += t->budget[st + 1];
-  t->t0 = now_s();
-  for (int st = -1; st < s->starts; st++) {
-    if (st < 0 ? w->rank != 0 : st % w->size != w->rank) continue;
-    t->start = st;
-    t->eval = 0;
-    if (st < 0) {
-      evaluate(t, NULL);
-      continue;
+  int groups, color = group_of(s, t->n_cases, w->rank, w->size, &groups);
+  ParCounter *next = par_counter_create(w);
+  if (!next || par_group_create(w, color, &t->g)) return par_counter_free(next), 1;
+  size_t n = (size_t)t->n_cases;
+  t->mine = calloc(n, sizeof *t->mine);
+  t->all = calloc(n * (size_t)t->g.size, sizeof *t->all);
+  if (!t->mine || !t->all) t->io_error = 1;
+  for (int st = 0; st < s->starts + 1; st++) t->total += t->budget[st];
+  t->total = (t->total + groups - 1) / groups;
+  t->t0 = tune_now_s();
+  if (t->g.rank != 0) {
+    t->io_error |= serve_leader(t);
+  } else {
+    long u;
+    while (!t->io_error && (u = par_counter_next(next)) >= 0 && u <= s->starts) {
+      int st = (int)u - 1;
+      t->start = st;
+      t->eval = 0;
+      if (st < 0) {
+        evaluate(t, NULL);
+        continue;
+      }
+      long evals = 0;
+      start_point(s, st, u0);
+      topt_minimize(s->algorithm, s->n_params, u0, t->budget[st + 1], s->seed + (uint64_t)st, objective, t, &evals);
+      t->done += t->budget[st + 1] - evals;   /* a start that converged early */
     }
-    long evals = 0;
-    start_point(s, st, u0);
-    topt_minimize(s->algorithm, s->n_params, u0, t->budget[st + 1], s->seed + (uint64_t)st, objective, t, &evals);
-    t->done += t->budget[st + 1] - evals;   /* a start that converged early */
+    TuneOrder stop = {1, 0, {0}};
+    if (par_group_bcast(&t->g, &stop, sizeof stop)) t->io_error = 1;
   }
+  t->groups = groups;
+  free(t->mine);
+  free(t->all);
+  par_group_free(&t->g);
+  par_counter_free(next);
   return t->io_error;
 }
 
@@ -300,6 +368,7 @@ int cli_tune(int argc, char **argv) {
   if (w.rank == 0 && (rc = open_out(&o, &s, err, sizeof err)) != 0) fprintf(stderr, "mmsim tune: %s\n", err);
   if ((rc = par_agree_max(&w, rc)) != 0) goto done;
   slots = s.starts + 1;
+  t.n_cases = s.n_cases ? s.n_cases : 1;
   t.dir = o.out_dir;
   t.best = INFINITY;
   t.progress = o.progress && w.rank == 0;
@@ -315,7 +384,7 @@ int cli_tune(int argc, char **argv) {
   if (!rc && (t.journal = open(path, O_WRONLY | O_APPEND)) < 0) rc = 1, snprintf(err, sizeof err, "cannot append to '%.1000s'", path);
   if (rc) fprintf(stderr, "mmsim tune: %s\n", err[0] ? err : "out of memory");
   if ((rc = par_agree_max(&w, rc)) != 0) goto release;
-  double t0 = now_s();
+  double t0 = tune_now_s();
   rc = run_starts(&t, &s, &w);
   if (rc) fprintf(stderr, "mmsim tune: writing '%s' failed\n", path);
   close(t.journal);
@@ -338,9 +407,10 @@ int cli_tune(int argc, char **argv) {
     fprintf(stderr, "mmsim tune: %s\n", err);
     rc = 1;
   } else {
-    printf("tune: %ld evaluations of at most %ld (%s, %d start%s) on %d process%s in %.3g s; %s/tune.csv\n", n - 1, need,
-           codec_tune_algorithm_name(s.algorithm), s.starts, s.starts > 1 ? "s" : "", w.size, w.size > 1 ? "es" : "",
-           now_s() - t0, o.out_dir);
+    printf("tune: %ld evaluations of at most %ld (%s, %d start%s) on %d process%s", n - 1, need,
+           codec_tune_algorithm_name(s.algorithm), s.starts, s.starts > 1 ? "s" : "", w.size, w.size > 1 ? "es" : "");
+    if (t.groups < w.size) printf(" (%d groups sharing each evaluation's cases)", t.groups);
+    printf(" in %.3g s; %s/tune.csv\n", tune_now_s() - t0, o.out_dir);
   }
   free(flat);
   free_rows(rows, t.budget, rows ? slots : 0);

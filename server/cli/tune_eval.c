@@ -13,7 +13,7 @@
 #include <string.h>
 #include <time.h>
 
-static double now_s(void) {
+double tune_now_s(void) {
   struct timespec ts;
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
@@ -32,8 +32,8 @@ int tune_judge_init(TuneJudge *j, const TuneSpec *s, char *err, size_t errlen) {
   return 0;
 }
 
-/* case c of values through the runner of the scenario's kind; its status name */
-static const char *run_case(const TuneSpec *s, const double *values, int c, Summary *sum) {
+/* case c of values through the runner of the scenario's kind; its status */
+static RunnerStatus run_case(const TuneSpec *s, const double *values, int c, Summary *sum) {
   char err[1024];
   if (s->base.spatial) {
     SpatialDef *d = calloc(1, sizeof *d);
@@ -42,10 +42,10 @@ static const char *run_case(const TuneSpec *s, const double *values, int c, Summ
       snprintf(sum->status, sizeof sum->status, "failed");
       snprintf(sum->message, sizeof sum->message, "%.500s", d ? err : "out of memory");
       free(d);
-      return "setup_failed";
+      return RUNNER_SETUP_FAILED;
     }
     SrunnerHooks h = {.wall_limit_s = s->run_timeout_s};
-    const char *st = runner_status_name(srunner_run(d, &h, sum));
+    RunnerStatus st = srunner_run(d, &h, sum);
     codec_spatial_scenario_free(d);
     free(d);
     return st;
@@ -54,12 +54,26 @@ static const char *run_case(const TuneSpec *s, const double *values, int c, Summ
   if (codec_tune_planar_def(s, values, c, &def, err, sizeof err)) {
     summary_init(sum, "");
     snprintf(sum->status, sizeof sum->status, "failed");
-    return "setup_failed";
+    return RUNNER_SETUP_FAILED;
   }
   RunnerHooks h = {.wall_limit_s = s->run_timeout_s};
-  const char *st = runner_status_name(runner_run(&def, &h, sum));
+  RunnerStatus st = runner_run(&def, &h, sum);
   codec_scenario_free(&def);
   return st;
+}
+
+void tune_case(const TuneJudge *j, const double *values, int c, TuneCase *out) {
+  const TuneSpec *s = j->s;
+  Summary sum;
+  memset(out, 0, sizeof *out);
+  out->status = (double)run_case(s, values, s->n_cases ? c : -1, &sum);
+  if (out->status != RUNNER_OK) return;
+  for (int t = 0; t < s->n_terms; t++) out->objective += s->terms[t].weight * sum.value[j->term_key[t]];
+  for (int q = 0; q < s->n_constraints; q++) {
+    const Assertion *a = &j->cons[q];
+    out->holds[q] = assertion_holds(a, &sum);
+    out->value[q] = a->key < 0 ? out->holds[q] : sum.value[a->key];
+  }
 }
 
 typedef struct Buf {
@@ -82,23 +96,23 @@ static void put_num(Buf *b, double v) {
   else put(b, ",");
 }
 
-double tune_evaluate(const TuneJudge *j, int st, long k, const double *values, char *row, size_t cap) {
+double tune_evaluate(const TuneJudge *j, int st, long k, const double *values, const TuneCase *given, double t0,
+                     char *row, size_t cap) {
   const TuneSpec *s = j->s;
   int n_cases = s->n_cases ? s->n_cases : 1, failed = 0, feasible = 1;
-  double t0 = now_s(), objective = s->cases_worst ? -INFINITY : 0, viol = 0;
+  double objective = s->cases_worst ? -INFINITY : 0, viol = 0;
   double cval[TUNE_MAX_CONSTRAINTS];
   const char *status = "ok";
   for (int c = 0; c < s->n_constraints; c++) cval[c] = NAN;
   for (int c = 0; c < n_cases && !failed; c++) {
-    Summary sum;
-    const char *stc = run_case(s, values, s->n_cases ? c : -1, &sum);
-    if (strcmp(stc, "ok") != 0) {
-      status = stc;
+    TuneCase mine;
+    const TuneCase *r = given ? &given[c] : (tune_case(j, values, c, &mine), &mine);
+    if (r->status != RUNNER_OK) {
+      status = runner_status_name((RunnerStatus)r->status);
       failed = 1;
       break;
     }
-    double o = 0;
-    for (int t = 0; t < s->n_terms; t++) o += s->terms[t].weight * sum.value[j->term_key[t]];
+    double o = r->objective;
     if (!isfinite(o)) {
       status = "no_objective";   /* a key the run does not have (null), or an overflow */
       failed = 1;
@@ -108,8 +122,8 @@ double tune_evaluate(const TuneJudge *j, int st, long k, const double *values, c
     /* a constraint holds when it holds in every case; its column is the worst value seen */
     for (int q = 0; q < s->n_constraints; q++) {
       const Assertion *a = &j->cons[q];
-      int holds = assertion_holds(a, &sum);
-      double v = a->key < 0 ? (double)holds : sum.value[a->key];
+      int holds = r->holds[q] != 0;
+      double v = r->value[q];
       int upper = a->op == ASSERT_LT || a->op == ASSERT_LE;
       if (isnan(cval[q]) || (a->key >= 0 && (upper ? v > cval[q] : v < cval[q])) || (a->key < 0 && !holds)) cval[q] = v;
       if (!holds) {
@@ -127,7 +141,7 @@ double tune_evaluate(const TuneJudge *j, int st, long k, const double *values, c
   put_num(&b, score);
   put(&b, ",%d", feasible);
   for (int q = 0; q < s->n_constraints; q++) put_num(&b, cval[q]);
-  put(&b, ",%s,%.6f\n", status, now_s() - t0);
+  put(&b, ",%s,%.6f\n", status, tune_now_s() - t0);
   if (b.full) snprintf(row, cap, "%d,%ld,row_too_long\n", st, k);
   return score;
 }

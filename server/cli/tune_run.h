@@ -24,9 +24,26 @@ typedef struct TuneJudge {
 /* The summary keys of the objective and the constraints; -1 with err naming the spec field. */
 int tune_judge_init(TuneJudge *j, const TuneSpec *s, char *err, size_t errlen);
 
-/* Evaluate values (s->n_params, NULL: the scenario's own) as evaluation k of start st: its
- * row (with a newline) into row; returns the score. */
-double tune_evaluate(const TuneJudge *j, int st, long k, const double *values, char *row, size_t cap);
+/* What one case of an evaluation gives the score: the runner's status (a RunnerStatus), the
+ * objective's weighted sum, and per constraint whether it holds (1/0) and the value judged.
+ * All doubles, so that the cases a group of ranks ran are summed into one array exactly (each
+ * slot filled by one rank, zero elsewhere). */
+typedef struct TuneCase {
+  double status, objective;
+  double holds[TUNE_MAX_CONSTRAINTS], value[TUNE_MAX_CONSTRAINTS];
+} TuneCase;
+
+/* CLOCK_MONOTONIC in seconds */
+double tune_now_s(void);
+
+/* Run case c (0 .. n_cases - 1; 0 without cases) of values (NULL: the scenario's own). */
+void tune_case(const TuneJudge *j, const double *values, int c, TuneCase *out);
+
+/* Evaluate values (s->n_params, NULL: the scenario's own) as evaluation k of start st, begun
+ * at tune_now_s() == t0: the cases in order (given: already run, else run here one after the
+ * other), the first that fails ending it; its row (with a newline) into row; returns the score. */
+double tune_evaluate(const TuneJudge *j, int st, long k, const double *values, const TuneCase *given, double t0,
+                     char *row, size_t cap);
 
 /* The fields of a row: start, evaluation, the parameter values (NaN for the baseline), the
  * objective and score, feasible and status (copied, at most 15 characters). 0 ok, -1 malformed. */

@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 enum { TAG_RUN = 1, TAG_RESULT = 2 };
 
@@ -63,10 +64,96 @@ void par_stop(ParWorld *w) {
   w->mpi = 0;
 }
 
+/* wait for req, sleeping ns between tests (a blocking MPI call busy-polls a core) */
+static int wait_sleeping(MPI_Request *req, long ns) {
+  int done = 0;
+  struct timespec ms = {0, ns};
+  while (!done) {
+    if (MPI_Test(req, &done, MPI_STATUS_IGNORE) != MPI_SUCCESS) return -1;
+    if (!done) nanosleep(&ms, NULL);
+  }
+  return 0;
+}
+
 int par_agree_max(const ParWorld *w, int rc) {
   int out = rc;
-  if (w->mpi && MPI_Allreduce(&rc, &out, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD) != MPI_SUCCESS) return rc ? rc : 1;
+  MPI_Request req;
+  if (!w->mpi) return rc;
+  if (MPI_Iallreduce(&rc, &out, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD, &req) != MPI_SUCCESS || wait_sleeping(&req, 1000000))
+    return rc ? rc : 1;
   return out;
+}
+
+struct ParCounter {
+  int mpi;
+  long local;
+  MPI_Win win;
+  long *base;
+};
+
+ParCounter *par_counter_create(const ParWorld *w) {
+  ParCounter *c = calloc(1, sizeof *c);
+  if (!c || !w->mpi) return c;
+  c->mpi = 1;
+  MPI_Aint size = w->rank == 0 ? (MPI_Aint)sizeof(long) : 0;
+  if (MPI_Win_allocate(size, sizeof(long), MPI_INFO_NULL, MPI_COMM_WORLD, &c->base, &c->win) != MPI_SUCCESS) {
+    free(c);
+    return NULL;
+  }
+  if (w->rank == 0) *c->base = 0;
+  MPI_Barrier(MPI_COMM_WORLD);   /* the zero is in place before anyone draws */
+  return c;
+}
+
+long par_counter_next(ParCounter *c) {
+  long one = 1, old = -1;
+  if (!c->mpi) return c->local++;
+  if (MPI_Win_lock(MPI_LOCK_SHARED, 0, 0, c->win) != MPI_SUCCESS) return -1;
+  int bad = MPI_Fetch_and_op(&one, &old, MPI_LONG, 0, 0, MPI_SUM, c->win) != MPI_SUCCESS;
+  if (MPI_Win_unlock(0, c->win) != MPI_SUCCESS || bad) return -1;
+  return old;
+}
+
+void par_counter_free(ParCounter *c) {
+  if (c && c->mpi) MPI_Win_free(&c->win);
+  free(c);
+}
+
+int par_group_create(const ParWorld *w, int color, ParGroup *g) {
+  g->rank = 0;
+  g->size = 1;
+  g->comm = NULL;
+  if (!w->mpi) return 0;
+  MPI_Comm *comm = malloc(sizeof *comm);
+  if (!comm || MPI_Comm_split(MPI_COMM_WORLD, color, w->rank, comm) != MPI_SUCCESS) return free(comm), -1;
+  MPI_Comm_rank(*comm, &g->rank);
+  MPI_Comm_size(*comm, &g->size);
+  g->comm = comm;
+  return 0;
+}
+
+void par_group_free(ParGroup *g) {
+  if (g->comm) {
+    MPI_Comm_free(g->comm);
+    free(g->comm);
+  }
+  g->comm = NULL;
+}
+
+int par_group_bcast(const ParGroup *g, void *buf, size_t n) {
+  if (!g->comm || g->size == 1) return 0;
+  MPI_Request req;
+  if (n > (size_t)(1 << 30) || MPI_Ibcast(buf, (int)n, MPI_BYTE, 0, *(MPI_Comm *)g->comm, &req) != MPI_SUCCESS) return -1;
+  return wait_sleeping(&req, 50000);   /* 50 us: a member waits for the next evaluation */
+}
+
+int par_group_gather(const ParGroup *g, const void *in, void *out, size_t n) {
+  if (!g->comm || g->size == 1) {
+    if (out != in) memcpy(out, in, n);
+    return 0;
+  }
+  if (n > (size_t)(1 << 30)) return -1;
+  return MPI_Gather(in, (int)n, MPI_BYTE, out, (int)n, MPI_BYTE, 0, *(MPI_Comm *)g->comm) == MPI_SUCCESS ? 0 : -1;
 }
 
 int par_send_run(const ParWorld *w, int to, long index) {

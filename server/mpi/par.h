@@ -29,8 +29,32 @@ int par_start(ParWorld *w, int *argc, char ***argv, char *err, size_t errlen);
 /* Wait for the sends on their way, then MPI_Finalize, when started with MPI. */
 void par_stop(ParWorld *w);
 
-/* The largest rc over all ranks (each rank passes its own), so that all ranks stop together. */
+/* The largest rc over all ranks (each rank passes its own), so that all ranks stop together.
+ * A rank that arrives first sleeps (1 ms polls) rather than spinning, so that on a shared
+ * machine it does not take a core from a rank still working. */
 int par_agree_max(const ParWorld *w, int rc);
+
+/* A counter on rank 0 that every rank draws from (MPI one-sided fetch-and-add): work handed
+ * to whichever rank asks first. Without MPI a plain counter. Collective create and free. */
+typedef struct ParCounter ParCounter;
+ParCounter *par_counter_create(const ParWorld *w);
+/* the counter's value before adding 1 (0, 1, 2 ... over all callers); -1 on an error */
+long par_counter_next(ParCounter *c);
+void par_counter_free(ParCounter *c);
+
+/* The ranks split into groups (MPI_Comm_split by color, ordered by world rank); the group's
+ * rank 0 leads. Without MPI a group of one. Collective create and free. */
+typedef struct ParGroup {
+  int rank, size;
+  void *comm;                 /* MPI_Comm, NULL without MPI */
+} ParGroup;
+int par_group_create(const ParWorld *w, int color, ParGroup *g);
+void par_group_free(ParGroup *g);
+/* n bytes from the leader to every member (who sleep 50 us between polls while waiting) */
+int par_group_bcast(const ParGroup *g, void *buf, size_t n);
+/* every member's n bytes at in, one after the other in group-rank order, into out on the
+ * leader (size * n bytes; out may be NULL elsewhere) */
+int par_group_gather(const ParGroup *g, const void *in, void *out, size_t n);
 
 /* Manager: send run index (or -1: stop) to rank `to`. */
 int par_send_run(const ParWorld *w, int to, long index);

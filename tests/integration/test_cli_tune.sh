@@ -51,6 +51,8 @@ bad = {
 for name, (doc, field) in bad.items():
     json.dump(doc, open(f"{tmp}/bad-{name}.json", "w"))
     open(f"{tmp}/bad-{name}.field", "w").write(field)
+spec_c = dict(spec, max_evals=8, cases={"combine": "worst", "each": [{"disturbances[0].mean[0]": m} for m in (400, 800, 1200)]})
+json.dump(spec_c, open(tmp + "/cases.json", "w"))
 spec_t = dict(spec, run_timeout_s=1e-6, max_evals=6)
 json.dump(spec_t, open(tmp + "/timeout.json", "w"))
 PY
@@ -106,6 +108,22 @@ if command -v mpirun >/dev/null; then
   done
 else
   fail "mpirun not found (openmpi-bin)"
+fi
+
+# ---- cases over ranks: 3 cases, 2 starts; -n 4 makes 2 groups of 2 ranks that share each
+# evaluation's cases, -n 3 three groups of one; the outputs are those of one process -------
+if command -v mpirun >/dev/null; then
+  "$mmsim" tune "$tmp/cases.json" --out "$tmp/c1" >"$tmp/c1.out" 2>"$tmp/c1.err" || fail "cases tune: $(tail -3 "$tmp/c1.err")"
+  for n in 3 4; do
+    want="on $n processes in"; [ $n -eq 4 ] && want="on 4 processes (2 groups sharing each evaluation's cases)"
+    if mpi $n "$mmsim" tune "$tmp/cases.json" --out "$tmp/c$n" >"$tmp/c$n.out" 2>"$tmp/c$n.err" &&
+       grep -qF "$want" "$tmp/c$n.out" && cmp -s <(det "$tmp/c1/tune.csv") <(det "$tmp/c$n/tune.csv") &&
+       cmp -s "$tmp/c1/summary.json" "$tmp/c$n/summary.json" && cmp -s "$tmp/c1/best.json" "$tmp/c$n/best.json"; then
+      pass "cases (worst of 3) under mpirun -n $n: the outputs of one process ($(tail -1 "$tmp/c$n.out" | cut -c1-110))"
+    else
+      fail "cases under mpirun -n $n differ or failed: $(tail -1 "$tmp/c$n.out") $(tail -3 "$tmp/c$n.err")"
+    fi
+  done
 fi
 
 # ---- --resume after a journal cut mid-line ------------------------------------------------------
