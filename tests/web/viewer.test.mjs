@@ -19,6 +19,7 @@ import { layoutTests } from './layout.mjs';
 import { roomsTests } from './rooms.mjs';
 import { spatialUnitTests, spatialRoomTests } from './spatial.mjs';
 import { workspaceTests } from './workspace.mjs';
+import { controllerTests } from './controller.mjs';
 import { plotRangeTests } from './plotrange.mjs';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
@@ -276,6 +277,7 @@ try {
   await roomsTests({ browser, URL_, BIN, hello: log.received.find((m) => m.type === 'hello') });
   await spatialRoomTests({ browser, URL_, root, BIN, hello: log.received.find((m) => m.type === 'hello') });
   await workspaceTests({ browser, URL_, root, BIN, hello: log.received.find((m) => m.type === 'hello') });
+  await controllerTests({ browser, URL_, root, hello: log.received.find((m) => m.type === 'hello') });
   await plotRangeTests({ browser, URL_, root });
 
   await test('pause stops sim time; step advances it by dt; resume restarts it', async () => {

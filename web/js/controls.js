@@ -5,6 +5,7 @@
 
 import { typedValue, typedNumber } from './connection.js';
 import { notify } from './ui.js';
+import { controllerText } from './controller.js';
 
 const LOG_MAX = 120;
 
@@ -302,6 +303,7 @@ export class Controls {
         text = `tension resolver: ${ev.resolver}`;
         if (document.activeElement !== $('resolver')) $('resolver').value = ev.resolver;
         break;
+      case 'controller_changed': text = `control law: ${controllerText(ev.controller)}`; break;
       case 'end_of_run':
         text = ev.behaviour === 'restart'
           ? `end of run ${ev.lap}: restarted from t = 0 keeping the gains, resolver and trajectory in force (reset goes back to the scenario's)`

@@ -7,6 +7,7 @@ import { OverviewView, CloseupView, ErrorView, geometry, workspaceUse, fmtLength
 import { Plots } from './plots.js';
 import { Controls } from './controls.js';
 import { TrajectoryEditor } from './trajectory.js';
+import { ControllerPicker } from './controller.js';
 import { watchTheme, theme } from './theme.js';
 import { notify, setupTabs, setupKeys, download, canvasPng } from './ui.js';
 import { scenarioOf } from './export.js';
@@ -90,6 +91,7 @@ function onMessage(msg) {
       showKind();
       showRobotTitle();
       controls.onHello(msg);
+      controller.onHello(msg);
       // the room's clock decides the run controls at once, not at its first frame (a lock-step
       // room may send none before a step)
       lastEnabledKey = '';
@@ -109,6 +111,7 @@ function onMessage(msg) {
     case 'event':
       state.onEvent(msg);
       controls.onEvent(msg);
+      controller.onEvent(msg);
       break;
     case 'error':
       controls.onServerError(msg);
@@ -132,6 +135,7 @@ function followTimeScale(ts) {
 
 controls = new Controls(conn, state);
 const trajectory = new TrajectoryEditor(controls, state);
+const controller = new ControllerPicker(controls, conn);
 const rooms = new Rooms(conn, controls, wsBase);
 const replay = new Replay(conn, controls, state, rooms);
 const workspace = new WorkspacePanel(controls, rooms);
@@ -363,7 +367,7 @@ requestAnimationFrame(frame);
 
 // Test and console hook: everything here is read-only use of the real frames.
 window.__mmsim = {
-  conn, state, views, space, camera, controls, trajectory, rooms, replay, workspace, theme, geometry, workspaceUse,
+  conn, state, views, space, camera, controls, trajectory, controller, rooms, replay, workspace, theme, geometry, workspaceUse,
   get history() { return state.history; },
   get plots() { return plots.instances; },   // replaced when a room of the other kind is joined
   plotter: plots,
