@@ -1,6 +1,6 @@
 /* Linearized closed loop and its eigenvalues (`mmsim run --eigen`): the simulator's
- * linearization (sim_linearize, ssim_linearize) at the start state, LAPACK dgeev on the state
- * matrix. */
+ * linearization (sim_linearize, ssim_linearize: winch states included) at the start state,
+ * LAPACK dgeev on the state matrix. */
 #include "cli/eigen.h"
 
 #include <lapacke.h>
@@ -30,7 +30,7 @@ static void quadratic_roots(double a, double b, double c, double re[2], double i
 /* the eigenvalues of out->A (2 n_axes square), sorted, the stiffness ratio, and the per-axis
  * damping and roots from mass, kp, kd */
 static int finish(EigenReport *out, char *err, size_t errlen) {
-  int m = 2 * out->n_axes;
+  int m = out->n_states;
   double *Acm = malloc(sizeof(double) * (size_t)m * (size_t)m), vl[1], vr[1];
   if (!Acm) return snprintf(err, errlen, "eigen: out of memory"), -1;
   for (int i = 0; i < m; i++)
@@ -65,6 +65,7 @@ int eigen_closed_loop(const SimDef *def, EigenReport *out, char *err, size_t err
   double Mass[36], bias[6];
   memset(out, 0, sizeof *out);
   out->n_axes = 6;
+  out->n_states = 12;
   /* the simulator's own linearization at its start state (sim_linearize) */
   Sim *s = sim_create(def, err, errlen);
   if (!s) return -1;
@@ -97,18 +98,24 @@ int eigen_closed_loop_spatial(const SpatialDef *def, EigenReport *out, char *err
   static const char *const axis3[6] = {"x", "y", "z", "rx", "ry", "rz"}, *const axis2[3] = {"x", "y", "angle"};
   const Robot *r = &def->robot;
   int rows[ROBOT_MAX_DOF], dof = r->dim == 2 ? 3 : 6;
+  SsimLinear *lin = malloc(sizeof *lin);
   memset(out, 0, sizeof *out);
+  if (!lin) return snprintf(err, errlen, "out of memory"), -1;
   out->n_axes = spatial_dof_rows(r, rows);
-  if (ssim_linearize(def, out->A, out->mass, err, errlen)) return -1;
-  SpatialTarget g;
-  ssim_desired(def, 0.0, &g);
+  if (ssim_linearize(def, lin, err, errlen)) return free(lin), -1;
+  out->n_winch = lin->n_winch;
+  out->n_states = 2 * out->n_axes + lin->n_winch;
+  memcpy(out->A, lin->A, sizeof(double) * (size_t)out->n_states * (size_t)out->n_states);
+  for (int k = 0; k < lin->n_winch; k++) out->winch_cable[k] = lin->winch_cable[k], out->winch_tau[k] = lin->winch_tau[k];
   for (int k = 0; k < out->n_axes; k++) {
     int j = k / dof, c = rows[k] - 6 * j;
     snprintf(out->axis[k], sizeof out->axis[k], "%s.%s", r->body[j].name, dof == 3 ? axis2[k % 3] : axis3[c]);
-    out->q[k] = c < 3 ? g.p[j][c] : 0.0;
+    out->q[k] = lin->pose[k];
+    out->mass[k] = lin->mass[k];
     out->kp[k] = def->gains[j].kp[c];
     out->kd[k] = def->gains[j].kd[c];
   }
+  free(lin);
   return finish(out, err, errlen);
 }
 
@@ -129,7 +136,7 @@ static void put(FILE *f, double v) {
 }
 
 int eigen_write_json(const EigenReport *r, const char *scenario, FILE *f) {
-  int m = 2 * r->n_axes;
+  int m = r->n_states;
   fputs("{\n  \"scenario\": ", f);
   put_string(f, scenario);
   fputs(",\n  \"pose\": [", f);
@@ -145,7 +152,13 @@ int eigen_write_json(const EigenReport *r, const char *scenario, FILE *f) {
     put(f, r->im[i]);
     fputs("}", f);
   }
-  fputs("\n  ],\n  \"stiffness_ratio\": ", f);
+  fputs("\n  ],\n  \"winches\": [", f);
+  for (int k = 0; k < r->n_winch; k++) {
+    fprintf(f, "%s{\"cable\": %d, \"tau_N\": ", k ? ", " : "", r->winch_cable[k]);
+    put(f, r->winch_tau[k]);
+    fputs("}", f);
+  }
+  fputs("],\n  \"stiffness_ratio\": ", f);
   put(f, r->stiffness_ratio);
   fputs(",\n  \"axes\": [", f);
   for (int k = 0; k < r->n_axes; k++) {

@@ -15,13 +15,17 @@
 #include "sim/spatial_sim.h"
 
 #define EIGEN_MAX_AXES ROBOT_MAX_DOF
-#define EIGEN_MAX_N (2 * EIGEN_MAX_AXES)
+#define EIGEN_MAX_N SSIM_LIN_MAX
 
 typedef struct EigenReport {
-  int n_axes;                      /* degrees of freedom; the state has 2 n_axes */
+  int n_axes;                      /* degrees of freedom */
+  int n_states;                    /* 2 n_axes, plus one per winch (its delivered tension) */
+  int n_winch;
+  int winch_cable[ROBOT_MAX_CABLES];
+  double winch_tau[ROBOT_MAX_CABLES];   /* N, the winches' tensions at the linearization state */
   char axis[EIGEN_MAX_AXES][48];   /* "macro.x", "macro.phi" (planar); "LCM.rz", "macro.angle" (spatial) */
   double q[EIGEN_MAX_AXES];        /* linearization pose (m, rad; a spatial robot's rotations: 0, about its start) */
-  double A[EIGEN_MAX_N * EIGEN_MAX_N];   /* row-major, 2 n_axes square */
+  double A[EIGEN_MAX_N * EIGEN_MAX_N];   /* row-major, n_states square */
   double re[EIGEN_MAX_N], im[EIGEN_MAX_N];   /* eigenvalues (1/s), sorted by increasing modulus */
   double stiffness_ratio;          /* max |lambda| / min |lambda| */
   double mass[EIGEN_MAX_AXES];     /* M_ii (kg, kg m^2) */
@@ -33,8 +37,9 @@ typedef struct EigenReport {
 /* 0 ok; -1 with a message (pose outside the workspace, LAPACK failure). */
 int eigen_closed_loop(const SimDef *def, EigenReport *out, char *err, size_t errlen);
 
-/* The same for a spatial scenario (ssim_linearize): axes per body x, y, z, rx, ry, rz in 3-D
- * (rotations about world axes), x, y, angle in 2-D. */
+/* The same for a spatial scenario (ssim_linearize: the run's own equations, so its winches and
+ * catenary cables too): axes per body x, y, z, rx, ry, rz in 3-D (rotations about world axes),
+ * x, y, angle in 2-D, then one state per winch. */
 int eigen_closed_loop_spatial(const SpatialDef *def, EigenReport *out, char *err, size_t errlen);
 
 /* One JSON object, numbers with %.9g. 0 ok, -1 on a write error. */

@@ -280,6 +280,8 @@ static int consistent_yp(SpatialSim *s, double t, const double *y, double *ydot)
   return 0;
 }
 
+int ssim_consistent_yp(SpatialSim *s, double t, const double *y, double *ydot) { return consistent_yp(s, t, y, ydot); }
+
 /* (re)start IDA at the current time and state */
 int ssim_restart_ida(SpatialSim *s) {
   double *y = N_VGetArrayPointer(s->yy), *yp = N_VGetArrayPointer(s->yp);

@@ -149,12 +149,23 @@ void ssim_desired(const SpatialDef *def, double t, SpatialTarget *out);
 /* The disturbance wrenches at t, 6 per body. */
 void ssim_disturbances(const SpatialDef *def, double t, double *F_ext);
 
-/* The closed loop linearized at rest at its start pose (t = 0, on the trajectory, no
- * disturbance; spatial_lin.c): x = the robot's degrees of freedom (spatial_dof_rows' order: per
- * body dp and the world rotation vector of q = exp(dtheta) q_0 in 3-D, dx, dy, dphi in 2-D),
- * y = [x, x'], y' = A y with A row-major 2n x 2n (n = 6 or 3 per body); mass (n) gets the
- * diagonal of the mass matrix in those rows. 0 ok; -1 with a message. */
-int ssim_linearize(const SpatialDef *def, double *A, double *mass, char *err, size_t errlen);
+/* The closed loop linearized at rest at its start state (t = 0, on the trajectory, no
+ * disturbance; spatial_lin.c) by central differences of the run's own equations, so with its
+ * law, resolver, cable models (catenaries: their end forces) and winches: z = [x, x', tau_s]
+ * with x the robot's degrees of freedom (spatial_dof_rows' order: per body dp and the world
+ * rotation vector of q = exp(dtheta) q_0 in 3-D, dx, dy, dphi in 2-D) and tau_s the winches'
+ * delivered tensions; z' = A z with A row-major m x m, m = 2 n_dof + n_winch. */
+#define SSIM_LIN_MAX (2 * ROBOT_MAX_DOF + ROBOT_MAX_CABLES)
+typedef struct SsimLinear {
+  int n_dof, n_winch;
+  double A[SSIM_LIN_MAX * SSIM_LIN_MAX];
+  double mass[ROBOT_MAX_DOF];      /* the mass matrix's diagonal in the rows of x */
+  double pose[ROBOT_MAX_DOF];      /* x's positions at the start state (m; rotations 0: about it) */
+  int winch_cable[ROBOT_MAX_CABLES];
+  double winch_tau[ROBOT_MAX_CABLES];   /* N, at the start state */
+} SsimLinear;
+/* 0 ok; -1 with a message. */
+int ssim_linearize(const SpatialDef *def, SsimLinear *out, char *err, size_t errlen);
 
 /* The body-named definition of a planar one (the paper's robot of p->params as a dim-2 robot,
  * robot_from_params): the same gains, resolver, tau_min, solver, disturbances (deep copies of

@@ -62,6 +62,8 @@ int ssim_control_at(SpatialSim *s, double t, const double *y);
 const double *ssim_external_at(SpatialSim *s, double t, double *buf);
 void ssim_cable_loads(SpatialSim *s, double t);
 int ssim_eval(SpatialSim *s, double t, const double *y, const double *ydot, double *res);
+/* y' consistent with y at t (the residual solved for the rates); 0 ok, -1 (spatial_lin.c) */
+int ssim_consistent_yp(SpatialSim *s, double t, const double *y, double *ydot);
 void ssim_rest_state(const SpatialSim *s, const double p[3], const double q[4], double *yj);
 int ssim_restart_ida(SpatialSim *s);
 /* spatial_sim_start.c */
