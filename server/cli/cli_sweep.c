@@ -112,16 +112,18 @@ static int parse_args(int argc, char **argv, SweepOpts *o) {
   return 0;
 }
 
-/* the spec, its summary keys, and every run's scenario through the reader; 0 ok, 2 (err) */
-static int load_spec(const SweepOpts *o, SweepSpec *s, char *err, size_t errlen) {
-  char *text = NULL, msg[1024];
-  size_t len = 0;
-  if (codec_read_file(o->spec, o->spec, &text, &len, msg, sizeof msg)) {
-    snprintf(err, errlen, "%s", msg);
-    return 2;
-  }
+typedef struct SweepLoad {
+  const SweepOpts *o;
+  SweepSpec *s;
+} SweepLoad;
+
+/* sweep_engine_start's parse: the spec, its summary keys, and every run's scenario through the
+ * reader; 0 ok, 2 (err) */
+static int load_spec(void *user, const char *text, size_t len, char *err, size_t errlen) {
+  const SweepOpts *o = ((SweepLoad *)user)->o;
+  SweepSpec *s = ((SweepLoad *)user)->s;
+  char msg[1024];
   int rc = codec_sweep_parse(text, len, o->spec, s, msg, sizeof msg);
-  free(text);
   if (rc) {
     snprintf(err, errlen, "%s: %s", o->spec, msg);
     return 2;
@@ -247,6 +249,8 @@ static int print_scenario(const SweepSpec *s, long index) {
   return rc;
 }
 
+static void release(void *user) { codec_sweep_free(((SweepLoad *)user)->s); }
+
 int cli_sweep(int argc, char **argv) {
   SweepOpts o;
   SweepSpec s;
@@ -254,16 +258,8 @@ int cli_sweep(int argc, char **argv) {
   char err[1536];
   int rc = parse_args(argc, argv, &o);
   if (rc) return rc == 1 ? 0 : rc;
-  if (par_start(&w, &argc, &argv, err, sizeof err)) {
-    fprintf(stderr, "mmsim sweep: %s\n", err);
-    return 1;
-  }
-  int local = load_spec(&o, &s, err, sizeof err);
-  if (local && w.rank == 0) fprintf(stderr, "mmsim sweep: %s\n", err);
-  if ((rc = par_agree_max(&w, local)) != 0) {
-    if (!local) codec_sweep_free(&s);
-    goto stop;
-  }
+  SweepLoad load = {&o, &s};
+  if ((rc = sweep_engine_start("mmsim sweep", o.spec, &w, &argc, &argv, load_spec, release, &load)) != 0) return rc;
   if (o.scenario_of >= 0) {
     rc = w.rank == 0 ? print_scenario(&s, o.scenario_of) : 0;
     goto done;
@@ -290,7 +286,6 @@ int cli_sweep(int argc, char **argv) {
   free(text);
 done:
   codec_sweep_free(&s);
-stop:
   par_stop(&w);
   return rc;
 }

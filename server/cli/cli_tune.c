@@ -10,6 +10,7 @@
  * recorded score, bit for bit, and only the rest run. */
 #include "cli/args.h"
 #include "cli/cli.h"
+#include "cli/sweep_engine.h"
 #include "cli/tune_opt.h"
 #include "cli/tune_run.h"
 #include "codec/codec.h"
@@ -95,12 +96,19 @@ static int parse_args(int argc, char **argv, TuneOpts *o) {
   return 0;
 }
 
-static int load_spec(const TuneOpts *o, TuneSpec *s, TuneJudge *j, char *err, size_t errlen) {
-  char *text = NULL, msg[1024];
-  size_t len = 0;
-  if (codec_read_file(o->spec, o->spec, &text, &len, msg, sizeof msg)) return snprintf(err, errlen, "%s", msg), 2;
+typedef struct TuneLoad {
+  const TuneOpts *o;
+  TuneSpec *s;
+  TuneJudge *j;
+} TuneLoad;
+
+/* sweep_engine_start's parse: the spec and its summary keys */
+static int load_spec(void *user, const char *text, size_t len, char *err, size_t errlen) {
+  const TuneOpts *o = ((TuneLoad *)user)->o;
+  TuneSpec *s = ((TuneLoad *)user)->s;
+  TuneJudge *j = ((TuneLoad *)user)->j;
+  char msg[1024];
   int rc = codec_tune_parse(text, len, o->spec, s, msg, sizeof msg);
-  free(text);
   if (rc) return snprintf(err, errlen, "%s: %s", o->spec, msg), 2;
   if (tune_judge_init(j, s, msg, sizeof msg)) {
     codec_tune_free(s);
@@ -349,6 +357,8 @@ static int run_starts(Tuner *t, const TuneSpec *s, const ParWorld *w) {
   return t->io_error;
 }
 
+static void release(void *user) { codec_tune_free(((TuneLoad *)user)->s); }
+
 int cli_tune(int argc, char **argv) {
   TuneOpts o;
   TuneSpec s;
@@ -357,14 +367,9 @@ int cli_tune(int argc, char **argv) {
   char err[1536], path[4200];
   int rc = parse_args(argc, argv, &o), slots = 0;
   if (rc) return rc == 1 ? 0 : rc;
-  if (par_start(&w, &argc, &argv, err, sizeof err)) return fprintf(stderr, "mmsim tune: %s\n", err), 1;
   memset(&t, 0, sizeof t);
-  int local = load_spec(&o, &s, &t.j, err, sizeof err);
-  if (local && w.rank == 0) fprintf(stderr, "mmsim tune: %s\n", err);
-  if ((rc = par_agree_max(&w, local)) != 0) {
-    if (!local) codec_tune_free(&s);
-    goto stop;
-  }
+  TuneLoad load = {&o, &s, &t.j};
+  if ((rc = sweep_engine_start("mmsim tune", o.spec, &w, &argc, &argv, load_spec, release, &load)) != 0) return rc;
   if (w.rank == 0 && (rc = open_out(&o, &s, err, sizeof err)) != 0) fprintf(stderr, "mmsim tune: %s\n", err);
   if ((rc = par_agree_max(&w, rc)) != 0) goto done;
   slots = s.starts + 1;
@@ -419,7 +424,6 @@ release:
   free(t.budget);
 done:
   codec_tune_free(&s);
-stop:
   par_stop(&w);
   return rc;
 }

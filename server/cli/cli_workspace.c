@@ -194,14 +194,20 @@ static int row_failed(void *user, const char *line, double *wall_s) {
   return ws_row_parse(((WsCtx *)user)->s, line, &row) != 0 || strcmp(row.status, "ok") != 0;
 }
 
-static int load_spec(const char *path, WorkspaceSpec *s, char *err, size_t errlen) {
-  char *text = NULL, msg[1024];
-  size_t len = 0;
-  if (codec_read_file(path, path, &text, &len, msg, sizeof msg)) return snprintf(err, errlen, "%s", msg), 2;
-  int rc = codec_workspace_parse(text, len, path, s, msg, sizeof msg);
-  free(text);
-  return rc ? (snprintf(err, errlen, "%s: %s", path, msg), 2) : 0;
+typedef struct WsLoad {
+  const char *path;
+  WorkspaceSpec *s;
+} WsLoad;
+
+/* sweep_engine_start's parse */
+static int load_spec(void *user, const char *text, size_t len, char *err, size_t errlen) {
+  WsLoad *l = user;
+  char msg[1024];
+  int rc = codec_workspace_parse(text, len, l->path, l->s, msg, sizeof msg);
+  return rc ? (snprintf(err, errlen, "%s: %s", l->path, msg), 2) : 0;
 }
+
+static void release(void *user) { codec_workspace_free(((WsLoad *)user)->s); }
 
 /* rank 0 at the end: the rows back in index order, then the outputs */
 static int write_all(const WorkspaceSpec *s, const SweepResult *res, const char *dir) {
@@ -228,17 +234,8 @@ int cli_workspace(int argc, char **argv) {
   char err[1536];
   int rc = parse_args(argc, argv, &o);
   if (rc) return rc == 1 ? 0 : rc;
-  if (par_start(&w, &argc, &argv, err, sizeof err)) {
-    fprintf(stderr, "mmsim workspace: %s\n", err);
-    return 1;
-  }
-  int local = load_spec(o.spec, &s, err, sizeof err);
-  if (local && w.rank == 0) fprintf(stderr, "mmsim workspace: %s\n", err);
-  if ((rc = par_agree_max(&w, local)) != 0) {
-    if (!local) codec_workspace_free(&s);
-    par_stop(&w);
-    return rc;
-  }
+  WsLoad load = {o.spec, &s};
+  if ((rc = sweep_engine_start("mmsim workspace", o.spec, &w, &argc, &argv, load_spec, release, &load)) != 0) return rc;
   WsCtx ctx = {.s = &s, .work = malloc(sizeof *ctx.work), .hold = malloc(sizeof *ctx.hold)};
   SweepJobs jobs = {.prog = "mmsim workspace", .unit = "points", .spec_file = "workspace.spec.json",
                     .journal_file = "workspace.journal", .spec_text = s.text, .n = s.n_points, .compute = compute_row,

@@ -290,3 +290,19 @@ done:
   free(row);
   return rc;
 }
+
+int sweep_engine_start(const char *prog, const char *path, ParWorld *w, int *argc, char ***argv, SweepParseFn parse,
+                       void (*release)(void *user), void *user) {
+  char err[1536], *text = NULL;
+  size_t len = 0;
+  if (par_start(w, argc, argv, err, sizeof err)) return fprintf(stderr, "%s: %s\n", prog, err), 1;
+  int local = codec_read_file(path, path, &text, &len, err, sizeof err) ? 2 : parse(user, text, len, err, sizeof err);
+  free(text);
+  if (local && w->rank == 0) fprintf(stderr, "%s: %s\n", prog, err);
+  int rc = par_agree_max(w, local);
+  if (rc) {
+    if (!local) release(user);
+    par_stop(w);
+  }
+  return rc;
+}

@@ -48,6 +48,16 @@ int sweep_engine_run(const SweepJobs *j, const ParWorld *w, const char *out_dir,
                      char *err, size_t errlen);
 void sweep_result_free(SweepResult *res, long n);
 
+/* The start of every command on the engine (sweep, workspace, tune): MPI when launched
+ * (par_start), then on every rank the spec at path read and handed to parse (its text and
+ * length; 0, or an exit status with err, which names path itself), the ranks agreeing on the
+ * outcome. Rank 0 prints a failure as "PROG: ERR"; release(user) frees what a rank parsed when
+ * another failed. Returns 0 (the spec loaded on every rank, MPI on) or the exit status (1: MPI
+ * failed; 2: the file could not be read; else parse's largest), MPI then stopped. */
+typedef int (*SweepParseFn)(void *user, const char *text, size_t len, char *err, size_t errlen);
+int sweep_engine_start(const char *prog, const char *path, ParWorld *w, int *argc, char ***argv, SweepParseFn parse,
+                       void (*release)(void *user), void *user);
+
 /* The manager answers its workers (at most every half millisecond); a no-op for NULL. The
  * signature is srunner's progress hook's: (m, simulated t, duration). */
 void sweep_engine_serve(void *m, double t, double T);
