@@ -18,6 +18,15 @@ async function uploadRoom(p, name, scenario) {
   await waitFor(async () => /law in force: pd/.test(await text(p, '#ctl-now')), 4000, 'the law in force read from the room');
 }
 
+/** pick a law in the form and send it */
+async function setLaw(p, law, cables, omega, zeta) {
+  await p.selectOption('#ctl-law', law);
+  if (cables) await p.selectOption('#ctl-cables', cables);
+  if (omega !== undefined) await p.fill('#ctl-omega', omega);
+  if (zeta !== undefined) await p.fill('#ctl-zeta', zeta);
+  await p.click('#btn-ctl');
+}
+
 /** the law the room runs now, from the server's own scenario file */
 const roomLaw = (p) => p.evaluate(async () => (await window.__mmsim.conn.request({ type: 'get_scenario' })).scenario.controller || null);
 
@@ -49,18 +58,13 @@ export async function controllerTests({ browser, URL_, root, hello }) {
     lar.name = 'lar-law';
     await test('law picker, LAR room: ctc (ω_n 2, ζ 0.7) and then pd_ff on robot cables switch live; ack, controller_changed in the log, the room runs them', async () => {
       await uploadRoom(p, 'lar-law', lar);
-      await p.selectOption('#ctl-law', 'ctc');
-      await p.fill('#ctl-omega', '2');
-      await p.fill('#ctl-zeta', '0.7');
-      await p.click('#btn-ctl');
+      await setLaw(p, 'ctc', null, '2', '0.7');
       await waitFor(async () => /law ctc set \(acknowledged/.test(await text(p, '#ctl-msg')), 4000, 'ctc acknowledged');
       await waitFor(async () => /control law: ctc \(ω_n 2, ζ 0.7\), cables rigid/.test(await text(p, '#event-log')), 3000, 'controller_changed logged');
       assert(/law in force: ctc \(ω_n 2, ζ 0.7\)/.test(await text(p, '#ctl-now')), `law in force: ${await text(p, '#ctl-now')}`);
       let law = await roomLaw(p);
       assert(law && law.law === 'ctc', `the room's scenario has controller ${JSON.stringify(law)}`);
-      await p.selectOption('#ctl-law', 'pd_ff');
-      await p.selectOption('#ctl-cables', 'robot');
-      await p.click('#btn-ctl');
+      await setLaw(p, 'pd_ff', 'robot');
       await waitFor(async () => /law pd_ff set \(acknowledged/.test(await text(p, '#ctl-msg')), 4000, 'pd_ff acknowledged');
       await waitFor(async () => /control law: pd_ff, cables robot/.test(await text(p, '#event-log')), 3000, 'second controller_changed logged');
       law = await roomLaw(p);
@@ -71,10 +75,7 @@ export async function controllerTests({ browser, URL_, root, hello }) {
     }, 30000);
 
     await test('law picker: a bad ζ is refused naming the field, the law stays; reset goes back to the scenario\'s pd', async () => {
-      await p.selectOption('#ctl-law', 'ctc');
-      await p.fill('#ctl-omega', '2');
-      await p.fill('#ctl-zeta', '-1');
-      await p.click('#btn-ctl');
+      await setLaw(p, 'ctc', null, '2', '-1');
       const msg = await waitFor(async () => { const t = await text(p, '#ctl-msg'); return /zeta/.test(t) && !/acknowledged/.test(t) ? t : null; }, 4000, 'the refusal of zeta shown');
       assert(/law in force: pd_ff/.test(await text(p, '#ctl-now')), `law in force after the refusal: ${await text(p, '#ctl-now')}`);
       await p.click('#btn-reset');
@@ -87,13 +88,9 @@ export async function controllerTests({ browser, URL_, root, hello }) {
     const paper = JSON.parse(fs.readFileSync(path.join(root, 'scenarios/control/paper-pd.json'), 'utf8'));
     if (typeof paper.robot === 'string') paper.robot = JSON.parse(fs.readFileSync(path.join(root, 'robots', `${paper.robot.replace(/\.json$/, '')}.json`), 'utf8'));
     paper.name = 'paper-law';
-    await test('law picker, paper robot on the generic model: ctc (ω_n 20, 14.1 per body axis given as one number, ζ 1) switches live', async () => {
+    await test('law picker, paper robot on the generic model: ctc (ω_n 20 and ζ 1, one number for every body and axis) switches live', async () => {
       await uploadRoom(p, 'paper-law', paper);
-      await p.selectOption('#ctl-law', 'ctc');
-      await p.selectOption('#ctl-cables', 'rigid');
-      await p.fill('#ctl-omega', '20');
-      await p.fill('#ctl-zeta', '1');
-      await p.click('#btn-ctl');
+      await setLaw(p, 'ctc', 'rigid', '20', '1');
       await waitFor(async () => /law ctc set \(acknowledged/.test(await text(p, '#ctl-msg')), 4000, 'ctc acknowledged');
       await waitFor(async () => /control law: ctc \(ω_n 20, ζ 1\)/.test(await text(p, '#event-log')), 3000, 'controller_changed logged');
       const law = await roomLaw(p);
