@@ -8,6 +8,7 @@
 #include <string.h>
 
 #define SLACK_WEIGHT 1e3   /* per N or N*m of wrench error; the tension term is at most n */
+#define TLP_PIVOTS_MAX 10000   /* simplex iterations a solve may take (glp_smcp.it_lim) */
 
 struct TensionLP {
   glp_prob *P;
@@ -47,6 +48,9 @@ TensionLP *tlp_create(int m, int n) {
   lp->parm.msg_lev = GLP_MSG_OFF;
   lp->parm.meth = GLP_DUALP;
   lp->parm.presolve = GLP_OFF;
+  /* a bound on the pivots: a degenerate LP can make the simplex cycle (seen in the design wind,
+   * minutes in one solve); a normal solve takes tens. Then it fails like any GLPK failure. */
+  lp->parm.it_lim = TLP_PIVOTS_MAX;
   return lp;
 }
 

@@ -18,7 +18,8 @@ void tlp_destroy(TensionLP *lp);   /* NULL-safe */
 /* W row-major m x n, b (m), bounds lo, hi (n, lo < hi), objective weights (n, > 0: the
  * resolvers give 1 / (tau_max,i - tau_min,i) of each cable's own limits). Writes tau (n). Returns 0 if W tau = b
  * holds in bounds (to 1e-6 relative), 1 if not (tau then minimizes the weighted wrench error),
- * -1 if GLPK failed (tau untouched). GLPK allocates inside the simplex. */
+ * -1 if GLPK failed, or took more than 10000 pivots (a degenerate LP that cycles; tau untouched).
+ * GLPK allocates inside the simplex. */
 int tlp_solve(TensionLP *lp, const double *W, const double *b, const double *lo, const double *hi, const double *weight,
               double *tau);
 
