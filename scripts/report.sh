@@ -443,6 +443,5 @@ bash scripts/report_workspace.sh "$mmsim" "$tmp" >>"$out.tmp"
 # ---- control design (issue 23): scripts/report_control.sh -------------------------------------
 bash scripts/report_control.sh "$mmsim" "$tmp" >>"$out.tmp"
 bash scripts/report_cable_model.sh "$mmsim" "$tmp" >>"$out.tmp"
-bash scripts/report_control_wind.sh "$mmsim" "$tmp" >>"$out.tmp"
 mv "$out.tmp" "$out"
 say "wrote $out"

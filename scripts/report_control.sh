@@ -2,7 +2,10 @@
 # The "Control design" section of docs/findings.md (issue 23), called by scripts/report.sh:
 # the paper robot (robots/paper-2x4rpr.json) under pd, pd_ff and ctc with the paper's gust
 # (scenarios/control/), and the LAR's LCM gains tuned by `mmsim tune` (scenarios/tune/) against
-# the printed ones, rigid tethers with and without the 50 kW winches. Prints markdown.
+# the printed ones, rigid tethers with and without the 50 kW winches; then the same in the 10 m/s
+# design wind (scenarios/tune/lar-wind-lcm-gains.json, the tension LP; the tuned gains also on the
+# winches and on catenary tethers, runs of minutes), rendered by report_control_wind.py. Prints
+# markdown.
 # usage: scripts/report_control.sh PATH/TO/mmsim TMPDIR
 set -euo pipefail
 mmsim=${1:?usage: $0 PATH/TO/mmsim TMPDIR}
@@ -15,10 +18,10 @@ run() {   # name, then mmsim run arguments
   say "mmsim run $*"
   "$mmsim" run --out "$tmp/$name" "$@" >"$tmp/$name.log" 2>&1 || { echo "report: mmsim run $* failed:" >&2; cat "$tmp/$name.log" >&2; exit 1; }
 }
-tune() {  # name, spec
+tune() {  # name, spec, then options of the run of its best.json
   say "mmsim tune $2"
   "$mmsim" tune "$2" --out "$tmp/$1" >"$tmp/$1.log" 2>&1 || { echo "report: mmsim tune $2 failed:" >&2; cat "$tmp/$1.log" >&2; exit 1; }
-  run "$1_best" --scenario "$tmp/$1/best.json"
+  run "$1_best" --scenario "$tmp/$1/best.json" "${@:3}"
 }
 for law in pd pd_ff ctc; do run "paper_$law" --scenario "scenarios/control/paper-$law.json"; done
 run lar --scenario scenarios/lar-spatial.json
@@ -129,3 +132,23 @@ w("beats the designers'. (The winch tunes cut runs slower than 1 s of wall time 
 w("starting points time out depends on the machine's speed, so their evaluation counts may differ from run to run.)\n")
 print("\n".join(out))
 PY
+# ---- the design wind ---------------------------------------------------------------------------
+lp="--resolver feasible"
+mkdir -p "$tmp/wind"
+tune wind/tune scenarios/tune/lar-wind-lcm-gains.json $lp
+python3 - "$tmp/wind" scenarios/lar-wind.json "$tmp/wind/tune/best.json" <<'PY'
+import json, sys
+# the same scenarios on the catenary tethers, with the sag-compensating tension distribution
+for name, f in (("printed", sys.argv[2]), ("tuned", sys.argv[3])):
+    s = json.load(open(f))
+    s["robot"], s["controller"] = "robots/lar-catenary.json", {"law": "pd", "cable_model": "robot"}
+    json.dump(s, open(f"{sys.argv[1]}/{name}-catenary.json", "w"))
+PY
+run wind/printed_pinv --scenario scenarios/lar-wind.json
+run wind/printed_rigid --scenario scenarios/lar-wind.json $lp
+run wind/printed_winches --scenario scenarios/lar-wind.json --robot robots/lar-winches.json $lp
+run wind/tuned_winches --scenario "$tmp/wind/tune/best.json" --robot robots/lar-winches.json $lp
+run wind/printed_catenary --scenario "$tmp/wind/printed-catenary.json" $lp &   # minutes each: side by side
+run wind/tuned_catenary --scenario "$tmp/wind/tuned-catenary.json" $lp
+wait
+python3 scripts/report_control_wind.py "$tmp/wind"

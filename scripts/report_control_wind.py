@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """The markdown of "The LAR in its design wind: tuned gains against the printed ones" (issue 23)
-from the runs scripts/report_control_wind.sh made in DIR. Every figure is read from them.
+from the runs scripts/report_control.sh made in DIR (the tune in DIR/tune, its best.json's run
+in DIR/tune_best, the others by name). Every figure is read from them.
 usage: scripts/report_control_wind.py DIR"""
 import json
 import os
@@ -22,7 +23,7 @@ def g(v, n=3):
 T = json.load(open(os.path.join(d, "tune", "summary.json")))
 rows = [l.split(",") for l in open(os.path.join(d, "tune", "tune.csv")).read().splitlines()[1:]]
 names = ["printed_pinv", "printed_rigid", "tuned_rigid", "printed_winches", "tuned_winches", "printed_catenary", "tuned_catenary"]
-R = {k: S(k) for k in names}
+R = {k: S("tune_best" if k == "tuned_rigid" else k) for k in names}
 out = []
 w = out.append
 w("### The LAR in its design wind: tuned gains against the printed ones\n")
