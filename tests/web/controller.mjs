@@ -7,7 +7,7 @@
 
 import fs from 'node:fs';
 import path from 'node:path';
-import { test, assert, waitFor, text } from './harness.mjs';
+import { test, assert, waitFor, text, watchPage } from './harness.mjs';
 
 async function uploadRoom(p, name, scenario) {
   await p.selectOption('#room-source', 'upload');
@@ -33,9 +33,7 @@ const roomLaw = (p) => p.evaluate(async () => (await window.__mmsim.conn.request
 export async function controllerTests({ browser, URL_, root, hello }) {
   const ctx = await browser.newContext({ viewport: { width: 1440, height: 900 }, deviceScaleFactor: 1 });
   const p = await ctx.newPage();
-  const errors = [];
-  p.on('pageerror', (e) => errors.push(e.message));
-  p.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+  const log = watchPage(p);
   try {
     await test('law picker, paper room (planar model): ctc is refused in the server\'s words, the law stays pd', async () => {
       await p.goto(URL_, { waitUntil: 'load', timeout: 15000 });
@@ -69,6 +67,9 @@ export async function controllerTests({ browser, URL_, root, hello }) {
       await waitFor(async () => /control law: pd_ff, cables robot/.test(await text(p, '#event-log')), 3000, 'second controller_changed logged');
       law = await roomLaw(p);
       assert(law && law.law === 'pd_ff' && law.cable_model === 'robot', `the room's scenario has controller ${JSON.stringify(law)}`);
+      const sent = log.sent.filter((m) => m.type === 'set_controller').map((m) => m.controller);
+      assert(sent.some((c) => c.law === 'ctc' && c.omega_n === 2 && c.zeta === 0.7) && sent.some((c) => c.law === 'pd_ff' && c.cable_model === 'robot'),
+        `set_controller frames sent: ${JSON.stringify(sent)}`);
       const t0 = Number(await text(p, '#sim-time'));
       await waitFor(async () => Number(await text(p, '#sim-time')) > t0 + 0.5, 5000, 'the room runs on under pd_ff');
       return `the room's controller ${JSON.stringify(law)}`;
@@ -95,6 +96,7 @@ export async function controllerTests({ browser, URL_, root, hello }) {
       await waitFor(async () => /control law: ctc \(ω_n 20, ζ 1\)/.test(await text(p, '#event-log')), 3000, 'controller_changed logged');
       const law = await roomLaw(p);
       assert(law && law.law === 'ctc', `the room's scenario has controller ${JSON.stringify(law)}`);
+      const errors = [...log.pageErrors, ...log.console].map((e) => e.text);
       assert(errors.length === 0, `console errors: ${JSON.stringify(errors)}`);
       return `the room's controller ${JSON.stringify(law).slice(0, 100)}`;
     }, 30000);
