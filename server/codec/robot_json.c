@@ -1,6 +1,7 @@
 /* JSON <-> Robot: robot files (docs/robot.md, schema docs/robot.schema.json). Every message
  * names the field ("cables[3].density: must be >= 0 (got -1)"); file loads prefix the path. */
 #include "codec/codec.h"
+#include "model/lumped.h"
 #include "sim/robot_sanity.h"
 
 #include <math.h>
@@ -13,7 +14,8 @@ static const char *const robot_keys[] = {"name", "description", "dim", "gravity"
                                           "loads", NULL};
 static const char *const body_keys[] = {"name", "mass", "inertia", "position", "orientation", "drag", NULL};
 static const char *const cable_keys[] = {"name", "anchor", "anchor_point", "body", "point", "density", "tension_limits",
-                                          "model", "EA", "winch", "diameter", "drag_coefficients", NULL};
+                                          "model", "EA", "winch", "diameter", "drag_coefficients", "segments",
+                                          "damping_ratio", NULL};
 static const char *const load_keys[] = {"body", "point", "force", NULL};
 
 /* a point of `dim` numbers into x[3] (z = 0 in 2-D) */
@@ -123,6 +125,29 @@ static int read_winch(const cJSON *o, const char *path, RobotWinch *w, char *err
   return 0;
 }
 
+/* a lumped cable's "segments" (2..200, default 20) and "damping_ratio" (>= 0, default 1); the
+ * keys belong to lumped cables only */
+static int read_lumped(const cJSON *o, const char *path, RobotCable *c, char *err, size_t errlen) {
+  const cJSON *sg = cJSON_GetObjectItemCaseSensitive(o, "segments"), *z = cJSON_GetObjectItemCaseSensitive(o, "damping_ratio");
+  char f[96];
+  c->segments = 0;
+  c->damping_ratio = 0.0;
+  if (c->model != ROBOT_CABLE_LUMPED) {
+    if (sg || z) return codec_errorf(err, errlen, "%s.%s: only for a \"lumped\" cable", path, sg ? "segments" : "damping_ratio");
+    return 0;
+  }
+  long n = 20;
+  snprintf(f, sizeof f, "%s.segments", path);
+  if (sg && codec_read_long(sg, f, LUMPED_MIN_SEG, LUMPED_MAX_SEG, &n, err, errlen)) return -1;
+  c->segments = (int)n;
+  c->damping_ratio = 1.0;
+  snprintf(f, sizeof f, "%s.damping_ratio", path);
+  if (z && codec_read_number(z, f, &c->damping_ratio, err, errlen)) return -1;
+  if (!(c->damping_ratio >= 0) || !isfinite(c->damping_ratio))
+    return codec_errorf(err, errlen, "%s: must be a finite number >= 0 (got %s)", f, sim_num(c->damping_ratio).s);
+  return 0;
+}
+
 static int read_cable(const cJSON *o, const char *path, Robot *r, RobotCable *c, char *err, size_t errlen) {
   char f[96];
   double lim[2];
@@ -150,18 +175,21 @@ static int read_cable(const cJSON *o, const char *path, Robot *r, RobotCable *c,
   snprintf(f, sizeof f, "%s.model", path);
   c->model = ROBOT_CABLE_RIGID;
   if (m) {
-    if (!cJSON_IsString(m)) return codec_errorf(err, errlen, "%s: expected \"rigid\" or \"catenary\"", f);
+    if (!cJSON_IsString(m)) return codec_errorf(err, errlen, "%s: expected \"rigid\", \"catenary\" or \"lumped\"", f);
     if (strcmp(m->valuestring, "catenary") == 0) c->model = ROBOT_CABLE_CATENARY;
+    else if (strcmp(m->valuestring, "lumped") == 0) c->model = ROBOT_CABLE_LUMPED;
     else if (strcmp(m->valuestring, "rigid") != 0)
-      return codec_errorf(err, errlen, "%s: expected \"rigid\" or \"catenary\" (got '%s')", f, m->valuestring);
+      return codec_errorf(err, errlen, "%s: expected \"rigid\", \"catenary\" or \"lumped\" (got '%s')", f, m->valuestring);
   }
+  if (read_lumped(o, path, c, err, errlen)) return -1;
   snprintf(f, sizeof f, "%s.EA", path);
   c->EA = 0.0;
   if (ea) {
     if (codec_read_number(ea, f, &c->EA, err, errlen)) return -1;
     if (!(c->EA > 0)) return codec_errorf(err, errlen, "%s: must be > 0 N (got %.17g)", f, c->EA);
-  } else if (c->model == ROBOT_CABLE_CATENARY) {
-    return codec_errorf(err, errlen, "%s: missing (a catenary cable needs its axial stiffness, N)", f);
+  } else if (c->model != ROBOT_CABLE_RIGID) {
+    return codec_errorf(err, errlen, "%s: missing (a %s cable needs its axial stiffness, N)", f,
+                        c->model == ROBOT_CABLE_LUMPED ? "lumped" : "catenary");
   }
   const cJSON *dia = cJSON_GetObjectItemCaseSensitive(o, "diameter"), *cd = cJSON_GetObjectItemCaseSensitive(o, "drag_coefficients");
   c->cd[0] = 1.2;     /* MoorDyn's usual C_dn and C_dt (issue 22) */
@@ -370,6 +398,11 @@ cJSON *codec_robot_to_json(const Robot *r) {
     cJSON_AddNumberToObject(co, "density", c->rho);
     cJSON_AddItemToObject(co, "tension_limits", vec(lim, 2));
     if (c->model == ROBOT_CABLE_CATENARY) cJSON_AddStringToObject(co, "model", "catenary");
+    if (c->model == ROBOT_CABLE_LUMPED) {
+      cJSON_AddStringToObject(co, "model", "lumped");
+      cJSON_AddNumberToObject(co, "segments", c->segments);
+      cJSON_AddNumberToObject(co, "damping_ratio", c->damping_ratio);
+    }
     if (c->EA > 0) cJSON_AddNumberToObject(co, "EA", c->EA);
     if (c->diameter > 0) {
       cJSON_AddNumberToObject(co, "diameter", c->diameter);

@@ -81,10 +81,17 @@ int robot_check(const Robot *r, char *err, size_t errlen) {
     if (!isfinite(c->rho) || c->rho < 0) return set_err(err, errlen, "cables[%d].density", i, "must be a finite number >= 0");
     if (!isfinite(c->tau_min) || !isfinite(c->tau_max) || !(c->tau_min < c->tau_max))
       return set_err(err, errlen, "cables[%d].tension_limits", i, "must be finite with min < max");
-    if (c->model != ROBOT_CABLE_RIGID && c->model != ROBOT_CABLE_CATENARY)
-      return set_err(err, errlen, "cables[%d].model", i, "must be \"rigid\" or \"catenary\"");
-    if (c->model == ROBOT_CABLE_CATENARY && (!isfinite(c->EA) || !(c->EA > 0)))
-      return set_err(err, errlen, "cables[%d].EA", i, "a catenary cable needs a finite EA > 0 (N)");
+    if (c->model != ROBOT_CABLE_RIGID && c->model != ROBOT_CABLE_CATENARY && c->model != ROBOT_CABLE_LUMPED)
+      return set_err(err, errlen, "cables[%d].model", i, "must be \"rigid\", \"catenary\" or \"lumped\"");
+    if (c->model != ROBOT_CABLE_RIGID && (!isfinite(c->EA) || !(c->EA > 0)))
+      return set_err(err, errlen, "cables[%d].EA", i, "a catenary or lumped cable needs a finite EA > 0 (N)");
+    if (c->model == ROBOT_CABLE_LUMPED) {   /* issue 22: MoorDyn's line needs mass, N in range, 3-D */
+      if (r->dim != 3) return set_err(err, errlen, "cables[%d].model", i, "a lumped cable needs a robot of dim 3");
+      if (c->segments < 2 || c->segments > 200) return set_err(err, errlen, "cables[%d].segments", i, "must be 2..200");
+      if (!isfinite(c->damping_ratio) || !(c->damping_ratio >= 0))
+        return set_err(err, errlen, "cables[%d].damping_ratio", i, "must be a finite number >= 0");
+      if (!(c->rho > 0)) return set_err(err, errlen, "cables[%d].density", i, "a lumped cable needs a density > 0 (its node masses)");
+    }
     const RobotWinch *w = &c->winch;
     if (w->bandwidth_hz == 0 && (w->rate_max != 0 || w->power_max != 0))
       return set_err(err, errlen, "cables[%d].winch.bandwidth_hz", i, "a winch needs its bandwidth");

@@ -34,9 +34,10 @@ typedef struct RobotBody {
                                   wind (sim/wind.h); 0: none */
 } RobotBody;
 
-/* How a cable behaves: a straight rigid rod (the paper's law, spatial_dyn.c) or Irvine's elastic
- * catenary (model/catenary.h: quasi-static, sags under its weight, stretches by EA). */
-typedef enum RobotCableModel { ROBOT_CABLE_RIGID = 0, ROBOT_CABLE_CATENARY = 1 } RobotCableModel;
+/* How a cable behaves: a straight rigid rod (the paper's law, spatial_dyn.c), Irvine's elastic
+ * catenary (model/catenary.h: quasi-static, sags under its weight, stretches by EA) or MoorDyn's
+ * lumped-mass line (model/lumped.h: N segments, node states, tether dynamics; issue 22). */
+typedef enum RobotCableModel { ROBOT_CABLE_RIGID = 0, ROBOT_CABLE_CATENARY = 1, ROBOT_CABLE_LUMPED = 2 } RobotCableModel;
 /* A winch that cannot deliver any tension at once (issue 23, docs/robot.md): the delivered
  * tension follows the command through a first-order lag of bandwidth_hz, its rate limited to
  * rate_max and its power |tau L'| to power_max. bandwidth_hz 0: no winch model (the tension is
@@ -57,12 +58,14 @@ typedef struct RobotCable {
   double rho;                  /* linear density (kg/m) */
   double tau_min, tau_max;     /* tension limits (N) */
   RobotCableModel model;
-  double EA;                   /* axial stiffness (N): > 0 for a catenary cable; a rigid cable's
+  double EA;                   /* axial stiffness (N): > 0 for a catenary or lumped cable; a rigid cable's
                                   dynamics ignore it (the workspace's stiffness uses it); 0 when
                                   the file gives none */
   RobotWinch winch;            /* zero: none */
   double diameter;             /* m, for a wind's drag on the cable (issue 22); 0: none */
   double cd[2];                /* drag coefficients [normal C_dn, tangential C_dt]; default [1.2, 0.008] */
+  int segments;                /* a lumped cable's N (2..200, default 20); 0 for the others */
+  double damping_ratio;        /* a lumped cable's zeta of its segments' axial modes (default 1) */
 } RobotCable;
 
 /* A constant force (world frame) at a point of a body (body frame), e.g. buoyancy. */

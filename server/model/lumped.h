@@ -1,0 +1,73 @@
+/* MoorDyn's lumped-mass line (Hall & Goupee, Ocean Eng. 104, 2015; FloatingArrayDesign/MoorDyn
+ * source/Line.cpp) for a cable with "model": "lumped" (issue 22, docs/model.md "Lumped-mass
+ * cables"). N equal segments of unstretched length l0, N + 1 nodes r_0 = A (the winch) .. r_N = B.
+ * Node masses rho l0 (the end nodes rho l0 / 2: they ride the winch and the attached body).
+ * Segment k (nodes k, k+1), length l, unit q, strain e = l / l0 - 1, strain rate
+ *   e' = l' / l0 - l l0' / l0^2  (l' = q.(v_k+1 - v_k); MoorDyn's l' / l0 when l0 is constant)
+ * carries the tension T = max(0, EA e + BA e') while l > l0 and 0 when slack: a segment never
+ * pushes. BA = zeta l0 sqrt(EA rho) (MoorDyn's damping ratio input). The force-controlled winch
+ * sets l0 so that the first segment's elastic tension is tau: l0 = l_1 EA / (EA + tau) for every
+ * segment (MoorDyn's unstretched-length update, all rescaled together); tau <= 0 pays out freely
+ * (l0 = l_1). Weight m g at each node; drag of the relative flow u = U - v split along the node's
+ * tangent (the unit of r_k+1 - r_k-1, the segment's at the ends): 1/2 rho_air d ell C_dn |u_n| u_n
+ * + 1/2 rho_air pi d ell C_dt |u_t| u_t, ell the half lengths of the node's segments.
+ * Pure math: no I/O, no globals, no allocation. Prefix lumped_. */
+#ifndef MMSIM_LUMPED_H
+#define MMSIM_LUMPED_H
+
+#include "model/spatial.h"
+
+#define LUMPED_MIN_SEG 2
+#define LUMPED_MAX_SEG 200
+
+/* The constants of one line. */
+typedef struct LumpedLine {
+  int n;                    /* segments N */
+  double EA, rho, zeta;     /* N, kg/m, damping ratio */
+  double dia, cdn, cdt;     /* m, drag coefficients */
+  double rho_air;           /* kg/m^3 */
+  double g[3];              /* m/s^2 */
+} LumpedLine;
+
+/* The line of cable i of robot r (its EA, density, segments, damping_ratio, diameter, drag
+ * coefficients, the robot's air density and gravity). */
+void lumped_line(const Robot *r, int i, LumpedLine *ln);
+
+/* The winch law: l0 and dl0/dt from the first segment (r0, v0 the winch point, r1, v1 node 1). */
+void lumped_winch(const LumpedLine *ln, const double r0[3], const double r1[3], const double v0[3],
+                  const double v1[3], double tau, double *l0, double *l0d);
+
+/* The mass of node k (0..N) for segments of unstretched length l0. */
+double lumped_node_mass(const LumpedLine *ln, double l0, int k);
+
+/* The forces on the N + 1 nodes (segments, weight, drag) at positions r and velocities v for
+ * unstretched segments l0 changing at l0d; U the wind at the nodes (NULL: still air). f[0] and
+ * f[N] are the forces on the end nodes (the winch's and the body's share: the force the line puts
+ * on A is f[0], on B is f[N], their masses' inertia apart). T (may be NULL) gets the N tensions. */
+void lumped_forces_l0(const LumpedLine *ln, const double (*r)[3], const double (*v)[3],
+                      const double (*U)[3], double l0, double l0d, double (*f)[3], double *T);
+
+/* lumped_forces_l0 with the winch's l0 for tension tau; returns l0, *l0d (may be NULL) its rate. */
+double lumped_forces(const LumpedLine *ln, const double (*r)[3], const double (*v)[3],
+                     const double (*U)[3], double tau, double (*f)[3], double *T, double *l0d);
+
+/* The line at rest: the interior nodes r[1..N-1] (a first guess on entry, e.g. the catenary's)
+ * moved to where their forces vanish, r[0] and r[N] fixed, winch tension tau > 0, wind U at the
+ * nodes (NULL: none; the nodes are at rest, so u = U). A damped Newton with a block-tridiagonal
+ * Jacobian by 3-coloured central differences and the winch's l0 as a rank-one term (Sherman–Morrison).
+ * Stops when every node force is <= ftol (N). 0 ok (*iters may be NULL), -1 no convergence. */
+int lumped_relax(const LumpedLine *ln, double (*r)[3], const double (*U)[3], double tau, double ftol,
+                 int *iters);
+
+/* Step bounds of an explicit integrator on this line (reported, mmsim integrates implicitly):
+ * *cfl = pi l0 / sqrt(EA / rho), MoorDyn's; the return value is the largest step with which
+ * MoorDyn's RK2 (Heun) is stable on the stiffest axial mode with its damping: w = 2 c / l0
+ * (c = sqrt(EA / rho)), damping ratio zeta (the segment damping BA e' is BA / EA times the
+ * stiffness, so the highest mode gets exactly zeta), lambda = w (-zeta +- sqrt(zeta^2 - 1)),
+ * |1 + h lambda + (h lambda)^2 / 2| <= 1. zeta = 1 gives l0 / c, pi times below MoorDyn's. */
+double lumped_step_bound(const LumpedLine *ln, double l0, double *cfl);
+
+/* The largest distance of the nodes r[0..N] from the chord r[0] -> r[N] (m). */
+double lumped_sag(int n, const double (*r)[3]);
+
+#endif
