@@ -15,7 +15,9 @@ TEST_PKGS := cmocka
 TEST_CFLAGS = $(shell pkg-config --cflags $(TEST_PKGS) 2>/dev/null)
 TEST_LIBS = $(shell pkg-config --libs $(TEST_PKGS) 2>/dev/null)
 # Debian's SUNDIALS 6.4.1 ships no .pc file
-SUNDIALS_LIBS := -lsundials_ida -lsundials_nvecserial -lsundials_sunmatrixdense -lsundials_sunlinsoldense
+# KLU (SuiteSparse) under sunlinsol_klu: the sparse solver of robots with lumped-mass cables
+SUNDIALS_LIBS := -lsundials_ida -lsundials_nvecserial -lsundials_sunmatrixdense -lsundials_sunlinsoldense \
+  -lsundials_sunmatrixsparse -lsundials_sunlinsolklu -lklu
 # Open MPI: only server/mpi/ compiles against it, only the mmsim binary links it
 MPI_CFLAGS = $(shell pkg-config --cflags ompi-c 2>/dev/null)
 MPI_LIBS = $(shell pkg-config --libs ompi-c 2>/dev/null)
@@ -23,7 +25,7 @@ MPI_LIBS = $(shell pkg-config --libs ompi-c 2>/dev/null)
 GLPK_LIBS := -lglpk
 # NLopt (no .pc file used): the optimizer of mmsim tune, only server/cli/tune_opt.c includes it
 NLOPT_LIBS := -lnlopt
-CFLAGS_ALL = $(WARN) $(OPT) -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -Iserver $(PKG_CFLAGS) $(EXTRA_CFLAGS)
+CFLAGS_ALL = $(WARN) $(OPT) -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -Iserver -I/usr/include/suitesparse $(PKG_CFLAGS) $(EXTRA_CFLAGS)
 LDLIBS_ALL = $(SUNDIALS_LIBS) $(GLPK_LIBS) $(PKG_LIBS) -lm $(EXTRA_LDFLAGS)
 
 # Open MPI refuses to run as root (CI, containers) unless both switches are set; mpirun's

@@ -140,6 +140,18 @@ static int body_rows(SpatialSim *s, double t, double *f) {
   double buf[ROBOT_MAX_DOF];
   const double *F = ssim_external_at(s, t, buf);
   ssim_cable_loads(s, t);
+  if (s->lump.n) {   /* the rigid cables of the plant, the catenaries, the lumped lines' ends */
+    spatial_cat_rigid_tau(&s->lump.plant, s->tau_app, s->cat.tau);
+    for (int i = 0; i < s->def.robot.n_cables; i++)
+      if (s->def.robot.cable[i].model == ROBOT_CABLE_LUMPED) s->cat.tau[i] = 0.0;
+    spatial_residual(&s->lump.plant, &s->d, s->cat.tau, F, f);
+    if (s->cat.n_cat && splant_forces(&s->cat, &s->def.robot, &s->d, s->tau_app, f)) {
+      s->cat_fail = 1 + s->cat.bad;
+      return 1;
+    }
+    slump_wrench(&s->lump, &s->d, 1, &s->def.robot, f);
+    return 0;
+  }
   if (!s->cat.n_cat) {
     spatial_residual(&s->def.robot, &s->d, s->tau_app, F, f);
     return 0;
@@ -173,6 +185,7 @@ int ssim_eval(SpatialSim *s, double t, const double *y, const double *ydot, doub
     memcpy(s->d.a[j], dj + 7, sizeof s->d.a[j]);
     memcpy(s->d.alpha[j], dj + 10, sizeof s->d.alpha[j]);
   }
+  if (s->lump.n && slump_rows(&s->lump, &s->d, s->tau_app, s->def.dist, s->def.n_dist, t, y, ydot, res)) return 1;
   if (body_rows(s, t, f)) return 1;
   for (int k = 0; k < s->nw; k++) res[s->nyb * s->nb + k] = ydot[s->nyb * s->nb + k] - s->wrate[k];
   s->f_evals++;
@@ -233,14 +246,20 @@ static int consistent_yp(SpatialSim *s, double t, const double *y, double *ydot)
   double M[ROBOT_MAX_DOF * ROBOT_MAX_DOF], h[ROBOT_MAX_DOF];
   double W[ROBOT_MAX_DOF * ROBOT_MAX_CABLES], b[ROBOT_MAX_DOF];
   double bf[ROBOT_MAX_DOF];
-  const Robot *r = s->cat.n_cat ? &s->cat.plant : &s->def.robot;
+  const Robot *r = s->lump.n ? &s->lump.plant : s->cat.n_cat ? &s->cat.plant : &s->def.robot;
   const double *tau = s->tau_app;
   if (ssim_control_at(s, t, y)) return -1;
-  if (s->cat.n_cat) {
+  if (s->cat.n_cat || s->lump.n) {
     spatial_cat_rigid_tau(r, s->tau_app, s->cat.tau);
+    for (int i = 0; i < r->n_cables; i++)
+      if (s->def.robot.cable[i].model == ROBOT_CABLE_LUMPED) s->cat.tau[i] = 0.0;
     tau = s->cat.tau;
   }
   spatial_mass_bias(r, &s->d, M, h);
+  if (s->lump.n) {   /* the lines' end forces and their end nodes' masses */
+    if (slump_rows(&s->lump, &s->d, s->tau_app, s->def.dist, s->def.n_dist, t, y, NULL, NULL)) return -1;
+    slump_mass_bias(&s->lump, r, &s->d, M, h);
+  }
   spatial_wrench_matrix(r, &s->d, W);
   double Fbuf[ROBOT_MAX_DOF];
   const double *F = ssim_external_at(s, t, Fbuf);
@@ -254,6 +273,7 @@ static int consistent_yp(SpatialSim *s, double t, const double *y, double *ydot)
     s->cat_fail = 1 + s->cat.bad;
     return -1;
   }
+  if (s->lump.n) slump_wrench(&s->lump, &s->d, 0, &s->def.robot, bf);
   /* in the rows (and for M the columns) the robot moves in */
   int m = s->ndof * s->nb;
   for (int a = 0; a < m; a++) {
@@ -277,6 +297,7 @@ static int consistent_yp(SpatialSim *s, double t, const double *y, double *ydot)
     for (int k = 0; k < 4; k++) dj[3 + k] = 0.5 * wq[k];
   }
   for (int k = 0; k < s->nw; k++) ydot[s->nyb * s->nb + k] = s->wrate[k];
+  if (s->lump.n) slump_node_rates(&s->lump, &s->d, s->tau_app, s->def.dist, s->def.n_dist, t, y, ydot);
   return 0;
 }
 
@@ -307,7 +328,12 @@ SpatialSim *ssim_create(const SpatialDef *def, char *err, size_t errlen) {
   s->ndof = def->robot.dim == 2 ? 3 : 6;
   spatial_dof_rows(&def->robot, s->rows);
   s->nw = winch_list(&def->robot, s->wcab);
-  s->ny = s->nyb * s->nb + s->nw;
+  s->ylump = s->nyb * s->nb + s->nw;
+  if (slump_init(&s->lump, &def->robot, s->ylump, err, errlen)) {
+    free(s);
+    return NULL;
+  }
+  s->ny = s->ylump + s->lump.nstate;
   s->dist_t = NAN;
   s->tout = NAN;
   s->def0 = *def;
@@ -321,9 +347,14 @@ SpatialSim *ssim_create(const SpatialDef *def, char *err, size_t errlen) {
   if (SUNContext_Create(NULL, &s->ctx)) goto nomem;
   s->yy = N_VNew_Serial(s->ny, s->ctx);
   s->yp = N_VNew_Serial(s->ny, s->ctx);
-  s->A = SUNDenseMatrix(s->ny, s->ny, s->ctx);
-  if (!s->yy || !s->yp || !s->A) goto nomem;
-  s->LS = SUNLinSol_Dense(s->yy, s->A, s->ctx);
+  if (!s->yy || !s->yp) goto nomem;
+  if (s->lump.n) {   /* node states: KLU on the sparse Jacobian (spatial_sim_lumped.c) */
+    if (ssim_lumped_linsol(s)) goto nomem;
+  } else {
+    s->A = SUNDenseMatrix(s->ny, s->ny, s->ctx);
+    if (!s->A) goto nomem;
+    s->LS = SUNLinSol_Dense(s->yy, s->A, s->ctx);
+  }
   s->ida = IDACreate(s->ctx);
   if (!s->LS || !s->ida) goto nomem;
   splant_init(&s->cat, &def->robot);
@@ -346,7 +377,7 @@ SpatialSim *ssim_create(const SpatialDef *def, char *err, size_t errlen) {
       IDASStolerances(s->ida, def->rtol, def->atol) != IDA_SUCCESS ||
       IDASetLinearSolver(s->ida, s->LS, s->A) != IDA_SUCCESS || IDASetMaxNumSteps(s->ida, def->max_steps) != IDA_SUCCESS ||
       IDASetErrHandlerFn(s->ida, error_handler, s) != IDA_SUCCESS || IDASetInitStep(s->ida, INIT_STEP) != IDA_SUCCESS ||
-      (def->max_step > 0 && IDASetMaxStep(s->ida, def->max_step) != IDA_SUCCESS)) {
+      (def->max_step > 0 && IDASetMaxStep(s->ida, def->max_step) != IDA_SUCCESS) || (s->lump.n && ssim_lumped_jacfn(s))) {
     snprintf(err, errlen, "IDA setup failed");
     ssim_destroy(s);
     return NULL;
@@ -367,6 +398,7 @@ void ssim_destroy(SpatialSim *s) {
   if (s->yp) N_VDestroy(s->yp);
   if (s->yy) N_VDestroy(s->yy);
   if (s->ctx) SUNContext_Free(&s->ctx);
+  ssim_lumped_free(s);
   sctl_free(&s->cw);
   for (int i = 0; i < s->def.n_dist; i++) dist_free(&s->def.dist[i]);
   for (int i = 0; i < s->def0.n_dist; i++) dist_free(&s->def0.dist[i]);
@@ -412,7 +444,12 @@ static void diagnose(SpatialSim *s, double t, char *out, size_t n) {
   int worst = -1;
   for (int i = 0; i < s->ny && rc >= 0; i++)
     if (worst < 0 || !(fabs(v[i]) <= fabs(v[worst]))) worst = i;
-  if (worst >= s->nyb * s->nb && rc == 0)
+  if (worst >= s->ylump && rc == 0) {
+    int c = 0;
+    while (c + 1 < s->lump.n && worst >= s->lump.off[c + 1]) c++;
+    snprintf(out + len, n - len, "; largest residual row: node %d of the lumped line of cables[%d] (%.3g)",
+             1 + (worst - s->lump.off[c]) / 6, s->lump.cab[c], v[worst]);
+  } else if (worst >= s->nyb * s->nb && rc == 0)
     snprintf(out + len, n - len, "; largest residual row: the winch of cables[%d] (%.3g)", s->wcab[worst - s->nyb * s->nb],
              v[worst]);
   else if (worst >= 0 && rc == 0)

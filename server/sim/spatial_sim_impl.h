@@ -10,6 +10,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include "sim/spatial_ctrl.h"
+#include "sim/spatial_lumped.h"
 #include "sim/spatial_plant.h"
 #include "sim/spatial_sim.h"
 
@@ -17,6 +18,9 @@
 #define NYB3 13            /* state per body in 3-D */
 #define NYB2 6             /* and in 2-D */
 #define INIT_STEP 1e-6     /* s, IDA's first step after every (re)start */
+#define SSIM_MAX_Y (NYB3 * ROBOT_MAX_BODIES + ROBOT_MAX_CABLES + 6 * SLUMP_MAX_NODES)   /* states, at most */
+
+typedef struct SsimJac SsimJac;   /* the lumped lines' sparse Jacobian (spatial_sim_lumped.c) */
 
 struct SpatialSim {
   SpatialDef def;
@@ -28,7 +32,7 @@ struct SpatialSim {
   double dist_t;              /* cache: disturbances at dist_t (a Jacobian evaluates one t many times) */
   double dist_F[ROBOT_MAX_DOF];
   int kin_ok;                 /* d's kinematics are those of the pose in y_kin (control_at) */
-  double y_kin[NYB3 * ROBOT_MAX_BODIES + ROBOT_MAX_CABLES];
+  double y_kin[SSIM_MAX_Y];
   int nb, ny, nyb, npose, ndof;   /* bodies, states, states per body, of its pose, its degrees of freedom */
   int rows[ROBOT_MAX_DOF];        /* the rows of r the robot moves in (spatial_dof_rows) */
   int nw, wcab[ROBOT_MAX_CABLES];   /* winches: their cables; their tension states follow the bodies' in y */
@@ -46,13 +50,17 @@ struct SpatialSim {
   double t_judged;            /* push, saturation: judged up to here (the last arrival) */
   double tout;                /* output time IDA is working toward (ssim_advance_until) */
   long tout_steps;            /* IDA steps taken toward tout, across interrupted calls */
-  double y_good[NYB3 * ROBOT_MAX_BODIES + ROBOT_MAX_CABLES];
+  double y_good[SSIM_MAX_Y];
   SimStats base;
   long f_evals;
   SpatialFrame frame;
   SpatialPlant cat;           /* catenary cables (spatial_plant.h); cat.n_cat == 0: rigid robot */
   int cat_fail;               /* 1 + the catenary cable whose last solve failed, else 0 */
   double start_offset[ROBOT_MAX_BODIES], start_tau[ROBOT_MAX_CABLES];   /* m, N */
+  SpatialLumped lump;         /* lumped-mass cables (spatial_lumped.h); lump.n == 0: none */
+  int ylump;                  /* where their node states start in y (after the bodies' and winches') */
+  SsimJac *jac;               /* with lumped cables: KLU's matrix pattern and work (else NULL) */
+  double ys[SSIM_MAX_Y], yds[SSIM_MAX_Y], rs[SSIM_MAX_Y];   /* scratch of the start's Newton */
   int failed;
   char err[1024], ida_msg[256];
 };
@@ -66,6 +74,10 @@ void ssim_rest_state(const SpatialSim *s, const double p[3], const double q[4], 
 int ssim_restart_ida(SpatialSim *s);
 /* spatial_sim_start.c */
 int ssim_start_pose(SpatialSim *s, char *err, size_t errlen);
+/* spatial_sim_lumped.c: with lumped cables, KLU on a sparse Jacobian by coloured differences */
+int ssim_lumped_linsol(SpatialSim *s);
+int ssim_lumped_jacfn(SpatialSim *s);
+void ssim_lumped_free(SpatialSim *s);
 /* spatial_sim_frame.c */
 void ssim_add_counters(const SpatialSim *s, SimStats *st);
 void ssim_fill_frame(SpatialSim *s);

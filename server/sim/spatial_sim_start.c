@@ -22,8 +22,9 @@ static void moved_state(const SpatialSim *s, int j, const double *dx, double *yj
  * pose of t = 0), at rest, with the controller's tensions */
 static int static_rows(void *user, const double *x, double *fx) {
   SpatialSim *s = user;
-  double y[NYB3 * ROBOT_MAX_BODIES + ROBOT_MAX_CABLES] = {0}, ydot[NYB3 * ROBOT_MAX_BODIES + ROBOT_MAX_CABLES] = {0};
-  double res[NYB3 * ROBOT_MAX_BODIES + ROBOT_MAX_CABLES];
+  double *y = s->ys, *ydot = s->yds, *res = s->rs;
+  memset(y, 0, sizeof(double) * (size_t)s->ny);
+  memset(ydot, 0, sizeof(double) * (size_t)s->ny);
   int nr = s->ndof * s->nb;
   double dx[ROBOT_MAX_DOF] = {0};
   for (int k = 0; k < nr; k++) dx[s->rows[k]] = x[k];
@@ -31,6 +32,11 @@ static int static_rows(void *user, const double *x, double *fx) {
   if (s->nw) {   /* the winches at rest deliver what is commanded */
     if (ssim_control_at(s, 0.0, y)) return 1;
     for (int k = 0; k < s->nw; k++) y[s->nyb * s->nb + k] = s->co.tau[s->wcab[k]];
+  }
+  if (s->lump.n) {   /* the lumped lines at rest for these ends and tensions, from the last ones */
+    if (ssim_control_at(s, 0.0, y)) return 1;
+    if (slump_relax(&s->lump, &s->def.robot, &s->d, s->tau_app, s->def.dist, s->def.n_dist, 0.0, 1, s->y_good)) return 1;
+    memcpy(y + s->ylump, s->y_good + s->ylump, sizeof(double) * (size_t)s->lump.nstate);
   }
   if (ssim_eval(s, 0.0, y, ydot, res)) return 1;
   for (int k = 0; k < nr; k++) fx[k] = res[s->nyb * (k / s->ndof) + s->npose + k % s->ndof];
@@ -41,18 +47,22 @@ static int static_rows(void *user, const double *x, double *fx) {
  * the controller and the real cables balance the loads of t = 0 (issue 21) */
 int ssim_start_pose(SpatialSim *s, char *err, size_t errlen) {
   ssim_desired(&s->def, 0.0, &s->target);
-  memset(s->y_good, 0, sizeof s->y_good);
+  memset(s->y_good, 0, sizeof(double) * (size_t)s->ny);
   for (int j = 0; j < s->nb; j++) ssim_rest_state(s, s->target.p[j], s->target.q[j], s->y_good + s->nyb * j);
   s->dist_t = NAN;
   s->cat_fail = 0;
   s->cat.warm = 0;
   s->cat.iters_max = 0;
-  if (!s->cat.n_cat) return 0;
+  s->lump.relax_fail = 0;
+  for (int k = s->ylump; k < s->ylump + s->lump.nstate; k++) s->y_good[k] = NAN;   /* the catenaries start the relaxation */
+  if (!s->cat.n_cat && !s->lump.n) return 0;
   int nr = s->ndof * s->nb;
   double x[ROBOT_MAX_DOF] = {0}, h[ROBOT_MAX_DOF], f[ROBOT_MAX_DOF], scale = 0.0;
   for (int k = 0; k < nr; k++) h[k] = s->rows[k] % 6 < 3 ? 1e-6 : 1e-8;
   if (static_rows(s, x, f)) {
     if (s->cat_fail) return snprintf(err, errlen, "start: the catenary of cables[%d] did not solve", s->cat_fail - 1), -1;
+    if (s->lump.relax_fail)
+      return snprintf(err, errlen, "start: the lumped line of cables[%d] found no rest", s->lump.relax_fail - 1), -1;
     return snprintf(err, errlen, "start: the controller failed at the desired pose"), -1;
   }
   for (int j = 0; j < s->nb; j++) scale = fmax(scale, s->def.robot.body[j].mass * 10.0);
