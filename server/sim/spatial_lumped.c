@@ -60,7 +60,8 @@ static int line_rows(SpatialLumped *s, const SpatialData *d, int c, const double
   double r[LUMPED_MAX_SEG + 1][3], v[LUMPED_MAX_SEG + 1][3], U[LUMPED_MAX_SEG + 1][3], T[LUMPED_MAX_SEG];
   gather(s, d, c, y, r, v);
   const double (*u)[3] = winds(dist, n_dist, t, n, (const double (*)[3])r, U);
-  double l0 = lumped_forces(ln, (const double (*)[3])r, (const double (*)[3])v, u, tau[i], f, T, NULL);
+  double tu = s->starting && s->floor[c] > tau[i] ? s->floor[c] : tau[i];
+  double l0 = lumped_forces(ln, (const double (*)[3])r, (const double (*)[3])v, u, tu, f, T, NULL);
   s->l0[c] = l0;
   memcpy(s->FA[c], f[0], sizeof s->FA[c]);
   memcpy(s->FB[c], f[n], sizeof s->FB[c]);
@@ -169,24 +170,37 @@ int slump_relax(SpatialLumped *s, const Robot *r, const SpatialData *d, const do
     gather(s, d, c, y, p, NULL);
     int ok = warm;
     for (int k = 1; ok && k < n; k++) ok = isfinite(p[k][0]) && isfinite(p[k][1]) && isfinite(p[k][2]);
-    if (!ok) {   /* the catenary of the weight and the wind's normal load (wind_cable_load) */
-      double q[3], ex[3], ez[3], x, z;
-      CatenarySol cs;
-      wind_cable_load(r, dist, n_dist, t, d, i, q);
-      catenary_frame(d->A[i], d->B[i], q, ex, ez, &x, &z);
-      if (catenary_solve(x, z, sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]), ln->EA, tau[i] > 0 ? tau[i] : 0.0, NULL, &cs)) {
-        s->relax_fail = 1 + i;
-        return -1;
-      }
-      for (int k = 1; k < n; k++) {
-        double px, pz;
-        catenary_point(&cs, cs.L0 * k / n, &px, &pz);
-        for (int a = 0; a < 3; a++) p[k][a] = d->A[i][a] + px * ex[a] + pz * ez[a];
-      }
+    /* the catenary of the weight and the wind's normal load (wind_cable_load) */
+    double q[3], ex[3], ez[3], x, z;
+    CatenarySol cs;
+    wind_cable_load(r, dist, n_dist, t, d, i, q);
+    catenary_frame(d->A[i], d->B[i], q, ex, ez, &x, &z);
+    if (catenary_solve(x, z, sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]), ln->EA, tau[i] > 0 ? tau[i] : 0.0, NULL, &cs)) {
+      s->relax_fail = 1 + i;
+      return -1;
     }
-    if (tau[i] > 0) {
+    /* T_min itself is the fold of tension against length (no Newton there, and the lumped
+     * line's fold lies a little off the catenary's): 1.5 T_min */
+    s->floor[c] = cs.slack || tau[i] < 1.5 * cs.T_min ? 1.5 * fmax(cs.T_min, cs.T_A) : 0.0;
+    double tr = fmax(tau[i], s->floor[c]);
+    for (int pass = ok ? 0 : 1; pass < 2; pass++) {   /* the last nodes, else (or if they fail) the catenary's */
+      if (pass == 1)
+        for (int k = 1; k < n; k++) {
+          double px, pz;
+          catenary_point(&cs, cs.L0 * k / n, &px, &pz);
+          for (int a = 0; a < 3; a++) p[k][a] = d->A[i][a] + px * ex[a] + pz * ez[a];
+        }
+      if (!(tr > 0)) break;
       const double (*u)[3] = winds(dist, n_dist, t, n, (const double (*)[3])p, U);
-      if (lumped_relax(ln, p, u, tau[i], 1e-9 * tau[i], NULL)) {
+      if (lumped_relax(ln, p, u, tr, 1e-9 * tr, NULL) == 0) break;
+      /* near the fold: from twice the tension down to it (continuation) */
+      static const double steps[] = {2.0, 1.6, 1.3, 1.15, 1.05, 1.0};
+      int k = 0;
+      if (pass == 1)
+        for (; k < 6; k++)
+          if (lumped_relax(ln, p, u, tr * steps[k], 1e-9 * tr, NULL)) break;
+      if (k == 6) break;
+      if (pass == 1) {
         s->relax_fail = 1 + i;
         return -1;
       }

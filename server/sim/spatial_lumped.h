@@ -26,6 +26,10 @@ typedef struct SpatialLumped {
   double FA[ROBOT_MAX_CABLES][3], FB[ROBOT_MAX_CABLES][3];   /* f_0, f_N: the line's forces on its end nodes (N) */
   double TA[ROBOT_MAX_CABLES], TB[ROBOT_MAX_CABLES];         /* first and last segments' tensions (N) */
   int relax_fail;                      /* 1 + the line (cable index) whose relaxation failed */
+  int starting;                        /* 1 while the start looks for its equilibrium: a line then
+                                          holds at least floor (below, a winch pays out freely) */
+  double floor[ROBOT_MAX_CABLES];      /* 1.5 x the catenary's least tension T_min of a slack line at
+                                          the start (its catenary_solve), else 0 (N) */
 } SpatialLumped;
 
 /* -1 with a message naming the field when the robot has more nodes than SLUMP_MAX_NODES. */
@@ -52,7 +56,10 @@ void slump_node_rates(SpatialLumped *s, const SpatialData *d, const double *tau,
 
 /* Every line at rest for the ends of d and the tensions tau: its nodes in y from the catenary of
  * its weight plus the wind at t (warm: the nodes already in y), relaxed to the lumped line's
- * equilibrium (lumped_relax); velocities 0. -1 when a line did not relax (relax_fail names it). */
+ * equilibrium (lumped_relax); velocities 0. A tension below the catenary's least one of that
+ * geometry (a slack line, which would pay out for ever) is held at 1.5 times that least one
+ * while s->starting (floor; T_min itself is the fold of tension against length). -1 when a line did not relax
+ * (relax_fail names it). */
 int slump_relax(SpatialLumped *s, const Robot *r, const SpatialData *d, const double *tau, const Disturbance *dist,
                 int n_dist, double t, int warm, double *y);
 

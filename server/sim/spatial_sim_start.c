@@ -45,7 +45,7 @@ static int static_rows(void *user, const double *x, double *fx) {
 
 /* the state of t = 0: at rest on the trajectory; with catenary cables at the pose near it where
  * the controller and the real cables balance the loads of t = 0 (issue 21) */
-int ssim_start_pose(SpatialSim *s, char *err, size_t errlen) {
+static int start_pose(SpatialSim *s, char *err, size_t errlen) {
   ssim_desired(&s->def, 0.0, &s->target);
   memset(s->y_good, 0, sizeof(double) * (size_t)s->ny);
   for (int j = 0; j < s->nb; j++) ssim_rest_state(s, s->target.p[j], s->target.q[j], s->y_good + s->nyb * j);
@@ -54,6 +54,8 @@ int ssim_start_pose(SpatialSim *s, char *err, size_t errlen) {
   s->cat.warm = 0;
   s->cat.iters_max = 0;
   s->lump.relax_fail = 0;
+  s->lump.starting = 1;
+  memset(s->lump.floor, 0, sizeof s->lump.floor);
   for (int k = s->ylump; k < s->ylump + s->lump.nstate; k++) s->y_good[k] = NAN;   /* the catenaries start the relaxation */
   if (!s->cat.n_cat && !s->lump.n) return 0;
   int nr = s->ndof * s->nb;
@@ -77,4 +79,10 @@ int ssim_start_pose(SpatialSim *s, char *err, size_t errlen) {
   static_rows(s, x, f);
   memcpy(s->start_tau, s->co.tau, sizeof s->start_tau);
   return 0;
+}
+
+int ssim_start_pose(SpatialSim *s, char *err, size_t errlen) {
+  int rc = start_pose(s, err, errlen);
+  s->lump.starting = 0;   /* from t = 0 a slack line's winch pays out freely */
+  return rc;
 }

@@ -1,0 +1,103 @@
+/* make bench (issue 22): the LAR on lumped-mass tethers (robots/lar-lumped.json: eight MoorDyn
+ * lines of 20 segments in IDA, KLU) against the same runs on rigid and catenary tethers, sampled
+ * as `mmsim run` does: the LAR scenario (scenarios/lar-spatial.json, 15 s) and the 10 m/s
+ * design wind (scenarios/lar-wind.json, its first WIND_S s). CPU and wall time of create + every
+ * advance, best of RUNS; IDA's steps, residuals and Jacobians; and the step bound an explicit
+ * integrator (MoorDyn's RK2) would need on these lines: MoorDyn's pi l0 / c and the one that
+ * accounts for the segment damping (lumped_step_bound). Targets of the issue: lar-lumped >= 185x
+ * real time on the LAR scenario, >= 120x in the wind. Figures, not a test. */
+#include "codec/codec.h"
+#include "model/lumped.h"
+#include "sim/spatial_sim.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include <time.h>
+
+#include "bench.h"
+
+#define RUNS 3
+#define WIND_S 20.0
+
+static double cpu_s(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+static double norm3(const double x[3]) { return sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]); }
+
+static int bench_one(const char *label, const SpatialDef *def, double duration, double target) {
+  char err[2048];
+  double best = 1e300, best_cpu = 1e300, e_lcm = 0, e_cpm = 0;
+  SimStats st = {0};
+  for (int r = 0; r < RUNS; r++) {
+    double t0 = now_s(), c0 = cpu_s();
+    SpatialSim *s = ssim_create(def, err, sizeof err);
+    if (!s) return fprintf(stderr, "bench_lumped: %s: %s\n", label, err), -1;
+    long n = (long)(duration * def->output_rate + 1e-9);
+    e_lcm = e_cpm = 0;
+    for (long k = 1; k <= n; k++) {
+      if (ssim_advance(s, (double)k / def->output_rate) != 0) {
+        fprintf(stderr, "bench_lumped: %s: %s\n", label, ssim_error(s));
+        ssim_destroy(s);
+        return -1;
+      }
+      const SpatialFrame *f = ssim_frame(s);
+      e_lcm = fmax(e_lcm, norm3(f->err_pos[0]));
+      e_cpm = fmax(e_cpm, norm3(f->err_pos[1]));
+    }
+    double w = now_s() - t0, c = cpu_s() - c0;
+    st = ssim_frame(s)->stats;
+    ssim_destroy(s);
+    if (w < best) best = w;
+    if (c < best_cpu) best_cpu = c;
+  }
+  printf("bench_lumped: %-36s %4.0f s: CPU %7.1f ms, %5.0fx real time (wall %5.0fx)%s; %ld steps, %ld residuals, "
+         "%ld Jacobians; max error LCM %.1f mm, CPM %.2f mm\n",
+         label, duration, best_cpu * 1e3, duration / best_cpu, duration / best,
+         target > 0 ? (duration / best_cpu >= target ? " [target met]" : " [below target]") : "", st.steps,
+         st.residual_evals, st.jacobian_evals, 1e3 * e_lcm, 1e3 * e_cpm);
+  return 0;
+}
+
+int main(void) {
+  static SpatialDef lar, wind, other;
+  static Robot robots[3];
+  static const char *const files[3] = {"robots/lar-spatial.json", "robots/lar-catenary.json", "robots/lar-lumped.json"};
+  static const char *const names[3] = {"rigid", "catenary", "lumped"};
+  char err[2048], label[96];
+  if (codec_load_spatial_scenario_file("scenarios/lar-spatial.json", &lar, err, sizeof err) ||
+      codec_load_spatial_scenario_file("scenarios/lar-wind.json", &wind, err, sizeof err))
+    return fprintf(stderr, "bench_lumped: %s\n", err), 1;
+  int rc = 0;
+  for (int i = 0; i < 3 && !rc; i++)
+    if (codec_load_robot_file(files[i], &robots[i], err, sizeof err)) return fprintf(stderr, "bench_lumped: %s\n", err), 1;
+  for (int i = 0; i < 3 && !rc; i++) {
+    other = lar;
+    other.robot = robots[i];
+    snprintf(label, sizeof label, "lar-spatial on %s tethers", names[i]);
+    rc = bench_one(label, &other, lar.duration, i == 2 ? 185.0 : 0.0);
+  }
+  for (int i = 0; i < 3 && !rc; i++) {
+    other = wind;
+    other.robot = robots[i];
+    snprintf(label, sizeof label, "lar-wind on %s tethers", names[i]);
+    rc = bench_one(label, &other, WIND_S, i == 2 ? 120.0 : i == 1 ? 500.0 : 0.0);
+  }
+  for (int i = 0; i < robots[2].n_cables && !rc; i++) {
+    if (robots[2].cable[i].model != ROBOT_CABLE_LUMPED) continue;
+    LumpedLine ln;
+    double cfl;
+    lumped_line(&robots[2], i, &ln);
+    double l0 = 1029.57 / ln.n, h = lumped_step_bound(&ln, l0, &cfl);
+    printf("bench_lumped: explicit step bound of a LAR tether (N %d, l0 %.2f m, zeta %.2f): MoorDyn's pi l0/c %.5f s, "
+           "RK2 stable with the damping %.5f s (%.2fx smaller); mmsim integrates the nodes implicitly in IDA\n",
+           ln.n, l0, ln.zeta, cfl, h, cfl / h);
+    break;
+  }
+  codec_spatial_scenario_free(&lar);
+  codec_spatial_scenario_free(&wind);
+  return rc ? 1 : 0;
+}
