@@ -444,12 +444,9 @@ static void diagnose(SpatialSim *s, double t, char *out, size_t n) {
   int worst = -1;
   for (int i = 0; i < s->ny && rc >= 0; i++)
     if (worst < 0 || !(fabs(v[i]) <= fabs(v[worst]))) worst = i;
-  if (worst >= s->ylump && rc == 0) {
-    int c = 0;
-    while (c + 1 < s->lump.n && worst >= s->lump.off[c + 1]) c++;
-    snprintf(out + len, n - len, "; largest residual row: node %d of the lumped line of cables[%d] (%.3g)",
-             1 + (worst - s->lump.off[c]) / 6, s->lump.cab[c], v[worst]);
-  } else if (worst >= s->nyb * s->nb && rc == 0)
+  if (worst >= s->ylump && rc == 0)
+    snprintf(out + len, n - len, "; largest residual row: a lumped line's");
+  else if (worst >= s->nyb * s->nb && rc == 0)
     snprintf(out + len, n - len, "; largest residual row: the winch of cables[%d] (%.3g)", s->wcab[worst - s->nyb * s->nb],
              v[worst]);
   else if (worst >= 0 && rc == 0)
@@ -458,11 +455,21 @@ static void diagnose(SpatialSim *s, double t, char *out, size_t n) {
   else if (rc != 0)
     snprintf(out + len, n - len, "; the residual cannot be evaluated at IDA's last state (a cable of zero length, "
                                  "a pose the controller refuses or a value that is not finite)");
+  int wl = -1;   /* the lumped lines' largest row, named even when a body's is larger */
+  for (int i = s->ylump; i < s->ny && rc == 0; i++)
+    if (wl < 0 || !(fabs(v[i]) <= fabs(v[wl]))) wl = i;
+  len = strlen(out);
+  if (wl >= 0 && len < n) {
+    int c = 0;
+    while (c + 1 < s->lump.n && wl >= s->lump.off[c + 1]) c++;
+    snprintf(out + len, n - len, "; largest lumped-line row: node %d of cables[%d] (%.3g)", 1 + (wl - s->lump.off[c]) / 6,
+             s->lump.cab[c], v[wl]);
+  }
   N_VDestroy(rr);
 }
 
 static int fail_at(SpatialSim *s, double t) {
-  char where[400];
+  char where[600];
   s->failed = 1;
   s->frame.failed = 1;
   diagnose(s, t, where, sizeof where);

@@ -83,6 +83,12 @@ typedef struct SpatialFrame {
                                                  (catenary_frame): the robot's gravity, or in a wind
                                                  its load per length q (N/m, sim/wind.h) */
   int cat_iterations_max;                     /* the largest Newton count of a catenary solve so far */
+  int n_lump;                                 /* lumped-mass cables of the robot (0: none; lump_* unused) */
+  double lump_L0[ROBOT_MAX_CABLES];           /* their unstretched lengths N l0 (m), the others 0 */
+  double lump_TA[ROBOT_MAX_CABLES], lump_TB[ROBOT_MAX_CABLES];   /* first and last segments' tensions (N) */
+  double lump_sag[ROBOT_MAX_CABLES];          /* the largest distance of a node from the chord (m) */
+  double lump_FB[ROBOT_MAX_CABLES][3];        /* the line's force on B (N, world; its end node's share) */
+  double lump_res_max;                        /* the largest |node force - m a| of the state (N) */
   SimStats stats;
   int failed;
 } SpatialFrame;

@@ -62,6 +62,8 @@ void  ssim_fill_frame(SpatialSim *s) {
     for (int i = 0; i < r->n_cables; i++) memcpy(f->cat_load[i], s->cat.wind ? s->cat.q[i] : r->gravity, sizeof f->cat_load[i]);
     f->cat_iterations_max = s->cat.iters_max;
   }
+  f->n_lump = s->lump.n;
+  if (s->lump.n) ssim_lumped_frame(s);
   f->held = s->co.held;
   f->winch_power_W = 0;
   for (int k = 0; k < s->nw; k++) f->winch_power_W = fmax(f->winch_power_W, fabs(s->tau_app[s->wcab[k]] * s->d.Ld[s->wcab[k]]));

@@ -78,6 +78,7 @@ int ssim_start_pose(SpatialSim *s, char *err, size_t errlen);
 int ssim_lumped_linsol(SpatialSim *s);
 int ssim_lumped_jacfn(SpatialSim *s);
 void ssim_lumped_free(SpatialSim *s);
+void ssim_lumped_frame(SpatialSim *s);   /* the frame's lump_* at y_good (after ssim_control_at there) */
 /* spatial_sim_frame.c */
 void ssim_add_counters(const SpatialSim *s, SimStats *st);
 void ssim_fill_frame(SpatialSim *s);

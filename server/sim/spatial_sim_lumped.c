@@ -207,3 +207,24 @@ static int jac(realtype t, realtype cj, N_Vector yy, N_Vector yp, N_Vector rr, S
 }
 
 int ssim_lumped_jacfn(SpatialSim *s) { return IDASetJacFn(s->ida, jac) == IDA_SUCCESS ? 0 : -1; }
+
+void ssim_lumped_frame(SpatialSim *s) {
+  SpatialFrame *f = &s->frame;
+  SpatialLumped *l = &s->lump;
+  double *res = s->rs, *ydot = N_VGetArrayPointer(s->yp);
+  f->lump_res_max = NAN;
+  if (slump_rows(l, &s->d, s->tau_app, s->def.dist, s->def.n_dist, s->t, s->y_good, ydot, res) == 0) {
+    f->lump_res_max = 0;
+    for (int k = s->ylump; k < s->ny; k++) f->lump_res_max = fmax(f->lump_res_max, fabs(res[k]));
+  }
+  for (int c = 0; c < l->n; c++) {
+    int i = l->cab[c];
+    double pts[LUMPED_MAX_SEG + 1][3];
+    slump_nodes(l, &s->d, c, s->y_good, pts);
+    f->lump_L0[i] = l->line[c].n * l->l0[c];
+    f->lump_TA[i] = l->TA[c];
+    f->lump_TB[i] = l->TB[c];
+    f->lump_sag[i] = lumped_sag(l->line[c].n, (const double (*)[3])pts);
+    memcpy(f->lump_FB[i], l->FB[c], sizeof f->lump_FB[i]);
+  }
+}
