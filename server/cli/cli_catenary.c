@@ -7,13 +7,15 @@
 
 void catcsv_header(FILE *f, const Robot *r) {
   for (int i = 0; i < r->n_cables; i++)
-    if (r->cable[i].model == ROBOT_CABLE_CATENARY) fprintf(f, ",L0_%d_m,T_B_%d_N,sag_%d_m", i, i, i);
+    if (r->cable[i].model != ROBOT_CABLE_RIGID) fprintf(f, ",L0_%d_m,T_B_%d_N,sag_%d_m", i, i, i);
 }
 
 void catcsv_row(FILE *f, const Robot *r, const SpatialFrame *fr) {
   for (int i = 0; i < r->n_cables; i++)
     if (r->cable[i].model == ROBOT_CABLE_CATENARY)
       fprintf(f, ",%.15g,%.15g,%.15g", fr->cat[i].L0, fr->cat[i].T_B, catenary_sag(&fr->cat[i]));
+    else if (r->cable[i].model == ROBOT_CABLE_LUMPED)   /* issue 22: the lumped line's, of its nodes */
+      fprintf(f, ",%.15g,%.15g,%.15g", fr->lump_L0[i], fr->lump_TB[i], fr->lump_sag[i]);
 }
 
 /* s as a JSON string */

@@ -140,7 +140,8 @@ static int sample(void *user, const SpatialFrame *fr) {
   w->t[w->k] = fr->t;
   cli_spatial_csv_write(w->csv, r, fr, w->pe + w->k * r->n_bodies, w->re + w->k * r->n_bodies);
   memcpy(w->tau + w->k * r->n_cables, fr->tau, sizeof(double) * (size_t)r->n_cables);
-  for (int i = 0; i < r->n_cables; i++) w->tb[w->k * r->n_cables + i] = fr->cat[i].T_B;
+  for (int i = 0; i < r->n_cables; i++)
+    w->tb[w->k * r->n_cables + i] = r->cable[i].model == ROBOT_CABLE_LUMPED ? fr->lump_TB[i] : fr->cat[i].T_B;
   w->k++;
   return 0;
 }
@@ -173,8 +174,8 @@ static int figures(const char *dir, const Robot *r, const double *t, const doubl
       if (r->cable[i].body == j) {
         snprintf(label, sizeof label, "tau%d", i);
         rc |= svg_series_stride(p, label, t, tau + i, (size_t)n, (size_t)r->n_cables, SVG_SOLID);
-        if (r->cable[i].model != ROBOT_CABLE_CATENARY) continue;
-        snprintf(label, sizeof label, "T_B%d", i);   /* a catenary's tension at B, beside T_A = tau */
+        if (r->cable[i].model == ROBOT_CABLE_RIGID) continue;
+        snprintf(label, sizeof label, "T_B%d", i);   /* a sagging cable's tension at B, beside T_A = tau */
         rc |= svg_series_stride(p, label, t, tb + i, (size_t)n, (size_t)r->n_cables, SVG_DASHED);
       }
   }

@@ -51,6 +51,11 @@ void srunner_acc_sample(Acc *a, const Robot *r, const SpatialFrame *fr) {
 static void cat_sample(SrunnerCat *c, const Robot *r, const SpatialFrame *fr, long *n_slack) {
   int slack = 0;
   for (int i = 0; i < r->n_cables; i++) {
+    if (r->cable[i].model == ROBOT_CABLE_LUMPED) {   /* issue 22: slack is a segment at zero */
+      c->sag_max_m = fmax(c->sag_max_m, fr->lump_sag[i]);
+      c->T_B_max_N = fmax(c->T_B_max_N, fr->lump_TB[i]);
+      slack |= !(fr->lump_TA[i] > 0) || !(fr->lump_TB[i] > 0);
+    }
     if (r->cable[i].model != ROBOT_CABLE_CATENARY) continue;
     c->sag_max_m = fmax(c->sag_max_m, catenary_sag(&fr->cat[i]));
     c->T_B_max_N = fmax(c->T_B_max_N, fr->cat[i].T_B);
@@ -129,7 +134,7 @@ RunnerStatus srunner_run(const SpatialDef *def, const SrunnerHooks *h, Summary *
   if (h->cat) {
     memset(h->cat, 0, sizeof *h->cat);
     if (ssim_start_state(sim, h->cat->start_offset_mm, h->cat->start_tau_N)) {
-      h->cat->n_cat = ssim_frame(sim)->n_cat;
+      h->cat->n_cat = ssim_frame(sim)->n_cat + ssim_frame(sim)->n_lump;
       for (int j = 0; j < def->robot.n_bodies; j++) h->cat->start_offset_mm[j] *= 1e3;
     }
   }

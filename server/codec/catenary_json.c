@@ -48,11 +48,33 @@ int codec_catenary_eval_add(cJSON *eval, const Robot *r, const SpatialData *d, c
   return 0;
 }
 
+/* a lumped cable's entry: its N + 1 nodes as the shape (issue 22) */
+static void put_lumped(Out *o, const Robot *r, const SpatialFrame *f, int i) {
+  putf(o, "{\"cable\":%d,\"model\":\"lumped\",\"shape\":[", i);
+  for (int k = 0; k <= r->cable[i].segments; k++) {
+    if (k) put(o, ",", 1);
+    put_nums(o, f->lump_shape[f->lump_at[i] + k], 3, 1.0);
+  }
+  puts_(o, "],\"sag\":");
+  put_num(o, f->lump_sag[i]);
+  puts_(o, ",\"T_B\":");
+  put_num(o, f->lump_TB[i]);
+  puts_(o, ",\"L0\":");
+  put_num(o, f->lump_L0[i]);
+  putf(o, ",\"slack\":%s}", f->lump_TA[i] > 0 && f->lump_TB[i] > 0 ? "false" : "true");
+}
+
 void codec_put_catenary_frame(Out *o, const Robot *r, const SpatialFrame *f) {
   int first = 1;
-  if (!f->n_cat) return;
+  if (!f->n_cat && !f->n_lump) return;
   puts_(o, ",\"catenary\":[");
   for (int i = 0; i < r->n_cables; i++) {
+    if (r->cable[i].model == ROBOT_CABLE_LUMPED) {
+      if (!first) put(o, ",", 1);
+      first = 0;
+      put_lumped(o, r, f, i);
+      continue;
+    }
     if (r->cable[i].model != ROBOT_CABLE_CATENARY) continue;
     const CatenarySol *s = &f->cat[i];
     double ex[3], ez[3], x, z, pts[CATENARY_SHAPE_POINTS][3];

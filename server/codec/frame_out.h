@@ -109,7 +109,8 @@ int codec_encode_spatial_hello(char *buf, size_t cap, const HelloInfo *h);
 /* hello from "rates" to the room's run state, no closing brace (frame_json.c) */
 void codec_put_hello_tail(Out *o, const HelloInfo *h);
 /* ,"catenary":[{"cable", "shape": 17 points, "sag", "T_B", "L0", "slack"}] of a frame's
- * catenary cables, inside its "cables" object; nothing for a robot without them (catenary_json.c) */
+ * catenary cables, inside its "cables" object, and of its lumped cables ("model": "lumped", the
+ * shape their N + 1 nodes); nothing for a robot without them (catenary_json.c) */
 void codec_put_catenary_frame(Out *o, const Robot *r, const SpatialFrame *f);
 /* the members of a spatial room's gains_changed event (frame_spatial.c) */
 void codec_put_spatial_gains_event(Out *o, const Event *e);

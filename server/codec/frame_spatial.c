@@ -71,6 +71,12 @@ void codec_put_robot(Out *o, const Robot *given, const ModelParams *p) {
       puts_(o, ",\"model\":\"catenary\",\"EA\":");
       put_num(o, c->EA);
     }
+    if (c->model == ROBOT_CABLE_LUMPED) {
+      puts_(o, ",\"model\":\"lumped\",\"EA\":");
+      put_num(o, c->EA);
+      putf(o, ",\"segments\":%d,\"damping_ratio\":", c->segments);
+      put_num(o, c->damping_ratio);
+    }
     put(o, "}", 1);
   }
   puts_(o, "],\"loads\":[");

@@ -60,6 +60,8 @@ typedef struct SpatialDef {
 } SpatialDef;
 
 /* The state at the current time; borrowed, valid until the next call that changes the sim. */
+#define SSIM_LUMP_SHAPE (2048 + 2 * ROBOT_MAX_CABLES)   /* the lumped lines' nodes in a frame, at most */
+
 typedef struct SpatialFrame {
   double t;
   double p[ROBOT_MAX_BODIES][3], q[ROBOT_MAX_BODIES][4];          /* q as integrated (norm drifts) */
@@ -89,6 +91,8 @@ typedef struct SpatialFrame {
   double lump_sag[ROBOT_MAX_CABLES];          /* the largest distance of a node from the chord (m) */
   double lump_FB[ROBOT_MAX_CABLES][3];        /* the line's force on B (N, world; its end node's share) */
   double lump_res_max;                        /* the largest |node force - m a| of the state (N) */
+  int lump_at[ROBOT_MAX_CABLES];              /* where lumped cable i's N + 1 nodes start in lump_shape */
+  double lump_shape[SSIM_LUMP_SHAPE][3];      /* the nodes from A to B (m, world) */
   SimStats stats;
   int failed;
 } SpatialFrame;

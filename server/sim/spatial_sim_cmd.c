@@ -94,7 +94,7 @@ void ssim_clear_disturbances(SpatialSim *s) {
 const SpatialFrame *ssim_frame(const SpatialSim *s) { return &s->frame; }
 
 int ssim_start_state(const SpatialSim *s, double *offset_m, double *tau) {
-  if (!s->cat.n_cat) return 0;
+  if (!s->cat.n_cat && !s->lump.n) return 0;
   memcpy(offset_m, s->start_offset, sizeof(double) * (size_t)s->nb);
   memcpy(tau, s->start_tau, sizeof(double) * (size_t)s->def.robot.n_cables);
   return 1;

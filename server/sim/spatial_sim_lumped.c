@@ -217,9 +217,12 @@ void ssim_lumped_frame(SpatialSim *s) {
     f->lump_res_max = 0;
     for (int k = s->ylump; k < s->ny; k++) f->lump_res_max = fmax(f->lump_res_max, fabs(res[k]));
   }
+  int at = 0;
   for (int c = 0; c < l->n; c++) {
     int i = l->cab[c];
-    double pts[LUMPED_MAX_SEG + 1][3];
+    double (*pts)[3] = f->lump_shape + at;
+    f->lump_at[i] = at;
+    at += l->line[c].n + 1;
     slump_nodes(l, &s->d, c, s->y_good, pts);
     f->lump_L0[i] = l->line[c].n * l->l0[c];
     f->lump_TA[i] = l->TA[c];

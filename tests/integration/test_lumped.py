@@ -1,0 +1,117 @@
+"""The LAR on MoorDyn's lumped-mass tethers (issue 22) through the real binary and server: `mmsim
+run` of scenarios/lar-lumped.json is deterministic (run.csv byte-identical twice) with the L0, T_B
+and sag columns of the eight lumped tethers and the summary's cables and start groups; a
+lock-step room of the scenario sends each tether's 21 nodes as its shape in schema-valid frames
+(and the hello names the model and N), and its recording replayed twice is byte-identical and
+equal to the frames."""
+import asyncio
+import csv
+import json
+import math
+import os
+import subprocess
+import tempfile
+
+from mmsim_harness import ROOT, Server, Validator, check, close, connect, hello, mmsim_path, wait_for
+
+V = Validator()
+SC = ROOT / "scenarios" / "lar-lumped.json"
+
+
+def run(args, timeout=300):
+    p = subprocess.run([mmsim_path()] + args, capture_output=True, text=True, timeout=timeout, cwd=str(ROOT))
+    check(p.returncode == 0, f"mmsim {' '.join(args)}: {p.returncode} {p.stderr}")
+    return p
+
+
+def cli_runs(tmp):
+    outs = [os.path.join(tmp, f"run{k}") for k in range(2)]
+    for o in outs:
+        run(["run", "--scenario", str(SC), "--duration", "5", "--out", o])
+    a, b = (open(os.path.join(o, "run.csv"), "rb").read() for o in outs)
+    check(a == b, "two runs of lar-lumped differ")
+    rows = list(csv.DictReader(open(os.path.join(outs[0], "run.csv"))))
+    for k in range(8):
+        check(all(f"{c}_{k}_m" in rows[0] for c in ("L0", "sag")) and f"T_B_{k}_N" in rows[0], f"columns of cable {k}")
+    check(not any(f"L0_{k}_m" in rows[0] for k in range(8, 16)), "no lumped columns for the rigid CPM cables")
+    for r in rows[::50]:
+        for k in range(8):
+            tA, tB, sag, L0 = (float(r[x]) for x in (f"tau{k}_N", f"T_B_{k}_N", f"sag_{k}_m", f"L0_{k}_m"))
+            # the top segment carries the winch's tension plus about the weight of the line below it
+            check(tA < tB < tA + 0.215 * 9.81 * L0, f"t {r['t_s']}: T_A {tA}, T_B {tB}")
+            check(20 < sag < 150 and 1000 < L0 < 1060, f"t {r['t_s']}: sag {sag}, L0 {L0}")
+    s = json.load(open(os.path.join(outs[0], "summary.json")))
+    c, st = s["cables"], s["start"]
+    check(s["status"] == "ok" and 20 < c["sag_max_m"] < 150 and c["slack_fraction"] == 0, f"cables {c}")
+    check(len(st["offset_mm"]) == 2 and 1 < st["offset_mm"][0] < 1000, f"start {st}")
+    print(f"lar-lumped: deterministic, sag max {c['sag_max_m']:.1f} m, T_B max {c['T_B_max_N']:.0f} N, "
+          f"start offset {st['offset_mm'][0]:.1f} mm")
+
+
+async def step(ws, i, dt):
+    await ws.send(json.dumps({"type": "step", "id": i, "dt": dt}))
+    ack = await wait_for(ws, lambda m: m.get("id") == i, 120)
+    check(ack["type"] == "ack", f"step {i}: {ack}")
+    st = await wait_for(ws, lambda m: m.get("id") == i and m["type"] == "state", 120)
+    V.validate(st)
+    return st
+
+
+async def req(ws, msg):
+    await ws.send(json.dumps(msg))
+    r = await wait_for(ws, lambda m: m.get("id") == msg["id"] and m["type"] in ("ack", "error"), 120)
+    check(r["type"] == "ack", f"{msg['type']}: {r}")
+    return r
+
+
+async def room_and_replay(srv, rec):
+    ws = await connect(srv)
+    await hello(ws)
+    r = await req(ws, {"type": "create_room", "id": "cr", "scenario": "lar-lumped", "clock": "lockstep"})
+    await req(ws, {"type": "join_room", "id": "j", "room": r["room"]})
+    h = await wait_for(ws, lambda m: m["type"] == "hello", 30)
+    V.validate(h)
+    check([c.get("model") for c in h["robot"]["cables"]] == ["lumped"] * 8 + [None] * 8, "hello robot models")
+    check(all(c["segments"] == 20 for c in h["robot"]["cables"][:8]), "hello segments")
+    frames = [await step(ws, f"s{i}", 0.1) for i in range(1, 8)]
+    for f in frames:
+        cat = f["cables"]["catenary"]
+        check([c["cable"] for c in cat] == list(range(8)) and all(c.get("model") == "lumped" for c in cat), "lumped entries")
+        for c in cat:
+            k = c["cable"]
+            check(len(c["shape"]) == 21 and math.dist(c["shape"][0], f["cables"]["A"][k]) < 1e-9
+                  and math.dist(c["shape"][-1], f["cables"]["B"][k]) < 1e-9, f"t {f['t']}: cable {k} shape from A to B")
+            mid = c["shape"][10]
+            chord_mid = [(a + b) / 2 for a, b in zip(f["cables"]["A"][k], f["cables"]["B"][k])]
+            check(mid[2] < chord_mid[2] - 20 and c["sag"] > 20 and not c["slack"], f"t {f['t']}: cable {k} hangs below its chord")
+    await req(ws, {"type": "close_room", "id": "x", "room": r["room"]})
+    await close(ws)
+    path = os.path.join(rec, r["room"] + ".jsonl")
+    outs = [os.path.join(rec, f"out{k}") for k in range(2)]
+    for o in outs:
+        run(["run", "--replay", path, "--out", o])
+    a, b = (open(os.path.join(o, "run.csv"), "rb").read() for o in outs)
+    check(a == b, "two replays of the lumped room differ")
+    rows = {round(float(x["t_s"]), 9): x for x in csv.DictReader(open(os.path.join(outs[0], "run.csv")))}
+    matched = [f for f in frames if round(f["t"], 9) in rows]
+    check(len(matched) >= len(frames) - 1, f"replayed rows at {len(matched)} of {len(frames)} frame times")
+    for f in matched:
+        row = rows[round(f["t"], 9)]
+        for c in f["cables"]["catenary"]:
+            k = c["cable"]
+            check(float(f"{float(row[f'T_B_{k}_N']):.9g}") == c["T_B"], f"replay t {f['t']}: T_B_{k} {row[f'T_B_{k}_N']} vs {c['T_B']}")
+    print(f"a lock-step lumped room: {len(frames)} frames with 8 lines of 21 nodes (schema-valid); its recording replayed "
+          f"twice is byte-identical and equal to the {len(matched)} frames it has rows for")
+
+
+def main():
+    with tempfile.TemporaryDirectory(prefix="mmsim-lump-") as tmp:
+        cli_runs(tmp)
+    with tempfile.TemporaryDirectory(prefix="mmsim-lump-rec-") as rec, Server("--record", rec) as srv:
+        asyncio.run(room_and_replay(srv, rec))
+        check(srv.alive(), "server died")
+    print("ok")
+
+
+if __name__ == "__main__":
+    main()
