@@ -5,8 +5,10 @@
 #include "codec/codec.h"
 #include "model/model.h"
 #include "model/spatial.h"
+#include "sim/spatial_lumped.h"
 #include "sim/spatial_plant.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -25,7 +27,8 @@ static const char usage_text[] =
   "dim-3 state: {\"bodies\": [{\"p\", \"q\" (w,x,y,z), \"v\", \"w\", \"a\", \"alpha\"}...], \"tau\": [n],\n"
   "  \"F_ext\": [[fx, fy, fz, mx, my, mz] per body]} (world frame, moments about the CoM);\n"
   "  output keys: cables (A, B, L, Ld, Ldd, model each; a catenary cable also L0, H, V_A, V_B,\n"
-  "  T_A, T_B, F_A, F_B, T_min, slack, sag, K_B, shape), residual (6 per body), W, mass_matrix, bias.\n"
+  "  T_A, T_B, F_A, F_B, T_min, slack, sag, K_B, shape; a lumped cable, relaxed at rest, segments,\n"
+  "  L0, T_A, T_B, F_A, F_B, sag, shape (its N + 1 nodes)), residual (6 per body), W, mass_matrix, bias.\n"
   "other dim-2 robots: {\"q\": [x, y, phi per body], \"qd\", \"qdd\", \"tau\": [n], \"F_ext\": [[fx, fy, mz]\n"
   "  per body]}; the same output keys, over fx, fy, mz per body (3 rows each).\n"
   "exit status: 0 ok, 1 output failed, 2 bad usage or bad input.\n";
@@ -84,6 +87,23 @@ static int print_json(cJSON *o) {
   return rc;
 }
 
+/* lumped cables (issue 22): every line relaxed at rest for the ends of d and the tensions tau,
+ * and the residual with the rigid cables of the plant, the catenaries and the lines' end forces
+ * (their end nodes' inertia with the points' accelerations) */
+static int lumped_at_rest(SpatialLumped *l, const Robot *r, SpatialData *d, const double *tau, const double *F, double *y,
+                          double *tau_rigid, double *res) {
+  for (int k = 0; k < l->nstate; k++) y[k] = NAN;
+  if (slump_relax(l, r, d, tau, NULL, 0, 0.0, 0, y)) return -1;
+  slump_rows(l, d, tau, NULL, 0, 0.0, y, NULL, NULL);
+  for (int i = 0; i < r->n_cables; i++) tau_rigid[i] = r->cable[i].model == ROBOT_CABLE_RIGID ? tau[i] : 0.0;
+  spatial_residual(&l->plant, d, tau_rigid, F, res);
+  SpatialPlant p;
+  splant_init(&p, r);
+  if (p.n_cat && splant_forces(&p, r, d, tau, res)) return -1;
+  slump_wrench(l, d, 1, r, res);
+  return 0;
+}
+
 /* the spatial model at one state: the Newton–Euler residual, and M, h, W of the split form */
 static int model_spatial(const Robot *r, const char *state_path) {
   struct {
@@ -91,6 +111,8 @@ static int model_spatial(const Robot *r, const char *state_path) {
     double tau[ROBOT_MAX_CABLES], F[ROBOT_MAX_DOF], res[ROBOT_MAX_DOF], h[ROBOT_MAX_DOF];
     double M[ROBOT_MAX_DOF * ROBOT_MAX_DOF], W[ROBOT_MAX_DOF * ROBOT_MAX_CABLES];
     SpatialPlant plant;
+    SpatialLumped lump;
+    double y[6 * SLUMP_MAX_NODES], tau_rigid[ROBOT_MAX_CABLES];
   } *w = calloc(1, sizeof *w);
   char err[1024];
   size_t len = 0;
@@ -110,7 +132,17 @@ static int model_spatial(const Robot *r, const char *state_path) {
   /* catenary cables: the residual with Irvine's end forces at the tensions tau (T_A); M, h and
    * W stay the rigid model's (what the controller uses) */
   splant_init(&w->plant, r);
-  if (!w->plant.n_cat) spatial_residual(r, &w->d, w->tau, w->F, w->res);
+  if (slump_init(&w->lump, r, 0, err, sizeof err)) {
+    fprintf(stderr, "mmsim model: %s\n", err);
+    goto done;
+  }
+  if (w->lump.n) {
+    if (lumped_at_rest(&w->lump, r, &w->d, w->tau, w->F, w->y, w->tau_rigid, w->res)) {
+      fprintf(stderr, "mmsim model: cables[%d]: the lumped line found no rest at this state\n", w->lump.relax_fail - 1);
+      rc = 1;
+      goto done;
+    }
+  } else if (!w->plant.n_cat) spatial_residual(r, &w->d, w->tau, w->F, w->res);
   else if (splant_residual(&w->plant, r, &w->d, w->tau, w->F, w->res)) {
     fprintf(stderr, "mmsim model: cables[%d]: the catenary did not solve at this state\n", w->plant.bad);
     rc = 1;
@@ -122,6 +154,16 @@ static int model_spatial(const Robot *r, const char *state_path) {
   if (o && codec_catenary_eval_add(o, r, &w->d, w->plant.sol)) {
     cJSON_Delete(o);
     o = NULL;
+  }
+  for (int c = 0; o && c < w->lump.n; c++) {
+    double pts[LUMPED_MAX_SEG + 1][3];
+    int i = w->lump.cab[c];
+    slump_nodes(&w->lump, &w->d, c, w->y, pts);
+    if (codec_lumped_eval_add(o, r, i, w->lump.line[c].n * w->lump.l0[c], w->lump.TA[c], w->lump.TB[c], w->lump.FA[c],
+                              w->lump.FB[c], lumped_sag(w->lump.line[c].n, (const double (*)[3])pts), (const double (*)[3])pts)) {
+      cJSON_Delete(o);
+      o = NULL;
+    }
   }
   rc = print_json(o);
 done:

@@ -96,3 +96,23 @@ void codec_put_catenary_frame(Out *o, const Robot *r, const SpatialFrame *f) {
   }
   put(o, "]", 1);
 }
+
+int codec_lumped_eval_add(cJSON *eval, const Robot *r, int i, double L0, double T_A, double T_B, const double F_A[3],
+                          const double F_B[3], double sag, const double (*pts)[3]) {
+  cJSON *c = cJSON_GetArrayItem(cJSON_GetObjectItemCaseSensitive(eval, "cables"), i);
+  cJSON *m = c ? cJSON_GetObjectItemCaseSensitive(c, "model") : NULL;
+  if (!c) return -1;
+  if (m) cJSON_DeleteItemFromObjectCaseSensitive(c, "model");
+  cJSON *shape = cJSON_CreateArray();
+  for (int k = 0; shape && k <= r->cable[i].segments; k++)
+    if (!cJSON_AddItemToArray(shape, cJSON_CreateDoubleArray(pts[k], 3))) {
+      cJSON_Delete(shape);
+      shape = NULL;
+    }
+  int ok = cJSON_AddStringToObject(c, "model", "lumped") && cJSON_AddNumberToObject(c, "segments", r->cable[i].segments) &&
+           cJSON_AddNumberToObject(c, "L0", L0) && cJSON_AddNumberToObject(c, "T_A", T_A) &&
+           cJSON_AddNumberToObject(c, "T_B", T_B) && cJSON_AddItemToObject(c, "F_A", cJSON_CreateDoubleArray(F_A, 3)) &&
+           cJSON_AddItemToObject(c, "F_B", cJSON_CreateDoubleArray(F_B, 3)) && cJSON_AddNumberToObject(c, "sag", sag) &&
+           shape && cJSON_AddItemToObject(c, "shape", shape);
+  return ok ? 0 : -1;
+}

@@ -197,6 +197,12 @@ cJSON *codec_spatial_eval_to_json(const Robot *r, const SpatialData *d, const do
  * "F_B" (world), "T_min", "slack", "sag", "K_B" (3 rows, dF_B/dB at fixed L0, N/m) and "shape"
  * (17 world points at s = k L0 / 16). 0 ok, -1 out of memory. */
 int codec_catenary_eval_add(cJSON *eval, const Robot *r, const SpatialData *d, const CatenarySol *sol);
+/* Cable i of such an evaluation as a lumped line at rest (issue 22): "model": "lumped",
+ * "segments", "L0" (N l0), "T_A", "T_B" (first and last segments' tensions), "F_A", "F_B" (the
+ * line's forces on A and B, their end nodes' weights included), "sag" and "shape" (the N + 1
+ * nodes pts from A to B). */
+int codec_lumped_eval_add(cJSON *eval, const Robot *r, int i, double L0, double T_A, double T_B, const double F_A[3],
+                          const double F_B[3], double sag, const double (*pts)[3]);
 
 /* ---- spatial scenarios (spatial_scenario_json.c) -----------------------------------------
  * docs/scenario.md, "Spatial scenarios": {"name", "description", "robot": FILE (dim 3, or a

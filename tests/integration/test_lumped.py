@@ -1,6 +1,7 @@
 """The LAR on MoorDyn's lumped-mass tethers (issue 22) through the real binary and server: `mmsim
 run` of scenarios/lar-lumped.json is deterministic (run.csv byte-identical twice) with the L0, T_B
-and sag columns of the eight lumped tethers and the summary's cables and start groups; a
+and sag columns of the eight lumped tethers and the summary's cables and start groups; `mmsim
+model --robot` relaxes each line (forces balance the weight, 21 nodes from A to B); a
 lock-step room of the scenario sends each tether's 21 nodes as its shape in schema-valid frames
 (and the hello names the model and N), and its recording replayed twice is byte-identical and
 equal to the frames."""
@@ -46,6 +47,28 @@ def cli_runs(tmp):
     check(len(st["offset_mm"]) == 2 and 1 < st["offset_mm"][0] < 1000, f"start {st}")
     print(f"lar-lumped: deterministic, sag max {c['sag_max_m']:.1f} m, T_B max {c['T_B_max_N']:.0f} N, "
           f"start offset {st['offset_mm'][0]:.1f} mm")
+
+
+def cli_model(tmp):
+    state = {"bodies": [{"p": [0, 0, 500], "q": [1, 0, 0, 0]}, {"p": [0, 0, 485], "q": [1, 0, 0, 0]}],
+             "tau": [5000] * 8 + [800] * 8}
+    path = os.path.join(tmp, "state.json")
+    json.dump(state, open(path, "w"))
+    o = json.loads(run(["model", "--robot", str(ROOT / "robots" / "lar-lumped.json"), "--state", path]).stdout)
+    c_ = json.loads(run(["model", "--robot", str(ROOT / "robots" / "lar-catenary.json"), "--state", path]).stdout)
+    for i, c in enumerate(o["cables"]):
+        check(c["model"] == ("lumped" if i < 8 else "rigid"), f"cables[{i}].model {c['model']}")
+        if i >= 8:
+            continue
+        w = 0.215 * 9.81
+        s = [c["F_A"][k] + c["F_B"][k] + (w * c["L0"] if k == 2 else 0) for k in range(3)]
+        check(max(abs(x) for x in s) < 1e-6 * c["T_A"], f"cables[{i}]: F_A + F_B + weight = {s}")
+        check(abs(c["T_A"] - 5000) < 1e-6 and c["segments"] == 20 and len(c["shape"]) == 21, f"cables[{i}] T_A {c['T_A']}")
+        check(math.dist(c["shape"][0], c["A"]) < 1e-9 and math.dist(c["shape"][-1], c["B"]) < 1e-9, f"cables[{i}] shape")
+        fb, fc = c["F_B"], c_["cables"][i]["F_B"]
+        check(math.dist(fb, fc) < 0.01 * math.hypot(*fc), f"cables[{i}]: F_B {fb} against the catenary's {fc}")
+    print("mmsim model --robot lar-lumped: each relaxed line's forces balance its weight, T_A = tau, 21 nodes, "
+          "F_B within 1 % of the catenary's for the same tau")
 
 
 async def step(ws, i, dt):
@@ -107,6 +130,7 @@ async def room_and_replay(srv, rec):
 def main():
     with tempfile.TemporaryDirectory(prefix="mmsim-lump-") as tmp:
         cli_runs(tmp)
+        cli_model(tmp)
     with tempfile.TemporaryDirectory(prefix="mmsim-lump-rec-") as rec, Server("--record", rec) as srv:
         asyncio.run(room_and_replay(srv, rec))
         check(srv.alive(), "server died")
