@@ -7,7 +7,9 @@
  *     k-1..k+1 of its line, node 1 all of its line (the winch's l0), so 6 colours for node 1 and
  *     18 for the rest, every line at once; the body rows of a node column follow from the change
  *     of its line's end forces (their wrenches), line by line.
- * 24 line evaluations and 13 n_bodies + n_winches residuals per Jacobian, whatever N. */
+ * 24 line evaluations and 13 n_bodies + n_winches residuals per Jacobian, whatever N. KLU orders
+ * by AMD on A + A^T (its ordering 0): against its default COLAMD the LAR on lumped tethers ran
+ * 1.3-1.4x faster here (mmsim run, 0.44-0.50 s against 0.61-0.66 s, one load). */
 #include "sim/spatial_sim_impl.h"
 
 #include <math.h>
@@ -104,7 +106,7 @@ int ssim_lumped_linsol(SpatialSim *s) {
   s->A = SUNSparseMatrix(s->ny, s->ny, J->nnz, CSC_MAT, s->ctx);
   if (!s->A) return -1;
   s->LS = SUNLinSol_KLU(s->yy, s->A, s->ctx);
-  return s->LS ? 0 : -1;
+  return s->LS && SUNLinSol_KLUSetOrdering(s->LS, 0) == 0 ? 0 : -1;
 }
 
 void ssim_lumped_free(SpatialSim *s) {
