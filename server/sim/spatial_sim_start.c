@@ -4,6 +4,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 void  ssim_fill_stats(SpatialSim *s);
@@ -43,6 +44,37 @@ static int static_rows(void *user, const double *x, double *fx) {
   return 0;
 }
 
+/* the start's Newton on the catenary twin of a robot with lumped cables (each lumped cable the
+ * catenary of its EA, weight and wind): where the lumped lines' own Newton fails (a slack line
+ * at its fold in a strong wind) the smooth catenary finds the pose; the lines are then relaxed
+ * there (issue 22: at rest a lumped line is its catenary to 0.13 % at N = 20) */
+static int twin_newton(SpatialSim *s, int nr, double *x, const double *h, double ftol) {
+  static const double zero[ROBOT_MAX_DOF];
+  Robot *keep = malloc(sizeof *keep);
+  SpatialPlant *cat = malloc(sizeof *cat);
+  if (!keep || !cat) {
+    free(keep);
+    free(cat);
+    return -1;
+  }
+  *keep = s->def.robot;
+  *cat = s->cat;
+  int n_lump = s->lump.n;
+  for (int i = 0; i < s->def.robot.n_cables; i++)
+    if (s->def.robot.cable[i].model == ROBOT_CABLE_LUMPED) s->def.robot.cable[i].model = ROBOT_CABLE_CATENARY;
+  splant_init(&s->cat, &s->def.robot);
+  s->lump.n = 0;
+  memcpy(x, zero, sizeof(double) * (size_t)nr);
+  int rc = splant_newton(nr, x, h, ftol, static_rows, s);
+  s->def.robot = *keep;
+  s->cat = *cat;
+  s->lump.n = n_lump;
+  s->kin_ok = 0;
+  free(keep);
+  free(cat);
+  return rc;
+}
+
 /* the state of t = 0: at rest on the trajectory; with catenary cables at the pose near it where
  * the controller and the real cables balance the loads of t = 0 (issue 21) */
 static int start_pose(SpatialSim *s, char *err, size_t errlen) {
@@ -68,7 +100,7 @@ static int start_pose(SpatialSim *s, char *err, size_t errlen) {
     return snprintf(err, errlen, "start: the controller failed at the desired pose"), -1;
   }
   for (int j = 0; j < s->nb; j++) scale = fmax(scale, s->def.robot.body[j].mass * 10.0);
-  if (splant_newton(nr, x, h, 1e-9 * scale, static_rows, s))
+  if (splant_newton(nr, x, h, 1e-9 * scale, static_rows, s) && (!s->lump.n || twin_newton(s, nr, x, h, 1e-9 * scale)))
     return snprintf(err, errlen, "start: no equilibrium of the closed loop near the desired pose of t = 0 (Newton)"), -1;
   double dx[ROBOT_MAX_DOF] = {0};
   for (int k = 0; k < nr; k++) dx[s->rows[k]] = x[k];
