@@ -173,6 +173,34 @@ export async function spatialUnitTests({ browser, URL_, root }) {
       assert(errors.length === 0, `page errors: ${JSON.stringify(errors)}`);
       return `8 curves of 17 points; the side view shows each middle ≥ ${lowest.toFixed(1)} px below its chord; a slack tether flagged`;
     });
+
+    await test('lumped-mass tethers (protocol/examples/state_spatial_lumped.json): each line drawn through its 21 nodes, hanging below its chord', async () => {
+      const lumRobot = JSON.parse(fs.readFileSync(path.join(root, 'robots/lar-lumped.json'), 'utf8'));
+      delete lumRobot.description;
+      const lumFrame = JSON.parse(fs.readFileSync(path.join(root, 'protocol/examples/state_spatial_lumped.json'), 'utf8'));
+      const s = await p.evaluate(({ robot, frame }) => {
+        const { Camera, SpatialView } = window.__sp;
+        const cam = new Camera();
+        const v = new SpatialView(document.getElementById('sp-test'), cam, 'whole');
+        cam.setView('side');
+        v.resize();
+        v.draw({ robot }, frame);
+        return { projected: v.projected, summary: v.summary };
+      }, { robot: lumRobot, frame: lumFrame });
+      const curves = s.projected.curves.filter((c) => c);
+      assert(curves.length === 8 && curves.every((c) => c.length === 21), `side view: ${curves.length} curves of ${curves.map((c) => c.length)} points`);
+      let lowest = Infinity;
+      for (let i = 0; i < 8; i++) {
+        const c = s.projected.curves[i], A = s.projected.A[i], B = s.projected.B[i];
+        assert(Math.hypot(c[0][0] - A[0], c[0][1] - A[1]) < 0.5 && Math.hypot(c[20][0] - B[0], c[20][1] - B[1]) < 0.5, `line ${i} does not run from A to B`);
+        const drop = c[10][1] - 0.5 * (A[1] + B[1]);
+        assert(drop > 1, `side view: line ${i}'s middle node is only ${drop.toFixed(2)} px below its chord`);
+        lowest = Math.min(lowest, drop);
+      }
+      assert(/Sag /.test(s.summary), `summary "${s.summary.slice(-120)}"`);
+      assert(errors.length === 0, `page errors: ${JSON.stringify(errors)}`);
+      return `8 lines of 21 nodes; each middle node ≥ ${lowest.toFixed(1)} px below its chord`;
+    });
   } finally {
     await ctx.close();
   }
