@@ -25,7 +25,9 @@ MPI_LIBS = $(shell pkg-config --libs ompi-c 2>/dev/null)
 GLPK_LIBS := -lglpk
 # NLopt (no .pc file used): the optimizer of mmsim tune, only server/cli/tune_opt.c includes it
 NLOPT_LIBS := -lnlopt
-CFLAGS_ALL = $(WARN) $(OPT) -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -Iserver -I/usr/include/suitesparse $(PKG_CFLAGS) $(EXTRA_CFLAGS)
+# sunlinsol_klu.h includes <klu.h> from SuiteSparse's folder (libsuitesparse-dev; no .pc file)
+KLU_CFLAGS := -I/usr/include/suitesparse
+CFLAGS_ALL = $(WARN) $(OPT) -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -Iserver $(KLU_CFLAGS) $(PKG_CFLAGS) $(EXTRA_CFLAGS)
 LDLIBS_ALL = $(SUNDIALS_LIBS) $(GLPK_LIBS) $(PKG_LIBS) -lm $(EXTRA_LDFLAGS)
 
 # Open MPI refuses to run as root (CI, containers) unless both switches are set; mpirun's
@@ -154,7 +156,7 @@ report: build
 
 $(FUZZ_DIR)/%.o: %.c
 	@mkdir -p $(dir $@)
-	clang $(FUZZ_FLAGS) $(PKG_CFLAGS) -MMD -MP -c $< -o $@
+	clang $(FUZZ_FLAGS) $(KLU_CFLAGS) $(PKG_CFLAGS) -MMD -MP -c $< -o $@
 
 $(FUZZ_DIR)/fuzz_%: tests/fuzz/fuzz_%.c $(FUZZ_OBJ)
 	clang $(FUZZ_FLAGS) -fsanitize=fuzzer $(PKG_CFLAGS) -o $@ $< $(FUZZ_OBJ) $(SUNDIALS_LIBS) $(GLPK_LIBS) $(PKG_LIBS) -lm
