@@ -18,7 +18,7 @@ void srunner_acc_init(Acc *a, const SpatialSim *sim) {
   memset(a, 0, sizeof *a);
   a->tau_min[0] = a->tau_min[1] = INFINITY;
   if (ssim_start_state(sim, a->start_offset_mm, a->start_tau_N)) {
-    a->n_cat = ssim_frame(sim)->n_cat;
+    a->n_cat = ssim_frame(sim)->n_cat + ssim_frame(sim)->n_lump;
     for (int j = 0; j < ROBOT_MAX_BODIES; j++) a->start_offset_mm[j] *= 1e3;
   }
 }
@@ -54,6 +54,11 @@ void srunner_acc_sample(Acc *a, const Robot *r, const SpatialFrame *fr) {
   if (!a->n_cat) return;
   int slack = 0;
   for (int i = 0; i < r->n_cables; i++) {
+    if (r->cable[i].model == ROBOT_CABLE_LUMPED) {   /* issue 22: slack is a segment at zero */
+      a->sag_max_m = fmax(a->sag_max_m, fr->lump_sag[i]);
+      a->T_B_max_N = fmax(a->T_B_max_N, fr->lump_TB[i]);
+      slack |= !(fr->lump_TA[i] > 0) || !(fr->lump_TB[i] > 0);
+    }
     if (r->cable[i].model != ROBOT_CABLE_CATENARY) continue;
     a->sag_max_m = fmax(a->sag_max_m, catenary_sag(&fr->cat[i]));
     a->T_B_max_N = fmax(a->T_B_max_N, fr->cat[i].T_B);

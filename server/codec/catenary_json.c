@@ -48,11 +48,33 @@ int codec_catenary_eval_add(cJSON *eval, const Robot *r, const SpatialData *d, c
   return 0;
 }
 
+/* a lumped cable's entry: its N + 1 nodes as the shape (issue 22) */
+static void put_lumped(Out *o, const Robot *r, const SpatialFrame *f, int i) {
+  putf(o, "{\"cable\":%d,\"model\":\"lumped\",\"shape\":[", i);
+  for (int k = 0; k <= r->cable[i].segments; k++) {
+    if (k) put(o, ",", 1);
+    put_nums(o, f->lump_shape[f->lump_at[i] + k], 3, 1.0);
+  }
+  puts_(o, "],\"sag\":");
+  put_num(o, f->lump_sag[i]);
+  puts_(o, ",\"T_B\":");
+  put_num(o, f->lump_TB[i]);
+  puts_(o, ",\"L0\":");
+  put_num(o, f->lump_L0[i]);
+  putf(o, ",\"slack\":%s}", f->lump_TA[i] > 0 && f->lump_TB[i] > 0 ? "false" : "true");
+}
+
 void codec_put_catenary_frame(Out *o, const Robot *r, const SpatialFrame *f) {
   int first = 1;
-  if (!f->n_cat) return;
+  if (!f->n_cat && !f->n_lump) return;
   puts_(o, ",\"catenary\":[");
   for (int i = 0; i < r->n_cables; i++) {
+    if (r->cable[i].model == ROBOT_CABLE_LUMPED) {
+      if (!first) put(o, ",", 1);
+      first = 0;
+      put_lumped(o, r, f, i);
+      continue;
+    }
     if (r->cable[i].model != ROBOT_CABLE_CATENARY) continue;
     const CatenarySol *s = &f->cat[i];
     double ex[3], ez[3], x, z, pts[CATENARY_SHAPE_POINTS][3];
@@ -73,4 +95,24 @@ void codec_put_catenary_frame(Out *o, const Robot *r, const SpatialFrame *f) {
     putf(o, ",\"slack\":%s}", s->slack ? "true" : "false");
   }
   put(o, "]", 1);
+}
+
+int codec_lumped_eval_add(cJSON *eval, const Robot *r, int i, double L0, double T_A, double T_B, const double F_A[3],
+                          const double F_B[3], double sag, const double (*pts)[3]) {
+  cJSON *c = cJSON_GetArrayItem(cJSON_GetObjectItemCaseSensitive(eval, "cables"), i);
+  cJSON *m = c ? cJSON_GetObjectItemCaseSensitive(c, "model") : NULL;
+  if (!c) return -1;
+  if (m) cJSON_DeleteItemFromObjectCaseSensitive(c, "model");
+  cJSON *shape = cJSON_CreateArray();
+  for (int k = 0; shape && k <= r->cable[i].segments; k++)
+    if (!cJSON_AddItemToArray(shape, cJSON_CreateDoubleArray(pts[k], 3))) {
+      cJSON_Delete(shape);
+      shape = NULL;
+    }
+  int ok = cJSON_AddStringToObject(c, "model", "lumped") && cJSON_AddNumberToObject(c, "segments", r->cable[i].segments) &&
+           cJSON_AddNumberToObject(c, "L0", L0) && cJSON_AddNumberToObject(c, "T_A", T_A) &&
+           cJSON_AddNumberToObject(c, "T_B", T_B) && cJSON_AddItemToObject(c, "F_A", cJSON_CreateDoubleArray(F_A, 3)) &&
+           cJSON_AddItemToObject(c, "F_B", cJSON_CreateDoubleArray(F_B, 3)) && cJSON_AddNumberToObject(c, "sag", sag) &&
+           shape && cJSON_AddItemToObject(c, "shape", shape);
+  return ok ? 0 : -1;
 }

@@ -63,6 +63,6 @@ int ssim_residual(SpatialSim *s, double t, const double *y, const double *yp, do
 }
 
 int ssim_use_jacobian(SpatialSim *s, int structured) {
-  if (!s->cat.n_cat) return 0;
+  if (!s->cat.n_cat || s->lump.n) return 0;   /* lumped cables: their sparse Jacobian (spatial_sim_lumped.c) */
   return IDASetJacFn(s->ida, structured ? jac_fn : NULL) == IDA_SUCCESS ? 0 : -1;
 }

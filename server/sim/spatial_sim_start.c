@@ -4,6 +4,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 void  ssim_fill_stats(SpatialSim *s);
@@ -22,8 +23,9 @@ static void moved_state(const SpatialSim *s, int j, const double *dx, double *yj
  * pose of t = 0), at rest, with the controller's tensions */
 static int static_rows(void *user, const double *x, double *fx) {
   SpatialSim *s = user;
-  double y[NYB3 * ROBOT_MAX_BODIES + ROBOT_MAX_CABLES] = {0}, ydot[NYB3 * ROBOT_MAX_BODIES + ROBOT_MAX_CABLES] = {0};
-  double res[NYB3 * ROBOT_MAX_BODIES + ROBOT_MAX_CABLES];
+  double *y = s->ys, *ydot = s->yds, *res = s->rs;
+  memset(y, 0, sizeof(double) * (size_t)s->ny);
+  memset(ydot, 0, sizeof(double) * (size_t)s->ny);
   int nr = s->ndof * s->nb;
   double dx[ROBOT_MAX_DOF] = {0};
   for (int k = 0; k < nr; k++) dx[s->rows[k]] = x[k];
@@ -32,31 +34,73 @@ static int static_rows(void *user, const double *x, double *fx) {
     if (ssim_control_at(s, 0.0, y)) return 1;
     for (int k = 0; k < s->nw; k++) y[s->nyb * s->nb + k] = s->co.tau[s->wcab[k]];
   }
+  if (s->lump.n) {   /* the lumped lines at rest for these ends and tensions, from the last ones */
+    if (ssim_control_at(s, 0.0, y)) return 1;
+    if (slump_relax(&s->lump, &s->def.robot, &s->d, s->tau_app, s->def.dist, s->def.n_dist, 0.0, 1, s->y_good)) return 1;
+    memcpy(y + s->ylump, s->y_good + s->ylump, sizeof(double) * (size_t)s->lump.nstate);
+  }
   if (ssim_eval(s, 0.0, y, ydot, res)) return 1;
   for (int k = 0; k < nr; k++) fx[k] = res[s->nyb * (k / s->ndof) + s->npose + k % s->ndof];
   return 0;
 }
 
+/* the start's Newton on the catenary twin of a robot with lumped cables (each lumped cable the
+ * catenary of its EA, weight and wind): where the lumped lines' own Newton fails (a slack line
+ * at its fold in a strong wind) the smooth catenary finds the pose; the lines are then relaxed
+ * there (issue 22: at rest a lumped line is its catenary to 0.13 % at N = 20) */
+static int twin_newton(SpatialSim *s, int nr, double *x, const double *h, double ftol) {
+  static const double zero[ROBOT_MAX_DOF];
+  Robot *keep = malloc(sizeof *keep);
+  SpatialPlant *cat = malloc(sizeof *cat);
+  if (!keep || !cat) {
+    free(keep);
+    free(cat);
+    return -1;
+  }
+  *keep = s->def.robot;
+  *cat = s->cat;
+  int n_lump = s->lump.n;
+  for (int i = 0; i < s->def.robot.n_cables; i++)
+    if (s->def.robot.cable[i].model == ROBOT_CABLE_LUMPED) s->def.robot.cable[i].model = ROBOT_CABLE_CATENARY;
+  splant_init(&s->cat, &s->def.robot);
+  s->lump.n = 0;
+  memcpy(x, zero, sizeof(double) * (size_t)nr);
+  int rc = splant_newton(nr, x, h, ftol, static_rows, s);
+  s->def.robot = *keep;
+  s->cat = *cat;
+  s->lump.n = n_lump;
+  s->kin_ok = 0;
+  free(keep);
+  free(cat);
+  return rc;
+}
+
 /* the state of t = 0: at rest on the trajectory; with catenary cables at the pose near it where
  * the controller and the real cables balance the loads of t = 0 (issue 21) */
-int ssim_start_pose(SpatialSim *s, char *err, size_t errlen) {
+static int start_pose(SpatialSim *s, char *err, size_t errlen) {
   ssim_desired(&s->def, 0.0, &s->target);
-  memset(s->y_good, 0, sizeof s->y_good);
+  memset(s->y_good, 0, sizeof(double) * (size_t)s->ny);
   for (int j = 0; j < s->nb; j++) ssim_rest_state(s, s->target.p[j], s->target.q[j], s->y_good + s->nyb * j);
   s->dist_t = NAN;
   s->cat_fail = 0;
   s->cat.warm = 0;
   s->cat.iters_max = 0;
-  if (!s->cat.n_cat) return 0;
+  s->lump.relax_fail = 0;
+  s->lump.starting = 1;
+  memset(s->lump.floor, 0, sizeof s->lump.floor);
+  for (int k = s->ylump; k < s->ylump + s->lump.nstate; k++) s->y_good[k] = NAN;   /* the catenaries start the relaxation */
+  if (!s->cat.n_cat && !s->lump.n) return 0;
   int nr = s->ndof * s->nb;
   double x[ROBOT_MAX_DOF] = {0}, h[ROBOT_MAX_DOF], f[ROBOT_MAX_DOF], scale = 0.0;
   for (int k = 0; k < nr; k++) h[k] = s->rows[k] % 6 < 3 ? 1e-6 : 1e-8;
   if (static_rows(s, x, f)) {
     if (s->cat_fail) return snprintf(err, errlen, "start: the catenary of cables[%d] did not solve", s->cat_fail - 1), -1;
+    if (s->lump.relax_fail)
+      return snprintf(err, errlen, "start: the lumped line of cables[%d] found no rest", s->lump.relax_fail - 1), -1;
     return snprintf(err, errlen, "start: the controller failed at the desired pose"), -1;
   }
   for (int j = 0; j < s->nb; j++) scale = fmax(scale, s->def.robot.body[j].mass * 10.0);
-  if (splant_newton(nr, x, h, 1e-9 * scale, static_rows, s))
+  if (splant_newton(nr, x, h, 1e-9 * scale, static_rows, s) && (!s->lump.n || twin_newton(s, nr, x, h, 1e-9 * scale)))
     return snprintf(err, errlen, "start: no equilibrium of the closed loop near the desired pose of t = 0 (Newton)"), -1;
   double dx[ROBOT_MAX_DOF] = {0};
   for (int k = 0; k < nr; k++) dx[s->rows[k]] = x[k];
@@ -67,4 +111,10 @@ int ssim_start_pose(SpatialSim *s, char *err, size_t errlen) {
   static_rows(s, x, f);
   memcpy(s->start_tau, s->co.tau, sizeof s->start_tau);
   return 0;
+}
+
+int ssim_start_pose(SpatialSim *s, char *err, size_t errlen) {
+  int rc = start_pose(s, err, errlen);
+  s->lump.starting = 0;   /* from t = 0 a slack line's winch pays out freely */
+  return rc;
 }
