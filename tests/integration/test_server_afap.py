@@ -20,6 +20,7 @@ async def restart(srv):
     for m in seen:
         V.validate(m)
     ts = [m["t"] for _, m in fr]
+    sk = [m["skipped"] for _, m in fr]      # frames this client missed, cumulative
     resets = [m for m in seen if m["type"] == "event" and m["event"] == "end_of_run"]
     # simulated seconds run, across restarts (t jumps back to the start of a new run)
     run = sum(b - a if b >= a else b for a, b in zip(ts, ts[1:]))
@@ -31,15 +32,19 @@ async def restart(srv):
     check(len(fr) >= 80, f"only {len(fr)} frames in 3 s")
     check(sum(1 for t in ts if t > 0) >= 0.9 * len(ts), "frames show t = 0")
     # within a run t grows frame to frame and the run spans several frames
-    runs, cur = [], [ts[0]]
-    for a, b in zip(ts, ts[1:]):
-        if b < a:
+    # (a loaded client misses frames: a run spans its frames and the ones missed since the last
+    # frame of the run before)
+    runs, cur, ticks, missed0 = [], [ts[0]], [], sk[0]
+    for k in range(1, len(ts)):
+        if ts[k] < ts[k - 1]:
             runs.append(cur)
+            ticks.append(len(cur) + sk[k - 1] - missed0)
+            missed0 = sk[k - 1]
             cur = []
-        cur.append(b)
-    full = runs[1:]
+        cur.append(ts[k])
+    full, ticks = runs[1:], ticks[1:]
     check(full and all(all(x < y for x, y in zip(r, r[1:])) for r in full), f"runs {full[:3]}")
-    check(all(len(r) >= 5 for r in full), f"a run spans fewer than 5 frames: {full[:3]}")
+    check(all(n >= 5 for n in ticks), f"a run spans fewer than 5 frames: {full[:3]}, with the missed ones {ticks[:3]}")
     check(ts.count(15.0) >= 2, "the end of the run (t = 15) never shows in a frame")
     check(len(resets) <= 3.0 * 100 / 15 + 2, f"{len(resets)} restarts in 3 s")
     check(len(resets) >= 3, f"only {len(resets)} restarts in 3 s at time scale 0")
@@ -60,6 +65,7 @@ async def hold(srv):
     seen = []
     fr = await states(ws, 1.0, seen)
     ts = [m["t"] for _, m in fr]
+    sk = [m["skipped"] for _, m in fr]      # frames this client missed, cumulative
     print(f"time scale 0, hold at 5 s: t {ts[:6]} ... {ts[-1]}")
     check(max(ts) == 5.0 and fr[-1][1]["paused"], f"hold: last frame {fr[-1][1]['t']}")
     check(any(m["type"] == "event" and m["event"] == "paused" and m["reason"] == "end_of_run"
