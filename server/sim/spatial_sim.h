@@ -84,7 +84,8 @@ typedef struct SpatialFrame {
                                                  its load per length q (N/m, sim/wind.h) */
   int cat_iterations_max;                     /* the largest Newton count of a catenary solve so far */
   long cat_solves;                            /* residual evaluations that solved the catenaries (since
-                                                 the last restart; IDA's Jacobian columns do not) */
+                                                 the last restart; not the Jacobian's columns, which
+                                                 solve only cables slack at its state) */
   SimStats stats;
   int failed;
 } SpatialFrame;
