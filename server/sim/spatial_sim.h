@@ -100,7 +100,8 @@ typedef struct SpatialFrame {
                                                  its load per length q (N/m, sim/wind.h) */
   int cat_iterations_max;                     /* the largest Newton count of a catenary solve so far */
   long cat_solves;                            /* residual evaluations that solved the catenaries (since
-                                                 the last restart; IDA's Jacobian columns do not) */
+                                                 the last restart; not the Jacobian's columns, which
+                                                 solve only cables slack at its state) */
   int n_lump;                                 /* lumped-mass cables of the robot (0: none; lump_* unused) */
   double lump_L0[ROBOT_MAX_CABLES];           /* their unstretched lengths N l0 (m), the others 0 */
   double lump_TA[ROBOT_MAX_CABLES], lump_TB[ROBOT_MAX_CABLES];   /* first and last segments' tensions (N) */
