@@ -2,7 +2,8 @@
 // force as rows of every body; two rows typed for one body (t = 0 holding its pose, t = 1 the
 // pose moved) go out as the body-named set_trajectory, are acknowledged and followed (the frames'
 // desired pose of that body reaches the typed one; another body's holds still); a bad time and a bad
-// rotation are refused by the server and the inputs its error names are marked.
+// rotation are refused by the server and the inputs its error names are marked; Load current then
+// shows the trajectory sent.
 import { assert, waitFor, sleep, text } from './harness.mjs';
 
 /** Run the editor on page p in the room it is in; body: the body to move (its index j). */
@@ -64,5 +65,14 @@ export async function editorMoves(p, { body, j, loadRows, move, rot, badRot }) {
   const e2 = await waitFor(async () => { const t = await text(p, '#traj-msg'); return /rotation_deg/.test(t) ? t : null; }, 3000, 'the error names rotation_deg');
   assert((await cell(1, `r${rot.length - 1}`).getAttribute('aria-invalid')) === 'true' && (await cell(1, 'p0').getAttribute('aria-invalid')) === null,
     'the rotation inputs are not marked (or the position is)');
+  // Load current now shows the trajectory sent: every body at both waypoints, the moved pose in it
+  await p.click('#btn-traj-load');
+  const back = await waitFor(async () => {
+    const rs = await p.evaluate(() => [...document.querySelectorAll('#traj-rows tr')].map((tr) => ({
+      body: tr.querySelector('[data-key="body"]').value, x: Number(tr.querySelector('[data-key="p0"]').value) })));
+    return rs.length === 2 * bodies.length ? rs : null;
+  }, 3000, `Load current gives ${2 * bodies.length} rows`);
+  assert(back.some((r) => r.body === body && Math.abs(r.x - target[0]) <= 1e-6 * Math.max(1, Math.abs(target[0]))),
+    `the loaded rows ${JSON.stringify(back)} lack ${body} at x = ${target[0]}`);
   return `columns ${heads.join(' ')}; bodies ${bodies.join(', ')}; ${body} to ${target.map((v) => +v.toFixed(4)).join(', ')}; errors "${e1}", "${e2}"`;
 }

@@ -18,7 +18,7 @@ export class TrajectoryEditor {
     this.body = $('traj-rows');
     this.groups = [];   // waypoint i of the last message: its rows
     $('btn-traj-add').addEventListener('click', () => this.addRow());
-    $('btn-traj-load').addEventListener('click', () => this.load(this.current()));
+    $('btn-traj-load').addEventListener('click', () => this.current().then((rows) => this.load(rows)));
     $('traj-form').addEventListener('submit', (e) => { e.preventDefault(); this.send(); });
     this.body.addEventListener('input', (e) => e.target.removeAttribute('aria-invalid'));
   }
@@ -50,9 +50,18 @@ export class TrajectoryEditor {
     this.body.textContent = '';
   }
 
-  /** The trajectory in force as rows {t, body, p, rot}: every body at every waypoint. */
-  current() {
-    const sc = this.state.hello && this.state.hello.scenario;
+  /** The trajectory in force as rows {t, body, p, rot}: every body at every waypoint; a spatial
+   * room's from its get_scenario (the hello holds its first and last waypoint only). */
+  async current() {
+    let sc = this.state.hello && this.state.hello.scenario;
+    if (this.state.hello && isSpatial(this.state.hello)) {
+      try {
+        const r = await this.controls.conn.request({ type: 'get_scenario' });
+        sc = { waypoints: r.scenario.trajectory.waypoints, trajectory: r.scenario.trajectory };
+      } catch (e) {
+        $('traj-msg').textContent = `could not read the trajectory in force: ${e.message || e}`;
+      }
+    }
     if (!sc) return [];
     const rows = [];
     const ws = Array.isArray(sc.waypoints) ? sc.waypoints : [];
