@@ -9,9 +9,11 @@ import { assert, waitFor, sleep, text } from './harness.mjs';
 /** Run the editor on page p in the room it is in; body: the body to move (its index j). */
 export async function editorMoves(p, { body, j, loadRows, move, rot, badRot }) {
   await p.locator('#panel-traj').scrollIntoViewIfNeeded();
-  await p.click('#btn-traj-load');
-  const n = await p.locator('#traj-rows tr').count();
-  assert(n === loadRows, `Load current gives ${n} rows, expected ${loadRows} (every body at every waypoint)`);
+  const before = await p.locator('#traj-rows tr').count();
+  await p.evaluate(() => { document.getElementById('traj-rows').textContent = ''; });   // to see the load land
+  await p.click('#btn-traj-load');   // a spatial room's trajectory comes by get_scenario: wait for it
+  const n = await waitFor(async () => { const k = await p.locator('#traj-rows tr').count(); return k ? k : null; }, 4000, 'Load current fills the rows');
+  assert(n === loadRows, `Load current gives ${n} rows (${before} before), expected ${loadRows} (every body at every waypoint)`);
   const heads = await p.evaluate(() => [...document.querySelectorAll('#traj-head th')].map((th) => th.textContent));
   const bodies = await p.evaluate(() => [...document.querySelector('#traj-rows select').options].map((o) => o.value));
   for (let k = n - 1; k >= 0; k--) await p.locator('#traj-rows tr').nth(k).locator('button').click();
@@ -66,6 +68,7 @@ export async function editorMoves(p, { body, j, loadRows, move, rot, badRot }) {
   assert((await cell(1, `r${rot.length - 1}`).getAttribute('aria-invalid')) === 'true' && (await cell(1, 'p0').getAttribute('aria-invalid')) === null,
     'the rotation inputs are not marked (or the position is)');
   // Load current now shows the trajectory sent: every body at both waypoints, the moved pose in it
+  await p.evaluate(() => { document.getElementById('traj-rows').textContent = ''; });
   await p.click('#btn-traj-load');
   const back = await waitFor(async () => {
     const rs = await p.evaluate(() => [...document.querySelectorAll('#traj-rows tr')].map((tr) => ({
