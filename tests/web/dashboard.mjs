@@ -6,7 +6,7 @@ import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { spawnSync } from 'node:child_process';
-import { test, assert, waitFor, sleep, text, request, deltaE2000 } from './harness.mjs';
+import { test, settled, assert, waitFor, sleep, text, request, deltaE2000 } from './harness.mjs';
 import { editorMoves } from './trajectory.mjs';
 
 const PLOTS = ['macroError', 'microError', 'tension', 'disturbance'];
@@ -15,7 +15,7 @@ const VIEWS = ['overview', 'closeup', 'error'];
 const TICK = /^-?\d{1,4}(\.\d{1,3})? (km|m|mm|µm|nm|°|mdeg|µdeg|kN|N|mN|µN|s|ms)$/;
 
 export async function dashboardTests({ page, log, BIN }) {
-  await test('plots: ≥ 3 labelled ticks per axis with SI prefixes, the window follows the run, one zero per pane', async () => {
+  await test('plots: ≥ 3 labelled ticks per axis with SI prefixes, the window follows the run, one zero per pane', () => settled(async () => {
     const r = await page.evaluate((keys) => {
       const P = window.__mmsim.plotter;
       return keys.map((k) => {
@@ -49,9 +49,9 @@ export async function dashboardTests({ page, log, BIN }) {
     assert(z.FD === 2000 && z.Fd === 0, `expected F_D 2000 N and F_d 0, plotted ${z.FD}, ${z.Fd}`);
     assert(Math.abs(z.yFd - z.zero) < 0.5 && Math.abs(z.yFD - z.zero) > 40, `F_d = 0 drawn at ${z.yFd.toFixed(1)} px, the zero line at ${z.zero.toFixed(1)} px, 2 kN at ${z.yFD.toFixed(1)} px`);
     return r.map((p) => `${p.k}: ${p.ticks.map((v) => v.length).join('/')} ticks (${p.ticks[1].slice(0, 3).join(', ')}…)`).join('; ');
-  });
+  }));
 
-  await test('the 8 cable colours differ by ΔE2000 ≥ 20 and are the same in the views, the tension plot and its legend', async () => {
+  await test('the 8 cable colours differ by ΔE2000 ≥ 20 and are the same in the views, the tension plot and its legend', () => settled(async () => {
     const c = await page.evaluate(() => {
       const m = window.__mmsim;
       const u = m.plotter.instances.tension;
@@ -96,7 +96,7 @@ export async function dashboardTests({ page, log, BIN }) {
     });
     hits.forEach((d, i) => assert(d <= 30, `micro cable a${i + 1}: no pixel along it has its colour (closest differs by ${d})`));
     return `smallest ΔE2000 ${worst.toFixed(1)} (cables ${pair}); plot, legend and view pixels match`;
-  });
+  }));
 
   await test('event markers on every plot: disturbance on, gains changed, resolver changed', async () => {
     const m = await page.evaluate((keys) => keys.map((k) => [k, window.__mmsim.plotter.drawnMarkers[k] || []]), PLOTS);

@@ -30,6 +30,16 @@ export async function test(name, fn, timeoutMs = 20000) {
 
 export function assert(cond, msg) { if (!cond) throw new Error(msg); }
 
+/** Run a check of what the page shows until it holds (at most `tries` times, 250 ms apart): a
+ * loaded machine may read the page between a frame's data and its redraw. The last failure is
+ * thrown. */
+export async function settled(fn, tries = 6) {
+  for (let k = 1; ; k++) {
+    try { return await fn(); } catch (e) { if (k >= tries) throw e; }
+    await sleep(250);
+  }
+}
+
 /** Poll `fn` until it returns a truthy value; throws with `what` (and the last value) when SLACK times
  * `ms` have passed. */
 export async function waitFor(fn, ms, what, every = 50) {
