@@ -207,6 +207,21 @@ async def request(ws, msg, timeout=10.0, seen=None):
                           m["type"] in ("ack", "error", "state"), timeout, seen)
 
 
+_validator = []
+
+
+async def req(ws, msg, expect="ack"):
+    """Send msg (with an id), wait up to 60 s for the ack, error, state or scenario carrying that
+    id, validate it against protocol/schema and check that its type is expect."""
+    if not _validator:
+        _validator.append(Validator())
+    await ws.send(json.dumps(msg))
+    r = await wait_for(ws, lambda m: m.get("id") == msg["id"] and m["type"] in ("ack", "error", "state", "scenario"), 60)
+    _validator[0].validate(r)
+    check(r["type"] == expect, f"{msg['type']}: expected {expect}, got {r}")
+    return r
+
+
 async def hello(ws):
     m = await recv(ws, 10)
     if m.get("type") != "hello":

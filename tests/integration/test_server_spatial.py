@@ -18,7 +18,7 @@ import subprocess
 import tempfile
 import urllib.request
 
-from mmsim_harness import ROOT, Server, Validator, check, close, connect, hello, mmsim_path, recv, wait_for
+from mmsim_harness import req, ROOT, Server, Validator, check, close, connect, hello, mmsim_path, recv, wait_for
 
 V = Validator()
 LAR = ROOT / "scenarios" / "lar-spatial.json"
@@ -27,14 +27,6 @@ LAR = ROOT / "scenarios" / "lar-spatial.json"
 def get(srv, path):
     with urllib.request.urlopen(f"http://127.0.0.1:{srv.port}{path}", timeout=5) as r:
         return r.read().decode()
-
-
-async def req(ws, msg, expect="ack"):
-    await ws.send(json.dumps(msg))
-    r = await wait_for(ws, lambda m: m.get("id") == msg["id"] and m["type"] in ("ack", "error", "state", "scenario"), 60)
-    V.validate(r)
-    check(r["type"] == expect, f"{msg['type']}: expected {expect}, got {r}")
-    return r
 
 
 async def step(ws, i, dt):

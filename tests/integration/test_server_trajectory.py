@@ -16,17 +16,9 @@ import os
 import subprocess
 import tempfile
 
-from mmsim_harness import ROOT, Server, Validator, check, close, connect, hello, mmsim_path, wait_for
+from mmsim_harness import req, ROOT, Server, Validator, check, close, connect, hello, mmsim_path, wait_for
 
 V = Validator()
-
-
-async def req(ws, msg, expect="ack"):
-    await ws.send(json.dumps(msg))
-    r = await wait_for(ws, lambda m: m.get("id") == msg["id"] and m["type"] in ("ack", "error", "state", "scenario"), 60)
-    V.validate(r)
-    check(r["type"] == expect, f"{msg['type']}: expected {expect}, got {r}")
-    return r
 
 
 async def step(ws, i, dt):

@@ -8,19 +8,11 @@ import asyncio
 import json
 import math
 
-from mmsim_harness import ROOT, Server, Validator, check, connect, hello, wait_for
+from mmsim_harness import req, ROOT, Server, Validator, check, connect, hello, wait_for
 
 V = Validator()
 WIND = json.loads((ROOT / "scenarios" / "lar-wind.json").read_text())
 C = 0.5 * 1.225 * 0.5 * 311.0   # the LCM's aerostat in robots/lar-spatial.json
-
-
-async def req(ws, msg, expect="ack"):
-    await ws.send(json.dumps(msg))
-    r = await wait_for(ws, lambda m: m.get("id") == msg["id"] and m["type"] in ("ack", "error", "state", "scenario"), 60)
-    V.validate(r)
-    check(r["type"] == expect, f"{msg['type']}: expected {expect}, got {r}")
-    return r
 
 
 async def step(ws, i, dt):
