@@ -210,16 +210,31 @@ async def request(ws, msg, timeout=10.0, seen=None):
 _validator = []
 
 
-async def req(ws, msg, expect="ack"):
-    """Send msg (with an id), wait up to 60 s for the ack, error, state or scenario carrying that
-    id, validate it against protocol/schema and check that its type is expect."""
+def _validate(m):
     if not _validator:
         _validator.append(Validator())
+    _validator[0].validate(m)
+
+
+async def req(ws, msg, expect="ack", timeout=60):
+    """Send msg (with an id), wait for the ack, error, state or scenario carrying that id,
+    validate it against protocol/schema and check that its type is expect."""
     await ws.send(json.dumps(msg))
-    r = await wait_for(ws, lambda m: m.get("id") == msg["id"] and m["type"] in ("ack", "error", "state", "scenario"), 60)
-    _validator[0].validate(r)
+    r = await wait_for(ws, lambda m: m.get("id") == msg["id"] and m["type"] in ("ack", "error", "state", "scenario"),
+                       timeout)
+    _validate(r)
     check(r["type"] == expect, f"{msg['type']}: expected {expect}, got {r}")
     return r
+
+
+async def step_state(ws, i, dt, timeout=60):
+    """A lock-step step of dt: its ack, then the state with the step's id (validated)."""
+    await ws.send(json.dumps({"type": "step", "id": i, "dt": dt}))
+    ack = await wait_for(ws, lambda m: m.get("id") == i, timeout)
+    check(ack["type"] == "ack", f"step {i}: {ack}")
+    st = await wait_for(ws, lambda m: m.get("id") == i and m["type"] == "state", timeout)
+    _validate(st)
+    return st
 
 
 async def hello(ws):

@@ -13,7 +13,7 @@ import os
 import subprocess
 import tempfile
 
-from mmsim_harness import ROOT, Server, Validator, check, close, connect, hello, mmsim_path, wait_for
+from mmsim_harness import req, step_state, ROOT, Server, Validator, check, close, connect, hello, mmsim_path, wait_for
 
 V = Validator()
 CAT = ROOT / "scenarios" / "lar-catenary.json"
@@ -124,22 +124,6 @@ def cli_model(tmp):
     print("mmsim model --robot lar-catenary: every tether's forces balance its weight, shapes from A to B")
 
 
-async def step(ws, i, dt):
-    await ws.send(json.dumps({"type": "step", "id": i, "dt": dt}))
-    ack = await wait_for(ws, lambda m: m.get("id") == i, 60)
-    check(ack["type"] == "ack", f"step {i}: {ack}")
-    st = await wait_for(ws, lambda m: m.get("id") == i and m["type"] == "state", 60)
-    V.validate(st)
-    return st
-
-
-async def req(ws, msg):
-    await ws.send(json.dumps(msg))
-    r = await wait_for(ws, lambda m: m.get("id") == msg["id"] and m["type"] in ("ack", "error"), 60)
-    check(r["type"] == "ack", f"{msg['type']}: {r}")
-    return r
-
-
 async def room_and_replay(srv, rec, live):
     ws = await connect(srv)
     await hello(ws)
@@ -153,7 +137,7 @@ async def room_and_replay(srv, rec, live):
         if i == 4:
             await req(ws, {"type": "disturbance", "id": "rd", "target": "macro", "kind": "pulse", "F": [3000, 0, 0, 0, 0, 0],
                            "duration": 0.3})
-        frames.append(await step(ws, f"s{i}", 0.1))
+        frames.append(await step_state(ws, f"s{i}", 0.1))
     for f in frames:
         cat = f["cables"]["catenary"]
         check([c["cable"] for c in cat] == list(range(8)), f"catenary entries {[c['cable'] for c in cat]}")

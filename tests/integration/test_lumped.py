@@ -13,7 +13,7 @@ import os
 import subprocess
 import tempfile
 
-from mmsim_harness import ROOT, Server, Validator, check, close, connect, hello, mmsim_path, wait_for
+from mmsim_harness import req, step_state, ROOT, Server, Validator, check, close, connect, hello, mmsim_path, wait_for
 
 V = Validator()
 SC = ROOT / "scenarios" / "lar-lumped.json"
@@ -71,22 +71,6 @@ def cli_model(tmp):
           "F_B within 1 % of the catenary's for the same tau")
 
 
-async def step(ws, i, dt):
-    await ws.send(json.dumps({"type": "step", "id": i, "dt": dt}))
-    ack = await wait_for(ws, lambda m: m.get("id") == i, 120)
-    check(ack["type"] == "ack", f"step {i}: {ack}")
-    st = await wait_for(ws, lambda m: m.get("id") == i and m["type"] == "state", 120)
-    V.validate(st)
-    return st
-
-
-async def req(ws, msg):
-    await ws.send(json.dumps(msg))
-    r = await wait_for(ws, lambda m: m.get("id") == msg["id"] and m["type"] in ("ack", "error"), 120)
-    check(r["type"] == "ack", f"{msg['type']}: {r}")
-    return r
-
-
 async def room_and_replay(srv, rec):
     ws = await connect(srv)
     await hello(ws)
@@ -96,7 +80,7 @@ async def room_and_replay(srv, rec):
     V.validate(h)
     check([c.get("model") for c in h["robot"]["cables"]] == ["lumped"] * 8 + [None] * 8, "hello robot models")
     check(all(c["segments"] == 20 for c in h["robot"]["cables"][:8]), "hello segments")
-    frames = [await step(ws, f"s{i}", 0.1) for i in range(1, 8)]
+    frames = [await step_state(ws, f"s{i}", 0.1, timeout=120) for i in range(1, 8)]
     for f in frames:
         cat = f["cables"]["catenary"]
         check([c["cable"] for c in cat] == list(range(8)) and all(c.get("model") == "lumped" for c in cat), "lumped entries")
