@@ -17,12 +17,6 @@
 #define N_SOLVE 200000
 #define RUNS 7
 
-static double cpu_s(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
 /* ns per solve, best of 5 rounds; states wander around the LAR's 5 kN tether */
 static double solve_ns(int warm, double *iters) {
   double z = sqrt(1025.0 * 1025.0 - 893.6 * 893.6), w = 0.215 * 9.81, best = 1e300, sink = 0;

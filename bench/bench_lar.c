@@ -30,12 +30,6 @@ typedef struct Case {
   SimStats st;
 } Case;
 
-static double cpu_s(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
 static int run_spatial(const SpatialDef *def, SimStats *st) {
   char err[1024];
   SpatialSim *s = ssim_create(def, err, sizeof err);

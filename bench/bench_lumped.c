@@ -16,49 +16,19 @@
 #include <time.h>
 
 #include "bench.h"
+#include "spatial_run.h"
 
 #define RUNS 3
 #define WIND_S 20.0
 
-static double cpu_s(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
-static double norm3(const double x[3]) { return sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]); }
-
 static int bench_one(const char *label, const SpatialDef *def, double duration, double target) {
-  char err[2048];
-  double best = 1e300, best_cpu = 1e300, e_lcm = 0, e_cpm = 0;
-  SimStats st = {0};
-  for (int r = 0; r < RUNS; r++) {
-    double t0 = now_s(), c0 = cpu_s();
-    SpatialSim *s = ssim_create(def, err, sizeof err);
-    if (!s) return fprintf(stderr, "bench_lumped: %s: %s\n", label, err), -1;
-    long n = (long)(duration * def->output_rate + 1e-9);
-    e_lcm = e_cpm = 0;
-    for (long k = 1; k <= n; k++) {
-      if (ssim_advance(s, (double)k / def->output_rate) != 0) {
-        fprintf(stderr, "bench_lumped: %s: %s\n", label, ssim_error(s));
-        ssim_destroy(s);
-        return -1;
-      }
-      const SpatialFrame *f = ssim_frame(s);
-      e_lcm = fmax(e_lcm, norm3(f->err_pos[0]));
-      e_cpm = fmax(e_cpm, norm3(f->err_pos[1]));
-    }
-    double w = now_s() - t0, c = cpu_s() - c0;
-    st = ssim_frame(s)->stats;
-    ssim_destroy(s);
-    if (w < best) best = w;
-    if (c < best_cpu) best_cpu = c;
-  }
+  BenchRun b;
+  if (bench_spatial_run("bench_lumped", label, def, duration, RUNS, &b)) return -1;
   printf("bench_lumped: %-36s %4.0f s: CPU %7.1f ms, %5.0fx real time (wall %5.0fx)%s; %ld steps, %ld residuals, "
          "%ld Jacobians; max error LCM %.1f mm, CPM %.2f mm\n",
-         label, duration, best_cpu * 1e3, duration / best_cpu, duration / best,
-         target > 0 ? (duration / best_cpu >= target ? " [target met]" : " [below target]") : "", st.steps,
-         st.residual_evals, st.jacobian_evals, 1e3 * e_lcm, 1e3 * e_cpm);
+         label, duration, b.cpu * 1e3, duration / b.cpu, duration / b.wall,
+         target > 0 ? (duration / b.cpu >= target ? " [target met]" : " [below target]") : "", b.st.steps,
+         b.st.residual_evals, b.st.jacobian_evals, 1e3 * b.e_lcm, 1e3 * b.e_cpm);
   return 0;
 }
 

@@ -12,48 +12,18 @@
 #include <time.h>
 
 #include "bench.h"
+#include "spatial_run.h"
 
 #define RUNS 3
 #define DURATION 10.0   /* s of the 60 s scenario: the catenary run loses the LCM after a few seconds */
 
-static double cpu_s(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
-static double norm3(const double x[3]) { return sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]); }
-
 /* def run to DURATION at its output rate, best of RUNS; -1 on a failure */
 static int bench_one(const char *label, const SpatialDef *def) {
-  char err[2048];
-  double best = 1e300, best_cpu = 1e300, e_lcm = 0, e_cpm = 0;
-  long steps = 0;
-  for (int r = 0; r < RUNS; r++) {
-    double t0 = now_s(), c0 = cpu_s();
-    SpatialSim *s = ssim_create(def, err, sizeof err);
-    if (!s) return fprintf(stderr, "bench_wind: %s: %s\n", label, err), -1;
-    long n = (long)(DURATION * def->output_rate + 1e-9);
-    e_lcm = e_cpm = 0;
-    for (long k = 1; k <= n; k++) {
-      if (ssim_advance(s, (double)k / def->output_rate) != 0) {
-        fprintf(stderr, "bench_wind: %s: %s\n", label, ssim_error(s));
-        ssim_destroy(s);
-        return -1;
-      }
-      const SpatialFrame *f = ssim_frame(s);
-      e_lcm = fmax(e_lcm, norm3(f->err_pos[0]));
-      e_cpm = fmax(e_cpm, norm3(f->err_pos[1]));
-    }
-    double w = now_s() - t0, c = cpu_s() - c0;
-    steps = ssim_frame(s)->stats.steps;
-    ssim_destroy(s);
-    if (w < best) best = w;
-    if (c < best_cpu) best_cpu = c;
-  }
+  BenchRun b;
+  if (bench_spatial_run("bench_wind", label, def, DURATION, RUNS, &b)) return -1;
   printf("bench_wind: %-34s %.0f s: %8.1f ms wall, %6.0fx real time (CPU %.1f ms, %.0fx), %ld steps; "
          "max error LCM %.3f m, CPM %.3f m\n",
-         label, DURATION, best * 1e3, DURATION / best, best_cpu * 1e3, DURATION / best_cpu, steps, e_lcm, e_cpm);
+         label, DURATION, b.wall * 1e3, DURATION / b.wall, b.cpu * 1e3, DURATION / b.cpu, b.st.steps, b.e_lcm, b.e_cpm);
   return 0;
 }
 
