@@ -12,7 +12,8 @@
 # and 16 realtime rooms plus a lock-step room at once (bench/rooms_bench.py: frame rate, real
 # time, CPU per room); /healthz under a flood of "/dev/zero" robots (bench/robot_flood_bench.py);
 # a realtime spatial LAR room (bench/spatial_room_bench.py: rate, real time, CPU) and lock-step
-# LAR round trips (lockstep_client.c); the LAR on catenary tethers with 100 watchers (server CPU);
+# LAR round trips (lockstep_client.c); the LAR on catenary and on lumped tethers with 100 watchers
+# (server CPU);
 # frame gaps, /healthz and SIGTERM during a 60 s step at gains 1e10 (bench/budget_bench.py).
 # Loopback only, bounded: BENCH_SECONDS (default 10) of measurement per run, about 3 minutes in all.
 # Fails if a client could not connect or the server died; otherwise it reports.
@@ -235,9 +236,12 @@ kill -TERM "$srv_pid"
 wait "$srv_pid" || { echo "run-bench: server exited $? (spatial)" >&2; status=1; }
 srv_pid=
 
-# the LAR on catenary tethers (issue 21): a realtime room whose every frame carries the eight
-# curves, 100 watchers at 30 Hz and one commanding client; target within 10 % of one core
-"$mmsim" serve --bind 127.0.0.1 --port 0 --scenario scenarios/lar-catenary.json >"$tmp/serve.out" 2>"$tmp/serve.err" &
+# the LAR on catenary tethers (issue 21) and on lumped-mass tethers (issue 22): a realtime room
+# whose every frame carries the eight curves (17 points, or the 21 nodes of a lumped line), 100
+# watchers at 30 Hz and one commanding client; targets: within 10 % of one core (catenary),
+# within one core (lumped)
+for tethers in catenary lumped; do
+"$mmsim" serve --bind 127.0.0.1 --port 0 --scenario "scenarios/lar-$tethers.json" >"$tmp/serve.out" 2>"$tmp/serve.err" &
 srv_pid=$!
 port=
 for _ in $(seq 100); do
@@ -247,20 +251,22 @@ for _ in $(seq 100); do
 done
 [ -n "$port" ] || { echo "run-bench: server did not start: $(cat "$tmp/serve.err")" >&2; exit 1; }
 c0=$(ticks "$srv_pid"); w0=$(date +%s%N)
-"$client" "$port" 100 "$seconds" 1 1 >"$tmp/cat.json" 2>"$tmp/cat.err" || { echo "run-bench: catenary room: $(tail -n 3 "$tmp/cat.err")" >&2; status=1; }
+"$client" "$port" 100 "$seconds" 1 1 >"$tmp/cat.json" 2>"$tmp/cat.err" || { echo "run-bench: $tethers room: $(tail -n 3 "$tmp/cat.err")" >&2; status=1; }
 c1=$(ticks "$srv_pid"); w1=$(date +%s%N)
 kill -TERM "$srv_pid"
-wait "$srv_pid" || { echo "run-bench: server exited $? (catenary)" >&2; status=1; }
+wait "$srv_pid" || { echo "run-bench: server exited $? ($tethers)" >&2; status=1; }
 srv_pid=
-python3 - "$tmp/cat.json" "$c0" "$c1" "$w0" "$w1" "$hz" <<'PY' || status=1
+python3 - "$tmp/cat.json" "$c0" "$c1" "$w0" "$w1" "$hz" "$tethers" <<'PY' || status=1
 import json, sys
-run, c0, c1, w0, w1, hz = sys.argv[1:]
+run, c0, c1, w0, w1, hz, tethers = sys.argv[1:]
 r = json.loads(open(run).read())
 cpu = 100.0 * (float(c1) - float(c0)) / float(hz) / ((int(w1) - int(w0)) / 1e9)
-print(f"\nLAR on catenary tethers (scenarios/lar-catenary.json, curves in every frame): 100 watchers at 30 Hz: "
+target = "<= 10 %" if tethers == "catenary" else "<= 100 %"
+print(f"\nLAR on {tethers} tethers (scenarios/lar-{tethers}.json, curves in every frame): 100 watchers at 30 Hz: "
       f"{r['frames_per_s']:.0f} frames/s, slowest {r['client_hz_min']:.2f} Hz, {r['sim_s_per_wall_s']:.4f} simulated s per wall s, "
-      f"server {cpu:.1f} % of one core (target <= 10 %)")
+      f"server {cpu:.1f} % of one core (target {target})")
 PY
+done
 
 # the worst legal command sequence (issue 11, item 1): frame gaps, /healthz and SIGTERM during a
 # 60 s step at gains 1e10; the test (tests/integration/test_server_budget.py) asserts its counts
