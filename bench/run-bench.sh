@@ -38,6 +38,18 @@ cleanup() { [ -n "$srv_pid" ] && kill "$srv_pid" 2>/dev/null; rm -rf "$tmp"; }
 trap cleanup EXIT
 
 ticks() { awk '{print $14 + $15}' "/proc/$1/stat"; }
+# `mmsim serve ARGS` on a free loopback port: sets srv_pid and port (exits if it does not start)
+start_server() {
+  "$mmsim" serve --bind 127.0.0.1 --port 0 "$@" >"$tmp/serve.out" 2>"$tmp/serve.err" &
+  srv_pid=$!
+  port=
+  for _ in $(seq 100); do
+    port=$(sed -n 's|^mmsim: serving http://127.0.0.1:\([0-9]*\)/.*|\1|p' "$tmp/serve.out")
+    [ -n "$port" ] && break
+    sleep 0.1
+  done
+  [ -n "$port" ] || { echo "run-bench: server did not start: $(cat "$tmp/serve.err")" >&2; exit 1; }
+}
 hz=$(getconf CLK_TCK)
 status=0
 echo "load bench: $(nproc) cores, ${seconds} s per run, watchers at 30 Hz on the paper scenario," \
@@ -54,15 +66,7 @@ for run in $runs; do
   n=${run#*:}
   scen=()
   [ "${run%%:*}" = lar ] && scen=(--scenario scenarios/lar-spatial.json)
-  "$mmsim" serve --bind 127.0.0.1 --port 0 "${scen[@]}" >"$tmp/serve.out" 2>"$tmp/serve.err" &
-  srv_pid=$!
-  port=
-  for _ in $(seq 100); do
-    port=$(sed -n 's|^mmsim: serving http://127.0.0.1:\([0-9]*\)/.*|\1|p' "$tmp/serve.out")
-    [ -n "$port" ] && break
-    sleep 0.1
-  done
-  [ -n "$port" ] || { echo "run-bench: server did not start: $(cat "$tmp/serve.err")" >&2; exit 1; }
+  start_server "${scen[@]}"
   c0=$(ticks "$srv_pid"); w0=$(date +%s%N)
   if ! "$client" "$port" "$n" "$seconds" "$commanders" "$rate" >"$tmp/run.json" 2>"$tmp/run.err"; then
     echo "run-bench: N=$n: $(tail -n 3 "$tmp/run.err")" >&2
@@ -107,15 +111,7 @@ echo "period = 33.3 ms); CPU: of one core."
 # SIGTERM under load (issue 11): BENCH_SIGTERM_N (default 1000) watchers and 5 commanders on
 # the server, then SIGTERM: how long until it exited, and its exit status (0 expected)
 sig_n=${BENCH_SIGTERM_N:-1000}
-"$mmsim" serve --bind 127.0.0.1 --port 0 >"$tmp/serve.out" 2>"$tmp/serve.err" &
-srv_pid=$!
-port=
-for _ in $(seq 100); do
-  port=$(sed -n 's|^mmsim: serving http://127.0.0.1:\([0-9]*\)/.*|\1|p' "$tmp/serve.out")
-  [ -n "$port" ] && break
-  sleep 0.1
-done
-[ -n "$port" ] || { echo "run-bench: server did not start: $(cat "$tmp/serve.err")" >&2; exit 1; }
+start_server
 "$client" "$port" "$sig_n" 10 5 10 >"$tmp/sig.json" 2>"$tmp/sig.err" &
 client_pid=$!
 for _ in $(seq 150); do
@@ -145,15 +141,7 @@ echo "fan-out at 120 Hz: $fan_n watchers (--rate 120) over SETS distinct subscri
 echo "(the rows marked LAR room: the same on scenarios/lar-spatial.json, 16 cables and two 6-DOF bodies a frame)"
 printf '%7s %11s %9s %9s %8s %14s\n' sets frames/s "Hz min" "age p99" "CPU %" "encodes/tick"
 for sets in ${BENCH_FANOUT_SETS:-1 8 16 32}; do
-  "$mmsim" serve --bind 127.0.0.1 --port 0 --rate 120 >"$tmp/serve.out" 2>"$tmp/serve.err" &
-  srv_pid=$!
-  port=
-  for _ in $(seq 100); do
-    port=$(sed -n 's|^mmsim: serving http://127.0.0.1:\([0-9]*\)/.*|\1|p' "$tmp/serve.out")
-    [ -n "$port" ] && break
-    sleep 0.1
-  done
-  [ -n "$port" ] || { echo "run-bench: server did not start: $(cat "$tmp/serve.err")" >&2; exit 1; }
+  start_server --rate 120
   m0=$(curl -s "http://127.0.0.1:$port/metrics")
   c0=$(ticks "$srv_pid"); w0=$(date +%s%N)
   if ! "$client" "$port" "$fan_n" "$seconds" 1 1 "$sets" 120 >"$tmp/run.json" 2>"$tmp/run.err"; then
@@ -193,15 +181,7 @@ py=python3
 for cand in /usr/bin/python3 python3; do
   if "$cand" -c 'import websockets' 2>/dev/null; then py=$cand; break; fi
 done
-"$mmsim" serve --bind 127.0.0.1 --port 0 >"$tmp/serve.out" 2>"$tmp/serve.err" &
-srv_pid=$!
-port=
-for _ in $(seq 100); do
-  port=$(sed -n 's|^mmsim: serving http://127.0.0.1:\([0-9]*\)/.*|\1|p' "$tmp/serve.out")
-  [ -n "$port" ] && break
-  sleep 0.1
-done
-[ -n "$port" ] || { echo "run-bench: server did not start: $(cat "$tmp/serve.err")" >&2; exit 1; }
+start_server
 echo
 echo "lock-step step round trips (dt = 10 ms, paper scenario, one client, ${seconds} s; targets:"
 echo "C client >= 5000/s, Python client >= 1000/s):"
@@ -219,15 +199,7 @@ srv_pid=
 
 # spatial rooms (issue 14): the LAR realtime in main with one 30 Hz watcher, then a lock-step
 # LAR room stepped by the C client beside it
-"$mmsim" serve --bind 127.0.0.1 --port 0 --scenario scenarios/lar-spatial.json >"$tmp/serve.out" 2>"$tmp/serve.err" &
-srv_pid=$!
-port=
-for _ in $(seq 100); do
-  port=$(sed -n 's|^mmsim: serving http://127.0.0.1:\([0-9]*\)/.*|\1|p' "$tmp/serve.out")
-  [ -n "$port" ] && break
-  sleep 0.1
-done
-[ -n "$port" ] || { echo "run-bench: server did not start: $(cat "$tmp/serve.err")" >&2; exit 1; }
+start_server --scenario scenarios/lar-spatial.json
 echo
 echo "spatial LAR (scenarios/lar-spatial.json, 2 bodies, 16 cables), ${seconds} s each:"
 "$py" bench/spatial_room_bench.py "$port" "$srv_pid" "$seconds" | sed 's/^/  realtime main room, 30 Hz watcher: /' || status=1
@@ -241,15 +213,7 @@ srv_pid=
 # watchers at 30 Hz and one commanding client; targets: within 10 % of one core (catenary),
 # within one core (lumped)
 for tethers in catenary lumped; do
-"$mmsim" serve --bind 127.0.0.1 --port 0 --scenario "scenarios/lar-$tethers.json" >"$tmp/serve.out" 2>"$tmp/serve.err" &
-srv_pid=$!
-port=
-for _ in $(seq 100); do
-  port=$(sed -n 's|^mmsim: serving http://127.0.0.1:\([0-9]*\)/.*|\1|p' "$tmp/serve.out")
-  [ -n "$port" ] && break
-  sleep 0.1
-done
-[ -n "$port" ] || { echo "run-bench: server did not start: $(cat "$tmp/serve.err")" >&2; exit 1; }
+start_server --scenario "scenarios/lar-$tethers.json"
 c0=$(ticks "$srv_pid"); w0=$(date +%s%N)
 "$client" "$port" 100 "$seconds" 1 1 >"$tmp/cat.json" 2>"$tmp/cat.err" || { echo "run-bench: $tethers room: $(tail -n 3 "$tmp/cat.err")" >&2; status=1; }
 c1=$(ticks "$srv_pid"); w1=$(date +%s%N)
