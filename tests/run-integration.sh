@@ -4,6 +4,9 @@
 # and a summary, and fails if any test failed. Called by `make integration`.
 # usage: tests/run-integration.sh PATH/TO/mmsim [NAME_FILTER]
 # SKIP="a.sh b.py" leaves those tests out (the packaging test, for a sanitizer build).
+# INTEGRATION_JOBS=N (default 2) runs N tests at once: most of them wait on the server (its
+# timeouts, its clocks), not on a core. The tests whose claims are the release build's rates
+# and real-time factors (ALONE below) run afterwards, one at a time, with nothing beside them.
 set -uo pipefail
 mmsim=${1:?usage: $0 PATH/TO/mmsim [NAME_FILTER]}
 filter=${2:-}
@@ -22,21 +25,30 @@ export MMSIM="$mmsim" PYTHONDONTWRITEBYTECODE=1
 
 logdir=$(mktemp -d)
 trap 'rm -rf "$logdir"' EXIT
-pass=0; failed=()
-for t in tests/integration/test_*.sh tests/integration/test_*.py; do
-  [ -e "$t" ] || continue
+jobs=${INTEGRATION_JOBS:-2}
+[[ "$jobs" =~ ^[1-9][0-9]*$ ]] || { echo "run-integration: INTEGRATION_JOBS must be a positive integer, not '$jobs'" >&2; exit 2; }
+ALONE=" test_server_load.py test_server_stream.py test_server_afap.py test_server_commands.py test_server_budget.py "
+
+# one test: its log, its exit status and its time in tenths of a second, in $logdir
+run_one() {
+  local t=$1 name rc start
   name=$(basename "$t")
-  [ -n "$filter" ] && [[ "$name" != *"$filter"* ]] && continue
-  [[ " ${SKIP:-} " == *" $name "* ]] && continue
   start=$(date +%s%N)
   case "$t" in
     *.sh) timeout 600 bash "$t" "$mmsim" >"$logdir/$name.log" 2>&1 ;;
     *.py) timeout 600 "$py" "$t" "$mmsim" >"$logdir/$name.log" 2>&1 ;;
   esac
   rc=$?
-  tenths=$(( ($(date +%s%N) - start) / 100000000 ))
+  echo "$rc $(( ($(date +%s%N) - start) / 100000000 ))" >"$logdir/$name.rc.part"
+  mv "$logdir/$name.rc.part" "$logdir/$name.rc"
+}
+
+pass=0; failed=()
+report() {
+  local name=$1 rc tenths secs
+  read -r rc tenths <"$logdir/$name.rc"
   secs="$((tenths / 10)).$((tenths % 10))"
-  if [ $rc -eq 0 ]; then
+  if [ "$rc" -eq 0 ]; then
     pass=$((pass + 1))
     printf 'PASS  %-40s %6ss\n' "$name" "$secs"
   else
@@ -44,6 +56,34 @@ for t in tests/integration/test_*.sh tests/integration/test_*.py; do
     printf 'FAIL  %-40s %6ss (exit %d)\n' "$name" "$secs" "$rc"
     sed 's/^/      | /' "$logdir/$name.log" | tail -n 40
   fi
+}
+
+together=(); alone=()
+for t in tests/integration/test_*.sh tests/integration/test_*.py; do
+  [ -e "$t" ] || continue
+  name=$(basename "$t")
+  [ -n "$filter" ] && [[ "$name" != *"$filter"* ]] && continue
+  [[ " ${SKIP:-} " == *" $name "* ]] && continue
+  if [[ "$ALONE" == *" $name "* ]]; then alone+=("$t"); else together+=("$t"); fi
 done
+
+# up to $jobs at once, reported in the order they were started
+next=0
+report_done() {
+  while [ "$next" -lt "${#together[@]}" ]; do
+    local n
+    n=$(basename "${together[$next]}")
+    [ -e "$logdir/$n.rc" ] || break
+    report "$n"; next=$((next + 1))
+  done
+}
+for t in "${together[@]}"; do
+  while [ "$(jobs -rp | wc -l)" -ge "$jobs" ]; do wait -n; done
+  run_one "$t" &
+  report_done
+done
+wait
+report_done
+for t in "${alone[@]}"; do run_one "$t"; report "$(basename "$t")"; done
 echo "integration: ${pass} passed, ${#failed[@]} failed${failed:+: ${failed[*]}}"
 [ ${#failed[@]} -eq 0 ]
