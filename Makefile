@@ -191,14 +191,9 @@ sanitize: deps
 # 1; with detect_leaks=0 it passes). A small quarantine of freed memory keeps the RSS checks
 # meaningful (ASan's default holds 256 MB); tests/lsan.supp names the leaks that are
 # libwebsockets' own.
-# test_server_spatial_csv.py: under ASan the three-body chain's replayed rows drift from the live
-# ones by round-off (1e-15 relative, after its first commands); in the normal build they are
-# byte-identical. The cause (issue 20's finding): a slow room's advance is cut by its tick
-# deadline at an IDA step time t_c and a command applied there starts from IDA's y_n, while the
-# replay reaches t_c by interpolating a later step, which differs from y_n by round-off.
 ASAN_SKIP := test_dockerfile.sh test_server_load.py test_server_stream.py test_server_afap.py \
   test_server_commands.py test_server_budget.py test_cli_sweep.sh test_cli_sweep_spatial.sh test_cli_workspace_mpi.sh \
-  test_cli_tune.sh test_server_spatial_csv.py
+  test_cli_tune.sh
 integration-asan: deps
 	@$(ASAN_MAKE) build
 	@ASAN_OPTIONS="quarantine_size_mb=1:thread_local_quarantine_size_kb=64$${ASAN_OPTIONS:+:$$ASAN_OPTIONS}" \

@@ -446,6 +446,13 @@ int sim_advance_until(Sim *s, double t_end, double deadline) {
       fail_with(s, flag, tret);
       break;
     }
+    /* a slice that ended before tout: what IDASolve returns for an output at this step's time
+     * (its interpolant at t_n), so that a change made here when a deadline cuts is the one a
+     * replay makes (as in spatial_sim.c) */
+    if (tret < tout && (IDAGetDky(s->ida, tret, 0, s->yy) != IDA_SUCCESS || IDAGetDky(s->ida, tret, 1, s->yp) != IDA_SUCCESS)) {
+      fail_with(s, IDA_ILL_INPUT, tret);
+      break;
+    }
     const double *y = N_VGetArrayPointer(s->yy);
     for (int k = 0; k < NY; k++)
       if (!isfinite(y[k])) { fail_with(s, IDA_RES_FAIL, tret); break; }

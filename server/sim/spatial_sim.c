@@ -540,6 +540,14 @@ int ssim_advance_until(SpatialSim *s, double t_target, double deadline) {
       rc = fail_at(s, tret);
       break;
     }
+    /* a slice that ended before stop leaves IDA's corrector iterate in yy; a caller that stops
+     * here (a tick's deadline) must see what IDASolve returns for an output at this very time
+     * (its interpolant at t_n, the sum of the step's differences), or a replay that reaches
+     * this time as an output would differ from the live room in the last bits */
+    if (tret < stop && (IDAGetDky(s->ida, tret, 0, s->yy) != IDA_SUCCESS || IDAGetDky(s->ida, tret, 1, s->yp) != IDA_SUCCESS)) {
+      rc = fail_at(s, tret);
+      break;
+    }
     memcpy(s->y_good, N_VGetArrayPointer(s->yy), sizeof(double) * (size_t)s->ny);
     if (tret >= stop) {
       s->t = stop;

@@ -176,6 +176,43 @@ static void an_interrupted_advance_goes_on_exactly(void **state) {
   ssim_destroy(b);
 }
 
+/* a change made where a deadline cut the advance (after a slice of IDA steps, at a step's own
+ * time) is the change a replay makes when it reaches that time as an output: the live room
+ * and `mmsim run --replay` go on bit for bit alike (test_server_spatial_csv.py, under ASan,
+ * where the deadlines cut often) */
+static void a_change_where_a_deadline_cut_is_the_replays_change(void **state) {
+  (void)state;
+  char err[1024];
+  SpatialSim *a = ssim_create(&lar, err, sizeof err), *b = ssim_create(&lar, err, sizeof err);
+  assert_non_null(a);
+  assert_non_null(b);
+  SpatialGains g = lar.gains[0];
+  for (int k = 0; k < 6; k++) g.kp[k] *= 1.5;
+  int changes = 0;
+  for (int cut = 0; cut < 40; cut++) {
+    assert_int_equal(ssim_advance_until(a, 15.0, 0.0), 1);
+    if (cut % 8 != 7) continue;
+    double tc = ssim_frame(a)->t;         /* a step's time: neither an output nor a breakpoint */
+    assert_int_equal(ssim_advance(b, tc), 0);
+    assert_true(ssim_frame(b)->t == tc);
+    assert_memory_equal(ssim_frame(a)->p, ssim_frame(b)->p, sizeof ssim_frame(a)->p);
+    g.kd[changes % 6] *= 1.1;
+    assert_int_equal(ssim_set_gains(a, 0, &g, err, sizeof err), 0);
+    assert_int_equal(ssim_set_gains(b, 0, &g, err, sizeof err), 0);
+    changes++;
+  }
+  assert_int_equal(ssim_advance(a, 15.0), 0);
+  assert_int_equal(ssim_advance(b, 15.0), 0);
+  const SpatialFrame *fa = ssim_frame(a), *fb = ssim_frame(b);
+  assert_int_equal(changes, 5);
+  assert_memory_equal(fa->p, fb->p, sizeof fa->p);
+  assert_memory_equal(fa->q, fb->q, sizeof fa->q);
+  assert_memory_equal(fa->v, fb->v, sizeof fa->v);
+  assert_memory_equal(fa->tau, fb->tau, sizeof fa->tau);
+  ssim_destroy(a);
+  ssim_destroy(b);
+}
+
 /* dim-2 robots of other shapes (2 x 6, a chain of three): the resolvers work in the plane's rows
  * (fx, fy, mz per body) where W W^T over all six rows would be singular: the pseudo-inverse
  * and the tension LP both give tensions whose wrench -W tau is the one asked, the LP's within
@@ -287,6 +324,7 @@ int main(void) {
     cmocka_unit_test(pd_pulls_a_displaced_robot_back),
     cmocka_unit_test(sampling_does_not_change_the_solution),
     cmocka_unit_test(an_interrupted_advance_goes_on_exactly),
+    cmocka_unit_test(a_change_where_a_deadline_cut_is_the_replays_change),
     cmocka_unit_test(planar_robots_resolve_in_their_rows),
     cmocka_unit_test(reset_and_restart),
     cmocka_unit_test(an_advance_a_rounding_error_after_a_change_arrives),
