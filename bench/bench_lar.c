@@ -2,13 +2,12 @@
  * the way `mmsim run` does it, side by side in one run (the rounds interleave the cases, so the
  * other agents' load falls on all alike): the spatial LAR (scenarios/lar-spatial.json) with
  * both resolvers, the three-body chain (chain-3.json), the 2x6 planar robot (planar-2x6.json),
- * and the paper's run on the generic stack (paper-bodies.json, the paper robot as a robot file)
- * next to the same run on the planar stack (paper.json). Wall time of create + every advance,
- * best of RUNS; times real time; best CPU time of the process; IDA steps, residual and Jacobian
- * evaluations. Targets (issues 14, 20): every example >= 500x real time, the paper robot on
- * the generic stack at least as fast as on the planar stack. */
+ * the LAR with winches and on catenaries, and the paper's run on the one model (paper-bodies.json,
+ * the paper robot as a robot file; bench/run-prev-bench.sh compares it with the previous
+ * release). Wall time of create + every advance, best of RUNS; times real time; best CPU time of
+ * the process; IDA steps, residual and Jacobian evaluations. Target (issues 14, 20): every
+ * example >= 500x real time, judged on the CPU time (the machine is shared). */
 #include "codec/codec.h"
-#include "sim/sim.h"
 #include "sim/spatial_sim.h"
 
 #include <stdio.h>
@@ -23,9 +22,7 @@
 typedef struct Case {
   const char *file, *label;
   int resolver;                /* -1: the scenario's own, else a SimResolver */
-  int planar;                  /* the planar stack (sim.h) */
   SpatialDef sdef;
-  SimDef pdef;
   double best, best_cpu;
   SimStats st;
 } Case;
@@ -46,65 +43,42 @@ static int run_spatial(const SpatialDef *def, SimStats *st) {
   return 0;
 }
 
-static int run_planar(const SimDef *def, SimStats *st) {
-  char err[1024];
-  Sim *s = sim_create(def, err, sizeof err);
-  if (!s) return fprintf(stderr, "bench_lar: %s\n", err), -1;
-  long n = (long)(def->duration * def->output_rate + 1e-9);
-  for (long k = 1; k <= n; k++)
-    if (sim_advance(s, (double)k / def->output_rate) != 0) {
-      fprintf(stderr, "bench_lar: %s\n", sim_error(s));
-      sim_destroy(s);
-      return -1;
-    }
-  *st = sim_frame(s)->stats;
-  sim_destroy(s);
-  return 0;
-}
-
-static double duration_of(const Case *c) { return c->planar ? c->pdef.duration : c->sdef.duration; }
-
 int main(void) {
   static Case cases[] = {
       {.file = "scenarios/lar-spatial.json", .label = "LAR, pinv", .resolver = SIM_RESOLVER_PINV},
       {.file = "scenarios/lar-spatial.json", .label = "LAR, feasible (GLPK LP)", .resolver = SIM_RESOLVER_FEASIBLE},
       {.file = "scenarios/chain-3.json", .label = "chain-3 (3 bodies, 24 cables)", .resolver = -1},
       {.file = "scenarios/planar-2x6.json", .label = "planar-2x6 (dim 2, LP)", .resolver = -1},
-      {.file = "scenarios/paper-bodies.json", .label = "paper robot, generic stack", .resolver = -1},
-      {.file = "scenarios/paper.json", .label = "paper robot, planar stack", .resolver = -1, .planar = 1},
+      {.file = "scenarios/lar-winches.json", .label = "LAR with winches", .resolver = -1},
+      {.file = "scenarios/lar-catenary.json", .label = "LAR on catenaries", .resolver = -1},
+      {.file = "scenarios/paper-bodies.json", .label = "paper robot, one model", .resolver = -1},
   };
   const int nc = (int)(sizeof cases / sizeof cases[0]);
   char err[2048];
   for (int i = 0; i < nc; i++) {
     Case *c = &cases[i];
-    int rc = c->planar ? codec_load_scenario_file(c->file, &c->pdef, err, sizeof err)
-                       : codec_load_spatial_scenario_file(c->file, &c->sdef, err, sizeof err);
-    if (rc) return fprintf(stderr, "bench_lar: %s\n", err), 1;
-    if (!c->planar && c->resolver >= 0) c->sdef.resolver = (SimResolver)c->resolver;
+    if (codec_load_spatial_scenario_file(c->file, &c->sdef, err, sizeof err))
+      return fprintf(stderr, "bench_lar: %s\n", err), 1;
+    if (c->resolver >= 0) c->sdef.resolver = (SimResolver)c->resolver;
     c->best = c->best_cpu = 1e300;
   }
   for (int r = 0; r < RUNS; r++)
     for (int i = 0; i < nc; i++) {
       Case *c = &cases[i];
       double t0 = now_s(), c0 = cpu_s();
-      if (c->planar ? run_planar(&c->pdef, &c->st) : run_spatial(&c->sdef, &c->st)) return 1;
+      if (run_spatial(&c->sdef, &c->st)) return 1;
       double w = now_s() - t0, cpu = cpu_s() - c0;
       if (w < c->best) c->best = w;
       if (cpu < c->best_cpu) c->best_cpu = cpu;
     }
   for (int i = 0; i < nc; i++) {
     const Case *c = &cases[i];
-    double T = duration_of(c), rt = T / c->best;
+    double T = c->sdef.duration, rt = T / c->best;
     printf("bench_lar: %-30s %.0f s simulated, %s: %6.2f ms wall, %5.0fx real time (CPU %6.2f ms, %5.0fx; "
            "%ld steps, %ld residual evals, %ld Jacobians)%s\n",
            c->label, T, c->file, c->best * 1e3, rt, c->best_cpu * 1e3, T / c->best_cpu, c->st.steps,
-           c->st.residual_evals, c->st.jacobian_evals, rt >= TARGET_RT ? "" : " BELOW the 500x target");
+           c->st.residual_evals, c->st.jacobian_evals, T / c->best_cpu >= TARGET_RT ? "" : " BELOW the 500x target");
   }
-  const Case *g = &cases[nc - 2], *p = &cases[nc - 1];
-  printf("bench_lar: paper robot, generic / planar stack wall time: %.2f (CPU %.2f; target <= 1)\n", g->best / p->best,
-         g->best_cpu / p->best_cpu);
-  for (int i = 0; i < nc; i++)
-    if (cases[i].planar) codec_scenario_free(&cases[i].pdef);
-    else codec_spatial_scenario_free(&cases[i].sdef);
+  for (int i = 0; i < nc; i++) codec_spatial_scenario_free(&cases[i].sdef);
   return 0;   /* figures, not a test */
 }

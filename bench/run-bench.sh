@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
-# Load bench of `mmsim serve` (issues 5 and 7), called by `make bench` with the mmsim binary:
-# for each N in BENCH_CLIENTS (default "100 500 1000") start the server on the paper scenario
-# on a free loopback port, connect N watching websocket clients at the default 30 Hz plus
-# BENCH_COMMANDERS (default 5) commanding clients sending BENCH_RATE (default 10) commands a
-# second each (bench/fanout_client.c, compiled here), and report frames per second received,
-# p50/p99 frame age (state built -> client receipt), whether the simulation kept real time,
-# the command round trip (sent -> ack, p50/p99), server CPU (% of one core) and RSS.
+# Load bench of `mmsim serve` (issues 5 and 7), called by `make bench` with the mmsim binary.
+# First the paper scenario on this build beside a build of the previous release
+# (bench/run-prev-bench.sh, issue 20). Then for each N in BENCH_CLIENTS (default "100 500 1000")
+# start the server on the paper scenario on a free loopback port, connect N watching websocket
+# clients at the default 30 Hz plus BENCH_COMMANDERS (default 5) commanding clients sending
+# BENCH_RATE (default 10) commands a second each (bench/fanout_client.c, compiled here), and
+# report frames per second received, p50/p99 frame age (state built -> client receipt), whether
+# the simulation kept real time, the command round trip (sent -> ack, p50/p99), server CPU (% of
+# one core) and RSS.
 # Then SIGTERM with 1000 clients connected (the time to exit), and 300 watchers at 120 Hz over
 # 1..32 distinct subscriptions (server CPU, encodes per tick).
 # Then the rooms: lock-step round trips with bench/lockstep_client.c and bench/python_lockstep.py,
@@ -52,6 +54,10 @@ start_server() {
 }
 hz=$(getconf CLK_TCK)
 status=0
+# the paper scenario against a build of the previous release (issue 20: the one model at least
+# as fast as the planar stack was)
+bash bench/run-prev-bench.sh "$mmsim" || status=1
+echo
 echo "load bench: $(nproc) cores, ${seconds} s per run, watchers at 30 Hz on the paper scenario," \
   "plus $commanders commanding clients at $rate commands/s each"
 echo "(the rows marked LAR room: the same on scenarios/lar-spatial.json, 16 cables and two 6-DOF bodies a frame)"
