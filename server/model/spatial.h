@@ -138,6 +138,12 @@ int spatial_ndof(const Robot *r);
  * their number: 6 or 3 per body. */
 int spatial_dof_rows(const Robot *r, int *rows);
 
+/* 1 if the robot has dim 2 and everything lies in z = 0: its points, gravity and loads, and the
+ * state in d (p, v, a in the plane; q, w, alpha about z only). The stages then compute the
+ * plane's components only (the same arithmetic without its zero terms; out-of-plane components
+ * 0), else the 3-D ones. */
+int spatial_in_plane(const Robot *r, const SpatialData *d);
+
 /* Inputs at the home pose, at rest. */
 void spatial_home(const Robot *r, SpatialData *d);
 

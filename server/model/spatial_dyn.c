@@ -69,8 +69,58 @@ static void add_reaction(double *res, int j, const double r[3], const double f[3
   }
 }
 
+/* res rows x, y, m_z of body j += the reaction of force f (in the plane) at r */
+static void add_reaction_2d(double *res, int j, const double r[3], const double f[3]) {
+  res[6 * j] += f[0];
+  res[6 * j + 1] += f[1];
+  res[6 * j + 5] += r[0] * f[1] - r[1] * f[0];
+}
+
+/* point_acc in the plane: w = wz e_z, alpha = az e_z, r in the plane (w.r = 0) */
+static void point_acc_2d(const double a[3], double az, double wz, const double r[3], double out[3]) {
+  double ww = wz * wz;
+  out[0] = a[0] + -(az * r[1]) - r[0] * ww;
+  out[1] = a[1] + az * r[0] - r[1] * ww;
+  out[2] = 0;
+}
+
+/* the cable loop of spatial_residual for a state in the plane: the same laws, their x, y and
+ * m_z rows */
+static void residual_2d(const Robot *r, SpatialData *d, const double *tau, double *res) {
+  for (int i = 0; i < r->n_cables; i++) {
+    const RobotCable *c = &r->cable[i];
+    const double *S = d->S[i], *vA = d->vA[i], *vB = d->vB[i], *g = r->gravity;
+    double *aA = d->aA[i], *aB = d->aB[i], *fA = d->fA[i], *fB = d->fB[i];
+    double L = d->L[i], Ld = d->Ld[i], rho = c->rho, m = rho * L, t = tau ? tau[i] : 0.0;
+    double da[2], dv[2], G[2];
+    if (c->anchor == ROBOT_GROUND) aA[0] = aA[1] = aA[2] = 0;
+    else point_acc_2d(d->a[c->anchor], d->alpha[c->anchor][2], d->w[c->anchor][2], d->rA[i], aA);
+    point_acc_2d(d->a[c->body], d->alpha[c->body][2], d->w[c->body][2], d->rB[i], aB);
+    for (int k = 0; k < 2; k++) {
+      da[k] = aB[k] - aA[k];
+      dv[k] = vB[k] - vA[k];
+      G[k] = m * 0.5 * (aA[k] + aB[k]) + rho * Ld * 0.5 * (vA[k] + vB[k]) - m * g[k];
+    }
+    double Sa = S[0] * da[0] + S[1] * da[1], GS = G[0] * S[0] + G[1] * S[1];
+    d->Ldd[i] = Sa + (dv[0] * dv[0] + dv[1] * dv[1] - Ld * Ld) / L;
+    for (int k = 0; k < 2; k++) {
+      double KxS = rho / 12.0 * (Ld * (dv[k] - Ld * S[k]) + L * (da[k] - Sa * S[k]));
+      double Gp = 0.5 * (G[k] - GS * S[k]);
+      fB[k] = S[k] * (GS + t) + Gp + KxS;
+      fA[k] = -t * S[k] + Gp - KxS;
+    }
+    fA[2] = fB[2] = 0;
+    add_reaction_2d(res, c->body, d->rB[i], fB);
+    if (c->anchor != ROBOT_GROUND) add_reaction_2d(res, c->anchor, d->rA[i], fA);
+  }
+}
+
 void spatial_residual(const Robot *r, SpatialData *d, const double *tau, const double *F_ext, double *res) {
   body_rows(r, d, 1, 1, F_ext, res);
+  if (spatial_in_plane(r, d)) {
+    residual_2d(r, d, tau, res);
+    return;
+  }
   for (int i = 0; i < r->n_cables; i++) {
     const RobotCable *c = &r->cable[i];
     const double *S = d->S[i];
@@ -186,6 +236,7 @@ void spatial_mass_bias(const Robot *r, const SpatialData *d, double *M, double *
  * fA = P G / 2. */
 void spatial_static_load(const Robot *r, const SpatialData *d, double *res) {
   body_rows(r, d, 0, 0, NULL, res);
+  int plane = spatial_in_plane(r, d);
   for (int i = 0; i < r->n_cables; i++) {
     const RobotCable *c = &r->cable[i];
     const double *S = d->S[i];
@@ -196,7 +247,7 @@ void spatial_static_load(const Robot *r, const SpatialData *d, double *res) {
       fA[k] = 0.5 * (G[k] - GS * S[k]);
       fB[k] = S[k] * GS + fA[k];
     }
-    add_reaction(res, c->body, d->rB[i], fB);
-    if (c->anchor != ROBOT_GROUND) add_reaction(res, c->anchor, d->rA[i], fA);
+    (plane ? add_reaction_2d : add_reaction)(res, c->body, d->rB[i], fB);
+    if (c->anchor != ROBOT_GROUND) (plane ? add_reaction_2d : add_reaction)(res, c->anchor, d->rA[i], fA);
   }
 }

@@ -73,6 +73,49 @@ void spatial_home(const Robot *r, SpatialData *d) {
   }
 }
 
+int spatial_in_plane(const Robot *r, const SpatialData *d) {
+  if (r->dim != 2 || r->gravity[2] != 0) return 0;
+  for (int j = 0; j < r->n_bodies; j++)
+    if (d->p[j][2] != 0 || d->q[j][1] != 0 || d->q[j][2] != 0 || d->v[j][2] != 0 || d->w[j][0] != 0 ||
+        d->w[j][1] != 0 || d->a[j][2] != 0 || d->alpha[j][0] != 0 || d->alpha[j][1] != 0)
+      return 0;
+  for (int i = 0; i < r->n_cables; i++)
+    if (r->cable[i].A0[2] != 0 || r->cable[i].B0[2] != 0) return 0;
+  for (int l = 0; l < r->n_loads; l++)
+    if (r->load[l].point[2] != 0 || r->load[l].force[2] != 0) return 0;
+  return 1;
+}
+
+/* eqs (1)–(14) in the plane: the cable loop of spatial_kinematics for a state in z = 0 */
+static void kinematics_2d(const Robot *r, SpatialData *d) {
+  for (int i = 0; i < r->n_cables; i++) {
+    const RobotCable *c = &r->cable[i];
+    double *rA = d->rA[i], *rB = d->rB[i], *A = d->A[i], *B = d->B[i], u[2];
+    if (c->anchor == ROBOT_GROUND) {
+      rA[0] = rA[1] = 0;
+      A[0] = c->A0[0];
+      A[1] = c->A0[1];
+    } else {
+      const double *R = d->R[c->anchor], *p = d->p[c->anchor];
+      rA[0] = R[0] * c->A0[0] + R[1] * c->A0[1];
+      rA[1] = R[3] * c->A0[0] + R[4] * c->A0[1];
+      A[0] = p[0] + rA[0];
+      A[1] = p[1] + rA[1];
+    }
+    const double *R = d->R[c->body], *p = d->p[c->body];
+    rB[0] = R[0] * c->B0[0] + R[1] * c->B0[1];
+    rB[1] = R[3] * c->B0[0] + R[4] * c->B0[1];
+    B[0] = p[0] + rB[0];
+    B[1] = p[1] + rB[1];
+    rA[2] = rB[2] = A[2] = B[2] = d->S[i][2] = 0;
+    u[0] = B[0] - A[0];
+    u[1] = B[1] - A[1];
+    d->L[i] = sqrt(u[0] * u[0] + u[1] * u[1]);
+    d->S[i][0] = u[0] / d->L[i];
+    d->S[i][1] = u[1] / d->L[i];
+  }
+}
+
 /* 3-D eqs (1)–(14), (17)–(18): A = p_a + R_a A0, B = p_b + R_b B0, L S = B - A */
 void spatial_kinematics(const Robot *r, SpatialData *d) {
   for (int j = 0; j < r->n_bodies; j++) {
@@ -84,6 +127,10 @@ void spatial_kinematics(const Robot *r, SpatialData *d) {
     for (int i = 0; i < 3; i++)
       for (int k = 0; k < 3; k++)
         d->Iw[j][3 * i + k] = RI[3 * i] * R[3 * k] + RI[3 * i + 1] * R[3 * k + 1] + RI[3 * i + 2] * R[3 * k + 2];
+  }
+  if (spatial_in_plane(r, d)) {
+    kinematics_2d(r, d);
+    return;
   }
   for (int i = 0; i < r->n_cables; i++) {
     const RobotCable *c = &r->cable[i];
@@ -105,9 +152,36 @@ void spatial_kinematics(const Robot *r, SpatialData *d) {
   }
 }
 
+/* eqs (15)–(39) in the plane: w = wz e_z, so w x r = wz (-r_y, r_x) and Om = Om_z e_z */
+static void velocity_2d(const Robot *r, SpatialData *d) {
+  for (int i = 0; i < r->n_cables; i++) {
+    const RobotCable *c = &r->cable[i];
+    double *vA = d->vA[i], *vB = d->vB[i], dv[2];
+    if (c->anchor == ROBOT_GROUND) {
+      vA[0] = vA[1] = 0;
+    } else {
+      const double *v = d->v[c->anchor], wz = d->w[c->anchor][2], *rA = d->rA[i];
+      vA[0] = v[0] + -(wz * rA[1]);
+      vA[1] = v[1] + wz * rA[0];
+    }
+    const double *v = d->v[c->body], wz = d->w[c->body][2], *rB = d->rB[i], *S = d->S[i];
+    vB[0] = v[0] + -(wz * rB[1]);
+    vB[1] = v[1] + wz * rB[0];
+    vA[2] = vB[2] = d->Om[i][0] = d->Om[i][1] = 0;
+    dv[0] = vB[0] - vA[0];
+    dv[1] = vB[1] - vA[1];
+    d->Ld[i] = S[0] * dv[0] + S[1] * dv[1];
+    d->Om[i][2] = (S[0] * dv[1] - S[1] * dv[0]) / d->L[i];
+  }
+}
+
 /* 3-D eqs (15)–(39): v_X = v + w x r_X, Ld = S.(vB - vA), Om = S x (vB - vA) / L (the rate of
  * S is Om x S; the cable has no inertia about its own axis, so only Om across it counts) */
 void spatial_velocity(const Robot *r, SpatialData *d) {
+  if (spatial_in_plane(r, d)) {
+    velocity_2d(r, d);
+    return;
+  }
   for (int i = 0; i < r->n_cables; i++) {
     const RobotCable *c = &r->cable[i];
     double wx[3], dv[3];
@@ -132,6 +206,20 @@ void spatial_velocity(const Robot *r, SpatialData *d) {
 void spatial_wrench_matrix(const Robot *r, const SpatialData *d, double *W) {
   int n = spatial_ndof(r), nc = r->n_cables;
   memset(W, 0, sizeof(double) * (size_t)n * (size_t)nc);
+  if (spatial_in_plane(r, d)) {   /* rows x, y and the moment about z */
+    for (int i = 0; i < nc; i++) {
+      const RobotCable *c = &r->cable[i];
+      const double *S = d->S[i], *rB = d->rB[i], *rA = d->rA[i];
+      W[(6 * c->body) * nc + i] = S[0];
+      W[(6 * c->body + 1) * nc + i] = S[1];
+      W[(6 * c->body + 5) * nc + i] = rB[0] * S[1] - rB[1] * S[0];
+      if (c->anchor == ROBOT_GROUND) continue;
+      W[(6 * c->anchor) * nc + i] -= S[0];
+      W[(6 * c->anchor + 1) * nc + i] -= S[1];
+      W[(6 * c->anchor + 5) * nc + i] -= rA[0] * S[1] - rA[1] * S[0];
+    }
+    return;
+  }
   for (int i = 0; i < nc; i++) {
     const RobotCable *c = &r->cable[i];
     double m[3];

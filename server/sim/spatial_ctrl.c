@@ -7,9 +7,26 @@
 #include <math.h>
 #include <string.h>
 
+/* the rows, and the range of cables that reaches each pair of bodies (SctlWork.pair_lo) */
+static void cable_pairs(SctlWork *w, const Robot *r) {
+  w->n_rows = spatial_dof_rows(r, w->rows);
+  w->nb = r->n_bodies;
+  for (int j = 0; j < w->nb; j++)
+    for (int k = 0; k < w->nb; k++) w->pair_lo[j][k] = w->pair_hi[j][k] = 0;
+  for (int i = 0; i < r->n_cables; i++) {
+    int jb = r->cable[i].body, ja = r->cable[i].anchor == ROBOT_GROUND ? jb : r->cable[i].anchor;
+    int pj[4][2] = {{jb, jb}, {ja, ja}, {ja, jb}, {jb, ja}};
+    for (int k = 0; k < 4; k++) {
+      int *lo = &w->pair_lo[pj[k][0]][pj[k][1]], *hi = &w->pair_hi[pj[k][0]][pj[k][1]];
+      if (*lo == *hi) *lo = i;
+      *hi = i + 1;
+    }
+  }
+}
+
 int sctl_init(SctlWork *w, const Robot *r) {
   memset(w, 0, sizeof *w);
-  w->n_rows = spatial_dof_rows(r, w->rows);
+  cable_pairs(w, r);
   /* each cable weighted by the span of its own limits, not of the bounds a tau_min raises */
   for (int i = 0; i < r->n_cables; i++) w->weight[i] = 1.0 / (r->cable[i].tau_max - r->cable[i].tau_min);
   w->n_cat = spatial_cat_count(r);
@@ -75,21 +92,20 @@ static void pack_rows(SctlWork *w, int nc) {
   w->factored = 0;
 }
 
-/* tau = -W_r^T (W_r W_r^T)^-1 wrench_r: the least-norm tensions whose wrench -W tau is the one
- * asked (the paper's pseudo-inverse scheme, Fig. 15, with W for J_t^T); the factor of
- * W_r W_r^T is kept for the next wrench at the same pose */
-static int min_norm_on(SctlWork *w, const double *Wr, double *N, int *factored, int nc, const double *wrench,
-                       double *tau) {
-  int n = w->n_rows;
-  if (!*factored) {
-    /* the lower triangle, four entries of a column at a time (each summed in cable order) */
-    for (int a = 0; a < n; a++) {
-      const double *x = Wr + a * nc;
-      int b = a;
-      for (; b + 3 < n; b += 4) {
+/* N = W_r W_r^T (its lower triangle, column-major): entry (a, b) sums x_i y_i in cable order
+ * over the range of cables that reaches the bodies of both rows (outside it one entry is zero,
+ * and adding a zero product changes no sum), four entries of a column at a time */
+static void gram(const SctlWork *w, const double *Wr, int nc, double *N) {
+  int n = w->n_rows, per = n / w->nb;
+  for (int a = 0; a < n; a++) {
+    const double *x = Wr + a * nc;
+    int b = a;
+    for (int jb = a / per; jb < w->nb; jb++) {
+      int end = per * (jb + 1), lo = w->pair_lo[a / per][jb], hi = w->pair_hi[a / per][jb];
+      for (; b + 3 < end; b += 4) {
         const double *y0 = Wr + b * nc, *y1 = y0 + nc, *y2 = y1 + nc, *y3 = y2 + nc;
         double v0 = 0, v1 = 0, v2 = 0, v3 = 0;
-        for (int i = 0; i < nc; i++) {
+        for (int i = lo; i < hi; i++) {
           v0 += x[i] * y0[i];
           v1 += x[i] * y1[i];
           v2 += x[i] * y2[i];
@@ -100,36 +116,49 @@ static int min_norm_on(SctlWork *w, const double *Wr, double *N, int *factored, 
         N[b + 2 + n * a] = v2;
         N[b + 3 + n * a] = v3;
       }
-      for (; b < n; b++) {
+      for (; b < end; b++) {
         const double *y = Wr + b * nc;
         double v = 0;
-        for (int i = 0; i < nc; i++) v += x[i] * y[i];
+        for (int i = lo; i < hi; i++) v += x[i] * y[i];
         N[b + n * a] = v;
       }
     }
+  }
+}
+
+/* tau = -W_r^T (W_r W_r^T)^-1 wrench_r: the least-norm tensions whose wrench -W tau is the one
+ * asked (the paper's pseudo-inverse scheme, Fig. 15, with W for J_t^T); the factor of
+ * W_r W_r^T is kept for the next wrench at the same pose. tau_i sums over the rows of cable i's
+ * anchor and body only, in row order. */
+static int min_norm_on(SctlWork *w, const Robot *r, const double *Wr, double *N, int *factored, int nc,
+                       const double *wrench, double *tau) {
+  int n = w->n_rows, per = n / w->nb;
+  if (!*factored) {
+    gram(w, Wr, nc, N);
     if (cholesky(N, n)) return -1;
     *factored = 1;
   }
   for (int a = 0; a < n; a++) w->y[a] = -wrench[w->rows[a]];
   cholesky_solve(N, n, w->y);
   for (int i = 0; i < nc; i++) {
+    int j1 = r->cable[i].anchor, j2 = r->cable[i].body;
+    if (j1 == ROBOT_GROUND) j1 = j2;
+    if (j1 > j2) j1 = j2, j2 = r->cable[i].anchor;
     double v = 0;
-    for (int a = 0; a < n; a++) v += Wr[a * nc + i] * w->y[a];
+    for (int a = per * j1; a < per * (j1 + 1); a++) v += Wr[a * nc + i] * w->y[a];
+    if (j2 != j1)
+      for (int a = per * j2; a < per * (j2 + 1); a++) v += Wr[a * nc + i] * w->y[a];
     tau[i] = v;
   }
   return 0;
 }
 
-static int min_norm(SctlWork *w, int nc, const double *wrench, double *tau) {
-  return min_norm_on(w, w->Wr, w->N, &w->factored, nc, wrench, tau);
-}
-
 int sctl_min_norm(const Robot *r, const SpatialData *d, const double *wrench, SctlWork *w, double *tau) {
   spatial_wrench_matrix(r, d, w->W);
-  w->n_rows = spatial_dof_rows(r, w->rows);
+  cable_pairs(w, r);
   w->pose_ok = 0;
   pack_rows(w, r->n_cables);
-  return min_norm(w, r->n_cables, wrench, tau);
+  return min_norm_on(w, r, w->Wr, w->N, &w->factored, r->n_cables, wrench, tau);
 }
 
 void sctl_forget(SctlWork *w) { w->have_last = 0; }
@@ -205,9 +234,10 @@ static void law_wrench(const Robot *r, const SpatialData *d, const SpatialGains 
 
 /* tau for the asked wrench with the resolver on the map Wr (its Gram factor N): the tension LP
  * within w->lo, w->hi, or the least-norm tensions; 1 if the resolver failed */
-static int resolve(SctlWork *w, int nc, const double *Wr, double *N, int *factored, SimResolver resolver,
+static int resolve(SctlWork *w, const Robot *r, const double *Wr, double *N, int *factored, SimResolver resolver,
                    const double *wrench, double *tau, unsigned char *infeasible) {
-  if (resolver != SIM_RESOLVER_FEASIBLE) return min_norm_on(w, Wr, N, factored, nc, wrench, tau) != 0;
+  int nc = r->n_cables;
+  if (resolver != SIM_RESOLVER_FEASIBLE) return min_norm_on(w, r, Wr, N, factored, nc, wrench, tau) != 0;
   for (int a = 0; a < w->n_rows; a++) w->b[a] = -wrench[w->rows[a]];
   int rc = tlp_solve(w->lp, Wr, w->b, w->lo, w->hi, w->weight, tau);
   *infeasible = rc == 1;
@@ -243,7 +273,7 @@ static int robot_cables(const Robot *r, const SpatialData *d, SimResolver resolv
     for (int a = 0; a < w->n_rows; a++)
       for (int i = 0; i < nc; i++) w->Dr[a * nc + i] = -w->D[w->rows[a] * nc + i];
     int factored = 0;
-    if (resolve(w, nc, w->Dr, w->Nd, &factored, resolver, w->rhs, tau, infeasible)) break;   /* tau untouched */
+    if (resolve(w, r, w->Dr, w->Nd, &factored, resolver, w->rhs, tau, infeasible)) break;   /* tau untouched */
     w->newton_steps = k + 1;
     cur = 1 - cur;
   }
@@ -289,7 +319,7 @@ int sctl_control(const Robot *r, const SpatialData *d, const SpatialGains *gains
     }
     if (robot && taut_bounds(r, d, w)) return -1;
   }
-  failed = resolve(w, nc, w->Wr, w->N, &w->factored, resolver, out->wrench, out->tau_cmd, &out->infeasible);
+  failed = resolve(w, r, w->Wr, w->N, &w->factored, resolver, out->wrench, out->tau_cmd, &out->infeasible);
   if (!failed && robot)
     failed = robot_cables(r, d, resolver, out->wrench, w, out->tau_cmd, &out->infeasible) != 0;
   if (ctl->law == SPATIAL_LAW_CTC) {

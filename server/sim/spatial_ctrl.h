@@ -14,6 +14,10 @@ typedef struct SctlWork {
   double W[ROBOT_MAX_DOF * ROBOT_MAX_CABLES];    /* row-major n x n_cables */
   int n_rows, rows[ROBOT_MAX_DOF];               /* the rows the robot moves in (spatial_dof_rows) */
   double Wr[ROBOT_MAX_DOF * ROBOT_MAX_CABLES];   /* those rows of W, packed (the tension LP's) */
+  /* a cable's column of W (and of D) is zero outside the rows of its body and its anchor: the
+   * cables with entries in the rows of both bodies j and k lie in [pair_lo, pair_hi)[j][k]
+   * (empty: lo = hi), for the products W_r W_r^T and W_r^T y */
+  int nb, pair_lo[ROBOT_MAX_BODIES][ROBOT_MAX_BODIES], pair_hi[ROBOT_MAX_BODIES][ROBOT_MAX_BODIES];
   double N[ROBOT_MAX_DOF * ROBOT_MAX_DOF];       /* W_r W_r^T, column-major, then its Cholesky factor */
   double y[ROBOT_MAX_DOF], b[ROBOT_MAX_DOF];
   double lo[ROBOT_MAX_CABLES], hi[ROBOT_MAX_CABLES];

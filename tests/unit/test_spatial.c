@@ -436,6 +436,58 @@ static void other_planar_robots_move_in_their_plane_rows(void **state) {
   }
 }
 
+/* The in-plane stages (spatial_in_plane) give what the 3-D stages give for the same robot and
+ * state (the robot declared dim 3 takes the 3-D route), value for value, on planar chains with
+ * moving, accelerating bodies and heavy cables; a state off the plane takes the 3-D route. */
+static void in_plane_stages_equal_the_3d_ones(void **state) {
+  (void)state;
+  static const int shapes[2][3] = {{6, 6, 0}, {5, 4, 4}};
+  uint64_t rng = 33;
+  for (int sh = 0; sh < 2; sh++) {
+    Robot r, r3;
+    int nb = sh ? 3 : 2;
+    fixture_planar_chain(&r, nb, shapes[sh], &rng);
+    r3 = r;
+    r3.dim = 3;
+    for (int trial = 0; trial < 30; trial++) {
+      static SpatialData d, d3;
+      double tau[ROBOT_MAX_CABLES], F[ROBOT_MAX_DOF] = {0}, res[ROBOT_MAX_DOF], res3[ROBOT_MAX_DOF];
+      double W[ROBOT_MAX_DOF * ROBOT_MAX_CABLES], W3[ROBOT_MAX_DOF * ROBOT_MAX_CABLES];
+      double st[ROBOT_MAX_DOF], st3[ROBOT_MAX_DOF];
+      int nc = r.n_cables, n = 6 * nb;
+      fixture_planar_state(&r, &d, &rng);
+      for (int i = 0; i < nc; i++) tau[i] = test_uniform(&rng, 0, 5000);
+      for (int j = 0; j < nb; j++) F[6 * j] = F[6 * j + 1] = F[6 * j + 5] = test_uniform(&rng, -500, 500);
+      assert_true(spatial_in_plane(&r, &d));
+      assert_false(spatial_in_plane(&r3, &d));
+      d3 = d;
+      spatial_kinematics(&r, &d);
+      spatial_velocity(&r, &d);
+      spatial_residual(&r, &d, tau, F, res);
+      spatial_wrench_matrix(&r, &d, W);
+      spatial_static_load(&r, &d, st);
+      spatial_kinematics(&r3, &d3);
+      spatial_velocity(&r3, &d3);
+      spatial_residual(&r3, &d3, tau, F, res3);
+      spatial_wrench_matrix(&r3, &d3, W3);
+      spatial_static_load(&r3, &d3, st3);
+      for (int i = 0; i < nc; i++) {
+        assert_true(d.L[i] == d3.L[i] && d.Ld[i] == d3.Ld[i] && d.Ldd[i] == d3.Ldd[i]);
+        for (int k = 0; k < 3; k++)
+          assert_true(d.A[i][k] == d3.A[i][k] && d.B[i][k] == d3.B[i][k] && d.S[i][k] == d3.S[i][k] &&
+                      d.vB[i][k] == d3.vB[i][k] && d.Om[i][k] == d3.Om[i][k] && d.fA[i][k] == d3.fA[i][k] &&
+                      d.fB[i][k] == d3.fB[i][k]);
+      }
+      for (int a = 0; a < n; a++) {
+        assert_true(res[a] == res3[a] && st[a] == st3[a]);
+        for (int i = 0; i < nc; i++) assert_true(W[a * nc + i] == W3[a * nc + i]);
+      }
+      d.w[0][0] = 1e-3;   /* off the plane: the 3-D route */
+      assert_false(spatial_in_plane(&r, &d));
+    }
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(planar_robot_in_z0_reproduces_planar_rows),
@@ -447,6 +499,7 @@ int main(void) {
     cmocka_unit_test(massless_cables_leave_rigid_bodies),
     cmocka_unit_test(rotation_vector_round_trips),
     cmocka_unit_test(other_planar_robots_move_in_their_plane_rows),
+    cmocka_unit_test(in_plane_stages_equal_the_3d_ones),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
