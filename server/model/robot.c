@@ -33,6 +33,21 @@ static int finite_n(const double *x, int n) {
   return 1;
 }
 
+/* a dim-2 robot lies in z = 0 (spatial_in_plane relies on it): its points, gravity and loads */
+static int check_plane(const Robot *r, char *err, size_t errlen) {
+  static const char *const why = "a dim-2 robot lies in z = 0";
+  if (r->gravity[2] != 0) return set_err(err, errlen, "gravity", 0, why);
+  for (int i = 0; i < r->n_cables; i++) {
+    if (r->cable[i].A0[2] != 0) return set_err(err, errlen, "cables[%d].anchor_point", i, why);
+    if (r->cable[i].B0[2] != 0) return set_err(err, errlen, "cables[%d].point", i, why);
+  }
+  for (int l = 0; l < r->n_loads; l++) {
+    if (r->load[l].point[2] != 0) return set_err(err, errlen, "loads[%d].point", l, why);
+    if (r->load[l].force[2] != 0) return set_err(err, errlen, "loads[%d].force", l, why);
+  }
+  return 0;
+}
+
 int robot_check(const Robot *r, char *err, size_t errlen) {
   int dof = r->dim == 2 ? 3 : 6;
   if (r->dim != 2 && r->dim != 3) return set_err(err, errlen, "dim", 0, "must be 2 or 3");
@@ -109,7 +124,7 @@ int robot_check(const Robot *r, char *err, size_t errlen) {
     if (!finite_n(ld->point, 3)) return set_err(err, errlen, "loads[%d].point", l, "not finite");
     if (!finite_n(ld->force, 3)) return set_err(err, errlen, "loads[%d].force", l, "not finite");
   }
-  return 0;
+  return r->dim == 2 ? check_plane(r, err, errlen) : 0;
 }
 
 static void identity_body(RobotBody *b, const char *name, double mass, double Izz) {

@@ -115,8 +115,9 @@ typedef struct SpatialData {
 } SpatialData;
 
 /* 0 if the robot is physically possible and its bodies form chains that hang on the ground
- * (every body carried by at least 7 cables of one anchor, anchors earlier in the list); else -1
- * and a message naming the field ("cables[3].body: ..."). */
+ * (every body carried by at least 7 cables of one anchor, anchors earlier in the list; a dim-2
+ * robot's points, gravity and loads in z = 0); else -1 and a message naming the field
+ * ("cables[3].body: ..."). */
 int robot_check(const Robot *r, char *err, size_t errlen);
 
 /* The paper's 2x4RPR as a robot (z = 0, gravity zero, no loads), in the planar model's cable
@@ -138,10 +139,10 @@ int spatial_ndof(const Robot *r);
  * their number: 6 or 3 per body. */
 int spatial_dof_rows(const Robot *r, int *rows);
 
-/* 1 if the robot has dim 2 and everything lies in z = 0: its points, gravity and loads, and the
- * state in d (p, v, a in the plane; q, w, alpha about z only). The stages then compute the
- * plane's components only (the same arithmetic without its zero terms; out-of-plane components
- * 0), else the 3-D ones. */
+/* 1 if the robot has dim 2 and the state in d lies in its plane z = 0 (p, v, a in the plane;
+ * q, w, alpha about z only); robot_check refuses a dim-2 robot whose points, gravity or loads
+ * leave the plane. The stages then compute the plane's components only (the same arithmetic
+ * without its zero terms; out-of-plane components 0), else the 3-D ones. */
 int spatial_in_plane(const Robot *r, const SpatialData *d);
 
 /* Inputs at the home pose, at rest. */

@@ -74,15 +74,11 @@ void spatial_home(const Robot *r, SpatialData *d) {
 }
 
 int spatial_in_plane(const Robot *r, const SpatialData *d) {
-  if (r->dim != 2 || r->gravity[2] != 0) return 0;
+  if (r->dim != 2) return 0;
   for (int j = 0; j < r->n_bodies; j++)
     if (d->p[j][2] != 0 || d->q[j][1] != 0 || d->q[j][2] != 0 || d->v[j][2] != 0 || d->w[j][0] != 0 ||
         d->w[j][1] != 0 || d->a[j][2] != 0 || d->alpha[j][0] != 0 || d->alpha[j][1] != 0)
       return 0;
-  for (int i = 0; i < r->n_cables; i++)
-    if (r->cable[i].A0[2] != 0 || r->cable[i].B0[2] != 0) return 0;
-  for (int l = 0; l < r->n_loads; l++)
-    if (r->load[l].point[2] != 0 || r->load[l].force[2] != 0) return 0;
   return 1;
 }
 

@@ -485,6 +485,16 @@ static void in_plane_stages_equal_the_3d_ones(void **state) {
       d.w[0][0] = 1e-3;   /* off the plane: the 3-D route */
       assert_false(spatial_in_plane(&r, &d));
     }
+    /* a dim-2 robot off its plane is refused, naming the field */
+    char err[256];
+    if (robot_check(&r, err, sizeof err)) fail_msg("%s", err);
+    r.cable[1].B0[2] = 0.1;
+    assert_int_not_equal(robot_check(&r, err, sizeof err), 0);
+    assert_non_null(strstr(err, "cables[1].point"));
+    r.cable[1].B0[2] = 0;
+    r.gravity[2] = -1;
+    assert_int_not_equal(robot_check(&r, err, sizeof err), 0);
+    assert_non_null(strstr(err, "gravity"));
   }
 }
 
