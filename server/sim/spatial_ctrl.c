@@ -62,7 +62,18 @@ static int cholesky(double *A, int n) {
     if (!(d > 0)) return -1;
     d = sqrt(d);
     A[j + n * j] = d;
-    for (int i = j + 1; i < n; i++) {
+    int i = j + 1;
+    for (; i + 1 < n; i += 2) {   /* two rows at a time, each summed in k order */
+      double v0 = A[i + n * j], v1 = A[i + 1 + n * j];
+      for (int k = 0; k < j; k++) {
+        double ajk = A[j + n * k];
+        v0 -= A[i + n * k] * ajk;
+        v1 -= A[i + 1 + n * k] * ajk;
+      }
+      A[i + n * j] = v0 / d;
+      A[i + 1 + n * j] = v1 / d;
+    }
+    for (; i < n; i++) {
       double v = A[i + n * j];
       for (int k = 0; k < j; k++) v -= A[i + n * k] * A[j + n * k];
       A[i + n * j] = v / d;
@@ -94,7 +105,7 @@ static void pack_rows(SctlWork *w, int nc) {
 
 /* N = W_r W_r^T (its lower triangle, column-major): entry (a, b) sums x_i y_i in cable order
  * over the range of cables that reaches the bodies of both rows (outside it one entry is zero,
- * and adding a zero product changes no sum), four entries of a column at a time */
+ * and adding a zero product changes no sum), four or two entries of a column at a time */
 static void gram(const SctlWork *w, const double *Wr, int nc, double *N) {
   int n = w->n_rows, per = n / w->nb;
   for (int a = 0; a < n; a++) {
@@ -115,6 +126,16 @@ static void gram(const SctlWork *w, const double *Wr, int nc, double *N) {
         N[b + 1 + n * a] = v1;
         N[b + 2 + n * a] = v2;
         N[b + 3 + n * a] = v3;
+      }
+      for (; b + 1 < end; b += 2) {
+        const double *y0 = Wr + b * nc, *y1 = y0 + nc;
+        double v0 = 0, v1 = 0;
+        for (int i = lo; i < hi; i++) {
+          v0 += x[i] * y0[i];
+          v1 += x[i] * y1[i];
+        }
+        N[b + n * a] = v0;
+        N[b + 1 + n * a] = v1;
       }
       for (; b < end; b++) {
         const double *y = Wr + b * nc;

@@ -109,7 +109,10 @@ int ssim_control_at(SpatialSim *s, double t, const double *y) {
     s->kin_ok = 1;
   }
   spatial_velocity(r, d);
-  ssim_desired(&s->def, t, g);
+  if (!(t == s->des_t && t == s->dist_t)) {   /* the desired motion of the last call at this t stands */
+    ssim_desired(&s->def, t, g);
+    s->des_t = t;
+  }
   if (sctl_control(r, d, s->def.gains, &s->def.ctrl, s->def.resolver, s->def.tau_pre, g, &s->cw, &s->co))
     return 1;
   /* the winches deliver their states, within their power */

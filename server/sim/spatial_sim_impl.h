@@ -28,7 +28,9 @@ struct SpatialSim {
   SpatialData d;
   SctlWork cw;
   SctlOut co;
-  SpatialTarget target;       /* of the last control_at */
+  SpatialTarget target;       /* of the last control_at, at time des_t */
+  double des_t;               /* reused at the same t while dist_t == t too (a change of the def
+                                 sets dist_t to NaN) */
   double dist_t;              /* cache: disturbances at dist_t (a Jacobian evaluates one t many times) */
   double dist_F[ROBOT_MAX_DOF];
   int kin_ok;                 /* d's kinematics are those of the pose in y_kin (control_at) */
