@@ -27,7 +27,7 @@ static inline void mat_vec3(const double M[9], const double x[3], double out[3])
 }
 
 /* acceleration of a point r from the CoM of a body: a + alpha x r + w x (w x r) */
-static void point_acc(const double a[3], const double al[3], const double w[3], const double r[3], double out[3]) {
+static inline void point_acc(const double a[3], const double al[3], const double w[3], const double r[3], double out[3]) {
   double ar[3], wr = dot3(w, r), ww = dot3(w, w);
   cross3(al, r, ar);
   for (int k = 0; k < 3; k++) out[k] = a[k] + ar[k] + w[k] * wr - r[k] * ww;
@@ -60,7 +60,7 @@ static void body_rows(const Robot *r, const SpatialData *d, int use_acc, int use
 }
 
 /* res rows of body j += the reaction of force f applied by the body on a cable at r from its CoM */
-static void add_reaction(double *res, int j, const double r[3], const double f[3]) {
+static inline void add_reaction(double *res, int j, const double r[3], const double f[3]) {
   double m[3];
   cross3(r, f, m);
   for (int k = 0; k < 3; k++) {
@@ -70,14 +70,14 @@ static void add_reaction(double *res, int j, const double r[3], const double f[3
 }
 
 /* res rows x, y, m_z of body j += the reaction of force f (in the plane) at r */
-static void add_reaction_2d(double *res, int j, const double r[3], const double f[3]) {
+static inline void add_reaction_2d(double *res, int j, const double r[3], const double f[3]) {
   res[6 * j] += f[0];
   res[6 * j + 1] += f[1];
   res[6 * j + 5] += r[0] * f[1] - r[1] * f[0];
 }
 
 /* point_acc in the plane: w = wz e_z, alpha = az e_z, r in the plane (w.r = 0) */
-static void point_acc_2d(const double a[3], double az, double wz, const double r[3], double out[3]) {
+static inline void point_acc_2d(const double a[3], double az, double wz, const double r[3], double out[3]) {
   double ww = wz * wz;
   out[0] = a[0] + -(az * r[1]) - r[0] * ww;
   out[1] = a[1] + az * r[0] - r[1] * ww;
