@@ -359,7 +359,7 @@ SpatialSim *ssim_create(const SpatialDef *def, char *err, size_t errlen) {
   } else {
     s->A = SUNDenseMatrix(s->ny, s->ny, s->ctx);
     if (!s->A) goto nomem;
-    s->LS = SUNLinSol_Dense(s->yy, s->A, s->ctx);
+    s->LS = ssim_dense_solver(s->yy, s->A, s->ctx);   /* SUNLinSol_Dense's steps, optimized (spatial_lu.c) */
   }
   s->ida = IDACreate(s->ctx);
   if (!s->LS || !s->ida) goto nomem;

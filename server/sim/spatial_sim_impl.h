@@ -76,6 +76,9 @@ int ssim_eval(SpatialSim *s, double t, const double *y, const double *ydot, doub
 int ssim_consistent_yp(SpatialSim *s, double t, const double *y, double *ydot);
 void ssim_rest_state(const SpatialSim *s, const double p[3], const double q[4], double *yj);
 int ssim_restart_ida(SpatialSim *s);
+/* spatial_lu.c: SUNLinSol_Dense's LU for the dense Jacobian A (n x n, n the length of y), built
+ * optimized; NULL if out of memory */
+SUNLinearSolver ssim_dense_solver(N_Vector y, SUNMatrix A, SUNContext ctx);
 /* spatial_sim_start.c */
 int ssim_start_pose(SpatialSim *s, char *err, size_t errlen);
 /* spatial_sim_lumped.c: with lumped cables, KLU on a sparse Jacobian by coloured differences */

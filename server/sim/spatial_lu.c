@@ -1,0 +1,143 @@
+/* IDA's dense linear solver for the rigid and catenary closed loop (spatial_sim_impl.h,
+ * ssim_dense_solver): SUNDIALS' own SUNLinSol_Dense, step for step, built with this project's
+ * flags. Debian's libsundials_ida is compiled without optimization, so its LU factorization and
+ * triangular solves took 12 % of a LAR run (callgrind, issue 20); this file does the same
+ * operations in the same order (denseGETRF: column k's first largest |a_ik| as the pivot, the
+ * row swap across every column, the multipliers a_ik * (1 / a_kk), the column updates skipping
+ * a zero a_kj; denseGETRS: the pivots in order, then L, then U), so every result is the same
+ * number. */
+#include "sim/spatial_sim_impl.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef struct DenseLU {
+  sunindextype n;
+  sunindextype *pivot;
+  sunindextype last_flag;
+} DenseLU;
+
+#define LU(S) ((DenseLU *)(S)->content)
+
+static SUNLinearSolver_Type lu_type(SUNLinearSolver S) {
+  (void)S;
+  return SUNLINEARSOLVER_DIRECT;
+}
+
+static SUNLinearSolver_ID lu_id(SUNLinearSolver S) {
+  (void)S;
+  return SUNLINEARSOLVER_CUSTOM;
+}
+
+static int lu_initialize(SUNLinearSolver S) {
+  LU(S)->last_flag = SUNLS_SUCCESS;
+  return SUNLS_SUCCESS;
+}
+
+/* A = P L U in place (column-major columns a[j]); 0, or k + 1 at a zero pivot in column k */
+static sunindextype lu_factor(realtype **a, sunindextype n, sunindextype *p) {
+  for (sunindextype k = 0; k < n; k++) {
+    realtype *col_k = a[k];
+    sunindextype l = k;
+    for (sunindextype i = k + 1; i < n; i++)
+      if (fabs(col_k[i]) > fabs(col_k[l])) l = i;
+    p[k] = l;
+    if (col_k[l] == 0) return k + 1;
+    if (l != k)
+      for (sunindextype i = 0; i < n; i++) {
+        realtype t = a[i][l];
+        a[i][l] = a[i][k];
+        a[i][k] = t;
+      }
+    realtype mult = 1.0 / col_k[k];
+    for (sunindextype i = k + 1; i < n; i++) col_k[i] *= mult;
+    for (sunindextype j = k + 1; j < n; j++) {
+      realtype *col_j = a[j], a_kj = col_j[k];
+      if (a_kj != 0)
+        for (sunindextype i = k + 1; i < n; i++) col_j[i] -= a_kj * col_k[i];
+    }
+  }
+  return 0;
+}
+
+/* b = A^-1 b with the factors of lu_factor */
+static void lu_solve(realtype **a, sunindextype n, const sunindextype *p, realtype *b) {
+  for (sunindextype k = 0; k < n; k++) {
+    sunindextype pk = p[k];
+    if (pk != k) {
+      realtype t = b[k];
+      b[k] = b[pk];
+      b[pk] = t;
+    }
+  }
+  for (sunindextype k = 0; k < n - 1; k++) {
+    const realtype *col_k = a[k];
+    for (sunindextype i = k + 1; i < n; i++) b[i] -= col_k[i] * b[k];
+  }
+  for (sunindextype k = n - 1; k > 0; k--) {
+    const realtype *col_k = a[k];
+    b[k] /= col_k[k];
+    for (sunindextype i = 0; i < k; i++) b[i] -= col_k[i] * b[k];
+  }
+  b[0] /= a[0][0];
+}
+
+static int lu_setup(SUNLinearSolver S, SUNMatrix A) {
+  DenseLU *c = LU(S);
+  c->last_flag = lu_factor(SUNDenseMatrix_Cols(A), c->n, c->pivot);
+  return c->last_flag > 0 ? SUNLS_LUFACT_FAIL : SUNLS_SUCCESS;
+}
+
+static int lu_solve_op(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, realtype tol) {
+  (void)tol;
+  DenseLU *c = LU(S);
+  realtype *xd = N_VGetArrayPointer(x);
+  memcpy(xd, N_VGetArrayPointer(b), sizeof(realtype) * (size_t)c->n);
+  lu_solve(SUNDenseMatrix_Cols(A), c->n, c->pivot, xd);
+  c->last_flag = SUNLS_SUCCESS;
+  return SUNLS_SUCCESS;
+}
+
+static sunindextype lu_last_flag(SUNLinearSolver S) { return LU(S)->last_flag; }
+
+static int lu_space(SUNLinearSolver S, long *lenrw, long *leniw) {
+  *lenrw = 0;
+  *leniw = 2 + (long)LU(S)->n;
+  return SUNLS_SUCCESS;
+}
+
+static int lu_free(SUNLinearSolver S) {
+  if (!S) return SUNLS_SUCCESS;
+  if (S->content) {
+    free(LU(S)->pivot);
+    free(S->content);
+    S->content = NULL;
+  }
+  SUNLinSolFreeEmpty(S);
+  return SUNLS_SUCCESS;
+}
+
+SUNLinearSolver ssim_dense_solver(N_Vector y, SUNMatrix A, SUNContext ctx) {
+  sunindextype n = SUNDenseMatrix_Rows(A);
+  if (n != SUNDenseMatrix_Columns(A) || n != N_VGetLength(y)) return NULL;
+  SUNLinearSolver S = SUNLinSolNewEmpty(ctx);
+  if (!S) return NULL;
+  S->ops->gettype = lu_type;
+  S->ops->getid = lu_id;
+  S->ops->initialize = lu_initialize;
+  S->ops->setup = lu_setup;
+  S->ops->solve = lu_solve_op;
+  S->ops->lastflag = lu_last_flag;
+  S->ops->space = lu_space;
+  S->ops->free = lu_free;
+  DenseLU *c = calloc(1, sizeof *c);
+  if (c) c->pivot = calloc((size_t)n, sizeof *c->pivot);
+  S->content = c;
+  if (!c || !c->pivot) {
+    lu_free(S);
+    return NULL;
+  }
+  c->n = n;
+  return S;
+}
