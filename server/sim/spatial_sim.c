@@ -354,6 +354,8 @@ SpatialSim *ssim_create(const SpatialDef *def, char *err, size_t errlen) {
   s->yy = N_VNew_Serial(s->ny, s->ctx);
   s->yp = N_VNew_Serial(s->ny, s->ctx);
   if (!s->yy || !s->yp) goto nomem;
+  ssim_fast_vector(s->yy);   /* IDA clones its vectors from yy (spatial_nvec.c) */
+  ssim_fast_vector(s->yp);
   if (s->lump.n) {   /* node states: KLU on the sparse Jacobian (spatial_sim_lumped.c) */
     if (ssim_lumped_linsol(s)) goto nomem;
   } else {
