@@ -1,4 +1,4 @@
-/* The serial vector operations IDA spends its own time in (spatial_sim_impl.h, ssim_fast_vector),
+/* The serial vector operations IDA spends its own time in (spatial_sim_impl.h, ssim_new_vector),
  * built with this project's flags: Debian's libsundials_nvecserial is compiled without
  * optimization, and IDA's linear sums, scalings and weighted norms on the closed loop's states
  * took a sixth of a LAR run (callgrind, issue 20). Each gives what N_VLinearSum_Serial,
@@ -45,9 +45,12 @@ static realtype wrms_norm(N_Vector x, N_Vector w) {
   return v <= 0 ? 0 : sqrt(v);
 }
 
-void ssim_fast_vector(N_Vector v) {
+N_Vector ssim_new_vector(sunindextype n, SUNContext ctx) {
+  N_Vector v = N_VNew_Serial(n, ctx);
+  if (!v) return NULL;
   v->ops->nvlinearsum = linear_sum;
   v->ops->nvscale = scale;
   v->ops->nvwsqrsumlocal = wsqr_sum;
   v->ops->nvwrmsnorm = wrms_norm;
+  return v;
 }

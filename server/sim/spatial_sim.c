@@ -351,11 +351,7 @@ SpatialSim *ssim_create(const SpatialDef *def, char *err, size_t errlen) {
     if (dist_copy(&s->def.dist[i], &def->dist[i]) || dist_copy(&s->def0.dist[i], &def->dist[i])) goto nomem;
   if (sctl_init(&s->cw, &def->robot)) goto nomem;
   if (SUNContext_Create(NULL, &s->ctx)) goto nomem;
-  s->yy = N_VNew_Serial(s->ny, s->ctx);
-  s->yp = N_VNew_Serial(s->ny, s->ctx);
-  if (!s->yy || !s->yp) goto nomem;
-  ssim_fast_vector(s->yy);   /* IDA clones its vectors from yy (spatial_nvec.c) */
-  ssim_fast_vector(s->yp);
+  if (!(s->yy = ssim_new_vector(s->ny, s->ctx)) || !(s->yp = ssim_new_vector(s->ny, s->ctx))) goto nomem;
   if (s->lump.n) {   /* node states: KLU on the sparse Jacobian (spatial_sim_lumped.c) */
     if (ssim_lumped_linsol(s)) goto nomem;
   } else {

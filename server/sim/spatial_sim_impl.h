@@ -79,9 +79,10 @@ int ssim_restart_ida(SpatialSim *s);
 /* spatial_lu.c: SUNLinSol_Dense's LU for the dense Jacobian A (n x n, n the length of y), built
  * optimized; NULL if out of memory */
 SUNLinearSolver ssim_dense_solver(N_Vector y, SUNMatrix A, SUNContext ctx);
-/* spatial_nvec.c: v's (and its clones') linear sums, scalings and weighted norms, the serial
- * vector's own results built optimized */
-void ssim_fast_vector(N_Vector v);
+/* spatial_nvec.c: a serial vector of length n whose linear sums, scalings and weighted norms
+ * (and its clones', IDA's vectors) are the serial vector's own results, built optimized; NULL
+ * if out of memory */
+N_Vector ssim_new_vector(sunindextype n, SUNContext ctx);
 /* spatial_sim_start.c */
 int ssim_start_pose(SpatialSim *s, char *err, size_t errlen);
 /* spatial_sim_lumped.c: with lumped cables, KLU on a sparse Jacobian by coloured differences */

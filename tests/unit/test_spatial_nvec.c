@@ -24,9 +24,8 @@ static void same_as_sundials(void **state) {
   static const int sizes[] = {1, 12, 26, 39, 500};
   for (size_t s = 0; s < sizeof sizes / sizeof sizes[0]; s++) {
     int n = sizes[s];
-    N_Vector f = N_VNew_Serial(n, ctx), x = N_VNew_Serial(n, ctx), y = N_VNew_Serial(n, ctx);
+    N_Vector f = ssim_new_vector(n, ctx), x = N_VNew_Serial(n, ctx), y = N_VNew_Serial(n, ctx);
     N_Vector z = N_VNew_Serial(n, ctx), z0 = N_VNew_Serial(n, ctx), w = N_VNew_Serial(n, ctx);
-    ssim_fast_vector(f);
     N_Vector fc = N_VClone(f);   /* IDA's vectors are clones of the one it was given */
     assert_ptr_equal(fc->ops->nvlinearsum, f->ops->nvlinearsum);
     assert_ptr_not_equal(fc->ops->nvlinearsum, x->ops->nvlinearsum);
