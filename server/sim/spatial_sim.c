@@ -109,7 +109,10 @@ int ssim_control_at(SpatialSim *s, double t, const double *y) {
     s->kin_ok = 1;
   }
   spatial_velocity(r, d);
-  ssim_desired(&s->def, t, g);
+  if (!(t == s->des_t && t == s->dist_t)) {   /* the desired motion of the last call at this t stands */
+    ssim_desired(&s->def, t, g);
+    s->des_t = t;
+  }
   if (sctl_control(r, d, s->def.gains, &s->def.ctrl, s->def.resolver, s->def.tau_pre, g, &s->cw, &s->co))
     return 1;
   /* the winches deliver their states, within their power */
@@ -348,15 +351,13 @@ SpatialSim *ssim_create(const SpatialDef *def, char *err, size_t errlen) {
     if (dist_copy(&s->def.dist[i], &def->dist[i]) || dist_copy(&s->def0.dist[i], &def->dist[i])) goto nomem;
   if (sctl_init(&s->cw, &def->robot)) goto nomem;
   if (SUNContext_Create(NULL, &s->ctx)) goto nomem;
-  s->yy = N_VNew_Serial(s->ny, s->ctx);
-  s->yp = N_VNew_Serial(s->ny, s->ctx);
-  if (!s->yy || !s->yp) goto nomem;
+  if (!(s->yy = ssim_new_vector(s->ny, s->ctx)) || !(s->yp = ssim_new_vector(s->ny, s->ctx))) goto nomem;
   if (s->lump.n) {   /* node states: KLU on the sparse Jacobian (spatial_sim_lumped.c) */
     if (ssim_lumped_linsol(s)) goto nomem;
   } else {
     s->A = SUNDenseMatrix(s->ny, s->ny, s->ctx);
     if (!s->A) goto nomem;
-    s->LS = SUNLinSol_Dense(s->yy, s->A, s->ctx);
+    s->LS = ssim_dense_solver(s->yy, s->A, s->ctx);   /* SUNLinSol_Dense's steps, optimized (spatial_lu.c) */
   }
   s->ida = IDACreate(s->ctx);
   if (!s->LS || !s->ida) goto nomem;

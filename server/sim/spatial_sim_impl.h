@@ -28,7 +28,9 @@ struct SpatialSim {
   SpatialData d;
   SctlWork cw;
   SctlOut co;
-  SpatialTarget target;       /* of the last control_at */
+  SpatialTarget target;       /* of the last control_at, at time des_t */
+  double des_t;               /* reused at the same t while dist_t == t too (a change of the def
+                                 sets dist_t to NaN) */
   double dist_t;              /* cache: disturbances at dist_t (a Jacobian evaluates one t many times) */
   double dist_F[ROBOT_MAX_DOF];
   int kin_ok;                 /* d's kinematics are those of the pose in y_kin (control_at) */
@@ -74,6 +76,13 @@ int ssim_eval(SpatialSim *s, double t, const double *y, const double *ydot, doub
 int ssim_consistent_yp(SpatialSim *s, double t, const double *y, double *ydot);
 void ssim_rest_state(const SpatialSim *s, const double p[3], const double q[4], double *yj);
 int ssim_restart_ida(SpatialSim *s);
+/* spatial_lu.c: SUNLinSol_Dense's LU for the dense Jacobian A (n x n, n the length of y), built
+ * optimized; NULL if out of memory */
+SUNLinearSolver ssim_dense_solver(N_Vector y, SUNMatrix A, SUNContext ctx);
+/* spatial_nvec.c: a serial vector of length n whose linear sums, scalings and weighted norms
+ * (and its clones', IDA's vectors) are the serial vector's own results, built optimized; NULL
+ * if out of memory */
+N_Vector ssim_new_vector(sunindextype n, SUNContext ctx);
 /* spatial_sim_start.c */
 int ssim_start_pose(SpatialSim *s, char *err, size_t errlen);
 /* spatial_sim_lumped.c: with lumped cables, KLU on a sparse Jacobian by coloured differences */
