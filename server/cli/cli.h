@@ -55,6 +55,9 @@ int cli_serve(int argc, char **argv);
 /* mmsim scenario --normalize FILE: the body-named form of a scenario (cli_scenario.c). */
 int cli_scenario(int argc, char **argv);
 
+/* mmsim schema NAME: a document's JSON Schema from the codec's field tables (cli_schema.c). */
+int cli_schema(int argc, char **argv);
+
 /* mmsim health: GET /healthz of a running server, exit 0 on 200 (server/cli/cli_health.c). */
 int cli_health(int argc, char **argv);
 

@@ -18,6 +18,7 @@ static const struct Command {
   {"serve", cli_serve, "real-time simulation server: websocket /ws (mmsim.v1) and the viewer"},
   {"health", cli_health, "GET /healthz of a running server (the container's HEALTHCHECK)"},
   {"scenario", cli_scenario, "--normalize FILE: the body-named form of a scenario"},
+  {"schema", cli_schema, "NAME: the JSON Schema of a document (robot, ...), from the codec's field tables"},
 };
 #define N_COMMANDS ((int)(sizeof commands / sizeof commands[0]))
 

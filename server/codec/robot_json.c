@@ -1,6 +1,11 @@
-/* JSON <-> Robot: robot files (docs/robot.md, schema docs/robot.schema.json). Every message
- * names the field ("cables[3].density: must be >= 0 (got -1)"); file loads prefix the path. */
+/* JSON <-> Robot: robot files (docs/robot.md), declared once in field tables (codec/fields.h)
+ * from which the reader, the writer and docs/robot.schema.json come. Every message names the
+ * field ("cables[3].density: must be in [0, 100000] kg/m (got -1)"); file loads prefix the
+ * path. Hand code only for what a table cannot say: the inertia's two forms, body names that
+ * resolve to indices, and the cross-field rules in the check hooks. */
 #include "codec/codec.h"
+#include "codec/fields.h"
+#include "codec/schema.h"
 #include "model/lumped.h"
 #include "sim/robot_sanity.h"
 
@@ -10,211 +15,247 @@
 #include <stdlib.h>
 #include <string.h>
 
-static const char *const robot_keys[] = {"name", "description", "dim", "gravity", "air_density", "bodies", "cables",
-                                          "loads", NULL};
-static const char *const body_keys[] = {"name", "mass", "inertia", "position", "orientation", "drag", NULL};
-static const char *const cable_keys[] = {"name", "anchor", "anchor_point", "body", "point", "density", "tension_limits",
-                                          "model", "EA", "winch", "diameter", "drag_coefficients", "segments",
-                                          "damping_ratio", NULL};
-static const char *const load_keys[] = {"body", "point", "force", NULL};
+/* ---- hooks: what a table cannot say ------------------------------------------------------ */
 
-/* a point of `dim` numbers into x[3] (z = 0 in 2-D) */
-static int read_point(const cJSON *item, const char *path, int dim, double x[3], char *err, size_t errlen) {
-  double v[3] = {0, 0, 0};
-  if (codec_read_numbers(item, path, v, dim, err, errlen)) return -1;
-  memcpy(x, v, sizeof v);
+/* dim 2: a number (kg m^2 about z); dim 3: a 3x3 tensor as 3 rows */
+static int inertia_read(const cJSON *in, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
+  double *I = slot;
+  if (ctx->dim == 2) {
+    double v;
+    if (codec_read_number(in, path, &v, err, errlen)) return -1;
+    if (!(v > 0 && v <= ROBOT_INERTIA_MAX))
+      return codec_errorf(err, errlen, "%s: must be in (0, %g] kg m^2 (got %s)", path, ROBOT_INERTIA_MAX, sim_num(v).s);
+    I[0] = I[4] = I[8] = v;
+    return 0;
+  }
+  if (!cJSON_IsArray(in) || cJSON_GetArraySize(in) != 3)
+    return codec_errorf(err, errlen, "%s: %s (a 3x3 tensor as 3 rows)", path, in ? "expected an array of 3 rows" : "missing");
+  for (int i = 0; i < 3; i++) {
+    char fr[288];
+    snprintf(fr, sizeof fr, "%s[%d]", path, i);
+    if (codec_read_numbers(cJSON_GetArrayItem(in, i), fr, I + 3 * i, 3, err, errlen)) return -1;
+    for (int k = 0; k < 3; k++)
+      if (!(fabs(I[3 * i + k]) <= ROBOT_INERTIA_MAX))
+        return codec_errorf(err, errlen, "%s: every entry must be in [-%g, %g] kg m^2 (got %s)", path, ROBOT_INERTIA_MAX,
+                            ROBOT_INERTIA_MAX, sim_num(I[3 * i + k]).s);
+  }
   return 0;
 }
 
-static int read_string(const cJSON *item, const char *path, char *out, size_t n, char *err, size_t errlen) {
-  if (!cJSON_IsString(item)) return codec_errorf(err, errlen, "%s: expected a string", path);
-  if (strlen(item->valuestring) == 0 || strlen(item->valuestring) >= n)
-    return codec_errorf(err, errlen, "%s: expected 1 to %zu characters", path, n - 1);
-  strcpy(out, item->valuestring);
-  return 0;
+static cJSON *inertia_write(const void *slot, const FieldsCtx *ctx) {
+  const double *I = slot;
+  if (ctx->dim == 2) return cJSON_CreateNumber(I[8]);
+  cJSON *a = cJSON_CreateArray();
+  for (int i = 0; a && i < 3; i++)
+    if (!cJSON_AddItemToArray(a, cJSON_CreateDoubleArray(I + 3 * i, 3))) {
+      cJSON_Delete(a);
+      return NULL;
+    }
+  return a;
 }
 
-static int body_index(const Robot *r, const cJSON *item, const char *path, int ground_ok, int *out, char *err,
-                      size_t errlen) {
+static const FieldHook inertia_hook = {
+  inertia_read, inertia_write,
+  "{\"oneOf\": [{\"type\": \"number\", \"exclusiveMinimum\": 0, \"maximum\": 1e15},"
+  " {\"type\": \"array\", \"minItems\": 3, \"maxItems\": 3, \"items\": {\"type\": \"array\", \"minItems\": 3,"
+  " \"maxItems\": 3, \"items\": {\"type\": \"number\", \"minimum\": -1e15, \"maximum\": 1e15}}}]}"};
+
+/* a body's name (or "ground" where ground_ok) into its index among the bodies read before */
+static int body_ref(const cJSON *item, const char *path, int *out, const Robot *r, int ground_ok, char *err,
+                    size_t errlen) {
   if (!cJSON_IsString(item))
     return codec_errorf(err, errlen, "%s: expected %sthe name of a body", path, ground_ok ? "\"ground\" or " : "");
-  if (ground_ok && strcmp(item->valuestring, "ground") == 0) {
-    *out = ROBOT_GROUND;
-    return 0;
-  }
+  if (ground_ok && strcmp(item->valuestring, "ground") == 0) return *out = ROBOT_GROUND, 0;
   for (int j = 0; j < r->n_bodies; j++)
-    if (strcmp(r->body[j].name, item->valuestring) == 0) {
-      *out = j;
-      return 0;
-    }
-  return codec_errorf(err, errlen, "%s: no body named '%s'", path, item->valuestring);
+    if (strcmp(r->body[j].name, item->valuestring) == 0) return *out = j, 0;
+  return codec_errorf(err, errlen, "%s: no body named '%.32s'", path, item->valuestring);
 }
 
-/* "drag": {"area": m^2, "cd": x} (sim/wind.h), both required when given, both >= 0 */
-static int read_drag(const cJSON *o, const char *path, RobotBody *b, char *err, size_t errlen) {
-  static const char *const keys[] = {"area", "cd", NULL};
-  char f[112];
-  if (!o) return 0;
-  snprintf(f, sizeof f, "%s.drag", path);
-  if (!cJSON_IsObject(o)) return codec_errorf(err, errlen, "%s: expected an object {\"area\", \"cd\"}", f);
-  if (codec_check_keys(o, f, keys, err, errlen)) return -1;
-  double *dst[2] = {&b->drag_area, &b->drag_cd};
-  for (int k = 0; k < 2; k++) {
-    char fk[128];
-    snprintf(fk, sizeof fk, "%s.%s", f, keys[k]);
-    if (codec_read_number(cJSON_GetObjectItemCaseSensitive(o, keys[k]), fk, dst[k], err, errlen)) return -1;
-    if (!(*dst[k] >= 0)) return codec_errorf(err, errlen, "%s: must be >= 0 (got %s)", fk, sim_num(*dst[k]).s);
-  }
+static int anchor_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
+  return body_ref(it, path, slot, ctx->root, 1, err, errlen);
+}
+static int body_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
+  return body_ref(it, path, slot, ctx->root, 0, err, errlen);
+}
+static cJSON *body_write(const void *slot, const FieldsCtx *ctx) {
+  const Robot *r = ctx->root;
+  int j = *(const int *)slot;
+  return cJSON_CreateString(j == ROBOT_GROUND ? "ground" : r->body[j].name);
+}
+static const FieldHook anchor_hook = {anchor_read, body_write, "{\"type\": \"string\"}"};
+static const FieldHook body_hook = {body_read, body_write, "{\"type\": \"string\"}"};
+
+/* ---- the tables ------------------------------------------------------------------------- */
+
+#define VEC_DOC "dim numbers: [x, y] for dim 2, [x, y, z] for dim 3"
+#define POINT(k, st, m, fl, text)                                                                      \
+  {.key = k, .type = FT_VEC, .off = offsetof(st, m), .n = FIELD_DIM, .flags = fl, .lo = -ROBOT_LENGTH_MAX,      \
+   .hi = ROBOT_LENGTH_MAX, .unit = "m", .doc = text}
+
+typedef struct DragView { double area, cd; } DragView;   /* RobotBody's drag_area, drag_cd */
+_Static_assert(offsetof(RobotBody, drag_cd) == offsetof(RobotBody, drag_area) + sizeof(double), "drag layout");
+_Static_assert(offsetof(RobotCable, tau_max) == offsetof(RobotCable, tau_min) + sizeof(double), "limits layout");
+
+static const Field drag_fields[] = {
+  {.key = "area", .type = FT_NUM, .off = offsetof(DragView, area), .flags = FIELD_REQ, .hi = INFINITY,
+   .doc = "m^2, frontal area"},
+  {.key = "cd", .type = FT_NUM, .off = offsetof(DragView, cd), .flags = FIELD_REQ, .hi = INFINITY, .doc = "drag coefficient"},
+};
+static const FieldTable drag_table = {drag_fields, FIELDS_N(drag_fields), sizeof(DragView), NULL, NULL, NULL, NULL};
+
+static const double Q_HOME[4] = {1, 0, 0, 0}, CD_DEFAULT[2] = {1.2, 0.008};   /* MoorDyn's usual C_dn, C_dt */
+
+static int body_check(const cJSON *obj, const char *path, void *s, FieldsCtx *ctx, char *err, size_t errlen) {
+  (void)obj, (void)ctx;
+  if (strcmp(((RobotBody *)s)->name, "ground") == 0) return codec_errorf(err, errlen, "%s.name: \"ground\" is reserved", path);
   return 0;
 }
 
-static int read_body(const cJSON *o, const char *path, int dim, RobotBody *b, char *err, size_t errlen) {
-  char f[96];
-  memset(b, 0, sizeof *b);
-  b->q0[0] = 1.0;
-  if (codec_check_keys(o, path, body_keys, err, errlen)) return -1;
-  snprintf(f, sizeof f, "%s.name", path);
-  if (read_string(cJSON_GetObjectItemCaseSensitive(o, "name"), f, b->name, sizeof b->name, err, errlen)) return -1;
-  if (strcmp(b->name, "ground") == 0) return codec_errorf(err, errlen, "%s: \"ground\" is reserved", f);
-  snprintf(f, sizeof f, "%s.mass", path);
-  if (codec_read_number(cJSON_GetObjectItemCaseSensitive(o, "mass"), f, &b->mass, err, errlen)) return -1;
-  if (!(b->mass > 0)) return codec_errorf(err, errlen, "%s: must be > 0 (got %s)", f, sim_num(b->mass).s);
-  snprintf(f, sizeof f, "%s.inertia", path);
-  const cJSON *in = cJSON_GetObjectItemCaseSensitive(o, "inertia");
-  if (dim == 2) {
-    double I;
-    if (codec_read_number(in, f, &I, err, errlen)) return -1;
-    if (!(I > 0)) return codec_errorf(err, errlen, "%s: must be > 0 (got %s)", f, sim_num(I).s);
-    b->inertia[0] = b->inertia[4] = b->inertia[8] = I;
-  } else {
-    if (!cJSON_IsArray(in) || cJSON_GetArraySize(in) != 3)
-      return codec_errorf(err, errlen, "%s: %s (a 3x3 tensor as 3 rows)", f, in ? "expected an array of 3 rows" : "missing");
-    for (int i = 0; i < 3; i++) {
-      char fr[112];
-      snprintf(fr, sizeof fr, "%s[%d]", f, i);
-      if (codec_read_numbers(cJSON_GetArrayItem(in, i), fr, b->inertia + 3 * i, 3, err, errlen)) return -1;
-    }
-  }
-  const cJSON *pos = cJSON_GetObjectItemCaseSensitive(o, "position");
-  snprintf(f, sizeof f, "%s.position", path);
-  if (pos && read_point(pos, f, dim, b->p0, err, errlen)) return -1;
-  const cJSON *ori = cJSON_GetObjectItemCaseSensitive(o, "orientation");
-  snprintf(f, sizeof f, "%s.orientation", path);
-  if (ori) {
-    if (dim == 2) return codec_errorf(err, errlen, "%s: only for dim 3 (the planar model starts unrotated)", f);
-    if (codec_read_numbers(ori, f, b->q0, 4, err, errlen)) return -1;
-  }
-  return read_drag(cJSON_GetObjectItemCaseSensitive(o, "drag"), path, b, err, errlen);
+static const Field body_fields[] = {
+  {.key = "name", .type = FT_STR, .off = offsetof(RobotBody, name), .n = 32, .flags = FIELD_REQ,
+   .doc = "unique; not \"ground\""},
+  {.key = "mass", .type = FT_NUM, .off = offsetof(RobotBody, mass), .flags = FIELD_REQ, .lo = ROBOT_MASS_MIN,
+   .hi = ROBOT_MASS_MAX, .unit = "kg", .doc = "kg, 1e-6 to 1e9"},
+  {.key = "inertia", .type = FT_HOOK, .off = offsetof(RobotBody, inertia), .flags = FIELD_REQ, .hook = &inertia_hook,
+   .doc = "about the CoM in the body frame: kg m^2 about z (dim 2), or a symmetric positive definite 3x3 tensor as 3 "
+          "rows (dim 3), each entry within +-1e15"},
+  POINT("position", RobotBody, p0, 0, "home position of the CoM (m, world), " VEC_DOC ", each within +-1e5; default the origin"),
+  {.key = "orientation", .type = FT_VEC, .off = offsetof(RobotBody, q0), .n = 4, .flags = FIELD_DIM3, .defv = Q_HOME,
+   .doc = "dim 3 only: home orientation, unit quaternion [w, x, y, z] body -> world; default [1, 0, 0, 0]"},
+  {.key = "drag", .type = FT_OBJ, .off = offsetof(RobotBody, drag_area), .flags = FIELD_OMIT0, .sub = &drag_table,
+   .doc = "aerodynamic drag in a wind disturbance: 1/2 air_density cd area |u| u at the CoM, u = wind at the CoM - "
+          "body velocity; default none"},
+};
+static const FieldTable body_table = {body_fields, FIELDS_N(body_fields), sizeof(RobotBody), NULL, NULL, body_check, NULL};
+
+static int winch_omit(const void *s, const Field *f, const FieldsCtx *ctx) {
+  (void)ctx;
+  return !isfinite(*(const double *)((const char *)s + f->off));   /* a limit not given is absent */
 }
 
-/* {"bandwidth_hz" (required), "rate_max_N_per_s", "power_max_W"}: a limit not given is absent */
-static int read_winch(const cJSON *o, const char *path, RobotWinch *w, char *err, size_t errlen) {
-  static const char *const keys[] = {"bandwidth_hz", "rate_max_N_per_s", "power_max_W", NULL};
-  double *v[3] = {&w->bandwidth_hz, &w->rate_max, &w->power_max};
-  char f[128];
-  if (!cJSON_IsObject(o)) return codec_errorf(err, errlen, "%s: expected {\"bandwidth_hz\", \"rate_max_N_per_s\", \"power_max_W\"}", path);
-  if (codec_check_keys(o, path, keys, err, errlen)) return -1;
-  for (int k = 0; k < 3; k++) {
-    const cJSON *it = cJSON_GetObjectItemCaseSensitive(o, keys[k]);
-    snprintf(f, sizeof f, "%s.%s", path, keys[k]);
-    *v[k] = INFINITY;
-    if (!it && k == 0) return codec_errorf(err, errlen, "%s: missing", f);
-    if (it && codec_read_number(it, f, v[k], err, errlen)) return -1;
-    if (!(*v[k] > 0)) return codec_errorf(err, errlen, "%s: must be > 0 (got %g)", f, *v[k]);
-  }
-  return 0;
-}
+static const Field winch_fields[] = {
+  {.key = "bandwidth_hz", .type = FT_NUM, .off = offsetof(RobotWinch, bandwidth_hz), .flags = FIELD_REQ | FIELD_GT,
+   .hi = INFINITY,
+   .doc = "Hz"},
+  {.key = "rate_max_N_per_s", .type = FT_NUM, .off = offsetof(RobotWinch, rate_max), .flags = FIELD_GT, .hi = INFINITY,
+   .def = INFINITY, .doc = "N/s; default: no limit"},
+  {.key = "power_max_W", .type = FT_NUM, .off = offsetof(RobotWinch, power_max), .flags = FIELD_GT, .hi = INFINITY,
+   .def = INFINITY, .doc = "W; default: no limit"},
+};
+static const FieldTable winch_table = {winch_fields, FIELDS_N(winch_fields), sizeof(RobotWinch), NULL, NULL, NULL, winch_omit};
 
-/* a lumped cable's "segments" (2..200, default 20) and "damping_ratio" (>= 0, default 1); the
- * keys belong to lumped cables only */
-static int read_lumped(const cJSON *o, const char *path, RobotCable *c, char *err, size_t errlen) {
-  const cJSON *sg = cJSON_GetObjectItemCaseSensitive(o, "segments"), *z = cJSON_GetObjectItemCaseSensitive(o, "damping_ratio");
-  char f[96];
-  c->segments = 0;
-  c->damping_ratio = 0.0;
+static const char *const cable_models[] = {"rigid", "catenary", "lumped", NULL};
+
+/* cross-field rules of a cable: min < max; EA for a catenary or lumped cable; segments and
+ * damping_ratio for a lumped one only; no winch key: no winch */
+static int cable_check(const cJSON *obj, const char *path, void *s, FieldsCtx *ctx, char *err, size_t errlen) {
+  RobotCable *c = s;
+  (void)ctx;
+  if (!(c->tau_min < c->tau_max))
+    return codec_errorf(err, errlen, "%s.tension_limits: expected [min, max] with min < max (got [%g, %g])", path,
+                        c->tau_min, c->tau_max);
+  const cJSON *sg = cJSON_GetObjectItemCaseSensitive(obj, "segments"), *z = cJSON_GetObjectItemCaseSensitive(obj, "damping_ratio");
   if (c->model != ROBOT_CABLE_LUMPED) {
     if (sg || z) return codec_errorf(err, errlen, "%s.%s: only for a \"lumped\" cable", path, sg ? "segments" : "damping_ratio");
-    return 0;
+    c->segments = 0;
+    c->damping_ratio = 0.0;
   }
-  long n = 20;
-  snprintf(f, sizeof f, "%s.segments", path);
-  if (sg && codec_read_long(sg, f, LUMPED_MIN_SEG, LUMPED_MAX_SEG, &n, err, errlen)) return -1;
-  c->segments = (int)n;
-  c->damping_ratio = 1.0;
-  snprintf(f, sizeof f, "%s.damping_ratio", path);
-  if (z && codec_read_number(z, f, &c->damping_ratio, err, errlen)) return -1;
-  if (!(c->damping_ratio >= 0) || !isfinite(c->damping_ratio))
-    return codec_errorf(err, errlen, "%s: must be a finite number >= 0 (got %s)", f, sim_num(c->damping_ratio).s);
-  return 0;
-}
-
-static int read_cable(const cJSON *o, const char *path, Robot *r, RobotCable *c, char *err, size_t errlen) {
-  char f[96];
-  double lim[2];
-  if (codec_check_keys(o, path, cable_keys, err, errlen)) return -1;
-  const cJSON *name = cJSON_GetObjectItemCaseSensitive(o, "name");
-  snprintf(f, sizeof f, "%s.name", path);
-  if (name && read_string(name, f, c->name, sizeof c->name, err, errlen)) return -1;
-  snprintf(f, sizeof f, "%s.anchor", path);
-  if (body_index(r, cJSON_GetObjectItemCaseSensitive(o, "anchor"), f, 1, &c->anchor, err, errlen)) return -1;
-  snprintf(f, sizeof f, "%s.anchor_point", path);
-  if (read_point(cJSON_GetObjectItemCaseSensitive(o, "anchor_point"), f, r->dim, c->A0, err, errlen)) return -1;
-  snprintf(f, sizeof f, "%s.body", path);
-  if (body_index(r, cJSON_GetObjectItemCaseSensitive(o, "body"), f, 0, &c->body, err, errlen)) return -1;
-  snprintf(f, sizeof f, "%s.point", path);
-  if (read_point(cJSON_GetObjectItemCaseSensitive(o, "point"), f, r->dim, c->B0, err, errlen)) return -1;
-  snprintf(f, sizeof f, "%s.density", path);
-  if (codec_read_number(cJSON_GetObjectItemCaseSensitive(o, "density"), f, &c->rho, err, errlen)) return -1;
-  if (!(c->rho >= 0)) return codec_errorf(err, errlen, "%s: must be >= 0 (got %s)", f, sim_num(c->rho).s);
-  snprintf(f, sizeof f, "%s.tension_limits", path);
-  if (codec_read_numbers(cJSON_GetObjectItemCaseSensitive(o, "tension_limits"), f, lim, 2, err, errlen)) return -1;
-  if (!(lim[0] < lim[1])) return codec_errorf(err, errlen, "%s: expected [min, max] with min < max (got [%g, %g])", f, lim[0], lim[1]);
-  c->tau_min = lim[0];
-  c->tau_max = lim[1];
-  const cJSON *m = cJSON_GetObjectItemCaseSensitive(o, "model"), *ea = cJSON_GetObjectItemCaseSensitive(o, "EA");
-  snprintf(f, sizeof f, "%s.model", path);
-  c->model = ROBOT_CABLE_RIGID;
-  if (m) {
-    if (!cJSON_IsString(m)) return codec_errorf(err, errlen, "%s: expected \"rigid\", \"catenary\" or \"lumped\"", f);
-    if (strcmp(m->valuestring, "catenary") == 0) c->model = ROBOT_CABLE_CATENARY;
-    else if (strcmp(m->valuestring, "lumped") == 0) c->model = ROBOT_CABLE_LUMPED;
-    else if (strcmp(m->valuestring, "rigid") != 0)
-      return codec_errorf(err, errlen, "%s: expected \"rigid\", \"catenary\" or \"lumped\" (got '%s')", f, m->valuestring);
-  }
-  if (read_lumped(o, path, c, err, errlen)) return -1;
-  snprintf(f, sizeof f, "%s.EA", path);
-  c->EA = 0.0;
-  if (ea) {
-    if (codec_read_number(ea, f, &c->EA, err, errlen)) return -1;
-    if (!(c->EA > 0)) return codec_errorf(err, errlen, "%s: must be > 0 N (got %.17g)", f, c->EA);
-  } else if (c->model != ROBOT_CABLE_RIGID) {
-    return codec_errorf(err, errlen, "%s: missing (a %s cable needs its axial stiffness, N)", f,
+  if (c->model != ROBOT_CABLE_RIGID && !cJSON_GetObjectItemCaseSensitive(obj, "EA"))
+    return codec_errorf(err, errlen, "%s.EA: missing (a %s cable needs its axial stiffness, N)", path,
                         c->model == ROBOT_CABLE_LUMPED ? "lumped" : "catenary");
-  }
-  const cJSON *dia = cJSON_GetObjectItemCaseSensitive(o, "diameter"), *cd = cJSON_GetObjectItemCaseSensitive(o, "drag_coefficients");
-  c->cd[0] = 1.2;     /* MoorDyn's usual C_dn and C_dt (issue 22) */
-  c->cd[1] = 0.008;
-  snprintf(f, sizeof f, "%s.diameter", path);
-  if (dia && codec_read_number(dia, f, &c->diameter, err, errlen)) return -1;
-  if (!(c->diameter >= 0)) return codec_errorf(err, errlen, "%s: must be >= 0 m (got %s)", f, sim_num(c->diameter).s);
-  snprintf(f, sizeof f, "%s.drag_coefficients", path);
-  if (cd && codec_read_numbers(cd, f, c->cd, 2, err, errlen)) return -1;
-  if (!(c->cd[0] >= 0 && c->cd[1] >= 0))
-    return codec_errorf(err, errlen, "%s: expected [C_dn, C_dt], both >= 0 (got [%s, %s])", f, sim_num(c->cd[0]).s, sim_num(c->cd[1]).s);
-  const cJSON *w = cJSON_GetObjectItemCaseSensitive(o, "winch");
-  snprintf(f, sizeof f, "%s.winch", path);
-  return w ? read_winch(w, f, &c->winch, err, errlen) : 0;
-}
-
-static int read_list(const cJSON *root, const char *key, int required, int max, int *n, char *err, size_t errlen) {
-  const cJSON *a = cJSON_GetObjectItemCaseSensitive(root, key);
-  *n = 0;
-  if (!a) return required ? codec_errorf(err, errlen, "%s: missing (a list)", key) : 0;
-  if (!cJSON_IsArray(a)) return codec_errorf(err, errlen, "%s: expected a list", key);
-  *n = cJSON_GetArraySize(a);
-  if (*n > max) return codec_errorf(err, errlen, "%s: at most %d (got %d)", key, max, *n);
+  if (!cJSON_GetObjectItemCaseSensitive(obj, "winch")) memset(&c->winch, 0, sizeof c->winch);
   return 0;
 }
+
+/* a variant's keys: segments and damping_ratio for a lumped cable, drag_coefficients with a diameter */
+static int cable_omit(const void *s, const Field *f, const FieldsCtx *ctx) {
+  const RobotCable *c = s;
+  (void)ctx;
+  if (f->off == offsetof(RobotCable, segments) || f->off == offsetof(RobotCable, damping_ratio))
+    return c->model != ROBOT_CABLE_LUMPED;
+  return f->off == offsetof(RobotCable, cd) && !(c->diameter > 0);
+}
+
+static const Field cable_fields[] = {
+  {.key = "name", .type = FT_STR, .off = offsetof(RobotCable, name), .n = ROBOT_CABLE_NAME, .flags = FIELD_OMIT0,
+   .doc = "the cable's name in frames, summaries and the dashboard; default: its body's initial and a count per body "
+          "(L1..L8, C1..C8), unique"},
+  {.key = "anchor", .type = FT_HOOK, .off = offsetof(RobotCable, anchor), .flags = FIELD_REQ, .hook = &anchor_hook,
+   .doc = "\"ground\" or the name of an earlier body: where the winch is"},
+  POINT("anchor_point", RobotCable, A0, FIELD_REQ,
+        "winch point A in the anchor's frame (the world for the ground), m, " VEC_DOC ", each within +-1e5"),
+  {.key = "body", .type = FT_HOOK, .off = offsetof(RobotCable, body), .flags = FIELD_REQ, .hook = &body_hook,
+   .doc = "the body the cable is attached to"},
+  POINT("point", RobotCable, B0, FIELD_REQ, "attachment point B in that body's frame, m, " VEC_DOC ", each within +-1e5"),
+  {.key = "density", .type = FT_NUM, .off = offsetof(RobotCable, rho), .flags = FIELD_REQ, .hi = ROBOT_DENSITY_MAX,
+   .unit = "kg/m", .doc = "kg/m, at most 1e5"},
+  {.key = "tension_limits", .type = FT_VEC, .off = offsetof(RobotCable, tau_min), .n = 2, .flags = FIELD_REQ,
+   .lo = -ROBOT_FORCE_MAX, .hi = ROBOT_FORCE_MAX, .unit = "N", .doc = "[min, max] N, min < max, within +-1e12"},
+  {.key = "model", .type = FT_ENUM, .off = offsetof(RobotCable, model), .flags = FIELD_DEF, .names = cable_models,
+   .doc = "a straight rigid rod (the paper's law), Irvine's elastic catenary (docs/model.md, \"Catenary cables\") or "
+          "MoorDyn's lumped-mass line (docs/model.md, \"Lumped-mass cables\"; dim 3 only)"},
+  {.key = "segments", .type = FT_INT, .off = offsetof(RobotCable, segments), .flags = FIELD_DEF | FIELD_KEEP, .lo = LUMPED_MIN_SEG,
+   .hi = LUMPED_MAX_SEG, .def = 20,
+   .doc = "a lumped cable's number of equal segments N (N + 1 nodes); only for \"lumped\""},
+  {.key = "damping_ratio", .type = FT_NUM, .off = offsetof(RobotCable, damping_ratio), .flags = FIELD_DEF | FIELD_KEEP, .hi = INFINITY,
+   .def = 1.0,
+   .doc = "a lumped cable's damping ratio zeta of its segments' axial modes: BA = zeta l0 sqrt(EA rho) (MoorDyn's); "
+          "only for \"lumped\""},
+  {.key = "EA", .type = FT_NUM, .off = offsetof(RobotCable, EA), .flags = FIELD_GT | FIELD_OMIT0, .hi = INFINITY, .unit = "N",
+   .doc = "axial stiffness E A, N: required for a catenary or lumped cable; optional for a rigid one, whose dynamics "
+          "ignore it (the statics of mmsim workspace use it: EA/L along the cable)"},
+  {.key = "diameter", .type = FT_NUM, .off = offsetof(RobotCable, diameter), .flags = FIELD_OMIT0, .hi = INFINITY,
+   .unit = "m",
+   .doc = "m, for a wind's drag on the cable (catenary cables: a uniform load; lumped cables: on each node, "
+          "docs/robot.md); default 0: none"},
+  {.key = "drag_coefficients", .type = FT_VEC, .off = offsetof(RobotCable, cd), .n = 2, .hi = INFINITY, .defv = CD_DEFAULT,
+   .doc = "[C_dn, C_dt], both >= 0; default [1.2, 0.008]"},
+  {.key = "winch", .type = FT_OBJ, .off = offsetof(RobotCable, winch), .flags = FIELD_OMIT0, .sub = &winch_table,
+   .doc = "optional: the winch that delivers this cable's tension (issue 23): the tension follows the command through "
+          "a first-order lag of bandwidth_hz, its rate limited to rate_max_N_per_s and its power |tau L'| to "
+          "power_max_W (a limit not given is absent). Without it the tension is applied as commanded."},
+};
+static const FieldTable cable_table = {
+  cable_fields, FIELDS_N(cable_fields), sizeof(RobotCable), NULL,
+  "{\"allOf\": [{\"if\": {\"properties\": {\"model\": {\"enum\": [\"catenary\", \"lumped\"]}}, \"required\": [\"model\"]},"
+  " \"then\": {\"required\": [\"EA\"]}}, {\"if\": {\"not\": {\"properties\": {\"model\": {\"const\": \"lumped\"}},"
+  " \"required\": [\"model\"]}}, \"then\": {\"not\": {\"anyOf\": [{\"required\": [\"segments\"]}, {\"required\":"
+  " [\"damping_ratio\"]}]}}}]}",
+  cable_check, cable_omit};
+
+static const Field load_fields[] = {
+  {.key = "body", .type = FT_HOOK, .off = offsetof(RobotLoad, body), .flags = FIELD_REQ, .hook = &body_hook},
+  POINT("point", RobotLoad, point, FIELD_REQ, "m, body frame, " VEC_DOC ", each within +-1e5"),
+  {.key = "force", .type = FT_VEC, .off = offsetof(RobotLoad, force), .n = FIELD_DIM, .flags = FIELD_REQ,
+   .lo = -ROBOT_FORCE_MAX, .hi = ROBOT_FORCE_MAX, .unit = "N",
+   .doc = "N, world frame, constant, " VEC_DOC ", each within +-1e12"},
+};
+static const FieldTable load_table = {load_fields, FIELDS_N(load_fields), sizeof(RobotLoad), NULL, NULL, NULL, NULL};
+
+static int robot_check_all(const cJSON *obj, const char *path, void *s, FieldsCtx *ctx, char *err, size_t errlen);
+
+static const Field robot_fields[] = {
+  {.key = "name", .type = FT_STR, .off = offsetof(Robot, name), .n = 64, .flags = FIELD_OMIT0},
+  {.key = "description", .type = FT_HOOK, .hook = &fields_text_hook},
+  {.key = "dim", .type = FT_INT, .off = offsetof(Robot, dim), .flags = FIELD_REQ, .lo = 2, .hi = 3,
+   .doc = "2 (the planar model, in the x-y plane) or 3"},
+  {.key = "gravity", .type = FT_VEC, .off = offsetof(Robot, gravity), .n = FIELD_DIM, .lo = -ROBOT_GRAVITY_MAX,
+   .hi = ROBOT_GRAVITY_MAX, .unit = "m/s^2", .doc = "m/s^2, world frame, " VEC_DOC ", each within +-1e3; default zero"},
+  {.key = "air_density", .type = FT_NUM, .off = offsetof(Robot, air_density), .flags = FIELD_DEF, .hi = INFINITY,
+   .def = 1.225, .doc = "kg/m^3, the air for drag in a wind (sim/wind.h); default 1.225 (ISA sea level)"},
+  {.key = "bodies", .type = FT_LIST, .off = offsetof(Robot, body), .n = ROBOT_MAX_BODIES, .flags = FIELD_REQ, .lo = 1,
+   .sub = &body_table, .count_off = offsetof(Robot, n_bodies)},
+  {.key = "cables", .type = FT_LIST, .off = offsetof(Robot, cable), .n = ROBOT_MAX_CABLES, .flags = FIELD_REQ,
+   .sub = &cable_table, .count_off = offsetof(Robot, n_cables)},
+  {.key = "loads", .type = FT_LIST, .off = offsetof(Robot, load), .n = ROBOT_MAX_LOADS, .sub = &load_table,
+   .count_off = offsetof(Robot, n_loads)},
+};
+const FieldTable codec_robot_table = {
+  robot_fields, FIELDS_N(robot_fields), sizeof(Robot),
+  "A chain of rigid bodies hung on cables (docs/robot.md). SI units; body frames at the CoM. The bounds are physical "
+  "sanity bounds the reader enforces (server/sim/robot_sanity.h); a robot within them is also evaluated once at a "
+  "scenario's start state (finite model, mass matrix condition number <= 1e14).",
+  NULL, robot_check_all, NULL};
 
 /* Cables without a name get their stage's tag and a count per stage, as the dashboard names
  * them: the attached body's initial (upper case, lower case for the second body with that
@@ -247,58 +288,27 @@ static int name_cables(Robot *r, char *err, size_t errlen) {
   return 0;
 }
 
+/* the robot's cross-field rules: body names unique, cables named (and unique), then the
+ * model's own checks (robot_check: chains hang on the ground) and the sanity bounds */
+static int robot_check_all(const cJSON *obj, const char *path, void *s, FieldsCtx *ctx, char *err, size_t errlen) {
+  Robot *r = s;
+  char msg[512];
+  (void)obj, (void)path, (void)ctx;
+  for (int j = 0; j < r->n_bodies; j++)
+    for (int k = 0; k < j; k++)
+      if (strcmp(r->body[k].name, r->body[j].name) == 0)
+        return codec_errorf(err, errlen, "bodies[%d].name: '%s' is already bodies[%d]", j, r->body[j].name, k);
+  if (name_cables(r, err, errlen)) return -1;
+  if (robot_check(r, msg, sizeof msg) || ssim_robot_bounds(r, msg, sizeof msg)) return codec_errorf(err, errlen, "%s", msg);
+  return 0;
+}
+
 int codec_robot_from_json(const cJSON *obj, Robot *out, char *err, size_t errlen) {
   Robot *r = calloc(1, sizeof *r);
-  char f[64], msg[512];
-  long dim;
-  int rc = -1, n;
+  FieldsCtx ctx = {.dim = 3, .root = NULL};
   if (!r) return codec_errorf(err, errlen, "robot: out of memory");
-  if (codec_check_keys(obj, "", robot_keys, err, errlen)) goto done;
-  const cJSON *name = cJSON_GetObjectItemCaseSensitive(obj, "name");
-  if (name && read_string(name, "name", r->name, sizeof r->name, err, errlen)) goto done;
-  const cJSON *desc = cJSON_GetObjectItemCaseSensitive(obj, "description");
-  if (desc && !cJSON_IsString(desc)) { codec_errorf(err, errlen, "description: expected a string"); goto done; }
-  if (codec_read_long(cJSON_GetObjectItemCaseSensitive(obj, "dim"), "dim", 2, 3, &dim, err, errlen)) goto done;
-  r->dim = (int)dim;
-  const cJSON *g = cJSON_GetObjectItemCaseSensitive(obj, "gravity");
-  if (g && read_point(g, "gravity", r->dim, r->gravity, err, errlen)) goto done;
-  const cJSON *rho = cJSON_GetObjectItemCaseSensitive(obj, "air_density");
-  r->air_density = 1.225;   /* ISA sea level */
-  if (rho && codec_read_number(rho, "air_density", &r->air_density, err, errlen)) goto done;
-  if (!(r->air_density >= 0)) { codec_errorf(err, errlen, "air_density: must be >= 0 (got %s)", sim_num(r->air_density).s); goto done; }
-
-  if (read_list(obj, "bodies", 1, ROBOT_MAX_BODIES, &n, err, errlen)) goto done;
-  if (n == 0) { codec_errorf(err, errlen, "bodies: need at least one body"); goto done; }
-  for (int j = 0; j < n; j++) {
-    snprintf(f, sizeof f, "bodies[%d]", j);
-    if (read_body(cJSON_GetArrayItem(cJSON_GetObjectItemCaseSensitive(obj, "bodies"), j), f, r->dim, &r->body[j], err, errlen)) goto done;
-    for (int k = 0; k < j; k++)
-      if (strcmp(r->body[k].name, r->body[j].name) == 0) { codec_errorf(err, errlen, "%s.name: '%s' is already bodies[%d]", f, r->body[j].name, k); goto done; }
-    r->n_bodies = j + 1;
-  }
-  if (read_list(obj, "cables", 1, ROBOT_MAX_CABLES, &r->n_cables, err, errlen)) goto done;
-  for (int i = 0; i < r->n_cables; i++) {
-    snprintf(f, sizeof f, "cables[%d]", i);
-    if (read_cable(cJSON_GetArrayItem(cJSON_GetObjectItemCaseSensitive(obj, "cables"), i), f, r, &r->cable[i], err, errlen)) goto done;
-  }
-  if (name_cables(r, err, errlen)) goto done;
-  if (read_list(obj, "loads", 0, ROBOT_MAX_LOADS, &r->n_loads, err, errlen)) goto done;
-  for (int l = 0; l < r->n_loads; l++) {
-    const cJSON *o = cJSON_GetArrayItem(cJSON_GetObjectItemCaseSensitive(obj, "loads"), l);
-    char fk[96];
-    snprintf(f, sizeof f, "loads[%d]", l);
-    if (codec_check_keys(o, f, load_keys, err, errlen)) goto done;
-    snprintf(fk, sizeof fk, "%s.body", f);
-    if (body_index(r, cJSON_GetObjectItemCaseSensitive(o, "body"), fk, 0, &r->load[l].body, err, errlen)) goto done;
-    snprintf(fk, sizeof fk, "%s.point", f);
-    if (read_point(cJSON_GetObjectItemCaseSensitive(o, "point"), fk, r->dim, r->load[l].point, err, errlen)) goto done;
-    snprintf(fk, sizeof fk, "%s.force", f);
-    if (read_point(cJSON_GetObjectItemCaseSensitive(o, "force"), fk, r->dim, r->load[l].force, err, errlen)) goto done;
-  }
-  if (robot_check(r, msg, sizeof msg) || ssim_robot_bounds(r, msg, sizeof msg)) { codec_errorf(err, errlen, "%s", msg); goto done; }
-  *out = *r;
-  rc = 0;
-done:
+  int rc = fields_read(obj, "", &codec_robot_table, r, &ctx, err, errlen);
+  if (rc == 0) *out = *r;
   free(r);
   return rc;
 }
@@ -351,78 +361,8 @@ int codec_scenario_robot(const cJSON *it, const char *base_dir, Robot *out, char
   return 0;
 }
 
-static cJSON *vec(const double *x, int n) { return cJSON_CreateDoubleArray(x, n); }
 
 cJSON *codec_robot_to_json(const Robot *r) {
-  cJSON *o = cJSON_CreateObject(), *bodies, *cables, *loads;
-  int d = r->dim;
-  if (!o) return NULL;
-  if (r->name[0]) cJSON_AddStringToObject(o, "name", r->name);
-  cJSON_AddNumberToObject(o, "dim", d);
-  cJSON_AddItemToObject(o, "gravity", vec(r->gravity, d));
-  if (r->air_density != 1.225) cJSON_AddNumberToObject(o, "air_density", r->air_density);   /* the default */
-  cJSON_AddItemToObject(o, "bodies", bodies = cJSON_CreateArray());
-  for (int j = 0; j < r->n_bodies; j++) {
-    const RobotBody *b = &r->body[j];
-    cJSON *bo = cJSON_CreateObject();
-    cJSON_AddItemToArray(bodies, bo);
-    cJSON_AddStringToObject(bo, "name", b->name);
-    cJSON_AddNumberToObject(bo, "mass", b->mass);
-    if (d == 2) {
-      cJSON_AddNumberToObject(bo, "inertia", b->inertia[8]);
-    } else {
-      cJSON *in = cJSON_CreateArray();
-      for (int i = 0; i < 3; i++) cJSON_AddItemToArray(in, vec(b->inertia + 3 * i, 3));
-      cJSON_AddItemToObject(bo, "inertia", in);
-    }
-    cJSON_AddItemToObject(bo, "position", vec(b->p0, d));
-    if (d == 3) cJSON_AddItemToObject(bo, "orientation", vec(b->q0, 4));
-    if (b->drag_area > 0 || b->drag_cd > 0) {
-      cJSON *dr = cJSON_CreateObject();
-      cJSON_AddNumberToObject(dr, "area", b->drag_area);
-      cJSON_AddNumberToObject(dr, "cd", b->drag_cd);
-      cJSON_AddItemToObject(bo, "drag", dr);
-    }
-  }
-  cJSON_AddItemToObject(o, "cables", cables = cJSON_CreateArray());
-  for (int i = 0; i < r->n_cables; i++) {
-    const RobotCable *c = &r->cable[i];
-    cJSON *co = cJSON_CreateObject();
-    double lim[2] = {c->tau_min, c->tau_max};
-    cJSON_AddItemToArray(cables, co);
-    cJSON_AddStringToObject(co, "name", c->name);
-    cJSON_AddStringToObject(co, "anchor", c->anchor == ROBOT_GROUND ? "ground" : r->body[c->anchor].name);
-    cJSON_AddItemToObject(co, "anchor_point", vec(c->A0, d));
-    cJSON_AddStringToObject(co, "body", r->body[c->body].name);
-    cJSON_AddItemToObject(co, "point", vec(c->B0, d));
-    cJSON_AddNumberToObject(co, "density", c->rho);
-    cJSON_AddItemToObject(co, "tension_limits", vec(lim, 2));
-    if (c->model == ROBOT_CABLE_CATENARY) cJSON_AddStringToObject(co, "model", "catenary");
-    if (c->model == ROBOT_CABLE_LUMPED) {
-      cJSON_AddStringToObject(co, "model", "lumped");
-      cJSON_AddNumberToObject(co, "segments", c->segments);
-      cJSON_AddNumberToObject(co, "damping_ratio", c->damping_ratio);
-    }
-    if (c->EA > 0) cJSON_AddNumberToObject(co, "EA", c->EA);
-    if (c->diameter > 0) {
-      cJSON_AddNumberToObject(co, "diameter", c->diameter);
-      cJSON_AddItemToObject(co, "drag_coefficients", vec(c->cd, 2));
-    }
-    if (c->winch.bandwidth_hz > 0) {
-      cJSON *w = cJSON_AddObjectToObject(co, "winch");
-      cJSON_AddNumberToObject(w, "bandwidth_hz", c->winch.bandwidth_hz);
-      if (isfinite(c->winch.rate_max)) cJSON_AddNumberToObject(w, "rate_max_N_per_s", c->winch.rate_max);
-      if (isfinite(c->winch.power_max)) cJSON_AddNumberToObject(w, "power_max_W", c->winch.power_max);
-    }
-  }
-  cJSON_AddItemToObject(o, "loads", loads = cJSON_CreateArray());
-  for (int l = 0; l < r->n_loads; l++) {
-    const RobotLoad *ld = &r->load[l];
-    cJSON *lo = cJSON_CreateObject();
-    cJSON_AddItemToArray(loads, lo);
-    cJSON_AddStringToObject(lo, "body", r->body[ld->body].name);
-    cJSON_AddItemToObject(lo, "point", vec(ld->point, d));
-    cJSON_AddItemToObject(lo, "force", vec(ld->force, d));
-  }
-  return o;
+  FieldsCtx ctx = {.dim = r->dim, .root = (void *)r};
+  return fields_write(&codec_robot_table, r, &ctx);
 }

@@ -8,6 +8,8 @@
 #include <string.h>
 
 #include "codec/codec.h"
+#include "codec/fields.h"
+#include "codec/schema.h"
 #include "model/spatial.h"
 #include "sim/statics.h"
 
@@ -107,62 +109,138 @@ static int read_axis(const cJSON *it, const char *path, double lo, double hi, Wo
   return 0;
 }
 
-static int read_sky(WorkspaceSpec *s, const cJSON *o, char *err, size_t errlen) {
-  static const char *const keys[] = {"radius", "centre", "zenith_deg", "azimuth_deg", "orientation", NULL};
-  const cJSON *it;
-  if (!cJSON_IsObject(o)) return codec_errorf(err, errlen, "sky: expected an object");
-  if (codec_check_keys(o, "sky", keys, err, errlen)) return -1;
-  if (s->def->robot.dim != 3) return codec_errorf(err, errlen, "sky: for dim-3 robots (a dim-2 robot maps a \"box\")");
-  if (!(it = cJSON_GetObjectItemCaseSensitive(o, "radius"))) return codec_errorf(err, errlen, "sky.radius: missing (m)");
-  if (codec_read_number(it, "sky.radius", &s->radius, err, errlen)) return -1;
-  if (!(s->radius > 0)) return codec_errorf(err, errlen, "sky.radius: must be > 0 m (got %g)", s->radius);
-  if ((it = cJSON_GetObjectItemCaseSensitive(o, "centre")) && codec_read_numbers(it, "sky.centre", s->centre, 3, err, errlen)) return -1;
-  if (read_axis(cJSON_GetObjectItemCaseSensitive(o, "zenith_deg"), "sky.zenith_deg", 0, 180, &s->zenith, err, errlen) ||
-      read_axis(cJSON_GetObjectItemCaseSensitive(o, "azimuth_deg"), "sky.azimuth_deg", -360, 360, &s->azimuth, err, errlen))
-    return -1;
-  if ((it = cJSON_GetObjectItemCaseSensitive(o, "orientation"))) {
-    if (cJSON_IsString(it) && strcmp(it->valuestring, "radial") == 0) s->radial = 1;
-    else if (!cJSON_IsString(it) || strcmp(it->valuestring, "home") != 0)
-      return codec_errorf(err, errlen, "sky.orientation: expected \"home\" or \"radial\"");
-  }
-  s->n_points = s->zenith.count * s->azimuth.count;
+/* ---- hooks: what the tables cannot say ---------------------------------------------------- */
+
+typedef struct WsUser {
+  const char *dir;              /* the spec's folder */
+  cJSON *full;                  /* the scenario written whole */
+} WsUser;
+
+#define AXIS_SCHEMA(lo, hi)                                                                                     \
+  "{\"type\": \"array\", \"minItems\": 3, \"maxItems\": 3, \"items\": [{\"type\": \"number\", \"minimum\": " lo \
+  ", \"maximum\": " hi "}, {\"type\": \"number\", \"minimum\": " lo ", \"maximum\": " hi                          \
+  "}, {\"type\": \"integer\", \"minimum\": 1, \"maximum\": 100000}]}"
+#define AXIS_HOOK(name, lo, hi, los, his)                                                                              \
+  static int name##_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) { \
+    const WorkspaceSpec *s = ctx->root;                                                                               \
+    if (!it && slot == &s->axis[2]) return 0;   /* box.z: checked with the robot's dim in box_check */             \
+    return read_axis(it, path, lo, hi, slot, err, errlen);                                                           \
+  }                                                                                                                   \
+  static const FieldHook name##_hook = {name##_read, NULL, AXIS_SCHEMA(los, his)};
+AXIS_HOOK(zenith, 0, 180, "0", "180")
+AXIS_HOOK(azimuth, -360, 360, "-360", "360")
+AXIS_HOOK(box_axis, -1e7, 1e7, "-1e7", "1e7")
+
+static int scenario_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
+  WsUser *u = ctx->user;
+  (void)path, (void)slot;
+  return read_scenario(ctx->root, it, u->dir, &u->full, err, errlen);
+}
+static const FieldHook scenario_hook = {scenario_read, NULL, "{\"oneOf\": [{\"type\": \"string\", \"minLength\": 1}, {\"type\": \"object\"}]}"};
+
+/* the mapped body by name, and the first body hung on it */
+static int body_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
+  WorkspaceSpec *s = ctx->root;
+  const Robot *r = &s->def->robot;
+  (void)slot;
+  if (!cJSON_IsString(it))
+    return codec_errorf(err, errlen, "%s: %s", path, it ? "expected a body's name (a string)" : "missing (the body whose pose is mapped)");
+  s->body = -1;
+  for (int j = 0; j < r->n_bodies; j++)
+    if (strcmp(r->body[j].name, it->valuestring) == 0) s->body = j;
+  if (s->body < 0) return codec_errorf(err, errlen, "%s: the robot has no body named '%.64s'", path, it->valuestring);
+  s->below = -1;
+  for (int c = 0; c < r->n_cables && s->below < 0; c++)
+    if (r->cable[c].anchor == s->body) s->below = r->cable[c].body;
   return 0;
 }
+static const FieldHook body_hook = {body_read, NULL, "{\"type\": \"string\"}"};
 
-static int read_box(WorkspaceSpec *s, const cJSON *o, char *err, size_t errlen) {
-  static const char *const keys[] = {"x", "y", "z", NULL};
-  static const char *const names[3] = {"box.x", "box.y", "box.z"};
-  if (!cJSON_IsObject(o)) return codec_errorf(err, errlen, "box: expected an object");
-  if (codec_check_keys(o, "box", keys, err, errlen)) return -1;
-  s->n_points = 1;
-  for (int k = 0; k < 3; k++) {
-    const cJSON *it = cJSON_GetObjectItemCaseSensitive(o, names[k] + 4);
-    double home = s->def->robot.body[s->body].p0[k];
-    if (k == 2 && s->def->robot.dim == 2) {
-      if (it) return codec_errorf(err, errlen, "box.z: a dim-2 robot moves in the plane z = 0 (leave z out)");
-      s->axis[2] = (WorkspaceAxis){home, home, 1};
-      continue;
-    }
-    if (read_axis(it, names[k], -1e7, 1e7, &s->axis[k], err, errlen)) return -1;
-    s->n_points *= s->axis[k].count;
-  }
-  return 0;
-}
-
-static int read_checks(WorkspaceSpec *s, const cJSON *a, char *err, size_t errlen) {
+/* a non-empty list of distinct check names, as WS_CHECK_* bits */
+static int checks_read(const cJSON *a, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
   static const char *const names[3] = {"static", "stiffness", "closed_loop"};
-  if (!a) return codec_errorf(err, errlen, "checks: missing (a list of \"static\", \"stiffness\", \"closed_loop\")");
+  int *checks = slot, i = 0;
+  (void)ctx;
+  if (!a) return codec_errorf(err, errlen, "%s: missing (a list of \"static\", \"stiffness\", \"closed_loop\")", path);
   if (!cJSON_IsArray(a) || cJSON_GetArraySize(a) < 1)
-    return codec_errorf(err, errlen, "checks: expected a non-empty list of \"static\", \"stiffness\", \"closed_loop\"");
-  int i = 0;
+    return codec_errorf(err, errlen, "%s: expected a non-empty list of \"static\", \"stiffness\", \"closed_loop\"", path);
   for (const cJSON *e = a->child; e; e = e->next, i++) {
     int bit = 0;
     for (int k = 0; k < 3 && cJSON_IsString(e); k++)
       if (strcmp(e->valuestring, names[k]) == 0) bit = 1 << k;
-    if (!bit) return codec_errorf(err, errlen, "checks[%d]: expected \"static\", \"stiffness\" or \"closed_loop\"", i);
-    if (s->checks & bit) return codec_errorf(err, errlen, "checks[%d]: \"%s\" is listed twice", i, e->valuestring);
-    s->checks |= bit;
+    if (!bit) return codec_errorf(err, errlen, "%s[%d]: expected \"static\", \"stiffness\" or \"closed_loop\"", path, i);
+    if (*checks & bit) return codec_errorf(err, errlen, "%s[%d]: \"%s\" is listed twice", path, i, e->valuestring);
+    *checks |= bit;
   }
+  return 0;
+}
+static const FieldHook checks_hook = {
+  checks_read, NULL,
+  "{\"type\": \"array\", \"minItems\": 1, \"maxItems\": 3, \"uniqueItems\": true, \"items\": {\"enum\": [\"static\", "
+  "\"stiffness\", \"closed_loop\"]}}"};
+
+/* ---- the tables: the sky's and the box's fields live in WorkspaceSpec itself --------------- */
+
+static int sky_check(const cJSON *obj, const char *path, void *p, FieldsCtx *ctx, char *err, size_t errlen) {
+  WorkspaceSpec *s = p;
+  (void)obj, (void)ctx;
+  if (s->def->robot.dim != 3) return codec_errorf(err, errlen, "%s: for dim-3 robots (a dim-2 robot maps a \"box\")", path);
+  s->grid = WS_SKY;
+  s->n_points = s->zenith.count * s->azimuth.count;
+  return 0;
+}
+
+static const char *const orientations[] = {"home", "radial", NULL};
+static const Field sky_fields[] = {
+  {.key = "radius", .type = FT_NUM, .off = offsetof(WorkspaceSpec, radius), .flags = FIELD_REQ | FIELD_GT, .hi = INFINITY,
+   .unit = "m", .doc = "m"},
+  {.key = "centre", .type = FT_VEC, .off = offsetof(WorkspaceSpec, centre), .n = 3, .doc = "m, world frame; default [0, 0, 0]"},
+  {.key = "zenith_deg", .type = FT_HOOK, .off = offsetof(WorkspaceSpec, zenith), .flags = FIELD_REQ, .hook = &zenith_hook,
+   .doc = "[from, to, count] deg, in [0, 180]: count evenly spaced values, from < to (count 1: from = to)"},
+  {.key = "azimuth_deg", .type = FT_HOOK, .off = offsetof(WorkspaceSpec, azimuth), .flags = FIELD_REQ, .hook = &azimuth_hook,
+   .doc = "[from, to, count] deg, in [-360, 360]: count evenly spaced values, from < to (count 1: from = to)"},
+  {.key = "orientation", .type = FT_ENUM, .off = offsetof(WorkspaceSpec, radial), .flags = FIELD_DEF, .names = orientations,
+   .doc = "the body's orientation: held at home (default), or home turned so that its z axis lies along the radius"},
+};
+static const FieldTable sky_table = {
+  sky_fields, FIELDS_N(sky_fields), sizeof(WorkspaceSpec),
+  "the body's CoM at centre + radius (sin z cos a, sin z sin a, cos z): zenith z from +z, azimuth a from +x toward +y; "
+  "dim-3 robots only",
+  NULL, sky_check, NULL};
+
+/* z: required in 3-D, absent in 2-D (the home height) */
+static int box_check(const cJSON *obj, const char *path, void *p, FieldsCtx *ctx, char *err, size_t errlen) {
+  WorkspaceSpec *s = p;
+  int dim = s->def->robot.dim, has_z = cJSON_GetObjectItemCaseSensitive(obj, "z") != NULL;
+  (void)ctx;
+  if (dim == 2 && has_z) return codec_errorf(err, errlen, "%s.z: a dim-2 robot moves in the plane z = 0 (leave z out)", path);
+  if (dim == 3 && !has_z) return codec_errorf(err, errlen, "%s.z: missing ([from, to, count])", path);
+  if (dim == 2) {
+    double home = s->def->robot.body[s->body].p0[2];
+    s->axis[2] = (WorkspaceAxis){home, home, 1};
+  }
+  s->grid = WS_BOX;
+  s->n_points = s->axis[0].count * s->axis[1].count * s->axis[2].count;
+  return 0;
+}
+
+#define BOX_AXIS(k, i, fl) \
+  {.key = k, .type = FT_HOOK, .off = offsetof(WorkspaceSpec, axis) + (i) * sizeof(WorkspaceAxis), .flags = fl, .hook = &box_axis_hook}
+static const Field box_fields[] = {BOX_AXIS("x", 0, FIELD_REQ), BOX_AXIS("y", 1, FIELD_REQ), BOX_AXIS("z", 2, 0)};
+static const FieldTable box_table = {
+  box_fields, FIELDS_N(box_fields), sizeof(WorkspaceSpec),
+  "the body's CoM over a grid of x, y, z (m, world; each [from, to, count] within +-1e7), orientation at home; z is "
+  "required for dim-3 robots and absent for dim-2 ones",
+  NULL, box_check, NULL};
+
+/* one grid, not too many points, and an EA on every cable for "stiffness" */
+static int spec_check(const cJSON *obj, const char *path, void *p, FieldsCtx *ctx, char *err, size_t errlen) {
+  WorkspaceSpec *s = p;
+  const cJSON *sky = cJSON_GetObjectItemCaseSensitive(obj, "sky"), *box = cJSON_GetObjectItemCaseSensitive(obj, "box");
+  (void)path, (void)ctx;
+  if (!sky == !box) return codec_errorf(err, errlen, "%s", sky ? "box: give a \"sky\" or a \"box\", not both" : "sky: missing (a \"sky\" or a \"box\" grid)");
+  if (s->n_points > WS_MAX_POINTS)
+    return codec_errorf(err, errlen, "%s: %ld points, at most %d", sky ? "sky" : "box", s->n_points, WS_MAX_POINTS);
   if (s->checks & WS_CHECK_STIFFNESS)
     for (int c = 0; c < s->def->robot.n_cables; c++)
       if (!(s->def->robot.cable[c].EA > 0))
@@ -171,73 +249,47 @@ static int read_checks(WorkspaceSpec *s, const cJSON *a, char *err, size_t errle
   return 0;
 }
 
+static const Field spec_fields[] = {
+  {.key = "description", .type = FT_HOOK, .hook = &fields_text_hook},
+  {.key = "scenario", .type = FT_HOOK, .flags = FIELD_REQ, .hook = &scenario_hook,
+   .doc = "the scenario (its robot, gains, resolver, pretensions, disturbances, solver): a file path relative to the "
+          "spec's folder, or an inline scenario object (docs/scenario.md); a planar scenario of the paper's robot is "
+          "read into its robot-file form"},
+  {.key = "body", .type = FT_HOOK, .flags = FIELD_REQ, .hook = &body_hook,
+   .doc = "the name of the body whose pose is mapped (e.g. LCM); every other body keeps its home offset from it"},
+  {.key = "sky", .type = FT_OBJ, .sub = &sky_table},
+  {.key = "box", .type = FT_OBJ, .sub = &box_table},
+  {.key = "checks", .type = FT_HOOK, .off = offsetof(WorkspaceSpec, checks), .flags = FIELD_REQ, .hook = &checks_hook,
+   .doc = "what to compute at each pose (docs/workspace.md)"},
+  {.key = "hold_s", .type = FT_NUM, .off = offsetof(WorkspaceSpec, hold_s), .flags = FIELD_GT | FIELD_DEF, .hi = 1e5,
+   .def = 30, .unit = "s", .doc = "s, the closed-loop hold"},
+  {.key = "run_timeout_s", .type = FT_NUM, .off = offsetof(WorkspaceSpec, run_timeout_s), .flags = FIELD_GT, .hi = 1e9,
+   .unit = "s",
+   .doc = "wall seconds one closed-loop hold may take; a slower point is a row with status timeout (wall-clock: which "
+          "points time out depends on the machine)"},
+};
+const FieldTable codec_workspace_table = {
+  spec_fields, FIELDS_N(spec_fields), sizeof(WorkspaceSpec),
+  "A scenario, the body whose pose is mapped, a grid of poses (a sky or a box) and the checks to run at each. `mmsim "
+  "workspace` checks more than this schema can: that the body exists, that a sky is for a dim-3 robot and a dim-2 "
+  "robot's box has no z, that \"stiffness\" has an EA for every cable, that the scenario loads.",
+  "{\"oneOf\": [{\"required\": [\"sky\"]}, {\"required\": [\"box\"]}]}", spec_check, NULL};
+
 int codec_workspace_parse(const char *text, size_t len, const char *spec_path, WorkspaceSpec *out, char *err,
                           size_t errlen) {
-  static const char *const keys[] = {"description", "scenario", "body", "sky", "box", "checks", "hold_s", "run_timeout_s", NULL};
   char dir[4096];
-  cJSON *root = NULL, *full = NULL, *norm = NULL;
-  const cJSON *it;
+  cJSON *root = NULL, *norm = NULL;
   WorkspaceSpec s;
+  WsUser u = {dir, NULL};
+  FieldsCtx ctx = {.dim = 3, .root = &s, .user = &u};
   memset(&s, 0, sizeof s);
-  s.hold_s = 30;
-  s.below = -1;
   dir_of(spec_path, dir, sizeof dir);
   if (codec_parse(text, len, "spec", &root, err, errlen)) return -1;
-  if (!cJSON_IsObject(root)) {
-    codec_errorf(err, errlen, "root: expected an object");
-    goto fail;
-  }
-  if (codec_check_keys(root, "", keys, err, errlen)) goto fail;
-  if ((it = cJSON_GetObjectItemCaseSensitive(root, "description")) && !cJSON_IsString(it)) {
-    codec_errorf(err, errlen, "description: expected a string");
-    goto fail;
-  }
-  if (read_scenario(&s, cJSON_GetObjectItemCaseSensitive(root, "scenario"), dir, &full, err, errlen)) goto fail;
-  const Robot *r = &s.def->robot;
-  it = cJSON_GetObjectItemCaseSensitive(root, "body");
-  if (!cJSON_IsString(it)) {
-    codec_errorf(err, errlen, "body: %s", it ? "expected a body's name (a string)" : "missing (the body whose pose is mapped)");
-    goto fail;
-  }
-  s.body = -1;
-  for (int j = 0; j < r->n_bodies; j++)
-    if (strcmp(r->body[j].name, it->valuestring) == 0) s.body = j;
-  if (s.body < 0) {
-    codec_errorf(err, errlen, "body: the robot has no body named '%.64s'", it->valuestring);
-    goto fail;
-  }
-  for (int c = 0; c < r->n_cables && s.below < 0; c++)
-    if (r->cable[c].anchor == s.body) s.below = r->cable[c].body;
-  const cJSON *sky = cJSON_GetObjectItemCaseSensitive(root, "sky"), *box = cJSON_GetObjectItemCaseSensitive(root, "box");
-  if (!sky == !box) {
-    codec_errorf(err, errlen, "%s", sky ? "box: give a \"sky\" or a \"box\", not both" : "sky: missing (a \"sky\" or a \"box\" grid)");
-    goto fail;
-  }
-  s.grid = sky ? WS_SKY : WS_BOX;
-  if (sky ? read_sky(&s, sky, err, errlen) : read_box(&s, box, err, errlen)) goto fail;
-  if (s.n_points > WS_MAX_POINTS) {
-    codec_errorf(err, errlen, "%s: %ld points, at most %d", sky ? "sky" : "box", s.n_points, WS_MAX_POINTS);
-    goto fail;
-  }
-  if (read_checks(&s, cJSON_GetObjectItemCaseSensitive(root, "checks"), err, errlen)) goto fail;
-  if ((it = cJSON_GetObjectItemCaseSensitive(root, "hold_s"))) {
-    if (codec_read_number(it, "hold_s", &s.hold_s, err, errlen)) goto fail;
-    if (!(s.hold_s > 0 && s.hold_s <= 1e5)) {
-      codec_errorf(err, errlen, "hold_s: must be in (0, 1e5] s (got %.17g)", s.hold_s);
-      goto fail;
-    }
-  }
-  if ((it = cJSON_GetObjectItemCaseSensitive(root, "run_timeout_s"))) {
-    if (codec_read_number(it, "run_timeout_s", &s.run_timeout_s, err, errlen)) goto fail;
-    if (!(s.run_timeout_s > 0 && s.run_timeout_s <= 1e9)) {
-      codec_errorf(err, errlen, "run_timeout_s: must be in (0, 1e9] s (got %.17g)", s.run_timeout_s);
-      goto fail;
-    }
-  }
+  if (fields_read(root, "", &codec_workspace_table, &s, &ctx, err, errlen)) goto fail;
   /* the spec as run: the scenario written whole, the rest as given */
   if (!(norm = cJSON_Duplicate(root, 1))) goto oom;
-  cJSON_ReplaceItemInObjectCaseSensitive(norm, "scenario", full);
-  full = NULL;
+  cJSON_ReplaceItemInObjectCaseSensitive(norm, "scenario", u.full);
+  u.full = NULL;
   if (!(s.text = cJSON_Print(norm))) goto oom;
   cJSON_Delete(norm);
   cJSON_Delete(root);
@@ -246,7 +298,7 @@ int codec_workspace_parse(const char *text, size_t len, const char *spec_path, W
 oom:
   codec_errorf(err, errlen, "out of memory");
 fail:
-  cJSON_Delete(full);
+  cJSON_Delete(u.full);
   cJSON_Delete(norm);
   cJSON_Delete(root);
   s.text = NULL;

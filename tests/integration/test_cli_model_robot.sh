@@ -82,7 +82,7 @@ json.dump(bad, open(d + "/bad-key.json", "w"))
 bad = json.loads(json.dumps(r)); bad["cables"][9]["anchor"] = "CPM"
 json.dump(bad, open(d + "/bad-anchor.json", "w"))
 PY
-check_bad "cables[3].density: must be >= 0" "$tmp/bad-density.json" "$tmp/lar-state.json"
+check_bad "cables[3].density: must be in [0, 100000] kg/m (got -1)" "$tmp/bad-density.json" "$tmp/lar-state.json"
 check_bad "bodies[1].massx: unknown key" "$tmp/bad-key.json" "$tmp/lar-state.json"
 check_bad "cables[9].anchor" "$tmp/bad-anchor.json" "$tmp/lar-state.json"
 echo '{"bodies": [{"p": [0, 0, 500], "q": [1, 0, 0, 0]}]}' >"$tmp/one-body.json"

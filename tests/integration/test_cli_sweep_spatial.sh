@@ -186,7 +186,7 @@ check_err() {   # grid JSON, expected message
 }
 check_err '{"robot.bodies[0].mas": [1]}' 'grid["robot.bodies[0].mas"]: no such scenario field'
 check_err '{"robot.cables[16].density": [1]}' 'grid["robot.cables[16].density"]: no such scenario field (robot.cables has 16 elements)'
-check_err '{"robot.bodies[0].mass": [2500, -1]}' 'grid["robot.bodies[0].mass"][1]: the scenario reader refuses -1: robot.bodies[0].mass: must be > 0 (got -1)'
+check_err '{"robot.bodies[0].mass": [2500, -1]}' 'grid["robot.bodies[0].mass"][1]: the scenario reader refuses -1: robot.bodies[0].mass: must be in [1e-06, 1e+09] kg (got -1)'
 check_err '{"gains.LCM.kq": [1]}' 'grid["gains.LCM.kq"]: no such scenario field'
 
 echo "test_cli_sweep_spatial: $fails failure(s)"

@@ -1,0 +1,101 @@
+/* Field tables (issue 20): a document's fields declared once per struct, as MuJoCo's schema
+ * tables and libwebsockets' lws_struct maps do: key, type, range, default, offset and doc. One
+ * generic reader (cJSON -> struct, errors naming the full field path, "cables[3].density: must
+ * be in [0, 100000] kg/m (got -1)"), one writer (struct -> cJSON, exact doubles) and one JSON
+ * Schema emitter (docs/ *.schema.json, protocol/schema/) come from each table. What a table
+ * cannot say (cross-field rules, names that resolve to indices) is a struct's check hook or a
+ * field's hook, in hand code next to the table. */
+#ifndef MMSIM_CODEC_FIELDS_H
+#define MMSIM_CODEC_FIELDS_H
+
+#include <stddef.h>
+#include <cjson/cJSON.h>
+
+typedef enum FieldType {
+  FT_NUM,     /* double; range [lo, hi] (FIELD_GT: lo excluded) */
+  FT_INT,     /* int; an integral number in [lo, hi] */
+  FT_STR,     /* char[n]: 1 to n - 1 characters */
+  FT_ENUM,    /* int: the index of the string in names */
+  FT_VEC,     /* double[n] (n = FIELD_DIM: the document's dim, stored in double[3]); items in [lo, hi] */
+  FT_OBJ,     /* a struct described by sub */
+  FT_LIST,    /* sub structs of size sub->size; the int count at count_off; n at most, lo at least */
+  FT_HOOK,    /* read, written and described by hook (what the table cannot say) */
+} FieldType;
+
+#define FIELD_REQ 1u    /* required */
+#define FIELD_GT 2u     /* lo is excluded (> lo) */
+#define FIELD_DEF 4u    /* def is the documented default: in the schema, and not written when equal */
+#define FIELD_OMIT0 8u  /* not written when zero (or an empty string, or an all-zero struct): "absent" */
+#define FIELD_DIM3 16u  /* only in a dim-3 document */
+#define FIELD_KEEP 32u  /* with FIELD_DEF: written even when equal to the default */
+#define FIELD_DIM (-1)  /* FT_VEC: as many numbers as the document's dim */
+
+typedef struct FieldsCtx {
+  int dim;              /* set by the field named "dim" when a table has one (2 or 3) */
+  void *root;           /* the outermost struct being read or written (for names that resolve) */
+  void *user;           /* what a document's hooks share (a folder, a parsed scenario) */
+} FieldsCtx;
+
+typedef struct Field Field;
+
+typedef struct FieldHook {
+  /* item is NULL when the key is absent; 0 ok, -1 with err */
+  int (*read)(const cJSON *item, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen);
+  cJSON *(*write)(const void *slot, const FieldsCtx *ctx);
+  const char *schema;   /* the field's JSON Schema as JSON text (its doc becomes "description") */
+} FieldHook;
+
+typedef struct FieldTable {
+  const Field *f;
+  int n;
+  size_t size;                    /* sizeof the struct */
+  const char *doc;                /* "description" of the object */
+  const char *schema_extra;       /* JSON text of an object whose members join the object's schema */
+  /* after every field is read: the cross-field rules (0 ok, -1 with err); NULL: none */
+  int (*check)(const cJSON *obj, const char *path, void *s, FieldsCtx *ctx, char *err, size_t errlen);
+  /* 1 if field f of s is not written (a key that belongs to another variant); NULL: none */
+  int (*omit)(const void *s, const Field *f, const FieldsCtx *ctx);
+} FieldTable;
+
+struct Field {
+  const char *key;
+  FieldType type;
+  size_t off;                     /* offsetof the slot */
+  int n;                          /* FT_VEC numbers, FT_STR bytes, FT_LIST most items */
+  unsigned flags;
+  double lo, hi;                  /* FT_NUM, FT_INT, FT_VEC items; FT_LIST least items (lo) */
+  double def;                     /* FT_NUM, FT_INT, FT_ENUM (index) and every FT_VEC item */
+  const double *defv;             /* FT_VEC: the default of each item instead, or NULL */
+  const char *const *names;       /* FT_ENUM, NULL-terminated */
+  const FieldTable *sub;          /* FT_OBJ, FT_LIST */
+  size_t count_off;               /* FT_LIST: offsetof the int count */
+  const char *unit;               /* in range messages ("N"), or NULL */
+  const char *doc;                /* "description" in the schema */
+  const FieldHook *hook;          /* FT_HOOK */
+};
+
+#define FIELDS_N(a) ((int)(sizeof(a) / sizeof((a)[0])))
+
+/* A string that is checked and dropped ("description"): never written. */
+extern const FieldHook fields_text_hook;
+
+/* Set every field of s the table declares to its default (zero where none); what it does not
+ * declare is left as it is (a reader starts from a zeroed struct). */
+void fields_defaults(const FieldTable *t, void *s);
+/* Read obj into s (its fields' defaults first; the rest of s zeroed by the caller): unknown and duplicate keys, wrong types, non-finite and
+ * out-of-range numbers are errors naming path.key ("root" for an empty path at the top).
+ * s may be left partly written on error: read into a scratch copy. 0 ok, -1 with err. */
+int fields_read(const cJSON *obj, const char *path, const FieldTable *t, void *s, FieldsCtx *ctx, char *err,
+                size_t errlen);
+/* s as an object, every field in table order (less the omitted ones). NULL if out of memory. */
+cJSON *fields_write(const FieldTable *t, const void *s, FieldsCtx *ctx);
+/* The JSON Schema of t (an object schema; the caller adds $schema, $id and title). NULL if out
+ * of memory. */
+cJSON *fields_schema(const FieldTable *t);
+/* A document's schema: draft-07 header, id, title and t's object schema. */
+cJSON *fields_document_schema(const FieldTable *t, const char *id, const char *title);
+/* obj printed with every object's keys sorted (a canonical form to compare schemas byte by
+ * byte); release with free(). */
+char *fields_canonical(const cJSON *obj);
+
+#endif

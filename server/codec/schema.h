@@ -1,0 +1,25 @@
+/* The JSON Schemas of the documents, generated from their field tables (codec/fields.h):
+ * `mmsim schema NAME` prints one, and test_schemas proves the shipped files (docs/, protocol/)
+ * equal them. */
+#ifndef MMSIM_CODEC_SCHEMA_H
+#define MMSIM_CODEC_SCHEMA_H
+
+#include <cjson/cJSON.h>
+#include "codec/fields.h"
+
+extern const FieldTable codec_robot_table;       /* robot_json.c */
+extern const FieldTable codec_workspace_table;   /* workspace_json.c */
+
+typedef struct CodecSchema {
+  const char *name;         /* `mmsim schema NAME` */
+  const char *file;         /* the shipped file, from the repository's root */
+  const char *id, *title;
+  const FieldTable *table;
+} CodecSchema;
+
+/* Every document with a table, in a fixed order; *n their count. */
+const CodecSchema *codec_schemas(int *n);
+/* The schema of the document called name; NULL if there is none (or out of memory). */
+cJSON *codec_schema(const char *name);
+
+#endif

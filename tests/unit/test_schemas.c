@@ -1,0 +1,49 @@
+/* The shipped JSON Schemas (docs/ *.schema.json, protocol/schema/) equal what the codec's field
+ * tables generate (issue 20): byte-equal after a canonical dump (keys sorted, no blanks). A
+ * shipped file edited by hand, or a table changed without `mmsim schema NAME > FILE`, fails. */
+#include "testutil.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#include "codec/codec.h"
+#include "codec/schema.h"
+
+static void shipped_schemas_equal_the_tables(void **state) {
+  (void)state;
+  int n;
+  const CodecSchema *s = codec_schemas(&n);
+  assert_true(n >= 1);
+  for (int i = 0; i < n; i++) {
+    cJSON *shipped = NULL, *gen = codec_schema(s[i].name);
+    char err[512] = "";
+    assert_non_null(gen);
+    if (codec_read_json_file(s[i].file, &shipped, err, sizeof err)) fail_msg("%s", err);
+    char *a = fields_canonical(shipped), *b = fields_canonical(gen);
+    assert_non_null(a);
+    assert_non_null(b);
+    if (strcmp(a, b) != 0) fail_msg("%s differs from `mmsim schema %s`", s[i].file, s[i].name);
+    free(a);
+    free(b);
+    cJSON_Delete(shipped);
+    cJSON_Delete(gen);
+  }
+}
+
+/* the canonical form sorts keys at every depth and keeps array order */
+static void canonical_sorts_keys(void **state) {
+  (void)state;
+  cJSON *x = cJSON_Parse("{\"b\": {\"z\": 1, \"a\": [3, {\"y\": 0, \"c\": 1}]}, \"a\": true}");
+  char *s = fields_canonical(x);
+  assert_string_equal(s, "{\"a\":true,\"b\":{\"a\":[3,{\"c\":1,\"y\":0}],\"z\":1}}");
+  free(s);
+  cJSON_Delete(x);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+    cmocka_unit_test(shipped_schemas_equal_the_tables),
+    cmocka_unit_test(canonical_sorts_keys),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
