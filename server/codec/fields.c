@@ -21,8 +21,9 @@ void fields_defaults(const FieldTable *t, void *s) {
     void *p = slot_of(s, f);
     if (f->type == FT_NUM) *(double *)p = f->def;
     else if (f->type == FT_STR) *(char *)p = '\0';
-    else if (f->type == FT_LIST) *(int *)((char *)s + f->count_off) = 0;
-    else if (f->type == FT_INT || f->type == FT_ENUM) *(int *)p = (int)f->def;
+    else if (f->type == FT_LIST || f->type == FT_MAP) *(int *)((char *)s + f->count_off) = 0;
+    else if (f->type == FT_INT && f->n == 8) *(int64_t *)p = (int64_t)f->def;
+    else if ((f->type == FT_INT && f->n != 8) || f->type == FT_ENUM) *(int *)p = (int)f->def;
     else if (f->type == FT_VEC)
       for (int k = 0; k < (f->n == FIELD_DIM ? 3 : f->n); k++) ((double *)p)[k] = f->defv ? f->defv[k] : f->def;
     else if (f->type == FT_OBJ) fields_defaults(f->sub, p);
@@ -71,6 +72,27 @@ static int read_list(const cJSON *it, const char *path, const Field *f, void *s,
   return 0;
 }
 
+static int read_map(const cJSON *it, const char *path, const Field *f, void *s, FieldsCtx *ctx, char *err,
+                    size_t errlen) {
+  int n = cJSON_GetArraySize(it), k = 0;
+  if (!cJSON_IsObject(it)) return codec_errorf(err, errlen, "%s: expected an object", path);
+  if (n > f->n) return codec_errorf(err, errlen, "%s: at most %d (got %d)", path, f->n, n);
+  if (n < (int)f->lo) return codec_errorf(err, errlen, "%s: need at least %d (got %d)", path, (int)f->lo, n);
+  for (const cJSON *c = it->child; c; c = c->next, k++) {
+    char p[256];
+    char *item = (char *)slot_of(s, f) + (size_t)k * f->sub->size;
+    if (strlen(c->string) >= (size_t)f->key_n)
+      return codec_errorf(err, errlen, "%s: a key longer than %d characters", path, f->key_n - 1);
+    codec_errorf(p, sizeof p, "%s[\"%s\"]", path, c->string);
+    for (const cJSON *d = it->child; d != c; d = d->next)
+      if (strcmp(d->string, c->string) == 0) return codec_errorf(err, errlen, "%s: given twice", p);
+    memcpy(item + f->key_off, c->string, strlen(c->string) + 1);
+    if (fields_read(c, p, f->sub, item, ctx, err, errlen)) return -1;
+    *(int *)((char *)s + f->count_off) = k + 1;
+  }
+  return 0;
+}
+
 static int read_field(const cJSON *it, const char *path, const Field *f, void *s, FieldsCtx *ctx, char *err,
                       size_t errlen) {
   void *p = slot_of(s, f);
@@ -84,7 +106,8 @@ static int read_field(const cJSON *it, const char *path, const Field *f, void *s
   case FT_INT: {
     long v;
     if (codec_read_long(it, path, (long)f->lo, (long)f->hi, &v, err, errlen)) return -1;
-    *(int *)p = (int)v;
+    if (f->n == 8) *(int64_t *)p = v;
+    else *(int *)p = (int)v;
     if (strcmp(f->key, "dim") == 0) ctx->dim = (int)v;
     return 0;
   }
@@ -105,6 +128,7 @@ static int read_field(const cJSON *it, const char *path, const Field *f, void *s
   }
   case FT_OBJ: return fields_read(it, path, f->sub, p, ctx, err, errlen);
   case FT_LIST: return read_list(it, path, f, s, ctx, err, errlen);
+  case FT_MAP: return read_map(it, path, f, s, ctx, err, errlen);
   case FT_HOOK: break;
   }
   return 0;
@@ -147,7 +171,7 @@ static cJSON *write_field(const Field *f, const void *s, FieldsCtx *ctx) {
   const void *p = cslot_of(s, f);
   switch (f->type) {
   case FT_NUM: return cJSON_CreateNumber(*(const double *)p);
-  case FT_INT: return cJSON_CreateNumber(*(const int *)p);
+  case FT_INT: return cJSON_CreateNumber(f->n == 8 ? (double)*(const int64_t *)p : *(const int *)p);
   case FT_STR: return cJSON_CreateString(p);
   case FT_ENUM: return cJSON_CreateString(f->names[*(const int *)p]);
   case FT_VEC: return cJSON_CreateDoubleArray(p, vec_n(f, ctx));
@@ -162,6 +186,18 @@ static cJSON *write_field(const Field *f, const void *s, FieldsCtx *ctx) {
       }
     return a;
   }
+  case FT_MAP: {
+    cJSON *o = cJSON_CreateObject();
+    int n = *(const int *)((const char *)s + f->count_off);
+    for (int k = 0; o && k < n; k++) {
+      const char *item = (const char *)p + (size_t)k * f->sub->size;
+      if (!cJSON_AddItemToObject(o, item + f->key_off, fields_write(f->sub, item, ctx))) {
+        cJSON_Delete(o);
+        return NULL;
+      }
+    }
+    return o;
+  }
   case FT_HOOK: return f->hook->write(p, ctx);
   }
   return NULL;
@@ -172,7 +208,10 @@ static int omitted(const FieldTable *t, const Field *f, const void *s, const Fie
   if ((f->flags & FIELD_DIM3) && ctx->dim != 3) return 1;
   if (f->hook == &fields_text_hook) return 1;
   if (t->omit && t->omit(s, f, ctx)) return 1;
-  double v = f->type == FT_NUM ? *(const double *)p : (f->type == FT_INT || f->type == FT_ENUM) ? *(const int *)p : NAN;
+  double v = f->type == FT_NUM                 ? *(const double *)p
+             : f->type == FT_INT && f->n == 8 ? (double)*(const int64_t *)p
+             : (f->type == FT_INT || f->type == FT_ENUM) ? *(const int *)p
+                                                          : NAN;
   if ((f->flags & FIELD_DEF) && !(f->flags & FIELD_KEEP) && v == f->def) return 1;
   if (!(f->flags & FIELD_OMIT0)) return 0;
   if (f->type == FT_STR) return ((const char *)p)[0] == '\0';
@@ -197,10 +236,21 @@ cJSON *fields_write(const FieldTable *t, const void *s, FieldsCtx *ctx) {
 
 /* ---- the JSON Schema ------------------------------------------------------------------- */
 
+/* x as the shortest decimal that reads back exactly (cJSON's own printer may drop the last
+ * digit of a large integer such as 2^53 - 1) */
+static void add_num(cJSON *o, const char *key, double x) {
+  char buf[40];
+  for (int digits = 15; digits <= 17; digits++) {
+    snprintf(buf, sizeof buf, "%.*g", digits, x);
+    if (strtod(buf, NULL) == x) break;
+  }
+  cJSON_AddRawToObject(o, key, buf);
+}
+
 static void add_range(cJSON *o, const Field *f, int integer) {
   if (!has_range(f)) return;
-  if (isfinite(f->lo)) cJSON_AddNumberToObject(o, (f->flags & FIELD_GT) && !integer ? "exclusiveMinimum" : "minimum", f->lo);
-  if (isfinite(f->hi)) cJSON_AddNumberToObject(o, "maximum", f->hi);
+  if (isfinite(f->lo)) add_num(o, (f->flags & FIELD_GT) && !integer ? "exclusiveMinimum" : "minimum", f->lo);
+  if (isfinite(f->hi)) add_num(o, "maximum", f->hi);
 }
 
 static cJSON *number_schema(const Field *f, const char *type) {
@@ -216,7 +266,7 @@ static cJSON *field_schema(const Field *f) {
   case FT_NUM:
   case FT_INT:
     o = number_schema(f, f->type == FT_NUM ? "number" : "integer");
-    if (f->flags & FIELD_DEF) cJSON_AddNumberToObject(o, "default", f->def);
+    if (f->flags & FIELD_DEF) add_num(o, "default", f->def);
     break;
   case FT_STR:
     o = cJSON_CreateObject();
@@ -246,6 +296,14 @@ static cJSON *field_schema(const Field *f) {
     if (f->lo > 0) cJSON_AddNumberToObject(o, "minItems", f->lo);
     cJSON_AddNumberToObject(o, "maxItems", f->n);
     cJSON_AddItemToObject(o, "items", fields_schema(f->sub));
+    break;
+  case FT_MAP:
+    o = cJSON_CreateObject();
+    cJSON_AddStringToObject(o, "type", "object");
+    if (f->lo > 0) cJSON_AddNumberToObject(o, "minProperties", f->lo);
+    cJSON_AddNumberToObject(o, "maxProperties", f->n);
+    if (f->key_schema) cJSON_AddItemToObject(o, "propertyNames", cJSON_Parse(f->key_schema));
+    cJSON_AddItemToObject(o, "additionalProperties", fields_schema(f->sub));
     break;
   case FT_HOOK: o = cJSON_Parse(f->hook->schema); break;
   }
@@ -311,7 +369,9 @@ static void sort_keys(cJSON *o) {
 }
 
 char *fields_canonical(const cJSON *obj) {
-  cJSON *d = cJSON_Duplicate(obj, 1);
+  char *text = cJSON_PrintUnformatted(obj);   /* printed and read again: raw numbers become numbers */
+  cJSON *d = text ? cJSON_Parse(text) : NULL;
+  free(text);
   if (!d) return NULL;
   sort_keys(d);
   char *s = cJSON_PrintUnformatted(d);

@@ -13,12 +13,13 @@
 
 typedef enum FieldType {
   FT_NUM,     /* double; range [lo, hi] (FIELD_GT: lo excluded) */
-  FT_INT,     /* int; an integral number in [lo, hi] */
+  FT_INT,     /* int (n = 8: int64_t); an integral number in [lo, hi] */
   FT_STR,     /* char[n]: 1 to n - 1 characters */
   FT_ENUM,    /* int: the index of the string in names */
   FT_VEC,     /* double[n] (n = FIELD_DIM: the document's dim, stored in double[3]); items in [lo, hi] */
   FT_OBJ,     /* a struct described by sub */
   FT_LIST,    /* sub structs of size sub->size; the int count at count_off; n at most, lo at least */
+  FT_MAP,     /* an object {KEY: sub object}: as FT_LIST, each item's KEY in its char[key_n] at key_off */
   FT_HOOK,    /* read, written and described by hook (what the table cannot say) */
 } FieldType;
 
@@ -68,7 +69,10 @@ struct Field {
   const double *defv;             /* FT_VEC: the default of each item instead, or NULL */
   const char *const *names;       /* FT_ENUM, NULL-terminated */
   const FieldTable *sub;          /* FT_OBJ, FT_LIST */
-  size_t count_off;               /* FT_LIST: offsetof the int count */
+  size_t count_off;               /* FT_LIST, FT_MAP: offsetof the int count */
+  size_t key_off;                 /* FT_MAP: offsetof the item's key (char[key_n]) in the item */
+  int key_n;
+  const char *key_schema;         /* FT_MAP: JSON text of "propertyNames", or NULL */
   const char *unit;               /* in range messages ("N"), or NULL */
   const char *doc;                /* "description" in the schema */
   const FieldHook *hook;          /* FT_HOOK */

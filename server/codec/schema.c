@@ -7,6 +7,8 @@ static const CodecSchema schemas[] = {
   {"robot", "docs/robot.schema.json", "https://mmsim/docs/robot.schema.json", "mmsim robot file", &codec_robot_table},
   {"workspace", "docs/workspace.schema.json", "https://mmsim.example/docs/workspace.schema.json",
    "mmsim workspace spec (docs/workspace.md)", &codec_workspace_table},
+  {"tune", "docs/tune.schema.json", "https://mmsim.example/docs/tune.schema.json", "mmsim tune spec (docs/tune.md)",
+   &codec_tune_table},
 };
 
 const CodecSchema *codec_schemas(int *n) {

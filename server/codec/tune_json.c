@@ -1,6 +1,8 @@
 /* Tune specs (codec/tune.h): parse and check, and build each evaluation's scenario. */
 #include "codec/tune.h"
 #include "codec/codec.h"
+#include "codec/fields.h"
+#include "codec/schema.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -20,119 +22,13 @@ double codec_tune_value(const TuneParam *p, double u) {
   return p->min + u * (p->max - p->min);
 }
 
-static int read_param(TuneSpec *s, const cJSON *it, char *err, size_t errlen) {
-  static const char *const keys[] = {"min", "max", "scale", NULL};
-  TuneParam *p = &s->params[s->n_params];
-  char where[SWEEP_MAX_PATH + 32], msg[512];
-  if (strlen(it->string) >= sizeof p->path) return codec_errorf(err, errlen, "parameters: a path longer than %d characters", SWEEP_MAX_PATH - 1);
-  snprintf(p->path, sizeof p->path, "%s", it->string);
-  snprintf(where, sizeof where, "parameters[\"%s\"]", p->path);
-  if (codec_path_check(p->path, msg, sizeof msg)) return codec_errorf(err, errlen, "%s: %s", where, msg);
-  for (int q = 0; q < s->n_params; q++)
-    if (strcmp(s->params[q].path, p->path) == 0) return codec_errorf(err, errlen, "%s: given twice", where);
-  if (!cJSON_IsObject(it)) return codec_errorf(err, errlen, "%s: expected {\"min\", \"max\", \"scale\"}", where);
-  if (codec_check_keys(it, where, keys, err, errlen)) return -1;
-  char f[SWEEP_MAX_PATH + 48];
-  snprintf(f, sizeof f, "%s.min", where);
-  const cJSON *mn = cJSON_GetObjectItemCaseSensitive(it, "min"), *mx = cJSON_GetObjectItemCaseSensitive(it, "max");
-  if (!mn) return codec_errorf(err, errlen, "%s: missing", f);
-  if (codec_read_number(mn, f, &p->min, err, errlen)) return -1;
-  snprintf(f, sizeof f, "%s.max", where);
-  if (!mx) return codec_errorf(err, errlen, "%s: missing", f);
-  if (codec_read_number(mx, f, &p->max, err, errlen)) return -1;
-  if (!(p->max > p->min)) return codec_errorf(err, errlen, "%s: must be above min (%g)", f, p->min);
-  const cJSON *sc = cJSON_GetObjectItemCaseSensitive(it, "scale");
-  p->scale = TUNE_LIN;
-  if (sc && cJSON_IsString(sc) && strcmp(sc->valuestring, "log") == 0) p->scale = TUNE_LOG;
-  else if (sc && !(cJSON_IsString(sc) && strcmp(sc->valuestring, "lin") == 0))
-    return codec_errorf(err, errlen, "%s.scale: expected \"lin\" or \"log\"", where);
-  if (p->scale == TUNE_LOG && !(p->min > 0)) return codec_errorf(err, errlen, "%s.min: a log scale needs min > 0", where);
-  s->n_params++;
-  return 0;
-}
-
-static int read_objective(TuneSpec *s, const cJSON *o, char *err, size_t errlen) {
-  static const char *const keys[] = {"minimize", NULL};
-  if (!cJSON_IsObject(o)) return codec_errorf(err, errlen, "objective: expected {\"minimize\": {KEY: weight}}");
-  if (codec_check_keys(o, "objective", keys, err, errlen)) return -1;
-  const cJSON *m = cJSON_GetObjectItemCaseSensitive(o, "minimize");
-  if (cJSON_IsString(m)) {
-    snprintf(s->terms[0].key, sizeof s->terms[0].key, "%.63s", m->valuestring);
-    s->terms[0].weight = 1;
-    s->n_terms = 1;
-    return 0;
-  }
-  if (!cJSON_IsObject(m) || !m->child)
-    return codec_errorf(err, errlen, "objective.minimize: expected a summary key or an object {KEY: weight}");
-  for (const cJSON *t = m->child; t; t = t->next) {
-    char f[128];
-    if (s->n_terms >= TUNE_MAX_TERMS) return codec_errorf(err, errlen, "objective.minimize: at most %d keys", TUNE_MAX_TERMS);
-    snprintf(f, sizeof f, "objective.minimize[\"%.63s\"]", t->string);
-    if (strlen(t->string) >= sizeof s->terms[0].key) return codec_errorf(err, errlen, "%s: not a summary key", f);
-    if (codec_read_number(t, f, &s->terms[s->n_terms].weight, err, errlen)) return -1;
-    snprintf(s->terms[s->n_terms++].key, sizeof s->terms[0].key, "%s", t->string);
-  }
-  return 0;
-}
-
-static int read_cases(TuneSpec *s, const cJSON *c, char *err, size_t errlen) {
-  static const char *const keys[] = {"combine", "each", NULL};
-  if (!cJSON_IsObject(c)) return codec_errorf(err, errlen, "cases: expected {\"combine\": \"mean\" | \"worst\", \"each\": [{PATH: value}]}");
-  if (codec_check_keys(c, "cases", keys, err, errlen)) return -1;
-  const cJSON *comb = cJSON_GetObjectItemCaseSensitive(c, "combine"), *each = cJSON_GetObjectItemCaseSensitive(c, "each");
-  if (comb && cJSON_IsString(comb) && strcmp(comb->valuestring, "worst") == 0) s->cases_worst = 1;
-  else if (comb && !(cJSON_IsString(comb) && strcmp(comb->valuestring, "mean") == 0))
-    return codec_errorf(err, errlen, "cases.combine: expected \"mean\" or \"worst\"");
-  if (!cJSON_IsArray(each) || cJSON_GetArraySize(each) < 1 || cJSON_GetArraySize(each) > TUNE_MAX_CASES)
-    return codec_errorf(err, errlen, "cases.each: expected an array of 1 to %d objects {PATH: value}", TUNE_MAX_CASES);
-  int i = 0;
-  for (const cJSON *e = each->child; e; e = e->next, i++) {
-    if (!cJSON_IsObject(e)) return codec_errorf(err, errlen, "cases.each[%d]: expected an object {PATH: value}", i);
-    for (const cJSON *v = e->child; v; v = v->next) {
-      char msg[512];
-      if (codec_path_check(v->string, msg, sizeof msg)) return codec_errorf(err, errlen, "cases.each[%d]: %s", i, msg);
-    }
-  }
-  s->cases = (cJSON *)each;
-  s->n_cases = i;
-  return 0;
-}
-
-/* the settings: algorithm, max_evals, starts, seed, run_timeout_s */
-static int read_settings(TuneSpec *s, const cJSON *spec, char *err, size_t errlen) {
-  const cJSON *it;
-  long v;
-  s->algorithm = TUNE_BOBYQA;
-  if ((it = cJSON_GetObjectItemCaseSensitive(spec, "algorithm"))) {
-    int found = -1;
-    for (int a = 0; cJSON_IsString(it) && algorithm_names[a]; a++)
-      if (strcmp(it->valuestring, algorithm_names[a]) == 0) found = a;
-    if (found < 0) return codec_errorf(err, errlen, "algorithm: expected bobyqa, sbplx, cobyla, direct_l or crs2");
-    s->algorithm = (TuneAlgorithm)found;
-  }
-  s->max_evals = 100;
-  if ((it = cJSON_GetObjectItemCaseSensitive(spec, "max_evals")) &&
-      codec_read_long(it, "max_evals", 1, TUNE_MAX_EVALS, &s->max_evals, err, errlen))
-    return -1;
-  s->starts = 1;
-  if ((it = cJSON_GetObjectItemCaseSensitive(spec, "starts"))) {
-    if (codec_read_long(it, "starts", 1, TUNE_MAX_STARTS, &v, err, errlen)) return -1;
-    s->starts = (int)v;
-  }
-  if (s->max_evals < s->starts) return codec_errorf(err, errlen, "max_evals: at least one evaluation per start (%d starts)", s->starts);
-  if ((it = cJSON_GetObjectItemCaseSensitive(spec, "seed"))) {
-    if (codec_read_long(it, "seed", 0, 9007199254740991L, &v, err, errlen)) return -1;
-    s->seed = (uint64_t)v;
-  }
-  if ((it = cJSON_GetObjectItemCaseSensitive(spec, "run_timeout_s"))) {
-    if (codec_read_number(it, "run_timeout_s", &s->run_timeout_s, err, errlen)) return -1;
-    if (!(s->run_timeout_s > 0)) return codec_errorf(err, errlen, "run_timeout_s: must be > 0");
-  }
-  return 0;
-}
+/* ---- hooks: what the tables cannot say ---------------------------------------------------- */
 
 /* the scenario through the sweep machinery: a sweep of one run, {"scenario": ..., "grid": {}} */
-static int read_scenario(TuneSpec *s, const cJSON *sc, const char *spec_path, char *err, size_t errlen) {
+static int scenario_read(const cJSON *sc, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
+  TuneSpec *s = ctx->root;
+  (void)slot;
+  if (!sc) return codec_errorf(err, errlen, "%s: missing (a file path or a scenario object)", path);
   cJSON *sw = cJSON_CreateObject(), *dup = cJSON_Duplicate(sc, 1);
   char *text = NULL;
   int ok = sw && dup && cJSON_AddItemToObject(sw, "scenario", dup) && cJSON_AddObjectToObject(sw, "grid");
@@ -140,67 +36,167 @@ static int read_scenario(TuneSpec *s, const cJSON *sc, const char *spec_path, ch
   if (ok) text = cJSON_PrintUnformatted(sw);
   cJSON_Delete(sw);
   if (!text) return codec_errorf(err, errlen, "scenario: out of memory");
-  int rc = codec_sweep_parse(text, strlen(text), spec_path, &s->base, err, errlen);
+  int rc = codec_sweep_parse(text, strlen(text), ctx->user, &s->base, err, errlen);
   cJSON_free(text);
   return rc;
 }
+static const FieldHook scenario_hook = {
+  scenario_read, NULL, "{\"oneOf\": [{\"type\": \"string\", \"minLength\": 1}, {\"type\": \"object\"}]}"};
 
-int codec_tune_parse(const char *text, size_t len, const char *spec_path, TuneSpec *out, char *err, size_t errlen) {
-  static const char *const keys[] = {"description", "scenario", "parameters", "objective", "cases", "constraints",
-                                     "algorithm", "max_evals", "starts", "seed", "run_timeout_s", NULL};
-  TuneSpec *s = out;
-  const cJSON *it;
+/* a summary key, or {KEY: weight} */
+static int minimize_read(const cJSON *m, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
+  TuneSpec *s = ctx->root;
+  (void)slot;
+  if (cJSON_IsString(m)) {
+    snprintf(s->terms[0].key, sizeof s->terms[0].key, "%.63s", m->valuestring);
+    s->terms[0].weight = 1;
+    s->n_terms = 1;
+    return 0;
+  }
+  if (!cJSON_IsObject(m) || !m->child) return codec_errorf(err, errlen, "%s: expected a summary key or an object {KEY: weight}", path);
+  for (const cJSON *t = m->child; t; t = t->next) {
+    char f[160];
+    if (s->n_terms >= TUNE_MAX_TERMS) return codec_errorf(err, errlen, "%s: at most %d keys", path, TUNE_MAX_TERMS);
+    codec_errorf(f, sizeof f, "%s[\"%.63s\"]", path, t->string);
+    if (strlen(t->string) >= sizeof s->terms[0].key) return codec_errorf(err, errlen, "%s: not a summary key", f);
+    if (codec_read_number(t, f, &s->terms[s->n_terms].weight, err, errlen)) return -1;
+    snprintf(s->terms[s->n_terms++].key, sizeof s->terms[0].key, "%s", t->string);
+  }
+  return 0;
+}
+static const FieldHook minimize_hook = {
+  minimize_read, NULL,
+  "{\"oneOf\": [{\"type\": \"string\"}, {\"type\": \"object\", \"minProperties\": 1, \"maxProperties\": 16, "
+  "\"additionalProperties\": {\"type\": \"number\"}}]}"};
+
+#define PATH_SCHEMA                                                                                                   \
+  "{\"type\": \"string\", \"pattern\": \"^[A-Za-z0-9_]+(\\\\[[0-9]+\\\\])*(\\\\.[A-Za-z0-9_]+(\\\\[[0-9]+\\\\])*)*(\\\\[[0-9]+:[0-9]+\\\\])?$\", " \
+  "\"maxLength\": 127}"
+
+/* 1 to TUNE_MAX_CASES objects {PATH: value}, kept as the spec's own array */
+static int each_read(const cJSON *each, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
+  TuneSpec *s = ctx->root;
+  int i = 0;
+  (void)slot;
+  if (!cJSON_IsArray(each) || cJSON_GetArraySize(each) < 1 || cJSON_GetArraySize(each) > TUNE_MAX_CASES)
+    return codec_errorf(err, errlen, "%s: expected an array of 1 to %d objects {PATH: value}", path, TUNE_MAX_CASES);
+  for (const cJSON *e = each->child; e; e = e->next, i++) {
+    if (!cJSON_IsObject(e)) return codec_errorf(err, errlen, "%s[%d]: expected an object {PATH: value}", path, i);
+    for (const cJSON *v = e->child; v; v = v->next) {
+      char msg[512];
+      if (codec_path_check(v->string, msg, sizeof msg)) return codec_errorf(err, errlen, "%s[%d]: %s", path, i, msg);
+    }
+  }
+  s->cases = (cJSON *)each;
+  s->n_cases = i;
+  return 0;
+}
+static const FieldHook each_hook = {
+  each_read, NULL,
+  "{\"type\": \"array\", \"minItems\": 1, \"maxItems\": 64, \"items\": {\"type\": \"object\", \"propertyNames\": " PATH_SCHEMA "}}"};
+
+/* at most TUNE_MAX_CONSTRAINTS strings 'KEY OP NUMBER' (checked against the summary keys by the cli) */
+static int constraints_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
+  TuneSpec *s = ctx->root;
+  (void)slot;
+  if (!it) return 0;
+  if (!cJSON_IsArray(it) || cJSON_GetArraySize(it) > TUNE_MAX_CONSTRAINTS)
+    return codec_errorf(err, errlen, "%s: expected an array of at most %d strings 'KEY OP NUMBER'", path, TUNE_MAX_CONSTRAINTS);
+  for (const cJSON *c = it->child; c; c = c->next, s->n_constraints++) {
+    if (!cJSON_IsString(c) || strlen(c->valuestring) >= sizeof s->constraints[0])
+      return codec_errorf(err, errlen, "%s[%d]: expected a string 'KEY OP NUMBER' (at most %zu characters)", path,
+                          s->n_constraints, sizeof s->constraints[0] - 1);
+    snprintf(s->constraints[s->n_constraints], sizeof s->constraints[0], "%s", c->valuestring);
+  }
+  return 0;
+}
+static const FieldHook constraints_hook = {
+  constraints_read, NULL,
+  "{\"type\": \"array\", \"maxItems\": 16, \"items\": {\"type\": \"string\", \"maxLength\": 159, \"description\": "
+  "\"'KEY OP NUMBER' (OP one of < <= > >= ==) as mmsim run --assert, or 'status == ok'\"}}"};
+
+/* ---- the tables ------------------------------------------------------------------------- */
+
+static const char *const scale_names[] = {"lin", "log", NULL};
+
+/* a parameter: a scenario path, max above min, a log scale above 0 */
+static int param_check(const cJSON *obj, const char *path, void *p, FieldsCtx *ctx, char *err, size_t errlen) {
+  TuneParam *t = p;
+  char msg[512];
+  (void)obj, (void)ctx;
+  if (codec_path_check(t->path, msg, sizeof msg)) return codec_errorf(err, errlen, "%s: %s", path, msg);
+  if (!(t->max > t->min)) return codec_errorf(err, errlen, "%s.max: must be above min (%g)", path, t->min);
+  if (t->scale == TUNE_LOG && !(t->min > 0)) return codec_errorf(err, errlen, "%s.min: a log scale needs min > 0", path);
+  return 0;
+}
+
+static const Field param_fields[] = {
+  {.key = "min", .type = FT_NUM, .off = offsetof(TuneParam, min), .flags = FIELD_REQ},
+  {.key = "max", .type = FT_NUM, .off = offsetof(TuneParam, max), .flags = FIELD_REQ},
+  {.key = "scale", .type = FT_ENUM, .off = offsetof(TuneParam, scale), .names = scale_names,
+   .doc = "lin (default) or log (min > 0): the optimizer moves in log(value)"},
+};
+static const FieldTable param_table = {param_fields, FIELDS_N(param_fields), sizeof(TuneParam), NULL, NULL, param_check, NULL};
+
+static const Field objective_fields[] = {
+  {.key = "minimize", .type = FT_HOOK, .flags = FIELD_REQ, .hook = &minimize_hook,
+   .doc = "a summary key, or {key: weight}: the weighted sum is minimized"},
+};
+static const FieldTable objective_table = {objective_fields, FIELDS_N(objective_fields), sizeof(TuneSpec), NULL, NULL, NULL, NULL};
+
+static const char *const combine_names[] = {"mean", "worst", NULL};
+static const Field cases_fields[] = {
+  {.key = "combine", .type = FT_ENUM, .off = offsetof(TuneSpec, cases_worst), .names = combine_names},
+  {.key = "each", .type = FT_HOOK, .flags = FIELD_REQ, .hook = &each_hook},
+};
+static const FieldTable cases_table = {
+  cases_fields, FIELDS_N(cases_fields), sizeof(TuneSpec),
+  "the same parameters judged over several variants of the scenario (each a set of {path: value}, e.g. wind seeds): "
+  "the mean or the worst objective; a constraint must hold in every case",
+  NULL, NULL, NULL};
+
+static int spec_check(const cJSON *obj, const char *path, void *p, FieldsCtx *ctx, char *err, size_t errlen);
+
+static const Field spec_fields[] = {
+  {.key = "description", .type = FT_HOOK, .hook = &fields_text_hook},
+  {.key = "scenario", .type = FT_HOOK, .flags = FIELD_REQ, .hook = &scenario_hook,
+   .doc = "a file path (relative to the spec's folder) or an inline scenario object (docs/scenario.md)"},
+  {.key = "parameters", .type = FT_MAP, .off = offsetof(TuneSpec, params), .n = TUNE_MAX_PARAMS, .flags = FIELD_REQ,
+   .lo = 1, .sub = &param_table, .count_off = offsetof(TuneSpec, n_params), .key_off = offsetof(TuneParam, path),
+   .key_n = SWEEP_MAX_PATH, .key_schema = PATH_SCHEMA,
+   .doc = "fields by scenario path; a number set at an array (or a slice [a:b]) sets every element"},
+  {.key = "objective", .type = FT_OBJ, .flags = FIELD_REQ, .sub = &objective_table},
+  {.key = "cases", .type = FT_OBJ, .sub = &cases_table},
+  {.key = "constraints", .type = FT_HOOK, .hook = &constraints_hook},
+  {.key = "algorithm", .type = FT_ENUM, .off = offsetof(TuneSpec, algorithm), .flags = FIELD_DEF, .names = algorithm_names},
+  {.key = "max_evals", .type = FT_INT, .off = offsetof(TuneSpec, max_evals), .n = 8, .flags = FIELD_DEF, .lo = 1,
+   .hi = TUNE_MAX_EVALS, .def = 100, .doc = "evaluations in all, split evenly over the starts (the baseline is one more)"},
+  {.key = "starts", .type = FT_INT, .off = offsetof(TuneSpec, starts), .flags = FIELD_DEF, .lo = 1, .hi = TUNE_MAX_STARTS,
+   .def = 1},
+  {.key = "seed", .type = FT_INT, .off = offsetof(TuneSpec, seed), .n = 8, .flags = FIELD_DEF, .hi = 9007199254740991.0},
+  {.key = "run_timeout_s", .type = FT_NUM, .off = offsetof(TuneSpec, run_timeout_s), .flags = FIELD_GT, .hi = INFINITY,
+   .doc = "wall-time limit of one run: a run past it is a penalized timeout"},
+};
+_Static_assert(sizeof(long) == 8 && sizeof(uint64_t) == 8, "max_evals and seed are read as 64-bit integers");
+const FieldTable codec_tune_table = {
+  spec_fields, FIELDS_N(spec_fields), sizeof(TuneSpec),
+  "A scenario, the fields to tune (named by sweep paths, slices too) with their bounds, an objective to minimize and "
+  "constraints, judged over optional cases; NLopt's algorithm, the evaluation budget and the multi-start. `mmsim tune` "
+  "checks more than this schema can: that every path is a field of the scenario and that the scenario reader accepts "
+  "both bounds in every case, and that every key is a summary key.",
+  NULL, spec_check, NULL};
+
+/* enough evaluations for the starts; every path, at both bounds and in every case, through the
+ * scenario reader: errors before any run */
+static int spec_check(const cJSON *obj, const char *path, void *p, FieldsCtx *ctx, char *err, size_t errlen) {
+  TuneSpec *s = p;
   char msg[1024];
-  memset(s, 0, sizeof *s);
-  if (codec_parse(text, len, "spec", &s->spec, err, errlen)) return -1;
-  if (!cJSON_IsObject(s->spec)) {
-    codec_errorf(err, errlen, "spec: expected a JSON object");
-    goto fail;
-  }
-  if (codec_check_keys(s->spec, "", keys, err, errlen)) goto fail;
-  if (!(it = cJSON_GetObjectItemCaseSensitive(s->spec, "scenario"))) {
-    codec_errorf(err, errlen, "scenario: missing (a file path or a scenario object)");
-    goto fail;
-  }
-  if (read_scenario(s, it, spec_path, err, errlen)) goto fail;
-  it = cJSON_GetObjectItemCaseSensitive(s->spec, "parameters");
-  if (!cJSON_IsObject(it) || !it->child) {
-    codec_errorf(err, errlen, "parameters: expected an object {PATH: {\"min\", \"max\", \"scale\"}} of at least one");
-    goto fail;
-  }
-  for (const cJSON *p = it->child; p; p = p->next) {
-    if (s->n_params >= TUNE_MAX_PARAMS) {
-      codec_errorf(err, errlen, "parameters: at most %d", TUNE_MAX_PARAMS);
-      goto fail;
-    }
-    if (read_param(s, p, err, errlen)) goto fail;
-  }
-  if (!(it = cJSON_GetObjectItemCaseSensitive(s->spec, "objective"))) {
-    codec_errorf(err, errlen, "objective: missing ({\"minimize\": {KEY: weight}})");
-    goto fail;
-  }
-  if (read_objective(s, it, err, errlen)) goto fail;
-  if ((it = cJSON_GetObjectItemCaseSensitive(s->spec, "cases")) && read_cases(s, it, err, errlen)) goto fail;
-  if ((it = cJSON_GetObjectItemCaseSensitive(s->spec, "constraints"))) {
-    if (!cJSON_IsArray(it) || cJSON_GetArraySize(it) > TUNE_MAX_CONSTRAINTS) {
-      codec_errorf(err, errlen, "constraints: expected an array of at most %d strings 'KEY OP NUMBER'", TUNE_MAX_CONSTRAINTS);
-      goto fail;
-    }
-    for (const cJSON *c = it->child; c; c = c->next, s->n_constraints++) {
-      if (!cJSON_IsString(c) || strlen(c->valuestring) >= sizeof s->constraints[0]) {
-        codec_errorf(err, errlen, "constraints[%d]: expected a string 'KEY OP NUMBER' (at most %zu characters)",
-                     s->n_constraints, sizeof s->constraints[0] - 1);
-        goto fail;
-      }
-      snprintf(s->constraints[s->n_constraints], sizeof s->constraints[0], "%s", c->valuestring);
-    }
-  }
-  if (read_settings(s, s->spec, err, errlen)) goto fail;
-  /* every path, at both bounds and in every case, through the reader: errors before any run */
+  (void)obj, (void)path, (void)ctx;
+  if (s->max_evals < s->starts) return codec_errorf(err, errlen, "max_evals: at least one evaluation per start (%d starts)", s->starts);
   for (int c = s->n_cases ? 0 : -1; c < s->n_cases; c++)
     for (int end = 0; end < 2; end++) {
       double v[TUNE_MAX_PARAMS];
-      for (int p = 0; p < s->n_params; p++) v[p] = end ? s->params[p].max : s->params[p].min;
+      for (int k = 0; k < s->n_params; k++) v[k] = end ? s->params[k].max : s->params[k].min;
       cJSON *doc = codec_tune_doc(s, v, c, msg, sizeof msg);
       int rc = -1;
       if (doc) {
@@ -216,13 +212,19 @@ int codec_tune_parse(const char *text, size_t len, const char *spec_path, TuneSp
         cJSON_Delete(doc);
       }
       if (rc) {
-        if (c >= 0) codec_errorf(err, errlen, "cases.each[%d] (every parameter at its %s): %s", c, end ? "max" : "min", msg);
-        else codec_errorf(err, errlen, "%s (every parameter at its %s)", msg, end ? "max" : "min");
-        goto fail;
+        if (c >= 0) return codec_errorf(err, errlen, "cases.each[%d] (every parameter at its %s): %s", c, end ? "max" : "min", msg);
+        return codec_errorf(err, errlen, "%s (every parameter at its %s)", msg, end ? "max" : "min");
       }
     }
   return 0;
-fail:
+}
+
+int codec_tune_parse(const char *text, size_t len, const char *spec_path, TuneSpec *out, char *err, size_t errlen) {
+  TuneSpec *s = out;
+  FieldsCtx ctx = {.dim = 3, .root = s, .user = (void *)spec_path};
+  memset(s, 0, sizeof *s);
+  if (codec_parse(text, len, "spec", &s->spec, err, errlen)) return -1;
+  if (fields_read(s->spec, "", &codec_tune_table, s, &ctx, err, errlen) == 0) return 0;
   codec_tune_free(s);
   return -1;
 }
