@@ -9,6 +9,8 @@ static const CodecSchema schemas[] = {
    "mmsim workspace spec (docs/workspace.md)", &codec_workspace_table},
   {"tune", "docs/tune.schema.json", "https://mmsim.example/docs/tune.schema.json", "mmsim tune spec (docs/tune.md)",
    &codec_tune_table},
+  {"sweep", "docs/sweep.schema.json", "https://mmsim.example/docs/sweep.schema.json", "mmsim sweep spec (docs/sweep.md)",
+   &codec_sweep_table},
 };
 
 const CodecSchema *codec_schemas(int *n) {

@@ -10,6 +10,7 @@
 extern const FieldTable codec_robot_table;       /* robot_json.c */
 extern const FieldTable codec_workspace_table;   /* workspace_json.c */
 extern const FieldTable codec_tune_table;        /* tune_json.c */
+extern const FieldTable codec_sweep_table;       /* sweep_json.c */
 
 typedef struct CodecSchema {
   const char *name;         /* `mmsim schema NAME` */

@@ -2,6 +2,8 @@
  * scenario from the base document through codec_path_set and the scenario reader. */
 #include "codec/sweep.h"
 #include "codec/codec.h"
+#include "codec/fields.h"
+#include "codec/schema.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -161,118 +163,109 @@ static double normal_mass(double mean, double sd, double lo, double hi) {
   return 0.5 * (erfc((lo - mean) / (sd * M_SQRT2)) - erfc((hi - mean) / (sd * M_SQRT2)));
 }
 
-/* one Monte-Carlo variable: {"uniform"|"normal"|"loguniform"|"lognormal": [a, b]} or
- * {"int": [lo, hi]}; a normal may add "truncated": [lo, hi] */
-static int read_var(SweepSpec *s, const cJSON *item, char *err, size_t errlen) {
-  static const char *const keys[] = {"uniform", "normal", "loguniform", "int", "lognormal", "truncated", NULL};
-  char where[SWEEP_MAX_PATH + 32], msg[1024];
-  SweepVar *v = &s->vars[s->n_vars];
-  memset(v, 0, sizeof *v);
-  if (check_path(s, "random.vars", item->string, err, errlen)) return -1;
-  snprintf(v->path, sizeof v->path, "%s", item->string);
-  snprintf(where, sizeof where, "random.vars[\"%s\"]", v->path);
-  if (codec_check_keys(item, where, keys, err, errlen)) return -1;
+/* one Monte-Carlo variable (its table below): exactly one distribution, its numbers in range,
+ * "truncated" with a normal only and holding a fair share of it; the path not swept twice and
+ * judged by the reader on the distribution's middle (a draw the reader refuses makes that run a
+ * setup_failed row, not a refusal of the sweep) */
+static int var_check(const cJSON *item, const char *where, void *p, FieldsCtx *ctx, char *err, size_t errlen) {
+  SweepVar *v = p;
+  SweepSpec *s = ctx->root;
+  char f[SWEEP_MAX_PATH + 64], msg[1024];
   const cJSON *tr = cJSON_GetObjectItemCaseSensitive(item, "truncated");
   if (cJSON_GetArraySize(item) != (tr ? 2 : 1) || (tr && !cJSON_GetObjectItemCaseSensitive(item, "normal")))
     return codec_errorf(err, errlen, "%s: expected one of {\"uniform\"|\"normal\"|\"loguniform\"|\"lognormal\": [a, b]} "
                         "or {\"int\": [lo, hi]}; \"truncated\": [lo, hi] goes with \"normal\"", where);
-  const cJSON *d = item->child;
-  if (d == tr) d = d->next;
-  double ab[2];
+  const cJSON *d = item->child == tr ? tr->next : item->child;
   for (int k = 0; k < 5; k++)
     if (strcmp(d->string, dist_names[k]) == 0) v->dist = (SweepDist)k;
-  size_t wl = strlen(where);
-  snprintf(where + wl, sizeof where - wl, ".%s", d->string);
-  if (codec_read_numbers(d, where, ab, 2, err, errlen)) return -1;
-  v->a = ab[0];
-  v->b = ab[1];
+  codec_errorf(f, sizeof f, "%s.%s", where, d->string);
+  double a = v->a, b = v->b;
   switch (v->dist) {
   case SWEEP_NORMAL:
-    if (!(ab[1] >= 0)) return codec_errorf(err, errlen, "%s: the standard deviation must be >= 0", where);
+    if (!(b >= 0)) return codec_errorf(err, errlen, "%s: the standard deviation must be >= 0", f);
     break;
   case SWEEP_LOGNORMAL:
-    if (!(ab[0] > 0 && ab[1] >= 0)) return codec_errorf(err, errlen, "%s: expected [median > 0, sigma of the log >= 0]", where);
+    if (!(a > 0 && b >= 0)) return codec_errorf(err, errlen, "%s: expected [median > 0, sigma of the log >= 0]", f);
     break;
   case SWEEP_LOGUNIFORM:
-    if (!(ab[0] > 0 && ab[1] >= ab[0])) return codec_errorf(err, errlen, "%s: expected 0 < a <= b", where);
+    if (!(a > 0 && b >= a)) return codec_errorf(err, errlen, "%s: expected 0 < a <= b", f);
     break;
   case SWEEP_INT:
-    if (ab[0] != floor(ab[0]) || ab[1] != floor(ab[1]) || !(ab[1] >= ab[0]) || fabs(ab[0]) > MAX_SEED || fabs(ab[1]) > MAX_SEED)
-      return codec_errorf(err, errlen, "%s: expected integers lo <= hi within +-2^53", where);
+    if (a != floor(a) || b != floor(b) || !(b >= a) || fabs(a) > MAX_SEED || fabs(b) > MAX_SEED)
+      return codec_errorf(err, errlen, "%s: expected integers lo <= hi within +-2^53", f);
     break;
   case SWEEP_UNIFORM:
-    if (!(ab[1] >= ab[0])) return codec_errorf(err, errlen, "%s: expected a <= b", where);
+    if (!(b >= a)) return codec_errorf(err, errlen, "%s: expected a <= b", f);
     break;
   }
   if (tr) {
-    double lh[2];
-    snprintf(where + wl, sizeof where - wl, ".truncated");
-    if (codec_read_numbers(tr, where, lh, 2, err, errlen)) return -1;
-    if (!(lh[1] >= lh[0])) return codec_errorf(err, errlen, "%s: expected lo <= hi", where);
+    codec_errorf(f, sizeof f, "%s.truncated", where);
+    if (!(v->hi >= v->lo)) return codec_errorf(err, errlen, "%s: expected lo <= hi", f);
     /* drawn again until inside: the interval must hold a fair share of the normal */
-    if (!(normal_mass(v->a, v->b, lh[0], lh[1]) >= SWEEP_TRUNC_MASS_MIN))
-      return codec_errorf(err, errlen, "%s: [%s, %s] holds less than %g of the normal's draws", where, sim_num(lh[0]).s, sim_num(lh[1]).s,
-                          SWEEP_TRUNC_MASS_MIN);
+    if (!(normal_mass(v->a, v->b, v->lo, v->hi) >= SWEEP_TRUNC_MASS_MIN))
+      return codec_errorf(err, errlen, "%s: [%s, %s] holds less than %g of the normal's draws", f, sim_num(v->lo).s,
+                          sim_num(v->hi).s, SWEEP_TRUNC_MASS_MIN);
     v->truncated = 1;
-    v->lo = lh[0];
-    v->hi = lh[1];
   }
-  s->n_vars++;
-  /* the path and the kind of value, judged by the reader on the distribution's middle (a draw
-   * the reader refuses makes that run a setup_failed row, not a refusal of the sweep) */
+  if (codec_path_check(v->path, msg, sizeof msg)) return codec_errorf(err, errlen, "%s: %s", where, msg);
+  for (int k = 0; k < s->n_axes; k++)
+    if (strcmp(s->axes[k].path, v->path) == 0) return codec_errorf(err, errlen, "%s: swept twice", where);
   cJSON *num = cJSON_CreateNumber(middle(v));
   if (!num) return codec_errorf(err, errlen, "out of memory");
   int rc = try_value(s, v->path, num, msg, sizeof msg);
   cJSON_Delete(num);
-  if (rc) return codec_errorf(err, errlen, "random.vars[\"%s\"]: %s", v->path, msg);
-  return 0;
+  return rc ? codec_errorf(err, errlen, "%s: %s", where, msg) : 0;
 }
 
-static int read_random(SweepSpec *s, const cJSON *r, char *err, size_t errlen) {
-  static const char *const keys[] = {"samples", "seed", "vars", NULL};
-  long samples, seed = 1;
-  if (codec_check_keys(r, "random", keys, err, errlen)) return -1;
-  if (codec_read_long(cJSON_GetObjectItemCaseSensitive(r, "samples"), "random.samples", 1, SWEEP_MAX_RUNS, &samples, err, errlen))
-    return -1;
-  const cJSON *sd = cJSON_GetObjectItemCaseSensitive(r, "seed");
-  if (sd && codec_read_long(sd, "random.seed", 0, (long)MAX_SEED, &seed, err, errlen)) return -1;
-  s->samples = samples;
-  s->seed = (uint64_t)seed;
-  const cJSON *vars = cJSON_GetObjectItemCaseSensitive(r, "vars");
-  if (!vars) return 0;
-  if (!cJSON_IsObject(vars)) return codec_errorf(err, errlen, "random.vars: expected an object {PATH: distribution}");
-  for (const cJSON *v = vars->child; v; v = v->next) {
-    if (s->n_vars >= SWEEP_MAX_VARS) return codec_errorf(err, errlen, "random.vars: at most %d variables", SWEEP_MAX_VARS);
-    if (read_var(s, v, err, errlen)) return -1;
+/* ---- hooks: what the tables cannot say ---------------------------------------------------- */
+
+/* the grid: {PATH: a list of any values, or {"linspace"|"logspace": [a, b, n]}} */
+static int grid_read(const cJSON *grid, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
+  SweepSpec *s = ctx->root;
+  (void)slot;
+  s->n_grid = 1;
+  if (!grid) return 0;
+  if (!cJSON_IsObject(grid)) return codec_errorf(err, errlen, "%s: expected an object {PATH: values}", path);
+  for (const cJSON *a = grid->child; a; a = a->next) {
+    if (s->n_axes >= SWEEP_MAX_AXES) return codec_errorf(err, errlen, "%s: at most %d axes", path, SWEEP_MAX_AXES);
+    if (read_axis(s, a, err, errlen)) return -1;
+    s->n_grid *= s->axes[s->n_axes - 1].n;
+    if (s->n_grid > SWEEP_MAX_RUNS) return codec_errorf(err, errlen, "%s: more than %ld points", path, SWEEP_MAX_RUNS);
   }
   return 0;
 }
+#define PATH_SCHEMA                                                                                                  \
+  "{\"type\": \"string\", \"pattern\": \"^[A-Za-z0-9_]+(\\\\[[0-9]+\\\\])*(\\\\.[A-Za-z0-9_]+(\\\\[[0-9]+\\\\])*)*(\\\\[[0-9]+:[0-9]+\\\\])?$\", " \
+  "\"maxLength\": 127}"
+#define SPAN_SCHEMA                                                                                                  \
+  "{\"type\": \"array\", \"items\": [{\"type\": \"number\"}, {\"type\": \"number\"}, {\"type\": \"integer\", \"minimum\": 1}], " \
+  "\"minItems\": 3, \"maxItems\": 3"
+static const FieldHook grid_hook = {
+  grid_read, NULL,
+  "{\"type\": \"object\", \"maxProperties\": 8, \"propertyNames\": " PATH_SCHEMA ", \"additionalProperties\": {\"oneOf\": ["
+  "{\"type\": \"array\", \"minItems\": 1, \"maxItems\": 100000}, {\"type\": \"object\", \"additionalProperties\": false, "
+  "\"required\": [\"linspace\"], \"properties\": {\"linspace\": " SPAN_SCHEMA ", \"description\": \"[a, b, n]: n values "
+  "from a to b, equally spaced\"}}}, {\"type\": \"object\", \"additionalProperties\": false, \"required\": [\"logspace\"], "
+  "\"properties\": {\"logspace\": " SPAN_SCHEMA ", \"description\": \"[a, b, n]: n values from a to b (both > 0), equally "
+  "spaced in log10\"}}}]}}"};
 
-static int read_objective(SweepSpec *s, const cJSON *o, char *err, size_t errlen) {
-  static const char *const keys[] = {"key", "goal", NULL};
-  if (codec_check_keys(o, "objective", keys, err, errlen)) return -1;
-  const cJSON *k = cJSON_GetObjectItemCaseSensitive(o, "key"), *g = cJSON_GetObjectItemCaseSensitive(o, "goal");
-  if (!cJSON_IsString(k) || !k->valuestring[0] || strlen(k->valuestring) >= sizeof s->objective_key)
-    return codec_errorf(err, errlen, "objective.key: expected a summary key (a string)");
-  if (!cJSON_IsString(g) || (strcmp(g->valuestring, "min") && strcmp(g->valuestring, "max")))
-    return codec_errorf(err, errlen, "objective.goal: expected \"min\" or \"max\"");
-  snprintf(s->objective_key, sizeof s->objective_key, "%s", k->valuestring);
-  s->objective_max = strcmp(g->valuestring, "max") == 0;
-  return 0;
-}
-
-static int read_figures(SweepSpec *s, const cJSON *f, char *err, size_t errlen) {
-  if (!cJSON_IsArray(f)) return codec_errorf(err, errlen, "figures: expected an array of summary keys");
+static int figures_read(const cJSON *f, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
+  SweepSpec *s = ctx->root;
   int k = 0;
+  (void)slot;
+  if (!f) return 0;
+  if (!cJSON_IsArray(f)) return codec_errorf(err, errlen, "%s: expected an array of summary keys", path);
   for (const cJSON *e = f->child; e; e = e->next, k++) {
-    if (k >= SWEEP_MAX_FIGURES) return codec_errorf(err, errlen, "figures: at most %d", SWEEP_MAX_FIGURES);
+    if (k >= SWEEP_MAX_FIGURES) return codec_errorf(err, errlen, "%s: at most %d", path, SWEEP_MAX_FIGURES);
     if (!cJSON_IsString(e) || !e->valuestring[0] || strlen(e->valuestring) >= sizeof s->figures[0])
-      return codec_errorf(err, errlen, "figures[%d]: expected a summary key (a string)", k);
+      return codec_errorf(err, errlen, "%s[%d]: expected a summary key (a string)", path, k);
     snprintf(s->figures[k], sizeof s->figures[k], "%s", e->valuestring);
   }
   s->n_figures = k;
   return 0;
 }
+static const FieldHook figures_hook = {
+  figures_read, NULL, "{\"type\": \"array\", \"maxItems\": 16, \"items\": {\"type\": \"string\", \"minLength\": 1, \"maxLength\": 63}}"};
 
 /* the base scenario: a file relative to the spec, or inline; planar or spatial (a dim-3 robot) */
 static int read_scenario(SweepSpec *s, const cJSON *sc, const char *spec_dir, char *err, size_t errlen) {
@@ -309,67 +302,95 @@ static int read_scenario(SweepSpec *s, const cJSON *sc, const char *spec_dir, ch
   return s->full ? 0 : codec_errorf(err, errlen, "out of memory");
 }
 
-int codec_sweep_parse(const char *text, size_t len, const char *spec_path, SweepSpec *out,
-                      char *err, size_t errlen) {
-  static const char *const keys[] = {"description", "scenario", "grid", "random", "objective",
-                                     "run_timeout_s", "figures", NULL};
-  char dir[4096];
-  SweepSpec *s = out;
-  memset(s, 0, sizeof *s);
-  s->samples = 1;
-  dir_of(spec_path, dir, sizeof dir);
-  if (codec_parse(text, len, "spec", &s->spec, err, errlen)) return -1;
-  if (codec_check_keys(s->spec, "", keys, err, errlen)) goto fail;
-  const cJSON *desc = cJSON_GetObjectItemCaseSensitive(s->spec, "description");
-  if (desc && !cJSON_IsString(desc)) {
-    codec_errorf(err, errlen, "description: expected a string");
-    goto fail;
-  }
-  const cJSON *sc = cJSON_GetObjectItemCaseSensitive(s->spec, "scenario");
-  if (!sc) {
-    codec_errorf(err, errlen, "scenario: missing (a file path or a scenario object)");
-    goto fail;
-  }
-  if (read_scenario(s, sc, dir, err, errlen)) goto fail;
-  const cJSON *to = cJSON_GetObjectItemCaseSensitive(s->spec, "run_timeout_s");
-  if (to && (codec_read_number(to, "run_timeout_s", &s->run_timeout_s, err, errlen) ||
-             (!(s->run_timeout_s > 0) && codec_errorf(err, errlen, "run_timeout_s: must be > 0 (got %s)", sim_num(s->run_timeout_s).s))))
-    goto fail;
-  const cJSON *obj = cJSON_GetObjectItemCaseSensitive(s->spec, "objective");
-  if (obj && read_objective(s, obj, err, errlen)) goto fail;
-  const cJSON *fig = cJSON_GetObjectItemCaseSensitive(s->spec, "figures");
-  if (fig && read_figures(s, fig, err, errlen)) goto fail;
-  const cJSON *grid = cJSON_GetObjectItemCaseSensitive(s->spec, "grid");
-  if (grid && !cJSON_IsObject(grid)) {
-    codec_errorf(err, errlen, "grid: expected an object {PATH: values}");
-    goto fail;
-  }
-  s->n_grid = 1;
-  for (const cJSON *a = grid ? grid->child : NULL; a; a = a->next) {
-    if (s->n_axes >= SWEEP_MAX_AXES) {
-      codec_errorf(err, errlen, "grid: at most %d axes", SWEEP_MAX_AXES);
-      goto fail;
-    }
-    if (read_axis(s, a, err, errlen)) goto fail;
-    s->n_grid *= s->axes[s->n_axes - 1].n;
-    if (s->n_grid > SWEEP_MAX_RUNS) {
-      codec_errorf(err, errlen, "grid: more than %ld points", SWEEP_MAX_RUNS);
-      goto fail;
-    }
-  }
-  const cJSON *rnd = cJSON_GetObjectItemCaseSensitive(s->spec, "random");
-  if (rnd && read_random(s, rnd, err, errlen)) goto fail;
-  if (!grid && !rnd) {
-    codec_errorf(err, errlen, "spec: needs a \"grid\", a \"random\" or both");
-    goto fail;
-  }
-  if ((double)s->n_grid * (double)s->samples > (double)SWEEP_MAX_RUNS) {
-    codec_errorf(err, errlen, "random.samples: %ld grid points x %ld samples is more than %ld runs", s->n_grid, s->samples, SWEEP_MAX_RUNS);
-    goto fail;
-  }
+
+static int scenario_read(const cJSON *sc, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
+  (void)slot;
+  if (!sc) return codec_errorf(err, errlen, "%s: missing (a file path or a scenario object)", path);
+  return read_scenario(ctx->root, sc, ctx->user, err, errlen);
+}
+static const FieldHook scenario_hook = {
+  scenario_read, NULL, "{\"oneOf\": [{\"type\": \"string\", \"minLength\": 1}, {\"type\": \"object\"}]}"};
+
+/* ---- the tables ------------------------------------------------------------------------- */
+
+#define PAIR(k, m, text) {.key = k, .type = FT_VEC, .off = offsetof(SweepVar, m), .n = 2, .doc = text}
+_Static_assert(offsetof(SweepVar, b) == offsetof(SweepVar, a) + sizeof(double), "[a, b] layout");
+_Static_assert(offsetof(SweepVar, hi) == offsetof(SweepVar, lo) + sizeof(double), "[lo, hi] layout");
+static const Field var_fields[] = {
+  PAIR("uniform", a, "[a, b): uniform"),
+  PAIR("normal", a, "[mean, standard deviation]"),
+  PAIR("loguniform", a, "[a, b], 0 < a <= b: uniform in log"),
+  PAIR("int", a, "[lo, hi]: an integer, both ends included (integers within +-2^53)"),
+  PAIR("lognormal", a, "[median > 0, sigma of the log >= 0]: median * exp(sigma * z)"),
+  PAIR("truncated", lo, "with normal: [lo, hi], draws outside are drawn again (the interval must hold >= 0.1 % of the normal)"),
+};
+static const FieldTable var_table = {
+  var_fields, FIELDS_N(var_fields), sizeof(SweepVar), NULL,
+  "{\"minProperties\": 1, \"maxProperties\": 2, \"dependencies\": {\"truncated\": [\"normal\"]}}", var_check, NULL};
+
+static const Field random_fields[] = {
+  {.key = "samples", .type = FT_INT, .off = offsetof(SweepSpec, samples), .n = 8, .flags = FIELD_REQ, .lo = 1,
+   .hi = SWEEP_MAX_RUNS, .def = 1, .doc = "draws per grid point"},
+  {.key = "seed", .type = FT_INT, .off = offsetof(SweepSpec, seed), .n = 8, .flags = FIELD_DEF, .hi = MAX_SEED, .def = 1},
+  {.key = "vars", .type = FT_MAP, .off = offsetof(SweepSpec, vars), .n = SWEEP_MAX_VARS, .sub = &var_table,
+   .count_off = offsetof(SweepSpec, n_vars), .key_off = offsetof(SweepVar, path), .key_n = SWEEP_MAX_PATH,
+   .key_schema = PATH_SCHEMA, .doc = "Monte-Carlo variables by scenario path, each one distribution"},
+};
+static const FieldTable random_table = {random_fields, FIELDS_N(random_fields), sizeof(SweepSpec), NULL, NULL, NULL, NULL};
+
+static const char *const goal_names[] = {"min", "max", NULL};
+static const Field objective_fields[] = {
+  {.key = "key", .type = FT_STR, .off = offsetof(SweepSpec, objective_key), .n = 64, .flags = FIELD_REQ,
+   .doc = "a summary key of mmsim run (mmsim run --help)"},
+  {.key = "goal", .type = FT_ENUM, .off = offsetof(SweepSpec, objective_max), .flags = FIELD_REQ, .names = goal_names},
+};
+static const FieldTable objective_table = {
+  objective_fields, FIELDS_N(objective_fields), sizeof(SweepSpec), "the run that is best: its key's min or max", NULL, NULL, NULL};
+
+/* a grid, a random part or both; not too many runs */
+static int spec_check(const cJSON *obj, const char *path, void *p, FieldsCtx *ctx, char *err, size_t errlen) {
+  SweepSpec *s = p;
+  (void)path, (void)ctx;
+  if (!cJSON_GetObjectItemCaseSensitive(obj, "grid") && !cJSON_GetObjectItemCaseSensitive(obj, "random"))
+    return codec_errorf(err, errlen, "spec: needs a \"grid\", a \"random\" or both");
+  if ((double)s->n_grid * (double)s->samples > (double)SWEEP_MAX_RUNS)
+    return codec_errorf(err, errlen, "random.samples: %ld grid points x %ld samples is more than %ld runs", s->n_grid,
+                        s->samples, SWEEP_MAX_RUNS);
   s->n_runs = s->n_grid * s->samples;
   return 0;
-fail:
+}
+
+static const Field spec_fields[] = {
+  {.key = "description", .type = FT_HOOK, .hook = &fields_text_hook},
+  {.key = "scenario", .type = FT_HOOK, .flags = FIELD_REQ, .hook = &scenario_hook,
+   .doc = "the base scenario: a file path (relative to the spec's folder) or an inline scenario object (docs/scenario.md)"},
+  {.key = "run_timeout_s", .type = FT_NUM, .off = offsetof(SweepSpec, run_timeout_s), .flags = FIELD_GT, .hi = INFINITY,
+   .doc = "wall-time limit per run: a timeout row past it"},
+  {.key = "objective", .type = FT_OBJ, .sub = &objective_table},
+  {.key = "figures", .type = FT_HOOK, .hook = &figures_hook,
+   .doc = "summary keys to draw as sweep_<key>.svg (default: the objective, improvement_ratio, macro.pos_err_max_mm, "
+          "micro.pos_err_max_mm)"},
+  {.key = "grid", .type = FT_HOOK, .hook = &grid_hook,
+   .doc = "axes by scenario path; a number given for an array field sets every element"},
+  {.key = "random", .type = FT_OBJ, .sub = &random_table},
+};
+const FieldTable codec_sweep_table = {
+  spec_fields, FIELDS_N(spec_fields), sizeof(SweepSpec),
+  "A base scenario and the fields to vary: grid axes (Cartesian product, the first axis slowest) and Monte-Carlo "
+  "variables (samples per grid point), named by paths into the scenario document. `mmsim sweep` checks more than this "
+  "schema can: that every path is a field of the scenario and that the scenario reader accepts every value.",
+  "{\"anyOf\": [{\"required\": [\"grid\"]}, {\"required\": [\"random\"]}]}", spec_check, NULL};
+_Static_assert(sizeof(long) == 8 && sizeof(uint64_t) == 8, "samples and seed are read as 64-bit integers");
+
+int codec_sweep_parse(const char *text, size_t len, const char *spec_path, SweepSpec *out,
+                      char *err, size_t errlen) {
+  char dir[4096];
+  SweepSpec *s = out;
+  FieldsCtx ctx = {.dim = 3, .root = s, .user = dir};
+  memset(s, 0, sizeof *s);
+  dir_of(spec_path, dir, sizeof dir);
+  if (codec_parse(text, len, "spec", &s->spec, err, errlen)) return -1;
+  if (fields_read(s->spec, "", &codec_sweep_table, s, &ctx, err, errlen) == 0) return 0;
   codec_sweep_free(s);
   return -1;
 }
