@@ -163,7 +163,8 @@ double codec_deg_from_rad(double rad);
  * "point": [dim], "density", "tension_limits": [min, max], "model": "rigid" (default) or
  * "catenary", "EA" (N, > 0, required for catenary)}], "loads": [{"body", "point",
  * "force"}]}. Unknown or duplicate keys, wrong types, non-finite numbers and impossible robots
- * are errors naming the field ("cables[3].density: must be >= 0 (got -1)"). */
+ * are errors naming the field ("cables[3].density: must be in [0, 100000] kg/m (got -1)"); the
+ * fields are declared in tables (robot_json.c, codec/fields.h) that docs/robot.schema.json comes from. */
 int codec_robot_from_json(const cJSON *obj, Robot *out, char *err, size_t errlen);
 /* Messages start with the path. */
 int codec_load_robot_file(const char *path, Robot *out, char *err, size_t errlen);
