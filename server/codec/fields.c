@@ -167,6 +167,18 @@ static int all_zero(const void *p, size_t n) {
   return 1;
 }
 
+/* every number, integer and name of the struct at its table's default (what an absent object reads as) */
+static int at_defaults(const FieldTable *t, const void *s) {
+  for (int i = 0; i < t->n; i++) {
+    const Field *f = &t->f[i];
+    const void *p = cslot_of(s, f);
+    if (f->type == FT_NUM && !(*(const double *)p == f->def)) return 0;
+    if ((f->type == FT_ENUM || (f->type == FT_INT && f->n != 8)) && *(const int *)p != (int)f->def) return 0;
+    if (f->type != FT_NUM && f->type != FT_ENUM && f->type != FT_INT) return 0;
+  }
+  return 1;
+}
+
 static cJSON *write_field(const Field *f, const void *s, FieldsCtx *ctx) {
   const void *p = cslot_of(s, f);
   switch (f->type) {
@@ -215,7 +227,7 @@ static int omitted(const FieldTable *t, const Field *f, const void *s, const Fie
   if ((f->flags & FIELD_DEF) && !(f->flags & FIELD_KEEP) && v == f->def) return 1;
   if (!(f->flags & FIELD_OMIT0)) return 0;
   if (f->type == FT_STR) return ((const char *)p)[0] == '\0';
-  if (f->type == FT_OBJ) return all_zero(p, f->sub->size);
+  if (f->type == FT_OBJ) return all_zero(p, f->sub->size) || at_defaults(f->sub, p);
   return v == 0;
 }
 

@@ -26,7 +26,7 @@ typedef enum FieldType {
 #define FIELD_REQ 1u    /* required */
 #define FIELD_GT 2u     /* lo is excluded (> lo) */
 #define FIELD_DEF 4u    /* def is the documented default: in the schema, and not written when equal */
-#define FIELD_OMIT0 8u  /* not written when zero (or an empty string, or an all-zero struct): "absent" */
+#define FIELD_OMIT0 8u  /* not written when zero (an empty string; a struct all zero or at its defaults): "absent" */
 #define FIELD_DIM3 16u  /* only in a dim-3 document */
 #define FIELD_KEEP 32u  /* with FIELD_DEF: written even when equal to the default */
 #define FIELD_DIM (-1)  /* FT_VEC: as many numbers as the document's dim */
