@@ -4,16 +4,6 @@
 #include "codec/frame_out.h"
 #include "model/spatial_cat.h"
 
-static cJSON *rows3(const double *M) {
-  cJSON *a = cJSON_CreateArray();
-  for (int i = 0; a && i < 3; i++)
-    if (!cJSON_AddItemToArray(a, cJSON_CreateDoubleArray(M + 3 * i, 3))) {
-      cJSON_Delete(a);
-      return NULL;
-    }
-  return a;
-}
-
 int codec_catenary_eval_add(cJSON *eval, const Robot *r, const SpatialData *d, const CatenarySol *sol) {
   cJSON *cables = cJSON_GetObjectItemCaseSensitive(eval, "cables");
   for (int i = 0; i < r->n_cables; i++) {
@@ -41,7 +31,7 @@ int codec_catenary_eval_add(cJSON *eval, const Robot *r, const SpatialData *d, c
              cJSON_AddItemToObject(c, "F_A", cJSON_CreateDoubleArray(FA, r->dim)) &&
              cJSON_AddItemToObject(c, "F_B", cJSON_CreateDoubleArray(FB, r->dim)) &&
              cJSON_AddNumberToObject(c, "T_min", s->T_min) && cJSON_AddBoolToObject(c, "slack", s->slack) &&
-             cJSON_AddNumberToObject(c, "sag", catenary_sag(s)) && cJSON_AddItemToObject(c, "K_B", rows3(K)) &&
+             cJSON_AddNumberToObject(c, "sag", catenary_sag(s)) && cJSON_AddItemToObject(c, "K_B", codec_rows3(K)) &&
              shape && cJSON_AddItemToObject(c, "shape", shape);
     if (!ok) return -1;
   }

@@ -56,39 +56,28 @@ static int read_enum(const cJSON *it, const char *path, const Field *f, int *out
   return codec_errorf(err, errlen, "%s: expected %s (got '%.32s')", path, want, it->valuestring);
 }
 
-static int read_list(const cJSON *it, const char *path, const Field *f, void *s, FieldsCtx *ctx, char *err,
-                     size_t errlen) {
-  int n = cJSON_GetArraySize(it), k = 0;
-  if (!cJSON_IsArray(it)) return codec_errorf(err, errlen, "%s: expected a list", path);
-  if (n > f->n) return codec_errorf(err, errlen, "%s: at most %d (got %d)", path, f->n, n);
-  if (n < (int)f->lo) return codec_errorf(err, errlen, "%s: need at least %d (got %d)", path, (int)f->lo, n);
-  for (const cJSON *c = it->child; c; c = c->next, k++) {
-    char p[256];
-    codec_errorf(p, sizeof p, "%s[%d]", path, k);   /* a path, truncated if ever that long */
-    if (fields_read(c, p, f->sub, (char *)slot_of(s, f) + (size_t)k * f->sub->size, ctx, err, errlen)) return -1;
-    *(int *)((char *)s + f->count_off) = k + 1;   /* the items read so far resolve (names of bodies) */
-  }
-  *(int *)((char *)s + f->count_off) = n;
-  return 0;
-}
-
-static int read_map(const cJSON *it, const char *path, const Field *f, void *s, FieldsCtx *ctx, char *err,
-                    size_t errlen) {
-  int n = cJSON_GetArraySize(it), k = 0;
-  if (!cJSON_IsObject(it)) return codec_errorf(err, errlen, "%s: expected an object", path);
+/* a list [item, ...] or a map {KEY: item, ...} of f->sub structs; a map's keys are kept in the items */
+static int read_items(const cJSON *it, const char *path, const Field *f, void *s, FieldsCtx *ctx, char *err,
+                      size_t errlen) {
+  int map = f->type == FT_MAP, n = cJSON_GetArraySize(it), k = 0;
+  if (map ? !cJSON_IsObject(it) : !cJSON_IsArray(it))
+    return codec_errorf(err, errlen, "%s: expected %s", path, map ? "an object" : "a list");
   if (n > f->n) return codec_errorf(err, errlen, "%s: at most %d (got %d)", path, f->n, n);
   if (n < (int)f->lo) return codec_errorf(err, errlen, "%s: need at least %d (got %d)", path, (int)f->lo, n);
   for (const cJSON *c = it->child; c; c = c->next, k++) {
     char p[256];
     char *item = (char *)slot_of(s, f) + (size_t)k * f->sub->size;
-    if (strlen(c->string) >= (size_t)f->key_n)
+    if (!map) codec_errorf(p, sizeof p, "%s[%d]", path, k);   /* a path, truncated if ever that long */
+    else if (strlen(c->string) >= (size_t)f->key_n)
       return codec_errorf(err, errlen, "%s: a key longer than %d characters", path, f->key_n - 1);
-    codec_errorf(p, sizeof p, "%s[\"%s\"]", path, c->string);
-    for (const cJSON *d = it->child; d != c; d = d->next)
-      if (strcmp(d->string, c->string) == 0) return codec_errorf(err, errlen, "%s: given twice", p);
-    memcpy(item + f->key_off, c->string, strlen(c->string) + 1);
+    if (map) {
+      codec_errorf(p, sizeof p, "%s[\"%s\"]", path, c->string);
+      for (const cJSON *d = it->child; d != c; d = d->next)
+        if (strcmp(d->string, c->string) == 0) return codec_errorf(err, errlen, "%s: given twice", p);
+      memcpy(item + f->key_off, c->string, strlen(c->string) + 1);
+    }
     if (fields_read(c, p, f->sub, item, ctx, err, errlen)) return -1;
-    *(int *)((char *)s + f->count_off) = k + 1;
+    *(int *)((char *)s + f->count_off) = k + 1;   /* the items read so far resolve (names of bodies) */
   }
   return 0;
 }
@@ -127,8 +116,8 @@ static int read_field(const cJSON *it, const char *path, const Field *f, void *s
     return 0;
   }
   case FT_OBJ: return fields_read(it, path, f->sub, p, ctx, err, errlen);
-  case FT_LIST: return read_list(it, path, f, s, ctx, err, errlen);
-  case FT_MAP: return read_map(it, path, f, s, ctx, err, errlen);
+  case FT_LIST:
+  case FT_MAP: return read_items(it, path, f, s, ctx, err, errlen);
   case FT_HOOK: break;
   }
   return 0;

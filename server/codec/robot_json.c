@@ -42,16 +42,19 @@ static int inertia_read(const cJSON *in, const char *path, void *slot, FieldsCtx
   return 0;
 }
 
-static cJSON *inertia_write(const void *slot, const FieldsCtx *ctx) {
-  const double *I = slot;
-  if (ctx->dim == 2) return cJSON_CreateNumber(I[8]);
+cJSON *codec_rows3(const double *M) {
   cJSON *a = cJSON_CreateArray();
   for (int i = 0; a && i < 3; i++)
-    if (!cJSON_AddItemToArray(a, cJSON_CreateDoubleArray(I + 3 * i, 3))) {
+    if (!cJSON_AddItemToArray(a, cJSON_CreateDoubleArray(M + 3 * i, 3))) {
       cJSON_Delete(a);
       return NULL;
     }
   return a;
+}
+
+static cJSON *inertia_write(const void *slot, const FieldsCtx *ctx) {
+  const double *I = slot;
+  return ctx->dim == 2 ? cJSON_CreateNumber(I[8]) : codec_rows3(I);
 }
 
 static const FieldHook inertia_hook = {

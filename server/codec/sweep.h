@@ -99,6 +99,8 @@ int codec_sweep_check_run(const SweepSpec *s, long index, char *err, size_t errl
 /* The spec as run: the spec document with its scenario inlined, formatted. NULL if out of
  * memory; release with free(). Two starts of a sweep ran the same spec if these are equal. */
 char *codec_sweep_spec_text(const SweepSpec *s);
+/* Any spec document with its "scenario" replaced by scenario, formatted (tune specs too). */
+char *codec_spec_text(const cJSON *spec, const cJSON *scenario);
 
 /* The value of axis a in run index as text: a number as the shortest decimal that reads back
  * as the same double, a string as is, anything else as compact JSON. Its length, or -1. */

@@ -8,8 +8,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-char *codec_sweep_spec_text(const SweepSpec *s) {
-  cJSON *doc = cJSON_Duplicate(s->spec, 1), *sc = cJSON_Duplicate(s->scenario, 1);
+char *codec_sweep_spec_text(const SweepSpec *s) { return codec_spec_text(s->spec, s->scenario); }
+
+char *codec_spec_text(const cJSON *spec, const cJSON *scenario) {
+  cJSON *doc = cJSON_Duplicate(spec, 1), *sc = cJSON_Duplicate(scenario, 1);
   char *text = NULL;
   if (doc && sc && cJSON_ReplaceItemInObjectCaseSensitive(doc, "scenario", sc)) {
     sc = NULL;

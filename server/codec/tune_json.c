@@ -282,14 +282,4 @@ int codec_tune_planar_def(const TuneSpec *s, const double *values, int c, SimDef
   return rc;
 }
 
-char *codec_tune_spec_text(const TuneSpec *s) {
-  cJSON *o = cJSON_Duplicate(s->spec, 1), *sc = cJSON_Duplicate(s->base.scenario, 1);
-  char *text = NULL;
-  if (o && sc && cJSON_ReplaceItemInObjectCaseSensitive(o, "scenario", sc)) {
-    sc = NULL;
-    text = cJSON_Print(o);
-  }
-  cJSON_Delete(sc);
-  cJSON_Delete(o);
-  return text;
-}
+char *codec_tune_spec_text(const TuneSpec *s) { return codec_spec_text(s->spec, s->base.scenario); }
