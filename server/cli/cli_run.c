@@ -12,6 +12,7 @@
 #include "room/apply.h"
 #include "codec/command_record.h"
 #include "sim/sim.h"
+#include "sim/spatial_sim.h"
 
 #include <errno.h>
 #include <math.h>
@@ -262,13 +263,21 @@ static void progress(double t, double T, int *last) {
   fflush(stderr);
 }
 
+/* the generic linearization of the short form's robot, its axes named as the short form's
+ * X = (x, y, phi), x = (x, y, psi) */
 static int run_eigen(const SimDef *def) {
   static EigenReport r;
+  static SpatialDef sd;
+  static const char *const angle[2] = {"macro.phi", "micro.psi"};
   char err[256];
-  if (eigen_closed_loop(def, &r, err, sizeof err)) {
+  if (ssim_def_from_planar(def, &sd, err, sizeof err)) return fprintf(stderr, "mmsim run: %s\n", err), 3;
+  int rc = eigen_closed_loop_spatial(&sd, &r, err, sizeof err);
+  for (int i = 0; i < sd.n_dist; i++) dist_free(&sd.dist[i]);
+  if (rc) {
     fprintf(stderr, "mmsim run: %s\n", err);
     return 3;
   }
+  for (int j = 0; j < 2 && 3 * j + 2 < r.n_axes; j++) snprintf(r.axis[3 * j + 2], sizeof r.axis[0], "%s", angle[j]);
   return eigen_write_json(&r, def->name, stdout) ? 1 : 0;
 }
 

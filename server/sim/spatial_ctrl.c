@@ -211,6 +211,9 @@ static int resolve(SctlWork *w, int nc, const double *Wr, double *N, int *factor
   for (int a = 0; a < w->n_rows; a++) w->b[a] = -wrench[w->rows[a]];
   int rc = tlp_solve(w->lp, Wr, w->b, w->lo, w->hi, w->weight, tau);
   *infeasible = rc == 1;
+  /* a basic column comes back within GLPK's bound tolerance (1e-7 relative) of its bound, on
+   * either side: the box is the resolver's promise, so its nearest point */
+  for (int i = 0; rc == 0 && i < nc; i++) tau[i] = fmin(fmax(tau[i], w->lo[i]), w->hi[i]);
   return rc < 0;
 }
 

@@ -84,7 +84,7 @@ void  ssim_rest_state(const SpatialSim *s, const double p[3], const double q[4],
 }
 
 /* kinematics, velocities and the controller at (t, y): 0 ok, 1 not finite or a zero-length
- * cable (recoverable), 1 if the resolver failed */
+ * cable (recoverable), 1 if the resolver failed, -1 outside the workspace (ws_msg) */
 int ssim_control_at(SpatialSim *s, double t, const double *y) {
   SpatialData *d = &s->d;
   const Robot *r = &s->def.robot;
@@ -105,6 +105,7 @@ int ssim_control_at(SpatialSim *s, double t, const double *y) {
     spatial_kinematics(r, d);
     for (int i = 0; i < r->n_cables; i++)
       if (!(d->L[i] > 1e-9)) return 1;
+    if (ssim_ws_outside(r, &s->ws, d, s->ws_msg, sizeof s->ws_msg)) return -1;   /* fatal: IDA would creep */
     memcpy(s->y_kin, y, sizeof(double) * (size_t)s->ny);
     s->kin_ok = 1;
   }
@@ -330,6 +331,7 @@ SpatialSim *ssim_create(const SpatialDef *def, char *err, size_t errlen) {
   s->npose = def->robot.dim == 2 ? 3 : 7;
   s->ndof = def->robot.dim == 2 ? 3 : 6;
   spatial_dof_rows(&def->robot, s->rows);
+  ssim_ws_init(&def->robot, &s->ws);
   s->nw = winch_list(&def->robot, s->wcab);
   s->ylump = s->nyb * s->nb + s->nw;
   if (slump_init(&s->lump, &def->robot, s->ylump, err, errlen)) {
@@ -473,12 +475,14 @@ static void diagnose(SpatialSim *s, double t, char *out, size_t n) {
   N_VDestroy(rr);
 }
 
-static int fail_at(SpatialSim *s, double t) {
-  char where[600];
+static int fail_at(SpatialSim *s, double t, int flag) {
+  char where[600], *name = flag < 0 ? IDAGetReturnFlagName(flag) : NULL;
   s->failed = 1;
   s->frame.failed = 1;
   diagnose(s, t, where, sizeof where);
-  snprintf(s->err, sizeof s->err, "IDA failed at t = %.9g s: %s%s", t, s->ida_msg[0] ? s->ida_msg : "solver error", where);
+  snprintf(s->err, sizeof s->err, "IDA failed at t = %.9g s%s%s: %s%s%s%s", t, name ? " with " : "", name ? name : "",
+           s->ida_msg[0] ? s->ida_msg : "solver error", s->ws_msg[0] ? "; " : "", s->ws_msg, where);
+  free(name);
   if (s->cat_fail) {
     size_t n = strlen(s->err);
     snprintf(s->err + n, sizeof s->err - n, " (the catenary of cables[%d] did not solve)", s->cat_fail - 1);
@@ -520,11 +524,11 @@ int ssim_advance_until(SpatialSim *s, double t_target, double deadline) {
     long slice = s->def.max_steps - s->tout_steps, n0 = 0, n1 = 0;
     if (slice > SSIM_SLICE_STEPS) slice = SSIM_SLICE_STEPS;
     if (IDASetMaxNumSteps(s->ida, slice) != IDA_SUCCESS || IDASetStopTime(s->ida, brk < INFINITY ? brk : 1e300) != IDA_SUCCESS) {
-      rc = fail_at(s, s->t);
+      rc = fail_at(s, s->t, 0);
       break;
     }
     IDAGetNumSteps(s->ida, &n0);
-    s->ida_msg[0] = '\0';
+    s->ida_msg[0] = s->ws_msg[0] = '\0';
     int flag = IDA_SUCCESS;
     /* IDA refuses a first output within 2 u (|t0| + |tout|) of its (re)start (its own test in
      * IDASolve, "tout too close to t0": a sample time 1e-16 s after a command):
@@ -537,7 +541,7 @@ int ssim_advance_until(SpatialSim *s, double t_target, double deadline) {
     else if (flag == IDA_TOO_MUCH_WORK)
       snprintf(s->ida_msg, sizeof s->ida_msg, "%ld steps (max_steps) taken before reaching t = %.9g s", s->tout_steps, stop);
     if (flag < 0) {
-      rc = fail_at(s, tret);
+      rc = fail_at(s, tret, flag);
       break;
     }
     memcpy(s->y_good, N_VGetArrayPointer(s->yy), sizeof(double) * (size_t)s->ny);

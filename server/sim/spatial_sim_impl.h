@@ -13,6 +13,7 @@
 #include "sim/spatial_lumped.h"
 #include "sim/spatial_plant.h"
 #include "sim/spatial_sim.h"
+#include "sim/spatial_ws.h"
 
 #define GAMMA 1.0          /* 1/s: |q|^2 - 1 decays as exp(-2 GAMMA t) on top of the integration error */
 #define NYB3 13            /* state per body in 3-D */
@@ -62,7 +63,8 @@ struct SpatialSim {
   SsimJac *jac;               /* with lumped cables: KLU's matrix pattern and work (else NULL) */
   double ys[SSIM_MAX_Y], yds[SSIM_MAX_Y], rs[SSIM_MAX_Y];   /* scratch of the start's Newton */
   int failed;
-  char err[1024], ida_msg[256];
+  SsimWorkspace ws;           /* the bodies' planar workspaces (spatial_ws.h) */
+  char err[1024], ida_msg[256], ws_msg[256];
 };
 
 /* spatial_sim.c */
