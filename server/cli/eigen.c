@@ -1,6 +1,6 @@
-/* Linearized closed loop and its eigenvalues (`mmsim run --eigen`): the simulator's
- * linearization (sim_linearize, ssim_linearize: winch states included) at the start state,
- * LAPACK dgeev on the state matrix. */
+/* Linearized closed loop and its eigenvalues (`mmsim run --eigen`): the generic simulator's
+ * linearization (ssim_linearize: winch states included) at the start state, LAPACK dgeev on the
+ * state matrix; a planar short-form scenario is read into the body-named one first (cli_run.c). */
 #include "cli/eigen.h"
 
 #include <lapacke.h>
@@ -8,7 +8,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "model/model.h"
 
 /* roots of a s^2 + b s + c, the one of smaller modulus first */
 static void quadratic_roots(double a, double b, double c, double re[2], double im[2]) {
@@ -58,40 +57,6 @@ static int finish(EigenReport *out, char *err, size_t errlen) {
     quadratic_roots(out->mass[k], out->kd[k], out->kp[k], out->root_re[k], out->root_im[k]);
   }
   return 0;
-}
-
-int eigen_closed_loop(const SimDef *def, EigenReport *out, char *err, size_t errlen) {
-  static const char *const axis[6] = {"macro.x", "macro.y", "macro.phi", "micro.x", "micro.y", "micro.psi"};
-  double Mass[36], bias[6];
-  memset(out, 0, sizeof *out);
-  out->n_axes = 6;
-  out->n_states = 12;
-  /* the simulator's own linearization at its start state (sim_linearize) */
-  Sim *s = sim_create(def, err, errlen);
-  if (!s) return -1;
-  int rc = sim_linearize(s, out->A);
-  memcpy(out->q, sim_frame(s)->q, sizeof(double) * 6);
-  sim_destroy(s);
-  if (rc != 0) {
-    snprintf(err, errlen, "eigen: the start pose is outside the workspace");
-    return -1;
-  }
-  Model m;
-  ModelData d;
-  memset(&d, 0, sizeof d);
-  model_init(&m, &def->params);
-  memcpy(d.q, out->q, sizeof d.q);
-  model_kinematics(&m, &d);
-  model_velocity(&m, &d);
-  model_mass_bias(&m, &d, Mass, bias);
-  for (int k = 0; k < 6; k++) {
-    const Gains *g = &def->gains[k / 3];
-    snprintf(out->axis[k], sizeof out->axis[k], "%s", axis[k]);
-    out->mass[k] = Mass[7 * k];
-    out->kp[k] = g->kp[k % 3];
-    out->kd[k] = g->kd[k % 3];
-  }
-  return finish(out, err, errlen);
 }
 
 int eigen_closed_loop_spatial(const SpatialDef *def, EigenReport *out, char *err, size_t errlen) {

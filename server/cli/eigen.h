@@ -1,9 +1,8 @@
 /* The closed loop of a scenario linearized at rest at its start pose, for `mmsim run --eigen`
- * (planar and spatial scenarios; for a spatial one the same with its degrees of freedom):
- * y = [q, qd] (12), y' = A y with A = d[qd; qdd(q, qd)]/dy, qdd from M(q) qdd = -(bias +
- * J_t^T tau(q, qd)) with the scenario's PD gains and resolver, no disturbance and no saturation
- * (at rest every tension command is zero). Its eigenvalues show how stiff the system is; the
- * per-axis figures treat each axis as M_ii s^2 + K_D s + K_P with M_ii the mass matrix
+ * (every robot on the generic model; a planar short-form scenario read into the body-named one,
+ * its axes named macro.x .. micro.psi as before): y = [x, x'] over the robot's degrees of
+ * freedom, y' = A y, with the scenario's law, gains and resolver, no disturbance. Its
+ * eigenvalues show how stiff the system is; the per-axis figures treat each axis as M_ii s^2 + K_D s + K_P with M_ii the mass matrix
  * diagonal (limb inertia included). */
 #ifndef MMSIM_EIGEN_H
 #define MMSIM_EIGEN_H
@@ -23,7 +22,7 @@ typedef struct EigenReport {
   int n_winch;
   int winch_cable[ROBOT_MAX_CABLES];
   double winch_tau[ROBOT_MAX_CABLES];   /* N, the winches' tensions at the linearization state */
-  char axis[EIGEN_MAX_AXES][48];   /* "macro.x", "macro.phi" (planar); "LCM.rz", "macro.angle" (spatial) */
+  char axis[EIGEN_MAX_AXES][48];   /* "LCM.rz", "macro.angle"; "macro.phi" for the short form */
   double q[EIGEN_MAX_AXES];        /* linearization pose (m, rad; a spatial robot's rotations: 0, about its start) */
   double A[EIGEN_MAX_N * EIGEN_MAX_N];   /* row-major, n_states square */
   double re[EIGEN_MAX_N], im[EIGEN_MAX_N];   /* eigenvalues (1/s), sorted by increasing modulus */
@@ -34,11 +33,8 @@ typedef struct EigenReport {
   double root_re[EIGEN_MAX_AXES][2], root_im[EIGEN_MAX_AXES][2];  /* roots of M_ii s^2 + K_D s + K_P, slow one first */
 } EigenReport;
 
-/* 0 ok; -1 with a message (pose outside the workspace, LAPACK failure). */
-int eigen_closed_loop(const SimDef *def, EigenReport *out, char *err, size_t errlen);
-
-/* The same for a spatial scenario (ssim_linearize: the run's own equations, so its winches and
- * catenary cables too): axes per body x, y, z, rx, ry, rz in 3-D (rotations about world axes),
+/* The closed loop of a body-named scenario, 0 ok or -1 with a message (ssim_linearize: the
+ * run's own equations, so its winches and catenary cables too): axes per body x, y, z, rx, ry, rz in 3-D (rotations about world axes),
  * x, y, angle in 2-D, then one state per winch. */
 int eigen_closed_loop_spatial(const SpatialDef *def, EigenReport *out, char *err, size_t errlen);
 

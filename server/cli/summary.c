@@ -46,7 +46,7 @@ static const struct Key {
   {"solver.wall_s", "wall time inside the integrator (s)"},
   {"solver.realtime_factor", "duration_s / solver.wall_s"},
   {"solver.failed", "1 if the solver could not finish the run"},
-  {"solver.quat_norm_drift_max", "max over samples and bodies of | |q| - 1 | (null for the replay of a planar room)"},
+  {"solver.quat_norm_drift_max", "spatial runs: max over samples and bodies of | |q| - 1 | (null for planar runs)"},
   {"winch.power_peak_W", "max over samples and winches of |tau L'| (null without winches, docs/robot.md)"},
   {"winch.limited_fraction", "fraction of samples at which a winch's rate or power limit acts (null without winches)"},
 };
