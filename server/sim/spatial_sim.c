@@ -480,8 +480,8 @@ static int fail_at(SpatialSim *s, double t, int flag) {
   s->failed = 1;
   s->frame.failed = 1;
   diagnose(s, t, where, sizeof where);
-  snprintf(s->err, sizeof s->err, "IDA failed at t = %.9g s%s%s: %s%s%s%s", t, name ? " with " : "", name ? name : "",
-           s->ida_msg[0] ? s->ida_msg : "solver error", s->ws_msg[0] ? "; " : "", s->ws_msg, where);
+  snprintf(s->err, sizeof s->err, "IDA failed at t = %.9g s%s%.40s: %.200s%s%.200s%.500s", t, name ? " with " : "",
+           name ? name : "", s->ida_msg[0] ? s->ida_msg : "solver error", s->ws_msg[0] ? "; " : "", s->ws_msg, where);
   free(name);
   if (s->cat_fail) {
     size_t n = strlen(s->err);
