@@ -5,7 +5,7 @@
  * operations in the same order (denseGETRF: column k's first largest |a_ik| as the pivot, the
  * row swap across every column, the multipliers a_ik * (1 / a_kk), the column updates skipping
  * a zero a_kj; denseGETRS: the pivots in order, then L, then U), so every result is the same
- * number. */
+ * number. Also the small row-major solve of the consistent accelerations (ssim_lu_solve). */
 #include "sim/spatial_sim_impl.h"
 
 #include <math.h>
@@ -140,4 +140,36 @@ SUNLinearSolver ssim_dense_solver(N_Vector y, SUNMatrix A, SUNContext ctx) {
   }
   c->n = n;
   return S;
+}
+
+/* b = A^-1 b by partial pivoting (A n x n row-major, overwritten); -1 if singular. Not LAPACK's
+ * dgesv: after each call the threaded OpenBLAS keeps a second thread spinning for a while. */
+int ssim_lu_solve(double *A, int n, double *b) {
+  for (int k = 0; k < n; k++) {
+    int p = k;
+    for (int i = k + 1; i < n; i++)
+      if (fabs(A[i * n + k]) > fabs(A[p * n + k])) p = i;
+    if (!(A[p * n + k] != 0)) return -1;
+    if (p != k) {
+      for (int c = 0; c < n; c++) {
+        double t = A[k * n + c];
+        A[k * n + c] = A[p * n + c];
+        A[p * n + c] = t;
+      }
+      double t = b[k];
+      b[k] = b[p];
+      b[p] = t;
+    }
+    for (int i = k + 1; i < n; i++) {
+      double f = A[i * n + k] / A[k * n + k];
+      for (int c = k + 1; c < n; c++) A[i * n + c] -= f * A[k * n + c];
+      b[i] -= f * b[k];
+    }
+  }
+  for (int i = n - 1; i >= 0; i--) {
+    double v = b[i];
+    for (int c = i + 1; c < n; c++) v -= A[i * n + c] * b[c];
+    b[i] = v / A[i * n + i];
+  }
+  return 0;
 }

@@ -213,38 +213,6 @@ static void error_handler(int code, const char *module, const char *function, ch
   if (code < 0) snprintf(s->ida_msg, sizeof s->ida_msg, "%s: %s", function, msg);
 }
 
-/* b = A^-1 b by partial pivoting (A n x n row-major, overwritten); -1 if singular. Not LAPACK's
- * dgesv: after each call the threaded OpenBLAS keeps a second thread spinning for a while. */
-static int lu_solve(double *A, int n, double *b) {
-  for (int k = 0; k < n; k++) {
-    int p = k;
-    for (int i = k + 1; i < n; i++)
-      if (fabs(A[i * n + k]) > fabs(A[p * n + k])) p = i;
-    if (!(A[p * n + k] != 0)) return -1;
-    if (p != k) {
-      for (int c = 0; c < n; c++) {
-        double t = A[k * n + c];
-        A[k * n + c] = A[p * n + c];
-        A[p * n + c] = t;
-      }
-      double t = b[k];
-      b[k] = b[p];
-      b[p] = t;
-    }
-    for (int i = k + 1; i < n; i++) {
-      double f = A[i * n + k] / A[k * n + k];
-      for (int c = k + 1; c < n; c++) A[i * n + c] -= f * A[k * n + c];
-      b[i] -= f * b[k];
-    }
-  }
-  for (int i = n - 1; i >= 0; i--) {
-    double v = b[i];
-    for (int c = i + 1; c < n; c++) v -= A[i * n + c] * b[c];
-    b[i] = v / A[i * n + i];
-  }
-  return 0;
-}
-
 /* y' consistent with y at t: p' = v, q' = (1/2) w (x) q, M [a; alpha] = -(h + W tau - F_ext) */
 static int consistent_yp(SpatialSim *s, double t, const double *y, double *ydot) {
   int n = 6 * s->nb;
@@ -286,7 +254,7 @@ static int consistent_yp(SpatialSim *s, double t, const double *y, double *ydot)
     b[a] = -bf[ra];
     for (int c = 0; c < m; c++) M[a * m + c] = M[ra * n + s->rows[c]];   /* row a <= ra: read before written */
   }
-  if (lu_solve(M, m, b)) return -1;
+  if (ssim_lu_solve(M, m, b)) return -1;
   for (int j = 0; j < s->nb; j++) {
     const double *yj = y + s->nyb * j;
     double *dj = ydot + s->nyb * j;
@@ -549,8 +517,8 @@ int ssim_advance_until(SpatialSim *s, double t_target, double deadline) {
      * here (a tick's deadline) must see what IDASolve returns for an output at this very time
      * (its interpolant at t_n, the sum of the step's differences), or a replay that reaches
      * this time as an output would differ from the live room in the last bits */
-    if (tret < stop && (IDAGetDky(s->ida, tret, 0, s->yy) != IDA_SUCCESS || IDAGetDky(s->ida, tret, 1, s->yp) != IDA_SUCCESS)) {
-      rc = fail_at(s, tret);
+    if (tret < stop && ((flag = IDAGetDky(s->ida, tret, 0, s->yy)) < 0 || (flag = IDAGetDky(s->ida, tret, 1, s->yp)) < 0)) {
+      rc = fail_at(s, tret, flag);
       break;
     }
     memcpy(s->y_good, N_VGetArrayPointer(s->yy), sizeof(double) * (size_t)s->ny);

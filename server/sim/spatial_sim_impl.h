@@ -81,6 +81,9 @@ int ssim_restart_ida(SpatialSim *s);
 /* spatial_lu.c: SUNLinSol_Dense's LU for the dense Jacobian A (n x n, n the length of y), built
  * optimized; NULL if out of memory */
 SUNLinearSolver ssim_dense_solver(N_Vector y, SUNMatrix A, SUNContext ctx);
+/* spatial_lu.c: b = A^-1 b for the small row-major systems of the consistent accelerations
+ * (A n x n, overwritten); -1 if singular */
+int ssim_lu_solve(double *A, int n, double *b);
 /* spatial_nvec.c: a serial vector of length n whose linear sums, scalings and weighted norms
  * (and its clones', IDA's vectors) are the serial vector's own results, built optimized; NULL
  * if out of memory */
