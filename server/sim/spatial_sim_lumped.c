@@ -1,16 +1,23 @@
 /* IDA's linear solver for a robot with lumped-mass cables (issue 22, docs/sim.md "Lumped-mass
  * cables"): SUNDIALS' KLU on a sparse Jacobian J = dF/dy + cj dF/dy' by difference quotients
  * (IDA's own increments, sqrt(uround) max(|y|, |h y'|, 1/ewt)):
- *   - the bodies' and winches' columns one at a time, the whole residual (the controller couples
- *     every body and every tension, and a tension sets every segment's l0): dense columns;
+ *   - the bodies' and winches' columns one at a time, the whole residual, kept in the body and
+ *     winch rows and in the rows of the lines they hold: every node of a line whose winch rides
+ *     that body or is that winch (the winch's l0), the last node of a line ending on it. The
+ *     controller's coupling (a body moves every tension, a tension every segment's l0) is left
+ *     out of the node rows: IDA's Newton takes as many iterations without it (506 for 434 steps
+ *     against 508 for 412 on the LAR), and the body columns stop being dense (KLU's L + U from
+ *     51 300 to 28 400 nonzeros);
  *   - the node columns coloured, the lines alone (slump_rows): node k moves the rows of nodes
  *     k-1..k+1 of its line, node 1 all of its line (the winch's l0), so 6 colours for node 1 and
  *     18 for the rest, every line at once; the body rows of a node column follow from the change
  *     of its line's end forces (their wrenches), line by line.
  * 24 line evaluations and 13 n_bodies + n_winches residuals per Jacobian, whatever N. KLU orders
  * by AMD on A + A^T (its ordering 0): against its default COLAMD the LAR on lumped tethers ran
- * 1.3-1.4x faster here (mmsim run, 0.44-0.50 s against 0.61-0.66 s, one load). */
+ * 1.3-1.4x faster here (mmsim run, 0.44-0.50 s against 0.61-0.66 s, one load). IDA's vectors
+ * use the project's kernels (sim/nvec_fast.h). */
 #include "sim/spatial_sim_impl.h"
+#include "sim/nvec_fast.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -45,9 +52,19 @@ static int col_rows(const SpatialSim *s, int col, sunindextype *out) {
   const SsimJac *J = s->jac;
   int m = 0;
   if (col < J->nbw) {
-    for (int r = 0; r < s->ny; r++)
+    for (int r = 0; r < s->ylump; r++)
       if (out) out[m++] = r;
       else m++;
+    int b = col < s->nyb * s->nb ? col / s->nyb : -1, w = b < 0 ? s->wcab[col - s->nyb * s->nb] : -1;
+    for (int c = 0; c < s->lump.n; c++) {
+      const RobotCable *cb = &s->def.robot.cable[s->lump.cab[c]];
+      int n = s->lump.line[c].n, r0 = s->lump.off[c], r1 = r0;
+      if ((b >= 0 && cb->anchor == b) || w == s->lump.cab[c]) r1 = r0 + 6 * (n - 1);
+      else if (b >= 0 && cb->body == b) r0 += 6 * (n - 2), r1 = r0 + 6;
+      for (int r = r0; r < r1; r++)
+        if (out) out[m++] = r;
+        else m++;
+    }
     return m;
   }
   int c = J->line[col], k = 1 + (col - s->lump.off[c]) / 6, k0, k1, n = s->lump.line[c].n;
@@ -103,6 +120,8 @@ int ssim_lumped_linsol(SpatialSim *s) {
   if (!J->rowind) return -1;
   J->colptr[0] = 0;
   for (int col = 0; col < s->ny; col++) J->colptr[col + 1] = J->colptr[col] + col_rows(s, col, J->rowind + J->colptr[col]);
+  nvf_use(s->yy);   /* IDA's vectors clone these */
+  nvf_use(s->yp);
   s->A = SUNSparseMatrix(s->ny, s->ny, J->nnz, CSC_MAT, s->ctx);
   if (!s->A) return -1;
   s->LS = SUNLinSol_KLU(s->yy, s->A, s->ctx);
