@@ -36,35 +36,58 @@ double lumped_node_mass(const LumpedLine *ln, double l0, int k) {
   return (k == 0 || k == ln->n) ? 0.5 * ln->rho * l0 : ln->rho * l0;
 }
 
-/* Line.cpp's getStateDeriv: segment tensions (tension only), weights, Morison drag on the nodes */
+/* segment a -> b: its length *l, unit q and tension (tension only; NaN stays NaN), va/vb NULL
+ * for nodes at rest (Line.cpp's getStateDeriv) */
+static double seg_tension(const LumpedLine *ln, const double *ra, const double *rb, const double *va, const double *vb,
+                          double l0, double l0d, double BA, double q[3], double *l) {
+  double d[3], ld = 0.0;
+  for (int a = 0; a < 3; a++) d[a] = rb[a] - ra[a];
+  *l = sqrt(dot3(d, d));
+  for (int a = 0; a < 3; a++) q[a] = *l > 0 ? d[a] / *l : 0.0;
+  if (va)
+    for (int a = 0; a < 3; a++) ld += q[a] * (vb[a] - va[a]);
+  double e = *l / l0 - 1.0, ed = ld / l0 - *l * l0d / (l0 * l0);
+  double t = *l > l0 ? ln->EA * e + BA * ed : 0.0;
+  if (!(t > 0)) t = t != t ? t : 0.0;   /* never pushes; NaN stays NaN */
+  return t;
+}
+
+/* f += Morison's drag on a node of tangent tg and length ell in the wind U (NULL: still air) at
+ * velocity v (NULL: at rest) */
+static void node_drag(const LumpedLine *ln, const double tg[3], double ell, const double *U, const double *v, double f[3]) {
+  double u[3], un[3];
+  for (int a = 0; a < 3; a++) u[a] = (U ? U[a] : 0.0) - (v ? v[a] : 0.0);
+  double ut = dot3(u, tg);
+  for (int a = 0; a < 3; a++) un[a] = u[a] - ut * tg[a];
+  double cn = 0.5 * ln->rho_air * ln->dia * ell * ln->cdn * sqrt(dot3(un, un));
+  double ct = 0.5 * ln->rho_air * M_PI * ln->dia * ell * ln->cdt * fabs(ut);
+  for (int a = 0; a < 3; a++) f[a] += cn * un[a] + ct * ut * tg[a];
+}
+
+static double damping_BA(const LumpedLine *ln, double l0) { return ln->zeta * l0 * sqrt(ln->EA * ln->rho); }
+
+static int has_drag(const LumpedLine *ln, const double (*v)[3], const double (*U)[3]) { return ln->dia > 0 && (U || v); }
+
 void lumped_forces_l0(const LumpedLine *ln, const double (*r)[3], const double (*v)[3],
                       const double (*U)[3], double l0, double l0d, double (*f)[3], double *T) {
   int n = ln->n;
   double q[LUMPED_MAX_SEG][3], l[LUMPED_MAX_SEG];
-  double BA = ln->zeta * l0 * sqrt(ln->EA * ln->rho);
+  double BA = damping_BA(ln, l0);
   for (int k = 0; k <= n; k++) {
     double m = lumped_node_mass(ln, l0, k);
     for (int a = 0; a < 3; a++) f[k][a] = m * ln->g[a];
   }
   for (int k = 0; k < n; k++) {
-    double d[3], ld = 0.0;
-    for (int a = 0; a < 3; a++) d[a] = r[k + 1][a] - r[k][a];
-    l[k] = sqrt(dot3(d, d));
-    for (int a = 0; a < 3; a++) q[k][a] = l[k] > 0 ? d[a] / l[k] : 0.0;
-    if (v)
-      for (int a = 0; a < 3; a++) ld += q[k][a] * (v[k + 1][a] - v[k][a]);
-    double e = l[k] / l0 - 1.0, ed = ld / l0 - l[k] * l0d / (l0 * l0);
-    double t = l[k] > l0 ? ln->EA * e + BA * ed : 0.0;
-    if (!(t > 0)) t = t != t ? t : 0.0;   /* never pushes; NaN stays NaN */
+    double t = seg_tension(ln, r[k], r[k + 1], v ? v[k] : NULL, v ? v[k + 1] : NULL, l0, l0d, BA, q[k], &l[k]);
     for (int a = 0; a < 3; a++) {
       f[k][a] += t * q[k][a];
       f[k + 1][a] -= t * q[k][a];
     }
     if (T) T[k] = t;
   }
-  if (!(ln->dia > 0) || (!U && !v)) return;
+  if (!has_drag(ln, v, U)) return;
   for (int k = 0; k <= n; k++) {
-    double tg[3], u[3], ell;
+    double tg[3], ell;
     if (k == 0 || k == n) {
       memcpy(tg, q[k == 0 ? 0 : n - 1], sizeof tg);
       ell = 0.5 * l[k == 0 ? 0 : n - 1];
@@ -74,13 +97,29 @@ void lumped_forces_l0(const LumpedLine *ln, const double (*r)[3], const double (
       for (int a = 0; a < 3; a++) tg[a] = dn > 0 ? d[a] / dn : 0.0;
       ell = 0.5 * (l[k - 1] + l[k]);
     }
-    for (int a = 0; a < 3; a++) u[a] = (U ? U[k][a] : 0.0) - (v ? v[k][a] : 0.0);
-    double ut = dot3(u, tg), un[3];
-    for (int a = 0; a < 3; a++) un[a] = u[a] - ut * tg[a];
-    double cn = 0.5 * ln->rho_air * ln->dia * ell * ln->cdn * sqrt(dot3(un, un));
-    double ct = 0.5 * ln->rho_air * M_PI * ln->dia * ell * ln->cdt * fabs(ut);
-    for (int a = 0; a < 3; a++) f[k][a] += cn * un[a] + ct * ut * tg[a];
+    node_drag(ln, tg, ell, U ? U[k] : NULL, v ? v[k] : NULL, f[k]);
   }
+}
+
+double lumped_ends(const LumpedLine *ln, const double (*r)[3], const double (*v)[3], const double (*U)[3],
+                   double tau, double FA[3], double FB[3], double *TA, double *TB) {
+  int n = ln->n;
+  double l0, l0d, qA[3], qB[3], lA, lB;
+  lumped_winch(ln, r[0], r[1], v ? v[0] : NULL, v ? v[1] : NULL, tau, &l0, &l0d);
+  double BA = damping_BA(ln, l0), mA = lumped_node_mass(ln, l0, 0), mB = lumped_node_mass(ln, l0, n);
+  *TA = seg_tension(ln, r[0], r[1], v ? v[0] : NULL, v ? v[1] : NULL, l0, l0d, BA, qA, &lA);
+  *TB = seg_tension(ln, r[n - 1], r[n], v ? v[n - 1] : NULL, v ? v[n] : NULL, l0, l0d, BA, qB, &lB);
+  for (int a = 0; a < 3; a++) {
+    FA[a] = mA * ln->g[a];
+    FB[a] = mB * ln->g[a];
+    FA[a] += *TA * qA[a];
+    FB[a] -= *TB * qB[a];
+  }
+  if (has_drag(ln, v, U)) {
+    node_drag(ln, qA, 0.5 * lA, U ? U[0] : NULL, v ? v[0] : NULL, FA);
+    node_drag(ln, qB, 0.5 * lB, U ? U[1] : NULL, v ? v[n] : NULL, FB);
+  }
+  return l0;
 }
 
 double lumped_forces(const LumpedLine *ln, const double (*r)[3], const double (*v)[3],

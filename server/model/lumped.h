@@ -51,6 +51,12 @@ void lumped_forces_l0(const LumpedLine *ln, const double (*r)[3], const double (
 double lumped_forces(const LumpedLine *ln, const double (*r)[3], const double (*v)[3],
                      const double (*U)[3], double tau, double (*f)[3], double *T, double *l0d);
 
+/* What lumped_forces gives at the ends, in O(1): returns l0; FA = f[0], FB = f[N] and the first
+ * and last segments' tensions TA, TB, the same values to the bit. U (NULL: still air) holds the
+ * wind at node 0 and at node N (U[0], U[1]). */
+double lumped_ends(const LumpedLine *ln, const double (*r)[3], const double (*v)[3], const double (*U)[3],
+                   double tau, double FA[3], double FB[3], double *TA, double *TB);
+
 /* The line at rest: the interior nodes r[1..N-1] (a first guess on entry, e.g. the catenary's)
  * moved to where their forces vanish, r[0] and r[N] fixed, winch tension tau > 0, wind U at the
  * nodes (NULL: none; the nodes are at rest, so u = U). A damped Newton with a block-tridiagonal

@@ -52,16 +52,21 @@ static const double (*winds(const Disturbance *dist, int n_dist, double t, int n
   return (const double (*)[3])U;
 }
 
+/* the winch tension line c holds (at least its floor while starting) */
+static double line_tau(const SpatialLumped *s, int c, const double *tau) {
+  double t = tau[s->cab[c]];
+  return s->starting && s->floor[c] > t ? s->floor[c] : t;
+}
+
 /* line c's forces at (y, ydot): the node rows when res is not NULL */
 static int line_rows(SpatialLumped *s, const SpatialData *d, int c, const double *tau, const Disturbance *dist,
                      int n_dist, double t, const double *y, const double *ydot, double *res, double (*f)[3]) {
   const LumpedLine *ln = &s->line[c];
-  int i = s->cab[c], n = ln->n;
+  int n = ln->n;
   double r[LUMPED_MAX_SEG + 1][3], v[LUMPED_MAX_SEG + 1][3], U[LUMPED_MAX_SEG + 1][3], T[LUMPED_MAX_SEG];
   gather(s, d, c, y, r, v);
   const double (*u)[3] = winds(dist, n_dist, t, n, (const double (*)[3])r, U);
-  double tu = s->starting && s->floor[c] > tau[i] ? s->floor[c] : tau[i];
-  double l0 = lumped_forces(ln, (const double (*)[3])r, (const double (*)[3])v, u, tu, f, T, NULL);
+  double l0 = lumped_forces(ln, (const double (*)[3])r, (const double (*)[3])v, u, line_tau(s, c, tau), f, T, NULL);
   s->l0[c] = l0;
   memcpy(s->FA[c], f[0], sizeof s->FA[c]);
   memcpy(s->FB[c], f[n], sizeof s->FB[c]);
@@ -89,6 +94,22 @@ int slump_rows(SpatialLumped *s, const SpatialData *d, const double *tau, const 
   for (int c = 0; c < s->n; c++)
     if (line_rows(s, d, c, tau, dist, n_dist, t, y, ydot, res, f)) return 1;
   return 0;
+}
+
+void slump_ends(SpatialLumped *s, const SpatialData *d, const double *tau, const Disturbance *dist, int n_dist, double t,
+                const double *y) {
+  for (int c = 0; c < s->n; c++) {
+    int n = s->line[c].n;
+    double r[LUMPED_MAX_SEG + 1][3], v[LUMPED_MAX_SEG + 1][3], U[2][3];
+    gather(s, d, c, y, r, v);
+    int wind = wind_any(dist, n_dist);
+    if (wind) {
+      wind_velocity(dist, n_dist, t, r[0], U[0]);
+      wind_velocity(dist, n_dist, t, r[n], U[1]);
+    }
+    s->l0[c] = lumped_ends(&s->line[c], (const double (*)[3])r, (const double (*)[3])v, wind ? (const double (*)[3])U : NULL,
+                           line_tau(s, c, tau), s->FA[c], s->FB[c], &s->TA[c], &s->TB[c]);
+  }
 }
 
 /* res -= the wrench about body j's CoM of F at the point p_j + rp */

@@ -41,6 +41,10 @@ int slump_init(SpatialLumped *s, const Robot *r, int y0, char *err, size_t errle
 int slump_rows(SpatialLumped *s, const SpatialData *d, const double *tau, const Disturbance *dist, int n_dist,
                double t, const double *y, const double *ydot, double *res);
 
+/* What slump_rows fills (l0, FA, FB, TA, TB), from the ends of each line alone (lumped_ends). */
+void slump_ends(SpatialLumped *s, const SpatialData *d, const double *tau, const Disturbance *dist, int n_dist, double t,
+                const double *y);
+
 /* res (6 n_bodies, the residual's sign) -= the wrenches of FA, FB, with inertia minus the end
  * masses' m a (d's aA, aB: spatial_residual on the plant computed them). */
 void slump_wrench(const SpatialLumped *s, const SpatialData *d, int inertia, const Robot *r, double *res);

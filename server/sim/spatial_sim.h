@@ -107,7 +107,6 @@ typedef struct SpatialFrame {
   double lump_TA[ROBOT_MAX_CABLES], lump_TB[ROBOT_MAX_CABLES];   /* first and last segments' tensions (N) */
   double lump_sag[ROBOT_MAX_CABLES];          /* the largest distance of a node from the chord (m) */
   double lump_FB[ROBOT_MAX_CABLES][3];        /* the line's force on B (N, world; its end node's share) */
-  double lump_res_max;                        /* the largest |node force - m a| of the state (N) */
   int lump_at[ROBOT_MAX_CABLES];              /* where lumped cable i's N + 1 nodes start in lump_shape */
   double lump_shape[SSIM_LUMP_SHAPE][3];      /* the nodes from A to B (m, world) */
   SimStats stats;

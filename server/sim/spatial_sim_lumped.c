@@ -232,12 +232,7 @@ int ssim_lumped_jacfn(SpatialSim *s) { return IDASetJacFn(s->ida, jac) == IDA_SU
 void ssim_lumped_frame(SpatialSim *s) {
   SpatialFrame *f = &s->frame;
   SpatialLumped *l = &s->lump;
-  double *res = s->rs, *ydot = N_VGetArrayPointer(s->yp);
-  f->lump_res_max = NAN;
-  if (slump_rows(l, &s->d, s->tau_app, s->def.dist, s->def.n_dist, s->t, s->y_good, ydot, res) == 0) {
-    f->lump_res_max = 0;
-    for (int k = s->ylump; k < s->ny; k++) f->lump_res_max = fmax(f->lump_res_max, fabs(res[k]));
-  }
+  slump_ends(l, &s->d, s->tau_app, s->def.dist, s->def.n_dist, s->t, s->y_good);
   int at = 0;
   for (int c = 0; c < l->n; c++) {
     int i = l->cab[c];

@@ -39,7 +39,7 @@ static void lar_lumped_starts_relaxed(void **state) {
     assert_true(norm3(d) < 0.005 * norm3(FB));
     assert_true(f->lump_sag[i] > 40.0 && f->lump_sag[i] < 70.0);   /* the heavy-sag regime, ~56 m */
   }
-  printf("  start: node rows %.3g N, sag %.2f m, L0 %.3f m\n", f->lump_res_max, f->lump_sag[0], f->lump_L0[0]);
+  printf("  start: sag %.2f m, L0 %.3f m\n", f->lump_sag[0], f->lump_L0[0]);
   ssim_destroy(s);
 }
 
