@@ -136,27 +136,39 @@ static double wrms(N_Vector x, N_Vector w) { return sqrt(wsqr_sum(x, w) / (doubl
 
 static double wrms_mask(N_Vector x, N_Vector w, N_Vector id) { return sqrt(wsqr_sum_mask(x, w, id) / (double)LEN(x)); }
 
-/* z = sum c_i X_i as SUNDIALS' fallback: z = c_0 X_0, then z = c_i X_i + z for i = 1.., in one
- * pass (an X_i that is z reads the sum so far, as the fallback does) */
+#define BLOCK 64   /* elements a pass: whole blocks of a fixed length vectorise */
+
+/* acc[0..m) = c_0 x_0 + c_1 x_1 + ... as the fallback sums it; x_k NULL: the sum so far */
+static void combine(int nvec, const double *c, const double *const *x, double *acc, int m) {
+  for (int j = 0; j < m; j++) acc[j] = c[0] * x[0][j];
+  for (int k = 1; k < nvec; k++) {
+    const double *xk = x[k];
+    if (!xk)
+      for (int j = 0; j < m; j++) acc[j] = acc[j] * c[k] + acc[j];
+    else if (m == BLOCK)
+      for (int j = 0; j < BLOCK; j++) acc[j] = xk[j] * c[k] + acc[j];
+    else
+      for (int j = 0; j < m; j++) acc[j] = xk[j] * c[k] + acc[j];
+  }
+}
+
+/* z = sum c_i X_i as SUNDIALS' fallback: z = c_0 X_0, then z = c_i X_i + z for i = 1.. (an X_i
+ * that is z reads the sum so far), a block of elements at a time */
 static int linear_combination(int nvec, double *c, N_Vector *X, N_Vector z) {
   if (nvec < 1) return -1;
-  sunindextype n = LEN(z);
-  double *zd = DAT(z);
   if (nvec > 8) {   /* rare: the fallback itself */
     scale(c[0], X[0], z);
     for (int k = 1; k < nvec; k++) linear_sum(c[k], X[k], 1.0, z, z);
     return 0;
   }
-  const double *xd[8];
-  int self[8];
-  for (int k = 0; k < nvec; k++) {
-    xd[k] = DAT(X[k]);
-    self[k] = X[k] == z;
-  }
-  for (sunindextype i = 0; i < n; i++) {
-    double s = c[0] * xd[0][i];
-    for (int k = 1; k < nvec; k++) s = (self[k] ? s : xd[k][i]) * c[k] + s;
-    zd[i] = s;
+  sunindextype n = LEN(z);
+  double *zd = DAT(z), acc[BLOCK];
+  const double *x[8];
+  for (sunindextype i = 0; i < n; i += BLOCK) {
+    int m = n - i < BLOCK ? (int)(n - i) : BLOCK;
+    for (int k = 0; k < nvec; k++) x[k] = k > 0 && X[k] == z ? NULL : DAT(X[k]) + i;
+    combine(nvec, c, x, acc, m);
+    for (int j = 0; j < m; j++) zd[i + j] = acc[j];
   }
   return 0;
 }
