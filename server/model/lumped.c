@@ -38,7 +38,7 @@ double lumped_node_mass(const LumpedLine *ln, double l0, int k) {
 
 /* segment a -> b: its length *l, unit q and tension (tension only; NaN stays NaN), va/vb NULL
  * for nodes at rest (Line.cpp's getStateDeriv) */
-static double seg_tension(const LumpedLine *ln, const double *ra, const double *rb, const double *va, const double *vb,
+static inline double seg_tension(const LumpedLine *ln, const double *ra, const double *rb, const double *va, const double *vb,
                           double l0, double l0d, double BA, double q[3], double *l) {
   double d[3], ld = 0.0;
   for (int a = 0; a < 3; a++) d[a] = rb[a] - ra[a];
@@ -54,7 +54,7 @@ static double seg_tension(const LumpedLine *ln, const double *ra, const double *
 
 /* f += Morison's drag on a node of tangent tg and length ell in the wind U (NULL: still air) at
  * velocity v (NULL: at rest) */
-static void node_drag(const LumpedLine *ln, const double tg[3], double ell, const double *U, const double *v, double f[3]) {
+static inline void node_drag(const LumpedLine *ln, const double tg[3], double ell, const double *U, const double *v, double f[3]) {
   double u[3], un[3];
   for (int a = 0; a < 3; a++) u[a] = (U ? U[a] : 0.0) - (v ? v[a] : 0.0);
   double ut = dot3(u, tg);

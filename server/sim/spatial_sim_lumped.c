@@ -2,20 +2,25 @@
  * cables"): SUNDIALS' KLU on a sparse Jacobian J = dF/dy + cj dF/dy' by difference quotients
  * (IDA's own increments, sqrt(uround) max(|y|, |h y'|, 1/ewt)):
  *   - the bodies' and winches' columns one at a time, the whole residual, kept in the body and
- *     winch rows and in the rows of the lines they hold: every node of a line whose winch rides
- *     that body or is that winch (the winch's l0), the last node of a line ending on it. The
- *     controller's coupling (a body moves every tension, a tension every segment's l0) is left
- *     out of the node rows: IDA's Newton takes as many iterations without it (506 for 434 steps
- *     against 508 for 412 on the LAR), and the body columns stop being dense (KLU's L + U from
- *     51 300 to 28 400 nonzeros);
+ *     winch rows and in the rows of the end nodes they hold: node 1 of a line whose winch rides
+ *     that body or is that winch, node N-1 of a line ending on it;
  *   - the node columns coloured, the lines alone (slump_rows): node k moves the rows of nodes
- *     k-1..k+1 of its line, node 1 all of its line (the winch's l0), so 6 colours for node 1 and
- *     18 for the rest, every line at once; the body rows of a node column follow from the change
- *     of its line's end forces (their wrenches), line by line.
- * 24 line evaluations and 13 n_bodies + n_winches residuals per Jacobian, whatever N. KLU orders
- * by AMD on A + A^T (its ordering 0): against its default COLAMD the LAR on lumped tethers ran
- * 1.3-1.4x faster here (mmsim run, 0.44-0.50 s against 0.61-0.66 s, one load). IDA's vectors
- * use the project's kernels (sim/nvec_fast.h). */
+ *     k-1..k+1 of its line, so 3 colours x 6 components, every line at once, and node 1 its own
+ *     6 (it moves every segment's l0 through the winch law, so it must not share a colour); the
+ *     body rows of a node column follow from the change of its line's end forces (their
+ *     wrenches), line by line.
+ * The Jacobian is a modified Newton's: what a uniform change of a line's tension does to its
+ * interior nodes (the winch's l0 through node 1, a winch state, and the controller's coupling
+ * of every body to every tension) is left out of the node rows: the net force of a uniform
+ * tension change on a node is the tension times the bend between its segments, about 2 % of the
+ * segment stiffness EA / l0 on the LAR. IDA's Newton takes as many iterations per step without
+ * them (471 for 395 steps against 508 for 412 on the LAR's last 5 s), and the matrix is block-
+ * tridiagonal per line with the bodies as border (A: 45 700 -> 17 700 nonzeros, KLU's L + U
+ * 51 300 -> 28 400). 24 line evaluations and 13 n_bodies + n_winches residuals per Jacobian,
+ * whatever N. KLU orders by AMD on A + A^T (its ordering 0): against its default COLAMD the LAR
+ * ran 1.3-1.4x faster here; an order of our own (each line's nodes 2..N-1, its node 1, then the
+ * bodies) gave the same fill, since each line with its body is a ring. IDA's vectors use the
+ * project's kernels (sim/nvec_fast.h). */
 #include "sim/spatial_sim_impl.h"
 #include "sim/nvec_fast.h"
 
@@ -41,7 +46,7 @@ struct SsimJac {
 static void node_span(const SpatialSim *s, int c, int k, int *k0, int *k1) {
   int n = s->lump.line[c].n;
   *k0 = k == 1 ? 1 : k - 1;
-  *k1 = k == 1 ? n - 1 : (k + 1 < n - 1 ? k + 1 : n - 1);
+  *k1 = k + 1 < n - 1 ? k + 1 : n - 1;
 }
 
 /* the body rows of body b (its 6 dof rows) */
@@ -56,14 +61,18 @@ static int col_rows(const SpatialSim *s, int col, sunindextype *out) {
       if (out) out[m++] = r;
       else m++;
     int b = col < s->nyb * s->nb ? col / s->nyb : -1, w = b < 0 ? s->wcab[col - s->nyb * s->nb] : -1;
-    for (int c = 0; c < s->lump.n; c++) {
+    for (int c = 0; c < s->lump.n; c++) {   /* node 1 at a moving winch, node N-1 at B */
       const RobotCable *cb = &s->def.robot.cable[s->lump.cab[c]];
-      int n = s->lump.line[c].n, r0 = s->lump.off[c], r1 = r0;
-      if ((b >= 0 && cb->anchor == b) || w == s->lump.cab[c]) r1 = r0 + 6 * (n - 1);
-      else if (b >= 0 && cb->body == b) r0 += 6 * (n - 2), r1 = r0 + 6;
-      for (int r = r0; r < r1; r++)
+      int n = s->lump.line[c].n, o = s->lump.off[c];
+      int first = (b >= 0 && cb->anchor == b) || w == s->lump.cab[c], last = b >= 0 && cb->body == b;
+      for (int r = o; first && r < o + 6; r++)
         if (out) out[m++] = r;
         else m++;
+      for (int r = o + 6 * (n - 2); last && r < o + 6 * (n - 1); r++)
+        if (!(first && r < o + 6)) {
+          if (out) out[m] = r;
+          m++;
+        }
     }
     return m;
   }
