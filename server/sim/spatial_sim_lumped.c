@@ -79,7 +79,7 @@ static int col_rows(const SpatialSim *s, int col, sunindextype *out) {
   int c = J->line[col], k = 1 + (col - s->lump.off[c]) / 6, k0, k1, n = s->lump.line[c].n;
   const RobotCable *cb = &s->def.robot.cable[s->lump.cab[c]];
   int bodies[2] = {-1, -1};
-  if (k == n - 1 || k == 1) bodies[0] = cb->body;
+  if (k == n - 1) bodies[0] = cb->body;
   if (k == 1 && cb->anchor != ROBOT_GROUND) bodies[1] = cb->anchor;
   if (bodies[1] >= 0 && bodies[1] < bodies[0]) {
     int t = bodies[0];
