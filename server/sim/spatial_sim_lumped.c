@@ -7,20 +7,21 @@
  *   - the node columns coloured, the lines alone (slump_rows): node k moves the rows of nodes
  *     k-1..k+1 of its line, so 3 colours x 6 components, every line at once, and node 1 its own
  *     6 (it moves every segment's l0 through the winch law, so it must not share a colour); the
- *     body rows of a node column follow from the change of its line's end forces (their
- *     wrenches), line by line.
- * The Jacobian is a modified Newton's: what a uniform change of a line's tension does to its
- * interior nodes (the winch's l0 through node 1, a winch state, and the controller's coupling
- * of every body to every tension) is left out of the node rows: the net force of a uniform
- * tension change on a node is the tension times the bend between its segments, about 2 % of the
- * segment stiffness EA / l0 on the LAR. IDA's Newton takes as many iterations per step without
- * them (471 for 395 steps against 508 for 412 on the LAR's last 5 s), and the matrix is block-
- * tridiagonal per line with the bodies as border (A: 45 700 -> 17 700 nonzeros, KLU's L + U
- * 51 300 -> 28 400). 24 line evaluations and 13 n_bodies + n_winches residuals per Jacobian,
- * whatever N. KLU orders by AMD on A + A^T (its ordering 0): against its default COLAMD the LAR
- * ran 1.3-1.4x faster here; an order of our own (each line's nodes 2..N-1, its node 1, then the
- * bodies) gave the same fill, since each line with its body is a ring. IDA's vectors use the
- * project's kernels (sim/nvec_fast.h). */
+ *     body rows of node N-1's columns follow from the change of its line's end force (its
+ *     wrench), and those of node 1 where its winch rides a body.
+ * The Jacobian is a modified Newton's: what a uniform change of a line's tension does is left
+ * out of the interior node rows (the winch's l0 through node 1, a winch state, the controller's
+ * coupling of every body to every tension), and so is node 1's l0 (the cable paid out) in the
+ * force on B: the net force of a uniform tension change on a node is the tension times the bend
+ * between its segments, about 2 % of the segment stiffness EA / l0 on the LAR. IDA's Newton
+ * takes as many iterations per step without them (491 for 414 steps against 508 for 412 on the
+ * LAR's last 5 s; lar-cpm-lumped 2828 steps against 2799), and the matrix is block-tridiagonal
+ * per line with the bodies as border and no ring through B (A: 45 700 -> 17 400 nonzeros, KLU's
+ * L + U 51 300 -> 18 400). 24 line evaluations and 13 n_bodies + n_winches residuals per
+ * Jacobian, whatever N. KLU orders by AMD on A + A^T (its ordering 0): against its default
+ * COLAMD the LAR ran 1.3-1.4x faster here; an order of our own (each line's nodes 2..N-1, its
+ * node 1, then the bodies) gave no less fill than AMD. IDA's vectors use the project's kernels
+ * (sim/nvec_fast.h). */
 #include "sim/spatial_sim_impl.h"
 #include "sim/nvec_fast.h"
 
