@@ -5,6 +5,28 @@
 
 #define LEN(v) NV_LENGTH_S(v)
 #define DAT(v) NV_DATA_S(v)
+#define BLOCK 64   /* elements a pass: loops of a fixed length vectorise at -O2 (GCC's very-cheap model) */
+
+/* z[i] = c x[i] + s y[i] (s = 0: no y), x, y, z of distinct vectors, block by block */
+static void axpby_blocks(double c, const double *restrict x, double s, const double *restrict y, double *restrict z,
+                         sunindextype n) {
+  sunindextype i = 0;
+  if (y)
+    for (; i + BLOCK <= n; i += BLOCK)
+      for (int j = 0; j < BLOCK; j++) z[i + j] = c * x[i + j] + s * y[i + j];
+  else
+    for (; i + BLOCK <= n; i += BLOCK)
+      for (int j = 0; j < BLOCK; j++) z[i + j] = c * x[i + j];
+  for (; i < n; i++) z[i] = y ? c * x[i] + s * y[i] : c * x[i];
+}
+
+/* y[i] += a x[i], x and y of distinct vectors, block by block */
+static void axpy_blocks(double a, const double *restrict x, double *restrict y, sunindextype n) {
+  sunindextype i = 0;
+  for (; i + BLOCK <= n; i += BLOCK)
+    for (int j = 0; j < BLOCK; j++) y[i + j] += a * x[i + j];
+  for (; i < n; i++) y[i] += a * x[i];
+}
 
 /* y <- a x + y, as SUNDIALS' Vaxpy (a = +-1 an add or subtract: the same value) */
 static void axpy(double a, N_Vector x, N_Vector y) {
@@ -15,6 +37,8 @@ static void axpy(double a, N_Vector x, N_Vector y) {
     for (sunindextype i = 0; i < n; i++) yd[i] += xd[i];
   else if (a == -1.0)
     for (sunindextype i = 0; i < n; i++) yd[i] -= xd[i];
+  else if (xd != yd)
+    axpy_blocks(a, xd, yd, n);
   else
     for (sunindextype i = 0; i < n; i++) yd[i] += a * xd[i];
 }
@@ -49,6 +73,8 @@ static void linear_sum(double a, N_Vector x, double b, N_Vector y, N_Vector z) {
     for (sunindextype i = 0; i < n; i++) zd[i] = a * (xd[i] + yd[i]);
   } else if (a == -b) {
     for (sunindextype i = 0; i < n; i++) zd[i] = a * (xd[i] - yd[i]);
+  } else if (zd != xd && zd != yd) {
+    axpby_blocks(a, xd, b, yd, zd, n);
   } else {
     for (sunindextype i = 0; i < n; i++) zd[i] = a * xd[i] + b * yd[i];
   }
@@ -75,6 +101,10 @@ static void vdiv(N_Vector x, N_Vector y, N_Vector z) {
 static void scale(double c, N_Vector x, N_Vector z) {
   const double *xd = DAT(x);
   double *zd = DAT(z);
+  if (xd != zd) {
+    axpby_blocks(c, xd, 0.0, NULL, zd, LEN(x));
+    return;
+  }
   for (sunindextype i = 0; i < LEN(x); i++) zd[i] = c * xd[i];
 }
 
@@ -135,8 +165,6 @@ static double wsqr_sum_mask(N_Vector x, N_Vector w, N_Vector id) {
 static double wrms(N_Vector x, N_Vector w) { return sqrt(wsqr_sum(x, w) / (double)LEN(x)); }
 
 static double wrms_mask(N_Vector x, N_Vector w, N_Vector id) { return sqrt(wsqr_sum_mask(x, w, id) / (double)LEN(x)); }
-
-#define BLOCK 64   /* elements a pass: whole blocks of a fixed length vectorise */
 
 /* acc[0..m) = c_0 x_0 + c_1 x_1 + ... as the fallback sums it; x_k NULL: the sum so far */
 static void combine(int nvec, const double *c, const double *const *x, double *acc, int m) {
