@@ -45,10 +45,14 @@ static void gather(const SpatialLumped *s, const SpatialData *d, int c, const do
   }
 }
 
-/* the wind at the nodes, or NULL when none blows */
+/* the wind at the nodes r[0..n], or NULL when none blows (evaluated once when it is uniform: its
+ * sines were 64 % of a lumped run in the design wind) */
 static const double (*winds(const Disturbance *dist, int n_dist, double t, int n, const double (*r)[3], double (*U)[3]))[3] {
   if (!wind_any(dist, n_dist)) return NULL;
-  for (int k = 0; k <= n; k++) wind_velocity(dist, n_dist, t, r[k], U[k]);
+  int uniform = wind_uniform(dist, n_dist);
+  for (int k = 0; k <= n; k++)
+    if (uniform && k > 0) memcpy(U[k], U[0], sizeof U[k]);
+    else wind_velocity(dist, n_dist, t, r[k], U[k]);
   return (const double (*)[3])U;
 }
 
@@ -100,15 +104,13 @@ void slump_ends(SpatialLumped *s, const SpatialData *d, const double *tau, const
                 const double *y) {
   for (int c = 0; c < s->n; c++) {
     int n = s->line[c].n;
-    double r[LUMPED_MAX_SEG + 1][3], v[LUMPED_MAX_SEG + 1][3], U[2][3];
+    double r[LUMPED_MAX_SEG + 1][3], v[LUMPED_MAX_SEG + 1][3], U[2][3], ends[2][3];
     gather(s, d, c, y, r, v);
-    int wind = wind_any(dist, n_dist);
-    if (wind) {
-      wind_velocity(dist, n_dist, t, r[0], U[0]);
-      wind_velocity(dist, n_dist, t, r[n], U[1]);
-    }
-    s->l0[c] = lumped_ends(&s->line[c], (const double (*)[3])r, (const double (*)[3])v, wind ? (const double (*)[3])U : NULL,
-                           line_tau(s, c, tau), s->FA[c], s->FB[c], &s->TA[c], &s->TB[c]);
+    memcpy(ends[0], r[0], sizeof ends[0]);
+    memcpy(ends[1], r[n], sizeof ends[1]);
+    const double (*u)[3] = winds(dist, n_dist, t, 1, (const double (*)[3])ends, U);
+    s->l0[c] = lumped_ends(&s->line[c], (const double (*)[3])r, (const double (*)[3])v, u, line_tau(s, c, tau), s->FA[c],
+                           s->FB[c], &s->TA[c], &s->TB[c]);
   }
 }
 

@@ -25,6 +25,12 @@ int wind_any(const Disturbance *dist, int n) {
   return 0;
 }
 
+int wind_uniform(const Disturbance *dist, int n) {
+  for (int i = 0; i < n; i++)
+    if (dist[i].kind == DIST_WIND && dist[i].shear_z_ref > 0.0) return 0;
+  return 1;
+}
+
 /* one wind at t and height z: (mean + sum amp sin(2 pi f (t - start) + phase)) (z / z_ref)^alpha */
 static void one_wind(const Disturbance *d, double t, double z, double U[3]) {
   if (!(t >= d->start) || (d->duration > 0.0 && t >= d->start + d->duration)) return;

@@ -17,6 +17,10 @@ int wind_check(const Disturbance *d, char *err, size_t errlen);
 /* 1 if any of the n disturbances is a wind. */
 int wind_any(const Disturbance *dist, int n);
 
+/* 1 if no wind among the n disturbances has shear: the velocity is then the same at every point
+ * (above z = 0 or not). */
+int wind_uniform(const Disturbance *dist, int n);
+
 /* The wind velocity U (m/s, world) at point x (m, world) and time t: the sum of the winds among
  * the n disturbances; zero outside their time windows and at or below z = 0 under shear. */
 void wind_velocity(const Disturbance *dist, int n, double t, const double x[3], double U[3]);
