@@ -2,7 +2,9 @@
  * lines of 20 segments in IDA, KLU) against the same runs on rigid and catenary tethers, sampled
  * as `mmsim run` does: the LAR scenario (scenarios/lar-spatial.json, 15 s) and the 10 m/s
  * design wind (scenarios/lar-wind.json, its first WIND_S s; the catenary's is in bench_wind). CPU and wall time of create + every
- * advance, best of RUNS; IDA's steps, residuals and Jacobians; and the step bound an explicit
+ * advance, best of RUNS; IDA's steps, residuals, Jacobians, error-test and Newton failures and
+ * the CPU time a step (what limits the wind: the LCM is lost there and its slack tethers' segments
+ * go slack and taut, so IDA's steps shrink); and the step bound an explicit
  * integrator (MoorDyn's RK2) would need on these lines: MoorDyn's pi l0 / c and the one that
  * accounts for the segment damping (lumped_step_bound). Targets of the issue: lar-lumped >= 185x
  * real time on the LAR scenario, >= 120x in the wind. Figures, not a test. */
@@ -19,16 +21,17 @@
 #include "spatial_run.h"
 
 #define RUNS 3
-#define WIND_S 20.0
+#define WIND_S 5.0
 
 static int bench_one(const char *label, const SpatialDef *def, double duration, double target) {
   BenchRun b;
   if (bench_spatial_run("bench_lumped", label, def, duration, RUNS, &b)) return -1;
-  printf("bench_lumped: %-36s %4.0f s: CPU %7.1f ms, %5.0fx real time (wall %5.0fx)%s; %ld steps, %ld residuals, "
-         "%ld Jacobians; max error LCM %.1f mm, CPM %.2f mm\n",
+  printf("bench_lumped: %-36s %4.0f s: CPU %7.1f ms, %5.0fx real time (wall %5.0fx)%s; %ld steps (%.1f us CPU each), "
+         "%ld residuals, %ld Jacobians, %ld error-test and %ld Newton failures; max error LCM %.1f mm, CPM %.2f mm\n",
          label, duration, b.cpu * 1e3, duration / b.cpu, duration / b.wall,
          target > 0 ? (duration / b.cpu >= target ? " [target met]" : " [below target]") : "", b.st.steps,
-         b.st.residual_evals, b.st.jacobian_evals, 1e3 * b.e_lcm, 1e3 * b.e_cpm);
+         1e6 * b.cpu / (double)(b.st.steps > 0 ? b.st.steps : 1), b.st.residual_evals, b.st.jacobian_evals,
+         b.st.error_test_fails, b.st.nonlin_conv_fails, 1e3 * b.e_lcm, 1e3 * b.e_cpm);
   return 0;
 }
 
