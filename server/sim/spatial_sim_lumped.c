@@ -1,16 +1,29 @@
 /* IDA's linear solver for a robot with lumped-mass cables (issue 22, docs/sim.md "Lumped-mass
  * cables"): SUNDIALS' KLU on a sparse Jacobian J = dF/dy + cj dF/dy' by difference quotients
  * (IDA's own increments, sqrt(uround) max(|y|, |h y'|, 1/ewt)):
- *   - the bodies' and winches' columns one at a time, the whole residual (the controller couples
- *     every body and every tension, and a tension sets every segment's l0): dense columns;
+ *   - the bodies' and winches' columns one at a time, the whole residual, kept in the body and
+ *     winch rows and in the rows of the end nodes they hold: node 1 of a line whose winch rides
+ *     that body or is that winch, node N-1 of a line ending on it;
  *   - the node columns coloured, the lines alone (slump_rows): node k moves the rows of nodes
- *     k-1..k+1 of its line, node 1 all of its line (the winch's l0), so 6 colours for node 1 and
- *     18 for the rest, every line at once; the body rows of a node column follow from the change
- *     of its line's end forces (their wrenches), line by line.
- * 24 line evaluations and 13 n_bodies + n_winches residuals per Jacobian, whatever N. KLU orders
- * by AMD on A + A^T (its ordering 0): against its default COLAMD the LAR on lumped tethers ran
- * 1.3-1.4x faster here (mmsim run, 0.44-0.50 s against 0.61-0.66 s, one load). */
+ *     k-1..k+1 of its line, so 3 colours x 6 components, every line at once, and node 1 its own
+ *     6 (it moves every segment's l0 through the winch law, so it must not share a colour); the
+ *     body rows of node N-1's columns follow from the change of its line's end force (its
+ *     wrench), and those of node 1 where its winch rides a body.
+ * The Jacobian is a modified Newton's: what a uniform change of a line's tension does is left
+ * out of the interior node rows (the winch's l0 through node 1, a winch state, the controller's
+ * coupling of every body to every tension), and so is node 1's l0 (the cable paid out) in the
+ * force on B: the net force of a uniform tension change on a node is the tension times the bend
+ * between its segments, about 2 % of the segment stiffness EA / l0 on the LAR. IDA's Newton
+ * takes as many iterations per step without them (491 for 414 steps against 508 for 412 on the
+ * LAR's last 5 s; lar-cpm-lumped 2828 steps against 2799), and the matrix is block-tridiagonal
+ * per line with the bodies as border and no ring through B (A: 45 700 -> 17 400 nonzeros, KLU's
+ * L + U 51 300 -> 18 400). 24 line evaluations and 13 n_bodies + n_winches residuals per
+ * Jacobian, whatever N. KLU orders by AMD on A + A^T (its ordering 0): against its default
+ * COLAMD the LAR ran 1.3-1.4x faster here; an order of our own (each line's nodes 2..N-1, its
+ * node 1, then the bodies) gave no less fill than AMD. IDA's vectors use the project's kernels
+ * (sim/nvec_fast.h). */
 #include "sim/spatial_sim_impl.h"
+#include "sim/nvec_fast.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -34,7 +47,7 @@ struct SsimJac {
 static void node_span(const SpatialSim *s, int c, int k, int *k0, int *k1) {
   int n = s->lump.line[c].n;
   *k0 = k == 1 ? 1 : k - 1;
-  *k1 = k == 1 ? n - 1 : (k + 1 < n - 1 ? k + 1 : n - 1);
+  *k1 = k + 1 < n - 1 ? k + 1 : n - 1;
 }
 
 /* the body rows of body b (its 6 dof rows) */
@@ -45,15 +58,29 @@ static int col_rows(const SpatialSim *s, int col, sunindextype *out) {
   const SsimJac *J = s->jac;
   int m = 0;
   if (col < J->nbw) {
-    for (int r = 0; r < s->ny; r++)
+    for (int r = 0; r < s->ylump; r++)
       if (out) out[m++] = r;
       else m++;
+    int b = col < s->nyb * s->nb ? col / s->nyb : -1, w = b < 0 ? s->wcab[col - s->nyb * s->nb] : -1;
+    for (int c = 0; c < s->lump.n; c++) {   /* node 1 at a moving winch, node N-1 at B */
+      const RobotCable *cb = &s->def.robot.cable[s->lump.cab[c]];
+      int n = s->lump.line[c].n, o = s->lump.off[c];
+      int first = (b >= 0 && cb->anchor == b) || w == s->lump.cab[c], last = b >= 0 && cb->body == b;
+      for (int r = o; first && r < o + 6; r++)
+        if (out) out[m++] = r;
+        else m++;
+      for (int r = o + 6 * (n - 2); last && r < o + 6 * (n - 1); r++)
+        if (!(first && r < o + 6)) {
+          if (out) out[m] = r;
+          m++;
+        }
+    }
     return m;
   }
   int c = J->line[col], k = 1 + (col - s->lump.off[c]) / 6, k0, k1, n = s->lump.line[c].n;
   const RobotCable *cb = &s->def.robot.cable[s->lump.cab[c]];
   int bodies[2] = {-1, -1};
-  if (k == n - 1 || k == 1) bodies[0] = cb->body;
+  if (k == n - 1) bodies[0] = cb->body;
   if (k == 1 && cb->anchor != ROBOT_GROUND) bodies[1] = cb->anchor;
   if (bodies[1] >= 0 && bodies[1] < bodies[0]) {
     int t = bodies[0];
@@ -103,6 +130,8 @@ int ssim_lumped_linsol(SpatialSim *s) {
   if (!J->rowind) return -1;
   J->colptr[0] = 0;
   for (int col = 0; col < s->ny; col++) J->colptr[col + 1] = J->colptr[col] + col_rows(s, col, J->rowind + J->colptr[col]);
+  nvf_use(s->yy);   /* IDA's vectors clone these */
+  nvf_use(s->yp);
   s->A = SUNSparseMatrix(s->ny, s->ny, J->nnz, CSC_MAT, s->ctx);
   if (!s->A) return -1;
   s->LS = SUNLinSol_KLU(s->yy, s->A, s->ctx);
@@ -213,12 +242,7 @@ int ssim_lumped_jacfn(SpatialSim *s) { return IDASetJacFn(s->ida, jac) == IDA_SU
 void ssim_lumped_frame(SpatialSim *s) {
   SpatialFrame *f = &s->frame;
   SpatialLumped *l = &s->lump;
-  double *res = s->rs, *ydot = N_VGetArrayPointer(s->yp);
-  f->lump_res_max = NAN;
-  if (slump_rows(l, &s->d, s->tau_app, s->def.dist, s->def.n_dist, s->t, s->y_good, ydot, res) == 0) {
-    f->lump_res_max = 0;
-    for (int k = s->ylump; k < s->ny; k++) f->lump_res_max = fmax(f->lump_res_max, fabs(res[k]));
-  }
+  slump_ends(l, &s->d, s->tau_app, s->def.dist, s->def.n_dist, s->t, s->y_good);
   int at = 0;
   for (int c = 0; c < l->n; c++) {
     int i = l->cab[c];
