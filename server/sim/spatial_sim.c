@@ -22,6 +22,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 #include <time.h>
 
+#include "sim/nvec_fast.h"
 #include "sim/spatial_ctrl.h"
 #include "sim/spatial_plant.h"
 #include "sim/winch.h"
@@ -321,7 +322,9 @@ SpatialSim *ssim_create(const SpatialDef *def, char *err, size_t errlen) {
     if (dist_copy(&s->def.dist[i], &def->dist[i]) || dist_copy(&s->def0.dist[i], &def->dist[i])) goto nomem;
   if (sctl_init(&s->cw, &def->robot)) goto nomem;
   if (SUNContext_Create(NULL, &s->ctx)) goto nomem;
-  if (!(s->yy = ssim_new_vector(s->ny, s->ctx)) || !(s->yp = ssim_new_vector(s->ny, s->ctx))) goto nomem;
+  if (!(s->yy = N_VNew_Serial(s->ny, s->ctx)) || !(s->yp = N_VNew_Serial(s->ny, s->ctx))) goto nomem;
+  nvf_use(s->yy);   /* the vector kernels built optimized (nvec_fast.h); IDA's vectors clone these */
+  nvf_use(s->yp);
   if (s->lump.n) {   /* node states: KLU on the sparse Jacobian (spatial_sim_lumped.c) */
     if (ssim_lumped_linsol(s)) goto nomem;
   } else {

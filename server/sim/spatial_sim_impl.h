@@ -84,10 +84,6 @@ SUNLinearSolver ssim_dense_solver(N_Vector y, SUNMatrix A, SUNContext ctx);
 /* spatial_lu.c: b = A^-1 b for the small row-major systems of the consistent accelerations
  * (A n x n, overwritten); -1 if singular */
 int ssim_lu_solve(double *A, int n, double *b);
-/* spatial_nvec.c: a serial vector of length n whose linear sums, scalings and weighted norms
- * (and its clones', IDA's vectors) are the serial vector's own results, built optimized; NULL
- * if out of memory */
-N_Vector ssim_new_vector(sunindextype n, SUNContext ctx);
 /* spatial_sim_start.c */
 int ssim_start_pose(SpatialSim *s, char *err, size_t errlen);
 /* spatial_sim_lumped.c: with lumped cables, KLU on a sparse Jacobian by coloured differences */

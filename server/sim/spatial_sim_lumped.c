@@ -20,10 +20,8 @@
  * L + U 51 300 -> 18 400). 24 line evaluations and 13 n_bodies + n_winches residuals per
  * Jacobian, whatever N. KLU orders by AMD on A + A^T (its ordering 0): against its default
  * COLAMD the LAR ran 1.3-1.4x faster here; an order of our own (each line's nodes 2..N-1, its
- * node 1, then the bodies) gave no less fill than AMD. IDA's vectors use the project's kernels
- * (sim/nvec_fast.h). */
+ * node 1, then the bodies) gave no less fill than AMD. */
 #include "sim/spatial_sim_impl.h"
-#include "sim/nvec_fast.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -130,8 +128,6 @@ int ssim_lumped_linsol(SpatialSim *s) {
   if (!J->rowind) return -1;
   J->colptr[0] = 0;
   for (int col = 0; col < s->ny; col++) J->colptr[col + 1] = J->colptr[col] + col_rows(s, col, J->rowind + J->colptr[col]);
-  nvf_use(s->yy);   /* IDA's vectors clone these */
-  nvf_use(s->yp);
   s->A = SUNSparseMatrix(s->ny, s->ny, J->nnz, CSC_MAT, s->ctx);
   if (!s->A) return -1;
   s->LS = SUNLinSol_KLU(s->yy, s->A, s->ctx);
