@@ -14,24 +14,34 @@ int sctl_init(SctlWork *w, const Robot *r) {
   for (int i = 0; i < r->n_cables; i++) w->weight[i] = 1.0 / (r->cable[i].tau_max - r->cable[i].tau_min);
   w->n_cat = spatial_cat_count(r);
   w->lp = tlp_create(w->n_rows, r->n_cables);
-  return w->lp ? 0 : -1;
+  if (!w->lp) return -1;
+  /* the stages of the LP's fallback: a body's rows, the cables that carry it (tension_lp.h) */
+  int row_stage[ROBOT_MAX_DOF], col_stage[ROBOT_MAX_CABLES];
+  for (int a = 0; a < w->n_rows; a++) row_stage[a] = w->rows[a] / 6;
+  for (int i = 0; i < r->n_cables; i++) col_stage[i] = r->cable[i].body;
+  w->stages = tlp_stages_create(w->n_rows, r->n_cables, row_stage, col_stage);
+  return w->stages || r->n_bodies < 2 ? 0 : -1;
 }
 
 void sctl_look_begin(SctlWork *w, SctlLook *k) {
   k->have_last = w->have_last;
   memcpy(k->tau_last, w->tau_last, sizeof k->tau_last);
   if (w->lp) tlp_save_basis(w->lp);
+  if (w->stages) tlp_stages_save_basis(w->stages);
 }
 
 void sctl_look_end(SctlWork *w, const SctlLook *k) {
   w->have_last = k->have_last;
   memcpy(w->tau_last, k->tau_last, sizeof k->tau_last);
   if (w->lp) tlp_restore_basis(w->lp);
+  if (w->stages) tlp_stages_restore_basis(w->stages);
 }
 
 void sctl_free(SctlWork *w) {
   tlp_destroy(w->lp);
+  tlp_stages_destroy(w->stages);
   w->lp = NULL;
+  w->stages = NULL;
 }
 
 /* A = L L^T in place for symmetric positive definite A (n x n, column-major, lower triangle
@@ -204,12 +214,15 @@ static void law_wrench(const Robot *r, const SpatialData *d, const SpatialGains 
 }
 
 /* tau for the asked wrench with the resolver on the map Wr (its Gram factor N): the tension LP
- * within w->lo, w->hi, or the least-norm tensions; 1 if the resolver failed */
+ * within w->lo, w->hi, or the least-norm tensions; 1 if the resolver failed. When the one LP
+ * finds no tensions for the whole wrench, the LP stage by stage (tension_lp.h, docs/sim.md): a
+ * stage whose own wrench is feasible then gets it exactly. */
 static int resolve(SctlWork *w, int nc, const double *Wr, double *N, int *factored, SimResolver resolver,
                    const double *wrench, double *tau, unsigned char *infeasible) {
   if (resolver != SIM_RESOLVER_FEASIBLE) return min_norm_on(w, Wr, N, factored, nc, wrench, tau) != 0;
   for (int a = 0; a < w->n_rows; a++) w->b[a] = -wrench[w->rows[a]];
   int rc = tlp_solve(w->lp, Wr, w->b, w->lo, w->hi, w->weight, tau);
+  if (rc != 0 && w->stages) rc = tlp_stages_solve(w->stages, Wr, w->b, w->lo, w->hi, w->weight, tau);
   *infeasible = rc == 1;
   return rc < 0;
 }

@@ -36,6 +36,7 @@ typedef struct SctlWork {
   double dw[ROBOT_MAX_DOF], rhs[ROBOT_MAX_DOF];
   int newton_steps;                              /* of the last call (0: rigid) */
   TensionLP *lp;
+  TensionStages *stages;                         /* the LP stage by stage, its fallback (NULL: one body) */
 } SctlWork;
 
 typedef struct SctlOut {

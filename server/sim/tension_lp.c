@@ -130,3 +130,106 @@ void tlp_restore_basis(TensionLP *lp) {
   for (int k = 0; k < lp->m; k++) glp_set_row_stat(lp->P, 1 + k, lp->stat[k]);
   for (int j = 0; j < lp->n + 2 * lp->m; j++) glp_set_col_stat(lp->P, 1 + j, lp->stat[lp->m + j]);
 }
+
+/* The stages of tension_lp.h: one LP per stage over its own rows and cables, and the packed
+ * copies of W, b and the bounds it is given. */
+typedef struct TlpStage {
+  TensionLP *lp;
+  int m, n, *row, *col;     /* the stage's rows of W and its cables (indices into W) */
+  double *W, *b, *lo, *hi, *weight, *tau;
+} TlpStage;
+
+struct TensionStages {
+  int m, n, count;
+  TlpStage *s;
+};
+
+TensionStages *tlp_stages_create(int m, int n, const int *row_stage, const int *col_stage) {
+  int count = 0;
+  for (int k = 0; k < m; k++) count = row_stage[k] + 1 > count ? row_stage[k] + 1 : count;
+  if (count < 2) return NULL;
+  TensionStages *st = calloc(1, sizeof *st);
+  if (!st) return NULL;
+  st->m = m;
+  st->n = n;
+  st->count = count;
+  st->s = calloc((size_t)count, sizeof *st->s);
+  if (!st->s) {
+    free(st);
+    return NULL;
+  }
+  for (int j = 0; j < count; j++) {
+    TlpStage *s = &st->s[j];
+    for (int k = 0; k < m; k++) s->m += row_stage[k] == j;
+    for (int i = 0; i < n; i++) s->n += col_stage[i] == j;
+    s->row = malloc(sizeof(int) * (size_t)(s->m + 1));
+    s->col = malloc(sizeof(int) * (size_t)(s->n + 1));
+    s->W = malloc(sizeof(double) * (size_t)(s->m * s->n + 1));
+    s->b = malloc(sizeof(double) * (size_t)(s->m + 1));
+    s->lo = malloc(sizeof(double) * (size_t)(4 * s->n + 1));
+    s->lp = s->m && s->n ? tlp_create(s->m, s->n) : NULL;
+    if (!s->row || !s->col || !s->W || !s->b || !s->lo || !s->lp) {
+      tlp_stages_destroy(st);
+      return NULL;
+    }
+    s->hi = s->lo + s->n;
+    s->weight = s->hi + s->n;
+    s->tau = s->weight + s->n;
+    int a = 0, c = 0;
+    for (int k = 0; k < m; k++)
+      if (row_stage[k] == j) s->row[a++] = k;
+    for (int i = 0; i < n; i++)
+      if (col_stage[i] == j) s->col[c++] = i;
+  }
+  return st;
+}
+
+void tlp_stages_destroy(TensionStages *st) {
+  if (!st) return;
+  for (int j = 0; j < st->count; j++) {
+    TlpStage *s = &st->s[j];
+    tlp_destroy(s->lp);
+    free(s->row);
+    free(s->col);
+    free(s->W);
+    free(s->b);
+    free(s->lo);
+  }
+  free(st->s);
+  free(st);
+}
+
+int tlp_stages_solve(TensionStages *st, const double *W, const double *b, const double *lo, const double *hi,
+                     const double *weight, double *tau) {
+  int n = st->n, infeasible = 0;
+  /* the last stage first: the cables of the stages after j are known loads on j's rows */
+  for (int j = st->count - 1; j >= 0; j--) {
+    TlpStage *s = &st->s[j];
+    for (int a = 0; a < s->m; a++) {
+      const double *Wk = W + (size_t)s->row[a] * (size_t)n;
+      double v = b[s->row[a]];
+      for (int l = j + 1; l < st->count; l++)
+        for (int c = 0; c < st->s[l].n; c++) v -= Wk[st->s[l].col[c]] * tau[st->s[l].col[c]];
+      s->b[a] = v;
+      for (int c = 0; c < s->n; c++) s->W[a * s->n + c] = Wk[s->col[c]];
+    }
+    for (int c = 0; c < s->n; c++) {
+      s->lo[c] = lo[s->col[c]];
+      s->hi[c] = hi[s->col[c]];
+      s->weight[c] = weight[s->col[c]];
+    }
+    int rc = tlp_solve(s->lp, s->W, s->b, s->lo, s->hi, s->weight, s->tau);
+    if (rc < 0) return -1;
+    infeasible |= rc;
+    for (int c = 0; c < s->n; c++) tau[s->col[c]] = s->tau[c];
+  }
+  return infeasible;
+}
+
+void tlp_stages_save_basis(TensionStages *st) {
+  for (int j = 0; j < st->count; j++) tlp_save_basis(st->s[j].lp);
+}
+
+void tlp_stages_restore_basis(TensionStages *st) {
+  for (int j = 0; j < st->count; j++) tlp_restore_basis(st->s[j].lp);
+}

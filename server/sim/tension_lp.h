@@ -30,4 +30,27 @@ int tlp_solve(TensionLP *lp, const double *W, const double *b, const double *lo,
 void tlp_save_basis(TensionLP *lp);
 void tlp_restore_basis(TensionLP *lp);
 
+/* The LP stage by stage, as the robot's structure allows (the paper's macro-micro coupling,
+ * section 4: the micro stage's cables act on the macro stage as known loads). Each row and each
+ * cable belongs to a stage 0..S-1 (row_stage, col_stage: a body's wrench rows and the cables
+ * that carry it), and a cable of stage j acts only on the rows of j and of stages before it (its
+ * anchor is an earlier body or the ground). Then the last stage's rows are solved by its own
+ * cables alone, and each stage before by its own cables with the later stages' tensions as
+ * known loads. Where the whole wrench is feasible this may choose other tensions than the one
+ * LP (which lets a later stage's cables help an earlier stage); where it is not, a stage whose
+ * own wrench is feasible gets it exactly and only the infeasible stages carry a wrench error,
+ * where the one LP spreads it over the rows at its least cost. Prefix tlp_stages_. */
+typedef struct TensionStages TensionStages;
+
+/* m rows, n cables; NULL with fewer than two stages or out of memory. */
+TensionStages *tlp_stages_create(int m, int n, const int *row_stage, const int *col_stage);
+void tlp_stages_destroy(TensionStages *st);   /* NULL-safe */
+
+/* As tlp_solve, over the stages: 0 if every stage is feasible, 1 if some stage is not (each
+ * infeasible stage at its least weighted error), -1 if a stage's LP failed. */
+int tlp_stages_solve(TensionStages *st, const double *W, const double *b, const double *lo, const double *hi,
+                     const double *weight, double *tau);
+void tlp_stages_save_basis(TensionStages *st);
+void tlp_stages_restore_basis(TensionStages *st);
+
 #endif

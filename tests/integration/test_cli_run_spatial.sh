@@ -200,5 +200,12 @@ got = json.load(open(os.path.join(tmp, "named", "summary.json")))["cable_names"]
 assert got[3] == 'tether "4"' and got[4] == "L5", got
 PY
 
+# the design wind with the tension LP: more drag on the LCM than its tethers can take at times, and the LP
+# then solved stage by stage keeps the CPM's wrench exact; the one LP lost the CPM here (572 mm at 2 s, 9 m
+# in 60 s) by putting part of the LCM's infeasible wrench onto it (issue 23, docs/sim.md)
+"$mmsim" run --scenario scenarios/lar-wind.json --resolver feasible --duration 20 --out "$tmp/wind" \
+  --assert "micro.pos_err_max_mm <= 10" --assert "macro.tau_min_N >= 100" >/dev/null 2>"$tmp/err" \
+  || fail "design wind with the LP: the CPM not held: $(cat "$tmp/err")"
+
 [ "$fails" = 0 ] && echo "test_cli_run_spatial: ok"
 exit $((fails > 0))
