@@ -140,28 +140,33 @@ static void stages_keep_the_cpm_exact_when_the_lcm_is_infeasible(void **state) {
 /* The design wind's margin (docs/findings.md, "The LAR in its design wind"): the largest steady
  * force along +x or -x on the LCM at home that tensions within the LP's bounds balance with the
  * static load (bisection on the one LP's feasibility), against the aerostat's drag
- * 1/2 rho cd A U^2 of the mean 10 m/s (9.52 kN). Printed for the report. */
+ * 1/2 rho cd A U^2 of the mean 10 m/s (9.52 kN); the same with the upper limits ten times
+ * higher (the net lift, which the tethers' vertical pulls must balance, bounds it, not the
+ * limits). Printed for the report (scripts/report_control.sh). */
 static void lar_takes_the_mean_drag_but_not_much_more(void **state) {
   (void)state;
   Lar L;
   lar_home(&L);
   TensionLP *lp = tlp_create(L.n, L.nc);
-  double b[ROBOT_MAX_DOF], tau[ROBOT_MAX_CABLES], cap[2];
-  for (int side = 0; side < 2; side++) {
+  double b[ROBOT_MAX_DOF], tau[ROBOT_MAX_CABLES], cap[3], hi10[ROBOT_MAX_CABLES];
+  for (int i = 0; i < L.nc; i++) hi10[i] = 10 * L.hi[i];
+  /* +x, -x, and +x with every upper limit ten times higher */
+  for (int side = 0; side < 3; side++) {
     double ok = 0, bad = 2e5;
     for (int it = 0; it < 50; it++) {
       double f = 0.5 * (ok + bad);
       for (int k = 0; k < L.n; k++) b[k] = -L.load[k];
-      b[0] += side ? -f : f;
-      if (tlp_solve(lp, L.W, b, L.lo, L.hi, L.wt, tau) == 0) ok = f; else bad = f;
+      b[0] += side == 1 ? -f : f;
+      if (tlp_solve(lp, L.W, b, L.lo, side == 2 ? hi10 : L.hi, L.wt, tau) == 0) ok = f; else bad = f;
     }
     cap[side] = ok;
   }
   double drag = 0.5 * 1.225 * 0.5 * 311.0 * 100.0, lift = 0;
   for (int k = 0; k < L.n; k++) if (k % 6 == 2) lift -= L.load[k];
-  printf("lar_margin: x force at home %.1f N (+x) %.1f N (-x), tensions in [100|10, limits]; mean drag %.1f N; "
-         "net lift of the LCM with the CPM %.1f N\n", cap[0], cap[1], drag, lift);
+  printf("lar_margin: x force at home %.1f N (+x) %.1f N (-x), tensions in [100|10, limits]; %.1f N with the upper "
+         "limits x10; mean drag %.1f N; net lift of the LCM with the CPM %.1f N\n", cap[0], cap[1], cap[2], drag, lift);
   assert_true(cap[0] > drag && cap[1] > drag);
+  assert_true(fabs(cap[2] - cap[0]) < 1.0);   /* the lift binds, not the upper limits */
   assert_true(cap[0] < 2 * drag && cap[1] < 2 * drag);
   tlp_destroy(lp);
 }
