@@ -3,9 +3,9 @@
 # the paper robot (robots/paper-2x4rpr.json) under pd, pd_ff and ctc with the paper's gust
 # (scenarios/control/), and the LAR's LCM gains tuned by `mmsim tune` (scenarios/tune/) against
 # the printed ones, rigid tethers with and without the 50 kW winches; then the same in the 10 m/s
-# design wind (scenarios/tune/lar-wind-lcm-gains.json, the tension LP; the tuned gains also on the
-# winches and on catenary tethers, runs of minutes), rendered by report_control_wind.py. Prints
-# markdown.
+# design wind (scenarios/tune/lar-wind-*.json, the tension LP; the tethers' margin; the printed and
+# tuned gains on rigid, winch and catenary tethers, runs of minutes; the mean wind speed sweep),
+# rendered by report_control_wind.py. Prints markdown.
 # usage: scripts/report_control.sh PATH/TO/mmsim TMPDIR
 set -euo pipefail
 mmsim=${1:?usage: $0 PATH/TO/mmsim TMPDIR}
@@ -133,10 +133,14 @@ w("starting points time out depends on the machine's speed, so their evaluation 
 print("\n".join(out))
 PY
 # ---- the design wind ---------------------------------------------------------------------------
+# the printed gains on rigid, winch and catenary tethers with each resolver, the two tunes (the strict
+# spec: the LP feasible at every sample; the nearest: without that demand), the tethers' margin
+# (test_tension_lp prints it beside the mmsim binary's build) and the mean wind speed sweep
 lp="--resolver feasible"
 mkdir -p "$tmp/wind"
 tune wind/tune scenarios/tune/lar-wind-lcm-gains.json $lp
-python3 - "$tmp/wind" scenarios/lar-wind.json "$tmp/wind/tune/best.json" <<'PY'
+tune wind/near scenarios/tune/lar-wind-lcm-nearest.json $lp
+python3 - "$tmp/wind" scenarios/lar-wind.json "$tmp/wind/near/best.json" <<'PY'
 import json, sys
 # the same scenarios on the catenary tethers, with the sag-compensating tension distribution
 for name, f in (("printed", sys.argv[2]), ("tuned", sys.argv[3])):
@@ -146,9 +150,17 @@ for name, f in (("printed", sys.argv[2]), ("tuned", sys.argv[3])):
 PY
 run wind/printed_pinv --scenario scenarios/lar-wind.json
 run wind/printed_rigid --scenario scenarios/lar-wind.json $lp
+run wind/printed_winches_pinv --scenario scenarios/lar-wind.json --robot robots/lar-winches.json
 run wind/printed_winches --scenario scenarios/lar-wind.json --robot robots/lar-winches.json $lp
-run wind/tuned_winches --scenario "$tmp/wind/tune/best.json" --robot robots/lar-winches.json $lp
-run wind/printed_catenary --scenario "$tmp/wind/printed-catenary.json" $lp &   # minutes each: side by side
+run wind/tuned_winches --scenario "$tmp/wind/near/best.json" --robot robots/lar-winches.json $lp
+run wind/printed_catenary_pinv --scenario scenarios/lar-wind.json --robot robots/lar-catenary.json &   # minutes each
+run wind/printed_catenary --scenario "$tmp/wind/printed-catenary.json" $lp &
 run wind/tuned_catenary --scenario "$tmp/wind/tuned-catenary.json" $lp
 wait
-python3 scripts/report_control_wind.py "$tmp/wind"
+margin=$(dirname "$mmsim")/tests/test_tension_lp
+say "$margin (the tethers' margin at home)"
+"$margin" 2>&1 | grep '^lar_margin:' >"$tmp/wind/margin.txt" || { echo "report: $margin printed no lar_margin line" >&2; exit 1; }
+say "mmsim sweep scenarios/sweeps/lar-wind-speeds.json"
+"$mmsim" sweep scenarios/sweeps/lar-wind-speeds.json --out "$tmp/wind/speeds" >"$tmp/wind/speeds.log" 2>&1 || {
+  echo "report: mmsim sweep scenarios/sweeps/lar-wind-speeds.json failed:" >&2; tail -20 "$tmp/wind/speeds.log" >&2; exit 1; }
+python3 scripts/report_control_wind.py "$tmp/wind" scenarios/lar-wind.json
