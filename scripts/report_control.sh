@@ -26,9 +26,11 @@ tune() {  # name, spec, then options of the run of its best.json
 for law in pd pd_ff ctc; do run "paper_$law" --scenario "scenarios/control/paper-$law.json"; done
 run lar --scenario scenarios/lar-spatial.json
 run lar_winches --scenario scenarios/lar-winches.json
+run lar_catenary --scenario scenarios/lar-catenary.json
 tune tune_rigid scenarios/tune/lar-lcm-gains.json
 tune tune_winches scenarios/tune/lar-winches-lcm-gains.json
 tune tune_wide scenarios/tune/lar-winches-wide.json
+tune tune_catenary scenarios/tune/lar-catenary-lcm-gains.json
 python3 - "$tmp" <<'PY'
 import json, os, sys
 tmp = sys.argv[1]
@@ -72,18 +74,19 @@ w(f"({g(ct['micro']['pos_err_max_mm'], 3)} mm) is below pd's: ctc compensates th
 w(f"improvement ratio is {g(pd['improvement_ratio'])} (pd), {g(ff['improvement_ratio'])} (pd_ff) and {g(ct['improvement_ratio'])} (ctc): the paper's 10× is a")
 w("property of its law and gains, not of the structure. Tensions are nearly the same under every law (the gust and the")
 w("move need the same wrench).\n")
-L, LW = S("lar"), S("lar_winches")
-T = {k: (json.load(open(os.path.join(tmp, k, "summary.json"))), S(k + "_best")) for k in ("tune_rigid", "tune_winches", "tune_wide")}
+L, LW, LC = S("lar"), S("lar_winches"), S("lar_catenary")
+T = {k: (json.load(open(os.path.join(tmp, k, "summary.json"))), S(k + "_best"))
+     for k in ("tune_rigid", "tune_winches", "tune_wide", "tune_catenary")}
 w("### The LAR: tuned gains against the printed ones\n")
 w("`mmsim tune` (BOBYQA, 4 starts, 200 evaluations of the 15 s run) of the LCM's four gain groups (translation and")
 w("rotation K_P, K_D, log scale, translation 10³–10⁶, rotation 10⁵–10⁸) minimizing the LCM's maximum position error")
 w("under the paper's gust, with every commanded tension within its cable's limits (50 kN tethers, 5 kN CPM cables),")
 w("no cable pushing, and the run ok (`scenarios/tune/lar-lcm-gains.json`; with winches `lar-winches-lcm-gains.json`;")
-w("with the translation box widened to 10⁸ `lar-winches-wide.json`). The figures of the best gains are those of")
-w("`mmsim run --scenario DIR/best.json`.\n")
-w("| | printed gains | tuned | printed, winches | tuned, winches | tuned, winches, wide box |")
-w("| --- | --- | --- | --- | --- | --- |")
-cols = [L, T["tune_rigid"][1], LW, T["tune_winches"][1], T["tune_wide"][1]]
+w("with the translation box widened to 10⁸ `lar-winches-wide.json`; on the elastic catenary tethers of `robots/lar-catenary.json`")
+w("`lar-catenary-lcm-gains.json`). The figures of the best gains are those of `mmsim run --scenario DIR/best.json`.\n")
+w("| | printed gains | tuned | printed, winches | tuned, winches | tuned, winches, wide box | printed, catenary | tuned, catenary |")
+w("| --- | --- | --- | --- | --- | --- | --- | --- |")
+cols = [L, T["tune_rigid"][1], LW, T["tune_winches"][1], T["tune_wide"][1], LC, T["tune_catenary"][1]]
 def lrow(label, a, b, d=4):
     w(f"| {label} | " + " | ".join(g(c[a][b] if b else c[a], d) for c in cols) + " |")
 lrow("LCM position error max (mm)", "macro", "pos_err_max_mm")
@@ -93,17 +96,17 @@ lrow("CPM position error max (mm)", "micro", "pos_err_max_mm")
 lrow("tether tension asked, peak (N)", "macro", "tau_cmd_peak_N")
 lrow("tether tension, lowest (N)", "macro", "tau_min_N")
 lrow("CPM tension asked, peak (N)", "micro", "tau_cmd_peak_N")
-w("| winch power peak (W) | — | — | " + " | ".join(g(c["winch"]["power_peak_W"], 4) for c in cols[2:]) + " |")
-w("| samples with a winch limit acting | — | — | " + " | ".join(g(c["winch"]["limited_fraction"], 3) for c in cols[2:]) + " |")
+w("| winch power peak (W) | — | — | " + " | ".join(g(c["winch"]["power_peak_W"], 4) for c in cols[2:5]) + " | — | — |")
+w("| samples with a winch limit acting | — | — | " + " | ".join(g(c["winch"]["limited_fraction"], 3) for c in cols[2:5]) + " | — | — |")
 def gains(k):
     p = T[k][0]["best"]["parameters"]
     return ", ".join(g(p[x], 3) for x in ("gains.LCM.kp[0:3]", "gains.LCM.kd[0:3]", "gains.LCM.kp[3:6]", "gains.LCM.kd[3:6]"))
 w("| LCM K_P, K_D (translation), K_P, K_D (rotation) | 1.25e+04, 1.25e+04, 1.6e+06, 1.6e+06 | " + gains("tune_rigid") +
-  " | (printed) | " + gains("tune_winches") + " | " + gains("tune_wide") + " |")
+  " | (printed) | " + gains("tune_winches") + " | " + gains("tune_wide") + " | (printed) | " + gains("tune_catenary") + " |")
 def ev(k):
     t = T[k][0]
     return f"{t['evaluations']}, {t['best']['start']} / {t['best']['evaluation']}"
-w(f"| evaluations (of 200); best at start / evaluation | — | {ev('tune_rigid')} | — | {ev('tune_winches')} | {ev('tune_wide')} |")
+w(f"| evaluations (of 200); best at start / evaluation | — | {ev('tune_rigid')} | — | {ev('tune_winches')} | {ev('tune_wide')} | — | {ev('tune_catenary')} |")
 w("")
 best = T["tune_rigid"][1]["macro"]["pos_err_max_mm"]
 bw = T["tune_winches"][1]["macro"]["pos_err_max_mm"]
@@ -122,10 +125,15 @@ if lim == 0:
     w("points unstable (runs that time out: penalized rows). What would bound them is a wind that asks for power.")
 else:
     w("The winches' limits start to act there: they, not the tension limits, bound what gains can buy.")
+tc = T["tune_catenary"][1]
+w(f"On the elastic catenary tethers (their sag; the controller still assumes straight cables, pseudo-inverse) the printed")
+w(f"gains give {g(LC['macro']['pos_err_max_mm'], 4)} mm and the tuned {g(tc['macro']['pos_err_max_mm'], 3)} mm, tethers asked up to {g(tc['macro']['tau_cmd_peak_N'], 3)} N, sag up to")
+w(f"{g(tc['cables']['sag_max_m'], 3)} m, the LCM turned up to {g(tc['macro']['rot_err_max_deg'], 2)}° (the objective is the position alone, and the tuner")
+w(f"takes the rotation gains to the box's floor): " + ("the target is met there too." if tc['macro']['pos_err_max_mm'] <= 0.5 * L['macro']['pos_err_max_mm'] and T['tune_catenary'][0]['best']['feasible'] else "the target is **not met** there."))
 w(f"**Against the designers' \"few cm\"** (SPIE 4015, in a 10 m/s wind): our {g(best, 2)} mm is well inside a few cm, but it is")
 w("not the same test. The paper's gust is about 1.6 kN, far below the drag of a 10 m/s wind on the LAR's aerostat and")
-w("tethers; the tethers here are rigid straight cables (no sag: the catenary model and the lumped-tether wind are other")
-w("issues); the feed is the CPM, whose error stays at its own lag (6.5 mm, untouched by the LCM's gains, since the CPM")
+w("tethers (the design wind below); the tethers here are rigid straight cables or catenaries without wind drag;")
+w("the feed is the CPM, whose error stays at its own lag (6.5 mm, untouched by the LCM's gains, since the CPM")
 w("tracks an absolute target); and the 2 Hz winch bandwidth is assumed. Nahon et al.'s 85 cm worst case with 50 kW winches")
 w("comes from that harder wind. So the comparison says the printed gains are far from tuned, not that mmsim's LAR")
 w("beats the designers'. (The winch tunes cut runs slower than 1 s of wall time as diverging, `run_timeout_s`: which")
