@@ -142,8 +142,9 @@ print("\n".join(out))
 PY
 # ---- the design wind ---------------------------------------------------------------------------
 # the printed gains on rigid, winch and catenary tethers with each resolver, the two tunes (the strict
-# spec: the LP feasible at every sample; the nearest: without that demand), the tethers' margin
-# (test_tension_lp prints it beside the mmsim binary's build) and the mean wind speed sweep
+# spec: the LP feasible at every sample; the nearest: without that demand), the tethers' margin and
+# the least error any controller can reach with it (test_tension_lp prints both, beside the mmsim
+# binary's build) and the mean wind speed sweep
 lp="--resolver feasible"
 mkdir -p "$tmp/wind"
 tune wind/tune scenarios/tune/lar-wind-lcm-gains.json $lp
@@ -167,7 +168,8 @@ run wind/tuned_catenary --scenario "$tmp/wind/tuned-catenary.json" $lp
 wait
 margin=$(dirname "$mmsim")/tests/test_tension_lp
 say "$margin (the tethers' margin at home)"
-"$margin" 2>&1 | grep '^lar_margin:' >"$tmp/wind/margin.txt" || { echo "report: $margin printed no lar_margin line" >&2; exit 1; }
+"$margin" 2>&1 | grep -E '^lar_(margin|wind_bound):' >"$tmp/wind/margin.txt" && [ "$(wc -l <"$tmp/wind/margin.txt")" = 2 ] || {
+  echo "report: $margin printed no lar_margin and lar_wind_bound lines" >&2; exit 1; }
 say "mmsim sweep scenarios/sweeps/lar-wind-speeds.json"
 "$mmsim" sweep scenarios/sweeps/lar-wind-speeds.json --out "$tmp/wind/speeds" >"$tmp/wind/speeds.log" 2>&1 || {
   echo "report: mmsim sweep scenarios/sweeps/lar-wind-speeds.json failed:" >&2; tail -20 "$tmp/wind/speeds.log" >&2; exit 1; }

@@ -34,6 +34,9 @@ def tune_rows(name):
 m = re.search(r"x force at home ([0-9.]+) N \(\+x\) ([0-9.]+) N \(-x\).*?; ([0-9.]+) N with the upper limits x10; "
               r"mean drag ([0-9.]+) N; net lift of the LCM with the CPM ([0-9.]+) N", open(os.path.join(d, "margin.txt")).read())
 cap, cap10, drag, lift = float(m.group(1)), float(m.group(3)), float(m.group(4)), float(m.group(5))
+mb = re.search(r"LCM error at least ([0-9.]+) mm for any controller with \|F_x\| <= [0-9.]+ N \(([0-9.]+) mm with 5 % more\)",
+               open(os.path.join(d, "margin.txt")).read())
+bound, bound5 = float(mb.group(1)), float(mb.group(2))
 wind = next(x for x in scen["disturbances"] if x["kind"] == "wind")
 gx, U0 = wind["gust"]["x"], wind["velocity"][0]
 k = drag / (U0 * U0)                       # 1/2 rho cd A
@@ -69,7 +72,11 @@ w("**Why the LCM is lost: the tethers' margin.** At the home pose the tension LP
   f"share. The drag reaches it at a wind of {g(U_cap, 4)} m/s; the gust's drag on the aerostat at rest exceeds it "
   f"{g(100 * over, 3)} % of the 60 s and peaks at {g(max(F), 3)} N. In those spells no tensions within the limits "
   "hold the LCM, whatever the gains: the LP delivers the nearest wrench it can and the LCM is blown downwind until "
-  "the gust falls.\n")
+  "the gust falls. How far at the least: the LCM alone along x (m ẍ = F(t) − c ẋ − u, the drag of the gust on the body "
+  "at rest, its aerodynamic damping c = ρ cd A U linearized about the mean wind), from rest at home, with a controller "
+  "that knows the whole gust in advance and pulls with any |u| up to the margin, an LP over u in 0.02 s steps "
+  f"(`test_tension_lp`, `lar_wind_bound`) leaves it at least {g(bound, 4)} mm off ({g(bound5, 3)} mm with 5 % more "
+  "margin, what about 3 m of displacement downwind gives).\n")
 w("| | rigid, pinv | rigid, LP | rigid, LP, tuned | winches, pinv | winches, LP | winches, LP, tuned | catenary, pinv | "
   "catenary, LP | catenary, LP, tuned |")
 w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
@@ -112,8 +119,10 @@ w(f"**Target: at least halve the printed gains' 173.4 mm (the paper's gust) with
   f"the design wind too, i.e. {g(target, 3)} mm.** " + ("Met." if tr <= target else "**Not met, and not reachable with "
   f"this robot:** every tension is within its limits under the LP, but the best gains found leave the LCM "
   f"{g(tr, 4)} mm off, {g(tr / target, 3)}× the target, because for {g(100 * over, 3)} % of the time the drag exceeds "
-  "what the tethers can balance at all (the margin above). Halving it would take more net lift (or a lighter CPM), "
-  "flatter tethers, or less drag, not other gains."))
+  "what the tethers can balance at all (the margin above), and no controller within the margin gets the LCM below "
+  f"{g(bound5, 3)}–{g(bound, 4)} mm ({g(bound5 / target, 2)}–{g(bound / target, 2)}× the target; the tuned gains are "
+  f"{g(tr / bound, 2)}× the bound). Halving it would take more net lift (or a lighter CPM), flatter tethers, or less "
+  "drag, not other gains."))
 w(f"Under the pseudo-inverse the printed gains ask tethers to push at {g(100 * R['printed_pinv']['push_fraction'], 3)} % "
   f"of the samples (held at 0 N) and the LCM is {g(pp, 4)} mm off; the LP's {g(pr, 4)} mm is about the same: neither "
   "can pull harder than the lift allows. The LP no longer loses the CPM: its wrench is solved first, by its own cables "

@@ -9,7 +9,13 @@
 
 #include "codec/codec.h"
 #include "model/spatial.h"
+#include "sim/spatial_sim.h"
 #include "sim/tension_lp.h"
+#include "sim/wind.h"
+
+#include <glpk.h>
+#include <stdlib.h>
+#include <math.h>
 
 #define M 12
 #define NC 16
@@ -171,6 +177,104 @@ static void lar_takes_the_mean_drag_but_not_much_more(void **state) {
   tlp_destroy(lp);
 }
 
+/* A lower estimate of the LCM's largest error in the design wind for any controller: the LCM
+ * alone along x, m x'' = F(t) - c x' - u with |u| <= C (the margin at home, above), the drag
+ * F = k U(t)^2 of scenarios/lar-wind.json's wind at the home CoM (wind_velocity) on the body at
+ * rest and its linearized aerodynamic damping c = 2 k U0 (U0 the run's mean), from rest at home; an LP over the forces u_k of 0.02 s
+ * steps (semi-implicit Euler) minimizes E with |x_k| <= E. Printed for the report. */
+static void lar_wind_error_bound(double C, double *E_out) {
+  char err[256];
+  SpatialDef *def = calloc(1, sizeof *def);
+  assert_non_null(def);
+  if (codec_load_spatial_scenario_file("scenarios/lar-wind.json", def, err, sizeof err)) fail_msg("%s", err);
+  assert_true(wind_any(def->dist, def->n_dist));
+  const double *home = def->robot.body[0].p0;
+  double m = def->robot.body[0].mass, U3[3];
+  wind_velocity(def->dist, def->n_dist, -1.0, home, U3);   /* before the gusts' start: 0 */
+  double k = 0.5 * def->robot.air_density * def->robot.body[0].drag_cd * def->robot.body[0].drag_area;
+  double U0 = 0;
+  for (int n = 0; n < 2000; n++) {   /* the mean speed: the wind averaged over the run */
+    wind_velocity(def->dist, def->n_dist, def->duration * n / 2000.0, home, U3);
+    U0 += U3[0] / 2000.0;
+  }
+  double c = 2 * k * U0;
+  double T = def->duration, dt = 0.02;
+  int N = (int)lround(T / dt);
+  /* columns: x_1..x_N, v_1..v_N, u_0..u_{N-1}, E */
+  glp_prob *P = glp_create_prob();
+  glp_set_obj_dir(P, GLP_MIN);
+  glp_add_cols(P, 3 * N + 1);
+  int E = 3 * N + 1;
+  for (int j = 1; j <= 2 * N; j++) glp_set_col_bnds(P, j, GLP_FR, 0, 0);
+  for (int j = 2 * N + 1; j <= 3 * N; j++) glp_set_col_bnds(P, j, GLP_DB, -C, C);
+  glp_set_col_bnds(P, E, GLP_LO, 0, 0);
+  glp_set_obj_coef(P, E, 1);
+  glp_add_rows(P, 4 * N);
+  int ind[5];
+  double val[5];
+  for (int n = 0; n < N; n++) {
+    wind_velocity(def->dist, def->n_dist, n * dt, home, U3);
+    double F = k * U3[0] * fabs(U3[0]);
+    int xv = 1 + n, vv = 1 + N + n, uu = 1 + 2 * N + n;
+    /* v_{n+1} - (1 - c dt / m) v_n + dt / m u_n = dt / m F_n */
+    int len = 0;
+    ind[++len] = vv; val[len] = 1;
+    if (n > 0) { ind[++len] = vv - 1; val[len] = -(1 - c * dt / m); }
+    ind[++len] = uu; val[len] = dt / m;
+    glp_set_mat_row(P, 1 + 4 * n, len, ind, val);
+    glp_set_row_bnds(P, 1 + 4 * n, GLP_FX, dt / m * F, dt / m * F);
+    /* x_{n+1} - x_n - dt v_{n+1} = 0 */
+    len = 0;
+    ind[++len] = xv; val[len] = 1;
+    if (n > 0) { ind[++len] = xv - 1; val[len] = -1; }
+    ind[++len] = vv; val[len] = -dt;
+    glp_set_mat_row(P, 2 + 4 * n, len, ind, val);
+    glp_set_row_bnds(P, 2 + 4 * n, GLP_FX, 0, 0);
+    /* -E <= x_{n+1} <= E */
+    ind[1] = xv; val[1] = 1; ind[2] = E; val[2] = -1;
+    glp_set_mat_row(P, 3 + 4 * n, 2, ind, val);
+    glp_set_row_bnds(P, 3 + 4 * n, GLP_UP, 0, 0);
+    val[2] = 1;
+    glp_set_mat_row(P, 4 + 4 * n, 2, ind, val);
+    glp_set_row_bnds(P, 4 + 4 * n, GLP_LO, 0, 0);
+  }
+  glp_smcp parm;
+  glp_init_smcp(&parm);
+  parm.msg_lev = GLP_MSG_OFF;
+  parm.presolve = GLP_ON;
+  assert_int_equal(glp_simplex(P, &parm), 0);
+  assert_int_equal(glp_get_status(P), GLP_OPT);
+  *E_out = glp_get_obj_val(P);
+  glp_delete_prob(P);
+  codec_spatial_scenario_free(def);
+  free(def);
+}
+
+/* The margin of lar_takes_the_mean_drag_but_not_much_more into lar_wind_error_bound: the
+ * issue's target in the design wind is out of reach of any gains (docs/findings.md). */
+static void lar_wind_needs_more_than_the_gains(void **state) {
+  (void)state;
+  Lar L;
+  lar_home(&L);
+  TensionLP *lp = tlp_create(L.n, L.nc);
+  double b[ROBOT_MAX_DOF], tau[ROBOT_MAX_CABLES], ok = 0, bad = 2e5;
+  for (int it = 0; it < 50; it++) {
+    double f = 0.5 * (ok + bad);
+    for (int k = 0; k < L.n; k++) b[k] = -L.load[k];
+    b[0] -= f;
+    if (tlp_solve(lp, L.W, b, L.lo, L.hi, L.wt, tau) == 0) ok = f; else bad = f;
+  }
+  tlp_destroy(lp);
+  double E, E2;
+  lar_wind_error_bound(ok, &E);
+  /* the margin grows by about 250 N per metre downwind (15.75 kN at home, 16.24 kN 2 m off) */
+  lar_wind_error_bound(1.05 * ok, &E2);
+  printf("lar_wind_bound: LCM error at least %.1f mm for any controller with |F_x| <= %.1f N (%.1f mm with 5 %% more)\n",
+         1e3 * E, ok, 1e3 * E2);
+  assert_true(E2 > 0.5 * 0.1734);   /* the target, half the paper gust's 173.4 mm: out of reach */
+  assert_true(E2 < E);
+}
+
 static void stages_need_two_bodies(void **state) {
   (void)state;
   int rows[6] = {0, 0, 0, 0, 0, 0}, cols[8] = {0};
@@ -184,6 +288,7 @@ int main(void) {
     cmocka_unit_test(stages_keep_the_cpm_exact_when_the_lcm_is_infeasible),
     cmocka_unit_test(stages_need_two_bodies),
     cmocka_unit_test(lar_takes_the_mean_drag_but_not_much_more),
+    cmocka_unit_test(lar_wind_needs_more_than_the_gains),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
