@@ -13,6 +13,8 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 
 say() { echo "report: $*" >&2; }
+# Debian's python3 (numpy, pandas from scripts/install-deps.sh), not one earlier on PATH
+[ -x /usr/bin/python3 ] && export PATH="/usr/bin:$PATH"
 
 # ---- variant scenarios: small files on top of the defaults (docs/scenario.md) ------------------
 mkdir -p "$tmp/scen"
@@ -443,5 +445,60 @@ bash scripts/report_workspace.sh "$mmsim" "$tmp" >>"$out.tmp"
 # ---- control design (issue 23): scripts/report_control.sh -------------------------------------
 bash scripts/report_control.sh "$mmsim" "$tmp" >>"$out.tmp"
 bash scripts/report_cable_model.sh "$mmsim" "$tmp" >>"$out.tmp"
+# ---- lumped-mass tethers (issue 22): scripts/report_lumped.py ---------------------------------
+say "the LAR on lumped tethers (scripts/report_lumped.py)"
+cat >>"$out.tmp" <<'MD'
+
+## Lumped-mass tethers: the LAR with tether dynamics (issue 22)
+
+`robots/lar-lumped.json`: the eight LCM tethers as MoorDyn's lumped-mass lines (20 segments,
+EA 1e7 N, 0.215 kg/m, d = 0.014 m, ζ = 1, C_dn 1.2, C_dt 0.008), integrated with the bodies in
+IDA (docs/sim.md, "Lumped-mass cables"). Measured with `scripts/report_lumped.py build/mmsim DIR`
+(it runs `mmsim run` as shown; CPU times on this shared 2-core machine):
+
+MD
+python3 scripts/report_lumped.py "$mmsim" "$tmp" >>"$out.tmp"
+# what the unit tests and bench_lumped measure (their figures, printed by them; kept here by hand)
+cat >>"$out.tmp" <<'MD'
+
+- **At rest the lumped line is the catenary** (`test_lumped`): on a LAR tether at 5 kN the end
+  forces differ from the catenary of the same unstretched length by 0.51 % and 0.057° at N = 10,
+  0.13 % and 0.014° at N = 20, 0.032 % at N = 40, 0.0080 % at N = 80 and 0.0020 % at N = 160:
+  second order in N (log₂ of successive ratios 2.00). In the closed loop the LAR scenario on
+  lumped tethers tracks like the rigid and catenary ones (LCM 172 mm against 173 and 142 mm,
+  CPM 6.53 mm in all three); the catenary's smaller LCM maximum comes from its start (its own
+  equilibrium 68 mm off the desired pose; lumped 68.8 mm).
+- **The tether modes.** The first transverse string mode of a LAR tether is √(T/ρ)/2L ≈ 0.074 Hz
+  at 5 kN (0.24 Hz at 50 kN; the lumped string reproduces √(T/ρ)/2L to −0.08 % at N = 20,
+  `test_lumped`). In the LCM's error under the paper's gust the lumped tethers add no peak that
+  stands out: the spectrum above is that of the gust filtered by the controlled LCM, with the
+  lumped and catenary curves on top of each other below 1 Hz. The modes are there in the
+  model, but this gust and these gains do not excite them in the LCM's motion at a level the
+  LCM error shows. No claim of the issue about tether resonance is confirmed by these runs.
+- **The design wind.** The printed gains do not hold the LCM in 10 m/s with tether drag on
+  either flexible model: both lose it within the first seconds (pushes asked in every sample),
+  so the comparison with the published "a few cm over ~20 s" for the feed cannot be made on
+  them; on rigid tethers (no tether drag) the CPM stays within 0.13 mm while the LCM moves by
+  2.8 m. The lumped run's largest T_B (hundreds of kN) and sag (over a kilometre) are those of
+  a line whipped by a lost aerostat, not a design figure.
+- **Speed.** The lumped LAR runs 171× real time by CPU in `bench_lumped` (87.6 ms for 15 s,
+  1167 IDA steps against 550 on rigid tethers, 75 µs of CPU a step; at load 5–6, where the rigid
+  LAR ran 1099× and main's lumped code 56–60×), below the issue's target of ≥ 185×. What it took:
+  IDA's vector kernels compiled here (Debian's SUNDIALS is built unoptimised), a modified-Newton
+  Jacobian that is block-tridiagonal per line (docs/sim.md), and frames from the line ends
+  alone. What is left (callgrind, 1.21 G instructions a run): KLU's triangular solves (21 %),
+  the lines' forces (17 %), IDA's vector operations (25 %), the controller (6 %). The steps are
+  set by accuracy on the node velocities next to the ends: the lowest axial modes of a tether
+  (c / 2L ≈ 3.3 Hz) carry a damping ratio of only about ζ π / 2N ≈ 0.08 under the strain-rate
+  damping, so BDF keeps h ≈ 0.014 s at order 4–5 for rtol 1e-8 / atol 1e-6. In the design wind
+  the LCM is lost and the slack tethers' segments go slack and taut: 5 s take 10 573 steps
+  (2213 error-test failures, a Jacobian every second step), 4.4 s of CPU, 1.1× real time
+  (`bench_lumped`; before the uniform wind was evaluated once a line it was 0.2×, 64 % of it in
+  the gust's sines). The catenary LAR in the same wind (5 s, 382 steps, 30× by CPU) spends its
+  time in catenary solves at the fold of slack lines (up to 164 Newton iterations a solve,
+  `perf`). An explicit integrator would need steps below 0.00755 s on these lines (RK2 with ζ = 1
+  on the stiffest axial mode; MoorDyn's π l0/c = 0.0237 s is 3.14× too large for it,
+  `lumped_step_bound`, printed by `bench_lumped`).
+MD
 mv "$out.tmp" "$out"
 say "wrote $out"
