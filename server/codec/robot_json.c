@@ -129,7 +129,8 @@ static const Field body_fields[] = {
    .doc = "aerodynamic drag in a wind disturbance: 1/2 air_density cd area |u| u at the CoM, u = wind at the CoM - "
           "body velocity; default none"},
 };
-static const FieldTable body_table = {body_fields, FIELDS_N(body_fields), sizeof(RobotBody), NULL, NULL, body_check, NULL};
+static const FieldTable body_table = {body_fields, FIELDS_N(body_fields), sizeof(RobotBody), NULL,
+                                      "{\"not\": {\"properties\": {\"name\": {\"const\": \"ground\"}}}}", body_check, NULL};
 
 static int winch_omit(const void *s, const Field *f, const FieldsCtx *ctx) {
   (void)ctx;

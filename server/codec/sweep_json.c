@@ -326,7 +326,8 @@ static const Field var_fields[] = {
 };
 static const FieldTable var_table = {
   var_fields, FIELDS_N(var_fields), sizeof(SweepVar), NULL,
-  "{\"minProperties\": 1, \"maxProperties\": 2, \"dependencies\": {\"truncated\": [\"normal\"]}}", var_check, NULL};
+  "{\"minProperties\": 1, \"maxProperties\": 2, \"dependencies\": {\"truncated\": [\"normal\"]}, "
+  "\"allOf\": [{\"properties\": {\"int\": {\"items\": {\"type\": \"integer\"}}}}]}", var_check, NULL};
 
 static const Field random_fields[] = {
   {.key = "samples", .type = FT_INT, .off = offsetof(SweepSpec, samples), .n = 8, .flags = FIELD_REQ, .lo = 1,

@@ -18,6 +18,10 @@ schema = json.load(open(sys.argv[1]))
 jsonschema.Draft7Validator.check_schema(schema)
 for f in sys.argv[2:]:
     jsonschema.validate(json.load(open(f)), schema)
+# the name "ground" is reserved: the schema refuses a body of that name, as the reader does
+r = json.load(open("robots/paper-2x4rpr.json"))
+r["bodies"][1]["name"] = "ground"
+assert not jsonschema.Draft7Validator(schema).is_valid(r), "the schema takes a body named ground"
 PY
 
 # the paper's robot file is Table 1: the same bytes as the default parameters

@@ -188,7 +188,8 @@ for p in specs:
     v.validate(json.load(open(p)))
 for bad in [{"scenario": {}}, {"scenario": {}, "grid": {"a..b": [1]}}, {"scenario": {}, "grid": {"duration": []}},
             {"scenario": {}, "random": {"samples": 1, "vars": {"a": {"gauss": [1, 2]}}}},
-            {"scenario": {}, "grid": {"duration": [1]}, "objective": {"key": "x", "goal": "most"}}]:
+            {"scenario": {}, "grid": {"duration": [1]}, "objective": {"key": "x", "goal": "most"}},
+            {"scenario": {}, "random": {"samples": 1, "vars": {"a": {"int": [1, 2.5]}}}}]:
     assert not v.is_valid(bad), bad
 PY
 
