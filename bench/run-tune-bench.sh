@@ -41,8 +41,9 @@ wall() {   # "wall-seconds own-seconds out-dir" of a tune command, its output in
   { time "$@" --out "$out" >"$tmp/last" 2>&1; } 2>"$tmp/time" || { cat "$tmp/last" >&2; exit 1; }
   echo "$(cat "$tmp/time") $(grep -o ' in [0-9.e+-]* s;' "$tmp/last" | tr -dc '0-9.e+-') $out"
 }
-cpus() {   # the ranks' CPU seconds (user + system) of the last run, one per line
-  awk '/^rank_cpu / { print $2 + $3 }' "$tmp/last"
+cpus() {   # the ranks' CPU seconds (user + system) of the last run, one per line (mpirun may join
+           # two ranks' lines into one)
+  grep -o 'rank_cpu [0-9.]* [0-9.]*' "$tmp/last" | awk '{ print $2 + $3 }'
 }
 one=() m1=() m2=() o1=() o2=() c1=() c2=() ideal=()
 mpi="mpirun --bind-to none"
@@ -75,6 +76,7 @@ echo "  200-evaluation BOBYQA tune of the LAR's 4 LCM gains, one process on one 
 echo "  the same under mpirun -n 1: ${bm1} s, -n 2: ${bm2} s wall: $(ratio "$bm1" "$bm2")x; the tune's own time ${bo1} s and ${bo2} s: $(ratio "$bo1" "$bo2")x (target >= 1.8x; 4 starts)"
 for r in $(seq 0 $((reps - 1))); do
   read -r lo hi <<<"${c2[$r]}"
+  [ -n "$hi" ] || { echo "  run $((r + 1)): CPU of 1 rank ${c1[$r]} s; the 2 ranks' CPU times were not both found"; continue; }
   echo "  run $((r + 1)): CPU of 1 rank ${c1[$r]} s; of 2 ranks ${lo} s and ${hi} s (sum $(awk -v a="$lo" -v b="$hi" 'BEGIN { printf "%.2f", a + b }') s): 1 rank / the busier rank $(ratio "${c1[$r]}" "$hi")x; ideal from the start lengths $(printf '%s' "${ideal[$r]}")x"
 done
 echo "  best of $reps, load average $(cut -d' ' -f1-3 /proc/loadavg) at the end"
