@@ -2,6 +2,7 @@
 #include "cli/args.h"
 
 #include <errno.h>
+#include <stdio.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/types.h>
@@ -25,6 +26,26 @@ const char *cli_find_option(int argc, char **argv, const char *name) {
     if (cli_option_value(argc, argv, &i, name, &v) == 1) return v;
   }
   return NULL;
+}
+
+int cli_spec_arg(const char *cmd, const char *usage, int with_progress, int argc, char **argv, int *i, CliSpecArgs *a) {
+  const char *arg = argv[*i];
+  int r;
+  if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) return fputs(usage, stdout), 1;
+  if (strcmp(arg, "--resume") == 0) return a->resume = 1, 0;
+  if (with_progress && strcmp(arg, "--progress") == 0) return a->progress = 1, 0;
+  if ((r = cli_option_value(argc, argv, i, "--out", &a->out_dir)) != 0)
+    return r > 0 ? 0 : (fprintf(stderr, "mmsim %s: --out needs a value\n", cmd), 2);
+  if (arg[0] == '-' && arg[1]) return fprintf(stderr, "mmsim %s: unknown option '%s' (see mmsim %s --help)\n", cmd, arg, cmd), 2;
+  if (a->spec) return fprintf(stderr, "mmsim %s: one spec only (got '%s' and '%s')\n", cmd, a->spec, arg), 2;
+  a->spec = arg;
+  return 0;
+}
+
+int cli_spec_args_done(const char *cmd, const CliSpecArgs *a, int need_out) {
+  if (!a->spec) return fprintf(stderr, "mmsim %s: no spec given (see mmsim %s --help)\n", cmd, cmd), 2;
+  if (need_out && !a->out_dir) return fprintf(stderr, "mmsim %s: --out DIR is required\n", cmd), 2;
+  return 0;
 }
 
 int cli_make_dirs(const char *path) {

@@ -46,8 +46,7 @@ static const char usage_text[] =
   "  2 bad usage or a bad spec (the message names the field).\n";
 
 typedef struct SweepOpts {
-  const char *spec, *out_dir;
-  int resume;
+  CliSpecArgs a;                    /* SPEC, --out, --resume */
   long scenario_of;                 /* -1 when not given */
 } SweepOpts;
 
@@ -64,21 +63,9 @@ static int parse_args(int argc, char **argv, SweepOpts *o) {
   for (int i = 1; i < argc; i++) {
     const char *v = NULL;
     int r;
-    if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-      fputs(usage_text, stdout);
-      return 1;
-    }
-    if (strcmp(argv[i], "--resume") == 0) {
-      o->resume = 1;
-      continue;
-    }
-    if ((r = cli_option_value(argc, argv, &i, "--out", &o->out_dir)) != 0) {
-      if (r < 0) goto missing;
-      continue;
-    }
     if ((r = cli_option_value(argc, argv, &i, "--scenario-of", &v)) != 0) {
       char *end;
-      if (r < 0) goto missing;
+      if (r < 0) return fprintf(stderr, "mmsim sweep: --scenario-of needs a value\n"), 2;
       errno = 0;
       o->scenario_of = strtol(v, &end, 10);
       if (end == v || *end || errno || o->scenario_of < 0) {
@@ -87,29 +74,9 @@ static int parse_args(int argc, char **argv, SweepOpts *o) {
       }
       continue;
     }
-    if (argv[i][0] == '-' && argv[i][1]) {
-      fprintf(stderr, "mmsim sweep: unknown option '%s' (see mmsim sweep --help)\n", argv[i]);
-      return 2;
-    }
-    if (o->spec) {
-      fprintf(stderr, "mmsim sweep: one spec only (got '%s' and '%s')\n", o->spec, argv[i]);
-      return 2;
-    }
-    o->spec = argv[i];
-    continue;
-  missing:
-    fprintf(stderr, "mmsim sweep: %s needs a value\n", argv[i]);
-    return 2;
+    if ((r = cli_spec_arg("sweep", usage_text, 0, argc, argv, &i, &o->a))) return r;
   }
-  if (!o->spec) {
-    fprintf(stderr, "mmsim sweep: no spec given (see mmsim sweep --help)\n");
-    return 2;
-  }
-  if (!o->out_dir && o->scenario_of < 0) {
-    fprintf(stderr, "mmsim sweep: --out DIR is required\n");
-    return 2;
-  }
-  return 0;
+  return cli_spec_args_done("sweep", &o->a, o->scenario_of < 0);
 }
 
 typedef struct SweepLoad {
@@ -123,18 +90,18 @@ static int load_spec(void *user, const char *text, size_t len, char *err, size_t
   const SweepOpts *o = ((SweepLoad *)user)->o;
   SweepSpec *s = ((SweepLoad *)user)->s;
   char msg[1024];
-  int rc = codec_sweep_parse(text, len, o->spec, s, msg, sizeof msg);
+  int rc = codec_sweep_parse(text, len, o->a.spec, s, msg, sizeof msg);
   if (rc) {
-    snprintf(err, errlen, "%s: %s", o->spec, msg);
+    snprintf(err, errlen, "%s: %s", o->a.spec, msg);
     return 2;
   }
   if (s->objective_key[0] && summary_find(s->objective_key) < 0) {
-    snprintf(err, errlen, "%s: objective.key: '%s' is not a summary key (see mmsim run --help)", o->spec, s->objective_key);
+    snprintf(err, errlen, "%s: objective.key: '%s' is not a summary key (see mmsim run --help)", o->a.spec, s->objective_key);
     goto fail;
   }
   for (int f = 0; f < s->n_figures; f++)
     if (summary_find(s->figures[f]) < 0) {
-      snprintf(err, errlen, "%s: figures[%d]: '%s' is not a summary key (see mmsim run --help)", o->spec, f, s->figures[f]);
+      snprintf(err, errlen, "%s: figures[%d]: '%s' is not a summary key (see mmsim run --help)", o->a.spec, f, s->figures[f]);
       goto fail;
     }
   if (o->scenario_of >= s->n_runs) {
@@ -144,7 +111,7 @@ static int load_spec(void *user, const char *text, size_t len, char *err, size_t
   /* grid combinations the reader refuses: errors before any run starts (draws: rows) */
   for (long i = 0; i < s->n_runs; i += s->samples)
     if (codec_sweep_check_run(s, i, msg, sizeof msg)) {
-      snprintf(err, errlen, "%s: %s", o->spec, msg);
+      snprintf(err, errlen, "%s: %s", o->a.spec, msg);
       goto fail;
     }
   return 0;
@@ -213,7 +180,7 @@ static int row_failed(void *user, const char *row, double *wall_s) {
 static int write_outputs(const SweepSpec *s, const SweepResult *res, const ParWorld *w, const SweepOpts *o) {
   char path[4200], tmp[4300], err[1024], *header = malloc(SWEEP_ROW_MAX);
   int rc = 0;
-  snprintf(path, sizeof path, "%s/sweep.csv", o->out_dir);
+  snprintf(path, sizeof path, "%s/sweep.csv", o->a.out_dir);
   snprintf(tmp, sizeof tmp, "%s.tmp", path);
   FILE *f = fopen(tmp, "w");
   if (!header || !f || sweep_csv_header(s, header, SWEEP_ROW_MAX) < 0 || fputs(header, f) < 0) rc = 1;
@@ -225,13 +192,13 @@ static int write_outputs(const SweepSpec *s, const SweepResult *res, const ParWo
     rc = 1;
   }
   free(header);
-  snprintf(path, sizeof path, "%s/sweep.json", o->out_dir);
+  snprintf(path, sizeof path, "%s/sweep.json", o->a.out_dir);
   SweepStart start = {w->size, res->wall_s, res->rank_runs, res->rank_busy_s};
   if (sweep_write_json(s, res->rows, &start, path, err, sizeof err)) {
     fprintf(stderr, "mmsim sweep: %s\n", err);
     rc = 1;
   }
-  if (sweep_write_figures(s, res->rows, o->out_dir, err, sizeof err)) {
+  if (sweep_write_figures(s, res->rows, o->a.out_dir, err, sizeof err)) {
     fprintf(stderr, "mmsim sweep: %s\n", err);
     rc = 1;
   }
@@ -259,7 +226,7 @@ int cli_sweep(int argc, char **argv) {
   int rc = parse_args(argc, argv, &o);
   if (rc) return rc == 1 ? 0 : rc;
   SweepLoad load = {&o, &s};
-  if ((rc = sweep_engine_start("mmsim sweep", o.spec, &w, &argc, &argv, load_spec, release, &load)) != 0) return rc;
+  if ((rc = sweep_engine_start("mmsim sweep", o.a.spec, &w, &argc, &argv, load_spec, release, &load)) != 0) return rc;
   if (o.scenario_of >= 0) {
     rc = w.rank == 0 ? print_scenario(&s, o.scenario_of) : 0;
     goto done;
@@ -272,7 +239,7 @@ int cli_sweep(int argc, char **argv) {
   SweepResult res = {0};
   rc = text ? 0 : 1;
   if (!text) fprintf(stderr, "mmsim sweep: out of memory\n");
-  if ((rc = par_agree_max(&w, rc)) == 0 && (rc = sweep_engine_run(&jobs, &w, o.out_dir, o.resume, &res, err, sizeof err)) != 0 &&
+  if ((rc = par_agree_max(&w, rc)) == 0 && (rc = sweep_engine_run(&jobs, &w, o.a.out_dir, o.a.resume, &res, err, sizeof err)) != 0 &&
       w.rank == 0)
     fprintf(stderr, "mmsim sweep: %s\n", err);
   if (rc == 0 && w.rank == 0) {
@@ -280,7 +247,7 @@ int cli_sweep(int argc, char **argv) {
     if (rc == 0)
       printf("sweep: %ld runs (%ld now, %ld failed) on %d process%s in %.3g s (%.1f runs/s); %s/sweep.csv\n", s.n_runs,
              res.total, res.failed, w.size, w.size > 1 ? "es" : "", res.wall_s, res.wall_s > 0 ? (double)res.total / res.wall_s : 0.0,
-             o.out_dir);
+             o.a.out_dir);
   }
   sweep_result_free(&res, s.n_runs);
   free(text);

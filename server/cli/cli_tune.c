@@ -40,10 +40,7 @@ static const char usage_text[] =
   "exit status: 0 ok (failed evaluations are rows), 1 an output could not be written, 2 bad\n"
   "usage or a bad spec (the message names the field).\n";
 
-typedef struct TuneOpts {
-  const char *spec, *out_dir;
-  int resume, progress;
-} TuneOpts;
+typedef CliSpecArgs TuneOpts;
 
 /* what a group's leader sends its members: an evaluation's parameters (baseline: the
  * scenario's own), or stop */
@@ -73,27 +70,10 @@ static int parse_args(int argc, char **argv, TuneOpts *o) {
   memset(o, 0, sizeof *o);
   o->progress = isatty(STDERR_FILENO);
   for (int i = 1; i < argc; i++) {
-    int r;
-    if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) return fputs(usage_text, stdout), 1;
-    if (strcmp(argv[i], "--resume") == 0) {
-      o->resume = 1;
-      continue;
-    }
-    if (strcmp(argv[i], "--progress") == 0) {
-      o->progress = 1;
-      continue;
-    }
-    if ((r = cli_option_value(argc, argv, &i, "--out", &o->out_dir)) != 0) {
-      if (r < 0) return fprintf(stderr, "mmsim tune: --out needs a value\n"), 2;
-      continue;
-    }
-    if (argv[i][0] == '-' && argv[i][1]) return fprintf(stderr, "mmsim tune: unknown option '%s' (see mmsim tune --help)\n", argv[i]), 2;
-    if (o->spec) return fprintf(stderr, "mmsim tune: one spec only (got '%s' and '%s')\n", o->spec, argv[i]), 2;
-    o->spec = argv[i];
+    int r = cli_spec_arg("tune", usage_text, 1, argc, argv, &i, o);
+    if (r) return r;
   }
-  if (!o->spec) return fprintf(stderr, "mmsim tune: no spec given (see mmsim tune --help)\n"), 2;
-  if (!o->out_dir) return fprintf(stderr, "mmsim tune: --out DIR is required\n"), 2;
-  return 0;
+  return cli_spec_args_done("tune", o, 1);
 }
 
 typedef struct TuneLoad {

@@ -37,10 +37,7 @@ static const char usage_text[] =
   "exit status: 0 ok (failed points are rows, not errors), 1 an output could not be written,\n"
   "  2 bad usage or a bad spec (the message names the field).\n";
 
-typedef struct WsOpts {
-  const char *spec, *out_dir;
-  int resume, progress;
-} WsOpts;
+typedef CliSpecArgs WsOpts;
 
 /* what a process keeps between points */
 typedef struct WsCtx {
@@ -60,37 +57,10 @@ typedef struct HoldAcc {
 static int parse_args(int argc, char **argv, WsOpts *o) {
   memset(o, 0, sizeof *o);
   for (int i = 1; i < argc; i++) {
-    int r;
-    if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-      fputs(usage_text, stdout);
-      return 1;
-    }
-    if (strcmp(argv[i], "--resume") == 0) {
-      o->resume = 1;
-      continue;
-    }
-    if (strcmp(argv[i], "--progress") == 0) {
-      o->progress = 1;
-      continue;
-    }
-    if ((r = cli_option_value(argc, argv, &i, "--out", &o->out_dir)) != 0) {
-      if (r > 0) continue;
-      fprintf(stderr, "mmsim workspace: --out needs a value\n");
-      return 2;
-    }
-    if (argv[i][0] == '-' && argv[i][1]) {
-      fprintf(stderr, "mmsim workspace: unknown option '%s' (see mmsim workspace --help)\n", argv[i]);
-      return 2;
-    }
-    if (o->spec) {
-      fprintf(stderr, "mmsim workspace: one spec only (got '%s' and '%s')\n", o->spec, argv[i]);
-      return 2;
-    }
-    o->spec = argv[i];
+    int r = cli_spec_arg("workspace", usage_text, 1, argc, argv, &i, o);
+    if (r) return r;
   }
-  if (!o->spec) return fprintf(stderr, "mmsim workspace: no spec given (see mmsim workspace --help)\n"), 2;
-  if (!o->out_dir) return fprintf(stderr, "mmsim workspace: --out DIR is required\n"), 2;
-  return 0;
+  return cli_spec_args_done("workspace", o, 1);
 }
 
 static double norm3(const double x[3]) { return sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]); }
