@@ -95,7 +95,8 @@ $(BUILD)/bench/%: bench/%.c bench/bench.h $(BUILD)/libmmsim.a
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_ALL) -Ibench -O3 -march=native -o $@ $< $(BUILD)/libmmsim.a $(LDLIBS_ALL)
 
-# the pure model must not reach for I/O, the integrator, JSON or the network
+# the pure model must not reach for I/O, the integrator, JSON or the network; each layer includes
+# only the layers below it (model <- sim <- room <- net/cli, codec beside), and no header cycle
 check-layers:
 	@bad=$$(grep -lE '#include *<(stdio|sundials/|ida/|nvector/|cjson/|libwebsockets)' server/model/*.[ch] 2>/dev/null); \
 	if [ -n "$$bad" ]; then echo "layer violation (model includes I/O, IDA, cJSON or lws): $$bad"; exit 1; fi; \
@@ -111,7 +112,19 @@ check-layers:
 	bad=$$(grep -lE '#include *<nlopt\.h>' $$(find server -name '*.[ch]' -not -name 'tune_opt.c') 2>/dev/null); \
 	if [ -n "$$bad" ]; then echo "layer violation (NLopt outside server/cli/tune_opt.c): $$bad"; exit 1; fi; \
 	bad=$$(grep -lE '#include *<(libwebsockets|sundials/|ida/)' server/room/*.[ch] 2>/dev/null); \
-	if [ -n "$$bad" ]; then echo "layer violation (room includes lws or IDA): $$bad"; exit 1; fi
+	if [ -n "$$bad" ]; then echo "layer violation (room includes lws or IDA): $$bad"; exit 1; fi; \
+	for spec in "model:model" "sim:model sim" "codec:model sim codec" "room:model sim codec room" \
+	            "net:model sim codec room net" "mpi:mpi"; do \
+	  layer=$${spec%%:*}; ok=" $${spec#*:} "; \
+	  for f in server/$$layer/*.[ch]; do \
+	    for d in $$(sed -n 's|^#include *"\([a-z]*\)/.*|\1|p' "$$f"); do \
+	      case "$$ok" in *" $$d "*) ;; *) echo "layer violation ($$f includes $$d/; $$layer may include only$${ok% })"; exit 1;; esac; \
+	    done; \
+	  done; \
+	done; \
+	pairs=$$(for f in server/*/*.h; do h=$${f#server/}; echo "$$h $$h"; \
+	  sed -n 's|^#include *"\([a-z]*/[a-z_0-9]*\.h\)".*|\1|p' "$$f" | while read -r d; do echo "$$h $$d"; done; done); \
+	loop=$$(echo "$$pairs" | tsort 2>&1 >/dev/null) || { echo "include cycle among server/ headers: $$loop" | tr '\n' ' '; echo; exit 1; }
 
 unit: build
 	@fail=0; for t in $(UNIT_BIN); do echo "== $$t"; $$t || fail=1; done; exit $$fail
