@@ -12,20 +12,9 @@ import os
 import subprocess
 import tempfile
 
-from mmsim_harness import req, ROOT, Server, Validator, check, close, connect, hello, mmsim_path, wait_for
+from mmsim_harness import req, step_state, ROOT, Server, check, close, connect, hello, mmsim_path, wait_for
 
-V = Validator()
 CTC = json.loads((ROOT / "scenarios" / "control" / "paper-ctc.json").read_text())["controller"]
-
-
-async def step(ws, i, dt):
-    await ws.send(json.dumps({"type": "step", "id": i, "dt": dt}))
-    ack = await wait_for(ws, lambda m: m.get("id") == i, 60)
-    check(ack["type"] == "ack", f"step {i}: {ack}")
-    st = await wait_for(ws, lambda m: m.get("id") == i, 60)
-    check(st["type"] == "state", f"step {i}: {st}")
-    V.validate(st)
-    return st
 
 
 def rows_of(tmp, name, scenario):
@@ -63,7 +52,7 @@ async def main_async(srv, tmp):
     await req(ws, {"type": "set_controller", "id": "ok", "controller": CTC})
     sc = await req(ws, {"type": "get_scenario", "id": "s1"}, expect="scenario")
     check(sc["scenario"]["controller"]["law"] == "ctc", f"get_scenario {sc['scenario'].get('controller')}")
-    frames = [await step(ws, i, 0.1) for i in range(1, 21)]
+    frames = [await step_state(ws, i, 0.1) for i in range(1, 21)]
     ctc_rows, pd_rows = rows_of(tmp, "ctc", ROOT / "scenarios/control/paper-ctc.json"), rows_of(tmp, "pd", ROOT / "scenarios/control/paper-pd.json")
     n_same = sum(same(f, ctc_rows[round(f["t"], 9)]) for f in frames)
     n_pd = sum(same(f, pd_rows[round(f["t"], 9)]) for f in frames)

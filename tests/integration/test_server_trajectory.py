@@ -16,19 +16,9 @@ import os
 import subprocess
 import tempfile
 
-from mmsim_harness import req, ROOT, Server, Validator, check, close, connect, hello, mmsim_path, wait_for
+from mmsim_harness import req, step_state, Server, Validator, check, close, connect, hello, mmsim_path, wait_for
 
 V = Validator()
-
-
-async def step(ws, i, dt):
-    await ws.send(json.dumps({"type": "step", "id": i, "dt": dt}))
-    ack = await wait_for(ws, lambda m: m.get("id") == i, 60)
-    check(ack["type"] == "ack", f"step {i}: {ack}")
-    st = await wait_for(ws, lambda m: m.get("id") == i, 60)
-    check(st["type"] == "state", f"step {i}: {st}")
-    V.validate(st)
-    return st
 
 
 def desired(f, planar):
@@ -51,7 +41,7 @@ async def one_robot(srv, rec_dir, scenario, planar):
     check(h["limits"]["max_waypoints"] == 64, f"{scenario}: hello limits {h['limits']['max_waypoints']}")
     names = ["macro", "micro"] if planar else [b["name"] for b in h["robot"]["bodies"]]
     dim = 2 if planar else h["robot"]["dim"]
-    frames = [await step(ws, i, 0.1) for i in range(1, 11)]
+    frames = [await step_state(ws, i, 0.1) for i in range(1, 11)]
     t0 = frames[-1]["t"]
     check(abs(t0 - 1.0) < 1e-9, f"t after 10 steps {t0}")
     before = (await req(ws, {"type": "get_scenario", "id": "s0"}, expect="scenario"))["scenario"]["trajectory"]
@@ -106,7 +96,7 @@ async def one_robot(srv, rec_dir, scenario, planar):
             check(close_to(last[n]["p"], hold[n]), f"{scenario}: {n} does not hold: {last[n]}")
         sc = (await req(ws, {"type": "get_scenario", "id": "s2"}, expect="scenario"))["scenario"]["trajectory"]
         check(len(sc["waypoints"]) == 2 and close_to(sc["waypoints"][1]["bodies"][b0]["p"], p1), f"get_scenario {sc}")
-    frames += [await step(ws, i, 0.1) for i in range(11, 41)]
+    frames += [await step_state(ws, i, 0.1) for i in range(11, 41)]
     at = {round(f["t"], 6): desired(f, planar) for f in frames}
     half = [x + 0.5 * y for x, y in zip(p0, d)]
     check(close_to(at[2.0][b0], half), f"{scenario}: at 2 s {at[2.0][b0]}, half way {half}")
