@@ -28,7 +28,11 @@ NLOPT_LIBS := -lnlopt
 # sunlinsol_klu.h includes <klu.h> from SuiteSparse's folder (libsuitesparse-dev; no .pc file)
 KLU_CFLAGS := -I/usr/include/suitesparse
 CFLAGS_ALL = $(WARN) $(OPT) -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -Iserver $(KLU_CFLAGS) $(PKG_CFLAGS) $(EXTRA_CFLAGS)
-LDLIBS_ALL = $(SUNDIALS_LIBS) $(GLPK_LIBS) $(PKG_LIBS) -lm $(EXTRA_LDFLAGS)
+# OpenBLAS's serial build (libopenblas0-serial), found first through the binary's RPATH (transitive,
+# so LAPACKE's own liblapack/libblas come from it too): the pthread build that Debian selects starts
+# a worker per core at load that spins ~0.1 s of CPU, and mmsim's matrices are too small for threads
+BLAS_SERIAL := /usr/lib/$(shell gcc -print-multiarch 2>/dev/null || echo x86_64-linux-gnu)/openblas-serial
+LDLIBS_ALL = $(SUNDIALS_LIBS) $(GLPK_LIBS) $(PKG_LIBS) -lm -Wl,--disable-new-dtags,-rpath,$(BLAS_SERIAL) $(EXTRA_LDFLAGS)
 
 # Open MPI refuses to run as root (CI, containers) unless both switches are set; mpirun's
 # --allow-run-as-root is the same. The tests of `mmsim sweep` and `make bench`/`make report`

@@ -7,12 +7,12 @@
 set -euo pipefail
 
 build_pkgs=(build-essential pkg-config libwebsockets-dev libcjson-dev libsundials-dev
-  liblapacke-dev libopenblas-dev libcmocka-dev python3 python3-websockets python3-jsonschema
+  liblapacke-dev libopenblas-dev libopenblas0-serial libcmocka-dev python3 python3-websockets python3-jsonschema
   clang libclang-rt-14-dev chromium nodejs npm ca-certificates
   libopenmpi-dev openmpi-bin libglpk-dev libnlopt-dev libsuitesparse-dev
   python3-setuptools python3-venv python3-pip python3-pytest python3-mypy python3-numpy python3-pandas)
 runtime_pkgs=(libwebsockets17 libcjson1 libsundials-ida6 libsundials-nvecserial6
-  libsundials-sunmatrix4 libsundials-sunlinsol3 liblapacke libopenblas0-pthread ca-certificates
+  libsundials-sunmatrix4 libsundials-sunlinsol3 liblapacke libopenblas0-pthread libopenblas0-serial ca-certificates
   libopenmpi3 libnlopt0 libklu1)
 
 [ "${1:-}" = "--print-runtime" ] && { printf '%s\n' "${runtime_pkgs[@]}"; exit 0; }

@@ -50,4 +50,9 @@ for lib in $(ldd "$mmsim" | awk '$3 ~ /^\// {print $3}'); do
     grep -qE "^ *\|?Depends: $pkg\$|^$pkg\$" <<<"$deps" || fail "library $lib (package $pkg) is not covered by install-deps.sh --runtime"
   }
 done
+# OpenBLAS comes from its serial build (the Makefile's RPATH), LAPACKE's liblapack and libblas too:
+# the pthread build would start a spinning worker thread at load
+for lib in libopenblas.so.0 liblapack.so.3 libblas.so.3; do
+  ldd "$mmsim" | grep -q "$lib => .*/openblas-serial/$lib" || fail "$lib is not loaded from openblas-serial: $(ldd "$mmsim" | grep "$lib")"
+done
 echo "PASS test_dockerfile"
