@@ -12,6 +12,7 @@
 
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <time.h>
 
 #include "bench.h"
@@ -43,7 +44,11 @@ static int run_spatial(const SpatialDef *def, SimStats *st) {
   return 0;
 }
 
-int main(void) {
+/* usage: bench_lar [LABEL_PART [RUNS]]: only the cases whose label contains LABEL_PART (for a
+ * profiler), RUNS rounds */
+int main(int argc, char **argv) {
+  const char *only = argc > 1 ? argv[1] : NULL;
+  int runs = argc > 2 ? atoi(argv[2]) : RUNS;
   static Case cases[] = {
       {.file = "scenarios/lar-spatial.json", .label = "LAR, pinv", .resolver = SIM_RESOLVER_PINV},
       {.file = "scenarios/lar-spatial.json", .label = "LAR, feasible (GLPK LP)", .resolver = SIM_RESOLVER_FEASIBLE},
@@ -53,8 +58,11 @@ int main(void) {
       {.file = "scenarios/lar-catenary.json", .label = "LAR on catenaries", .resolver = -1},
       {.file = "scenarios/paper-bodies.json", .label = "paper robot, one model", .resolver = -1},
   };
-  const int nc = (int)(sizeof cases / sizeof cases[0]);
+  int nc = (int)(sizeof cases / sizeof cases[0]), kept = 0;
   char err[2048];
+  for (int i = 0; i < nc; i++)
+    if (!only || strstr(cases[i].label, only)) cases[kept++] = cases[i];
+  nc = kept;
   for (int i = 0; i < nc; i++) {
     Case *c = &cases[i];
     if (codec_load_spatial_scenario_file(c->file, &c->sdef, err, sizeof err))
@@ -62,7 +70,7 @@ int main(void) {
     if (c->resolver >= 0) c->sdef.resolver = (SimResolver)c->resolver;
     c->best = c->best_cpu = 1e300;
   }
-  for (int r = 0; r < RUNS; r++)
+  for (int r = 0; r < runs; r++)
     for (int i = 0; i < nc; i++) {
       Case *c = &cases[i];
       double t0 = now_s(), c0 = cpu_s();
