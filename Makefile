@@ -76,6 +76,13 @@ $(BUILD)/%.o: %.c
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_ALL) -MMD -MP -c $< -o $@
 
+# the closed loop's kernels at -O3 (issue 20, speed: the loops over cables and rows vectorize and
+# unroll). The same numbers as at -O2: GCC keeps IEEE order without -ffast-math and contracts no
+# a * b + c under -std=c11. An OPT given to make (ASan, sanitize) still applies to every file.
+HOT_SRC := server/model/spatial_kin.c server/model/spatial_dyn.c server/sim/spatial_ctrl.c server/sim/spatial_sim.c \
+  server/sim/spatial_sim_frame.c server/sim/spatial_lu.c server/sim/nvec_fast.c server/sim/spatial_move.c
+$(HOT_SRC:%.c=$(BUILD)/%.o): OPT += -O3
+
 $(BUILD)/server/mpi/%.o: server/mpi/%.c
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_ALL) $(MPI_CFLAGS) -MMD -MP -c $< -o $@
@@ -153,6 +160,9 @@ test: build
 	@$(MAKE) --no-print-directory webtest
 	@echo "make test: all tests passed"
 
+# OpenBLAS's worker thread spins on another core from the first LAPACK call (issue 20): CPU
+# times count one core's work
+bench: export OPENBLAS_NUM_THREADS ?= 1
 bench: build $(BENCH_BIN)
 	@for b in $(BENCH_BIN); do $$b || exit 1; done
 	@bash bench/run-sweep-bench.sh $(MMSIM) $(BUILD)/bench/bench_sweep
