@@ -172,6 +172,9 @@ void spatial_static_load(const Robot *r, const SpatialData *d, double *res);
 
 /* W, row-major n x n_cables: column i is the wrench map of cable i's tension. */
 void spatial_wrench_matrix(const Robot *r, const SpatialData *d, double *W);
+/* The same matrix by columns (W transposed, column i at Wt + n i, n = 6 n_bodies), every entry the
+ * same number. */
+void spatial_wrench_columns(const Robot *r, const SpatialData *d, double *Wt);
 
 /* Statics with the winches locked (spatial_stiff.c, docs/workspace.md). The 3x3 end stiffnesses
  * of cable i at rest under tension tau: KB = dF_B/du, KA = dF_A/du, u = B - A, where F_B and F_A

@@ -198,37 +198,47 @@ void spatial_velocity(const Robot *r, SpatialData *d) {
   }
 }
 
-/* eq (37) in 3-D: column i = [S; rB x S] on the attached body, [-S; -rA x S] on the anchor */
-void spatial_wrench_matrix(const Robot *r, const SpatialData *d, double *W) {
+/* eq (37) in 3-D: column i = [S; rB x S] on the attached body, [-S; -rA x S] on the anchor;
+ * entry (row a, cable i) at W[a * rs + i * cs] */
+static void wrench_fill(const Robot *r, const SpatialData *d, double *W, size_t rs, size_t cs) {
   int n = spatial_ndof(r), nc = r->n_cables;
   memset(W, 0, sizeof(double) * (size_t)n * (size_t)nc);
   if (spatial_in_plane(r, d)) {   /* rows x, y and the moment about z */
     for (int i = 0; i < nc; i++) {
       const RobotCable *c = &r->cable[i];
       const double *S = d->S[i], *rB = d->rB[i], *rA = d->rA[i];
-      W[(6 * c->body) * nc + i] = S[0];
-      W[(6 * c->body + 1) * nc + i] = S[1];
-      W[(6 * c->body + 5) * nc + i] = rB[0] * S[1] - rB[1] * S[0];
+      double *col = W + (size_t)i * cs, *b = col + (size_t)(6 * c->body) * rs;
+      b[0] = S[0];
+      b[rs] = S[1];
+      b[5 * rs] = rB[0] * S[1] - rB[1] * S[0];
       if (c->anchor == ROBOT_GROUND) continue;
-      W[(6 * c->anchor) * nc + i] -= S[0];
-      W[(6 * c->anchor + 1) * nc + i] -= S[1];
-      W[(6 * c->anchor + 5) * nc + i] -= rA[0] * S[1] - rA[1] * S[0];
+      double *a = col + (size_t)(6 * c->anchor) * rs;
+      a[0] -= S[0];
+      a[rs] -= S[1];
+      a[5 * rs] -= rA[0] * S[1] - rA[1] * S[0];
     }
     return;
   }
   for (int i = 0; i < nc; i++) {
     const RobotCable *c = &r->cable[i];
-    double m[3];
+    double m[3], *col = W + (size_t)i * cs, *b = col + (size_t)(6 * c->body) * rs;
     cross3(d->rB[i], d->S[i], m);
     for (int k = 0; k < 3; k++) {
-      W[(6 * c->body + k) * nc + i] = d->S[i][k];
-      W[(6 * c->body + 3 + k) * nc + i] = m[k];
+      b[k * rs] = d->S[i][k];
+      b[(3 + k) * rs] = m[k];
     }
     if (c->anchor == ROBOT_GROUND) continue;
+    double *a = col + (size_t)(6 * c->anchor) * rs;
     cross3(d->rA[i], d->S[i], m);
     for (int k = 0; k < 3; k++) {
-      W[(6 * c->anchor + k) * nc + i] -= d->S[i][k];
-      W[(6 * c->anchor + 3 + k) * nc + i] -= m[k];
+      a[k * rs] -= d->S[i][k];
+      a[(3 + k) * rs] -= m[k];
     }
   }
+}
+
+void spatial_wrench_matrix(const Robot *r, const SpatialData *d, double *W) { wrench_fill(r, d, W, (size_t)r->n_cables, 1); }
+
+void spatial_wrench_columns(const Robot *r, const SpatialData *d, double *Wt) {
+  wrench_fill(r, d, Wt, 1, (size_t)spatial_ndof(r));
 }

@@ -16,6 +16,8 @@ static void cable_pairs(SctlWork *w, const Robot *r) {
   for (int i = 0; i < r->n_cables; i++) {
     int jb = r->cable[i].body, ja = r->cable[i].anchor == ROBOT_GROUND ? jb : r->cable[i].anchor;
     int pj[4][2] = {{jb, jb}, {ja, ja}, {ja, jb}, {jb, ja}};
+    w->blk[i][0] = ja < jb ? ja : jb;
+    w->blk[i][1] = ja < jb ? jb : ja;
     for (int k = 0; k < 4; k++) {
       int *lo = &w->pair_lo[pj[k][0]][pj[k][1]], *hi = &w->pair_hi[pj[k][0]][pj[k][1]];
       if (*lo == *hi) *lo = i;
@@ -107,89 +109,114 @@ static void cholesky_solve(const double *L, int n, double *b) {
 }
 
 /* W_r: the rows of w->W the robot moves in (spatial_dof_rows: all of them in 3-D, x, y and the
- * moment about z per body in 2-D, where the other rows of W are zero), packed */
+ * moment about z per body in 2-D, where the other rows of W are zero), packed in 2-D */
 static void pack_rows(SctlWork *w, int nc) {
-  for (int a = 0; a < w->n_rows; a++) memcpy(w->Wr + a * nc, w->W + w->rows[a] * nc, sizeof(double) * (size_t)nc);
-  w->factored = 0;
-}
-
-/* N = W_r W_r^T (its lower triangle, column-major): entry (a, b) sums x_i y_i in cable order
- * over the range of cables that reaches the bodies of both rows (outside it one entry is zero,
- * and adding a zero product changes no sum), four or two entries of a column at a time */
-static void gram(const SctlWork *w, const double *Wr, int nc, double *N) {
-  int n = w->n_rows, per = n / w->nb;
-  for (int a = 0; a < n; a++) {
-    const double *x = Wr + a * nc;
-    int b = a;
-    for (int jb = a / per; jb < w->nb; jb++) {
-      int end = per * (jb + 1), lo = w->pair_lo[a / per][jb], hi = w->pair_hi[a / per][jb];
-      for (; b + 3 < end; b += 4) {
-        const double *y0 = Wr + b * nc, *y1 = y0 + nc, *y2 = y1 + nc, *y3 = y2 + nc;
-        double v0 = 0, v1 = 0, v2 = 0, v3 = 0;
-        for (int i = lo; i < hi; i++) {
-          v0 += x[i] * y0[i];
-          v1 += x[i] * y1[i];
-          v2 += x[i] * y2[i];
-          v3 += x[i] * y3[i];
-        }
-        N[b + n * a] = v0;
-        N[b + 1 + n * a] = v1;
-        N[b + 2 + n * a] = v2;
-        N[b + 3 + n * a] = v3;
-      }
-      for (; b + 1 < end; b += 2) {
-        const double *y0 = Wr + b * nc, *y1 = y0 + nc;
-        double v0 = 0, v1 = 0;
-        for (int i = lo; i < hi; i++) {
-          v0 += x[i] * y0[i];
-          v1 += x[i] * y1[i];
-        }
-        N[b + n * a] = v0;
-        N[b + 1 + n * a] = v1;
-      }
-      for (; b < end; b++) {
-        const double *y = Wr + b * nc;
-        double v = 0;
-        for (int i = lo; i < hi; i++) v += x[i] * y[i];
-        N[b + n * a] = v;
-      }
-    }
+  w->Wr = w->W;
+  if (w->n_rows < 6 * w->nb) {
+    for (int a = 0; a < w->n_rows; a++) memcpy(w->Wpack + a * nc, w->W + w->rows[a] * nc, sizeof(double) * (size_t)nc);
+    w->Wr = w->Wpack;
   }
 }
 
+/* Wt = Wr transposed (n rows x nc cables in, column i at Wt + n i out) */
+static void transpose(const double *Wr, int n, int nc, double *Wt) {
+  for (int a = 0; a < n; a++)
+    for (int i = 0; i < nc; i++) Wt[n * i + a] = Wr[a * nc + i];
+}
+
+/* the pose's W (row-major) and W_r: the tension LP's, and the cable-model Newton's */
+static void need_rows(SctlWork *w, const Robot *r, const SpatialData *d) {
+  if (w->rows_ok) return;
+  spatial_wrench_matrix(r, d, w->W);
+  pack_rows(w, r->n_cables);
+  w->rows_ok = 1;
+}
+
+/* the pose's W_r by columns: the pseudo-inverse's (in 3-D straight from the model) */
+static void need_cols(SctlWork *w, const Robot *r, const SpatialData *d) {
+  if (w->cols_ok) return;
+  if (w->n_rows == 6 * w->nb) {
+    spatial_wrench_columns(r, d, w->Wt);
+  } else {
+    need_rows(w, r, d);
+    transpose(w->Wr, w->n_rows, r->n_cables, w->Wt);
+  }
+  w->cols_ok = 1;
+}
+
+/* N = W_r W_r^T (its lower triangle, column-major, and scratch above it in the diagonal blocks)
+ * from the columns Wt: entry (a, b) sums x_i y_i in cable order over the range of cables that
+ * reaches the bodies of both rows (outside it one entry is zero, and adding a zero product
+ * changes no sum), a body block's per sums (6 in 3-D, 3 in 2-D: a constant below, so they
+ * unroll) for two rows a at a time */
+static inline void gram_blocks(const SctlWork *w, const double *Wt, double *N, const int per) {
+  int n = w->n_rows;
+  for (int ja = 0; ja < w->nb; ja++)
+    for (int jb = ja; jb < w->nb; jb++) {
+      int lo = w->pair_lo[ja][jb], hi = w->pair_hi[ja][jb], a = per * ja, end = per * (ja + 1);
+      for (; a + 1 < end; a += 2) {
+        double v0[6] = {0, 0, 0, 0, 0, 0}, v1[6] = {0, 0, 0, 0, 0, 0};
+        for (int i = lo; i < hi; i++) {
+          const double *x = Wt + n * i, *y = x + per * jb;
+          double x0 = x[a], x1 = x[a + 1];
+          for (int b = 0; b < per; b++) {
+            v0[b] += x0 * y[b];
+            v1[b] += x1 * y[b];
+          }
+        }
+        for (int b = 0; b < per; b++) {
+          N[per * jb + b + n * a] = v0[b];
+          N[per * jb + b + n * (a + 1)] = v1[b];
+        }
+      }
+      if (a < end) {
+        double v[6] = {0, 0, 0, 0, 0, 0};
+        for (int i = lo; i < hi; i++) {
+          const double *x = Wt + n * i, *y = x + per * jb;
+          double xa = x[a];
+          for (int b = 0; b < per; b++) v[b] += xa * y[b];
+        }
+        for (int b = 0; b < per; b++) N[per * jb + b + n * a] = v[b];
+      }
+    }
+}
+
+static void gram(const SctlWork *w, const double *Wt, double *N) {
+  if (w->n_rows == 6 * w->nb) gram_blocks(w, Wt, N, 6);
+  else gram_blocks(w, Wt, N, 3);
+}
+
 /* tau = -W_r^T (W_r W_r^T)^-1 wrench_r: the least-norm tensions whose wrench -W tau is the one
- * asked (the paper's pseudo-inverse scheme, Fig. 15, with W for J_t^T); the factor of
- * W_r W_r^T is kept for the next wrench at the same pose. tau_i sums over the rows of cable i's
- * anchor and body only, in row order. */
-static int min_norm_on(SctlWork *w, const Robot *r, const double *Wr, double *N, int *factored, int nc,
-                       const double *wrench, double *tau) {
+ * asked (the paper's pseudo-inverse scheme, Fig. 15, with W for J_t^T), from W_r's columns Wt;
+ * the factor of W_r W_r^T is kept for the next wrench at the same pose. tau_i sums over the rows
+ * of cable i's anchor and body only, in row order. */
+static int min_norm_on(SctlWork *w, const double *Wt, double *N, int *factored, int nc, const double *wrench,
+                       double *tau) {
   int n = w->n_rows, per = n / w->nb;
   if (!*factored) {
-    gram(w, Wr, nc, N);
+    gram(w, Wt, N);
     if (cholesky(N, n)) return -1;
     *factored = 1;
   }
   for (int a = 0; a < n; a++) w->y[a] = -wrench[w->rows[a]];
   cholesky_solve(N, n, w->y);
   for (int i = 0; i < nc; i++) {
-    int j1 = r->cable[i].anchor, j2 = r->cable[i].body;
-    if (j1 == ROBOT_GROUND) j1 = j2;
-    if (j1 > j2) j1 = j2, j2 = r->cable[i].anchor;
+    const double *x = Wt + n * i;
+    int j1 = w->blk[i][0], j2 = w->blk[i][1];
     double v = 0;
-    for (int a = per * j1; a < per * (j1 + 1); a++) v += Wr[a * nc + i] * w->y[a];
+    for (int a = per * j1; a < per * (j1 + 1); a++) v += x[a] * w->y[a];
     if (j2 != j1)
-      for (int a = per * j2; a < per * (j2 + 1); a++) v += Wr[a * nc + i] * w->y[a];
+      for (int a = per * j2; a < per * (j2 + 1); a++) v += x[a] * w->y[a];
     tau[i] = v;
   }
   return 0;
 }
 
 int sctl_min_norm(const Robot *r, const SpatialData *d, const double *wrench, SctlWork *w, double *tau) {
-  spatial_wrench_matrix(r, d, w->W);
   cable_pairs(w, r);
-  w->pose_ok = 0;
-  pack_rows(w, r->n_cables);
-  return min_norm_on(w, r, w->Wr, w->N, &w->factored, r->n_cables, wrench, tau);
+  w->pose_ok = w->rows_ok = w->cols_ok = w->factored = 0;
+  need_cols(w, r, d);
+  return min_norm_on(w, w->Wt, w->N, &w->factored, r->n_cables, wrench, tau);
 }
 
 void sctl_forget(SctlWork *w) { w->have_last = 0; }
@@ -263,14 +290,15 @@ static void law_wrench(const Robot *r, const SpatialData *d, const SpatialGains 
   }
 }
 
-/* tau for the asked wrench with the resolver on the map Wr (its Gram factor N): the tension LP
+/* tau for the asked wrench with the resolver on the map Wr (row-major for the LP, by columns Wt
+ * for the pseudo-inverse; its Gram factor N): the tension LP
  * within w->lo, w->hi, or the least-norm tensions; 1 if the resolver failed. When the one LP
  * finds no tensions for the whole wrench, the LP stage by stage (tension_lp.h, docs/sim.md): a
  * stage whose own wrench is feasible then gets it exactly. */
-static int resolve(SctlWork *w, const Robot *r, const double *Wr, double *N, int *factored, SimResolver resolver,
-                   const double *wrench, double *tau, unsigned char *infeasible) {
+static int resolve(SctlWork *w, const Robot *r, const double *Wr, const double *Wt, double *N, int *factored,
+                   SimResolver resolver, const double *wrench, double *tau, unsigned char *infeasible) {
   int nc = r->n_cables;
-  if (resolver != SIM_RESOLVER_FEASIBLE) return min_norm_on(w, r, Wr, N, factored, nc, wrench, tau) != 0;
+  if (resolver != SIM_RESOLVER_FEASIBLE) return min_norm_on(w, Wt, N, factored, nc, wrench, tau) != 0;
   for (int a = 0; a < w->n_rows; a++) w->b[a] = -wrench[w->rows[a]];
   int rc = tlp_solve(w->lp, Wr, w->b, w->lo, w->hi, w->weight, tau);
   if (rc != 0 && w->stages) rc = tlp_stages_solve(w->stages, Wr, w->b, w->lo, w->hi, w->weight, tau);
@@ -310,7 +338,8 @@ static int robot_cables(const Robot *r, const SpatialData *d, SimResolver resolv
     for (int a = 0; a < w->n_rows; a++)
       for (int i = 0; i < nc; i++) w->Dr[a * nc + i] = -w->D[w->rows[a] * nc + i];
     int factored = 0;
-    if (resolve(w, r, w->Dr, w->Nd, &factored, resolver, w->rhs, tau, infeasible)) break;   /* tau untouched */
+    if (resolver != SIM_RESOLVER_FEASIBLE) transpose(w->Dr, w->n_rows, nc, w->Dt);
+    if (resolve(w, r, w->Dr, w->Dt, w->Nd, &factored, resolver, w->rhs, tau, infeasible)) break;   /* tau untouched */
     w->newton_steps = k + 1;
     cur = 1 - cur;
   }
@@ -337,11 +366,10 @@ int sctl_control(const Robot *r, const SpatialData *d, const SpatialGains *gains
   size_t np = sizeof(double) * 3 * (size_t)r->n_bodies, nq = sizeof(double) * 4 * (size_t)r->n_bodies;
   if (!w->pose_ok || memcmp(w->p, d->p, np) || memcmp(w->q, d->q, nq)) {
     spatial_static_load(r, d, w->load);
-    spatial_wrench_matrix(r, d, w->W);
-    pack_rows(w, nc);
     memcpy(w->p, d->p, np);
     memcpy(w->q, d->q, nq);
     w->pose_ok = 1;
+    w->rows_ok = w->cols_ok = w->factored = 0;
   }
   law_wrench(r, d, gains, ctl, des, w, out->wrench);
   out->infeasible = 0;
@@ -356,7 +384,9 @@ int sctl_control(const Robot *r, const SpatialData *d, const SpatialGains *gains
     }
     if (robot && taut_bounds(r, d, w)) return -1;
   }
-  failed = resolve(w, r, w->Wr, w->N, &w->factored, resolver, out->wrench, out->tau_cmd, &out->infeasible);
+  if (resolver == SIM_RESOLVER_FEASIBLE || robot) need_rows(w, r, d);
+  if (resolver != SIM_RESOLVER_FEASIBLE) need_cols(w, r, d);
+  failed = resolve(w, r, w->Wr, w->Wt, w->N, &w->factored, resolver, out->wrench, out->tau_cmd, &out->infeasible);
   if (!failed && robot)
     failed = robot_cables(r, d, resolver, out->wrench, w, out->tau_cmd, &out->infeasible) != 0;
   if (ctl->law == SPATIAL_LAW_CTC) {

@@ -13,20 +13,26 @@
 typedef struct SctlWork {
   double W[ROBOT_MAX_DOF * ROBOT_MAX_CABLES];    /* row-major n x n_cables */
   int n_rows, rows[ROBOT_MAX_DOF];               /* the rows the robot moves in (spatial_dof_rows) */
-  double Wr[ROBOT_MAX_DOF * ROBOT_MAX_CABLES];   /* those rows of W, packed (the tension LP's) */
+  const double *Wr;                              /* those rows of W (the tension LP's): W itself in 3-D,
+                                                    where they are all of them, else Wpack */
+  double Wpack[ROBOT_MAX_DOF * ROBOT_MAX_CABLES]; /* the rows of W, packed (dim 2) */
+  double Wt[ROBOT_MAX_CABLES * ROBOT_MAX_DOF];   /* W_r by columns (cable i's at Wt + n_rows i): the
+                                                    pseudo-inverse's */
   /* a cable's column of W (and of D) is zero outside the rows of its body and its anchor: the
    * cables with entries in the rows of both bodies j and k lie in [pair_lo, pair_hi)[j][k]
-   * (empty: lo = hi), for the products W_r W_r^T and W_r^T y */
+   * (empty: lo = hi), for the product W_r W_r^T; cable i's bodies are blk[i][0] <= blk[i][1] */
   int nb, pair_lo[ROBOT_MAX_BODIES][ROBOT_MAX_BODIES], pair_hi[ROBOT_MAX_BODIES][ROBOT_MAX_BODIES];
+  int blk[ROBOT_MAX_CABLES][2];
   double N[ROBOT_MAX_DOF * ROBOT_MAX_DOF];       /* W_r W_r^T, column-major, then its Cholesky factor */
   double y[ROBOT_MAX_DOF], b[ROBOT_MAX_DOF];
   double lo[ROBOT_MAX_CABLES], hi[ROBOT_MAX_CABLES];
   double weight[ROBOT_MAX_CABLES];               /* the LP's 1 / (tau_max,i - tau_min,i), docs/sim.md */
   double load[ROBOT_MAX_DOF];                    /* the static load at the pose */
-  /* Cache of what depends on the pose only (the static load, W, W_r and N's factor), valid
-   * for the pose p, q when pose_ok: a Jacobian column that moves only velocities reuses them. */
+  /* Cache of what depends on the pose only (the static load; W and W_r when rows_ok, Wt when
+   * cols_ok, N's factor when factored), valid for the pose p, q when pose_ok: a Jacobian column
+   * that moves only velocities reuses them. */
   double p[ROBOT_MAX_BODIES][3], q[ROBOT_MAX_BODIES][4];
-  int pose_ok, factored;
+  int pose_ok, rows_ok, cols_ok, factored;
   double M[ROBOT_MAX_DOF * ROBOT_MAX_DOF], h[ROBOT_MAX_DOF], acc[ROBOT_MAX_DOF];   /* pd_ff, ctc */
   SpatialData dd;                                /* pd_ff: the desired state */
   double tau_last[ROBOT_MAX_CABLES];             /* ctc: the last feasible tensions */
@@ -37,6 +43,7 @@ typedef struct SctlWork {
   double D[ROBOT_MAX_DOF * ROBOT_MAX_CABLES];    /* d delivered / d tau, row-major n x n_cables */
   double Dr[ROBOT_MAX_DOF * ROBOT_MAX_CABLES];   /* -D's rows the robot moves in (the resolver's matrix) */
   double Nd[ROBOT_MAX_DOF * ROBOT_MAX_DOF];      /* Dr Dr^T's factor */
+  double Dt[ROBOT_MAX_CABLES * ROBOT_MAX_DOF];   /* Dr by columns */
   double dw[ROBOT_MAX_DOF], rhs[ROBOT_MAX_DOF];
   int newton_steps;                              /* of the last call (0: rigid) */
   TensionLP *lp;
