@@ -19,6 +19,8 @@ struct TensionLP {
   double *W;               /* the W of the loaded rows (m x n), NAN before the first solve */
   int *stat;               /* tlp_save_basis: the rows' statuses, then the columns' */
   int solved, saved;       /* a solve has set a basis; tlp_save_basis kept it */
+  int fresh;               /* GLPK holds glp_factorize's own factors of the basis and rows now loaded
+                              (the last simplex made no pivot since, nothing reset the basis) */
 };
 
 TensionLP *tlp_create(int m, int n) {
@@ -98,10 +100,14 @@ int tlp_solve(TensionLP *lp, const double *W, const double *b, const double *lo,
     glp_set_mat_row(lp->P, 1 + k, len + 2, lp->ind, lp->val);
   }
   /* the previous basis factorized afresh: GLPK's updated factors of it would make the result
-   * depend on the solves before (and so a run on how often it is sampled) */
-  if (glp_factorize(lp->P) != 0) glp_std_basis(lp->P);
+   * depend on the solves before (and so a run on how often it is sampled). Factors that are
+   * already glp_factorize's own for this basis and these rows (the last solve, on the same W,
+   * made no pivot: a Jacobian column that moves only velocities) are the same numbers. */
+  if (!(same && lp->fresh && glp_bf_exists(lp->P)) && glp_factorize(lp->P) != 0) glp_std_basis(lp->P);
   lp->solved = 1;
+  int it0 = glp_get_it_cnt(lp->P);
   int rc = glp_simplex(lp->P, &lp->parm);
+  lp->fresh = rc == 0 && glp_get_status(lp->P) == GLP_OPT && glp_get_it_cnt(lp->P) == it0;
   if (rc != 0 || glp_get_status(lp->P) != GLP_OPT) {
     /* a stale basis can be singular: start over from the standard basis once */
     glp_std_basis(lp->P);
@@ -122,6 +128,7 @@ void tlp_save_basis(TensionLP *lp) {
 }
 
 void tlp_restore_basis(TensionLP *lp) {
+  lp->fresh = 0;
   if (!lp->saved) {
     if (lp->solved) glp_std_basis(lp->P);    /* the look was the first solve */
     lp->solved = 0;
