@@ -77,11 +77,12 @@ $(BUILD)/%.o: %.c
 	$(CC) $(CFLAGS_ALL) -MMD -MP -c $< -o $@
 
 # the closed loop's kernels at -O3 (issue 20, speed: the loops over cables and rows vectorize and
-# unroll). The same numbers as at -O2: GCC keeps IEEE order without -ffast-math and contracts no
-# a * b + c under -std=c11. An OPT given to make (ASan, sanitize) still applies to every file.
+# unroll; sqrt inline, without errno). The same numbers as at -O2: GCC keeps IEEE order without
+# -ffast-math and contracts no a * b + c under -std=c11. An OPT given to make (ASan, sanitize)
+# still applies to every file.
 HOT_SRC := server/model/spatial_kin.c server/model/spatial_dyn.c server/sim/spatial_ctrl.c server/sim/spatial_sim.c \
   server/sim/spatial_sim_frame.c server/sim/spatial_lu.c server/sim/nvec_fast.c server/sim/spatial_move.c
-$(HOT_SRC:%.c=$(BUILD)/%.o): OPT += -O3
+$(HOT_SRC:%.c=$(BUILD)/%.o): OPT += -O3 -fno-math-errno
 
 $(BUILD)/server/mpi/%.o: server/mpi/%.c
 	@mkdir -p $(dir $@)

@@ -17,6 +17,7 @@ struct TensionLP {
   int *ind;                /* 1-based column indices of one row: tau 1..n, slacks */
   double *val;
   double *W;               /* the W of the loaded rows (m x n), NAN before the first solve */
+  double *col;             /* the columns' loaded lo, hi and weight (3 n), NAN before the first solve */
   int *stat;               /* tlp_save_basis: the rows' statuses, then the columns' */
   int solved, saved;       /* a solve has set a basis; tlp_save_basis kept it */
   int fresh;               /* GLPK holds glp_factorize's own factors of the basis and rows now loaded
@@ -31,12 +32,14 @@ TensionLP *tlp_create(int m, int n) {
   lp->ind = malloc(sizeof(int) * (size_t)(n + 3));
   lp->val = malloc(sizeof(double) * (size_t)(n + 3));
   lp->W = malloc(sizeof(double) * (size_t)m * (size_t)n);
+  lp->col = malloc(sizeof(double) * 3 * (size_t)n);
   lp->stat = calloc((size_t)(3 * m + n), sizeof(int));
-  if (!lp->ind || !lp->val || !lp->W || !lp->stat) {
+  if (!lp->ind || !lp->val || !lp->W || !lp->col || !lp->stat) {
     tlp_destroy(lp);
     return NULL;
   }
   for (int k = 0; k < m * n; k++) lp->W[k] = NAN;
+  for (int k = 0; k < 3 * n; k++) lp->col[k] = NAN;
   lp->P = glp_create_prob();
   glp_set_obj_dir(lp->P, GLP_MIN);
   glp_add_rows(lp->P, m);
@@ -66,6 +69,7 @@ void tlp_destroy(TensionLP *lp) {
   free(lp->ind);
   free(lp->val);
   free(lp->W);
+  free(lp->col);
   free(lp->stat);
   free(lp);
 }
@@ -74,9 +78,11 @@ int tlp_solve(TensionLP *lp, const double *W, const double *b, const double *lo,
               double *tau) {
   int m = lp->m, n = lp->n;
   double bnorm = 0;
-  for (int i = 0; i < n; i++) {
-    glp_set_col_bnds(lp->P, 1 + i, GLP_DB, lo[i], hi[i]);
-    glp_set_obj_coef(lp->P, 1 + i, weight[i]);
+  for (int i = 0; i < n; i++) {   /* the bounds and weights again only where they changed */
+    double *c = lp->col + 3 * i, v[3] = {lo[i], hi[i], weight[i]};   /* compared bit for bit */
+    if (memcmp(c, v, 2 * sizeof(double))) glp_set_col_bnds(lp->P, 1 + i, GLP_DB, lo[i], hi[i]);
+    if (memcmp(c + 2, v + 2, sizeof(double))) glp_set_obj_coef(lp->P, 1 + i, weight[i]);
+    memcpy(c, v, sizeof v);
   }
   /* the rows again only when W changed: loading them costs more than the warm-started simplex,
    * and a new matrix voids GLPK's factorization of the basis */
