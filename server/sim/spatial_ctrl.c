@@ -244,12 +244,13 @@ static void mass_times(const double *M, const double *h, const double *acc, int 
  * inverse dynamics of the desired motion (pd_ff); ctc is the computed torque of CASPR's
  * ComputedTorqueController. */
 static void law_wrench(const Robot *r, const SpatialData *d, const SpatialGains *gains, const SpatialController *ctl,
-                       const SpatialTarget *des, SctlWork *w, double *wrench) {
+                       const SpatialTarget *des, SctlWork *w, double *wrench, double (*er_out)[3]) {
   int n = spatial_ndof(r);
   if (ctl->law == SPATIAL_LAW_CTC) {
     for (int j = 0; j < r->n_bodies; j++) {
       double er[3];
       rot_error(d, des, j, er);
+      memcpy(er_out[j], er, sizeof er_out[j]);
       for (int k = 0; k < 6; k++) {
         double wn = ctl->omega_n[j][k], kp = wn * wn, kd = 2 * ctl->zeta[j][k] * wn;
         double e = k < 3 ? des->p[j][k] - d->p[j][k] : er[k - 3];
@@ -283,6 +284,7 @@ static void law_wrench(const Robot *r, const SpatialData *d, const SpatialGains 
     const SpatialGains *g = &gains[j];
     double er[3];
     rot_error(d, des, j, er);
+    memcpy(er_out[j], er, sizeof er_out[j]);
     for (int k = 0; k < 3; k++) {
       wrench[6 * j + k] += g->kp[k] * (des->p[j][k] - d->p[j][k]) + g->kd[k] * (des->v[j][k] - d->v[j][k]);
       wrench[6 * j + 3 + k] += g->kp[3 + k] * er[k] + g->kd[3 + k] * (des->w[j][k] - d->w[j][k]);
@@ -371,7 +373,7 @@ int sctl_control(const Robot *r, const SpatialData *d, const SpatialGains *gains
     w->pose_ok = 1;
     w->rows_ok = w->cols_ok = w->factored = 0;
   }
-  law_wrench(r, d, gains, ctl, des, w, out->wrench);
+  law_wrench(r, d, gains, ctl, des, w, out->wrench, out->err_rot);
   out->infeasible = 0;
   out->held = 0;
   w->newton_steps = 0;

@@ -52,6 +52,7 @@ typedef struct SctlWork {
 
 typedef struct SctlOut {
   double wrench[ROBOT_MAX_DOF];                  /* asked of the cables: PD + static load (N, N*m) */
+  double err_rot[ROBOT_MAX_BODIES][3];           /* the law's rotation-vector error of q_d (x) q^-1 (rad) */
   double tau_cmd[ROBOT_MAX_CABLES], tau[ROBOT_MAX_CABLES];
   unsigned char saturated[ROBOT_MAX_CABLES], push[ROBOT_MAX_CABLES];
   unsigned char infeasible;

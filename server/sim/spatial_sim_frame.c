@@ -24,7 +24,7 @@ void  ssim_fill_frame(SpatialSim *s) {
    * would depend on its sampling) */
   SctlLook look;
   sctl_look_begin(&s->cw, &look);
-  ssim_control_at(s, s->t, s->y_good);
+  int ctl = ssim_control_at(s, s->t, s->y_good);
   sctl_look_end(&s->cw, &look);
   const double *F = ssim_external_at(s, s->t, Fbuf);
   memcpy(f->p_des, s->target.p, sizeof f->p_des);
@@ -39,8 +39,12 @@ void  ssim_fill_frame(SpatialSim *s) {
     memcpy(f->v[j], s->d.v[j], sizeof f->v[j]);
     memcpy(f->w[j], s->d.w[j], sizeof f->w[j]);
     for (int k = 0; k < 3; k++) f->err_pos[j][k] = f->p_des[j][k] - s->d.p[j][k];
-    spatial_quat_mul(f->q_des[j], qinv, dq);
-    spatial_quat_to_rotvec(dq, f->err_rot[j]);
+    if (ctl == 0) {   /* the law's own error at this state: the same numbers */
+      memcpy(f->err_rot[j], s->co.err_rot[j], sizeof f->err_rot[j]);
+    } else {
+      spatial_quat_mul(f->q_des[j], qinv, dq);
+      spatial_quat_to_rotvec(dq, f->err_rot[j]);
+    }
     memcpy(f->F_ext[j], F + 6 * j, sizeof f->F_ext[j]);
     f->quat_drift = fmax(f->quat_drift, fabs(qn - 1.0));
   }
