@@ -15,6 +15,7 @@
 #define CAT_NEWTON_MAX 40
 #define CAT_FIXED_MAX 100
 #define CAT_BISECT_MAX 200
+#define CAT_LOCAL_MAX 12       /* Newton steps on L0 from a warm start */
 #define CAT_EDGE 1e-9         /* theta stays this far inside (-pi/2, pi/2) */
 
 /* the arc from A of unstretched length s with horizontal tension H > 0 and V_A at A */
@@ -53,11 +54,56 @@ static void arc_flex(const Arc *a, double H, double VB, double EA, double L0, do
   c[1] = a->uB / a->sB + VB / EA;
 }
 
-/* dT_A/dL0 at fixed chord: d(H, V_A)/dL0 = -F^-1 c */
-static double dT_dL0(const double F[4], const double c[2], double H, double VA) {
+/* d flex/d(H, V_A, L0) and d c/d(H, V_A, L0) at the arc's end: the third derivatives of Irvine's
+ * closure (Irvine 1981, Eqs. 2.23-2.24 differentiated twice; d asinh u = du/s, d(1/s) = -u du/s^3,
+ * d(u/s) = du/s^3, with du_A = (dV_A - u_A dH)/H, du_B = (dV_A + w dL0 - u_B dH)/H) */
+static void arc_hess(const Arc *a, double H, double w, double EA, double dF[3][4], double dc[3][2]) {
+  double iA = 1.0 / (a->sA * a->sA * a->sA), iB = 1.0 / (a->sB * a->sB * a->sB), k = 1.0 / (w * H);
+  double uA = a->uA, uB = a->uB;
+  double p0 = (uA * uA * uA * iA - uB * uB * uB * iB) * k, p1 = (uB * uB * iB - uA * uA * iA) * k;
+  double p2 = (uA * iA - uB * iB) * k, p3 = (iB - iA) * k;
+  double l0 = uB * uB * iB / H + 1.0 / EA, l1 = -uB * iB / H, l3 = iB / H + 1.0 / EA;
+  double F0[4] = {p0, p1, p1, p2}, F1[4] = {p1, p2, p2, p3}, F2[4] = {l0, l1, l1, l3};
+  memcpy(dF[0], F0, sizeof F0);
+  memcpy(dF[1], F1, sizeof F1);
+  memcpy(dF[2], F2, sizeof F2);
+  dc[0][0] = l0; dc[0][1] = l1;
+  dc[1][0] = l1; dc[1][1] = l3;
+  dc[2][0] = -w * uB * iB / H; dc[2][1] = w * iB / H + w / EA;
+}
+
+/* the fixed-chord family through (H, V_A, L0): u = d(H, V_A)/dL0 = -F^-1 c, T_A and its rate
+ * g = dT_A/dL0, grad = d g/d(H, V_A, L0) (g as a function of three free unknowns: the third row of
+ * the system whose root is the T_min configuration, g = 0) and d2 = d^2 T_A/dL0^2 along the family */
+typedef struct Path {
+  double u[2], T, g, grad[3], d2;
+} Path;
+
+static void path_eval(const Arc *a, double H, double VA, double w, double EA, const double F[4], const double c[2],
+                      int second, Path *p) {
   double det = F[0] * F[3] - F[1] * F[2];
-  double dH = -(F[3] * c[0] - F[1] * c[1]) / det, dV = -(-F[2] * c[0] + F[0] * c[1]) / det;
-  return (H * dH + VA * dV) / sqrt(H * H + VA * VA);
+  p->u[0] = -(F[3] * c[0] - F[1] * c[1]) / det;
+  p->u[1] = -(-F[2] * c[0] + F[0] * c[1]) / det;
+  p->T = sqrt(H * H + VA * VA);
+  p->g = (H * p->u[0] + VA * p->u[1]) / p->T;
+  if (!second) return;
+  double dF[3][4], dc[3][2];
+  arc_hess(a, H, w, EA, dF, dc);
+  for (int k = 0; k < 3; k++) {   /* du = -F^-1 (dc + dF u) */
+    double r0 = -(dc[k][0] + dF[k][0] * p->u[0] + dF[k][1] * p->u[1]);
+    double r1 = -(dc[k][1] + dF[k][2] * p->u[0] + dF[k][3] * p->u[1]);
+    double du0 = (F[3] * r0 - F[1] * r1) / det, du1 = (-F[2] * r0 + F[0] * r1) / det;
+    double dp0 = k == 0, dp1 = k == 1;
+    p->grad[k] = (dp0 * p->u[0] + dp1 * p->u[1] + H * du0 + VA * du1 - p->g * (H * dp0 + VA * dp1) / p->T) / p->T;
+  }
+  p->d2 = p->grad[0] * p->u[0] + p->grad[1] * p->u[1] + p->grad[2];
+}
+
+/* dT_A/dL0 at fixed chord */
+static double dT_dL0(const double F[4], const double c[2], double H, double VA) {
+  Path p;
+  path_eval(NULL, H, VA, 0.0, 0.0, F, c, 0, &p);
+  return p.g;
 }
 
 /* (H, V_A) on the circle of radius tau, H kept at least tau sin(CAT_EDGE) > 0 */
@@ -145,22 +191,76 @@ static int solve_fixed(double X, double Z, double w, double EA, double L0, doubl
   return nf <= tol ? 0 : -1;
 }
 
-/* one point of the fallback: the fixed-length solution at L0, its T_A and dT_A/dL0 */
+/* one point of the family at fixed chord: the fixed-length solution at L0, T_A, its first and
+ * second derivatives in L0 and the tangent u = d(H, V_A)/dL0 */
 typedef struct Probe {
-  double L0, H, VA, T, dT;
+  double L0, H, VA, T, dT, d2, u[2];
 } Probe;
 
-static int probe(double X, double Z, double w, double EA, double tol, double L0, Probe *p, int *it) {
-  double H = p->H, VA = p->VA;
+/* the fixed-length solve at L0 started from `from` moved along its tangent (a cold start when it
+ * has no length yet) */
+static int probe(double X, double Z, double w, double EA, double tol, double L0, const Probe *from, Probe *p,
+                 int *it) {
+  double H = from->H, VA = from->VA;
+  if (from->L0 > 0.0 && H > 0.0) {
+    H = fmax(H + from->u[0] * (L0 - from->L0), 0.1 * H);
+    VA += from->u[1] * (L0 - from->L0);
+  }
   if (solve_fixed(X, Z, w, EA, L0, tol, &H, &VA, it) != 0) {
     H = 0.0;   /* once more from the cold start */
     if (solve_fixed(X, Z, w, EA, L0, tol, &H, &VA, it) != 0) return -1;
   }
   Arc a;
+  Path q;
   double F[4], c[2];
   arc_eval(H, VA, w, EA, L0, &a);
   arc_flex(&a, H, VA + w * L0, EA, L0, F, c);
-  p->L0 = L0; p->H = H; p->VA = VA; p->T = hypot(H, VA); p->dT = dT_dL0(F, c, H, VA);
+  path_eval(&a, H, VA, w, EA, F, c, 1, &q);
+  p->L0 = L0; p->H = H; p->VA = VA; p->T = q.T; p->dT = q.g; p->d2 = q.d2;
+  p->u[0] = q.u[0]; p->u[1] = q.u[1];
+  return 0;
+}
+
+/* the T_min configuration (dT_A/dL0 = 0) by Newton on L0 from p, no bracket: -1 when it is not
+ * converging (d2 <= 0, a step beyond 5 % of the chord, CAT_LOCAL_MAX steps); p the minimum on 0 */
+static int tmin_newton(double X, double Z, double w, double EA, double tol, Probe *p, int *it) {
+  double chord = hypot(X, Z);
+  for (int k = 0; k < CAT_LOCAL_MAX; k++) {
+    double dL = -p->dT / p->d2;
+    if (!(p->d2 > 0.0) || !(fabs(dL) <= 0.05 * chord)) return -1;
+    Probe m;
+    if (probe(X, Z, w, EA, tol, p->L0 + dL, p, &m, it) != 0) return -1;
+    *p = m;
+    if (fabs(dL) <= 1e-9 * chord) return 0;   /* quadratic: the error is now ~1e-18 of the chord */
+  }
+  return -1;
+}
+
+/* lo (T_A > tau, dT < 0) and hi (T_A < tau when *below, else dT > 0) bracket the root of T_A = tau
+ * or the minimum of T_A: Newton on L0 (with dT, d2) kept inside the bracket, bisecting where a
+ * step leaves it or does not halve it (rtsafe, Press et al., Numerical Recipes 2nd ed., §9.4);
+ * *below turns 1 when a probe falls under tau. cur gets the last point. */
+static int refine(double X, double Z, double w, double EA, double tau, double tol, Probe *lo, Probe *hi, int *below,
+                  Probe *cur, int *it) {
+  double chord = hypot(X, Z), dx = hi->L0 - lo->L0, dxold = dx;
+  *cur = fabs(*below ? lo->T - tau : lo->dT) < fabs(*below ? hi->T - tau : hi->dT) ? *lo : *hi;
+  for (int k = 0; k < CAT_BISECT_MAX && hi->L0 - lo->L0 > 1e-13 * chord; k++) {
+    double f = *below ? cur->T - tau : cur->dT, fp = *below ? cur->dT : cur->d2, L = cur->L0 - f / fp;
+    if (fabs(L - cur->L0) <= 1e-13 * chord) break;   /* Newton's step: converged at cur */
+    dxold = dx;
+    if (!(L > lo->L0 && L < hi->L0) || fabs(2.0 * f) > fabs(dxold * fp)) {
+      dx = 0.5 * (hi->L0 - lo->L0);
+      L = lo->L0 + dx;
+    } else {
+      dx = L - cur->L0;
+    }
+    Probe m;
+    if (probe(X, Z, w, EA, tol, L, cur, &m, it) != 0) return -1;
+    if (m.T < tau) { *hi = m; *below = 1; }
+    else if (*below || m.dT < 0.0) *lo = m;
+    else *hi = m;
+    *cur = m;
+  }
   return 0;
 }
 
@@ -185,7 +285,7 @@ static int fallback(double X, double Z, double w, double EA, double tau, double 
   Probe lo = {0}, hi = {0}, m;
   double L = chord / (1.0 + (2.0 * tau + w * chord) / EA);
   for (int k = 0;; k++) {
-    if (k > 60 || probe(X, Z, w, EA, tol, L, &lo, it) != 0) return -1;
+    if (k > 60 || probe(X, Z, w, EA, tol, L, &lo, &lo, it) != 0) return -1;
     if (lo.T > tau && lo.dT < 0.0) break;
     L = chord - 2.0 * (chord - L) - 1e-3 * chord;
     if (L <= 0.0) L = 0.5 * lo.L0;
@@ -194,31 +294,54 @@ static int fallback(double X, double Z, double w, double EA, double tau, double 
   hi = lo;
   int below = 0;
   for (int k = 0;; k++) {
-    m = hi;
-    if (k > 80 || probe(X, Z, w, EA, tol, lo.L0 + step, &m, it) != 0) return -1;
+    if (k > 80 || probe(X, Z, w, EA, tol, lo.L0 + step, &hi, &m, it) != 0) return -1;
     if (m.T < tau) { hi = m; below = 1; break; }
     if (m.dT > 0.0) { hi = m; break; }
     lo = m;
     step *= 2.0;
   }
   /* lo: T > tau, dT < 0; hi: T < tau (root between) or dT > 0 (minimum between) */
-  for (int k = 0; k < CAT_BISECT_MAX && hi.L0 - lo.L0 > 1e-13 * chord; k++) {
-    m = lo;
-    if (probe(X, Z, w, EA, tol, 0.5 * (lo.L0 + hi.L0), &m, it) != 0) return -1;
-    if (m.T < tau) { hi = m; below = 1; }
-    else if (below || m.dT < 0.0) lo = m;
-    else hi = m;
-  }
+  if (refine(X, Z, w, EA, tau, tol, &lo, &hi, &below, &m, it) != 0) return -1;
   if (!below) {   /* tau <= T_min: the T_min configuration */
-    Probe *p = lo.T < hi.T ? &lo : &hi;
+    Probe *p = m.T < lo.T && m.T < hi.T ? &m : lo.T < hi.T ? &lo : &hi;
     finish(o, p->H, p->VA, p->L0);
     o->T_min = p->T;
     o->slack = 1;
     return 0;
   }
   /* polish at T_A = tau exactly from the bracketed root */
-  double H = lo.H, VA = lo.VA, L0 = lo.L0;
+  double H = m.H, VA = m.VA, L0 = m.L0;
   if (newton_tau(X, Z, w, EA, tau, tol, &H, &VA, &L0, it) != 0) return -1;
+  finish(o, H, VA, L0);
+  return 0;
+}
+
+/* on the taut branch: dT_A/dL0 < 0 at fixed chord */
+static int taut(double H, double VA, double w, double EA, double L0) {
+  double F[4], c[2];
+  Arc a;
+  arc_eval(H, VA, w, EA, L0, &a);
+  arc_flex(&a, H, VA + w * L0, EA, L0, F, c);
+  return dT_dL0(F, c, H, VA) < 0.0;
+}
+
+/* from a warm start at or near the fold (a slack cable, or one whose taut Newton failed): the
+ * T_min configuration by Newton on L0; slack when tau <= T_min, else the taut root from the fold's
+ * parabola T_A ~ T_min + d2 (L0 - L_min)^2 / 2, polished by newton_tau. -1: not found this way
+ * (the caller brackets) */
+static int near_fold(double X, double Z, double w, double EA, double tau, double tol, const CatenarySol *warm,
+                     CatenarySol *o) {
+  int *it = &o->iterations;
+  Probe p = {.L0 = warm->L0, .H = warm->H, .VA = warm->V_A}, q;
+  if (probe(X, Z, w, EA, tol, warm->L0, &p, &q, it) != 0 || tmin_newton(X, Z, w, EA, tol, &q, it) != 0) return -1;
+  if (tau <= q.T) {
+    finish(o, q.H, q.VA, q.L0);
+    o->T_min = q.T;
+    o->slack = 1;
+    return 0;
+  }
+  double dL = -sqrt(2.0 * (tau - q.T) / q.d2), H = q.H + q.u[0] * dL, VA = q.VA + q.u[1] * dL, L0 = q.L0 + dL;
+  if (newton_tau(X, Z, w, EA, tau, tol, &H, &VA, &L0, it) != 0 || !taut(H, VA, w, EA, L0)) return -1;
   finish(o, H, VA, L0);
   return 0;
 }
@@ -275,10 +398,11 @@ int catenary_solve(double x, double z, double w, double EA, double tau, const Ca
     return 0;
   }
   if (x <= 1e-12 * chord) return vertical(z, w, EA, tau, out);
-  if (tau > 0.0) {
+  int warm_ok = warm && warm->L0 > 0.0 && isfinite(warm->L0) && warm->H >= 0.0 && isfinite(warm->V_A) &&
+                (warm->H > 0.0 || warm->V_A != 0.0);
+  if (tau > 0.0 && !(warm_ok && warm->slack)) {
     double H, VA, L0;
-    if (warm && warm->L0 > 0.0 && isfinite(warm->L0) && warm->H >= 0.0 && isfinite(warm->V_A) &&
-        (warm->H > 0.0 || warm->V_A != 0.0)) {   /* the previous direction and length */
+    if (warm_ok) {   /* the previous direction and length */
       H = warm->H;
       VA = warm->V_A;
       L0 = warm->L0;
@@ -289,17 +413,12 @@ int catenary_solve(double x, double z, double w, double EA, double tau, const Ca
       H = tau * cos(th);
       VA = tau * sin(th);
     }
-    if (newton_tau(x, z, w, EA, tau, tol, &H, &VA, &L0, &out->iterations) == 0) {
-      double F[4], c[2];
-      Arc a;
-      arc_eval(H, VA, w, EA, L0, &a);
-      arc_flex(&a, H, VA + w * L0, EA, L0, F, c);
-      if (dT_dL0(F, c, H, VA) < 0.0) {   /* the taut branch */
-        finish(out, H, VA, L0);
-        return 0;
-      }
+    if (newton_tau(x, z, w, EA, tau, tol, &H, &VA, &L0, &out->iterations) == 0 && taut(H, VA, w, EA, L0)) {
+      finish(out, H, VA, L0);
+      return 0;
     }
   }
+  if (warm_ok && warm->H > 0.0 && near_fold(x, z, w, EA, tau, tol, warm, out) == 0) return 0;
   int it = out->iterations;
   memset(out, 0, sizeof *out);
   out->x = x; out->z = z; out->w = w; out->EA = EA; out->iterations = it;
@@ -317,40 +436,6 @@ int catenary_solve_length(double x, double z, double w, double EA, double L0, co
   if (solve_fixed(x, z, w, EA, L0, CAT_TOL * chord, &H, &VA, &out->iterations) != 0) return -1;
   finish(out, H, VA, L0);
   return 0;
-}
-
-void catenary_frame(const double A[3], const double B[3], const double g[3], double ex[3], double ez[3],
-                    double *x, double *z) {
-  double gn = sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]), d[3], h[3];
-  for (int k = 0; k < 3; k++) {
-    ez[k] = gn > 0.0 ? -g[k] / gn : (k == 2);
-    d[k] = B[k] - A[k];
-  }
-  *z = d[0] * ez[0] + d[1] * ez[1] + d[2] * ez[2];
-  for (int k = 0; k < 3; k++) h[k] = d[k] - *z * ez[k];
-  double hn = sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
-  double chord = sqrt(hn * hn + *z * *z);
-  if (hn > 1e-12 * chord) {
-    for (int k = 0; k < 3; k++) ex[k] = h[k] / hn;
-    *x = hn;
-    return;
-  }
-  /* vertical chord: any horizontal unit vector (the axis least along e_z, made normal to it) */
-  int j = fabs(ez[0]) <= fabs(ez[1]) ? (fabs(ez[0]) <= fabs(ez[2]) ? 0 : 2) : (fabs(ez[1]) <= fabs(ez[2]) ? 1 : 2);
-  double e[3] = {0, 0, 0}, n;
-  e[j] = 1.0;
-  for (int k = 0; k < 3; k++) ex[k] = e[k] - ez[j] * ez[k];
-  n = sqrt(ex[0] * ex[0] + ex[1] * ex[1] + ex[2] * ex[2]);
-  for (int k = 0; k < 3; k++) ex[k] /= n;
-  *x = 0.0;
-}
-
-void catenary_forces(const CatenarySol *c, const double ex[3], const double ez[3], double F_A[3],
-                     double F_B[3]) {
-  for (int k = 0; k < 3; k++) {
-    F_A[k] = c->H * ex[k] + c->V_A * ez[k];
-    F_B[k] = -(c->H * ex[k] + c->V_B * ez[k]);
-  }
 }
 
 /* K_B = -[e_x e_z] K2 [e_x e_z]^T - lat e_y e_y^T */
@@ -377,14 +462,21 @@ void catenary_stiffness(const CatenarySol *c, const double ex[3], const double e
 }
 
 /* the inverse of the fixed-tension system [F c; (H, V_A)/T 0] (row-major 3x3): d(H, V_A, L0) =
- * inv (dx, dz, dT_A) */
+ * inv (dx, dz, dT_A); for a slack cable the third row is d(dT_A/dL0)/d(H, V_A, L0), the T_min
+ * configuration's condition dT_A/dL0 = 0, so inv's first two columns are that configuration's
+ * rates with the chord */
 static void tau_system(const CatenarySol *c, double inv[9]) {
   Arc a;
+  Path p;
   double F[4], cc[2];
   arc_eval(c->H, c->V_A, c->w, c->EA, c->L0, &a);
   arc_flex(&a, c->H, c->V_B, c->EA, c->L0, F, cc);
-  double nH = c->H / c->T_A, nV = c->V_A / c->T_A;
-  double M[9] = {F[0], F[1], cc[0], F[2], F[3], cc[1], nH, nV, 0.0};
+  double row[3] = {c->H / c->T_A, c->V_A / c->T_A, 0.0};
+  if (c->slack) {
+    path_eval(&a, c->H, c->V_A, c->w, c->EA, F, cc, 1, &p);
+    memcpy(row, p.grad, sizeof row);
+  }
+  double M[9] = {F[0], F[1], cc[0], F[2], F[3], cc[1], row[0], row[1], row[2]};
   double det = M[0] * (M[4] * M[8] - M[5] * M[7]) - M[1] * (M[3] * M[8] - M[5] * M[6]) +
                M[2] * (M[3] * M[7] - M[4] * M[6]);
   inv[0] = (M[4] * M[8] - M[5] * M[7]) / det; inv[1] = (M[2] * M[7] - M[1] * M[8]) / det;
@@ -396,12 +488,11 @@ static void tau_system(const CatenarySol *c, double inv[9]) {
 }
 
 /* at fixed tension: [F c; (H, V_A)/T 0] d(H, V_A, L0) = (dx, dz, 0), dV_B = dV_A + w dL0; for a
- * slack cable the fixed-L0 law of its T_min configuration, an approximation: that configuration
- * moves L0 too (off by ~1e-3 of a LAR Jacobian column; sim/spatial_jac.c solves slack cables) */
+ * slack cable the rates of its T_min configuration (tau_system), which no tension moves */
 void catenary_stiffness_tau(const CatenarySol *c, const double ex[3], const double ez[3], double K[9],
                             double dL0[3]) {
   if (dL0) dL0[0] = dL0[1] = dL0[2] = 0.0;
-  if (c->slack || c->H == 0.0 || c->w == 0.0) {
+  if (c->H == 0.0 || c->w == 0.0) {
     if (c->w == 0.0 && !c->slack) {   /* straight cable at fixed tension: the string term only */
       double d[3], L = hypot(c->x, c->z);
       for (int k = 0; k < 3; k++) d[k] = (c->x * ex[k] + c->z * ez[k]) / L;

@@ -105,33 +105,16 @@ void spatial_cat_linearize_q(const Robot *r, const SpatialData *d, const double 
       for (int b = 0; b < 3; b++) l->K_A[3 * a + b] = -l->K_B[3 * a + b] - sol[i].w * ez[a] * dL0[b];
     }
     l->T0 = tau[i] < 0.0 ? 0.0 : tau[i];
-    l->solve = sol[i].slack;
   }
 }
 
-int spatial_cat_wrench_lin(const Robot *r, const SpatialData *d, const double (*q)[3], const SpatialCatLin *lin,
-                           const CatenarySol *sol, const double *tau, double *res, int *bad) {
-  double gn = sqrt(r->gravity[0] * r->gravity[0] + r->gravity[1] * r->gravity[1] + r->gravity[2] * r->gravity[2]);
+void spatial_cat_wrench_lin(const Robot *r, const SpatialData *d, const SpatialCatLin *lin, const double *tau,
+                            double *res) {
   for (int i = 0; i < r->n_cables; i++) {
     const RobotCable *c = &r->cable[i];
     if (c->model != ROBOT_CABLE_CATENARY) continue;
     const SpatialCatLin *l = &lin[i];
     double dd[3], dT = (tau[i] < 0.0 ? 0.0 : tau[i]) - l->T0, F_B[3], F_A[3];
-    if (l->solve) {
-      double ex[3], ez[3], x, z;
-      const double *g;
-      CatenarySol out;
-      double w = cable_load(r, q, i, gn, &g);
-      catenary_frame(d->A[i], d->B[i], g, ex, ez, &x, &z);
-      if (catenary_solve(x, z, w, c->EA, l->T0 + dT, &sol[i], &out)) {
-        *bad = i;
-        return -1;
-      }
-      catenary_forces(&out, ex, ez, F_A, F_B);
-      sub_wrench(res, c->body, d->rB[i], F_B);
-      if (c->anchor != ROBOT_GROUND) sub_wrench(res, c->anchor, d->rA[i], F_A);
-      continue;
-    }
     for (int k = 0; k < 3; k++) dd[k] = d->B[i][k] - d->A[i][k] - l->d0[k];
     for (int a = 0; a < 3; a++) {
       F_B[a] = l->F_B[a] + l->g_B[a] * dT;
@@ -144,7 +127,6 @@ int spatial_cat_wrench_lin(const Robot *r, const SpatialData *d, const double (*
     sub_wrench(res, c->body, d->rB[i], F_B);
     if (c->anchor != ROBOT_GROUND) sub_wrench(res, c->anchor, d->rA[i], F_A);
   }
-  return 0;
 }
 
 static void skew(const double v[3], double S[9]) {

@@ -52,10 +52,9 @@ void spatial_cat_jacobian(const Robot *r, const SpatialData *d, const CatenarySo
  * and the winch's tension T (>= 0; a push is T = 0): F = F0 + K (d - d0) + g (T - T0) at B and at
  * A, K from catenary_stiffness_tau (K_A = -K_B - w e_z dL0/dd^T) and g from catenary_tension_rate.
  * Exact to first order in the poses of both ends and in T; for IDA's Jacobian (issue 21). A cable
- * slack at the solution is solved instead (its T_min configuration moves with both L0 and the
- * chord: the fixed-L0 law is not its derivative). */
+ * slack at the solution is linearised as its T_min configuration (K its rates with the chord,
+ * g = 0: no tension below T_min moves it). */
 typedef struct SpatialCatLin {
-  int solve;                      /* 1: slack at the solution, solved from it (sol[i]) */
   double d0[3], T0;               /* m, N */
   double F_B[3], F_A[3];          /* N, at (d0, T0) */
   double K_B[9], K_A[9];          /* N/m, row-major */
@@ -67,11 +66,10 @@ typedef struct SpatialCatLin {
 void spatial_cat_linearize_q(const Robot *r, const SpatialData *d, const double (*q)[3], const CatenarySol *sol,
                              const double *tau, SpatialCatLin *lin);
 
-/* spatial_cat_wrench_q with the linearised end forces of lin at d's kinematics and the tensions
- * tau: res -= the wrenches (moment arms of d); the cables with lin[i].solve solved warm from sol[i]
- * under the loads q. 0 ok, -1 when one of those did not solve (*bad names it). */
-int spatial_cat_wrench_lin(const Robot *r, const SpatialData *d, const double (*q)[3], const SpatialCatLin *lin,
-                           const CatenarySol *sol, const double *tau, double *res, int *bad);
+/* res -= the wrenches of the linearised end forces of lin at d's kinematics (its moment arms) and
+ * the tensions tau. */
+void spatial_cat_wrench_lin(const Robot *r, const SpatialData *d, const SpatialCatLin *lin, const double *tau,
+                            double *res);
 
 /* The cable's plane: e_x, e_z for cable i at d's kinematics. */
 void spatial_cat_frame(const Robot *r, const SpatialData *d, int i, double ex[3], double ez[3]);

@@ -15,7 +15,10 @@ int splant_forces(SpatialPlant *p, const Robot *r, const SpatialData *d, const d
   int it = 0;
   CatenarySol out[ROBOT_MAX_CABLES];
   const double (*q)[3] = p->wind ? (const double (*)[3])p->q : NULL;
-  if (p->lin) return spatial_cat_wrench_lin(r, d, q, p->L, p->sol, tau, v, &p->bad);
+  if (p->lin) {
+    spatial_cat_wrench_lin(r, d, p->L, tau, v);
+    return 0;
+  }
   p->solves++;
   if (spatial_cat_solve_q(r, d, q, tau, p->warm ? p->sol : NULL, out, &p->bad, &it)) return -1;
   if (it > p->iters_max) p->iters_max = it;

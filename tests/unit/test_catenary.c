@@ -241,6 +241,75 @@ static void test_slack_and_branch(void **state) {
   }
 }
 
+/* the least T_A over L0 at a fixed chord by golden-section search on fixed-length solves (an
+ * independent route to T_min and its L0) */
+static double golden_tmin(double x, double z, double lo, double hi, double *L_min) {
+  const double r = 0.5 * (sqrt(5.0) - 1.0);
+  CatenarySol s;
+  for (int i = 0; i < 120; i++) {
+    double a = hi - r * (hi - lo), b = lo + r * (hi - lo), Ta, Tb;
+    assert_int_equal(catenary_solve_length(x, z, LAR_W, LAR_EA, a, NULL, &s), 0);
+    Ta = s.T_A;
+    assert_int_equal(catenary_solve_length(x, z, LAR_W, LAR_EA, b, NULL, &s), 0);
+    Tb = s.T_A;
+    if (Ta < Tb) hi = b; else lo = a;
+  }
+  *L_min = 0.5 * (lo + hi);
+  assert_int_equal(catenary_solve_length(x, z, LAR_W, LAR_EA, *L_min, NULL, &s), 0);
+  return s.T_A;
+}
+
+/* At the fold: the T_min configuration, cold (bracketing) and warm from a nearby chord (Newton on
+ * L0 with d2 T_A/dL0^2), equals the golden-section minimum; a warm solve just above T_min is the
+ * taut branch's cold solve; both warm solves take a handful of Newton iterations; the slack
+ * stiffness is the T_min configuration's own rate with B (central differences of slack solves). */
+static void test_fold(void **state) {
+  (void)state;
+  double z = lar_z(), Lg;
+  CatenarySol cold, warm, prev, taut;
+  assert_int_equal(catenary_solve(LAR_X, z, LAR_W, LAR_EA, 100.0, NULL, &prev), 0);
+  double Tg = golden_tmin(LAR_X, z, prev.L0 - 50.0, prev.L0 + 50.0, &Lg);
+  assert_close(prev.T_min, Tg, 1e-11);
+  assert_close(prev.L0, Lg, 1e-6);
+  for (int k = 1; k <= 3; k++) {   /* moves of 1 mm to 1 m */
+    double x = LAR_X + pow(10.0, k - 4), zz = z - 0.5 * pow(10.0, k - 4);
+    assert_int_equal(catenary_solve(x, zz, LAR_W, LAR_EA, 100.0, &prev, &warm), 0);
+    assert_int_equal(catenary_solve(x, zz, LAR_W, LAR_EA, 100.0, NULL, &cold), 0);
+    assert_int_equal(warm.slack, 1);
+    assert_close(warm.T_min, cold.T_min, 1e-12);
+    assert_close(warm.L0, cold.L0, 1e-9);
+    assert_close(warm.H, cold.H, 1e-9);
+    print_message("fold, a move of %g m: slack warm %d Newton iterations (cold %d)\n", pow(10.0, k - 4),
+                  warm.iterations, cold.iterations);
+    assert_true(warm.iterations <= 8 && warm.iterations < cold.iterations);
+    double tau = warm.T_min * 1.001;
+    assert_int_equal(catenary_solve(x, zz, LAR_W, LAR_EA, tau, &prev, &taut), 0);
+    assert_int_equal(catenary_solve(x, zz, LAR_W, LAR_EA, tau, NULL, &cold), 0);
+    assert_int_equal(taut.slack, 0);
+    assert_close(taut.L0, cold.L0, 1e-9);
+    assert_close(taut.V_A, cold.V_A, 1e-9);
+    assert_close(taut.T_A, tau, 1e-12);
+    print_message("fold, a move of %g m: taut 1e-3 above T_min warm %d iterations (cold %d)\n", pow(10.0, k - 4),
+                  taut.iterations, cold.iterations);
+    assert_true(taut.iterations <= 12 && taut.iterations < cold.iterations);
+  }
+  double A[3] = {900.0, 0.0, 0.0}, g[3] = {0.0, 0.0, -G0}, B[3] = {7.66, 6.43, 502.0}, ex[3], ez[3], x, zz, K[9];
+  catenary_frame(A, B, g, ex, ez, &x, &zz);
+  assert_int_equal(catenary_solve(x, zz, LAR_W, LAR_EA, 100.0, NULL, &cold), 0);
+  assert_int_equal(cold.slack, 1);
+  catenary_stiffness_tau(&cold, ex, ez, K, NULL);
+  double big = fabs(K[0] + K[4] + K[8]);
+  for (int j = 0; j < 3; j++) {
+    double Bp[3], Bm[3], Fp[3], Fm[3], h = 1e-2;
+    memcpy(Bp, B, sizeof Bp);
+    memcpy(Bm, B, sizeof Bm);
+    Bp[j] += h; Bm[j] -= h;
+    world_force(A, Bp, g, 0, 0.0, 100.0, Fp);
+    world_force(A, Bm, g, 0, 0.0, 100.0, Fm);
+    for (int i = 0; i < 3; i++) assert_close((Fp[i] - Fm[i]) / (2 * h), K[3 * i + j], 1e-5 * big);
+  }
+}
+
 static void test_warm_start(void **state) {
   (void)state;
   double z = lar_z();
@@ -323,7 +392,7 @@ int main(void) {
       cmocka_unit_test(test_balance_and_shooting), cmocka_unit_test(test_lar_table),
       cmocka_unit_test(test_slack_and_branch),   cmocka_unit_test(test_warm_start),
       cmocka_unit_test(test_vertical),           cmocka_unit_test(test_bad_input),
-      cmocka_unit_test(test_tension_rate),
+      cmocka_unit_test(test_tension_rate),       cmocka_unit_test(test_fold),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

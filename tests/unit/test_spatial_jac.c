@@ -38,8 +38,9 @@ static void central_column(SpatialSim *s, double t, const double *y, const doubl
  * (about 1e-8 |y| + 1e-6: a truncation near 1e-6 of the column where the short CPM cables are
  * most curved), the reference central steps of 1e-6 |y| (truncation ~1e-9; the catenary solves
  * close to 1e-12 of the 1 km chords, a noise ~1e-8 of the column). So 1e-4 leaves a margin of
- * about 6 over the 1.7e-5 measured, and it fails on a wrong catenary term: the fixed-L0 law for
- * the tethers that are slack at the random states (the first version) is off by 6.6e-4. */
+ * about 28 over the 3.6e-6 measured (1.7e-5 when the slack tethers were solved in each column),
+ * and it fails on a wrong catenary term: the fixed-L0 law for the tethers that are slack at the
+ * random states (the first version) is off by 6.6e-4. */
 static void structured_jacobian_is_the_difference_quotient(void **state) {
   (void)state;
   static SpatialDef def;

@@ -181,7 +181,7 @@ static void linearised_wrench_is_first_order_exact(void **state) {
     t2[9] += 100.0 * step * dtau[1];
     assert_int_equal(spatial_cat_solve(&r, &e, t2, sol, s2, &bad, &it), 0);
     spatial_cat_wrench(&r, &e, s2, a);
-    assert_int_equal(spatial_cat_wrench_lin(&r, &e, NULL, lin, sol, t2, b, &bad), 0);
+    spatial_cat_wrench_lin(&r, &e, lin, t2, b);
     err[m] = 0.0;
     for (int k = 0; k < 12; k++) err[m] = fmax(err[m], fabs(a[k] - b[k]));
     assert_true(b[6] != 0.0 || b[7] != 0.0);   /* the anchor body carries F_A */
