@@ -196,7 +196,9 @@ int slump_relax(SpatialLumped *s, const Robot *r, const SpatialData *d, const do
     /* the catenary of the weight and the wind's normal load (wind_cable_load) */
     double q[3], ex[3], ez[3], x, z;
     CatenarySol cs;
-    wind_cable_load(r, dist, n_dist, t, d, i, q);
+    WindAt wa;
+    wind_at(dist, n_dist, t, &wa);
+    wind_cable_load(r, dist, n_dist, &wa, d, i, q);
     catenary_frame(d->A[i], d->B[i], q, ex, ez, &x, &z);
     if (catenary_solve(x, z, sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]), ln->EA, tau[i] > 0 ? tau[i] : 0.0, NULL, &cs)) {
       s->relax_fail = 1 + i;

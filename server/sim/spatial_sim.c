@@ -34,10 +34,11 @@ static double wall_now(void) {
   return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
-/* ssim_disturbances at t, remembered for the next call at the same t */
+/* ssim_disturbances and the winds' time terms at t, remembered for the next call at the same t */
 static const double *disturbances_at(SpatialSim *s, double t) {
   if (t != s->dist_t) {
     ssim_disturbances(&s->def, t, s->dist_F);
+    wind_at(s->def.dist, s->def.n_dist, t, &s->wind);
     s->dist_t = t;
   }
   return s->dist_F;
@@ -50,7 +51,7 @@ const double *ssim_external_at(SpatialSim *s, double t, double *buf) {
   const double *F = disturbances_at(s, t);
   if (!wind_any(s->def.dist, s->def.n_dist)) return F;
   memcpy(buf, F, sizeof(double) * (size_t)(6 * s->nb));
-  wind_body_drag(&s->def.robot, s->def.dist, s->def.n_dist, t, &s->d, buf);
+  wind_body_drag(&s->def.robot, s->def.dist, s->def.n_dist, &s->wind, &s->d, buf);
   return buf;
 }
 
@@ -137,8 +138,9 @@ void  ssim_cable_loads(SpatialSim *s, double t) {
   const Robot *r = &s->def.robot;
   s->cat.wind = s->cat.n_cat && wind_any(s->def.dist, s->def.n_dist);
   if (!s->cat.wind) return;
+  disturbances_at(s, t);
   for (int i = 0; i < r->n_cables; i++)
-    if (r->cable[i].model == ROBOT_CABLE_CATENARY) wind_cable_load(r, s->def.dist, s->def.n_dist, t, &s->d, i, s->cat.q[i]);
+    if (r->cable[i].model == ROBOT_CABLE_CATENARY) wind_cable_load(r, s->def.dist, s->def.n_dist, &s->wind, &s->d, i, s->cat.q[i]);
 }
 
 /* the body rows: the robot's cable laws, or the plant's rigid cables and the catenaries */

@@ -14,6 +14,7 @@
 #include "sim/spatial_plant.h"
 #include "sim/spatial_sim.h"
 #include "sim/spatial_ws.h"
+#include "sim/wind.h"
 
 #define GAMMA 1.0          /* 1/s: |q|^2 - 1 decays as exp(-2 GAMMA t) on top of the integration error */
 #define NYB3 13            /* state per body in 3-D */
@@ -34,6 +35,7 @@ struct SpatialSim {
                                  sets dist_t to NaN) */
   double dist_t;              /* cache: disturbances at dist_t (a Jacobian evaluates one t many times) */
   double dist_F[ROBOT_MAX_DOF];
+  WindAt wind;                /* the winds' time terms at dist_t (sim/wind.h) */
   int kin_ok;                 /* d's kinematics are those of the pose in y_kin (control_at) */
   double y_kin[SSIM_MAX_Y];
   int nb, ny, nyb, npose, ndof;   /* bodies, states, states per body, of its pose, its degrees of freedom */

@@ -10,6 +10,19 @@
 #include "model/spatial_cat.h"
 #include "sim/wind.h"
 
+/* the drag and the cable load at time t (wind_at of the same disturbances) */
+static void drag_at(const Robot *r, const Disturbance *dist, int n, double t, const SpatialData *d, double *F) {
+  WindAt w;
+  wind_at(dist, n, t, &w);
+  wind_body_drag(r, dist, n, &w, d, F);
+}
+
+static void load_at(const Robot *r, const Disturbance *dist, int n, double t, const SpatialData *d, int i, double q[3]) {
+  WindAt w;
+  wind_at(dist, n, t, &w);
+  wind_cable_load(r, dist, n, &w, d, i, q);
+}
+
 #define TWO_PI 6.28318530717958647692
 
 static double norm3(const double x[3]) { return sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]); }
@@ -54,13 +67,13 @@ static void drag_matches_the_hand_computation(void **state) {
     }
     for (int i = 0; i < 3; i++) u[i] = U[i] - v[i];
     double c = 0.5 * 1.225 * 0.5 * 311.0 * norm3(u);
-    wind_body_drag(&r, &w, 1, t, &d, F);
+    drag_at(&r, &w, 1, t, &d, F);
     for (int i = 0; i < 3; i++) assert_close(F[i], c * u[i], 1e-13);
     for (int i = 3; i < 12; i++) assert_true(F[i] == 0.0);   /* no moment; body 1 has no drag */
   }
   /* at t = 4 the hand numbers: |F| = 0.5 rho cd A |u|^2 */
   double F[12] = {0};
-  wind_body_drag(&r, &w, 1, 4.0, &d, F);
+  drag_at(&r, &w, 1, 4.0, &d, F);
   assert_true(norm3(F) > 0.5 * 1.225 * 0.5 * 311.0 * 100.0);   /* sheared 10 m/s at 500 m, the body moving upwind-ish */
   /* no shear below the ground */
   double U[3], low[3] = {0, 0, -1};
@@ -135,7 +148,7 @@ static void the_lar_in_its_design_wind(void **state) {
     double F[6 * ROBOT_MAX_BODIES] = {0};
     memcpy(d.p, f[k].p, sizeof d.p);
     memcpy(d.v, f[k].v, sizeof d.v);
-    wind_body_drag(r, wind->dist, wind->n_dist, f[k].t, &d, F);
+    drag_at(r, wind->dist, wind->n_dist, f[k].t, &d, F);
     for (int i = 0; i < 6 * r->n_bodies; i++) assert_close(f[k].F_ext[i / 6][i % 6], F[i], 1e-12);
   }
   /* 10 m/s on 311 m^2 at cd 0.5: 1/2 rho cd A U^2 = 9.52 kN downwind, the gusts (2.5 m/s RMS) and the
@@ -214,14 +227,14 @@ static void catenary_in_the_wind(void **state) {
   w.gust.mean[0] = 10.0;
   w.gust.mean[1] = 4.0;
   double q[3];
-  wind_cable_load(&r, &w, 1, 0.0, &d, 0, q);
+  load_at(&r, &w, 1, 0.0, &d, 0, q);
   /* u_n: the wind less its part along the chord (800, 0, 500) / |.|; k = 1/2 rho_air d C_dn */
   double L = sqrt(800.0 * 800 + 500 * 500), s[3] = {800 / L, 0, 500 / L}, us = 10.0 * s[0];
   double un[3] = {10.0 - us * s[0], 4.0, -us * s[2]}, nn = norm3(un), k = 0.5 * 1.225 * 0.014 * 1.2;
   double want[3] = {k * nn * un[0], k * nn * un[1], -0.215 * 9.81 + k * nn * un[2]};
   for (int i = 0; i < 3; i++) assert_close(q[i], want[i], 1e-14);
   c->diameter = 0;   /* no diameter: the weight alone */
-  wind_cable_load(&r, &w, 1, 0.0, &d, 0, q);
+  load_at(&r, &w, 1, 0.0, &d, 0, q);
   assert_true(q[0] == 0 && q[1] == 0 && q[2] == -0.215 * 9.81);
 
   /* gravity on chord (80, 0, 60) = a load (-w, 0, 0) on the chord turned about y, (60, 0, -80) */
@@ -265,7 +278,7 @@ static void catenary_frames_carry_the_wind_load(void **state) {
   for (int i = 0; i < def.robot.n_cables; i++) {
     double q[3];
     if (def.robot.cable[i].model != ROBOT_CABLE_CATENARY) continue;
-    wind_cable_load(&def.robot, def.dist, def.n_dist, f->t, &d, i, q);
+    load_at(&def.robot, def.dist, def.n_dist, f->t, &d, i, q);
     for (int k = 0; k < 3; k++) assert_true(f->cat_load[i][k] == q[k]);
     /* the drag, q less the weight: downwind, ~0.5-1 N/m, normal to the chord */
     double dq[3], ch[3], L = 0, along = 0;
