@@ -121,13 +121,16 @@ static void on_circle(double tau, double *H, double *VA) {
  * moves (H, V_A) along the circle's tangent, then back onto it (no trigonometry); 0 when the
  * closure is within tol */
 static int newton_tau(double X, double Z, double w, double EA, double tau, double tol, double *Hp,
-                      double *VAp, double *L0, int *it) {
+                      double *VAp, double *L0, int *it, Arc *end) {
   Arc a;
   on_circle(tau, Hp, VAp);
   arc_eval(*Hp, *VAp, w, EA, *L0, &a);
   double f0 = a.x - X, f1 = a.z - Z, nf = sqrt(f0 * f0 + f1 * f1);
   for (int k = 0; k < CAT_NEWTON_MAX; k++) {
-    if (nf <= tol) return 0;
+    if (nf <= tol) {
+      if (end) *end = a;
+      return 0;
+    }
     (*it)++;
     double H = *Hp, VA = *VAp, F[4], c[2];
     arc_flex(&a, H, VA + w * *L0, EA, *L0, F, c);
@@ -150,7 +153,9 @@ static int newton_tau(double X, double Z, double w, double EA, double tau, doubl
     }
     if (!ok) return -1;
   }
-  return nf <= tol ? 0 : -1;
+  if (!(nf <= tol)) return -1;
+  if (end) *end = a;
+  return 0;
 }
 
 /* the closure at fixed L0 for (H, V_A): damped Newton, H kept above a tenth of its last value
@@ -264,12 +269,14 @@ static int refine(double X, double Z, double w, double EA, double tau, double to
   return 0;
 }
 
-static void finish(CatenarySol *o, double H, double VA, double L0) {
+/* the solution (H, V_A, L0) into o; F its flexibility when known (NULL: evaluated here) */
+static void finish(CatenarySol *o, double H, double VA, double L0, const double *F) {
   o->H = H; o->V_A = VA; o->L0 = L0;
   o->V_B = VA + o->w * L0;
   o->T_A = sqrt(H * H + VA * VA);
   o->T_B = sqrt(H * H + o->V_B * o->V_B);
-  if (H > 0.0) {
+  if (F) memcpy(o->flex, F, sizeof o->flex);
+  else if (H > 0.0) {
     Arc a;
     double c[2];
     arc_eval(H, VA, o->w, o->EA, L0, &a);
@@ -304,24 +311,22 @@ static int fallback(double X, double Z, double w, double EA, double tau, double 
   if (refine(X, Z, w, EA, tau, tol, &lo, &hi, &below, &m, it) != 0) return -1;
   if (!below) {   /* tau <= T_min: the T_min configuration */
     Probe *p = m.T < lo.T && m.T < hi.T ? &m : lo.T < hi.T ? &lo : &hi;
-    finish(o, p->H, p->VA, p->L0);
+    finish(o, p->H, p->VA, p->L0, NULL);
     o->T_min = p->T;
     o->slack = 1;
     return 0;
   }
   /* polish at T_A = tau exactly from the bracketed root */
   double H = m.H, VA = m.VA, L0 = m.L0;
-  if (newton_tau(X, Z, w, EA, tau, tol, &H, &VA, &L0, it) != 0) return -1;
-  finish(o, H, VA, L0);
+  if (newton_tau(X, Z, w, EA, tau, tol, &H, &VA, &L0, it, NULL) != 0) return -1;
+  finish(o, H, VA, L0, NULL);
   return 0;
 }
 
-/* on the taut branch: dT_A/dL0 < 0 at fixed chord */
-static int taut(double H, double VA, double w, double EA, double L0) {
-  double F[4], c[2];
-  Arc a;
-  arc_eval(H, VA, w, EA, L0, &a);
-  arc_flex(&a, H, VA + w * L0, EA, L0, F, c);
+/* on the taut branch: dT_A/dL0 < 0 at fixed chord; F gets the flexibility at the arc a's end */
+static int taut(const Arc *a, double H, double VA, double w, double EA, double L0, double F[4]) {
+  double c[2];
+  arc_flex(a, H, VA + w * L0, EA, L0, F, c);
   return dT_dL0(F, c, H, VA) < 0.0;
 }
 
@@ -335,14 +340,16 @@ static int near_fold(double X, double Z, double w, double EA, double tau, double
   Probe p = {.L0 = warm->L0, .H = warm->H, .VA = warm->V_A}, q;
   if (probe(X, Z, w, EA, tol, warm->L0, &p, &q, it) != 0 || tmin_newton(X, Z, w, EA, tol, &q, it) != 0) return -1;
   if (tau <= q.T) {
-    finish(o, q.H, q.VA, q.L0);
+    finish(o, q.H, q.VA, q.L0, NULL);
     o->T_min = q.T;
     o->slack = 1;
     return 0;
   }
   double dL = -sqrt(2.0 * (tau - q.T) / q.d2), H = q.H + q.u[0] * dL, VA = q.VA + q.u[1] * dL, L0 = q.L0 + dL;
-  if (newton_tau(X, Z, w, EA, tau, tol, &H, &VA, &L0, it) != 0 || !taut(H, VA, w, EA, L0)) return -1;
-  finish(o, H, VA, L0);
+  Arc a;
+  double F[4];
+  if (newton_tau(X, Z, w, EA, tau, tol, &H, &VA, &L0, it, &a) != 0 || !taut(&a, H, VA, w, EA, L0, F)) return -1;
+  finish(o, H, VA, L0, F);
   return 0;
 }
 
@@ -413,8 +420,10 @@ int catenary_solve(double x, double z, double w, double EA, double tau, const Ca
       H = tau * cos(th);
       VA = tau * sin(th);
     }
-    if (newton_tau(x, z, w, EA, tau, tol, &H, &VA, &L0, &out->iterations) == 0 && taut(H, VA, w, EA, L0)) {
-      finish(out, H, VA, L0);
+    Arc a;
+    double F[4];
+    if (newton_tau(x, z, w, EA, tau, tol, &H, &VA, &L0, &out->iterations, &a) == 0 && taut(&a, H, VA, w, EA, L0, F)) {
+      finish(out, H, VA, L0, F);
       return 0;
     }
   }
@@ -434,7 +443,7 @@ int catenary_solve_length(double x, double z, double w, double EA, double L0, co
       !(L0 > 0.0) || !isfinite(EA))
     return -1;
   if (solve_fixed(x, z, w, EA, L0, CAT_TOL * chord, &H, &VA, &out->iterations) != 0) return -1;
-  finish(out, H, VA, L0);
+  finish(out, H, VA, L0, NULL);
   return 0;
 }
 
