@@ -70,6 +70,7 @@ typedef struct DistSpec {
   double f_c_hz, f_min_hz, f_max_hz;  /* gust spectrum */
   int n;                              /* gust components per axis */
   uint64_t seed;                      /* gust phases */
+  int n_F, n_sigma;                   /* numbers given in F (or mean) and sigma: 3 or 6 */
 } DistSpec;
 
 /* set_trajectory's body-named form (protocol/README.md): waypoints {t, bodies: {NAME: {p,
@@ -98,7 +99,7 @@ typedef struct Command {
     struct { double rate_hz; unsigned fields; } subscribe;     /* fields: FRAME_F_* mask */
     /* planar: stage and g (kp, kd of 3); spatial rooms (six = 1): kp, kd of 6 in sg, for the
      * stage (macro = body 0, micro = body 1) or, with body[0] != 0, the body of that name */
-    struct { SimStage stage; Gains g; int six; SpatialGains sg; char body[32]; } gains;
+    struct { SimStage stage; Gains g; int six; SpatialGains sg; char body[32]; int nkp, nkd; } gains;
     DistSpec dist;
     struct { long n; double dt; } step;                        /* exactly one is > 0 */
     double time_scale;

@@ -3,6 +3,7 @@
 #include "codec/codec.h"
 
 #include <math.h>
+#include <stdarg.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -14,46 +15,174 @@ static void *slot_of(void *s, const Field *f) { return (char *)s + f->off; }
 static const void *cslot_of(const void *s, const Field *f) { return (const char *)s + f->off; }
 static int has_range(const Field *f) { return f->lo != 0 || f->hi != 0 || (f->flags & FIELD_GT); }
 static int vec_n(const Field *f, const FieldsCtx *ctx) { return f->n == FIELD_DIM ? ctx->dim : f->n; }
+int fields_n_names(const char *const *names) {
+  int n = 0;
+  while (names[n]) n++;
+  return n;
+}
+static int *count_of(void *s, const Field *f) { return (int *)((char *)s + f->count_off); }
+static int ccount_of(const void *s, const Field *f) { return *(const int *)((const char *)s + f->count_off); }
+
+int fields_fail(FieldsCtx *ctx, FieldsErr code, const char *path, char *err, size_t errlen, const char *fmt, ...) {
+  char text[400];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(text, sizeof text, fmt, ap);
+  va_end(ap);
+  ctx->code = code;
+  snprintf(ctx->field, sizeof ctx->field, "%s", path);
+  return codec_errorf(err, errlen, "%s: %s", path[0] ? path : "root", text);
+}
 
 void fields_defaults(const FieldTable *t, void *s) {
   for (int i = 0; i < t->n; i++) {
     const Field *f = &t->f[i];
     void *p = slot_of(s, f);
+    if (f->flags & FIELD_ALIAS) continue;
     if (f->type == FT_NUM) *(double *)p = f->def;
     else if (f->type == FT_STR) *(char *)p = '\0';
-    else if (f->type == FT_LIST || f->type == FT_MAP) *(int *)((char *)s + f->count_off) = 0;
-    else if (f->type == FT_INT && f->n == 8) *(int64_t *)p = (int64_t)f->def;
-    else if ((f->type == FT_INT && f->n != 8) || f->type == FT_ENUM) *(int *)p = (int)f->def;
+    else if (f->type == FT_LIST || f->type == FT_MAP || (f->type == FT_VEC && f->n2)) *count_of(s, f) = 0;
+    if (f->type == FT_INT && f->n == 8) *(int64_t *)p = (int64_t)f->def;
+    else if (f->type == FT_INT) *(int *)p = (int)f->def;
+    else if (f->type == FT_ENUM) *(int *)p = f->values ? f->values[(int)f->def] : (int)f->def;
+    else if (f->type == FT_FLAGS) *(unsigned *)p = (unsigned)f->def;
     else if (f->type == FT_VEC)
-      for (int k = 0; k < (f->n == FIELD_DIM ? 3 : f->n); k++) ((double *)p)[k] = f->defv ? f->defv[k] : f->def;
+      for (int k = 0; k < (f->n == FIELD_DIM ? 3 : f->n2 ? f->n2 : f->n); k++) ((double *)p)[k] = f->defv ? f->defv[k] : f->def;
     else if (f->type == FT_OBJ) fields_defaults(f->sub, p);
   }
 }
 
-/* v within f's range, else "PATH: must be in [lo, hi] UNIT (got v)" ("every number must be" for
- * an item of a vector: the message names the vector's path, as the sanity bounds do) */
-static int check_range(const Field *f, const char *path, double v, int item, char *err, size_t errlen) {
-  int gt = (f->flags & FIELD_GT) != 0;
-  if (!has_range(f) || ((gt ? v > f->lo : v >= f->lo) && v <= f->hi)) return 0;
-  const char *sp = f->unit ? " " : "", *u = f->unit ? f->unit : "", *what = item ? "every number must be" : "must be";
-  if (isinf(f->hi))
-    return codec_errorf(err, errlen, "%s: %s %s %g%s%s (got %s)", path, what, gt ? ">" : ">=", f->lo, sp, u, sim_num(v).s);
-  return codec_errorf(err, errlen, "%s: %s in %c%g, %g]%s%s (got %s)", path, what, gt ? '(' : '[', f->lo, f->hi, sp, u,
-                      sim_num(v).s);
+static const char *type_name(const cJSON *it) {
+  return cJSON_IsString(it) ? "a string" : cJSON_IsBool(it) ? "a boolean" : cJSON_IsNull(it) ? "null"
+         : cJSON_IsArray(it) ? "an array" : cJSON_IsObject(it) ? "an object" : "a number";
 }
 
-static int read_enum(const cJSON *it, const char *path, const Field *f, int *out, char *err, size_t errlen) {
+/* a string that spells a non-finite number: NaN, Inf, Infinity with an optional sign */
+static int spells_nonfinite(const char *s) {
+  static const char *const words[] = {"nan", "inf", "infinity"};
+  if (*s == '+' || *s == '-') s++;
+  for (int w = 0; w < 3; w++) {
+    size_t n = strlen(words[w]), i = 0;
+    while (i < n && s[i] && (s[i] | 0x20) == words[w][i]) i++;
+    if (i == n && s[n] == '\0') return 1;
+  }
+  return 0;
+}
+
+/* a finite number */
+static int read_num(const cJSON *it, const char *path, double *out, FieldsCtx *ctx, char *err, size_t errlen) {
+  if (!it) return fields_fail(ctx, FERR_BAD, path, err, errlen, "missing (a number)");
+  if (cJSON_IsString(it) && spells_nonfinite(it->valuestring))
+    return fields_fail(ctx, FERR_NOT_FINITE, path, err, errlen, "expected a number (got the string \"%s\": not finite)",
+                       it->valuestring);
+  if (!cJSON_IsNumber(it)) return fields_fail(ctx, FERR_BAD, path, err, errlen, "expected a number (got %s)", type_name(it));
+  if (!isfinite(it->valuedouble)) return fields_fail(ctx, FERR_NOT_FINITE, path, err, errlen, "not a finite number");
+  *out = it->valuedouble;
+  return 0;
+}
+
+static void range_of(const Field *f, const FieldsCtx *ctx, double *lo, double *hi) {
+  *lo = f->lo, *hi = f->hi;
+  if (f->range && ctx->range) *lo = ctx->range[f->range - 1][0], *hi = ctx->range[f->range - 1][1];
+}
+
+/* v within f's range, else "PATH: must be in [lo, hi] UNIT (got v)" ("every number must be" for
+ * an item of a vector named by the vector's path, as the sanity bounds do) */
+static int check_range(const Field *f, const char *path, double v, int item, FieldsCtx *ctx, char *err, size_t errlen) {
+  int gt = (f->flags & FIELD_GT) != 0;
+  double lo, hi;
+  range_of(f, ctx, &lo, &hi);
+  if (!has_range(f) || ((gt ? v > lo : v >= lo) && v <= hi)) return 0;
+  const char *sp = f->unit ? " " : "", *u = f->unit ? f->unit : "", *what = item ? "every number must be" : "must be";
+  if (isinf(hi))
+    return fields_fail(ctx, FERR_RANGE, path, err, errlen, "%s %s %g%s%s (got %s)", what, gt ? ">" : ">=", lo, sp, u, sim_num(v).s);
+  return fields_fail(ctx, FERR_RANGE, path, err, errlen, "%s in %c%g, %g]%s%s (got %s)", what, gt ? '(' : '[', lo, hi, sp, u,
+                     sim_num(v).s);
+}
+
+/* an integral number in [lo, hi] */
+static int read_int(const cJSON *it, const char *path, const Field *f, double *out, FieldsCtx *ctx, char *err, size_t errlen) {
+  double v, lo, hi;
+  range_of(f, ctx, &lo, &hi);
+  if (read_num(it, path, &v, ctx, err, errlen)) return -1;
+  if (v != floor(v) || v < lo || v > hi)
+    return fields_fail(ctx, v != floor(v) ? FERR_BAD : FERR_RANGE, path, err, errlen, "expected an integer in [%.0f, %.0f] (got %s)",
+                       lo, hi, sim_num(v).s);
+  *out = v;
+  return 0;
+}
+
+/* the index of the string it in names */
+static int read_name(const cJSON *it, const char *path, const char *const *names, int *out, FieldsCtx *ctx, char *err,
+                     size_t errlen) {
   char want[256] = "";
   size_t len = 0;
-  int n = 0;
-  while (f->names[n]) n++;
+  int n = fields_n_names(names);
   for (int k = 0; k < n; k++)
     len += (size_t)snprintf(want + len, len < sizeof want ? sizeof want - len : 0, "%s\"%s\"",
-                            k == 0 ? "" : k == n - 1 ? " or " : ", ", f->names[k]);
-  if (!cJSON_IsString(it)) return codec_errorf(err, errlen, "%s: expected %s", path, want);
+                            k == 0 ? "" : k == n - 1 ? " or " : ", ", names[k]);
+  if (!it) return fields_fail(ctx, FERR_BAD, path, err, errlen, "missing (expected %s)", want);
+  if (!cJSON_IsString(it)) return fields_fail(ctx, FERR_BAD, path, err, errlen, "expected %s", want);
   for (int k = 0; k < n; k++)
-    if (strcmp(it->valuestring, f->names[k]) == 0) return *out = k, 0;
-  return codec_errorf(err, errlen, "%s: expected %s (got '%.32s')", path, want, it->valuestring);
+    if (strcmp(it->valuestring, names[k]) == 0) return *out = k, 0;
+  return fields_fail(ctx, FERR_RANGE, path, err, errlen, "expected %s (got '%.32s')", want, it->valuestring);
+}
+
+/* a list of distinct names: a bit mask */
+static int read_flags(const cJSON *it, const char *path, const Field *f, unsigned *out, FieldsCtx *ctx, char *err,
+                      size_t errlen) {
+  char p[256];
+  int k = 0, bit;
+  if (!cJSON_IsArray(it)) return fields_fail(ctx, FERR_BAD, path, err, errlen, "expected an array of names");
+  *out = 0;
+  for (const cJSON *c = it->child; c; c = c->next, k++) {
+    codec_errorf(p, sizeof p, "%s[%d]", path, k);
+    if (read_name(c, p, f->names, &bit, ctx, err, errlen)) return -1;
+    if (*out & (1u << bit)) return fields_fail(ctx, FERR_BAD, p, err, errlen, "\"%s\" given twice", f->names[bit]);
+    *out |= 1u << bit;
+  }
+  return 0;
+}
+
+/* n (or n2) finite numbers, each in range; an item's error names the item with ctx->items */
+static int read_vec(const cJSON *it, const char *path, const Field *f, void *s, FieldsCtx *ctx, char *err, size_t errlen) {
+  int n = vec_n(f, ctx), got = cJSON_IsArray(it) ? cJSON_GetArraySize(it) : -1, k = 0;
+  char want[64], p[256];
+  if (f->n2) snprintf(want, sizeof want, "an array of %d or %d numbers", n, f->n2);
+  else snprintf(want, sizeof want, "an array of %d numbers", n);
+  if (!it) return fields_fail(ctx, FERR_BAD, path, err, errlen, "missing (%s)", want);
+  if (got < 0) return fields_fail(ctx, FERR_BAD, path, err, errlen, "expected %s (got %s)", want, type_name(it));
+  if (got != n && !(f->n2 && got == f->n2))
+    return fields_fail(ctx, FERR_BAD, path, err, errlen, "expected %s (got %d element%s)", want, got, got == 1 ? "" : "s");
+  double v[64];
+  for (const cJSON *c = it->child; c && k < 64; c = c->next, k++) {
+    codec_errorf(p, sizeof p, "%s[%d]", path, k);
+    const char *at = ctx->items ? p : path;
+    if (read_num(c, ctx->items ? p : path, &v[k], ctx, err, errlen) || check_range(f, at, v[k], !ctx->items, ctx, err, errlen))
+      return -1;
+  }
+  memcpy(slot_of(s, f), v, sizeof v[0] * (size_t)got);
+  if (f->n2) *count_of(s, f) = got;
+  return 0;
+}
+
+/* obj's keys are t's (and, with a variant, the variant's), each once */
+static int check_keys(const cJSON *obj, const char *path, const FieldTable *t, const FieldTable *v, FieldsCtx *ctx, char *err,
+                      size_t errlen) {
+  if (!cJSON_IsObject(obj))
+    return fields_fail(ctx, FERR_BAD, path, err, errlen, "expected an object (got %s)", obj ? type_name(obj) : "nothing");
+  for (const cJSON *c = obj->child; c; c = c->next) {
+    char p[256];
+    int known = 0;
+    if (path[0]) codec_errorf(p, sizeof p, "%s.%s", path, c->string);
+    else codec_errorf(p, sizeof p, "%s", c->string);
+    for (int i = 0; i < t->n && !known; i++) known = strcmp(c->string, t->f[i].key) == 0;
+    for (int i = 0; v && i < v->n && !known; i++) known = strcmp(c->string, v->f[i].key) == 0;
+    if (!known) return fields_fail(ctx, FERR_UNKNOWN, p, err, errlen, "unknown key");
+    for (const cJSON *d = obj->child; d != c; d = d->next)
+      if (strcmp(d->string, c->string) == 0) return fields_fail(ctx, FERR_BAD, p, err, errlen, "duplicate key");
+  }
+  return 0;
 }
 
 /* a list [item, ...] or a map {KEY: item, ...} of f->sub structs; a map's keys are kept in the items */
@@ -61,23 +190,23 @@ static int read_items(const cJSON *it, const char *path, const Field *f, void *s
                       size_t errlen) {
   int map = f->type == FT_MAP, n = cJSON_GetArraySize(it), k = 0;
   if (map ? !cJSON_IsObject(it) : !cJSON_IsArray(it))
-    return codec_errorf(err, errlen, "%s: expected %s", path, map ? "an object" : "a list");
-  if (n > f->n) return codec_errorf(err, errlen, "%s: at most %d (got %d)", path, f->n, n);
-  if (n < (int)f->lo) return codec_errorf(err, errlen, "%s: need at least %d (got %d)", path, (int)f->lo, n);
+    return fields_fail(ctx, FERR_BAD, path, err, errlen, "expected %s", map ? "an object" : "a list");
+  if (n > f->n) return fields_fail(ctx, FERR_RANGE, path, err, errlen, "at most %d (got %d)", f->n, n);
+  if (n < (int)f->lo) return fields_fail(ctx, FERR_RANGE, path, err, errlen, "need at least %d (got %d)", (int)f->lo, n);
   for (const cJSON *c = it->child; c; c = c->next, k++) {
     char p[256];
     char *item = (char *)slot_of(s, f) + (size_t)k * f->sub->size;
     if (!map) codec_errorf(p, sizeof p, "%s[%d]", path, k);   /* a path, truncated if ever that long */
     else if (strlen(c->string) >= (size_t)f->key_n)
-      return codec_errorf(err, errlen, "%s: a key longer than %d characters", path, f->key_n - 1);
+      return fields_fail(ctx, FERR_BAD, path, err, errlen, "a key longer than %d characters", f->key_n - 1);
     if (map) {
       codec_errorf(p, sizeof p, "%s[\"%s\"]", path, c->string);
       for (const cJSON *d = it->child; d != c; d = d->next)
-        if (strcmp(d->string, c->string) == 0) return codec_errorf(err, errlen, "%s: given twice", p);
+        if (strcmp(d->string, c->string) == 0) return fields_fail(ctx, FERR_BAD, p, err, errlen, "given twice");
       memcpy(item + f->key_off, c->string, strlen(c->string) + 1);
     }
     if (fields_read(c, p, f->sub, item, ctx, err, errlen)) return -1;
-    *(int *)((char *)s + f->count_off) = k + 1;   /* the items read so far resolve (names of bodies) */
+    *count_of(s, f) = k + 1;   /* the items read so far resolve (names of bodies) */
   }
   return 0;
 }
@@ -86,35 +215,35 @@ static int read_field(const cJSON *it, const char *path, const Field *f, void *s
                       size_t errlen) {
   void *p = slot_of(s, f);
   if (f->type == FT_HOOK) return f->hook->read(it, path, p, ctx, err, errlen);
-  if (!it) return (f->flags & FIELD_REQ) ? codec_errorf(err, errlen, "%s: missing", path) : 0;
-  if ((f->flags & FIELD_DIM3) && ctx->dim != 3) return codec_errorf(err, errlen, "%s: only for dim 3", path);
+  if (!it) return (f->flags & FIELD_REQ) ? fields_fail(ctx, FERR_BAD, path, err, errlen, "missing") : 0;
+  if ((f->flags & FIELD_DIM3) && ctx->dim != 3) return fields_fail(ctx, FERR_BAD, path, err, errlen, "only for dim 3");
+  double v = 0;
   switch (f->type) {
   case FT_NUM:
-    if (codec_read_number(it, path, p, err, errlen)) return -1;
-    return check_range(f, path, *(double *)p, 0, err, errlen);
-  case FT_INT: {
-    long v;
-    if (codec_read_long(it, path, (long)f->lo, (long)f->hi, &v, err, errlen)) return -1;
-    if (f->n == 8) *(int64_t *)p = v;
+    if (read_num(it, path, p, ctx, err, errlen)) return -1;
+    return check_range(f, path, *(double *)p, 0, ctx, err, errlen);
+  case FT_INT:
+    if (read_int(it, path, f, &v, ctx, err, errlen)) return -1;
+    if (f->n == 8) *(int64_t *)p = (int64_t)v;
     else *(int *)p = (int)v;
     if (strcmp(f->key, "dim") == 0) ctx->dim = (int)v;
     return 0;
-  }
   case FT_STR: {
-    if (!cJSON_IsString(it)) return codec_errorf(err, errlen, "%s: expected a string", path);
+    if (!cJSON_IsString(it)) return fields_fail(ctx, FERR_BAD, path, err, errlen, "expected a string");
     size_t len = strlen(it->valuestring);
-    if (len == 0 || len >= (size_t)f->n) return codec_errorf(err, errlen, "%s: expected 1 to %d characters", path, f->n - 1);
+    if (len == 0 || len >= (size_t)f->n)
+      return fields_fail(ctx, FERR_RANGE, path, err, errlen, "expected 1 to %d characters", f->n - 1);
     memcpy(p, it->valuestring, len + 1);
     return 0;
   }
-  case FT_ENUM: return read_enum(it, path, f, p, err, errlen);
-  case FT_VEC: {
-    int n = vec_n(f, ctx);
-    if (codec_read_numbers(it, path, p, n, err, errlen)) return -1;
-    for (int k = 0; k < n; k++)
-      if (check_range(f, path, ((double *)p)[k], 1, err, errlen)) return -1;
+  case FT_ENUM: {
+    int k;
+    if (read_name(it, path, f->names, &k, ctx, err, errlen)) return -1;
+    *(int *)p = f->values ? f->values[k] : k;
     return 0;
   }
+  case FT_FLAGS: return read_flags(it, path, f, p, ctx, err, errlen);
+  case FT_VEC: return read_vec(it, path, f, s, ctx, err, errlen);
   case FT_OBJ: return fields_read(it, path, f->sub, p, ctx, err, errlen);
   case FT_LIST:
   case FT_MAP: return read_items(it, path, f, s, ctx, err, errlen);
@@ -123,27 +252,71 @@ static int read_field(const cJSON *it, const char *path, const Field *f, void *s
   return 0;
 }
 
+static void join(char *p, size_t cap, const char *path, const char *key) {
+  if (path[0]) codec_errorf(p, cap, "%s.%s", path, key);
+  else snprintf(p, cap, "%s", key);
+}
+
+/* every field of t from obj (an alias after the field it names) */
+static int read_fields(const cJSON *obj, const char *path, const FieldTable *t, void *s, FieldsCtx *ctx, char *err,
+                       size_t errlen) {
+  for (int i = 0; i < t->n; i++) {
+    const Field *f = &t->f[i];
+    const cJSON *it = cJSON_GetObjectItemCaseSensitive(obj, f->key);
+    char p[256];
+    join(p, sizeof p, path, f->key);
+    if ((f->flags & FIELD_ALIAS) && it && cJSON_GetObjectItemCaseSensitive(obj, f[-1].key))
+      return fields_fail(ctx, FERR_BAD, p, err, errlen, "given twice, as %s and %s (one is enough)", f[-1].key, f->key);
+    if ((f->flags & FIELD_ALIAS) && !it) continue;
+    if (f->variants) continue;   /* read first */
+    if (read_field(it, p, f, s, ctx, err, errlen)) return -1;
+  }
+  return 0;
+}
+
+const Field *fields_tag(const FieldTable *t) {
+  for (int i = 0; i < t->n; i++)
+    if (t->f[i].variants) return &t->f[i];
+  return NULL;
+}
+
+/* the index of the name the tag field holds (its value, mapped back) */
+static int tag_index(const Field *f, const void *s) {
+  int v = *(const int *)cslot_of(s, f), n = fields_n_names(f->names);
+  for (int k = 0; f->values && k < n; k++)
+    if (f->values[k] == v) return k;
+  return f->values ? 0 : v;
+}
+
 int fields_read(const cJSON *obj, const char *path, const FieldTable *t, void *s, FieldsCtx *ctx, char *err,
                 size_t errlen) {
-  const char *keys[MAX_KEYS + 1];
-  for (int i = 0; i < t->n && i < MAX_KEYS; i++) keys[i] = t->f[i].key;
-  keys[t->n < MAX_KEYS ? t->n : MAX_KEYS] = NULL;
-  if (codec_check_keys(obj, path, keys, err, errlen)) return -1;
-  fields_defaults(t, s);
+  const FieldTable *v = NULL;
+  const Field *tf = fields_tag(t);
+  int tag = 0;
   if (!ctx->root) ctx->root = s;
-  for (int i = 0; i < t->n; i++) {
+  if (tf && cJSON_IsObject(obj)) {   /* the discriminator first: it says which keys belong */
     char p[256];
-    if (path[0]) codec_errorf(p, sizeof p, "%s.%s", path, t->f[i].key);
-    else snprintf(p, sizeof p, "%s", t->f[i].key);
-    if (read_field(cJSON_GetObjectItemCaseSensitive(obj, t->f[i].key), p, &t->f[i], s, ctx, err, errlen)) return -1;
+    join(p, sizeof p, path, tf->key);
+    if (read_field(cJSON_GetObjectItemCaseSensitive(obj, tf->key), p, tf, s, ctx, err, errlen)) return -1;
+    tag = *(int *)slot_of(s, tf);
+    v = tf->variants[tag_index(tf, s)];
   }
+  if (check_keys(obj, path, t, v, ctx, err, errlen)) return -1;
+  fields_defaults(t, s);
+  if (v) {
+    fields_defaults(v, s);
+    *(int *)slot_of(s, tf) = tag;
+  }
+  if (read_fields(obj, path, t, s, ctx, err, errlen)) return -1;
+  if (v && (read_fields(obj, path, v, s, ctx, err, errlen) || (v->check && v->check(obj, path, s, ctx, err, errlen))))
+    return -1;
   return t->check ? t->check(obj, path, s, ctx, err, errlen) : 0;
 }
 
 /* "description" and the like: a string, not kept (the writer leaves it out) */
 static int text_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
-  (void)slot, (void)ctx;
-  return it && !cJSON_IsString(it) ? codec_errorf(err, errlen, "%s: expected a string", path) : 0;
+  (void)slot;
+  return it && !cJSON_IsString(it) ? fields_fail(ctx, FERR_BAD, path, err, errlen, "expected a string") : 0;
 }
 const FieldHook fields_text_hook = {text_read, NULL, "{\"type\": \"string\"}"};
 
@@ -162,7 +335,8 @@ static int at_defaults(const FieldTable *t, const void *s) {
     const Field *f = &t->f[i];
     const void *p = cslot_of(s, f);
     if (f->type == FT_NUM && !(*(const double *)p == f->def)) return 0;
-    if ((f->type == FT_ENUM || (f->type == FT_INT && f->n != 8)) && *(const int *)p != (int)f->def) return 0;
+    if (f->type == FT_ENUM && tag_index(f, s) != (int)f->def) return 0;
+    if (f->type == FT_INT && f->n != 8 && *(const int *)p != (int)f->def) return 0;
     if (f->type != FT_NUM && f->type != FT_ENUM && f->type != FT_INT) return 0;
   }
   return 1;
@@ -174,8 +348,17 @@ static cJSON *write_field(const Field *f, const void *s, FieldsCtx *ctx) {
   case FT_NUM: return cJSON_CreateNumber(*(const double *)p);
   case FT_INT: return cJSON_CreateNumber(f->n == 8 ? (double)*(const int64_t *)p : *(const int *)p);
   case FT_STR: return cJSON_CreateString(p);
-  case FT_ENUM: return cJSON_CreateString(f->names[*(const int *)p]);
-  case FT_VEC: return cJSON_CreateDoubleArray(p, vec_n(f, ctx));
+  case FT_ENUM: return cJSON_CreateString(f->names[tag_index(f, s)]);
+  case FT_FLAGS: {
+    cJSON *a = cJSON_CreateArray();
+    for (int k = 0; a && f->names[k]; k++)
+      if ((*(const unsigned *)p & (1u << k)) && !cJSON_AddItemToArray(a, cJSON_CreateString(f->names[k]))) {
+        cJSON_Delete(a);
+        return NULL;
+      }
+    return a;
+  }
+  case FT_VEC: return cJSON_CreateDoubleArray(p, f->n2 ? ccount_of(s, f) : vec_n(f, ctx));
   case FT_OBJ: return fields_write(f->sub, p, ctx);
   case FT_LIST: {
     cJSON *a = cJSON_CreateArray();
@@ -207,12 +390,14 @@ static cJSON *write_field(const Field *f, const void *s, FieldsCtx *ctx) {
 static int omitted(const FieldTable *t, const Field *f, const void *s, const FieldsCtx *ctx) {
   const void *p = cslot_of(s, f);
   if ((f->flags & FIELD_DIM3) && ctx->dim != 3) return 1;
-  if (f->hook == &fields_text_hook) return 1;
+  if ((f->type == FT_HOOK && !f->hook->write) || (f->flags & FIELD_ALIAS)) return 1;
   if (t->omit && t->omit(s, f, ctx)) return 1;
   double v = f->type == FT_NUM                 ? *(const double *)p
              : f->type == FT_INT && f->n == 8 ? (double)*(const int64_t *)p
-             : (f->type == FT_INT || f->type == FT_ENUM) ? *(const int *)p
-                                                          : NAN;
+             : f->type == FT_INT              ? *(const int *)p
+             : f->type == FT_ENUM             ? tag_index(f, s)
+             : f->type == FT_FLAGS            ? *(const unsigned *)p
+                                              : NAN;
   if ((f->flags & FIELD_DEF) && !(f->flags & FIELD_KEEP) && v == f->def) return 1;
   if (!(f->flags & FIELD_OMIT0)) return 0;
   if (f->type == FT_STR) return ((const char *)p)[0] == '\0';
@@ -220,162 +405,27 @@ static int omitted(const FieldTable *t, const Field *f, const void *s, const Fie
   return v == 0;
 }
 
-cJSON *fields_write(const FieldTable *t, const void *s, FieldsCtx *ctx) {
-  cJSON *o = cJSON_CreateObject();
-  if (!ctx->root) ctx->root = (void *)s;
-  for (int i = 0; o && i < t->n; i++) {
+/* t's fields of s into o; 0 ok, -1 out of memory */
+static int write_fields(cJSON *o, const FieldTable *t, const void *s, FieldsCtx *ctx) {
+  for (int i = 0; i < t->n; i++) {
     if (omitted(t, &t->f[i], s, ctx)) continue;
     cJSON *v = write_field(&t->f[i], s, ctx);
     if (!v || !cJSON_AddItemToObject(o, t->f[i].key, v)) {
       cJSON_Delete(v);
-      cJSON_Delete(o);
-      return NULL;
+      return -1;
     }
   }
-  return o;
+  return 0;
 }
 
-/* ---- the JSON Schema ------------------------------------------------------------------- */
-
-/* x as the shortest decimal that reads back exactly (cJSON's own printer may drop the last
- * digit of a large integer such as 2^53 - 1) */
-static void add_num(cJSON *o, const char *key, double x) {
-  char buf[40];
-  for (int digits = 15; digits <= 17; digits++) {
-    snprintf(buf, sizeof buf, "%.*g", digits, x);
-    if (strtod(buf, NULL) == x) break;
-  }
-  cJSON_AddRawToObject(o, key, buf);
-}
-
-static void add_range(cJSON *o, const Field *f, int integer) {
-  if (!has_range(f)) return;
-  if (isfinite(f->lo)) add_num(o, (f->flags & FIELD_GT) && !integer ? "exclusiveMinimum" : "minimum", f->lo);
-  if (isfinite(f->hi)) add_num(o, "maximum", f->hi);
-}
-
-static cJSON *number_schema(const Field *f, const char *type) {
+cJSON *fields_write(const FieldTable *t, const void *s, FieldsCtx *ctx) {
   cJSON *o = cJSON_CreateObject();
-  cJSON_AddStringToObject(o, "type", type);
-  add_range(o, f, type[0] == 'i');
-  return o;
-}
-
-static cJSON *field_schema(const Field *f) {
-  cJSON *o = NULL;
-  switch (f->type) {
-  case FT_NUM:
-  case FT_INT:
-    o = number_schema(f, f->type == FT_NUM ? "number" : "integer");
-    if (f->flags & FIELD_DEF) add_num(o, "default", f->def);
-    break;
-  case FT_STR:
-    o = cJSON_CreateObject();
-    cJSON_AddStringToObject(o, "type", "string");
-    cJSON_AddNumberToObject(o, "minLength", 1);
-    cJSON_AddNumberToObject(o, "maxLength", f->n - 1);
-    break;
-  case FT_ENUM: {
-    int n = 0;
-    while (f->names[n]) n++;
-    o = cJSON_CreateObject();
-    cJSON_AddItemToObject(o, "enum", cJSON_CreateStringArray(f->names, n));
-    if (f->flags & FIELD_DEF) cJSON_AddStringToObject(o, "default", f->names[(int)f->def]);
-    break;
-  }
-  case FT_VEC:
-    o = cJSON_CreateObject();
-    cJSON_AddStringToObject(o, "type", "array");
-    cJSON_AddNumberToObject(o, "minItems", f->n == FIELD_DIM ? 2 : f->n);
-    cJSON_AddNumberToObject(o, "maxItems", f->n == FIELD_DIM ? 3 : f->n);
-    cJSON_AddItemToObject(o, "items", number_schema(f, "number"));
-    break;
-  case FT_OBJ: o = fields_schema(f->sub); break;
-  case FT_LIST:
-    o = cJSON_CreateObject();
-    cJSON_AddStringToObject(o, "type", "array");
-    if (f->lo > 0) cJSON_AddNumberToObject(o, "minItems", f->lo);
-    cJSON_AddNumberToObject(o, "maxItems", f->n);
-    cJSON_AddItemToObject(o, "items", fields_schema(f->sub));
-    break;
-  case FT_MAP:
-    o = cJSON_CreateObject();
-    cJSON_AddStringToObject(o, "type", "object");
-    if (f->lo > 0) cJSON_AddNumberToObject(o, "minProperties", f->lo);
-    cJSON_AddNumberToObject(o, "maxProperties", f->n);
-    if (f->key_schema) cJSON_AddItemToObject(o, "propertyNames", cJSON_Parse(f->key_schema));
-    cJSON_AddItemToObject(o, "additionalProperties", fields_schema(f->sub));
-    break;
-  case FT_HOOK: o = cJSON_Parse(f->hook->schema); break;
-  }
-  if (o && f->doc) {
-    cJSON_DeleteItemFromObjectCaseSensitive(o, "description");
-    cJSON_AddStringToObject(o, "description", f->doc);
+  const Field *tf = fields_tag(t);
+  const FieldTable *v = tf ? tf->variants[tag_index(tf, s)] : NULL;
+  if (!ctx->root) ctx->root = (void *)s;
+  if (o && (write_fields(o, t, s, ctx) || (v && write_fields(o, v, s, ctx)))) {
+    cJSON_Delete(o);
+    return NULL;
   }
   return o;
-}
-
-cJSON *fields_schema(const FieldTable *t) {
-  cJSON *o = cJSON_CreateObject(), *req = cJSON_CreateArray(), *props = cJSON_CreateObject();
-  if (t->doc) cJSON_AddStringToObject(o, "description", t->doc);
-  cJSON_AddStringToObject(o, "type", "object");
-  cJSON_AddFalseToObject(o, "additionalProperties");
-  for (int i = 0; i < t->n; i++) {
-    if (t->f[i].flags & FIELD_REQ) cJSON_AddItemToArray(req, cJSON_CreateString(t->f[i].key));
-    cJSON_AddItemToObject(props, t->f[i].key, field_schema(&t->f[i]));
-  }
-  if (cJSON_GetArraySize(req) > 0) cJSON_AddItemToObject(o, "required", req);
-  else cJSON_Delete(req);
-  cJSON_AddItemToObject(o, "properties", props);
-  cJSON *extra = t->schema_extra ? cJSON_Parse(t->schema_extra) : NULL;
-  for (cJSON *c = extra ? extra->child : NULL; c; c = extra->child)
-    cJSON_AddItemToObject(o, c->string, cJSON_DetachItemViaPointer(extra, c));
-  cJSON_Delete(extra);
-  return o;
-}
-
-cJSON *fields_document_schema(const FieldTable *t, const char *id, const char *title) {
-  cJSON *o = cJSON_CreateObject(), *body = fields_schema(t);
-  cJSON_AddStringToObject(o, "$schema", "http://json-schema.org/draft-07/schema#");
-  cJSON_AddStringToObject(o, "$id", id);
-  cJSON_AddStringToObject(o, "title", title);
-  for (cJSON *c = body ? body->child : NULL; c; c = body->child)
-    cJSON_AddItemToObject(o, c->string, cJSON_DetachItemViaPointer(body, c));
-  cJSON_Delete(body);
-  return o;
-}
-
-static int by_key(const void *a, const void *b) {
-  return strcmp((*(cJSON *const *)a)->string, (*(cJSON *const *)b)->string);
-}
-
-/* sort every object's members by key, in place */
-static void sort_keys(cJSON *o) {
-  int n = 0, k = 0;
-  for (cJSON *c = o->child; c; c = c->next) {
-    sort_keys(c);
-    n++;
-  }
-  if (!cJSON_IsObject(o) || n < 2) return;
-  cJSON **v = malloc(sizeof *v * (size_t)n);
-  if (!v) return;
-  for (cJSON *c = o->child; c; c = c->next) v[k++] = c;
-  qsort(v, (size_t)n, sizeof *v, by_key);
-  for (k = 0; k < n; k++) {
-    v[k]->prev = k ? v[k - 1] : v[n - 1];   /* cJSON: the head's prev is the tail */
-    v[k]->next = k + 1 < n ? v[k + 1] : NULL;
-  }
-  o->child = v[0];
-  free(v);
-}
-
-char *fields_canonical(const cJSON *obj) {
-  char *text = cJSON_PrintUnformatted(obj);   /* printed and read again: raw numbers become numbers */
-  cJSON *d = text ? cJSON_Parse(text) : NULL;
-  free(text);
-  if (!d) return NULL;
-  sort_keys(d);
-  char *s = cJSON_PrintUnformatted(d);
-  cJSON_Delete(d);
-  return s;
 }

@@ -20,6 +20,7 @@ typedef enum FieldType {
   FT_OBJ,     /* a struct described by sub */
   FT_LIST,    /* sub structs of size sub->size; the int count at count_off; n at most, lo at least */
   FT_MAP,     /* an object {KEY: sub object}: as FT_LIST, each item's KEY in its char[key_n] at key_off */
+  FT_FLAGS,   /* unsigned: a bit mask from a list of names (bit k: names[k]), each at most once; def when absent */
   FT_HOOK,    /* read, written and described by hook (what the table cannot say) */
 } FieldType;
 
@@ -29,12 +30,27 @@ typedef enum FieldType {
 #define FIELD_OMIT0 8u  /* not written when zero (an empty string; a struct all zero or at its defaults): "absent" */
 #define FIELD_DIM3 16u  /* only in a dim-3 document */
 #define FIELD_KEEP 32u  /* with FIELD_DEF: written even when equal to the default */
+#define FIELD_ALIAS 64u /* another key of the field before it: read into the same slot, never written; not both */
 #define FIELD_DIM (-1)  /* FT_VEC: as many numbers as the document's dim */
+
+/* What kind of refusal an error is (the protocol's codes: command.h maps them). */
+typedef enum FieldsErr {
+  FERR_NONE,        /* no error, or a hook's own message without a kind */
+  FERR_BAD,         /* missing, the wrong type or shape, given twice: bad_field */
+  FERR_UNKNOWN,     /* a key the table does not declare: unknown_field */
+  FERR_NOT_FINITE,  /* NaN, an infinity or a number too large for a double: not_finite */
+  FERR_RANGE,       /* outside its range, a name not in the list, too many or too few items: out_of_range */
+} FieldsErr;
 
 typedef struct FieldsCtx {
   int dim;              /* set by the field named "dim" when a table has one (2 or 3) */
   void *root;           /* the outermost struct being read or written (for names that resolve) */
   void *user;           /* what a document's hooks share (a folder, a parsed scenario) */
+  int items;            /* 1: an FT_VEC item's error names the item ("kp[1]"), else the vector ("kp") */
+  const double (*range)[2];   /* the [lo, hi] of a field with .range = k is range[k - 1] (limits known
+                                 at read time; the table's lo, hi are their documented defaults) */
+  FieldsErr code;       /* with an error: its kind (fields_fail) */
+  char field[128];      /* with an error: the path it names */
 } FieldsCtx;
 
 typedef struct Field Field;
@@ -63,13 +79,20 @@ struct Field {
   FieldType type;
   size_t off;                     /* offsetof the slot */
   int n;                          /* FT_VEC numbers, FT_STR bytes, FT_LIST most items */
+  int n2;                         /* FT_VEC: n or n2 numbers (n2 > n, the slot holds n2), how many
+                                     were given in the int at count_off; 0: n */
   unsigned flags;
   double lo, hi;                  /* FT_NUM, FT_INT, FT_VEC items; FT_LIST least items (lo) */
   double def;                     /* FT_NUM, FT_INT, FT_ENUM (index) and every FT_VEC item */
   const double *defv;             /* FT_VEC: the default of each item instead, or NULL */
-  const char *const *names;       /* FT_ENUM, NULL-terminated */
+  const char *const *names;       /* FT_ENUM, FT_FLAGS, NULL-terminated */
+  const int *values;              /* FT_ENUM: the value stored for each name; NULL: its index */
+  int range;                      /* k > 0: the range is ctx->range[k - 1] (FieldsCtx) */
   const FieldTable *sub;          /* FT_OBJ, FT_LIST */
-  size_t count_off;               /* FT_LIST, FT_MAP: offsetof the int count */
+  /* FT_ENUM: a oneOf by this discriminator (at most one such field per table): it is read first,
+   * and the object's other keys are the table's and those of variants[index of its name] */
+  const FieldTable *const *variants;
+  size_t count_off;               /* FT_LIST, FT_MAP, FT_VEC with n2: offsetof the int count */
   size_t key_off;                 /* FT_MAP: offsetof the item's key (char[key_n]) in the item */
   int key_n;
   const char *key_schema;         /* FT_MAP: JSON text of "propertyNames", or NULL */
@@ -83,6 +106,14 @@ struct Field {
 /* A string that is checked and dropped ("description"): never written. */
 extern const FieldHook fields_text_hook;
 
+/* Fill err with "path: text" and ctx->code, ctx->field with its kind and path; returns -1
+ * (for hooks and checks: `return fields_fail(ctx, FERR_RANGE, path, err, errlen, ...)`). */
+int fields_fail(FieldsCtx *ctx, FieldsErr code, const char *path, char *err, size_t errlen, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 6, 7)))
+#endif
+    ;
+
 /* Set every field of s the table declares to its default (zero where none); what it does not
  * declare is left as it is (a reader starts from a zeroed struct). */
 void fields_defaults(const FieldTable *t, void *s);
@@ -93,6 +124,10 @@ int fields_read(const cJSON *obj, const char *path, const FieldTable *t, void *s
                 size_t errlen);
 /* s as an object, every field in table order (less the omitted ones). NULL if out of memory. */
 cJSON *fields_write(const FieldTable *t, const void *s, FieldsCtx *ctx);
+/* The number of names of a NULL-terminated list; t's discriminator (the FT_ENUM field with
+ * variants), or NULL. */
+int fields_n_names(const char *const *names);
+const Field *fields_tag(const FieldTable *t);
 /* The JSON Schema of t (an object schema; the caller adds $schema, $id and title). NULL if out
  * of memory. */
 cJSON *fields_schema(const FieldTable *t);

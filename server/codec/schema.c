@@ -1,16 +1,35 @@
 /* The list of documents declared in field tables, and their schemas (codec/schema.h). */
 #include "codec/schema.h"
+#include "codec/command_internal.h"
 
 #include <string.h>
 
 static const CodecSchema schemas[] = {
-  {"robot", "docs/robot.schema.json", "https://mmsim/docs/robot.schema.json", "mmsim robot file", &codec_robot_table},
+  {"robot", "docs/robot.schema.json", "https://mmsim/docs/robot.schema.json", "mmsim robot file", &codec_robot_table, 0},
   {"workspace", "docs/workspace.schema.json", "https://mmsim.example/docs/workspace.schema.json",
-   "mmsim workspace spec (docs/workspace.md)", &codec_workspace_table},
+   "mmsim workspace spec (docs/workspace.md)", &codec_workspace_table, 0},
   {"tune", "docs/tune.schema.json", "https://mmsim.example/docs/tune.schema.json", "mmsim tune spec (docs/tune.md)",
-   &codec_tune_table},
+   &codec_tune_table, 0},
   {"sweep", "docs/sweep.schema.json", "https://mmsim.example/docs/sweep.schema.json", "mmsim sweep spec (docs/sweep.md)",
-   &codec_sweep_table},
+   &codec_sweep_table, 0},
+#define CMD(t, name, title) {name, "protocol/schema/" name ".json", "https://mmsim.example/protocol/mmsim.v1/schema/" name ".json", \
+                             name ": " title, NULL, 1 + (t)}
+  CMD(CMD_SUBSCRIBE, "subscribe", "set this client's frame rate and fields"),
+  CMD(CMD_SET_GAINS, "set_gains", "PD gains of one stage or body (SI per radian)"),
+  CMD(CMD_DISTURBANCE, "disturbance", "add a force/torque (a wrench) on a body, or a wind"),
+  CMD(CMD_CLEAR_DISTURBANCES, "clear_disturbances", "remove every disturbance"),
+  CMD(CMD_PAUSE, "pause", "stop the clock"),
+  CMD(CMD_RESUME, "resume", "restart the clock"),
+  CMD(CMD_RESET, "reset", "back to the scenario's initial state"),
+  CMD(CMD_STEP, "step", "advance while paused"),
+  CMD(CMD_SET_TIME_SCALE, "set_time_scale", "simulation seconds per wall second"),
+  CMD(CMD_SET_RESOLVER, "set_resolver", "redundancy resolution"),
+  CMD(CMD_GET_STATE, "get_state", "ask for the latest state"),
+  CMD(CMD_PING, "ping", "round-trip check"),
+  CMD(CMD_AUTH, "auth", "present the access token (mmsim serve --token)"),
+  CMD(CMD_LEAVE_ROOM, "leave_room", "back to main (a new hello follows the ack)"),
+  CMD(CMD_LIST_ROOMS, "list_rooms", "the rooms of the server (reply: rooms)"),
+  CMD(CMD_GET_SCENARIO, "get_scenario", "the room's scenario as it runs now (reply: scenario)"),
 };
 
 const CodecSchema *codec_schemas(int *n) {
@@ -18,8 +37,24 @@ const CodecSchema *codec_schemas(int *n) {
   return schemas;
 }
 
+/* a message's "type" is the one name: {"const": NAME} in every object (each of a oneOf) */
+static void type_const(cJSON *o, const char *name) {
+  cJSON *props = cJSON_GetObjectItemCaseSensitive(o, "properties"), *c = cJSON_CreateObject();
+  if (props && c && cJSON_AddStringToObject(c, "const", name)) cJSON_ReplaceItemInObjectCaseSensitive(props, "type", c);
+  else cJSON_Delete(c);
+  cJSON *one = cJSON_GetObjectItemCaseSensitive(o, "oneOf");
+  for (cJSON *v = one ? one->child : NULL; v; v = v->next) type_const(v, name);
+}
+
 cJSON *codec_schema(const char *name) {
-  for (size_t i = 0; i < sizeof schemas / sizeof schemas[0]; i++)
-    if (strcmp(schemas[i].name, name) == 0) return fields_document_schema(schemas[i].table, schemas[i].id, schemas[i].title);
+  for (size_t i = 0; i < sizeof schemas / sizeof schemas[0]; i++) {
+    const CodecSchema *s = &schemas[i];
+    if (strcmp(s->name, name) != 0) continue;
+    if (!s->command) return fields_document_schema(s->table, s->id, s->title);
+    cJSON *o = fields_document_schema(codec_command_table((CommandType)(s->command - 1)), s->id, s->title);
+    if (o) type_const(o, name);
+    if (o && codec_exact_numbers(o)) cJSON_Delete(o), o = NULL;   /* 2^53 - 1 as written */
+    return o;
+  }
   return NULL;
 }

@@ -16,7 +16,8 @@ typedef struct CodecSchema {
   const char *name;         /* `mmsim schema NAME` */
   const char *file;         /* the shipped file, from the repository's root */
   const char *id, *title;
-  const FieldTable *table;
+  const FieldTable *table;  /* a document's; NULL for a client message */
+  int command;              /* 1 + the CommandType of a client message (codec/command.h); 0 for a document */
 } CodecSchema;
 
 /* Every document with a table, in a fixed order; *n their count. */

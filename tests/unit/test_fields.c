@@ -146,11 +146,98 @@ static void schema_says_what_the_table_says(void **state) {
   cJSON_Delete(p);
 }
 
+/* ---- what the commands need: kinds of refusal, item paths, flags, n or n2 numbers, aliases,
+ * ranges known at read time and a oneOf by a discriminator ----------------------------------- */
+typedef struct Msg {
+  int kind, n_w;
+  unsigned flags;
+  double w[6], rate, a, b;
+} Msg;
+static const char *const kinds[] = {"one", "two", "three", NULL};
+static const int kind_values[] = {10, 20, 30};
+static const char *const flag_names[] = {"x", "y", "z", NULL};
+static const Field one_fields[] = {
+  {.key = "w", .type = FT_VEC, .off = offsetof(Msg, w), .n = 3, .n2 = 6, .count_off = offsetof(Msg, n_w), .flags = FIELD_REQ,
+   .lo = -1, .hi = 1, .range = 1},
+};
+static const Field two_fields[] = {
+  {.key = "a", .type = FT_NUM, .off = offsetof(Msg, a), .flags = FIELD_DEF, .def = 0.5},
+  {.key = "b", .type = FT_NUM, .off = offsetof(Msg, a), .flags = FIELD_ALIAS},
+};
+static const FieldTable one_table = {one_fields, FIELDS_N(one_fields), sizeof(Msg), "kind one", NULL, NULL, NULL};
+static const FieldTable two_table = {two_fields, FIELDS_N(two_fields), sizeof(Msg), NULL, NULL, NULL, NULL};
+static const FieldTable *const msg_variants[] = {&one_table, &two_table, &two_table};
+static const Field msg_fields[] = {
+  {.key = "kind", .type = FT_ENUM, .off = offsetof(Msg, kind), .names = kinds, .values = kind_values, .variants = msg_variants},
+  {.key = "rate", .type = FT_NUM, .off = offsetof(Msg, rate), .flags = FIELD_DEF, .lo = 1, .hi = 10, .def = 5},
+  {.key = "flags", .type = FT_FLAGS, .off = offsetof(Msg, flags), .names = flag_names, .def = 7},
+};
+static const FieldTable msg_table = {msg_fields, FIELDS_N(msg_fields), sizeof(Msg), NULL, NULL, NULL, NULL};
+
+static int read_msg(const char *text, Msg *m, FieldsCtx *ctx, char *err, size_t n) {
+  static const double range[1][2] = {{-2, 2}};
+  cJSON *o = cJSON_Parse(text);
+  *ctx = (FieldsCtx){.items = 1, .range = range};
+  memset(m, 0, sizeof *m);
+  int rc = o ? fields_read(o, "", &msg_table, m, ctx, err, n) : -2;
+  cJSON_Delete(o);
+  return rc;
+}
+
+static void commands_kinds_variants_and_items(void **state) {
+  (void)state;
+  Msg m, back;
+  FieldsCtx ctx;
+  char err[256] = "";
+  if (read_msg("{\"kind\": \"one\", \"w\": [1, 2, -2, 0, 0, 1.5]}", &m, &ctx, err, sizeof err)) fail_msg("%s", err);
+  assert_int_equal(m.kind, 10);                 /* the value of the name */
+  assert_int_equal(m.n_w, 6);
+  assert_true(m.w[5] == 1.5 && m.flags == 7);   /* within the range given at read time; flags default */
+  cJSON *o = fields_write(&msg_table, &m, &ctx);
+  char *s = cJSON_PrintUnformatted(o);
+  assert_string_equal(s, "{\"kind\":\"one\",\"flags\":[\"x\",\"y\",\"z\"],\"w\":[1,2,-2,0,0,1.5]}");
+  cJSON_Delete(o);
+  if (read_msg(s, &back, &ctx, err, sizeof err)) fail_msg("%s", err);
+  free(s);
+  assert_memory_equal(&m, &back, sizeof m);
+  if (read_msg("{\"kind\": \"three\", \"b\": 4, \"flags\": [\"z\", \"x\"]}", &m, &ctx, err, sizeof err)) fail_msg("%s", err);
+  assert_true(m.kind == 30 && m.a == 4 && m.flags == 5);   /* the alias reads into its field */
+  static const struct { const char *text, *want, *field; FieldsErr code; } cases[] = {
+    {"{\"kind\": \"four\"}", "kind: expected \"one\", \"two\" or \"three\" (got 'four')", "kind", FERR_RANGE},
+    {"{\"kind\": 1}", "kind: expected", "kind", FERR_BAD},
+    {"{\"kind\": \"one\", \"w\": [0, 0, 0], \"a\": 1}", "a: unknown key", "a", FERR_UNKNOWN},   /* another variant's key */
+    {"{\"kind\": \"one\", \"w\": [0, 0, 0, 0]}", "w: expected an array of 3 or 6 numbers (got 4 elements)", "w", FERR_BAD},
+    {"{\"kind\": \"one\", \"w\": [0, 3, 0]}", "w[1]: must be in [-2, 2] (got 3)", "w[1]", FERR_RANGE},
+    {"{\"kind\": \"one\", \"w\": [0, 0, \"NaN\"]}", "w[2]: expected a number", "w[2]", FERR_NOT_FINITE},
+    {"{\"kind\": \"one\", \"w\": [0, 0, true]}", "w[2]: expected a number", "w[2]", FERR_BAD},
+    {"{\"kind\": \"two\", \"a\": 1, \"b\": 2}", "b: given twice, as a and b", "b", FERR_BAD},
+    {"{\"kind\": \"two\", \"flags\": [\"x\", \"x\"]}", "flags[1]: \"x\" given twice", "flags[1]", FERR_BAD},
+    {"{\"kind\": \"two\", \"flags\": [\"w\"]}", "flags[0]: expected", "flags[0]", FERR_RANGE},
+    {"{\"kind\": \"two\", \"rate\": 0}", "rate: must be in [1, 10] (got 0)", "rate", FERR_RANGE},
+  };
+  for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+    if (read_msg(cases[k].text, &m, &ctx, err, sizeof err) == 0) fail_msg("case %zu accepted", k);
+    if (strncmp(err, cases[k].want, strlen(cases[k].want)) != 0) fail_msg("case %zu: got '%s', want '%s...'", k, err, cases[k].want);
+    if (strcmp(ctx.field, cases[k].field) != 0 || ctx.code != cases[k].code)
+      fail_msg("case %zu: field '%s' code %d (want '%s' %d)", k, ctx.field, ctx.code, cases[k].field, cases[k].code);
+  }
+  /* the schema: a oneOf of the distinct variants, each naming the kinds that pick it */
+  cJSON *sc = fields_schema(&msg_table);
+  cJSON *one = cJSON_GetObjectItem(sc, "oneOf");
+  assert_int_equal(cJSON_GetArraySize(one), 2);
+  cJSON *kind2 = cJSON_GetObjectItem(cJSON_GetObjectItem(cJSON_GetArrayItem(one, 1), "properties"), "kind");
+  assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(kind2, "enum")), 2);
+  cJSON *w = cJSON_GetObjectItem(cJSON_GetObjectItem(cJSON_GetArrayItem(one, 0), "properties"), "w");
+  assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(w, "anyOf")), 2);   /* 3 or 6, not 4 or 5 */
+  cJSON_Delete(sc);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(reads_defaults_and_writes_back),
     cmocka_unit_test(errors_name_the_full_path),
     cmocka_unit_test(schema_says_what_the_table_says),
+    cmocka_unit_test(commands_kinds_variants_and_items),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,0 +1,195 @@
+/* The JSON Schema emitter of field tables (codec/fields.h): a table's object schema, a oneOf by
+ * a discriminator, and the canonical form that compares schemas byte by byte. */
+#include "codec/fields.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static int has_range(const Field *f) { return f->lo != 0 || f->hi != 0 || (f->flags & FIELD_GT); }
+
+/* x as the shortest decimal that reads back exactly (cJSON's own printer may drop the last
+ * digit of a large integer such as 2^53 - 1) */
+static void add_num(cJSON *o, const char *key, double x) {
+  char buf[40];
+  for (int digits = 15; digits <= 17; digits++) {
+    snprintf(buf, sizeof buf, "%.*g", digits, x);
+    if (strtod(buf, NULL) == x) break;
+  }
+  cJSON_AddRawToObject(o, key, buf);
+}
+
+static void add_range(cJSON *o, const Field *f, int integer) {
+  if (!has_range(f)) return;
+  if (isfinite(f->lo)) add_num(o, (f->flags & FIELD_GT) && !integer ? "exclusiveMinimum" : "minimum", f->lo);
+  if (isfinite(f->hi)) add_num(o, "maximum", f->hi);
+}
+
+static cJSON *number_schema(const Field *f, const char *type) {
+  cJSON *o = cJSON_CreateObject();
+  cJSON_AddStringToObject(o, "type", type);
+  add_range(o, f, type[0] == 'i');
+  return o;
+}
+
+static cJSON *field_schema(const Field *f) {
+  cJSON *o = NULL;
+  switch (f->type) {
+  case FT_NUM:
+  case FT_INT:
+    o = number_schema(f, f->type == FT_NUM ? "number" : "integer");
+    if (f->flags & FIELD_DEF) add_num(o, "default", f->def);
+    break;
+  case FT_STR:
+    o = cJSON_CreateObject();
+    cJSON_AddStringToObject(o, "type", "string");
+    cJSON_AddNumberToObject(o, "minLength", 1);
+    cJSON_AddNumberToObject(o, "maxLength", f->n - 1);
+    break;
+  case FT_ENUM: {
+    o = cJSON_CreateObject();
+    cJSON_AddItemToObject(o, "enum", cJSON_CreateStringArray(f->names, fields_n_names(f->names)));
+    if (f->flags & FIELD_DEF) cJSON_AddStringToObject(o, "default", f->names[(int)f->def]);
+    break;
+  }
+  case FT_VEC:
+    o = cJSON_CreateObject();
+    cJSON_AddStringToObject(o, "type", "array");
+    cJSON_AddNumberToObject(o, "minItems", f->n == FIELD_DIM ? 2 : f->n);
+    cJSON_AddNumberToObject(o, "maxItems", f->n == FIELD_DIM ? 3 : f->n2 ? f->n2 : f->n);
+    if (f->n2 > f->n + 1) {   /* n or n2, none between */
+      cJSON *any = cJSON_AddArrayToObject(o, "anyOf");
+      for (int k = 0; k < 2; k++) {
+        cJSON *c = cJSON_CreateObject();
+        cJSON_AddNumberToObject(c, "minItems", k ? f->n2 : f->n);
+        cJSON_AddNumberToObject(c, "maxItems", k ? f->n2 : f->n);
+        cJSON_AddItemToArray(any, c);
+      }
+    }
+    cJSON_AddItemToObject(o, "items", number_schema(f, "number"));
+    break;
+  case FT_FLAGS:
+    o = cJSON_CreateObject();
+    cJSON_AddStringToObject(o, "type", "array");
+    cJSON_AddTrueToObject(o, "uniqueItems");
+    cJSON_AddItemToObject(cJSON_AddObjectToObject(o, "items"), "enum", cJSON_CreateStringArray(f->names, fields_n_names(f->names)));
+    break;
+  case FT_OBJ: o = fields_schema(f->sub); break;
+  case FT_LIST:
+    o = cJSON_CreateObject();
+    cJSON_AddStringToObject(o, "type", "array");
+    if (f->lo > 0) cJSON_AddNumberToObject(o, "minItems", f->lo);
+    cJSON_AddNumberToObject(o, "maxItems", f->n);
+    cJSON_AddItemToObject(o, "items", fields_schema(f->sub));
+    break;
+  case FT_MAP:
+    o = cJSON_CreateObject();
+    cJSON_AddStringToObject(o, "type", "object");
+    if (f->lo > 0) cJSON_AddNumberToObject(o, "minProperties", f->lo);
+    cJSON_AddNumberToObject(o, "maxProperties", f->n);
+    if (f->key_schema) cJSON_AddItemToObject(o, "propertyNames", cJSON_Parse(f->key_schema));
+    cJSON_AddItemToObject(o, "additionalProperties", fields_schema(f->sub));
+    break;
+  case FT_HOOK: o = cJSON_Parse(f->hook->schema); break;
+  }
+  if (o && f->doc) {
+    cJSON_DeleteItemFromObjectCaseSensitive(o, "description");
+    cJSON_AddStringToObject(o, "description", f->doc);
+  }
+  return o;
+}
+
+/* t's fields (and v's) as an object schema; with v, the tag takes only the names of v */
+static cJSON *object_schema(const FieldTable *t, const FieldTable *v) {
+  cJSON *o = cJSON_CreateObject(), *req = cJSON_CreateArray(), *props = cJSON_CreateObject();
+  if (t->doc && !v) cJSON_AddStringToObject(o, "description", t->doc);
+  if (v && v->doc) cJSON_AddStringToObject(o, "description", v->doc);
+  cJSON_AddStringToObject(o, "type", "object");
+  cJSON_AddFalseToObject(o, "additionalProperties");
+  for (const FieldTable *u = t; u; u = u == t ? v : NULL)
+    for (int i = 0; i < u->n; i++) {
+      const Field *f = &u->f[i];
+      if ((f->flags & FIELD_REQ) || f->variants)
+        cJSON_AddItemToArray(req, cJSON_CreateString(f->key));
+      cJSON *fs = field_schema(f);
+      if (v && f->variants) {   /* the names that pick v */
+        cJSON *e = cJSON_CreateArray();
+        for (int k = 0; f->names[k]; k++)
+          if (f->variants[k] == v) cJSON_AddItemToArray(e, cJSON_CreateString(f->names[k]));
+        cJSON_ReplaceItemInObjectCaseSensitive(fs, "enum", e);
+        cJSON_DeleteItemFromObjectCaseSensitive(fs, "default");
+      }
+      cJSON_AddItemToObject(props, f->key, fs);
+    }
+  if (cJSON_GetArraySize(req) > 0) cJSON_AddItemToObject(o, "required", req);
+  else cJSON_Delete(req);
+  cJSON_AddItemToObject(o, "properties", props);
+  const char *extra_text = v ? v->schema_extra : t->schema_extra;
+  cJSON *extra = extra_text ? cJSON_Parse(extra_text) : NULL;
+  for (cJSON *c = extra ? extra->child : NULL; c; c = extra->child)
+    cJSON_AddItemToObject(o, c->string, cJSON_DetachItemViaPointer(extra, c));
+  cJSON_Delete(extra);
+  return o;
+}
+
+cJSON *fields_schema(const FieldTable *t) {
+  const Field *tf = fields_tag(t);
+  if (!tf) return object_schema(t, NULL);
+  /* oneOf by the tag: one object schema per distinct variant */
+  cJSON *o = cJSON_CreateObject(), *one = cJSON_CreateArray();
+  if (t->doc) cJSON_AddStringToObject(o, "description", t->doc);
+  for (int k = 0; tf->names[k]; k++) {
+    int first = 1;
+    for (int j = 0; j < k; j++) first &= tf->variants[j] != tf->variants[k];
+    if (first) cJSON_AddItemToArray(one, object_schema(t, tf->variants[k]));
+  }
+  cJSON_AddItemToObject(o, "oneOf", one);
+  return o;
+}
+
+cJSON *fields_document_schema(const FieldTable *t, const char *id, const char *title) {
+  cJSON *o = cJSON_CreateObject(), *body = fields_schema(t);
+  cJSON_AddStringToObject(o, "$schema", "http://json-schema.org/draft-07/schema#");
+  cJSON_AddStringToObject(o, "$id", id);
+  cJSON_AddStringToObject(o, "title", title);
+  for (cJSON *c = body ? body->child : NULL; c; c = body->child)
+    cJSON_AddItemToObject(o, c->string, cJSON_DetachItemViaPointer(body, c));
+  cJSON_Delete(body);
+  return o;
+}
+
+static int by_key(const void *a, const void *b) {
+  return strcmp((*(cJSON *const *)a)->string, (*(cJSON *const *)b)->string);
+}
+
+/* sort every object's members by key, in place */
+static void sort_keys(cJSON *o) {
+  int n = 0, k = 0;
+  for (cJSON *c = o->child; c; c = c->next) {
+    sort_keys(c);
+    n++;
+  }
+  if (!cJSON_IsObject(o) || n < 2) return;
+  cJSON **v = malloc(sizeof *v * (size_t)n);
+  if (!v) return;
+  for (cJSON *c = o->child; c; c = c->next) v[k++] = c;
+  qsort(v, (size_t)n, sizeof *v, by_key);
+  for (k = 0; k < n; k++) {
+    v[k]->prev = k ? v[k - 1] : v[n - 1];   /* cJSON: the head's prev is the tail */
+    v[k]->next = k + 1 < n ? v[k + 1] : NULL;
+  }
+  o->child = v[0];
+  free(v);
+}
+
+char *fields_canonical(const cJSON *obj) {
+  char *text = cJSON_PrintUnformatted(obj);   /* printed and read again: raw numbers become numbers */
+  cJSON *d = text ? cJSON_Parse(text) : NULL;
+  free(text);
+  if (!d) return NULL;
+  sort_keys(d);
+  char *s = cJSON_PrintUnformatted(d);
+  cJSON_Delete(d);
+  return s;
+}
