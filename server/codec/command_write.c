@@ -3,8 +3,10 @@
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include "codec/command.h"
+#include "codec/command_internal.h"
 
 #define DEG (3.14159265358979323846 / 180.0)
 
@@ -22,12 +24,6 @@ static void bputf(Buf *b, const char *fmt, ...) {
   va_end(ap);
   if (n < 0 || (size_t)n >= b->cap - b->len) { b->full = 1; return; }
   b->len += (size_t)n;
-}
-
-static void bnums(Buf *b, const char *key, const double *v, int n) {
-  bputf(b, ",\"%s\":[", key);
-  for (int i = 0; i < n; i++) bputf(b, i ? ",%.17g" : "%.17g", v[i]);
-  bputf(b, "]");
 }
 
 /* a JSON string (a body name: UTF-8 passes through, quotes, backslashes, controls escaped) */
@@ -82,64 +78,41 @@ static void bbody_traj(Buf *b, const BodyTraj *bt) {
   bputf(b, "]");
 }
 
+/* a command of a table (command_fields.c), its counts from six and planar gains from g (a
+ * command the room built may not have them); numbers as the shortest text that reads back */
+static int table_json(const FieldTable *t, const Command *c, char *buf, size_t cap) {
+  Command *w = malloc(sizeof *w);   /* 9 kB: not on the stack */
+  FieldsCtx ctx = {.items = 1};
+  if (!w) return -1;
+  *w = *c;
+  if (w->type == CMD_SET_GAINS) {
+    w->u.gains.nkp = w->u.gains.nkd = w->u.gains.six ? 6 : 3;
+    if (!w->u.gains.six) {
+      memcpy(w->u.gains.sg.kp, w->u.gains.g.kp, sizeof w->u.gains.g.kp);
+      memcpy(w->u.gains.sg.kd, w->u.gains.g.kd, sizeof w->u.gains.g.kd);
+    }
+  }
+  if (w->type == CMD_DISTURBANCE) w->u.dist.n_F = w->u.dist.n_sigma = w->u.dist.six ? 6 : 3;
+  cJSON *o = fields_write(t, w, &ctx);
+  free(w);
+  char *text = o && codec_exact_numbers(o) == 0 ? cJSON_PrintUnformatted(o) : NULL;
+  cJSON_Delete(o);
+  if (!text) return -1;
+  size_t n = strlen(text);
+  int rc = n < cap ? (memcpy(buf, text, n + 1), (int)n) : -1;
+  cJSON_free(text);
+  return rc;
+}
+
 int codec_command_to_json(const Command *c, char *buf, size_t cap) {
   Buf b = {buf, 0, cap, cap == 0};
   const char *name = codec_command_name(c->type);
-  if (!name || cap == 0) return -1;
+  const FieldTable *t = codec_command_table(c->type);
+  if (!name || cap == 0 || c->type == CMD_AUTH) return -1;   /* a token is a secret: never written anywhere */
+  if (t) return table_json(t, c, buf, cap);
   buf[0] = '\0';
   bputf(&b, "{\"type\":\"%s\"", name);
   switch (c->type) {
-    case CMD_SUBSCRIBE: {
-      bputf(&b, ",\"rate_hz\":%.17g,\"fields\":[", c->u.subscribe.rate_hz);
-      int first = 1;
-      for (int bit = 0; bit < FRAME_F_COUNT; bit++)
-        if (c->u.subscribe.fields & (1u << bit)) {
-          bputf(&b, "%s\"%s\"", first ? "" : ",", codec_field_name(bit));
-          first = 0;
-        }
-      bputf(&b, "]");
-      break;
-    }
-    case CMD_SET_GAINS:
-      if (c->u.gains.body[0]) {
-        bputf(&b, ",\"body\":");
-        bstr(&b, c->u.gains.body);
-      } else {
-        bputf(&b, ",\"stage\":\"%s\"", codec_stage_name(c->u.gains.stage));
-      }
-      bnums(&b, "kp", c->u.gains.six ? c->u.gains.sg.kp : c->u.gains.g.kp, c->u.gains.six ? 6 : 3);
-      bnums(&b, "kd", c->u.gains.six ? c->u.gains.sg.kd : c->u.gains.g.kd, c->u.gains.six ? 6 : 3);
-      break;
-    case CMD_DISTURBANCE: {
-      const DistSpec *d = &c->u.dist;
-      const char *kind = codec_dist_kind_name(d->kind);
-      if (!(d->kind >= DIST_STEP && d->kind <= DIST_GUST) && d->kind != DIST_WIND) return -1;
-      if (!kind) return -1;
-      if (d->kind != DIST_WIND) {
-        bputf(&b, ",\"target\":");
-        bstr(&b, d->body[0] ? d->body : d->target == DIST_MICRO ? "micro" : "macro");
-      }
-      bputf(&b, ",\"kind\":\"%s\",\"delay\":%.17g,\"duration\":%.17g", kind, d->delay, d->duration);
-      if (d->kind == DIST_WIND && d->shear_z_ref > 0)
-        bputf(&b, ",\"shear\":{\"z_ref\":%.17g,\"alpha\":%.17g}", d->shear_z_ref, d->shear_alpha);
-      if (d->kind == DIST_GUST || d->kind == DIST_WIND) {
-        bnums(&b, d->kind == DIST_WIND ? "velocity" : "mean", d->mean, d->six ? 6 : 3);
-        bnums(&b, "sigma", d->sigma, d->six ? 6 : 3);
-        bputf(&b, ",\"f_c_hz\":%.17g,\"f_min_hz\":%.17g,\"f_max_hz\":%.17g,\"n\":%d,\"seed\":%llu",
-              d->f_c_hz, d->f_min_hz, d->f_max_hz, d->n, (unsigned long long)d->seed);
-      } else {
-        bnums(&b, "F", d->F, d->six ? 6 : 3);
-        if (d->kind == DIST_SINE) bputf(&b, ",\"freq_hz\":%.17g,\"phase_deg\":%.17g", d->freq_hz, d->phase_deg);
-      }
-      break;
-    }
-    case CMD_STEP:
-      if (c->u.step.n > 0) bputf(&b, ",\"n\":%ld", c->u.step.n);
-      else bputf(&b, ",\"dt\":%.17g", c->u.step.dt);
-      break;
-    case CMD_SET_TIME_SCALE:
-      bputf(&b, ",\"time_scale\":%.17g", c->u.time_scale);
-      break;
     case CMD_SET_TRAJECTORY: {
       const Trajectory *tr = &c->u.traj.tr;
       bputf(&b, ",\"relative\":%s,\"waypoints\":[", c->u.traj.relative ? "true" : "false");
@@ -156,14 +129,9 @@ int codec_command_to_json(const Command *c, char *buf, size_t cap) {
       bputf(&b, "]");
       break;
     }
-    case CMD_SET_RESOLVER:
-      bputf(&b, ",\"resolver\":\"%s\"", codec_resolver_name(c->u.resolver));
-      break;
     case CMD_SET_CONTROLLER:
       bputf(&b, ",\"controller\":%s", c->u.controller);
       break;
-    case CMD_AUTH:
-      return -1;     /* a secret: never written anywhere */
     default:
       break;
   }
