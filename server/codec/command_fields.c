@@ -28,23 +28,19 @@ static cJSON *type_write(const void *slot, const FieldsCtx *ctx) {
   (void)ctx;
   return cJSON_CreateString(codec_command_name(*(const CommandType *)slot));
 }
-static const FieldHook type_hook = {head_read, type_write, "{\"type\": \"string\"}"};
-static const FieldHook id_hook = {
+const FieldHook codec_type_hook = {head_read, type_write, "{\"type\": \"string\"}"};
+const FieldHook codec_id_hook = {
   head_read, NULL,
   "{\"oneOf\": [{\"type\": \"string\", \"maxLength\": 64}, {\"type\": \"integer\", \"minimum\": -9007199254740991, "
   "\"maximum\": 9007199254740991}]}"};
-#define HEAD                                                                                                    \
-  {.key = "type", .type = FT_HOOK, .off = offsetof(Command, type), .flags = FIELD_REQ, .hook = &type_hook},     \
-  {.key = "id", .type = FT_HOOK, .off = offsetof(Command, id), .hook = &id_hook, .doc = "request id, echoed by the reply"}
-
-static const Field bare_fields[] = {HEAD};
+static const Field bare_fields[] = {CMD_HEAD};
 static const FieldTable bare_table = {bare_fields, FIELDS_N(bare_fields), sizeof(Command), NULL, NULL, NULL, NULL};
 
 /* ---- subscribe, set_time_scale, set_resolver, step, auth ----------------------------------- */
 
 const char *const codec_frame_fields[] = {"macro", "micro", "desired", "error", "cables", "disturbance", "solver", NULL};
 static const Field subscribe_fields[] = {
-  HEAD,
+  CMD_HEAD,
   {.key = "rate_hz", .type = FT_NUM, .off = U(subscribe.rate_hz), .flags = FIELD_REQ, .lo = 1, .hi = 120,
    .range = CMD_R_RATE, .unit = "Hz", .doc = "state messages per second of wall time"},
   {.key = "fields", .type = FT_FLAGS, .off = U(subscribe.fields), .names = codec_frame_fields, .def = FRAME_F_ALL,
@@ -52,19 +48,19 @@ static const Field subscribe_fields[] = {
 };
 
 static const Field time_scale_fields[] = {
-  HEAD,
+  CMD_HEAD,
   {.key = "time_scale", .type = FT_NUM, .off = U(time_scale), .flags = FIELD_REQ, .hi = 100, .range = CMD_R_TIME_SCALE,
    .doc = "simulated seconds per wall second; 0 holds the clock"},
 };
 
 const char *const codec_resolver_names[] = {"pinv", "feasible", NULL};
 static const Field resolver_fields[] = {
-  HEAD,
+  CMD_HEAD,
   {.key = "resolver", .type = FT_ENUM, .off = U(resolver), .flags = FIELD_REQ, .names = codec_resolver_names},
 };
 
 static const Field auth_fields[] = {
-  HEAD,
+  CMD_HEAD,
   {.key = "token", .type = FT_STR, .off = U(token), .n = CMD_TOKEN_MAX + 1, .flags = FIELD_REQ,
    .doc = "the server's access token"},
 };
@@ -78,7 +74,7 @@ static int step_check(const cJSON *obj, const char *path, void *s, FieldsCtx *ct
   return 0;
 }
 static const Field step_fields[] = {
-  HEAD,
+  CMD_HEAD,
   {.key = "n", .type = FT_INT, .off = U(step.n), .n = 8, .flags = FIELD_OMIT0, .lo = 1, .hi = 10000, .range = CMD_R_STEP_N,
    .doc = "output steps to advance (not with dt)"},
   {.key = "dt", .type = FT_NUM, .off = U(step.dt), .flags = FIELD_GT | FIELD_OMIT0, .hi = 60, .range = CMD_R_STEP_DT,
@@ -110,7 +106,7 @@ static int gains_omit(const void *s, const Field *f, const FieldsCtx *ctx) {
 }
 #define GAIN_DOC "3 (planar: x, y, angle) or 6 (spatial rooms: x, y, z, about x, y, z), SI per radian"
 static const Field gains_fields[] = {
-  HEAD,
+  CMD_HEAD,
   {.key = "stage", .type = FT_ENUM, .off = U(gains.stage), .names = codec_stage_names,
    .doc = "planar and spatial rooms; in a spatial room macro is body 0 and micro body 1"},
   {.key = "body", .type = FT_STR, .off = U(gains.body), .n = 32, .flags = FIELD_OMIT0,
@@ -250,7 +246,7 @@ static int dist_built(const cJSON *obj, const char *path, void *s, FieldsCtx *ct
   return 0;
 }
 static const Field dist_fields[] = {
-  HEAD,
+  CMD_HEAD,
   {.key = "kind", .type = FT_ENUM, .off = D(kind), .names = codec_kind_names, .values = kind_values, .variants = kind_tables},
 };
 
@@ -276,6 +272,7 @@ const FieldTable *codec_command_table(CommandType t) {
   case CMD_SET_TIME_SCALE: return &time_scale_table;
   case CMD_SET_RESOLVER: return &resolver_table;
   case CMD_AUTH: return &auth_table;
+  case CMD_SET_TRAJECTORY: return &codec_traj_table;
   case CMD_CLEAR_DISTURBANCES: case CMD_PAUSE: case CMD_RESUME: case CMD_RESET: case CMD_GET_STATE: case CMD_PING:
   case CMD_LEAVE_ROOM: case CMD_LIST_ROOMS: case CMD_GET_SCENARIO: return &bare_table;
   default: return NULL;

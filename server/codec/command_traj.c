@@ -19,23 +19,6 @@ static int fail(CommandError *e, CommandErrorCode code, const char *field, const
   return codec_command_error(e, code, field, text);
 }
 
-static int parse_pose(const cJSON *it, const char *path, const char *angle_key, double X[3], CommandError *e) {
-  const char *const keys[] = {"x", "y", angle_key, NULL};
-  char field[160], text[80];
-  if (!cJSON_IsObject(it)) {
-    snprintf(text, sizeof text, "expected an object {x, y, %s}", angle_key);
-    return fail(e, CERR_BAD_FIELD, path, text);
-  }
-  if (codec_command_check_keys(it, path, keys, "a pose", e)) return -1;
-  for (int j = 0; j < 3; j++) {
-    double lim = j < 2 ? POSE_MAX_M : ANGLE_MAX_DEG;
-    snprintf(field, sizeof field, "%s.%s", path, keys[j]);
-    if (codec_command_read_range(cJSON_GetObjectItemCaseSensitive(it, keys[j]), field, -lim, lim, e, &X[j])) return -1;
-  }
-  X[2] *= DEG;
-  return 0;
-}
-
 /* the waypoints' t: present, in range, increasing */
 static int read_t(const cJSON *c, const char *path, int i, const double *prev, double *t, CommandError *e) {
   char field[96], text[160];
@@ -45,35 +28,6 @@ static int read_t(const cJSON *c, const char *path, int i, const double *prev, d
     snprintf(text, sizeof text, "must be greater than the previous waypoint's t = %g (got %s)", *prev, sim_num(*t).s);
     return fail(e, CERR_OUT_OF_RANGE, field, text);
   }
-  return 0;
-}
-
-static int parse_planar(const cJSON *w, Trajectory *tr, CommandError *e) {
-  static const char *const wkeys[] = {"t", "macro", "micro", NULL};
-  int i = 0;
-  char path[64], field[96];
-  memset(tr, 0, sizeof *tr);
-  tr->n = cJSON_GetArraySize(w);
-  for (const cJSON *c = w->child; c; c = c->next, i++) {
-    Waypoint *wp = &tr->w[i];
-    snprintf(path, sizeof path, "waypoints[%d]", i);
-    if (!cJSON_IsObject(c)) return fail(e, CERR_BAD_FIELD, path, "expected an object {t, macro, micro}");
-    if (codec_command_check_keys(c, path, wkeys, "a waypoint", e)) return -1;
-    if (read_t(c, path, i, i ? &tr->w[i - 1].t : NULL, &wp->t, e)) return -1;
-    const cJSON *mac = cJSON_GetObjectItemCaseSensitive(c, "macro");
-    const cJSON *mic = cJSON_GetObjectItemCaseSensitive(c, "micro");
-    snprintf(field, sizeof field, "%s.macro", path);
-    if (!mac) return fail(e, CERR_BAD_FIELD, field, "missing (expected {x, y, phi_deg})");
-    if (parse_pose(mac, field, "phi_deg", wp->X, e)) return -1;
-    if (mic) {
-      snprintf(field, sizeof field, "%s.micro", path);
-      if (parse_pose(mic, field, "psi_deg", wp->x, e)) return -1;
-    } else {
-      memcpy(wp->x, wp->X, sizeof wp->x);
-    }
-  }
-  char err[200];
-  if (traj_check(tr, err, sizeof err)) return fail(e, CERR_OUT_OF_RANGE, "waypoints", err);
   return 0;
 }
 
@@ -209,25 +163,105 @@ int codec_body_traj_resolve(const BodyTraj *bt, const Robot *r, const double (*h
   return 0;
 }
 
-int codec_parse_trajectory_command(const cJSON *m, Command *out, CommandError *e) {
-  static const char *const keys[] = {"type", "id", "waypoints", "relative", NULL};
-  if (codec_command_check_keys(m, "", keys, "set_trajectory", e)) return -1;
-  const cJSON *r = cJSON_GetObjectItemCaseSensitive(m, "relative");
-  out->u.traj.relative = 0;
-  if (r) {
-    if (!cJSON_IsBool(r)) return fail(e, CERR_BAD_FIELD, "relative", "expected true or false");
-    out->u.traj.relative = cJSON_IsTrue(r);
-  }
-  const cJSON *w = cJSON_GetObjectItemCaseSensitive(m, "waypoints");
-  if (!w) return fail(e, CERR_BAD_FIELD, "waypoints", "missing (expected an array of waypoints)");
-  if (!cJSON_IsArray(w)) return fail(e, CERR_BAD_FIELD, "waypoints", "expected an array of waypoints");
-  int n = cJSON_GetArraySize(w);
-  if (n < 1 || n > TRAJ_MAX_WAYPOINTS) {
-    char text[80];
-    snprintf(text, sizeof text, "must hold 1..%d waypoints (got %d)", TRAJ_MAX_WAYPOINTS, n);
-    return fail(e, CERR_OUT_OF_RANGE, "waypoints", text);
-  }
-  /* the first waypoint's members say the form */
-  out->u.traj.bodies = cJSON_IsObject(w->child) && cJSON_GetObjectItemCaseSensitive(w->child, "bodies") != NULL;
-  return out->u.traj.bodies ? codec_body_traj_read(w, &out->u.traj.bt, e) : parse_planar(w, &out->u.traj.tr, e);
+/* ---- set_trajectory in field tables -------------------------------------------------------- */
+
+/* the planar form: {t, macro: {x, y, phi_deg}, micro: {x, y, psi_deg}} (micro: macro's when absent) */
+#define POSE(angle) \
+  {.key = "x", .type = FT_NUM, .off = 0, .flags = FIELD_REQ, .lo = -POSE_MAX_M, .hi = POSE_MAX_M, .unit = "m"}, \
+  {.key = "y", .type = FT_NUM, .off = sizeof(double), .flags = FIELD_REQ, .lo = -POSE_MAX_M, .hi = POSE_MAX_M, .unit = "m"}, \
+  {.key = angle, .type = FT_NUM, .off = 2 * sizeof(double), .flags = FIELD_REQ, .lo = -ANGLE_MAX_DEG, .hi = ANGLE_MAX_DEG, \
+   .unit = "deg", .scale = DEG}
+static const Field macro_fields[] = {POSE("phi_deg")}, micro_fields[] = {POSE("psi_deg")};
+static const FieldTable macro_table = {macro_fields, 3, 3 * sizeof(double), NULL, NULL, NULL, NULL};
+static const FieldTable micro_table = {micro_fields, 3, 3 * sizeof(double), NULL, NULL, NULL, NULL};
+static int waypoint_check(const cJSON *obj, const char *path, void *s, FieldsCtx *ctx, char *err, size_t errlen) {
+  (void)path, (void)ctx, (void)err, (void)errlen;
+  Waypoint *w = s;
+  if (!cJSON_GetObjectItemCaseSensitive(obj, "micro")) memcpy(w->x, w->X, sizeof w->x);
+  return 0;
 }
+static const Field waypoint_fields[] = {
+  {.key = "t", .type = FT_NUM, .off = offsetof(Waypoint, t), .flags = FIELD_REQ, .lo = -TIME_MAX_S, .hi = TIME_MAX_S,
+   .unit = "s", .doc = "s, increasing"},
+  {.key = "macro", .type = FT_OBJ, .off = offsetof(Waypoint, X), .flags = FIELD_REQ, .sub = &macro_table},
+  {.key = "micro", .type = FT_OBJ, .off = offsetof(Waypoint, x), .sub = &micro_table, .doc = "absent: the macro pose"},
+};
+static const FieldTable waypoint_table = {waypoint_fields, 3, sizeof(Waypoint), "planar waypoint (the paper's stages)", NULL,
+                                          waypoint_check, NULL};
+
+/* the body-named form: codec_body_traj_read, its refusals' codes as the tables' kinds */
+static int bodies_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
+  static const FieldsErr kinds[CERR_COUNT] = {[CERR_BAD_FIELD] = FERR_BAD, [CERR_UNKNOWN_FIELD] = FERR_UNKNOWN,
+                                              [CERR_NOT_FINITE] = FERR_NOT_FINITE, [CERR_OUT_OF_RANGE] = FERR_RANGE};
+  CommandError e;
+  (void)path;
+  if (codec_body_traj_read(it, slot, &e) == 0) return 0;
+  size_t skip = e.field[0] ? strlen(e.field) + 2 : 0;
+  return fields_fail(ctx, kinds[e.code], e.field, err, errlen, "%s", strlen(e.message) >= skip ? e.message + skip : e.message);
+}
+static cJSON *bodies_write(const void *slot, const FieldsCtx *ctx) {
+  (void)ctx;
+  const BodyTraj *bt = slot;
+  cJSON *a = cJSON_CreateArray();
+  for (int i = 0, at = 0; a && i < bt->n; i++) {
+    cJSON *w = cJSON_CreateObject(), *b = cJSON_CreateObject();
+    cJSON_AddItemToArray(a, w);
+    cJSON_AddNumberToObject(w, "t", bt->t[i]);
+    cJSON_AddItemToObject(w, "bodies", b);
+    for (; at < bt->n_poses && bt->pose[at].wp == i; at++) {
+      const BodyPose *ps = &bt->pose[at];
+      cJSON *o = cJSON_CreateObject();
+      cJSON_AddItemToObject(b, bt->names[ps->name], o);
+      if (ps->np) cJSON_AddItemToObject(o, "p", cJSON_CreateDoubleArray(ps->p, ps->np));
+      if (ps->nrot == 1) cJSON_AddNumberToObject(o, "rotation_deg", ps->rot_deg[0]);
+      if (ps->nrot == 3) cJSON_AddItemToObject(o, "rotation_deg", cJSON_CreateDoubleArray(ps->rot_deg, 3));
+    }
+  }
+  return a;
+}
+static const FieldHook bodies_hook = {
+  bodies_read, bodies_write,
+  "{\"type\": \"array\", \"minItems\": 1, \"maxItems\": 64, \"items\": {\"type\": \"object\", \"description\": \"body-named "
+  "waypoint (any robot): a body not named holds its pose of the waypoint before\", \"properties\": {\"t\": {\"type\": "
+  "\"number\", \"description\": \"s\"}, \"bodies\": {\"type\": \"object\", \"description\": \"poses by body name (the "
+  "robot's bodies)\", \"additionalProperties\": {\"type\": \"object\", \"properties\": {\"p\": {\"type\": \"array\", "
+  "\"items\": {\"type\": \"number\"}, \"minItems\": 2, \"maxItems\": 3, \"description\": \"m, world frame: [x, y, z] in "
+  "3-D, [x, y] in 2-D\"}, \"rotation_deg\": {\"description\": \"deg: the world-frame rotation vector from the home "
+  "orientation [rx, ry, rz] in 3-D, one angle about z in 2-D\", \"oneOf\": [{\"type\": \"number\"}, {\"type\": "
+  "\"array\", \"items\": {\"type\": \"number\"}, \"minItems\": 3, \"maxItems\": 3}]}}, \"additionalProperties\": false}, "
+  "\"maxProperties\": 8}}, \"additionalProperties\": false, \"required\": [\"t\", \"bodies\"]}}"};
+
+/* the first waypoint's members say the form */
+static int pick_form(const cJSON *w) {
+  return cJSON_IsArray(w) && cJSON_IsObject(w->child) && cJSON_GetObjectItemCaseSensitive(w->child, "bodies") != NULL;
+}
+static const Field form_alts[] = {
+  {.type = FT_LIST, .off = offsetof(Command, u.traj.tr.w), .n = TRAJ_MAX_WAYPOINTS, .lo = 1, .sub = &waypoint_table,
+   .count_off = offsetof(Command, u.traj.tr.n)},
+  {.type = FT_HOOK, .off = offsetof(Command, u.traj.bt), .hook = &bodies_hook},
+};
+
+/* the planar waypoints' t increase, and the trajectory is one the simulator takes */
+static int traj_rules(const cJSON *obj, const char *path, void *s, FieldsCtx *ctx, char *err, size_t errlen) {
+  (void)obj, (void)path;
+  const Trajectory *tr = &((Command *)s)->u.traj.tr;
+  char p[64], msg[200];
+  if (((Command *)s)->u.traj.bodies) return 0;
+  for (int i = 1; i < tr->n; i++)
+    if (!(tr->w[i].t > tr->w[i - 1].t)) {
+      snprintf(p, sizeof p, "waypoints[%d].t", i);
+      return fields_fail(ctx, FERR_RANGE, p, err, errlen, "must be greater than the previous waypoint's t = %g (got %s)",
+                         tr->w[i - 1].t, sim_num(tr->w[i].t).s);
+    }
+  if (traj_check(tr, msg, sizeof msg)) return fields_fail(ctx, FERR_RANGE, "waypoints", err, errlen, "%s", msg);
+  return 0;
+}
+static const Field traj_fields[] = {
+  CMD_HEAD,
+  {.key = "relative", .type = FT_BOOL, .off = offsetof(Command, u.traj.relative),
+   .doc = "true: every t is measured from the time the command takes effect"},
+  {.key = "waypoints", .type = FT_ONEOF, .flags = FIELD_REQ, .alts = form_alts, .n_alts = 2, .pick = pick_form,
+   .count_off = offsetof(Command, u.traj.bodies),
+   .doc = "all planar waypoints (macro, micro; planar rooms) or all body-named ones (every room); at most 128 body poses in all"},
+};
+const FieldTable codec_traj_table = {traj_fields, FIELDS_N(traj_fields), sizeof(Command), NULL, NULL, traj_rules, NULL};

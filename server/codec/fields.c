@@ -46,6 +46,7 @@ void fields_defaults(const FieldTable *t, void *s) {
     else if (f->type == FT_INT) *(int *)p = (int)f->def;
     else if (f->type == FT_ENUM) *(int *)p = f->values ? f->values[(int)f->def] : (int)f->def;
     else if (f->type == FT_FLAGS) *(unsigned *)p = (unsigned)f->def;
+    else if (f->type == FT_BOOL) *(int *)p = f->def != 0;
     else if (f->type == FT_VEC)
       for (int k = 0; k < (f->n == FIELD_DIM ? 3 : f->n2 ? f->n2 : f->n); k++) ((double *)p)[k] = f->defv ? f->defv[k] : f->def;
     else if (f->type == FT_OBJ) fields_defaults(f->sub, p);
@@ -215,13 +216,23 @@ static int read_field(const cJSON *it, const char *path, const Field *f, void *s
                       size_t errlen) {
   void *p = slot_of(s, f);
   if (f->type == FT_HOOK) return f->hook->read(it, path, p, ctx, err, errlen);
+  if (f->type == FT_ONEOF && it) {
+    int k = f->pick(it);
+    *count_of(s, f) = k;
+    return read_field(it, path, &f->alts[k], s, ctx, err, errlen);
+  }
   if (!it) return (f->flags & FIELD_REQ) ? fields_fail(ctx, FERR_BAD, path, err, errlen, "missing") : 0;
   if ((f->flags & FIELD_DIM3) && ctx->dim != 3) return fields_fail(ctx, FERR_BAD, path, err, errlen, "only for dim 3");
   double v = 0;
   switch (f->type) {
   case FT_NUM:
-    if (read_num(it, path, p, ctx, err, errlen)) return -1;
-    return check_range(f, path, *(double *)p, 0, ctx, err, errlen);
+    if (read_num(it, path, &v, ctx, err, errlen) || check_range(f, path, v, 0, ctx, err, errlen)) return -1;
+    *(double *)p = f->scale ? v * f->scale : v;
+    return 0;
+  case FT_BOOL:
+    if (!cJSON_IsBool(it)) return fields_fail(ctx, FERR_BAD, path, err, errlen, "expected true or false");
+    *(int *)p = cJSON_IsTrue(it);
+    return 0;
   case FT_INT:
     if (read_int(it, path, f, &v, ctx, err, errlen)) return -1;
     if (f->n == 8) *(int64_t *)p = (int64_t)v;
@@ -243,6 +254,7 @@ static int read_field(const cJSON *it, const char *path, const Field *f, void *s
     return 0;
   }
   case FT_FLAGS: return read_flags(it, path, f, p, ctx, err, errlen);
+  case FT_ONEOF: break;
   case FT_VEC: return read_vec(it, path, f, s, ctx, err, errlen);
   case FT_OBJ: return fields_read(it, path, f->sub, p, ctx, err, errlen);
   case FT_LIST:
@@ -342,10 +354,24 @@ static int at_defaults(const FieldTable *t, const void *s) {
   return 1;
 }
 
+/* the number that, times scale, is x exactly (the degrees of an angle read as radians) */
+static double unscale(double x, double scale) {
+  double d = x / scale, up = d, down = d;
+  for (int k = 0; k < 16 && d * scale != x; k++) {
+    up = nextafter(up, INFINITY);
+    down = nextafter(down, -INFINITY);
+    if (up * scale == x) return up;
+    if (down * scale == x) return down;
+  }
+  return d;   /* not reached for numbers that came through the reader */
+}
+
 static cJSON *write_field(const Field *f, const void *s, FieldsCtx *ctx) {
   const void *p = cslot_of(s, f);
   switch (f->type) {
-  case FT_NUM: return cJSON_CreateNumber(*(const double *)p);
+  case FT_NUM: return cJSON_CreateNumber(f->scale ? unscale(*(const double *)p, f->scale) : *(const double *)p);
+  case FT_BOOL: return cJSON_CreateBool(*(const int *)p);
+  case FT_ONEOF: return write_field(&f->alts[ccount_of(s, f)], s, ctx);
   case FT_INT: return cJSON_CreateNumber(f->n == 8 ? (double)*(const int64_t *)p : *(const int *)p);
   case FT_STR: return cJSON_CreateString(p);
   case FT_ENUM: return cJSON_CreateString(f->names[tag_index(f, s)]);

@@ -20,6 +20,9 @@ typedef enum FieldType {
   FT_OBJ,     /* a struct described by sub */
   FT_LIST,    /* sub structs of size sub->size; the int count at count_off; n at most, lo at least */
   FT_MAP,     /* an object {KEY: sub object}: as FT_LIST, each item's KEY in its char[key_n] at key_off */
+  FT_BOOL,    /* int: 0 or 1 from false or true */
+  FT_ONEOF,   /* one of the fields alts[] under this key: pick chooses it from the value, its index in
+                 the int at count_off */
   FT_FLAGS,   /* unsigned: a bit mask from a list of names (bit k: names[k]), each at most once; def when absent */
   FT_HOOK,    /* read, written and described by hook (what the table cannot say) */
 } FieldType;
@@ -99,6 +102,11 @@ struct Field {
   const char *unit;               /* in range messages ("N"), or NULL */
   const char *doc;                /* "description" in the schema */
   const FieldHook *hook;          /* FT_HOOK */
+  double scale;                   /* FT_NUM: the value stored is the one given times scale (degrees
+                                     read as radians; the writer gives back the exact number); 0: 1 */
+  const Field *alts;              /* FT_ONEOF: the alternatives (their key unused) */
+  int n_alts;
+  int (*pick)(const cJSON *item); /* FT_ONEOF: the index of the alternative for item */
 };
 
 #define FIELDS_N(a) ((int)(sizeof(a) / sizeof((a)[0])))

@@ -69,6 +69,15 @@ static cJSON *field_schema(const Field *f) {
     }
     cJSON_AddItemToObject(o, "items", number_schema(f, "number"));
     break;
+  case FT_BOOL:
+    o = cJSON_CreateObject();
+    cJSON_AddStringToObject(o, "type", "boolean");
+    break;
+  case FT_ONEOF: {
+    cJSON *one = cJSON_AddArrayToObject(o = cJSON_CreateObject(), "oneOf");
+    for (int k = 0; k < f->n_alts; k++) cJSON_AddItemToArray(one, field_schema(&f->alts[k]));
+    break;
+  }
   case FT_FLAGS:
     o = cJSON_CreateObject();
     cJSON_AddStringToObject(o, "type", "array");
