@@ -273,6 +273,7 @@ const FieldTable *codec_command_table(CommandType t) {
   case CMD_SET_RESOLVER: return &resolver_table;
   case CMD_AUTH: return &auth_table;
   case CMD_SET_TRAJECTORY: return &codec_traj_table;
+  case CMD_SET_CONTROLLER: return &codec_controller_table;
   case CMD_CLEAR_DISTURBANCES: case CMD_PAUSE: case CMD_RESUME: case CMD_RESET: case CMD_GET_STATE: case CMD_PING:
   case CMD_LEAVE_ROOM: case CMD_LIST_ROOMS: case CMD_GET_SCENARIO: return &bare_table;
   default: return NULL;

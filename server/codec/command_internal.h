@@ -18,8 +18,8 @@ extern const FieldHook codec_type_hook, codec_id_hook;
 #define CMD_HEAD                                                                                                  \
   {.key = "type", .type = FT_HOOK, .off = offsetof(Command, type), .flags = FIELD_REQ, .hook = &codec_type_hook}, \
   {.key = "id", .type = FT_HOOK, .off = offsetof(Command, id), .hook = &codec_id_hook, .doc = "request id, echoed by the reply"}
-/* set_trajectory, either form (command_traj.c). */
-extern const FieldTable codec_traj_table;
+/* set_trajectory, either form (command_traj.c); set_controller (command_controller.c). */
+extern const FieldTable codec_traj_table, codec_controller_table;
 
 /* The ranges the tables' fields take from lim, by their .range (FieldsCtx.range). */
 enum { CMD_R_RATE = 1, CMD_R_GAIN, CMD_R_FORCE, CMD_R_FORCE_RMS, CMD_R_TIME_SCALE, CMD_R_STEP_N, CMD_R_STEP_DT };
@@ -38,8 +38,6 @@ int codec_command_from_json(const cJSON *root, const CommandLimits *lim, Command
 /* create_room, join_room, close_room (room_json.c): the members after type and id. */
 int codec_parse_room_command(const cJSON *root, const CommandLimits *lim, Command *out, CommandError *e);
 
-/* set_controller (command_controller.c): the members after type and id. */
-int codec_parse_controller_command(const cJSON *root, Command *out, CommandError *e);
 
 
 /* command_json.c's readers: obj's keys all in allowed (NULL-terminated), each once; a finite

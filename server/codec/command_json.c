@@ -246,7 +246,6 @@ int codec_command_from_json(const cJSON *root, const CommandLimits *lim, Command
   out->type = (CommandType)t;
   const FieldTable *table = codec_command_table(out->type);
   if (table) rc = read_table(root, table, lim, out, e);
-  else if (out->type == CMD_SET_CONTROLLER) rc = codec_parse_controller_command(root, out, e);
   else rc = codec_parse_room_command(root, lim, out, e);
 done:
   return rc;

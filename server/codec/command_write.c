@@ -37,7 +37,6 @@ int codec_command_to_json(const Command *c, char *buf, size_t cap) {
   const FieldTable *t = codec_command_table(c->type);
   if (!name || cap == 0 || c->type == CMD_AUTH) return -1;   /* a token is a secret: never written anywhere */
   if (t) return table_json(t, c, buf, cap);
-  int n = c->type == CMD_SET_CONTROLLER ? snprintf(buf, cap, "{\"type\":\"%s\",\"controller\":%s}", name, c->u.controller)
-                                         : snprintf(buf, cap, "{\"type\":\"%s\"}", name);
+  int n = snprintf(buf, cap, "{\"type\":\"%s\"}", name);   /* the room requests: never recorded */
   return n < 0 || (size_t)n >= cap ? -1 : n;
 }

@@ -114,8 +114,8 @@ static int read_int(const cJSON *it, const char *path, const Field *f, double *o
 }
 
 /* the index of the string it in names */
-static int read_name(const cJSON *it, const char *path, const char *const *names, int *out, FieldsCtx *ctx, char *err,
-                     size_t errlen) {
+static int read_name(const cJSON *it, const char *path, const char *const *names, FieldsErr bad, int *out, FieldsCtx *ctx,
+                     char *err, size_t errlen) {
   char want[256] = "";
   size_t len = 0;
   int n = fields_n_names(names);
@@ -126,7 +126,21 @@ static int read_name(const cJSON *it, const char *path, const char *const *names
   if (!cJSON_IsString(it)) return fields_fail(ctx, FERR_BAD, path, err, errlen, "expected %s", want);
   for (int k = 0; k < n; k++)
     if (strcmp(it->valuestring, names[k]) == 0) return *out = k, 0;
-  return fields_fail(ctx, FERR_RANGE, path, err, errlen, "expected %s (got '%.32s')", want, it->valuestring);
+  return fields_fail(ctx, bad, path, err, errlen, "expected %s (got '%.32s')", want, it->valuestring);
+}
+
+/* c allowed in f's string: one of f->chars (single characters and ranges a-z), no control
+ * character with FIELD_PRINT */
+static int str_char_ok(const Field *f, unsigned char c) {
+  if ((f->flags & FIELD_PRINT) && (c < 0x20 || c == 0x7f)) return 0;
+  if (!f->chars) return 1;
+  for (const char *k = f->chars; *k; k++) {
+    if (k[1] == '-' && k[2]) {
+      if (c >= (unsigned char)k[0] && c <= (unsigned char)k[2]) return 1;
+      k += 2;
+    } else if (c == (unsigned char)*k) return 1;
+  }
+  return 0;
 }
 
 /* a list of distinct names: a bit mask */
@@ -138,7 +152,7 @@ static int read_flags(const cJSON *it, const char *path, const Field *f, unsigne
   *out = 0;
   for (const cJSON *c = it->child; c; c = c->next, k++) {
     codec_errorf(p, sizeof p, "%s[%d]", path, k);
-    if (read_name(c, p, f->names, &bit, ctx, err, errlen)) return -1;
+    if (read_name(c, p, f->names, FERR_RANGE, &bit, ctx, err, errlen)) return -1;
     if (*out & (1u << bit)) return fields_fail(ctx, FERR_BAD, p, err, errlen, "\"%s\" given twice", f->names[bit]);
     *out |= 1u << bit;
   }
@@ -244,12 +258,17 @@ static int read_field(const cJSON *it, const char *path, const Field *f, void *s
     size_t len = strlen(it->valuestring);
     if (len == 0 || len >= (size_t)f->n)
       return fields_fail(ctx, FERR_RANGE, path, err, errlen, "expected 1 to %d characters", f->n - 1);
+    for (size_t i = 0; i < len; i++)
+      if (!str_char_ok(f, (unsigned char)it->valuestring[i]))
+        return fields_fail(ctx, FERR_BAD, path, err, errlen, "byte 0x%02x at offset %zu is not allowed%s%s%s",
+                           (unsigned char)it->valuestring[i], i, f->chars ? " (only [" : "", f->chars ? f->chars : "",
+                           f->chars ? "])" : "");
     memcpy(p, it->valuestring, len + 1);
     return 0;
   }
   case FT_ENUM: {
     int k;
-    if (read_name(it, path, f->names, &k, ctx, err, errlen)) return -1;
+    if (read_name(it, path, f->names, (f->flags & FIELD_BADNAME) ? FERR_BAD : FERR_RANGE, &k, ctx, err, errlen)) return -1;
     *(int *)p = f->values ? f->values[k] : k;
     return 0;
   }

@@ -34,6 +34,8 @@ typedef enum FieldType {
 #define FIELD_DIM3 16u  /* only in a dim-3 document */
 #define FIELD_KEEP 32u  /* with FIELD_DEF: written even when equal to the default */
 #define FIELD_ALIAS 64u /* another key of the field before it: read into the same slot, never written; not both */
+#define FIELD_BADNAME 128u /* FT_ENUM: a name not in the list is FERR_BAD, as a wrong type is (not FERR_RANGE) */
+#define FIELD_PRINT 256u   /* FT_STR: no control characters */
 #define FIELD_DIM (-1)  /* FT_VEC: as many numbers as the document's dim */
 
 /* What kind of refusal an error is (the protocol's codes: command.h maps them). */
@@ -89,9 +91,11 @@ struct Field {
   double def;                     /* FT_NUM, FT_INT, FT_ENUM (index) and every FT_VEC item */
   const double *defv;             /* FT_VEC: the default of each item instead, or NULL */
   const char *const *names;       /* FT_ENUM, FT_FLAGS, NULL-terminated */
+  const char *chars;              /* FT_STR: the characters allowed, as a regex class body ("A-Za-z0-9_-"); NULL: any */
   const int *values;              /* FT_ENUM: the value stored for each name; NULL: its index */
   int range;                      /* k > 0: the range is ctx->range[k - 1] (FieldsCtx) */
-  const FieldTable *sub;          /* FT_OBJ, FT_LIST */
+  const FieldTable *sub;          /* FT_OBJ, FT_LIST; FT_HOOK: the table whose schema is the field's
+                                     (a value the hook checks with it and keeps in another form) */
   /* FT_ENUM: a oneOf by this discriminator (at most one such field per table): it is read first,
    * and the object's other keys are the table's and those of variants[index of its name] */
   const FieldTable *const *variants;

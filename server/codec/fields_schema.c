@@ -46,6 +46,12 @@ static cJSON *field_schema(const Field *f) {
     cJSON_AddStringToObject(o, "type", "string");
     cJSON_AddNumberToObject(o, "minLength", 1);
     cJSON_AddNumberToObject(o, "maxLength", f->n - 1);
+    if (f->chars) {
+      char pat[160];
+      snprintf(pat, sizeof pat, "^[%s]*$", f->chars);
+      cJSON_AddStringToObject(o, "pattern", pat);
+    }
+    if (f->flags & FIELD_PRINT) cJSON_AddStringToObject(o, "pattern", "^[^\\u0000-\\u001f\\u007f]*$");
     break;
   case FT_ENUM: {
     o = cJSON_CreateObject();
@@ -100,7 +106,7 @@ static cJSON *field_schema(const Field *f) {
     if (f->key_schema) cJSON_AddItemToObject(o, "propertyNames", cJSON_Parse(f->key_schema));
     cJSON_AddItemToObject(o, "additionalProperties", fields_schema(f->sub));
     break;
-  case FT_HOOK: o = cJSON_Parse(f->hook->schema); break;
+  case FT_HOOK: o = f->sub ? fields_schema(f->sub) : cJSON_Parse(f->hook->schema); break;
   }
   if (o && f->doc) {
     cJSON_DeleteItemFromObjectCaseSensitive(o, "description");

@@ -24,6 +24,7 @@ static const CodecSchema schemas[] = {
   CMD(CMD_STEP, "step", "advance while paused"),
   CMD(CMD_SET_TIME_SCALE, "set_time_scale", "simulation seconds per wall second"),
   CMD(CMD_SET_TRAJECTORY, "set_trajectory", "new desired motion"),
+  CMD(CMD_SET_CONTROLLER, "set_controller", "the control law of a room on the generic model"),
   CMD(CMD_SET_RESOLVER, "set_resolver", "redundancy resolution"),
   CMD(CMD_GET_STATE, "get_state", "ask for the latest state"),
   CMD(CMD_PING, "ping", "round-trip check"),
