@@ -274,10 +274,13 @@ const FieldTable *codec_command_table(CommandType t) {
   case CMD_AUTH: return &auth_table;
   case CMD_SET_TRAJECTORY: return &codec_traj_table;
   case CMD_SET_CONTROLLER: return &codec_controller_table;
+  case CMD_CREATE_ROOM: return &codec_create_room_table;
+  case CMD_JOIN_ROOM: case CMD_CLOSE_ROOM: return &codec_room_table;
   case CMD_CLEAR_DISTURBANCES: case CMD_PAUSE: case CMD_RESUME: case CMD_RESET: case CMD_GET_STATE: case CMD_PING:
   case CMD_LEAVE_ROOM: case CMD_LIST_ROOMS: case CMD_GET_SCENARIO: return &bare_table;
-  default: return NULL;
+  case CMD_COUNT: break;
   }
+  return NULL;
 }
 
 void codec_command_ranges(const CommandLimits *lim, double range[CMD_R_COUNT][2]) {

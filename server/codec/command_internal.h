@@ -9,8 +9,7 @@
 #include "codec/command.h"
 #include "codec/fields.h"
 
-/* The field table of a command type (command_fields.c); NULL for those read by hand
- * (set_trajectory, set_controller, create_room, join_room, close_room). */
+/* The field table of a command type (command_fields.c). */
 const FieldTable *codec_command_table(CommandType t);
 
 /* Every command's first fields: type and id (read by codec_command_from_json before the table). */
@@ -20,6 +19,8 @@ extern const FieldHook codec_type_hook, codec_id_hook;
   {.key = "id", .type = FT_HOOK, .off = offsetof(Command, id), .hook = &codec_id_hook, .doc = "request id, echoed by the reply"}
 /* set_trajectory, either form (command_traj.c); set_controller (command_controller.c). */
 extern const FieldTable codec_traj_table, codec_controller_table;
+/* create_room; join_room and close_room (room_json.c); their hooks read ctx->user as the CommandLimits. */
+extern const FieldTable codec_create_room_table, codec_room_table;
 
 /* The ranges the tables' fields take from lim, by their .range (FieldsCtx.range). */
 enum { CMD_R_RATE = 1, CMD_R_GAIN, CMD_R_FORCE, CMD_R_FORCE_RMS, CMD_R_TIME_SCALE, CMD_R_STEP_N, CMD_R_STEP_DT };
@@ -35,8 +36,6 @@ void codec_command_ranges(const CommandLimits *lim, double range[CMD_R_COUNT][2]
 int codec_command_from_json(const cJSON *root, const CommandLimits *lim, Command *out,
                             CommandError *e);
 
-/* create_room, join_room, close_room (room_json.c): the members after type and id. */
-int codec_parse_room_command(const cJSON *root, const CommandLimits *lim, Command *out, CommandError *e);
 
 
 

@@ -187,7 +187,7 @@ static int read_table(const cJSON *root, const FieldTable *t, const CommandLimit
   double range[CMD_R_COUNT][2];
   char err[512];
   codec_command_ranges(lim, range);
-  FieldsCtx ctx = {.items = 1, .range = (const double (*)[2])range};
+  FieldsCtx ctx = {.items = 1, .range = (const double (*)[2])range, .user = (void *)lim};
   memset(&out->u, 0, sizeof out->u);
   if (fields_read(root, "", t, out, &ctx, err, sizeof err) == 0) return 0;
   size_t skip = ctx.field[0] ? strlen(ctx.field) + 2 : strncmp(err, "root: ", 6) == 0 ? 6 : 0;
@@ -245,8 +245,7 @@ int codec_command_from_json(const cJSON *root, const CommandLimits *lim, Command
   }
   out->type = (CommandType)t;
   const FieldTable *table = codec_command_table(out->type);
-  if (table) rc = read_table(root, table, lim, out, e);
-  else rc = codec_parse_room_command(root, lim, out, e);
+  rc = read_table(root, table, lim, out, e);
 done:
   return rc;
 }

@@ -31,6 +31,9 @@ static const CodecSchema schemas[] = {
   CMD(CMD_AUTH, "auth", "present the access token (mmsim serve --token)"),
   CMD(CMD_LEAVE_ROOM, "leave_room", "back to main (a new hello follows the ack)"),
   CMD(CMD_LIST_ROOMS, "list_rooms", "the rooms of the server (reply: rooms)"),
+  CMD(CMD_CREATE_ROOM, "create_room", "a new room with its own simulation (needs the token if one is set)"),
+  CMD(CMD_JOIN_ROOM, "join_room", "watch and command another room (a new hello follows the ack)"),
+  CMD(CMD_CLOSE_ROOM, "close_room", "close a room (not main); its clients go back to main (needs the token if one is set)"),
   CMD(CMD_GET_SCENARIO, "get_scenario", "the room's scenario as it runs now (reply: scenario)"),
 };
 
