@@ -10,7 +10,7 @@
 static void usage(FILE *f) {
   int n;
   const CodecSchema *s = codec_schemas(&n);
-  fprintf(f, "usage: mmsim schema NAME\nPrints the JSON Schema of a document, from the codec's field tables.\nNAME:");
+  fprintf(f, "usage: mmsim schema NAME\nPrints the JSON Schema of a document or a client message, from the codec's field tables.\nNAME:");
   for (int i = 0; i < n; i++) fprintf(f, " %s", s[i].name);
   fprintf(f, "\n");
 }

@@ -39,11 +39,8 @@ int codec_command_from_json(const cJSON *root, const CommandLimits *lim, Command
 
 
 
-/* command_json.c's readers: obj's keys all in allowed (NULL-terminated), each once; a finite
- * number in [lo, hi] (not_finite, out_of_range naming field). 0 ok, -1 with *e. */
-int codec_command_check_keys(const cJSON *obj, const char *path, const char *const allowed[], const char *what,
-                             CommandError *e);
-int codec_command_read_range(const cJSON *it, const char *field, double lo, double hi, CommandError *e, double *out);
+/* e from a field table's refusal (ctx->code, ctx->field and err "field: text"); returns -1 */
+int codec_command_fields_error(const FieldsCtx *ctx, const char *err, CommandError *e);
 
 /* fill e: code, field (may be "" or NULL) and the message "field: text"; returns -1 */
 int codec_command_error(CommandError *e, CommandErrorCode code, const char *field, const char *text);

@@ -84,71 +84,6 @@ static int fail(CommandError *e, CommandErrorCode code, const char *field, const
   return codec_command_error(e, code, field, text);
 }
 
-/* path.key, path[i] */
-static void join_key(char *out, size_t cap, const char *path, const char *key) {
-  copy_utf8(out, cap, path);
-  if (path[0]) cat_utf8(out, cap, ".");
-  cat_utf8(out, cap, key);
-}
-
-/* ---- text checks --------------------------------------------------------------------------- */
-
-/* a string that spells a non-finite number: NaN, Inf, Infinity with optional sign */
-static int spells_nonfinite(const char *s) {
-  if (*s == '+' || *s == '-') s++;
-  static const char *const words[] = {"nan", "inf", "infinity"};
-  for (size_t w = 0; w < 3; w++) {
-    size_t n = strlen(words[w]), i = 0;
-    while (i < n && s[i] && (s[i] | 0x20) == words[w][i]) i++;
-    if (i == n && s[n] == '\0') return 1;
-  }
-  return 0;
-}
-
-/* ---- member readers --------------------------------------------------------------------- */
-
-/* obj's keys must all be in allowed (NULL-terminated), each at most once */
-static int check_keys(const cJSON *obj, const char *path, const char *const allowed[],
-                      const char *what, CommandError *e) {
-  unsigned seen = 0;
-  char field[160];
-  for (const cJSON *c = obj->child; c; c = c->next) {
-    const char *k = c->string ? c->string : "";
-    int idx = -1;
-    for (int i = 0; allowed[i]; i++)
-      if (strcmp(k, allowed[i]) == 0) { idx = i; break; }
-    join_key(field, sizeof field, path, k);
-    if (idx < 0) return fail(e, CERR_UNKNOWN_FIELD, field, "not a member of %s", what);
-    if (seen & (1u << idx)) return fail(e, CERR_BAD_FIELD, field, "given more than once");
-    seen |= 1u << idx;
-  }
-  return 0;
-}
-
-static int read_number(const cJSON *it, const char *field, double *out, CommandError *e) {
-  if (!it) return fail(e, CERR_BAD_FIELD, field, "missing (expected a number)");
-  if (cJSON_IsString(it) && spells_nonfinite(it->valuestring))
-    return fail(e, CERR_NOT_FINITE, field, "must be a finite number (got \"%s\")", it->valuestring);
-  if (!cJSON_IsNumber(it)) return fail(e, CERR_BAD_FIELD, field, "expected a number");
-  if (!isfinite(it->valuedouble)) return fail(e, CERR_NOT_FINITE, field, "must be a finite number");
-  *out = it->valuedouble;
-  return 0;
-}
-
-
-int codec_command_check_keys(const cJSON *obj, const char *path, const char *const allowed[], const char *what,
-                             CommandError *e) {
-  return check_keys(obj, path, allowed, what, e);
-}
-/* a finite number in [lo, hi] */
-int codec_command_read_range(const cJSON *it, const char *field, double lo, double hi, CommandError *e, double *out) {
-  double v = 0;
-  if (read_number(it, field, &v, e)) return -1;
-  if (!(v >= lo && v <= hi)) return fail(e, CERR_OUT_OF_RANGE, field, "must be in [%g, %g] (got %s)", lo, hi, sim_num(v).s);
-  *out = v;
-  return 0;
-}
-
 /* the request id as JSON text */
 static int read_id(const cJSON *it, Command *out, CommandError *e) {
   if (cJSON_IsString(it)) {
@@ -181,17 +116,20 @@ static int read_id(const cJSON *it, Command *out, CommandError *e) {
 
 /* ---- the commands of a table (command_fields.c) ------------------------------------------ */
 
-static int read_table(const cJSON *root, const FieldTable *t, const CommandLimits *lim, Command *out, CommandError *e) {
+int codec_command_fields_error(const FieldsCtx *ctx, const char *err, CommandError *e) {
   static const CommandErrorCode codes[] = {CERR_BAD_FIELD, CERR_BAD_FIELD, CERR_UNKNOWN_FIELD, CERR_NOT_FINITE,
                                            CERR_OUT_OF_RANGE};
+  size_t skip = ctx->field[0] ? strlen(ctx->field) + 2 : strncmp(err, "root: ", 6) == 0 ? 6 : 0;
+  return codec_command_error(e, codes[ctx->code], ctx->field, strlen(err) >= skip ? err + skip : err);
+}
+
+static int read_table(const cJSON *root, const FieldTable *t, const CommandLimits *lim, Command *out, CommandError *e) {
   double range[CMD_R_COUNT][2];
   char err[512];
   codec_command_ranges(lim, range);
   FieldsCtx ctx = {.items = 1, .range = (const double (*)[2])range, .user = (void *)lim};
   memset(&out->u, 0, sizeof out->u);
-  if (fields_read(root, "", t, out, &ctx, err, sizeof err) == 0) return 0;
-  size_t skip = ctx.field[0] ? strlen(ctx.field) + 2 : strncmp(err, "root: ", 6) == 0 ? 6 : 0;
-  return codec_command_error(e, codes[ctx.code], ctx.field, strlen(err) >= skip ? err + skip : err);
+  return fields_read(root, "", t, out, &ctx, err, sizeof err) ? codec_command_fields_error(&ctx, err, e) : 0;
 }
 
 /* ---- entry points -------------------------------------------------------------------------- */

@@ -19,86 +19,79 @@ static int fail(CommandError *e, CommandErrorCode code, const char *field, const
   return codec_command_error(e, code, field, text);
 }
 
-/* the waypoints' t: present, in range, increasing */
-static int read_t(const cJSON *c, const char *path, int i, const double *prev, double *t, CommandError *e) {
-  char field[96], text[160];
-  snprintf(field, sizeof field, "%s.t", path);
-  if (codec_command_read_range(cJSON_GetObjectItemCaseSensitive(c, "t"), field, -TIME_MAX_S, TIME_MAX_S, e, t)) return -1;
-  if (i > 0 && !(*t > *prev)) {
-    snprintf(text, sizeof text, "must be greater than the previous waypoint's t = %g (got %s)", *prev, sim_num(*t).s);
-    return fail(e, CERR_OUT_OF_RANGE, field, text);
-  }
+/* ---- the body-named form: {t, bodies: {NAME: {p, rotation_deg}}} ---------------------------- */
+
+/* rotation_deg: one angle about z (2-D) or a rotation vector (3-D) */
+static int pick_rotation(const cJSON *it) { return !cJSON_IsNumber(it); }
+static const Field rotation_alts[] = {
+  {.type = FT_NUM, .off = offsetof(BodyPose, rot_deg), .lo = -180, .hi = 180, .unit = "deg"},
+  {.type = FT_VEC, .off = offsetof(BodyPose, rot_deg), .n = 3, .lo = -180, .hi = 180},
+};
+static int pose_rules(const cJSON *obj, const char *path, void *s, FieldsCtx *ctx, char *err, size_t errlen) {
+  (void)path, (void)ctx, (void)err, (void)errlen;
+  BodyPose *ps = s;   /* the alternative's index: how many numbers */
+  ps->nrot = cJSON_GetObjectItemCaseSensitive(obj, "rotation_deg") ? (ps->nrot ? 3 : 1) : 0;
   return 0;
 }
+static const Field pose_fields[] = {
+  {.key = "p", .type = FT_VEC, .off = offsetof(BodyPose, p), .n = 2, .n2 = 3, .count_off = offsetof(BodyPose, np),
+   .lo = -BODY_MAX_M, .hi = BODY_MAX_M, .unit = "m"},
+  {.key = "rotation_deg", .type = FT_ONEOF, .alts = rotation_alts, .n_alts = 2, .pick = pick_rotation,
+   .count_off = offsetof(BodyPose, nrot)},
+};
+static const FieldTable pose_table = {pose_fields, 2, sizeof(BodyPose), NULL, NULL, pose_rules, NULL};
 
-/* an array of lo..hi numbers in [-lim, lim] (or, with one_ok, a lone number): the count */
-static int read_nums(const cJSON *it, const char *field, int lo, int hi, int one_ok, double lim, double *v, CommandError *e) {
-  char f[192], text[96];
-  if (one_ok && cJSON_IsNumber(it)) return codec_command_read_range(it, field, -lim, lim, e, v) ? -1 : 1;
-  int n = cJSON_IsArray(it) ? cJSON_GetArraySize(it) : -1;
-  if (n < lo || n > hi) {
-    if (lo == hi) snprintf(text, sizeof text, "expected %s%d numbers", one_ok ? "a number or " : "", lo);
-    else snprintf(text, sizeof text, "expected %d to %d numbers", lo, hi);
-    return fail(e, CERR_BAD_FIELD, field, text);
-  }
-  int k = 0;
-  for (const cJSON *c = it->child; c; c = c->next, k++) {
-    snprintf(f, sizeof f, "%s[%d]", field, k);
-    if (codec_command_read_range(c, f, -lim, lim, e, &v[k])) return -1;
-  }
-  return n;
+/* a waypoint's t and its bodies' object (the poses are read one by one into the flat list) */
+static int bodies_object(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
+  (void)slot;
+  return cJSON_IsObject(it) ? 0 : fields_fail(ctx, FERR_BAD, path, err, errlen, "expected an object keyed by body names");
 }
+static const FieldHook bodies_object_hook = {bodies_object, NULL, "{\"type\": \"object\"}"};
+static const Field body_wp_fields[] = {
+  {.key = "t", .type = FT_NUM, .flags = FIELD_REQ, .lo = -TIME_MAX_S, .hi = TIME_MAX_S, .unit = "s"},
+  {.key = "bodies", .type = FT_HOOK, .hook = &bodies_object_hook},
+};
+static const FieldTable body_wp_table = {body_wp_fields, 2, sizeof(double), NULL, NULL, NULL, NULL};
 
-int codec_body_traj_read(const cJSON *w, BodyTraj *bt, CommandError *e) {
-  static const char *const wkeys[] = {"t", "bodies", NULL}, *const bkeys[] = {"p", "rotation_deg", NULL};
-  char path[64], field[128], text[160];
-  memset(bt, 0, sizeof *bt);
-  if (!cJSON_IsArray(w)) return fail(e, CERR_BAD_FIELD, "waypoints", "expected an array of waypoints");
-  bt->n = cJSON_GetArraySize(w);
-  if (bt->n < 1 || bt->n > TRAJ_MAX_WAYPOINTS) {
-    snprintf(text, sizeof text, "must hold 1..%d waypoints (got %d)", TRAJ_MAX_WAYPOINTS, bt->n);
-    return fail(e, CERR_OUT_OF_RANGE, "waypoints", text);
-  }
+static int body_traj_read(const cJSON *w, BodyTraj *bt, FieldsCtx *ctx, char *err, size_t errlen) {
+  char path[64], field[128];
   int i = 0;
+  memset(bt, 0, sizeof *bt);
+  if (!cJSON_IsArray(w)) return fields_fail(ctx, FERR_BAD, "waypoints", err, errlen, "expected an array of waypoints");
+  bt->n = cJSON_GetArraySize(w);
+  if (bt->n < 1 || bt->n > TRAJ_MAX_WAYPOINTS)
+    return fields_fail(ctx, FERR_RANGE, "waypoints", err, errlen, "must hold 1..%d waypoints (got %d)", TRAJ_MAX_WAYPOINTS, bt->n);
   for (const cJSON *c = w->child; c; c = c->next, i++) {
     snprintf(path, sizeof path, "waypoints[%d]", i);
-    if (!cJSON_IsObject(c)) return fail(e, CERR_BAD_FIELD, path, "expected an object {t, bodies}");
-    if (codec_command_check_keys(c, path, wkeys, "a body-named waypoint", e)) return -1;
-    if (read_t(c, path, i, i ? &bt->t[i - 1] : NULL, &bt->t[i], e)) return -1;
-    const cJSON *bodies = cJSON_GetObjectItemCaseSensitive(c, "bodies");
-    snprintf(field, sizeof field, "%s.bodies", path);
-    if (!cJSON_IsObject(bodies)) return fail(e, CERR_BAD_FIELD, field, "expected an object keyed by body names");
-    for (const cJSON *b = bodies->child; b; b = b->next) {
+    if (fields_read(c, path, &body_wp_table, &bt->t[i], ctx, err, errlen)) return -1;
+    if (i > 0 && !(bt->t[i] > bt->t[i - 1])) {
+      snprintf(field, sizeof field, "%s.t", path);
+      return fields_fail(ctx, FERR_RANGE, field, err, errlen, "must be greater than the previous waypoint's t = %g (got %s)",
+                         bt->t[i - 1], sim_num(bt->t[i]).s);
+    }
+    for (const cJSON *b = cJSON_GetObjectItemCaseSensitive(c, "bodies")->child; b; b = b->next) {
       snprintf(field, sizeof field, "%s.bodies.%.40s", path, b->string);
-      if (strlen(b->string) >= sizeof bt->names[0] || !b->string[0]) return fail(e, CERR_BAD_FIELD, field, "not a body name");
-      if (!cJSON_IsObject(b)) return fail(e, CERR_BAD_FIELD, field, "expected an object {p, rotation_deg}");
-      if (codec_command_check_keys(b, field, bkeys, "a body's pose", e)) return -1;
-      if (bt->n_poses >= CMD_TRAJ_MAX_POSES) {
-        snprintf(text, sizeof text, "at most %d body poses in all the waypoints", CMD_TRAJ_MAX_POSES);
-        return fail(e, CERR_OUT_OF_RANGE, "waypoints", text);
-      }
-      BodyPose *ps = &bt->pose[bt->n_poses];
+      if (strlen(b->string) >= sizeof bt->names[0] || !b->string[0]) return fields_fail(ctx, FERR_BAD, field, err, errlen, "not a body name");
+      if (bt->n_poses >= CMD_TRAJ_MAX_POSES)
+        return fields_fail(ctx, FERR_RANGE, "waypoints", err, errlen, "at most %d body poses in all the waypoints", CMD_TRAJ_MAX_POSES);
       int k = 0;
       while (k < bt->n_names && strcmp(bt->names[k], b->string)) k++;
-      if (k == bt->n_names) {
-        if (k >= ROBOT_MAX_BODIES) {
-          snprintf(text, sizeof text, "names more than %d bodies", ROBOT_MAX_BODIES);
-          return fail(e, CERR_BAD_FIELD, field, text);
-        }
-        snprintf(bt->names[bt->n_names++], sizeof bt->names[0], "%s", b->string);
-      }
+      if (k == ROBOT_MAX_BODIES) return fields_fail(ctx, FERR_BAD, field, err, errlen, "names more than %d bodies", ROBOT_MAX_BODIES);
+      BodyPose *ps = &bt->pose[bt->n_poses];
+      if (fields_read(b, field, &pose_table, ps, ctx, err, errlen)) return -1;
+      if (k == bt->n_names) snprintf(bt->names[bt->n_names++], sizeof bt->names[0], "%s", b->string);
       ps->wp = i;
       ps->name = k;
-      char f[160];
-      const cJSON *p = cJSON_GetObjectItemCaseSensitive(b, "p"), *r = cJSON_GetObjectItemCaseSensitive(b, "rotation_deg");
-      snprintf(f, sizeof f, "%s.p", field);
-      if (p && (ps->np = read_nums(p, f, 2, 3, 0, BODY_MAX_M, ps->p, e)) < 0) return -1;
-      snprintf(f, sizeof f, "%s.rotation_deg", field);
-      if (r && (ps->nrot = read_nums(r, f, 3, 3, 1, 180.0, ps->rot_deg, e)) < 0) return -1;
       bt->n_poses++;
     }
   }
   return 0;
+}
+
+int codec_body_traj_read(const cJSON *waypoints, BodyTraj *out, CommandError *e) {
+  FieldsCtx ctx = {.items = 1};
+  char err[400];
+  return body_traj_read(waypoints, out, &ctx, err, sizeof err) ? codec_command_fields_error(&ctx, err, e) : 0;
 }
 
 /* the field of ssim_move_check's "field: text" */
@@ -189,15 +182,10 @@ static const Field waypoint_fields[] = {
 static const FieldTable waypoint_table = {waypoint_fields, 3, sizeof(Waypoint), "planar waypoint (the paper's stages)", NULL,
                                           waypoint_check, NULL};
 
-/* the body-named form: codec_body_traj_read, its refusals' codes as the tables' kinds */
+/* the body-named form */
 static int bodies_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
-  static const FieldsErr kinds[CERR_COUNT] = {[CERR_BAD_FIELD] = FERR_BAD, [CERR_UNKNOWN_FIELD] = FERR_UNKNOWN,
-                                              [CERR_NOT_FINITE] = FERR_NOT_FINITE, [CERR_OUT_OF_RANGE] = FERR_RANGE};
-  CommandError e;
   (void)path;
-  if (codec_body_traj_read(it, slot, &e) == 0) return 0;
-  size_t skip = e.field[0] ? strlen(e.field) + 2 : 0;
-  return fields_fail(ctx, kinds[e.code], e.field, err, errlen, "%s", strlen(e.message) >= skip ? e.message + skip : e.message);
+  return body_traj_read(it, slot, ctx, err, errlen);
 }
 static cJSON *bodies_write(const void *slot, const FieldsCtx *ctx) {
   (void)ctx;
