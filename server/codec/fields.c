@@ -193,11 +193,32 @@ static int check_keys(const cJSON *obj, const char *path, const FieldTable *t, c
     else codec_errorf(p, sizeof p, "%s", c->string);
     for (int i = 0; i < t->n && !known; i++) known = strcmp(c->string, t->f[i].key) == 0;
     for (int i = 0; v && i < v->n && !known; i++) known = strcmp(c->string, v->f[i].key) == 0;
-    if (!known) return fields_fail(ctx, FERR_UNKNOWN, p, err, errlen, "unknown key");
+    if (!known) {   /* name the keys that are */
+      char keys[200] = "";
+      size_t len = 0;
+      for (const FieldTable *u = t; u; u = u == t ? v : NULL)
+        for (int i = 0; i < u->n && len < sizeof keys; i++)
+          len += (size_t)snprintf(keys + len, sizeof keys - len, "%s%s", len ? ", " : "", u->f[i].key);
+      return fields_fail(ctx, FERR_UNKNOWN, p, err, errlen, "unknown key (the keys here: %s)", keys);
+    }
     for (const cJSON *d = obj->child; d != c; d = d->next)
       if (strcmp(d->string, c->string) == 0) return fields_fail(ctx, FERR_BAD, p, err, errlen, "duplicate key");
   }
   return 0;
+}
+
+/* what a missing field should have been, for its message */
+static const char *wanted(const Field *f) {
+  switch (f->type) {
+  case FT_NUM: return " (a number)";
+  case FT_INT: return " (an integer)";
+  case FT_STR: return " (a string)";
+  case FT_BOOL: return " (true or false)";
+  case FT_VEC: return " (an array of numbers)";
+  case FT_OBJ: case FT_MAP: return " (an object)";
+  case FT_LIST: return " (a list)";
+  default: return "";
+  }
 }
 
 /* a list [item, ...] or a map {KEY: item, ...} of f->sub structs; a map's keys are kept in the items */
@@ -235,7 +256,7 @@ static int read_field(const cJSON *it, const char *path, const Field *f, void *s
     *count_of(s, f) = k;
     return read_field(it, path, &f->alts[k], s, ctx, err, errlen);
   }
-  if (!it) return (f->flags & FIELD_REQ) ? fields_fail(ctx, FERR_BAD, path, err, errlen, "missing") : 0;
+  if (!it) return (f->flags & FIELD_REQ) ? fields_fail(ctx, FERR_BAD, path, err, errlen, "missing%s", wanted(f)) : 0;
   if ((f->flags & FIELD_DIM3) && ctx->dim != 3) return fields_fail(ctx, FERR_BAD, path, err, errlen, "only for dim 3");
   double v = 0;
   switch (f->type) {
@@ -254,14 +275,16 @@ static int read_field(const cJSON *it, const char *path, const Field *f, void *s
     if (strcmp(f->key, "dim") == 0) ctx->dim = (int)v;
     return 0;
   case FT_STR: {
+    unsigned char c;
     if (!cJSON_IsString(it)) return fields_fail(ctx, FERR_BAD, path, err, errlen, "expected a string");
     size_t len = strlen(it->valuestring);
     if (len == 0 || len >= (size_t)f->n)
       return fields_fail(ctx, FERR_RANGE, path, err, errlen, "expected 1 to %d characters", f->n - 1);
     for (size_t i = 0; i < len; i++)
-      if (!str_char_ok(f, (unsigned char)it->valuestring[i]))
-        return fields_fail(ctx, FERR_BAD, path, err, errlen, "byte 0x%02x at offset %zu is not allowed%s%s%s",
-                           (unsigned char)it->valuestring[i], i, f->chars ? " (only [" : "", f->chars ? f->chars : "",
+      if (!str_char_ok(f, c = (unsigned char)it->valuestring[i]))
+        return fields_fail(ctx, FERR_BAD, path, err, errlen, "%s%c%s at offset %zu is not allowed%s%s%s",
+                           c < 0x20 || c >= 0x7f ? "byte " : "'", c < 0x20 || c >= 0x7f ? '?' : c,
+                           c < 0x20 || c >= 0x7f ? "" : "'", i, f->chars ? " (only [" : "", f->chars ? f->chars : "",
                            f->chars ? "])" : "");
     memcpy(p, it->valuestring, len + 1);
     return 0;

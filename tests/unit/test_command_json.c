@@ -185,6 +185,13 @@ static void test_members_land(void **state) {
   assert_string_equal(c.u.controller, "{\"law\":\"pd\",\"cable_model\":\"robot\"}");
   assert_int_equal(parse("{\"type\":\"set_time_scale\",\"time_scale\":0}", &c, &e), 0);
   assert_close(c.u.time_scale, 0.0, 0);
+  assert_int_equal(parse("{\"type\":\"create_room\",\"scenario\":\"paper.json\",\"clock\":\"lockstep\",\"name\":\"x\"}", &c, &e), 0);
+  assert_true(c.u.room.lockstep == 1 && c.u.room.duration == -1.0 && c.u.room.end == -1);   /* not given: the scenario's */
+  assert_string_equal(c.u.room.file, "paper.json");
+  assert_int_equal(parse("{\"type\":\"create_room\",\"scenario\":\"p\",\"duration\":0,\"end\":\"restart\"}", &c, &e), 0);
+  assert_true(c.u.room.lockstep == 0 && c.u.room.duration == 0.0 && c.u.room.end == SIM_END_RESTART);
+  assert_int_equal(parse("{\"type\":\"join_room\",\"room\":\"r-1_b\"}", &c, &e), 0);
+  assert_string_equal(c.u.room.room, "r-1_b");
   assert_int_equal(parse("{\"type\":\"ping\",\"id\":9007199254740991}", &c, &e), 0);
   assert_string_equal(c.id, "9007199254740991");
 }
@@ -279,6 +286,19 @@ static const Bad bad[] = {
   {"{\"type\":\"set_trajectory\",\"waypoints\":[{\"t\":0}]}", CERR_BAD_FIELD, "waypoints[0].macro"},
   {"{\"type\":\"set_trajectory\",\"relative\":1,\"waypoints\":[{\"t\":0,\"macro\":{\"x\":0,\"y\":0,\"phi_deg\":0}}]}", CERR_BAD_FIELD, "relative"},
   {"{\"type\":\"set_trajectory\",\"waypoints\":[{\"t\":0,\"macro\":{\"x\":5000,\"y\":0,\"phi_deg\":0}}]}", CERR_OUT_OF_RANGE, "waypoints[0].macro.x"},
+  /* the tables of the other commands: the codes the hand readers gave */
+  {"{\"type\":\"set_gains\",\"body\":\"\",\"kp\":[1,2,3],\"kd\":[1,2,3]}", CERR_BAD_FIELD, "body"},
+  {"{\"type\":\"set_gains\",\"stage\":\"macro\",\"body\":\"LCM\",\"kp\":[1,2,3],\"kd\":[1,2,3]}", CERR_BAD_FIELD, "body"},
+  {"{\"type\":\"set_gains\",\"body\":\"LCM\",\"kp\":[1,2,3,4,5,6],\"kd\":[1,2,3]}", CERR_BAD_FIELD, "kd"},
+  {"{\"type\":\"auth\",\"token\":\"\"}", CERR_OUT_OF_RANGE, "token"},
+  {"{\"type\":\"join_room\",\"room\":\"../x\"}", CERR_BAD_FIELD, "room"},
+  {"{\"type\":\"close_room\",\"room\":\"0123456789012345678901234567890123\"}", CERR_OUT_OF_RANGE, "room"},
+  {"{\"type\":\"create_room\",\"scenario\":\"paper.json\",\"clock\":\"fast\"}", CERR_BAD_FIELD, "clock"},
+  {"{\"type\":\"create_room\",\"scenario\":\"paper.json\",\"end\":\"stop\"}", CERR_BAD_FIELD, "end"},
+  {"{\"type\":\"create_room\",\"scenario\":\"paper.json\",\"name\":\"a\\u0001\"}", CERR_BAD_FIELD, "name"},
+  {"{\"type\":\"create_room\",\"scenario\":\"paper.json\",\"duration\":-1}", CERR_OUT_OF_RANGE, "duration"},
+  {"{\"type\":\"create_room\",\"scenario\":\".x\"}", CERR_BAD_FIELD, "scenario"},
+  {"{\"type\":\"create_room\"}", CERR_BAD_FIELD, "scenario"},
 };
 
 static void test_bad_inputs(void **state) {
