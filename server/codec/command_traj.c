@@ -19,132 +19,79 @@ static int fail(CommandError *e, CommandErrorCode code, const char *field, const
   return codec_command_error(e, code, field, text);
 }
 
-static int parse_pose(const cJSON *it, const char *path, const char *angle_key, double X[3], CommandError *e) {
-  const char *const keys[] = {"x", "y", angle_key, NULL};
-  char field[160], text[80];
-  if (!cJSON_IsObject(it)) {
-    snprintf(text, sizeof text, "expected an object {x, y, %s}", angle_key);
-    return fail(e, CERR_BAD_FIELD, path, text);
-  }
-  if (codec_command_check_keys(it, path, keys, "a pose", e)) return -1;
-  for (int j = 0; j < 3; j++) {
-    double lim = j < 2 ? POSE_MAX_M : ANGLE_MAX_DEG;
-    snprintf(field, sizeof field, "%s.%s", path, keys[j]);
-    if (codec_command_read_range(cJSON_GetObjectItemCaseSensitive(it, keys[j]), field, -lim, lim, e, &X[j])) return -1;
-  }
-  X[2] *= DEG;
+/* ---- the body-named form: {t, bodies: {NAME: {p, rotation_deg}}} ---------------------------- */
+
+/* rotation_deg: one angle about z (2-D) or a rotation vector (3-D) */
+static int pick_rotation(const cJSON *it) { return !cJSON_IsNumber(it); }
+static const Field rotation_alts[] = {
+  {.type = FT_NUM, .off = offsetof(BodyPose, rot_deg), .lo = -180, .hi = 180, .unit = "deg"},
+  {.type = FT_VEC, .off = offsetof(BodyPose, rot_deg), .n = 3, .lo = -180, .hi = 180},
+};
+static int pose_rules(const cJSON *obj, const char *path, void *s, FieldsCtx *ctx, char *err, size_t errlen) {
+  (void)path, (void)ctx, (void)err, (void)errlen;
+  BodyPose *ps = s;   /* the alternative's index: how many numbers */
+  ps->nrot = cJSON_GetObjectItemCaseSensitive(obj, "rotation_deg") ? (ps->nrot ? 3 : 1) : 0;
   return 0;
 }
+static const Field pose_fields[] = {
+  {.key = "p", .type = FT_VEC, .off = offsetof(BodyPose, p), .n = 2, .n2 = 3, .count_off = offsetof(BodyPose, np),
+   .lo = -BODY_MAX_M, .hi = BODY_MAX_M, .unit = "m"},
+  {.key = "rotation_deg", .type = FT_ONEOF, .alts = rotation_alts, .n_alts = 2, .pick = pick_rotation,
+   .count_off = offsetof(BodyPose, nrot)},
+};
+static const FieldTable pose_table = {pose_fields, 2, sizeof(BodyPose), NULL, NULL, pose_rules, NULL};
 
-/* the waypoints' t: present, in range, increasing */
-static int read_t(const cJSON *c, const char *path, int i, const double *prev, double *t, CommandError *e) {
-  char field[96], text[160];
-  snprintf(field, sizeof field, "%s.t", path);
-  if (codec_command_read_range(cJSON_GetObjectItemCaseSensitive(c, "t"), field, -TIME_MAX_S, TIME_MAX_S, e, t)) return -1;
-  if (i > 0 && !(*t > *prev)) {
-    snprintf(text, sizeof text, "must be greater than the previous waypoint's t = %g (got %s)", *prev, sim_num(*t).s);
-    return fail(e, CERR_OUT_OF_RANGE, field, text);
-  }
-  return 0;
+/* a waypoint's t and its bodies' object (the poses are read one by one into the flat list) */
+static int bodies_object(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
+  (void)slot;
+  return cJSON_IsObject(it) ? 0 : fields_fail(ctx, FERR_BAD, path, err, errlen, "expected an object keyed by body names");
 }
+static const FieldHook bodies_object_hook = {bodies_object, NULL, "{\"type\": \"object\"}"};
+static const Field body_wp_fields[] = {
+  {.key = "t", .type = FT_NUM, .flags = FIELD_REQ, .lo = -TIME_MAX_S, .hi = TIME_MAX_S, .unit = "s"},
+  {.key = "bodies", .type = FT_HOOK, .hook = &bodies_object_hook},
+};
+static const FieldTable body_wp_table = {body_wp_fields, 2, sizeof(double), NULL, NULL, NULL, NULL};
 
-static int parse_planar(const cJSON *w, Trajectory *tr, CommandError *e) {
-  static const char *const wkeys[] = {"t", "macro", "micro", NULL};
+static int body_traj_read(const cJSON *w, BodyTraj *bt, FieldsCtx *ctx, char *err, size_t errlen) {
+  char path[64], field[128];
   int i = 0;
-  char path[64], field[96];
-  memset(tr, 0, sizeof *tr);
-  tr->n = cJSON_GetArraySize(w);
-  for (const cJSON *c = w->child; c; c = c->next, i++) {
-    Waypoint *wp = &tr->w[i];
-    snprintf(path, sizeof path, "waypoints[%d]", i);
-    if (!cJSON_IsObject(c)) return fail(e, CERR_BAD_FIELD, path, "expected an object {t, macro, micro}");
-    if (codec_command_check_keys(c, path, wkeys, "a waypoint", e)) return -1;
-    if (read_t(c, path, i, i ? &tr->w[i - 1].t : NULL, &wp->t, e)) return -1;
-    const cJSON *mac = cJSON_GetObjectItemCaseSensitive(c, "macro");
-    const cJSON *mic = cJSON_GetObjectItemCaseSensitive(c, "micro");
-    snprintf(field, sizeof field, "%s.macro", path);
-    if (!mac) return fail(e, CERR_BAD_FIELD, field, "missing (expected {x, y, phi_deg})");
-    if (parse_pose(mac, field, "phi_deg", wp->X, e)) return -1;
-    if (mic) {
-      snprintf(field, sizeof field, "%s.micro", path);
-      if (parse_pose(mic, field, "psi_deg", wp->x, e)) return -1;
-    } else {
-      memcpy(wp->x, wp->X, sizeof wp->x);
-    }
-  }
-  char err[200];
-  if (traj_check(tr, err, sizeof err)) return fail(e, CERR_OUT_OF_RANGE, "waypoints", err);
-  return 0;
-}
-
-/* an array of lo..hi numbers in [-lim, lim] (or, with one_ok, a lone number): the count */
-static int read_nums(const cJSON *it, const char *field, int lo, int hi, int one_ok, double lim, double *v, CommandError *e) {
-  char f[192], text[96];
-  if (one_ok && cJSON_IsNumber(it)) return codec_command_read_range(it, field, -lim, lim, e, v) ? -1 : 1;
-  int n = cJSON_IsArray(it) ? cJSON_GetArraySize(it) : -1;
-  if (n < lo || n > hi) {
-    if (lo == hi) snprintf(text, sizeof text, "expected %s%d numbers", one_ok ? "a number or " : "", lo);
-    else snprintf(text, sizeof text, "expected %d to %d numbers", lo, hi);
-    return fail(e, CERR_BAD_FIELD, field, text);
-  }
-  int k = 0;
-  for (const cJSON *c = it->child; c; c = c->next, k++) {
-    snprintf(f, sizeof f, "%s[%d]", field, k);
-    if (codec_command_read_range(c, f, -lim, lim, e, &v[k])) return -1;
-  }
-  return n;
-}
-
-int codec_body_traj_read(const cJSON *w, BodyTraj *bt, CommandError *e) {
-  static const char *const wkeys[] = {"t", "bodies", NULL}, *const bkeys[] = {"p", "rotation_deg", NULL};
-  char path[64], field[128], text[160];
   memset(bt, 0, sizeof *bt);
-  if (!cJSON_IsArray(w)) return fail(e, CERR_BAD_FIELD, "waypoints", "expected an array of waypoints");
+  if (!cJSON_IsArray(w)) return fields_fail(ctx, FERR_BAD, "waypoints", err, errlen, "expected an array of waypoints");
   bt->n = cJSON_GetArraySize(w);
-  if (bt->n < 1 || bt->n > TRAJ_MAX_WAYPOINTS) {
-    snprintf(text, sizeof text, "must hold 1..%d waypoints (got %d)", TRAJ_MAX_WAYPOINTS, bt->n);
-    return fail(e, CERR_OUT_OF_RANGE, "waypoints", text);
-  }
-  int i = 0;
+  if (bt->n < 1 || bt->n > TRAJ_MAX_WAYPOINTS)
+    return fields_fail(ctx, FERR_RANGE, "waypoints", err, errlen, "must hold 1..%d waypoints (got %d)", TRAJ_MAX_WAYPOINTS, bt->n);
   for (const cJSON *c = w->child; c; c = c->next, i++) {
     snprintf(path, sizeof path, "waypoints[%d]", i);
-    if (!cJSON_IsObject(c)) return fail(e, CERR_BAD_FIELD, path, "expected an object {t, bodies}");
-    if (codec_command_check_keys(c, path, wkeys, "a body-named waypoint", e)) return -1;
-    if (read_t(c, path, i, i ? &bt->t[i - 1] : NULL, &bt->t[i], e)) return -1;
-    const cJSON *bodies = cJSON_GetObjectItemCaseSensitive(c, "bodies");
-    snprintf(field, sizeof field, "%s.bodies", path);
-    if (!cJSON_IsObject(bodies)) return fail(e, CERR_BAD_FIELD, field, "expected an object keyed by body names");
-    for (const cJSON *b = bodies->child; b; b = b->next) {
+    if (fields_read(c, path, &body_wp_table, &bt->t[i], ctx, err, errlen)) return -1;
+    if (i > 0 && !(bt->t[i] > bt->t[i - 1])) {
+      snprintf(field, sizeof field, "%s.t", path);
+      return fields_fail(ctx, FERR_RANGE, field, err, errlen, "must be greater than the previous waypoint's t = %g (got %s)",
+                         bt->t[i - 1], sim_num(bt->t[i]).s);
+    }
+    for (const cJSON *b = cJSON_GetObjectItemCaseSensitive(c, "bodies")->child; b; b = b->next) {
       snprintf(field, sizeof field, "%s.bodies.%.40s", path, b->string);
-      if (strlen(b->string) >= sizeof bt->names[0] || !b->string[0]) return fail(e, CERR_BAD_FIELD, field, "not a body name");
-      if (!cJSON_IsObject(b)) return fail(e, CERR_BAD_FIELD, field, "expected an object {p, rotation_deg}");
-      if (codec_command_check_keys(b, field, bkeys, "a body's pose", e)) return -1;
-      if (bt->n_poses >= CMD_TRAJ_MAX_POSES) {
-        snprintf(text, sizeof text, "at most %d body poses in all the waypoints", CMD_TRAJ_MAX_POSES);
-        return fail(e, CERR_OUT_OF_RANGE, "waypoints", text);
-      }
-      BodyPose *ps = &bt->pose[bt->n_poses];
+      if (strlen(b->string) >= sizeof bt->names[0] || !b->string[0]) return fields_fail(ctx, FERR_BAD, field, err, errlen, "not a body name");
+      if (bt->n_poses >= CMD_TRAJ_MAX_POSES)
+        return fields_fail(ctx, FERR_RANGE, "waypoints", err, errlen, "at most %d body poses in all the waypoints", CMD_TRAJ_MAX_POSES);
       int k = 0;
       while (k < bt->n_names && strcmp(bt->names[k], b->string)) k++;
-      if (k == bt->n_names) {
-        if (k >= ROBOT_MAX_BODIES) {
-          snprintf(text, sizeof text, "names more than %d bodies", ROBOT_MAX_BODIES);
-          return fail(e, CERR_BAD_FIELD, field, text);
-        }
-        snprintf(bt->names[bt->n_names++], sizeof bt->names[0], "%s", b->string);
-      }
+      if (k == ROBOT_MAX_BODIES) return fields_fail(ctx, FERR_BAD, field, err, errlen, "names more than %d bodies", ROBOT_MAX_BODIES);
+      BodyPose *ps = &bt->pose[bt->n_poses];
+      if (fields_read(b, field, &pose_table, ps, ctx, err, errlen)) return -1;
+      if (k == bt->n_names) snprintf(bt->names[bt->n_names++], sizeof bt->names[0], "%s", b->string);
       ps->wp = i;
       ps->name = k;
-      char f[160];
-      const cJSON *p = cJSON_GetObjectItemCaseSensitive(b, "p"), *r = cJSON_GetObjectItemCaseSensitive(b, "rotation_deg");
-      snprintf(f, sizeof f, "%s.p", field);
-      if (p && (ps->np = read_nums(p, f, 2, 3, 0, BODY_MAX_M, ps->p, e)) < 0) return -1;
-      snprintf(f, sizeof f, "%s.rotation_deg", field);
-      if (r && (ps->nrot = read_nums(r, f, 3, 3, 1, 180.0, ps->rot_deg, e)) < 0) return -1;
       bt->n_poses++;
     }
   }
   return 0;
+}
+
+int codec_body_traj_read(const cJSON *waypoints, BodyTraj *out, CommandError *e) {
+  FieldsCtx ctx = {.items = 1};
+  char err[400];
+  return body_traj_read(waypoints, out, &ctx, err, sizeof err) ? codec_command_fields_error(&ctx, err, e) : 0;
 }
 
 /* the field of ssim_move_check's "field: text" */
@@ -209,25 +156,100 @@ int codec_body_traj_resolve(const BodyTraj *bt, const Robot *r, const double (*h
   return 0;
 }
 
-int codec_parse_trajectory_command(const cJSON *m, Command *out, CommandError *e) {
-  static const char *const keys[] = {"type", "id", "waypoints", "relative", NULL};
-  if (codec_command_check_keys(m, "", keys, "set_trajectory", e)) return -1;
-  const cJSON *r = cJSON_GetObjectItemCaseSensitive(m, "relative");
-  out->u.traj.relative = 0;
-  if (r) {
-    if (!cJSON_IsBool(r)) return fail(e, CERR_BAD_FIELD, "relative", "expected true or false");
-    out->u.traj.relative = cJSON_IsTrue(r);
-  }
-  const cJSON *w = cJSON_GetObjectItemCaseSensitive(m, "waypoints");
-  if (!w) return fail(e, CERR_BAD_FIELD, "waypoints", "missing (expected an array of waypoints)");
-  if (!cJSON_IsArray(w)) return fail(e, CERR_BAD_FIELD, "waypoints", "expected an array of waypoints");
-  int n = cJSON_GetArraySize(w);
-  if (n < 1 || n > TRAJ_MAX_WAYPOINTS) {
-    char text[80];
-    snprintf(text, sizeof text, "must hold 1..%d waypoints (got %d)", TRAJ_MAX_WAYPOINTS, n);
-    return fail(e, CERR_OUT_OF_RANGE, "waypoints", text);
-  }
-  /* the first waypoint's members say the form */
-  out->u.traj.bodies = cJSON_IsObject(w->child) && cJSON_GetObjectItemCaseSensitive(w->child, "bodies") != NULL;
-  return out->u.traj.bodies ? codec_body_traj_read(w, &out->u.traj.bt, e) : parse_planar(w, &out->u.traj.tr, e);
+/* ---- set_trajectory in field tables -------------------------------------------------------- */
+
+/* the planar form: {t, macro: {x, y, phi_deg}, micro: {x, y, psi_deg}} (micro: macro's when absent) */
+#define POSE(angle) \
+  {.key = "x", .type = FT_NUM, .off = 0, .flags = FIELD_REQ, .lo = -POSE_MAX_M, .hi = POSE_MAX_M, .unit = "m"}, \
+  {.key = "y", .type = FT_NUM, .off = sizeof(double), .flags = FIELD_REQ, .lo = -POSE_MAX_M, .hi = POSE_MAX_M, .unit = "m"}, \
+  {.key = angle, .type = FT_NUM, .off = 2 * sizeof(double), .flags = FIELD_REQ, .lo = -ANGLE_MAX_DEG, .hi = ANGLE_MAX_DEG, \
+   .unit = "deg", .scale = DEG}
+static const Field macro_fields[] = {POSE("phi_deg")}, micro_fields[] = {POSE("psi_deg")};
+static const FieldTable macro_table = {macro_fields, 3, 3 * sizeof(double), NULL, NULL, NULL, NULL};
+static const FieldTable micro_table = {micro_fields, 3, 3 * sizeof(double), NULL, NULL, NULL, NULL};
+static int waypoint_check(const cJSON *obj, const char *path, void *s, FieldsCtx *ctx, char *err, size_t errlen) {
+  (void)path, (void)ctx, (void)err, (void)errlen;
+  Waypoint *w = s;
+  if (!cJSON_GetObjectItemCaseSensitive(obj, "micro")) memcpy(w->x, w->X, sizeof w->x);
+  return 0;
 }
+static const Field waypoint_fields[] = {
+  {.key = "t", .type = FT_NUM, .off = offsetof(Waypoint, t), .flags = FIELD_REQ, .lo = -TIME_MAX_S, .hi = TIME_MAX_S,
+   .unit = "s", .doc = "s, increasing"},
+  {.key = "macro", .type = FT_OBJ, .off = offsetof(Waypoint, X), .flags = FIELD_REQ, .sub = &macro_table},
+  {.key = "micro", .type = FT_OBJ, .off = offsetof(Waypoint, x), .sub = &micro_table, .doc = "absent: the macro pose"},
+};
+static const FieldTable waypoint_table = {waypoint_fields, 3, sizeof(Waypoint), "planar waypoint (the paper's stages)", NULL,
+                                          waypoint_check, NULL};
+
+/* the body-named form */
+static int bodies_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
+  (void)path;
+  return body_traj_read(it, slot, ctx, err, errlen);
+}
+static cJSON *bodies_write(const void *slot, const FieldsCtx *ctx) {
+  (void)ctx;
+  const BodyTraj *bt = slot;
+  cJSON *a = cJSON_CreateArray();
+  for (int i = 0, at = 0; a && i < bt->n; i++) {
+    cJSON *w = cJSON_CreateObject(), *b = cJSON_CreateObject();
+    cJSON_AddItemToArray(a, w);
+    cJSON_AddNumberToObject(w, "t", bt->t[i]);
+    cJSON_AddItemToObject(w, "bodies", b);
+    for (; at < bt->n_poses && bt->pose[at].wp == i; at++) {
+      const BodyPose *ps = &bt->pose[at];
+      cJSON *o = cJSON_CreateObject();
+      cJSON_AddItemToObject(b, bt->names[ps->name], o);
+      if (ps->np) cJSON_AddItemToObject(o, "p", cJSON_CreateDoubleArray(ps->p, ps->np));
+      if (ps->nrot == 1) cJSON_AddNumberToObject(o, "rotation_deg", ps->rot_deg[0]);
+      if (ps->nrot == 3) cJSON_AddItemToObject(o, "rotation_deg", cJSON_CreateDoubleArray(ps->rot_deg, 3));
+    }
+  }
+  return a;
+}
+static const FieldHook bodies_hook = {
+  bodies_read, bodies_write,
+  "{\"type\": \"array\", \"minItems\": 1, \"maxItems\": 64, \"items\": {\"type\": \"object\", \"description\": \"body-named "
+  "waypoint (any robot): a body not named holds its pose of the waypoint before\", \"properties\": {\"t\": {\"type\": "
+  "\"number\", \"description\": \"s\"}, \"bodies\": {\"type\": \"object\", \"description\": \"poses by body name (the "
+  "robot's bodies)\", \"additionalProperties\": {\"type\": \"object\", \"properties\": {\"p\": {\"type\": \"array\", "
+  "\"items\": {\"type\": \"number\"}, \"minItems\": 2, \"maxItems\": 3, \"description\": \"m, world frame: [x, y, z] in "
+  "3-D, [x, y] in 2-D\"}, \"rotation_deg\": {\"description\": \"deg: the world-frame rotation vector from the home "
+  "orientation [rx, ry, rz] in 3-D, one angle about z in 2-D\", \"oneOf\": [{\"type\": \"number\"}, {\"type\": "
+  "\"array\", \"items\": {\"type\": \"number\"}, \"minItems\": 3, \"maxItems\": 3}]}}, \"additionalProperties\": false}, "
+  "\"maxProperties\": 8}}, \"additionalProperties\": false, \"required\": [\"t\", \"bodies\"]}}"};
+
+/* the first waypoint's members say the form */
+static int pick_form(const cJSON *w) {
+  return cJSON_IsArray(w) && cJSON_IsObject(w->child) && cJSON_GetObjectItemCaseSensitive(w->child, "bodies") != NULL;
+}
+static const Field form_alts[] = {
+  {.type = FT_LIST, .off = offsetof(Command, u.traj.tr.w), .n = TRAJ_MAX_WAYPOINTS, .lo = 1, .sub = &waypoint_table,
+   .count_off = offsetof(Command, u.traj.tr.n)},
+  {.type = FT_HOOK, .off = offsetof(Command, u.traj.bt), .hook = &bodies_hook},
+};
+
+/* the planar waypoints' t increase, and the trajectory is one the simulator takes */
+static int traj_rules(const cJSON *obj, const char *path, void *s, FieldsCtx *ctx, char *err, size_t errlen) {
+  (void)obj, (void)path;
+  const Trajectory *tr = &((Command *)s)->u.traj.tr;
+  char p[64], msg[200];
+  if (((Command *)s)->u.traj.bodies) return 0;
+  for (int i = 1; i < tr->n; i++)
+    if (!(tr->w[i].t > tr->w[i - 1].t)) {
+      snprintf(p, sizeof p, "waypoints[%d].t", i);
+      return fields_fail(ctx, FERR_RANGE, p, err, errlen, "must be greater than the previous waypoint's t = %g (got %s)",
+                         tr->w[i - 1].t, sim_num(tr->w[i].t).s);
+    }
+  if (traj_check(tr, msg, sizeof msg)) return fields_fail(ctx, FERR_RANGE, "waypoints", err, errlen, "%s", msg);
+  return 0;
+}
+static const Field traj_fields[] = {
+  CMD_HEAD,
+  {.key = "relative", .type = FT_BOOL, .off = offsetof(Command, u.traj.relative),
+   .doc = "true: every t is measured from the time the command takes effect"},
+  {.key = "waypoints", .type = FT_ONEOF, .flags = FIELD_REQ, .alts = form_alts, .n_alts = 2, .pick = pick_form,
+   .count_off = offsetof(Command, u.traj.bodies),
+   .doc = "all planar waypoints (macro, micro; planar rooms) or all body-named ones (every room); at most 128 body poses in all"},
+};
+const FieldTable codec_traj_table = {traj_fields, FIELDS_N(traj_fields), sizeof(Command), NULL, NULL, traj_rules, NULL};
