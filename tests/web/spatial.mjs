@@ -8,6 +8,7 @@ import path from 'node:path';
 import { spawnSync } from 'node:child_process';
 import { test, assert, deltaE2000, waitFor, text, pixelCounts } from './harness.mjs';
 import { editorMoves } from './trajectory.mjs';
+import { plane } from './plane.mjs';
 
 export async function spatialUnitTests({ browser, URL_, root }) {
   const robot = JSON.parse(fs.readFileSync(path.join(root, 'robots/lar-spatial.json'), 'utf8'));
@@ -94,7 +95,7 @@ export async function spatialUnitTests({ browser, URL_, root }) {
       const want = r.projected.cableColors.map((c, i) => r.cables[i % 8]);
       assert(JSON.stringify(r.projected.cableColors) === JSON.stringify(want), `drawn ${JSON.stringify(r.projected.cableColors)}`);
       // the tension plot of a spatial room uses the same colours for the same cables
-      const strokes = await p.evaluate((robot) => import('/js/plots.js').then((m) => m.spatialDefs(robot).find((d) => d.key === 'tension').series.map((s) => s.stroke())), robot);
+      const strokes = await p.evaluate((robot) => import('/js/plots.js').then((m) => m.robotDefs(robot).find((d) => d.key === 'tension').series.map((s) => s.stroke())), robot);
       assert(JSON.stringify(strokes) === JSON.stringify(want), `tension plot colours ${JSON.stringify(strokes)}`);
       // pixels: 30 % of the way from each ground winch to the LCM, the tether's colour
       const px = await p.evaluate((pts) => {
@@ -376,7 +377,7 @@ export async function spatialRoomTests({ browser, URL_, root, hello, BIN }) {
       return `planar again at t = ${s.t.toFixed(2)} s`;
     }, 15000);
 
-    await test('a dim-2 robot of another shape (planar-2x6, served as a spatial room): the 3-D views from the top, 12 cables M1–M6 and m1–m6, gains in the plane, the trajectory editor in the plane', async () => {
+    await test('a dim-2 robot of another shape (planar-2x6): the 2-D views drawn from its bodies and cables (12 cables M1–M6 and m1–m6 between their projected end points, in their colours), gains in the plane, a wrench on a named body, the trajectory editor in the plane', async () => {
       const sc = JSON.parse(fs.readFileSync(path.join(root, 'scenarios/planar-2x6.json'), 'utf8'));
       sc.robot = JSON.parse(fs.readFileSync(path.join(root, 'robots/planar-2x6.json'), 'utf8'));
       sc.name = 'plane-live';
@@ -385,25 +386,49 @@ export async function spatialRoomTests({ browser, URL_, root, hello, BIN }) {
       await p.selectOption('#room-clock', 'realtime');
       await p.click('#btn-room-create');
       await waitFor(async () => (await text(p, '#scenario-name')) === 'plane-live', 8000, 'joined the planar-2x6 room');
-      const s = await waitFor(async () => { const s = await state(); return s.spatial && s.t > 0.2 && s.drawn && s.tension.length === 12 ? s : { ok: false, t: s.t, n: s.tension.length }; }, 8000, 'its frames drawn in the 3-D views');
-      assert(s.view === 'top' && s.visible['view-space'] && !s.visible['view-overview'], `camera ${s.view}, views ${JSON.stringify(s.visible)}`);
+      const s = await waitFor(async () => { const s = await plane(p); return s.t > 0.2 && s.drawn && s.tension.length === 12 ? s : { ok: false, t: s.t, n: s.tension.length }; }, 8000, 'its frames drawn in the 2-D views');
+      assert(s.visible['view-overview'] && s.visible['view-closeup'] && !s.visible['view-space'] && !s.visible['view-space-close'], `views ${JSON.stringify(s.visible)}`);
       const labels = s.tension.map((x) => x.label).join(',');
       assert(labels === 'M1,M2,M3,M4,M5,M6,m1,m2,m3,m4,m5,m6', `tension series ${labels}`);
+      const ov = s.overview;
+      assert(ov.A.length === 12 && ov.B.length === 12 && ov.bodies.length === 2, `overview: ${ov.A.length} winch points, ${ov.B.length} attachments, ${ov.bodies.length} bodies`);
+      const pts = [...ov.A, ...ov.B, ...ov.bodies.map((b) => b.p)];
+      const out = pts.filter(([x, y]) => !(x >= 0 && x <= s.w && y >= 0 && y <= s.h));
+      assert(pts.length === 26 && out.length === 0 && s.overlaps.length === 0, `${out.length} of ${pts.length} points outside the canvas; overlaps ${s.overlaps.join('; ')}`);
+      // the frames' world end points, projected: each cable's A and B are the frame's cables.A, .B
+      const bad = s.ends.filter(([i, dA, dB]) => dA > 0.5 || dB > 0.5);
+      assert(s.ends.length === 12 && bad.length === 0, `end points off the frame's by ${JSON.stringify(bad)}`);
+      // pixels: 20–50 % of the way from each ground winch to the macro platform, the cable's colour
+      const dE = s.pixels.map((px, i) => Math.min(...px.map((c) => deltaE2000(c, s.cables[i % 8]))));
+      assert(dE.length === 6 && dE.every((d) => d < 12), `the 6 ground cables' pixels differ from their colours by ΔE ${dE.map((d) => d.toFixed(1)).join(', ')}`);
       // gains in the plane: one number is x, y and the angle
       await p.fill('#gain-macro-kd', '2e7');
       await p.click('#btn-gain-macro');
       await waitFor(async () => /acknowledged/.test(await text(p, '#gain-macro-msg')), 4000, 'macro gains acknowledged');
       const kd = await p.evaluate(() => window.__mmsim.state.gains.macro.kd);
       assert(JSON.stringify(kd) === '[20000000,20000000,0,0,0,20000000]', `macro kd in force ${JSON.stringify(kd)}`);
+      // a wrench [fx, fy, tau] on the body named micro: acknowledged, in the frames' F_ext, drawn as F_d
+      const targets = await p.evaluate(() => [...document.querySelectorAll('#dist-target option')].map((o) => o.value));
+      assert(JSON.stringify(targets) === '["macro","micro"]', `disturbance targets ${JSON.stringify(targets)}`);
+      await p.selectOption('#dist-target', 'micro');
+      await p.selectOption('#dist-kind', 'step');
+      await p.fill('#dist-magnitude', '30');
+      await p.fill('#dist-direction', '90');
+      await p.fill('#dist-torque', '2');
+      await p.fill('#dist-duration', '0');
+      await p.click('#btn-inject');
+      await waitFor(async () => /added/.test(await text(p, '#dist-msg')), 4000, 'the wrench on micro acknowledged');
+      const F1 = await waitFor(async () => { const F = await p.evaluate(() => window.__mmsim.state.latest?.disturbance?.F_ext?.[1]); return F && F[1] === 30 ? F : null; }, 4000, 'the wrench in a frame');
+      assert(JSON.stringify(F1) === '[0,30,0,0,0,2]', `F_ext of micro ${JSON.stringify(F1)}`);
+      await waitFor(() => p.evaluate(() => window.__mmsim.views.closeup.labels.some((l) => /^F_d 30 N/.test(l.text))), 3000, 'the close-up shows the F_d 30 N arrow');
+      await p.click('#btn-clear');
+      await waitFor(async () => /cleared/.test(await text(p, '#dist-msg')), 4000, 'cleared');
       const traj = await editorMoves(p, { body: 'macro', j: 0, loadRows: 4, move: [0.5, 0.3], rot: [3], badRot: 190 });
-      const pts = [...s.projected.A, ...s.projected.B, ...s.projected.bodies.map((b) => b.p)];
-      const out = pts.filter(([x, y]) => !(x >= 0 && x <= s.w && y >= 0 && y <= s.h));
-      assert(pts.length === 26 && out.length === 0 && s.overlaps.length === 0, `${out.length} of ${pts.length} points outside the canvas; overlaps ${s.overlaps.join('; ')}`);
       await p.click('#btn-room-leave');
       await waitFor(async () => { const s = await state(); return !s.spatial && s.visible['view-overview'] && s.tension.length === 8; }, 8000, 'back in the planar main room');
       assert(errors.length === 0, `console errors: ${JSON.stringify(errors)}`);
-      return `t = ${s.t.toFixed(2)} s, top view, 12 cables; K_D 2e7 sent as ${JSON.stringify(kd)}; editor: ${traj}`;
-    }, 50000);
+      return `t = ${s.t.toFixed(2)} s, 2-D views, 12 cables (ΔE ${dE.map((d) => d.toFixed(0)).join(', ')}); K_D 2e7 sent as ${JSON.stringify(kd)}; F_ext micro ${JSON.stringify(F1)}; editor: ${traj}`;
+    }, 60000);
 
     await test('replay of a spatial recording: the LAR replayed in a lock-step room; the slider reproduces mmsim run --replay at that time', async () => {
       const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'mmsim-replay-lar-'));

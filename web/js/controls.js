@@ -47,7 +47,7 @@ export class Controls {
     this.conn = conn;
     this.state = state;
     this.clientId = null;
-    this.dirty = { macro: { kp: false, kd: false }, micro: { kp: false, kd: false } };
+    this.dirty = { macro: { kp: false, kd: false }, micro: { kp: false, kd: false }, body: { kp: false, kd: false } };
     this.lastGains = null;
     this.bind();
     this.onKindChange();
@@ -74,7 +74,9 @@ export class Controls {
     $('dist-kind').addEventListener('change', () => this.onKindChange());
     $('dist-form').addEventListener('submit', (e) => { e.preventDefault(); this.inject(); });
     $('btn-clear').addEventListener('click', () => this.command({ type: 'clear_disturbances' }, 'dist-msg', 'disturbances cleared'));
-    for (const stage of ['macro', 'micro']) {
+    // the forms of bodies 0 and 1 (stages macro, micro) and of any further body, picked by name
+    $('gain-body').addEventListener('change', () => { this.dirty.body = { kp: false, kd: false }; this.showGains(true); });
+    for (const stage of ['macro', 'micro', 'body']) {
       $(`gain-form-${stage}`).addEventListener('submit', (e) => { e.preventDefault(); this.applyGains(stage); });
       for (const k of ['kp', 'kd']) {
         $(`gain-${stage}-${k}`).addEventListener('input', () => { this.dirty[stage][k] = true; });
@@ -193,8 +195,12 @@ export class Controls {
   /** Gains as shown: a dim-2 robot file's x, y and angle (its 6 with the out-of-plane ones 0). */
   shown(a) { return this.plane() && Array.isArray(a) && a.length === 6 ? [a[0], a[1], a[5]] : a; }
 
+  /** The key of the gains a form edits: the stage, or the body picked in the third form. */
+  gainKey(form) { return form === 'body' ? $('gain-body').value : form; }
+
   applyGains(stage) {
-    const cur = this.state.gains && this.state.gains[stage];
+    const key = this.gainKey(stage);
+    const cur = this.state.gains && this.state.gains[key];
     const parse = (k) => {
       const text = $(`gain-${stage}-${k}`).value.trim();
       if (text === '' && cur) return cur[k];
@@ -207,8 +213,8 @@ export class Controls {
       }
       return toks.length === 1 ? new Array(this.state.spatial ? 6 : 3).fill(toks[0]) : toks;
     };
-    const msg = { type: 'set_gains', stage, kp: parse('kp'), kd: parse('kd') };
-    this.command(msg, `gain-${stage}-msg`, `${stage} gains applied`).then((ack) => {
+    const msg = stage === 'body' ? { type: 'set_gains', body: key, kp: parse('kp'), kd: parse('kd') } : { type: 'set_gains', stage, kp: parse('kp'), kd: parse('kd') };
+    this.command(msg, `gain-${stage}-msg`, `${key} gains applied`).then((ack) => {
       if (ack) { this.dirty[stage].kp = false; this.dirty[stage].kd = false; this.showGains(true); }
     });
   }
@@ -217,10 +223,11 @@ export class Controls {
   onHello(h) {
     this.clientId = h.client_id;
     $('scenario-name').textContent = h.scenario && h.scenario.name ? h.scenario.name : '–';
-    this.dirty = { macro: { kp: false, kd: false }, micro: { kp: false, kd: false } };
+    this.dirty = { macro: { kp: false, kd: false }, micro: { kp: false, kd: false }, body: { kp: false, kd: false } };
+    this.gainForms(h);
     this.showGains(true);
     // messages about commands to the previous connection no longer apply
-    for (const id of ['run-msg', 'dist-msg', 'gain-macro-msg', 'gain-micro-msg', 'traj-msg']) { $(id).textContent = ''; $(id).className = 'form-msg'; }
+    for (const id of ['run-msg', 'dist-msg', 'gain-macro-msg', 'gain-micro-msg', 'gain-body-msg', 'traj-msg']) { $(id).textContent = ''; $(id).className = 'form-msg'; }
     if (typeof h.time_scale === 'number' && document.activeElement !== $('time-scale')) $('time-scale').value = String(h.time_scale);
     if (h.resolver) $('resolver').value = h.resolver;
     this.distForm(h);
@@ -233,14 +240,25 @@ export class Controls {
     this.log('conn', `connected to ${h.server || 'mmsim'} (${h.protocol}) as client ${h.client_id}; scenario "${h.scenario && h.scenario.name}", t = ${fmtT(h.t)} s${h.paused ? ', paused' : ''}${h.failed ? ', solver failed' : ''}`, h.t);
   }
 
+  /** A gain form per body: bodies 0 and 1 named as the robot names them, the others by a picker. */
+  gainForms(h) {
+    const bodies = h.robot && Array.isArray(h.robot.bodies) ? h.robot.bodies.map((b) => b.name) : ['macro', 'micro'];
+    $('gain-macro-name').textContent = bodies[0] || 'macro';
+    $('gain-micro-name').textContent = bodies[1] || 'micro';
+    const sel = $('gain-body'), was = sel.value, more = bodies.slice(2);
+    sel.replaceChildren(...more.map((n) => { const o = document.createElement('option'); o.value = n; o.textContent = n; return o; }));
+    if (more.includes(was)) sel.value = was;
+    $('gain-form-body').hidden = more.length === 0;
+  }
+
   showGains(force) {
     const g = this.state.gains;
     if (!g) return;
-    const key = JSON.stringify(g);
+    const key = `${JSON.stringify(g)}|${$('gain-body').value}`;
     if (!force && key === this.lastGains) return;
     this.lastGains = key;
-    for (const stage of ['macro', 'micro']) {
-      const s = g[stage];
+    for (const stage of ['macro', 'micro', 'body']) {
+      const s = g[this.gainKey(stage)];
       if (!s) continue;
       const P = stage === 'macro' ? 'K_P' : 'k_p', D = stage === 'macro' ? 'K_D' : 'k_d';
       $(`gain-${stage}-current`).textContent = `${P} = ${fmtGainArray(this.shown(s.kp))} · ${D} = ${fmtGainArray(this.shown(s.kd))}`;
@@ -275,7 +293,7 @@ export class Controls {
       case 'disturbances_cleared': text = 'all disturbances cleared'; break;
       case 'gains_changed': {
         const P = ev.stage === 'macro' ? 'K_P' : 'k_p', D = ev.stage === 'macro' ? 'K_D' : 'k_d';
-        text = `${ev.stage} gains: ${P} = ${fmtGainArray(this.shown(ev.kp))}, ${D} = ${fmtGainArray(this.shown(ev.kd))}`;
+        text = `${ev.stage || ev.body} gains: ${P} = ${fmtGainArray(this.shown(ev.kp))}, ${D} = ${fmtGainArray(this.shown(ev.kd))}`;
         break;
       }
       case 'paused': text = `paused (${REASONS[ev.reason] || ev.reason})`; break;
@@ -283,7 +301,7 @@ export class Controls {
       case 'reset':
         text = `reset (${REASONS[ev.reason] || ev.reason})`;
         // what the forms said was applied is undone: say so instead of "applied"
-        for (const id of ['dist-msg', 'gain-macro-msg', 'gain-micro-msg', 'traj-msg']) {
+        for (const id of ['dist-msg', 'gain-macro-msg', 'gain-micro-msg', 'gain-body-msg', 'traj-msg']) {
           if ($(id).classList.contains('ok')) { $(id).className = 'form-msg'; $(id).textContent = `reset at t = ${fmtT(ev.t)} s: the scenario's own values are back`; }
         }
         break;

@@ -3,7 +3,8 @@
 
 import { Connection } from './connection.js';
 import { SimState } from './state.js';
-import { OverviewView, CloseupView, ErrorView, geometry, workspaceUse, fmtLength } from './draw.js';
+import { ErrorView, geometry, workspaceUse, fmtLength } from './draw.js';
+import { OverviewView, CloseupView, planeGeometry } from './plane.js';
 import { Plots } from './plots.js';
 import { Controls } from './controls.js';
 import { TrajectoryEditor } from './trajectory.js';
@@ -15,6 +16,7 @@ import { Rooms, roomUrl } from './rooms.js';
 import { Replay } from './replay.js';
 import { WorkspacePanel } from './workspace.js';
 import { Camera, SpatialView, isSpatial, spatialCables } from './space.js';
+import { genericFrame } from './bodies.js';
 
 const $ = (id) => document.getElementById(id);
 const query = new URLSearchParams(location.search);
@@ -44,7 +46,7 @@ const space = {
   whole: new SpatialView($('view-space'), camera, 'whole'),
   close: new SpatialView($('view-space-close'), camera, 'close'),
 };
-let shownKind = null;   // 'planar', 'spatial3' or 'spatial2' (a dim-2 robot file): which views show
+let shownKind = null;   // 'dim2' or 'dim3': which views show
 const plots = new Plots(state);
 
 function onStatus(s) {
@@ -140,28 +142,34 @@ const rooms = new Rooms(conn, controls, wsBase);
 const replay = new Replay(conn, controls, state, rooms);
 const workspace = new WorkspacePanel(controls, rooms);
 
-// ------------------------------------------------------------------ planar or spatial
-/** Show the views of the room's robot: 2-D for planar robots, 3-D for spatial ones. */
+// ------------------------------------------------------------------ 2-D or 3-D
+/** Show the views of the room's robot by its dim alone: 2-D views for a dim-2 robot, 3-D for dim 3. */
 function showKind() {
-  const kind = isSpatial(state.hello) ? `spatial${state.hello.robot.dim}` : 'planar';
+  const kind = state.dim === 3 ? 'dim3' : 'dim2';
   trajectory.setup();
+  if (kind === 'dim2') captions2d(state.hello.robot);
   if (kind === shownKind) return;
   shownKind = kind;
-  const spatial = kind !== 'planar';
-  if (spatial && state.hello.robot.dim === 2) camera.setView('top');   // a planar robot: its plane
-  for (const el of document.querySelectorAll('#views [data-spatial]')) el.hidden = !spatial;
-  for (const el of document.querySelectorAll('#views [data-planar]')) el.hidden = spatial;
+  const d3 = kind === 'dim3';
+  for (const el of document.querySelectorAll('#views [data-spatial]')) el.hidden = !d3;
+  for (const el of document.querySelectorAll('#views [data-planar]')) el.hidden = d3;
   // the phone's picker: keep a view that exists here selected
   const sel = document.querySelector('#view-picker [aria-selected="true"]');
-  if (sel && sel.hidden) document.querySelector(`#view-picker [data-view="${spatial ? 'space' : 'overview'}"]`).click();
-  $('gains-hint').textContent = kind === 'spatial2'
-    ? 'One number for x, y and the angle, or three separated by commas (this robot moves in its plane). SI, angles per radian.'
-    : spatial ? 'One number for all six axes (along x, y, z, then about x, y, z, world frame) or six separated by commas. SI, angles per radian.'
+  if (sel && sel.hidden) document.querySelector(`#view-picker [data-view="${d3 ? 'space' : 'overview'}"]`).click();
+  $('gains-hint').textContent = d3
+    ? 'One number for all six axes (along x, y, z, then about x, y, z, world frame) or six separated by commas. SI, angles per radian.'
     : 'One number for all three axes (x, y, angle) or three separated by commas. SI, angles per radian.';
-  const names = spatial ? state.hello.robot.bodies.map((b) => b.name) : ['macro', 'micro'];
-  $('dist-target').options[0].textContent = spatial ? `${names[0]} (body 0)` : 'macro (F_D)';
-  $('dist-target').options[1].textContent = spatial ? `${names[1]} (body 1)` : 'micro (F_d)';
-  $('dist-torque-label').textContent = spatial ? 'moment z' : 'torque';
+}
+
+/** The 2-D views' captions from the robot: the ground cables in the overview, the others in the
+ *  close-up of body 0. */
+function captions2d(robot) {
+  const info = spatialCables(robot);
+  const span = (list) => (list.length ? `${list[0].name}–${list[list.length - 1].name}` : 'none');
+  const ground = info.filter((c, i) => robot.cables[i].anchor === 'ground');
+  const inner = info.filter((c, i) => robot.cables[i].anchor !== 'ground');
+  $('cap-overview').textContent = `ground winches, cables ${span(ground)}`;
+  $('cap-closeup').textContent = `${robot.bodies[0].name} platform, cables ${span(inner)}`;
 }
 
 /** The header's subtitle and the resolver's wording name the paper only in a room of the
@@ -228,16 +236,17 @@ function updateStats() {
   const key = `${connState.state}|${f.paused}|${f.failed}`;
   if (key !== lastEnabledKey) { lastEnabledKey = key; controls.setEnabled(live, f); }
   controls.showGains(false);
-  // workspace warnings (of the planar robot)
+  // workspace warnings: the paper's §2 bounds of its Table 1 robot (a room with params), else
+  // the cables at their limits
   const warn = [];
-  if (state.spatial) { showWarnings(spatialWarnings(f)); return; }
-  const geo = geometry(state.hello, f);
-  const use = workspaceUse(geo);
+  if (!state.hello.params) { showWarnings(spatialWarnings(f)); return; }
+  const g = genericFrame(state.hello, f);
+  const use = workspaceUse(geometry(state.hello, g));
   if (use.macro > 0.8) warn.push(`macro platform at ${(100 * use.macro).toFixed(0)} % of the base circle`);
   if (use.micro > 0.8) warn.push(`micro platform at ${(100 * use.micro).toFixed(0)} % of its workspace on the macro platform`);
-  if (f.desired && f.desired.macro) {
+  if (g.bodies && g.bodies[0] && g.bodies[0].p_des) {
     // where the trajectory asks the platforms to go (warned before they get there)
-    const want = workspaceUse(geometry(state.hello, { macro: f.desired.macro, micro: f.desired.micro || f.desired.macro }));
+    const want = workspaceUse(geometry(state.hello, Object.assign({}, g, { bodies: g.bodies.map((b) => Object.assign({}, b, { p: b.p_des, q: b.q_des })) })));
     if (want.macro > 0.8 && use.macro <= 0.8) warn.push(`desired macro pose at ${(100 * want.macro).toFixed(0)} % of the base circle`);
     if (want.micro > 0.8 && use.micro <= 0.8) warn.push(`desired micro pose at ${(100 * want.micro).toFixed(0)} % of its workspace`);
   }
@@ -284,7 +293,7 @@ function frame() {
   const st = state.sample();
   guard(() => {
     // a view hidden by the phone layout (or by the room's kind of robot) is not drawn
-    if (state.spatial) {
+    if (state.dim === 3) {
       if (space.whole.canvas.offsetParent) space.whole.draw(state.hello, st);
       if (space.close.canvas.offsetParent) space.close.draw(state.hello, st);
     } else {
@@ -316,14 +325,13 @@ setupKeys({
   reset: () => $('btn-reset').click(),
   help: () => {
     const ul = $('help-scales');
-    const p = geometry(state.hello, state.latest).p;
-    const items = state.spatial ? [
+    const items = state.dim === 3 ? [
       '3-D: the whole machine (ground winches, tethers, both platforms), fitted to the view; drag or the arrow keys orbit, the wheel, a pinch or +/− zoom, 0 fits again; Top, Front, Side and Iso set the camera of both 3-D views.',
       'Platforms: the same camera close to the two platforms: boxes around their cable points with their frames (x solid, y dashed, z dotted); dashed boxes are the desired poses.',
       `Tracking error: actual minus desired in the x-y plane (a top view), magnified: the edge of the view is ${fmtLength(views.error.range)} from the desired pose (+); the notes give the 3-D distance and the rotation angle.`,
     ] : [
-      `Overview: the whole base circle, ${fmtLength(2 * p.R_A)} across; the macro platform (${fmtLength(2 * p.R_B)}) is the small ringed square, the orange box the close-up's window.`,
-      `Close-up: ${fmtLength(2 * (views.closeup.frameFor(state.hello, geometry(state.hello, state.latest)).half))} around the macro platform: its micro cables a1–a4 and the micro platform (${fmtLength(2 * p.R_b)}); dashed outlines are the desired poses.`,
+      `Overview: every ground winch, within ${fmtLength(2 * Math.max(...planeGeometry(state.hello, state.latest).cables.filter((c) => c.ground).map((c) => Math.hypot(...c.A))))} across; the ${state.hello.robot.bodies[0].name} platform is the small ringed outline, the dashed box the close-up's window.`,
+      `Close-up: ${fmtLength(2 * views.closeup.frameFor(state.hello, planeGeometry(state.hello, state.latest)).half)} around the ${state.hello.robot.bodies[0].name} platform: the cables between bodies and every body as the outline of its cable points; dashed outlines are the desired poses.`,
       `Tracking error: actual minus desired, magnified: the edge of the view is ${fmtLength(views.error.range)} from the desired pose (+); trails show the last 3 s.`,
     ];
     ul.textContent = '';

@@ -8,7 +8,7 @@
 
 import uPlot from '../node_modules/uplot/dist/uPlot.esm.js';
 import { axisTicks, valueOnSpan } from './format.js';
-import { theme, alpha, CABLE_NAMES } from './theme.js';
+import { theme, alpha } from './theme.js';
 import { spatialCables } from './space.js';
 
 export const WINDOWS = [10, 30, 60, 120, 300, 600];
@@ -18,65 +18,33 @@ const stage = (k) => () => theme.colors[k];
 const cable = (i) => () => theme.cables[i];
 const muted = () => theme.colors.muted;
 
-const DEFS = [
-  {
-    key: 'macroError', el: 'plot-macro-error', title: 'macro tracking error (desired − actual)',
-    cols: ['t', 'macro_ex', 'macro_ey', 'macro_ephi'],
-    series: [
-      { label: 'e_x', scale: 'pos', stroke: stage('macro') },
-      { label: 'e_y', scale: 'pos', stroke: stage('macro'), dash: [6, 3] },
-      { label: 'e_φ', scale: 'ang', stroke: muted, dash: [1, 3], width: 2 },
-    ],
-    axes: [{ scale: 'pos', unit: 'm', empty: 1e-6 }, { scale: 'ang', unit: 'deg', empty: 1e-4, side: 1 }],
-  },
-  {
-    key: 'microError', el: 'plot-micro-error', title: 'micro tracking error (desired − actual)',
-    cols: ['t', 'micro_ex', 'micro_ey', 'micro_epsi'],
-    series: [
-      { label: 'e_x', scale: 'pos', stroke: stage('micro') },
-      { label: 'e_y', scale: 'pos', stroke: stage('micro'), dash: [6, 3] },
-      { label: 'e_ψ', scale: 'ang', stroke: muted, dash: [1, 3], width: 2 },
-    ],
-    axes: [{ scale: 'pos', unit: 'm', empty: 1e-6 }, { scale: 'ang', unit: 'deg', empty: 1e-4, side: 1 }],
-  },
-  {
-    key: 'tension', el: 'plot-tension', title: 'cable tensions',
-    cols: ['t', 'tension0', 'tension1', 'tension2', 'tension3', 'tension4', 'tension5', 'tension6', 'tension7'],
-    series: CABLE_NAMES.map((n, i) => ({ label: n, scale: i < 4 ? 'Nmacro' : 'Nmicro', stroke: cable(i), dash: i < 4 ? null : [6, 3] })),
-    axes: [{ scale: 'Nmacro', unit: 'N', empty: 1, title: 'macro cables' }, { scale: 'Nmicro', unit: 'N', empty: 0.1, side: 1, title: 'micro cables' }],
-  },
-  {
-    key: 'disturbance', el: 'plot-disturbance', title: 'disturbance force',
-    cols: ['t', 'FD_x', 'FD_y', 'Fd_x', 'Fd_y'],
-    series: [
-      { label: 'F_D x', scale: 'Nmacro', stroke: stage('macro') },
-      { label: 'F_D y', scale: 'Nmacro', stroke: stage('macro'), dash: [6, 3] },
-      { label: 'F_d x', scale: 'Nmicro', stroke: stage('micro') },
-      { label: 'F_d y', scale: 'Nmicro', stroke: stage('micro'), dash: [6, 3] },
-    ],
-    axes: [{ scale: 'Nmacro', unit: 'N', empty: 1, title: 'F_D on macro' }, { scale: 'Nmicro', unit: 'N', empty: 0.1, side: 1, title: 'F_d on micro' }],
-  },
-];
-
-/** The plots of a spatial room: per body |e|, e_x, e_y, e_z and the rotation error; the
- *  tensions of every cable (one axis per stage, the second stage dashed); per body f_x, f_y.
- *  The keys stay those of the planar plots (their CSV and PNG buttons). */
-export function spatialDefs(robot) {
+/** The plots of a room, from its robot (hello.robot): per body 0 and 1 the tracking error (in
+ *  2-D e_x, e_y and the angle e_θ, as the paper's plots; in 3-D |e|, e_x, e_y, e_z and the
+ *  rotation error); the tensions of every cable named as the robot names them (one axis per
+ *  stage, the second stage dashed); per body f_x, f_y of the disturbance. The keys are the
+ *  plots' boxes (their CSV and PNG buttons). */
+export function robotDefs(robot) {
   const names = robot.bodies.map((b) => b.name);
   const info = spatialCables(robot);
+  const plane = robot.dim === 2;
+  const cap = (s) => (s ? s[0].toUpperCase() + s.slice(1) : '?');
   const err = (j, key, el) => {
     const col = stage(j === 0 ? 'macro' : 'micro');
     const b = `b${j}`;
+    const series = plane ? [
+      { label: 'e_x', scale: 'pos', stroke: col, col: `${b}_ex` },
+      { label: 'e_y', scale: 'pos', stroke: col, dash: [6, 3], col: `${b}_ey` },
+      { label: 'e_θ', scale: 'ang', stroke: muted, dash: [1, 3], width: 2, col: `${b}_rot` },
+    ] : [
+      { label: '|e|', scale: 'pos', stroke: col, width: 2.5, col: `${b}_err` },
+      { label: 'e_x', scale: 'pos', stroke: col, dash: [6, 3], col: `${b}_ex` },
+      { label: 'e_y', scale: 'pos', stroke: col, dash: [2, 3], col: `${b}_ey` },
+      { label: 'e_z', scale: 'pos', stroke: col, dash: [10, 3, 2, 3], col: `${b}_ez` },
+      { label: 'rot', scale: 'ang', stroke: muted, dash: [1, 3], width: 2, col: `${b}_rot` },
+    ];
     return {
-      key, el, title: `${names[j]} tracking error (desired − actual)`, heading: `${names[j]} error`,
-      cols: ['t', `${b}_err`, `${b}_ex`, `${b}_ey`, `${b}_ez`, `${b}_rot`],
-      series: [
-        { label: '|e|', scale: 'pos', stroke: col, width: 2.5 },
-        { label: 'e_x', scale: 'pos', stroke: col, dash: [6, 3] },
-        { label: 'e_y', scale: 'pos', stroke: col, dash: [2, 3] },
-        { label: 'e_z', scale: 'pos', stroke: col, dash: [10, 3, 2, 3] },
-        { label: 'rot', scale: 'ang', stroke: muted, dash: [1, 3], width: 2 },
-      ],
+      key, el, title: `${names[j]} tracking error (desired − actual)`, heading: `${cap(names[j])} error`,
+      cols: ['t', ...series.map((s) => s.col)], series,
       axes: [{ scale: 'pos', unit: 'm', empty: 1e-6 }, { scale: 'ang', unit: 'deg', empty: 1e-4, side: 1 }],
     };
   };
@@ -103,8 +71,6 @@ export function spatialDefs(robot) {
     },
   ];
 }
-
-const HEADINGS = { macroError: 'Macro error', microError: 'Micro error', tension: 'Cable tensions', disturbance: 'Disturbance force' };
 
 /** Ranges for several scales, each containing 0 and its data, with their zeros at the same
  *  height: zero at the fraction z of every axis that keeps each axis's data on as large a share
@@ -156,7 +122,7 @@ export class Plots {
   constructor(state, root = document) {
     this.state = state;
     this.root = root;
-    this.kind = '2';
+    this.kind = null;     // the history kind the plots were made for (none before a hello)
     this.instances = {};
     this.defs = {};
     this.ranges = {};
@@ -169,25 +135,23 @@ export class Plots {
     this.lastUpdate = 0;
     this.dirty = true;
     this.observers = [];
-    for (const d of DEFS) this.create(d, root);
     theme.onChange(() => { this.dirty = true; for (const u of Object.values(this.instances)) u.redraw(false, true); });
   }
 
   get history() { return this.state.history; }
 
-  /** Planar or spatial plots, following the room's robot (the state's history kind). */
+  /** The plots of the room's robot (the state's history kind). */
   follow() {
     const st = this.state;
-    if (st.kind === this.kind) return;
+    if (st.kind === this.kind || !st.hello || !st.hello.robot) return;
     this.kind = st.kind;
     for (const u of Object.values(this.instances)) u.destroy();
     for (const ro of this.observers) ro.disconnect();
     this.instances = {}; this.defs = {}; this.ranges = {}; this.drawnMarkers = {}; this.observers = [];
-    const defs = st.spatial ? spatialDefs(st.hello.robot) : DEFS;
-    for (const d of defs) {
+    for (const d of robotDefs(st.hello.robot)) {
       this.create(d, this.root);
       const h = this.root.getElementById(d.el).querySelector('h2 > span:first-child');
-      if (h) h.textContent = d.heading || HEADINGS[d.key];
+      if (h) h.textContent = d.heading;
     }
     this.dirty = true;
     this.lastVersion = -1;

@@ -3,41 +3,31 @@
 // HISTORY_SECONDS of history in columns ready for uPlot, and the event markers of the run.
 
 import { isSpatial } from './space.js';
+import { genericFrame, yawOf, angleDiff } from './bodies.js';
 
 export const HISTORY_SECONDS = 600;
 
 const nowMs = () => performance.timeOrigin + performance.now();
 
-// History columns: [name, getter(frame)], in the protocol's units: m, deg, N.
-const COLUMNS = [
-  ['t', (f) => f.t],
-  ['macro_ex', (f) => num(f.error?.macro?.x)],
-  ['macro_ey', (f) => num(f.error?.macro?.y)],
-  ['macro_ephi', (f) => num(f.error?.macro?.phi_deg)],
-  ['micro_ex', (f) => num(f.error?.micro?.x)],
-  ['micro_ey', (f) => num(f.error?.micro?.y)],
-  ['micro_epsi', (f) => num(f.error?.micro?.psi_deg)],
-  ...[0, 1, 2, 3, 4, 5, 6, 7].map((i) => [`tension${i}`, (f) => num(f.cables?.tension?.[i])]),
-  ['FD_x', (f) => num(f.disturbance?.F_D?.[0])],
-  ['FD_y', (f) => num(f.disturbance?.F_D?.[1])],
-  ['FD_tau', (f) => num(f.disturbance?.F_D?.[2])],
-  ['Fd_x', (f) => num(f.disturbance?.F_d?.[0])],
-  ['Fd_y', (f) => num(f.disturbance?.F_d?.[1])],
-  ['Fd_tau', (f) => num(f.disturbance?.F_d?.[2])],
-];
-
 function num(v) { return typeof v === 'number' && Number.isFinite(v) ? v : null; }
 
-/** History columns of a spatial room: per body b the error |e| (m), e = p_des − p (m) and the
- *  rotation error (deg); every cable's tension; per body the disturbance's f_x, f_y (N). */
-export function spatialColumns(robot) {
-  const nb = robot.bodies.length, nc = robot.cables.length;
+/** History columns of a room, from its robot (hello.robot), read from generic frames
+ *  (bodies.js): per body j e = p_des − p (m) along x, y (and z and |e| in 3-D) and the rotation
+ *  error (deg: in 2-D the signed angle desired − actual about z, in 3-D the angle of
+ *  q_des ⊗ q⁻¹); every cable's tension (N); per body the disturbance's f_x, f_y (N). */
+export function robotColumns(robot) {
+  const nb = robot.bodies.length, nc = robot.cables.length, plane = robot.dim === 2;
   const cols = [['t', (f) => f.t]];
   for (let j = 0; j < nb; j++) {
     const b = (f) => (f.bodies ? f.bodies[j] : null);
     const e = (k) => (f) => { const x = b(f); return x && x.p && x.p_des ? num(x.p_des[k] - x.p[k]) : null; };
-    cols.push([`b${j}_err`, (f) => { const x = b(f); return x && typeof x.err_mm === 'number' ? num(x.err_mm / 1000) : null; }],
-      [`b${j}_ex`, e(0)], [`b${j}_ey`, e(1)], [`b${j}_ez`, e(2)], [`b${j}_rot`, (f) => num(b(f)?.rot_err_deg)]);
+    const rot = plane
+      ? (f) => { const x = b(f); return x && x.q && x.q_des ? num(angleDiff(yawOf(x.q_des), yawOf(x.q))) : null; }
+      : (f) => num(b(f)?.rot_err_deg);
+    if (!plane) cols.push([`b${j}_err`, (f) => { const x = b(f); return x && typeof x.err_mm === 'number' ? num(x.err_mm / 1000) : null; }]);
+    cols.push([`b${j}_ex`, e(0)], [`b${j}_ey`, e(1)]);
+    if (!plane) cols.push([`b${j}_ez`, e(2)]);
+    cols.push([`b${j}_rot`, rot]);
   }
   for (let i = 0; i < nc; i++) cols.push([`tension${i}`, (f) => num(f.cables?.tension?.[i])]);
   for (let j = 0; j < nb; j++) for (const [k, ax] of [[0, 'x'], [1, 'y']]) cols.push([`F${j}_${ax}`, (f) => num(f.disturbance?.F_ext?.[j]?.[k])]);
@@ -53,7 +43,7 @@ const MARKERS = {
 };
 
 export class History {
-  constructor(seconds = HISTORY_SECONDS, columns = COLUMNS) {
+  constructor(seconds = HISTORY_SECONDS, columns = [['t', (f) => f.t]]) {
     this.seconds = seconds;
     this.columns = columns;
     this.names = columns.map((c) => c[0]);
@@ -138,8 +128,9 @@ export class SimState {
     this.latest = null;         // newest state frame
     this.buffer = [];           // [{frame, at}] at = local display time (ms)
     this.history = new History();
-    this.kind = '2';            // '2' planar, 'dim:bodies:cables' spatial (the history's columns)
-    this.spatial = false;
+    this.kind = '';             // 'dim:bodies:cables' of the room's robot (the history's columns)
+    this.spatial = false;       // the room takes the robot file's command forms (6 gains a body)
+    this.dim = 2;               // the robot's dim: 2-D views for 2, 3-D views for 3
     this.offset = null;         // local_ms - server wall_time_ms (lower envelope)
     this.frameTimes = [];       // arrival times for the frame-rate figure
     this.framesReceived = 0;
@@ -160,7 +151,7 @@ export class SimState {
     const m = MARKERS[ev.event];
     if (!m || typeof ev.t !== 'number') return;
     let label = m[1];
-    if (ev.event === 'gains_changed') label = `${ev.stage} gains`;
+    if (ev.event === 'gains_changed') label = `${ev.stage || ev.body} gains`;
     if (ev.event === 'resolver_changed') label = ev.resolver;
     // a restart at the end of a run is drawn where the new run starts
     const t = ev.event === 'end_of_run' && ev.behaviour === 'restart' ? 0 : ev.t;
@@ -170,14 +161,13 @@ export class SimState {
 
   onHello(h) {
     this.hello = h;
-    // a spatial room (the frames of a robot file) keeps other columns; a new kind of room starts
-    // a new history
-    const spatial = isSpatial(h);
-    const kind = spatial ? `${h.robot.dim}:${h.robot.bodies.length}:${h.robot.cables.length}` : '2';
+    // the columns follow the robot's dim and counts; a new kind of room starts a new history
+    this.spatial = isSpatial(h);
+    this.dim = h.robot && h.robot.dim === 3 ? 3 : 2;
+    const kind = h.robot ? `${h.robot.dim}:${h.robot.bodies.length}:${h.robot.cables.length}` : '';
     if (kind !== this.kind) {
       this.kind = kind;
-      this.spatial = spatial;
-      this.history = new History(HISTORY_SECONDS, spatial ? spatialColumns(h.robot) : COLUMNS);
+      this.history = new History(HISTORY_SECONDS, h.robot ? robotColumns(h.robot) : undefined);
     }
     // the scenario's own trajectory, restored on reset (trajectory_changed replaces it meanwhile)
     this.scenarioWaypoints = h.scenario && Array.isArray(h.scenario.waypoints) ? h.scenario.waypoints : [];
@@ -200,8 +190,9 @@ export class SimState {
   }
 
   onEvent(ev) {
-    if (ev.event === 'gains_changed' && this.gains && (ev.stage === 'macro' || ev.stage === 'micro')) {
-      this.gains[ev.stage] = { kp: ev.kp, kd: ev.kd };
+    if (ev.event === 'gains_changed' && this.gains && (ev.stage === 'macro' || ev.stage === 'micro' || typeof ev.body === 'string')) {
+      // bodies 0 and 1 by stage, the further ones by name (the hello's gains keys)
+      this.gains[ev.stage === 'macro' || ev.stage === 'micro' ? ev.stage : ev.body] = { kp: ev.kp, kd: ev.kd };
     } else if (ev.event === 'time_scale_changed') {
       this.timeScale = ev.time_scale;
     } else if (ev.event === 'resolver_changed') {
@@ -262,22 +253,17 @@ export class SimState {
     this.buffer.push({ frame: f, at });
     if (this.buffer.length > 32) this.buffer.splice(0, this.buffer.length - 32);
 
-    this.history.push(f);
-    const sb = f.bodies;
-    if (Array.isArray(sb) && sb.length >= 2 && sb[1].p && sb[1].p_des) {
-      // spatial: actual − desired in the world's x-y plane (the error view is a top view)
+    // everything below reads the generic form (bodies[], cables, F_ext)
+    const g = genericFrame(this.hello, f);
+    this.history.push(g);
+    const sb = g.bodies;
+    if (Array.isArray(sb) && sb.length >= 2 && sb[0].p && sb[0].p_des && sb[1].p && sb[1].p_des) {
+      // actual − desired in the world's x-y plane (the error view is a top view)
       const tl = this.trail[this.trail.length - 1];
-      if (!tl || f.t !== tl.t) {
+      if (!tl || g.t !== tl.t) {
         const d = (b) => [b.p[0] - b.p_des[0], b.p[1] - b.p_des[1]];
-        this.trail.push({ t: f.t, macro: d(sb[0]), micro: d(sb[1]) });
-        while (this.trail.length && this.trail[0].t < f.t - 3) this.trail.shift();
-      }
-    } else if (f.error && f.error.macro && f.error.micro) {
-      const tl = this.trail[this.trail.length - 1];
-      if (!tl || f.t !== tl.t) {
-        // actual - desired = -error, in m
-        this.trail.push({ t: f.t, macro: [-f.error.macro.x, -f.error.macro.y], micro: [-f.error.micro.x, -f.error.micro.y] });
-        while (this.trail.length && this.trail[0].t < f.t - 3) this.trail.shift();
+        this.trail.push({ t: g.t, macro: d(sb[0]), micro: d(sb[1]) });
+        while (this.trail.length && this.trail[0].t < g.t - 3) this.trail.shift();
       }
     }
   }

@@ -2,11 +2,10 @@
 // CIEDE2000 ΔE ≥ 20, tests/web checks it) shared by the views, the plots and their legends, and
 // the theme colours read from the CSS (light or dark, following the system setting).
 
-// cables in protocol order: A1..A4 (macro), a1..a4 (micro). The eighth Okabe–Ito colour is
+// cables in the robot's order, cable i in colour i mod 8 (the paper's A1..A4, a1..a4). The eighth Okabe–Ito colour is
 // black; on the dark theme it is a light grey.
 const CABLES_DARK = ['#0072B2', '#56B4E9', '#009E73', '#CC79A7', '#E69F00', '#D55E00', '#F0E442', '#BBBBBB'];
 const CABLES_LIGHT = ['#0072B2', '#56B4E9', '#009E73', '#CC79A7', '#E69F00', '#D55E00', '#F0E442', '#000000'];
-export const CABLE_NAMES = ['A1', 'A2', 'A3', 'A4', 'a1', 'a2', 'a3', 'a4'];
 
 const VARS = {
   bg: '--canvas-bg', grid: '--canvas-grid', gridText: '--canvas-grid-text', text: '--text', muted: '--muted',
