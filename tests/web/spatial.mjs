@@ -377,7 +377,7 @@ export async function spatialRoomTests({ browser, URL_, root, hello, BIN }) {
       return `planar again at t = ${s.t.toFixed(2)} s`;
     }, 15000);
 
-    await test('a dim-2 robot of another shape (planar-2x6): the 2-D views drawn from its bodies and cables (12 cables M1–M6 and m1–m6 between their projected end points, in their colours), gains in the plane, a wrench on a named body, the trajectory editor in the plane', async () => {
+    await test('a dim-2 robot of another shape (planar-2x6): the 2-D views drawn from its bodies and cables (12 cables M1–M6 and m1–m6 between their projected end points, in their colours), gains in the plane, a wrench on a named body, the trajectory editor in the plane, export', async () => {
       const sc = JSON.parse(fs.readFileSync(path.join(root, 'scenarios/planar-2x6.json'), 'utf8'));
       sc.robot = JSON.parse(fs.readFileSync(path.join(root, 'robots/planar-2x6.json'), 'utf8'));
       sc.name = 'plane-live';
@@ -424,10 +424,33 @@ export async function spatialRoomTests({ browser, URL_, root, hello, BIN }) {
       await p.click('#btn-clear');
       await waitFor(async () => /cleared/.test(await text(p, '#dist-msg')), 4000, 'cleared');
       const traj = await editorMoves(p, { body: 'macro', j: 0, loadRows: 4, move: [0.5, 0.3], rot: [3], badRot: 190 });
+      // export: the plotted CSV has the robot's columns (3 + 3 errors, 12 tensions, 4 forces), the
+      // scenario JSON is the room's dim-2 robot file scenario and mmsim run takes it
+      const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'mmsim-export-plane-'));
+      let exported;
+      try {
+        const get = async (sel) => {
+          const [dl] = await Promise.all([p.waitForEvent('download', { timeout: 10000 }), p.click(sel)]);
+          const file = path.join(dir, dl.suggestedFilename());
+          await dl.saveAs(file);
+          return file;
+        };
+        const head = fs.readFileSync(await get('#btn-export-csv'), 'utf8').split('\n')[0].split(',');
+        assert(head.length === 1 + 3 + 3 + 12 + 4 && head.includes('tension.m6_N'), `plotted CSV header ${head.join(',')}`);
+        const file = await get('#btn-export-scenario');
+        const sc2 = JSON.parse(fs.readFileSync(file, 'utf8'));
+        assert(sc2.robot && sc2.robot.dim === 2 && sc2.robot.cables.length === 12 && sc2.gains.macro.kd[0] === 2e7, `exported ${JSON.stringify(sc2).slice(0, 200)}`);
+        fs.writeFileSync(file, JSON.stringify(Object.assign(sc2, { duration: 0.2 })));
+        const r = spawnSync(BIN, ['run', '--scenario', file, '--out', path.join(dir, 'run')], { encoding: 'utf8', timeout: 30000 });
+        assert(r.status === 0, `mmsim run of the planar-2x6 export: ${r.stderr}`);
+        exported = `${head.length} CSV columns, ${sc2.name} runs`;
+      } finally {
+        fs.rmSync(dir, { recursive: true, force: true });
+      }
       await p.click('#btn-room-leave');
       await waitFor(async () => { const s = await state(); return !s.spatial && s.visible['view-overview'] && s.tension.length === 8; }, 8000, 'back in the planar main room');
       assert(errors.length === 0, `console errors: ${JSON.stringify(errors)}`);
-      return `t = ${s.t.toFixed(2)} s, 2-D views, 12 cables (ΔE ${dE.map((d) => d.toFixed(0)).join(', ')}); K_D 2e7 sent as ${JSON.stringify(kd)}; F_ext micro ${JSON.stringify(F1)}; editor: ${traj}`;
+      return `t = ${s.t.toFixed(2)} s, 2-D views, 12 cables (ΔE ${dE.map((d) => d.toFixed(0)).join(', ')}); K_D 2e7 sent as ${JSON.stringify(kd)}; F_ext micro ${JSON.stringify(F1)}; export: ${exported}; editor: ${traj}`;
     }, 60000);
 
     await test('replay of a spatial recording: the LAR replayed in a lock-step room; the slider reproduces mmsim run --replay at that time', async () => {

@@ -176,23 +176,32 @@ export class Controls {
   }
 
   /** A room of a dim-3 robot: disturbances are full wrenches. */
-  full() { return !!(this.state.spatial && this.state.hello && this.state.hello.robot && this.state.hello.robot.dim === 3); }
+  full() { return !!(this.state.hello && this.state.hello.robot && this.state.hello.robot.dim === 3); }
 
-  /** The disturbance panel for the room's robot: a target per body, the wrench's inputs. */
+  /** The disturbance panel for the room's robot: a target per body by name (in 2-D bodies 0 and
+   *  1 with the paper's F_D, F_d), the wrench's inputs of its dim. */
   distForm(h) {
     const sel = $('dist-target'), was = sel.value;
-    const bodies = this.state.spatial && h.robot && Array.isArray(h.robot.bodies) ? h.robot.bodies.map((b) => b.name) : null;
-    const opts = bodies ? bodies.map((n) => [n, n]) : [['macro', 'macro (F_D)'], ['micro', 'micro (F_d)']];
+    const bodies = h.robot && Array.isArray(h.robot.bodies) ? h.robot.bodies.map((b) => b.name) : ['macro', 'micro'];
+    const paperName = ['F_D', 'F_d'];
+    const opts = bodies.map((n, j) => [n, !this.full() && j < 2 ? `${n} (${paperName[j]})` : n]);
     sel.replaceChildren(...opts.map(([v, t]) => { const o = document.createElement('option'); o.value = v; o.textContent = t; return o; }));
     if (opts.some(([v]) => v === was)) sel.value = was;
     for (const el of document.querySelectorAll('#dist-form .dim3')) el.classList.toggle('hidden', !this.full());
     $('dist-torque-label').textContent = this.full() ? 'moment z' : 'torque';
   }
 
-  /** A room of a dim-2 robot file: spatial frames and gains, in the plane. */
-  plane() { return !!(this.state.spatial && this.state.hello && this.state.hello.robot.dim === 2); }
+  /** How many gains a body takes in this room: the hello's (3 of a planar stage; 6 of a robot
+   *  file's body, in 2-D with the out-of-plane ones 0). */
+  gainCount() {
+    const g = this.state.hello && this.state.hello.gains, s = g && (g.macro || Object.values(g)[0]);
+    return s && Array.isArray(s.kp) ? s.kp.length : 3;
+  }
 
-  /** Gains as shown: a dim-2 robot file's x, y and angle (its 6 with the out-of-plane ones 0). */
+  /** A dim-2 robot whose room takes 6 gains a body: x, y and the angle are typed and shown. */
+  plane() { return !!(this.state.hello && this.state.hello.robot && this.state.hello.robot.dim === 2 && this.gainCount() === 6); }
+
+  /** Gains as shown: a dim-2 robot's x, y and angle (its 6 with the out-of-plane ones 0). */
   shown(a) { return this.plane() && Array.isArray(a) && a.length === 6 ? [a[0], a[1], a[5]] : a; }
 
   /** The key of the gains a form edits: the stage, or the body picked in the third form. */
@@ -205,13 +214,13 @@ export class Controls {
       const text = $(`gain-${stage}-${k}`).value.trim();
       if (text === '' && cur) return cur[k];
       const toks = text.split(/[\s,;]+/).filter((x) => x !== '').map(typedValue);
-      // one number: every axis (3 of a planar stage, 6 of a spatial body); a dim-2 robot file's
-      // room takes 6 with the out-of-plane ones 0 (x, y, 0, 0, 0, angle)
+      // one number: every axis (as many as the room takes); a dim-2 robot's room of 6 gains takes
+      // the out-of-plane ones 0 (x, y, 0, 0, 0, angle)
       if (this.plane()) {
         if (toks.length === 1) return [toks[0], toks[0], 0, 0, 0, toks[0]];
         if (toks.length === 3) return [toks[0], toks[1], 0, 0, 0, toks[2]];
       }
-      return toks.length === 1 ? new Array(this.state.spatial ? 6 : 3).fill(toks[0]) : toks;
+      return toks.length === 1 ? new Array(this.gainCount()).fill(toks[0]) : toks;
     };
     const msg = stage === 'body' ? { type: 'set_gains', body: key, kp: parse('kp'), kd: parse('kd') } : { type: 'set_gains', stage, kp: parse('kp'), kd: parse('kd') };
     this.command(msg, `gain-${stage}-msg`, `${key} gains applied`).then((ack) => {

@@ -37,8 +37,9 @@ export function quatRotate(q, v) {
   return add(add(v, scale(t, w)), cross(u, t));
 }
 
-/** True when the room sends the frames of robot files (bodies, cable end points): a dim-3 robot,
- *  or a dim-2 robot of another shape than the paper's (a spatial room without `params`). */
+/** True when the room speaks the robot file's forms (a spatial room: no `params`; its hello's
+ *  scenario, gains of 6 a body, get_scenario's spatial scenario). Which views show is the robot's
+ *  dim alone (main.js), and every frame is read in its generic form (bodies.js). */
 export function isSpatial(hello) {
   return !!(hello && hello.robot && (hello.robot.dim === 3 || !hello.params));
 }
