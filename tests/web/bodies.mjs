@@ -19,7 +19,7 @@ export async function bodyPanelTests({ browser, URL_, root, hello }) {
   p.on('pageerror', (e) => errors.push(e.message));
   p.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
   try {
-    await test('a robot of three bodies (chain-3): a gain form per body, the third\'s gains acknowledged; a wrench [fx, fy, fz, mx, my, mz] on the third body by name in the frames', async () => {
+    await test('a robot of three bodies (chain-3): a gain form and an error plot per body, the third\'s gains acknowledged; a wrench [fx, fy, fz, mx, my, mz] on the third body by name in the frames', async () => {
       await p.goto(URL_, { waitUntil: 'load', timeout: 15000 });
       await waitFor(async () => (await text(p, '#conn-status')) === 'connected', 6000, 'connected');
       await p.selectOption('#room-source', 'upload');
@@ -33,6 +33,16 @@ export async function bodyPanelTests({ browser, URL_, root, hello }) {
       const forms = await p.evaluate(() => ({ names: [document.getElementById('gain-macro-name').textContent, document.getElementById('gain-micro-name').textContent],
         more: [...document.querySelectorAll('#gain-body option')].map((o) => o.value), shown: !document.getElementById('gain-form-body').hidden }));
       assert(JSON.stringify(forms.names) === '["LCM","CPM"]' && JSON.stringify(forms.more) === '["tip"]' && forms.shown, `gain forms ${JSON.stringify(forms)}`);
+      // the third body's error has a plot of its own, with CSV and PNG buttons
+      const tipPlot = await waitFor(() => p.evaluate(() => {
+        const u = window.__mmsim.plots.body2Error, el = document.getElementById('plot-body2-error');
+        if (!u || !el || u.data[0].length < 3) return null;
+        return { heading: el.querySelector('h2 span').textContent, labels: u.series.slice(1).map((x) => x.label), last: u.data.slice(1).map((c) => c[c.length - 1]) };
+      }), 4000, 'the tip\'s error plot');
+      assert(tipPlot.heading === 'Tip error' && tipPlot.labels.join(',') === '|e|,e_x,e_y,e_z,rot' && tipPlot.last.every((v) => typeof v === 'number'), `the tip's plot ${JSON.stringify(tipPlot)}`);
+      const [dl] = await Promise.all([p.waitForEvent('download', { timeout: 10000 }), p.click('#plot-body2-error [data-csv]')]);
+      const csvHead = fs.readFileSync(await dl.path(), 'utf8').split('\n')[0];
+      assert(csvHead === 't_s,|e|_m,e_x_m,e_y_m,e_z_m,rot_deg', `the tip plot's CSV header ${csvHead}`);
       await p.locator('#panel-gains').scrollIntoViewIfNeeded();
       await p.selectOption('#gain-body', 'tip');
       await p.fill('#gain-body-kp', '3e4');
@@ -61,9 +71,9 @@ export async function bodyPanelTests({ browser, URL_, root, hello }) {
       const F0 = await p.evaluate(() => window.__mmsim.state.latest.disturbance.F_ext.slice(0, 2).map((w) => w.slice(2)));
       assert(F0.every((w) => w.every((v) => v === 0)), `the other bodies got a wrench too: ${JSON.stringify(F0)}`);
       await p.click('#btn-room-leave');
-      await waitFor(async () => (await p.evaluate(() => document.getElementById('gain-form-body').hidden)), 8000, 'back in main: no third gain form');
+      await waitFor(async () => (await p.evaluate(() => document.getElementById('gain-form-body').hidden && !document.getElementById('plot-body2-error'))), 8000, 'back in main: no third gain form, no third error plot');
       assert(errors.length === 0, `console errors: ${JSON.stringify(errors)}`);
-      return `gain forms LCM, CPM, tip; tip kp ${JSON.stringify(kp)}; F_ext of the tip ${JSON.stringify(F)}`;
+      return `tip plot ${tipPlot.labels.length} series, CSV "${csvHead}"; gain forms LCM, CPM, tip; tip kp ${JSON.stringify(kp)}; F_ext of the tip ${JSON.stringify(F)}`;
     }, 40000);
   } finally {
     await ctx.close();

@@ -341,18 +341,17 @@ setupKeys({
 $('plot-window').addEventListener('change', (e) => plots.setWindow(Number(e.target.value)));
 
 const stamp = () => (state.latest ? `t${state.latest.t.toFixed(2)}` : 'nostate');
-for (const b of document.querySelectorAll('[data-png]')) {
-  b.addEventListener('click', async () => {
-    const id = b.dataset.png;
-    const el = $(id);
-    const key = Object.keys(plots.instances).find((k) => plots.instances[k].root.parentElement === el);
-    const canvas = el.tagName === 'CANVAS' ? el : plots.instances[key].ctx.canvas;
-    download(`mmsim-${id}-${stamp()}.png`, await canvasPng(canvas));
-  });
-}
-for (const b of document.querySelectorAll('[data-csv]')) {
-  b.addEventListener('click', () => download(`mmsim-${b.dataset.csv}-${stamp()}.csv`, plots.csv(b.dataset.csv), 'text/csv'));
-}
+// one listener for every PNG and CSV button, the plots made for a robot's further bodies too
+document.addEventListener('click', async (e) => {
+  const b = e.target instanceof Element ? e.target.closest('[data-png], [data-csv]') : null;
+  if (!b) return;
+  if (b.dataset.csv) { download(`mmsim-${b.dataset.csv}-${stamp()}.csv`, plots.csv(b.dataset.csv), 'text/csv'); return; }
+  const id = b.dataset.png;
+  const el = $(id);
+  const key = Object.keys(plots.instances).find((k) => plots.instances[k].root.parentElement === el);
+  const canvas = el.tagName === 'CANVAS' ? el : plots.instances[key].ctx.canvas;
+  download(`mmsim-${id}-${stamp()}.png`, await canvasPng(canvas));
+});
 $('btn-export-csv').addEventListener('click', () => download(`mmsim-plots-${stamp()}.csv`, plots.csvAll(), 'text/csv'));
 $('btn-export-scenario').addEventListener('click', async () => {
   if (!state.hello) { notify('no scenario yet: not connected', 'error'); return; }

@@ -52,6 +52,8 @@ export function robotDefs(robot) {
   return [
     err(0, 'macroError', 'plot-macro-error'),
     err(1, 'microError', 'plot-micro-error'),
+    // a plot of its own for each further body (its box made by Plots.boxes)
+    ...names.slice(2).map((n, k) => Object.assign(err(k + 2, `body${k + 2}Error`, `plot-body${k + 2}-error`), { extra: true })),
     {
       key: 'tension', el: 'plot-tension', title: 'cable tensions', heading: `Cable tensions (${info.length})`,
       cols: ['t', ...info.map((c, i) => `tension${i}`)],
@@ -148,13 +150,37 @@ export class Plots {
     for (const u of Object.values(this.instances)) u.destroy();
     for (const ro of this.observers) ro.disconnect();
     this.instances = {}; this.defs = {}; this.ranges = {}; this.drawnMarkers = {}; this.observers = [];
-    for (const d of robotDefs(st.hello.robot)) {
+    const defs = robotDefs(st.hello.robot);
+    this.boxes(defs);
+    for (const d of defs) {
       this.create(d, this.root);
       const h = this.root.getElementById(d.el).querySelector('h2 > span:first-child');
       if (h) h.textContent = d.heading;
     }
     this.dirty = true;
     this.lastVersion = -1;
+  }
+
+  /** The boxes of the plots of further bodies (after the micro error's): made for these defs,
+   *  those of another robot removed. Their CSV and PNG buttons are handled as the others'. */
+  boxes(defs) {
+    for (const el of this.root.querySelectorAll('#plots .plot[data-extra]')) el.remove();
+    let after = this.root.getElementById('plot-micro-error');
+    for (const d of defs.filter((x) => x.extra)) {
+      const el = document.createElement('div');
+      el.className = 'plot'; el.id = d.el; el.dataset.extra = ''; el.dataset.testid = d.el;
+      const h = document.createElement('h2'), title = document.createElement('span'), btns = document.createElement('span');
+      btns.className = 'btns';
+      for (const [attr, v, label] of [['csv', d.key, 'CSV'], ['png', d.el, 'PNG']]) {
+        const b = document.createElement('button');
+        b.type = 'button'; b.className = attr === 'png' ? 'mini png' : 'mini'; b.dataset[attr] = v; b.textContent = label;
+        btns.appendChild(b);
+      }
+      h.append(title, btns);
+      el.appendChild(h);
+      after.after(el);
+      after = el;
+    }
   }
 
   create(d, root) {
