@@ -29,6 +29,11 @@ function fmtVec(a, unit) {
 }
 function fmtT(t) { return typeof t === 'number' && Number.isFinite(t) ? t.toFixed(2) : '?'; }
 
+// which gain inputs the person typed into (kept while the server's gains come in)
+const cleanForms = () => ({ macro: { kp: false, kd: false }, micro: { kp: false, kd: false }, body: { kp: false, kd: false } });
+/** The robot's body names, in its order (the paper's macro and micro before robots were sent). */
+const bodyNames = (h) => (h && h.robot && Array.isArray(h.robot.bodies) ? h.robot.bodies.map((b) => b.name) : ['macro', 'micro']);
+
 const REASONS = {
   command: 'by command', solver_failed: 'the solver failed', end_of_run: 'end of the run',
   reset: 'after reset', gains_changed: 'after a gain change',
@@ -47,7 +52,7 @@ export class Controls {
     this.conn = conn;
     this.state = state;
     this.clientId = null;
-    this.dirty = { macro: { kp: false, kd: false }, micro: { kp: false, kd: false }, body: { kp: false, kd: false } };
+    this.dirty = cleanForms();
     this.lastGains = null;
     this.bind();
     this.onKindChange();
@@ -182,7 +187,7 @@ export class Controls {
    *  1 with the paper's F_D, F_d), the wrench's inputs of its dim. */
   distForm(h) {
     const sel = $('dist-target'), was = sel.value;
-    const bodies = h.robot && Array.isArray(h.robot.bodies) ? h.robot.bodies.map((b) => b.name) : ['macro', 'micro'];
+    const bodies = bodyNames(h);
     const paperName = ['F_D', 'F_d'];
     const opts = bodies.map((n, j) => [n, !this.full() && j < 2 ? `${n} (${paperName[j]})` : n]);
     sel.replaceChildren(...opts.map(([v, t]) => { const o = document.createElement('option'); o.value = v; o.textContent = t; return o; }));
@@ -232,7 +237,7 @@ export class Controls {
   onHello(h) {
     this.clientId = h.client_id;
     $('scenario-name').textContent = h.scenario && h.scenario.name ? h.scenario.name : '–';
-    this.dirty = { macro: { kp: false, kd: false }, micro: { kp: false, kd: false }, body: { kp: false, kd: false } };
+    this.dirty = cleanForms();
     this.gainForms(h);
     this.showGains(true);
     // messages about commands to the previous connection no longer apply
@@ -251,7 +256,7 @@ export class Controls {
 
   /** A gain form per body: bodies 0 and 1 named as the robot names them, the others by a picker. */
   gainForms(h) {
-    const bodies = h.robot && Array.isArray(h.robot.bodies) ? h.robot.bodies.map((b) => b.name) : ['macro', 'micro'];
+    const bodies = bodyNames(h);
     $('gain-macro-name').textContent = bodies[0] || 'macro';
     $('gain-micro-name').textContent = bodies[1] || 'micro';
     const sel = $('gain-body'), was = sel.value, more = bodies.slice(2);
