@@ -1,7 +1,8 @@
-// Live plots (uPlot): macro and micro tracking error, cable tensions, disturbance force, against
+// Live plots (uPlot) of the room's robot (hello.robot, read from the generic frames): the tracking
+// error of each body, every cable's tension, the disturbance force on bodies 0 and 1, against
 // simulation time. The x window follows the run: the whole run while it fits in the chosen
-// window, else the last `window` seconds. Each plot has two y scales (position and angle, macro
-// and micro force) whose zeros sit at the same height; ticks carry SI prefixes and only the
+// window, else the last `window` seconds. Each plot has two y scales (position and angle, the
+// forces on bodies 0 and 1) whose zeros sit at the same height; ticks carry SI prefixes and only the
 // digits their spacing resolves. Event markers (disturbance on/off, gains, resolver, reset,
 // failure) are drawn on every plot. u.data is exactly what a plot last drew (a copy of the
 // History's columns in the window), so tests and the CSV export read the plotted numbers.

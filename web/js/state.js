@@ -1,6 +1,7 @@
 // Simulation state as received from the server: the hello, the latest state frames (an
 // interpolation buffer placed on the local clock through the frames' wall_time), up to
-// HISTORY_SECONDS of history in columns ready for uPlot, and the event markers of the run.
+// HISTORY_SECONDS of history in columns ready for uPlot (from the generic frames, bodies.js), and
+// the event markers of the run.
 
 import { isSpatial } from './space.js';
 import { genericFrame, yawOf, angleDiff } from './bodies.js';
@@ -121,7 +122,7 @@ function lerpValue(a, b, u, key) {
 export class SimState {
   constructor() {
     this.hello = null;
-    this.gains = null;          // {macro:{kp,kd}, micro:{kp,kd}} as last told by the server
+    this.gains = null;          // {macro:{kp,kd}, micro:{kp,kd}, NAME:{kp,kd} of further bodies} as last told by the server
     this.timeScale = null;
     this.resolver = null;
     this.rateHz = 30;
@@ -135,7 +136,7 @@ export class SimState {
     this.frameTimes = [];       // arrival times for the frame-rate figure
     this.framesReceived = 0;
     this.lastArrival = 0;
-    this.trail = [];            // [{t, macro:[dx,dy], micro:[dx,dy]}] for the error view (m)
+    this.trail = [];            // [{t, macro:[dx,dy], micro:[dx,dy]}] of bodies 0 and 1 for the error view (m)
     this.markers = [];          // [{t, kind, label}] events of this run, drawn on the plots
     this.runs = 0;              // bumps when a new run starts (reset, new server run)
     this.failure = null;        // {t, message} while the solver is failed
