@@ -68,6 +68,12 @@ export async function bodyPanelTests({ browser, URL_, root, hello }) {
       await waitFor(async () => /added/.test(await text(p, '#dist-msg')), 4000, 'the wrench on the tip acknowledged');
       const F = await waitFor(() => p.evaluate(() => { const F = window.__mmsim.state.latest?.disturbance?.F_ext?.[2]; return F && F[2] === 500 ? F : null; }), 4000, 'the wrench in a frame');
       assert(JSON.stringify(F) === '[100,0,500,10,20,30]', `F_ext of the tip ${JSON.stringify(F)}`);
+      // the disturbance plot has the tip's f_x, f_y too (the right axis, with the CPM's)
+      const plotted = await waitFor(() => p.evaluate(() => {
+        const u = window.__mmsim.plots.disturbance, k = u.series.findIndex((x) => x.label === 'tip f_x');
+        return k > 0 && u.data[k][u.data[k].length - 1] === 100 ? { labels: u.series.slice(1).map((x) => x.label), scale: u.series[k].scale } : null;
+      }), 4000, 'the tip\'s f_x = 100 N plotted');
+      assert(plotted.labels.length === 6 && plotted.scale === 'Nmicro', `disturbance series ${JSON.stringify(plotted)}`);
       const F0 = await p.evaluate(() => window.__mmsim.state.latest.disturbance.F_ext.slice(0, 2).map((w) => w.slice(2)));
       assert(F0.every((w) => w.every((v) => v === 0)), `the other bodies got a wrench too: ${JSON.stringify(F0)}`);
       await p.click('#btn-room-leave');

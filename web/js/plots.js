@@ -1,8 +1,8 @@
 // Live plots (uPlot) of the room's robot (hello.robot, read from the generic frames): the tracking
-// error of each body, every cable's tension, the disturbance force on bodies 0 and 1, against
+// error of each body, every cable's tension, the disturbance force on each body, against
 // simulation time. The x window follows the run: the whole run while it fits in the chosen
 // window, else the last `window` seconds. Each plot has two y scales (position and angle, the
-// forces on bodies 0 and 1) whose zeros sit at the same height; ticks carry SI prefixes and only the
+// force on body 0 and on the others) whose zeros sit at the same height; ticks carry SI prefixes and only the
 // digits their spacing resolves. Event markers (disturbance on/off, gains, resolver, reset,
 // failure) are drawn on every plot. u.data is exactly what a plot last drew (a copy of the
 // History's columns in the window), so tests and the CSV export read the plotted numbers.
@@ -63,14 +63,13 @@ export function robotDefs(robot) {
     },
     {
       key: 'disturbance', el: 'plot-disturbance', title: 'disturbance force', heading: 'Disturbance force',
-      cols: ['t', 'F0_x', 'F0_y', 'F1_x', 'F1_y'],
-      series: [
-        { label: `${names[0]} f_x`, scale: 'Nmacro', stroke: stage('macro') },
-        { label: `${names[0]} f_y`, scale: 'Nmacro', stroke: stage('macro'), dash: [6, 3] },
-        { label: `${names[1]} f_x`, scale: 'Nmicro', stroke: stage('micro') },
-        { label: `${names[1]} f_y`, scale: 'Nmicro', stroke: stage('micro'), dash: [6, 3] },
-      ],
-      axes: [{ scale: 'Nmacro', unit: 'N', empty: 1, title: ini(0, 'force on') }, { scale: 'Nmicro', unit: 'N', empty: 0.1, side: 1, title: ini(1, 'force on') }],
+      // body 0 on the left axis; bodies 1, 2, ... on the right one (further bodies dotted)
+      cols: ['t', ...names.flatMap((n, j) => [`F${j}_x`, `F${j}_y`])],
+      series: names.flatMap((n, j) => {
+        const scale = j === 0 ? 'Nmacro' : 'Nmicro', stroke = stage(j === 0 ? 'macro' : 'micro'), more = j >= 2 ? [2, 3] : null;
+        return [{ label: `${n} f_x`, scale, stroke, dash: more }, { label: `${n} f_y`, scale, stroke, dash: more ? [2, 3, 6, 3] : [6, 3] }];
+      }),
+      axes: [{ scale: 'Nmacro', unit: 'N', empty: 1, title: ini(0, 'force on') }, { scale: 'Nmicro', unit: 'N', empty: 0.1, side: 1, title: `force on ${names.slice(1).join(', ') || '?'}` }],
     },
   ];
 }
