@@ -29,6 +29,11 @@ function fmtVec(a, unit) {
 }
 function fmtT(t) { return typeof t === 'number' && Number.isFinite(t) ? t.toFixed(2) : '?'; }
 
+// which gain inputs the person typed into (kept while the server's gains come in)
+const cleanForms = () => ({ macro: { kp: false, kd: false }, micro: { kp: false, kd: false }, body: { kp: false, kd: false } });
+/** The robot's body names, in its order (the paper's macro and micro before robots were sent). */
+const bodyNames = (h) => (h && h.robot && Array.isArray(h.robot.bodies) ? h.robot.bodies.map((b) => b.name) : ['macro', 'micro']);
+
 const REASONS = {
   command: 'by command', solver_failed: 'the solver failed', end_of_run: 'end of the run',
   reset: 'after reset', gains_changed: 'after a gain change',
@@ -47,7 +52,7 @@ export class Controls {
     this.conn = conn;
     this.state = state;
     this.clientId = null;
-    this.dirty = { macro: { kp: false, kd: false }, micro: { kp: false, kd: false } };
+    this.dirty = cleanForms();
     this.lastGains = null;
     this.bind();
     this.onKindChange();
@@ -74,7 +79,9 @@ export class Controls {
     $('dist-kind').addEventListener('change', () => this.onKindChange());
     $('dist-form').addEventListener('submit', (e) => { e.preventDefault(); this.inject(); });
     $('btn-clear').addEventListener('click', () => this.command({ type: 'clear_disturbances' }, 'dist-msg', 'disturbances cleared'));
-    for (const stage of ['macro', 'micro']) {
+    // the forms of bodies 0 and 1 (stages macro, micro) and of any further body, picked by name
+    $('gain-body').addEventListener('change', () => { this.dirty.body = { kp: false, kd: false }; this.showGains(true); });
+    for (const stage of ['macro', 'micro', 'body']) {
       $(`gain-form-${stage}`).addEventListener('submit', (e) => { e.preventDefault(); this.applyGains(stage); });
       for (const k of ['kp', 'kd']) {
         $(`gain-${stage}-${k}`).addEventListener('input', () => { this.dirty[stage][k] = true; });
@@ -174,41 +181,54 @@ export class Controls {
   }
 
   /** A room of a dim-3 robot: disturbances are full wrenches. */
-  full() { return !!(this.state.spatial && this.state.hello && this.state.hello.robot && this.state.hello.robot.dim === 3); }
+  full() { return !!(this.state.hello && this.state.hello.robot && this.state.hello.robot.dim === 3); }
 
-  /** The disturbance panel for the room's robot: a target per body, the wrench's inputs. */
+  /** The disturbance panel for the room's robot: a target per body by name (in 2-D bodies 0 and
+   *  1 with the paper's F_D, F_d), the wrench's inputs of its dim. */
   distForm(h) {
     const sel = $('dist-target'), was = sel.value;
-    const bodies = this.state.spatial && h.robot && Array.isArray(h.robot.bodies) ? h.robot.bodies.map((b) => b.name) : null;
-    const opts = bodies ? bodies.map((n) => [n, n]) : [['macro', 'macro (F_D)'], ['micro', 'micro (F_d)']];
+    const bodies = bodyNames(h);
+    const paperName = ['F_D', 'F_d'];
+    const opts = bodies.map((n, j) => [n, !this.full() && j < 2 ? `${n} (${paperName[j]})` : n]);
     sel.replaceChildren(...opts.map(([v, t]) => { const o = document.createElement('option'); o.value = v; o.textContent = t; return o; }));
     if (opts.some(([v]) => v === was)) sel.value = was;
     for (const el of document.querySelectorAll('#dist-form .dim3')) el.classList.toggle('hidden', !this.full());
     $('dist-torque-label').textContent = this.full() ? 'moment z' : 'torque';
   }
 
-  /** A room of a dim-2 robot file: spatial frames and gains, in the plane. */
-  plane() { return !!(this.state.spatial && this.state.hello && this.state.hello.robot.dim === 2); }
+  /** How many gains a body takes in this room: the hello's (3 of a planar stage; 6 of a robot
+   *  file's body, in 2-D with the out-of-plane ones 0). */
+  gainCount() {
+    const g = this.state.hello && this.state.hello.gains, s = g && (g.macro || Object.values(g)[0]);
+    return s && Array.isArray(s.kp) ? s.kp.length : 3;
+  }
 
-  /** Gains as shown: a dim-2 robot file's x, y and angle (its 6 with the out-of-plane ones 0). */
+  /** A dim-2 robot whose room takes 6 gains a body: x, y and the angle are typed and shown. */
+  plane() { return !!(this.state.hello && this.state.hello.robot && this.state.hello.robot.dim === 2 && this.gainCount() === 6); }
+
+  /** Gains as shown: a dim-2 robot's x, y and angle (its 6 with the out-of-plane ones 0). */
   shown(a) { return this.plane() && Array.isArray(a) && a.length === 6 ? [a[0], a[1], a[5]] : a; }
 
+  /** The key of the gains a form edits: the stage, or the body picked in the third form. */
+  gainKey(form) { return form === 'body' ? $('gain-body').value : form; }
+
   applyGains(stage) {
-    const cur = this.state.gains && this.state.gains[stage];
+    const key = this.gainKey(stage);
+    const cur = this.state.gains && this.state.gains[key];
     const parse = (k) => {
       const text = $(`gain-${stage}-${k}`).value.trim();
       if (text === '' && cur) return cur[k];
       const toks = text.split(/[\s,;]+/).filter((x) => x !== '').map(typedValue);
-      // one number: every axis (3 of a planar stage, 6 of a spatial body); a dim-2 robot file's
-      // room takes 6 with the out-of-plane ones 0 (x, y, 0, 0, 0, angle)
+      // one number: every axis (as many as the room takes); a dim-2 robot's room of 6 gains takes
+      // the out-of-plane ones 0 (x, y, 0, 0, 0, angle)
       if (this.plane()) {
         if (toks.length === 1) return [toks[0], toks[0], 0, 0, 0, toks[0]];
         if (toks.length === 3) return [toks[0], toks[1], 0, 0, 0, toks[2]];
       }
-      return toks.length === 1 ? new Array(this.state.spatial ? 6 : 3).fill(toks[0]) : toks;
+      return toks.length === 1 ? new Array(this.gainCount()).fill(toks[0]) : toks;
     };
-    const msg = { type: 'set_gains', stage, kp: parse('kp'), kd: parse('kd') };
-    this.command(msg, `gain-${stage}-msg`, `${stage} gains applied`).then((ack) => {
+    const msg = stage === 'body' ? { type: 'set_gains', body: key, kp: parse('kp'), kd: parse('kd') } : { type: 'set_gains', stage, kp: parse('kp'), kd: parse('kd') };
+    this.command(msg, `gain-${stage}-msg`, `${key} gains applied`).then((ack) => {
       if (ack) { this.dirty[stage].kp = false; this.dirty[stage].kd = false; this.showGains(true); }
     });
   }
@@ -217,10 +237,11 @@ export class Controls {
   onHello(h) {
     this.clientId = h.client_id;
     $('scenario-name').textContent = h.scenario && h.scenario.name ? h.scenario.name : '–';
-    this.dirty = { macro: { kp: false, kd: false }, micro: { kp: false, kd: false } };
+    this.dirty = cleanForms();
+    this.gainForms(h);
     this.showGains(true);
     // messages about commands to the previous connection no longer apply
-    for (const id of ['run-msg', 'dist-msg', 'gain-macro-msg', 'gain-micro-msg', 'traj-msg']) { $(id).textContent = ''; $(id).className = 'form-msg'; }
+    for (const id of ['run-msg', 'dist-msg', 'gain-macro-msg', 'gain-micro-msg', 'gain-body-msg', 'traj-msg']) { $(id).textContent = ''; $(id).className = 'form-msg'; }
     if (typeof h.time_scale === 'number' && document.activeElement !== $('time-scale')) $('time-scale').value = String(h.time_scale);
     if (h.resolver) $('resolver').value = h.resolver;
     this.distForm(h);
@@ -233,14 +254,25 @@ export class Controls {
     this.log('conn', `connected to ${h.server || 'mmsim'} (${h.protocol}) as client ${h.client_id}; scenario "${h.scenario && h.scenario.name}", t = ${fmtT(h.t)} s${h.paused ? ', paused' : ''}${h.failed ? ', solver failed' : ''}`, h.t);
   }
 
+  /** A gain form per body: bodies 0 and 1 named as the robot names them, the others by a picker. */
+  gainForms(h) {
+    const bodies = bodyNames(h);
+    $('gain-macro-name').textContent = bodies[0] || 'macro';
+    $('gain-micro-name').textContent = bodies[1] || 'micro';
+    const sel = $('gain-body'), was = sel.value, more = bodies.slice(2);
+    sel.replaceChildren(...more.map((n) => { const o = document.createElement('option'); o.value = n; o.textContent = n; return o; }));
+    if (more.includes(was)) sel.value = was;
+    $('gain-form-body').hidden = more.length === 0;
+  }
+
   showGains(force) {
     const g = this.state.gains;
     if (!g) return;
-    const key = JSON.stringify(g);
+    const key = `${JSON.stringify(g)}|${$('gain-body').value}`;
     if (!force && key === this.lastGains) return;
     this.lastGains = key;
-    for (const stage of ['macro', 'micro']) {
-      const s = g[stage];
+    for (const stage of ['macro', 'micro', 'body']) {
+      const s = g[this.gainKey(stage)];
       if (!s) continue;
       const P = stage === 'macro' ? 'K_P' : 'k_p', D = stage === 'macro' ? 'K_D' : 'k_d';
       $(`gain-${stage}-current`).textContent = `${P} = ${fmtGainArray(this.shown(s.kp))} · ${D} = ${fmtGainArray(this.shown(s.kd))}`;
@@ -275,7 +307,7 @@ export class Controls {
       case 'disturbances_cleared': text = 'all disturbances cleared'; break;
       case 'gains_changed': {
         const P = ev.stage === 'macro' ? 'K_P' : 'k_p', D = ev.stage === 'macro' ? 'K_D' : 'k_d';
-        text = `${ev.stage} gains: ${P} = ${fmtGainArray(this.shown(ev.kp))}, ${D} = ${fmtGainArray(this.shown(ev.kd))}`;
+        text = `${ev.stage || ev.body} gains: ${P} = ${fmtGainArray(this.shown(ev.kp))}, ${D} = ${fmtGainArray(this.shown(ev.kd))}`;
         break;
       }
       case 'paused': text = `paused (${REASONS[ev.reason] || ev.reason})`; break;
@@ -283,7 +315,7 @@ export class Controls {
       case 'reset':
         text = `reset (${REASONS[ev.reason] || ev.reason})`;
         // what the forms said was applied is undone: say so instead of "applied"
-        for (const id of ['dist-msg', 'gain-macro-msg', 'gain-micro-msg', 'traj-msg']) {
+        for (const id of ['dist-msg', 'gain-macro-msg', 'gain-micro-msg', 'gain-body-msg', 'traj-msg']) {
           if ($(id).classList.contains('ok')) { $(id).className = 'form-msg'; $(id).textContent = `reset at t = ${fmtT(ev.t)} s: the scenario's own values are back`; }
         }
         break;

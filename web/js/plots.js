@@ -1,14 +1,15 @@
-// Live plots (uPlot): macro and micro tracking error, cable tensions, disturbance force, against
+// Live plots (uPlot) of the room's robot (hello.robot, read from the generic frames): the tracking
+// error of each body, every cable's tension, the disturbance force on each body, against
 // simulation time. The x window follows the run: the whole run while it fits in the chosen
-// window, else the last `window` seconds. Each plot has two y scales (position and angle, macro
-// and micro force) whose zeros sit at the same height; ticks carry SI prefixes and only the
+// window, else the last `window` seconds. Each plot has two y scales (position and angle, the
+// force on body 0 and on the others) whose zeros sit at the same height; ticks carry SI prefixes and only the
 // digits their spacing resolves. Event markers (disturbance on/off, gains, resolver, reset,
 // failure) are drawn on every plot. u.data is exactly what a plot last drew (a copy of the
 // History's columns in the window), so tests and the CSV export read the plotted numbers.
 
 import uPlot from '../node_modules/uplot/dist/uPlot.esm.js';
 import { axisTicks, valueOnSpan } from './format.js';
-import { theme, alpha, CABLE_NAMES } from './theme.js';
+import { theme, alpha } from './theme.js';
 import { spatialCables } from './space.js';
 
 export const WINDOWS = [10, 30, 60, 120, 300, 600];
@@ -18,65 +19,33 @@ const stage = (k) => () => theme.colors[k];
 const cable = (i) => () => theme.cables[i];
 const muted = () => theme.colors.muted;
 
-const DEFS = [
-  {
-    key: 'macroError', el: 'plot-macro-error', title: 'macro tracking error (desired − actual)',
-    cols: ['t', 'macro_ex', 'macro_ey', 'macro_ephi'],
-    series: [
-      { label: 'e_x', scale: 'pos', stroke: stage('macro') },
-      { label: 'e_y', scale: 'pos', stroke: stage('macro'), dash: [6, 3] },
-      { label: 'e_φ', scale: 'ang', stroke: muted, dash: [1, 3], width: 2 },
-    ],
-    axes: [{ scale: 'pos', unit: 'm', empty: 1e-6 }, { scale: 'ang', unit: 'deg', empty: 1e-4, side: 1 }],
-  },
-  {
-    key: 'microError', el: 'plot-micro-error', title: 'micro tracking error (desired − actual)',
-    cols: ['t', 'micro_ex', 'micro_ey', 'micro_epsi'],
-    series: [
-      { label: 'e_x', scale: 'pos', stroke: stage('micro') },
-      { label: 'e_y', scale: 'pos', stroke: stage('micro'), dash: [6, 3] },
-      { label: 'e_ψ', scale: 'ang', stroke: muted, dash: [1, 3], width: 2 },
-    ],
-    axes: [{ scale: 'pos', unit: 'm', empty: 1e-6 }, { scale: 'ang', unit: 'deg', empty: 1e-4, side: 1 }],
-  },
-  {
-    key: 'tension', el: 'plot-tension', title: 'cable tensions',
-    cols: ['t', 'tension0', 'tension1', 'tension2', 'tension3', 'tension4', 'tension5', 'tension6', 'tension7'],
-    series: CABLE_NAMES.map((n, i) => ({ label: n, scale: i < 4 ? 'Nmacro' : 'Nmicro', stroke: cable(i), dash: i < 4 ? null : [6, 3] })),
-    axes: [{ scale: 'Nmacro', unit: 'N', empty: 1, title: 'macro cables' }, { scale: 'Nmicro', unit: 'N', empty: 0.1, side: 1, title: 'micro cables' }],
-  },
-  {
-    key: 'disturbance', el: 'plot-disturbance', title: 'disturbance force',
-    cols: ['t', 'FD_x', 'FD_y', 'Fd_x', 'Fd_y'],
-    series: [
-      { label: 'F_D x', scale: 'Nmacro', stroke: stage('macro') },
-      { label: 'F_D y', scale: 'Nmacro', stroke: stage('macro'), dash: [6, 3] },
-      { label: 'F_d x', scale: 'Nmicro', stroke: stage('micro') },
-      { label: 'F_d y', scale: 'Nmicro', stroke: stage('micro'), dash: [6, 3] },
-    ],
-    axes: [{ scale: 'Nmacro', unit: 'N', empty: 1, title: 'F_D on macro' }, { scale: 'Nmicro', unit: 'N', empty: 0.1, side: 1, title: 'F_d on micro' }],
-  },
-];
-
-/** The plots of a spatial room: per body |e|, e_x, e_y, e_z and the rotation error; the
- *  tensions of every cable (one axis per stage, the second stage dashed); per body f_x, f_y.
- *  The keys stay those of the planar plots (their CSV and PNG buttons). */
-export function spatialDefs(robot) {
+/** The plots of a room, from its robot (hello.robot): per body 0 and 1 the tracking error (in
+ *  2-D e_x, e_y and the angle e_θ, as the paper's plots; in 3-D |e|, e_x, e_y, e_z and the
+ *  rotation error); the tensions of every cable named as the robot names them (one axis per
+ *  stage, the second stage dashed); per body f_x, f_y of the disturbance. The keys are the
+ *  plots' boxes (their CSV and PNG buttons). */
+export function robotDefs(robot) {
   const names = robot.bodies.map((b) => b.name);
   const info = spatialCables(robot);
+  const plane = robot.dim === 2;
+  const cap = (s) => (s ? s[0].toUpperCase() + s.slice(1) : '?');
   const err = (j, key, el) => {
     const col = stage(j === 0 ? 'macro' : 'micro');
     const b = `b${j}`;
+    const series = plane ? [
+      { label: 'e_x', scale: 'pos', stroke: col, col: `${b}_ex` },
+      { label: 'e_y', scale: 'pos', stroke: col, dash: [6, 3], col: `${b}_ey` },
+      { label: 'e_θ', scale: 'ang', stroke: muted, dash: [1, 3], width: 2, col: `${b}_rot` },
+    ] : [
+      { label: '|e|', scale: 'pos', stroke: col, width: 2.5, col: `${b}_err` },
+      { label: 'e_x', scale: 'pos', stroke: col, dash: [6, 3], col: `${b}_ex` },
+      { label: 'e_y', scale: 'pos', stroke: col, dash: [2, 3], col: `${b}_ey` },
+      { label: 'e_z', scale: 'pos', stroke: col, dash: [10, 3, 2, 3], col: `${b}_ez` },
+      { label: 'rot', scale: 'ang', stroke: muted, dash: [1, 3], width: 2, col: `${b}_rot` },
+    ];
     return {
-      key, el, title: `${names[j]} tracking error (desired − actual)`, heading: `${names[j]} error`,
-      cols: ['t', `${b}_err`, `${b}_ex`, `${b}_ey`, `${b}_ez`, `${b}_rot`],
-      series: [
-        { label: '|e|', scale: 'pos', stroke: col, width: 2.5 },
-        { label: 'e_x', scale: 'pos', stroke: col, dash: [6, 3] },
-        { label: 'e_y', scale: 'pos', stroke: col, dash: [2, 3] },
-        { label: 'e_z', scale: 'pos', stroke: col, dash: [10, 3, 2, 3] },
-        { label: 'rot', scale: 'ang', stroke: muted, dash: [1, 3], width: 2 },
-      ],
+      key, el, title: `${names[j]} tracking error (desired − actual)`, heading: `${cap(names[j])} error`,
+      cols: ['t', ...series.map((s) => s.col)], series,
       axes: [{ scale: 'pos', unit: 'm', empty: 1e-6 }, { scale: 'ang', unit: 'deg', empty: 1e-4, side: 1 }],
     };
   };
@@ -84,6 +53,8 @@ export function spatialDefs(robot) {
   return [
     err(0, 'macroError', 'plot-macro-error'),
     err(1, 'microError', 'plot-micro-error'),
+    // a plot of its own for each further body (its box made by Plots.boxes)
+    ...names.slice(2).map((n, k) => Object.assign(err(k + 2, `body${k + 2}Error`, `plot-body${k + 2}-error`), { extra: true })),
     {
       key: 'tension', el: 'plot-tension', title: 'cable tensions', heading: `Cable tensions (${info.length})`,
       cols: ['t', ...info.map((c, i) => `tension${i}`)],
@@ -92,19 +63,16 @@ export function spatialDefs(robot) {
     },
     {
       key: 'disturbance', el: 'plot-disturbance', title: 'disturbance force', heading: 'Disturbance force',
-      cols: ['t', 'F0_x', 'F0_y', 'F1_x', 'F1_y'],
-      series: [
-        { label: `${names[0]} f_x`, scale: 'Nmacro', stroke: stage('macro') },
-        { label: `${names[0]} f_y`, scale: 'Nmacro', stroke: stage('macro'), dash: [6, 3] },
-        { label: `${names[1]} f_x`, scale: 'Nmicro', stroke: stage('micro') },
-        { label: `${names[1]} f_y`, scale: 'Nmicro', stroke: stage('micro'), dash: [6, 3] },
-      ],
-      axes: [{ scale: 'Nmacro', unit: 'N', empty: 1, title: ini(0, 'force on') }, { scale: 'Nmicro', unit: 'N', empty: 0.1, side: 1, title: ini(1, 'force on') }],
+      // body 0 on the left axis; bodies 1, 2, ... on the right one (further bodies dotted)
+      cols: ['t', ...names.flatMap((n, j) => [`F${j}_x`, `F${j}_y`])],
+      series: names.flatMap((n, j) => {
+        const scale = j === 0 ? 'Nmacro' : 'Nmicro', stroke = stage(j === 0 ? 'macro' : 'micro'), more = j >= 2 ? [2, 3] : null;
+        return [{ label: `${n} f_x`, scale, stroke, dash: more }, { label: `${n} f_y`, scale, stroke, dash: more ? [2, 3, 6, 3] : [6, 3] }];
+      }),
+      axes: [{ scale: 'Nmacro', unit: 'N', empty: 1, title: ini(0, 'force on') }, { scale: 'Nmicro', unit: 'N', empty: 0.1, side: 1, title: `force on ${names.slice(1).join(', ') || '?'}` }],
     },
   ];
 }
-
-const HEADINGS = { macroError: 'Macro error', microError: 'Micro error', tension: 'Cable tensions', disturbance: 'Disturbance force' };
 
 /** Ranges for several scales, each containing 0 and its data, with their zeros at the same
  *  height: zero at the fraction z of every axis that keeps each axis's data on as large a share
@@ -156,7 +124,7 @@ export class Plots {
   constructor(state, root = document) {
     this.state = state;
     this.root = root;
-    this.kind = '2';
+    this.kind = null;     // the history kind the plots were made for (none before a hello)
     this.instances = {};
     this.defs = {};
     this.ranges = {};
@@ -169,28 +137,50 @@ export class Plots {
     this.lastUpdate = 0;
     this.dirty = true;
     this.observers = [];
-    for (const d of DEFS) this.create(d, root);
     theme.onChange(() => { this.dirty = true; for (const u of Object.values(this.instances)) u.redraw(false, true); });
   }
 
   get history() { return this.state.history; }
 
-  /** Planar or spatial plots, following the room's robot (the state's history kind). */
+  /** The plots of the room's robot (the state's history kind). */
   follow() {
     const st = this.state;
-    if (st.kind === this.kind) return;
+    if (st.kind === this.kind || !st.hello || !st.hello.robot) return;
     this.kind = st.kind;
     for (const u of Object.values(this.instances)) u.destroy();
     for (const ro of this.observers) ro.disconnect();
     this.instances = {}; this.defs = {}; this.ranges = {}; this.drawnMarkers = {}; this.observers = [];
-    const defs = st.spatial ? spatialDefs(st.hello.robot) : DEFS;
+    const defs = robotDefs(st.hello.robot);
+    this.boxes(defs);
     for (const d of defs) {
       this.create(d, this.root);
       const h = this.root.getElementById(d.el).querySelector('h2 > span:first-child');
-      if (h) h.textContent = d.heading || HEADINGS[d.key];
+      if (h) h.textContent = d.heading;
     }
     this.dirty = true;
     this.lastVersion = -1;
+  }
+
+  /** The boxes of the plots of further bodies (after the micro error's): made for these defs,
+   *  those of another robot removed. Their CSV and PNG buttons are handled as the others'. */
+  boxes(defs) {
+    for (const el of this.root.querySelectorAll('#plots .plot[data-extra]')) el.remove();
+    let after = this.root.getElementById('plot-micro-error');
+    for (const d of defs.filter((x) => x.extra)) {
+      const el = document.createElement('div');
+      el.className = 'plot'; el.id = d.el; el.dataset.extra = ''; el.dataset.testid = d.el;
+      const h = document.createElement('h2'), title = document.createElement('span'), btns = document.createElement('span');
+      btns.className = 'btns';
+      for (const [attr, v, label] of [['csv', d.key, 'CSV'], ['png', d.el, 'PNG']]) {
+        const b = document.createElement('button');
+        b.type = 'button'; b.className = attr === 'png' ? 'mini png' : 'mini'; b.dataset[attr] = v; b.textContent = label;
+        btns.appendChild(b);
+      }
+      h.append(title, btns);
+      el.appendChild(h);
+      after.after(el);
+      after = el;
+    }
   }
 
   create(d, root) {
