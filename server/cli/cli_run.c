@@ -7,6 +7,7 @@
 #include "cli/runcsv.h"
 #include "cli/runfig.h"
 #include "cli/runner.h"
+#include "cli/spatial_runner.h"
 #include "cli/summary.h"
 #include "codec/codec.h"
 #include "room/apply.h"
@@ -285,13 +286,16 @@ static int run_eigen(const SimDef *def) {
 
 typedef struct ReplayRows {
   FILE *csv;
-  RunnerAcc acc;
+  const Robot *r;
+  SrunnerAcc acc;
 } ReplayRows;
 
-static int replay_row(void *user, const SimFrame *f) {
+/* the short form's run.csv row of a generic frame, as the server's --record-csv writes it */
+static int replay_row(void *user, const SpatialFrame *f) {
   ReplayRows *r = user;
   double row[N_COL];
-  runner_acc_sample(&r->acc, f, row);
+  srunner_acc_sample(&r->acc, r->r, f);
+  runcsv_row_spatial(r->r, f, row);
   return runcsv_write_row(r->csv, row);
 }
 
@@ -315,18 +319,20 @@ static int check_asserts(const RunOpts *o, const Summary *sum) {
 }
 
 /* the recording's scenario, then its commands at their times, through the same code as the
- * server (room_apply), so the rows come out as the server's --record-csv did */
+ * server's room of the short form (room_replay_line_spatial with room_apply_short, on the generic
+ * model), so the rows come out as the server's --record-csv did */
 static int run_replay(const RunOpts *o) {
   static RecordLine rl;          /* a Command: 9 kB */
   static ReplayRows rows;
+  static SpatialDef sd;
   SimDef def;
-  Sim *sim = NULL;
+  SpatialSim *sim = NULL;
   FILE *in = NULL;
   char *line = NULL, err[1024], path[4200];
   size_t cap = 0;
   long lineno = 0, n_commands = 0, n_diverged = 0;
-  int rc = 2, have_def = 0, ended = 0;
-  CommandSampler smp = {0};
+  int rc = 2, have_def = 0, have_sd = 0, ended = 0;
+  SpatialSampler smp = {0};
   memset(&rows, 0, sizeof rows);
 
   if (!(in = fopen(o->replay, "r"))) {
@@ -359,16 +365,18 @@ static int run_replay(const RunOpts *o) {
     fprintf(stderr, "mmsim run: cannot write '%s': %s\n", path, strerror(errno));
     goto done;
   }
-  if (!(sim = sim_create(&def, err, sizeof err))) {
+  if (ssim_def_from_planar(&def, &sd, err, sizeof err) || (have_sd = 1, !(sim = ssim_create(&sd, err, sizeof err)))) {
     fprintf(stderr, "mmsim run: --replay: solver failure: %s\n", err);
     rc = 3;
     goto done;
   }
   fputs(runcsv_header, rows.csv);
+  rows.r = &sd.robot;
+  srunner_acc_init(&rows.acc, sim);
   smp.rate_hz = def.output_rate;
   smp.row = replay_row;
   smp.user = &rows;
-  room_sampler_restart(&smp, sim);
+  room_ssampler_restart(&smp, sim);
   while (!ended && (len = getline(&line, &cap, in)) > 0) {
     lineno++;
     if (len == 1 && line[0] == '\n') continue;
@@ -376,7 +384,7 @@ static int run_replay(const RunOpts *o) {
       fprintf(stderr, "mmsim run: --replay '%s': line %ld: %s\n", o->replay, lineno, err);
       goto done;
     }
-    const SimFrame *f = sim_frame(sim);
+    const SpatialFrame *f = ssim_frame(sim);
     if (rl.t < f->t) {
       fprintf(stderr, "mmsim run: --replay '%s': line %ld: t = %.17g is before the simulation's %.17g\n",
               o->replay, lineno, rl.t, f->t);
@@ -386,10 +394,10 @@ static int run_replay(const RunOpts *o) {
     CommandError e;
     if (rl.kind == REC_END) ended = 1;
     if (rl.kind == REC_COMMAND) n_commands++;
-    if (room_replay_line(sim, &smp, &rl, def.output_rate, &lim, &e) != 0) {
+    if (room_replay_line_spatial(sim, &smp, &rl, def.output_rate, &lim, 1, &e) != 0) {
       fprintf(stderr, "mmsim run: --replay: line %ld: %s at t = %.9g failed on replay: %s\n", lineno,
               rl.kind == REC_RESTART ? "restart" : codec_command_name(rl.cmd.type), rl.t,
-              e.message[0] ? e.message : sim_error(sim));
+              e.message[0] ? e.message : ssim_error(sim));
       n_diverged++;
     }
   }
@@ -397,10 +405,10 @@ static int run_replay(const RunOpts *o) {
                               "replayed up to the last line\n", o->replay);
   Summary sum;
   summary_init(&sum, def.name);
-  runner_acc_summary(&rows.acc, sim_frame(sim), &def, &sum);
-  if (sim_frame(sim)->failed) {
+  srunner_acc_summary(&sum, &rows.acc, ssim_frame(sim), ssim_def(sim));
+  if (ssim_frame(sim)->failed) {
     snprintf(sum.status, sizeof sum.status, "failed");
-    snprintf(sum.message, sizeof sum.message, "%s", sim_error(sim));
+    snprintf(sum.message, sizeof sum.message, "%s", ssim_error(sim));
   }
   int werr = smp.failed | ferror(rows.csv);
   werr |= fclose(rows.csv) != 0;
@@ -412,7 +420,7 @@ static int run_replay(const RunOpts *o) {
     goto done;
   }
   printf("%s: replayed %ld commands of '%s', %ld rows, t = %.9g s at the end\n", def.name, n_commands,
-         o->replay, rows.acc.n, sim_frame(sim)->t);
+         o->replay, rows.acc.n, ssim_frame(sim)->t);
   rc = check_asserts(o, &sum);
   if (n_diverged) {
     fprintf(stderr, "mmsim run: --replay: %ld commands the server had accepted failed on replay\n", n_diverged);
@@ -422,7 +430,9 @@ done:
   if (rows.csv) fclose(rows.csv);
   free(line);
   if (in) fclose(in);
-  sim_destroy(sim);
+  ssim_destroy(sim);
+  if (have_sd)
+    for (int i = 0; i < sd.n_dist; i++) dist_free(&sd.dist[i]);
   if (have_def) codec_scenario_free(&def);
   return rc;
 }

@@ -93,10 +93,11 @@ static int scsv_row(void *user, const SpatialFrame *f) {
   return cli_spatial_csv_row(c->f, c->robot, f);
 }
 
-static int csv_row(void *user, const SimFrame *f) {
+/* a short-form main's rows: mmsim run's run.csv of the short form (runcsv_row_spatial) */
+static int short_csv_row(void *user, const SpatialFrame *f) {
   CsvOut *c = user;
   double row[RUNCSV_NCOL];
-  runcsv_row(f, row);
+  runcsv_row_spatial(c->robot, f, row);
   return runcsv_write_row(c->f, row) != 0 || ferror(c->f) ? -1 : 0;
 }
 
@@ -249,9 +250,12 @@ int cli_serve(int argc, char **argv) {
       cfg.scsv_row = scsv_row;
       cfg.scsv_user = &csv;
     } else {
+      static Robot paper;   /* the short form's robot, as the room's engine reads it */
+      robot_from_params(&def.params, &paper);
+      csv.robot = &paper;
       fputs(runcsv_header, csv.f);
-      cfg.csv_row = csv_row;
-      cfg.csv_user = &csv;
+      cfg.scsv_row = short_csv_row;
+      cfg.scsv_user = &csv;
     }
   }
   char name[64];

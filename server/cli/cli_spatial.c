@@ -398,7 +398,7 @@ int cli_replay_spatial(const char *path, const char *out_dir, const Assertion *a
     }
     if (rl.kind == REC_END) ended = 1;
     if (rl.kind == REC_COMMAND) n_commands++;
-    if (room_replay_line_spatial(sim, &smp, &rl, def->output_rate, &lim, &e) != 0) {
+    if (room_replay_line_spatial(sim, &smp, &rl, def->output_rate, &lim, 0, &e) != 0) {
       fprintf(stderr, "mmsim run: --replay: line %ld: %s at t = %.9g failed on replay: %s\n", lineno,
               rl.kind == REC_RESTART ? "restart" : codec_command_name(rl.cmd.type), rl.t,
               e.message[0] ? e.message : ssim_error(sim));

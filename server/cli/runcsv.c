@@ -28,6 +28,31 @@ void runcsv_row(const SimFrame *fr, double row[RUNCSV_NCOL]) {
   }
 }
 
+/* the angle about z of a unit quaternion [w, x, y, z] of a rotation about z */
+static double yaw(const double q[4]) { return 2.0 * atan2(q[3], q[0]); }
+
+void runcsv_row_spatial(const Robot *r, const SpatialFrame *fr, double row[RUNCSV_NCOL]) {
+  static const int col[2][2] = {{RUNCSV_X, RUNCSV_XD}, {RUNCSV_MX, RUNCSV_MXD}}, tau_col[2] = {RUNCSV_TAU_A, RUNCSV_TAU_a},
+                   F_col[2] = {RUNCSV_FD, RUNCSV_Fd};
+  int n_tau[2] = {0, 0};
+  for (int c = 0; c < RUNCSV_NCOL; c++) row[c] = 0.0;
+  row[RUNCSV_T] = fr->t;
+  for (int j = 0; j < 2 && j < r->n_bodies; j++) {
+    const double now[3] = {fr->p[j][0], fr->p[j][1], DEG * yaw(fr->q[j])},
+                 des[3] = {fr->p_des[j][0], fr->p_des[j][1], DEG * yaw(fr->q_des[j])},
+                 F[3] = {fr->F_ext[j][0], fr->F_ext[j][1], fr->F_ext[j][5]};
+    for (int k = 0; k < 3; k++) {
+      row[col[j][0] + k] = now[k];
+      row[col[j][1] + k] = des[k];
+      row[F_col[j] + k] = F[k];
+    }
+  }
+  for (int i = 0; i < r->n_cables; i++) {
+    int j = r->cable[i].body;
+    if (j < 2 && n_tau[j] < MODEL_NC) row[tau_col[j] + n_tau[j]++] = fr->tau[i];
+  }
+}
+
 int runcsv_write_row(FILE *f, const double row[RUNCSV_NCOL]) {
   for (int c = 0; c < RUNCSV_NCOL; c++)
     if (fprintf(f, c ? ",%.15g" : "%.15g", row[c]) < 0) return -1;

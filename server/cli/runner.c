@@ -1,11 +1,12 @@
 /* One closed-loop run of a scenario, sampled at its output rate and reduced to the figures of
  * summary.json (runner.h): the loop `mmsim run` and `mmsim sweep` share. */
 #include "cli/runner.h"
+#include "cli/spatial_runner.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
-#include <time.h>
+#include <stdlib.h>
 
 #define DEG (180.0 / M_PI)
 
@@ -91,60 +92,43 @@ long runner_n_samples(const SimDef *def) {
   return (long)kmax + 1 + (kmax / rate < T * (1 - 1e-12) ? 1 : 0);
 }
 
-static double now_s(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+/* the planar row of each generic sample for the caller's hooks */
+typedef struct View {
+  const RunnerHooks *h;
+  const Robot *r;
+  double row[RUNCSV_NCOL];
+} View;
+
+static int view_row(void *user, const SpatialFrame *fr) {
+  View *v = user;
+  runcsv_row_spatial(v->r, fr, v->row);
+  return v->h->row ? v->h->row(v->h->user, v->row) : 0;
 }
 
+static void view_progress(void *user, double t, double T) {
+  const View *v = user;
+  v->h->progress(v->h->user, t, T);
+}
+
+/* the short form read into the body-named definition, run by srunner_run (one simulator) */
 RunnerStatus runner_run(const SimDef *def, const RunnerHooks *h, Summary *sum) {
   static const RunnerHooks none;
   char err[512];
   if (!h) h = &none;
-  double t0 = now_s();
-  summary_init(sum, def->name);
-  Sim *sim = sim_create(def, err, sizeof err);
-  if (!sim) {
+  SpatialDef *sd = malloc(sizeof *sd);
+  if (!sd || ssim_def_from_planar(def, sd, err, sizeof err)) {
+    summary_init(sum, def->name);
     snprintf(sum->status, sizeof sum->status, "failed");
-    snprintf(sum->message, sizeof sum->message, "%s", err);
+    snprintf(sum->message, sizeof sum->message, "%s", sd ? err : "out of memory");
+    free(sd);
     return RUNNER_SETUP_FAILED;
   }
-
-  /* samples at k / output_rate, and the end of the run if it falls between two */
-  double rate = def->output_rate, T = def->duration;
-  long n_k = (long)floor(T * rate + 1e-9) + 1, n_samples = runner_n_samples(def);
-  RunnerStatus st = RUNNER_OK;
-  RunnerAcc acc;
-  double row[RUNCSV_NCOL];
-  runner_acc_init(&acc);
-  double deadline = h->wall_limit_s > 0 ? t0 + h->wall_limit_s : INFINITY;
-  for (long k = 0; k < n_samples; k++) {
-    double t = k < n_k ? (double)k / rate : T;
-    /* the deadline inside each advance (every few solver steps) and between samples, where
-     * short output intervals would never let the advance see it */
-    int adv = k > 0 ? sim_advance_until(sim, t, deadline) : 0;
-    if (adv == 0 && k + 1 < n_samples && now_s() > deadline) adv = 1;
-    if (adv < 0) {
-      const char *msg = sim_error(sim);
-      st = strstr(msg, "left the workspace") ? RUNNER_OUTSIDE_WORKSPACE : RUNNER_SOLVER_FAILED;
-      snprintf(sum->status, sizeof sum->status, "failed");
-      snprintf(sum->message, sizeof sum->message, "%s", msg);
-      break;
-    }
-    if (adv > 0) {
-      st = RUNNER_TIMEOUT;
-      snprintf(sum->status, sizeof sum->status, "timeout");
-      snprintf(sum->message, sizeof sum->message, "wall-time limit of %.9g s reached", h->wall_limit_s);
-      break;
-    }
-    runner_acc_sample(&acc, sim_frame(sim), row);
-    if (h->row && h->row(h->user, row) != 0) {
-      st = RUNNER_ROW_FAILED;
-      break;
-    }
-    if (h->progress) h->progress(h->user, t, T);
-  }
-  runner_acc_summary(&acc, sim_frame(sim), def, sum);
-  sim_destroy(sim);
+  View v = {.h = h, .r = &sd->robot};
+  SrunnerHooks sh = {.row = view_row, .progress = h->progress ? view_progress : NULL, .user = &v,
+                     .wall_limit_s = h->wall_limit_s};
+  RunnerStatus st = srunner_run(sd, &sh, sum);
+  if (st == RUNNER_SOLVER_FAILED && strstr(sum->message, "left the workspace")) st = RUNNER_OUTSIDE_WORKSPACE;
+  for (int i = 0; i < sd->n_dist; i++) dist_free(&sd->dist[i]);
+  free(sd);
   return st;
 }

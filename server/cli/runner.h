@@ -1,7 +1,8 @@
-/* One headless closed-loop run of a scenario (paper §5.2), the code path of `mmsim run`,
- * shared by `mmsim run`, `mmsim sweep` and the replay: create the simulator from a SimDef,
- * sample it at the scenario's output_rate to its duration, and reduce the samples to the
- * figures of summary.json. Whoever calls runner_run gets, for the same SimDef, exactly the
+/* One headless closed-loop run of a planar short-form scenario (paper §5.2), the code path of
+ * `mmsim run`, `mmsim sweep` and `mmsim tune` on one: the SimDef read into the body-named
+ * definition (ssim_def_from_planar) and run by srunner_run on the generic model, each sample's
+ * run.csv row a view of the generic state (runcsv_row_spatial), the summary srunner's. The
+ * RunnerAcc reduction below is the planar room's replay's (mmsim run --replay). Whoever calls runner_run gets, for the same SimDef, exactly the
  * numbers `mmsim run` prints (same samples, same reductions). */
 #ifndef MMSIM_RUNNER_H
 #define MMSIM_RUNNER_H
@@ -59,7 +60,8 @@ typedef struct RunnerHooks {
  * the duration when it falls between two. */
 long runner_n_samples(const SimDef *def);
 
-/* Run def (checked by the caller with sim_check_def) to its duration. sum is filled with
+/* Run def (checked by the caller with sim_check_def) to its duration on the generic model; a
+ * platform that leaves its workspace (sim/spatial_ws.h) ends it with RUNNER_OUTSIDE_WORKSPACE. sum is filled with
  * every key whenever a sample was taken; on a failure its status is "failed" (or "timeout")
  * and its message says why. On RUNNER_SETUP_FAILED sum holds only the message. */
 RunnerStatus runner_run(const SimDef *def, const RunnerHooks *h, Summary *sum);

@@ -64,6 +64,15 @@ int codec_encode_spatial_state(char *buf, size_t cap, const Robot *r, const Spat
 int codec_encode_spatial_state_head(char *buf, size_t cap, const Robot *r, const SpatialFrame *f, const FrameMeta *m,
                                     unsigned fields);
 
+/* The state head of a room of a short-form scenario (robot r is bodies 0 and 1 in the plane,
+ * ssim_def_from_planar): the spatial head with the short form's groups too, "macro", "micro",
+ * "desired", "error" (x, y and the angle about z of bodies 0 and 1; their errors p_des - p and the
+ * rotation error about z), each cable's "angle_deg" in the plane from A to B (and no "name": the
+ * short form's frames index cables by position, hello.robot names them), and the disturbance's
+ * "F_D", "F_d" ([fx, fy, mz] on bodies 0 and 1), beside "bodies", "cables" and "F_ext". */
+int codec_encode_short_state_head(char *buf, size_t cap, const Robot *r, const SpatialFrame *f, const FrameMeta *m,
+                                  unsigned fields);
+
 typedef enum EventKind {
   EV_DISTURBANCE_ADDED, EV_DISTURBANCE_STARTED, EV_DISTURBANCE_ENDED, EV_DISTURBANCES_CLEARED,
   EV_GAINS_CHANGED, EV_PAUSED, EV_RESUMED, EV_RESET, EV_STEPPED, EV_TIME_SCALE_CHANGED,

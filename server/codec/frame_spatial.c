@@ -127,8 +127,53 @@ static void put_body(Out *o, const Robot *r, const SpatialFrame *f, int j) {
   put(o, "}", 1);
 }
 
-int codec_encode_spatial_state_head(char *buf, size_t cap, const Robot *r, const SpatialFrame *f, const FrameMeta *m,
-                                    unsigned fields) {
+/* the angle about z of a unit quaternion [w, x, y, z] of a rotation about z (rad) */
+static double yaw(const double q[4]) { return 2.0 * atan2(q[3], q[0]); }
+
+/* "<key>":{"x":..,"y":..,"<ang>_deg":..[,"xd":..,"yd":..,"<ang>d_deg":..]} of body j, from p and
+ * the angle of q about z, with v and w about z when v is not NULL (the short form's poses) */
+static void put_plane_pose(Out *o, const char *key, const double p[3], double angle, const double *v, double w,
+                           const char *ang) {
+  putf(o, "\"%s\":{\"x\":", key);
+  put_num(o, p[0]);
+  puts_(o, ",\"y\":");
+  put_num(o, p[1]);
+  putf(o, ",\"%s_deg\":", ang);
+  put_num(o, angle * RAD2DEG);
+  if (v) {
+    puts_(o, ",\"xd\":");
+    put_num(o, v[0]);
+    puts_(o, ",\"yd\":");
+    put_num(o, v[1]);
+    putf(o, ",\"%sd_deg\":", ang);
+    put_num(o, w * RAD2DEG);
+  }
+  put(o, "}", 1);
+}
+
+/* the short form's groups macro, micro, desired, error (bodies 0 and 1 in the plane) */
+static void put_short_poses(Out *o, const SpatialFrame *f, unsigned fields) {
+  static const char *const stage[2] = {"macro", "micro"}, *const ang[2] = {"phi", "psi"};
+  for (int j = 0; j < 2; j++)
+    if (fields & (j ? FRAME_F_MICRO : FRAME_F_MACRO)) {
+      put(o, ",", 1);
+      put_plane_pose(o, stage[j], f->p[j], yaw(f->q[j]), f->v[j], f->w[j][2], ang[j]);
+    }
+  for (int g = 0; g < 2; g++) {
+    if (!(fields & (g ? FRAME_F_ERROR : FRAME_F_DESIRED))) continue;
+    puts_(o, g ? ",\"error\":{" : ",\"desired\":{");
+    for (int j = 0; j < 2; j++) {
+      if (j) put(o, ",", 1);
+      if (g) put_plane_pose(o, stage[j], f->err_pos[j], f->err_rot[j][2], NULL, 0, ang[j]);
+      else put_plane_pose(o, stage[j], f->p_des[j], yaw(f->q_des[j]), NULL, 0, ang[j]);
+    }
+    put(o, "}", 1);
+  }
+}
+
+/* the head of a spatial state frame; short_view: with the short form's planar groups too */
+static int state_head(char *buf, size_t cap, const Robot *r, const SpatialFrame *f, const FrameMeta *m,
+                      unsigned fields, int short_view) {
   Out o = out_init(buf, cap);
   int nc = r->n_cables;
   putf(&o, "{\"type\":\"state\",\"seq\":%llu,\"t\":", (unsigned long long)m->seq);
@@ -139,6 +184,7 @@ int codec_encode_spatial_state_head(char *buf, size_t cap, const Robot *r, const
   put_num(&o, m->time_scale);
   puts_(&o, ",\"rtf\":");
   put_num(&o, m->rtf);
+  if (short_view) put_short_poses(&o, f, fields);
   if (fields & (FRAME_F_MACRO | FRAME_F_MICRO | FRAME_F_DESIRED | FRAME_F_ERROR)) {
     puts_(&o, ",\"bodies\":[");
     for (int j = 0; j < r->n_bodies; j++) {
@@ -148,12 +194,18 @@ int codec_encode_spatial_state_head(char *buf, size_t cap, const Robot *r, const
     put(&o, "]", 1);
   }
   if (fields & FRAME_F_CABLES) {
-    puts_(&o, ",\"cables\":{\"name\":[");
-    for (int i = 0; i < nc; i++) {
-      if (i) put(&o, ",", 1);
-      put_str(&o, r->cable[i].name);
+    /* the short form's cables have no names in the frame (hello.robot has them): clients that
+     * index its arrays by position (mmsim_client's columns cables.tension[3]) keep their columns */
+    puts_(&o, ",\"cables\":{");
+    if (!short_view) {
+      puts_(&o, "\"name\":[");
+      for (int i = 0; i < nc; i++) {
+        if (i) put(&o, ",", 1);
+        put_str(&o, r->cable[i].name);
+      }
+      puts_(&o, "],");
     }
-    puts_(&o, "],\"A\":[");
+    puts_(&o, "\"A\":[");
     for (int i = 0; i < nc; i++) {
       if (i) put(&o, ",", 1);
       put_nums(&o, f->A[i], 3, 1.0);
@@ -165,6 +217,14 @@ int codec_encode_spatial_state_head(char *buf, size_t cap, const Robot *r, const
     }
     puts_(&o, "],\"length\":");
     put_nums(&o, f->L, nc, 1.0);
+    if (short_view) {   /* each cable's direction from A to B in the plane (the paper's alpha_i, beta_i) */
+      puts_(&o, ",\"angle_deg\":[");
+      for (int i = 0; i < nc; i++) {
+        if (i) put(&o, ",", 1);
+        put_num(&o, RAD2DEG * atan2(f->B[i][1] - f->A[i][1], f->B[i][0] - f->A[i][0]));
+      }
+      put(&o, "]", 1);
+    }
     puts_(&o, ",\"tension\":");
     put_nums(&o, f->tau, nc, 1.0);
     puts_(&o, ",\"tension_cmd\":");
@@ -178,7 +238,16 @@ int codec_encode_spatial_state_head(char *buf, size_t cap, const Robot *r, const
     put(&o, "}", 1);
   }
   if (fields & FRAME_F_DISTURBANCE) {
-    puts_(&o, ",\"disturbance\":{\"F_ext\":[");
+    puts_(&o, ",\"disturbance\":{");
+    if (short_view) {   /* [fx, fy, mz] on bodies 0 and 1 */
+      for (int j = 0; j < 2; j++) {
+        double F[3] = {f->F_ext[j][0], f->F_ext[j][1], f->F_ext[j][5]};
+        puts_(&o, j ? ",\"F_d\":" : "\"F_D\":");
+        put_nums(&o, F, 3, 1.0);
+      }
+      put(&o, ",", 1);
+    }
+    puts_(&o, "\"F_ext\":[");
     for (int j = 0; j < r->n_bodies; j++) {
       if (j) put(&o, ",", 1);
       put_nums(&o, f->F_ext[j], 6, 1.0);
@@ -204,6 +273,16 @@ int codec_encode_spatial_state_head(char *buf, size_t cap, const Robot *r, const
     put(&o, "}", 1);
   }
   return finish(&o);
+}
+
+int codec_encode_spatial_state_head(char *buf, size_t cap, const Robot *r, const SpatialFrame *f, const FrameMeta *m,
+                                    unsigned fields) {
+  return state_head(buf, cap, r, f, m, fields, 0);
+}
+
+int codec_encode_short_state_head(char *buf, size_t cap, const Robot *r, const SpatialFrame *f, const FrameMeta *m,
+                                  unsigned fields) {
+  return state_head(buf, cap, r, f, m, fields, 1);
 }
 
 int codec_encode_spatial_state(char *buf, size_t cap, const Robot *r, const SpatialFrame *f, const FrameMeta *m) {

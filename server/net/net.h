@@ -44,11 +44,8 @@ typedef struct NetConfig {
   /* recording */
   const char *record_path;          /* JSON Lines of main; NULL = none. A directory: every room
                                        records into DIR/ROOM_ID.jsonl. */
-  /* a row of the states at k / output_rate (room/apply.h); NULL = none. Returns 0,
+  /* a row of main's states at k / output_rate (room/apply.h); NULL = none. Returns 0,
    * or -1 when writing failed (reported, and no more rows are handed over). */
-  int (*csv_row)(void *user, const SimFrame *f);
-  void *csv_user;
-  /* the same for a spatial main room (mmsim run's spatial rows) */
   int (*scsv_row)(void *user, const SpatialFrame *f);
   void *scsv_user;
 } NetConfig;

@@ -39,17 +39,10 @@ static Room *make_room(NetServer *n, const char *id, const char *name, RoomClock
   }
   rc.record_path = path[0] ? path : NULL;
   if (strcmp(id, "main") == 0) {
-    rc.csv_row = n->cfg.csv_row;
-    rc.csv_user = n->cfg.csv_user;
+    rc.scsv_row = n->cfg.scsv_row;
+    rc.scsv_user = n->cfg.scsv_user;
   }
-  if (sdef) {
-    rc.csv_row = NULL;     /* a spatial main's rows are spatial ones */
-    if (strcmp(id, "main") == 0) {
-      rc.scsv_row = n->cfg.scsv_row;
-      rc.scsv_user = n->cfg.scsv_user;
-    }
-    return room_create_spatial(&rc, sdef, &n->host, net_mono(), err, errlen);
-  }
+  if (sdef) return room_create_spatial(&rc, sdef, &n->host, net_mono(), err, errlen);
   return room_create(&rc, def, &n->host, net_mono(), err, errlen);
 }
 

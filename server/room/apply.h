@@ -97,8 +97,16 @@ int room_spatial_gains_body(const Robot *r, const Command *c, CommandError *err)
 int room_apply_spatial(SpatialSim *sim, SpatialSampler *smp, const Command *c, double rate_hz,
                        const CommandLimits *lim, CommandApplied *out, CommandError *err);
 
-/* As room_replay_line on a spatial simulator. */
+/* As room_apply_spatial in a room of a short-form scenario (docs/scenario.md, "Short form";
+ * ssim_def_from_planar): the commands' planar forms translated first, set_gains by stage with 3
+ * gains (x, y, angle) into the generic rows x, y and about z, set_trajectory with macro / micro
+ * poses into the waypoints of bodies 0 and 1; set_controller unsupported (the short form has no
+ * law). The body-named forms mean what they mean in any room. */
+int room_apply_short(SpatialSim *sim, SpatialSampler *smp, const Command *c, double rate_hz,
+                     const CommandLimits *lim, CommandApplied *out, CommandError *err);
+
+/* As room_replay_line on a spatial simulator; short_form: its commands applied by room_apply_short. */
 int room_replay_line_spatial(SpatialSim *sim, SpatialSampler *smp, const RecordLine *rl, double rate_hz,
-                             const CommandLimits *lim, CommandError *err);
+                             const CommandLimits *lim, int short_form, CommandError *err);
 
 #endif

@@ -190,8 +190,63 @@ int room_apply_spatial(SpatialSim *s, SpatialSampler *smp, const Command *c, dou
 }
 
 
+/* the short form's set_trajectory: the waypoints of bodies 0 and 1 (x, y in z = 0, the angle about z) */
+static int short_trajectory(SpatialSim *s, const Command *c, CommandError *e) {
+  static SpatialMove mv;   /* 24 kB, off the stack; callers are single-threaded */
+  const Trajectory *tr = &c->u.traj.tr;
+  const Robot *r = &ssim_def(s)->robot;
+  double t0 = c->u.traj.relative ? ssim_frame(s)->t : 0.0;
+  char err[512];
+  memset(&mv, 0, sizeof mv);
+  mv.n = tr->n;
+  for (int i = 0; i < tr->n; i++) {
+    mv.t[i] = tr->w[i].t + t0;
+    for (int j = 0; j < 2 && j < r->n_bodies; j++) {
+      const double *X = j ? tr->w[i].x : tr->w[i].X;
+      mv.p[i][j][0] = X[0];
+      mv.p[i][j][1] = X[1];
+      mv.rot[i][j][2] = X[2];
+    }
+  }
+  if (ssim_move_check(r, &mv, "", err, sizeof err)) return refuse(e, CERR_OUT_OF_RANGE, "waypoints", err);
+  if (room_traj_fits(&mv, r, e)) return -1;
+  if (ssim_set_trajectory(s, &mv, err, sizeof err) != 0) return refuse(e, CERR_SOLVER_FAILED, "waypoints", err);
+  return 0;
+}
+
+int room_apply_short(SpatialSim *s, SpatialSampler *smp, const Command *c, double rate_hz, const CommandLimits *lim,
+                     CommandApplied *out, CommandError *e) {
+  static Command g;   /* 9 kB, off the stack; callers are single-threaded */
+  switch (c->type) {
+    case CMD_SET_GAINS:
+      if (c->u.gains.six) break;
+      g = *c;   /* kp, kd of x, y and the angle: the generic rows x, y and about z */
+      memset(&g.u.gains.sg, 0, sizeof g.u.gains.sg);
+      for (int k = 0; k < 3; k++) {
+        g.u.gains.sg.kp[k < 2 ? k : 5] = c->u.gains.g.kp[k];
+        g.u.gains.sg.kd[k < 2 ? k : 5] = c->u.gains.g.kd[k];
+      }
+      g.u.gains.six = 1;
+      return room_apply_spatial(s, smp, &g, rate_hz, lim, out, e);
+    case CMD_SET_TRAJECTORY:
+      if (c->u.traj.bodies) break;
+      memset(out, 0, sizeof *out);
+      out->t = ssim_frame(s)->t;
+      e->code = CERR_NONE;
+      e->field[0] = e->message[0] = '\0';
+      return short_trajectory(s, c, e);
+    case CMD_SET_CONTROLLER:
+      return refuse(e, CERR_UNSUPPORTED, "controller",
+                    "controller: a planar room runs the paper's pd (its scenario is in the short form, which has no "
+                    "law); other laws run in rooms of body-named scenarios with a \"controller\"");
+    default:
+      break;
+  }
+  return room_apply_spatial(s, smp, c, rate_hz, lim, out, e);
+}
+
 int room_replay_line_spatial(SpatialSim *sim, SpatialSampler *smp, const RecordLine *rl, double rate_hz,
-                             const CommandLimits *lim, CommandError *e) {
+                             const CommandLimits *lim, int short_form, CommandError *e) {
   CommandApplied a;
   e->code = CERR_NONE;
   e->field[0] = e->message[0] = '\0';
@@ -203,7 +258,7 @@ int room_replay_line_spatial(SpatialSim *sim, SpatialSampler *smp, const RecordL
     return 0;
   }
   if (rl->kind != REC_COMMAND) return 0;
-  if (room_apply_spatial(sim, smp, &rl->cmd, rate_hz, lim, &a, e) != 0) return -1;
+  if ((short_form ? room_apply_short : room_apply_spatial)(sim, smp, &rl->cmd, rate_hz, lim, &a, e) != 0) return -1;
   if (a.reset_failed) return refuse(e, CERR_SOLVER_FAILED, "", ssim_error(sim));
   return 0;
 }

@@ -1,6 +1,6 @@
-/* Private to server/room: the simulation a room runs, whichever kind it is, behind one table of
- * operations: the planar Sim (engine_planar.c) or the SpatialSim of a dim-3 robot
- * (engine_spatial.c). The room's clock, commands, events, end of run and bounded jobs
+/* Private to server/room: the simulation a room runs behind one table of operations: the
+ * SpatialSim of its robot (engine_spatial.c), with the planar view of a short-form scenario or
+ * without. The room's clock, commands, events, end of run and bounded jobs
  * (room_tick.c) are written once against it. */
 #ifndef MMSIM_ROOM_ENGINE_H
 #define MMSIM_ROOM_ENGINE_H
@@ -56,7 +56,7 @@ typedef struct EngineOps {
   void (*hello)(const void *sim, HelloInfo *h);
   /* the get_scenario reply (command_record.h), heap; NULL with err */
   char *(*scenario_reply)(const void *sim, const char *room, const char *id_json, char *err, size_t errlen);
-  int spatial;                                     /* 1 for the SpatialSim */
+  int spatial;                                     /* 0 for the planar view of a short-form room */
 } EngineOps;
 
 typedef struct Engine {
@@ -64,12 +64,13 @@ typedef struct Engine {
   void *sim;                          /* the engine's state (a Sim; a SpatialSim and its rows), owned */
 } Engine;
 
-/* 0 and *e on a new simulation of def, or -1 with the reason in err (a spatial robot whose
- * state frames would not fit a RoomFrame is refused). */
-int engine_planar(Engine *e, const SimDef *def, char *err, size_t errlen);
-/* row (may be NULL): the rows of --record-csv of a spatial room, at the rate the room's
- * sampler sets (rows_start); 0 ok, -1 failed (then no more rows) */
+/* 0 and *e on a new simulation of def, or -1 with the reason in err (a robot whose state frames
+ * would not fit a RoomFrame is refused). row (may be NULL): the rows of --record-csv, at the rate
+ * the room's sampler sets (rows_start); 0 ok, -1 failed (then no more rows) */
 int engine_spatial(Engine *e, const SpatialDef *def, int (*row)(void *user, const SpatialFrame *f), void *user,
                    char *err, size_t errlen);
+/* The same for a short-form scenario (ssim_def_from_planar), with its planar view (engine_spatial.c). */
+int engine_short(Engine *e, const SimDef *def, int (*row)(void *user, const SpatialFrame *f), void *user,
+                 char *err, size_t errlen);
 
 #endif

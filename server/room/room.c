@@ -70,7 +70,7 @@ Room *room_create(const RoomConfig *cfg, const SimDef *def, const RoomHost *host
       goto fail;
     }
   }
-  if (engine_planar(&r->eng, canon ? canon : def, err, errlen) != 0) goto fail;
+  if (engine_short(&r->eng, canon ? canon : def, cfg->scsv_row, cfg->scsv_user, err, errlen) != 0) goto fail;
   if (cfg->record_path && room_record_open(r, cfg->record_path, line, err, errlen) != 0) goto fail;
   if (canon) {
     codec_scenario_free(canon);
@@ -93,10 +93,6 @@ Room *room_create_spatial(const RoomConfig *cfg, const SpatialDef *def, const Ro
                           char *err, size_t errlen) {
   SpatialDef *canon = NULL;
   char *line = NULL;
-  if (cfg->csv_row) {
-    snprintf(err, errlen, "--record-csv: a spatial room writes spatial rows (scsv_row), not planar ones");
-    return NULL;
-  }
   Room *r = room_new(cfg, host, err, errlen);
   if (!r) return NULL;
   if (cfg->record_path) {
@@ -210,7 +206,7 @@ int room_paused(const Room *r) { return r->paused; }
 double room_rtf(const Room *r) { return r->rtf; }
 
 int room_recording(const Room *r) {
-  if (!r->rec_path[0] && !r->cfg.csv_row && !r->cfg.scsv_row) return 0;
+  if (!r->rec_path[0] && !r->cfg.scsv_row) return 0;
   return r->rec_failed || r->sampler.failed ? -1 : 1;
 }
 

@@ -67,9 +67,6 @@ typedef struct RoomConfig {
                                          The room then runs the canonical definition. */
   /* a row of the states at k / output_rate (room/apply.h); NULL = none. 0, or -1 when
    * writing failed (reported, and no more rows are handed over). */
-  int (*csv_row)(void *user, const SimFrame *f);
-  void *csv_user;
-  /* the same for a spatial room (its run.csv rows: mmsim run's on a spatial scenario) */
   int (*scsv_row)(void *user, const SpatialFrame *f);
   void *scsv_user;
   RoomStats *stats;                   /* where to count; borrowed */
@@ -83,14 +80,15 @@ typedef struct RoomFrame {
   char buf[ROOM_FRAME_BYTES];
 } RoomFrame;
 
-/* A room on def (copied; with a recording the canonical definition of def). NULL with the
- * reason in err (a bad definition, a recording that cannot be opened). now: CLOCK_MONOTONIC s. */
+/* A room on a short-form scenario def (params; copied, with a recording the canonical definition
+ * of def) on the generic model (ssim_def_from_planar), its hello, events, get_scenario reply and
+ * frames in the short form's shape (engine_short). NULL with the reason in err (a bad definition,
+ * a recording that cannot be opened). now: CLOCK_MONOTONIC s. */
 Room *room_create(const RoomConfig *cfg, const SimDef *def, const RoomHost *host, double now,
                   char *err, size_t errlen);
-/* A room on a spatial scenario (a dim-3 robot, or a dim-2 robot of another shape than the
- * paper's; copied, canonical when recorded): the same clocks, commands, events, end of run and
- * recording, with the commands' spatial meanings (protocol/README.md, "Spatial rooms"). It hands
- * over no csv rows (cfg->csv_row must be NULL). */
+/* A room on a body-named scenario (any robot file; copied, canonical when recorded): the same
+ * clocks, commands, events, end of run and recording, with the commands' generic meanings
+ * (protocol/README.md, "Spatial rooms"). */
 Room *room_create_spatial(const RoomConfig *cfg, const SpatialDef *def, const RoomHost *host, double now,
                           char *err, size_t errlen);
 /* Ends the recording (its end line) and frees the room. NULL-safe. */

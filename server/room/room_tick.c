@@ -567,9 +567,7 @@ void room_start_clock(Room *r, double now) {
   r->paused = 0;
   anchor(r);
   r->rtf_mono = room_mono();
-  r->sampler.rate_hz = r->cfg.csv_row || r->cfg.scsv_row ? r->eng.ops->output_rate(r->eng.sim) : 0.0;
-  r->sampler.row = r->cfg.csv_row;
-  r->sampler.user = r->cfg.csv_user;
+  r->sampler.rate_hz = r->cfg.scsv_row ? r->eng.ops->output_rate(r->eng.sim) : 0.0;
   r->eng.ops->rows_start(r->eng.sim, &r->sampler);
   check_rows(r);
   dist_sync(r);

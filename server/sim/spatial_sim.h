@@ -217,5 +217,10 @@ int ssim_linearize(const SpatialDef *def, SsimLinear *out, char *err, size_t err
  * tau_min, solver, disturbances (deep copies of csv rows: release with dist_free) and clocks.
  * 0 ok; -1 and a message (out of memory). */
 int ssim_def_from_planar(const SimDef *p, SpatialDef *out, char *err, size_t errlen);
+/* The short form of d (made by ssim_def_from_planar, then changed by a run: ssim_set_*) into view,
+ * whose other members (name, params, solver, clocks) are the short form's own: its trajectory from
+ * bodies 0 and 1's waypoints, gains (x, y, about z), tau_min, resolver and disturbances (shallow
+ * copies: their csv rows stay d's; never dist_free them). */
+void ssim_def_to_planar(const SpatialDef *d, SimDef *view);
 
 #endif

@@ -111,3 +111,28 @@ int ssim_def_from_planar(const SimDef *p, SpatialDef *out, char *err, size_t err
   out->force_limit = p->force_limit;
   return 0;
 }
+
+/* the inverse of ssim_def_from_planar for what a run changes (docs/scenario.md, "Short form") */
+void ssim_def_to_planar(const SpatialDef *d, SimDef *view) {
+  Trajectory *tr = &view->traj;
+  tr->n = d->move.n;
+  for (int i = 0; i < d->move.n; i++) {
+    tr->w[i].t = d->move.t[i];
+    for (int j = 0; j < 2; j++) {
+      double *X = j ? tr->w[i].x : tr->w[i].X;
+      X[0] = d->move.p[i][j][0];
+      X[1] = d->move.p[i][j][1];
+      X[2] = d->move.rot[i][j][2];
+    }
+  }
+  for (int j = 0; j < 2; j++) {
+    for (int k = 0; k < 3; k++) {
+      view->gains[j].kp[k] = d->gains[j].kp[k < 2 ? k : 5];
+      view->gains[j].kd[k] = d->gains[j].kd[k < 2 ? k : 5];
+    }
+    view->tau_min[j] = d->tau_pre[j];
+  }
+  view->n_dist = d->n_dist;
+  memcpy(view->dist, d->dist, sizeof d->dist[0] * (size_t)d->n_dist);
+  view->resolver = d->resolver;
+}

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# `mmsim run` / `mmsim inverse` with robot files: the planar paper scenario still gives the run.csv
-# of before the robot files (every 50th row kept in data/paper_run_reference.csv, compared to
-# 1e-12 relative), a scenario naming robots/paper-2x4rpr.json gives the same bytes as its
+# `mmsim run` / `mmsim inverse` with robot files: the planar paper scenario, now run on the generic
+# model (issue 20), still gives the run.csv of the planar stack before the robot files (every 50th
+# row kept in data/paper_run_reference.csv) within the issue's contract, 1e-6 of each column's
+# largest magnitude (the two stacks' error control differ: measured 1e-8), a scenario naming robots/paper-2x4rpr.json gives the same bytes as its
 # "params", the spatial LAR runs with the summaries' keys and every cable taut, its inverse study
 # writes the planar study's keys, and bad spatial scenarios exit 2 naming the field.
 # Uses Debian's /usr/bin/python3.
@@ -24,9 +25,15 @@ assert rows[0] == ref[0], "header changed"
 body = rows[1:]
 kept = [body[i] for i in range(0, len(body), 50)]
 assert len(kept) == len(ref) - 1, (len(kept), len(ref) - 1)
-for a, b in zip(kept, ref[1:]):
-    for x, y in zip(map(float, a), map(float, b)):
-        assert abs(x - y) <= 1e-12 * max(abs(x), abs(y)) + 1e-300, (x, y)
+got = [list(map(float, r)) for r in kept]
+want = [list(map(float, r)) for r in ref[1:]]
+worst = 0.0
+for c, name in enumerate(ref[0]):
+    top = max(abs(r[c]) for r in want)
+    d = max(abs(x[c] - y[c]) for x, y in zip(got, want))
+    assert d <= 1e-6 * top, (name, d, top)
+    worst = max(worst, d / top if top else 0.0)
+print(f"paper run.csv vs the planar stack's reference: within {worst:.2g} of the column maxima")
 PY
 
 # the same scenario with "robot" instead of "params": identical bytes

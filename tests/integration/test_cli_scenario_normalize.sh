@@ -58,7 +58,7 @@ done
   pass "lar-spatial: normalized, the same figures" || fail "lar-spatial normalize: $(cat "$tmp/err")"
 
 # a planar trajectory of several waypoints (angles, a micro pose of its own at one of them) becomes
-# the body-named waypoints form; its run on the generic stack equals the planar run: run.csv to
+# the body-named waypoints form; its run equals the short form's (both on the generic model): run.csv to
 # 1e-9 of each column's largest value, the summary's figures to 1e-9 relative (no cable
 # saturates in it: where cables saturate, the two stacks' step sequences part by round-off)
 "$py" - "$tmp/multi.json" <<'PY'
@@ -95,7 +95,9 @@ wsum = 0
 for stage in ("macro", "micro"):
     for k, v in sa[stage].items():
         ref = max(abs(v), abs(sa[stage].get(k.replace("_final_", "_max_"), 0)), 1e-12)
-        wsum = max(wsum, abs(sb[stage][k] - v) / ref)
+        # less the resolution of summary.json's %.9g (1e-9 of the value): both runs are on the generic
+        # model, the short form's gust and the normalized one's differ by its JSON round trip (1 ulp)
+        wsum = max(wsum, max(abs(sb[stage][k] - v) - 1e-9 * abs(v), 0.0) / ref)
 assert wsum <= 1e-9, wsum
 print(f"four waypoints: run.csv within {worst:.2g} of the column maxima, summary within {wsum:.2g}")
 PY

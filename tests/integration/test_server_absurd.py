@@ -87,8 +87,8 @@ def main():
     for key in ["M", "I_M", "rho_M", "R_A", "tau_A_max"]:
         p, _ = run(tmp, dict(paper, params=dict(paper.get("params", {}), **{key: 1e308})))
         check(p.returncode == 2 and f"params.{key}:" in p.stderr, f"params.{key}: {p.returncode} {p.stderr}")
-    # a solver failure names where: planar and spatial summaries
-    for scen, body in [(dict(paper, solver={"max_steps": 5}), "macro ["),
+    # a solver failure names where: short-form and body-named summaries (both on the generic model)
+    for scen, body in [(dict(paper, solver={"max_steps": 5}), "macro p = ["),
                        (dict(LAR, robot=str(ROOT / "robots" / "lar-spatial.json"), solver={"max_steps": 5}), "LCM p = [")]:
         p, out = run(tmp, scen)
         msg = json.load(open(os.path.join(out, "summary.json")))["message"]

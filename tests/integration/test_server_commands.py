@@ -214,7 +214,8 @@ async def solver_failure(srv):
     # 100 kN on a 500 kg platform held by 50 N cables: it leaves the workspace
     await req(a, {"type": "disturbance", "id": 2, "target": "micro", "kind": "step", "F": [1e5, 0, 0]})
     ev = await w.event("solver_error", timeout=5)
-    check("solver failed" in ev["message"], f"solver_error {ev}")
+    # the generic simulator's message: where IDA stopped, and why (the micro left its workspace)
+    check("IDA failed at t = " in ev["message"] and "micro left the workspace" in ev["message"], f"solver_error {ev}")
     await w.event("paused", reason="solver_failed")
     fr = await states(a, 0.5)     # the first ones may predate the failure: a was not read
     check(len(fr) > 8 and all(m["failed"] and m["paused"] and m["t"] == ev["t"] for _, m in fr[-5:]),

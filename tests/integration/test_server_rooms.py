@@ -68,7 +68,14 @@ async def lockstep_vs_run(srv, tmp):
     ws = await connect(srv)
     await hello(ws)
     rid = await lockstep_room(ws)
-    frames = [await step(ws, i) for i in range(1, 301)]          # 3 s of the paper scenario
+    # 3 s of the paper scenario, each step ending on run.csv's grid k / 100 exactly: the room's clock
+    # adds dt to its time, and 0.01 added 40 times is 0.4 + 6e-17, where the micro tensions
+    # (K_d = 1e7) already differ from the row at 0.4 in the 12th digit
+    frames, t = [], 0.0
+    for i in range(1, 301):
+        dt = i / 100 - t
+        frames.append(await step(ws, i, dt))
+        t += dt
     ts = [f["t"] for f in frames]
     check(all(abs(t - 0.01 * k) < 1e-12 for k, t in zip(range(1, 301), ts)), f"step times {ts[:5]}")
     out = os.path.join(tmp, "run")

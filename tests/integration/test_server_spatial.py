@@ -211,9 +211,12 @@ async def side_by_side(srv):
     h = await join(ws, r["room"], 2)
     check(h["robot"]["dim"] == 2 and "params" in h and len(h["gains"]["macro"]["kp"]) == 3, "planar hello")
     f = await step(ws, "p1", 0.05)
-    check("macro" in f and "bodies" not in f and len(f["cables"]["tension"]) == 8, f"planar frame {sorted(f)}")
-    e = await req(ws, {"type": "set_gains", "id": "g6", "stage": "macro", "kp": [1] * 6, "kd": [1] * 6}, expect="error")
-    check(e["code"] == "bad_field" and e["field"] == "kp", f"6 gains in a planar room: {e}")
+    check("macro" in f and [b["name"] for b in f["bodies"]] == ["macro", "micro"] and len(f["cables"]["tension"]) == 8
+          and len(f["cables"]["angle_deg"]) == 8 and len(f["cables"]["A"]) == 8, f"planar frame {sorted(f)}")
+    # the body-named forms work in a room of the short form too: 6 gains of a body (x, y, about z act in the plane)
+    await req(ws, {"type": "set_gains", "id": "g6", "body": "macro", "kp": [1, 2, 0, 0, 0, 3], "kd": [4, 5, 0, 0, 0, 6]})
+    sc = await req(ws, {"type": "get_scenario", "id": "s6"}, expect="scenario")
+    check(sc["scenario"]["gains"]["macro"] == {"kp": [1, 2, 3], "kd": [4, 5, 6]}, f"6 gains in a planar room: {sc['scenario']['gains']}")
     await req(ws, {"type": "set_gains", "id": "g3", "stage": "macro", "kp": [1e4] * 3, "kd": [1e4] * 3})
     rooms = json.loads(get(srv, "/rooms"))["rooms"]
     check([(x["id"], x["kind"]) for x in rooms] == [("main", "spatial"), (r["room"], "planar")], f"GET /rooms {rooms}")
@@ -222,7 +225,7 @@ async def side_by_side(srv):
     health = json.loads(get(srv, "/healthz"))
     check(health["status"] == "ok" and health["t"] > 0, f"healthz {health}")
     await req(ws, {"type": "close_room", "id": "xp", "room": r["room"]})
-    print("a planar lock-step room beside the spatial main room: planar hello and frames, 6 gains refused; "
+    print("a planar lock-step room beside the spatial main room: planar hello and frames (with bodies), 6 gains of a body; "
           "GET /rooms, /metrics, /healthz")
     await close(ws)
 
