@@ -285,7 +285,8 @@ static void finish(CatenarySol *o, double H, double VA, double L0, const double 
 }
 
 /* bracketing on L0: march out from a short length until T_A < tau (a root behind) or dT_A/dL0 > 0
- * (the minimum passed), then bisect; slack when the minimum stays at or above tau */
+ * (the minimum passed; each step doubles, or is half again Newton's step to the minimum when that
+ * is longer), then refine; slack when the minimum stays at or above tau */
 static int fallback(double X, double Z, double w, double EA, double tau, double tol, CatenarySol *o) {
   double chord = hypot(X, Z);
   int *it = &o->iterations;
@@ -301,7 +302,8 @@ static int fallback(double X, double Z, double w, double EA, double tau, double 
   hi = lo;
   int below = 0;
   for (int k = 0;; k++) {
-    if (k > 80 || probe(X, Z, w, EA, tol, lo.L0 + step, &hi, &m, it) != 0) return -1;
+    double dL = lo.d2 > 0.0 ? fmax(step, -1.5 * lo.dT / lo.d2) : step;
+    if (k > 80 || probe(X, Z, w, EA, tol, lo.L0 + dL, &lo, &m, it) != 0) return -1;
     if (m.T < tau) { hi = m; below = 1; break; }
     if (m.dT > 0.0) { hi = m; break; }
     lo = m;
