@@ -2,8 +2,9 @@
  * of a nearby state (the integration's case) and cold (from the chord); and the LAR on catenary
  * tethers (scenarios/lar-catenary.json, 15 s) in closed loop, sampled as `mmsim run` does, best
  * of several runs (wall and CPU), with IDA's own difference-quotient Jacobian and with the
- * structured one (sim/spatial_jac.c). Targets: warm <= 2 us, cold <= 20 us, the run >= 500x real
- * time. */
+ * structured one (sim/spatial_jac.c); and the same with the tension distribution on the
+ * catenaries themselves (scenarios/control/lar-catenary-robot.json: "cable_model": "robot").
+ * Targets: warm <= 2 us, cold <= 20 us, the runs >= 500x real time (issue 20: every shipped example). */
 #include "codec/codec.h"
 #include "model/catenary.h"
 #include "sim/spatial_sim.h"
@@ -13,6 +14,7 @@
 #include <time.h>
 
 #include "bench.h"
+#include "spatial_run.h"
 
 #define N_SOLVE 200000
 #define RUNS 7
@@ -79,6 +81,17 @@ int main(void) {
            def.duration / best, best_cpu * 1e3, def.duration / best_cpu, last.stats.steps, last.stats.residual_evals,
            last.stats.model_evals, last.cat_solves, last.stats.jacobian_evals);
   }
+  codec_spatial_scenario_free(&def);
+  if (codec_load_spatial_scenario_file("scenarios/control/lar-catenary-robot.json", &def, err, sizeof err)) {
+    fprintf(stderr, "bench_catenary: %s\n", err);
+    return 1;
+  }
+  BenchRun b;
+  if (bench_spatial_run("bench_catenary", "lar-catenary-robot", &def, def.duration, RUNS, &b)) return 1;
+  printf("bench_catenary: LAR on catenary tethers with \"cable_model\": \"robot\" (scenarios/control/lar-catenary-robot.json), "
+         "%.0f s at %.0f Hz: %.1f ms wall, %.0fx real time (CPU %.1f ms, %.0fx; %ld steps, %ld Jacobians)%s\n",
+         def.duration, def.output_rate, b.wall * 1e3, def.duration / b.wall, b.cpu * 1e3, def.duration / b.cpu,
+         b.st.steps, b.st.jacobian_evals, def.duration / b.cpu >= 500.0 ? "" : " BELOW the 500x target");
   codec_spatial_scenario_free(&def);
   return 0;   /* figures, not a test */
 }
