@@ -494,9 +494,27 @@ cat >>"$out.tmp" <<'MD'
   the LCM is lost and the slack tethers' segments go slack and taut: 5 s take 10 573 steps
   (2213 error-test failures, a Jacobian every second step), 4.4 s of CPU, 1.1× real time
   (`bench_lumped`; before the uniform wind was evaluated once a line it was 0.2×, 64 % of it in
-  the gust's sines). The catenary LAR in the same wind (5 s, 382 steps, 30× by CPU) spends its
-  time in catenary solves at the fold of slack lines (up to 164 Newton iterations a solve,
-  `perf`). An explicit integrator would need steps below 0.00755 s on these lines (RK2 with ζ = 1
+  the gust's sines). The catenary LAR in the same wind spent 91 % of its time in catenary
+  solves at the fold of slack lines (bracketing with up to 164 Newton iterations a solve, 84 %
+  of the run inside the Jacobian's columns, callgrind). Slack cables now go to the fold by Newton
+  on L0 with the exact d²T_A/dL0² (3–5 iterations from the last solution), a slack cable's
+  Jacobian block is its T_min configuration's own rates, and the gust's sines are evaluated once
+  per time: 10 s take 0.93 G instructions instead of 12.9 G (13.9×), the whole 60 s 2.5–2.6 s of
+  CPU instead of 97 s (about 24× real time; `bench_wind`, at load 19–22). What limits it now is
+  the step count, not the cost of a step: once the LCM is lost (about 8 s) the sixteen cables
+  sit saturated at 100 N or 50 kN and switch between the bounds, the slack tethers between slack
+  and taut; IDA takes 600–1200 steps per simulated second with an error-test failure every
+  fourth step and a Jacobian every 1.6 steps (36 252 steps, 22 278 Jacobians, 9050 error-test
+  failures in 60 s). 500× over 60 s would need 0.12 s of CPU, 3 µs a step at that count.
+  On lumped tethers, measured and not adopted: the segment law without its l > l0 gate
+  (T = max(0, EA e + BA e'), where the code zeroes a segment shorter than l0 even when its
+  damping would pull, so a lengthening segment's tension jumps from 0 to BA e' at l = l0) takes
+  the first 5 s of the wind in 7539 steps and 1.76 s of CPU instead of 10 574 and 4.14 s;
+  smoothing the max(0, ·) kink as well (C¹ over ±1 N or ±10 N) changes nothing further. In the
+  wind the start's Newton on the lumped lines fails (a tether at 0 N, slack at its fold) and the
+  start is the catenary twin's pose (1206 mm from home); a Newton on the lumped lines from that
+  pose fails too, so the start is the twin's, not the lines' own (the "fragile start": a
+  rounding-level change can switch which Newton succeeds). Without wind the lumped Newton converges. An explicit integrator would need steps below 0.00755 s on these lines (RK2 with ζ = 1
   on the stiffest axial mode; MoorDyn's π l0/c = 0.0237 s is 3.14× too large for it,
   `lumped_step_bound`, printed by `bench_lumped`).
 MD
