@@ -62,10 +62,11 @@ MMSIM_SERVER_ARGS_JSON=$(printf '%s\n' "${args[@]}" | node -e 'let s="";process.
 export MMSIM_SCREENSHOT=${MMSIM_SCREENSHOT:-}
 export MMSIM_PAPER_SCENARIO=$root/scenarios/paper.json
 
-timeout -k 5 300 node "$root/tests/web/viewer.test.mjs" "$url"
+# a liveness bound, not a speed claim: 3 min 21 s at load about 15 here, 5 min 45 s at load 21
+timeout -k 5 600 node "$root/tests/web/viewer.test.mjs" "$url"
 rc=$?
 if [ $rc -ne 0 ]; then
-  [ $rc -eq 124 ] && echo "run-web: the browser test ran over 300 s and was stopped" >&2
+  [ $rc -eq 124 ] && echo "run-web: the browser test ran over 600 s and was stopped" >&2
   echo "run-web: server output (last 40 lines):" >&2
   tail -n 40 "$tmp/server.log" | sed 's/^/  | /' >&2
   echo "run-web: FAILED" >&2
