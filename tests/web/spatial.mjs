@@ -219,6 +219,9 @@ export async function spatialRoomTests({ browser, URL_, root, hello, BIN }) {
   const scenario = JSON.parse(fs.readFileSync(path.join(root, 'scenarios/lar-spatial.json'), 'utf8'));
   scenario.robot = JSON.parse(fs.readFileSync(path.join(root, 'robots/lar-spatial.json'), 'utf8'));
   scenario.name = 'lar-live';
+  // a long run held at the end (as tests/web/webtest.json): the scenario's 15 s run would restart
+  // during these tests on a loaded machine and drop the disturbance or the trajectory they check
+  Object.assign(scenario, { duration: 3600, end: 'hold' });
   const ctx = await browser.newContext({ viewport: { width: 1440, height: 900 }, deviceScaleFactor: 1 });
   const p = await ctx.newPage();
   const errors = [];
@@ -458,6 +461,7 @@ export async function spatialRoomTests({ browser, URL_, root, hello, BIN }) {
       try {
         const sc = JSON.parse(JSON.stringify(scenario));
         Object.assign(sc, { name: 'lar-replayed', duration: 3, output_rate: 10, disturbances: [] });
+        delete sc.end;   // the scenario's own end, as recorded
         const rec = path.join(dir, 'lar.jsonl');
         const lines = [{ type: 'scenario', scenario: sc },
           { type: 'command', t: 0.5, command: { type: 'disturbance', target: 'macro', kind: 'step', delay: 0, duration: 0, F: [2000, -1000, 0, 0, 0, 0] } },

@@ -129,7 +129,7 @@ export class SimState {
     this.latest = null;         // newest state frame
     this.buffer = [];           // [{frame, at}] at = local display time (ms)
     this.history = new History();
-    this.kind = '';             // 'dim:bodies:cables' of the room's robot (the history's columns)
+    this.kind = '';             // the room robot's dim, body and cable names (the history's columns, the plots)
     this.spatial = false;       // the room takes the robot file's command forms (6 gains a body)
     this.dim = 2;               // the robot's dim: 2-D views for 2, 3-D views for 3
     this.offset = null;         // local_ms - server wall_time_ms (lower envelope)
@@ -162,10 +162,10 @@ export class SimState {
 
   onHello(h) {
     this.hello = h;
-    // the columns follow the robot's dim and counts; a new kind of room starts a new history
+    // the columns follow the robot's dim and names; a room of another robot starts a new history
     this.spatial = isSpatial(h);
     this.dim = h.robot && h.robot.dim === 3 ? 3 : 2;
-    const kind = h.robot ? `${h.robot.dim}:${h.robot.bodies.length}:${h.robot.cables.length}` : '';
+    const kind = h.robot ? JSON.stringify([h.robot.dim, h.robot.bodies.map((b) => b.name), h.robot.cables.map((c) => c.name || '')]) : '';
     if (kind !== this.kind) {
       this.kind = kind;
       this.history = new History(HISTORY_SECONDS, h.robot ? robotColumns(h.robot) : undefined);
