@@ -247,7 +247,10 @@ void spatial_static_load(const Robot *r, const SpatialData *d, double *res) {
       fA[k] = 0.5 * (G[k] - GS * S[k]);
       fB[k] = S[k] * GS + fA[k];
     }
-    (plane ? add_reaction_2d : add_reaction)(res, c->body, d->rB[i], fB);
-    if (c->anchor != ROBOT_GROUND) (plane ? add_reaction_2d : add_reaction)(res, c->anchor, d->rA[i], fA);
+    if (plane) add_reaction_2d(res, c->body, d->rB[i], fB);
+    else add_reaction(res, c->body, d->rB[i], fB);
+    if (c->anchor == ROBOT_GROUND) continue;
+    if (plane) add_reaction_2d(res, c->anchor, d->rA[i], fA);
+    else add_reaction(res, c->anchor, d->rA[i], fA);
   }
 }
