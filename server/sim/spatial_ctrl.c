@@ -293,8 +293,8 @@ static void law_wrench(const Robot *r, const SpatialData *d, const SpatialGains 
 }
 
 /* tau for the asked wrench with the resolver on the map Wr (row-major for the LP, by columns Wt
- * for the pseudo-inverse; its Gram factor N): the tension LP
- * within w->lo, w->hi, or the least-norm tensions; 1 if the resolver failed. When the one LP
+ * for the pseudo-inverse, its Gram factor N): the tension LP within w->lo, w->hi, or the
+ * least-norm tensions; 1 if the resolver failed. When the one LP
  * finds no tensions for the whole wrench, the LP stage by stage (tension_lp.h, docs/sim.md): a
  * stage whose own wrench is feasible then gets it exactly. */
 static int resolve(SctlWork *w, const Robot *r, const double *Wr, const double *Wt, double *N, int *factored,
