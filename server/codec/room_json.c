@@ -73,23 +73,16 @@ static const FieldHook scenario_hook = {
 /* an inline scenario (files already refused) into the Command */
 static int read_scenario(const cJSON *sc, Command *out, FieldsCtx *ctx, char *err, size_t errlen) {
   char msg[400];
-  if (codec_scenario_doc_is_spatial(sc, NULL)) {
-    SpatialDef *sd = malloc(sizeof *sd);
-    if (!sd) return fail(ctx, "", err, errlen, "out of memory");
-    if (codec_spatial_scenario_from_json(sc, sd, NULL, msg, sizeof msg) != 0) {
-      free(sd);
-      return fields_fail(ctx, FERR_RANGE, "scenario", err, errlen, "%s", msg);
-    }
-    out->u.room.spatial = sd;
-    return 0;
-  }
-  SimDef *def = malloc(sizeof *def);
+  int spatial = codec_scenario_doc_is_spatial(sc, NULL), rc;
+  void *def = malloc(spatial ? sizeof(SpatialDef) : sizeof(SimDef));
   if (!def) return fail(ctx, "", err, errlen, "out of memory");
-  if (codec_scenario_from_json(sc, def, NULL, msg, sizeof msg) != 0) {
+  rc = spatial ? codec_spatial_scenario_from_json(sc, def, NULL, msg, sizeof msg) : codec_scenario_from_json(sc, def, NULL, msg, sizeof msg);
+  if (rc != 0) {
     free(def);
     return fields_fail(ctx, FERR_RANGE, "scenario", err, errlen, "%s", msg);
   }
-  out->u.room.scenario = def;
+  if (spatial) out->u.room.spatial = def;
+  else out->u.room.scenario = def;
   return 0;
 }
 
