@@ -9,7 +9,6 @@
 #include <string.h>
 #include <cjson/cJSON.h>
 #include "codec/command_internal.h"
-#include "codec/schema.h"
 
 _Static_assert(sizeof(long) == sizeof(int64_t), "step.n is read as an int64_t");
 

@@ -14,8 +14,8 @@
 typedef enum FieldType {
   FT_NUM,     /* double; range [lo, hi] (FIELD_GT: lo excluded) */
   FT_INT,     /* int (n = 8: int64_t); an integral number in [lo, hi] */
-  FT_STR,     /* char[n]: 1 to n - 1 characters */
-  FT_ENUM,    /* int: the index of the string in names */
+  FT_STR,     /* char[n]: 1 to n - 1 characters (from chars; none a control one with FIELD_PRINT) */
+  FT_ENUM,    /* int: the index of the string in names, or values[index] */
   FT_VEC,     /* double[n] (n = FIELD_DIM: the document's dim, stored in double[3]); items in [lo, hi] */
   FT_OBJ,     /* a struct described by sub */
   FT_LIST,    /* sub structs of size sub->size; the int count at count_off; n at most, lo at least */
@@ -38,7 +38,7 @@ typedef enum FieldType {
 #define FIELD_PRINT 256u   /* FT_STR: no control characters */
 #define FIELD_DIM (-1)  /* FT_VEC: as many numbers as the document's dim */
 
-/* What kind of refusal an error is (the protocol's codes: command.h maps them). */
+/* What kind of refusal an error is (command_json.c maps them to the protocol's error codes). */
 typedef enum FieldsErr {
   FERR_NONE,        /* no error, or a hook's own message without a kind */
   FERR_BAD,         /* missing, the wrong type or shape, given twice: bad_field */
