@@ -243,7 +243,7 @@ static int dist_rules(const cJSON *obj, const char *path, void *s, FieldsCtx *ct
   double FL = wind ? WIND_MAX_MS : ctx->range[CMD_R_FORCE - 1][1];
   for (int j = 0; j < (d->six ? 6 : 3); j++)
     if (fabs(d->mean[j]) + 3.0 * d->sigma[j] > FL) {
-      char p[16];
+      char p[24];
       snprintf(p, sizeof p, "sigma[%d]", j);
       return fields_fail(ctx, FERR_RANGE, p, err, errlen,
                          wind ? "|velocity| + 3 sigma must be <= %g m/s (got %s)" : "|mean| + 3 sigma must be <= the force limit %g (got %s)",
