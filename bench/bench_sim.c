@@ -2,12 +2,21 @@
  * its output rate the way `mmsim run` does it: wall time (best of several runs), times real
  * time, IDA steps, residual and Jacobian evaluations. Target: >= 1000x real time (<= 15 ms). */
 #include "codec/codec.h"
-#include "sim/sim.h"
+#include "sim/spatial_sim.h"
 
 #include <stdio.h>
 #include <unistd.h>
 
 #include "bench.h"
+
+/* the short form on the generic model, as `mmsim run` runs it (ssim_def_from_planar) */
+static SpatialSim *create(const SimDef *def, char *err, size_t errlen) {
+  static SpatialDef sd;
+  if (ssim_def_from_planar(def, &sd, err, errlen)) return NULL;
+  SpatialSim *s = ssim_create(&sd, err, errlen);
+  for (int i = 0; i < sd.n_dist; i++) dist_free(&sd.dist[i]);
+  return s;
+}
 
 #define RUNS 15
 #define TARGET_RT 1000.0
@@ -16,7 +25,7 @@
 static int run_once(const SimDef *def, int sampled, double *wall, SimStats *st) {
   char err[512];
   double t0 = now_s();
-  Sim *s = sim_create(def, err, sizeof err);
+  SpatialSim *s = create(def, err, sizeof err);
   if (!s) {
     fprintf(stderr, "bench_sim: %s\n", err);
     return -1;
@@ -24,15 +33,15 @@ static int run_once(const SimDef *def, int sampled, double *wall, SimStats *st) 
   long n = sampled ? (long)(def->duration * def->output_rate + 1e-9) : 1;
   for (long k = 1; k <= n; k++) {
     double t = sampled ? (double)k / def->output_rate : def->duration;
-    if (sim_advance(s, t) != 0) {
-      fprintf(stderr, "bench_sim: %s\n", sim_error(s));
-      sim_destroy(s);
+    if (ssim_advance(s, t) != 0) {
+      fprintf(stderr, "bench_sim: %s\n", ssim_error(s));
+      ssim_destroy(s);
       return -1;
     }
   }
   *wall = now_s() - t0;
-  *st = sim_frame(s)->stats;
-  sim_destroy(s);
+  *st = ssim_frame(s)->stats;
+  ssim_destroy(s);
   return 0;
 }
 

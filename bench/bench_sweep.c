@@ -4,7 +4,7 @@
  * bench/run-sweep-bench.sh compares `mmsim sweep` of the same runs with it.
  * usage: bench_sweep [RUNS]   (default 200; prints the wall time of the loop) */
 #include "codec/codec.h"
-#include "sim/sim.h"
+#include "sim/spatial_sim.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -12,6 +12,15 @@
 #include <unistd.h>
 
 #include "bench.h"
+
+/* the short form on the generic model, as `mmsim run` runs it (ssim_def_from_planar) */
+static SpatialSim *create(const SimDef *def, char *err, size_t errlen) {
+  static SpatialDef sd;
+  if (ssim_def_from_planar(def, &sd, err, errlen)) return NULL;
+  SpatialSim *s = ssim_create(&sd, err, errlen);
+  for (int i = 0; i < sd.n_dist; i++) dist_free(&sd.dist[i]);
+  return s;
+}
 
 int main(int argc, char **argv) {
   SimDef def;
@@ -26,17 +35,17 @@ int main(int argc, char **argv) {
   long n_k = (long)kmax + 1, n = n_k + (kmax / rate < T * (1 - 1e-12) ? 1 : 0);
   double t0 = now_s();
   for (long r = 0; r < runs; r++) {
-    Sim *s = sim_create(&def, err, sizeof err);
+    SpatialSim *s = create(&def, err, sizeof err);
     if (!s) {
       fprintf(stderr, "bench_sweep: %s\n", err);
       return 1;
     }
     for (long k = 1; k < n; k++)
-      if (sim_advance(s, k < n_k ? (double)k / rate : T) != 0) {
-        fprintf(stderr, "bench_sweep: %s\n", sim_error(s));
+      if (ssim_advance(s, k < n_k ? (double)k / rate : T) != 0) {
+        fprintf(stderr, "bench_sweep: %s\n", ssim_error(s));
         return 1;
       }
-    sim_destroy(s);
+    ssim_destroy(s);
   }
   double wall = now_s() - t0;
   printf("bench_sweep: bare simulation of the paper scenario (%.0f s, rtol %.0e, %ld samples): %ld runs in "

@@ -2,7 +2,7 @@
 # Speed of `mmsim sweep` (issue 13), called by `make bench`:
 #  1. overhead per run over the bare simulation: `mmsim sweep` of 1000 runs of the paper
 #     scenario in one process (the whole command: start, spec check, runs, outputs) against
-#     bench_sweep's loop of sim_create + sim_advance at 100 Hz + sim_destroy of the same runs;
+#     bench_sweep's loop of ssim_create + ssim_advance at 100 Hz + ssim_destroy of the same runs;
 #     target <= 10 %;
 #  2. runs/s of a sweep of the paper scenario under `mpirun -n 1` and `-n 2`, and their ratio;
 #     target >= 1.8 on 2 cores;

@@ -11,23 +11,6 @@ const char runcsv_header[] =
   "tau_A1_N,tau_A2_N,tau_A3_N,tau_A4_N,tau_a1_N,tau_a2_N,tau_a3_N,tau_a4_N,"
   "F_Dx_N,F_Dy_N,tau_D_Nm,F_dx_N,F_dy_N,tau_d_Nm\n";
 
-void runcsv_row(const SimFrame *fr, double row[RUNCSV_NCOL]) {
-  row[RUNCSV_T] = fr->t;
-  for (int k = 0; k < 3; k++) {
-    double s = k == 2 ? DEG : 1.0;
-    row[RUNCSV_X + k] = s * fr->q[k];
-    row[RUNCSV_XD + k] = s * fr->q_des[k];
-    row[RUNCSV_MX + k] = s * fr->q[3 + k];
-    row[RUNCSV_MXD + k] = s * fr->q_des[3 + k];
-    row[RUNCSV_FD + k] = fr->F_D[k];
-    row[RUNCSV_Fd + k] = fr->F_d[k];
-  }
-  for (int i = 0; i < MODEL_NC; i++) {
-    row[RUNCSV_TAU_A + i] = fr->tau[i];
-    row[RUNCSV_TAU_a + i] = fr->tau[MODEL_NC + i];
-  }
-}
-
 /* the angle about z of a unit quaternion [w, x, y, z] of a rotation about z */
 static double yaw(const double q[4]) { return 2.0 * atan2(q[3], q[0]); }
 

@@ -1,5 +1,5 @@
 /* The rows of run.csv, written by `mmsim run` and by `mmsim serve --record-csv`: one header,
- * then one row per sample with every number as %.15g. Wiring only: a SimFrame in, text out. */
+ * then one row per sample with every number as %.15g. Wiring only: a generic frame in, text out. */
 #ifndef MMSIM_RUNCSV_H
 #define MMSIM_RUNCSV_H
 
@@ -16,9 +16,6 @@ enum {
 
 /* The header line, with its newline. */
 extern const char runcsv_header[];
-
-/* The row of frame f. */
-void runcsv_row(const SimFrame *f, double row[RUNCSV_NCOL]);
 
 /* The row of a generic frame of a dim-2 robot of two bodies (the short form's robot,
  * robot_from_params): X, x the poses of bodies 0 and 1 (the angle about z of q), tau_A, tau_a the

@@ -1,31 +1,15 @@
 /* One headless closed-loop run of a planar short-form scenario (paper §5.2), the code path of
  * `mmsim run`, `mmsim sweep` and `mmsim tune` on one: the SimDef read into the body-named
  * definition (ssim_def_from_planar) and run by srunner_run on the generic model, each sample's
- * run.csv row a view of the generic state (runcsv_row_spatial), the summary srunner's. The
- * RunnerAcc reduction below is the planar room's replay's (mmsim run --replay). Whoever calls runner_run gets, for the same SimDef, exactly the
- * numbers `mmsim run` prints (same samples, same reductions). */
+ * run.csv row a view of the generic state (runcsv_row_spatial), the summary srunner's. Whoever
+ * calls runner_run gets, for the same SimDef, exactly the numbers `mmsim run` prints (same
+ * samples, same reductions). */
 #ifndef MMSIM_RUNNER_H
 #define MMSIM_RUNNER_H
 
 #include "cli/runcsv.h"
 #include "cli/summary.h"
 #include "sim/sim.h"
-
-/* Running figures over the samples of a run (maxima, sums, counts per stage). */
-typedef struct RunnerAcc {
-  long n, n_sat, n_push, n_infeasible;
-  double pos_max[2], rot_max[2], pos_sq[2], pos_last[2], rot_last[2];   /* mm, deg */
-  double tau_peak[2], tau_cmd_peak[2], tau_min[2], F_peak[2];          /* N */
-} RunnerAcc;
-
-/* Zero figures, no sample yet. */
-void runner_acc_init(RunnerAcc *a);
-
-/* One sample: its run.csv row into row (runcsv.h) and the running figures. */
-void runner_acc_sample(RunnerAcc *a, const SimFrame *fr, double row[RUNCSV_NCOL]);
-
-/* Every key of the summary from the figures and the frame at the end of the run. */
-void runner_acc_summary(const RunnerAcc *a, const SimFrame *fr, const SimDef *def, Summary *s);
 
 /* The solver.* keys of the summary from a run's solver statistics at its end (time t, s). */
 void runner_summary_solver(Summary *s, const SimStats *st, double t, double rtol, int failed);

@@ -1,5 +1,5 @@
 /* Server messages of the websocket protocol mmsim.v1 (protocol/README.md): state frames from a
- * SimFrame, hello, event, ack and error, written as JSON text into a caller's buffer with
+ * SpatialFrame, hello, event, ack and error, written as JSON text into a caller's buffer with
  * snprintf (no allocation). Every function returns the length written (the text is also
  * NUL-terminated) or -1 when cap is too small; the output is always valid UTF-8. */
 #ifndef MMSIM_FRAME_H
@@ -16,7 +16,7 @@
 #define FRAME_MSG_MAX 16384           /* hello, event (64 waypoints), ack, error fit */
 #define FRAME_SPATIAL_MAX 65536       /* a spatial state message of up to 8 bodies and 64 cables fits */
 
-/* What a state message says besides the SimFrame. */
+/* What a state message says besides the simulator's frame. */
 typedef struct FrameMeta {
   uint64_t seq;                       /* server tick counter */
   double wall_time;                   /* s since the Unix epoch when the frame was built */
@@ -25,11 +25,8 @@ typedef struct FrameMeta {
   double rtf;                         /* measured sim s per wall s */
 } FrameMeta;
 
-/* The state message without its per-client tail: `{"type":"state",...` up to the last group,
- * no closing brace. fields is a FRAME_F_* mask. */
-int codec_encode_state_head(char *buf, size_t cap, const SimFrame *f, const FrameMeta *m,
-                            unsigned fields);
-/* The tail that completes it: `,"skipped":N,"id":ID}` (id_json NULL: no id). */
+/* The tail that completes a state head (codec_encode_spatial_state_head, ..._short_...):
+ * `,"skipped":N,"id":ID}` (id_json NULL: no id). */
 int codec_encode_state_tail(char *buf, size_t cap, uint64_t skipped, const char *id_json);
 
 typedef struct HelloInfo {

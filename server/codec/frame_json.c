@@ -36,23 +36,6 @@ static void put_pose(Out *o, const double X[3], const char *ang) {
   put(o, "}", 1);
 }
 
-/* the pose and its velocity: {"x":..,"y":..,"<ang>_deg":..,"xd":..,"yd":..,"<ang>d_deg":..} */
-static void put_pose_vel(Out *o, const double X[3], const double Xd[3], const char *ang) {
-  put(o, "{", 1);
-  put_pose_fields(o, X, ang, "");
-  put(o, ",", 1);
-  put_pose_fields(o, Xd, ang, "d");
-  put(o, "}", 1);
-}
-
-static void put_stage_poses(Out *o, const double q[6]) {
-  puts_(o, "{\"macro\":");
-  put_pose(o, q, "phi");
-  puts_(o, ",\"micro\":");
-  put_pose(o, q + 3, "psi");
-  put(o, "}", 1);
-}
-
 static void put_waypoints(Out *o, const Trajectory *tr) {
   put(o, "[", 1);
   for (int i = 0; i < tr->n; i++) {
@@ -77,78 +60,6 @@ static void put_gains(Out *o, const Gains *g) {
 }
 
 /* ---- state ------------------------------------------------------------------------------ */
-
-int codec_encode_state_head(char *buf, size_t cap, const SimFrame *f, const FrameMeta *m,
-                            unsigned fields) {
-  Out o = out_init(buf, cap);
-  putf(&o, "{\"type\":\"state\",\"seq\":%llu,\"t\":%.9g,\"wall_time\":%.6f,\"paused\":%s,"
-           "\"failed\":%s,\"time_scale\":%.9g,\"rtf\":%.4g",
-       (unsigned long long)m->seq, f->t, m->wall_time, m->paused ? "true" : "false",
-       f->failed ? "true" : "false", m->time_scale, m->rtf > 0.0 ? m->rtf : 0.0);
-  if (fields & FRAME_F_MACRO) {
-    puts_(&o, ",\"macro\":");
-    put_pose_vel(&o, f->q, f->qd, "phi");
-  }
-  if (fields & FRAME_F_MICRO) {
-    puts_(&o, ",\"micro\":");
-    put_pose_vel(&o, f->q + 3, f->qd + 3, "psi");
-  }
-  if (fields & FRAME_F_DESIRED) {
-    puts_(&o, ",\"desired\":");
-    put_stage_poses(&o, f->q_des);
-  }
-  if (fields & FRAME_F_ERROR) {
-    puts_(&o, ",\"error\":");
-    put_stage_poses(&o, f->err);
-  }
-  if (fields & FRAME_F_CABLES) {
-    double len[MODEL_NT], ang[MODEL_NT];
-    for (int i = 0; i < MODEL_NC; i++) {
-      len[i] = f->L[i];
-      len[MODEL_NC + i] = f->l[i];
-      ang[i] = f->alpha[i];
-      ang[MODEL_NC + i] = f->beta[i];
-    }
-    puts_(&o, ",\"cables\":{\"length\":");
-    put_nums(&o, len, MODEL_NT, 1.0);
-    puts_(&o, ",\"angle_deg\":");
-    put_nums(&o, ang, MODEL_NT, RAD2DEG);
-    puts_(&o, ",\"tension\":");
-    put_nums(&o, f->tau, MODEL_NT, 1.0);
-    puts_(&o, ",\"tension_cmd\":");
-    put_nums(&o, f->tau_cmd, MODEL_NT, 1.0);
-    puts_(&o, ",\"saturated\":");
-    put_bools(&o, f->saturated, MODEL_NT);
-    puts_(&o, ",\"push\":");
-    put_bools(&o, f->push, MODEL_NT);
-    putf(&o, ",\"infeasible\":%s}", f->infeasible ? "true" : "false");
-  }
-  if (fields & FRAME_F_DISTURBANCE) {
-    puts_(&o, ",\"disturbance\":{\"F_D\":");
-    put_nums(&o, f->F_D, 3, 1.0);
-    puts_(&o, ",\"F_d\":");
-    put_nums(&o, f->F_d, 3, 1.0);
-    put(&o, "}", 1);
-  }
-  if (fields & FRAME_F_SOLVER) {
-    const SimStats *s = &f->stats;
-    putf(&o, ",\"solver\":{\"steps\":%ld,\"residual_evals\":%ld,\"jacobian_evals\":%ld,"
-             "\"error_test_fails\":%ld,\"nonlin_conv_fails\":%ld,\"reinits\":%ld,\"last_step\":",
-         s->steps, s->residual_evals, s->jacobian_evals, s->error_test_fails,
-         s->nonlin_conv_fails, s->reinits);
-    put_num(&o, s->last_step);
-    puts_(&o, ",\"wall_s\":");
-    put_num(&o, s->wall_s);
-    puts_(&o, ",\"push_time\":");
-    put_num(&o, s->push_time);
-    puts_(&o, ",\"saturated_time\":");
-    put_num(&o, s->saturated_time);
-    puts_(&o, ",\"infeasible_time\":");
-    put_num(&o, s->infeasible_time);
-    put(&o, "}", 1);
-  }
-  return finish(&o);
-}
 
 int codec_encode_state_tail(char *buf, size_t cap, uint64_t skipped, const char *id_json) {
   Out o = out_init(buf, cap);

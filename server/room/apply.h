@@ -1,43 +1,26 @@
-/* A parsed Command applied to a Sim, and the sampled advance of a Sim: the part of a command
- * that changes the simulation, shared by the rooms of the server (room.h) and the headless
- * replay of a recording (`mmsim run --replay`), so that both change the simulation the same
- * way, bit for bit. Depends only on sim/ and codec/; no I/O, no allocation.
+/* A parsed Command applied to the simulator, and its sampled advance: the part of a command that
+ * changes the simulation, shared by the rooms of the server (room.h) and the headless replay of a
+ * recording (`mmsim run --replay`), so that both change the simulation the same way, bit for bit.
+ * Depends only on sim/ and codec/; no I/O, no allocation.
  *
- * Rows: a CommandSampler hands the state to a row callback at the sample times k / rate_hz
+ * Rows: a SpatialSampler hands the state to a row callback at the sample times k / rate_hz
  * (k = 0, 1, ...) as the simulation arrives at them, before any command applied at that same
  * time; after a reset the rows start over at k = 0. Because the simulator's solution does not
- * depend on where it is sampled (sim.h), the rows depend only on the commands and the times
- * they took effect, not on how the caller chopped the advance into calls. */
+ * depend on where it is sampled (spatial_sim.h), the rows depend only on the commands and the
+ * times they took effect, not on how the caller chopped the advance into calls. */
 #ifndef MMSIM_ROOM_APPLY_H
 #define MMSIM_ROOM_APPLY_H
 
 #include "codec/command.h"
 #include "codec/command_record.h"
-#include "sim/sim.h"
 #include "sim/spatial_sim.h"
 
+/* What a room asks of the rows of --record-csv (its engine samples them): their rate
+ * (0 = none) and whether writing them failed. */
 typedef struct CommandSampler {
-  double rate_hz;                     /* samples per simulated second; 0 = no rows */
-  long next_k;                        /* the next sample to hand over */
-  /* one row: the current frame, at t = k / rate_hz; 0 ok, -1 = the writer failed (no more
-   * rows are handed over: failed is set) */
-  int (*row)(void *user, const SimFrame *f);
-  void *user;
+  double rate_hz;
   int failed;
 } CommandSampler;
-
-/* Start the rows over at k = 0 (at creation and after a reset: the sim is at t = 0), handing
- * over row 0 now. NULL-safe. */
-void room_sampler_restart(CommandSampler *smp, const Sim *sim);
-
-/* sim_advance(sim, t), stopping at every sample time on the way (t included) to hand the row
- * over. smp may be NULL (a plain sim_advance). 0 ok, -1 on solver failure (sim_error). */
-int room_sampler_advance(CommandSampler *smp, Sim *sim, double t);
-
-/* The same within a wall-clock budget (sim_advance_until): 1 when the deadline (s,
- * CLOCK_MONOTONIC) passed first; calling it again with the same t goes on where it stopped,
- * with the same rows and solution as one uninterrupted call. */
-int room_sampler_advance_until(CommandSampler *smp, Sim *sim, double t, double deadline);
 
 /* What applying a command did, for the events that announce it. */
 typedef struct CommandApplied {
@@ -52,28 +35,9 @@ typedef struct CommandApplied {
  * lim->step_dt_max. */
 double room_step_dt(const Command *c, double rate_hz, const CommandLimits *lim);
 
-/* Apply c to sim at its current time: set_gains, disturbance, clear_disturbances, reset, step
- * (advancing through smp, rate_hz = the sender's frame rate for `n`; a long step is better
- * started with room_step_begin and continued with room_sampler_advance_until), set_trajectory
- * (relative times made absolute) and set_resolver. pause, resume and set_time_scale do not
- * change the simulation itself (the caller keeps the clock) and return 0 doing nothing;
- * subscribe, get_state, ping and auth are not for this function (CERR_INTERNAL).
- * 0 = applied (*out says how); -1 = refused, with err (code solver_failed or out_of_range,
- * message naming the reason) and the simulation unchanged, except a step or reset whose
- * solver failed (out->advance_failed / reset_failed; sim_error says why). */
-int room_apply(Sim *sim, CommandSampler *smp, const Command *c, double rate_hz,
-                        const CommandLimits *lim, CommandApplied *out, CommandError *err);
+/* ---- apply_spatial.c --------------------------------------------------------------------- */
 
-/* One line of a recording (command_record.h) replayed on sim: advance to its time, then
- * apply its command (rate_hz for a step's `n`) or restart the run. Scenario, failure and end
- * lines only advance. 0 ok; -1 when the command failed on replay (err says why) or the
- * restart failed (sim_error). The headless `mmsim run --replay` and tests use it. */
-int room_replay_line(Sim *sim, CommandSampler *smp, const RecordLine *rl, double rate_hz,
-                     const CommandLimits *lim, CommandError *err);
-
-/* ---- spatial simulators (apply_spatial.c) ------------------------------------------------ */
-
-/* Rows of a spatial run at k / rate_hz, as CommandSampler's. */
+/* Rows of a run at k / rate_hz (see above). */
 typedef struct SpatialSampler {
   double rate_hz;                     /* 0 = no rows */
   long next_k;
@@ -82,8 +46,13 @@ typedef struct SpatialSampler {
   int failed;
 } SpatialSampler;
 
-/* As room_sampler_restart and room_sampler_advance_until; smp may be NULL. */
+/* Start the rows over at k = 0 (at creation and after a reset: the sim is at t = 0), handing
+ * over row 0 now. NULL-safe. */
 void room_ssampler_restart(SpatialSampler *smp, const SpatialSim *sim);
+/* ssim_advance_until(sim, t, deadline), stopping at every sample time on the way (t included) to
+ * hand the row over; smp may be NULL. 1 when the deadline (s, CLOCK_MONOTONIC) passed first:
+ * called again with the same t it goes on where it stopped, with the same rows and solution as
+ * one uninterrupted call; 0 at t, -1 on solver failure (ssim_error). */
 int room_ssampler_advance_until(SpatialSampler *smp, SpatialSim *sim, double t, double deadline);
 
 /* The body a set_gains names in robot r (stage macro = body 0, micro = body 1, or body by name),
@@ -93,7 +62,14 @@ int room_ssampler_advance_until(SpatialSampler *smp, SpatialSim *sim, double t, 
 int room_traj_fits(const SpatialMove *mv, const Robot *r, CommandError *e);
 int room_spatial_gains_body(const Robot *r, const Command *c, CommandError *err);
 
-/* As room_apply with the commands' spatial meanings (set_trajectory: unsupported). */
+/* Apply c to sim at its current time: set_gains, disturbance, clear_disturbances, reset, step
+ * (advancing through smp, rate_hz = the sender's frame rate for `n`), set_trajectory (the
+ * body-named form, relative times made absolute), set_resolver and set_controller. pause,
+ * resume and set_time_scale do not change the simulation itself (the caller keeps the clock) and
+ * return 0 doing nothing; subscribe, get_state, ping and auth are not for this function
+ * (CERR_INTERNAL). 0 = applied (*out says how); -1 = refused, with err (its code, the field and
+ * a message naming the reason) and the simulation unchanged, except a step or reset whose
+ * solver failed (out->advance_failed / reset_failed; ssim_error says why). */
 int room_apply_spatial(SpatialSim *sim, SpatialSampler *smp, const Command *c, double rate_hz,
                        const CommandLimits *lim, CommandApplied *out, CommandError *err);
 
@@ -105,7 +81,10 @@ int room_apply_spatial(SpatialSim *sim, SpatialSampler *smp, const Command *c, d
 int room_apply_short(SpatialSim *sim, SpatialSampler *smp, const Command *c, double rate_hz,
                      const CommandLimits *lim, CommandApplied *out, CommandError *err);
 
-/* As room_replay_line on a spatial simulator; short_form: its commands applied by room_apply_short. */
+/* One line of a recording (command_record.h) replayed on sim: advance to its time, then apply its
+ * command (rate_hz for a step's `n`; short_form: by room_apply_short) or restart the run.
+ * Scenario, failure and end lines only advance. 0 ok; -1 when the command failed on replay (err
+ * says why) or the restart failed (ssim_error). `mmsim run --replay` and tests use it. */
 int room_replay_line_spatial(SpatialSim *sim, SpatialSampler *smp, const RecordLine *rl, double rate_hz,
                              const CommandLimits *lim, int short_form, CommandError *err);
 

@@ -1,9 +1,10 @@
-/* Commands applied to a spatial simulator (apply.h): the spatial meanings of the commands, one
- * code path for spatial rooms (engine_spatial.c) and the headless replay of their recordings.
+/* Commands applied to the simulator (apply.h): the commands' meanings, one code path for every
+ * room (engine_spatial.c) and the headless replay of its recordings; a room of the short form
+ * translates their planar forms first (room_apply_short).
  * set_gains takes kp, kd of 6 (x, y, z, about x, y, z, world frame) per stage or body,
- * set_resolver pinv or the tension LP, disturbance [fx, fy, mz] acts as a world force along x, y
- * and a moment about z at the CoM of body 0 (macro) or 1 (micro); set_trajectory takes the
- * body-named waypoints (codec_body_traj_resolve). Rows at k / rate_hz as the planar sampler hands them over. */
+ * set_resolver pinv or the tension LP, a disturbance is a world wrench at the CoM of the body it
+ * names (6 numbers in 3-D, [fx, fy, mz] in 2-D); set_trajectory takes the body-named waypoints
+ * (codec_body_traj_resolve). Rows at k / rate_hz. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -39,6 +40,11 @@ int room_ssampler_advance_until(SpatialSampler *smp, SpatialSim *sim, double t, 
 }
 
 /* ---- commands --------------------------------------------------------------------------- */
+
+double room_step_dt(const Command *c, double rate_hz, const CommandLimits *lim) {
+  double dt = c->u.step.n > 0 ? (double)c->u.step.n / rate_hz : c->u.step.dt;
+  return dt > lim->step_dt_max ? lim->step_dt_max : dt;
+}
 
 int room_traj_fits(const SpatialMove *mv, const Robot *r, CommandError *e) {
   static char buf[FRAME_MSG_MAX];   /* callers are single-threaded */

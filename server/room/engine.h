@@ -12,11 +12,9 @@
 
 /* What a reset may change besides time, kept to announce the difference (engine_changes). */
 typedef struct EngineSaved {
-  Gains gains[2];
   SpatialGains sgains[ROBOT_MAX_BODIES];
   SimResolver resolver;
-  Trajectory traj;
-  SpatialMove move;                   /* a spatial room's */
+  SpatialMove move;
 } EngineSaved;
 
 typedef struct EngineOps {
@@ -34,14 +32,14 @@ typedef struct EngineOps {
    * before's (before NULL: 1) */
   int (*traj_event)(const void *sim, const EngineSaved *before, Event *ev);
   const Disturbance *(*dists)(const void *sim, int *n);
-  /* through the sample times of smp (planar; a spatial room has no rows) to t within
-   * deadline (s, CLOCK_MONOTONIC): 0 arrived, 1 deadline, -1 failed */
+  /* to t through the sample times of the rows within deadline (s, CLOCK_MONOTONIC): 0 arrived,
+   * 1 deadline, -1 failed; smp->failed is set when writing a row failed */
   int (*advance)(void *sim, CommandSampler *smp, double t, double deadline);
-  /* the rows start over at k = 0 (room_sampler_restart) */
+  /* the rows start over at k = 0, at smp's rate (room_ssampler_restart) */
   void (*rows_start)(const void *sim, CommandSampler *smp);
   /* t = 0 keeping the definition in force, the rows started over: 0 ok, -1 failed */
   int (*restart)(void *sim, CommandSampler *smp);
-  /* as room_apply (apply.h) */
+  /* as room_apply_spatial (apply.h) */
   int (*apply)(void *sim, CommandSampler *smp, const Command *c, double rate_hz, const CommandLimits *lim,
                CommandApplied *out, CommandError *err);
   void (*save)(const void *sim, EngineSaved *out);

@@ -48,7 +48,7 @@ struct Room {
   double rtf, rtf_mono, rtf_sim;    /* measured real-time factor and its window start */
   double sim_run;                   /* s of simulated time advanced while running, ever */
   double tick_hz;                   /* the host's heartbeat rate (room_tick's caller) */
-  long steps_seen;                  /* sim_frame()->stats.steps already in st->solver_steps */
+  long steps_seen;                  /* the engine's steps already in st->solver_steps */
   int changed;                      /* lock-step: the state changed since the last frame */
 
   FrameMeta meta;

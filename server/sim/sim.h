@@ -1,8 +1,7 @@
-/* The closed-loop simulator (paper §5.2, Fig. 15): SUNDIALS IDA integrates the implicit
- * equations of motion (89) with decentralized Cartesian PD control per stage, redundancy
- * resolution through the total Jacobian, actuator saturation and disturbances.
- * A stepping object: create from a SimDef, advance to a time, read the frame, change gains or
- * disturbances between steps, reset. No global state; all allocation happens in sim_create. */
+/* The paper's scenario in its short form (docs/scenario.md): the SimDef a `params` scenario is
+ * read into, its checks and defaults (sim_def.c), and what every run shares (the solver's
+ * statistics, the limits of a run). It runs on the generic simulator (spatial_sim.h): read into
+ * the body-named definition by ssim_def_from_planar; there is no second simulator. */
 #ifndef MMSIM_SIM_H
 #define MMSIM_SIM_H
 
@@ -48,32 +47,11 @@ typedef struct SimStats {
   long model_evals;                   /* evaluations of f, Jacobian columns included */
   double last_step;                   /* s */
   double wall_s;                      /* s spent inside the integrator */
-  /* judged at the end state of each sim_advance call, so sampled at the caller's rate */
+  /* judged at the end state of each ssim_advance call, so sampled at the caller's rate */
   double push_time;                   /* s of simulated time some cable was asked to push */
   double saturated_time;              /* s of simulated time some cable was saturated */
   double infeasible_time;             /* s (feasible resolver) with no feasible tension */
 } SimStats;
-
-/* The state at the current time. Borrowed from the Sim; valid until the next call that
- * changes it. */
-typedef struct SimFrame {
-  double t;                           /* s */
-  double q[6], qd[6];                 /* pose, velocity (m, rad) */
-  double q_des[6], qd_des[6];         /* desired pose, velocity */
-  double err[6];                      /* q_des - q */
-  double L[MODEL_NC], alpha[MODEL_NC];   /* macro cables: length (m), angle (rad) */
-  double l[MODEL_NC], beta[MODEL_NC];    /* micro cables */
-  double tau[MODEL_NT];               /* applied tensions after saturation (N) */
-  double tau_cmd[MODEL_NT];           /* tensions asked by the resolver before saturation (N) */
-  unsigned char saturated[MODEL_NT];  /* 1 if |tau_cmd| beyond the limit */
-  unsigned char push[MODEL_NT];       /* 1 if tau_cmd < 0: the resolver asks the cable to push */
-  unsigned char infeasible;           /* feasible resolver found no tension in bounds */
-  double F_D[3], F_d[3];              /* applied disturbances on macro, micro (N, N, N*m) */
-  SimStats stats;
-  int failed;                         /* 1 after a solver failure: sim_error() says why */
-} SimFrame;
-
-typedef struct Sim Sim;
 
 SimDef sim_default_def(void);
 
@@ -101,44 +79,5 @@ typedef struct SimRunLimits {
   long max_steps;                     /* IDA steps toward one output time */
 } SimRunLimits;
 int sim_check_run(const SimRunLimits *r, char *err, size_t errlen);
-
-/* NULL on bad definition or solver setup failure, with the reason in err. */
-Sim *sim_create(const SimDef *def, char *err, size_t errlen);
-void sim_destroy(Sim *s);               /* NULL-safe */
-
-/* Integrate to time t (>= current time), stopping exactly at every discontinuity on the way.
- * 0 ok; -1 on solver failure: the last good state is kept, sim_error() names the IDA flag and
- * the time, and the sim stays failed until sim_reset() or a gain change. */
-int sim_advance(Sim *s, double t);
-
-/* sim_advance with a wall-clock budget: returns 1 when CLOCK_MONOTONIC (s) passes deadline
- * before t is reached, with the state at the last IDA step on the way (the frame shows this
- * progress). Calling it again with the same t continues exactly where it stopped, so an
- * advance cut into any number of calls gives the same solution, bit for bit, as one call
- * (the step limit max_steps counts across the calls). 0 at t, -1 on solver failure. */
-int sim_advance_until(Sim *s, double t, double deadline);
-
-/* Back to the initial state of the definition (gains and disturbances back to the def's). */
-int sim_reset(Sim *s);
-
-/* Back to t = 0 and the initial state, keeping the definition now in force: the gains,
- * resolver, trajectory and disturbances as changed since creation. 0 ok, -1 (sim_error). */
-int sim_restart(Sim *s);
-
-const SimFrame *sim_frame(const Sim *s);
-const SimDef *sim_def(const Sim *s);    /* the current (possibly changed) definition */
-const char *sim_error(const Sim *s);    /* "" if none */
-
-/* Changes take effect from the current time; each reinitializes IDA. 0 ok, -1 with err. */
-int sim_set_gains(Sim *s, SimStage stage, const Gains *g, char *err, size_t errlen);
-int sim_add_disturbance(Sim *s, const Disturbance *d, char *err, size_t errlen);
-void sim_clear_disturbances(Sim *s);
-int sim_set_trajectory(Sim *s, const Trajectory *tr, char *err, size_t errlen);
-int sim_set_resolver(Sim *s, SimResolver r, char *err, size_t errlen);
-
-/* The closed loop linearized at the current state and time: y' = A y with y = [q, v], A
- * row-major 12x12 (finite differences of f, exact kinematic rows, Mass from the model). Its
- * eigenvalues show the stiffness. 0 ok, -1 outside the workspace. */
-int sim_linearize(Sim *s, double A[144]);
 
 #endif

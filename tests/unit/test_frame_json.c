@@ -1,6 +1,8 @@
-/* Tests of server/codec/frame_json.c: state frames carry the SimFrame's numbers in the
- * protocol's units and layout, field subsets drop whole groups, every writer refuses a buffer
- * that is too small, and the text is valid JSON and UTF-8 (checked by parsing it with cJSON). */
+/* Tests of server/codec/frame_json.c and the short form's state frames (frame_spatial.c,
+ * codec_encode_short_state_head): a planar room's frames carry the generic frame's numbers in the
+ * protocol's planar units and layout, field subsets drop whole groups, every writer refuses a
+ * buffer that is too small, and the text is valid JSON and UTF-8 (checked by parsing it with
+ * cJSON). */
 #include "testutil.h"
 
 #include <stdlib.h>
@@ -11,31 +13,51 @@
 
 static const double RAD2DEG = 180.0 / 3.14159265358979323846;
 
-static SimFrame sample_frame(void) {
-  SimFrame f;
+/* the short form's robot (robot_from_params) and a generic frame of it: bodies 0 and 1 at angles
+ * about z, each cable from A at the origin to B at its length and angle in the plane */
+static const Robot *paper(void) {
+  static Robot r;
+  ModelParams p = model_default_params();
+  robot_from_params(&p, &r);
+  return &r;
+}
+
+static double ang[2], ang_d[2], ang_err[2], cable_ang[MODEL_NT];
+
+static SpatialFrame sample_frame(void) {
+  static SpatialFrame f;
   memset(&f, 0, sizeof f);
   uint64_t seed = 7;
   f.t = 4.25;
-  for (int i = 0; i < 6; i++) {
-    f.q[i] = test_uniform(&seed, -1, 1);
-    f.qd[i] = test_uniform(&seed, -1, 1);
-    f.q_des[i] = test_uniform(&seed, -1, 1);
-    f.err[i] = f.q_des[i] - f.q[i];
-  }
-  for (int i = 0; i < MODEL_NC; i++) {
-    f.L[i] = 1270 + i;
-    f.l[i] = 8 + 0.01 * i;
-    f.alpha[i] = test_uniform(&seed, -3, 3);
-    f.beta[i] = test_uniform(&seed, -3, 3);
+  for (int j = 0; j < 2; j++) {
+    ang[j] = test_uniform(&seed, -1, 1);
+    ang_d[j] = test_uniform(&seed, -1, 1);
+    ang_err[j] = ang_d[j] - ang[j];
+    for (int k = 0; k < 2; k++) {
+      f.p[j][k] = test_uniform(&seed, -1, 1);
+      f.v[j][k] = test_uniform(&seed, -1, 1);
+      f.p_des[j][k] = test_uniform(&seed, -1, 1);
+      f.err_pos[j][k] = f.p_des[j][k] - f.p[j][k];
+    }
+    f.w[j][2] = test_uniform(&seed, -1, 1);
+    f.q[j][0] = cos(ang[j] / 2);
+    f.q[j][3] = sin(ang[j] / 2);
+    f.q_des[j][0] = cos(ang_d[j] / 2);
+    f.q_des[j][3] = sin(ang_d[j] / 2);
+    f.err_rot[j][2] = ang_err[j];
   }
   for (int i = 0; i < MODEL_NT; i++) {
+    f.L[i] = i < MODEL_NC ? 1270 + i : 8 + 0.01 * (i - MODEL_NC);
+    cable_ang[i] = test_uniform(&seed, -3, 3);
+    f.B[i][0] = f.L[i] * cos(cable_ang[i]);
+    f.B[i][1] = f.L[i] * sin(cable_ang[i]);
     f.tau[i] = 100.0 * i;
     f.tau_cmd[i] = 100.0 * i - 50.0;
     f.saturated[i] = i == 3;
     f.push[i] = i == 0;
   }
-  f.F_D[0] = 812.5;
-  f.F_d[2] = -1.5;
+  f.F_ext[0][0] = 812.5;
+  f.F_ext[1][5] = -1.5;
   f.stats.steps = 5120;
   f.stats.last_step = 0.0021;
   return f;
@@ -69,10 +91,10 @@ static double num(const cJSON *o, const char *path) {
 
 static void test_state_values(void **state) {
   (void)state;
-  SimFrame f = sample_frame();
+  SpatialFrame f = sample_frame();
   FrameMeta m = {1024, 1718000000.125, 1, 1.0, 0.98};
   char buf[FRAME_STATE_MAX + FRAME_TAIL_MAX];
-  int n = codec_encode_state_head(buf, FRAME_STATE_MAX, &f, &m, FRAME_F_ALL);
+  int n = codec_encode_short_state_head(buf, FRAME_STATE_MAX, paper(), &f, &m, FRAME_F_ALL);
   assert_true(n > 0);
   int k = codec_encode_state_tail(buf + n, sizeof buf - (size_t)n, 3, "\"q\"");
   assert_true(k > 0);
@@ -85,17 +107,19 @@ static void test_state_values(void **state) {
   assert_close(num(j, "wall_time"), 1718000000.125, 1e-15);
   assert_true(cJSON_IsTrue(cJSON_GetObjectItem(j, "paused")));
   assert_true(cJSON_IsFalse(cJSON_GetObjectItem(j, "failed")));
-  assert_close(num(j, "macro.x"), f.q[0], 1e-8);
-  assert_close(num(j, "macro.phi_deg"), f.q[2] * RAD2DEG, 1e-8);
-  assert_close(num(j, "macro.phid_deg"), f.qd[2] * RAD2DEG, 1e-8);
-  assert_close(num(j, "micro.y"), f.q[4], 1e-8);
-  assert_close(num(j, "micro.psi_deg"), f.q[5] * RAD2DEG, 1e-8);
-  assert_close(num(j, "micro.yd"), f.qd[4], 1e-8);
-  assert_close(num(j, "desired.micro.x"), f.q_des[3], 1e-8);
-  assert_close(num(j, "error.macro.phi_deg"), f.err[2] * RAD2DEG, 1e-8);
+  assert_close(num(j, "macro.x"), f.p[0][0], 1e-8);
+  assert_close(num(j, "macro.phi_deg"), ang[0] * RAD2DEG, 1e-8);
+  assert_close(num(j, "macro.phid_deg"), f.w[0][2] * RAD2DEG, 1e-8);
+  assert_close(num(j, "micro.y"), f.p[1][1], 1e-8);
+  assert_close(num(j, "micro.psi_deg"), ang[1] * RAD2DEG, 1e-8);
+  assert_close(num(j, "micro.yd"), f.v[1][1], 1e-8);
+  assert_close(num(j, "desired.micro.x"), f.p_des[1][0], 1e-8);
+  assert_close(num(j, "desired.macro.phi_deg"), ang_d[0] * RAD2DEG, 1e-8);
+  assert_close(num(j, "error.macro.phi_deg"), ang_err[0] * RAD2DEG, 1e-8);
+  assert_close(num(j, "error.micro.y"), f.err_pos[1][1], 1e-8);
   assert_close(num(j, "cables.length[1]"), 1271, 1e-8);
   assert_close(num(j, "cables.length[6]"), 8.02, 1e-8);
-  assert_close(num(j, "cables.angle_deg[5]"), f.beta[1] * RAD2DEG, 1e-8);
+  assert_close(num(j, "cables.angle_deg[5]"), cable_ang[5] * RAD2DEG, 1e-8);
   assert_close(num(j, "cables.tension[7]"), 700, 1e-8);
   assert_close(num(j, "cables.tension_cmd[0]"), -50, 1e-8);
   assert_close(num(j, "cables.saturated[3]"), 1, 0);
@@ -105,15 +129,19 @@ static void test_state_values(void **state) {
   assert_close(num(j, "disturbance.F_d[2]"), -1.5, 0);
   assert_close(num(j, "solver.steps"), 5120, 0);
   assert_close(num(j, "solver.last_step"), 0.0021, 1e-12);
+  /* and the generic groups of every room */
+  const cJSON *F1 = cJSON_GetArrayItem(cJSON_GetObjectItem(cJSON_GetObjectItem(j, "disturbance"), "F_ext"), 1);
+  assert_close(cJSON_GetArrayItem(F1, 5)->valuedouble, -1.5, 0);
+  assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(j, "bodies")), 2);
   cJSON_Delete(j);
 }
 
 static void test_field_subset(void **state) {
   (void)state;
-  SimFrame f = sample_frame();
+  SpatialFrame f = sample_frame();
   FrameMeta m = {1, 1.0, 0, 0.0, 0.0};
   char buf[FRAME_STATE_MAX];
-  int n = codec_encode_state_head(buf, sizeof buf, &f, &m, FRAME_F_MICRO | FRAME_F_ERROR);
+  int n = codec_encode_short_state_head(buf, sizeof buf, paper(), &f, &m, FRAME_F_MICRO | FRAME_F_ERROR);
   int k = codec_encode_state_tail(buf + n, sizeof buf - (size_t)n, 0, NULL);
   cJSON *j = parse_ok(buf, n + k);
   assert_non_null(cJSON_GetObjectItem(j, "micro"));
@@ -123,7 +151,7 @@ static void test_field_subset(void **state) {
   assert_null(cJSON_GetObjectItem(j, "id"));
   cJSON_Delete(j);
   /* nothing but the header */
-  n = codec_encode_state_head(buf, sizeof buf, &f, &m, 0);
+  n = codec_encode_short_state_head(buf, sizeof buf, paper(), &f, &m, 0);
   k = codec_encode_state_tail(buf + n, sizeof buf - (size_t)n, 0, NULL);
   j = parse_ok(buf, n + k);
   assert_int_equal(cJSON_GetArraySize(j), 9);
@@ -132,14 +160,14 @@ static void test_field_subset(void **state) {
 
 static void test_too_small_buffers(void **state) {
   (void)state;
-  SimFrame f = sample_frame();
+  SpatialFrame f = sample_frame();
   FrameMeta m = {1, 1.0, 0, 1.0, 1.0};
   char full[FRAME_MSG_MAX], buf[FRAME_MSG_MAX];
-  int n = codec_encode_state_head(full, sizeof full, &f, &m, FRAME_F_ALL);
+  int n = codec_encode_short_state_head(full, sizeof full, paper(), &f, &m, FRAME_F_ALL);
   assert_true(n > 0 && n < FRAME_STATE_MAX - 200);
   for (size_t cap = 0; cap <= (size_t)n; cap++) {
     memset(buf, 'x', sizeof buf);
-    assert_int_equal(codec_encode_state_head(buf, cap, &f, &m, FRAME_F_ALL), -1);
+    assert_int_equal(codec_encode_short_state_head(buf, cap, paper(), &f, &m, FRAME_F_ALL), -1);
     if (cap) assert_true(memchr(buf, '\0', cap) != NULL);
   }
   Gains g = {{1, 2, 3}, {4, 5, 6}};

@@ -1,8 +1,8 @@
 /* Tests of the short form's planar view on the generic model (issue 20): a room of a short-form
  * scenario runs the SpatialSim of ssim_def_from_planar, and
- * - its state frames (codec_encode_short_state_head) carry every key, in the same shape, of the
- *   planar writer's frames (codec_encode_state_head of the paper's Sim), with the same values to
- *   the two simulators' agreement, and the spatial groups too;
+ * - its state frames (codec_encode_short_state_head) carry every key of the planar frames of
+ *   before (protocol/README.md, "state"), in the same shape, the cables' lengths and angles those
+ *   of the paper's closed-form kinematics at the frame's pose, and the generic groups too;
  * - ssim_def_to_planar gives back the short form's trajectory, gains, tau_min and resolver;
  * - room_apply_short translates the planar set_gains and set_trajectory into the generic ones. */
 #include "testutil.h"
@@ -12,7 +12,88 @@
 
 #include "codec/codec.h"
 #include "codec/frame.h"
+#include "model/model.h"
 #include "room/apply.h"
+
+#define RAD2DEG (180.0 / 3.14159265358979323846)
+
+static cJSON *nums(const double *v, int n, double scale) {
+  cJSON *a = cJSON_CreateArray();
+  for (int i = 0; i < n; i++) cJSON_AddItemToArray(a, cJSON_CreateNumber(v[i] * scale));
+  return a;
+}
+
+static cJSON *pose(const double X[3], const double *Xd, const char *ang) {
+  char key[16];
+  cJSON *o = cJSON_CreateObject();
+  cJSON_AddNumberToObject(o, "x", X[0]);
+  cJSON_AddNumberToObject(o, "y", X[1]);
+  snprintf(key, sizeof key, "%s_deg", ang);
+  cJSON_AddNumberToObject(o, key, X[2] * RAD2DEG);
+  if (Xd) {
+    cJSON_AddNumberToObject(o, "xd", Xd[0]);
+    cJSON_AddNumberToObject(o, "yd", Xd[1]);
+    snprintf(key, sizeof key, "%sd_deg", ang);
+    cJSON_AddNumberToObject(o, key, Xd[2] * RAD2DEG);
+  }
+  return o;
+}
+
+/* the planar frame of before, every group, from the generic state g of the short form's robot
+ * (params p): the poses of bodies 0 and 1 in the plane, the cables' lengths and angles from the
+ * paper's closed-form kinematics at that pose (eqs 1-14, model/kinematics.c), the rest as the
+ * frame has it */
+static cJSON *planar_frame(const SpatialSim *g, const ModelParams *p) {
+  const SpatialFrame *f = ssim_frame(g);
+  cJSON *o = cJSON_CreateObject(), *grp;
+  double q[6], qd[6], q_des[6], err[6], len[MODEL_NT], ang[MODEL_NT], F[2][3];
+  for (int j = 0; j < 2; j++) {
+    double *X = q + 3 * j, *V = qd + 3 * j, *D = q_des + 3 * j, *E = err + 3 * j;
+    X[0] = f->p[j][0], X[1] = f->p[j][1], X[2] = 2.0 * atan2(f->q[j][3], f->q[j][0]);
+    V[0] = f->v[j][0], V[1] = f->v[j][1], V[2] = f->w[j][2];
+    D[0] = f->p_des[j][0], D[1] = f->p_des[j][1], D[2] = 2.0 * atan2(f->q_des[j][3], f->q_des[j][0]);
+    E[0] = f->err_pos[j][0], E[1] = f->err_pos[j][1], E[2] = f->err_rot[j][2];
+    F[j][0] = f->F_ext[j][0], F[j][1] = f->F_ext[j][1], F[j][2] = f->F_ext[j][5];
+  }
+  Model m;
+  static ModelData d;
+  double alpha[MODEL_NC], beta[MODEL_NC];
+  model_init(&m, p);
+  memset(&d, 0, sizeof d);
+  memcpy(d.q, q, sizeof d.q);
+  model_kinematics(&m, &d);
+  model_limb_angles(&d, alpha, beta);
+  for (int i = 0; i < MODEL_NC; i++) {
+    len[i] = d.L[i];
+    len[MODEL_NC + i] = d.l[i];
+    ang[i] = alpha[i];
+    ang[MODEL_NC + i] = beta[i];
+  }
+  cJSON_AddNumberToObject(o, "t", f->t);
+  cJSON_AddItemToObject(o, "macro", pose(q, qd, "phi"));
+  cJSON_AddItemToObject(o, "micro", pose(q + 3, qd + 3, "psi"));
+  cJSON_AddItemToObject(o, "desired", grp = cJSON_CreateObject());
+  cJSON_AddItemToObject(grp, "macro", pose(q_des, NULL, "phi"));
+  cJSON_AddItemToObject(grp, "micro", pose(q_des + 3, NULL, "psi"));
+  cJSON_AddItemToObject(o, "error", grp = cJSON_CreateObject());
+  cJSON_AddItemToObject(grp, "macro", pose(err, NULL, "phi"));
+  cJSON_AddItemToObject(grp, "micro", pose(err + 3, NULL, "psi"));
+  cJSON_AddItemToObject(o, "cables", grp = cJSON_CreateObject());
+  cJSON_AddItemToObject(grp, "length", nums(len, MODEL_NT, 1));
+  cJSON_AddItemToObject(grp, "angle_deg", nums(ang, MODEL_NT, RAD2DEG));
+  cJSON_AddItemToObject(grp, "tension", nums(f->tau, MODEL_NT, 1));
+  cJSON_AddItemToObject(grp, "tension_cmd", nums(f->tau_cmd, MODEL_NT, 1));
+  cJSON *sat = cJSON_AddArrayToObject(grp, "saturated"), *push = cJSON_AddArrayToObject(grp, "push");
+  for (int i = 0; i < MODEL_NT; i++) {
+    cJSON_AddItemToArray(sat, cJSON_CreateBool(f->saturated[i]));
+    cJSON_AddItemToArray(push, cJSON_CreateBool(f->push[i]));
+  }
+  cJSON_AddBoolToObject(grp, "infeasible", f->infeasible);
+  cJSON_AddItemToObject(o, "disturbance", grp = cJSON_CreateObject());
+  cJSON_AddItemToObject(grp, "F_D", nums(F[0], 3, 1));
+  cJSON_AddItemToObject(grp, "F_d", nums(F[1], 3, 1));
+  return o;
+}
 
 /* every member of want (recursively) is in got with the same type; numbers within tol relative
  * to max(|a|, floor); returns how many numbers were compared */
@@ -45,33 +126,31 @@ static void short_frames_have_the_planar_keys(void **state) {
   (void)state;
   static SimDef def;
   static SpatialDef sd;
-  static char a[FRAME_SPATIAL_MAX], b[FRAME_SPATIAL_MAX];
+  static char b[FRAME_SPATIAL_MAX];
   char err[1024];
   def = sim_default_def();
-  Sim *p = sim_create(&def, err, sizeof err);
-  assert_non_null(p);
   assert_int_equal(ssim_def_from_planar(&def, &sd, err, sizeof err), 0);
   SpatialSim *g = ssim_create(&sd, err, sizeof err);
   assert_non_null(g);
-  assert_int_equal(sim_advance(p, 2.0), 0);
   assert_int_equal(ssim_advance(g, 2.0), 0);
   FrameMeta m = {.seq = 3, .wall_time = 1.5, .time_scale = 1, .rtf = 1};
-  assert_true(codec_encode_state_head(a, sizeof a, sim_frame(p), &m, FRAME_F_ALL) > 0);
-  assert_true(codec_encode_short_state_head(b, sizeof b, &sd.robot, ssim_frame(g), &m, FRAME_F_ALL) > 0);
-  strcat(a, "}");
-  strcat(b, "}");
-  cJSON *pa = cJSON_Parse(a), *gb = cJSON_Parse(b);
-  assert_non_null(pa);
+  int len = codec_encode_short_state_head(b, sizeof b, &sd.robot, ssim_frame(g), &m, FRAME_F_ALL);
+  assert_true(len > 0);
+  assert_int_equal(codec_encode_state_tail(b + len, sizeof b - (size_t)len, 0, NULL), (int)strlen(",\"skipped\":0}"));
+  cJSON *pa = planar_frame(g, &def.params), *gb = cJSON_Parse(b);
   assert_non_null(gb);
-  /* the solver's counts differ between the two integrations: compare their keys only */
-  cJSON *ps = cJSON_GetObjectItem(pa, "solver"), *gs = cJSON_GetObjectItem(gb, "solver");
-  for (const cJSON *c = ps->child; c; c = c->next) assert_non_null(cJSON_GetObjectItem(gs, c->string));
-  cJSON_DeleteItemFromObject(pa, "solver");
-  /* errors are ~1e-4 m and the tensions' commands follow K_D = 1e8: 1e-5 of the larger of the
-   * value and 1 mm (or 1 mN) is far above both stacks' difference and far below any mistake */
-  int n = same_shape(pa, gb, "state", 1e-5, 1e-3);
+  /* the header and the solver's statistics, by key (the counts are the integrations' own) */
+  static const char *const head[] = {"type", "seq", "t", "wall_time", "paused", "failed", "time_scale", "rtf", "skipped"};
+  static const char *const solver[] = {"steps", "residual_evals", "jacobian_evals", "error_test_fails", "nonlin_conv_fails",
+                                       "reinits", "last_step", "wall_s", "push_time", "saturated_time", "infeasible_time"};
+  for (size_t i = 0; i < sizeof head / sizeof head[0]; i++) assert_non_null(cJSON_GetObjectItem(gb, head[i]));
+  for (size_t i = 0; i < sizeof solver / sizeof solver[0]; i++)
+    assert_non_null(cJSON_GetObjectItem(cJSON_GetObjectItem(gb, "solver"), solver[i]));
+  /* the same state: equal but for the cables' geometry, the generic model's against the closed
+   * form's (1e-8 of the larger of the value and 1 mm or 1 mdeg: the frame's 9 digits) */
+  int n = same_shape(pa, gb, "state", 1e-8, 1e-3);
   print_message("%d numbers of the planar frame at t = 2 s equal in the short form's\n", n);
-  assert_int_equal(n, 5 + 4 * 6 + 4 * 8 + 2 * 3);   /* header, poses, the cables' four arrays, disturbances */
+  assert_int_equal(n, 1 + 4 * 6 + 4 * 8 + 2 * 3);   /* t, poses, the cables' four arrays, disturbances */
   /* and the generic groups */
   cJSON *bodies = cJSON_GetObjectItem(gb, "bodies"), *cables = cJSON_GetObjectItem(gb, "cables");
   assert_int_equal(cJSON_GetArraySize(bodies), 2);
@@ -81,7 +160,6 @@ static void short_frames_have_the_planar_keys(void **state) {
   assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(cJSON_GetObjectItem(gb, "disturbance"), "F_ext")), 2);
   cJSON_Delete(pa);
   cJSON_Delete(gb);
-  sim_destroy(p);
   ssim_destroy(g);
   for (int i = 0; i < sd.n_dist; i++) dist_free(&sd.dist[i]);
 }

@@ -1,11 +1,13 @@
-/* The closed-loop simulator (paper §5.2): physics checks independent of the controller, the
- * stepping API (changes between steps, reset, failures) and the stiffness that asks for IDA. */
+/* The closed-loop simulator (paper §5.2) on the paper's short form, which runs on the generic
+ * model (ssim_def_from_planar): physics checks independent of the controller (against the
+ * paper's closed-form planar equations, model/), the stepping API (changes between steps,
+ * reset, failures) and the stiffness that asks for IDA. */
 #include "model_fixture.h"
 
 #include <lapacke.h>
 #include <string.h>
 
-#include "sim/sim.h"
+#include "sim/spatial_sim.h"
 
 /* a definition with no control, no disturbance, holding the central pose */
 static SimDef quiet_def(void) {
@@ -32,10 +34,49 @@ static Disturbance step_force(DistTarget target, double start, double duration, 
   return d;
 }
 
-static Sim *create(const SimDef *def) {
+/* the short form's definition on the generic model, as every run and room of it goes
+ * (ssim_def_from_planar) */
+static SpatialSim *create(const SimDef *def) {
+  static SpatialDef sd;
   char err[512];
-  Sim *s = sim_create(def, err, sizeof err);
-  if (!s) fail_msg("sim_create: %s", err);
+  if (ssim_def_from_planar(def, &sd, err, sizeof err)) fail_msg("ssim_def_from_planar: %s", err);
+  SpatialSim *s = ssim_create(&sd, err, sizeof err);
+  for (int i = 0; i < sd.n_dist; i++) dist_free(&sd.dist[i]);
+  if (!s) fail_msg("ssim_create: %s", err);
+  return s;
+}
+
+/* the short form's view of the generic state: q = (x, y, phi) of macro then micro, their rates,
+ * and the error q_des - q */
+typedef struct Planar {
+  double q[6], qd[6], err[6];
+} Planar;
+
+static Planar planar(const SpatialSim *s) {
+  const SpatialFrame *f = ssim_frame(s);
+  Planar v;
+  for (int j = 0; j < 2; j++) {
+    v.q[3 * j] = f->p[j][0];
+    v.q[3 * j + 1] = f->p[j][1];
+    v.q[3 * j + 2] = 2.0 * atan2(f->q[j][3], f->q[j][0]);
+    v.qd[3 * j] = f->v[j][0];
+    v.qd[3 * j + 1] = f->v[j][1];
+    v.qd[3 * j + 2] = f->w[j][2];
+    v.err[3 * j] = f->err_pos[j][0];
+    v.err[3 * j + 1] = f->err_pos[j][1];
+    v.err[3 * j + 2] = f->err_rot[j][2];
+  }
+  return v;
+}
+
+/* the short form's gains of a stage as the generic rows x, y and about z */
+static SpatialGains six(const Gains *g) {
+  SpatialGains s;
+  memset(&s, 0, sizeof s);
+  for (int k = 0; k < 3; k++) {
+    s.kp[k < 2 ? k : 5] = g->kp[k];
+    s.kd[k < 2 ? k : 5] = g->kd[k];
+  }
   return s;
 }
 
@@ -43,15 +84,15 @@ static Sim *create(const SimDef *def) {
 static void rest_without_load_stays_at_rest(void **state) {
   (void)state;
   SimDef def = quiet_def();
-  Sim *s = create(&def);
-  assert_int_equal(sim_advance(s, 5.0), 0);
-  const SimFrame *f = sim_frame(s);
-  assert_close(f->t, 5.0, 1e-15);
+  SpatialSim *s = create(&def);
+  assert_int_equal(ssim_advance(s, 5.0), 0);
+  Planar v = planar(s);
+  assert_close(ssim_frame(s)->t, 5.0, 1e-15);
   for (int k = 0; k < 6; k++) {
-    assert_true(fabs(f->q[k]) < 1e-12);
-    assert_true(fabs(f->qd[k]) < 1e-12);
+    assert_true(fabs(v.q[k]) < 1e-12);
+    assert_true(fabs(v.qd[k]) < 1e-12);
   }
-  sim_destroy(s);
+  ssim_destroy(s);
 }
 
 /* With massless cables and no control, a constant force F from t0 on accelerates the macro
@@ -64,19 +105,19 @@ static void massless_platform_accelerates_as_F_over_M(void **state) {
   def.atol = 1e-12;
   def.dist[def.n_dist++] = step_force(DIST_MACRO, 0.7654321, 0, 250.0, -100.0, 0);
   def.dist[def.n_dist++] = step_force(DIST_MICRO, 0.25, 1.0, 5.0, 0, 0);   /* a pulse */
-  Sim *s = create(&def);
+  SpatialSim *s = create(&def);
   for (int n = 1; n <= 30; n++) {
     double t = 0.1 * n;
-    assert_int_equal(sim_advance(s, t), 0);
-    const SimFrame *f = sim_frame(s);
+    assert_int_equal(ssim_advance(s, t), 0);
+    Planar v = planar(s);
     double dt = fmax(0.0, t - 0.7654321);
-    assert_close(f->q[0], 0.5 * 250.0 / 2500.0 * dt * dt, 1e-8);
-    assert_close(f->q[1], -0.5 * 100.0 / 2500.0 * dt * dt, 1e-8);
+    assert_close(v.q[0], 0.5 * 250.0 / 2500.0 * dt * dt, 1e-8);
+    assert_close(v.q[1], -0.5 * 100.0 / 2500.0 * dt * dt, 1e-8);
     /* micro: pushed by 5 N during [0.25, 1.25), coasting afterwards */
     double a = 5.0 / 500.0, t1 = fmin(fmax(t - 0.25, 0.0), 1.0), t2 = fmax(t - 1.25, 0.0);
-    assert_close(f->q[3], 0.5 * a * t1 * t1 + a * 1.0 * t2, 1e-8);
+    assert_close(v.q[3], 0.5 * a * t1 * t1 + a * 1.0 * t2, 1e-8);
   }
-  sim_destroy(s);
+  ssim_destroy(s);
 }
 
 /* eq (89) solved for q'' as M(q) q'' = F - bias(q, q') with tau = 0 */
@@ -110,9 +151,9 @@ static void ida_agrees_with_explicit_rk4(void **state) {
   double F[6] = {400, -300, 2000, 6, 4, -3};
   def.dist[def.n_dist++] = step_force(DIST_MACRO, 0, 0, F[0], F[1], F[2]);
   def.dist[def.n_dist++] = step_force(DIST_MICRO, 0, 0, F[3], F[4], F[5]);
-  Sim *s = create(&def);
-  assert_int_equal(sim_advance(s, 3.0), 0);
-  const SimFrame *f = sim_frame(s);
+  SpatialSim *s = create(&def);
+  assert_int_equal(ssim_advance(s, 3.0), 0);
+  Planar v = planar(s);
 
   Model m;
   model_init(&m, &def.params);
@@ -129,15 +170,15 @@ static void ida_agrees_with_explicit_rk4(void **state) {
     for (int i = 0; i < 12; i++) y[i] += h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
   }
   for (int k = 0; k < 6; k++) {
-    assert_close(f->q[k], y[k], 1e-6);
-    assert_close(f->qd[k], y[6 + k], 1e-6);
+    assert_close(v.q[k], y[k], 1e-6);
+    assert_close(v.qd[k], y[6 + k], 1e-6);
   }
   /* and the motion is not trivial */
   assert_true(fabs(y[0]) > 0.05 && fabs(y[2]) > 1e-3);
-  sim_destroy(s);
+  ssim_destroy(s);
 }
 
-static double macro_err(const SimFrame *f) { return hypot(f->err[0], f->err[1]); }
+static double macro_err(const SpatialSim *s) { Planar v = planar(s); return hypot(v.err[0], v.err[1]); }
 
 /* A 2 kN pulse on the macro platform: the error rises while it acts, then decays. */
 static void pulse_disturbance_error_rises_then_decays(void **state) {
@@ -147,61 +188,65 @@ static void pulse_disturbance_error_rises_then_decays(void **state) {
   def.n_dist = 0;
   def.traj.n = 1;
   def.dist[def.n_dist++] = step_force(DIST_MACRO, 1.0, 2.0, 2000, 0, 0);
-  Sim *s = create(&def);
-  assert_int_equal(sim_advance(s, 1.0), 0);
-  double e0 = macro_err(sim_frame(s));
-  assert_int_equal(sim_advance(s, 3.0), 0);
-  double peak = macro_err(sim_frame(s));
-  assert_int_equal(sim_advance(s, 40.0), 0);
-  double later = macro_err(sim_frame(s));
+  SpatialSim *s = create(&def);
+  assert_int_equal(ssim_advance(s, 1.0), 0);
+  double e0 = macro_err(s);
+  assert_int_equal(ssim_advance(s, 3.0), 0);
+  double peak = macro_err(s);
+  assert_int_equal(ssim_advance(s, 40.0), 0);
+  double later = macro_err(s);
   assert_true(e0 < 1e-12);
   assert_true(peak > 1e-5);            /* F/K_D * 2 s = 4e-5 m, under K_D = 1e8 */
   assert_true(later < 0.8 * peak);     /* decays with K_P/K_D = 0.01 /s */
-  sim_destroy(s);
+  ssim_destroy(s);
 }
 
 /* Gains changed mid-run change the response from that moment on, not before. */
 static void gains_changed_mid_run_change_the_response(void **state) {
   (void)state;
   SimDef def = sim_default_def();
-  Sim *a = create(&def), *b = create(&def);
-  assert_int_equal(sim_advance(a, 2.0), 0);
-  assert_int_equal(sim_advance(b, 2.0), 0);
-  assert_memory_equal(sim_frame(a)->q, sim_frame(b)->q, sizeof(double) * 6);
+  SpatialSim *a = create(&def), *b = create(&def);
+  assert_int_equal(ssim_advance(a, 2.0), 0);
+  assert_int_equal(ssim_advance(b, 2.0), 0);
+  Planar pa = planar(a), pb = planar(b);
+  assert_memory_equal(pa.q, pb.q, sizeof pa.q);
   Gains g = {{1e6, 1e6, 1e6}, {1e7, 1e7, 1e7}};
+  SpatialGains sg = six(&g);
   char err[256];
-  assert_int_equal(sim_set_gains(b, SIM_MACRO, &g, err, sizeof err), 0);
-  assert_int_equal(sim_advance(a, 6.0), 0);
-  assert_int_equal(sim_advance(b, 6.0), 0);
-  double ea = macro_err(sim_frame(a)), eb = macro_err(sim_frame(b));
+  assert_int_equal(ssim_set_gains(b, SIM_MACRO, &sg, err, sizeof err), 0);
+  assert_int_equal(ssim_advance(a, 6.0), 0);
+  assert_int_equal(ssim_advance(b, 6.0), 0);
+  double ea = macro_err(a), eb = macro_err(b);
   assert_true(eb > 3 * ea);            /* a tenth of the damping: the gust pushes it further */
   /* bad gains are refused and change nothing */
   Gains bad = {{-1, 0, 0}, {0, 0, 0}};
-  assert_int_equal(sim_set_gains(b, SIM_MICRO, &bad, err, sizeof err), -1);
+  sg = six(&bad);
+  assert_int_equal(ssim_set_gains(b, SIM_MICRO, &sg, err, sizeof err), -1);
   assert_non_null(strstr(err, "kp"));
-  assert_close(sim_def(b)->gains[SIM_MICRO].kp[0], 1e5, 0);
-  sim_destroy(a);
-  sim_destroy(b);
+  assert_close(ssim_def(b)->gains[SIM_MICRO].kp[0], 1e5, 0);
+  ssim_destroy(a);
+  ssim_destroy(b);
 }
 
 /* Reset returns the exact initial state; two simulators side by side do not interact. */
 static void reset_returns_the_initial_state(void **state) {
   (void)state;
   SimDef def = sim_default_def();
-  Sim *s = create(&def), *other = create(&def);
-  SimFrame f0 = *sim_frame(s);
-  assert_int_equal(sim_advance(s, 3.0), 0);
-  assert_int_equal(sim_advance(other, 1.5), 0);
-  SimFrame f3 = *sim_frame(s);
-  assert_int_equal(sim_reset(s), 0);
-  const SimFrame *fr = sim_frame(s);
-  assert_true(fr->t == 0.0);
-  assert_memory_equal(fr->q, f0.q, sizeof f0.q);
-  assert_memory_equal(fr->qd, f0.qd, sizeof f0.qd);
-  assert_int_equal(sim_advance(s, 3.0), 0);
-  assert_memory_equal(sim_frame(s)->q, f3.q, sizeof f3.q);   /* deterministic replay */
-  sim_destroy(s);
-  sim_destroy(other);
+  SpatialSim *s = create(&def), *other = create(&def);
+  Planar f0 = planar(s);
+  assert_int_equal(ssim_advance(s, 3.0), 0);
+  assert_int_equal(ssim_advance(other, 1.5), 0);
+  Planar f3 = planar(s);
+  assert_int_equal(ssim_reset(s), 0);
+  Planar fr = planar(s);
+  assert_true(ssim_frame(s)->t == 0.0);
+  assert_memory_equal(fr.q, f0.q, sizeof f0.q);
+  assert_memory_equal(fr.qd, f0.qd, sizeof f0.qd);
+  assert_int_equal(ssim_advance(s, 3.0), 0);
+  fr = planar(s);
+  assert_memory_equal(fr.q, f3.q, sizeof f3.q);   /* deterministic replay */
+  ssim_destroy(s);
+  ssim_destroy(other);
 }
 
 /* A step budget that cannot be met ends in a failure that names the flag, keeps the last
@@ -210,22 +255,23 @@ static void solver_failure_is_reported_and_recoverable(void **state) {
   (void)state;
   SimDef def = sim_default_def();
   def.max_steps = 3;
-  Sim *s = create(&def);
+  SpatialSim *s = create(&def);
   int rc = 0;
   double t = 0;
-  for (int n = 1; n <= 100 && rc == 0; n++) rc = sim_advance(s, t = 0.5 * n);
+  for (int n = 1; n <= 100 && rc == 0; n++) rc = ssim_advance(s, t = 0.5 * n);
   assert_int_equal(rc, -1);
-  assert_non_null(strstr(sim_error(s), "IDA_TOO_MUCH_WORK"));
-  const SimFrame *f = sim_frame(s);
+  assert_non_null(strstr(ssim_error(s), "IDA_TOO_MUCH_WORK"));
+  const SpatialFrame *f = ssim_frame(s);
+  Planar v = planar(s);
   assert_true(f->failed);
   assert_true(f->t < t);
-  for (int k = 0; k < 6; k++) assert_true(isfinite(f->q[k]));
-  assert_int_equal(sim_advance(s, t + 1), -1);   /* stays failed */
-  assert_int_equal(sim_reset(s), 0);
-  assert_false(sim_frame(s)->failed);
-  assert_true(sim_frame(s)->t == 0.0);
-  assert_string_equal(sim_error(s), "");
-  sim_destroy(s);
+  for (int k = 0; k < 6; k++) assert_true(isfinite(v.q[k]));
+  assert_int_equal(ssim_advance(s, t + 1), -1);   /* stays failed */
+  assert_int_equal(ssim_reset(s), 0);
+  assert_false(ssim_frame(s)->failed);
+  assert_true(ssim_frame(s)->t == 0.0);
+  assert_string_equal(ssim_error(s), "");
+  ssim_destroy(s);
 }
 
 /* A force that drives the micro platform onto its anchors ends the run with a message. */
@@ -233,15 +279,15 @@ static void leaving_the_workspace_fails_cleanly(void **state) {
   (void)state;
   SimDef def = quiet_def();
   def.dist[def.n_dist++] = step_force(DIST_MICRO, 0, 0, 1e5, 0, 0);
-  Sim *s = create(&def);
+  SpatialSim *s = create(&def);
   int rc = 0;
-  for (int n = 1; n <= 300 && rc == 0; n++) rc = sim_advance(s, 0.1 * n);
+  for (int n = 1; n <= 300 && rc == 0; n++) rc = ssim_advance(s, 0.1 * n);
   assert_int_equal(rc, -1);
-  assert_non_null(strstr(sim_error(s), "micro platform left the workspace"));
-  const SimFrame *f = sim_frame(s);
-  assert_true(f->t < 1.0);             /* 8 m at 200 m/s^2 takes 0.28 s */
-  assert_true(hypot(f->q[3], f->q[4]) < 8.0);
-  sim_destroy(s);
+  assert_non_null(strstr(ssim_error(s), "micro left the workspace"));
+  Planar v = planar(s);
+  assert_true(ssim_frame(s)->t < 1.0);             /* 8 m at 200 m/s^2 takes 0.28 s */
+  assert_true(hypot(v.q[3], v.q[4]) < 8.0);
+  ssim_destroy(s);
 }
 
 /* The printed gains make the closed loop stiff: the linearization at the start has a fast
@@ -249,10 +295,14 @@ static void leaving_the_workspace_fails_cleanly(void **state) {
  * integrator, §5.2). */
 static void closed_loop_is_stiff(void **state) {
   (void)state;
+  static SpatialDef sd;
+  static SsimLinear lin;
+  char err[256];
   SimDef def = sim_default_def();
-  Sim *s = create(&def);
-  double A[144], wr[12], wi[12];
-  assert_int_equal(sim_linearize(s, A), 0);
+  assert_int_equal(ssim_def_from_planar(&def, &sd, err, sizeof err), 0);
+  assert_int_equal(ssim_linearize(&sd, &lin, err, sizeof err), 0);
+  assert_int_equal(2 * lin.n_dof + lin.n_winch, 12);
+  double *A = lin.A, wr[12], wi[12];
   assert_int_equal(LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'N', 12, A, 12, wr, wi, NULL, 1, NULL, 1), 0);
   double fast = 0, slow = INFINITY;
   for (int i = 0; i < 12; i++) {
@@ -264,7 +314,7 @@ static void closed_loop_is_stiff(void **state) {
   assert_true(fast > 1e4);
   assert_true(slow < 2e-2);
   assert_true(fast / slow > 1e6);
-  sim_destroy(s);
+  for (int i = 0; i < sd.n_dist; i++) dist_free(&sd.dist[i]);
 }
 
 /* The paper scenario with the tension-feasible resolver: no cable is ever asked to push, the
@@ -273,30 +323,31 @@ static void closed_loop_is_stiff(void **state) {
 static void feasible_resolver_keeps_every_cable_taut(void **state) {
   (void)state;
   SimDef def = sim_default_def();
-  Sim *pinv = create(&def);
+  SpatialSim *pinv = create(&def);
   def.resolver = SIM_RESOLVER_FEASIBLE;
-  Sim *feas = create(&def);
+  SpatialSim *feas = create(&def);
   double max_diff = 0, min_tau[2] = {INFINITY, INFINITY}, max_err = 0;
   for (int n = 1; n <= 1500; n++) {
-    assert_int_equal(sim_advance(pinv, 0.01 * n), 0);
-    assert_int_equal(sim_advance(feas, 0.01 * n), 0);
-    const SimFrame *a = sim_frame(pinv), *b = sim_frame(feas);
-    for (int k = 0; k < 6; k++) max_diff = fmax(max_diff, fabs(a->q[k] - b->q[k]));
+    assert_int_equal(ssim_advance(pinv, 0.01 * n), 0);
+    assert_int_equal(ssim_advance(feas, 0.01 * n), 0);
+    const SpatialFrame *b = ssim_frame(feas);
+    Planar pa = planar(pinv), pb = planar(feas);
+    for (int k = 0; k < 6; k++) max_diff = fmax(max_diff, fabs(pa.q[k] - pb.q[k]));
     for (int i = 0; i < 8; i++) {
       assert_false(b->push[i]);
       min_tau[i / 4] = fmin(min_tau[i / 4], b->tau[i]);
       assert_true(b->tau[i] <= (i < 4 ? 5000.0 : 50.0));
     }
     assert_false(b->infeasible);
-    max_err = fmax(max_err, hypot(b->err[3], b->err[4]));
+    max_err = fmax(max_err, hypot(pb.err[3], pb.err[4]));
   }
-  assert_true(sim_frame(feas)->stats.push_time == 0.0);
-  assert_true(sim_frame(pinv)->stats.push_time > 1.0);   /* the paper's resolver pushes */
+  assert_true(ssim_frame(feas)->stats.push_time == 0.0);
+  assert_true(ssim_frame(pinv)->stats.push_time > 1.0);   /* the paper's resolver pushes */
   assert_true(min_tau[0] >= 100.0 - 1e-9 && min_tau[1] >= 1.0 - 1e-9);
   assert_true(max_diff < 1e-7);                          /* same wrench, same motion */
   assert_true(max_err < 1e-4);                           /* micro error < 0.1 mm, as the paper's */
-  sim_destroy(pinv);
-  sim_destroy(feas);
+  ssim_destroy(pinv);
+  ssim_destroy(feas);
 }
 
 /* The solution does not depend on how often it is sampled: 1500 advances of 10 ms and one
@@ -304,14 +355,15 @@ static void feasible_resolver_keeps_every_cable_taut(void **state) {
 static void sampling_does_not_change_the_solution(void **state) {
   (void)state;
   SimDef def = sim_default_def();
-  Sim *fine = create(&def), *coarse = create(&def);
-  for (int n = 1; n <= 1500; n++) assert_int_equal(sim_advance(fine, 0.01 * n), 0);
-  assert_int_equal(sim_advance(coarse, 15.0), 0);
-  assert_memory_equal(sim_frame(fine)->q, sim_frame(coarse)->q, sizeof(double) * 6);
-  assert_memory_equal(sim_frame(fine)->qd, sim_frame(coarse)->qd, sizeof(double) * 6);
-  assert_int_equal(sim_frame(fine)->stats.steps, sim_frame(coarse)->stats.steps);
-  sim_destroy(fine);
-  sim_destroy(coarse);
+  SpatialSim *fine = create(&def), *coarse = create(&def);
+  for (int n = 1; n <= 1500; n++) assert_int_equal(ssim_advance(fine, 0.01 * n), 0);
+  assert_int_equal(ssim_advance(coarse, 15.0), 0);
+  Planar a = planar(fine), b = planar(coarse);
+  assert_memory_equal(a.q, b.q, sizeof a.q);
+  assert_memory_equal(a.qd, b.qd, sizeof a.qd);
+  assert_int_equal(ssim_frame(fine)->stats.steps, ssim_frame(coarse)->stats.steps);
+  ssim_destroy(fine);
+  ssim_destroy(coarse);
 }
 
 /* An advance cut by its wall-clock budget after every slice of IDA steps, continued until it
@@ -320,23 +372,24 @@ static void sampling_does_not_change_the_solution(void **state) {
 static void interrupted_advance_equals_one_advance(void **state) {
   (void)state;
   SimDef def = sim_default_def();
-  Sim *cut = create(&def), *whole = create(&def);
+  SpatialSim *cut = create(&def), *whole = create(&def);
   int calls = 0, rc;
   double t_prev = 0.0;
-  while ((rc = sim_advance_until(cut, 15.0, 0.0)) == 1) {
-    assert_true(sim_frame(cut)->t > t_prev && sim_frame(cut)->t < 15.0);
-    t_prev = sim_frame(cut)->t;
+  while ((rc = ssim_advance_until(cut, 15.0, 0.0)) == 1) {
+    assert_true(ssim_frame(cut)->t > t_prev && ssim_frame(cut)->t < 15.0);
+    t_prev = ssim_frame(cut)->t;
     calls++;
   }
   assert_int_equal(rc, 0);
   assert_true(calls > 10);
-  assert_int_equal(sim_advance(whole, 15.0), 0);
-  assert_memory_equal(sim_frame(cut)->q, sim_frame(whole)->q, sizeof(double) * 6);
-  assert_memory_equal(sim_frame(cut)->qd, sim_frame(whole)->qd, sizeof(double) * 6);
-  assert_int_equal(sim_frame(cut)->stats.steps, sim_frame(whole)->stats.steps);
-  assert_true(sim_frame(cut)->stats.push_time == sim_frame(whole)->stats.push_time);
-  sim_destroy(cut);
-  sim_destroy(whole);
+  assert_int_equal(ssim_advance(whole, 15.0), 0);
+  Planar a = planar(cut), b = planar(whole);
+  assert_memory_equal(a.q, b.q, sizeof a.q);
+  assert_memory_equal(a.qd, b.qd, sizeof a.qd);
+  assert_int_equal(ssim_frame(cut)->stats.steps, ssim_frame(whole)->stats.steps);
+  assert_true(ssim_frame(cut)->stats.push_time == ssim_frame(whole)->stats.push_time);
+  ssim_destroy(cut);
+  ssim_destroy(whole);
 }
 
 /* Steps of 0.01 s added up (t = 9.99999999999983 where 10 was meant, a hair before the
@@ -345,16 +398,17 @@ static void interrupted_advance_equals_one_advance(void **state) {
 static void summed_steps_still_stop_at_a_breakpoint(void **state) {
   (void)state;
   SimDef def = sim_default_def();
-  Sim *summed = create(&def), *whole = create(&def);
+  SpatialSim *summed = create(&def), *whole = create(&def);
   double t = 0.0;
-  for (int k = 0; k < 1500; k++) assert_int_equal(sim_advance(summed, t += 0.01), 0);
+  for (int k = 0; k < 1500; k++) assert_int_equal(ssim_advance(summed, t += 0.01), 0);
   assert_true(t != 15.0);
-  assert_int_equal(sim_advance(summed, 15.0), 0);
-  assert_int_equal(sim_advance(whole, 15.0), 0);
-  assert_memory_equal(sim_frame(summed)->q, sim_frame(whole)->q, sizeof(double) * 6);
-  assert_memory_equal(sim_frame(summed)->qd, sim_frame(whole)->qd, sizeof(double) * 6);
-  sim_destroy(summed);
-  sim_destroy(whole);
+  assert_int_equal(ssim_advance(summed, 15.0), 0);
+  assert_int_equal(ssim_advance(whole, 15.0), 0);
+  Planar a = planar(summed), b = planar(whole);
+  assert_memory_equal(a.q, b.q, sizeof a.q);
+  assert_memory_equal(a.qd, b.qd, sizeof a.qd);
+  ssim_destroy(summed);
+  ssim_destroy(whole);
 }
 
 /* max_steps still bounds the steps toward one output time when the advance is cut into calls. */
@@ -362,13 +416,13 @@ static void max_steps_bounds_an_interrupted_advance(void **state) {
   (void)state;
   SimDef def = sim_default_def();
   def.max_steps = 50;
-  Sim *s = create(&def);
+  SpatialSim *s = create(&def);
   int rc;
-  while ((rc = sim_advance_until(s, 15.0, 0.0)) == 1) {}
+  while ((rc = ssim_advance_until(s, 15.0, 0.0)) == 1) {}
   assert_int_equal(rc, -1);
-  assert_non_null(strstr(sim_error(s), "IDA_TOO_MUCH_WORK"));
-  assert_non_null(strstr(sim_error(s), "50 steps"));
-  sim_destroy(s);
+  assert_non_null(strstr(ssim_error(s), "IDA_TOO_MUCH_WORK"));
+  assert_non_null(strstr(ssim_error(s), "50 steps"));
+  ssim_destroy(s);
 }
 
 /* a change at t = 0.1 + ... + 0.1 (0.7999999999999999), then an advance to 0.8 (a row's sample
@@ -378,19 +432,19 @@ static void an_advance_a_rounding_error_after_a_change_arrives(void **state) {
   (void)state;
   char err[1024];
   SimDef d = sim_default_def();
-  Sim *s = sim_create(&d, err, sizeof err);
-  assert_non_null(s);
+  SpatialSim *s = create(&d);
   double t = 0;
-  for (int k = 0; k < 8; k++) assert_int_equal(sim_advance(s, t += 0.1), 0);
+  for (int k = 0; k < 8; k++) assert_int_equal(ssim_advance(s, t += 0.1), 0);
   assert_true(t < 0.8);
   Gains g = d.gains[SIM_MICRO];
   g.kp[0] *= 2;
-  assert_int_equal(sim_set_gains(s, SIM_MICRO, &g, err, sizeof err), 0);
-  assert_int_equal(sim_advance(s, 0.8), 0);
-  assert_true(sim_frame(s)->t == 0.8);
-  assert_int_equal(sim_advance(s, 0.9), 0);
-  assert_false(sim_frame(s)->failed);
-  sim_destroy(s);
+  SpatialGains sg = six(&g);
+  assert_int_equal(ssim_set_gains(s, SIM_MICRO, &sg, err, sizeof err), 0);
+  assert_int_equal(ssim_advance(s, 0.8), 0);
+  assert_true(ssim_frame(s)->t == 0.8);
+  assert_int_equal(ssim_advance(s, 0.9), 0);
+  assert_false(ssim_frame(s)->failed);
+  ssim_destroy(s);
 }
 
 int main(void) {
