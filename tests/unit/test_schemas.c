@@ -1,12 +1,15 @@
 /* The shipped JSON Schemas (docs/ *.schema.json, protocol/schema/) equal what the codec's field
  * tables generate (issue 20): byte-equal after a canonical dump (keys sorted, no blanks). A
- * shipped file edited by hand, or a table changed without `mmsim schema NAME > FILE`, fails. */
+ * shipped file edited by hand, or a table changed without `mmsim schema NAME > FILE`, fails;
+ * so does a client message without a table. */
 #include "testutil.h"
 
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "codec/codec.h"
+#include "codec/command.h"
 #include "codec/schema.h"
 
 static void shipped_schemas_equal_the_tables(void **state) {
@@ -30,6 +33,25 @@ static void shipped_schemas_equal_the_tables(void **state) {
   }
 }
 
+/* every client message of the protocol has its table and its shipped schema among them */
+static void every_client_message_is_declared(void **state) {
+  (void)state;
+  int n, found = 0;
+  const CodecSchema *s = codec_schemas(&n);
+  for (int t = 0; t < CMD_COUNT; t++) {
+    const char *name = codec_command_name((CommandType)t);
+    char file[128];
+    snprintf(file, sizeof file, "protocol/schema/%s.json", name);
+    int k = 0;
+    while (k < n && strcmp(s[k].name, name) != 0) k++;
+    if (k == n) fail_msg("no schema for the client message %s", name);
+    assert_int_equal(s[k].command, t + 1);
+    assert_string_equal(s[k].file, file);
+    found++;
+  }
+  assert_int_equal(found, CMD_COUNT);
+}
+
 /* the canonical form sorts keys at every depth and keeps array order */
 static void canonical_sorts_keys(void **state) {
   (void)state;
@@ -43,6 +65,7 @@ static void canonical_sorts_keys(void **state) {
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(shipped_schemas_equal_the_tables),
+    cmocka_unit_test(every_client_message_is_declared),
     cmocka_unit_test(canonical_sorts_keys),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
