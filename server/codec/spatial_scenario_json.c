@@ -2,6 +2,7 @@
  * paper's (docs/scenario.md, "Spatial scenarios"). Everything names bodies by name; a disturbance is
  * the planar scenario's object with a body as target and, in 3-D, the full wrench. */
 #include "codec/codec.h"
+#include "codec/json_build.h"
 #include "codec/command.h"
 #include "sim/robot_sanity.h"
 
@@ -324,21 +325,8 @@ int codec_scenario_is_spatial(const char *path) {
 
 /* ---- writing ---------------------------------------------------------------------------- */
 
-/* builders that remember a failed allocation in *ok */
-static cJSON *add(cJSON *obj, const char *key, cJSON *item, int *ok) {
-  if (!item || !obj || !cJSON_AddItemToObject(obj, key, item)) {
-    cJSON_Delete(item);
-    *ok = 0;
-    return NULL;
-  }
-  return item;
-}
 
-static void add_num(cJSON *obj, const char *key, double v, int *ok) { add(obj, key, cJSON_CreateNumber(v), ok); }
 
-static void add_nums(cJSON *obj, const char *key, const double *v, int n, int *ok) {
-  add(obj, key, cJSON_CreateDoubleArray(v, n), ok);
-}
 
 /* degrees that the reader turns back into exactly rad (deg * pi / 180) */
 static double deg_of(double rad) {
@@ -354,17 +342,17 @@ static double deg_of(double rad) {
 
 cJSON *codec_spatial_scenario_to_json(const SpatialDef *def) {
   const Robot *r = &def->robot;
-  cJSON *o = cJSON_CreateObject(), *traj, *bodies, *dists, *gains, *tau, *solver;
+  cJSON *o = cJSON_CreateObject(), *traj, *bodies, *dists, *gains, *tau;
   int ok = o != NULL;
-  add(o, "name", cJSON_CreateString(def->name), &ok);
-  add(o, "robot", codec_robot_to_json(r), &ok);
-  traj = add(o, "trajectory", cJSON_CreateObject(), &ok);
+  codec_add(o, "name", cJSON_CreateString(def->name), &ok);
+  codec_add(o, "robot", codec_robot_to_json(r), &ok);
+  traj = codec_add(o, "trajectory", cJSON_CreateObject(), &ok);
   const SpatialMove *mv = &def->move;
   int segment = mv->n == 2 && mv->t[0] == 0;   /* the short form holds it: out of the home orientation */
   for (int j = 0; segment && j < r->n_bodies; j++)
     segment = mv->rot[0][j][0] == 0 && mv->rot[0][j][1] == 0 && mv->rot[0][j][2] == 0;
-  if (segment) add_num(traj, "duration", mv->t[1], &ok);
-  cJSON *wps = segment ? NULL : add(traj, "waypoints", cJSON_CreateArray(), &ok);
+  if (segment) codec_add_num(traj, "duration", mv->t[1], &ok);
+  cJSON *wps = segment ? NULL : codec_add(traj, "waypoints", cJSON_CreateArray(), &ok);
   for (int i = 0; i < (segment ? 1 : mv->n) && (segment || wps); i++) {
     cJSON *w = NULL;
     if (!segment) {
@@ -374,20 +362,20 @@ cJSON *codec_spatial_scenario_to_json(const SpatialDef *def) {
         ok = 0;
         break;
       }
-      add_num(w, "t", mv->t[i], &ok);
+      codec_add_num(w, "t", mv->t[i], &ok);
     }
-    bodies = add(segment ? traj : w, "bodies", cJSON_CreateObject(), &ok);
+    bodies = codec_add(segment ? traj : w, "bodies", cJSON_CreateObject(), &ok);
     for (int j = 0; j < r->n_bodies && bodies; j++) {
-      cJSON *b = add(bodies, r->body[j].name, cJSON_CreateObject(), &ok);
+      cJSON *b = codec_add(bodies, r->body[j].name, cJSON_CreateObject(), &ok);
       const double *rv = mv->rot[segment ? 1 : i][j];
       double deg[3] = {deg_of(rv[0]), deg_of(rv[1]), deg_of(rv[2])};
-      add_nums(b, segment ? "from" : "p", mv->p[i][j], r->dim, &ok);
-      if (segment) add_nums(b, "to", mv->p[1][j], r->dim, &ok);
-      if (r->dim == 2) add_num(b, "rotation_deg", deg[2], &ok);
-      else add_nums(b, "rotation_deg", deg, 3, &ok);
+      codec_add_nums(b, segment ? "from" : "p", mv->p[i][j], r->dim, &ok);
+      if (segment) codec_add_nums(b, "to", mv->p[1][j], r->dim, &ok);
+      if (r->dim == 2) codec_add_num(b, "rotation_deg", deg[2], &ok);
+      else codec_add_nums(b, "rotation_deg", deg, 3, &ok);
     }
   }
-  dists = add(o, "disturbances", cJSON_CreateArray(), &ok);
+  dists = codec_add(o, "disturbances", cJSON_CreateArray(), &ok);
   for (int i = 0; i < def->n_dist && dists; i++) {
     cJSON *d = codec_body_disturbance_to_json(&def->dist[i], &def->robot);
     if (!d || !cJSON_AddItemToArray(dists, d)) {
@@ -395,13 +383,13 @@ cJSON *codec_spatial_scenario_to_json(const SpatialDef *def) {
       ok = 0;
     }
   }
-  gains = add(o, "gains", cJSON_CreateObject(), &ok);
+  gains = codec_add(o, "gains", cJSON_CreateObject(), &ok);
   for (int j = 0; j < r->n_bodies && gains; j++) {
-    cJSON *g = add(gains, r->body[j].name, cJSON_CreateObject(), &ok);
+    cJSON *g = codec_add(gains, r->body[j].name, cJSON_CreateObject(), &ok);
     const double *kp = def->gains[j].kp, *kd = def->gains[j].kd;
     double kp2[3] = {kp[0], kp[1], kp[5]}, kd2[3] = {kd[0], kd[1], kd[5]};
-    add_nums(g, "kp", r->dim == 2 ? kp2 : kp, r->dim == 2 ? 3 : 6, &ok);
-    add_nums(g, "kd", r->dim == 2 ? kd2 : kd, r->dim == 2 ? 3 : 6, &ok);
+    codec_add_nums(g, "kp", r->dim == 2 ? kp2 : kp, r->dim == 2 ? 3 : 6, &ok);
+    codec_add_nums(g, "kd", r->dim == 2 ? kd2 : kd, r->dim == 2 ? 3 : 6, &ok);
   }
   {
     /* the paper's shape keeps its controller so that it reads back onto this model */
@@ -409,20 +397,14 @@ cJSON *codec_spatial_scenario_to_json(const SpatialDef *def) {
     char msg[256];
     if (def->ctrl.law != SPATIAL_LAW_PD || def->ctrl.cable_model != SPATIAL_CABLES_RIGID ||
         (r->dim == 2 && codec_robot_params(r, &p, msg, sizeof msg) == 0))
-      add(o, "controller", codec_controller_to_json(r, &def->ctrl), &ok);
+      codec_add(o, "controller", codec_controller_to_json(r, &def->ctrl), &ok);
   }
-  add(o, "resolver", cJSON_CreateString(def->resolver == SIM_RESOLVER_FEASIBLE ? "feasible" : "pinv"), &ok);
-  tau = add(o, "tau_min", cJSON_CreateObject(), &ok);
-  for (int j = 0; j < r->n_bodies && tau; j++) add_num(tau, r->body[j].name, def->tau_pre[j], &ok);
-  solver = add(o, "solver", cJSON_CreateObject(), &ok);
-  add_num(solver, "rtol", def->rtol, &ok);
-  add_num(solver, "atol", def->atol, &ok);
-  add_num(solver, "max_step", def->max_step, &ok);
-  add_num(solver, "max_steps", (double)def->max_steps, &ok);
-  add_num(o, "duration", def->duration, &ok);
-  add_num(o, "output_rate", def->output_rate, &ok);
-  add(o, "end", cJSON_CreateString(def->end_mode == SIM_END_HOLD ? "hold" : "restart"), &ok);
-  add_num(o, "force_limit", def->force_limit, &ok);
+  codec_add(o, "resolver", cJSON_CreateString(def->resolver == SIM_RESOLVER_FEASIBLE ? "feasible" : "pinv"), &ok);
+  tau = codec_add(o, "tau_min", cJSON_CreateObject(), &ok);
+  for (int j = 0; j < r->n_bodies && tau; j++) codec_add_num(tau, r->body[j].name, def->tau_pre[j], &ok);
+  CodecRunKeys run = {def->rtol, def->atol, def->max_step, def->max_steps, def->duration, def->output_rate,
+                      def->end_mode, def->force_limit};
+  codec_add_run_keys(o, &run, &ok);
   if (!ok) {
     cJSON_Delete(o);
     return NULL;

@@ -64,7 +64,7 @@ struct NetSession {
   int hello_pending;
   unsigned char *ring;              /* ring_cap bytes: [u32 len][bytes]... */
   size_t ring_head, ring_used, ring_cap;
-  double over_soft_since;           /* net_mono() when the queue passed NET_QUEUE_SOFT; 0 below */
+  double over_soft_since;           /* room_mono() when the queue passed NET_QUEUE_SOFT; 0 below */
   int closing;                      /* send what is queued, then close with close_code */
   int close_code;
 
@@ -104,7 +104,7 @@ struct NetServer {
   /* rooms: rooms[0] is main; the others in creation order */
   Room *rooms[NET_ROOMS_MAX];
   int creator[NET_ROOMS_MAX];       /* client id that created rooms[i] (0 for main) */
-  double creator_gone[NET_ROOMS_MAX];   /* net_mono() when that client left; 0 while connected */
+  double creator_gone[NET_ROOMS_MAX];   /* room_mono() when that client left; 0 while connected */
   int n_rooms, next_room;
   int rr;                           /* the room the next tick starts with (fairness) */
   RoomHost host;
@@ -122,10 +122,6 @@ struct NetServer {
   char *scratch;                    /* FRAME_MSG_MAX, for building messages */
   NetStats stats;
 };
-
-/* clocks (s) */
-double net_mono(void);
-double net_wall(void);
 
 /* session.c: queue a message for one client or all; returns 0, or -1 if it did not fit
  * (the client is then closed as too slow: NET_QUEUE_HARD, or above NET_QUEUE_SOFT for

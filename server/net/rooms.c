@@ -42,8 +42,8 @@ static Room *make_room(NetServer *n, const char *id, const char *name, RoomClock
     rc.scsv_row = n->cfg.scsv_row;
     rc.scsv_user = n->cfg.scsv_user;
   }
-  if (sdef) return room_create_spatial(&rc, sdef, &n->host, net_mono(), err, errlen);
-  return room_create(&rc, def, &n->host, net_mono(), err, errlen);
+  if (sdef) return room_create_spatial(&rc, sdef, &n->host, room_mono(), err, errlen);
+  return room_create(&rc, def, &n->host, room_mono(), err, errlen);
 }
 
 int net_rooms_start(NetServer *n, const SimDef *def, char *err, size_t errlen) {
@@ -77,7 +77,7 @@ int net_room_clients(const NetServer *n, const Room *r) {
 
 void net_session_join(NetServer *n, NetSession *s, Room *room) {
   Room *was = s->room;
-  double now = net_mono();
+  double now = room_mono();
   s->room = room;
   s->last_seq = 0;
   s->frame_due = room != NULL;      /* the room's state right after its hello */

@@ -36,7 +36,7 @@ static int session_open(NetServer *n, NetSession *s, struct lws *wsi) {
   memset(s, 0, sizeof *s);
   s->authorized = authorized;
   s->bucket = fmax(1.0, n->cfg.command_rate);
-  s->bucket_mono = net_mono();
+  s->bucket_mono = room_mono();
   s->ring = malloc(NET_RING_BYTES);
   if (!s->ring) return -1;
   s->ring_cap = NET_RING_BYTES;
@@ -45,7 +45,7 @@ static int session_open(NetServer *n, NetSession *s, struct lws *wsi) {
   s->id = ++n->next_id;
   s->rate_hz = n->cfg.rate_hz;
   s->fields = FRAME_F_ALL;
-  s->slot = (long long)floor((net_mono() - n->mono0) * s->rate_hz);
+  s->slot = (long long)floor((room_mono() - n->mono0) * s->rate_hz);
   s->hello_pending = 1;
   s->next = n->sessions;
   if (n->sessions) n->sessions->prev = s;
@@ -68,7 +68,7 @@ static void session_gone(NetServer *n, NetSession *s) {
   n->n_sessions--;
   for (int i = 0; i < n->n_rooms; i++) room_forget(n->rooms[i], s);
   net_session_join(n, s, NULL);
-  net_rooms_creator_gone(n, s->id, net_mono());
+  net_rooms_creator_gone(n, s->id, room_mono());
   free(s->ring);
   net_inbox_clear(&s->inbox);
   s->ring = NULL;
@@ -79,7 +79,7 @@ static void session_gone(NetServer *n, NetSession *s) {
 
 /* token bucket of cfg.command_rate messages per second holding as many (at least 1) */
 static int rate_ok(NetServer *n, NetSession *s) {
-  double r = n->cfg.command_rate, now = net_mono();
+  double r = n->cfg.command_rate, now = room_mono();
   if (!(r > 0.0)) return 1;
   /* a lock-step room is paced by its replies and bounded by its queue and the budgets */
   if (s->room && room_clock(s->room) == ROOM_LOCKSTEP) return 1;

@@ -2,20 +2,7 @@
  * lws says it may (hello, then queued messages in order, then the latest state frame). */
 #include <stdio.h>
 #include <string.h>
-#include <time.h>
 #include "net/net_internal.h"
-
-double net_mono(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-double net_wall(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_REALTIME, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 /* ---- the queue: [u32 length][bytes] records in a byte ring ------------------------------- */
 
@@ -90,8 +77,8 @@ int net_session_send(NetSession *s, const char *text, size_t len) {
   }
   ring_write(s, &n, sizeof n);
   ring_write(s, text, len);
-  if (s->ring_used > NET_QUEUE_SOFT && s->over_soft_since == 0) s->over_soft_since = net_mono();
-  net_session_check_slow(s, net_mono());
+  if (s->ring_used > NET_QUEUE_SOFT && s->over_soft_since == 0) s->over_soft_since = room_mono();
+  net_session_check_slow(s, room_mono());
   lws_callback_on_writable(s->wsi);
   return s->closing ? -1 : 0;
 }

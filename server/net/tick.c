@@ -58,7 +58,7 @@ static void ack(NetServer *n, NetSession *s, const Command *c) {
   n->stats.room.commands_accepted++;
   double t = s->room ? room_t(s->room) : 0.0;
   int len = codec_encode_ack(n->scratch, FRAME_MSG_MAX, c->type, c->has_id ? c->id : NULL, t,
-                             c->type == CMD_PING ? net_wall() : -1.0);
+                             c->type == CMD_PING ? room_wall() : -1.0);
   if (len > 0) net_session_send(s, n->scratch, (size_t)len);
 }
 
@@ -78,7 +78,7 @@ static void local_command(NetServer *n, NetSession *s, const Command *c) {
     case CMD_SUBSCRIBE:
       s->rate_hz = c->u.subscribe.rate_hz;
       s->fields = c->u.subscribe.fields;
-      s->slot = (long long)floor((net_mono() - n->mono0) * s->rate_hz);
+      s->slot = (long long)floor((room_mono() - n->mono0) * s->rate_hz);
       net_update_tick_rate(n);
       ack(n, s, c);
       return;
@@ -141,10 +141,10 @@ static void local_command(NetServer *n, NetSession *s, const Command *c) {
 /* a lock-step room's command, applied as it arrives, out of the time between ticks that the
  * tick's own budget leaves (NET_RX_BUDGET of the period): what exceeds it waits for the tick */
 static void to_room(NetServer *n, NetSession *s, const Command *c) {
-  double now = net_mono();
+  double now = room_mono();
   double left = NET_RX_BUDGET / n->tick_hz - n->rx_spent;
   room_command(s->room, s, s->id, s->rate_hz, c, now, now + left);
-  n->rx_spent += net_mono() - now;
+  n->rx_spent += room_mono() - now;
 }
 
 void net_command(NetServer *n, NetSession *s, const Command *c) {
@@ -187,7 +187,7 @@ void net_update_tick_rate(NetServer *n) {
 }
 
 static void schedule(NetServer *n) {
-  double now = net_mono();
+  double now = room_mono();
   double k = floor((now - n->mono0) * n->tick_hz) + 1.0;
   double wait = n->mono0 + k / n->tick_hz - now;
   lws_sul_schedule(n->ctx, 0, &n->sul, tick_cb, (lws_usec_t)(wait * 1e6) + 1);
@@ -203,7 +203,7 @@ static void tick_rooms(NetServer *n, double start) {
   n->rr = (n->rr + 1) % count;
   for (int k = 0; k < count; k++) {
     Room *r = n->rooms[(n->rr + k) % count];
-    double now = net_mono();
+    double now = room_mono();
     double share = (end - now) / (double)(count - k);
     room_set_tick_hz(r, n->tick_hz);
     room_tick(r, now, now + fmax(share, NET_MIN_SLICE_S));
@@ -211,12 +211,12 @@ static void tick_rooms(NetServer *n, double start) {
 }
 
 static void tick(NetServer *n) {
-  double start = net_mono();
+  double start = room_mono();
   n->stats.ticks++;
   n->rx_spent = 0.0;
   net_rooms_idle(n, start);
   tick_rooms(n, start);
-  double now = net_mono();
+  double now = room_mono();
   if (now - start > n->stats.tick_max_s) n->stats.tick_max_s = now - start;
   for (NetSession *s = n->sessions; s; s = s->next) {
     net_session_check_slow(s, now);
@@ -242,7 +242,7 @@ static void tick_cb(lws_sorted_usec_list_t *sul) {
 }
 
 void net_tick_start(NetServer *n) {
-  n->mono0 = net_mono();
+  n->mono0 = room_mono();
   net_update_tick_rate(n);
   lws_sul_schedule(n->ctx, 0, &n->sul, tick_cb, 1);
 }

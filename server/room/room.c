@@ -52,77 +52,69 @@ static void room_begin(Room *r, double now) {
   r->idle_since = now;
 }
 
-Room *room_create(const RoomConfig *cfg, const SimDef *def, const RoomHost *host, double now,
-                  char *err, size_t errlen) {
-  SimDef *canon = NULL;
+/* The two forms a scenario comes in (short and body-named): how each is recorded, run and freed */
+typedef int (*RowFn)(void *user, const SpatialFrame *f);
+typedef struct ScenarioForm {
+  size_t size;
+  char *(*record)(const void *def, void *canon, char *err, size_t errlen);
+  int (*engine)(Engine *e, const void *def, RowFn row, void *user, char *err, size_t errlen);
+  void (*release)(void *canon);
+} ScenarioForm;
+
+static char *short_record(const void *d, void *c, char *err, size_t n) { return codec_record_scenario(d, c, err, n); }
+static int short_engine(Engine *e, const void *d, RowFn row, void *u, char *err, size_t n) {
+  return engine_short(e, d, row, u, err, n);
+}
+static void short_release(void *c) { codec_scenario_free(c); }
+static char *body_record(const void *d, void *c, char *err, size_t n) { return codec_record_spatial_scenario(d, c, err, n); }
+static int body_engine(Engine *e, const void *d, RowFn row, void *u, char *err, size_t n) {
+  return engine_spatial(e, d, row, u, err, n);
+}
+static void body_release(void *c) { codec_spatial_scenario_free(c); }
+static const ScenarioForm short_form = {sizeof(SimDef), short_record, short_engine, short_release};
+static const ScenarioForm body_form = {sizeof(SpatialDef), body_record, body_engine, body_release};
+
+static Room *room_create_form(const RoomConfig *cfg, const ScenarioForm *form, const void *def, const RoomHost *host,
+                              double now, char *err, size_t errlen) {
+  void *canon = NULL;
   char *line = NULL;
   Room *r = room_new(cfg, host, err, errlen);
   if (!r) return NULL;
   if (cfg->record_path) {
     /* the recording starts with the scenario as a replay will read it back: run exactly that */
     char msg[512];
-    canon = malloc(sizeof *canon);
-    line = canon ? codec_record_scenario(def, canon, msg, sizeof msg) : NULL;
+    canon = malloc(form->size);
+    line = canon ? form->record(def, canon, msg, sizeof msg) : NULL;
     if (!line) {
       snprintf(err, errlen, "--record: %s", canon ? msg : "out of memory");
       free(canon);
       canon = NULL;
-      goto fail;
     }
   }
-  if (engine_short(&r->eng, canon ? canon : def, cfg->scsv_row, cfg->scsv_user, err, errlen) != 0) goto fail;
-  if (cfg->record_path && room_record_open(r, cfg->record_path, line, err, errlen) != 0) goto fail;
+  int ok = (!cfg->record_path || line) &&
+           form->engine(&r->eng, canon ? canon : def, cfg->scsv_row, cfg->scsv_user, err, errlen) == 0 &&
+           (!cfg->record_path || room_record_open(r, cfg->record_path, line, err, errlen) == 0);
   if (canon) {
-    codec_scenario_free(canon);
+    form->release(canon);
     free(canon);
   }
   free(line);
+  if (!ok) {
+    room_destroy(r);
+    return NULL;
+  }
   room_begin(r, now);
   return r;
-fail:
-  if (canon) {
-    codec_scenario_free(canon);
-    free(canon);
-  }
-  free(line);
-  room_destroy(r);
-  return NULL;
+}
+
+Room *room_create(const RoomConfig *cfg, const SimDef *def, const RoomHost *host, double now,
+                  char *err, size_t errlen) {
+  return room_create_form(cfg, &short_form, def, host, now, err, errlen);
 }
 
 Room *room_create_spatial(const RoomConfig *cfg, const SpatialDef *def, const RoomHost *host, double now,
                           char *err, size_t errlen) {
-  SpatialDef *canon = NULL;
-  char *line = NULL;
-  Room *r = room_new(cfg, host, err, errlen);
-  if (!r) return NULL;
-  if (cfg->record_path) {
-    char msg[512];
-    canon = malloc(sizeof *canon);
-    line = canon ? codec_record_spatial_scenario(def, canon, msg, sizeof msg) : NULL;
-    if (!line) {
-      snprintf(err, errlen, "--record: %s", canon ? msg : "out of memory");
-      free(canon);
-      canon = NULL;
-      goto fail;
-    }
-  }
-  if (engine_spatial(&r->eng, canon ? canon : def, cfg->scsv_row, cfg->scsv_user, err, errlen) != 0) goto fail;
-  if (cfg->record_path && room_record_open(r, cfg->record_path, line, err, errlen) != 0) goto fail;
-  if (canon) {
-    codec_spatial_scenario_free(canon);
-    free(canon);
-  }
-  free(line);
-  room_begin(r, now);
-  return r;
-fail:
-  if (canon) {
-    codec_spatial_scenario_free(canon);
-    free(canon);
-  }
-  free(line);
-  room_destroy(r);
-  return NULL;
+  return room_create_form(cfg, &body_form, def, host, now, err, errlen);
 }
 
 void room_destroy(Room *r) {

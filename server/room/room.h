@@ -80,6 +80,10 @@ typedef struct RoomFrame {
   char buf[ROOM_FRAME_BYTES];
 } RoomFrame;
 
+/* The clocks rooms and their host share (s): monotonic, and wall (the frames' wall_time). */
+double room_mono(void);
+double room_wall(void);
+
 /* A room on a short-form scenario def (params; copied, with a recording the canonical definition
  * of def) on the generic model (ssim_def_from_planar), its hello, events, get_scenario reply and
  * frames in the short form's shape (engine_short). NULL with the reason in err (a bad definition,

@@ -85,9 +85,6 @@ static inline double eng_duration(const Room *r) {
 }
 static inline SimEndMode eng_end_mode(const Room *r) { return r->eng.ops->end_mode(r->eng.sim); }
 
-double room_mono(void);
-double room_wall(void);
-
 /* room_tick.c */
 void room_start_clock(Room *r, double now);
 void room_count_steps(Room *r);

@@ -17,16 +17,8 @@ static const double gust_f[PAPER_GUST_N] = {
   0.6555451794530399, 0.8663820982454096, 1.1450285406513152,
   1.5132934551178858, 2.0,
 };
-static const double gust_amp_x[PAPER_GUST_N] = {
-  52.133358530618594, 59.74977284991326, 68.3258243607015,
-  77.83620510765171, 88.10996725905528, 98.72423690381164,
-  108.89419154041643, 117.46273525823473, 123.14782440007431,
-  125.06306403187934, 123.16779623829767, 118.22616440466784,
-  111.34454986291016, 103.52423173966251, 95.47175564530984,
-  87.609825450182, 80.15887426466261, 73.21541824219447,
-  66.80671192682362, 60.9239124785969,
-};
-static const double gust_amp_y[PAPER_GUST_N] = {
+/* the same amplitudes on x and y (shared/data/paper_gust.json) */
+static const double gust_amp[PAPER_GUST_N] = {
   52.133358530618594, 59.74977284991326, 68.3258243607015,
   77.83620510765171, 88.10996725905528, 98.72423690381164,
   108.89419154041643, 117.46273525823473, 123.14782440007431,
@@ -80,8 +72,8 @@ SimDef sim_default_def(void) {
   for (int k = 0; k < PAPER_GUST_N; k++) {
     d->gust.f[0][k] = gust_f[k];
     d->gust.f[1][k] = gust_f[k];
-    d->gust.amp[0][k] = gust_amp_x[k];
-    d->gust.amp[1][k] = gust_amp_y[k];
+    d->gust.amp[0][k] = gust_amp[k];
+    d->gust.amp[1][k] = gust_amp[k];
     d->gust.phase[0][k] = gust_phase_x[k];
     d->gust.phase[1][k] = gust_phase_y[k];
   }
