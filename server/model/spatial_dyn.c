@@ -16,15 +16,8 @@
 #include "model/spatial.h"
 
 #include <string.h>
+#include "model/vec3.h"
 
-static inline void cross3(const double u[3], const double w[3], double out[3]) {
-  double x = u[1] * w[2] - u[2] * w[1], y = u[2] * w[0] - u[0] * w[2], z = u[0] * w[1] - u[1] * w[0];
-  out[0] = x; out[1] = y; out[2] = z;
-}
-static inline double dot3(const double u[3], const double w[3]) { return u[0] * w[0] + u[1] * w[1] + u[2] * w[2]; }
-static inline void mat_vec3(const double M[9], const double x[3], double out[3]) {
-  for (int i = 0; i < 3; i++) out[i] = M[3 * i] * x[0] + M[3 * i + 1] * x[1] + M[3 * i + 2] * x[2];
-}
 
 /* acceleration of a point r from the CoM of a body: a + alpha x r + w x (w x r) */
 static inline void point_acc(const double a[3], const double al[3], const double w[3], const double r[3], double out[3]) {

@@ -9,12 +9,8 @@
 
 #include <math.h>
 #include <string.h>
+#include "model/vec3.h"
 
-static inline double dot3(const double u[3], const double w[3]) { return u[0] * w[0] + u[1] * w[1] + u[2] * w[2]; }
-static inline void cross3(const double u[3], const double w[3], double out[3]) {
-  double x = u[1] * w[2] - u[2] * w[1], y = u[2] * w[0] - u[0] * w[2], z = u[0] * w[1] - u[1] * w[0];
-  out[0] = x; out[1] = y; out[2] = z;
-}
 
 /* the rigid cable at rest (spatial_dyn.c's static end forces with G = -rho L g, plus the
  * tension): F_B = (G + S (S.G)) / 2 + tau S, F_A = (G - S (S.G)) / 2 - tau S; with u = B - A,
