@@ -12,30 +12,51 @@
 
 static const char scenario_head[] = "{\"type\":\"scenario\",\"scenario\":";
 
-/* def printed; NULL if out of memory */
-static char *print_def(const SimDef *def) {
+/* A scenario form as a recording's first line needs it: printed (NULL if out of memory), read
+ * back into a definition, released */
+typedef struct RecordForm {
+  char *(*print)(const void *def);
+  int (*read)(const cJSON *j, void *def, char *err, size_t errlen);
+  void (*release)(void *def);
+} RecordForm;
+
+static char *print_short(const void *def) {
   cJSON *j = codec_scenario_to_json(def);
   char *text = j ? cJSON_PrintUnformatted(j) : NULL;
   cJSON_Delete(j);
   return text;
 }
+static int read_short(const cJSON *j, void *def, char *err, size_t n) { return codec_scenario_from_json(j, def, NULL, err, n); }
+static void release_short(void *def) { codec_scenario_free(def); }
 
-char *codec_record_scenario(const SimDef *def, SimDef *canon, char *err, size_t errlen) {
-  /* cJSON prints 15 digits when they read back within an ulp: print, read, print again until
-   * the text reads back into a definition that prints as the same text (at most one more
-   * round: 15 digits survive a round trip through a double) */
-  char *text = print_def(def), *line = NULL;
+/* the body-named form's numbers as the shortest text that reads back exactly */
+static char *print_body(const void *def) {
+  cJSON *j = codec_spatial_scenario_to_json(def);
+  char *text = j && codec_exact_numbers(j) == 0 ? cJSON_PrintUnformatted(j) : NULL;
+  cJSON_Delete(j);
+  return text;
+}
+static int read_body(const cJSON *j, void *def, char *err, size_t n) {
+  return codec_spatial_scenario_from_json(j, def, NULL, err, n);
+}
+static void release_body(void *def) { codec_spatial_scenario_free(def); }
+
+static char *record_line(const RecordForm *f, const void *def, void *canon, char *err, size_t errlen) {
+  /* cJSON prints 15 digits when they read back within an ulp (and degrees of rotations read
+   * back within an ulp): print, read, print again until the text reads back into a definition
+   * that prints as the same text (at most one more round) */
+  char *text = f->print(def), *line = NULL;
   int have = 0, stable = 0;
   for (int round = 0; text && round < 4; round++) {
     cJSON *back = NULL;
-    if (have) codec_scenario_free(canon);
+    if (have) f->release(canon);
     have = 0;
     if (codec_parse(text, strlen(text), "scenario", &back, err, errlen) != 0) break;
-    int rc = codec_scenario_from_json(back, canon, NULL, err, errlen);
+    int rc = f->read(back, canon, err, errlen);
     cJSON_Delete(back);
     if (rc != 0) break;
     have = 1;
-    char *again = print_def(canon);
+    char *again = f->print(canon);
     int same = again && strcmp(again, text) == 0;
     free(text);
     text = again;
@@ -55,52 +76,20 @@ char *codec_record_scenario(const SimDef *def, SimDef *canon, char *err, size_t 
   free(text);
   return line;
 fail:
-  if (have) codec_scenario_free(canon);
+  if (have) f->release(canon);
   free(text);
   return NULL;
 }
 
+char *codec_record_scenario(const SimDef *def, SimDef *canon, char *err, size_t errlen) {
+  static const RecordForm form = {print_short, read_short, release_short};
+  return record_line(&form, def, canon, err, errlen);
+}
+
 /* the spatial scenario's line; canon: what a reader of it gets, printed again to the same text */
 char *codec_record_spatial_scenario(const SpatialDef *def, SpatialDef *canon, char *err, size_t errlen) {
-  const SpatialDef *from = def;
-  char *text = NULL, *line = NULL;
-  int have = 0, stable = 0;
-  /* degrees of the rotations read back within an ulp: print, read, print again until stable */
-  for (int round = 0; round < 4; round++) {
-    cJSON *j = codec_spatial_scenario_to_json(from), *back = NULL;
-    char *again = j && codec_exact_numbers(j) == 0 ? cJSON_PrintUnformatted(j) : NULL;
-    cJSON_Delete(j);
-    if (!again) break;
-    stable = text && strcmp(again, text) == 0;
-    free(text);
-    text = again;
-    if (stable) break;
-    if (have) codec_spatial_scenario_free(canon);
-    have = 0;
-    if (codec_parse(text, strlen(text), "scenario", &back, err, errlen) != 0) break;
-    int rc = codec_spatial_scenario_from_json(back, canon, NULL, err, errlen);
-    cJSON_Delete(back);
-    if (rc != 0) break;
-    have = 1;
-    from = canon;
-  }
-  if (!text) snprintf(err, errlen, "out of memory");
-  else if (have && !stable) snprintf(err, errlen, "scenario: its numbers do not print stably");
-  if (!text || !have || !stable) goto fail;
-  size_t n = strlen(text), h = sizeof scenario_head - 1;
-  if (!(line = malloc(h + n + 3))) {
-    snprintf(err, errlen, "out of memory");
-    goto fail;
-  }
-  memcpy(line, scenario_head, h);
-  memcpy(line + h, text, n);
-  memcpy(line + h + n, "}\n", 3);
-  free(text);
-  return line;
-fail:
-  if (have) codec_spatial_scenario_free(canon);
-  free(text);
-  return NULL;
+  static const RecordForm form = {print_body, read_body, release_body};
+  return record_line(&form, def, canon, err, errlen);
 }
 
 int codec_record_parse_spatial_scenario(const char *line, size_t len, SpatialDef *def, char *err, size_t errlen) {
