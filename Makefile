@@ -103,7 +103,7 @@ $(BUILD)/tests/%: tests/unit/%.c $(BUILD)/libmmsim.a tests/unit/testutil.h
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_ALL) $(TEST_CFLAGS) -Itests/unit -o $@ $< $(BUILD)/libmmsim.a $(LDLIBS_ALL) $(TEST_LIBS)
 
-$(BUILD)/bench/%: bench/%.c bench/bench.h $(BUILD)/libmmsim.a
+$(BUILD)/bench/%: bench/%.c $(wildcard bench/*.h) $(BUILD)/libmmsim.a
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_ALL) -Ibench -O3 -march=native -o $@ $< $(BUILD)/libmmsim.a $(LDLIBS_ALL)
 

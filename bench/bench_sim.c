@@ -8,15 +8,7 @@
 #include <unistd.h>
 
 #include "bench.h"
-
-/* the short form on the generic model, as `mmsim run` runs it (ssim_def_from_planar) */
-static SpatialSim *create(const SimDef *def, char *err, size_t errlen) {
-  static SpatialDef sd;
-  if (ssim_def_from_planar(def, &sd, err, errlen)) return NULL;
-  SpatialSim *s = ssim_create(&sd, err, errlen);
-  for (int i = 0; i < sd.n_dist; i++) dist_free(&sd.dist[i]);
-  return s;
-}
+#include "bench_short.h"
 
 #define RUNS 15
 #define TARGET_RT 1000.0
@@ -25,7 +17,7 @@ static SpatialSim *create(const SimDef *def, char *err, size_t errlen) {
 static int run_once(const SimDef *def, int sampled, double *wall, SimStats *st) {
   char err[512];
   double t0 = now_s();
-  SpatialSim *s = create(def, err, sizeof err);
+  SpatialSim *s = bench_short_sim(def, err, sizeof err);
   if (!s) {
     fprintf(stderr, "bench_sim: %s\n", err);
     return -1;

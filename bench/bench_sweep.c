@@ -12,15 +12,7 @@
 #include <unistd.h>
 
 #include "bench.h"
-
-/* the short form on the generic model, as `mmsim run` runs it (ssim_def_from_planar) */
-static SpatialSim *create(const SimDef *def, char *err, size_t errlen) {
-  static SpatialDef sd;
-  if (ssim_def_from_planar(def, &sd, err, errlen)) return NULL;
-  SpatialSim *s = ssim_create(&sd, err, errlen);
-  for (int i = 0; i < sd.n_dist; i++) dist_free(&sd.dist[i]);
-  return s;
-}
+#include "bench_short.h"
 
 int main(int argc, char **argv) {
   SimDef def;
@@ -35,7 +27,7 @@ int main(int argc, char **argv) {
   long n_k = (long)kmax + 1, n = n_k + (kmax / rate < T * (1 - 1e-12) ? 1 : 0);
   double t0 = now_s();
   for (long r = 0; r < runs; r++) {
-    SpatialSim *s = create(&def, err, sizeof err);
+    SpatialSim *s = bench_short_sim(&def, err, sizeof err);
     if (!s) {
       fprintf(stderr, "bench_sweep: %s\n", err);
       return 1;
