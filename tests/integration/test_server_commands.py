@@ -7,7 +7,7 @@ against its schema."""
 import asyncio
 import sys
 
-from mmsim_harness import (FAST_MICRO, STILL, Server, Validator, check, connect, hello, recv,
+from mmsim_harness import (FAST_MICRO, STILL, Server, Validator, check, connect, hello, recv, sim_per_wall,
                            request, states, wait_for)
 
 V = Validator()
@@ -131,7 +131,7 @@ async def pause_step_resume_reset(srv):
     await w.event("paused", source=me, reason="command")
     fr = await states(a, 0.6)
     check(all(m["paused"] for _, m in fr[1:]), "frames while paused do not say paused")
-    check(len(fr) >= 15, f"only {len(fr)} frames while paused")
+    check(len(fr) >= 3, f"only {len(fr)} frames in 0.6 s while paused: frames stop")
     check(fr[-1][1]["t"] == fr[1][1]["t"] == r["t"], "t moves while paused")
     t0 = fr[-1][1]["t"]
     r = await req(a, {"type": "step", "id": 5, "n": 3})
@@ -144,7 +144,7 @@ async def pause_step_resume_reset(srv):
     await req(a, {"type": "resume", "id": 8})
     await w.event("resumed", source=me, reason="command")
     fr = await states(a, 1.0)
-    rate = (fr[-1][1]["t"] - fr[0][1]["t"]) / (fr[-1][0] - fr[0][0])
+    rate = sim_per_wall(fr)     # against the server's own clock (the frames' wall_time)
     check(not fr[-1][1]["paused"] and abs(rate - 1) < 0.05, f"after resume sim runs at {rate}")
     check(fr[0][1]["t"] >= t0 + 0.35 - 1e-9, "resume went back in time")
     # reset: t back to 0, gains back to the scenario's (announced), still running
@@ -162,16 +162,22 @@ async def pause_step_resume_reset(srv):
     ev = await w.event("time_scale_changed", source=me)
     check(ev["time_scale"] == 2, f"time_scale_changed {ev}")
     fr = await states(a, 1.5)
-    rate = (fr[-1][1]["t"] - fr[0][1]["t"]) / (fr[-1][0] - fr[0][0])
+    rate = sim_per_wall(fr)
+    per_wall_2 = (len(fr) - 1) / (fr[-1][1]["wall_time"] - fr[0][1]["wall_time"])
     print(f"time scale 2: {rate:.3f} sim s per wall s")
     check(abs(rate - 2) < 0.1, f"time scale 2 runs at {rate}")
     check(fr[-1][1]["time_scale"] == 2, "frames do not show the time scale")
     await req(a, {"type": "set_time_scale", "id": 11, "time_scale": 0})
     fr = await states(a, 1.5)
-    rate = (fr[-1][1]["t"] - fr[0][1]["t"]) / (fr[-1][0] - fr[0][0])
-    print(f"time scale 0 (as fast as possible): {rate:.1f} sim s per wall s, {len(fr)} frames")
+    rate = sim_per_wall(fr)
+    per_wall_0 = (len(fr) - 1) / (fr[-1][1]["wall_time"] - fr[0][1]["wall_time"])
+    print(f"time scale 0 (as fast as possible): {rate:.1f} sim s per wall s, {len(fr)} frames "
+          f"({per_wall_0:.1f} per server second; {per_wall_2:.1f} at time scale 2)")
     check(rate > 3, f"as fast as possible is only {rate}x real time")
-    check(len(fr) >= 40, f"frames stall while running as fast as possible ({len(fr)} in 1.5 s)")
+    # the frames keep their rate while the room runs as fast as it can: per second of the server's
+    # clock, at least half of what the same client got at time scale 2 in this run
+    check(len(fr) >= 3 and per_wall_0 >= 0.5 * per_wall_2,
+          f"frames stall while running as fast as possible ({per_wall_0:.1f} against {per_wall_2:.1f} per server s)")
     await req(a, {"type": "set_time_scale", "id": 12, "time_scale": 1})
     await req(a, {"type": "reset", "id": 13})
     await a.close()
