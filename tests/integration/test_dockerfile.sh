@@ -52,7 +52,9 @@ for lib in $(ldd "$mmsim" | awk '$3 ~ /^\// {print $3}'); do
 done
 # OpenBLAS comes from its serial build (the Makefile's RPATH), LAPACKE's liblapack and libblas too:
 # the pthread build would start a spinning worker thread at load
+# (ldd's output read whole first: grep -q would end the pipe early, and pipefail count ldd's SIGPIPE)
+loaded=$(ldd "$mmsim")
 for lib in libopenblas.so.0 liblapack.so.3 libblas.so.3; do
-  ldd "$mmsim" | grep -q "$lib => .*/openblas-serial/$lib" || fail "$lib is not loaded from openblas-serial: $(ldd "$mmsim" | grep "$lib")"
+  grep -q "$lib => .*/openblas-serial/$lib" <<<"$loaded" || fail "$lib is not loaded from openblas-serial: $(grep "$lib" <<<"$loaded")"
 done
 echo "PASS test_dockerfile"
