@@ -119,14 +119,21 @@ int codec_record_is_spatial(const char *line, size_t len) {
 }
 
 /* numbers as the shortest text that reads back to the same double (cJSON prints 15 digits
- * when they come back within an ulp: an export must run the very bits the room runs) */
+ * when they come back within an ulp: an export must run the very bits the room runs); of the
+ * fewest digits that do, the shorter text: 20, not 2e+01 (%.2g against %.1g) */
 int codec_exact_numbers(cJSON *item) {
   for (cJSON *it = item; it; it = it->next) {
     if (cJSON_IsNumber(it) && isfinite(it->valuedouble)) {
-      char buf[32];
-      for (int prec = 1; prec <= 17; prec++) {
+      char buf[32], cand[32];
+      int prec = 1;
+      for (; prec <= 17; prec++) {
         snprintf(buf, sizeof buf, "%.*g", prec, it->valuedouble);
         if (strtod(buf, NULL) == it->valuedouble) break;
+      }
+      /* an exponent form may have a shorter positional twin with more digits of precision */
+      for (int more = prec + 1; strchr(buf, 'e') && more <= 17; more++) {
+        snprintf(cand, sizeof cand, "%.*g", more, it->valuedouble);
+        if (strlen(cand) < strlen(buf) && strtod(cand, NULL) == it->valuedouble) memcpy(buf, cand, sizeof buf);
       }
       char *text = malloc(strlen(buf) + 1);
       if (!text) return -1;
