@@ -65,8 +65,9 @@ void sctl_free(SctlWork *w) {
 
 /* A = L L^T in place for symmetric positive definite A (n x n, column-major, lower triangle
  * read and overwritten by L); -1 if A is not positive definite. Written out rather than
- * LAPACK's dpotrf: for n <= 48 the call overhead of the threaded BLAS costs more than the
- * arithmetic. */
+ * LAPACK's dpotrf: for n <= 48 the call overhead costs more than the arithmetic. Entry (i, j)
+ * subtracts L_ik L_jk in k order; four rows i at a time (four chains of adds side by side),
+ * then two, then one. */
 static int cholesky(double *A, int n) {
   for (int j = 0; j < n; j++) {
     double d = A[j + n * j];
@@ -75,7 +76,22 @@ static int cholesky(double *A, int n) {
     d = sqrt(d);
     A[j + n * j] = d;
     int i = j + 1;
-    for (; i + 1 < n; i += 2) {   /* two rows at a time, each summed in k order */
+    for (; i + 3 < n; i += 4) {
+      double v0 = A[i + n * j], v1 = A[i + 1 + n * j], v2 = A[i + 2 + n * j], v3 = A[i + 3 + n * j];
+      for (int k = 0; k < j; k++) {
+        const double *ck = A + n * k + i;
+        double ajk = A[j + n * k];
+        v0 -= ck[0] * ajk;
+        v1 -= ck[1] * ajk;
+        v2 -= ck[2] * ajk;
+        v3 -= ck[3] * ajk;
+      }
+      A[i + n * j] = v0 / d;
+      A[i + 1 + n * j] = v1 / d;
+      A[i + 2 + n * j] = v2 / d;
+      A[i + 3 + n * j] = v3 / d;
+    }
+    for (; i + 1 < n; i += 2) {
       double v0 = A[i + n * j], v1 = A[i + 1 + n * j];
       for (int k = 0; k < j; k++) {
         double ajk = A[j + n * k];
@@ -94,12 +110,14 @@ static int cholesky(double *A, int n) {
   return 0;
 }
 
-/* b = (L L^T)^-1 b with L from cholesky */
-static void cholesky_solve(const double *L, int n, double *b) {
-  for (int i = 0; i < n; i++) {
-    double v = b[i];
-    for (int k = 0; k < i; k++) v -= L[i + n * k] * b[k];
-    b[i] = v / L[i + n * i];
+/* b = (L L^T)^-1 b with L from cholesky: forward by columns (each b_i subtracts L_ik b_k in k
+ * order, then divides), back by rows (b_i subtracts L_ki b_k for k = i + 1, ..., n - 1) */
+static void cholesky_solve(const double *restrict L, int n, double *restrict b) {
+  for (int k = 0; k < n; k++) {
+    const double *ck = L + n * k;
+    double bk = b[k] / ck[k];
+    b[k] = bk;
+    for (int i = k + 1; i < n; i++) b[i] -= ck[i] * bk;
   }
   for (int i = n - 1; i >= 0; i--) {
     double v = b[i];
@@ -144,39 +162,46 @@ static void need_cols(SctlWork *w, const Robot *r, const SpatialData *d) {
   w->cols_ok = 1;
 }
 
-/* N = W_r W_r^T (its lower triangle, column-major, and scratch above it in the diagonal blocks)
- * from the columns Wt: entry (a, b) sums x_i y_i in cable order over the range of cables that
- * reaches the bodies of both rows (outside it one entry is zero, and adding a zero product
- * changes no sum), a body block's per sums (6 in 3-D, 3 in 2-D: a constant below, so they
- * unroll) for two rows a at a time */
+/* rows a (and a + 1 if two) of N's block column jb, b = b0 .. per - 1 of it: entry (a, b)
+ * sums x_a y_b in cable order over the cables [lo, hi) (per, two and b0 constants where it is
+ * called, so the loops unroll) */
+static inline void gram_rows(const double *Wt, int n, int lo, int hi, int a, int jb, const int two, const int b0,
+                             const int per, double *N) {
+  double v0[6] = {0, 0, 0, 0, 0, 0}, v1[6] = {0, 0, 0, 0, 0, 0};
+  for (int i = lo; i < hi; i++) {
+    const double *x = Wt + n * i, *y = x + per * jb;
+    double x0 = x[a], x1 = two ? x[a + 1] : 0.0;
+    for (int b = b0; b < per; b++) {
+      v0[b] += x0 * y[b];
+      if (two) v1[b] += x1 * y[b];
+    }
+  }
+  for (int b = b0; b < per; b++) {
+    N[per * jb + b + n * a] = v0[b];
+    if (two) N[per * jb + b + n * (a + 1)] = v1[b];
+  }
+}
+
+/* N = W_r W_r^T (its lower triangle, column-major; in a diagonal block an odd row's entry above
+ * the diagonal as scratch) from the columns Wt: entry (a, b) sums x_i y_i in cable order over
+ * the range of cables that reaches the bodies of both rows (outside it one entry is zero, and
+ * adding a zero product changes no sum), a body block's per rows (6 in 3-D, 3 in 2-D: a
+ * constant below, so the loops unroll) two at a time, in a diagonal block from the diagonal on */
 static inline void gram_blocks(const SctlWork *w, const double *Wt, double *N, const int per) {
   int n = w->n_rows;
   for (int ja = 0; ja < w->nb; ja++)
     for (int jb = ja; jb < w->nb; jb++) {
-      int lo = w->pair_lo[ja][jb], hi = w->pair_hi[ja][jb], a = per * ja, end = per * (ja + 1);
-      for (; a + 1 < end; a += 2) {
-        double v0[6] = {0, 0, 0, 0, 0, 0}, v1[6] = {0, 0, 0, 0, 0, 0};
-        for (int i = lo; i < hi; i++) {
-          const double *x = Wt + n * i, *y = x + per * jb;
-          double x0 = x[a], x1 = x[a + 1];
-          for (int b = 0; b < per; b++) {
-            v0[b] += x0 * y[b];
-            v1[b] += x1 * y[b];
-          }
-        }
-        for (int b = 0; b < per; b++) {
-          N[per * jb + b + n * a] = v0[b];
-          N[per * jb + b + n * (a + 1)] = v1[b];
-        }
-      }
-      if (a < end) {
-        double v[6] = {0, 0, 0, 0, 0, 0};
-        for (int i = lo; i < hi; i++) {
-          const double *x = Wt + n * i, *y = x + per * jb;
-          double xa = x[a];
-          for (int b = 0; b < per; b++) v[b] += xa * y[b];
-        }
-        for (int b = 0; b < per; b++) N[per * jb + b + n * a] = v[b];
+      int lo = w->pair_lo[ja][jb], hi = w->pair_hi[ja][jb], a = per * ja;
+      if (ja != jb) {
+        for (int m = 0; m + 1 < per; m += 2) gram_rows(Wt, n, lo, hi, a + m, jb, 1, 0, per, N);
+        if (per == 3) gram_rows(Wt, n, lo, hi, a + 2, jb, 0, 0, 3, N);
+      } else if (per == 6) {   /* the pairs of rows from their diagonal on */
+        gram_rows(Wt, n, lo, hi, a, jb, 1, 0, 6, N);
+        gram_rows(Wt, n, lo, hi, a + 2, jb, 1, 2, 6, N);
+        gram_rows(Wt, n, lo, hi, a + 4, jb, 1, 4, 6, N);
+      } else {
+        gram_rows(Wt, n, lo, hi, a, jb, 1, 0, 3, N);
+        gram_rows(Wt, n, lo, hi, a + 2, jb, 0, 2, 3, N);
       }
     }
 }
@@ -186,10 +211,26 @@ static void gram(const SctlWork *w, const double *Wt, double *N) {
   else gram_blocks(w, Wt, N, 3);
 }
 
+/* tau = Wt^T y: tau_i sums over the rows of cable i's anchor and body only (per rows a body, a
+ * constant where it is called), in row order */
+static inline void tensions(const SctlWork *w, const double *Wt, int nc, double *tau, const int per) {
+  int n = w->n_rows;
+  for (int i = 0; i < nc; i++) {
+    const double *x = Wt + n * i + per * w->blk[i][0], *y = w->y + per * w->blk[i][0];
+    double v = 0;
+    for (int a = 0; a < per; a++) v += x[a] * y[a];
+    if (w->blk[i][1] != w->blk[i][0]) {
+      x = Wt + n * i + per * w->blk[i][1];
+      y = w->y + per * w->blk[i][1];
+      for (int a = 0; a < per; a++) v += x[a] * y[a];
+    }
+    tau[i] = v;
+  }
+}
+
 /* tau = -W_r^T (W_r W_r^T)^-1 wrench_r: the least-norm tensions whose wrench -W tau is the one
  * asked (the paper's pseudo-inverse scheme, Fig. 15, with W for J_t^T), from W_r's columns Wt;
- * the factor of W_r W_r^T is kept for the next wrench at the same pose. tau_i sums over the rows
- * of cable i's anchor and body only, in row order. */
+ * the factor of W_r W_r^T is kept for the next wrench at the same pose. */
 static int min_norm_on(SctlWork *w, const double *Wt, double *N, int *factored, int nc, const double *wrench,
                        double *tau) {
   int n = w->n_rows, per = n / w->nb;
@@ -200,15 +241,8 @@ static int min_norm_on(SctlWork *w, const double *Wt, double *N, int *factored, 
   }
   for (int a = 0; a < n; a++) w->y[a] = -wrench[w->rows[a]];
   cholesky_solve(N, n, w->y);
-  for (int i = 0; i < nc; i++) {
-    const double *x = Wt + n * i;
-    int j1 = w->blk[i][0], j2 = w->blk[i][1];
-    double v = 0;
-    for (int a = per * j1; a < per * (j1 + 1); a++) v += x[a] * w->y[a];
-    if (j2 != j1)
-      for (int a = per * j2; a < per * (j2 + 1); a++) v += x[a] * w->y[a];
-    tau[i] = v;
-  }
+  if (per == 6) tensions(w, Wt, nc, tau, 6);
+  else tensions(w, Wt, nc, tau, 3);
   return 0;
 }
 

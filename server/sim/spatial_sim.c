@@ -85,8 +85,16 @@ void  ssim_rest_state(const SpatialSim *s, const double p[3], const double q[4],
   }
 }
 
-/* kinematics, velocities and the controller at (t, y): 0 ok, 1 not finite or a zero-length
- * cable (recoverable), 1 if the resolver failed, -1 outside the workspace (ws_msg) */
+/* whether the controller or the plant reads the cables' velocities (d's vA, vB, Ld, Om): ctc's
+ * mass matrix and bias, the winches' rates, catenaries and lumped lines; else only the body
+ * rows of the residual do, and a frame's look at the controller needs none */
+static int velocity_in_control(const SpatialSim *s) {
+  return s->def.ctrl.law == SPATIAL_LAW_CTC || s->nw || s->cat.n_cat || s->lump.n;
+}
+
+/* kinematics, velocities (when velocity_in_control; else ssim_velocity before the residual) and
+ * the controller at (t, y): 0 ok, 1 not finite or a zero-length cable (recoverable), 1 if the
+ * resolver failed, -1 outside the workspace (ws_msg) */
 int ssim_control_at(SpatialSim *s, double t, const double *y) {
   SpatialData *d = &s->d;
   const Robot *r = &s->def.robot;
@@ -111,7 +119,7 @@ int ssim_control_at(SpatialSim *s, double t, const double *y) {
     memcpy(s->y_kin, y, sizeof(double) * (size_t)s->ny);
     s->kin_ok = 1;
   }
-  spatial_velocity(r, d);
+  if (velocity_in_control(s)) spatial_velocity(r, d);
   if (!(t == s->des_t && t == s->dist_t)) {   /* the desired motion of the last call at this t stands */
     ssim_desired(&s->def, t, g);
     s->des_t = t;
@@ -171,10 +179,16 @@ static int body_rows(SpatialSim *s, double t, double *f) {
   return 0;
 }
 
+/* the cables' velocities after ssim_control_at, where it left them out */
+static void need_velocity(SpatialSim *s) {
+  if (!velocity_in_control(s)) spatial_velocity(&s->def.robot, &s->d);
+}
+
 int ssim_eval(SpatialSim *s, double t, const double *y, const double *ydot, double *res) {
   double f[ROBOT_MAX_DOF];
   int rc = ssim_control_at(s, t, y);
   if (rc) return rc;
+  need_velocity(s);
   for (int j = 0; j < s->nb; j++) {
     const double *yj = y + s->nyb * j, *dj = ydot + s->nyb * j;
     double *rj = res + s->nyb * j;
@@ -225,6 +239,7 @@ static int consistent_yp(SpatialSim *s, double t, const double *y, double *ydot)
   const Robot *r = s->lump.n ? &s->lump.plant : s->cat.n_cat ? &s->cat.plant : &s->def.robot;
   const double *tau = s->tau_app;
   if (ssim_control_at(s, t, y)) return -1;
+  need_velocity(s);
   if (s->cat.n_cat || s->lump.n) {
     spatial_cat_rigid_tau(r, s->tau_app, s->cat.tau);
     for (int i = 0; i < r->n_cables; i++)
