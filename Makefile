@@ -86,7 +86,7 @@ $(BUILD)/%.o: %.c
 # still applies to every file.
 HOT_SRC := server/model/spatial_kin.c server/model/spatial_dyn.c server/sim/spatial_ctrl.c server/sim/spatial_sim.c \
   server/sim/spatial_sim_frame.c server/sim/spatial_lu.c server/sim/nvec_fast.c server/sim/spatial_move.c
-$(HOT_SRC:%.c=$(BUILD)/%.o): OPT += -O3 -fno-math-errno
+$(HOT_SRC:%.c=$(BUILD)/%.o): OPT += -O3 -fno-math-errno -funroll-loops
 
 $(BUILD)/server/mpi/%.o: server/mpi/%.c
 	@mkdir -p $(dir $@)

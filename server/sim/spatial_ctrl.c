@@ -65,19 +65,15 @@ void sctl_free(SctlWork *w) {
 
 /* A = L L^T in place for symmetric positive definite A (n x n, column-major, lower triangle
  * read and overwritten by L); -1 if A is not positive definite. Written out rather than
- * LAPACK's dpotrf: for n <= 48 the call overhead costs more than the arithmetic. Entry (i, j)
- * subtracts L_ik L_jk in k order; four rows i at a time (four chains of adds side by side),
- * then two, then one. */
+ * LAPACK's dpotrf: for n <= 48 the call overhead costs more than the arithmetic. Column j: each
+ * entry i >= j subtracts L_ik L_jk in k order, four rows at a time (four chains of adds side by
+ * side), then two, then one; then the root of the diagonal and the divisions by it. */
 static int cholesky(double *A, int n) {
   for (int j = 0; j < n; j++) {
-    double d = A[j + n * j];
-    for (int k = 0; k < j; k++) d -= A[j + n * k] * A[j + n * k];
-    if (!(d > 0)) return -1;
-    d = sqrt(d);
-    A[j + n * j] = d;
-    int i = j + 1;
+    double *restrict cj = A + n * j;
+    int i = j;
     for (; i + 3 < n; i += 4) {
-      double v0 = A[i + n * j], v1 = A[i + 1 + n * j], v2 = A[i + 2 + n * j], v3 = A[i + 3 + n * j];
+      double v0 = cj[i], v1 = cj[i + 1], v2 = cj[i + 2], v3 = cj[i + 3];
       for (int k = 0; k < j; k++) {
         const double *ck = A + n * k + i;
         double ajk = A[j + n * k];
@@ -86,26 +82,31 @@ static int cholesky(double *A, int n) {
         v2 -= ck[2] * ajk;
         v3 -= ck[3] * ajk;
       }
-      A[i + n * j] = v0 / d;
-      A[i + 1 + n * j] = v1 / d;
-      A[i + 2 + n * j] = v2 / d;
-      A[i + 3 + n * j] = v3 / d;
+      cj[i] = v0;
+      cj[i + 1] = v1;
+      cj[i + 2] = v2;
+      cj[i + 3] = v3;
     }
     for (; i + 1 < n; i += 2) {
-      double v0 = A[i + n * j], v1 = A[i + 1 + n * j];
+      double v0 = cj[i], v1 = cj[i + 1];
       for (int k = 0; k < j; k++) {
         double ajk = A[j + n * k];
         v0 -= A[i + n * k] * ajk;
         v1 -= A[i + 1 + n * k] * ajk;
       }
-      A[i + n * j] = v0 / d;
-      A[i + 1 + n * j] = v1 / d;
+      cj[i] = v0;
+      cj[i + 1] = v1;
     }
     for (; i < n; i++) {
-      double v = A[i + n * j];
+      double v = cj[i];
       for (int k = 0; k < j; k++) v -= A[i + n * k] * A[j + n * k];
-      A[i + n * j] = v / d;
+      cj[i] = v;
     }
+    double d = cj[j];
+    if (!(d > 0)) return -1;
+    d = sqrt(d);
+    cj[j] = d;
+    for (i = j + 1; i < n; i++) cj[i] /= d;
   }
   return 0;
 }

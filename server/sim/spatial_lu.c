@@ -53,7 +53,7 @@ static sunindextype lu_factor(realtype **a, sunindextype n, sunindextype *p) {
     realtype mult = 1.0 / col_k[k];
     for (sunindextype i = k + 1; i < n; i++) col_k[i] *= mult;
     for (sunindextype j = k + 1; j < n; j++) {
-      realtype *col_j = a[j], a_kj = col_j[k];
+      realtype *restrict col_j = a[j], a_kj = col_j[k];
       if (a_kj != 0)
         for (sunindextype i = k + 1; i < n; i++) col_j[i] -= a_kj * col_k[i];
     }
@@ -61,8 +61,9 @@ static sunindextype lu_factor(realtype **a, sunindextype n, sunindextype *p) {
   return 0;
 }
 
-/* b = A^-1 b with the factors of lu_factor */
-static void lu_solve(realtype **a, sunindextype n, const sunindextype *p, realtype *b) {
+/* b = A^-1 b with the factors of lu_factor (b apart from A: b_k stays while column k updates
+ * the others, so it is read once) */
+static void lu_solve(realtype **a, sunindextype n, const sunindextype *p, realtype *restrict b) {
   for (sunindextype k = 0; k < n; k++) {
     sunindextype pk = p[k];
     if (pk != k) {
@@ -72,13 +73,15 @@ static void lu_solve(realtype **a, sunindextype n, const sunindextype *p, realty
     }
   }
   for (sunindextype k = 0; k < n - 1; k++) {
-    const realtype *col_k = a[k];
-    for (sunindextype i = k + 1; i < n; i++) b[i] -= col_k[i] * b[k];
+    const realtype *restrict col_k = a[k];
+    realtype bk = b[k];
+    for (sunindextype i = k + 1; i < n; i++) b[i] -= col_k[i] * bk;
   }
   for (sunindextype k = n - 1; k > 0; k--) {
-    const realtype *col_k = a[k];
-    b[k] /= col_k[k];
-    for (sunindextype i = 0; i < k; i++) b[i] -= col_k[i] * b[k];
+    const realtype *restrict col_k = a[k];
+    realtype bk = b[k] / col_k[k];
+    b[k] = bk;
+    for (sunindextype i = 0; i < k; i++) b[i] -= col_k[i] * bk;
   }
   b[0] /= a[0][0];
 }
