@@ -121,23 +121,28 @@ void spatial_kinematics(const Robot *r, SpatialData *d) {
     kinematics_2d(r, d);
     return;
   }
-  for (int i = 0; i < r->n_cables; i++) {
+  for (int i = 0; i < r->n_cables; i++) {   /* in locals, stored once (no store read back) */
     const RobotCable *c = &r->cable[i];
+    double rA[3] = {0, 0, 0}, A[3], rB[3], B[3], u[3], S[3];
     if (c->anchor == ROBOT_GROUND) {
-      memset(d->rA[i], 0, sizeof d->rA[i]);
-      memcpy(d->A[i], c->A0, sizeof d->A[i]);
+      for (int k = 0; k < 3; k++) A[k] = c->A0[k];
     } else {
-      mat_vec3(d->R[c->anchor], c->A0, d->rA[i]);
-      for (int k = 0; k < 3; k++) d->A[i][k] = d->p[c->anchor][k] + d->rA[i][k];
+      mat_vec3(d->R[c->anchor], c->A0, rA);
+      for (int k = 0; k < 3; k++) A[k] = d->p[c->anchor][k] + rA[k];
     }
-    mat_vec3(d->R[c->body], c->B0, d->rB[i]);
-    double u[3];
+    mat_vec3(d->R[c->body], c->B0, rB);
     for (int k = 0; k < 3; k++) {
-      d->B[i][k] = d->p[c->body][k] + d->rB[i][k];
-      u[k] = d->B[i][k] - d->A[i][k];
+      B[k] = d->p[c->body][k] + rB[k];
+      u[k] = B[k] - A[k];
     }
-    d->L[i] = sqrt(dot3(u, u));
-    for (int k = 0; k < 3; k++) d->S[i][k] = u[k] / d->L[i];
+    double L = sqrt(dot3(u, u));
+    for (int k = 0; k < 3; k++) S[k] = u[k] / L;
+    memcpy(d->rA[i], rA, sizeof rA);
+    memcpy(d->A[i], A, sizeof A);
+    memcpy(d->rB[i], rB, sizeof rB);
+    memcpy(d->B[i], B, sizeof B);
+    memcpy(d->S[i], S, sizeof S);
+    d->L[i] = L;
   }
 }
 
