@@ -111,14 +111,13 @@ static int cholesky(double *A, int n) {
   return 0;
 }
 
-/* b = (L L^T)^-1 b with L from cholesky: forward by columns (each b_i subtracts L_ik b_k in k
- * order, then divides), back by rows (b_i subtracts L_ki b_k for k = i + 1, ..., n - 1) */
+/* b = (L L^T)^-1 b with L from cholesky, by rows: forward b_i subtracts L_ik b_k for k < i, back
+ * b_i subtracts L_ki b_k for k = i + 1, ..., n - 1, each in k order, then divides */
 static void cholesky_solve(const double *restrict L, int n, double *restrict b) {
-  for (int k = 0; k < n; k++) {
-    const double *ck = L + n * k;
-    double bk = b[k] / ck[k];
-    b[k] = bk;
-    for (int i = k + 1; i < n; i++) b[i] -= ck[i] * bk;
+  for (int i = 0; i < n; i++) {
+    double v = b[i];
+    for (int k = 0; k < i; k++) v -= L[i + n * k] * b[k];
+    b[i] = v / L[i + n * i];
   }
   for (int i = n - 1; i >= 0; i--) {
     double v = b[i];
