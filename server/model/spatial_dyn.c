@@ -31,9 +31,12 @@ static void body_rows(const Robot *r, const SpatialData *d, int use_acc, int use
   for (int j = 0; j < r->n_bodies; j++) {
     double *f = res + 6 * j, *mo = f + 3, Iw_w[3], gyro[3], Ia[3] = {0, 0, 0};
     double m = r->body[j].mass;
-    mat_vec3(d->Iw[j], d->w[j], Iw_w);
-    cross3(d->w[j], Iw_w, gyro);
-    if (!use_rates) gyro[0] = gyro[1] = gyro[2] = 0.0;
+    if (use_rates) {
+      mat_vec3(d->Iw[j], d->w[j], Iw_w);
+      cross3(d->w[j], Iw_w, gyro);
+    } else {
+      gyro[0] = gyro[1] = gyro[2] = 0.0;
+    }
     if (use_acc) mat_vec3(d->Iw[j], d->alpha[j], Ia);
     for (int k = 0; k < 3; k++) {
       f[k] = (use_acc ? m * d->a[j][k] : 0.0) - m * r->gravity[k] - (F_ext ? F_ext[6 * j + k] : 0.0);

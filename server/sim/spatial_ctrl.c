@@ -42,16 +42,17 @@ int sctl_init(SctlWork *w, const Robot *r) {
   return w->stages || r->n_bodies < 2 ? 0 : -1;
 }
 
+/* tau_last is read only while have_last: a look saves and restores it only then */
 void sctl_look_begin(SctlWork *w, SctlLook *k) {
   k->have_last = w->have_last;
-  memcpy(k->tau_last, w->tau_last, sizeof k->tau_last);
+  if (k->have_last) memcpy(k->tau_last, w->tau_last, sizeof k->tau_last);
   if (w->lp) tlp_save_basis(w->lp);
   if (w->stages) tlp_stages_save_basis(w->stages);
 }
 
 void sctl_look_end(SctlWork *w, const SctlLook *k) {
   w->have_last = k->have_last;
-  memcpy(w->tau_last, k->tau_last, sizeof k->tau_last);
+  if (k->have_last) memcpy(w->tau_last, k->tau_last, sizeof k->tau_last);
   if (w->lp) tlp_restore_basis(w->lp);
   if (w->stages) tlp_stages_restore_basis(w->stages);
 }
