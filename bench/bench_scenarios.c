@@ -1,12 +1,11 @@
 /* make bench: every shipped scenario (each .json of scenarios/ and scenarios/control/) in closed loop
  * over its whole duration, sampled at its output rate and read frame by frame the way `mmsim run`
- * runs it (a spatial scenario on the generic model, ssim_*; a planar one on the planar stack,
- * sim_*), plus the LAR with the tension LP (issue 20 counts it). ROUNDS interleaved rounds (the
+ * runs it, on the one model (ssim_*; a short-form scenario, `params`, translated first by
+ * ssim_def_from_planar as `mmsim run` does), plus the LAR with the tension LP (issue 20 counts it). ROUNDS interleaved rounds (the
  * other agents' load falls on all alike), best CPU time of the process per case, so times real
  * time by CPU; IDA steps. Target (issue 20): every example >= 500x real time. The catenary and
  * lumped-tether runs are listed but belong to their own issues (21, 22). Not a test: it prints. */
 #include "codec/codec.h"
-#include "sim/sim.h"
 #include "sim/spatial_sim.h"
 
 #include <glob.h>
@@ -22,9 +21,8 @@
 
 typedef struct Case {
   char file[256], label[320];
-  int spatial, tethers;          /* tethers: catenary or lumped cables (not this bench's target) */
+  int short_form, tethers;       /* tethers: catenary or lumped cables (not this bench's target) */
   SpatialDef sdef;
-  SimDef pdef;
   double duration, best_cpu;
   double read;                   /* a sum of what the frames showed (so that they are read) */
   long steps;
@@ -34,36 +32,20 @@ typedef struct Case {
 static int run_case(Case *c) {
   char err[1024];
   double acc = 0;
-  if (c->spatial) {
-    SpatialSim *s = ssim_create(&c->sdef, err, sizeof err);
-    if (!s) return fprintf(stderr, "bench_scenarios: %s: %s\n", c->file, err), -1;
-    long n = (long)(c->sdef.duration * c->sdef.output_rate + 1e-9);
-    for (long k = 1; k <= n; k++) {
-      if (ssim_advance(s, (double)k / c->sdef.output_rate) != 0) {
-        fprintf(stderr, "bench_scenarios: %s: %s\n", c->file, ssim_error(s));
-        ssim_destroy(s);
-        return -1;
-      }
-      const SpatialFrame *f = ssim_frame(s);
-      acc += f->tau[0] + f->err_pos[0][0];
+  SpatialSim *s = ssim_create(&c->sdef, err, sizeof err);
+  if (!s) return fprintf(stderr, "bench_scenarios: %s: %s\n", c->file, err), -1;
+  long n = (long)(c->sdef.duration * c->sdef.output_rate + 1e-9);
+  for (long k = 1; k <= n; k++) {
+    if (ssim_advance(s, (double)k / c->sdef.output_rate) != 0) {
+      fprintf(stderr, "bench_scenarios: %s: %s\n", c->file, ssim_error(s));
+      ssim_destroy(s);
+      return -1;
     }
-    c->steps = ssim_frame(s)->stats.steps;
-    ssim_destroy(s);
-  } else {
-    Sim *s = sim_create(&c->pdef, err, sizeof err);
-    if (!s) return fprintf(stderr, "bench_scenarios: %s: %s\n", c->file, err), -1;
-    long n = (long)(c->pdef.duration * c->pdef.output_rate + 1e-9);
-    for (long k = 1; k <= n; k++) {
-      if (sim_advance(s, (double)k / c->pdef.output_rate) != 0) {
-        fprintf(stderr, "bench_scenarios: %s: %s\n", c->file, sim_error(s));
-        sim_destroy(s);
-        return -1;
-      }
-      acc += sim_frame(s)->tau[0] + sim_frame(s)->err[0];
-    }
-    c->steps = sim_frame(s)->stats.steps;
-    sim_destroy(s);
+    const SpatialFrame *f = ssim_frame(s);
+    acc += f->tau[0] + f->err_pos[0][0];
   }
+  c->steps = ssim_frame(s)->stats.steps;
+  ssim_destroy(s);
   c->read = acc;
   return 0;
 }
@@ -72,18 +54,20 @@ static int load_case(Case *c, const char *file, int resolver) {
   char err[2048];
   snprintf(c->file, sizeof c->file, "%s", file);
   snprintf(c->label, sizeof c->label, "%s%s", file, resolver >= 0 ? " (resolver feasible: the LP)" : "");
-  c->spatial = codec_scenario_is_spatial(file);
+  c->short_form = !codec_scenario_is_spatial(file);
   c->best_cpu = 1e300;
-  if (c->spatial) {
-    if (codec_load_spatial_scenario_file(file, &c->sdef, err, sizeof err))
-      return fprintf(stderr, "bench_scenarios: %s\n", err), -1;
-    if (resolver >= 0) c->sdef.resolver = (SimResolver)resolver;
-    for (int i = 0; i < c->sdef.robot.n_cables; i++) c->tethers |= c->sdef.robot.cable[i].model != ROBOT_CABLE_RIGID;
-    c->duration = c->sdef.duration;
-  } else {
-    if (codec_load_scenario_file(file, &c->pdef, err, sizeof err)) return fprintf(stderr, "bench_scenarios: %s\n", err), -1;
-    c->duration = c->pdef.duration;
+  if (c->short_form) {   /* the short form: read, then translated as `mmsim run` does */
+    static SimDef pdef;
+    if (codec_load_scenario_file(file, &pdef, err, sizeof err)) return fprintf(stderr, "bench_scenarios: %s\n", err), -1;
+    int rc = ssim_def_from_planar(&pdef, &c->sdef, err, sizeof err);
+    codec_scenario_free(&pdef);
+    if (rc) return fprintf(stderr, "bench_scenarios: %s: %s\n", file, err), -1;
+  } else if (codec_load_spatial_scenario_file(file, &c->sdef, err, sizeof err)) {
+    return fprintf(stderr, "bench_scenarios: %s\n", err), -1;
   }
+  if (resolver >= 0) c->sdef.resolver = (SimResolver)resolver;
+  for (int i = 0; i < c->sdef.robot.n_cables; i++) c->tethers |= c->sdef.robot.cable[i].model != ROBOT_CABLE_RIGID;
+  c->duration = c->sdef.duration;
   return 0;
 }
 
@@ -121,17 +105,14 @@ int main(void) {
   }
   printf("bench_scenarios: every shipped scenario, sampled and read at its output rate, best CPU of %d rounds "
          "(load average %.2f %.2f %.2f); target >= %.0fx real time\n", rounds, la[0], la[1], la[2], TARGET_RT);
-  printf("  %-62s %-8s %7s %6s %10s %9s\n", "scenario", "stack", "sim s", "steps", "CPU ms", "x real");
+  printf("  %-62s %-8s %7s %6s %10s %9s\n", "scenario", "form", "sim s", "steps", "CPU ms", "x real");
   for (int i = 0; i < nc; i++) {
     const Case *c = &cases[i];
     double rt = c->duration / c->best_cpu;
-    printf("  %-62s %-8s %7.1f %6ld %10.2f %8.0fx%s\n", c->label, c->spatial ? "generic" : "planar", c->duration,
+    printf("  %-62s %-8s %7.1f %6ld %10.2f %8.0fx%s\n", c->label, c->short_form ? "short" : "bodies", c->duration,
            c->steps, c->best_cpu * 1e3, rt,
            c->tethers ? "  (tethers: issues 21/22, not this target)" : rt >= TARGET_RT ? "" : "  BELOW the target");
   }
-  for (int i = 0; i < nc; i++) {
-    if (cases[i].spatial) codec_spatial_scenario_free(&cases[i].sdef);
-    else codec_scenario_free(&cases[i].pdef);
-  }
+  for (int i = 0; i < nc; i++) codec_spatial_scenario_free(&cases[i].sdef);
   return 0;   /* figures, not a test */
 }
