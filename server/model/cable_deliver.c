@@ -6,21 +6,29 @@
 #include <math.h>
 #include <string.h>
 
-void cdeliver_catenary_dtau(const CatenarySol *c, const double ex[3], const double ez[3], double dFA[3],
-                            double dFB[3]) {
+/* d(H, V_A, L0)/dtau of a taut catenary at its chord: the third column of
+ * [flex c; (H, V_A)/T_A 0]^-1 (Irvine 1981, Eqs. 2.23-2.24 differentiated); 0 for a slack one */
+static int tension_rates(const CatenarySol *c, double *dH, double *dV, double *dL) {
   double TB = sqrt(c->H * c->H + c->V_B * c->V_B), T = c->T_A;
-  if (c->slack || !(T > 0.0) || !(TB > 0.0)) {
-    for (int k = 0; k < 3; k++) dFA[k] = dFB[k] = 0.0;
-    return;
-  }
+  if (c->slack || !(T > 0.0) || !(TB > 0.0)) return -1;
   const double *F = c->flex;
   double k = 1.0 / TB + 1.0 / c->EA;
   double M[9] = {F[0], F[1], c->H * k, F[2], F[3], c->V_B * k, c->H / T, c->V_A / T, 0.0};
   double det = M[0] * (M[4] * M[8] - M[5] * M[7]) - M[1] * (M[3] * M[8] - M[5] * M[6]) +
                M[2] * (M[3] * M[7] - M[4] * M[6]);
-  /* the third column of M^-1 */
-  double dH = (M[1] * M[5] - M[2] * M[4]) / det, dV = (M[2] * M[3] - M[0] * M[5]) / det;
-  double dL = (M[0] * M[4] - M[1] * M[3]) / det;
+  *dH = (M[1] * M[5] - M[2] * M[4]) / det;
+  *dV = (M[2] * M[3] - M[0] * M[5]) / det;
+  *dL = (M[0] * M[4] - M[1] * M[3]) / det;
+  return 0;
+}
+
+void cdeliver_catenary_dtau(const CatenarySol *c, const double ex[3], const double ez[3], double dFA[3],
+                            double dFB[3]) {
+  double dH, dV, dL;
+  if (tension_rates(c, &dH, &dV, &dL)) {
+    for (int k = 0; k < 3; k++) dFA[k] = dFB[k] = 0.0;
+    return;
+  }
   for (int a = 0; a < 3; a++) {
     dFA[a] = dH * ex[a] + dV * ez[a];
     dFB[a] = -(dH * ex[a] + (dV + c->w * dL) * ez[a]);
@@ -39,16 +47,35 @@ static void add_wrench(double *v, int stride, int j, const double r[3], const do
 int cdeliver_wrench(const Robot *r, const SpatialData *d, const double *W, const double *tau, const CatenarySol *warm,
                     CatenarySol *sol, double *wrench, double *D, int *bad) {
   int n = spatial_ndof(r), nc = r->n_cables;
-  if (spatial_cat_solve(r, d, tau, warm, sol, bad, NULL)) return -1;
-  for (int a = 0; a < n; a++) {
-    double v = 0.0;
-    for (int i = 0; i < nc; i++)
-      if (r->cable[i].model != ROBOT_CABLE_CATENARY) v -= W[a * nc + i] * tau[i];
-    wrench[a] = v;
+  /* a warm start at the same chord moves along the tension rates to tau first (a Newton
+   * iterate's solutions: the step in tau is the Newton's, so the guess is second-order close) */
+  CatenarySol guess[ROBOT_MAX_CABLES];
+  if (warm) {
+    for (int i = 0; i < nc; i++) {
+      guess[i] = warm[i];
+      double dH, dV, dL, t = tau[i] < 0.0 ? 0.0 : tau[i];
+      if (r->cable[i].model != ROBOT_CABLE_CATENARY || tension_rates(&warm[i], &dH, &dV, &dL)) continue;
+      double dt = t - warm[i].T_A, H = warm[i].H + dH * dt, L0 = warm[i].L0 + dL * dt;
+      if (H > 0.0 && L0 > 0.0) {
+        guess[i].H = H;
+        guess[i].V_A = warm[i].V_A + dV * dt;
+        guess[i].L0 = L0;
+      }
+    }
+    warm = guess;
   }
+  if (spatial_cat_solve(r, d, tau, warm, sol, bad, NULL)) return -1;
+  /* the rigid cables' -W tau, by columns (each row summed in cable order); D = -W, then the
+   * catenaries' columns from zero */
+  for (int a = 0; a < n; a++) wrench[a] = 0.0;
   if (D)
-    for (int a = 0; a < n; a++)
-      for (int i = 0; i < nc; i++) D[a * nc + i] = r->cable[i].model == ROBOT_CABLE_CATENARY ? 0.0 : -W[a * nc + i];
+    for (int k = 0; k < n * nc; k++) D[k] = -W[k];
+  for (int i = 0; i < nc; i++) {
+    if (r->cable[i].model != ROBOT_CABLE_CATENARY)
+      for (int a = 0; a < n; a++) wrench[a] -= W[a * nc + i] * tau[i];
+    else if (D)
+      for (int a = 0; a < n; a++) D[a * nc + i] = 0.0;
+  }
   for (int i = 0; i < nc; i++) {
     const RobotCable *c = &r->cable[i];
     if (c->model != ROBOT_CABLE_CATENARY) continue;

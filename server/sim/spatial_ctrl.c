@@ -43,6 +43,7 @@ int sctl_init(SctlWork *w, const Robot *r) {
 }
 
 void sctl_look_begin(SctlWork *w, SctlLook *k) {
+  w->looking = 1;
   k->have_last = w->have_last;
   memcpy(k->tau_last, w->tau_last, sizeof k->tau_last);
   if (w->lp) tlp_save_basis(w->lp);
@@ -50,6 +51,7 @@ void sctl_look_begin(SctlWork *w, SctlLook *k) {
 }
 
 void sctl_look_end(SctlWork *w, const SctlLook *k) {
+  w->looking = 0;
   w->have_last = k->have_last;
   memcpy(w->tau_last, k->tau_last, sizeof k->tau_last);
   if (w->lp) tlp_restore_basis(w->lp);
@@ -221,6 +223,11 @@ int sctl_min_norm(const Robot *r, const SpatialData *d, const double *wrench, Sc
 
 void sctl_forget(SctlWork *w) { w->have_last = 0; }
 
+void sctl_warm_start(SctlWork *w) {
+  w->warm_on = 1;
+  w->mem_ok = 0;
+}
+
 /* the rotation-vector error of q_d (x) q^-1 (world frame) of body j */
 static void rot_error(const SpatialData *d, const SpatialTarget *des, int j, double er[3]) {
   const double *q = d->q[j];
@@ -320,17 +327,28 @@ static int resolve(SctlWork *w, const Robot *r, const double *Wr, const double *
  * resolver on the linearized map delivered(tau_k) + D (tau - tau_k) = wrench, so the LP keeps its
  * bounds and the pseudo-inverse its least-norm choice. A Newton that does not reach the wrench
  * (slack catenaries, a singular linearized map, the LP out of bounds) keeps its last tensions
- * and sets *infeasible. 0 ok; -1 when a catenary did not solve. */
+ * and sets *infeasible. tau comes in as the start, warm (NULL: cold) its catenaries; an answer
+ * within SCTL_NEWTON_TOL sets w->converged and, in a run outside a look, is where the next call
+ * starts (sctl_warm_start). 0 ok; -1 when a catenary did not solve. */
 static int robot_cables(const Robot *r, const SpatialData *d, SimResolver resolver, const double *wrench, SctlWork *w,
-                        double *tau, unsigned char *infeasible) {
+                        const CatenarySol *warm, double *tau, unsigned char *infeasible) {
   int n = spatial_ndof(r), nc = r->n_cables, bad, cur = 0;
   double scale = 0.0, err = INFINITY;
+  w->converged = 0;
   for (int a = 0; a < w->n_rows; a++) scale = fmax(scale, fabs(wrench[w->rows[a]]));
   for (int k = 0;; k++) {
-    if (cdeliver_wrench(r, d, w->W, tau, k ? w->cat[1 - cur] : NULL, w->cat[cur], w->dw, w->D, &bad)) return -1;
+    if (cdeliver_wrench(r, d, w->W, tau, k ? w->cat[1 - cur] : warm, w->cat[cur], w->dw, w->D, &bad)) return -1;
     err = 0.0;
     for (int a = 0; a < w->n_rows; a++) err = fmax(err, fabs(wrench[w->rows[a]] - w->dw[w->rows[a]]));
-    if (err <= SCTL_NEWTON_TOL * scale) return 0;
+    if (err <= SCTL_NEWTON_TOL * scale) {
+      w->converged = 1;
+      if (w->warm_on && !w->looking) {   /* where the integration's next Newton starts */
+        memcpy(w->tau_mem, tau, sizeof(double) * (size_t)nc);
+        memcpy(w->cat_mem, w->cat[cur], sizeof(CatenarySol) * (size_t)nc);
+        w->mem_ok = 1;
+      }
+      return 0;
+    }
     if (k == SCTL_NEWTON_MAX || *infeasible) break;
     for (int a = 0; a < n; a++) {
       double v = wrench[a] - w->dw[a];
@@ -388,9 +406,18 @@ int sctl_control(const Robot *r, const SpatialData *d, const SpatialGains *gains
   }
   if (resolver == SIM_RESOLVER_FEASIBLE || robot) need_rows(w, r, d);
   if (resolver != SIM_RESOLVER_FEASIBLE) need_cols(w, r, d);
-  failed = resolve(w, r, w->Wr, w->Wt, w->N, &w->factored, resolver, out->wrench, out->tau_cmd, &out->infeasible);
-  if (!failed && robot)
-    failed = robot_cables(r, d, resolver, out->wrench, w, out->tau_cmd, &out->infeasible) != 0;
+  int warm = robot && w->mem_ok;
+  if (warm) {   /* from the integration's last answer; where that does not reach the tolerance, cold */
+    memcpy(out->tau_cmd, w->tau_mem, sizeof(double) * (size_t)nc);
+    warm = robot_cables(r, d, resolver, out->wrench, w, w->cat_mem, out->tau_cmd, &out->infeasible) == 0 &&
+           w->converged;
+    out->infeasible = 0;
+  }
+  if (!warm) {
+    failed = resolve(w, r, w->Wr, w->Wt, w->N, &w->factored, resolver, out->wrench, out->tau_cmd, &out->infeasible);
+    if (!failed && robot)
+      failed = robot_cables(r, d, resolver, out->wrench, w, NULL, out->tau_cmd, &out->infeasible) != 0;
+  }
   if (ctl->law == SPATIAL_LAW_CTC) {
     /* a tension-distribution failure keeps the last feasible tensions (counted by the sim) */
     if (failed || out->infeasible) {

@@ -46,6 +46,12 @@ typedef struct SctlWork {
   double Dt[ROBOT_MAX_CABLES * ROBOT_MAX_DOF];   /* Dr by columns */
   double dw[ROBOT_MAX_DOF], rhs[ROBOT_MAX_DOF];
   int newton_steps;                              /* of the last call (0: rigid) */
+  /* sctl_warm_start: the last converged Newton of the integration (tensions and catenaries),
+   * where the next one starts (mem_ok); a look (sctl_look_begin) reads it but does not write it */
+  int warm_on, looking, mem_ok;
+  int converged;                                 /* the last Newton reached SCTL_NEWTON_TOL */
+  double tau_mem[ROBOT_MAX_CABLES];
+  CatenarySol cat_mem[ROBOT_MAX_CABLES];
   TensionLP *lp;
   TensionStages *stages;                         /* the LP stage by stage, its fallback (NULL: one body) */
 } SctlWork;
@@ -83,6 +89,14 @@ typedef struct SctlLook {
 } SctlLook;
 void sctl_look_begin(SctlWork *w, SctlLook *k);
 void sctl_look_end(SctlWork *w, const SctlLook *k);
+
+/* cable_model robot in a closed loop (the start of a run): from here on each call's Newton starts
+ * from the last call outside a look that converged (its tensions and catenaries; 1-2 Newton steps
+ * instead of 3-4 from the rigid cables' tensions and cold catenaries), as the plant's catenaries
+ * start from their last solve, and falls back to the cold start where that does not converge. A
+ * look (a frame) starts there too but leaves it as it was, so the integration does not depend on
+ * its sampling. Without this call (statics) every call starts cold. */
+void sctl_warm_start(SctlWork *w);
 
 /* Forget the tensions ctc holds on a failure (a restart from t = 0). */
 void sctl_forget(SctlWork *w);

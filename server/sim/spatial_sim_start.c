@@ -84,6 +84,7 @@ static int start_pose(SpatialSim *s, char *err, size_t errlen) {
   s->dist_t = NAN;
   s->cat_fail = 0;
   s->cat.warm = 0;
+  sctl_warm_start(&s->cw);   /* the controller's cable-model Newton: from its own last answer on */
   s->cat.iters_max = 0;
   s->lump.relax_fail = 0;
   s->lump.starting = 1;
