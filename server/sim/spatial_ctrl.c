@@ -225,7 +225,7 @@ void sctl_forget(SctlWork *w) { w->have_last = 0; }
 
 void sctl_warm_start(SctlWork *w) {
   w->warm_on = 1;
-  w->mem_ok = 0;
+  w->mem_ok = w->pred_ok = 0;
 }
 
 /* the rotation-vector error of q_d (x) q^-1 (world frame) of body j */
@@ -346,6 +346,16 @@ static int robot_cables(const Robot *r, const SpatialData *d, SimResolver resolv
         memcpy(w->tau_mem, tau, sizeof(double) * (size_t)nc);
         memcpy(w->cat_mem, w->cat[cur], sizeof(CatenarySol) * (size_t)nc);
         w->mem_ok = 1;
+        for (int a = 0; a < n; a++) {
+          double v = -wrench[a];
+          for (int i = 0; i < nc; i++) v += w->D[a * nc + i] * tau[i];
+          w->c_mem[a] = v;
+        }
+        if (k > 0 && resolver != SIM_RESOLVER_FEASIBLE) {   /* this call's last step's D^+ */
+          memcpy(w->Dt_mem, w->Dt, sizeof(double) * (size_t)(nc * w->n_rows));
+          memcpy(w->Nd_mem, w->Nd, sizeof(double) * (size_t)(w->n_rows * w->n_rows));
+          w->pred_ok = 1;
+        }
       }
       return 0;
     }
@@ -409,6 +419,11 @@ int sctl_control(const Robot *r, const SpatialData *d, const SpatialGains *gains
   int warm = robot && w->mem_ok;
   if (warm) {   /* from the integration's last answer; where that does not reach the tolerance, cold */
     memcpy(out->tau_cmd, w->tau_mem, sizeof(double) * (size_t)nc);
+    if (w->pred_ok && resolver != SIM_RESOLVER_FEASIBLE) {   /* moved by its D^+ to this wrench */
+      int factored = 1;
+      for (int a = 0; a < spatial_ndof(r); a++) w->rhs[a] = out->wrench[a] + w->c_mem[a];
+      min_norm_on(w, w->Dt_mem, w->Nd_mem, &factored, nc, w->rhs, out->tau_cmd);   /* factored: no failure */
+    }
     warm = robot_cables(r, d, resolver, out->wrench, w, w->cat_mem, out->tau_cmd, &out->infeasible) == 0 &&
            w->converged;
     out->infeasible = 0;

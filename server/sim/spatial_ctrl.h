@@ -52,6 +52,11 @@ typedef struct SctlWork {
   int converged;                                 /* the last Newton reached SCTL_NEWTON_TOL */
   double tau_mem[ROBOT_MAX_CABLES];
   CatenarySol cat_mem[ROBOT_MAX_CABLES];
+  /* the pseudo-inverse's first step from there (pred_ok): tau = D^+ (wrench + c_mem), with
+   * c_mem = D tau_mem - wrench_mem at the answer and D^+ of its Newton's last step */
+  int pred_ok;
+  double c_mem[ROBOT_MAX_DOF];
+  double Dt_mem[ROBOT_MAX_CABLES * ROBOT_MAX_DOF], Nd_mem[ROBOT_MAX_DOF * ROBOT_MAX_DOF];
   TensionLP *lp;
   TensionStages *stages;                         /* the LP stage by stage, its fallback (NULL: one body) */
 } SctlWork;
