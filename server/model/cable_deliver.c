@@ -1,8 +1,6 @@
 /* The wrench the cables deliver at rest, each by its own model (cable_deliver.h). */
 #include "model/cable_deliver.h"
 
-#include "model/spatial_cat.h"
-
 #include <math.h>
 #include <string.h>
 
@@ -47,24 +45,7 @@ static void add_wrench(double *v, int stride, int j, const double r[3], const do
 int cdeliver_wrench(const Robot *r, const SpatialData *d, const double *W, const double *tau, const CatenarySol *warm,
                     CatenarySol *sol, double *wrench, double *D, int *bad) {
   int n = spatial_ndof(r), nc = r->n_cables;
-  /* a warm start at the same chord moves along the tension rates to tau first (a Newton
-   * iterate's solutions: the step in tau is the Newton's, so the guess is second-order close) */
-  CatenarySol guess[ROBOT_MAX_CABLES];
-  if (warm) {
-    for (int i = 0; i < nc; i++) {
-      guess[i] = warm[i];
-      double dH, dV, dL, t = tau[i] < 0.0 ? 0.0 : tau[i];
-      if (r->cable[i].model != ROBOT_CABLE_CATENARY || tension_rates(&warm[i], &dH, &dV, &dL)) continue;
-      double dt = t - warm[i].T_A, H = warm[i].H + dH * dt, L0 = warm[i].L0 + dL * dt;
-      if (H > 0.0 && L0 > 0.0) {
-        guess[i].H = H;
-        guess[i].V_A = warm[i].V_A + dV * dt;
-        guess[i].L0 = L0;
-      }
-    }
-    warm = guess;
-  }
-  if (spatial_cat_solve(r, d, tau, warm, sol, bad, NULL)) return -1;
+  double gn = sqrt(r->gravity[0] * r->gravity[0] + r->gravity[1] * r->gravity[1] + r->gravity[2] * r->gravity[2]);
   /* the rigid cables' -W tau, by columns (each row summed in cable order); D = -W, then the
    * catenaries' columns from zero */
   for (int a = 0; a < n; a++) wrench[a] = 0.0;
@@ -79,8 +60,30 @@ int cdeliver_wrench(const Robot *r, const SpatialData *d, const double *W, const
   for (int i = 0; i < nc; i++) {
     const RobotCable *c = &r->cable[i];
     if (c->model != ROBOT_CABLE_CATENARY) continue;
-    double ex[3], ez[3], FA[3], FB[3], G[3], GS = 0.0, wB[3], wA[3];
-    spatial_cat_frame(r, d, i, ex, ez);
+    double ex[3], ez[3], x, z, FA[3], FB[3], G[3], GS = 0.0, wB[3], wA[3];
+    double t = tau[i] < 0.0 ? 0.0 : tau[i];   /* a push is slack (spatial_cat_solve) */
+    catenary_frame(d->A[i], d->B[i], r->gravity, ex, ez, &x, &z);
+    /* a warm start at the same chord moves along its tension rates to tau first (a Newton
+     * iterate's solution: the step in tau is the Newton's, so the guess is second-order close) */
+    CatenarySol guess;
+    const CatenarySol *from = NULL;
+    if (warm) {
+      double dH, dV, dL;
+      guess = warm[i];
+      from = &guess;
+      if (tension_rates(&warm[i], &dH, &dV, &dL) == 0) {
+        double dt = t - warm[i].T_A, H = warm[i].H + dH * dt, L0 = warm[i].L0 + dL * dt;
+        if (H > 0.0 && L0 > 0.0) {
+          guess.H = H;
+          guess.V_A = warm[i].V_A + dV * dt;
+          guess.L0 = L0;
+        }
+      }
+    }
+    if (catenary_solve(x, z, c->rho * gn, c->EA, t, from, &sol[i])) {
+      *bad = i;
+      return -1;
+    }
     catenary_forces(&sol[i], ex, ez, FA, FB);
     /* the rod's weight as the static load splits it (spatial_stiff.c's end forces at tau = 0) */
     for (int k = 0; k < 3; k++) G[k] = -c->rho * d->L[i] * r->gravity[k];
