@@ -5,7 +5,8 @@
  * rigid run without the wind, for the cost of the drag; then the whole 60 s on lar-catenary. The
  * issue's target: the wind scenario on lar-catenary >= 500x real time (the LCM is lost there: the
  * tethers balance at most 15.75 kN sideways against the gust's 29.1 kN, docs/findings.md, and
- * after about 8 s the saturated tethers switch between slack and taut). Figures, not a test. */
+ * after about 8 s the saturated tethers switch between slack and taut), with the run's history
+ * per 5 s (what limits it). Figures, not a test. */
 #include "codec/codec.h"
 #include "sim/spatial_sim.h"
 
@@ -32,6 +33,47 @@ static int bench_one(const char *label, const SpatialDef *def, double duration, 
   return 0;
 }
 
+/* what limits the catenary run: per 5 s of it, IDA's steps, Jacobians, error-test and Newton
+ * failures, and how often a commanded tension crossed into or out of its limits or a catenary
+ * changed between slack and taut (sampled at 1 kHz: a lower bound on the switchings); not timed */
+static int history(const SpatialDef *def) {
+  char err[2048];
+  SpatialSim *s = ssim_create(def, err, sizeof err);
+  if (!s) return fprintf(stderr, "bench_wind: history: %s\n", err), -1;
+  int nc = def->robot.n_cables, side[ROBOT_MAX_CABLES] = {0}, slack[ROBOT_MAX_CABLES] = {0}, bounds = 0, slacks = 0;
+  SimStats last = {0};
+  printf("bench_wind: lar-wind on lar-catenary, per 5 s: IDA steps, Jacobians, error-test / Newton failures; tension "
+         "limit crossings and slack/taut changes at 1 kHz samples; cables at a limit at the end of the 5 s\n");
+  for (long k = 1; k <= (long)(def->duration * 1000 + 1e-9); k++) {
+    if (ssim_advance(s, k / 1000.0)) {
+      fprintf(stderr, "bench_wind: history: %s\n", ssim_error(s));
+      ssim_destroy(s);
+      return -1;
+    }
+    const SpatialFrame *f = ssim_frame(s);
+    int at = 0;
+    for (int i = 0; i < nc; i++) {
+      double t = f->tau_cmd[i];
+      int v = t > def->robot.cable[i].tau_max ? 1 : t < def->robot.cable[i].tau_min ? -1 : 0;
+      bounds += v != side[i];
+      slacks += f->cat[i].slack != slack[i];
+      side[i] = v;
+      slack[i] = f->cat[i].slack;
+      at += v != 0;
+    }
+    if (k % 5000) continue;
+    SimStats st = f->stats;
+    printf("  %4.0f-%-4.0f s: %5ld steps, %5ld Jacobians, %4ld / %3ld failures; %4d crossings, %3d slack/taut; %2d of %d "
+           "at a limit\n", k / 1000.0 - 5, k / 1000.0, st.steps - last.steps, st.jacobian_evals - last.jacobian_evals,
+           st.error_test_fails - last.error_test_fails, st.nonlin_conv_fails - last.nonlin_conv_fails, bounds, slacks, at,
+           nc);
+    last = st;
+    bounds = slacks = 0;
+  }
+  ssim_destroy(s);
+  return 0;
+}
+
 int main(void) {
   static SpatialDef def, other;
   static Robot robots[3];
@@ -54,6 +96,7 @@ int main(void) {
   other = def;
   other.robot = robots[1];
   if (!rc) rc = bench_one("lar-wind on lar-catenary, all of it", &other, def.duration, 1, 500.0);
+  if (!rc) rc = history(&other);
   codec_spatial_scenario_free(&def);
   return rc ? 1 : 0;
 }
