@@ -14,7 +14,8 @@ typedef struct SpatialPlant {
   double tau[ROBOT_MAX_CABLES];       /* the tensions of the rigid cables, 0 on the catenaries (N) */
   CatenarySol sol[ROBOT_MAX_CABLES];  /* of the last solve */
   int warm;                           /* 1: sol starts the next solve of the integration (same call
-                                         sequence -> same numbers; the frames solve cold) */
+                                         sequence -> same numbers; a frame starts there too and
+                                         leaves it) */
   int iters_max;                      /* the largest Newton count of any solve since splant_init */
   int bad;                            /* the cable of the last failure */
   int wind;                           /* 1: the catenaries carry q below instead of their weight */
@@ -42,8 +43,9 @@ int splant_forces(SpatialPlant *p, const Robot *r, const SpatialData *d, const d
 /* L about the last solutions (sol) at d for tau (those of the last splant_forces). */
 void splant_linearize(SpatialPlant *p, const Robot *r, const SpatialData *d, const double *tau);
 
-/* The catenaries at d for tau from a cold start (a function of the state alone), into sol. */
-int splant_solve_cold(SpatialPlant *p, const Robot *r, const SpatialData *d, const double *tau, CatenarySol *sol);
+/* The catenaries at d for tau into sol (a frame's), from the integration's last solve (p->sol,
+ * left as it was: the integration does not depend on its sampling) or cold before the first. */
+int splant_solve_frame(SpatialPlant *p, const Robot *r, const SpatialData *d, const double *tau, CatenarySol *sol);
 
 /* A damped Newton on n unknowns with a forward-difference Jacobian (steps h), LAPACK's dgesv:
  * f(user, x, fx) returns 0 ok, nonzero when x is not admissible. Stops when max |fx| <= ftol.
