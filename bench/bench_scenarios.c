@@ -1,8 +1,8 @@
 /* make bench: every shipped scenario (each .json of scenarios/ and scenarios/control/) in closed loop
  * over its whole duration, sampled at its output rate and read frame by frame the way `mmsim run`
- * runs it (a spatial scenario on the generic model, ssim_*; a planar one on the planar stack,
- * sim_*), plus the LAR with the tension LP (issue 20 counts it). ROUNDS interleaved rounds (the
- * other agents' load falls on all alike), best CPU time of the process per case, so times real
+ * runs it (on the generic model, ssim_*; a short-form one through ssim_def_from_planar), plus
+ * the LAR with the tension LP (issue 20 counts it). ROUNDS interleaved rounds (the other agents'
+ * load falls on all alike), best CPU time of the process per case, so times real
  * time by CPU; IDA steps. Target (issue 20): every example >= 500x real time. The catenary and
  * lumped-tether runs are listed but belong to their own issues (21, 22). Not a test: it prints. */
 #include "codec/codec.h"
@@ -15,6 +15,7 @@
 #include <string.h>
 
 #include "bench.h"
+#include "bench_short.h"
 
 #define ROUNDS 5
 #define TARGET_RT 500.0
@@ -30,40 +31,26 @@ typedef struct Case {
   long steps;
 } Case;
 
-/* one run, every output sample read as mmsim run reads it; -1 on a failure (printed) */
+/* one run, every output sample read as mmsim run reads it (a short-form scenario on the generic
+ * model through ssim_def_from_planar, bench_short.h); -1 on a failure (printed) */
 static int run_case(Case *c) {
   char err[1024];
   double acc = 0;
-  if (c->spatial) {
-    SpatialSim *s = ssim_create(&c->sdef, err, sizeof err);
-    if (!s) return fprintf(stderr, "bench_scenarios: %s: %s\n", c->file, err), -1;
-    long n = (long)(c->sdef.duration * c->sdef.output_rate + 1e-9);
-    for (long k = 1; k <= n; k++) {
-      if (ssim_advance(s, (double)k / c->sdef.output_rate) != 0) {
-        fprintf(stderr, "bench_scenarios: %s: %s\n", c->file, ssim_error(s));
-        ssim_destroy(s);
-        return -1;
-      }
-      const SpatialFrame *f = ssim_frame(s);
-      acc += f->tau[0] + f->err_pos[0][0];
+  SpatialSim *s = c->spatial ? ssim_create(&c->sdef, err, sizeof err) : bench_short_sim(&c->pdef, err, sizeof err);
+  if (!s) return fprintf(stderr, "bench_scenarios: %s: %s\n", c->file, err), -1;
+  double rate = c->spatial ? c->sdef.output_rate : c->pdef.output_rate;
+  long n = (long)(c->duration * rate + 1e-9);
+  for (long k = 1; k <= n; k++) {
+    if (ssim_advance(s, (double)k / rate) != 0) {
+      fprintf(stderr, "bench_scenarios: %s: %s\n", c->file, ssim_error(s));
+      ssim_destroy(s);
+      return -1;
     }
-    c->steps = ssim_frame(s)->stats.steps;
-    ssim_destroy(s);
-  } else {
-    Sim *s = sim_create(&c->pdef, err, sizeof err);
-    if (!s) return fprintf(stderr, "bench_scenarios: %s: %s\n", c->file, err), -1;
-    long n = (long)(c->pdef.duration * c->pdef.output_rate + 1e-9);
-    for (long k = 1; k <= n; k++) {
-      if (sim_advance(s, (double)k / c->pdef.output_rate) != 0) {
-        fprintf(stderr, "bench_scenarios: %s: %s\n", c->file, sim_error(s));
-        sim_destroy(s);
-        return -1;
-      }
-      acc += sim_frame(s)->tau[0] + sim_frame(s)->err[0];
-    }
-    c->steps = sim_frame(s)->stats.steps;
-    sim_destroy(s);
+    const SpatialFrame *f = ssim_frame(s);
+    acc += f->tau[0] + f->err_pos[0][0];
   }
+  c->steps = ssim_frame(s)->stats.steps;
+  ssim_destroy(s);
   c->read = acc;
   return 0;
 }
@@ -121,11 +108,11 @@ int main(void) {
   }
   printf("bench_scenarios: every shipped scenario, sampled and read at its output rate, best CPU of %d rounds "
          "(load average %.2f %.2f %.2f); target >= %.0fx real time\n", rounds, la[0], la[1], la[2], TARGET_RT);
-  printf("  %-62s %-8s %7s %6s %10s %9s\n", "scenario", "stack", "sim s", "steps", "CPU ms", "x real");
+  printf("  %-62s %-8s %7s %6s %10s %9s\n", "scenario", "form", "sim s", "steps", "CPU ms", "x real");
   for (int i = 0; i < nc; i++) {
     const Case *c = &cases[i];
     double rt = c->duration / c->best_cpu;
-    printf("  %-62s %-8s %7.1f %6ld %10.2f %8.0fx%s\n", c->label, c->spatial ? "generic" : "planar", c->duration,
+    printf("  %-62s %-8s %7.1f %6ld %10.2f %8.0fx%s\n", c->label, c->spatial ? "bodies" : "short", c->duration,
            c->steps, c->best_cpu * 1e3, rt,
            c->tethers ? "  (tethers: issues 21/22, not this target)" : rt >= TARGET_RT ? "" : "  BELOW the target");
   }
