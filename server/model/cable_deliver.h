@@ -21,7 +21,8 @@ void cdeliver_catenary_dtau(const CatenarySol *c, const double ex[3], const doub
 
 /* wrench (n = 6 n_bodies rows) delivered at d (spatial_kinematics done) under tau; W is
  * spatial_wrench_matrix at d (row-major n x n_cables). sol gets the catenaries' solutions,
- * started from warm (NULL: cold, a function of the state alone; must not alias sol). D (may be
+ * started from warm moved along its tension rates to tau at its chord (a Newton iterate's; NULL:
+ * cold, a function of the state alone; must not alias sol). D (may be
  * NULL) gets d wrench / d tau, row-major n x n_cables (-W's columns for the rigid cables).
  * 0 ok; -1 when a catenary did not solve (its index in *bad). */
 int cdeliver_wrench(const Robot *r, const SpatialData *d, const double *W, const double *tau, const CatenarySol *warm,
