@@ -1,26 +1,32 @@
 /* The wrench the cables deliver at rest, each by its own model (cable_deliver.h). */
 #include "model/cable_deliver.h"
 
-#include "model/spatial_cat.h"
-
 #include <math.h>
 #include <string.h>
 
-void cdeliver_catenary_dtau(const CatenarySol *c, const double ex[3], const double ez[3], double dFA[3],
-                            double dFB[3]) {
+/* d(H, V_A, L0)/dtau of a taut catenary at its chord: the third column of
+ * [flex c; (H, V_A)/T_A 0]^-1 (Irvine 1981, Eqs. 2.23-2.24 differentiated); 0 for a slack one */
+static int tension_rates(const CatenarySol *c, double *dH, double *dV, double *dL) {
   double TB = sqrt(c->H * c->H + c->V_B * c->V_B), T = c->T_A;
-  if (c->slack || !(T > 0.0) || !(TB > 0.0)) {
-    for (int k = 0; k < 3; k++) dFA[k] = dFB[k] = 0.0;
-    return;
-  }
+  if (c->slack || !(T > 0.0) || !(TB > 0.0)) return -1;
   const double *F = c->flex;
   double k = 1.0 / TB + 1.0 / c->EA;
   double M[9] = {F[0], F[1], c->H * k, F[2], F[3], c->V_B * k, c->H / T, c->V_A / T, 0.0};
   double det = M[0] * (M[4] * M[8] - M[5] * M[7]) - M[1] * (M[3] * M[8] - M[5] * M[6]) +
                M[2] * (M[3] * M[7] - M[4] * M[6]);
-  /* the third column of M^-1 */
-  double dH = (M[1] * M[5] - M[2] * M[4]) / det, dV = (M[2] * M[3] - M[0] * M[5]) / det;
-  double dL = (M[0] * M[4] - M[1] * M[3]) / det;
+  *dH = (M[1] * M[5] - M[2] * M[4]) / det;
+  *dV = (M[2] * M[3] - M[0] * M[5]) / det;
+  *dL = (M[0] * M[4] - M[1] * M[3]) / det;
+  return 0;
+}
+
+void cdeliver_catenary_dtau(const CatenarySol *c, const double ex[3], const double ez[3], double dFA[3],
+                            double dFB[3]) {
+  double dH, dV, dL;
+  if (tension_rates(c, &dH, &dV, &dL)) {
+    for (int k = 0; k < 3; k++) dFA[k] = dFB[k] = 0.0;
+    return;
+  }
   for (int a = 0; a < 3; a++) {
     dFA[a] = dH * ex[a] + dV * ez[a];
     dFB[a] = -(dH * ex[a] + (dV + c->w * dL) * ez[a]);
@@ -39,21 +45,45 @@ static void add_wrench(double *v, int stride, int j, const double r[3], const do
 int cdeliver_wrench(const Robot *r, const SpatialData *d, const double *W, const double *tau, const CatenarySol *warm,
                     CatenarySol *sol, double *wrench, double *D, int *bad) {
   int n = spatial_ndof(r), nc = r->n_cables;
-  if (spatial_cat_solve(r, d, tau, warm, sol, bad, NULL)) return -1;
-  for (int a = 0; a < n; a++) {
-    double v = 0.0;
-    for (int i = 0; i < nc; i++)
-      if (r->cable[i].model != ROBOT_CABLE_CATENARY) v -= W[a * nc + i] * tau[i];
-    wrench[a] = v;
-  }
+  double gn = sqrt(r->gravity[0] * r->gravity[0] + r->gravity[1] * r->gravity[1] + r->gravity[2] * r->gravity[2]);
+  /* the rigid cables' -W tau, by columns (each row summed in cable order); D = -W, then the
+   * catenaries' columns from zero */
+  for (int a = 0; a < n; a++) wrench[a] = 0.0;
   if (D)
-    for (int a = 0; a < n; a++)
-      for (int i = 0; i < nc; i++) D[a * nc + i] = r->cable[i].model == ROBOT_CABLE_CATENARY ? 0.0 : -W[a * nc + i];
+    for (int k = 0; k < n * nc; k++) D[k] = -W[k];
+  for (int i = 0; i < nc; i++) {
+    if (r->cable[i].model != ROBOT_CABLE_CATENARY)
+      for (int a = 0; a < n; a++) wrench[a] -= W[a * nc + i] * tau[i];
+    else if (D)
+      for (int a = 0; a < n; a++) D[a * nc + i] = 0.0;
+  }
   for (int i = 0; i < nc; i++) {
     const RobotCable *c = &r->cable[i];
     if (c->model != ROBOT_CABLE_CATENARY) continue;
-    double ex[3], ez[3], FA[3], FB[3], G[3], GS = 0.0, wB[3], wA[3];
-    spatial_cat_frame(r, d, i, ex, ez);
+    double ex[3], ez[3], x, z, FA[3], FB[3], G[3], GS = 0.0, wB[3], wA[3];
+    double t = tau[i] < 0.0 ? 0.0 : tau[i];   /* a push is slack (spatial_cat_solve) */
+    catenary_frame(d->A[i], d->B[i], r->gravity, ex, ez, &x, &z);
+    /* a warm start at the same chord moves along its tension rates to tau first (a Newton
+     * iterate's solution: the step in tau is the Newton's, so the guess is second-order close) */
+    CatenarySol guess;
+    const CatenarySol *from = NULL;
+    if (warm) {
+      double dH, dV, dL;
+      guess = warm[i];
+      from = &guess;
+      if (tension_rates(&warm[i], &dH, &dV, &dL) == 0) {
+        double dt = t - warm[i].T_A, H = warm[i].H + dH * dt, L0 = warm[i].L0 + dL * dt;
+        if (H > 0.0 && L0 > 0.0) {
+          guess.H = H;
+          guess.V_A = warm[i].V_A + dV * dt;
+          guess.L0 = L0;
+        }
+      }
+    }
+    if (catenary_solve(x, z, c->rho * gn, c->EA, t, from, &sol[i])) {
+      *bad = i;
+      return -1;
+    }
     catenary_forces(&sol[i], ex, ez, FA, FB);
     /* the rod's weight as the static load splits it (spatial_stiff.c's end forces at tau = 0) */
     for (int k = 0; k < 3; k++) G[k] = -c->rho * d->L[i] * r->gravity[k];
