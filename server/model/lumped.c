@@ -272,6 +272,141 @@ int lumped_relax(const LumpedLine *ln, double (*r)[3], const double (*U)[3], dou
   return -1;
 }
 
+/* x = A^-1 b for the 4x4 row-major A (overwritten), Gaussian elimination with partial pivoting */
+static int solve4(double *A, double *b) {
+  for (int c = 0; c < 4; c++) {
+    int p = c;
+    for (int r = c + 1; r < 4; r++)
+      if (fabs(A[4 * r + c]) > fabs(A[4 * p + c])) p = r;
+    if (!(fabs(A[4 * p + c]) > 0)) return -1;
+    for (int k = 0; k < 4 && p != c; k++) {
+      double t = A[4 * c + k];
+      A[4 * c + k] = A[4 * p + k];
+      A[4 * p + k] = t;
+    }
+    double t = b[c];
+    b[c] = b[p];
+    b[p] = t;
+    for (int r = c + 1; r < 4; r++) {
+      double f = A[4 * r + c] / A[4 * c + c];
+      for (int k = c; k < 4; k++) A[4 * r + k] -= f * A[4 * c + k];
+      b[r] -= f * b[c];
+    }
+  }
+  for (int c = 3; c >= 0; c--) {
+    for (int k = c + 1; k < 4; k++) b[c] -= A[4 * c + k] * b[k];
+    b[c] /= A[4 * c + c];
+  }
+  return 0;
+}
+
+/* the shooting residual at x = (P0, l0): res[0..2] the closure sum_k l0 g(P_k) - (B - A) with
+ * P_k = P0 - k l0 q - D_1 - .. - D_k, res[3] = |P0| - tau; J (may be NULL) its 4x4 Jacobian at
+ * fixed D; -1 when a segment has no tension */
+static int shoot(const LumpedLine *ln, const double D[3], const double q[3], const double (*Dn)[3], double tau,
+                 const double *x, double *res, double *J) {
+  double l0 = x[3], S[3] = {0, 0, 0};
+  for (int a = 0; a < 3; a++) res[a] = -D[a];
+  if (J) memset(J, 0, 16 * sizeof *J);
+  for (int k = 0; k < ln->n; k++) {
+    if (k > 0)
+      for (int a = 0; a < 3; a++) S[a] += Dn[k][a];
+    double P[3] = {x[0] - k * l0 * q[0] - S[0], x[1] - k * l0 * q[1] - S[1], x[2] - k * l0 * q[2] - S[2]};
+    double T = sqrt(dot3(P, P));
+    if (!(T > 0) || !isfinite(T)) return -1;
+    double u[3] = {P[0] / T, P[1] / T, P[2] / T}, G[9];
+    for (int a = 0; a < 3; a++) res[a] += l0 * (u[a] + P[a] / ln->EA);
+    if (!J) continue;
+    for (int a = 0; a < 3; a++)
+      for (int b = 0; b < 3; b++) G[3 * a + b] = ((a == b) - u[a] * u[b]) / T + (a == b) / ln->EA;
+    for (int a = 0; a < 3; a++) {
+      double Gq = G[3 * a] * q[0] + G[3 * a + 1] * q[1] + G[3 * a + 2] * q[2];
+      for (int b = 0; b < 3; b++) J[4 * a + b] += l0 * G[3 * a + b];
+      J[4 * a + 3] += u[a] + P[a] / ln->EA - k * l0 * Gq;
+    }
+  }
+  double T0 = sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
+  res[3] = T0 - tau;
+  if (J)
+    for (int b = 0; b < 3; b++) J[12 + b] = x[b] / T0;
+  return 0;
+}
+
+static double shoot_merit(const double *res, double chord, double tau) {
+  return sqrt(res[0] * res[0] + res[1] * res[1] + res[2] * res[2]) / chord + fabs(res[3]) / tau;
+}
+
+/* Newton on x = (P0, l0) for the node loads Dn; the nodes into r. 0 ok, -1 */
+static int shoot_solve(const LumpedLine *ln, const double q[3], const double (*Dn)[3], double tau, double *x,
+                       double (*r)[3]) {
+  int n = ln->n;
+  double D[3] = {r[n][0] - r[0][0], r[n][1] - r[0][1], r[n][2] - r[0][2]}, chord = sqrt(dot3(D, D));
+  double res[4], J[16], xt[4], rt[4];
+  if (shoot(ln, D, q, Dn, tau, x, res, NULL)) return -1;
+  double m = shoot_merit(res, chord, tau);
+  for (int it = 0; it < 50 && m > 1e-14; it++) {
+    double dx[4] = {-res[0], -res[1], -res[2], -res[3]};
+    if (shoot(ln, D, q, Dn, tau, x, res, J) || solve4(J, dx)) return -1;
+    int ok = 0;
+    for (double lam = 1.0; lam > 1e-4 && !ok; lam *= 0.5) {
+      for (int a = 0; a < 4; a++) xt[a] = x[a] + lam * dx[a];
+      if (!(xt[3] > 0) || shoot(ln, D, q, Dn, tau, xt, rt, NULL)) continue;
+      double mt = shoot_merit(rt, chord, tau);
+      if (mt < m) {
+        memcpy(x, xt, 4 * sizeof *x);
+        memcpy(res, rt, sizeof res);
+        m = mt;
+        ok = 1;
+      }
+    }
+    if (!ok) break;
+  }
+  if (!(m <= 1e-11)) return -1;
+  double S[3] = {0, 0, 0}, B[3];
+  memcpy(B, r[n], sizeof B);
+  for (int k = 0; k < n - 1; k++) {
+    if (k > 0)
+      for (int a = 0; a < 3; a++) S[a] += Dn[k][a];
+    double P[3] = {x[0] - k * x[3] * q[0] - S[0], x[1] - k * x[3] * q[1] - S[1], x[2] - k * x[3] * q[2] - S[2]};
+    double T = sqrt(dot3(P, P));
+    for (int a = 0; a < 3; a++) r[k + 1][a] = r[k][a] + x[3] * (P[a] / T + P[a] / ln->EA);
+  }
+  memcpy(r[n], B, sizeof B);
+  return 0;
+}
+
+/* the shooting method on the lumped line's own statics (MoorDyn's static solve without its
+ * dynamic relaxation), the drag loads of the last shape held while Newton closes the line */
+int lumped_rest(const LumpedLine *ln, double (*r)[3], const double (*U)[3], double tau, const double P0[3],
+                double l0, double ftol, int *iters) {
+  int n = ln->n;
+  double x[4] = {P0[0], P0[1], P0[2], l0}, q[3], Dn[LUMPED_MAX_SEG + 1][3], f[LUMPED_MAX_SEG + 1][3];
+  double fw[LUMPED_MAX_SEG + 1][3], last = INFINITY;
+  if (iters) *iters = 0;
+  if (n < LUMPED_MIN_SEG || n > LUMPED_MAX_SEG || !(tau > 0) || !(l0 > 0)) return -1;
+  for (int a = 0; a < 3; a++) q[a] = ln->rho * ln->g[a];
+  for (int it = 0; it < 100; it++) {
+    memset(Dn, 0, sizeof(double) * 3 * (size_t)(n + 1));
+    if (U) {   /* the drag of the wind at rest on the nodes as they are */
+      lumped_forces_l0(ln, (const double (*)[3])r, NULL, U, x[3], 0.0, fw, NULL);
+      lumped_forces_l0(ln, (const double (*)[3])r, NULL, NULL, x[3], 0.0, f, NULL);
+      for (int k = 1; k < n; k++)
+        for (int a = 0; a < 3; a++) Dn[k][a] = fw[k][a] - f[k][a];
+    }
+    if (shoot_solve(ln, q, (const double (*)[3])Dn, tau, x, r)) return -1;
+    lumped_forces(ln, (const double (*)[3])r, NULL, U, tau, f, NULL, NULL);
+    if (iters) *iters = it + 1;
+    double m = fmax_interior(n, (const double (*)[3])f);
+    if (m <= ftol) return 0;
+    /* without wind the first pass is exact, and a pass that gains less than half is at the
+     * shooting's rounding (EA / l0 times the nodes' last bits, summed along the line): the
+     * Newton on the nodes finishes from there */
+    if (!U || !(m < 0.5 * last)) return lumped_relax(ln, r, U, tau, ftol, NULL);
+    last = m;
+  }
+  return -1;
+}
+
 double lumped_step_bound(const LumpedLine *ln, double l0, double *cfl) {
   double c = sqrt(ln->EA / ln->rho), w = 2.0 * c / l0, z = ln->zeta;
   if (cfl) *cfl = M_PI * l0 / c;

@@ -65,6 +65,21 @@ double lumped_ends(const LumpedLine *ln, const double (*r)[3], const double (*v)
 int lumped_relax(const LumpedLine *ln, double (*r)[3], const double (*U)[3], double tau, double ftol,
                  int *iters);
 
+/* The lumped line at rest between r[0] = A and r[N] = B for winch tension tau > 0 at A in the
+ * wind U at the nodes (NULL: none), by shooting along the line: segment k carries the tension
+ * vector P_k = P_0 - sum_{j=1..k} F_j (each interior node j balances its two segments and its
+ * load F_j: weight rho l0 g, drag), the winch law makes |P_0| = tau and the segments, each
+ * l0 (1 + |P_k| / EA) long, must close from A to B. Newton on (P_0, l0), from P0 and l0 (e.g. the
+ * catenary's end force at A and L0 / N) with the drag of the shape in r (interior nodes: a first
+ * guess, e.g. the catenary's points) held, then again with the drag of the new shape, until every
+ * node force is <= ftol (N). Without wind the first pass is exact: Irvine's catenary as the line
+ * lumps it. Every segment is taut by construction, and every pass is a 4-unknown Newton: unlike
+ * a Newton on the nodes, it is not thrown by the line's axial stiffness against its small
+ * transverse one, nor by slack segments in the guess (the catenary's points near its fold have
+ * chords shorter than l0). 0 ok (*iters, may be NULL: the passes), -1 no convergence. */
+int lumped_rest(const LumpedLine *ln, double (*r)[3], const double (*U)[3], double tau, const double P0[3],
+                double l0, double ftol, int *iters);
+
 /* Step bounds of an explicit integrator on this line (reported, mmsim integrates implicitly):
  * *cfl = pi l0 / sqrt(EA / rho), MoorDyn's; the return value is the largest step with which
  * MoorDyn's RK2 (Heun) is stable on the stiffest axial mode with its damping: w = 2 c / l0

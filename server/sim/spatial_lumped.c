@@ -184,51 +184,65 @@ void slump_node_rates(SpatialLumped *s, const SpatialData *d, const double *tau,
   }
 }
 
+/* line c at rest (lumped_rest) for tension tau from the guess p, P0, l0, in the winds at its
+ * nodes: those of the nodes found, again until they hold (one pass when the wind is uniform) */
+static int rest(const SpatialLumped *s, int c, const Disturbance *dist, int n_dist, double t, double tau,
+                const double P0[3], double l0, double (*p)[3]) {
+  const LumpedLine *ln = &s->line[c];
+  double U[LUMPED_MAX_SEG + 1][3], f[LUMPED_MAX_SEG + 1][3], P[3];
+  memcpy(P, P0, sizeof P);
+  for (int pass = 0; pass < 10; pass++) {
+    const double (*u)[3] = winds(dist, n_dist, t, ln->n, (const double (*)[3])p, U);
+    if (pass > 0) {   /* the line as found, in the winds at its nodes */
+      l0 = lumped_forces(ln, (const double (*)[3])p, NULL, u, tau, f, NULL, NULL);
+      double m = 0.0;
+      for (int k = 1; k < ln->n; k++)
+        for (int a = 0; a < 3; a++) m = fmax(m, fabs(f[k][a]));
+      if (m <= 1e-9 * tau) return 0;
+      for (int a = 0; a < 3; a++) P[a] = f[0][a] - lumped_node_mass(ln, l0, 0) * ln->g[a];
+    }
+    if (lumped_rest(ln, p, u, tau, P, l0, 1e-9 * tau, NULL)) return -1;
+    if (!u || wind_uniform(dist, n_dist)) return 0;
+  }
+  return -1;
+}
+
 int slump_relax(SpatialLumped *s, const Robot *r, const SpatialData *d, const double *tau, const Disturbance *dist,
-                int n_dist, double t, int warm, double *y) {
+                int n_dist, double t, double *y) {
   for (int c = 0; c < s->n; c++) {
     const LumpedLine *ln = &s->line[c];
     int i = s->cab[c], n = ln->n;
-    double p[LUMPED_MAX_SEG + 1][3], U[LUMPED_MAX_SEG + 1][3];
+    double p[LUMPED_MAX_SEG + 1][3];
     gather(s, d, c, y, p, NULL);
-    int ok = warm;
-    for (int k = 1; ok && k < n; k++) ok = isfinite(p[k][0]) && isfinite(p[k][1]) && isfinite(p[k][2]);
-    /* the catenary of the weight and the wind's normal load (wind_cable_load) */
-    double q[3], ex[3], ez[3], x, z;
-    CatenarySol cs;
+    /* the catenary of the weight and the wind's normal load (wind_cable_load): its least tension
+     * T_min (the fold of tension against length, where the lumped line's lies too, within 4 % on
+     * the LAR in the design wind) and its shape at the tension held, the first guess */
+    double q[3], ex[3], ez[3], x, z, FA[3], FB[3];
+    CatenarySol cs, fold;
     WindAt wa;
     wind_at(dist, n_dist, t, &wa);
     wind_cable_load(r, dist, n_dist, &wa, d, i, q);
     catenary_frame(d->A[i], d->B[i], q, ex, ez, &x, &z);
-    if (catenary_solve(x, z, sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]), ln->EA, tau[i] > 0 ? tau[i] : 0.0, NULL, &cs)) {
+    double w = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
+    if (catenary_solve(x, z, w, ln->EA, 0.0, NULL, &fold)) {
       s->relax_fail = 1 + i;
       return -1;
     }
-    /* T_min itself is the fold of tension against length (no Newton there, and the lumped
-     * line's fold lies a little off the catenary's): 1.5 T_min */
-    s->floor[c] = cs.slack || tau[i] < 1.5 * cs.T_min ? 1.5 * fmax(cs.T_min, cs.T_A) : 0.0;
+    s->floor[c] = tau[i] < 1.5 * fold.T_min ? 1.5 * fold.T_min : 0.0;
     double tr = fmax(tau[i], s->floor[c]);
-    for (int pass = ok ? 0 : 1; pass < 2; pass++) {   /* the last nodes, else (or if they fail) the catenary's */
-      if (pass == 1)
-        for (int k = 1; k < n; k++) {
-          double px, pz;
-          catenary_point(&cs, cs.L0 * k / n, &px, &pz);
-          for (int a = 0; a < 3; a++) p[k][a] = d->A[i][a] + px * ex[a] + pz * ez[a];
-        }
-      if (!(tr > 0)) break;
-      const double (*u)[3] = winds(dist, n_dist, t, n, (const double (*)[3])p, U);
-      if (lumped_relax(ln, p, u, tr, 1e-9 * tr, NULL) == 0) break;
-      /* near the fold: from twice the tension down to it (continuation) */
-      static const double steps[] = {2.0, 1.6, 1.3, 1.15, 1.05, 1.0};
-      int k = 0;
-      if (pass == 1)
-        for (; k < 6; k++)
-          if (lumped_relax(ln, p, u, tr * steps[k], 1e-9 * tr, NULL)) break;
-      if (k == 6) break;
-      if (pass == 1) {
-        s->relax_fail = 1 + i;
-        return -1;
-      }
+    if (catenary_solve(x, z, w, ln->EA, tr, NULL, &cs)) {
+      s->relax_fail = 1 + i;
+      return -1;
+    }
+    for (int k = 1; k < n; k++) {
+      double px, pz;
+      catenary_point(&cs, cs.L0 * k / n, &px, &pz);
+      for (int a = 0; a < 3; a++) p[k][a] = d->A[i][a] + px * ex[a] + pz * ez[a];
+    }
+    catenary_forces(&cs, ex, ez, FA, FB);
+    if (rest(s, c, dist, n_dist, t, tr, FA, cs.L0 / n, p)) {
+      s->relax_fail = 1 + i;
+      return -1;
     }
     for (int k = 1; k < n; k++) {
       double *yk = y + s->off[c] + 6 * (k - 1);

@@ -28,8 +28,8 @@ typedef struct SpatialLumped {
   int relax_fail;                      /* 1 + the line (cable index) whose relaxation failed */
   int starting;                        /* 1 while the start looks for its equilibrium: a line then
                                           holds at least floor (below, a winch pays out freely) */
-  double floor[ROBOT_MAX_CABLES];      /* 1.5 x the catenary's least tension T_min of a slack line at
-                                          the start (its catenary_solve), else 0 (N) */
+  double floor[ROBOT_MAX_CABLES];      /* 1.5 x the catenary's least tension T_min of a line asked
+                                          for less at the start, else 0 (N) */
 } SpatialLumped;
 
 /* -1 with a message naming the field when the robot has more nodes than SLUMP_MAX_NODES. */
@@ -58,14 +58,16 @@ void slump_mass_bias(const SpatialLumped *s, const Robot *r, const SpatialData *
 void slump_node_rates(SpatialLumped *s, const SpatialData *d, const double *tau, const Disturbance *dist,
                       int n_dist, double t, const double *y, double *ydot);
 
-/* Every line at rest for the ends of d and the tensions tau: its nodes in y from the catenary of
- * its weight plus the wind at t (warm: the nodes already in y), relaxed to the lumped line's
- * equilibrium (lumped_relax); velocities 0. A tension below the catenary's least one of that
- * geometry (a slack line, which would pay out for ever) is held at 1.5 times that least one
- * while s->starting (floor; T_min itself is the fold of tension against length). -1 when a line did not relax
- * (relax_fail names it). */
+/* Every line at rest for the ends of d and the tensions tau, in the wind at t: from the
+ * catenary of its weight plus the wind's normal load (wind_cable_load) at that tension, the
+ * lumped line's own rest by shooting (lumped_rest; the winds at the nodes found); velocities 0.
+ * Always from the catenary, never from the last nodes: the result is a function of the ends and
+ * tensions alone. A tension below 1.5 times the catenary's least one of that geometry (a slack
+ * line, which would pay out for ever) is held at 1.5 T_min while s->starting (floor; T_min itself
+ * is the fold of tension against length, where a line has no rest nearby at lower tension).
+ * -1 when a line found no rest (relax_fail names it). */
 int slump_relax(SpatialLumped *s, const Robot *r, const SpatialData *d, const double *tau, const Disturbance *dist,
-                int n_dist, double t, int warm, double *y);
+                int n_dist, double t, double *y);
 
 /* The nodes of line c (cable index i) into pts[0..N] (world, m). */
 void slump_nodes(const SpatialLumped *s, const SpatialData *d, int c, const double *y, double (*pts)[3]);

@@ -164,6 +164,11 @@ const char *ssim_error(const SpatialSim *s);
  * (N, n_cables) and returns 1; 0 for a robot of rigid cables (it starts on the trajectory). */
 int ssim_start_state(const SpatialSim *s, double *offset_m, double *tau);
 
+/* The residual of that equilibrium (at rest, every lumped line held at its start tension): the
+ * largest of the bodies' rows (N, N m) and of the lumped lines' node rows (N); 1, or 0 for a robot
+ * of rigid cables. */
+int ssim_start_residual(const SpatialSim *s, double *bodies, double *nodes);
+
 /* IDA's system (for tests and benches): the state y and y' of the current time into y, yp (may be
  * NULL), returning the state size; the residual F(t, y, y') at any state (0 ok, 1 not admissible,
  * as for IDA); and the Jacobian dF/dy + cj dF/dy' (column-major, size^2) IDA gets on a robot with

@@ -105,5 +105,11 @@ int ssim_start_state(const SpatialSim *s, double *offset_m, double *tau) {
   memcpy(tau, s->start_tau, sizeof(double) * (size_t)s->def.robot.n_cables);
   return 1;
 }
+int ssim_start_residual(const SpatialSim *s, double *bodies, double *nodes) {
+  if (!s->cat.n_cat && !s->lump.n) return 0;
+  *bodies = s->start_res[0];
+  *nodes = s->start_res[1];
+  return 1;
+}
 const SpatialDef *ssim_def(const SpatialSim *s) { return &s->def; }
 const char *ssim_error(const SpatialSim *s) { return s->err; }

@@ -62,6 +62,7 @@ struct SpatialSim {
   SpatialPlant cat;           /* catenary cables (spatial_plant.h); cat.n_cat == 0: rigid robot */
   int cat_fail;               /* 1 + the catenary cable whose last solve failed, else 0 */
   double start_offset[ROBOT_MAX_BODIES], start_tau[ROBOT_MAX_CABLES];   /* m, N */
+  double start_res[2];        /* the start's largest residual rows: bodies' (N, N m), lumped nodes' (N) */
   SpatialLumped lump;         /* lumped-mass cables (spatial_lumped.h); lump.n == 0: none */
   int ylump;                  /* where their node states start in y (after the bodies' and winches') */
   SsimJac *jac;               /* with lumped cables: KLU's matrix pattern and work (else NULL) */

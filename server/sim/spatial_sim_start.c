@@ -36,7 +36,7 @@ static int static_rows(void *user, const double *x, double *fx) {
   }
   if (s->lump.n) {   /* the lumped lines at rest for these ends and tensions, from the last ones */
     if (ssim_control_at(s, 0.0, y)) return 1;
-    if (slump_relax(&s->lump, &s->def.robot, &s->d, s->tau_app, s->def.dist, s->def.n_dist, 0.0, 1, s->y_good)) return 1;
+    if (slump_relax(&s->lump, &s->def.robot, &s->d, s->tau_app, s->def.dist, s->def.n_dist, 0.0, s->y_good)) return 1;
     memcpy(y + s->ylump, s->y_good + s->ylump, sizeof(double) * (size_t)s->lump.nstate);
   }
   if (ssim_eval(s, 0.0, y, ydot, res)) return 1;
@@ -45,9 +45,9 @@ static int static_rows(void *user, const double *x, double *fx) {
 }
 
 /* the start's Newton on the catenary twin of a robot with lumped cables (each lumped cable the
- * catenary of its EA, weight and wind): where the lumped lines' own Newton fails (a slack line
- * at its fold in a strong wind) the smooth catenary finds the pose; the lines are then relaxed
- * there (issue 22: at rest a lumped line is its catenary to 0.13 % at N = 20) */
+ * catenary of its EA, weight and wind): the first guess of the lumped lines' own Newton where that
+ * one does not converge from the desired pose (issue 22: at rest a lumped line is its catenary to
+ * 0.13 % at N = 20) */
 static int twin_newton(SpatialSim *s, int nr, double *x, const double *h, double ftol) {
   static const double zero[ROBOT_MAX_DOF];
   Robot *keep = malloc(sizeof *keep);
@@ -100,8 +100,9 @@ static int start_pose(SpatialSim *s, char *err, size_t errlen) {
     return snprintf(err, errlen, "start: the controller failed at the desired pose"), -1;
   }
   for (int j = 0; j < s->nb; j++) scale = fmax(scale, s->def.robot.body[j].mass * 10.0);
-  if (splant_newton(nr, x, h, 1e-9 * scale, static_rows, s) && (!s->lump.n || twin_newton(s, nr, x, h, 1e-9 * scale)))
-    return snprintf(err, errlen, "start: no equilibrium of the closed loop near the desired pose of t = 0 (Newton)"), -1;
+  int rc = splant_newton(nr, x, h, 1e-9 * scale, static_rows, s);
+  if (rc && s->lump.n && !twin_newton(s, nr, x, h, 1e-9 * scale)) rc = splant_newton(nr, x, h, 1e-9 * scale, static_rows, s);
+  if (rc) return snprintf(err, errlen, "start: no equilibrium of the closed loop near the desired pose of t = 0 (Newton)"), -1;
   double dx[ROBOT_MAX_DOF] = {0};
   for (int k = 0; k < nr; k++) dx[s->rows[k]] = x[k];
   for (int j = 0; j < s->nb; j++) {
@@ -110,6 +111,9 @@ static int start_pose(SpatialSim *s, char *err, size_t errlen) {
   }
   static_rows(s, x, f);
   memcpy(s->start_tau, s->co.tau, sizeof s->start_tau);
+  s->start_res[0] = s->start_res[1] = 0.0;   /* the equilibrium's residual: body rows, node rows */
+  for (int k = 0; k < nr; k++) s->start_res[0] = fmax(s->start_res[0], fabs(f[k]));
+  for (int k = s->ylump; k < s->ylump + s->lump.nstate; k++) s->start_res[1] = fmax(s->start_res[1], fabs(s->rs[k]));
   return 0;
 }
 

@@ -159,6 +159,51 @@ static void test_steady_crossflow(void **state) {
   assert_true(ea < 0.6);   /* 1 % of the 57 deg between q and the weight */
 }
 
+/* a LAR tether in the 10 m/s design wind along x (the slack case of lar-wind: the first guess
+ * from the wind-loaded catenary), from 8 times down to 1.03 times the catenary's least tension:
+ * the shooting finds the lumped line's rest (every node force <= 1e-9 tau, the first segment at
+ * tau) where the Newton on the nodes from the catenary's points does not. Printed: how far its
+ * force on B is from the wind-loaded catenary's, whose uniform chord-normal drag is an
+ * approximation that grows with the sag (0.2 % at 8 T_min) */
+static void test_rest_near_the_fold(void **state) {
+  (void)state;
+  LumpedLine ln;
+  lar_line(&ln, 20);
+  const double A[3] = {689.44, 578.509, 0.0}, B[3] = {1.40783, 10.2311, 497.61};
+  double U[NMAX][3] = {{0}}, c[3] = {B[0] - A[0], B[1] - A[1], B[2] - A[2]}, L = sqrt(dot3(c, c));
+  for (int k = 0; k <= ln.n; k++) U[k][0] = 10.0;
+  double e[3] = {c[0] / L, c[1] / L, c[2] / L}, un[3] = {10.0 - 10.0 * e[0] * e[0], -10.0 * e[0] * e[1], -10.0 * e[0] * e[2]};
+  double kn = 0.5 * ln.rho_air * ln.dia * ln.cdn * sqrt(dot3(un, un)), q[3], ex[3], ez[3], x, z;
+  for (int a = 0; a < 3; a++) q[a] = ln.rho * ln.g[a] + kn * un[a];
+  catenary_frame(A, B, q, ex, ez, &x, &z);
+  CatenarySol fold;
+  assert_int_equal(catenary_solve(x, z, sqrt(dot3(q, q)), ln.EA, 0.0, NULL, &fold), 0);
+  static const double ks[] = {8.0, 4.0, 2.0, 1.5, 1.3, 1.2, 1.1, 1.05, 1.03};
+  int node_newton = 0, tried = 0;
+  for (int t = 0; t < 9; t++) {
+    double k = ks[t], tau = k * fold.T_min, r[NMAX][3], r2[NMAX][3], f[NMAX][3], T[LUMPED_MAX_SEG], FA[3], FB[3];
+    CatenarySol cs;
+    assert_int_equal(catenary_solve(x, z, sqrt(dot3(q, q)), ln.EA, tau, NULL, &cs), 0);
+    catenary_nodes(&ln, A, B, q, tau, r);
+    memcpy(r2, r, sizeof r2);
+    catenary_forces(&cs, ex, ez, FA, FB);
+    int passes = 0;
+    assert_int_equal(lumped_rest(&ln, r, (const double (*)[3])U, tau, FA, cs.L0 / ln.n, 1e-9 * tau, &passes), 0);
+    lumped_forces(&ln, (const double (*)[3])r, NULL, (const double (*)[3])U, tau, f, T, NULL);
+    double m = 0.0, d[3] = {f[ln.n][0] - FB[0], f[ln.n][1] - FB[1], f[ln.n][2] - FB[2]};
+    for (int j = 1; j < ln.n; j++)
+      for (int a = 0; a < 3; a++) m = fmax(m, fabs(f[j][a]));
+    int nn = lumped_relax(&ln, r2, (const double (*)[3])U, tau, 1e-9 * tau, NULL) == 0;
+    node_newton += nn;
+    tried++;
+    printf("  tau %.2f T_min (%.0f N): %d passes, node forces <= %.1e N, F_B off the catenary's by %.3f %%; "
+           "Newton on the nodes: %s\n", k, tau, passes, m, 100 * sqrt(dot3(d, d) / dot3(FB, FB)), nn ? "ok" : "failed");
+    assert_true(m <= 1e-9 * tau);
+    assert_close(T[0], tau, 1e-9 * tau);
+  }
+  printf("  the Newton on the nodes from the catenary's points converged in %d of %d\n", node_newton, tried);
+}
+
 static void test_winch_law(void **state) {
   (void)state;
   LumpedLine ln;
@@ -356,6 +401,7 @@ static void test_step_bound(void **state) {
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_rest_equals_catenary), cmocka_unit_test(test_steady_crossflow),
+      cmocka_unit_test(test_rest_near_the_fold),
       cmocka_unit_test(test_winch_law),            cmocka_unit_test(test_slack_never_pushes),
       cmocka_unit_test(test_slack_then_taut),      cmocka_unit_test(test_transverse_mode),
       cmocka_unit_test(test_pendulum),             cmocka_unit_test(test_undamped_energy),

@@ -71,6 +71,56 @@ static void winch_on_a_moving_body(void **state) {
   ssim_destroy(r);
 }
 
+/* the start in the design wind (scenarios/lar-wind.json; issue 22: "start from the catenary
+ * profile at rest, relaxed to the lumped equilibrium"): the start state of a sim in that wind,
+ * its offsets (m), tensions and residual */
+static void wind_start(const SpatialDef *def, double *off, double *tau, double res[2]) {
+  char err[2048];
+  SpatialSim *s = ssim_create(def, err, sizeof err);
+  if (!s) fail_msg("%s", err);
+  assert_int_equal(ssim_start_state(s, off, tau), 1);
+  assert_int_equal(ssim_start_residual(s, &res[0], &res[1]), 1);
+  ssim_destroy(s);
+}
+
+/* the start in the design wind is the lumped lines' own equilibrium, not their catenary twin's
+ * (which a failed Newton on the lines fell back to): the closed loop's rows and every node's force
+ * vanish there, and a rounding-level change of the wind, a gain or the desired pose moves it by
+ * no more than that Newton's tolerance (before, one could switch it by a metre) */
+static void wind_start_is_the_lumped_rest(void **state) {
+  (void)state;
+  static SpatialDef def, cat, pert;
+  double off[ROBOT_MAX_BODIES], tau[ROBOT_MAX_CABLES], res[2], offc[ROBOT_MAX_BODIES], tauc[ROBOT_MAX_CABLES], resc[2];
+  load("scenarios/lar-wind.json", "robots/lar-lumped.json", &def);
+  load("scenarios/lar-wind.json", "robots/lar-catenary.json", &cat);
+  wind_start(&def, off, tau, res);
+  wind_start(&cat, offc, tauc, resc);
+  double m = 0.0;
+  for (int j = 0; j < def.robot.n_bodies; j++) m = fmax(m, def.robot.body[j].mass);
+  printf("  design wind: LCM %.3f mm from home (catenary twin %.3f mm); residual: bodies %.2e N, nodes %.2e N\n",
+         1e3 * off[0], 1e3 * offc[0], res[0], res[1]);
+  assert_true(res[0] <= 1e-9 * 10.0 * m);   /* the start's Newton tolerance (of the weights' scale) */
+  assert_true(res[1] <= 1e-9 * 50000.0);                    /* each line's: 1e-9 of its tension */
+  int slack = 0;
+  for (int i = 0; i < 8; i++) slack += tau[i] == 0.0;
+  assert_true(slack >= 1);   /* the case that failed: a tether the controller asks nothing of */
+  assert_true(fabs(off[0] - offc[0]) > 1e-3);   /* its own pose, not the twin's */
+  for (int k = 0; k < 3; k++) {   /* one ulp of the mean wind, of the LCM's kp, of the desired height */
+    pert = def;
+    if (k == 0) pert.dist[0].gust.mean[0] = nextafter(pert.dist[0].gust.mean[0], 20.0);
+    if (k == 1) pert.gains[0].kp[0] = nextafter(pert.gains[0].kp[0], 1e9);
+    if (k == 2)
+      for (int w = 0; w < pert.move.n; w++) pert.move.p[w][0][2] = nextafter(pert.move.p[w][0][2], 1e9);
+    double o2[ROBOT_MAX_BODIES], t2[ROBOT_MAX_CABLES], r2[2], dt = 0.0;
+    wind_start(&pert, o2, t2, r2);
+    for (int i = 0; i < def.robot.n_cables; i++) dt = fmax(dt, fabs(t2[i] - tau[i]));
+    printf("  one ulp (%s): start moves %.2e m, tensions %.2e N\n", k == 0 ? "wind" : k == 1 ? "kp" : "height",
+           fabs(o2[0] - off[0]), dt);
+    assert_true(fabs(o2[0] - off[0]) < 1e-8 && fabs(o2[1] - off[1]) < 1e-8);
+    assert_true(dt < 1e-4);
+  }
+}
+
 static void two_hundred_segments(void **state) {
   (void)state;
   static SpatialDef def;
@@ -106,6 +156,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(lar_lumped_starts_relaxed),
       cmocka_unit_test(winch_on_a_moving_body),
+      cmocka_unit_test(wind_start_is_the_lumped_rest),
       cmocka_unit_test(two_hundred_segments),
       cmocka_unit_test(failure_names_the_cable),
   };
