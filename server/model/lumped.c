@@ -68,25 +68,25 @@ static double damping_BA(const LumpedLine *ln, double l0) { return ln->zeta * l0
 
 static int has_drag(const LumpedLine *ln, const double (*v)[3], const double (*U)[3]) { return ln->dia > 0 && (U || v); }
 
-void lumped_forces_l0(const LumpedLine *ln, const double (*r)[3], const double (*v)[3],
-                      const double (*U)[3], double l0, double l0d, double (*f)[3], double *T) {
-  int n = ln->n;
+void lumped_forces_range(const LumpedLine *ln, const double (*r)[3], const double (*v)[3], const double (*U)[3],
+                         double l0, double l0d, int k0, int k1, double (*f)[3], double *T) {
+  int n = ln->n, s0 = k0 > 0 ? k0 - 1 : 0, s1 = k1 < n ? k1 : n - 1;
   double q[LUMPED_MAX_SEG][3], l[LUMPED_MAX_SEG];
   double BA = damping_BA(ln, l0);
-  for (int k = 0; k <= n; k++) {
+  for (int k = k0; k <= k1; k++) {
     double m = lumped_node_mass(ln, l0, k);
     for (int a = 0; a < 3; a++) f[k][a] = m * ln->g[a];
   }
-  for (int k = 0; k < n; k++) {
+  for (int k = s0; k <= s1; k++) {
     double t = seg_tension(ln, r[k], r[k + 1], v ? v[k] : NULL, v ? v[k + 1] : NULL, l0, l0d, BA, q[k], &l[k]);
     for (int a = 0; a < 3; a++) {
-      f[k][a] += t * q[k][a];
-      f[k + 1][a] -= t * q[k][a];
+      if (k >= k0) f[k][a] += t * q[k][a];
+      if (k + 1 <= k1) f[k + 1][a] -= t * q[k][a];
     }
     if (T) T[k] = t;
   }
   if (!has_drag(ln, v, U)) return;
-  for (int k = 0; k <= n; k++) {
+  for (int k = k0; k <= k1; k++) {
     double tg[3], ell;
     if (k == 0 || k == n) {
       memcpy(tg, q[k == 0 ? 0 : n - 1], sizeof tg);
@@ -99,6 +99,11 @@ void lumped_forces_l0(const LumpedLine *ln, const double (*r)[3], const double (
     }
     node_drag(ln, tg, ell, U ? U[k] : NULL, v ? v[k] : NULL, f[k]);
   }
+}
+
+void lumped_forces_l0(const LumpedLine *ln, const double (*r)[3], const double (*v)[3],
+                      const double (*U)[3], double l0, double l0d, double (*f)[3], double *T) {
+  lumped_forces_range(ln, r, v, U, l0, l0d, 0, ln->n, f, T);
 }
 
 double lumped_ends(const LumpedLine *ln, const double (*r)[3], const double (*v)[3], const double (*U)[3],

@@ -47,6 +47,12 @@ double lumped_node_mass(const LumpedLine *ln, double l0, int k);
 void lumped_forces_l0(const LumpedLine *ln, const double (*r)[3], const double (*v)[3],
                       const double (*U)[3], double l0, double l0d, double (*f)[3], double *T);
 
+/* lumped_forces_l0 on the nodes k0..k1 alone (0 <= k0 <= k1 <= N): f[k0..k1] and the tensions
+ * T[k0 - 1 .. k1] of the segments they touch (those that exist), the same values to the bit, from
+ * the nodes k0 - 1 .. k1 + 1 of r, v, U. */
+void lumped_forces_range(const LumpedLine *ln, const double (*r)[3], const double (*v)[3], const double (*U)[3],
+                         double l0, double l0d, int k0, int k1, double (*f)[3], double *T);
+
 /* lumped_forces_l0 with the winch's l0 for tension tau; returns l0, *l0d (may be NULL) its rate. */
 double lumped_forces(const LumpedLine *ln, const double (*r)[3], const double (*v)[3],
                      const double (*U)[3], double tau, double (*f)[3], double *T, double *l0d);

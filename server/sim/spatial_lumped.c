@@ -62,15 +62,23 @@ static double line_tau(const SpatialLumped *s, int c, const double *tau) {
   return s->starting && s->floor[c] > t ? s->floor[c] : t;
 }
 
-/* line c's forces at (y, ydot): the node rows when res is not NULL */
+/* line c's forces at (y, ydot): the node rows when res is not NULL (with s->ends_only those of
+ * nodes 1 and N - 1 alone) */
 static int line_rows(SpatialLumped *s, const SpatialData *d, int c, const double *tau, const Disturbance *dist,
                      int n_dist, double t, const double *y, const double *ydot, double *res, double (*f)[3]) {
   const LumpedLine *ln = &s->line[c];
-  int n = ln->n;
+  int n = ln->n, ends = s->ends_only && res && n > 3;
   double r[LUMPED_MAX_SEG + 1][3], v[LUMPED_MAX_SEG + 1][3], U[LUMPED_MAX_SEG + 1][3], T[LUMPED_MAX_SEG];
   gather(s, d, c, y, r, v);
   const double (*u)[3] = winds(dist, n_dist, t, n, (const double (*)[3])r, U);
-  double l0 = lumped_forces(ln, (const double (*)[3])r, (const double (*)[3])v, u, line_tau(s, c, tau), f, T, NULL);
+  double l0, l0d;
+  lumped_winch(ln, r[0], r[1], v[0], v[1], line_tau(s, c, tau), &l0, &l0d);
+  if (ends) {
+    lumped_forces_range(ln, (const double (*)[3])r, (const double (*)[3])v, u, l0, l0d, 0, 1, f, T);
+    lumped_forces_range(ln, (const double (*)[3])r, (const double (*)[3])v, u, l0, l0d, n - 1, n, f, T);
+  } else {
+    lumped_forces_l0(ln, (const double (*)[3])r, (const double (*)[3])v, u, l0, l0d, f, T);
+  }
   s->l0[c] = l0;
   memcpy(s->FA[c], f[0], sizeof s->FA[c]);
   memcpy(s->FB[c], f[n], sizeof s->FB[c]);
@@ -81,6 +89,7 @@ static int line_rows(SpatialLumped *s, const SpatialData *d, int c, const double
     if (!isfinite(f[0][a]) || !isfinite(f[n][a])) return 1;
   if (!res) return 0;
   for (int k = 1; k < n; k++) {
+    if (ends && k == 2) k = n - 1;
     int o = s->off[c] + 6 * (k - 1);
     double m = lumped_node_mass(ln, l0, k);
     for (int a = 0; a < 3; a++) {

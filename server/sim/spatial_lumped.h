@@ -26,6 +26,8 @@ typedef struct SpatialLumped {
   double FA[ROBOT_MAX_CABLES][3], FB[ROBOT_MAX_CABLES][3];   /* f_0, f_N: the line's forces on its end nodes (N) */
   double TA[ROBOT_MAX_CABLES], TB[ROBOT_MAX_CABLES];         /* first and last segments' tensions (N) */
   int relax_fail;                      /* 1 + the line (cable index) whose relaxation failed */
+  int ends_only;                       /* 1: slump_rows fills only the rows of nodes 1 and N - 1 (and
+                                          the end forces), all the Jacobian's body columns keep */
   int starting;                        /* 1 while the start looks for its equilibrium: a line then
                                           holds at least floor (below, a winch pays out freely) */
   double floor[ROBOT_MAX_CABLES];      /* 1.5 x the catenary's least tension T_min of a line asked

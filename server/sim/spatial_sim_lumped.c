@@ -3,7 +3,9 @@
  * (IDA's own increments, sqrt(uround) max(|y|, |h y'|, 1/ewt)):
  *   - the bodies' and winches' columns one at a time, the whole residual, kept in the body and
  *     winch rows and in the rows of the end nodes they hold: node 1 of a line whose winch rides
- *     that body or is that winch, node N-1 of a line ending on it;
+ *     that body or is that winch, node N-1 of a line ending on it; the lines evaluated at those
+ *     two nodes alone (slump's ends_only: the same values to the bit, half the lines' work of a
+ *     Jacobian in the design wind);
  *   - the node columns coloured, the lines alone (slump_rows): node k moves the rows of nodes
  *     k-1..k+1 of its line, so 3 colours x 6 components, every line at once, and node 1 its own
  *     6 (it moves every segment's l0 through the winch law, so it must not share a colour); the
@@ -170,6 +172,7 @@ static int jac(realtype t, realtype cj, N_Vector yy, N_Vector yp, N_Vector rr, S
   memcpy(ri, J->rowind, sizeof *ri * (size_t)J->nnz);
   memcpy(J->y, y, sz);
   memcpy(J->yp, ydot, sz);
+  s->lump.ends_only = 1;   /* the rows they keep: the bodies', the winches', nodes 1 and N - 1 */
   for (int col = 0; col < J->nbw; col++) {   /* dense: the whole residual */
     double inc = increment(s, y, ydot, ewt, col);
     J->y[col] += inc;
@@ -177,9 +180,13 @@ static int jac(realtype t, realtype cj, N_Vector yy, N_Vector yp, N_Vector rr, S
     int rc = ssim_eval(s, t, J->y, J->yp, J->r1);
     J->y[col] = y[col];
     J->yp[col] = ydot[col];
-    if (rc) return rc;
+    if (rc) {
+      s->lump.ends_only = 0;
+      return rc;
+    }
     for (sunindextype p = cp[col]; p < cp[col + 1]; p++) v[p] = (J->r1[ri[p]] - r[ri[p]]) / inc;
   }
+  s->lump.ends_only = 0;
   /* the node columns at the bodies of y: the lines alone */
   if (ssim_eval(s, t, y, ydot, J->r0)) return 1;
   double FA0[ROBOT_MAX_CABLES][3], FB0[ROBOT_MAX_CABLES][3];
