@@ -94,7 +94,7 @@ static int lumped_at_rest(SpatialLumped *l, const Robot *r, SpatialData *d, cons
                           double *tau_rigid, double *res) {
   for (int k = 0; k < l->nstate; k++) y[k] = NAN;
   if (slump_relax(l, r, d, tau, NULL, 0, 0.0, y)) return -1;
-  slump_rows(l, d, tau, NULL, 0, 0.0, y, NULL, NULL);
+  slump_rows(l, d, tau, NULL, 0, NULL, y, NULL, NULL);
   for (int i = 0; i < r->n_cables; i++) tau_rigid[i] = r->cable[i].model == ROBOT_CABLE_RIGID ? tau[i] : 0.0;
   spatial_residual(&l->plant, d, tau_rigid, F, res);
   SpatialPlant p;

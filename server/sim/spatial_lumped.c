@@ -45,14 +45,16 @@ static void gather(const SpatialLumped *s, const SpatialData *d, int c, const do
   }
 }
 
-/* the wind at the nodes r[0..n], or NULL when none blows (evaluated once when it is uniform: its
- * sines were 64 % of a lumped run in the design wind) */
-static const double (*winds(const Disturbance *dist, int n_dist, double t, int n, const double (*r)[3], double (*U)[3]))[3] {
-  if (!wind_any(dist, n_dist)) return NULL;
+/* the wind w (wind_at, NULL: none) at the nodes r[0..n], or NULL when none blows (evaluated once
+ * when it is uniform: its sines were 64 % of a lumped run in the design wind, and w carries them
+ * computed once per time) */
+static const double (*winds(const Disturbance *dist, int n_dist, const WindAt *w, int n, const double (*r)[3],
+                            double (*U)[3]))[3] {
+  if (!w || !wind_any(dist, n_dist)) return NULL;
   int uniform = wind_uniform(dist, n_dist);
   for (int k = 0; k <= n; k++)
     if (uniform && k > 0) memcpy(U[k], U[0], sizeof U[k]);
-    else wind_velocity(dist, n_dist, t, r[k], U[k]);
+    else wind_at_velocity(dist, n_dist, w, r[k], U[k]);
   return (const double (*)[3])U;
 }
 
@@ -65,12 +67,12 @@ static double line_tau(const SpatialLumped *s, int c, const double *tau) {
 /* line c's forces at (y, ydot): the node rows when res is not NULL (with s->ends_only those of
  * nodes 1 and N - 1 alone) */
 static int line_rows(SpatialLumped *s, const SpatialData *d, int c, const double *tau, const Disturbance *dist,
-                     int n_dist, double t, const double *y, const double *ydot, double *res, double (*f)[3]) {
+                     int n_dist, const WindAt *w, const double *y, const double *ydot, double *res, double (*f)[3]) {
   const LumpedLine *ln = &s->line[c];
   int n = ln->n, ends = s->ends_only && res && n > 3;
   double r[LUMPED_MAX_SEG + 1][3], v[LUMPED_MAX_SEG + 1][3], U[LUMPED_MAX_SEG + 1][3], T[LUMPED_MAX_SEG];
   gather(s, d, c, y, r, v);
-  const double (*u)[3] = winds(dist, n_dist, t, n, (const double (*)[3])r, U);
+  const double (*u)[3] = winds(dist, n_dist, w, n, (const double (*)[3])r, U);
   double l0, l0d;
   lumped_winch(ln, r[0], r[1], v[0], v[1], line_tau(s, c, tau), &l0, &l0d);
   if (ends) {
@@ -102,22 +104,22 @@ static int line_rows(SpatialLumped *s, const SpatialData *d, int c, const double
 }
 
 int slump_rows(SpatialLumped *s, const SpatialData *d, const double *tau, const Disturbance *dist, int n_dist,
-               double t, const double *y, const double *ydot, double *res) {
+               const WindAt *w, const double *y, const double *ydot, double *res) {
   double f[LUMPED_MAX_SEG + 1][3];
   for (int c = 0; c < s->n; c++)
-    if (line_rows(s, d, c, tau, dist, n_dist, t, y, ydot, res, f)) return 1;
+    if (line_rows(s, d, c, tau, dist, n_dist, w, y, ydot, res, f)) return 1;
   return 0;
 }
 
-void slump_ends(SpatialLumped *s, const SpatialData *d, const double *tau, const Disturbance *dist, int n_dist, double t,
-                const double *y) {
+void slump_ends(SpatialLumped *s, const SpatialData *d, const double *tau, const Disturbance *dist, int n_dist,
+                const WindAt *w, const double *y) {
   for (int c = 0; c < s->n; c++) {
     int n = s->line[c].n;
     double r[LUMPED_MAX_SEG + 1][3], v[LUMPED_MAX_SEG + 1][3], U[2][3], ends[2][3];
     gather(s, d, c, y, r, v);
     memcpy(ends[0], r[0], sizeof ends[0]);
     memcpy(ends[1], r[n], sizeof ends[1]);
-    const double (*u)[3] = winds(dist, n_dist, t, 1, (const double (*)[3])ends, U);
+    const double (*u)[3] = winds(dist, n_dist, w, 1, (const double (*)[3])ends, U);
     s->l0[c] = lumped_ends(&s->line[c], (const double (*)[3])r, (const double (*)[3])v, u, line_tau(s, c, tau), s->FA[c],
                            s->FB[c], &s->TA[c], &s->TB[c]);
   }
@@ -178,10 +180,10 @@ void slump_mass_bias(const SpatialLumped *s, const Robot *r, const SpatialData *
 }
 
 void slump_node_rates(SpatialLumped *s, const SpatialData *d, const double *tau, const Disturbance *dist, int n_dist,
-                      double t, const double *y, double *ydot) {
+                      const WindAt *w, const double *y, double *ydot) {
   double f[LUMPED_MAX_SEG + 1][3];
   for (int c = 0; c < s->n; c++) {
-    line_rows(s, d, c, tau, dist, n_dist, t, y, NULL, NULL, f);
+    line_rows(s, d, c, tau, dist, n_dist, w, y, NULL, NULL, f);
     for (int k = 1; k < s->line[c].n; k++) {
       int o = s->off[c] + 6 * (k - 1);
       double m = lumped_node_mass(&s->line[c], s->l0[c], k);
@@ -199,9 +201,11 @@ static int rest(const SpatialLumped *s, int c, const Disturbance *dist, int n_di
                 const double P0[3], double l0, double (*p)[3]) {
   const LumpedLine *ln = &s->line[c];
   double U[LUMPED_MAX_SEG + 1][3], f[LUMPED_MAX_SEG + 1][3], P[3];
+  WindAt w;
+  wind_at(dist, n_dist, t, &w);
   memcpy(P, P0, sizeof P);
   for (int pass = 0; pass < 10; pass++) {
-    const double (*u)[3] = winds(dist, n_dist, t, ln->n, (const double (*)[3])p, U);
+    const double (*u)[3] = winds(dist, n_dist, &w, ln->n, (const double (*)[3])p, U);
     if (pass > 0) {   /* the line as found, in the winds at its nodes */
       l0 = lumped_forces(ln, (const double (*)[3])p, NULL, u, tau, f, NULL, NULL);
       double m = 0.0;

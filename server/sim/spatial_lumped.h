@@ -10,6 +10,7 @@
 
 #include "model/lumped.h"
 #include "sim/disturbance.h"
+#include "sim/wind.h"
 
 /* interior nodes of all lines of one robot, at most */
 #define SLUMP_MAX_NODES 2048
@@ -37,15 +38,15 @@ typedef struct SpatialLumped {
 /* -1 with a message naming the field when the robot has more nodes than SLUMP_MAX_NODES. */
 int slump_init(SpatialLumped *s, const Robot *r, int y0, char *err, size_t errlen);
 
-/* The node rows res[off..] at (t, y, ydot) for the kinematics and velocities of d (the ends)
- * and the winch tensions tau; the wind of dist at the nodes. Fills l0, FA, FB, TA, TB.
- * 1 if a value is not finite. */
+/* The node rows res[off..] at (y, ydot) for the kinematics and velocities of d (the ends) and
+ * the winch tensions tau; the wind of dist at the nodes, w its time terms (wind_at; NULL: no
+ * wind). Fills l0, FA, FB, TA, TB. 1 if a value is not finite. */
 int slump_rows(SpatialLumped *s, const SpatialData *d, const double *tau, const Disturbance *dist, int n_dist,
-               double t, const double *y, const double *ydot, double *res);
+               const WindAt *w, const double *y, const double *ydot, double *res);
 
 /* What slump_rows fills (l0, FA, FB, TA, TB), from the ends of each line alone (lumped_ends). */
-void slump_ends(SpatialLumped *s, const SpatialData *d, const double *tau, const Disturbance *dist, int n_dist, double t,
-                const double *y);
+void slump_ends(SpatialLumped *s, const SpatialData *d, const double *tau, const Disturbance *dist, int n_dist,
+                const WindAt *w, const double *y);
 
 /* res (6 n_bodies, the residual's sign) -= the wrenches of FA, FB, with inertia minus the end
  * masses' m a (d's aA, aB: spatial_residual on the plant computed them). */
@@ -58,7 +59,7 @@ void slump_mass_bias(const SpatialLumped *s, const Robot *r, const SpatialData *
 
 /* ydot of the nodes consistent with y (r' = v, v' = f / m). */
 void slump_node_rates(SpatialLumped *s, const SpatialData *d, const double *tau, const Disturbance *dist,
-                      int n_dist, double t, const double *y, double *ydot);
+                      int n_dist, const WindAt *w, const double *y, double *ydot);
 
 /* Every line at rest for the ends of d and the tensions tau, in the wind at t: from the
  * catenary of its weight plus the wind's normal load (wind_cable_load) at that tension, the

@@ -44,6 +44,11 @@ static const double *disturbances_at(SpatialSim *s, double t) {
   return s->dist_F;
 }
 
+const WindAt *ssim_wind_at(SpatialSim *s, double t) {
+  disturbances_at(s, t);
+  return &s->wind;
+}
+
 /* the external wrenches at t on the state in s->d: the disturbances, plus the wind's drag on the
  * bodies when a wind blows (sim/wind.h); out is F itself when none does (the run of a robot
  * without wind stays what it was, bit for bit) */
@@ -193,7 +198,8 @@ int ssim_eval(SpatialSim *s, double t, const double *y, const double *ydot, doub
     memcpy(s->d.a[j], dj + 7, sizeof s->d.a[j]);
     memcpy(s->d.alpha[j], dj + 10, sizeof s->d.alpha[j]);
   }
-  if (s->lump.n && slump_rows(&s->lump, &s->d, s->tau_app, s->def.dist, s->def.n_dist, t, y, ydot, res)) return 1;
+  if (s->lump.n && slump_rows(&s->lump, &s->d, s->tau_app, s->def.dist, s->def.n_dist, ssim_wind_at(s, t), y, ydot, res))
+    return 1;
   if (body_rows(s, t, f)) return 1;
   for (int k = 0; k < s->nw; k++) res[s->nyb * s->nb + k] = ydot[s->nyb * s->nb + k] - s->wrate[k];
   s->f_evals++;
@@ -233,7 +239,7 @@ static int consistent_yp(SpatialSim *s, double t, const double *y, double *ydot)
   }
   spatial_mass_bias(r, &s->d, M, h);
   if (s->lump.n) {   /* the lines' end forces and their end nodes' masses */
-    if (slump_rows(&s->lump, &s->d, s->tau_app, s->def.dist, s->def.n_dist, t, y, NULL, NULL)) return -1;
+    if (slump_rows(&s->lump, &s->d, s->tau_app, s->def.dist, s->def.n_dist, ssim_wind_at(s, t), y, NULL, NULL)) return -1;
     slump_mass_bias(&s->lump, r, &s->d, M, h);
   }
   spatial_wrench_matrix(r, &s->d, W);
@@ -273,7 +279,7 @@ static int consistent_yp(SpatialSim *s, double t, const double *y, double *ydot)
     for (int k = 0; k < 4; k++) dj[3 + k] = 0.5 * wq[k];
   }
   for (int k = 0; k < s->nw; k++) ydot[s->nyb * s->nb + k] = s->wrate[k];
-  if (s->lump.n) slump_node_rates(&s->lump, &s->d, s->tau_app, s->def.dist, s->def.n_dist, t, y, ydot);
+  if (s->lump.n) slump_node_rates(&s->lump, &s->d, s->tau_app, s->def.dist, s->def.n_dist, ssim_wind_at(s, t), y, ydot);
   return 0;
 }
 

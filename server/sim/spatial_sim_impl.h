@@ -75,6 +75,7 @@ struct SpatialSim {
 /* spatial_sim.c */
 int ssim_control_at(SpatialSim *s, double t, const double *y);
 const double *ssim_external_at(SpatialSim *s, double t, double *buf);
+const WindAt *ssim_wind_at(SpatialSim *s, double t);   /* the winds' time terms at t (cached per t) */
 void ssim_cable_loads(SpatialSim *s, double t);
 int ssim_eval(SpatialSim *s, double t, const double *y, const double *ydot, double *res);
 /* y' consistent with y at t (the residual solved for the rates); 0 ok, -1 (spatial_lin.c) */

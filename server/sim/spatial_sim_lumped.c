@@ -189,6 +189,7 @@ static int jac(realtype t, realtype cj, N_Vector yy, N_Vector yp, N_Vector rr, S
   s->lump.ends_only = 0;
   /* the node columns at the bodies of y: the lines alone */
   if (ssim_eval(s, t, y, ydot, J->r0)) return 1;
+  const WindAt *w = ssim_wind_at(s, t);
   double FA0[ROBOT_MAX_CABLES][3], FB0[ROBOT_MAX_CABLES][3];
   memcpy(FA0, s->lump.FA, sizeof FA0);
   memcpy(FB0, s->lump.FB, sizeof FB0);
@@ -202,7 +203,7 @@ static int jac(realtype t, realtype cj, N_Vector yy, N_Vector yp, N_Vector rr, S
         any = 1;
       }
     if (!any) continue;
-    if (slump_rows(&s->lump, &s->d, s->tau_app, s->def.dist, s->def.n_dist, t, J->y, J->yp, J->r1)) return 1;
+    if (slump_rows(&s->lump, &s->d, s->tau_app, s->def.dist, s->def.n_dist, w, J->y, J->yp, J->r1)) return 1;
     for (int col = J->nbw; col < s->ny; col++) {
       if (J->color[col] != color) continue;
       double inc = J->y[col] - y[col];
@@ -245,7 +246,7 @@ int ssim_lumped_jacfn(SpatialSim *s) { return IDASetJacFn(s->ida, jac) == IDA_SU
 void ssim_lumped_frame(SpatialSim *s) {
   SpatialFrame *f = &s->frame;
   SpatialLumped *l = &s->lump;
-  slump_ends(l, &s->d, s->tau_app, s->def.dist, s->def.n_dist, s->t, s->y_good);
+  slump_ends(l, &s->d, s->tau_app, s->def.dist, s->def.n_dist, ssim_wind_at(s, s->t), s->y_good);
   int at = 0;
   for (int c = 0; c < l->n; c++) {
     int i = l->cab[c];
