@@ -41,6 +41,7 @@ struct SsimJac {
   double *y, *yp, *r0, *r1;      /* work, ny each */
   int *color;                    /* per state: the colour of a node column, -1 for a dense one */
   int *line;                     /* per state: its line, -1 for a dense one */
+  int cstart[NCOLOR + 1], *clist; /* the node columns of colour c: clist[cstart[c] .. cstart[c + 1]) */
 };
 
 /* the line's rows a node column moves: the nodes k0..k1 of line c */
@@ -107,7 +108,7 @@ int ssim_lumped_linsol(SpatialSim *s) {
   size_t ny = (size_t)s->ny;
   J->nbw = s->ylump;
   J->y = malloc(4 * ny * sizeof(double));
-  J->color = malloc(2 * ny * sizeof(int));
+  J->color = malloc(3 * ny * sizeof(int));
   J->colptr = malloc((ny + 1) * sizeof *J->colptr);
   J->ewt = N_VNew_Serial(s->ny, s->ctx);
   if (!J->y || !J->color || !J->colptr || !J->ewt) return -1;
@@ -115,6 +116,7 @@ int ssim_lumped_linsol(SpatialSim *s) {
   J->r0 = J->yp + ny;
   J->r1 = J->r0 + ny;
   J->line = J->color + ny;
+  J->clist = J->line + ny;
   for (int col = 0; col < s->ny; col++) J->color[col] = J->line[col] = -1;
   for (int c = 0; c < s->lump.n; c++)
     for (int k = 1; k < s->lump.line[c].n; k++)
@@ -123,6 +125,13 @@ int ssim_lumped_linsol(SpatialSim *s) {
         J->line[col] = c;
         J->color[col] = k == 1 ? a : 6 + 6 * ((k - 2) % 3) + a;
       }
+  int m = 0;
+  for (int color = 0; color < NCOLOR; color++) {
+    J->cstart[color] = m;
+    for (int col = J->nbw; col < s->ny; col++)
+      if (J->color[col] == color) J->clist[m++] = col;
+  }
+  J->cstart[NCOLOR] = m;
   long nnz = 0;
   for (int col = 0; col < s->ny; col++) nnz += col_rows(s, col, NULL);
   J->nnz = (int)nnz;
@@ -148,10 +157,8 @@ void ssim_lumped_free(SpatialSim *s) {
   s->jac = NULL;
 }
 
-/* IDA's increment for column j */
-static double increment(const SpatialSim *s, const double *y, const double *yp, const double *ewt, int j) {
-  double h = 0.0;
-  IDAGetCurrentStep(s->ida, &h);
+/* IDA's increment for column j at its current step h */
+static double increment(double h, const double *y, const double *yp, const double *ewt, int j) {
   double inc = SUNRsqrt(UNIT_ROUNDOFF) * fmax(fmax(fabs(y[j]), fabs(h * yp[j])), 1.0 / ewt[j]);
   if (h * yp[j] < 0) inc = -inc;
   return (y[j] + inc) - y[j];
@@ -166,6 +173,8 @@ static int jac(realtype t, realtype cj, N_Vector yy, N_Vector yp, N_Vector rr, S
   size_t sz = sizeof(double) * (size_t)s->ny;
   if (IDAGetErrWeights(s->ida, J->ewt) != IDA_SUCCESS) return -1;
   const double *ewt = N_VGetArrayPointer(J->ewt);
+  double h = 0.0;
+  IDAGetCurrentStep(s->ida, &h);
   sunindextype *cp = SUNSparseMatrix_IndexPointers(A), *ri = SUNSparseMatrix_IndexValues(A);
   double *v = SUNSparseMatrix_Data(A);
   memcpy(cp, J->colptr, sizeof *cp * (size_t)(s->ny + 1));
@@ -174,7 +183,7 @@ static int jac(realtype t, realtype cj, N_Vector yy, N_Vector yp, N_Vector rr, S
   memcpy(J->yp, ydot, sz);
   s->lump.ends_only = 1;   /* the rows they keep: the bodies', the winches', nodes 1 and N - 1 */
   for (int col = 0; col < J->nbw; col++) {   /* dense: the whole residual */
-    double inc = increment(s, y, ydot, ewt, col);
+    double inc = increment(h, y, ydot, ewt, col);
     J->y[col] += inc;
     J->yp[col] += cj * inc;
     int rc = ssim_eval(s, t, J->y, J->yp, J->r1);
@@ -194,18 +203,17 @@ static int jac(realtype t, realtype cj, N_Vector yy, N_Vector yp, N_Vector rr, S
   memcpy(FA0, s->lump.FA, sizeof FA0);
   memcpy(FB0, s->lump.FB, sizeof FB0);
   for (int color = 0; color < NCOLOR; color++) {
-    int any = 0;
-    for (int col = J->nbw; col < s->ny; col++)
-      if (J->color[col] == color) {
-        double inc = increment(s, y, ydot, ewt, col);
-        J->y[col] += inc;
-        J->yp[col] += cj * inc;
-        any = 1;
-      }
-    if (!any) continue;
+    const int *c0 = J->clist + J->cstart[color], *c1 = J->clist + J->cstart[color + 1];
+    if (c0 == c1) continue;
+    for (const int *pc = c0; pc < c1; pc++) {
+      int col = *pc;
+      double inc = increment(h, y, ydot, ewt, col);
+      J->y[col] += inc;
+      J->yp[col] += cj * inc;
+    }
     if (slump_rows(&s->lump, &s->d, s->tau_app, s->def.dist, s->def.n_dist, w, J->y, J->yp, J->r1)) return 1;
-    for (int col = J->nbw; col < s->ny; col++) {
-      if (J->color[col] != color) continue;
+    for (const int *pc = c0; pc < c1; pc++) {
+      int col = *pc;
       double inc = J->y[col] - y[col];
       int c = J->line[col], i = s->lump.cab[c];
       const RobotCable *cb = &s->def.robot.cable[i];
@@ -230,11 +238,10 @@ static int jac(realtype t, realtype cj, N_Vector yy, N_Vector yp, N_Vector rr, S
         v[p] = val;
       }
     }
-    for (int col = J->nbw; col < s->ny; col++)
-      if (J->color[col] == color) {
-        J->y[col] = y[col];
-        J->yp[col] = ydot[col];
-      }
+    for (const int *pc = c0; pc < c1; pc++) {
+      J->y[*pc] = y[*pc];
+      J->yp[*pc] = ydot[*pc];
+    }
   }
   memcpy(s->lump.FA, FA0, sizeof FA0);
   memcpy(s->lump.FB, FB0, sizeof FB0);
