@@ -78,8 +78,9 @@ int lumped_relax(const LumpedLine *ln, double (*r)[3], const double (*U)[3], dou
  * l0 (1 + |P_k| / EA) long, must close from A to B. Newton on (P_0, l0), from P0 and l0 (e.g. the
  * catenary's end force at A and L0 / N) with the drag of the shape in r (interior nodes: a first
  * guess, e.g. the catenary's points) held, then again with the drag of the new shape, until every
- * node force is <= ftol (N). Without wind the first pass is exact: Irvine's catenary as the line
- * lumps it. Every segment is taut by construction, and every pass is a 4-unknown Newton: unlike
+ * node force is <= ftol (N); where a pass gains less than half (the shooting's rounding, summed
+ * along a line of many short segments) lumped_relax finishes from there. Without wind the first
+ * pass is exact: Irvine's catenary as the line lumps it. Every segment is taut by construction, and every pass is a 4-unknown Newton: unlike
  * a Newton on the nodes, it is not thrown by the line's axial stiffness against its small
  * transverse one, nor by slack segments in the guess (the catenary's points near its fold have
  * chords shorter than l0). 0 ok (*iters, may be NULL: the passes), -1 no convergence. */
