@@ -47,6 +47,12 @@ double lumped_node_mass(const LumpedLine *ln, double l0, int k);
 void lumped_forces_l0(const LumpedLine *ln, const double (*r)[3], const double (*v)[3],
                       const double (*U)[3], double l0, double l0d, double (*f)[3], double *T);
 
+/* lumped_forces_l0 on the nodes k0..k1 alone (0 <= k0 <= k1 <= N): f[k0..k1] and the tensions
+ * T[k0 - 1 .. k1] of the segments they touch (those that exist), the same values to the bit, from
+ * the nodes k0 - 1 .. k1 + 1 of r, v, U. */
+void lumped_forces_range(const LumpedLine *ln, const double (*r)[3], const double (*v)[3], const double (*U)[3],
+                         double l0, double l0d, int k0, int k1, double (*f)[3], double *T);
+
 /* lumped_forces_l0 with the winch's l0 for tension tau; returns l0, *l0d (may be NULL) its rate. */
 double lumped_forces(const LumpedLine *ln, const double (*r)[3], const double (*v)[3],
                      const double (*U)[3], double tau, double (*f)[3], double *T, double *l0d);
@@ -64,6 +70,22 @@ double lumped_ends(const LumpedLine *ln, const double (*r)[3], const double (*v)
  * Stops when every node force is <= ftol (N). 0 ok (*iters may be NULL), -1 no convergence. */
 int lumped_relax(const LumpedLine *ln, double (*r)[3], const double (*U)[3], double tau, double ftol,
                  int *iters);
+
+/* The lumped line at rest between r[0] = A and r[N] = B for winch tension tau > 0 at A in the
+ * wind U at the nodes (NULL: none), by shooting along the line: segment k carries the tension
+ * vector P_k = P_0 - sum_{j=1..k} F_j (each interior node j balances its two segments and its
+ * load F_j: weight rho l0 g, drag), the winch law makes |P_0| = tau and the segments, each
+ * l0 (1 + |P_k| / EA) long, must close from A to B. Newton on (P_0, l0), from P0 and l0 (e.g. the
+ * catenary's end force at A and L0 / N) with the drag of the shape in r (interior nodes: a first
+ * guess, e.g. the catenary's points) held, then again with the drag of the new shape, until every
+ * node force is <= ftol (N); where a pass gains less than half (the shooting's rounding, summed
+ * along a line of many short segments) lumped_relax finishes from there. Without wind the first
+ * pass is exact: Irvine's catenary as the line lumps it. Every segment is taut by construction, and every pass is a 4-unknown Newton: unlike
+ * a Newton on the nodes, it is not thrown by the line's axial stiffness against its small
+ * transverse one, nor by slack segments in the guess (the catenary's points near its fold have
+ * chords shorter than l0). 0 ok (*iters, may be NULL: the passes), -1 no convergence. */
+int lumped_rest(const LumpedLine *ln, double (*r)[3], const double (*U)[3], double tau, const double P0[3],
+                double l0, double ftol, int *iters);
 
 /* Step bounds of an explicit integrator on this line (reported, mmsim integrates implicitly):
  * *cfl = pi l0 / sqrt(EA / rho), MoorDyn's; the return value is the largest step with which

@@ -45,14 +45,16 @@ static void gather(const SpatialLumped *s, const SpatialData *d, int c, const do
   }
 }
 
-/* the wind at the nodes r[0..n], or NULL when none blows (evaluated once when it is uniform: its
- * sines were 64 % of a lumped run in the design wind) */
-static const double (*winds(const Disturbance *dist, int n_dist, double t, int n, const double (*r)[3], double (*U)[3]))[3] {
-  if (!wind_any(dist, n_dist)) return NULL;
+/* the wind w (wind_at, NULL: none) at the nodes r[0..n], or NULL when none blows (evaluated once
+ * when it is uniform: its sines were 64 % of a lumped run in the design wind, and w carries them
+ * computed once per time) */
+static const double (*winds(const Disturbance *dist, int n_dist, const WindAt *w, int n, const double (*r)[3],
+                            double (*U)[3]))[3] {
+  if (!w || !wind_any(dist, n_dist)) return NULL;
   int uniform = wind_uniform(dist, n_dist);
   for (int k = 0; k <= n; k++)
     if (uniform && k > 0) memcpy(U[k], U[0], sizeof U[k]);
-    else wind_velocity(dist, n_dist, t, r[k], U[k]);
+    else wind_at_velocity(dist, n_dist, w, r[k], U[k]);
   return (const double (*)[3])U;
 }
 
@@ -62,15 +64,23 @@ static double line_tau(const SpatialLumped *s, int c, const double *tau) {
   return s->starting && s->floor[c] > t ? s->floor[c] : t;
 }
 
-/* line c's forces at (y, ydot): the node rows when res is not NULL */
+/* line c's forces at (y, ydot): the node rows when res is not NULL (with s->ends_only those of
+ * nodes 1 and N - 1 alone) */
 static int line_rows(SpatialLumped *s, const SpatialData *d, int c, const double *tau, const Disturbance *dist,
-                     int n_dist, double t, const double *y, const double *ydot, double *res, double (*f)[3]) {
+                     int n_dist, const WindAt *w, const double *y, const double *ydot, double *res, double (*f)[3]) {
   const LumpedLine *ln = &s->line[c];
-  int n = ln->n;
+  int n = ln->n, ends = s->ends_only && res && n > 3;
   double r[LUMPED_MAX_SEG + 1][3], v[LUMPED_MAX_SEG + 1][3], U[LUMPED_MAX_SEG + 1][3], T[LUMPED_MAX_SEG];
   gather(s, d, c, y, r, v);
-  const double (*u)[3] = winds(dist, n_dist, t, n, (const double (*)[3])r, U);
-  double l0 = lumped_forces(ln, (const double (*)[3])r, (const double (*)[3])v, u, line_tau(s, c, tau), f, T, NULL);
+  const double (*u)[3] = winds(dist, n_dist, w, n, (const double (*)[3])r, U);
+  double l0, l0d;
+  lumped_winch(ln, r[0], r[1], v[0], v[1], line_tau(s, c, tau), &l0, &l0d);
+  if (ends) {
+    lumped_forces_range(ln, (const double (*)[3])r, (const double (*)[3])v, u, l0, l0d, 0, 1, f, T);
+    lumped_forces_range(ln, (const double (*)[3])r, (const double (*)[3])v, u, l0, l0d, n - 1, n, f, T);
+  } else {
+    lumped_forces_l0(ln, (const double (*)[3])r, (const double (*)[3])v, u, l0, l0d, f, T);
+  }
   s->l0[c] = l0;
   memcpy(s->FA[c], f[0], sizeof s->FA[c]);
   memcpy(s->FB[c], f[n], sizeof s->FB[c]);
@@ -81,6 +91,7 @@ static int line_rows(SpatialLumped *s, const SpatialData *d, int c, const double
     if (!isfinite(f[0][a]) || !isfinite(f[n][a])) return 1;
   if (!res) return 0;
   for (int k = 1; k < n; k++) {
+    if (ends && k == 2) k = n - 1;
     int o = s->off[c] + 6 * (k - 1);
     double m = lumped_node_mass(ln, l0, k);
     for (int a = 0; a < 3; a++) {
@@ -93,22 +104,22 @@ static int line_rows(SpatialLumped *s, const SpatialData *d, int c, const double
 }
 
 int slump_rows(SpatialLumped *s, const SpatialData *d, const double *tau, const Disturbance *dist, int n_dist,
-               double t, const double *y, const double *ydot, double *res) {
+               const WindAt *w, const double *y, const double *ydot, double *res) {
   double f[LUMPED_MAX_SEG + 1][3];
   for (int c = 0; c < s->n; c++)
-    if (line_rows(s, d, c, tau, dist, n_dist, t, y, ydot, res, f)) return 1;
+    if (line_rows(s, d, c, tau, dist, n_dist, w, y, ydot, res, f)) return 1;
   return 0;
 }
 
-void slump_ends(SpatialLumped *s, const SpatialData *d, const double *tau, const Disturbance *dist, int n_dist, double t,
-                const double *y) {
+void slump_ends(SpatialLumped *s, const SpatialData *d, const double *tau, const Disturbance *dist, int n_dist,
+                const WindAt *w, const double *y) {
   for (int c = 0; c < s->n; c++) {
     int n = s->line[c].n;
     double r[LUMPED_MAX_SEG + 1][3], v[LUMPED_MAX_SEG + 1][3], U[2][3], ends[2][3];
     gather(s, d, c, y, r, v);
     memcpy(ends[0], r[0], sizeof ends[0]);
     memcpy(ends[1], r[n], sizeof ends[1]);
-    const double (*u)[3] = winds(dist, n_dist, t, 1, (const double (*)[3])ends, U);
+    const double (*u)[3] = winds(dist, n_dist, w, 1, (const double (*)[3])ends, U);
     s->l0[c] = lumped_ends(&s->line[c], (const double (*)[3])r, (const double (*)[3])v, u, line_tau(s, c, tau), s->FA[c],
                            s->FB[c], &s->TA[c], &s->TB[c]);
   }
@@ -169,10 +180,10 @@ void slump_mass_bias(const SpatialLumped *s, const Robot *r, const SpatialData *
 }
 
 void slump_node_rates(SpatialLumped *s, const SpatialData *d, const double *tau, const Disturbance *dist, int n_dist,
-                      double t, const double *y, double *ydot) {
+                      const WindAt *w, const double *y, double *ydot) {
   double f[LUMPED_MAX_SEG + 1][3];
   for (int c = 0; c < s->n; c++) {
-    line_rows(s, d, c, tau, dist, n_dist, t, y, NULL, NULL, f);
+    line_rows(s, d, c, tau, dist, n_dist, w, y, NULL, NULL, f);
     for (int k = 1; k < s->line[c].n; k++) {
       int o = s->off[c] + 6 * (k - 1);
       double m = lumped_node_mass(&s->line[c], s->l0[c], k);
@@ -184,51 +195,67 @@ void slump_node_rates(SpatialLumped *s, const SpatialData *d, const double *tau,
   }
 }
 
+/* line c at rest (lumped_rest) for tension tau from the guess p, P0, l0, in the winds at its
+ * nodes: those of the nodes found, again until they hold (one pass when the wind is uniform) */
+static int rest(const SpatialLumped *s, int c, const Disturbance *dist, int n_dist, double t, double tau,
+                const double P0[3], double l0, double (*p)[3]) {
+  const LumpedLine *ln = &s->line[c];
+  double U[LUMPED_MAX_SEG + 1][3], f[LUMPED_MAX_SEG + 1][3], P[3];
+  WindAt w;
+  wind_at(dist, n_dist, t, &w);
+  memcpy(P, P0, sizeof P);
+  for (int pass = 0; pass < 10; pass++) {
+    const double (*u)[3] = winds(dist, n_dist, &w, ln->n, (const double (*)[3])p, U);
+    if (pass > 0) {   /* the line as found, in the winds at its nodes */
+      l0 = lumped_forces(ln, (const double (*)[3])p, NULL, u, tau, f, NULL, NULL);
+      double m = 0.0;
+      for (int k = 1; k < ln->n; k++)
+        for (int a = 0; a < 3; a++) m = fmax(m, fabs(f[k][a]));
+      if (m <= 1e-9 * tau) return 0;
+      for (int a = 0; a < 3; a++) P[a] = f[0][a] - lumped_node_mass(ln, l0, 0) * ln->g[a];
+    }
+    if (lumped_rest(ln, p, u, tau, P, l0, 1e-9 * tau, NULL)) return -1;
+    if (!u || wind_uniform(dist, n_dist)) return 0;
+  }
+  return -1;
+}
+
 int slump_relax(SpatialLumped *s, const Robot *r, const SpatialData *d, const double *tau, const Disturbance *dist,
-                int n_dist, double t, int warm, double *y) {
+                int n_dist, double t, double *y) {
   for (int c = 0; c < s->n; c++) {
     const LumpedLine *ln = &s->line[c];
     int i = s->cab[c], n = ln->n;
-    double p[LUMPED_MAX_SEG + 1][3], U[LUMPED_MAX_SEG + 1][3];
+    double p[LUMPED_MAX_SEG + 1][3];
     gather(s, d, c, y, p, NULL);
-    int ok = warm;
-    for (int k = 1; ok && k < n; k++) ok = isfinite(p[k][0]) && isfinite(p[k][1]) && isfinite(p[k][2]);
-    /* the catenary of the weight and the wind's normal load (wind_cable_load) */
-    double q[3], ex[3], ez[3], x, z;
-    CatenarySol cs;
+    /* the catenary of the weight and the wind's normal load (wind_cable_load): its least tension
+     * T_min (the fold of tension against length, where the lumped line's lies too, within 4 % on
+     * the LAR in the design wind) and its shape at the tension held, the first guess */
+    double q[3], ex[3], ez[3], x, z, FA[3], FB[3];
+    CatenarySol cs, fold;
     WindAt wa;
     wind_at(dist, n_dist, t, &wa);
     wind_cable_load(r, dist, n_dist, &wa, d, i, q);
     catenary_frame(d->A[i], d->B[i], q, ex, ez, &x, &z);
-    if (catenary_solve(x, z, sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]), ln->EA, tau[i] > 0 ? tau[i] : 0.0, NULL, &cs)) {
+    double w = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
+    if (catenary_solve(x, z, w, ln->EA, 0.0, NULL, &fold)) {
       s->relax_fail = 1 + i;
       return -1;
     }
-    /* T_min itself is the fold of tension against length (no Newton there, and the lumped
-     * line's fold lies a little off the catenary's): 1.5 T_min */
-    s->floor[c] = cs.slack || tau[i] < 1.5 * cs.T_min ? 1.5 * fmax(cs.T_min, cs.T_A) : 0.0;
+    s->floor[c] = tau[i] < 1.5 * fold.T_min ? 1.5 * fold.T_min : 0.0;
     double tr = fmax(tau[i], s->floor[c]);
-    for (int pass = ok ? 0 : 1; pass < 2; pass++) {   /* the last nodes, else (or if they fail) the catenary's */
-      if (pass == 1)
-        for (int k = 1; k < n; k++) {
-          double px, pz;
-          catenary_point(&cs, cs.L0 * k / n, &px, &pz);
-          for (int a = 0; a < 3; a++) p[k][a] = d->A[i][a] + px * ex[a] + pz * ez[a];
-        }
-      if (!(tr > 0)) break;
-      const double (*u)[3] = winds(dist, n_dist, t, n, (const double (*)[3])p, U);
-      if (lumped_relax(ln, p, u, tr, 1e-9 * tr, NULL) == 0) break;
-      /* near the fold: from twice the tension down to it (continuation) */
-      static const double steps[] = {2.0, 1.6, 1.3, 1.15, 1.05, 1.0};
-      int k = 0;
-      if (pass == 1)
-        for (; k < 6; k++)
-          if (lumped_relax(ln, p, u, tr * steps[k], 1e-9 * tr, NULL)) break;
-      if (k == 6) break;
-      if (pass == 1) {
-        s->relax_fail = 1 + i;
-        return -1;
-      }
+    if (catenary_solve(x, z, w, ln->EA, tr, NULL, &cs)) {
+      s->relax_fail = 1 + i;
+      return -1;
+    }
+    for (int k = 1; k < n; k++) {
+      double px, pz;
+      catenary_point(&cs, cs.L0 * k / n, &px, &pz);
+      for (int a = 0; a < 3; a++) p[k][a] = d->A[i][a] + px * ex[a] + pz * ez[a];
+    }
+    catenary_forces(&cs, ex, ez, FA, FB);
+    if (rest(s, c, dist, n_dist, t, tr, FA, cs.L0 / n, p)) {
+      s->relax_fail = 1 + i;
+      return -1;
     }
     for (int k = 1; k < n; k++) {
       double *yk = y + s->off[c] + 6 * (k - 1);

@@ -10,6 +10,7 @@
 
 #include "model/lumped.h"
 #include "sim/disturbance.h"
+#include "sim/wind.h"
 
 /* interior nodes of all lines of one robot, at most */
 #define SLUMP_MAX_NODES 2048
@@ -26,24 +27,26 @@ typedef struct SpatialLumped {
   double FA[ROBOT_MAX_CABLES][3], FB[ROBOT_MAX_CABLES][3];   /* f_0, f_N: the line's forces on its end nodes (N) */
   double TA[ROBOT_MAX_CABLES], TB[ROBOT_MAX_CABLES];         /* first and last segments' tensions (N) */
   int relax_fail;                      /* 1 + the line (cable index) whose relaxation failed */
+  int ends_only;                       /* 1: slump_rows fills only the rows of nodes 1 and N - 1 (and
+                                          the end forces), all the Jacobian's body columns keep */
   int starting;                        /* 1 while the start looks for its equilibrium: a line then
                                           holds at least floor (below, a winch pays out freely) */
-  double floor[ROBOT_MAX_CABLES];      /* 1.5 x the catenary's least tension T_min of a slack line at
-                                          the start (its catenary_solve), else 0 (N) */
+  double floor[ROBOT_MAX_CABLES];      /* 1.5 x the catenary's least tension T_min of a line asked
+                                          for less at the start, else 0 (N) */
 } SpatialLumped;
 
 /* -1 with a message naming the field when the robot has more nodes than SLUMP_MAX_NODES. */
 int slump_init(SpatialLumped *s, const Robot *r, int y0, char *err, size_t errlen);
 
-/* The node rows res[off..] at (t, y, ydot) for the kinematics and velocities of d (the ends)
- * and the winch tensions tau; the wind of dist at the nodes. Fills l0, FA, FB, TA, TB.
- * 1 if a value is not finite. */
+/* The node rows res[off..] at (y, ydot) for the kinematics and velocities of d (the ends) and
+ * the winch tensions tau; the wind of dist at the nodes, w its time terms (wind_at; NULL: no
+ * wind). Fills l0, FA, FB, TA, TB. 1 if a value is not finite. */
 int slump_rows(SpatialLumped *s, const SpatialData *d, const double *tau, const Disturbance *dist, int n_dist,
-               double t, const double *y, const double *ydot, double *res);
+               const WindAt *w, const double *y, const double *ydot, double *res);
 
 /* What slump_rows fills (l0, FA, FB, TA, TB), from the ends of each line alone (lumped_ends). */
-void slump_ends(SpatialLumped *s, const SpatialData *d, const double *tau, const Disturbance *dist, int n_dist, double t,
-                const double *y);
+void slump_ends(SpatialLumped *s, const SpatialData *d, const double *tau, const Disturbance *dist, int n_dist,
+                const WindAt *w, const double *y);
 
 /* res (6 n_bodies, the residual's sign) -= the wrenches of FA, FB, with inertia minus the end
  * masses' m a (d's aA, aB: spatial_residual on the plant computed them). */
@@ -56,16 +59,18 @@ void slump_mass_bias(const SpatialLumped *s, const Robot *r, const SpatialData *
 
 /* ydot of the nodes consistent with y (r' = v, v' = f / m). */
 void slump_node_rates(SpatialLumped *s, const SpatialData *d, const double *tau, const Disturbance *dist,
-                      int n_dist, double t, const double *y, double *ydot);
+                      int n_dist, const WindAt *w, const double *y, double *ydot);
 
-/* Every line at rest for the ends of d and the tensions tau: its nodes in y from the catenary of
- * its weight plus the wind at t (warm: the nodes already in y), relaxed to the lumped line's
- * equilibrium (lumped_relax); velocities 0. A tension below the catenary's least one of that
- * geometry (a slack line, which would pay out for ever) is held at 1.5 times that least one
- * while s->starting (floor; T_min itself is the fold of tension against length). -1 when a line did not relax
- * (relax_fail names it). */
+/* Every line at rest for the ends of d and the tensions tau, in the wind at t: from the
+ * catenary of its weight plus the wind's normal load (wind_cable_load) at that tension, the
+ * lumped line's own rest by shooting (lumped_rest; the winds at the nodes found); velocities 0.
+ * Always from the catenary, never from the last nodes: the result is a function of the ends and
+ * tensions alone. A tension below 1.5 times the catenary's least one of that geometry (a slack
+ * line, which would pay out for ever) is held at 1.5 T_min while s->starting (floor; T_min itself
+ * is the fold of tension against length, where a line has no rest nearby at lower tension).
+ * -1 when a line found no rest (relax_fail names it). */
 int slump_relax(SpatialLumped *s, const Robot *r, const SpatialData *d, const double *tau, const Disturbance *dist,
-                int n_dist, double t, int warm, double *y);
+                int n_dist, double t, double *y);
 
 /* The nodes of line c (cable index i) into pts[0..N] (world, m). */
 void slump_nodes(const SpatialLumped *s, const SpatialData *d, int c, const double *y, double (*pts)[3]);
