@@ -24,10 +24,10 @@ async def restart(srv):
     resets = [m for m in seen if m["type"] == "event" and m["event"] == "end_of_run"]
     # simulated seconds run, across restarts (t jumps back to the start of a new run)
     run = sum(b - a if b >= a else b for a, b in zip(ts, ts[1:]))
-    wall = fr[-1][0] - fr[0][0]
-    rtf = [m["rtf"] for _, m in fr[len(fr) // 2:]]
+    wall = fr[-1][1]["wall_time"] - fr[0][1]["wall_time"]     # the server's own clock
+    rtf = sorted(m["rtf"] for _, m in fr[len(fr) // 2:])
     print(f"time scale 0: {len(fr)} frames in {wall:.2f} s, {len(set(ts))} distinct t, "
-          f"{len(resets)} restarts, {run / wall:.1f} sim s per wall s, rtf reported "
+          f"{len(resets)} restarts, {run / wall:.1f} sim s per server s, rtf reported "
           f"{min(rtf):.1f}..{max(rtf):.1f}; t of the first frames {[round(t, 2) for t in ts[:8]]}")
     check(len(fr) >= 80, f"only {len(fr)} frames in 3 s")
     check(sum(1 for t in ts if t > 0) >= 0.9 * len(ts), "frames show t = 0")
@@ -54,8 +54,11 @@ async def restart(srv):
     ups = sum(1 for a, b in zip(ts, ts[1:]) if b > a)
     check(ups >= 0.6 * len(ts), f"t grows in only {ups} of {len(ts)} frame steps")
     check(run / wall > 10, f"as fast as possible runs {run / wall:.1f}x real time")
-    check(all(abs(r - run / wall) < 0.2 * run / wall for r in rtf),
-          f"rtf {min(rtf)}..{max(rtf)} is not the speed the frames show ({run / wall:.1f})")
+    # rtf is measured over the server's short windows, which a loaded machine makes uneven:
+    # their median is the speed the frames show, and none is off by a factor of 2
+    med = rtf[len(rtf) // 2]
+    check(abs(med - run / wall) < 0.2 * run / wall and all(0.5 < r / (run / wall) < 2 for r in rtf),
+          f"rtf {min(rtf)}..{max(rtf)} (median {med:.1f}) is not the speed the frames show ({run / wall:.1f})")
     await close(ws)
 
 

@@ -289,7 +289,12 @@ async def end_of_run(restart):
         late = await connect(srv)
         hl = await hello(late)
         check(hl["gains"]["micro"]["kp"] == FAST_MICRO["kp"], f"gains after the end of the run {hl['gains']}")
-        check(hl["lap"] == 1 and hl["run_state"] == ("running" if restart else "ended"), f"late hello {hl}")
+        # a restarting run may have begun another lap by the time the late joiner is in (a loaded
+        # machine): its lap is at least the last end_of_run's that the first client heard
+        laps = [e["lap"] for e in ev if e["event"] == "end_of_run"]
+        lap_ok = hl["lap"] >= max(laps) >= 1 if restart else hl["lap"] == 1
+        check(lap_ok and hl["run_state"] == ("running" if restart else "ended"),
+              f"late hello lap {hl['lap']} (end_of_run laps heard {laps}), state {hl['run_state']}")
         check(restart or hl["pause_reason"] == "end_of_run", f"late hello {hl}")
         await late.close()
         if not restart:

@@ -372,7 +372,10 @@ async def long_step_is_cut(srv):
     # step_progress events (an order within the same run, not a rate), and main's time advances
     between = [t for k, t in seen if progress[0][0] < k < progress[-1][0]]
     frames = len(seen)
-    check(len(between) >= 1 and between == sorted(between) and seen[-1][1] > seen[0][1],
+    # main's LAR run restarts at its end (15 s): t grows frame to frame but for a jump back to the start
+    def advances(ts):
+        return all(b > a or b < 1.0 <= a for a, b in zip(ts, ts[1:])) and len(set(ts)) > 1
+    check(len(between) >= 1 and advances(between) and advances([t for _, t in seen]),
           f"main's watcher got {len(between)} frames between the first and last step_progress ({frames} in all, t {[t for _, t in seen]})")
     await req(w, {"type": "close_room", "id": "xs", "room": r["room"]})
     print(f"a 60 s step of a stiff spatial room: {len(progress)} step_progress events (t {ts[0]:.3g} .. {ts[-1]:.3g} s), "
