@@ -19,14 +19,13 @@
 int cli_model(int argc, char **argv);
 /* mmsim run: a headless simulation run (server/cli/cli_run.c). */
 int cli_run(int argc, char **argv);
-/* mmsim inverse: inverse dynamics along a trajectory (server/cli/cli_inverse.c). */
+/* mmsim inverse: inverse dynamics along a trajectory, every robot (server/cli/cli_inverse.c). */
 int cli_inverse(int argc, char **argv);
 /* mmsim sweep: grids and Monte-Carlo runs of a scenario, on MPI ranks (server/cli/cli_sweep.c). */
 int cli_sweep(int argc, char **argv);
-/* mmsim run / inverse for a scenario of a dim-3 robot (server/cli/cli_spatial.c); cli_run and
- * cli_inverse hand such scenarios over. */
+/* mmsim run for a body-named scenario (server/cli/cli_spatial.c); cli_run hands such scenarios
+ * over. */
 int cli_run_spatial(int argc, char **argv);
-int cli_inverse_spatial(int argc, char **argv);
 /* `mmsim run --robot FILE` (cli_robot.c): def's robot replaced by the robot file FILE (a path, or
  * a name in the robots folder beside the scenario's, base_dir), which must have the same bodies,
  * by name and in order, so that the scenario's trajectory, gains and disturbances apply. 0 ok,

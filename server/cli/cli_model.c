@@ -1,11 +1,14 @@
 /* `mmsim model`: every stage of the model at one state given as JSON, printed as one JSON
- * object (a probe for tests, scripts and comparisons with other implementations). */
+ * object (a probe for tests, scripts and comparisons with other implementations). One model for
+ * every robot (model/spatial.h); the short form (params, the paper's planar state) is its view
+ * under the paper's names (sim/short_eval.h). */
 #include "cli/args.h"
 #include "cli/cli.h"
 #include "codec/codec.h"
 #include "model/model.h"
 #include "model/spatial.h"
 #include "sim/spatial_lumped.h"
+#include "sim/short_eval.h"
 #include "sim/spatial_plant.h"
 
 #include <math.h>
@@ -17,8 +20,8 @@ static const char usage_text[] =
   "usage: mmsim model [--params FILE | --robot FILE] [--state FILE]\n"
   "Evaluate the model at one state and print every stage result as one JSON object.\n\n"
   "  --params FILE  model parameters (JSON, docs/scenario.md \"params\"); default Table 1\n"
-  "  --robot FILE   a robot file (docs/robot.md): dim 2 of the paper's shape runs the planar\n"
-  "                 model with its parameters; dim 3 and other dim-2 robots the spatial model\n"
+  "  --robot FILE   a robot file (docs/robot.md); the paper's planar state below is taken by a\n"
+  "                 robot the params describe (the paper's shape), any robot takes the generic one\n"
   "  --state FILE   the state (JSON); default: read it from standard input\n\n"
   "state: {\"q\":[6], \"qd\":[6], \"qdd\":[6], \"tau_A\":[4], \"tau_a\":[4], \"F_D\":[3], \"F_d\":[3]}\n"
   "  SI units and radians; q = [x_G, y_G, phi, x_g, y_g, psi] is required, the rest default to 0.\n"
@@ -29,7 +32,7 @@ static const char usage_text[] =
   "  output keys: cables (A, B, L, Ld, Ldd, model each; a catenary cable also L0, H, V_A, V_B,\n"
   "  T_A, T_B, F_A, F_B, T_min, slack, sag, K_B, shape; a lumped cable, relaxed at rest, segments,\n"
   "  L0, T_A, T_B, F_A, F_B, sag, shape (its N + 1 nodes)), residual (6 per body), W, mass_matrix, bias.\n"
-  "other dim-2 robots: {\"q\": [x, y, phi per body], \"qd\", \"qdd\", \"tau\": [n], \"F_ext\": [[fx, fy, mz]\n"
+  "dim-2 robots: {\"q\": [x, y, phi per body], \"qd\", \"qdd\", \"tau\": [n], \"F_ext\": [[fx, fy, mz]\n"
   "  per body]}; the same output keys, over fx, fy, mz per body (3 rows each).\n"
   "exit status: 0 ok, 1 output failed, 2 bad usage or bad input.\n";
 
@@ -105,7 +108,7 @@ static int lumped_at_rest(SpatialLumped *l, const Robot *r, SpatialData *d, cons
 }
 
 /* the spatial model at one state: the Newton–Euler residual, and M, h, W of the split form */
-static int model_spatial(const Robot *r, const char *state_path) {
+static int model_spatial(const Robot *r, const char *text, size_t len) {
   struct {
     SpatialData d;
     double tau[ROBOT_MAX_CABLES], F[ROBOT_MAX_DOF], res[ROBOT_MAX_DOF], h[ROBOT_MAX_DOF];
@@ -115,13 +118,9 @@ static int model_spatial(const Robot *r, const char *state_path) {
     double y[6 * SLUMP_MAX_NODES], tau_rigid[ROBOT_MAX_CABLES];
   } *w = calloc(1, sizeof *w);
   char err[1024];
-  size_t len = 0;
-  char *text = w ? read_state(state_path, &len) : NULL;
   int rc = 2;
   if (!w) return 1;
-  if (!text) goto done;
   rc = codec_spatial_state_parse(text, len, r, &w->d, w->tau, w->F, err, sizeof err);
-  free(text);
   if (rc) {
     fprintf(stderr, "mmsim model: %s\n", err);
     rc = 2;
@@ -171,14 +170,51 @@ done:
   return rc;
 }
 
+/* 1 if the state text uses a key of the generic form ("bodies", "tau", "F_ext") */
+static int generic_state(const char *text, size_t len) {
+  static const char *const keys[] = {"bodies", "tau", "F_ext"};
+  cJSON *o = cJSON_ParseWithLength(text, len);
+  int found = 0;
+  for (int k = 0; o && k < 3; k++) found |= cJSON_GetObjectItemCaseSensitive(o, keys[k]) != NULL;
+  cJSON_Delete(o);
+  return found;
+}
+
+/* the short form: the paper's planar state in, its stage results out (sim/short_eval.h), on the
+ * generic model of the robot of the parameters p */
+static int model_short(const ModelParams *p, const char *text, size_t len) {
+  CodecModelState st;
+  CodecModelEval ev;
+  char err[1024];
+  struct {
+    Robot r;
+    SpatialData sd;
+    ShortEval e;
+  } *w = malloc(sizeof *w);
+  if (!w) return fprintf(stderr, "mmsim model: out of memory\n"), 1;
+  if (codec_model_state_parse(text, len, &st, err, sizeof err)) {
+    fprintf(stderr, "mmsim model: %s\n", err);
+    free(w);
+    return 2;
+  }
+  robot_from_params(p, &w->r);
+  short_eval(&w->r, st.q, st.qd, st.qdd, st.tau, st.F_D, st.F_d, &w->sd, &w->e);
+  ev.d = &w->e.d;
+  memcpy(ev.alpha, w->e.alpha, sizeof ev.alpha);
+  memcpy(ev.beta, w->e.beta, sizeof ev.beta);
+  memcpy(ev.residual, w->e.residual, sizeof ev.residual);
+  memcpy(ev.mass, w->e.mass, sizeof ev.mass);
+  memcpy(ev.bias, w->e.bias, sizeof ev.bias);
+  memcpy(ev.J_t, w->e.J_t, sizeof ev.J_t);
+  int rc = print_json(codec_model_eval_to_json(&ev));
+  free(w);
+  return rc;
+}
+
 int cli_model(int argc, char **argv) {
   const char *params_path = NULL, *state_path = NULL, *robot_path = NULL;
   ModelParams p = model_default_params();
-  CodecModelState st;
-  CodecModelEval ev;
-  Model m;
-  ModelData d;
-  char err[1024], *text, *out;
+  char err[1024], *text;
   size_t len = 0;
   int rc;
 
@@ -209,51 +245,27 @@ int cli_model(int argc, char **argv) {
     fprintf(stderr, "mmsim model: %s\n", err);
     return 2;
   }
+  Robot *robot = NULL;
   if (robot_path) {
-    Robot *robot = malloc(sizeof *robot);
-    if (!robot) return 1;
+    if (!(robot = malloc(sizeof *robot))) return 1;
     if (codec_load_robot_file(robot_path, robot, err, sizeof err)) {
       fprintf(stderr, "mmsim model: %s\n", err);
       free(robot);
       return 2;
     }
-    /* the paper's shape in 2-D keeps the planar model; any other robot the spatial one */
-    if (robot->dim == 3 || codec_robot_params(robot, &p, err, sizeof err)) {
-      rc = model_spatial(robot, state_path);
-      free(robot);
-      return rc;
-    }
-    free(robot);
   }
-  if (!(text = read_state(state_path, &len))) return 2;
-  rc = codec_model_state_parse(text, len, &st, err, sizeof err);
-  free(text);
-  if (rc) {
-    fprintf(stderr, "mmsim model: %s\n", err);
+  if (!(text = read_state(state_path, &len))) {
+    free(robot);
     return 2;
   }
-
-  model_init(&m, &p);
-  memset(&d, 0, sizeof d);
-  memcpy(d.q, st.q, sizeof d.q);
-  memcpy(d.qd, st.qd, sizeof d.qd);
-  memcpy(d.qdd, st.qdd, sizeof d.qdd);
-  /* model_residual runs every stage: kinematics, velocity, acceleration, limb forces */
-  model_residual(&m, &d, st.tau, st.F_D, st.F_d, ev.residual);
-  model_limb_angles(&d, ev.alpha, ev.beta);
-  model_mass_bias(&m, &d, ev.mass, ev.bias);
-  model_total_jacobian(&d, ev.J_t);
-  ev.d = &d;
-
-  if (!(out = codec_model_eval_print(&ev))) {
-    fprintf(stderr, "mmsim model: out of memory\n");
-    return 1;
-  }
-  rc = puts(out) == EOF || fflush(stdout) != 0;
-  free(out);
-  if (rc) {
-    fprintf(stderr, "mmsim model: cannot write the result\n");
-    return 1;
-  }
-  return 0;
+  /* the short form's state (the paper's q, tau_A, tau_a, F_D, F_d) is for a robot the short
+   * form's parameters describe, as a short-form scenario's "robot"; any other state or robot
+   * gets the generic form */
+  if (robot && (robot->dim == 3 || generic_state(text, len) || codec_robot_params(robot, &p, err, sizeof err)))
+    rc = model_spatial(robot, text, len);
+  else
+    rc = model_short(&p, text, len);
+  free(robot);
+  free(text);
+  return rc;
 }

@@ -1,6 +1,6 @@
-/* `mmsim run` and `mmsim inverse` for a scenario whose robot runs on the spatial machinery (a
- * dim-3 robot, or a dim-2 robot of another shape than the paper's, restricted to its plane):
- * run.csv / inverse.csv, summary.json with the planar summaries' keys (body 0 is "macro", body
+/* `mmsim run` for a body-named scenario (every robot file: a dim-3 robot, or a dim-2 robot
+ * restricted to its plane) and `mmsim run --replay` of its room's recordings: run.csv,
+ * summary.json with the planar summaries' keys (body 0 is "macro", body
  * 1 "micro"; errors are 3-D distances and rotation angles) and SVG figures. Each run goes
  * through srunner_run (spatial_runner.h), as the runs of a spatial sweep do. Wiring only. */
 #include "cli/args.h"
@@ -48,12 +48,8 @@ static const char run_usage[] =
   "--wind-csv replays a record t,fx,fy,tau (dim 2) or t,fx,fy,fz,mx,my,mz (dim 3) on BODY (default body 0).\n"
   "--robot runs the scenario on another robot file with the same bodies.\n"
   "docs/scenario.md.\n";
-static const char inverse_usage[] =
-  "usage: mmsim inverse --scenario FILE --out DIR [--rate HZ]\n"
-  "Open-loop inverse dynamics of a spatial scenario along its desired motion: inverse.csv and\n"
-  "summary.json (the wrench the cables must apply and the pseudo-inverse tensions).\n";
 
-static int parse(int argc, char **argv, SpatialOpts *o, int inverse, double *rate) {
+static int parse(int argc, char **argv, SpatialOpts *o) {
   memset(o, 0, sizeof *o);
   o->resolver = -1;
   o->wind.scale = NAN;
@@ -66,54 +62,47 @@ static int parse(int argc, char **argv, SpatialOpts *o, int inverse, double *rat
       if (r < 0) return fprintf(stderr, "mmsim %s: %s needs a value\n", argv[0], argv[i]), 2;
       continue;
     }
-    if (inverse && (r = cli_option_value(argc, argv, &i, "--rate", &v))) {
-      char *end;
-      if (r < 0 || !(*rate = strtod(v, &end), *end == '\0' && *rate > 0 && isfinite(*rate)))
-        return fprintf(stderr, "mmsim inverse: --rate: expected a number of Hz > 0\n"), 2;
-      continue;
-    }
-    if (!inverse && (r = cli_option_value(argc, argv, &i, "--duration", &v))) {
+    if ((r = cli_option_value(argc, argv, &i, "--duration", &v))) {
       char *end;
       if (r < 0 || !(o->duration = strtod(v, &end), *end == '\0' && o->duration > 0 && isfinite(o->duration)))
         return fprintf(stderr, "mmsim run: --duration: expected a number of seconds > 0\n"), 2;
       continue;
     }
-    if (!inverse && (r = cli_option_value(argc, argv, &i, "--robot", &o->robot))) {
+    if ((r = cli_option_value(argc, argv, &i, "--robot", &o->robot))) {
       if (r < 0) return fprintf(stderr, "mmsim run: --robot: expected a robot file\n"), 2;
       continue;
     }
-    if (!inverse && (r = cli_option_value(argc, argv, &i, "--rtol", &v))) {
+    if ((r = cli_option_value(argc, argv, &i, "--rtol", &v))) {
       char *end;
       if (r < 0 || !(o->rtol = strtod(v, &end), *end == '\0' && o->rtol > 0 && o->rtol < 1))
         return fprintf(stderr, "mmsim run: --rtol: expected a number in (0, 1)\n"), 2;
       continue;
     }
-    if (!inverse && (r = cli_option_value(argc, argv, &i, "--resolver", &v))) {
+    if ((r = cli_option_value(argc, argv, &i, "--resolver", &v))) {
       if (r < 0 || (strcmp(v, "pinv") != 0 && strcmp(v, "feasible") != 0))
         return fprintf(stderr, "mmsim run: --resolver: expected pinv or feasible\n"), 2;
       o->resolver = strcmp(v, "feasible") == 0 ? SIM_RESOLVER_FEASIBLE : SIM_RESOLVER_PINV;
       continue;
     }
-    if (!inverse && strcmp(argv[i], "--eigen") == 0) {
+    if (strcmp(argv[i], "--eigen") == 0) {
       o->eigen = 1;
       continue;
     }
-    if (!inverse && (r = cli_option_value(argc, argv, &i, "--assert", &v))) {
+    if ((r = cli_option_value(argc, argv, &i, "--assert", &v))) {
       if (r < 0 || o->n_assert >= MAX_ASSERT) return fprintf(stderr, "mmsim run: --assert: expected at most %d expressions\n", MAX_ASSERT), 2;
       if (assertion_parse(v, &o->asserts[o->n_assert], err, sizeof err)) return fprintf(stderr, "mmsim run: %s\n", err), 2;
       o->n_assert++;
       continue;
     }
-    if (!inverse && (r = cli_wind_option(argc, argv, &i, &o->wind))) {
+    if ((r = cli_wind_option(argc, argv, &i, &o->wind))) {
       if (r < 0) return 2;
       continue;
     }
     fprintf(stderr, "mmsim %s: '%s' is not an option for spatial scenarios\n%s", argv[0], argv[i],
-            inverse ? inverse_usage : run_usage);
+            run_usage);
     return 2;
   }
   if (!o->scenario) return fprintf(stderr, "mmsim %s: --scenario is required\n", argv[0]), 2;
-  if (inverse && !o->out_dir) return fprintf(stderr, "mmsim inverse: --out DIR is required\n"), 2;
   return 0;
 }
 
@@ -190,7 +179,7 @@ int cli_run_spatial(int argc, char **argv) {
   FILE *csv = NULL;
   double *t = NULL, *pe = NULL, *re = NULL, *tau = NULL, *tb = NULL;
   char err[2048], dir[4096];
-  int rc = def ? parse(argc, argv, &o, 0, NULL) : 1;
+  int rc = def ? parse(argc, argv, &o) : 1;
   if (rc) goto done;
   if (codec_load_spatial_scenario_file(o.scenario, def, err, sizeof err) || cli_wind_apply(&o.wind, def, err, sizeof err)) {
     fprintf(stderr, "mmsim run: %s\n", err);
@@ -306,33 +295,6 @@ done:
   return rc;
 }
 
-/* ---- inverse dynamics -------------------------------------------------------------------- */
-
-/* peaks per stage (body 0 macro, body 1 micro) over the samples, as in docs/inverse.md */
-typedef struct InvAcc {
-  long n, push, push_dist;
-  double F_peak[2][6], F_rigid[2][6], limb_diff[2][6], F_dist[2][6];
-  double tau_peak[2][ROBOT_MAX_CABLES], tau_rigid[2][ROBOT_MAX_CABLES], tau_dist[2][ROBOT_MAX_CABLES];
-} InvAcc;
-
-/* F_t = r(tau = 0) at the desired motion (the wrench the cables must apply) and tau = -W^+ F_t */
-static int inverse_at(const Robot *r, SpatialData *d, const double *F_ext, SctlWork *w, double *F_t, double *tau) {
-  spatial_kinematics(r, d);
-  spatial_velocity(r, d);
-  spatial_residual(r, d, NULL, F_ext, F_t);
-  return sctl_min_norm(r, d, F_t, w, tau);
-}
-
-static cJSON *nums(const double *v, int n) {
-  cJSON *a = cJSON_CreateArray();
-  for (int i = 0; a && i < n; i++)
-    if (!cJSON_AddItemToArray(a, isfinite(v[i]) ? cJSON_CreateNumber(v[i]) : cJSON_CreateNull())) {
-      cJSON_Delete(a);
-      return NULL;
-    }
-  return a;
-}
-
 /* ---- mmsim run --replay of a spatial room's recording --------------------------------------- */
 
 typedef struct ReplayRows {
@@ -443,152 +405,5 @@ done:
   if (have_def) codec_spatial_scenario_free(def);
   free(def);
   free(line);
-  return rc;
-}
-
-int cli_inverse_spatial(int argc, char **argv) {
-  SpatialOpts o;
-  double rate = 100;
-  SpatialDef *def = calloc(1, sizeof *def);
-  Robot *rigid = calloc(1, sizeof *rigid);
-  SpatialData *d = calloc(1, sizeof *d);
-  SctlWork *w = calloc(1, sizeof *w);
-  InvAcc *acc = calloc(1, sizeof *acc);
-  FILE *csv = NULL;
-  char err[2048];
-  int rc = def && rigid && d && w && acc ? parse(argc, argv, &o, 1, &rate) : 1;
-  if (rc) goto done;
-  if (codec_load_spatial_scenario_file(o.scenario, def, err, sizeof err)) {
-    fprintf(stderr, "mmsim inverse: %s\n", err);
-    rc = 2;
-    goto done;
-  }
-  const Robot *r = &def->robot;
-  /* the rows the robot moves in: 6 per body in 3-D; fx, fy, mz in 2-D */
-  int at[ROBOT_MAX_DOF], na = spatial_dof_rows(r, at), nk = na / r->n_bodies, nc = r->n_cables;
-  int ns = r->n_bodies < 2 ? 1 : 2;
-  *rigid = *r;
-  for (int i = 0; i < nc; i++) rigid->cable[i].rho = 0;
-  if (cli_make_dirs(o.out_dir) || !(csv = open_out(o.out_dir, "inverse.csv"))) {
-    rc = 2;
-    goto done;
-  }
-  fputs("t_s", csv);
-  for (int j = 0; j < r->n_bodies; j++)
-    for (int k = 0; k < nk; k++) fprintf(csv, ",%s.F_t%d", r->body[j].name, k);
-  for (int i = 0; i < nc; i++) fprintf(csv, ",tau%d_N", i);
-  for (int i = 0; i < nc; i++) fprintf(csv, ",tau%d_dist_N", i);
-  fputc('\n', csv);
-  long n_s = (long)floor(def->duration * rate + 1e-9) + 1;
-  for (long k = 0; k < n_s; k++) {
-    double t = (double)k / rate, F[ROBOT_MAX_DOF], zero[ROBOT_MAX_DOF] = {0};
-    double Ft[ROBOT_MAX_DOF], Fr[ROBOT_MAX_DOF], Fd[ROBOT_MAX_DOF];
-    double tau[ROBOT_MAX_CABLES], taur[ROBOT_MAX_CABLES], taud[ROBOT_MAX_CABLES];
-    SpatialTarget g;
-    memset(d, 0, sizeof *d);
-    ssim_desired(def, t, &g);
-    memcpy(d->p, g.p, sizeof d->p);
-    memcpy(d->q, g.q, sizeof d->q);
-    memcpy(d->v, g.v, sizeof d->v);
-    memcpy(d->w, g.w, sizeof d->w);
-    memcpy(d->a, g.a, sizeof d->a);
-    memcpy(d->alpha, g.alpha, sizeof d->alpha);
-    ssim_disturbances(def, t, F);
-    if (inverse_at(r, d, zero, w, Ft, tau) || inverse_at(rigid, d, zero, w, Fr, taur) || inverse_at(r, d, F, w, Fd, taud)) {
-      fprintf(stderr, "mmsim inverse: singular wrench matrix at t = %.9g s\n", t);
-      rc = 3;
-      goto done;
-    }
-    fprintf(csv, "%.15g", t);
-    for (int a = 0; a < na; a++) fprintf(csv, ",%.15g", Ft[at[a]]);
-    for (int i = 0; i < nc; i++) fprintf(csv, ",%.15g", tau[i]);
-    for (int i = 0; i < nc; i++) fprintf(csv, ",%.15g", taud[i]);
-    fputc('\n', csv);
-    int push = 0, push_d = 0;
-    for (int j = 0; j < ns; j++)
-      for (int c = 0; c < nk; c++) {
-        int a = at[nk * j + c];
-        acc->F_peak[j][c] = fmax(acc->F_peak[j][c], fabs(Ft[a]));
-        acc->F_rigid[j][c] = fmax(acc->F_rigid[j][c], fabs(Fr[a]));
-        acc->limb_diff[j][c] = fmax(acc->limb_diff[j][c], fabs(Ft[a] - Fr[a]));
-        acc->F_dist[j][c] = fmax(acc->F_dist[j][c], fabs(Fd[a]));
-      }
-    for (int i = 0; i < nc; i++) {
-      int st = r->cable[i].body < 2 ? r->cable[i].body : 1, m = 0;
-      for (int q = 0; q < i; q++) m += r->cable[q].body == r->cable[i].body;
-      acc->tau_peak[st][m] = fmax(acc->tau_peak[st][m], fabs(tau[i]));
-      acc->tau_rigid[st][m] = fmax(acc->tau_rigid[st][m], fabs(taur[i]));
-      acc->tau_dist[st][m] = fmax(acc->tau_dist[st][m], fabs(taud[i]));
-      push |= tau[i] < -1e-6;
-      push_d |= taud[i] < -1e-6;
-    }
-    acc->push += push;
-    acc->push_dist += push_d;
-    acc->n++;
-  }
-  if (ferror(csv) | fclose(csv)) {
-    csv = NULL;
-    fprintf(stderr, "mmsim inverse: writing inverse.csv failed\n");
-    rc = 1;
-    goto done;
-  }
-  csv = NULL;
-  {
-    static const char *const stage[2] = {"macro", "micro"};
-    cJSON *root = cJSON_CreateObject(), *ob;
-    int ok = root && cJSON_AddStringToObject(root, "scenario", def->name) &&
-             cJSON_AddNumberToObject(root, "samples", (double)acc->n) && cJSON_AddNumberToObject(root, "rate_hz", rate) &&
-             cJSON_AddNumberToObject(root, "duration_s", def->duration);
-    for (int j = 0; ok && j < ns; j++) {
-      double share[6];
-      int m = 0;
-      for (int i = 0; i < nc; i++) m += r->cable[i].body == j;
-      for (int c = 0; c < nk; c++) share[c] = acc->F_peak[j][c] > 0 ? acc->limb_diff[j][c] / acc->F_peak[j][c] : NAN;
-      ok = (ob = cJSON_AddObjectToObject(root, stage[j])) && cJSON_AddItemToObject(ob, "F_peak", nums(acc->F_peak[j], nk)) &&
-           cJSON_AddItemToObject(ob, "F_peak_no_limb", nums(acc->F_rigid[j], nk)) &&
-           cJSON_AddItemToObject(ob, "limb_share", nums(share, nk)) &&
-           cJSON_AddItemToObject(ob, "tau_peak", nums(acc->tau_peak[j], m)) &&
-           cJSON_AddItemToObject(ob, "tau_peak_no_limb", nums(acc->tau_rigid[j], m));
-      /* the cables of tau_peak, by name */
-      cJSON *names = ok ? cJSON_AddArrayToObject(ob, "cables") : NULL;
-      for (int i = 0; ok && i < nc; i++)
-        if (r->cable[i].body == j) ok = names && cJSON_AddItemToArray(names, cJSON_CreateString(r->cable[i].name));
-    }
-    if (ok) {
-      double share[6];
-      int m = 0;
-      for (int i = 0; i < nc; i++) m += r->cable[i].body == 0;
-      for (int c = 0; c < nk; c++) share[c] = acc->F_dist[0][c] > 0 ? acc->F_peak[0][c] / acc->F_dist[0][c] : NAN;
-      ok = (ob = cJSON_AddObjectToObject(root, "disturbance")) && cJSON_AddItemToObject(ob, "F_peak", nums(acc->F_dist[0], nk)) &&
-           cJSON_AddItemToObject(ob, "share", nums(share, nk)) && cJSON_AddItemToObject(ob, "tau_peak", nums(acc->tau_dist[0], m)) &&
-           cJSON_AddNumberToObject(ob, "push_fraction", (double)acc->push_dist / (double)acc->n) &&
-           cJSON_AddNumberToObject(root, "push_fraction", (double)acc->push / (double)acc->n) &&
-           cJSON_AddNumberToObject(root, "svd_fallbacks", 0);
-    }
-    char path[4200];
-    snprintf(path, sizeof path, "%s/summary.json", o.out_dir);
-    if (!ok) {
-      cJSON_Delete(root);
-      root = NULL;
-    }
-    /* codec_write_new_file takes root, and reports NULL as out of memory */
-    if (codec_write_new_file(path, root, err, sizeof err)) {
-      fprintf(stderr, "mmsim inverse: %s\n", err);
-      rc = 1;
-      goto done;
-    }
-  }
-  /* component 2: fz in 3-D, the moment about z in 2-D */
-  printf("%s: %ld samples; macro F peak |%s| %.6g %s, limb share of it %.3g\n", def->name, acc->n, nk == 3 ? "mz" : "fz",
-         acc->F_peak[0][2], nk == 3 ? "N m" : "N", acc->F_peak[0][2] > 0 ? acc->limb_diff[0][2] / acc->F_peak[0][2] : NAN);
-  rc = 0;
-done:
-  if (csv) fclose(csv);
-  if (def) codec_spatial_scenario_free(def);
-  free(def);
-  free(rigid);
-  free(d);
-  free(w);
-  free(acc);
   return rc;
 }

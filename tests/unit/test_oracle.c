@@ -5,10 +5,12 @@
  * paper's robot and of perturbed ones (an anchor moved, masses, inertias and densities changed).
  * Each stage is compared as a vector, relative to its largest entry (the scale its round-off
  * lives on). The planar model is given the robot's own points (Model.A, E0, D0, e0), so a robot
- * whose anchors are off Table 1's circles is still a planar model. */
+ * whose anchors are off Table 1's circles is still a planar model. The short form's view of
+ * `mmsim model --params` (sim/short_eval.c) is checked against them the same way. */
 #include "codec/codec.h"
 #include "model/model.h"
 #include "model/spatial.h"
+#include "sim/short_eval.h"
 #include "testutil.h"
 
 #define TOL 1e-12
@@ -221,6 +223,63 @@ static void compare_at(const Robot *r, const Model *m, ModelData *md, uint64_t *
   assert_vec("bias", g, p, 6, trial);
 }
 
+/* `mmsim model --params`'s view (sim/short_eval.c): every output of the short form, computed by
+ * the generic model, equals the closed forms to 1e-12, the angular accelerations (43), (48) too */
+static void compare_view(const Robot *r, const Model *m, ModelData *md, uint64_t *rng, int trial) {
+  SpatialData sd;
+  ShortEval e;
+  double tau[8], FD[3], Fd[3], rp[6], alpha[4], beta[4], Mp[36], bp[6], Jt[48];
+  for (int i = 0; i < 8; i++) tau[i] = test_uniform(rng, -1000, 5000);
+  for (int k = 0; k < 3; k++) {
+    FD[k] = test_uniform(rng, -500, 500);
+    Fd[k] = test_uniform(rng, -50, 50);
+  }
+  model_residual(m, md, tau, FD, Fd, rp);
+  model_limb_angles(md, alpha, beta);
+  model_mass_bias(m, md, Mp, bp);
+  model_total_jacobian(md, Jt);
+  short_eval(r, md->q, md->qd, md->qdd, tau, FD, Fd, &sd, &e);
+  const ModelData *g = &e.d;
+  assert_vec("L", g->L, md->L, 4, trial);
+  assert_vec("l", g->l, md->l, 4, trial);
+  assert_vec("alpha", e.alpha, alpha, 4, trial);
+  assert_vec("beta", e.beta, beta, 4, trial);
+  assert_vec("Ld", g->Ld, md->Ld, 4, trial);
+  assert_vec("ld", g->ld, md->ld, 4, trial);
+  assert_vec("alphad", g->alphad, md->alphad, 4, trial);
+  assert_vec("betad", g->betad, md->betad, 4, trial);
+  assert_vec("Ldd", g->Ldd, md->Ldd, 4, trial);
+  assert_vec("ldd", g->ldd, md->ldd, 4, trial);
+  assert_vec("alphadd", g->alphadd, md->alphadd, 4, trial);
+  assert_vec("betadd", g->betadd, md->betadd, 4, trial);
+  assert_vec("J_M", &g->J_M[0][0], &md->J_M[0][0], 12, trial);
+  assert_vec("J_m", &g->J_m[0][0], &md->J_m[0][0], 12, trial);
+  assert_vec("J_Mm", &g->J_Mm[0][0], &md->J_Mm[0][0], 12, trial);
+  assert_vec("J_t", e.J_t, Jt, 48, trial);
+  assert_vec("residual", e.residual, rp, 6, trial);
+  assert_vec("mass matrix", e.mass, Mp, 36, trial);
+  assert_vec("bias", e.bias, bp, 6, trial);
+  assert_vec("q", g->q, md->q, 6, trial);
+}
+
+static void short_view_equals_planar(void **state) {
+  (void)state;
+  uint64_t rng = 89;
+  Robot paper = paper_robot();
+  Model table1;
+  ModelParams def = model_default_params();
+  model_init(&table1, &def);
+  for (int trial = 0; trial < TRIALS; trial++) {
+    int perturbed = trial % 2;
+    Robot r = perturbed ? perturbed_robot(&rng) : paper;
+    Model pm;
+    ModelData md;
+    if (perturbed) planar_of(&r, &pm);
+    random_state(&rng, &md);
+    compare_view(&r, perturbed ? &pm : &table1, &md, &rng, trial);
+  }
+}
+
 /* the file gives the planar model of Table 1 (model_init of the default params) to 1e-12 */
 static void paper_file_equals_table1_geometry(void **state) {
   (void)state;
@@ -293,6 +352,7 @@ int main(void) {
       cmocka_unit_test(generic_equals_planar_on_the_paper_robot),
       cmocka_unit_test(generic_equals_planar_on_perturbed_robots),
       cmocka_unit_test(oracle_sees_a_small_change),
+      cmocka_unit_test(short_view_equals_planar),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
