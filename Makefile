@@ -49,6 +49,8 @@ LIB_OBJ := $(LIB_SRC:%.c=$(BUILD)/%.o)
 CLI_OBJ := $(CLI_SRC:%.c=$(BUILD)/%.o)
 MPI_SRC := $(wildcard server/mpi/*.c)
 MPI_OBJ := $(MPI_SRC:%.c=$(BUILD)/%.o)
+# the paper's closed forms and planar resolvers: the tests' oracle, linked into the unit tests only
+ORACLE_OBJ := $(patsubst %.c,$(BUILD)/%.o,$(wildcard tests/oracle/*.c))
 UNIT_SRC := $(wildcard tests/unit/test_*.c)
 UNIT_BIN := $(UNIT_SRC:tests/unit/%.c=$(BUILD)/tests/%)
 BENCH_SRC := $(wildcard bench/bench_*.c)
@@ -99,9 +101,15 @@ $(BUILD)/libmmsim.a: $(LIB_OBJ)
 $(MMSIM): $(CLI_OBJ) $(MPI_OBJ) $(BUILD)/libmmsim.a
 	$(CC) $(OPT) $(EXTRA_CFLAGS) -o $@ $(CLI_OBJ) $(MPI_OBJ) $(BUILD)/libmmsim.a $(LDLIBS_ALL) $(NLOPT_LIBS) $(MPI_LIBS)
 
-$(BUILD)/tests/%: tests/unit/%.c $(BUILD)/libmmsim.a tests/unit/testutil.h
+$(BUILD)/liboracle.a: $(ORACLE_OBJ)
+	@rm -f $@
+	ar rcs $@ $^
+
+$(ORACLE_OBJ): CFLAGS_ALL += -Itests
+
+$(BUILD)/tests/%: tests/unit/%.c $(BUILD)/liboracle.a $(BUILD)/libmmsim.a tests/unit/testutil.h
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS_ALL) $(TEST_CFLAGS) -Itests/unit -o $@ $< $(BUILD)/libmmsim.a $(LDLIBS_ALL) $(TEST_LIBS)
+	$(CC) $(CFLAGS_ALL) $(TEST_CFLAGS) -Itests -Itests/unit -o $@ $< $(BUILD)/liboracle.a $(BUILD)/libmmsim.a $(LDLIBS_ALL) $(TEST_LIBS)
 
 $(BUILD)/bench/%: bench/%.c $(wildcard bench/*.h) $(BUILD)/libmmsim.a
 	@mkdir -p $(dir $@)

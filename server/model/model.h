@@ -1,6 +1,10 @@
-/* The pure model of the planar macro–micro 2x4RPR cable robot (Taghirad & Nahon 2008, §2–§4).
- * Math only: no I/O, no globals, no allocation. Model is constant after model_init();
- * ModelData holds one state and every stage result computed from it (MuJoCo's mjModel/mjData).
+/* The short form of the paper's planar macro–micro 2x4RPR cable robot (Taghirad & Nahon 2008,
+ * §2–§4): its parameters (Table 1, a scenario's "params"), the attachment geometry derived from
+ * them (model_init, read into a robot by robot_from_params, model/spatial.h), and ModelData, one
+ * state with its stage results under the paper's names: the record `mmsim model --params` prints
+ * (sim/short_eval.c fills it from the generic model). The paper's closed forms that compute every
+ * member are the tests' oracle (tests/oracle/planar.h), not part of the product.
+ * Math only: no I/O, no globals, no allocation.
  *
  * Frames and signs (docs/model.md has the derivation and every discrepancy with the paper):
  *   q  = [x_G, y_G, phi, x_g, y_g, psi]   m, m, rad, m, m, rad (absolute, fixed frame O)
@@ -39,8 +43,8 @@ typedef struct Model {
   double e0[MODEL_NC][2];               /* g->b_i in the micro frame (m), at psi = 0 */
 } Model;
 
-/* One state and its stage results. Fill q, qd, qdd, then call the stages in order
- * (or model_residual(), which calls them all). */
+/* One state and its stage results, by the paper's equations (the oracle's stages fill them all;
+ * sim/short_eval.c the members `mmsim model` prints). */
 typedef struct ModelData {
   double q[MODEL_NQ], qd[MODEL_NQ], qdd[MODEL_NQ];
 
@@ -82,34 +86,5 @@ int model_check_params(const ModelParams *p, char *err, size_t errlen);
 
 /* Derive the constant geometry. The parameters must pass model_check_params. */
 void model_init(Model *m, const ModelParams *p);
-
-/* Stages; each needs the previous ones. */
-void model_kinematics(const Model *m, ModelData *d);     /* uses q */
-void model_velocity(const Model *m, ModelData *d);       /* uses qd */
-void model_acceleration(const Model *m, ModelData *d);   /* uses qdd */
-void model_limb_forces(const Model *m, ModelData *d, const double tau[MODEL_NT]);
-
-/* Limb angles alpha_i, beta_i (rad, eqs 9, 14), kept out of the hot path (atan2). */
-void model_limb_angles(const ModelData *d, double alpha[MODEL_NC], double beta[MODEL_NC]);
-
-/* Full residual of eq (89) (rows 86, 87, 88, 83, 84, 85) at d->q, d->qd, d->qdd: runs every
- * stage. tau, F_D, F_d may be NULL (zero). */
-void model_residual(const Model *m, ModelData *d, const double tau[MODEL_NT],
-                    const double F_D[3], const double F_d[3], double r[MODEL_NQ]);
-
-/* The residual from the velocity stage on: runs model_acceleration and model_limb_forces and
- * the platform equations. Needs model_kinematics and model_velocity done. */
-void model_dynamics(const Model *m, ModelData *d, const double tau[MODEL_NT],
-                    const double F_D[3], const double F_d[3], double r[MODEL_NQ]);
-
-/* The same physics split as r = Mass qdd + bias + J_t^T tau - F_ext. Needs model_kinematics and
- * model_velocity done; does not read qdd. Mass is row-major 6x6, J_t is row-major 8x6. */
-void model_mass_bias(const Model *m, const ModelData *d, double Mass[MODEL_NQ * MODEL_NQ],
-                     double bias[MODEL_NQ]);
-void model_total_jacobian(const ModelData *d, double J_t[MODEL_NT * MODEL_NQ]);   /* eq (37) */
-
-/* The macro manipulator alone, eqs (65)–(67): no micro stage, 3 rows. Uses q[0..2], qd, qdd. */
-void model_residual_macro(const Model *m, ModelData *d, const double tau_A[MODEL_NC],
-                          const double F_D[3], double r[3]);
 
 #endif

@@ -4,7 +4,7 @@
 #define MMSIM_MODEL_FIXTURE_H
 
 #include "testutil.h"
-#include "model/model.h"
+#include "oracle/planar.h"
 
 static inline Model fixture_model(void) {
   Model m;

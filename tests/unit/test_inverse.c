@@ -1,5 +1,5 @@
 /* Tests of server/sim/inverse.c, the study on the generic model: the round trip through the
- * residual (against the paper's closed forms, model/dynamics.c, as the oracle), the cable wrench
+ * residual (against the paper's closed forms, tests/oracle/dynamics.c, as the oracle), the cable wrench
  * and the minimum-norm property of tau_t (null space of J_t^T = W's rows by LAPACK dgesvd), the
  * SVD route, the disturbance sum, and the paper's findings of §5.1 on the paper scenario (the
  * short form read by ssim_def_from_planar, as `mmsim inverse` does). */

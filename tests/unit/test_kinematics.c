@@ -1,6 +1,6 @@
 /* Position analysis, eqs (1)–(14): closure of every vector loop and the symmetry of Table 1. */
 #include "testutil.h"
-#include "model/model.h"
+#include "oracle/planar.h"
 
 static Model model(void) {
   Model m;

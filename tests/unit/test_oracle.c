@@ -1,6 +1,6 @@
 /* The oracle (issue 20): the generic model (server/model/spatial_*.c) with the paper's robot as a
  * robot file (robots/paper-2x4rpr.json, dim 2) equals the paper's closed-form planar equations
- * (server/model/kinematics.c, dynamics.c, mass.c) to 1e-12, stage by stage: lengths, angles,
+ * (tests/oracle/kinematics.c, dynamics.c, mass.c) to 1e-12, stage by stage: lengths, angles,
  * Jacobians, accelerations, limb forces, residual, mass matrix and bias. At random states of the
  * paper's robot and of perturbed ones (an anchor moved, masses, inertias and densities changed).
  * Each stage is compared as a vector, relative to its largest entry (the scale its round-off
@@ -8,7 +8,7 @@
  * whose anchors are off Table 1's circles is still a planar model. The short form's view of
  * `mmsim model --params` (sim/short_eval.c) is checked against them the same way. */
 #include "codec/codec.h"
-#include "model/model.h"
+#include "oracle/planar.h"
 #include "model/spatial.h"
 #include "sim/short_eval.h"
 #include "testutil.h"

@@ -5,7 +5,7 @@
 #include <lapacke.h>
 #include <string.h>
 
-#include "sim/resolver.h"
+#include "oracle/resolver.h"
 
 static void random_jacobian(uint64_t *rng, const Model *m, double J[48]) {
   ModelData d = {0};

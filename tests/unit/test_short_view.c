@@ -12,7 +12,7 @@
 
 #include "codec/codec.h"
 #include "codec/frame.h"
-#include "model/model.h"
+#include "oracle/planar.h"
 #include "room/apply.h"
 
 #define RAD2DEG (180.0 / 3.14159265358979323846)
@@ -41,7 +41,7 @@ static cJSON *pose(const double X[3], const double *Xd, const char *ang) {
 
 /* the planar frame of before, every group, from the generic state g of the short form's robot
  * (params p): the poses of bodies 0 and 1 in the plane, the cables' lengths and angles from the
- * paper's closed-form kinematics at that pose (eqs 1-14, model/kinematics.c), the rest as the
+ * paper's closed-form kinematics at that pose (eqs 1-14, tests/oracle/kinematics.c), the rest as the
  * frame has it */
 static cJSON *planar_frame(const SpatialSim *g, const ModelParams *p) {
   const SpatialFrame *f = ssim_frame(g);

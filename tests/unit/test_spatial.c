@@ -2,7 +2,7 @@
  * z = 0, its kinematic rates are the derivatives of its positions, dr/dtau = W, the two routes to
  * the residual agree, rotating the world rotates the residual, and the whole machine's linear
  * and angular momentum balance the external forces (this proves the signs). */
-#include "model/model.h"
+#include "oracle/planar.h"
 #include "model/spatial.h"
 #include "spatial_fixture.h"
 #include "testutil.h"

@@ -1,6 +1,6 @@
 /* Position, velocity and acceleration analysis of the 2x4RPR (paper §3, eqs 1–50).
  * Trig is limited to one sin/cos pair per platform: attachment vectors are rotated. */
-#include "model/model.h"
+#include "oracle/planar.h"
 
 #include <math.h>
 

@@ -1,9 +1,11 @@
-/* Redundancy resolution (paper §5.1–5.2): cable tensions for a wrench the cables must apply.
- * The paper's choice is the minimum-norm solution through the pseudo-inverse of J_t^T. */
+/* The paper's planar redundancy resolution (§5.1–5.2) on the closed forms' J_t: cable tensions
+ * for a wrench the cables must apply. The paper's choice is the minimum-norm solution through the
+ * pseudo-inverse of J_t^T. The tests' oracle (compiled into the test binaries only): the product
+ * resolves on the generic model (sim/spatial_ctrl.h, sim/tension_lp.h, sim/inverse.h). */
 #ifndef MMSIM_RESOLVER_H
 #define MMSIM_RESOLVER_H
 
-#include "model/model.h"
+#include "oracle/planar.h"
 
 /* LAPACK workspaces, sized once by resolver_init; no allocation afterwards. */
 typedef struct ResolverWork {

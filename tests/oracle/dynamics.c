@@ -1,6 +1,6 @@
 /* Newton–Euler dynamics with varying-mass cables (paper §4, eqs 51–89): limb forces from the
  * stated laws (53)–(54), (71)–(72), then the platform equations. Signs: docs/model.md. */
-#include "model/model.h"
+#include "oracle/planar.h"
 
 #include <math.h>
 #include <stddef.h>

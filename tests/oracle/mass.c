@@ -1,7 +1,7 @@
 /* Eq (89) split as r = Mass(q) qdd + bias(q, qd) + J_t^T tau - F_ext: every limb force is
  * affine in qdd, so Mass is assembled from the acceleration rows of (41), (43), (47), (48).
  * A second, independent route to the residual of dynamics.c; the tests hold them equal. */
-#include "model/model.h"
+#include "oracle/planar.h"
 
 #include <string.h>
 

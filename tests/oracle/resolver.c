@@ -1,7 +1,7 @@
 /* Minimum-norm redundancy resolution tau = -(J_t^T)^+ W (paper §5.1, Fig. 15) through LAPACK:
  * dposv on the normal equations, dgelsd (SVD) as the fallback. Column-major *_work calls so
  * nothing is allocated per call. */
-#include "sim/resolver.h"
+#include "oracle/resolver.h"
 
 #include <lapacke.h>
 #include <math.h>
