@@ -17,17 +17,6 @@ void catcsv_row(FILE *f, const Robot *r, const SpatialFrame *fr) {
       fprintf(f, ",%.15g,%.15g,%.15g", fr->lump_L0[i], fr->lump_TB[i], fr->lump_sag[i]);
 }
 
-/* s as a JSON string */
-static void put_str(FILE *f, const char *s) {
-  fputc('"', f);
-  for (const unsigned char *p = (const unsigned char *)s; *p; p++) {
-    if (*p == '"' || *p == '\\') fprintf(f, "\\%c", *p);
-    else if (*p < 0x20) fprintf(f, "\\u%04x", *p);
-    else fputc(*p, f);
-  }
-  fputc('"', f);
-}
-
 int catsum_write(FILE *f, const Summary *s, const Robot *r) {
   /* the summary's object without its closing brace, then the cables' names */
   char *buf = NULL;
@@ -44,7 +33,7 @@ int catsum_write(FILE *f, const Summary *s, const Robot *r) {
   fputs(",\n  \"cable_names\": [", f);
   for (int i = 0; i < r->n_cables; i++) {
     if (i) fputs(", ", f);
-    put_str(f, r->cable[i].name);
+    summary_put_string(f, r->cable[i].name);
   }
   fputs("]\n}\n", f);
   return ferror(f) ? -1 : 0;

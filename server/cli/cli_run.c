@@ -86,6 +86,14 @@ static int parse_number(const char *text, double *out) {
   return end != text && *end == '\0' && errno != ERANGE && isfinite(*out) ? 0 : -1;
 }
 
+/* which of two words v is for option opt: 0 for a, 1 for b, -1 after printing why */
+static int parse_choice(const char *v, const char *opt, const char *a, const char *b) {
+  if (strcmp(v, a) == 0) return 0;
+  if (strcmp(v, b) == 0) return 1;
+  fprintf(stderr, "mmsim run: %s: expected %s or %s (got '%s')\n", opt, a, b, v);
+  return -1;
+}
+
 /* 0 ok, 2 bad usage (message printed), 1 for --help (usage printed) */
 static int parse_args(int argc, char **argv, RunOpts *o) {
   memset(o, 0, sizeof *o);
@@ -136,24 +144,17 @@ static int parse_args(int argc, char **argv, RunOpts *o) {
       }
       continue;
     }
-    if ((r = cli_option_value(argc, argv, &i, "--wind-target", &v)) != 0) {
+    /* the options of one of two words */
+    static const struct { const char *name, *word[2]; int value[2]; } choice[2] = {
+        {"--wind-target", {"macro", "micro"}, {DIST_MACRO, DIST_MICRO}},
+        {"--resolver", {"pinv", "feasible"}, {SIM_RESOLVER_PINV, SIM_RESOLVER_FEASIBLE}}};
+    int *chosen[2] = {&o->wind_target, &o->resolver}, k = 0;
+    while (k < 2 && (r = cli_option_value(argc, argv, &i, choice[k].name, &v)) == 0) k++;
+    if (k < 2) {
       if (r < 0) goto missing;
-      if (strcmp(v, "macro") == 0) o->wind_target = DIST_MACRO;
-      else if (strcmp(v, "micro") == 0) o->wind_target = DIST_MICRO;
-      else {
-        fprintf(stderr, "mmsim run: --wind-target: expected macro or micro (got '%s')\n", v);
-        return 2;
-      }
-      continue;
-    }
-    if ((r = cli_option_value(argc, argv, &i, "--resolver", &v)) != 0) {
-      if (r < 0) goto missing;
-      if (strcmp(v, "pinv") == 0) o->resolver = SIM_RESOLVER_PINV;
-      else if (strcmp(v, "feasible") == 0) o->resolver = SIM_RESOLVER_FEASIBLE;
-      else {
-        fprintf(stderr, "mmsim run: --resolver: expected pinv or feasible (got '%s')\n", v);
-        return 2;
-      }
+      int c = parse_choice(v, choice[k].name, choice[k].word[0], choice[k].word[1]);
+      if (c < 0) return 2;
+      *chosen[k] = choice[k].value[c];
       continue;
     }
     if ((r = cli_option_value(argc, argv, &i, "--assert", &v)) != 0) {

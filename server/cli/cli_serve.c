@@ -81,6 +81,18 @@ static int parse_double(const char *s, const char *opt, double *out) {
   return 0;
 }
 
+/* a whole number in [lo, hi] for option opt; 0 ok, -1 after printing why */
+static int parse_count(const char *s, const char *opt, long lo, long hi, int *out) {
+  char *end;
+  long v = strtol(s, &end, 10);
+  if (end == s || *end || v < lo || v > hi) {
+    fprintf(stderr, "mmsim serve: %s: expected %ld..%ld (got '%s')\n", opt, lo, hi, s);
+    return -1;
+  }
+  *out = (int)v;
+  return 0;
+}
+
 /* --record-csv: the rows of run.csv */
 typedef struct CsvOut {
   FILE *f;
@@ -137,57 +149,35 @@ int cli_serve(int argc, char **argv) {
   char scenario_dir[PATH_MAX];
 
   cfg.token = getenv("MMSIM_TOKEN");
+  /* the numeric options: a double, or a whole number in [lo, hi] */
+  const struct { const char *name; double *real; int *count; long lo, hi; } numeric[] = {
+      {"--port", NULL, &cfg.port, 0, 65535},          {"--rate", &cfg.rate_hz, NULL, 0, 0},
+      {"--time-scale", &cfg.time_scale, NULL, 0, 0},  {"--max-clients", NULL, &cfg.max_clients, 1, 100000},
+      {"--max-rooms", NULL, &cfg.max_rooms, 0, 64},   {"--room-idle", &cfg.room_idle_s, NULL, 0, 0},
+      {"--room-grace", &cfg.room_grace_s, NULL, 0, 0}, {"--rate-limit", &cfg.command_rate, NULL, 0, 0}};
+  const int n_numeric = (int)(sizeof numeric / sizeof numeric[0]);
   for (int i = 1; i < argc; i++) {
-    int r;
+    int r = 0, k = 0;
     if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
       fputs(usage_text, stdout);
       return 0;
     }
-    if ((r = cli_option_value(argc, argv, &i, "--scenario", &scenario)) != 0) {
+    while (k < n_numeric && (r = cli_option_value(argc, argv, &i, numeric[k].name, &v)) == 0) k++;
+    if (k < n_numeric) {
+      if (r > 0 && (numeric[k].real ? parse_double(v, numeric[k].name, numeric[k].real)
+                                    : parse_count(v, numeric[k].name, numeric[k].lo, numeric[k].hi, numeric[k].count)))
+        return 2;
+    } else if ((r = cli_option_value(argc, argv, &i, "--scenario", &scenario)) != 0) {
     } else if ((r = cli_option_value(argc, argv, &i, "--bind", &cfg.bind)) != 0) {
     } else if ((r = cli_option_value(argc, argv, &i, "--web", &cfg.web_dir)) != 0) {
       web_given = 1;
-    } else if ((r = cli_option_value(argc, argv, &i, "--port", &v)) > 0) {
-      char *end;
-      long p = strtol(v, &end, 10);
-      if (end == v || *end || p < 0 || p > 65535) {
-        fprintf(stderr, "mmsim serve: --port: expected 0..65535 (got '%s')\n", v);
-        return 2;
-      }
-      cfg.port = (int)p;
-    } else if ((r = cli_option_value(argc, argv, &i, "--rate", &v)) > 0) {
-      if (parse_double(v, "--rate", &cfg.rate_hz)) return 2;
-    } else if ((r = cli_option_value(argc, argv, &i, "--time-scale", &v)) > 0) {
-      if (parse_double(v, "--time-scale", &cfg.time_scale)) return 2;
     } else if ((r = cli_option_value(argc, argv, &i, "--token", &cfg.token)) != 0) {
     } else if ((r = cli_option_value(argc, argv, &i, "--allow-origin", &cfg.allow_origin)) != 0) {
     } else if ((r = cli_option_value(argc, argv, &i, "--record", &cfg.record_path)) != 0) {
     } else if ((r = cli_option_value(argc, argv, &i, "--record-csv", &csv_path)) != 0) {
-    } else if ((r = cli_option_value(argc, argv, &i, "--max-clients", &v)) > 0) {
-      char *end;
-      long m = strtol(v, &end, 10);
-      if (end == v || *end || m < 1 || m > 100000) {
-        fprintf(stderr, "mmsim serve: --max-clients: expected 1..100000 (got '%s')\n", v);
-        return 2;
-      }
-      cfg.max_clients = (int)m;
-    } else if ((r = cli_option_value(argc, argv, &i, "--max-rooms", &v)) > 0) {
-      char *end;
-      long m = strtol(v, &end, 10);
-      if (end == v || *end || m < 0 || m > 64) {
-        fprintf(stderr, "mmsim serve: --max-rooms: expected 0..64 (got '%s')\n", v);
-        return 2;
-      }
-      cfg.max_rooms = (int)m;
-    } else if ((r = cli_option_value(argc, argv, &i, "--room-idle", &v)) > 0) {
-      if (parse_double(v, "--room-idle", &cfg.room_idle_s)) return 2;
-    } else if ((r = cli_option_value(argc, argv, &i, "--room-grace", &v)) > 0) {
-      if (parse_double(v, "--room-grace", &cfg.room_grace_s)) return 2;
     } else if ((r = cli_option_value(argc, argv, &i, "--scenario-dir", &cfg.scenario_dir)) != 0) {
       scenario_dir_given = 1;
     } else if ((r = cli_option_value(argc, argv, &i, "--robot-dir", &cfg.robot_dir)) != 0) {
-    } else if ((r = cli_option_value(argc, argv, &i, "--rate-limit", &v)) > 0) {
-      if (parse_double(v, "--rate-limit", &cfg.command_rate)) return 2;
     } else if (strcmp(argv[i], "--insecure") == 0) {
       cfg.insecure = 1;
       r = 1;

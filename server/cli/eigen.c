@@ -2,6 +2,7 @@
  * linearization (ssim_linearize: winch states included) at the start state, LAPACK dgeev on the
  * state matrix; a planar short-form scenario is read into the body-named one first (cli_run.c). */
 #include "cli/eigen.h"
+#include "cli/summary.h"
 
 #include <lapacke.h>
 #include <math.h>
@@ -84,65 +85,49 @@ int eigen_closed_loop_spatial(const SpatialDef *def, EigenReport *out, char *err
   return finish(out, err, errlen);
 }
 
-/* name as a JSON string: quotes, backslashes and control characters escaped */
-static void put_string(FILE *f, const char *name) {
-  fputc('"', f);
-  for (const unsigned char *c = (const unsigned char *)name; *c; c++) {
-    if (*c == '"' || *c == '\\') fprintf(f, "\\%c", *c);
-    else if (*c < 0x20) fprintf(f, "\\u%04x", *c);
-    else fputc(*c, f);
-  }
-  fputc('"', f);
-}
-
-static void put(FILE *f, double v) {
-  if (isfinite(v)) fprintf(f, "%.9g", v);
-  else fputs("null", f);
-}
-
 int eigen_write_json(const EigenReport *r, const char *scenario, FILE *f) {
   int m = r->n_states;
   fputs("{\n  \"scenario\": ", f);
-  put_string(f, scenario);
+  summary_put_string(f, scenario);
   fputs(",\n  \"pose\": [", f);
   for (int k = 0; k < r->n_axes; k++) {
     if (k) fputs(", ", f);
-    put(f, r->q[k]);
+    summary_put_number(f, r->q[k]);
   }
   fputs("],\n  \"eigenvalues\": [", f);
   for (int i = 0; i < m; i++) {
     fprintf(f, "%s\n    {\"re\": ", i ? "," : "");
-    put(f, r->re[i]);
+    summary_put_number(f, r->re[i]);
     fputs(", \"im\": ", f);
-    put(f, r->im[i]);
+    summary_put_number(f, r->im[i]);
     fputs("}", f);
   }
   fputs("\n  ],\n  \"winches\": [", f);
   for (int k = 0; k < r->n_winch; k++) {
     fprintf(f, "%s{\"cable\": %d, \"tau_N\": ", k ? ", " : "", r->winch_cable[k]);
-    put(f, r->winch_tau[k]);
+    summary_put_number(f, r->winch_tau[k]);
     fputs("}", f);
   }
   fputs("],\n  \"stiffness_ratio\": ", f);
-  put(f, r->stiffness_ratio);
+  summary_put_number(f, r->stiffness_ratio);
   fputs(",\n  \"axes\": [", f);
   for (int k = 0; k < r->n_axes; k++) {
     fprintf(f, "%s\n    {\"axis\": ", k ? "," : "");
-    put_string(f, r->axis[k]);
+    summary_put_string(f, r->axis[k]);
     fputs(", \"mass\": ", f);
-    put(f, r->mass[k]);
+    summary_put_number(f, r->mass[k]);
     fputs(", \"kp\": ", f);
-    put(f, r->kp[k]);
+    summary_put_number(f, r->kp[k]);
     fputs(", \"kd\": ", f);
-    put(f, r->kd[k]);
+    summary_put_number(f, r->kd[k]);
     fputs(", \"zeta\": ", f);
-    put(f, r->zeta[k]);
+    summary_put_number(f, r->zeta[k]);
     fputs(", \"roots\": [", f);
     for (int j = 0; j < 2; j++) {
       fputs(j ? ", {\"re\": " : "{\"re\": ", f);
-      put(f, r->root_re[k][j]);
+      summary_put_number(f, r->root_re[k][j]);
       fputs(", \"im\": ", f);
-      put(f, r->root_im[k][j]);
+      summary_put_number(f, r->root_im[k][j]);
       fputs("}", f);
     }
     fputs("]}", f);

@@ -153,8 +153,7 @@ double summary_get(const Summary *s, const char *key) {
   return i >= 0 ? s->value[i] : NAN;
 }
 
-/* a JSON string literal of text */
-static void put_string(FILE *f, const char *text) {
+void summary_put_string(FILE *f, const char *text) {
   fputc('"', f);
   for (const unsigned char *c = (const unsigned char *)text; *c; c++) {
     if (*c == '"' || *c == '\\') fprintf(f, "\\%c", *c);
@@ -164,7 +163,7 @@ static void put_string(FILE *f, const char *text) {
   fputc('"', f);
 }
 
-static void put_number(FILE *f, double v) {
+void summary_put_number(FILE *f, double v) {
   if (isfinite(v)) fprintf(f, "%.9g", v);
   else fputs("null", f);
 }
@@ -215,16 +214,16 @@ int summary_write_json(const Summary *s, FILE *f) {
   char group[32] = "", w[256];
   int nw = 0;
   fputs("{\n  \"scenario\": ", f);
-  put_string(f, s->scenario);
+  summary_put_string(f, s->scenario);
   fputs(",\n  \"status\": ", f);
-  put_string(f, s->status);
+  summary_put_string(f, s->status);
   fputs(",\n  \"message\": ", f);
-  put_string(f, s->message);
+  summary_put_string(f, s->message);
   fputs(",\n  \"warnings\": [", f);
   for (int k = 0; summary_warning(s, k, w, sizeof w) >= 0; k++)
     if (w[0]) {
       fputs(nw++ ? ",\n    " : "\n    ", f);
-      put_string(f, w);
+      summary_put_string(f, w);
     }
   fputs(nw ? "\n  ]" : "]", f);
   for (int i = 0; i < N_KEYS; i++) {
@@ -240,7 +239,7 @@ int summary_write_json(const Summary *s, FILE *f) {
       fputs(glen ? ",\n    " : ",\n  ", f);
     }
     fprintf(f, "\"%s\": ", dot ? dot + 1 : keys[i].name);
-    put_number(f, s->value[i]);
+    summary_put_number(f, s->value[i]);
   }
   if (group[0]) fputs("\n  }", f);
   group[0] = '\0';
@@ -259,7 +258,7 @@ int summary_write_json(const Summary *s, FILE *f) {
     if (run_keys[i].list) fputc('[', f);
     for (int k = 0; k < s->run_n[i]; k++) {
       if (k) fputs(", ", f);
-      put_number(f, s->run_value[i][k]);
+      summary_put_number(f, s->run_value[i][k]);
     }
     if (run_keys[i].list) fputc(']', f);
   }

@@ -68,6 +68,11 @@ void summary_warnings_text(const Summary *s, char *buf, size_t cap);
 /* Write the nested JSON object with a trailing newline, "warnings" (a list of the warnings'
  * sentences) after "message". 0 ok, -1 on a write error. */
 int summary_write_json(const Summary *s, FILE *f);
+/* The JSON pieces the mmsim outputs written by hand share (summary.json, the eigenvalues, the
+ * catenary keys): text as a string literal (quotes, backslashes and control characters
+ * escaped), v as %.9g or null when not finite. */
+void summary_put_string(FILE *f, const char *text);
+void summary_put_number(FILE *f, double v);
 
 /* ---- assertions: "KEY OP NUMBER", OP one of < <= > >= ==, blanks optional; or "status == ok".
  * KEY is a summary key or a run key; a list run key takes an index, KEY[I] (I from 0, the body
