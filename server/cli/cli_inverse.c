@@ -6,6 +6,7 @@
 #include "cli/args.h"
 #include "cli/cli.h"
 #include "cli/inverse_out.h"
+#include "cli/scenario_load.h"
 #include "codec/codec.h"
 #include "sim/inverse.h"
 
@@ -36,32 +37,15 @@ static const char usage_text[] =
   "exit status: 0 ok, 1 run-time failure (LAPACK, I/O), 2 bad usage or bad input.\n";
 
 /* the scenario of FILE (or the default) as the body-named definition; *short_form 1 for the
- * short form (params). 0 ok, 2 printed. */
+ * short form (params). 0 ok, else the exit status (printed). */
 static int load(const char *scenario, SpatialDef *def, int *short_form) {
-  char err[2048];
   struct stat sb;
-  const char *file = scenario ? scenario : DEFAULT_SCENARIO;
-  if (!scenario && stat(DEFAULT_SCENARIO, &sb) != 0) {
-    fprintf(stderr, "mmsim inverse: no %s here, using the built-in paper scenario\n", DEFAULT_SCENARIO);
-    file = NULL;
-  }
-  *short_form = !file || !codec_scenario_is_spatial(file);
-  if (!*short_form) {
-    if (codec_load_spatial_scenario_file(file, def, err, sizeof err) == 0) return 0;
-    fprintf(stderr, "mmsim inverse: %s\n", err);
-    return 2;
-  }
-  SimDef *p = malloc(sizeof *p);
-  int rc = 2;
-  if (!p) return fprintf(stderr, "mmsim inverse: out of memory\n"), 1;
-  if (!file) *p = sim_default_def();
-  else if (codec_load_scenario_file(file, p, err, sizeof err)) goto done;
-  if (!file || sim_check_def(p, err, sizeof err) == 0) rc = ssim_def_from_planar(p, def, err, sizeof err) ? 1 : 0;
-  if (file) codec_scenario_free(p);
-done:
-  if (rc) fprintf(stderr, "mmsim inverse: %s\n", err);
-  free(p);
-  return rc;
+  if (scenario || stat(DEFAULT_SCENARIO, &sb) == 0)
+    return cli_load_scenario("mmsim inverse", scenario ? scenario : DEFAULT_SCENARIO, def, short_form);
+  fprintf(stderr, "mmsim inverse: no %s here, using the built-in paper scenario\n", DEFAULT_SCENARIO);
+  SimDef p = sim_default_def();
+  *short_form = 1;
+  return cli_scenario_from_planar("mmsim inverse", &p, def);
 }
 
 int cli_inverse(int argc, char **argv) {

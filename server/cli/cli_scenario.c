@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "cli/cli.h"
+#include "cli/scenario_load.h"
 #include "codec/codec.h"
 #include "sim/spatial_sim.h"
 
@@ -25,45 +26,20 @@ int cli_scenario(int argc, char **argv) {
     return 2;
   }
   if (!file) return fprintf(stderr, "mmsim scenario: --normalize FILE is required\n%s", usage_text), 2;
-  char err[2048];
   SpatialDef *sd = calloc(1, sizeof *sd);
-  SimDef *pd = calloc(1, sizeof *pd);
-  int rc = 2;
-  if (!sd || !pd) {
-    fprintf(stderr, "mmsim scenario: out of memory\n");
-    goto done;
-  }
-  if (codec_scenario_is_spatial(file)) {
-    if (codec_load_spatial_scenario_file(file, sd, err, sizeof err)) {
-      fprintf(stderr, "mmsim scenario: %s\n", err);
-      goto done;
-    }
-  } else {
-    if (codec_load_scenario_file(file, pd, err, sizeof err)) {
-      fprintf(stderr, "mmsim scenario: %s\n", err);
-      goto done;
-    }
-    int t = ssim_def_from_planar(pd, sd, err, sizeof err);
-    codec_scenario_free(pd);
-    if (t) {
-      fprintf(stderr, "mmsim scenario: %s: %s\n", file, err);
-      goto done;
-    }
+  int rc = sd ? cli_load_scenario("mmsim scenario", file, sd, NULL) : 1;
+  if (!sd) fprintf(stderr, "mmsim scenario: out of memory\n");
+  if (rc) {
+    free(sd);
+    return rc;
   }
   cJSON *o = codec_spatial_scenario_to_json(sd);
   char *text = o ? cJSON_Print(o) : NULL;
   cJSON_Delete(o);
-  if (!text) {
-    fprintf(stderr, "mmsim scenario: out of memory\n");
-    codec_spatial_scenario_free(sd);
-    goto done;
-  }
-  printf("%s\n", text);
+  if (text) printf("%s\n", text);
+  else fprintf(stderr, "mmsim scenario: out of memory\n");
   free(text);
   codec_spatial_scenario_free(sd);
-  rc = 0;
-done:
   free(sd);
-  free(pd);
-  return rc;
+  return text ? 0 : 1;
 }
