@@ -404,6 +404,16 @@ export async function spatialRoomTests({ browser, URL_, root, hello, BIN }) {
       // pixels: 20–50 % of the way from each ground winch to the macro platform, the cable's colour
       const dE = s.pixels.map((px, i) => Math.min(...px.map((c) => deltaE2000(c, s.cables[i % 8]))));
       assert(dE.length === 6 && dE.every((d) => d < 12), `the 6 ground cables' pixels differ from their colours by ΔE ${dE.map((d) => d.toFixed(1)).join(', ')}`);
+      // the header's warnings are chosen by the robot (dim 2: its bodies' workspaces from its own
+      // points), not by the room's form: none at rest; its micro body 6 m off its macro one is at
+      // 0.23 + 6 x 0.1 of the outline of its winches there, and its macro at home at 0
+      const ws = await p.evaluate(() => {
+        const m = window.__mmsim, h = m.state.hello;
+        const at = (dx) => m.workspaceUse(m.geometry(h, { bodies: h.robot.bodies.map((b, j) => ({ name: b.name, p: [j ? dx : 0, 0, 0], q: [1, 0, 0, 0] })) }));
+        return { rest: at(0), off: at(6) };
+      });
+      assert(Math.abs(ws.rest.micro - 0.2309) < 1e-3 && Math.abs(ws.off.micro - 0.8309) < 1e-3 && ws.rest.macro === 0, `workspace use ${JSON.stringify(ws)}`);
+      assert((await text(p, '#warnings')) === '', `a warning at rest: "${await text(p, '#warnings')}"`);
       // gains in the plane: one number is x, y and the angle
       await p.fill('#gain-macro-kd', '2e7');
       await p.click('#btn-gain-macro');

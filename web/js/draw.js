@@ -1,20 +1,11 @@
-// The magnified tracking error view (every robot, a top view: x right, y up), the paper's
-// workspace bounds of its Table 1 robot (the header's warnings in a room with `params`) and the
-// scale helpers of the views. The robot views are plane.js (dim 2) and space.js (dim 3).
+// The magnified tracking error view (every robot, a top view: x right, y up), the workspace of
+// a dim-2 robot's bodies from its own points (the header's warnings) and the scale helpers of the
+// views. The robot views are plane.js (dim 2) and space.js (dim 3).
 
 import { CanvasView } from './canvasview.js';
 import { theme } from './theme.js';
 import { quantity } from './format.js';
 import { genericFrame, yawOf, angleDiff } from './bodies.js';
-
-const TABLE1 = {
-  R_A: 900, R_B: 10, R_a: 10, R_b: 2,
-  theta_A_deg: [-135, -45, 45, 135], theta_B_deg: [-45, -135, 135, 45],
-  theta_a_deg: [-45, 45, 135, -135], theta_b_deg: [45, -45, -135, 135],
-  tau_A_max: 5000, tau_a_max: 50,
-};
-
-const D2R = Math.PI / 180;
 
 /** A nice round number (1, 2, 5 × 10^k) not above x. */
 export function niceBelow(x) {
@@ -34,59 +25,72 @@ export function niceAbove(x) {
 export const fmtLength = (m) => quantity(m, 'm');
 export const fmtForce = (n) => quantity(n, 'N');
 
-function params(hello) {
-  return Object.assign({}, TABLE1, hello && hello.params ? hello.params : {});
-}
+const D2R = Math.PI / 180;
+const yawRot = (v, a) => [Math.cos(a) * v[0] - Math.sin(a) * v[1], Math.sin(a) * v[0] + Math.cos(a) * v[1]];   // a in rad
 
-function ring(R, degs) { return degs.map((d) => [R * Math.cos(d * D2R), R * Math.sin(d * D2R)]); }
-
-function place(pts, x, y, angDeg) {
-  const c = Math.cos(angDeg * D2R), s = Math.sin(angDeg * D2R);
-  return pts.map(([px, py]) => [x + c * px - s * py, y + s * px + c * py]);
-}
-
-/** Geometry of the paper's mechanism at one state (absolute, metres), from the frame's bodies
- *  0 and 1 (bodies.js reads a planar frame into them). */
+/** Each body of a dim-2 robot at one state, in the frame that carries its cables (the ground, or
+ *  the one body all its cables are anchored on), from the robot's own points (hello.robot) and
+ *  the frame's bodies (bodies.js reads a planar frame into them): its centre c, its cable points
+ *  att and their winches anc (m). Bodies whose cables leave from more than one frame, and every
+ *  body of a dim-3 robot, have none. */
 export function geometry(hello, st) {
-  const p = params(hello);
-  const g0 = genericFrame(hello, st);
-  const sb = g0 && Array.isArray(g0.bodies) ? g0.bodies : [];
-  const pose = (b, pk, qk) => (b && Array.isArray(b[pk]) ? { x: b[pk][0], y: b[pk][1], ang: yawOf(b[qk]) } : null);
-  const G = pose(sb[0], 'p', 'q') || { x: 0, y: 0, ang: 0 };
-  const g = pose(sb[1], 'p', 'q') || G;
-  const A = ring(p.R_A, p.theta_A_deg);
-  const B = place(ring(p.R_B, p.theta_B_deg), G.x, G.y, G.ang);
-  const a = place(ring(p.R_a, p.theta_a_deg), G.x, G.y, G.ang);
-  const b = place(ring(p.R_b, p.theta_b_deg), g.x, g.y, g.ang);
-  const out = { p, A, B, a, b, G: [G.x, G.y], g: [g.x, g.y], phi: G.ang };
-  const d = pose(sb[0], 'p_des', 'q_des');
-  if (d) {
-    const dm = pose(sb[1], 'p_des', 'q_des') || d;
-    out.Bd = place(ring(p.R_B, p.theta_B_deg), d.x, d.y, d.ang);
-    out.bd = place(ring(p.R_b, p.theta_b_deg), dm.x, dm.y, dm.ang);
-    out.Gd = [d.x, d.y];
-    out.gd = [dm.x, dm.y];
+  const robot = hello && hello.robot;
+  const g = genericFrame(hello, st);
+  const sb = g && Array.isArray(g.bodies) ? g.bodies : [];
+  if (!robot || robot.dim !== 2 || !Array.isArray(robot.bodies)) return { bodies: [] };
+  const index = (name) => robot.bodies.findIndex((b) => b.name === name);
+  const pose = (j) => (j < 0 ? { c: [0, 0], a: 0 } : sb[j] && Array.isArray(sb[j].p) ? { c: [sb[j].p[0], sb[j].p[1]], a: yawOf(sb[j].q) * D2R } : null);
+  const bodies = [];
+  robot.bodies.forEach((b, j) => {
+    const mine = (robot.cables || []).filter((c) => c.body === b.name && Array.isArray(c.point) && Array.isArray(c.anchor_point));
+    const carriers = new Set(mine.map((c) => c.anchor));
+    if (mine.length < 3 || carriers.size !== 1) return;
+    const name = [...carriers][0], k = name === 'ground' ? -1 : index(name);
+    const me = pose(j), on = pose(k);
+    if (!me || !on || (k >= 0 && k === j)) return;
+    // the body's points in the carrier's frame: rotate into the world, then back by the carrier's yaw
+    const local = (w) => yawRot([w[0] - on.c[0], w[1] - on.c[1]], -on.a);
+    const world = (v) => { const r = yawRot(v, me.a); return [me.c[0] + r[0], me.c[1] + r[1]]; };
+    bodies.push({
+      name: b.name, carrier: k < 0 ? null : name, c: local(me.c),
+      att: mine.map((c) => local(world(c.point))), anc: mine.map((c) => [c.anchor_point[0], c.anchor_point[1]]),
+    });
+  });
+  return { bodies };
+}
+
+/** The largest of the gauges of the points pts in the convex outline of the winches anc (1 = on it). */
+function outlineGauge(anc, pts) {
+  const cx = anc.reduce((s, q) => s + q[0], 0) / anc.length, cy = anc.reduce((s, q) => s + q[1], 0) / anc.length;
+  const v = anc.map((q) => [q[0] - cx, q[1] - cy]).sort((u, w) => Math.atan2(u[1], u[0]) - Math.atan2(w[1], w[0]));
+  let use = 0;
+  for (let i = 0; i < v.length; i++) {
+    const p = v[i], q = v[(i + 1) % v.length], n = [q[1] - p[1], p[0] - q[0]];   // outward normal of edge p -> q
+    const h = n[0] * p[0] + n[1] * p[1];
+    if (!(h > 0)) continue;
+    for (const r of pts) use = Math.max(use, (n[0] * (r[0] - cx) + n[1] * (r[1] - cy)) / h);
   }
-  return out;
+  return use;
 }
 
 /**
- * How close each platform is to the edge of its workspace, as a fraction (1 = at the edge):
- * the macro platform's centre against the base circle R_A, the micro platform's corners b_i
- * against the square of its winches a_i on the macro platform (in the macro frame).
+ * How close each body of a dim-2 robot is to the edge of its workspace, as a fraction (1 = at
+ * the edge), keyed by body name. A body hung on the ground: its centre against the disc of its
+ * winches (paper §2, |G| < R_A - R_B: the anchors' least distance from their centroid less the
+ * attachments' largest distance from the body's centre, as the server's sim/spatial_ws.h); a body
+ * hung on another: its cable points against the outline of its winches on that body (the paper's
+ * micro corners b_i within the square of the a_i).
  */
 export function workspaceUse(geo) {
-  const p = geo.p;
-  const macro = Math.hypot(geo.G[0], geo.G[1]) / Math.max(1e-9, p.R_A - p.R_B);
-  const c = Math.cos(-geo.phi * D2R), s = Math.sin(-geo.phi * D2R);
-  const half = p.R_a * Math.SQRT1_2;
-  let micro = 0;
-  for (const q of geo.b) {
-    const dx = q[0] - geo.G[0], dy = q[1] - geo.G[1];
-    const x = c * dx - s * dy, y = s * dx + c * dy;
-    micro = Math.max(micro, Math.abs(x) / half, Math.abs(y) / half);
+  const use = {};
+  for (const b of geo.bodies) {
+    if (b.carrier) { use[b.name] = outlineGauge(b.anc, b.att); continue; }
+    const cx = b.anc.reduce((s, q) => s + q[0], 0) / b.anc.length, cy = b.anc.reduce((s, q) => s + q[1], 0) / b.anc.length;
+    const R = Math.min(...b.anc.map((q) => Math.hypot(q[0] - cx, q[1] - cy)));
+    const r = Math.max(...b.att.map((q) => Math.hypot(q[0] - b.c[0], q[1] - b.c[1])));
+    use[b.name] = Math.hypot(b.c[0] - cx, b.c[1] - cy) / Math.max(1e-9, R - r);
   }
-  return { macro, micro };
+  return use;
 }
 
 export class ErrorView extends CanvasView {

@@ -236,19 +236,20 @@ function updateStats() {
   const key = `${connState.state}|${f.paused}|${f.failed}`;
   if (key !== lastEnabledKey) { lastEnabledKey = key; controls.setEnabled(live, f); }
   controls.showGains(false);
-  // workspace warnings: the paper's §2 bounds of its Table 1 robot (a room with params), else
-  // the cables at their limits
+  // chosen by the robot (its dim and its own points), not by the room's form: a dim-2 robot's
+  // bodies near the edges of their workspaces (the paper's §2 bounds, draw.js), a dim-3 robot's
+  // cables at their limits
+  if (!(state.hello.robot && state.hello.robot.dim === 2)) { showWarnings(spatialWarnings(f)); return; }
   const warn = [];
-  if (!state.hello.params) { showWarnings(spatialWarnings(f)); return; }
   const g = genericFrame(state.hello, f);
-  const use = workspaceUse(geometry(state.hello, g));
-  if (use.macro > 0.8) warn.push(`macro platform at ${(100 * use.macro).toFixed(0)} % of the base circle`);
-  if (use.micro > 0.8) warn.push(`micro platform at ${(100 * use.micro).toFixed(0)} % of its workspace on the macro platform`);
-  if (g.bodies && g.bodies[0] && g.bodies[0].p_des) {
-    // where the trajectory asks the platforms to go (warned before they get there)
+  const geo = geometry(state.hello, g), use = workspaceUse(geo);
+  const where = (b) => (b.carrier ? `its workspace on the ${b.carrier} platform` : 'the base circle');
+  for (const b of geo.bodies) if (use[b.name] > 0.8) warn.push(`${b.name} platform at ${(100 * use[b.name]).toFixed(0)} % of ${where(b)}`);
+  if (g && Array.isArray(g.bodies) && g.bodies[0] && g.bodies[0].p_des) {
+    // where the trajectory asks the bodies to go (warned before they get there)
     const want = workspaceUse(geometry(state.hello, Object.assign({}, g, { bodies: g.bodies.map((b) => Object.assign({}, b, { p: b.p_des, q: b.q_des })) })));
-    if (want.macro > 0.8 && use.macro <= 0.8) warn.push(`desired macro pose at ${(100 * want.macro).toFixed(0)} % of the base circle`);
-    if (want.micro > 0.8 && use.micro <= 0.8) warn.push(`desired micro pose at ${(100 * want.micro).toFixed(0)} % of its workspace`);
+    for (const b of geo.bodies)
+      if (want[b.name] > 0.8 && !(use[b.name] > 0.8)) warn.push(`desired ${b.name} pose at ${(100 * want[b.name]).toFixed(0)} % of ${b.carrier ? 'its workspace' : 'the base circle'}`);
   }
   showWarnings(warn);
 }
@@ -258,7 +259,7 @@ function showWarnings(warn) {
   if ($('warnings').textContent !== w) $('warnings').textContent = w;
 }
 
-/** A spatial robot's cables: at their tension limit, asked to push, or no feasible tensions. */
+/** A robot's cables: at their tension limit, asked to push, slack, or no feasible tensions. */
 function spatialWarnings(f) {
   const cab = f.cables;
   if (!cab || !Array.isArray(cab.tension)) return [];

@@ -38,8 +38,9 @@ export function quatRotate(q, v) {
 }
 
 /** True when the room speaks the robot file's forms (a spatial room: no `params`; its hello's
- *  scenario, gains of 6 a body, get_scenario's spatial scenario). Which views show is the robot's
- *  dim alone (main.js), and every frame is read in its generic form (bodies.js). */
+ *  scenario, gains of 6 a body, get_scenario's spatial scenario): the protocol of the room, not a
+ *  choice of model. Which views and header warnings show is the robot's data alone (main.js:
+ *  hello.robot.dim, its bodies and cables), and every frame is read in its generic form (bodies.js). */
 export function isSpatial(hello) {
   return !!(hello && hello.robot && (hello.robot.dim === 3 || !hello.params));
 }
