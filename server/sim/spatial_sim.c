@@ -8,7 +8,8 @@
  * z = 0 about z (docs/model.md, "Other planar robots"): y = [x, y, phi, vx, vy, wz] per body and
  * the rows x, y, m_z of r, so IDA's Jacobian has 6 columns a body, not 13 (with catenary cables it
  * is spatial_jac.c's, else IDA's own difference quotients). The state of t = 0,
- * the frame and the commands are in spatial_sim_start.c, _frame.c and _cmd.c (spatial_sim_impl.h). */
+ * the frame, the commands and the failures are in spatial_sim_start.c, _frame.c, _cmd.c and _fail.c
+ * (spatial_sim_impl.h). */
 #include "sim/spatial_sim_impl.h"
 
 #include <float.h>
@@ -422,69 +423,6 @@ static double next_break(const SpatialSim *s, double t) {
 
 int ssim_advance(SpatialSim *s, double t_target) { return ssim_advance_until(s, t_target, INFINITY); }
 
-/* where it failed: the last good state (positions) and the largest row of the residual at IDA's
- * last state, as body and axis */
-static void diagnose(SpatialSim *s, double t, char *out, size_t n) {
-  static const char *const axis3[NYB3] = {"x'", "y'", "z'", "qw'", "qx'", "qy'", "qz'", "fx", "fy", "fz", "mx", "my", "mz"};
-  static const char *const axis2[NYB2] = {"x'", "y'", "phi'", "fx", "fy", "mz"};
-  const Robot *r = &s->def.robot;
-  size_t len = (size_t)snprintf(out, n, "; last good state at t = %.9g s:", s->t);
-  for (int j = 0; j < s->nb && len < n; j++) {
-    const double *yj = s->y_good + s->nyb * j;
-    len += (size_t)snprintf(out + len, n - len, " %s p = [%.6g, %.6g, %.6g]", r->body[j].name, yj[0], yj[1],
-                            s->nyb == NYB3 ? yj[2] : 0.0);
-  }
-  N_Vector rr = N_VClone(s->yy);
-  if (!rr || len >= n) {
-    if (rr) N_VDestroy(rr);
-    return;
-  }
-  long evals = s->f_evals;          /* a look, not a step: the counters stay IDA's */
-  int rc = residual(t, s->yy, s->yp, rr, s);
-  s->f_evals = evals;
-  const double *v = N_VGetArrayPointer(rr);
-  int worst = -1;
-  for (int i = 0; i < s->ny && rc >= 0; i++)
-    if (worst < 0 || !(fabs(v[i]) <= fabs(v[worst]))) worst = i;
-  if (worst >= s->ylump && rc == 0)
-    snprintf(out + len, n - len, "; largest residual row: a lumped line's");
-  else if (worst >= s->nyb * s->nb && rc == 0)
-    snprintf(out + len, n - len, "; largest residual row: the winch of cables[%d] (%.3g)", s->wcab[worst - s->nyb * s->nb],
-             v[worst]);
-  else if (worst >= 0 && rc == 0)
-    snprintf(out + len, n - len, "; largest residual row: %s %s (%.3g)", r->body[worst / s->nyb].name,
-             (s->nyb == NYB3 ? axis3 : axis2)[worst % s->nyb], v[worst]);
-  else if (rc != 0)
-    snprintf(out + len, n - len, "; the residual cannot be evaluated at IDA's last state (a cable of zero length, "
-                                 "a pose the controller refuses or a value that is not finite)");
-  int wl = -1;   /* the lumped lines' largest row, named even when a body's is larger */
-  for (int i = s->ylump; i < s->ny && rc == 0; i++)
-    if (wl < 0 || !(fabs(v[i]) <= fabs(v[wl]))) wl = i;
-  len = strlen(out);
-  if (wl >= 0 && len < n) {
-    int c = 0;
-    while (c + 1 < s->lump.n && wl >= s->lump.off[c + 1]) c++;
-    snprintf(out + len, n - len, "; largest lumped-line row: node %d of cables[%d] (%.3g)", 1 + (wl - s->lump.off[c]) / 6,
-             s->lump.cab[c], v[wl]);
-  }
-  N_VDestroy(rr);
-}
-
-static int fail_at(SpatialSim *s, double t, int flag) {
-  char where[600], *name = flag < 0 ? IDAGetReturnFlagName(flag) : NULL;
-  s->failed = 1;
-  s->frame.failed = 1;
-  diagnose(s, t, where, sizeof where);
-  snprintf(s->err, sizeof s->err, "IDA failed at t = %.9g s%s%.40s: %.200s%s%.200s%.500s", t, name ? " with " : "",
-           name ? name : "", s->ida_msg[0] ? s->ida_msg : "solver error", s->ws_msg[0] ? "; " : "", s->ws_msg, where);
-  free(name);
-  if (s->cat_fail) {
-    size_t n = strlen(s->err);
-    snprintf(s->err + n, sizeof s->err - n, " (the catenary of cables[%d] did not solve)", s->cat_fail - 1);
-  }
-  return -1;
-}
-
 /* push, saturation and infeasibility judged at the state of each arrival, as for planar runs */
 static void judge(SpatialSim *s) {
   int push = 0, sat = 0;
@@ -519,7 +457,7 @@ int ssim_advance_until(SpatialSim *s, double t_target, double deadline) {
     long slice = s->def.max_steps - s->tout_steps, n0 = 0, n1 = 0;
     if (slice > SSIM_SLICE_STEPS) slice = SSIM_SLICE_STEPS;
     if (IDASetMaxNumSteps(s->ida, slice) != IDA_SUCCESS || IDASetStopTime(s->ida, brk < INFINITY ? brk : 1e300) != IDA_SUCCESS) {
-      rc = fail_at(s, s->t, 0);
+      rc = ssim_fail_at(s, s->t, 0);
       break;
     }
     IDAGetNumSteps(s->ida, &n0);
@@ -536,7 +474,7 @@ int ssim_advance_until(SpatialSim *s, double t_target, double deadline) {
     else if (flag == IDA_TOO_MUCH_WORK)
       snprintf(s->ida_msg, sizeof s->ida_msg, "%ld steps (max_steps) taken before reaching t = %.9g s", s->tout_steps, stop);
     if (flag < 0) {
-      rc = fail_at(s, tret, flag);
+      rc = ssim_fail_at(s, tret, flag);
       break;
     }
     /* a slice that ended before stop leaves IDA's corrector iterate in yy; a caller that stops
@@ -544,7 +482,7 @@ int ssim_advance_until(SpatialSim *s, double t_target, double deadline) {
      * (its interpolant at t_n, the sum of the step's differences), or a replay that reaches
      * this time as an output would differ from the live room in the last bits */
     if (tret < stop && ((flag = IDAGetDky(s->ida, tret, 0, s->yy)) < 0 || (flag = IDAGetDky(s->ida, tret, 1, s->yp)) < 0)) {
-      rc = fail_at(s, tret, flag);
+      rc = ssim_fail_at(s, tret, flag);
       break;
     }
     memcpy(s->y_good, N_VGetArrayPointer(s->yy), sizeof(double) * (size_t)s->ny);

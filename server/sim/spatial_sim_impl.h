@@ -82,6 +82,9 @@ int ssim_eval(SpatialSim *s, double t, const double *y, const double *ydot, doub
 int ssim_consistent_yp(SpatialSim *s, double t, const double *y, double *ydot);
 void ssim_rest_state(const SpatialSim *s, const double p[3], const double q[4], double *yj);
 int ssim_restart_ida(SpatialSim *s);
+/* spatial_sim_fail.c: marks the run failed at t (IDA flag, 0 for none) with a message that names
+ * where; returns -1 */
+int ssim_fail_at(SpatialSim *s, double t, int flag);
 /* spatial_lu.c: SUNLinSol_Dense's LU for the dense Jacobian A (n x n, n the length of y), built
  * optimized; NULL if out of memory */
 SUNLinearSolver ssim_dense_solver(N_Vector y, SUNMatrix A, SUNContext ctx);
