@@ -126,6 +126,10 @@ int codec_parse(const char *text, size_t len, const char *what, cJSON **out, cha
                 size_t errlen);
 /* A JSON file parsed whole (codec_read_file + codec_parse); release *root with cJSON_Delete. */
 int codec_read_json_file(const char *path, cJSON **root, char *err, size_t errlen);
+/* The folder of path ("." without one, "/" for the root; the place its relative files are looked
+ * up), and path's JSON with its folder in dir. */
+void codec_dir_of(const char *path, char *dir, size_t n);
+int codec_read_json_doc(const char *path, cJSON **root, char *dir, size_t n, char *err, size_t errlen);
 int codec_read_json_file_max(const char *path, const char *shown, size_t max, cJSON **root, char *err,
                              size_t errlen);
 
@@ -224,6 +228,9 @@ void codec_spatial_scenario_free(SpatialDef *def);
 /* codec_scenario_doc_is_spatial of a scenario file (0 when it cannot be read: the planar
  * loader then says why). */
 int codec_scenario_is_spatial(const char *path);
+/* doc read by its form's reader (spatial: the body-named one) and, with full, written back
+ * whole into *full (the caller's to delete); nothing else kept. 0 ok, -1 with the reader's message. */
+int codec_scenario_probe(const cJSON *doc, const char *base_dir, int spatial, cJSON **full, char *err, size_t errlen);
 /* A scenario's "robot": a file name (looked up as codec_robot_path says) or the robot object
  * itself, inline, so that paths into the scenario ("robot.bodies[0].mass", as sweeps use them)
  * reach its fields. Messages start with "robot". */
@@ -249,10 +256,8 @@ int codec_force_file_read(const char *file, const char *path, const char *base_d
  * keyed x, y, z, mx, my, mz, csv rows of t and 6 components. */
 int codec_body_disturbance_from_json(const cJSON *obj, const char *path, const char *base_dir, const Robot *r,
                                      Disturbance *d, char *err, size_t errlen);
-/* One disturbance with every field written (csv records inline as "rows"); NULL if out of
- * memory. */
-cJSON *codec_disturbance_to_json(const Disturbance *d);
-/* The same with the target written as the body's name in r. */
+/* One disturbance with every field written (csv records inline as "rows"), the target as the
+ * body's name in r (NULL: macro or micro); NULL if out of memory. */
 cJSON *codec_body_disturbance_to_json(const Disturbance *d, const Robot *r);
 /* The wind disturbance (wind_json.c, docs/scenario.md "Wind"): obj into d (kind DIST_WIND, the
  * other fields of d left as they are: zero them first), messages naming path's fields; and d's

@@ -356,7 +356,7 @@ int fields_read(const cJSON *obj, const char *path, const FieldTable *t, void *s
     v = tf->variants[tag_index(tf, s)];
   }
   if (check_keys(obj, path, t, v, ctx, err, errlen)) return -1;
-  fields_defaults(t, s);
+  if (!ctx->keep || s != ctx->root) fields_defaults(t, s);
   if (v) {
     fields_defaults(v, s);
     *(int *)slot_of(s, tf) = tag;

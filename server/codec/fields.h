@@ -51,6 +51,8 @@ typedef struct FieldsCtx {
   int dim;              /* set by the field named "dim" when a table has one (2 or 3) */
   void *root;           /* the outermost struct being read or written (for names that resolve) */
   void *user;           /* what a document's hooks share (a folder, a parsed scenario) */
+  int keep;             /* 1: an absent field of the outermost struct keeps what it holds (a document
+                           read over defaults set in code: a scenario over sim_default_def) */
   int items;            /* 1: an FT_VEC item's error names the item ("kp[1]"), else the vector ("kp") */
   const double (*range)[2];   /* the [lo, hi] of a field with .range = k is range[k - 1] (limits known
                                  at read time; the table's lo, hi are their documented defaults) */

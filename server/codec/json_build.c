@@ -1,6 +1,10 @@
 /* Builders of scenario JSON (json_build.h). */
 #include "codec/json_build.h"
 
+#include <stdint.h>
+#include <string.h>
+#include "sim/spatial_sim.h"
+
 cJSON *codec_add(cJSON *obj, const char *key, cJSON *item, int *ok) {
   if (!item || !obj || !cJSON_AddItemToObject(obj, key, item)) {
     cJSON_Delete(item);
@@ -23,14 +27,36 @@ void codec_push(cJSON *arr, cJSON *item, int *ok) {
   }
 }
 
-void codec_add_run_keys(cJSON *o, const CodecRunKeys *k, int *ok) {
-  cJSON *solver = codec_add(o, "solver", cJSON_CreateObject(), ok);
-  codec_add_num(solver, "rtol", k->rtol, ok);
-  codec_add_num(solver, "atol", k->atol, ok);
-  codec_add_num(solver, "max_step", k->max_step, ok);
-  codec_add_num(solver, "max_steps", (double)k->max_steps, ok);
-  codec_add_num(o, "duration", k->duration, ok);
-  codec_add_num(o, "output_rate", k->output_rate, ok);
-  codec_add(o, "end", cJSON_CreateString(k->end_mode == SIM_END_RESTART ? "restart" : "hold"), ok);
-  codec_add_num(o, "force_limit", k->force_limit, ok);
+const char *const codec_run_resolvers[] = {"pinv", "feasible", NULL}, *const codec_run_ends[] = {"hold", "restart", NULL};
+
+/* solver {rtol, atol, max_step, max_steps}: at the offset of rtol in SimDef and SpatialDef alike */
+typedef struct SolverKeys {
+  double rtol, atol, max_step;
+  long max_steps;
+} SolverKeys;
+#define SAME(T, m) (offsetof(T, m) - offsetof(T, rtol) == offsetof(SolverKeys, m))
+_Static_assert(SAME(SimDef, atol) && SAME(SimDef, max_step) && SAME(SimDef, max_steps), "SimDef's solver keys");
+#define SAME_S(m) SAME(SpatialDef, m)
+_Static_assert(SAME_S(atol) && SAME_S(max_step) && SAME_S(max_steps), "SpatialDef's solver keys");
+_Static_assert(sizeof(long) == sizeof(int64_t), "max_steps is read as an int64_t");
+static const Field solver_fields[] = {
+  {.key = "rtol", .type = FT_NUM, .off = offsetof(SolverKeys, rtol), .def = 1e-8, .doc = "IDA's relative tolerance"},
+  {.key = "atol", .type = FT_NUM, .off = offsetof(SolverKeys, atol), .def = 1e-8, .doc = "IDA's absolute tolerance"},
+  {.key = "max_step", .type = FT_NUM, .off = offsetof(SolverKeys, max_step), .unit = "s", .doc = "0: IDA's choice"},
+  {.key = "max_steps", .type = FT_INT, .off = offsetof(SolverKeys, max_steps), .n = 8, .lo = 1, .hi = 1e12, .def = 500000,
+   .doc = "IDA steps per advance before giving up"},
+};
+const FieldTable codec_solver_table = {solver_fields, FIELDS_N(solver_fields), sizeof(SolverKeys), NULL, NULL, NULL, NULL};
+
+static int name_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
+  if (!it) return 0;
+  if (!cJSON_IsString(it)) return fields_fail(ctx, FERR_BAD, path, err, errlen, "expected a string");
+  if (strlen(it->valuestring) >= 64) return fields_fail(ctx, FERR_RANGE, path, err, errlen, "longer than 63 characters");
+  memcpy(slot, it->valuestring, strlen(it->valuestring) + 1);
+  return 0;
 }
+static cJSON *name_write(const void *slot, const FieldsCtx *ctx) {
+  (void)ctx;
+  return cJSON_CreateString(slot);
+}
+const FieldHook codec_name_hook = {name_read, name_write, "{\"type\": \"string\", \"maxLength\": 63}"};

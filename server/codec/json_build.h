@@ -4,6 +4,8 @@
 #define MMSIM_CODEC_JSON_BUILD_H
 
 #include <cjson/cJSON.h>
+#include <stddef.h>
+#include "codec/fields.h"
 #include "sim/sim.h"
 
 /* item added to obj under key (item NULL, or a failed add: *ok = 0, item freed, NULL back) */
@@ -12,15 +14,31 @@ void codec_add_num(cJSON *obj, const char *key, double v, int *ok);
 void codec_add_nums(cJSON *obj, const char *key, const double *v, int n, int *ok);
 void codec_push(cJSON *arr, cJSON *item, int *ok);
 
-/* The run keys every scenario form has (docs/scenario.md): solver {rtol, atol, max_step,
- * max_steps}, duration, output_rate, end, force_limit. */
-typedef struct CodecRunKeys {
-  double rtol, atol, max_step;
-  long max_steps;
-  double duration, output_rate;
-  SimEndMode end_mode;
-  double force_limit;
-} CodecRunKeys;
-void codec_add_run_keys(cJSON *o, const CodecRunKeys *k, int *ok);
+/* The run keys both scenario forms have (docs/scenario.md), in the field tables of SimDef and
+ * SpatialDef, whose tails from resolver on are laid out alike: resolver, solver {rtol, atol,
+ * max_step, max_steps}, duration, output_rate, end, force_limit. Their defaults are
+ * sim_default_def()'s. */
+extern const FieldTable codec_solver_table;
+extern const char *const codec_run_resolvers[], *const codec_run_ends[];
+#define CODEC_RESOLVER_FIELD(T) \
+  {.key = "resolver", .type = FT_ENUM, .off = offsetof(T, resolver), .names = codec_run_resolvers, \
+   .doc = "the tension resolver: the pseudo-inverse, or the LP of feasible tensions"}
+#define CODEC_RUN_FIELDS(T)                                                                                          \
+  {.key = "solver", .type = FT_OBJ, .off = offsetof(T, rtol), .sub = &codec_solver_table},                           \
+  {.key = "duration", .type = FT_NUM, .off = offsetof(T, duration), .def = 15, .unit = "s"},                         \
+  {.key = "output_rate", .type = FT_NUM, .off = offsetof(T, output_rate), .def = 100, .unit = "Hz"},                 \
+  {.key = "end", .type = FT_ENUM, .off = offsetof(T, end_mode), .names = codec_run_ends, .def = SIM_END_RESTART,   \
+   .doc = "what a realtime room does at the end of the run"},                                                        \
+  {.key = "force_limit", .type = FT_NUM, .off = offsetof(T, force_limit), .def = 1e5, .unit = "N",                   \
+   .doc = "bound on any disturbance a client injects"}
+
+/* what a scenario table's hooks share (FieldsCtx.user): the folder csv and robot files are
+ * relative to, and the document */
+typedef struct CodecScenarioUser {
+  const char *base_dir;
+  const cJSON *doc;
+} CodecScenarioUser;
+/* "name": a string of at most 63 characters (absent: the struct's) */
+extern const FieldHook codec_name_hook;
 
 #endif

@@ -2,6 +2,7 @@
  * `mmsim model`, and the field readers, file helpers and degree conversion every codec file
  * shares. */
 #include "codec/codec.h"
+#include "codec/fields.h"
 
 #include <errno.h>
 #include <float.h>
@@ -210,75 +211,44 @@ double codec_deg_from_rad(double rad) {
   return deg;
 }
 
-/* ---- model parameters ------------------------------------------------------------------- */
+/* ---- model parameters: a field table (fields.h) read over the values the struct holds ---- */
 
-typedef enum Rule { RULE_POSITIVE, RULE_NONNEG, RULE_ANGLES } Rule;
-
-static const struct ParamField {
-  const char *key;
-  size_t off;
-  int n;
-  Rule rule;
-} param_fields[] = {
-  {"R_A", offsetof(ModelParams, R_A), 1, RULE_POSITIVE},
-  {"R_B", offsetof(ModelParams, R_B), 1, RULE_POSITIVE},
-  {"R_a", offsetof(ModelParams, R_a), 1, RULE_POSITIVE},
-  {"R_b", offsetof(ModelParams, R_b), 1, RULE_POSITIVE},
-  {"theta_A_deg", offsetof(ModelParams, theta_A), MODEL_NC, RULE_ANGLES},
-  {"theta_B_deg", offsetof(ModelParams, theta_B), MODEL_NC, RULE_ANGLES},
-  {"theta_a_deg", offsetof(ModelParams, theta_a), MODEL_NC, RULE_ANGLES},
-  {"theta_b_deg", offsetof(ModelParams, theta_b), MODEL_NC, RULE_ANGLES},
-  {"M", offsetof(ModelParams, M), 1, RULE_POSITIVE},
-  {"I_M", offsetof(ModelParams, I_M), 1, RULE_POSITIVE},
-  {"rho_M", offsetof(ModelParams, rho_M), 1, RULE_NONNEG},
-  {"m", offsetof(ModelParams, m), 1, RULE_POSITIVE},
-  {"I_m", offsetof(ModelParams, I_m), 1, RULE_POSITIVE},
-  {"rho_m", offsetof(ModelParams, rho_m), 1, RULE_NONNEG},
-  {"tau_A_max", offsetof(ModelParams, tau_A_max), 1, RULE_POSITIVE},
-  {"tau_a_max", offsetof(ModelParams, tau_a_max), 1, RULE_POSITIVE},
-};
-#define N_PARAM_FIELDS ((int)(sizeof param_fields / sizeof param_fields[0]))
-
-static double *param_slot(ModelParams *p, const struct ParamField *f) {
-  return (double *)((char *)p + f->off);
+/* theta_*_deg: MODEL_NC angles in degrees, kept in radians */
+static int angles_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
+  double deg[MODEL_NC];
+  (void)ctx;
+  if (!it) return 0;
+  if (codec_read_numbers(it, path, deg, MODEL_NC, err, errlen)) return -1;
+  for (int k = 0; k < MODEL_NC; k++) ((double *)slot)[k] = codec_rad_from_deg(deg[k]);
+  return 0;
 }
+static cJSON *angles_write(const void *slot, const FieldsCtx *ctx) {
+  double deg[MODEL_NC];
+  (void)ctx;
+  for (int k = 0; k < MODEL_NC; k++) deg[k] = codec_deg_from_rad(((const double *)slot)[k]);
+  return cJSON_CreateDoubleArray(deg, MODEL_NC);
+}
+static const FieldHook angles_hook = {angles_read, angles_write,
+                                      "{\"type\": \"array\", \"items\": {\"type\": \"number\"}, \"minItems\": 4, \"maxItems\": 4}"};
+
+#define P(k, m, fl) {.key = k, .type = FT_NUM, .off = offsetof(ModelParams, m), .flags = fl, .hi = INFINITY}
+#define POS(k, m) P(k, m, FIELD_GT)
+#define ANG(k, m) {.key = k, .type = FT_HOOK, .off = offsetof(ModelParams, m), .hook = &angles_hook, .doc = "deg, one per cable"}
+static const Field param_fields[] = {
+  POS("R_A", R_A), POS("R_B", R_B), POS("R_a", R_a), POS("R_b", R_b),
+  ANG("theta_A_deg", theta_A), ANG("theta_B_deg", theta_B), ANG("theta_a_deg", theta_a), ANG("theta_b_deg", theta_b),
+  POS("M", M), POS("I_M", I_M), P("rho_M", rho_M, 0), POS("m", m), POS("I_m", I_m), P("rho_m", rho_m, 0),
+  POS("tau_A_max", tau_A_max), POS("tau_a_max", tau_a_max),
+};
+static const FieldTable param_table = {param_fields, FIELDS_N(param_fields), sizeof(ModelParams), NULL, NULL, NULL, NULL};
 
 int codec_params_update(const cJSON *obj, ModelParams *p, char *err, size_t errlen) {
-  const char *allowed[N_PARAM_FIELDS + 1];
   ModelParams tmp = *p;
+  FieldsCtx ctx = {.keep = 1};
   char msg[256];
-  for (int i = 0; i < N_PARAM_FIELDS; i++) allowed[i] = param_fields[i].key;
-  allowed[N_PARAM_FIELDS] = NULL;
-  if (codec_check_keys(obj, "params", allowed, err, errlen)) return -1;
-  for (int i = 0; i < N_PARAM_FIELDS; i++) {
-    const struct ParamField *f = &param_fields[i];
-    const cJSON *item = cJSON_GetObjectItemCaseSensitive(obj, f->key);
-    double *slot = param_slot(&tmp, f), v;
-    char path[64];
-    if (!item) continue;
-    codec_errorf(path, sizeof path, "params.%s", f->key);
-    if (f->rule == RULE_ANGLES) {
-      double deg[MODEL_NC];
-      if (codec_read_numbers(item, path, deg, f->n, err, errlen)) return -1;
-      for (int k = 0; k < f->n; k++) slot[k] = codec_rad_from_deg(deg[k]);
-      continue;
-    }
-    if (codec_read_number(item, path, &v, err, errlen)) return -1;
-    if (f->rule == RULE_POSITIVE && !(v > 0)) {
-      codec_errorf(err, errlen, "%s: must be > 0 (got %s)", path, sim_num(v).s);
-      return -1;
-    }
-    if (f->rule == RULE_NONNEG && !(v >= 0)) {
-      codec_errorf(err, errlen, "%s: must be >= 0 (got %s)", path, sim_num(v).s);
-      return -1;
-    }
-    *slot = v;
-  }
+  if (fields_read(obj, "params", &param_table, &tmp, &ctx, err, errlen)) return -1;
   /* model_check_params names the field without the "params." of the JSON path */
-  if (model_check_params(&tmp, msg, sizeof msg)) {
-    codec_errorf(err, errlen, "params.%s", msg);
-    return -1;
-  }
+  if (model_check_params(&tmp, msg, sizeof msg)) return codec_errorf(err, errlen, "params.%s", msg);
   *p = tmp;
   return 0;
 }
@@ -291,26 +261,8 @@ int codec_params_from_json(const cJSON *obj, ModelParams *out, char *err, size_t
 }
 
 cJSON *codec_params_to_json(const ModelParams *p) {
-  cJSON *obj = cJSON_CreateObject();
-  if (!obj) return NULL;
-  for (int i = 0; i < N_PARAM_FIELDS; i++) {
-    const struct ParamField *f = &param_fields[i];
-    const double *slot = param_slot((ModelParams *)p, f);
-    cJSON *item;
-    if (f->rule == RULE_ANGLES) {
-      double deg[MODEL_NC];
-      for (int k = 0; k < f->n; k++) deg[k] = codec_deg_from_rad(slot[k]);
-      item = cJSON_CreateDoubleArray(deg, f->n);
-    } else {
-      item = cJSON_CreateNumber(*slot);
-    }
-    if (!item || !cJSON_AddItemToObject(obj, f->key, item)) {
-      cJSON_Delete(item);
-      cJSON_Delete(obj);
-      return NULL;
-    }
-  }
-  return obj;
+  FieldsCtx ctx = {0};
+  return fields_write(&param_table, p, &ctx);
 }
 
 int codec_read_json_file(const char *path, cJSON **root, char *err, size_t errlen) {
@@ -321,6 +273,18 @@ int codec_read_json_file(const char *path, cJSON **root, char *err, size_t errle
   int rc = codec_parse(text, len, path, root, err, errlen);
   free(text);
   return rc;
+}
+
+void codec_dir_of(const char *path, char *dir, size_t n) {
+  const char *slash = path ? strrchr(path, '/') : NULL;
+  if (!slash) codec_errorf(dir, n, ".");
+  else if (slash == path) codec_errorf(dir, n, "/");
+  else codec_errorf(dir, n, "%.*s", (int)(slash - path), path);
+}
+
+int codec_read_json_doc(const char *path, cJSON **root, char *dir, size_t n, char *err, size_t errlen) {
+  codec_dir_of(path, dir, n);
+  return codec_read_json_file(path, root, err, errlen);
 }
 
 int codec_load_params_file(const char *path, ModelParams *out, char *err, size_t errlen) {

@@ -1,6 +1,7 @@
 /* Scenario files <-> SimDef (format: docs/scenario.md): reading on top of sim_default_def()
  * with messages that name the JSON field path, writing every field back explicitly. */
 #include "codec/codec.h"
+#include "codec/json_build.h"
 
 #include <stdarg.h>
 #include <stdio.h>
@@ -127,47 +128,58 @@ static int read_list(const cJSON *it, const char *path, double *out, int max, in
   return 0;
 }
 
-/* ---- trajectory ------------------------------------------------------------------------- */
+/* ---- trajectory: waypoints {t, X, x} with the angles in degrees ---------------------------- */
 
-static int read_waypoint(const cJSON *obj, const char *path, Waypoint *w, char *err,
-                         size_t errlen) {
-  static const char *const keys[] = {"t", "X", "x", NULL};
-  char p[128];
-  if (codec_check_keys(obj, path, keys, err, errlen)) return -1;
-  codec_errorf(p, sizeof p, "%s.t", path);
-  if (codec_read_number(item_of(obj, "t"), p, &w->t, err, errlen)) return -1;
+/* [x, y, angle_deg], kept with the angle in radians */
+static int pose_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
+  double *X = slot;
+  (void)ctx;
+  if (!it) return 0;
+  if (codec_read_numbers(it, path, X, 3, err, errlen)) return -1;
+  X[2] = codec_rad_from_deg(X[2]);
+  return 0;
+}
+static cJSON *pose_write(const void *slot, const FieldsCtx *ctx) {
+  const double *X = slot;
+  double v[3] = {X[0], X[1], codec_deg_from_rad(X[2])};
+  (void)ctx;
+  return cJSON_CreateDoubleArray(v, 3);
+}
+static const FieldHook pose_hook = {pose_read, pose_write, "{\"type\": \"array\", \"items\": {\"type\": \"number\"}, "
+                                    "\"minItems\": 3, \"maxItems\": 3}"};
+/* X is required; x defaults to X */
+static int waypoint_check(const cJSON *obj, const char *path, void *s, FieldsCtx *ctx, char *err, size_t errlen) {
+  Waypoint *w = s;
+  char p[160];
   codec_errorf(p, sizeof p, "%s.X", path);
-  if (codec_read_numbers(item_of(obj, "X"), p, w->X, 3, err, errlen)) return -1;
-  w->X[2] = codec_rad_from_deg(w->X[2]);
-  memcpy(w->x, w->X, sizeof w->x);
-  if (item_of(obj, "x")) {
-    if (opt_numbers(obj, path, "x", w->x, 3, err, errlen)) return -1;
-    w->x[2] = codec_rad_from_deg(w->x[2]);
-  }
+  if (!item_of(obj, "X")) return fields_fail(ctx, FERR_BAD, p, err, errlen, "missing (an array of 3 numbers)");
+  if (!item_of(obj, "x")) memcpy(w->x, w->X, sizeof w->x);
   return 0;
 }
-
-static int read_trajectory(const cJSON *obj, Trajectory *tr, char *err, size_t errlen) {
-  static const char *const keys[] = {"waypoints", NULL};
-  const cJSON *wps;
-  int i = 0;
-  if (codec_check_keys(obj, "trajectory", keys, err, errlen)) return -1;
-  wps = item_of(obj, "waypoints");
-  if (!cJSON_IsArray(wps) || cJSON_GetArraySize(wps) < 1 ||
-      cJSON_GetArraySize(wps) > TRAJ_MAX_WAYPOINTS) {
-    codec_errorf(err, errlen, "trajectory.waypoints: expected an array of 1 to %d waypoints",
-            TRAJ_MAX_WAYPOINTS);
-    return -1;
-  }
-  memset(tr, 0, sizeof *tr);
-  for (const cJSON *c = wps->child; c; c = c->next, i++) {
-    char p[64];
-    codec_errorf(p, sizeof p, "trajectory.waypoints[%d]", i);
-    if (read_waypoint(c, p, &tr->w[i], err, errlen)) return -1;
-  }
-  tr->n = i;
+static int waypoint_omit(const void *s, const Field *f, const FieldsCtx *ctx) {
+  const Waypoint *w = s;
+  (void)ctx;
+  return strcmp(f->key, "x") == 0 && memcmp(w->X, w->x, sizeof w->X) == 0;
+}
+static const Field waypoint_fields[] = {
+  {.key = "t", .type = FT_NUM, .off = offsetof(Waypoint, t), .flags = FIELD_REQ, .unit = "s"},
+  {.key = "X", .type = FT_HOOK, .off = offsetof(Waypoint, X), .hook = &pose_hook, .doc = "macro [x, y (m), phi (deg)]"},
+  {.key = "x", .type = FT_HOOK, .off = offsetof(Waypoint, x), .hook = &pose_hook, .doc = "micro [x, y (m), psi (deg)]; absent: X"},
+};
+static const FieldTable waypoint_table = {waypoint_fields, FIELDS_N(waypoint_fields), sizeof(Waypoint), NULL, NULL,
+                                          waypoint_check, waypoint_omit};
+/* the waypoints after the last zeroed, as a trajectory read whole */
+static int traj_tail(const cJSON *obj, const char *path, void *s, FieldsCtx *ctx, char *err, size_t errlen) {
+  Trajectory *tr = s;
+  (void)obj, (void)path, (void)ctx, (void)err, (void)errlen;
+  memset(tr->w + tr->n, 0, sizeof tr->w[0] * (size_t)(TRAJ_MAX_WAYPOINTS - tr->n));
   return 0;
 }
+static const Field traj_fields[] = {
+  {.key = "waypoints", .type = FT_LIST, .off = offsetof(Trajectory, w), .n = TRAJ_MAX_WAYPOINTS, .lo = 1,
+   .flags = FIELD_REQ, .sub = &waypoint_table, .count_off = offsetof(Trajectory, n)},
+};
+static const FieldTable traj_table = {traj_fields, 1, sizeof(Trajectory), NULL, NULL, traj_tail, NULL};
 
 /* ---- disturbances ----------------------------------------------------------------------- */
 
@@ -446,106 +458,89 @@ static int read_disturbances(const cJSON *arr, const char *base_dir, SimDef *def
 /* ---- the rest --------------------------------------------------------------------------- */
 
 /* "robot": a dim-2 robot file of the paper's shape instead of "params" (docs/robot.md) */
-static int read_planar_robot(const cJSON *obj, const cJSON *it, const char *base_dir, ModelParams *p,
-                             char *err, size_t errlen) {
-  Robot *r = malloc(sizeof *r);
+static int planar_robot_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
+  const CodecScenarioUser *u = ctx->user;
+  Robot *r;
   char msg[768];
   int rc = -1;
-  if (!r) return codec_errorf(err, errlen, "robot: out of memory");
-  if (item_of(obj, "params")) codec_errorf(err, errlen, "robot: a scenario gives \"robot\" or \"params\", not both");
-  else if (codec_scenario_robot(it, base_dir, r, err, errlen)) rc = -1;
+  (void)path;
+  if (!it) return 0;
+  if (!(r = malloc(sizeof *r))) return codec_errorf(err, errlen, "robot: out of memory");
+  if (item_of(u->doc, "params")) codec_errorf(err, errlen, "robot: a scenario gives \"robot\" or \"params\", not both");
+  else if (codec_scenario_robot(it, u->base_dir, r, err, errlen)) rc = -1;
   else if (r->dim != 2) codec_errorf(err, errlen, "robot: a dim-3 robot (a spatial scenario)");
-  else if (codec_robot_params(r, p, msg, sizeof msg)) codec_errorf(err, errlen, "robot: %s", msg);
+  else if (codec_robot_params(r, slot, msg, sizeof msg)) codec_errorf(err, errlen, "robot: %s", msg);
   else rc = 0;
   free(r);
   return rc;
 }
+static const FieldHook planar_robot_hook = {planar_robot_read, NULL, "{\"type\": [\"string\", \"object\"]}"};
 
-static int read_gains(const cJSON *obj, Gains g[2], char *err, size_t errlen) {
-  static const char *const keys[] = {"macro", "micro", NULL};
-  static const char *const gain_keys[] = {"kp", "kd", NULL};
-  if (codec_check_keys(obj, "gains", keys, err, errlen)) return -1;
-  for (int s = 0; s < 2; s++) {
-    const cJSON *st = item_of(obj, stage_names[s]);
-    char p[32];
-    if (!st) continue;
-    codec_errorf(p, sizeof p, "gains.%s", stage_names[s]);
-    if (codec_check_keys(st, p, gain_keys, err, errlen) ||
-        opt_numbers(st, p, "kp", g[s].kp, 3, err, errlen) ||
-        opt_numbers(st, p, "kd", g[s].kd, 3, err, errlen))
-      return -1;
+static int params_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
+  (void)path, (void)ctx;
+  return it ? codec_params_update(it, slot, err, errlen) : 0;
+}
+static cJSON *params_write(const void *slot, const FieldsCtx *ctx) {
+  (void)ctx;
+  return codec_params_to_json(slot);
+}
+static const FieldHook params_hook = {params_read, params_write, "{\"type\": \"object\"}"};
+
+static int dists_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
+  (void)path, (void)slot;
+  return it ? read_disturbances(it, ((const CodecScenarioUser *)ctx->user)->base_dir, ctx->root, err, errlen) : 0;
+}
+static cJSON *dists_write(const void *slot, const FieldsCtx *ctx) {
+  const SimDef *def = ctx->root;
+  cJSON *a = cJSON_CreateArray();
+  (void)slot;
+  for (int i = 0; a && i < def->n_dist; i++) {
+    cJSON *d = codec_body_disturbance_to_json(&def->dist[i], NULL);
+    if (!d || !cJSON_AddItemToArray(a, d)) cJSON_Delete(d), cJSON_Delete(a), a = NULL;
   }
-  return 0;
+  return a;
 }
+static const FieldHook dists_hook = {dists_read, dists_write, "{\"type\": \"array\", \"maxItems\": 16}"};
 
-static int read_solver(const cJSON *obj, SimDef *def, char *err, size_t errlen) {
-  static const char *const keys[] = {"rtol", "atol", "max_step", "max_steps", NULL};
-  if (codec_check_keys(obj, "solver", keys, err, errlen) ||
-      opt_number(obj, "solver", "rtol", &def->rtol, err, errlen) ||
-      opt_number(obj, "solver", "atol", &def->atol, err, errlen) ||
-      opt_number(obj, "solver", "max_step", &def->max_step, err, errlen))
-    return -1;
-  if (item_of(obj, "max_steps") &&
-      codec_read_long(item_of(obj, "max_steps"), "solver.max_steps", 1, 1000000000000L,
-                      &def->max_steps, err, errlen))
-    return -1;
-  return 0;
-}
+#define GAIN(k, m, v) {.key = k, .type = FT_VEC, .off = offsetof(Gains, m), .n = 3, .def = v}
+static const Field macro_gains[] = {GAIN("kp", kp, 1e6), GAIN("kd", kd, 1e8)}, micro_gains[] = {GAIN("kp", kp, 1e5), GAIN("kd", kd, 1e7)};
+static const FieldTable macro_gain_table = {macro_gains, 2, sizeof(Gains), NULL, NULL, NULL, NULL};
+static const FieldTable micro_gain_table = {micro_gains, 2, sizeof(Gains), NULL, NULL, NULL, NULL};
+static const Field gains_fields[] = {
+  {.key = "macro", .type = FT_OBJ, .off = 0, .sub = &macro_gain_table},
+  {.key = "micro", .type = FT_OBJ, .off = sizeof(Gains), .sub = &micro_gain_table},
+};
+static const FieldTable gains_table = {gains_fields, 2, 2 * sizeof(Gains), NULL, NULL, NULL, NULL};
+static const Field tau_fields[] = {
+  {.key = "macro", .type = FT_NUM, .off = 0, .def = 100, .unit = "N"},
+  {.key = "micro", .type = FT_NUM, .off = sizeof(double), .def = 1, .unit = "N"},
+};
+static const FieldTable tau_table = {tau_fields, 2, 2 * sizeof(double), NULL, NULL, NULL, NULL};
+
+/* the short form (docs/scenario.md), read over sim_default_def(): what is absent stays the paper's */
+static const Field scenario_fields[] = {
+  {.key = "name", .type = FT_HOOK, .off = offsetof(SimDef, name), .hook = &codec_name_hook},
+  {.key = "description", .type = FT_HOOK, .hook = &fields_text_hook},
+  {.key = "params", .type = FT_HOOK, .off = offsetof(SimDef, params), .hook = &params_hook},
+  {.key = "robot", .type = FT_HOOK, .off = offsetof(SimDef, params), .hook = &planar_robot_hook},
+  {.key = "trajectory", .type = FT_OBJ, .off = offsetof(SimDef, traj), .sub = &traj_table},
+  {.key = "disturbances", .type = FT_HOOK, .off = offsetof(SimDef, n_dist), .hook = &dists_hook},
+  {.key = "gains", .type = FT_OBJ, .off = offsetof(SimDef, gains), .sub = &gains_table},
+  CODEC_RESOLVER_FIELD(SimDef),
+  {.key = "tau_min", .type = FT_OBJ, .off = offsetof(SimDef, tau_min), .sub = &tau_table},
+  CODEC_RUN_FIELDS(SimDef),
+};
+static const FieldTable scenario_table = {scenario_fields, FIELDS_N(scenario_fields), sizeof(SimDef), NULL, NULL, NULL, NULL};
 
 int codec_scenario_from_json(const cJSON *obj, SimDef *out, const char *base_dir, char *err,
                              size_t errlen) {
-  static const char *const keys[] = {
-    "name", "description", "params", "robot", "trajectory", "disturbances", "gains", "resolver",
-    "tau_min", "solver", "duration", "output_rate", "end", "force_limit", NULL};
-  static const char *const tau_keys[] = {"macro", "micro", NULL};
-  static const char *const resolver_names[] = {"pinv", "feasible"};
-  static const char *const end_names[] = {"hold", "restart"};
   SimDef def = sim_default_def();
-  const cJSON *it;
-  const char *s;
-  int choice;
+  CodecScenarioUser u = {base_dir, obj};
+  FieldsCtx ctx = {.keep = 1, .user = &u};
   char msg[512];
 
-  if (!cJSON_IsObject(obj)) {
-    codec_errorf(err, errlen, "scenario: expected an object");
-    return -1;
-  }
-  if (codec_check_keys(obj, "", keys, err, errlen)) goto fail;
-  if (opt_string(obj, "", "name", &s, err, errlen)) goto fail;
-  if (s) {
-    if (strlen(s) >= sizeof def.name) {
-      codec_errorf(err, errlen, "name: longer than %zu characters", sizeof def.name - 1);
-      goto fail;
-    }
-    codec_errorf(def.name, sizeof def.name, "%s", s);
-  }
-  if (opt_string(obj, "", "description", &s, err, errlen)) goto fail;
-  if ((it = item_of(obj, "params")) && codec_params_update(it, &def.params, err, errlen))
-    goto fail;
-  if ((it = item_of(obj, "robot")) && read_planar_robot(obj, it, base_dir, &def.params, err, errlen))
-    goto fail;
-  if ((it = item_of(obj, "trajectory")) && read_trajectory(it, &def.traj, err, errlen))
-    goto fail;
-  if ((it = item_of(obj, "disturbances")) && read_disturbances(it, base_dir, &def, err, errlen))
-    goto fail;
-  if ((it = item_of(obj, "gains")) && read_gains(it, def.gains, err, errlen)) goto fail;
-  choice = (int)def.resolver;
-  if (opt_choice(obj, "", "resolver", resolver_names, 2, &choice, err, errlen)) goto fail;
-  def.resolver = (SimResolver)choice;
-  if ((it = item_of(obj, "tau_min")) &&
-      (codec_check_keys(it, "tau_min", tau_keys, err, errlen) ||
-       opt_number(it, "tau_min", "macro", &def.tau_min[SIM_MACRO], err, errlen) ||
-       opt_number(it, "tau_min", "micro", &def.tau_min[SIM_MICRO], err, errlen)))
-    goto fail;
-  if ((it = item_of(obj, "solver")) && read_solver(it, &def, err, errlen)) goto fail;
-  if (opt_number(obj, "", "duration", &def.duration, err, errlen) ||
-      opt_number(obj, "", "output_rate", &def.output_rate, err, errlen) ||
-      opt_number(obj, "", "force_limit", &def.force_limit, err, errlen))
-    goto fail;
-  choice = (int)def.end_mode;
-  if (opt_choice(obj, "", "end", end_names, 2, &choice, err, errlen)) goto fail;
-  def.end_mode = (SimEndMode)choice;
-
+  if (!cJSON_IsObject(obj)) return codec_errorf(err, errlen, "scenario: expected an object");
+  if (fields_read(obj, "", &scenario_table, &def, &ctx, err, errlen)) goto fail;
   if (sim_check_def(&def, msg, sizeof msg)) {
     renamed(err, errlen, "", sim_renames, msg);
     goto fail;
@@ -557,6 +552,11 @@ fail:
   return -1;
 }
 
+cJSON *codec_scenario_to_json(const SimDef *def) {
+  FieldsCtx ctx = {0};
+  return fields_write(&scenario_table, def, &ctx);
+}
+
 void codec_scenario_free(SimDef *def) {
   if (!def) return;
   for (int i = 0; i < def->n_dist && i < SIM_MAX_DIST; i++) dist_free(&def->dist[i]);
@@ -564,12 +564,8 @@ void codec_scenario_free(SimDef *def) {
 
 int codec_load_scenario_file(const char *path, SimDef *out, char *err, size_t errlen) {
   char msg[768], dir[4096];
-  const char *slash = strrchr(path, '/');
   cJSON *root;
-  if (!slash) codec_errorf(dir, sizeof dir, ".");
-  else if (slash == path) codec_errorf(dir, sizeof dir, "/");
-  else codec_errorf(dir, sizeof dir, "%.*s", (int)(slash - path), path);
-  if (codec_read_json_file(path, &root, err, errlen)) return -1;
+  if (codec_read_json_doc(path, &root, dir, sizeof dir, err, errlen)) return -1;
   int rc = codec_scenario_from_json(root, out, dir, msg, sizeof msg);
   if (rc) codec_errorf(err, errlen, "%s: %s", path, msg);
   cJSON_Delete(root);

@@ -14,11 +14,6 @@ static const char *const axis_names[2][6] = {{"x", "y", "tau"}, {"x", "y", "z", 
 
 
 
-static cJSON *pose_json(const double X[3]) {
-  double v[3] = {X[0], X[1], codec_deg_from_rad(X[2])};
-  return cJSON_CreateDoubleArray(v, 3);
-}
-
 static cJSON *disturbance_json(const Disturbance *d, const Robot *r, int *ok) {
   cJSON *o = cJSON_CreateObject();
   int kind = (int)d->kind, m = dist_axes(d);
@@ -74,52 +69,9 @@ static cJSON *disturbance_json(const Disturbance *d, const Robot *r, int *ok) {
   return o;
 }
 
-cJSON *codec_disturbance_to_json(const Disturbance *d) {
-  return codec_body_disturbance_to_json(d, NULL);
-}
-
 cJSON *codec_body_disturbance_to_json(const Disturbance *d, const Robot *r) {
   int ok = 1;
   cJSON *o = disturbance_json(d, r, &ok);
-  if (!ok) {
-    cJSON_Delete(o);
-    return NULL;
-  }
-  return o;
-}
-
-cJSON *codec_scenario_to_json(const SimDef *def) {
-  static const char *const resolver_names[] = {"pinv", "feasible"};
-  cJSON *o = cJSON_CreateObject(), *traj, *wps, *dists, *gains, *tau;
-  int ok = o != NULL;
-  codec_add(o, "name", cJSON_CreateString(def->name), &ok);
-  codec_add(o, "params", codec_params_to_json(&def->params), &ok);
-  traj = codec_add(o, "trajectory", cJSON_CreateObject(), &ok);
-  wps = codec_add(traj, "waypoints", cJSON_CreateArray(), &ok);
-  for (int i = 0; i < def->traj.n && wps; i++) {
-    const Waypoint *w = &def->traj.w[i];
-    cJSON *wj = cJSON_CreateObject();
-    codec_add_num(wj, "t", w->t, &ok);
-    codec_add(wj, "X", pose_json(w->X), &ok);
-    if (memcmp(w->X, w->x, sizeof w->X) != 0) codec_add(wj, "x", pose_json(w->x), &ok);
-    codec_push(wps, wj, &ok);
-  }
-  dists = codec_add(o, "disturbances", cJSON_CreateArray(), &ok);
-  for (int i = 0; i < def->n_dist && dists; i++) codec_push(dists, disturbance_json(&def->dist[i], NULL, &ok), &ok);
-  gains = codec_add(o, "gains", cJSON_CreateObject(), &ok);
-  for (int s = 0; s < 2 && gains; s++) {
-    cJSON *g = codec_add(gains, stage_names[s], cJSON_CreateObject(), &ok);
-    codec_add_nums(g, "kp", def->gains[s].kp, 3, &ok);
-    codec_add_nums(g, "kd", def->gains[s].kd, 3, &ok);
-  }
-  codec_add(o, "resolver", cJSON_CreateString(resolver_names[def->resolver == SIM_RESOLVER_FEASIBLE]),
-      &ok);
-  tau = codec_add(o, "tau_min", cJSON_CreateObject(), &ok);
-  codec_add_num(tau, "macro", def->tau_min[SIM_MACRO], &ok);
-  codec_add_num(tau, "micro", def->tau_min[SIM_MICRO], &ok);
-  CodecRunKeys run = {def->rtol, def->atol, def->max_step, def->max_steps, def->duration, def->output_rate,
-                      def->end_mode, def->force_limit};
-  codec_add_run_keys(o, &run, &ok);
   if (!ok) {
     cJSON_Delete(o);
     return NULL;

@@ -2,6 +2,7 @@
  * paper's (docs/scenario.md, "Spatial scenarios"). Everything names bodies by name; a disturbance is
  * the planar scenario's object with a body as target and, in 3-D, the full wrench. */
 #include "codec/codec.h"
+#include "codec/fields.h"
 #include "codec/json_build.h"
 #include "codec/command.h"
 #include "sim/robot_sanity.h"
@@ -164,18 +165,6 @@ static int read_gains(const cJSON *obj, SpatialDef *def, char *err, size_t errle
   return 0;
 }
 
-static int read_solver(const cJSON *obj, SpatialDef *def, char *err, size_t errlen) {
-  static const char *const keys[] = {"rtol", "atol", "max_step", "max_steps", NULL};
-  const cJSON *ms;
-  if (codec_check_keys(obj, "solver", keys, err, errlen) || opt_num(obj, "solver", "rtol", &def->rtol, err, errlen) ||
-      opt_num(obj, "solver", "atol", &def->atol, err, errlen) || opt_num(obj, "solver", "max_step", &def->max_step, err, errlen))
-    return -1;
-  if ((ms = cJSON_GetObjectItemCaseSensitive(obj, "max_steps")) &&
-      codec_read_long(ms, "solver.max_steps", 1, 1000000000000L, &def->max_steps, err, errlen))
-    return -1;
-  return 0;
-}
-
 static void spatial_free(SpatialDef *def) {
   for (int i = 0; i < def->n_dist; i++) dist_free(&def->dist[i]);
   def->n_dist = 0;
@@ -185,93 +174,145 @@ void codec_spatial_scenario_free(SpatialDef *def) {
   if (def) spatial_free(def);
 }
 
+/* ---- the document's table: hooks for what names bodies ---------------------------------- */
+
+static int robot_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
+  (void)path;
+  if (!it) return codec_errorf(err, errlen, "robot: missing (a robot file or a robot object)");
+  return codec_scenario_robot(it, ((const CodecScenarioUser *)ctx->user)->base_dir, slot, err, errlen);
+}
+static cJSON *robot_write(const void *slot, const FieldsCtx *ctx) {
+  (void)ctx;
+  return codec_robot_to_json(slot);
+}
+static const FieldHook robot_hook = {robot_read, robot_write, "{\"type\": [\"string\", \"object\"]}"};
+
+static int move_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
+  (void)path, (void)slot;
+  return read_move(it, ctx->root, err, errlen);
+}
+static cJSON *move_write(const void *slot, const FieldsCtx *ctx);
+static const FieldHook move_hook = {move_read, move_write, "{\"type\": \"object\"}"};
+
+static int dists_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
+  SpatialDef *def = ctx->root;
+  int i = 0;
+  (void)slot;
+  if (!it) return 0;
+  if (!cJSON_IsArray(it) || cJSON_GetArraySize(it) > SIM_MAX_DIST)
+    return codec_errorf(err, errlen, "%s: expected an array of at most %d disturbances", path, SIM_MAX_DIST);
+  for (const cJSON *c = it->child; c; c = c->next, i++) {
+    char p[64];
+    snprintf(p, sizeof p, "%s[%d]", path, i);
+    if (codec_body_disturbance_from_json(c, p, ((const CodecScenarioUser *)ctx->user)->base_dir, &def->robot, &def->dist[i],
+                                         err, errlen))
+      return -1;
+    def->n_dist = i + 1;
+  }
+  return 0;
+}
+static cJSON *dists_write(const void *slot, const FieldsCtx *ctx) {
+  const SpatialDef *def = ctx->root;
+  cJSON *a = cJSON_CreateArray();
+  (void)slot;
+  for (int i = 0; a && i < def->n_dist; i++) {
+    cJSON *d = codec_body_disturbance_to_json(&def->dist[i], &def->robot);
+    if (!d || !cJSON_AddItemToArray(a, d)) cJSON_Delete(d), cJSON_Delete(a), a = NULL;
+  }
+  return a;
+}
+static const FieldHook dists_hook = {dists_read, dists_write, "{\"type\": \"array\", \"maxItems\": 16}"};
+
+static int gains_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
+  (void)slot;
+  if (!it) return codec_errorf(err, errlen, "%s: missing (an object keyed by body names)", path);
+  return read_gains(it, ctx->root, err, errlen);
+}
+static cJSON *gains_write(const void *slot, const FieldsCtx *ctx) {
+  const SpatialDef *def = ctx->root;
+  const Robot *r = &def->robot;
+  cJSON *o = cJSON_CreateObject();
+  int ok = o != NULL;
+  (void)slot;
+  for (int j = 0; j < r->n_bodies && o; j++) {
+    cJSON *g = codec_add(o, r->body[j].name, cJSON_CreateObject(), &ok);
+    const double *kp = def->gains[j].kp, *kd = def->gains[j].kd;
+    double kp2[3] = {kp[0], kp[1], kp[5]}, kd2[3] = {kd[0], kd[1], kd[5]};
+    codec_add_nums(g, "kp", r->dim == 2 ? kp2 : kp, r->dim == 2 ? 3 : 6, &ok);
+    codec_add_nums(g, "kd", r->dim == 2 ? kd2 : kd, r->dim == 2 ? 3 : 6, &ok);
+  }
+  if (!ok) cJSON_Delete(o);
+  return ok ? o : NULL;
+}
+static const FieldHook gains_hook = {gains_read, gains_write, "{\"type\": \"object\"}"};
+
+static int ctrl_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
+  return it ? codec_controller_from_json(it, path, &((const SpatialDef *)ctx->root)->robot, slot, err, errlen) : 0;
+}
+static cJSON *ctrl_write(const void *slot, const FieldsCtx *ctx) {
+  return codec_controller_to_json(&((const SpatialDef *)ctx->root)->robot, slot);
+}
+static const FieldHook ctrl_hook = {ctrl_read, ctrl_write, "{\"type\": \"object\"}"};
+
+static int tau_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
+  const Robot *r = &((const SpatialDef *)ctx->root)->robot;
+  if (!it) return 0;
+  if (check_body_keys(it, path, r, err, errlen)) return -1;
+  for (const cJSON *c = it->child; c; c = c->next) {
+    char f[64];
+    snprintf(f, sizeof f, "%s.%s", path, c->string);
+    if (codec_read_number(c, f, (double *)slot + body_of(r, c->string), err, errlen)) return -1;
+  }
+  return 0;
+}
+static cJSON *tau_write(const void *slot, const FieldsCtx *ctx) {
+  const Robot *r = &((const SpatialDef *)ctx->root)->robot;
+  cJSON *o = cJSON_CreateObject();
+  int ok = o != NULL;
+  for (int j = 0; j < r->n_bodies && o; j++) codec_add_num(o, r->body[j].name, ((const double *)slot)[j], &ok);
+  if (!ok) cJSON_Delete(o);
+  return ok ? o : NULL;
+}
+static const FieldHook tau_hook = {tau_read, tau_write, "{\"type\": \"object\"}"};
+
+/* the controller is written when it is not the default one, and always for the paper's shape,
+ * so that it reads back onto this model */
+static int scenario_omit(const void *s, const Field *f, const FieldsCtx *ctx) {
+  const SpatialDef *def = s;
+  ModelParams p;
+  char msg[256];
+  (void)ctx;
+  return f->hook == &ctrl_hook && def->ctrl.law == SPATIAL_LAW_PD && def->ctrl.cable_model == SPATIAL_CABLES_RIGID &&
+         !(def->robot.dim == 2 && codec_robot_params(&def->robot, &p, msg, sizeof msg) == 0);
+}
+
+static const Field scenario_fields[] = {
+  {.key = "name", .type = FT_HOOK, .off = offsetof(SpatialDef, name), .hook = &codec_name_hook},
+  {.key = "description", .type = FT_HOOK, .hook = &fields_text_hook},
+  {.key = "robot", .type = FT_HOOK, .off = offsetof(SpatialDef, robot), .hook = &robot_hook, .flags = FIELD_REQ},
+  {.key = "trajectory", .type = FT_HOOK, .off = offsetof(SpatialDef, move), .hook = &move_hook},
+  {.key = "disturbances", .type = FT_HOOK, .off = offsetof(SpatialDef, n_dist), .hook = &dists_hook},
+  {.key = "gains", .type = FT_HOOK, .off = offsetof(SpatialDef, gains), .hook = &gains_hook, .flags = FIELD_REQ},
+  {.key = "controller", .type = FT_HOOK, .off = offsetof(SpatialDef, ctrl), .hook = &ctrl_hook},
+  CODEC_RESOLVER_FIELD(SpatialDef),
+  {.key = "tau_min", .type = FT_HOOK, .off = offsetof(SpatialDef, tau_pre), .hook = &tau_hook},
+  CODEC_RUN_FIELDS(SpatialDef),
+};
+static const FieldTable scenario_table = {scenario_fields, FIELDS_N(scenario_fields), sizeof(SpatialDef), NULL, NULL, NULL,
+                                          scenario_omit};
+
 int codec_spatial_scenario_from_json(const cJSON *obj, SpatialDef *out, const char *base_dir, char *err, size_t errlen) {
-  static const char *const keys[] = {"name", "description", "robot", "trajectory", "disturbances", "gains", "resolver",
-                                     "tau_min", "solver", "duration", "output_rate", "end", "force_limit", "controller", NULL};
   SpatialDef *def = calloc(1, sizeof *def);
-  const cJSON *it;
+  CodecScenarioUser u = {base_dir, obj};
+  FieldsCtx ctx = {.user = &u};
   int rc = -1;
   if (!def) return codec_errorf(err, errlen, "scenario: out of memory");
-  if (codec_check_keys(obj, "", keys, err, errlen)) goto done;
-  def->rtol = 1e-8;
-  def->atol = 1e-8;
-  def->max_steps = 500000;
-  def->duration = 15;
-  def->output_rate = 100;
-  def->end_mode = SIM_END_RESTART;
-  def->force_limit = 1e5;
-  if ((it = cJSON_GetObjectItemCaseSensitive(obj, "name"))) {
-    if (!cJSON_IsString(it) || strlen(it->valuestring) >= sizeof def->name) {
-      codec_errorf(err, errlen, "name: expected a string of at most %zu characters", sizeof def->name - 1);
-      goto done;
-    }
-    snprintf(def->name, sizeof def->name, "%s", it->valuestring);
+  if (fields_read(obj, "", &scenario_table, def, &ctx, err, errlen) == 0 && ssim_check_def(def, err, errlen) == 0 &&
+      ssim_check_start(def, err, errlen) == 0) {
+    *out = *def;
+    def->n_dist = 0;   /* the csv rows now belong to *out */
+    rc = 0;
   }
-  if ((it = cJSON_GetObjectItemCaseSensitive(obj, "description")) && !cJSON_IsString(it)) {
-    codec_errorf(err, errlen, "description: expected a string");
-    goto done;
-  }
-  it = cJSON_GetObjectItemCaseSensitive(obj, "robot");
-  if (!it) {
-    codec_errorf(err, errlen, "robot: missing (a robot file or a robot object)");
-    goto done;
-  }
-  if (codec_scenario_robot(it, base_dir, &def->robot, err, errlen)) goto done;
-  if (read_move(cJSON_GetObjectItemCaseSensitive(obj, "trajectory"), def, err, errlen)) goto done;
-  if ((it = cJSON_GetObjectItemCaseSensitive(obj, "disturbances"))) {
-    if (!cJSON_IsArray(it) || cJSON_GetArraySize(it) > SIM_MAX_DIST) {
-      codec_errorf(err, errlen, "disturbances: expected an array of at most %d disturbances", SIM_MAX_DIST);
-      goto done;
-    }
-    int i = 0;
-    for (const cJSON *c = it->child; c; c = c->next, i++) {
-      char p[64];
-      snprintf(p, sizeof p, "disturbances[%d]", i);
-      if (codec_body_disturbance_from_json(c, p, base_dir, &def->robot, &def->dist[i], err, errlen)) goto done;
-      def->n_dist = i + 1;
-    }
-  }
-  if (!(it = cJSON_GetObjectItemCaseSensitive(obj, "gains"))) {
-    codec_errorf(err, errlen, "gains: missing (an object keyed by body names)");
-    goto done;
-  }
-  if (read_gains(it, def, err, errlen)) goto done;
-  if ((it = cJSON_GetObjectItemCaseSensitive(obj, "controller")) &&
-      codec_controller_from_json(it, "controller", &def->robot, &def->ctrl, err, errlen))
-    goto done;
-  if ((it = cJSON_GetObjectItemCaseSensitive(obj, "resolver"))) {
-    if (cJSON_IsString(it) && strcmp(it->valuestring, "pinv") == 0) def->resolver = SIM_RESOLVER_PINV;
-    else if (cJSON_IsString(it) && strcmp(it->valuestring, "feasible") == 0) def->resolver = SIM_RESOLVER_FEASIBLE;
-    else {
-      codec_errorf(err, errlen, "resolver: expected \"pinv\" or \"feasible\"");
-      goto done;
-    }
-  }
-  if ((it = cJSON_GetObjectItemCaseSensitive(obj, "tau_min"))) {
-    if (check_body_keys(it, "tau_min", &def->robot, err, errlen)) goto done;
-    for (const cJSON *c = it->child; c; c = c->next) {
-      char f[64];
-      snprintf(f, sizeof f, "tau_min.%s", c->string);
-      if (codec_read_number(c, f, &def->tau_pre[body_of(&def->robot, c->string)], err, errlen)) goto done;
-    }
-  }
-  if ((it = cJSON_GetObjectItemCaseSensitive(obj, "solver")) && read_solver(it, def, err, errlen)) goto done;
-  if (opt_num(obj, "", "duration", &def->duration, err, errlen) || opt_num(obj, "", "output_rate", &def->output_rate, err, errlen) ||
-      opt_num(obj, "", "force_limit", &def->force_limit, err, errlen))
-    goto done;
-  if ((it = cJSON_GetObjectItemCaseSensitive(obj, "end"))) {
-    if (cJSON_IsString(it) && strcmp(it->valuestring, "hold") == 0) def->end_mode = SIM_END_HOLD;
-    else if (cJSON_IsString(it) && strcmp(it->valuestring, "restart") == 0) def->end_mode = SIM_END_RESTART;
-    else {
-      codec_errorf(err, errlen, "end: expected \"hold\" or \"restart\"");
-      goto done;
-    }
-  }
-  if (ssim_check_def(def, err, errlen) || ssim_check_start(def, err, errlen)) goto done;
-  *out = *def;
-  def->n_dist = 0;   /* the csv rows now belong to *out */
-  rc = 0;
-done:
   spatial_free(def);
   free(def);
   return rc;
@@ -279,11 +320,8 @@ done:
 
 int codec_load_spatial_scenario_file(const char *path, SpatialDef *out, char *err, size_t errlen) {
   char msg[1024], dir[4096];
-  const char *slash = strrchr(path, '/');
   cJSON *root;
-  if (!slash) snprintf(dir, sizeof dir, ".");
-  else snprintf(dir, sizeof dir, "%.*s", slash == path ? 1 : (int)(slash - path), path);
-  if (codec_read_json_file(path, &root, err, errlen)) return -1;
+  if (codec_read_json_doc(path, &root, dir, sizeof dir, err, errlen)) return -1;
   int rc = codec_spatial_scenario_from_json(root, out, dir, msg, sizeof msg);
   if (rc) codec_errorf(err, errlen, "%s: %s", path, msg);
   cJSON_Delete(root);
@@ -314,18 +352,26 @@ int codec_scenario_doc_is_spatial(const cJSON *doc, const char *base_dir) {
 int codec_scenario_is_spatial(const char *path) {
   cJSON *root;
   char err[512], dir[4096];
-  const char *slash = strrchr(path, '/');
-  if (!slash) snprintf(dir, sizeof dir, ".");
-  else snprintf(dir, sizeof dir, "%.*s", slash == path ? 1 : (int)(slash - path), path);
-  if (codec_read_json_file(path, &root, err, sizeof err)) return 0;
+  if (codec_read_json_doc(path, &root, dir, sizeof dir, err, sizeof err)) return 0;
   int spatial = codec_scenario_doc_is_spatial(root, dir);
   cJSON_Delete(root);
   return spatial;
 }
 
+int codec_scenario_probe(const cJSON *doc, const char *base_dir, int spatial, cJSON **full, char *err, size_t errlen) {
+  void *def = calloc(1, spatial ? sizeof(SpatialDef) : sizeof(SimDef));
+  int rc;
+  if (!def) return codec_errorf(err, errlen, "out of memory");
+  rc = spatial ? codec_spatial_scenario_from_json(doc, def, base_dir, err, errlen) : codec_scenario_from_json(doc, def, base_dir, err, errlen);
+  if (rc == 0 && full && !(*full = spatial ? codec_spatial_scenario_to_json(def) : codec_scenario_to_json(def)))
+    rc = codec_errorf(err, errlen, "out of memory");
+  if (spatial) codec_spatial_scenario_free(def);
+  else codec_scenario_free(def);
+  free(def);
+  return rc;
+}
+
 /* ---- writing ---------------------------------------------------------------------------- */
-
-
 
 
 /* degrees that the reader turns back into exactly rad (deg * pi / 180) */
@@ -340,15 +386,14 @@ static double deg_of(double rad) {
   return deg;
 }
 
-cJSON *codec_spatial_scenario_to_json(const SpatialDef *def) {
-  const Robot *r = &def->robot;
-  cJSON *o = cJSON_CreateObject(), *traj, *bodies, *dists, *gains, *tau;
-  int ok = o != NULL;
-  codec_add(o, "name", cJSON_CreateString(def->name), &ok);
-  codec_add(o, "robot", codec_robot_to_json(r), &ok);
-  traj = codec_add(o, "trajectory", cJSON_CreateObject(), &ok);
-  const SpatialMove *mv = &def->move;
-  int segment = mv->n == 2 && mv->t[0] == 0;   /* the short form holds it: out of the home orientation */
+/* trajectory: the short form's one segment {duration, bodies {from, to, rotation_deg}} when it
+ * holds it (out of the home orientation), else the waypoints */
+static cJSON *move_write(const void *slot, const FieldsCtx *ctx) {
+  const SpatialMove *mv = slot;
+  const Robot *r = &((const SpatialDef *)ctx->root)->robot;
+  cJSON *traj = cJSON_CreateObject(), *bodies;
+  int ok = traj != NULL;
+  int segment = mv->n == 2 && mv->t[0] == 0;
   for (int j = 0; segment && j < r->n_bodies; j++)
     segment = mv->rot[0][j][0] == 0 && mv->rot[0][j][1] == 0 && mv->rot[0][j][2] == 0;
   if (segment) codec_add_num(traj, "duration", mv->t[1], &ok);
@@ -357,11 +402,8 @@ cJSON *codec_spatial_scenario_to_json(const SpatialDef *def) {
     cJSON *w = NULL;
     if (!segment) {
       w = cJSON_CreateObject();
-      if (!w || !cJSON_AddItemToArray(wps, w)) {
-        cJSON_Delete(w);
-        ok = 0;
-        break;
-      }
+      codec_push(wps, w, &ok);
+      if (!ok) break;
       codec_add_num(w, "t", mv->t[i], &ok);
     }
     bodies = codec_add(segment ? traj : w, "bodies", cJSON_CreateObject(), &ok);
@@ -375,39 +417,11 @@ cJSON *codec_spatial_scenario_to_json(const SpatialDef *def) {
       else codec_add_nums(b, "rotation_deg", deg, 3, &ok);
     }
   }
-  dists = codec_add(o, "disturbances", cJSON_CreateArray(), &ok);
-  for (int i = 0; i < def->n_dist && dists; i++) {
-    cJSON *d = codec_body_disturbance_to_json(&def->dist[i], &def->robot);
-    if (!d || !cJSON_AddItemToArray(dists, d)) {
-      cJSON_Delete(d);
-      ok = 0;
-    }
-  }
-  gains = codec_add(o, "gains", cJSON_CreateObject(), &ok);
-  for (int j = 0; j < r->n_bodies && gains; j++) {
-    cJSON *g = codec_add(gains, r->body[j].name, cJSON_CreateObject(), &ok);
-    const double *kp = def->gains[j].kp, *kd = def->gains[j].kd;
-    double kp2[3] = {kp[0], kp[1], kp[5]}, kd2[3] = {kd[0], kd[1], kd[5]};
-    codec_add_nums(g, "kp", r->dim == 2 ? kp2 : kp, r->dim == 2 ? 3 : 6, &ok);
-    codec_add_nums(g, "kd", r->dim == 2 ? kd2 : kd, r->dim == 2 ? 3 : 6, &ok);
-  }
-  {
-    /* the paper's shape keeps its controller so that it reads back onto this model */
-    ModelParams p;
-    char msg[256];
-    if (def->ctrl.law != SPATIAL_LAW_PD || def->ctrl.cable_model != SPATIAL_CABLES_RIGID ||
-        (r->dim == 2 && codec_robot_params(r, &p, msg, sizeof msg) == 0))
-      codec_add(o, "controller", codec_controller_to_json(r, &def->ctrl), &ok);
-  }
-  codec_add(o, "resolver", cJSON_CreateString(def->resolver == SIM_RESOLVER_FEASIBLE ? "feasible" : "pinv"), &ok);
-  tau = codec_add(o, "tau_min", cJSON_CreateObject(), &ok);
-  for (int j = 0; j < r->n_bodies && tau; j++) codec_add_num(tau, r->body[j].name, def->tau_pre[j], &ok);
-  CodecRunKeys run = {def->rtol, def->atol, def->max_step, def->max_steps, def->duration, def->output_rate,
-                      def->end_mode, def->force_limit};
-  codec_add_run_keys(o, &run, &ok);
-  if (!ok) {
-    cJSON_Delete(o);
-    return NULL;
-  }
-  return o;
+  if (!ok) cJSON_Delete(traj);
+  return ok ? traj : NULL;
+}
+
+cJSON *codec_spatial_scenario_to_json(const SpatialDef *def) {
+  FieldsCtx ctx = {.dim = def->robot.dim};
+  return fields_write(&scenario_table, def, &ctx);
 }

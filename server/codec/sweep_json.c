@@ -14,36 +14,11 @@
 
 static const char *const dist_names[] = {"uniform", "normal", "loguniform", "int", "lognormal"};
 
-/* the folder of path ("." without one) */
-static void dir_of(const char *path, char *dir, size_t n) {
-  const char *slash = path ? strrchr(path, '/') : NULL;
-  if (!path || strcmp(path, "-") == 0 || !slash) codec_errorf(dir, n, ".");
-  else if (slash == path) codec_errorf(dir, n, "/");
-  else codec_errorf(dir, n, "%.*s", (int)(slash - path), path);
-}
-
 /* a JSON value in a message, at most ~60 characters */
 static void shown(const cJSON *v, char *buf, size_t n) {
   char *text = cJSON_PrintUnformatted(v);
   codec_errorf(buf, n, "%.60s%s", text ? text : "?", text && strlen(text) > 60 ? "..." : "");
   free(text);
-}
-
-/* doc through the reader of the base scenario's kind (planar or spatial): 0 ok, -1 with the
- * reader's message */
-static int read_doc(const SweepSpec *s, const cJSON *doc, char *msg, size_t n) {
-  if (s->spatial) {
-    SpatialDef *d = calloc(1, sizeof *d);
-    if (!d) return codec_errorf(msg, n, "out of memory");
-    int rc = codec_spatial_scenario_from_json(doc, d, s->scenario_dir, msg, n);
-    if (rc == 0) codec_spatial_scenario_free(d);
-    free(d);
-    return rc;
-  }
-  SimDef def;
-  int rc = codec_scenario_from_json(doc, &def, s->scenario_dir, msg, n);
-  if (rc == 0) codec_scenario_free(&def);
-  return rc;
 }
 
 /* base document with value at path, loaded: 0 ok; -1 with err (a message after the field) */
@@ -57,7 +32,7 @@ static int try_value(const SweepSpec *s, const char *path, const cJSON *value, c
     cJSON_Delete(doc);
     return codec_errorf(err, errlen, "%s", msg);
   }
-  int rc = read_doc(s, doc, msg, sizeof msg);
+  int rc = codec_scenario_probe(doc, s->scenario_dir, s->spatial, NULL, msg, sizeof msg);
   cJSON_Delete(doc);
   if (rc == 0) return 0;
   if (created && strstr(msg, "unknown key")) return codec_errorf(err, errlen, "no such scenario field");
@@ -274,7 +249,7 @@ static int read_scenario(SweepSpec *s, const cJSON *sc, const char *spec_dir, ch
     if (sc->valuestring[0] == '/' || strcmp(spec_dir, ".") == 0) snprintf(path, sizeof path, "%s", sc->valuestring);
     else snprintf(path, sizeof path, "%s/%s", spec_dir, sc->valuestring);
     if (codec_read_json_file(path, &s->scenario, msg, sizeof msg)) return codec_errorf(err, errlen, "scenario: %s", msg);
-    dir_of(path, s->scenario_dir, sizeof s->scenario_dir);
+    codec_dir_of(path, s->scenario_dir, sizeof s->scenario_dir);
   } else if (cJSON_IsObject(sc)) {
     if (!(s->scenario = cJSON_Duplicate(sc, 1))) return codec_errorf(err, errlen, "out of memory");
     snprintf(s->scenario_dir, sizeof s->scenario_dir, "%s", spec_dir);
@@ -282,24 +257,9 @@ static int read_scenario(SweepSpec *s, const cJSON *sc, const char *spec_dir, ch
     return codec_errorf(err, errlen, "scenario: expected a file path (a string) or a scenario object");
   }
   s->spatial = codec_scenario_doc_is_spatial(s->scenario, s->scenario_dir);
-  if (s->spatial) {
-    SpatialDef *def = calloc(1, sizeof *def);
-    if (!def) return codec_errorf(err, errlen, "out of memory");
-    int rc = codec_spatial_scenario_from_json(s->scenario, def, s->scenario_dir, msg, sizeof msg);
-    if (rc == 0) {
-      s->full = codec_spatial_scenario_to_json(def);
-      codec_spatial_scenario_free(def);
-    }
-    free(def);
-    if (rc) return codec_errorf(err, errlen, "scenario: %s", msg);
-  } else {
-    SimDef def;
-    if (codec_scenario_from_json(s->scenario, &def, s->scenario_dir, msg, sizeof msg))
-      return codec_errorf(err, errlen, "scenario: %s", msg);
-    s->full = codec_scenario_to_json(&def);
-    codec_scenario_free(&def);
-  }
-  return s->full ? 0 : codec_errorf(err, errlen, "out of memory");
+  if (codec_scenario_probe(s->scenario, s->scenario_dir, s->spatial, &s->full, msg, sizeof msg))
+    return codec_errorf(err, errlen, "scenario: %s", msg);
+  return 0;
 }
 
 
@@ -389,7 +349,7 @@ int codec_sweep_parse(const char *text, size_t len, const char *spec_path, Sweep
   SweepSpec *s = out;
   FieldsCtx ctx = {.dim = 3, .root = s, .user = dir};
   memset(s, 0, sizeof *s);
-  dir_of(spec_path, dir, sizeof dir);
+  codec_dir_of(spec_path, dir, sizeof dir);
   if (codec_parse(text, len, "spec", &s->spec, err, errlen)) return -1;
   if (fields_read(s->spec, "", &codec_sweep_table, s, &ctx, err, errlen) == 0) return 0;
   codec_sweep_free(s);
@@ -519,7 +479,7 @@ int codec_sweep_check_run(const SweepSpec *s, long index, char *err, size_t errl
   char msg[768];
   cJSON *doc = run_doc(s, index, 0, err, errlen);
   if (!doc) return -1;
-  int rc = read_doc(s, doc, msg, sizeof msg);
+  int rc = codec_scenario_probe(doc, s->scenario_dir, s->spatial, NULL, msg, sizeof msg);
   cJSON_Delete(doc);
   if (rc) codec_errorf(err, errlen, "run %ld: the scenario reader refuses its values: %s", index, msg);
   return rc;

@@ -198,19 +198,8 @@ static int spec_check(const cJSON *obj, const char *path, void *p, FieldsCtx *ct
       double v[TUNE_MAX_PARAMS];
       for (int k = 0; k < s->n_params; k++) v[k] = end ? s->params[k].max : s->params[k].min;
       cJSON *doc = codec_tune_doc(s, v, c, msg, sizeof msg);
-      int rc = -1;
-      if (doc) {
-        SpatialDef *sd = s->base.spatial ? calloc(1, sizeof *sd) : NULL;
-        SimDef pd;
-        if (s->base.spatial) {
-          rc = sd ? codec_spatial_scenario_from_json(doc, sd, s->base.scenario_dir, msg, sizeof msg) : -1;
-          if (rc == 0) codec_spatial_scenario_free(sd);
-        } else if ((rc = codec_scenario_from_json(doc, &pd, s->base.scenario_dir, msg, sizeof msg)) == 0) {
-          codec_scenario_free(&pd);
-        }
-        free(sd);
-        cJSON_Delete(doc);
-      }
+      int rc = doc ? codec_scenario_probe(doc, s->base.scenario_dir, s->base.spatial, NULL, msg, sizeof msg) : -1;
+      cJSON_Delete(doc);
       if (rc) {
         if (c >= 0) return codec_errorf(err, errlen, "cases.each[%d] (every parameter at its %s): %s", c, end ? "max" : "min", msg);
         return codec_errorf(err, errlen, "%s (every parameter at its %s)", msg, end ? "max" : "min");

@@ -16,13 +16,6 @@
 #define DEG2RAD (3.14159265358979323846 / 180.0)
 #define MAX_AXIS 100000
 
-static void dir_of(const char *path, char *dir, size_t n) {
-  const char *slash = path ? strrchr(path, '/') : NULL;
-  if (!slash) codec_errorf(dir, n, ".");
-  else if (slash == path) codec_errorf(dir, n, "/");
-  else codec_errorf(dir, n, "%.*s", (int)(slash - path), path);
-}
-
 /* a planar scenario (the paper's robot) in the robot-file form the statics and the spatial
  * runner take: its robot (robot_from_params), gains x, y, angle on rows 0, 1, 5, its
  * disturbances (owned by def now), resolver, pretensions, solver and run settings */
@@ -58,7 +51,7 @@ static int read_scenario(WorkspaceSpec *s, const cJSON *sc, const char *spec_dir
     if (sc->valuestring[0] == '/' || strcmp(spec_dir, ".") == 0) snprintf(path, sizeof path, "%s", sc->valuestring);
     else snprintf(path, sizeof path, "%s/%s", spec_dir, sc->valuestring);
     if (codec_read_json_file(path, &doc, msg, sizeof msg)) return codec_errorf(err, errlen, "scenario: %s", msg);
-    dir_of(path, dir, sizeof dir);
+    codec_dir_of(path, dir, sizeof dir);
   } else if (cJSON_IsObject(sc)) {
     if (!(doc = cJSON_Duplicate(sc, 1))) return codec_errorf(err, errlen, "out of memory");
     snprintf(dir, sizeof dir, "%s", spec_dir);
@@ -283,7 +276,7 @@ int codec_workspace_parse(const char *text, size_t len, const char *spec_path, W
   WsUser u = {dir, NULL};
   FieldsCtx ctx = {.dim = 3, .root = &s, .user = &u};
   memset(&s, 0, sizeof s);
-  dir_of(spec_path, dir, sizeof dir);
+  codec_dir_of(spec_path, dir, sizeof dir);
   if (codec_parse(text, len, "spec", &root, err, errlen)) return -1;
   if (fields_read(root, "", &codec_workspace_table, &s, &ctx, err, errlen)) goto fail;
   /* the spec as run: the scenario written whole, the rest as given */
