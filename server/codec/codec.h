@@ -228,6 +228,8 @@ void codec_spatial_scenario_free(SpatialDef *def);
 /* codec_scenario_doc_is_spatial of a scenario file (0 when it cannot be read: the planar
  * loader then says why). */
 int codec_scenario_is_spatial(const char *path);
+/* doc read by its form's reader into def: a SpatialDef (spatial: the body-named form) or a SimDef. */
+int codec_scenario_read(const cJSON *doc, const char *base_dir, int spatial, void *def, char *err, size_t errlen);
 /* doc read by its form's reader (spatial: the body-named one) and, with full, written back
  * whole into *full (the caller's to delete); nothing else kept. 0 ok, -1 with the reader's message. */
 int codec_scenario_probe(const cJSON *doc, const char *base_dir, int spatial, cJSON **full, char *err, size_t errlen);
@@ -242,28 +244,16 @@ int codec_robot_path(const char *file, const char *base_dir, char *out, size_t n
 /* The robot folder of a scenario folder: DIR/../robots ("a/scenarios" -> "a/robots"), or
  * DIR/../../robots when only that exists (a group of scenarios: "a/scenarios/control"). */
 int codec_robots_dir(const char *scenario_dir, char *out, size_t n);
-/* One disturbance object of a scenario ("disturbances[i]" as path), csv files relative to
- * base_dir (scenario_json.c). */
-int codec_disturbance_from_json(const cJSON *obj, const char *path, const char *base_dir, Disturbance *d,
-                                char *err, size_t errlen);
 /* A force record of m (3 or 6) components per row: "rows" [[t, ...], ...] of a scenario, or the csv
  * file (relative to base_dir); 0 ok, -1 with a message naming path (force_record_json.c). */
 int codec_force_rows_from_json(const cJSON *rows, const char *path, int m, ForceSeries *fs, char *err, size_t errlen);
 int codec_force_file_read(const char *file, const char *path, const char *base_dir, int m, ForceSeries *fs, char *err,
                           size_t errlen);
-/* The same against a robot file's robot: "target" names any body (macro, micro: bodies 0, 1); a
- * dim-3 robot takes the full wrench, F, mean, sigma of [fx, fy, fz, mx, my, mz], gust components
- * keyed x, y, z, mx, my, mz, csv rows of t and 6 components. */
-int codec_body_disturbance_from_json(const cJSON *obj, const char *path, const char *base_dir, const Robot *r,
-                                     Disturbance *d, char *err, size_t errlen);
-/* One disturbance with every field written (csv records inline as "rows"), the target as the
- * body's name in r (NULL: macro or micro); NULL if out of memory. */
-cJSON *codec_body_disturbance_to_json(const Disturbance *d, const Robot *r);
-/* The wind disturbance (wind_json.c, docs/scenario.md "Wind"): obj into d (kind DIST_WIND, the
- * other fields of d left as they are: zero them first), messages naming path's fields; and d's
- * fields into the object o. 0 ok, -1. */
-int codec_wind_from_json(const cJSON *obj, const char *path, Disturbance *d, char *err, size_t errlen);
-int codec_wind_to_json(const Disturbance *d, cJSON *o);
+/* A scenario's disturbances (dist_json.c: field tables, a oneOf by kind) are the hook
+ * codec_dists_hook of both scenario tables (json_build.h): with a robot, "target" names any body
+ * (macro, micro: bodies 0, 1) and a dim-3 robot takes the full wrench, F, mean, sigma of
+ * [fx, fy, fz, mx, my, mz], gust components keyed x, y, z, mx, my, mz, csv rows of t and 6
+ * components. */
 /* Every field of a spatial scenario written explicitly, the robot inline:
  * codec_spatial_scenario_from_json(codec_spatial_scenario_to_json(def)) gives def back. NULL
  * if out of memory; release with cJSON_Delete. */

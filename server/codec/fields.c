@@ -163,11 +163,13 @@ static int read_flags(const cJSON *it, const char *path, const Field *f, unsigne
 static int read_vec(const cJSON *it, const char *path, const Field *f, void *s, FieldsCtx *ctx, char *err, size_t errlen) {
   int n = vec_n(f, ctx), got = cJSON_IsArray(it) ? cJSON_GetArraySize(it) : -1, k = 0;
   char want[64], p[256];
-  if (f->n2) snprintf(want, sizeof want, "an array of %d or %d numbers", n, f->n2);
+  int upto = (f->flags & FIELD_UPTO) != 0;
+  if (upto) snprintf(want, sizeof want, "an array of at most %d numbers", f->n2);
+  else if (f->n2) snprintf(want, sizeof want, "an array of %d or %d numbers", n, f->n2);
   else snprintf(want, sizeof want, "an array of %d numbers", n);
   if (!it) return fields_fail(ctx, FERR_BAD, path, err, errlen, "missing (%s)", want);
   if (got < 0) return fields_fail(ctx, FERR_BAD, path, err, errlen, "expected %s (got %s)", want, type_name(it));
-  if (got != n && !(f->n2 && got == f->n2))
+  if (upto ? got > f->n2 : got != n && !(f->n2 && got == f->n2))
     return fields_fail(ctx, FERR_BAD, path, err, errlen, "expected %s (got %d element%s)", want, got, got == 1 ? "" : "s");
   double v[64];
   for (const cJSON *c = it->child; c && k < 64; c = c->next, k++) {

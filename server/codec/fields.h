@@ -36,6 +36,7 @@ typedef enum FieldType {
 #define FIELD_ALIAS 64u /* another key of the field before it: read into the same slot, never written; not both */
 #define FIELD_BADNAME 128u /* FT_ENUM: a name not in the list is FERR_BAD, as a wrong type is (not FERR_RANGE) */
 #define FIELD_PRINT 256u   /* FT_STR: no control characters */
+#define FIELD_UPTO 512     /* FT_VEC with n2: 0 to n2 numbers (any count, in the int at count_off) */
 #define FIELD_DIM (-1)  /* FT_VEC: as many numbers as the document's dim */
 
 /* What kind of refusal an error is (command_json.c maps them to the protocol's error codes). */

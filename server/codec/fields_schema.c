@@ -62,9 +62,9 @@ static cJSON *field_schema(const Field *f) {
   case FT_VEC:
     o = cJSON_CreateObject();
     cJSON_AddStringToObject(o, "type", "array");
-    cJSON_AddNumberToObject(o, "minItems", f->n == FIELD_DIM ? 2 : f->n);
+    cJSON_AddNumberToObject(o, "minItems", f->n == FIELD_DIM ? 2 : (f->flags & FIELD_UPTO) ? 0 : f->n);
     cJSON_AddNumberToObject(o, "maxItems", f->n == FIELD_DIM ? 3 : f->n2 ? f->n2 : f->n);
-    if (f->n2 > f->n + 1) {   /* n or n2, none between */
+    if (f->n2 > f->n + 1 && !(f->flags & FIELD_UPTO)) {   /* n or n2, none between */
       cJSON *any = cJSON_AddArrayToObject(o, "anyOf");
       for (int k = 0; k < 2; k++) {
         cJSON *c = cJSON_CreateObject();

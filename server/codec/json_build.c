@@ -1,5 +1,6 @@
 /* Builders of scenario JSON (json_build.h). */
 #include "codec/json_build.h"
+#include "codec/codec.h"
 
 #include <stdint.h>
 #include <string.h>
@@ -60,3 +61,14 @@ static cJSON *name_write(const void *slot, const FieldsCtx *ctx) {
   return cJSON_CreateString(slot);
 }
 const FieldHook codec_name_hook = {name_read, name_write, "{\"type\": \"string\", \"maxLength\": 63}"};
+
+int codec_renamed(char *err, size_t errlen, const char *prefix, const CodecRename *table, const char *msg) {
+  for (int i = 0; table[i].from; i++) {
+    size_t n = strlen(table[i].from);
+    char next = msg[n];
+    if (strncmp(msg, table[i].from, n) != 0) continue;
+    if (table[i].from[n - 1] != '.' && next != ':' && next != '.' && next != '[') continue;
+    return codec_errorf(err, errlen, "%s%s%s", prefix, table[i].to, msg + n);
+  }
+  return codec_errorf(err, errlen, "%s%s", prefix, msg);
+}

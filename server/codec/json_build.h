@@ -1,4 +1,5 @@
-/* Builders of the JSON the scenario writers emit (scenario_write.c, spatial_scenario_json.c):
+/* What the scenario tables share (scenario_json.c, spatial_scenario_json.c, dist_json.c), and the
+ * builders of the JSON their hooks emit:
  * each remembers a failed allocation in *ok, so a writer checks once at the end. */
 #ifndef MMSIM_CODEC_JSON_BUILD_H
 #define MMSIM_CODEC_JSON_BUILD_H
@@ -7,6 +8,7 @@
 #include <stddef.h>
 #include "codec/fields.h"
 #include "sim/sim.h"
+#include "model/spatial.h"
 
 /* item added to obj under key (item NULL, or a failed add: *ok = 0, item freed, NULL back) */
 cJSON *codec_add(cJSON *obj, const char *key, cJSON *item, int *ok);
@@ -37,8 +39,18 @@ extern const char *const codec_run_resolvers[], *const codec_run_ends[];
 typedef struct CodecScenarioUser {
   const char *base_dir;
   const cJSON *doc;
+  const Robot *robot;   /* the body-named form's, once read (disturbance targets by name); NULL: macro, micro */
 } CodecScenarioUser;
+/* "disturbances": n_dist and dist[] of SimDef or SpatialDef (dist_json.c) */
+extern const FieldHook codec_dists_hook;
 /* "name": a string of at most 63 characters (absent: the struct's) */
 extern const FieldHook codec_name_hook;
+
+/* err = prefix + msg with msg's leading field renamed by the first entry of table (NULL-ended)
+ * that matches it: sim/ names struct fields, the user wrote JSON paths. Returns -1. */
+typedef struct CodecRename {
+  const char *from, *to;
+} CodecRename;
+int codec_renamed(char *err, size_t errlen, const char *prefix, const CodecRename *table, const char *msg);
 
 #endif

@@ -76,7 +76,7 @@ static int read_scenario(const cJSON *sc, Command *out, FieldsCtx *ctx, char *er
   int spatial = codec_scenario_doc_is_spatial(sc, NULL), rc;
   void *def = malloc(spatial ? sizeof(SpatialDef) : sizeof(SimDef));
   if (!def) return fail(ctx, "", err, errlen, "out of memory");
-  rc = spatial ? codec_spatial_scenario_from_json(sc, def, NULL, msg, sizeof msg) : codec_scenario_from_json(sc, def, NULL, msg, sizeof msg);
+  rc = codec_scenario_read(sc, NULL, spatial, def, msg, sizeof msg);
   if (rc != 0) {
     free(def);
     return fields_fail(ctx, FERR_RANGE, "scenario", err, errlen, "%s", msg);

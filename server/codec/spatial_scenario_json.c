@@ -177,9 +177,11 @@ void codec_spatial_scenario_free(SpatialDef *def) {
 /* ---- the document's table: hooks for what names bodies ---------------------------------- */
 
 static int robot_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
+  CodecScenarioUser *u = ctx->user;
   (void)path;
   if (!it) return codec_errorf(err, errlen, "robot: missing (a robot file or a robot object)");
-  return codec_scenario_robot(it, ((const CodecScenarioUser *)ctx->user)->base_dir, slot, err, errlen);
+  u->robot = slot;
+  return codec_scenario_robot(it, u->base_dir, slot, err, errlen);
 }
 static cJSON *robot_write(const void *slot, const FieldsCtx *ctx) {
   (void)ctx;
@@ -193,35 +195,6 @@ static int move_read(const cJSON *it, const char *path, void *slot, FieldsCtx *c
 }
 static cJSON *move_write(const void *slot, const FieldsCtx *ctx);
 static const FieldHook move_hook = {move_read, move_write, "{\"type\": \"object\"}"};
-
-static int dists_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
-  SpatialDef *def = ctx->root;
-  int i = 0;
-  (void)slot;
-  if (!it) return 0;
-  if (!cJSON_IsArray(it) || cJSON_GetArraySize(it) > SIM_MAX_DIST)
-    return codec_errorf(err, errlen, "%s: expected an array of at most %d disturbances", path, SIM_MAX_DIST);
-  for (const cJSON *c = it->child; c; c = c->next, i++) {
-    char p[64];
-    snprintf(p, sizeof p, "%s[%d]", path, i);
-    if (codec_body_disturbance_from_json(c, p, ((const CodecScenarioUser *)ctx->user)->base_dir, &def->robot, &def->dist[i],
-                                         err, errlen))
-      return -1;
-    def->n_dist = i + 1;
-  }
-  return 0;
-}
-static cJSON *dists_write(const void *slot, const FieldsCtx *ctx) {
-  const SpatialDef *def = ctx->root;
-  cJSON *a = cJSON_CreateArray();
-  (void)slot;
-  for (int i = 0; a && i < def->n_dist; i++) {
-    cJSON *d = codec_body_disturbance_to_json(&def->dist[i], &def->robot);
-    if (!d || !cJSON_AddItemToArray(a, d)) cJSON_Delete(d), cJSON_Delete(a), a = NULL;
-  }
-  return a;
-}
-static const FieldHook dists_hook = {dists_read, dists_write, "{\"type\": \"array\", \"maxItems\": 16}"};
 
 static int gains_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
   (void)slot;
@@ -291,7 +264,7 @@ static const Field scenario_fields[] = {
   {.key = "description", .type = FT_HOOK, .hook = &fields_text_hook},
   {.key = "robot", .type = FT_HOOK, .off = offsetof(SpatialDef, robot), .hook = &robot_hook, .flags = FIELD_REQ},
   {.key = "trajectory", .type = FT_HOOK, .off = offsetof(SpatialDef, move), .hook = &move_hook},
-  {.key = "disturbances", .type = FT_HOOK, .off = offsetof(SpatialDef, n_dist), .hook = &dists_hook},
+  {.key = "disturbances", .type = FT_HOOK, .off = offsetof(SpatialDef, n_dist), .hook = &codec_dists_hook},
   {.key = "gains", .type = FT_HOOK, .off = offsetof(SpatialDef, gains), .hook = &gains_hook, .flags = FIELD_REQ},
   {.key = "controller", .type = FT_HOOK, .off = offsetof(SpatialDef, ctrl), .hook = &ctrl_hook},
   CODEC_RESOLVER_FIELD(SpatialDef),
@@ -303,7 +276,7 @@ static const FieldTable scenario_table = {scenario_fields, FIELDS_N(scenario_fie
 
 int codec_spatial_scenario_from_json(const cJSON *obj, SpatialDef *out, const char *base_dir, char *err, size_t errlen) {
   SpatialDef *def = calloc(1, sizeof *def);
-  CodecScenarioUser u = {base_dir, obj};
+  CodecScenarioUser u = {base_dir, obj, NULL};
   FieldsCtx ctx = {.user = &u};
   int rc = -1;
   if (!def) return codec_errorf(err, errlen, "scenario: out of memory");
@@ -318,15 +291,20 @@ int codec_spatial_scenario_from_json(const cJSON *obj, SpatialDef *out, const ch
   return rc;
 }
 
-int codec_load_spatial_scenario_file(const char *path, SpatialDef *out, char *err, size_t errlen) {
+/* a scenario file of either form, relative files next to it; messages start with the path */
+static int load_file(const char *path, int spatial, void *out, char *err, size_t errlen) {
   char msg[1024], dir[4096];
   cJSON *root;
   if (codec_read_json_doc(path, &root, dir, sizeof dir, err, errlen)) return -1;
-  int rc = codec_spatial_scenario_from_json(root, out, dir, msg, sizeof msg);
+  int rc = codec_scenario_read(root, dir, spatial, out, msg, sizeof msg);
   if (rc) codec_errorf(err, errlen, "%s: %s", path, msg);
   cJSON_Delete(root);
   return rc;
 }
+int codec_load_spatial_scenario_file(const char *path, SpatialDef *out, char *err, size_t errlen) {
+  return load_file(path, 1, out, err, errlen);
+}
+int codec_load_scenario_file(const char *path, SimDef *out, char *err, size_t errlen) { return load_file(path, 0, out, err, errlen); }
 
 int codec_scenario_doc_is_spatial(const cJSON *doc, const char *base_dir) {
   char err[1024];
@@ -358,11 +336,15 @@ int codec_scenario_is_spatial(const char *path) {
   return spatial;
 }
 
+int codec_scenario_read(const cJSON *doc, const char *base_dir, int spatial, void *def, char *err, size_t errlen) {
+  return spatial ? codec_spatial_scenario_from_json(doc, def, base_dir, err, errlen) : codec_scenario_from_json(doc, def, base_dir, err, errlen);
+}
+
 int codec_scenario_probe(const cJSON *doc, const char *base_dir, int spatial, cJSON **full, char *err, size_t errlen) {
   void *def = calloc(1, spatial ? sizeof(SpatialDef) : sizeof(SimDef));
   int rc;
   if (!def) return codec_errorf(err, errlen, "out of memory");
-  rc = spatial ? codec_spatial_scenario_from_json(doc, def, base_dir, err, errlen) : codec_scenario_from_json(doc, def, base_dir, err, errlen);
+  rc = codec_scenario_read(doc, base_dir, spatial, def, err, errlen);
   if (rc == 0 && full && !(*full = spatial ? codec_spatial_scenario_to_json(def) : codec_scenario_to_json(def)))
     rc = codec_errorf(err, errlen, "out of memory");
   if (spatial) codec_spatial_scenario_free(def);
@@ -423,5 +405,7 @@ static cJSON *move_write(const void *slot, const FieldsCtx *ctx) {
 
 cJSON *codec_spatial_scenario_to_json(const SpatialDef *def) {
   FieldsCtx ctx = {.dim = def->robot.dim};
+  CodecScenarioUser u = {NULL, NULL, &def->robot};
+  ctx.user = &u;
   return fields_write(&scenario_table, def, &ctx);
 }

@@ -453,26 +453,24 @@ fail:
   return NULL;
 }
 
-int codec_sweep_run_def(const SweepSpec *s, long index, SimDef *def, char *err, size_t errlen) {
+/* run index read into def (a SpatialDef when spatial, else a SimDef), which must be of the base scenario's form */
+static int run_def(const SweepSpec *s, long index, int spatial, void *def, char *err, size_t errlen) {
   char msg[768];
-  if (s->spatial) return codec_errorf(err, errlen, "run %ld: a spatial scenario (codec_sweep_run_spatial_def)", index);
+  if (s->spatial != spatial)
+    return codec_errorf(err, errlen, "run %ld: a %s scenario (%s)", index, s->spatial ? "spatial" : "planar",
+                        s->spatial ? "codec_sweep_run_spatial_def" : "codec_sweep_run_def");
   cJSON *doc = codec_sweep_run_doc(s, index, err, errlen);
   if (!doc) return -1;
-  int rc = codec_scenario_from_json(doc, def, s->scenario_dir, msg, sizeof msg);
+  int rc = codec_scenario_read(doc, s->scenario_dir, spatial, def, msg, sizeof msg);
   cJSON_Delete(doc);
   if (rc) codec_errorf(err, errlen, "run %ld: the scenario reader refuses its values: %s", index, msg);
   return rc;
 }
-
+int codec_sweep_run_def(const SweepSpec *s, long index, SimDef *def, char *err, size_t errlen) {
+  return run_def(s, index, 0, def, err, errlen);
+}
 int codec_sweep_run_spatial_def(const SweepSpec *s, long index, SpatialDef *def, char *err, size_t errlen) {
-  char msg[768];
-  if (!s->spatial) return codec_errorf(err, errlen, "run %ld: a planar scenario (codec_sweep_run_def)", index);
-  cJSON *doc = codec_sweep_run_doc(s, index, err, errlen);
-  if (!doc) return -1;
-  int rc = codec_spatial_scenario_from_json(doc, def, s->scenario_dir, msg, sizeof msg);
-  cJSON_Delete(doc);
-  if (rc) codec_errorf(err, errlen, "run %ld: the scenario reader refuses its values: %s", index, msg);
-  return rc;
+  return run_def(s, index, 1, def, err, errlen);
 }
 
 int codec_sweep_check_run(const SweepSpec *s, long index, char *err, size_t errlen) {

@@ -251,24 +251,20 @@ fail:
   return NULL;
 }
 
-int codec_tune_spatial_def(const TuneSpec *s, const double *values, int c, SpatialDef *def, char *err, size_t errlen) {
+static int tune_def(const TuneSpec *s, const double *values, int c, int spatial, void *def, char *err, size_t errlen) {
   char msg[768];
   cJSON *doc = codec_tune_doc(s, values, c, err, errlen);
   if (!doc) return -1;
-  int rc = codec_spatial_scenario_from_json(doc, def, s->base.scenario_dir, msg, sizeof msg);
+  int rc = codec_scenario_read(doc, s->base.scenario_dir, spatial, def, msg, sizeof msg);
   cJSON_Delete(doc);
   if (rc) codec_errorf(err, errlen, "the scenario reader refuses the values: %s", msg);
   return rc;
 }
-
+int codec_tune_spatial_def(const TuneSpec *s, const double *values, int c, SpatialDef *def, char *err, size_t errlen) {
+  return tune_def(s, values, c, 1, def, err, errlen);
+}
 int codec_tune_planar_def(const TuneSpec *s, const double *values, int c, SimDef *def, char *err, size_t errlen) {
-  char msg[768];
-  cJSON *doc = codec_tune_doc(s, values, c, err, errlen);
-  if (!doc) return -1;
-  int rc = codec_scenario_from_json(doc, def, s->base.scenario_dir, msg, sizeof msg);
-  cJSON_Delete(doc);
-  if (rc) codec_errorf(err, errlen, "the scenario reader refuses the values: %s", msg);
-  return rc;
+  return tune_def(s, values, c, 0, def, err, errlen);
 }
 
 char *codec_tune_spec_text(const TuneSpec *s) { return codec_spec_text(s->spec, s->base.scenario); }

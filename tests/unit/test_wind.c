@@ -1,4 +1,4 @@
-/* Tests of the wind (server/sim/wind.c, the hook in spatial_sim.c, codec/wind_json.c; issue 22):
+/* Tests of the wind (server/sim/wind.c, the hook in spatial_sim.c, codec/dist_json.c; issue 22):
  * the drag on a body equals 1/2 rho cd A |u| u computed by hand (mean, gust, shear, time
  * window, the body's own velocity); a body without drag and a scenario without wind run exactly
  * as before, bit for bit; in the LAR's design wind the frame's external force is the drag of
