@@ -264,6 +264,11 @@ cJSON *codec_spatial_scenario_to_json(const SpatialDef *def);
  * codec_robot_path says. */
 int codec_scenario_doc_is_spatial(const cJSON *doc, const char *base_dir);
 
+/* One body's axes of gains (or omega_n, zeta): 6 numbers (x, y, z, about x, y, z) in 3-D, 3 in
+ * 2-D (x, y, the angle: axes 0, 1, 5, the others 0); with scalar_ok one number for every axis.
+ * And k written back the same way. */
+int codec_body_axes_read(const cJSON *it, const char *path, int dim, int scalar_ok, double k[6], char *err, size_t errlen);
+cJSON *codec_body_axes_json(const double k[6], int dim);
 /* A scenario's "controller" or a set_controller command's (path "controller" or the command's
  * field), controller_json.c: -1 with err naming the field, *out unchanged. */
 int codec_controller_from_json(const cJSON *obj, const char *path, const Robot *r, SpatialController *out, char *err,

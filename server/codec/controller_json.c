@@ -9,11 +9,10 @@
 #include <stdio.h>
 #include <string.h>
 
-/* one body's axes from a number or an array (dim 2: x, y, angle -> axes 0, 1, 5) */
-static int read_axes(const cJSON *it, const char *path, int dim, double k[6], char *err, size_t errlen) {
+int codec_body_axes_read(const cJSON *it, const char *path, int dim, int scalar_ok, double k[6], char *err, size_t errlen) {
   double v[6] = {0, 0, 0, 0, 0, 0};
   int n = dim == 2 ? 3 : 6;
-  if (cJSON_IsNumber(it)) {
+  if (scalar_ok && cJSON_IsNumber(it)) {
     double x;
     if (codec_read_number(it, path, &x, err, errlen)) return -1;
     for (int a = 0; a < n; a++) v[a] = x;
@@ -28,12 +27,17 @@ static int read_axes(const cJSON *it, const char *path, int dim, double k[6], ch
   return 0;
 }
 
+cJSON *codec_body_axes_json(const double k[6], int dim) {
+  double k2[3] = {k[0], k[1], k[5]};
+  return cJSON_CreateDoubleArray(dim == 2 ? k2 : k, dim == 2 ? 3 : 6);
+}
+
 static int read_gain_set(const cJSON *it, const char *path, const Robot *r, double (*k)[6], char *err, size_t errlen) {
   char p[128];
   if (!it) return codec_errorf(err, errlen, "%s: missing (ctc needs omega_n and zeta)", path);
   if (!cJSON_IsObject(it)) {
     for (int j = 0; j < r->n_bodies; j++)
-      if (read_axes(it, path, r->dim, k[j], err, errlen)) return -1;
+      if (codec_body_axes_read(it, path, r->dim, 1, k[j], err, errlen)) return -1;
     return 0;
   }
   for (const cJSON *c = it->child; c; c = c->next) {
@@ -45,7 +49,7 @@ static int read_gain_set(const cJSON *it, const char *path, const Robot *r, doub
     snprintf(p, sizeof p, "%s.%s", path, r->body[j].name);
     const cJSON *b = cJSON_GetObjectItemCaseSensitive(it, r->body[j].name);
     if (!b) return codec_errorf(err, errlen, "%s: missing (every body needs its own)", p);
-    if (read_axes(b, p, r->dim, k[j], err, errlen)) return -1;
+    if (codec_body_axes_read(b, p, r->dim, 1, k[j], err, errlen)) return -1;
   }
   return 0;
 }
@@ -105,8 +109,7 @@ cJSON *codec_controller_to_json(const Robot *r, const SpatialController *c) {
     ok = set != NULL;
     for (int j = 0; ok && j < r->n_bodies; j++) {
       const double *k = s ? c->zeta[j] : c->omega_n[j];
-      double k2[3] = {k[0], k[1], k[5]};
-      cJSON *a = cJSON_CreateDoubleArray(r->dim == 2 ? k2 : k, r->dim == 2 ? 3 : 6);
+      cJSON *a = codec_body_axes_json(k, r->dim);
       ok = a && cJSON_AddItemToObject(set, r->body[j].name, a);
       if (!ok) cJSON_Delete(a);
     }

@@ -133,18 +133,6 @@ static int read_move(const cJSON *obj, SpatialDef *def, char *err, size_t errlen
   return 0;
 }
 
-/* 6 gains (x, y, z, about x, y, z) in 3-D; in 2-D 3 (x, y, the angle), the others 0 */
-static int read_gain(const cJSON *it, const char *path, int dim, double k[6], char *err, size_t errlen) {
-  double v[6] = {0, 0, 0, 0, 0, 0};
-  if (codec_read_numbers(it, path, v, dim == 2 ? 3 : 6, err, errlen)) return -1;
-  if (dim == 2) {
-    v[5] = v[2];
-    v[2] = 0;
-  }
-  memcpy(k, v, sizeof v);
-  return 0;
-}
-
 static int read_gains(const cJSON *obj, SpatialDef *def, char *err, size_t errlen) {
   static const char *const keys[] = {"kp", "kd", NULL};
   const Robot *r = &def->robot;
@@ -156,9 +144,9 @@ static int read_gains(const cJSON *obj, SpatialDef *def, char *err, size_t errle
     if (!g) return codec_errorf(err, errlen, "%s: missing (every body needs its gains)", p);
     if (codec_check_keys(g, p, keys, err, errlen)) return -1;
     snprintf(f, sizeof f, "%s.kp", p);
-    if (read_gain(cJSON_GetObjectItemCaseSensitive(g, "kp"), f, r->dim, def->gains[j].kp, err, errlen)) return -1;
+    if (codec_body_axes_read(cJSON_GetObjectItemCaseSensitive(g, "kp"), f, r->dim, 0, def->gains[j].kp, err, errlen)) return -1;
     snprintf(f, sizeof f, "%s.kd", p);
-    if (read_gain(cJSON_GetObjectItemCaseSensitive(g, "kd"), f, r->dim, def->gains[j].kd, err, errlen)) return -1;
+    if (codec_body_axes_read(cJSON_GetObjectItemCaseSensitive(g, "kd"), f, r->dim, 0, def->gains[j].kd, err, errlen)) return -1;
     for (int k = 0; k < 6; k++)
       if (def->gains[j].kp[k] < 0 || def->gains[j].kd[k] < 0) return codec_errorf(err, errlen, "%s: gains must be >= 0", p);
   }
@@ -209,10 +197,8 @@ static cJSON *gains_write(const void *slot, const FieldsCtx *ctx) {
   (void)slot;
   for (int j = 0; j < r->n_bodies && o; j++) {
     cJSON *g = codec_add(o, r->body[j].name, cJSON_CreateObject(), &ok);
-    const double *kp = def->gains[j].kp, *kd = def->gains[j].kd;
-    double kp2[3] = {kp[0], kp[1], kp[5]}, kd2[3] = {kd[0], kd[1], kd[5]};
-    codec_add_nums(g, "kp", r->dim == 2 ? kp2 : kp, r->dim == 2 ? 3 : 6, &ok);
-    codec_add_nums(g, "kd", r->dim == 2 ? kd2 : kd, r->dim == 2 ? 3 : 6, &ok);
+    codec_add(g, "kp", codec_body_axes_json(def->gains[j].kp, r->dim), &ok);
+    codec_add(g, "kd", codec_body_axes_json(def->gains[j].kd, r->dim), &ok);
   }
   if (!ok) cJSON_Delete(o);
   return ok ? o : NULL;
