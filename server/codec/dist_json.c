@@ -293,7 +293,7 @@ static int dist_rules(const cJSON *obj, const char *path, void *s, FieldsCtx *ct
 static const Field dist_fields[] = {
   {.key = "kind", .type = FT_ENUM, .off = D(kind), .flags = FIELD_REQ, .names = kind_names, .variants = kind_tables},
 };
-static const FieldTable dist_table = {dist_fields, 1, sizeof(DistDoc), NULL, NULL, dist_rules, NULL};
+const FieldTable codec_dist_table = {dist_fields, 1, sizeof(DistDoc), "a force or torque (a wrench) on a body over time, or a wind", NULL, dist_rules, NULL};
 
 /* ---- the list: {n, dist[]} at the same place in SimDef and SpatialDef ---------------------- */
 
@@ -323,7 +323,7 @@ static int dists_read(const cJSON *it, const char *path, void *slot, FieldsCtx *
     u.obj = c;
     doc->d.six = u.r && u.r->dim == 3;
     doc->d.scale = 1.0;
-    int rc = fields_read(c, p, &dist_table, doc, &dc, err, errlen);
+    int rc = fields_read(c, p, &codec_dist_table, doc, &dc, err, errlen);
     if (rc) dist_free(&doc->d);
     else l->dist[l->n++] = doc->d;
     free(doc);
@@ -340,7 +340,7 @@ static cJSON *dists_write(const void *slot, const FieldsCtx *ctx) {
   for (int i = 0; a && i < l->n; i++) {
     FieldsCtx dc = {.user = &u};
     doc->d = l->dist[i];
-    if (!cJSON_AddItemToArray(a, fields_write(&dist_table, doc, &dc))) cJSON_Delete(a), a = NULL;
+    if (!cJSON_AddItemToArray(a, fields_write(&codec_dist_table, doc, &dc))) cJSON_Delete(a), a = NULL;
   }
   free(doc);
   return a;

@@ -98,7 +98,8 @@ struct Field {
   const int *values;              /* FT_ENUM: the value stored for each name; NULL: its index */
   int range;                      /* k > 0: the range is ctx->range[k - 1] (FieldsCtx) */
   const FieldTable *sub;          /* FT_OBJ, FT_LIST; FT_HOOK: the table whose schema is the field's
-                                     (a value the hook checks with it and keeps in another form) */
+                                     (a value the hook checks with it and keeps in another form;
+                                     with n, a list of at most n of them) */
   /* FT_ENUM: a oneOf by this discriminator (at most one such field per table): it is read first,
    * and the object's other keys are the table's and those of variants[index of its name] */
   const FieldTable *const *variants;

@@ -106,7 +106,11 @@ static cJSON *field_schema(const Field *f) {
     if (f->key_schema) cJSON_AddItemToObject(o, "propertyNames", cJSON_Parse(f->key_schema));
     cJSON_AddItemToObject(o, "additionalProperties", fields_schema(f->sub));
     break;
-  case FT_HOOK: o = f->sub ? fields_schema(f->sub) : cJSON_Parse(f->hook->schema); break;
+  case FT_HOOK:   /* with sub and n: a list of at most n of sub's objects */
+    o = !f->sub ? cJSON_Parse(f->hook->schema) : f->n ? cJSON_CreateObject() : fields_schema(f->sub);
+    if (f->sub && f->n && cJSON_AddStringToObject(o, "type", "array") && cJSON_AddNumberToObject(o, "maxItems", f->n))
+      cJSON_AddItemToObject(o, "items", fields_schema(f->sub));
+    break;
   }
   if (o && f->doc) {
     cJSON_DeleteItemFromObjectCaseSensitive(o, "description");

@@ -43,6 +43,10 @@ typedef struct CodecScenarioUser {
 } CodecScenarioUser;
 /* "disturbances": n_dist and dist[] of SimDef or SpatialDef (dist_json.c) */
 extern const FieldHook codec_dists_hook;
+extern const FieldTable codec_dist_table;   /* one disturbance, for the schema */
+#define CODEC_DISTS_FIELD(T) \
+  {.key = "disturbances", .type = FT_HOOK, .off = offsetof(T, n_dist), .hook = &codec_dists_hook, .sub = &codec_dist_table, \
+   .n = SIM_MAX_DIST}
 /* "name": a string of at most 63 characters (absent: the struct's) */
 extern const FieldHook codec_name_hook;
 

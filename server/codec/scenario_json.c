@@ -126,13 +126,16 @@ static const Field scenario_fields[] = {
   {.key = "params", .type = FT_HOOK, .off = offsetof(SimDef, params), .hook = &params_hook},
   {.key = "robot", .type = FT_HOOK, .off = offsetof(SimDef, params), .hook = &planar_robot_hook},
   {.key = "trajectory", .type = FT_OBJ, .off = offsetof(SimDef, traj), .sub = &traj_table},
-  {.key = "disturbances", .type = FT_HOOK, .off = offsetof(SimDef, n_dist), .hook = &codec_dists_hook},
+  CODEC_DISTS_FIELD(SimDef),
   {.key = "gains", .type = FT_OBJ, .off = offsetof(SimDef, gains), .sub = &gains_table},
   CODEC_RESOLVER_FIELD(SimDef),
   {.key = "tau_min", .type = FT_OBJ, .off = offsetof(SimDef, tau_min), .sub = &tau_table},
   CODEC_RUN_FIELDS(SimDef),
 };
-static const FieldTable scenario_table = {scenario_fields, FIELDS_N(scenario_fields), sizeof(SimDef), NULL, NULL, NULL, NULL};
+const FieldTable codec_short_scenario_table = {
+  scenario_fields, FIELDS_N(scenario_fields), sizeof(SimDef),
+  "the short form of a scenario for the paper's robot (params, macro/micro waypoints X, x), translated at load into the "
+  "body-named form; every key has the paper scenario's value when absent", NULL, NULL, NULL};
 
 int codec_scenario_from_json(const cJSON *obj, SimDef *out, const char *base_dir, char *err,
                              size_t errlen) {
@@ -142,7 +145,7 @@ int codec_scenario_from_json(const cJSON *obj, SimDef *out, const char *base_dir
   char msg[512];
 
   if (!cJSON_IsObject(obj)) return codec_errorf(err, errlen, "scenario: expected an object");
-  if (fields_read(obj, "", &scenario_table, &def, &ctx, err, errlen)) goto fail;
+  if (fields_read(obj, "", &codec_short_scenario_table, &def, &ctx, err, errlen)) goto fail;
   if (sim_check_def(&def, msg, sizeof msg)) {
     codec_renamed(err, errlen, "", sim_renames, msg);
     goto fail;
@@ -157,7 +160,7 @@ fail:
 cJSON *codec_scenario_to_json(const SimDef *def) {
   CodecScenarioUser u = {0};
   FieldsCtx ctx = {.user = &u};
-  return fields_write(&scenario_table, def, &ctx);
+  return fields_write(&codec_short_scenario_table, def, &ctx);
 }
 
 void codec_scenario_free(SimDef *def) {

@@ -12,6 +12,10 @@ static const CodecSchema schemas[] = {
    &codec_tune_table, 0},
   {"sweep", "docs/sweep.schema.json", "https://mmsim.example/docs/sweep.schema.json", "mmsim sweep spec (docs/sweep.md)",
    &codec_sweep_table, 0},
+  {"scenario", "docs/scenario.schema.json", "https://mmsim.example/docs/scenario.schema.json",
+   "mmsim scenario (docs/scenario.md)", &codec_scenario_table, 0},
+  {"scenario-short", "docs/scenario-short.schema.json", "https://mmsim.example/docs/scenario-short.schema.json",
+   "mmsim scenario, the short form (docs/scenario.md)", &codec_short_scenario_table, 0},
 #define CMD(t, name, title) {name, "protocol/schema/" name ".json", "https://mmsim.example/protocol/mmsim.v1/schema/" name ".json", \
                              name ": " title, NULL, 1 + (t)}
   CMD(CMD_SUBSCRIBE, "subscribe", "set this client's frame rate and fields"),

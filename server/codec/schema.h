@@ -11,6 +11,8 @@ extern const FieldTable codec_robot_table;       /* robot_json.c */
 extern const FieldTable codec_workspace_table;   /* workspace_json.c */
 extern const FieldTable codec_tune_table;        /* tune_json.c */
 extern const FieldTable codec_sweep_table;       /* sweep_json.c */
+extern const FieldTable codec_scenario_table;    /* spatial_scenario_json.c: the body-named form */
+extern const FieldTable codec_short_scenario_table;   /* scenario_json.c: the short form */
 
 typedef struct CodecSchema {
   const char *name;         /* `mmsim schema NAME` */

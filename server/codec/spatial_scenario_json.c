@@ -250,15 +250,17 @@ static const Field scenario_fields[] = {
   {.key = "description", .type = FT_HOOK, .hook = &fields_text_hook},
   {.key = "robot", .type = FT_HOOK, .off = offsetof(SpatialDef, robot), .hook = &robot_hook, .flags = FIELD_REQ},
   {.key = "trajectory", .type = FT_HOOK, .off = offsetof(SpatialDef, move), .hook = &move_hook},
-  {.key = "disturbances", .type = FT_HOOK, .off = offsetof(SpatialDef, n_dist), .hook = &codec_dists_hook},
+  CODEC_DISTS_FIELD(SpatialDef),
   {.key = "gains", .type = FT_HOOK, .off = offsetof(SpatialDef, gains), .hook = &gains_hook, .flags = FIELD_REQ},
   {.key = "controller", .type = FT_HOOK, .off = offsetof(SpatialDef, ctrl), .hook = &ctrl_hook},
   CODEC_RESOLVER_FIELD(SpatialDef),
   {.key = "tau_min", .type = FT_HOOK, .off = offsetof(SpatialDef, tau_pre), .hook = &tau_hook},
   CODEC_RUN_FIELDS(SpatialDef),
 };
-static const FieldTable scenario_table = {scenario_fields, FIELDS_N(scenario_fields), sizeof(SpatialDef), NULL, NULL, NULL,
-                                          scenario_omit};
+const FieldTable codec_scenario_table = {
+  scenario_fields, FIELDS_N(scenario_fields), sizeof(SpatialDef),
+  "a scenario (docs/scenario.md): a robot, its trajectory, gains and disturbances by body name, the run's settings", NULL, NULL,
+  scenario_omit};
 
 int codec_spatial_scenario_from_json(const cJSON *obj, SpatialDef *out, const char *base_dir, char *err, size_t errlen) {
   SpatialDef *def = calloc(1, sizeof *def);
@@ -266,7 +268,7 @@ int codec_spatial_scenario_from_json(const cJSON *obj, SpatialDef *out, const ch
   FieldsCtx ctx = {.user = &u};
   int rc = -1;
   if (!def) return codec_errorf(err, errlen, "scenario: out of memory");
-  if (fields_read(obj, "", &scenario_table, def, &ctx, err, errlen) == 0 && ssim_check_def(def, err, errlen) == 0 &&
+  if (fields_read(obj, "", &codec_scenario_table, def, &ctx, err, errlen) == 0 && ssim_check_def(def, err, errlen) == 0 &&
       ssim_check_start(def, err, errlen) == 0) {
     *out = *def;
     def->n_dist = 0;   /* the csv rows now belong to *out */
@@ -393,5 +395,5 @@ cJSON *codec_spatial_scenario_to_json(const SpatialDef *def) {
   FieldsCtx ctx = {.dim = def->robot.dim};
   CodecScenarioUser u = {NULL, NULL, &def->robot};
   ctx.user = &u;
-  return fields_write(&scenario_table, def, &ctx);
+  return fields_write(&codec_scenario_table, def, &ctx);
 }

@@ -2,13 +2,17 @@
 of it), each sweep spec names a runnable run 0 (`--scenario-of 0`, then that run for 1 s), each
 tune spec tunes (two evaluations) and each workspace spec maps (one point, a 1 s hold). A
 scenario that a later change of the formats refuses (a 3-number wrench on a 3-D robot, say)
-fails here, not in a user's hands. Sizes are cut down, the files are not otherwise changed;
-outputs go to a temporary folder."""
+fails here, not in a user's hands. Each scenario also validates against the JSON Schema of its
+form (docs/scenario.schema.json or docs/scenario-short.schema.json, both made from the readers'
+field tables). Sizes are cut down, the files are not otherwise changed; outputs go to a
+temporary folder."""
 import json
 import os
 import pathlib
 import subprocess
 import tempfile
+
+import jsonschema
 
 from mmsim_harness import ROOT, check, mmsim_path
 
@@ -41,6 +45,19 @@ def absolute_scenario(doc, where):
         scen["robot"] = str(ROOT / "robots" / (name if name.endswith(".json") else name + ".json"))
 
 
+def schema_forms(doc):
+    """the scenario schemas doc validates against"""
+    forms = []
+    for form in ("scenario", "scenario-short"):
+        schema = json.loads((ROOT / "docs" / f"{form}.schema.json").read_text())
+        try:
+            jsonschema.validate(doc, schema)
+            forms.append(form)
+        except jsonschema.ValidationError:
+            pass
+    return forms
+
+
 def main():
     files = sorted(SCENARIOS.rglob("*.json"))
     check(len(files) >= 20, f"only {len(files)} shipped files under scenarios/")
@@ -53,6 +70,7 @@ def main():
             out = os.path.join(tmp, f"out{n}")
             name = str(f.relative_to(ROOT))
             if kind == "scenario":
+                check(len(schema_forms(doc)) == 1, f"{name}: validates against {schema_forms(doc)} of the scenario schemas")
                 rc, _, err = mmsim("run", "--scenario", str(f), "--duration", "1", "--out", out)
                 check(rc == 0, f"{name}: mmsim run exit {rc}: {err[-600:]}")
                 continue
