@@ -31,7 +31,7 @@ int codec_catenary_eval_add(cJSON *eval, const Robot *r, const SpatialData *d, c
              cJSON_AddItemToObject(c, "F_A", cJSON_CreateDoubleArray(FA, r->dim)) &&
              cJSON_AddItemToObject(c, "F_B", cJSON_CreateDoubleArray(FB, r->dim)) &&
              cJSON_AddNumberToObject(c, "T_min", s->T_min) && cJSON_AddBoolToObject(c, "slack", s->slack) &&
-             cJSON_AddNumberToObject(c, "sag", catenary_sag(s)) && cJSON_AddItemToObject(c, "K_B", codec_rows3(K)) &&
+             cJSON_AddNumberToObject(c, "sag", catenary_sag(s)) && cJSON_AddItemToObject(c, "K_B", codec_rows(K, 3, 3)) &&
              shape && cJSON_AddItemToObject(c, "shape", shape);
     if (!ok) return -1;
   }

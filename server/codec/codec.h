@@ -174,8 +174,8 @@ int codec_robot_from_json(const cJSON *obj, Robot *out, char *err, size_t errlen
 int codec_load_robot_file(const char *path, Robot *out, char *err, size_t errlen);
 /* Every field (no description). NULL if out of memory; release with cJSON_Delete. */
 cJSON *codec_robot_to_json(const Robot *r);
-/* A row-major 3x3 matrix as 3 rows of 3 numbers (an inertia, a stiffness). NULL if out of memory. */
-cJSON *codec_rows3(const double *M);
+/* an n x m row-major matrix as an array of n rows; NULL if out of memory */
+cJSON *codec_rows(const double *M, int n, int m);
 /* A dim-2 robot of the paper's shape as planar parameters, radii and angles rounded to the
  * decimals a person writes (15 digits; degrees), so that robots/paper-2x4rpr.json gives
  * Table 1 exactly. -1 and a message naming the field for any other robot. */

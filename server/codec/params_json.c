@@ -357,19 +357,11 @@ static int add_vec(cJSON *obj, const char *key, const double *v, int n) {
   return 0;
 }
 
-/* a rows x cols row-major matrix as an array of rows */
 static int add_rows(cJSON *obj, const char *key, const double *v, int rows, int cols) {
-  cJSON *a = cJSON_CreateArray();
+  cJSON *a = codec_rows(v, rows, cols);
   if (!a || !cJSON_AddItemToObject(obj, key, a)) {
     cJSON_Delete(a);
     return -1;
-  }
-  for (int i = 0; i < rows; i++) {
-    cJSON *row = cJSON_CreateDoubleArray(v + i * cols, cols);
-    if (!row || !cJSON_AddItemToArray(a, row)) {
-      cJSON_Delete(row);
-      return -1;
-    }
   }
   return 0;
 }

@@ -42,10 +42,10 @@ static int inertia_read(const cJSON *in, const char *path, void *slot, FieldsCtx
   return 0;
 }
 
-cJSON *codec_rows3(const double *M) {
+cJSON *codec_rows(const double *M, int n, int m) {
   cJSON *a = cJSON_CreateArray();
-  for (int i = 0; a && i < 3; i++)
-    if (!cJSON_AddItemToArray(a, cJSON_CreateDoubleArray(M + 3 * i, 3))) {
+  for (int i = 0; a && i < n; i++)
+    if (!cJSON_AddItemToArray(a, cJSON_CreateDoubleArray(M + (size_t)i * (size_t)m, m))) {
       cJSON_Delete(a);
       return NULL;
     }
@@ -54,7 +54,7 @@ cJSON *codec_rows3(const double *M) {
 
 static cJSON *inertia_write(const void *slot, const FieldsCtx *ctx) {
   const double *I = slot;
-  return ctx->dim == 2 ? cJSON_CreateNumber(I[8]) : codec_rows3(I);
+  return ctx->dim == 2 ? cJSON_CreateNumber(I[8]) : codec_rows(I, 3, 3);
 }
 
 static const FieldHook inertia_hook = {

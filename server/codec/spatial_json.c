@@ -116,16 +116,6 @@ int codec_spatial_state_parse(const char *text, size_t len, const Robot *r, Spat
   return rc;
 }
 
-static cJSON *rows(const double *M, int n, int m) {
-  cJSON *a = cJSON_CreateArray();
-  for (int i = 0; a && i < n; i++)
-    if (!cJSON_AddItemToArray(a, cJSON_CreateDoubleArray(M + (size_t)i * (size_t)m, m))) {
-      cJSON_Delete(a);
-      return NULL;
-    }
-  return a;
-}
-
 cJSON *codec_spatial_eval_to_json(const Robot *r, const SpatialData *d, const double *res, const double *M,
                                   const double *h, const double *W) {
   /* the rows the robot moves in: all in 3-D, x, y and the moment about z per body in 2-D */
@@ -145,8 +135,8 @@ cJSON *codec_spatial_eval_to_json(const Robot *r, const SpatialData *d, const do
          cJSON_AddItemToObject(c, "B", cJSON_CreateDoubleArray(d->B[i], r->dim)) && cJSON_AddNumberToObject(c, "L", d->L[i]) &&
          cJSON_AddNumberToObject(c, "Ld", d->Ld[i]) && cJSON_AddNumberToObject(c, "Ldd", d->Ldd[i]);
   }
-  ok = ok && cJSON_AddItemToObject(o, "residual", rows(rr, r->n_bodies, n / r->n_bodies)) &&
-       cJSON_AddItemToObject(o, "W", rows(Wr, n, nc)) && cJSON_AddItemToObject(o, "mass_matrix", rows(Mr, n, n)) &&
+  ok = ok && cJSON_AddItemToObject(o, "residual", codec_rows(rr, r->n_bodies, n / r->n_bodies)) &&
+       cJSON_AddItemToObject(o, "W", codec_rows(Wr, n, nc)) && cJSON_AddItemToObject(o, "mass_matrix", codec_rows(Mr, n, n)) &&
        cJSON_AddItemToObject(o, "bias", cJSON_CreateDoubleArray(hr, n));
   if (!ok) {
     cJSON_Delete(o);
