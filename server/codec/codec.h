@@ -126,6 +126,10 @@ int codec_parse(const char *text, size_t len, const char *what, cJSON **out, cha
                 size_t errlen);
 /* A JSON file parsed whole (codec_read_file + codec_parse); release *root with cJSON_Delete. */
 int codec_read_json_file(const char *path, cJSON **root, char *err, size_t errlen);
+/* The folder of path ("." without one, "/" for the root; the place its relative files are looked
+ * up), and path's JSON with its folder in dir. */
+void codec_dir_of(const char *path, char *dir, size_t n);
+int codec_read_json_doc(const char *path, cJSON **root, char *dir, size_t n, char *err, size_t errlen);
 int codec_read_json_file_max(const char *path, const char *shown, size_t max, cJSON **root, char *err,
                              size_t errlen);
 
@@ -170,8 +174,8 @@ int codec_robot_from_json(const cJSON *obj, Robot *out, char *err, size_t errlen
 int codec_load_robot_file(const char *path, Robot *out, char *err, size_t errlen);
 /* Every field (no description). NULL if out of memory; release with cJSON_Delete. */
 cJSON *codec_robot_to_json(const Robot *r);
-/* A row-major 3x3 matrix as 3 rows of 3 numbers (an inertia, a stiffness). NULL if out of memory. */
-cJSON *codec_rows3(const double *M);
+/* an n x m row-major matrix as an array of n rows; NULL if out of memory */
+cJSON *codec_rows(const double *M, int n, int m);
 /* A dim-2 robot of the paper's shape as planar parameters, radii and angles rounded to the
  * decimals a person writes (15 digits; degrees), so that robots/paper-2x4rpr.json gives
  * Table 1 exactly. -1 and a message naming the field for any other robot. */
@@ -224,6 +228,11 @@ void codec_spatial_scenario_free(SpatialDef *def);
 /* codec_scenario_doc_is_spatial of a scenario file (0 when it cannot be read: the planar
  * loader then says why). */
 int codec_scenario_is_spatial(const char *path);
+/* doc read by its form's reader into def: a SpatialDef (spatial: the body-named form) or a SimDef. */
+int codec_scenario_read(const cJSON *doc, const char *base_dir, int spatial, void *def, char *err, size_t errlen);
+/* doc read by its form's reader (spatial: the body-named one) and, with full, written back
+ * whole into *full (the caller's to delete); nothing else kept. 0 ok, -1 with the reader's message. */
+int codec_scenario_probe(const cJSON *doc, const char *base_dir, int spatial, cJSON **full, char *err, size_t errlen);
 /* A scenario's "robot": a file name (looked up as codec_robot_path says) or the robot object
  * itself, inline, so that paths into the scenario ("robot.bodies[0].mass", as sweeps use them)
  * reach its fields. Messages start with "robot". */
@@ -235,30 +244,16 @@ int codec_robot_path(const char *file, const char *base_dir, char *out, size_t n
 /* The robot folder of a scenario folder: DIR/../robots ("a/scenarios" -> "a/robots"), or
  * DIR/../../robots when only that exists (a group of scenarios: "a/scenarios/control"). */
 int codec_robots_dir(const char *scenario_dir, char *out, size_t n);
-/* One disturbance object of a scenario ("disturbances[i]" as path), csv files relative to
- * base_dir (scenario_json.c). */
-int codec_disturbance_from_json(const cJSON *obj, const char *path, const char *base_dir, Disturbance *d,
-                                char *err, size_t errlen);
 /* A force record of m (3 or 6) components per row: "rows" [[t, ...], ...] of a scenario, or the csv
  * file (relative to base_dir); 0 ok, -1 with a message naming path (force_record_json.c). */
 int codec_force_rows_from_json(const cJSON *rows, const char *path, int m, ForceSeries *fs, char *err, size_t errlen);
 int codec_force_file_read(const char *file, const char *path, const char *base_dir, int m, ForceSeries *fs, char *err,
                           size_t errlen);
-/* The same against a robot file's robot: "target" names any body (macro, micro: bodies 0, 1); a
- * dim-3 robot takes the full wrench, F, mean, sigma of [fx, fy, fz, mx, my, mz], gust components
- * keyed x, y, z, mx, my, mz, csv rows of t and 6 components. */
-int codec_body_disturbance_from_json(const cJSON *obj, const char *path, const char *base_dir, const Robot *r,
-                                     Disturbance *d, char *err, size_t errlen);
-/* One disturbance with every field written (csv records inline as "rows"); NULL if out of
- * memory. */
-cJSON *codec_disturbance_to_json(const Disturbance *d);
-/* The same with the target written as the body's name in r. */
-cJSON *codec_body_disturbance_to_json(const Disturbance *d, const Robot *r);
-/* The wind disturbance (wind_json.c, docs/scenario.md "Wind"): obj into d (kind DIST_WIND, the
- * other fields of d left as they are: zero them first), messages naming path's fields; and d's
- * fields into the object o. 0 ok, -1. */
-int codec_wind_from_json(const cJSON *obj, const char *path, Disturbance *d, char *err, size_t errlen);
-int codec_wind_to_json(const Disturbance *d, cJSON *o);
+/* A scenario's disturbances (dist_json.c: field tables, a oneOf by kind) are the hook
+ * codec_dists_hook of both scenario tables (json_build.h): with a robot, "target" names any body
+ * (macro, micro: bodies 0, 1) and a dim-3 robot takes the full wrench, F, mean, sigma of
+ * [fx, fy, fz, mx, my, mz], gust components keyed x, y, z, mx, my, mz, csv rows of t and 6
+ * components. */
 /* Every field of a spatial scenario written explicitly, the robot inline:
  * codec_spatial_scenario_from_json(codec_spatial_scenario_to_json(def)) gives def back. NULL
  * if out of memory; release with cJSON_Delete. */
@@ -269,6 +264,11 @@ cJSON *codec_spatial_scenario_to_json(const SpatialDef *def);
  * codec_robot_path says. */
 int codec_scenario_doc_is_spatial(const cJSON *doc, const char *base_dir);
 
+/* One body's axes of gains (or omega_n, zeta): 6 numbers (x, y, z, about x, y, z) in 3-D, 3 in
+ * 2-D (x, y, the angle: axes 0, 1, 5, the others 0); with scalar_ok one number for every axis.
+ * And k written back the same way. */
+int codec_body_axes_read(const cJSON *it, const char *path, int dim, int scalar_ok, double k[6], char *err, size_t errlen);
+cJSON *codec_body_axes_json(const double k[6], int dim);
 /* A scenario's "controller" or a set_controller command's (path "controller" or the command's
  * field), controller_json.c: -1 with err naming the field, *out unchanged. */
 int codec_controller_from_json(const cJSON *obj, const char *path, const Robot *r, SpatialController *out, char *err,

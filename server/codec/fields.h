@@ -36,6 +36,7 @@ typedef enum FieldType {
 #define FIELD_ALIAS 64u /* another key of the field before it: read into the same slot, never written; not both */
 #define FIELD_BADNAME 128u /* FT_ENUM: a name not in the list is FERR_BAD, as a wrong type is (not FERR_RANGE) */
 #define FIELD_PRINT 256u   /* FT_STR: no control characters */
+#define FIELD_UPTO 512     /* FT_VEC with n2: 0 to n2 numbers (any count, in the int at count_off) */
 #define FIELD_DIM (-1)  /* FT_VEC: as many numbers as the document's dim */
 
 /* What kind of refusal an error is (command_json.c maps them to the protocol's error codes). */
@@ -51,6 +52,8 @@ typedef struct FieldsCtx {
   int dim;              /* set by the field named "dim" when a table has one (2 or 3) */
   void *root;           /* the outermost struct being read or written (for names that resolve) */
   void *user;           /* what a document's hooks share (a folder, a parsed scenario) */
+  int keep;             /* 1: an absent field of the outermost struct keeps what it holds (a document
+                           read over defaults set in code: a scenario over sim_default_def) */
   int items;            /* 1: an FT_VEC item's error names the item ("kp[1]"), else the vector ("kp") */
   const double (*range)[2];   /* the [lo, hi] of a field with .range = k is range[k - 1] (limits known
                                  at read time; the table's lo, hi are their documented defaults) */
@@ -95,7 +98,8 @@ struct Field {
   const int *values;              /* FT_ENUM: the value stored for each name; NULL: its index */
   int range;                      /* k > 0: the range is ctx->range[k - 1] (FieldsCtx) */
   const FieldTable *sub;          /* FT_OBJ, FT_LIST; FT_HOOK: the table whose schema is the field's
-                                     (a value the hook checks with it and keeps in another form) */
+                                     (a value the hook checks with it and keeps in another form;
+                                     with n, a list of at most n of them) */
   /* FT_ENUM: a oneOf by this discriminator (at most one such field per table): it is read first,
    * and the object's other keys are the table's and those of variants[index of its name] */
   const FieldTable *const *variants;
