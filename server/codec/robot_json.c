@@ -14,6 +14,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 /* ---- hooks: what a table cannot say ------------------------------------------------------ */
 
@@ -361,6 +362,12 @@ int codec_scenario_robot(const cJSON *it, const char *base_dir, Robot *out, char
   }
   if (!cJSON_IsString(it)) return codec_errorf(err, errlen, "robot: expected a file name or a robot object");
   codec_robot_path(it->valuestring, base_dir, path, sizeof path);
+  if (access(path, R_OK) != 0 && codec_plain_name_ok(it->valuestring)) {
+    char robots[4096];
+    codec_robots_dir(base_dir, robots, sizeof robots);
+    return codec_errorf(err, errlen, "robot: no robot '%s' in %s (a robot's name is looked up in the robots folder "
+                        "beside the scenario's folder; else give the path of its file)", it->valuestring, robots);
+  }
   if (codec_load_robot_file(path, out, msg, sizeof msg)) return codec_errorf(err, errlen, "robot: %s", msg);
   return 0;
 }

@@ -297,19 +297,20 @@ int codec_load_scenario_file(const char *path, SimDef *out, char *err, size_t er
 int codec_scenario_doc_is_spatial(const cJSON *doc, const char *base_dir) {
   char err[1024];
   const cJSON *it = cJSON_GetObjectItemCaseSensitive(doc, "robot");
+  const cJSON *tr = cJSON_GetObjectItemCaseSensitive(doc, "trajectory");
+  const cJSON *w = cJSON_IsObject(tr) ? cJSON_GetObjectItemCaseSensitive(tr, "waypoints") : NULL;
+  /* the body-named form (trajectory.bodies, waypoints of bodies, a controller) is the generic
+   * stack's for every robot */
+  int body_named = (cJSON_IsObject(tr) && cJSON_GetObjectItemCaseSensitive(tr, "bodies")) ||
+                   (cJSON_IsArray(w) && cJSON_IsObject(w->child) && cJSON_GetObjectItemCaseSensitive(w->child, "bodies")) ||
+                   cJSON_GetObjectItemCaseSensitive(doc, "controller") != NULL;
   Robot *r = it ? calloc(1, sizeof *r) : NULL;
   int spatial = 0;
-  /* a robot that does not load is the planar reader's to report */
   if (r && codec_scenario_robot(it, base_dir, r, err, sizeof err) == 0) {
     ModelParams p;
-    const cJSON *tr = cJSON_GetObjectItemCaseSensitive(doc, "trajectory");
-    /* the body-named form (trajectory.bodies, or waypoints of bodies) is the generic stack's for
-     * every robot */
-    const cJSON *w = cJSON_IsObject(tr) ? cJSON_GetObjectItemCaseSensitive(tr, "waypoints") : NULL;
-    spatial = r->dim == 3 || codec_robot_params(r, &p, err, sizeof err) != 0 ||
-              (cJSON_IsObject(tr) && cJSON_GetObjectItemCaseSensitive(tr, "bodies")) ||
-              (cJSON_IsArray(w) && cJSON_IsObject(w->child) && cJSON_GetObjectItemCaseSensitive(w->child, "bodies")) ||
-              cJSON_GetObjectItemCaseSensitive(doc, "controller") != NULL;
+    spatial = r->dim == 3 || codec_robot_params(r, &p, err, sizeof err) != 0 || body_named;
+  } else if (r) {
+    spatial = body_named;   /* a robot that does not load: the reader of the form it is written in says why */
   }
   free(r);
   return spatial;

@@ -138,6 +138,9 @@ bad "tau_min.CPM: expected a number" 's["tau_min"]["CPM"] = "x"'
 bad "resolver: expected" 's["resolver"] = "magic"'
 bad "disturbances[0].kind" 's["disturbances"][0]["kind"] = "storm"'
 bad "robot: cannot read" 's["robot"] = "no/such/robot.json"'
+# a robot's name that is no file of the robots folder beside the scenario's: said so, not taken for
+# the short form (which would refuse the body-named keys as unknown)
+bad "robot: no robot 'lar-nowhere' in $tmp/../robots" 's["robot"] = "lar-nowhere"; s["controller"] = {"law": "pd"}'
 bad "colour: unknown key" 's["colour"] = 1'
 
 # cables that cannot push: the LAR's tethers [0, 5e4] N, its CPM cables [0, 5e3] N. The shipped
