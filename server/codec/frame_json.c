@@ -51,14 +51,6 @@ static void put_waypoints(Out *o, const Trajectory *tr) {
   put(o, "]", 1);
 }
 
-static void put_gains(Out *o, const Gains *g) {
-  puts_(o, "{\"kp\":");
-  put_nums(o, g->kp, 3, 1.0);
-  puts_(o, ",\"kd\":");
-  put_nums(o, g->kd, 3, 1.0);
-  put(o, "}", 1);
-}
-
 /* ---- state ------------------------------------------------------------------------------ */
 
 int codec_encode_state_tail(char *buf, size_t cap, uint64_t skipped, const char *id_json) {
@@ -150,9 +142,9 @@ int codec_encode_hello(char *buf, size_t cap, const HelloInfo *h) {
          x->duration > 0.0 ? x->duration : 0.0);
   }
   puts_(&o, "]},\"gains\":{\"macro\":");
-  put_gains(&o, &d->gains[SIM_MACRO]);
+  put_kpkd(&o, d->gains[SIM_MACRO].kp, d->gains[SIM_MACRO].kd, 3);
   puts_(&o, ",\"micro\":");
-  put_gains(&o, &d->gains[SIM_MICRO]);
+  put_kpkd(&o, d->gains[SIM_MICRO].kp, d->gains[SIM_MICRO].kd, 3);
   putf(&o, "},\"limits\":{\"max_message_bytes\":%d,\"gain_max\":%.9g,\"force_limit\":%.9g,"
            "\"time_scale_max\":%.9g,\"step_n_max\":%ld,\"step_dt_max\":%.9g,\"max_waypoints\":%d,"
            "\"max_disturbances\":%d,\"gust_max_components\":%d,\"tau_max\":[%.9g,%.9g],"

@@ -49,6 +49,14 @@ static inline void put_nums(Out *o, const double *v, int n, double scale) {
   }
   put(o, "]", 1);
 }
+/* {"kp":[...],"kd":[...]}: n gains of each */
+static inline void put_kpkd(Out *o, const double *kp, const double *kd, int n) {
+  puts_(o, "{\"kp\":");
+  put_nums(o, kp, n, 1.0);
+  puts_(o, ",\"kd\":");
+  put_nums(o, kd, n, 1.0);
+  put(o, "}", 1);
+}
 static inline void put_bools(Out *o, const unsigned char *v, int n) {
   put(o, "[", 1);
   for (int i = 0; i < n; i++) puts_(o, v[i] ? (i ? ",true" : "true") : (i ? ",false" : "false"));

@@ -297,14 +297,6 @@ int codec_encode_spatial_state(char *buf, size_t cap, const Robot *r, const Spat
 /* bodies 0 and 1 are the stages macro and micro; others go by their body name */
 static const char *stage_key(const Robot *r, int j) { return j == 0 ? "macro" : j == 1 ? "micro" : r->body[j].name; }
 
-static void put_sgains(Out *o, const SpatialGains *g) {
-  puts_(o, "{\"kp\":");
-  put_nums(o, g->kp, 6, 1.0);
-  puts_(o, ",\"kd\":");
-  put_nums(o, g->kd, 6, 1.0);
-  put(o, "}", 1);
-}
-
 int codec_encode_spatial_hello(char *buf, size_t cap, const HelloInfo *h) {
   const SpatialDef *d = h->spatial;
   const Robot *r = &d->robot;
@@ -346,7 +338,7 @@ int codec_encode_spatial_hello(char *buf, size_t cap, const HelloInfo *h) {
     if (j) put(&o, ",", 1);
     put_str(&o, stage_key(r, j));
     put(&o, ":", 1);
-    put_sgains(&o, &d->gains[j]);
+    put_kpkd(&o, d->gains[j].kp, d->gains[j].kd, 6);
   }
   putf(&o, "},\"limits\":{\"max_message_bytes\":%d,\"gain_max\":%.9g,\"force_limit\":%.9g,"
            "\"time_scale_max\":%.9g,\"step_n_max\":%ld,\"step_dt_max\":%.9g,\"max_waypoints\":%d,"
