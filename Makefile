@@ -154,9 +154,10 @@ screenshot: build
 
 # every test: unit, the unit tests again under ASan+UBSan, the fuzzers (TEST_FUZZ_SECONDS each:
 # a smoke run from the seed corpora; `make fuzz` runs FUZZ_SECONDS), the real binary and
-# server on loopback (release, then ASan+UBSan), the viewer in headless Chromium
+# server on loopback (release, then ASan+UBSan), the viewer in headless Chromium; the benches
+# are compiled (not run: they print speeds, never assert them), so that `make bench` cannot rot
 TEST_FUZZ_SECONDS ?= 10
-test: build
+test: build $(BENCH_BIN)
 	@$(MAKE) --no-print-directory unit
 	@$(MAKE) --no-print-directory sanitize
 	@$(MAKE) --no-print-directory fuzz FUZZ_SECONDS=$(TEST_FUZZ_SECONDS)
