@@ -74,21 +74,20 @@ int codec_model_state_from_json(const cJSON *obj, CodecModelState *out, char *er
 int codec_model_state_parse(const char *text, size_t len, CodecModelState *out, char *err,
                             size_t errlen);
 
-/* Stage results at one state, the way `mmsim model` prints them. */
+/* Stage results at one state, the way `mmsim model` prints them (filled by short_eval,
+ * sim/short_eval.h: the short form's view of the one model) */
 typedef struct CodecModelEval {
-  const ModelData *d;                    /* after model_residual (every stage run) */
-  double alpha[MODEL_NC], beta[MODEL_NC];                /* model_limb_angles (rad) */
-  double residual[MODEL_NQ];                             /* model_residual */
-  double mass[MODEL_NQ * MODEL_NQ], bias[MODEL_NQ];      /* model_mass_bias, row-major */
-  double J_t[MODEL_NT * MODEL_NQ];                       /* model_total_jacobian, row-major */
+  const ModelData *d;                    /* lengths, rates, accelerations and Jacobians of the cables */
+  double alpha[MODEL_NC], beta[MODEL_NC];                /* the cables' angles (rad) */
+  double residual[MODEL_NQ];                             /* the dynamics' residual */
+  double mass[MODEL_NQ * MODEL_NQ], bias[MODEL_NQ];      /* mass matrix and bias, row-major */
+  double J_t[MODEL_NT * MODEL_NQ];                       /* the total Jacobian, row-major */
 } CodecModelEval;
 
 /* {"L","alpha","l","beta","Ld","alphad","ld","betad","Ldd","alphadd","ldd","betadd": [4],
  *  "J_M","J_m","J_Mm": 4x3 rows, "J_t": 8x6 rows, "residual": [6], "mass_matrix": 6x6 rows,
  *  "bias": [6]}. NULL if out of memory. */
 cJSON *codec_model_eval_to_json(const CodecModelEval *ev);
-/* The same printed on one line (17 significant digits where needed); release with free(). */
-char *codec_model_eval_print(const CodecModelEval *ev);
 
 /* ---- field readers shared by the codec files (params_json.c) ------------------------------
  * path is the field path used in messages ("disturbances[0].F"); key joins as path.key

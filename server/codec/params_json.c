@@ -388,12 +388,3 @@ cJSON *codec_model_eval_to_json(const CodecModelEval *ev) {
   }
   return obj;
 }
-
-char *codec_model_eval_print(const CodecModelEval *ev) {
-  cJSON *obj = codec_model_eval_to_json(ev);
-  char *text;
-  if (!obj) return NULL;
-  text = cJSON_PrintUnformatted(obj);
-  cJSON_Delete(obj);
-  return text;
-}

@@ -222,8 +222,10 @@ static void test_model_eval_json_shape(void **state) {
   assert_int_equal(cJSON_GetArraySize(cJSON_GetArrayItem(cJSON_GetObjectItemCaseSensitive(o, "J_t"), 0)), 6);
   assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItemCaseSensitive(o, "mass_matrix")), 6);
   cJSON_Delete(o);
-  /* printed text keeps every bit */
-  text = codec_model_eval_print(&ev);
+  /* printed text keeps every bit (as mmsim model prints it) */
+  o = codec_model_eval_to_json(&ev);
+  text = cJSON_PrintUnformatted(o);
+  cJSON_Delete(o);
   assert_non_null(text);
   assert_int_equal(codec_parse(text, strlen(text), "out", &root, err, sizeof err), 0);
   assert_true(cJSON_GetArrayItem(cJSON_GetObjectItemCaseSensitive(root, "L"), 2)->valuedouble == d.L[2]);
