@@ -385,6 +385,9 @@ static int robot_cables(const Robot *r, const SpatialData *d, SimResolver resolv
           double v = -wrench[a];
           for (int i = 0; i < nc; i++) v += w->D[a * nc + i] * tau[i];
           w->c_mem[a] = v;
+          v = 0.0;
+          for (int i = 0; i < nc; i++) v += w->W[a * nc + i] * tau[i];
+          w->wt_mem[a] = v;
         }
         if (k > 0 && resolver != SIM_RESOLVER_FEASIBLE) {   /* this call's last step's D^+ */
           memcpy(w->Dt_mem, w->Dt, sizeof(double) * (size_t)(nc * w->n_rows));
@@ -454,9 +457,13 @@ int sctl_control(const Robot *r, const SpatialData *d, const SpatialGains *gains
   int warm = robot && w->mem_ok;
   if (warm) {   /* from the integration's last answer; where that does not reach the tolerance, cold */
     memcpy(out->tau_cmd, w->tau_mem, sizeof(double) * (size_t)nc);
-    if (w->pred_ok && resolver != SIM_RESOLVER_FEASIBLE) {   /* moved by its D^+ to this wrench */
+    if (w->pred_ok && resolver != SIM_RESOLVER_FEASIBLE) {   /* moved by its D^+ to this wrench and pose */
       int factored = 1;
-      for (int a = 0; a < spatial_ndof(r); a++) w->rhs[a] = out->wrench[a] + w->c_mem[a];
+      for (int a = 0; a < spatial_ndof(r); a++) {
+        double v = out->wrench[a] + w->c_mem[a] - w->wt_mem[a];
+        for (int i = 0; i < nc; i++) v += w->W[a * nc + i] * w->tau_mem[i];
+        w->rhs[a] = v;
+      }
       min_norm_on(w, w->Dt_mem, w->Nd_mem, &factored, nc, w->rhs, out->tau_cmd);   /* factored: no failure */
     }
     warm = robot_cables(r, d, resolver, out->wrench, w, w->cat_mem, out->tau_cmd, &out->infeasible) == 0 &&

@@ -52,10 +52,12 @@ typedef struct SctlWork {
   int converged;                                 /* the last Newton reached SCTL_NEWTON_TOL */
   double tau_mem[ROBOT_MAX_CABLES];
   CatenarySol cat_mem[ROBOT_MAX_CABLES];
-  /* the pseudo-inverse's first step from there (pred_ok): tau = D^+ (wrench + c_mem), with
-   * c_mem = D tau_mem - wrench_mem at the answer and D^+ of its Newton's last step */
+  /* the pseudo-inverse's first step from there (pred_ok): tau = D^+ (wrench + c_mem + (W -
+   * W_mem) tau_mem), with c_mem = D tau_mem - wrench_mem at the answer, wt_mem = W_mem tau_mem
+   * (the rigid -W tau's change with the pose: a frame's pose is not the answer's) and D^+ of
+   * its Newton's last step */
   int pred_ok;
-  double c_mem[ROBOT_MAX_DOF];
+  double c_mem[ROBOT_MAX_DOF], wt_mem[ROBOT_MAX_DOF];
   double Dt_mem[ROBOT_MAX_CABLES * ROBOT_MAX_DOF], Nd_mem[ROBOT_MAX_DOF * ROBOT_MAX_DOF];
   TensionLP *lp;
   TensionStages *stages;                         /* the LP stage by stage, its fallback (NULL: one body) */

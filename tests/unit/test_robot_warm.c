@@ -110,6 +110,32 @@ static void a_look_leaves_the_memory(void **state) {
   sctl_free(&b);
 }
 
+/* frames 10 to 80 ms on along the motion (samples between the integrator's steps): a frame's
+ * first tensions are the last answer moved by its D^+ to the new wrench and to the new pose's
+ * rigid -W tau_mem, so one Newton step delivers the wrench (moved to the new wrench only: 15
+ * steps in the 8 calls) */
+static void a_moved_pose_converges_in_one_step(void **state) {
+  (void)state;
+  static SctlWork w;
+  SctlOut o;
+  SctlLook look;
+  if (sctl_init(&w, &def.robot)) fail_msg("out of memory");
+  sctl_warm_start(&w);
+  control(&w, SIM_RESOLVER_PINV, 3.0, 0.0, &o);
+  control(&w, SIM_RESOLVER_PINV, 3.001, 1e-5, &o);
+  int steps = 0, calls = 0;
+  for (int k = 1; k <= 8; k++, calls++) {
+    sctl_look_begin(&w, &look);
+    control(&w, SIM_RESOLVER_PINV, 3.001 + 0.01 * k, 1e-5, &o);
+    sctl_look_end(&w, &look);
+    steps += w.newton_steps;
+    assert_true(delivered_error(3.001 + 0.01 * k, 1e-5, &o) <= 1e-9);
+  }
+  print_message("frames 10-80 ms on: %d Newton steps in %d calls\n", steps, calls);
+  assert_int_equal(steps, calls);
+  sctl_free(&w);
+}
+
 static void without_warm_start_every_call_is_cold(void **state) {
   (void)state;
   static SctlWork a, b;
@@ -143,6 +169,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(warm_newton_delivers_in_fewer_steps),
     cmocka_unit_test(a_look_leaves_the_memory),
+    cmocka_unit_test(a_moved_pose_converges_in_one_step),
     cmocka_unit_test(without_warm_start_every_call_is_cold),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
