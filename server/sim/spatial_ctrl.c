@@ -370,6 +370,7 @@ static int robot_cables(const Robot *r, const SpatialData *d, SimResolver resolv
   int n = spatial_ndof(r), nc = r->n_cables, bad, cur = 0;
   double scale = 0.0, err = INFINITY;
   w->converged = 0;
+  w->cat_last = NULL;
   for (int a = 0; a < w->n_rows; a++) scale = fmax(scale, fabs(wrench[w->rows[a]]));
   for (int k = 0;; k++) {
     if (cdeliver_wrench(r, d, w->W, tau, k ? w->cat[1 - cur] : warm, w->cat[cur], w->dw, w->D, &bad)) return -1;
@@ -377,6 +378,7 @@ static int robot_cables(const Robot *r, const SpatialData *d, SimResolver resolv
     for (int a = 0; a < w->n_rows; a++) err = fmax(err, fabs(wrench[w->rows[a]] - w->dw[w->rows[a]]));
     if (err <= SCTL_NEWTON_TOL * scale) {
       w->converged = 1;
+      w->cat_last = w->cat[cur];
       if (w->warm_on && !w->looking) {   /* where the integration's next Newton starts */
         memcpy(w->tau_mem, tau, sizeof(double) * (size_t)nc);
         memcpy(w->cat_mem, w->cat[cur], sizeof(CatenarySol) * (size_t)nc);
@@ -443,6 +445,8 @@ int sctl_control(const Robot *r, const SpatialData *d, const SpatialGains *gains
   out->infeasible = 0;
   out->held = 0;
   w->newton_steps = 0;
+  w->converged = 0;
+  w->cat_last = NULL;
   int robot = ctl->cable_model == SPATIAL_CABLES_ROBOT && w->n_cat;
   if (resolver == SIM_RESOLVER_FEASIBLE) {
     for (int i = 0; i < nc; i++) {

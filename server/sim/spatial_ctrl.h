@@ -50,6 +50,7 @@ typedef struct SctlWork {
    * where the next one starts (mem_ok); a look (sctl_look_begin) reads it but does not write it */
   int warm_on, looking, mem_ok;
   int converged;                                 /* the last Newton reached SCTL_NEWTON_TOL */
+  const CatenarySol *cat_last;                   /* then its catenaries (at this pose, its tensions) */
   double tau_mem[ROBOT_MAX_CABLES];
   CatenarySol cat_mem[ROBOT_MAX_CABLES];
   /* the pseudo-inverse's first step from there (pred_ok): tau = D^+ (wrench + c_mem + (W -

@@ -33,9 +33,11 @@ void splant_linearize(SpatialPlant *p, const Robot *r, const SpatialData *d, con
   spatial_cat_linearize_q(r, d, p->wind ? (const double (*)[3])p->q : NULL, p->sol, tau, p->L);
 }
 
-int splant_solve_frame(SpatialPlant *p, const Robot *r, const SpatialData *d, const double *tau, CatenarySol *sol) {
+int splant_solve_frame(SpatialPlant *p, const Robot *r, const SpatialData *d, const double *tau,
+                       const CatenarySol *guess, CatenarySol *sol) {
   int it = 0;
-  if (spatial_cat_solve_q(r, d, p->wind ? (const double (*)[3])p->q : NULL, tau, p->warm ? p->sol : NULL, sol, &p->bad, &it)) return -1;
+  const CatenarySol *from = guess ? guess : (p->warm ? p->sol : NULL);
+  if (spatial_cat_solve_q(r, d, p->wind ? (const double (*)[3])p->q : NULL, tau, from, sol, &p->bad, &it)) return -1;
   if (it > p->iters_max) p->iters_max = it;
   return 0;
 }

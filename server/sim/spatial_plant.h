@@ -43,9 +43,12 @@ int splant_forces(SpatialPlant *p, const Robot *r, const SpatialData *d, const d
 /* L about the last solutions (sol) at d for tau (those of the last splant_forces). */
 void splant_linearize(SpatialPlant *p, const Robot *r, const SpatialData *d, const double *tau);
 
-/* The catenaries at d for tau into sol (a frame's), from the integration's last solve (p->sol,
- * left as it was: the integration does not depend on its sampling) or cold before the first. */
-int splant_solve_frame(SpatialPlant *p, const Robot *r, const SpatialData *d, const double *tau, CatenarySol *sol);
+/* The catenaries at d for tau into sol (a frame's), from guess (may be NULL: the controller's
+ * own catenaries at this d, with cable_model robot, mostly at this tau already) else the
+ * integration's last solve (p->sol, left as it was: the integration does not depend on its
+ * sampling) or cold before the first. */
+int splant_solve_frame(SpatialPlant *p, const Robot *r, const SpatialData *d, const double *tau,
+                       const CatenarySol *guess, CatenarySol *sol);
 
 /* A damped Newton on n unknowns with a forward-difference Jacobian (steps h), LAPACK's dgesv:
  * f(user, x, fx) returns 0 ok, nonzero when x is not admissible. Stops when max |fx| <= ftol.

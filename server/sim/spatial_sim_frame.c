@@ -61,7 +61,8 @@ void  ssim_fill_frame(SpatialSim *s) {
   f->n_cat = s->cat.n_cat;
   ssim_cable_loads(s, s->t);
   if (s->cat.n_cat) {   /* the catenaries at this state, for the frame's shapes and tensions */
-    if (splant_solve_frame(&s->cat, &s->def.robot, &s->d, s->tau_app, f->cat)) memset(f->cat, 0, sizeof f->cat);
+    const CatenarySol *guess = ctl == 0 && !s->cat.wind ? s->cw.cat_last : NULL;   /* the look's own, at this d */
+    if (splant_solve_frame(&s->cat, &s->def.robot, &s->d, s->tau_app, guess, f->cat)) memset(f->cat, 0, sizeof f->cat);
     for (int i = 0; i < r->n_cables; i++) memcpy(f->cat_load[i], s->cat.wind ? s->cat.q[i] : r->gravity, sizeof f->cat_load[i]);
     f->cat_iterations_max = s->cat.iters_max;
     f->cat_solves = s->cat.solves;

@@ -130,6 +130,10 @@ static void a_moved_pose_converges_in_one_step(void **state) {
     sctl_look_end(&w, &look);
     steps += w.newton_steps;
     assert_true(delivered_error(3.001 + 0.01 * k, 1e-5, &o) <= 1e-9);
+    assert_non_null(w.cat_last);   /* its catenaries at these tensions: the frame's plant starts there */
+    for (int i = 0; i < def.robot.n_cables; i++)
+      if (def.robot.cable[i].model == ROBOT_CABLE_CATENARY)
+        assert_true(fabs(w.cat_last[i].T_A - o.tau_cmd[i]) <= 1e-12 * o.tau_cmd[i]);
   }
   print_message("frames 10-80 ms on: %d Newton steps in %d calls\n", steps, calls);
   assert_int_equal(steps, calls);

@@ -226,6 +226,25 @@ static void lar_catenary_starts_at_equilibrium(void **state) {
   assert_int_equal(splant_residual(&p, r, &d, co.tau, F, res), 0);
   for (int k = 0; k < 6 * r->n_bodies; k++) assert_true(fabs(res[k]) < 1e-3);   /* N, N m; weights ~3e4 N */
   for (int i = 0; i < r->n_cables; i++) assert_close(tau0[i], co.tau[i], 1e-9);
+  /* a frame's catenaries from a guess at its own d and tau (the controller's, cable_model robot)
+   * in no Newton step; from the integration's last solve 5 cm away in some */
+  CatenarySol at_d[ROBOT_MAX_CABLES], fs[ROBOT_MAX_CABLES];
+  memcpy(at_d, p.sol, sizeof at_d);
+  SpatialData d2 = d;
+  d2.p[0][0] += 0.05;
+  spatial_kinematics(r, &d2);
+  spatial_velocity(r, &d2);
+  assert_int_equal(splant_residual(&p, r, &d2, co.tau, F, res), 0);
+  assert_int_equal(splant_solve_frame(&p, r, &d, co.tau, at_d, fs), 0);
+  int most = 0;
+  for (int i = 0; i < r->n_cables; i++) {
+    if (r->cable[i].model != ROBOT_CABLE_CATENARY) continue;
+    assert_int_equal(fs[i].iterations, 0);
+    assert_close(fs[i].L0, at_d[i].L0, 1e-9 * at_d[i].L0);
+  }
+  assert_int_equal(splant_solve_frame(&p, r, &d, co.tau, NULL, fs), 0);
+  for (int i = 0; i < r->n_cables; i++) most = fs[i].iterations > most ? fs[i].iterations : most;
+  assert_true(most > 0);
   /* the LCM leaves its desired pose (the gust's mean and the sag), a few cm, not metres */
   assert_true(off[0] > 1e-3 && off[0] < 1.0);
   /* the frame has every tether's solution, taut, its tension at A the applied one */
