@@ -355,7 +355,34 @@ static int resolve(SctlWork *w, const Robot *r, const double *Wr, const double *
 
 #define SCTL_NEWTON_MAX 8        /* Newton steps of cable_model robot */
 #define SCTL_NEWTON_TOL 1e-10    /* converged: max row error <= this times the largest asked row */
+#define SCTL_NEWTON_LAST 1e-7    /* a pseudo-inverse step from within this is the last (below) */
 #define SCTL_NEWTON_ACCEPT 1e-6  /* else held to the tension LP's own accuracy (tension_lp.h) */
+
+/* the answer tau of a converged Newton, where the integration's next one starts (outside a look,
+ * sctl_warm_start): its catenaries cat, c_mem and wt_mem with D and W of its last evaluation,
+ * D^+ of its last step (stepped) */
+static void remember(SctlWork *w, int n, int nc, const double *wrench, const double *tau, const CatenarySol *cat,
+                     int stepped) {
+  w->converged = 1;
+  w->cat_last = cat;
+  if (!w->warm_on || w->looking) return;
+  memcpy(w->tau_mem, tau, sizeof(double) * (size_t)nc);
+  memcpy(w->cat_mem, cat, sizeof(CatenarySol) * (size_t)nc);
+  w->mem_ok = 1;
+  for (int a = 0; a < n; a++) {
+    double v = -wrench[a];
+    for (int i = 0; i < nc; i++) v += w->D[a * nc + i] * tau[i];
+    w->c_mem[a] = v;
+    v = 0.0;
+    for (int i = 0; i < nc; i++) v += w->W[a * nc + i] * tau[i];
+    w->wt_mem[a] = v;
+  }
+  if (stepped) {
+    memcpy(w->Dt_mem, w->Dt, sizeof(double) * (size_t)(nc * w->n_rows));
+    memcpy(w->Nd_mem, w->Nd, sizeof(double) * (size_t)(w->n_rows * w->n_rows));
+    w->pred_ok = 1;
+  }
+}
 
 /* cable_model robot: the tensions whose cables, each by its own model, deliver the asked wrench
  * (model/cable_deliver.h), by Newton from the straight-cable solution in tau: each step is the
@@ -364,39 +391,24 @@ static int resolve(SctlWork *w, const Robot *r, const double *Wr, const double *
  * (slack catenaries, a singular linearized map, the LP out of bounds) keeps its last tensions
  * and sets *infeasible. tau comes in as the start, warm (NULL: cold) its catenaries; an answer
  * within SCTL_NEWTON_TOL sets w->converged and, in a run outside a look, is where the next call
- * starts (sctl_warm_start). 0 ok; -1 when a catenary did not solve. */
+ * starts (sctl_warm_start). A pseudo-inverse step from an iterate within SCTL_NEWTON_LAST is
+ * taken as converged without another evaluation (docs/findings.md: on the LAR's catenaries a
+ * step leaves at most 2.5e-4 of the error it starts from, so under 2.5e-11). 0 ok; -1 when a
+ * catenary did not solve. */
 static int robot_cables(const Robot *r, const SpatialData *d, SimResolver resolver, const double *wrench, SctlWork *w,
                         const CatenarySol *warm, double *tau, unsigned char *infeasible) {
-  int n = spatial_ndof(r), nc = r->n_cables, bad, cur = 0;
+  int n = spatial_ndof(r), nc = r->n_cables, bad, cur = 0, pinv = resolver != SIM_RESOLVER_FEASIBLE;
   double scale = 0.0, err = INFINITY;
   w->converged = 0;
   w->cat_last = NULL;
   for (int a = 0; a < w->n_rows; a++) scale = fmax(scale, fabs(wrench[w->rows[a]]));
   for (int k = 0;; k++) {
     if (cdeliver_wrench(r, d, w->W, tau, k ? w->cat[1 - cur] : warm, w->cat[cur], w->dw, w->D, &bad)) return -1;
+    w->newton_evals++;
     err = 0.0;
     for (int a = 0; a < w->n_rows; a++) err = fmax(err, fabs(wrench[w->rows[a]] - w->dw[w->rows[a]]));
     if (err <= SCTL_NEWTON_TOL * scale) {
-      w->converged = 1;
-      w->cat_last = w->cat[cur];
-      if (w->warm_on && !w->looking) {   /* where the integration's next Newton starts */
-        memcpy(w->tau_mem, tau, sizeof(double) * (size_t)nc);
-        memcpy(w->cat_mem, w->cat[cur], sizeof(CatenarySol) * (size_t)nc);
-        w->mem_ok = 1;
-        for (int a = 0; a < n; a++) {
-          double v = -wrench[a];
-          for (int i = 0; i < nc; i++) v += w->D[a * nc + i] * tau[i];
-          w->c_mem[a] = v;
-          v = 0.0;
-          for (int i = 0; i < nc; i++) v += w->W[a * nc + i] * tau[i];
-          w->wt_mem[a] = v;
-        }
-        if (k > 0 && resolver != SIM_RESOLVER_FEASIBLE) {   /* this call's last step's D^+ */
-          memcpy(w->Dt_mem, w->Dt, sizeof(double) * (size_t)(nc * w->n_rows));
-          memcpy(w->Nd_mem, w->Nd, sizeof(double) * (size_t)(w->n_rows * w->n_rows));
-          w->pred_ok = 1;
-        }
-      }
+      remember(w, n, nc, wrench, tau, w->cat[cur], k > 0 && pinv);
       return 0;
     }
     if (k == SCTL_NEWTON_MAX || *infeasible) break;
@@ -408,9 +420,13 @@ static int robot_cables(const Robot *r, const SpatialData *d, SimResolver resolv
     for (int a = 0; a < w->n_rows; a++)
       for (int i = 0; i < nc; i++) w->Dr[a * nc + i] = -w->D[w->rows[a] * nc + i];
     int factored = 0;
-    if (resolver != SIM_RESOLVER_FEASIBLE) transpose(w->Dr, w->n_rows, nc, w->Dt);
+    if (pinv) transpose(w->Dr, w->n_rows, nc, w->Dt);
     if (resolve(w, r, w->Dr, w->Dt, w->Nd, &factored, resolver, w->rhs, tau, infeasible)) break;   /* tau untouched */
     w->newton_steps = k + 1;
+    if (pinv && err <= SCTL_NEWTON_LAST * scale) {   /* the last step: its catenaries those before it */
+      remember(w, n, nc, wrench, tau, w->cat[cur], 1);
+      return 0;
+    }
     cur = 1 - cur;
   }
   if (!(err <= SCTL_NEWTON_ACCEPT * scale)) *infeasible = 1;
@@ -444,7 +460,7 @@ int sctl_control(const Robot *r, const SpatialData *d, const SpatialGains *gains
   law_wrench(r, d, gains, ctl, des, w, out->wrench, out->err_rot);
   out->infeasible = 0;
   out->held = 0;
-  w->newton_steps = 0;
+  w->newton_steps = w->newton_evals = 0;
   w->converged = 0;
   w->cat_last = NULL;
   int robot = ctl->cable_model == SPATIAL_CABLES_ROBOT && w->n_cat;

@@ -45,7 +45,7 @@ typedef struct SctlWork {
   double Nd[ROBOT_MAX_DOF * ROBOT_MAX_DOF];      /* Dr Dr^T's factor */
   double Dt[ROBOT_MAX_CABLES * ROBOT_MAX_DOF];   /* Dr by columns */
   double dw[ROBOT_MAX_DOF], rhs[ROBOT_MAX_DOF];
-  int newton_steps;                              /* of the last call (0: rigid) */
+  int newton_steps, newton_evals;                /* of the last call (0: rigid): steps, delivered wrenches */
   /* sctl_warm_start: the last converged Newton of the integration (tensions and catenaries),
    * where the next one starts (mem_ok); a look (sctl_look_begin) reads it but does not write it */
   int warm_on, looking, mem_ok;

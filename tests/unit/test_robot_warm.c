@@ -66,21 +66,31 @@ static void warm_newton_delivers_in_fewer_steps(void **state) {
     if (sctl_init(&warm, &def.robot) || sctl_init(&cold, &def.robot)) fail_msg("out of memory");
     sctl_warm_start(&warm);
     control(&warm, rs, 3.0, 0.0, &ow);
-    int first = warm.newton_steps, steps_w = 0, steps_c = 0;
+    int first = warm.newton_steps, steps_w = 0, steps_c = 0, evals_w = 0;
     double dt = 0, ew = 0;
     for (int k = 1; k <= 10; k++) {   /* an iterate of the integration's Newton: 1 ms, 10 um */
       double t = 3.0 + 0.001 * k, dx = 1e-5 * k;
       control(&warm, rs, t, dx, &ow);
       control(&cold, rs, t, dx, &oc);
       steps_w += warm.newton_steps;
+      evals_w += warm.newton_evals;
       steps_c += cold.newton_steps;
       ew = fmax(ew, delivered_error(t, dx, &ow));
       for (int i = 0; i < def.robot.n_cables; i++) dt = fmax(dt, fabs(ow.tau_cmd[i] - oc.tau_cmd[i]) / oc.tau_cmd[i]);
     }
-    print_message("%s: warm %d Newton steps in 10 calls, cold %d (the first call, cold: %d); delivered to %.3g, "
-                  "tensions off the cold ones by %.3g relative\n", res ? "feasible" : "pinv", steps_w, steps_c, first, ew, dt);
+    print_message("%s: warm %d Newton steps, %d delivered wrenches in 10 calls, cold %d steps (the first call, cold: "
+                  "%d); delivered to %.3g, tensions off the cold ones by %.3g relative\n", res ? "feasible" : "pinv",
+                  steps_w, evals_w, steps_c, first, ew, dt);
+    /* IDA's corrector iterates, 1 us and 1 nm apart: the pseudo-inverse's step from within
+     * SCTL_NEWTON_LAST is the last, not evaluated again, and delivers within SCTL_NEWTON_TOL */
+    for (int m = 1; !res && m <= 6; m++) {
+      control(&warm, rs, 3.01 + 1e-6 * m, 1e-4 + 1e-9 * m, &ow);
+      assert_int_equal(warm.newton_steps, 1);
+      assert_int_equal(warm.newton_evals, 1);
+      assert_true(delivered_error(3.01 + 1e-6 * m, 1e-4 + 1e-9 * m, &ow) <= 1e-10);
+    }
     assert_true(res ? steps_w <= steps_c : steps_w < steps_c);
-    assert_true(ew <= 1e-9);
+    assert_true(ew <= 1e-10);
     assert_true(dt <= 1e-5);
     sctl_free(&warm);
     sctl_free(&cold);
@@ -123,19 +133,20 @@ static void a_moved_pose_converges_in_one_step(void **state) {
   sctl_warm_start(&w);
   control(&w, SIM_RESOLVER_PINV, 3.0, 0.0, &o);
   control(&w, SIM_RESOLVER_PINV, 3.001, 1e-5, &o);
-  int steps = 0, calls = 0;
+  int steps = 0, calls = 0, evals = 0;
   for (int k = 1; k <= 8; k++, calls++) {
     sctl_look_begin(&w, &look);
     control(&w, SIM_RESOLVER_PINV, 3.001 + 0.01 * k, 1e-5, &o);
     sctl_look_end(&w, &look);
     steps += w.newton_steps;
-    assert_true(delivered_error(3.001 + 0.01 * k, 1e-5, &o) <= 1e-9);
+    evals += w.newton_evals;
+    assert_true(delivered_error(3.001 + 0.01 * k, 1e-5, &o) <= 1e-10);
     assert_non_null(w.cat_last);   /* its catenaries at these tensions: the frame's plant starts there */
     for (int i = 0; i < def.robot.n_cables; i++)
       if (def.robot.cable[i].model == ROBOT_CABLE_CATENARY)
         assert_true(fabs(w.cat_last[i].T_A - o.tau_cmd[i]) <= 1e-12 * o.tau_cmd[i]);
   }
-  print_message("frames 10-80 ms on: %d Newton steps in %d calls\n", steps, calls);
+  print_message("frames 10-80 ms on: %d Newton steps, %d delivered wrenches in %d calls\n", steps, evals, calls);
   assert_int_equal(steps, calls);
   sctl_free(&w);
 }
