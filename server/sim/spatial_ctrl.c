@@ -393,7 +393,7 @@ static void remember(SctlWork *w, int n, int nc, const double *wrench, const dou
  * within SCTL_NEWTON_TOL sets w->converged and, in a run outside a look, is where the next call
  * starts (sctl_warm_start). A pseudo-inverse step from an iterate within SCTL_NEWTON_LAST is
  * taken as converged without another evaluation (docs/findings.md: on the LAR's catenaries a
- * step leaves at most 2.5e-4 of the error it starts from, so under 2.5e-11). 0 ok; -1 when a
+ * step leaves at most 5.8e-4 of the error it starts from, so under 5.8e-11). 0 ok; -1 when a
  * catenary did not solve. */
 static int robot_cables(const Robot *r, const SpatialData *d, SimResolver resolver, const double *wrench, SctlWork *w,
                         const CatenarySol *warm, double *tau, unsigned char *infeasible) {
