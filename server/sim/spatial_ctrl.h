@@ -45,17 +45,20 @@ typedef struct SctlWork {
   double Nd[ROBOT_MAX_DOF * ROBOT_MAX_DOF];      /* Dr Dr^T's factor */
   double Dt[ROBOT_MAX_CABLES * ROBOT_MAX_DOF];   /* Dr by columns */
   double dw[ROBOT_MAX_DOF], rhs[ROBOT_MAX_DOF];
-  int newton_steps;                              /* of the last call (0: rigid) */
+  int newton_steps, newton_evals;                /* of the last call (0: rigid): steps, delivered wrenches */
   /* sctl_warm_start: the last converged Newton of the integration (tensions and catenaries),
    * where the next one starts (mem_ok); a look (sctl_look_begin) reads it but does not write it */
   int warm_on, looking, mem_ok;
   int converged;                                 /* the last Newton reached SCTL_NEWTON_TOL */
+  const CatenarySol *cat_last;                   /* then its catenaries (at this pose, its tensions) */
   double tau_mem[ROBOT_MAX_CABLES];
   CatenarySol cat_mem[ROBOT_MAX_CABLES];
-  /* the pseudo-inverse's first step from there (pred_ok): tau = D^+ (wrench + c_mem), with
-   * c_mem = D tau_mem - wrench_mem at the answer and D^+ of its Newton's last step */
+  /* the pseudo-inverse's first step from there (pred_ok): tau = D^+ (wrench + c_mem + (W -
+   * W_mem) tau_mem), with c_mem = D tau_mem - wrench_mem at the answer, wt_mem = W_mem tau_mem
+   * (the rigid -W tau's change with the pose: a frame's pose is not the answer's) and D^+ of
+   * its Newton's last step */
   int pred_ok;
-  double c_mem[ROBOT_MAX_DOF];
+  double c_mem[ROBOT_MAX_DOF], wt_mem[ROBOT_MAX_DOF];
   double Dt_mem[ROBOT_MAX_CABLES * ROBOT_MAX_DOF], Nd_mem[ROBOT_MAX_DOF * ROBOT_MAX_DOF];
   TensionLP *lp;
   TensionStages *stages;                         /* the LP stage by stage, its fallback (NULL: one body) */
