@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The paper scenario on this build against a build of the previous release (issue 20, Speed),
+# The paper scenario and the LAR on this build against a build of the previous release (issue 20, Speed),
 # called by bench/run-bench.sh with the mmsim binary: builds git commit BENCH_PREV_COMMIT
 # (default 130a996, the release whose paper robot ran on the planar stack) into
 # build/bench-prev/ when it is absent (git archive, then `make build/mmsim` there), and runs
@@ -9,8 +9,8 @@
 # rtol and at 1e-8. Prints per case the IDA steps, the real-time factor of the integrator
 # (duration / solver.wall_s, best round; what summary.json reports), the CPU time of the whole
 # process (best round) and the largest difference of the summary figures both runs share,
-# relative to each figure. Target: the generic run at least as fast as the previous release,
-# same step counts within 10 %. Figures, not a test: exits non-zero only if a run fails.
+# relative to each figure. Targets: the generic paper run at least as fast as the previous
+# release, same step counts within 10 %; the LAR (scenarios/lar-spatial.json) at least 2x. Figures, not a test: exits non-zero only if a run fails.
 # usage: bench/run-prev-bench.sh PATH/TO/mmsim
 set -euo pipefail
 mmsim=${1:?usage: $0 PATH/TO/mmsim}
@@ -41,7 +41,10 @@ for rtol in "" 1e-8; do
   cases+=("this|this build, paper.json|$mmsim|scenarios/paper.json|$rtol")
   cases+=("gen|this build, normalized (generic)|$mmsim|$tmp/paper-generic.json|$rtol")
 done
-echo "the paper scenario, this build vs the previous release ($commit), $rounds interleaved rounds," \
+# the LAR (issue 20: at least 2x the previous release), at the scenario's own rtol
+cases+=("prev-lar|previous release $commit, lar-spatial.json|$prev|scenarios/lar-spatial.json|")
+cases+=("this-lar|this build, lar-spatial.json|$mmsim|scenarios/lar-spatial.json|")
+echo "the paper scenario and the LAR, this build vs the previous release ($commit), $rounds interleaved rounds," \
   "load average $(cut -d' ' -f1-3 /proc/loadavg):"
 /usr/bin/python3 - "$tmp" "$rounds" "${cases[@]}" <<'PY'
 import json, os, subprocess, sys
@@ -76,7 +79,8 @@ for r in range(rounds):
 skip = ("solver.wall_s", "solver.realtime_factor", "solver.quat_norm_drift_max")
 print(f"  {'case':42s} {'rtol':>10s} {'steps':>6s} {'RT factor':>10s} {'process CPU':>12s} {'vs prev':>8s} {'summary diff':>13s}")
 for i, (tag, label, _, _, rtol) in enumerate(cases):
-    j = next(k for k, c in enumerate(cases) if c[0] == "prev" and c[4] == rtol)
+    base = "prev-lar" if tag.endswith("-lar") else "prev"
+    j = next(k for k, c in enumerate(cases) if c[0] == base and c[4] == rtol)
     s, T = summ[i], summ[i]["duration_s"]
     a, b = flat(s), flat(summ[j])
     diff = 0.0
@@ -88,6 +92,7 @@ for i, (tag, label, _, _, rtol) in enumerate(cases):
           f"{wall[j] / wall[i]:7.2f}x {diff:13.1e}")
 print("  RT factor: duration / solver.wall_s (the integrator, as summary.json reports it), best round;")
 print("  process CPU: user + sys of the whole `mmsim run` (CSV and figures included), best round;")
-print("  vs prev: the previous release's integrator wall time over this case's (target >= 1 for the")
-print("  generic run); summary diff: largest relative difference of the summary figures both share.")
+print("  vs prev: the previous release's integrator wall time over this case's, on the same scenario")
+print("  (targets: >= 1 for the generic paper run, >= 2 for the LAR); summary diff: largest relative")
+print("  difference of the summary figures both share.")
 PY
