@@ -97,6 +97,14 @@ class PlaneView extends CanvasView {
   tmax(info, j) { return info.filter((c) => c.stage === Math.min(j, 1)).reduce((m, c) => Math.max(m, c.tmax), 0) || 1; }
 
   /** A body's outline (filled), its desired ghost when asked, its centre dot. */
+  /* what both views draw from: the canvas, the colours, the bodies' and cables' plane geometry; null
+   * before the canvas or the robot is known */
+  scene(hello, st) {
+    const c = this.begin();
+    if (!c || !hello || !hello.robot) return null;
+    return { c, C: theme.colors, geo: planeGeometry(hello, st), info: spatialCables(hello.robot) };
+  }
+
   body(b, j, { ghost, fill, width }) {
     const C = theme.colors;
     if (ghost && b.ghost) this.poly(b.ghost.map((q) => this.P(q)), { stroke: alpha(C.desired, 0.55), width: 1, dash: [4, 4] });
@@ -106,11 +114,9 @@ class PlaneView extends CanvasView {
 
 export class OverviewView extends PlaneView {
   draw(hello, st) {
-    const c = this.begin();
-    if (!c || !hello || !hello.robot) return;
-    const C = theme.colors;
-    const geo = planeGeometry(hello, st);
-    const info = spatialCables(hello.robot);
+    const scene = this.scene(hello, st);
+    if (!scene) return;
+    const { c, C, geo, info } = scene;
     const anchors = geo.cables.filter((cb) => cb.ground).map((cb) => cb.A);
     const R = Math.max(1e-3, ...anchors.map((a) => Math.hypot(a[0], a[1])), ...geo.bodies.map((b) => Math.hypot(b.c[0], b.c[1]) + b.radius));
     const s = (Math.min(this.w, this.h) / 2 - 18) / (R * 1.04);
@@ -188,11 +194,9 @@ export class CloseupView extends PlaneView {
   }
 
   draw(hello, st) {
-    const c = this.begin();
-    if (!c || !hello || !hello.robot) return;
-    const C = theme.colors;
-    const geo = planeGeometry(hello, st);
-    const info = spatialCables(hello.robot);
+    const scene = this.scene(hello, st);
+    if (!scene) return;
+    const { c, C, geo, info } = scene;
     const { cx, cy, half } = this.frameFor(hello, geo);
     const s = (Math.min(this.w, this.h) / 2) / half;
     this.setFrame(cx, cy, s);
