@@ -2,10 +2,14 @@
 #include "cli/args.h"
 
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/types.h>
+
+#include "sim/sim.h"
 
 int cli_option_value(int argc, char **argv, int *i, const char *name, const char **out) {
   size_t n = strlen(name);
@@ -62,4 +66,24 @@ int cli_make_dirs(const char *path) {
   }
   struct stat st;
   return stat(path, &st) == 0 && S_ISDIR(st.st_mode) ? 0 : -1;
+}
+
+int cli_method_option(int argc, char **argv, int *i, int *method, double *dt) {
+  static const char *const names[] = {"ida", "rk2", "rk4"};
+  const char *v;
+  int r = cli_option_value(argc, argv, i, "--method", &v);
+  if (r < 0) return fprintf(stderr, "mmsim run: --method needs a value\n"), -1;
+  if (r > 0) {
+    for (int k = 0; k < 3; k++)
+      if (strcmp(v, names[k]) == 0) return *method = k, 1;
+    return fprintf(stderr, "mmsim run: --method: expected ida, rk2 or rk4 (got '%s')\n", v), -1;
+  }
+  if ((r = cli_option_value(argc, argv, i, "--dt", &v)) == 0) return 0;
+  char *end = NULL;
+  double x = r > 0 ? strtod(v, &end) : NAN;
+  if (r < 0 || end == v || *end != '\0' || !isfinite(x) || !(x >= 0 && x <= SIM_DT_MAX))
+    return fprintf(stderr, "mmsim run: --dt: expected a step in [0, %g] s, 0 automatic (got '%s')\n", SIM_DT_MAX,
+                   r > 0 ? v : ""), -1;
+  *dt = x;
+  return 1;
 }

@@ -6,6 +6,12 @@
  * past it), -1 if the value is missing, 0 if argv[*i] is another option. */
 int cli_option_value(int argc, char **argv, int *i, const char *name, const char **out);
 
+/* --method ida|rk2|rk4 and --dt S (s, >= 0; 0: automatic) of `mmsim run` at argv[*i], the
+ * scenario's solver.method and solver.dt overridden: 1 if one matched (*method or *dt set, *i
+ * moved past the value), -1 on a bad or missing value (printed, "mmsim run: --dt: ..."), 0 if
+ * argv[*i] is another option. */
+int cli_method_option(int argc, char **argv, int *i, int *method, double *dt);
+
 /* The value of the first "--name VALUE" or "--name=VALUE" in argv, or NULL. */
 const char *cli_find_option(int argc, char **argv, const char *name);
 

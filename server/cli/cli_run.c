@@ -26,7 +26,8 @@
 #define MAX_ASSERTS 64
 
 static const char usage_text[] =
-  "usage: mmsim run [--scenario FILE] [--duration S] [--rtol X] [--resolver R] [--wind-csv FILE]\n"
+  "usage: mmsim run [--scenario FILE] [--duration S] [--rtol X] [--method M] [--dt S] [--resolver R]\n"
+  "                 [--wind-csv FILE]\n"
   "                 [--wind-scale K] [--wind-target macro|micro] [--out DIR]\n"
   "                 [--assert EXPR]... [--eigen]\n"
   "       mmsim run --replay FILE [--out DIR] [--assert EXPR]...\n"
@@ -35,6 +36,8 @@ static const char usage_text[] =
   "                   built-in paper scenario when that file is not there\n"
   "  --duration S     simulated time (s), instead of the scenario's duration\n"
   "  --rtol X         IDA relative tolerance, instead of the scenario's solver.rtol\n"
+  "  --method M       ida, rk2 or rk4 (fixed-step explicit), instead of the scenario's solver.method\n"
+  "  --dt S           rk2/rk4's fixed step (s; 0 automatic), instead of the scenario's solver.dt\n"
   "  --resolver R     pinv (the paper's minimum-norm pseudo-inverse) or feasible (cables\n"
   "                   only pull: tensions within [tau_min, tau_max]), instead of the scenario's\n"
   "  --wind-csv FILE  replace the disturbances on the target platform with the replay of\n"
@@ -66,6 +69,8 @@ typedef struct RunOpts {
   double duration, rtol, wind_scale;       /* NaN when not given */
   int wind_target;                         /* -1 when not given */
   int resolver;                            /* -1 when not given */
+  int method;                              /* -1 when not given */
+  double dt;                               /* NaN when not given */
   int eigen;
   int n_assert;
   Assertion asserts[MAX_ASSERTS];
@@ -100,6 +105,8 @@ static int parse_args(int argc, char **argv, RunOpts *o) {
   o->duration = o->rtol = o->wind_scale = NAN;
   o->wind_target = -1;
   o->resolver = -1;
+  o->method = -1;
+  o->dt = NAN;
   o->out_dir = ".";
   for (int i = 1; i < argc; i++) {
     const char *v = NULL, *opt = argv[i];
@@ -134,6 +141,10 @@ static int parse_args(int argc, char **argv, RunOpts *o) {
         fprintf(stderr, "mmsim run: --rtol: expected a number in (0, 1) (got '%s')\n", v);
         return 2;
       }
+      continue;
+    }
+    if ((r = cli_method_option(argc, argv, &i, &o->method, &o->dt)) != 0) {
+      if (r < 0) return 2;
       continue;
     }
     if ((r = cli_option_value(argc, argv, &i, "--wind-scale", &v)) != 0) {
@@ -181,7 +192,7 @@ static int parse_args(int argc, char **argv, RunOpts *o) {
     return 2;
   }
   if (o->replay && (o->scenario || o->wind_csv || o->eigen || o->resolver >= 0 ||
-                    !isnan(o->duration) || !isnan(o->rtol))) {
+                    !isnan(o->duration) || !isnan(o->rtol) || o->method >= 0 || !isnan(o->dt))) {
     fprintf(stderr, "mmsim run: --replay takes the scenario from the recording: only --out and "
                     "--assert go with it\n");
     return 2;
@@ -204,6 +215,8 @@ static int load_def(const RunOpts *o, SimDef *def) {
   }
   if (!isnan(o->duration)) def->duration = o->duration;
   if (!isnan(o->rtol)) def->rtol = o->rtol;
+  if (o->method >= 0) def->method = (SimMethod)o->method;
+  if (!isnan(o->dt)) def->dt = o->dt;
   if (o->resolver >= 0) def->resolver = (SimResolver)o->resolver;
 
   if (o->wind_csv) {
@@ -407,6 +420,7 @@ static int run_replay(const RunOpts *o) {
   Summary sum;
   summary_init(&sum, def.name);
   srunner_acc_summary(&sum, &rows.acc, ssim_frame(sim), ssim_def(sim));
+  srunner_method_summary(&sum, sim);
   if (ssim_frame(sim)->failed) {
     snprintf(sum.status, sizeof sum.status, "failed");
     snprintf(sum.message, sizeof sum.message, "%s", ssim_error(sim));

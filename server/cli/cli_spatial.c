@@ -32,6 +32,8 @@ typedef struct SpatialOpts {
   const char *scenario, *out_dir, *robot;   /* robot: --robot FILE, or NULL */
   double duration, rtol;
   int resolver;                         /* -1: the scenario's */
+  int method;                           /* -1: the scenario's */
+  double dt;                            /* NaN: the scenario's */
   int eigen;                            /* --eigen: print the linearized loop's eigenvalues, no run */
   int n_assert;
   Assertion asserts[MAX_ASSERT];
@@ -39,7 +41,8 @@ typedef struct SpatialOpts {
 } SpatialOpts;
 
 static const char run_usage[] =
-  "usage: mmsim run --scenario FILE [--duration S] [--rtol X] [--resolver pinv|feasible] [--out DIR]\n"
+  "usage: mmsim run --scenario FILE [--duration S] [--rtol X] [--method ida|rk2|rk4] [--dt S]\n"
+  "                 [--resolver pinv|feasible] [--out DIR]\n"
   "                 [--assert 'KEY OP NUMBER']... [--eigen] [--wind-csv FILE [--wind-scale K] [--wind-target BODY]]\n"
   "                 [--robot FILE]\n"
   "A spatial scenario (a dim-3 robot, or a dim-2 robot of another shape than the paper's): run.csv,\n"
@@ -47,11 +50,14 @@ static const char run_usage[] =
   "--eigen prints the eigenvalues of the closed loop linearized at rest at the start pose instead.\n"
   "--wind-csv replays a record t,fx,fy,tau (dim 2) or t,fx,fy,fz,mx,my,mz (dim 3) on BODY (default body 0).\n"
   "--robot runs the scenario on another robot file with the same bodies.\n"
+  "--method and --dt choose the integrator and rk2/rk4's fixed step (s; 0 automatic) instead of solver.method, solver.dt.\n"
   "docs/scenario.md.\n";
 
 static int parse(int argc, char **argv, SpatialOpts *o) {
   memset(o, 0, sizeof *o);
   o->resolver = -1;
+  o->method = -1;
+  o->dt = NAN;
   o->wind.scale = NAN;
   for (int i = 1; i < argc; i++) {
     const char *v;
@@ -76,6 +82,10 @@ static int parse(int argc, char **argv, SpatialOpts *o) {
       char *end;
       if (r < 0 || !(o->rtol = strtod(v, &end), *end == '\0' && o->rtol > 0 && o->rtol < 1))
         return fprintf(stderr, "mmsim run: --rtol: expected a number in (0, 1)\n"), 2;
+      continue;
+    }
+    if ((r = cli_method_option(argc, argv, &i, &o->method, &o->dt))) {
+      if (r < 0) return 2;
       continue;
     }
     if ((r = cli_option_value(argc, argv, &i, "--resolver", &v))) {
@@ -200,6 +210,8 @@ int cli_run_spatial(int argc, char **argv) {
   }
   if (o.duration > 0) def->duration = o.duration;
   if (o.rtol > 0) def->rtol = o.rtol;
+  if (o.method >= 0) def->method = (SimMethod)o.method;
+  if (!isnan(o.dt)) def->dt = o.dt;
   if (o.resolver >= 0) def->resolver = (SimResolver)o.resolver;
   if (o.eigen) {
     EigenReport *er = calloc(1, sizeof *er);
@@ -379,6 +391,7 @@ int cli_replay_spatial(const char *path, const char *out_dir, const Assertion *a
   Summary sum;
   summary_init(&sum, def->name);
   srunner_acc_summary(&sum, &rows.acc, ssim_frame(sim), def);
+  srunner_method_summary(&sum, sim);
   if (write_summary(out_dir, &sum, &def->robot)) {
     fprintf(stderr, "mmsim run: writing '%s/summary.json' failed\n", out_dir);
     rc = 1;

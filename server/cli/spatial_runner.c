@@ -112,6 +112,17 @@ void srunner_acc_summary(Summary *s, const Acc *a, const SpatialFrame *fr, const
   summary_set_run(s, "start.tau_N", a->start_tau_N, def->robot.n_cables);
 }
 
+void srunner_method_summary(Summary *s, const SpatialSim *sim) {
+  SsimStepInfo in;
+  ssim_step_info(sim, &in);
+  if (in.method == SIM_METHOD_IDA) return;
+  snprintf(s->method, sizeof s->method, "%s", in.method == SIM_METHOD_RK4 ? "rk4" : "rk2");
+  s->dt = in.dt;
+  s->dt_bound = in.bound_cable >= 0 ? in.bound : NAN;
+  if (in.bound_cable >= 0)
+    snprintf(s->dt_bound_by, sizeof s->dt_bound_by, "cables[%d] %s", in.bound_cable, in.bound_winch ? "winch" : "lumped line");
+}
+
 long srunner_n_samples(const SpatialDef *def) {
   double rate = def->output_rate, T = def->duration;
   double kmax = floor(T * rate + 1e-9);
@@ -168,6 +179,7 @@ RunnerStatus srunner_run(const SpatialDef *def, const SrunnerHooks *h, Summary *
     if (h->progress) h->progress(h->user, t, T);
   }
   srunner_acc_summary(sum, &acc, ssim_frame(sim), def);
+  srunner_method_summary(sum, sim);
   ssim_destroy(sim);
   return st;
 }

@@ -45,6 +45,8 @@ typedef struct SrunnerAcc {
 void srunner_acc_init(SrunnerAcc *a, const SpatialSim *sim);
 void srunner_acc_sample(SrunnerAcc *a, const Robot *r, const SpatialFrame *fr);
 void srunner_acc_summary(Summary *s, const SrunnerAcc *a, const SpatialFrame *fr, const SpatialDef *def);
+/* With rk2/rk4, the summary's solver.method, dt, dt_bound and dt_bound_by (nothing for ida). */
+void srunner_method_summary(Summary *s, const SpatialSim *sim);
 
 /* Samples a run of def takes: at k / output_rate for k = 0 .. floor(duration * rate), and at
  * the duration when it falls between two. */

@@ -36,12 +36,12 @@ static const struct Key {
   {"saturated_fraction", "fraction of samples at which some cable is saturated"},
   {"push_fraction", "fraction of samples at which the resolver asks some cable to push"},
   {"infeasible_fraction", "fraction of samples with no tension in bounds (feasible resolver)"},
-  {"solver.steps", "IDA steps"},
-  {"solver.residual_evals", "IDA residual evaluations"},
+  {"solver.steps", "IDA steps (rk2, rk4: the fixed steps)"},
+  {"solver.residual_evals", "IDA residual evaluations (rk2, rk4: rate evaluations)"},
   {"solver.jacobian_evals", "Jacobian evaluations"},
   {"solver.error_test_fails", "IDA local error test failures"},
   {"solver.nonlin_conv_fails", "IDA nonlinear convergence failures"},
-  {"solver.reinits", "IDA restarts at discontinuities"},
+  {"solver.reinits", "IDA restarts at discontinuities (rk2, rk4: the grid's)"},
   {"solver.rtol", "relative tolerance"},
   {"solver.wall_s", "wall time inside the integrator (s)"},
   {"solver.realtime_factor", "duration_s / solver.wall_s"},
@@ -210,6 +210,19 @@ void summary_warnings_text(const Summary *s, char *buf, size_t cap) {
     }
 }
 
+/* the explicit integrator's keys at the end of the group "solver" */
+static void put_method(const Summary *s, FILE *f) {
+  if (!s->method[0]) return;
+  fputs(",\n    \"method\": ", f);
+  summary_put_string(f, s->method);
+  fputs(",\n    \"dt\": ", f);
+  summary_put_number(f, s->dt);
+  fputs(",\n    \"dt_bound\": ", f);
+  summary_put_number(f, s->dt_bound);
+  fputs(",\n    \"dt_bound_by\": ", f);
+  summary_put_string(f, s->dt_bound_by);
+}
+
 int summary_write_json(const Summary *s, FILE *f) {
   char group[32] = "", w[256];
   int nw = 0;
@@ -231,6 +244,7 @@ int summary_write_json(const Summary *s, FILE *f) {
     size_t glen = dot ? (size_t)(dot - keys[i].name) : 0;
     /* keys of a group are contiguous in the table: open or close the group on a change */
     if (strlen(group) != glen || strncmp(group, keys[i].name, glen) != 0) {
+      if (strcmp(group, "solver") == 0) put_method(s, f);
       if (group[0]) fputs("\n  }", f);
       snprintf(group, sizeof group, "%.*s", (int)glen, keys[i].name);
       if (glen) fprintf(f, ",\n  \"%s\": {\n    ", group);
@@ -241,6 +255,7 @@ int summary_write_json(const Summary *s, FILE *f) {
     fprintf(f, "\"%s\": ", dot ? dot + 1 : keys[i].name);
     summary_put_number(f, s->value[i]);
   }
+  if (strcmp(group, "solver") == 0) put_method(s, f);
   if (group[0]) fputs("\n  }", f);
   group[0] = '\0';
   for (int i = 0; i < N_RUN_KEYS; i++) {   /* the run keys that are set, in their groups */

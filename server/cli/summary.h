@@ -26,6 +26,11 @@ typedef struct Summary {
   double value[SUMMARY_N_KEYS];
   int run_n[SUMMARY_N_RUN_KEYS];     /* values set of each run key: 0 not set (not written) */
   double run_value[SUMMARY_N_RUN_KEYS][SUMMARY_LIST_MAX];
+  /* rk2/rk4 runs only (written in "solver" when method is set; not columns of sweep.csv): */
+  char method[8];                    /* solver.method: "rk2" or "rk4"; "" for ida (not written) */
+  double dt, dt_bound;               /* solver.dt (s), the fixed step; solver.dt_bound (s), the
+                                        smallest stability bound, null without lumped cables */
+  char dt_bound_by[48];              /* solver.dt_bound_by: what set it ("cables[3] lumped line") */
 } Summary;
 
 /* Name and one-line meaning (with unit) of key i; NULL past the end. */

@@ -30,15 +30,20 @@ void codec_push(cJSON *arr, cJSON *item, int *ok) {
 
 const char *const codec_run_resolvers[] = {"pinv", "feasible", NULL}, *const codec_run_ends[] = {"hold", "restart", NULL};
 
-/* solver {rtol, atol, max_step, max_steps}: at the offset of rtol in SimDef and SpatialDef alike */
+/* solver {rtol, atol, max_step, max_steps, method, dt}: at the offset of rtol in SimDef and
+ * SpatialDef alike */
 typedef struct SolverKeys {
   double rtol, atol, max_step;
   long max_steps;
+  SimMethod method;
+  double dt;
 } SolverKeys;
 #define SAME(T, m) (offsetof(T, m) - offsetof(T, rtol) == offsetof(SolverKeys, m))
-_Static_assert(SAME(SimDef, atol) && SAME(SimDef, max_step) && SAME(SimDef, max_steps), "SimDef's solver keys");
+_Static_assert(SAME(SimDef, atol) && SAME(SimDef, max_step) && SAME(SimDef, max_steps) && SAME(SimDef, method) &&
+                   SAME(SimDef, dt), "SimDef's solver keys");
 #define SAME_S(m) SAME(SpatialDef, m)
-_Static_assert(SAME_S(atol) && SAME_S(max_step) && SAME_S(max_steps), "SpatialDef's solver keys");
+_Static_assert(SAME_S(atol) && SAME_S(max_step) && SAME_S(max_steps) && SAME_S(method) && SAME_S(dt), "SpatialDef's solver keys");
+static const char *const solver_methods[] = {"ida", "rk2", "rk4", NULL};
 _Static_assert(sizeof(long) == sizeof(int64_t), "max_steps is read as an int64_t");
 static const Field solver_fields[] = {
   {.key = "rtol", .type = FT_NUM, .off = offsetof(SolverKeys, rtol), .def = 1e-8, .doc = "IDA's relative tolerance"},
@@ -46,6 +51,11 @@ static const Field solver_fields[] = {
   {.key = "max_step", .type = FT_NUM, .off = offsetof(SolverKeys, max_step), .unit = "s", .doc = "0: IDA's choice"},
   {.key = "max_steps", .type = FT_INT, .off = offsetof(SolverKeys, max_steps), .n = 8, .lo = 1, .hi = 1e12, .def = 500000,
    .doc = "IDA steps per advance before giving up"},
+  {.key = "method", .type = FT_ENUM, .off = offsetof(SolverKeys, method), .flags = FIELD_DEF, .names = solver_methods,
+   .doc = "the integrator: ida (variable-step BDF), or the fixed-step explicit rk2 (midpoint, MoorDyn's) or rk4 "
+          "(docs/sim.md, \"Fixed-step explicit integration\")"},
+  {.key = "dt", .type = FT_NUM, .off = offsetof(SolverKeys, dt), .flags = FIELD_DEF, .lo = 0, .hi = SIM_DT_MAX, .unit = "s",
+   .doc = "rk2/rk4: the fixed step; 0: automatic (the lumped lines' stability bound times 0.9)"},
 };
 const FieldTable codec_solver_table = {solver_fields, FIELDS_N(solver_fields), sizeof(SolverKeys), NULL, NULL, NULL, NULL};
 

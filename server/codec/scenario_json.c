@@ -14,6 +14,7 @@ static const CodecRename sim_renames[] = {
   {"tau_min[0]", "tau_min.macro"},    {"tau_min[1]", "tau_min.micro"},
   {"rtol", "solver.rtol"},            {"atol", "solver.atol"},
   {"max_steps", "solver.max_steps"},  {"max_step", "solver.max_step"},
+  {"method", "solver.method"},        {"dt", "solver.dt"},
   {"end_mode", "end"},                {"n_dist", "disturbances"},
   {NULL, NULL},
 };

@@ -412,19 +412,32 @@ int lumped_rest(const LumpedLine *ln, double (*r)[3], const double (*U)[3], doub
   return -1;
 }
 
-double lumped_step_bound(const LumpedLine *ln, double l0, double *cfl) {
-  double c = sqrt(ln->EA / ln->rho), w = 2.0 * c / l0, z = ln->zeta;
-  if (cfl) *cfl = M_PI * l0 / c;
+/* the stability polynomial of the order-2 (midpoint, Heun) or order-4 (classical) explicit
+ * Runge-Kutta methods at x = h lambda (Hairer & Wanner II, IV.2) */
+static double complex rk_poly(double complex x, int order) {
+  double complex r = 1.0 + x + 0.5 * x * x;
+  return order == 4 ? r + x * x * x / 6.0 + x * x * x * x / 24.0 : r;
+}
+
+double lumped_rk_step(double w, double zeta, int order) {
+  double z = zeta;
   double complex lam = z >= 1.0 ? -w * (z + sqrt(z * z - 1.0)) : w * (-z + I * sqrt(1.0 - z * z));
   double lo = 0.0, hi = 4.0 / w;
   for (int it = 0; it < 80; it++) {
     double hm = 0.5 * (lo + hi);
-    double complex x = hm * lam;
-    if (cabs(1.0 + x + 0.5 * x * x) <= 1.0) lo = hm;
+    if (cabs(rk_poly(hm * lam, order)) <= 1.0) lo = hm;
     else hi = hm;
   }
   return lo;
 }
+
+double lumped_step_bound_rk(const LumpedLine *ln, double l0, int order, double *cfl) {
+  double c = sqrt(ln->EA / ln->rho);
+  if (cfl) *cfl = M_PI * l0 / c;
+  return lumped_rk_step(2.0 * c / l0, ln->zeta, order);
+}
+
+double lumped_step_bound(const LumpedLine *ln, double l0, double *cfl) { return lumped_step_bound_rk(ln, l0, 2, cfl); }
 
 double lumped_sag(int n, const double (*r)[3]) {
   double c[3] = {r[n][0] - r[0][0], r[n][1] - r[0][1], r[n][2] - r[0][2]}, L = sqrt(dot3(c, c)), s = 0.0;

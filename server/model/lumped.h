@@ -94,6 +94,13 @@ int lumped_rest(const LumpedLine *ln, double (*r)[3], const double (*U)[3], doub
  * stiffness, so the highest mode gets exactly zeta), lambda = w (-zeta +- sqrt(zeta^2 - 1)),
  * |1 + h lambda + (h lambda)^2 / 2| <= 1. zeta = 1 gives l0 / c, pi times below MoorDyn's. */
 double lumped_step_bound(const LumpedLine *ln, double l0, double *cfl);
+/* The same for the order-2 or order-4 explicit Runge-Kutta method (order 2 or 4). */
+double lumped_step_bound_rk(const LumpedLine *ln, double l0, int order, double *cfl);
+/* The largest step h with |R(h lambda)| <= 1 for both roots of lambda^2 + 2 zeta w lambda + w^2
+ * (w > 0, zeta >= 0), R the stability polynomial of the order-2 or order-4 explicit Runge-Kutta
+ * method; by bisection. A real rate -a is w = a, zeta = 1. 0 when no step is stable (rk2 on an
+ * undamped oscillator). */
+double lumped_rk_step(double w, double zeta, int order);
 
 /* The largest distance of the nodes r[0..N] from the chord r[0] -> r[N] (m). */
 double lumped_sag(int n, const double (*r)[3]);

@@ -19,6 +19,10 @@ int sim_check_run(const SimRunLimits *r, char *err, size_t errlen) {
     return snprintf(err, errlen, "max_step: must be finite and >= 0 (got %s)", sim_num(r->max_step).s), -1;
   if (r->max_steps < 1 || r->max_steps > SIM_MAX_STEPS_MAX)
     return snprintf(err, errlen, "max_steps: must be in 1..%ld (got %ld)", SIM_MAX_STEPS_MAX, r->max_steps), -1;
+  if (r->method != SIM_METHOD_IDA && r->method != SIM_METHOD_RK2 && r->method != SIM_METHOD_RK4)
+    return snprintf(err, errlen, "method: must be ida, rk2 or rk4"), -1;
+  if (!(isfinite(r->dt) && r->dt >= 0.0 && r->dt <= SIM_DT_MAX))
+    return snprintf(err, errlen, "dt: must be finite and in [0, %g] s (got %s)", SIM_DT_MAX, sim_num(r->dt).s), -1;
   if (!(isfinite(r->duration) && r->duration > 0.0))
     return snprintf(err, errlen, "duration: must be finite and > 0 (got %s)", sim_num(r->duration).s), -1;
   if (!(isfinite(r->output_rate) && r->output_rate > 0.0 && r->output_rate <= SIM_OUTPUT_RATE_MAX))

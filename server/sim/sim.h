@@ -14,6 +14,10 @@
 
 typedef enum SimStage { SIM_MACRO = 0, SIM_MICRO = 1 } SimStage;
 typedef enum SimResolver { SIM_RESOLVER_PINV = 0, SIM_RESOLVER_FEASIBLE = 1 } SimResolver;
+/* The integrator (docs/sim.md, "Fixed-step explicit integration"): IDA's variable-step BDF, or
+ * the fixed-step explicit midpoint (rk2, MoorDyn's) or classical Runge-Kutta (rk4) on a grid of
+ * step dt. */
+typedef enum SimMethod { SIM_METHOD_IDA = 0, SIM_METHOD_RK2 = 1, SIM_METHOD_RK4 = 2 } SimMethod;
 typedef enum SimEndMode { SIM_END_HOLD = 0, SIM_END_RESTART = 1 } SimEndMode;
 
 /* Cartesian PD gains of one stage: F = kp (X_d - X) + kd (Xd_d - Xd), per axis (x, y, angle):
@@ -35,6 +39,8 @@ typedef struct SimDef {
   double rtol, atol;                  /* IDA tolerances */
   double max_step;                    /* s, 0 = IDA's choice */
   long max_steps;                     /* IDA steps per advance call before giving up */
+  SimMethod method;                   /* the integrator (ida by default) */
+  double dt;                          /* s, rk2/rk4's fixed step; 0 = automatic */
   double duration;                    /* s, length of the run */
   double output_rate;                 /* Hz, for headless output (run.csv) */
   SimEndMode end_mode;                /* what the server does at the end of the run */
@@ -64,7 +70,7 @@ typedef struct SimNum { char s[32]; } SimNum;
 SimNum sim_num(double v);
 
 /* The limits of a run shared by planar and spatial definitions and so by every entry point
- * (run_check.c). Messages start with the field: "rtol", "atol", "max_step", "max_steps",
+ * (run_check.c). Messages start with the field: "rtol", "atol", "max_step", "max_steps", "method", "dt",
  * "duration" (also for more than SIM_MAX_SAMPLES samples), "output_rate". */
 #define SIM_MAX_SAMPLES 10000000L     /* samples of a run (run.csv rows): 100 Hz for 27 hours */
 #define SIM_OUTPUT_RATE_MAX 10000.0   /* Hz */
@@ -73,10 +79,13 @@ SimNum sim_num(double v);
 #define SIM_ATOL_MIN 1e-16
 #define SIM_ATOL_MAX 1.0
 #define SIM_MAX_STEPS_MAX 1000000000L
+#define SIM_DT_MAX 1.0                /* s, the largest fixed step */
 typedef struct SimRunLimits {
   double duration, output_rate;       /* s, Hz */
   double rtol, atol, max_step;        /* IDA; max_step 0 = no bound (s) */
   long max_steps;                     /* IDA steps toward one output time */
+  SimMethod method;
+  double dt;                          /* s, >= 0 (0: automatic) */
 } SimRunLimits;
 int sim_check_run(const SimRunLimits *r, char *err, size_t errlen);
 

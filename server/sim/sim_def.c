@@ -158,7 +158,7 @@ int sim_check_def(const SimDef *def, char *err, size_t errlen) {
       return -1;
     }
   }
-  SimRunLimits run = {def->duration, def->output_rate, def->rtol, def->atol, def->max_step, def->max_steps};
+  SimRunLimits run = {def->duration, def->output_rate, def->rtol, def->atol, def->max_step, def->max_steps, def->method, def->dt};
   if (sim_check_run(&run, err, errlen)) return -1;
   if (def->end_mode != SIM_END_HOLD && def->end_mode != SIM_END_RESTART) {
     snprintf(err, errlen, "end_mode: unknown end mode %d", (int)def->end_mode);

@@ -303,6 +303,7 @@ int ssim_consistent_yp(SpatialSim *s, double t, const double *y, double *ydot) {
 
 /* (re)start IDA at the current time and state */
 int ssim_restart_ida(SpatialSim *s) {
+  if (s->rk.order) return ssim_rk_restart(s);
   double *y = N_VGetArrayPointer(s->yy), *yp = N_VGetArrayPointer(s->yp);
   memcpy(y, s->y_good, sizeof(double) * (size_t)s->ny);
   if (consistent_yp(s, s->t, y, yp)) {
@@ -384,6 +385,11 @@ SpatialSim *ssim_create(const SpatialDef *def, char *err, size_t errlen) {
     ssim_destroy(s);
     return NULL;
   }
+  if (ssim_rk_init(s, err, errlen) || (s->rk.order && ssim_rk_restart(s))) {
+    if (s->rk.order && s->err[0]) snprintf(err, errlen, "%s", s->err);
+    ssim_destroy(s);
+    return NULL;
+  }
   ssim_fill_frame(s);
   return s;
 nomem:
@@ -401,6 +407,7 @@ void ssim_destroy(SpatialSim *s) {
   if (s->yy) N_VDestroy(s->yy);
   if (s->ctx) SUNContext_Free(&s->ctx);
   ssim_lumped_free(s);
+  ssim_rk_free(s);
   sctl_free(&s->cw);
   for (int i = 0; i < s->def.n_dist; i++) dist_free(&s->def.dist[i]);
   for (int i = 0; i < s->def0.n_dist; i++) dist_free(&s->def0.dist[i]);
@@ -445,8 +452,8 @@ int ssim_advance_until(SpatialSim *s, double t_target, double deadline) {
     return 0;
   }
   double w0 = wall_now();
-  int rc = 0;
-  while (s->t < t_target) {
+  int rc = s->rk.order ? ssim_rk_advance(s, t_target, deadline, next_break) : 0;
+  while (!s->rk.order && s->t < t_target) {
     /* the stop time depends only on the breakpoints, never on where the caller samples */
     double brk = next_break(s, s->t), stop = fmin(brk, t_target), tret = s->t;
     if (stop != s->tout) {

@@ -68,6 +68,8 @@ typedef struct SpatialDef {
   double tau_pre[ROBOT_MAX_BODIES];           /* N, the feasible resolver's lower bound for the cables of each body */
   double rtol, atol, max_step;
   long max_steps;
+  SimMethod method;                           /* the integrator; rk2, rk4: fixed step dt (s, 0 automatic) */
+  double dt;
   double duration, output_rate;               /* s, Hz */
   SimEndMode end_mode;                        /* what a realtime room does at the end of the run */
   double force_limit;                         /* N or N*m, bound on any disturbance a client injects */
@@ -135,6 +137,17 @@ int ssim_advance(SpatialSim *s, double t);
 #define SSIM_SLICE_STEPS 2     /* a stiff robot with the tension LP takes ~4 ms a step (26 LP solves
                                   for the Jacobian): 20 would overrun a tick's budget tenfold */
 int ssim_advance_until(SpatialSim *s, double t, double deadline);
+
+/* The integrator of a sim: its method; with rk2/rk4 the fixed step dt (s), the smallest
+ * stability bound (s; 0 without lumped cables) and the cable whose lumped line (bound_winch 0)
+ * or winch lag (1) set it (-1: none); dt, bound 0 for ida (docs/sim.md, "Fixed-step explicit
+ * integration"). */
+typedef struct SsimStepInfo {
+  SimMethod method;
+  double dt, bound;
+  int bound_cable, bound_winch;
+} SsimStepInfo;
+void ssim_step_info(const SpatialSim *s, SsimStepInfo *out);
 
 /* Back to t = 0 and the initial state with the definition given to ssim_create (ssim_reset),
  * or keeping the one now in force: gains, resolver and disturbances as changed (ssim_restart).

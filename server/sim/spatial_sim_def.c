@@ -43,10 +43,10 @@ int ssim_check_def(const SpatialDef *def, char *err, size_t errlen) {
       return snprintf(err, errlen, "disturbances[%d].F: a dim-%d robot takes %s", i, r->dim,
                       r->dim == 3 ? "[fx, fy, fz, mx, my, mz]" : "[fx, fy, tau]"), -1;
   }
-  SimRunLimits run = {def->duration, def->output_rate, def->rtol, def->atol, def->max_step, def->max_steps};
+  SimRunLimits run = {def->duration, def->output_rate, def->rtol, def->atol, def->max_step, def->max_steps, def->method, def->dt};
   if (sim_check_run(&run, msg, sizeof msg)) {
     /* the solver's fields are under "solver" in a scenario */
-    int solver = msg[0] != 'd' && msg[0] != 'o';
+    int solver = strncmp(msg, "duration", 8) != 0 && strncmp(msg, "output_rate", 11) != 0;
     return snprintf(err, errlen, "%s%s", solver ? "solver." : "", msg), -1;
   }
   if (!(def->force_limit > 0) || !isfinite(def->force_limit)) return snprintf(err, errlen, "force_limit: must be > 0"), -1;
@@ -105,6 +105,8 @@ int ssim_def_from_planar(const SimDef *p, SpatialDef *out, char *err, size_t err
   out->atol = p->atol;
   out->max_step = p->max_step;
   out->max_steps = p->max_steps;
+  out->method = p->method;
+  out->dt = p->dt;
   out->duration = p->duration;
   out->output_rate = p->output_rate;
   out->end_mode = p->end_mode;

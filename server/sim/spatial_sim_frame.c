@@ -85,4 +85,5 @@ void  ssim_fill_stats(SpatialSim *s) {
   f->stats.model_evals = s->f_evals;
   double h = 0;
   if (IDAGetLastStep(s->ida, &h) == IDA_SUCCESS) f->stats.last_step = h;
+  if (s->rk.order) f->stats.last_step = s->rk.h_last;
 }

@@ -24,6 +24,19 @@
 
 typedef struct SsimJac SsimJac;   /* the lumped lines' sparse Jacobian (spatial_sim_lumped.c) */
 
+/* rk2/rk4 (spatial_sim_rk.c): the grid t_k = t0 + k dt and its points a (ta, at or before s->t)
+ * and b (tb, after it, once stepped) */
+typedef struct SsimRk {
+  int order;                  /* 2 or 4; 0: IDA integrates */
+  double dt;                  /* s, the grid's step */
+  double bound;               /* s, the smallest stability bound (INFINITY: none) */
+  int bound_cable, bound_winch;   /* its cable (-1: none); 1 if its winch's lag, 0 its lumped line */
+  double t0, ta, tb, h_last;  /* s */
+  long k;                     /* ta = t0 + k dt (or a breakpoint) */
+  int have_b;
+  double *work;               /* 8 ny: y and y' at a and b, a stage's state, three stage rates */
+} SsimRk;   /* the lumped lines' sparse Jacobian (spatial_sim_lumped.c) */
+
 struct SpatialSim {
   SpatialDef def;
   SpatialDef def0;            /* as created, for ssim_reset (owns its csv rows too) */
@@ -67,6 +80,7 @@ struct SpatialSim {
   int ylump;                  /* where their node states start in y (after the bodies' and winches') */
   SsimJac *jac;               /* with lumped cables: KLU's matrix pattern and work (else NULL) */
   double ys[SSIM_MAX_Y], yds[SSIM_MAX_Y], rs[SSIM_MAX_Y];   /* scratch of the start's Newton */
+  SsimRk rk;                  /* the fixed-step explicit integrator, with method rk2 or rk4 */
   int failed;
   SsimWorkspace ws;           /* the bodies' planar workspaces (spatial_ws.h) */
   char err[1024], ida_msg[256], ws_msg[256];
@@ -98,6 +112,15 @@ int ssim_lumped_linsol(SpatialSim *s);
 int ssim_lumped_jacfn(SpatialSim *s);
 void ssim_lumped_free(SpatialSim *s);
 void ssim_lumped_frame(SpatialSim *s);   /* the frame's lump_* at y_good (after ssim_control_at there) */
+/* spatial_sim_rk.c: the integrator of def.method rk2 or rk4 (a no-op for ida): its step (the
+ * automatic one from the stability bound at the start's state, or def.dt checked against it) and
+ * work arrays, 0 ok or -1 with a message naming solver.dt; free; a new grid at s->t from y_good
+ * (0 ok, -1 with s->err); advance to t_target (ssim_advance_until's 0, 1 at the deadline, -1
+ * failed with s->err) */
+int ssim_rk_init(SpatialSim *s, char *err, size_t errlen);
+void ssim_rk_free(SpatialSim *s);
+int ssim_rk_restart(SpatialSim *s);
+int ssim_rk_advance(SpatialSim *s, double t_target, double deadline, double (*next_break)(const SpatialSim *, double));
 /* spatial_sim_frame.c */
 void ssim_add_counters(const SpatialSim *s, SimStats *st);
 void ssim_fill_frame(SpatialSim *s);

@@ -10,7 +10,7 @@
 #include "sim/sim.h"
 
 static SimRunLimits base(void) {
-  SimRunLimits r = {15, 100, 1e-8, 1e-8, 0, 500000};
+  SimRunLimits r = {15, 100, 1e-8, 1e-8, 0, 500000, SIM_METHOD_IDA, 0};
   return r;
 }
 
@@ -18,14 +18,17 @@ static void test_limits_name_the_field(void **state) {
   (void)state;
   char err[256];
   struct { SimRunLimits r; const char *starts; } bad[] = {
-    {{15, 100, 0, 1e-8, 0, 500000}, "rtol: must be finite and > 0"},
-    {{15, 100, 1e-300, 1e-8, 0, 500000}, "rtol: must be in [1e-14, 0.5] (got 1e-300)"},
-    {{15, 100, 1e-8, 2, 0, 500000}, "atol: must be in"},
-    {{15, 100, 1e-8, 1e-8, -1, 500000}, "max_step: must be finite and >= 0"},
-    {{15, 100, 1e-8, 1e-8, 0, 0}, "max_steps: must be in 1..1000000000"},
-    {{INFINITY, 100, 1e-8, 1e-8, 0, 500000}, "duration: must be finite and > 0"},
-    {{15, 1e9, 1e-8, 1e-8, 0, 500000}, "output_rate: must be in (0, 10000] Hz (got 1000000000)"},
-    {{1e6, 100, 1e-8, 1e-8, 0, 500000}, "duration: duration x output_rate gives more than 10000000 samples"},
+    {{15, 100, 0, 1e-8, 0, 500000, SIM_METHOD_IDA, 0}, "rtol: must be finite and > 0"},
+    {{15, 100, 1e-300, 1e-8, 0, 500000, SIM_METHOD_IDA, 0}, "rtol: must be in [1e-14, 0.5] (got 1e-300)"},
+    {{15, 100, 1e-8, 2, 0, 500000, SIM_METHOD_IDA, 0}, "atol: must be in"},
+    {{15, 100, 1e-8, 1e-8, -1, 500000, SIM_METHOD_IDA, 0}, "max_step: must be finite and >= 0"},
+    {{15, 100, 1e-8, 1e-8, 0, 0, SIM_METHOD_IDA, 0}, "max_steps: must be in 1..1000000000"},
+    {{INFINITY, 100, 1e-8, 1e-8, 0, 500000, SIM_METHOD_IDA, 0}, "duration: must be finite and > 0"},
+    {{15, 1e9, 1e-8, 1e-8, 0, 500000, SIM_METHOD_IDA, 0}, "output_rate: must be in (0, 10000] Hz (got 1000000000)"},
+    {{1e6, 100, 1e-8, 1e-8, 0, 500000, SIM_METHOD_IDA, 0}, "duration: duration x output_rate gives more than 10000000 samples"},
+    {{15, 100, 1e-8, 1e-8, 0, 500000, (SimMethod)3, 0}, "method: must be ida, rk2 or rk4"},
+    {{15, 100, 1e-8, 1e-8, 0, 500000, SIM_METHOD_RK2, NAN}, "dt: must be finite and in [0, 1] s (got nan)"},
+    {{15, 100, 1e-8, 1e-8, 0, 500000, SIM_METHOD_RK4, -1}, "dt: must be finite and in [0, 1] s (got -1)"},
   };
   for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
     assert_int_equal(sim_check_run(&bad[i].r, err, sizeof err), -1);

@@ -1,0 +1,289 @@
+/* Tests of server/sim/spatial_sim_rk.c, the fixed-step explicit integrators (solver.method rk2,
+ * rk4): their order of accuracy against IDA at tight tolerances on the paper robot and the LAR,
+ * a trajectory that does not depend on where it is sampled nor on interrupted advances, the
+ * automatic step on lumped lines (the scheme's stability bound times 0.9, a larger step refused
+ * naming solver.dt), MoorDyn's winch law and slack segments under rk2, and bad solver keys. */
+#include "testutil.h"
+
+#include <stdlib.h>
+
+#include "codec/codec.h"
+#include "model/lumped.h"
+#include "sim/spatial_sim.h"
+
+static void load(const char *scenario, const char *robot, SpatialDef *def) {
+  char err[2048];
+  static Robot r;
+  if (codec_load_spatial_scenario_file(scenario, def, err, sizeof err)) fail_msg("%s", err);
+  if (!robot) return;
+  if (codec_load_robot_file(robot, &r, err, sizeof err)) fail_msg("%s", err);
+  def->robot = r;
+}
+
+static double norm3(const double *x) { return sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]); }
+
+/* the bodies' positions at the n samples k T / n, k = 1..n */
+#define NS 20
+typedef struct Track {
+  double p[NS][ROBOT_MAX_BODIES][3];
+} Track;
+
+static void track(const SpatialDef *def, SimMethod m, double dt, double T, Track *out) {
+  static SpatialDef d;
+  char err[2048];
+  d = *def;
+  d.method = m;
+  d.dt = dt;
+  SpatialSim *s = ssim_create(&d, err, sizeof err);
+  if (!s) fail_msg("%s", err);
+  for (int k = 1; k <= NS; k++) {
+    if (ssim_advance(s, T * k / NS)) fail_msg("%s", ssim_error(s));
+    memcpy(out->p[k - 1], ssim_frame(s)->p, sizeof out->p[0]);
+  }
+  ssim_destroy(s);
+}
+
+static double track_diff(const Track *a, const Track *b, int nb) {
+  double e = 0;
+  for (int k = 0; k < NS; k++)
+    for (int j = 0; j < nb; j++) {
+      double d[3] = {a->p[k][j][0] - b->p[k][j][0], a->p[k][j][1] - b->p[k][j][1], a->p[k][j][2] - b->p[k][j][2]};
+      e = fmax(e, norm3(d));
+    }
+  return e;
+}
+
+/* the error at dt and dt / 2 against IDA at rtol 1e-11 falls by at least ratio */
+static void order_on(SpatialDef *def, double T, SimMethod m, double dt, double ratio) {
+  static Track ref, a, b;
+  def->rtol = 1e-11;
+  def->atol = 1e-12;
+  track(def, SIM_METHOD_IDA, 0, T, &ref);
+  track(def, m, dt, T, &a);
+  track(def, m, dt / 2, T, &b);
+  double ea = track_diff(&ref, &a, def->robot.n_bodies), eb = track_diff(&ref, &b, def->robot.n_bodies);
+  printf("  %s %s, %g s: error %.3g m at dt %g s, %.3g m at dt / 2: %.1fx (ideal %d)\n", def->name,
+         m == SIM_METHOD_RK4 ? "rk4" : "rk2", T, ea, dt, eb, ea / eb, m == SIM_METHOD_RK4 ? 16 : 4);
+  assert_true(ea / eb >= ratio);
+  assert_true(eb < 1e-4);
+}
+
+static void order_of_accuracy(void **state) {
+  (void)state;
+  static SpatialDef lar, paper;
+  static SimDef p;
+  char err[2048];
+  load("scenarios/lar-spatial.json", NULL, &lar);
+  order_on(&lar, 2.0, SIM_METHOD_RK4, 0.04, 12.0);
+  order_on(&lar, 2.0, SIM_METHOD_RK2, 0.02, 3.0);
+  /* the paper robot with softer gains (omega 2 rad/s, zeta 1: K_P = K_D = 4 x mass or inertia):
+   * the paper's K_D = 1e8 on 2500 kg puts eigenvalues at -3.5e4 / s (rk4 stable below 7.9e-5 s,
+   * where its error is below IDA's at rtol 1e-11) */
+  if (codec_load_scenario_file("scenarios/paper.json", &p, err, sizeof err) || ssim_def_from_planar(&p, &paper, err, sizeof err))
+    fail_msg("%s", err);
+  for (int j = 0; j < 2; j++)
+    for (int k = 0; k < 6; k++)
+      paper.gains[j].kp[k] = paper.gains[j].kd[k] = 4.0 * (k < 3 ? paper.robot.body[j].mass : paper.robot.body[j].inertia[8]);
+  order_on(&paper, 3.0, SIM_METHOD_RK4, 0.04, 12.0);
+  order_on(&paper, 3.0, SIM_METHOD_RK2, 0.02, 3.0);
+  codec_spatial_scenario_free(&lar);
+  codec_spatial_scenario_free(&paper);
+  codec_scenario_free(&p);
+}
+
+/* the same run sampled at 20 Hz, at 7 Hz and in advances cut after every step: the same bits at
+ * the whole seconds, and at 20 Hz with and without the cuts */
+static void sampling_does_not_matter(void **state) {
+  (void)state;
+  static SpatialDef def;
+  static SpatialFrame at20[3], at7[3], cut[3];
+  char err[2048];
+  load("scenarios/lar-spatial.json", NULL, &def);
+  def.method = SIM_METHOD_RK4;
+  def.dt = 0.013;   /* no divisor of a sample interval */
+  for (int run = 0; run < 3; run++) {
+    SpatialSim *s = ssim_create(&def, err, sizeof err);
+    if (!s) fail_msg("%s", err);
+    int rate = run == 1 ? 7 : 20;
+    long pieces = 0;
+    for (int k = 1; k <= 2 * rate; k++) {
+      int rc;
+      while ((rc = ssim_advance_until(s, (double)k / rate, run == 2 ? 0.0 : INFINITY)) == 1) pieces++;
+      if (rc) fail_msg("%s", ssim_error(s));
+      if (k % rate == 0) (run == 0 ? at20 : run == 1 ? at7 : cut)[k / rate] = *ssim_frame(s);
+    }
+    if (run == 2) assert_true(pieces > 100);   /* 2 s / 0.013 s steps, each a cut */
+    ssim_destroy(s);
+  }
+  for (int k = 1; k <= 2; k++) {
+    assert_true(at20[k].t == k && at7[k].t == k);
+    assert_memory_equal(at20[k].p, at7[k].p, sizeof at20[k].p);
+    assert_memory_equal(at20[k].q, at7[k].q, sizeof at20[k].q);
+    assert_memory_equal(at20[k].v, at7[k].v, sizeof at20[k].v);
+    assert_memory_equal(at20[k].tau, at7[k].tau, sizeof at20[k].tau);
+    assert_memory_equal(at20[k].p, cut[k].p, sizeof at20[k].p);
+    assert_memory_equal(at20[k].w, cut[k].w, sizeof at20[k].w);
+    assert_memory_equal(at20[k].tau, cut[k].tau, sizeof at20[k].tau);
+  }
+  assert_int_equal(at20[2].stats.steps, at7[2].stats.steps);
+  codec_spatial_scenario_free(&def);
+}
+
+/* the automatic step is 0.9 x the smallest bound of the lines' stiffest modes, at the start's
+ * unstretched lengths (ssim_step_info, the frame's lump_L0); 1.5 x the bound is refused */
+static void automatic_step_on_lumped_lines(void **state) {
+  (void)state;
+  static SpatialDef def;
+  char err[2048];
+  load("scenarios/lar-spatial.json", "robots/lar-lumped.json", &def);
+  for (int m = SIM_METHOD_RK2; m <= SIM_METHOD_RK4; m++) {
+    def.method = (SimMethod)m;
+    def.dt = 0;
+    SpatialSim *s = ssim_create(&def, err, sizeof err);
+    if (!s) fail_msg("%s", err);
+    SsimStepInfo in;
+    ssim_step_info(s, &in);
+    const SpatialFrame *f = ssim_frame(s);
+    double bound = INFINITY;
+    for (int i = 0; i < def.robot.n_cables; i++) {
+      if (def.robot.cable[i].model != ROBOT_CABLE_LUMPED) continue;
+      LumpedLine ln;
+      lumped_line(&def.robot, i, &ln);
+      bound = fmin(bound, lumped_step_bound_rk(&ln, f->lump_L0[i] / ln.n, m == SIM_METHOD_RK4 ? 4 : 2, NULL));
+    }
+    printf("  %s: bound %.6g s (cables[%d]), dt %.6g s\n", m == SIM_METHOD_RK4 ? "rk4" : "rk2", in.bound, in.bound_cable,
+           in.dt);
+    assert_true(fabs(in.bound - bound) <= 1e-12 * bound);
+    assert_true(in.dt == 0.9 * in.bound);
+    assert_int_equal(def.robot.cable[in.bound_cable].model, ROBOT_CABLE_LUMPED);
+    if (m == SIM_METHOD_RK2) assert_true(fabs(in.bound - 0.00755) < 5e-5);   /* bench_lumped's figure */
+    ssim_destroy(s);
+    def.dt = 1.5 * bound;
+    assert_null(ssim_create(&def, err, sizeof err));
+    printf("  %s\n", err);
+    assert_true(strncmp(err, "solver.dt: ", 11) == 0);
+    assert_non_null(strstr(err, "stability bound"));
+    assert_non_null(strstr(err, "cables["));
+  }
+  /* a robot without lumped cables has no automatic step */
+  load("scenarios/lar-spatial.json", NULL, &def);
+  def.method = SIM_METHOD_RK2;
+  def.dt = 0;
+  assert_null(ssim_create(&def, err, sizeof err));
+  assert_true(strncmp(err, "solver.dt: ", 11) == 0);
+  codec_spatial_scenario_free(&def);
+}
+
+/* test_spatial_lumped's winch on a moving body under rk2 at the automatic step: the first
+ * segment carries the delivered tension, the CPM error is the rigid run's within 5 % */
+static void winch_law_under_rk2(void **state) {
+  (void)state;
+  static SpatialDef def, rig;
+  char err[2048];
+  load("scenarios/lar-spatial.json", "robots/lar-cpm-lumped.json", &def);
+  load("scenarios/lar-spatial.json", "robots/lar-spatial.json", &rig);
+  def.method = SIM_METHOD_RK2;
+  SpatialSim *s = ssim_create(&def, err, sizeof err), *r = ssim_create(&rig, err, sizeof err);
+  assert_non_null(s);
+  assert_non_null(r);
+  int i = 8;
+  double e = 0, er = 0, worst = 0;
+  for (int k = 1; k <= 150; k++) {
+    if (ssim_advance(s, 0.1 * k) || ssim_advance(r, 0.1 * k)) fail_msg("%s %s", ssim_error(s), ssim_error(r));
+    const SpatialFrame *f = ssim_frame(s);
+    worst = fmax(worst, fabs(f->lump_TA[i] - f->tau[i]) / f->tau[i]);
+    e = fmax(e, norm3(f->err_pos[1]));
+    er = fmax(er, norm3(ssim_frame(r)->err_pos[1]));
+  }
+  printf("  rk2: CPM error %.3f mm (rigid, IDA %.3f mm), winch law off by %.2e, %ld steps\n", 1e3 * e, 1e3 * er, worst,
+         ssim_frame(s)->stats.steps);
+  assert_true(worst < 1e-9);
+  assert_true(fabs(e - er) < 0.05 * er);
+  ssim_destroy(s);
+  ssim_destroy(r);
+  codec_spatial_scenario_free(&def);
+  codec_spatial_scenario_free(&rig);
+}
+
+/* the design wind on lumped tethers under rk2 for 15 s, where the LCM is lost and segments go
+ * slack and taut: the end tensions never negative (a segment never pushes), segments seen slack
+ * (chord shorter than l0), everything finite */
+static void slack_segments_under_rk2(void **state) {
+  (void)state;
+  static SpatialDef def;
+  char err[2048];
+  load("scenarios/lar-wind.json", "robots/lar-lumped.json", &def);
+  def.method = SIM_METHOD_RK2;
+  SpatialSim *s = ssim_create(&def, err, sizeof err);
+  if (!s) fail_msg("%s", err);
+  long slack = 0;
+  double tmin = INFINITY;
+  for (int k = 1; k <= 300; k++) {
+    if (ssim_advance(s, 0.05 * k)) fail_msg("%s", ssim_error(s));
+    const SpatialFrame *f = ssim_frame(s);
+    for (int i = 0; i < def.robot.n_cables; i++) {
+      if (def.robot.cable[i].model != ROBOT_CABLE_LUMPED) continue;
+      int n = def.robot.cable[i].segments;
+      double l0 = f->lump_L0[i] / n;
+      assert_true(isfinite(f->lump_TA[i]) && isfinite(f->lump_TB[i]));
+      tmin = fmin(tmin, fmin(f->lump_TA[i], f->lump_TB[i]));
+      for (int a = 0; a < n; a++) {
+        const double *p = f->lump_shape[f->lump_at[i] + a], *q = f->lump_shape[f->lump_at[i] + a + 1];
+        double d[3] = {q[0] - p[0], q[1] - p[1], q[2] - p[2]};
+        slack += norm3(d) < l0;
+      }
+    }
+  }
+  printf("  rk2 in the wind, 15 s: %ld slack segment samples, least end tension %.3g N\n", slack, tmin);
+  assert_true(tmin >= 0);
+  assert_true(slack > 0);
+  ssim_destroy(s);
+  codec_spatial_scenario_free(&def);
+}
+
+/* solver.method and solver.dt read from a scenario: bad ones named */
+static void bad_solver_keys(void **state) {
+  (void)state;
+  static const struct { const char *solver, *starts; } bad[] = {
+      {"{\"method\": \"euler\"}", "solver.method"},
+      {"{\"method\": 2}", "solver.method"},
+      {"{\"dt\": -1}", "solver.dt"},
+      {"{\"dt\": \"small\"}", "solver.dt"},
+      {"{\"dt\": 1e400}", "solver.dt"},
+  };
+  char *text = NULL, err[2048];
+  size_t len = 0;
+  if (codec_read_file("scenarios/lar-spatial.json", "scenarios/lar-spatial.json", &text, &len, err, sizeof err)) fail_msg("%s", err);
+  for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+    cJSON *doc = cJSON_Parse(text);
+    assert_non_null(doc);
+    cJSON_ReplaceItemInObject(doc, "solver", cJSON_Parse(bad[k].solver));
+    static SpatialDef def;
+    assert_int_equal(codec_spatial_scenario_from_json(doc, &def, "scenarios", err, sizeof err), -1);
+    printf("  %s: %s\n", bad[k].solver, err);
+    assert_non_null(strstr(err, bad[k].starts));
+    cJSON_Delete(doc);
+  }
+  /* and a good one, read back */
+  cJSON *doc = cJSON_Parse(text);
+  cJSON_ReplaceItemInObject(doc, "solver", cJSON_Parse("{\"method\": \"rk4\", \"dt\": 0.01}"));
+  static SpatialDef def;
+  assert_int_equal(codec_spatial_scenario_from_json(doc, &def, "scenarios", err, sizeof err), 0);
+  assert_int_equal(def.method, SIM_METHOD_RK4);
+  assert_true(def.dt == 0.01);
+  codec_spatial_scenario_free(&def);
+  cJSON_Delete(doc);
+  free(text);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(order_of_accuracy),
+      cmocka_unit_test(sampling_does_not_matter),
+      cmocka_unit_test(automatic_step_on_lumped_lines),
+      cmocka_unit_test(winch_law_under_rk2),
+      cmocka_unit_test(slack_segments_under_rk2),
+      cmocka_unit_test(bad_solver_keys),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
