@@ -6,7 +6,8 @@
  * issue's target: the wind scenario on lar-catenary >= 500x real time (the LCM is lost there: the
  * tethers balance at most 15.75 kN sideways against the gust's 29.1 kN, docs/findings.md, and
  * after about 8 s the saturated tethers switch between slack and taut), with the run's history
- * per 5 s (what limits it). Figures, not a test. */
+ * per 5 s (what limits it). IDA only: the fixed-step rk2 and rk4 on the same wind are in
+ * bench_lumped. Figures, not a test. */
 #include "codec/codec.h"
 #include "sim/spatial_sim.h"
 

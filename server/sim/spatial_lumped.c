@@ -179,11 +179,11 @@ void slump_mass_bias(const SpatialLumped *s, const Robot *r, const SpatialData *
   }
 }
 
-void slump_node_rates(SpatialLumped *s, const SpatialData *d, const double *tau, const Disturbance *dist, int n_dist,
-                      const WindAt *w, const double *y, double *ydot) {
+int slump_node_rates(SpatialLumped *s, const SpatialData *d, const double *tau, const Disturbance *dist, int n_dist,
+                     const WindAt *w, const double *y, double *ydot) {
   double f[LUMPED_MAX_SEG + 1][3];
   for (int c = 0; c < s->n; c++) {
-    line_rows(s, d, c, tau, dist, n_dist, w, y, NULL, NULL, f);
+    if (line_rows(s, d, c, tau, dist, n_dist, w, y, NULL, NULL, f)) return 1;
     for (int k = 1; k < s->line[c].n; k++) {
       int o = s->off[c] + 6 * (k - 1);
       double m = lumped_node_mass(&s->line[c], s->l0[c], k);
@@ -193,6 +193,7 @@ void slump_node_rates(SpatialLumped *s, const SpatialData *d, const double *tau,
       }
     }
   }
+  return 0;
 }
 
 /* line c at rest (lumped_rest) for tension tau from the guess p, P0, l0, in the winds at its

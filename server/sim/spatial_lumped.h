@@ -57,8 +57,9 @@ void slump_wrench(const SpatialLumped *s, const SpatialData *d, int inertia, con
  * and l0 of a slump_rows. */
 void slump_mass_bias(const SpatialLumped *s, const Robot *r, const SpatialData *d, double *M, double *h);
 
-/* ydot of the nodes consistent with y (r' = v, v' = f / m). */
-void slump_node_rates(SpatialLumped *s, const SpatialData *d, const double *tau, const Disturbance *dist,
+/* ydot of the nodes consistent with y (r' = v, v' = f / m), and what slump_rows fills (l0, FA,
+ * FB, TA, TB) from the same forces: 1 if a value is not finite. */
+int slump_node_rates(SpatialLumped *s, const SpatialData *d, const double *tau, const Disturbance *dist,
                       int n_dist, const WindAt *w, const double *y, double *ydot);
 
 /* Every line at rest for the ends of d and the tensions tau, in the wind at t: from the

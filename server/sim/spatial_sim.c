@@ -254,8 +254,8 @@ static int consistent_yp(SpatialSim *s, double t, const double *y, double *ydot)
     tau = s->cat.tau;
   }
   spatial_mass_bias(r, &s->d, M, h);
-  if (s->lump.n) {   /* the lines' end forces and their end nodes' masses */
-    if (slump_rows(&s->lump, &s->d, s->tau_app, s->def.dist, s->def.n_dist, ssim_wind_at(s, t), y, NULL, NULL)) return -1;
+  if (s->lump.n) {   /* the nodes' rates, the lines' end forces and their end nodes' masses */
+    if (slump_node_rates(&s->lump, &s->d, s->tau_app, s->def.dist, s->def.n_dist, ssim_wind_at(s, t), y, ydot)) return -1;
     slump_mass_bias(&s->lump, r, &s->d, M, h);
   }
   spatial_wrench_matrix(r, &s->d, W);
@@ -295,7 +295,6 @@ static int consistent_yp(SpatialSim *s, double t, const double *y, double *ydot)
     for (int k = 0; k < 4; k++) dj[3 + k] = 0.5 * wq[k];
   }
   for (int k = 0; k < s->nw; k++) ydot[s->nyb * s->nb + k] = s->wrate[k];
-  if (s->lump.n) slump_node_rates(&s->lump, &s->d, s->tau_app, s->def.dist, s->def.n_dist, ssim_wind_at(s, t), y, ydot);
   return 0;
 }
 
