@@ -128,6 +128,17 @@ static void renormalize(const SpatialSim *s, double *y) {
   }
 }
 
+/* the lumped line whose last forces (slump_node_rates, in the rates that failed) are not finite,
+ * or -1 */
+static int bad_line(const SpatialSim *s) {
+  for (int c = 0; c < s->lump.n; c++) {
+    int ok = isfinite(s->lump.l0[c]);
+    for (int a = 0; a < 3; a++) ok = ok && isfinite(s->lump.FA[c][a]) && isfinite(s->lump.FB[c][a]);
+    if (!ok) return c;
+  }
+  return -1;
+}
+
 /* the failed run's message: where the state went bad (a body, a winch, a lumped line) or why
  * the rates could not be found; -1 */
 static int fail(SpatialSim *s, double t, const double *y) {
@@ -136,8 +147,8 @@ static int fail(SpatialSim *s, double t, const double *y) {
   for (int i = 0; i < s->ny && bad < 0; i++)
     if (!isfinite(y[i])) bad = i;
   char what[384] = "";
+  int c = 0;
   if (bad >= s->ylump) {
-    int c = 0;
     while (c + 1 < s->lump.n && bad >= s->lump.off[c + 1]) c++;
     snprintf(what, sizeof what, "the nodes of cables[%d]'s lumped line (%s) are not finite", s->lump.cab[c],
              r->cable[s->lump.cab[c]].name);
@@ -145,6 +156,9 @@ static int fail(SpatialSim *s, double t, const double *y) {
     snprintf(what, sizeof what, "the winch state of cables[%d] is not finite", s->wcab[bad - s->nyb * s->nb]);
   } else if (bad >= 0) {
     snprintf(what, sizeof what, "the state of body %s is not finite", r->body[bad / s->nyb].name);
+  } else if ((c = bad_line(s)) >= 0) {
+    snprintf(what, sizeof what, "the forces of cables[%d]'s lumped line (%s) are not finite", s->lump.cab[c],
+             r->cable[s->lump.cab[c]].name);
   } else {
     snprintf(what, sizeof what, "no rates at the state (%.300s)",
              s->ws_msg[0] ? s->ws_msg : "a cable of zero length, a singular mass matrix or a resolver failure");

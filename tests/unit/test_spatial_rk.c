@@ -241,6 +241,34 @@ static void slack_segments_under_rk2(void **state) {
   codec_spatial_scenario_free(&def);
 }
 
+/* a state that is not finite stops the run with a message naming the method, the time and the
+ * lumped line whose nodes went bad: a wind of 1e120 m/s from 0.1 s (the drag on a node, ~0.5 u^2
+ * N on 11 kg, outruns the LCM's, ~95 u^2 N on its mass) */
+static void a_blown_line_is_named(void **state) {
+  (void)state;
+  static SpatialDef def;
+  char err[2048];
+  load("scenarios/lar-wind.json", "robots/lar-lumped.json", &def);
+  def.method = SIM_METHOD_RK2;
+  int w = -1;
+  for (int i = 0; i < def.n_dist; i++)
+    if (def.dist[i].kind == DIST_WIND) w = i;
+  assert_true(w >= 0);
+  def.dist[w].start = 0.1;
+  def.dist[w].gust.mean[0] = 1e120;
+  SpatialSim *s = ssim_create(&def, err, sizeof err);
+  if (!s) fail_msg("%s", err);
+  assert_int_equal(ssim_advance(s, 1.0), -1);
+  printf("  %s\n", ssim_error(s));
+  assert_true(strncmp(ssim_error(s), "rk2 failed at t = ", 18) == 0);
+  assert_non_null(strstr(ssim_error(s), "lumped line"));
+  assert_non_null(strstr(ssim_error(s), "cables["));
+  assert_true(ssim_frame(s)->failed);
+  assert_int_equal(ssim_advance(s, 2.0), -1);   /* failed until a restart */
+  ssim_destroy(s);
+  codec_spatial_scenario_free(&def);
+}
+
 /* solver.method and solver.dt read from a scenario: bad ones named */
 static void bad_solver_keys(void **state) {
   (void)state;
@@ -283,6 +311,7 @@ int main(void) {
       cmocka_unit_test(automatic_step_on_lumped_lines),
       cmocka_unit_test(winch_law_under_rk2),
       cmocka_unit_test(slack_segments_under_rk2),
+      cmocka_unit_test(a_blown_line_is_named),
       cmocka_unit_test(bad_solver_keys),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
