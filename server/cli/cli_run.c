@@ -27,8 +27,7 @@
 
 static const char usage_text[] =
   "usage: mmsim run [--scenario FILE] [--duration S] [--rtol X] [--method M] [--dt S] [--resolver R]\n"
-  "                 [--wind-csv FILE]\n"
-  "                 [--wind-scale K] [--wind-target macro|micro] [--out DIR]\n"
+  "                 [--wind-csv FILE] [--wind-scale K] [--wind-target macro|micro] [--out DIR]\n"
   "                 [--assert EXPR]... [--eigen]\n"
   "       mmsim run --replay FILE [--out DIR] [--assert EXPR]...\n"
   "Run the closed-loop simulation of a scenario headless (paper section 5.2).\n\n"

@@ -2,7 +2,8 @@
  * rk4): their order of accuracy against IDA at tight tolerances on the paper robot and the LAR,
  * a trajectory that does not depend on where it is sampled nor on interrupted advances, the
  * automatic step on lumped lines (the scheme's stability bound times 0.9, a larger step refused
- * naming solver.dt), MoorDyn's winch law and slack segments under rk2, and bad solver keys. */
+ * naming solver.dt), MoorDyn's winch law and slack segments under rk2, a failure naming the
+ * lumped line that went bad, and bad solver keys in both scenario forms. */
 #include "testutil.h"
 
 #include <stdlib.h>
@@ -300,6 +301,25 @@ static void bad_solver_keys(void **state) {
   assert_int_equal(def.method, SIM_METHOD_RK4);
   assert_true(def.dt == 0.01);
   codec_spatial_scenario_free(&def);
+  cJSON_Delete(doc);
+  free(text);
+  /* the short form reads them through the same table */
+  if (codec_read_file("scenarios/paper.json", "scenarios/paper.json", &text, &len, err, sizeof err)) fail_msg("%s", err);
+  static SimDef p;
+  doc = cJSON_Parse(text);
+  cJSON_ReplaceItemInObject(doc, "solver", cJSON_Parse("{\"method\": \"rk2\", \"dt\": 5e-5}"));
+  assert_int_equal(codec_scenario_from_json(doc, &p, "scenarios", err, sizeof err), 0);
+  assert_int_equal(p.method, SIM_METHOD_RK2);
+  assert_true(p.dt == 5e-5);
+  static SpatialDef sp;
+  assert_int_equal(ssim_def_from_planar(&p, &sp, err, sizeof err), 0);
+  assert_true(sp.method == SIM_METHOD_RK2 && sp.dt == 5e-5);
+  codec_scenario_free(&p);
+  codec_spatial_scenario_free(&sp);
+  cJSON_ReplaceItemInObject(doc, "solver", cJSON_Parse("{\"method\": \"euler\"}"));
+  assert_int_equal(codec_scenario_from_json(doc, &p, "scenarios", err, sizeof err), -1);
+  printf("  short form: %s\n", err);
+  assert_non_null(strstr(err, "solver.method"));
   cJSON_Delete(doc);
   free(text);
 }
