@@ -259,7 +259,9 @@ static const struct BadScenario {
   {"{\"solver\": {\"max_steps\": 1.5}}", "solver.max_steps: expected an integer"},
   {"{\"solver\": {\"rtol\": 0}}", "solver.rtol: must be finite and > 0"},
   {"{\"solver\": {\"max_step\": -1}}", "solver.max_step: must be finite and >= 0"},
-  {"{\"solver\": {\"method\": \"bdf\"}}", "solver.method: unknown key"},
+  {"{\"solver\": {\"method\": \"bdf\"}}", "solver.method: expected \"ida\", \"rk2\" or \"rk4\" (got 'bdf')"},
+  {"{\"solver\": {\"dt\": -0.1}}", "solver.dt: must be in [0, 1] s (got -0.1)"},
+  {"{\"solver\": {\"order\": 5}}", "solver.order: unknown key"},
   {"{\"duration\": 1,}", "scenario: malformed JSON"},
 };
 
