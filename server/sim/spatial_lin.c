@@ -59,6 +59,7 @@ int ssim_linearize(const SpatialDef *def, SsimLinear *out, char *err, size_t err
   }
   *quiet = *def;
   quiet->n_dist = 0;   /* no disturbance (and no wind): the loop alone */
+  quiet->method = SIM_METHOD_IDA;   /* the rates alone are used: any integrator's loop is this one */
   SpatialSim *s = ssim_create(quiet, err, errlen);
   if (!s) goto done;
   double *y = y0 + s->ny, *yd = y + s->ny, *zp = yd + s->ny, zm[2 * ROBOT_MAX_DOF + ROBOT_MAX_CABLES];

@@ -34,6 +34,7 @@ typedef struct SsimRk {
   double t0, ta, tb, h_last;  /* s */
   long k;                     /* ta = t0 + k dt (or a breakpoint) */
   int have_b;
+  int started;                /* the grid was started once (restarts count from the second) */
   double *work;               /* 8 ny: y and y' at a and b, a stage's state, three stage rates */
 } SsimRk;   /* the lumped lines' sparse Jacobian (spatial_sim_lumped.c) */
 

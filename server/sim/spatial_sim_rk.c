@@ -103,6 +103,8 @@ int ssim_rk_restart(SpatialSim *s) {
   SsimRk *rk = &s->rk;
   int n = s->ny;
   memcpy(YA(rk, n), s->y_good, sizeof(double) * (size_t)n);
+  s->base.reinits += rk->started;   /* as IDA counts its restarts: all but the first */
+  rk->started = 1;
   rk->t0 = rk->ta = s->t;
   rk->k = 0;
   rk->have_b = 0;
@@ -235,7 +237,6 @@ int ssim_rk_advance(SpatialSim *s, double t_target, double deadline, double (*ne
     memcpy(s->y_good, YA(rk, n), sizeof(double) * (size_t)n);
     s->t = rk->ta;
     if (rk->ta == brk) {   /* a breakpoint: the grid starts again here, with the rates after it */
-      s->base.reinits++;
       if (ssim_rk_restart(s)) return s->failed = s->frame.failed = 1, -1;
     }
     if (s->t < t_target && deadline < INFINITY && wall_now() > deadline) return 1;

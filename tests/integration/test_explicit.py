@@ -60,6 +60,10 @@ def cli(tmp):
     p = run(["run", "--scenario", str(ROOT / "scenarios" / "lar-spatial.json"), "--method", "rk4",
              "--out", os.path.join(tmp, "auto")], code=3)
     check("solver.dt" in p.stderr, p.stderr)
+    # --eigen linearizes the loop whatever the integrator: the same eigenvalues
+    e = [json.loads(run(["run", "--scenario", str(ROOT / "scenarios" / "lar-spatial.json"), *m, "--eigen"]).stdout)
+         for m in ([], ["--method", "rk4"])]
+    check(e[0]["eigenvalues"] == e[1]["eigenvalues"], "--eigen with --method rk4")
 
 
 def rk4_scenario(dt):
