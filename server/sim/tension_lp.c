@@ -9,6 +9,11 @@
 
 #define SLACK_WEIGHT 1e3   /* per N or N*m of wrench error; the tension term is at most n */
 #define TLP_PIVOTS_MAX 10000   /* simplex iterations a solve may take (glp_smcp.it_lim) */
+/* basis_optimal's bound and reduced-cost tolerances (absolute): half of glp_simplex's own
+ * (tol_bnd, tol_dj 1e-7, absolute at least), so that what it accepts glp_simplex accepts too */
+#define TLP_FEAS_TOL (0.5 * lp->parm.tol_bnd)
+#define TLP_DJ_TOL (0.5 * lp->parm.tol_dj)
+#define TLP_PIVOT_MIN 1e-10    /* basis_optimal's smallest LU pivot, relative to B's largest entry */
 
 struct TensionLP {
   glp_prob *P;
@@ -22,7 +27,17 @@ struct TensionLP {
   int solved, saved;       /* a solve has set a basis; tlp_save_basis kept it */
   int fresh;               /* GLPK holds glp_factorize's own factors of the basis and rows now loaded
                               (the last simplex made no pivot since, nothing reset the basis) */
+  int *bstat;              /* GLPK's basis now: the rows' statuses, then the columns' (m + n + 2 m) */
+  int *head, *piv;         /* basis_optimal: the basic variables (m), the LU's row swaps (m) */
+  double *B, *x, *y;       /* basis_optimal: the basis matrix and its LU (m x m), x_B, the duals (m) */
+  TlpCounts counts;
 };
+
+/* bstat again from GLPK, after anything that set GLPK's basis */
+static void sync_basis(TensionLP *lp) {
+  for (int k = 0; k < lp->m; k++) lp->bstat[k] = glp_get_row_stat(lp->P, 1 + k);
+  for (int j = 0; j < lp->n + 2 * lp->m; j++) lp->bstat[lp->m + j] = glp_get_col_stat(lp->P, 1 + j);
+}
 
 TensionLP *tlp_create(int m, int n) {
   TensionLP *lp = calloc(1, sizeof *lp);
@@ -34,10 +49,16 @@ TensionLP *tlp_create(int m, int n) {
   lp->W = malloc(sizeof(double) * (size_t)m * (size_t)n);
   lp->col = malloc(sizeof(double) * 3 * (size_t)n);
   lp->stat = calloc((size_t)(3 * m + n), sizeof(int));
-  if (!lp->ind || !lp->val || !lp->W || !lp->col || !lp->stat) {
+  lp->bstat = calloc((size_t)(3 * m + n), sizeof(int));
+  lp->head = malloc(sizeof(int) * 2 * (size_t)m);
+  lp->B = malloc(sizeof(double) * (size_t)m * (size_t)(m + 2));
+  if (!lp->ind || !lp->val || !lp->W || !lp->col || !lp->stat || !lp->bstat || !lp->head || !lp->B) {
     tlp_destroy(lp);
     return NULL;
   }
+  lp->piv = lp->head + m;
+  lp->x = lp->B + (size_t)m * (size_t)m;
+  lp->y = lp->x + m;
   for (int k = 0; k < m * n; k++) lp->W[k] = NAN;
   for (int k = 0; k < 3 * n; k++) lp->col[k] = NAN;
   lp->P = glp_create_prob();
@@ -53,6 +74,7 @@ TensionLP *tlp_create(int m, int n) {
     glp_set_obj_coef(lp->P, cm, SLACK_WEIGHT);
   }
   glp_std_basis(lp->P);      /* the basis tlp_restore_basis goes back to before any solve */
+  sync_basis(lp);
   glp_init_smcp(&lp->parm);
   lp->parm.msg_lev = GLP_MSG_OFF;
   lp->parm.meth = GLP_DUALP;
@@ -71,13 +93,142 @@ void tlp_destroy(TensionLP *lp) {
   free(lp->W);
   free(lp->col);
   free(lp->stat);
+  free(lp->bstat);
+  free(lp->head);
+  free(lp->B);
   free(lp);
+}
+
+/* B = P^T L U in place (column-major m x m, rows swapped as they go: piv[k] the row that came to
+ * k), as LAPACK's dgetrf; -1 if a pivot falls below TLP_PIVOT_MIN of B's largest entry */
+static int lu_factor(double *B, int m, int *piv) {
+  double big = 0;
+  for (int k = 0; k < m * m; k++) big = fabs(B[k]) > big ? fabs(B[k]) : big;
+  for (int k = 0; k < m; k++) {
+    double *ck = B + (size_t)m * (size_t)k;
+    int p = k;
+    for (int i = k + 1; i < m; i++)
+      if (fabs(ck[i]) > fabs(ck[p])) p = i;
+    piv[k] = p;
+    if (!(fabs(ck[p]) > TLP_PIVOT_MIN * big)) return -1;
+    if (p != k)
+      for (int c = 0; c < m; c++) {
+        double t = B[k + m * c];
+        B[k + m * c] = B[p + m * c];
+        B[p + m * c] = t;
+      }
+    double inv = 1.0 / ck[k];
+    for (int i = k + 1; i < m; i++) ck[i] *= inv;
+    for (int c = k + 1; c < m; c++) {
+      double *cc = B + (size_t)m * (size_t)c, f = cc[k];
+      if (f != 0.0)
+        for (int i = k + 1; i < m; i++) cc[i] -= ck[i] * f;
+    }
+  }
+  return 0;
+}
+
+/* r = B^-1 r (trans 0) or B^-T r (trans 1) with lu_factor's factors */
+static void lu_solve(const double *B, int m, const int *piv, int trans, double *r) {
+  if (!trans) {
+    for (int k = 0; k < m; k++) {
+      double t = r[k];
+      r[k] = r[piv[k]];
+      r[piv[k]] = t;
+    }
+    for (int k = 0; k < m; k++)
+      for (int i = k + 1; i < m; i++) r[i] -= B[i + m * k] * r[k];
+    for (int k = m - 1; k >= 0; k--) {
+      for (int c = k + 1; c < m; c++) r[k] -= B[k + m * c] * r[c];
+      r[k] /= B[k + m * k];
+    }
+    return;
+  }
+  for (int k = 0; k < m; k++) {   /* U^T, then the unit L^T, then the swaps undone */
+    for (int i = 0; i < k; i++) r[k] -= B[i + m * k] * r[i];
+    r[k] /= B[k + m * k];
+  }
+  for (int k = m - 1; k >= 0; k--)
+    for (int i = k + 1; i < m; i++) r[k] -= B[i + m * k] * r[i];
+  for (int k = m - 1; k >= 0; k--) {
+    double t = r[k];
+    r[k] = r[piv[k]];
+    r[piv[k]] = t;
+  }
+}
+
+/* Is the basis GLPK holds optimal for these data too? GLPK's variables are the rows' auxiliaries
+ * r = W tau + s+ - s- (fixed at b), then tau, then s+ and s- per row; with G = [I, -A] the
+ * basic values are x_B = -B^-1 N x_N and the reduced costs d_N = c_N - N^T B^-T c_B (Chvatal,
+ * Linear Programming, ch. 7-8). Both within their bounds and signs to TLP_FEAS_TOL, TLP_DJ_TOL,
+ * tighter than glp_simplex's own tests, mean glp_simplex would stop at this basis
+ * without a pivot or a bound flip, and these are its tensions to round-off: 1, tau and *slack
+ * (the largest wrench slack). 0 if not, or at a near-singular basis: GLPK then decides. */
+static int basis_optimal(TensionLP *lp, const double *W, const double *b, const double *lo, const double *hi,
+                         const double *weight, double *tau, double *slack) {
+  int m = lp->m, n = lp->n, nv = 3 * m + n, nb = 0;
+  double *B = lp->B, *x = lp->x, *y = lp->y;
+  for (int k = 0; k < m; k++) x[k] = 0;
+  for (int j = 0; j < nv; j++) {
+    int st = lp->bstat[j], i = j - m, k = (j - m - n) / 2;
+    if (st == GLP_BS) {
+      if (nb == m) return 0;
+      double *col = B + (size_t)m * (size_t)nb;
+      lp->head[nb++] = j;
+      for (int a = 0; a < m; a++) col[a] = 0;
+      if (j < m) col[j] = 1;
+      else if (i < n) for (int a = 0; a < m; a++) col[a] = -W[a * n + i];
+      else col[k] = (i - n) % 2 ? 1 : -1;
+      continue;
+    }
+    if (j < m) x[j] -= b[j];   /* a fixed row at b */
+    else if (i < n) {
+      if (st != GLP_NL && st != GLP_NU) return 0;
+      double z = st == GLP_NL ? lo[i] : hi[i];
+      for (int a = 0; a < m; a++) x[a] += W[a * n + i] * z;
+    } else if (st != GLP_NL) return 0;   /* a slack at its only bound, 0 */
+  }
+  if (nb != m || lu_factor(B, m, lp->piv)) return 0;
+  lu_solve(B, m, lp->piv, 0, x);
+  for (int a = 0; a < m; a++) {
+    int j = lp->head[a], i = j - m;
+    double v = x[a];
+    if (j < m ? fabs(v - b[j]) > TLP_FEAS_TOL
+              : i < n ? v < lo[i] - TLP_FEAS_TOL || v > hi[i] + TLP_FEAS_TOL : v < -TLP_FEAS_TOL)
+      return 0;
+    y[a] = j < m ? 0.0 : i < n ? weight[i] : SLACK_WEIGHT;
+  }
+  lu_solve(B, m, lp->piv, 1, y);
+  for (int j = m; j < nv; j++) {
+    int st = lp->bstat[j], i = j - m, k = (j - m - n) / 2;
+    if (st == GLP_BS) continue;
+    double d;
+    if (i < n) {
+      d = weight[i];
+      for (int a = 0; a < m; a++) d += W[a * n + i] * y[a];
+      tau[i] = st == GLP_NL ? lo[i] : hi[i];
+    } else {
+      d = SLACK_WEIGHT + ((i - n) % 2 ? -y[k] : y[k]);
+    }
+    if (st == GLP_NL ? d < -TLP_DJ_TOL : d > TLP_DJ_TOL) return 0;
+  }
+  *slack = 0;
+  for (int a = 0; a < m; a++) {
+    int i = lp->head[a] - m;
+    if (i >= n) *slack = fmax(*slack, x[a]);
+    else if (i >= 0) tau[i] = x[a];
+  }
+  return 1;
 }
 
 int tlp_solve(TensionLP *lp, const double *W, const double *b, const double *lo, const double *hi, const double *weight,
               double *tau) {
   int m = lp->m, n = lp->n;
-  double bnorm = 0;
+  double bnorm = 0, slack = 0;
+  lp->counts.solves++;
+  for (int k = 0; k < m; k++) bnorm = fabs(b[k]) > bnorm ? fabs(b[k]) : bnorm;
+  /* the last basis, still optimal: GLPK's answer without GLPK (nearly every solve of a run) */
+  if (lp->solved && basis_optimal(lp, W, b, lo, hi, weight, tau, &slack)) return slack > 1e-6 * (1.0 + bnorm) ? 1 : 0;
   for (int i = 0; i < n; i++) {   /* the bounds and weights again only where they changed */
     double *c = lp->col + 3 * i, v[3] = {lo[i], hi[i], weight[i]};   /* compared bit for bit */
     if (memcmp(c, v, 2 * sizeof(double))) glp_set_col_bnds(lp->P, 1 + i, GLP_DB, lo[i], hi[i]);
@@ -90,7 +241,6 @@ int tlp_solve(TensionLP *lp, const double *W, const double *b, const double *lo,
   if (!same) memcpy(lp->W, W, sizeof(double) * (size_t)m * (size_t)n);
   for (int k = 0; k < m; k++) {
     glp_set_row_bnds(lp->P, 1 + k, GLP_FX, b[k], b[k]);
-    bnorm = fmax(bnorm, fabs(b[k]));
     if (same) continue;
     int len = 0;
     for (int i = 0; i < n; i++)
@@ -113,35 +263,47 @@ int tlp_solve(TensionLP *lp, const double *W, const double *b, const double *lo,
   lp->solved = 1;
   int it0 = glp_get_it_cnt(lp->P);
   int rc = glp_simplex(lp->P, &lp->parm);
+  lp->counts.simplex++;
+  lp->counts.pivots += glp_get_it_cnt(lp->P) - it0;
   lp->fresh = rc == 0 && glp_get_status(lp->P) == GLP_OPT && glp_get_it_cnt(lp->P) == it0;
   if (rc != 0 || glp_get_status(lp->P) != GLP_OPT) {
     /* a stale basis can be singular: start over from the standard basis once */
     glp_std_basis(lp->P);
+    it0 = glp_get_it_cnt(lp->P);
     rc = glp_simplex(lp->P, &lp->parm);
+    lp->counts.simplex++;
+    lp->counts.pivots += glp_get_it_cnt(lp->P) - it0;
+    sync_basis(lp);
     if (rc != 0 || glp_get_status(lp->P) != GLP_OPT) return -1;
   }
-  double slack = 0;
+  sync_basis(lp);
   for (int k = 0; k < 2 * m; k++) slack = fmax(slack, glp_get_col_prim(lp->P, n + 1 + k));
   for (int i = 0; i < n; i++) tau[i] = glp_get_col_prim(lp->P, 1 + i);
   return slack > 1e-6 * (1.0 + bnorm) ? 1 : 0;
 }
 
+TlpCounts tlp_counts(const TensionLP *lp) { return lp->counts; }
+
 void tlp_save_basis(TensionLP *lp) {
   lp->saved = lp->solved;     /* never solved: GLPK's initial basis, nothing to keep */
-  if (!lp->saved) return;
-  for (int k = 0; k < lp->m; k++) lp->stat[k] = glp_get_row_stat(lp->P, 1 + k);
-  for (int j = 0; j < lp->n + 2 * lp->m; j++) lp->stat[lp->m + j] = glp_get_col_stat(lp->P, 1 + j);
+  if (lp->saved) memcpy(lp->stat, lp->bstat, sizeof(int) * (size_t)(3 * lp->m + lp->n));
 }
 
 void tlp_restore_basis(TensionLP *lp) {
   lp->fresh = 0;
   if (!lp->saved) {
-    if (lp->solved) glp_std_basis(lp->P);    /* the look was the first solve */
+    if (lp->solved) {    /* the look was the first solve */
+      glp_std_basis(lp->P);
+      sync_basis(lp);
+    }
     lp->solved = 0;
     return;
   }
+  /* GLPK's basis is set again only if the look moved it (a look's solve rarely reaches GLPK) */
+  if (memcmp(lp->stat, lp->bstat, sizeof(int) * (size_t)(3 * lp->m + lp->n)) == 0) return;
   for (int k = 0; k < lp->m; k++) glp_set_row_stat(lp->P, 1 + k, lp->stat[k]);
   for (int j = 0; j < lp->n + 2 * lp->m; j++) glp_set_col_stat(lp->P, 1 + j, lp->stat[lp->m + j]);
+  sync_basis(lp);
 }
 
 /* The stages of tension_lp.h: one LP per stage over its own rows and cables, and the packed

@@ -5,7 +5,10 @@
  *   subject to W tau + s+ - s- = b,  lo <= tau <= hi,  s+, s- >= 0
  * with the simplex method, warm-started from the previous basis (its factorization computed afresh
  * each time, so that a solve depends on the basis and the data only, not on how GLPK's updated
- * factors got there). The slacks make the LP always
+ * factors got there). When that basis is still optimal for the new data (nearly every solve of a
+ * run: W and b move a little), the simplex would stop at it without a pivot; tlp_solve checks
+ * this itself, on a dense LU of the basis, and gives that basis's tensions without calling
+ * GLPK. The slacks make the LP always
  * solvable: when no tension in bounds gives b exactly, it returns the tensions of least weighted
  * wrench error and says so. Prefix tlp_. */
 #ifndef MMSIM_TENSION_LP_H
@@ -24,6 +27,13 @@ void tlp_destroy(TensionLP *lp);   /* NULL-safe */
  * GLPK allocates inside the simplex. */
 int tlp_solve(TensionLP *lp, const double *W, const double *b, const double *lo, const double *hi, const double *weight,
               double *tau);
+
+/* What the solves since tlp_create took: all solves, those that went to GLPK's simplex (the rest
+ * found the last optimal basis still optimal), and the simplex's pivots. */
+typedef struct TlpCounts {
+  long solves, simplex, pivots;
+} TlpCounts;
+TlpCounts tlp_counts(const TensionLP *lp);
 
 /* Keep the basis (tlp_save_basis) and go back to it (tlp_restore_basis): a solve in between, a
  * look at another state, then leaves the next solve where it would have been without it. */

@@ -275,6 +275,89 @@ static void lar_wind_needs_more_than_the_gains(void **state) {
   assert_true(E2 < E);
 }
 
+/* the LP's objective at tau: the weighted tensions and the wrench error at the slacks' weight
+ * (SLACK_WEIGHT of tension_lp.c: at an optimum s+ and s- are not both positive) */
+static double lp_objective(const Lar *L, const double *b, const double *tau) {
+  double f = 0;
+  for (int i = 0; i < L->nc; i++) f += L->wt[i] * tau[i];
+  for (int k = 0; k < L->n; k++) {
+    double v = -b[k];
+    for (int i = 0; i < L->nc; i++) v += L->W[k * L->nc + i] * tau[i];
+    f += 1e3 * fabs(v);
+  }
+  return f;
+}
+
+/* The LAR along a path (both bodies 4 m along x and 2 m up, the LCM turning 3 degrees about z),
+ * with a force on the LCM growing to 25 kN along x and y (infeasible from about 15 kN) and the
+ * weights moving by half (so that the optimum moves to other vertices as well): one LP
+ * kept along the path, which keeps its basis when it stays optimal (tension_lp.h), against a
+ * fresh LP at each pose, which starts GLPK from the standard basis. The fresh LP solved a second
+ * time on the same data starts at its own optimum: that answer, without GLPK, must equal GLPK's
+ * to round-off; the kept LP must give the fresh one's objective (to GLPK's tolerance) and flag. */
+static void a_kept_basis_gives_the_simplex_answer(void **state) {
+  (void)state;
+  Lar L;
+  lar_home(&L);
+  SpatialData home = L.d;
+  double wt0[ROBOT_MAX_CABLES];
+  memcpy(wt0, L.wt, sizeof wt0);
+  TensionLP *warm = tlp_create(L.n, L.nc);
+  assert_non_null(warm);
+  int steps = 400, infeasible = 0;
+  double worst_same = 0, worst_obj = 0;
+  for (int s = 0; s < steps; s++) {
+    double u = (double)s / (steps - 1), rv[3] = {0, 0, 3.0 * M_PI / 180 * u};
+    L.d = home;
+    for (int j = 0; j < 2; j++) {
+      L.d.p[j][0] += 4 * u;
+      L.d.p[j][2] += 2 * u;
+    }
+    spatial_quat_from_rotvec(rv, L.d.q[0]);
+    spatial_kinematics(&L.r, &L.d);
+    spatial_static_load(&L.r, &L.d, L.load);
+    spatial_wrench_matrix(&L.r, &L.d, L.W);
+    double b[ROBOT_MAX_DOF], tw[ROBOT_MAX_CABLES], tc[ROBOT_MAX_CABLES], tc2[ROBOT_MAX_CABLES];
+    for (int k = 0; k < L.n; k++) b[k] = -L.load[k];
+    b[0] += 25000 * u * cos(8 * u);
+    b[1] += 25000 * u * sin(8 * u);
+    for (int i = 0; i < L.nc; i++) L.wt[i] = wt0[i] * (1 + 0.5 * sin(6 * u + i));   /* other optima too */
+    int rw = tlp_solve(warm, L.W, b, L.lo, L.hi, L.wt, tw);
+    TensionLP *cold = tlp_create(L.n, L.nc);
+    assert_non_null(cold);
+    int rc = tlp_solve(cold, L.W, b, L.lo, L.hi, L.wt, tc);
+    int rc2 = tlp_solve(cold, L.W, b, L.lo, L.hi, L.wt, tc2);
+    TlpCounts cc = tlp_counts(cold);
+    assert_int_equal(cc.solves, 2);
+    assert_int_equal(cc.simplex, 1);   /* the second solve kept the first's basis */
+    tlp_destroy(cold);
+    assert_true(rc >= 0 && rw == rc && rc2 == rc);
+    infeasible += rc;
+    double big = 0;
+    for (int i = 0; i < L.nc; i++) {
+      big = fmax(big, fabs(tc[i]));
+      worst_same = fmax(worst_same, fabs(tc2[i] - tc[i]));
+      assert_true(tw[i] >= L.lo[i] - 1e-6 && tw[i] <= L.hi[i] + 1e-6);
+    }
+    worst_same /= big;
+    double fc = lp_objective(&L, b, tc), fw = lp_objective(&L, b, tw);
+    worst_obj = fmax(worst_obj, fabs(fw - fc) / fc);
+  }
+  TlpCounts wc = tlp_counts(warm);
+  printf("kept_basis: %ld solves, %ld to the simplex (%ld pivots), %d infeasible; same basis: tensions within %.2g of "
+         "the largest; kept vs fresh: objective within %.2g relative\n", wc.solves, wc.simplex, wc.pivots, infeasible,
+         worst_same, worst_obj);
+  assert_int_equal(wc.solves, steps);
+  assert_true(wc.simplex < steps / 4);    /* the basis is kept at most poses */
+  assert_true(infeasible > steps / 10 && infeasible < steps - steps / 10);
+  assert_true(worst_same < 1e-12);
+  /* GLPK's own tolerance: the simplex stops once no reduced cost is below -tol_dj (1e-7 per N,
+   * over spans of kN), so two starting bases may end apart: 8.8e-5 relative here with every
+   * solve in GLPK too; a kept basis that is no longer optimal is off by 0.1 */
+  assert_true(worst_obj < 1e-3);
+  tlp_destroy(warm);
+}
+
 static void stages_need_two_bodies(void **state) {
   (void)state;
   int rows[6] = {0, 0, 0, 0, 0, 0}, cols[8] = {0};
@@ -287,6 +370,7 @@ int main(void) {
     cmocka_unit_test(lp_flags_an_infeasible_wrench_and_keeps_the_bounds),
     cmocka_unit_test(stages_keep_the_cpm_exact_when_the_lcm_is_infeasible),
     cmocka_unit_test(stages_need_two_bodies),
+    cmocka_unit_test(a_kept_basis_gives_the_simplex_answer),
     cmocka_unit_test(lar_takes_the_mean_drag_but_not_much_more),
     cmocka_unit_test(lar_wind_needs_more_than_the_gains),
   };
