@@ -28,7 +28,7 @@ struct TensionLP {
   int fresh;               /* GLPK holds glp_factorize's own factors of the basis and rows now loaded
                               (the last simplex made no pivot since, nothing reset the basis) */
   int *bstat;              /* GLPK's basis now: the rows' statuses, then the columns' (m + n + 2 m) */
-  int *head, *piv;         /* basis_optimal: the basic variables (m), the LU's row swaps (m) */
+  int *head, *piv, *end;   /* basis_optimal: the basic variables, the LU's row swaps and column ends (m) */
   double *B, *x, *y;       /* basis_optimal: the basis matrix and its LU (m x m), x_B, the duals (m) */
   TlpCounts counts;
 };
@@ -50,13 +50,14 @@ TensionLP *tlp_create(int m, int n) {
   lp->col = malloc(sizeof(double) * 3 * (size_t)n);
   lp->stat = calloc((size_t)(3 * m + n), sizeof(int));
   lp->bstat = calloc((size_t)(3 * m + n), sizeof(int));
-  lp->head = malloc(sizeof(int) * 2 * (size_t)m);
+  lp->head = malloc(sizeof(int) * 3 * (size_t)m);
   lp->B = malloc(sizeof(double) * (size_t)m * (size_t)(m + 2));
   if (!lp->ind || !lp->val || !lp->W || !lp->col || !lp->stat || !lp->bstat || !lp->head || !lp->B) {
     tlp_destroy(lp);
     return NULL;
   }
   lp->piv = lp->head + m;
+  lp->end = lp->piv + m;
   lp->x = lp->B + (size_t)m * (size_t)m;
   lp->y = lp->x + m;
   for (int k = 0; k < m * n; k++) lp->W[k] = NAN;
@@ -100,8 +101,10 @@ void tlp_destroy(TensionLP *lp) {
 }
 
 /* B = P^T L U in place (column-major m x m, rows swapped as they go: piv[k] the row that came to
- * k), as LAPACK's dgetrf; -1 if a pivot falls below TLP_PIVOT_MIN of B's largest entry */
-static int lu_factor(double *B, int m, int *piv) {
+ * k), as LAPACK's dgetrf; end[k] is one past L's last nonzero in column k (a cable acts on its
+ * own body's rows and those of the bodies before it only, so most of L is zero, and skipping the
+ * zeros changes no bit). -1 if a pivot falls below TLP_PIVOT_MIN of B's largest entry. */
+static int lu_factor(double *B, int m, int *piv, int *end) {
   double big = 0;
   for (int k = 0; k < m * m; k++) big = fabs(B[k]) > big ? fabs(B[k]) : big;
   for (int k = 0; k < m; k++) {
@@ -116,20 +119,24 @@ static int lu_factor(double *B, int m, int *piv) {
         double t = B[k + m * c];
         B[k + m * c] = B[p + m * c];
         B[p + m * c] = t;
+        if (c < k && t != 0.0 && p >= end[c]) end[c] = p + 1;   /* L's row k moved down to p */
       }
+    int e = m;
+    while (e > k + 1 && ck[e - 1] == 0.0) e--;
+    end[k] = e;
     double inv = 1.0 / ck[k];
-    for (int i = k + 1; i < m; i++) ck[i] *= inv;
+    for (int i = k + 1; i < e; i++) ck[i] *= inv;
     for (int c = k + 1; c < m; c++) {
       double *cc = B + (size_t)m * (size_t)c, f = cc[k];
       if (f != 0.0)
-        for (int i = k + 1; i < m; i++) cc[i] -= ck[i] * f;
+        for (int i = k + 1; i < e; i++) cc[i] -= ck[i] * f;
     }
   }
   return 0;
 }
 
 /* r = B^-1 r (trans 0) or B^-T r (trans 1) with lu_factor's factors */
-static void lu_solve(const double *B, int m, const int *piv, int trans, double *r) {
+static void lu_solve(const double *B, int m, const int *piv, const int *end, int trans, double *r) {
   if (!trans) {
     for (int k = 0; k < m; k++) {
       double t = r[k];
@@ -137,7 +144,7 @@ static void lu_solve(const double *B, int m, const int *piv, int trans, double *
       r[piv[k]] = t;
     }
     for (int k = 0; k < m; k++)
-      for (int i = k + 1; i < m; i++) r[i] -= B[i + m * k] * r[k];
+      for (int i = k + 1; i < end[k]; i++) r[i] -= B[i + m * k] * r[k];
     for (int k = m - 1; k >= 0; k--) {
       for (int c = k + 1; c < m; c++) r[k] -= B[k + m * c] * r[c];
       r[k] /= B[k + m * k];
@@ -149,7 +156,7 @@ static void lu_solve(const double *B, int m, const int *piv, int trans, double *
     r[k] /= B[k + m * k];
   }
   for (int k = m - 1; k >= 0; k--)
-    for (int i = k + 1; i < m; i++) r[k] -= B[i + m * k] * r[i];
+    for (int i = k + 1; i < end[k]; i++) r[k] -= B[i + m * k] * r[i];
   for (int k = m - 1; k >= 0; k--) {
     double t = r[k];
     r[k] = r[piv[k]];
@@ -188,8 +195,8 @@ static int basis_optimal(TensionLP *lp, const double *W, const double *b, const 
       for (int a = 0; a < m; a++) x[a] += W[a * n + i] * z;
     } else if (st != GLP_NL) return 0;   /* a slack at its only bound, 0 */
   }
-  if (nb != m || lu_factor(B, m, lp->piv)) return 0;
-  lu_solve(B, m, lp->piv, 0, x);
+  if (nb != m || lu_factor(B, m, lp->piv, lp->end)) return 0;
+  lu_solve(B, m, lp->piv, lp->end, 0, x);
   for (int a = 0; a < m; a++) {
     int j = lp->head[a], i = j - m;
     double v = x[a];
@@ -198,7 +205,7 @@ static int basis_optimal(TensionLP *lp, const double *W, const double *b, const 
       return 0;
     y[a] = j < m ? 0.0 : i < n ? weight[i] : SLACK_WEIGHT;
   }
-  lu_solve(B, m, lp->piv, 1, y);
+  lu_solve(B, m, lp->piv, lp->end, 1, y);
   for (int j = m; j < nv; j++) {
     int st = lp->bstat[j], i = j - m, k = (j - m - n) / 2;
     if (st == GLP_BS) continue;
