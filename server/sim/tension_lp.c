@@ -200,9 +200,9 @@ static int basis_optimal(TensionLP *lp, const double *W, const double *b, const 
   for (int a = 0; a < m; a++) {
     int j = lp->head[a], i = j - m;
     double v = x[a];
-    if (j < m ? fabs(v - b[j]) > TLP_FEAS_TOL
-              : i < n ? v < lo[i] - TLP_FEAS_TOL || v > hi[i] + TLP_FEAS_TOL : v < -TLP_FEAS_TOL)
-      return 0;
+    int in = j < m ? fabs(v - b[j]) <= TLP_FEAS_TOL   /* written so that a NaN is never in */
+             : i < n ? v >= lo[i] - TLP_FEAS_TOL && v <= hi[i] + TLP_FEAS_TOL : v >= -TLP_FEAS_TOL;
+    if (!in) return 0;
     y[a] = j < m ? 0.0 : i < n ? weight[i] : SLACK_WEIGHT;
   }
   lu_solve(B, m, lp->piv, lp->end, 1, y);
@@ -217,7 +217,7 @@ static int basis_optimal(TensionLP *lp, const double *W, const double *b, const 
     } else {
       d = SLACK_WEIGHT + ((i - n) % 2 ? -y[k] : y[k]);
     }
-    if (st == GLP_NL ? d < -TLP_DJ_TOL : d > TLP_DJ_TOL) return 0;
+    if (!(st == GLP_NL ? d >= -TLP_DJ_TOL : d <= TLP_DJ_TOL)) return 0;
   }
   *slack = 0;
   for (int a = 0; a < m; a++) {
