@@ -213,13 +213,14 @@ static int basis_optimal(TensionLP *lp, const double *W, const double *b, const 
     if (i < n) {
       d = weight[i];
       for (int a = 0; a < m; a++) d += W[a * n + i] * y[a];
-      tau[i] = st == GLP_NL ? lo[i] : hi[i];
     } else {
       d = SLACK_WEIGHT + ((i - n) % 2 ? -y[k] : y[k]);
     }
     if (!(st == GLP_NL ? d >= -TLP_DJ_TOL : d <= TLP_DJ_TOL)) return 0;
   }
-  *slack = 0;
+  *slack = 0;   /* only now tau: a basis that is not optimal leaves it untouched */
+  for (int i = 0; i < n; i++)
+    if (lp->bstat[m + i] != GLP_BS) tau[i] = lp->bstat[m + i] == GLP_NL ? lo[i] : hi[i];
   for (int a = 0; a < m; a++) {
     int i = lp->head[a] - m;
     if (i >= n) *slack = fmax(*slack, x[a]);
