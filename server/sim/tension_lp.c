@@ -103,17 +103,18 @@ void tlp_destroy(TensionLP *lp) {
 /* B = P^T L U in place (column-major m x m, rows swapped as they go: piv[k] the row that came to
  * k), as LAPACK's dgetrf; end[k] is one past L's last nonzero in column k (a cable acts on its
  * own body's rows and those of the bodies before it only, so most of L is zero, and skipping the
- * zeros changes no bit). -1 if a pivot falls below TLP_PIVOT_MIN of B's largest entry. */
-static int lu_factor(double *B, int m, int *piv, int *end) {
-  double big = 0;
-  for (int k = 0; k < m * m; k++) big = fabs(B[k]) > big ? fabs(B[k]) : big;
+ * zeros changes no value). -1 if a pivot falls below TLP_PIVOT_MIN of big, B's largest |entry|. */
+static int lu_factor(double *B, int m, double big, int *piv, int *end) {
   for (int k = 0; k < m; k++) {
-    double *ck = B + (size_t)m * (size_t)k;
+    double *ck = B + (size_t)m * (size_t)k, bp = fabs(ck[k]);
     int p = k;
     for (int i = k + 1; i < m; i++)
-      if (fabs(ck[i]) > fabs(ck[p])) p = i;
+      if (fabs(ck[i]) > bp) {
+        bp = fabs(ck[i]);
+        p = i;
+      }
     piv[k] = p;
-    if (!(fabs(ck[p]) > TLP_PIVOT_MIN * big)) return -1;
+    if (!(bp > TLP_PIVOT_MIN * big)) return -1;
     if (p != k)
       for (int c = 0; c < m; c++) {
         double t = B[k + m * c];
@@ -174,7 +175,7 @@ static void lu_solve(const double *B, int m, const int *piv, const int *end, int
 static int basis_optimal(TensionLP *lp, const double *W, const double *b, const double *lo, const double *hi,
                          const double *weight, double *tau, double *slack) {
   int m = lp->m, n = lp->n, nv = 3 * m + n, nb = 0;
-  double *B = lp->B, *x = lp->x, *y = lp->y;
+  double *B = lp->B, *x = lp->x, *y = lp->y, big = 0;
   for (int k = 0; k < m; k++) x[k] = 0;
   for (int j = 0; j < nv; j++) {
     int st = lp->bstat[j], i = j - m, k = (j - m - n) / 2;
@@ -183,9 +184,16 @@ static int basis_optimal(TensionLP *lp, const double *W, const double *b, const 
       double *col = B + (size_t)m * (size_t)nb;
       lp->head[nb++] = j;
       for (int a = 0; a < m; a++) col[a] = 0;
-      if (j < m) col[j] = 1;
-      else if (i < n) for (int a = 0; a < m; a++) col[a] = -W[a * n + i];
-      else col[k] = (i - n) % 2 ? 1 : -1;
+      if (i >= 0 && i < n)
+        for (int a = 0; a < m; a++) {
+          col[a] = -W[a * n + i];
+          big = fabs(col[a]) > big ? fabs(col[a]) : big;
+        }
+      else {
+        if (j < m) col[j] = 1;
+        else col[k] = (i - n) % 2 ? 1 : -1;
+        big = big > 1 ? big : 1;
+      }
       continue;
     }
     if (j < m) x[j] -= b[j];   /* a fixed row at b */
@@ -195,7 +203,7 @@ static int basis_optimal(TensionLP *lp, const double *W, const double *b, const 
       for (int a = 0; a < m; a++) x[a] += W[a * n + i] * z;
     } else if (st != GLP_NL) return 0;   /* a slack at its only bound, 0 */
   }
-  if (nb != m || lu_factor(B, m, lp->piv, lp->end)) return 0;
+  if (nb != m || lu_factor(B, m, big, lp->piv, lp->end)) return 0;
   lu_solve(B, m, lp->piv, lp->end, 0, x);
   for (int a = 0; a < m; a++) {
     int j = lp->head[a], i = j - m;
