@@ -1,19 +1,34 @@
-/* IDA's Jacobian for robots with catenary cables (issue 21; spatial_sim.h, ssim_jacobian).
- * J = dF/dy + cj dF/dy' by difference quotients of the residual with the increments of IDA's own
- * dense DQ Jacobian (idaLsDenseDQJac: inc = max(sqrt(u) max(|y_j|, |h y'_j|), 1/ewt_j), signed
- * as h y'_j, y'_j moved by cj inc), so the controller, the rigid cables and the mass matrix enter
- * as before; but each catenary enters through its end forces linearised about the state
- * (model/spatial_cat.h: K_B = dF_B/dB from Irvine's 2x2 flexibility and the lateral H/x, at the
- * winch's fixed tension, dF/dT_A at a fixed chord, and the same at A on a body anchor) instead
- * of a Newton solve per column. Rigid robots keep IDA's own DQ Jacobian (no IDASetJacFn). */
+/* IDA's Jacobian J = dF/dy + cj dF/dy' (spatial_sim.h, ssim_jacobian), by difference quotients
+ * of the residual with the increments of IDA's own dense DQ Jacobian (idaLsDenseDQJac: inc =
+ * max(sqrt(u) max(|y_j|, |h y'_j|), 1/ewt_j), signed as h y'_j, y'_j moved by cj inc).
+ * - Robots with catenary cables (issue 21): the controller, the rigid cables and the mass matrix
+ *   enter as before; but each catenary enters through its end forces linearised about the state
+ *   (model/spatial_cat.h: K_B = dF_B/dB from Irvine's 2x2 flexibility and the lateral H/x, at
+ *   the winch's fixed tension, dF/dT_A at a fixed chord, and the same at A on a body anchor)
+ *   instead of a Newton solve per column.
+ * - Rigid 3-D robots (issue 20, speed): IDA's own columns, inc^-1 (F(y + inc e_j) - F(y)), except
+ *   one quaternion column per body. The model reads q / |q| only, so every row but the body's own
+ *   q' rows is unchanged along q itself: sum_c q_c dF/dq_c = 0 gives the column of the largest
+ *   |q_m| from the other three, without a residual; its q' rows are exact (docs/sim.md,
+ *   "IDA's Jacobian"). 2-D robots and lumped cables keep IDA's own (or their sparse) Jacobian. */
 #include "sim/spatial_sim_impl.h"
 
 #include <float.h>
 #include <math.h>
 #include <string.h>
 
+static int rigid_jacobian(SpatialSim *s, double t, const double *y, const double *yp, const double *rr, double cj,
+                          double h, const double *ewt, double *J);
+
+static int rigid_3d(const SpatialSim *s) { return !s->cat.n_cat && !s->lump.n && s->nyb == NYB3; }
+
 int ssim_jacobian(SpatialSim *s, double t, const double *y, const double *yp, double cj, double h,
                   const double *ewt, double *J) {
+  if (rigid_3d(s)) {   /* the residual at the state itself, as IDA's last one */
+    double rr[SSIM_MAX_Y];
+    int rc = ssim_eval(s, t, y, yp, rr);
+    return rc ? rc : rigid_jacobian(s, t, y, yp, rr, cj, h, ewt, J);
+  }
   double yl[NYB3 * ROBOT_MAX_BODIES + ROBOT_MAX_CABLES], ypl[NYB3 * ROBOT_MAX_BODIES + ROBOT_MAX_CABLES];
   double r0[NYB3 * ROBOT_MAX_BODIES + ROBOT_MAX_CABLES], rj[NYB3 * ROBOT_MAX_BODIES + ROBOT_MAX_CABLES];
   int n = s->ny, rc = ssim_eval(s, t, y, yp, r0);   /* solves the catenaries at the state itself */
@@ -52,6 +67,82 @@ static int jac_fn(realtype t, realtype cj, N_Vector yy, N_Vector yp, N_Vector rr
                        SUNDenseMatrix_Data(Jac));
 }
 
+/* the quaternion component of body j whose column follows from the others (its largest) */
+static int derived_q(const double *q) {
+  int m = 0;
+  for (int c = 1; c < 4; c++)
+    if (fabs(q[c]) > fabs(q[m])) m = c;
+  return m;
+}
+
+/* column m of J from the body's other quaternion columns (every row) and, in its own q' rows,
+ * d/dq_m of q' - (1/2) [0, w] (x) q + GAMMA (|q|^2 - 1) q plus cj e_m */
+static void quat_column(const SpatialSim *s, int j, int m, const double *y, double cj, double *J) {
+  int n = s->ny, c0 = s->nyb * j + 3;
+  const double *q = y + c0, *w = y + s->nyb * j + 10;
+  double *col = J + (size_t)(c0 + m) * (size_t)n;
+  for (int i = 0; i < n; i++) {
+    double v = 0.0;
+    for (int c = 0; c < 4; c++)
+      if (c != m) v += q[c] * J[(size_t)(c0 + c) * (size_t)n + (size_t)i];
+    col[i] = -v / q[m];
+  }
+  double e[4] = {0, 0, 0, 0}, wv[4] = {0, w[0], w[1], w[2]}, we[4];
+  e[m] = 1.0;
+  spatial_quat_mul(wv, e, we);
+  double n2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
+  for (int k = 0; k < 4; k++) col[c0 + k] = cj * e[k] - 0.5 * we[k] + GAMMA * (2.0 * q[m] * q[k] + (n2 - 1.0) * e[k]);
+}
+
+/* column j of a rigid 3-D robot's Jacobian by IDA's difference quotient; yl, ypl are y, y' */
+static int dq_column(SpatialSim *s, double t, double *yl, double *ypl, const double *rr, double cj, double h,
+                     const double *ewt, int j, double *J) {
+  double rj[SSIM_MAX_Y], y = yl[j], yp = ypl[j];
+  int n = s->ny;
+  double inc = fmax(sqrt(DBL_EPSILON) * fmax(fabs(y), fabs(h * yp)), 1.0 / ewt[j]);
+  if (h * yp < 0.0) inc = -inc;
+  inc = (y + inc) - y;
+  yl[j] = y + inc;
+  ypl[j] = yp + cj * inc;
+  int rc = ssim_eval(s, t, yl, ypl, rj);
+  yl[j] = y;
+  ypl[j] = yp;
+  double inv = 1.0 / inc, *col = J + (size_t)j * (size_t)n;
+  for (int i = 0; i < n && rc == 0; i++) col[i] = inv * (rj[i] - rr[i]);
+  return rc;
+}
+
+/* a rigid 3-D robot's Jacobian (above): rr is F(t, y, y'), IDA's last residual, so the columns
+ * that leave the pose (velocities, winches) come first, on the kinematics and the pseudo-inverse's
+ * factor of y's pose the residual left (ssim_control_at's and sctl_control's pose caches) */
+static int rigid_jacobian(SpatialSim *s, double t, const double *y, const double *yp, const double *rr, double cj,
+                          double h, const double *ewt, double *J) {
+  double yl[SSIM_MAX_Y], ypl[SSIM_MAX_Y];
+  int n = s->ny, rc = 0, skip[ROBOT_MAX_BODIES];
+  memcpy(yl, y, sizeof(double) * (size_t)n);
+  memcpy(ypl, yp, sizeof(double) * (size_t)n);
+  for (int b = 0; b < s->nb; b++) skip[b] = s->nyb * b + 3 + derived_q(y + s->nyb * b + 3);
+  for (int pass = 0; pass < 2; pass++)
+    for (int j = 0; j < n && rc == 0; j++) {
+      int body = j / s->nyb, pose = body < s->nb && j % s->nyb < s->npose;
+      if (pose != pass || (pose && j == skip[body])) continue;
+      rc = dq_column(s, t, yl, ypl, rr, cj, h, ewt, j, J);
+    }
+  for (int b = 0; b < s->nb && rc == 0; b++) quat_column(s, b, skip[b] - s->nyb * b - 3, y, cj, J);
+  return rc;
+}
+
+static int rigid_jac_fn(realtype t, realtype cj, N_Vector yy, N_Vector yp, N_Vector rr, SUNMatrix Jac, void *user,
+                        N_Vector t1, N_Vector t2, N_Vector t3) {
+  (void)t2;
+  (void)t3;
+  SpatialSim *s = user;
+  realtype h = 0.0;
+  if (IDAGetCurrentStep(s->ida, &h) != IDA_SUCCESS || IDAGetErrWeights(s->ida, t1) != IDA_SUCCESS) return -1;
+  return rigid_jacobian(s, t, N_VGetArrayPointer(yy), N_VGetArrayPointer(yp), N_VGetArrayPointer(rr), cj, h,
+                        N_VGetArrayPointer(t1), SUNDenseMatrix_Data(Jac));
+}
+
 int ssim_state(const SpatialSim *s, double *y, double *yp) {
   if (y) memcpy(y, N_VGetArrayPointer(s->yy), sizeof(double) * (size_t)s->ny);
   if (yp) memcpy(yp, N_VGetArrayPointer(s->yp), sizeof(double) * (size_t)s->ny);
@@ -63,6 +154,7 @@ int ssim_residual(SpatialSim *s, double t, const double *y, const double *yp, do
 }
 
 int ssim_use_jacobian(SpatialSim *s, int structured) {
-  if (!s->cat.n_cat || s->lump.n) return 0;   /* lumped cables: their sparse Jacobian (spatial_sim_lumped.c) */
-  return IDASetJacFn(s->ida, structured ? jac_fn : NULL) == IDA_SUCCESS ? 0 : -1;
+  if (!s->cat.n_cat && !rigid_3d(s)) return 0;   /* lumped cables: their sparse Jacobian (spatial_sim_lumped.c) */
+  IDALsJacFn fn = s->cat.n_cat ? jac_fn : rigid_jac_fn;
+  return IDASetJacFn(s->ida, structured ? fn : NULL) == IDA_SUCCESS ? 0 : -1;
 }

@@ -6,8 +6,8 @@
  *   r(q, v, a = v', alpha = w', tau(t, y), F_ext(t)) = 0   (server/model/spatial.h)
  * The model uses q / |q|, so the drift of |q| never reaches the physics. A dim-2 robot moves in
  * z = 0 about z (docs/model.md, "Other planar robots"): y = [x, y, phi, vx, vy, wz] per body and
- * the rows x, y, m_z of r, so IDA's Jacobian has 6 columns a body, not 13 (with catenary cables it
- * is spatial_jac.c's, else IDA's own difference quotients). The state of t = 0,
+ * the rows x, y, m_z of r, so IDA's Jacobian has 6 columns a body, not 13 (with catenary cables and
+ * on rigid 3-D robots it is spatial_jac.c's, else IDA's own difference quotients). The state of t = 0,
  * the frame, the commands and the failures are in spatial_sim_start.c, _frame.c, _cmd.c and _fail.c
  * (spatial_sim_impl.h). */
 #include "sim/spatial_sim_impl.h"

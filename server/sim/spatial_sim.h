@@ -171,11 +171,12 @@ int ssim_start_residual(const SpatialSim *s, double *bodies, double *nodes);
 
 /* IDA's system (for tests and benches): the state y and y' of the current time into y, yp (may be
  * NULL), returning the state size; the residual F(t, y, y') at any state (0 ok, 1 not admissible,
- * as for IDA); and the Jacobian dF/dy + cj dF/dy' (column-major, size^2) IDA gets on a robot with
- * catenary cables: IDA's own difference quotients (step h, error weights ewt) with every
+ * as for IDA); and the Jacobian dF/dy + cj dF/dy' (column-major, size^2) IDA gets: IDA's own
+ * difference quotients (step h, error weights ewt), on a robot with catenary cables with every
  * catenary's end forces linearised about the state (K_B at the winch's tension, dF/dT_A) instead
- * of solved again per column (docs/sim.md, "IDA's Jacobian"). ssim_use_jacobian(s, 0) makes IDA
- * difference the residual itself, as it always does for rigid robots (a no-op there); 0 ok. */
+ * of solved again per column, on a rigid 3-D robot with one quaternion column per body from the
+ * others (docs/sim.md, "IDA's Jacobian"). ssim_use_jacobian(s, 0) makes IDA difference the
+ * residual itself, as it always does for 2-D robots (a no-op there and with lumped cables); 0 ok. */
 int ssim_state(const SpatialSim *s, double *y, double *yp);
 int ssim_residual(SpatialSim *s, double t, const double *y, const double *yp, double *res);
 int ssim_jacobian(SpatialSim *s, double t, const double *y, const double *yp, double cj, double h,

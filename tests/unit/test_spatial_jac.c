@@ -1,7 +1,8 @@
-/* IDA's Jacobian with catenary cables (server/sim/spatial_jac.c, issue 21): at random states of
+/* IDA's Jacobian (server/sim/spatial_jac.c): with catenary cables (issue 21), at random states of
  * the LAR on catenary tethers it equals central differences of the residual with every catenary
  * solved; the run with it equals the run with IDA's own difference quotients within the
- * integration's tolerance and is deterministic; a rigid robot's run does not change. */
+ * integration's tolerance and is deterministic. On the rigid LAR (issue 20, speed) the same,
+ * with one quaternion column per body from the other three and no residual. */
 #include "testutil.h"
 
 #include "codec/codec.h"
@@ -41,16 +42,15 @@ static void central_column(SpatialSim *s, double t, const double *y, const doubl
  * about 28 over the 3.6e-6 measured (1.7e-5 when the slack tethers were solved in each column),
  * and it fails on a wrong catenary term: the fixed-L0 law for the tethers that are slack at the
  * random states (the first version) is off by 6.6e-4. */
-static void structured_jacobian_is_the_difference_quotient(void **state) {
-  (void)state;
+static void jacobian_vs_central(const char *file, double bound) {
   static SpatialDef def;
-  SpatialSim *s = lar("scenarios/lar-catenary.json", &def);
+  SpatialSim *s = lar(file, &def);
   assert_int_equal(ssim_advance(s, 2.0), 0);   /* in the gust, moving */
   double y0[NY_MAX], yp0[NY_MAX], ewt[NY_MAX], J[NY_MAX * NY_MAX], col[NY_MAX];
   int n = ssim_state(s, y0, yp0);
   assert_int_equal(n, 26);
   uint64_t rng = 21;
-  double worst = 0.0;
+  double worst = 0.0, worst_q = 0.0;
   for (int k = 0; k < 4; k++) {
     double y[NY_MAX], yp[NY_MAX], t = 2.0 + 0.1 * k, h = test_uniform(&rng, 1e-3, 5e-2), cj = 1.0 / h;
     for (int i = 0; i < n; i++) {
@@ -67,11 +67,31 @@ static void structured_jacobian_is_the_difference_quotient(void **state) {
       for (int i = 0; i < n; i++) big = fmax(big, fabs(col[i]));
       for (int i = 0; i < n; i++) err = fmax(err, fabs(J[(size_t)j * (size_t)n + (size_t)i] - col[i]));
       worst = fmax(worst, err / big);
+      /* the rigid robot's quaternion column that follows from the others: its largest |q_c| */
+      const double *q = y + 13 * (j / 13) + 3;
+      int c = j % 13 - 3, m = 0;
+      for (int l = 1; l < 4; l++)
+        if (fabs(q[l]) > fabs(q[m])) m = l;
+      if (c == m) worst_q = fmax(worst_q, err / big);
     }
   }
-  print_message("structured Jacobian: largest column error %.3g of the column\n", worst);
-  assert_true(worst < 1e-4);
+  print_message("%s: largest column error %.3g of the column (%.3g in the largest quaternion columns)\n", file, worst,
+                worst_q);
+  assert_true(worst < bound);
+  assert_true(worst_q < bound);
   ssim_destroy(s);
+}
+
+static void structured_jacobian_is_the_difference_quotient(void **state) {
+  (void)state;
+  jacobian_vs_central("scenarios/lar-catenary.json", 1e-4);
+}
+
+/* the rigid LAR: IDA's forward columns (truncation ~1e-6 of a column, as above) and the
+ * quaternion columns from the others */
+static void rigid_jacobian_is_the_difference_quotient(void **state) {
+  (void)state;
+  jacobian_vs_central("scenarios/lar-spatial.json", 1e-4);
 }
 
 /* 15 s of the LAR on catenaries sampled at 10 Hz: poses, tensions and the catenaries' tensions at
@@ -132,9 +152,54 @@ static void run_with_it_is_the_run_without_it(void **state) {
   assert_true(a.solves == c.solves && a.st.steps == c.st.steps && a.st.residual_evals == c.st.residual_evals);
 }
 
+/* the rigid LAR, 15 s sampled at 10 Hz, with the rigid Jacobian and with IDA's own: the same
+ * run within the integration's round-off (the Newton iterations' matrix differs by a truncation
+ * of ~1e-6 in the quaternion columns; measured 5.7e-14 m, 1.4e-9 N), the same steps, and one model
+ * evaluation fewer per body and Jacobian when the steps agree; deterministic */
+static void rigid_run_with_it_is_the_run_without_it(void **state) {
+  (void)state;
+  static Run a, b, c;
+  long evals[3];
+  Run *runs[3] = {&a, &b, &c};
+  int structured[3] = {1, 0, 1};
+  for (int r = 0; r < 3; r++) {
+    static SpatialDef def;
+    SpatialSim *s = lar("scenarios/lar-spatial.json", &def);
+    assert_int_equal(ssim_use_jacobian(s, structured[r]), 0);
+    for (int k = 0; k <= 150; k++) {
+      assert_int_equal(ssim_advance(s, 0.1 * k), 0);
+      memcpy(runs[r]->p[k], ssim_frame(s)->p, sizeof runs[r]->p[k]);
+      memcpy(runs[r]->tau[k], ssim_frame(s)->tau, sizeof runs[r]->tau[k]);
+    }
+    runs[r]->st = ssim_frame(s)->stats;
+    evals[r] = ssim_frame(s)->stats.model_evals;
+    ssim_destroy(s);
+  }
+  double dp = 0.0, dt = 0.0;
+  for (int k = 0; k <= 150; k++)
+    for (int i = 0; i < ROBOT_MAX_CABLES; i++) {
+      if (i < ROBOT_MAX_BODIES)
+        for (int m = 0; m < 3; m++) dp = fmax(dp, fabs(a.p[k][i][m] - b.p[k][i][m]));
+      dt = fmax(dt, fabs(a.tau[k][i] - b.tau[k][i]));
+    }
+  print_message("rigid Jacobian vs IDA's: %.3g m, %.3g N; steps %ld vs %ld, Jacobians %ld vs %ld, model evaluations "
+                "%ld vs %ld\n", dp, dt, a.st.steps, b.st.steps, a.st.jacobian_evals, b.st.jacobian_evals, evals[0], evals[1]);
+  assert_true(dp < 1e-7);
+  assert_true(dt < 1e-3);
+  assert_true(dp > 0.0 || dt > 0.0);   /* two paths, not one */
+  assert_int_equal(a.st.steps, b.st.steps);
+  if (a.st.residual_evals == b.st.residual_evals && a.st.jacobian_evals == b.st.jacobian_evals)
+    assert_int_equal(evals[1] - evals[0], 2 * a.st.jacobian_evals);
+  assert_memory_equal(a.p, c.p, sizeof a.p);
+  assert_memory_equal(a.tau, c.tau, sizeof a.tau);
+  assert_int_equal(evals[0], evals[2]);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(structured_jacobian_is_the_difference_quotient),
+      cmocka_unit_test(rigid_jacobian_is_the_difference_quotient),
+      cmocka_unit_test(rigid_run_with_it_is_the_run_without_it),
       cmocka_unit_test(run_with_it_is_the_run_without_it),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
