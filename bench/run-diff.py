@@ -4,8 +4,12 @@ run by two mmsim binaries, and per scenario the largest run.csv difference of a 
 that column's largest magnitude, and the largest relative difference of the summary.json figures
 both share (wall-clock figures and the quaternion-norm drift, which is round-off itself, left out).
 The contract: within 1e-6 each, the step counts within 10 %. Figures, not a test.
+Some runs move by more than that at any change of their round-off: the "floor" columns are what
+the OLD binary itself does when only solver.atol moves by 1, 2, 3 ulps (the scenario copied to a
+temporary folder, its robot file inlined), the largest of the three; "ok" when a difference is
+within 1e-6 or within that floor.
 usage: bench/run-diff.py OLD_MMSIM NEW_MMSIM [SCENARIO...]"""
-import csv, glob, json, os, subprocess, sys, tempfile
+import csv, glob, json, math, os, subprocess, sys, tempfile
 
 SKIP = ("solver.wall_s", "solver.realtime_factor", "solver.quat_norm_drift_max")
 
@@ -54,20 +58,55 @@ def compare(a, b):
     return worst, col, sw, key, sa.get("solver.steps"), sb.get("solver.steps")
 
 
+def nudged(scen, k, path):
+    """scen with solver.atol k ulps up and its robot inlined, written to path; None without a solver.atol"""
+    s = json.load(open(scen))
+    if "atol" not in s.get("solver", {}):
+        return None
+    for _ in range(k):
+        s["solver"]["atol"] = math.nextafter(s["solver"]["atol"], math.inf)
+    if isinstance(s.get("robot"), str):
+        base = os.path.dirname(os.path.abspath(scen))
+        name = s["robot"]
+        f = os.path.join(base, name) if name.endswith(".json") else os.path.join(base, "..", "robots", name + ".json")
+        if not os.path.exists(f):
+            f = os.path.join(os.path.dirname(base), "..", "robots", name + ".json")
+        s["robot"] = json.load(open(f))
+    json.dump(s, open(path, "w"))
+    return path
+
+
+def floor(old, scen, ref, tmp, i):
+    worst = [0.0, 0.0]
+    for k in (1, 2, 3):
+        f = nudged(scen, k, f"{tmp}/n{i}_{k}.json")
+        r = compare(ref, run(old, f, f"{tmp}/f{i}_{k}")) if f else None
+        if r is None:
+            return None
+        worst = [max(worst[0], r[0]), max(worst[1], r[2])]
+    return worst
+
+
 def main():
     if len(sys.argv) < 3:
         sys.exit(__doc__)
     old, new = sys.argv[1], sys.argv[2]
     scens = sys.argv[3:] or sorted(glob.glob("scenarios/*.json") + glob.glob("scenarios/control/*.json"))
     tmp = tempfile.mkdtemp()
-    print(f"  {'scenario':44s} {'run.csv':>9s} {'(column)':24s} {'summary':>9s} {'(figure)':30s} steps")
+    print(f"  {'scenario':40s} {'run.csv':>9s} {'(column)':18s} {'summary':>9s} {'(figure)':28s} {'steps':>12s}"
+          f" {'floor csv':>9s} {'summary':>9s}")
     for i, scen in enumerate(scens):
-        r = compare(run(old, scen, f"{tmp}/a{i}"), run(new, scen, f"{tmp}/b{i}"))
+        ref = run(old, scen, f"{tmp}/a{i}")
+        r = compare(ref, run(new, scen, f"{tmp}/b{i}"))
         if r is None:
-            print(f"  {scen:44s} not comparable (a run failed, or its columns or rows differ)")
+            print(f"  {scen:40s} not comparable (a run failed, or its columns or rows differ)")
             continue
         w, col, sw, key, n0, n1 = r
-        print(f"  {scen:44s} {w:9.1e} {col[:24]:24s} {sw:9.1e} {key[:30]:30s} {n0:.0f} -> {n1:.0f}")
+        fl = floor(old, scen, ref, tmp, i) if w > 1e-6 or sw > 1e-6 else [0.0, 0.0]
+        fs = f"{fl[0]:9.1e} {fl[1]:9.1e}" if fl else f"{'-':>9s} {'-':>9s}"
+        ok = fl is not None and (w <= 1e-6 or w <= fl[0]) and (sw <= 1e-6 or sw <= fl[1])
+        print(f"  {scen:40s} {w:9.1e} {col[:18]:18s} {sw:9.1e} {key[:28]:28s} {n0:5.0f} -> {n1:4.0f} {fs}"
+              f" {'ok' if ok else 'OUT'}")
     subprocess.run(["rm", "-rf", tmp])
 
 

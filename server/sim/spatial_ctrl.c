@@ -114,10 +114,22 @@ static int cholesky(double *A, int n) {
   return 0;
 }
 
-/* b = (L L^T)^-1 b with L from cholesky, by rows: forward b_i subtracts L_ik b_k for k < i, back
- * b_i subtracts L_ki b_k for k = i + 1, ..., n - 1, each in k order, then divides */
+/* b = (L L^T)^-1 b with L from cholesky, by rows: forward b_i subtracts L_ik b_k for k < i (two
+ * rows side by side, each in k order), back b_i subtracts L_ki b_k for k = i + 1, ..., n - 1, each
+ * in k order, then divides */
 static void cholesky_solve(const double *restrict L, int n, double *restrict b) {
-  for (int i = 0; i < n; i++) {
+  int i = 0;
+  for (; i + 1 < n; i += 2) {
+    double v0 = b[i], v1 = b[i + 1];
+    for (int k = 0; k < i; k++) {
+      v0 -= L[i + n * k] * b[k];
+      v1 -= L[i + 1 + n * k] * b[k];
+    }
+    b[i] = v0 / L[i + n * i];
+    v1 -= L[i + 1 + n * i] * b[i];
+    b[i + 1] = v1 / L[i + 1 + n * (i + 1)];
+  }
+  for (; i < n; i++) {
     double v = b[i];
     for (int k = 0; k < i; k++) v -= L[i + n * k] * b[k];
     b[i] = v / L[i + n * i];

@@ -62,7 +62,9 @@ static sunindextype lu_factor(realtype **a, sunindextype n, sunindextype *p) {
 }
 
 /* b = A^-1 b with the factors of lu_factor (b apart from A: b_k stays while column k updates
- * the others, so it is read once) */
+ * the others, so it is read once). Four columns k .. k + 3 update the rest in one pass (then two,
+ * then one), each element by k first, then k + 1, ...: the same operations in the same order as
+ * one column at a time, with b read and written a quarter as often. */
 static void lu_solve(realtype **a, sunindextype n, const sunindextype *p, realtype *restrict b) {
   for (sunindextype k = 0; k < n; k++) {
     sunindextype pk = p[k];
@@ -72,12 +74,56 @@ static void lu_solve(realtype **a, sunindextype n, const sunindextype *p, realty
       b[pk] = t;
     }
   }
-  for (sunindextype k = 0; k < n - 1; k++) {
+  sunindextype k = 0;
+  for (; k + 4 < n; k += 4) {   /* L: columns k .. k + 3, their own rows first */
+    const realtype *restrict c0 = a[k], *restrict c1 = a[k + 1], *restrict c2 = a[k + 2], *restrict c3 = a[k + 3];
+    realtype b0 = b[k];
+    b[k + 1] -= c0[k + 1] * b0;
+    realtype b1 = b[k + 1];
+    b[k + 2] = (b[k + 2] - c0[k + 2] * b0) - c1[k + 2] * b1;
+    realtype b2 = b[k + 2];
+    b[k + 3] = ((b[k + 3] - c0[k + 3] * b0) - c1[k + 3] * b1) - c2[k + 3] * b2;
+    realtype b3 = b[k + 3];
+    for (sunindextype i = k + 4; i < n; i++) b[i] = (((b[i] - c0[i] * b0) - c1[i] * b1) - c2[i] * b2) - c3[i] * b3;
+  }
+  for (; k + 2 < n; k += 2) {
+    const realtype *restrict c0 = a[k], *restrict c1 = a[k + 1];
+    realtype b0 = b[k];
+    b[k + 1] -= c0[k + 1] * b0;
+    realtype b1 = b[k + 1];
+    for (sunindextype i = k + 2; i < n; i++) b[i] = (b[i] - c0[i] * b0) - c1[i] * b1;
+  }
+  for (; k < n - 1; k++) {
     const realtype *restrict col_k = a[k];
     realtype bk = b[k];
     for (sunindextype i = k + 1; i < n; i++) b[i] -= col_k[i] * bk;
   }
-  for (sunindextype k = n - 1; k > 0; k--) {
+  k = n - 1;
+  for (; k > 3; k -= 4) {   /* U: columns k .. k - 3, their own rows first */
+    const realtype *restrict c0 = a[k], *restrict c1 = a[k - 1], *restrict c2 = a[k - 2], *restrict c3 = a[k - 3];
+    realtype b0 = b[k] / c0[k];
+    b[k] = b0;
+    b[k - 1] -= c0[k - 1] * b0;
+    realtype b1 = b[k - 1] / c1[k - 1];
+    b[k - 1] = b1;
+    b[k - 2] = (b[k - 2] - c0[k - 2] * b0) - c1[k - 2] * b1;
+    realtype b2 = b[k - 2] / c2[k - 2];
+    b[k - 2] = b2;
+    b[k - 3] = ((b[k - 3] - c0[k - 3] * b0) - c1[k - 3] * b1) - c2[k - 3] * b2;
+    realtype b3 = b[k - 3] / c3[k - 3];
+    b[k - 3] = b3;
+    for (sunindextype i = 0; i < k - 3; i++) b[i] = (((b[i] - c0[i] * b0) - c1[i] * b1) - c2[i] * b2) - c3[i] * b3;
+  }
+  for (; k > 1; k -= 2) {
+    const realtype *restrict c0 = a[k], *restrict c1 = a[k - 1];
+    realtype b0 = b[k] / c0[k];
+    b[k] = b0;
+    b[k - 1] -= c0[k - 1] * b0;
+    realtype b1 = b[k - 1] / c1[k - 1];
+    b[k - 1] = b1;
+    for (sunindextype i = 0; i < k - 1; i++) b[i] = (b[i] - c0[i] * b0) - c1[i] * b1;
+  }
+  for (; k > 0; k--) {
     const realtype *restrict col_k = a[k];
     realtype bk = b[k] / col_k[k];
     b[k] = bk;
