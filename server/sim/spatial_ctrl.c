@@ -68,48 +68,82 @@ void sctl_free(SctlWork *w) {
 
 /* A = L L^T in place for symmetric positive definite A (n x n, column-major, lower triangle
  * read and overwritten by L); -1 if A is not positive definite. Written out rather than
- * LAPACK's dpotrf: for n <= 48 the call overhead costs more than the arithmetic. Column j: each
- * entry i >= j subtracts L_ik L_jk in k order, four rows at a time (four chains of adds side by
- * side), then two, then one; then the root of the diagonal and the divisions by it. */
+ * LAPACK's dpotrf: for n <= 48 the call overhead costs more than the arithmetic. Each entry
+ * (i, j), i >= j, subtracts L_ik L_jk in k order, then column j takes the root of its diagonal
+ * and the divisions by it. Two columns j, j + 1 go side by side (their sums over k < j read each
+ * L_ik once, four rows at a time), column j + 1's term k = j after column j's divisions: each
+ * entry's operations in the same order as one column at a time. */
+static inline int cholesky_finish(double *restrict c, int j, int n) {
+  double d = c[j];
+  if (!(d > 0)) return -1;
+  d = sqrt(d);
+  c[j] = d;
+  for (int i = j + 1; i < n; i++) c[i] /= d;
+  return 0;
+}
+
 static int cholesky(double *A, int n) {
-  for (int j = 0; j < n; j++) {
-    double *restrict cj = A + n * j;
-    int i = j;
+  int j = 0;
+  for (; j + 1 < n; j += 2) {
+    double *restrict c0 = A + n * j, *restrict c1 = A + n * (j + 1);
+    double d0 = c0[j], e0 = c0[j + 1], d1 = c1[j + 1];
+    for (int k = 0; k < j; k++) {
+      double a = A[j + n * k], b = A[j + 1 + n * k];
+      d0 -= a * a;
+      e0 -= b * a;
+      d1 -= b * b;
+    }
+    c0[j] = d0;
+    c0[j + 1] = e0;
+    int i = j + 2;
     for (; i + 3 < n; i += 4) {
-      double v0 = cj[i], v1 = cj[i + 1], v2 = cj[i + 2], v3 = cj[i + 3];
+      double u0 = c0[i], u1 = c0[i + 1], u2 = c0[i + 2], u3 = c0[i + 3];
+      double v0 = c1[i], v1 = c1[i + 1], v2 = c1[i + 2], v3 = c1[i + 3];
       for (int k = 0; k < j; k++) {
         const double *ck = A + n * k + i;
-        double ajk = A[j + n * k];
-        v0 -= ck[0] * ajk;
-        v1 -= ck[1] * ajk;
-        v2 -= ck[2] * ajk;
-        v3 -= ck[3] * ajk;
+        double a = A[j + n * k], b = A[j + 1 + n * k];
+        u0 -= ck[0] * a;
+        u1 -= ck[1] * a;
+        u2 -= ck[2] * a;
+        u3 -= ck[3] * a;
+        v0 -= ck[0] * b;
+        v1 -= ck[1] * b;
+        v2 -= ck[2] * b;
+        v3 -= ck[3] * b;
       }
-      cj[i] = v0;
-      cj[i + 1] = v1;
-      cj[i + 2] = v2;
-      cj[i + 3] = v3;
-    }
-    for (; i + 1 < n; i += 2) {
-      double v0 = cj[i], v1 = cj[i + 1];
-      for (int k = 0; k < j; k++) {
-        double ajk = A[j + n * k];
-        v0 -= A[i + n * k] * ajk;
-        v1 -= A[i + 1 + n * k] * ajk;
-      }
-      cj[i] = v0;
-      cj[i + 1] = v1;
+      c0[i] = u0;
+      c0[i + 1] = u1;
+      c0[i + 2] = u2;
+      c0[i + 3] = u3;
+      c1[i] = v0;
+      c1[i + 1] = v1;
+      c1[i + 2] = v2;
+      c1[i + 3] = v3;
     }
     for (; i < n; i++) {
-      double v = cj[i];
-      for (int k = 0; k < j; k++) v -= A[i + n * k] * A[j + n * k];
-      cj[i] = v;
+      double u = c0[i], v = c1[i];
+      for (int k = 0; k < j; k++) {
+        double l = A[i + n * k];
+        u -= l * A[j + n * k];
+        v -= l * A[j + 1 + n * k];
+      }
+      c0[i] = u;
+      c1[i] = v;
     }
-    double d = cj[j];
-    if (!(d > 0)) return -1;
-    d = sqrt(d);
-    cj[j] = d;
-    for (i = j + 1; i < n; i++) cj[i] /= d;
+    if (cholesky_finish(c0, j, n)) return -1;
+    double b = c0[j + 1];   /* L_{j+1, j}: the term k = j of column j + 1 */
+    c1[j + 1] = d1 - b * b;
+    for (i = j + 2; i < n; i++) c1[i] -= c0[i] * b;
+    if (cholesky_finish(c1, j + 1, n)) return -1;
+  }
+  if (j < n) {   /* the last column alone */
+    double *restrict c = A + n * j;
+    for (int i = j; i < n; i++) {
+      double v = c[i];
+      for (int k = 0; k < j; k++) v -= A[i + n * k] * A[j + n * k];
+      c[i] = v;
+    }
+    if (cholesky_finish(c, j, n)) return -1;
   }
   return 0;
 }
