@@ -166,18 +166,42 @@ static double wrms(N_Vector x, N_Vector w) { return sqrt(wsqr_sum(x, w) / (doubl
 
 static double wrms_mask(N_Vector x, N_Vector w, N_Vector id) { return sqrt(wsqr_sum_mask(x, w, id) / (double)LEN(x)); }
 
-/* acc[0..m) = c_0 x_0 + c_1 x_1 + ... as the fallback sums it; x_k NULL: the sum so far */
+/* acc = x_k c_k + acc as the fallback sums it; x_k NULL: the sum so far */
+static inline void combine_one(const double *xk, double ck, double *acc, int m) {
+  if (!xk)
+    for (int j = 0; j < m; j++) acc[j] = acc[j] * ck + acc[j];
+  else if (m == BLOCK)
+    for (int j = 0; j < BLOCK; j++) acc[j] = xk[j] * ck + acc[j];
+  else
+    for (int j = 0; j < m; j++) acc[j] = xk[j] * ck + acc[j];
+}
+
+/* acc[0..m) = c_0 x_0 + c_1 x_1 + ... as the fallback sums it (x_k NULL: the sum so far), four
+ * or two terms a pass while they are vectors: each element x_k c_k first, then x_{k+1} c_{k+1}, ... */
 static void combine(int nvec, const double *c, const double *const *x, double *acc, int m) {
   for (int j = 0; j < m; j++) acc[j] = c[0] * x[0][j];
-  for (int k = 1; k < nvec; k++) {
-    const double *xk = x[k];
-    if (!xk)
-      for (int j = 0; j < m; j++) acc[j] = acc[j] * c[k] + acc[j];
-    else if (m == BLOCK)
-      for (int j = 0; j < BLOCK; j++) acc[j] = xk[j] * c[k] + acc[j];
+  int k = 1;
+  for (; k + 3 < nvec && x[k] && x[k + 1] && x[k + 2] && x[k + 3]; k += 4) {
+    const double *xa = x[k], *xb = x[k + 1], *xc = x[k + 2], *xd = x[k + 3];
+    double ca = c[k], cb = c[k + 1], cc = c[k + 2], cd = c[k + 3];
+    if (m == BLOCK)
+      for (int j = 0; j < BLOCK; j++) acc[j] = xd[j] * cd + (xc[j] * cc + (xb[j] * cb + (xa[j] * ca + acc[j])));
     else
-      for (int j = 0; j < m; j++) acc[j] = xk[j] * c[k] + acc[j];
+      for (int j = 0; j < m; j++) acc[j] = xd[j] * cd + (xc[j] * cc + (xb[j] * cb + (xa[j] * ca + acc[j])));
   }
+  for (; k + 1 < nvec; k += 2) {
+    const double *xa = x[k], *xb = x[k + 1];
+    double ca = c[k], cb = c[k + 1];
+    if (!xa || !xb) {
+      combine_one(xa, ca, acc, m);
+      combine_one(xb, cb, acc, m);
+    } else if (m == BLOCK) {
+      for (int j = 0; j < BLOCK; j++) acc[j] = xb[j] * cb + (xa[j] * ca + acc[j]);
+    } else {
+      for (int j = 0; j < m; j++) acc[j] = xb[j] * cb + (xa[j] * ca + acc[j]);
+    }
+  }
+  for (; k < nvec; k++) combine_one(x[k], c[k], acc, m);
 }
 
 /* z = sum c_i X_i as SUNDIALS' fallback: z = c_0 X_0, then z = c_i X_i + z for i = 1.. (an X_i
