@@ -87,7 +87,8 @@ $(BUILD)/%.o: %.c
 # -ffast-math and contracts no a * b + c under -std=c11. An OPT given to make (ASan, sanitize)
 # still applies to every file.
 HOT_SRC := server/model/spatial_kin.c server/model/spatial_dyn.c server/sim/spatial_ctrl.c server/sim/spatial_sim.c \
-  server/sim/spatial_sim_frame.c server/sim/spatial_lu.c server/sim/nvec_fast.c server/sim/spatial_move.c
+  server/sim/spatial_sim_frame.c server/sim/spatial_lu.c server/sim/nvec_fast.c server/sim/spatial_move.c \
+  server/sim/spatial_jac.c server/sim/disturbance.c
 $(HOT_SRC:%.c=$(BUILD)/%.o): OPT += -O3 -fno-math-errno -funroll-loops
 
 $(BUILD)/server/mpi/%.o: server/mpi/%.c
