@@ -10,7 +10,9 @@
 # (duration / solver.wall_s, best round; what summary.json reports), the CPU time of the whole
 # process (best round) and the largest difference of the summary figures both runs share,
 # relative to each figure. Targets: the generic paper run at least as fast as the previous
-# release, same step counts within 10 %; the LAR (scenarios/lar-spatial.json) at least 2x. Figures, not a test: exits non-zero only if a run fails.
+# release, same step counts within 10 %; the LAR (scenarios/lar-spatial.json) at least 2x.
+# BENCH_PREV_LAR=1 runs the LAR alone (more rounds in the same time). Figures, not a test: exits
+# non-zero only if a run fails.
 # usage: bench/run-prev-bench.sh PATH/TO/mmsim
 set -euo pipefail
 mmsim=${1:?usage: $0 PATH/TO/mmsim}
@@ -37,6 +39,7 @@ trap 'rm -rf "$tmp"' EXIT
 # so the other processes' load falls on all alike; CPU time from wait4's rusage
 cases=()
 for rtol in "" 1e-8; do
+  [ "${BENCH_PREV_LAR:-0}" = 1 ] && break
   cases+=("prev|previous release $commit, paper.json|$prev|scenarios/paper.json|$rtol")
   cases+=("this|this build, paper.json|$mmsim|scenarios/paper.json|$rtol")
   cases+=("gen|this build, normalized (generic)|$mmsim|$tmp/paper-generic.json|$rtol")
