@@ -196,7 +196,18 @@ void spatial_stiffness(const Robot *r, const SpatialData *d, const double *tau, 
 
 /* Quaternion helpers (w, x, y, z). */
 void spatial_quat_to_rot(const double q[4], double R[9]);           /* normalizes q first */
-void spatial_quat_mul(const double a[4], const double b[4], double out[4]);
+/* a (x) b; inline: the residual's q' rows, the controller's rotation errors and the kinematics
+ * call it at every evaluation */
+static inline void spatial_quat_mul(const double a[4], const double b[4], double o[4]) {
+  double w = a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3];
+  double x = a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2];
+  double y = a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1];
+  double z = a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0];
+  o[0] = w;
+  o[1] = x;
+  o[2] = y;
+  o[3] = z;
+}
 /* Rotation vector (axis * angle, |angle| <= pi) of the unit quaternion q. */
 void spatial_quat_to_rotvec(const double q[4], double rv[3]);
 /* Z-Y-X Euler angles [roll, pitch, yaw] (rad) of q (normalized first): R = Rz(yaw) Ry(pitch) Rx(roll). */

@@ -16,14 +16,6 @@ void spatial_quat_to_rot(const double q[4], double R[9]) {
   R[6] = 2 * (x * z - w * y);     R[7] = 2 * (y * z + w * x);     R[8] = 1 - 2 * (x * x + y * y);
 }
 
-void spatial_quat_mul(const double a[4], const double b[4], double o[4]) {
-  double w = a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3];
-  double x = a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2];
-  double y = a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1];
-  double z = a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0];
-  o[0] = w; o[1] = x; o[2] = y; o[3] = z;
-}
-
 void spatial_quat_to_rotvec(const double q[4], double rv[3]) {
   /* q and -q are the same rotation: take w >= 0, so that the angle is in [0, pi] */
   double sg = q[0] < 0 ? -1.0 : 1.0;
