@@ -445,6 +445,14 @@ bash scripts/report_workspace.sh "$mmsim" "$tmp" >>"$out.tmp"
 # ---- control design (issue 23): scripts/report_control.sh -------------------------------------
 bash scripts/report_control.sh "$mmsim" "$tmp" >>"$out.tmp"
 bash scripts/report_cable_model.sh "$mmsim" "$tmp" >>"$out.tmp"
+# the speed of cable_model: robot and the design wind's limit (bench_catenary, bench_wind; their figures, kept here by hand)
+cat >>"$out.tmp" <<'MD'
+
+
+**Speed of `cable_model: robot`** (issue 20's ≥ 500×; `bench_catenary`, callgrind of `mmsim run` inside `ssim_advance_until`). The run takes the same 575 IDA steps and 29 Jacobians as `lar-catenary`; what made it four times slower is the controller's Newton over the eight catenaries at every controller call: 3055 calls (753 residuals, 799 Jacobian columns, 1501 frames at 100 Hz), each 3.5 delivered-wrench evaluations (eight catenary solves, the first cold) and 2.5 factorizations of the linearized map's 12 × 12 Gram, 352 M of the run's 484.5 M instructions (`lar-catenary`: 131.9 M), the frames alone half of it. Now the integration's calls start from its own last answer, moved by that answer's pseudo-inverse step to the new wrench, a frame starts there too without changing it, each Newton iterate's catenaries start from the last ones moved along their tension rates, and a frame's plant catenaries start from the integration's last solve (docs/sim.md): 2.3 evaluations a call, 279.9 M instructions (1.73× fewer; `lar-catenary` 121.1 M), 575 steps. `bench_catenary` at load 13.5: 36.2–39.6 ms of CPU, 379–415× real time, beside `lar-catenary` at 15.4–16.5 ms (911–976×) in the same runs; `bench_scenarios` at load 15: 35.6 ms, 421×; side by side with main's at load 4–5: 40.1–41.6 ms (361–375×) against 66.7–79.2 ms (189–225×), and 32.8–35.1 ms (427–458×) a minute earlier: **not met**. What is left: the frames (49 %: each a Newton of about 2.5 evaluations from a state up to a step away, e₀ ≈ 7e-5 of the wrench, since the first step moves the tensions for the new wrench but not for the new pose), the 12 × 12 Gram factorizations (16 %; caching the rigid cables' part per pose was measured and is slower, 279.9 M → 309.8 M: nearly every call has a new pose), the catenary solves (30 %). Where the Newton starts moves the tensions within the wrench's null space by at most 2.2 mN of 4.5 kN against main (`run.csv`), the bodies by at most 3.3e-9 m and 1.0e-10 deg. Then (catspeed2): the first tensions corrected for the new pose as well (the last answer's D⁺ times the rigid −W τ's change, docs/sim.md): a frame's first evaluation 3.4e-6 of the wrench off (median; 1.4e-4 before), frames needing a second Newton step 571 → 58 of 1501, the integration's calls 411 → 97 of about 1560, 267.5 M → 246.8 M instructions (ssim_advance_until; c333ebd measured again); a frame's plant catenaries from the controller's own of that frame (splant_solve_frame 20.7 M → 10.2 M), 236.3 M; a pseudo-inverse step from within 1e-7 of the wrench taken as the last without its evaluation, 222.7 M. The measurement behind that threshold: over one run (3145 Newton steps), the error after a step against the error it starts from: at most 5.8e-4 of it; from (1e-10, 1e-7] (1018 steps) at most 1.5e-11 after, from (1e-7, 3e-7] 5.8e-11, from (3e-7, 1e-6] 2.2e-10 and from (3e-6, 1e-5] 1.75e-9 (where catspeed saw 1.6e-9), so above 1e-7 the verification stays; the Newton converges about linearly at that rate here, not quadratically. In all 5328 delivered-wrench evaluations in 3068 calls (1.74 a call; 7068 in 3055, 2.31, before) and 2938 Gram factorizations (4014). `bench_catenary`, best of 5 at load 1.8–2.5 side by side: 26.6 ms of CPU, 563× against c333ebd's 34.0 ms, 441× (the spread of the five: 26.6–35.5 ms, 423–563×, against 34.0–43.6 ms); at load 3.0–3.8: 31.5–33.8 ms, 444–476× against 40.1–41.4 ms, 364–374×: the target is met on a quiet machine only. The tensions against c333ebd's: at most 2.2 mN of 4.5 kN (tau3), the bodies 1.3e-9 m (LCM z) and 1.9e-10 deg, L0 2.2e-5 m and sag 5.4e-5 m (those tensions' own), every other shipped run.csv the same bytes. Left: the catenary solves (8 a evaluation, about 1.5 k instructions each), the Gram factorizations of the frames (a frame's first evaluation is still mostly above 1e-7: the catenaries' own change with the pose, not predicted), IDA's own work.
+
+**What limits the design wind's speed** (`bench_wind`'s history of the 60 s run on `lar-catenary`, per 5 s). From 10 s on IDA takes 2791–4757 steps per 5 s (560–950 a second) with 1531–2871 Jacobians and 679–1178 error-test failures, while the commanded tensions cross into or out of their limits 105–212 times per 5 s (21–42 a second, counted at 1 kHz samples, so at least that many) and 15–34 catenaries change between slack and taut; from 15 s all sixteen cables sit at a limit. Each crossing is a kink in the applied tension (the clipping of the pseudo-inverse's tensions, outside the law), and IDA spends some 25–30 steps on each. Tried and not adopted: `IDASetDeltaCjLSetup` 0.5 and 0.9 (Jacobians on larger changes of c_j) cut the Jacobians from 22 278 to 17 266 and 11 787 but took 43 805 and 49 149 steps with 4034 and 10 701 Newton failures, the same CPU (2.06–2.08 s against 2.07 s, load 10). 500× needs 0.12 s of CPU for the 60 s, fewer steps than there are crossings (over 6000) at the present 60 µs a step; even one step per crossing would be about 150×. Meeting it would mean changing the physics or the controller (a tension command held per control period, which the paper's continuous controller does not have, would make every period a restart), so it is not met: 2.24 s of CPU, 27× real time (load 12), every figure the same as main's (the run is byte-identical).
+MD
 # ---- lumped-mass tethers (issue 22): scripts/report_lumped.py ---------------------------------
 say "the LAR on lumped tethers (scripts/report_lumped.py)"
 cat >>"$out.tmp" <<'MD'
@@ -475,6 +483,61 @@ cat >>"$out.tmp" <<'MD'
   lumped and catenary curves on top of each other below 1 Hz. The modes are there in the
   model, but this gust and these gains do not excite them in the LCM's motion at a level the
   LCM error shows. No claim of the issue about tether resonance is confirmed by these runs.
+- **Speed in the design wind, session 8** (`mmsim run --scenario scenarios/lar-wind.json --robot
+  robots/lar-lumped.json`, CPU by `/usr/bin/time`, `OPENBLAS_NUM_THREADS=1`, load 6–14):
+
+  | run | main ed69974 | now |
+  | --- | --- | --- |
+  | 60 s | 211.3 s CPU (0.28×), 468 182 steps; LCM error up to 469 m | 97.0 s CPU (0.62×), 275 722 steps, 150 229 Jacobians, 62 534 error-test failures (at d559caa); LCM error up to 369 m, turned over (180°) as before: a lost aerostat, chaotic, so the two runs part |
+  | first 5 s | 4.40 s CPU (1.1×), 10 585 steps, 5160 Jacobians, 2188 error-test and 143 Newton failures | 0.25 s CPU (20×, `bench_lumped`), 1324 steps, 323 Jacobians, 123 and 27 |
+  | first 12 s | – | 2.20 s CPU after the start's fix alone, 1.64–1.83 s with the two Jacobian changes (same run.csv) |
+  | first 1 s, callgrind (whole `mmsim run`) | 24.99 G instructions, 4475 steps | 1.68 G, 616 steps (14.9× fewer): the lines' forces 29 %, KLU 26 %, the start's shooting 5 % |
+
+  Why the wind made the lumped LAR 180× slower than without it: first the start. It was the
+  catenary twin's pose, 1206 mm from home, which is no rest of the lumped lines (its Newton on
+  them failed, above): from t = 0 the lines and the LCM rang, and the first 5 s took 10 585
+  steps. At the lumped equilibrium they take 1324, and the first 10 s 2727 (IDA's steps per
+  simulated second: 616 in the first, when the two tethers asked for 0 N start to pay out, then
+  108–365). Then the physics: from about 10 s the LCM is lost, as on rigid and catenary tethers
+  (more tethers asked for 0 N, pushes asked), and IDA's steps go to 947, 2855, 2948, 4620 per
+  second at 11–14 s and 5766–9719 at 19–20 s, with a Jacobian every 1.7–2 steps and an error-test
+  failure every 4–5 (IDA's counters in the frame's stats, read every simulated second). The
+  slack segments (l ≤ l0, sampled every 2 ms): the two tethers paying out are slack in all their
+  segments from the start (38 of the 152 interior segments, which fall with the drag, no tension);
+  in the first 9 s other segments switch between slack and taut 0–8 times a second, at 10–16 s
+  12–161 times, and the slack ones grow to 85 of 152 by 16 s; of the 213 slack spells that ended
+  in 16 s, 13 lasted under 10 ms, 92 from 10 to 100 ms, 62 from 0.1 to 1 s, 46 longer. Each
+  switch is a jump of the law (the l > l0 gate: from 0 to BA ε̇) that IDA resolves by cutting its
+  step: at 11–14 s IDA takes 30–80 steps per switch (the controller's saturations switch
+  too, as on catenary tethers). The target 120× (0.5 s of CPU for 60 s) is not met: the first
+  10 s alone take 0.9 s of CPU at 270 steps a second, and the lost LCM's 3000–10 000 steps a
+  second (the 60 s average is 4600, at 350 µs of CPU each under load 13) would need a method that does not resolve every switch of the law in
+  time (an explicit fixed step, as MoorDyn's, whose 960× is a taut line in the wind; or events
+  with a frozen gate between them), not a faster step. Without wind `bench_lumped` stays at
+  197× (1135 steps; target ≥ 185×). Measured and not adopted: IDA's Jacobian reuse
+  (`IDASetDeltaCjLSetup` 0.75: 20 s of the wind 10.9 → 6.9 s of CPU, but the LAR without wind
+  197× → 148×) and a lower BDF order (order ≤ 2 or 3: 12 s of the wind 2.0 → 2.9 s).
+- **Speed in the design wind, session 9: fixed-step explicit integration** (`solver.method`
+  rk2 / rk4, docs/sim.md; `bench_lumped`, all 60 s, CPU, `OPENBLAS_NUM_THREADS=1`, load 2.7–4.0).
+  The fixed step costs the same whatever the segments do, and needs no Jacobian:
+
+  | tethers | IDA | rk2 | rk4 | vs IDA, first 5 s (LCM / CPM) | first 10 s |
+  | --- | --- | --- | --- | --- | --- |
+  | lumped, dt automatic (rk2 6.8 ms, rk4 9.4 ms) | 87.4 s, 0.69×, 275 722 steps | 210 ms, **286×**, 8880 steps | 283 ms, **212×**, 6377 | 2.1 mm / 4.0 µm (rk4 1.8 mm / 2.9 µm) | 6.7 mm / 27 µm (7.9 mm / 16 µm) |
+  | catenary, dt 0.02 s | 1.80 s, 33×, 36 252 steps | 71.6 ms, **838×**, 3000 | 120 ms, 498×, 3000 | 0.43 mm / 0.54 µm (0.022 mm / 0.008 µm) | 16 mm / 99 mm (12 mm / 72 mm) |
+
+  In those windows the LCM moved 0.65 m and 1.6 m from home on lumped tethers, 7.4 m and 22.7 m
+  on catenaries (there it is lost within 10 s; the CPM then swings by 17 m), the CPM on lumped
+  tethers only 0.1 mm. Against IDA at rtol 1e-10, atol 1e-9 (10 s on lumped tethers; IDA at the
+  scenario's 1e-8 / 1e-6 is within 16 µm of it): rk2 at the automatic step is within 13 µm of the
+  LCM for the first 4 s, while the lines are taut; from 5 s, when segments switch between slack and
+  taut (a jump in the law at the l > l0 gate), it differs by 1–5 mm, and halving or quartering the
+  step does not shrink that (3.1 mm and 3.6 mm at 10 s; rk4 5.9 mm): each switch lands between
+  grid points, an O(dt) error that the following switches scatter. Over the 60 s the runs part
+  (the lost aerostat is chaotic). Both
+  targets (lumped ≥ 120×, catenary ≥ 500×) are met with rk2. `scenarios/lar-wind.json` keeps IDA
+  and its bytes (it runs on rigid tethers by default, where IDA takes what it needs);
+  `scenarios/lar-wind-rk2.json` is the design wind on `lar-lumped` with rk2 at the automatic step.
 - **The design wind.** The printed gains do not hold the LCM in 10 m/s with tether drag on
   either flexible model: both lose it within the first seconds (pushes asked in every sample),
   so the comparison with the published "a few cm over ~20 s" for the feed cannot be made on
