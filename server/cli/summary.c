@@ -210,17 +210,15 @@ void summary_warnings_text(const Summary *s, char *buf, size_t cap) {
     }
 }
 
+static void put_key(FILE *f, const char *key) { fprintf(f, ",\n    \"%s\": ", key); }
+
 /* the explicit integrator's keys at the end of the group "solver" */
 static void put_method(const Summary *s, FILE *f) {
   if (!s->method[0]) return;
-  fputs(",\n    \"method\": ", f);
-  summary_put_string(f, s->method);
-  fputs(",\n    \"dt\": ", f);
-  summary_put_number(f, s->dt);
-  fputs(",\n    \"dt_bound\": ", f);
-  summary_put_number(f, s->dt_bound);
-  fputs(",\n    \"dt_bound_by\": ", f);
-  summary_put_string(f, s->dt_bound_by);
+  put_key(f, "method"), summary_put_string(f, s->method);
+  put_key(f, "dt"), summary_put_number(f, s->dt);
+  put_key(f, "dt_bound"), summary_put_number(f, s->dt_bound);
+  put_key(f, "dt_bound_by"), summary_put_string(f, s->dt_bound_by);
 }
 
 int summary_write_json(const Summary *s, FILE *f) {

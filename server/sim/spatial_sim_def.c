@@ -101,12 +101,9 @@ int ssim_def_from_planar(const SimDef *p, SpatialDef *out, char *err, size_t err
   }
   out->n_dist = p->n_dist;
   out->resolver = p->resolver;
-  out->rtol = p->rtol;
-  out->atol = p->atol;
-  out->max_step = p->max_step;
-  out->max_steps = p->max_steps;
-  out->method = p->method;
-  out->dt = p->dt;
+  /* the solver keys */
+  out->rtol = p->rtol, out->atol = p->atol, out->max_step = p->max_step, out->max_steps = p->max_steps;
+  out->method = p->method, out->dt = p->dt;
   out->duration = p->duration;
   out->output_rate = p->output_rate;
   out->end_mode = p->end_mode;

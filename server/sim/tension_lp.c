@@ -44,18 +44,22 @@ TensionLP *tlp_create(int m, int n) {
   if (!lp) return NULL;
   lp->m = m;
   lp->n = n;
-  lp->ind = malloc(sizeof(int) * (size_t)(n + 3));
-  lp->val = malloc(sizeof(double) * (size_t)(n + 3));
-  lp->W = malloc(sizeof(double) * (size_t)m * (size_t)n);
-  lp->col = malloc(sizeof(double) * 3 * (size_t)n);
-  lp->stat = calloc((size_t)(3 * m + n), sizeof(int));
-  lp->bstat = calloc((size_t)(3 * m + n), sizeof(int));
-  lp->head = malloc(sizeof(int) * 3 * (size_t)m);
-  lp->B = malloc(sizeof(double) * (size_t)m * (size_t)(m + 2));
-  if (!lp->ind || !lp->val || !lp->W || !lp->col || !lp->stat || !lp->bstat || !lp->head || !lp->B) {
+  /* one block of doubles (val, W, col, B with x and y) and one of ints (ind, stat, bstat, head
+   * with piv and end) */
+  size_t nd = (size_t)(n + 3) + (size_t)m * (size_t)n + 3 * (size_t)n + (size_t)m * (size_t)(m + 2);
+  size_t ni = (size_t)(n + 3) + 2 * (size_t)(3 * m + n) + 3 * (size_t)m;
+  lp->val = malloc(sizeof(double) * nd);
+  lp->ind = calloc(ni, sizeof(int));
+  if (!lp->val || !lp->ind) {
     tlp_destroy(lp);
     return NULL;
   }
+  lp->W = lp->val + (n + 3);
+  lp->col = lp->W + (size_t)m * (size_t)n;
+  lp->B = lp->col + 3 * (size_t)n;
+  lp->stat = lp->ind + (n + 3);
+  lp->bstat = lp->stat + (3 * m + n);
+  lp->head = lp->bstat + (3 * m + n);
   lp->piv = lp->head + m;
   lp->end = lp->piv + m;
   lp->x = lp->B + (size_t)m * (size_t)m;
@@ -91,12 +95,6 @@ void tlp_destroy(TensionLP *lp) {
   if (lp->P) glp_delete_prob(lp->P);
   free(lp->ind);
   free(lp->val);
-  free(lp->W);
-  free(lp->col);
-  free(lp->stat);
-  free(lp->bstat);
-  free(lp->head);
-  free(lp->B);
   free(lp);
 }
 
