@@ -72,11 +72,12 @@ static inline void add_reaction_2d(double *res, int j, const double r[3], const 
   res[6 * j + 5] += r[0] * f[1] - r[1] * f[0];
 }
 
-/* point_acc in the plane: w = wz e_z, alpha = az e_z, r in the plane (w.r = 0) */
+/* a + M r of spatial_residual in the plane: w = wz e_z, alpha = az e_z, r in the plane, the
+ * same operations in the same order (M = [[-ww, -az], [az, -ww]]) */
 static inline void point_acc_2d(const double a[3], double az, double wz, const double r[3], double out[3]) {
   double ww = wz * wz;
-  out[0] = a[0] + -(az * r[1]) - r[0] * ww;
-  out[1] = a[1] + az * r[0] - r[1] * ww;
+  out[0] = (-ww * r[0] + -az * r[1]) + a[0];
+  out[1] = (az * r[0] + -ww * r[1]) + a[1];
   out[2] = 0;
 }
 
@@ -87,28 +88,39 @@ static void residual_2d(const Robot *r, SpatialData *d, const double *tau, doubl
     const RobotCable *c = &r->cable[i];
     const double *S = d->S[i], *vA = d->vA[i], *vB = d->vB[i], *g = r->gravity;
     double *aA = d->aA[i], *aB = d->aB[i], *fA = d->fA[i], *fB = d->fB[i];
-    double L = d->L[i], Ld = d->Ld[i], rho = c->rho, m = rho * L, t = tau ? tau[i] : 0.0;
-    double da[2], dv[2], G[2];
+    double L = d->L[i], Ld = d->Ld[i], rho = c->rho, m = rho * L, t = tau ? tau[i] : 0.0, k12 = rho / 12.0;
+    double da[2], dv[2], H[2];
     if (c->anchor == ROBOT_GROUND) aA[0] = aA[1] = aA[2] = 0;
     else point_acc_2d(d->a[c->anchor], d->alpha[c->anchor][2], d->w[c->anchor][2], d->rA[i], aA);
     point_acc_2d(d->a[c->body], d->alpha[c->body][2], d->w[c->body][2], d->rB[i], aB);
     for (int k = 0; k < 2; k++) {
       da[k] = aB[k] - aA[k];
       dv[k] = vB[k] - vA[k];
-      G[k] = m * 0.5 * (aA[k] + aB[k]) + rho * Ld * 0.5 * (vA[k] + vB[k]) - m * g[k];
+      H[k] = 0.25 * m * (aA[k] + aB[k]) + 0.25 * rho * Ld * (vA[k] + vB[k]) - 0.5 * m * g[k];
     }
-    double Sa = S[0] * da[0] + S[1] * da[1], GS = G[0] * S[0] + G[1] * S[1];
+    double Sa = S[0] * da[0] + S[1] * da[1], HS = H[0] * S[0] + H[1] * S[1];
     d->Ldd[i] = Sa + (dv[0] * dv[0] + dv[1] * dv[1] - Ld * Ld) / L;
+    double sS = HS + t - k12 * (Ld * Ld + L * Sa);
     for (int k = 0; k < 2; k++) {
-      double KxS = rho / 12.0 * (Ld * (dv[k] - Ld * S[k]) + L * (da[k] - Sa * S[k]));
-      double Gp = 0.5 * (G[k] - GS * S[k]);
-      fB[k] = S[k] * (GS + t) + Gp + KxS;
-      fA[k] = -t * S[k] + Gp - KxS;
+      double X = k12 * (Ld * dv[k] + L * da[k]) + sS * S[k];
+      fB[k] = H[k] + X;
+      fA[k] = H[k] - X;
     }
     fA[2] = fB[2] = 0;
     add_reaction_2d(res, c->body, d->rB[i], fB);
     if (c->anchor != ROBOT_GROUND) add_reaction_2d(res, c->anchor, d->rA[i], fA);
   }
+}
+
+/* the point-acceleration map of body j without a: M r = alpha x r + w x (w x r), so
+ * M = [alpha]x + w w^T - (w.w) I, row-major */
+static void acc_map(const double al[3], const double w[3], double M[9]) {
+  double ww = dot3(w, w);
+  for (int i = 0; i < 3; i++)
+    for (int k = 0; k < 3; k++) M[3 * i + k] = w[i] * w[k] - (i == k ? ww : 0.0);
+  M[1] -= al[2]; M[2] += al[1];
+  M[3] += al[2]; M[5] -= al[0];
+  M[6] -= al[1]; M[7] += al[0];
 }
 
 void spatial_residual(const Robot *r, SpatialData *d, const double *tau, const double *F_ext, double *res) {
@@ -117,32 +129,43 @@ void spatial_residual(const Robot *r, SpatialData *d, const double *tau, const d
     residual_2d(r, d, tau, res);
     return;
   }
+  double M[ROBOT_MAX_BODIES][9];
+  for (int j = 0; j < r->n_bodies; j++) acc_map(d->alpha[j], d->w[j], M[j]);
   for (int i = 0; i < r->n_cables; i++) {
     const RobotCable *c = &r->cable[i];
-    const double *S = d->S[i];
-    double L = d->L[i], Ld = d->Ld[i], rho = c->rho, m = rho * L, t = tau ? tau[i] : 0.0;
-    double da[3], dv[3], G[3];
-    if (c->anchor == ROBOT_GROUND) memset(d->aA[i], 0, sizeof d->aA[i]);
-    else point_acc(d->a[c->anchor], d->alpha[c->anchor], d->w[c->anchor], d->rA[i], d->aA[i]);
-    point_acc(d->a[c->body], d->alpha[c->body], d->w[c->body], d->rB[i], d->aB[i]);
-    for (int k = 0; k < 3; k++) {
-      da[k] = d->aB[i][k] - d->aA[i][k];
-      dv[k] = d->vB[i][k] - d->vA[i][k];
-      G[k] = m * 0.5 * (d->aA[i][k] + d->aB[i][k]) + rho * Ld * 0.5 * (d->vA[i][k] + d->vB[i][k]) - m * r->gravity[k];
+    const double *S = d->S[i], *vA = d->vA[i], *vB = d->vB[i], *g = r->gravity;
+    double L = d->L[i], Ld = d->Ld[i], rho = c->rho, m = rho * L, t = tau ? tau[i] : 0.0, k12 = rho / 12.0;
+    double aA[3] = {0, 0, 0}, aB[3], da[3], dv[3], H[3], fA[3], fB[3];
+    if (c->anchor != ROBOT_GROUND) {
+      mat_vec3(M[c->anchor], d->rA[i], aA);
+      for (int k = 0; k < 3; k++) aA[k] += d->a[c->anchor][k];
     }
-    double Sa = dot3(S, da), GS = dot3(G, S);
+    mat_vec3(M[c->body], d->rB[i], aB);
+    /* H = G / 2 */
+    for (int k = 0; k < 3; k++) {
+      aB[k] += d->a[c->body][k];
+      da[k] = aB[k] - aA[k];
+      dv[k] = vB[k] - vA[k];
+      H[k] = 0.25 * m * (aA[k] + aB[k]) + 0.25 * rho * Ld * (vA[k] + vB[k]) - 0.5 * m * g[k];
+    }
+    double Sa = dot3(S, da), HS = dot3(H, S);
     /* eq (40) in 3-D: Ldd = S.(aB - aA) + (|vB - vA|^2 - Ld^2) / L */
     d->Ldd[i] = Sa + (dot3(dv, dv) - Ld * Ld) / L;
+    /* fB = G / 2 + X, fA = G / 2 - X with X = (S.G / 2 + tau) S + (K x S) / L and, by dOm/dt =
+     * S x (aB - aA) / L - 2 Ld Om / L and Om x S = P (vB - vA) / L, (K x S) / L =
+     * rho / 12 [Ld P (vB - vA) + L P (aB - aA)] */
+    double sS = HS + t - k12 * (Ld * Ld + L * Sa);
     for (int k = 0; k < 3; k++) {
-      /* (K x S) / L with dOm/dt = S x (aB - aA) / L - 2 Ld Om / L and Om x S = P (vB - vA) / L:
-       * rho / 12 [Ld P (vB - vA) + L P (aB - aA)] */
-      double KxS = rho / 12.0 * (Ld * (dv[k] - Ld * S[k]) + L * (da[k] - Sa * S[k]));
-      double Gp = 0.5 * (G[k] - GS * S[k]);
-      d->fB[i][k] = S[k] * (GS + t) + Gp + KxS;
-      d->fA[i][k] = -t * S[k] + Gp - KxS;
+      double X = k12 * (Ld * dv[k] + L * da[k]) + sS * S[k];
+      fB[k] = H[k] + X;
+      fA[k] = H[k] - X;
     }
-    add_reaction(res, c->body, d->rB[i], d->fB[i]);
-    if (c->anchor != ROBOT_GROUND) add_reaction(res, c->anchor, d->rA[i], d->fA[i]);
+    memcpy(d->aA[i], aA, sizeof aA);
+    memcpy(d->aB[i], aB, sizeof aB);
+    memcpy(d->fA[i], fA, sizeof fA);
+    memcpy(d->fB[i], fB, sizeof fB);
+    add_reaction(res, c->body, d->rB[i], fB);
+    if (c->anchor != ROBOT_GROUND) add_reaction(res, c->anchor, d->rA[i], fA);
   }
 }
 
