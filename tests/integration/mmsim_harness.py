@@ -2,6 +2,7 @@
 websocket clients with the mmsim.v1 subprotocol, validate messages against protocol/schema,
 read the server's RSS and open file descriptors. python3-websockets 10.4 (Debian 12)."""
 import asyncio
+import csv
 import json
 import os
 import pathlib
@@ -307,3 +308,23 @@ def sim_per_wall(frames):
     t = [m["t"] for _, m in frames]
     wm, tm = sum(w) / len(w), sum(t) / len(t)
     return sum((a - wm) * (b - tm) for a, b in zip(w, t)) / sum((a - wm) ** 2 for a in w)
+
+
+def replay_twice(room_path, out_dir, run, what):
+    """`mmsim run --replay` of a recorded room into two folders (run is the test's CLI runner):
+    both run.csv must be the same bytes; returns the two folders"""
+    outs = [os.path.join(out_dir, f"out{k}") for k in range(2)]
+    for o in outs:
+        run(["run", "--replay", room_path, "--out", o])
+    a, b = (open(os.path.join(o, "run.csv"), "rb").read() for o in outs)
+    check(a == b, f"two replays of the {what} room differ")
+    return outs
+
+
+def rows_at_frames(csv_path, frames):
+    """the run.csv rows at the frames' times (t to 1e-9 s): every frame but at most one must have
+    its row; returns (rows by time, the frames matched)"""
+    rows = {round(float(x["t_s"]), 9): x for x in csv.DictReader(open(csv_path))}
+    matched = [f for f in frames if round(f["t"], 9) in rows]
+    check(len(matched) >= len(frames) - 1, f"replayed rows at {len(matched)} of {len(frames)} frame times")
+    return rows, matched

@@ -13,7 +13,7 @@ import os
 import subprocess
 import tempfile
 
-from mmsim_harness import req, step_state, ROOT, Server, Validator, check, close, connect, hello, mmsim_path, wait_for
+from mmsim_harness import replay_twice, req, step_state, ROOT, Server, Validator, check, close, connect, hello, mmsim_path, wait_for
 
 V = Validator()
 CAT = ROOT / "scenarios" / "lar-catenary.json"
@@ -149,11 +149,7 @@ async def room_and_replay(srv, rec, live):
     await req(ws, {"type": "close_room", "id": "x", "room": r["room"]})
     await close(ws)
     path = os.path.join(rec, r["room"] + ".jsonl")
-    outs = [os.path.join(rec, f"out{k}") for k in range(2)]
-    for o in outs:
-        run(["run", "--replay", path, "--out", o])
-    a, b = (open(os.path.join(o, "run.csv"), "rb").read() for o in outs)
-    check(a == b, "two replays of the catenary room differ")
+    outs = replay_twice(path, rec, run, "catenary")
     # the replay's summary has the catenary groups as a run's: the start of the scenario's run,
     # and the cables' figures over the replayed rows
     rs = json.load(open(os.path.join(outs[0], "summary.json")))

@@ -13,7 +13,7 @@ import os
 import subprocess
 import tempfile
 
-from mmsim_harness import req, step_state, ROOT, Server, Validator, check, close, connect, hello, mmsim_path, recv, wait_for
+from mmsim_harness import replay_twice, req, rows_at_frames, step_state, ROOT, Server, Validator, check, close, connect, hello, mmsim_path, recv, wait_for
 
 V = Validator()
 
@@ -120,14 +120,8 @@ async def recorded(srv, rec):
     await req(ws, {"type": "close_room", "id": "x", "room": r["room"]})
     await close(ws)
     path = os.path.join(rec, r["room"] + ".jsonl")
-    outs = [os.path.join(rec, f"out{k}") for k in range(2)]
-    for o in outs:
-        run(["run", "--replay", path, "--out", o])
-    a, b = (open(os.path.join(o, "run.csv"), "rb").read() for o in outs)
-    check(a == b, "two replays of the rk4 room differ")
-    rows = {round(float(x["t_s"]), 9): x for x in csv.DictReader(open(os.path.join(outs[0], "run.csv")))}
-    matched = [f for f in frames if round(f["t"], 9) in rows]
-    check(len(matched) >= len(frames) - 1, f"replayed rows at {len(matched)} of {len(frames)} frame times")
+    outs = replay_twice(path, rec, run, "rk4")
+    rows, matched = rows_at_frames(os.path.join(outs[0], "run.csv"), frames)
     for f in matched:
         row = rows[round(f["t"], 9)]
         for j, name in enumerate(("LCM", "CPM")):
