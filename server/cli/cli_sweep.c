@@ -110,7 +110,7 @@ static int load_spec(void *user, const char *text, size_t len, char *err, size_t
   }
   /* grid combinations the reader refuses: errors before any run starts (draws: rows) */
   for (long i = 0; i < s->n_runs; i += s->samples)
-    if (codec_sweep_check_run(s, i, msg, sizeof msg)) {
+    if (codec_sweep_run_def(s, i, NULL, msg, sizeof msg)) {
       snprintf(err, errlen, "%s: %s", o->a.spec, msg);
       goto fail;
     }
@@ -127,16 +127,16 @@ static const char *run_one(const SweepSpec *s, long index, SweepManager *m, Summ
   char err[1024];
   const char *status;
   SimDef def;
-  SpatialDef *sdef = s->spatial ? calloc(1, sizeof *sdef) : NULL;
-  if (s->spatial ? !sdef || codec_sweep_run_spatial_def(s, index, sdef, err, sizeof err)
-                 : codec_sweep_run_def(s, index, &def, err, sizeof err)) {
+  SpatialDef *sdef = s->sc.spatial ? calloc(1, sizeof *sdef) : NULL;
+  if (s->sc.spatial ? !sdef || codec_sweep_run_def(s, index, sdef, err, sizeof err)
+                    : codec_sweep_run_def(s, index, &def, err, sizeof err)) {
     /* grid values are checked before the start: a random draw the reader refuses, or out of memory */
     summary_init(sum, "");
-    snprintf(sum->message, sizeof sum->message, "%.511s", sdef || !s->spatial ? err : "out of memory");
+    snprintf(sum->message, sizeof sum->message, "%.511s", sdef || !s->sc.spatial ? err : "out of memory");
     free(sdef);
     return "setup_failed";
   }
-  if (s->spatial) {
+  if (s->sc.spatial) {
     SrunnerHooks h = {.progress = sweep_engine_serve, .user = m, .wall_limit_s = s->run_timeout_s};
     status = runner_status_name(srunner_run(sdef, &h, sum));
     codec_spatial_scenario_free(sdef);

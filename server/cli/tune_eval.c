@@ -35,9 +35,9 @@ int tune_judge_init(TuneJudge *j, const TuneSpec *s, char *err, size_t errlen) {
 /* case c of values through the runner of the scenario's kind; its status */
 static RunnerStatus run_case(const TuneSpec *s, const double *values, int c, Summary *sum) {
   char err[1024];
-  if (s->base.spatial) {
+  if (s->sc.spatial) {
     SpatialDef *d = calloc(1, sizeof *d);
-    if (!d || codec_tune_spatial_def(s, values, c, d, err, sizeof err)) {
+    if (!d || codec_tune_def(s, values, c, d, err, sizeof err)) {
       summary_init(sum, "");
       snprintf(sum->status, sizeof sum->status, "failed");
       snprintf(sum->message, sizeof sum->message, "%.500s", d ? err : "out of memory");
@@ -51,7 +51,7 @@ static RunnerStatus run_case(const TuneSpec *s, const double *values, int c, Sum
     return st;
   }
   SimDef def;
-  if (codec_tune_planar_def(s, values, c, &def, err, sizeof err)) {
+  if (codec_tune_def(s, values, c, &def, err, sizeof err)) {
     summary_init(sum, "");
     snprintf(sum->status, sizeof sum->status, "failed");
     return RUNNER_SETUP_FAILED;

@@ -37,21 +37,8 @@ fail:
 static int write_best(const TuneSpec *s, const char *dir, const TuneRow *b, char *err, size_t errlen) {
   char path[4200], msg[1024];
   const double *v = b->start < 0 ? NULL : b->values;
-  cJSON *o = NULL;
-  if (s->base.spatial) {
-    SpatialDef *d = calloc(1, sizeof *d);
-    if (d && codec_tune_spatial_def(s, v, -1, d, msg, sizeof msg) == 0) {
-      o = codec_spatial_scenario_to_json(d);
-      codec_spatial_scenario_free(d);
-    }
-    free(d);
-  } else {
-    SimDef def;
-    if (codec_tune_planar_def(s, v, -1, &def, msg, sizeof msg) == 0) {
-      o = codec_scenario_to_json(&def);
-      codec_scenario_free(&def);
-    }
-  }
+  cJSON *o = NULL, *doc = codec_tune_doc(s, v, -1, msg, sizeof msg);
+  if (doc) codec_spec_read(&s->sc, doc, NULL, &o, msg, sizeof msg);
   snprintf(path, sizeof path, "%s/best.json", dir);
   int rc = o ? codec_write_file(path, o, msg, sizeof msg) : -1;
   cJSON_Delete(o);

@@ -12,6 +12,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <cjson/cJSON.h>
+#include "codec/fields.h"
 #include "sim/sim.h"
 #include "sim/spatial_sim.h"
 
@@ -45,12 +46,18 @@ typedef struct SweepVar {
   double lo, hi;
 } SweepVar;
 
+/* A spec's "scenario" (sweep, tune and workspace specs): a file path relative to the spec's
+ * folder, or a scenario object inline. */
+typedef struct SpecScenario {
+  cJSON *doc;                        /* the scenario document (inline or the file's), owned */
+  cJSON *full;                       /* the same with every field explicit, owned */
+  int spatial;                       /* 1: read into a SpatialDef (codec_scenario_doc_is_spatial), else a SimDef */
+  char dir[4096];                    /* folder that its csv "file" paths are relative to */
+} SpecScenario;
+
 typedef struct SweepSpec {
   cJSON *spec;                       /* the spec document as given, owned */
-  cJSON *scenario;                   /* the base scenario document (inline or from the file) */
-  cJSON *full;                       /* the base scenario with every field explicit */
-  int spatial;                       /* 1: the base scenario's robot is dim 3 (SpatialDef runs) */
-  char scenario_dir[4096];           /* folder that csv "file" paths are relative to */
+  SpecScenario sc;                   /* the base scenario */
   int n_axes;
   SweepAxis axes[SWEEP_MAX_AXES];    /* axis 0 varies slowest */
   long samples;                      /* Monte-Carlo draws per grid point; 1 without "random" */
@@ -80,19 +87,15 @@ const cJSON *codec_sweep_axis_value(const SweepSpec *s, long index, int a);
 /* The draw of variable v in run index: a function of (seed, index, v) only. */
 double codec_sweep_draw(const SweepSpec *s, long index, int v);
 
-/* The scenario document of run index (the base with the run's values at their paths); NULL
- * with err. Release with cJSON_Delete. */
-cJSON *codec_sweep_run_doc(const SweepSpec *s, long index, char *err, size_t errlen);
-/* The SimDef of run index through codec_scenario_from_json; release with codec_scenario_free.
- * -1 with err naming the run and the reader's message. */
-int codec_sweep_run_def(const SweepSpec *s, long index, SimDef *def, char *err, size_t errlen);
-/* The same for a spatial sweep (s->spatial): through codec_spatial_scenario_from_json; release
- * with codec_spatial_scenario_free. */
-int codec_sweep_run_spatial_def(const SweepSpec *s, long index, SpatialDef *def, char *err, size_t errlen);
-/* Whether the reader (planar or spatial, as the base) takes run index's grid values (its
+/* Run index's scenario document: the base with its grid values and, with draws, its random
+ * draws at their paths. NULL with err naming the run and the field; release with cJSON_Delete. */
+cJSON *codec_sweep_run_doc(const SweepSpec *s, long index, int draws, char *err, size_t errlen);
+/* Run index's scenario (the base with the run's values at their paths) read into def, a
+ * SpatialDef when s->sc.spatial (release with codec_spatial_scenario_free), else a SimDef
+ * (codec_scenario_free). def NULL: only whether the reader takes the run's grid values (its
  * random draws left out: a draw the reader refuses makes a setup_failed row, not a refusal of
- * the spec): 0, or -1 with err as codec_sweep_run_def's. */
-int codec_sweep_check_run(const SweepSpec *s, long index, char *err, size_t errlen);
+ * the spec). 0, or -1 with err naming the run and the reader's message. */
+int codec_sweep_run_def(const SweepSpec *s, long index, void *def, char *err, size_t errlen);
 
 /* ---- text and reports (sweep_report.c) ------------------------------------------------------ */
 
@@ -170,5 +173,25 @@ const cJSON *codec_path_get(const cJSON *doc, const char *path);
 
 /* 0 if path is well formed (keys of [A-Za-z0-9_], indices of digits), else -1 with err. */
 int codec_path_check(const char *path, char *err, size_t errlen);
+
+/* A path's JSON Schema (the keys of grids, random variables, parameters and cases). */
+#define CODEC_PATH_SCHEMA                                                                                            \
+  "{\"type\": \"string\", \"pattern\": \"^[A-Za-z0-9_]+(\\\\[[0-9]+\\\\])*(\\\\.[A-Za-z0-9_]+(\\\\[[0-9]+\\\\])*)*(\\\\[[0-9]+:[0-9]+\\\\])?$\", " \
+  "\"maxLength\": 127}"
+
+/* ---- a spec's scenario (sweep_path.c) ------------------------------------------------------ */
+
+/* The "scenario" field of a spec's table: slot a SpecScenario, ctx->user the spec's folder; the
+ * scenario is probed by its form's reader (messages "scenario: <the reader's>"). */
+extern const FieldHook codec_spec_scenario_hook;
+void codec_spec_free(SpecScenario *sc);
+/* value (NULL: the number x) at path in doc, a copy of sc->doc (codec_path_set with sc->full):
+ * 0, or -1 with codec_path_set's message. */
+int codec_spec_put(cJSON *doc, const SpecScenario *sc, const char *path, const cJSON *value, double x, char *err,
+                   size_t errlen);
+/* doc (deleted here; NULL: out of memory) read by sc's form into def, or with def NULL checked
+ * and, with full, written back whole into *full (the caller's to delete): 0, or -1 with the
+ * reader's message. */
+int codec_spec_read(const SpecScenario *sc, cJSON *doc, void *def, cJSON **full, char *err, size_t errlen);
 
 #endif

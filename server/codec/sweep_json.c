@@ -26,15 +26,13 @@ static int try_value(const SweepSpec *s, const char *path, const cJSON *value, c
                      size_t errlen) {
   char msg[768];
   int created;
-  cJSON *doc = cJSON_Duplicate(s->scenario, 1);
+  cJSON *doc = cJSON_Duplicate(s->sc.doc, 1);
   if (!doc) return codec_errorf(err, errlen, "out of memory");
-  if (codec_path_set(doc, s->full, path, value, &created, msg, sizeof msg)) {
+  if (codec_path_set(doc, s->sc.full, path, value, &created, msg, sizeof msg)) {
     cJSON_Delete(doc);
     return codec_errorf(err, errlen, "%s", msg);
   }
-  int rc = codec_scenario_probe(doc, s->scenario_dir, s->spatial, NULL, msg, sizeof msg);
-  cJSON_Delete(doc);
-  if (rc == 0) return 0;
+  if (codec_spec_read(&s->sc, doc, NULL, NULL, msg, sizeof msg) == 0) return 0;
   if (created && strstr(msg, "unknown key")) return codec_errorf(err, errlen, "no such scenario field");
   char v[80];
   shown(value, v, sizeof v);
@@ -209,15 +207,12 @@ static int grid_read(const cJSON *grid, const char *path, void *slot, FieldsCtx 
   }
   return 0;
 }
-#define PATH_SCHEMA                                                                                                  \
-  "{\"type\": \"string\", \"pattern\": \"^[A-Za-z0-9_]+(\\\\[[0-9]+\\\\])*(\\\\.[A-Za-z0-9_]+(\\\\[[0-9]+\\\\])*)*(\\\\[[0-9]+:[0-9]+\\\\])?$\", " \
-  "\"maxLength\": 127}"
 #define SPAN_SCHEMA                                                                                                  \
   "{\"type\": \"array\", \"items\": [{\"type\": \"number\"}, {\"type\": \"number\"}, {\"type\": \"integer\", \"minimum\": 1}], " \
   "\"minItems\": 3, \"maxItems\": 3"
 static const FieldHook grid_hook = {
   grid_read, NULL,
-  "{\"type\": \"object\", \"maxProperties\": 8, \"propertyNames\": " PATH_SCHEMA ", \"additionalProperties\": {\"oneOf\": ["
+  "{\"type\": \"object\", \"maxProperties\": 8, \"propertyNames\": " CODEC_PATH_SCHEMA ", \"additionalProperties\": {\"oneOf\": ["
   "{\"type\": \"array\", \"minItems\": 1, \"maxItems\": 100000}, {\"type\": \"object\", \"additionalProperties\": false, "
   "\"required\": [\"linspace\"], \"properties\": {\"linspace\": " SPAN_SCHEMA ", \"description\": \"[a, b, n]: n values "
   "from a to b, equally spaced\"}}}, {\"type\": \"object\", \"additionalProperties\": false, \"required\": [\"logspace\"], "
@@ -241,35 +236,6 @@ static int figures_read(const cJSON *f, const char *path, void *slot, FieldsCtx 
 }
 static const FieldHook figures_hook = {
   figures_read, NULL, "{\"type\": \"array\", \"maxItems\": 16, \"items\": {\"type\": \"string\", \"minLength\": 1, \"maxLength\": 63}}"};
-
-/* the base scenario: a file relative to the spec, or inline; planar or spatial (a dim-3 robot) */
-static int read_scenario(SweepSpec *s, const cJSON *sc, const char *spec_dir, char *err, size_t errlen) {
-  char msg[1024], path[4200];
-  if (cJSON_IsString(sc)) {
-    if (sc->valuestring[0] == '/' || strcmp(spec_dir, ".") == 0) snprintf(path, sizeof path, "%s", sc->valuestring);
-    else snprintf(path, sizeof path, "%s/%s", spec_dir, sc->valuestring);
-    if (codec_read_json_file(path, &s->scenario, msg, sizeof msg)) return codec_errorf(err, errlen, "scenario: %s", msg);
-    codec_dir_of(path, s->scenario_dir, sizeof s->scenario_dir);
-  } else if (cJSON_IsObject(sc)) {
-    if (!(s->scenario = cJSON_Duplicate(sc, 1))) return codec_errorf(err, errlen, "out of memory");
-    snprintf(s->scenario_dir, sizeof s->scenario_dir, "%s", spec_dir);
-  } else {
-    return codec_errorf(err, errlen, "scenario: expected a file path (a string) or a scenario object");
-  }
-  s->spatial = codec_scenario_doc_is_spatial(s->scenario, s->scenario_dir);
-  if (codec_scenario_probe(s->scenario, s->scenario_dir, s->spatial, &s->full, msg, sizeof msg))
-    return codec_errorf(err, errlen, "scenario: %s", msg);
-  return 0;
-}
-
-
-static int scenario_read(const cJSON *sc, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
-  (void)slot;
-  if (!sc) return codec_errorf(err, errlen, "%s: missing (a file path or a scenario object)", path);
-  return read_scenario(ctx->root, sc, ctx->user, err, errlen);
-}
-static const FieldHook scenario_hook = {
-  scenario_read, NULL, "{\"oneOf\": [{\"type\": \"string\", \"minLength\": 1}, {\"type\": \"object\"}]}"};
 
 /* ---- the tables ------------------------------------------------------------------------- */
 
@@ -295,7 +261,7 @@ static const Field random_fields[] = {
   {.key = "seed", .type = FT_INT, .off = offsetof(SweepSpec, seed), .n = 8, .flags = FIELD_DEF, .hi = MAX_SEED, .def = 1},
   {.key = "vars", .type = FT_MAP, .off = offsetof(SweepSpec, vars), .n = SWEEP_MAX_VARS, .sub = &var_table,
    .count_off = offsetof(SweepSpec, n_vars), .key_off = offsetof(SweepVar, path), .key_n = SWEEP_MAX_PATH,
-   .key_schema = PATH_SCHEMA, .doc = "Monte-Carlo variables by scenario path, each one distribution"},
+   .key_schema = CODEC_PATH_SCHEMA, .doc = "Monte-Carlo variables by scenario path, each one distribution"},
 };
 static const FieldTable random_table = {random_fields, FIELDS_N(random_fields), sizeof(SweepSpec), NULL, NULL, NULL, NULL};
 
@@ -323,7 +289,7 @@ static int spec_check(const cJSON *obj, const char *path, void *p, FieldsCtx *ct
 
 static const Field spec_fields[] = {
   {.key = "description", .type = FT_HOOK, .hook = &fields_text_hook},
-  {.key = "scenario", .type = FT_HOOK, .flags = FIELD_REQ, .hook = &scenario_hook,
+  {.key = "scenario", .type = FT_HOOK, .off = offsetof(SweepSpec, sc), .flags = FIELD_REQ, .hook = &codec_spec_scenario_hook,
    .doc = "the base scenario: a file path (relative to the spec's folder) or an inline scenario object (docs/scenario.md)"},
   {.key = "run_timeout_s", .type = FT_NUM, .off = offsetof(SweepSpec, run_timeout_s), .flags = FIELD_GT, .hi = INFINITY,
    .doc = "wall-time limit per run: a timeout row past it"},
@@ -361,8 +327,7 @@ void codec_sweep_free(SweepSpec *s) {
   for (int a = 0; a < s->n_axes; a++) cJSON_Delete(s->axes[a].values);
   if (s->n_axes < SWEEP_MAX_AXES) cJSON_Delete(s->axes[s->n_axes].values);   /* one read half-way */
   cJSON_Delete(s->spec);
-  cJSON_Delete(s->scenario);
-  cJSON_Delete(s->full);
+  codec_spec_free(&s->sc);
   memset(s, 0, sizeof *s);
 }
 
@@ -416,20 +381,12 @@ double codec_sweep_draw(const SweepSpec *s, long index, int v) {
   return NAN;
 }
 
-/* run index's document: the base with its grid values and, with draws, its random draws */
-static cJSON *run_doc(const SweepSpec *s, long index, int draws, char *err, size_t errlen);
-
-cJSON *codec_sweep_run_doc(const SweepSpec *s, long index, char *err, size_t errlen) {
-  return run_doc(s, index, 1, err, errlen);
-}
-
-static cJSON *run_doc(const SweepSpec *s, long index, int draws, char *err, size_t errlen) {
+cJSON *codec_sweep_run_doc(const SweepSpec *s, long index, int draws, char *err, size_t errlen) {
   char msg[768];
-  int created;
-  cJSON *doc = cJSON_Duplicate(s->scenario, 1);
+  cJSON *doc = cJSON_Duplicate(s->sc.doc, 1);
   if (!doc) return codec_errorf(err, errlen, "out of memory"), NULL;
   for (int a = 0; a < s->n_axes; a++)
-    if (codec_path_set(doc, s->full, s->axes[a].path, codec_sweep_axis_value(s, index, a), &created, msg, sizeof msg)) {
+    if (codec_spec_put(doc, &s->sc, s->axes[a].path, codec_sweep_axis_value(s, index, a), 0, msg, sizeof msg)) {
       codec_errorf(err, errlen, "run %ld: grid[\"%s\"]: %s", index, s->axes[a].path, msg);
       goto fail;
     }
@@ -439,11 +396,8 @@ static cJSON *run_doc(const SweepSpec *s, long index, int draws, char *err, size
       codec_errorf(err, errlen, "run %ld: random.vars[\"%s\"]: the draw is not a finite number (%.17g)", index, s->vars[v].path, x);
       goto fail;
     }
-    cJSON *num = cJSON_CreateNumber(x);
-    int rc = num ? codec_path_set(doc, s->full, s->vars[v].path, num, &created, msg, sizeof msg) : -1;
-    cJSON_Delete(num);
-    if (rc) {
-      codec_errorf(err, errlen, "run %ld: random.vars[\"%s\"]: %s", index, s->vars[v].path, num ? msg : "out of memory");
+    if (codec_spec_put(doc, &s->sc, s->vars[v].path, NULL, x, msg, sizeof msg)) {
+      codec_errorf(err, errlen, "run %ld: random.vars[\"%s\"]: %s", index, s->vars[v].path, msg);
       goto fail;
     }
   }
@@ -453,32 +407,10 @@ fail:
   return NULL;
 }
 
-/* run index read into def (a SpatialDef when spatial, else a SimDef), which must be of the base scenario's form */
-static int run_def(const SweepSpec *s, long index, int spatial, void *def, char *err, size_t errlen) {
+int codec_sweep_run_def(const SweepSpec *s, long index, void *def, char *err, size_t errlen) {
   char msg[768];
-  if (s->spatial != spatial)
-    return codec_errorf(err, errlen, "run %ld: a %s scenario (%s)", index, s->spatial ? "spatial" : "planar",
-                        s->spatial ? "codec_sweep_run_spatial_def" : "codec_sweep_run_def");
-  cJSON *doc = codec_sweep_run_doc(s, index, err, errlen);
+  cJSON *doc = codec_sweep_run_doc(s, index, def != NULL, err, errlen);
   if (!doc) return -1;
-  int rc = codec_scenario_read(doc, s->scenario_dir, spatial, def, msg, sizeof msg);
-  cJSON_Delete(doc);
-  if (rc) codec_errorf(err, errlen, "run %ld: the scenario reader refuses its values: %s", index, msg);
-  return rc;
-}
-int codec_sweep_run_def(const SweepSpec *s, long index, SimDef *def, char *err, size_t errlen) {
-  return run_def(s, index, 0, def, err, errlen);
-}
-int codec_sweep_run_spatial_def(const SweepSpec *s, long index, SpatialDef *def, char *err, size_t errlen) {
-  return run_def(s, index, 1, def, err, errlen);
-}
-
-int codec_sweep_check_run(const SweepSpec *s, long index, char *err, size_t errlen) {
-  char msg[768];
-  cJSON *doc = run_doc(s, index, 0, err, errlen);
-  if (!doc) return -1;
-  int rc = codec_scenario_probe(doc, s->scenario_dir, s->spatial, NULL, msg, sizeof msg);
-  cJSON_Delete(doc);
-  if (rc) codec_errorf(err, errlen, "run %ld: the scenario reader refuses its values: %s", index, msg);
-  return rc;
+  if (codec_spec_read(&s->sc, doc, def, NULL, msg, sizeof msg) == 0) return 0;
+  return codec_errorf(err, errlen, "run %ld: the scenario reader refuses its values: %s", index, msg);
 }

@@ -2,6 +2,7 @@
  * value, the mechanism by which a sweep reaches any scenario field (codec/sweep.h). */
 #include "codec/sweep.h"
 #include "codec/codec.h"
+#include "codec/fields.h"
 
 #include <ctype.h>
 #include <stdio.h>
@@ -184,4 +185,55 @@ int codec_path_set(cJSON *doc, const cJSON *full, const char *path, const cJSON 
     return 0;
   }
   return 0;
+}
+
+/* ---- a spec's scenario ------------------------------------------------------------------- */
+
+/* "scenario": a file relative to the spec's folder, or inline; planar or spatial (a dim-3 robot) */
+static int scenario_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
+  SpecScenario *sc = slot;
+  const char *dir = ctx->user;
+  char msg[1024], file[4200];
+  if (!it) return codec_errorf(err, errlen, "%s: missing (a file path or a scenario object)", path);
+  if (cJSON_IsString(it)) {
+    if (it->valuestring[0] == '/' || strcmp(dir, ".") == 0) snprintf(file, sizeof file, "%s", it->valuestring);
+    else snprintf(file, sizeof file, "%s/%s", dir, it->valuestring);
+    if (codec_read_json_doc(file, &sc->doc, sc->dir, sizeof sc->dir, msg, sizeof msg))
+      return codec_errorf(err, errlen, "%s: %s", path, msg);
+  } else if (cJSON_IsObject(it)) {
+    if (!(sc->doc = cJSON_Duplicate(it, 1))) return codec_errorf(err, errlen, "out of memory");
+    snprintf(sc->dir, sizeof sc->dir, "%s", dir);
+  } else {
+    return codec_errorf(err, errlen, "%s: expected a file path (a string) or a scenario object", path);
+  }
+  sc->spatial = codec_scenario_doc_is_spatial(sc->doc, sc->dir);
+  if (codec_scenario_probe(sc->doc, sc->dir, sc->spatial, &sc->full, msg, sizeof msg))
+    return codec_errorf(err, errlen, "%s: %s", path, msg);
+  return 0;
+}
+const FieldHook codec_spec_scenario_hook = {
+  scenario_read, NULL, "{\"oneOf\": [{\"type\": \"string\", \"minLength\": 1}, {\"type\": \"object\"}]}"};
+
+void codec_spec_free(SpecScenario *sc) {
+  cJSON_Delete(sc->doc);
+  cJSON_Delete(sc->full);
+  sc->doc = sc->full = NULL;
+}
+
+int codec_spec_put(cJSON *doc, const SpecScenario *sc, const char *path, const cJSON *value, double x, char *err,
+                   size_t errlen) {
+  int created;
+  cJSON *num = value ? NULL : cJSON_CreateNumber(x);
+  if (!value && !num) return codec_errorf(err, errlen, "out of memory");
+  int rc = codec_path_set(doc, sc->full, path, value ? value : num, &created, err, errlen);
+  cJSON_Delete(num);
+  return rc;
+}
+
+int codec_spec_read(const SpecScenario *sc, cJSON *doc, void *def, cJSON **full, char *err, size_t errlen) {
+  int rc = !doc ? codec_errorf(err, errlen, "out of memory")
+           : def ? codec_scenario_read(doc, sc->dir, sc->spatial, def, err, errlen)
+                 : codec_scenario_probe(doc, sc->dir, sc->spatial, full, err, errlen);
+  cJSON_Delete(doc);
+  return rc;
 }

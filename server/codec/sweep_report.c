@@ -8,7 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-char *codec_sweep_spec_text(const SweepSpec *s) { return codec_spec_text(s->spec, s->scenario); }
+char *codec_sweep_spec_text(const SweepSpec *s) { return codec_spec_text(s->spec, s->sc.doc); }
 
 char *codec_spec_text(const cJSON *spec, const cJSON *scenario) {
   cJSON *doc = cJSON_Duplicate(spec, 1), *sc = cJSON_Duplicate(scenario, 1);
@@ -23,13 +23,8 @@ char *codec_spec_text(const cJSON *spec, const cJSON *scenario) {
 }
 
 int codec_sweep_number_text(double v, char *buf, size_t cap) {
-  int n = -1;
-  for (int prec = 15; prec <= 17; prec++) {
-    n = snprintf(buf, cap, "%.*g", prec, v);
-    if (n < 0 || (size_t)n >= cap) return -1;
-    if (strtod(buf, NULL) == v) break;
-  }
-  return n;
+  int n = snprintf(buf, cap, "%s", sim_num(v).s);
+  return n >= 0 && (size_t)n < cap ? n : -1;
 }
 
 /* v as text: see codec_sweep_value_text */
@@ -81,28 +76,17 @@ static char *print_exact(cJSON *doc, char *err, size_t errlen) {
 }
 
 char *codec_sweep_run_scenario_text(const SweepSpec *s, long index, char *err, size_t errlen) {
-  SimDef def;
-  if (s->spatial) {
-    SpatialDef *sd = calloc(1, sizeof *sd);
-    if (!sd) return codec_errorf(err, errlen, "out of memory"), NULL;
-    if (codec_sweep_run_spatial_def(s, index, sd, err, errlen)) {
-      free(sd);
-      return NULL;
-    }
-    char *text = print_exact(codec_spatial_scenario_to_json(sd), err, errlen);
-    codec_spatial_scenario_free(sd);
-    free(sd);
-    return text;
-  }
-  if (codec_sweep_run_def(s, index, &def, err, errlen)) return NULL;
-  char *text = print_exact(codec_scenario_to_json(&def), err, errlen);
-  codec_scenario_free(&def);
-  return text;
+  char msg[768];
+  cJSON *full = NULL, *doc = codec_sweep_run_doc(s, index, 1, err, errlen);
+  if (!doc) return NULL;
+  if (codec_spec_read(&s->sc, doc, NULL, &full, msg, sizeof msg))
+    return codec_errorf(err, errlen, "run %ld: the scenario reader refuses its values: %s", index, msg), NULL;
+  return print_exact(full, err, errlen);
 }
 
 int codec_sweep_axis_base(const SweepSpec *s, int a, double *v) {
-  const cJSON *n = codec_path_get(s->scenario, s->axes[a].path);
-  if (!n) n = codec_path_get(s->full, s->axes[a].path);
+  const cJSON *n = codec_path_get(s->sc.doc, s->axes[a].path);
+  if (!n) n = codec_path_get(s->sc.full, s->axes[a].path);
   if (cJSON_IsArray(n) && n->child) {
     for (const cJSON *e = n->child; e; e = e->next)
       if (!cJSON_IsNumber(e) || e->valuedouble != n->child->valuedouble) return -1;
@@ -116,7 +100,7 @@ int codec_sweep_axis_base(const SweepSpec *s, int a, double *v) {
 int codec_sweep_body_name(const SweepSpec *s, int j, char *buf, size_t n) {
   char path[64];
   snprintf(path, sizeof path, "robot.bodies[%d].name", j);
-  const cJSON *name = s->spatial ? codec_path_get(s->full, path) : NULL;
+  const cJSON *name = s->sc.spatial ? codec_path_get(s->sc.full, path) : NULL;
   if (!cJSON_IsString(name)) return -1;
   snprintf(buf, n, "%s", name->valuestring);
   return 0;

@@ -35,7 +35,7 @@ typedef struct TuneTerm {
 } TuneTerm;
 
 typedef struct TuneSpec {
-  SweepSpec base;                    /* the scenario (base.scenario, base.full, base.scenario_dir, base.spatial) */
+  SpecScenario sc;                   /* the scenario */
   cJSON *spec;                       /* the tune spec as given, owned */
   int n_params;
   TuneParam params[TUNE_MAX_PARAMS];
@@ -66,10 +66,9 @@ double codec_tune_value(const TuneParam *p, double u);
 /* The scenario document with values (n_params; NULL: the scenario's own) at their paths, for
  * case c (-1: no case). NULL with err. Release with cJSON_Delete. */
 cJSON *codec_tune_doc(const TuneSpec *s, const double *values, int c, char *err, size_t errlen);
-/* Its SpatialDef (release with codec_spatial_scenario_free) or SimDef (codec_scenario_free), as
- * the scenario is spatial (s->base.spatial) or not; -1 with err. */
-int codec_tune_spatial_def(const TuneSpec *s, const double *values, int c, SpatialDef *def, char *err, size_t errlen);
-int codec_tune_planar_def(const TuneSpec *s, const double *values, int c, SimDef *def, char *err, size_t errlen);
+/* It read into def: a SpatialDef (release with codec_spatial_scenario_free) when s->sc.spatial,
+ * else a SimDef (codec_scenario_free); -1 with err. */
+int codec_tune_def(const TuneSpec *s, const double *values, int c, void *def, char *err, size_t errlen);
 
 /* The spec as run (its scenario inlined), formatted; NULL if out of memory; free(). */
 char *codec_tune_spec_text(const TuneSpec *s);

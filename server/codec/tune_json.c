@@ -24,25 +24,6 @@ double codec_tune_value(const TuneParam *p, double u) {
 
 /* ---- hooks: what the tables cannot say ---------------------------------------------------- */
 
-/* the scenario through the sweep machinery: a sweep of one run, {"scenario": ..., "grid": {}} */
-static int scenario_read(const cJSON *sc, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
-  TuneSpec *s = ctx->root;
-  (void)slot;
-  if (!sc) return codec_errorf(err, errlen, "%s: missing (a file path or a scenario object)", path);
-  cJSON *sw = cJSON_CreateObject(), *dup = cJSON_Duplicate(sc, 1);
-  char *text = NULL;
-  int ok = sw && dup && cJSON_AddItemToObject(sw, "scenario", dup) && cJSON_AddObjectToObject(sw, "grid");
-  if (!ok && !cJSON_GetObjectItemCaseSensitive(sw, "scenario")) cJSON_Delete(dup);
-  if (ok) text = cJSON_PrintUnformatted(sw);
-  cJSON_Delete(sw);
-  if (!text) return codec_errorf(err, errlen, "scenario: out of memory");
-  int rc = codec_sweep_parse(text, strlen(text), ctx->user, &s->base, err, errlen);
-  cJSON_free(text);
-  return rc;
-}
-static const FieldHook scenario_hook = {
-  scenario_read, NULL, "{\"oneOf\": [{\"type\": \"string\", \"minLength\": 1}, {\"type\": \"object\"}]}"};
-
 /* a summary key, or {KEY: weight} */
 static int minimize_read(const cJSON *m, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
   TuneSpec *s = ctx->root;
@@ -69,10 +50,6 @@ static const FieldHook minimize_hook = {
   "{\"oneOf\": [{\"type\": \"string\"}, {\"type\": \"object\", \"minProperties\": 1, \"maxProperties\": 16, "
   "\"additionalProperties\": {\"type\": \"number\"}}]}"};
 
-#define PATH_SCHEMA                                                                                                   \
-  "{\"type\": \"string\", \"pattern\": \"^[A-Za-z0-9_]+(\\\\[[0-9]+\\\\])*(\\\\.[A-Za-z0-9_]+(\\\\[[0-9]+\\\\])*)*(\\\\[[0-9]+:[0-9]+\\\\])?$\", " \
-  "\"maxLength\": 127}"
-
 /* 1 to TUNE_MAX_CASES objects {PATH: value}, kept as the spec's own array */
 static int each_read(const cJSON *each, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
   TuneSpec *s = ctx->root;
@@ -93,7 +70,7 @@ static int each_read(const cJSON *each, const char *path, void *slot, FieldsCtx 
 }
 static const FieldHook each_hook = {
   each_read, NULL,
-  "{\"type\": \"array\", \"minItems\": 1, \"maxItems\": 64, \"items\": {\"type\": \"object\", \"propertyNames\": " PATH_SCHEMA "}}"};
+  "{\"type\": \"array\", \"minItems\": 1, \"maxItems\": 64, \"items\": {\"type\": \"object\", \"propertyNames\": " CODEC_PATH_SCHEMA "}}"};
 
 /* at most TUNE_MAX_CONSTRAINTS strings 'KEY OP NUMBER' (checked against the summary keys by the cli) */
 static int constraints_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
@@ -159,11 +136,11 @@ static int spec_check(const cJSON *obj, const char *path, void *p, FieldsCtx *ct
 
 static const Field spec_fields[] = {
   {.key = "description", .type = FT_HOOK, .hook = &fields_text_hook},
-  {.key = "scenario", .type = FT_HOOK, .flags = FIELD_REQ, .hook = &scenario_hook,
+  {.key = "scenario", .type = FT_HOOK, .off = offsetof(TuneSpec, sc), .flags = FIELD_REQ, .hook = &codec_spec_scenario_hook,
    .doc = "a file path (relative to the spec's folder) or an inline scenario object (docs/scenario.md)"},
   {.key = "parameters", .type = FT_MAP, .off = offsetof(TuneSpec, params), .n = TUNE_MAX_PARAMS, .flags = FIELD_REQ,
    .lo = 1, .sub = &param_table, .count_off = offsetof(TuneSpec, n_params), .key_off = offsetof(TuneParam, path),
-   .key_n = SWEEP_MAX_PATH, .key_schema = PATH_SCHEMA,
+   .key_n = SWEEP_MAX_PATH, .key_schema = CODEC_PATH_SCHEMA,
    .doc = "fields by scenario path; a number set at an array (or a slice [a:b]) sets every element"},
   {.key = "objective", .type = FT_OBJ, .flags = FIELD_REQ, .sub = &objective_table},
   {.key = "cases", .type = FT_OBJ, .sub = &cases_table},
@@ -198,8 +175,7 @@ static int spec_check(const cJSON *obj, const char *path, void *p, FieldsCtx *ct
       double v[TUNE_MAX_PARAMS];
       for (int k = 0; k < s->n_params; k++) v[k] = end ? s->params[k].max : s->params[k].min;
       cJSON *doc = codec_tune_doc(s, v, c, msg, sizeof msg);
-      int rc = doc ? codec_scenario_probe(doc, s->base.scenario_dir, s->base.spatial, NULL, msg, sizeof msg) : -1;
-      cJSON_Delete(doc);
+      int rc = doc ? codec_spec_read(&s->sc, doc, NULL, NULL, msg, sizeof msg) : -1;
       if (rc) {
         if (c >= 0) return codec_errorf(err, errlen, "cases.each[%d] (every parameter at its %s): %s", c, end ? "max" : "min", msg);
         return codec_errorf(err, errlen, "%s (every parameter at its %s)", msg, end ? "max" : "min");
@@ -210,8 +186,10 @@ static int spec_check(const cJSON *obj, const char *path, void *p, FieldsCtx *ct
 
 int codec_tune_parse(const char *text, size_t len, const char *spec_path, TuneSpec *out, char *err, size_t errlen) {
   TuneSpec *s = out;
-  FieldsCtx ctx = {.dim = 3, .root = s, .user = (void *)spec_path};
+  char dir[4096];
+  FieldsCtx ctx = {.dim = 3, .root = s, .user = dir};
   memset(s, 0, sizeof *s);
+  codec_dir_of(spec_path, dir, sizeof dir);
   if (codec_parse(text, len, "spec", &s->spec, err, errlen)) return -1;
   if (fields_read(s->spec, "", &codec_tune_table, s, &ctx, err, errlen) == 0) return 0;
   codec_tune_free(s);
@@ -220,51 +198,38 @@ int codec_tune_parse(const char *text, size_t len, const char *spec_path, TuneSp
 
 void codec_tune_free(TuneSpec *s) {
   if (!s) return;
-  codec_sweep_free(&s->base);
+  codec_spec_free(&s->sc);
   cJSON_Delete(s->spec);
   memset(s, 0, sizeof *s);
 }
 
 cJSON *codec_tune_doc(const TuneSpec *s, const double *values, int c, char *err, size_t errlen) {
   char msg[768];
-  int created;
-  cJSON *doc = cJSON_Duplicate(s->base.scenario, 1);
+  cJSON *doc = cJSON_Duplicate(s->sc.doc, 1);
   if (!doc) return codec_errorf(err, errlen, "out of memory"), NULL;
   const cJSON *cs = c >= 0 ? cJSON_GetArrayItem(s->cases, c) : NULL;
   for (const cJSON *v = cs ? cs->child : NULL; v; v = v->next)
-    if (codec_path_set(doc, s->base.full, v->string, v, &created, msg, sizeof msg)) {
+    if (codec_spec_put(doc, &s->sc, v->string, v, 0, msg, sizeof msg)) {
       codec_errorf(err, errlen, "cases.each[%d][\"%s\"]: %s", c, v->string, msg);
       goto fail;
     }
-  for (int p = 0; values && p < s->n_params; p++) {
-    cJSON *num = cJSON_CreateNumber(values[p]);
-    int rc = num ? codec_path_set(doc, s->base.full, s->params[p].path, num, &created, msg, sizeof msg) : -1;
-    cJSON_Delete(num);
-    if (rc) {
-      codec_errorf(err, errlen, "parameters[\"%s\"]: %s", s->params[p].path, num ? msg : "out of memory");
+  for (int p = 0; values && p < s->n_params; p++)
+    if (codec_spec_put(doc, &s->sc, s->params[p].path, NULL, values[p], msg, sizeof msg)) {
+      codec_errorf(err, errlen, "parameters[\"%s\"]: %s", s->params[p].path, msg);
       goto fail;
     }
-  }
   return doc;
 fail:
   cJSON_Delete(doc);
   return NULL;
 }
 
-static int tune_def(const TuneSpec *s, const double *values, int c, int spatial, void *def, char *err, size_t errlen) {
+int codec_tune_def(const TuneSpec *s, const double *values, int c, void *def, char *err, size_t errlen) {
   char msg[768];
   cJSON *doc = codec_tune_doc(s, values, c, err, errlen);
   if (!doc) return -1;
-  int rc = codec_scenario_read(doc, s->base.scenario_dir, spatial, def, msg, sizeof msg);
-  cJSON_Delete(doc);
-  if (rc) codec_errorf(err, errlen, "the scenario reader refuses the values: %s", msg);
-  return rc;
-}
-int codec_tune_spatial_def(const TuneSpec *s, const double *values, int c, SpatialDef *def, char *err, size_t errlen) {
-  return tune_def(s, values, c, 1, def, err, errlen);
-}
-int codec_tune_planar_def(const TuneSpec *s, const double *values, int c, SimDef *def, char *err, size_t errlen) {
-  return tune_def(s, values, c, 0, def, err, errlen);
+  if (codec_spec_read(&s->sc, doc, def, NULL, msg, sizeof msg) == 0) return 0;
+  return codec_errorf(err, errlen, "the scenario reader refuses the values: %s", msg);
 }
 
-char *codec_tune_spec_text(const TuneSpec *s) { return codec_spec_text(s->spec, s->base.scenario); }
+char *codec_tune_spec_text(const TuneSpec *s) { return codec_spec_text(s->spec, s->sc.doc); }

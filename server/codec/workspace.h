@@ -6,6 +6,7 @@
 #define MMSIM_CODEC_WORKSPACE_H
 
 #include <stddef.h>
+#include "codec/sweep.h"
 #include "sim/spatial_sim.h"
 
 #define WS_MAX_POINTS 1000000
@@ -20,6 +21,7 @@ typedef struct WorkspaceAxis {
 } WorkspaceAxis;
 
 typedef struct WorkspaceSpec {
+  SpecScenario sc;              /* the scenario as given */
   SpatialDef *def;              /* the scenario (a planar scenario of the paper's robot is read
                                    into its robot-file form); owned */
   int body;                     /* the mapped body */

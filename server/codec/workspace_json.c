@@ -16,77 +16,6 @@
 #define DEG2RAD (3.14159265358979323846 / 180.0)
 #define MAX_AXIS 100000
 
-/* a planar scenario (the paper's robot) in the robot-file form the statics and the spatial
- * runner take: its robot (robot_from_params), gains x, y, angle on rows 0, 1, 5, its
- * disturbances (owned by def now), resolver, pretensions, solver and run settings */
-static void spatial_of_planar(const SimDef *p, SpatialDef *def) {
-  memset(def, 0, sizeof *def);
-  snprintf(def->name, sizeof def->name, "%s", p->name);
-  robot_from_params(&p->params, &def->robot);
-  double p0[2][3], rot[2][3] = {{0, 0, 0}, {0, 0, 0}};
-  for (int j = 0; j < 2; j++) memcpy(p0[j], def->robot.body[j].p0, sizeof p0[j]);
-  ssim_move_segment(&def->move, 2, 1.0, (const double(*)[3])p0, (const double(*)[3])p0, (const double(*)[3])rot);
-  for (int j = 0; j < 2; j++) {
-    static const int row[3] = {0, 1, 5};
-    for (int k = 0; k < 3; k++) {
-      def->gains[j].kp[row[k]] = p->gains[j].kp[k];
-      def->gains[j].kd[row[k]] = p->gains[j].kd[k];
-    }
-    def->tau_pre[j] = p->tau_min[j];
-  }
-  def->n_dist = p->n_dist;
-  memcpy(def->dist, p->dist, sizeof def->dist);
-  def->resolver = p->resolver;
-  def->rtol = p->rtol, def->atol = p->atol, def->max_step = p->max_step, def->max_steps = p->max_steps;
-  def->duration = p->duration, def->output_rate = p->output_rate;
-  def->end_mode = p->end_mode, def->force_limit = p->force_limit;
-}
-
-/* "scenario": a file relative to the spec, or inline; *doc_out is the scenario written whole */
-static int read_scenario(WorkspaceSpec *s, const cJSON *sc, const char *spec_dir, cJSON **doc_out, char *err, size_t errlen) {
-  char msg[1024], path[4200], dir[4096];
-  cJSON *doc = NULL;
-  int rc = -1;
-  if (cJSON_IsString(sc)) {
-    if (sc->valuestring[0] == '/' || strcmp(spec_dir, ".") == 0) snprintf(path, sizeof path, "%s", sc->valuestring);
-    else snprintf(path, sizeof path, "%s/%s", spec_dir, sc->valuestring);
-    if (codec_read_json_file(path, &doc, msg, sizeof msg)) return codec_errorf(err, errlen, "scenario: %s", msg);
-    codec_dir_of(path, dir, sizeof dir);
-  } else if (cJSON_IsObject(sc)) {
-    if (!(doc = cJSON_Duplicate(sc, 1))) return codec_errorf(err, errlen, "out of memory");
-    snprintf(dir, sizeof dir, "%s", spec_dir);
-  } else {
-    return codec_errorf(err, errlen, "scenario: %s", sc ? "expected a file path (a string) or a scenario object"
-                                                        : "missing (a scenario file or object)");
-  }
-  if (!(s->def = calloc(1, sizeof *s->def))) goto oom;
-  if (codec_scenario_doc_is_spatial(doc, dir)) {
-    if (codec_spatial_scenario_from_json(doc, s->def, dir, msg, sizeof msg)) {
-      codec_errorf(err, errlen, "scenario: %s", msg);
-      goto fail;
-    }
-  } else {
-    SimDef p;
-    if (codec_scenario_from_json(doc, &p, dir, msg, sizeof msg)) {
-      codec_errorf(err, errlen, "scenario: %s", msg);
-      goto fail;
-    }
-    spatial_of_planar(&p, s->def);
-  }
-  if (!(*doc_out = codec_spatial_scenario_to_json(s->def))) goto oom;
-  rc = 0;
-  goto done;
-oom:
-  codec_errorf(err, errlen, "out of memory");
-fail:
-  if (s->def) codec_spatial_scenario_free(s->def);
-  free(s->def);
-  s->def = NULL;
-done:
-  cJSON_Delete(doc);
-  return rc;
-}
-
 /* [from, to, count] */
 static int read_axis(const cJSON *it, const char *path, double lo, double hi, WorkspaceAxis *a, char *err, size_t errlen) {
   double v[3];
@@ -104,11 +33,6 @@ static int read_axis(const cJSON *it, const char *path, double lo, double hi, Wo
 
 /* ---- hooks: what the tables cannot say ---------------------------------------------------- */
 
-typedef struct WsUser {
-  const char *dir;              /* the spec's folder */
-  cJSON *full;                  /* the scenario written whole */
-} WsUser;
-
 #define AXIS_SCHEMA(lo, hi)                                                                                     \
   "{\"type\": \"array\", \"minItems\": 3, \"maxItems\": 3, \"items\": [{\"type\": \"number\", \"minimum\": " lo \
   ", \"maximum\": " hi "}, {\"type\": \"number\", \"minimum\": " lo ", \"maximum\": " hi                          \
@@ -124,10 +48,23 @@ AXIS_HOOK(zenith, 0, 180, "0", "180")
 AXIS_HOOK(azimuth, -360, 360, "-360", "360")
 AXIS_HOOK(box_axis, -1e7, 1e7, "-1e7", "1e7")
 
+/* the spec's scenario (codec_spec_scenario_hook) in the robot-file form the statics and the
+ * spatial runner take: a planar scenario (the paper's robot) through ssim_def_from_planar, held
+ * at home for 1 s (a closed-loop hold sets its own move) */
 static int scenario_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
-  WsUser *u = ctx->user;
-  (void)path, (void)slot;
-  return read_scenario(ctx->root, it, u->dir, &u->full, err, errlen);
+  WorkspaceSpec *s = ctx->root;
+  SimDef p;
+  if (codec_spec_scenario_hook.read(it, path, slot, ctx, err, errlen)) return -1;
+  if (!(s->def = calloc(1, sizeof *s->def))) return codec_errorf(err, errlen, "out of memory");
+  if (s->sc.spatial) return codec_spec_read(&s->sc, cJSON_Duplicate(s->sc.doc, 1), s->def, NULL, err, errlen);
+  if (codec_spec_read(&s->sc, cJSON_Duplicate(s->sc.doc, 1), &p, NULL, err, errlen)) return -1;
+  int rc = ssim_def_from_planar(&p, s->def, err, errlen);
+  codec_scenario_free(&p);
+  double p0[2][3], rot[2][3] = {{0, 0, 0}, {0, 0, 0}};
+  for (int j = 0; j < 2; j++) memcpy(p0[j], s->def->robot.body[j].p0, sizeof p0[j]);
+  memset(&s->def->move, 0, sizeof s->def->move);
+  ssim_move_segment(&s->def->move, 2, 1.0, (const double(*)[3])p0, (const double(*)[3])p0, (const double(*)[3])rot);
+  return rc;
 }
 static const FieldHook scenario_hook = {scenario_read, NULL, "{\"oneOf\": [{\"type\": \"string\", \"minLength\": 1}, {\"type\": \"object\"}]}"};
 
@@ -244,7 +181,7 @@ static int spec_check(const cJSON *obj, const char *path, void *p, FieldsCtx *ct
 
 static const Field spec_fields[] = {
   {.key = "description", .type = FT_HOOK, .hook = &fields_text_hook},
-  {.key = "scenario", .type = FT_HOOK, .flags = FIELD_REQ, .hook = &scenario_hook,
+  {.key = "scenario", .type = FT_HOOK, .off = offsetof(WorkspaceSpec, sc), .flags = FIELD_REQ, .hook = &scenario_hook,
    .doc = "the scenario (its robot, gains, resolver, pretensions, disturbances, solver): a file path relative to the "
           "spec's folder, or an inline scenario object (docs/scenario.md); a planar scenario of the paper's robot is "
           "read into its robot-file form"},
@@ -273,16 +210,17 @@ int codec_workspace_parse(const char *text, size_t len, const char *spec_path, W
   char dir[4096];
   cJSON *root = NULL, *norm = NULL;
   WorkspaceSpec s;
-  WsUser u = {dir, NULL};
-  FieldsCtx ctx = {.dim = 3, .root = &s, .user = &u};
+  FieldsCtx ctx = {.dim = 3, .root = &s, .user = dir};
   memset(&s, 0, sizeof s);
   codec_dir_of(spec_path, dir, sizeof dir);
   if (codec_parse(text, len, "spec", &root, err, errlen)) return -1;
   if (fields_read(root, "", &codec_workspace_table, &s, &ctx, err, errlen)) goto fail;
   /* the spec as run: the scenario written whole, the rest as given */
-  if (!(norm = cJSON_Duplicate(root, 1))) goto oom;
-  cJSON_ReplaceItemInObjectCaseSensitive(norm, "scenario", u.full);
-  u.full = NULL;
+  cJSON *full = codec_spatial_scenario_to_json(s.def);
+  if (!(norm = cJSON_Duplicate(root, 1)) || !full || !cJSON_ReplaceItemInObjectCaseSensitive(norm, "scenario", full)) {
+    cJSON_Delete(full);
+    goto oom;
+  }
   if (!(s.text = cJSON_Print(norm))) goto oom;
   cJSON_Delete(norm);
   cJSON_Delete(root);
@@ -291,7 +229,6 @@ int codec_workspace_parse(const char *text, size_t len, const char *spec_path, W
 oom:
   codec_errorf(err, errlen, "out of memory");
 fail:
-  cJSON_Delete(u.full);
   cJSON_Delete(norm);
   cJSON_Delete(root);
   s.text = NULL;
@@ -304,6 +241,7 @@ void codec_workspace_free(WorkspaceSpec *s) {
   if (s->def) codec_spatial_scenario_free(s->def);
   free(s->def);
   free(s->text);
+  codec_spec_free(&s->sc);
   s->def = NULL;
   s->text = NULL;
 }

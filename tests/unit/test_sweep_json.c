@@ -251,17 +251,19 @@ static void test_spatial_sweep_reaches_robot_fields(void **state) {
   SweepSpec *s = parse_ok("{\"scenario\": \"../../scenarios/lar-spatial.json\", \"grid\": {\"robot.bodies[0].mass\": [2400, 2600],"
                           " \"robot.cables[3].density\": [0.3], \"gains.CPM.kd[5]\": [9]}}");
   SpatialDef *d = calloc(1, sizeof *d);
-  SimDef planar;
   assert_non_null(d);
-  assert_int_equal(s->spatial, 1);
+  assert_int_equal(s->sc.spatial, 1);
   assert_int_equal(s->n_runs, 2);
-  assert_int_equal(codec_sweep_run_spatial_def(s, 1, d, err, sizeof err), 0);
+  assert_int_equal(codec_sweep_run_def(s, 1, d, err, sizeof err), 0);
   assert_true(d->robot.body[0].mass == 2600 && d->robot.body[1].mass == 500);
   assert_true(d->robot.cable[3].rho == 0.3 && d->robot.cable[2].rho == 0.215);
   assert_true(d->gains[1].kd[5] == 9 && d->gains[1].kd[4] == 4e4);
   codec_spatial_scenario_free(d);
-  assert_int_equal(codec_sweep_check_run(s, 0, err, sizeof err), 0);
-  assert_int_equal(codec_sweep_run_def(s, 0, &planar, err, sizeof err), -1);
+  assert_int_equal(codec_sweep_run_def(s, 0, NULL, err, sizeof err), 0);
+  /* the run's document: the robot file inlined on the way to its field */
+  cJSON *doc = codec_sweep_run_doc(s, 0, 1, err, sizeof err);
+  assert_true(cJSON_IsObject(cJSON_GetObjectItem(doc, "robot")) && codec_path_get(doc, "robot.bodies[0].mass")->valuedouble == 2400);
+  cJSON_Delete(doc);
   char *text = codec_sweep_run_scenario_text(s, 0, err, sizeof err);
   assert_non_null(text);
   assert_non_null(strstr(text, "\"mass\":\t2400"));
