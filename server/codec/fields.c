@@ -156,6 +156,7 @@ static int read_flags(const cJSON *it, const char *path, const Field *f, unsigne
     if (*out & (1u << bit)) return fields_fail(ctx, FERR_BAD, p, err, errlen, "\"%s\" given twice", f->names[bit]);
     *out |= 1u << bit;
   }
+  if (k < (int)f->lo) return fields_fail(ctx, FERR_RANGE, path, err, errlen, "need at least %d (got %d)", (int)f->lo, k);
   return 0;
 }
 
@@ -223,7 +224,10 @@ static const char *wanted(const Field *f) {
   }
 }
 
-/* a list [item, ...] or a map {KEY: item, ...} of f->sub structs; a map's keys are kept in the items */
+static int read_field(const cJSON *it, const char *path, const Field *f, void *s, FieldsCtx *ctx, char *err,
+                      size_t errlen);
+
+/* a list [item, ...] or a map {KEY: item, ...} of f->sub structs (or values); a map's keys are kept in the items */
 static int read_items(const cJSON *it, const char *path, const Field *f, void *s, FieldsCtx *ctx, char *err,
                       size_t errlen) {
   int map = f->type == FT_MAP, n = cJSON_GetArraySize(it), k = 0;
@@ -243,7 +247,10 @@ static int read_items(const cJSON *it, const char *path, const Field *f, void *s
         if (strcmp(d->string, c->string) == 0) return fields_fail(ctx, FERR_BAD, p, err, errlen, "given twice");
       memcpy(item + f->key_off, c->string, strlen(c->string) + 1);
     }
-    if (fields_read(c, p, f->sub, item, ctx, err, errlen)) return -1;
+    int scalar = f->sub->n == 1 && !f->sub->f[0].key;
+    if (scalar ? read_field(c, p, f->sub->f, item, ctx, err, errlen) : fields_read(c, p, f->sub, item, ctx, err, errlen))
+      return -1;
+    if (scalar && f->sub->check && f->sub->check(c, p, item, ctx, err, errlen)) return -1;
     *count_of(s, f) = k + 1;   /* the items read so far resolve (names of bodies) */
   }
   return 0;
@@ -410,6 +417,12 @@ static double unscale(double x, double scale) {
   return d;   /* not reached for numbers that came through the reader */
 }
 
+static cJSON *write_field(const Field *f, const void *s, FieldsCtx *ctx);
+/* an item of a list or a map: an object, or the value of an item table's one field */
+static cJSON *write_item(const FieldTable *t, const void *item, FieldsCtx *ctx) {
+  return t->n == 1 && !t->f[0].key ? write_field(t->f, item, ctx) : fields_write(t, item, ctx);
+}
+
 static cJSON *write_field(const Field *f, const void *s, FieldsCtx *ctx) {
   const void *p = cslot_of(s, f);
   switch (f->type) {
@@ -434,7 +447,7 @@ static cJSON *write_field(const Field *f, const void *s, FieldsCtx *ctx) {
     cJSON *a = cJSON_CreateArray();
     int n = *(const int *)((const char *)s + f->count_off);
     for (int k = 0; a && k < n; k++)
-      if (!cJSON_AddItemToArray(a, fields_write(f->sub, (const char *)p + (size_t)k * f->sub->size, ctx))) {
+      if (!cJSON_AddItemToArray(a, write_item(f->sub, (const char *)p + (size_t)k * f->sub->size, ctx))) {
         cJSON_Delete(a);
         return NULL;
       }
@@ -445,7 +458,7 @@ static cJSON *write_field(const Field *f, const void *s, FieldsCtx *ctx) {
     int n = *(const int *)((const char *)s + f->count_off);
     for (int k = 0; o && k < n; k++) {
       const char *item = (const char *)p + (size_t)k * f->sub->size;
-      if (!cJSON_AddItemToObject(o, item + f->key_off, fields_write(f->sub, item, ctx))) {
+      if (!cJSON_AddItemToObject(o, item + f->key_off, write_item(f->sub, item, ctx))) {
         cJSON_Delete(o);
         return NULL;
       }

@@ -20,10 +20,13 @@ typedef enum FieldType {
   FT_OBJ,     /* a struct described by sub */
   FT_LIST,    /* sub structs of size sub->size; the int count at count_off; n at most, lo at least */
   FT_MAP,     /* an object {KEY: sub object}: as FT_LIST, each item's KEY in its char[key_n] at key_off */
+              /* FT_LIST, FT_MAP of a sub table of one field without a key (FIELDS_ITEM): each item is
+                 that field's value (a list of strings, a map of numbers), then sub->check */
   FT_BOOL,    /* int: 0 or 1 from false or true */
   FT_ONEOF,   /* one of the fields alts[] under this key: pick chooses it from the value, its index in
                  the int at count_off */
-  FT_FLAGS,   /* unsigned: a bit mask from a list of names (bit k: names[k]), each at most once; def when absent */
+  FT_FLAGS,   /* unsigned: a bit mask from a list of names (bit k: names[k]), each at most once; def when absent;
+                 lo > 0: at least lo names */
   FT_HOOK,    /* read, written and described by hook (what the table cannot say) */
 } FieldType;
 
@@ -118,6 +121,7 @@ struct Field {
 };
 
 #define FIELDS_N(a) ((int)(sizeof(a) / sizeof((a)[0])))
+#define FIELDS_ITEM NULL   /* the key of an item table's one field: the item is the field's value */
 
 /* A string that is checked and dropped ("description"): never written. */
 extern const FieldHook fields_text_hook;

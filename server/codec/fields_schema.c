@@ -33,6 +33,10 @@ static cJSON *number_schema(const Field *f, const char *type) {
   return o;
 }
 
+static cJSON *field_schema(const Field *f);
+/* the schema of an item of a list or a map: an object's, or an item table's one field's */
+static cJSON *item_schema(const FieldTable *t) { return t->n == 1 && !t->f[0].key ? field_schema(t->f) : fields_schema(t); }
+
 static cJSON *field_schema(const Field *f) {
   cJSON *o = NULL;
   switch (f->type) {
@@ -87,6 +91,8 @@ static cJSON *field_schema(const Field *f) {
   case FT_FLAGS:
     o = cJSON_CreateObject();
     cJSON_AddStringToObject(o, "type", "array");
+    if (f->lo > 0) cJSON_AddNumberToObject(o, "minItems", f->lo);
+    if (f->lo > 0) cJSON_AddNumberToObject(o, "maxItems", fields_n_names(f->names));
     cJSON_AddTrueToObject(o, "uniqueItems");
     cJSON_AddItemToObject(cJSON_AddObjectToObject(o, "items"), "enum", cJSON_CreateStringArray(f->names, fields_n_names(f->names)));
     break;
@@ -96,7 +102,7 @@ static cJSON *field_schema(const Field *f) {
     cJSON_AddStringToObject(o, "type", "array");
     if (f->lo > 0) cJSON_AddNumberToObject(o, "minItems", f->lo);
     cJSON_AddNumberToObject(o, "maxItems", f->n);
-    cJSON_AddItemToObject(o, "items", fields_schema(f->sub));
+    cJSON_AddItemToObject(o, "items", item_schema(f->sub));
     break;
   case FT_MAP:
     o = cJSON_CreateObject();
@@ -104,7 +110,7 @@ static cJSON *field_schema(const Field *f) {
     if (f->lo > 0) cJSON_AddNumberToObject(o, "minProperties", f->lo);
     cJSON_AddNumberToObject(o, "maxProperties", f->n);
     if (f->key_schema) cJSON_AddItemToObject(o, "propertyNames", cJSON_Parse(f->key_schema));
-    cJSON_AddItemToObject(o, "additionalProperties", fields_schema(f->sub));
+    cJSON_AddItemToObject(o, "additionalProperties", item_schema(f->sub));
     break;
   case FT_HOOK:   /* with sub and n: a list of at most n of sub's objects */
     o = !f->sub ? cJSON_Parse(f->hook->schema) : f->n ? cJSON_CreateObject() : fields_schema(f->sub);

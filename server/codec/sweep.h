@@ -34,6 +34,7 @@ typedef struct SweepAxis {
   SweepSpacing spacing;
   int n;
   cJSON *values;                     /* array of n values, owned by the spec */
+  double span[3];                    /* linspace, logspace: [a, b, n] */
 } SweepAxis;
 
 /* One Monte-Carlo variable: uniform [a, b), normal (mean a, sd b), loguniform [a, b),
@@ -99,10 +100,9 @@ int codec_sweep_run_def(const SweepSpec *s, long index, void *def, char *err, si
 
 /* ---- text and reports (sweep_report.c) ------------------------------------------------------ */
 
-/* The spec as run: the spec document with its scenario inlined, formatted. NULL if out of
- * memory; release with free(). Two starts of a sweep ran the same spec if these are equal. */
-char *codec_sweep_spec_text(const SweepSpec *s);
-/* Any spec document with its "scenario" replaced by scenario, formatted (tune specs too). */
+/* The spec as run: spec (a sweep's, a tune's or a workspace's) with its "scenario" replaced by
+ * scenario (the document, or written whole), formatted. NULL if out of memory; release with
+ * free(). Two starts of a sweep or a tune ran the same spec if these are equal. */
 char *codec_spec_text(const cJSON *spec, const cJSON *scenario);
 
 /* The value of axis a in run index as text: a number as the shortest decimal that reads back

@@ -39,80 +39,30 @@ static int try_value(const SweepSpec *s, const char *path, const cJSON *value, c
   return codec_errorf(err, errlen, "the scenario reader refuses %s: %s", v, msg);
 }
 
-/* a path of the spec: well formed and not given twice */
-static int check_path(const SweepSpec *s, const char *where, const char *path, char *err,
-                      size_t errlen) {
-  char msg[256];
-  if (strlen(path) >= SWEEP_MAX_PATH)
-    return codec_errorf(err, errlen, "%s[\"%.40s...\"]: path longer than %d characters", where, path, SWEEP_MAX_PATH - 1);
-  if (codec_path_check(path, msg, sizeof msg)) return codec_errorf(err, errlen, "%s[\"%s\"]: %s", where, path, msg);
-  for (int a = 0; a < s->n_axes; a++)
-    if (strcmp(s->axes[a].path, path) == 0) return codec_errorf(err, errlen, "%s[\"%s\"]: swept twice", where, path);
-  for (int v = 0; v < s->n_vars; v++)
-    if (strcmp(s->vars[v].path, path) == 0) return codec_errorf(err, errlen, "%s[\"%s\"]: swept twice", where, path);
-  return 0;
-}
-
-/* one grid axis: a list of values, or {"linspace"|"logspace": [a, b, n]} */
-static int read_axis(SweepSpec *s, const cJSON *item, char *err, size_t errlen) {
-  char where[SWEEP_MAX_PATH + 16], msg[1024];
-  SweepAxis *ax = &s->axes[s->n_axes];
-  memset(ax, 0, sizeof *ax);
-  if (check_path(s, "grid", item->string, err, errlen)) return -1;
-  snprintf(ax->path, sizeof ax->path, "%s", item->string);
-  snprintf(where, sizeof where, "grid[\"%s\"]", ax->path);
-  if (cJSON_IsArray(item)) {
-    ax->spacing = SWEEP_LIST;
-    ax->n = cJSON_GetArraySize(item);
-    if (ax->n == 0) return codec_errorf(err, errlen, "%s: empty axis", where);
-    if (ax->n > SWEEP_MAX_AXIS_VALUES) return codec_errorf(err, errlen, "%s: more than %d values", where, SWEEP_MAX_AXIS_VALUES);
-    ax->values = cJSON_Duplicate(item, 1);
-    int k = 0;
-    for (const cJSON *v = item->child; v; v = v->next, k++) {
-      if (cJSON_IsNumber(v) && !isfinite(v->valuedouble))
-        return codec_errorf(err, errlen, "%s[%d]: not a finite number", where, k);
-      char *text = cJSON_IsString(v) ? NULL : cJSON_PrintUnformatted(v);
-      size_t n = cJSON_IsString(v) ? strlen(v->valuestring) : text ? strlen(text) : 0;
-      free(text);
-      if (n > SWEEP_MAX_VALUE_TEXT)
-        return codec_errorf(err, errlen, "%s[%d]: a value of more than %d characters (it goes into a CSV cell)", where, k,
-                            SWEEP_MAX_VALUE_TEXT);
-    }
-  } else if (cJSON_IsObject(item)) {
-    const cJSON *lin = cJSON_GetObjectItemCaseSensitive(item, "linspace");
-    const cJSON *log = cJSON_GetObjectItemCaseSensitive(item, "logspace");
-    static const char *const keys[] = {"linspace", "logspace", NULL};
-    double abn[3];
-    long n;
-    if (codec_check_keys(item, where, keys, err, errlen)) return -1;
-    if (!lin == !log) return codec_errorf(err, errlen, "%s: expected a list of values, {\"linspace\": [a, b, n]} or {\"logspace\": [a, b, n]}", where);
-    snprintf(where + strlen(where), sizeof where - strlen(where), ".%s", lin ? "linspace" : "logspace");
-    if (codec_read_numbers(lin ? lin : log, where, abn, 3, err, errlen)) return -1;
-    const cJSON *cnt = cJSON_GetArrayItem(lin ? lin : log, 2);
-    snprintf(msg, sizeof msg, "%s[2]", where);
-    if (codec_read_long(cnt, msg, 0, SWEEP_MAX_AXIS_VALUES, &n, err, errlen)) return -1;
-    if (n == 0) return codec_errorf(err, errlen, "%s: empty axis (n = 0)", where);
-    if (log && !(abn[0] > 0 && abn[1] > 0)) return codec_errorf(err, errlen, "%s: the end values must be > 0", where);
-    ax->spacing = lin ? SWEEP_LINSPACE : SWEEP_LOGSPACE;
-    ax->n = (int)n;
-    if (!(ax->values = cJSON_CreateArray())) return codec_errorf(err, errlen, "out of memory");
-    for (long k = 0; k < n; k++) {
-      double f = n > 1 ? (double)k / (double)(n - 1) : 0, v;
-      if (k == 0) v = abn[0];                        /* both end values exactly */
-      else if (k == n - 1) v = abn[1];
-      else if (lin) v = abn[0] + (abn[1] - abn[0]) * f;
-      else v = pow(10.0, log10(abn[0]) + f * (log10(abn[1]) - log10(abn[0])));
-      cJSON *num = cJSON_CreateNumber(v);
-      if (!num || !cJSON_AddItemToArray(ax->values, num)) return codec_errorf(err, errlen, "out of memory");
-    }
-  } else {
-    return codec_errorf(err, errlen, "%s: expected a list of values, {\"linspace\": [a, b, n]} or {\"logspace\": [a, b, n]}", where);
+/* a grid axis (its table below): the path well formed, a linspace or logspace expanded into its
+ * values (both end values exactly), every value taken by the scenario reader */
+static int axis_check(const cJSON *obj, const char *where, void *p, FieldsCtx *ctx, char *err, size_t errlen) {
+  SweepAxis *ax = p;
+  const double *abn = ax->span;
+  int lin = ax->spacing == SWEEP_LINSPACE, k = 0;
+  char msg[1024];
+  (void)obj;
+  if (codec_path_check(ax->path, msg, sizeof msg)) return codec_errorf(err, errlen, "%s: %s", where, msg);
+  if (ax->spacing == SWEEP_LOGSPACE && !(abn[0] > 0 && abn[1] > 0))
+    return codec_errorf(err, errlen, "%s.logspace: the end values must be > 0", where);
+  if (ax->spacing != SWEEP_LIST && !(ax->values = cJSON_CreateArray())) return codec_errorf(err, errlen, "out of memory");
+  for (long i = 0, n = (long)abn[2]; ax->spacing != SWEEP_LIST && i < n; i++) {
+    double f = n > 1 ? (double)i / (double)(n - 1) : 0, v;
+    if (i == 0) v = abn[0];                        /* both end values exactly */
+    else if (i == n - 1) v = abn[1];
+    else if (lin) v = abn[0] + (abn[1] - abn[0]) * f;
+    else v = pow(10.0, log10(abn[0]) + f * (log10(abn[1]) - log10(abn[0])));
+    cJSON *num = cJSON_CreateNumber(v);
+    if (!num || !cJSON_AddItemToArray(ax->values, num)) return codec_errorf(err, errlen, "out of memory");
   }
-  if (!ax->values) return codec_errorf(err, errlen, "out of memory");
-  s->n_axes++;
-  int k = 0;
+  ax->n = cJSON_GetArraySize(ax->values);
   for (const cJSON *v = ax->values->child; v; v = v->next, k++)
-    if (try_value(s, ax->path, v, msg, sizeof msg))
+    if (try_value(ctx->root, ax->path, v, msg, sizeof msg))
       return strncmp(msg, "no such scenario field", 22) == 0 ? codec_errorf(err, errlen, "%s: %s", where, msg)
                                                               : codec_errorf(err, errlen, "%s[%d]: %s", where, k, msg);
   return 0;
@@ -192,50 +142,40 @@ static int var_check(const cJSON *item, const char *where, void *p, FieldsCtx *c
 
 /* ---- hooks: what the tables cannot say ---------------------------------------------------- */
 
-/* the grid: {PATH: a list of any values, or {"linspace"|"logspace": [a, b, n]}} */
-static int grid_read(const cJSON *grid, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
-  SweepSpec *s = ctx->root;
-  (void)slot;
-  s->n_grid = 1;
-  if (!grid) return 0;
-  if (!cJSON_IsObject(grid)) return codec_errorf(err, errlen, "%s: expected an object {PATH: values}", path);
-  for (const cJSON *a = grid->child; a; a = a->next) {
-    if (s->n_axes >= SWEEP_MAX_AXES) return codec_errorf(err, errlen, "%s: at most %d axes", path, SWEEP_MAX_AXES);
-    if (read_axis(s, a, err, errlen)) return -1;
-    s->n_grid *= s->axes[s->n_axes - 1].n;
-    if (s->n_grid > SWEEP_MAX_RUNS) return codec_errorf(err, errlen, "%s: more than %ld points", path, SWEEP_MAX_RUNS);
+/* a list of any values: a number finite, each at most SWEEP_MAX_VALUE_TEXT characters as text */
+static int list_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
+  int k = 0, n = cJSON_GetArraySize(it);
+  (void)ctx;
+  if (n == 0) return codec_errorf(err, errlen, "%s: empty axis", path);
+  if (n > SWEEP_MAX_AXIS_VALUES) return codec_errorf(err, errlen, "%s: more than %d values", path, SWEEP_MAX_AXIS_VALUES);
+  for (const cJSON *v = it->child; v; v = v->next, k++) {
+    if (cJSON_IsNumber(v) && !isfinite(v->valuedouble)) return codec_errorf(err, errlen, "%s[%d]: not a finite number", path, k);
+    char *text = cJSON_IsString(v) ? NULL : cJSON_PrintUnformatted(v);
+    size_t len = cJSON_IsString(v) ? strlen(v->valuestring) : text ? strlen(text) : 0;
+    free(text);
+    if (len > SWEEP_MAX_VALUE_TEXT)
+      return codec_errorf(err, errlen, "%s[%d]: a value of more than %d characters (it goes into a CSV cell)", path, k,
+                          SWEEP_MAX_VALUE_TEXT);
   }
-  return 0;
+  return (*(cJSON **)slot = cJSON_Duplicate(it, 1)) ? 0 : codec_errorf(err, errlen, "out of memory");
 }
-#define SPAN_SCHEMA                                                                                                  \
-  "{\"type\": \"array\", \"items\": [{\"type\": \"number\"}, {\"type\": \"number\"}, {\"type\": \"integer\", \"minimum\": 1}], " \
-  "\"minItems\": 3, \"maxItems\": 3"
-static const FieldHook grid_hook = {
-  grid_read, NULL,
-  "{\"type\": \"object\", \"maxProperties\": 8, \"propertyNames\": " CODEC_PATH_SCHEMA ", \"additionalProperties\": {\"oneOf\": ["
-  "{\"type\": \"array\", \"minItems\": 1, \"maxItems\": 100000}, {\"type\": \"object\", \"additionalProperties\": false, "
-  "\"required\": [\"linspace\"], \"properties\": {\"linspace\": " SPAN_SCHEMA ", \"description\": \"[a, b, n]: n values "
-  "from a to b, equally spaced\"}}}, {\"type\": \"object\", \"additionalProperties\": false, \"required\": [\"logspace\"], "
-  "\"properties\": {\"logspace\": " SPAN_SCHEMA ", \"description\": \"[a, b, n]: n values from a to b (both > 0), equally "
-  "spaced in log10\"}}}]}}"};
+static const FieldHook list_hook = {list_read, NULL, "{\"type\": \"array\", \"minItems\": 1, \"maxItems\": 100000}"};
 
-static int figures_read(const cJSON *f, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
-  SweepSpec *s = ctx->root;
-  int k = 0;
-  (void)slot;
-  if (!f) return 0;
-  if (!cJSON_IsArray(f)) return codec_errorf(err, errlen, "%s: expected an array of summary keys", path);
-  for (const cJSON *e = f->child; e; e = e->next, k++) {
-    if (k >= SWEEP_MAX_FIGURES) return codec_errorf(err, errlen, "%s: at most %d", path, SWEEP_MAX_FIGURES);
-    if (!cJSON_IsString(e) || !e->valuestring[0] || strlen(e->valuestring) >= sizeof s->figures[0])
-      return codec_errorf(err, errlen, "%s[%d]: expected a summary key (a string)", path, k);
-    snprintf(s->figures[k], sizeof s->figures[k], "%s", e->valuestring);
-  }
-  s->n_figures = k;
-  return 0;
+/* [a, b, n], n an integer */
+static int span_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
+  double *abn = slot;
+  long n;
+  char p[300];
+  (void)ctx;
+  if (codec_read_numbers(it, path, abn, 3, err, errlen)) return -1;
+  codec_errorf(p, sizeof p, "%s[2]", path);
+  if (codec_read_long(cJSON_GetArrayItem(it, 2), p, 0, SWEEP_MAX_AXIS_VALUES, &n, err, errlen)) return -1;
+  return n == 0 ? codec_errorf(err, errlen, "%s: empty axis (n = 0)", path) : 0;
 }
-static const FieldHook figures_hook = {
-  figures_read, NULL, "{\"type\": \"array\", \"maxItems\": 16, \"items\": {\"type\": \"string\", \"minLength\": 1, \"maxLength\": 63}}"};
+static const FieldHook span_hook = {
+  span_read, NULL,
+  "{\"type\": \"array\", \"items\": [{\"type\": \"number\"}, {\"type\": \"number\"}, {\"type\": \"integer\", \"minimum\": 1}], "
+  "\"minItems\": 3, \"maxItems\": 3}"};
 
 /* ---- the tables ------------------------------------------------------------------------- */
 
@@ -265,6 +205,29 @@ static const Field random_fields[] = {
 };
 static const FieldTable random_table = {random_fields, FIELDS_N(random_fields), sizeof(SweepSpec), NULL, NULL, NULL, NULL};
 
+/* a grid axis: a list of values, {"linspace": [a, b, n]} or {"logspace": [a, b, n]} (SweepSpacing) */
+static int axis_pick(const cJSON *it) {
+  return cJSON_IsArray(it) ? SWEEP_LIST : cJSON_GetObjectItemCaseSensitive(it, "logspace") ? SWEEP_LOGSPACE : SWEEP_LINSPACE;
+}
+static const Field lin_fields[] = {{.key = "linspace", .type = FT_HOOK, .off = offsetof(SweepAxis, span), .flags = FIELD_REQ,
+                                    .hook = &span_hook, .doc = "[a, b, n]: n values from a to b, equally spaced"}};
+static const Field log_fields[] = {{.key = "logspace", .type = FT_HOOK, .off = offsetof(SweepAxis, span), .flags = FIELD_REQ,
+                                    .hook = &span_hook, .doc = "[a, b, n]: n values from a to b (both > 0), equally spaced in log10"}};
+static const FieldTable lin_table = {lin_fields, 1, sizeof(SweepAxis), NULL, NULL, NULL, NULL};
+static const FieldTable log_table = {log_fields, 1, sizeof(SweepAxis), NULL, NULL, NULL, NULL};
+static const Field axis_alts[] = {
+  {.type = FT_HOOK, .off = offsetof(SweepAxis, values), .hook = &list_hook},
+  {.type = FT_OBJ, .sub = &lin_table},
+  {.type = FT_OBJ, .sub = &log_table},
+};
+static const Field axis_fields[] = {
+  {.key = FIELDS_ITEM, .type = FT_ONEOF, .count_off = offsetof(SweepAxis, spacing), .alts = axis_alts, .n_alts = 3,
+   .pick = axis_pick}};
+static const FieldTable axis_table = {axis_fields, 1, sizeof(SweepAxis), NULL, NULL, axis_check, NULL};
+
+static const Field figure_fields[] = {{.key = FIELDS_ITEM, .type = FT_STR, .n = 64}};
+static const FieldTable figure_table = {figure_fields, 1, sizeof(char[64]), NULL, NULL, NULL, NULL};
+
 static const char *const goal_names[] = {"min", "max", NULL};
 static const Field objective_fields[] = {
   {.key = "key", .type = FT_STR, .off = offsetof(SweepSpec, objective_key), .n = 64, .flags = FIELD_REQ,
@@ -277,9 +240,13 @@ static const FieldTable objective_table = {
 /* a grid, a random part or both; not too many runs */
 static int spec_check(const cJSON *obj, const char *path, void *p, FieldsCtx *ctx, char *err, size_t errlen) {
   SweepSpec *s = p;
+  double points = 1;
   (void)path, (void)ctx;
   if (!cJSON_GetObjectItemCaseSensitive(obj, "grid") && !cJSON_GetObjectItemCaseSensitive(obj, "random"))
     return codec_errorf(err, errlen, "spec: needs a \"grid\", a \"random\" or both");
+  for (int a = 0; a < s->n_axes; a++) points *= s->axes[a].n;
+  if (points > (double)SWEEP_MAX_RUNS) return codec_errorf(err, errlen, "grid: more than %ld points", SWEEP_MAX_RUNS);
+  s->n_grid = (long)points;
   if ((double)s->n_grid * (double)s->samples > (double)SWEEP_MAX_RUNS)
     return codec_errorf(err, errlen, "random.samples: %ld grid points x %ld samples is more than %ld runs", s->n_grid,
                         s->samples, SWEEP_MAX_RUNS);
@@ -294,10 +261,13 @@ static const Field spec_fields[] = {
   {.key = "run_timeout_s", .type = FT_NUM, .off = offsetof(SweepSpec, run_timeout_s), .flags = FIELD_GT, .hi = INFINITY,
    .doc = "wall-time limit per run: a timeout row past it"},
   {.key = "objective", .type = FT_OBJ, .sub = &objective_table},
-  {.key = "figures", .type = FT_HOOK, .hook = &figures_hook,
+  {.key = "figures", .type = FT_LIST, .off = offsetof(SweepSpec, figures), .n = SWEEP_MAX_FIGURES, .sub = &figure_table,
+   .count_off = offsetof(SweepSpec, n_figures),
    .doc = "summary keys to draw as sweep_<key>.svg (default: the objective, improvement_ratio, macro.pos_err_max_mm, "
           "micro.pos_err_max_mm)"},
-  {.key = "grid", .type = FT_HOOK, .hook = &grid_hook,
+  {.key = "grid", .type = FT_MAP, .off = offsetof(SweepSpec, axes), .n = SWEEP_MAX_AXES, .sub = &axis_table,
+   .count_off = offsetof(SweepSpec, n_axes), .key_off = offsetof(SweepAxis, path), .key_n = SWEEP_MAX_PATH,
+   .key_schema = CODEC_PATH_SCHEMA,
    .doc = "axes by scenario path; a number given for an array field sets every element"},
   {.key = "random", .type = FT_OBJ, .sub = &random_table},
 };

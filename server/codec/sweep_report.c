@@ -8,8 +8,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-char *codec_sweep_spec_text(const SweepSpec *s) { return codec_spec_text(s->spec, s->sc.doc); }
-
 char *codec_spec_text(const cJSON *spec, const cJSON *scenario) {
   cJSON *doc = cJSON_Duplicate(spec, 1), *sc = cJSON_Duplicate(scenario, 1);
   char *text = NULL;
@@ -121,7 +119,7 @@ static cJSON *run_values(const SweepSpec *s, long index) {
 
 int codec_sweep_write_report(const SweepSpec *s, const SweepReport *r, const char *path,
                              char *err, size_t errlen) {
-  char *spec_text = codec_sweep_spec_text(s);
+  char *spec_text = codec_spec_text(s->spec, s->sc.doc);
   cJSON *root = cJSON_CreateObject(), *spec = spec_text ? cJSON_Parse(spec_text) : NULL;
   free(spec_text);
   if (!root || !spec) {

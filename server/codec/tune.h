@@ -41,8 +41,9 @@ typedef struct TuneSpec {
   TuneParam params[TUNE_MAX_PARAMS];
   int n_terms;
   TuneTerm terms[TUNE_MAX_TERMS];    /* objective: minimize sum weight * key */
+  int minimize_map;                  /* 0: the objective was one key (weight 1), 1: {KEY: weight} */
   int n_cases;                       /* 0: the scenario alone */
-  cJSON *cases;                      /* array of n_cases objects {PATH: value}, owned by spec */
+  const cJSON *cases[TUNE_MAX_CASES];    /* n_cases objects {PATH: value}, owned by spec */
   int cases_worst;                   /* 1: the worst case's objective, 0: the mean */
   int n_constraints;
   char constraints[TUNE_MAX_CONSTRAINTS][160];
@@ -69,9 +70,6 @@ cJSON *codec_tune_doc(const TuneSpec *s, const double *values, int c, char *err,
 /* It read into def: a SpatialDef (release with codec_spatial_scenario_free) when s->sc.spatial,
  * else a SimDef (codec_scenario_free); -1 with err. */
 int codec_tune_def(const TuneSpec *s, const double *values, int c, void *def, char *err, size_t errlen);
-
-/* The spec as run (its scenario inlined), formatted; NULL if out of memory; free(). */
-char *codec_tune_spec_text(const TuneSpec *s);
 
 /* The wire names: "bobyqa", "lin"... */
 const char *codec_tune_algorithm_name(TuneAlgorithm a);

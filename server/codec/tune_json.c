@@ -24,73 +24,17 @@ double codec_tune_value(const TuneParam *p, double u) {
 
 /* ---- hooks: what the tables cannot say ---------------------------------------------------- */
 
-/* a summary key, or {KEY: weight} */
-static int minimize_read(const cJSON *m, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
-  TuneSpec *s = ctx->root;
-  (void)slot;
-  if (cJSON_IsString(m)) {
-    snprintf(s->terms[0].key, sizeof s->terms[0].key, "%.63s", m->valuestring);
-    s->terms[0].weight = 1;
-    s->n_terms = 1;
-    return 0;
-  }
-  if (!cJSON_IsObject(m) || !m->child) return codec_errorf(err, errlen, "%s: expected a summary key or an object {KEY: weight}", path);
-  for (const cJSON *t = m->child; t; t = t->next) {
-    char f[160];
-    if (s->n_terms >= TUNE_MAX_TERMS) return codec_errorf(err, errlen, "%s: at most %d keys", path, TUNE_MAX_TERMS);
-    codec_errorf(f, sizeof f, "%s[\"%.63s\"]", path, t->string);
-    if (strlen(t->string) >= sizeof s->terms[0].key) return codec_errorf(err, errlen, "%s: not a summary key", f);
-    if (codec_read_number(t, f, &s->terms[s->n_terms].weight, err, errlen)) return -1;
-    snprintf(s->terms[s->n_terms++].key, sizeof s->terms[0].key, "%s", t->string);
-  }
+/* a case: an object {PATH: value}, kept as the spec's own */
+static int case_read(const cJSON *e, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
+  char msg[512];
+  (void)ctx;
+  if (!cJSON_IsObject(e)) return codec_errorf(err, errlen, "%s: expected an object {PATH: value}", path);
+  for (const cJSON *v = e->child; v; v = v->next)
+    if (codec_path_check(v->string, msg, sizeof msg)) return codec_errorf(err, errlen, "%s: %s", path, msg);
+  *(const cJSON **)slot = e;
   return 0;
 }
-static const FieldHook minimize_hook = {
-  minimize_read, NULL,
-  "{\"oneOf\": [{\"type\": \"string\"}, {\"type\": \"object\", \"minProperties\": 1, \"maxProperties\": 16, "
-  "\"additionalProperties\": {\"type\": \"number\"}}]}"};
-
-/* 1 to TUNE_MAX_CASES objects {PATH: value}, kept as the spec's own array */
-static int each_read(const cJSON *each, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
-  TuneSpec *s = ctx->root;
-  int i = 0;
-  (void)slot;
-  if (!cJSON_IsArray(each) || cJSON_GetArraySize(each) < 1 || cJSON_GetArraySize(each) > TUNE_MAX_CASES)
-    return codec_errorf(err, errlen, "%s: expected an array of 1 to %d objects {PATH: value}", path, TUNE_MAX_CASES);
-  for (const cJSON *e = each->child; e; e = e->next, i++) {
-    if (!cJSON_IsObject(e)) return codec_errorf(err, errlen, "%s[%d]: expected an object {PATH: value}", path, i);
-    for (const cJSON *v = e->child; v; v = v->next) {
-      char msg[512];
-      if (codec_path_check(v->string, msg, sizeof msg)) return codec_errorf(err, errlen, "%s[%d]: %s", path, i, msg);
-    }
-  }
-  s->cases = (cJSON *)each;
-  s->n_cases = i;
-  return 0;
-}
-static const FieldHook each_hook = {
-  each_read, NULL,
-  "{\"type\": \"array\", \"minItems\": 1, \"maxItems\": 64, \"items\": {\"type\": \"object\", \"propertyNames\": " CODEC_PATH_SCHEMA "}}"};
-
-/* at most TUNE_MAX_CONSTRAINTS strings 'KEY OP NUMBER' (checked against the summary keys by the cli) */
-static int constraints_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
-  TuneSpec *s = ctx->root;
-  (void)slot;
-  if (!it) return 0;
-  if (!cJSON_IsArray(it) || cJSON_GetArraySize(it) > TUNE_MAX_CONSTRAINTS)
-    return codec_errorf(err, errlen, "%s: expected an array of at most %d strings 'KEY OP NUMBER'", path, TUNE_MAX_CONSTRAINTS);
-  for (const cJSON *c = it->child; c; c = c->next, s->n_constraints++) {
-    if (!cJSON_IsString(c) || strlen(c->valuestring) >= sizeof s->constraints[0])
-      return codec_errorf(err, errlen, "%s[%d]: expected a string 'KEY OP NUMBER' (at most %zu characters)", path,
-                          s->n_constraints, sizeof s->constraints[0] - 1);
-    snprintf(s->constraints[s->n_constraints], sizeof s->constraints[0], "%s", c->valuestring);
-  }
-  return 0;
-}
-static const FieldHook constraints_hook = {
-  constraints_read, NULL,
-  "{\"type\": \"array\", \"maxItems\": 16, \"items\": {\"type\": \"string\", \"maxLength\": 159, \"description\": "
-  "\"'KEY OP NUMBER' (OP one of < <= > >= ==) as mmsim run --assert, or 'status == ok'\"}}"};
+static const FieldHook case_hook = {case_read, NULL, "{\"type\": \"object\", \"propertyNames\": " CODEC_PATH_SCHEMA "}"};
 
 /* ---- the tables ------------------------------------------------------------------------- */
 
@@ -115,16 +59,45 @@ static const Field param_fields[] = {
 };
 static const FieldTable param_table = {param_fields, FIELDS_N(param_fields), sizeof(TuneParam), NULL, NULL, param_check, NULL};
 
-static const Field objective_fields[] = {
-  {.key = "minimize", .type = FT_HOOK, .flags = FIELD_REQ, .hook = &minimize_hook,
-   .doc = "a summary key, or {key: weight}: the weighted sum is minimized"},
+/* minimize a key: its weight 1 */
+static int objective_check(const cJSON *obj, const char *path, void *p, FieldsCtx *ctx, char *err, size_t errlen) {
+  TuneSpec *s = p;
+  (void)obj, (void)path, (void)ctx, (void)err, (void)errlen;
+  if (!s->minimize_map) {
+    s->terms[0].weight = 1;
+    s->n_terms = 1;
+  }
+  return 0;
+}
+
+static const Field term_fields[] = {{.key = FIELDS_ITEM, .type = FT_NUM, .off = offsetof(TuneTerm, weight)}};
+static const FieldTable term_table = {term_fields, 1, sizeof(TuneTerm), NULL, NULL, NULL, NULL};
+_Static_assert(offsetof(TuneTerm, key) == 0, "a key alone is terms[0].key");
+static const Field minimize_alts[] = {
+  {.type = FT_STR, .off = offsetof(TuneSpec, terms), .n = 64},
+  {.type = FT_MAP, .off = offsetof(TuneSpec, terms), .n = TUNE_MAX_TERMS, .lo = 1, .sub = &term_table,
+   .count_off = offsetof(TuneSpec, n_terms), .key_off = offsetof(TuneTerm, key), .key_n = 64},
 };
-static const FieldTable objective_table = {objective_fields, FIELDS_N(objective_fields), sizeof(TuneSpec), NULL, NULL, NULL, NULL};
+static int minimize_pick(const cJSON *it) { return !cJSON_IsString(it); }
+static const Field objective_fields[] = {
+  {.key = "minimize", .type = FT_ONEOF, .flags = FIELD_REQ, .count_off = offsetof(TuneSpec, minimize_map), .alts = minimize_alts,
+   .n_alts = 2, .pick = minimize_pick, .doc = "a summary key, or {key: weight}: the weighted sum is minimized"},
+};
+static const FieldTable objective_table = {
+  objective_fields, FIELDS_N(objective_fields), sizeof(TuneSpec), NULL, NULL, objective_check, NULL};
+
+static const Field case_fields[] = {{.key = FIELDS_ITEM, .type = FT_HOOK, .hook = &case_hook}};
+static const FieldTable case_table = {case_fields, 1, sizeof(cJSON *), NULL, NULL, NULL, NULL};
+static const Field constraint_fields[] = {
+  {.key = FIELDS_ITEM, .type = FT_STR, .n = 160,
+   .doc = "'KEY OP NUMBER' (OP one of < <= > >= ==) as mmsim run --assert, or 'status == ok'"}};
+static const FieldTable constraint_table = {constraint_fields, 1, sizeof(char[160]), NULL, NULL, NULL, NULL};
 
 static const char *const combine_names[] = {"mean", "worst", NULL};
 static const Field cases_fields[] = {
   {.key = "combine", .type = FT_ENUM, .off = offsetof(TuneSpec, cases_worst), .names = combine_names},
-  {.key = "each", .type = FT_HOOK, .flags = FIELD_REQ, .hook = &each_hook},
+  {.key = "each", .type = FT_LIST, .off = offsetof(TuneSpec, cases), .n = TUNE_MAX_CASES, .flags = FIELD_REQ, .lo = 1,
+   .sub = &case_table, .count_off = offsetof(TuneSpec, n_cases)},
 };
 static const FieldTable cases_table = {
   cases_fields, FIELDS_N(cases_fields), sizeof(TuneSpec),
@@ -144,7 +117,8 @@ static const Field spec_fields[] = {
    .doc = "fields by scenario path; a number set at an array (or a slice [a:b]) sets every element"},
   {.key = "objective", .type = FT_OBJ, .flags = FIELD_REQ, .sub = &objective_table},
   {.key = "cases", .type = FT_OBJ, .sub = &cases_table},
-  {.key = "constraints", .type = FT_HOOK, .hook = &constraints_hook},
+  {.key = "constraints", .type = FT_LIST, .off = offsetof(TuneSpec, constraints), .n = TUNE_MAX_CONSTRAINTS,
+   .sub = &constraint_table, .count_off = offsetof(TuneSpec, n_constraints)},
   {.key = "algorithm", .type = FT_ENUM, .off = offsetof(TuneSpec, algorithm), .flags = FIELD_DEF, .names = algorithm_names},
   {.key = "max_evals", .type = FT_INT, .off = offsetof(TuneSpec, max_evals), .n = 8, .flags = FIELD_DEF, .lo = 1,
    .hi = TUNE_MAX_EVALS, .def = 100, .doc = "evaluations in all, split evenly over the starts (the baseline is one more)"},
@@ -207,7 +181,7 @@ cJSON *codec_tune_doc(const TuneSpec *s, const double *values, int c, char *err,
   char msg[768];
   cJSON *doc = cJSON_Duplicate(s->sc.doc, 1);
   if (!doc) return codec_errorf(err, errlen, "out of memory"), NULL;
-  const cJSON *cs = c >= 0 ? cJSON_GetArrayItem(s->cases, c) : NULL;
+  const cJSON *cs = c >= 0 ? s->cases[c] : NULL;
   for (const cJSON *v = cs ? cs->child : NULL; v; v = v->next)
     if (codec_spec_put(doc, &s->sc, v->string, v, 0, msg, sizeof msg)) {
       codec_errorf(err, errlen, "cases.each[%d][\"%s\"]: %s", c, v->string, msg);
@@ -231,5 +205,3 @@ int codec_tune_def(const TuneSpec *s, const double *values, int c, void *def, ch
   if (codec_spec_read(&s->sc, doc, def, NULL, msg, sizeof msg) == 0) return 0;
   return codec_errorf(err, errlen, "the scenario reader refuses the values: %s", msg);
 }
-
-char *codec_tune_spec_text(const TuneSpec *s) { return codec_spec_text(s->spec, s->sc.doc); }

@@ -31,7 +31,7 @@ typedef struct WorkspaceSpec {
   WorkspaceAxis zenith, azimuth;    /* sky: deg */
   int radial;                   /* sky: orientation "radial" (1) or "home" (0) */
   WorkspaceAxis axis[3];        /* box: x, y, z (m) */
-  int checks;                   /* WS_CHECK_* bits */
+  unsigned checks;              /* WS_CHECK_* bits */
   double hold_s;                /* s, closed_loop */
   double run_timeout_s;         /* wall s one closed-loop hold may take (0: no limit) */
   long n_points;                /* sky: index = i_zenith * azimuth.count + i_azimuth; box: x fastest,

@@ -86,29 +86,6 @@ static int body_read(const cJSON *it, const char *path, void *slot, FieldsCtx *c
 }
 static const FieldHook body_hook = {body_read, NULL, "{\"type\": \"string\"}"};
 
-/* a non-empty list of distinct check names, as WS_CHECK_* bits */
-static int checks_read(const cJSON *a, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
-  static const char *const names[3] = {"static", "stiffness", "closed_loop"};
-  int *checks = slot, i = 0;
-  (void)ctx;
-  if (!a) return codec_errorf(err, errlen, "%s: missing (a list of \"static\", \"stiffness\", \"closed_loop\")", path);
-  if (!cJSON_IsArray(a) || cJSON_GetArraySize(a) < 1)
-    return codec_errorf(err, errlen, "%s: expected a non-empty list of \"static\", \"stiffness\", \"closed_loop\"", path);
-  for (const cJSON *e = a->child; e; e = e->next, i++) {
-    int bit = 0;
-    for (int k = 0; k < 3 && cJSON_IsString(e); k++)
-      if (strcmp(e->valuestring, names[k]) == 0) bit = 1 << k;
-    if (!bit) return codec_errorf(err, errlen, "%s[%d]: expected \"static\", \"stiffness\" or \"closed_loop\"", path, i);
-    if (*checks & bit) return codec_errorf(err, errlen, "%s[%d]: \"%s\" is listed twice", path, i, e->valuestring);
-    *checks |= bit;
-  }
-  return 0;
-}
-static const FieldHook checks_hook = {
-  checks_read, NULL,
-  "{\"type\": \"array\", \"minItems\": 1, \"maxItems\": 3, \"uniqueItems\": true, \"items\": {\"enum\": [\"static\", "
-  "\"stiffness\", \"closed_loop\"]}}"};
-
 /* ---- the tables: the sky's and the box's fields live in WorkspaceSpec itself --------------- */
 
 static int sky_check(const cJSON *obj, const char *path, void *p, FieldsCtx *ctx, char *err, size_t errlen) {
@@ -179,6 +156,7 @@ static int spec_check(const cJSON *obj, const char *path, void *p, FieldsCtx *ct
   return 0;
 }
 
+static const char *const check_names[] = {"static", "stiffness", "closed_loop", NULL};   /* WS_CHECK_* bits */
 static const Field spec_fields[] = {
   {.key = "description", .type = FT_HOOK, .hook = &fields_text_hook},
   {.key = "scenario", .type = FT_HOOK, .off = offsetof(WorkspaceSpec, sc), .flags = FIELD_REQ, .hook = &scenario_hook,
@@ -189,7 +167,7 @@ static const Field spec_fields[] = {
    .doc = "the name of the body whose pose is mapped (e.g. LCM); every other body keeps its home offset from it"},
   {.key = "sky", .type = FT_OBJ, .sub = &sky_table},
   {.key = "box", .type = FT_OBJ, .sub = &box_table},
-  {.key = "checks", .type = FT_HOOK, .off = offsetof(WorkspaceSpec, checks), .flags = FIELD_REQ, .hook = &checks_hook,
+  {.key = "checks", .type = FT_FLAGS, .off = offsetof(WorkspaceSpec, checks), .flags = FIELD_REQ, .lo = 1, .names = check_names,
    .doc = "what to compute at each pose (docs/workspace.md)"},
   {.key = "hold_s", .type = FT_NUM, .off = offsetof(WorkspaceSpec, hold_s), .flags = FIELD_GT | FIELD_DEF, .hi = 1e5,
    .def = 30, .unit = "s", .doc = "s, the closed-loop hold"},
@@ -208,32 +186,21 @@ const FieldTable codec_workspace_table = {
 int codec_workspace_parse(const char *text, size_t len, const char *spec_path, WorkspaceSpec *out, char *err,
                           size_t errlen) {
   char dir[4096];
-  cJSON *root = NULL, *norm = NULL;
+  cJSON *root = NULL, *full = NULL;
   WorkspaceSpec s;
   FieldsCtx ctx = {.dim = 3, .root = &s, .user = dir};
   memset(&s, 0, sizeof s);
   codec_dir_of(spec_path, dir, sizeof dir);
   if (codec_parse(text, len, "spec", &root, err, errlen)) return -1;
-  if (fields_read(root, "", &codec_workspace_table, &s, &ctx, err, errlen)) goto fail;
+  int rc = fields_read(root, "", &codec_workspace_table, &s, &ctx, err, errlen);
   /* the spec as run: the scenario written whole, the rest as given */
-  cJSON *full = codec_spatial_scenario_to_json(s.def);
-  if (!(norm = cJSON_Duplicate(root, 1)) || !full || !cJSON_ReplaceItemInObjectCaseSensitive(norm, "scenario", full)) {
-    cJSON_Delete(full);
-    goto oom;
-  }
-  if (!(s.text = cJSON_Print(norm))) goto oom;
-  cJSON_Delete(norm);
+  if (rc == 0 && (!(full = codec_spatial_scenario_to_json(s.def)) || !(s.text = codec_spec_text(root, full))))
+    rc = codec_errorf(err, errlen, "out of memory");
+  cJSON_Delete(full);
   cJSON_Delete(root);
-  *out = s;
-  return 0;
-oom:
-  codec_errorf(err, errlen, "out of memory");
-fail:
-  cJSON_Delete(norm);
-  cJSON_Delete(root);
-  s.text = NULL;
-  codec_workspace_free(&s);
-  return -1;
+  if (rc) codec_workspace_free(&s);
+  else *out = s;
+  return rc;
 }
 
 void codec_workspace_free(WorkspaceSpec *s) {

@@ -145,7 +145,7 @@ bad "{$L, \"body\": \"LCM\", \"sky\": {\"radius\": 500, \"zenith_deg\": [0, 60, 
 bad "{$L, \"body\": \"LCM\", \"sky\": {\"radius\": -1, \"zenith_deg\": [0, 60, 3], \"azimuth_deg\": [0, 90, 2]}, \"checks\": [\"static\"]}" "sky.radius: must be > 0"
 bad "{$L, \"body\": \"LCM\", \"sky\": {\"radius\": 500, \"zenith_deg\": [0, 60, 3], \"azimuth_deg\": [0, 90, 2], \"orientation\": \"up\"}, \"checks\": [\"static\"]}" "sky.orientation"
 bad "{$L, \"body\": \"LCM\", $S, \"checks\": [\"static\", \"wind\"]}" "checks[1]: expected"
-bad "{$L, \"body\": \"LCM\", $S, \"checks\": []}" "checks: expected a non-empty list"
+bad "{$L, \"body\": \"LCM\", $S, \"checks\": []}" "checks: need at least 1"
 bad "{$L, \"body\": \"LCM\", $S, \"checks\": [\"closed_loop\"], \"hold_s\": -3}" "hold_s: must be in"
 bad "{$L, \"body\": \"LCM\", $S, \"checks\": [\"static\"], \"colour\": 1}" "colour: unknown key"
 bad "{\"scenario\": \"$root/scenarios/paper.json\", \"body\": \"macro\", \"box\": {\"x\": [0, 1, 2], \"y\": [0, 1, 2]}, \"checks\": [\"stiffness\"]}" 'checks: "stiffness" needs the axial stiffness "EA"'

@@ -232,12 +232,86 @@ static void commands_kinds_variants_and_items(void **state) {
   cJSON_Delete(sc);
 }
 
+/* ---- lists and maps of values (an item table of one field without a key), names at least lo -- */
+typedef struct Weight {
+  char key[16];
+  double w;
+} Weight;
+typedef struct Bag {
+  int n_tags, n_weights;
+  char tags[4][8];
+  Weight weights[3];
+  unsigned flags;
+} Bag;
+static const Field tag_fields[] = {{.key = FIELDS_ITEM, .type = FT_STR, .n = 8}};
+static const FieldTable tag_table = {tag_fields, 1, sizeof(char[8]), NULL, NULL, NULL, NULL};
+static const Field weight_fields[] = {{.key = FIELDS_ITEM, .type = FT_NUM, .off = offsetof(Weight, w), .lo = 0, .hi = 1}};
+static const FieldTable weight_table = {weight_fields, 1, sizeof(Weight), NULL, NULL, NULL, NULL};
+static const Field bag_fields[] = {
+  {.key = "tags", .type = FT_LIST, .off = offsetof(Bag, tags), .n = 4, .sub = &tag_table, .count_off = offsetof(Bag, n_tags)},
+  {.key = "weights", .type = FT_MAP, .off = offsetof(Bag, weights), .n = 3, .lo = 1, .sub = &weight_table,
+   .count_off = offsetof(Bag, n_weights), .key_off = offsetof(Weight, key), .key_n = 16},
+  {.key = "flags", .type = FT_FLAGS, .off = offsetof(Bag, flags), .lo = 1, .names = flag_names},
+};
+static const FieldTable bag_table = {bag_fields, FIELDS_N(bag_fields), sizeof(Bag), NULL, NULL, NULL, NULL};
+
+static int read_bag(const char *text, Bag *b, FieldsCtx *ctx, char *err, size_t n) {
+  cJSON *o = cJSON_Parse(text);
+  *ctx = (FieldsCtx){0};
+  memset(b, 0, sizeof *b);
+  int rc = o ? fields_read(o, "", &bag_table, b, ctx, err, n) : -2;
+  cJSON_Delete(o);
+  return rc;
+}
+
+static void items_can_be_values(void **state) {
+  (void)state;
+  Bag b;
+  FieldsCtx ctx;
+  char err[256] = "";
+  const char *text = "{\"tags\":[\"a\",\"bc\"],\"weights\":{\"x\":0.25,\"y\":1},\"flags\":[\"y\"]}";
+  if (read_bag(text, &b, &ctx, err, sizeof err)) fail_msg("%s", err);
+  assert_int_equal(b.n_tags, 2);
+  assert_string_equal(b.tags[1], "bc");
+  assert_int_equal(b.n_weights, 2);
+  assert_string_equal(b.weights[1].key, "y");
+  assert_true(b.weights[0].w == 0.25 && b.weights[1].w == 1 && b.flags == 2);
+  cJSON *o = fields_write(&bag_table, &b, &ctx);
+  char *s = cJSON_PrintUnformatted(o);
+  assert_string_equal(s, text);                                  /* written back as given */
+  free(s);
+  cJSON_Delete(o);
+  static const struct { const char *text, *want; } cases[] = {
+    {"{\"tags\": [\"a\", 1], \"weights\": {\"x\": 0}, \"flags\": [\"x\"]}", "tags[1]: expected a string"},
+    {"{\"tags\": [\"toolongtag\"], \"weights\": {\"x\": 0}, \"flags\": [\"x\"]}", "tags[0]: expected 1 to 7 characters"},
+    {"{\"weights\": {\"x\": 2}, \"flags\": [\"x\"]}", "weights[\"x\"]: must be in [0, 1] (got 2)"},
+    {"{\"weights\": {}, \"flags\": [\"x\"]}", "weights: need at least 1 (got 0)"},
+    {"{\"weights\": {\"x\": 0}, \"flags\": []}", "flags: need at least 1 (got 0)"},
+  };
+  for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+    if (read_bag(cases[k].text, &b, &ctx, err, sizeof err) == 0) fail_msg("case %zu accepted", k);
+    if (strncmp(err, cases[k].want, strlen(cases[k].want)) != 0) fail_msg("case %zu: got '%s', want '%s...'", k, err, cases[k].want);
+  }
+  /* the schema: the items are the field's, the names at least lo and at most all */
+  cJSON *sc = fields_schema(&bag_table), *props = cJSON_GetObjectItem(sc, "properties");
+  char *tags = cJSON_PrintUnformatted(cJSON_GetObjectItem(cJSON_GetObjectItem(props, "tags"), "items"));
+  char *w = cJSON_PrintUnformatted(cJSON_GetObjectItem(cJSON_GetObjectItem(props, "weights"), "additionalProperties"));
+  assert_string_equal(tags, "{\"type\":\"string\",\"minLength\":1,\"maxLength\":7}");
+  assert_string_equal(w, "{\"type\":\"number\",\"minimum\":0,\"maximum\":1}");
+  assert_int_equal(cJSON_GetObjectItem(cJSON_GetObjectItem(props, "flags"), "minItems")->valueint, 1);
+  assert_int_equal(cJSON_GetObjectItem(cJSON_GetObjectItem(props, "flags"), "maxItems")->valueint, 3);
+  free(tags);
+  free(w);
+  cJSON_Delete(sc);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(reads_defaults_and_writes_back),
     cmocka_unit_test(errors_name_the_full_path),
     cmocka_unit_test(schema_says_what_the_table_says),
     cmocka_unit_test(commands_kinds_variants_and_items),
+    cmocka_unit_test(items_can_be_values),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
