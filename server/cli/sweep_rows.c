@@ -54,7 +54,7 @@ static void put_cell(Buf *b, const char *text) {
 static void put_value(Buf *b, const SweepSpec *s, long index, int a) {
   static char t[SWEEP_ROW_MAX];
   int n = a >= 0 ? codec_sweep_value_text(s, index, a, t, sizeof t)
-                 : codec_sweep_number_text(codec_sweep_draw(s, index, -a - 1), t, sizeof t);
+                 : snprintf(t, sizeof t, "%s", sim_num(codec_sweep_draw(s, index, -a - 1)).s);
   if (n < 0) b->over = 1;
   else put_cell(b, t);
 }

@@ -175,9 +175,13 @@ static int read_vec(const cJSON *it, const char *path, const Field *f, void *s, 
   double v[64];
   for (const cJSON *c = it->child; c && k < 64; c = c->next, k++) {
     codec_errorf(p, sizeof p, "%s[%d]", path, k);
-    const char *at = ctx->items ? p : path;
-    if (read_num(c, ctx->items ? p : path, &v[k], ctx, err, errlen) || check_range(f, at, v[k], !ctx->items, ctx, err, errlen))
-      return -1;
+    const char *at = ctx->items || f->items ? p : path;
+    const FieldItem *t = f->items ? &f->items[k] : NULL;
+    if (read_num(c, at, &v[k], ctx, err, errlen)) return -1;
+    if (t && (!(v[k] >= t->lo && v[k] <= t->hi) || (t->integer && v[k] != floor(v[k]))))
+      return fields_fail(ctx, FERR_RANGE, p, err, errlen, "expected %s in [%g, %g] (got %s)",
+                         t->integer ? "an integer" : "a number", t->lo, t->hi, sim_num(v[k]).s);
+    if (!t && check_range(f, at, v[k], !ctx->items, ctx, err, errlen)) return -1;
   }
   memcpy(slot_of(s, f), v, sizeof v[0] * (size_t)got);
   if (f->n2) *count_of(s, f) = got;

@@ -66,6 +66,12 @@ typedef struct FieldsCtx {
 
 typedef struct Field Field;
 
+/* One item of an FT_VEC tuple: its own range, and whether it is an integer ([from, to, count]). */
+typedef struct FieldItem {
+  double lo, hi;
+  int integer;
+} FieldItem;
+
 typedef struct FieldHook {
   /* item is NULL when the key is absent; 0 ok, -1 with err */
   int (*read)(const cJSON *item, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen);
@@ -118,6 +124,7 @@ struct Field {
   const Field *alts;              /* FT_ONEOF: the alternatives (their key unused) */
   int n_alts;
   int (*pick)(const cJSON *item); /* FT_ONEOF: the index of the alternative for item */
+  const FieldItem *items;         /* FT_VEC: a tuple, item k in items[k]'s range (an error names the item); NULL */
 };
 
 #define FIELDS_N(a) ((int)(sizeof(a) / sizeof((a)[0])))

@@ -77,7 +77,16 @@ static cJSON *field_schema(const Field *f) {
         cJSON_AddItemToArray(any, c);
       }
     }
-    cJSON_AddItemToObject(o, "items", number_schema(f, "number"));
+    cJSON *items = f->items ? cJSON_AddArrayToObject(o, "items") : NULL;
+    if (!f->items) cJSON_AddItemToObject(o, "items", number_schema(f, "number"));
+    for (int k = 0; items && k < f->n; k++) {   /* a tuple: each item its own range */
+      const FieldItem *t = &f->items[k];
+      cJSON *it = cJSON_CreateObject();
+      cJSON_AddStringToObject(it, "type", t->integer ? "integer" : "number");
+      if (isfinite(t->lo)) add_num(it, "minimum", t->lo);
+      if (isfinite(t->hi)) add_num(it, "maximum", t->hi);
+      cJSON_AddItemToArray(items, it);
+    }
     break;
   case FT_BOOL:
     o = cJSON_CreateObject();

@@ -111,8 +111,6 @@ int codec_sweep_value_text(const SweepSpec *s, long index, int a, char *buf, siz
 /* Value k of axis a: as text the same way; as a number (0 ok, -1 if it is not one). */
 int codec_sweep_axis_text(const SweepSpec *s, int a, int k, char *buf, size_t cap);
 int codec_sweep_axis_number(const SweepSpec *s, int a, int k, double *v);
-/* A number the same way (shortest of %.15g, %.16g, %.17g that reads back as v). */
-int codec_sweep_number_text(double v, char *buf, size_t cap);
 
 /* The scenario of run index with every field written (codec_scenario_to_json), formatted;
  * NULL with err. Release with free(). */
@@ -185,6 +183,11 @@ int codec_path_check(const char *path, char *err, size_t errlen);
  * scenario is probed by its form's reader (messages "scenario: <the reader's>"). */
 extern const FieldHook codec_spec_scenario_hook;
 void codec_spec_free(SpecScenario *sc);
+/* text (len bytes) parsed and read by a spec's table t into s (zeroed first), a relative
+ * scenario file taken from spec_path's folder ("-" or NULL: the working directory); *spec the
+ * document (the caller's to delete, on error too). 0, or -1 with err naming the field. */
+int codec_spec_parse(const char *text, size_t len, const char *spec_path, const FieldTable *t, void *s, cJSON **spec,
+                     char *err, size_t errlen);
 /* value (NULL: the number x) at path in doc, a copy of sc->doc (codec_path_set with sc->full):
  * 0, or -1 with codec_path_set's message. */
 int codec_spec_put(cJSON *doc, const SpecScenario *sc, const char *path, const cJSON *value, double x, char *err,

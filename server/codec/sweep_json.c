@@ -161,22 +161,6 @@ static int list_read(const cJSON *it, const char *path, void *slot, FieldsCtx *c
 }
 static const FieldHook list_hook = {list_read, NULL, "{\"type\": \"array\", \"minItems\": 1, \"maxItems\": 100000}"};
 
-/* [a, b, n], n an integer */
-static int span_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
-  double *abn = slot;
-  long n;
-  char p[300];
-  (void)ctx;
-  if (codec_read_numbers(it, path, abn, 3, err, errlen)) return -1;
-  codec_errorf(p, sizeof p, "%s[2]", path);
-  if (codec_read_long(cJSON_GetArrayItem(it, 2), p, 0, SWEEP_MAX_AXIS_VALUES, &n, err, errlen)) return -1;
-  return n == 0 ? codec_errorf(err, errlen, "%s: empty axis (n = 0)", path) : 0;
-}
-static const FieldHook span_hook = {
-  span_read, NULL,
-  "{\"type\": \"array\", \"items\": [{\"type\": \"number\"}, {\"type\": \"number\"}, {\"type\": \"integer\", \"minimum\": 1}], "
-  "\"minItems\": 3, \"maxItems\": 3}"};
-
 /* ---- the tables ------------------------------------------------------------------------- */
 
 #define PAIR(k, m, text) {.key = k, .type = FT_VEC, .off = offsetof(SweepVar, m), .n = 2, .doc = text}
@@ -209,10 +193,11 @@ static const FieldTable random_table = {random_fields, FIELDS_N(random_fields), 
 static int axis_pick(const cJSON *it) {
   return cJSON_IsArray(it) ? SWEEP_LIST : cJSON_GetObjectItemCaseSensitive(it, "logspace") ? SWEEP_LOGSPACE : SWEEP_LINSPACE;
 }
-static const Field lin_fields[] = {{.key = "linspace", .type = FT_HOOK, .off = offsetof(SweepAxis, span), .flags = FIELD_REQ,
-                                    .hook = &span_hook, .doc = "[a, b, n]: n values from a to b, equally spaced"}};
-static const Field log_fields[] = {{.key = "logspace", .type = FT_HOOK, .off = offsetof(SweepAxis, span), .flags = FIELD_REQ,
-                                    .hook = &span_hook, .doc = "[a, b, n]: n values from a to b (both > 0), equally spaced in log10"}};
+static const FieldItem span_items[] = {{-INFINITY, INFINITY, 0}, {-INFINITY, INFINITY, 0}, {1, SWEEP_MAX_AXIS_VALUES, 1}};
+#define SPAN(k, text) \
+  {.key = k, .type = FT_VEC, .off = offsetof(SweepAxis, span), .n = 3, .flags = FIELD_REQ, .items = span_items, .doc = text}
+static const Field lin_fields[] = {SPAN("linspace", "[a, b, n]: n values from a to b, equally spaced")};
+static const Field log_fields[] = {SPAN("logspace", "[a, b, n]: n values from a to b (both > 0), equally spaced in log10")};
 static const FieldTable lin_table = {lin_fields, 1, sizeof(SweepAxis), NULL, NULL, NULL, NULL};
 static const FieldTable log_table = {log_fields, 1, sizeof(SweepAxis), NULL, NULL, NULL, NULL};
 static const Field axis_alts[] = {
@@ -281,14 +266,8 @@ _Static_assert(sizeof(long) == 8 && sizeof(uint64_t) == 8, "samples and seed are
 
 int codec_sweep_parse(const char *text, size_t len, const char *spec_path, SweepSpec *out,
                       char *err, size_t errlen) {
-  char dir[4096];
-  SweepSpec *s = out;
-  FieldsCtx ctx = {.dim = 3, .root = s, .user = dir};
-  memset(s, 0, sizeof *s);
-  codec_dir_of(spec_path, dir, sizeof dir);
-  if (codec_parse(text, len, "spec", &s->spec, err, errlen)) return -1;
-  if (fields_read(s->spec, "", &codec_sweep_table, s, &ctx, err, errlen) == 0) return 0;
-  codec_sweep_free(s);
+  if (codec_spec_parse(text, len, spec_path, &codec_sweep_table, out, &out->spec, err, errlen) == 0) return 0;
+  codec_sweep_free(out);
   return -1;
 }
 

@@ -20,16 +20,11 @@ char *codec_spec_text(const cJSON *spec, const cJSON *scenario) {
   return text;
 }
 
-int codec_sweep_number_text(double v, char *buf, size_t cap) {
-  int n = snprintf(buf, cap, "%s", sim_num(v).s);
-  return n >= 0 && (size_t)n < cap ? n : -1;
-}
-
 /* v as text: see codec_sweep_value_text */
 static int value_text(const cJSON *v, char *buf, size_t cap) {
-  if (cJSON_IsNumber(v)) return codec_sweep_number_text(v->valuedouble, buf, cap);
-  char *text = cJSON_IsString(v) ? NULL : cJSON_PrintUnformatted(v);
-  const char *t = cJSON_IsString(v) ? v->valuestring : text;
+  SimNum num = sim_num(cJSON_IsNumber(v) ? v->valuedouble : 0);
+  char *text = cJSON_IsString(v) || cJSON_IsNumber(v) ? NULL : cJSON_PrintUnformatted(v);
+  const char *t = cJSON_IsString(v) ? v->valuestring : cJSON_IsNumber(v) ? num.s : text;
   int n = t ? snprintf(buf, cap, "%s", t) : -1;
   free(text);
   return n >= 0 && (size_t)n < cap ? n : -1;
@@ -56,8 +51,7 @@ int codec_sweep_axis_number(const SweepSpec *s, int a, int k, double *v) {
 static int exact_numbers(cJSON *node) {
   for (cJSON *c = node->child; c; c = c->next) {
     if (cJSON_IsNumber(c) && isfinite(c->valuedouble)) {
-      char buf[40];
-      if (codec_sweep_number_text(c->valuedouble, buf, sizeof buf) < 0 || !(c->valuestring = strdup(buf))) return -1;
+      if (!(c->valuestring = strdup(sim_num(c->valuedouble).s))) return -1;
       c->type = cJSON_Raw;
     } else if (c->child && exact_numbers(c)) {
       return -1;
@@ -104,9 +98,6 @@ int codec_sweep_body_name(const SweepSpec *s, int j, char *buf, size_t n) {
   return 0;
 }
 
-/* a number, or null when not finite */
-static cJSON *number(double v) { return isfinite(v) ? cJSON_CreateNumber(v) : cJSON_CreateNull(); }
-
 /* the swept values of run index: {path: value} */
 static cJSON *run_values(const SweepSpec *s, long index) {
   cJSON *o = cJSON_CreateObject();
@@ -132,7 +123,7 @@ int codec_sweep_write_report(const SweepSpec *s, const SweepReport *r, const cha
   cJSON_AddNumberToObject(root, "grid_points", (double)s->n_grid);
   cJSON_AddNumberToObject(root, "samples", (double)s->samples);
   cJSON_AddNumberToObject(root, "processes", r->processes);
-  cJSON_AddItemToObject(root, "wall_s", number(r->wall_s));
+  cJSON_AddNumberToObject(root, "wall_s", r->wall_s);
   cJSON *ranks = cJSON_AddArrayToObject(root, "ranks");
   for (int k = 0; ranks && k < r->processes; k++) {
     cJSON *o = cJSON_CreateObject();
@@ -142,8 +133,8 @@ int codec_sweep_write_report(const SweepSpec *s, const SweepReport *r, const cha
     }
     cJSON_AddNumberToObject(o, "rank", k);
     cJSON_AddNumberToObject(o, "runs", (double)r->rank_runs[k]);
-    cJSON_AddItemToObject(o, "busy_s", number(r->rank_busy_s[k]));
-    cJSON_AddItemToObject(o, "busy_fraction", number(r->wall_s > 0 ? r->rank_busy_s[k] / r->wall_s : NAN));
+    cJSON_AddNumberToObject(o, "busy_s", r->rank_busy_s[k]);
+    cJSON_AddNumberToObject(o, "busy_fraction", r->wall_s > 0 ? r->rank_busy_s[k] / r->wall_s : NAN);
   }
   cJSON *counts = cJSON_AddObjectToObject(root, "counts");
   for (int k = 0; counts && k < r->n_status; k++) cJSON_AddNumberToObject(counts, r->status[k], (double)r->count[k]);
@@ -152,9 +143,9 @@ int codec_sweep_write_report(const SweepSpec *s, const SweepReport *r, const cha
     cJSON *o = cJSON_AddObjectToObject(keys, r->keys[k].key);
     if (!o) break;
     cJSON_AddNumberToObject(o, "n", (double)r->keys[k].n);
-    cJSON_AddItemToObject(o, "min", number(r->keys[k].min));
-    cJSON_AddItemToObject(o, "median", number(r->keys[k].median));
-    cJSON_AddItemToObject(o, "max", number(r->keys[k].max));
+    cJSON_AddNumberToObject(o, "min", r->keys[k].min);
+    cJSON_AddNumberToObject(o, "median", r->keys[k].median);
+    cJSON_AddNumberToObject(o, "max", r->keys[k].max);
   }
   if (r->best_index >= 0) {
     cJSON *b = cJSON_AddObjectToObject(root, "best");
@@ -162,7 +153,7 @@ int codec_sweep_write_report(const SweepSpec *s, const SweepReport *r, const cha
       cJSON_AddNumberToObject(b, "index", (double)r->best_index);
       cJSON_AddStringToObject(b, "key", s->objective_key);
       cJSON_AddStringToObject(b, "goal", s->objective_max ? "max" : "min");
-      cJSON_AddItemToObject(b, "value", number(r->best_value));
+      cJSON_AddNumberToObject(b, "value", r->best_value);
       cJSON_AddItemToObject(b, "values", run_values(s, r->best_index));
     }
   } else {

@@ -159,14 +159,8 @@ static int spec_check(const cJSON *obj, const char *path, void *p, FieldsCtx *ct
 }
 
 int codec_tune_parse(const char *text, size_t len, const char *spec_path, TuneSpec *out, char *err, size_t errlen) {
-  TuneSpec *s = out;
-  char dir[4096];
-  FieldsCtx ctx = {.dim = 3, .root = s, .user = dir};
-  memset(s, 0, sizeof *s);
-  codec_dir_of(spec_path, dir, sizeof dir);
-  if (codec_parse(text, len, "spec", &s->spec, err, errlen)) return -1;
-  if (fields_read(s->spec, "", &codec_tune_table, s, &ctx, err, errlen) == 0) return 0;
-  codec_tune_free(s);
+  if (codec_spec_parse(text, len, spec_path, &codec_tune_table, out, &out->spec, err, errlen) == 0) return 0;
+  codec_tune_free(out);
   return -1;
 }
 

@@ -16,7 +16,7 @@ typedef enum { WS_SKY = 0, WS_BOX = 1 } WorkspaceGrid;
 
 /* One axis of a grid: count values from..to, evenly spaced (count 1: from). */
 typedef struct WorkspaceAxis {
-  double from, to;
+  double from, to, n;           /* as given: [from, to, count] */
   long count;
 } WorkspaceAxis;
 

@@ -16,37 +16,8 @@
 #define DEG2RAD (3.14159265358979323846 / 180.0)
 #define MAX_AXIS 100000
 
-/* [from, to, count] */
-static int read_axis(const cJSON *it, const char *path, double lo, double hi, WorkspaceAxis *a, char *err, size_t errlen) {
-  double v[3];
-  if (!it) return codec_errorf(err, errlen, "%s: missing ([from, to, count])", path);
-  if (codec_read_numbers(it, path, v, 3, err, errlen)) return -1;
-  if (!(v[2] >= 1 && v[2] <= MAX_AXIS && v[2] == floor(v[2])))
-    return codec_errorf(err, errlen, "%s: count (the third number) must be an integer in [1, %d] (got %g)", path, MAX_AXIS, v[2]);
-  for (int k = 0; k < 2; k++)
-    if (!(v[k] >= lo && v[k] <= hi)) return codec_errorf(err, errlen, "%s: values must be in [%g, %g] (got %g)", path, lo, hi, v[k]);
-  if (v[2] == 1 && v[1] != v[0]) return codec_errorf(err, errlen, "%s: one point (count 1) needs from = to (got %g, %g)", path, v[0], v[1]);
-  if (v[2] > 1 && !(v[1] > v[0])) return codec_errorf(err, errlen, "%s: expected from < to (got %g, %g)", path, v[0], v[1]);
-  *a = (WorkspaceAxis){v[0], v[1], (long)v[2]};
-  return 0;
-}
-
 /* ---- hooks: what the tables cannot say ---------------------------------------------------- */
 
-#define AXIS_SCHEMA(lo, hi)                                                                                     \
-  "{\"type\": \"array\", \"minItems\": 3, \"maxItems\": 3, \"items\": [{\"type\": \"number\", \"minimum\": " lo \
-  ", \"maximum\": " hi "}, {\"type\": \"number\", \"minimum\": " lo ", \"maximum\": " hi                          \
-  "}, {\"type\": \"integer\", \"minimum\": 1, \"maximum\": 100000}]}"
-#define AXIS_HOOK(name, lo, hi, los, his)                                                                              \
-  static int name##_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) { \
-    const WorkspaceSpec *s = ctx->root;                                                                               \
-    if (!it && slot == &s->axis[2]) return 0;   /* box.z: checked with the robot's dim in box_check */             \
-    return read_axis(it, path, lo, hi, slot, err, errlen);                                                           \
-  }                                                                                                                   \
-  static const FieldHook name##_hook = {name##_read, NULL, AXIS_SCHEMA(los, his)};
-AXIS_HOOK(zenith, 0, 180, "0", "180")
-AXIS_HOOK(azimuth, -360, 360, "-360", "360")
-AXIS_HOOK(box_axis, -1e7, 1e7, "-1e7", "1e7")
 
 /* the spec's scenario (codec_spec_scenario_hook) in the robot-file form the statics and the
  * spatial runner take: a planar scenario (the paper's robot) through ssim_def_from_planar, held
@@ -88,23 +59,20 @@ static const FieldHook body_hook = {body_read, NULL, "{\"type\": \"string\"}"};
 
 /* ---- the tables: the sky's and the box's fields live in WorkspaceSpec itself --------------- */
 
-static int sky_check(const cJSON *obj, const char *path, void *p, FieldsCtx *ctx, char *err, size_t errlen) {
-  WorkspaceSpec *s = p;
-  (void)obj, (void)ctx;
-  if (s->def->robot.dim != 3) return codec_errorf(err, errlen, "%s: for dim-3 robots (a dim-2 robot maps a \"box\")", path);
-  s->grid = WS_SKY;
-  s->n_points = s->zenith.count * s->azimuth.count;
-  return 0;
-}
+/* [from, to, count]: from and to in a range, count in [1, MAX_AXIS] */
+static const FieldItem zenith_items[] = {{0, 180, 0}, {0, 180, 0}, {1, MAX_AXIS, 1}};
+static const FieldItem azimuth_items[] = {{-360, 360, 0}, {-360, 360, 0}, {1, MAX_AXIS, 1}};
+static const FieldItem box_items[] = {{-1e7, 1e7, 0}, {-1e7, 1e7, 0}, {1, MAX_AXIS, 1}};
+_Static_assert(offsetof(WorkspaceAxis, n) == offsetof(WorkspaceAxis, from) + 2 * sizeof(double), "[from, to, count] layout");
 
 static const char *const orientations[] = {"home", "radial", NULL};
 static const Field sky_fields[] = {
   {.key = "radius", .type = FT_NUM, .off = offsetof(WorkspaceSpec, radius), .flags = FIELD_REQ | FIELD_GT, .hi = INFINITY,
    .unit = "m", .doc = "m"},
   {.key = "centre", .type = FT_VEC, .off = offsetof(WorkspaceSpec, centre), .n = 3, .doc = "m, world frame; default [0, 0, 0]"},
-  {.key = "zenith_deg", .type = FT_HOOK, .off = offsetof(WorkspaceSpec, zenith), .flags = FIELD_REQ, .hook = &zenith_hook,
+  {.key = "zenith_deg", .type = FT_VEC, .off = offsetof(WorkspaceSpec, zenith), .n = 3, .flags = FIELD_REQ, .items = zenith_items,
    .doc = "[from, to, count] deg, in [0, 180]: count evenly spaced values, from < to (count 1: from = to)"},
-  {.key = "azimuth_deg", .type = FT_HOOK, .off = offsetof(WorkspaceSpec, azimuth), .flags = FIELD_REQ, .hook = &azimuth_hook,
+  {.key = "azimuth_deg", .type = FT_VEC, .off = offsetof(WorkspaceSpec, azimuth), .n = 3, .flags = FIELD_REQ, .items = azimuth_items,
    .doc = "[from, to, count] deg, in [-360, 360]: count evenly spaced values, from < to (count 1: from = to)"},
   {.key = "orientation", .type = FT_ENUM, .off = offsetof(WorkspaceSpec, radial), .flags = FIELD_DEF, .names = orientations,
    .doc = "the body's orientation: held at home (default), or home turned so that its z axis lies along the radius"},
@@ -113,39 +81,44 @@ static const FieldTable sky_table = {
   sky_fields, FIELDS_N(sky_fields), sizeof(WorkspaceSpec),
   "the body's CoM at centre + radius (sin z cos a, sin z sin a, cos z): zenith z from +z, azimuth a from +x toward +y; "
   "dim-3 robots only",
-  NULL, sky_check, NULL};
-
-/* z: required in 3-D, absent in 2-D (the home height) */
-static int box_check(const cJSON *obj, const char *path, void *p, FieldsCtx *ctx, char *err, size_t errlen) {
-  WorkspaceSpec *s = p;
-  int dim = s->def->robot.dim, has_z = cJSON_GetObjectItemCaseSensitive(obj, "z") != NULL;
-  (void)ctx;
-  if (dim == 2 && has_z) return codec_errorf(err, errlen, "%s.z: a dim-2 robot moves in the plane z = 0 (leave z out)", path);
-  if (dim == 3 && !has_z) return codec_errorf(err, errlen, "%s.z: missing ([from, to, count])", path);
-  if (dim == 2) {
-    double home = s->def->robot.body[s->body].p0[2];
-    s->axis[2] = (WorkspaceAxis){home, home, 1};
-  }
-  s->grid = WS_BOX;
-  s->n_points = s->axis[0].count * s->axis[1].count * s->axis[2].count;
-  return 0;
-}
+  NULL, NULL, NULL};
 
 #define BOX_AXIS(k, i, fl) \
-  {.key = k, .type = FT_HOOK, .off = offsetof(WorkspaceSpec, axis) + (i) * sizeof(WorkspaceAxis), .flags = fl, .hook = &box_axis_hook}
+  {.key = k, .type = FT_VEC, .off = offsetof(WorkspaceSpec, axis) + (i) * sizeof(WorkspaceAxis), .n = 3, .flags = fl, .items = box_items}
 static const Field box_fields[] = {BOX_AXIS("x", 0, FIELD_REQ), BOX_AXIS("y", 1, FIELD_REQ), BOX_AXIS("z", 2, 0)};
 static const FieldTable box_table = {
   box_fields, FIELDS_N(box_fields), sizeof(WorkspaceSpec),
   "the body's CoM over a grid of x, y, z (m, world; each [from, to, count] within +-1e7), orientation at home; z is "
   "required for dim-3 robots and absent for dim-2 ones",
-  NULL, box_check, NULL};
+  NULL, NULL, NULL};
 
-/* one grid, not too many points, and an EA on every cable for "stiffness" */
+/* one grid: a sky for a dim-3 robot, or a box whose z is required in 3-D and absent in 2-D (the
+ * home height); its axes from < to (count 1: from = to); not too many points, and an EA on every
+ * cable for "stiffness" */
 static int spec_check(const cJSON *obj, const char *path, void *p, FieldsCtx *ctx, char *err, size_t errlen) {
+  static const char *const names[5] = {"sky.zenith_deg", "sky.azimuth_deg", "box.x", "box.y", "box.z"};
   WorkspaceSpec *s = p;
+  WorkspaceAxis *ax[5] = {&s->zenith, &s->azimuth, &s->axis[0], &s->axis[1], &s->axis[2]};
   const cJSON *sky = cJSON_GetObjectItemCaseSensitive(obj, "sky"), *box = cJSON_GetObjectItemCaseSensitive(obj, "box");
+  int dim = s->def->robot.dim, has_z = cJSON_GetObjectItemCaseSensitive(box, "z") != NULL;
   (void)path, (void)ctx;
   if (!sky == !box) return codec_errorf(err, errlen, "%s", sky ? "box: give a \"sky\" or a \"box\", not both" : "sky: missing (a \"sky\" or a \"box\" grid)");
+  if (sky && dim != 3) return codec_errorf(err, errlen, "sky: for dim-3 robots (a dim-2 robot maps a \"box\")");
+  if (box && dim == 2 && has_z) return codec_errorf(err, errlen, "box.z: a dim-2 robot moves in the plane z = 0 (leave z out)");
+  if (box && dim == 3 && !has_z) return codec_errorf(err, errlen, "box.z: missing ([from, to, count])");
+  if (box && dim == 2) {
+    double home = s->def->robot.body[s->body].p0[2];
+    s->axis[2] = (WorkspaceAxis){home, home, 1, 1};
+  }
+  for (int k = sky ? 0 : 2; k < (sky ? 2 : 5); k++) {
+    WorkspaceAxis *a = ax[k];
+    if (a->n == 1 && a->to != a->from)
+      return codec_errorf(err, errlen, "%s: one point (count 1) needs from = to (got %g, %g)", names[k], a->from, a->to);
+    if (a->n > 1 && !(a->to > a->from)) return codec_errorf(err, errlen, "%s: expected from < to (got %g, %g)", names[k], a->from, a->to);
+    a->count = (long)a->n;
+  }
+  s->grid = sky ? WS_SKY : WS_BOX;
+  s->n_points = sky ? s->zenith.count * s->azimuth.count : s->axis[0].count * s->axis[1].count * s->axis[2].count;
   if (s->n_points > WS_MAX_POINTS)
     return codec_errorf(err, errlen, "%s: %ld points, at most %d", sky ? "sky" : "box", s->n_points, WS_MAX_POINTS);
   if (s->checks & WS_CHECK_STIFFNESS)
@@ -185,14 +158,9 @@ const FieldTable codec_workspace_table = {
 
 int codec_workspace_parse(const char *text, size_t len, const char *spec_path, WorkspaceSpec *out, char *err,
                           size_t errlen) {
-  char dir[4096];
   cJSON *root = NULL, *full = NULL;
   WorkspaceSpec s;
-  FieldsCtx ctx = {.dim = 3, .root = &s, .user = dir};
-  memset(&s, 0, sizeof s);
-  codec_dir_of(spec_path, dir, sizeof dir);
-  if (codec_parse(text, len, "spec", &root, err, errlen)) return -1;
-  int rc = fields_read(root, "", &codec_workspace_table, &s, &ctx, err, errlen);
+  int rc = codec_spec_parse(text, len, spec_path, &codec_workspace_table, &s, &root, err, errlen);
   /* the spec as run: the scenario written whole, the rest as given */
   if (rc == 0 && (!(full = codec_spatial_scenario_to_json(s.def)) || !(s.text = codec_spec_text(root, full))))
     rc = codec_errorf(err, errlen, "out of memory");
@@ -205,10 +173,10 @@ int codec_workspace_parse(const char *text, size_t len, const char *spec_path, W
 
 void codec_workspace_free(WorkspaceSpec *s) {
   if (!s) return;
+  codec_spec_free(&s->sc);
   if (s->def) codec_spatial_scenario_free(s->def);
   free(s->def);
   free(s->text);
-  codec_spec_free(&s->sc);
   s->def = NULL;
   s->text = NULL;
 }

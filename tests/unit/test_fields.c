@@ -242,16 +242,19 @@ typedef struct Bag {
   char tags[4][8];
   Weight weights[3];
   unsigned flags;
+  double span[3];
 } Bag;
 static const Field tag_fields[] = {{.key = FIELDS_ITEM, .type = FT_STR, .n = 8}};
 static const FieldTable tag_table = {tag_fields, 1, sizeof(char[8]), NULL, NULL, NULL, NULL};
 static const Field weight_fields[] = {{.key = FIELDS_ITEM, .type = FT_NUM, .off = offsetof(Weight, w), .lo = 0, .hi = 1}};
 static const FieldTable weight_table = {weight_fields, 1, sizeof(Weight), NULL, NULL, NULL, NULL};
+static const FieldItem span_items[] = {{-1, 1, 0}, {-1, 1, 0}, {1, 9, 1}};
 static const Field bag_fields[] = {
   {.key = "tags", .type = FT_LIST, .off = offsetof(Bag, tags), .n = 4, .sub = &tag_table, .count_off = offsetof(Bag, n_tags)},
   {.key = "weights", .type = FT_MAP, .off = offsetof(Bag, weights), .n = 3, .lo = 1, .sub = &weight_table,
    .count_off = offsetof(Bag, n_weights), .key_off = offsetof(Weight, key), .key_n = 16},
   {.key = "flags", .type = FT_FLAGS, .off = offsetof(Bag, flags), .lo = 1, .names = flag_names},
+  {.key = "span", .type = FT_VEC, .off = offsetof(Bag, span), .n = 3, .items = span_items},
 };
 static const FieldTable bag_table = {bag_fields, FIELDS_N(bag_fields), sizeof(Bag), NULL, NULL, NULL, NULL};
 
@@ -269,7 +272,7 @@ static void items_can_be_values(void **state) {
   Bag b;
   FieldsCtx ctx;
   char err[256] = "";
-  const char *text = "{\"tags\":[\"a\",\"bc\"],\"weights\":{\"x\":0.25,\"y\":1},\"flags\":[\"y\"]}";
+  const char *text = "{\"tags\":[\"a\",\"bc\"],\"weights\":{\"x\":0.25,\"y\":1},\"flags\":[\"y\"],\"span\":[-1,0.5,9]}";
   if (read_bag(text, &b, &ctx, err, sizeof err)) fail_msg("%s", err);
   assert_int_equal(b.n_tags, 2);
   assert_string_equal(b.tags[1], "bc");
@@ -287,10 +290,13 @@ static void items_can_be_values(void **state) {
     {"{\"weights\": {\"x\": 2}, \"flags\": [\"x\"]}", "weights[\"x\"]: must be in [0, 1] (got 2)"},
     {"{\"weights\": {}, \"flags\": [\"x\"]}", "weights: need at least 1 (got 0)"},
     {"{\"weights\": {\"x\": 0}, \"flags\": []}", "flags: need at least 1 (got 0)"},
+    {"{\"weights\": {\"x\": 0}, \"flags\": [\"x\"], \"span\": [0, 0, 2.5]}", "span[2]: expected an integer in [1, 9] (got 2.5)"},
+    {"{\"weights\": {\"x\": 0}, \"flags\": [\"x\"], \"span\": [0, 2, 2]}", "span[1]: expected a number in [-1, 1] (got 2)"},
   };
   for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
     if (read_bag(cases[k].text, &b, &ctx, err, sizeof err) == 0) fail_msg("case %zu accepted", k);
-    if (strncmp(err, cases[k].want, strlen(cases[k].want)) != 0) fail_msg("case %zu: got '%s', want '%s...'", k, err, cases[k].want);
+    if (strncmp(err, cases[k].want, strlen(cases[k].want)) != 0)
+      fail_msg("case %zu: got '%s', want '%s...'", k, err, cases[k].want);
   }
   /* the schema: the items are the field's, the names at least lo and at most all */
   cJSON *sc = fields_schema(&bag_table), *props = cJSON_GetObjectItem(sc, "properties");
@@ -300,6 +306,10 @@ static void items_can_be_values(void **state) {
   assert_string_equal(w, "{\"type\":\"number\",\"minimum\":0,\"maximum\":1}");
   assert_int_equal(cJSON_GetObjectItem(cJSON_GetObjectItem(props, "flags"), "minItems")->valueint, 1);
   assert_int_equal(cJSON_GetObjectItem(cJSON_GetObjectItem(props, "flags"), "maxItems")->valueint, 3);
+  char *span = cJSON_PrintUnformatted(cJSON_GetObjectItem(cJSON_GetObjectItem(props, "span"), "items"));
+  assert_string_equal(span, "[{\"type\":\"number\",\"minimum\":-1,\"maximum\":1},{\"type\":\"number\",\"minimum\":-1,"
+                            "\"maximum\":1},{\"type\":\"integer\",\"minimum\":1,\"maximum\":9}]");
+  free(span);
   free(tags);
   free(w);
   cJSON_Delete(sc);

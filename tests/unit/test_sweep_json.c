@@ -154,7 +154,7 @@ static void test_spec_errors_name_the_field(void **state) {
     {"{\"scenario\": {}, \"grid\": {\"gains.macro.kq\": [1, 2]}}", "grid[\"gains.macro.kq\"]: no such scenario field"},
     {"{\"scenario\": {}, \"grid\": {\"gains.macro.kp[3]\": [1]}}", "grid[\"gains.macro.kp[3]\"]: no such scenario field (gains.macro.kp has 3 elements)"},
     {"{\"scenario\": {}, \"grid\": {\"duration\": []}}", "grid[\"duration\"]: empty axis"},
-    {"{\"scenario\": {}, \"grid\": {\"duration\": {\"linspace\": [1, 2, 0]}}}", "grid[\"duration\"].linspace: empty axis"},
+    {"{\"scenario\": {}, \"grid\": {\"duration\": {\"linspace\": [1, 2, 0]}}}", "grid[\"duration\"].linspace[2]: expected an integer in [1, 100000] (got 0)"},
     {"{\"scenario\": {}, \"grid\": {\"params.M\": [100, -1]}}", "grid[\"params.M\"][1]: the scenario reader refuses -1: params.M: must be > 0"},
     {"{\"scenario\": {}, \"grid\": {\"duration\": [\"long\"]}}", "grid[\"duration\"][0]: the scenario reader refuses \"long\": duration: expected a number"},
     {"{\"scenario\": {}, \"grid\": {\"duration\": {\"logspace\": [0, 1, 3]}}}", "grid[\"duration\"].logspace: the end values must be > 0"},
@@ -262,7 +262,8 @@ static void test_spatial_sweep_reaches_robot_fields(void **state) {
   assert_int_equal(codec_sweep_run_def(s, 0, NULL, err, sizeof err), 0);
   /* the run's document: the robot file inlined on the way to its field */
   cJSON *doc = codec_sweep_run_doc(s, 0, 1, err, sizeof err);
-  assert_true(cJSON_IsObject(cJSON_GetObjectItem(doc, "robot")) && codec_path_get(doc, "robot.bodies[0].mass")->valuedouble == 2400);
+  assert_true(cJSON_IsObject(cJSON_GetObjectItem(doc, "robot")));
+  assert_true(codec_path_get(doc, "robot.bodies[0].mass")->valuedouble == 2400);
   cJSON_Delete(doc);
   char *text = codec_sweep_run_scenario_text(s, 0, err, sizeof err);
   assert_non_null(text);
