@@ -60,20 +60,16 @@ static int exact_numbers(cJSON *node) {
   return 0;
 }
 
-static char *print_exact(cJSON *doc, char *err, size_t errlen) {
-  char *text = doc && exact_numbers(doc) == 0 ? cJSON_Print(doc) : NULL;
-  if (!text) codec_errorf(err, errlen, "out of memory");
-  cJSON_Delete(doc);
-  return text;
-}
-
 char *codec_sweep_run_scenario_text(const SweepSpec *s, long index, char *err, size_t errlen) {
   char msg[768];
   cJSON *full = NULL, *doc = codec_sweep_run_doc(s, index, 1, err, errlen);
   if (!doc) return NULL;
   if (codec_spec_read(&s->sc, doc, NULL, &full, msg, sizeof msg))
     return codec_errorf(err, errlen, "run %ld: the scenario reader refuses its values: %s", index, msg), NULL;
-  return print_exact(full, err, errlen);
+  char *text = exact_numbers(full) == 0 ? cJSON_Print(full) : NULL;
+  if (!text) codec_errorf(err, errlen, "out of memory");
+  cJSON_Delete(full);
+  return text;
 }
 
 int codec_sweep_axis_base(const SweepSpec *s, int a, double *v) {
