@@ -24,6 +24,7 @@ typedef struct WorkspaceSpec {
   SpecScenario sc;              /* the scenario as given */
   SpatialDef *def;              /* the scenario (a planar scenario of the paper's robot is read
                                    into its robot-file form); owned */
+  char body_name[32];           /* the mapped body, as given */
   int body;                     /* the mapped body */
   int below;                    /* the first body hung on it, or -1 */
   WorkspaceGrid grid;

@@ -39,23 +39,6 @@ static int scenario_read(const cJSON *it, const char *path, void *slot, FieldsCt
 }
 static const FieldHook scenario_hook = {scenario_read, NULL, "{\"oneOf\": [{\"type\": \"string\", \"minLength\": 1}, {\"type\": \"object\"}]}"};
 
-/* the mapped body by name, and the first body hung on it */
-static int body_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
-  WorkspaceSpec *s = ctx->root;
-  const Robot *r = &s->def->robot;
-  (void)slot;
-  if (!cJSON_IsString(it))
-    return codec_errorf(err, errlen, "%s: %s", path, it ? "expected a body's name (a string)" : "missing (the body whose pose is mapped)");
-  s->body = -1;
-  for (int j = 0; j < r->n_bodies; j++)
-    if (strcmp(r->body[j].name, it->valuestring) == 0) s->body = j;
-  if (s->body < 0) return codec_errorf(err, errlen, "%s: the robot has no body named '%.64s'", path, it->valuestring);
-  s->below = -1;
-  for (int c = 0; c < r->n_cables && s->below < 0; c++)
-    if (r->cable[c].anchor == s->body) s->below = r->cable[c].body;
-  return 0;
-}
-static const FieldHook body_hook = {body_read, NULL, "{\"type\": \"string\"}"};
 
 /* ---- the tables: the sky's and the box's fields live in WorkspaceSpec itself --------------- */
 
@@ -92,22 +75,29 @@ static const FieldTable box_table = {
   "required for dim-3 robots and absent for dim-2 ones",
   NULL, NULL, NULL};
 
-/* one grid: a sky for a dim-3 robot, or a box whose z is required in 3-D and absent in 2-D (the
- * home height); its axes from < to (count 1: from = to); not too many points, and an EA on every
- * cable for "stiffness" */
+/* the mapped body by name (and the first body hung on it); one grid: a sky for a dim-3 robot, or
+ * a box whose z is required in 3-D and absent in 2-D (the home height); its axes from < to (count
+ * 1: from = to); not too many points, and an EA on every cable for "stiffness" */
 static int spec_check(const cJSON *obj, const char *path, void *p, FieldsCtx *ctx, char *err, size_t errlen) {
   static const char *const names[5] = {"sky.zenith_deg", "sky.azimuth_deg", "box.x", "box.y", "box.z"};
   WorkspaceSpec *s = p;
   WorkspaceAxis *ax[5] = {&s->zenith, &s->azimuth, &s->axis[0], &s->axis[1], &s->axis[2]};
   const cJSON *sky = cJSON_GetObjectItemCaseSensitive(obj, "sky"), *box = cJSON_GetObjectItemCaseSensitive(obj, "box");
-  int dim = s->def->robot.dim, has_z = cJSON_GetObjectItemCaseSensitive(box, "z") != NULL;
+  const Robot *r = &s->def->robot;
+  int dim = r->dim, has_z = cJSON_GetObjectItemCaseSensitive(box, "z") != NULL;
   (void)path, (void)ctx;
+  s->body = s->below = -1;
+  for (int j = 0; j < r->n_bodies; j++)
+    if (strcmp(r->body[j].name, s->body_name) == 0) s->body = j;
+  if (s->body < 0) return codec_errorf(err, errlen, "body: the robot has no body named '%s'", s->body_name);
+  for (int c = 0; c < r->n_cables && s->below < 0; c++)
+    if (r->cable[c].anchor == s->body) s->below = r->cable[c].body;
   if (!sky == !box) return codec_errorf(err, errlen, "%s", sky ? "box: give a \"sky\" or a \"box\", not both" : "sky: missing (a \"sky\" or a \"box\" grid)");
   if (sky && dim != 3) return codec_errorf(err, errlen, "sky: for dim-3 robots (a dim-2 robot maps a \"box\")");
   if (box && dim == 2 && has_z) return codec_errorf(err, errlen, "box.z: a dim-2 robot moves in the plane z = 0 (leave z out)");
   if (box && dim == 3 && !has_z) return codec_errorf(err, errlen, "box.z: missing ([from, to, count])");
   if (box && dim == 2) {
-    double home = s->def->robot.body[s->body].p0[2];
+    double home = r->body[s->body].p0[2];
     s->axis[2] = (WorkspaceAxis){home, home, 1, 1};
   }
   for (int k = sky ? 0 : 2; k < (sky ? 2 : 5); k++) {
@@ -122,8 +112,8 @@ static int spec_check(const cJSON *obj, const char *path, void *p, FieldsCtx *ct
   if (s->n_points > WS_MAX_POINTS)
     return codec_errorf(err, errlen, "%s: %ld points, at most %d", sky ? "sky" : "box", s->n_points, WS_MAX_POINTS);
   if (s->checks & WS_CHECK_STIFFNESS)
-    for (int c = 0; c < s->def->robot.n_cables; c++)
-      if (!(s->def->robot.cable[c].EA > 0))
+    for (int c = 0; c < r->n_cables; c++)
+      if (!(r->cable[c].EA > 0))
         return codec_errorf(err, errlen, "checks: \"stiffness\" needs the axial stiffness \"EA\" of every cable in the robot file "
                                          "(robot cables[%d] has none; docs/robot.md)", c);
   return 0;
@@ -136,7 +126,7 @@ static const Field spec_fields[] = {
    .doc = "the scenario (its robot, gains, resolver, pretensions, disturbances, solver): a file path relative to the "
           "spec's folder, or an inline scenario object (docs/scenario.md); a planar scenario of the paper's robot is "
           "read into its robot-file form"},
-  {.key = "body", .type = FT_HOOK, .flags = FIELD_REQ, .hook = &body_hook,
+  {.key = "body", .type = FT_STR, .off = offsetof(WorkspaceSpec, body_name), .n = 32, .flags = FIELD_REQ,
    .doc = "the name of the body whose pose is mapped (e.g. LCM); every other body keeps its home offset from it"},
   {.key = "sky", .type = FT_OBJ, .sub = &sky_table},
   {.key = "box", .type = FT_OBJ, .sub = &box_table},
