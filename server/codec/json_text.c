@@ -2,8 +2,10 @@
  * exactly as RFC 8259 writes it. cJSON is lenient (leading zeros, "1.", a byte order mark,
  * trailing NULs, and a string with \u0000 cut short there), so the grammar is checked here,
  * naming the member where the text goes wrong. */
+#include <ctype.h>
 #include <stdarg.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include "codec/command.h"
 #include "codec/command_internal.h"
@@ -89,16 +91,10 @@ static void skip_ws(Scan *s) {
 static int is_digit(const Scan *s) { return s->p < s->end && *s->p >= '0' && *s->p <= '9'; }
 
 static int hex4(const char *p, unsigned *out) {
-  unsigned v = 0;
-  for (int i = 0; i < 4; i++) {
-    char c = p[i];
-    v <<= 4;
-    if (c >= '0' && c <= '9') v |= (unsigned)(c - '0');
-    else if (c >= 'a' && c <= 'f') v |= (unsigned)(c - 'a' + 10);
-    else if (c >= 'A' && c <= 'F') v |= (unsigned)(c - 'A' + 10);
-    else return -1;
-  }
-  *out = v;
+  char h[5] = "";
+  for (int i = 0; i < 4; i++)
+    if (!isxdigit((unsigned char)(h[i] = p[i]))) return -1;
+  *out = (unsigned)strtoul(h, NULL, 16);
   return 0;
 }
 
@@ -130,6 +126,12 @@ static int string(Scan *s, const char *what) {
   return bad(s, CERR_BAD_JSON, "unterminated %s", what);
 }
 
+static int digits(Scan *s) {
+  const char *from = s->p;
+  while (is_digit(s)) s->p++;
+  return s->p > from;
+}
+
 /* -?(0|[1-9][0-9]*)(.[0-9]+)?([eE][+-]?[0-9]+)? */
 static int number(Scan *s) {
   if (*s->p == '-') s->p++;
@@ -137,19 +139,16 @@ static int number(Scan *s) {
   if (*s->p == '0') {
     s->p++;
     if (is_digit(s)) return bad(s, CERR_BAD_JSON, "a number with a leading zero");
-  } else {
-    while (is_digit(s)) s->p++;
   }
+  digits(s);
   if (s->p < s->end && *s->p == '.') {
     s->p++;
-    if (!is_digit(s)) return bad(s, CERR_BAD_JSON, "a digit expected after the decimal point");
-    while (is_digit(s)) s->p++;
+    if (!digits(s)) return bad(s, CERR_BAD_JSON, "a digit expected after the decimal point");
   }
   if (s->p < s->end && (*s->p == 'e' || *s->p == 'E')) {
     s->p++;
     if (s->p < s->end && (*s->p == '+' || *s->p == '-')) s->p++;
-    if (!is_digit(s)) return bad(s, CERR_BAD_JSON, "a digit expected in the exponent");
-    while (is_digit(s)) s->p++;
+    if (!digits(s)) return bad(s, CERR_BAD_JSON, "a digit expected in the exponent");
   }
   return 0;
 }
@@ -163,78 +162,64 @@ static int word(Scan *s, const char *w) {
 
 /* NaN, Inf, Infinity with an optional sign */
 static int nonfinite_at(const Scan *s) {
-  const char *p = s->p;
-  if (p < s->end && (*p == '-' || *p == '+')) p++;
-  static const char *const words[] = {"NaN", "Inf"};
-  for (int w = 0; w < 2; w++)
-    if (s->end - p >= 3 && strncmp(p, words[w], 3) == 0) return 1;
+  const char *p = s->p + (*s->p == '-' || *s->p == '+');
+  return s->end - p >= 3 && (strncmp(p, "NaN", 3) == 0 || strncmp(p, "Inf", 3) == 0);
+}
+
+static int value(Scan *s);
+
+/* an object or an array from its opening, each member or element a value */
+static int container(Scan *s) {
+  if (s->depth == DEPTH_MAX) return bad(s, CERR_BAD_JSON, "nested deeper than %d levels", DEPTH_MAX);
+  Level *l = &s->lv[s->depth++];
+  char close = *s->p == '[' ? ']' : '}';
+  *l = (Level){close == ']', -1, 0, 0};
+  for (s->p++;;) {
+    skip_ws(s);
+    if (s->p >= s->end) return bad(s, CERR_BAD_JSON, "the text ended inside an %s", l->is_array ? "array" : "object");
+    if (*s->p == close) break;
+    if (l->index >= 0) {
+      if (*s->p != ',') return bad(s, CERR_BAD_JSON, "',' or '%c' expected", close);
+      s->p++;
+      skip_ws(s);
+    }
+    l->index++;
+    l->key_len = 0;
+    if (!l->is_array) {
+      size_t at = (size_t)(s->p - s->buf) + 1;
+      if (s->p >= s->end || *s->p != '"') return bad(s, CERR_BAD_JSON, "a key (a string) expected");
+      if (string(s, "key")) return -1;
+      l->key_at = at;
+      l->key_len = (size_t)(s->p - s->buf) - 1 - at;
+      skip_ws(s);
+      if (s->p >= s->end || *s->p != ':') return bad(s, CERR_BAD_JSON, "':' expected after the key");
+      s->p++;
+    }
+    if (value(s)) return -1;
+  }
+  s->p++;
+  s->depth--;
   return 0;
 }
 
-/* one scalar, or the opening of an object or array (pushed) */
+/* one value: a scalar, or an object or array with everything in it */
 static int value(Scan *s) {
   skip_ws(s);
   if (s->p >= s->end) return bad(s, CERR_BAD_JSON, "a value expected, the text ended");
   char c = *s->p;
-  if (c == '{' || c == '[') {
-    if (s->depth == DEPTH_MAX) return bad(s, CERR_BAD_JSON, "nested deeper than %d levels", DEPTH_MAX);
-    Level *l = &s->lv[s->depth++];
-    memset(l, 0, sizeof *l);
-    l->is_array = c == '[';
-    l->index = -1;
-    s->p++;
-    return 0;
-  }
+  if (c == '{' || c == '[') return container(s);
   if (c == '"') return string(s, "string");
-  if (c == '-' || (c >= '0' && c <= '9')) {
-    if (c == '-' && nonfinite_at(s))
-      return bad(s, CERR_NOT_FINITE, "NaN and Infinity are not numbers in JSON");
-    return number(s);
-  }
-  if (word(s, "true") == 0 || word(s, "false") == 0 || word(s, "null") == 0) return 0;
   if (nonfinite_at(s)) return bad(s, CERR_NOT_FINITE, "NaN and Infinity are not numbers in JSON");
+  if (c == '-' || (c >= '0' && c <= '9')) return number(s);
+  if (word(s, "true") == 0 || word(s, "false") == 0 || word(s, "null") == 0) return 0;
   return bad(s, CERR_BAD_JSON, "a value expected");
 }
 
-/* after a member or element (or the opening): the next key / element, or the closing */
-static int next_in_level(Scan *s, int *need_value) {
-  Level *l = &s->lv[s->depth - 1];
-  int first = l->index < 0;
-  skip_ws(s);
-  if (s->p >= s->end) return bad(s, CERR_BAD_JSON, "the text ended inside an %s", l->is_array ? "array" : "object");
-  char close = l->is_array ? ']' : '}';
-  if (*s->p == close && first) { s->p++; s->depth--; *need_value = 0; return 0; }
-  if (!first) {
-    if (*s->p == close) { s->p++; s->depth--; *need_value = 0; return 0; }
-    if (*s->p != ',') return bad(s, CERR_BAD_JSON, "',' or '%c' expected", close);
-    s->p++;
-    skip_ws(s);
-  }
-  l->index++;
-  l->key_len = 0;
-  *need_value = 1;
-  if (l->is_array) return 0;
-  if (s->p >= s->end || *s->p != '"') return bad(s, CERR_BAD_JSON, "a key (a string) expected");
-  size_t at = (size_t)(s->p - s->buf) + 1;
-  if (string(s, "key")) return -1;
-  l->key_at = at;
-  l->key_len = (size_t)(s->p - s->buf) - 1 - at;
-  skip_ws(s);
-  if (s->p >= s->end || *s->p != ':') return bad(s, CERR_BAD_JSON, "':' expected after the key");
-  s->p++;
-  return 0;
-}
-
 int codec_json_check(const char *buf, size_t len, CommandError *e) {
-  Scan s = {buf, buf + len, buf, {{0, 0, 0, 0}}, 0, e};
+  Scan s = {.p = buf, .end = buf + len, .buf = buf, .e = e};
   if (len >= 3 && memcmp(buf, "\xEF\xBB\xBF", 3) == 0)
     return bad(&s, CERR_BAD_JSON, "a byte order mark is not allowed before the JSON text");
   if (value(&s)) return -1;
-  while (s.depth > 0) {
-    int need_value;
-    if (next_in_level(&s, &need_value)) return -1;
-    if (need_value && value(&s)) return -1;
-  }
   skip_ws(&s);
   if (s.p < s.end)
     return bad(&s, CERR_BAD_JSON, "text after the JSON value%s", *s.p == '\0' ? " (a NUL byte)" : "");
