@@ -9,13 +9,16 @@
 #include <string.h>
 #include <cjson/cJSON.h>
 #include "codec/command_internal.h"
+#include "sim/disturbance.h"
 
 _Static_assert(sizeof(long) == sizeof(int64_t), "step.n is read as an int64_t");
 
 #define U(m) offsetof(Command, u.m)
 #define D(m) offsetof(Command, u.dist.m)
+#define DEG (3.14159265358979323846 / 180.0)
 #define SAFE_INT_MAX 9007199254740992.0   /* 2^53: seeds */
 #define WIND_MAX_MS 150.0                 /* m/s, bound on |velocity| + 3 sigma of a live wind */
+#define TABLE(f, check, omit) {f, FIELDS_N(f), sizeof(Command), NULL, NULL, check, omit}
 
 /* ---- type and id: read by codec_command_from_json before the table ------------------------ */
 
@@ -33,7 +36,7 @@ const FieldHook codec_id_hook = {
   "{\"oneOf\": [{\"type\": \"string\", \"maxLength\": 64}, {\"type\": \"integer\", \"minimum\": -9007199254740991, "
   "\"maximum\": 9007199254740991}]}"};
 static const Field bare_fields[] = {CMD_HEAD};
-static const FieldTable bare_table = {bare_fields, FIELDS_N(bare_fields), sizeof(Command), NULL, NULL, NULL, NULL};
+static const FieldTable bare_table = TABLE(bare_fields, NULL, NULL);
 
 /* ---- subscribe, set_time_scale, set_resolver, step, auth ----------------------------------- */
 
@@ -218,10 +221,8 @@ static const Field wind_fields[] = {
    .doc = "wind: U(z) = U (z / z_ref)^alpha"},
 };
 
-static const FieldTable step_dist_table = {step_dist_fields, FIELDS_N(step_dist_fields), sizeof(Command), NULL, NULL, NULL, NULL};
-static const FieldTable pulse_table = {pulse_fields, FIELDS_N(pulse_fields), sizeof(Command), NULL, NULL, NULL, NULL};
-static const FieldTable sine_table = {sine_fields, FIELDS_N(sine_fields), sizeof(Command), NULL, NULL, NULL, NULL};
-static const FieldTable gust_table = {gust_fields, FIELDS_N(gust_fields), sizeof(Command), NULL, NULL, NULL, NULL};
+static const FieldTable step_dist_table = TABLE(step_dist_fields, NULL, NULL), pulse_table = TABLE(pulse_fields, NULL, NULL);
+static const FieldTable sine_table = TABLE(sine_fields, NULL, NULL), gust_table = TABLE(gust_fields, NULL, NULL);
 static const FieldTable wind_table = {wind_fields, FIELDS_N(wind_fields), sizeof(Command), "a wind: no target, every body with drag feels it",
                                       NULL, NULL, NULL};
 const char *const codec_kind_names[] = {"step", "pulse", "ramp", "sine", "gust", "wind", NULL};
@@ -251,6 +252,31 @@ static int dist_rules(const cJSON *obj, const char *path, void *s, FieldsCtx *ct
     }
   return 0;
 }
+/* the simulator's disturbance of a client's (command.h): a gust or a wind synthesized from its
+ * spectrum (sim/disturbance.h gust_synthesize), then checked */
+int codec_dist_build(const DistSpec *spec, double t_now, Disturbance *out, char *err,
+                     size_t errlen) {
+  memset(out, 0, sizeof *out);
+  out->kind = spec->kind;
+  out->target = spec->target;
+  out->six = spec->six;
+  out->start = t_now + spec->delay;
+  out->duration = spec->duration;
+  out->scale = 1.0;
+  memcpy(out->F, spec->F, sizeof out->F);
+  if (spec->kind == DIST_SINE) {
+    out->freq = spec->freq_hz;
+    out->phase = spec->phase_deg * DEG;
+  }
+  out->shear_z_ref = spec->shear_z_ref;
+  out->shear_alpha = spec->shear_alpha;
+  if ((spec->kind == DIST_GUST || spec->kind == DIST_WIND) &&
+      gust_synthesize(spec->six ? 6 : 3, spec->mean, spec->sigma, spec->f_c_hz, spec->f_min_hz, spec->f_max_hz,
+                      spec->n, spec->seed, &out->gust, err, errlen))
+    return -1;
+  return dist_check(out, err, errlen);
+}
+
 static int dist_built(const cJSON *obj, const char *path, void *s, FieldsCtx *ctx, char *err, size_t errlen) {
   Disturbance tmp;
   char msg[200];
@@ -267,7 +293,6 @@ static const Field dist_fields[] = {
 
 /* ---- the commands' tables ------------------------------------------------------------------ */
 
-#define TABLE(f, check, omit) {f, FIELDS_N(f), sizeof(Command), NULL, NULL, check, omit}
 #define ONE_OF(a, b) "{\"oneOf\": [{\"required\": [\"" a "\"]}, {\"required\": [\"" b "\"]}]}"
 static const FieldTable subscribe_table = TABLE(subscribe_fields, NULL, NULL);
 static const FieldTable gains_table = {gains_fields, FIELDS_N(gains_fields), sizeof(Command), NULL, ONE_OF("stage", "body"),
@@ -278,24 +303,15 @@ static const FieldTable time_scale_table = TABLE(time_scale_fields, NULL, NULL);
 static const FieldTable resolver_table = TABLE(resolver_fields, NULL, NULL);
 static const FieldTable auth_table = TABLE(auth_fields, NULL, NULL);
 
+/* by type; the commands of no members but type and id: bare_table */
+static const FieldTable *const tables[CMD_COUNT] = {
+  [CMD_SUBSCRIBE] = &subscribe_table, [CMD_SET_GAINS] = &gains_table, [CMD_DISTURBANCE] = &dist_table,
+  [CMD_STEP] = &step_table, [CMD_SET_TIME_SCALE] = &time_scale_table, [CMD_SET_RESOLVER] = &resolver_table,
+  [CMD_AUTH] = &auth_table, [CMD_SET_TRAJECTORY] = &codec_traj_table, [CMD_SET_CONTROLLER] = &codec_controller_table,
+  [CMD_CREATE_ROOM] = &codec_create_room_table, [CMD_JOIN_ROOM] = &codec_room_table, [CMD_CLOSE_ROOM] = &codec_room_table,
+};
 const FieldTable *codec_command_table(CommandType t) {
-  switch (t) {
-  case CMD_SUBSCRIBE: return &subscribe_table;
-  case CMD_SET_GAINS: return &gains_table;
-  case CMD_DISTURBANCE: return &dist_table;
-  case CMD_STEP: return &step_table;
-  case CMD_SET_TIME_SCALE: return &time_scale_table;
-  case CMD_SET_RESOLVER: return &resolver_table;
-  case CMD_AUTH: return &auth_table;
-  case CMD_SET_TRAJECTORY: return &codec_traj_table;
-  case CMD_SET_CONTROLLER: return &codec_controller_table;
-  case CMD_CREATE_ROOM: return &codec_create_room_table;
-  case CMD_JOIN_ROOM: case CMD_CLOSE_ROOM: return &codec_room_table;
-  case CMD_CLEAR_DISTURBANCES: case CMD_PAUSE: case CMD_RESUME: case CMD_RESET: case CMD_GET_STATE: case CMD_PING:
-  case CMD_LEAVE_ROOM: case CMD_LIST_ROOMS: case CMD_GET_SCENARIO: return &bare_table;
-  case CMD_COUNT: break;
-  }
-  return NULL;
+  return t < 0 || t >= CMD_COUNT ? NULL : tables[t] ? tables[t] : &bare_table;
 }
 
 void codec_command_ranges(const CommandLimits *lim, double range[CMD_R_COUNT][2]) {

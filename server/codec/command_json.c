@@ -123,15 +123,6 @@ int codec_command_fields_error(const FieldsCtx *ctx, const char *err, CommandErr
   return codec_command_error(e, codes[ctx->code], ctx->field, strlen(err) >= skip ? err + skip : err);
 }
 
-static int read_table(const cJSON *root, const FieldTable *t, const CommandLimits *lim, Command *out, CommandError *e) {
-  double range[CMD_R_COUNT][2];
-  char err[512];
-  codec_command_ranges(lim, range);
-  FieldsCtx ctx = {.items = 1, .range = (const double (*)[2])range, .user = (void *)lim};
-  memset(&out->u, 0, sizeof out->u);
-  return fields_read(root, "", t, out, &ctx, err, sizeof err) ? codec_command_fields_error(&ctx, err, e) : 0;
-}
-
 /* ---- entry points -------------------------------------------------------------------------- */
 
 int codec_parse_command(const char *buf, size_t len, const CommandLimits *lim, Command *out,
@@ -153,39 +144,30 @@ int codec_parse_command(const char *buf, size_t len, const CommandLimits *lim, C
 
 int codec_command_from_json(const cJSON *root, const CommandLimits *lim, Command *out,
                             CommandError *e) {
-  int rc = -1;
+  double range[CMD_R_COUNT][2];
+  char err[512];
+  int t = 0;
   memset(out, 0, offsetof(Command, u));
   e->code = CERR_NONE;
   e->field[0] = e->message[0] = '\0';
-  if (!cJSON_IsObject(root)) {
-    fail(e, CERR_BAD_JSON, "", "a message must be a JSON object");
-    goto done;
-  }
-  const cJSON *id = cJSON_GetObjectItemCaseSensitive(root, "id");
-  if (id && read_id(id, out, e)) goto done;
-  const cJSON *type = cJSON_GetObjectItemCaseSensitive(root, "type");
-  if (!type) {
-    fail(e, CERR_BAD_TYPE, "type", "missing (every message has a \"type\")");
-    goto done;
-  }
-  if (!cJSON_IsString(type)) {
-    fail(e, CERR_BAD_TYPE, "type", "expected a string");
-    goto done;
-  }
-  int t = -1;
-  for (int i = 0; i < CMD_COUNT; i++)
-    if (strcmp(type->valuestring, command_names[i]) == 0) { t = i; break; }
-  if (t < 0) {
+  if (!cJSON_IsObject(root)) return fail(e, CERR_BAD_JSON, "", "a message must be a JSON object");
+  const cJSON *id = cJSON_GetObjectItemCaseSensitive(root, "id"), *type = cJSON_GetObjectItemCaseSensitive(root, "type");
+  if (id && read_id(id, out, e)) return -1;
+  if (!type) return fail(e, CERR_BAD_TYPE, "type", "missing (every message has a \"type\")");
+  if (!cJSON_IsString(type)) return fail(e, CERR_BAD_TYPE, "type", "expected a string");
+  while (t < CMD_COUNT && strcmp(type->valuestring, command_names[t]) != 0) t++;
+  if (t == CMD_COUNT) {
     char got[64];
     copy_utf8(got, sizeof got, type->valuestring);
-    fail(e, CERR_BAD_TYPE, "type", "unknown message type \"%s\"", got);
-    goto done;
+    return fail(e, CERR_BAD_TYPE, "type", "unknown message type \"%s\"", got);
   }
   out->type = (CommandType)t;
-  const FieldTable *table = codec_command_table(out->type);
-  rc = read_table(root, table, lim, out, e);
-done:
-  return rc;
+  codec_command_ranges(lim, range);
+  FieldsCtx ctx = {.items = 1, .range = (const double (*)[2])range, .user = (void *)lim};
+  memset(&out->u, 0, sizeof out->u);
+  if (fields_read(root, "", codec_command_table(out->type), out, &ctx, err, sizeof err))
+    return codec_command_fields_error(&ctx, err, e);
+  return 0;
 }
 
 int codec_command_changes_sim(CommandType t) {

@@ -92,22 +92,6 @@ char *codec_record_spatial_scenario(const SpatialDef *def, SpatialDef *canon, ch
   return record_line(&form, def, canon, err, errlen);
 }
 
-int codec_record_parse_spatial_scenario(const char *line, size_t len, SpatialDef *def, char *err, size_t errlen) {
-  static const char *const keys[] = {"type", "scenario", NULL};
-  cJSON *root = NULL;
-  int rc = -1;
-  if (codec_parse(line, len, "line", &root, err, errlen) != 0) return -1;
-  const cJSON *type = cJSON_GetObjectItemCaseSensitive(root, "type");
-  const cJSON *sc = cJSON_GetObjectItemCaseSensitive(root, "scenario");
-  if (!cJSON_IsString(type) || strcmp(type->valuestring, "scenario") != 0) snprintf(err, errlen, "type: expected the scenario line");
-  else if (!codec_check_keys(root, "", keys, err, errlen)) {
-    if (!cJSON_IsObject(sc)) snprintf(err, errlen, "scenario: expected an object");
-    else rc = codec_spatial_scenario_from_json(sc, def, NULL, err, errlen);
-  }
-  cJSON_Delete(root);
-  return rc;
-}
-
 int codec_record_is_spatial(const char *line, size_t len) {
   cJSON *root = NULL;
   char err[64];
@@ -177,6 +161,33 @@ char *codec_encode_spatial_scenario_reply(const SpatialDef *def, const char *roo
   return scenario_reply(codec_spatial_scenario_to_json(def), room, t, id_json, err, errlen);
 }
 
+/* c by its table (command_fields.c), the counts from six and planar gains from g (a command the
+ * room built may not have them), numbers as the shortest text that reads back; never auth (a
+ * token is a secret: never written anywhere) */
+int codec_command_to_json(const Command *c, char *buf, size_t cap) {
+  const FieldTable *t = codec_command_table(c->type);
+  Command *w = t && c->type != CMD_AUTH ? malloc(sizeof *w) : NULL;   /* 9 kB: not on the stack */
+  FieldsCtx ctx = {.items = 1};
+  if (!w) return -1;
+  *w = *c;
+  if (w->type == CMD_SET_GAINS) {
+    w->u.gains.nkp = w->u.gains.nkd = w->u.gains.six ? 6 : 3;
+    if (!w->u.gains.six) {
+      memcpy(w->u.gains.sg.kp, w->u.gains.g.kp, sizeof w->u.gains.g.kp);
+      memcpy(w->u.gains.sg.kd, w->u.gains.g.kd, sizeof w->u.gains.g.kd);
+    }
+  }
+  if (w->type == CMD_DISTURBANCE) w->u.dist.n_F = w->u.dist.n_sigma = w->u.dist.six ? 6 : 3;
+  cJSON *o = fields_write(t, w, &ctx);
+  free(w);
+  char *text = o && codec_exact_numbers(o) == 0 ? cJSON_PrintUnformatted(o) : NULL;
+  cJSON_Delete(o);
+  size_t n = text ? strlen(text) : cap;
+  int rc = n < cap ? (memcpy(buf, text, n + 1), (int)n) : -1;
+  cJSON_free(text);
+  return rc;
+}
+
 static int finish(int n, size_t cap) { return n < 0 || (size_t)n >= cap ? -1 : n; }
 
 int codec_record_command(char *buf, size_t cap, double t, const Command *c, int end_of_run) {
@@ -207,6 +218,27 @@ int codec_record_restart(char *buf, size_t cap, double t) {
   return finish(snprintf(buf, cap, "{\"type\":\"restart\",\"t\":%.17g}\n", t), cap);
 }
 
+/* the scenario of a scenario line into def (the short form) or sdef (the body-named one) */
+static int scenario_line(const cJSON *root, SimDef *def, SpatialDef *sdef, char *err, size_t errlen) {
+  static const char *const keys[] = {"type", "scenario", NULL};
+  const cJSON *s = cJSON_GetObjectItemCaseSensitive(root, "scenario");
+  if (!def && !sdef) return codec_errorf(err, errlen, "scenario: only the first line may be one");
+  if (codec_check_keys(root, "", keys, err, errlen)) return -1;
+  if (!cJSON_IsObject(s)) return codec_errorf(err, errlen, "scenario: expected an object");
+  return sdef ? codec_spatial_scenario_from_json(s, sdef, NULL, err, errlen) : codec_scenario_from_json(s, def, NULL, err, errlen);
+}
+
+int codec_record_parse_spatial_scenario(const char *line, size_t len, SpatialDef *def, char *err, size_t errlen) {
+  cJSON *root = NULL;
+  int rc = -1;
+  if (codec_parse(line, len, "line", &root, err, errlen) != 0) return -1;
+  const cJSON *type = cJSON_GetObjectItemCaseSensitive(root, "type");
+  if (!cJSON_IsString(type) || strcmp(type->valuestring, "scenario") != 0) snprintf(err, errlen, "type: expected the scenario line");
+  else rc = scenario_line(root, NULL, def, err, errlen);
+  cJSON_Delete(root);
+  return rc;
+}
+
 /* "t": a finite number >= 0 */
 static int read_t(const cJSON *root, double *t, char *err, size_t errlen) {
   const cJSON *it = cJSON_GetObjectItemCaseSensitive(root, "t");
@@ -232,19 +264,8 @@ int codec_record_parse(const char *line, size_t len, const CommandLimits *lim, R
   }
   const char *ty = type->valuestring;
   if (strcmp(ty, "scenario") == 0) {
-    static const char *const keys[] = {"type", "scenario", NULL};
-    if (!def) {
-      snprintf(err, errlen, "scenario: only the first line may be one");
-      goto done;
-    }
-    if (codec_check_keys(root, "", keys, err, errlen)) goto done;
-    const cJSON *s = cJSON_GetObjectItemCaseSensitive(root, "scenario");
-    if (!cJSON_IsObject(s)) {
-      snprintf(err, errlen, "scenario: expected an object");
-      goto done;
-    }
     out->kind = REC_SCENARIO;
-    rc = codec_scenario_from_json(s, def, NULL, err, errlen);
+    rc = scenario_line(root, def, NULL, err, errlen);
   } else if (strcmp(ty, "command") == 0) {
     static const char *const keys[] = {"type", "t", "command", "source", NULL};
     CommandError e;
