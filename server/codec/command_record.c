@@ -12,51 +12,35 @@
 
 static const char scenario_head[] = "{\"type\":\"scenario\",\"scenario\":";
 
-/* A scenario form as a recording's first line needs it: printed (NULL if out of memory), read
- * back into a definition, released */
-typedef struct RecordForm {
-  char *(*print)(const void *def);
-  int (*read)(const cJSON *j, void *def, char *err, size_t errlen);
-  void (*release)(void *def);
-} RecordForm;
-
-static char *print_short(const void *def) {
-  cJSON *j = codec_scenario_to_json(def);
-  char *text = j ? cJSON_PrintUnformatted(j) : NULL;
+/* def (spatial: a SpatialDef, the body-named form, its numbers as the shortest text that reads
+ * back exactly) as the text of a scenario line; NULL if out of memory */
+static char *print_def(const void *def, int spatial) {
+  cJSON *j = spatial ? codec_spatial_scenario_to_json(def) : codec_scenario_to_json(def);
+  char *text = j && (!spatial || codec_exact_numbers(j) == 0) ? cJSON_PrintUnformatted(j) : NULL;
   cJSON_Delete(j);
   return text;
 }
-static int read_short(const cJSON *j, void *def, char *err, size_t n) { return codec_scenario_from_json(j, def, NULL, err, n); }
-static void release_short(void *def) { codec_scenario_free(def); }
-
-/* the body-named form's numbers as the shortest text that reads back exactly */
-static char *print_body(const void *def) {
-  cJSON *j = codec_spatial_scenario_to_json(def);
-  char *text = j && codec_exact_numbers(j) == 0 ? cJSON_PrintUnformatted(j) : NULL;
-  cJSON_Delete(j);
-  return text;
+static void release_def(void *def, int spatial) {
+  if (spatial) codec_spatial_scenario_free(def);
+  else codec_scenario_free(def);
 }
-static int read_body(const cJSON *j, void *def, char *err, size_t n) {
-  return codec_spatial_scenario_from_json(j, def, NULL, err, n);
-}
-static void release_body(void *def) { codec_spatial_scenario_free(def); }
 
-static char *record_line(const RecordForm *f, const void *def, void *canon, char *err, size_t errlen) {
+static char *record_line(const void *def, int spatial, void *canon, char *err, size_t errlen) {
   /* cJSON prints 15 digits when they read back within an ulp (and degrees of rotations read
    * back within an ulp): print, read, print again until the text reads back into a definition
    * that prints as the same text (at most one more round) */
-  char *text = f->print(def), *line = NULL;
+  char *text = print_def(def, spatial), *line = NULL;
   int have = 0, stable = 0;
   for (int round = 0; text && round < 4; round++) {
     cJSON *back = NULL;
-    if (have) f->release(canon);
+    if (have) release_def(canon, spatial);
     have = 0;
     if (codec_parse(text, strlen(text), "scenario", &back, err, errlen) != 0) break;
-    int rc = f->read(back, canon, err, errlen);
+    int rc = codec_scenario_read(back, NULL, spatial, canon, err, errlen);
     cJSON_Delete(back);
     if (rc != 0) break;
     have = 1;
-    char *again = f->print(canon);
+    char *again = print_def(canon, spatial);
     int same = again && strcmp(again, text) == 0;
     free(text);
     text = again;
@@ -76,20 +60,18 @@ static char *record_line(const RecordForm *f, const void *def, void *canon, char
   free(text);
   return line;
 fail:
-  if (have) f->release(canon);
+  if (have) release_def(canon, spatial);
   free(text);
   return NULL;
 }
 
 char *codec_record_scenario(const SimDef *def, SimDef *canon, char *err, size_t errlen) {
-  static const RecordForm form = {print_short, read_short, release_short};
-  return record_line(&form, def, canon, err, errlen);
+  return record_line(def, 0, canon, err, errlen);
 }
 
 /* the spatial scenario's line; canon: what a reader of it gets, printed again to the same text */
 char *codec_record_spatial_scenario(const SpatialDef *def, SpatialDef *canon, char *err, size_t errlen) {
-  static const RecordForm form = {print_body, read_body, release_body};
-  return record_line(&form, def, canon, err, errlen);
+  return record_line(def, 1, canon, err, errlen);
 }
 
 int codec_record_is_spatial(const char *line, size_t len) {
@@ -225,7 +207,7 @@ static int scenario_line(const cJSON *root, SimDef *def, SpatialDef *sdef, char 
   if (!def && !sdef) return codec_errorf(err, errlen, "scenario: only the first line may be one");
   if (codec_check_keys(root, "", keys, err, errlen)) return -1;
   if (!cJSON_IsObject(s)) return codec_errorf(err, errlen, "scenario: expected an object");
-  return sdef ? codec_spatial_scenario_from_json(s, sdef, NULL, err, errlen) : codec_scenario_from_json(s, def, NULL, err, errlen);
+  return codec_scenario_read(s, NULL, sdef != NULL, sdef ? (void *)sdef : def, err, errlen);
 }
 
 int codec_record_parse_spatial_scenario(const char *line, size_t len, SpatialDef *def, char *err, size_t errlen) {
