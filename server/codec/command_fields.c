@@ -137,31 +137,9 @@ static const Field gains_fields[] = {
 
 /* ---- disturbance: oneOf by kind ------------------------------------------------------------ */
 
-/* "target": macro, micro (bodies 0 and 1) or another body's name, kept for the room to resolve */
-static int target_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
-  DistSpec *d = (DistSpec *)((char *)slot - offsetof(DistSpec, target));
-  if (!it) return fields_fail(ctx, FERR_BAD, path, err, errlen, "missing (expected macro, micro or a body's name)");
-  if (!cJSON_IsString(it)) return fields_fail(ctx, FERR_BAD, path, err, errlen, "expected macro, micro or a body's name");
-  size_t len = strlen(it->valuestring);
-  d->body[0] = '\0';
-  if (strcmp(it->valuestring, "macro") == 0 || strcmp(it->valuestring, "micro") == 0)
-    d->target = it->valuestring[1] == 'i' ? DIST_MICRO : DIST_MACRO;
-  else if (len == 0 || len >= sizeof d->body)
-    return fields_fail(ctx, FERR_RANGE, path, err, errlen, "expected macro, micro or a body's name of at most %zu characters",
-                       sizeof d->body - 1);
-  else memcpy(d->body, it->valuestring, len + 1), d->target = -1;
-  return 0;
-}
-static cJSON *target_write(const void *slot, const FieldsCtx *ctx) {
-  (void)ctx;
-  const DistSpec *d = (const DistSpec *)((const char *)slot - offsetof(DistSpec, target));
-  return cJSON_CreateString(d->body[0] ? d->body : d->target == DIST_MICRO ? "micro" : "macro");
-}
-static const FieldHook target_hook = {
-  target_read, target_write, "{\"type\": \"string\", \"minLength\": 1, \"maxLength\": 31, \"description\": \"the body\"}"};
-
 #define WRENCH_DOC "[fx, fy, tau] (N, N, N*m); in a room of a 3-D robot the full wrench [fx, fy, fz, mx, my, mz] (N, N*m)"
-#define TARGET {.key = "target", .type = FT_HOOK, .off = D(target), .flags = FIELD_REQ, .hook = &target_hook, \
+/* the body's name into body; dist_rules makes macro and micro bodies 0 and 1 */
+#define TARGET {.key = "target", .type = FT_STR, .off = D(body), .n = sizeof ((DistSpec *)0)->body, .flags = FIELD_REQ, \
                 .doc = "the body: macro, micro (bodies 0 and 1) or, in a spatial room, any body's name"}
 #define DELAY {.key = "delay", .type = FT_NUM, .off = D(delay), .hi = 1e6, .unit = "s", .doc = "s after the command takes effect"}
 #define DURATION {.key = "duration", .type = FT_NUM, .off = D(duration), .hi = 1e6, .unit = "s", .doc = "s; 0: forever"}
@@ -236,6 +214,8 @@ static int dist_rules(const cJSON *obj, const char *path, void *s, FieldsCtx *ct
   DistSpec *d = &((Command *)s)->u.dist;
   int wind = d->kind == DIST_WIND, gust = d->kind == DIST_GUST || wind;
   d->six = d->n_F == 6;
+  d->target = wind ? DIST_MACRO : strcmp(d->body, "macro") == 0 ? DIST_MACRO : strcmp(d->body, "micro") == 0 ? DIST_MICRO : -1;
+  if (d->target >= 0) d->body[0] = '\0';   /* a body by name is the room's to resolve */
   if (!gust) return 0;
   if (!wind && d->n_sigma != d->n_F) return fields_fail(ctx, FERR_BAD, "sigma", err, errlen, "expected %d numbers, as mean", d->n_F);
   if (!(d->f_min_hz < d->f_max_hz))

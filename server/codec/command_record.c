@@ -144,7 +144,7 @@ char *codec_encode_spatial_scenario_reply(const SpatialDef *def, const char *roo
 }
 
 /* c by its table (command_fields.c), the counts from six and planar gains from g (a command the
- * room built may not have them), numbers as the shortest text that reads back; never auth (a
+ * room built may not have them), macro and micro as targets, numbers as the shortest text that reads back; never auth (a
  * token is a secret: never written anywhere) */
 int codec_command_to_json(const Command *c, char *buf, size_t cap) {
   const FieldTable *t = codec_command_table(c->type);
@@ -159,7 +159,11 @@ int codec_command_to_json(const Command *c, char *buf, size_t cap) {
       memcpy(w->u.gains.sg.kd, w->u.gains.g.kd, sizeof w->u.gains.g.kd);
     }
   }
-  if (w->type == CMD_DISTURBANCE) w->u.dist.n_F = w->u.dist.n_sigma = w->u.dist.six ? 6 : 3;
+  if (w->type == CMD_DISTURBANCE) {
+    DistSpec *d = &w->u.dist;
+    d->n_F = d->n_sigma = d->six ? 6 : 3;
+    if (!d->body[0]) snprintf(d->body, sizeof d->body, "%s", d->target == DIST_MICRO ? "micro" : "macro");
+  }
   cJSON *o = fields_write(t, w, &ctx);
   free(w);
   char *text = o && codec_exact_numbers(o) == 0 ? cJSON_PrintUnformatted(o) : NULL;
