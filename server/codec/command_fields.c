@@ -102,33 +102,17 @@ static int gains_check(const cJSON *obj, const char *path, void *s, FieldsCtx *c
   }
   return 0;
 }
-/* "body": a body's name, for the room to resolve */
-static int body_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
-  size_t cap = sizeof ((Command *)0)->u.gains.body;
-  if (!it) return 0;
-  if (!cJSON_IsString(it) || !it->valuestring[0] || strlen(it->valuestring) >= cap)
-    return fields_fail(ctx, FERR_BAD, path, err, errlen, "expected the name of a body of the robot (at most %zu characters)", cap - 1);
-  memcpy(slot, it->valuestring, strlen(it->valuestring) + 1);
-  return 0;
-}
-static cJSON *body_write(const void *slot, const FieldsCtx *ctx) {
-  (void)ctx;
-  return cJSON_CreateString(slot);
-}
-static const FieldHook body_hook = {body_read, body_write, "{\"type\": \"string\", \"minLength\": 1, \"maxLength\": 31}"};
 static int gains_omit(const void *s, const Field *f, const FieldsCtx *ctx) {
   (void)ctx;
-  const char *body = ((const Command *)s)->u.gains.body;
-  if (strcmp(f->key, "stage") == 0) return body[0] != 0;   /* a body by name, or a stage */
-  return strcmp(f->key, "body") == 0 && body[0] == 0;
+  return strcmp(f->key, "stage") == 0 && ((const Command *)s)->u.gains.body[0] != 0;   /* a body by name, or a stage */
 }
 #define GAIN_DOC "3 (planar: x, y, angle) or 6 (spatial rooms: x, y, z, about x, y, z), SI per radian"
 static const Field gains_fields[] = {
   CMD_HEAD,
   {.key = "stage", .type = FT_ENUM, .off = U(gains.stage), .names = codec_stage_names,
    .doc = "planar and spatial rooms; in a spatial room macro is body 0 and micro body 1"},
-  {.key = "body", .type = FT_HOOK, .off = U(gains.body), .hook = &body_hook,
-   .doc = "spatial rooms: the body by its name in the robot file (instead of stage)"},
+  {.key = "body", .type = FT_STR, .off = U(gains.body), .n = sizeof ((Command *)0)->u.gains.body,
+   .flags = FIELD_OMIT0 | FIELD_BADNAME, .doc = "spatial rooms: the body by its name in the robot file (instead of stage)"},
   {.key = "kp", .type = FT_VEC, .off = U(gains.sg.kp), .n = 3, .n2 = 6, .count_off = U(gains.nkp), .flags = FIELD_REQ,
    .hi = 1e10, .range = CMD_R_GAIN, .doc = GAIN_DOC},
   {.key = "kd", .type = FT_VEC, .off = U(gains.sg.kd), .n = 3, .n2 = 6, .count_off = U(gains.nkd), .flags = FIELD_REQ,

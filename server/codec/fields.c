@@ -281,7 +281,8 @@ static int read_field(const cJSON *it, const char *path, const Field *f, void *s
     if (!cJSON_IsString(it)) return fields_fail(ctx, FERR_BAD, path, err, errlen, "expected a string");
     size_t len = strlen(it->valuestring);
     if (len == 0 || len >= (size_t)f->n)
-      return fields_fail(ctx, FERR_RANGE, path, err, errlen, "expected 1 to %d characters", f->n - 1);
+      return fields_fail(ctx, (f->flags & FIELD_BADNAME) ? FERR_BAD : FERR_RANGE, path, err, errlen, "expected 1 to %d characters",
+                         f->n - 1);
     for (size_t i = 0; i < len; i++)
       if (!str_char_ok(f, c = (unsigned char)it->valuestring[i]))
         return fields_fail(ctx, FERR_BAD, path, err, errlen, "%s%c%s at offset %zu is not allowed%s%s%s",

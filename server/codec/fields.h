@@ -34,7 +34,8 @@ typedef enum FieldType {
 #define FIELD_DIM3 16u  /* only in a dim-3 document */
 #define FIELD_KEEP 32u  /* with FIELD_DEF: written even when equal to the default */
 #define FIELD_ALIAS 64u /* another key of the field before it: read into the same slot, never written; not both */
-#define FIELD_BADNAME 128u /* FT_ENUM: a name not in the list is FERR_BAD, as a wrong type is (not FERR_RANGE) */
+#define FIELD_BADNAME 128u /* FT_ENUM: a name not in the list is FERR_BAD, as a wrong type is (not FERR_RANGE);
+                              FT_STR: so is a length out of range */
 #define FIELD_PRINT 256u   /* FT_STR: no control characters */
 #define FIELD_UPTO 512     /* FT_VEC with n2: 0 to n2 numbers (any count, in the int at count_off) */
 #define FIELD_DIM (-1)  /* FT_VEC: as many numbers as the document's dim */
