@@ -15,10 +15,6 @@
 #define ANGLE_MAX_DEG 360.0             /* |phi|, |psi| of a planar waypoint */
 #define TIME_MAX_S 1e6                  /* |t| of a waypoint */
 
-static int fail(CommandError *e, CommandErrorCode code, const char *field, const char *text) {
-  return codec_command_error(e, code, field, text);
-}
-
 /* ---- the body-named form: {t, bodies: {NAME: {p, rotation_deg}}} ---------------------------- */
 
 /* rotation_deg: one angle about z (2-D) or a rotation vector (3-D) */
@@ -102,7 +98,7 @@ static int move_fail(CommandError *e, const char *msg) {
   if (n >= sizeof field) n = 0;
   memcpy(field, msg, n);
   field[n] = '\0';
-  return fail(e, CERR_OUT_OF_RANGE, field, colon ? colon + 2 : msg);
+  return codec_command_error(e, CERR_OUT_OF_RANGE, field, colon ? colon + 2 : msg);
 }
 
 int codec_body_traj_resolve(const BodyTraj *bt, const Robot *r, const double (*hold_p)[3], const double (*hold_rot)[3],
@@ -121,7 +117,7 @@ int codec_body_traj_resolve(const BodyTraj *bt, const Robot *r, const double (*h
       for (int j = 0; j < r->n_bodies && len > 0 && (size_t)len < sizeof text; j++)
         len += snprintf(text + len, sizeof text - (size_t)len, " %s", r->body[j].name);
       if (len > 0 && (size_t)len < sizeof text) snprintf(text + len, sizeof text - (size_t)len, ")");
-      return fail(e, CERR_BAD_FIELD, field, text);
+      return codec_command_error(e, CERR_BAD_FIELD, field, text);
     }
   }
   out->n = bt->n;
@@ -139,13 +135,13 @@ int codec_body_traj_resolve(const BodyTraj *bt, const Robot *r, const double (*h
       if (ps->np && ps->np != r->dim) {
         snprintf(field, sizeof field, "waypoints[%d].bodies.%s.p", i, bt->names[ps->name]);
         snprintf(text, sizeof text, "a dim-%d robot takes %s", r->dim, r->dim == 2 ? "[x, y]" : "[x, y, z]");
-        return fail(e, CERR_BAD_FIELD, field, text);
+        return codec_command_error(e, CERR_BAD_FIELD, field, text);
       }
       if (ps->nrot && ps->nrot != (r->dim == 2 ? 1 : 3)) {
         snprintf(field, sizeof field, "waypoints[%d].bodies.%s.rotation_deg", i, bt->names[ps->name]);
         snprintf(text, sizeof text, "a dim-%d robot takes %s", r->dim,
                  r->dim == 2 ? "one angle about z (a number)" : "a rotation vector [rx, ry, rz]");
-        return fail(e, CERR_BAD_FIELD, field, text);
+        return codec_command_error(e, CERR_BAD_FIELD, field, text);
       }
       for (int k = 0; k < ps->np; k++) out->p[i][j][k] = ps->p[k];
       if (ps->nrot == 1) out->rot[i][j][2] = ps->rot_deg[0] * DEG;

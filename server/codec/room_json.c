@@ -24,8 +24,6 @@ static int fail(FieldsCtx *ctx, const char *path, char *err, size_t errlen, cons
   return fields_fail(ctx, FERR_BAD, path, err, errlen, "%s", text);
 }
 
-static int read_scenario(const cJSON *sc, Command *out, FieldsCtx *ctx, char *err, size_t errlen);
-
 /* "scenario": a scenario object, or the name of a file in the server's scenario folder */
 static int file_char(int c) {
   return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '-' || c == '_' || c == '.';
@@ -60,7 +58,17 @@ static int scenario_read(const cJSON *sc, const char *path, void *slot, FieldsCt
     }
     sc = copy;
   }
-  int rc = read_scenario(sc, out, ctx, err, errlen);
+  int spatial = codec_scenario_doc_is_spatial(sc, NULL), rc = -1;
+  void *def = malloc(spatial ? sizeof(SpatialDef) : sizeof(SimDef));
+  if (!def) fail(ctx, "", err, errlen, "out of memory");
+  else if (codec_scenario_read(sc, NULL, spatial, def, msg, sizeof msg) != 0) {
+    free(def);
+    fields_fail(ctx, FERR_RANGE, "scenario", err, errlen, "%s", msg);
+  } else {
+    if (spatial) out->u.room.spatial = def;
+    else out->u.room.scenario = def;
+    rc = 0;
+  }
   cJSON_Delete(copy);
   return rc;
 }
@@ -69,22 +77,6 @@ static const FieldHook scenario_hook = {
   "{\"oneOf\": [{\"type\": \"object\", \"description\": \"a scenario (docs/scenario.md); csv disturbances give their rows, "
   "no files\"}, {\"type\": \"string\", \"pattern\": \"^[A-Za-z0-9_-][A-Za-z0-9_.-]{0,126}$\", \"description\": \"a file in "
   "the server's scenario folder (--scenario-dir), .json optional\"}]}"};
-
-/* an inline scenario (files already refused) into the Command */
-static int read_scenario(const cJSON *sc, Command *out, FieldsCtx *ctx, char *err, size_t errlen) {
-  char msg[400];
-  int spatial = codec_scenario_doc_is_spatial(sc, NULL), rc;
-  void *def = malloc(spatial ? sizeof(SpatialDef) : sizeof(SimDef));
-  if (!def) return fail(ctx, "", err, errlen, "out of memory");
-  rc = codec_scenario_read(sc, NULL, spatial, def, msg, sizeof msg);
-  if (rc != 0) {
-    free(def);
-    return fields_fail(ctx, FERR_RANGE, "scenario", err, errlen, "%s", msg);
-  }
-  if (spatial) out->u.room.spatial = def;
-  else out->u.room.scenario = def;
-  return 0;
-}
 
 /* "duration" and "end" absent: -1, the scenario's */
 static int create_rules(const cJSON *obj, const char *path, void *s, FieldsCtx *ctx, char *err, size_t errlen) {
