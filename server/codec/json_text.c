@@ -13,24 +13,16 @@
 #define DEPTH_MAX 32            /* nesting of objects and arrays in one message */
 
 int codec_utf8_valid(const unsigned char *s, size_t n) {
-  size_t i = 0;
-  while (i < n) {
-    unsigned c = s[i];
+  for (size_t i = 0; i < n;) {
+    unsigned c = s[i], cp, k = c >= 0xC2 && c <= 0xDF ? 1 : c >= 0xE0 && c <= 0xEF ? 2 : c >= 0xF0 && c <= 0xF4 ? 3 : 0;
     if (c < 0x80) { i++; continue; }
-    size_t k;
-    unsigned cp;
-    if (c >= 0xC2 && c <= 0xDF) { k = 1; cp = c & 0x1F; }
-    else if (c >= 0xE0 && c <= 0xEF) { k = 2; cp = c & 0x0F; }
-    else if (c >= 0xF0 && c <= 0xF4) { k = 3; cp = c & 0x07; }
-    else return 0;
-    if (i + k >= n) return 0;
+    if (k == 0 || i + k >= n) return 0;
+    cp = c & (0x3Fu >> k);   /* the lead byte's bits */
     for (size_t j = 1; j <= k; j++) {
       if ((s[i + j] & 0xC0) != 0x80) return 0;
       cp = (cp << 6) | (s[i + j] & 0x3F);
     }
-    if ((k == 2 && cp < 0x800) || (k == 3 && (cp < 0x10000 || cp > 0x10FFFF)) ||
-        (cp >= 0xD800 && cp <= 0xDFFF))
-      return 0;
+    if ((k == 2 && cp < 0x800) || (k == 3 && (cp < 0x10000 || cp > 0x10FFFF)) || (cp >= 0xD800 && cp <= 0xDFFF)) return 0;
     i += k + 1;
   }
   return 1;
