@@ -186,31 +186,6 @@ const char *const codec_kind_names[] = {"step", "pulse", "ramp", "sine", "gust",
 static const int kind_values[] = {DIST_STEP, DIST_PULSE, DIST_RAMP, DIST_SINE, DIST_GUST, DIST_WIND};
 static const FieldTable *const kind_tables[] = {&step_dist_table, &pulse_table, &pulse_table, &sine_table, &gust_table, &wind_table};
 
-/* the counts agree, the spectrum is ordered, |mean| + 3 sigma within the bound, and what the
- * simulator would refuse refused here with its message */
-static int dist_rules(const cJSON *obj, const char *path, void *s, FieldsCtx *ctx, char *err, size_t errlen) {
-  (void)obj, (void)path;
-  DistSpec *d = &((Command *)s)->u.dist;
-  int wind = d->kind == DIST_WIND, gust = d->kind == DIST_GUST || wind;
-  d->six = d->n_F == 6;
-  d->target = wind ? DIST_MACRO : strcmp(d->body, "macro") == 0 ? DIST_MACRO : strcmp(d->body, "micro") == 0 ? DIST_MICRO : -1;
-  if (d->target >= 0) d->body[0] = '\0';   /* a body by name is the room's to resolve */
-  if (!gust) return 0;
-  if (!wind && d->n_sigma != d->n_F) return fields_fail(ctx, FERR_BAD, "sigma", err, errlen, "expected %d numbers, as mean", d->n_F);
-  if (!(d->f_min_hz < d->f_max_hz))
-    return fields_fail(ctx, FERR_RANGE, "f_max_hz", err, errlen, "must be greater than f_min_hz = %g (got %s)", d->f_min_hz,
-                       sim_num(d->f_max_hz).s);
-  double FL = wind ? WIND_MAX_MS : ctx->range[CMD_R_FORCE - 1][1];
-  for (int j = 0; j < (d->six ? 6 : 3); j++)
-    if (fabs(d->mean[j]) + 3.0 * d->sigma[j] > FL) {
-      char p[24];
-      snprintf(p, sizeof p, "sigma[%d]", j);
-      return fields_fail(ctx, FERR_RANGE, p, err, errlen,
-                         wind ? "|velocity| + 3 sigma must be <= %g m/s (got %s)" : "|mean| + 3 sigma must be <= the force limit %g (got %s)",
-                         FL, sim_num(fabs(d->mean[j]) + 3.0 * d->sigma[j]).s);
-    }
-  return 0;
-}
 /* the simulator's disturbance of a client's (command.h): a gust or a wind synthesized from its
  * spectrum (sim/disturbance.h gust_synthesize), then checked */
 int codec_dist_build(const DistSpec *spec, double t_now, Disturbance *out, char *err,
@@ -236,11 +211,32 @@ int codec_dist_build(const DistSpec *spec, double t_now, Disturbance *out, char 
   return dist_check(out, err, errlen);
 }
 
-static int dist_built(const cJSON *obj, const char *path, void *s, FieldsCtx *ctx, char *err, size_t errlen) {
+/* the counts agree, the spectrum is ordered, |mean| + 3 sigma within the bound, and what the
+ * simulator would refuse refused here with its message */
+static int dist_rules(const cJSON *obj, const char *path, void *s, FieldsCtx *ctx, char *err, size_t errlen) {
+  (void)obj, (void)path;
+  DistSpec *d = &((Command *)s)->u.dist, probe;
   Disturbance tmp;
   char msg[200];
-  if (dist_rules(obj, path, s, ctx, err, errlen)) return -1;
-  DistSpec probe = ((Command *)s)->u.dist;   /* a body by name is the room's to resolve */
+  int wind = d->kind == DIST_WIND, gust = d->kind == DIST_GUST || wind;
+  d->six = d->n_F == 6;
+  d->target = wind ? DIST_MACRO : strcmp(d->body, "macro") == 0 ? DIST_MACRO : strcmp(d->body, "micro") == 0 ? DIST_MICRO : -1;
+  if (d->target >= 0) d->body[0] = '\0';   /* a body by name is the room's to resolve */
+  if (gust && !wind && d->n_sigma != d->n_F)
+    return fields_fail(ctx, FERR_BAD, "sigma", err, errlen, "expected %d numbers, as mean", d->n_F);
+  if (gust && !(d->f_min_hz < d->f_max_hz))
+    return fields_fail(ctx, FERR_RANGE, "f_max_hz", err, errlen, "must be greater than f_min_hz = %g (got %s)", d->f_min_hz,
+                       sim_num(d->f_max_hz).s);
+  double FL = wind ? WIND_MAX_MS : ctx->range[CMD_R_FORCE - 1][1];
+  for (int j = 0; gust && j < (d->six ? 6 : 3); j++)
+    if (fabs(d->mean[j]) + 3.0 * d->sigma[j] > FL) {
+      char p[24];
+      snprintf(p, sizeof p, "sigma[%d]", j);
+      return fields_fail(ctx, FERR_RANGE, p, err, errlen,
+                         wind ? "|velocity| + 3 sigma must be <= %g m/s (got %s)" : "|mean| + 3 sigma must be <= the force limit %g (got %s)",
+                         FL, sim_num(fabs(d->mean[j]) + 3.0 * d->sigma[j]).s);
+    }
+  probe = *d;
   if (probe.body[0]) probe.target = DIST_MACRO;
   if (codec_dist_build(&probe, 0.0, &tmp, msg, sizeof msg)) return fields_fail(ctx, FERR_RANGE, "", err, errlen, "%s", msg);
   return 0;
@@ -256,7 +252,7 @@ static const Field dist_fields[] = {
 static const FieldTable subscribe_table = TABLE(subscribe_fields, NULL, NULL);
 static const FieldTable gains_table = {gains_fields, FIELDS_N(gains_fields), sizeof(Command), NULL, ONE_OF("stage", "body"),
                                        gains_check, gains_omit};
-static const FieldTable dist_table = TABLE(dist_fields, dist_built, NULL);
+static const FieldTable dist_table = TABLE(dist_fields, dist_rules, NULL);
 static const FieldTable step_table = {step_fields, FIELDS_N(step_fields), sizeof(Command), NULL, ONE_OF("n", "dt"), step_check, NULL};
 static const FieldTable time_scale_table = TABLE(time_scale_fields, NULL, NULL);
 static const FieldTable resolver_table = TABLE(resolver_fields, NULL, NULL);

@@ -112,20 +112,15 @@ int codec_exact_numbers(cJSON *item) {
   return 0;
 }
 
-/* the reply around sc (owned) */
+/* the reply around sc (owned); the id as the client wrote it */
 static char *scenario_reply(cJSON *sc, const char *room, double t, const char *id_json, char *err, size_t errlen) {
   cJSON *msg = cJSON_CreateObject();
   char *out = NULL;
-  if (msg && sc && cJSON_AddStringToObject(msg, "type", "scenario")) {
-    cJSON *id = id_json ? cJSON_CreateRaw(id_json) : NULL;   /* the id as the client wrote it */
-    if ((!id_json || (id && cJSON_AddItemToObject(msg, "id", id))) &&
-        cJSON_AddStringToObject(msg, "room", room ? room : "") && cJSON_AddNumberToObject(msg, "t", t) &&
-        cJSON_AddItemToObject(msg, "scenario", sc)) {
-      sc = NULL;
-      if (codec_exact_numbers(msg->child) == 0) out = cJSON_PrintUnformatted(msg);
-    } else if (id && !cJSON_GetObjectItemCaseSensitive(msg, "id")) {
-      cJSON_Delete(id);
-    }
+  if (msg && sc && cJSON_AddStringToObject(msg, "type", "scenario") && (!id_json || cJSON_AddRawToObject(msg, "id", id_json)) &&
+      cJSON_AddStringToObject(msg, "room", room ? room : "") && cJSON_AddNumberToObject(msg, "t", t) &&
+      cJSON_AddItemToObject(msg, "scenario", sc)) {
+    sc = NULL;
+    if (codec_exact_numbers(msg->child) == 0) out = cJSON_PrintUnformatted(msg);
   }
   cJSON_Delete(sc);
   cJSON_Delete(msg);
