@@ -49,27 +49,29 @@ static const Field body_wp_fields[] = {
 };
 static const FieldTable body_wp_table = {body_wp_fields, 2, sizeof(double), NULL, NULL, NULL, NULL};
 
-static int body_traj_read(const cJSON *w, BodyTraj *bt, FieldsCtx *ctx, char *err, size_t errlen) {
-  char path[64], field[128];
+/* the waypoints (path "waypoints") into the BodyTraj at slot */
+static int bodies_read(const cJSON *w, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
+  BodyTraj *bt = slot;
+  char wp[64], field[128];
   int i = 0;
   memset(bt, 0, sizeof *bt);
-  if (!cJSON_IsArray(w)) return fields_fail(ctx, FERR_BAD, "waypoints", err, errlen, "expected an array of waypoints");
+  if (!cJSON_IsArray(w)) return fields_fail(ctx, FERR_BAD, path, err, errlen, "expected an array of waypoints");
   bt->n = cJSON_GetArraySize(w);
   if (bt->n < 1 || bt->n > TRAJ_MAX_WAYPOINTS)
-    return fields_fail(ctx, FERR_RANGE, "waypoints", err, errlen, "must hold 1..%d waypoints (got %d)", TRAJ_MAX_WAYPOINTS, bt->n);
+    return fields_fail(ctx, FERR_RANGE, path, err, errlen, "must hold 1..%d waypoints (got %d)", TRAJ_MAX_WAYPOINTS, bt->n);
   for (const cJSON *c = w->child; c; c = c->next, i++) {
-    snprintf(path, sizeof path, "waypoints[%d]", i);
-    if (fields_read(c, path, &body_wp_table, &bt->t[i], ctx, err, errlen)) return -1;
+    snprintf(wp, sizeof wp, "%s[%d]", path, i);
+    if (fields_read(c, wp, &body_wp_table, &bt->t[i], ctx, err, errlen)) return -1;
     if (i > 0 && !(bt->t[i] > bt->t[i - 1])) {
-      snprintf(field, sizeof field, "%s.t", path);
+      snprintf(field, sizeof field, "%s.t", wp);
       return fields_fail(ctx, FERR_RANGE, field, err, errlen, "must be greater than the previous waypoint's t = %g (got %s)",
                          bt->t[i - 1], sim_num(bt->t[i]).s);
     }
     for (const cJSON *b = cJSON_GetObjectItemCaseSensitive(c, "bodies")->child; b; b = b->next) {
-      snprintf(field, sizeof field, "%s.bodies.%.40s", path, b->string);
+      snprintf(field, sizeof field, "%s.bodies.%.40s", wp, b->string);
       if (strlen(b->string) >= sizeof bt->names[0] || !b->string[0]) return fields_fail(ctx, FERR_BAD, field, err, errlen, "not a body name");
       if (bt->n_poses >= CMD_TRAJ_MAX_POSES)
-        return fields_fail(ctx, FERR_RANGE, "waypoints", err, errlen, "at most %d body poses in all the waypoints", CMD_TRAJ_MAX_POSES);
+        return fields_fail(ctx, FERR_RANGE, path, err, errlen, "at most %d body poses in all the waypoints", CMD_TRAJ_MAX_POSES);
       int k = 0;
       while (k < bt->n_names && strcmp(bt->names[k], b->string)) k++;
       if (k == ROBOT_MAX_BODIES) return fields_fail(ctx, FERR_BAD, field, err, errlen, "names more than %d bodies", ROBOT_MAX_BODIES);
@@ -87,7 +89,7 @@ static int body_traj_read(const cJSON *w, BodyTraj *bt, FieldsCtx *ctx, char *er
 int codec_body_traj_read(const cJSON *waypoints, BodyTraj *out, CommandError *e) {
   FieldsCtx ctx = {.items = 1};
   char err[400];
-  return body_traj_read(waypoints, out, &ctx, err, sizeof err) ? codec_command_fields_error(&ctx, err, e) : 0;
+  return bodies_read(waypoints, "waypoints", out, &ctx, err, sizeof err) ? codec_command_fields_error(&ctx, err, e) : 0;
 }
 
 /* the field of ssim_move_check's "field: text" */
@@ -179,10 +181,6 @@ static const FieldTable waypoint_table = {waypoint_fields, 3, sizeof(Waypoint), 
                                           waypoint_check, NULL};
 
 /* the body-named form */
-static int bodies_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
-  (void)path;
-  return body_traj_read(it, slot, ctx, err, errlen);
-}
 static cJSON *bodies_write(const void *slot, const FieldsCtx *ctx) {
   (void)ctx;
   const BodyTraj *bt = slot;
