@@ -176,8 +176,9 @@ int codec_json_check(const char *buf, size_t len, CommandError *err);
 int codec_command_changes_sim(CommandType t);
 
 /* c as one line of compact JSON without its id (and without a newline), which
- * codec_parse_command reads back into the same Command bit for bit (numbers as %.17g, angles
- * as the degrees that convert back to the same radians). Returns the length, or -1 if cap is
+ * codec_parse_command reads back into the same Command bit for bit (numbers as the shortest
+ * text that reads back to the same double, angles as the degrees that convert back to the same
+ * radians). Returns the length, or -1 if cap is
  * too small. For the recordings of `mmsim serve --record` (codec/command_record.h). */
 int codec_command_to_json(const Command *c, char *buf, size_t cap);
 

@@ -56,21 +56,12 @@ static void copy_utf8(char *dst, size_t cap, const char *s) {
   dst[n] = '\0';
 }
 
-/* append s to the string in dst (capacity cap), truncating at a UTF-8 boundary */
-static void cat_utf8(char *dst, size_t cap, const char *s) {
-  size_t n = strlen(dst);
-  if (n + 1 < cap) copy_utf8(dst + n, cap - n, s);
-}
-
 int codec_command_error(CommandError *e, CommandErrorCode code, const char *field, const char *text) {
+  char all[sizeof e->field + 2 + sizeof e->message];   /* "field: text", cut once at the end */
   e->code = code;
   copy_utf8(e->field, sizeof e->field, field ? field : "");
-  e->message[0] = '\0';
-  if (e->field[0]) {
-    cat_utf8(e->message, sizeof e->message, e->field);
-    cat_utf8(e->message, sizeof e->message, ": ");
-  }
-  cat_utf8(e->message, sizeof e->message, text);
+  snprintf(all, sizeof all, "%s%s%s", e->field, e->field[0] ? ": " : "", text);
+  copy_utf8(e->message, sizeof e->message, all);
   return -1;
 }
 
