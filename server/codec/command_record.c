@@ -233,54 +233,34 @@ static int read_t(const cJSON *root, double *t, char *err, size_t errlen) {
 
 int codec_record_parse(const char *line, size_t len, const CommandLimits *lim, RecordLine *out,
                        SimDef *def, char *err, size_t errlen) {
+  static const char *const kinds[] = {"scenario", "command", "restart", "failure", "end", NULL};   /* RecordKind */
+  static const char *const keys[][5] = {{NULL}, {"type", "t", "command", "source", NULL}, {"type", "t", NULL},
+                                        {"type", "t", "message", NULL}, {"type", "t", NULL}};
   cJSON *root = NULL;
-  int rc = -1;
+  CommandError e;
+  int rc = -1, k = 0;
   memset(out, 0, offsetof(RecordLine, cmd));
   out->end_of_run = 0;
   if (codec_parse(line, len, "line", &root, err, errlen) != 0) return -1;
-  const cJSON *type = cJSON_GetObjectItemCaseSensitive(root, "type");
-  if (!cJSON_IsObject(root) || !cJSON_IsString(type)) {
-    snprintf(err, errlen, "type: expected an object with a \"type\" string");
-    goto done;
-  }
-  const char *ty = type->valuestring;
-  if (strcmp(ty, "scenario") == 0) {
-    out->kind = REC_SCENARIO;
-    rc = scenario_line(root, def, NULL, err, errlen);
-  } else if (strcmp(ty, "command") == 0) {
-    static const char *const keys[] = {"type", "t", "command", "source", NULL};
-    CommandError e;
-    if (codec_check_keys(root, "", keys, err, errlen) || read_t(root, &out->t, err, errlen)) goto done;
-    const cJSON *src = cJSON_GetObjectItemCaseSensitive(root, "source");
-    if (src) {
-      if (!cJSON_IsString(src) || strcmp(src->valuestring, "end_of_run") != 0) {
-        snprintf(err, errlen, "source: expected \"end_of_run\"");
-        goto done;
-      }
-      out->end_of_run = 1;
-    }
-    out->kind = REC_COMMAND;
-    if (codec_command_from_json(cJSON_GetObjectItemCaseSensitive(root, "command"), lim, &out->cmd, &e)) {
-      snprintf(err, errlen, "command: %s", e.message);
-      goto done;
-    }
-    if (!codec_command_changes_sim(out->cmd.type) || codec_command_is_room_request(out->cmd.type)) {
-      codec_command_release(&out->cmd);
-      snprintf(err, errlen, "command: %s does not change the simulation", codec_command_name(out->cmd.type));
-      goto done;
-    }
-    rc = 0;
-  } else if (strcmp(ty, "failure") == 0 || strcmp(ty, "end") == 0 || strcmp(ty, "restart") == 0) {
-    static const char *const fkeys[] = {"type", "t", "message", NULL}, *const ekeys[] = {"type", "t", NULL};
-    int fail = ty[0] == 'f';
-    if (codec_check_keys(root, "", fail ? fkeys : ekeys, err, errlen) || read_t(root, &out->t, err, errlen))
-      goto done;
-    out->kind = fail ? REC_FAILURE : ty[0] == 'e' ? REC_END : REC_RESTART;
-    rc = 0;
+  const cJSON *type = cJSON_GetObjectItemCaseSensitive(root, "type"), *src = cJSON_GetObjectItemCaseSensitive(root, "source");
+  while (cJSON_IsString(type) && kinds[k] && strcmp(type->valuestring, kinds[k]) != 0) k++;
+  out->kind = kinds[k] ? (RecordKind)k : REC_SCENARIO;   /* on error: unspecified, as end_of_run */
+  if (!cJSON_IsObject(root) || !cJSON_IsString(type)) snprintf(err, errlen, "type: expected an object with a \"type\" string");
+  else if (!kinds[k]) snprintf(err, errlen, "type: unknown line type \"%.40s\"", type->valuestring);
+  else if (k == REC_SCENARIO) rc = scenario_line(root, def, NULL, err, errlen);
+  else if (codec_check_keys(root, "", keys[k], err, errlen) || read_t(root, &out->t, err, errlen)) rc = -1;
+  else if (k != REC_COMMAND) rc = 0;
+  else if (src && (!cJSON_IsString(src) || strcmp(src->valuestring, "end_of_run") != 0))
+    snprintf(err, errlen, "source: expected \"end_of_run\"");
+  else if (codec_command_from_json(cJSON_GetObjectItemCaseSensitive(root, "command"), lim, &out->cmd, &e))
+    snprintf(err, errlen, "command: %s", e.message);
+  else if (!codec_command_changes_sim(out->cmd.type) || codec_command_is_room_request(out->cmd.type)) {
+    codec_command_release(&out->cmd);
+    snprintf(err, errlen, "command: %s does not change the simulation", codec_command_name(out->cmd.type));
   } else {
-    snprintf(err, errlen, "type: unknown line type \"%.40s\"", ty);
+    out->end_of_run = src != NULL;
+    rc = 0;
   }
-done:
   cJSON_Delete(root);
   return rc;
 }
