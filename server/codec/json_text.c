@@ -46,19 +46,13 @@ typedef struct Scan {
 static void path_of(const Scan *s, char *out, size_t cap) {
   size_t n = 0;
   out[0] = '\0';
-  for (int i = 0; i < s->depth && n + 1 < cap; i++) {
+  for (int i = 0; i < s->depth; i++) {
     const Level *l = &s->lv[i];
-    int w;
-    if (l->is_array) {
-      w = snprintf(out + n, cap - n, "[%d]", l->index);
-    } else if (l->key_len > 0) {
-      const char *k = s->buf + l->key_at;
-      int plain = l->key_len < 64 && !memchr(k, '\\', l->key_len);
-      w = snprintf(out + n, cap - n, "%s%.*s", n ? "." : "", plain ? (int)l->key_len : 1,
-                   plain ? k : "?");
-    } else {
-      continue;
-    }
+    const char *k = s->buf + l->key_at;
+    int plain = l->key_len < 64 && !memchr(k, '\\', l->key_len), w;
+    if (!l->is_array && l->key_len == 0) continue;   /* before an object's first key */
+    w = l->is_array ? snprintf(out + n, cap - n, "[%d]", l->index)
+                    : snprintf(out + n, cap - n, "%s%.*s", n ? "." : "", plain ? (int)l->key_len : 1, plain ? k : "?");
     if (w < 0 || (size_t)w >= cap - n) break;
     n += (size_t)w;
   }
