@@ -49,6 +49,14 @@ static const Field body_wp_fields[] = {
 };
 static const FieldTable body_wp_table = {body_wp_fields, 2, sizeof(double), NULL, NULL, NULL, NULL};
 
+/* waypoint i's t is not greater than the one before it (either form) */
+static int t_not_after(int i, double before, double t, FieldsCtx *ctx, char *err, size_t errlen) {
+  char p[64];
+  snprintf(p, sizeof p, "waypoints[%d].t", i);
+  return fields_fail(ctx, FERR_RANGE, p, err, errlen, "must be greater than the previous waypoint's t = %g (got %s)", before,
+                     sim_num(t).s);
+}
+
 /* the waypoints (path "waypoints") into the BodyTraj at slot */
 static int bodies_read(const cJSON *w, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
   BodyTraj *bt = slot;
@@ -62,11 +70,7 @@ static int bodies_read(const cJSON *w, const char *path, void *slot, FieldsCtx *
   for (const cJSON *c = w->child; c; c = c->next, i++) {
     snprintf(wp, sizeof wp, "%s[%d]", path, i);
     if (fields_read(c, wp, &body_wp_table, &bt->t[i], ctx, err, errlen)) return -1;
-    if (i > 0 && !(bt->t[i] > bt->t[i - 1])) {
-      snprintf(field, sizeof field, "%s.t", wp);
-      return fields_fail(ctx, FERR_RANGE, field, err, errlen, "must be greater than the previous waypoint's t = %g (got %s)",
-                         bt->t[i - 1], sim_num(bt->t[i]).s);
-    }
+    if (i > 0 && !(bt->t[i] > bt->t[i - 1])) return t_not_after(i, bt->t[i - 1], bt->t[i], ctx, err, errlen);
     for (const cJSON *b = cJSON_GetObjectItemCaseSensitive(c, "bodies")->child; b; b = b->next) {
       snprintf(field, sizeof field, "%s.bodies.%.40s", wp, b->string);
       if (strlen(b->string) >= sizeof bt->names[0] || !b->string[0]) return fields_fail(ctx, FERR_BAD, field, err, errlen, "not a body name");
@@ -227,14 +231,10 @@ static const Field form_alts[] = {
 static int traj_rules(const cJSON *obj, const char *path, void *s, FieldsCtx *ctx, char *err, size_t errlen) {
   (void)obj, (void)path;
   const Trajectory *tr = &((Command *)s)->u.traj.tr;
-  char p[64], msg[200];
+  char msg[200];
   if (((Command *)s)->u.traj.bodies) return 0;
   for (int i = 1; i < tr->n; i++)
-    if (!(tr->w[i].t > tr->w[i - 1].t)) {
-      snprintf(p, sizeof p, "waypoints[%d].t", i);
-      return fields_fail(ctx, FERR_RANGE, p, err, errlen, "must be greater than the previous waypoint's t = %g (got %s)",
-                         tr->w[i - 1].t, sim_num(tr->w[i].t).s);
-    }
+    if (!(tr->w[i].t > tr->w[i - 1].t)) return t_not_after(i, tr->w[i - 1].t, tr->w[i].t, ctx, err, errlen);
   if (traj_check(tr, msg, sizeof msg)) return fields_fail(ctx, FERR_RANGE, "waypoints", err, errlen, "%s", msg);
   return 0;
 }
