@@ -20,14 +20,19 @@ _Static_assert(sizeof(long) == sizeof(int64_t), "step.n is read as an int64_t");
 #define WIND_MAX_MS 150.0                 /* m/s, bound on |velocity| + 3 sigma of a live wind */
 #define TABLE(f, check, omit) {f, FIELDS_N(f), sizeof(Command), NULL, NULL, check, omit}
 
-/* ---- id: read by codec_command_from_json before the table, never written ------------------- */
+/* ---- type and id: read by codec_command_from_json before the table ------------------------ */
 
-static int id_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
+static int head_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
   (void)it, (void)path, (void)slot, (void)ctx, (void)err, (void)errlen;
   return 0;
 }
+static cJSON *type_write(const void *slot, const FieldsCtx *ctx) {
+  (void)ctx;
+  return cJSON_CreateString(codec_command_name(*(const CommandType *)slot));
+}
+const FieldHook codec_type_hook = {head_read, type_write, "{\"type\": \"string\"}"};
 const FieldHook codec_id_hook = {
-  id_read, NULL,
+  head_read, NULL,
   "{\"oneOf\": [{\"type\": \"string\", \"maxLength\": 64}, {\"type\": \"integer\", \"minimum\": -9007199254740991, "
   "\"maximum\": 9007199254740991}]}"};
 static const Field bare_fields[] = {CMD_HEAD};

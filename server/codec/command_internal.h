@@ -12,12 +12,10 @@
 /* The field table of a command type (command_fields.c). */
 const FieldTable *codec_command_table(CommandType t);
 
-/* Every command's first fields: type (by its name in codec_command_names) and id (both checked by
- * codec_command_from_json before the table; an id is never written). */
-extern const char *const codec_command_names[CMD_COUNT + 1];
-extern const FieldHook codec_id_hook;
-#define CMD_HEAD                                                                                                       \
-  {.key = "type", .type = FT_ENUM, .off = offsetof(Command, type), .flags = FIELD_REQ, .names = codec_command_names}, \
+/* Every command's first fields: type and id (read by codec_command_from_json before the table). */
+extern const FieldHook codec_type_hook, codec_id_hook;
+#define CMD_HEAD                                                                                                  \
+  {.key = "type", .type = FT_HOOK, .off = offsetof(Command, type), .flags = FIELD_REQ, .hook = &codec_type_hook}, \
   {.key = "id", .type = FT_HOOK, .off = offsetof(Command, id), .hook = &codec_id_hook, .doc = "request id, echoed by the reply"}
 /* set_trajectory, either form (command_traj.c); set_controller (command_controller.c). */
 extern const FieldTable codec_traj_table, codec_controller_table;

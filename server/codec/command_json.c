@@ -10,17 +10,17 @@
 
 #define SAFE_INT 9007199254740992.0     /* 2^53 */
 
-const char *const codec_command_names[CMD_COUNT + 1] = {
+static const char *const command_names[CMD_COUNT] = {
   "subscribe", "set_gains", "disturbance", "clear_disturbances", "pause", "resume", "reset",
   "step", "set_time_scale", "set_trajectory", "set_resolver", "get_state", "ping", "auth",
-  "create_room", "join_room", "leave_room", "list_rooms", "close_room", "get_scenario", "set_controller", NULL};
+  "create_room", "join_room", "leave_room", "list_rooms", "close_room", "get_scenario", "set_controller"};
 static const char *const error_names[CERR_COUNT] = {
   "none", "bad_json", "bad_type", "unknown_field", "bad_field", "not_finite", "out_of_range",
   "too_large", "not_paused", "solver_failed", "internal", "forbidden", "rate_limited",
   "not_found", "limit_reached", "wrong_clock", "end_of_run", "unsupported"};
 
 const char *codec_command_name(CommandType t) {
-  return (t >= 0 && t < CMD_COUNT) ? codec_command_names[t] : NULL;
+  return (t >= 0 && t < CMD_COUNT) ? command_names[t] : NULL;
 }
 const char *codec_error_name(CommandErrorCode c) {
   return (c >= 0 && c < CERR_COUNT) ? error_names[c] : NULL;
@@ -146,7 +146,7 @@ int codec_command_from_json(const cJSON *root, const CommandLimits *lim, Command
   if (id && read_id(id, out, e)) return -1;
   if (!type) return fail(e, CERR_BAD_TYPE, "type", "missing (every message has a \"type\")");
   if (!cJSON_IsString(type)) return fail(e, CERR_BAD_TYPE, "type", "expected a string");
-  while (t < CMD_COUNT && strcmp(type->valuestring, codec_command_names[t]) != 0) t++;
+  while (t < CMD_COUNT && strcmp(type->valuestring, command_names[t]) != 0) t++;
   if (t == CMD_COUNT) {
     char got[64];
     copy_utf8(got, sizeof got, type->valuestring);
