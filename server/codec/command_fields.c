@@ -9,13 +9,16 @@
 #include <string.h>
 #include <cjson/cJSON.h>
 #include "codec/command_internal.h"
+#include "sim/disturbance.h"
 
 _Static_assert(sizeof(long) == sizeof(int64_t), "step.n is read as an int64_t");
 
 #define U(m) offsetof(Command, u.m)
 #define D(m) offsetof(Command, u.dist.m)
+#define DEG (3.14159265358979323846 / 180.0)
 #define SAFE_INT_MAX 9007199254740992.0   /* 2^53: seeds */
 #define WIND_MAX_MS 150.0                 /* m/s, bound on |velocity| + 3 sigma of a live wind */
+#define TABLE(f, check, omit) {f, FIELDS_N(f), sizeof(Command), NULL, NULL, check, omit}
 
 /* ---- type and id: read by codec_command_from_json before the table ------------------------ */
 
@@ -33,7 +36,7 @@ const FieldHook codec_id_hook = {
   "{\"oneOf\": [{\"type\": \"string\", \"maxLength\": 64}, {\"type\": \"integer\", \"minimum\": -9007199254740991, "
   "\"maximum\": 9007199254740991}]}"};
 static const Field bare_fields[] = {CMD_HEAD};
-static const FieldTable bare_table = {bare_fields, FIELDS_N(bare_fields), sizeof(Command), NULL, NULL, NULL, NULL};
+static const FieldTable bare_table = TABLE(bare_fields, NULL, NULL);
 
 /* ---- subscribe, set_time_scale, set_resolver, step, auth ----------------------------------- */
 
@@ -99,33 +102,17 @@ static int gains_check(const cJSON *obj, const char *path, void *s, FieldsCtx *c
   }
   return 0;
 }
-/* "body": a body's name, for the room to resolve */
-static int body_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
-  size_t cap = sizeof ((Command *)0)->u.gains.body;
-  if (!it) return 0;
-  if (!cJSON_IsString(it) || !it->valuestring[0] || strlen(it->valuestring) >= cap)
-    return fields_fail(ctx, FERR_BAD, path, err, errlen, "expected the name of a body of the robot (at most %zu characters)", cap - 1);
-  memcpy(slot, it->valuestring, strlen(it->valuestring) + 1);
-  return 0;
-}
-static cJSON *body_write(const void *slot, const FieldsCtx *ctx) {
-  (void)ctx;
-  return cJSON_CreateString(slot);
-}
-static const FieldHook body_hook = {body_read, body_write, "{\"type\": \"string\", \"minLength\": 1, \"maxLength\": 31}"};
 static int gains_omit(const void *s, const Field *f, const FieldsCtx *ctx) {
   (void)ctx;
-  const char *body = ((const Command *)s)->u.gains.body;
-  if (strcmp(f->key, "stage") == 0) return body[0] != 0;   /* a body by name, or a stage */
-  return strcmp(f->key, "body") == 0 && body[0] == 0;
+  return strcmp(f->key, "stage") == 0 && ((const Command *)s)->u.gains.body[0] != 0;   /* a body by name, or a stage */
 }
 #define GAIN_DOC "3 (planar: x, y, angle) or 6 (spatial rooms: x, y, z, about x, y, z), SI per radian"
 static const Field gains_fields[] = {
   CMD_HEAD,
   {.key = "stage", .type = FT_ENUM, .off = U(gains.stage), .names = codec_stage_names,
    .doc = "planar and spatial rooms; in a spatial room macro is body 0 and micro body 1"},
-  {.key = "body", .type = FT_HOOK, .off = U(gains.body), .hook = &body_hook,
-   .doc = "spatial rooms: the body by its name in the robot file (instead of stage)"},
+  {.key = "body", .type = FT_STR, .off = U(gains.body), .n = sizeof ((Command *)0)->u.gains.body,
+   .flags = FIELD_OMIT0 | FIELD_BADNAME, .doc = "spatial rooms: the body by its name in the robot file (instead of stage)"},
   {.key = "kp", .type = FT_VEC, .off = U(gains.sg.kp), .n = 3, .n2 = 6, .count_off = U(gains.nkp), .flags = FIELD_REQ,
    .hi = 1e10, .range = CMD_R_GAIN, .doc = GAIN_DOC},
   {.key = "kd", .type = FT_VEC, .off = U(gains.sg.kd), .n = 3, .n2 = 6, .count_off = U(gains.nkd), .flags = FIELD_REQ,
@@ -134,31 +121,9 @@ static const Field gains_fields[] = {
 
 /* ---- disturbance: oneOf by kind ------------------------------------------------------------ */
 
-/* "target": macro, micro (bodies 0 and 1) or another body's name, kept for the room to resolve */
-static int target_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
-  DistSpec *d = (DistSpec *)((char *)slot - offsetof(DistSpec, target));
-  if (!it) return fields_fail(ctx, FERR_BAD, path, err, errlen, "missing (expected macro, micro or a body's name)");
-  if (!cJSON_IsString(it)) return fields_fail(ctx, FERR_BAD, path, err, errlen, "expected macro, micro or a body's name");
-  size_t len = strlen(it->valuestring);
-  d->body[0] = '\0';
-  if (strcmp(it->valuestring, "macro") == 0 || strcmp(it->valuestring, "micro") == 0)
-    d->target = it->valuestring[1] == 'i' ? DIST_MICRO : DIST_MACRO;
-  else if (len == 0 || len >= sizeof d->body)
-    return fields_fail(ctx, FERR_RANGE, path, err, errlen, "expected macro, micro or a body's name of at most %zu characters",
-                       sizeof d->body - 1);
-  else memcpy(d->body, it->valuestring, len + 1), d->target = -1;
-  return 0;
-}
-static cJSON *target_write(const void *slot, const FieldsCtx *ctx) {
-  (void)ctx;
-  const DistSpec *d = (const DistSpec *)((const char *)slot - offsetof(DistSpec, target));
-  return cJSON_CreateString(d->body[0] ? d->body : d->target == DIST_MICRO ? "micro" : "macro");
-}
-static const FieldHook target_hook = {
-  target_read, target_write, "{\"type\": \"string\", \"minLength\": 1, \"maxLength\": 31, \"description\": \"the body\"}"};
-
 #define WRENCH_DOC "[fx, fy, tau] (N, N, N*m); in a room of a 3-D robot the full wrench [fx, fy, fz, mx, my, mz] (N, N*m)"
-#define TARGET {.key = "target", .type = FT_HOOK, .off = D(target), .flags = FIELD_REQ, .hook = &target_hook, \
+/* the body's name into body; dist_rules makes macro and micro bodies 0 and 1 */
+#define TARGET {.key = "target", .type = FT_STR, .off = D(body), .n = sizeof ((DistSpec *)0)->body, .flags = FIELD_REQ, \
                 .doc = "the body: macro, micro (bodies 0 and 1) or, in a spatial room, any body's name"}
 #define DELAY {.key = "delay", .type = FT_NUM, .off = D(delay), .hi = 1e6, .unit = "s", .doc = "s after the command takes effect"}
 #define DURATION {.key = "duration", .type = FT_NUM, .off = D(duration), .hi = 1e6, .unit = "s", .doc = "s; 0: forever"}
@@ -218,30 +183,57 @@ static const Field wind_fields[] = {
    .doc = "wind: U(z) = U (z / z_ref)^alpha"},
 };
 
-static const FieldTable step_dist_table = {step_dist_fields, FIELDS_N(step_dist_fields), sizeof(Command), NULL, NULL, NULL, NULL};
-static const FieldTable pulse_table = {pulse_fields, FIELDS_N(pulse_fields), sizeof(Command), NULL, NULL, NULL, NULL};
-static const FieldTable sine_table = {sine_fields, FIELDS_N(sine_fields), sizeof(Command), NULL, NULL, NULL, NULL};
-static const FieldTable gust_table = {gust_fields, FIELDS_N(gust_fields), sizeof(Command), NULL, NULL, NULL, NULL};
+static const FieldTable step_dist_table = TABLE(step_dist_fields, NULL, NULL), pulse_table = TABLE(pulse_fields, NULL, NULL);
+static const FieldTable sine_table = TABLE(sine_fields, NULL, NULL), gust_table = TABLE(gust_fields, NULL, NULL);
 static const FieldTable wind_table = {wind_fields, FIELDS_N(wind_fields), sizeof(Command), "a wind: no target, every body with drag feels it",
                                       NULL, NULL, NULL};
 const char *const codec_kind_names[] = {"step", "pulse", "ramp", "sine", "gust", "wind", NULL};
 static const int kind_values[] = {DIST_STEP, DIST_PULSE, DIST_RAMP, DIST_SINE, DIST_GUST, DIST_WIND};
 static const FieldTable *const kind_tables[] = {&step_dist_table, &pulse_table, &pulse_table, &sine_table, &gust_table, &wind_table};
 
+/* the simulator's disturbance of a client's (command.h): a gust or a wind synthesized from its
+ * spectrum (sim/disturbance.h gust_synthesize), then checked */
+int codec_dist_build(const DistSpec *spec, double t_now, Disturbance *out, char *err,
+                     size_t errlen) {
+  memset(out, 0, sizeof *out);
+  out->kind = spec->kind;
+  out->target = spec->target;
+  out->six = spec->six;
+  out->start = t_now + spec->delay;
+  out->duration = spec->duration;
+  out->scale = 1.0;
+  memcpy(out->F, spec->F, sizeof out->F);
+  if (spec->kind == DIST_SINE) {
+    out->freq = spec->freq_hz;
+    out->phase = spec->phase_deg * DEG;
+  }
+  out->shear_z_ref = spec->shear_z_ref;
+  out->shear_alpha = spec->shear_alpha;
+  if ((spec->kind == DIST_GUST || spec->kind == DIST_WIND) &&
+      gust_synthesize(spec->six ? 6 : 3, spec->mean, spec->sigma, spec->f_c_hz, spec->f_min_hz, spec->f_max_hz,
+                      spec->n, spec->seed, &out->gust, err, errlen))
+    return -1;
+  return dist_check(out, err, errlen);
+}
+
 /* the counts agree, the spectrum is ordered, |mean| + 3 sigma within the bound, and what the
  * simulator would refuse refused here with its message */
 static int dist_rules(const cJSON *obj, const char *path, void *s, FieldsCtx *ctx, char *err, size_t errlen) {
   (void)obj, (void)path;
-  DistSpec *d = &((Command *)s)->u.dist;
+  DistSpec *d = &((Command *)s)->u.dist, probe;
+  Disturbance tmp;
+  char msg[200];
   int wind = d->kind == DIST_WIND, gust = d->kind == DIST_GUST || wind;
   d->six = d->n_F == 6;
-  if (!gust) return 0;
-  if (!wind && d->n_sigma != d->n_F) return fields_fail(ctx, FERR_BAD, "sigma", err, errlen, "expected %d numbers, as mean", d->n_F);
-  if (!(d->f_min_hz < d->f_max_hz))
+  d->target = wind ? DIST_MACRO : strcmp(d->body, "macro") == 0 ? DIST_MACRO : strcmp(d->body, "micro") == 0 ? DIST_MICRO : -1;
+  if (d->target >= 0) d->body[0] = '\0';   /* a body by name is the room's to resolve */
+  if (gust && !wind && d->n_sigma != d->n_F)
+    return fields_fail(ctx, FERR_BAD, "sigma", err, errlen, "expected %d numbers, as mean", d->n_F);
+  if (gust && !(d->f_min_hz < d->f_max_hz))
     return fields_fail(ctx, FERR_RANGE, "f_max_hz", err, errlen, "must be greater than f_min_hz = %g (got %s)", d->f_min_hz,
                        sim_num(d->f_max_hz).s);
   double FL = wind ? WIND_MAX_MS : ctx->range[CMD_R_FORCE - 1][1];
-  for (int j = 0; j < (d->six ? 6 : 3); j++)
+  for (int j = 0; gust && j < (d->six ? 6 : 3); j++)
     if (fabs(d->mean[j]) + 3.0 * d->sigma[j] > FL) {
       char p[24];
       snprintf(p, sizeof p, "sigma[%d]", j);
@@ -249,13 +241,7 @@ static int dist_rules(const cJSON *obj, const char *path, void *s, FieldsCtx *ct
                          wind ? "|velocity| + 3 sigma must be <= %g m/s (got %s)" : "|mean| + 3 sigma must be <= the force limit %g (got %s)",
                          FL, sim_num(fabs(d->mean[j]) + 3.0 * d->sigma[j]).s);
     }
-  return 0;
-}
-static int dist_built(const cJSON *obj, const char *path, void *s, FieldsCtx *ctx, char *err, size_t errlen) {
-  Disturbance tmp;
-  char msg[200];
-  if (dist_rules(obj, path, s, ctx, err, errlen)) return -1;
-  DistSpec probe = ((Command *)s)->u.dist;   /* a body by name is the room's to resolve */
+  probe = *d;
   if (probe.body[0]) probe.target = DIST_MACRO;
   if (codec_dist_build(&probe, 0.0, &tmp, msg, sizeof msg)) return fields_fail(ctx, FERR_RANGE, "", err, errlen, "%s", msg);
   return 0;
@@ -267,35 +253,25 @@ static const Field dist_fields[] = {
 
 /* ---- the commands' tables ------------------------------------------------------------------ */
 
-#define TABLE(f, check, omit) {f, FIELDS_N(f), sizeof(Command), NULL, NULL, check, omit}
 #define ONE_OF(a, b) "{\"oneOf\": [{\"required\": [\"" a "\"]}, {\"required\": [\"" b "\"]}]}"
 static const FieldTable subscribe_table = TABLE(subscribe_fields, NULL, NULL);
 static const FieldTable gains_table = {gains_fields, FIELDS_N(gains_fields), sizeof(Command), NULL, ONE_OF("stage", "body"),
                                        gains_check, gains_omit};
-static const FieldTable dist_table = TABLE(dist_fields, dist_built, NULL);
+static const FieldTable dist_table = TABLE(dist_fields, dist_rules, NULL);
 static const FieldTable step_table = {step_fields, FIELDS_N(step_fields), sizeof(Command), NULL, ONE_OF("n", "dt"), step_check, NULL};
 static const FieldTable time_scale_table = TABLE(time_scale_fields, NULL, NULL);
 static const FieldTable resolver_table = TABLE(resolver_fields, NULL, NULL);
 static const FieldTable auth_table = TABLE(auth_fields, NULL, NULL);
 
+/* by type; the commands of no members but type and id: bare_table */
+static const FieldTable *const tables[CMD_COUNT] = {
+  [CMD_SUBSCRIBE] = &subscribe_table, [CMD_SET_GAINS] = &gains_table, [CMD_DISTURBANCE] = &dist_table,
+  [CMD_STEP] = &step_table, [CMD_SET_TIME_SCALE] = &time_scale_table, [CMD_SET_RESOLVER] = &resolver_table,
+  [CMD_AUTH] = &auth_table, [CMD_SET_TRAJECTORY] = &codec_traj_table, [CMD_SET_CONTROLLER] = &codec_controller_table,
+  [CMD_CREATE_ROOM] = &codec_create_room_table, [CMD_JOIN_ROOM] = &codec_room_table, [CMD_CLOSE_ROOM] = &codec_room_table,
+};
 const FieldTable *codec_command_table(CommandType t) {
-  switch (t) {
-  case CMD_SUBSCRIBE: return &subscribe_table;
-  case CMD_SET_GAINS: return &gains_table;
-  case CMD_DISTURBANCE: return &dist_table;
-  case CMD_STEP: return &step_table;
-  case CMD_SET_TIME_SCALE: return &time_scale_table;
-  case CMD_SET_RESOLVER: return &resolver_table;
-  case CMD_AUTH: return &auth_table;
-  case CMD_SET_TRAJECTORY: return &codec_traj_table;
-  case CMD_SET_CONTROLLER: return &codec_controller_table;
-  case CMD_CREATE_ROOM: return &codec_create_room_table;
-  case CMD_JOIN_ROOM: case CMD_CLOSE_ROOM: return &codec_room_table;
-  case CMD_CLEAR_DISTURBANCES: case CMD_PAUSE: case CMD_RESUME: case CMD_RESET: case CMD_GET_STATE: case CMD_PING:
-  case CMD_LEAVE_ROOM: case CMD_LIST_ROOMS: case CMD_GET_SCENARIO: return &bare_table;
-  case CMD_COUNT: break;
-  }
-  return NULL;
+  return t < 0 || t >= CMD_COUNT ? NULL : tables[t] ? tables[t] : &bare_table;
 }
 
 void codec_command_ranges(const CommandLimits *lim, double range[CMD_R_COUNT][2]) {

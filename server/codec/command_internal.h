@@ -36,9 +36,6 @@ void codec_command_ranges(const CommandLimits *lim, double range[CMD_R_COUNT][2]
 int codec_command_from_json(const cJSON *root, const CommandLimits *lim, Command *out,
                             CommandError *e);
 
-
-
-
 /* e from a field table's refusal (ctx->code, ctx->field and err "field: text"); returns -1 */
 int codec_command_fields_error(const FieldsCtx *ctx, const char *err, CommandError *e);
 

@@ -12,51 +12,35 @@
 
 static const char scenario_head[] = "{\"type\":\"scenario\",\"scenario\":";
 
-/* A scenario form as a recording's first line needs it: printed (NULL if out of memory), read
- * back into a definition, released */
-typedef struct RecordForm {
-  char *(*print)(const void *def);
-  int (*read)(const cJSON *j, void *def, char *err, size_t errlen);
-  void (*release)(void *def);
-} RecordForm;
-
-static char *print_short(const void *def) {
-  cJSON *j = codec_scenario_to_json(def);
-  char *text = j ? cJSON_PrintUnformatted(j) : NULL;
+/* def (spatial: a SpatialDef, the body-named form, its numbers as the shortest text that reads
+ * back exactly) as the text of a scenario line; NULL if out of memory */
+static char *print_def(const void *def, int spatial) {
+  cJSON *j = spatial ? codec_spatial_scenario_to_json(def) : codec_scenario_to_json(def);
+  char *text = j && (!spatial || codec_exact_numbers(j) == 0) ? cJSON_PrintUnformatted(j) : NULL;
   cJSON_Delete(j);
   return text;
 }
-static int read_short(const cJSON *j, void *def, char *err, size_t n) { return codec_scenario_from_json(j, def, NULL, err, n); }
-static void release_short(void *def) { codec_scenario_free(def); }
-
-/* the body-named form's numbers as the shortest text that reads back exactly */
-static char *print_body(const void *def) {
-  cJSON *j = codec_spatial_scenario_to_json(def);
-  char *text = j && codec_exact_numbers(j) == 0 ? cJSON_PrintUnformatted(j) : NULL;
-  cJSON_Delete(j);
-  return text;
+static void release_def(void *def, int spatial) {
+  if (spatial) codec_spatial_scenario_free(def);
+  else codec_scenario_free(def);
 }
-static int read_body(const cJSON *j, void *def, char *err, size_t n) {
-  return codec_spatial_scenario_from_json(j, def, NULL, err, n);
-}
-static void release_body(void *def) { codec_spatial_scenario_free(def); }
 
-static char *record_line(const RecordForm *f, const void *def, void *canon, char *err, size_t errlen) {
+static char *record_line(const void *def, int spatial, void *canon, char *err, size_t errlen) {
   /* cJSON prints 15 digits when they read back within an ulp (and degrees of rotations read
    * back within an ulp): print, read, print again until the text reads back into a definition
    * that prints as the same text (at most one more round) */
-  char *text = f->print(def), *line = NULL;
+  char *text = print_def(def, spatial), *line = NULL;
   int have = 0, stable = 0;
   for (int round = 0; text && round < 4; round++) {
     cJSON *back = NULL;
-    if (have) f->release(canon);
+    if (have) release_def(canon, spatial);
     have = 0;
     if (codec_parse(text, strlen(text), "scenario", &back, err, errlen) != 0) break;
-    int rc = f->read(back, canon, err, errlen);
+    int rc = codec_scenario_read(back, NULL, spatial, canon, err, errlen);
     cJSON_Delete(back);
     if (rc != 0) break;
     have = 1;
-    char *again = f->print(canon);
+    char *again = print_def(canon, spatial);
     int same = again && strcmp(again, text) == 0;
     free(text);
     text = again;
@@ -76,36 +60,18 @@ static char *record_line(const RecordForm *f, const void *def, void *canon, char
   free(text);
   return line;
 fail:
-  if (have) f->release(canon);
+  if (have) release_def(canon, spatial);
   free(text);
   return NULL;
 }
 
 char *codec_record_scenario(const SimDef *def, SimDef *canon, char *err, size_t errlen) {
-  static const RecordForm form = {print_short, read_short, release_short};
-  return record_line(&form, def, canon, err, errlen);
+  return record_line(def, 0, canon, err, errlen);
 }
 
 /* the spatial scenario's line; canon: what a reader of it gets, printed again to the same text */
 char *codec_record_spatial_scenario(const SpatialDef *def, SpatialDef *canon, char *err, size_t errlen) {
-  static const RecordForm form = {print_body, read_body, release_body};
-  return record_line(&form, def, canon, err, errlen);
-}
-
-int codec_record_parse_spatial_scenario(const char *line, size_t len, SpatialDef *def, char *err, size_t errlen) {
-  static const char *const keys[] = {"type", "scenario", NULL};
-  cJSON *root = NULL;
-  int rc = -1;
-  if (codec_parse(line, len, "line", &root, err, errlen) != 0) return -1;
-  const cJSON *type = cJSON_GetObjectItemCaseSensitive(root, "type");
-  const cJSON *sc = cJSON_GetObjectItemCaseSensitive(root, "scenario");
-  if (!cJSON_IsString(type) || strcmp(type->valuestring, "scenario") != 0) snprintf(err, errlen, "type: expected the scenario line");
-  else if (!codec_check_keys(root, "", keys, err, errlen)) {
-    if (!cJSON_IsObject(sc)) snprintf(err, errlen, "scenario: expected an object");
-    else rc = codec_spatial_scenario_from_json(sc, def, NULL, err, errlen);
-  }
-  cJSON_Delete(root);
-  return rc;
+  return record_line(def, 1, canon, err, errlen);
 }
 
 int codec_record_is_spatial(const char *line, size_t len) {
@@ -146,20 +112,15 @@ int codec_exact_numbers(cJSON *item) {
   return 0;
 }
 
-/* the reply around sc (owned) */
+/* the reply around sc (owned); the id as the client wrote it */
 static char *scenario_reply(cJSON *sc, const char *room, double t, const char *id_json, char *err, size_t errlen) {
   cJSON *msg = cJSON_CreateObject();
   char *out = NULL;
-  if (msg && sc && cJSON_AddStringToObject(msg, "type", "scenario")) {
-    cJSON *id = id_json ? cJSON_CreateRaw(id_json) : NULL;   /* the id as the client wrote it */
-    if ((!id_json || (id && cJSON_AddItemToObject(msg, "id", id))) &&
-        cJSON_AddStringToObject(msg, "room", room ? room : "") && cJSON_AddNumberToObject(msg, "t", t) &&
-        cJSON_AddItemToObject(msg, "scenario", sc)) {
-      sc = NULL;
-      if (codec_exact_numbers(msg->child) == 0) out = cJSON_PrintUnformatted(msg);
-    } else if (id && !cJSON_GetObjectItemCaseSensitive(msg, "id")) {
-      cJSON_Delete(id);
-    }
+  if (msg && sc && cJSON_AddStringToObject(msg, "type", "scenario") && (!id_json || cJSON_AddRawToObject(msg, "id", id_json)) &&
+      cJSON_AddStringToObject(msg, "room", room ? room : "") && cJSON_AddNumberToObject(msg, "t", t) &&
+      cJSON_AddItemToObject(msg, "scenario", sc)) {
+    sc = NULL;
+    if (codec_exact_numbers(msg->child) == 0) out = cJSON_PrintUnformatted(msg);
   }
   cJSON_Delete(sc);
   cJSON_Delete(msg);
@@ -175,6 +136,37 @@ char *codec_encode_scenario_reply(const SimDef *def, const char *room, double t,
 char *codec_encode_spatial_scenario_reply(const SpatialDef *def, const char *room, double t,
                                           const char *id_json, char *err, size_t errlen) {
   return scenario_reply(codec_spatial_scenario_to_json(def), room, t, id_json, err, errlen);
+}
+
+/* c by its table (command_fields.c), the counts from six and planar gains from g (a command the
+ * room built may not have them), macro and micro as targets, numbers as the shortest text that reads back; never auth (a
+ * token is a secret: never written anywhere) */
+int codec_command_to_json(const Command *c, char *buf, size_t cap) {
+  const FieldTable *t = codec_command_table(c->type);
+  Command *w = t && c->type != CMD_AUTH ? malloc(sizeof *w) : NULL;   /* 9 kB: not on the stack */
+  FieldsCtx ctx = {.items = 1};
+  if (!w) return -1;
+  *w = *c;
+  if (w->type == CMD_SET_GAINS) {
+    w->u.gains.nkp = w->u.gains.nkd = w->u.gains.six ? 6 : 3;
+    if (!w->u.gains.six) {
+      memcpy(w->u.gains.sg.kp, w->u.gains.g.kp, sizeof w->u.gains.g.kp);
+      memcpy(w->u.gains.sg.kd, w->u.gains.g.kd, sizeof w->u.gains.g.kd);
+    }
+  }
+  if (w->type == CMD_DISTURBANCE) {
+    DistSpec *d = &w->u.dist;
+    d->n_F = d->n_sigma = d->six ? 6 : 3;
+    if (!d->body[0]) snprintf(d->body, sizeof d->body, "%s", d->target == DIST_MICRO ? "micro" : "macro");
+  }
+  cJSON *o = fields_write(t, w, &ctx);
+  free(w);
+  char *text = o && codec_exact_numbers(o) == 0 ? cJSON_PrintUnformatted(o) : NULL;
+  cJSON_Delete(o);
+  size_t n = text ? strlen(text) : cap;
+  int rc = n < cap ? (memcpy(buf, text, n + 1), (int)n) : -1;
+  cJSON_free(text);
+  return rc;
 }
 
 static int finish(int n, size_t cap) { return n < 0 || (size_t)n >= cap ? -1 : n; }
@@ -207,6 +199,27 @@ int codec_record_restart(char *buf, size_t cap, double t) {
   return finish(snprintf(buf, cap, "{\"type\":\"restart\",\"t\":%.17g}\n", t), cap);
 }
 
+/* the scenario of a scenario line into def (the short form) or sdef (the body-named one) */
+static int scenario_line(const cJSON *root, SimDef *def, SpatialDef *sdef, char *err, size_t errlen) {
+  static const char *const keys[] = {"type", "scenario", NULL};
+  const cJSON *s = cJSON_GetObjectItemCaseSensitive(root, "scenario");
+  if (!def && !sdef) return codec_errorf(err, errlen, "scenario: only the first line may be one");
+  if (codec_check_keys(root, "", keys, err, errlen)) return -1;
+  if (!cJSON_IsObject(s)) return codec_errorf(err, errlen, "scenario: expected an object");
+  return codec_scenario_read(s, NULL, sdef != NULL, sdef ? (void *)sdef : def, err, errlen);
+}
+
+int codec_record_parse_spatial_scenario(const char *line, size_t len, SpatialDef *def, char *err, size_t errlen) {
+  cJSON *root = NULL;
+  int rc = -1;
+  if (codec_parse(line, len, "line", &root, err, errlen) != 0) return -1;
+  const cJSON *type = cJSON_GetObjectItemCaseSensitive(root, "type");
+  if (!cJSON_IsString(type) || strcmp(type->valuestring, "scenario") != 0) snprintf(err, errlen, "type: expected the scenario line");
+  else rc = scenario_line(root, NULL, def, err, errlen);
+  cJSON_Delete(root);
+  return rc;
+}
+
 /* "t": a finite number >= 0 */
 static int read_t(const cJSON *root, double *t, char *err, size_t errlen) {
   const cJSON *it = cJSON_GetObjectItemCaseSensitive(root, "t");
@@ -220,65 +233,34 @@ static int read_t(const cJSON *root, double *t, char *err, size_t errlen) {
 
 int codec_record_parse(const char *line, size_t len, const CommandLimits *lim, RecordLine *out,
                        SimDef *def, char *err, size_t errlen) {
+  static const char *const kinds[] = {"scenario", "command", "restart", "failure", "end", NULL};   /* RecordKind */
+  static const char *const keys[][5] = {{NULL}, {"type", "t", "command", "source", NULL}, {"type", "t", NULL},
+                                        {"type", "t", "message", NULL}, {"type", "t", NULL}};
   cJSON *root = NULL;
-  int rc = -1;
+  CommandError e;
+  int rc = -1, k = 0;
   memset(out, 0, offsetof(RecordLine, cmd));
   out->end_of_run = 0;
   if (codec_parse(line, len, "line", &root, err, errlen) != 0) return -1;
-  const cJSON *type = cJSON_GetObjectItemCaseSensitive(root, "type");
-  if (!cJSON_IsObject(root) || !cJSON_IsString(type)) {
-    snprintf(err, errlen, "type: expected an object with a \"type\" string");
-    goto done;
-  }
-  const char *ty = type->valuestring;
-  if (strcmp(ty, "scenario") == 0) {
-    static const char *const keys[] = {"type", "scenario", NULL};
-    if (!def) {
-      snprintf(err, errlen, "scenario: only the first line may be one");
-      goto done;
-    }
-    if (codec_check_keys(root, "", keys, err, errlen)) goto done;
-    const cJSON *s = cJSON_GetObjectItemCaseSensitive(root, "scenario");
-    if (!cJSON_IsObject(s)) {
-      snprintf(err, errlen, "scenario: expected an object");
-      goto done;
-    }
-    out->kind = REC_SCENARIO;
-    rc = codec_scenario_from_json(s, def, NULL, err, errlen);
-  } else if (strcmp(ty, "command") == 0) {
-    static const char *const keys[] = {"type", "t", "command", "source", NULL};
-    CommandError e;
-    if (codec_check_keys(root, "", keys, err, errlen) || read_t(root, &out->t, err, errlen)) goto done;
-    const cJSON *src = cJSON_GetObjectItemCaseSensitive(root, "source");
-    if (src) {
-      if (!cJSON_IsString(src) || strcmp(src->valuestring, "end_of_run") != 0) {
-        snprintf(err, errlen, "source: expected \"end_of_run\"");
-        goto done;
-      }
-      out->end_of_run = 1;
-    }
-    out->kind = REC_COMMAND;
-    if (codec_command_from_json(cJSON_GetObjectItemCaseSensitive(root, "command"), lim, &out->cmd, &e)) {
-      snprintf(err, errlen, "command: %s", e.message);
-      goto done;
-    }
-    if (!codec_command_changes_sim(out->cmd.type) || codec_command_is_room_request(out->cmd.type)) {
-      codec_command_release(&out->cmd);
-      snprintf(err, errlen, "command: %s does not change the simulation", codec_command_name(out->cmd.type));
-      goto done;
-    }
-    rc = 0;
-  } else if (strcmp(ty, "failure") == 0 || strcmp(ty, "end") == 0 || strcmp(ty, "restart") == 0) {
-    static const char *const fkeys[] = {"type", "t", "message", NULL}, *const ekeys[] = {"type", "t", NULL};
-    int fail = ty[0] == 'f';
-    if (codec_check_keys(root, "", fail ? fkeys : ekeys, err, errlen) || read_t(root, &out->t, err, errlen))
-      goto done;
-    out->kind = fail ? REC_FAILURE : ty[0] == 'e' ? REC_END : REC_RESTART;
-    rc = 0;
+  const cJSON *type = cJSON_GetObjectItemCaseSensitive(root, "type"), *src = cJSON_GetObjectItemCaseSensitive(root, "source");
+  while (cJSON_IsString(type) && kinds[k] && strcmp(type->valuestring, kinds[k]) != 0) k++;
+  out->kind = kinds[k] ? (RecordKind)k : REC_SCENARIO;   /* on error: unspecified, as end_of_run */
+  if (!cJSON_IsObject(root) || !cJSON_IsString(type)) snprintf(err, errlen, "type: expected an object with a \"type\" string");
+  else if (!kinds[k]) snprintf(err, errlen, "type: unknown line type \"%.40s\"", type->valuestring);
+  else if (k == REC_SCENARIO) rc = scenario_line(root, def, NULL, err, errlen);
+  else if (codec_check_keys(root, "", keys[k], err, errlen) || read_t(root, &out->t, err, errlen)) rc = -1;
+  else if (k != REC_COMMAND) rc = 0;
+  else if (src && (!cJSON_IsString(src) || strcmp(src->valuestring, "end_of_run") != 0))
+    snprintf(err, errlen, "source: expected \"end_of_run\"");
+  else if (codec_command_from_json(cJSON_GetObjectItemCaseSensitive(root, "command"), lim, &out->cmd, &e))
+    snprintf(err, errlen, "command: %s", e.message);
+  else if (!codec_command_changes_sim(out->cmd.type) || codec_command_is_room_request(out->cmd.type)) {
+    codec_command_release(&out->cmd);
+    snprintf(err, errlen, "command: %s does not change the simulation", codec_command_name(out->cmd.type));
   } else {
-    snprintf(err, errlen, "type: unknown line type \"%.40s\"", ty);
+    out->end_of_run = src != NULL;
+    rc = 0;
   }
-done:
   cJSON_Delete(root);
   return rc;
 }

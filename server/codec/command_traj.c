@@ -15,10 +15,6 @@
 #define ANGLE_MAX_DEG 360.0             /* |phi|, |psi| of a planar waypoint */
 #define TIME_MAX_S 1e6                  /* |t| of a waypoint */
 
-static int fail(CommandError *e, CommandErrorCode code, const char *field, const char *text) {
-  return codec_command_error(e, code, field, text);
-}
-
 /* ---- the body-named form: {t, bodies: {NAME: {p, rotation_deg}}} ---------------------------- */
 
 /* rotation_deg: one angle about z (2-D) or a rotation vector (3-D) */
@@ -53,27 +49,33 @@ static const Field body_wp_fields[] = {
 };
 static const FieldTable body_wp_table = {body_wp_fields, 2, sizeof(double), NULL, NULL, NULL, NULL};
 
-static int body_traj_read(const cJSON *w, BodyTraj *bt, FieldsCtx *ctx, char *err, size_t errlen) {
-  char path[64], field[128];
+/* waypoint i's t is not greater than the one before it (either form) */
+static int t_not_after(int i, double before, double t, FieldsCtx *ctx, char *err, size_t errlen) {
+  char p[64];
+  snprintf(p, sizeof p, "waypoints[%d].t", i);
+  return fields_fail(ctx, FERR_RANGE, p, err, errlen, "must be greater than the previous waypoint's t = %g (got %s)", before,
+                     sim_num(t).s);
+}
+
+/* the waypoints (path "waypoints") into the BodyTraj at slot */
+static int bodies_read(const cJSON *w, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
+  BodyTraj *bt = slot;
+  char wp[64], field[128];
   int i = 0;
   memset(bt, 0, sizeof *bt);
-  if (!cJSON_IsArray(w)) return fields_fail(ctx, FERR_BAD, "waypoints", err, errlen, "expected an array of waypoints");
+  if (!cJSON_IsArray(w)) return fields_fail(ctx, FERR_BAD, path, err, errlen, "expected an array of waypoints");
   bt->n = cJSON_GetArraySize(w);
   if (bt->n < 1 || bt->n > TRAJ_MAX_WAYPOINTS)
-    return fields_fail(ctx, FERR_RANGE, "waypoints", err, errlen, "must hold 1..%d waypoints (got %d)", TRAJ_MAX_WAYPOINTS, bt->n);
+    return fields_fail(ctx, FERR_RANGE, path, err, errlen, "must hold 1..%d waypoints (got %d)", TRAJ_MAX_WAYPOINTS, bt->n);
   for (const cJSON *c = w->child; c; c = c->next, i++) {
-    snprintf(path, sizeof path, "waypoints[%d]", i);
-    if (fields_read(c, path, &body_wp_table, &bt->t[i], ctx, err, errlen)) return -1;
-    if (i > 0 && !(bt->t[i] > bt->t[i - 1])) {
-      snprintf(field, sizeof field, "%s.t", path);
-      return fields_fail(ctx, FERR_RANGE, field, err, errlen, "must be greater than the previous waypoint's t = %g (got %s)",
-                         bt->t[i - 1], sim_num(bt->t[i]).s);
-    }
+    snprintf(wp, sizeof wp, "%s[%d]", path, i);
+    if (fields_read(c, wp, &body_wp_table, &bt->t[i], ctx, err, errlen)) return -1;
+    if (i > 0 && !(bt->t[i] > bt->t[i - 1])) return t_not_after(i, bt->t[i - 1], bt->t[i], ctx, err, errlen);
     for (const cJSON *b = cJSON_GetObjectItemCaseSensitive(c, "bodies")->child; b; b = b->next) {
-      snprintf(field, sizeof field, "%s.bodies.%.40s", path, b->string);
+      snprintf(field, sizeof field, "%s.bodies.%.40s", wp, b->string);
       if (strlen(b->string) >= sizeof bt->names[0] || !b->string[0]) return fields_fail(ctx, FERR_BAD, field, err, errlen, "not a body name");
       if (bt->n_poses >= CMD_TRAJ_MAX_POSES)
-        return fields_fail(ctx, FERR_RANGE, "waypoints", err, errlen, "at most %d body poses in all the waypoints", CMD_TRAJ_MAX_POSES);
+        return fields_fail(ctx, FERR_RANGE, path, err, errlen, "at most %d body poses in all the waypoints", CMD_TRAJ_MAX_POSES);
       int k = 0;
       while (k < bt->n_names && strcmp(bt->names[k], b->string)) k++;
       if (k == ROBOT_MAX_BODIES) return fields_fail(ctx, FERR_BAD, field, err, errlen, "names more than %d bodies", ROBOT_MAX_BODIES);
@@ -91,7 +93,7 @@ static int body_traj_read(const cJSON *w, BodyTraj *bt, FieldsCtx *ctx, char *er
 int codec_body_traj_read(const cJSON *waypoints, BodyTraj *out, CommandError *e) {
   FieldsCtx ctx = {.items = 1};
   char err[400];
-  return body_traj_read(waypoints, out, &ctx, err, sizeof err) ? codec_command_fields_error(&ctx, err, e) : 0;
+  return bodies_read(waypoints, "waypoints", out, &ctx, err, sizeof err) ? codec_command_fields_error(&ctx, err, e) : 0;
 }
 
 /* the field of ssim_move_check's "field: text" */
@@ -102,7 +104,7 @@ static int move_fail(CommandError *e, const char *msg) {
   if (n >= sizeof field) n = 0;
   memcpy(field, msg, n);
   field[n] = '\0';
-  return fail(e, CERR_OUT_OF_RANGE, field, colon ? colon + 2 : msg);
+  return codec_command_error(e, CERR_OUT_OF_RANGE, field, colon ? colon + 2 : msg);
 }
 
 int codec_body_traj_resolve(const BodyTraj *bt, const Robot *r, const double (*hold_p)[3], const double (*hold_rot)[3],
@@ -121,7 +123,7 @@ int codec_body_traj_resolve(const BodyTraj *bt, const Robot *r, const double (*h
       for (int j = 0; j < r->n_bodies && len > 0 && (size_t)len < sizeof text; j++)
         len += snprintf(text + len, sizeof text - (size_t)len, " %s", r->body[j].name);
       if (len > 0 && (size_t)len < sizeof text) snprintf(text + len, sizeof text - (size_t)len, ")");
-      return fail(e, CERR_BAD_FIELD, field, text);
+      return codec_command_error(e, CERR_BAD_FIELD, field, text);
     }
   }
   out->n = bt->n;
@@ -139,13 +141,13 @@ int codec_body_traj_resolve(const BodyTraj *bt, const Robot *r, const double (*h
       if (ps->np && ps->np != r->dim) {
         snprintf(field, sizeof field, "waypoints[%d].bodies.%s.p", i, bt->names[ps->name]);
         snprintf(text, sizeof text, "a dim-%d robot takes %s", r->dim, r->dim == 2 ? "[x, y]" : "[x, y, z]");
-        return fail(e, CERR_BAD_FIELD, field, text);
+        return codec_command_error(e, CERR_BAD_FIELD, field, text);
       }
       if (ps->nrot && ps->nrot != (r->dim == 2 ? 1 : 3)) {
         snprintf(field, sizeof field, "waypoints[%d].bodies.%s.rotation_deg", i, bt->names[ps->name]);
         snprintf(text, sizeof text, "a dim-%d robot takes %s", r->dim,
                  r->dim == 2 ? "one angle about z (a number)" : "a rotation vector [rx, ry, rz]");
-        return fail(e, CERR_BAD_FIELD, field, text);
+        return codec_command_error(e, CERR_BAD_FIELD, field, text);
       }
       for (int k = 0; k < ps->np; k++) out->p[i][j][k] = ps->p[k];
       if (ps->nrot == 1) out->rot[i][j][2] = ps->rot_deg[0] * DEG;
@@ -183,10 +185,6 @@ static const FieldTable waypoint_table = {waypoint_fields, 3, sizeof(Waypoint), 
                                           waypoint_check, NULL};
 
 /* the body-named form */
-static int bodies_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
-  (void)path;
-  return body_traj_read(it, slot, ctx, err, errlen);
-}
 static cJSON *bodies_write(const void *slot, const FieldsCtx *ctx) {
   (void)ctx;
   const BodyTraj *bt = slot;
@@ -233,14 +231,10 @@ static const Field form_alts[] = {
 static int traj_rules(const cJSON *obj, const char *path, void *s, FieldsCtx *ctx, char *err, size_t errlen) {
   (void)obj, (void)path;
   const Trajectory *tr = &((Command *)s)->u.traj.tr;
-  char p[64], msg[200];
+  char msg[200];
   if (((Command *)s)->u.traj.bodies) return 0;
   for (int i = 1; i < tr->n; i++)
-    if (!(tr->w[i].t > tr->w[i - 1].t)) {
-      snprintf(p, sizeof p, "waypoints[%d].t", i);
-      return fields_fail(ctx, FERR_RANGE, p, err, errlen, "must be greater than the previous waypoint's t = %g (got %s)",
-                         tr->w[i - 1].t, sim_num(tr->w[i].t).s);
-    }
+    if (!(tr->w[i].t > tr->w[i - 1].t)) return t_not_after(i, tr->w[i - 1].t, tr->w[i].t, ctx, err, errlen);
   if (traj_check(tr, msg, sizeof msg)) return fields_fail(ctx, FERR_RANGE, "waypoints", err, errlen, "%s", msg);
   return 0;
 }
