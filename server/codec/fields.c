@@ -113,19 +113,25 @@ static int read_int(const cJSON *it, const char *path, const Field *f, double *o
   return 0;
 }
 
+/* "\"a\", \"b\" or \"c\"" into want (cut short when full) */
+static void names_text(const char *const *names, char *want, size_t cap) {
+  size_t len = 0;
+  int n = fields_n_names(names);
+  want[0] = '\0';
+  for (int k = 0; k < n && len < cap; k++)
+    len += (size_t)snprintf(want + len, cap - len, "%s\"%s\"", k == 0 ? "" : k == n - 1 ? " or " : ", ", names[k]);
+}
+
 /* the index of the string it in names */
 static int read_name(const cJSON *it, const char *path, const char *const *names, FieldsErr bad, int *out, FieldsCtx *ctx,
                      char *err, size_t errlen) {
-  char want[256] = "";
-  size_t len = 0;
-  int n = fields_n_names(names);
-  for (int k = 0; k < n; k++)
-    len += (size_t)snprintf(want + len, len < sizeof want ? sizeof want - len : 0, "%s\"%s\"",
-                            k == 0 ? "" : k == n - 1 ? " or " : ", ", names[k]);
+  char want[256];
+  if (cJSON_IsString(it))
+    for (int k = 0; names[k]; k++)
+      if (strcmp(it->valuestring, names[k]) == 0) return *out = k, 0;
+  names_text(names, want, sizeof want);
   if (!it) return fields_fail(ctx, FERR_BAD, path, err, errlen, "missing (expected %s)", want);
   if (!cJSON_IsString(it)) return fields_fail(ctx, FERR_BAD, path, err, errlen, "expected %s", want);
-  for (int k = 0; k < n; k++)
-    if (strcmp(it->valuestring, names[k]) == 0) return *out = k, 0;
   return fields_fail(ctx, bad, path, err, errlen, "expected %s (got '%.32s')", want, it->valuestring);
 }
 

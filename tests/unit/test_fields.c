@@ -315,6 +315,34 @@ static void items_can_be_values(void **state) {
   cJSON_Delete(sc);
 }
 
+/* a list of names whose "expected ..." text is longer than the message's buffer: the last name
+ * still reads, and a wrong one is refused with the list cut short (no write past the buffer) */
+static void long_name_lists_read_and_refuse(void **state) {
+  (void)state;
+  static const char *const many[] = {
+    "name_number_00", "name_number_01", "name_number_02", "name_number_03", "name_number_04", "name_number_05",
+    "name_number_06", "name_number_07", "name_number_08", "name_number_09", "name_number_10", "name_number_11",
+    "name_number_12", "name_number_13", "name_number_14", "name_number_15", "name_number_16", "name_number_17",
+    "name_number_18", "name_number_19", NULL};
+  typedef struct One { int k; } One;
+  static const Field f[] = {{.key = "k", .type = FT_ENUM, .off = offsetof(One, k), .flags = FIELD_REQ, .names = many}};
+  static const FieldTable t = {f, 1, sizeof(One), NULL, NULL, NULL, NULL};
+  One one = {0};
+  char err[512];
+  FieldsCtx ctx = {0};
+  cJSON *ok = cJSON_Parse("{\"k\": \"name_number_19\"}"), *bad = cJSON_Parse("{\"k\": \"name_number_20\"}");
+  assert_int_equal(fields_read(ok, "", &t, &one, &ctx, err, sizeof err), 0);
+  assert_int_equal(one.k, 19);
+  memset(&ctx, 0, sizeof ctx);
+  assert_int_equal(fields_read(bad, "", &t, &one, &ctx, err, sizeof err), -1);
+  assert_int_equal(ctx.code, FERR_RANGE);
+  assert_non_null(strstr(err, "k: expected \"name_number_00\", "));
+  assert_non_null(strstr(err, "(got 'name_number_20')"));
+  assert_null(strstr(err, "name_number_19\""));   /* the list was cut short */
+  cJSON_Delete(ok);
+  cJSON_Delete(bad);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(reads_defaults_and_writes_back),
@@ -322,6 +350,7 @@ int main(void) {
     cmocka_unit_test(schema_says_what_the_table_says),
     cmocka_unit_test(commands_kinds_variants_and_items),
     cmocka_unit_test(items_can_be_values),
+    cmocka_unit_test(long_name_lists_read_and_refuse),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
