@@ -1,7 +1,6 @@
 /* Catenary cables in the JSON the server and `mmsim model` write (issue 21): the per-cable
- * solution of a model evaluation and the curves of a spatial state frame. */
+ * solution of a model evaluation (the curves of a state frame are frame_json.c's). */
 #include "codec/codec.h"
-#include "codec/frame_out.h"
 #include "model/spatial_cat.h"
 
 int codec_catenary_eval_add(cJSON *eval, const Robot *r, const SpatialData *d, const CatenarySol *sol) {
@@ -36,55 +35,6 @@ int codec_catenary_eval_add(cJSON *eval, const Robot *r, const SpatialData *d, c
     if (!ok) return -1;
   }
   return 0;
-}
-
-/* a lumped cable's entry: its N + 1 nodes as the shape (issue 22) */
-static void put_lumped(Out *o, const Robot *r, const SpatialFrame *f, int i) {
-  putf(o, "{\"cable\":%d,\"model\":\"lumped\",\"shape\":[", i);
-  for (int k = 0; k <= r->cable[i].segments; k++) {
-    if (k) put(o, ",", 1);
-    put_nums(o, f->lump_shape[f->lump_at[i] + k], 3, 1.0);
-  }
-  puts_(o, "],\"sag\":");
-  put_num(o, f->lump_sag[i]);
-  puts_(o, ",\"T_B\":");
-  put_num(o, f->lump_TB[i]);
-  puts_(o, ",\"L0\":");
-  put_num(o, f->lump_L0[i]);
-  putf(o, ",\"slack\":%s}", f->lump_TA[i] > 0 && f->lump_TB[i] > 0 ? "false" : "true");
-}
-
-void codec_put_catenary_frame(Out *o, const Robot *r, const SpatialFrame *f) {
-  int first = 1;
-  if (!f->n_cat && !f->n_lump) return;
-  puts_(o, ",\"catenary\":[");
-  for (int i = 0; i < r->n_cables; i++) {
-    if (r->cable[i].model == ROBOT_CABLE_LUMPED) {
-      if (!first) put(o, ",", 1);
-      first = 0;
-      put_lumped(o, r, f, i);
-      continue;
-    }
-    if (r->cable[i].model != ROBOT_CABLE_CATENARY) continue;
-    const CatenarySol *s = &f->cat[i];
-    double ex[3], ez[3], x, z, pts[CATENARY_SHAPE_POINTS][3];
-    catenary_frame(f->A[i], f->B[i], f->cat_load[i], ex, ez, &x, &z);   /* gravity, or the wind's load */
-    catenary_shape(s, f->A[i], ex, ez, pts);
-    putf(o, "%s{\"cable\":%d,\"shape\":[", first ? "" : ",", i);
-    first = 0;
-    for (int k = 0; k < CATENARY_SHAPE_POINTS; k++) {
-      if (k) put(o, ",", 1);
-      put_nums(o, pts[k], 3, 1.0);
-    }
-    puts_(o, "],\"sag\":");
-    put_num(o, catenary_sag(s));
-    puts_(o, ",\"T_B\":");
-    put_num(o, s->T_B);
-    puts_(o, ",\"L0\":");
-    put_num(o, s->L0);
-    putf(o, ",\"slack\":%s}", s->slack ? "true" : "false");
-  }
-  put(o, "]", 1);
 }
 
 int codec_lumped_eval_add(cJSON *eval, const Robot *r, int i, double L0, double T_A, double T_B, const double F_A[3],

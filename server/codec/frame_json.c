@@ -1,13 +1,170 @@
-/* JSON writers for the server messages of mmsim.v1: snprintf into the caller's buffer, one
- * pass, no allocation (state frames are written tens of times a second). */
+/* The server's messages of mmsim.v1 (protocol/README.md): state frames, hello, events, acks,
+ * errors and the room list, written into the caller's buffer in one pass with no allocation
+ * (state frames go out 30 times a second to up to 1000 clients). Each message is declared once,
+ * as a template of its JSON for jput (keys, the kind of each value, in order), as the
+ * json_printf of Cesanta's frozen and mjson libraries does. */
+#include <float.h>
+#include <limits.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include "codec/frame.h"
-#include "codec/frame_out.h"
+#include "model/catenary.h"
 
 #define RAD2DEG (180.0 / 3.14159265358979323846)
+
+/* ---- the writer --------------------------------------------------------------------------- */
+
+typedef struct Out {
+  char *p;
+  size_t len, cap;
+  int full;                           /* something did not fit */
+} Out;
+
+static Out out_init(char *buf, size_t cap) {
+  Out o = {buf, 0, cap, cap == 0};
+  if (cap) buf[0] = '\0';
+  return o;
+}
+
+static int finish(const Out *o) { return o->full ? -1 : (int)o->len; }
+
+static void put(Out *o, const char *s, size_t n) {
+  if (o->full || o->len + n >= o->cap) { o->full = 1; return; }
+  memcpy(o->p + o->len, s, n);
+  o->len += n;
+  o->p[o->len] = '\0';
+}
+
+/* a number (or "\\u00XX") by printf's fmt: at most 316 characters, a double's %.6f */
+static void putf(Out *o, const char *fmt, ...) {
+  char t[400];
+  va_list ap;
+  va_start(ap, fmt);
+  int n = vsnprintf(t, sizeof t, fmt, ap);
+  va_end(ap);
+  put(o, t, n > 0 ? (size_t)n : 0);
+}
+
+/* a number with prec digits (JSON has no NaN: null, which the schemas reject, so a test notices) */
+static void put_num(Out *o, double v, int prec) {
+  if (isfinite(v)) putf(o, "%.*g", prec, v);
+  else put(o, "null", 4);
+}
+
+/* a number as cJSON prints it (the room list's, as before): an int, else 15 digits when they read
+ * back within DBL_EPSILON, else 17 */
+static void put_cjson_num(Out *o, double v) {
+  char t[32];
+  if (!isfinite(v)) {
+    put(o, "null", 4);
+    return;
+  }
+  int i = v >= INT_MAX ? INT_MAX : v <= (double)INT_MIN ? INT_MIN : (int)v;
+  snprintf(t, sizeof t, "%1.15g", v);
+  double back = strtod(t, NULL);
+  if (v == (double)i) putf(o, "%d", i);
+  else putf(o, fabs(back - v) <= fmax(fabs(back), fabs(v)) * DBL_EPSILON ? "%1.15g" : "%1.17g", v);
+}
+
+static void put_nums(Out *o, const double *v, int n, int prec, double scale) {
+  put(o, "[", 1);
+  for (int i = 0; i < n; i++) {
+    if (i) put(o, ",", 1);
+    put_num(o, v[i] * scale, prec);
+  }
+  put(o, "]", 1);
+}
+
+static void put_raw(Out *o, const char *s) { put(o, s, strlen(s)); }
+static void put_bool(Out *o, int b) { put(o, b ? "true" : "false", b ? 4 : 5); }
+
+/* a JSON string; malformed UTF-8 becomes U+FFFD so the text frame stays valid */
+static void put_str(Out *o, const char *str) {
+  const unsigned char *s = (const unsigned char *)(str ? str : "");
+  size_t n = strlen((const char *)s);
+  put(o, "\"", 1);
+  for (size_t i = 0; i < n;) {
+    unsigned c = s[i];
+    size_t k = c < 0x80 ? 1 : c < 0xE0 ? 2 : c < 0xF0 ? 3 : 4;   /* the length its lead byte says */
+    if (c == '"' || c == '\\') put(o, c == '"' ? "\\\"" : "\\\\", 2);
+    else if (c < 0x20) putf(o, "\\u%04x", c);
+    else if (c >= 0x80 && (k > n - i || !codec_utf8_valid(s + i, k))) { put(o, "\\ufffd", 6); k = 1; }
+    else put(o, (const char *)s + i, k);
+    i += k;
+  }
+  put(o, "\"", 1);
+}
+
+/* Write fmt, the JSON of a message with its keys in single quotes ('t' is "t"), each % a value:
+ *   %g a double (%.9g; %.Ng: N digits; null if not finite)  %a the same in degrees from radians
+ *   %f a double in fixed point (%.6f)   %j a double as cJSON prints it
+ *   %v an array (const double *, int n)  %V the same in degrees  %m rows (const double *, int rows, int cols)
+ *   %B booleans (const unsigned char *, int n)
+ *   %s a string, escaped (NULL: "")  %S the same, or null for NULL  %r JSON text as it is
+ *   %b a boolean (int)  %d an int  %l a long  %u a uint64_t
+ *   %i the member ,"id":TEXT of a request's id as JSON text (nothing for NULL)
+ *   %, a comma when the int is not 0 (before each item of a list but the first) */
+static void jput(Out *o, const char *fmt, ...) {
+  va_list ap;
+  va_start(ap, fmt);
+  for (const char *s = fmt; *s && !o->full;) {
+    size_t n = strcspn(s, "%'");
+    put(o, s, n);
+    s += n;
+    if (!*s) break;
+    if (*s++ == '\'') {
+      put(o, "\"", 1);
+      continue;
+    }
+    int prec = 9;
+    if (*s == '.') prec = (int)strtol(s + 1, (char **)&s, 10);
+    char c = *s++;
+    double scale = c == 'a' || c == 'V' ? RAD2DEG : 1.0;
+    if (c == 'g' || c == 'a') put_num(o, va_arg(ap, double) * scale, prec);
+    else if (c == 'f') putf(o, "%.*f", prec, va_arg(ap, double));
+    else if (c == 'j') put_cjson_num(o, va_arg(ap, double));
+    else if (c == 's') put_str(o, va_arg(ap, const char *));
+    else if (c == 'd') putf(o, "%d", va_arg(ap, int));
+    else if (c == 'l') putf(o, "%ld", va_arg(ap, long));
+    else if (c == 'u') putf(o, "%llu", (unsigned long long)va_arg(ap, uint64_t));
+    else if (c == 'b') put_bool(o, va_arg(ap, int));
+    else if (c == ',' && va_arg(ap, int)) put(o, ",", 1);
+    else if (c == 'r') put_raw(o, va_arg(ap, const char *));
+    else if (c == 'S' || c == 'i') {
+      const char *t = va_arg(ap, const char *);
+      if (c == 'i' && t) put(o, ",\"id\":", 6);
+      if (t) (c == 'S' ? put_str : put_raw)(o, t);
+      else if (c == 'S') put(o, "null", 4);
+    } else if (c == 'v' || c == 'V') {
+      const double *v = va_arg(ap, const double *);
+      put_nums(o, v, va_arg(ap, int), prec, scale);
+    } else if (c == 'm') {
+      const double *v = va_arg(ap, const double *);
+      int rows = va_arg(ap, int), cols = va_arg(ap, int);
+      put(o, "[", 1);
+      for (int r = 0; r < rows; r++) {
+        if (r) put(o, ",", 1);
+        put_nums(o, v + r * cols, cols, prec, 1.0);
+      }
+      put(o, "]", 1);
+    } else if (c == 'B') {
+      const unsigned char *b = va_arg(ap, const unsigned char *);
+      int nb = va_arg(ap, int);
+      put(o, "[", 1);
+      for (int i = 0; i < nb; i++) {
+        if (i) put(o, ",", 1);
+        put_bool(o, b[i]);
+      }
+      put(o, "]", 1);
+    }
+  }
+  va_end(ap);
+}
+
+/* ---- pieces ------------------------------------------------------------------------------- */
 
 static const char *const event_names[EV_COUNT] = {
   "disturbance_added", "disturbance_started", "disturbance_ended", "disturbances_cleared",
@@ -17,303 +174,410 @@ static const char *const event_names[EV_COUNT] = {
 
 const char *codec_event_name(EventKind k) { return (k >= 0 && k < EV_COUNT) ? event_names[k] : NULL; }
 
-/* ---- pieces ----------------------------------------------------------------------------- */
+static const char *kind_name(DistKind k) { return codec_dist_kind_name(k) ? codec_dist_kind_name(k) : "step"; }
+static const char *resolver_name(SimResolver r) { return r == SIM_RESOLVER_FEASIBLE ? "feasible" : "pinv"; }
+/* bodies 0 and 1 are the stages macro and micro; others go by their body name */
+static const char *stage_key(const Robot *r, int j) { return j == 0 ? "macro" : j == 1 ? "micro" : r->body[j].name; }
 
-/* "x<sfx>":..,"y<sfx>":..,"<ang><sfx>_deg":.. from X[3] (m, m, rad; or their rates) */
-static void put_pose_fields(Out *o, const double X[3], const char *ang, const char *sfx) {
-  putf(o, "\"x%s\":", sfx);
-  put_num(o, X[0]);
-  putf(o, ",\"y%s\":", sfx);
-  put_num(o, X[1]);
-  putf(o, ",\"%s%s_deg\":", ang, sfx);
-  put_num(o, X[2] * RAD2DEG);
-}
-
-/* {"x":..,"y":..,"<ang>_deg":..} */
-static void put_pose(Out *o, const double X[3], const char *ang) {
-  put(o, "{", 1);
-  put_pose_fields(o, X, ang, "");
-  put(o, "}", 1);
-}
-
+/* the short form's waypoints: t, macro {x, y, phi_deg} and micro {x, y, psi_deg} */
 static void put_waypoints(Out *o, const Trajectory *tr) {
   put(o, "[", 1);
   for (int i = 0; i < tr->n; i++) {
-    if (i) put(o, ",", 1);
-    puts_(o, "{\"t\":");
-    put_num(o, tr->w[i].t);
-    puts_(o, ",\"macro\":");
-    put_pose(o, tr->w[i].X, "phi");
-    puts_(o, ",\"micro\":");
-    put_pose(o, tr->w[i].x, "psi");
-    put(o, "}", 1);
+    const Waypoint *w = &tr->w[i];
+    jput(o, "%,{'t':%g,'macro':{'x':%g,'y':%g,'phi_deg':%a},'micro':{'x':%g,'y':%g,'psi_deg':%a}}", i, w->t, w->X[0],
+         w->X[1], w->X[2], w->x[0], w->x[1], w->x[2]);
   }
   put(o, "]", 1);
 }
 
-/* ---- state ------------------------------------------------------------------------------ */
+/* the waypoints of a spatial move by body, as set_trajectory's body-named form: p [x, y(, z)] (m)
+ * and rotation_deg (a number about z in 2-D, the rotation vector in 3-D) of every body */
+static void put_body_waypoints(Out *o, const SpatialMove *mv, const Robot *r) {
+  put(o, "[", 1);
+  for (int i = 0; i < mv->n; i++) {
+    jput(o, "%,{'t':%g,'bodies':{", i, mv->t[i]);
+    for (int j = 0; j < r->n_bodies; j++) {
+      jput(o, "%,%s:{'p':%v,'rotation_deg':", j, r->body[j].name, mv->p[i][j], r->dim);
+      if (r->dim == 2) jput(o, "%a}", mv->rot[i][j][2]);
+      else jput(o, "%V}", mv->rot[i][j], 3);
+    }
+    jput(o, "}}");
+  }
+  put(o, "]", 1);
+}
+
+/* the robot as its file describes it (docs/robot.md, no description); positions and points exact */
+static void put_robot(Out *o, const Robot *r) {
+  int d = r->dim;
+  jput(o, "{'name':%s,'dim':%d,'gravity':%v,'bodies':[", r->name, d, r->gravity, d);
+  for (int j = 0; j < r->n_bodies; j++) {
+    const RobotBody *b = &r->body[j];
+    jput(o, "%,{'name':%s,'mass':%g,'inertia':", j, b->name, b->mass);
+    if (d == 2) jput(o, "%g,'position':%.17v}", b->inertia[8], b->p0, 2);
+    else jput(o, "%.17m,'position':%.17v,'orientation':%.17v}", b->inertia, 3, 3, b->p0, 3, b->q0, 4);
+  }
+  jput(o, "],'cables':[");
+  for (int i = 0; i < r->n_cables; i++) {
+    const RobotCable *c = &r->cable[i];
+    jput(o, "%,{'name':%s,'anchor':%s,'anchor_point':%.17v,'body':%s,'point':%.17v,'density':%g,'tension_limits':[%g,%g]",
+         i, c->name, c->anchor == ROBOT_GROUND ? "ground" : r->body[c->anchor].name, c->A0, d, r->body[c->body].name, c->B0,
+         d, c->rho, c->tau_min, c->tau_max);
+    if (c->model == ROBOT_CABLE_CATENARY) jput(o, ",'model':'catenary','EA':%g", c->EA);
+    if (c->model == ROBOT_CABLE_LUMPED)
+      jput(o, ",'model':'lumped','EA':%g,'segments':%d,'damping_ratio':%g", c->EA, c->segments, c->damping_ratio);
+    put(o, "}", 1);
+  }
+  jput(o, "],'loads':[");
+  for (int l = 0; l < r->n_loads; l++)
+    jput(o, "%,{'body':%s,'point':%.17v,'force':%.17v}", l, r->body[r->load[l].body].name, r->load[l].point, d,
+         r->load[l].force, d);
+  jput(o, "]}");
+}
+
+/* ---- state -------------------------------------------------------------------------------- */
 
 int codec_encode_state_tail(char *buf, size_t cap, uint64_t skipped, const char *id_json) {
   Out o = out_init(buf, cap);
-  putf(&o, ",\"skipped\":%llu", (unsigned long long)skipped);
-  if (id_json) {
-    puts_(&o, ",\"id\":");
-    puts_(&o, id_json);
+  jput(&o, ",'skipped':%u%i}", skipped, id_json);
+  return finish(&o);
+}
+
+/* "<key>":{"x":..,"y":..,"<ang>_deg":..[,"xd":..,"yd":..,"<ang>d_deg":..]} from p and an angle about z,
+ * with v and w about z when v is not NULL (the short form's poses) */
+static void put_plane_pose(Out *o, const char *key, const double p[3], double angle, const double *v, double w,
+                           const char *ang) {
+  jput(o, "'%r':{'x':%g,'y':%g,'%r_deg':%a", key, p[0], p[1], ang, angle);
+  if (v) jput(o, ",'xd':%g,'yd':%g,'%rd_deg':%a", v[0], v[1], ang, w);
+  put(o, "}", 1);
+}
+
+/* the angle about z of a unit quaternion [w, x, y, z] of a rotation about z (rad) */
+static double yaw(const double q[4]) { return 2.0 * atan2(q[3], q[0]); }
+
+/* the short form's groups macro, micro, desired, error (bodies 0 and 1 in the plane) */
+static void put_short_poses(Out *o, const SpatialFrame *f, unsigned fields) {
+  static const char *const stage[2] = {"macro", "micro"}, *const ang[2] = {"phi", "psi"};
+  for (int j = 0; j < 2; j++)
+    if (fields & (j ? FRAME_F_MICRO : FRAME_F_MACRO)) {
+      put(o, ",", 1);
+      put_plane_pose(o, stage[j], f->p[j], yaw(f->q[j]), f->v[j], f->w[j][2], ang[j]);
+    }
+  for (int g = 0; g < 2; g++) {
+    if (!(fields & (g ? FRAME_F_ERROR : FRAME_F_DESIRED))) continue;
+    jput(o, g ? ",'error':{" : ",'desired':{");
+    for (int j = 0; j < 2; j++) {
+      if (j) put(o, ",", 1);
+      if (g) put_plane_pose(o, stage[j], f->err_pos[j], f->err_rot[j][2], NULL, 0, ang[j]);
+      else put_plane_pose(o, stage[j], f->p_des[j], yaw(f->q_des[j]), NULL, 0, ang[j]);
+    }
+    put(o, "}", 1);
   }
+}
+
+/* {"name", "p", "q", "euler_deg", "v", "w", "p_des", "q_des", "err_mm", "rot_err_deg"} of body j */
+static void put_body(Out *o, const Robot *r, const SpatialFrame *f, int j) {
+  double eul[3], e2 = 0, r2 = 0;
+  spatial_quat_to_euler(f->q[j], eul);
+  for (int k = 0; k < 3; k++) {
+    e2 += f->err_pos[j][k] * f->err_pos[j][k];
+    r2 += f->err_rot[j][k] * f->err_rot[j][k];
+  }
+  jput(o, "%,{'name':%s,'p':%v,'q':%v,'euler_deg':%V,'v':%v,'w':%v,'p_des':%v,'q_des':%v,'err_mm':%g,'rot_err_deg':%a}",
+       j, r->body[j].name, f->p[j], 3, f->q[j], 4, eul, 3, f->v[j], 3, f->w[j], 3, f->p_des[j], 3, f->q_des[j], 4,
+       1e3 * sqrt(e2), sqrt(r2));
+}
+
+/* ,"catenary":[{"cable", "shape", "sag", "T_B", "L0", "slack"}] of the catenary cables (17 points of
+ * the curve) and the lumped ones ("model": "lumped", the shape their N + 1 nodes), inside "cables";
+ * nothing for a robot without them */
+static void put_curves(Out *o, const Robot *r, const SpatialFrame *f) {
+  if (!f->n_cat && !f->n_lump) return;
+  jput(o, ",'catenary':[");
+  for (int i = 0, n = 0; i < r->n_cables; i++) {
+    const CatenarySol *s = &f->cat[i];
+    double ex[3], ez[3], x, z, pts[CATENARY_SHAPE_POINTS][3];
+    if (r->cable[i].model == ROBOT_CABLE_LUMPED)
+      jput(o, "%,{'cable':%d,'model':'lumped','shape':%m,'sag':%g,'T_B':%g,'L0':%g,'slack':%b}", n++, i,
+           f->lump_shape[f->lump_at[i]], r->cable[i].segments + 1, 3, f->lump_sag[i], f->lump_TB[i], f->lump_L0[i],
+           !(f->lump_TA[i] > 0 && f->lump_TB[i] > 0));
+    if (r->cable[i].model != ROBOT_CABLE_CATENARY) continue;
+    catenary_frame(f->A[i], f->B[i], f->cat_load[i], ex, ez, &x, &z);   /* gravity, or the wind's load */
+    catenary_shape(s, f->A[i], ex, ez, pts);
+    jput(o, "%,{'cable':%d,'shape':%m,'sag':%g,'T_B':%g,'L0':%g,'slack':%b}", n++, i, pts[0], CATENARY_SHAPE_POINTS, 3,
+         catenary_sag(s), s->T_B, s->L0, s->slack);
+  }
+  put(o, "]", 1);
+}
+
+/* the head of a state frame; short_view: with the short form's planar groups too */
+static int state_head(char *buf, size_t cap, const Robot *r, const SpatialFrame *f, const FrameMeta *m,
+                      unsigned fields, int short_view) {
+  Out o = out_init(buf, cap);
+  int nc = r->n_cables;
+  jput(&o, "{'type':'state','seq':%u,'t':%g,'wall_time':%.6f,'paused':%b,'failed':%b,'time_scale':%g,'rtf':%g", m->seq,
+       f->t, m->wall_time, m->paused, f->failed, m->time_scale, m->rtf);
+  if (short_view) put_short_poses(&o, f, fields);
+  if (fields & (FRAME_F_MACRO | FRAME_F_MICRO | FRAME_F_DESIRED | FRAME_F_ERROR)) {
+    jput(&o, ",'bodies':[");
+    for (int j = 0; j < r->n_bodies; j++) put_body(&o, r, f, j);
+    put(&o, "]", 1);
+  }
+  if (fields & FRAME_F_CABLES) {
+    /* the short form's cables have no names in the frame (hello.robot has them): clients that
+     * index its arrays by position (mmsim_client's columns cables.tension[3]) keep their columns */
+    jput(&o, ",'cables':{");
+    if (!short_view) {
+      jput(&o, "'name':[");
+      for (int i = 0; i < nc; i++) jput(&o, "%,%s", i, r->cable[i].name);
+      jput(&o, "],");
+    }
+    jput(&o, "'A':%m,'B':%m,'length':%v", f->A[0], nc, 3, f->B[0], nc, 3, f->L, nc);
+    if (short_view) {   /* each cable's direction from A to B in the plane (the paper's alpha_i, beta_i) */
+      double a[ROBOT_MAX_CABLES];
+      for (int i = 0; i < nc; i++) a[i] = atan2(f->B[i][1] - f->A[i][1], f->B[i][0] - f->A[i][0]);
+      jput(&o, ",'angle_deg':%V", a, nc);
+    }
+    jput(&o, ",'tension':%v,'tension_cmd':%v,'saturated':%B,'push':%B,'infeasible':%b", f->tau, nc, f->tau_cmd, nc,
+         f->saturated, nc, f->push, nc, f->infeasible);
+    put_curves(&o, r, f);
+    put(&o, "}", 1);
+  }
+  if (fields & FRAME_F_DISTURBANCE) {
+    const double (*F)[6] = f->F_ext;
+    if (short_view)   /* [fx, fy, mz] on bodies 0 and 1 */
+      jput(&o, ",'disturbance':{'F_D':[%g,%g,%g],'F_d':[%g,%g,%g],'F_ext':%m}", F[0][0], F[0][1], F[0][5], F[1][0], F[1][1],
+           F[1][5], F[0], r->n_bodies, 6);
+    else jput(&o, ",'disturbance':{'F_ext':%m}", F[0], r->n_bodies, 6);
+  }
+  if (fields & FRAME_F_SOLVER) {
+    const SimStats *st = &f->stats;
+    jput(&o, ",'solver':{'steps':%l,'residual_evals':%l,'jacobian_evals':%l,'error_test_fails':%l,'nonlin_conv_fails':%l,"
+             "'reinits':%l,'last_step':%g,'wall_s':%g,'push_time':%g,'saturated_time':%g,'infeasible_time':%g,'quat_drift':%g}",
+         st->steps, st->residual_evals, st->jacobian_evals, st->error_test_fails, st->nonlin_conv_fails, st->reinits,
+         st->last_step, st->wall_s, st->push_time, st->saturated_time, st->infeasible_time, f->quat_drift);
+  }
+  return finish(&o);
+}
+
+int codec_encode_spatial_state_head(char *buf, size_t cap, const Robot *r, const SpatialFrame *f, const FrameMeta *m,
+                                    unsigned fields) {
+  return state_head(buf, cap, r, f, m, fields, 0);
+}
+
+int codec_encode_short_state_head(char *buf, size_t cap, const Robot *r, const SpatialFrame *f, const FrameMeta *m,
+                                  unsigned fields) {
+  return state_head(buf, cap, r, f, m, fields, 1);
+}
+
+int codec_encode_spatial_state(char *buf, size_t cap, const Robot *r, const SpatialFrame *f, const FrameMeta *m) {
+  int len = codec_encode_spatial_state_head(buf, cap, r, f, m, FRAME_F_ALL);
+  int tail = len < 0 ? -1 : codec_encode_state_tail(buf + len, cap - (size_t)len, 0, NULL);
+  return tail < 0 ? -1 : len + tail;
+}
+
+/* ---- hello -------------------------------------------------------------------------------- */
+
+/* One writer for both forms: a short-form room's hello has its planar "params" and "waypoints" and
+ * the stages' 3 gains, a spatial room's its "trajectory" by body and 6 gains per body. */
+int codec_encode_hello(char *buf, size_t cap, const HelloInfo *h) {
+  const SimDef *pd = h->spatial ? NULL : h->def;
+  const SpatialDef *sd = h->spatial;
+  const CommandLimits *l = h->lim;
+  Robot paper;
+  const Robot *r = sd ? &sd->robot : h->robot;
+  if (!r) {
+    robot_from_params(&pd->params, &paper);
+    r = &paper;
+  }
+  int nb = sd ? r->n_bodies : 2, ng = sd ? 6 : 3, n_dist = sd ? sd->n_dist : pd->n_dist;
+  const Disturbance *dist = sd ? sd->dist : pd->dist;
+  Out o = out_init(buf, cap);
+  jput(&o, "{'type':'hello','protocol':'" CMD_PROTOCOL "','server':%s,'client_id':%d,'t':%g,'paused':%b,'failed':%b,"
+           "'time_scale':%g,'resolver':'%r'", h->server, h->client_id, h->t, h->paused, h->failed, h->time_scale,
+       resolver_name(sd ? sd->resolver : pd->resolver));
+  if (pd) {   /* 12 digits give -135 back for -135 deg stored in radians */
+    const ModelParams *p = &pd->params;
+    jput(&o, ",'params':{'R_A':%.15g,'R_B':%.15g,'R_a':%.15g,'R_b':%.15g,'theta_A_deg':%.12V,'theta_B_deg':%.12V,"
+             "'theta_a_deg':%.12V,'theta_b_deg':%.12V,'M':%.15g,'I_M':%.15g,'rho_M':%.15g,'m':%.15g,'I_m':%.15g,"
+             "'rho_m':%.15g,'tau_A_max':%.15g,'tau_a_max':%.15g}", p->R_A, p->R_B, p->R_a, p->R_b, p->theta_A, MODEL_NC,
+         p->theta_B, MODEL_NC, p->theta_a, MODEL_NC, p->theta_b, MODEL_NC, p->M, p->I_M, p->rho_M, p->m, p->I_m, p->rho_m,
+         p->tau_A_max, p->tau_a_max);
+  }
+  jput(&o, ",'robot':");
+  put_robot(&o, r);
+  jput(&o, ",'scenario':{'name':%s,'duration':%g,'end_mode':'%r',", sd ? sd->name : pd->name, sd ? sd->duration : pd->duration,
+       (sd ? sd->end_mode : pd->end_mode) == SIM_END_HOLD ? "hold" : "restart");
+  if (pd) {
+    jput(&o, "'waypoints':");
+    put_waypoints(&o, &pd->traj);
+  } else {   /* the first and the last waypoint (the scenario's one segment); the rest is in get_scenario */
+    const SpatialMove *mv = &sd->move;
+    jput(&o, "'trajectory':{'duration':%g,'bodies':{", mv->t[mv->n - 1]);
+    for (int j = 0; j < nb; j++)
+      jput(&o, "%,%s:{'from':%v,'to':%v,'rotation_deg':%V}", j, r->body[j].name, mv->p[0][j], 3, mv->p[mv->n - 1][j], 3,
+           mv->rot[mv->n - 1][j], 3);
+    jput(&o, "}}");
+  }
+  jput(&o, ",'disturbances':[");
+  for (int i = 0; i < n_dist && i < SIM_MAX_DIST; i++)
+    jput(&o, "%,{'target':%s,'kind':'%r','start':%g,'duration':%g}", i, stage_key(r, dist[i].target),
+         kind_name(dist[i].kind), dist[i].start, dist[i].duration > 0.0 ? dist[i].duration : 0.0);
+  /* tau_max: the stages' limits (short form), else per body the largest of its cables; tau_min: the
+   * feasible resolver's floor */
+  double tau_max[ROBOT_MAX_BODIES] = {0};
+  jput(&o, "]},'gains':{");
+  for (int j = 0; j < nb; j++) {
+    jput(&o, "%,%s:{'kp':%v,'kd':%v}", j, stage_key(r, j), sd ? sd->gains[j].kp : pd->gains[j].kp, ng,
+         sd ? sd->gains[j].kd : pd->gains[j].kd, ng);
+    for (int i = 0; sd && i < r->n_cables; i++)
+      if (r->cable[i].body == j && r->cable[i].tau_max > tau_max[j]) tau_max[j] = r->cable[i].tau_max;
+  }
+  if (pd) {
+    tau_max[0] = pd->params.tau_A_max;
+    tau_max[1] = pd->params.tau_a_max;
+  }
+  jput(&o, "},'limits':{'max_message_bytes':%d,'gain_max':%g,'force_limit':%g,'time_scale_max':%g,'step_n_max':%l,"
+           "'step_dt_max':%g,'max_waypoints':%d,'max_disturbances':%d,'gust_max_components':%d,'tau_max':%v,'tau_min':%v}",
+       CMD_MAX_BYTES, l->gain_max, l->force_limit, l->time_scale_max, l->step_n_max, l->step_dt_max, TRAJ_MAX_WAYPOINTS,
+       SIM_MAX_DIST, GUST_MAX_COMPONENTS, tau_max, nb, sd ? sd->tau_pre : pd->tau_min, nb);
+  jput(&o, ",'rates':{'default_hz':%g,'min_hz':%g,'max_hz':%g},'state_fields':[", h->default_rate_hz, l->rate_min_hz,
+       l->rate_max_hz);
+  for (int b = 0; b < FRAME_F_COUNT; b++) jput(&o, "%,'%r'", b, codec_field_name(b));
+  put(&o, "]", 1);
+  if (h->room_id)
+    jput(&o, ",'room':{'id':%s,'name':%s,'clock':%s}", h->room_id, h->room_name ? h->room_name : h->room_id,
+         h->clock ? h->clock : "realtime");
+  if (h->run_state)
+    jput(&o, ",'run_state':%s,'pause_reason':%S,'failure':%S,'lap':%d", h->run_state, h->pause_reason,
+         h->failure && h->failure[0] ? h->failure : NULL, h->lap);
   put(&o, "}", 1);
   return finish(&o);
 }
 
-/* ---- hello ------------------------------------------------------------------------------ */
+/* ---- event -------------------------------------------------------------------------------- */
 
-static void put_params(Out *o, const ModelParams *p) {
-  putf(o, "{\"R_A\":%.15g,\"R_B\":%.15g,\"R_a\":%.15g,\"R_b\":%.15g", p->R_A, p->R_B, p->R_a, p->R_b);
-  const char *names[4] = {"theta_A_deg", "theta_B_deg", "theta_a_deg", "theta_b_deg"};
-  const double *th[4] = {p->theta_A, p->theta_B, p->theta_a, p->theta_b};
-  for (int k = 0; k < 4; k++) {
-    putf(o, ",\"%s\":[", names[k]);
-    for (int i = 0; i < MODEL_NC; i++) {
-      /* 12 digits give -135 back for -135 deg stored in radians */
-      putf(o, "%s%.12g", i ? "," : "", th[k][i] * RAD2DEG);
-    }
-    put(o, "]", 1);
-  }
-  putf(o, ",\"M\":%.15g,\"I_M\":%.15g,\"rho_M\":%.15g,\"m\":%.15g,\"I_m\":%.15g,\"rho_m\":%.15g,"
-          "\"tau_A_max\":%.15g,\"tau_a_max\":%.15g}",
-       p->M, p->I_M, p->rho_M, p->m, p->I_m, p->rho_m, p->tau_A_max, p->tau_a_max);
-}
-
-/* the robot as its file describes it (docs/robot.md, no description); NULL: the paper's robot
- * from the planar parameters */
-/* from "rates" to the run state, without the closing brace (the spatial hello shares it) */
-void codec_put_hello_tail(Out *o, const HelloInfo *h) {
-  const CommandLimits *l = h->lim;
-  putf(o, ",\"rates\":{\"default_hz\":%.9g,\"min_hz\":%.9g,\"max_hz\":%.9g},\"state_fields\":[",
-       h->default_rate_hz, l->rate_min_hz, l->rate_max_hz);
-  for (int b = 0; b < FRAME_F_COUNT; b++) putf(o, "%s\"%s\"", b ? "," : "", codec_field_name(b));
-  puts_(o, "]");
-  if (h->room_id) {
-    puts_(o, ",\"room\":{\"id\":");
-    put_str(o, h->room_id);
-    puts_(o, ",\"name\":");
-    put_str(o, h->room_name ? h->room_name : h->room_id);
-    puts_(o, ",\"clock\":");
-    put_str(o, h->clock ? h->clock : "realtime");
-    puts_(o, "}");
-  }
-  if (h->run_state) {
-    puts_(o, ",\"run_state\":");
-    put_str(o, h->run_state);
-    puts_(o, ",\"pause_reason\":");
-    if (h->pause_reason) put_str(o, h->pause_reason);
-    else puts_(o, "null");
-    puts_(o, ",\"failure\":");
-    if (h->failure && h->failure[0]) put_str(o, h->failure);
-    else puts_(o, "null");
-    putf(o, ",\"lap\":%d", h->lap);
-  }
-}
-
-int codec_encode_hello(char *buf, size_t cap, const HelloInfo *h) {
-  if (h->spatial) return codec_encode_spatial_hello(buf, cap, h);
-  const SimDef *d = h->def;
-  const CommandLimits *l = h->lim;
-  Out o = out_init(buf, cap);
-  puts_(&o, "{\"type\":\"hello\",\"protocol\":\"" CMD_PROTOCOL "\",\"server\":");
-  put_str(&o, h->server);
-  putf(&o, ",\"client_id\":%d,\"t\":%.9g,\"paused\":%s,\"failed\":%s,\"time_scale\":%.9g,"
-           "\"resolver\":\"%s\",\"params\":",
-       h->client_id, h->t, h->paused ? "true" : "false", h->failed ? "true" : "false",
-       h->time_scale, codec_resolver_name(d->resolver) ? codec_resolver_name(d->resolver) : "pinv");
-  put_params(&o, &d->params);
-  puts_(&o, ",\"robot\":");
-  codec_put_robot(&o, h->robot, &d->params);
-  puts_(&o, ",\"scenario\":{\"name\":");
-  put_str(&o, d->name);
-  putf(&o, ",\"duration\":%.9g,\"end_mode\":\"%s\",\"waypoints\":", d->duration,
-       d->end_mode == SIM_END_HOLD ? "hold" : "restart");
-  put_waypoints(&o, &d->traj);
-  puts_(&o, ",\"disturbances\":[");
-  for (int i = 0; i < d->n_dist && i < SIM_MAX_DIST; i++) {
-    const Disturbance *x = &d->dist[i];
-    const char *kind = codec_dist_kind_name(x->kind);
-    putf(&o, "%s{\"target\":\"%s\",\"kind\":\"%s\",\"start\":%.9g,\"duration\":%.9g}", i ? "," : "",
-         x->target == DIST_MICRO ? "micro" : "macro", kind ? kind : "step", x->start,
-         x->duration > 0.0 ? x->duration : 0.0);
-  }
-  puts_(&o, "]},\"gains\":{\"macro\":");
-  put_kpkd(&o, d->gains[SIM_MACRO].kp, d->gains[SIM_MACRO].kd, 3);
-  puts_(&o, ",\"micro\":");
-  put_kpkd(&o, d->gains[SIM_MICRO].kp, d->gains[SIM_MICRO].kd, 3);
-  putf(&o, "},\"limits\":{\"max_message_bytes\":%d,\"gain_max\":%.9g,\"force_limit\":%.9g,"
-           "\"time_scale_max\":%.9g,\"step_n_max\":%ld,\"step_dt_max\":%.9g,\"max_waypoints\":%d,"
-           "\"max_disturbances\":%d,\"gust_max_components\":%d,\"tau_max\":[%.9g,%.9g],"
-           "\"tau_min\":[%.9g,%.9g]}",
-       CMD_MAX_BYTES, l->gain_max, l->force_limit, l->time_scale_max, l->step_n_max,
-       l->step_dt_max, TRAJ_MAX_WAYPOINTS, SIM_MAX_DIST, GUST_MAX_COMPONENTS,
-       d->params.tau_A_max, d->params.tau_a_max, d->tau_min[0], d->tau_min[1]);
-  codec_put_hello_tail(&o, h);
-  puts_(&o, "}");
-  return finish(&o);
-}
-
-/* ---- event ------------------------------------------------------------------------------ */
-
+/* ,"disturbance":{...} of disturbance_added: the spec as the client gave it, with its absolute start */
 static void put_dist_spec(Out *o, const DistSpec *d, double start) {
-  const char *kind = codec_dist_kind_name(d->kind);
-  putf(o, "{\"target\":\"%s\",\"kind\":\"%s\",\"start\":", codec_stage_name(d->target),
-       kind ? kind : "step");
-  put_num(o, start);
-  puts_(o, ",\"duration\":");
-  put_num(o, d->duration);
-  if (d->kind == DIST_WIND && d->shear_z_ref > 0) {
-    puts_(o, ",\"shear\":{\"z_ref\":");
-    put_num(o, d->shear_z_ref);
-    puts_(o, ",\"alpha\":");
-    put_num(o, d->shear_alpha);
-    puts_(o, "}");
-  }
-  if (d->kind == DIST_GUST || d->kind == DIST_WIND) {
-    puts_(o, d->kind == DIST_WIND ? ",\"velocity\":" : ",\"mean\":");
-    put_nums(o, d->mean, 3, 1.0);
-    puts_(o, ",\"sigma\":");
-    put_nums(o, d->sigma, 3, 1.0);
-    puts_(o, ",\"f_c_hz\":");
-    put_num(o, d->f_c_hz);
-    puts_(o, ",\"f_min_hz\":");
-    put_num(o, d->f_min_hz);
-    puts_(o, ",\"f_max_hz\":");
-    put_num(o, d->f_max_hz);
-    putf(o, ",\"n\":%d,\"seed\":%llu", d->n, (unsigned long long)d->seed);
-  } else {
-    puts_(o, ",\"F\":");
-    put_nums(o, d->F, 3, 1.0);
-    if (d->kind == DIST_SINE) {
-      puts_(o, ",\"freq_hz\":");
-      put_num(o, d->freq_hz);
-      puts_(o, ",\"phase_deg\":");
-      put_num(o, d->phase_deg);
-    }
-  }
+  int wind = d->kind == DIST_WIND;
+  jput(o, ",'disturbance':{'target':%s,'kind':'%r','start':%g,'duration':%g",
+       d->body[0] ? d->body : d->target == DIST_MICRO ? "micro" : "macro", kind_name(d->kind), start, d->duration);
+  if (wind && d->shear_z_ref > 0) jput(o, ",'shear':{'z_ref':%g,'alpha':%g}", d->shear_z_ref, d->shear_alpha);
+  if (wind || d->kind == DIST_GUST)
+    jput(o, ",'%r':%v,'sigma':%v,'f_c_hz':%g,'f_min_hz':%g,'f_max_hz':%g,'n':%d,'seed':%u", wind ? "velocity" : "mean",
+         d->mean, 3, d->sigma, 3, d->f_c_hz, d->f_min_hz, d->f_max_hz, d->n, d->seed);
+  else jput(o, ",'F':%v", d->F, 3);
+  if (d->kind == DIST_SINE) jput(o, ",'freq_hz':%g,'phase_deg':%g", d->freq_hz, d->phase_deg);
   put(o, "}", 1);
 }
+
+/* The members of an event kind that are one member of the Event (at off; a string's default when
+ * NULL): g a double, d an int, s a string, r JSON text (set_controller's object, printed by cJSON
+ * when the command was parsed). The others are written in codec_encode_event's switch. */
+typedef struct EventField {
+  EventKind kind;
+  const char *key;
+  char type;
+  size_t off;
+  const char *def;
+} EventField;
+
+#define EF(kind, key, type, member, def) {kind, key, type, offsetof(Event, member), def}
+static const EventField event_fields[] = {
+  EF(EV_PAUSED, "reason", 's', reason, "command"), EF(EV_RESUMED, "reason", 's', reason, "command"),
+  EF(EV_RESET, "reason", 's', reason, "command"), EF(EV_STEPPED, "dt", 'g', dt, NULL),
+  EF(EV_TIME_SCALE_CHANGED, "time_scale", 'g', time_scale, NULL), EF(EV_SOLVER_ERROR, "message", 's', message, ""),
+  EF(EV_CONTROLLER_CHANGED, "controller", 'r', controller, "null"), EF(EV_END_OF_RUN, "behaviour", 's', reason, "hold"),
+  EF(EV_END_OF_RUN, "lap", 'd', lap, NULL), EF(EV_STEP_PROGRESS, "target", 'g', step_target, NULL),
+  EF(EV_ROOM_CLOSING, "room", 's', room, ""), EF(EV_ROOM_CLOSING, "reason", 's', reason, "closed"),
+};
 
 int codec_encode_event(char *buf, size_t cap, const Event *e) {
   Out o = out_init(buf, cap);
   const char *name = codec_event_name(e->kind);
   if (!name) return -1;
-  putf(&o, "{\"type\":\"event\",\"event\":\"%s\",\"t\":", name);
-  put_num(&o, e->t);
-  putf(&o, ",\"source\":%d", e->source > 0 ? e->source : 0);
+  jput(&o, "{'type':'event','event':'%r','t':%g,'source':%d", name, e->t, e->source > 0 ? e->source : 0);
   switch (e->kind) {
     case EV_DISTURBANCE_ADDED:
-      puts_(&o, ",\"disturbance\":");
       put_dist_spec(&o, e->dist, e->dist_start);
       break;
     case EV_DISTURBANCE_STARTED:
-    case EV_DISTURBANCE_ENDED: {
-      const char *kind = codec_dist_kind_name(e->dist_kind);
-      putf(&o, ",\"index\":%d,\"target\":", e->index);
-      put_str(&o, e->target == DIST_MACRO ? "macro" : e->target == DIST_MICRO || !e->target_name ? "micro" : e->target_name);
-      putf(&o, ",\"kind\":\"%s\"", kind ? kind : "step");
+    case EV_DISTURBANCE_ENDED:
+      jput(&o, ",'index':%d,'target':%s,'kind':'%r'", e->index, e->target == DIST_MACRO ? "macro"
+           : e->target == DIST_MICRO || !e->target_name ? "micro" : e->target_name, kind_name(e->dist_kind));
       break;
-    }
-    case EV_GAINS_CHANGED:
-      if (e->sgains) {
-        codec_put_spatial_gains_event(&o, e);
-        break;
-      }
-      putf(&o, ",\"stage\":\"%s\",\"kp\":", e->stage == SIM_MICRO ? "micro" : "macro");
-      put_nums(&o, e->gains->kp, 3, 1.0);
-      puts_(&o, ",\"kd\":");
-      put_nums(&o, e->gains->kd, 3, 1.0);
-      break;
-    case EV_PAUSED:
-    case EV_RESUMED:
-    case EV_RESET:
-      puts_(&o, ",\"reason\":");
-      put_str(&o, e->reason ? e->reason : "command");
-      break;
-    case EV_STEPPED:
-      puts_(&o, ",\"dt\":");
-      put_num(&o, e->dt);
-      break;
-    case EV_TIME_SCALE_CHANGED:
-      puts_(&o, ",\"time_scale\":");
-      put_num(&o, e->time_scale);
-      break;
-    case EV_TRAJECTORY_CHANGED:
-      puts_(&o, ",\"waypoints\":");
-      if (e->move) codec_put_body_waypoints(&o, e->move, e->robot);
-      else put_waypoints(&o, e->traj);
+    case EV_GAINS_CHANGED:   /* the stage (bodies 0 and 1 only), a spatial room's body, and its gains */
+      if (!e->sgains || e->stage == 0 || e->stage == 1) jput(&o, ",'stage':'%r'", e->stage == SIM_MICRO ? "micro" : "macro");
+      if (e->sgains) jput(&o, ",'body':%s", e->body);
+      jput(&o, ",'kp':%v,'kd':%v", e->sgains ? e->sgains->kp : e->gains->kp, e->sgains ? 6 : 3,
+           e->sgains ? e->sgains->kd : e->gains->kd, e->sgains ? 6 : 3);
       break;
     case EV_RESOLVER_CHANGED:
-      putf(&o, ",\"resolver\":\"%s\"", codec_resolver_name(e->resolver) ? codec_resolver_name(e->resolver) : "pinv");
+      jput(&o, ",'resolver':'%r'", resolver_name(e->resolver));
       break;
-    case EV_CONTROLLER_CHANGED:   /* the command's object, printed by cJSON when it was parsed */
-      puts_(&o, ",\"controller\":");
-      puts_(&o, e->controller ? e->controller : "null");
-      break;
-    case EV_SOLVER_ERROR:
-      puts_(&o, ",\"message\":");
-      put_str(&o, e->message);
-      break;
-    case EV_END_OF_RUN:
-      puts_(&o, ",\"behaviour\":");
-      put_str(&o, e->reason ? e->reason : "hold");
-      putf(&o, ",\"lap\":%d", e->lap);
-      break;
-    case EV_STEP_PROGRESS:
-      puts_(&o, ",\"target\":");
-      put_num(&o, e->step_target);
-      break;
-    case EV_ROOM_CLOSING:
-      puts_(&o, ",\"room\":");
-      put_str(&o, e->room ? e->room : "");
-      puts_(&o, ",\"reason\":");
-      put_str(&o, e->reason ? e->reason : "closed");
+    case EV_TRAJECTORY_CHANGED:
+      jput(&o, ",'waypoints':");
+      if (e->move) put_body_waypoints(&o, e->move, e->robot);
+      else put_waypoints(&o, e->traj);
       break;
     default:
       break;
   }
+  for (int i = 0; i < (int)(sizeof event_fields / sizeof event_fields[0]); i++) {
+    const EventField *f = &event_fields[i];
+    const char *slot = (const char *)e + f->off, *str = f->type == 's' || f->type == 'r' ? *(const char *const *)slot : NULL;
+    if (f->kind != e->kind) continue;
+    jput(&o, ",'%r':", f->key);
+    if (f->type == 'g') jput(&o, "%g", *(const double *)slot);
+    else if (f->type == 'd') jput(&o, "%d", *(const int *)slot);
+    else jput(&o, f->type == 's' ? "%s" : "%r", str ? str : f->def);
+  }
   put(&o, "}", 1);
   return finish(&o);
 }
 
-/* ---- replies ---------------------------------------------------------------------------- */
+/* ---- replies ------------------------------------------------------------------------------ */
 
-int codec_encode_ack(char *buf, size_t cap, CommandType type, const char *id_json, double t,
-                     double wall_time) {
+int codec_encode_ack(char *buf, size_t cap, CommandType type, const char *id_json, double t, double wall_time) {
   Out o = out_init(buf, cap);
   const char *name = codec_command_name(type);
   if (!name) return -1;
-  puts_(&o, "{\"type\":\"ack\"");
-  if (id_json) {
-    puts_(&o, ",\"id\":");
-    puts_(&o, id_json);
-  }
-  putf(&o, ",\"command\":\"%s\",\"t\":", name);
-  put_num(&o, t);
-  if (wall_time >= 0.0) putf(&o, ",\"wall_time\":%.6f", wall_time);
+  jput(&o, "{'type':'ack'%i,'command':'%r','t':%g", id_json, name, t);
+  if (wall_time >= 0.0) jput(&o, ",'wall_time':%.6f", wall_time);
   put(&o, "}", 1);
   return finish(&o);
 }
 
-int codec_encode_error(char *buf, size_t cap, CommandErrorCode code, const char *field,
-                       const char *message, const char *id_json) {
+int codec_encode_error(char *buf, size_t cap, CommandErrorCode code, const char *field, const char *message,
+                       const char *id_json) {
   Out o = out_init(buf, cap);
   const char *name = codec_error_name(code);
-  putf(&o, "{\"type\":\"error\",\"code\":\"%s\"", name && code != CERR_NONE ? name : "internal");
-  if (field && field[0]) {
-    puts_(&o, ",\"field\":");
-    put_str(&o, field);
+  jput(&o, "{'type':'error','code':'%r'", name && code != CERR_NONE ? name : "internal");
+  if (field && field[0]) jput(&o, ",'field':%s", field);
+  jput(&o, ",'message':%s%i}", message, id_json);
+  return finish(&o);
+}
+
+/* ---- rooms (protocol/README.md, "Rooms") -------------------------------------------------- */
+
+int codec_encode_rooms(char *buf, size_t cap, const RoomSummary *rooms, int n, int type_rooms, const char *id_json) {
+  Out o = out_init(buf, cap);
+  jput(&o, type_rooms ? "{'type':'rooms'%i,'rooms':[" : "{'rooms':[", id_json);
+  for (int i = 0; i < n; i++) {
+    const RoomSummary *r = &rooms[i];
+    jput(&o, "%,{'id':%s,'name':%s,'clock':%s,'t':%j,'clients':%d,'failed':%b,'run_state':%s,'failure':%S,'lap':%d", i,
+         r->id, r->name, r->clock, r->t, r->clients, r->failed, r->run_state, r->failure && r->failure[0] ? r->failure : NULL,
+         r->lap);
+    if (r->kind) jput(&o, ",'kind':%s", r->kind);
+    put(&o, "}", 1);
   }
-  puts_(&o, ",\"message\":");
-  put_str(&o, message ? message : "");
-  if (id_json) {
-    puts_(&o, ",\"id\":");
-    puts_(&o, id_json);
-  }
-  put(&o, "}", 1);
+  jput(&o, "]}");
+  return finish(&o);
+}
+
+int codec_encode_room_ack(char *buf, size_t cap, CommandType type, const char *id_json, double t,
+                          const RoomSummary *room) {
+  Out o = out_init(buf, cap);
+  jput(&o, "{'type':'ack'%i,'command':%s,'t':%j,'room':%s,'name':%s,'clock':%s}", id_json, codec_command_name(type), t,
+       room->id, room->name, room->clock);
   return finish(&o);
 }

@@ -1,5 +1,5 @@
-/* Tests of server/codec/frame_json.c and the short form's state frames (frame_spatial.c,
- * codec_encode_short_state_head): a planar room's frames carry the generic frame's numbers in the
+/* Tests of server/codec/frame_json.c and the short form's state frames
+ * (codec_encode_short_state_head): a planar room's frames carry the generic frame's numbers in the
  * protocol's planar units and layout, field subsets drop whole groups, every writer refuses a
  * buffer that is too small, and the text is valid JSON and UTF-8 (checked by parsing it with
  * cJSON). */
@@ -229,6 +229,12 @@ static void test_events_and_replies(void **state) {
   assert_string_equal(cJSON_GetObjectItem(j, "event")->valuestring, "disturbance_added");
   assert_close(num(j, "disturbance.F[0]"), 20, 0);
   assert_close(num(j, "disturbance.start"), 5.1, 0);
+  cJSON_Delete(j);
+  /* a disturbance on a body by name (a spatial room's) names that body */
+  DistSpec named = {.target = -1, .body = "CPM", .kind = DIST_STEP, .F = {20, 0, 0}};
+  e.dist = &named;
+  j = parse_ok(buf, codec_encode_event(buf, sizeof buf, &e));
+  assert_string_equal(cJSON_GetObjectItem(cJSON_GetObjectItem(j, "disturbance"), "target")->valuestring, "CPM");
   cJSON_Delete(j);
 
   /* invalid UTF-8 in a solver message becomes U+FFFD */

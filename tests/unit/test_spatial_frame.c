@@ -1,4 +1,4 @@
-/* Tests of the spatial parts of server/codec/frame_json.c: a state frame of the LAR carries every
+/* Tests of the spatial messages of server/codec/frame_json.c: a state frame of the LAR carries every
  * body's pose (quaternion and Euler angles) and every cable's end points, consistent with the
  * frame it encodes; hello carries the robot (the planar room's paper robot by default). */
 #include "testutil.h"
