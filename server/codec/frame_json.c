@@ -48,10 +48,18 @@ static void putf(Out *o, const char *fmt, ...) {
   put(o, t, n > 0 ? (size_t)n : 0);
 }
 
-/* a number with prec digits (JSON has no NaN: null, which the schemas reject, so a test notices) */
+/* a number with prec digits, printed in place (JSON has no NaN: null, which the schemas reject, so a
+ * test notices) */
 static void put_num(Out *o, double v, int prec) {
-  if (isfinite(v)) putf(o, "%.*g", prec, v);
-  else put(o, "null", 4);
+  static const char *const f[] = {[9] = "%.9g", [12] = "%.12g", [15] = "%.15g", [17] = "%.17g"};
+  int whole = fabs(v) < 1e9 && v == (double)(long)v && !(v == 0 && signbit(v));   /* %.9g prints it as %ld */
+  int n = isfinite(v) && !o->full ? whole ? snprintf(o->p + o->len, o->cap - o->len, "%ld", (long)v)
+                                          : snprintf(o->p + o->len, o->cap - o->len, f[prec], v) : -1;
+  if (n >= 0 && (size_t)n < o->cap - o->len) o->len += (size_t)n;
+  else if (isfinite(v)) {
+    o->full = 1;
+    if (o->cap) o->p[o->len] = '\0';
+  } else put(o, "null", 4);
 }
 
 /* a number as cJSON prints it (the room list's, as before): an int, else 15 digits when they read
@@ -100,7 +108,7 @@ static void put_str(Out *o, const char *str) {
 
 /* Write fmt, the JSON of a message with its keys in single quotes ('t' is "t"), each % a value:
  *   %g a double (%.9g; %.Ng: N digits; null if not finite)  %a the same in degrees from radians
- *   %f a double in fixed point (%.6f)   %j a double as cJSON prints it
+ *   %.6f a double with 6 decimals (wall times)   %j a double as cJSON prints it
  *   %v an array (const double *, int n)  %V the same in degrees  %m rows (const double *, int rows, int cols)
  *   %B booleans (const unsigned char *, int n)
  *   %s a string, escaped (NULL: "")  %S the same, or null for NULL  %r JSON text as it is
@@ -111,20 +119,18 @@ static void jput(Out *o, const char *fmt, ...) {
   va_list ap;
   va_start(ap, fmt);
   for (const char *s = fmt; *s && !o->full;) {
-    size_t n = strcspn(s, "%'");
+    size_t n = strcspn(s, "%");   /* the text up to the next value, ' as " */
     put(o, s, n);
+    for (char *d = o->p + o->len, *q = o->full ? d : d - n; q < d; q++)
+      if (*q == '\'') *q = '"';
     s += n;
-    if (!*s) break;
-    if (*s++ == '\'') {
-      put(o, "\"", 1);
-      continue;
-    }
+    if (*s++ != '%') break;
     int prec = 9;
     if (*s == '.') prec = (int)strtol(s + 1, (char **)&s, 10);
     char c = *s++;
     double scale = c == 'a' || c == 'V' ? RAD2DEG : 1.0;
     if (c == 'g' || c == 'a') put_num(o, va_arg(ap, double) * scale, prec);
-    else if (c == 'f') putf(o, "%.*f", prec, va_arg(ap, double));
+    else if (c == 'f') putf(o, "%.6f", va_arg(ap, double));
     else if (c == 'j') put_cjson_num(o, va_arg(ap, double));
     else if (c == 's') put_str(o, va_arg(ap, const char *));
     else if (c == 'd') putf(o, "%d", va_arg(ap, int));
