@@ -51,13 +51,11 @@ typedef struct HelloInfo {
 
 int codec_encode_hello(char *buf, size_t cap, const HelloInfo *h);
 
-/* A state message of a spatial room (protocol/README.md, "Robots and spatial rooms"): the
- * always-present members, then "bodies", "cables" (with end points A, B), "disturbance" (F_ext)
- * and "solver", complete with "skipped":0. r is the room's robot, f its frame. */
-int codec_encode_spatial_state(char *buf, size_t cap, const Robot *r, const SpatialFrame *f, const FrameMeta *m);
-/* The same without its per-client tail (as codec_encode_state_head), with the groups of the
- * FRAME_F_* mask fields: "bodies" for any of macro, micro, desired and error (each body carries
- * its pose, desired pose and error), "cables", "disturbance", "solver". */
+/* The head of a state message of a spatial room (protocol/README.md, "Robots and spatial rooms"),
+ * robot r, frame f, without its per-client tail (codec_encode_state_tail): the always-present
+ * members, then the groups of the FRAME_F_* mask fields: "bodies" for any of macro, micro,
+ * desired and error (each body carries its pose, desired pose and error), "cables" (with end
+ * points A, B), "disturbance" (F_ext), "solver". */
 int codec_encode_spatial_state_head(char *buf, size_t cap, const Robot *r, const SpatialFrame *f, const FrameMeta *m,
                                     unsigned fields);
 

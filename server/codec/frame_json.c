@@ -50,7 +50,7 @@ static void putf(Out *o, const char *fmt, ...) {
 
 /* a number with prec digits, printed in place (JSON has no NaN: null, which the schemas reject, so a
  * test notices) */
-static void put_num(Out *o, double v, int prec) {
+static void put_num(Out *o, double v, int prec) {   /* prec 9, 12, 15 or 17 */
   static const char *const f[] = {[9] = "%.9g", [12] = "%.12g", [15] = "%.15g", [17] = "%.17g"};
   int whole = fabs(v) < 1e9 && v == (double)(long)v && !(v == 0 && signbit(v));   /* %.9g prints it as %ld */
   int n = isfinite(v) && !o->full ? whole ? snprintf(o->p + o->len, o->cap - o->len, "%ld", (long)v)
@@ -144,18 +144,15 @@ static void jput(Out *o, const char *fmt, ...) {
       if (c == 'i' && t) put(o, ",\"id\":", 6);
       if (t) (c == 'S' ? put_str : put_raw)(o, t);
       else if (c == 'S') put(o, "null", 4);
-    } else if (c == 'v' || c == 'V') {
+    } else if (c == 'v' || c == 'V' || c == 'm') {
       const double *v = va_arg(ap, const double *);
-      put_nums(o, v, va_arg(ap, int), prec, scale);
-    } else if (c == 'm') {
-      const double *v = va_arg(ap, const double *);
-      int rows = va_arg(ap, int), cols = va_arg(ap, int);
-      put(o, "[", 1);
+      int rows = c == 'm' ? va_arg(ap, int) : 1, cols = va_arg(ap, int);
+      if (c == 'm') put(o, "[", 1);
       for (int r = 0; r < rows; r++) {
         if (r) put(o, ",", 1);
-        put_nums(o, v + r * cols, cols, prec, 1.0);
+        put_nums(o, v + r * cols, cols, prec, scale);
       }
-      put(o, "]", 1);
+      if (c == 'm') put(o, "]", 1);
     } else if (c == 'B') {
       const unsigned char *b = va_arg(ap, const unsigned char *);
       int nb = va_arg(ap, int);
@@ -373,12 +370,6 @@ int codec_encode_spatial_state_head(char *buf, size_t cap, const Robot *r, const
 int codec_encode_short_state_head(char *buf, size_t cap, const Robot *r, const SpatialFrame *f, const FrameMeta *m,
                                   unsigned fields) {
   return state_head(buf, cap, r, f, m, fields, 1);
-}
-
-int codec_encode_spatial_state(char *buf, size_t cap, const Robot *r, const SpatialFrame *f, const FrameMeta *m) {
-  int len = codec_encode_spatial_state_head(buf, cap, r, f, m, FRAME_F_ALL);
-  int tail = len < 0 ? -1 : codec_encode_state_tail(buf + len, cap - (size_t)len, 0, NULL);
-  return tail < 0 ? -1 : len + tail;
 }
 
 /* ---- hello -------------------------------------------------------------------------------- */

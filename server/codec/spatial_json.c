@@ -19,6 +19,19 @@ static int read_opt(const cJSON *o, const char *key, const char *path, double *o
   return codec_read_numbers(item, f, out, n, err, errlen);
 }
 
+/* "F_ext": a list of nb wrenches of m numbers each (form names them) into F, m a body */
+static int read_wrenches(const cJSON *obj, int nb, int m, const char *form, double *F, char *err, size_t errlen) {
+  const cJSON *it = cJSON_GetObjectItemCaseSensitive(obj, "F_ext");
+  if (it && (!cJSON_IsArray(it) || cJSON_GetArraySize(it) != nb))
+    return codec_errorf(err, errlen, "state.F_ext: expected a list of %d wrenches %s", nb, form);
+  for (int j = 0; it && j < nb; j++) {
+    char f[48];
+    snprintf(f, sizeof f, "state.F_ext[%d]", j);
+    if (codec_read_numbers(cJSON_GetArrayItem(it, j), f, F + m * j, m, err, errlen)) return -1;
+  }
+  return 0;
+}
+
 int codec_spatial_state_from_json(const cJSON *obj, const Robot *r, SpatialData *d, double *tau, double *F_ext,
                                   char *err, size_t errlen) {
   SpatialData *t = calloc(1, sizeof *t);
@@ -50,19 +63,9 @@ int codec_spatial_state_from_json(const cJSON *obj, const Robot *r, SpatialData 
         read_opt(b, "a", path, t->a[j], 3, err, errlen) || read_opt(b, "alpha", path, t->alpha[j], 3, err, errlen))
       goto done;
   }
-  if (read_opt(obj, "tau", "state", tt, r->n_cables, err, errlen)) goto done;
-  const cJSON *F = cJSON_GetObjectItemCaseSensitive(obj, "F_ext");
-  if (F) {
-    if (!cJSON_IsArray(F) || cJSON_GetArraySize(F) != nb) {
-      codec_errorf(err, errlen, "state.F_ext: expected a list of %d wrenches [fx, fy, fz, mx, my, mz]", nb);
-      goto done;
-    }
-    for (int j = 0; j < nb; j++) {
-      char f[48];
-      snprintf(f, sizeof f, "state.F_ext[%d]", j);
-      if (codec_read_numbers(cJSON_GetArrayItem(F, j), f, FF + 6 * j, 6, err, errlen)) goto done;
-    }
-  }
+  if (read_opt(obj, "tau", "state", tt, r->n_cables, err, errlen) ||
+      read_wrenches(obj, nb, 6, "[fx, fy, fz, mx, my, mz]", FF, err, errlen))
+    goto done;
   *d = *t;
   memcpy(tau, tt, sizeof(double) * (size_t)r->n_cables);
   memcpy(F_ext, FF, sizeof(double) * (size_t)(6 * nb));
@@ -82,16 +85,9 @@ static int planar_state_from_json(const cJSON *obj, const Robot *r, SpatialData 
   if (codec_check_keys(obj, "state", keys, err, errlen)) return -1;
   if (codec_read_numbers(cJSON_GetObjectItemCaseSensitive(obj, "q"), "state.q", q, 3 * nb, err, errlen) ||
       read_opt(obj, "qd", "state", qd, 3 * nb, err, errlen) || read_opt(obj, "qdd", "state", qdd, 3 * nb, err, errlen) ||
-      read_opt(obj, "tau", "state", tt, r->n_cables, err, errlen))
+      read_opt(obj, "tau", "state", tt, r->n_cables, err, errlen) ||
+      read_wrenches(obj, nb, 3, "[fx, fy, mz]", FF, err, errlen))
     return -1;
-  const cJSON *F = cJSON_GetObjectItemCaseSensitive(obj, "F_ext");
-  if (F && (!cJSON_IsArray(F) || cJSON_GetArraySize(F) != nb))
-    return codec_errorf(err, errlen, "state.F_ext: expected a list of %d wrenches [fx, fy, mz]", nb);
-  for (int j = 0; F && j < nb; j++) {
-    char f[48];
-    snprintf(f, sizeof f, "state.F_ext[%d]", j);
-    if (codec_read_numbers(cJSON_GetArrayItem(F, j), f, FF + 3 * j, 3, err, errlen)) return -1;
-  }
   memset(d, 0, sizeof *d);
   memset(F_ext, 0, sizeof(double) * (size_t)(6 * nb));
   for (int j = 0; j < nb; j++) {

@@ -20,8 +20,9 @@ static void spatial_state_carries_poses_and_cable_ends(void **state) {
   assert_int_equal(ssim_advance(s, 5.0), 0);
   const SpatialFrame *f = ssim_frame(s);
   FrameMeta m = {.seq = 7, .wall_time = 1.5, .time_scale = 1, .rtf = 1};
-  int n = codec_encode_spatial_state(buf, sizeof buf, &def.robot, f, &m);
+  int n = codec_encode_spatial_state_head(buf, sizeof buf, &def.robot, f, &m, FRAME_F_ALL);
   assert_true(n > 0);
+  assert_true(codec_encode_state_tail(buf + n, sizeof buf - (size_t)n, 0, NULL) > 0);
   cJSON *o = cJSON_Parse(buf);
   assert_non_null(o);
   assert_string_equal(cJSON_GetObjectItem(o, "type")->valuestring, "state");
@@ -52,7 +53,7 @@ static void spatial_state_carries_poses_and_cable_ends(void **state) {
   assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(cJSON_GetObjectItem(o, "disturbance"), "F_ext")), 2);
   cJSON_Delete(o);
   /* a buffer too small is refused, not overrun */
-  assert_int_equal(codec_encode_spatial_state(buf, 100, &def.robot, f, &m), -1);
+  assert_int_equal(codec_encode_spatial_state_head(buf, 100, &def.robot, f, &m, FRAME_F_ALL), -1);
   ssim_destroy(s);
   codec_spatial_scenario_free(&def);
 }
