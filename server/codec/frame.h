@@ -1,6 +1,6 @@
 /* Server messages of the websocket protocol mmsim.v1 (protocol/README.md): state frames from a
- * SpatialFrame, hello, event, ack and error, written as JSON text into a caller's buffer with
- * snprintf (no allocation). Every function returns the length written (the text is also
+ * SpatialFrame, hello, event, ack, error and the rooms, written as JSON text into a caller's buffer
+ * (frame_json.c, no allocation). Every function returns the length written (the text is also
  * NUL-terminated) or -1 when cap is too small; the output is always valid UTF-8. */
 #ifndef MMSIM_FRAME_H
 #define MMSIM_FRAME_H
@@ -118,7 +118,7 @@ int codec_encode_ack(char *buf, size_t cap, CommandType type, const char *id_jso
 int codec_encode_error(char *buf, size_t cap, CommandErrorCode code, const char *field,
                        const char *message, const char *id_json);
 
-/* ---- rooms (room_frame.c) ------------------------------------------------------------- */
+/* ---- rooms ---------------------------------------------------------------------------- */
 
 /* One room as GET /rooms and list_rooms tell it. */
 typedef struct RoomSummary {

@@ -182,13 +182,15 @@ static const char *resolver_name(SimResolver r) { return r == SIM_RESOLVER_FEASI
 /* bodies 0 and 1 are the stages macro and micro; others go by their body name */
 static const char *stage_key(const Robot *r, int j) { return j == 0 ? "macro" : j == 1 ? "micro" : r->body[j].name; }
 
+/* the short form's poses of its two stages (m, m, rad): in its waypoints, desired pose and error */
+#define STAGE_POSES "'macro':{'x':%g,'y':%g,'phi_deg':%a},'micro':{'x':%g,'y':%g,'psi_deg':%a}"
+
 /* the short form's waypoints: t, macro {x, y, phi_deg} and micro {x, y, psi_deg} */
 static void put_waypoints(Out *o, const Trajectory *tr) {
   put(o, "[", 1);
   for (int i = 0; i < tr->n; i++) {
     const Waypoint *w = &tr->w[i];
-    jput(o, "%,{'t':%g,'macro':{'x':%g,'y':%g,'phi_deg':%a},'micro':{'x':%g,'y':%g,'psi_deg':%a}}", i, w->t, w->X[0],
-         w->X[1], w->X[2], w->x[0], w->x[1], w->x[2]);
+    jput(o, "%,{'t':%g," STAGE_POSES "}", i, w->t, w->X[0], w->X[1], w->X[2], w->x[0], w->x[1], w->x[2]);
   }
   put(o, "]", 1);
 }
@@ -245,36 +247,22 @@ int codec_encode_state_tail(char *buf, size_t cap, uint64_t skipped, const char 
   return finish(&o);
 }
 
-/* "<key>":{"x":..,"y":..,"<ang>_deg":..[,"xd":..,"yd":..,"<ang>d_deg":..]} from p and an angle about z,
- * with v and w about z when v is not NULL (the short form's poses) */
-static void put_plane_pose(Out *o, const char *key, const double p[3], double angle, const double *v, double w,
-                           const char *ang) {
-  jput(o, "'%r':{'x':%g,'y':%g,'%r_deg':%a", key, p[0], p[1], ang, angle);
-  if (v) jput(o, ",'xd':%g,'yd':%g,'%rd_deg':%a", v[0], v[1], ang, w);
-  put(o, "}", 1);
-}
-
 /* the angle about z of a unit quaternion [w, x, y, z] of a rotation about z (rad) */
 static double yaw(const double q[4]) { return 2.0 * atan2(q[3], q[0]); }
 
-/* the short form's groups macro, micro, desired, error (bodies 0 and 1 in the plane) */
+/* the short form's groups macro, micro (with rates), desired and error: bodies 0 and 1 in the plane,
+ * x, y and the angle about z (their errors p_des - p and the rotation error about z) */
 static void put_short_poses(Out *o, const SpatialFrame *f, unsigned fields) {
   static const char *const stage[2] = {"macro", "micro"}, *const ang[2] = {"phi", "psi"};
+  const double (*p)[3] = f->p_des, (*e)[3] = f->err_pos;
   for (int j = 0; j < 2; j++)
-    if (fields & (j ? FRAME_F_MICRO : FRAME_F_MACRO)) {
-      put(o, ",", 1);
-      put_plane_pose(o, stage[j], f->p[j], yaw(f->q[j]), f->v[j], f->w[j][2], ang[j]);
-    }
-  for (int g = 0; g < 2; g++) {
-    if (!(fields & (g ? FRAME_F_ERROR : FRAME_F_DESIRED))) continue;
-    jput(o, g ? ",'error':{" : ",'desired':{");
-    for (int j = 0; j < 2; j++) {
-      if (j) put(o, ",", 1);
-      if (g) put_plane_pose(o, stage[j], f->err_pos[j], f->err_rot[j][2], NULL, 0, ang[j]);
-      else put_plane_pose(o, stage[j], f->p_des[j], yaw(f->q_des[j]), NULL, 0, ang[j]);
-    }
-    put(o, "}", 1);
-  }
+    if (fields & (j ? FRAME_F_MICRO : FRAME_F_MACRO))
+      jput(o, ",'%r':{'x':%g,'y':%g,'%r_deg':%a,'xd':%g,'yd':%g,'%rd_deg':%a}", stage[j], f->p[j][0], f->p[j][1], ang[j],
+           yaw(f->q[j]), f->v[j][0], f->v[j][1], ang[j], f->w[j][2]);
+  if (fields & FRAME_F_DESIRED)
+    jput(o, ",'desired':{" STAGE_POSES "}", p[0][0], p[0][1], yaw(f->q_des[0]), p[1][0], p[1][1], yaw(f->q_des[1]));
+  if (fields & FRAME_F_ERROR)
+    jput(o, ",'error':{" STAGE_POSES "}", e[0][0], e[0][1], f->err_rot[0][2], e[1][0], e[1][1], f->err_rot[1][2]);
 }
 
 /* {"name", "p", "q", "euler_deg", "v", "w", "p_des", "q_des", "err_mm", "rot_err_deg"} of body j */
