@@ -1,7 +1,6 @@
 /* Catenary cables in the JSON the server and `mmsim model` write (issue 21): the per-cable
- * solution of a model evaluation and the curves of a spatial state frame. */
+ * solution of a model evaluation (the curves of a state frame are frame_json.c's). */
 #include "codec/codec.h"
-#include "codec/frame_out.h"
 #include "model/spatial_cat.h"
 
 int codec_catenary_eval_add(cJSON *eval, const Robot *r, const SpatialData *d, const CatenarySol *sol) {
@@ -12,24 +11,18 @@ int codec_catenary_eval_add(cJSON *eval, const Robot *r, const SpatialData *d, c
     if (!c || !cJSON_AddStringToObject(c, "model", cat ? "catenary" : "rigid")) return -1;
     if (!cat) continue;
     const CatenarySol *s = &sol[i];
-    double ex[3], ez[3], F_A[3], F_B[3], K[9], pts[CATENARY_SHAPE_POINTS][3];
+    double ex[3], ez[3], F_A[3], F_B[3], K[9], pts[CATENARY_SHAPE_POINTS][3], rows[CATENARY_SHAPE_POINTS * 3];
     spatial_cat_frame(r, d, i, ex, ez);
     catenary_forces(s, ex, ez, F_A, F_B);
     catenary_stiffness(s, ex, ez, K);
     catenary_shape(s, d->A[i], ex, ez, pts);
-    cJSON *shape = cJSON_CreateArray();
-    for (int k = 0; shape && k < CATENARY_SHAPE_POINTS; k++)
-      if (!cJSON_AddItemToArray(shape, cJSON_CreateDoubleArray(pts[k], r->dim))) {
-        cJSON_Delete(shape);
-        shape = NULL;
-      }
-    double FA[3], FB[3];
-    for (int k = 0; k < 3; k++) { FA[k] = F_A[k]; FB[k] = F_B[k]; }
+    for (int k = 0; k < CATENARY_SHAPE_POINTS * r->dim; k++) rows[k] = pts[k / r->dim][k % r->dim];   /* dim a point */
+    cJSON *shape = codec_rows(rows, CATENARY_SHAPE_POINTS, r->dim);
     int ok = cJSON_AddNumberToObject(c, "L0", s->L0) && cJSON_AddNumberToObject(c, "H", s->H) &&
              cJSON_AddNumberToObject(c, "V_A", s->V_A) && cJSON_AddNumberToObject(c, "V_B", s->V_B) &&
              cJSON_AddNumberToObject(c, "T_A", s->T_A) && cJSON_AddNumberToObject(c, "T_B", s->T_B) &&
-             cJSON_AddItemToObject(c, "F_A", cJSON_CreateDoubleArray(FA, r->dim)) &&
-             cJSON_AddItemToObject(c, "F_B", cJSON_CreateDoubleArray(FB, r->dim)) &&
+             cJSON_AddItemToObject(c, "F_A", cJSON_CreateDoubleArray(F_A, r->dim)) &&
+             cJSON_AddItemToObject(c, "F_B", cJSON_CreateDoubleArray(F_B, r->dim)) &&
              cJSON_AddNumberToObject(c, "T_min", s->T_min) && cJSON_AddBoolToObject(c, "slack", s->slack) &&
              cJSON_AddNumberToObject(c, "sag", catenary_sag(s)) && cJSON_AddItemToObject(c, "K_B", codec_rows(K, 3, 3)) &&
              shape && cJSON_AddItemToObject(c, "shape", shape);
@@ -38,67 +31,13 @@ int codec_catenary_eval_add(cJSON *eval, const Robot *r, const SpatialData *d, c
   return 0;
 }
 
-/* a lumped cable's entry: its N + 1 nodes as the shape (issue 22) */
-static void put_lumped(Out *o, const Robot *r, const SpatialFrame *f, int i) {
-  putf(o, "{\"cable\":%d,\"model\":\"lumped\",\"shape\":[", i);
-  for (int k = 0; k <= r->cable[i].segments; k++) {
-    if (k) put(o, ",", 1);
-    put_nums(o, f->lump_shape[f->lump_at[i] + k], 3, 1.0);
-  }
-  puts_(o, "],\"sag\":");
-  put_num(o, f->lump_sag[i]);
-  puts_(o, ",\"T_B\":");
-  put_num(o, f->lump_TB[i]);
-  puts_(o, ",\"L0\":");
-  put_num(o, f->lump_L0[i]);
-  putf(o, ",\"slack\":%s}", f->lump_TA[i] > 0 && f->lump_TB[i] > 0 ? "false" : "true");
-}
-
-void codec_put_catenary_frame(Out *o, const Robot *r, const SpatialFrame *f) {
-  int first = 1;
-  if (!f->n_cat && !f->n_lump) return;
-  puts_(o, ",\"catenary\":[");
-  for (int i = 0; i < r->n_cables; i++) {
-    if (r->cable[i].model == ROBOT_CABLE_LUMPED) {
-      if (!first) put(o, ",", 1);
-      first = 0;
-      put_lumped(o, r, f, i);
-      continue;
-    }
-    if (r->cable[i].model != ROBOT_CABLE_CATENARY) continue;
-    const CatenarySol *s = &f->cat[i];
-    double ex[3], ez[3], x, z, pts[CATENARY_SHAPE_POINTS][3];
-    catenary_frame(f->A[i], f->B[i], f->cat_load[i], ex, ez, &x, &z);   /* gravity, or the wind's load */
-    catenary_shape(s, f->A[i], ex, ez, pts);
-    putf(o, "%s{\"cable\":%d,\"shape\":[", first ? "" : ",", i);
-    first = 0;
-    for (int k = 0; k < CATENARY_SHAPE_POINTS; k++) {
-      if (k) put(o, ",", 1);
-      put_nums(o, pts[k], 3, 1.0);
-    }
-    puts_(o, "],\"sag\":");
-    put_num(o, catenary_sag(s));
-    puts_(o, ",\"T_B\":");
-    put_num(o, s->T_B);
-    puts_(o, ",\"L0\":");
-    put_num(o, s->L0);
-    putf(o, ",\"slack\":%s}", s->slack ? "true" : "false");
-  }
-  put(o, "]", 1);
-}
-
 int codec_lumped_eval_add(cJSON *eval, const Robot *r, int i, double L0, double T_A, double T_B, const double F_A[3],
                           const double F_B[3], double sag, const double (*pts)[3]) {
   cJSON *c = cJSON_GetArrayItem(cJSON_GetObjectItemCaseSensitive(eval, "cables"), i);
   cJSON *m = c ? cJSON_GetObjectItemCaseSensitive(c, "model") : NULL;
   if (!c) return -1;
   if (m) cJSON_DeleteItemFromObjectCaseSensitive(c, "model");
-  cJSON *shape = cJSON_CreateArray();
-  for (int k = 0; shape && k <= r->cable[i].segments; k++)
-    if (!cJSON_AddItemToArray(shape, cJSON_CreateDoubleArray(pts[k], 3))) {
-      cJSON_Delete(shape);
-      shape = NULL;
-    }
+  cJSON *shape = codec_rows(pts[0], r->cable[i].segments + 1, 3);
   int ok = cJSON_AddStringToObject(c, "model", "lumped") && cJSON_AddNumberToObject(c, "segments", r->cable[i].segments) &&
            cJSON_AddNumberToObject(c, "L0", L0) && cJSON_AddNumberToObject(c, "T_A", T_A) &&
            cJSON_AddNumberToObject(c, "T_B", T_B) && cJSON_AddItemToObject(c, "F_A", cJSON_CreateDoubleArray(F_A, 3)) &&

@@ -1,6 +1,6 @@
 /* Server messages of the websocket protocol mmsim.v1 (protocol/README.md): state frames from a
- * SpatialFrame, hello, event, ack and error, written as JSON text into a caller's buffer with
- * snprintf (no allocation). Every function returns the length written (the text is also
+ * SpatialFrame, hello, event, ack, error and the rooms, written as JSON text into a caller's buffer
+ * (frame_json.c, no allocation). Every function returns the length written (the text is also
  * NUL-terminated) or -1 when cap is too small; the output is always valid UTF-8. */
 #ifndef MMSIM_FRAME_H
 #define MMSIM_FRAME_H
@@ -51,13 +51,11 @@ typedef struct HelloInfo {
 
 int codec_encode_hello(char *buf, size_t cap, const HelloInfo *h);
 
-/* A state message of a spatial room (protocol/README.md, "Robots and spatial rooms"): the
- * always-present members, then "bodies", "cables" (with end points A, B), "disturbance" (F_ext)
- * and "solver", complete with "skipped":0. r is the room's robot, f its frame. */
-int codec_encode_spatial_state(char *buf, size_t cap, const Robot *r, const SpatialFrame *f, const FrameMeta *m);
-/* The same without its per-client tail (as codec_encode_state_head), with the groups of the
- * FRAME_F_* mask fields: "bodies" for any of macro, micro, desired and error (each body carries
- * its pose, desired pose and error), "cables", "disturbance", "solver". */
+/* The head of a state message of a spatial room (protocol/README.md, "Robots and spatial rooms"),
+ * robot r, frame f, without its per-client tail (codec_encode_state_tail): the always-present
+ * members, then the groups of the FRAME_F_* mask fields: "bodies" for any of macro, micro,
+ * desired and error (each body carries its pose, desired pose and error), "cables" (with end
+ * points A, B), "disturbance" (F_ext), "solver". */
 int codec_encode_spatial_state_head(char *buf, size_t cap, const Robot *r, const SpatialFrame *f, const FrameMeta *m,
                                     unsigned fields);
 
@@ -120,7 +118,7 @@ int codec_encode_ack(char *buf, size_t cap, CommandType type, const char *id_jso
 int codec_encode_error(char *buf, size_t cap, CommandErrorCode code, const char *field,
                        const char *message, const char *id_json);
 
-/* ---- rooms (room_frame.c) ------------------------------------------------------------- */
+/* ---- rooms ---------------------------------------------------------------------------- */
 
 /* One room as GET /rooms and list_rooms tell it. */
 typedef struct RoomSummary {
