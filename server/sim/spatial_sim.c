@@ -510,8 +510,11 @@ int ssim_advance_until(SpatialSim *s, double t_target, double deadline) {
     }
   }
   s->base.wall_s += wall_now() - w0;
-  if (rc < 0) return -1;
+  /* after a failure too: the frame holds the last good state the message names, where a change
+   * goes on from, so that a recording's failure and the commands after it carry that time (it is
+   * past the last call's t when slices of steps went well before the failing one) */
   ssim_fill_frame(s);
+  if (rc < 0) return -1;
   if (rc == 0) {
     judge(s);
     ssim_fill_stats(s);

@@ -125,8 +125,8 @@ SpatialSim *ssim_create(const SpatialDef *def, char *err, size_t errlen);
 void ssim_destroy(SpatialSim *s);              /* NULL-safe */
 
 /* Integrate to t (>= current), stopping at the end of the move and at disturbance breakpoints.
- * 0 ok; -1 on solver failure (the last good state is kept, ssim_error says why; the sim stays
- * failed until ssim_reset, ssim_restart or a change below). */
+ * 0 ok; -1 on solver failure (the last good state is kept and the frame shows it, ssim_error says
+ * why; the sim stays failed until ssim_reset, ssim_restart or a change below). */
 int ssim_advance(SpatialSim *s, double t);
 
 /* ssim_advance with a wall-clock budget: IDA is called for at most SSIM_SLICE_STEPS steps at a
