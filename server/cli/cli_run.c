@@ -409,10 +409,7 @@ static int run_replay(const RunOpts *o) {
     if (rl.kind == REC_COMMAND) n_commands++;
     if (room_replay_line_spatial(sim, &smp, &rl, def.output_rate, &lim, 1, &e) != 0) {
       fprintf(stderr, "mmsim run: --replay: line %ld: %s at t = %.9g failed on replay: %s\n", lineno,
-              rl.kind == REC_RESTART   ? "restart"
-              : rl.kind == REC_FAILURE ? "failure"
-                                       : codec_command_name(rl.cmd.type),
-              rl.t,
+              rl.kind == REC_RESTART ? "restart" : codec_command_name(rl.cmd.type), rl.t,
               e.message[0] ? e.message : ssim_error(sim));
       n_diverged++;
     }
@@ -440,8 +437,7 @@ static int run_replay(const RunOpts *o) {
          o->replay, rows.acc.n, ssim_frame(sim)->t);
   rc = check_asserts(o, &sum);
   if (n_diverged) {
-    fprintf(stderr, "mmsim run: --replay: %ld lines of the recording did not replay as the server ran them\n",
-            n_diverged);
+    fprintf(stderr, "mmsim run: --replay: %ld commands the server had accepted failed on replay\n", n_diverged);
     rc = 1;
   }
 done:

@@ -374,10 +374,7 @@ int cli_replay_spatial(const char *path, const char *out_dir, const Assertion *a
     if (rl.kind == REC_COMMAND) n_commands++;
     if (room_replay_line_spatial(sim, &smp, &rl, def->output_rate, &lim, 0, &e) != 0) {
       fprintf(stderr, "mmsim run: --replay: line %ld: %s at t = %.9g failed on replay: %s\n", lineno,
-              rl.kind == REC_RESTART   ? "restart"
-              : rl.kind == REC_FAILURE ? "failure"
-                                       : codec_command_name(rl.cmd.type),
-              rl.t,
+              rl.kind == REC_RESTART ? "restart" : codec_command_name(rl.cmd.type), rl.t,
               e.message[0] ? e.message : ssim_error(sim));
       n_diverged++;
     }
@@ -403,9 +400,7 @@ int cli_replay_spatial(const char *path, const char *out_dir, const Assertion *a
   printf("%s: replayed %ld commands of '%s', %ld rows, t = %.9g s at the end\n", def->name, n_commands, path, rows.n,
          ssim_frame(sim)->t);
   rc = n_diverged ? 1 : 0;
-  if (n_diverged)
-    fprintf(stderr, "mmsim run: --replay: %ld lines of the recording did not replay as the server ran them\n",
-            n_diverged);
+  if (n_diverged) fprintf(stderr, "mmsim run: --replay: %ld commands the server had accepted failed on replay\n", n_diverged);
   for (int i = 0; i < n_assert; i++) {
     char what[160];
     assertion_describe(&asserts[i], &sum, what, sizeof what);

@@ -83,9 +83,7 @@ int room_apply_short(SpatialSim *sim, SpatialSampler *smp, const Command *c, dou
 
 /* One line of a recording (command_record.h) replayed on sim: advance to its time, then apply its
  * command (rate_hz for a step's `n`; short_form: by room_apply_short) or restart the run.
- * A failure line advances to its time (the last good state) and then takes the slice of solver
- * steps in which the live room failed, failing in it too. Scenario and end lines only advance.
- * 0 ok; -1 when the command failed on replay, or the failure did not recur (err
+ * Scenario, failure and end lines only advance. 0 ok; -1 when the command failed on replay (err
  * says why) or the restart failed (ssim_error). `mmsim run --replay` and tests use it. */
 int room_replay_line_spatial(SpatialSim *sim, SpatialSampler *smp, const RecordLine *rl, double rate_hz,
                              const CommandLimits *lim, int short_form, CommandError *err);

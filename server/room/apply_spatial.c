@@ -251,29 +251,12 @@ int room_apply_short(SpatialSim *s, SpatialSampler *smp, const Command *c, doubl
   return room_apply_spatial(s, smp, c, rate_hz, lim, out, e);
 }
 
-/* A failure line again: the live room failed in the steps after its last good state (rl->t), within
- * the slice of steps that followed it (ssim_advance_until), so the replay takes that slice too
- * (its deadline already past: one slice) and must fail in it. What the failed steps left behind
- * (the tension LP's basis, the catenaries' and the controller's warm starts) is then the live
- * room's too, and so is whatever the commands after the failure do. No rows: the live room
- * reached no sample time past its last good state. 0 = it failed again (or had failed already on
- * the way, as a reset or restart that failed does). */
-static int replay_failure(SpatialSim *sim, const RecordLine *rl, CommandError *e) {
-  char msg[256];
-  if (ssim_frame(sim)->failed) return 0;
-  if (ssim_advance_until(sim, INFINITY, -INFINITY) < 0) return 0;
-  snprintf(msg, sizeof msg, "the solver did not fail again after t = %.17g s, where the live room's did (a recording "
-           "of an older mmsim, or max_steps reached toward an output time of the live room only)", rl->t);
-  return refuse(e, CERR_SOLVER_FAILED, "", msg);
-}
-
 int room_replay_line_spatial(SpatialSim *sim, SpatialSampler *smp, const RecordLine *rl, double rate_hz,
                              const CommandLimits *lim, int short_form, CommandError *e) {
   CommandApplied a;
   e->code = CERR_NONE;
   e->field[0] = e->message[0] = '\0';
   room_ssampler_advance_until(smp, sim, rl->t, INFINITY);
-  if (rl->kind == REC_FAILURE) return replay_failure(sim, rl, e);
   if (rl->kind == REC_RESTART) {
     int rc = ssim_restart(sim);
     room_ssampler_restart(smp, sim);

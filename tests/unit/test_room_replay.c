@@ -2,10 +2,10 @@
  * apply_spatial.c's room_replay_line_spatial, as `mmsim serve --record --record-csv` and
  * `mmsim run --replay` use them): a lock-step room of the paper's scenario with the tension LP
  * fails (a 100 kN push takes the micro out of its workspace), is brought back by new gains and
- * goes on; its rows must be the replay's bit for bit however its ticks were cut. The cuts are
- * forced, not left to the machine's load: a tick whose deadline has passed stops every advance
- * after its first slice of solver steps (ssim_advance_until), a tick without one runs a step
- * whole, and the patterns mix both. */
+ * goes on; its rows must be the replay's bit for bit however its ticks were cut, and after each
+ * line of the recording the replay must be at the live room's time. The cuts are forced, not left to the machine's load: a tick whose deadline has
+ * passed stops every advance after its first slice of solver steps (ssim_advance_until), a tick
+ * without one runs a step whole, and the patterns mix both. With IDA and with rk4. */
 #include "testutil.h"
 
 #include <stdlib.h>
@@ -85,15 +85,13 @@ static int cut_at(int pattern, long i) {
 
 #define MAX_SENDS 256
 
-/* a live session: its rows, and after each command the lines recorded so far, the room's time and
- * its failure ("" when it has not failed) */
+/* a live session: its rows, and after each command the lines recorded so far and the room's time */
 typedef struct Live {
   const char *path;
   Rows rows;
   int n;
   long lines[MAX_SENDS];
   double t[MAX_SENDS];
-  char failure[MAX_SENDS][1200];
 } Live;
 
 static long lines_in(const char *path) {
@@ -116,7 +114,6 @@ static void send(Room *r, int pattern, long *tick, Live *lv, const char *text) {
   } while (room_busy_for(r, &client));
   assert_true(lv->n < MAX_SENDS);
   lv->lines[lv->n] = lines_in(lv->path);
-  snprintf(lv->failure[lv->n], sizeof lv->failure[0], "%s", room_info(r).failure);
   lv->t[lv->n++] = room_t(r);
 }
 
@@ -185,10 +182,9 @@ static void replay(const Live *lv, Rows *out) {
       fail_msg("line %ld failed on replay: %s", lineno, e.message[0] ? e.message : ssim_error(sim));
     for (int k = 0; k < lv->n; k++) {
       if (lv->lines[k] != lineno || (k + 1 < lv->n && lv->lines[k + 1] == lineno)) continue;
-      const char *why = ssim_frame(sim)->failed ? ssim_error(sim) : "";
-      if (ssim_frame(sim)->t != lv->t[k] || strcmp(why, lv->failure[k]))
-        fail_msg("after line %ld (%.60s): the replay at t = %.17g s (failure '%.200s'), the live room at %.17g s "
-                 "(failure '%.200s')", lineno, line, ssim_frame(sim)->t, why, lv->t[k], lv->failure[k]);
+      if (ssim_frame(sim)->t != lv->t[k])
+        fail_msg("after line %ld (%.60s): the replay at t = %.17g s, the live room at %.17g s", lineno, line,
+                 ssim_frame(sim)->t, lv->t[k]);
     }
   }
   assert_true(ended);
@@ -246,35 +242,12 @@ static void rk4_replays_bit_for_bit(void **state) {
   for (int pattern = 0; pattern < 4; pattern++) check_pattern(pattern, 5e-5);
 }
 
-/* a failure line where the replay's solver goes on well: refused, naming why */
-static void a_failure_that_does_not_recur_is_refused(void **state) {
-  (void)state;
-  static SpatialDef sd;
-  static RecordLine rl;
-  char err[256];
-  SimDef def = scenario(0);
-  if (ssim_def_from_planar(&def, &sd, err, sizeof err)) fail_msg("%s", err);
-  SpatialSim *sim = ssim_create(&sd, err, sizeof err);
-  if (!sim) fail_msg("%s", err);
-  CommandLimits lim = codec_command_limits(def.force_limit);
-  CommandError e;
-  rl.kind = REC_FAILURE;
-  rl.t = 0.1;
-  assert_int_equal(room_replay_line_spatial(sim, NULL, &rl, def.output_rate, &lim, 1, &e), -1);
-  assert_int_equal(e.code, CERR_SOLVER_FAILED);
-  assert_non_null(strstr(e.message, "did not fail again after t = 0.10000000000000001 s"));
-  assert_false(ssim_frame(sim)->failed);
-  ssim_destroy(sim);
-  for (int i = 0; i < sd.n_dist; i++) dist_free(&sd.dist[i]);
-}
-
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(whole_steps_replay_bit_for_bit),
     cmocka_unit_test(every_tick_cut_replays_bit_for_bit),
     cmocka_unit_test(mixed_cuts_replay_bit_for_bit),
     cmocka_unit_test(rk4_replays_bit_for_bit),
-    cmocka_unit_test(a_failure_that_does_not_recur_is_refused),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
