@@ -3,7 +3,9 @@
 a solver failure recovered by new gains, a reset, the server's own restarts at the end of the
 run) is stopped with SIGTERM while a client reads: the client sees close 1001, the server
 exits 0, the recording ends with its end line and holds every acked command; then
-`mmsim run --replay` gives a run.csv byte-identical to the live one. A recording on a full
+`mmsim run --replay` gives a run.csv byte-identical to the live one. A paused room stepped
+through a failure and back by new gains replays byte-identically too, its failures recorded at
+their last good states. A recording on a full
 disk (/dev/full) is reported on stderr, in /metrics and /healthz, and the simulation keeps
 streaming; SIGINT stops a server like SIGTERM."""
 import asyncio
@@ -17,8 +19,8 @@ import time
 
 import websockets
 
-from mmsim_harness import (Server, Validator, check, close, connect, hello, mmsim_path,
-                           raw_ws_connect, request, states, wait_for)
+from mmsim_harness import (ROOT, Server, Validator, check, close, connect, hello, mmsim_path,
+                           raw_ws_connect, req, request, states, wait_for)
 from test_server_http import healthz, metrics
 
 V = Validator()
@@ -133,6 +135,58 @@ def replay_matches(rec, live, acked, tmp):
           f"run.csv byte-identical to the live {n_live} lines")
 
 
+async def paused_steps_through_a_failure(tmp):
+    """A paused room (paper.json with rows at 60 Hz and the tension LP) stepped through a solver
+    failure and back by new gains, then reset: the step that fails goes well for slices of solver
+    steps after its last row before the slice that fails (unless a tick's deadline cuts it), so
+    its last good state is later than the last call's time. The failure and the commands after
+    it are recorded at that last good state, and the replay is byte-identical (before, they were
+    recorded at the last call's time while the room went on from the later state)."""
+    scen = json.load(open(ROOT / "scenarios" / "paper.json"))
+    scen["output_rate"] = 60
+    rec, live = os.path.join(tmp, "steps.jsonl"), os.path.join(tmp, "steps.csv")
+    srv = Server("--record", rec, "--record-csv", live, scenario=scen)
+    try:
+        ws = await connect(srv)
+        await hello(ws)
+        await req(ws, {"type": "pause", "id": 1})
+        await req(ws, {"type": "reset", "id": 10})      # t = 0, still paused: the same run every time
+        await req(ws, {"type": "set_resolver", "id": 2, "resolver": "feasible"})
+        await req(ws, {"type": "step", "id": 3, "dt": 0.3})
+        await req(ws, {"type": "disturbance", "id": 4, "target": "micro", "kind": "step", "F": [1e5, 0, 0]})
+        e = await req(ws, {"type": "step", "id": 5, "dt": 2}, expect="error")
+        check(e["code"] == "solver_failed", f"the push out of the workspace: {e}")
+        await req(ws, {"type": "clear_disturbances", "id": 6})
+        await req(ws, {"type": "set_gains", "id": 7, "stage": "micro", "kp": [1e5] * 3, "kd": [1e7] * 3})
+        steps = 0
+        while steps < 100:
+            steps += 1
+            r = await request(ws, {"type": "step", "id": 100 + steps, "dt": 0.005})
+            if r["type"] == "error":
+                break
+        check(r["type"] == "error" and r["code"] == "solver_failed", f"the micro came back: {r}")
+        await req(ws, {"type": "reset", "id": 8})
+        await req(ws, {"type": "step", "id": 9, "dt": 0.1})
+        await close(ws)
+    finally:
+        srv.stop()
+        srv.tmp.cleanup()
+    lines = [json.loads(x) for x in open(rec)]
+    fails = [x for x in lines if x["type"] == "failure"]
+    check(len(fails) == 2 and all(f"last good state at t = {x['t']:.9g} s" in x["message"] for x in fails),
+          f"failures not at their last good states: {fails}")
+    out = os.path.join(tmp, "steps-replay")
+    p = subprocess.run([mmsim_path(), "run", "--replay", rec, "--out", out], capture_output=True, text=True,
+                       timeout=120)
+    check(p.returncode == 0, f"replay: exit {p.returncode}: {p.stderr}")
+    a, b = open(os.path.join(out, "run.csv")).readlines(), open(live).readlines()
+    first = next((i for i, (x, y) in enumerate(zip(a, b)) if x != y), None)
+    check(first is None and len(a) == len(b), f"the replay of the stepped failure differs from the live rows at line "
+          f"{first} ({len(a)} vs {len(b)} lines)")
+    print(f"a paused room stepped through a failure (last good state at t = {fails[0]['t']:.9g} s) and {steps} steps "
+          f"of 5 ms after new gains: the replay's {len(a)} rows byte-identical")
+
+
 async def full_disk():
     with Server("--record", "/dev/full", "--time-scale", "2") as srv:
         ws = await connect(srv)
@@ -198,6 +252,7 @@ def main():
             srv.tmp.cleanup()
         check("Sanitizer" not in err and "runtime error:" not in err, f"server stderr:\n{err[-3000:]}")
         replay_matches(rec, live, acked, tmp)
+        asyncio.run(paused_steps_through_a_failure(tmp))
     asyncio.run(full_disk())
     sigint()
     print("ok")
