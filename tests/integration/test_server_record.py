@@ -211,8 +211,12 @@ async def full_disk():
     with Server("--record-csv", "/dev/full") as srv:
         ws = await connect(srv)
         await hello(ws)
-        fr = await states(ws, 1.2)      # 4 KiB of rows fill the stdio buffer in ~0.3 s
-        check(len(fr) >= 30, "not streaming with the csv on a full disk")
+        fr = []     # 4 KiB of rows fill the stdio buffer in ~0.3 s of sim time; 30 frames after, however
+        for _ in range(10):     # long a loaded machine takes (bounded)
+            fr += await states(ws, 1.0)
+            if len(fr) >= 30 and "--record-csv" in srv.stderr():
+                break
+        check(len(fr) >= 30 and fr[-1][1]["t"] > fr[0][1]["t"], f"not streaming with the csv on a full disk: {len(fr)} frames")
         check("--record-csv" in srv.stderr(), f"csv failure not reported: {srv.stderr()[-300:]}")
         _, m = metrics(srv.port)
         check(m[("mmsim_record_errors_total", 'file="csv"')] == 1, "csv failure not counted once")
