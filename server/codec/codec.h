@@ -243,11 +243,6 @@ int codec_robot_path(const char *file, const char *base_dir, char *out, size_t n
 /* The robot folder of a scenario folder: DIR/../robots ("a/scenarios" -> "a/robots"), or
  * DIR/../../robots when only that exists (a group of scenarios: "a/scenarios/control"). */
 int codec_robots_dir(const char *scenario_dir, char *out, size_t n);
-/* A force record of m (3 or 6) components per row: "rows" [[t, ...], ...] of a scenario, or the csv
- * file (relative to base_dir); 0 ok, -1 with a message naming path (force_record_json.c). */
-int codec_force_rows_from_json(const cJSON *rows, const char *path, int m, ForceSeries *fs, char *err, size_t errlen);
-int codec_force_file_read(const char *file, const char *path, const char *base_dir, int m, ForceSeries *fs, char *err,
-                          size_t errlen);
 /* A scenario's disturbances (dist_json.c: field tables, a oneOf by kind) are the hook
  * codec_dists_hook of both scenario tables (json_build.h): with a robot, "target" names any body
  * (macro, micro: bodies 0, 1) and a dim-3 robot takes the full wrench, F, mean, sigma of

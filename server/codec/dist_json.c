@@ -156,18 +156,48 @@ static const FieldHook axes_hook = {axes_read, axes_write, "{\"type\": \"object\
 
 static int csv_check(const cJSON *obj, const char *path, void *s, FieldsCtx *ctx, char *err, size_t errlen);
 
-/* a csv record: a file next to the scenario, or its rows inline (not both: read first) */
+/* a csv record: a file t, F... next to the scenario, or its rows inline [[t, F...], ...] (not both: read first) */
 static int file_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
-  const DistDoc *doc = ctx->root;
+  const DistUser *u = ctx->user;
+  char full[4096], msg[512], *text = NULL;
+  size_t len = 0;
   if (!it) return 0;
   if (!cJSON_IsString(it)) return codec_errorf(err, errlen, "%s: expected a string", path);
-  if (cJSON_GetObjectItemCaseSensitive(((const DistUser *)ctx->user)->obj, "rows")) return csv_check(NULL, path, NULL, ctx, err, errlen);
-  return codec_force_file_read(it->valuestring, path, ((const DistUser *)ctx->user)->base_dir, dist_axes(&doc->d), slot, err,
-                               errlen);
+  if (cJSON_GetObjectItemCaseSensitive(u->obj, "rows")) return csv_check(NULL, path, NULL, ctx, err, errlen);
+  const char *file = it->valuestring;
+  if (file[0] == '/' || !u->base_dir || !u->base_dir[0]) codec_errorf(full, sizeof full, "%s", file);
+  else codec_errorf(full, sizeof full, "%s/%s", u->base_dir, file);
+  if (codec_read_file(full, file, &text, &len, msg, sizeof msg)) return codec_errorf(err, errlen, "%s: %s", path, msg);
+  int rc = forceseries_parse(text, len, dist_axes(&((const DistDoc *)ctx->root)->d), slot, msg, sizeof msg);
+  free(text);
+  return rc ? codec_errorf(err, errlen, "%s: '%s': %s", path, file, msg) : 0;
 }
 static const FieldHook file_hook = {file_read, NULL, "{\"type\": \"string\", \"minLength\": 1}"};
 static int rows_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
-  return it ? codec_force_rows_from_json(it, path, dist_axes(&((const DistDoc *)ctx->root)->d), slot, err, errlen) : 0;
+  int m = dist_axes(&((const DistDoc *)ctx->root)->d);
+  size_t n = (size_t)cJSON_GetArraySize(it), i = 0;
+  ForceSeries *fs = slot;
+  if (!it) return 0;
+  if (!cJSON_IsArray(it) || n < 1)
+    return codec_errorf(err, errlen, "%s: expected a non-empty array of %s rows", path,
+                        m == 6 ? "[t, fx, fy, fz, mx, my, mz]" : "[t, fx, fy, tau]");
+  *fs = (ForceSeries){.t = malloc(n * sizeof *fs->t), .F = malloc((size_t)m * n * sizeof *fs->F), .m = m};
+  if (!fs->t || !fs->F) codec_errorf(err, errlen, "%s: out of memory", path);
+  for (const cJSON *c = it->child; c && fs->t && fs->F; c = c->next, i++) {
+    double v[1 + DIST_MAX_AXES];
+    char p[128];
+    codec_errorf(p, sizeof p, "%s[%zu]", path, i);
+    if (codec_read_numbers(c, p, v, m + 1, err, errlen)) break;
+    if (i > 0 && v[0] < fs->t[i - 1]) {
+      codec_errorf(err, errlen, "%s: time goes backwards (%g after %g)", p, v[0], fs->t[i - 1]);
+      break;
+    }
+    fs->t[i] = v[0];
+    memcpy(&fs->F[(size_t)m * i], &v[1], (size_t)m * sizeof v[1]);
+  }
+  if (i == n) return fs->n = n, 0;
+  forceseries_free(fs);
+  return -1;
 }
 static cJSON *rows_write(const void *slot, const FieldsCtx *ctx) {
   const ForceSeries *fs = slot;
