@@ -66,11 +66,9 @@ typedef struct CodecModelState {
   double F_D[3], F_d[3];                             /* N, N, N*m on macro, micro */
 } CodecModelState;
 
-/* {"q":[6], "qd":[6], "qdd":[6], "tau_A":[4], "tau_a":[4], "F_D":[3], "F_d":[3]}: "q" is
- * required, the rest default to zeros. Messages start with "state.". */
-int codec_model_state_from_json(const cJSON *obj, CodecModelState *out, char *err,
-                                size_t errlen);
-/* The same from JSON text (len bytes, need not be NUL-terminated). */
+/* {"q":[6], "qd":[6], "qdd":[6], "tau_A":[4], "tau_a":[4], "F_D":[3], "F_d":[3]} as JSON text (len
+ * bytes, need not be NUL-terminated): "q" is required, the rest default to zeros. Messages start
+ * with "state.". */
 int codec_model_state_parse(const char *text, size_t len, CodecModelState *out, char *err,
                             size_t errlen);
 

@@ -3,6 +3,7 @@
  * shares. */
 #include "codec/codec.h"
 #include "codec/fields.h"
+#include "codec/json_build.h"
 
 #include <errno.h>
 #include <float.h>
@@ -266,13 +267,7 @@ cJSON *codec_params_to_json(const ModelParams *p) {
 }
 
 int codec_read_json_file(const char *path, cJSON **root, char *err, size_t errlen) {
-  char *text = NULL;
-  size_t len = 0;
-  *root = NULL;
-  if (codec_read_file(path, path, &text, &len, err, errlen)) return -1;
-  int rc = codec_parse(text, len, path, root, err, errlen);
-  free(text);
-  return rc;
+  return codec_read_json_file_max(path, path, (size_t)MAX_FILE_BYTES, root, err, errlen);
 }
 
 void codec_dir_of(const char *path, char *dir, size_t n) {
@@ -310,81 +305,39 @@ int codec_save_params_file(const char *path, const ModelParams *p, char *err, si
 
 /* ---- a model state and its stage results ------------------------------------------------ */
 
-int codec_model_state_from_json(const cJSON *obj, CodecModelState *out, char *err,
-                                size_t errlen) {
-  static const char *const keys[] = {"q", "qd", "qdd", "tau_A", "tau_a", "F_D", "F_d", NULL};
-  CodecModelState s;
-  const cJSON *item;
-  memset(&s, 0, sizeof s);
-  if (codec_check_keys(obj, "state", keys, err, errlen)) return -1;
-  item = cJSON_GetObjectItemCaseSensitive(obj, "q");
-  if (!item) {
-    codec_errorf(err, errlen, "state.q: missing (an array of %d numbers)", MODEL_NQ);
-    return -1;
-  }
-  if (codec_read_numbers(item, "state.q", s.q, MODEL_NQ, err, errlen)) return -1;
-#define OPTIONAL(key, dst, n) \
-  if ((item = cJSON_GetObjectItemCaseSensitive(obj, key)) && \
-      codec_read_numbers(item, "state." key, dst, n, err, errlen)) \
-    return -1
-  OPTIONAL("qd", s.qd, MODEL_NQ);
-  OPTIONAL("qdd", s.qdd, MODEL_NQ);
-  OPTIONAL("tau_A", s.tau, MODEL_NC);
-  OPTIONAL("tau_a", s.tau + MODEL_NC, MODEL_NC);
-  OPTIONAL("F_D", s.F_D, 3);
-  OPTIONAL("F_d", s.F_d, 3);
-#undef OPTIONAL
-  *out = s;
-  return 0;
-}
+#define STATE(k, m, n_, fl) {.key = k, .type = FT_VEC, .off = offsetof(CodecModelState, m), .n = n_, .flags = fl}
+static const Field state_fields[] = {
+  STATE("q", q, MODEL_NQ, FIELD_REQ), STATE("qd", qd, MODEL_NQ, 0), STATE("qdd", qdd, MODEL_NQ, 0),
+  STATE("tau_A", tau, MODEL_NC, 0), STATE("tau_a", tau[MODEL_NC], MODEL_NC, 0), STATE("F_D", F_D, 3, 0), STATE("F_d", F_d, 3, 0),
+};
+static const FieldTable state_table = {state_fields, FIELDS_N(state_fields), sizeof(CodecModelState), NULL, NULL, NULL, NULL};
 
 int codec_model_state_parse(const char *text, size_t len, CodecModelState *out, char *err,
                             size_t errlen) {
   cJSON *root = NULL;
-  int rc;
+  CodecModelState s = {0};
+  FieldsCtx ctx = {0};
   if (codec_parse(text, len, "state", &root, err, errlen)) return -1;
-  rc = codec_model_state_from_json(root, out, err, errlen);
+  int rc = fields_read(root, "state", &state_table, &s, &ctx, err, errlen);
+  if (rc == 0) *out = s;
   cJSON_Delete(root);
   return rc;
 }
 
-static int add_vec(cJSON *obj, const char *key, const double *v, int n) {
-  cJSON *a = cJSON_CreateDoubleArray(v, n);
-  if (!a || !cJSON_AddItemToObject(obj, key, a)) {
-    cJSON_Delete(a);
-    return -1;
-  }
-  return 0;
-}
-
-static int add_rows(cJSON *obj, const char *key, const double *v, int rows, int cols) {
-  cJSON *a = codec_rows(v, rows, cols);
-  if (!a || !cJSON_AddItemToObject(obj, key, a)) {
-    cJSON_Delete(a);
-    return -1;
-  }
-  return 0;
-}
-
 cJSON *codec_model_eval_to_json(const CodecModelEval *ev) {
+  static const char *const keys[] = {"L", "alpha", "l", "beta", "Ld", "alphad", "ld", "betad", "Ldd", "alphadd", "ldd", "betadd"};
   const ModelData *d = ev->d;
+  const double *vecs[] = {d->L, ev->alpha, d->l, ev->beta, d->Ld, d->alphad, d->ld, d->betad, d->Ldd, d->alphadd, d->ldd, d->betadd};
   cJSON *obj = cJSON_CreateObject();
-  if (!obj) return NULL;
-  if (add_vec(obj, "L", d->L, MODEL_NC) || add_vec(obj, "alpha", ev->alpha, MODEL_NC) ||
-      add_vec(obj, "l", d->l, MODEL_NC) || add_vec(obj, "beta", ev->beta, MODEL_NC) ||
-      add_vec(obj, "Ld", d->Ld, MODEL_NC) || add_vec(obj, "alphad", d->alphad, MODEL_NC) ||
-      add_vec(obj, "ld", d->ld, MODEL_NC) || add_vec(obj, "betad", d->betad, MODEL_NC) ||
-      add_vec(obj, "Ldd", d->Ldd, MODEL_NC) || add_vec(obj, "alphadd", d->alphadd, MODEL_NC) ||
-      add_vec(obj, "ldd", d->ldd, MODEL_NC) || add_vec(obj, "betadd", d->betadd, MODEL_NC) ||
-      add_rows(obj, "J_M", &d->J_M[0][0], MODEL_NC, 3) ||
-      add_rows(obj, "J_m", &d->J_m[0][0], MODEL_NC, 3) ||
-      add_rows(obj, "J_Mm", &d->J_Mm[0][0], MODEL_NC, 3) ||
-      add_rows(obj, "J_t", ev->J_t, MODEL_NT, MODEL_NQ) ||
-      add_vec(obj, "residual", ev->residual, MODEL_NQ) ||
-      add_rows(obj, "mass_matrix", ev->mass, MODEL_NQ, MODEL_NQ) ||
-      add_vec(obj, "bias", ev->bias, MODEL_NQ)) {
-    cJSON_Delete(obj);
-    return NULL;
-  }
-  return obj;
+  int ok = 1;
+  for (int k = 0; k < 12; k++) codec_add_nums(obj, keys[k], vecs[k], MODEL_NC, &ok);
+  codec_add(obj, "J_M", codec_rows(&d->J_M[0][0], MODEL_NC, 3), &ok);
+  codec_add(obj, "J_m", codec_rows(&d->J_m[0][0], MODEL_NC, 3), &ok);
+  codec_add(obj, "J_Mm", codec_rows(&d->J_Mm[0][0], MODEL_NC, 3), &ok);
+  codec_add(obj, "J_t", codec_rows(ev->J_t, MODEL_NT, MODEL_NQ), &ok);
+  codec_add_nums(obj, "residual", ev->residual, MODEL_NQ, &ok);
+  codec_add(obj, "mass_matrix", codec_rows(ev->mass, MODEL_NQ, MODEL_NQ), &ok);
+  codec_add_nums(obj, "bias", ev->bias, MODEL_NQ, &ok);
+  if (!ok) cJSON_Delete(obj);
+  return ok ? obj : NULL;
 }

@@ -190,7 +190,7 @@ static void test_model_state(void **state) {
     {"{}", "state.q: missing"},
     {"{\"q\": [0, 0, 0, 0, 0]}", "state.q: expected an array of 6 numbers"},
     {"{\"q\": [0, 0, 0, 0, 0, 0], \"qd\": 0}", "state.qd: expected an array of 6 numbers"},
-    {"{\"q\": [0, 0, 0, 0, 0, 0], \"tau_A\": [1, 2, 3, \"4\"]}", "state.tau_A: expected an array of 4 numbers"},
+    {"{\"q\": [0, 0, 0, 0, 0, 0], \"tau_A\": [1, 2, 3, \"4\"]}", "state.tau_A: expected a number (got a string)"},
     {"{\"q\": [0, 0, 0, 0, 0, 0], \"f_d\": [1, 2, 3]}", "state.f_d: unknown key"},
     {"{\"q\": [0, 0, 0, 0, 0, 0], \"F_d\": [1, 2]}", "state.F_d: expected an array of 3 numbers"},
     {"[0, 0, 0, 0, 0, 0]", "state: expected an object"},
