@@ -267,7 +267,6 @@ int codec_controller_from_json(const cJSON *obj, const char *path, const Robot *
                                size_t errlen);
 /* {"law"[, "omega_n", "zeta" keyed by body]}; NULL if out of memory. */
 cJSON *codec_controller_to_json(const Robot *r, const SpatialController *c);
-const char *codec_controller_law_name(SpatialLaw law);
 /* codec_controller_from_json of a controller as JSON text (a set_controller's). */
 int codec_controller_parse(const char *text, const Robot *r, SpatialController *out, char *err, size_t errlen);
 

@@ -3,8 +3,11 @@
  * "omega_n": X, "zeta": Y} with X, Y a number (every body and axis), an array of the axes of
  * one body (x, y, angle in 2-D; x, y, z, about x, y, z in 3-D; every body) or an object keyed
  * by body names of such numbers or arrays; every law takes "cable_model": "rigid" (the default)
- * or "robot" (the tension distribution on the robot's own cable models). */
+ * or "robot" (the tension distribution on the robot's own cable models). A field table, a oneOf
+ * by law; the hooks resolve body names against the robot (FieldsCtx.user). */
 #include "codec/codec.h"
+#include "codec/fields.h"
+#include "codec/json_build.h"
 
 #include <stdio.h>
 #include <string.h>
@@ -32,7 +35,10 @@ cJSON *codec_body_axes_json(const double k[6], int dim) {
   return cJSON_CreateDoubleArray(dim == 2 ? k2 : k, dim == 2 ? 3 : 6);
 }
 
-static int read_gain_set(const cJSON *it, const char *path, const Robot *r, double (*k)[6], char *err, size_t errlen) {
+/* omega_n or zeta: one body's axes for every body, or an object of every body's */
+static int set_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
+  const Robot *r = ctx->user;
+  double (*k)[6] = slot;
   char p[128];
   if (!it) return codec_errorf(err, errlen, "%s: missing (ctc needs omega_n and zeta)", path);
   if (!cJSON_IsObject(it)) {
@@ -40,11 +46,8 @@ static int read_gain_set(const cJSON *it, const char *path, const Robot *r, doub
       if (codec_body_axes_read(it, path, r->dim, 1, k[j], err, errlen)) return -1;
     return 0;
   }
-  for (const cJSON *c = it->child; c; c = c->next) {
-    int found = 0;
-    for (int j = 0; j < r->n_bodies; j++) found |= strcmp(r->body[j].name, c->string) == 0;
-    if (!found) return codec_errorf(err, errlen, "%s.%s: no body of that name in the robot", path, c->string);
-  }
+  for (const cJSON *c = it->child; c; c = c->next)
+    if (codec_body_index(r, c->string) < 0) return codec_errorf(err, errlen, "%s.%s: no body of that name in the robot", path, c->string);
   for (int j = 0; j < r->n_bodies; j++) {
     snprintf(p, sizeof p, "%s.%s", path, r->body[j].name);
     const cJSON *b = cJSON_GetObjectItemCaseSensitive(it, r->body[j].name);
@@ -53,72 +56,52 @@ static int read_gain_set(const cJSON *it, const char *path, const Robot *r, doub
   }
   return 0;
 }
+static cJSON *set_write(const void *slot, const FieldsCtx *ctx) {
+  const Robot *r = ctx->user;
+  cJSON *o = cJSON_CreateObject();
+  int ok = 1;
+  for (int j = 0; j < r->n_bodies; j++) codec_add(o, r->body[j].name, codec_body_axes_json(((const double(*)[6])slot)[j], r->dim), &ok);
+  if (!ok) cJSON_Delete(o);
+  return ok ? o : NULL;
+}
+static const FieldHook set_hook = {set_read, set_write, "{}"};
+
+/* the sim's message names controller.*; say it with this path */
+static int ctc_check(const cJSON *obj, const char *path, void *s, FieldsCtx *ctx, char *err, size_t errlen) {
+  char msg[512];
+  (void)obj;
+  if (!ssim_check_controller(ctx->user, s, msg, sizeof msg)) return 0;
+  return codec_errorf(err, errlen, "%s%s", path, strncmp(msg, "controller", 10) == 0 ? msg + 10 : msg);
+}
+static const Field ctc_fields[] = {
+  {.key = "omega_n", .type = FT_HOOK, .off = offsetof(SpatialController, omega_n), .hook = &set_hook},
+  {.key = "zeta", .type = FT_HOOK, .off = offsetof(SpatialController, zeta), .hook = &set_hook},
+};
+static const FieldTable pd_table = {NULL, 0, sizeof(SpatialController), NULL, NULL, NULL, NULL},
+                        ctc_table = {ctc_fields, 2, sizeof(SpatialController), NULL, NULL, ctc_check, NULL};
+static const FieldTable *const law_tables[] = {&pd_table, &pd_table, &ctc_table};
+static const char *const laws[] = {"pd", "pd_ff", "ctc", NULL}, *const cable_models[] = {"rigid", "robot", NULL};
+static const Field controller_fields[] = {
+  {.key = "law", .type = FT_ENUM, .off = offsetof(SpatialController, law), .flags = FIELD_REQ, .names = laws,
+   .variants = law_tables},
+  /* the default (rigid) is left out, so that a controller without the key writes as before */
+  {.key = "cable_model", .type = FT_ENUM, .off = offsetof(SpatialController, cable_model), .flags = FIELD_DEF,
+   .names = cable_models},
+};
+static const FieldTable controller_table = {controller_fields, 2, sizeof(SpatialController), NULL, NULL, NULL, NULL};
 
 int codec_controller_from_json(const cJSON *obj, const char *path, const Robot *r, SpatialController *out, char *err,
                                size_t errlen) {
-  static const char *const keys[] = {"law", "omega_n", "zeta", "cable_model", NULL};
-  SpatialController c;
-  char p[128], msg[512];
-  memset(&c, 0, sizeof c);
-  if (!cJSON_IsObject(obj)) return codec_errorf(err, errlen, "%s: expected an object {\"law\": \"pd\" | \"pd_ff\" | \"ctc\"}", path);
-  if (codec_check_keys(obj, path, keys, err, errlen)) return -1;
-  const cJSON *law = cJSON_GetObjectItemCaseSensitive(obj, "law");
-  snprintf(p, sizeof p, "%s.law", path);
-  if (!cJSON_IsString(law)) return codec_errorf(err, errlen, "%s: expected \"pd\", \"pd_ff\" or \"ctc\"", p);
-  if (strcmp(law->valuestring, "pd") == 0) c.law = SPATIAL_LAW_PD;
-  else if (strcmp(law->valuestring, "pd_ff") == 0) c.law = SPATIAL_LAW_PD_FF;
-  else if (strcmp(law->valuestring, "ctc") == 0) c.law = SPATIAL_LAW_CTC;
-  else return codec_errorf(err, errlen, "%s: expected \"pd\", \"pd_ff\" or \"ctc\" (got \"%.32s\")", p, law->valuestring);
-  const cJSON *cm = cJSON_GetObjectItemCaseSensitive(obj, "cable_model");
-  if (cm) {
-    snprintf(p, sizeof p, "%s.cable_model", path);
-    if (!cJSON_IsString(cm)) return codec_errorf(err, errlen, "%s: expected \"rigid\" or \"robot\"", p);
-    if (strcmp(cm->valuestring, "robot") == 0) c.cable_model = SPATIAL_CABLES_ROBOT;
-    else if (strcmp(cm->valuestring, "rigid") != 0)
-      return codec_errorf(err, errlen, "%s: expected \"rigid\" or \"robot\" (got \"%.32s\")", p, cm->valuestring);
-  }
-  const cJSON *wn = cJSON_GetObjectItemCaseSensitive(obj, "omega_n"), *z = cJSON_GetObjectItemCaseSensitive(obj, "zeta");
-  if (c.law != SPATIAL_LAW_CTC && (wn || z))
-    return codec_errorf(err, errlen, "%s.%s: only the ctc law takes omega_n and zeta", path, wn ? "omega_n" : "zeta");
-  if (c.law == SPATIAL_LAW_CTC) {
-    snprintf(p, sizeof p, "%s.omega_n", path);
-    if (read_gain_set(wn, p, r, c.omega_n, err, errlen)) return -1;
-    snprintf(p, sizeof p, "%s.zeta", path);
-    if (read_gain_set(z, p, r, c.zeta, err, errlen)) return -1;
-    if (ssim_check_controller(r, &c, msg, sizeof msg)) {
-      /* the sim's message names controller.*; say it with this path */
-      const char *rest = strncmp(msg, "controller", 10) == 0 ? msg + 10 : msg;
-      return codec_errorf(err, errlen, "%s%s", path, rest);
-    }
-  }
+  SpatialController c = {0};
+  FieldsCtx ctx = {.user = (void *)r};
+  if (fields_read(obj, path, &controller_table, &c, &ctx, err, errlen)) return -1;
   *out = c;
   return 0;
 }
 
-const char *codec_controller_law_name(SpatialLaw law) {
-  return law == SPATIAL_LAW_CTC ? "ctc" : law == SPATIAL_LAW_PD_FF ? "pd_ff" : "pd";
-}
-
 cJSON *codec_controller_to_json(const Robot *r, const SpatialController *c) {
-  cJSON *o = cJSON_CreateObject();
-  int ok = o && cJSON_AddStringToObject(o, "law", codec_controller_law_name(c->law));
-  /* the default (rigid) is left out, so that a controller without the key writes as before */
-  if (ok && c->cable_model == SPATIAL_CABLES_ROBOT) ok = cJSON_AddStringToObject(o, "cable_model", "robot") != NULL;
-  for (int s = 0; ok && c->law == SPATIAL_LAW_CTC && s < 2; s++) {
-    cJSON *set = cJSON_AddObjectToObject(o, s ? "zeta" : "omega_n");
-    ok = set != NULL;
-    for (int j = 0; ok && j < r->n_bodies; j++) {
-      const double *k = s ? c->zeta[j] : c->omega_n[j];
-      cJSON *a = codec_body_axes_json(k, r->dim);
-      ok = a && cJSON_AddItemToObject(set, r->body[j].name, a);
-      if (!ok) cJSON_Delete(a);
-    }
-  }
-  if (!ok) {
-    cJSON_Delete(o);
-    return NULL;
-  }
-  return o;
+  FieldsCtx ctx = {.user = (void *)r};
+  return fields_write(&controller_table, c, &ctx);
 }
 
 int codec_controller_parse(const char *text, const Robot *r, SpatialController *out, char *err, size_t errlen) {

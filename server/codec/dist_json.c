@@ -53,8 +53,7 @@ static int target_read(const cJSON *it, const char *path, void *slot, FieldsCtx 
   int *target = slot;
   if (!it) return 0;
   if (!cJSON_IsString(it)) return codec_errorf(err, errlen, "%s: expected a string", path);
-  for (int j = 0; r && j < r->n_bodies; j++)
-    if (strcmp(r->body[j].name, it->valuestring) == 0) return *target = j, 0;
+  if (r && (*target = codec_body_index(r, it->valuestring)) >= 0) return 0;
   for (int j = 0; j < 2 && (!r || j < r->n_bodies); j++)
     if (strcmp(stage_names[j], it->valuestring) == 0) return *target = j, 0;
   if (!r) return codec_errorf(err, errlen, "%s: unknown value '%s' (expected macro or micro)", path, it->valuestring);

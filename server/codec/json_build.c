@@ -72,6 +72,12 @@ static cJSON *name_write(const void *slot, const FieldsCtx *ctx) {
 }
 const FieldHook codec_name_hook = {name_read, name_write, "{\"type\": \"string\", \"maxLength\": 63}"};
 
+int codec_body_index(const Robot *r, const char *name) {
+  for (int j = 0; j < r->n_bodies; j++)
+    if (strcmp(r->body[j].name, name) == 0) return j;
+  return -1;
+}
+
 int codec_renamed(char *err, size_t errlen, const char *prefix, const CodecRename *table, const char *msg) {
   for (int i = 0; table[i].from; i++) {
     size_t n = strlen(table[i].from);

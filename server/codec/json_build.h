@@ -50,6 +50,9 @@ extern const FieldTable codec_dist_table;   /* one disturbance, for the schema *
 /* "name": a string of at most 63 characters (absent: the struct's) */
 extern const FieldHook codec_name_hook;
 
+/* the index of r's body of that name, or -1 */
+int codec_body_index(const Robot *r, const char *name);
+
 /* err = prefix + msg with msg's leading field renamed by the first entry of table (NULL-ended)
  * that matches it: sim/ names struct fields, the user wrote JSON paths. Returns -1. */
 typedef struct CodecRename {

@@ -5,6 +5,7 @@
  * resolve to indices, and the cross-field rules in the check hooks. */
 #include "codec/codec.h"
 #include "codec/fields.h"
+#include "codec/json_build.h"
 #include "codec/schema.h"
 #include "model/lumped.h"
 #include "sim/robot_sanity.h"
@@ -70,8 +71,7 @@ static int body_ref(const cJSON *item, const char *path, int *out, const Robot *
   if (!cJSON_IsString(item))
     return codec_errorf(err, errlen, "%s: expected %sthe name of a body", path, ground_ok ? "\"ground\" or " : "");
   if (ground_ok && strcmp(item->valuestring, "ground") == 0) return *out = ROBOT_GROUND, 0;
-  for (int j = 0; j < r->n_bodies; j++)
-    if (strcmp(r->body[j].name, item->valuestring) == 0) return *out = j, 0;
+  if ((*out = codec_body_index(r, item->valuestring)) >= 0) return 0;
   return codec_errorf(err, errlen, "%s: no body named '%.32s'", path, item->valuestring);
 }
 

@@ -45,17 +45,11 @@ int codec_robot_path(const char *file, const char *base_dir, char *out, size_t n
   return 0;
 }
 
-static int body_of(const Robot *r, const char *name) {
-  for (int j = 0; j < r->n_bodies; j++)
-    if (strcmp(r->body[j].name, name) == 0) return j;
-  return -1;
-}
-
 /* an object keyed by body names; every key must be a body */
 static int check_body_keys(const cJSON *obj, const char *path, const Robot *r, char *err, size_t errlen) {
   if (!cJSON_IsObject(obj)) return codec_errorf(err, errlen, "%s: expected an object keyed by body names", path);
   for (const cJSON *c = obj->child; c; c = c->next) {
-    if (body_of(r, c->string) < 0) return codec_errorf(err, errlen, "%s.%s: no body of that name in the robot", path, c->string);
+    if (codec_body_index(r, c->string) < 0) return codec_errorf(err, errlen, "%s.%s: no body of that name in the robot", path, c->string);
     for (const cJSON *p = obj->child; p != c; p = p->next)
       if (strcmp(p->string, c->string) == 0) return codec_errorf(err, errlen, "%s.%s: duplicate key", path, c->string);
   }
@@ -106,7 +100,7 @@ static int read_move(const cJSON *obj, SpatialDef *def, char *err, size_t errlen
   const cJSON *b = cJSON_GetObjectItemCaseSensitive(obj, "bodies");   /* NULL-safe */
   if (b && check_body_keys(b, "trajectory.bodies", r, err, errlen)) return -1;
   for (const cJSON *c = b ? b->child : NULL; c; c = c->next) {
-    int j = body_of(r, c->string);
+    int j = codec_body_index(r, c->string);
     char p[96], f[128];
     double deg[3] = {0, 0, 0};
     snprintf(p, sizeof p, "trajectory.bodies.%s", c->string);
@@ -220,7 +214,7 @@ static int tau_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ct
   for (const cJSON *c = it->child; c; c = c->next) {
     char f[64];
     snprintf(f, sizeof f, "%s.%s", path, c->string);
-    if (codec_read_number(c, f, (double *)slot + body_of(r, c->string), err, errlen)) return -1;
+    if (codec_read_number(c, f, (double *)slot + codec_body_index(r, c->string), err, errlen)) return -1;
   }
   return 0;
 }
