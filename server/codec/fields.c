@@ -308,6 +308,12 @@ static int read_field(const cJSON *it, const char *path, const Field *f, void *s
   return 0;
 }
 
+int fields_read_value(const cJSON *it, const char *path, const Field *f, void *s, FieldsCtx *ctx, char *err,
+                      size_t errlen) {
+  /* a vector says how many numbers it misses */
+  return f->type == FT_VEC ? read_vec(it, path, f, s, ctx, err, errlen) : read_field(it, path, f, s, ctx, err, errlen);
+}
+
 static void join(char *p, size_t cap, const char *path, const char *key) {
   if (path[0]) codec_errorf(p, cap, "%s.%s", path, key);
   else snprintf(p, cap, "%s", key);

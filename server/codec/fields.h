@@ -138,6 +138,10 @@ void fields_defaults(const FieldTable *t, void *s);
  * s may be left partly written on error: read into a scratch copy. 0 ok, -1 with err. */
 int fields_read(const cJSON *obj, const char *path, const FieldTable *t, void *s, FieldsCtx *ctx, char *err,
                 size_t errlen);
+/* One value by field f's rules into s + f->off, item present or not (NULL), as the table's reader
+ * reads it: what a hook or a hand reader reads with a field's rules. 0 ok, -1 with err. */
+int fields_read_value(const cJSON *item, const char *path, const Field *f, void *s, FieldsCtx *ctx, char *err,
+                      size_t errlen);
 /* s as an object, every field in table order (less the omitted ones). NULL if out of memory. */
 cJSON *fields_write(const FieldTable *t, const void *s, FieldsCtx *ctx);
 /* The number of names of a NULL-terminated list; t's discriminator (the FT_ENUM field with

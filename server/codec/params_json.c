@@ -9,6 +9,7 @@
 #include <float.h>
 #include <math.h>
 #include <stdarg.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -68,71 +69,23 @@ int codec_check_keys(const cJSON *obj, const char *path, const char *const allow
   return 0;
 }
 
-int codec_read_number(const cJSON *item, const char *path, double *out, char *err,
-                      size_t errlen) {
-  if (!item) {
-    codec_errorf(err, errlen, "%s: missing (a number)", path);
-    return -1;
-  }
-  if (!cJSON_IsNumber(item)) {
-    codec_errorf(err, errlen, "%s: expected a number (got %s)", path, type_name(item));
-    return -1;
-  }
-  if (!isfinite(item->valuedouble)) {
-    codec_errorf(err, errlen, "%s: not a finite number", path);
-    return -1;
-  }
-  *out = item->valuedouble;
-  return 0;
+/* the numbers through the field tables' reader (an element's error names it: "F[2]") */
+int codec_read_number(const cJSON *item, const char *path, double *out, char *err, size_t errlen) {
+  FieldsCtx ctx = {0};
+  return fields_read_value(item, path, &(Field){.key = "", .type = FT_NUM, .flags = FIELD_REQ}, out, &ctx, err, errlen);
 }
 
-int codec_read_numbers(const cJSON *item, const char *path, double *out, int n, char *err,
-                       size_t errlen) {
-  double tmp[64];
-  int i = 0;
-  if (n > (int)(sizeof tmp / sizeof tmp[0])) {
-    codec_errorf(err, errlen, "%s: too many numbers", path);
-    return -1;
-  }
-  if (!item) {
-    codec_errorf(err, errlen, "%s: missing (an array of %d numbers)", path, n);
-    return -1;
-  }
-  if (!cJSON_IsArray(item)) {
-    codec_errorf(err, errlen, "%s: expected an array of %d numbers (got %s)", path, n,
-            type_name(item));
-    return -1;
-  }
-  if (cJSON_GetArraySize(item) != n) {
-    int got = cJSON_GetArraySize(item);
-    codec_errorf(err, errlen, "%s: expected an array of %d numbers (got %d element%s)", path, n, got,
-            got == 1 ? "" : "s");
-    return -1;
-  }
-  for (const cJSON *c = item->child; c; c = c->next, i++) {
-    if (!cJSON_IsNumber(c)) {
-      codec_errorf(err, errlen, "%s: expected an array of %d numbers (element %d is %s)", path, n, i,
-              type_name(c));
-      return -1;
-    }
-    if (!isfinite(c->valuedouble)) {
-      codec_errorf(err, errlen, "%s[%d]: not a finite number", path, i);
-      return -1;
-    }
-    tmp[i] = c->valuedouble;
-  }
-  memcpy(out, tmp, (size_t)n * sizeof *out);
-  return 0;
+int codec_read_numbers(const cJSON *item, const char *path, double *out, int n, char *err, size_t errlen) {
+  FieldsCtx ctx = {.items = 1};
+  if (n > 64) return codec_errorf(err, errlen, "%s: too many numbers", path);
+  return fields_read_value(item, path, &(Field){.key = "", .type = FT_VEC, .n = n}, out, &ctx, err, errlen);
 }
 
-int codec_read_long(const cJSON *item, const char *path, long lo, long hi, long *out, char *err,
-                    size_t errlen) {
-  double v;
-  if (codec_read_number(item, path, &v, err, errlen)) return -1;
-  if (v != floor(v) || v < (double)lo || v > (double)hi) {
-    codec_errorf(err, errlen, "%s: expected an integer in [%ld, %ld] (got %s)", path, lo, hi, sim_num(v).s);
-    return -1;
-  }
+int codec_read_long(const cJSON *item, const char *path, long lo, long hi, long *out, char *err, size_t errlen) {
+  FieldsCtx ctx = {0};
+  int64_t v;
+  const Field f = {.key = "", .type = FT_INT, .n = 8, .flags = FIELD_REQ, .lo = (double)lo, .hi = (double)hi};
+  if (fields_read_value(item, path, &f, &v, &ctx, err, errlen)) return -1;
   *out = (long)v;
   return 0;
 }

@@ -56,96 +56,50 @@ static int check_body_keys(const cJSON *obj, const char *path, const Robot *r, c
   return 0;
 }
 
-static int opt_num(const cJSON *obj, const char *path, const char *key, double *out, char *err, size_t errlen) {
-  const cJSON *it = cJSON_GetObjectItemCaseSensitive(obj, key);
-  char f[128];
-  if (!it) return 0;
-  snprintf(f, sizeof f, "%s%s%s", path, path[0] ? "." : "", key);
-  return codec_read_number(it, f, out, err, errlen);
-}
+static const cJSON *item_of(const cJSON *obj, const char *key) { return cJSON_GetObjectItemCaseSensitive(obj, key); }
 
-/* the body-named waypoints (codec_body_traj_read, the form of set_trajectory): a body a waypoint
- * does not name holds its pose of the waypoint before, at the first its home pose */
-static int read_waypoints(const cJSON *w, SpatialDef *def, char *err, size_t errlen) {
+/* trajectory: the one segment of the short form, duration and bodies {from, to, rotation_deg}
+ * (3 numbers in 3-D; in 2-D, [x, y] (z = 0) and one angle about z); or the body-named waypoints
+ * (codec_body_traj_read, the form of set_trajectory: a body a waypoint does not name holds its
+ * pose of the waypoint before, at the first its home pose). Absent: the home poses held for 10 s */
+static int move_read(const cJSON *obj, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
+  static const char *const keys[] = {"duration", "bodies", "waypoints", NULL}, *const bkeys[] = {"from", "to", "rotation_deg", NULL};
   static BodyTraj bt;   /* 9 kB, off the stack; scenarios are read by one thread */
-  double p[ROBOT_MAX_BODIES][3], rot[ROBOT_MAX_BODIES][3];
+  const Robot *r = &((const SpatialDef *)ctx->root)->robot;
+  double T = 10, from[ROBOT_MAX_BODIES][3], to[ROBOT_MAX_BODIES][3], rot[ROBOT_MAX_BODIES][3] = {{0}};
+  const cJSON *w = item_of(obj, "waypoints"), *b = item_of(obj, "bodies"), *d = item_of(obj, "duration");
   CommandError e;
-  memset(rot, 0, sizeof rot);
-  for (int j = 0; j < def->robot.n_bodies; j++) memcpy(p[j], def->robot.body[j].p0, sizeof p[j]);
-  if (codec_body_traj_read(w, &bt, &e) ||
-      codec_body_traj_resolve(&bt, &def->robot, (const double(*)[3])p, (const double(*)[3])rot, 0.0, &def->move, &e))
+  if (obj && codec_check_keys(obj, path, keys, err, errlen)) return -1;
+  if (w && (d || b)) return codec_errorf(err, errlen, "trajectory.waypoints: give waypoints or duration and bodies, not both");
+  for (int j = 0; j < r->n_bodies; j++) memcpy(from[j], r->body[j].p0, sizeof from[j]), memcpy(to[j], from[j], sizeof to[j]);
+  if (w && (codec_body_traj_read(w, &bt, &e) ||
+            codec_body_traj_resolve(&bt, r, (const double(*)[3])from, (const double(*)[3])rot, 0.0, slot, &e)))
     return codec_errorf(err, errlen, "trajectory.%s", e.message);
-  return 0;
-}
-
-/* the one segment of the short form: duration, bodies {from, to, rotation_deg}; or waypoints.
- * obj NULL: the home poses held for 10 s */
-static int read_move(const cJSON *obj, SpatialDef *def, char *err, size_t errlen) {
-  static const char *const keys[] = {"duration", "bodies", "waypoints", NULL};
-  static const char *const bkeys[] = {"from", "to", "rotation_deg", NULL};
-  const Robot *r = &def->robot;
-  double T = 10, from[ROBOT_MAX_BODIES][3], to[ROBOT_MAX_BODIES][3], rot[ROBOT_MAX_BODIES][3];
-  if (obj && codec_check_keys(obj, "trajectory", keys, err, errlen)) return -1;
-  const cJSON *w = cJSON_GetObjectItemCaseSensitive(obj, "waypoints");
-  if (w && (cJSON_GetObjectItemCaseSensitive(obj, "duration") || cJSON_GetObjectItemCaseSensitive(obj, "bodies")))
-    return codec_errorf(err, errlen, "trajectory.waypoints: give waypoints or duration and bodies, not both");
-  if (w) return read_waypoints(w, def, err, errlen);
-  if (opt_num(obj, "trajectory", "duration", &T, err, errlen)) return -1;
+  if (w) return 0;
+  if (d && codec_read_number(d, "trajectory.duration", &T, err, errlen)) return -1;
   if (!(T > 0)) return codec_errorf(err, errlen, "trajectory.duration: must be > 0 (got %s)", sim_num(T).s);
-  memset(rot, 0, sizeof rot);
-  for (int j = 0; j < r->n_bodies; j++) {
-    memcpy(from[j], r->body[j].p0, sizeof from[j]);
-    memcpy(to[j], r->body[j].p0, sizeof to[j]);
-  }
-  const cJSON *b = cJSON_GetObjectItemCaseSensitive(obj, "bodies");   /* NULL-safe */
   if (b && check_body_keys(b, "trajectory.bodies", r, err, errlen)) return -1;
   for (const cJSON *c = b ? b->child : NULL; c; c = c->next) {
     int j = codec_body_index(r, c->string);
-    char p[96], f[128];
+    const cJSON *f = item_of(c, "from"), *t = item_of(c, "to"), *rd = item_of(c, "rotation_deg");
+    char p[96], fp[3][128];
     double deg[3] = {0, 0, 0};
     snprintf(p, sizeof p, "trajectory.bodies.%s", c->string);
-    if (codec_check_keys(c, p, bkeys, err, errlen)) return -1;
-    /* 3 numbers in 3-D; in 2-D, [x, y] (z = 0) and one angle about z */
-    snprintf(f, sizeof f, "%s.from", p);
-    if (cJSON_GetObjectItemCaseSensitive(c, "from") &&
-        codec_read_numbers(cJSON_GetObjectItemCaseSensitive(c, "from"), f, from[j], r->dim, err, errlen))
-      return -1;
+    for (int k = 0; k < 3; k++) snprintf(fp[k], sizeof fp[k], "%s.%s", p, bkeys[k]);
+    if (codec_check_keys(c, p, bkeys, err, errlen) || (f && codec_read_numbers(f, fp[0], from[j], r->dim, err, errlen))) return -1;
     memcpy(to[j], from[j], sizeof to[j]);
-    snprintf(f, sizeof f, "%s.to", p);
-    if (cJSON_GetObjectItemCaseSensitive(c, "to") &&
-        codec_read_numbers(cJSON_GetObjectItemCaseSensitive(c, "to"), f, to[j], r->dim, err, errlen))
+    if (t && codec_read_numbers(t, fp[1], to[j], r->dim, err, errlen)) return -1;
+    if (rd && (r->dim == 2 ? codec_read_number(rd, fp[2], &deg[2], err, errlen) : codec_read_numbers(rd, fp[2], deg, 3, err, errlen)))
       return -1;
-    snprintf(f, sizeof f, "%s.rotation_deg", p);
-    const cJSON *rd = cJSON_GetObjectItemCaseSensitive(c, "rotation_deg");
-    if (rd && r->dim == 2 && codec_read_number(rd, f, &deg[2], err, errlen)) return -1;
-    if (rd && r->dim == 3 && codec_read_numbers(rd, f, deg, 3, err, errlen)) return -1;
     for (int k = 0; k < 3; k++) rot[j][k] = deg[k] * (PI / 180.0);
     if (sqrt(deg[0] * deg[0] + deg[1] * deg[1] + deg[2] * deg[2]) >= 180.0)
-      return codec_errorf(err, errlen, "%s: the rotation must be below 180 degrees", f);
+      return codec_errorf(err, errlen, "%s: the rotation must be below 180 degrees", fp[2]);
   }
-  ssim_move_segment(&def->move, r->n_bodies, T, (const double(*)[3])from, (const double(*)[3])to, (const double(*)[3])rot);
+  ssim_move_segment(slot, r->n_bodies, T, (const double(*)[3])from, (const double(*)[3])to, (const double(*)[3])rot);
   return 0;
 }
-
-static int read_gains(const cJSON *obj, SpatialDef *def, char *err, size_t errlen) {
-  static const char *const keys[] = {"kp", "kd", NULL};
-  const Robot *r = &def->robot;
-  if (check_body_keys(obj, "gains", r, err, errlen)) return -1;
-  for (int j = 0; j < r->n_bodies; j++) {
-    const cJSON *g = cJSON_GetObjectItemCaseSensitive(obj, r->body[j].name);
-    char p[64], f[80];
-    snprintf(p, sizeof p, "gains.%s", r->body[j].name);
-    if (!g) return codec_errorf(err, errlen, "%s: missing (every body needs its gains)", p);
-    if (codec_check_keys(g, p, keys, err, errlen)) return -1;
-    snprintf(f, sizeof f, "%s.kp", p);
-    if (codec_body_axes_read(cJSON_GetObjectItemCaseSensitive(g, "kp"), f, r->dim, 0, def->gains[j].kp, err, errlen)) return -1;
-    snprintf(f, sizeof f, "%s.kd", p);
-    if (codec_body_axes_read(cJSON_GetObjectItemCaseSensitive(g, "kd"), f, r->dim, 0, def->gains[j].kd, err, errlen)) return -1;
-    for (int k = 0; k < 6; k++)
-      if (def->gains[j].kp[k] < 0 || def->gains[j].kd[k] < 0) return codec_errorf(err, errlen, "%s: gains must be >= 0", p);
-  }
-  return 0;
-}
+static cJSON *move_write(const void *slot, const FieldsCtx *ctx);
+static const FieldHook move_hook = {move_read, move_write, "{\"type\": \"object\"}"};
 
 static void spatial_free(SpatialDef *def) {
   for (int i = 0; i < def->n_dist; i++) dist_free(&def->dist[i]);
@@ -171,17 +125,26 @@ static cJSON *robot_write(const void *slot, const FieldsCtx *ctx) {
 }
 static const FieldHook robot_hook = {robot_read, robot_write, "{\"type\": [\"string\", \"object\"]}"};
 
-static int move_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
-  (void)path, (void)slot;
-  return read_move(it, ctx->root, err, errlen);
-}
-static cJSON *move_write(const void *slot, const FieldsCtx *ctx);
-static const FieldHook move_hook = {move_read, move_write, "{\"type\": \"object\"}"};
-
+/* every body's gains {kp, kd}, each >= 0 (codec_body_axes_read) */
 static int gains_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
-  (void)slot;
+  static const char *const keys[] = {"kp", "kd", NULL};
+  const Robot *r = &((const SpatialDef *)ctx->root)->robot;
+  SpatialGains *gains = slot;
   if (!it) return codec_errorf(err, errlen, "%s: missing (an object keyed by body names)", path);
-  return read_gains(it, ctx->root, err, errlen);
+  if (check_body_keys(it, "gains", r, err, errlen)) return -1;
+  for (int j = 0; j < r->n_bodies; j++) {
+    const cJSON *g = item_of(it, r->body[j].name);
+    char p[64], fp[2][80];
+    snprintf(p, sizeof p, "gains.%s", r->body[j].name);
+    for (int k = 0; k < 2; k++) snprintf(fp[k], sizeof fp[k], "%s.%s", p, keys[k]);
+    if (!g) return codec_errorf(err, errlen, "%s: missing (every body needs its gains)", p);
+    if (codec_check_keys(g, p, keys, err, errlen) || codec_body_axes_read(item_of(g, "kp"), fp[0], r->dim, 0, gains[j].kp, err, errlen) ||
+        codec_body_axes_read(item_of(g, "kd"), fp[1], r->dim, 0, gains[j].kd, err, errlen))
+      return -1;
+    for (int k = 0; k < 6; k++)
+      if (gains[j].kp[k] < 0 || gains[j].kd[k] < 0) return codec_errorf(err, errlen, "%s: gains must be >= 0", p);
+  }
+  return 0;
 }
 static cJSON *gains_write(const void *slot, const FieldsCtx *ctx) {
   const SpatialDef *def = ctx->root;

@@ -93,7 +93,7 @@ static const struct BadParams {
   {"{\"theta_A_deg\": [1, 2, 3]}", "params.theta_A_deg: expected an array of 4 numbers"},
   {"{\"theta_B_deg\": [1, 2, 3, 4, 5]}", "params.theta_B_deg: expected an array of 4 numbers"},
   {"{\"theta_a_deg\": 45}", "params.theta_a_deg: expected an array of 4 numbers"},
-  {"{\"theta_b_deg\": [1, 2, \"x\", 4]}", "params.theta_b_deg: expected an array of 4 numbers (element 2 is a string)"},
+  {"{\"theta_b_deg\": [1, 2, \"x\", 4]}", "params.theta_b_deg[2]: expected a number (got a string)"},
   {"{\"theta_b_deg\": [1, 2, 3, 1e400]}", "params.theta_b_deg[3]: not a finite number"},
   {"{\"R_A\": 1e999}", "params.R_A: not a finite number"},
   {"{\"R_B\": 1000}", "params.R_B: must be smaller than R_A"},   /* from model_check_params */
