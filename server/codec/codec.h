@@ -20,9 +20,6 @@
  * errors. Radii, masses, inertias and force limits must be > 0, densities >= 0; the result
  * then has to pass model_check_params. Messages start with "params.". */
 
-/* Table 1 defaults overridden by obj. On error returns -1 and leaves *out untouched. */
-int codec_params_from_json(const cJSON *obj, ModelParams *out, char *err, size_t errlen);
-
 /* Override only the keys present in obj on top of *p (all-or-nothing: *p is unchanged on
  * error). 0 ok, -1 with err. */
 int codec_params_update(const cJSON *obj, ModelParams *p, char *err, size_t errlen);
@@ -30,9 +27,8 @@ int codec_params_update(const cJSON *obj, ModelParams *p, char *err, size_t errl
 /* Every key, in the order above. NULL if out of memory; release with cJSON_Delete. */
 cJSON *codec_params_to_json(const ModelParams *p);
 
-/* Read / write a params file (one JSON object). Load messages start with the file name. */
+/* Read a params file (one JSON object, over Table 1's defaults). Messages start with the file name. */
 int codec_load_params_file(const char *path, ModelParams *out, char *err, size_t errlen);
-int codec_save_params_file(const char *path, const ModelParams *p, char *err, size_t errlen);
 
 /* ---- scenarios (scenario_json.c) ---------------------------------------------------------
  * The full format is in docs/scenario.md. Reading starts from sim_default_def() and overrides
@@ -50,9 +46,9 @@ int codec_scenario_from_json(const cJSON *obj, SimDef *out, const char *base_dir
  * NULL if out of memory; release with cJSON_Delete. */
 cJSON *codec_scenario_to_json(const SimDef *def);
 
-/* Load a scenario file; csv files are looked up next to it. Messages start with the path. */
+/* Load a scenario file; csv files are looked up next to it. Messages start with the path. (Saving:
+ * codec_write_new_file of codec_scenario_to_json.) */
 int codec_load_scenario_file(const char *path, SimDef *out, char *err, size_t errlen);
-int codec_save_scenario_file(const char *path, const SimDef *def, char *err, size_t errlen);
 
 /* Release the csv rows owned by def's disturbances (dist_free on each). NULL-safe. */
 void codec_scenario_free(SimDef *def);

@@ -207,13 +207,6 @@ int codec_params_update(const cJSON *obj, ModelParams *p, char *err, size_t errl
   return 0;
 }
 
-int codec_params_from_json(const cJSON *obj, ModelParams *out, char *err, size_t errlen) {
-  ModelParams p = model_default_params();
-  if (codec_params_update(obj, &p, err, errlen)) return -1;
-  *out = p;
-  return 0;
-}
-
 cJSON *codec_params_to_json(const ModelParams *p) {
   FieldsCtx ctx = {0};
   return fields_write(&param_table, p, &ctx);
@@ -238,9 +231,11 @@ int codec_read_json_doc(const char *path, cJSON **root, char *dir, size_t n, cha
 int codec_load_params_file(const char *path, ModelParams *out, char *err, size_t errlen) {
   char msg[512];
   cJSON *root;
+  ModelParams p = model_default_params();
   if (codec_read_json_file(path, &root, err, errlen)) return -1;
-  int rc = codec_params_from_json(root, out, msg, sizeof msg);
+  int rc = codec_params_update(root, &p, msg, sizeof msg);
   if (rc) codec_errorf(err, errlen, "%s: %s", path, msg);
+  else *out = p;
   cJSON_Delete(root);
   return rc;
 }
@@ -250,10 +245,6 @@ int codec_write_new_file(const char *path, cJSON *obj, char *err, size_t errlen)
   int rc = codec_write_file(path, obj, err, errlen);
   cJSON_Delete(obj);
   return rc;
-}
-
-int codec_save_params_file(const char *path, const ModelParams *p, char *err, size_t errlen) {
-  return codec_write_new_file(path, codec_params_to_json(p), err, errlen);
 }
 
 /* ---- a model state and its stage results ------------------------------------------------ */

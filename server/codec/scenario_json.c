@@ -168,7 +168,3 @@ void codec_scenario_free(SimDef *def) {
   if (!def) return;
   for (int i = 0; i < def->n_dist && i < SIM_MAX_DIST; i++) dist_free(&def->dist[i]);
 }
-
-int codec_save_scenario_file(const char *path, const SimDef *def, char *err, size_t errlen) {
-  return codec_write_new_file(path, codec_scenario_to_json(def), err, errlen);
-}

@@ -44,7 +44,8 @@ static int params_from_text(const char *text, ModelParams *p, char *err, size_t 
   cJSON *root = NULL;
   int rc;
   if (codec_parse(text, strlen(text), "params", &root, err, errlen)) return -1;
-  rc = codec_params_from_json(root, p, err, errlen);
+  *p = model_default_params();
+  rc = codec_params_update(root, p, err, errlen);
   cJSON_Delete(root);
   return rc;
 }
@@ -140,7 +141,7 @@ static void test_file_round_trip(void **state) {
   ModelParams def = model_default_params(), back, odd = def;
   assert_true(fd >= 0);
   close(fd);
-  assert_int_equal(codec_save_params_file(path, &def, err, sizeof err), 0);
+  assert_int_equal(codec_write_new_file(path, codec_params_to_json(&def), err, sizeof err), 0);
   assert_int_equal(codec_load_params_file(path, &back, err, sizeof err), 0);
   assert_params_equal(&back, &def, 1e-15);
 
@@ -148,7 +149,7 @@ static void test_file_round_trip(void **state) {
   odd.theta_b[2] = 0.123456789012345678;
   odd.rho_M = 0.0;
   odd.I_m = 1234.5678901234567;
-  assert_int_equal(codec_save_params_file(path, &odd, err, sizeof err), 0);
+  assert_int_equal(codec_write_new_file(path, codec_params_to_json(&odd), err, sizeof err), 0);
   assert_int_equal(codec_load_params_file(path, &back, err, sizeof err), 0);
   assert_params_equal(&back, &odd, 1e-15);
   unlink(path);

@@ -393,7 +393,7 @@ static void test_round_trip(void **state) {
   fd = mkstemp(path);
   assert_true(fd >= 0);
   close(fd);
-  if (codec_save_scenario_file(path, &rich, err, sizeof err)) fail_msg("%s", err);
+  if (codec_write_new_file(path, codec_scenario_to_json(&rich), err, sizeof err)) fail_msg("%s", err);
   if (codec_load_scenario_file(path, &back, err, sizeof err)) fail_msg("%s", err);
   assert_def_equal(&back, &rich, 1e-15);
   codec_scenario_free(&back);
