@@ -22,12 +22,11 @@
 /* dim 2: a number (kg m^2 about z); dim 3: a 3x3 tensor as 3 rows */
 static int inertia_read(const cJSON *in, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
   double *I = slot;
+  const Field num = {.key = "", .type = FT_NUM, .flags = FIELD_REQ | FIELD_GT, .hi = ROBOT_INERTIA_MAX, .unit = "kg m^2"},
+              row = {.key = "", .type = FT_VEC, .n = 3, .lo = -ROBOT_INERTIA_MAX, .hi = ROBOT_INERTIA_MAX, .unit = "kg m^2"};
   if (ctx->dim == 2) {
-    double v;
-    if (codec_read_number(in, path, &v, err, errlen)) return -1;
-    if (!(v > 0 && v <= ROBOT_INERTIA_MAX))
-      return codec_errorf(err, errlen, "%s: must be in (0, %g] kg m^2 (got %s)", path, ROBOT_INERTIA_MAX, sim_num(v).s);
-    I[0] = I[4] = I[8] = v;
+    if (fields_read_value(in, path, &num, I, ctx, err, errlen)) return -1;
+    I[4] = I[8] = I[0];
     return 0;
   }
   if (!cJSON_IsArray(in) || cJSON_GetArraySize(in) != 3)
@@ -35,11 +34,7 @@ static int inertia_read(const cJSON *in, const char *path, void *slot, FieldsCtx
   for (int i = 0; i < 3; i++) {
     char fr[288];
     snprintf(fr, sizeof fr, "%s[%d]", path, i);
-    if (codec_read_numbers(cJSON_GetArrayItem(in, i), fr, I + 3 * i, 3, err, errlen)) return -1;
-    for (int k = 0; k < 3; k++)
-      if (!(fabs(I[3 * i + k]) <= ROBOT_INERTIA_MAX))
-        return codec_errorf(err, errlen, "%s: every entry must be in [-%g, %g] kg m^2 (got %s)", path, ROBOT_INERTIA_MAX,
-                            ROBOT_INERTIA_MAX, sim_num(I[3 * i + k]).s);
+    if (fields_read_value(cJSON_GetArrayItem(in, i), fr, &row, I + 3 * i, ctx, err, errlen)) return -1;
   }
   return 0;
 }
@@ -330,15 +325,10 @@ static double tidy_length(double x) {
 int codec_robot_params(const Robot *r, ModelParams *p, char *err, size_t errlen) {
   ModelParams q;
   if (robot_to_params(r, &q, err, errlen)) return -1;
-  q.R_A = tidy_length(q.R_A);
-  q.R_B = tidy_length(q.R_B);
-  q.R_a = tidy_length(q.R_a);
-  q.R_b = tidy_length(q.R_b);
-  for (int i = 0; i < MODEL_NC; i++) {
-    q.theta_A[i] = codec_rad_from_deg(codec_deg_from_rad(q.theta_A[i]));
-    q.theta_B[i] = codec_rad_from_deg(codec_deg_from_rad(q.theta_B[i]));
-    q.theta_a[i] = codec_rad_from_deg(codec_deg_from_rad(q.theta_a[i]));
-    q.theta_b[i] = codec_rad_from_deg(codec_deg_from_rad(q.theta_b[i]));
+  double *len[] = {&q.R_A, &q.R_B, &q.R_a, &q.R_b}, *ang[] = {q.theta_A, q.theta_B, q.theta_a, q.theta_b};
+  for (int k = 0; k < 4; k++) {
+    *len[k] = tidy_length(*len[k]);
+    for (int i = 0; i < MODEL_NC; i++) ang[k][i] = codec_rad_from_deg(codec_deg_from_rad(ang[k][i]));
   }
   *p = q;
   return 0;
