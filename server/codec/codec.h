@@ -1,5 +1,5 @@
-/* JSON <-> structs: model parameters, scenarios (SimDef), a model state and its stage results.
- * The only layer that uses cJSON. Every reader fills err with a message that names the field
+/* JSON <-> structs: model parameters, robots, scenarios of both forms, a model state and its
+ * stage results. The only layer that uses cJSON. Every reader fills err with a message that names the field
  * path (`params.M: must be > 0 (got -1)`, `disturbances[1].F: expected an array of 3 numbers`).
  * File formats: docs/scenario.md. */
 #ifndef MMSIM_CODEC_H
@@ -13,12 +13,8 @@
 #include "sim/spatial_sim.h"
 
 /* ---- model parameters (params_json.c) ----------------------------------------------------
- * JSON object, SI units, angles in degrees:
- *   {"R_A","R_B","R_a","R_b": m, "theta_A_deg","theta_B_deg","theta_a_deg","theta_b_deg": [4] deg,
- *    "M": kg, "I_M": kg m^2, "rho_M": kg/m, "m", "I_m", "rho_m", "tau_A_max", "tau_a_max": N}
- * Every key is optional; unknown keys, duplicate keys, wrong types and non-finite numbers are
- * errors. Radii, masses, inertias and force limits must be > 0, densities >= 0; the result
- * then has to pass model_check_params. Messages start with "params.". */
+ * Table 1's keys (param_table: SI, angles in degrees), every one optional; the result then has
+ * to pass model_check_params. Messages start with "params.". */
 
 /* Override only the keys present in obj on top of *p (all-or-nothing: *p is unchanged on
  * error). 0 ok, -1 with err. */
@@ -30,10 +26,9 @@ cJSON *codec_params_to_json(const ModelParams *p);
 /* Read a params file (one JSON object, over Table 1's defaults). Messages start with the file name. */
 int codec_load_params_file(const char *path, ModelParams *out, char *err, size_t errlen);
 
-/* ---- scenarios (scenario_json.c) ---------------------------------------------------------
- * The full format is in docs/scenario.md. Reading starts from sim_default_def() and overrides
- * what the object gives ("trajectory" and "disturbances", when given, replace the default
- * ones as a whole), then checks the result with sim_check_def. */
+/* ---- the short form of scenarios (scenario_json.c; docs/scenario.md) ----------------------
+ * Read over sim_default_def() (a "trajectory" or "disturbances" given replaces the default one
+ * whole), then checked by sim_check_def. */
 
 /* base_dir: folder that csv "file" paths are relative to (NULL = the working directory).
  * On success *out owns the csv rows of its disturbances: release them with
@@ -153,15 +148,9 @@ int codec_write_new_file(const char *path, cJSON *obj, char *err, size_t errlen)
 double codec_rad_from_deg(double deg);
 double codec_deg_from_rad(double rad);
 
-/* ---- robot files (robot_json.c) ----------------------------------------------------------
- * docs/robot.md: {"name", "description", "dim": 2|3, "gravity": [dim], "bodies": [{"name",
- * "mass", "inertia": number (2-D) or 3 rows (3-D), "position": [dim], "orientation": [w,x,y,z]
- * (3-D)}], "cables": [{"anchor": "ground" or a body name, "anchor_point": [dim], "body",
- * "point": [dim], "density", "tension_limits": [min, max], "model": "rigid" (default) or
- * "catenary", "EA" (N, > 0, required for catenary)}], "loads": [{"body", "point",
- * "force"}]}. Unknown or duplicate keys, wrong types, non-finite numbers and impossible robots
- * are errors naming the field ("cables[3].density: must be in [0, 100000] kg/m (got -1)"); the
- * fields are declared in tables (robot_json.c, codec/fields.h) that docs/robot.schema.json comes from. */
+/* ---- robot files (robot_json.c; docs/robot.md) -------------------------------------------
+ * codec_robot_table's fields; impossible robots are errors naming the field too
+ * ("cables[3].density: must be in [0, 100000] kg/m (got -1)"). */
 int codec_robot_from_json(const cJSON *obj, Robot *out, char *err, size_t errlen);
 /* Messages start with the path. */
 int codec_load_robot_file(const char *path, Robot *out, char *err, size_t errlen);
@@ -204,16 +193,10 @@ int codec_catenary_eval_add(cJSON *eval, const Robot *r, const SpatialData *d, c
 int codec_lumped_eval_add(cJSON *eval, const Robot *r, int i, double L0, double T_A, double T_B, const double F_A[3],
                           const double F_B[3], double sag, const double (*pts)[3]);
 
-/* ---- spatial scenarios (spatial_scenario_json.c) -----------------------------------------
- * docs/scenario.md, "Spatial scenarios": {"name", "description", "robot": FILE (dim 3, or a
- * dim-2 robot of another shape than the paper's),
- * "trajectory": {"duration", "bodies": {NAME: {"from", "to": [3] m, "rotation_deg": [3]}}},
- * "disturbances": [as in planar scenarios; target macro = body 0, micro = body 1],
- * "gains": {NAME: {"kp": [6], "kd": [6]}} for every body, "resolver", "tau_min": {NAME: N},
- * (dim 2: "from", "to": [2], "rotation_deg": one number about z, "kp", "kd": [3] for x, y and
- * the angle),
- * "solver", "duration", "output_rate"}. A robot file is looked up as codec_robot_path says. On success *out owns the csv rows of its
- * disturbances: release them with codec_spatial_scenario_free. */
+/* ---- body-named scenarios (spatial_scenario_json.c; docs/scenario.md) ---------------------
+ * codec_scenario_table's fields, by body name; a robot file is looked up as codec_robot_path
+ * says. On success *out owns the csv rows of its disturbances: release them with
+ * codec_spatial_scenario_free. */
 int codec_spatial_scenario_from_json(const cJSON *obj, SpatialDef *out, const char *base_dir, char *err,
                                      size_t errlen);
 int codec_load_spatial_scenario_file(const char *path, SpatialDef *out, char *err, size_t errlen);
@@ -237,11 +220,7 @@ int codec_robot_path(const char *file, const char *base_dir, char *out, size_t n
 /* The robot folder of a scenario folder: DIR/../robots ("a/scenarios" -> "a/robots"), or
  * DIR/../../robots when only that exists (a group of scenarios: "a/scenarios/control"). */
 int codec_robots_dir(const char *scenario_dir, char *out, size_t n);
-/* A scenario's disturbances (dist_json.c: field tables, a oneOf by kind) are the hook
- * codec_dists_hook of both scenario tables (json_build.h): with a robot, "target" names any body
- * (macro, micro: bodies 0, 1) and a dim-3 robot takes the full wrench, F, mean, sigma of
- * [fx, fy, fz, mx, my, mz], gust components keyed x, y, z, mx, my, mz, csv rows of t and 6
- * components. */
+/* (A scenario's disturbances are the hook codec_dists_hook of both tables: json_build.h, dist_json.c.) */
 /* Every field of a spatial scenario written explicitly, the robot inline:
  * codec_spatial_scenario_from_json(codec_spatial_scenario_to_json(def)) gives def back. NULL
  * if out of memory; release with cJSON_Delete. */

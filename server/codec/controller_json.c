@@ -9,7 +9,6 @@
 #include "codec/fields.h"
 #include "codec/json_build.h"
 
-#include <stdio.h>
 #include <string.h>
 
 int codec_body_axes_read(const cJSON *it, const char *path, int dim, int scalar_ok, double k[6], char *err, size_t errlen) {
@@ -36,34 +35,21 @@ cJSON *codec_body_axes_json(const double k[6], int dim) {
 }
 
 /* omega_n or zeta: one body's axes for every body, or an object of every body's */
+static int body_set_read(const cJSON *it, const char *path, int j, void *slot, const Robot *r, char *err, size_t errlen) {
+  return codec_body_axes_read(it, path, r->dim, 1, ((double(*)[6])slot)[j], err, errlen);
+}
 static int set_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
   const Robot *r = ctx->user;
-  double (*k)[6] = slot;
-  char p[128];
   if (!it) return codec_errorf(err, errlen, "%s: missing (ctc needs omega_n and zeta)", path);
-  if (!cJSON_IsObject(it)) {
-    for (int j = 0; j < r->n_bodies; j++)
-      if (codec_body_axes_read(it, path, r->dim, 1, k[j], err, errlen)) return -1;
-    return 0;
-  }
-  for (const cJSON *c = it->child; c; c = c->next)
-    if (codec_body_index(r, c->string) < 0) return codec_errorf(err, errlen, "%s.%s: no body of that name in the robot", path, c->string);
-  for (int j = 0; j < r->n_bodies; j++) {
-    snprintf(p, sizeof p, "%s.%s", path, r->body[j].name);
-    const cJSON *b = cJSON_GetObjectItemCaseSensitive(it, r->body[j].name);
-    if (!b) return codec_errorf(err, errlen, "%s: missing (every body needs its own)", p);
-    if (codec_body_axes_read(b, p, r->dim, 1, k[j], err, errlen)) return -1;
-  }
+  if (cJSON_IsObject(it)) return codec_body_map_read(it, path, r, "every body needs its own", body_set_read, slot, err, errlen);
+  for (int j = 0; j < r->n_bodies; j++)
+    if (body_set_read(it, path, j, slot, r, err, errlen)) return -1;
   return 0;
 }
-static cJSON *set_write(const void *slot, const FieldsCtx *ctx) {
-  const Robot *r = ctx->user;
-  cJSON *o = cJSON_CreateObject();
-  int ok = 1;
-  for (int j = 0; j < r->n_bodies; j++) codec_add(o, r->body[j].name, codec_body_axes_json(((const double(*)[6])slot)[j], r->dim), &ok);
-  if (!ok) cJSON_Delete(o);
-  return ok ? o : NULL;
+static cJSON *body_set_write(const Robot *r, int j, const void *slot) {
+  return codec_body_axes_json(((const double(*)[6])slot)[j], r->dim);
 }
+static cJSON *set_write(const void *slot, const FieldsCtx *ctx) { return codec_body_map_write(ctx->user, body_set_write, slot); }
 static const FieldHook set_hook = {set_read, set_write, "{}"};
 
 /* the sim's message names controller.*; say it with this path */

@@ -45,57 +45,52 @@ int codec_robot_path(const char *file, const char *base_dir, char *out, size_t n
   return 0;
 }
 
-/* an object keyed by body names; every key must be a body */
-static int check_body_keys(const cJSON *obj, const char *path, const Robot *r, char *err, size_t errlen) {
-  if (!cJSON_IsObject(obj)) return codec_errorf(err, errlen, "%s: expected an object keyed by body names", path);
-  for (const cJSON *c = obj->child; c; c = c->next) {
-    if (codec_body_index(r, c->string) < 0) return codec_errorf(err, errlen, "%s.%s: no body of that name in the robot", path, c->string);
-    for (const cJSON *p = obj->child; p != c; p = p->next)
-      if (strcmp(p->string, c->string) == 0) return codec_errorf(err, errlen, "%s.%s: duplicate key", path, c->string);
-  }
+static const cJSON *item_of(const cJSON *obj, const char *key) { return cJSON_GetObjectItemCaseSensitive(obj, key); }
+
+/* one body of the short form's segment: from, to (dim numbers), rotation_deg (3 numbers in 3-D,
+ * one angle about z in 2-D), below 180 degrees */
+typedef struct Segment { double from[ROBOT_MAX_BODIES][3], to[ROBOT_MAX_BODIES][3], rot[ROBOT_MAX_BODIES][3]; } Segment;
+static int segment_read(const cJSON *c, const char *path, int j, void *slot, const Robot *r, char *err, size_t errlen) {
+  static const char *const keys[] = {"from", "to", "rotation_deg", NULL};
+  const cJSON *f = item_of(c, "from"), *t = item_of(c, "to"), *rd = item_of(c, "rotation_deg");
+  Segment *sg = slot;
+  char fp[3][128];
+  double deg[3] = {0, 0, 0};
+  for (int k = 0; k < 3; k++) snprintf(fp[k], sizeof fp[k], "%s.%s", path, keys[k]);
+  if (codec_check_keys(c, path, keys, err, errlen) || (f && codec_read_numbers(f, fp[0], sg->from[j], r->dim, err, errlen))) return -1;
+  memcpy(sg->to[j], sg->from[j], sizeof sg->to[j]);
+  if (t && codec_read_numbers(t, fp[1], sg->to[j], r->dim, err, errlen)) return -1;
+  if (rd && (r->dim == 2 ? codec_read_number(rd, fp[2], &deg[2], err, errlen) : codec_read_numbers(rd, fp[2], deg, 3, err, errlen)))
+    return -1;
+  for (int k = 0; k < 3; k++) sg->rot[j][k] = deg[k] * (PI / 180.0);
+  if (sqrt(deg[0] * deg[0] + deg[1] * deg[1] + deg[2] * deg[2]) >= 180.0)
+    return codec_errorf(err, errlen, "%s: the rotation must be below 180 degrees", fp[2]);
   return 0;
 }
 
-static const cJSON *item_of(const cJSON *obj, const char *key) { return cJSON_GetObjectItemCaseSensitive(obj, key); }
-
-/* trajectory: the one segment of the short form, duration and bodies {from, to, rotation_deg}
- * (3 numbers in 3-D; in 2-D, [x, y] (z = 0) and one angle about z); or the body-named waypoints
- * (codec_body_traj_read, the form of set_trajectory: a body a waypoint does not name holds its
- * pose of the waypoint before, at the first its home pose). Absent: the home poses held for 10 s */
+/* trajectory: the one segment of the short form, duration and bodies {NAME: segment_read's}; or
+ * the body-named waypoints (codec_body_traj_read, the form of set_trajectory: a body a waypoint
+ * does not name holds its pose of the waypoint before, at the first its home pose). Absent: the
+ * home poses held for 10 s */
 static int move_read(const cJSON *obj, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
-  static const char *const keys[] = {"duration", "bodies", "waypoints", NULL}, *const bkeys[] = {"from", "to", "rotation_deg", NULL};
+  static const char *const keys[] = {"duration", "bodies", "waypoints", NULL};
   static BodyTraj bt;   /* 9 kB, off the stack; scenarios are read by one thread */
   const Robot *r = &((const SpatialDef *)ctx->root)->robot;
-  double T = 10, from[ROBOT_MAX_BODIES][3], to[ROBOT_MAX_BODIES][3], rot[ROBOT_MAX_BODIES][3] = {{0}};
+  double T = 10;
+  Segment sg = {0};
   const cJSON *w = item_of(obj, "waypoints"), *b = item_of(obj, "bodies"), *d = item_of(obj, "duration");
   CommandError e;
   if (obj && codec_check_keys(obj, path, keys, err, errlen)) return -1;
   if (w && (d || b)) return codec_errorf(err, errlen, "trajectory.waypoints: give waypoints or duration and bodies, not both");
-  for (int j = 0; j < r->n_bodies; j++) memcpy(from[j], r->body[j].p0, sizeof from[j]), memcpy(to[j], from[j], sizeof to[j]);
+  for (int j = 0; j < r->n_bodies; j++) memcpy(sg.from[j], r->body[j].p0, sizeof sg.from[j]), memcpy(sg.to[j], sg.from[j], sizeof sg.to[j]);
   if (w && (codec_body_traj_read(w, &bt, &e) ||
-            codec_body_traj_resolve(&bt, r, (const double(*)[3])from, (const double(*)[3])rot, 0.0, slot, &e)))
+            codec_body_traj_resolve(&bt, r, (const double(*)[3])sg.from, (const double(*)[3])sg.rot, 0.0, slot, &e)))
     return codec_errorf(err, errlen, "trajectory.%s", e.message);
   if (w) return 0;
   if (d && codec_read_number(d, "trajectory.duration", &T, err, errlen)) return -1;
   if (!(T > 0)) return codec_errorf(err, errlen, "trajectory.duration: must be > 0 (got %s)", sim_num(T).s);
-  if (b && check_body_keys(b, "trajectory.bodies", r, err, errlen)) return -1;
-  for (const cJSON *c = b ? b->child : NULL; c; c = c->next) {
-    int j = codec_body_index(r, c->string);
-    const cJSON *f = item_of(c, "from"), *t = item_of(c, "to"), *rd = item_of(c, "rotation_deg");
-    char p[96], fp[3][128];
-    double deg[3] = {0, 0, 0};
-    snprintf(p, sizeof p, "trajectory.bodies.%s", c->string);
-    for (int k = 0; k < 3; k++) snprintf(fp[k], sizeof fp[k], "%s.%s", p, bkeys[k]);
-    if (codec_check_keys(c, p, bkeys, err, errlen) || (f && codec_read_numbers(f, fp[0], from[j], r->dim, err, errlen))) return -1;
-    memcpy(to[j], from[j], sizeof to[j]);
-    if (t && codec_read_numbers(t, fp[1], to[j], r->dim, err, errlen)) return -1;
-    if (rd && (r->dim == 2 ? codec_read_number(rd, fp[2], &deg[2], err, errlen) : codec_read_numbers(rd, fp[2], deg, 3, err, errlen)))
-      return -1;
-    for (int k = 0; k < 3; k++) rot[j][k] = deg[k] * (PI / 180.0);
-    if (sqrt(deg[0] * deg[0] + deg[1] * deg[1] + deg[2] * deg[2]) >= 180.0)
-      return codec_errorf(err, errlen, "%s: the rotation must be below 180 degrees", fp[2]);
-  }
-  ssim_move_segment(slot, r->n_bodies, T, (const double(*)[3])from, (const double(*)[3])to, (const double(*)[3])rot);
+  if (b && codec_body_map_read(b, "trajectory.bodies", r, NULL, segment_read, &sg, err, errlen)) return -1;
+  ssim_move_segment(slot, r->n_bodies, T, (const double(*)[3])sg.from, (const double(*)[3])sg.to, (const double(*)[3])sg.rot);
   return 0;
 }
 static cJSON *move_write(const void *slot, const FieldsCtx *ctx);
@@ -126,39 +121,34 @@ static cJSON *robot_write(const void *slot, const FieldsCtx *ctx) {
 static const FieldHook robot_hook = {robot_read, robot_write, "{\"type\": [\"string\", \"object\"]}"};
 
 /* every body's gains {kp, kd}, each >= 0 (codec_body_axes_read) */
-static int gains_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
+static int body_gains_read(const cJSON *g, const char *path, int j, void *slot, const Robot *r, char *err, size_t errlen) {
   static const char *const keys[] = {"kp", "kd", NULL};
-  const Robot *r = &((const SpatialDef *)ctx->root)->robot;
-  SpatialGains *gains = slot;
-  if (!it) return codec_errorf(err, errlen, "%s: missing (an object keyed by body names)", path);
-  if (check_body_keys(it, "gains", r, err, errlen)) return -1;
-  for (int j = 0; j < r->n_bodies; j++) {
-    const cJSON *g = item_of(it, r->body[j].name);
-    char p[64], fp[2][80];
-    snprintf(p, sizeof p, "gains.%s", r->body[j].name);
-    for (int k = 0; k < 2; k++) snprintf(fp[k], sizeof fp[k], "%s.%s", p, keys[k]);
-    if (!g) return codec_errorf(err, errlen, "%s: missing (every body needs its gains)", p);
-    if (codec_check_keys(g, p, keys, err, errlen) || codec_body_axes_read(item_of(g, "kp"), fp[0], r->dim, 0, gains[j].kp, err, errlen) ||
-        codec_body_axes_read(item_of(g, "kd"), fp[1], r->dim, 0, gains[j].kd, err, errlen))
-      return -1;
-    for (int k = 0; k < 6; k++)
-      if (gains[j].kp[k] < 0 || gains[j].kd[k] < 0) return codec_errorf(err, errlen, "%s: gains must be >= 0", p);
-  }
+  SpatialGains *gj = (SpatialGains *)slot + j;
+  char fp[2][80];
+  for (int k = 0; k < 2; k++) snprintf(fp[k], sizeof fp[k], "%s.%s", path, keys[k]);
+  if (codec_check_keys(g, path, keys, err, errlen) || codec_body_axes_read(item_of(g, "kp"), fp[0], r->dim, 0, gj->kp, err, errlen) ||
+      codec_body_axes_read(item_of(g, "kd"), fp[1], r->dim, 0, gj->kd, err, errlen))
+    return -1;
+  for (int k = 0; k < 6; k++)
+    if (gj->kp[k] < 0 || gj->kd[k] < 0) return codec_errorf(err, errlen, "%s: gains must be >= 0", path);
   return 0;
 }
-static cJSON *gains_write(const void *slot, const FieldsCtx *ctx) {
-  const SpatialDef *def = ctx->root;
-  const Robot *r = &def->robot;
+static int gains_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
+  if (!it) return codec_errorf(err, errlen, "%s: missing (an object keyed by body names)", path);
+  return codec_body_map_read(it, path, &((const SpatialDef *)ctx->root)->robot, "every body needs its gains", body_gains_read, slot,
+                             err, errlen);
+}
+static cJSON *body_gains_write(const Robot *r, int j, const void *slot) {
+  const SpatialGains *g = (const SpatialGains *)slot + j;
   cJSON *o = cJSON_CreateObject();
-  int ok = o != NULL;
-  (void)slot;
-  for (int j = 0; j < r->n_bodies && o; j++) {
-    cJSON *g = codec_add(o, r->body[j].name, cJSON_CreateObject(), &ok);
-    codec_add(g, "kp", codec_body_axes_json(def->gains[j].kp, r->dim), &ok);
-    codec_add(g, "kd", codec_body_axes_json(def->gains[j].kd, r->dim), &ok);
-  }
+  int ok = 1;
+  codec_add(o, "kp", codec_body_axes_json(g->kp, r->dim), &ok);
+  codec_add(o, "kd", codec_body_axes_json(g->kd, r->dim), &ok);
   if (!ok) cJSON_Delete(o);
   return ok ? o : NULL;
+}
+static cJSON *gains_write(const void *slot, const FieldsCtx *ctx) {
+  return codec_body_map_write(&((const SpatialDef *)ctx->root)->robot, body_gains_write, slot);
 }
 static const FieldHook gains_hook = {gains_read, gains_write, "{\"type\": \"object\"}"};
 
@@ -170,24 +160,20 @@ static cJSON *ctrl_write(const void *slot, const FieldsCtx *ctx) {
 }
 static const FieldHook ctrl_hook = {ctrl_read, ctrl_write, "{\"type\": \"object\"}"};
 
+/* tau_min: {NAME: N} */
+static int body_tau_read(const cJSON *c, const char *path, int j, void *slot, const Robot *r, char *err, size_t errlen) {
+  (void)r;
+  return codec_read_number(c, path, (double *)slot + j, err, errlen);
+}
 static int tau_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
-  const Robot *r = &((const SpatialDef *)ctx->root)->robot;
-  if (!it) return 0;
-  if (check_body_keys(it, path, r, err, errlen)) return -1;
-  for (const cJSON *c = it->child; c; c = c->next) {
-    char f[64];
-    snprintf(f, sizeof f, "%s.%s", path, c->string);
-    if (codec_read_number(c, f, (double *)slot + codec_body_index(r, c->string), err, errlen)) return -1;
-  }
-  return 0;
+  return it ? codec_body_map_read(it, path, &((const SpatialDef *)ctx->root)->robot, NULL, body_tau_read, slot, err, errlen) : 0;
+}
+static cJSON *body_tau_write(const Robot *r, int j, const void *slot) {
+  (void)r;
+  return cJSON_CreateNumber(((const double *)slot)[j]);
 }
 static cJSON *tau_write(const void *slot, const FieldsCtx *ctx) {
-  const Robot *r = &((const SpatialDef *)ctx->root)->robot;
-  cJSON *o = cJSON_CreateObject();
-  int ok = o != NULL;
-  for (int j = 0; j < r->n_bodies && o; j++) codec_add_num(o, r->body[j].name, ((const double *)slot)[j], &ok);
-  if (!ok) cJSON_Delete(o);
-  return ok ? o : NULL;
+  return codec_body_map_write(&((const SpatialDef *)ctx->root)->robot, body_tau_write, slot);
 }
 static const FieldHook tau_hook = {tau_read, tau_write, "{\"type\": \"object\"}"};
 
