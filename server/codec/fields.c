@@ -209,6 +209,14 @@ static int check_keys(const cJSON *obj, const char *path, const FieldTable *t, c
   return 0;
 }
 
+int fields_check_keys(const cJSON *obj, const char *path, const char *const keys[], FieldsCtx *ctx, char *err, size_t errlen) {
+  Field f[32] = {{0}};
+  int n = 0;
+  for (; keys[n] && n < 32; n++) f[n].key = keys[n];
+  const FieldTable t = {f, n, 0, NULL, NULL, NULL, NULL};
+  return check_keys(obj, path, &t, NULL, ctx, err, errlen);
+}
+
 /* what a missing field should have been, for its message */
 static const char *wanted(const Field *f) {
   switch (f->type) {

@@ -138,6 +138,9 @@ void fields_defaults(const FieldTable *t, void *s);
  * s may be left partly written on error: read into a scratch copy. 0 ok, -1 with err. */
 int fields_read(const cJSON *obj, const char *path, const FieldTable *t, void *s, FieldsCtx *ctx, char *err,
                 size_t errlen);
+/* obj is an object whose keys are all in the NULL-terminated list keys (at most 32), each once:
+ * the table reader's key check for a hand reader. 0 ok, -1 with err. */
+int fields_check_keys(const cJSON *obj, const char *path, const char *const keys[], FieldsCtx *ctx, char *err, size_t errlen);
 /* One value by field f's rules into s + f->off, item present or not (NULL), as the table's reader
  * reads it: what a hook or a hand reader reads with a field's rules. 0 ok, -1 with err. */
 int fields_read_value(const cJSON *item, const char *path, const Field *f, void *s, FieldsCtx *ctx, char *err,

@@ -26,47 +26,11 @@ int codec_errorf(char *buf, size_t n, const char *format, ...) {
   return -1;
 }
 
-static void join(char *buf, size_t n, const char *path, const char *key) {
-  if (path && path[0]) codec_errorf(buf, n, "%s.%s", path, key);
-  else codec_errorf(buf, n, "%s", key);
-}
-
-static const char *type_name(const cJSON *item) {
-  if (cJSON_IsNumber(item)) return "a number";
-  if (cJSON_IsString(item)) return "a string";
-  if (cJSON_IsBool(item)) return "a boolean";
-  if (cJSON_IsNull(item)) return "null";
-  if (cJSON_IsArray(item)) return "an array";
-  if (cJSON_IsObject(item)) return "an object";
-  return "invalid JSON";
-}
-
 /* ---- field readers ---------------------------------------------------------------------- */
 
-int codec_check_keys(const cJSON *obj, const char *path, const char *const allowed[], char *err,
-                     size_t errlen) {
-  const char *shown = (path && path[0]) ? path : "root";
-  if (!cJSON_IsObject(obj)) {
-    codec_errorf(err, errlen, "%s: expected an object (got %s)", shown, obj ? type_name(obj) : "nothing");
-    return -1;
-  }
-  for (const cJSON *c = obj->child; c; c = c->next) {
-    char field[256];
-    int known = 0;
-    join(field, sizeof field, path, c->string ? c->string : "");
-    for (int i = 0; allowed[i]; i++)
-      if (c->string && strcmp(c->string, allowed[i]) == 0) known = 1;
-    if (!known) {
-      codec_errorf(err, errlen, "%s: unknown key", field);
-      return -1;
-    }
-    for (const cJSON *p = obj->child; p != c; p = p->next)
-      if (strcmp(p->string, c->string) == 0) {
-        codec_errorf(err, errlen, "%s: duplicate key", field);
-        return -1;
-      }
-  }
-  return 0;
+int codec_check_keys(const cJSON *obj, const char *path, const char *const allowed[], char *err, size_t errlen) {
+  FieldsCtx ctx = {0};
+  return fields_check_keys(obj, path ? path : "", allowed, &ctx, err, errlen);
 }
 
 /* the numbers through the field tables' reader (an element's error names it: "F[2]") */
