@@ -23,12 +23,6 @@ typedef struct DistDoc {
   int64_t seed;
 } DistDoc;
 
-typedef struct DistUser {
-  const char *base_dir;
-  const Robot *r;      /* NULL: a planar scenario (macro or micro) */
-  const cJSON *obj;    /* the disturbance being read */
-} DistUser;
-
 #define D(m) offsetof(DistDoc, d.m)
 #define S(m) offsetof(DistDoc, m)
 
@@ -49,7 +43,7 @@ static int renamed(char *err, size_t errlen, const char *path, const char *msg) 
 
 /* macro or micro; with a robot any body's name (macro, micro: bodies 0, 1) */
 static int target_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
-  const Robot *r = ((const DistUser *)ctx->user)->r;
+  const Robot *r = ((const CodecScenarioUser *)ctx->user)->robot;
   int *target = slot;
   if (!it) return 0;
   if (!cJSON_IsString(it)) return codec_errorf(err, errlen, "%s: expected a string", path);
@@ -61,7 +55,7 @@ static int target_read(const cJSON *it, const char *path, void *slot, FieldsCtx 
                       it->valuestring);
 }
 static cJSON *target_write(const void *slot, const FieldsCtx *ctx) {
-  const Robot *r = ((const DistUser *)ctx->user)->r;
+  const Robot *r = ((const CodecScenarioUser *)ctx->user)->robot;
   int j = *(const int *)slot;
   return cJSON_CreateString(r && j < r->n_bodies ? r->body[j].name : stage_names[j == DIST_MICRO]);
 }
@@ -157,12 +151,12 @@ static int csv_check(const cJSON *obj, const char *path, void *s, FieldsCtx *ctx
 
 /* a csv record: a file t, F... next to the scenario, or its rows inline [[t, F...], ...] (not both: read first) */
 static int file_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
-  const DistUser *u = ctx->user;
+  const CodecScenarioUser *u = ctx->user;   /* its doc: the disturbance */
   char full[4096], msg[512], *text = NULL;
   size_t len = 0;
   if (!it) return 0;
   if (!cJSON_IsString(it)) return codec_errorf(err, errlen, "%s: expected a string", path);
-  if (cJSON_GetObjectItemCaseSensitive(u->obj, "rows")) return csv_check(NULL, path, NULL, ctx, err, errlen);
+  if (cJSON_GetObjectItemCaseSensitive(u->doc, "rows")) return csv_check(NULL, path, NULL, ctx, err, errlen);
   const char *file = it->valuestring;
   if (file[0] == '/' || !u->base_dir || !u->base_dir[0]) codec_errorf(full, sizeof full, "%s", file);
   else codec_errorf(full, sizeof full, "%s/%s", u->base_dir, file);
@@ -334,9 +328,8 @@ typedef struct DistList {
 _Static_assert(LIST_AT(SimDef) && LIST_AT(SpatialDef), "n_dist, dist[] laid out as a DistList");
 
 static int dists_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
-  const CodecScenarioUser *su = ctx->user;
+  CodecScenarioUser u = *(const CodecScenarioUser *)ctx->user;
   DistList *l = slot;
-  DistUser u = {su->base_dir, su->robot, NULL};
   int i = 0;
   if (!it) return 0;
   if (!cJSON_IsArray(it) || cJSON_GetArraySize(it) > SIM_MAX_DIST)
@@ -349,8 +342,8 @@ static int dists_read(const cJSON *it, const char *path, void *slot, FieldsCtx *
     char p[64];
     if (!doc) return codec_errorf(err, errlen, "%s: out of memory", path);
     snprintf(p, sizeof p, "%s[%d]", path, i);
-    u.obj = c;
-    doc->d.six = u.r && u.r->dim == 3;
+    u.doc = c;
+    doc->d.six = u.robot && u.robot->dim == 3;
     doc->d.scale = 1.0;
     int rc = fields_read(c, p, &codec_dist_table, doc, &dc, err, errlen);
     if (rc) dist_free(&doc->d);
@@ -363,11 +356,10 @@ static int dists_read(const cJSON *it, const char *path, void *slot, FieldsCtx *
 
 static cJSON *dists_write(const void *slot, const FieldsCtx *ctx) {
   const DistList *l = slot;
-  DistUser u = {NULL, ((const CodecScenarioUser *)ctx->user)->robot, NULL};
   DistDoc *doc = calloc(1, sizeof *doc);
   cJSON *a = doc ? cJSON_CreateArray() : NULL;
   for (int i = 0; a && i < l->n; i++) {
-    FieldsCtx dc = {.user = &u};
+    FieldsCtx dc = {.user = ctx->user};
     doc->d = l->dist[i];
     if (!cJSON_AddItemToArray(a, fields_write(&codec_dist_table, doc, &dc))) cJSON_Delete(a), a = NULL;
   }

@@ -35,7 +35,7 @@ extern const char *const codec_run_resolvers[], *const codec_run_ends[];
    .doc = "bound on any disturbance a client injects"}
 
 /* what a scenario table's hooks share (FieldsCtx.user): the folder csv and robot files are
- * relative to, and the document */
+ * relative to, and the document (the disturbance while one is read: dist_json.c) */
 typedef struct CodecScenarioUser {
   const char *base_dir;
   const cJSON *doc;
