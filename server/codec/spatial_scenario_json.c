@@ -96,13 +96,9 @@ static int move_read(const cJSON *obj, const char *path, void *slot, FieldsCtx *
 static cJSON *move_write(const void *slot, const FieldsCtx *ctx);
 static const FieldHook move_hook = {move_read, move_write, "{\"type\": \"object\"}"};
 
-static void spatial_free(SpatialDef *def) {
-  for (int i = 0; i < def->n_dist; i++) dist_free(&def->dist[i]);
-  def->n_dist = 0;
-}
-
 void codec_spatial_scenario_free(SpatialDef *def) {
-  if (def) spatial_free(def);
+  for (int i = 0; def && i < def->n_dist; i++) dist_free(&def->dist[i]);
+  if (def) def->n_dist = 0;
 }
 
 /* ---- the document's table: hooks for what names bodies ---------------------------------- */
@@ -217,7 +213,7 @@ int codec_spatial_scenario_from_json(const cJSON *obj, SpatialDef *out, const ch
     def->n_dist = 0;   /* the csv rows now belong to *out */
     rc = 0;
   }
-  spatial_free(def);
+  codec_spatial_scenario_free(def);
   free(def);
   return rc;
 }
