@@ -219,6 +219,7 @@ static void codec_reads_writes_and_names_fields(void **state) {
     {"{\"law\": \"ctc\", \"omega_n\": 0, \"zeta\": 1}", "ctl.omega_n.macro: must be finite and > 0"},
     {"{\"law\": \"ctc\", \"omega_n\": 1, \"zeta\": -1}", "ctl.zeta.macro"},
     {"{\"law\": \"pd\", \"zeta\": 1}", "ctl.zeta: unknown key"},
+    {"{\"law\": \"ctc\", \"omega_n\": {\"macro\": 1, \"micro\": 1, \"macro\": 2}, \"zeta\": 1}", "ctl.omega_n.macro: duplicate key"},
     {"{\"law\": \"pd\", \"gain\": 1}", "ctl.gain"},
     {"[1]", "ctl: expected an object"},
   };
