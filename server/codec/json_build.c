@@ -84,7 +84,8 @@ int codec_body_map_read(const cJSON *obj, const char *path, const Robot *r, cons
   char p[128];
   if (!cJSON_IsObject(obj)) return codec_errorf(err, errlen, "%s: expected an object keyed by body names", path);
   for (const cJSON *c = obj->child; c; c = c->next) {
-    if (codec_body_index(r, c->string) < 0) return codec_errorf(err, errlen, "%s.%s: no body of that name in the robot", path, c->string);
+    if (codec_body_index(r, c->string) < 0)
+      return codec_errorf(err, errlen, "%s.%s: no body of that name in the robot", path, c->string);
     for (const cJSON *d = obj->child; d != c; d = d->next)
       if (strcmp(d->string, c->string) == 0) return codec_errorf(err, errlen, "%s.%s: duplicate key", path, c->string);
   }

@@ -235,7 +235,8 @@ int codec_model_state_parse(const char *text, size_t len, CodecModelState *out, 
 cJSON *codec_model_eval_to_json(const CodecModelEval *ev) {
   static const char *const keys[] = {"L", "alpha", "l", "beta", "Ld", "alphad", "ld", "betad", "Ldd", "alphadd", "ldd", "betadd"};
   const ModelData *d = ev->d;
-  const double *vecs[] = {d->L, ev->alpha, d->l, ev->beta, d->Ld, d->alphad, d->ld, d->betad, d->Ldd, d->alphadd, d->ldd, d->betadd};
+  const double *vecs[] = {d->L,  ev->alpha, d->l,   ev->beta, d->Ld,      d->alphad,
+                          d->ld, d->betad,  d->Ldd, d->alphadd, d->ldd, d->betadd};
   cJSON *obj = cJSON_CreateObject();
   int ok = 1;
   for (int k = 0; k < 12; k++) codec_add_nums(obj, keys[k], vecs[k], MODEL_NC, &ok);

@@ -23,7 +23,7 @@
 static int inertia_read(const cJSON *in, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
   double *I = slot;
   const Field num = {.key = "", .type = FT_NUM, .flags = FIELD_REQ | FIELD_GT, .hi = ROBOT_INERTIA_MAX, .unit = "kg m^2"},
-              row = {.key = "", .type = FT_VEC, .n = 3, .lo = -ROBOT_INERTIA_MAX, .hi = ROBOT_INERTIA_MAX, .unit = "kg m^2"};
+              row = {.key = "", .type = FT_VEC, .n = 3};
   if (ctx->dim == 2) {
     if (fields_read_value(in, path, &num, I, ctx, err, errlen)) return -1;
     I[4] = I[8] = I[0];
@@ -35,6 +35,10 @@ static int inertia_read(const cJSON *in, const char *path, void *slot, FieldsCtx
     char fr[288];
     snprintf(fr, sizeof fr, "%s[%d]", path, i);
     if (fields_read_value(cJSON_GetArrayItem(in, i), fr, &row, I + 3 * i, ctx, err, errlen)) return -1;
+    for (int k = 0; k < 3; k++)
+      if (!(fabs(I[3 * i + k]) <= ROBOT_INERTIA_MAX))
+        return codec_errorf(err, errlen, "%s: every entry must be in [-%g, %g] kg m^2 (got %s)", path, ROBOT_INERTIA_MAX,
+                            ROBOT_INERTIA_MAX, sim_num(I[3 * i + k]).s);
   }
   return 0;
 }

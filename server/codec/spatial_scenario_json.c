@@ -57,11 +57,12 @@ static int segment_read(const cJSON *c, const char *path, int j, void *slot, con
   char fp[3][128];
   double deg[3] = {0, 0, 0};
   for (int k = 0; k < 3; k++) snprintf(fp[k], sizeof fp[k], "%s.%s", path, keys[k]);
-  if (codec_check_keys(c, path, keys, err, errlen) || (f && codec_read_numbers(f, fp[0], sg->from[j], r->dim, err, errlen))) return -1;
+  if (codec_check_keys(c, path, keys, err, errlen) || (f && codec_read_numbers(f, fp[0], sg->from[j], r->dim, err, errlen)))
+    return -1;
   memcpy(sg->to[j], sg->from[j], sizeof sg->to[j]);
   if (t && codec_read_numbers(t, fp[1], sg->to[j], r->dim, err, errlen)) return -1;
-  if (rd && (r->dim == 2 ? codec_read_number(rd, fp[2], &deg[2], err, errlen) : codec_read_numbers(rd, fp[2], deg, 3, err, errlen)))
-    return -1;
+  if (rd && r->dim == 2 && codec_read_number(rd, fp[2], &deg[2], err, errlen)) return -1;
+  if (rd && r->dim == 3 && codec_read_numbers(rd, fp[2], deg, 3, err, errlen)) return -1;
   for (int k = 0; k < 3; k++) sg->rot[j][k] = deg[k] * (PI / 180.0);
   if (sqrt(deg[0] * deg[0] + deg[1] * deg[1] + deg[2] * deg[2]) >= 180.0)
     return codec_errorf(err, errlen, "%s: the rotation must be below 180 degrees", fp[2]);
@@ -82,7 +83,10 @@ static int move_read(const cJSON *obj, const char *path, void *slot, FieldsCtx *
   CommandError e;
   if (obj && codec_check_keys(obj, path, keys, err, errlen)) return -1;
   if (w && (d || b)) return codec_errorf(err, errlen, "trajectory.waypoints: give waypoints or duration and bodies, not both");
-  for (int j = 0; j < r->n_bodies; j++) memcpy(sg.from[j], r->body[j].p0, sizeof sg.from[j]), memcpy(sg.to[j], sg.from[j], sizeof sg.to[j]);
+  for (int j = 0; j < r->n_bodies; j++) {
+    memcpy(sg.from[j], r->body[j].p0, sizeof sg.from[j]);
+    memcpy(sg.to[j], sg.from[j], sizeof sg.to[j]);
+  }
   if (w && (codec_body_traj_read(w, &bt, &e) ||
             codec_body_traj_resolve(&bt, r, (const double(*)[3])sg.from, (const double(*)[3])sg.rot, 0.0, slot, &e)))
     return codec_errorf(err, errlen, "trajectory.%s", e.message);
@@ -122,7 +126,8 @@ static int body_gains_read(const cJSON *g, const char *path, int j, void *slot, 
   SpatialGains *gj = (SpatialGains *)slot + j;
   char fp[2][80];
   for (int k = 0; k < 2; k++) snprintf(fp[k], sizeof fp[k], "%s.%s", path, keys[k]);
-  if (codec_check_keys(g, path, keys, err, errlen) || codec_body_axes_read(item_of(g, "kp"), fp[0], r->dim, 0, gj->kp, err, errlen) ||
+  if (codec_check_keys(g, path, keys, err, errlen) ||
+      codec_body_axes_read(item_of(g, "kp"), fp[0], r->dim, 0, gj->kp, err, errlen) ||
       codec_body_axes_read(item_of(g, "kd"), fp[1], r->dim, 0, gj->kd, err, errlen))
     return -1;
   for (int k = 0; k < 6; k++)
@@ -131,8 +136,8 @@ static int body_gains_read(const cJSON *g, const char *path, int j, void *slot, 
 }
 static int gains_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
   if (!it) return codec_errorf(err, errlen, "%s: missing (an object keyed by body names)", path);
-  return codec_body_map_read(it, path, &((const SpatialDef *)ctx->root)->robot, "every body needs its gains", body_gains_read, slot,
-                             err, errlen);
+  const Robot *r = &((const SpatialDef *)ctx->root)->robot;
+  return codec_body_map_read(it, path, r, "every body needs its gains", body_gains_read, slot, err, errlen);
 }
 static cJSON *body_gains_write(const Robot *r, int j, const void *slot) {
   const SpatialGains *g = (const SpatialGains *)slot + j;
