@@ -3,11 +3,13 @@
  * shares. */
 #include "codec/codec.h"
 #include "codec/fields.h"
+#include "codec/json_build.h"
 
 #include <errno.h>
 #include <float.h>
 #include <math.h>
 #include <stdarg.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -24,114 +26,30 @@ int codec_errorf(char *buf, size_t n, const char *format, ...) {
   return -1;
 }
 
-static void join(char *buf, size_t n, const char *path, const char *key) {
-  if (path && path[0]) codec_errorf(buf, n, "%s.%s", path, key);
-  else codec_errorf(buf, n, "%s", key);
-}
-
-static const char *type_name(const cJSON *item) {
-  if (cJSON_IsNumber(item)) return "a number";
-  if (cJSON_IsString(item)) return "a string";
-  if (cJSON_IsBool(item)) return "a boolean";
-  if (cJSON_IsNull(item)) return "null";
-  if (cJSON_IsArray(item)) return "an array";
-  if (cJSON_IsObject(item)) return "an object";
-  return "invalid JSON";
-}
-
 /* ---- field readers ---------------------------------------------------------------------- */
 
-int codec_check_keys(const cJSON *obj, const char *path, const char *const allowed[], char *err,
-                     size_t errlen) {
-  const char *shown = (path && path[0]) ? path : "root";
-  if (!cJSON_IsObject(obj)) {
-    codec_errorf(err, errlen, "%s: expected an object (got %s)", shown, obj ? type_name(obj) : "nothing");
-    return -1;
-  }
-  for (const cJSON *c = obj->child; c; c = c->next) {
-    char field[256];
-    int known = 0;
-    join(field, sizeof field, path, c->string ? c->string : "");
-    for (int i = 0; allowed[i]; i++)
-      if (c->string && strcmp(c->string, allowed[i]) == 0) known = 1;
-    if (!known) {
-      codec_errorf(err, errlen, "%s: unknown key", field);
-      return -1;
-    }
-    for (const cJSON *p = obj->child; p != c; p = p->next)
-      if (strcmp(p->string, c->string) == 0) {
-        codec_errorf(err, errlen, "%s: duplicate key", field);
-        return -1;
-      }
-  }
-  return 0;
+int codec_check_keys(const cJSON *obj, const char *path, const char *const allowed[], char *err, size_t errlen) {
+  FieldsCtx ctx = {0};
+  return fields_check_keys(obj, path ? path : "", allowed, &ctx, err, errlen);
 }
 
-int codec_read_number(const cJSON *item, const char *path, double *out, char *err,
-                      size_t errlen) {
-  if (!item) {
-    codec_errorf(err, errlen, "%s: missing (a number)", path);
-    return -1;
-  }
-  if (!cJSON_IsNumber(item)) {
-    codec_errorf(err, errlen, "%s: expected a number (got %s)", path, type_name(item));
-    return -1;
-  }
-  if (!isfinite(item->valuedouble)) {
-    codec_errorf(err, errlen, "%s: not a finite number", path);
-    return -1;
-  }
-  *out = item->valuedouble;
-  return 0;
+/* the numbers through the field tables' reader (an element's error names it: "F[2]") */
+int codec_read_number(const cJSON *item, const char *path, double *out, char *err, size_t errlen) {
+  FieldsCtx ctx = {0};
+  return fields_read_value(item, path, &(Field){.key = "", .type = FT_NUM, .flags = FIELD_REQ}, out, &ctx, err, errlen);
 }
 
-int codec_read_numbers(const cJSON *item, const char *path, double *out, int n, char *err,
-                       size_t errlen) {
-  double tmp[64];
-  int i = 0;
-  if (n > (int)(sizeof tmp / sizeof tmp[0])) {
-    codec_errorf(err, errlen, "%s: too many numbers", path);
-    return -1;
-  }
-  if (!item) {
-    codec_errorf(err, errlen, "%s: missing (an array of %d numbers)", path, n);
-    return -1;
-  }
-  if (!cJSON_IsArray(item)) {
-    codec_errorf(err, errlen, "%s: expected an array of %d numbers (got %s)", path, n,
-            type_name(item));
-    return -1;
-  }
-  if (cJSON_GetArraySize(item) != n) {
-    int got = cJSON_GetArraySize(item);
-    codec_errorf(err, errlen, "%s: expected an array of %d numbers (got %d element%s)", path, n, got,
-            got == 1 ? "" : "s");
-    return -1;
-  }
-  for (const cJSON *c = item->child; c; c = c->next, i++) {
-    if (!cJSON_IsNumber(c)) {
-      codec_errorf(err, errlen, "%s: expected an array of %d numbers (element %d is %s)", path, n, i,
-              type_name(c));
-      return -1;
-    }
-    if (!isfinite(c->valuedouble)) {
-      codec_errorf(err, errlen, "%s[%d]: not a finite number", path, i);
-      return -1;
-    }
-    tmp[i] = c->valuedouble;
-  }
-  memcpy(out, tmp, (size_t)n * sizeof *out);
-  return 0;
+int codec_read_numbers(const cJSON *item, const char *path, double *out, int n, char *err, size_t errlen) {
+  FieldsCtx ctx = {.items = 1};
+  if (n > 64) return codec_errorf(err, errlen, "%s: too many numbers", path);
+  return fields_read_value(item, path, &(Field){.key = "", .type = FT_VEC, .n = n}, out, &ctx, err, errlen);
 }
 
-int codec_read_long(const cJSON *item, const char *path, long lo, long hi, long *out, char *err,
-                    size_t errlen) {
-  double v;
-  if (codec_read_number(item, path, &v, err, errlen)) return -1;
-  if (v != floor(v) || v < (double)lo || v > (double)hi) {
-    codec_errorf(err, errlen, "%s: expected an integer in [%ld, %ld] (got %s)", path, lo, hi, sim_num(v).s);
-    return -1;
-  }
+int codec_read_long(const cJSON *item, const char *path, long lo, long hi, long *out, char *err, size_t errlen) {
+  FieldsCtx ctx = {0};
+  int64_t v;
+  const Field f = {.key = "", .type = FT_INT, .n = 8, .flags = FIELD_REQ, .lo = (double)lo, .hi = (double)hi};
+  if (fields_read_value(item, path, &f, &v, &ctx, err, errlen)) return -1;
   *out = (long)v;
   return 0;
 }
@@ -253,26 +171,13 @@ int codec_params_update(const cJSON *obj, ModelParams *p, char *err, size_t errl
   return 0;
 }
 
-int codec_params_from_json(const cJSON *obj, ModelParams *out, char *err, size_t errlen) {
-  ModelParams p = model_default_params();
-  if (codec_params_update(obj, &p, err, errlen)) return -1;
-  *out = p;
-  return 0;
-}
-
 cJSON *codec_params_to_json(const ModelParams *p) {
   FieldsCtx ctx = {0};
   return fields_write(&param_table, p, &ctx);
 }
 
 int codec_read_json_file(const char *path, cJSON **root, char *err, size_t errlen) {
-  char *text = NULL;
-  size_t len = 0;
-  *root = NULL;
-  if (codec_read_file(path, path, &text, &len, err, errlen)) return -1;
-  int rc = codec_parse(text, len, path, root, err, errlen);
-  free(text);
-  return rc;
+  return codec_read_json_file_max(path, path, (size_t)MAX_FILE_BYTES, root, err, errlen);
 }
 
 void codec_dir_of(const char *path, char *dir, size_t n) {
@@ -290,9 +195,11 @@ int codec_read_json_doc(const char *path, cJSON **root, char *dir, size_t n, cha
 int codec_load_params_file(const char *path, ModelParams *out, char *err, size_t errlen) {
   char msg[512];
   cJSON *root;
+  ModelParams p = model_default_params();
   if (codec_read_json_file(path, &root, err, errlen)) return -1;
-  int rc = codec_params_from_json(root, out, msg, sizeof msg);
+  int rc = codec_params_update(root, &p, msg, sizeof msg);
   if (rc) codec_errorf(err, errlen, "%s: %s", path, msg);
+  else *out = p;
   cJSON_Delete(root);
   return rc;
 }
@@ -304,87 +211,42 @@ int codec_write_new_file(const char *path, cJSON *obj, char *err, size_t errlen)
   return rc;
 }
 
-int codec_save_params_file(const char *path, const ModelParams *p, char *err, size_t errlen) {
-  return codec_write_new_file(path, codec_params_to_json(p), err, errlen);
-}
-
 /* ---- a model state and its stage results ------------------------------------------------ */
 
-int codec_model_state_from_json(const cJSON *obj, CodecModelState *out, char *err,
-                                size_t errlen) {
-  static const char *const keys[] = {"q", "qd", "qdd", "tau_A", "tau_a", "F_D", "F_d", NULL};
-  CodecModelState s;
-  const cJSON *item;
-  memset(&s, 0, sizeof s);
-  if (codec_check_keys(obj, "state", keys, err, errlen)) return -1;
-  item = cJSON_GetObjectItemCaseSensitive(obj, "q");
-  if (!item) {
-    codec_errorf(err, errlen, "state.q: missing (an array of %d numbers)", MODEL_NQ);
-    return -1;
-  }
-  if (codec_read_numbers(item, "state.q", s.q, MODEL_NQ, err, errlen)) return -1;
-#define OPTIONAL(key, dst, n) \
-  if ((item = cJSON_GetObjectItemCaseSensitive(obj, key)) && \
-      codec_read_numbers(item, "state." key, dst, n, err, errlen)) \
-    return -1
-  OPTIONAL("qd", s.qd, MODEL_NQ);
-  OPTIONAL("qdd", s.qdd, MODEL_NQ);
-  OPTIONAL("tau_A", s.tau, MODEL_NC);
-  OPTIONAL("tau_a", s.tau + MODEL_NC, MODEL_NC);
-  OPTIONAL("F_D", s.F_D, 3);
-  OPTIONAL("F_d", s.F_d, 3);
-#undef OPTIONAL
-  *out = s;
-  return 0;
-}
+#define STATE(k, m, n_, fl) {.key = k, .type = FT_VEC, .off = offsetof(CodecModelState, m), .n = n_, .flags = fl}
+static const Field state_fields[] = {
+  STATE("q", q, MODEL_NQ, FIELD_REQ), STATE("qd", qd, MODEL_NQ, 0), STATE("qdd", qdd, MODEL_NQ, 0),
+  STATE("tau_A", tau, MODEL_NC, 0), STATE("tau_a", tau[MODEL_NC], MODEL_NC, 0), STATE("F_D", F_D, 3, 0), STATE("F_d", F_d, 3, 0),
+};
+static const FieldTable state_table = {state_fields, FIELDS_N(state_fields), sizeof(CodecModelState), NULL, NULL, NULL, NULL};
 
 int codec_model_state_parse(const char *text, size_t len, CodecModelState *out, char *err,
                             size_t errlen) {
   cJSON *root = NULL;
-  int rc;
+  CodecModelState s = {0};
+  FieldsCtx ctx = {0};
   if (codec_parse(text, len, "state", &root, err, errlen)) return -1;
-  rc = codec_model_state_from_json(root, out, err, errlen);
+  int rc = fields_read(root, "state", &state_table, &s, &ctx, err, errlen);
+  if (rc == 0) *out = s;
   cJSON_Delete(root);
   return rc;
 }
 
-static int add_vec(cJSON *obj, const char *key, const double *v, int n) {
-  cJSON *a = cJSON_CreateDoubleArray(v, n);
-  if (!a || !cJSON_AddItemToObject(obj, key, a)) {
-    cJSON_Delete(a);
-    return -1;
-  }
-  return 0;
-}
-
-static int add_rows(cJSON *obj, const char *key, const double *v, int rows, int cols) {
-  cJSON *a = codec_rows(v, rows, cols);
-  if (!a || !cJSON_AddItemToObject(obj, key, a)) {
-    cJSON_Delete(a);
-    return -1;
-  }
-  return 0;
-}
-
 cJSON *codec_model_eval_to_json(const CodecModelEval *ev) {
+  static const char *const keys[] = {"L", "alpha", "l", "beta", "Ld", "alphad", "ld", "betad", "Ldd", "alphadd", "ldd", "betadd"};
   const ModelData *d = ev->d;
+  const double *vecs[] = {d->L,  ev->alpha, d->l,   ev->beta, d->Ld,      d->alphad,
+                          d->ld, d->betad,  d->Ldd, d->alphadd, d->ldd, d->betadd};
   cJSON *obj = cJSON_CreateObject();
-  if (!obj) return NULL;
-  if (add_vec(obj, "L", d->L, MODEL_NC) || add_vec(obj, "alpha", ev->alpha, MODEL_NC) ||
-      add_vec(obj, "l", d->l, MODEL_NC) || add_vec(obj, "beta", ev->beta, MODEL_NC) ||
-      add_vec(obj, "Ld", d->Ld, MODEL_NC) || add_vec(obj, "alphad", d->alphad, MODEL_NC) ||
-      add_vec(obj, "ld", d->ld, MODEL_NC) || add_vec(obj, "betad", d->betad, MODEL_NC) ||
-      add_vec(obj, "Ldd", d->Ldd, MODEL_NC) || add_vec(obj, "alphadd", d->alphadd, MODEL_NC) ||
-      add_vec(obj, "ldd", d->ldd, MODEL_NC) || add_vec(obj, "betadd", d->betadd, MODEL_NC) ||
-      add_rows(obj, "J_M", &d->J_M[0][0], MODEL_NC, 3) ||
-      add_rows(obj, "J_m", &d->J_m[0][0], MODEL_NC, 3) ||
-      add_rows(obj, "J_Mm", &d->J_Mm[0][0], MODEL_NC, 3) ||
-      add_rows(obj, "J_t", ev->J_t, MODEL_NT, MODEL_NQ) ||
-      add_vec(obj, "residual", ev->residual, MODEL_NQ) ||
-      add_rows(obj, "mass_matrix", ev->mass, MODEL_NQ, MODEL_NQ) ||
-      add_vec(obj, "bias", ev->bias, MODEL_NQ)) {
-    cJSON_Delete(obj);
-    return NULL;
-  }
-  return obj;
+  int ok = 1;
+  for (int k = 0; k < 12; k++) codec_add_nums(obj, keys[k], vecs[k], MODEL_NC, &ok);
+  codec_add(obj, "J_M", codec_rows(&d->J_M[0][0], MODEL_NC, 3), &ok);
+  codec_add(obj, "J_m", codec_rows(&d->J_m[0][0], MODEL_NC, 3), &ok);
+  codec_add(obj, "J_Mm", codec_rows(&d->J_Mm[0][0], MODEL_NC, 3), &ok);
+  codec_add(obj, "J_t", codec_rows(ev->J_t, MODEL_NT, MODEL_NQ), &ok);
+  codec_add_nums(obj, "residual", ev->residual, MODEL_NQ, &ok);
+  codec_add(obj, "mass_matrix", codec_rows(ev->mass, MODEL_NQ, MODEL_NQ), &ok);
+  codec_add_nums(obj, "bias", ev->bias, MODEL_NQ, &ok);
+  if (!ok) cJSON_Delete(obj);
+  return ok ? obj : NULL;
 }

@@ -44,7 +44,8 @@ static int params_from_text(const char *text, ModelParams *p, char *err, size_t 
   cJSON *root = NULL;
   int rc;
   if (codec_parse(text, strlen(text), "params", &root, err, errlen)) return -1;
-  rc = codec_params_from_json(root, p, err, errlen);
+  *p = model_default_params();
+  rc = codec_params_update(root, p, err, errlen);
   cJSON_Delete(root);
   return rc;
 }
@@ -93,7 +94,7 @@ static const struct BadParams {
   {"{\"theta_A_deg\": [1, 2, 3]}", "params.theta_A_deg: expected an array of 4 numbers"},
   {"{\"theta_B_deg\": [1, 2, 3, 4, 5]}", "params.theta_B_deg: expected an array of 4 numbers"},
   {"{\"theta_a_deg\": 45}", "params.theta_a_deg: expected an array of 4 numbers"},
-  {"{\"theta_b_deg\": [1, 2, \"x\", 4]}", "params.theta_b_deg: expected an array of 4 numbers (element 2 is a string)"},
+  {"{\"theta_b_deg\": [1, 2, \"x\", 4]}", "params.theta_b_deg[2]: expected a number (got a string)"},
   {"{\"theta_b_deg\": [1, 2, 3, 1e400]}", "params.theta_b_deg[3]: not a finite number"},
   {"{\"R_A\": 1e999}", "params.R_A: not a finite number"},
   {"{\"R_B\": 1000}", "params.R_B: must be smaller than R_A"},   /* from model_check_params */
@@ -140,7 +141,7 @@ static void test_file_round_trip(void **state) {
   ModelParams def = model_default_params(), back, odd = def;
   assert_true(fd >= 0);
   close(fd);
-  assert_int_equal(codec_save_params_file(path, &def, err, sizeof err), 0);
+  assert_int_equal(codec_write_new_file(path, codec_params_to_json(&def), err, sizeof err), 0);
   assert_int_equal(codec_load_params_file(path, &back, err, sizeof err), 0);
   assert_params_equal(&back, &def, 1e-15);
 
@@ -148,7 +149,7 @@ static void test_file_round_trip(void **state) {
   odd.theta_b[2] = 0.123456789012345678;
   odd.rho_M = 0.0;
   odd.I_m = 1234.5678901234567;
-  assert_int_equal(codec_save_params_file(path, &odd, err, sizeof err), 0);
+  assert_int_equal(codec_write_new_file(path, codec_params_to_json(&odd), err, sizeof err), 0);
   assert_int_equal(codec_load_params_file(path, &back, err, sizeof err), 0);
   assert_params_equal(&back, &odd, 1e-15);
   unlink(path);
@@ -190,7 +191,7 @@ static void test_model_state(void **state) {
     {"{}", "state.q: missing"},
     {"{\"q\": [0, 0, 0, 0, 0]}", "state.q: expected an array of 6 numbers"},
     {"{\"q\": [0, 0, 0, 0, 0, 0], \"qd\": 0}", "state.qd: expected an array of 6 numbers"},
-    {"{\"q\": [0, 0, 0, 0, 0, 0], \"tau_A\": [1, 2, 3, \"4\"]}", "state.tau_A: expected an array of 4 numbers"},
+    {"{\"q\": [0, 0, 0, 0, 0, 0], \"tau_A\": [1, 2, 3, \"4\"]}", "state.tau_A: expected a number (got a string)"},
     {"{\"q\": [0, 0, 0, 0, 0, 0], \"f_d\": [1, 2, 3]}", "state.f_d: unknown key"},
     {"{\"q\": [0, 0, 0, 0, 0, 0], \"F_d\": [1, 2]}", "state.F_d: expected an array of 3 numbers"},
     {"[0, 0, 0, 0, 0, 0]", "state: expected an object"},
