@@ -447,10 +447,11 @@ static void put_dist_spec(Out *o, const DistSpec *d, double start) {
   jput(o, ",'disturbance':{'target':%s,'kind':'%r','start':%g,'duration':%g",
        d->body[0] ? d->body : d->target == DIST_MICRO ? "micro" : "macro", kind_name(d->kind), start, d->duration);
   if (wind && d->shear_z_ref > 0) jput(o, ",'shear':{'z_ref':%g,'alpha':%g}", d->shear_z_ref, d->shear_alpha);
+  int n = wind || !d->six ? 3 : 6;   /* a wind's velocity [ux, uy, uz]; a wrench of 3 (2-D) or 6 (3-D) */
   if (wind || d->kind == DIST_GUST)
     jput(o, ",'%r':%v,'sigma':%v,'f_c_hz':%g,'f_min_hz':%g,'f_max_hz':%g,'n':%d,'seed':%u", wind ? "velocity" : "mean",
-         d->mean, 3, d->sigma, 3, d->f_c_hz, d->f_min_hz, d->f_max_hz, d->n, d->seed);
-  else jput(o, ",'F':%v", d->F, 3);
+         d->mean, n, d->sigma, n, d->f_c_hz, d->f_min_hz, d->f_max_hz, d->n, d->seed);
+  else jput(o, ",'F':%v", d->F, n);
   if (d->kind == DIST_SINE) jput(o, ",'freq_hz':%g,'phase_deg':%g", d->freq_hz, d->phase_deg);
   put(o, "}", 1);
 }

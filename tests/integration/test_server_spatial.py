@@ -108,7 +108,12 @@ async def realtime_main(srv):
     check(r["field"] == "mean" and "6 numbers" in r["message"], f"3-number gust mean in 3-D: {r}")
     r = await req(ws, {"type": "disturbance", "id": "dn", "target": "moon", "kind": "step", "F": [0] * 6}, expect="error")
     check(r["field"] == "target" and "LCM" in r["message"] and "CPM" in r["message"], f"unknown body: {r}")
-    await req(ws, {"type": "disturbance", "id": "d", "target": "CPM", "kind": "step", "F": [200, -100, 30, 5, -7, 50]})
+    await ws.send(json.dumps({"type": "disturbance", "id": "d", "target": "CPM", "kind": "step",
+                              "F": [200, -100, 30, 5, -7, 50]}))
+    ev = await wait_for(ws, lambda m: m.get("event") == "disturbance_added", 5)
+    V.validate(ev)   # the event echoes the whole wrench, as protocol/schema/event.json says
+    check(ev["disturbance"]["target"] == "CPM" and ev["disturbance"]["F"] == [200, -100, 30, 5, -7, 50],
+          f"disturbance_added {ev}")
     f = await wait_for(ws, lambda m: m["type"] == "state" and m["disturbance"]["F_ext"][1][0] == 200, 5)
     check(f["disturbance"]["F_ext"][1] == [200, -100, 30, 5, -7, 50] and f["disturbance"]["F_ext"][0][2:] == [0] * 4,
           f"F_ext {f['disturbance']['F_ext']}")

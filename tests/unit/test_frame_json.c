@@ -236,6 +236,19 @@ static void test_events_and_replies(void **state) {
   j = parse_ok(buf, codec_encode_event(buf, sizeof buf, &e));
   assert_string_equal(cJSON_GetObjectItem(cJSON_GetObjectItem(j, "disturbance"), "target")->valuestring, "CPM");
   cJSON_Delete(j);
+  /* a 3-D room's wrench is echoed whole: 6 numbers of F, and of a gust's mean and sigma */
+  DistSpec wrench = {.target = -1, .body = "LCM", .kind = DIST_STEP, .six = 1, .F = {1, 2, 3, 4, 5, 6}};
+  e.dist = &wrench;
+  j = parse_ok(buf, codec_encode_event(buf, sizeof buf, &e));
+  assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(cJSON_GetObjectItem(j, "disturbance"), "F")), 6);
+  assert_close(num(j, "disturbance.F[5]"), 6, 0);
+  cJSON_Delete(j);
+  DistSpec gust = {.target = 0, .kind = DIST_GUST, .six = 1, .mean = {0, 0, 0, 0, 0, 7}, .sigma = {0, 0, 0, 0, 8, 0}, .n = 4};
+  e.dist = &gust;
+  j = parse_ok(buf, codec_encode_event(buf, sizeof buf, &e));
+  assert_close(num(j, "disturbance.mean[5]"), 7, 0);
+  assert_close(num(j, "disturbance.sigma[4]"), 8, 0);
+  cJSON_Delete(j);
 
   /* invalid UTF-8 in a solver message becomes U+FFFD */
   Event s = {.kind = EV_SOLVER_ERROR, .t = 1, .message = "bad \xff\xfe byte \xe2\x82"};
