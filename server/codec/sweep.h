@@ -1,4 +1,4 @@
-/* Sweep specs (`mmsim sweep`, docs/sweep.md, protocol/sweep.schema.json): a base scenario, grid
+/* Sweep specs (`mmsim sweep`, docs/sweep.md, docs/sweep.schema.json): a base scenario, grid
  * axes and Monte-Carlo variables over scenario fields named by path, expanded into runs.
  * A run's scenario is the base scenario's JSON document with the run's values written at
  * their paths, read by the normal scenario reader (codec_scenario_from_json, or
