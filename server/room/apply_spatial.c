@@ -169,8 +169,10 @@ int room_apply_spatial(SpatialSim *s, SpatialSampler *smp, const Command *c, dou
     }
     case CMD_SET_RESOLVER: {
       SimResolver was = ssim_def(s)->resolver;
-      if (ssim_set_resolver(s, c->u.resolver, err, sizeof err) != 0)
-        return refuse(e, ssim_def(s)->resolver == was && !ssim_frame(s)->failed ? CERR_OUT_OF_RANGE : CERR_SOLVER_FAILED,
+      int rc = ssim_set_resolver(s, c->u.resolver, err, sizeof err);
+      if (rc != 0)   /* -2: refused at the restart, the resolver put back */
+        return refuse(e, rc == -1 && ssim_def(s)->resolver == was && !ssim_frame(s)->failed ? CERR_OUT_OF_RANGE
+                                                                                           : CERR_SOLVER_FAILED,
                       "resolver", err);
       return 0;
     }

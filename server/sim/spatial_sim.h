@@ -157,7 +157,9 @@ int ssim_restart(SpatialSim *s);
 
 /* Changes from the current time on; each restarts IDA at the current state and clears a
  * failure. 0 ok; -1 with a message naming the field (nothing changed), or when IDA cannot
- * restart (ssim_error; the sim is failed). body: 0 .. n_bodies - 1. */
+ * restart (ssim_error; the sim is failed); -2 when the change gives no consistent y' at the
+ * last good state (err says so): refused, the sim as it was (its setting, its state, IDA's, a
+ * failure and its message). body: 0 .. n_bodies - 1. */
 int ssim_set_gains(SpatialSim *s, int body, const SpatialGains *g, char *err, size_t errlen);
 int ssim_set_resolver(SpatialSim *s, SimResolver r, char *err, size_t errlen);
 int ssim_set_controller(SpatialSim *s, const SpatialController *c, char *err, size_t errlen);
