@@ -29,41 +29,48 @@ int ssim_reset(SpatialSim *s) {
 }
 
 
+/* what the check below writes that a later result reads: the catenaries' warm start and
+ * counters, the lumped lines' last forces, where the last failure was */
+typedef struct Kept {
+  SpatialPlant cat;
+  SpatialLumped lump;
+  int cat_fail;
+  char ws_msg[sizeof ((SpatialSim *)0)->ws_msg];
+} Kept;
+
 /* whether the changed def can go on from the last good state at the current time: its consistent
- * y' there (the restart's), found in a look (ssim_fill_frame's) into scratch before IDA's vectors
- * or the rk grid are touched. 0 ok; else -1, the restart's message in err, and s as in keep (the
- * sim before the change: its def, failure and message, and the caches the look wrote, the
- * catenaries' warm start among them). keep is freed either way. */
-static int check_change(SpatialSim *s, SpatialSim *keep, char *err, size_t errlen) {
+ * y' there (the restart's), found in a look (ssim_fill_frame's) into scratch before IDA's vectors,
+ * the rk grid, the failure or its message are touched, the Kept put back. What it leaves are
+ * caches of the pose (kinematics, W) and of the time (disturbances, desired motion: dist_t NaN
+ * has them recomputed), which give later results bit for bit as without it. 0 ok; else -1,
+ * the restart's message in err. */
+static int check_change(SpatialSim *s, char *err, size_t errlen) {
+  Kept *k = malloc(sizeof *k);
+  if (!k) return snprintf(err, errlen, "out of memory"), -1;
+  k->cat = s->cat;
+  k->lump = s->lump;
+  k->cat_fail = s->cat_fail;
+  memcpy(k->ws_msg, s->ws_msg, sizeof k->ws_msg);
   SctlLook look;
   s->dist_t = NAN;
   sctl_look_begin(&s->cw, &look);
   int rc = ssim_consistent_yp(s, s->t, s->y_good, s->yds);
   sctl_look_end(&s->cw, &look);
-  if (rc) {
-    snprintf(err, errlen, "no consistent initial accelerations at t = %.9g s (singular mass matrix or resolver)", s->t);
-    *s = *keep;
-  } else {   /* the restart solves the catenaries from where the integration left them, as without the check */
-    s->cat = keep->cat;
-    s->lump = keep->lump;
-    s->cat_fail = keep->cat_fail;
-  }
-  free(keep);
+  s->cat = k->cat;
+  s->lump = k->lump;
+  s->cat_fail = k->cat_fail;
+  memcpy(s->ws_msg, k->ws_msg, sizeof k->ws_msg);
+  s->dist_t = NAN;
+  free(k);
+  if (rc) snprintf(err, errlen, "no consistent initial accelerations at t = %.9g s (singular mass matrix or resolver)", s->t);
   return rc ? -1 : 0;
 }
 
-/* a copy of the sim before a change (check_change), or NULL with a message */
-static SpatialSim *keep_sim(const SpatialSim *s, char *err, size_t errlen) {
-  SpatialSim *keep = malloc(sizeof *keep);
-  if (!keep) snprintf(err, errlen, "out of memory");
-  else *keep = *s;
-  return keep;
-}
-
-/* a change at the current time: IDA restarts from the last good state; refused (-2, s as it was)
- * when the changed def cannot start there, so that a refused command changes nothing */
-static int apply_change(SpatialSim *s, SpatialSim *keep, char *err, size_t errlen) {
-  if (keep && check_change(s, keep, err, errlen)) return -2;
+/* a change at the current time: IDA restarts from the last good state; -2 (the caller puts its
+ * setting back: then the sim is as it was) when the changed def cannot start there (check), so
+ * that a refused command changes nothing */
+static int apply_change(SpatialSim *s, int check, char *err, size_t errlen) {
+  if (check && check_change(s, err, errlen)) return -2;
   s->failed = 0;
   s->err[0] = '\0';
   s->dist_t = NAN;
@@ -82,39 +89,45 @@ int ssim_set_gains(SpatialSim *s, int body, const SpatialGains *g, char *err, si
   for (int k = 0; k < 6; k++)
     if (!isfinite(g->kp[k]) || !isfinite(g->kd[k]) || g->kp[k] < 0 || g->kd[k] < 0)
       return snprintf(err, errlen, "%s: gains must be finite and >= 0", !isfinite(g->kp[k]) || g->kp[k] < 0 ? "kp" : "kd"), -1;
-  SpatialSim *keep = keep_sim(s, err, errlen);
-  if (!keep) return -1;
+  SpatialGains was = s->def.gains[body];
   s->def.gains[body] = *g;
-  return apply_change(s, keep, err, errlen);
+  int rc = apply_change(s, 1, err, errlen);
+  if (rc == -2) s->def.gains[body] = was;
+  return rc;
 }
 
 int ssim_set_resolver(SpatialSim *s, SimResolver r, char *err, size_t errlen) {
   if (r != SIM_RESOLVER_PINV && r != SIM_RESOLVER_FEASIBLE) return snprintf(err, errlen, "resolver: must be pinv or feasible"), -1;
   SimResolver was = s->def.resolver;
   s->def.resolver = r;
-  int bad = ssim_check_def(&s->def, err, errlen);
-  s->def.resolver = was;
-  if (bad) return -1;
-  SpatialSim *keep = keep_sim(s, err, errlen);
-  if (!keep) return -1;
-  s->def.resolver = r;
-  return apply_change(s, keep, err, errlen);
+  if (ssim_check_def(&s->def, err, errlen)) {
+    s->def.resolver = was;
+    return -1;
+  }
+  int rc = apply_change(s, 1, err, errlen);
+  if (rc == -2) s->def.resolver = was;
+  return rc;
 }
 
 int ssim_set_controller(SpatialSim *s, const SpatialController *c, char *err, size_t errlen) {
   if (ssim_check_controller(&s->def.robot, c, err, errlen)) return -1;
-  SpatialSim *keep = keep_sim(s, err, errlen);
-  if (!keep) return -1;
+  SpatialController was = s->def.ctrl;
   s->def.ctrl = *c;
-  return apply_change(s, keep, err, errlen);
+  int rc = apply_change(s, 1, err, errlen);
+  if (rc == -2) s->def.ctrl = was;
+  return rc;
 }
 
 int ssim_set_trajectory(SpatialSim *s, const SpatialMove *mv, char *err, size_t errlen) {
   if (ssim_move_check(&s->def.robot, mv, "", err, errlen)) return -1;
-  SpatialSim *keep = keep_sim(s, err, errlen);
-  if (!keep) return -1;
+  SpatialMove *was = malloc(sizeof *was);   /* 24 kB, off the stack */
+  if (!was) return snprintf(err, errlen, "out of memory"), -1;
+  *was = s->def.move;
   s->def.move = *mv;
-  return apply_change(s, keep, err, errlen);
+  int rc = apply_change(s, 1, err, errlen);
+  if (rc == -2) s->def.move = *was;
+  free(was);
+  return rc;
 }
 
 int ssim_add_disturbance(SpatialSim *s, const Disturbance *d, char *err, size_t errlen) {
@@ -126,25 +139,19 @@ int ssim_add_disturbance(SpatialSim *s, const Disturbance *d, char *err, size_t 
   for (int k = 0; k < dist_axes(d); k++)
     if (fabs(d->F[k]) > s->def.force_limit)
       return snprintf(err, errlen, "F: |%g| beyond the force limit %g", d->F[k], s->def.force_limit), -1;
-  SpatialSim *keep = keep_sim(s, err, errlen);
-  if (!keep) return -1;
   Disturbance *slot = &s->def.dist[s->def.n_dist];
   memset(slot, 0, sizeof *slot);
-  if (dist_copy(slot, d)) {
-    free(keep);
-    return snprintf(err, errlen, "out of memory"), -1;
-  }
+  if (dist_copy(slot, d)) return snprintf(err, errlen, "out of memory"), -1;
   s->def.n_dist++;
-  Disturbance added = *slot;   /* its own copy of the rows, freed when the change is refused */
-  int rc = apply_change(s, keep, err, errlen);
-  if (rc == -2) dist_free(&added);
+  int rc = apply_change(s, 1, err, errlen);
+  if (rc == -2) dist_free(&s->def.dist[--s->def.n_dist]);
   return rc;
 }
 
 void ssim_clear_disturbances(SpatialSim *s) {
   char err[sizeof s->err];
   free_dists(&s->def);
-  apply_change(s, NULL, err, sizeof err);
+  apply_change(s, 0, err, sizeof err);
 }
 
 const SpatialFrame *ssim_frame(const SpatialSim *s) { return &s->frame; }
