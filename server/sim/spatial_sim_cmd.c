@@ -4,6 +4,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 static void free_dists(SpatialDef *d) {
@@ -28,8 +29,48 @@ int ssim_reset(SpatialSim *s) {
 }
 
 
-/* a change at the current time: IDA restarts from the last good state */
-static int apply_change(SpatialSim *s, char *err, size_t errlen) {
+/* what the check below writes that a later result reads: the catenaries' warm start and
+ * counters, the lumped lines' last forces, where the last failure was */
+typedef struct Kept {
+  SpatialPlant cat;
+  SpatialLumped lump;
+  int cat_fail;
+  char ws_msg[sizeof ((SpatialSim *)0)->ws_msg];
+} Kept;
+
+/* whether the changed def can go on from the last good state at the current time: its consistent
+ * y' there (the restart's), found in a look (ssim_fill_frame's) into scratch before IDA's vectors,
+ * the rk grid, the failure or its message are touched, the Kept put back. What it leaves are
+ * caches of the pose (kinematics, W) and of the time (disturbances, desired motion: dist_t NaN
+ * has them recomputed), which give later results bit for bit as without it. 0 ok; else -1,
+ * the restart's message in err. */
+static int check_change(SpatialSim *s, char *err, size_t errlen) {
+  Kept *k = malloc(sizeof *k);
+  if (!k) return snprintf(err, errlen, "out of memory"), -1;
+  k->cat = s->cat;
+  k->lump = s->lump;
+  k->cat_fail = s->cat_fail;
+  memcpy(k->ws_msg, s->ws_msg, sizeof k->ws_msg);
+  SctlLook look;
+  s->dist_t = NAN;
+  sctl_look_begin(&s->cw, &look);
+  int rc = ssim_consistent_yp(s, s->t, s->y_good, s->yds);
+  sctl_look_end(&s->cw, &look);
+  s->cat = k->cat;
+  s->lump = k->lump;
+  s->cat_fail = k->cat_fail;
+  memcpy(s->ws_msg, k->ws_msg, sizeof k->ws_msg);
+  s->dist_t = NAN;
+  free(k);
+  if (rc) snprintf(err, errlen, "no consistent initial accelerations at t = %.9g s (singular mass matrix or resolver)", s->t);
+  return rc ? -1 : 0;
+}
+
+/* a change at the current time: IDA restarts from the last good state; -2 (the caller puts its
+ * setting back: then the sim is as it was) when the changed def cannot start there (check), so
+ * that a refused command changes nothing */
+static int apply_change(SpatialSim *s, int check, char *err, size_t errlen) {
+  if (check && check_change(s, err, errlen)) return -2;
   s->failed = 0;
   s->err[0] = '\0';
   s->dist_t = NAN;
@@ -48,8 +89,11 @@ int ssim_set_gains(SpatialSim *s, int body, const SpatialGains *g, char *err, si
   for (int k = 0; k < 6; k++)
     if (!isfinite(g->kp[k]) || !isfinite(g->kd[k]) || g->kp[k] < 0 || g->kd[k] < 0)
       return snprintf(err, errlen, "%s: gains must be finite and >= 0", !isfinite(g->kp[k]) || g->kp[k] < 0 ? "kp" : "kd"), -1;
+  SpatialGains was = s->def.gains[body];
   s->def.gains[body] = *g;
-  return apply_change(s, err, errlen);
+  int rc = apply_change(s, 1, err, errlen);
+  if (rc == -2) s->def.gains[body] = was;
+  return rc;
 }
 
 int ssim_set_resolver(SpatialSim *s, SimResolver r, char *err, size_t errlen) {
@@ -60,19 +104,30 @@ int ssim_set_resolver(SpatialSim *s, SimResolver r, char *err, size_t errlen) {
     s->def.resolver = was;
     return -1;
   }
-  return apply_change(s, err, errlen);
+  int rc = apply_change(s, 1, err, errlen);
+  if (rc == -2) s->def.resolver = was;
+  return rc;
 }
 
 int ssim_set_controller(SpatialSim *s, const SpatialController *c, char *err, size_t errlen) {
   if (ssim_check_controller(&s->def.robot, c, err, errlen)) return -1;
+  SpatialController was = s->def.ctrl;
   s->def.ctrl = *c;
-  return apply_change(s, err, errlen);
+  int rc = apply_change(s, 1, err, errlen);
+  if (rc == -2) s->def.ctrl = was;
+  return rc;
 }
 
 int ssim_set_trajectory(SpatialSim *s, const SpatialMove *mv, char *err, size_t errlen) {
   if (ssim_move_check(&s->def.robot, mv, "", err, errlen)) return -1;
+  SpatialMove *was = malloc(sizeof *was);   /* 24 kB, off the stack */
+  if (!was) return snprintf(err, errlen, "out of memory"), -1;
+  *was = s->def.move;
   s->def.move = *mv;
-  return apply_change(s, err, errlen);
+  int rc = apply_change(s, 1, err, errlen);
+  if (rc == -2) s->def.move = *was;
+  free(was);
+  return rc;
 }
 
 int ssim_add_disturbance(SpatialSim *s, const Disturbance *d, char *err, size_t errlen) {
@@ -88,13 +143,15 @@ int ssim_add_disturbance(SpatialSim *s, const Disturbance *d, char *err, size_t 
   memset(slot, 0, sizeof *slot);
   if (dist_copy(slot, d)) return snprintf(err, errlen, "out of memory"), -1;
   s->def.n_dist++;
-  return apply_change(s, err, errlen);
+  int rc = apply_change(s, 1, err, errlen);
+  if (rc == -2) dist_free(&s->def.dist[--s->def.n_dist]);
+  return rc;
 }
 
 void ssim_clear_disturbances(SpatialSim *s) {
   char err[sizeof s->err];
   free_dists(&s->def);
-  apply_change(s, err, sizeof err);
+  apply_change(s, 0, err, sizeof err);
 }
 
 const SpatialFrame *ssim_frame(const SpatialSim *s) { return &s->frame; }
