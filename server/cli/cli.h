@@ -23,22 +23,13 @@ int cli_run(int argc, char **argv);
 int cli_inverse(int argc, char **argv);
 /* mmsim sweep: grids and Monte-Carlo runs of a scenario, on MPI ranks (server/cli/cli_sweep.c). */
 int cli_sweep(int argc, char **argv);
-/* mmsim run for a body-named scenario (server/cli/cli_spatial.c); cli_run hands such scenarios
- * over. */
-int cli_run_spatial(int argc, char **argv);
 /* `mmsim run --robot FILE` (cli_robot.c): def's robot replaced by the robot file FILE (a path, or
  * a name in the robots folder beside the scenario's, base_dir), which must have the same bodies,
  * by name and in order, so that the scenario's trajectory, gains and disturbances apply. 0 ok,
  * -1 and a message naming --robot. */
 struct SpatialDef;
 int cli_swap_robot(struct SpatialDef *def, const char *file, const char *base_dir, char *err, size_t errlen);
-/* mmsim run --replay FILE [--out DIR] [--assert EXPR]... for the recording of a spatial room:
- * run.csv (the rows of mmsim run on a spatial scenario) and summary.json from its scenario line
- * and commands, the n_assert assertions of asserts (cli/summary.h's Assertion) checked against
- * the summary (cli_spatial.c) */
-struct Assertion;
-int cli_replay_spatial(const char *path, const char *out_dir, const struct Assertion *asserts, int n_assert);
-/* The run.csv of a spatial run (cli_spatial.c), for mmsim serve --record-csv: the header, and
+/* The run.csv of a spatial run (spatial_csv.c), for mmsim serve --record-csv: the header, and
  * one row (0 ok, -1 write error). */
 struct Robot;
 struct SpatialFrame;

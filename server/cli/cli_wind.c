@@ -28,7 +28,13 @@ int cli_wind_apply(const CliWind *w, SpatialDef *def, char *err, size_t errlen) 
   int j = w->target ? -1 : 0;
   for (int k = 0; w->target && k < r->n_bodies; k++)
     if (strcmp(r->body[k].name, w->target) == 0 || (k < 2 && strcmp(k ? "micro" : "macro", w->target) == 0)) j = k;
-  if (j < 0) return snprintf(err, errlen, "--wind-target: the robot has no body '%s'", w->target), -1;
+  if (j < 0) {
+    int n = snprintf(err, errlen, "--wind-target: the robot has no body '%s' (its bodies:", w->target);
+    for (int k = 0; k < r->n_bodies && n > 0 && (size_t)n < errlen; k++)
+      n += snprintf(err + n, errlen - (size_t)n, "%s %s", k ? "," : "", r->body[k].name);
+    if (n > 0 && (size_t)n < errlen) snprintf(err + n, errlen - (size_t)n, ")");
+    return -1;
+  }
   char *text = NULL, msg[512];
   size_t len = 0;
   Disturbance d = {.kind = DIST_CSV, .target = j, .six = r->dim == 3, .scale = isnan(w->scale) ? 1.0 : w->scale};

@@ -1,4 +1,4 @@
-/* The run.csv rows of spatial runs (cli_spatial.c, mmsim serve --record-csv): per body the pose,
+/* The run.csv rows of spatial runs (run_view.c, mmsim serve --record-csv): per body the pose,
  * the desired position and the errors, the tensions, the disturbance wrench, the catenary groups. */
 #include "cli/cli.h"
 #include "cli/cli_catenary.h"

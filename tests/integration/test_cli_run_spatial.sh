@@ -217,5 +217,22 @@ PY
   --assert "micro.pos_err_max_mm <= 10" --assert "macro.tau_min_N >= 100" >/dev/null 2>"$tmp/err" \
   || fail "design wind with the LP: the CPM not held: $(cat "$tmp/err")"
 
+# one `mmsim run` for both forms (issue 20, "one runner"): one help that names --wind-target BODY and
+# --robot; a body-named run prints each assertion that holds, as a short-form run does; an unknown
+# body names the robot's bodies; --robot on a short-form scenario is refused naming --robot
+"$mmsim" run --help >"$tmp/help" || fail "run --help"
+grep -qF -- "--wind-target BODY" "$tmp/help" && grep -qF -- "--robot FILE" "$tmp/help" && grep -qF "spatial_errors.svg" "$tmp/help" \
+  || fail "run --help does not describe both forms: $(head -3 "$tmp/help")"
+"$mmsim" run --scenario scenarios/lar-spatial.json --duration 0.05 --out "$tmp/asserts" --assert "status == ok" \
+  --assert "macro.pos_err_max_mm < 1000" >"$tmp/out" 2>"$tmp/err" || fail "asserts run: $(cat "$tmp/err")"
+[ "$(grep -c '^assert ok: ' "$tmp/out")" = 2 ] || fail "a body-named run does not print its assertions: $(cat "$tmp/out")"
+for sc in scenarios/lar-spatial.json scenarios/paper.json; do
+  "$mmsim" run --scenario $sc --wind-csv /dev/null --wind-target moon --out "$tmp/moon" >/dev/null 2>"$tmp/err"
+  [ $? = 2 ] && grep -qE "wind-target: the robot has no body 'moon' \(its bodies: (LCM, CPM|macro, micro)\)" "$tmp/err" \
+    || fail "--wind-target moon on $sc: $(cat "$tmp/err")"
+done
+"$mmsim" run --scenario scenarios/paper.json --robot robots/paper-2x4rpr.json --out "$tmp/rob" >/dev/null 2>"$tmp/err"
+[ $? = 2 ] && grep -qF -- "--robot: needs a body-named scenario" "$tmp/err" || fail "--robot on the short form: $(cat "$tmp/err")"
+
 [ "$fails" = 0 ] && echo "test_cli_run_spatial: ok"
 exit $((fails > 0))
