@@ -26,17 +26,18 @@ int run_view_open(RunView *v, int short_form, const Robot *r, const char *dir, l
   v->short_form = short_form;
   v->r = r;
   v->n = keep;
-  if (keep > 0 && short_form) v->rows = malloc(sizeof *v->rows * n * RUNCSV_NCOL);
-  if (keep > 0 && !short_form) {
-    v->t = malloc(sizeof *v->t * n);
-    v->pe = malloc(sizeof *v->pe * n * nb);
-    v->re = malloc(sizeof *v->re * n * nb);
-    v->tau = malloc(sizeof *v->tau * n * nc);
-    v->tb = malloc(sizeof *v->tb * n * nc);
-  }
-  if (keep > 0 && (short_form ? !v->rows : !v->t || !v->pe || !v->re || !v->tau || !v->tb)) {
+  /* the kept rows in one block: the short form's rows, or the body-named arrays */
+  size_t per_row = short_form ? RUNCSV_NCOL : 1 + 2 * nb + 2 * nc;
+  if (keep > 0 && !(v->rows = malloc(sizeof *v->rows * n * per_row))) {
     fprintf(stderr, "mmsim run: out of memory for %ld samples\n", keep);
     return -1;
+  }
+  if (keep > 0 && !short_form) {
+    v->t = v->rows;
+    v->pe = v->t + n;
+    v->re = v->pe + n * nb;
+    v->tau = v->re + n * nb;
+    v->tb = v->tau + n * nc;
   }
   return (v->csv = open_out(dir, "run.csv")) ? 0 : -1;
 }
@@ -140,10 +141,5 @@ void run_view_print(const RunView *v, const Summary *s, const char *name) {
 void run_view_free(RunView *v) {
   if (v->csv) fclose(v->csv);
   free(v->rows);
-  free(v->t);
-  free(v->pe);
-  free(v->re);
-  free(v->tau);
-  free(v->tb);
   memset(v, 0, sizeof *v);
 }

@@ -20,8 +20,8 @@ typedef struct RunView {
   FILE *csv;                      /* run.csv, its header written with the first row */
   long written;                   /* rows in run.csv */
   long k, n;                      /* rows kept for the figures, of at most n (0: none kept) */
-  double *rows;                   /* short form: n x RUNCSV_NCOL */
-  double *t, *pe, *re, *tau, *tb; /* body-named: time; per body 3-D and rotation errors; per cable T_A, T_B */
+  double *rows;                   /* the kept rows: the short form's n x RUNCSV_NCOL, or the body-named arrays */
+  double *t, *pe, *re, *tau, *tb; /* body-named (in rows): time; per body 3-D and rotation errors; per cable T_A, T_B */
   SrunnerAcc *acc;                /* non-NULL: each row also reduced for the summary (a replay) */
 } RunView;
 
