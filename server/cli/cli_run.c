@@ -206,7 +206,10 @@ static int load_bodies(const RunOpts *o, SpatialDef *sd) {
   return 0;
 }
 
-int cli_run_load(const RunOpts *o, SpatialDef *sd, int *short_form) {
+/* The scenario of o (scenarios/paper.json or the built-in paper scenario when none is given)
+ * into sd with o's overrides and wind record; *short_form: it is the short form. 0 ok, else the
+ * exit status with the message printed. */
+static int load(const RunOpts *o, SpatialDef *sd, int *short_form) {
   const char *path = o->scenario;
   char err[2048];
   if (!path && access("scenarios/paper.json", R_OK) == 0) path = "scenarios/paper.json";
@@ -321,7 +324,7 @@ int cli_run(int argc, char **argv) {
   if (o.replay) return cli_run_replay(&o);
   SpatialDef *sd = calloc(1, sizeof *sd);
   if (!sd) return fprintf(stderr, "mmsim run: out of memory\n"), 1;
-  if ((rc = cli_run_load(&o, sd, &short_form)) == 0) rc = o.eigen ? run_eigen(sd, short_form) : run(&o, sd, short_form);
+  if ((rc = load(&o, sd, &short_form)) == 0) rc = o.eigen ? run_eigen(sd, short_form) : run(&o, sd, short_form);
   codec_spatial_scenario_free(sd);
   free(sd);
   return rc;

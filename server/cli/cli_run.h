@@ -18,10 +18,6 @@ typedef struct RunOpts {
   Assertion asserts[RUN_MAX_ASSERTS];
 } RunOpts;
 
-/* The scenario of o (scenarios/paper.json or the built-in paper scenario when none is given)
- * into sd with o's overrides and wind record; *short_form: it is the short form. 0 ok, else the
- * exit status with the message printed. */
-int cli_run_load(const RunOpts *o, SpatialDef *sd, int *short_form);
 /* o's assertions against sum, each printed ("assert ok: ..." or the failure on stderr): 0 all
  * hold, 1 one failed. */
 int cli_run_asserts(const RunOpts *o, const Summary *sum);
