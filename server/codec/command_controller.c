@@ -57,7 +57,7 @@ static const Field shape_fields[] = {
    .doc = "the cables the tension distribution assumes: rigid (the default: straight rods, W) or robot (each cable by its own "
           "model: a catenary robot's winch tensions whose catenary end forces deliver the wrench)"},
 };
-static const FieldTable shape_table = {
+const FieldTable codec_controller_shape_table = {
   shape_fields, FIELDS_N(shape_fields), sizeof(Shape), NULL,
   "{\"if\": {\"properties\": {\"law\": {\"const\": \"ctc\"}}}, \"then\": {\"required\": [\"law\", \"omega_n\", \"zeta\"]}, "
   "\"else\": {\"not\": {\"anyOf\": [{\"required\": [\"omega_n\"]}, {\"required\": [\"zeta\"]}]}}}",
@@ -67,7 +67,7 @@ static const FieldTable shape_table = {
 static int controller_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
   Shape sh = {0};
   if (!it) return fields_fail(ctx, FERR_BAD, path, err, errlen, "missing ({\"law\": \"pd\" | \"pd_ff\" | \"ctc\", ...})");
-  if (fields_read(it, path, &shape_table, &sh, ctx, err, errlen)) return -1;
+  if (fields_read(it, path, &codec_controller_shape_table, &sh, ctx, err, errlen)) return -1;
   char *text = cJSON_PrintUnformatted(it);
   if (!text) return fields_fail(ctx, FERR_BAD, path, err, errlen, "out of memory");
   size_t n = strlen(text);
@@ -86,6 +86,6 @@ static const FieldHook controller_hook = {controller_read, controller_write, NUL
 static const Field fields[] = {
   CMD_HEAD,
   {.key = "controller", .type = FT_HOOK, .off = offsetof(Command, u.controller), .flags = FIELD_REQ, .hook = &controller_hook,
-   .sub = &shape_table},
+   .sub = &codec_controller_shape_table},
 };
 const FieldTable codec_controller_table = {fields, FIELDS_N(fields), sizeof(Command), NULL, NULL, NULL, NULL};

@@ -171,12 +171,13 @@ static int read_vec(const cJSON *it, const char *path, const Field *f, void *s, 
   int n = vec_n(f, ctx), got = cJSON_IsArray(it) ? cJSON_GetArraySize(it) : -1, k = 0;
   char want[64], p[256];
   int upto = (f->flags & FIELD_UPTO) != 0;
-  if (upto) snprintf(want, sizeof want, "an array of at most %d numbers", f->n2);
+  if (upto && f->n > 0) snprintf(want, sizeof want, "an array of %d to %d numbers", f->n, f->n2);
+  else if (upto) snprintf(want, sizeof want, "an array of at most %d numbers", f->n2);
   else if (f->n2) snprintf(want, sizeof want, "an array of %d or %d numbers", n, f->n2);
   else snprintf(want, sizeof want, "an array of %d numbers", n);
   if (!it) return fields_fail(ctx, FERR_BAD, path, err, errlen, "missing (%s)", want);
   if (got < 0) return fields_fail(ctx, FERR_BAD, path, err, errlen, "expected %s (got %s)", want, type_name(it));
-  if (upto ? got > f->n2 : got != n && !(f->n2 && got == f->n2))
+  if (upto ? got > f->n2 || got < f->n : got != n && !(f->n2 && got == f->n2))
     return fields_fail(ctx, FERR_BAD, path, err, errlen, "expected %s (got %d element%s)", want, got, got == 1 ? "" : "s");
   double v[64];
   for (const cJSON *c = it->child; c && k < 64; c = c->next, k++) {
@@ -271,6 +272,9 @@ static int read_items(const cJSON *it, const char *path, const Field *f, void *s
     if (scalar && f->sub->check && f->sub->check(c, p, item, ctx, err, errlen)) return -1;
     *count_of(s, f) = k + 1;   /* the items read so far resolve (names of bodies) */
   }
+  for (int j = 0; map && f->names && f->names[j]; j++)   /* the keys a map must have */
+    if (!cJSON_GetObjectItemCaseSensitive(it, f->names[j]))
+      return fields_fail(ctx, FERR_BAD, path, err, errlen, "missing the key \"%s\"", f->names[j]);
   return 0;
 }
 
@@ -284,6 +288,7 @@ static int read_field(const cJSON *it, const char *path, const Field *f, void *s
     return read_field(it, path, &f->alts[k], s, ctx, err, errlen);
   }
   if (!it) return (f->flags & FIELD_REQ) ? fields_fail(ctx, FERR_BAD, path, err, errlen, "missing%s", wanted(f)) : 0;
+  if ((f->flags & FIELD_NULL) && cJSON_IsNull(it)) return 0;   /* null: as absent */
   if ((f->flags & FIELD_DIM3) && ctx->dim != 3) return fields_fail(ctx, FERR_BAD, path, err, errlen, "only for dim 3");
   double v = 0;
   switch (f->type) {

@@ -19,7 +19,8 @@ typedef enum FieldType {
   FT_VEC,     /* double[n] (n = FIELD_DIM: the document's dim, stored in double[3]); items in [lo, hi] */
   FT_OBJ,     /* a struct described by sub */
   FT_LIST,    /* sub structs of size sub->size; the int count at count_off; n at most, lo at least */
-  FT_MAP,     /* an object {KEY: sub object}: as FT_LIST, each item's KEY in its char[key_n] at key_off */
+  FT_MAP,     /* an object {KEY: sub object}: as FT_LIST, each item's KEY in its char[key_n] at key_off;
+                 names (or NULL): the keys it must have */
               /* FT_LIST, FT_MAP of a sub table of one field without a key (FIELDS_ITEM): each item is
                  that field's value (a list of strings, a map of numbers), then sub->check */
   FT_BOOL,    /* int: 0 or 1 from false or true */
@@ -40,7 +41,8 @@ typedef enum FieldType {
 #define FIELD_BADNAME 128u /* FT_ENUM: a name not in the list is FERR_BAD, as a wrong type is (not FERR_RANGE);
                               FT_STR: so is a length out of range */
 #define FIELD_PRINT 256u   /* FT_STR: no control characters */
-#define FIELD_UPTO 512     /* FT_VEC with n2: 0 to n2 numbers (any count, in the int at count_off) */
+#define FIELD_UPTO 512     /* FT_VEC with n2: n (0 or more) to n2 numbers (any count, in the int at count_off) */
+#define FIELD_NULL 1024    /* null is a value too, read as absent ("or null" in the schema) */
 #define FIELD_DIM (-1)  /* FT_VEC: as many numbers as the document's dim */
 
 /* What kind of refusal an error is (command_json.c maps them to the protocol's error codes). */
@@ -166,7 +168,8 @@ const Field *fields_tag(const FieldTable *t);
 /* The JSON Schema of t (an object schema; the caller adds $schema, $id and title). NULL if out
  * of memory. */
 cJSON *fields_schema(const FieldTable *t);
-/* A document's schema: draft-07 header, id, title and t's object schema. */
+/* A document's schema: draft-07 header, id, title and t's object schema (an item table's one
+ * field's schema: a oneOf of whole objects, FT_ONEOF of FT_OBJ alternatives). */
 cJSON *fields_document_schema(const FieldTable *t, const char *id, const char *title);
 /* obj printed with every object's keys sorted (a canonical form to compare schemas byte by
  * byte); release with free(). */

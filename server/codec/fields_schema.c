@@ -66,7 +66,7 @@ static cJSON *field_schema(const Field *f) {
   case FT_VEC:
     o = cJSON_CreateObject();
     cJSON_AddStringToObject(o, "type", "array");
-    cJSON_AddNumberToObject(o, "minItems", f->n == FIELD_DIM ? 2 : (f->flags & FIELD_UPTO) ? 0 : f->n);
+    cJSON_AddNumberToObject(o, "minItems", f->n == FIELD_DIM ? 2 : f->n);
     cJSON_AddNumberToObject(o, "maxItems", f->n == FIELD_DIM ? 3 : f->n2 ? f->n2 : f->n);
     if (f->n2 > f->n + 1 && !(f->flags & FIELD_UPTO)) {   /* n or n2, none between */
       cJSON *any = cJSON_AddArrayToObject(o, "anyOf");
@@ -119,6 +119,7 @@ static cJSON *field_schema(const Field *f) {
     if (f->lo > 0) cJSON_AddNumberToObject(o, "minProperties", f->lo);
     cJSON_AddNumberToObject(o, "maxProperties", f->n);
     if (f->key_schema) cJSON_AddItemToObject(o, "propertyNames", cJSON_Parse(f->key_schema));
+    if (f->names) cJSON_AddItemToObject(o, "required", cJSON_CreateStringArray(f->names, fields_n_names(f->names)));
     cJSON_AddItemToObject(o, "additionalProperties", item_schema(f->sub));
     break;
   case FT_HOOK:   /* with sub and n: a list of at most n of sub's objects */
@@ -126,6 +127,13 @@ static cJSON *field_schema(const Field *f) {
     if (f->sub && f->n && cJSON_AddStringToObject(o, "type", "array") && cJSON_AddNumberToObject(o, "maxItems", f->n))
       cJSON_AddItemToObject(o, "items", fields_schema(f->sub));
     break;
+  }
+  if (o && (f->flags & FIELD_NULL)) {   /* {"oneOf": [{"type": "null"}, the value's]} */
+    cJSON *w = cJSON_CreateObject(), *one = cJSON_AddArrayToObject(w, "oneOf"), *nul = cJSON_CreateObject();
+    cJSON_AddStringToObject(nul, "type", "null");
+    cJSON_AddItemToArray(one, nul);
+    cJSON_AddItemToArray(one, o);
+    o = w;
   }
   if (o && f->doc) {
     cJSON_DeleteItemFromObjectCaseSensitive(o, "description");
@@ -183,7 +191,7 @@ cJSON *fields_schema(const FieldTable *t) {
 }
 
 cJSON *fields_document_schema(const FieldTable *t, const char *id, const char *title) {
-  cJSON *o = cJSON_CreateObject(), *body = fields_schema(t);
+  cJSON *o = cJSON_CreateObject(), *body = item_schema(t);
   cJSON_AddStringToObject(o, "$schema", "http://json-schema.org/draft-07/schema#");
   cJSON_AddStringToObject(o, "$id", id);
   cJSON_AddStringToObject(o, "title", title);

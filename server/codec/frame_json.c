@@ -11,6 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "codec/frame.h"
+#include "codec/schema.h"
 #include "model/catenary.h"
 
 #define RAD2DEG (180.0 / 3.14159265358979323846)
@@ -169,13 +170,7 @@ static void jput(Out *o, const char *fmt, ...) {
 
 /* ---- pieces ------------------------------------------------------------------------------- */
 
-static const char *const event_names[EV_COUNT] = {
-  "disturbance_added", "disturbance_started", "disturbance_ended", "disturbances_cleared",
-  "gains_changed", "paused", "resumed", "reset", "stepped", "time_scale_changed",
-  "trajectory_changed", "resolver_changed", "solver_error", "end_of_run", "step_progress",
-  "room_closing", "controller_changed"};
-
-const char *codec_event_name(EventKind k) { return (k >= 0 && k < EV_COUNT) ? event_names[k] : NULL; }
+const char *codec_event_name(EventKind k) { return (k >= 0 && k < EV_COUNT) ? codec_event_names[k] : NULL; }
 
 static const char *kind_name(DistKind k) { return codec_dist_kind_name(k) ? codec_dist_kind_name(k) : "step"; }
 static const char *resolver_name(SimResolver r) { return r == SIM_RESOLVER_FEASIBLE ? "feasible" : "pinv"; }
@@ -211,15 +206,23 @@ static void put_body_waypoints(Out *o, const SpatialMove *mv, const Robot *r) {
   put(o, "]", 1);
 }
 
-/* the robot as its file describes it (docs/robot.md, no description); positions and points exact */
+/* the robot as its file describes it (docs/robot.md, no description); positions and points exact;
+ * drag, a cable's diameter (with its drag coefficients) and winch only when the file gives them
+ * (as its writer leaves them out), the air's density with drag */
 static void put_robot(Out *o, const Robot *r) {
-  int d = r->dim;
-  jput(o, "{'name':%s,'dim':%d,'gravity':%v,'bodies':[", r->name, d, r->gravity, d);
+  int d = r->dim, drag = 0;
+  for (int j = 0; j < r->n_bodies; j++) drag |= r->body[j].drag_area != 0 || r->body[j].drag_cd != 0;
+  for (int i = 0; i < r->n_cables; i++) drag |= r->cable[i].diameter > 0;
+  jput(o, "{'name':%s,'dim':%d,'gravity':%v", r->name, d, r->gravity, d);
+  if (drag) jput(o, ",'air_density':%.17g", r->air_density);
+  jput(o, ",'bodies':[");
   for (int j = 0; j < r->n_bodies; j++) {
     const RobotBody *b = &r->body[j];
     jput(o, "%,{'name':%s,'mass':%g,'inertia':", j, b->name, b->mass);
-    if (d == 2) jput(o, "%g,'position':%.17v}", b->inertia[8], b->p0, 2);
-    else jput(o, "%.17m,'position':%.17v,'orientation':%.17v}", b->inertia, 3, 3, b->p0, 3, b->q0, 4);
+    if (d == 2) jput(o, "%g,'position':%.17v", b->inertia[8], b->p0, 2);
+    else jput(o, "%.17m,'position':%.17v,'orientation':%.17v", b->inertia, 3, 3, b->p0, 3, b->q0, 4);
+    if (b->drag_area != 0 || b->drag_cd != 0) jput(o, ",'drag':{'area':%.17g,'cd':%.17g}", b->drag_area, b->drag_cd);
+    put(o, "}", 1);
   }
   jput(o, "],'cables':[");
   for (int i = 0; i < r->n_cables; i++) {
@@ -230,6 +233,13 @@ static void put_robot(Out *o, const Robot *r) {
     if (c->model == ROBOT_CABLE_CATENARY) jput(o, ",'model':'catenary','EA':%g", c->EA);
     if (c->model == ROBOT_CABLE_LUMPED)
       jput(o, ",'model':'lumped','EA':%g,'segments':%d,'damping_ratio':%g", c->EA, c->segments, c->damping_ratio);
+    if (c->diameter > 0) jput(o, ",'diameter':%.17g,'drag_coefficients':%.17v", c->diameter, c->cd, 2);
+    if (c->winch.bandwidth_hz > 0) {   /* a limit not given is absent */
+      jput(o, ",'winch':{'bandwidth_hz':%.17g", c->winch.bandwidth_hz);
+      if (isfinite(c->winch.rate_max)) jput(o, ",'rate_max_N_per_s':%.17g", c->winch.rate_max);
+      if (isfinite(c->winch.power_max)) jput(o, ",'power_max_W':%.17g", c->winch.power_max);
+      put(o, "}", 1);
+    }
     put(o, "}", 1);
   }
   jput(o, "],'loads':[");

@@ -104,7 +104,7 @@ static const Field drag_fields[] = {
    .doc = "m^2, frontal area"},
   {.key = "cd", .type = FT_NUM, .off = offsetof(DragView, cd), .flags = FIELD_REQ, .hi = INFINITY, .doc = "drag coefficient"},
 };
-static const FieldTable drag_table = {drag_fields, FIELDS_N(drag_fields), sizeof(DragView), NULL, NULL, NULL, NULL};
+const FieldTable codec_robot_drag_table = {drag_fields, FIELDS_N(drag_fields), sizeof(DragView), NULL, NULL, NULL, NULL};
 
 static const double Q_HOME[4] = {1, 0, 0, 0}, CD_DEFAULT[2] = {1.2, 0.008};   /* MoorDyn's usual C_dn, C_dt */
 
@@ -125,7 +125,7 @@ static const Field body_fields[] = {
   POINT("position", RobotBody, p0, 0, "home position of the CoM (m, world), " VEC_DOC ", each within +-1e5; default the origin"),
   {.key = "orientation", .type = FT_VEC, .off = offsetof(RobotBody, q0), .n = 4, .flags = FIELD_DIM3, .defv = Q_HOME,
    .doc = "dim 3 only: home orientation, unit quaternion [w, x, y, z] body -> world; default [1, 0, 0, 0]"},
-  {.key = "drag", .type = FT_OBJ, .off = offsetof(RobotBody, drag_area), .flags = FIELD_OMIT0, .sub = &drag_table,
+  {.key = "drag", .type = FT_OBJ, .off = offsetof(RobotBody, drag_area), .flags = FIELD_OMIT0, .sub = &codec_robot_drag_table,
    .doc = "aerodynamic drag in a wind disturbance: 1/2 air_density cd area |u| u at the CoM, u = wind at the CoM - "
           "body velocity; default none"},
 };
@@ -146,7 +146,8 @@ static const Field winch_fields[] = {
   {.key = "power_max_W", .type = FT_NUM, .off = offsetof(RobotWinch, power_max), .flags = FIELD_GT, .hi = INFINITY,
    .def = INFINITY, .doc = "W; default: no limit"},
 };
-static const FieldTable winch_table = {winch_fields, FIELDS_N(winch_fields), sizeof(RobotWinch), NULL, NULL, NULL, winch_omit};
+const FieldTable codec_robot_winch_table = {winch_fields, FIELDS_N(winch_fields), sizeof(RobotWinch), NULL, NULL, NULL,
+                                             winch_omit};
 
 static const char *const cable_models[] = {"rigid", "catenary", "lumped", NULL};
 
@@ -214,7 +215,7 @@ static const Field cable_fields[] = {
           "docs/robot.md); default 0: none"},
   {.key = "drag_coefficients", .type = FT_VEC, .off = offsetof(RobotCable, cd), .n = 2, .hi = INFINITY, .defv = CD_DEFAULT,
    .doc = "[C_dn, C_dt], both >= 0; default [1.2, 0.008]"},
-  {.key = "winch", .type = FT_OBJ, .off = offsetof(RobotCable, winch), .flags = FIELD_OMIT0, .sub = &winch_table,
+  {.key = "winch", .type = FT_OBJ, .off = offsetof(RobotCable, winch), .flags = FIELD_OMIT0, .sub = &codec_robot_winch_table,
    .doc = "optional: the winch that delivers this cable's tension (issue 23): the tension follows the command through "
           "a first-order lag of bandwidth_hz, its rate limited to rate_max_N_per_s and its power |tau L'| to "
           "power_max_W (a limit not given is absent). Without it the tension is applied as commanded."},

@@ -343,6 +343,57 @@ static void long_name_lists_read_and_refuse(void **state) {
   cJSON_Delete(bad);
 }
 
+/* the additions for the server messages' declarations: FIELD_UPTO from n to n2 numbers, a map's
+ * keys it must have (names), a value that may be null (FIELD_NULL), read and described alike */
+static void ranges_of_counts_required_keys_and_null(void **state) {
+  (void)state;
+  typedef struct W { double w; char key[8]; } W;
+  typedef struct Some { double v[4]; int n_v, mode, n_w; W w[3]; } Some;
+  static const char *const need[] = {"macro", NULL};
+  static const Field w_f[] = {{.key = FIELDS_ITEM, .type = FT_NUM, .off = offsetof(W, w)}};
+  static const FieldTable w_t = {w_f, 1, sizeof(W), NULL, NULL, NULL, NULL};
+  static const Field f[] = {
+    {.key = "v", .type = FT_VEC, .off = offsetof(Some, v), .n = 2, .n2 = 4, .count_off = offsetof(Some, n_v), .flags = FIELD_UPTO},
+    {.key = "mode", .type = FT_ENUM, .off = offsetof(Some, mode), .names = modes, .flags = FIELD_NULL, .def = 1},
+    {.key = "w", .type = FT_MAP, .off = offsetof(Some, w), .n = 3, .count_off = offsetof(Some, n_w), .key_off = offsetof(W, key),
+     .key_n = 8, .sub = &w_t, .names = need}};
+  static const FieldTable t = {f, 3, sizeof(Some), NULL, NULL, NULL, NULL};
+  static const struct { const char *text, *want; } cases[] = {
+    {"{\"v\": [1, 2, 3], \"mode\": null, \"w\": {\"macro\": 1}}", NULL},
+    {"{\"v\": [1], \"w\": {\"macro\": 1}}", "v: expected an array of 2 to 4 numbers (got 1 element)"},
+    {"{\"v\": [1, 2, 3, 4, 5], \"w\": {\"macro\": 1}}", "v: expected an array of 2 to 4 numbers (got 5 elements)"},
+    {"{\"v\": [1, 2], \"w\": {\"micro\": 1}}", "w: missing the key \"macro\""},
+    {"{\"v\": [1, 2], \"mode\": 3, \"w\": {\"macro\": 1}}", "mode: expected \"off\", \"on\" or \"auto\""}};
+  for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+    Some x = {0};
+    FieldsCtx ctx = {0};
+    char err[256] = "";
+    cJSON *o = cJSON_Parse(cases[k].text);
+    int rc = fields_read(o, "", &t, &x, &ctx, err, sizeof err);
+    cJSON_Delete(o);
+    if (!cases[k].want && rc) fail_msg("case %zu: %s", k, err);
+    if (!cases[k].want) assert_true(x.n_v == 3 && x.mode == 1 && x.n_w == 1);   /* null: as absent, the default */
+    if (cases[k].want && (rc == 0 || strcmp(err, cases[k].want) != 0)) fail_msg("case %zu: got '%s'", k, err);
+  }
+  cJSON *sc = fields_schema(&t), *props = cJSON_GetObjectItem(sc, "properties");
+  char *v = cJSON_PrintUnformatted(cJSON_GetObjectItem(props, "v")), *m = cJSON_PrintUnformatted(cJSON_GetObjectItem(props, "mode"));
+  char *w = cJSON_PrintUnformatted(cJSON_GetObjectItem(cJSON_GetObjectItem(props, "w"), "required"));
+  assert_string_equal(v, "{\"type\":\"array\",\"minItems\":2,\"maxItems\":4,\"items\":{\"type\":\"number\"}}");
+  assert_string_equal(m, "{\"oneOf\":[{\"type\":\"null\"},{\"enum\":[\"off\",\"on\",\"auto\"]}]}");
+  assert_string_equal(w, "[\"macro\"]");
+  free(v), free(m), free(w);
+  cJSON_Delete(sc);
+  /* a document of one keyless oneOf field: its schema is the oneOf of whole objects */
+  static const Field alts[] = {{.type = FT_OBJ, .sub = &part_table}, {.type = FT_OBJ, .sub = &item_table}};
+  static const Field one[] = {{.key = FIELDS_ITEM, .type = FT_ONEOF, .alts = alts, .n_alts = 2}};
+  static const FieldTable doc = {one, 1, 0, NULL, NULL, NULL, NULL};
+  cJSON *d = fields_document_schema(&doc, "id", "title");
+  assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(d, "oneOf")), 2);
+  assert_string_equal(cJSON_GetObjectItem(cJSON_GetArrayItem(cJSON_GetObjectItem(d, "oneOf"), 0), "description")->valuestring,
+                      "a part");
+  cJSON_Delete(d);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(reads_defaults_and_writes_back),
@@ -351,6 +402,7 @@ int main(void) {
     cmocka_unit_test(commands_kinds_variants_and_items),
     cmocka_unit_test(items_can_be_values),
     cmocka_unit_test(long_name_lists_read_and_refuse),
+    cmocka_unit_test(ranges_of_counts_required_keys_and_null),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

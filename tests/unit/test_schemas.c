@@ -1,9 +1,10 @@
 /* The shipped JSON Schemas (docs/ *.schema.json, protocol/schema/) equal what the codec's field
  * tables generate (issue 20): byte-equal after a canonical dump (keys sorted, no blanks). A
  * shipped file edited by hand, or a table changed without `mmsim schema NAME > FILE`, fails;
- * so does a client message without a table. */
+ * so does a client or server message without a table. */
 #include "testutil.h"
 
+#include <dirent.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -52,6 +53,40 @@ static void every_client_message_is_declared(void **state) {
   assert_int_equal(found, CMD_COUNT);
 }
 
+/* every server message has its table and shipped schema too (the get_scenario reply is
+ * "scenario_reply": "scenario" names the document), and every file in protocol/schema/ is one of the
+ * list's: none is written by hand */
+static void every_server_message_is_declared(void **state) {
+  (void)state;
+  static const char *const msgs[][2] = {{"hello", "hello"}, {"state", "state"}, {"event", "event"}, {"ack", "ack"},
+                                        {"error", "error"}, {"rooms", "rooms"}, {"scenario_reply", "scenario"}};
+  int n, files = 0;
+  const CodecSchema *s = codec_schemas(&n);
+  for (int m = 0; m < 7; m++) {
+    char file[128];
+    snprintf(file, sizeof file, "protocol/schema/%s.json", msgs[m][1]);
+    int k = 0;
+    while (k < n && strcmp(s[k].name, msgs[m][0]) != 0) k++;
+    if (k == n) fail_msg("no schema for the server message %s", msgs[m][0]);
+    assert_int_equal(s[k].message, 1);
+    assert_non_null(s[k].table);
+    assert_string_equal(s[k].file, file);
+  }
+  DIR *d = opendir("protocol/schema");
+  assert_non_null(d);
+  for (struct dirent *e; (e = readdir(d));) {
+    char file[300];
+    if (!strstr(e->d_name, ".json")) continue;
+    snprintf(file, sizeof file, "protocol/schema/%s", e->d_name);
+    int k = 0;
+    while (k < n && strcmp(s[k].file, file) != 0) k++;
+    if (k == n) fail_msg("%s is not generated from a table", file);
+    files++;
+  }
+  closedir(d);
+  assert_int_equal(files, CMD_COUNT + 7);
+}
+
 /* the canonical form sorts keys at every depth and keeps array order */
 static void canonical_sorts_keys(void **state) {
   (void)state;
@@ -66,6 +101,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(shipped_schemas_equal_the_tables),
     cmocka_unit_test(every_client_message_is_declared),
+    cmocka_unit_test(every_server_message_is_declared),
     cmocka_unit_test(canonical_sorts_keys),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
