@@ -95,9 +95,14 @@ def main():
     for msg, why in bad:
         ok = not list(v.by_type[msg["type"]].iter_errors(msg))
         check(not ok, f"schema accepts a bad {msg['type']} ({why})")
+    # a frame's arrays have one entry per cable (at most 64: JSON Schema cannot tie them to the
+    # robot's count), and every frame has the cables' end points
     state = copy.deepcopy(examples["state"][0])
-    state["cables"]["tension"] = state["cables"]["tension"][:7]
-    check(list(v.by_type["state"].iter_errors(state)), "state schema accepts 7 tensions")
+    state["cables"]["tension"] = state["cables"]["tension"] * 9
+    check(list(v.by_type["state"].iter_errors(state)), "state schema accepts 72 tensions")
+    state = copy.deepcopy(examples["state"][0])
+    del state["cables"]["A"]
+    check(list(v.by_type["state"].iter_errors(state)), "state schema accepts cables without A")
     ev = copy.deepcopy(examples["event"][0])
     ev["reason"] = "command"
     check(list(v.by_type["event"].iter_errors(ev)), "event schema accepts a stray member")
