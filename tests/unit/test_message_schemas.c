@@ -242,8 +242,10 @@ static void replies(void) {
                                      : codec_encode_spatial_scenario_reply(&rooms[i].def, "r1", 2.5, i == 6 ? "\"g\"" : NULL, err,
                                                                            sizeof err);
     if (!text) fail_msg("%s", err);
-    snprintf(buf, sizeof buf, "%s", text);
-    valid("scenario_reply", (int)strlen(text));
+    size_t n = strlen(text);
+    assert_true(n < sizeof buf);
+    memcpy(buf, text, n + 1);
+    valid("scenario_reply", (int)n);
     free(text);
   }
 }
