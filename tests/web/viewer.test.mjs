@@ -119,22 +119,25 @@ try {
   }, 8000);
 
   await test('numbers shown: sim time advances, real-time factor, solver steps, frame rates', async () => {
-    // rates are judged against what this page received in the same interval, not the wall clock
+    // rates are judged against what this page received in the same interval, not the wall clock:
+    // the real-time factor against the newest frames' own t and wall_time (the server's clock when
+    // it built them), since the shown sim time lags while a loaded page skips its renders
     const seen = () => page.evaluate(() => window.__mmsim.state.framesReceived);
-    const t1 = Number(await text(page, '#sim-time')), f1 = await seen(), w1 = Date.now();
+    const newest = () => page.evaluate(() => { const f = window.__mmsim.state.latest; return [f.t, f.wall_time]; });
+    const t1 = Number(await text(page, '#sim-time')), f1 = await seen(), [s1, b1] = await newest();
     await sleep(1200);
-    const t2 = Number(await text(page, '#sim-time')), f2 = await seen(), w2 = Date.now();
+    const t2 = Number(await text(page, '#sim-time')), f2 = await seen(), [s2, b2] = await newest();
     assert(Number.isFinite(t1) && t2 > t1, `sim time did not advance: ${t1} → ${t2}`);
     const rtf = Number(await text(page, '#rtf'));
-    const rtfSeen = (t2 - t1) / ((w2 - w1) / 1000);
+    const rtfSeen = (s2 - s1) / (b2 - b1);
     assert(rtf > 0 && rtf < 1.5 && rtf > rtfSeen / 2 && rtf < 2 * rtfSeen,
-      `real-time factor shown ${rtf}, while the shown sim time advanced ${rtfSeen.toFixed(2)} s per s`);
+      `real-time factor shown ${rtf}, while the frames' sim time advanced ${rtfSeen.toFixed(2)} s per s of their wall_time`);
     const steps = Number((await text(page, '#solver-steps')).replace(/,/g, ''));
     assert(steps > 0, `solver steps "${steps}"`);
     const fps = Number(await text(page, '#fps'));
     assert(fps > 0, `render fps ${fps}`);
     const hz = Number(await text(page, '#state-hz'));
-    const hzSeen = (f2 - f1) / ((w2 - w1) / 1000);
+    const hzSeen = (f2 - f1) / (b2 - b1);
     assert(hz > 0 && hz < 45 && hz > hzSeen / 2 && hz < 2 * hzSeen,
       `state frames shown ${hz} Hz (default 30), while the page received ${hzSeen.toFixed(1)} a second`);
     assert((await text(page, '#run-state')) === 'running', 'run state is not "running"');
