@@ -1,6 +1,6 @@
 /* make bench: the bare simulation behind one `mmsim sweep` run, the baseline of the sweep's
  * overhead per run: the paper scenario (15 s at its rtol, sampled at its output rate the way
- * runner_run samples it) created, advanced sample by sample and destroyed, RUNS times in a row.
+ * srunner_run samples it) created, advanced sample by sample and destroyed, RUNS times in a row.
  * bench/run-sweep-bench.sh compares `mmsim sweep` of the same runs with it.
  * usage: bench_sweep [RUNS]   (default 200; prints the wall time of the loop) */
 #include "codec/codec.h"

@@ -2,7 +2,7 @@
  * scenario (docs/sweep.md), in one process or on the ranks of `mpirun`, on the sweep engine
  * (cli/sweep_engine.h: rank 0 hands out run indices, journals each finished row in
  * DIR/sweep.journal); at the end rank 0 writes sweep.csv in index order, sweep.json and the
- * figures. Every run goes through runner_run (srunner_run for a spatial scenario), the code
+ * figures. Every run goes through srunner_run (a short-form scenario translated first), the code
  * path of `mmsim run`. */
 #include "cli/args.h"
 #include "cli/cli.h"
@@ -122,30 +122,26 @@ fail:
 
 /* ---- one run ----------------------------------------------------------------------------- */
 
-/* run index's summary through the runner of its kind (planar or spatial); its status name */
+/* run index's summary through srunner_run (a short-form scenario translated at load, as mmsim run
+ * does); its status name */
 static const char *run_one(const SweepSpec *s, long index, SweepManager *m, Summary *sum) {
   char err[1024];
-  const char *status;
   SimDef def;
-  SpatialDef *sdef = s->sc.spatial ? calloc(1, sizeof *sdef) : NULL;
-  if (s->sc.spatial ? !sdef || codec_sweep_run_def(s, index, sdef, err, sizeof err)
-                    : codec_sweep_run_def(s, index, &def, err, sizeof err)) {
+  SpatialDef *sdef = calloc(1, sizeof *sdef);
+  if (!sdef || (s->sc.spatial ? codec_sweep_run_def(s, index, sdef, err, sizeof err)
+                              : codec_sweep_run_def(s, index, &def, err, sizeof err) ||
+                                    srunner_def_of_short(&def, sdef, err, sizeof err))) {
     /* grid values are checked before the start: a random draw the reader refuses, or out of memory */
     summary_init(sum, "");
-    snprintf(sum->message, sizeof sum->message, "%.511s", sdef || !s->sc.spatial ? err : "out of memory");
+    snprintf(sum->message, sizeof sum->message, "%.511s", sdef ? err : "out of memory");
+    codec_spatial_scenario_free(sdef);
     free(sdef);
     return "setup_failed";
   }
-  if (s->sc.spatial) {
-    SrunnerHooks h = {.progress = sweep_engine_serve, .user = m, .wall_limit_s = s->run_timeout_s};
-    status = runner_status_name(srunner_run(sdef, &h, sum));
-    codec_spatial_scenario_free(sdef);
-    free(sdef);
-  } else {
-    RunnerHooks h = {.progress = sweep_engine_serve, .user = m, .wall_limit_s = s->run_timeout_s};
-    status = runner_status_name(runner_run(&def, &h, sum));
-    codec_scenario_free(&def);
-  }
+  SrunnerHooks h = {.progress = sweep_engine_serve, .user = m, .wall_limit_s = s->run_timeout_s};
+  const char *status = runner_status_name(srunner_run(sdef, &h, sum));
+  codec_spatial_scenario_free(sdef);
+  free(sdef);
   return status;
 }
 

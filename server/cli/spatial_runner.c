@@ -1,6 +1,7 @@
 /* One closed-loop run of a spatial scenario, sampled at its output rate and reduced to the
  * figures of summary.json (spatial_runner.h): the loop `mmsim run` and `mmsim sweep` share. */
 #include "cli/spatial_runner.h"
+#include "codec/codec.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -158,8 +159,8 @@ RunnerStatus srunner_run(const SpatialDef *def, const SrunnerHooks *h, Summary *
      * short output intervals would never let the advance see it */
     int adv = k > 0 ? ssim_advance_until(sim, t, deadline) : 0;
     if (adv == 0 && k + 1 < n_samples && now_s() > deadline) adv = 1;
-    if (adv < 0) {
-      st = RUNNER_SOLVER_FAILED;
+    if (adv < 0) {   /* IDA gave up; because a body left its workspace (spatial_ws.c's message), or not */
+      st = strstr(ssim_error(sim), "left the workspace") ? RUNNER_OUTSIDE_WORKSPACE : RUNNER_SOLVER_FAILED;
       snprintf(sum->status, sizeof sum->status, "failed");
       snprintf(sum->message, sizeof sum->message, "%s", ssim_error(sim));
       break;
@@ -182,4 +183,10 @@ RunnerStatus srunner_run(const SpatialDef *def, const SrunnerHooks *h, Summary *
   srunner_method_summary(sum, sim);
   ssim_destroy(sim);
   return st;
+}
+
+int srunner_def_of_short(SimDef *def, SpatialDef *out, char *err, size_t errlen) {
+  int rc = ssim_def_from_planar(def, out, err, errlen);
+  codec_scenario_free(def);
+  return rc;
 }

@@ -52,7 +52,12 @@ void srunner_method_summary(Summary *s, const SpatialSim *sim);
  * the duration when it falls between two. */
 long srunner_n_samples(const SpatialDef *def);
 
-/* Run def to its duration. sum is filled with every key whenever a sample was taken; on a
+/* A short-form definition, read by the codec, into out, as `mmsim run` translates it at load
+ * (ssim_def_from_planar); def is freed (codec_scenario_free). 0 ok, -1 with err. */
+int srunner_def_of_short(SimDef *def, SpatialDef *out, char *err, size_t errlen);
+
+/* Run def to its duration; a body that leaves its workspace (sim/spatial_ws.h) ends it with
+ * RUNNER_OUTSIDE_WORKSPACE. sum is filled with every key whenever a sample was taken; on a
  * failure its status is "failed" (or "timeout") and its message says why. On
  * RUNNER_SETUP_FAILED sum holds only the message. */
 RunnerStatus srunner_run(const SpatialDef *def, const SrunnerHooks *h, Summary *sum);

@@ -1,6 +1,6 @@
 /* The outputs of `mmsim sweep` (docs/sweep.md): the rows of sweep.csv (also the lines of the
  * journal a --resume reads back), sweep.json and the figures sweep_<key>.svg. Wiring only: the
- * spec comes from codec/sweep.h, each run from runner_run. */
+ * spec comes from codec/sweep.h, each run from srunner_run. */
 #ifndef MMSIM_CLI_SWEEP_H
 #define MMSIM_CLI_SWEEP_H
 

@@ -1,5 +1,5 @@
 /* One evaluation of `mmsim tune` (tune_run.h): the scenario at the parameters in every case,
- * through runner_run / srunner_run (the code path of `mmsim run`), judged by the objective and
+ * through srunner_run (the code path of `mmsim run`), judged by the objective and
  * the constraints into a score; and the CSV row that records it. */
 #include "cli/tune_run.h"
 #include "cli/runner.h"
@@ -32,33 +32,25 @@ int tune_judge_init(TuneJudge *j, const TuneSpec *s, char *err, size_t errlen) {
   return 0;
 }
 
-/* case c of values through the runner of the scenario's kind; its status */
+/* case c of values through srunner_run (a short-form scenario translated at load); its status */
 static RunnerStatus run_case(const TuneSpec *s, const double *values, int c, Summary *sum) {
   char err[1024];
-  if (s->sc.spatial) {
-    SpatialDef *d = calloc(1, sizeof *d);
-    if (!d || codec_tune_def(s, values, c, d, err, sizeof err)) {
-      summary_init(sum, "");
-      snprintf(sum->status, sizeof sum->status, "failed");
-      snprintf(sum->message, sizeof sum->message, "%.500s", d ? err : "out of memory");
-      free(d);
-      return RUNNER_SETUP_FAILED;
-    }
-    SrunnerHooks h = {.wall_limit_s = s->run_timeout_s};
-    RunnerStatus st = srunner_run(d, &h, sum);
-    codec_spatial_scenario_free(d);
-    free(d);
-    return st;
-  }
   SimDef def;
-  if (codec_tune_def(s, values, c, &def, err, sizeof err)) {
+  SpatialDef *d = calloc(1, sizeof *d);
+  if (!d || (s->sc.spatial ? codec_tune_def(s, values, c, d, err, sizeof err)
+                           : codec_tune_def(s, values, c, &def, err, sizeof err) ||
+                                 srunner_def_of_short(&def, d, err, sizeof err))) {
     summary_init(sum, "");
     snprintf(sum->status, sizeof sum->status, "failed");
+    snprintf(sum->message, sizeof sum->message, "%.500s", d ? err : "out of memory");
+    codec_spatial_scenario_free(d);
+    free(d);
     return RUNNER_SETUP_FAILED;
   }
-  RunnerHooks h = {.wall_limit_s = s->run_timeout_s};
-  RunnerStatus st = runner_run(&def, &h, sum);
-  codec_scenario_free(&def);
+  SrunnerHooks h = {.wall_limit_s = s->run_timeout_s};
+  RunnerStatus st = srunner_run(d, &h, sum);
+  codec_spatial_scenario_free(d);
+  free(d);
   return st;
 }
 
