@@ -502,7 +502,7 @@ static int omitted(const FieldTable *t, const Field *f, const void *s, const Fie
   if (t->omit && t->omit(s, f, ctx)) return 1;
   double v = f->type == FT_NUM                 ? *(const double *)p
              : f->type == FT_INT && f->n == 8 ? (double)*(const int64_t *)p
-             : f->type == FT_INT              ? *(const int *)p
+             : f->type == FT_INT || f->type == FT_BOOL ? *(const int *)p
              : f->type == FT_ENUM             ? tag_index(f, s)
              : f->type == FT_FLAGS            ? *(const unsigned *)p
                                               : NAN;

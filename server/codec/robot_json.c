@@ -247,6 +247,9 @@ static const Field robot_fields[] = {
    .hi = ROBOT_GRAVITY_MAX, .unit = "m/s^2", .doc = "m/s^2, world frame, " VEC_DOC ", each within +-1e3; default zero"},
   {.key = "air_density", .type = FT_NUM, .off = offsetof(Robot, air_density), .flags = FIELD_DEF, .hi = INFINITY,
    .def = 1.225, .doc = "kg/m^3, the air for drag in a wind (sim/wind.h); default 1.225 (ISA sea level)"},
+  {.key = "workspace", .type = FT_BOOL, .off = offsetof(Robot, workspace), .flags = FIELD_OMIT0,
+   .doc = "true: a dim-2 robot's run ends when a body leaves its anchors' disc (the paper's section 2 bound |G| < R_A - R_B, "
+          "sim/spatial_ws.h), as the short form's robot does; default false"},
   {.key = "bodies", .type = FT_LIST, .off = offsetof(Robot, body), .n = ROBOT_MAX_BODIES, .flags = FIELD_REQ, .lo = 1,
    .sub = &body_table, .count_off = offsetof(Robot, n_bodies)},
   {.key = "cables", .type = FT_LIST, .off = offsetof(Robot, cable), .n = ROBOT_MAX_CABLES, .flags = FIELD_REQ,

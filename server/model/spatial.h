@@ -86,7 +86,7 @@ typedef struct Robot {
   double air_density;          /* kg/m^3, for drag in a wind (robot files: default 1.225) */
   int workspace;               /* 1: a dim-2 robot's bodies end the run when they leave their anchors'
                                   disc (the paper's §2 bound, sim/spatial_ws.h); robot_from_params sets
-                                  it, robot files have no key for it yet (0) */
+                                  it, a robot file by its key "workspace" (default 0) */
 } Robot;
 
 /* One state and its stage results. Fill the inputs, then run the stages in order. */

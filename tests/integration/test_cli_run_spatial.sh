@@ -234,5 +234,25 @@ done
 "$mmsim" run --scenario scenarios/paper.json --robot robots/paper-2x4rpr.json --out "$tmp/rob" >/dev/null 2>"$tmp/err"
 [ $? = 2 ] && grep -qF -- "--robot: needs a body-named scenario" "$tmp/err" || fail "--robot on the short form: $(cat "$tmp/err")"
 
+# the paper's section 2 workspace bound is the robot's data ("workspace": true in robots/paper-2x4rpr.json):
+# a push of the micro platform out of its disc ends the body-named run exactly where it ends the short form's
+"$py" - "$tmp" <<'PY'
+import json, sys
+tmp = sys.argv[1]
+push = [{"kind": "step", "target": "micro", "start": 0, "F": [10000, 0, 0]}]
+for src, dst in (("scenarios/paper.json", "push-short.json"), ("scenarios/paper-bodies.json", "push-bodies.json")):
+    s = json.load(open(src))
+    s["duration"], s["disturbances"] = 1.2, push
+    if "robot" in s:
+        s["robot"] = "robots/paper-2x4rpr.json"
+    json.dump(s, open(f"{tmp}/{dst}", "w"))
+PY
+for f in short bodies; do
+  "$mmsim" run --scenario "$tmp/push-$f.json" --out "$tmp/push-$f" >/dev/null 2>"$tmp/push-$f.err"
+  echo $? >"$tmp/push-$f.rc"
+done
+[ "$(cat "$tmp/push-short.rc") $(cat "$tmp/push-bodies.rc")" = "3 3" ] && grep -q "micro left the workspace" "$tmp/push-bodies.err" &&
+  cmp -s "$tmp/push-short.err" "$tmp/push-bodies.err" || fail "the workspace bound, short vs body-named: $(cat "$tmp"/push-*.err)"
+
 [ "$fails" = 0 ] && echo "test_cli_run_spatial: ok"
 exit $((fails > 0))

@@ -189,5 +189,28 @@ check_err '{"robot.cables[16].density": [1]}' 'grid["robot.cables[16].density"]:
 check_err '{"robot.bodies[0].mass": [2500, -1]}' 'grid["robot.bodies[0].mass"][1]: the scenario reader refuses -1: robot.bodies[0].mass: must be in [1e-06, 1e+09] kg (got -1)'
 check_err '{"gains.LCM.kq": [1]}' 'grid["gains.LCM.kq"]: no such scenario field'
 
+# a run of a body-named scenario that leaves the workspace (the paper robot's file sets the bound) is an
+# outside_workspace row, as in a short-form sweep; the sweep goes on
+"$py" - "$tmp" "$PWD" <<'PY'
+import json, sys
+tmp, root = sys.argv[1], sys.argv[2]
+s = json.load(open(root + "/scenarios/paper-bodies.json"))
+s["duration"], s["robot"] = 1.2, root + "/robots/paper-2x4rpr.json"
+s["disturbances"] = [{"kind": "step", "target": "micro", "start": 0, "F": [0, 0, 0]}]
+json.dump(s, open(tmp + "/push.json", "w"))
+json.dump({"scenario": "push.json", "grid": {"disturbances[0].F[0]": [0, 10000]}}, open(tmp + "/push-sweep.json", "w"))
+PY
+if "$mmsim" sweep "$tmp/push-sweep.json" --out "$tmp/push" >/dev/null 2>"$tmp/push.err"; then
+  "$py" - "$tmp/push" <<'PY' && pass "a body-named run out of the workspace: an outside_workspace row" || fail "outside_workspace row"
+import csv, json, sys
+rows = list(csv.DictReader(open(sys.argv[1] + "/sweep.csv")))
+assert [r["status"] for r in rows] == ["ok", "outside_workspace"], [r["status"] for r in rows]
+assert "micro left the workspace" in rows[1]["message"], rows[1]["message"]
+assert json.load(open(sys.argv[1] + "/sweep.json"))["counts"] == {"ok": 1, "outside_workspace": 1}
+PY
+else
+  fail "the push sweep exited non-zero: $(cat "$tmp/push.err")"
+fi
+
 echo "test_cli_sweep_spatial: $fails failure(s)"
 [ "$fails" -eq 0 ]

@@ -168,6 +168,9 @@ static void ctc_holds_the_last_feasible_tensions(void **state) {
   def.tau_pre[1] = 1;
   def.dist[0] = (Disturbance){.kind = DIST_PULSE, .target = DIST_MACRO, .start = 1.0, .duration = 0.5, .F = {5e4, 0, 0}};
   def.n_dist = 1;
+  /* the push carries the macro platform 7.8 m, past the paper's section 2 bound that the robot file
+   * sets (micro 8 m from its anchors): this test is of the LP's hold, not of that bound */
+  def.robot.workspace = 0;
   SpatialSim *s = ssim_create(&def, err, sizeof err);
   if (!s) fail_msg("%s", err);
   long held_in = 0;

@@ -27,6 +27,33 @@ static void paper_robot_file_is_table1_exactly(void **state) {
   assert_memory_equal(&p, &def, sizeof p);
 }
 
+/* the paper's §2 workspace bound is data: the paper's file sets "workspace" as the short form's robot
+ * does; other files default to false; written back only when set; a non-boolean is refused by name */
+static void workspace_bound_is_a_robot_key(void **state) {
+  (void)state;
+  Robot r, q;
+  ModelParams def = model_default_params();
+  char err[512] = "";
+  if (codec_load_robot_file("robots/paper-2x4rpr.json", &r, err, sizeof err)) fail_msg("%s", err);
+  robot_from_params(&def, &q);
+  assert_int_equal(r.workspace, 1);
+  assert_int_equal(q.workspace, 1);
+  cJSON *o = codec_robot_to_json(&r);
+  assert_true(cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(o, "workspace")));
+  cJSON_Delete(o);
+  if (codec_load_robot_file("robots/planar-2x6.json", &r, err, sizeof err)) fail_msg("%s", err);
+  assert_int_equal(r.workspace, 0);
+  o = codec_robot_to_json(&r);
+  assert_null(cJSON_GetObjectItemCaseSensitive(o, "workspace"));
+  cJSON_Delete(o);
+  cJSON *root = NULL;
+  if (codec_read_json_file("robots/paper-2x4rpr.json", &root, err, sizeof err)) fail_msg("%s", err);
+  cJSON_ReplaceItemInObjectCaseSensitive(root, "workspace", cJSON_CreateNumber(1));
+  assert_int_not_equal(codec_robot_from_json(root, &r, err, sizeof err), 0);
+  assert_non_null(strstr(err, "workspace"));
+  cJSON_Delete(root);
+}
+
 static void paper_params_as_robot_come_back(void **state) {
   (void)state;
   Robot r;
@@ -238,6 +265,7 @@ static void dim2_robot_of_another_shape_is_refused_by_the_planar_model(void **st
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(paper_robot_file_is_table1_exactly),
+    cmocka_unit_test(workspace_bound_is_a_robot_key),
     cmocka_unit_test(paper_params_as_robot_come_back),
     cmocka_unit_test(lar_file_is_the_issues_robot),
     cmocka_unit_test(robot_round_trips_through_json),
