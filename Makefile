@@ -108,7 +108,7 @@ $(BUILD)/liboracle.a: $(ORACLE_OBJ)
 
 $(ORACLE_OBJ): CFLAGS_ALL += -Itests
 
-$(BUILD)/tests/%: tests/unit/%.c $(BUILD)/liboracle.a $(BUILD)/libmmsim.a tests/unit/testutil.h
+$(BUILD)/tests/%: tests/unit/%.c $(BUILD)/liboracle.a $(BUILD)/libmmsim.a $(wildcard tests/unit/*.h)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_ALL) $(TEST_CFLAGS) -Itests -Itests/unit -o $@ $< $(BUILD)/liboracle.a $(BUILD)/libmmsim.a $(LDLIBS_ALL) $(TEST_LIBS)
 
