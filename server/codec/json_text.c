@@ -93,8 +93,12 @@ static int string(Scan *s, const char *what) {
     if (c < 0x20) return bad(s, CERR_BAD_JSON, "a control character (0x%02x) in a %s: escape it", c, what);
     if (c != '\\') { s->p++; continue; }
     if (s->end - s->p < 2) break;
-    char x = s->p[1];
+    unsigned char x = (unsigned char)s->p[1];
+    /* a NUL first: strchr would match it with its terminator */
+    if (x == '\0') return bad(s, CERR_BAD_JSON, "a NUL byte after '\\' in a %s", what);
     if (strchr("\"\\/bfnrt", x)) { s->p += 2; continue; }
+    if (x < 0x20 || x >= 0x7F)   /* named by its code, not copied into the message */
+      return bad(s, CERR_BAD_JSON, "'\\' followed by the byte 0x%02x is not an escape in JSON", x);
     if (x != 'u') return bad(s, CERR_BAD_JSON, "'\\%c' is not an escape in JSON", x);
     unsigned u, lo;
     if (s->end - s->p < 6 || hex4(s->p + 2, &u))

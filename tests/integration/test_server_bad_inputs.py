@@ -1,7 +1,8 @@
 """Bad input gets an error with a stable code and the field named, and nothing else changes:
 a table of bad messages sent by one client, while a second client keeps streaming at its rate
-and sees no event; the first connection still works afterwards. Fragmented messages are
-reassembled; more than 64 KiB (in one frame or in fragments) gets too_large and close 1009.
+and sees no event; the first connection still works afterwards. A '\\' before a NUL byte
+is refused as other bad escapes are. Fragmented messages are reassembled; more than 64 KiB
+(in one frame or in fragments) gets too_large and close 1009.
 The watcher's rate is by the server's time, not this process's clock (the machine may be
 loaded): 15..33 frames per simulated second (its 30 Hz, at least half, no more), and a frame
 in every half second of the server's clock (the frames' wall_time)."""
@@ -93,7 +94,19 @@ async def main_async(srv):
     await a.send(b'{"type": "ping"}')
     err = await wait_for(a, lambda m: m["type"] == "error", 5)
     check(err["code"] == "bad_json", f"binary frame: {err}")
-    print(f"{len(CASES) + 1} bad inputs rejected in {asyncio.get_event_loop().time() - t_start:.2f} s")
+    # a '\\' before a NUL byte or a byte that is not ASCII, in a text frame (valid UTF-8): refused
+    # naming the member and the byte; the message is valid UTF-8 itself (the client reads it)
+    for text, says in (('{"type": "ping", "id": "a\\\x00b"}', "a NUL byte after '\\'"),
+                       ('{"type": "ping", "i\\\x00d": 1}', "a NUL byte after '\\' in a key"),
+                       ('{"type": "ping", "id": "a\\\u00e9"}', "the byte 0xc3 is not an escape")):
+        await a.send(text)
+        err = await wait_for(a, lambda m: m["type"] in ("error", "ack", "event"), 5)
+        V.validate(err)
+        check(err["type"] == "error" and err["code"] == "bad_json", f"{text!r}: {err}")
+        check(says in err["message"], f"{text!r}: message does not say {says!r}: {err['message']}")
+        if '"id": "a' in text:
+            check(err.get("field") == "id" and err["message"].startswith("id"), f"{text!r}: field {err.get('field')}")
+    print(f"{len(CASES) + 4} bad inputs rejected in {asyncio.get_event_loop().time() - t_start:.2f} s")
 
     # a valid command sent in fragments is reassembled
     msg = json.dumps({"type": "ping", "id": "frag", "pad": None})[:-len(', "pad": null}')] + "}"

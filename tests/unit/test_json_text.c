@@ -1,7 +1,7 @@
 /* Tests of server/codec/json_text.c: what cJSON would let through (leading zeros, "1.", a
- * byte order mark, trailing NULs, \u0000 in a string, lone surrogates) is refused with
- * bad_json naming the member, through codec_parse_command as a client would send it; valid
- * JSON of every shape still passes. */
+ * byte order mark, trailing NULs, \u0000 in a string, a NUL byte after '\\', lone surrogates)
+ * is refused with bad_json naming the member, through codec_parse_command as a client would
+ * send it; valid JSON of every shape still passes. */
 #include "testutil.h"
 
 #include <stdlib.h>
@@ -46,6 +46,11 @@ static const Bad bad[] = {
   {"{\"type\":\"ping\",\"id\":\"a\\ud800\"}", 0, CERR_BAD_JSON, "id", "surrogate"},
   {"{\"type\":\"ping\",\"id\":\"a\\udc00\"}", 0, CERR_BAD_JSON, "id", "surrogate"},
   {"{\"type\":\"ping\",\"id\":\"a\\x\"}", 0, CERR_BAD_JSON, "id", "escape"},
+  {N("{\"type\":\"ping\",\"id\":\"a\\\0b\"}"), CERR_BAD_JSON, "id", "a NUL byte after '\\'"},
+  {N("{\"type\":\"ping\",\"id\":\"a\\\0\"}"), CERR_BAD_JSON, "id", "a NUL byte after '\\'"},
+  {N("{\"type\":\"ping\",\"i\\\0d\":1}"), CERR_BAD_JSON, "", "NUL byte after '\\' in a key"},
+  {N("{\"type\":\"ping\",\"id\":\"a\\\001b\"}"), CERR_BAD_JSON, "id", "the byte 0x01 is not an escape"},
+  {"{\"type\":\"ping\",\"id\":\"a\\\xc3\xa9\"}", 0, CERR_BAD_JSON, "id", "the byte 0xc3 is not an escape"},
   {"{\"type\":\"ping\",\"id\":\"a\\u12\"}", 0, CERR_BAD_JSON, "id", "hex"},
   {"{\"type\":\"ping\",\"id\":\"a\tb\"}", 0, CERR_BAD_JSON, "id", "control character"},
   {"{\"type\":\"ping\",\"i\\u0000d\":1}", 0, CERR_BAD_JSON, "", "key"},
