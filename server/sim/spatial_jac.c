@@ -144,6 +144,7 @@ static int rigid_jac_fn(realtype t, realtype cj, N_Vector yy, N_Vector yp, N_Vec
 }
 
 int ssim_state(const SpatialSim *s, double *y, double *yp) {
+  if (s->rk.order) return ssim_rk_state(s, y, yp);
   if (y) memcpy(y, N_VGetArrayPointer(s->yy), sizeof(double) * (size_t)s->ny);
   if (yp) memcpy(yp, N_VGetArrayPointer(s->yp), sizeof(double) * (size_t)s->ny);
   return s->ny;

@@ -117,11 +117,13 @@ void ssim_lumped_frame(SpatialSim *s);   /* the frame's lump_* at y_good (after 
  * automatic one from the stability bound at the start's state, or def.dt checked against it) and
  * work arrays, 0 ok or -1 with a message naming solver.dt; free; a new grid at s->t from y_good
  * (0 ok, -1 with s->err); advance to t_target (ssim_advance_until's 0, 1 at the deadline, -1
- * failed with s->err) */
+ * failed with s->err); ssim_state's y and y' at s->t (y_good, and the rate at the grid point or
+ * the derivative of the interpolant between two; IDA's yy and yp are not kept) */
 int ssim_rk_init(SpatialSim *s, char *err, size_t errlen);
 void ssim_rk_free(SpatialSim *s);
 int ssim_rk_restart(SpatialSim *s);
 int ssim_rk_advance(SpatialSim *s, double t_target, double deadline, double (*next_break)(const SpatialSim *, double));
+int ssim_rk_state(const SpatialSim *s, double *y, double *yp);
 /* spatial_sim_frame.c */
 void ssim_add_counters(const SpatialSim *s, SimStats *st);
 void ssim_fill_frame(SpatialSim *s);

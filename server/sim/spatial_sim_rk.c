@@ -211,6 +211,23 @@ static void interpolate(SpatialSim *s, double t) {
   for (int i = 0; i < n; i++) s->y_good[i] = h00 * ya[i] + h10 * fa[i] + h01 * yb[i] + h11 * fb[i];
 }
 
+int ssim_rk_state(const SpatialSim *s, double *y, double *yp) {
+  const SsimRk *rk = &s->rk;
+  int n = s->ny;
+  if (y) memcpy(y, s->y_good, sizeof(double) * (size_t)n);
+  if (!yp) return n;
+  if (!rk->have_b || s->t == rk->ta) {   /* on the grid point a: its rate */
+    memcpy(yp, FA(rk, n), sizeof(double) * (size_t)n);
+    return n;
+  }
+  /* between a and b: the derivative of interpolate's cubic */
+  double h = rk->tb - rk->ta, u = (s->t - rk->ta) / h, u2 = u * u;
+  double d00 = (6 * u2 - 6 * u) / h, d10 = 3 * u2 - 4 * u + 1, d01 = (6 * u - 6 * u2) / h, d11 = 3 * u2 - 2 * u;
+  const double *ya = YA(rk, n), *fa = FA(rk, n), *yb = YB(rk, n), *fb = FB(rk, n);
+  for (int i = 0; i < n; i++) yp[i] = d00 * ya[i] + d10 * fa[i] + d01 * yb[i] + d11 * fb[i];
+  return n;
+}
+
 int ssim_rk_advance(SpatialSim *s, double t_target, double deadline, double (*next_break)(const SpatialSim *, double)) {
   SsimRk *rk = &s->rk;
   int n = s->ny;

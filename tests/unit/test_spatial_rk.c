@@ -1,9 +1,10 @@
 /* Tests of server/sim/spatial_sim_rk.c, the fixed-step explicit integrators (solver.method rk2,
  * rk4): their order of accuracy against IDA at tight tolerances on the paper robot and the LAR,
- * a trajectory that does not depend on where it is sampled nor on interrupted advances, the
- * automatic step on lumped lines (the scheme's stability bound times 0.9, a larger step refused
- * naming solver.dt), MoorDyn's winch law and slack segments under rk2, a failure naming the
- * lumped line that went bad, and bad solver keys in both scenario forms. */
+ * a trajectory that does not depend on where it is sampled nor on interrupted advances,
+ * ssim_state at the sim's time, the automatic step on lumped lines (the scheme's stability bound
+ * times 0.9, a larger step refused naming solver.dt), MoorDyn's winch law and slack segments
+ * under rk2, a failure naming the lumped line that went bad, and bad solver keys in both
+ * scenario forms. */
 #include "testutil.h"
 
 #include <stdlib.h>
@@ -127,6 +128,55 @@ static void sampling_does_not_matter(void **state) {
     assert_memory_equal(at20[k].tau, cut[k].tau, sizeof at20[k].tau);
   }
   assert_int_equal(at20[2].stats.steps, at7[2].stats.steps);
+  codec_spatial_scenario_free(&def);
+}
+
+/* ssim_state after an rk4 advance is the state at the sim's time: its y is the frame's pose
+ * (between grid points and on one), near IDA's at tight tolerances, and its y' near IDA's (the
+ * interpolant's derivative between grid points, the rate itself on one, where the residual is 0
+ * to rounding). It was the start's state, as IDA's vectors the rk path does not write. */
+static void state_at_the_sims_time(void **state) {
+  (void)state;
+  static SpatialDef def, d;
+  char err[2048];
+  load("scenarios/lar-spatial.json", NULL, &def);
+  def.rtol = 1e-11;
+  def.atol = 1e-12;
+  d = def;
+  d.method = SIM_METHOD_RK4;
+  d.dt = 0.013;
+  SpatialSim *rk = ssim_create(&d, err, sizeof err), *ida = rk ? ssim_create(&def, err, sizeof err) : NULL;
+  if (!ida) fail_msg("%s", err);
+  enum { NY = 13 * ROBOT_MAX_BODIES + ROBOT_MAX_CABLES };
+  static const double at[] = {0.5, 77 * 0.013, 1.5, 2.0};   /* the second on the grid */
+  double y[NY], yp[NY], yi[NY], ypi[NY], res[NY], ey = 0, ep = 0, big = 0, r_grid = 0;
+  for (size_t k = 0; k < sizeof at / sizeof at[0]; k++) {
+    if (ssim_advance(rk, at[k]) || ssim_advance(ida, at[k])) fail_msg("%s %s", ssim_error(rk), ssim_error(ida));
+    int n = ssim_state(rk, y, yp);
+    assert_int_equal(n, ssim_state(ida, yi, ypi));
+    const SpatialFrame *f = ssim_frame(rk);
+    assert_true(f->t == at[k]);
+    for (int j = 0; j < d.robot.n_bodies; j++) {
+      assert_memory_equal(y + 13 * j, f->p[j], 3 * sizeof(double));
+      assert_memory_equal(y + 13 * j + 3, f->q[j], 4 * sizeof(double));
+    }
+    for (int i = 0; i < n; i++) {
+      ey = fmax(ey, fabs(y[i] - yi[i]));
+      ep = fmax(ep, fabs(yp[i] - ypi[i]));
+      big = fmax(big, fabs(ypi[i]));
+    }
+    if (k == 1) {
+      assert_int_equal(ssim_residual(rk, at[k], y, yp, res), 0);
+      for (int i = 0; i < n; i++) r_grid = fmax(r_grid, fabs(res[i]));
+    }
+  }
+  printf("  rk4 dt 0.013 s vs IDA at 1e-11: state %.3g, rates %.3g of the largest rate %.3g; residual on the grid "
+         "%.3g\n", ey, ep, big, r_grid);
+  assert_true(ey < 1e-5);
+  assert_true(ep < 1e-4 * big);
+  assert_true(r_grid < 1e-6);
+  ssim_destroy(rk);
+  ssim_destroy(ida);
   codec_spatial_scenario_free(&def);
 }
 
@@ -328,6 +378,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(order_of_accuracy),
       cmocka_unit_test(sampling_does_not_matter),
+      cmocka_unit_test(state_at_the_sims_time),
       cmocka_unit_test(automatic_step_on_lumped_lines),
       cmocka_unit_test(winch_law_under_rk2),
       cmocka_unit_test(slack_segments_under_rk2),
