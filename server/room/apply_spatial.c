@@ -134,7 +134,7 @@ int room_apply_spatial(SpatialSim *s, SpatialSampler *smp, const Command *c, dou
       return 0;
     }
     case CMD_CLEAR_DISTURBANCES:
-      ssim_clear_disturbances(s);
+      if (ssim_clear_disturbances(s, err, sizeof err) != 0) return refuse(e, CERR_SOLVER_FAILED, "", err);
       return 0;
     case CMD_RESET:
       out->reset_failed = ssim_reset(s) != 0;

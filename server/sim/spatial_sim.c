@@ -312,9 +312,12 @@ int ssim_restart_ida(SpatialSim *s) {
   if (s->ida) {
     ssim_add_counters(s, &s->base);
     s->base.reinits++;
-    if (IDAReInit(s->ida, s->t, s->yy, s->yp) != IDA_SUCCESS) return -1;
   }
-  return IDASetInitStep(s->ida, INIT_STEP) == IDA_SUCCESS ? 0 : -1;
+  if (IDAReInit(s->ida, s->t, s->yy, s->yp) != IDA_SUCCESS || IDASetInitStep(s->ida, INIT_STEP) != IDA_SUCCESS) {
+    snprintf(s->err, sizeof s->err, "IDA could not restart at t = %.9g s", s->t);
+    return -1;
+  }
+  return 0;
 }
 
 SpatialSim *ssim_create(const SpatialDef *def, char *err, size_t errlen) {

@@ -155,11 +155,13 @@ void ssim_step_info(const SpatialSim *s, SsimStepInfo *out);
 int ssim_reset(SpatialSim *s);
 int ssim_restart(SpatialSim *s);
 
-/* Changes from the current time on; each restarts IDA at the current state and clears a
- * failure. 0 ok; -1 with a message naming the field (nothing changed), or when IDA cannot
- * restart (ssim_error; the sim is failed); -2 when the change gives no consistent y' at the
- * last good state (err says so): refused, the sim as it was (its setting, its state, IDA's, a
- * failure and its message). body: 0 .. n_bodies - 1. */
+/* Changes from the current time on (these four, a disturbance added, the disturbances cleared);
+ * each restarts IDA at the current state and clears a failure. 0 ok; -1 with a message naming
+ * the field (nothing changed), or when IDA cannot restart after the check passed (IDAReInit:
+ * only on IDA's own memory; ssim_error and err say so; the sim is failed, its setting kept);
+ * -2 when the change gives no consistent y' at the last good state (err says so): refused, the
+ * sim as it was (its setting, its state, IDA's, a failure and its message). body: 0 ..
+ * n_bodies - 1. */
 int ssim_set_gains(SpatialSim *s, int body, const SpatialGains *g, char *err, size_t errlen);
 int ssim_set_resolver(SpatialSim *s, SimResolver r, char *err, size_t errlen);
 int ssim_set_controller(SpatialSim *s, const SpatialController *c, char *err, size_t errlen);
@@ -168,7 +170,7 @@ int ssim_set_trajectory(SpatialSim *s, const SpatialMove *mv, char *err, size_t 
 /* 0 if c is a valid law for robot r, else -1 and a message naming the field ("controller.omega_n.LCM"). */
 int ssim_check_controller(const Robot *r, const SpatialController *c, char *err, size_t errlen);
 int ssim_add_disturbance(SpatialSim *s, const Disturbance *d, char *err, size_t errlen);
-void ssim_clear_disturbances(SpatialSim *s);
+int ssim_clear_disturbances(SpatialSim *s, char *err, size_t errlen);
 const SpatialFrame *ssim_frame(const SpatialSim *s);
 const SpatialDef *ssim_def(const SpatialSim *s);
 const char *ssim_error(const SpatialSim *s);

@@ -148,10 +148,27 @@ int ssim_add_disturbance(SpatialSim *s, const Disturbance *d, char *err, size_t 
   return rc;
 }
 
-void ssim_clear_disturbances(SpatialSim *s) {
-  char err[sizeof s->err];
-  free_dists(&s->def);
-  apply_change(s, 0, err, sizeof err);
+/* checked as the other changes are: without the disturbances the bodies' external wrench is
+ * smaller and the lumped nodes' drag explicit, so the check fails only where the state has no
+ * consistent y' under any setting, or where a catenary does not solve for its load without the
+ * wind's drag (docs/sim.md) */
+int ssim_clear_disturbances(SpatialSim *s, char *err, size_t errlen) {
+  int n = s->def.n_dist;
+  size_t size = sizeof(Disturbance) * (size_t)n;
+  Disturbance *was = n ? malloc(size) : NULL;   /* moved aside, their csv rows with them */
+  if (n && !was) return snprintf(err, errlen, "out of memory"), -1;
+  if (n) memcpy(was, s->def.dist, size);
+  memset(s->def.dist, 0, size);
+  s->def.n_dist = 0;
+  int rc = apply_change(s, 1, err, errlen);
+  if (rc == -2) {
+    memcpy(s->def.dist, was, size);
+    s->def.n_dist = n;
+  } else {
+    for (int i = 0; i < n; i++) dist_free(&was[i]);
+  }
+  free(was);
+  return rc;
 }
 
 const SpatialFrame *ssim_frame(const SpatialSim *s) { return &s->frame; }

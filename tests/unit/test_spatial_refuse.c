@@ -4,7 +4,8 @@
  * of its integrator (every later frame and counter is a twin's that never got the command, for
  * IDA and rk4), a failed sim stays failed with its own message. The states that cannot restart:
  * ctc asked while the tension LP is infeasible (no last feasible tensions to hold), and the
- * pseudo-inverse asked of cables that all meet at the bodies' centres (W W^T singular). */
+ * pseudo-inverse asked of cables that all meet at the bodies' centres (W W^T singular).
+ * clear_disturbances is checked as they are. */
 #include "testutil.h"
 
 #include "codec/codec.h"
@@ -151,11 +152,58 @@ static void a_failed_sim_refused_stays_failed(void **state) {
   ssim_destroy(s);
 }
 
+/* the design wind on the lumped tethers (scenarios/lar-wind.json, robots/lar-lumped.json) of
+ * 1e160 m/s from 0.1 s: at its start the nodes' drag is not finite, no consistent y' there, and
+ * IDA's restart at that breakpoint fails (rk4 fails before it, in the last step's stage at 0.1 s,
+ * its last good state before the wind: IDA only). There a change that keeps the wind is
+ * refused (-2) and the failure stays; clear_disturbances, checked as they are, passes: the
+ * failure is cleared and the sim goes on from 0.1 s without the wind. A clear refused itself
+ * needs a state with no consistent y' under every setting, or a catenary that does not solve
+ * without the wind's drag: none found (docs/sim.md). */
+static void a_clear_is_checked_as_the_others(void **state) {
+  (void)state;
+  static SpatialDef def;
+  static Robot lumped;
+  char err[1024], msg[1024];
+  if (codec_load_spatial_scenario_file("scenarios/lar-wind.json", &def, err, sizeof err) ||
+      codec_load_robot_file("robots/lar-lumped.json", &lumped, err, sizeof err))
+    fail_msg("%s", err);
+  def.robot = lumped;
+  int w = -1;
+  for (int i = 0; i < def.n_dist; i++)
+    if (def.dist[i].kind == DIST_WIND) w = i;
+  assert_true(w >= 0);
+  def.dist[w].start = 0.1;
+  def.dist[w].gust.mean[0] = 1e160;
+  SpatialSim *s = ssim_create(&def, err, sizeof err);
+  if (!s) fail_msg("%s", err);
+  assert_int_equal(ssim_advance(s, 0.2), -1);
+  snprintf(msg, sizeof msg, "%s", ssim_error(s));
+  if (!strstr(msg, "no consistent initial accelerations at t = 0.1 s")) fail_msg("%s", msg);
+  assert_true(ssim_frame(s)->failed && ssim_frame(s)->t == 0.1);
+  SpatialGains g = ssim_def(s)->gains[0];
+  g.kp[0] *= 2;
+  assert_int_equal(ssim_set_gains(s, 0, &g, err, sizeof err), -2);
+  assert_non_null(strstr(err, "no consistent initial accelerations at t = 0.1 s"));
+  assert_string_equal(ssim_error(s), msg);
+  assert_int_equal(ssim_def(s)->n_dist, def.n_dist);
+  assert_int_equal(ssim_clear_disturbances(s, err, sizeof err), 0);
+  assert_int_equal(ssim_def(s)->n_dist, 0);
+  assert_false(ssim_frame(s)->failed);
+  assert_string_equal(ssim_error(s), "");
+  assert_int_equal(ssim_advance(s, 0.3), 0);
+  assert_true(ssim_frame(s)->t == 0.3);
+  printf("  failed at the wind's start (%.60s...), set_gains refused, clear_disturbances passed\n", msg);
+  ssim_destroy(s);
+  codec_spatial_scenario_free(&def);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(a_refused_controller_changes_nothing),
     cmocka_unit_test(a_refused_resolver_changes_nothing),
     cmocka_unit_test(a_failed_sim_refused_stays_failed),
+    cmocka_unit_test(a_clear_is_checked_as_the_others),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }
