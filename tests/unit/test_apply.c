@@ -11,6 +11,7 @@
 #include "codec/command.h"
 #include "room/apply.h"
 #include "sim/spatial_sim.h"
+#include "room_fixture.h"
 
 #define MAX_ROWS 4000
 
@@ -32,14 +33,6 @@ static int take(void *user, const SpatialFrame *f) {
   memcpy(r->tau[r->n], f->tau, sizeof r->tau[0]);
   r->n++;
   return 0;
-}
-
-static Command parse(const char *text) {
-  static Command c;
-  CommandLimits lim = codec_command_limits(1e5);
-  CommandError e;
-  if (codec_parse_command(text, strlen(text), &lim, &c, &e) != 0) fail_msg("%s: %s", text, e.message);
-  return c;
 }
 
 /* the paper's default scenario as a room of the short form runs it */

@@ -9,19 +9,7 @@
 
 #include "codec/frame.h"
 #include "room/room.h"
-
-static void no_broadcast(void *user, Room *r, const char *text, size_t len) {
-  (void)user, (void)r, (void)text, (void)len;
-}
-static void no_reply(void *user, void *client, const char *text, size_t len) {
-  (void)user, (void)client, (void)text, (void)len;
-}
-static void no_state(void *user, Room *r, void *client, const char *id_json) {
-  (void)user, (void)r, (void)client, (void)id_json;
-}
-static void no_local(void *user, Room *r, void *client, const Command *c) {
-  (void)user, (void)r, (void)client, (void)c;
-}
+#include "room_fixture.h"
 
 static double room_mono_now(void) {
   struct timespec ts;
@@ -33,7 +21,7 @@ static Room *create(RoomStats *st) {
   char err[256];
   SimDef def = sim_default_def();
   RoomConfig cfg = {.id = "main", .clock = ROOM_REALTIME, .rate_hz = 30.0, .time_scale = 1.0, .stats = st};
-  RoomHost host = {NULL, no_broadcast, no_reply, no_state, no_local};
+  RoomHost host = silent_host();
   Room *r = room_create(&cfg, &def, &host, room_mono_now(), err, sizeof err);
   if (!r) fail_msg("%s", err);
   return r;

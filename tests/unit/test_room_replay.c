@@ -18,6 +18,7 @@
 #include "room/apply.h"
 #include "room/room.h"
 #include "sim/spatial_sim.h"
+#include "room_fixture.h"
 
 #define MAX_ROWS 3000
 
@@ -36,27 +37,6 @@ static int take(void *user, const SpatialFrame *f) {
   memcpy(r->tau[r->n], f->tau, sizeof r->tau[0]);
   r->n++;
   return 0;
-}
-
-static void no_broadcast(void *user, Room *r, const char *text, size_t len) {
-  (void)user, (void)r, (void)text, (void)len;
-}
-static void no_reply(void *user, void *client, const char *text, size_t len) {
-  (void)user, (void)client, (void)text, (void)len;
-}
-static void no_state(void *user, Room *r, void *client, const char *id_json) {
-  (void)user, (void)r, (void)client, (void)id_json;
-}
-static void no_local(void *user, Room *r, void *client, const Command *c) {
-  (void)user, (void)r, (void)client, (void)c;
-}
-
-static Command parse(const char *text) {
-  static Command c;
-  CommandLimits lim = codec_command_limits(1e5);
-  CommandError e;
-  if (codec_parse_command(text, strlen(text), &lim, &c, &e) != 0) fail_msg("%s: %s", text, e.message);
-  return c;
 }
 
 /* the paper's scenario (IDA, or rk4 at dt), rows at 60 Hz: far enough apart that the advance to a
@@ -125,7 +105,7 @@ static void live_session(int pattern, double rk4_dt, Live *lv) {
   RoomStats st = {0};
   RoomConfig cfg = {.id = "main", .clock = ROOM_LOCKSTEP, .rate_hz = 30.0, .time_scale = 1.0, .stats = &st,
                     .record_path = lv->path, .scsv_row = take, .scsv_user = &lv->rows};
-  RoomHost host = {NULL, no_broadcast, no_reply, no_state, no_local};
+  RoomHost host = silent_host();
   long tick = 0;
   lv->rows.n = lv->n = 0;
   Room *r = room_create(&cfg, &def, &host, 0.0, err, sizeof err);

@@ -11,26 +11,14 @@
 #include "codec/codec.h"
 #include "codec/command.h"
 #include "sim/spatial_sim.h"
+#include "lar_fixture.h"
 
 #define DEG (3.14159265358979323846 / 180.0)
 
 static SpatialDef lar;
 
-static int setup(void **state) {
-  (void)state;
-  char err[2048];
-  if (codec_load_spatial_scenario_file("scenarios/lar-spatial.json", &lar, err, sizeof err)) {
-    fprintf(stderr, "%s\n", err);
-    return -1;
-  }
-  return 0;
-}
-
-static int teardown(void **state) {
-  (void)state;
-  codec_spatial_scenario_free(&lar);
-  return 0;
-}
+static int setup(void **state) { return (void)state, lar_load(&lar); }
+static int teardown(void **state) { return (void)state, lar_free(&lar); }
 
 /* three waypoints of both bodies, rotations about different axes (not parallel) */
 static void three_waypoints(SpatialDef *d) {

@@ -10,24 +10,12 @@
 
 #include "codec/codec.h"
 #include "sim/spatial_sim.h"
+#include "lar_fixture.h"
 
 static SpatialDef lar;
 
-static int setup(void **state) {
-  (void)state;
-  char err[2048];
-  if (codec_load_spatial_scenario_file("scenarios/lar-spatial.json", &lar, err, sizeof err)) {
-    fprintf(stderr, "%s\n", err);
-    return -1;
-  }
-  return 0;
-}
-
-static int teardown(void **state) {
-  (void)state;
-  codec_spatial_scenario_free(&lar);
-  return 0;
-}
+static int setup(void **state) { return (void)state, lar_load(&lar); }
+static int teardown(void **state) { return (void)state, lar_free(&lar); }
 
 /* the LAR with the tension LP and cables of tau_max too weak to hold it (infeasible once it sags:
  * PD clips and goes on), by IDA or rk4 */
@@ -163,18 +151,8 @@ static void a_failed_sim_refused_stays_failed(void **state) {
 static void a_clear_is_checked_as_the_others(void **state) {
   (void)state;
   static SpatialDef def;
-  static Robot lumped;
   char err[1024], msg[1024];
-  if (codec_load_spatial_scenario_file("scenarios/lar-wind.json", &def, err, sizeof err) ||
-      codec_load_robot_file("robots/lar-lumped.json", &lumped, err, sizeof err))
-    fail_msg("%s", err);
-  def.robot = lumped;
-  int w = -1;
-  for (int i = 0; i < def.n_dist; i++)
-    if (def.dist[i].kind == DIST_WIND) w = i;
-  assert_true(w >= 0);
-  def.dist[w].start = 0.1;
-  def.dist[w].gust.mean[0] = 1e160;
+  lar_wind_lumped(&def, 0.1, 1e160);
   SpatialSim *s = ssim_create(&def, err, sizeof err);
   if (!s) fail_msg("%s", err);
   assert_int_equal(ssim_advance(s, 0.2), -1);

@@ -12,6 +12,7 @@
 #include "codec/codec.h"
 #include "model/lumped.h"
 #include "sim/spatial_sim.h"
+#include "lar_fixture.h"
 
 static void load(const char *scenario, const char *robot, SpatialDef *def) {
   char err[2048];
@@ -299,14 +300,8 @@ static void a_blown_line_is_named(void **state) {
   (void)state;
   static SpatialDef def;
   char err[2048];
-  load("scenarios/lar-wind.json", "robots/lar-lumped.json", &def);
+  lar_wind_lumped(&def, 0.1, 1e120);
   def.method = SIM_METHOD_RK2;
-  int w = -1;
-  for (int i = 0; i < def.n_dist; i++)
-    if (def.dist[i].kind == DIST_WIND) w = i;
-  assert_true(w >= 0);
-  def.dist[w].start = 0.1;
-  def.dist[w].gust.mean[0] = 1e120;
   SpatialSim *s = ssim_create(&def, err, sizeof err);
   if (!s) fail_msg("%s", err);
   assert_int_equal(ssim_advance(s, 1.0), -1);

@@ -12,24 +12,12 @@
 #include "sim/spatial_ctrl.h"
 #include "sim/spatial_sim.h"
 #include "spatial_fixture.h"
+#include "lar_fixture.h"
 
 static SpatialDef lar;
 
-static int setup(void **state) {
-  (void)state;
-  char err[2048];
-  if (codec_load_spatial_scenario_file("scenarios/lar-spatial.json", &lar, err, sizeof err)) {
-    fprintf(stderr, "%s\n", err);
-    return -1;
-  }
-  return 0;
-}
-
-static int teardown(void **state) {
-  (void)state;
-  codec_spatial_scenario_free(&lar);
-  return 0;
-}
+static int setup(void **state) { return (void)state, lar_load(&lar); }
+static int teardown(void **state) { return (void)state, lar_free(&lar); }
 
 static double norm3(const double x[3]) { return sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]); }
 
