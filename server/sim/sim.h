@@ -38,7 +38,7 @@ typedef struct SimDef {
   double tau_min[2];                  /* N, pretension for the feasible resolver per stage */
   double rtol, atol;                  /* IDA tolerances */
   double max_step;                    /* s, 0 = IDA's choice */
-  long max_steps;                     /* IDA steps per advance call before giving up */
+  long max_steps;                     /* IDA steps toward one stop (a call's target or a breakpoint) */
   SimMethod method;                   /* the integrator (ida by default) */
   double dt;                          /* s, rk2/rk4's fixed step; 0 = automatic */
   double duration;                    /* s, length of the run */
@@ -83,7 +83,7 @@ SimNum sim_num(double v);
 typedef struct SimRunLimits {
   double duration, output_rate;       /* s, Hz */
   double rtol, atol, max_step;        /* IDA; max_step 0 = no bound (s) */
-  long max_steps;                     /* IDA steps toward one output time */
+  long max_steps;                     /* IDA steps toward one stop (docs/sim.md) */
   SimMethod method;
   double dt;                          /* s, >= 0 (0: automatic) */
 } SimRunLimits;
