@@ -61,10 +61,11 @@ MMSIM := $(BUILD)/mmsim
 .PHONY: all deps build test unit integration integration-asan webtest screenshot bench run report sanitize fuzz fuzz-run check-layers clean
 
 # libFuzzer targets (tests/fuzz/fuzz_*.c) over the model, sim and codec layers and the socket-free
-# part of the net layer (net/wire.c), built with clang
+# part of the net layer (net/wire.c), and the workspace grid's poses (cli/workspace_grid.c), built
+# with clang
 FUZZ_SECONDS ?= 30
 FUZZ_DIR := $(BUILD)/fuzz
-FUZZ_LIB_SRC := $(foreach l,model sim codec,$(wildcard server/$(l)/*.c)) server/net/wire.c
+FUZZ_LIB_SRC := $(foreach l,model sim codec,$(wildcard server/$(l)/*.c)) server/net/wire.c server/cli/workspace_grid.c
 FUZZ_FLAGS := -std=c11 -g -O1 -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined \
   -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -Iserver
 FUZZ_OBJ := $(FUZZ_LIB_SRC:%.c=$(FUZZ_DIR)/%.o)

@@ -187,10 +187,18 @@ static double evaluate(Tuner *t, const double *values) {
   return score;
 }
 
+/* parameter p's value at u in [0, 1]: lin min + u (max - min), log geometric */
+static double param_value(const TuneParam *p, double u) {
+  if (u <= 0) return p->min;
+  if (u >= 1) return p->max;
+  if (p->scale == TUNE_LOG) return exp(log(p->min) + u * (log(p->max) - log(p->min)));
+  return p->min + u * (p->max - p->min);
+}
+
 static double objective(int n, const double *u, void *user) {
   Tuner *t = user;
   double v[TUNE_MAX_PARAMS];
-  for (int p = 0; p < n; p++) v[p] = codec_tune_value(&t->j.s->params[p], u[p]);
+  for (int p = 0; p < n; p++) v[p] = param_value(&t->j.s->params[p], u[p]);
   return evaluate(t, v);
 }
 

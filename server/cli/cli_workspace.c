@@ -123,7 +123,7 @@ static void compute_point(WsCtx *c, long index, SweepManager *m, WsRow *row) {
   row->index = index;
   for (int k = 0; k < WS_N_VALUES; k++) row->v[k] = NAN;
   snprintf(row->status, sizeof row->status, "ok");
-  codec_workspace_point(s, index, p, q, row->coord, los);
+  ws_point(s, index, p, q, row->coord, los);
   statics_place(r, s->body, p, q, &d);
   if (s->checks & (WS_CHECK_STATIC | WS_CHECK_STIFFNESS)) {
     StaticsTensions t;

@@ -25,6 +25,13 @@ typedef struct WsRow {
   char message[256];               /* why a point failed ("" if ok) */
 } WsRow;
 
+/* The value of axis a at k (workspace_grid.c). */
+double ws_axis_value(const WorkspaceAxis *a, long k);
+/* Point index's pose of the mapped body: p (m, world), q (unit quaternion); the grid's
+ * coordinates (sky: zenith, azimuth deg; box: x, y, z m) in coord (3; the sky's third is NaN);
+ * the line of sight (unit vector from the sky's centre; NaN for a box). */
+void ws_point(const WorkspaceSpec *s, long index, double p[3], double q[4], double coord[3], double los[3]);
+
 /* The journal line of a row: "index,<the csv row>,message\n" (the message without commas,
  * quotes or line breaks). Its length, or -1 if cap is too small. */
 int ws_row_format(const WorkspaceSpec *s, const WsRow *row, char *buf, size_t cap);

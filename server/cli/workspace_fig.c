@@ -105,7 +105,7 @@ static void box_map(FILE *f, const WorkspaceSpec *s, const WsRow *rows, int k, c
     double x0 = 80 + (double)(iz % cols) * pw, y0 = TOP + 20 + (double)(iz / cols) * (ph + 30);
     double cw = side / (double)nx, chh = side / (double)ny;
     fprintf(f, "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">z = %.4g m</text>\n", x0 + side / 2, y0 - 6,
-            codec_workspace_axis_value(&s->axis[2], iz));
+            ws_axis_value(&s->axis[2], iz));
     for (long iy = 0; iy < ny; iy++)
       for (long ix = 0; ix < nx; ix++) {
         const WsRow *r = &rows[(iz * ny + iy) * nx + ix];

@@ -61,9 +61,6 @@ typedef struct TuneSpec {
 int codec_tune_parse(const char *text, size_t len, const char *spec_path, TuneSpec *out, char *err, size_t errlen);
 void codec_tune_free(TuneSpec *s);
 
-/* Parameter p's value at u in [0, 1] (lin: min + u (max - min); log: geometric). */
-double codec_tune_value(const TuneParam *p, double u);
-
 /* The scenario document with values (n_params; NULL: the scenario's own) at their paths, for
  * case c (-1: no case). NULL with err. Release with cJSON_Delete. */
 cJSON *codec_tune_doc(const TuneSpec *s, const double *values, int c, char *err, size_t errlen);

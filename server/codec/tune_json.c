@@ -15,13 +15,6 @@ const char *codec_tune_algorithm_name(TuneAlgorithm a) {
   return a >= TUNE_BOBYQA && a <= TUNE_CRS2 ? algorithm_names[a] : NULL;
 }
 
-double codec_tune_value(const TuneParam *p, double u) {
-  if (u <= 0) return p->min;
-  if (u >= 1) return p->max;
-  if (p->scale == TUNE_LOG) return exp(log(p->min) + u * (log(p->max) - log(p->min)));
-  return p->min + u * (p->max - p->min);
-}
-
 /* ---- hooks: what the tables cannot say ---------------------------------------------------- */
 
 /* a case: an object {PATH: value}, kept as the spec's own */

@@ -46,13 +46,4 @@ int codec_workspace_parse(const char *text, size_t len, const char *spec_path, W
                           size_t errlen);
 void codec_workspace_free(WorkspaceSpec *s);     /* NULL-safe */
 
-/* The value of axis a at k. */
-double codec_workspace_axis_value(const WorkspaceAxis *a, long k);
-
-/* Point index's pose of the mapped body: p (m, world), q (unit quaternion); the grid's
- * coordinates (sky: zenith, azimuth deg; box: x, y, z m) in coord (3; the sky's third is NaN);
- * the line of sight (unit vector from the sky's centre; NaN for a box). */
-void codec_workspace_point(const WorkspaceSpec *s, long index, double p[3], double q[4], double coord[3],
-                           double los[3]);
-
 #endif

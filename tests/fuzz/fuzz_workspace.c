@@ -7,7 +7,7 @@
 #include <stdint.h>
 #include <stdlib.h>
 
-#include "codec/workspace.h"
+#include "cli/workspace.h"
 #include "sim/statics.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
@@ -23,7 +23,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     SpatialData d;
     StaticsTensions t;
     StaticsStiffness k;
-    codec_workspace_point(&s, i, p, q, coord, los);
+    ws_point(&s, i, p, q, coord, los);
     statics_place(&s.def->robot, s.body, p, q, &d);
     if (statics_tensions(s.def, &d, &work, &t, err, sizeof err) != 0) continue;
     if (s.checks & WS_CHECK_STIFFNESS)
