@@ -7,6 +7,7 @@
 #include "codec/codec.h"
 #include "model/model.h"
 #include "model/spatial.h"
+#include "model/spatial_cat.h"
 #include "sim/spatial_lumped.h"
 #include "sim/short_eval.h"
 #include "sim/spatial_plant.h"
@@ -108,6 +109,40 @@ static int lumped_at_rest(SpatialLumped *l, const Robot *r, SpatialData *d, cons
   return 0;
 }
 
+/* every cable's results at d: its ends and length rates; a catenary's solution sol[i] with
+ * Irvine's end forces, stiffness and shape (issue 21); a lumped line relaxed at rest (issue 22) */
+static void cable_results(const Robot *r, const SpatialData *d, const CatenarySol *sol, const SpatialLumped *l,
+                          const double *y, CodecCableEval *cab) {
+  for (int i = 0; i < r->n_cables; i++) {
+    CodecCableEval *e = &cab[i];
+    const CatenarySol *s = &sol[i];
+    double ex[3], ez[3];
+    memcpy(e->A, d->A[i], sizeof e->A);
+    memcpy(e->B, d->B[i], sizeof e->B);
+    e->L = d->L[i], e->Ld = d->Ld[i], e->Ldd = d->Ldd[i];
+    e->model = r->cable[i].model == ROBOT_CABLE_CATENARY ? ROBOT_CABLE_CATENARY : ROBOT_CABLE_RIGID;
+    if (e->model == ROBOT_CABLE_RIGID) continue;
+    spatial_cat_frame(r, d, i, ex, ez);
+    catenary_forces(s, ex, ez, e->F_A, e->F_B);
+    catenary_stiffness(s, ex, ez, e->K_B);
+    catenary_shape(s, d->A[i], ex, ez, e->shape);
+    e->n_shape = CATENARY_SHAPE_POINTS;
+    e->L0 = s->L0, e->H = s->H, e->V_A = s->V_A, e->V_B = s->V_B, e->T_A = s->T_A, e->T_B = s->T_B;
+    e->T_min = s->T_min, e->slack = s->slack, e->sag = catenary_sag(s);
+  }
+  for (int c = 0; c < l->n; c++) {
+    CodecCableEval *e = &cab[l->cab[c]];
+    e->model = ROBOT_CABLE_LUMPED;
+    e->segments = r->cable[l->cab[c]].segments;
+    e->L0 = l->line[c].n * l->l0[c], e->T_A = l->TA[c], e->T_B = l->TB[c];
+    memcpy(e->F_A, l->FA[c], sizeof e->F_A);
+    memcpy(e->F_B, l->FB[c], sizeof e->F_B);
+    slump_nodes(l, d, c, y, e->shape);
+    e->n_shape = e->segments + 1;
+    e->sag = lumped_sag(l->line[c].n, (const double (*)[3])e->shape);
+  }
+}
+
 /* the spatial model at one state: the Newton–Euler residual, and M, h, W of the split form */
 static int model_spatial(const Robot *r, const char *text, size_t len) {
   struct {
@@ -117,6 +152,7 @@ static int model_spatial(const Robot *r, const char *text, size_t len) {
     SpatialPlant plant;
     SpatialLumped lump;
     double y[6 * SLUMP_MAX_NODES], tau_rigid[ROBOT_MAX_CABLES];
+    CodecCableEval cab[ROBOT_MAX_CABLES];
   } *w = calloc(1, sizeof *w);
   char err[1024];
   int rc = 2;
@@ -150,21 +186,8 @@ static int model_spatial(const Robot *r, const char *text, size_t len) {
   }
   spatial_mass_bias(r, &w->d, w->M, w->h);
   spatial_wrench_matrix(r, &w->d, w->W);
-  cJSON *o = codec_spatial_eval_to_json(r, &w->d, w->res, w->M, w->h, w->W);
-  if (o && codec_catenary_eval_add(o, r, &w->d, w->plant.sol)) {
-    cJSON_Delete(o);
-    o = NULL;
-  }
-  for (int c = 0; o && c < w->lump.n; c++) {
-    double pts[LUMPED_MAX_SEG + 1][3];
-    int i = w->lump.cab[c];
-    slump_nodes(&w->lump, &w->d, c, w->y, pts);
-    if (codec_lumped_eval_add(o, r, i, w->lump.line[c].n * w->lump.l0[c], w->lump.TA[c], w->lump.TB[c], w->lump.FA[c],
-                              w->lump.FB[c], lumped_sag(w->lump.line[c].n, (const double (*)[3])pts), (const double (*)[3])pts)) {
-      cJSON_Delete(o);
-      o = NULL;
-    }
-  }
+  cable_results(r, &w->d, w->plant.sol, &w->lump, w->y, w->cab);
+  cJSON *o = codec_spatial_eval_to_json(r, w->cab, w->res, w->M, w->h, w->W);
   rc = print_json(o);
 done:
   free(w);

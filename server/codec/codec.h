@@ -8,6 +8,7 @@
 #include <stddef.h>
 #include <cjson/cJSON.h>
 #include "model/model.h"
+#include "model/lumped.h"
 #include "model/spatial.h"
 #include "sim/sim.h"
 #include "sim/spatial_sim.h"
@@ -96,9 +97,6 @@ int codec_read_number(const cJSON *item, const char *path, double *out, char *er
 /* An array of exactly n (<= 64) finite numbers; *out is written only on success. */
 int codec_read_numbers(const cJSON *item, const char *path, double *out, int n, char *err,
                        size_t errlen);
-/* An integral number in [lo, hi]. */
-int codec_read_long(const cJSON *item, const char *path, long lo, long hi, long *out, char *err,
-                    size_t errlen);
 
 /* Whole file into a NUL-terminated heap buffer (release with free()); the message names
  * `shown` ("cannot read 'wind.csv': No such file or directory"). Only a regular file of at
@@ -164,34 +162,36 @@ cJSON *codec_rows(const double *M, int n, int m);
 int codec_robot_params(const Robot *r, ModelParams *p, char *err, size_t errlen);
 
 /* ---- a spatial state and its stage results, for `mmsim model --robot` (spatial_json.c) ----
- * {"bodies": [{"p": [3], "q": [w, x, y, z], "v", "w", "a", "alpha": [3]}...], "tau": [n_cables],
- *  "F_ext": [[fx, fy, fz, mx, my, mz] per body]}: world frame, moments about the CoM; p and q
- * (unit) are required, the rest default to zeros. One body per robot body. Messages start with
- * "state.". d's inputs, tau (n_cables) and F_ext (6 per body) are written only on success. */
-int codec_spatial_state_from_json(const cJSON *obj, const Robot *r, SpatialData *d, double *tau, double *F_ext,
-                                  char *err, size_t errlen);
-/* The text form; for a dim-2 robot it reads the planar state instead: {"q": [x, y, phi per
- * body], "qd", "qdd": [3 per body], "tau": [n_cables], "F_ext": [[fx, fy, mz] per body]} (m,
- * rad; "q" required), a pose in the plane (z = 0, a rotation phi about z). */
+ * A state as text: {"bodies": [{"p": [3], "q": [w, x, y, z], "v", "w", "a", "alpha": [3]}...],
+ * "tau": [n_cables], "F_ext": [[fx, fy, fz, mx, my, mz] per body]}: world frame, moments about
+ * the CoM; p and q (unit) are required, the rest default to zeros; one body per robot body. A
+ * dim-2 robot's is the planar state instead: {"q": [x, y, phi per body], "qd", "qdd": [3 per
+ * body], "tau": [n_cables], "F_ext": [[fx, fy, mz] per body]} (m, rad; "q" required), a pose in
+ * the plane (z = 0, a rotation phi about z). Messages start with "state."; d's inputs, tau
+ * (n_cables) and F_ext (6 per body) are written only on success. */
 int codec_spatial_state_parse(const char *text, size_t len, const Robot *r, SpatialData *d, double *tau,
                               double *F_ext, char *err, size_t errlen);
-/* {"cables": [{"A", "B": [3], "L", "Ld", "Ldd"}], "residual": [[6] per body], "W": n rows of
- * n_cables, "mass_matrix": n rows of n, "bias": [n]}, n = 6 n_bodies. For a dim-2 robot the
- * rows and columns of the plane only (spatial_dof_rows: fx, fy, mz per body; n = 3 n_bodies)
- * and 2-D points. NULL if out of memory. */
-cJSON *codec_spatial_eval_to_json(const Robot *r, const SpatialData *d, const double *res, const double *M,
+/* One cable's results at a state: its ends and length rates, and by its model a catenary's
+ * solution (Irvine's) or a lumped line at rest (issue 22). */
+typedef struct CodecCableEval {
+  double A[3], B[3], L, Ld, Ldd;
+  int model;                        /* ROBOT_CABLE_*: a rigid cable has only the keys above and "model" */
+  int segments;                     /* a lumped line's N */
+  double L0, T_A, T_B;              /* a lumped line: N l0 and its first and last segments' tensions */
+  double F_A[3], F_B[3], sag;       /* the cable's forces on A and B (world; a line's end nodes' weights included) */
+  int n_shape;
+  double shape[LUMPED_MAX_SEG + 1][3];   /* world points from A to B: a catenary's 17 at s = k L0 / 16, a line's N + 1 nodes */
+  double H, V_A, V_B, T_min, K_B[9];     /* a catenary's only (after this): K_B = dF_B/dB at fixed L0 (N/m), row-major */
+  int slack;
+} CodecCableEval;
+/* {"cables": [{"A", "B", "L", "Ld", "Ldd", "model"; a catenary also "L0", "H", "V_A", "V_B",
+ * "T_A", "T_B", "F_A", "F_B", "T_min", "slack", "sag", "K_B" (3 rows), "shape"; a lumped line
+ * "segments", "L0", "T_A", "T_B", "F_A", "F_B", "sag", "shape"}], "residual": [[6] per body],
+ * "W": n rows of n_cables, "mass_matrix": n rows of n, "bias": [n]}, n = 6 n_bodies. For a dim-2
+ * robot the rows and columns of the plane only (spatial_dof_rows: fx, fy, mz per body; n = 3
+ * n_bodies) and 2-D points and forces. NULL if out of memory. */
+cJSON *codec_spatial_eval_to_json(const Robot *r, const CodecCableEval *cab, const double *res, const double *M,
                                   const double *h, const double *W);
-/* Adds to every cable of such an evaluation its "model" ("rigid" or "catenary") and, for a
- * catenary cable i, Irvine's solution sol[i]: "L0", "H", "V_A", "V_B", "T_A", "T_B", "F_A",
- * "F_B" (world), "T_min", "slack", "sag", "K_B" (3 rows, dF_B/dB at fixed L0, N/m) and "shape"
- * (17 world points at s = k L0 / 16). 0 ok, -1 out of memory. */
-int codec_catenary_eval_add(cJSON *eval, const Robot *r, const SpatialData *d, const CatenarySol *sol);
-/* Cable i of such an evaluation as a lumped line at rest (issue 22): "model": "lumped",
- * "segments", "L0" (N l0), "T_A", "T_B" (first and last segments' tensions), "F_A", "F_B" (the
- * line's forces on A and B, their end nodes' weights included), "sag" and "shape" (the N + 1
- * nodes pts from A to B). */
-int codec_lumped_eval_add(cJSON *eval, const Robot *r, int i, double L0, double T_A, double T_B, const double F_A[3],
-                          const double F_B[3], double sag, const double (*pts)[3]);
 
 /* ---- body-named scenarios (spatial_scenario_json.c; docs/scenario.md) ---------------------
  * codec_scenario_table's fields, by body name; a robot file is looked up as codec_robot_path

@@ -9,7 +9,6 @@
 #include <float.h>
 #include <math.h>
 #include <stdarg.h>
-#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -43,15 +42,6 @@ int codec_read_numbers(const cJSON *item, const char *path, double *out, int n, 
   FieldsCtx ctx = {.items = 1};
   if (n > 64) return codec_errorf(err, errlen, "%s: too many numbers", path);
   return fields_read_value(item, path, &(Field){.key = "", .type = FT_VEC, .n = n}, out, &ctx, err, errlen);
-}
-
-int codec_read_long(const cJSON *item, const char *path, long lo, long hi, long *out, char *err, size_t errlen) {
-  FieldsCtx ctx = {0};
-  int64_t v;
-  const Field f = {.key = "", .type = FT_INT, .n = 8, .flags = FIELD_REQ, .lo = (double)lo, .hi = (double)hi};
-  if (fields_read_value(item, path, &f, &v, &ctx, err, errlen)) return -1;
-  *out = (long)v;
-  return 0;
 }
 
 /* ---- files ------------------------------------------------------------------------------ */

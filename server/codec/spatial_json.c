@@ -1,7 +1,9 @@
 /* JSON for `mmsim model --robot` with a dim-3 robot (or a dim-2 robot of another shape than the
  * paper's): one state with its inputs, and the stage results (cables, residual, W, mass
- * matrix, bias) as issue 14 gives them, in 2-D reduced to the plane's rows. */
+ * matrix, bias) as issue 14 gives them, in 2-D reduced to the plane's rows; a catenary's or a
+ * lumped line's results by a table (issue 21, 22). */
 #include "codec/codec.h"
+#include "codec/fields.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -32,8 +34,9 @@ static int read_wrenches(const cJSON *obj, int nb, int m, const char *form, doub
   return 0;
 }
 
-int codec_spatial_state_from_json(const cJSON *obj, const Robot *r, SpatialData *d, double *tau, double *F_ext,
-                                  char *err, size_t errlen) {
+/* a dim-3 robot's state (codec_spatial_state_parse) */
+static int spatial_state_from_json(const cJSON *obj, const Robot *r, SpatialData *d, double *tau, double *F_ext,
+                                   char *err, size_t errlen) {
   SpatialData *t = calloc(1, sizeof *t);
   double tt[ROBOT_MAX_CABLES] = {0}, FF[ROBOT_MAX_DOF] = {0};
   int rc = -1, nb = r->n_bodies;
@@ -107,12 +110,43 @@ int codec_spatial_state_parse(const char *text, size_t len, const Robot *r, Spat
   cJSON *root;
   if (codec_parse(text, len, "state", &root, err, errlen)) return -1;
   int rc = r->dim == 2 ? planar_state_from_json(root, r, d, tau, F_ext, err, errlen)
-                       : codec_spatial_state_from_json(root, r, d, tau, F_ext, err, errlen);
+                       : spatial_state_from_json(root, r, d, tau, F_ext, err, errlen);
   cJSON_Delete(root);
   return rc;
 }
 
-cJSON *codec_spatial_eval_to_json(const Robot *r, const SpatialData *d, const double *res, const double *M,
+/* a cable's results: a rigid cable's end at "model"; a lumped line has segments and no catenary keys */
+static int cable_omit(const void *s, const Field *f, const FieldsCtx *ctx) {
+  const CodecCableEval *c = s;
+  (void)ctx;
+  if (f->off <= offsetof(CodecCableEval, model)) return 0;
+  if (f->off == offsetof(CodecCableEval, segments)) return c->model != ROBOT_CABLE_LUMPED;
+  return c->model == ROBOT_CABLE_RIGID || (c->model == ROBOT_CABLE_LUMPED && f->off >= offsetof(CodecCableEval, H));
+}
+static cJSON *rows3_write(const void *slot, const FieldsCtx *ctx) {
+  (void)ctx;
+  return codec_rows(slot, 3, 3);
+}
+static const FieldHook rows3_hook = {NULL, rows3_write, NULL};
+static const char *const cable_models[] = {"rigid", "catenary", "lumped", NULL};
+static const Field point_fields[] = {{.key = FIELDS_ITEM, .type = FT_VEC, .n = FIELD_DIM}};
+static const FieldTable point_table = {point_fields, 1, sizeof(double[3]), NULL, NULL, NULL, NULL};
+#define NUM(k, m) {.key = k, .type = FT_NUM, .off = offsetof(CodecCableEval, m)}
+#define VEC(k, m) {.key = k, .type = FT_VEC, .off = offsetof(CodecCableEval, m), .n = FIELD_DIM}
+static const Field cable_fields[] = {
+  VEC("A", A), VEC("B", B), NUM("L", L), NUM("Ld", Ld), NUM("Ldd", Ldd),
+  {.key = "model", .type = FT_ENUM, .off = offsetof(CodecCableEval, model), .names = cable_models},
+  {.key = "segments", .type = FT_INT, .off = offsetof(CodecCableEval, segments)},
+  NUM("L0", L0), NUM("H", H), NUM("V_A", V_A), NUM("V_B", V_B), NUM("T_A", T_A), NUM("T_B", T_B), VEC("F_A", F_A),
+  VEC("F_B", F_B), NUM("T_min", T_min), {.key = "slack", .type = FT_BOOL, .off = offsetof(CodecCableEval, slack)},
+  NUM("sag", sag), {.key = "K_B", .type = FT_HOOK, .off = offsetof(CodecCableEval, K_B), .hook = &rows3_hook},
+  {.key = "shape", .type = FT_LIST, .off = offsetof(CodecCableEval, shape), .sub = &point_table,
+   .count_off = offsetof(CodecCableEval, n_shape)},
+};
+static const FieldTable cable_table = {
+  cable_fields, FIELDS_N(cable_fields), sizeof(CodecCableEval), NULL, NULL, NULL, cable_omit};
+
+cJSON *codec_spatial_eval_to_json(const Robot *r, const CodecCableEval *cab, const double *res, const double *M,
                                   const double *h, const double *W) {
   /* the rows the robot moves in: all in 3-D, x, y and the moment about z per body in 2-D */
   static double Wr[ROBOT_MAX_DOF * ROBOT_MAX_CABLES], Mr[ROBOT_MAX_DOF * ROBOT_MAX_DOF], hr[ROBOT_MAX_DOF], rr[ROBOT_MAX_DOF];
@@ -123,14 +157,10 @@ cJSON *codec_spatial_eval_to_json(const Robot *r, const SpatialData *d, const do
     for (int i = 0; i < nc; i++) Wr[a * nc + i] = W[at[a] * nc + i];
     for (int b = 0; b < n; b++) Mr[a * n + b] = M[at[a] * N + at[b]];
   }
+  FieldsCtx ctx = {.dim = r->dim};
   cJSON *o = cJSON_CreateObject(), *cables = cJSON_AddArrayToObject(o, "cables");
   int ok = cables != NULL;
-  for (int i = 0; ok && i < nc; i++) {
-    cJSON *c = cJSON_CreateObject();
-    ok = cJSON_AddItemToArray(cables, c) && cJSON_AddItemToObject(c, "A", cJSON_CreateDoubleArray(d->A[i], r->dim)) &&
-         cJSON_AddItemToObject(c, "B", cJSON_CreateDoubleArray(d->B[i], r->dim)) && cJSON_AddNumberToObject(c, "L", d->L[i]) &&
-         cJSON_AddNumberToObject(c, "Ld", d->Ld[i]) && cJSON_AddNumberToObject(c, "Ldd", d->Ldd[i]);
-  }
+  for (int i = 0; ok && i < nc; i++) ok = cJSON_AddItemToArray(cables, fields_write(&cable_table, &cab[i], &ctx));
   ok = ok && cJSON_AddItemToObject(o, "residual", codec_rows(rr, r->n_bodies, n / r->n_bodies)) &&
        cJSON_AddItemToObject(o, "W", codec_rows(Wr, n, nc)) && cJSON_AddItemToObject(o, "mass_matrix", codec_rows(Mr, n, n)) &&
        cJSON_AddItemToObject(o, "bias", cJSON_CreateDoubleArray(hr, n));

@@ -3,11 +3,13 @@
  * readers and degree conversion. */
 #include "testutil.h"
 
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
 #include "codec/codec.h"
+#include "codec/fields.h"
 
 static const double DEG = 3.14159265358979323846 / 180.0;
 
@@ -241,13 +243,15 @@ static void test_readers(void **state) {
   cJSON *root = NULL;
   const char *text = "{\"n\": 3, \"x\": 2.5, \"big\": 1e20}";
   char err[128] = "";
-  long v = 0;
+  int64_t v = 0;
+  FieldsCtx ctx = {0};
+  const Field f = {.key = "", .type = FT_INT, .n = 8, .flags = FIELD_REQ, .lo = 1, .hi = 5};   /* an integer in [1, 5] */
   assert_int_equal(codec_parse(text, strlen(text), "t", &root, err, sizeof err), 0);
-  assert_int_equal(codec_read_long(cJSON_GetObjectItemCaseSensitive(root, "n"), "n", 1, 5, &v, err, sizeof err), 0);
+  assert_int_equal(fields_read_value(cJSON_GetObjectItemCaseSensitive(root, "n"), "n", &f, &v, &ctx, err, sizeof err), 0);
   assert_int_equal(v, 3);
-  assert_int_equal(codec_read_long(cJSON_GetObjectItemCaseSensitive(root, "x"), "x", 1, 5, &v, err, sizeof err), -1);
+  assert_int_equal(fields_read_value(cJSON_GetObjectItemCaseSensitive(root, "x"), "x", &f, &v, &ctx, err, sizeof err), -1);
   assert_non_null(strstr(err, "x: expected an integer in [1, 5] (got 2.5)"));
-  assert_int_equal(codec_read_long(cJSON_GetObjectItemCaseSensitive(root, "big"), "big", 1, 5, &v, err, sizeof err), -1);
+  assert_int_equal(fields_read_value(cJSON_GetObjectItemCaseSensitive(root, "big"), "big", &f, &v, &ctx, err, sizeof err), -1);
   assert_int_equal(codec_read_number(NULL, "a.b", &(double){0}, err, sizeof err), -1);
   assert_non_null(strstr(err, "a.b: missing"));
   cJSON_Delete(root);
