@@ -10,108 +10,92 @@
 #include <stdlib.h>
 #include <string.h>
 
-static const char *const state_keys[] = {"bodies", "tau", "F_ext", NULL};
-static const char *const body_keys[] = {"p", "q", "v", "w", "a", "alpha", NULL};
-
-static int read_opt(const cJSON *o, const char *key, const char *path, double *out, int n, char *err, size_t errlen) {
-  const cJSON *item = cJSON_GetObjectItemCaseSensitive(o, key);
-  char f[96];
-  if (!item) return 0;
-  snprintf(f, sizeof f, "%s.%s", path, key);
-  return codec_read_numbers(item, f, out, n, err, errlen);
+/* a body's state, world frame: p and q (a unit quaternion) required, the rest zero by default */
+typedef struct BodyState {
+  double p[3], q[4], v[3], w[3], a[3], alpha[3];
+} BodyState;
+static int body_check(const cJSON *obj, const char *path, void *s, FieldsCtx *ctx, char *err, size_t errlen) {
+  const double *q = ((const BodyState *)s)->q;
+  double n = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  (void)obj, (void)ctx;
+  if (fabs(n - 1.0) > 1e-6) return codec_errorf(err, errlen, "%s.q: must be a unit quaternion [w, x, y, z] (norm %.9g)", path, n);
+  return 0;
 }
+#define BODY(k, m, n_, fl) {.key = k, .type = FT_VEC, .off = offsetof(BodyState, m), .n = n_, .flags = fl}
+static const Field body_fields[] = {
+  BODY("p", p, 3, FIELD_REQ), BODY("q", q, 4, FIELD_REQ), BODY("v", v, 3, 0), BODY("w", w, 3, 0), BODY("a", a, 3, 0),
+  BODY("alpha", alpha, 3, 0)};
+static const FieldTable body_table = {body_fields, FIELDS_N(body_fields), sizeof(BodyState), NULL, NULL, body_check, NULL};
 
-/* "F_ext": a list of nb wrenches of m numbers each (form names them) into F, m a body */
-static int read_wrenches(const cJSON *obj, int nb, int m, const char *form, double *F, char *err, size_t errlen) {
-  const cJSON *it = cJSON_GetObjectItemCaseSensitive(obj, "F_ext");
-  if (it && (!cJSON_IsArray(it) || cJSON_GetArraySize(it) != nb))
-    return codec_errorf(err, errlen, "state.F_ext: expected a list of %d wrenches %s", nb, form);
-  for (int j = 0; it && j < nb; j++) {
-    char f[48];
-    snprintf(f, sizeof f, "state.F_ext[%d]", j);
-    if (codec_read_numbers(cJSON_GetArrayItem(it, j), f, F + m * j, m, err, errlen)) return -1;
-  }
+/* a state as read: a dim-3 robot's bodies or a dim-2 robot's q, qd, qdd (x, y, phi per body), and the inputs */
+typedef struct StateDoc {
+  const Robot *r;
+  int nb, nF;
+  BodyState b[ROBOT_MAX_BODIES];
+  double q[3][3 * ROBOT_MAX_BODIES], tau[ROBOT_MAX_CABLES], F[ROBOT_MAX_BODIES][6];
+} StateDoc;
+
+/* one body per robot body, and one wrench per body */
+static int state_check(const cJSON *obj, const char *path, void *p, FieldsCtx *ctx, char *err, size_t errlen) {
+  const StateDoc *s = p;
+  int nb = s->r->n_bodies;
+  (void)ctx;
+  if (s->r->dim == 3 && s->nb != nb)
+    return codec_errorf(err, errlen, "%s.bodies: expected a list of %d bodies (the robot's)", path, nb);
+  if (cJSON_GetObjectItemCaseSensitive(obj, "F_ext") && s->nF != nb)
+    return codec_errorf(err, errlen, "%s.F_ext: expected a list of %d wrenches %s", path, nb,
+                        s->r->dim == 3 ? "[fx, fy, fz, mx, my, mz]" : "[fx, fy, mz]");
   return 0;
 }
 
-/* a dim-3 robot's state (codec_spatial_state_parse) */
-static int spatial_state_from_json(const cJSON *obj, const Robot *r, SpatialData *d, double *tau, double *F_ext,
-                                   char *err, size_t errlen) {
-  SpatialData *t = calloc(1, sizeof *t);
-  double tt[ROBOT_MAX_CABLES] = {0}, FF[ROBOT_MAX_DOF] = {0};
-  int rc = -1, nb = r->n_bodies;
-  if (!t) return codec_errorf(err, errlen, "state: out of memory");
-  if (codec_check_keys(obj, "state", state_keys, err, errlen)) goto done;
-  const cJSON *bodies = cJSON_GetObjectItemCaseSensitive(obj, "bodies");
-  if (!cJSON_IsArray(bodies) || cJSON_GetArraySize(bodies) != nb) {
-    codec_errorf(err, errlen, "state.bodies: expected a list of %d bodies (the robot's)", nb);
-    goto done;
+/* the state's fields by the robot's dim and counts, then the pose in the plane as a spatial one
+ * (z = 0, a rotation phi about z) */
+int codec_spatial_state_parse(const char *text, size_t len, const Robot *r, SpatialData *d, double *tau,
+                              double *F_ext, char *err, size_t errlen) {
+  int nb = r->n_bodies, m = r->dim == 3 ? 6 : 3;
+  const Field wrench[] = {{.key = FIELDS_ITEM, .type = FT_VEC, .n = m}};
+  const FieldTable wrench_table = {wrench, 1, sizeof(double[6]), NULL, NULL, NULL, NULL};
+  const Field tail[] = {
+    {.key = "tau", .type = FT_VEC, .off = offsetof(StateDoc, tau), .n = r->n_cables},
+    {.key = "F_ext", .type = FT_LIST, .off = offsetof(StateDoc, F), .n = ROBOT_MAX_BODIES, .sub = &wrench_table,
+     .count_off = offsetof(StateDoc, nF)}};
+#define Q(k, i, fl) {.key = k, .type = FT_VEC, .off = offsetof(StateDoc, q[i]), .n = 3 * nb, .flags = fl}
+  const Field planar[] = {Q("q", 0, FIELD_REQ), Q("qd", 1, 0), Q("qdd", 2, 0), tail[0], tail[1]};
+  const Field spatial[] = {{.key = "bodies", .type = FT_LIST, .off = offsetof(StateDoc, b), .n = ROBOT_MAX_BODIES,
+                            .sub = &body_table, .count_off = offsetof(StateDoc, nb)}, tail[0], tail[1]};
+  const FieldTable t = {r->dim == 3 ? spatial : planar, r->dim == 3 ? 3 : 5, sizeof(StateDoc), NULL, NULL, state_check, NULL};
+  StateDoc *s = calloc(1, sizeof *s);
+  FieldsCtx ctx = {.items = 1};
+  cJSON *root = NULL;
+  if (!s) return codec_errorf(err, errlen, "state: out of memory");
+  s->r = r;
+  int rc = codec_parse(text, len, "state", &root, err, errlen) ? -1 : fields_read(root, "state", &t, s, &ctx, err, errlen);
+  cJSON_Delete(root);
+  if (rc == 0) {
+    memset(d, 0, sizeof *d);
+    memset(F_ext, 0, sizeof(double) * (size_t)(6 * nb));
+    memcpy(tau, s->tau, sizeof(double) * (size_t)r->n_cables);
   }
-  for (int j = 0; j < nb; j++) {
-    const cJSON *b = cJSON_GetArrayItem(bodies, j);
-    char path[48], f[64];
-    snprintf(path, sizeof path, "state.bodies[%d]", j);
-    if (codec_check_keys(b, path, body_keys, err, errlen)) goto done;
-    snprintf(f, sizeof f, "%s.p", path);
-    if (codec_read_numbers(cJSON_GetObjectItemCaseSensitive(b, "p"), f, t->p[j], 3, err, errlen)) goto done;
-    snprintf(f, sizeof f, "%s.q", path);
-    if (codec_read_numbers(cJSON_GetObjectItemCaseSensitive(b, "q"), f, t->q[j], 4, err, errlen)) goto done;
-    const double *q = t->q[j];
-    double n = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-    if (fabs(n - 1.0) > 1e-6) {
-      codec_errorf(err, errlen, "%s: must be a unit quaternion [w, x, y, z] (norm %.9g)", f, n);
-      goto done;
+  for (int j = 0; rc == 0 && j < nb; j++) {
+    const BodyState *b = &s->b[j];
+    const double *x = s->q[0] + 3 * j, *xd = s->q[1] + 3 * j, *xdd = s->q[2] + 3 * j, *F = s->F[j];
+    if (r->dim == 3) {
+      memcpy(d->p[j], b->p, sizeof b->p);
+      memcpy(d->q[j], b->q, sizeof b->q);
+      memcpy(d->v[j], b->v, sizeof b->v);
+      memcpy(d->w[j], b->w, sizeof b->w);
+      memcpy(d->a[j], b->a, sizeof b->a);
+      memcpy(d->alpha[j], b->alpha, sizeof b->alpha);
+      memcpy(F_ext + 6 * j, F, 6 * sizeof *F);
+      continue;
     }
-    if (read_opt(b, "v", path, t->v[j], 3, err, errlen) || read_opt(b, "w", path, t->w[j], 3, err, errlen) ||
-        read_opt(b, "a", path, t->a[j], 3, err, errlen) || read_opt(b, "alpha", path, t->alpha[j], 3, err, errlen))
-      goto done;
-  }
-  if (read_opt(obj, "tau", "state", tt, r->n_cables, err, errlen) ||
-      read_wrenches(obj, nb, 6, "[fx, fy, fz, mx, my, mz]", FF, err, errlen))
-    goto done;
-  *d = *t;
-  memcpy(tau, tt, sizeof(double) * (size_t)r->n_cables);
-  memcpy(F_ext, FF, sizeof(double) * (size_t)(6 * nb));
-  rc = 0;
-done:
-  free(t);
-  return rc;
-}
-
-/* a dim-2 robot's state: x, y, phi per body in the plane (z = 0, rotation about z) */
-static int planar_state_from_json(const cJSON *obj, const Robot *r, SpatialData *d, double *tau, double *F_ext,
-                                  char *err, size_t errlen) {
-  static const char *const keys[] = {"q", "qd", "qdd", "tau", "F_ext", NULL};
-  double q[3 * ROBOT_MAX_BODIES] = {0}, qd[3 * ROBOT_MAX_BODIES] = {0}, qdd[3 * ROBOT_MAX_BODIES] = {0};
-  double tt[ROBOT_MAX_CABLES] = {0}, FF[3 * ROBOT_MAX_BODIES] = {0};
-  int nb = r->n_bodies;
-  if (codec_check_keys(obj, "state", keys, err, errlen)) return -1;
-  if (codec_read_numbers(cJSON_GetObjectItemCaseSensitive(obj, "q"), "state.q", q, 3 * nb, err, errlen) ||
-      read_opt(obj, "qd", "state", qd, 3 * nb, err, errlen) || read_opt(obj, "qdd", "state", qdd, 3 * nb, err, errlen) ||
-      read_opt(obj, "tau", "state", tt, r->n_cables, err, errlen) ||
-      read_wrenches(obj, nb, 3, "[fx, fy, mz]", FF, err, errlen))
-    return -1;
-  memset(d, 0, sizeof *d);
-  memset(F_ext, 0, sizeof(double) * (size_t)(6 * nb));
-  for (int j = 0; j < nb; j++) {
-    const double *x = q + 3 * j, *xd = qd + 3 * j, *xdd = qdd + 3 * j;
     d->p[j][0] = x[0], d->p[j][1] = x[1];
     d->q[j][0] = cos(0.5 * x[2]), d->q[j][3] = sin(0.5 * x[2]);
     d->v[j][0] = xd[0], d->v[j][1] = xd[1], d->w[j][2] = xd[2];
     d->a[j][0] = xdd[0], d->a[j][1] = xdd[1], d->alpha[j][2] = xdd[2];
-    F_ext[6 * j] = FF[3 * j], F_ext[6 * j + 1] = FF[3 * j + 1], F_ext[6 * j + 5] = FF[3 * j + 2];
+    F_ext[6 * j] = F[0], F_ext[6 * j + 1] = F[1], F_ext[6 * j + 5] = F[2];
   }
-  memcpy(tau, tt, sizeof(double) * (size_t)r->n_cables);
-  return 0;
-}
-
-int codec_spatial_state_parse(const char *text, size_t len, const Robot *r, SpatialData *d, double *tau,
-                              double *F_ext, char *err, size_t errlen) {
-  cJSON *root;
-  if (codec_parse(text, len, "state", &root, err, errlen)) return -1;
-  int rc = r->dim == 2 ? planar_state_from_json(root, r, d, tau, F_ext, err, errlen)
-                       : spatial_state_from_json(root, r, d, tau, F_ext, err, errlen);
-  cJSON_Delete(root);
+  free(s);
   return rc;
 }
 
