@@ -221,33 +221,6 @@ static int pulse_check(const cJSON *obj, const char *path, void *s, FieldsCtx *c
                       sim_num(d->duration).s);
 }
 
-/* components, or the spectrum to synthesize them from (the older names f_c, f_min, f_max too) */
-static const char *const synth_keys[] = {"sigma", "f_c_hz", "f_min_hz", "f_max_hz", "n", "seed", NULL};
-static const char *const synth_alias[] = {NULL, "f_c", "f_min", "f_max", NULL, NULL};
-static int gust_check(const cJSON *obj, const char *path, void *s, FieldsCtx *ctx, char *err, size_t errlen) {
-  DistDoc *doc = s;
-  int synth = 0, m = dist_axes(&doc->d);
-  char msg[256];
-  (void)ctx;
-  for (int i = 0; synth_keys[i]; i++)
-    synth |= cJSON_GetObjectItemCaseSensitive(obj, synth_keys[i]) || (synth_alias[i] && cJSON_GetObjectItemCaseSensitive(obj, synth_alias[i]));
-  if (cJSON_GetObjectItemCaseSensitive(obj, "components")) {
-    if (synth)
-      return codec_errorf(err, errlen, "%s: a gust takes either \"components\" or \"sigma\", \"f_c_hz\", \"f_min_hz\", \"f_max_hz\", "
-                          "\"n\", \"seed\", not both", path);
-    return 0;
-  }
-  if (!synth)
-    return codec_errorf(err, errlen, "%s: a gust needs \"components\" or \"sigma\", \"f_c_hz\", \"f_min_hz\", \"f_max_hz\", \"n\"", path);
-  for (int i = 0; i < 5; i++)
-    if (!cJSON_GetObjectItemCaseSensitive(obj, synth_keys[i]) && !(synth_alias[i] && cJSON_GetObjectItemCaseSensitive(obj, synth_alias[i])))
-      return codec_errorf(err, errlen, "%s.%s: missing (needed to synthesize the gust)", path, synth_keys[i]);
-  double mean[DIST_MAX_AXES];
-  memcpy(mean, doc->d.gust.mean, sizeof mean);
-  if (gust_synthesize(m, mean, doc->sigma, doc->f_c, doc->f_min, doc->f_max, doc->n, (uint64_t)doc->seed, &doc->d.gust, msg, sizeof msg))
-    return renamed(err, errlen, path, msg);
-  return 0;
-}
 /* a synthesized gust is written as its components */
 static int gust_omit(const void *s, const Field *f, const FieldsCtx *ctx) {
   (void)s, (void)ctx;
@@ -298,6 +271,33 @@ static const Field wind_fields[] = {
   {.key = "shear", .type = FT_OBJ, .off = D(shear_z_ref), .flags = FIELD_OMIT0, .sub = &shear_table},
 };
 
+/* components, or the spectrum to synthesize them from: gust_fields from sigma on, each but the
+ * seed needed (f_c_hz, f_min_hz, f_max_hz or their older names, the alias after each) */
+static int gust_check(const cJSON *obj, const char *path, void *s, FieldsCtx *ctx, char *err, size_t errlen) {
+  const Field *end = gust_fields + FIELDS_N(gust_fields);
+  DistDoc *doc = s;
+  int synth = 0, m = dist_axes(&doc->d);
+  char msg[256];
+  (void)ctx;
+  for (const Field *f = gust_fields; f < end; f++) synth |= f->off >= S(sigma) && cJSON_GetObjectItemCaseSensitive(obj, f->key);
+  if (cJSON_GetObjectItemCaseSensitive(obj, "components")) {
+    if (synth)
+      return codec_errorf(err, errlen, "%s: a gust takes either \"components\" or \"sigma\", \"f_c_hz\", \"f_min_hz\", \"f_max_hz\", "
+                          "\"n\", \"seed\", not both", path);
+    return 0;
+  }
+  if (!synth)
+    return codec_errorf(err, errlen, "%s: a gust needs \"components\" or \"sigma\", \"f_c_hz\", \"f_min_hz\", \"f_max_hz\", \"n\"", path);
+  for (const Field *f = gust_fields; f < end; f++)
+    if (f->off >= S(sigma) && f->off != S(seed) && !(f->flags & FIELD_ALIAS) && !cJSON_GetObjectItemCaseSensitive(obj, f->key) &&
+        !(f + 1 < end && (f[1].flags & FIELD_ALIAS) && cJSON_GetObjectItemCaseSensitive(obj, f[1].key)))
+      return codec_errorf(err, errlen, "%s.%s: missing (needed to synthesize the gust)", path, f->key);
+  double mean[DIST_MAX_AXES];
+  memcpy(mean, doc->d.gust.mean, sizeof mean);
+  if (gust_synthesize(m, mean, doc->sigma, doc->f_c, doc->f_min, doc->f_max, doc->n, (uint64_t)doc->seed, &doc->d.gust, msg, sizeof msg))
+    return renamed(err, errlen, path, msg);
+  return 0;
+}
 static const FieldTable force_table = DIST_TABLE(force_fields, NULL), pulse_table = DIST_TABLE(force_fields, pulse_check),
                         sine_table = DIST_TABLE(sine_fields, NULL), wind_table = DIST_TABLE(wind_fields, NULL),
                         csv_table = DIST_TABLE(csv_fields, csv_check);

@@ -12,8 +12,6 @@
 
 #define MAX_SEED 9007199254740992.0  /* 2^53: seeds are exact JSON integers */
 
-static const char *const dist_names[] = {"uniform", "normal", "loguniform", "int", "lognormal"};
-
 /* a JSON value in a message, at most ~60 characters */
 static void shown(const cJSON *v, char *buf, size_t n) {
   char *text = cJSON_PrintUnformatted(v);
@@ -86,7 +84,41 @@ static double normal_mass(double mean, double sd, double lo, double hi) {
   return 0.5 * (erfc((lo - mean) / (sd * M_SQRT2)) - erfc((hi - mean) / (sd * M_SQRT2)));
 }
 
-/* one Monte-Carlo variable (its table below): exactly one distribution, its numbers in range,
+/* ---- hooks: what the tables cannot say ---------------------------------------------------- */
+
+/* a list of any values: a number finite, each at most SWEEP_MAX_VALUE_TEXT characters as text */
+static int list_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
+  int k = 0, n = cJSON_GetArraySize(it);
+  (void)ctx;
+  if (n == 0) return codec_errorf(err, errlen, "%s: empty axis", path);
+  if (n > SWEEP_MAX_AXIS_VALUES) return codec_errorf(err, errlen, "%s: more than %d values", path, SWEEP_MAX_AXIS_VALUES);
+  for (const cJSON *v = it->child; v; v = v->next, k++) {
+    if (cJSON_IsNumber(v) && !isfinite(v->valuedouble)) return codec_errorf(err, errlen, "%s[%d]: not a finite number", path, k);
+    char *text = cJSON_IsString(v) ? NULL : cJSON_PrintUnformatted(v);
+    size_t len = cJSON_IsString(v) ? strlen(v->valuestring) : text ? strlen(text) : 0;
+    free(text);
+    if (len > SWEEP_MAX_VALUE_TEXT)
+      return codec_errorf(err, errlen, "%s[%d]: a value of more than %d characters (it goes into a CSV cell)", path, k,
+                          SWEEP_MAX_VALUE_TEXT);
+  }
+  return (*(cJSON **)slot = cJSON_Duplicate(it, 1)) ? 0 : codec_errorf(err, errlen, "out of memory");
+}
+static const FieldHook list_hook = {list_read, NULL, "{\"type\": \"array\", \"minItems\": 1, \"maxItems\": 100000}"};
+
+/* ---- the tables ------------------------------------------------------------------------- */
+
+#define PAIR(k, m, text) {.key = k, .type = FT_VEC, .off = offsetof(SweepVar, m), .n = 2, .doc = text}
+_Static_assert(offsetof(SweepVar, b) == offsetof(SweepVar, a) + sizeof(double), "[a, b] layout");
+_Static_assert(offsetof(SweepVar, hi) == offsetof(SweepVar, lo) + sizeof(double), "[lo, hi] layout");
+static const Field var_fields[] = {
+  PAIR("uniform", a, "[a, b): uniform"),
+  PAIR("normal", a, "[mean, standard deviation]"),
+  PAIR("loguniform", a, "[a, b], 0 < a <= b: uniform in log"),
+  PAIR("int", a, "[lo, hi]: an integer, both ends included (integers within +-2^53)"),
+  PAIR("lognormal", a, "[median > 0, sigma of the log >= 0]: median * exp(sigma * z)"),
+  PAIR("truncated", lo, "with normal: [lo, hi], draws outside are drawn again (the interval must hold >= 0.1 % of the normal)"),
+};
+/* one Monte-Carlo variable (var_fields): exactly one distribution, its numbers in range,
  * "truncated" with a normal only and holding a fair share of it; the path not swept twice and
  * judged by the reader on the distribution's middle (a draw the reader refuses makes that run a
  * setup_failed row, not a refusal of the sweep) */
@@ -99,8 +131,8 @@ static int var_check(const cJSON *item, const char *where, void *p, FieldsCtx *c
     return codec_errorf(err, errlen, "%s: expected one of {\"uniform\"|\"normal\"|\"loguniform\"|\"lognormal\": [a, b]} "
                         "or {\"int\": [lo, hi]}; \"truncated\": [lo, hi] goes with \"normal\"", where);
   const cJSON *d = item->child == tr ? tr->next : item->child;
-  for (int k = 0; k < 5; k++)
-    if (strcmp(d->string, dist_names[k]) == 0) v->dist = (SweepDist)k;
+  for (int k = 0; k < 5; k++)   /* the distributions: var_fields' first five, in SweepDist's order */
+    if (strcmp(d->string, var_fields[k].key) == 0) v->dist = (SweepDist)k;
   codec_errorf(f, sizeof f, "%s.%s", where, d->string);
   double a = v->a, b = v->b;
   switch (v->dist) {
@@ -140,40 +172,6 @@ static int var_check(const cJSON *item, const char *where, void *p, FieldsCtx *c
   return rc ? codec_errorf(err, errlen, "%s: %s", where, msg) : 0;
 }
 
-/* ---- hooks: what the tables cannot say ---------------------------------------------------- */
-
-/* a list of any values: a number finite, each at most SWEEP_MAX_VALUE_TEXT characters as text */
-static int list_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
-  int k = 0, n = cJSON_GetArraySize(it);
-  (void)ctx;
-  if (n == 0) return codec_errorf(err, errlen, "%s: empty axis", path);
-  if (n > SWEEP_MAX_AXIS_VALUES) return codec_errorf(err, errlen, "%s: more than %d values", path, SWEEP_MAX_AXIS_VALUES);
-  for (const cJSON *v = it->child; v; v = v->next, k++) {
-    if (cJSON_IsNumber(v) && !isfinite(v->valuedouble)) return codec_errorf(err, errlen, "%s[%d]: not a finite number", path, k);
-    char *text = cJSON_IsString(v) ? NULL : cJSON_PrintUnformatted(v);
-    size_t len = cJSON_IsString(v) ? strlen(v->valuestring) : text ? strlen(text) : 0;
-    free(text);
-    if (len > SWEEP_MAX_VALUE_TEXT)
-      return codec_errorf(err, errlen, "%s[%d]: a value of more than %d characters (it goes into a CSV cell)", path, k,
-                          SWEEP_MAX_VALUE_TEXT);
-  }
-  return (*(cJSON **)slot = cJSON_Duplicate(it, 1)) ? 0 : codec_errorf(err, errlen, "out of memory");
-}
-static const FieldHook list_hook = {list_read, NULL, "{\"type\": \"array\", \"minItems\": 1, \"maxItems\": 100000}"};
-
-/* ---- the tables ------------------------------------------------------------------------- */
-
-#define PAIR(k, m, text) {.key = k, .type = FT_VEC, .off = offsetof(SweepVar, m), .n = 2, .doc = text}
-_Static_assert(offsetof(SweepVar, b) == offsetof(SweepVar, a) + sizeof(double), "[a, b] layout");
-_Static_assert(offsetof(SweepVar, hi) == offsetof(SweepVar, lo) + sizeof(double), "[lo, hi] layout");
-static const Field var_fields[] = {
-  PAIR("uniform", a, "[a, b): uniform"),
-  PAIR("normal", a, "[mean, standard deviation]"),
-  PAIR("loguniform", a, "[a, b], 0 < a <= b: uniform in log"),
-  PAIR("int", a, "[lo, hi]: an integer, both ends included (integers within +-2^53)"),
-  PAIR("lognormal", a, "[median > 0, sigma of the log >= 0]: median * exp(sigma * z)"),
-  PAIR("truncated", lo, "with normal: [lo, hi], draws outside are drawn again (the interval must hold >= 0.1 % of the normal)"),
-};
 static const FieldTable var_table = {
   var_fields, FIELDS_N(var_fields), sizeof(SweepVar), NULL,
   "{\"minProperties\": 1, \"maxProperties\": 2, \"dependencies\": {\"truncated\": [\"normal\"]}, "
