@@ -53,7 +53,7 @@ static void put_cell(Buf *b, const char *text) {
 /* run index's value of axis a (a < 0: the draw of variable -a - 1) as a cell */
 static void put_value(Buf *b, const SweepSpec *s, long index, int a) {
   static char t[SWEEP_ROW_MAX];
-  int n = a >= 0 ? codec_sweep_value_text(s, index, a, t, sizeof t)
+  int n = a >= 0 ? codec_sweep_axis_text(s, a, codec_sweep_axis_k(s, index, a), t, sizeof t)
                  : snprintf(t, sizeof t, "%s", sim_num(codec_sweep_draw(s, index, -a - 1)).s);
   if (n < 0) b->over = 1;
   else put_cell(b, t);

@@ -83,8 +83,8 @@ void codec_sweep_free(SweepSpec *s);    /* NULL-safe */
 
 /* Grid point of run index: axis values at index / samples (axis 0 slowest). */
 long codec_sweep_grid_point(const SweepSpec *s, long index);
-/* The value of axis a in run index (borrowed from the spec). */
-const cJSON *codec_sweep_axis_value(const SweepSpec *s, long index, int a);
+/* The value of axis a in run index: axes[a].values' element k, k returned. */
+int codec_sweep_axis_k(const SweepSpec *s, long index, int a);
 /* The draw of variable v in run index: a function of (seed, index, v) only. */
 double codec_sweep_draw(const SweepSpec *s, long index, int v);
 
@@ -105,10 +105,9 @@ int codec_sweep_run_def(const SweepSpec *s, long index, void *def, char *err, si
  * free(). Two starts of a sweep or a tune ran the same spec if these are equal. */
 char *codec_spec_text(const cJSON *spec, const cJSON *scenario);
 
-/* The value of axis a in run index as text: a number as the shortest decimal that reads back
- * as the same double, a string as is, anything else as compact JSON. Its length, or -1. */
-int codec_sweep_value_text(const SweepSpec *s, long index, int a, char *buf, size_t cap);
-/* Value k of axis a: as text the same way; as a number (0 ok, -1 if it is not one). */
+/* Value k of axis a as text: a number as the shortest decimal that reads back as the same
+ * double, a string as is, anything else as compact JSON; its length, or -1. As a number: 0 ok,
+ * -1 if it is not one. */
 int codec_sweep_axis_text(const SweepSpec *s, int a, int k, char *buf, size_t cap);
 int codec_sweep_axis_number(const SweepSpec *s, int a, int k, double *v);
 

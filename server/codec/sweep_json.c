@@ -280,10 +280,10 @@ void codec_sweep_free(SweepSpec *s) {
 
 long codec_sweep_grid_point(const SweepSpec *s, long index) { return index / s->samples; }
 
-const cJSON *codec_sweep_axis_value(const SweepSpec *s, long index, int a) {
+int codec_sweep_axis_k(const SweepSpec *s, long index, int a) {
   long g = codec_sweep_grid_point(s, index);
   for (int b = s->n_axes - 1; b > a; b--) g /= s->axes[b].n;
-  return cJSON_GetArrayItem(s->axes[a].values, (int)(g % s->axes[a].n));
+  return (int)(g % s->axes[a].n);
 }
 
 /* splitmix64's finalizer */
@@ -333,7 +333,8 @@ cJSON *codec_sweep_run_doc(const SweepSpec *s, long index, int draws, char *err,
   cJSON *doc = cJSON_Duplicate(s->sc.doc, 1);
   if (!doc) return codec_errorf(err, errlen, "out of memory"), NULL;
   for (int a = 0; a < s->n_axes; a++)
-    if (codec_spec_put(doc, &s->sc, s->axes[a].path, codec_sweep_axis_value(s, index, a), 0, msg, sizeof msg)) {
+    if (codec_spec_put(doc, &s->sc, s->axes[a].path, cJSON_GetArrayItem(s->axes[a].values, codec_sweep_axis_k(s, index, a)), 0,
+                       msg, sizeof msg)) {
       codec_errorf(err, errlen, "run %ld: grid[\"%s\"]: %s", index, s->axes[a].path, msg);
       goto fail;
     }

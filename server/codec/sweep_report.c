@@ -20,22 +20,14 @@ char *codec_spec_text(const cJSON *spec, const cJSON *scenario) {
   return text;
 }
 
-/* v as text: see codec_sweep_value_text */
-static int value_text(const cJSON *v, char *buf, size_t cap) {
+int codec_sweep_axis_text(const SweepSpec *s, int a, int k, char *buf, size_t cap) {
+  const cJSON *v = cJSON_GetArrayItem(s->axes[a].values, k);
   SimNum num = sim_num(cJSON_IsNumber(v) ? v->valuedouble : 0);
   char *text = cJSON_IsString(v) || cJSON_IsNumber(v) ? NULL : cJSON_PrintUnformatted(v);
   const char *t = cJSON_IsString(v) ? v->valuestring : cJSON_IsNumber(v) ? num.s : text;
   int n = t ? snprintf(buf, cap, "%s", t) : -1;
   free(text);
   return n >= 0 && (size_t)n < cap ? n : -1;
-}
-
-int codec_sweep_value_text(const SweepSpec *s, long index, int a, char *buf, size_t cap) {
-  return value_text(codec_sweep_axis_value(s, index, a), buf, cap);
-}
-
-int codec_sweep_axis_text(const SweepSpec *s, int a, int k, char *buf, size_t cap) {
-  return value_text(cJSON_GetArrayItem(s->axes[a].values, k), buf, cap);
 }
 
 int codec_sweep_axis_number(const SweepSpec *s, int a, int k, double *v) {
@@ -97,8 +89,10 @@ int codec_sweep_body_name(const SweepSpec *s, int j, char *buf, size_t n) {
 /* the swept values of run index: {path: value} */
 static cJSON *run_values(const SweepSpec *s, long index) {
   cJSON *o = cJSON_CreateObject();
-  for (int a = 0; o && a < s->n_axes; a++)
-    cJSON_AddItemToObject(o, s->axes[a].path, cJSON_Duplicate(codec_sweep_axis_value(s, index, a), 1));
+  for (int a = 0; o && a < s->n_axes; a++) {
+    const cJSON *v = cJSON_GetArrayItem(s->axes[a].values, codec_sweep_axis_k(s, index, a));
+    cJSON_AddItemToObject(o, s->axes[a].path, cJSON_Duplicate(v, 1));
+  }
   for (int v = 0; o && v < s->n_vars; v++)
     cJSON_AddItemToObject(o, s->vars[v].path, cJSON_CreateNumber(codec_sweep_draw(s, index, v)));
   return o;

@@ -41,7 +41,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   free(codec_spec_text(s.spec, s.sc.doc));
   long last = s.n_runs - 1;
   for (long i = 0; i <= last; i += last > 0 ? last : 1) {
-    for (int a = 0; a < s.n_axes; a++) (void)codec_sweep_value_text(&s, i, a, text, sizeof text);
+    for (int a = 0; a < s.n_axes; a++) (void)codec_sweep_axis_text(&s, a, codec_sweep_axis_k(&s, i, a), text, sizeof text);
     for (int v = 0; v < s.n_vars; v++) (void)snprintf(text, sizeof text, "%s", sim_num(codec_sweep_draw(&s, i, v)).s);
     if (codec_sweep_run_def(&s, i, NULL, err, sizeof err) == 0) free(codec_sweep_run_scenario_text(&s, i, err, sizeof err));
   }

@@ -23,7 +23,7 @@ static SweepSpec *parse_ok(const char *text) {
 
 static double axis_num(const SweepSpec *s, long index, int a) {
   char t[64];
-  assert_true(codec_sweep_value_text(s, index, a, t, sizeof t) > 0);
+  assert_true(codec_sweep_axis_text(s, a, codec_sweep_axis_k(s, index, a), t, sizeof t) > 0);
   return strtod(t, NULL);
 }
 
@@ -83,7 +83,7 @@ static void test_strings_are_values_too(void **state) {
   char err[1024], t[32];
   assert_int_equal(codec_sweep_run_def(s, 1, &def, err, sizeof err), 0);
   assert_int_equal(def.resolver, SIM_RESOLVER_FEASIBLE);
-  assert_true(codec_sweep_value_text(s, 0, 0, t, sizeof t) > 0);
+  assert_true(codec_sweep_axis_text(s, 0, codec_sweep_axis_k(s, 0, 0), t, sizeof t) > 0);
   assert_string_equal(t, "pinv");
   codec_scenario_free(&def);
   codec_sweep_free(s);
