@@ -9,6 +9,7 @@
 
 #include "codec/codec.h"
 #include "codec/fields.h"
+#include "codec/json_build.h"
 #include "codec/schema.h"
 #include "model/spatial.h"
 
@@ -84,10 +85,8 @@ static int spec_check(const cJSON *obj, const char *path, void *p, FieldsCtx *ct
   const Robot *r = &s->def->robot;
   int dim = r->dim, has_z = cJSON_GetObjectItemCaseSensitive(box, "z") != NULL;
   (void)path, (void)ctx;
-  s->body = s->below = -1;
-  for (int j = 0; j < r->n_bodies; j++)
-    if (strcmp(r->body[j].name, s->body_name) == 0) s->body = j;
-  if (s->body < 0) return codec_errorf(err, errlen, "body: the robot has no body named '%s'", s->body_name);
+  s->below = -1;
+  if ((s->body = codec_body_index(r, s->body_name)) < 0) return codec_errorf(err, errlen, "body: the robot has no body named '%s'", s->body_name);
   for (int c = 0; c < r->n_cables && s->below < 0; c++)
     if (r->cable[c].anchor == s->body) s->below = r->cable[c].body;
   if (!sky == !box) return codec_errorf(err, errlen, "%s", sky ? "box: give a \"sky\" or a \"box\", not both" : "sky: missing (a \"sky\" or a \"box\" grid)");
