@@ -16,6 +16,7 @@
 #include "codec/codec.h"
 #include "codec/tune.h"
 #include "mpi/par.h"
+#include "sim/splitmix.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -107,21 +108,13 @@ static double radical_inverse(unsigned long i, unsigned b) {
   return r;
 }
 
-/* splitmix64's finalizer */
-static uint64_t mix(uint64_t z) {
-  z += 0x9e3779b97f4a7c15ULL;
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
-
 /* start st's point: Halton's point st + 1 shifted by a seeded vector modulo 1 (a
  * Cranley-Patterson rotation), one prime base per parameter */
 static void start_point(const TuneSpec *s, int st, double *u) {
   static const unsigned primes[TUNE_MAX_PARAMS] = {2, 3, 5, 7, 11, 13, 17, 19, 23, 29, 31, 37, 41, 43, 47, 53,
                                                    59, 61, 67, 71, 73, 79, 83, 89, 97, 101, 103, 107, 109, 113, 127, 131};
   for (int p = 0; p < s->n_params; p++) {
-    double shift = (double)(mix(mix(s->seed) ^ (uint64_t)p) >> 11) * 0x1.0p-53;
+    double shift = (double)(splitmix64_mix(splitmix64_mix(s->seed) ^ (uint64_t)p) >> 11) * 0x1.0p-53;
     double x = radical_inverse((unsigned long)st + 1, primes[p]) + shift;
     u[p] = x - floor(x);
   }

@@ -4,6 +4,7 @@
 #include "codec/codec.h"
 #include "codec/fields.h"
 #include "codec/schema.h"
+#include "sim/splitmix.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -286,19 +287,11 @@ int codec_sweep_axis_k(const SweepSpec *s, long index, int a) {
   return (int)(g % s->axes[a].n);
 }
 
-/* splitmix64's finalizer */
-static uint64_t mix(uint64_t z) {
-  z += 0x9e3779b97f4a7c15ULL;
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
-
 /* a uniform number in (0, 1) from (seed, index, variable, stream j) */
 static double unit(uint64_t seed, long index, int v, int j) {
   /* streams 0..255 keep the key of the first sweeps; later ones (truncated normals) above */
   uint64_t key = (uint64_t)v << 8 | (j < 256 ? (uint64_t)j : (uint64_t)j << 24);
-  uint64_t h = mix(mix(mix(seed) ^ (uint64_t)index) ^ key);
+  uint64_t h = splitmix64_mix(splitmix64_mix(splitmix64_mix(seed) ^ (uint64_t)index) ^ key);
   return ((double)(h >> 11) + 0.5) * 0x1.0p-53;
 }
 

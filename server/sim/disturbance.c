@@ -1,6 +1,7 @@
 /* External disturbances on either platform: evaluation, breakpoints and validation of each kind,
  * synthesis of gust components, and the CSV force record (parse, copy, release). */
 #include "sim/disturbance.h"
+#include "sim/splitmix.h"
 #include "sim/wind.h"
 
 #include <ctype.h>
@@ -202,14 +203,6 @@ int dist_check(const Disturbance *d, char *err, size_t errlen) {
   return 0;
 }
 
-/* splitmix64 (Steele, Lea, Flood 2014) */
-static uint64_t splitmix64(uint64_t *state) {
-  uint64_t z = (*state += 0x9e3779b97f4a7c15ull);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-  return z ^ (z >> 31);
-}
-
 /* Wind turbulence of §5.1 as a sum of sines: von Karman-like spectrum S(f) = (1 + (f/f_c)^2)^(-5/6).
  * Phases are drawn N per axis in the order x, y, torque (x, y, z, mx, my, mz), also for an axis with sigma = 0, so
  * the phases of one axis do not depend on the sigma of another. */
@@ -260,7 +253,7 @@ int gust_synthesize(int m, const double *mean, const double *sigma, double f_c, 
     out->n[j] = sigma[j] > 0.0 ? N : 0;
     double c = sigma[j] * sqrt(2.0 / sum2);   /* sum amp^2 / 2 = sigma^2 */
     for (int k = 0; k < N; k++) {
-      double u = (double)(splitmix64(&state) >> 11) * (1.0 / 9007199254740992.0);
+      double u = (double)(splitmix64_next(&state) >> 11) * (1.0 / 9007199254740992.0);
       if (sigma[j] > 0.0) {
         out->f[j][k] = f[k];
         out->amp[j][k] = c * shape[k];
