@@ -207,13 +207,14 @@ static void put_body_waypoints(Out *o, const SpatialMove *mv, const Robot *r) {
 }
 
 /* the robot as its file describes it (docs/robot.md, no description); positions and points exact;
- * drag, a cable's diameter (with its drag coefficients) and winch only when the file gives them
- * (as its writer leaves them out), the air's density with drag */
+ * the workspace bound, drag, a cable's diameter (with its drag coefficients) and winch only when
+ * the file gives them (as its writer leaves them out), the air's density with drag */
 static void put_robot(Out *o, const Robot *r) {
   int d = r->dim, drag = 0;
   for (int j = 0; j < r->n_bodies; j++) drag |= r->body[j].drag_area != 0 || r->body[j].drag_cd != 0;
   for (int i = 0; i < r->n_cables; i++) drag |= r->cable[i].diameter > 0;
   jput(o, "{'name':%s,'dim':%d,'gravity':%v", r->name, d, r->gravity, d);
+  if (r->workspace) jput(o, ",'workspace':true");
   if (drag) jput(o, ",'air_density':%.17g", r->air_density);
   jput(o, ",'bodies':[");
   for (int j = 0; j < r->n_bodies; j++) {

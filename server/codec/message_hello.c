@@ -41,6 +41,7 @@ static const FieldTable load = M_TABLE(load_f, NULL);
 static const Field robot_f[] = {
   M_TEXT("name", MR, NULL), {.key = "dim", .type = FT_INT, .flags = MR, .lo = 2, .hi = 3},
   DIM_VEC("gravity", MR, "m/s^2, world frame"),
+  M_BOOL("workspace", 0, "present (true) when the robot keeps the paper's section 2 workspace bound (docs/robot.md)"),
   M_POS("air_density", 0, "kg/m^3, the air for drag in a wind: present when a body or a cable has drag"),
   M_LIST("bodies", MR, 1, 8, body, NULL), M_LIST("cables", MR, 0, 64, cable, NULL), M_LIST("loads", MR, 0, 16, load, NULL)};
 static const FieldTable robot = M_TABLE(robot_f, "the room's robot as its robot file describes it (docs/robot.md)");
@@ -57,7 +58,9 @@ static const FieldTable paper_body = M_TABLE(paper_body_f, NULL), paper_cable = 
                         no_load = {NULL, 0, 0, NULL, NULL, NULL, NULL};
 static const Field paper_f[] = {
   M_TEXT("name", MR, NULL), {.key = "dim", .type = FT_INT, .flags = MR, .lo = 2, .hi = 2},
-  M_VEC("gravity", MR, 2, "m/s^2, world frame"), M_LIST("bodies", MR, 2, 2, paper_body, "macro and micro"),
+  M_VEC("gravity", MR, 2, "m/s^2, world frame"),
+  M_BOOL("workspace", MR, "true: the paper's section 2 workspace bound (docs/robot.md)"),
+  M_LIST("bodies", MR, 2, 2, paper_body, "macro and micro"),
   M_LIST("cables", MR, 8, 8, paper_cable, NULL), M_LIST("loads", MR, 0, 0, no_load, "none")};
 static const FieldTable paper = M_TABLE(paper_f, "the room's robot as a robot file describes it (docs/robot.md): the paper's "
                                                  "2x4RPR of the scenario's params, dim 2");

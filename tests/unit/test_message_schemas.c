@@ -126,7 +126,7 @@ static void hellos(void) {
   }
 }
 
-/* the robot's drag, cable diameters and winches in hello only when the robot file has them */
+/* the robot's workspace bound, drag, cable diameters and winches in hello only when the robot file has them */
 static void hello_robot_extras(void **state) {
   (void)state;
   cJSON *paper = hello_robot(0), *lar = hello_robot(3), *cat = hello_robot(5), *win = hello_robot(7);
@@ -134,6 +134,12 @@ static void hello_robot_extras(void **state) {
   const char *keys[] = {"air_density", "drag", "diameter", "drag_coefficients", "winch"};
   for (int k = 0; k < 5; k++) assert_null(strstr(text, keys[k]));
   free(text);
+  /* the paper's workspace bound: the short form's robot and the paper's file keep it, the LAR's has none */
+  cJSON *bodies = hello_robot(2);
+  assert_true(cJSON_IsTrue(cJSON_GetObjectItem(paper, "workspace")));
+  assert_true(cJSON_IsTrue(cJSON_GetObjectItem(bodies, "workspace")));
+  assert_null(cJSON_GetObjectItem(lar, "workspace"));
+  cJSON_Delete(bodies);
   cJSON *lcm = cJSON_GetArrayItem(cJSON_GetObjectItem(lar, "bodies"), 0), *drag = cJSON_GetObjectItem(lcm, "drag");
   assert_true(cJSON_GetObjectItem(drag, "area")->valuedouble == rooms[3].def.robot.body[0].drag_area);
   assert_true(cJSON_GetObjectItem(drag, "cd")->valuedouble == rooms[3].def.robot.body[0].drag_cd);
