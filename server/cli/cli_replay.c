@@ -43,7 +43,7 @@ int cli_run_replay(const RunOpts *o) {
   RunView v = {0};
   FILE *in = fopen(o->replay, "r");
   const char *dir = o->out_dir ? o->out_dir : ".";
-  char *line = NULL, err[2048];
+  char *line = NULL, err[2048], failure[512] = "";
   size_t cap = 0;
   long lineno = 1, n_commands = 0, n_diverged = 0;
   int rc = 2, ended = 0, short_form = 0;
@@ -93,6 +93,10 @@ int cli_run_replay(const RunOpts *o) {
     /* the room's own replay of a line: advance to its time, then its command or restart */
     if (rl.kind == REC_END) ended = 1;
     if (rl.kind == REC_COMMAND) n_commands++;
+    /* the session ended failed when a failure is its last change: the replay stops at the failure's
+     * last good state (the failing step is not replayed), a later command or restart ran it again */
+    if (rl.kind == REC_FAILURE) snprintf(failure, sizeof failure, "%s", rl.message);
+    if (rl.kind == REC_COMMAND || rl.kind == REC_RESTART) failure[0] = '\0';
     if (room_replay_line_spatial(sim, &smp, &rl, sd->output_rate, &lim, short_form, &e) != 0) {
       fprintf(stderr, "mmsim run: --replay: line %ld: %s at t = %.9g failed on replay: %s\n", lineno,
               rl.kind == REC_RESTART ? "restart" : codec_command_name(rl.cmd.type), rl.t,
@@ -106,9 +110,10 @@ int cli_run_replay(const RunOpts *o) {
   summary_init(&sum, sd->name);
   srunner_acc_summary(&sum, &acc, ssim_frame(sim), ssim_def(sim));
   srunner_method_summary(&sum, sim);
-  if (ssim_frame(sim)->failed) {
+  if (ssim_frame(sim)->failed || failure[0]) {
     snprintf(sum.status, sizeof sum.status, "failed");
-    snprintf(sum.message, sizeof sum.message, "%s", ssim_error(sim));
+    snprintf(sum.message, sizeof sum.message, "%s", ssim_frame(sim)->failed ? ssim_error(sim) : failure);
+    summary_set(&sum, "solver.failed", 1.0);
   }
   if ((smp.failed | run_view_close_csv(&v)) != 0 || run_view_summary(&v, dir, &sum)) {
     fprintf(stderr, "mmsim run: writing the outputs in '%s' failed\n", dir);

@@ -249,7 +249,11 @@ int codec_record_parse(const char *line, size_t len, const CommandLimits *lim, R
   else if (!kinds[k]) snprintf(err, errlen, "type: unknown line type \"%.40s\"", type->valuestring);
   else if (k == REC_SCENARIO) rc = scenario_line(root, def, NULL, err, errlen);
   else if (codec_check_keys(root, "", keys[k], err, errlen) || read_t(root, &out->t, err, errlen)) rc = -1;
-  else if (k != REC_COMMAND) rc = 0;
+  else if (k == REC_FAILURE) {
+    const cJSON *m = cJSON_GetObjectItemCaseSensitive(root, "message");
+    if (m && !cJSON_IsString(m)) snprintf(err, errlen, "message: expected a string");
+    else rc = (snprintf(out->message, sizeof out->message, "%s", m ? m->valuestring : ""), 0);
+  } else if (k != REC_COMMAND) rc = 0;
   else if (src && (!cJSON_IsString(src) || strcmp(src->valuestring, "end_of_run") != 0))
     snprintf(err, errlen, "source: expected \"end_of_run\"");
   else if (codec_command_from_json(cJSON_GetObjectItemCaseSensitive(root, "command"), lim, &out->cmd, &e))

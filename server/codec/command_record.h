@@ -23,6 +23,7 @@ typedef enum RecordKind { REC_SCENARIO, REC_COMMAND, REC_RESTART, REC_FAILURE, R
 typedef struct RecordLine {
   RecordKind kind;
   double t;                           /* s; command, failure, end */
+  char message[512];                  /* failure: the solver's message (cut to fit) */
   Command cmd;                        /* command */
   int end_of_run;                     /* command: "source":"end_of_run" (the server's own reset) */
 } RecordLine;

@@ -187,6 +187,40 @@ async def paused_steps_through_a_failure(tmp):
           f"of 5 ms after new gains: the replay's {len(a)} rows byte-identical")
 
 
+async def a_body_named_room_that_fails_replays_failed(tmp):
+    """A room of the body-named paper robot (its file keeps the paper's workspace bound) pushed out of
+    its workspace and left failed: `mmsim run --replay` gives the live rows byte for byte, and its
+    summary says failed with the room's message, as the short form's replay does."""
+    scen = json.load(open(ROOT / "scenarios" / "paper-bodies.json"))
+    scen["robot"] = str(ROOT / "robots" / "paper-2x4rpr.json")
+    rec, live = os.path.join(tmp, "bodies.jsonl"), os.path.join(tmp, "bodies.csv")
+    srv = Server("--record", rec, "--record-csv", live, scenario=scen)
+    try:
+        ws = await connect(srv)
+        await hello(ws)
+        await req(ws, {"type": "pause", "id": 1})
+        await req(ws, {"type": "reset", "id": 2})
+        await req(ws, {"type": "step", "id": 3, "dt": 0.3})
+        await req(ws, {"type": "disturbance", "id": 4, "target": "micro", "kind": "step", "F": [1e5, 0, 0]})
+        e = await req(ws, {"type": "step", "id": 5, "dt": 2}, expect="error")
+        check(e["code"] == "solver_failed" and "left the workspace" in e["message"], f"the push out of the workspace: {e}")
+        await close(ws)
+    finally:
+        srv.stop()
+        srv.tmp.cleanup()
+    failure = [x for x in map(json.loads, open(rec)) if x["type"] == "failure"]
+    check(len(failure) == 1, f"one failure recorded: {failure}")
+    out = os.path.join(tmp, "bodies-replay")
+    p = subprocess.run([mmsim_path(), "run", "--replay", rec, "--out", out], capture_output=True, text=True, timeout=120)
+    check(p.returncode == 0, f"replay: exit {p.returncode}: {p.stderr}")
+    a, b = open(os.path.join(out, "run.csv")).readlines(), open(live).readlines()
+    check(a == b, f"the replay's rows differ from the live ones ({len(a)} vs {len(b)} lines)")
+    summ = json.load(open(os.path.join(out, "summary.json")))
+    check(summ["status"] == "failed" and "left the workspace" in summ["message"] and summ["solver"]["failed"] == 1,
+          f"the replay's summary of a failed room: {summ['status']}, {summ.get('message')!r}")
+    print(f"a body-named room that failed: the replay's {len(a)} rows byte-identical, its summary failed")
+
+
 async def full_disk():
     with Server("--record", "/dev/full", "--time-scale", "2") as srv:
         ws = await connect(srv)
@@ -257,6 +291,7 @@ def main():
         check("Sanitizer" not in err and "runtime error:" not in err, f"server stderr:\n{err[-3000:]}")
         replay_matches(rec, live, acked, tmp)
         asyncio.run(paused_steps_through_a_failure(tmp))
+        asyncio.run(a_body_named_room_that_fails_replays_failed(tmp))
     asyncio.run(full_disk())
     sigint()
     print("ok")

@@ -217,6 +217,7 @@ static void record_lines_round_trip(void **state) {
   n = codec_record_failure(line, sizeof line, 0.1 + 0.2, "IDA \"failed\"\n at t");
   assert_int_equal(codec_record_parse(line, (size_t)n, &l, &rl, NULL, err, sizeof err), 0);
   assert_true(rl.kind == REC_FAILURE && rl.t == 0.1 + 0.2);
+  assert_string_equal(rl.message, "IDA \"failed\"\n at t");   /* the message back, for the replay's summary */
   n = codec_record_end(line, sizeof line, 1.0 / 3.0);
   assert_int_equal(codec_record_parse(line, (size_t)n, &l, &rl, NULL, err, sizeof err), 0);
   assert_true(rl.kind == REC_END && rl.t == 1.0 / 3.0);
@@ -229,6 +230,7 @@ static void record_lines_round_trip(void **state) {
     {"{\"type\":\"command\",\"t\":1,\"command\":{\"type\":\"set_gains\"}}", "command"},
     {"{\"type\":\"command\",\"t\":1,\"command\":{\"type\":\"reset\"},\"source\":\"me\"}", "source"},
     {"{\"type\":\"end\",\"t\":1,\"x\":2}", "x"},
+    {"{\"type\":\"failure\",\"t\":1,\"message\":3}", "message"},
     {"{\"type\":\"film\",\"t\":1}", "type"},
     {"{\"type\":\"scenario\",\"scenario\":{}}", "scenario"},
     {"[1]", "type"},
