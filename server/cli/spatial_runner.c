@@ -119,9 +119,11 @@ void srunner_method_summary(Summary *s, const SpatialSim *sim) {
   if (in.method == SIM_METHOD_IDA) return;
   snprintf(s->method, sizeof s->method, "%s", in.method == SIM_METHOD_RK4 ? "rk4" : "rk2");
   s->dt = in.dt;
-  s->dt_bound = in.bound_cable >= 0 ? in.bound : NAN;
+  s->dt_bound = in.bound_cable >= 0 || in.bound_loop ? in.bound : NAN;
   if (in.bound_cable >= 0)
     snprintf(s->dt_bound_by, sizeof s->dt_bound_by, "cables[%d] %s", in.bound_cable, in.bound_winch ? "winch" : "lumped line");
+  else if (in.bound_loop)
+    snprintf(s->dt_bound_by, sizeof s->dt_bound_by, "closed loop at the start");
 }
 
 long srunner_n_samples(const SpatialDef *def) {

@@ -1,5 +1,6 @@
 /* MoorDyn's lumped-mass line (lumped.h). */
 #include "model/lumped.h"
+#include "model/rk_stab.h"
 
 #include <complex.h>
 #include <math.h>
@@ -412,20 +413,13 @@ int lumped_rest(const LumpedLine *ln, double (*r)[3], const double (*U)[3], doub
   return -1;
 }
 
-/* the stability polynomial of the order-2 (midpoint, Heun) or order-4 (classical) explicit
- * Runge-Kutta methods at x = h lambda (Hairer & Wanner II, IV.2) */
-static double complex rk_poly(double complex x, int order) {
-  double complex r = 1.0 + x + 0.5 * x * x;
-  return order == 4 ? r + x * x * x / 6.0 + x * x * x * x / 24.0 : r;
-}
-
 double lumped_rk_step(double w, double zeta, int order) {
   double z = zeta;
   double complex lam = z >= 1.0 ? -w * (z + sqrt(z * z - 1.0)) : w * (-z + I * sqrt(1.0 - z * z));
   double lo = 0.0, hi = 4.0 / w;
   for (int it = 0; it < 80; it++) {
     double hm = 0.5 * (lo + hi);
-    if (cabs(rk_poly(hm * lam, order)) <= 1.0) lo = hm;
+    if (cabs(rk_stab_poly(hm * lam, order)) <= 1.0) lo = hm;
     else hi = hm;
   }
   return lo;

@@ -31,6 +31,7 @@ typedef struct SsimRk {
   double dt;                  /* s, the grid's step */
   double bound;               /* s, the smallest stability bound (INFINITY: none) */
   int bound_cable, bound_winch;   /* its cable (-1: none); 1 if its winch's lag, 0 its lumped line */
+  int bound_loop;             /* 1: bound is the closed loop's at the start (no lumped cables, dt 0) */
   double t0, ta, tb, h_last;  /* s */
   long k;                     /* ta = t0 + k dt (or a breakpoint) */
   int have_b;
@@ -121,6 +122,11 @@ void ssim_lumped_frame(SpatialSim *s);   /* the frame's lump_* at y_good (after 
  * the derivative of the interpolant between two; IDA's yy and yp are not kept) */
 int ssim_rk_init(SpatialSim *s, char *err, size_t errlen);
 void ssim_rk_free(SpatialSim *s);
+/* The largest stable step of rk2 (order 2) or rk4 (4) on the closed loop linearized at its start
+ * (spatial_sim_rk_loop.c): into bound (INFINITY: every eigenvalue 0; 0: none stable) with the
+ * eigenvalue that set it, lam = re + i |im| (1/s; re > 0: the loop is unstable). 0 ok, -1 with a
+ * message. */
+int ssim_rk_loop_bound(const SpatialDef *def, int order, double *bound, double lam[2], char *err, size_t errlen);
 int ssim_rk_restart(SpatialSim *s);
 int ssim_rk_advance(SpatialSim *s, double t_target, double deadline, double (*next_break)(const SpatialSim *, double));
 int ssim_rk_state(const SpatialSim *s, double *y, double *yp);

@@ -16,6 +16,7 @@
 #include "model/lumped.h"
 
 #define RK_SAFETY 0.9   /* the automatic step: this times the smallest stability bound */
+#define RK_DT_MIN 1e-7  /* s, the smallest automatic step (1e7 steps a second: an explicit method is no use) */
 
 static double wall_now(void) {
   struct timespec ts;
@@ -34,6 +35,7 @@ static void stability_bound(SpatialSim *s, SsimRk *rk) {
   rk->bound = INFINITY;
   rk->bound_cable = -1;
   rk->bound_winch = 0;
+  rk->bound_loop = 0;
   for (int c = 0; c < s->lump.n; c++) {
     double h = lumped_step_bound_rk(&s->lump.line[c], s->lump.l0[c], rk->order, NULL);
     if (h < rk->bound) {
@@ -51,6 +53,32 @@ static void stability_bound(SpatialSim *s, SsimRk *rk) {
   }
 }
 
+/* without lumped cables, the automatic step's bound: the closed loop's at the start
+ * (ssim_rk_loop_bound), refused when no step of the method is stable, when the bound allows
+ * more than SIM_DT_MAX, or when its step is below RK_DT_MIN; -1 with a message naming solver.dt */
+static int loop_bound(SpatialSim *s, SsimRk *rk, char *err, size_t errlen) {
+  double lam[2];
+  const char *m = method_name(rk->order);
+  if (ssim_rk_loop_bound(&s->def, rk->order, &rk->bound, lam, err, errlen)) return -1;
+  rk->bound_loop = 1;
+  if (lam[0] > 0)
+    return snprintf(err, errlen, "solver.dt: 0 (automatic): the closed loop at the start is unstable (eigenvalue %.6g%+.6gi "
+                    "1/s, mmsim run --eigen), so no step of %s is stable; give %s a step (s), or check the gains",
+                    lam[0], lam[1], m, m), -1;
+  if (!(rk->bound > 0))
+    return snprintf(err, errlen, "solver.dt: 0 (automatic): %s has no stable step on the closed loop's undamped mode "
+                    "(eigenvalue %.6g%+.6gi 1/s: |R| > 1 on the imaginary axis); use rk4, or give %s a step (s)",
+                    m, lam[0], lam[1], m), -1;
+  if (rk->bound > SIM_DT_MAX)
+    return snprintf(err, errlen, "solver.dt: 0 (automatic): the closed loop's stability bound %.6g s is above the largest "
+                    "step %g s (a stable step is no accurate one); give %s a step (s)", rk->bound, SIM_DT_MAX, m), -1;
+  if (RK_SAFETY * rk->bound < RK_DT_MIN)
+    return snprintf(err, errlen, "solver.dt: 0 (automatic): the closed loop's stability bound %.6g s (eigenvalue "
+                    "%.6g%+.6gi 1/s) makes a step below %g s: too stiff for %s; use ida, or give %s a step (s)",
+                    rk->bound, lam[0], lam[1], RK_DT_MIN, m, m), -1;
+  return 0;
+}
+
 int ssim_rk_init(SpatialSim *s, char *err, size_t errlen) {
   SsimRk *rk = &s->rk;
   const SpatialDef *def = &s->def;
@@ -64,9 +92,7 @@ int ssim_rk_init(SpatialSim *s, char *err, size_t errlen) {
     return snprintf(err, errlen, "solver.method: %s is unstable at every step on the lumped line of cables[%d] "
                                  "(damping_ratio %g): use rk4, or damp the line", method_name(rk->order), rk->bound_cable, ln->zeta), -1;
   }
-  if (def->dt == 0 && rk->bound_cable < 0)
-    return snprintf(err, errlen, "solver.dt: 0 (automatic) needs lumped cables to bound the step; give %s a step (s)",
-                    method_name(rk->order)), -1;
+  if (def->dt == 0 && rk->bound_cable < 0 && loop_bound(s, rk, err, errlen)) return -1;
   if (def->dt > rk->bound) {
     int c = rk->bound_cable;
     return snprintf(err, errlen, "solver.dt: %s s is above %s's stability bound %.6g s of cables[%d]'s %s (%s); take at "
@@ -264,7 +290,8 @@ int ssim_rk_advance(SpatialSim *s, double t_target, double deadline, double (*ne
 void ssim_step_info(const SpatialSim *s, SsimStepInfo *out) {
   out->method = s->def.method;
   out->dt = s->rk.order ? s->rk.dt : 0.0;
-  out->bound = s->rk.order && s->rk.bound_cable >= 0 ? s->rk.bound : 0.0;
+  out->bound = s->rk.order && (s->rk.bound_cable >= 0 || s->rk.bound_loop) ? s->rk.bound : 0.0;
   out->bound_cable = s->rk.order ? s->rk.bound_cable : -1;
   out->bound_winch = s->rk.order ? s->rk.bound_winch : 0;
+  out->bound_loop = s->rk.order ? s->rk.bound_loop : 0;
 }

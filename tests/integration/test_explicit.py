@@ -2,7 +2,8 @@
 and server: `mmsim run --method rk2` of scenarios/lar-lumped.json writes run.csv and a summary
 naming the method, the automatic step (0.9 x the lines' bound) and its cable, with as many steps as
 the grid has, byte-identical twice; bad --method / --dt values and a step above the bound are
-refused naming the field; a realtime room of an rk4 scenario streams schema-valid frames, takes
+refused naming the field; rk4 at dt 0 on the LAR and the paper (no lumped cables) takes the closed
+loop's bound and follows IDA; a realtime room of an rk4 scenario streams schema-valid frames, takes
 set_gains and keeps streaming; a recorded lock-step rk4 room with commands, replayed by `mmsim
 run --replay` twice, is byte-identical and equal to the room's frames."""
 import asyncio
@@ -57,13 +58,41 @@ def cli(tmp):
     p = run(["run", "--scenario", str(ROOT / "scenarios" / "lar-lumped.json"), "--method", "rk4", "--dt", "0.05",
              "--out", os.path.join(tmp, "big")], code=3)
     check("solver.dt" in p.stderr and "stability bound" in p.stderr, p.stderr)
-    p = run(["run", "--scenario", str(ROOT / "scenarios" / "lar-spatial.json"), "--method", "rk4",
-             "--out", os.path.join(tmp, "auto")], code=3)
-    check("solver.dt" in p.stderr, p.stderr)
+    auto_without_lumped(tmp)
     # --eigen linearizes the loop whatever the integrator: the same eigenvalues
     e = [json.loads(run(["run", "--scenario", str(ROOT / "scenarios" / "lar-spatial.json"), *m, "--eigen"]).stdout)
          for m in ([], ["--method", "rk4"])]
     check(e[0]["eigenvalues"] == e[1]["eigenvalues"], "--eigen with --method rk4")
+
+
+def positions(path):
+    """t and each body's position rows of a run.csv (3-D: <body>.x_m, y_m, z_m; 2-D: x_G_m, y_G_m and x_g_m, y_g_m)"""
+    rows = list(csv.reader(open(path)))
+    h = rows[0]
+    cols = [[i, i + 1, i + 2] for i, k in enumerate(h) if k.endswith(".x_m")] + \
+           [[i, i + 1] for i, k in enumerate(h) if k in ("x_G_m", "x_g_m")]
+    return [(float(r[0]), [[float(r[i]) for i in c] for c in cols]) for r in rows[1:]]
+
+
+def auto_without_lumped(tmp):
+    """rk4 at solver.dt 0 on robots without lumped cables: the closed loop's bound at the start
+    sets the step, and the run follows IDA's over 3 s (the LAR within 0.1 m: its step, 0.25 s,
+    is a stable one, not an accurate one, measured 0.052 m; the paper within 1e-6 m, measured
+    7.6e-9 m, its step 7.1e-5 s)"""
+    for name, tol in (("lar-spatial", 0.1), ("paper", 1e-6)):
+        out = {m: os.path.join(tmp, f"auto_{name}_{m}") for m in ("ida", "rk4")}
+        for m, o in out.items():
+            run(["run", "--scenario", str(ROOT / "scenarios" / f"{name}.json"), "--method", m, "--duration", "3",
+                 "--out", o])
+        sv = json.load(open(os.path.join(out["rk4"], "summary.json")))["solver"]
+        check(sv["method"] == "rk4" and sv["dt_bound_by"] == "closed loop at the start", f"solver {sv}")
+        check(abs(sv["dt"] - 0.9 * sv["dt_bound"]) <= 1e-8 * sv["dt"], f"solver {sv}")
+        a, b = positions(os.path.join(out["ida"], "run.csv")), positions(os.path.join(out["rk4"], "run.csv"))
+        check(len(a) == len(b) and len(a) > 100 and all(ra[0] == rb[0] for ra, rb in zip(a, b)), "the same sample times")
+        e = max(math.dist(p, q) for ra, rb in zip(a, b) for p, q in zip(ra[1], rb[1]))
+        check(e <= tol, f"{name}: rk4 at dt {sv['dt']} is {e} m from IDA (tolerance {tol} m)")
+        print(f"mmsim run --method rk4 of {name} at dt 0: dt {sv['dt']:.6g} s (bound {sv['dt_bound']:.6g} s, "
+              f"{sv['dt_bound_by']}), {e:.3g} m from IDA over 3 s (tolerance {tol} m)")
 
 
 def rk4_scenario(dt):

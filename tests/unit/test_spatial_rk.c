@@ -217,12 +217,16 @@ static void automatic_step_on_lumped_lines(void **state) {
     assert_non_null(strstr(err, "stability bound"));
     assert_non_null(strstr(err, "cables["));
   }
-  /* a robot without lumped cables has no automatic step */
+  /* a robot without lumped cables: the closed loop's bound (test_spatial_rk_loop) */
   load("scenarios/lar-spatial.json", NULL, &def);
   def.method = SIM_METHOD_RK2;
   def.dt = 0;
-  assert_null(ssim_create(&def, err, sizeof err));
-  assert_true(strncmp(err, "solver.dt: ", 11) == 0);
+  SpatialSim *s = ssim_create(&def, err, sizeof err);
+  if (!s) fail_msg("%s", err);
+  SsimStepInfo in;
+  ssim_step_info(s, &in);
+  assert_true(in.bound_loop == 1 && in.bound_cable == -1 && in.dt == 0.9 * in.bound);
+  ssim_destroy(s);
   codec_spatial_scenario_free(&def);
 }
 
