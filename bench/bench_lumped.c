@@ -25,7 +25,7 @@
 
 #define RUNS 3
 #define CMP_S 10.0           /* s: the LAR holds in the wind this long (the runs can be compared) */
-#define CAT_DT 0.02          /* s: rk2/rk4's step on catenary tethers (no automatic one there) */
+#define CAT_DT 0.02          /* s: rk2/rk4's step on catenary tethers (the automatic one, the closed loop's, is 0.25 s) */
 #define MAX_SAMPLES 2000     /* 60 s at lar-wind's 20 Hz, and the start */
 
 static const char *const method_names[3] = {"ida", "rk2", "rk4"};
