@@ -100,6 +100,9 @@ int ssim_rk_init(SpatialSim *s, char *err, size_t errlen) {
                     c, rk->bound_winch ? "winch" : "lumped line", def->robot.cable[c].name, RK_SAFETY), -1;
   }
   rk->dt = def->dt > 0 ? def->dt : RK_SAFETY * rk->bound;
+  /* the closed loop's bound is stability, not accuracy (a quarter second on the LAR, 0.1 m off
+   * IDA's track): the automatic step is then at most the output interval, the rows' spacing */
+  if (def->dt == 0 && rk->bound_loop) rk->dt = fmin(rk->dt, 1.0 / def->output_rate);
   if (!(rk->work = malloc(sizeof(double) * 8 * (size_t)s->ny))) return snprintf(err, errlen, "out of memory"), -1;
   return 0;
 }

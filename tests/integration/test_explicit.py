@@ -3,7 +3,7 @@ and server: `mmsim run --method rk2` of scenarios/lar-lumped.json writes run.csv
 naming the method, the automatic step (0.9 x the lines' bound) and its cable, with as many steps as
 the grid has, byte-identical twice; bad --method / --dt values and a step above the bound are
 refused naming the field; rk4 at dt 0 on the LAR and the paper (no lumped cables) takes the closed
-loop's bound and follows IDA; a realtime room of an rk4 scenario streams schema-valid frames, takes
+loop's bound (at most the output interval) and follows IDA; a realtime room of an rk4 scenario streams schema-valid frames, takes
 set_gains and keeps streaming; a recorded lock-step rk4 room with commands, replayed by `mmsim
 run --replay` twice, is byte-identical and equal to the room's frames."""
 import asyncio
@@ -75,18 +75,19 @@ def positions(path):
 
 
 def auto_without_lumped(tmp):
-    """rk4 at solver.dt 0 on robots without lumped cables: the closed loop's bound at the start
-    sets the step, and the run follows IDA's over 3 s (the LAR within 0.1 m: its step, 0.25 s,
-    is a stable one, not an accurate one, measured 0.052 m; the paper within 1e-6 m, measured
-    7.6e-9 m, its step 7.1e-5 s)"""
-    for name, tol in (("lar-spatial", 0.1), ("paper", 1e-6)):
+    """rk4 at solver.dt 0 on robots without lumped cables: 0.9 x the closed loop's bound at the
+    start, at most the output interval, sets the step, and the run follows IDA's over 3 s (the
+    LAR's bound 0.28 s is stable, not accurate: 0.052 m off IDA at 0.25 s; at the output interval
+    0.01 s it is within 1e-4 m, measured 2.8e-6 m over 15 s; the paper within 1e-6 m, measured
+    7.6e-9 m, its step 7.1e-5 s from the bound)"""
+    for name, tol in (("lar-spatial", 1e-4), ("paper", 1e-6)):
         out = {m: os.path.join(tmp, f"auto_{name}_{m}") for m in ("ida", "rk4")}
         for m, o in out.items():
             run(["run", "--scenario", str(ROOT / "scenarios" / f"{name}.json"), "--method", m, "--duration", "3",
                  "--out", o])
         sv = json.load(open(os.path.join(out["rk4"], "summary.json")))["solver"]
         check(sv["method"] == "rk4" and sv["dt_bound_by"] == "closed loop at the start", f"solver {sv}")
-        check(abs(sv["dt"] - 0.9 * sv["dt_bound"]) <= 1e-8 * sv["dt"], f"solver {sv}")
+        check(abs(sv["dt"] - min(0.9 * sv["dt_bound"], 0.01)) <= 1e-8 * sv["dt"], f"solver {sv}")   # rows at 100 Hz
         a, b = positions(os.path.join(out["ida"], "run.csv")), positions(os.path.join(out["rk4"], "run.csv"))
         check(len(a) == len(b) and len(a) > 100 and all(ra[0] == rb[0] for ra, rb in zip(a, b)), "the same sample times")
         e = max(math.dist(p, q) for ra, rb in zip(a, b) for p, q in zip(ra[1], rb[1]))

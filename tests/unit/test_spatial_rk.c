@@ -225,7 +225,8 @@ static void automatic_step_on_lumped_lines(void **state) {
   if (!s) fail_msg("%s", err);
   SsimStepInfo in;
   ssim_step_info(s, &in);
-  assert_true(in.bound_loop == 1 && in.bound_cable == -1 && in.dt == 0.9 * in.bound);
+  /* the LAR's bound 0.2 s is stable, not accurate: the step is the output interval */
+  assert_true(in.bound_loop == 1 && in.bound_cable == -1 && 0.9 * in.bound > 0.01 && in.dt == 1.0 / def.output_rate);
   ssim_destroy(s);
   codec_spatial_scenario_free(&def);
 }

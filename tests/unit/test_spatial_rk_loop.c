@@ -77,10 +77,11 @@ static void linear_mode_on(SpatialDef *def) {
     ssim_destroy(s);
     assert_int_equal(in.bound_loop, 1);
     assert_int_equal(in.bound_cable, -1);
-    assert_true(in.dt == 0.9 * in.bound);
+    assert_true(in.dt == fmin(0.9 * in.bound, 1.0 / def->output_rate));   /* at most the output interval */
     const int n = 300;   /* steps of the linear run at dt */
-    double at_dt = linear_growth(lin.A, m, order, in.dt, n), above = linear_growth(lin.A, m, order, 1.01 * in.bound, 20 * n);
-    printf("  %s rk%d: bound %.6g s, dt %.6g s; |z| x %.3g after %d steps of dt, x %.3g after %d of 1.01 x the bound\n",
+    double at_dt = linear_growth(lin.A, m, order, 0.9 * in.bound, n);
+    double above = linear_growth(lin.A, m, order, 1.01 * in.bound, 20 * n);
+    printf("  %s rk%d: bound %.6g s, dt %.6g s; |z| x %.3g after %d steps of 0.9 x the bound, x %.3g after %d of 1.01 x\n",
            def->name, order, in.bound, in.dt, at_dt, n, above, 20 * n);
     assert_true(at_dt < 1.0);
     assert_true(above > 10.0);
