@@ -135,6 +135,21 @@ def replay_matches(rec, live, acked, tmp):
           f"run.csv byte-identical to the live {n_live} lines")
 
 
+def recording_server(tmp, name, scen):
+    """a server of scen recording into tmp/NAME.jsonl and its rows into tmp/NAME.csv"""
+    rec, live = os.path.join(tmp, name + ".jsonl"), os.path.join(tmp, name + ".csv")
+    return Server("--record", rec, "--record-csv", live, scenario=scen), rec, live
+
+
+async def paused_at_zero(srv):
+    """a client of srv's main room, paused and reset to t = 0: the same run every time"""
+    ws = await connect(srv)
+    await hello(ws)
+    await req(ws, {"type": "pause", "id": 1})
+    await req(ws, {"type": "reset", "id": 10})
+    return ws
+
+
 async def paused_steps_through_a_failure(tmp):
     """A paused room (paper.json with rows at 60 Hz and the tension LP) stepped through a solver
     failure and back by new gains, then reset: the step that fails goes well for slices of solver
@@ -144,13 +159,9 @@ async def paused_steps_through_a_failure(tmp):
     recorded at the last call's time while the room went on from the later state)."""
     scen = json.load(open(ROOT / "scenarios" / "paper.json"))
     scen["output_rate"] = 60
-    rec, live = os.path.join(tmp, "steps.jsonl"), os.path.join(tmp, "steps.csv")
-    srv = Server("--record", rec, "--record-csv", live, scenario=scen)
+    srv, rec, live = recording_server(tmp, "steps", scen)
     try:
-        ws = await connect(srv)
-        await hello(ws)
-        await req(ws, {"type": "pause", "id": 1})
-        await req(ws, {"type": "reset", "id": 10})      # t = 0, still paused: the same run every time
+        ws = await paused_at_zero(srv)
         await req(ws, {"type": "set_resolver", "id": 2, "resolver": "feasible"})
         await req(ws, {"type": "step", "id": 3, "dt": 0.3})
         await req(ws, {"type": "disturbance", "id": 4, "target": "micro", "kind": "step", "F": [1e5, 0, 0]})
@@ -193,13 +204,9 @@ async def a_body_named_room_that_fails_replays_failed(tmp):
     summary says failed with the room's message, as the short form's replay does."""
     scen = json.load(open(ROOT / "scenarios" / "paper-bodies.json"))
     scen["robot"] = str(ROOT / "robots" / "paper-2x4rpr.json")
-    rec, live = os.path.join(tmp, "bodies.jsonl"), os.path.join(tmp, "bodies.csv")
-    srv = Server("--record", rec, "--record-csv", live, scenario=scen)
+    srv, rec, live = recording_server(tmp, "bodies", scen)
     try:
-        ws = await connect(srv)
-        await hello(ws)
-        await req(ws, {"type": "pause", "id": 1})
-        await req(ws, {"type": "reset", "id": 2})
+        ws = await paused_at_zero(srv)
         await req(ws, {"type": "step", "id": 3, "dt": 0.3})
         await req(ws, {"type": "disturbance", "id": 4, "target": "micro", "kind": "step", "F": [1e5, 0, 0]})
         e = await req(ws, {"type": "step", "id": 5, "dt": 2}, expect="error")
