@@ -93,6 +93,15 @@ int ssim_rk_init(SpatialSim *s, char *err, size_t errlen) {
                                  "(damping_ratio %g): use rk4, or damp the line", method_name(rk->order), rk->bound_cable, ln->zeta), -1;
   }
   if (def->dt == 0 && rk->bound_cable < 0 && loop_bound(s, rk, err, errlen)) return -1;
+  if (def->dt > 0 && rk->bound_cable < 0) {   /* a step given on a robot without lumped cables: the loop's bound */
+    double bound, lam[2];
+    char msg[256];
+    if (ssim_rk_loop_bound(&s->def, rk->order, &bound, lam, msg, sizeof msg) == 0 && lam[0] <= 0 && bound > 0 &&
+        def->dt > bound)
+      return snprintf(err, errlen, "solver.dt: %s s is above %s's stability bound %.6g s of the closed loop at the start "
+                      "(eigenvalue %.6g%+.6gi 1/s); take at most that, or 0 (automatic)", sim_num(def->dt).s,
+                      method_name(rk->order), bound, lam[0], lam[1]), -1;
+  }
   if (def->dt > rk->bound) {
     int c = rk->bound_cable;
     return snprintf(err, errlen, "solver.dt: %s s is above %s's stability bound %.6g s of cables[%d]'s %s (%s); take at "

@@ -1,11 +1,12 @@
-"""The fixed-step explicit integrators (solver.method rk2, rk4; issue 22) through the real binary
-and server: `mmsim run --method rk2` of scenarios/lar-lumped.json writes run.csv and a summary
-naming the method, the automatic step (0.9 x the lines' bound) and its cable, with as many steps as
-the grid has, byte-identical twice; bad --method / --dt values and a step above the bound are
-refused naming the field; rk4 at dt 0 on the LAR and the paper (no lumped cables) takes the closed
-loop's bound (at most the output interval) and follows IDA; a realtime room of an rk4 scenario streams schema-valid frames, takes
-set_gains and keeps streaming; a recorded lock-step rk4 room with commands, replayed by `mmsim
-run --replay` twice, is byte-identical and equal to the room's frames."""
+"""The fixed-step explicit integrators (solver.method rk2, rk4; issue 22) through the real binary and
+server: `mmsim run --method rk2` of scenarios/lar-lumped.json writes run.csv and a summary naming
+the method, the automatic step (0.9 x the lines' bound) and its cable, with as many steps as the
+grid has, byte-identical twice; bad --method / --dt values and a step above the bound (the lumped
+lines' or the closed loop's) are refused naming the field; rk4 at dt 0 on the LAR and the paper (no
+lumped cables) takes the closed loop's bound (at most the output interval) and follows IDA; a
+realtime room of an rk4 scenario streams schema-valid frames, takes set_gains and keeps streaming; a
+recorded lock-step rk4 room with commands, replayed by `mmsim run --replay` twice, is byte-identical
+and equal to the room's frames."""
 import asyncio
 import csv
 import json
@@ -58,6 +59,13 @@ def cli(tmp):
     p = run(["run", "--scenario", str(ROOT / "scenarios" / "lar-lumped.json"), "--method", "rk4", "--dt", "0.05",
              "--out", os.path.join(tmp, "big")], code=3)
     check("solver.dt" in p.stderr and "stability bound" in p.stderr, p.stderr)
+    # a step given on a robot without lumped cables above the closed loop's bound (the paper's stiff
+    # mode, -3.5e4 /s: 7.9e-5 s for rk4) is refused too; it ran before, saturated 99 % of the time
+    p = run(["run", "--scenario", str(ROOT / "scenarios" / "paper.json"), "--method", "rk4", "--dt", "0.001",
+             "--out", os.path.join(tmp, "stiff")], code=3)
+    check("solver.dt: 0.001 s is above rk4's stability bound" in p.stderr and "closed loop at the start" in p.stderr, p.stderr)
+    run(["run", "--scenario", str(ROOT / "scenarios" / "paper.json"), "--method", "rk4", "--dt", "7e-5", "--duration",
+         "0.05", "--out", os.path.join(tmp, "stiff-ok")])
     auto_without_lumped(tmp)
     # --eigen linearizes the loop whatever the integrator: the same eigenvalues
     e = [json.loads(run(["run", "--scenario", str(ROOT / "scenarios" / "lar-spatial.json"), *m, "--eigen"]).stdout)
