@@ -247,7 +247,7 @@ static const Field robot_fields[] = {
   {.key = "gravity", .type = FT_VEC, .off = offsetof(Robot, gravity), .n = FIELD_DIM, .lo = -ROBOT_GRAVITY_MAX,
    .hi = ROBOT_GRAVITY_MAX, .unit = "m/s^2", .doc = "m/s^2, world frame, " VEC_DOC ", each within +-1e3; default zero"},
   {.key = "air_density", .type = FT_NUM, .off = offsetof(Robot, air_density), .flags = FIELD_DEF, .hi = INFINITY,
-   .def = 1.225, .doc = "kg/m^3, the air for drag in a wind (sim/wind.h); default 1.225 (ISA sea level)"},
+   .def = ROBOT_AIR_DENSITY, .doc = "kg/m^3, the air for drag in a wind (sim/wind.h); default 1.225 (ISA sea level)"},
   {.key = "workspace", .type = FT_BOOL, .off = offsetof(Robot, workspace), .flags = FIELD_OMIT0,
    .doc = "true: a dim-2 robot's run ends when a body leaves its anchors' disc (the paper's section 2 bound |G| < R_A - R_B, "
           "sim/spatial_ws.h), as the short form's robot does; default false"},

@@ -143,6 +143,7 @@ void robot_from_params(const ModelParams *p, Robot *r) {
   strncpy(r->name, "paper-2x4rpr", sizeof r->name - 1);
   r->dim = 2;
   r->workspace = 1;
+  r->air_density = ROBOT_AIR_DENSITY;   /* as a robot file's default: the paper's robot has no drag */
   r->n_bodies = 2;
   r->n_cables = 2 * MODEL_NC;
   identity_body(&r->body[0], "macro", p->M, p->I_M);

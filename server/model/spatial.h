@@ -23,6 +23,7 @@
 #define ROBOT_MAX_LOADS 16
 #define ROBOT_MAX_DOF (6 * ROBOT_MAX_BODIES)
 #define ROBOT_GROUND (-1)
+#define ROBOT_AIR_DENSITY 1.225   /* kg/m^3, ISA sea level: the air of a robot that names none */
 
 typedef struct RobotBody {
   char name[32];
@@ -83,7 +84,7 @@ typedef struct Robot {
   RobotCable cable[ROBOT_MAX_CABLES];
   RobotLoad load[ROBOT_MAX_LOADS];
   double gravity[3];           /* m/s^2, world frame */
-  double air_density;          /* kg/m^3, for drag in a wind (robot files: default 1.225) */
+  double air_density;          /* kg/m^3, for drag in a wind (default ROBOT_AIR_DENSITY) */
   int workspace;               /* 1: a dim-2 robot's bodies end the run when they leave their anchors'
                                   disc (the paper's §2 bound, sim/spatial_ws.h); robot_from_params sets
                                   it, a robot file by its key "workspace" (default 0) */

@@ -61,6 +61,7 @@ static void paper_params_as_robot_come_back(void **state) {
   char err[512] = "";
   robot_from_params(&def, &r);
   assert_int_equal(robot_check(&r, err, sizeof err), 0);
+  assert_true(r.air_density == ROBOT_AIR_DENSITY);   /* as the robot file's default (normalize wrote 0) */
   if (codec_robot_params(&r, &p, err, sizeof err)) fail_msg("%s", err);
   assert_memory_equal(&p, &def, sizeof p);
 }
