@@ -140,12 +140,13 @@ int ssim_advance_until(SpatialSim *s, double t, double deadline);
 
 /* The integrator of a sim: its method; with rk2/rk4 the fixed step dt (s), the smallest
  * stability bound (s; 0 when none bounds it) and the cable whose lumped line (bound_winch 0)
- * or winch lag (1) set it (-1: none), or bound_loop 1 when the closed loop at the start set it
- * (an automatic step without lumped cables); dt, bound 0 for ida (docs/sim.md, "Fixed-step
+ * or winch lag (1) set it (-1: none), or bound_loop 1 when the closed loop set it (an automatic
+ * step without lumped cables): at the start (loop_t 0) or with the last change of gains,
+ * controller, resolver or trajectory (at loop_t s); dt, bound 0 for ida (docs/sim.md, "Fixed-step
  * explicit integration"). */
 typedef struct SsimStepInfo {
   SimMethod method;
-  double dt, bound;
+  double dt, bound, loop_t;
   int bound_cable, bound_winch, bound_loop;
 } SsimStepInfo;
 void ssim_step_info(const SpatialSim *s, SsimStepInfo *out);

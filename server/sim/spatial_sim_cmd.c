@@ -25,6 +25,7 @@ int ssim_reset(SpatialSim *s) {
     }
     s->def.n_dist = i + 1;
   }
+  ssim_rk_reset(s);
   return ssim_restart(s);
 }
 
@@ -66,11 +67,15 @@ static int check_change(SpatialSim *s, char *err, size_t errlen) {
   return rc ? -1 : 0;
 }
 
+#define CHANGE_LOOP 2   /* apply_change's check: the change moves the closed loop's poles too */
+
 /* a change at the current time: IDA restarts from the last good state; -2 (the caller puts its
- * setting back: then the sim is as it was) when the changed def cannot start there (check), so
- * that a refused command changes nothing */
+ * setting back: then the sim is as it was) when the changed def cannot start there (check), or,
+ * under rk2/rk4, when its loop has no stable step (check CHANGE_LOOP: ssim_rk_change), so that a
+ * refused command changes nothing */
 static int apply_change(SpatialSim *s, int check, char *err, size_t errlen) {
   if (check && check_change(s, err, errlen)) return -2;
+  if ((check & CHANGE_LOOP) && ssim_rk_change(s, err, errlen)) return -2;
   s->failed = 0;
   s->err[0] = '\0';
   s->dist_t = NAN;
@@ -91,7 +96,7 @@ int ssim_set_gains(SpatialSim *s, int body, const SpatialGains *g, char *err, si
       return snprintf(err, errlen, "%s: gains must be finite and >= 0", !isfinite(g->kp[k]) || g->kp[k] < 0 ? "kp" : "kd"), -1;
   SpatialGains was = s->def.gains[body];
   s->def.gains[body] = *g;
-  int rc = apply_change(s, 1, err, errlen);
+  int rc = apply_change(s, 1 | CHANGE_LOOP, err, errlen);
   if (rc == -2) s->def.gains[body] = was;
   return rc;
 }
@@ -104,7 +109,7 @@ int ssim_set_resolver(SpatialSim *s, SimResolver r, char *err, size_t errlen) {
     s->def.resolver = was;
     return -1;
   }
-  int rc = apply_change(s, 1, err, errlen);
+  int rc = apply_change(s, 1 | CHANGE_LOOP, err, errlen);
   if (rc == -2) s->def.resolver = was;
   return rc;
 }
@@ -113,7 +118,7 @@ int ssim_set_controller(SpatialSim *s, const SpatialController *c, char *err, si
   if (ssim_check_controller(&s->def.robot, c, err, errlen)) return -1;
   SpatialController was = s->def.ctrl;
   s->def.ctrl = *c;
-  int rc = apply_change(s, 1, err, errlen);
+  int rc = apply_change(s, 1 | CHANGE_LOOP, err, errlen);
   if (rc == -2) s->def.ctrl = was;
   return rc;
 }
@@ -124,7 +129,7 @@ int ssim_set_trajectory(SpatialSim *s, const SpatialMove *mv, char *err, size_t 
   if (!was) return snprintf(err, errlen, "out of memory"), -1;
   *was = s->def.move;
   s->def.move = *mv;
-  int rc = apply_change(s, 1, err, errlen);
+  int rc = apply_change(s, 1 | CHANGE_LOOP, err, errlen);
   if (rc == -2) s->def.move = *was;
   free(was);
   return rc;

@@ -31,7 +31,10 @@ typedef struct SsimRk {
   double dt;                  /* s, the grid's step */
   double bound;               /* s, the smallest stability bound (INFINITY: none) */
   int bound_cable, bound_winch;   /* its cable (-1: none); 1 if its winch's lag, 0 its lumped line */
-  int bound_loop;             /* 1: bound is the closed loop's at the start (no lumped cables, dt 0) */
+  int bound_loop;             /* 1: bound is the closed loop's (no lumped cables, dt 0): at the start,
+                                 or with the last change of gains, controller, resolver or trajectory */
+  double dt0, bound0;         /* s, dt and bound at the start (ssim_reset puts them back) */
+  double loop_t;              /* s, when the loop's bound was found: 0 the start, else a change's time */
   double t0, ta, tb, h_last;  /* s */
   long k;                     /* ta = t0 + k dt (or a breakpoint) */
   int have_b;
@@ -128,6 +131,13 @@ void ssim_rk_free(SpatialSim *s);
  * message. */
 int ssim_rk_loop_bound(const SpatialDef *def, int order, double *bound, double lam[2], char *err, size_t errlen);
 int ssim_rk_restart(SpatialSim *s);
+/* A change of the def that moves the closed loop's poles (gains, controller, resolver, trajectory)
+ * under rk2/rk4 without lumped cables: the loop's bound again with the changed def, the
+ * automatic step following it, a given step above it refused (as ssim_rk_init at the start); 0
+ * ok (dt and bound set), -1 with a message naming solver.dt (nothing changed). ssim_rk_reset
+ * puts the start's step back. */
+int ssim_rk_change(SpatialSim *s, char *err, size_t errlen);
+void ssim_rk_reset(SpatialSim *s);
 int ssim_rk_advance(SpatialSim *s, double t_target, double deadline, double (*next_break)(const SpatialSim *, double));
 int ssim_rk_state(const SpatialSim *s, double *y, double *yp);
 /* spatial_sim_frame.c */

@@ -53,18 +53,33 @@ static void stability_bound(SpatialSim *s, SsimRk *rk) {
   }
 }
 
-/* without lumped cables, the automatic step's bound: the closed loop's at the start
- * (ssim_rk_loop_bound), refused when no step of the method is stable, when the bound allows
- * more than SIM_DT_MAX, or when its step is below RK_DT_MIN; -1 with a message naming solver.dt */
-static int loop_bound(SpatialSim *s, SsimRk *rk, char *err, size_t errlen) {
-  double lam[2];
+/* without lumped cables, the closed loop's bound with the def as it is (`when`: at the start, or
+ * with a change) by ssim_rk_loop_bound: an automatic step (dt 0) is RK_SAFETY x the bound and at
+ * most the output interval (the bound is stability, not accuracy: a quarter second on the LAR,
+ * 0.1 m off IDA's track), refused when no step of the method is stable, when the bound allows
+ * more than SIM_DT_MAX, or when its step is below RK_DT_MIN; a given step above the bound is
+ * refused; into rk->dt, -1 with a message naming solver.dt */
+static int loop_step(SpatialSim *s, SsimRk *rk, const char *when, char *err, size_t errlen) {
+  const SpatialDef *def = &s->def;
   const char *m = method_name(rk->order);
-  if (ssim_rk_loop_bound(&s->def, rk->order, &rk->bound, lam, err, errlen)) return -1;
+  double lam[2];
+  if (def->dt > 0) {
+    double bound;
+    char msg[256];
+    if (ssim_rk_loop_bound(def, rk->order, &bound, lam, msg, sizeof msg) == 0 && lam[0] <= 0 && bound > 0 &&
+        def->dt > bound)
+      return snprintf(err, errlen, "solver.dt: %s s is above %s's stability bound %.6g s of the closed loop %s "
+                      "(eigenvalue %.6g%+.6gi 1/s); take at most that, or 0 (automatic)", sim_num(def->dt).s, m, bound,
+                      when, lam[0], lam[1]), -1;
+    rk->dt = def->dt;
+    return 0;
+  }
+  if (ssim_rk_loop_bound(def, rk->order, &rk->bound, lam, err, errlen)) return -1;
   rk->bound_loop = 1;
   if (lam[0] > 0)
-    return snprintf(err, errlen, "solver.dt: 0 (automatic): the closed loop at the start is unstable (eigenvalue %.6g%+.6gi "
+    return snprintf(err, errlen, "solver.dt: 0 (automatic): the closed loop %s is unstable (eigenvalue %.6g%+.6gi "
                     "1/s, mmsim run --eigen), so no step of %s is stable; give %s a step (s), or check the gains",
-                    lam[0], lam[1], m, m), -1;
+                    when, lam[0], lam[1], m, m), -1;
   if (!(rk->bound > 0))
     return snprintf(err, errlen, "solver.dt: 0 (automatic): %s has no stable step on the closed loop's undamped mode "
                     "(eigenvalue %.6g%+.6gi 1/s: |R| > 1 on the imaginary axis); use rk4, or give %s a step (s)",
@@ -76,6 +91,7 @@ static int loop_bound(SpatialSim *s, SsimRk *rk, char *err, size_t errlen) {
     return snprintf(err, errlen, "solver.dt: 0 (automatic): the closed loop's stability bound %.6g s (eigenvalue "
                     "%.6g%+.6gi 1/s) makes a step below %g s: too stiff for %s; use ida, or give %s a step (s)",
                     rk->bound, lam[0], lam[1], RK_DT_MIN, m, m), -1;
+  rk->dt = fmin(RK_SAFETY * rk->bound, 1.0 / def->output_rate);
   return 0;
 }
 
@@ -92,28 +108,35 @@ int ssim_rk_init(SpatialSim *s, char *err, size_t errlen) {
     return snprintf(err, errlen, "solver.method: %s is unstable at every step on the lumped line of cables[%d] "
                                  "(damping_ratio %g): use rk4, or damp the line", method_name(rk->order), rk->bound_cable, ln->zeta), -1;
   }
-  if (def->dt == 0 && rk->bound_cable < 0 && loop_bound(s, rk, err, errlen)) return -1;
-  if (def->dt > 0 && rk->bound_cable < 0) {   /* a step given on a robot without lumped cables: the loop's bound */
-    double bound, lam[2];
-    char msg[256];
-    if (ssim_rk_loop_bound(&s->def, rk->order, &bound, lam, msg, sizeof msg) == 0 && lam[0] <= 0 && bound > 0 &&
-        def->dt > bound)
-      return snprintf(err, errlen, "solver.dt: %s s is above %s's stability bound %.6g s of the closed loop at the start "
-                      "(eigenvalue %.6g%+.6gi 1/s); take at most that, or 0 (automatic)", sim_num(def->dt).s,
-                      method_name(rk->order), bound, lam[0], lam[1]), -1;
-  }
-  if (def->dt > rk->bound) {
+  if (rk->bound_cable < 0) {
+    if (loop_step(s, rk, "at the start", err, errlen)) return -1;
+  } else if (def->dt > rk->bound) {
     int c = rk->bound_cable;
     return snprintf(err, errlen, "solver.dt: %s s is above %s's stability bound %.6g s of cables[%d]'s %s (%s); take at "
                     "most that, or 0 (automatic: %g x the bound)", sim_num(def->dt).s, method_name(rk->order), rk->bound,
                     c, rk->bound_winch ? "winch" : "lumped line", def->robot.cable[c].name, RK_SAFETY), -1;
   }
-  rk->dt = def->dt > 0 ? def->dt : RK_SAFETY * rk->bound;
-  /* the closed loop's bound is stability, not accuracy (a quarter second on the LAR, 0.1 m off
-   * IDA's track): the automatic step is then at most the output interval, the rows' spacing */
-  if (def->dt == 0 && rk->bound_loop) rk->dt = fmin(rk->dt, 1.0 / def->output_rate);
+  if (rk->bound_cable >= 0) rk->dt = def->dt > 0 ? def->dt : RK_SAFETY * rk->bound;
+  rk->dt0 = rk->dt;
+  rk->bound0 = rk->bound;
   if (!(rk->work = malloc(sizeof(double) * 8 * (size_t)s->ny))) return snprintf(err, errlen, "out of memory"), -1;
   return 0;
+}
+
+int ssim_rk_change(SpatialSim *s, char *err, size_t errlen) {
+  SsimRk next = s->rk;
+  if (!next.order || next.bound_cable >= 0) return 0;
+  if (loop_step(s, &next, "with this change", err, errlen)) return -1;
+  s->rk.dt = next.dt;
+  s->rk.bound = next.bound;
+  s->rk.loop_t = s->t;
+  return 0;
+}
+
+void ssim_rk_reset(SpatialSim *s) {
+  s->rk.dt = s->rk.dt0;
+  s->rk.bound = s->rk.bound0;
+  s->rk.loop_t = 0.0;
 }
 
 void ssim_rk_free(SpatialSim *s) {
@@ -306,4 +329,5 @@ void ssim_step_info(const SpatialSim *s, SsimStepInfo *out) {
   out->bound_cable = s->rk.order ? s->rk.bound_cable : -1;
   out->bound_winch = s->rk.order ? s->rk.bound_winch : 0;
   out->bound_loop = s->rk.order ? s->rk.bound_loop : 0;
+  out->loop_t = s->rk.order ? s->rk.loop_t : 0.0;
 }

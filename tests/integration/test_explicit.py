@@ -171,6 +171,45 @@ async def recorded(srv, rec):
           f"{len(matched)} frames it has rows for")
 
 
+# the CPM's gains 16 (kp) and 4 (kd) times the scenario's: its poles 4 times as fast, the loop's
+# rk4 bound 0.07 s instead of 0.28 s
+STIFF_CPM = {"kp": [8e5] * 3 + [3.2e6] * 3, "kd": [4e4] * 3 + [1.6e5] * 3}
+
+
+async def recorded_auto(srv, rec):
+    """rk4 at dt 0 (the closed loop's bound): a set_gains moves the bound; a stiffer one than the
+    step allows is refused with solver_failed naming solver.dt when the step is given"""
+    ws = await connect(srv)
+    await hello(ws)
+    r = await req(ws, {"type": "create_room", "id": "cr", "scenario": rk4_scenario(0), "clock": "lockstep"})
+    await req(ws, {"type": "join_room", "id": "j", "room": r["room"]})
+    V.validate(await wait_for(ws, lambda m: m["type"] == "hello", 10))
+    await step_state(ws, "s1", 0.3)
+    await req(ws, {"type": "set_gains", "id": "g", "body": "CPM", **STIFF_CPM})
+    await step_state(ws, "s2", 0.2)
+    await req(ws, {"type": "close_room", "id": "x", "room": r["room"]})
+    # the same room at a given step of 0.2 s: stable at the start (bound about 0.28 s), not with these gains
+    r2 = await req(ws, {"type": "create_room", "id": "cr2", "scenario": rk4_scenario(0.2), "clock": "lockstep"})
+    await req(ws, {"type": "join_room", "id": "j2", "room": r2["room"]})
+    await wait_for(ws, lambda m: m["type"] == "hello", 10)
+    before = await step_state(ws, "t1", 0.4)
+    await ws.send(json.dumps({"type": "set_gains", "id": "g2", "body": "CPM", **STIFF_CPM}))
+    err = await wait_for(ws, lambda m: m.get("type") == "error" and m.get("id") == "g2", 10)
+    V.validate(err)
+    check(err["code"] == "solver_failed" and err["message"].startswith("solver.dt: 0.2 s is above rk4") and
+          "with this change" in err["message"], f"a stiffer set_gains at dt 0.2: {err}")
+    after = await step_state(ws, "t2", 0.2)
+    check(after["t"] > before["t"] and 499 < after["bodies"][0]["p"][2] < 501, f"the room went on: {after['t']}")
+    await req(ws, {"type": "close_room", "id": "x2", "room": r2["room"]})
+    await close(ws)
+    out = replay_twice(os.path.join(rec, r["room"] + ".jsonl"), rec, run, "rk4 dt 0")[0]
+    sv = json.load(open(os.path.join(out, "summary.json")))["solver"]
+    check(sv["dt_bound_by"] == "closed loop at t = 0.3 s (a change)" and sv["dt_bound"] < 0.1,
+          f"the replay's step after the change: {sv}")
+    print(f"rk4 at dt 0: after set_gains at 0.3 s the bound is {sv['dt_bound']:.6g} s ({sv['dt_bound_by']}); "
+          f"at a given 0.2 s the same set_gains is refused: {err['message'][:90]}...")
+
+
 def main():
     with tempfile.TemporaryDirectory(prefix="mmsim-rk-") as tmp:
         cli(tmp)
@@ -181,6 +220,9 @@ def main():
             check(srv.alive(), "server died")
     with tempfile.TemporaryDirectory(prefix="mmsim-rk-rec-") as rec, Server("--record", rec) as srv:
         asyncio.run(recorded(srv, rec))
+        check(srv.alive(), "server died")
+    with tempfile.TemporaryDirectory(prefix="mmsim-rk-auto-") as rec, Server("--record", rec) as srv:
+        asyncio.run(recorded_auto(srv, rec))
         check(srv.alive(), "server died")
     print("ok")
 

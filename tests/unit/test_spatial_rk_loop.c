@@ -3,7 +3,10 @@
  * the axes, a 1 % longer step outside, every shorter one inside); the sim's bound is the closed
  * loop's, the linear loop z' = A z of ssim_linearize stepped at the chosen dt decays and at 1.01
  * times the bound grows; and the refusals naming solver.dt: an unstable loop, rk2 on undamped
- * modes, a bound above SIM_DT_MAX, a loop too stiff for an explicit step. */
+ * modes, a bound above SIM_DT_MAX, a loop too stiff for an explicit step; and a change of the
+ * gains in a running sim moves the bound: the automatic step follows it (and tracks IDA under the
+ * same change), a given step above it is refused and changes nothing, reset puts the start's
+ * step back. */
 #include "testutil.h"
 
 #include <complex.h>
@@ -160,11 +163,114 @@ static void absurd_bounds_are_refused(void **state) {
   codec_spatial_scenario_free(&base);
 }
 
+/* the paper (short form) under method m at dt (0: automatic) */
+static SpatialSim *paper_sim(SimMethod m, double dt, SpatialDef *def) {
+  static SimDef p;
+  char err[2048];
+  if (codec_load_scenario_file("scenarios/paper.json", &p, err, sizeof err) || ssim_def_from_planar(&p, def, err, sizeof err))
+    fail_msg("%s", err);
+  codec_scenario_free(&p);
+  def->method = m;
+  def->dt = dt;
+  SpatialSim *s = ssim_create(def, err, sizeof err);
+  if (!s) fail_msg("%s", err);
+  return s;
+}
+
+/* the paper's macro gains stiffer: kp x 4, kd x 2 (every pole twice as fast) */
+static SpatialGains stiffer(const SpatialDef *def) {
+  SpatialGains g = def->gains[0];
+  for (int k = 0; k < 6; k++) g.kp[k] *= 4.0, g.kd[k] *= 2.0;
+  return g;
+}
+
+static void a_change_of_gains_moves_the_step(void **state) {
+  (void)state;
+  static SpatialDef def, ida_def, changed;
+  char err[2048];
+  SpatialSim *s = paper_sim(SIM_METHOD_RK4, 0, &def), *ida = paper_sim(SIM_METHOD_IDA, 0, &ida_def);
+  SsimStepInfo at0, after;
+  ssim_step_info(s, &at0);
+  assert_int_equal(ssim_advance_until(s, 0.5, INFINITY), 0);
+  assert_int_equal(ssim_advance_until(ida, 0.5, INFINITY), 0);
+  SpatialGains g = stiffer(&def);
+  assert_int_equal(ssim_set_gains(s, 0, &g, err, sizeof err), 0);
+  assert_int_equal(ssim_set_gains(ida, 0, &g, err, sizeof err), 0);
+  ssim_step_info(s, &after);
+  /* the bound is the changed loop's, the start's step would be above it */
+  changed = def;
+  changed.gains[0] = g;
+  SpatialSim *fresh = ssim_create(&changed, err, sizeof err);   /* a sim started with the changed gains */
+  if (!fresh) fail_msg("%s", err);
+  SsimStepInfo of_changed;
+  ssim_step_info(fresh, &of_changed);
+  ssim_destroy(fresh);
+  double bound = of_changed.bound;
+  printf("  paper rk4: bound %.6g s, dt %.6g s at the start; %.6g s, %.6g s with kp x 4, kd x 2\n", at0.bound, at0.dt,
+         after.bound, after.dt);
+  assert_true(after.bound == bound && after.bound_loop == 1);
+  assert_true(at0.dt > after.bound);
+  assert_true(after.dt == fmin(0.9 * after.bound, 1.0 / def.output_rate));
+  /* and it tracks IDA under the same change */
+  double worst = 0.0;
+  for (int k = 1; k <= 30; k++) {
+    double t = 0.5 + 0.1 * k;
+    assert_int_equal(ssim_advance_until(s, t, INFINITY), 0);
+    assert_int_equal(ssim_advance_until(ida, t, INFINITY), 0);
+    const SpatialFrame *a = ssim_frame(s), *b = ssim_frame(ida);
+    for (int j = 0; j < 2; j++)
+      for (int c = 0; c < 2; c++) worst = fmax(worst, fabs(a->p[j][c] - b->p[j][c]));
+  }
+  printf("  largest position difference from IDA over 3 s after the change: %.3g m\n", worst);
+  assert_true(worst < 1e-5);
+  /* reset: the start's gains and step */
+  assert_int_equal(ssim_reset(s), 0);
+  ssim_step_info(s, &after);
+  assert_true(after.dt == at0.dt && after.bound == at0.bound);
+  ssim_destroy(s);
+  ssim_destroy(ida);
+  codec_spatial_scenario_free(&def);
+  codec_spatial_scenario_free(&ida_def);
+}
+
+static void a_given_step_above_the_changed_bound_is_refused(void **state) {
+  (void)state;
+  static SpatialDef def, twin_def;
+  char err[2048];
+  SpatialSim *probe = paper_sim(SIM_METHOD_RK4, 0, &def);
+  SsimStepInfo in;
+  ssim_step_info(probe, &in);
+  ssim_destroy(probe);
+  codec_spatial_scenario_free(&def);
+  double dt = 0.95 * in.bound;   /* stable at the start, above the stiffer loop's bound */
+  SpatialSim *s = paper_sim(SIM_METHOD_RK4, dt, &def), *twin = paper_sim(SIM_METHOD_RK4, dt, &twin_def);
+  assert_int_equal(ssim_advance_until(s, 0.5, INFINITY), 0);
+  assert_int_equal(ssim_advance_until(twin, 0.5, INFINITY), 0);
+  SpatialGains g = stiffer(&def);
+  assert_int_equal(ssim_set_gains(s, 0, &g, err, sizeof err), -2);
+  printf("  %s\n", err);
+  assert_true(strncmp(err, "solver.dt: ", 11) == 0);
+  assert_non_null(strstr(err, "with this change"));
+  /* nothing changed: the run goes on as its twin that was never asked */
+  for (int k = 1; k <= 10; k++) {
+    assert_int_equal(ssim_advance_until(s, 0.5 + 0.1 * k, INFINITY), 0);
+    assert_int_equal(ssim_advance_until(twin, 0.5 + 0.1 * k, INFINITY), 0);
+    assert_memory_equal(ssim_frame(s)->p, ssim_frame(twin)->p, sizeof ssim_frame(s)->p);
+    assert_memory_equal(ssim_frame(s)->tau, ssim_frame(twin)->tau, sizeof ssim_frame(s)->tau);
+  }
+  ssim_destroy(s);
+  ssim_destroy(twin);
+  codec_spatial_scenario_free(&def);
+  codec_spatial_scenario_free(&twin_def);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(the_step_is_the_stability_boundary),
       cmocka_unit_test(the_linear_loop_decays_at_dt_and_grows_above_the_bound),
       cmocka_unit_test(absurd_bounds_are_refused),
+      cmocka_unit_test(a_change_of_gains_moves_the_step),
+      cmocka_unit_test(a_given_step_above_the_changed_bound_is_refused),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
