@@ -127,8 +127,9 @@ int cli_inverse(int argc, char **argv) {
   InverseOut out = {inv, samples, n, &st, rate, short_form};
   if (inverse_out_csv(&out, out_dir) || inverse_out_summary(&out, out_dir) || inverse_out_figures(&out, out_dir))
     goto done;
-  printf("%s: %ld samples; macro F peak |%s| %.6g %s, limb share of it %.3g\n", def->name, st.n,
-         inv->per_body == 3 ? "mz" : "fz", st.F_peak[2], inv->per_body == 3 ? "N m" : "N", st.limb_share[2]);
+  printf("%s: %ld samples; %s F peak |%s| %.6g %s, limb share of it %.3g\n", def->name, st.n,
+         short_form ? "macro" : def->robot.body[0].name, inv->per_body == 3 ? "mz" : "fz", st.F_peak[2],
+         inv->per_body == 3 ? "N m" : "N", st.limb_share[2]);
   rc = 0;
 done:
   free(samples);

@@ -128,8 +128,30 @@ static const double *pick(const double *v, const int *idx, int m, double *out) {
   return out;
 }
 
+/* body j's figures into ob: its rows' peaks and limb share, its cables' peak tensions and names,
+ * and under "disturbance" the same with the disturbance; 0 ok, -1 out of memory */
+static int body_json(const InverseOut *o, int j, cJSON *ob) {
+  const InverseStudy *st = o->st;
+  const Robot *r = &o->inv->def->robot;
+  int nk = o->inv->per_body, idx[ROBOT_MAX_CABLES], m = body_cables(r, j, idx);
+  double buf[ROBOT_MAX_CABLES];
+  cJSON *names = cJSON_AddArrayToObject(ob, "cables"), *d;
+  for (int k = 0; k < m; k++)
+    if (!names || !cJSON_AddItemToArray(names, cJSON_CreateString(r->cable[idx[k]].name))) return -1;
+  return add_numbers(ob, "F_peak", st->F_peak + nk * j, nk) || add_numbers(ob, "F_peak_no_limb", st->F_peak_no_limb + nk * j, nk) ||
+                 add_numbers(ob, "limb_share", st->limb_share + nk * j, nk) ||
+                 add_numbers(ob, "tau_peak", pick(st->tau_peak, idx, m, buf), m) ||
+                 add_numbers(ob, "tau_peak_no_limb", pick(st->tau_peak_no_limb, idx, m, buf), m) ||
+                 !(d = cJSON_AddObjectToObject(ob, "disturbance")) || add_numbers(d, "F_peak", st->F_peak_dist + nk * j, nk) ||
+                 add_numbers(d, "share", st->dist_share + nk * j, nk) ||
+                 add_numbers(d, "tau_peak", pick(st->tau_peak_dist, idx, m, buf), m)
+             ? -1
+             : 0;
+}
+
 /* the keys of issue 3 (docs/inverse.md), all without disturbance except under "disturbance";
- * body 0 is "macro", body 1 "micro" */
+ * body 0 is "macro", body 1 "micro"; a body-named scenario adds every body's figures under
+ * "bodies" by name (a chain's third body too) */
 static cJSON *summary_json(const InverseOut *o) {
   static const char *const stage_key[2] = {"macro", "micro"};
   const Inverse *inv = o->inv;
@@ -170,6 +192,11 @@ static cJSON *summary_json(const InverseOut *o) {
   if (add_number(ob, "push_fraction", st->push_fraction_dist) || add_number(root, "push_fraction", st->push_fraction) ||
       add_number(root, "svd_fallbacks", (double)st->svd_used))
     goto fail;
+  if (!o->short_form) {
+    cJSON *bodies = cJSON_AddObjectToObject(root, "bodies");
+    for (int j = 0; j < r->n_bodies; j++)
+      if (!bodies || !(ob = cJSON_AddObjectToObject(bodies, r->body[j].name)) || body_json(o, j, ob)) goto fail;
+  }
   return root;
 fail:
   cJSON_Delete(root);

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # `mmsim inverse` end to end ($1 = the mmsim binary): the paper scenario's inverse.csv (header,
 # one row per sample at the output rate over 15 s), summary.json (the keys of issue 3, the
-# shares in their bands), Figs 9-14 as SVG that parse as XML; --rate; bad input exits 2.
+# shares in their bands), Figs 9-14 as SVG that parse as XML; a 3-body robot's summary by body;
+# --rate; bad input exits 2.
 set -euo pipefail
 MMSIM=$(realpath "${1:?usage: test_cli_inverse.sh MMSIM}")
 cd "$(dirname "$0")/../.."   # the repo root: the default scenario is scenarios/paper.json
@@ -11,7 +12,7 @@ fail() { echo "test_cli_inverse: $*" >&2; exit 1; }
 
 "$MMSIM" inverse --out "$OUT/paper" || fail "mmsim inverse failed"
 
-python3 - "$OUT/paper" scenarios/paper.json <<'EOF' || fail "checks failed"
+/usr/bin/python3 - "$OUT/paper" scenarios/paper.json <<'EOF' || fail "checks failed"
 import csv, json, math, sys, xml.etree.ElementTree as ET
 out, scenario = sys.argv[1], sys.argv[2]
 sc = json.load(open(scenario))
@@ -63,6 +64,35 @@ for k in range(9, 15):
     assert len(root.findall(".//{http://www.w3.org/2000/svg}polyline")) >= 3, k
     texts = " ".join(e.text or "" for e in root.iter("{http://www.w3.org/2000/svg}text"))
     assert f"Fig. {k}" in texts and "t (s)" in texts and "(N)" in texts, k
+EOF
+
+# a body-named robot of three bodies: summary.json's "bodies" has every body by name, the
+# chain's tip too, each body's peaks those of its inverse.csv columns, bodies 0 and 1 equal to
+# macro and micro
+"$MMSIM" inverse --scenario scenarios/chain-3.json --out "$OUT/chain" > "$OUT/chain.txt" || fail "chain-3 failed"
+grep -q "^chain-3: 1501 samples; LCM F peak" "$OUT/chain.txt" || fail "chain-3 stdout: $(cat "$OUT/chain.txt")"
+/usr/bin/python3 - "$OUT/chain" robots/chain-3.json <<'EOF' || fail "chain-3 summary"
+import csv, json, sys
+out, robot = sys.argv[1], json.load(open(sys.argv[2]))
+s = json.load(open(f"{out}/summary.json"))
+rows = list(csv.DictReader(open(f"{out}/inverse.csv")))
+names = [b["name"] for b in robot["bodies"]]
+assert list(s["bodies"]) == names == ["LCM", "CPM", "tip"], list(s["bodies"])
+for j, name in enumerate(names):
+    b = s["bodies"][name]
+    assert len(b["F_peak"]) == 6 and len(b["disturbance"]["F_peak"]) == 6, name
+    for k in range(6):
+        peak = max(abs(float(r[f"{name}.F_t{k}"])) for r in rows)
+        assert abs(b["F_peak"][k] - peak) <= 1e-6 * max(1.0, peak), (name, k, b["F_peak"][k], peak)
+    mine = [i for i, c in enumerate(robot["cables"]) if c["body"] == name]
+    assert len(b["cables"]) == len(mine) == len(b["tau_peak"]) > 0, (name, b["cables"])
+    for i, t in zip(mine, b["tau_peak"]):
+        peak = max(abs(float(r[f"tau{i}_N"])) for r in rows)
+        assert abs(t - peak) <= 1e-6 * max(1.0, peak), (name, i, t, peak)
+    if j < 2:
+        stage = s["macro" if j == 0 else "micro"]
+        assert all(stage[k] == b[k] for k in ("F_peak", "limb_share", "tau_peak", "cables")), name
+print("chain-3: summary.json bodies", names, "tip F_peak", [round(x, 3) for x in s["bodies"]["tip"]["F_peak"]])
 EOF
 
 # --rate: 10 Hz over 15 s is 151 rows (and a header)

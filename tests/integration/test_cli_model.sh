@@ -13,7 +13,7 @@ fail() { echo "FAIL: $*" >&2; fails=$((fails + 1)); }
 if ! echo '{"q":[0,0,0,0,0,0]}' | "$mmsim" model >"$tmp/central.json" 2>"$tmp/err"; then
   fail "mmsim model on the central pose: $(cat "$tmp/err")"
 else
-  python3 - "$tmp/central.json" <<'PY' || fail "central pose checks"
+  /usr/bin/python3 - "$tmp/central.json" <<'PY' || fail "central pose checks"
 import json, sys
 out = json.load(open(sys.argv[1]))
 keys = ["L", "alpha", "l", "beta", "Ld", "alphad", "ld", "betad", "Ldd", "alphadd", "ldd",
@@ -47,7 +47,7 @@ echo '{"R_A": 450}' >"$tmp/params.json"
 if ! "$mmsim" model --state "$tmp/state.json" --params "$tmp/params.json" >"$tmp/half.json" 2>"$tmp/err"; then
   fail "mmsim model --state --params: $(cat "$tmp/err")"
 else
-  python3 - "$tmp/central.json" "$tmp/half.json" <<'PY' || fail "params file not applied"
+  /usr/bin/python3 - "$tmp/central.json" "$tmp/half.json" <<'PY' || fail "params file not applied"
 import json, sys
 a, b = (json.load(open(p)) for p in sys.argv[1:3])
 assert b["L"][0] < 0.6 * a["L"][0], (a["L"][0], b["L"][0])

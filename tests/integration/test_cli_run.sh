@@ -33,7 +33,7 @@ else
   pass "paper claims: $(grep -c '^assert ok' "$tmp/paper.out") of ${#claims[@]} hold"
 fi
 # the measured figures, for the log
-[ -f "$tmp/paper/summary.json" ] && python3 - "$tmp/paper/summary.json" <<'PY'
+[ -f "$tmp/paper/summary.json" ] && /usr/bin/python3 - "$tmp/paper/summary.json" <<'PY'
 import json, sys
 s = json.load(open(sys.argv[1]))
 m, u = s["macro"], s["micro"]
@@ -43,7 +43,7 @@ print(f"   measured: macro {m['pos_err_max_mm']:.4g} mm {m['rot_err_max_deg']:.4
 PY
 
 # ---- cables that push: summary.json "warnings", printed by run --------------------------------
-python3 - "$tmp/paper/summary.json" <<'PY' && pass "paper (pinv, no lower limit): warnings name the cables that pushed" || fail "warnings of the paper run"
+/usr/bin/python3 - "$tmp/paper/summary.json" <<'PY' && pass "paper (pinv, no lower limit): warnings name the cables that pushed" || fail "warnings of the paper run"
 import json, sys
 s = json.load(open(sys.argv[1]))
 w = s["warnings"]
@@ -52,14 +52,14 @@ assert s["micro"]["tau_min_N"] < 0 and any(x.startswith("micro cables pushed") f
 PY
 grep -q "^  warning: macro cables pushed" "$tmp/paper.out" && pass "run prints the warnings" || fail "no warning printed: $(cat "$tmp/paper.out")"
 "$mmsim" run --scenario scenarios/paper.json --duration 2 --resolver feasible --out "$tmp/feas" >"$tmp/feas.out" 2>&1
-python3 - "$tmp/feas/summary.json" <<'PY' && pass "feasible resolver: no cable pushes, no warning" || fail "warnings of a run that does not push"
+/usr/bin/python3 - "$tmp/feas/summary.json" <<'PY' && pass "feasible resolver: no cable pushes, no warning" || fail "warnings of a run that does not push"
 import json, sys
 s = json.load(open(sys.argv[1]))
 assert s["macro"]["tau_min_N"] >= 0 and s["micro"]["tau_min_N"] >= 0 and s["warnings"] == [], s["warnings"]
 PY
 
 # ---- --assert KEY == NUMBER: exact (a count, a flag, a value read back from summary.json) ------
-samples=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["samples"])' "$tmp/paper/summary.json")
+samples=$(/usr/bin/python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["samples"])' "$tmp/paper/summary.json")
 "$mmsim" run --scenario scenarios/paper.json --duration 1 --out "$tmp/eq" --assert 'samples == 101' \
   --assert 'solver.failed == 0' >"$tmp/eq.out" 2>&1 && pass "--assert ==: samples == 101, solver.failed == 0 hold" \
   || fail "--assert == (exit $?): $(cat "$tmp/eq.out")"
@@ -70,7 +70,7 @@ rc=$?
 [ "$samples" = 1501 ] || fail "paper samples $samples"
 
 # ---- outputs: layout of summary.json, run.csv and the figures ---------------------------------
-python3 - "$tmp/paper" <<'PY' || fail "output layout"
+/usr/bin/python3 - "$tmp/paper" <<'PY' || fail "output layout"
 import csv, json, math, os, sys
 d = sys.argv[1]
 s = json.load(open(os.path.join(d, "summary.json")))
@@ -182,7 +182,7 @@ check_solver_fail() {   # expected substring, scenario text
   local rc=$?
   if [ $rc -ne 3 ]; then fail "solver failure ($2): exit $rc, want 3 ($(cat "$tmp/sf.err"))"
   elif ! grep -qF -- "$want" "$tmp/sf.err"; then fail "solver failure ($2): message lacks '$want': $(cat "$tmp/sf.err")"
-  elif ! python3 -c 'import json,sys; s=json.load(open(sys.argv[1])); assert s["status"]=="failed" and s["message"] and s["solver"]["failed"]==1' "$tmp/sf/summary.json"; then
+  elif ! /usr/bin/python3 -c 'import json,sys; s=json.load(open(sys.argv[1])); assert s["status"]=="failed" and s["message"] and s["solver"]["failed"]==1' "$tmp/sf/summary.json"; then
     fail "solver failure ($2): summary.json does not say failed"
   else pass "solver failure exit 3: $(head -n1 "$tmp/sf.err")"; fi
 }
@@ -197,7 +197,7 @@ printf 't,fx,fy,tau\n0,0,-200,50\n10,1000,-200,50\n' >"$tmp/wind.csv"
 for target in macro micro; do
   if "$mmsim" run --scenario scenarios/paper.json --duration 3 --wind-csv "$tmp/wind.csv" --wind-scale 2 \
        --wind-target $target --out "$tmp/w_$target" >/dev/null 2>"$tmp/w.err"; then
-    python3 - "$tmp/w_$target/run.csv" $target <<'PY' && pass "--wind-csv replay on the $target platform" || fail "--wind-csv $target replay"
+    /usr/bin/python3 - "$tmp/w_$target/run.csv" $target <<'PY' && pass "--wind-csv replay on the $target platform" || fail "--wind-csv $target replay"
 import csv, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
 target = sys.argv[2]
@@ -222,7 +222,7 @@ done
 # ---- the linearized closed loop: stiffness and damping ratios (issue 4) ----------------------
 if "$mmsim" run --eigen --scenario scenarios/paper.json >"$tmp/eig.json" 2>"$tmp/eig.err" &&
    "$mmsim" run --eigen --scenario scenarios/paper-gains-exchanged.json >"$tmp/eigx.json" 2>>"$tmp/eig.err"; then
-  python3 - "$tmp/eig.json" "$tmp/eigx.json" <<'PY' && pass "eigenvalues: paper loop stiff (zeta ~ 1000), exchanged gains zeta ~ 1 and 0.7" || fail "eigenvalues"
+  /usr/bin/python3 - "$tmp/eig.json" "$tmp/eigx.json" <<'PY' && pass "eigenvalues: paper loop stiff (zeta ~ 1000), exchanged gains zeta ~ 1 and 0.7" || fail "eigenvalues"
 import json, math, sys
 p, x = (json.load(open(f)) for f in sys.argv[1:3])
 z = {a["axis"]: a["zeta"] for a in p["axes"]}
