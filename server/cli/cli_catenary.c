@@ -18,7 +18,7 @@ void catcsv_row(FILE *f, const Robot *r, const SpatialFrame *fr) {
 }
 
 int catsum_write(FILE *f, const Summary *s, const Robot *r) {
-  /* the summary's object without its closing brace, then the cables' names */
+  /* the summary's object without its closing brace, then the cables' and the bodies' names */
   char *buf = NULL;
   size_t len = 0;
   FILE *m = open_memstream(&buf, &len);
@@ -34,6 +34,11 @@ int catsum_write(FILE *f, const Summary *s, const Robot *r) {
   for (int i = 0; i < r->n_cables; i++) {
     if (i) fputs(", ", f);
     summary_put_string(f, r->cable[i].name);
+  }
+  fputs("],\n  \"body_names\": [", f);
+  for (int j = 0; j < r->n_bodies; j++) {
+    if (j) fputs(", ", f);
+    summary_put_string(f, r->body[j].name);
   }
   fputs("]\n}\n", f);
   return ferror(f) ? -1 : 0;

@@ -109,6 +109,7 @@ int cli_run_replay(const RunOpts *o) {
   Summary sum;
   summary_init(&sum, sd->name);
   srunner_acc_summary(&sum, &acc, ssim_frame(sim), ssim_def(sim));
+  if (!short_form) srunner_acc_bodies(&sum, &acc, ssim_def(sim));
   srunner_method_summary(&sum, sim);
   if (ssim_frame(sim)->failed || failure[0]) {
     snprintf(sum.status, sizeof sum.status, "failed");

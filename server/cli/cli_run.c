@@ -297,7 +297,7 @@ static int run(const RunOpts *o, const SpatialDef *sd, int short_form) {
     return 2;
   }
   Summary sum;
-  SrunnerHooks hooks = {.row = run_row, .progress = tty ? run_progress : NULL, .user = &w};
+  SrunnerHooks hooks = {.row = run_row, .progress = tty ? run_progress : NULL, .user = &w, .short_form = short_form};
   RunnerStatus st = srunner_run(sd, &hooks, &sum);
   if (tty) fputs("\n", stderr);
   if (st == RUNNER_SETUP_FAILED) {

@@ -124,17 +124,22 @@ int run_view_summary(const RunView *v, const char *dir, const Summary *s) {
 void run_view_print(const RunView *v, const Summary *s, const char *name) {
   printf("%s: %.9g s simulated in %.3g s (%.0fx real time), %ld steps\n", name, summary_get(s, "duration_s"),
          summary_get(s, "solver.wall_s"), summary_get(s, "solver.realtime_factor"), (long)summary_get(s, "solver.steps"));
-  printf("  macro error max %.4g mm, %.4g deg; micro %.4g mm, %.4g deg; ratio %.4g\n", summary_get(s, "macro.pos_err_max_mm"),
-         summary_get(s, "macro.rot_err_max_deg"), summary_get(s, "micro.pos_err_max_mm"),
-         summary_get(s, "micro.rot_err_max_deg"), summary_get(s, "improvement_ratio"));
-  if (v->short_form)
+  if (v->short_form) {
+    printf("  macro error max %.4g mm, %.4g deg; micro %.4g mm, %.4g deg; ratio %.4g\n", summary_get(s, "macro.pos_err_max_mm"),
+           summary_get(s, "macro.rot_err_max_deg"), summary_get(s, "micro.pos_err_max_mm"),
+           summary_get(s, "micro.rot_err_max_deg"), summary_get(s, "improvement_ratio"));
     printf("  tension peak macro %.5g N, micro %.5g N; saturated %.3g, push %.3g of the samples\n",
            summary_get(s, "macro.tau_peak_N"), summary_get(s, "micro.tau_peak_N"), summary_get(s, "saturated_fraction"),
            summary_get(s, "push_fraction"));
-  else
-    printf("  tension min macro %.5g N, micro %.5g N; peak %.5g N, %.5g N; |q| drift %.3g\n", summary_get(s, "macro.tau_min_N"),
-           summary_get(s, "micro.tau_min_N"), summary_get(s, "macro.tau_peak_N"), summary_get(s, "micro.tau_peak_N"),
-           summary_get(s, "solver.quat_norm_drift_max"));
+  } else {   /* every body by name (the run keys bodies.*), then the ratio of bodies 0 and 1 */
+    const char *keys[4] = {"bodies.pos_err_max_mm", "bodies.rot_err_max_deg", "bodies.tau_min_N", "bodies.tau_peak_N"};
+    double x[4];
+    for (int j = 0; j < v->r->n_bodies; j++) {
+      for (int k = 0; k < 4; k++) x[k] = summary_run_get(s, keys[k], j);
+      printf("  %s error max %.4g mm, %.4g deg; tension min %.5g N, peak %.5g N\n", v->r->body[j].name, x[0], x[1], x[2], x[3]);
+    }
+    printf("  ratio %.4g; |q| drift %.3g\n", summary_get(s, "improvement_ratio"), summary_get(s, "solver.quat_norm_drift_max"));
+  }
   summary_print_warnings(s, stdout);
 }
 

@@ -18,6 +18,7 @@ _Static_assert(ROBOT_MAX_CABLES <= SUMMARY_LIST_MAX && ROBOT_MAX_BODIES <= SUMMA
 void srunner_acc_init(Acc *a, const SpatialSim *sim) {
   memset(a, 0, sizeof *a);
   a->tau_min[0] = a->tau_min[1] = INFINITY;
+  for (int j = 0; j < ROBOT_MAX_BODIES; j++) a->b_tau_min[j] = INFINITY;
   if (ssim_start_state(sim, a->start_offset_mm, a->start_tau_N)) {
     a->n_cat = ssim_frame(sim)->n_cat + ssim_frame(sim)->n_lump;
     for (int j = 0; j < ROBOT_MAX_BODIES; j++) a->start_offset_mm[j] *= 1e3;
@@ -27,8 +28,14 @@ void srunner_acc_init(Acc *a, const SpatialSim *sim) {
 static double norm3(const double x[3]) { return sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]); }
 
 void srunner_acc_sample(Acc *a, const Robot *r, const SpatialFrame *fr) {
-  for (int j = 0; j < r->n_bodies && j < 2; j++) {
+  for (int j = 0; j < r->n_bodies; j++) {
     double pe = norm3(fr->err_pos[j]) * 1e3, re = norm3(fr->err_rot[j]) * RAD2DEG;
+    a->b_pos_max[j] = fmax(a->b_pos_max[j], pe);
+    a->b_rot_max[j] = fmax(a->b_rot_max[j], re);
+    a->b_pos_sq[j] += pe * pe;
+    a->b_pos_final[j] = pe;
+    a->b_rot_final[j] = re;
+    if (j >= 2) continue;
     a->pos_max[j] = fmax(a->pos_max[j], pe);
     a->rot_max[j] = fmax(a->rot_max[j], re);
     a->pos_sq[j] += pe * pe;
@@ -38,7 +45,9 @@ void srunner_acc_sample(Acc *a, const Robot *r, const SpatialFrame *fr) {
   }
   int sat = 0, push = 0;
   for (int i = 0; i < r->n_cables; i++) {
-    int st = r->cable[i].body < 2 ? r->cable[i].body : 1;
+    int b = r->cable[i].body, st = b < 2 ? b : 1;
+    a->b_tau_peak[b] = fmax(a->b_tau_peak[b], fabs(fr->tau[i]));
+    a->b_tau_min[b] = fmin(a->b_tau_min[b], fr->tau[i]);
     a->tau_peak[st] = fmax(a->tau_peak[st], fabs(fr->tau[i]));
     a->cmd_peak[st] = fmax(a->cmd_peak[st], fabs(fr->tau_cmd[i]));
     a->tau_min[st] = fmin(a->tau_min[st], fr->tau[i]);
@@ -67,6 +76,23 @@ void srunner_acc_sample(Acc *a, const Robot *r, const SpatialFrame *fr) {
   }
   a->n_slack += slack;
   a->newton_iterations_max = fr->cat_iterations_max;
+}
+
+/* the run keys "bodies.*" of a body-named run: every body's figures, in the robot file's order */
+void srunner_acc_bodies(Summary *s, const Acc *a, const SpatialDef *def) {
+  int nb = def->robot.n_bodies;
+  double rms[ROBOT_MAX_BODIES], tau_min[ROBOT_MAX_BODIES];
+  for (int j = 0; j < nb; j++) {
+    rms[j] = a->n ? sqrt(a->b_pos_sq[j] / a->n) : NAN;
+    tau_min[j] = isfinite(a->b_tau_min[j]) ? a->b_tau_min[j] : NAN;   /* no cable, or no sample */
+  }
+  summary_set_run(s, "bodies.pos_err_max_mm", a->b_pos_max, nb);
+  summary_set_run(s, "bodies.rot_err_max_deg", a->b_rot_max, nb);
+  summary_set_run(s, "bodies.pos_err_final_mm", a->b_pos_final, nb);
+  summary_set_run(s, "bodies.rot_err_final_deg", a->b_rot_final, nb);
+  summary_set_run(s, "bodies.pos_err_rms_mm", rms, nb);
+  summary_set_run(s, "bodies.tau_peak_N", a->b_tau_peak, nb);
+  summary_set_run(s, "bodies.tau_min_N", tau_min, nb);
 }
 
 void srunner_acc_summary(Summary *s, const Acc *a, const SpatialFrame *fr, const SpatialDef *def) {
@@ -184,6 +210,7 @@ RunnerStatus srunner_run(const SpatialDef *def, const SrunnerHooks *h, Summary *
     if (h->progress) h->progress(h->user, t, T);
   }
   srunner_acc_summary(sum, &acc, ssim_frame(sim), def);
+  if (!h->short_form) srunner_acc_bodies(sum, &acc, def);
   srunner_method_summary(sum, sim);
   ssim_destroy(sim);
   return st;

@@ -21,6 +21,9 @@ typedef struct SrunnerHooks {
   /* > 0: wall seconds after which the run stops with RUNNER_TIMEOUT (looked at every few
    * solver steps, ssim_advance_until) */
   double wall_limit_s;
+  /* 1: the scenario was the short form, whose summary keeps the planar stack's keys (no run keys
+   * "bodies.*", which every body-named run's summary has) */
+  int short_form;
 } SrunnerHooks;
 
 /* The reduction of samples to the summary's figures, for callers that sample a run their own
@@ -39,12 +42,17 @@ typedef struct SrunnerAcc {
   long n_slack;
   int newton_iterations_max;
   double start_offset_mm[ROBOT_MAX_BODIES], start_tau_N[ROBOT_MAX_CABLES];
+  /* every body's (the run keys "bodies.*"): errors, its cables' tensions */
+  double b_pos_max[ROBOT_MAX_BODIES], b_rot_max[ROBOT_MAX_BODIES], b_pos_sq[ROBOT_MAX_BODIES];
+  double b_pos_final[ROBOT_MAX_BODIES], b_rot_final[ROBOT_MAX_BODIES], b_tau_peak[ROBOT_MAX_BODIES], b_tau_min[ROBOT_MAX_BODIES];
 } SrunnerAcc;
 /* init also takes the start of sim (ssim_start_state: with catenary cables, the closed loop's
  * equilibrium), before its first advance */
 void srunner_acc_init(SrunnerAcc *a, const SpatialSim *sim);
 void srunner_acc_sample(SrunnerAcc *a, const Robot *r, const SpatialFrame *fr);
 void srunner_acc_summary(Summary *s, const SrunnerAcc *a, const SpatialFrame *fr, const SpatialDef *def);
+/* the run keys "bodies.*" (every body's errors and tensions), for a body-named run's summary */
+void srunner_acc_bodies(Summary *s, const SrunnerAcc *a, const SpatialDef *def);
 /* With rk2/rk4, the summary's solver.method, dt, dt_bound and dt_bound_by (nothing for ida). */
 void srunner_method_summary(Summary *s, const SpatialSim *sim);
 

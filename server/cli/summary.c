@@ -65,6 +65,13 @@ static const struct RunKey {
   {"cables.newton_iterations_max", "catenary cables: the largest Newton count of a catenary solve", 0},
   {"start.offset_mm", "catenary cables: per body, the equilibrium start's distance from the desired pose (mm; [i])", 1},
   {"start.tau_N", "catenary cables: per cable, the tensions of the equilibrium start (N; [i])", 1},
+  {"bodies.pos_err_max_mm", "body-named runs: per body, the largest position error |p_des - p| (mm; [j], body_names)", 1},
+  {"bodies.rot_err_max_deg", "body-named runs: per body, the largest rotation error (deg; [j])", 1},
+  {"bodies.pos_err_final_mm", "body-named runs: per body, the position error at the end (mm; [j])", 1},
+  {"bodies.rot_err_final_deg", "body-named runs: per body, the rotation error at the end (deg; [j])", 1},
+  {"bodies.pos_err_rms_mm", "body-named runs: per body, the RMS position error over the samples (mm; [j])", 1},
+  {"bodies.tau_peak_N", "body-named runs: per body, the peak |tension| of the cables attached to it (N; [j])", 1},
+  {"bodies.tau_min_N", "body-named runs: per body, the lowest tension of the cables attached to it (N; [j])", 1},
 };
 #define N_RUN_KEYS ((int)(sizeof run_keys / sizeof run_keys[0]))
 
@@ -132,6 +139,12 @@ void summary_set_run(Summary *s, const char *key, const double *v, int n) {
   if (i < 0 || n < 0 || n > SUMMARY_LIST_MAX) return;
   memcpy(s->run_value[i], v, sizeof(double) * (size_t)n);
   s->run_n[i] = n;
+}
+
+double summary_run_get(const Summary *s, const char *key, int k) {
+  int i = summary_run_find(key);
+  assert(i >= 0);
+  return k >= 0 && k < s->run_n[i] ? s->run_value[i][k] : NAN;
 }
 
 void summary_init(Summary *s, const char *scenario) {

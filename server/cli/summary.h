@@ -12,10 +12,11 @@
 #define SUMMARY_N_KEYS 40
 
 /* The keys only some runs have (summary_run_key(i)): those of robots with catenary cables
- * (issue 21: "cables.*", "start.*"), some of them lists (one value per body or per cable, in the
- * robot file's order; at most SUMMARY_LIST_MAX). Written after the others, in their groups, only
- * when set; not columns of sweep.csv. */
-#define SUMMARY_N_RUN_KEYS 6
+ * (issue 21: "cables.*", "start.*") and of body-named runs ("bodies.*": every body's errors and
+ * tensions, a chain's third body too), some of them lists (one value per body or per cable, in
+ * the robot file's order; at most SUMMARY_LIST_MAX). Written after the others, in their groups,
+ * only when set; not columns of sweep.csv. */
+#define SUMMARY_N_RUN_KEYS 13
 #define SUMMARY_LIST_MAX 64
 
 /* Every value is NaN until set; NaN and infinities are written as null. */
@@ -51,6 +52,8 @@ const char *summary_run_key_doc(int i);
 int summary_run_key_is_list(int i);
 int summary_run_find(const char *key);
 void summary_set_run(Summary *s, const char *key, const double *v, int n);
+/* entry k of run key (a key that must exist); NaN when not set or past its values */
+double summary_run_get(const Summary *s, const char *key, int k);
 
 /* All values NaN, status "ok". */
 void summary_init(Summary *s, const char *scenario);

@@ -85,7 +85,16 @@ import csv, json, sys
 p, l = (json.load(open(f)) for f in sys.argv[1:3])
 def keys(d, pre=""):
     return {pre + k for k, v in d.items() if not isinstance(v, dict)} | {x for k, v in d.items() if isinstance(v, dict) for x in keys(v, pre + k + ".")}
-assert keys(p) == keys(l) - {"cable_names"}, keys(p) ^ keys(l)   # plus the cables' names (a list)
+# plus the cables' and the bodies' names (lists) and every body's figures by index (the run keys bodies.*)
+per_body = {"bodies." + k for k in ("pos_err_max_mm", "rot_err_max_deg", "pos_err_final_mm", "rot_err_final_deg",
+                                    "pos_err_rms_mm", "tau_peak_N", "tau_min_N")}
+assert keys(p) == keys(l) - {"cable_names", "body_names"} - per_body, keys(p) ^ keys(l)
+assert "bodies" not in p and "body_names" not in p   # the short form keeps the planar stack's keys
+assert l["body_names"] == ["LCM", "CPM"]
+for j, stage in enumerate(("macro", "micro")):
+    for k in ("pos_err_max_mm", "rot_err_max_deg", "pos_err_final_mm", "rot_err_final_deg", "pos_err_rms_mm",
+              "tau_peak_N", "tau_min_N"):
+        assert l["bodies"][k][j] == l[stage][k], (stage, k, l["bodies"][k], l[stage][k])
 assert l["status"] == "ok" and l["samples"] == 1501
 assert 0 < l["micro"]["pos_err_max_mm"] < l["macro"]["pos_err_max_mm"]
 rows = list(csv.reader(open(sys.argv[3])))
@@ -253,6 +262,31 @@ for f in short bodies; do
 done
 [ "$(cat "$tmp/push-short.rc") $(cat "$tmp/push-bodies.rc")" = "3 3" ] && grep -q "micro left the workspace" "$tmp/push-bodies.err" &&
   cmp -s "$tmp/push-short.err" "$tmp/push-bodies.err" || fail "the workspace bound, short vs body-named: $(cat "$tmp"/push-*.err)"
+
+# a chain of three bodies: summary.json's bodies.* holds the tip too (each maximum that of its
+# run.csv column), --assert takes it by index, stdout names every body
+if ! "$mmsim" run --scenario scenarios/chain-3.json --out "$tmp/chain" --assert 'bodies.pos_err_max_mm[2] < 100' \
+     >"$tmp/chain.out" 2>"$tmp/chain.err"; then
+  fail "chain-3 run: $(cat "$tmp/chain.err")"
+else
+  grep -q "^  tip error max" "$tmp/chain.out" && grep -q "assert ok: bodies.pos_err_max_mm\[2\]" "$tmp/chain.out" ||
+    fail "chain-3 stdout: $(cat "$tmp/chain.out")"
+  "$py" - "$tmp/chain/summary.json" "$tmp/chain/run.csv" robots/chain-3.json <<'PY' || fail "chain-3 summary bodies.*"
+import csv, json, sys
+s, rows, robot = json.load(open(sys.argv[1])), list(csv.DictReader(open(sys.argv[2]))), json.load(open(sys.argv[3]))
+assert s["body_names"] == ["LCM", "CPM", "tip"], s["body_names"]
+for j, name in enumerate(s["body_names"]):
+    col = max(float(r[f"{name}.pos_err_mm"]) for r in rows)
+    assert abs(s["bodies"]["pos_err_max_mm"][j] - col) <= 1e-6 * max(col, 1e-3), (name, s["bodies"]["pos_err_max_mm"][j], col)
+    mine = [i for i, c in enumerate(robot["cables"]) if c["body"] == name]
+    lo = min(float(r[f"tau{i}_N"]) for r in rows for i in mine)
+    assert abs(s["bodies"]["tau_min_N"][j] - lo) <= 1e-6 * abs(lo), (name, s["bodies"]["tau_min_N"][j], lo)
+print("chain-3: bodies.pos_err_max_mm", s["bodies"]["pos_err_max_mm"])
+PY
+fi
+"$mmsim" run --scenario scenarios/chain-3.json --duration 0.1 --out "$tmp/chain2" --assert 'bodies.pos_err_max_mm[3] < 1' \
+  >"$tmp/chain2.out" 2>&1
+[ $? = 1 ] && grep -q "the list has 3 values" "$tmp/chain2.out" || fail "an index past the bodies: $(cat "$tmp/chain2.out")"
 
 [ "$fails" = 0 ] && echo "test_cli_run_spatial: ok"
 exit $((fails > 0))
