@@ -1,6 +1,7 @@
 /* The server's messages of mmsim.v1 (protocol/README.md): state frames, hello, events, acks,
  * errors and the room list, written into the caller's buffer in one pass with no allocation
- * (state frames go out 30 times a second to up to 1000 clients). Each message is declared once,
+ * (state frames go out 30 times a second to up to 1000 clients; hello's robot, once per
+ * connection, goes through the robot file's cJSON writer). Each message is declared once,
  * as a template of its JSON for jput (keys, the kind of each value, in order), as the
  * json_printf of Cesanta's frozen and mjson libraries does. */
 #include <float.h>
@@ -10,6 +11,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include "codec/codec.h"
+#include "codec/command_internal.h"
 #include "codec/frame.h"
 #include "codec/schema.h"
 #include "model/catenary.h"
@@ -206,48 +209,17 @@ static void put_body_waypoints(Out *o, const SpatialMove *mv, const Robot *r) {
   put(o, "]", 1);
 }
 
-/* the robot as its file describes it (docs/robot.md, no description); positions and points exact;
- * the workspace bound, drag, a cable's diameter (with its drag coefficients) and winch only when
- * the file gives them (as its writer leaves them out), the air's density with drag */
+/* the robot as its robot file's writer writes it (codec_robot_to_json, robot_json.c's table: one
+ * declaration for both), its numbers exact; cJSON is fine here, hello goes once per connection */
 static void put_robot(Out *o, const Robot *r) {
-  int d = r->dim, drag = 0;
-  for (int j = 0; j < r->n_bodies; j++) drag |= r->body[j].drag_area != 0 || r->body[j].drag_cd != 0;
-  for (int i = 0; i < r->n_cables; i++) drag |= r->cable[i].diameter > 0;
-  jput(o, "{'name':%s,'dim':%d,'gravity':%v", r->name, d, r->gravity, d);
-  if (r->workspace) jput(o, ",'workspace':true");
-  if (drag) jput(o, ",'air_density':%.17g", r->air_density);
-  jput(o, ",'bodies':[");
-  for (int j = 0; j < r->n_bodies; j++) {
-    const RobotBody *b = &r->body[j];
-    jput(o, "%,{'name':%s,'mass':%g,'inertia':", j, b->name, b->mass);
-    if (d == 2) jput(o, "%g,'position':%.17v", b->inertia[8], b->p0, 2);
-    else jput(o, "%.17m,'position':%.17v,'orientation':%.17v", b->inertia, 3, 3, b->p0, 3, b->q0, 4);
-    if (b->drag_area != 0 || b->drag_cd != 0) jput(o, ",'drag':{'area':%.17g,'cd':%.17g}", b->drag_area, b->drag_cd);
-    put(o, "}", 1);
+  cJSON *j = codec_robot_to_json(r);
+  if (!j || o->full || codec_exact_numbers(j) || !cJSON_PrintPreallocated(j, o->p + o->len, (int)fmin(o->cap - o->len, INT_MAX), 0)) {
+    o->full = 1;
+    if (o->cap) o->p[o->len] = '\0';
+  } else {
+    o->len += strlen(o->p + o->len);
   }
-  jput(o, "],'cables':[");
-  for (int i = 0; i < r->n_cables; i++) {
-    const RobotCable *c = &r->cable[i];
-    jput(o, "%,{'name':%s,'anchor':%s,'anchor_point':%.17v,'body':%s,'point':%.17v,'density':%g,'tension_limits':[%g,%g]",
-         i, c->name, c->anchor == ROBOT_GROUND ? "ground" : r->body[c->anchor].name, c->A0, d, r->body[c->body].name, c->B0,
-         d, c->rho, c->tau_min, c->tau_max);
-    if (c->model == ROBOT_CABLE_CATENARY) jput(o, ",'model':'catenary','EA':%g", c->EA);
-    if (c->model == ROBOT_CABLE_LUMPED)
-      jput(o, ",'model':'lumped','EA':%g,'segments':%d,'damping_ratio':%g", c->EA, c->segments, c->damping_ratio);
-    if (c->diameter > 0) jput(o, ",'diameter':%.17g,'drag_coefficients':%.17v", c->diameter, c->cd, 2);
-    if (c->winch.bandwidth_hz > 0) {   /* a limit not given is absent */
-      jput(o, ",'winch':{'bandwidth_hz':%.17g", c->winch.bandwidth_hz);
-      if (isfinite(c->winch.rate_max)) jput(o, ",'rate_max_N_per_s':%.17g", c->winch.rate_max);
-      if (isfinite(c->winch.power_max)) jput(o, ",'power_max_W':%.17g", c->winch.power_max);
-      put(o, "}", 1);
-    }
-    put(o, "}", 1);
-  }
-  jput(o, "],'loads':[");
-  for (int l = 0; l < r->n_loads; l++)
-    jput(o, "%,{'body':%s,'point':%.17v,'force':%.17v}", l, r->body[r->load[l].body].name, r->load[l].point, d,
-         r->load[l].force, d);
-  jput(o, "]}");
+  cJSON_Delete(j);
 }
 
 /* ---- state -------------------------------------------------------------------------------- */

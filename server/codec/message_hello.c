@@ -1,69 +1,9 @@
 /* hello, the first message on every connection, declared for its JSON Schema (message_fields.h):
  * a oneOf of a room of a short-form scenario (its planar params, the stages' waypoints and 3
  * gains) and a room of a body-named one (its trajectory by body and 6 gains per body), both with
- * the room's robot as its robot file describes it. frame_json.c's codec_encode_hello writes it. */
+ * the room's robot as its robot file describes it: the robot file's own table (robot_json.c).
+ * frame_json.c's codec_encode_hello writes it. */
 #include "codec/message_fields.h"
-
-/* ---- the robot (docs/robot.md) ------------------------------------------------------------ */
-
-#define DIM_VEC(k, fl, d) {.key = k, .type = FT_VEC, .flags = fl, .n = FIELD_DIM, .doc = d}   /* 2 or 3 numbers */
-static const Field tensor_rows_f[] = {{.type = FT_NUM}, {.type = FT_LIST, .lo = 3, .n = 3, .sub = &codec_msg_vec3_item}};
-static const Field body_f[] = {
-  M_STR("name", MR, 32, NULL), M_GT0("mass", MR, "kg"),
-  M_ONEOF("inertia", MR, tensor_rows_f, "kg m^2 about z (dim 2), or the 3x3 tensor about the CoM in the body frame as 3 rows"),
-  DIM_VEC("position", MR, "home position of the CoM (m, world)"),
-  M_VEC("orientation", 0, 4, "dim 3: home orientation, unit quaternion [w, x, y, z] body -> world"),
-  M_OBJ("drag", 0, codec_robot_drag_table, "present when the robot file gives it: aerodynamic drag in a wind disturbance, "
-                                           "1/2 air_density cd area |u| u at the CoM")};
-static const FieldTable body = M_TABLE(body_f, NULL);
-static const char *const models[] = {"catenary", "lumped", NULL};
-static const Field cd_f[] = {{.key = FIELDS_ITEM, .type = FT_NUM, .hi = INFINITY}};
-static const FieldTable cd_item = M_TABLE(cd_f, NULL);
-static const Field cable_f[] = {
-  M_STR("name", MR, 16, "the cable's name (robot file's, or the default: its body's initial and a count per body)"),
-  M_STR("anchor", MR, 32, "\"ground\" or the name of an earlier body: where the winch is"),
-  DIM_VEC("anchor_point", MR, "winch point A in the anchor's frame (the world for the ground), m"),
-  M_STR("body", MR, 32, "the body the cable is attached to"), DIM_VEC("point", MR, "attachment point B in that body's frame, m"),
-  M_POS("density", MR, "kg/m"), M_VEC("tension_limits", MR, 2, "[min, max] N"),
-  M_ENUM("model", 0, models, "present for Irvine's elastic catenary cables and MoorDyn's lumped-mass lines only "
-                             "(docs/robot.md); absent: a rigid rod"),
-  {.key = "segments", .type = FT_INT, .lo = 2, .hi = 200, .doc = "a lumped cable's N"},
-  M_POS("damping_ratio", 0, "a lumped cable's zeta"),
-  M_GT0("EA", 0, "axial stiffness, N: of a catenary or lumped cable"),
-  M_GT0("diameter", 0, "m, for a wind's drag (present when > 0)"),
-  M_LIST("drag_coefficients", 0, 2, 2, cd_item, "[C_dn, C_dt], with a diameter"),
-  M_OBJ("winch", 0, codec_robot_winch_table, "present when the robot file gives it: the winch that delivers this cable's "
-                                             "tension (issue 23, docs/robot.md)")};
-static const FieldTable cable = M_TABLE(cable_f, NULL);
-static const Field load_f[] = {M_STR("body", MR, 32, NULL), DIM_VEC("point", MR, "m, body frame"),
-                               DIM_VEC("force", MR, "N, world frame, constant")};
-static const FieldTable load = M_TABLE(load_f, NULL);
-static const Field robot_f[] = {
-  M_TEXT("name", MR, NULL), {.key = "dim", .type = FT_INT, .flags = MR, .lo = 2, .hi = 3},
-  DIM_VEC("gravity", MR, "m/s^2, world frame"),
-  M_BOOL("workspace", 0, "present (true) when the robot keeps the paper's section 2 workspace bound (docs/robot.md)"),
-  M_POS("air_density", 0, "kg/m^3, the air for drag in a wind: present when a body or a cable has drag"),
-  M_LIST("bodies", MR, 1, 8, body, NULL), M_LIST("cables", MR, 0, 64, cable, NULL), M_LIST("loads", MR, 0, 16, load, NULL)};
-static const FieldTable robot = M_TABLE(robot_f, "the room's robot as its robot file describes it (docs/robot.md)");
-
-/* a short-form room's robot: the paper's, from its params (2 bodies, 8 rigid cables, no loads) */
-static const Field paper_body_f[] = {M_STR("name", MR, 32, NULL), M_GT0("mass", MR, "kg"), M_GT0("inertia", MR, "kg m^2 about z"),
-                                     M_VEC("position", MR, 2, "home position of the CoM (m, world)")};
-static const Field paper_cable_f[] = {
-  M_STR("name", MR, 16, "the paper's A1..A4 (macro), a1..a4 (micro)"), M_STR("anchor", MR, 32, "\"ground\" or macro"),
-  M_VEC("anchor_point", MR, 2, "winch point A in the anchor's frame, m"), M_STR("body", MR, 32, NULL),
-  M_VEC("point", MR, 2, "attachment point B in that body's frame, m"), M_POS("density", MR, "kg/m"),
-  M_VEC("tension_limits", MR, 2, "[min, max] N")};
-static const FieldTable paper_body = M_TABLE(paper_body_f, NULL), paper_cable = M_TABLE(paper_cable_f, NULL),
-                        no_load = {NULL, 0, 0, NULL, NULL, NULL, NULL};
-static const Field paper_f[] = {
-  M_TEXT("name", MR, NULL), {.key = "dim", .type = FT_INT, .flags = MR, .lo = 2, .hi = 2},
-  M_VEC("gravity", MR, 2, "m/s^2, world frame"),
-  M_BOOL("workspace", MR, "true: the paper's section 2 workspace bound (docs/robot.md)"),
-  M_LIST("bodies", MR, 2, 2, paper_body, "macro and micro"),
-  M_LIST("cables", MR, 8, 8, paper_cable, NULL), M_LIST("loads", MR, 0, 0, no_load, "none")};
-static const FieldTable paper = M_TABLE(paper_f, "the room's robot as a robot file describes it (docs/robot.md): the paper's "
-                                                 "2x4RPR of the scenario's params, dim 2");
 
 /* ---- the two forms' scenario, gains and limits -------------------------------------------- */
 
@@ -119,10 +59,12 @@ static const Field rates_f[] = {M_NUM("default_hz", MR, NULL), M_NUM("min_hz", M
 static const Field room_f[] = {M_ROOM("id", MR, "a room id: main, r1, r2, ..."), M_TEXT("name", MR, NULL),
                                M_ENUM("clock", MR, codec_msg_clocks, NULL)};
 static const FieldTable rates = M_TABLE(rates_f, NULL), room = M_TABLE(room_f, "the room this client is in");
-#define HELLO_HEAD(robot_)                                                                                                  \
+#define HELLO_HEAD                                                                                                          \
   M_TYPE(hello_t), M_ENUM("protocol", MR, protocols, NULL), M_TEXT("server", MR, NULL), M_NAT("client_id", MR, 1, NULL),    \
   M_NUM("t", MR, "s"), M_BOOL("paused", MR, NULL), M_BOOL("failed", MR, NULL), M_POS("time_scale", MR, NULL),              \
-  M_ENUM("resolver", MR, codec_msg_resolvers, NULL), M_OBJ("robot", MR, robot_, NULL)
+  M_ENUM("resolver", MR, codec_msg_resolvers, NULL),                                                                        \
+  M_OBJ("robot", MR, codec_robot_table, "the room's robot as its robot file describes it (docs/robot.md, "                  \
+        "docs/robot.schema.json; its description left out); a short-form room's: the paper's 2x4RPR of its params, dim 2")
 #define HELLO_TAIL                                                                                                          \
   M_OBJ("rates", MR, rates, NULL),                                                                                          \
   {.key = "state_fields", .type = FT_FLAGS, .flags = MR, .lo = 7, .names = codec_frame_fields,                               \
@@ -133,11 +75,11 @@ static const FieldTable rates = M_TABLE(rates_f, NULL), room = M_TABLE(room_f, "
   {.key = "failure", .type = FT_HOOK, .flags = FIELD_NULL, .hook = &fields_text_hook,                                       \
    .doc = "the solver's message while failed, else null"},                                                                 \
   M_NAT("lap", 0, 0, "runs completed in this room (end_of_run events)")
-static const Field planar_f[] = {HELLO_HEAD(paper), M_OBJ("params", MR, params, NULL),
+static const Field planar_f[] = {HELLO_HEAD, M_OBJ("params", MR, params, NULL),
                                  M_OBJ("scenario", MR, planar_scenario, NULL), M_OBJ("gains", MR, stage_gains, NULL),
                                  M_OBJ("limits", MR, planar_limits, NULL), HELLO_TAIL};
 static const Field body_named_f[] = {
-  HELLO_HEAD(robot), M_OBJ("scenario", MR, body_scenario, NULL),
+  HELLO_HEAD, M_OBJ("scenario", MR, body_scenario, NULL),
   M_MAP("gains", MR, 8, gains6, first_body, "by body: macro, micro, then the bodies past the second by name"),
   M_OBJ("limits", MR, body_limits, NULL), HELLO_TAIL};
 static const FieldTable planar = M_TABLE(planar_f, "a room of a short-form scenario (it sends params): the stages' waypoints "

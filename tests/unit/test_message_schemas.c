@@ -4,8 +4,9 @@
  * paper-bodies, the LAR, chain-3, lar-catenary, lar-lumped, lar-winches and lar-wind, each validate against
  * the declared schema (tests/unit/schema_check.h, a draft-07 validator), and every declared property
  * and every branch of a oneOf or anyOf appears in at least one of them: a key the writer drops, or
- * one declared but never written, fails. Hello's robot carries the robot file's drag, cable
- * diameters and winches only when it has them. */
+ * one declared but never written, fails. Hello's robot is written and declared by the robot
+ * file's table: read back as a robot file it is the room's robot, and it carries the file's drag,
+ * cable diameters and winches only when it has them. */
 #include "testutil.h"
 
 #include <stdlib.h>
@@ -34,6 +35,12 @@ static const cJSON *schema_of(const char *name) {
     schemas[k] = cJSON_Parse(text);
     free(text);
     cJSON_Delete(s);
+    /* hello's robot is the robot file's document less its description, which the robot reader
+     * checks and drops (fields_text_hook): no hello may carry one */
+    for (cJSON *f = cJSON_GetObjectItem(schemas[k], "oneOf") ? cJSON_GetObjectItem(schemas[k], "oneOf")->child : NULL;
+         k == 1 && f; f = f->next)
+      cJSON_DeleteItemFromObject(cJSON_GetObjectItem(cJSON_GetObjectItem(cJSON_GetObjectItem(f, "properties"), "robot"),
+                                                     "properties"), "description");
   }
   assert_non_null(schemas[k]);
   return schemas[k];
@@ -73,6 +80,7 @@ static int setup(void **state) {
   }
   assert_true(rooms[0].short_view && !rooms[3].short_view);
   rooms[7].def.robot.cable[0].winch.rate_max = 2e4;   /* lar-winches limits power only: one winch limits its rate too */
+  rooms[5].def.robot.air_density = 1.0;               /* every robot breathes the default air: one does not */
   return 0;
 }
 
@@ -124,6 +132,14 @@ static void hellos(void) {
     h.paused = h.failed = 1, h.run_state = "failed", h.pause_reason = "solver_failed", h.failure = "IDA: too much work";
     valid("hello", codec_encode_hello(buf, sizeof buf, &h));
   }
+  /* a short-form room's robot is declared as a robot file too (the paper's from its params is one):
+   * the one writer with every robot under the short form's members, so each of its keys is seen */
+  for (int i = 0; i < N_ROOMS; i++) {
+    CommandLimits lim = codec_command_limits(rooms[0].def.force_limit);
+    HelloInfo h = {.lim = &lim, .server = "mmsim test", .client_id = 2, .time_scale = 1, .default_rate_hz = 30,
+                   .def = &rooms[0].view, .robot = &rooms[i].def.robot};
+    valid("hello", codec_encode_hello(buf, sizeof buf, &h));
+  }
 }
 
 /* the robot's workspace bound, drag, cable diameters and winches in hello only when the robot file has them */
@@ -143,7 +159,10 @@ static void hello_robot_extras(void **state) {
   cJSON *lcm = cJSON_GetArrayItem(cJSON_GetObjectItem(lar, "bodies"), 0), *drag = cJSON_GetObjectItem(lcm, "drag");
   assert_true(cJSON_GetObjectItem(drag, "area")->valuedouble == rooms[3].def.robot.body[0].drag_area);
   assert_true(cJSON_GetObjectItem(drag, "cd")->valuedouble == rooms[3].def.robot.body[0].drag_cd);
-  assert_true(cJSON_GetObjectItem(lar, "air_density")->valuedouble == rooms[3].def.robot.air_density);
+  /* the air's density as the robot file's writer writes it: only when not the default 1.225 */
+  assert_true(rooms[3].def.robot.air_density == ROBOT_AIR_DENSITY);
+  assert_null(cJSON_GetObjectItem(lar, "air_density"));
+  assert_true(cJSON_GetObjectItem(cat, "air_density")->valuedouble == 1.0);
   assert_null(cJSON_GetObjectItem(cJSON_GetArrayItem(cJSON_GetObjectItem(lar, "cables"), 0), "winch"));
   int diam = 0, winches = 0;
   for (int i = 0; i < rooms[5].def.robot.n_cables; i++) {
@@ -169,6 +188,27 @@ static void hello_robot_extras(void **state) {
   }
   assert_true(diam > 0 && winches > 0);
   cJSON_Delete(paper), cJSON_Delete(lar), cJSON_Delete(cat), cJSON_Delete(win);
+}
+
+/* hello's robot is a robot file: the robot reader gives the room's robot back, every byte of it (but
+ * a short-form robot's drag coefficients of cables without a diameter, unused: robot_from_params
+ * leaves them 0, the reader gives the file's default) */
+static void hello_robot_is_a_robot_file(void **state) {
+  (void)state;
+  char err[1024];
+  Robot *back = calloc(1, sizeof *back);
+  assert_non_null(back);
+  for (int i = 0; i < N_ROOMS; i++) {
+    const Robot *r = &rooms[i].def.robot;
+    cJSON *j = hello_robot(i);
+    memset(back, 0, sizeof *back);
+    if (codec_robot_from_json(j, back, err, sizeof err)) fail_msg("%s: hello's robot refused: %s", files[i], err);
+    cJSON_Delete(j);
+    for (int c = 0; c < r->n_cables; c++)
+      if (r->cable[c].diameter == 0 && back->cable[c].diameter == 0) memcpy(back->cable[c].cd, r->cable[c].cd, sizeof r->cable[c].cd);
+    if (memcmp(back, r, sizeof *r) != 0) fail_msg("%s: hello's robot read as a robot file is not the room's robot", files[i]);
+  }
+  free(back);
 }
 
 static void event(const Event *e) { valid("event", codec_encode_event(buf, sizeof buf, e)); }
@@ -303,6 +343,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(writer_and_declarations_agree),
     cmocka_unit_test(hello_robot_extras),
+    cmocka_unit_test(hello_robot_is_a_robot_file),
     cmocka_unit_test(validator_refuses),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
