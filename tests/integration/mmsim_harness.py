@@ -310,6 +310,22 @@ def sim_per_wall(frames):
     return sum((a - wm) * (b - tm) for a, b in zip(w, t)) / sum((a - wm) ** 2 for a in w)
 
 
+def replay_rows(rec, live, out, timeout=120):
+    """`mmsim run --replay REC --out OUT` must exit 0 and write a run.csv byte-identical to the
+    live rows LIVE (the server's --record-csv), line by line (a difference names its first line and
+    both texts); returns (the replay's stdout, its rows as bytes lines)"""
+    p = subprocess.run([mmsim_path(), "run", "--replay", rec, "--out", out], capture_output=True, text=True,
+                       timeout=timeout)
+    check(p.returncode == 0, f"replay of {rec}: exit {p.returncode}: {p.stderr}")
+    a, b = (open(f, "rb").readlines() for f in (os.path.join(out, "run.csv"), live))
+    first = next((i for i, (x, y) in enumerate(zip(a, b)) if x != y), None if len(a) == len(b) else min(len(a), len(b)))
+    if first is not None:
+        show = lambda rows: rows[first][:150].decode(errors="replace").rstrip() if first < len(rows) else "(none)"
+        fail(f"the replay's run.csv differs from the live rows at line {first + 1} ({len(a)} vs {len(b)} lines):\n"
+             f"  {show(a)}\n  {show(b)}")
+    return p.stdout, a
+
+
 def replay_twice(room_path, out_dir, run, what):
     """`mmsim run --replay` of a recorded room into two folders (run is the test's CLI runner):
     both run.csv must be the same bytes; returns the two folders"""

@@ -9,18 +9,16 @@ their last good states. A recording on a full
 disk (/dev/full) is reported on stderr, in /metrics and /healthz, and the simulation keeps
 streaming; SIGINT stops a server like SIGTERM."""
 import asyncio
-import filecmp
 import json
 import os
 import signal
-import subprocess
 import tempfile
 import time
 
 import websockets
 
-from mmsim_harness import (ROOT, Server, Validator, check, close, connect, hello, mmsim_path,
-                           raw_ws_connect, req, request, states, wait_for)
+from mmsim_harness import (ROOT, Server, Validator, check, close, connect, hello, raw_ws_connect, replay_rows,
+                           req, request, states, wait_for)
 from test_server_http import healthz, metrics
 
 V = Validator()
@@ -117,20 +115,10 @@ def replay_matches(rec, live, acked, tmp):
     check(any(x["type"] == "failure" for x in lines), "no failure line")
     check(all(x["type"] != "command" or "id" not in x["command"] for x in lines), "ids recorded")
     ts = [x["t"] for x in lines[1:]]
-    out = os.path.join(tmp, "replay")
-    p = subprocess.run([mmsim_path(), "run", "--replay", rec, "--out", out], capture_output=True,
-                       text=True, timeout=120)
-    print(p.stdout.strip())
-    check(p.returncode == 0, f"replay: exit {p.returncode}: {p.stderr}")
     n_live = sum(1 for _ in open(live))
     check(n_live > 500, f"live csv has only {n_live} lines")
-    same = filecmp.cmp(os.path.join(out, "run.csv"), live, shallow=False)
-    if not same:
-        a, b = open(os.path.join(out, "run.csv")).readlines(), open(live).readlines()
-        first = next((i for i, (x, y) in enumerate(zip(a, b)) if x != y), min(len(a), len(b)))
-        check(False, f"replayed run.csv differs from the live one at line {first + 1} "
-                     f"({len(a)} vs {len(b)} lines):\n  {a[first][:150] if first < len(a) else ''}\n"
-                     f"  {b[first][:150] if first < len(b) else ''}")
+    stdout, _ = replay_rows(rec, live, os.path.join(tmp, "replay"))
+    print(stdout.strip())
     print(f"replay of {len(cmds)} commands ({len(eor)} end-of-run restarts, t up to {max(ts):.3f}): "
           f"run.csv byte-identical to the live {n_live} lines")
 
@@ -186,14 +174,7 @@ async def paused_steps_through_a_failure(tmp):
     fails = [x for x in lines if x["type"] == "failure"]
     check(len(fails) == 2 and all(f"last good state at t = {x['t']:.9g} s" in x["message"] for x in fails),
           f"failures not at their last good states: {fails}")
-    out = os.path.join(tmp, "steps-replay")
-    p = subprocess.run([mmsim_path(), "run", "--replay", rec, "--out", out], capture_output=True, text=True,
-                       timeout=120)
-    check(p.returncode == 0, f"replay: exit {p.returncode}: {p.stderr}")
-    a, b = open(os.path.join(out, "run.csv")).readlines(), open(live).readlines()
-    first = next((i for i, (x, y) in enumerate(zip(a, b)) if x != y), None)
-    check(first is None and len(a) == len(b), f"the replay of the stepped failure differs from the live rows at line "
-          f"{first} ({len(a)} vs {len(b)} lines)")
+    _, a = replay_rows(rec, live, os.path.join(tmp, "steps-replay"))
     print(f"a paused room stepped through a failure (last good state at t = {fails[0]['t']:.9g} s) and {steps} steps "
           f"of 5 ms after new gains: the replay's {len(a)} rows byte-identical")
 
@@ -218,10 +199,7 @@ async def a_body_named_room_that_fails_replays_failed(tmp):
     failure = [x for x in map(json.loads, open(rec)) if x["type"] == "failure"]
     check(len(failure) == 1, f"one failure recorded: {failure}")
     out = os.path.join(tmp, "bodies-replay")
-    p = subprocess.run([mmsim_path(), "run", "--replay", rec, "--out", out], capture_output=True, text=True, timeout=120)
-    check(p.returncode == 0, f"replay: exit {p.returncode}: {p.stderr}")
-    a, b = open(os.path.join(out, "run.csv")).readlines(), open(live).readlines()
-    check(a == b, f"the replay's rows differ from the live ones ({len(a)} vs {len(b)} lines)")
+    _, a = replay_rows(rec, live, out)
     summ = json.load(open(os.path.join(out, "summary.json")))
     check(summ["status"] == "failed" and "left the workspace" in summ["message"] and summ["solver"]["failed"] == 1,
           f"the replay's summary of a failed room: {summ['status']}, {summ.get('message')!r}")

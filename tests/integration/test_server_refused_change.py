@@ -8,10 +8,9 @@ without it) gives a run.csv byte-identical to the live room's rows."""
 import asyncio
 import json
 import os
-import subprocess
 import tempfile
 
-from mmsim_harness import ROOT, Server, check, close, connect, hello, mmsim_path, req, request
+from mmsim_harness import ROOT, Server, check, close, connect, hello, replay_rows, req, request
 
 
 def weak_lar():
@@ -59,14 +58,8 @@ def main():
         lines = [json.loads(x) for x in open(rec)]
         types = [x.get("type") for x in lines]
         check("set_controller" not in types, f"the refused command was recorded: {types}")
-        out = os.path.join(tmp, "replay")
-        p = subprocess.run([mmsim_path(), "run", "--replay", rec, "--out", out], capture_output=True, text=True,
-                           timeout=300)
-        check(p.returncode == 0, f"replay: exit {p.returncode}: {p.stderr}")
-        a, b = open(os.path.join(out, "run.csv")).readlines(), open(live).readlines()
-        first = next((i for i, (x, y) in enumerate(zip(a, b)) if x != y), None)
-        check(first is None and len(a) == len(b) and len(a) > 20,
-              f"the replay differs from the live rows at line {first} ({len(a)} vs {len(b)} lines)")
+        _, a = replay_rows(rec, live, os.path.join(tmp, "replay"), timeout=300)
+        check(len(a) > 20, f"only {len(a)} replayed rows")
         print(f"set_controller ctc refused at t = 0.5 s ({e['message'][:60]}...); the room stepped on to 1.5 s; "
               f"the replay of the recording without it: {len(a)} rows byte-identical to the live ones")
     print("ok")
