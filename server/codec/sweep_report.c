@@ -2,6 +2,7 @@
  * sweep.json. */
 #include "codec/sweep.h"
 #include "codec/codec.h"
+#include "codec/command_internal.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -37,28 +38,15 @@ int codec_sweep_axis_number(const SweepSpec *s, int a, int k, double *v) {
   return 0;
 }
 
-/* cJSON prints a number with 15 digits when they read back within an epsilon, not exactly:
- * each finite number of the tree becomes raw text that reads back as the same double, so that
- * `mmsim run` on the printed scenario runs exactly the sweep's run */
-static int exact_numbers(cJSON *node) {
-  for (cJSON *c = node->child; c; c = c->next) {
-    if (cJSON_IsNumber(c) && isfinite(c->valuedouble)) {
-      if (!(c->valuestring = strdup(sim_num(c->valuedouble).s))) return -1;
-      c->type = cJSON_Raw;
-    } else if (c->child && exact_numbers(c)) {
-      return -1;
-    }
-  }
-  return 0;
-}
-
 char *codec_sweep_run_scenario_text(const SweepSpec *s, long index, char *err, size_t errlen) {
   char msg[768];
   cJSON *full = NULL, *doc = codec_sweep_run_doc(s, index, 1, err, errlen);
   if (!doc) return NULL;
   if (codec_spec_read(&s->sc, doc, NULL, &full, msg, sizeof msg))
     return codec_errorf(err, errlen, "run %ld: the scenario reader refuses its values: %s", index, msg), NULL;
-  char *text = exact_numbers(full) == 0 ? cJSON_Print(full) : NULL;
+  /* every number exact (cJSON's 15 digits read back only within an epsilon): `mmsim run` on the
+   * printed scenario runs exactly the sweep's run */
+  char *text = codec_exact_numbers(full->child) == 0 ? cJSON_Print(full) : NULL;
   if (!text) codec_errorf(err, errlen, "out of memory");
   cJSON_Delete(full);
   return text;
