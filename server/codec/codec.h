@@ -131,6 +131,9 @@ int codec_read_json_file_max(const char *path, const char *shown, size_t max, cJ
   "optional) or gives the robot object inline"
 /* 1 if s is a plain file name by the rule above. */
 int codec_plain_name_ok(const char *s);
+/* out = "dir/name", with ".json" after a name that does not end with it: the file a plain name
+ * means in a folder (scenarios, robots); cut short to n bytes. */
+void codec_json_in_dir(char *out, size_t n, const char *dir, const char *name);
 /* A scenario document that will run on the server: a "robot" string must be a plain name,
  * read from robot_dir/NAME(.json) and put inline in place of the string; a name that breaks the
  * rule (or any name when robot_dir is NULL) is refused with CODEC_SERVED_ROBOT_RULE before any

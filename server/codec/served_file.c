@@ -24,6 +24,11 @@ int codec_plain_name_ok(const char *s) {
   return 1;
 }
 
+void codec_json_in_dir(char *out, size_t n, const char *dir, const char *name) {
+  size_t len = strlen(name);
+  snprintf(out, n, "%s/%s%s", dir, name, len > 5 && strcmp(name + len - 5, ".json") == 0 ? "" : ".json");
+}
+
 int codec_read_file_max(const char *path, const char *shown, size_t max, char **text, size_t *len,
                         char *err, size_t errlen) {
   struct stat st;
@@ -94,8 +99,7 @@ int codec_served_robot(cJSON *scenario, const char *robot_dir, char *err, size_t
   const char *f = it->valuestring;
   if (!codec_plain_name_ok(f) || !robot_dir)
     return codec_errorf(err, errlen, "%s", CODEC_SERVED_ROBOT_RULE);
-  size_t len = strlen(f);
-  snprintf(path, sizeof path, "%s/%s%s", robot_dir, f, len > 5 && strcmp(f + len - 5, ".json") == 0 ? "" : ".json");
+  codec_json_in_dir(path, sizeof path, robot_dir, f);
   if (access(path, F_OK) != 0)
     return codec_errorf(err, errlen, "robot: no robot '%s' in the server's robot folder", f);
   if (codec_read_json_file_max(path, f, CODEC_SERVED_MAX, &robot, msg, sizeof msg))

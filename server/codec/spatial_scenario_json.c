@@ -29,12 +29,11 @@ int codec_robots_dir(const char *scenario_dir, char *out, size_t n) {
 
 int codec_robot_path(const char *file, const char *base_dir, char *out, size_t n) {
   const char *dir = base_dir && base_dir[0] ? base_dir : ".";
-  size_t len = strlen(file);
   /* a plain name: the robot folder of the scenario's folder, as the server looks it up */
   if (codec_plain_name_ok(file)) {
     char robots[4096];
     codec_robots_dir(dir, robots, sizeof robots);
-    snprintf(out, n, "%s/%s%s", robots, file, len > 5 && strcmp(file + len - 5, ".json") == 0 ? "" : ".json");
+    codec_json_in_dir(out, n, robots, file);
     if (access(out, R_OK) == 0) return 0;
   }
   if (file[0] != '/' && base_dir && base_dir[0]) {

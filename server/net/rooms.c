@@ -126,9 +126,8 @@ static void close_room(NetServer *n, int index, int source, const char *reason) 
 static int load_served(NetServer *n, const char *f, SimDef **def, SpatialDef **sdef, char *err, size_t errlen) {
   char path[PATH_MAX + CMD_FILE_MAX + 8];
   cJSON *doc;
-  size_t len = strlen(f);
   int rc = -1;
-  snprintf(path, sizeof path, "%s/%s%s", n->scenario_dir, f, len > 5 && strcmp(f + len - 5, ".json") == 0 ? "" : ".json");
+  codec_json_in_dir(path, sizeof path, n->scenario_dir, f);
   if (codec_read_json_file_max(path, f, CODEC_SERVED_MAX, &doc, err, errlen)) return -1;
   if (codec_served_robot(doc, n->robot_dir, err, errlen)) goto done;
   if (codec_scenario_doc_is_spatial(doc, n->scenario_dir)) {

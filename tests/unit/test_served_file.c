@@ -26,6 +26,20 @@ static void test_plain_names(void **state) {
   assert_false(codec_plain_name_ok(longest));
 }
 
+/* a plain name's file in a folder: ".json" added unless the name ends with it */
+static void test_json_in_dir(void **state) {
+  (void)state;
+  const char *in[][2] = {{"lar-spatial", "d/lar-spatial.json"}, {"lar-spatial.json", "d/lar-spatial.json"},
+                         {"a.jsonx", "d/a.jsonx.json"}, {"x.json.json", "d/x.json.json"}};
+  char out[64];
+  for (size_t i = 0; i < sizeof in / sizeof in[0]; i++) {
+    codec_json_in_dir(out, sizeof out, "d", in[i][0]);
+    assert_string_equal(out, in[i][1]);
+  }
+  codec_json_in_dir(out, 8, "robots", "lar");   /* cut short, terminated */
+  assert_string_equal(out, "robots/");
+}
+
 static void test_reader_checks_before_reading(void **state) {
   (void)state;
   char dir[] = "/tmp/mmsim-served-XXXXXX", path[256], err[256], *text = NULL;
@@ -89,6 +103,7 @@ static void test_served_robot(void **state) {
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(test_plain_names),
+    cmocka_unit_test(test_json_in_dir),
     cmocka_unit_test(test_reader_checks_before_reading),
     cmocka_unit_test(test_served_robot),
   };
