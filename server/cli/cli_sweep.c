@@ -218,7 +218,6 @@ int cli_sweep(int argc, char **argv) {
   SweepOpts o;
   SweepSpec s;
   ParWorld w;
-  char err[1536];
   int rc = parse_args(argc, argv, &o);
   if (rc) return rc == 1 ? 0 : rc;
   SweepLoad load = {&o, &s};
@@ -235,9 +234,7 @@ int cli_sweep(int argc, char **argv) {
   SweepResult res = {0};
   rc = text ? 0 : 1;
   if (!text) fprintf(stderr, "mmsim sweep: out of memory\n");
-  if ((rc = par_agree_max(&w, rc)) == 0 && (rc = sweep_engine_run(&jobs, &w, o.a.out_dir, o.a.resume, &res, err, sizeof err)) != 0 &&
-      w.rank == 0)
-    fprintf(stderr, "mmsim sweep: %s\n", err);
+  if ((rc = par_agree_max(&w, rc)) == 0) rc = sweep_engine_run(&jobs, &w, o.a.out_dir, o.a.resume, &res);
   if (rc == 0 && w.rank == 0) {
     rc = write_outputs(&s, &res, &w, &o);
     if (rc == 0)

@@ -200,7 +200,6 @@ int cli_workspace(int argc, char **argv) {
   WsOpts o;
   WorkspaceSpec s;
   ParWorld w;
-  char err[1536];
   int rc = parse_args(argc, argv, &o);
   if (rc) return rc == 1 ? 0 : rc;
   WsLoad load = {o.spec, &s};
@@ -212,9 +211,7 @@ int cli_workspace(int argc, char **argv) {
   SweepResult res = {0};
   rc = ctx.work && ctx.hold ? 0 : 1;
   if (rc) fprintf(stderr, "mmsim workspace: out of memory\n");
-  if ((rc = par_agree_max(&w, rc)) == 0 && (rc = sweep_engine_run(&jobs, &w, o.out_dir, o.resume, &res, err, sizeof err)) != 0 &&
-      w.rank == 0)
-    fprintf(stderr, "mmsim workspace: %s\n", err);
+  if ((rc = par_agree_max(&w, rc)) == 0) rc = sweep_engine_run(&jobs, &w, o.out_dir, o.resume, &res);
   if (rc == 0 && w.rank == 0 && (rc = write_all(&s, &res, o.out_dir)) == 0) {
     printf("workspace: %ld points (%ld now, %ld failed) on %d process%s in %.3g s; %s/workspace.csv", s.n_points, res.total,
            res.failed, w.size, w.size > 1 ? "es" : "", res.wall_s, o.out_dir);

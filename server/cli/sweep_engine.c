@@ -241,10 +241,9 @@ void sweep_result_free(SweepResult *res, long n) {
   memset(res, 0, sizeof *res);
 }
 
-int sweep_engine_run(const SweepJobs *j, const ParWorld *w, const char *out_dir, int resume, SweepResult *res,
-                     char *err, size_t errlen) {
+int sweep_engine_run(const SweepJobs *j, const ParWorld *w, const char *out_dir, int resume, SweepResult *res) {
   SweepManager m = {.j = j, .w = w, .res = res, .journal = -1, .last_decile = -1, .tty = j->bar || isatty(STDERR_FILENO)};
-  char *row = malloc(j->row_max);
+  char err[1536] = "", *row = malloc(j->row_max);
   int rc = 0;
   memset(res, 0, sizeof *res);
   m.row = malloc(j->row_max);
@@ -255,13 +254,13 @@ int sweep_engine_run(const SweepJobs *j, const ParWorld *w, const char *out_dir,
     m.queue = malloc((size_t)j->n * sizeof *m.queue);
     m.in_flight = calloc((size_t)w->size, sizeof *m.in_flight);
     if (!row || !m.row || !res->rows || !res->rank_runs || !res->rank_busy_s || !m.queue || !m.in_flight) {
-      snprintf(err, errlen, "out of memory for %ld %s", j->n, j->unit);
+      snprintf(err, sizeof err, "out of memory for %ld %s", j->n, j->unit);
       rc = 1;
     } else {
-      rc = open_out(&m, out_dir, resume, err, errlen);
+      rc = open_out(&m, out_dir, resume, err, sizeof err);
     }
   } else if (!row || !m.row) {
-    snprintf(err, errlen, "out of memory");
+    snprintf(err, sizeof err, "out of memory");
     rc = 1;
   }
   if ((rc = par_agree_max(w, rc)) != 0) goto done;
@@ -279,10 +278,11 @@ int sweep_engine_run(const SweepJobs *j, const ParWorld *w, const char *out_dir,
   manager_run(&m, row);
   res->wall_s = now_s() - m.t0;
   if (m.io_error) {
-    snprintf(err, errlen, "writing '%s/%s' failed", out_dir, j->journal_file);
+    snprintf(err, sizeof err, "writing '%s/%s' failed", out_dir, j->journal_file);
     rc = 1;
   }
 done:
+  if (err[0]) fprintf(stderr, "%s: %s\n", j->prog, err);   /* the rank that failed says why */
   if (m.journal >= 0) close(m.journal);
   free(m.queue);
   free(m.in_flight);

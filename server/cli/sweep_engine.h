@@ -43,9 +43,9 @@ typedef struct SweepResult {
 /* Run the jobs on the ranks of w. On rank 0: opens (creates) out_dir, refuses a folder holding
  * a spec already unless resume (then only a spec equal to spec_text), reads the journal back,
  * runs what it lacks and fills res. On a worker: runs what it is given. Returns 0 ok, 1 an I/O
- * failure, 2 a refused folder (err says why); every rank returns the same. */
-int sweep_engine_run(const SweepJobs *j, const ParWorld *w, const char *out_dir, int resume, SweepResult *res,
-                     char *err, size_t errlen);
+ * failure, 2 a refused folder; every rank returns the same, and the rank that failed prints why
+ * as "PROG: ERR" (as sweep_engine_start does). */
+int sweep_engine_run(const SweepJobs *j, const ParWorld *w, const char *out_dir, int resume, SweepResult *res);
 void sweep_result_free(SweepResult *res, long n);
 
 /* The start of every command on the engine (sweep, workspace, tune): MPI when launched
