@@ -1,6 +1,7 @@
 /* The lines of a session recording (command_record.h): written with snprintf and cJSON's
  * printer, read with cJSON, whose numbers are parsed once from their text (strtod), so the
  * %.17g times and command members come back bit for bit. */
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -84,23 +85,54 @@ int codec_record_is_spatial(const char *line, size_t len) {
   return spatial;
 }
 
+/* v as the shortest %.*g text that reads back as v; of the fewest digits that do, the shorter
+ * text: 20, not 2e+01 (%.2g against %.1g) — the text of trying every precision from 1 to 17, with
+ * two printf calls for most numbers. A normal double whose %.15g reads back has no shorter text
+ * of other digits (DBL_DIG: a decimal of at most 15 digits reads back only as itself): that text,
+ * or the exponent form of its k significant digits when %.15g wrote them positionally and %.kg
+ * would not (the shorter, a tie to the exponent), or its positional twin at 16 or 17 digits (the
+ * shorter). Else 16 and 17 digits are tried (a subnormal: every precision). */
+static void exact_text(double v, char buf[32]) {
+  static const char *const g[18] = {"", "%.1g", "%.2g", "%.3g", "%.4g", "%.5g", "%.6g", "%.7g", "%.8g", "%.9g",
+                                    "%.10g", "%.11g", "%.12g", "%.13g", "%.14g", "%.15g", "%.16g", "%.17g"};
+  char cand[32];
+  snprintf(buf, 32, g[15], v);
+  if (fabs(v) < DBL_MIN || strtod(buf, NULL) != v) {
+    int prec = fabs(v) < DBL_MIN ? 1 : 16;
+    for (; prec <= 17; prec++) {
+      snprintf(buf, 32, g[prec], v);
+      if (strtod(buf, NULL) == v) break;
+    }
+    /* an exponent form may have a shorter positional twin with more digits of precision */
+    for (int more = prec + 1; strchr(buf, 'e') && more <= 17; more++) {
+      snprintf(cand, sizeof cand, g[more], v);
+      if (strlen(cand) < strlen(buf) && strtod(cand, NULL) == v) memcpy(buf, cand, sizeof cand);
+    }
+    return;
+  }
+  /* k significant digits, x the decimal exponent */
+  const char *e = strchr(buf, 'e'), *m = buf + (buf[0] == '-');
+  int k = 0, zeros = 0, lead = 1, x = e ? atoi(e + 1) : m[0] == '0' ? -1 : (int)strcspn(m, ".") - 1;
+  for (const char *p = m; *p && p != e; p++) {
+    if (*p < '0' || *p > '9' || (*p == '0' && lead)) continue;
+    lead = 0;
+    if (*p == '0') zeros++;
+    else k += zeros + 1, zeros = 0;
+  }
+  if (k == 0) k = 1;
+  if (e ? x >= 15 && x <= 16 : x >= k) {
+    snprintf(cand, sizeof cand, g[e ? x + 1 : k], v);
+    if (e ? strlen(cand) < strlen(buf) && strtod(cand, NULL) == v : strlen(cand) <= strlen(buf)) memcpy(buf, cand, sizeof cand);
+  }
+}
+
 /* numbers as the shortest text that reads back to the same double (cJSON prints 15 digits
- * when they come back within an ulp: an export must run the very bits the room runs); of the
- * fewest digits that do, the shorter text: 20, not 2e+01 (%.2g against %.1g) */
+ * when they come back within an ulp: an export must run the very bits the room runs) */
 int codec_exact_numbers(cJSON *item) {
   for (cJSON *it = item; it; it = it->next) {
     if (cJSON_IsNumber(it) && isfinite(it->valuedouble)) {
-      char buf[32], cand[32];
-      int prec = 1;
-      for (; prec <= 17; prec++) {
-        snprintf(buf, sizeof buf, "%.*g", prec, it->valuedouble);
-        if (strtod(buf, NULL) == it->valuedouble) break;
-      }
-      /* an exponent form may have a shorter positional twin with more digits of precision */
-      for (int more = prec + 1; strchr(buf, 'e') && more <= 17; more++) {
-        snprintf(cand, sizeof cand, "%.*g", more, it->valuedouble);
-        if (strlen(cand) < strlen(buf) && strtod(cand, NULL) == it->valuedouble) memcpy(buf, cand, sizeof buf);
-      }
+      char buf[32];
+      exact_text(it->valuedouble, buf);
       char *text = malloc(strlen(buf) + 1);
       if (!text) return -1;
       memcpy(text, buf, strlen(buf) + 1);

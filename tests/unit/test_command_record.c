@@ -6,12 +6,15 @@
 #include "testutil.h"
 
 #include <dirent.h>
+#include <float.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "codec/codec.h"
 #include "codec/command.h"
+#include "codec/command_internal.h"
 #include "codec/command_record.h"
 
 #define FRAME_BUF 16384
@@ -336,6 +339,57 @@ static void scenario_reply_is_exact(void **state) {
   codec_scenario_free(&def);
 }
 
+/* the oracle: every precision from 1 to 17 until one reads back, then a shorter positional twin */
+static void shortest_by_every_precision(double v, char buf[32]) {
+  char cand[32];
+  int prec = 1;
+  for (; prec <= 17; prec++) {
+    snprintf(buf, 32, "%.*g", prec, v);
+    if (strtod(buf, NULL) == v) break;
+  }
+  for (int more = prec + 1; strchr(buf, 'e') && more <= 17; more++) {
+    snprintf(cand, sizeof cand, "%.*g", more, v);
+    if (strlen(cand) < strlen(buf) && strtod(cand, NULL) == v) memcpy(buf, cand, sizeof cand);
+  }
+}
+
+/* codec_exact_numbers writes the oracle's text for any bits, integers, short decimals at every
+ * scale, subnormals and the edges */
+static void exact_numbers_are_the_shortest(void **state) {
+  (void)state;
+  enum { N = 200000 };
+  static const double edges[] = {0.0, -0.0, 5e-324, DBL_MIN, DBL_MAX, 1e5, 5e4, 20, 120, 1e16, 1.2345678901234567e16,
+                                 9007199254740993.0, 0.1, 1e-5, 1e21, 1e22, -636.3961030678928};
+  uint64_t x = 88172645463325252u;
+  cJSON *a = cJSON_CreateArray();
+  double *v = malloc(N * sizeof *v);
+  assert_non_null(v);
+  for (int i = 0; i < N; i++) {
+    x ^= x << 13, x ^= x >> 7, x ^= x << 17;
+    uint64_t r = x >> 11;
+    switch (i % 5) {
+    case 0: memcpy(&v[i], &x, sizeof x); break;                                          /* any bits */
+    case 1: v[i] = (double)(r % 2000001) - 1e6; break;                                  /* integers */
+    case 2: v[i] = (double)(r % 100000) * pow(10, (int)(r % 41) - 20); break;           /* short decimals */
+    case 3: v[i] = ldexp((double)(r % 4096 + 1), (int)(r % 2200) - 1100); break;        /* subnormals to huge */
+    default: v[i] = i / 5 < (int)(sizeof edges / sizeof edges[0]) ? edges[i / 5] : (double)r * 1e-7;
+    }
+    if (!isfinite(v[i])) v[i] = (double)i;
+    cJSON_AddItemToArray(a, cJSON_CreateNumber(v[i]));
+  }
+  assert_int_equal(codec_exact_numbers(a), 0);
+  int i = 0;
+  for (const cJSON *e = a->child; e; e = e->next, i++) {
+    char want[32];
+    shortest_by_every_precision(v[i], want);
+    assert_true(cJSON_IsRaw(e));
+    if (strcmp(e->valuestring, want) != 0) fail_msg("%.17g: written %s, the shortest %s", v[i], e->valuestring, want);
+  }
+  assert_int_equal(i, N);
+  cJSON_Delete(a);
+  free(v);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(examples_round_trip),
@@ -344,6 +398,7 @@ int main(void) {
     cmocka_unit_test(record_lines_round_trip),
     cmocka_unit_test(scenario_line_is_canonical),
     cmocka_unit_test(scenario_reply_is_exact),
+    cmocka_unit_test(exact_numbers_are_the_shortest),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
