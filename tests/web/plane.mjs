@@ -9,7 +9,8 @@ import path from 'node:path';
 import { test, assert, waitFor, text, deltaE2000 } from './harness.mjs';
 
 /** What the 2-D views of page p drew last (CSS px), with the frame's end points projected by
- *  the same view, the overview's pixels 30 % along each ground cable and the labels' overlaps. */
+ *  the same view, the overview's pixels 20-50 % along each ground cable (3 x 3 device pixels
+ *  around each point) and the labels' overlaps. */
 export function plane(p) {
   return p.evaluate(() => {
     const m = window.__mmsim, ov = m.views.overview, cl = m.views.closeup, f = m.state.latest;
@@ -23,14 +24,18 @@ export function plane(p) {
       });
     }
     if (pr) {
-      // each ground cable's pixels at 20, 30, 40 and 50 % of the way from its winch to the body
+      // each ground cable's pixels at 20, 30, 40 and 50 % of the way from its winch to the body,
+      // 3 x 3 device pixels around each point (a line of low tension is about a pixel wide, so
+      // the one pixel nearest the point may be an anti-aliased blend with the background)
       const g = ov.canvas.getContext('2d');
       m.state.hello.robot.cables.forEach((c, i) => {
         if (c.anchor !== 'ground') return;
         const A = pr.A[i], B = pr.B[i];
-        pixels.push([0.2, 0.3, 0.4, 0.5].map((k) => {
-          const d = g.getImageData(Math.round((A[0] + k * (B[0] - A[0])) * ov.dpr), Math.round((A[1] + k * (B[1] - A[1])) * ov.dpr), 1, 1).data;
-          return `rgb(${d[0]},${d[1]},${d[2]})`;
+        pixels.push([0.2, 0.3, 0.4, 0.5].flatMap((k) => {
+          const x = Math.round((A[0] + k * (B[0] - A[0])) * ov.dpr), y = Math.round((A[1] + k * (B[1] - A[1])) * ov.dpr);
+          const d = g.getImageData(x - 1, y - 1, 3, 3).data, out = [];
+          for (let q = 0; q < 9; q++) out.push(`rgb(${d[4 * q]},${d[4 * q + 1]},${d[4 * q + 2]})`);
+          return out;
         }));
       });
     }
