@@ -23,9 +23,13 @@ int tune_judge_init(TuneJudge *j, const TuneSpec *s, char *err, size_t errlen) {
   char msg[512];
   memset(j, 0, sizeof *j);
   j->s = s;
-  for (int t = 0; t < s->n_terms; t++)
-    if ((j->term_key[t] = summary_find(s->terms[t].key)) < 0)
-      return snprintf(err, errlen, "objective.minimize[\"%s\"]: not a summary key (see mmsim run --help)", s->terms[t].key), -1;
+  for (int t = 0; t < s->n_terms; t++) {   /* the key read as an assertion's (its bound unused) */
+    char expr[160];
+    snprintf(expr, sizeof expr, "%s > 0", s->terms[t].key);
+    if (strcmp(s->terms[t].key, "status") == 0 || assertion_parse(expr, &j->term[t], msg, sizeof msg))
+      return snprintf(err, errlen, "objective.minimize[\"%s\"]: not a summary key, nor a run key's entry KEY[I] (see mmsim "
+                      "run --help)", s->terms[t].key), -1;
+  }
   for (int c = 0; c < s->n_constraints; c++)
     if (assertion_parse(s->constraints[c], &j->cons[c], msg, sizeof msg))
       return snprintf(err, errlen, "constraints[%d]: %s", c, strncmp(msg, "--assert ", 9) == 0 ? msg + 9 : msg), -1;
@@ -60,7 +64,7 @@ void tune_case(const TuneJudge *j, const double *values, int c, TuneCase *out) {
   memset(out, 0, sizeof *out);
   out->status = (double)run_case(s, values, s->n_cases ? c : -1, &sum);
   if (out->status != RUNNER_OK) return;
-  for (int t = 0; t < s->n_terms; t++) out->objective += s->terms[t].weight * sum.value[j->term_key[t]];
+  for (int t = 0; t < s->n_terms; t++) out->objective += s->terms[t].weight * assertion_value(&j->term[t], &sum);
   for (int q = 0; q < s->n_constraints; q++) {
     const Assertion *a = &j->cons[q];
     out->holds[q] = assertion_holds(a, &sum);

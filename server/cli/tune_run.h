@@ -17,7 +17,8 @@
 
 typedef struct TuneJudge {
   const TuneSpec *s;
-  int term_key[TUNE_MAX_TERMS];
+  Assertion term[TUNE_MAX_TERMS];    /* the objective's keys (a summary key, or a run key's entry
+                                        "bodies.pos_err_max_mm[2]"), read by assertion_value */
   Assertion cons[TUNE_MAX_CONSTRAINTS];
 } TuneJudge;
 

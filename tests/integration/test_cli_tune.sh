@@ -44,6 +44,7 @@ bad = {
   "constraint": (dict(spec, constraints=["macro.tau_peak_kN <= 4"]), "constraints[0]"),
   "status": (dict(spec, constraints=["status == failed"]), "constraints[0]"),
   "key": (dict(spec, objective={"minimize": {"macro.err": 1}}), 'objective.minimize["macro.err"]'),
+  "list": (dict(spec, objective={"minimize": {"bodies.pos_err_max_mm": 1}}), 'objective.minimize["bodies.pos_err_max_mm"]'),
   "evals": (dict(spec, max_evals=1), "max_evals"),
   "unknown": (dict(spec, budget=3), "budget"),
   "cases": (dict(spec, cases={"combine": "median", "each": [{}]}), "cases.combine"),
@@ -66,7 +67,7 @@ for f in "$tmp"/bad-*.json; do
     fail "$name: exit $rc, '$(cat "$tmp/$name.err")' (wanted '$field', nothing written)"
   else nbad=$((nbad + 1)); fi
 done
-[ $nbad -eq 12 ] && pass "12 bad specs refused with exit 2 naming the field, nothing written (e.g. $(head -c 150 "$tmp/bad-slice.err"))"
+[ $nbad -eq 13 ] && pass "13 bad specs refused with exit 2 naming the field, nothing written (e.g. $(head -c 150 "$tmp/bad-slice.err"))"
 
 # ---- one process --------------------------------------------------------------------------
 if "$mmsim" tune "$tmp/spec.json" --out "$tmp/t1" >"$tmp/t1.out" 2>"$tmp/t1.err"; then
@@ -163,6 +164,23 @@ for f in [sys.argv[1] + "/spec.json", sys.argv[1] + "/timeout.json"] + glob.glob
     assert not errs, (f, errs[0].message)
 for name in ("objective", "algorithm", "cases", "unknown"):
     assert list(v.iter_errors(json.load(open(f"{sys.argv[1]}/bad-{name}.json")))), name
+PY
+
+# ---- a chain's third body: the objective and a constraint on run keys' entries (bodies.*[2]) ------
+cat >"$tmp/chain.json" <<EOF
+{"scenario": "$PWD/scenarios/chain-3.json", "parameters": {"gains.tip.kp[0:3]": {"min": 1000, "max": 100000, "scale": "log"}},
+ "objective": {"minimize": {"bodies.pos_err_max_mm[2]": 1.0}}, "constraints": ["bodies.tau_min_N[2] >= 0", "status == ok"],
+ "algorithm": "bobyqa", "max_evals": 8, "starts": 1, "seed": 1}
+EOF
+if "$mmsim" tune "$tmp/chain.json" --out "$tmp/chain" >"$tmp/chain.out" 2>"$tmp/chain.err" &&
+   "$mmsim" run --scenario "$tmp/chain/best.json" --out "$tmp/chain-best" >/dev/null 2>&1 &&
+   "$py" - "$tmp/chain" "$tmp/chain-best/summary.json" <<'PY'; then pass "chain-3: the tip's error tuned by bodies.pos_err_max_mm[2] ($(head -1 "$tmp/chain.out" | cut -c1-90))"; else fail "chain-3 tune: $(cat "$tmp/chain.err")"; fi
+import json, sys
+s, run = json.load(open(f"{sys.argv[1]}/summary.json")), json.load(open(sys.argv[2]))
+best, base = s["best"]["objective"], s["baseline"]["objective"]
+assert best < 0.5 * base, (best, base)   # a stiffer tip than the scenario's at least halves its error
+got = run["bodies"]["pos_err_max_mm"][2]   # best.json rerun: the same figure (summary.json's 9 digits)
+assert abs(best - got) <= 1e-8 * best, (best, run["bodies"]["pos_err_max_mm"])
 PY
 
 # ---- slices in sweeps ----------------------------------------------------------------------------
