@@ -162,6 +162,20 @@ void spatial_velocity(const Robot *r, SpatialData *d);     /* uses v, w */
 void spatial_residual(const Robot *r, SpatialData *d, const double *tau, const double *F_ext,
                       double *res);
 
+/* A change of the bodies' velocities and accelerations and of the cables' tensions (per body
+ * world frame, as SpatialData's v, w, a, alpha) for spatial_residual_dir. */
+typedef struct SpatialRate {
+  double v[ROBOT_MAX_BODIES][3], w[ROBOT_MAX_BODIES][3];
+  double a[ROBOT_MAX_BODIES][3], alpha[ROBOT_MAX_BODIES][3];
+  double tau[ROBOT_MAX_CABLES];
+} SpatialRate;
+
+/* dres = the derivative of spatial_residual along u at d's state, the pose held (a Jacobian
+ * column of a velocity; exact, the residual is quadratic in the velocities and linear in the
+ * accelerations and tensions). 3-D (not spatial_in_plane); needs kinematics and velocity done.
+ * dres has 6 n_bodies rows. */
+void spatial_residual_dir(const Robot *r, const SpatialData *d, const SpatialRate *u, double *dres);
+
 /* The same physics as r = M [a; alpha] + h + W tau - F_ext (an independent route, assembled
  * from the cable laws in acceleration-affine form). Needs kinematics and velocity done; does
  * not read a, alpha. M is row-major n x n and h has n rows, n = 6 n_bodies. */

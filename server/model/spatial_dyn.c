@@ -169,6 +169,83 @@ void spatial_residual(const Robot *r, SpatialData *d, const double *tau, const d
   }
 }
 
+/* d(a + M r) of a point r from the CoM along (da, dal, dw) at w: da + dal x r + dw (w.r) + w (dw.r) - 2 (w.dw) r */
+static inline void point_acc_dir(const double da[3], const double dal[3], const double w[3], const double dw[3],
+                                 const double r[3], double out[3]) {
+  double ar[3], wr = dot3(w, r), dwr = dot3(dw, r), wdw = dot3(w, dw);
+  cross3(dal, r, ar);
+  for (int k = 0; k < 3; k++) out[k] = da[k] + ar[k] + dw[k] * wr + w[k] * dwr - 2.0 * wdw * r[k];
+}
+
+/* dv + dw x r: the change of a point's velocity */
+static inline void point_vel_dir(const double dv[3], const double dw[3], const double r[3], double out[3]) {
+  cross3(dw, r, out);
+  for (int k = 0; k < 3; k++) out[k] += dv[k];
+}
+
+/* spatial_residual differentiated term by term (its comments): the body rows m da and
+ * Iw dal + dw x Iw w + w x Iw dw; per cable dLd = S.(dvB - dvA), dH, dsS = dH.S + dtau -
+ * k12 (2 Ld dLd + L dSa), dX = k12 (dLd dv + Ld d(dv) + L d(da)) + dsS S, dfB = dH + dX,
+ * dfA = dH - dX; a cable whose ends do not move changes by dtau S only */
+void spatial_residual_dir(const Robot *r, const SpatialData *d, const SpatialRate *u, double *dres) {
+  unsigned char moved[ROBOT_MAX_BODIES];
+  for (int j = 0; j < r->n_bodies; j++) {
+    const double *w = d->w[j], *dw = u->w[j];
+    double *f = dres + 6 * j, Iw_w[3], Iw_dw[3], g1[3], g2[3], Ia[3];
+    mat_vec3(d->Iw[j], w, Iw_w);
+    mat_vec3(d->Iw[j], dw, Iw_dw);
+    mat_vec3(d->Iw[j], u->alpha[j], Ia);
+    cross3(dw, Iw_w, g1);
+    cross3(w, Iw_dw, g2);
+    moved[j] = 0;
+    for (int k = 0; k < 3; k++) {
+      f[k] = r->body[j].mass * u->a[j][k];
+      f[3 + k] = Ia[k] + g1[k] + g2[k];
+      moved[j] |= u->v[j][k] != 0 || dw[k] != 0 || u->a[j][k] != 0 || u->alpha[j][k] != 0;
+    }
+  }
+  for (int i = 0; i < r->n_cables; i++) {
+    const RobotCable *c = &r->cable[i];
+    int b = c->body, an = c->anchor, ground = an == ROBOT_GROUND;
+    const double *S = d->S[i];
+    double dfB[3], dfA[3];
+    if (!moved[b] && (ground || !moved[an])) {
+      if (u->tau[i] == 0) continue;
+      for (int k = 0; k < 3; k++) {
+        dfB[k] = u->tau[i] * S[k];
+        dfA[k] = -dfB[k];
+      }
+    } else {
+      const double *vA = d->vA[i], *vB = d->vB[i];
+      double L = d->L[i], Ld = d->Ld[i], rho = c->rho, m = rho * L, k12 = rho / 12.0;
+      double dvA[3] = {0, 0, 0}, daA[3] = {0, 0, 0}, dvB[3], daB[3], dvv[3], ddv[3], dda[3], dH[3];
+      if (!ground) {
+        point_vel_dir(u->v[an], u->w[an], d->rA[i], dvA);
+        point_acc_dir(u->a[an], u->alpha[an], d->w[an], u->w[an], d->rA[i], daA);
+      }
+      point_vel_dir(u->v[b], u->w[b], d->rB[i], dvB);
+      point_acc_dir(u->a[b], u->alpha[b], d->w[b], u->w[b], d->rB[i], daB);
+      for (int k = 0; k < 3; k++) {
+        dvv[k] = vB[k] - vA[k];
+        ddv[k] = dvB[k] - dvA[k];
+        dda[k] = daB[k] - daA[k];
+      }
+      double dLd = dot3(S, ddv);
+      for (int k = 0; k < 3; k++) {
+        dH[k] = 0.25 * m * (daA[k] + daB[k]) + 0.25 * rho * (dLd * (vA[k] + vB[k]) + Ld * (dvA[k] + dvB[k]));
+      }
+      double dsS = dot3(dH, S) + u->tau[i] - k12 * (2.0 * Ld * dLd + L * dot3(S, dda));
+      for (int k = 0; k < 3; k++) {
+        double dX = k12 * (dLd * dvv[k] + Ld * ddv[k] + L * dda[k]) + dsS * S[k];
+        dfB[k] = dH[k] + dX;
+        dfA[k] = dH[k] - dX;
+      }
+    }
+    add_reaction(dres, b, d->rB[i], dfB);
+    if (!ground) add_reaction(dres, an, d->rA[i], dfA);
+  }
+}
+
 /* M[row block X, col block Y] += T_X^T C T_Y with T_Z = [I, -[r_Z]x] (point acceleration map) */
 static void add_block(double *M, int n, int X, const double rX[3], int Y, const double rY[3], const double C[9]) {
   /* CT = C T_Y (3x6): [C, -C [rY]x]; -C [rY]x e_k = -C (rY x e_k) = C (e_k x rY) */

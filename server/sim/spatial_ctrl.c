@@ -302,6 +302,11 @@ int sctl_min_norm(const Robot *r, const SpatialData *d, const double *wrench, Sc
   return min_norm_on(w, w->Wt, w->N, &w->factored, r->n_cables, wrench, tau);
 }
 
+int sctl_min_norm_again(SctlWork *w, int nc, const double *wrench, double *tau) {
+  if (!w->factored || !w->cols_ok) return -1;
+  return min_norm_on(w, w->Wt, w->N, &w->factored, nc, wrench, tau);
+}
+
 void sctl_forget(SctlWork *w) { w->have_last = 0; }
 
 void sctl_warm_start(SctlWork *w) {

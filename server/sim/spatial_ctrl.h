@@ -82,6 +82,11 @@ void sctl_free(SctlWork *w);
  * zeroed or from sctl_init). 0 ok, -1 if W W^T is singular. */
 int sctl_min_norm(const Robot *r, const SpatialData *d, const double *wrench, SctlWork *w, double *tau);
 
+/* tau = -W_r^T (W_r W_r^T)^-1 wrench_r at the pose of the last sctl_control with the pseudo-inverse
+ * (its kept factor; the map is linear, so wrench may be a change of one): -1 when that call
+ * factored none */
+int sctl_min_norm_again(SctlWork *w, int nc, const double *wrench, double *tau);
+
 /* Needs spatial_kinematics and spatial_velocity done on d; g is the desired motion (its
  * accelerations are used by pd_ff and ctc only; pd has no acceleration feedforward, as in the
  * paper). Reuses w's pose cache when d has its pose (above). 0 ok, -1 if the resolver failed

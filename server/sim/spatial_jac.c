@@ -112,17 +112,83 @@ static int dq_column(SpatialSim *s, double t, double *yl, double *ypl, const dou
   return rc;
 }
 
+/* whether the velocity columns are exact derivatives (rate_columns): the tensions read the
+ * velocities only through the law's kd terms (pd or pd_ff, the pseudo-inverse, no winches) and
+ * no wind drags a body (wind_body_drag: a wind, and a body with 1/2 rho cd A > 0) */
+static int exact_rates(const SpatialSim *s) {
+  const Robot *r = &s->def.robot;
+  int drag = 0;
+  for (int j = 0; j < r->n_bodies && wind_any(s->def.dist, s->def.n_dist); j++)
+    drag |= 0.5 * r->air_density * r->body[j].drag_cd * r->body[j].drag_area > 0.0;
+  return s->def.ctrl.law != SPATIAL_LAW_CTC && s->def.resolver != SIM_RESOLVER_FEASIBLE && !s->nw && !drag;
+}
+
+/* whether s->d, s->co and the controller's factor are those of (t, y, y'): the last evaluation's
+ * (IDA's residual before its Jacobian) */
+static int state_is(const SpatialSim *s, double t, const double *y, const double *yp) {
+  size_t np = sizeof(double) * (size_t)s->npose;
+  if (!s->kin_ok || t != s->des_t) return 0;
+  for (int j = 0; j < s->nb; j++) {
+    const double *yj = y + s->nyb * j, *dj = yp + s->nyb * j;
+    if (memcmp(s->y_kin + s->nyb * j, yj, np) || memcmp(s->d.v[j], yj + 7, sizeof s->d.v[j]) ||
+        memcmp(s->d.w[j], yj + 10, sizeof s->d.w[j]) || memcmp(s->d.a[j], dj + 7, sizeof s->d.a[j]) ||
+        memcmp(s->d.alpha[j], dj + 10, sizeof s->d.alpha[j]))
+      return 0;
+  }
+  return 1;
+}
+
+/* the columns of body b's velocity k (v then w) with its rate (cj), exact: d(p' - v) = -e_k,
+ * d(q' - (1/2) [0, w] (x) q) = -(1/2) [0, e_k] (x) q, and the body rows spatial_residual_dir at
+ * the tensions held plus W dtau, dtau = -W_r^+ dw the tensions' change (the law's dw = -kd_k
+ * e_k; none on a clipped cable): W_r W_r^+ = I, so W dtau = -dw less the clipped cables' part */
+static int rate_columns(SpatialSim *s, double t, const double *y, const double *yp, double cj, double *J) {
+  double rr[SSIM_MAX_Y];
+  int n = s->ny, nc = s->def.robot.n_cables, rc = state_is(s, t, y, yp) ? 0 : ssim_eval(s, t, y, yp, rr), clip = 0;
+  for (int i = 0; i < nc; i++) clip |= s->co.saturated[i];
+  for (int b = 0; b < s->nb && rc == 0; b++)
+    for (int k = 0; k < 6 && rc == 0; k++) {
+      double dw[ROBOT_MAX_DOF] = {0}, dtau[ROBOT_MAX_CABLES], f[ROBOT_MAX_DOF];
+      double *col = J + (size_t)(s->nyb * b + s->npose + k) * (size_t)n;
+      SpatialRate u;
+      memset(&u, 0, sizeof u);
+      dw[6 * b + k] = -s->def.gains[b].kd[k];
+      if (clip && sctl_min_norm_again(&s->cw, nc, dw, dtau)) return 1;
+      for (int i = 0; clip && i < nc; i++) u.tau[i] = s->co.saturated[i] ? -dtau[i] : 0.0;
+      memset(col, 0, sizeof(double) * (size_t)n);
+      if (k < 3) {
+        u.v[b][k] = 1.0;
+        u.a[b][k] = cj;
+        col[s->nyb * b + k] = -1.0;
+      } else {
+        double e[4] = {0, 0, 0, 0}, eq[4];
+        e[k - 2] = 1.0;
+        u.w[b][k - 3] = 1.0;
+        u.alpha[b][k - 3] = cj;
+        spatial_quat_mul(e, y + s->nyb * b + 3, eq);
+        for (int c = 0; c < 4; c++) col[s->nyb * b + 3 + c] = -0.5 * eq[c];
+      }
+      spatial_residual_dir(&s->def.robot, &s->d, &u, f);
+      f[6 * b + k] -= dw[6 * b + k];
+      for (int jb = 0; jb < s->nb; jb++)
+        for (int m = 0; m < s->ndof; m++) col[s->nyb * jb + s->npose + m] = f[s->rows[s->ndof * jb + m]];
+    }
+  return rc;
+}
+
 /* a rigid 3-D robot's Jacobian (above): rr is F(t, y, y'), IDA's last residual, so the columns
  * that leave the pose (velocities, winches) come first, on the kinematics and the pseudo-inverse's
- * factor of y's pose the residual left (ssim_control_at's and sctl_control's pose caches) */
+ * factor of y's pose the residual left (ssim_control_at's and sctl_control's pose caches), exact
+ * where they can be (exact_rates) */
 static int rigid_jacobian(SpatialSim *s, double t, const double *y, const double *yp, const double *rr, double cj,
                           double h, const double *ewt, double *J) {
   double yl[SSIM_MAX_Y], ypl[SSIM_MAX_Y];
-  int n = s->ny, rc = 0, skip[ROBOT_MAX_BODIES];
+  int n = s->ny, rc = 0, skip[ROBOT_MAX_BODIES], exact = exact_rates(s);
   memcpy(yl, y, sizeof(double) * (size_t)n);
   memcpy(ypl, yp, sizeof(double) * (size_t)n);
   for (int b = 0; b < s->nb; b++) skip[b] = s->nyb * b + 3 + derived_q(y + s->nyb * b + 3);
-  for (int pass = 0; pass < 2; pass++)
+  if (exact) rc = rate_columns(s, t, y, yp, cj, J);
+  for (int pass = exact; pass < 2; pass++)
     for (int j = 0; j < n && rc == 0; j++) {
       int body = j / s->nyb, pose = body < s->nb && j % s->nyb < s->npose;
       if (pose != pass || (pose && j == skip[body])) continue;

@@ -1,5 +1,6 @@
 /* Claims about the spatial model (server/model/spatial_*.c): it reproduces the planar model in
- * z = 0, its kinematic rates are the derivatives of its positions, dr/dtau = W, the two routes to
+ * z = 0, its kinematic rates are the derivatives of its positions, dr/dtau = W, the residual's
+ * derivative along the rates (spatial_residual_dir) is its difference quotient, the two routes to
  * the residual agree, rotating the world rotates the residual, and the whole machine's linear
  * and angular momentum balance the external forces (this proves the signs). */
 #include "oracle/planar.h"
@@ -161,6 +162,51 @@ static void residual_slope_in_tau_is_W(void **state) {
       tau[i] = t0;
       for (int k = 0; k < N; k++) assert_close((rp[k] - rm[k]) / (2 * h), W[k * 16 + i], 1e-9);
     }
+  }
+}
+
+/* spatial_residual_dir is the derivative of the residual along a change of the velocities,
+ * accelerations and tensions at a held pose (central differences: the residual is quadratic in
+ * the velocities and affine in the rest, so exact up to rounding); a change of one body's rates
+ * alone, or of the tensions alone, too */
+static void residual_dir_is_the_derivative(void **state) {
+  (void)state;
+  uint64_t rng = 13;
+  Robot r;
+  fixture_robot(&r, &rng);
+  for (int trial = 0; trial < 150; trial++) {
+    SpatialData d, dp, dm;
+    SpatialRate u;
+    double tau[16], tp[16], tm[16], rp[N], rm[N], dres[N], h = 1e-3;
+    memset(&u, 0, sizeof u);
+    fixture_state(&r, &d, &rng);
+    int only = trial % 3;   /* 0: every body and the tensions, 1: body 1's rates, 2: the tensions */
+    for (int j = 0; j < 2; j++)
+      for (int k = 0; k < 3 && only != 2 && (only == 0 || j == 1); k++) {
+        u.v[j][k] = test_uniform(&rng, -1, 1);
+        u.w[j][k] = test_uniform(&rng, -0.1, 0.1);
+        u.a[j][k] = test_uniform(&rng, -10, 10);
+        u.alpha[j][k] = test_uniform(&rng, -1, 1);
+      }
+    for (int i = 0; i < 16; i++) {
+      tau[i] = test_uniform(&rng, 0, 5000);
+      u.tau[i] = only == 1 ? 0.0 : test_uniform(&rng, -100, 100);
+      tp[i] = tau[i] + h * u.tau[i];
+      tm[i] = tau[i] - h * u.tau[i];
+    }
+    dp = dm = d;
+    for (int j = 0; j < 2; j++)
+      for (int k = 0; k < 3; k++) {
+        dp.v[j][k] += h * u.v[j][k], dm.v[j][k] -= h * u.v[j][k];
+        dp.w[j][k] += h * u.w[j][k], dm.w[j][k] -= h * u.w[j][k];
+        dp.a[j][k] += h * u.a[j][k], dm.a[j][k] -= h * u.a[j][k];
+        dp.alpha[j][k] += h * u.alpha[j][k], dm.alpha[j][k] -= h * u.alpha[j][k];
+      }
+    eval(&r, &dp, tp, NULL, rp);
+    eval(&r, &dm, tm, NULL, rm);
+    eval(&r, &d, tau, NULL, dres);
+    spatial_residual_dir(&r, &d, &u, dres);
+    for (int k = 0; k < N; k++) assert_close((rp[k] - rm[k]) / (2 * h), dres[k], 1e-7);
   }
 }
 
@@ -503,6 +549,7 @@ int main(void) {
     cmocka_unit_test(planar_robot_in_z0_reproduces_planar_rows),
     cmocka_unit_test(rates_are_derivatives_of_positions),
     cmocka_unit_test(residual_slope_in_tau_is_W),
+    cmocka_unit_test(residual_dir_is_the_derivative),
     cmocka_unit_test(mass_matrix_route_equals_direct_residual),
     cmocka_unit_test(rotating_the_world_rotates_the_residual),
     cmocka_unit_test(whole_machine_obeys_momentum_balance),
