@@ -176,6 +176,73 @@ static int rate_columns(SpatialSim *s, double t, const double *y, const double *
   return rc;
 }
 
+/* F at (t, y, y') in dq when no cable is clipped (pose_columns): the pseudo-inverse's tensions
+ * give W_r tau = -wrench_r, so the body rows are spatial_residual's at no tension less the law's
+ * wrench, and the tensions need no Gram, factor or solve; the p' and q' rows as in ssim_eval.
+ * 1 if a cable has no length. */
+static int unclipped_eval(SpatialSim *s, SpatialData *dq, double t, const double *y, const double *yp, double *res) {
+  const Robot *r = &s->def.robot;
+  double f[ROBOT_MAX_DOF], wrench[ROBOT_MAX_DOF], buf[ROBOT_MAX_DOF];
+  for (int j = 0; j < s->nb; j++) {
+    const double *yj = y + s->nyb * j, *dj = yp + s->nyb * j, *q = yj + 3, *w = yj + 10;
+    double *rj = res + s->nyb * j, wq[4], wv[4] = {0, w[0], w[1], w[2]};
+    double n2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
+    memcpy(dq->p[j], yj, sizeof dq->p[j]);
+    memcpy(dq->q[j], q, sizeof dq->q[j]);
+    memcpy(dq->v[j], yj + 7, sizeof dq->v[j]);
+    memcpy(dq->w[j], w, sizeof dq->w[j]);
+    memcpy(dq->a[j], dj + 7, sizeof dq->a[j]);
+    memcpy(dq->alpha[j], dj + 10, sizeof dq->alpha[j]);
+    spatial_quat_mul(wv, q, wq);
+    for (int k = 0; k < 3; k++) rj[k] = dj[k] - yj[7 + k];
+    for (int k = 0; k < 4; k++) rj[3 + k] = dj[3 + k] - 0.5 * wq[k] + GAMMA * (n2 - 1.0) * q[k];
+  }
+  spatial_kinematics(r, dq);
+  for (int i = 0; i < r->n_cables; i++)
+    if (!(dq->L[i] > 1e-9)) return 1;
+  spatial_velocity(r, dq);
+  sctl_law_wrench(r, dq, s->def.gains, &s->def.ctrl, &s->target, &s->cw, wrench);
+  spatial_residual(r, dq, NULL, ssim_external_at(s, t, buf), f);
+  s->f_evals++;
+  for (int j = 0; j < s->nb; j++)
+    for (int k = 0; k < s->ndof; k++) {
+      int a = s->rows[s->ndof * j + k];
+      res[s->nyb * j + s->npose + k] = f[a] - wrench[a];
+    }
+  return 0;
+}
+
+/* the pose columns by IDA's difference quotients of unclipped_eval, when no cable is clipped at
+ * (y, y') (the clip then holds none within an increment but where a tension is within ~1e-8 of
+ * its limit), from its value at (y, y') itself; 0 ok, 1 a residual failed, -1 a cable is clipped
+ * (the columns are left to dq_column) */
+static int pose_columns(SpatialSim *s, double t, double *yl, double *ypl, double cj, double h, const double *ewt,
+                        const int *skip, double *J) {
+  int n = s->ny;
+  for (int i = 0; i < s->def.robot.n_cables; i++)
+    if (s->co.saturated[i]) return -1;
+  SpatialData dq;   /* unclipped_eval writes every field it reads */
+  double r0[SSIM_MAX_Y], rj[SSIM_MAX_Y];
+  if (unclipped_eval(s, &dq, t, yl, ypl, r0)) return 1;
+  for (int j = 0; j < n; j++) {
+    int body = j / s->nyb;
+    if (body >= s->nb || j % s->nyb >= s->npose || j == skip[body]) continue;
+    double y = yl[j], yp = ypl[j];
+    double inc = fmax(sqrt(DBL_EPSILON) * fmax(fabs(y), fabs(h * yp)), 1.0 / ewt[j]);
+    if (h * yp < 0.0) inc = -inc;
+    inc = (y + inc) - y;
+    yl[j] = y + inc;
+    ypl[j] = yp + cj * inc;
+    int rc = unclipped_eval(s, &dq, t, yl, ypl, rj);
+    yl[j] = y;
+    ypl[j] = yp;
+    if (rc) return 1;
+    double inv = 1.0 / inc, *col = J + (size_t)j * (size_t)n;
+    for (int i = 0; i < n; i++) col[i] = inv * (rj[i] - r0[i]);
+  }
+  return 0;
+}
+
 /* a rigid 3-D robot's Jacobian (above): rr is F(t, y, y'), IDA's last residual, so the columns
  * that leave the pose (velocities, winches) come first, on the kinematics and the pseudo-inverse's
  * factor of y's pose the residual left (ssim_control_at's and sctl_control's pose caches), exact
@@ -187,8 +254,14 @@ static int rigid_jacobian(SpatialSim *s, double t, const double *y, const double
   memcpy(yl, y, sizeof(double) * (size_t)n);
   memcpy(ypl, yp, sizeof(double) * (size_t)n);
   for (int b = 0; b < s->nb; b++) skip[b] = s->nyb * b + 3 + derived_q(y + s->nyb * b + 3);
-  if (exact) rc = rate_columns(s, t, y, yp, cj, J);
-  for (int pass = exact; pass < 2; pass++)
+  int from = 0;
+  if (exact) {
+    rc = rate_columns(s, t, y, yp, cj, J);
+    from = 1;
+    if (rc == 0 && (rc = pose_columns(s, t, yl, ypl, cj, h, ewt, skip, J)) >= 0) from = 2;
+    else rc = 0;
+  }
+  for (int pass = from; pass < 2; pass++)
     for (int j = 0; j < n && rc == 0; j++) {
       int body = j / s->nyb, pose = body < s->nb && j % s->nyb < s->npose;
       if (pose != pass || (pose && j == skip[body])) continue;
