@@ -405,9 +405,9 @@ static int resolve(SctlWork *w, const Robot *r, const double *Wr, const double *
 }
 
 void sctl_law_wrench(const Robot *r, const SpatialData *d, const SpatialGains *gains, const SpatialController *ctl,
-                     const SpatialTarget *des, SctlWork *w, double *wrench) {
-  double load[ROBOT_MAX_DOF], er[ROBOT_MAX_BODIES][3];
-  if (ctl->law == SPATIAL_LAW_PD) spatial_static_load(r, d, load);
+                     const SpatialTarget *des, int with_load, SctlWork *w, double *wrench) {
+  double load[ROBOT_MAX_DOF] = {0}, er[ROBOT_MAX_BODIES][3];
+  if (ctl->law == SPATIAL_LAW_PD && with_load) spatial_static_load(r, d, load);
   law_wrench(r, d, gains, ctl, des, w, load, wrench, er);
 }
 

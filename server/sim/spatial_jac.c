@@ -179,9 +179,11 @@ static int rate_columns(SpatialSim *s, double t, const double *y, const double *
 /* F at (t, y, y') in dq when no cable is clipped (pose_columns): the pseudo-inverse's tensions
  * give W_r tau = -wrench_r, so the body rows are spatial_residual's at no tension less the law's
  * wrench, and the tensions need no Gram, factor or solve; the p' and q' rows as in ssim_eval.
- * 1 if a cable has no length. */
-static int unclipped_eval(SpatialSim *s, SpatialData *dq, double t, const double *y, const double *yp, double *res) {
-  const Robot *r = &s->def.robot;
+ * With pd the wrench's static load is the residual's part in gravity and loads (it is affine in
+ * them): r is then the robot without them (free, below) and the wrench the PD terms alone, which
+ * leaves the weights' 1e5 N out of the differences. 1 if a cable has no length. */
+static int unclipped_eval(SpatialSim *s, const Robot *r, SpatialData *dq, double t, const double *y, const double *yp,
+                          double *res) {
   double f[ROBOT_MAX_DOF], wrench[ROBOT_MAX_DOF], buf[ROBOT_MAX_DOF];
   for (int j = 0; j < s->nb; j++) {
     const double *yj = y + s->nyb * j, *dj = yp + s->nyb * j, *q = yj + 3, *w = yj + 10;
@@ -201,7 +203,7 @@ static int unclipped_eval(SpatialSim *s, SpatialData *dq, double t, const double
   for (int i = 0; i < r->n_cables; i++)
     if (!(dq->L[i] > 1e-9)) return 1;
   spatial_velocity(r, dq);
-  sctl_law_wrench(r, dq, s->def.gains, &s->def.ctrl, &s->target, &s->cw, wrench);
+  sctl_law_wrench(r, dq, s->def.gains, &s->def.ctrl, &s->target, r == &s->def.robot, &s->cw, wrench);
   spatial_residual(r, dq, NULL, ssim_external_at(s, t, buf), f);
   s->f_evals++;
   for (int j = 0; j < s->nb; j++)
@@ -222,8 +224,15 @@ static int pose_columns(SpatialSim *s, double t, double *yl, double *ypl, double
   for (int i = 0; i < s->def.robot.n_cables; i++)
     if (s->co.saturated[i]) return -1;
   SpatialData dq;   /* unclipped_eval writes every field it reads */
+  Robot free = s->def.robot;
+  const Robot *r = &s->def.robot;
   double r0[SSIM_MAX_Y], rj[SSIM_MAX_Y];
-  if (unclipped_eval(s, &dq, t, yl, ypl, r0)) return 1;
+  if (s->def.ctrl.law == SPATIAL_LAW_PD) {
+    memset(free.gravity, 0, sizeof free.gravity);
+    free.n_loads = 0;
+    r = &free;
+  }
+  if (unclipped_eval(s, r, &dq, t, yl, ypl, r0)) return 1;
   for (int j = 0; j < n; j++) {
     int body = j / s->nyb;
     if (body >= s->nb || j % s->nyb >= s->npose || j == skip[body]) continue;
@@ -233,7 +242,7 @@ static int pose_columns(SpatialSim *s, double t, double *yl, double *ypl, double
     inc = (y + inc) - y;
     yl[j] = y + inc;
     ypl[j] = yp + cj * inc;
-    int rc = unclipped_eval(s, &dq, t, yl, ypl, rj);
+    int rc = unclipped_eval(s, r, &dq, t, yl, ypl, rj);
     yl[j] = y;
     ypl[j] = yp;
     if (rc) return 1;
