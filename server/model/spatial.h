@@ -176,6 +176,12 @@ typedef struct SpatialRate {
  * dres has 6 n_bodies rows. */
 void spatial_residual_dir(const Robot *r, const SpatialData *d, const SpatialRate *u, double *dres);
 
+/* dres = the derivative of spatial_residual(r, d, tau, F_ext) along a translation e_k of body b's
+ * position, the rest of the state held (a Jacobian column of a position; exact). 3-D (not
+ * spatial_in_plane); d after spatial_kinematics, spatial_velocity and spatial_residual (its aA, aB).
+ * tau may be NULL (zero). dres has 6 n_bodies rows. */
+void spatial_residual_shift(const Robot *r, const SpatialData *d, const double *tau, int b, int k, double *dres);
+
 /* The same physics as r = M [a; alpha] + h + W tau - F_ext (an independent route, assembled
  * from the cable laws in acceleration-affine form). Needs kinematics and velocity done; does
  * not read a, alpha. M is row-major n x n and h has n rows, n = 6 n_bodies. */

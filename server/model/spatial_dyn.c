@@ -246,6 +246,41 @@ void spatial_residual_dir(const Robot *r, const SpatialData *d, const SpatialRat
   }
 }
 
+/* spatial_residual differentiated along a shift of body b's position (rB, rA, the point
+ * accelerations and velocities and the body rows held): per cable with an end on b, du = +-e_k,
+ * dL = S.du, dS = (du - S dL) / L, dLd = dS.(vB - vA), dm = rho dL, then dH, dsS and dX of its
+ * laws, with the terms in dS and dL of HS, Sa and X */
+void spatial_residual_shift(const Robot *r, const SpatialData *d, const double *tau, int b, int k, double *dres) {
+  memset(dres, 0, sizeof(double) * 6 * (size_t)r->n_bodies);
+  for (int i = 0; i < r->n_cables; i++) {
+    const RobotCable *c = &r->cable[i];
+    if (c->body != b && c->anchor != b) continue;
+    const double *S = d->S[i], *vA = d->vA[i], *vB = d->vB[i], *aA = d->aA[i], *aB = d->aB[i], *g = r->gravity;
+    double L = d->L[i], Ld = d->Ld[i], rho = c->rho, m = rho * L, t = tau ? tau[i] : 0.0, k12 = rho / 12.0;
+    double sign = c->body == b ? 1.0 : -1.0, dL = sign * S[k], dm = rho * dL, dS[3], dv[3], da[3], H[3], dH[3];
+    for (int a = 0; a < 3; a++) {
+      dS[a] = ((a == k ? sign : 0.0) - S[a] * dL) / L;
+      dv[a] = vB[a] - vA[a];
+      da[a] = aB[a] - aA[a];
+    }
+    double dLd = dot3(dS, dv);
+    for (int a = 0; a < 3; a++) {
+      H[a] = 0.25 * m * (aA[a] + aB[a]) + 0.25 * rho * Ld * (vA[a] + vB[a]) - 0.5 * m * g[a];
+      dH[a] = 0.25 * dm * (aA[a] + aB[a]) + 0.25 * rho * dLd * (vA[a] + vB[a]) - 0.5 * dm * g[a];
+    }
+    double Sa = dot3(S, da), sS = dot3(H, S) + t - k12 * (Ld * Ld + L * Sa);
+    double dsS = dot3(dH, S) + dot3(H, dS) - k12 * (2.0 * Ld * dLd + dL * Sa + L * dot3(dS, da));
+    double dfB[3], dfA[3];
+    for (int a = 0; a < 3; a++) {
+      double dX = k12 * (dLd * dv[a] + dL * da[a]) + dsS * S[a] + sS * dS[a];
+      dfB[a] = dH[a] + dX;
+      dfA[a] = dH[a] - dX;
+    }
+    add_reaction(dres, c->body, d->rB[i], dfB);
+    if (c->anchor != ROBOT_GROUND) add_reaction(dres, c->anchor, d->rA[i], dfA);
+  }
+}
+
 /* M[row block X, col block Y] += T_X^T C T_Y with T_Z = [I, -[r_Z]x] (point acceleration map) */
 static void add_block(double *M, int n, int X, const double rX[3], int Y, const double rY[3], const double C[9]) {
   /* CT = C T_Y (3x6): [C, -C [rY]x]; -C [rY]x e_k = -C (rY x e_k) = C (e_k x rY) */

@@ -214,10 +214,11 @@ static int unclipped_eval(SpatialSim *s, const Robot *r, SpatialData *dq, double
   return 0;
 }
 
-/* the pose columns by IDA's difference quotients of unclipped_eval, when no cable is clipped at
- * (y, y') (the clip then holds none within an increment but where a tension is within ~1e-8 of
- * its limit), from its value at (y, y') itself; 0 ok, 1 a residual failed, -1 a cable is clipped
- * (the columns are left to dq_column) */
+/* the pose columns of unclipped_eval, when no cable is clipped at (y, y') (the clip then holds
+ * none within an increment but where a tension is within ~1e-8 of its limit): the positions'
+ * exact (spatial_residual_shift less the law's -kp_k, and cj in the p' row), the quaternions' by
+ * IDA's difference quotients from unclipped_eval at (y, y') itself; 0 ok, 1 a residual failed,
+ * -1 a cable is clipped (the columns are left to dq_column) */
 static int pose_columns(SpatialSim *s, double t, double *yl, double *ypl, double cj, double h, const double *ewt,
                         const int *skip, double *J) {
   int n = s->ny;
@@ -233,9 +234,19 @@ static int pose_columns(SpatialSim *s, double t, double *yl, double *ypl, double
     r = &free;
   }
   if (unclipped_eval(s, r, &dq, t, yl, ypl, r0)) return 1;
+  for (int b = 0; b < s->nb; b++)   /* the positions: exact, at dq's state of (y, y') */
+    for (int k = 0; k < 3; k++) {
+      double f[ROBOT_MAX_DOF], *col = J + (size_t)(s->nyb * b + k) * (size_t)n;
+      spatial_residual_shift(r, &dq, NULL, b, k, f);
+      f[6 * b + k] += s->def.gains[b].kp[k];   /* less the law's kp (p_d - p) */
+      memset(col, 0, sizeof(double) * (size_t)n);
+      col[s->nyb * b + k] = cj;
+      for (int jb = 0; jb < s->nb; jb++)
+        for (int m = 0; m < s->ndof; m++) col[s->nyb * jb + s->npose + m] = f[s->rows[s->ndof * jb + m]];
+    }
   for (int j = 0; j < n; j++) {
     int body = j / s->nyb;
-    if (body >= s->nb || j % s->nyb >= s->npose || j == skip[body]) continue;
+    if (body >= s->nb || j % s->nyb >= s->npose || j % s->nyb < 3 || j == skip[body]) continue;
     double y = yl[j], yp = ypl[j];
     double inc = fmax(sqrt(DBL_EPSILON) * fmax(fabs(y), fabs(h * yp)), 1.0 / ewt[j]);
     if (h * yp < 0.0) inc = -inc;

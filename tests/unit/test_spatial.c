@@ -1,6 +1,7 @@
 /* Claims about the spatial model (server/model/spatial_*.c): it reproduces the planar model in
  * z = 0, its kinematic rates are the derivatives of its positions, dr/dtau = W, the residual's
- * derivative along the rates (spatial_residual_dir) is its difference quotient, the two routes to
+ * derivatives along the rates and a body's shift (spatial_residual_dir, _shift) are its difference
+ * quotients, the two routes to
  * the residual agree, rotating the world rotates the residual, and the whole machine's linear
  * and angular momentum balance the external forces (this proves the signs). */
 #include "oracle/planar.h"
@@ -207,6 +208,30 @@ static void residual_dir_is_the_derivative(void **state) {
     eval(&r, &d, tau, NULL, dres);
     spatial_residual_dir(&r, &d, &u, dres);
     for (int k = 0; k < N; k++) assert_close((rp[k] - rm[k]) / (2 * h), dres[k], 1e-7);
+  }
+}
+
+/* spatial_residual_shift is the derivative of the residual along a shift of one body's position
+ * (4th-order central differences of the residual with the kinematics redone) */
+static void residual_shift_is_the_derivative(void **state) {
+  (void)state;
+  uint64_t rng = 17;
+  Robot r;
+  fixture_robot(&r, &rng);
+  for (int trial = 0; trial < 60; trial++) {
+    SpatialData d, e[4];
+    double tau[16], res[N], dres[N], rs[4][N], h = 1e-3;
+    fixture_state(&r, &d, &rng);
+    for (int i = 0; i < 16; i++) tau[i] = trial % 2 ? test_uniform(&rng, 0, 5000) : 0.0;
+    int b = trial % 2, k = (trial / 2) % 3;
+    for (int s = 0; s < 4; s++) {
+      e[s] = d;
+      e[s].p[b][k] += (s < 2 ? s - 2 : s - 1) * h;
+      eval(&r, &e[s], tau, NULL, rs[s]);
+    }
+    eval(&r, &d, tau, NULL, res);
+    spatial_residual_shift(&r, &d, trial % 2 ? tau : NULL, b, k, dres);
+    for (int a = 0; a < N; a++) assert_close(FD4(rs[0][a], rs[1][a], rs[2][a], rs[3][a], h), dres[a], 1e-6);
   }
 }
 
@@ -550,6 +575,7 @@ int main(void) {
     cmocka_unit_test(rates_are_derivatives_of_positions),
     cmocka_unit_test(residual_slope_in_tau_is_W),
     cmocka_unit_test(residual_dir_is_the_derivative),
+    cmocka_unit_test(residual_shift_is_the_derivative),
     cmocka_unit_test(mass_matrix_route_equals_direct_residual),
     cmocka_unit_test(rotating_the_world_rotates_the_residual),
     cmocka_unit_test(whole_machine_obeys_momentum_balance),
