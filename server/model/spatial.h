@@ -162,25 +162,24 @@ void spatial_velocity(const Robot *r, SpatialData *d);     /* uses v, w */
 void spatial_residual(const Robot *r, SpatialData *d, const double *tau, const double *F_ext,
                       double *res);
 
-/* A change of the bodies' velocities and accelerations and of the cables' tensions (per body
- * world frame, as SpatialData's v, w, a, alpha) for spatial_residual_dir. */
-typedef struct SpatialRate {
-  double v[ROBOT_MAX_BODIES][3], w[ROBOT_MAX_BODIES][3];
-  double a[ROBOT_MAX_BODIES][3], alpha[ROBOT_MAX_BODIES][3];
-  double tau[ROBOT_MAX_CABLES];
-} SpatialRate;
-
-/* dres = the derivative of spatial_residual along u at d's state, the pose held (a Jacobian
- * column of a velocity; exact, the residual is quadratic in the velocities and linear in the
- * accelerations and tensions). 3-D (not spatial_in_plane); needs kinematics and velocity done.
- * dres has 6 n_bodies rows. */
-void spatial_residual_dir(const Robot *r, const SpatialData *d, const SpatialRate *u, double *dres);
+/* cols = the derivatives of spatial_residual at d's state along body b's velocity e_c and, times cj,
+ * its rate (c = 0..2 of v, 3..5 of w; the pose and the tensions held): the Jacobian columns of b's
+ * velocities, exact (the residual is quadratic in the velocities and linear in the
+ * accelerations). 3-D (not spatial_in_plane); needs kinematics and velocity done. Column c at
+ * cols + 6 n_bodies c. */
+void spatial_residual_rates(const Robot *r, const SpatialData *d, int b, double cj, double *cols);
 
 /* dres = the derivative of spatial_residual(r, d, tau, F_ext) along a translation e_k of body b's
  * position, the rest of the state held (a Jacobian column of a position; exact). 3-D (not
  * spatial_in_plane); d after spatial_kinematics, spatial_velocity and spatial_residual (its aA, aB).
  * tau may be NULL (zero). dres has 6 n_bodies rows. */
 void spatial_residual_shift(const Robot *r, const SpatialData *d, const double *tau, int b, int k, double *dres);
+
+/* dres = the derivative of spatial_residual(r, d, tau, F_ext) along a turn of body b about its CoM
+ * by e_k in the world frame (q -> exp(eps e_k) (x) q), the rest of the state held (world-frame
+ * velocities and accelerations). 3-D (not spatial_in_plane); d after spatial_kinematics,
+ * spatial_velocity and spatial_residual with this tau (its aA, aB, fA, fB). tau may be NULL. */
+void spatial_residual_turn(const Robot *r, const SpatialData *d, const double *tau, int b, int k, double *dres);
 
 /* The same physics as r = M [a; alpha] + h + W tau - F_ext (an independent route, assembled
  * from the cable laws in acceleration-affine form). Needs kinematics and velocity done; does

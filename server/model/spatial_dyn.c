@@ -169,80 +169,62 @@ void spatial_residual(const Robot *r, SpatialData *d, const double *tau, const d
   }
 }
 
-/* d(a + M r) of a point r from the CoM along (da, dal, dw) at w: da + dal x r + dw (w.r) + w (dw.r) - 2 (w.dw) r */
-static inline void point_acc_dir(const double da[3], const double dal[3], const double w[3], const double dw[3],
-                                 const double r[3], double out[3]) {
-  double ar[3], wr = dot3(w, r), dwr = dot3(dw, r), wdw = dot3(w, dw);
-  cross3(dal, r, ar);
-  for (int k = 0; k < 3; k++) out[k] = da[k] + ar[k] + dw[k] * wr + w[k] * dwr - 2.0 * wdw * r[k];
-}
-
-/* dv + dw x r: the change of a point's velocity */
-static inline void point_vel_dir(const double dv[3], const double dw[3], const double r[3], double out[3]) {
-  cross3(dw, r, out);
-  for (int k = 0; k < 3; k++) out[k] += dv[k];
-}
-
-/* spatial_residual differentiated term by term (its comments): the body rows m da and
- * Iw dal + dw x Iw w + w x Iw dw; per cable dLd = S.(dvB - dvA), dH, dsS = dH.S + dtau -
- * k12 (2 Ld dLd + L dSa), dX = k12 (dLd dv + Ld d(dv) + L d(da)) + dsS S, dfB = dH + dX,
- * dfA = dH - dX; a cable whose ends do not move changes by dtau S only */
-void spatial_residual_dir(const Robot *r, const SpatialData *d, const SpatialRate *u, double *dres) {
-  unsigned char moved[ROBOT_MAX_BODIES];
-  for (int j = 0; j < r->n_bodies; j++) {
-    const double *w = d->w[j], *dw = u->w[j];
-    double *f = dres + 6 * j, Iw_w[3], Iw_dw[3], g1[3], g2[3], Ia[3];
-    mat_vec3(d->Iw[j], w, Iw_w);
-    mat_vec3(d->Iw[j], dw, Iw_dw);
-    mat_vec3(d->Iw[j], u->alpha[j], Ia);
-    cross3(dw, Iw_w, g1);
-    cross3(w, Iw_dw, g2);
-    moved[j] = 0;
-    for (int k = 0; k < 3; k++) {
-      f[k] = r->body[j].mass * u->a[j][k];
-      f[3 + k] = Ia[k] + g1[k] + g2[k];
-      moved[j] |= u->v[j][k] != 0 || dw[k] != 0 || u->a[j][k] != 0 || u->alpha[j][k] != 0;
+/* spatial_residual differentiated term by term (its comments) along body b's velocity e_c with
+ * its rate cj e_c: the body rows m cj e_c, and cj Iw e_c + e_c x Iw w + w x Iw e_c; per cable with
+ * an end E on b (sign +1 at B, -1 at A), dvE = e_c or e_c x rE, daE = cj dvE plus for w
+ * e_c (w.rE) + w rE_c - 2 w_c rE, then dLd = sign S.dvE, dH, dsS = dH.S - k12 (2 Ld dLd + L dSa),
+ * dX = k12 (dLd dv + Ld d(dv) + L d(da)) + dsS S, dfB = dH + dX, dfA = dH - dX */
+void spatial_residual_rates(const Robot *r, const SpatialData *d, int b, double cj, double *cols) {
+  int n = 6 * r->n_bodies;
+  const double *w = d->w[b];
+  double Iw_w[3];
+  memset(cols, 0, sizeof(double) * 6 * (size_t)n);
+  mat_vec3(d->Iw[b], w, Iw_w);
+  for (int c = 0; c < 6; c++) {
+    double *f = cols + n * c + 6 * b;
+    if (c < 3) {
+      f[c] = r->body[b].mass * cj;
+      continue;
     }
+    double e[3] = {0, 0, 0}, Ie[3], g1[3], g2[3];
+    e[c - 3] = 1.0;
+    mat_vec3(d->Iw[b], e, Ie);
+    cross3(e, Iw_w, g1);
+    cross3(w, Ie, g2);
+    for (int k = 0; k < 3; k++) f[3 + k] = cj * Ie[k] + g1[k] + g2[k];
   }
   for (int i = 0; i < r->n_cables; i++) {
-    const RobotCable *c = &r->cable[i];
-    int b = c->body, an = c->anchor, ground = an == ROBOT_GROUND;
-    const double *S = d->S[i];
-    double dfB[3], dfA[3];
-    if (!moved[b] && (ground || !moved[an])) {
-      if (u->tau[i] == 0) continue;
-      for (int k = 0; k < 3; k++) {
-        dfB[k] = u->tau[i] * S[k];
-        dfA[k] = -dfB[k];
+    const RobotCable *cb = &r->cable[i];
+    if (cb->body != b && cb->anchor != b) continue;
+    const double *S = d->S[i], *vA = d->vA[i], *vB = d->vB[i], *rE = cb->body == b ? d->rB[i] : d->rA[i];
+    double L = d->L[i], Ld = d->Ld[i], rho = cb->rho, m = rho * L, k12 = rho / 12.0, sign = cb->body == b ? 1.0 : -1.0;
+    double dv[3], vs[3], wr = dot3(w, rE);
+    for (int k = 0; k < 3; k++) {
+      dv[k] = vB[k] - vA[k];
+      vs[k] = vA[k] + vB[k];
+    }
+    for (int c = 0; c < 6; c++) {
+      double dvE[3] = {0, 0, 0}, daE[3], dH[3], dfB[3], dfA[3];
+      if (c < 3) {
+        dvE[c] = 1.0;
+        for (int k = 0; k < 3; k++) daE[k] = cj * dvE[k];
+      } else {
+        double e[3] = {0, 0, 0};
+        e[c - 3] = 1.0;
+        cross3(e, rE, dvE);
+        for (int k = 0; k < 3; k++) daE[k] = cj * dvE[k] + e[k] * wr + w[k] * rE[c - 3] - 2.0 * w[c - 3] * rE[k];
       }
-    } else {
-      const double *vA = d->vA[i], *vB = d->vB[i];
-      double L = d->L[i], Ld = d->Ld[i], rho = c->rho, m = rho * L, k12 = rho / 12.0;
-      double dvA[3] = {0, 0, 0}, daA[3] = {0, 0, 0}, dvB[3], daB[3], dvv[3], ddv[3], dda[3], dH[3];
-      if (!ground) {
-        point_vel_dir(u->v[an], u->w[an], d->rA[i], dvA);
-        point_acc_dir(u->a[an], u->alpha[an], d->w[an], u->w[an], d->rA[i], daA);
-      }
-      point_vel_dir(u->v[b], u->w[b], d->rB[i], dvB);
-      point_acc_dir(u->a[b], u->alpha[b], d->w[b], u->w[b], d->rB[i], daB);
+      double dLd = sign * dot3(S, dvE), dSa = sign * dot3(S, daE);
+      for (int k = 0; k < 3; k++) dH[k] = 0.25 * m * daE[k] + 0.25 * rho * (dLd * vs[k] + Ld * dvE[k]);
+      double dsS = dot3(dH, S) - k12 * (2.0 * Ld * dLd + L * dSa);
       for (int k = 0; k < 3; k++) {
-        dvv[k] = vB[k] - vA[k];
-        ddv[k] = dvB[k] - dvA[k];
-        dda[k] = daB[k] - daA[k];
-      }
-      double dLd = dot3(S, ddv);
-      for (int k = 0; k < 3; k++) {
-        dH[k] = 0.25 * m * (daA[k] + daB[k]) + 0.25 * rho * (dLd * (vA[k] + vB[k]) + Ld * (dvA[k] + dvB[k]));
-      }
-      double dsS = dot3(dH, S) + u->tau[i] - k12 * (2.0 * Ld * dLd + L * dot3(S, dda));
-      for (int k = 0; k < 3; k++) {
-        double dX = k12 * (dLd * dvv[k] + Ld * ddv[k] + L * dda[k]) + dsS * S[k];
+        double dX = k12 * (dLd * dv[k] + sign * (Ld * dvE[k] + L * daE[k])) + dsS * S[k];
         dfB[k] = dH[k] + dX;
         dfA[k] = dH[k] - dX;
       }
+      add_reaction(cols + n * c, cb->body, d->rB[i], dfB);
+      if (cb->anchor != ROBOT_GROUND) add_reaction(cols + n * c, cb->anchor, d->rA[i], dfA);
     }
-    add_reaction(dres, b, d->rB[i], dfB);
-    if (!ground) add_reaction(dres, an, d->rA[i], dfA);
   }
 }
 
@@ -278,6 +260,98 @@ void spatial_residual_shift(const Robot *r, const SpatialData *d, const double *
     }
     add_reaction(dres, c->body, d->rB[i], dfB);
     if (c->anchor != ROBOT_GROUND) add_reaction(dres, c->anchor, d->rA[i], dfA);
+  }
+}
+
+/* d(alpha x r + w (w.r) - r (w.w)) along dr */
+static inline void point_acc_turn(const double al[3], const double w[3], const double dr[3], double out[3]) {
+  double ar[3], wdr = dot3(w, dr), ww = dot3(w, w);
+  cross3(al, dr, ar);
+  for (int k = 0; k < 3; k++) out[k] = ar[k] + w[k] * wdr - dr[k] * ww;
+}
+
+/* spatial_residual differentiated along a turn of body b by e_k: drE = e_k x rE at the ends on b,
+ * dvE = w x drE, daE = point_acc_turn, dIw = [e_k]x Iw - Iw [e_k]x, a load's moment
+ * -(e_k x rp) x force; per cable du = drB - drA, dL, dS as in a shift, dLd = dS.dv + S.d(dv), and
+ * every term of its laws and of its reactions' moments (drE x f + rE x df) */
+void spatial_residual_turn(const Robot *r, const SpatialData *d, const double *tau, int b, int k, double *dres) {
+  double e[3] = {0, 0, 0}, *mo = dres + 6 * b + 3, Iw_w[3], dIw_w[3], dIw_a[3], Ie[9];
+  e[k] = 1.0;
+  memset(dres, 0, sizeof(double) * 6 * (size_t)r->n_bodies);
+  const double *I = d->Iw[b], *w = d->w[b];
+  for (int c = 0; c < 3; c++) {   /* dIw = [e]x Iw - Iw [e]x, column by column */
+    double col[3] = {I[c], I[3 + c], I[6 + c]}, ex[3], ec[3] = {0, 0, 0}, Iec[3];
+    cross3(e, col, ex);
+    ec[c] = 1.0;
+    double t[3];
+    cross3(e, ec, t);
+    mat_vec3(I, t, Iec);
+    for (int a = 0; a < 3; a++) Ie[3 * a + c] = ex[a] - Iec[a];
+  }
+  mat_vec3(I, w, Iw_w);
+  mat_vec3(Ie, w, dIw_w);
+  mat_vec3(Ie, d->alpha[b], dIw_a);
+  double g1[3];
+  cross3(w, dIw_w, g1);
+  for (int a = 0; a < 3; a++) mo[a] = dIw_a[a] + g1[a];
+  for (int l = 0; l < r->n_loads; l++) {
+    const RobotLoad *ld = &r->load[l];
+    if (ld->body != b) continue;
+    double rp[3], drp[3], m[3];
+    mat_vec3(d->R[b], ld->point, rp);
+    cross3(e, rp, drp);
+    cross3(drp, ld->force, m);
+    for (int a = 0; a < 3; a++) mo[a] -= m[a];
+  }
+  for (int i = 0; i < r->n_cables; i++) {
+    const RobotCable *c = &r->cable[i];
+    int onB = c->body == b, onA = c->anchor == b;
+    if (!onB && !onA) continue;
+    const double *S = d->S[i], *vA = d->vA[i], *vB = d->vB[i], *aA = d->aA[i], *aB = d->aB[i], *g = r->gravity;
+    double L = d->L[i], Ld = d->Ld[i], rho = c->rho, m = rho * L, t = tau ? tau[i] : 0.0, k12 = rho / 12.0;
+    double drB[3] = {0, 0, 0}, drA[3] = {0, 0, 0}, dvB[3] = {0, 0, 0}, dvA[3] = {0, 0, 0};
+    double daB[3] = {0, 0, 0}, daA[3] = {0, 0, 0};
+    if (onB) {
+      cross3(e, d->rB[i], drB);
+      cross3(w, drB, dvB);
+      point_acc_turn(d->alpha[b], w, drB, daB);
+    } else {
+      cross3(e, d->rA[i], drA);
+      cross3(w, drA, dvA);
+      point_acc_turn(d->alpha[b], w, drA, daA);
+    }
+    double du[3], dv[3], da[3], ddv[3], dda[3], H[3], dH[3], dS[3];
+    for (int a = 0; a < 3; a++) {
+      du[a] = drB[a] - drA[a];
+      dv[a] = vB[a] - vA[a];
+      da[a] = aB[a] - aA[a];
+      ddv[a] = dvB[a] - dvA[a];
+      dda[a] = daB[a] - daA[a];
+    }
+    double dL = dot3(S, du), dm = rho * dL;
+    for (int a = 0; a < 3; a++) dS[a] = (du[a] - S[a] * dL) / L;
+    double dLd = dot3(dS, dv) + dot3(S, ddv);
+    for (int a = 0; a < 3; a++) {
+      H[a] = 0.25 * m * (aA[a] + aB[a]) + 0.25 * rho * Ld * (vA[a] + vB[a]) - 0.5 * m * g[a];
+      dH[a] = 0.25 * dm * (aA[a] + aB[a]) + 0.25 * m * (daA[a] + daB[a]) +
+              0.25 * rho * (dLd * (vA[a] + vB[a]) + Ld * (dvA[a] + dvB[a])) - 0.5 * dm * g[a];
+    }
+    double Sa = dot3(S, da), sS = dot3(H, S) + t - k12 * (Ld * Ld + L * Sa);
+    double dSa = dot3(dS, da) + dot3(S, dda);
+    double dsS = dot3(dH, S) + dot3(H, dS) - k12 * (2.0 * Ld * dLd + dL * Sa + L * dSa);
+    double dfB[3], dfA[3], mB[3], mA[3];
+    for (int a = 0; a < 3; a++) {
+      double dX = k12 * (dLd * dv[a] + Ld * ddv[a] + dL * da[a] + L * dda[a]) + dsS * S[a] + sS * dS[a];
+      dfB[a] = dH[a] + dX;
+      dfA[a] = dH[a] - dX;
+    }
+    add_reaction(dres, c->body, d->rB[i], dfB);
+    cross3(drB, d->fB[i], mB);
+    for (int a = 0; a < 3; a++) dres[6 * c->body + 3 + a] += mB[a];
+    if (c->anchor == ROBOT_GROUND) continue;
+    add_reaction(dres, c->anchor, d->rA[i], dfA);
+    cross3(drA, d->fA[i], mA);
+    for (int a = 0; a < 3; a++) dres[6 * c->anchor + 3 + a] += mA[a];
   }
 }
 

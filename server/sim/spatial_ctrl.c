@@ -333,11 +333,11 @@ static void mass_times(const double *M, const double *h, const double *acc, int 
 }
 
 /* The wrench asked of the cables by the law (spatial_sim.h, SpatialController): pd and pd_ff
- * add the PD terms to the static load at q (pd, Fig. 15; load, in sctl_control the pose cache's) or to the
+ * add the PD terms to the static load at q (pd, Fig. 15; w->load of the pose cache) or to the
  * inverse dynamics of the desired motion (pd_ff); ctc is the computed torque of CASPR's
  * ComputedTorqueController. */
 static void law_wrench(const Robot *r, const SpatialData *d, const SpatialGains *gains, const SpatialController *ctl,
-                       const SpatialTarget *des, SctlWork *w, const double *load, double *wrench, double (*er_out)[3]) {
+                       const SpatialTarget *des, SctlWork *w, double *wrench, double (*er_out)[3]) {
   int n = spatial_ndof(r);
   if (ctl->law == SPATIAL_LAW_CTC) {
     for (int j = 0; j < r->n_bodies; j++) {
@@ -371,7 +371,7 @@ static void law_wrench(const Robot *r, const SpatialData *d, const SpatialGains 
     spatial_mass_bias(r, dd, w->M, w->h);
     mass_times(w->M, w->h, w->acc, n, wrench);
   } else {
-    memcpy(wrench, load, sizeof(double) * (size_t)n);
+    memcpy(wrench, w->load, sizeof(double) * (size_t)n);
   }
   for (int j = 0; j < r->n_bodies; j++) {
     const SpatialGains *g = &gains[j];
@@ -402,13 +402,6 @@ static int resolve(SctlWork *w, const Robot *r, const double *Wr, const double *
    * either side: the box is the resolver's promise, so its nearest point */
   for (int i = 0; rc == 0 && i < nc; i++) tau[i] = fmin(fmax(tau[i], w->lo[i]), w->hi[i]);
   return rc < 0;
-}
-
-void sctl_law_wrench(const Robot *r, const SpatialData *d, const SpatialGains *gains, const SpatialController *ctl,
-                     const SpatialTarget *des, int with_load, SctlWork *w, double *wrench) {
-  double load[ROBOT_MAX_DOF] = {0}, er[ROBOT_MAX_BODIES][3];
-  if (ctl->law == SPATIAL_LAW_PD && with_load) spatial_static_load(r, d, load);
-  law_wrench(r, d, gains, ctl, des, w, load, wrench, er);
 }
 
 #define SCTL_NEWTON_MAX 8        /* Newton steps of cable_model robot */
@@ -515,7 +508,7 @@ int sctl_control(const Robot *r, const SpatialData *d, const SpatialGains *gains
     w->pose_ok = 1;
     w->rows_ok = w->cols_ok = w->factored = 0;
   }
-  law_wrench(r, d, gains, ctl, des, w, w->load, out->wrench, out->err_rot);
+  law_wrench(r, d, gains, ctl, des, w, out->wrench, out->err_rot);
   out->infeasible = 0;
   out->held = 0;
   w->newton_steps = w->newton_evals = 0;

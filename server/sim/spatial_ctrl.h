@@ -82,12 +82,6 @@ void sctl_free(SctlWork *w);
  * zeroed or from sctl_init). 0 ok, -1 if W W^T is singular. */
 int sctl_min_norm(const Robot *r, const SpatialData *d, const double *wrench, SctlWork *w, double *tau);
 
-/* the wrench sctl_control's law asks at d's state (d after spatial_kinematics), without resolving
- * it: pd's static load of d's pose computed here (not taken from the pose cache), or left out
- * (with_load 0: pd's PD terms alone) */
-void sctl_law_wrench(const Robot *r, const SpatialData *d, const SpatialGains *gains, const SpatialController *ctl,
-                     const SpatialTarget *des, int with_load, SctlWork *w, double *wrench);
-
 /* tau = -W_r^T (W_r W_r^T)^-1 wrench_r at the pose of the last sctl_control with the pseudo-inverse
  * (its kept factor; the map is linear, so wrench may be a change of one): -1 when that call
  * factored none */

@@ -10,8 +10,13 @@
  *   one quaternion column per body. The model reads q / |q| only, so every row but the body's own
  *   q' rows is unchanged along q itself: sum_c q_c dF/dq_c = 0 gives the column of the largest
  *   |q_m| from the other three, without a residual; its q' rows are exact (docs/sim.md,
- *   "IDA's Jacobian"). 2-D robots and lumped cables keep IDA's own (or their sparse) Jacobian. */
+ *   "IDA's Jacobian"). Where the tensions read the velocities only through the law's kd terms
+ *   (exact_rates), the velocity columns are exact derivatives, and when no cable is clipped at y
+ *   the pose columns too (W_r tau = -wrench_r of the pseudo-inverse: one residual-free evaluation
+ *   a Jacobian). 2-D robots and lumped cables keep IDA's own (or their sparse) Jacobian. */
 #include "sim/spatial_sim_impl.h"
+
+#include "model/vec3.h"
 
 #include <float.h>
 #include <math.h>
@@ -139,102 +144,136 @@ static int state_is(const SpatialSim *s, double t, const double *y, const double
 }
 
 /* the columns of body b's velocity k (v then w) with its rate (cj), exact: d(p' - v) = -e_k,
- * d(q' - (1/2) [0, w] (x) q) = -(1/2) [0, e_k] (x) q, and the body rows spatial_residual_dir at
+ * d(q' - (1/2) [0, w] (x) q) = -(1/2) [0, e_k] (x) q, and the body rows spatial_residual_rates at
  * the tensions held plus W dtau, dtau = -W_r^+ dw the tensions' change (the law's dw = -kd_k
- * e_k; none on a clipped cable): W_r W_r^+ = I, so W dtau = -dw less the clipped cables' part */
+ * e_k; none on a clipped cable): W_r W_r^+ = I, so W dtau = -dw less the clipped cables' part
+ * (their columns of W_r, sctl's Wt at the pose) */
 static int rate_columns(SpatialSim *s, double t, const double *y, const double *yp, double cj, double *J) {
-  double rr[SSIM_MAX_Y];
-  int n = s->ny, nc = s->def.robot.n_cables, rc = state_is(s, t, y, yp) ? 0 : ssim_eval(s, t, y, yp, rr), clip = 0;
+  double rr[SSIM_MAX_Y], f[6 * ROBOT_MAX_DOF];
+  int n = s->ny, nr = 6 * s->nb, nc = s->def.robot.n_cables, clip = 0;
+  int rc = state_is(s, t, y, yp) ? 0 : ssim_eval(s, t, y, yp, rr);
   for (int i = 0; i < nc; i++) clip |= s->co.saturated[i];
-  for (int b = 0; b < s->nb && rc == 0; b++)
-    for (int k = 0; k < 6 && rc == 0; k++) {
-      double dw[ROBOT_MAX_DOF] = {0}, dtau[ROBOT_MAX_CABLES], f[ROBOT_MAX_DOF];
+  for (int b = 0; b < s->nb && rc == 0; b++) {
+    spatial_residual_rates(&s->def.robot, &s->d, b, cj, f);
+    for (int k = 0; k < 6; k++) {
+      double dw[ROBOT_MAX_DOF] = {0}, dtau[ROBOT_MAX_CABLES], *fk = f + nr * k;
       double *col = J + (size_t)(s->nyb * b + s->npose + k) * (size_t)n;
-      SpatialRate u;
-      memset(&u, 0, sizeof u);
       dw[6 * b + k] = -s->def.gains[b].kd[k];
+      fk[6 * b + k] -= dw[6 * b + k];
       if (clip && sctl_min_norm_again(&s->cw, nc, dw, dtau)) return 1;
-      for (int i = 0; clip && i < nc; i++) u.tau[i] = s->co.saturated[i] ? -dtau[i] : 0.0;
+      for (int i = 0; clip && i < nc; i++)
+        for (int a = 0; s->co.saturated[i] && a < nr; a++) fk[a] -= s->cw.Wt[nr * i + a] * dtau[i];
       memset(col, 0, sizeof(double) * (size_t)n);
       if (k < 3) {
-        u.v[b][k] = 1.0;
-        u.a[b][k] = cj;
         col[s->nyb * b + k] = -1.0;
       } else {
         double e[4] = {0, 0, 0, 0}, eq[4];
         e[k - 2] = 1.0;
-        u.w[b][k - 3] = 1.0;
-        u.alpha[b][k - 3] = cj;
         spatial_quat_mul(e, y + s->nyb * b + 3, eq);
         for (int c = 0; c < 4; c++) col[s->nyb * b + 3 + c] = -0.5 * eq[c];
       }
-      spatial_residual_dir(&s->def.robot, &s->d, &u, f);
-      f[6 * b + k] -= dw[6 * b + k];
       for (int jb = 0; jb < s->nb; jb++)
-        for (int m = 0; m < s->ndof; m++) col[s->nyb * jb + s->npose + m] = f[s->rows[s->ndof * jb + m]];
+        for (int m = 0; m < s->ndof; m++) col[s->nyb * jb + s->npose + m] = fk[s->rows[s->ndof * jb + m]];
     }
+  }
   return rc;
 }
 
-/* F at (t, y, y') in dq when no cable is clipped (pose_columns): the pseudo-inverse's tensions
- * give W_r tau = -wrench_r, so the body rows are spatial_residual's at no tension less the law's
- * wrench, and the tensions need no Gram, factor or solve; the p' and q' rows as in ssim_eval.
- * With pd the wrench's static load is the residual's part in gravity and loads (it is affine in
- * them): r is then the robot without them (free, below) and the wrench the PD terms alone, which
- * leaves the weights' 1e5 N out of the differences. 1 if a cable has no length. */
-static int unclipped_eval(SpatialSim *s, const Robot *r, SpatialData *dq, double t, const double *y, const double *yp,
-                          double *res) {
-  double f[ROBOT_MAX_DOF], wrench[ROBOT_MAX_DOF], buf[ROBOT_MAX_DOF];
+/* the state of (y, y') in dq for the pose columns, on the robot r they differentiate: its
+ * kinematics, velocities and, at no tension, spatial_residual's point accelerations and end
+ * forces (aA, aB, fA, fB); 1 if a cable has no length */
+static int base_state(SpatialSim *s, const Robot *r, SpatialData *dq, const double *y, const double *yp) {
+  double f[ROBOT_MAX_DOF];
   for (int j = 0; j < s->nb; j++) {
-    const double *yj = y + s->nyb * j, *dj = yp + s->nyb * j, *q = yj + 3, *w = yj + 10;
-    double *rj = res + s->nyb * j, wq[4], wv[4] = {0, w[0], w[1], w[2]};
-    double n2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
+    const double *yj = y + s->nyb * j, *dj = yp + s->nyb * j;
     memcpy(dq->p[j], yj, sizeof dq->p[j]);
-    memcpy(dq->q[j], q, sizeof dq->q[j]);
+    memcpy(dq->q[j], yj + 3, sizeof dq->q[j]);
     memcpy(dq->v[j], yj + 7, sizeof dq->v[j]);
-    memcpy(dq->w[j], w, sizeof dq->w[j]);
+    memcpy(dq->w[j], yj + 10, sizeof dq->w[j]);
     memcpy(dq->a[j], dj + 7, sizeof dq->a[j]);
     memcpy(dq->alpha[j], dj + 10, sizeof dq->alpha[j]);
-    spatial_quat_mul(wv, q, wq);
-    for (int k = 0; k < 3; k++) rj[k] = dj[k] - yj[7 + k];
-    for (int k = 0; k < 4; k++) rj[3 + k] = dj[3 + k] - 0.5 * wq[k] + GAMMA * (n2 - 1.0) * q[k];
   }
   spatial_kinematics(r, dq);
   for (int i = 0; i < r->n_cables; i++)
     if (!(dq->L[i] > 1e-9)) return 1;
   spatial_velocity(r, dq);
-  sctl_law_wrench(r, dq, s->def.gains, &s->def.ctrl, &s->target, r == &s->def.robot, &s->cw, wrench);
-  spatial_residual(r, dq, NULL, ssim_external_at(s, t, buf), f);
+  spatial_residual(r, dq, NULL, NULL, f);
   s->f_evals++;
-  for (int j = 0; j < s->nb; j++)
-    for (int k = 0; k < s->ndof; k++) {
-      int a = s->rows[s->ndof * j + k];
-      res[s->nyb * j + s->npose + k] = f[a] - wrench[a];
-    }
   return 0;
 }
 
-/* the pose columns of unclipped_eval, when no cable is clipped at (y, y') (the clip then holds
- * none within an increment but where a tension is within ~1e-8 of its limit): the positions'
- * exact (spatial_residual_shift less the law's -kp_k, and cj in the p' row), the quaternions' by
- * IDA's difference quotients from unclipped_eval at (y, y') itself; 0 ok, 1 a residual failed,
- * -1 a cable is clipped (the columns are left to dq_column) */
-static int pose_columns(SpatialSim *s, double t, double *yl, double *ypl, double cj, double h, const double *ewt,
-                        const int *skip, double *J) {
+/* J_r^-1(phi) e: the inverse right Jacobian of SO(3), I + [phi]x / 2 + c [phi]x^2 with
+ * c = 1 / th^2 - (1 + cos th) / (2 th sin th) (1/12 + th^2 / 720 near 0) */
+static void right_jac_inv(const double phi[3], const double e[3], double out[3]) {
+  double th2 = phi[0] * phi[0] + phi[1] * phi[1] + phi[2] * phi[2], th = sqrt(th2), c1[3], c2[3];
+  double c = th < 1e-4 ? 1.0 / 12.0 + th2 / 720.0 : 1.0 / th2 - (1.0 + cos(th)) / (2.0 * th * sin(th));
+  cross3(phi, e, c1);
+  cross3(phi, c1, c2);
+  for (int k = 0; k < 3; k++) out[k] = e[k] + 0.5 * c1[k] + c * c2[k];
+}
+
+/* the quaternion columns of body b but its derived one (skip), exact at dq's state of (y, y'):
+ * a change e_c of q turns the body by dth = 2 vec(dqn (x) qn^-1), dqn = (e_c - qn qn_c) / |q| (the
+ * model reads qn = q / |q|), so the body rows are sum_m dth_m (spatial_residual_turn m less the
+ * law's d(kp er)/dth_m = -kp J_r^-1(er) e_m, er = rotvec(q_d (x) qn^-1)); the q' rows as in
+ * quat_column */
+static void turn_columns(SpatialSim *s, const Robot *r, const SpatialData *dq, int b, const double *q, double cj,
+                         int skip, double *J) {
+  int n = s->ny;
+  double qn2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3], qn = sqrt(qn2), u[4], uinv[4], qe[4], er[3];
+  double turn[3][ROBOT_MAX_DOF];
+  const double *w = dq->w[b];
+  for (int c = 0; c < 4; c++) u[c] = q[c] / qn;
+  uinv[0] = u[0], uinv[1] = -u[1], uinv[2] = -u[2], uinv[3] = -u[3];
+  spatial_quat_mul(s->target.q[b], uinv, qe);
+  spatial_quat_to_rotvec(qe, er);
+  for (int m = 0; m < 3; m++) {
+    double e[3] = {0, 0, 0}, je[3];
+    e[m] = 1.0;
+    spatial_residual_turn(r, dq, NULL, b, m, turn[m]);
+    right_jac_inv(er, e, je);
+    for (int k = 0; k < 3; k++) turn[m][6 * b + 3 + k] += s->def.gains[b].kp[3 + k] * je[k];
+  }
+  for (int c = 0; c < 4; c++) {
+    int j = s->nyb * b + 3 + c;
+    if (j == skip) continue;
+    double dqn[4], dth[4], ec[4] = {0, 0, 0, 0}, wv[4] = {0, w[0], w[1], w[2]}, we[4], *col = J + (size_t)j * (size_t)n;
+    ec[c] = 1.0;
+    for (int k = 0; k < 4; k++) dqn[k] = (ec[k] - u[k] * u[c]) / qn;
+    spatial_quat_mul(dqn, uinv, dth);
+    memset(col, 0, sizeof(double) * (size_t)n);
+    spatial_quat_mul(wv, ec, we);
+    for (int k = 0; k < 4; k++) col[s->nyb * b + 3 + k] = cj * ec[k] - 0.5 * we[k] + GAMMA * (2.0 * q[c] * q[k] + (qn2 - 1.0) * ec[k]);
+    for (int jb = 0; jb < s->nb; jb++)
+      for (int m = 0; m < s->ndof; m++) {
+        int a = s->rows[s->ndof * jb + m];
+        col[s->nyb * jb + s->npose + m] = 2.0 * (dth[1] * turn[0][a] + dth[2] * turn[1][a] + dth[3] * turn[2][a]);
+      }
+  }
+}
+
+/* the pose columns, exact, when no cable is clipped at (y, y'): the pseudo-inverse's tensions
+ * give W_r tau = -wrench_r, so F's body rows are spatial_residual's at no tension less the law's
+ * wrench, and with pd the wrench's static load is the residual's part in gravity and loads (it is
+ * affine in them): the robot without them (free) less the PD terms. The positions by
+ * spatial_residual_shift less the law's -kp_k (and cj in the p' row), the quaternions by
+ * turn_columns. A clip that would start within an increment (a tension within ~1e-8 of its
+ * limit) is not seen, as IDA's own differences would. 0 ok, 1 a residual failed, -1 a cable is
+ * clipped (the columns are left to dq_column) */
+static int pose_columns(SpatialSim *s, const double *yl, const double *ypl, double cj, const int *skip, double *J) {
   int n = s->ny;
   for (int i = 0; i < s->def.robot.n_cables; i++)
     if (s->co.saturated[i]) return -1;
-  SpatialData dq;   /* unclipped_eval writes every field it reads */
+  SpatialData dq;   /* base_state writes every field the columns read */
   Robot free = s->def.robot;
   const Robot *r = &s->def.robot;
-  double r0[SSIM_MAX_Y], rj[SSIM_MAX_Y];
   if (s->def.ctrl.law == SPATIAL_LAW_PD) {
     memset(free.gravity, 0, sizeof free.gravity);
     free.n_loads = 0;
     r = &free;
   }
-  if (unclipped_eval(s, r, &dq, t, yl, ypl, r0)) return 1;
-  for (int b = 0; b < s->nb; b++)   /* the positions: exact, at dq's state of (y, y') */
+  if (base_state(s, r, &dq, yl, ypl)) return 1;
+  for (int b = 0; b < s->nb; b++)   /* the positions */
     for (int k = 0; k < 3; k++) {
       double f[ROBOT_MAX_DOF], *col = J + (size_t)(s->nyb * b + k) * (size_t)n;
       spatial_residual_shift(r, &dq, NULL, b, k, f);
@@ -244,22 +283,7 @@ static int pose_columns(SpatialSim *s, double t, double *yl, double *ypl, double
       for (int jb = 0; jb < s->nb; jb++)
         for (int m = 0; m < s->ndof; m++) col[s->nyb * jb + s->npose + m] = f[s->rows[s->ndof * jb + m]];
     }
-  for (int j = 0; j < n; j++) {
-    int body = j / s->nyb;
-    if (body >= s->nb || j % s->nyb >= s->npose || j % s->nyb < 3 || j == skip[body]) continue;
-    double y = yl[j], yp = ypl[j];
-    double inc = fmax(sqrt(DBL_EPSILON) * fmax(fabs(y), fabs(h * yp)), 1.0 / ewt[j]);
-    if (h * yp < 0.0) inc = -inc;
-    inc = (y + inc) - y;
-    yl[j] = y + inc;
-    ypl[j] = yp + cj * inc;
-    int rc = unclipped_eval(s, r, &dq, t, yl, ypl, rj);
-    yl[j] = y;
-    ypl[j] = yp;
-    if (rc) return 1;
-    double inv = 1.0 / inc, *col = J + (size_t)j * (size_t)n;
-    for (int i = 0; i < n; i++) col[i] = inv * (rj[i] - r0[i]);
-  }
+  for (int b = 0; b < s->nb; b++) turn_columns(s, r, &dq, b, yl + s->nyb * b + 3, cj, skip[b], J);
   return 0;
 }
 
@@ -278,7 +302,7 @@ static int rigid_jacobian(SpatialSim *s, double t, const double *y, const double
   if (exact) {
     rc = rate_columns(s, t, y, yp, cj, J);
     from = 1;
-    if (rc == 0 && (rc = pose_columns(s, t, yl, ypl, cj, h, ewt, skip, J)) >= 0) from = 2;
+    if (rc == 0 && (rc = pose_columns(s, yl, ypl, cj, skip, J)) >= 0) from = 2;
     else rc = 0;
   }
   for (int pass = from; pass < 2; pass++)

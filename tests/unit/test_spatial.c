@@ -1,6 +1,6 @@
 /* Claims about the spatial model (server/model/spatial_*.c): it reproduces the planar model in
  * z = 0, its kinematic rates are the derivatives of its positions, dr/dtau = W, the residual's
- * derivatives along the rates and a body's shift (spatial_residual_dir, _shift) are its difference
+ * derivatives along a body's rates, shift and turn (spatial_residual_rates, _shift, _turn) are its difference
  * quotients, the two routes to
  * the residual agree, rotating the world rotates the residual, and the whole machine's linear
  * and angular momentum balance the external forces (this proves the signs). */
@@ -166,48 +166,31 @@ static void residual_slope_in_tau_is_W(void **state) {
   }
 }
 
-/* spatial_residual_dir is the derivative of the residual along a change of the velocities,
- * accelerations and tensions at a held pose (central differences: the residual is quadratic in
- * the velocities and affine in the rest, so exact up to rounding); a change of one body's rates
- * alone, or of the tensions alone, too */
-static void residual_dir_is_the_derivative(void **state) {
+/* spatial_residual_rates are the derivatives of the residual along a body's velocity e_c with
+ * its rate cj e_c, the pose and the tensions held (central differences: the residual is quadratic
+ * in the velocities and affine in the accelerations, so exact up to rounding) */
+static void residual_rates_are_the_derivatives(void **state) {
   (void)state;
   uint64_t rng = 13;
   Robot r;
   fixture_robot(&r, &rng);
-  for (int trial = 0; trial < 150; trial++) {
-    SpatialData d, dp, dm;
-    SpatialRate u;
-    double tau[16], tp[16], tm[16], rp[N], rm[N], dres[N], h = 1e-3;
-    memset(&u, 0, sizeof u);
+  for (int trial = 0; trial < 60; trial++) {
+    SpatialData d;
+    double tau[16], rp[N], rm[N], cols[6 * N], h = 1e-3, cj = test_uniform(&rng, 10, 1000);
+    int b = trial % 2;
     fixture_state(&r, &d, &rng);
-    int only = trial % 3;   /* 0: every body and the tensions, 1: body 1's rates, 2: the tensions */
-    for (int j = 0; j < 2; j++)
-      for (int k = 0; k < 3 && only != 2 && (only == 0 || j == 1); k++) {
-        u.v[j][k] = test_uniform(&rng, -1, 1);
-        u.w[j][k] = test_uniform(&rng, -0.1, 0.1);
-        u.a[j][k] = test_uniform(&rng, -10, 10);
-        u.alpha[j][k] = test_uniform(&rng, -1, 1);
-      }
-    for (int i = 0; i < 16; i++) {
-      tau[i] = test_uniform(&rng, 0, 5000);
-      u.tau[i] = only == 1 ? 0.0 : test_uniform(&rng, -100, 100);
-      tp[i] = tau[i] + h * u.tau[i];
-      tm[i] = tau[i] - h * u.tau[i];
+    for (int i = 0; i < 16; i++) tau[i] = test_uniform(&rng, 0, 5000);
+    eval(&r, &d, tau, NULL, rp);
+    spatial_residual_rates(&r, &d, b, cj, cols);
+    for (int c = 0; c < 6; c++) {
+      SpatialData dp = d, dm = d;
+      double *vp = c < 3 ? dp.v[b] : dp.w[b], *vm = c < 3 ? dm.v[b] : dm.w[b];
+      double *ap = c < 3 ? dp.a[b] : dp.alpha[b], *am = c < 3 ? dm.a[b] : dm.alpha[b];
+      vp[c % 3] += h, vm[c % 3] -= h, ap[c % 3] += cj * h, am[c % 3] -= cj * h;
+      eval(&r, &dp, tau, NULL, rp);
+      eval(&r, &dm, tau, NULL, rm);
+      for (int k = 0; k < N; k++) assert_close((rp[k] - rm[k]) / (2 * h), cols[N * c + k], 1e-7);
     }
-    dp = dm = d;
-    for (int j = 0; j < 2; j++)
-      for (int k = 0; k < 3; k++) {
-        dp.v[j][k] += h * u.v[j][k], dm.v[j][k] -= h * u.v[j][k];
-        dp.w[j][k] += h * u.w[j][k], dm.w[j][k] -= h * u.w[j][k];
-        dp.a[j][k] += h * u.a[j][k], dm.a[j][k] -= h * u.a[j][k];
-        dp.alpha[j][k] += h * u.alpha[j][k], dm.alpha[j][k] -= h * u.alpha[j][k];
-      }
-    eval(&r, &dp, tp, NULL, rp);
-    eval(&r, &dm, tm, NULL, rm);
-    eval(&r, &d, tau, NULL, dres);
-    spatial_residual_dir(&r, &d, &u, dres);
-    for (int k = 0; k < N; k++) assert_close((rp[k] - rm[k]) / (2 * h), dres[k], 1e-7);
   }
 }
 
@@ -231,6 +214,33 @@ static void residual_shift_is_the_derivative(void **state) {
     }
     eval(&r, &d, tau, NULL, res);
     spatial_residual_shift(&r, &d, trial % 2 ? tau : NULL, b, k, dres);
+    for (int a = 0; a < N; a++) assert_close(FD4(rs[0][a], rs[1][a], rs[2][a], rs[3][a], h), dres[a], 1e-6);
+  }
+}
+
+/* spatial_residual_turn is the derivative of the residual along a turn of one body about its CoM
+ * in the world frame (4th-order central differences, q -> exp(eps e_k) (x) q) */
+static void residual_turn_is_the_derivative(void **state) {
+  (void)state;
+  uint64_t rng = 19;
+  Robot r;
+  fixture_robot(&r, &rng);
+  for (int trial = 0; trial < 60; trial++) {
+    SpatialData d, e[4];
+    double tau[16], res[N], dres[N], rs[4][N], h = 1e-4;
+    fixture_state(&r, &d, &rng);
+    for (int i = 0; i < 16; i++) tau[i] = trial % 2 ? test_uniform(&rng, 0, 5000) : 0.0;
+    int b = trial % 2, k = (trial / 2) % 3;
+    for (int s = 0; s < 4; s++) {
+      double rv[3] = {0, 0, 0}, dq[4];
+      rv[k] = (s < 2 ? s - 2 : s - 1) * h;
+      e[s] = d;
+      spatial_quat_from_rotvec(rv, dq);
+      spatial_quat_mul(dq, d.q[b], e[s].q[b]);
+      eval(&r, &e[s], tau, NULL, rs[s]);
+    }
+    eval(&r, &d, tau, NULL, res);
+    spatial_residual_turn(&r, &d, trial % 2 ? tau : NULL, b, k, dres);
     for (int a = 0; a < N; a++) assert_close(FD4(rs[0][a], rs[1][a], rs[2][a], rs[3][a], h), dres[a], 1e-6);
   }
 }
@@ -574,8 +584,9 @@ int main(void) {
     cmocka_unit_test(planar_robot_in_z0_reproduces_planar_rows),
     cmocka_unit_test(rates_are_derivatives_of_positions),
     cmocka_unit_test(residual_slope_in_tau_is_W),
-    cmocka_unit_test(residual_dir_is_the_derivative),
+    cmocka_unit_test(residual_rates_are_the_derivatives),
     cmocka_unit_test(residual_shift_is_the_derivative),
+    cmocka_unit_test(residual_turn_is_the_derivative),
     cmocka_unit_test(mass_matrix_route_equals_direct_residual),
     cmocka_unit_test(rotating_the_world_rotates_the_residual),
     cmocka_unit_test(whole_machine_obeys_momentum_balance),

@@ -155,10 +155,10 @@ static void run_with_it_is_the_run_without_it(void **state) {
 /* the rigid LAR, 15 s sampled at 10 Hz, with the rigid Jacobian and with IDA's own: the same
  * run within the integration's round-off (the Newton iterations' matrix differs by a truncation
  * of ~1e-6 in the quaternion and velocity columns; measured 1.1e-13 m, 1.5e-9 N), the same steps,
- * and 19 model evaluations fewer per Jacobian when the steps agree (per body one quaternion column
- * from the other three, the six velocity and the three position columns exact, one more for the
- * pose columns' base without the clip: no tension of this run is clipped at a Jacobian);
- * deterministic */
+ * and one model evaluation per Jacobian instead of IDA's 26 when the steps agree (per body the six
+ * velocity, three position and three quaternion columns exact, the fourth quaternion column from
+ * the other three; the one evaluation is the pose columns' base without the clip: no tension of
+ * this run is clipped at a Jacobian); deterministic */
 static void rigid_run_with_it_is_the_run_without_it(void **state) {
   (void)state;
   static Run a, b, c;
@@ -192,7 +192,7 @@ static void rigid_run_with_it_is_the_run_without_it(void **state) {
   assert_true(dp > 0.0 || dt > 0.0);   /* two paths, not one */
   assert_int_equal(a.st.steps, b.st.steps);
   if (a.st.residual_evals == b.st.residual_evals && a.st.jacobian_evals == b.st.jacobian_evals)
-    assert_int_equal(evals[1] - evals[0], 19 * a.st.jacobian_evals);
+    assert_int_equal(evals[1] - evals[0], 25 * a.st.jacobian_evals);
   assert_memory_equal(a.p, c.p, sizeof a.p);
   assert_memory_equal(a.tau, c.tau, sizeof a.tau);
   assert_int_equal(evals[0], evals[2]);
