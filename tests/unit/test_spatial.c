@@ -194,53 +194,32 @@ static void residual_rates_are_the_derivatives(void **state) {
   }
 }
 
-/* spatial_residual_shift is the derivative of the residual along a shift of one body's position
- * (4th-order central differences of the residual with the kinematics redone) */
-static void residual_shift_is_the_derivative(void **state) {
+/* spatial_residual_shift and _turn are the derivatives of the residual along a shift of one
+ * body's position and along a turn of it about its CoM in the world frame (q -> exp(eps e_k) (x)
+ * q): 4th-order central differences of the residual with the kinematics redone */
+static void residual_shift_and_turn_are_the_derivatives(void **state) {
   (void)state;
   uint64_t rng = 17;
   Robot r;
   fixture_robot(&r, &rng);
-  for (int trial = 0; trial < 60; trial++) {
+  for (int trial = 0; trial < 120; trial++) {
     SpatialData d, e[4];
-    double tau[16], res[N], dres[N], rs[4][N], h = 1e-3;
+    int b = trial % 2, k = (trial / 2) % 3, turn = (trial / 6) % 2;
+    double tau[16], res[N], dres[N], rs[4][N], h = turn ? 1e-4 : 1e-3;
     fixture_state(&r, &d, &rng);
-    for (int i = 0; i < 16; i++) tau[i] = trial % 2 ? test_uniform(&rng, 0, 5000) : 0.0;
-    int b = trial % 2, k = (trial / 2) % 3;
+    for (int i = 0; i < 16; i++) tau[i] = trial % 4 < 2 ? test_uniform(&rng, 0, 5000) : 0.0;
     for (int s = 0; s < 4; s++) {
+      double rv[3] = {0, 0, 0}, dq[4], step = (s < 2 ? s - 2 : s - 1) * h;
       e[s] = d;
-      e[s].p[b][k] += (s < 2 ? s - 2 : s - 1) * h;
-      eval(&r, &e[s], tau, NULL, rs[s]);
-    }
-    eval(&r, &d, tau, NULL, res);
-    spatial_residual_shift(&r, &d, trial % 2 ? tau : NULL, b, k, dres);
-    for (int a = 0; a < N; a++) assert_close(FD4(rs[0][a], rs[1][a], rs[2][a], rs[3][a], h), dres[a], 1e-6);
-  }
-}
-
-/* spatial_residual_turn is the derivative of the residual along a turn of one body about its CoM
- * in the world frame (4th-order central differences, q -> exp(eps e_k) (x) q) */
-static void residual_turn_is_the_derivative(void **state) {
-  (void)state;
-  uint64_t rng = 19;
-  Robot r;
-  fixture_robot(&r, &rng);
-  for (int trial = 0; trial < 60; trial++) {
-    SpatialData d, e[4];
-    double tau[16], res[N], dres[N], rs[4][N], h = 1e-4;
-    fixture_state(&r, &d, &rng);
-    for (int i = 0; i < 16; i++) tau[i] = trial % 2 ? test_uniform(&rng, 0, 5000) : 0.0;
-    int b = trial % 2, k = (trial / 2) % 3;
-    for (int s = 0; s < 4; s++) {
-      double rv[3] = {0, 0, 0}, dq[4];
-      rv[k] = (s < 2 ? s - 2 : s - 1) * h;
-      e[s] = d;
+      rv[k] = step;
       spatial_quat_from_rotvec(rv, dq);
-      spatial_quat_mul(dq, d.q[b], e[s].q[b]);
+      if (turn) spatial_quat_mul(dq, d.q[b], e[s].q[b]);
+      else e[s].p[b][k] += step;
       eval(&r, &e[s], tau, NULL, rs[s]);
     }
     eval(&r, &d, tau, NULL, res);
-    spatial_residual_turn(&r, &d, trial % 2 ? tau : NULL, b, k, dres);
+    if (turn) spatial_residual_turn(&r, &d, tau, b, k, dres);
+    else spatial_residual_shift(&r, &d, tau, b, k, dres);
     for (int a = 0; a < N; a++) assert_close(FD4(rs[0][a], rs[1][a], rs[2][a], rs[3][a], h), dres[a], 1e-6);
   }
 }
@@ -585,8 +564,7 @@ int main(void) {
     cmocka_unit_test(rates_are_derivatives_of_positions),
     cmocka_unit_test(residual_slope_in_tau_is_W),
     cmocka_unit_test(residual_rates_are_the_derivatives),
-    cmocka_unit_test(residual_shift_is_the_derivative),
-    cmocka_unit_test(residual_turn_is_the_derivative),
+    cmocka_unit_test(residual_shift_and_turn_are_the_derivatives),
     cmocka_unit_test(mass_matrix_route_equals_direct_residual),
     cmocka_unit_test(rotating_the_world_rotates_the_residual),
     cmocka_unit_test(whole_machine_obeys_momentum_balance),
