@@ -128,8 +128,9 @@ static int exact_rates(const SpatialSim *s) {
   return s->def.ctrl.law != SPATIAL_LAW_CTC && s->def.resolver != SIM_RESOLVER_FEASIBLE && !s->nw && !drag;
 }
 
-/* whether s->d, s->co and the controller's factor are those of (t, y, y'): the last evaluation's
- * (IDA's residual before its Jacobian) */
+/* whether s->d's pose, velocities and accelerations, s->co and the controller's factor are those
+ * of (t, y, y'): the last evaluation's (IDA's residual before its Jacobian); the cables'
+ * velocities are redone by the caller (a frame's look in between leaves them as they were) */
 static int state_is(const SpatialSim *s, double t, const double *y, const double *yp) {
   size_t np = sizeof(double) * (size_t)s->npose;
   if (!s->kin_ok || t != s->des_t) return 0;
@@ -152,6 +153,7 @@ static int rate_columns(SpatialSim *s, double t, const double *y, const double *
   double rr[SSIM_MAX_Y], f[6 * ROBOT_MAX_DOF];
   int n = s->ny, nr = 6 * s->nb, nc = s->def.robot.n_cables, clip = 0;
   int rc = state_is(s, t, y, yp) ? 0 : ssim_eval(s, t, y, yp, rr);
+  if (rc == 0) spatial_velocity(&s->def.robot, &s->d);
   for (int i = 0; i < nc; i++) clip |= s->co.saturated[i];
   for (int b = 0; b < s->nb && rc == 0; b++) {
     spatial_residual_rates(&s->def.robot, &s->d, b, cj, f);
