@@ -169,6 +169,192 @@ void spatial_residual(const Robot *r, SpatialData *d, const double *tau, const d
   }
 }
 
+/* spatial_residual differentiated term by term (its comments) along body b's velocity e_c with
+ * its rate cj e_c: the body rows m cj e_c, and cj Iw e_c + e_c x Iw w + w x Iw e_c; per cable with
+ * an end E on b (sign +1 at B, -1 at A), dvE = e_c or e_c x rE, daE = cj dvE plus for w
+ * e_c (w.rE) + w rE_c - 2 w_c rE, then dLd = sign S.dvE, dH, dsS = dH.S - k12 (2 Ld dLd + L dSa),
+ * dX = k12 (dLd dv + Ld d(dv) + L d(da)) + dsS S, dfB = dH + dX, dfA = dH - dX */
+void spatial_residual_rates(const Robot *r, const SpatialData *d, int b, double cj, double *cols) {
+  int n = 6 * r->n_bodies;
+  const double *w = d->w[b];
+  double Iw_w[3];
+  memset(cols, 0, sizeof(double) * 6 * (size_t)n);
+  mat_vec3(d->Iw[b], w, Iw_w);
+  for (int c = 0; c < 6; c++) {
+    double *f = cols + n * c + 6 * b;
+    if (c < 3) {
+      f[c] = r->body[b].mass * cj;
+      continue;
+    }
+    double e[3] = {0, 0, 0}, Ie[3], g1[3], g2[3];
+    e[c - 3] = 1.0;
+    mat_vec3(d->Iw[b], e, Ie);
+    cross3(e, Iw_w, g1);
+    cross3(w, Ie, g2);
+    for (int k = 0; k < 3; k++) f[3 + k] = cj * Ie[k] + g1[k] + g2[k];
+  }
+  for (int i = 0; i < r->n_cables; i++) {
+    const RobotCable *cb = &r->cable[i];
+    if (cb->body != b && cb->anchor != b) continue;
+    const double *S = d->S[i], *vA = d->vA[i], *vB = d->vB[i], *rE = cb->body == b ? d->rB[i] : d->rA[i];
+    double L = d->L[i], Ld = d->Ld[i], rho = cb->rho, m = rho * L, k12 = rho / 12.0, sign = cb->body == b ? 1.0 : -1.0;
+    double dv[3], vs[3], wr = dot3(w, rE);
+    for (int k = 0; k < 3; k++) {
+      dv[k] = vB[k] - vA[k];
+      vs[k] = vA[k] + vB[k];
+    }
+    for (int c = 0; c < 6; c++) {
+      double dvE[3] = {0, 0, 0}, daE[3], dH[3], dfB[3], dfA[3];
+      if (c < 3) {
+        dvE[c] = 1.0;
+        for (int k = 0; k < 3; k++) daE[k] = cj * dvE[k];
+      } else {
+        double e[3] = {0, 0, 0};
+        e[c - 3] = 1.0;
+        cross3(e, rE, dvE);
+        for (int k = 0; k < 3; k++) daE[k] = cj * dvE[k] + e[k] * wr + w[k] * rE[c - 3] - 2.0 * w[c - 3] * rE[k];
+      }
+      double dLd = sign * dot3(S, dvE), dSa = sign * dot3(S, daE);
+      for (int k = 0; k < 3; k++) dH[k] = 0.25 * m * daE[k] + 0.25 * rho * (dLd * vs[k] + Ld * dvE[k]);
+      double dsS = dot3(dH, S) - k12 * (2.0 * Ld * dLd + L * dSa);
+      for (int k = 0; k < 3; k++) {
+        double dX = k12 * (dLd * dv[k] + sign * (Ld * dvE[k] + L * daE[k])) + dsS * S[k];
+        dfB[k] = dH[k] + dX;
+        dfA[k] = dH[k] - dX;
+      }
+      add_reaction(cols + n * c, cb->body, d->rB[i], dfB);
+      if (cb->anchor != ROBOT_GROUND) add_reaction(cols + n * c, cb->anchor, d->rA[i], dfA);
+    }
+  }
+}
+
+/* spatial_residual differentiated along a shift of body b's position (rB, rA, the point
+ * accelerations and velocities and the body rows held): per cable with an end on b, du = +-e_k,
+ * dL = S.du, dS = (du - S dL) / L, dLd = dS.(vB - vA), dm = rho dL, then dH, dsS and dX of its
+ * laws, with the terms in dS and dL of HS, Sa and X */
+void spatial_residual_shift(const Robot *r, const SpatialData *d, const double *tau, int b, int k, double *dres) {
+  memset(dres, 0, sizeof(double) * 6 * (size_t)r->n_bodies);
+  for (int i = 0; i < r->n_cables; i++) {
+    const RobotCable *c = &r->cable[i];
+    if (c->body != b && c->anchor != b) continue;
+    const double *S = d->S[i], *vA = d->vA[i], *vB = d->vB[i], *aA = d->aA[i], *aB = d->aB[i], *g = r->gravity;
+    double L = d->L[i], Ld = d->Ld[i], rho = c->rho, m = rho * L, t = tau ? tau[i] : 0.0, k12 = rho / 12.0;
+    double sign = c->body == b ? 1.0 : -1.0, dL = sign * S[k], dm = rho * dL, dS[3], dv[3], da[3], H[3], dH[3];
+    for (int a = 0; a < 3; a++) {
+      dS[a] = ((a == k ? sign : 0.0) - S[a] * dL) / L;
+      dv[a] = vB[a] - vA[a];
+      da[a] = aB[a] - aA[a];
+    }
+    double dLd = dot3(dS, dv);
+    for (int a = 0; a < 3; a++) {
+      H[a] = 0.25 * m * (aA[a] + aB[a]) + 0.25 * rho * Ld * (vA[a] + vB[a]) - 0.5 * m * g[a];
+      dH[a] = 0.25 * dm * (aA[a] + aB[a]) + 0.25 * rho * dLd * (vA[a] + vB[a]) - 0.5 * dm * g[a];
+    }
+    double Sa = dot3(S, da), sS = dot3(H, S) + t - k12 * (Ld * Ld + L * Sa);
+    double dsS = dot3(dH, S) + dot3(H, dS) - k12 * (2.0 * Ld * dLd + dL * Sa + L * dot3(dS, da));
+    double dfB[3], dfA[3];
+    for (int a = 0; a < 3; a++) {
+      double dX = k12 * (dLd * dv[a] + dL * da[a]) + dsS * S[a] + sS * dS[a];
+      dfB[a] = dH[a] + dX;
+      dfA[a] = dH[a] - dX;
+    }
+    add_reaction(dres, c->body, d->rB[i], dfB);
+    if (c->anchor != ROBOT_GROUND) add_reaction(dres, c->anchor, d->rA[i], dfA);
+  }
+}
+
+/* d(alpha x r + w (w.r) - r (w.w)) along dr */
+static inline void point_acc_turn(const double al[3], const double w[3], const double dr[3], double out[3]) {
+  double ar[3], wdr = dot3(w, dr), ww = dot3(w, w);
+  cross3(al, dr, ar);
+  for (int k = 0; k < 3; k++) out[k] = ar[k] + w[k] * wdr - dr[k] * ww;
+}
+
+/* spatial_residual differentiated along a turn of body b by e_k: drE = e_k x rE at the ends on b,
+ * dvE = w x drE, daE = point_acc_turn, dIw = [e_k]x Iw - Iw [e_k]x, a load's moment
+ * -(e_k x rp) x force; per cable du = drB - drA, dL, dS as in a shift, dLd = dS.dv + S.d(dv), and
+ * every term of its laws and of its reactions' moments (drE x f + rE x df) */
+void spatial_residual_turn(const Robot *r, const SpatialData *d, const double *tau, int b, int k, double *dres) {
+  double e[3] = {0, 0, 0}, *mo = dres + 6 * b + 3, Iw_w[3], dIw_w[3], dIw_a[3], Ie[9];
+  e[k] = 1.0;
+  memset(dres, 0, sizeof(double) * 6 * (size_t)r->n_bodies);
+  const double *I = d->Iw[b], *w = d->w[b];
+  for (int c = 0; c < 3; c++) {   /* dIw = [e]x Iw - Iw [e]x, column by column */
+    double col[3] = {I[c], I[3 + c], I[6 + c]}, ex[3], ec[3] = {0, 0, 0}, Iec[3];
+    cross3(e, col, ex);
+    ec[c] = 1.0;
+    double t[3];
+    cross3(e, ec, t);
+    mat_vec3(I, t, Iec);
+    for (int a = 0; a < 3; a++) Ie[3 * a + c] = ex[a] - Iec[a];
+  }
+  mat_vec3(I, w, Iw_w);
+  mat_vec3(Ie, w, dIw_w);
+  mat_vec3(Ie, d->alpha[b], dIw_a);
+  double g1[3];
+  cross3(w, dIw_w, g1);
+  for (int a = 0; a < 3; a++) mo[a] = dIw_a[a] + g1[a];
+  for (int l = 0; l < r->n_loads; l++) {
+    const RobotLoad *ld = &r->load[l];
+    if (ld->body != b) continue;
+    double rp[3], drp[3], m[3];
+    mat_vec3(d->R[b], ld->point, rp);
+    cross3(e, rp, drp);
+    cross3(drp, ld->force, m);
+    for (int a = 0; a < 3; a++) mo[a] -= m[a];
+  }
+  for (int i = 0; i < r->n_cables; i++) {
+    const RobotCable *c = &r->cable[i];
+    int onB = c->body == b, onA = c->anchor == b;
+    if (!onB && !onA) continue;
+    const double *S = d->S[i], *vA = d->vA[i], *vB = d->vB[i], *aA = d->aA[i], *aB = d->aB[i], *g = r->gravity;
+    double L = d->L[i], Ld = d->Ld[i], rho = c->rho, m = rho * L, t = tau ? tau[i] : 0.0, k12 = rho / 12.0;
+    double drB[3] = {0, 0, 0}, drA[3] = {0, 0, 0}, dvB[3] = {0, 0, 0}, dvA[3] = {0, 0, 0};
+    double daB[3] = {0, 0, 0}, daA[3] = {0, 0, 0};
+    if (onB) {
+      cross3(e, d->rB[i], drB);
+      cross3(w, drB, dvB);
+      point_acc_turn(d->alpha[b], w, drB, daB);
+    } else {
+      cross3(e, d->rA[i], drA);
+      cross3(w, drA, dvA);
+      point_acc_turn(d->alpha[b], w, drA, daA);
+    }
+    double du[3], dv[3], da[3], ddv[3], dda[3], H[3], dH[3], dS[3];
+    for (int a = 0; a < 3; a++) {
+      du[a] = drB[a] - drA[a];
+      dv[a] = vB[a] - vA[a];
+      da[a] = aB[a] - aA[a];
+      ddv[a] = dvB[a] - dvA[a];
+      dda[a] = daB[a] - daA[a];
+    }
+    double dL = dot3(S, du), dm = rho * dL;
+    for (int a = 0; a < 3; a++) dS[a] = (du[a] - S[a] * dL) / L;
+    double dLd = dot3(dS, dv) + dot3(S, ddv);
+    for (int a = 0; a < 3; a++) {
+      H[a] = 0.25 * m * (aA[a] + aB[a]) + 0.25 * rho * Ld * (vA[a] + vB[a]) - 0.5 * m * g[a];
+      dH[a] = 0.25 * dm * (aA[a] + aB[a]) + 0.25 * m * (daA[a] + daB[a]) +
+              0.25 * rho * (dLd * (vA[a] + vB[a]) + Ld * (dvA[a] + dvB[a])) - 0.5 * dm * g[a];
+    }
+    double Sa = dot3(S, da), sS = dot3(H, S) + t - k12 * (Ld * Ld + L * Sa);
+    double dSa = dot3(dS, da) + dot3(S, dda);
+    double dsS = dot3(dH, S) + dot3(H, dS) - k12 * (2.0 * Ld * dLd + dL * Sa + L * dSa);
+    double dfB[3], dfA[3], mB[3], mA[3];
+    for (int a = 0; a < 3; a++) {
+      double dX = k12 * (dLd * dv[a] + Ld * ddv[a] + dL * da[a] + L * dda[a]) + dsS * S[a] + sS * dS[a];
+      dfB[a] = dH[a] + dX;
+      dfA[a] = dH[a] - dX;
+    }
+    add_reaction(dres, c->body, d->rB[i], dfB);
+    cross3(drB, d->fB[i], mB);
+    for (int a = 0; a < 3; a++) dres[6 * c->body + 3 + a] += mB[a];
+    if (c->anchor == ROBOT_GROUND) continue;
+    add_reaction(dres, c->anchor, d->rA[i], dfA);
+    cross3(drA, d->fA[i], mA);
+    for (int a = 0; a < 3; a++) dres[6 * c->anchor + 3 + a] += mA[a];
+  }
+}
+
 /* M[row block X, col block Y] += T_X^T C T_Y with T_Z = [I, -[r_Z]x] (point acceleration map) */
 static void add_block(double *M, int n, int X, const double rX[3], int Y, const double rY[3], const double C[9]) {
   /* CT = C T_Y (3x6): [C, -C [rY]x]; -C [rY]x e_k = -C (rY x e_k) = C (e_k x rY) */

@@ -1,5 +1,7 @@
 /* Claims about the spatial model (server/model/spatial_*.c): it reproduces the planar model in
- * z = 0, its kinematic rates are the derivatives of its positions, dr/dtau = W, the two routes to
+ * z = 0, its kinematic rates are the derivatives of its positions, dr/dtau = W, the residual's
+ * derivatives along a body's rates, shift and turn (spatial_residual_rates, _shift, _turn) are its difference
+ * quotients, the two routes to
  * the residual agree, rotating the world rotates the residual, and the whole machine's linear
  * and angular momentum balance the external forces (this proves the signs). */
 #include "oracle/planar.h"
@@ -161,6 +163,64 @@ static void residual_slope_in_tau_is_W(void **state) {
       tau[i] = t0;
       for (int k = 0; k < N; k++) assert_close((rp[k] - rm[k]) / (2 * h), W[k * 16 + i], 1e-9);
     }
+  }
+}
+
+/* spatial_residual_rates are the derivatives of the residual along a body's velocity e_c with
+ * its rate cj e_c, the pose and the tensions held (central differences: the residual is quadratic
+ * in the velocities and affine in the accelerations, so exact up to rounding) */
+static void residual_rates_are_the_derivatives(void **state) {
+  (void)state;
+  uint64_t rng = 13;
+  Robot r;
+  fixture_robot(&r, &rng);
+  for (int trial = 0; trial < 60; trial++) {
+    SpatialData d;
+    double tau[16], rp[N], rm[N], cols[6 * N], h = 1e-3, cj = test_uniform(&rng, 10, 1000);
+    int b = trial % 2;
+    fixture_state(&r, &d, &rng);
+    for (int i = 0; i < 16; i++) tau[i] = test_uniform(&rng, 0, 5000);
+    eval(&r, &d, tau, NULL, rp);
+    spatial_residual_rates(&r, &d, b, cj, cols);
+    for (int c = 0; c < 6; c++) {
+      SpatialData dp = d, dm = d;
+      double *vp = c < 3 ? dp.v[b] : dp.w[b], *vm = c < 3 ? dm.v[b] : dm.w[b];
+      double *ap = c < 3 ? dp.a[b] : dp.alpha[b], *am = c < 3 ? dm.a[b] : dm.alpha[b];
+      vp[c % 3] += h, vm[c % 3] -= h, ap[c % 3] += cj * h, am[c % 3] -= cj * h;
+      eval(&r, &dp, tau, NULL, rp);
+      eval(&r, &dm, tau, NULL, rm);
+      for (int k = 0; k < N; k++) assert_close((rp[k] - rm[k]) / (2 * h), cols[N * c + k], 1e-7);
+    }
+  }
+}
+
+/* spatial_residual_shift and _turn are the derivatives of the residual along a shift of one
+ * body's position and along a turn of it about its CoM in the world frame (q -> exp(eps e_k) (x)
+ * q): 4th-order central differences of the residual with the kinematics redone */
+static void residual_shift_and_turn_are_the_derivatives(void **state) {
+  (void)state;
+  uint64_t rng = 17;
+  Robot r;
+  fixture_robot(&r, &rng);
+  for (int trial = 0; trial < 120; trial++) {
+    SpatialData d, e[4];
+    int b = trial % 2, k = (trial / 2) % 3, turn = (trial / 6) % 2;
+    double tau[16], res[N], dres[N], rs[4][N], h = turn ? 1e-4 : 1e-3;
+    fixture_state(&r, &d, &rng);
+    for (int i = 0; i < 16; i++) tau[i] = trial % 4 < 2 ? test_uniform(&rng, 0, 5000) : 0.0;
+    for (int s = 0; s < 4; s++) {
+      double rv[3] = {0, 0, 0}, dq[4], step = (s < 2 ? s - 2 : s - 1) * h;
+      e[s] = d;
+      rv[k] = step;
+      spatial_quat_from_rotvec(rv, dq);
+      if (turn) spatial_quat_mul(dq, d.q[b], e[s].q[b]);
+      else e[s].p[b][k] += step;
+      eval(&r, &e[s], tau, NULL, rs[s]);
+    }
+    eval(&r, &d, tau, NULL, res);
+    if (turn) spatial_residual_turn(&r, &d, tau, b, k, dres);
+    else spatial_residual_shift(&r, &d, tau, b, k, dres);
+    for (int a = 0; a < N; a++) assert_close(FD4(rs[0][a], rs[1][a], rs[2][a], rs[3][a], h), dres[a], 1e-6);
   }
 }
 
@@ -503,6 +563,8 @@ int main(void) {
     cmocka_unit_test(planar_robot_in_z0_reproduces_planar_rows),
     cmocka_unit_test(rates_are_derivatives_of_positions),
     cmocka_unit_test(residual_slope_in_tau_is_W),
+    cmocka_unit_test(residual_rates_are_the_derivatives),
+    cmocka_unit_test(residual_shift_and_turn_are_the_derivatives),
     cmocka_unit_test(mass_matrix_route_equals_direct_residual),
     cmocka_unit_test(rotating_the_world_rotates_the_residual),
     cmocka_unit_test(whole_machine_obeys_momentum_balance),
