@@ -148,7 +148,7 @@ void srunner_method_summary(Summary *s, const SpatialSim *sim) {
   s->dt_bound = in.bound_cable >= 0 || in.bound_loop ? in.bound : NAN;
   if (in.bound_cable >= 0)
     snprintf(s->dt_bound_by, sizeof s->dt_bound_by, "cables[%d] %s", in.bound_cable, in.bound_winch ? "winch" : "lumped line");
-  else if (in.bound_loop && in.loop_t == 0)
+  else if (in.bound_loop && isnan(in.loop_t))
     snprintf(s->dt_bound_by, sizeof s->dt_bound_by, "closed loop at the start");
   else if (in.bound_loop)
     snprintf(s->dt_bound_by, sizeof s->dt_bound_by, "closed loop at t = %.9g s (a change)", in.loop_t);

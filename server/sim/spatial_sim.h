@@ -141,8 +141,8 @@ int ssim_advance_until(SpatialSim *s, double t, double deadline);
 /* The integrator of a sim: its method; with rk2/rk4 the fixed step dt (s), the smallest
  * stability bound (s; 0 when none bounds it) and the cable whose lumped line (bound_winch 0)
  * or winch lag (1) set it (-1: none), or bound_loop 1 when the closed loop set it (an automatic
- * step without lumped cables): at the start (loop_t 0) or with the last change of gains,
- * controller, resolver or trajectory (at loop_t s); dt, bound 0 for ida (docs/sim.md, "Fixed-step
+ * step without lumped cables): at the start (loop_t NaN) or with the last change of gains,
+ * controller, resolver or trajectory (at loop_t s, a change at t = 0 too); dt, bound 0 for ida (docs/sim.md, "Fixed-step
  * explicit integration"). */
 typedef struct SsimStepInfo {
   SimMethod method;

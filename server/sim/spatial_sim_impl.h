@@ -34,7 +34,7 @@ typedef struct SsimRk {
   int bound_loop;             /* 1: bound is the closed loop's (no lumped cables, dt 0): at the start,
                                  or with the last change of gains, controller, resolver or trajectory */
   double dt0, bound0;         /* s, dt and bound at the start (ssim_reset puts them back) */
-  double loop_t;              /* s, when the loop's bound was found: 0 the start, else a change's time */
+  double loop_t;              /* s, the time of the change whose loop set the bound; NaN: the start's */
   double t0, ta, tb, h_last;  /* s */
   long k;                     /* ta = t0 + k dt (or a breakpoint) */
   int have_b;

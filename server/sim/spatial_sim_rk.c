@@ -119,6 +119,7 @@ int ssim_rk_init(SpatialSim *s, char *err, size_t errlen) {
   if (rk->bound_cable >= 0) rk->dt = def->dt > 0 ? def->dt : RK_SAFETY * rk->bound;
   rk->dt0 = rk->dt;
   rk->bound0 = rk->bound;
+  rk->loop_t = NAN;
   if (!(rk->work = malloc(sizeof(double) * 8 * (size_t)s->ny))) return snprintf(err, errlen, "out of memory"), -1;
   return 0;
 }
@@ -136,7 +137,7 @@ int ssim_rk_change(SpatialSim *s, char *err, size_t errlen) {
 void ssim_rk_reset(SpatialSim *s) {
   s->rk.dt = s->rk.dt0;
   s->rk.bound = s->rk.bound0;
-  s->rk.loop_t = 0.0;
+  s->rk.loop_t = NAN;
 }
 
 void ssim_rk_free(SpatialSim *s) {
@@ -329,5 +330,5 @@ void ssim_step_info(const SpatialSim *s, SsimStepInfo *out) {
   out->bound_cable = s->rk.order ? s->rk.bound_cable : -1;
   out->bound_winch = s->rk.order ? s->rk.bound_winch : 0;
   out->bound_loop = s->rk.order ? s->rk.bound_loop : 0;
-  out->loop_t = s->rk.order ? s->rk.loop_t : 0.0;
+  out->loop_t = s->rk.order ? s->rk.loop_t : NAN;
 }
