@@ -47,9 +47,15 @@ typedef struct HelloInfo {
   const Robot *robot;                 /* the room's robot; NULL: the paper's, from def->params */
   /* a spatial room: its current definition (def is then NULL; robot is spatial->robot) */
   const SpatialDef *spatial;
+  const char *robot_json;             /* the robot's text as codec_robot_text writes it, kept by the
+                                         room (its robot never changes); NULL: written for this hello */
 } HelloInfo;
 
 int codec_encode_hello(char *buf, size_t cap, const HelloInfo *h);
+
+/* hello's robot: the robot file's writer (codec_robot_to_json) with exact numbers, unformatted
+ * (malloc'd; NULL when out of memory). A room writes it once and hands it to every hello. */
+char *codec_robot_text(const Robot *r);
 
 /* The head of a state message of a spatial room (protocol/README.md, "Robots and spatial rooms"),
  * robot r, frame f, without its per-client tail (codec_encode_state_tail): the always-present

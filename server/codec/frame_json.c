@@ -211,15 +211,19 @@ static void put_body_waypoints(Out *o, const SpatialMove *mv, const Robot *r) {
 
 /* the robot as its robot file's writer writes it (codec_robot_to_json, robot_json.c's table: one
  * declaration for both), its numbers exact; cJSON is fine here, hello goes once per connection */
-static void put_robot(Out *o, const Robot *r) {
+char *codec_robot_text(const Robot *r) {
   cJSON *j = codec_robot_to_json(r);
-  if (!j || o->full || codec_exact_numbers(j) || !cJSON_PrintPreallocated(j, o->p + o->len, (int)fmin(o->cap - o->len, INT_MAX), 0)) {
-    o->full = 1;
-    if (o->cap) o->p[o->len] = '\0';
-  } else {
-    o->len += strlen(o->p + o->len);
-  }
+  char *text = j && codec_exact_numbers(j) == 0 ? cJSON_PrintUnformatted(j) : NULL;
   cJSON_Delete(j);
+  return text;
+}
+
+/* the robot's text: the one the room keeps (h->robot_json), else written now */
+static void put_robot(Out *o, const Robot *r, const char *kept) {
+  char *text = kept ? NULL : codec_robot_text(r);
+  if (!kept && !text) o->full = 1;
+  else put(o, kept ? kept : text, strlen(kept ? kept : text));
+  free(text);
 }
 
 /* ---- state -------------------------------------------------------------------------------- */
@@ -372,7 +376,7 @@ int codec_encode_hello(char *buf, size_t cap, const HelloInfo *h) {
          p->tau_A_max, p->tau_a_max);
   }
   jput(&o, ",'robot':");
-  put_robot(&o, r);
+  put_robot(&o, r, h->robot_json);
   jput(&o, ",'scenario':{'name':%s,'duration':%g,'end_mode':'%r',", sd ? sd->name : pd->name, sd ? sd->duration : pd->duration,
        (sd ? sd->end_mode : pd->end_mode) == SIM_END_HOLD ? "hold" : "restart");
   if (pd) {

@@ -18,6 +18,7 @@ typedef struct SpatialEngine {
   SpatialSampler smp;
   SimDef *view;           /* a short-form room's definition as written, its changes from the sim's
                              (view_of); NULL in a room of a body-named scenario */
+  char *robot_json;       /* hello's robot (codec_robot_text), written once: the robot never changes */
 } SpatialEngine;
 
 #define SIM(e) (((const SpatialEngine *)(e))->s)
@@ -26,6 +27,7 @@ static void destroy(void *e) {
   if (!e) return;
   ssim_destroy(((SpatialEngine *)e)->s);
   free(((SpatialEngine *)e)->view);
+  free(((SpatialEngine *)e)->robot_json);
   free(e);
 }
 
@@ -122,6 +124,7 @@ static void hello(const void *s, HelloInfo *h) {
   h->def = NULL;
   h->spatial = ssim_def(SIM(s));
   h->robot = &ssim_def(SIM(s))->robot;
+  h->robot_json = ((const SpatialEngine *)s)->robot_json;
 }
 
 static char *scenario_reply(const void *s, const char *room, const char *id_json, char *err, size_t errlen) {
@@ -155,6 +158,7 @@ static void view_hello(const void *s, HelloInfo *h) {
   h->def = view_of(s);
   h->spatial = NULL;
   h->robot = &ssim_def(SIM(s))->robot;
+  h->robot_json = ((const SpatialEngine *)s)->robot_json;
 }
 
 static char *view_scenario_reply(const void *s, const char *room, const char *id_json, char *err, size_t errlen) {
@@ -178,6 +182,8 @@ static int make(Engine *e, const SpatialDef *def, SimDef *view, int (*row)(void 
   x->smp.user = user;
   e->ops = view ? &view_ops : &ops;
   e->sim = x;
+  if (!(x->robot_json = codec_robot_text(&ssim_def(s)->robot)))
+    return destroy(x), e->sim = NULL, snprintf(err, errlen, "out of memory"), -1;
   /* a frame of this robot must fit a RoomFrame with room to spare for longer numbers later */
   FrameMeta m = {.seq = UINT64_MAX, .wall_time = 1e10, .time_scale = 100, .rtf = 100};
   int len = e->ops->encode_head(x, probe, sizeof probe, &m, FRAME_F_ALL);

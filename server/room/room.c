@@ -164,7 +164,7 @@ int room_hello(Room *r, char *buf, size_t cap, const char *server, int client_id
   HelloInfo h = {NULL, &r->lim, server, client_id, eng_t(r), r->paused, failed,
                  r->time_scale, r->cfg.rate_hz,
                  r->cfg.id, r->cfg.name, room_clock_name(r->cfg.clock), run_state(r),
-                 pause_reason(r), failed ? eng_error(r) : NULL, r->lap, NULL, NULL};
+                 pause_reason(r), failed ? eng_error(r) : NULL, r->lap, NULL, NULL, NULL};
   r->eng.ops->hello(r->eng.sim, &h);
   return codec_encode_hello(buf, cap, &h);
 }

@@ -201,9 +201,21 @@ static void test_hello(void **state) {
   def.duration = 15;
   def.end_mode = SIM_END_HOLD;
   CommandLimits lim = codec_command_limits(1e5);
-  HelloInfo h = {&def, &lim, "mmsim 0.1", 3, 1.5, 0, 0, 1.0, 30.0, NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL, NULL};
-  char buf[FRAME_MSG_MAX];
+  HelloInfo h = {&def, &lim, "mmsim 0.1", 3, 1.5, 0, 0, 1.0, 30.0, NULL, NULL, NULL, NULL, NULL, NULL, 0, NULL, NULL, NULL};
+  static char buf[FRAME_MSG_MAX], kept[FRAME_MSG_MAX];
   int n = codec_encode_hello(buf, sizeof buf, &h);
+  /* the robot's text a room keeps (robot_json) gives the same hello as the robot written for it */
+  Robot rb;
+  robot_from_params(&def.params, &rb);
+  h.robot = &rb;
+  assert_int_equal(codec_encode_hello(kept, sizeof kept, &h), n);
+  assert_string_equal(kept, buf);
+  char *text = codec_robot_text(&rb);
+  assert_non_null(text);
+  h.robot_json = text;
+  assert_int_equal(codec_encode_hello(kept, sizeof kept, &h), n);
+  assert_string_equal(kept, buf);
+  free(text);
   cJSON *j = parse_ok(buf, n);
   assert_string_equal(cJSON_GetObjectItem(j, "protocol")->valuestring, "mmsim.v1");
   assert_close(num(j, "client_id"), 3, 0);
