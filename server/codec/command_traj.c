@@ -57,6 +57,19 @@ static int t_not_after(int i, double before, double t, FieldsCtx *ctx, char *err
                      sim_num(t).s);
 }
 
+/* a pose that failed to read: when its rotation_deg was neither a number nor an array (one of 3
+ * was picked for any array), the message gives both forms, since the codec does not know the
+ * robot's dim (codec_body_traj_resolve checks the form against it); -1 */
+static int pose_fail(const char *field, FieldsCtx *ctx, char *err, size_t errlen) {
+  char rot[160], got[96] = "";
+  snprintf(rot, sizeof rot, "%s.rotation_deg", field);
+  if (ctx->code != FERR_BAD || strcmp(ctx->field, rot) != 0) return -1;
+  const char *g = strstr(err, " (got ");
+  if (g) snprintf(got, sizeof got, "%s", g);
+  return fields_fail(ctx, FERR_BAD, rot, err, errlen, "expected one number (the angle about z, dim 2) or an array of 3 "
+                     "numbers (the rotation vector, dim 3)%s", got);
+}
+
 /* the waypoints (path "waypoints") into the BodyTraj at slot */
 static int bodies_read(const cJSON *w, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
   BodyTraj *bt = slot;
@@ -80,7 +93,7 @@ static int bodies_read(const cJSON *w, const char *path, void *slot, FieldsCtx *
       while (k < bt->n_names && strcmp(bt->names[k], b->string)) k++;
       if (k == ROBOT_MAX_BODIES) return fields_fail(ctx, FERR_BAD, field, err, errlen, "names more than %d bodies", ROBOT_MAX_BODIES);
       BodyPose *ps = &bt->pose[bt->n_poses];
-      if (fields_read(b, field, &pose_table, ps, ctx, err, errlen)) return -1;
+      if (fields_read(b, field, &pose_table, ps, ctx, err, errlen)) return pose_fail(field, ctx, err, errlen);
       if (k == bt->n_names) snprintf(bt->names[bt->n_names++], sizeof bt->names[0], "%s", b->string);
       ps->wp = i;
       ps->name = k;

@@ -343,8 +343,35 @@ static void test_too_large_and_fragments(void **state) {
   free(buf);
 }
 
+/* a body's rotation_deg that is neither a number nor an array of 3: the message gives both forms
+ * (the parser does not know the robot's dim), with what it got */
+static void test_rotation_forms_named(void **state) {
+  (void)state;
+  static const char *const bad[][2] = {
+    {"[5]", "(got 1 element)"}, {"\"x\"", "(got a string)"}, {"[1,2,3,4]", "(got 4 elements)"}};
+  for (int i = 0; i < 3; i++) {
+    char text[256];
+    snprintf(text, sizeof text, "{\"type\":\"set_trajectory\",\"waypoints\":[{\"t\":0,\"bodies\":{\"macro\":"
+             "{\"rotation_deg\":%s}}}]}", bad[i][0]);
+    Command c;
+    CommandError e;
+    assert_int_equal(parse(text, &c, &e), -1);
+    assert_int_equal(e.code, CERR_BAD_FIELD);
+    assert_string_equal(e.field, "waypoints[0].bodies.macro.rotation_deg");
+    assert_non_null(strstr(e.message, "one number (the angle about z, dim 2) or an array of 3 numbers"));
+    assert_non_null(strstr(e.message, bad[i][1]));
+  }
+  /* an entry out of range still names the entry */
+  Command c;
+  CommandError e;
+  assert_int_equal(parse("{\"type\":\"set_trajectory\",\"waypoints\":[{\"t\":0,\"bodies\":{\"LCM\":{\"rotation_deg\":[0,500,0]}}}]}",
+                         &c, &e), -1);
+  assert_string_equal(e.field, "waypoints[0].bodies.LCM.rotation_deg[1]");
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
+    cmocka_unit_test(test_rotation_forms_named),
     cmocka_unit_test(test_examples_parse),
     cmocka_unit_test(test_gust_frequency_names),
     cmocka_unit_test(test_members_land),
