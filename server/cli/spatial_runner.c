@@ -35,13 +35,7 @@ void srunner_acc_sample(Acc *a, const Robot *r, const SpatialFrame *fr) {
     a->b_pos_sq[j] += pe * pe;
     a->b_pos_final[j] = pe;
     a->b_rot_final[j] = re;
-    if (j >= 2) continue;
-    a->pos_max[j] = fmax(a->pos_max[j], pe);
-    a->rot_max[j] = fmax(a->rot_max[j], re);
-    a->pos_sq[j] += pe * pe;
-    a->pos_final[j] = pe;
-    a->rot_final[j] = re;
-    a->F_peak[j] = fmax(a->F_peak[j], hypot(fr->F_ext[j][0], fr->F_ext[j][1]));
+    if (j < 2) a->F_peak[j] = fmax(a->F_peak[j], hypot(fr->F_ext[j][0], fr->F_ext[j][1]));
   }
   int sat = 0, push = 0;
   for (int i = 0; i < r->n_cables; i++) {
@@ -103,11 +97,11 @@ void srunner_acc_summary(Summary *s, const Acc *a, const SpatialFrame *fr, const
   summary_set(s, "samples", (double)a->n);
   for (int st = 0; st < ns; st++) {
 #define SET(name, v) (snprintf(key, sizeof key, "%s." name, stage[st]), summary_set(s, key, (v)))
-    SET("pos_err_max_mm", a->pos_max[st]);
-    SET("rot_err_max_deg", a->rot_max[st]);
-    SET("pos_err_final_mm", a->pos_final[st]);
-    SET("rot_err_final_deg", a->rot_final[st]);
-    SET("pos_err_rms_mm", a->n ? sqrt(a->pos_sq[st] / a->n) : NAN);
+    SET("pos_err_max_mm", a->b_pos_max[st]);
+    SET("rot_err_max_deg", a->b_rot_max[st]);
+    SET("pos_err_final_mm", a->b_pos_final[st]);
+    SET("rot_err_final_deg", a->b_rot_final[st]);
+    SET("pos_err_rms_mm", a->n ? sqrt(a->b_pos_sq[st] / a->n) : NAN);
     SET("tau_peak_N", a->tau_peak[st]);
     SET("tau_cmd_peak_N", a->cmd_peak[st]);
     SET("tau_min_N", a->tau_min[st]);
@@ -115,8 +109,8 @@ void srunner_acc_summary(Summary *s, const Acc *a, const SpatialFrame *fr, const
     summary_set(s, st ? "micro.F_d_peak_N" : "macro.F_D_peak_N", a->F_peak[st]);
   }
   if (ns == 2) {
-    summary_set(s, "improvement_ratio", a->pos_max[1] > 0 ? a->pos_max[0] / a->pos_max[1] : INFINITY);
-    summary_set(s, "rot_improvement_ratio", a->rot_max[1] > 0 ? a->rot_max[0] / a->rot_max[1] : INFINITY);
+    summary_set(s, "improvement_ratio", a->b_pos_max[1] > 0 ? a->b_pos_max[0] / a->b_pos_max[1] : INFINITY);
+    summary_set(s, "rot_improvement_ratio", a->b_rot_max[1] > 0 ? a->b_rot_max[0] / a->b_rot_max[1] : INFINITY);
   }
   summary_set(s, "saturated_fraction", a->n ? (double)a->n_sat / a->n : NAN);
   summary_set(s, "push_fraction", a->n ? (double)a->n_push / a->n : NAN);

@@ -32,8 +32,7 @@ typedef struct SrunnerHooks {
  * catenary cables its run keys "cables.*" and "start.*"). srunner_run uses the same. */
 typedef struct SrunnerAcc {
   long n, n_sat, n_push, n_inf;
-  double pos_max[2], rot_max[2], pos_sq[2], pos_final[2], rot_final[2];
-  double tau_peak[2], cmd_peak[2], tau_min[2], F_peak[2], drift;
+  double tau_peak[2], cmd_peak[2], tau_min[2], F_peak[2], drift;   /* per stage (micro: bodies >= 1) */
   double winch_power;
   long n_winch_limited;
   /* catenary cables (issue 21): the run keys "cables.*" over the samples and "start.*" */
@@ -42,7 +41,8 @@ typedef struct SrunnerAcc {
   long n_slack;
   int newton_iterations_max;
   double start_offset_mm[ROBOT_MAX_BODIES], start_tau_N[ROBOT_MAX_CABLES];
-  /* every body's (the run keys "bodies.*"): errors, its cables' tensions */
+  /* every body's (the run keys "bodies.*", and the stages' errors: bodies 0 and 1): errors, its
+   * cables' tensions */
   double b_pos_max[ROBOT_MAX_BODIES], b_rot_max[ROBOT_MAX_BODIES], b_pos_sq[ROBOT_MAX_BODIES];
   double b_pos_final[ROBOT_MAX_BODIES], b_rot_final[ROBOT_MAX_BODIES], b_tau_peak[ROBOT_MAX_BODIES], b_tau_min[ROBOT_MAX_BODIES];
 } SrunnerAcc;
