@@ -35,7 +35,8 @@ static const char usage_text[] =
   "                     for `mmsim run --scenario` on that run alone\n\n"
   "outputs in DIR:\n"
   "  sweep.csv          one row per run in index order: index, the swept values, status,\n"
-  "                     message, every summary key of `mmsim run`, wall_s\n"
+  "                     message, every summary key of `mmsim run` (a body-named sweep:\n"
+  "                     every body's run keys too, bodies.pos_err_max_mm[2]), wall_s\n"
   "  sweep.json         the spec as run, counts by status, min/median/max per key, best run\n"
   "  sweep_<key>.svg    heat map (2-D grid), lines (1-D grid) or histogram (Monte-Carlo)\n"
   "  sweep.journal      the rows in the order they finished (what --resume reads)\n\n"
@@ -86,6 +87,22 @@ typedef struct SweepLoad {
 
 /* sweep_engine_start's parse: the spec, its summary keys, and every run's scenario through the
  * reader; 0 ok, 2 (err) */
+
+/* 0 if key (spec field where) names a column of the sweep (cli/sweep.h): a summary key, or in a
+ * body-named sweep a run key's entry of a body ("bodies.pos_err_max_mm[2]"); else 1 with err */
+static int column_refused(const SweepSpec *s, const char *spec, const char *where, const char *key, char *err,
+                          size_t errlen) {
+  SweepColumns c;
+  sweep_columns(s, &c);
+  if (sweep_column_find(&c, key) >= 0) return 0;
+  if (!c.nb) snprintf(err, errlen, "%s: %s: '%s' is not a summary key (see mmsim run --help)", spec, where, key);
+  else
+    snprintf(err, errlen,
+             "%s: %s: '%s' is not a summary key, nor a run key's entry KEY[I] of one of the base robot's %d bodies "
+             "(bodies.pos_err_max_mm[0] .. bodies.pos_err_max_mm[%d], ...; see mmsim run --help)",
+             spec, where, key, c.nb, c.nb - 1);
+  return 1;
+}
 static int load_spec(void *user, const char *text, size_t len, char *err, size_t errlen) {
   const SweepOpts *o = ((SweepLoad *)user)->o;
   SweepSpec *s = ((SweepLoad *)user)->s;
@@ -95,15 +112,12 @@ static int load_spec(void *user, const char *text, size_t len, char *err, size_t
     snprintf(err, errlen, "%s: %s", o->a.spec, msg);
     return 2;
   }
-  if (s->objective_key[0] && summary_find(s->objective_key) < 0) {
-    snprintf(err, errlen, "%s: objective.key: '%s' is not a summary key (see mmsim run --help)", o->a.spec, s->objective_key);
-    goto fail;
+  if (s->objective_key[0] && column_refused(s, o->a.spec, "objective.key", s->objective_key, err, errlen)) goto fail;
+  for (int f = 0; f < s->n_figures; f++) {
+    char where[32];
+    snprintf(where, sizeof where, "figures[%d]", f);
+    if (column_refused(s, o->a.spec, where, s->figures[f], err, errlen)) goto fail;
   }
-  for (int f = 0; f < s->n_figures; f++)
-    if (summary_find(s->figures[f]) < 0) {
-      snprintf(err, errlen, "%s: figures[%d]: '%s' is not a summary key (see mmsim run --help)", o->a.spec, f, s->figures[f]);
-      goto fail;
-    }
   if (o->scenario_of >= s->n_runs) {
     snprintf(err, errlen, "--scenario-of %ld: the sweep has runs 0..%ld", o->scenario_of, s->n_runs - 1);
     goto fail;

@@ -15,7 +15,7 @@
  * (issue 21: "cables.*", "start.*") and of body-named runs ("bodies.*": every body's errors and
  * tensions, a chain's third body too), some of them lists (one value per body or per cable, in
  * the robot file's order; at most SUMMARY_LIST_MAX). Written after the others, in their groups,
- * only when set; not columns of sweep.csv. */
+ * only when set. A body-named sweep's sweep.csv has the "bodies.*" entries as columns (cli/sweep.h). */
 #define SUMMARY_N_RUN_KEYS 13
 #define SUMMARY_LIST_MAX 64
 

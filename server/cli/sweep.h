@@ -10,12 +10,35 @@
 #include "codec/sweep.h"
 
 /* sweep.csv's columns: index, one per axis and per variable (named by its path), status,
- * message, every summary key except the two wall-clock ones, then solver.wall_s,
- * solver.realtime_factor and wall_s: everything before the last three is the same whatever
- * the number of processes. Numbers as summary.json writes them (%.9g), empty for null. */
+ * message, every summary key except the two wall-clock ones, a body-named sweep's run columns
+ * (below), then solver.wall_s, solver.realtime_factor and wall_s: everything before the last
+ * three is the same whatever the number of processes. Numbers as summary.json writes them
+ * (%.9g), empty for null. */
 #define SWEEP_WALL_COLUMNS 3
+
+/* The value columns (sweep.csv's, sweep.json's keys, the objective, the figures), by id: the
+ * summary keys (id = the summary index), then, for a body-named sweep, each per-body run key
+ * "bodies.*" entry by entry over the bodies of the base scenario's robot,
+ * "bodies.pos_err_max_mm[0]", "bodies.pos_err_max_mm[1]", ... (a run whose robot has fewer
+ * bodies leaves the rest empty). Found once per spec by sweep_columns. */
+#define SWEEP_MAX_RUN_COLUMNS 64
+#define SWEEP_MAX_COLUMNS (SUMMARY_N_KEYS + SWEEP_MAX_RUN_COLUMNS)
+typedef struct SweepColumns {
+  int n;                                       /* ids 0 .. n - 1 (some name nothing: sweep_column_name) */
+  int n_csv;                                   /* the columns of sweep.csv: csv[0 .. n_csv - 1] */
+  int nb;                                      /* bodies of the base robot; 0 for the short form */
+  int run_key[SWEEP_MAX_RUN_COLUMNS];          /* of id SUMMARY_N_KEYS + c: the run key, its entry */
+  int item[SWEEP_MAX_RUN_COLUMNS];
+  int csv[SWEEP_MAX_COLUMNS];                  /* the ids in sweep.csv's order */
+} SweepColumns;
+void sweep_columns(const SweepSpec *s, SweepColumns *c);
+int sweep_column_find(const SweepColumns *c, const char *name);              /* its id, or -1 */
+int sweep_column_name(const SweepColumns *c, int id, char *buf, size_t n);   /* 0, or -1 past the end */
+double sweep_column_value(const SweepColumns *c, int id, const Summary *sum);   /* NaN when not set */
+/* its meaning for a figure's title (bodies by name) */
+void sweep_column_title(const SweepSpec *s, const SweepColumns *c, int id, char *buf, size_t n);
 /* a row always fits: 24 swept values of at most SWEEP_MAX_VALUE_TEXT characters (quoted, quotes
- * doubled), a message of 512, 38 numbers */
+ * doubled), a message of 512, SWEEP_MAX_COLUMNS numbers */
 #define SWEEP_ROW_MAX (64 * 1024)
 
 /* The header line (with its newline) into buf; its length, or -1 if cap is too small. */
@@ -32,7 +55,7 @@ long sweep_row_index(const char *row);
 /* One row read back: status and the summary values (NaN where empty). 0 ok, -1 malformed. */
 typedef struct SweepRowValues {
   char status[32];
-  double value[SUMMARY_N_KEYS];      /* by summary key index */
+  double value[SWEEP_MAX_COLUMNS];   /* by column id */
   double wall_s;
 } SweepRowValues;
 int sweep_row_parse(const SweepSpec *s, const char *row, SweepRowValues *out);

@@ -285,16 +285,15 @@ static void histogram(FILE *f, const char *key, const double *vals, long n) {
   labels(f, xl, yl);
 }
 
-/* the title of key's figures: its meaning, in 3-D with the body names for a spatial sweep */
+/* the title of key's figures (column k): its meaning, in 3-D with the body names for a spatial sweep */
 static void title_of(const SweepSpec *s, int k, const char *key, const char *what, char *title, size_t n) {
-  char b0[64], b1[64], doc[240];
-  const char *const body[2] = {b0, b1};
-  int spatial = codec_sweep_body_name(s, 0, b0, sizeof b0) == 0;
-  if (spatial && codec_sweep_body_name(s, 1, b1, sizeof b1)) snprintf(b1, sizeof b1, "body 1");
-  summary_key_title(k, spatial ? body : NULL, doc, sizeof doc);
+  char doc[240];
+  SweepColumns c;
+  sweep_columns(s, &c);
+  sweep_column_title(s, &c, k, doc, sizeof doc);
   snprintf(title, n, "%s: %s%s", key, doc, what);
-  for (char *c = title; *c; c++)
-    if (*c == '<' || *c == '>' || *c == '&') *c = ' ';
+  for (char *t = title; *t; t++)
+    if (*t == '<' || *t == '>' || *t == '&') *t = ' ';
 }
 
 /* one SVG file: head, the plot drawn by the caller between, the frame */
@@ -351,7 +350,9 @@ static int axis_figure(const SweepSpec *s, int k, const char *key, int a, const 
 }
 
 static int figure(const SweepSpec *s, const SweepRowValues *rv, const char *key, long best, const char *dir) {
-  int k = summary_find(key), rc = -1;
+  SweepColumns c;
+  sweep_columns(s, &c);
+  int k = sweep_column_find(&c, key), rc = -1;
   long n = s->n_runs, g = s->n_grid;
   char path[4300], title[400], what[64];
   double *vals = malloc((size_t)(n + 4 * g + s->samples) * sizeof *vals);
@@ -384,7 +385,9 @@ static int figure(const SweepSpec *s, const SweepRowValues *rv, const char *key,
 
 int sweep_write_figures(const SweepSpec *s, char *const *rows, const char *dir, char *err, size_t errlen) {
   SweepRowValues *rv = malloc((size_t)s->n_runs * sizeof *rv);
-  int obj = s->objective_key[0] ? summary_find(s->objective_key) : -1, rc = 0;
+  SweepColumns c;
+  sweep_columns(s, &c);
+  int obj = s->objective_key[0] ? sweep_column_find(&c, s->objective_key) : -1, rc = 0;
   long best = -1;
   if (!rv) return snprintf(err, errlen, "out of memory for the figures"), -1;
   for (long i = 0; i < s->n_runs; i++) {

@@ -8,20 +8,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* the summary keys in column order: all but the wall-clock ones, then those two */
-static int key_at(int col) {
-  static int order[SUMMARY_N_KEYS], n = -1;
-  if (n < 0) {
-    int wall = summary_find("solver.wall_s"), rt = summary_find("solver.realtime_factor"), k = 0;
-    for (int i = 0; summary_key(i); i++)
-      if (i != wall && i != rt) order[k++] = i;
-    order[k++] = wall;
-    order[k++] = rt;
-    n = k;
-  }
-  return col < n ? order[col] : -1;
-}
-
 /* appends to a buffer, remembering an overflow */
 typedef struct Buf {
   char *p;
@@ -61,11 +47,17 @@ static void put_value(Buf *b, const SweepSpec *s, long index, int a) {
 
 int sweep_csv_header(const SweepSpec *s, char *buf, size_t cap) {
   Buf b = {buf, cap, 0, 0};
+  SweepColumns cols;
+  sweep_columns(s, &cols);
   put(&b, "index");
   for (int a = 0; a < s->n_axes; a++) put(&b, ",%s", s->axes[a].path);
   for (int v = 0; v < s->n_vars; v++) put(&b, ",%s", s->vars[v].path);
   put(&b, ",status,message,warnings");
-  for (int c = 0; key_at(c) >= 0; c++) put(&b, ",%s", summary_key(key_at(c)));
+  for (int c = 0; c < cols.n_csv; c++) {
+    char name[96];
+    sweep_column_name(&cols, cols.csv[c], name, sizeof name);
+    put(&b, ",%s", name);
+  }
   put(&b, ",wall_s\n");
   return b.over ? -1 : (int)b.len;
 }
@@ -74,6 +66,8 @@ int sweep_csv_row(const SweepSpec *s, long index, const char *status, const Summ
                   double wall_s, char *buf, size_t cap) {
   Buf b = {buf, cap, 0, 0};
   int timed_out = strcmp(status, "timeout") == 0;
+  SweepColumns cols;
+  sweep_columns(s, &cols);
   put(&b, "%ld", index);
   for (int a = 0; a < s->n_axes; a++) {
     put(&b, ",");
@@ -91,8 +85,8 @@ int sweep_csv_row(const SweepSpec *s, long index, const char *status, const Summ
     summary_warnings_text(sum, warn, sizeof warn);
     put_cell(&b, warn);
   }
-  for (int c = 0; key_at(c) >= 0; c++) {
-    double v = sum->value[key_at(c)];
+  for (int c = 0; c < cols.n_csv; c++) {
+    double v = sweep_column_value(&cols, cols.csv[c], sum);
     /* a run cut by the wall clock stopped at a time that depends on the machine */
     if (isfinite(v) && !timed_out) put(&b, ",%.9g", v);
     else put(&b, ",");
@@ -131,6 +125,8 @@ static int next_cell(const char **p, char *cell, size_t cap) {
 int sweep_row_parse(const SweepSpec *s, const char *row, SweepRowValues *out) {
   static char cell[SWEEP_ROW_MAX];
   const char *p = row;
+  SweepColumns cols;
+  sweep_columns(s, &cols);
   int skip = 1 + s->n_axes + s->n_vars;
   for (int i = 0; i < skip; i++)
     if (next_cell(&p, cell, sizeof cell)) return -1;
@@ -138,10 +134,10 @@ int sweep_row_parse(const SweepSpec *s, const char *row, SweepRowValues *out) {
   snprintf(out->status, sizeof out->status, "%.31s", cell);
   if (next_cell(&p, cell, sizeof cell)) return -1;   /* message */
   if (next_cell(&p, cell, sizeof cell)) return -1;   /* warnings */
-  for (int k = 0; k < SUMMARY_N_KEYS; k++) out->value[k] = NAN;
-  for (int c = 0; key_at(c) >= 0; c++) {
+  for (int k = 0; k < SWEEP_MAX_COLUMNS; k++) out->value[k] = NAN;
+  for (int c = 0; c < cols.n_csv; c++) {
     if (next_cell(&p, cell, sizeof cell)) return -1;
-    out->value[key_at(c)] = cell[0] ? strtod(cell, NULL) : NAN;
+    out->value[cols.csv[c]] = cell[0] ? strtod(cell, NULL) : NAN;
   }
   if (next_cell(&p, cell, sizeof cell)) return -1;
   out->wall_s = strtod(cell, NULL);
@@ -158,8 +154,11 @@ int sweep_write_json(const SweepSpec *s, char *const *rows, const SweepStart *st
   static SweepReport r;
   static SweepRowValues v;
   long n = s->n_runs;
-  int obj = s->objective_key[0] ? summary_find(s->objective_key) : -1;
-  double *vals = malloc((size_t)n * SUMMARY_N_KEYS * sizeof *vals), *col = malloc((size_t)n * sizeof *col);
+  static SweepColumns cols;
+  sweep_columns(s, &cols);
+  int obj = s->objective_key[0] ? sweep_column_find(&cols, s->objective_key) : -1, nc = cols.n;
+  static char names[SWEEP_MAX_COLUMNS][96];
+  double *vals = malloc((size_t)n * SWEEP_MAX_COLUMNS * sizeof *vals), *col = malloc((size_t)n * sizeof *col);
   unsigned char *ok = malloc((size_t)n);
   int rc = -1;
   memset(&r, 0, sizeof r);
@@ -186,7 +185,7 @@ int sweep_write_json(const SweepSpec *s, char *const *rows, const SweepStart *st
     }
     r.count[st]++;
     ok[i] = st == RUNNER_OK;
-    memcpy(vals + (size_t)i * SUMMARY_N_KEYS, v.value, sizeof v.value);
+    memcpy(vals + (size_t)i * SWEEP_MAX_COLUMNS, v.value, sizeof v.value);
     double x = v.value[obj >= 0 ? obj : 0];
     if (obj >= 0 && ok[i] && isfinite(x) &&
         (r.best_index < 0 || (s->objective_max ? x > r.best_value : x < r.best_value))) {
@@ -198,15 +197,16 @@ int sweep_write_json(const SweepSpec *s, char *const *rows, const SweepStart *st
   for (int st = 0; st < r.n_status; st++)
     if (st == RUNNER_OK || r.count[st]) r.status[kept] = r.status[st], r.count[kept++] = r.count[st];
   r.n_status = kept;
-  for (int k = 0; summary_key(k) && r.n_keys < SWEEP_REPORT_MAX_KEYS; k++) {
+  for (int k = 0; k < nc && r.n_keys < SWEEP_REPORT_MAX_KEYS; k++) {
+    if (sweep_column_name(&cols, k, names[k], sizeof names[k])) continue;
     SweepKeyStats *ks = &r.keys[r.n_keys++];
     long m = 0;
     for (long i = 0; i < n; i++) {
-      double x = vals[(size_t)i * SUMMARY_N_KEYS + k];
+      double x = vals[(size_t)i * SWEEP_MAX_COLUMNS + k];
       if (ok[i] && isfinite(x)) col[m++] = x;
     }
     qsort(col, (size_t)m, sizeof *col, cmp_double);
-    ks->key = summary_key(k);
+    ks->key = names[k];
     ks->n = m;
     ks->min = m ? col[0] : NAN;
     ks->max = m ? col[m - 1] : NAN;

@@ -125,7 +125,7 @@ int codec_sweep_body_name(const SweepSpec *s, int j, char *buf, size_t n);
 
 /* What sweep.json reports besides the spec. */
 #define SWEEP_REPORT_MAX_STATUS 16
-#define SWEEP_REPORT_MAX_KEYS 64
+#define SWEEP_REPORT_MAX_KEYS 128     /* the summary keys and a body-named sweep's run columns (cli/sweep.h) */
 typedef struct SweepKeyStats {
   const char *key;
   long n;                            /* ok runs with a finite value */

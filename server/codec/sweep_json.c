@@ -215,7 +215,7 @@ static const FieldTable figure_table = {figure_fields, 1, sizeof(char[64]), NULL
 static const char *const goal_names[] = {"min", "max", NULL};
 static const Field objective_fields[] = {
   {.key = "key", .type = FT_STR, .off = offsetof(SweepSpec, objective_key), .n = 64, .flags = FIELD_REQ,
-   .doc = "a summary key of mmsim run (mmsim run --help)"},
+   .doc = "a summary key of mmsim run (mmsim run --help), or a body's run-key entry (bodies.pos_err_max_mm[2])"},
   {.key = "goal", .type = FT_ENUM, .off = offsetof(SweepSpec, objective_max), .flags = FIELD_REQ, .names = goal_names},
 };
 static const FieldTable objective_table = {

@@ -3,7 +3,8 @@
 # and an inline robot's), every row equals `mmsim run` on that run's scenario, the same
 # sweep.csv in one process and under `mpirun -n 2`, --resume after a cut journal, solver
 # failures and timeouts as rows, and the wall-time limit looked at inside an output interval
-# (a run of two samples, planar and spatial, times out). Short LAR runs (1.5 s simulated).
+# (a run of two samples, planar and spatial, times out), and every body of a chain as columns
+# (run keys "bodies.*" by entry: the objective and a figure on the tip). Short LAR runs (1.5 s simulated).
 # usage: test_cli_sweep_spatial.sh PATH/TO/mmsim   (run from the repository root)
 set -uo pipefail
 mmsim=${1:?usage: $0 PATH/TO/mmsim}
@@ -210,6 +211,64 @@ assert json.load(open(sys.argv[1] + "/sweep.json"))["counts"] == {"ok": 1, "outs
 PY
 else
   fail "the push sweep exited non-zero: $(cat "$tmp/push.err")"
+fi
+
+# ---- every body of a chain is a column: run keys "bodies.*" by entry, the objective and a figure on
+# the tip (the third body, which the stage keys macro/micro do not reach) ----------------------------
+"$py" - "$tmp" "$PWD" <<'PY'
+import json, sys
+tmp, root = sys.argv[1], sys.argv[2]
+s = json.load(open(root + "/scenarios/chain-3.json"))
+s["duration"], s["robot"] = 4, root + "/robots/chain-3.json"
+json.dump(s, open(tmp + "/chain.json", "w"))
+json.dump({"scenario": "chain.json", "grid": {"gains.tip.kp": [20000, 80000, 5000]},
+           "objective": {"key": "bodies.pos_err_max_mm[2]", "goal": "min"},
+           "figures": ["bodies.pos_err_max_mm[2]"]}, open(tmp + "/chain-sweep.json", "w"))
+PY
+if "$mmsim" sweep "$tmp/chain-sweep.json" --out "$tmp/chain" >/dev/null 2>"$tmp/chain.err"; then
+  for i in 0 1 2; do
+    "$mmsim" sweep "$tmp/chain-sweep.json" --scenario-of $i >"$tmp/chain$i.json" 2>>"$tmp/chain.err" &&
+      "$mmsim" run --scenario "$tmp/chain$i.json" --out "$tmp/chain-r$i" >/dev/null 2>>"$tmp/chain.err"
+  done
+  "$py" - "$tmp" <<'PY' && pass "a chain's every body is a column of sweep.csv; the objective and a figure on the tip" || fail "chain sweep columns: $(cat "$tmp/chain.err")"
+import csv, json, math, sys
+tmp = sys.argv[1]
+rows = list(csv.reader(open(tmp + "/chain/sweep.csv")))
+head = rows[0]
+keys = ["pos_err_max_mm", "rot_err_max_deg", "pos_err_final_mm", "rot_err_final_deg", "pos_err_rms_mm", "tau_peak_N", "tau_min_N"]
+cols = [f"bodies.{k}[{j}]" for k in keys for j in range(3)]
+first = head.index(cols[0])
+assert head[first:first + 21] == cols and head[-3:] == ["solver.wall_s", "solver.realtime_factor", "wall_s"], head
+tip = []
+for i, r in enumerate(rows[1:]):
+    row, summ = dict(zip(head, r)), json.load(open(f"{tmp}/chain-r{i}/summary.json"))
+    assert summ["body_names"] == ["LCM", "CPM", "tip"], summ["body_names"]
+    for k in keys:
+        for j in range(3):
+            want = summ["bodies"][k][j]
+            assert math.isclose(float(row[f"bodies.{k}[{j}]"]), want, rel_tol=1e-8), (i, k, j, row[f"bodies.{k}[{j}]"], want)
+    assert float(row["bodies.pos_err_max_mm[0]"]) == float(row["macro.pos_err_max_mm"])   # body 0 is the stage macro
+    tip.append(float(row["bodies.pos_err_max_mm[2]"]))
+assert len(set(tip)) == 3, tip                     # the tip's gain moves the tip's error
+rep = json.load(open(tmp + "/chain/sweep.json"))
+best = min(range(3), key=lambda i: tip[i])
+assert rep["best"]["index"] == best and rep["best"]["key"] == "bodies.pos_err_max_mm[2]", rep["best"]
+assert math.isclose(rep["best"]["value"], tip[best], rel_tol=1e-8), rep["best"]
+st = rep["keys"]["bodies.pos_err_max_mm[2]"]
+assert st["n"] == 3 and math.isclose(st["min"], min(tip), rel_tol=1e-8) and math.isclose(st["max"], max(tip), rel_tol=1e-8), st
+svg = open(tmp + "/chain/sweep_bodies.pos_err_max_mm[2].svg").read()
+assert "tip: the largest position error" in svg, svg[:600]
+PY
+else
+  fail "the chain sweep exited non-zero: $(cat "$tmp/chain.err")"
+fi
+sed 's/pos_err_max_mm\[2\]", "goal"/pos_err_max_mm[3]", "goal"/' "$tmp/chain-sweep.json" >"$tmp/chain-bad.json"
+"$mmsim" sweep "$tmp/chain-bad.json" --out "$tmp/chain-bad" >/dev/null 2>"$tmp/chain-bad.err"
+rc=$?
+if [ $rc -eq 2 ] && grep -qF "objective.key: 'bodies.pos_err_max_mm[3]' is not a summary key, nor a run key's entry KEY[I] of one of the base robot's 3 bodies" "$tmp/chain-bad.err" && [ ! -e "$tmp/chain-bad" ]; then
+  pass "an objective on a fourth body of a 3-body chain: exit 2, the field named"
+else
+  fail "objective past the bodies: rc $rc: $(cat "$tmp/chain-bad.err")"
 fi
 
 echo "test_cli_sweep_spatial: $fails failure(s)"
