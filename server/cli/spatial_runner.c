@@ -72,6 +72,23 @@ void srunner_acc_sample(Acc *a, const Robot *r, const SpatialFrame *fr) {
   a->newton_iterations_max = fr->cat_iterations_max;
 }
 
+static int has_winches(const Robot *r) {
+  int w = 0;
+  for (int i = 0; i < r->n_cables; i++) w |= r->cable[i].winch.bandwidth_hz > 0;
+  return w;
+}
+
+int srunner_key_len(const SpatialDef *def, int short_form, int key, int r) {
+  const Robot *rb = &def->robot;
+  int flexible = 0;
+  for (int i = 0; i < rb->n_cables; i++) flexible |= rb->cable[i].model != ROBOT_CABLE_RIGID;
+  if (key >= 0) return strncmp(summary_key(key), "winch.", 6) != 0 || has_winches(rb);
+  const char *name = summary_run_key(r);
+  if (strncmp(name, "bodies.", 7) == 0) return short_form ? 0 : rb->n_bodies;
+  if (!flexible) return 0;
+  return strcmp(name, "start.offset_mm") == 0 ? rb->n_bodies : strcmp(name, "start.tau_N") == 0 ? rb->n_cables : 1;
+}
+
 /* the run keys "bodies.*" of a body-named run: every body's figures, in the robot file's order */
 void srunner_acc_bodies(Summary *s, const Acc *a, const SpatialDef *def) {
   int nb = def->robot.n_bodies;
@@ -117,9 +134,7 @@ void srunner_acc_summary(Summary *s, const Acc *a, const SpatialFrame *fr, const
   summary_set(s, "infeasible_fraction", a->n ? (double)a->n_inf / a->n : NAN);
   runner_summary_solver(s, &fr->stats, fr->t, def->rtol, fr->failed);
   summary_set(s, "solver.quat_norm_drift_max", a->drift);
-  int winches = 0;
-  for (int i = 0; i < def->robot.n_cables; i++) winches |= def->robot.cable[i].winch.bandwidth_hz > 0;
-  if (winches) {
+  if (has_winches(&def->robot)) {
     summary_set(s, "winch.power_peak_W", a->winch_power);
     summary_set(s, "winch.limited_fraction", a->n ? (double)a->n_winch_limited / a->n : NAN);
   }

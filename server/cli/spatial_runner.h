@@ -26,6 +26,13 @@ typedef struct SrunnerHooks {
   int short_form;
 } SrunnerHooks;
 
+/* How many values a run of def reports for summary key k (key >= 0, 1 or 0) or run key r (key
+ * ASSERT_RUN_KEY, r >= 0), from the definition alone: winch.* only with winches; the run keys
+ * "bodies.*" (one per body) unless short_form; "cables.*" (one) and "start.*" (per body, per
+ * cable) only with catenary or lumped cables. The conditions of srunner_acc_summary and
+ * srunner_acc_bodies, for refusing a key before any run (mmsim tune). */
+int srunner_key_len(const SpatialDef *def, int short_form, int key, int r);
+
 /* The reduction of samples to the summary's figures, for callers that sample a run their own
  * way (mmsim run --replay): srunner_acc_init, srunner_acc_sample per sample in time order,
  * srunner_acc_summary at the end with the last frame (the summary's keys, and for a robot with

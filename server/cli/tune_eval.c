@@ -19,6 +19,31 @@ double tune_now_s(void) {
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+/* case c (-1: no case) of values (NULL: the scenario's own) read into d, a short-form scenario
+ * translated at load */
+static int case_def(const TuneSpec *s, const double *values, int c, SpatialDef *d, char *err, size_t errlen) {
+  SimDef def;
+  return s->sc.spatial ? codec_tune_def(s, values, c, d, err, errlen)
+                       : codec_tune_def(s, values, c, &def, err, errlen) || srunner_def_of_short(&def, d, err, errlen);
+}
+
+/* 0 if a run of d reports a value for a (field names it in messages), else -1 with err: a key no
+ * run reports would make every evaluation infeasible */
+static int key_reported(const Assertion *a, const SpatialDef *d, const char *field, const char *in, char *err,
+                        size_t errlen) {
+  if (a->key == ASSERT_STATUS) return 0;
+  int n = srunner_key_len(d, 0, a->key, a->run_key);
+  if (a->key >= 0 && !n)
+    return snprintf(err, errlen, "%s: a run of this scenario%s has no %s (null without winches)", field, in, a->name), -1;
+  if (a->key >= 0 || a->item < n) return 0;
+  const char *rk = summary_run_key(a->run_key);
+  if (!n)
+    return snprintf(err, errlen, "%s: a run of this scenario%s has no %s (only robots with catenary or lumped cables "
+                    "have cables.* and start.*)", field, in, rk), -1;
+  return snprintf(err, errlen, "%s: %s has %d value%s in a run of this scenario%s (one per %s: [0] .. [%d])", field, rk, n,
+                  n == 1 ? "" : "s", in, strcmp(rk, "start.tau_N") == 0 ? "cable" : "body", n - 1), -1;
+}
+
 int tune_judge_init(TuneJudge *j, const TuneSpec *s, char *err, size_t errlen) {
   char msg[512];
   memset(j, 0, sizeof *j);
@@ -33,17 +58,41 @@ int tune_judge_init(TuneJudge *j, const TuneSpec *s, char *err, size_t errlen) {
   for (int c = 0; c < s->n_constraints; c++)
     if (assertion_parse(s->constraints[c], &j->cons[c], msg, sizeof msg))
       return snprintf(err, errlen, "constraints[%d]: %s", c, strncmp(msg, "--assert ", 9) == 0 ? msg + 9 : msg), -1;
-  return 0;
+  /* every key is reported by a run of each case at the scenario's own values (a case whose
+   * scenario cannot be read is left to its evaluations' setup_failed) */
+  SpatialDef *d = calloc(1, sizeof *d);
+  int rc = d ? 0 : -1;
+  if (!d) snprintf(err, errlen, "out of memory");
+  for (int c = 0; !rc && c < (s->n_cases ? s->n_cases : 1); c++) {
+    char in[32] = "";
+    if (s->n_cases) snprintf(in, sizeof in, " (cases[%d])", c);
+    if (case_def(s, NULL, s->n_cases ? c : -1, d, msg, sizeof msg)) {
+      codec_spatial_scenario_free(d);
+      memset(d, 0, sizeof *d);
+      continue;
+    }
+    for (int t = 0; !rc && t < s->n_terms; t++) {
+      char field[96];
+      snprintf(field, sizeof field, "objective.minimize[\"%s\"]", s->terms[t].key);
+      rc = key_reported(&j->term[t], d, field, in, err, errlen);
+    }
+    for (int q = 0; !rc && q < s->n_constraints; q++) {
+      char field[32];
+      snprintf(field, sizeof field, "constraints[%d]", q);
+      rc = key_reported(&j->cons[q], d, field, in, err, errlen);
+    }
+    codec_spatial_scenario_free(d);
+    memset(d, 0, sizeof *d);
+  }
+  free(d);
+  return rc;
 }
 
 /* case c of values through srunner_run (a short-form scenario translated at load); its status */
 static RunnerStatus run_case(const TuneSpec *s, const double *values, int c, Summary *sum) {
   char err[1024];
-  SimDef def;
   SpatialDef *d = calloc(1, sizeof *d);
-  if (!d || (s->sc.spatial ? codec_tune_def(s, values, c, d, err, sizeof err)
-                           : codec_tune_def(s, values, c, &def, err, sizeof err) ||
-                                 srunner_def_of_short(&def, d, err, sizeof err))) {
+  if (!d || case_def(s, values, c, d, err, sizeof err)) {
     summary_init(sum, "");
     snprintf(sum->status, sizeof sum->status, "failed");
     snprintf(sum->message, sizeof sum->message, "%.500s", d ? err : "out of memory");

@@ -48,6 +48,16 @@ bad = {
   "evals": (dict(spec, max_evals=1), "max_evals"),
   "unknown": (dict(spec, budget=3), "budget"),
   "cases": (dict(spec, cases={"combine": "median", "each": [{}]}), "cases.combine"),
+  # keys no run of this scenario reports (every evaluation would be infeasible): refused before any run
+  "nocat": (dict(spec, objective={"minimize": {"start.tau_N[0]": 1}}),
+            'objective.minimize["start.tau_N[0]"]: a run of this scenario has no start.tau_N (only robots with catenary'),
+  "nowinch": (dict(spec, constraints=["winch.power_peak_W <= 1e6"]),
+              "constraints[0]: a run of this scenario has no winch.power_peak_W (null without winches)"),
+  "body": (dict(spec, objective={"minimize": {"bodies.pos_err_max_mm[2]": 1}}),
+           'objective.minimize["bodies.pos_err_max_mm[2]"]: bodies.pos_err_max_mm has 2 values in a run of this scenario (one per body: [0] .. [1])'),
+  "casebody": (dict(spec, constraints=["bodies.tau_min_N[1] >= 0", "bodies.tau_min_N[2] >= 0"],
+                    cases={"combine": "worst", "each": [{"disturbances[0].mean[0]": 400}]}),
+               "constraints[1]: bodies.tau_min_N has 2 values in a run of this scenario (cases[0]) (one per body"),
 }
 for name, (doc, field) in bad.items():
     json.dump(doc, open(f"{tmp}/bad-{name}.json", "w"))
@@ -67,7 +77,7 @@ for f in "$tmp"/bad-*.json; do
     fail "$name: exit $rc, '$(cat "$tmp/$name.err")' (wanted '$field', nothing written)"
   else nbad=$((nbad + 1)); fi
 done
-[ $nbad -eq 13 ] && pass "13 bad specs refused with exit 2 naming the field, nothing written (e.g. $(head -c 150 "$tmp/bad-slice.err"))"
+[ $nbad -eq 17 ] && pass "17 bad specs refused with exit 2 naming the field, nothing written (e.g. $(head -c 150 "$tmp/bad-slice.err"))"
 
 # ---- one process --------------------------------------------------------------------------
 if "$mmsim" tune "$tmp/spec.json" --out "$tmp/t1" >"$tmp/t1.out" 2>"$tmp/t1.err"; then
