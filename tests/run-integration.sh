@@ -3,6 +3,8 @@
 # the binary's path as its only argument, from the repository root; prints one line per test
 # and a summary, and fails if any test failed. Called by `make integration`.
 # usage: tests/run-integration.sh PATH/TO/mmsim [NAME_FILTER]
+# NAME_FILTER: substrings of the test file names, separated by commas ("sweep,tune,server_rec"):
+# the tests whose name holds any of them run.
 # SKIP="a.sh b.py" leaves those tests out (the packaging test, for a sanitizer build).
 # INTEGRATION_JOBS=N (default 2) runs N tests at once: most of them wait on the server (its
 # timeouts, its clocks), not on a core. The tests whose claims are the release build's rates
@@ -62,7 +64,12 @@ together=(); alone=()
 for t in tests/integration/test_*.sh tests/integration/test_*.py; do
   [ -e "$t" ] || continue
   name=$(basename "$t")
-  [ -n "$filter" ] && [[ "$name" != *"$filter"* ]] && continue
+  if [ -n "$filter" ]; then
+    hit=0
+    IFS=, read -ra parts <<<"$filter"
+    for part in "${parts[@]}"; do [ -n "$part" ] && [[ "$name" == *"$part"* ]] && hit=1; done
+    [ $hit -eq 1 ] || continue
+  fi
   [[ " ${SKIP:-} " == *" $name "* ]] && continue
   if [[ "$ALONE" == *" $name "* ]]; then alone+=("$t"); else together+=("$t"); fi
 done
