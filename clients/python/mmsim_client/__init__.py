@@ -3,7 +3,8 @@
 - ``Client`` (asyncio) and ``BlockingClient``: the websocket protocol mmsim.v1
   (protocol/README.md) — rooms, lock-step stepping, gains, disturbances, trajectories, frames;
 - ``Recorder``: state frames into columns (``to_numpy``, ``to_pandas``, ``to_csv``);
-- ``run`` and ``sweep``: the ``mmsim`` binary headless, its summary and CSV as tables;
+- ``run``, ``sweep``, ``tune`` and ``workspace``: the ``mmsim`` binary headless, its summaries
+  and CSVs as tables;
 - ``MmsimError``: the one exception, with ``code`` and ``field``.
 
     from mmsim_client import BlockingClient, Recorder
@@ -20,7 +21,7 @@ from .commands import BodyPose, BodyWaypoint, Gains, pose, waypoint
 from .connection import SUBPROTOCOL
 from .errors import MmsimError
 from .frames import Ack, BodyState, Cables, ErrorReply, Event, Hello, Pose, RoomInfo, Rooms, State, flatten
-from .headless import RunResult, SweepResult, find_mmsim, run, sweep
+from .headless import RunResult, SweepResult, TuneResult, WorkspaceResult, find_mmsim, run, sweep, tune, workspace
 from .recorder import Recorder, Table, read_csv
 
 __version__ = "0.2.0"
@@ -28,5 +29,5 @@ __version__ = "0.2.0"
 
 __all__ = ["Ack", "BlockingClient", "BodyPose", "BodyState", "BodyWaypoint", "Cables", "Client", "ErrorReply", "Event", "Gains",
            "Hello", "MmsimError", "Pose", "Recorder", "RoomInfo", "Rooms", "RunResult", "State",
-           "SUBPROTOCOL", "SweepResult", "Table", "find_mmsim", "flatten", "pose", "read_csv", "run", "sweep",
-           "waypoint"]
+           "SUBPROTOCOL", "SweepResult", "Table", "TuneResult", "WorkspaceResult", "find_mmsim", "flatten", "pose",
+           "read_csv", "run", "sweep", "tune", "waypoint", "workspace"]

@@ -1,5 +1,5 @@
-"""Headless runs: ``mmsim run`` and ``mmsim sweep`` driven from Python, their summary and CSV
-read back as tables."""
+"""Headless runs: ``mmsim run``, ``sweep``, ``tune`` and ``workspace`` driven from Python, their
+summaries and CSVs read back as tables."""
 from __future__ import annotations
 
 import copy
@@ -10,12 +10,13 @@ import shutil
 import subprocess
 import tempfile
 from dataclasses import dataclass, field
-from typing import Any, Dict, List, Mapping, Optional, Sequence, Union
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
 from .errors import MmsimError
 from .recorder import Table, read_csv
 
-__all__ = ["RunResult", "SweepResult", "find_mmsim", "run", "sweep"]
+__all__ = ["RunResult", "SweepResult", "TuneResult", "WorkspaceResult", "find_mmsim", "run", "sweep", "tune",
+           "workspace"]
 
 PathOrDict = Union[str, "os.PathLike[str]", Mapping[str, Any]]
 _EXIT_CODES = {1: "assertion_failed", 2: "bad_input", 3: "solver_failed"}
@@ -38,6 +39,30 @@ class RunResult:
 class SweepResult:
     """What ``mmsim sweep`` wrote: ``summary`` (sweep.json), ``rows`` (sweep.csv as a Table, one
     row per run in index order; text columns such as ``status`` in ``text``), and ``out``."""
+    summary: Dict[str, Any]
+    rows: Table
+    text: Dict[str, List[str]]
+    stdout: str
+    out: Optional[str] = None
+
+
+@dataclass
+class TuneResult:
+    """What ``mmsim tune`` wrote: ``summary`` (summary.json: the best evaluation, the baseline),
+    ``rows`` (tune.csv as a Table, one row per evaluation; text columns in ``text``), ``best``
+    (best.json: the scenario at the best parameters), and ``out``."""
+    summary: Dict[str, Any]
+    rows: Table
+    text: Dict[str, List[str]]
+    best: Dict[str, Any]
+    stdout: str
+    out: Optional[str] = None
+
+
+@dataclass
+class WorkspaceResult:
+    """What ``mmsim workspace`` wrote: ``summary`` (summary.json), ``rows`` (workspace.csv as a
+    Table, one row per pose; text columns such as ``status`` in ``text``), and ``out``."""
     summary: Dict[str, Any]
     rows: Table
     text: Dict[str, List[str]]
@@ -152,6 +177,38 @@ def run(scenario: PathOrDict = "scenarios/paper.json", mmsim: Optional[str] = No
                      out)
 
 
+def _spec_run(command: str, spec: PathOrDict, mmsim: Optional[str], out: Optional[str],
+              args: Sequence[str], report: str, table: str, extra: Sequence[str] = ()
+              ) -> Tuple[Dict[str, Any], Table, Dict[str, List[str]], Dict[str, Any], str]:
+    """``mmsim COMMAND SPEC --out DIR`` on a spec file or object; its report (JSON), its CSV
+    (numbers as a Table, text columns as lists), further JSON files by name, and stdout."""
+    exe = find_mmsim(mmsim)
+    with tempfile.TemporaryDirectory(prefix=f"mmsim-{command}-") as tmp:
+        if isinstance(spec, Mapping):
+            doc = copy.deepcopy(dict(spec))
+            if isinstance(doc.get("scenario"), str):
+                doc["scenario"] = os.path.abspath(doc["scenario"])
+            path = os.path.join(tmp, "spec.json")
+            with open(path, "w") as f:
+                json.dump(doc, f)
+        else:
+            path = os.fspath(spec)
+        dest = out or os.path.join(tmp, "out")
+        proc = subprocess.run([exe, command, path, "--out", dest, *args], capture_output=True, text=True)
+        if proc.returncode != 0:
+            raise _fail(proc, f"mmsim {command}")
+        with open(os.path.join(dest, report)) as f:
+            summary = json.load(f)
+        csv_path = os.path.join(dest, table)
+        rows = read_csv(csv_path)
+        text = _text_columns(csv_path, rows)
+        files: Dict[str, Any] = {}
+        for name in extra:
+            with open(os.path.join(dest, name)) as f:
+                files[name] = json.load(f)
+    return summary, rows, text, files, proc.stdout
+
+
 def sweep(spec: PathOrDict, mmsim: Optional[str] = None, out: Optional[str] = None,
           args: Sequence[str] = ()) -> SweepResult:
     """Run a sweep (``mmsim sweep``, docs/sweep.md) in one process and read back sweep.json and
@@ -164,27 +221,27 @@ def sweep(spec: PathOrDict, mmsim: Optional[str] = None, out: Optional[str] = No
         out: a folder to keep the outputs in (with the figures); default: a temporary one.
         args: further arguments (``["--resume"]``).
     """
-    exe = find_mmsim(mmsim)
-    with tempfile.TemporaryDirectory(prefix="mmsim-sweep-") as tmp:
-        if isinstance(spec, Mapping):
-            doc = copy.deepcopy(dict(spec))
-            if isinstance(doc.get("scenario"), str):
-                doc["scenario"] = os.path.abspath(doc["scenario"])
-            path = os.path.join(tmp, "spec.json")
-            with open(path, "w") as f:
-                json.dump(doc, f)
-        else:
-            path = os.fspath(spec)
-        dest = out or os.path.join(tmp, "out")
-        proc = subprocess.run([exe, "sweep", path, "--out", dest, *args], capture_output=True, text=True)
-        if proc.returncode != 0:
-            raise _fail(proc, "mmsim sweep")
-        with open(os.path.join(dest, "sweep.json")) as f:
-            summary = json.load(f)
-        csv_path = os.path.join(dest, "sweep.csv")
-        rows = read_csv(csv_path)
-        text = _text_columns(csv_path, rows)
-    return SweepResult(summary, rows, text, proc.stdout, out)
+    summary, rows, text, _, stdout = _spec_run("sweep", spec, mmsim, out, args, "sweep.json", "sweep.csv")
+    return SweepResult(summary, rows, text, stdout, out)
+
+
+def tune(spec: PathOrDict, mmsim: Optional[str] = None, out: Optional[str] = None,
+         args: Sequence[str] = ()) -> TuneResult:
+    """Tune scenario fields (``mmsim tune``, docs/tune.md) in one process and read back
+    summary.json, tune.csv (one row per evaluation) and best.json (the scenario at the best
+    parameters, which ``run`` takes as it is). Arguments as ``sweep``'s."""
+    summary, rows, text, files, stdout = _spec_run("tune", spec, mmsim, out, args, "summary.json", "tune.csv",
+                                                   ["best.json"])
+    return TuneResult(summary, rows, text, files["best.json"], stdout, out)
+
+
+def workspace(spec: PathOrDict, mmsim: Optional[str] = None, out: Optional[str] = None,
+              args: Sequence[str] = ()) -> WorkspaceResult:
+    """Map where the robot holds a body (``mmsim workspace``, docs/workspace.md: a sky or a box
+    of poses) in one process and read back summary.json and workspace.csv (one row per pose).
+    Arguments as ``sweep``'s."""
+    summary, rows, text, _, stdout = _spec_run("workspace", spec, mmsim, out, args, "summary.json", "workspace.csv")
+    return WorkspaceResult(summary, rows, text, stdout, out)
 
 
 def _text_columns(path: str, numeric: Table) -> Dict[str, List[str]]:

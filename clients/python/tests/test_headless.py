@@ -1,4 +1,5 @@
-"""run() and sweep() drive the mmsim binary headless; their summary and CSV come back as tables."""
+"""run(), sweep(), tune() and workspace() drive the mmsim binary headless; their summaries and CSVs
+come back as tables."""
 from __future__ import annotations
 
 import json
@@ -6,7 +7,7 @@ import pathlib
 
 import pytest
 
-from mmsim_client import MmsimError, run, sweep
+from mmsim_client import MmsimError, run, sweep, tune, workspace
 
 
 def test_run_with_overrides(root: pathlib.Path) -> None:
@@ -44,3 +45,29 @@ def test_sweep(root: pathlib.Path, tmp_path: pathlib.Path) -> None:
     assert (tmp_path / "sw" / "sweep.csv").exists()
     one = run(root / "scenarios" / "paper.json", duration=1, gains={"micro": {"kp": [2e5] * 3}})
     assert s.rows["micro.pos_err_max_mm"][1] == pytest.approx(one.summary["micro"]["pos_err_max_mm"], rel=1e-8)
+
+
+def test_tune_a_chains_tip(root: pathlib.Path, tmp_path: pathlib.Path) -> None:
+    spec = {"scenario": str(root / "scenarios" / "chain-3.json"),
+            "parameters": {"gains.tip.kp[0:3]": {"min": 1e3, "max": 1e5, "scale": "log"}},
+            "objective": {"minimize": {"bodies.pos_err_max_mm[2]": 1}}, "algorithm": "bobyqa",
+            "max_evals": 6, "starts": 1, "seed": 1}
+    t = tune(spec, out=str(tmp_path / "tu"))
+    assert len(t.rows) == 7 and t.text["status"][0] == "ok"        # the baseline and 6 evaluations
+    best = t.summary["best"]["objective"]
+    assert best == pytest.approx(min(t.rows["objective"]), rel=1e-12) and best < t.summary["baseline"]["objective"]
+    again = run(t.best)                                               # best.json runs as it is
+    assert again.summary["bodies"]["pos_err_max_mm"][2] == pytest.approx(best, rel=1e-8)
+    with pytest.raises(MmsimError) as e:
+        tune(dict(spec, objective={"minimize": {"bodies.pos_err_max_mm[3]": 1}}))
+    assert e.value.code == "bad_input" and "bodies.pos_err_max_mm has 3 values" in str(e.value)
+
+
+def test_workspace_of_a_chains_tip(root: pathlib.Path) -> None:
+    spec = {"scenario": str(root / "scenarios" / "chain-3.json"), "body": "tip",
+            "sky": {"radius": 480, "centre": [0, 0, 0], "zenith_deg": [0, 30, 3], "azimuth_deg": [0, 180, 2],
+                    "orientation": "home"}, "checks": ["static"]}
+    w = workspace(spec)
+    assert len(w.rows) == 6 and w.text["status"] == ["ok"] * 6
+    assert w.rows["zenith_deg"] == [0, 0, 15, 15, 30, 30] and w.rows["azimuth_deg"] == [0, 180] * 3
+    assert w.summary["points"] == 6 and min(w.rows["tau_min_N"]) > 0
