@@ -23,6 +23,38 @@ int fields_n_names(const char *const *names) {
 static int *count_of(void *s, const Field *f) { return (int *)((char *)s + f->count_off); }
 static int ccount_of(const void *s, const Field *f) { return *(const int *)((const char *)s + f->count_off); }
 
+/* the index of the name the tag field holds (its value, mapped back) */
+static int tag_index(const Field *f, const void *s) {
+  int v = *(const int *)cslot_of(s, f), n = fields_n_names(f->names);
+  for (int k = 0; f->values && k < n; k++)
+    if (f->values[k] == v) return k;
+  return f->values ? 0 : v;
+}
+
+/* a field of one number as a number (a double, an int or int64_t, a name's index, a bit mask, a
+ * boolean); NAN for the other types */
+static double scalar_of(const Field *f, const void *s) {
+  const void *p = cslot_of(s, f);
+  return f->type == FT_NUM                        ? *(const double *)p
+         : f->type == FT_INT && f->n == 8        ? (double)*(const int64_t *)p
+         : f->type == FT_INT || f->type == FT_BOOL ? *(const int *)p
+         : f->type == FT_ENUM                    ? tag_index(f, s)
+         : f->type == FT_FLAGS                   ? *(const unsigned *)p
+                                                 : NAN;
+}
+
+/* v into the slot of a field of one number (FT_ENUM: v the index of the name, its value stored); the other
+ * types are left alone */
+static void set_scalar(const Field *f, void *s, double v) {
+  void *p = slot_of(s, f);
+  if (f->type == FT_NUM) *(double *)p = v;
+  else if (f->type == FT_INT && f->n == 8) *(int64_t *)p = (int64_t)v;
+  else if (f->type == FT_INT) *(int *)p = (int)v;
+  else if (f->type == FT_ENUM) *(int *)p = f->values ? f->values[(int)v] : (int)v;
+  else if (f->type == FT_FLAGS) *(unsigned *)p = (unsigned)v;
+  else if (f->type == FT_BOOL) *(int *)p = v != 0;
+}
+
 int fields_fail(FieldsCtx *ctx, FieldsErr code, const char *path, char *err, size_t errlen, const char *fmt, ...) {
   char text[400];
   va_list ap;
@@ -39,15 +71,10 @@ void fields_defaults(const FieldTable *t, void *s) {
     const Field *f = &t->f[i];
     void *p = slot_of(s, f);
     if (f->flags & FIELD_ALIAS) continue;
-    if (f->type == FT_NUM) *(double *)p = f->def;
-    else if (f->type == FT_STR) *(char *)p = '\0';
+    if (f->type == FT_STR) *(char *)p = '\0';
     else if (f->type == FT_LIST || f->type == FT_MAP || (f->type == FT_VEC && f->n2)) *count_of(s, f) = 0;
-    if (f->type == FT_INT && f->n == 8) *(int64_t *)p = (int64_t)f->def;
-    else if (f->type == FT_INT) *(int *)p = (int)f->def;
-    else if (f->type == FT_ENUM) *(int *)p = f->values ? f->values[(int)f->def] : (int)f->def;
-    else if (f->type == FT_FLAGS) *(unsigned *)p = (unsigned)f->def;
-    else if (f->type == FT_BOOL) *(int *)p = f->def != 0;
-    else if (f->type == FT_VEC)
+    set_scalar(f, s, f->def);
+    if (f->type == FT_VEC)
       for (int k = 0; k < (f->n == FIELD_DIM ? 3 : f->n2 ? f->n2 : f->n); k++) ((double *)p)[k] = f->defv ? f->defv[k] : f->def;
     else if (f->type == FT_OBJ) fields_defaults(f->sub, p);
   }
@@ -195,6 +222,11 @@ static int read_vec(const cJSON *it, const char *path, const Field *f, void *s, 
   return 0;
 }
 
+static void join(char *p, size_t cap, const char *path, const char *key) {
+  if (path[0]) codec_errorf(p, cap, "%s.%s", path, key);
+  else snprintf(p, cap, "%s", key);
+}
+
 /* obj's keys are t's (and, with a variant, the variant's), each once */
 static int check_keys(const cJSON *obj, const char *path, const FieldTable *t, const FieldTable *v, FieldsCtx *ctx, char *err,
                       size_t errlen) {
@@ -203,8 +235,7 @@ static int check_keys(const cJSON *obj, const char *path, const FieldTable *t, c
   for (const cJSON *c = obj->child; c; c = c->next) {
     char p[256];
     int known = 0;
-    if (path[0]) codec_errorf(p, sizeof p, "%s.%s", path, c->string);
-    else codec_errorf(p, sizeof p, "%s", c->string);
+    join(p, sizeof p, path, c->string);
     for (int i = 0; i < t->n && !known; i++) known = strcmp(c->string, t->f[i].key) == 0;
     for (int i = 0; v && i < v->n && !known; i++) known = strcmp(c->string, v->f[i].key) == 0;
     if (!known) {   /* name the keys that are */
@@ -294,16 +325,15 @@ static int read_field(const cJSON *it, const char *path, const Field *f, void *s
   switch (f->type) {
   case FT_NUM:
     if (read_num(it, path, &v, ctx, err, errlen) || check_range(f, path, v, 0, ctx, err, errlen)) return -1;
-    *(double *)p = f->scale ? v * f->scale : v;
+    set_scalar(f, s, f->scale ? v * f->scale : v);
     return 0;
   case FT_BOOL:
     if (!cJSON_IsBool(it)) return fields_fail(ctx, FERR_BAD, path, err, errlen, "expected true or false");
-    *(int *)p = cJSON_IsTrue(it);
+    set_scalar(f, s, cJSON_IsTrue(it));
     return 0;
   case FT_INT:
     if (read_int(it, path, f, &v, ctx, err, errlen)) return -1;
-    if (f->n == 8) *(int64_t *)p = (int64_t)v;
-    else *(int *)p = (int)v;
+    set_scalar(f, s, v);
     if (strcmp(f->key, "dim") == 0) ctx->dim = (int)v;
     return 0;
   case FT_STR: {
@@ -325,7 +355,7 @@ static int read_field(const cJSON *it, const char *path, const Field *f, void *s
   case FT_ENUM: {
     int k;
     if (read_name(it, path, f->names, (f->flags & FIELD_BADNAME) ? FERR_BAD : FERR_RANGE, &k, ctx, err, errlen)) return -1;
-    *(int *)p = f->values ? f->values[k] : k;
+    set_scalar(f, s, k);
     return 0;
   }
   case FT_FLAGS: return read_flags(it, path, f, p, ctx, err, errlen);
@@ -343,11 +373,6 @@ int fields_read_value(const cJSON *it, const char *path, const Field *f, void *s
                       size_t errlen) {
   /* a vector says how many numbers it misses */
   return f->type == FT_VEC ? read_vec(it, path, f, s, ctx, err, errlen) : read_field(it, path, f, s, ctx, err, errlen);
-}
-
-static void join(char *p, size_t cap, const char *path, const char *key) {
-  if (path[0]) codec_errorf(p, cap, "%s.%s", path, key);
-  else snprintf(p, cap, "%s", key);
 }
 
 /* every field of t from obj (an alias after the field it names) */
@@ -373,13 +398,6 @@ const Field *fields_tag(const FieldTable *t) {
   return NULL;
 }
 
-/* the index of the name the tag field holds (its value, mapped back) */
-static int tag_index(const Field *f, const void *s) {
-  int v = *(const int *)cslot_of(s, f), n = fields_n_names(f->names);
-  for (int k = 0; f->values && k < n; k++)
-    if (f->values[k] == v) return k;
-  return f->values ? 0 : v;
-}
 
 int fields_read(const cJSON *obj, const char *path, const FieldTable *t, void *s, FieldsCtx *ctx, char *err,
                 size_t errlen) {
@@ -426,11 +444,8 @@ static int all_zero(const void *p, size_t n) {
 static int at_defaults(const FieldTable *t, const void *s) {
   for (int i = 0; i < t->n; i++) {
     const Field *f = &t->f[i];
-    const void *p = cslot_of(s, f);
-    if (f->type == FT_NUM && !(*(const double *)p == f->def)) return 0;
-    if (f->type == FT_ENUM && tag_index(f, s) != (int)f->def) return 0;
-    if (f->type == FT_INT && f->n != 8 && *(const int *)p != (int)f->def) return 0;
     if (f->type != FT_NUM && f->type != FT_ENUM && f->type != FT_INT) return 0;
+    if (!(f->type == FT_INT && f->n == 8) && !(scalar_of(f, s) == f->def)) return 0;   /* an int64_t is not compared */
   }
   return 1;
 }
@@ -459,7 +474,7 @@ static cJSON *write_field(const Field *f, const void *s, FieldsCtx *ctx) {
   case FT_NUM: return cJSON_CreateNumber(f->scale ? unscale(*(const double *)p, f->scale) : *(const double *)p);
   case FT_BOOL: return cJSON_CreateBool(*(const int *)p);
   case FT_ONEOF: return write_field(&f->alts[ccount_of(s, f)], s, ctx);
-  case FT_INT: return cJSON_CreateNumber(f->n == 8 ? (double)*(const int64_t *)p : *(const int *)p);
+  case FT_INT: return cJSON_CreateNumber(scalar_of(f, s));
   case FT_STR: return cJSON_CreateString(p);
   case FT_ENUM: return cJSON_CreateString(f->names[tag_index(f, s)]);
   case FT_FLAGS: {
@@ -473,22 +488,13 @@ static cJSON *write_field(const Field *f, const void *s, FieldsCtx *ctx) {
   }
   case FT_VEC: return cJSON_CreateDoubleArray(p, f->n2 ? ccount_of(s, f) : vec_n(f, ctx));
   case FT_OBJ: return fields_write(f->sub, p, ctx);
-  case FT_LIST: {
-    cJSON *a = cJSON_CreateArray();
-    int n = *(const int *)((const char *)s + f->count_off);
-    for (int k = 0; a && k < n; k++)
-      if (!cJSON_AddItemToArray(a, write_item(f->sub, (const char *)p + (size_t)k * f->sub->size, ctx))) {
-        cJSON_Delete(a);
-        return NULL;
-      }
-    return a;
-  }
-  case FT_MAP: {
-    cJSON *o = cJSON_CreateObject();
-    int n = *(const int *)((const char *)s + f->count_off);
-    for (int k = 0; o && k < n; k++) {
+  case FT_LIST:
+  case FT_MAP: {   /* a map's items under their keys */
+    cJSON *o = f->type == FT_MAP ? cJSON_CreateObject() : cJSON_CreateArray();
+    for (int k = 0; o && k < ccount_of(s, f); k++) {
       const char *item = (const char *)p + (size_t)k * f->sub->size;
-      if (!cJSON_AddItemToObject(o, item + f->key_off, write_item(f->sub, item, ctx))) {
+      cJSON *v = write_item(f->sub, item, ctx);
+      if (!(f->type == FT_MAP ? cJSON_AddItemToObject(o, item + f->key_off, v) : cJSON_AddItemToArray(o, v))) {
         cJSON_Delete(o);
         return NULL;
       }
@@ -505,12 +511,7 @@ static int omitted(const FieldTable *t, const Field *f, const void *s, const Fie
   if ((f->flags & FIELD_DIM3) && ctx->dim != 3) return 1;
   if ((f->type == FT_HOOK && !f->hook->write) || (f->flags & FIELD_ALIAS)) return 1;
   if (t->omit && t->omit(s, f, ctx)) return 1;
-  double v = f->type == FT_NUM                 ? *(const double *)p
-             : f->type == FT_INT && f->n == 8 ? (double)*(const int64_t *)p
-             : f->type == FT_INT || f->type == FT_BOOL ? *(const int *)p
-             : f->type == FT_ENUM             ? tag_index(f, s)
-             : f->type == FT_FLAGS            ? *(const unsigned *)p
-                                              : NAN;
+  double v = scalar_of(f, s);
   if ((f->flags & FIELD_DEF) && !(f->flags & FIELD_KEEP) && v == f->def) return 1;
   if (!(f->flags & FIELD_OMIT0)) return 0;
   if (f->type == FT_STR) return ((const char *)p)[0] == '\0';
