@@ -28,6 +28,8 @@
 #define M_LIST(k, fl, lo_, n_, t, d) {.key = k, .type = FT_LIST, .flags = fl, .lo = lo_, .n = n_, .sub = &(t), .doc = d}
 #define M_MAP(k, fl, n_, t, req, d) {.key = k, .type = FT_MAP, .flags = fl, .n = n_, .sub = &(t), .names = req, .doc = d}
 #define M_ONEOF(k, fl, alts_, d) {.key = k, .type = FT_ONEOF, .flags = fl, .alts = alts_, .n_alts = FIELDS_N(alts_), .doc = d}
+#define M_FAILURE(fl) {.key = "failure", .type = FT_HOOK, .flags = (fl) | FIELD_NULL, .hook = &fields_text_hook, \
+                       .doc = "the solver's message while failed, else null"}
 #define M_TYPE(nm) M_ENUM("type", MR, nm, NULL)
 #define M_ID {.key = "id", .type = FT_HOOK, .hook = &codec_id_hook, .doc = "request id, echoed by the reply"}
 #define M_TABLE(f, doc) {f, FIELDS_N(f), 0, doc, NULL, NULL, NULL}
@@ -36,8 +38,14 @@
 extern const FieldTable codec_msg_bool_item, codec_msg_vec3_item, codec_msg_vec6_item;
 /* the short form's poses of macro and micro: {x, y, phi_deg} and {x, y, psi_deg} (m, deg) */
 extern const FieldTable codec_msg_macro_pose, codec_msg_micro_pose;
-extern const char *const codec_msg_resolvers[], *const codec_msg_clocks[], *const codec_msg_run_states[],
-    *const codec_msg_pause_reasons[];
+/* a waypoint of the short form: t and those two poses */
+extern const FieldTable codec_msg_planar_wp;
+/* a room's id, name, clock, t, clients, failed, run_state, failure, lap and kind (the room list's; hello's
+ * room is the first three) */
+extern const Field codec_msg_room_f[];
+/* (resolvers, stages and the kinds a client sends are command_internal.h's names) */
+extern const char *const codec_msg_clocks[], *const codec_msg_run_states[], *const codec_msg_pause_reasons[],
+    *const codec_msg_dist_kinds[];
 #define M_RUN_STATE_DOC "realtime: running, paused, ended (held at the end) or failed; lock-step: ready, stepping (a long " \
                         "step in progress), ended or failed"
 #define M_GAIN3_DOC "3 (planar: x, y, angle)"

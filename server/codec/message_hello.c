@@ -15,22 +15,18 @@ static const Field params_f[] = {
   M_NUM("tau_a_max", MR, NULL)};
 static const FieldTable params = M_TABLE(params_f, "Table 1 (SI, angles in degrees); the scenario file's params");
 
-static const char *const ends[] = {"hold", "restart", NULL}, *const stages[] = {"macro", "micro", NULL};
-static const char *const kinds[] = {"step", "pulse", "ramp", "sine", "gust", "csv", "wind", NULL};
-#define DIST_TAIL M_ENUM("kind", MR, kinds, NULL), M_NUM("start", MR, "s"), M_NUM("duration", MR, "s, 0 = forever")
-static const Field planar_dist_f[] = {M_ENUM("target", MR, stages, NULL), DIST_TAIL};
+static const char *const ends[] = {"hold", "restart", NULL};
+#define DIST_TAIL M_ENUM("kind", MR, codec_msg_dist_kinds, NULL), M_NUM("start", MR, "s"), M_NUM("duration", MR, "s, 0 = forever")
+static const Field planar_dist_f[] = {M_ENUM("target", MR, codec_stage_names, NULL), DIST_TAIL};
 static const Field body_dist_f[] = {M_STR("target", MR, 32, "macro, micro, or the name of a body past them"), DIST_TAIL};
 static const FieldTable planar_dist = M_TABLE(planar_dist_f, NULL), body_dist = M_TABLE(body_dist_f, NULL);
-static const Field planar_wp_f[] = {M_NUM("t", MR, "s"), M_OBJ("macro", MR, codec_msg_macro_pose, NULL),
-                                    M_OBJ("micro", MR, codec_msg_micro_pose, NULL)};
-static const FieldTable planar_wp = M_TABLE(planar_wp_f, NULL);
 static const Field move_f[] = {M_VEC("from", MR, 3, "m, world, at the start"), M_VEC("to", MR, 3, "m, world, at the end"),
                                M_VEC("rotation_deg", MR, 3, "deg, the rotation vector from the home orientation at the end")};
 static const FieldTable move = M_TABLE(move_f, NULL);
 static const Field traj_f[] = {M_NUM("duration", MR, "s"), M_MAP("bodies", MR, 8, move, NULL, "by body name")};
 static const FieldTable traj = M_TABLE(traj_f, "spatial rooms: the scenario's motion (docs/scenario.md, Spatial scenarios)");
 #define SCENARIO_HEAD M_TEXT("name", MR, NULL), M_NUM("duration", MR, "s"), M_ENUM("end_mode", MR, ends, NULL)
-static const Field planar_scenario_f[] = {SCENARIO_HEAD, M_LIST("waypoints", MR, 1, 64, planar_wp, NULL),
+static const Field planar_scenario_f[] = {SCENARIO_HEAD, M_LIST("waypoints", MR, 1, 64, codec_msg_planar_wp, NULL),
                                           M_LIST("disturbances", MR, 0, 16, planar_dist, NULL)};
 static const Field body_scenario_f[] = {SCENARIO_HEAD, M_OBJ("trajectory", MR, traj, NULL),
                                         M_LIST("disturbances", MR, 0, 16, body_dist, NULL)};
@@ -56,13 +52,12 @@ static const FieldTable planar_limits = M_TABLE(planar_limits_f, NULL), body_lim
 
 static const char *const hello_t[] = {"hello", NULL}, *const protocols[] = {CMD_PROTOCOL, NULL};
 static const Field rates_f[] = {M_NUM("default_hz", MR, NULL), M_NUM("min_hz", MR, NULL), M_NUM("max_hz", MR, NULL)};
-static const Field room_f[] = {M_ROOM("id", MR, "a room id: main, r1, r2, ..."), M_TEXT("name", MR, NULL),
-                               M_ENUM("clock", MR, codec_msg_clocks, NULL)};
-static const FieldTable rates = M_TABLE(rates_f, NULL), room = M_TABLE(room_f, "the room this client is in");
+static const FieldTable rates = M_TABLE(rates_f, NULL),
+                        room = {codec_msg_room_f, 3, 0, "the room this client is in", NULL, NULL, NULL};   /* id, name, clock */
 #define HELLO_HEAD                                                                                                          \
   M_TYPE(hello_t), M_ENUM("protocol", MR, protocols, NULL), M_TEXT("server", MR, NULL), M_NAT("client_id", MR, 1, NULL),    \
   M_NUM("t", MR, "s"), M_BOOL("paused", MR, NULL), M_BOOL("failed", MR, NULL), M_POS("time_scale", MR, NULL),              \
-  M_ENUM("resolver", MR, codec_msg_resolvers, NULL),                                                                        \
+  M_ENUM("resolver", MR, codec_resolver_names, NULL),                                                                       \
   M_OBJ("robot", MR, codec_robot_table, "the room's robot as its robot file describes it (docs/robot.md, "                  \
         "docs/robot.schema.json; its description left out); a short-form room's: the paper's 2x4RPR of its params, dim 2")
 #define HELLO_TAIL                                                                                                          \
@@ -72,8 +67,7 @@ static const FieldTable rates = M_TABLE(rates_f, NULL), room = M_TABLE(room_f, "
   M_OBJ("room", 0, room, NULL), M_ENUM("run_state", 0, codec_msg_run_states, M_RUN_STATE_DOC),                              \
   {.key = "pause_reason", .type = FT_ENUM, .flags = FIELD_NULL, .names = codec_msg_pause_reasons,                           \
    .doc = "why it is paused, null while not"},                                                                             \
-  {.key = "failure", .type = FT_HOOK, .flags = FIELD_NULL, .hook = &fields_text_hook,                                       \
-   .doc = "the solver's message while failed, else null"},                                                                 \
+  M_FAILURE(0),                                                                                                             \
   M_NAT("lap", 0, 0, "runs completed in this room (end_of_run events)")
 static const Field planar_f[] = {HELLO_HEAD, M_OBJ("params", MR, params, NULL),
                                  M_OBJ("scenario", MR, planar_scenario, NULL), M_OBJ("gains", MR, stage_gains, NULL),

@@ -14,10 +14,13 @@ const FieldTable codec_msg_bool_item = M_TABLE(bool_f, NULL), codec_msg_vec3_ite
 static const Field macro_pose_f[] = {M_NUM("x", MR, "m"), M_NUM("y", MR, "m"), M_NUM("phi_deg", MR, "deg")};
 static const Field micro_pose_f[] = {M_NUM("x", MR, "m"), M_NUM("y", MR, "m"), M_NUM("psi_deg", MR, "deg")};
 const FieldTable codec_msg_macro_pose = M_TABLE(macro_pose_f, NULL), codec_msg_micro_pose = M_TABLE(micro_pose_f, NULL);
-const char *const codec_msg_resolvers[] = {"pinv", "feasible", NULL}, *const codec_msg_clocks[] = {"realtime", "lockstep", NULL},
+const char *const codec_msg_clocks[] = {"realtime", "lockstep", NULL},
                   *const codec_msg_run_states[] = {"running", "paused", "ended", "failed", "ready", "stepping", NULL},
-                  *const codec_msg_pause_reasons[] = {"command", "solver_failed", "end_of_run", NULL};
-static const char *const stages[] = {"macro", "micro", NULL};
+                  *const codec_msg_pause_reasons[] = {"command", "solver_failed", "end_of_run", NULL},
+                  *const codec_msg_dist_kinds[] = {"step", "pulse", "ramp", "sine", "gust", "csv", "wind", NULL};
+static const Field planar_wp_f[] = {M_NUM("t", MR, "s"), M_OBJ("macro", MR, codec_msg_macro_pose, NULL),
+                                    M_OBJ("micro", MR, codec_msg_micro_pose, NULL)};
+const FieldTable codec_msg_planar_wp = M_TABLE(planar_wp_f, NULL);
 
 /* ---- state -------------------------------------------------------------------------------- */
 
@@ -100,7 +103,6 @@ static const char *const event_t[] = {"event", NULL};
 #define TARGET_DOC "the body: macro, micro, or the name of a body past them"
 
 /* disturbance_added's disturbance: the spec as the client gave it, by kind */
-static const char *const added_kinds[] = {"step", "pulse", "ramp", "sine", "gust", "wind", NULL};
 #define F_WRENCH M_VEC36("F", MR, "the force as given: [fx, fy, tau] (N, N, N*m) in a planar room, the wrench [fx, fy, fz, " \
                                 "mx, my, mz] in a 3-D one")
 static const Field wrench_f[] = {F_WRENCH};
@@ -120,14 +122,11 @@ static const FieldTable wrench = M_TABLE(wrench_f, NULL), sine = M_TABLE(sine_f,
 static const FieldTable *const added_variants[] = {&wrench, &wrench, &wrench, &sine, &gust, &wind};
 static const Field added_f[] = {
   M_STR("target", MR, 32, TARGET_DOC),
-  {.key = "kind", .type = FT_ENUM, .flags = MR, .names = added_kinds, .variants = added_variants},
+  {.key = "kind", .type = FT_ENUM, .flags = MR, .names = codec_kind_names, .variants = added_variants},
   M_NUM("start", MR, "s, absolute"), M_NUM("duration", MR, "s")};
 static const FieldTable added = M_TABLE(added_f, NULL);
 
 /* a waypoint of trajectory_changed: the short form's, or by body name */
-static const Field planar_wp_f[] = {M_NUM("t", MR, "s"), M_OBJ("macro", MR, codec_msg_macro_pose, NULL),
-                                    M_OBJ("micro", MR, codec_msg_micro_pose, NULL)};
-static const FieldTable planar_wp = M_TABLE(planar_wp_f, NULL);
 static const Field rot_alts[] = {{.type = FT_NUM}, {.type = FT_VEC, .n = 3}};
 static const Field body_pose_f[] = {
   {.key = "p", .type = FT_VEC, .flags = MR, .n = FIELD_DIM, .doc = "m, world frame: [x, y, z] in 3-D, [x, y] in 2-D"},
@@ -138,23 +137,21 @@ static const Field body_wp_f[] = {M_NUM("t", MR, "s"),
                                   M_MAP("bodies", MR, 8, body_pose, NULL, "poses by body name (the robot's bodies)")};
 static const FieldTable body_wp = M_TABLE(body_wp_f, "body-named waypoint (any robot): a body not named holds its pose of the "
                                                      "waypoint before");
-static const Field wp_alts[] = {{.type = FT_OBJ, .sub = &planar_wp}, {.type = FT_OBJ, .sub = &body_wp}};
+static const Field wp_alts[] = {{.type = FT_OBJ, .sub = &codec_msg_planar_wp}, {.type = FT_OBJ, .sub = &body_wp}};
 static const Field wp_f[] = {M_ONEOF(FIELDS_ITEM, 0, wp_alts, NULL)};
 static const FieldTable wp = M_TABLE(wp_f, NULL);
 
-static const char *const edge_kinds[] = {"step", "pulse", "ramp", "sine", "gust", "csv", "wind", NULL};
-static const char *const paused_r[] = {"command", "solver_failed", "end_of_run", NULL},
-                  *const resumed_r[] = {"command", "reset", "gains_changed", NULL},
+static const char *const resumed_r[] = {"command", "reset", "gains_changed", NULL},
                   *const reset_r[] = {"command", "end_of_run", NULL},
                   *const behaviours[] = {"restart", "hold", NULL}, *const closing_r[] = {"closed", "idle", "abandoned", NULL};
 static const Field ev_added_f[] = {M_OBJ("disturbance", MR, added, NULL)};
 static const Field ev_edge_f[] = {M_NAT("index", MR, 0, "in the simulation's list of disturbances"),
-                                  M_STR("target", MR, 32, TARGET_DOC), M_ENUM("kind", MR, edge_kinds, NULL)};
+                                  M_STR("target", MR, 32, TARGET_DOC), M_ENUM("kind", MR, codec_msg_dist_kinds, NULL)};
 static const Field ev_gains_f[] = {
-  M_ENUM("stage", 0, stages, "bodies 0 and 1"),
+  M_ENUM("stage", 0, codec_stage_names, "bodies 0 and 1"),
   M_STR("body", 0, 32, "gains_changed in a spatial room: the body whose gains changed"),
   M_VEC36("kp", MR, M_GAIN3_DOC " or " M_GAIN6_DOC), M_VEC36("kd", MR, M_GAIN3_DOC " or " M_GAIN6_DOC)};
-static const Field ev_paused_f[] = {M_ENUM("reason", MR, paused_r, NULL)};
+static const Field ev_paused_f[] = {M_ENUM("reason", MR, codec_msg_pause_reasons, NULL)};
 static const Field ev_resumed_f[] = {M_ENUM("reason", MR, resumed_r, NULL)};
 static const Field ev_reset_f[] = {M_ENUM("reason", MR, reset_r, NULL)};
 static const Field ev_stepped_f[] = {M_NUM("dt", MR, "s")};
@@ -162,7 +159,7 @@ static const Field ev_scale_f[] = {M_POS("time_scale", MR, NULL)};
 static const Field ev_traj_f[] = {M_LIST("waypoints", MR, 1, 64, wp, "trajectory_changed: the trajectory in force, absolute "
                                                                      "times; planar rooms macro/micro, spatial rooms every body "
                                                                      "by name")};
-static const Field ev_resolver_f[] = {M_ENUM("resolver", MR, codec_msg_resolvers, NULL)};
+static const Field ev_resolver_f[] = {M_ENUM("resolver", MR, codec_resolver_names, NULL)};
 static const Field ev_error_f[] = {M_TEXT("message", MR, "the solver's message")};
 static const Field ev_end_f[] = {M_ENUM("behaviour", MR, behaviours, "end_of_run: what the room does now"),
                                  M_NAT("lap", MR, 1, "runs completed in the room")};
@@ -215,15 +212,14 @@ static const Field error_f[] = {M_TYPE(error_t), M_ID, M_ENUM("code", MR, codes,
 const FieldTable codec_error_msg = M_TABLE(error_f, NULL);
 
 static const char *const rooms_t[] = {"rooms", NULL}, *const kinds[] = {"planar", "spatial", NULL};
-static const Field room_f[] = {
+const Field codec_msg_room_f[] = {
   M_ROOM("id", MR, "a room id: main, r1, r2, ..."), M_TEXT("name", MR, NULL), M_ENUM("clock", MR, codec_msg_clocks, NULL),
   M_NUM("t", MR, "s"), M_NAT("clients", MR, 0, NULL), M_BOOL("failed", MR, NULL),
   M_ENUM("run_state", MR, codec_msg_run_states, M_RUN_STATE_DOC),
-  {.key = "failure", .type = FT_HOOK, .flags = MR | FIELD_NULL, .hook = &fields_text_hook,
-   .doc = "the solver's message while failed, else null"},
+  M_FAILURE(MR),
   M_NAT("lap", MR, 0, "runs completed in the room"),
   M_ENUM("kind", 0, kinds, "the room's simulator: planar (the paper's 2x4RPR) or spatial (protocol/README.md, Spatial rooms)")};
-static const FieldTable room = M_TABLE(room_f, NULL);
+static const FieldTable room = M_TABLE(codec_msg_room_f, NULL);
 /* at most main and the 64 rooms of --max-rooms (net's NET_ROOMS_MAX) */
 static const Field rooms_f[] = {M_TYPE(rooms_t), M_ID, M_LIST("rooms", MR, 1, 65, room, NULL)};
 const FieldTable codec_rooms_msg = M_TABLE(rooms_f, NULL);
