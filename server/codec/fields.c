@@ -262,16 +262,10 @@ int fields_check_keys(const cJSON *obj, const char *path, const char *const keys
 
 /* what a missing field should have been, for its message */
 static const char *wanted(const Field *f) {
-  switch (f->type) {
-  case FT_NUM: return " (a number)";
-  case FT_INT: return " (an integer)";
-  case FT_STR: return " (a string)";
-  case FT_BOOL: return " (true or false)";
-  case FT_VEC: return " (an array of numbers)";
-  case FT_OBJ: case FT_MAP: return " (an object)";
-  case FT_LIST: return " (a list)";
-  default: return "";
-  }
+  static const char *const text[] = {
+    [FT_NUM] = " (a number)", [FT_INT] = " (an integer)", [FT_STR] = " (a string)", [FT_BOOL] = " (true or false)",
+    [FT_VEC] = " (an array of numbers)", [FT_OBJ] = " (an object)", [FT_MAP] = " (an object)", [FT_LIST] = " (a list)"};
+  return (int)f->type < FIELDS_N(text) && text[f->type] ? text[f->type] : "";
 }
 
 static int read_field(const cJSON *it, const char *path, const Field *f, void *s, FieldsCtx *ctx, char *err,

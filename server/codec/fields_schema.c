@@ -26,9 +26,15 @@ static void add_range(cJSON *o, const Field *f, int integer) {
   if (isfinite(f->hi)) add_num(o, "maximum", f->hi);
 }
 
-static cJSON *number_schema(const Field *f, const char *type) {
+/* {"type": type} */
+static cJSON *typed(const char *type) {
   cJSON *o = cJSON_CreateObject();
   cJSON_AddStringToObject(o, "type", type);
+  return o;
+}
+
+static cJSON *number_schema(const Field *f, const char *type) {
+  cJSON *o = typed(type);
   add_range(o, f, type[0] == 'i');
   return o;
 }
@@ -46,8 +52,7 @@ static cJSON *field_schema(const Field *f) {
     if (f->flags & FIELD_DEF) add_num(o, "default", f->def);
     break;
   case FT_STR:
-    o = cJSON_CreateObject();
-    cJSON_AddStringToObject(o, "type", "string");
+    o = typed("string");
     cJSON_AddNumberToObject(o, "minLength", 1);
     cJSON_AddNumberToObject(o, "maxLength", f->n - 1);
     if (f->chars) {
@@ -64,8 +69,7 @@ static cJSON *field_schema(const Field *f) {
     break;
   }
   case FT_VEC:
-    o = cJSON_CreateObject();
-    cJSON_AddStringToObject(o, "type", "array");
+    o = typed("array");
     cJSON_AddNumberToObject(o, "minItems", f->n == FIELD_DIM ? 2 : f->n);
     cJSON_AddNumberToObject(o, "maxItems", f->n == FIELD_DIM ? 3 : f->n2 ? f->n2 : f->n);
     if (f->n2 > f->n + 1 && !(f->flags & FIELD_UPTO)) {   /* n or n2, none between */
@@ -81,57 +85,47 @@ static cJSON *field_schema(const Field *f) {
     if (!f->items) cJSON_AddItemToObject(o, "items", number_schema(f, "number"));
     for (int k = 0; items && k < f->n; k++) {   /* a tuple: each item its own range */
       const FieldItem *t = &f->items[k];
-      cJSON *it = cJSON_CreateObject();
-      cJSON_AddStringToObject(it, "type", t->integer ? "integer" : "number");
+      cJSON *it = typed(t->integer ? "integer" : "number");
       if (isfinite(t->lo)) add_num(it, "minimum", t->lo);
       if (isfinite(t->hi)) add_num(it, "maximum", t->hi);
       cJSON_AddItemToArray(items, it);
     }
     break;
-  case FT_BOOL:
-    o = cJSON_CreateObject();
-    cJSON_AddStringToObject(o, "type", "boolean");
-    break;
+  case FT_BOOL: o = typed("boolean"); break;
   case FT_ONEOF: {
     cJSON *one = cJSON_AddArrayToObject(o = cJSON_CreateObject(), "oneOf");
     for (int k = 0; k < f->n_alts; k++) cJSON_AddItemToArray(one, field_schema(&f->alts[k]));
     break;
   }
   case FT_FLAGS:
-    o = cJSON_CreateObject();
-    cJSON_AddStringToObject(o, "type", "array");
+    o = typed("array");
     if (f->lo > 0) cJSON_AddNumberToObject(o, "minItems", f->lo);
     if (f->lo > 0) cJSON_AddNumberToObject(o, "maxItems", fields_n_names(f->names));
     cJSON_AddTrueToObject(o, "uniqueItems");
     cJSON_AddItemToObject(cJSON_AddObjectToObject(o, "items"), "enum", cJSON_CreateStringArray(f->names, fields_n_names(f->names)));
     break;
   case FT_OBJ: o = fields_schema(f->sub); break;
+  case FT_HOOK:   /* with sub and n: a list of at most n of sub's objects, as FT_LIST */
+    if (!f->sub || !f->n) {
+      o = f->sub ? fields_schema(f->sub) : cJSON_Parse(f->hook->schema);
+      break;
+    }
+    /* fall through */
   case FT_LIST:
-    o = cJSON_CreateObject();
-    cJSON_AddStringToObject(o, "type", "array");
-    if (f->lo > 0) cJSON_AddNumberToObject(o, "minItems", f->lo);
-    cJSON_AddNumberToObject(o, "maxItems", f->n);
-    cJSON_AddItemToObject(o, "items", item_schema(f->sub));
-    break;
-  case FT_MAP:
-    o = cJSON_CreateObject();
-    cJSON_AddStringToObject(o, "type", "object");
-    if (f->lo > 0) cJSON_AddNumberToObject(o, "minProperties", f->lo);
-    cJSON_AddNumberToObject(o, "maxProperties", f->n);
-    if (f->key_schema) cJSON_AddItemToObject(o, "propertyNames", cJSON_Parse(f->key_schema));
-    if (f->names) cJSON_AddItemToObject(o, "required", cJSON_CreateStringArray(f->names, fields_n_names(f->names)));
-    cJSON_AddItemToObject(o, "additionalProperties", item_schema(f->sub));
-    break;
-  case FT_HOOK:   /* with sub and n: a list of at most n of sub's objects */
-    o = !f->sub ? cJSON_Parse(f->hook->schema) : f->n ? cJSON_CreateObject() : fields_schema(f->sub);
-    if (f->sub && f->n && cJSON_AddStringToObject(o, "type", "array") && cJSON_AddNumberToObject(o, "maxItems", f->n))
-      cJSON_AddItemToObject(o, "items", fields_schema(f->sub));
+  case FT_MAP: {   /* items, or an object's values */
+    int map = f->type == FT_MAP;
+    o = typed(map ? "object" : "array");
+    if (f->lo > 0) cJSON_AddNumberToObject(o, map ? "minProperties" : "minItems", f->lo);
+    cJSON_AddNumberToObject(o, map ? "maxProperties" : "maxItems", f->n);
+    if (map && f->key_schema) cJSON_AddItemToObject(o, "propertyNames", cJSON_Parse(f->key_schema));
+    if (map && f->names) cJSON_AddItemToObject(o, "required", cJSON_CreateStringArray(f->names, fields_n_names(f->names)));
+    cJSON_AddItemToObject(o, map ? "additionalProperties" : "items", item_schema(f->sub));
     break;
   }
+  }
   if (o && (f->flags & FIELD_NULL)) {   /* {"oneOf": [{"type": "null"}, the value's]} */
-    cJSON *w = cJSON_CreateObject(), *one = cJSON_AddArrayToObject(w, "oneOf"), *nul = cJSON_CreateObject();
-    cJSON_AddStringToObject(nul, "type", "null");
-    cJSON_AddItemToArray(one, nul);
+    cJSON *w = cJSON_CreateObject(), *one = cJSON_AddArrayToObject(w, "oneOf");
+    cJSON_AddItemToArray(one, typed("null"));
     cJSON_AddItemToArray(one, o);
     o = w;
   }
