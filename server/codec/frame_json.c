@@ -3,7 +3,8 @@
  * (state frames go out 30 times a second to up to 1000 clients; hello's robot, once per
  * connection, goes through the robot file's cJSON writer). Each message is declared once,
  * as a template of its JSON for jput (keys, the kind of each value, in order), as the
- * json_printf of Cesanta's frozen and mjson libraries does. */
+ * json_printf of Cesanta's frozen and mjson libraries does; members that are one member of a
+ * struct each (an event's, a room's) are written from their schema's table (put_fields). */
 #include <float.h>
 #include <limits.h>
 #include <math.h>
@@ -14,7 +15,7 @@
 #include "codec/codec.h"
 #include "codec/command_internal.h"
 #include "codec/frame.h"
-#include "codec/schema.h"
+#include "codec/message_fields.h"
 #include "model/catenary.h"
 
 #define RAD2DEG (180.0 / 3.14159265358979323846)
@@ -169,6 +170,35 @@ static void jput(Out *o, const char *fmt, ...) {
     }
   }
   va_end(ap);
+}
+
+/* The members of message table t (message_fields.h, M_AT) from the struct s, in table order, each
+ * after a comma (but the first, with first): the one declaration of these members. */
+static void put_fields(Out *o, const FieldTable *t, const void *s, int first) {
+  for (int i = 0; i < t->n; i++) {
+    const Field *f = &t->f[i];
+    const void *p = (const char *)s + f->off;
+    int text = f->type != FT_NUM && f->type != FT_INT && f->type != FT_BOOL;
+    const char *str = text ? *(const char *const *)p : NULL;
+    if (text && !str && f->type == FT_ENUM && (f->flags & FIELD_REQ)) str = f->names[(int)f->def];
+    if (text && !str && !(f->flags & (FIELD_REQ | FIELD_NULL))) continue;   /* optional, absent */
+    jput(o, first ? "'%r':" : ",'%r':", f->key);
+    first = 0;
+    if (f->type == FT_NUM && (f->flags & M_CJSON)) put_cjson_num(o, *(const double *)p);
+    else if (f->type == FT_NUM) put_num(o, *(const double *)p, 9);
+    else if (f->type == FT_INT) putf(o, "%d", *(const int *)p);
+    else if (f->type == FT_BOOL) put_bool(o, *(const int *)p);
+    else if (f->type == FT_OBJ) put_raw(o, str ? str : "null");
+    else if ((f->flags & FIELD_NULL) && !(str && str[0])) put(o, "null", 4);
+    else put_str(o, str);
+  }
+}
+
+/* the field key of message table t */
+static const Field *member(const FieldTable *t, const char *key) {
+  for (int i = 0; i < t->n; i++)
+    if (t->f[i].key && strcmp(t->f[i].key, key) == 0) return &t->f[i];
+  return NULL;
 }
 
 /* ---- pieces ------------------------------------------------------------------------------- */
@@ -443,27 +473,6 @@ static void put_dist_spec(Out *o, const DistSpec *d, double start) {
   put(o, "}", 1);
 }
 
-/* The members of an event kind that are one member of the Event (at off; a string's default when
- * NULL): g a double, d an int, s a string, r JSON text (set_controller's object, printed by cJSON
- * when the command was parsed). The others are written in codec_encode_event's switch. */
-typedef struct EventField {
-  EventKind kind;
-  const char *key;
-  char type;
-  size_t off;
-  const char *def;
-} EventField;
-
-#define EF(kind, key, type, member, def) {kind, key, type, offsetof(Event, member), def}
-static const EventField event_fields[] = {
-  EF(EV_PAUSED, "reason", 's', reason, "command"), EF(EV_RESUMED, "reason", 's', reason, "command"),
-  EF(EV_RESET, "reason", 's', reason, "command"), EF(EV_STEPPED, "dt", 'g', dt, NULL),
-  EF(EV_TIME_SCALE_CHANGED, "time_scale", 'g', time_scale, NULL), EF(EV_SOLVER_ERROR, "message", 's', message, ""),
-  EF(EV_CONTROLLER_CHANGED, "controller", 'r', controller, "null"), EF(EV_END_OF_RUN, "behaviour", 's', reason, "hold"),
-  EF(EV_END_OF_RUN, "lap", 'd', lap, NULL), EF(EV_STEP_PROGRESS, "target", 'g', step_target, NULL),
-  EF(EV_ROOM_CLOSING, "room", 's', room, ""), EF(EV_ROOM_CLOSING, "reason", 's', reason, "closed"),
-};
-
 int codec_encode_event(char *buf, size_t cap, const Event *e) {
   Out o = out_init(buf, cap);
   const char *name = codec_event_name(e->kind);
@@ -492,17 +501,9 @@ int codec_encode_event(char *buf, size_t cap, const Event *e) {
       if (e->move) put_body_waypoints(&o, e->move, e->robot);
       else put_waypoints(&o, e->traj);
       break;
-    default:
+    default:   /* members that are one member of the Event each: its kind's table (message_schema.c) */
+      put_fields(&o, member(&codec_event_msg, "event")->variants[e->kind], e, 0);
       break;
-  }
-  for (int i = 0; i < (int)(sizeof event_fields / sizeof event_fields[0]); i++) {
-    const EventField *f = &event_fields[i];
-    const char *slot = (const char *)e + f->off, *str = f->type == 's' || f->type == 'r' ? *(const char *const *)slot : NULL;
-    if (f->kind != e->kind) continue;
-    jput(&o, ",'%r':", f->key);
-    if (f->type == 'g') jput(&o, "%g", *(const double *)slot);
-    else if (f->type == 'd') jput(&o, "%d", *(const int *)slot);
-    else jput(&o, f->type == 's' ? "%s" : "%r", str ? str : f->def);
   }
   put(&o, "}", 1);
   return finish(&o);
@@ -534,13 +535,11 @@ int codec_encode_error(char *buf, size_t cap, CommandErrorCode code, const char 
 
 int codec_encode_rooms(char *buf, size_t cap, const RoomSummary *rooms, int n, int type_rooms, const char *id_json) {
   Out o = out_init(buf, cap);
+  const FieldTable *room = member(&codec_rooms_msg, "rooms")->sub;
   jput(&o, type_rooms ? "{'type':'rooms'%i,'rooms':[" : "{'rooms':[", id_json);
   for (int i = 0; i < n; i++) {
-    const RoomSummary *r = &rooms[i];
-    jput(&o, "%,{'id':%s,'name':%s,'clock':%s,'t':%j,'clients':%d,'failed':%b,'run_state':%s,'failure':%S,'lap':%d", i,
-         r->id, r->name, r->clock, r->t, r->clients, r->failed, r->run_state, r->failure && r->failure[0] ? r->failure : NULL,
-         r->lap);
-    if (r->kind) jput(&o, ",'kind':%s", r->kind);
+    jput(&o, "%,{", i);
+    put_fields(&o, room, &rooms[i], 1);
     put(&o, "}", 1);
   }
   jput(&o, "]}");

@@ -1,7 +1,7 @@
 /* Private to server/codec: the shorthands of the server messages' declarations (message_schema.c,
- * message_hello.c). A server message is declared for its schema only (no struct: offsets 0);
- * frame_json.c writes it, and tests/unit/test_message_schemas.c proves the two agree. Each macro
- * is one field: key, flags (MR: required), then what its type needs, and its doc. */
+ * message_hello.c). A server message is declared for its schema; frame_json.c writes it (with its
+ * templates, or from these tables: below), and tests/unit/test_message_schemas.c proves the two
+ * agree. Each macro is one field: key, flags (MR: required), then what its type needs, and its doc. */
 #ifndef MMSIM_CODEC_MESSAGE_FIELDS_H
 #define MMSIM_CODEC_MESSAGE_FIELDS_H
 
@@ -28,11 +28,20 @@
 #define M_LIST(k, fl, lo_, n_, t, d) {.key = k, .type = FT_LIST, .flags = fl, .lo = lo_, .n = n_, .sub = &(t), .doc = d}
 #define M_MAP(k, fl, n_, t, req, d) {.key = k, .type = FT_MAP, .flags = fl, .n = n_, .sub = &(t), .names = req, .doc = d}
 #define M_ONEOF(k, fl, alts_, d) {.key = k, .type = FT_ONEOF, .flags = fl, .alts = alts_, .n_alts = FIELDS_N(alts_), .doc = d}
-#define M_FAILURE(fl) {.key = "failure", .type = FT_HOOK, .flags = (fl) | FIELD_NULL, .hook = &fields_text_hook, \
+#define M_FAILURE(k, fl) {.key = k, .type = FT_HOOK, .flags = (fl) | FIELD_NULL, .hook = &fields_text_hook, \
                        .doc = "the solver's message while failed, else null"}
 #define M_TYPE(nm) M_ENUM("type", MR, nm, NULL)
 #define M_ID {.key = "id", .type = FT_HOOK, .hook = &codec_id_hook, .doc = "request id, echoed by the reply"}
 #define M_TABLE(f, doc) {f, FIELDS_N(f), 0, doc, NULL, NULL, NULL}
+
+/* A table whose every field has M_AT(key, offset) as its key is also the writer's (frame_json.c's
+ * put_fields: an event's members, a room of the list), each member from the struct at offset:
+ * FT_NUM a double (%.9g; with M_CJSON in its flags as cJSON prints it), FT_INT and FT_BOOL an int,
+ * FT_STR, FT_ENUM and a text a const char * (NULL: an optional member is left out, a required name
+ * is names[def], a required text ""; FIELD_NULL: null for NULL and ""), FT_OBJ a const char * of
+ * JSON text (NULL: null). Tables without offsets are written by templates. */
+#define M_AT(k, off_) k, .off = (off_)
+#define M_CJSON 0x10000u
 
 /* items of lists: a boolean, 3 and 6 numbers */
 extern const FieldTable codec_msg_bool_item, codec_msg_vec3_item, codec_msg_vec6_item;

@@ -67,7 +67,7 @@ static const FieldTable rates = M_TABLE(rates_f, NULL),
   M_OBJ("room", 0, room, NULL), M_ENUM("run_state", 0, codec_msg_run_states, M_RUN_STATE_DOC),                              \
   {.key = "pause_reason", .type = FT_ENUM, .flags = FIELD_NULL, .names = codec_msg_pause_reasons,                           \
    .doc = "why it is paused, null while not"},                                                                             \
-  M_FAILURE(0),                                                                                                             \
+  M_FAILURE("failure", 0),                                                                                                  \
   M_NAT("lap", 0, 0, "runs completed in this room (end_of_run events)")
 static const Field planar_f[] = {HELLO_HEAD, M_OBJ("params", MR, params, NULL),
                                  M_OBJ("scenario", MR, planar_scenario, NULL), M_OBJ("gains", MR, stage_gains, NULL),

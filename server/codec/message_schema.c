@@ -3,6 +3,10 @@
  * and get_scenario's reply; hello is in message_hello.c. frame_json.c writes them with its
  * templates; tests/unit/test_message_schemas.c proves the writer and these tables agree. */
 #include "codec/message_fields.h"
+#include "codec/frame.h"
+
+#define EV(m) offsetof(Event, m)
+#define R(m) offsetof(RoomSummary, m)
 
 /* ---- shared pieces ------------------------------------------------------------------------ */
 
@@ -151,22 +155,26 @@ static const Field ev_gains_f[] = {
   M_ENUM("stage", 0, codec_stage_names, "bodies 0 and 1"),
   M_STR("body", 0, 32, "gains_changed in a spatial room: the body whose gains changed"),
   M_VEC36("kp", MR, M_GAIN3_DOC " or " M_GAIN6_DOC), M_VEC36("kd", MR, M_GAIN3_DOC " or " M_GAIN6_DOC)};
-static const Field ev_paused_f[] = {M_ENUM("reason", MR, codec_msg_pause_reasons, NULL)};
-static const Field ev_resumed_f[] = {M_ENUM("reason", MR, resumed_r, NULL)};
-static const Field ev_reset_f[] = {M_ENUM("reason", MR, reset_r, NULL)};
-static const Field ev_stepped_f[] = {M_NUM("dt", MR, "s")};
-static const Field ev_scale_f[] = {M_POS("time_scale", MR, NULL)};
+/* the kinds whose members are one member of the Event each (frame_json.c writes them from it) */
+static const Field ev_paused_f[] = {M_ENUM(M_AT("reason", EV(reason)), MR, codec_msg_pause_reasons, NULL)};
+static const Field ev_resumed_f[] = {M_ENUM(M_AT("reason", EV(reason)), MR, resumed_r, NULL)};
+static const Field ev_reset_f[] = {M_ENUM(M_AT("reason", EV(reason)), MR, reset_r, NULL)};
+static const Field ev_stepped_f[] = {M_NUM(M_AT("dt", EV(dt)), MR, "s")};
+static const Field ev_scale_f[] = {M_POS(M_AT("time_scale", EV(time_scale)), MR, NULL)};
 static const Field ev_traj_f[] = {M_LIST("waypoints", MR, 1, 64, wp, "trajectory_changed: the trajectory in force, absolute "
                                                                      "times; planar rooms macro/micro, spatial rooms every body "
                                                                      "by name")};
 static const Field ev_resolver_f[] = {M_ENUM("resolver", MR, codec_resolver_names, NULL)};
-static const Field ev_error_f[] = {M_TEXT("message", MR, "the solver's message")};
-static const Field ev_end_f[] = {M_ENUM("behaviour", MR, behaviours, "end_of_run: what the room does now"),
-                                 M_NAT("lap", MR, 1, "runs completed in the room")};
-static const Field ev_progress_f[] = {M_NUM("target", MR, "step_progress: s the step goes to")};
-static const Field ev_closing_f[] = {M_ROOM("room", MR, "a room id: main, r1, r2, ..."), M_ENUM("reason", MR, closing_r, NULL)};
-static const Field ev_controller_f[] = {M_OBJ("controller", MR, codec_controller_shape_table, "controller_changed: the law set, "
-                                              "the object set_controller carried (set_controller.json)")};
+static const Field ev_error_f[] = {M_TEXT(M_AT("message", EV(message)), MR, "the solver's message")};
+static const Field ev_end_f[] = {{.key = "behaviour", .type = FT_ENUM, .off = EV(reason), .flags = MR, .names = behaviours,
+                                  .def = 1, .doc = "end_of_run: what the room does now"},   /* hold */
+                                 M_NAT(M_AT("lap", EV(lap)), MR, 1, "runs completed in the room")};
+static const Field ev_progress_f[] = {M_NUM(M_AT("target", EV(step_target)), MR, "step_progress: s the step goes to")};
+static const Field ev_closing_f[] = {M_ROOM(M_AT("room", EV(room)), MR, "a room id: main, r1, r2, ..."),
+                                     M_ENUM(M_AT("reason", EV(reason)), MR, closing_r, NULL)};
+static const Field ev_controller_f[] = {M_OBJ(M_AT("controller", EV(controller)), MR, codec_controller_shape_table,
+                                              "controller_changed: the law set, the object set_controller carried "
+                                              "(set_controller.json)")};
 static const FieldTable ev_none = {NULL, 0, 0, NULL, NULL, NULL, NULL}, ev_added = M_TABLE(ev_added_f, NULL),
                         ev_edge = M_TABLE(ev_edge_f, NULL),
                         ev_gains = {ev_gains_f, FIELDS_N(ev_gains_f), 0, NULL,
@@ -212,13 +220,15 @@ static const Field error_f[] = {M_TYPE(error_t), M_ID, M_ENUM("code", MR, codes,
 const FieldTable codec_error_msg = M_TABLE(error_f, NULL);
 
 static const char *const rooms_t[] = {"rooms", NULL}, *const kinds[] = {"planar", "spatial", NULL};
+/* a RoomSummary (frame_json.c writes the room list from them; its t as cJSON prints it, as it always was) */
 const Field codec_msg_room_f[] = {
-  M_ROOM("id", MR, "a room id: main, r1, r2, ..."), M_TEXT("name", MR, NULL), M_ENUM("clock", MR, codec_msg_clocks, NULL),
-  M_NUM("t", MR, "s"), M_NAT("clients", MR, 0, NULL), M_BOOL("failed", MR, NULL),
-  M_ENUM("run_state", MR, codec_msg_run_states, M_RUN_STATE_DOC),
-  M_FAILURE(MR),
-  M_NAT("lap", MR, 0, "runs completed in the room"),
-  M_ENUM("kind", 0, kinds, "the room's simulator: planar (the paper's 2x4RPR) or spatial (protocol/README.md, Spatial rooms)")};
+  M_ROOM(M_AT("id", R(id)), MR, "a room id: main, r1, r2, ..."), M_TEXT(M_AT("name", R(name)), MR, NULL),
+  M_ENUM(M_AT("clock", R(clock)), MR, codec_msg_clocks, NULL), M_NUM(M_AT("t", R(t)), MR | M_CJSON, "s"),
+  M_NAT(M_AT("clients", R(clients)), MR, 0, NULL), M_BOOL(M_AT("failed", R(failed)), MR, NULL),
+  M_ENUM(M_AT("run_state", R(run_state)), MR, codec_msg_run_states, M_RUN_STATE_DOC),
+  M_FAILURE(M_AT("failure", R(failure)), MR), M_NAT(M_AT("lap", R(lap)), MR, 0, "runs completed in the room"),
+  M_ENUM(M_AT("kind", R(kind)), 0, kinds, "the room's simulator: planar (the paper's 2x4RPR) or spatial (protocol/README.md, "
+                                         "Spatial rooms)")};
 static const FieldTable room = M_TABLE(codec_msg_room_f, NULL);
 /* at most main and the 64 rooms of --max-rooms (net's NET_ROOMS_MAX) */
 static const Field rooms_f[] = {M_TYPE(rooms_t), M_ID, M_LIST("rooms", MR, 1, 65, room, NULL)};
