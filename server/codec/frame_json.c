@@ -82,17 +82,19 @@ static void put_cjson_num(Out *o, double v) {
   else putf(o, fabs(back - v) <= fmax(fabs(back), fabs(v)) * DBL_EPSILON ? "%1.15g" : "%1.17g", v);
 }
 
-static void put_nums(Out *o, const double *v, int n, int prec, double scale) {
+static void put_raw(Out *o, const char *s) { put(o, s, strlen(s)); }
+static void put_bool(Out *o, int b) { put(o, b ? "true" : "false", b ? 4 : 5); }
+
+/* [v[0] * scale, ...] with prec digits, or the booleans [b[0], ...] when v is NULL */
+static void put_list(Out *o, const double *v, const unsigned char *b, int n, int prec, double scale) {
   put(o, "[", 1);
   for (int i = 0; i < n; i++) {
     if (i) put(o, ",", 1);
-    put_num(o, v[i] * scale, prec);
+    if (v) put_num(o, v[i] * scale, prec);
+    else put_bool(o, b[i]);
   }
   put(o, "]", 1);
 }
-
-static void put_raw(Out *o, const char *s) { put(o, s, strlen(s)); }
-static void put_bool(Out *o, int b) { put(o, b ? "true" : "false", b ? 4 : 5); }
 
 /* a JSON string; malformed UTF-8 becomes U+FFFD so the text frame stays valid */
 static void put_str(Out *o, const char *str) {
@@ -149,24 +151,16 @@ static void jput(Out *o, const char *fmt, ...) {
       if (c == 'i' && t) put(o, ",\"id\":", 6);
       if (t) (c == 'S' ? put_str : put_raw)(o, t);
       else if (c == 'S') put(o, "null", 4);
-    } else if (c == 'v' || c == 'V' || c == 'm') {
-      const double *v = va_arg(ap, const double *);
+    } else if (c == 'v' || c == 'V' || c == 'm' || c == 'B') {
+      const double *v = c == 'B' ? NULL : va_arg(ap, const double *);
+      const unsigned char *b = c == 'B' ? va_arg(ap, const unsigned char *) : NULL;
       int rows = c == 'm' ? va_arg(ap, int) : 1, cols = va_arg(ap, int);
       if (c == 'm') put(o, "[", 1);
       for (int r = 0; r < rows; r++) {
         if (r) put(o, ",", 1);
-        put_nums(o, v + r * cols, cols, prec, scale);
+        put_list(o, v ? v + r * cols : NULL, b, cols, prec, scale);
       }
       if (c == 'm') put(o, "]", 1);
-    } else if (c == 'B') {
-      const unsigned char *b = va_arg(ap, const unsigned char *);
-      int nb = va_arg(ap, int);
-      put(o, "[", 1);
-      for (int i = 0; i < nb; i++) {
-        if (i) put(o, ",", 1);
-        put_bool(o, b[i]);
-      }
-      put(o, "]", 1);
     }
   }
   va_end(ap);
