@@ -30,9 +30,12 @@
 #define M_ONEOF(k, fl, alts_, d) {.key = k, .type = FT_ONEOF, .flags = fl, .alts = alts_, .n_alts = FIELDS_N(alts_), .doc = d}
 #define M_FAILURE(k, fl) {.key = k, .type = FT_HOOK, .flags = (fl) | FIELD_NULL, .hook = &fields_text_hook, \
                        .doc = "the solver's message while failed, else null"}
-#define M_TYPE(nm) M_ENUM("type", MR, nm, NULL)
 #define M_ID {.key = "id", .type = FT_HOOK, .hook = &codec_id_hook, .doc = "request id, echoed by the reply"}
 #define M_TABLE(f, doc) {f, FIELDS_N(f), 0, doc, NULL, NULL, NULL}
+/* a table of the fields given, declared in one (its doc first); a list of the names given, NULL-terminated */
+#define M_FIELDS(doc, ...) {(const Field[]){__VA_ARGS__}, FIELDS_N(((const Field[]){__VA_ARGS__})), 0, doc, NULL, NULL, NULL}
+#define M_NAMES(...) ((const char *const[]){__VA_ARGS__, NULL})
+#define M_TYPE(name) M_ENUM("type", MR, M_NAMES(name), NULL)
 
 /* A table whose every field has M_AT(key, offset) as its key is also the writer's (frame_json.c's
  * put_fields: an event's members, a room of the list), each member from the struct at offset:
