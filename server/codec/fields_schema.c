@@ -83,12 +83,9 @@ static cJSON *field_schema(const Field *f) {
     }
     cJSON *items = f->items ? cJSON_AddArrayToObject(o, "items") : NULL;
     if (!f->items) cJSON_AddItemToObject(o, "items", number_schema(f, "number"));
-    for (int k = 0; items && k < f->n; k++) {   /* a tuple: each item its own range */
+    for (int k = 0; items && k < f->n; k++) {   /* a tuple: each item its own range (never [0, 0]) */
       const FieldItem *t = &f->items[k];
-      cJSON *it = typed(t->integer ? "integer" : "number");
-      if (isfinite(t->lo)) add_num(it, "minimum", t->lo);
-      if (isfinite(t->hi)) add_num(it, "maximum", t->hi);
-      cJSON_AddItemToArray(items, it);
+      cJSON_AddItemToArray(items, number_schema(&(Field){.lo = t->lo, .hi = t->hi}, t->integer ? "integer" : "number"));
     }
     break;
   case FT_BOOL: o = typed("boolean"); break;
