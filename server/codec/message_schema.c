@@ -1,7 +1,9 @@
 /* The server's messages of mmsim.v1 declared once for their JSON Schemas (protocol/schema/): the
  * state frame, the event (a oneOf by "event"), the ack (by "command"), the error, the room list
  * and get_scenario's reply; hello is in message_hello.c. frame_json.c writes them with its
- * templates; tests/unit/test_message_schemas.c proves the writer and these tables agree. */
+ * templates, and from these tables the events' members that are one member of the Event each and
+ * the rooms of the list (M_AT); tests/unit/test_message_schemas.c proves the writer and these
+ * tables agree. */
 #include "codec/message_fields.h"
 #include "codec/frame.h"
 
