@@ -15,8 +15,10 @@
 const FieldTable codec_msg_bool_item = M_FIELDS(NULL, {.key = FIELDS_ITEM, .type = FT_BOOL}),
                  codec_msg_vec3_item = M_FIELDS(NULL, {.key = FIELDS_ITEM, .type = FT_VEC, .n = 3}),
                  codec_msg_vec6_item = M_FIELDS(NULL, {.key = FIELDS_ITEM, .type = FT_VEC, .n = 6});
-const FieldTable codec_msg_macro_pose = M_FIELDS(NULL, M_NUM("x", MR, "m"), M_NUM("y", MR, "m"), M_NUM("phi_deg", MR, "deg")),
-                 codec_msg_micro_pose = M_FIELDS(NULL, M_NUM("x", MR, "m"), M_NUM("y", MR, "m"), M_NUM("psi_deg", MR, "deg"));
+/* a short-form stage's pose and rates: x, y and the angle A (phi of macro, psi of micro) */
+#define POSE(A) M_NUM("x", MR, "m"), M_NUM("y", MR, "m"), M_NUM(A "_deg", MR, "deg")
+#define RATES(A) M_NUM("xd", MR, "m/s"), M_NUM("yd", MR, "m/s"), M_NUM(A "d_deg", MR, "deg/s")
+const FieldTable codec_msg_macro_pose = M_FIELDS(NULL, POSE("phi")), codec_msg_micro_pose = M_FIELDS(NULL, POSE("psi"));
 const char *const codec_msg_clocks[] = {"realtime", "lockstep", NULL},
                   *const codec_msg_run_states[] = {"running", "paused", "ended", "failed", "ready", "stepping", NULL},
                   *const codec_msg_pause_reasons[] = {"command", "solver_failed", "end_of_run", NULL},
@@ -26,10 +28,8 @@ const FieldTable codec_msg_planar_wp = M_FIELDS(NULL, M_NUM("t", MR, "s"), M_OBJ
 
 /* ---- state -------------------------------------------------------------------------------- */
 
-static const FieldTable macro_rate = M_FIELDS(NULL, M_NUM("x", MR, "m"), M_NUM("y", MR, "m"), M_NUM("phi_deg", MR, "deg"),
-                                              M_NUM("xd", MR, "m/s"), M_NUM("yd", MR, "m/s"), M_NUM("phid_deg", MR, "deg/s"));
-static const FieldTable micro_rate = M_FIELDS(NULL, M_NUM("x", MR, "m"), M_NUM("y", MR, "m"), M_NUM("psi_deg", MR, "deg"),
-                                              M_NUM("xd", MR, "m/s"), M_NUM("yd", MR, "m/s"), M_NUM("psid_deg", MR, "deg/s"));
+static const FieldTable macro_rate = M_FIELDS(NULL, POSE("phi"), RATES("phi")),
+                        micro_rate = M_FIELDS(NULL, POSE("psi"), RATES("psi"));
 static const FieldTable poses = M_FIELDS(NULL, M_OBJ("macro", MR, codec_msg_macro_pose, NULL),
                                          M_OBJ("micro", MR, codec_msg_micro_pose, NULL));
 
