@@ -181,6 +181,12 @@ int codec_path_check(const char *path, char *err, size_t errlen);
 /* The "scenario" field of a spec's table: slot a SpecScenario, ctx->user the spec's folder; the
  * scenario is probed by its form's reader (messages "scenario: <the reader's>"). */
 extern const FieldHook codec_spec_scenario_hook;
+/* The first fields of every spec's table: "description" (a string, not kept) and "scenario" into
+ * member m of T, described by text. */
+#define CODEC_SPEC_FIELDS(T, m, text)                                                                                \
+  {.key = "description", .type = FT_HOOK, .hook = &fields_text_hook},                                                 \
+  {.key = "scenario", .type = FT_HOOK, .off = offsetof(T, m), .flags = FIELD_REQ, .hook = &codec_spec_scenario_hook, \
+   .doc = text}
 void codec_spec_free(SpecScenario *sc);
 /* text (len bytes) parsed and read by a spec's table t into s (zeroed first), a relative
  * scenario file taken from spec_path's folder ("-" or NULL: the working directory); *spec the

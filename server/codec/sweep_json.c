@@ -239,9 +239,8 @@ static int spec_check(const cJSON *obj, const char *path, void *p, FieldsCtx *ct
 }
 
 static const Field spec_fields[] = {
-  {.key = "description", .type = FT_HOOK, .hook = &fields_text_hook},
-  {.key = "scenario", .type = FT_HOOK, .off = offsetof(SweepSpec, sc), .flags = FIELD_REQ, .hook = &codec_spec_scenario_hook,
-   .doc = "the base scenario: a file path (relative to the spec's folder) or an inline scenario object (docs/scenario.md)"},
+  CODEC_SPEC_FIELDS(SweepSpec, sc, "the base scenario: a file path (relative to the spec's folder) or an inline scenario "
+                                   "object (docs/scenario.md)"),
   {.key = "run_timeout_s", .type = FT_NUM, .off = offsetof(SweepSpec, run_timeout_s), .flags = FIELD_GT, .hi = INFINITY,
    .doc = "wall-time limit per run: a timeout row past it"},
   {.key = "objective", .type = FT_OBJ, .sub = &objective_table},

@@ -101,9 +101,8 @@ static const FieldTable cases_table = {
 static int spec_check(const cJSON *obj, const char *path, void *p, FieldsCtx *ctx, char *err, size_t errlen);
 
 static const Field spec_fields[] = {
-  {.key = "description", .type = FT_HOOK, .hook = &fields_text_hook},
-  {.key = "scenario", .type = FT_HOOK, .off = offsetof(TuneSpec, sc), .flags = FIELD_REQ, .hook = &codec_spec_scenario_hook,
-   .doc = "a file path (relative to the spec's folder) or an inline scenario object (docs/scenario.md)"},
+  CODEC_SPEC_FIELDS(TuneSpec, sc,
+                    "a file path (relative to the spec's folder) or an inline scenario object (docs/scenario.md)"),
   {.key = "parameters", .type = FT_MAP, .off = offsetof(TuneSpec, params), .n = TUNE_MAX_PARAMS, .flags = FIELD_REQ,
    .lo = 1, .sub = &param_table, .count_off = offsetof(TuneSpec, n_params), .key_off = offsetof(TuneParam, path),
    .key_n = SWEEP_MAX_PATH, .key_schema = CODEC_PATH_SCHEMA,

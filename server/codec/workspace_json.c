@@ -15,16 +15,11 @@
 
 #define MAX_AXIS 100000
 
-/* ---- hooks: what the tables cannot say ---------------------------------------------------- */
-
-
-/* the spec's scenario (codec_spec_scenario_hook) in the robot-file form the statics and the
- * spatial runner take: a planar scenario (the paper's robot) through ssim_def_from_planar, held
+/* the spec's scenario (probed by codec_spec_scenario_hook) in the robot-file form the statics and
+ * the spatial runner take: a planar scenario (the paper's robot) through ssim_def_from_planar, held
  * at home for 1 s (a closed-loop hold sets its own move) */
-static int scenario_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
-  WorkspaceSpec *s = ctx->root;
+static int read_def(WorkspaceSpec *s, char *err, size_t errlen) {
   SimDef p;
-  if (codec_spec_scenario_hook.read(it, path, slot, ctx, err, errlen)) return -1;
   if (!(s->def = calloc(1, sizeof *s->def))) return codec_errorf(err, errlen, "out of memory");
   if (s->sc.spatial) return codec_spec_read(&s->sc, cJSON_Duplicate(s->sc.doc, 1), s->def, NULL, err, errlen);
   if (codec_spec_read(&s->sc, cJSON_Duplicate(s->sc.doc, 1), &p, NULL, err, errlen)) return -1;
@@ -36,8 +31,6 @@ static int scenario_read(const cJSON *it, const char *path, void *slot, FieldsCt
   ssim_move_segment(&s->def->move, 2, 1.0, (const double(*)[3])p0, (const double(*)[3])p0, (const double(*)[3])rot);
   return rc;
 }
-static const FieldHook scenario_hook = {scenario_read, NULL, "{\"oneOf\": [{\"type\": \"string\", \"minLength\": 1}, {\"type\": \"object\"}]}"};
-
 
 /* ---- the tables: the sky's and the box's fields live in WorkspaceSpec itself --------------- */
 
@@ -82,9 +75,10 @@ static int spec_check(const cJSON *obj, const char *path, void *p, FieldsCtx *ct
   WorkspaceSpec *s = p;
   WorkspaceAxis *ax[5] = {&s->zenith, &s->azimuth, &s->axis[0], &s->axis[1], &s->axis[2]};
   const cJSON *sky = cJSON_GetObjectItemCaseSensitive(obj, "sky"), *box = cJSON_GetObjectItemCaseSensitive(obj, "box");
+  (void)path, (void)ctx;
+  if (read_def(s, err, errlen)) return -1;
   const Robot *r = &s->def->robot;
   int dim = r->dim, has_z = cJSON_GetObjectItemCaseSensitive(box, "z") != NULL;
-  (void)path, (void)ctx;
   s->below = -1;
   if ((s->body = codec_body_index(r, s->body_name)) < 0) return codec_errorf(err, errlen, "body: the robot has no body named '%s'", s->body_name);
   for (int c = 0; c < r->n_cables && s->below < 0; c++)
@@ -118,11 +112,10 @@ static int spec_check(const cJSON *obj, const char *path, void *p, FieldsCtx *ct
 
 static const char *const check_names[] = {"static", "stiffness", "closed_loop", NULL};   /* WS_CHECK_* bits */
 static const Field spec_fields[] = {
-  {.key = "description", .type = FT_HOOK, .hook = &fields_text_hook},
-  {.key = "scenario", .type = FT_HOOK, .off = offsetof(WorkspaceSpec, sc), .flags = FIELD_REQ, .hook = &scenario_hook,
-   .doc = "the scenario (its robot, gains, resolver, pretensions, disturbances, solver): a file path relative to the "
-          "spec's folder, or an inline scenario object (docs/scenario.md); a planar scenario of the paper's robot is "
-          "read into its robot-file form"},
+  CODEC_SPEC_FIELDS(WorkspaceSpec, sc,
+                    "the scenario (its robot, gains, resolver, pretensions, disturbances, solver): a file path relative to "
+                    "the spec's folder, or an inline scenario object (docs/scenario.md); a planar scenario of the paper's "
+                    "robot is read into its robot-file form"),
   {.key = "body", .type = FT_STR, .off = offsetof(WorkspaceSpec, body_name), .n = 32, .flags = FIELD_REQ,
    .doc = "the name of the body whose pose is mapped (e.g. LCM); every other body keeps its home offset from it"},
   {.key = "sky", .type = FT_OBJ, .sub = &sky_table},
