@@ -34,51 +34,35 @@ int codec_read_file_max(const char *path, const char *shown, size_t max, char **
   struct stat st;
   /* O_NONBLOCK: opening a FIFO must not wait for a writer (it is refused by fstat next) */
   int fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-  char *buf = NULL;
-  size_t n = 0;
+  char *buf = NULL, big[64];
+  const char *why = NULL;   /* why it is not read: one message for every refusal */
+  size_t n = 0, cap = 0;
   if (!shown) shown = path;
   if (fd < 0) return codec_errorf(err, errlen, "cannot read '%s': %s", shown, strerror(errno));
-  if (fstat(fd, &st) != 0) {
-    codec_errorf(err, errlen, "cannot read '%s': %s", shown, strerror(errno));
-    goto fail;
-  }
-  if (!S_ISREG(st.st_mode)) {
-    codec_errorf(err, errlen, "cannot read '%s': not a regular file", shown);
-    goto fail;
-  }
-  if (st.st_size < 0 || (unsigned long long)st.st_size > max) {
-    codec_errorf(err, errlen, "cannot read '%s': larger than %zu bytes", shown, max);
-    goto fail;
-  }
+  if (fstat(fd, &st) != 0) why = strerror(errno);
+  else if (!S_ISREG(st.st_mode)) why = "not a regular file";
+  else if (st.st_size < 0 || (unsigned long long)st.st_size > max)
+    why = (snprintf(big, sizeof big, "larger than %zu bytes", max), big);
   /* one byte more than fstat said: a file that grew since is refused, not cut */
-  size_t cap = (size_t)st.st_size + 1;
-  if (!(buf = malloc(cap + 1))) {
-    codec_errorf(err, errlen, "cannot read '%s': out of memory", shown);
-    goto fail;
-  }
-  while (n < cap) {
+  else if (!(buf = malloc((cap = (size_t)st.st_size + 1) + 1))) why = "out of memory";
+  while (!why && n < cap) {
     ssize_t got = read(fd, buf + n, cap - n);
     if (got < 0 && errno == EINTR) continue;
-    if (got < 0) {
-      codec_errorf(err, errlen, "cannot read '%s': %s", shown, strerror(errno));
-      goto fail;
-    }
-    if (got == 0) break;
+    if (got < 0) why = strerror(errno);
+    if (got <= 0) break;
     n += (size_t)got;
   }
-  if (n > max || n == cap) {
-    codec_errorf(err, errlen, "cannot read '%s': larger than %zu bytes", shown, n == cap ? (size_t)st.st_size : max);
-    goto fail;
-  }
+  if (!why && (n > max || n == cap))
+    why = (snprintf(big, sizeof big, "larger than %zu bytes", n == cap ? (size_t)st.st_size : max), big);
   close(fd);
+  if (why) {
+    free(buf);
+    return codec_errorf(err, errlen, "cannot read '%s': %s", shown, why);
+  }
   buf[n] = '\0';
   *text = buf;
   *len = n;
   return 0;
-fail:
-  free(buf);
-  close(fd);
-  return -1;
 }
 
 int codec_read_json_file_max(const char *path, const char *shown, size_t max, cJSON **root, char *err,
