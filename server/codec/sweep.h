@@ -194,12 +194,14 @@ void codec_spec_free(SpecScenario *sc);
 int codec_spec_parse(const char *text, size_t len, const char *spec_path, const FieldTable *t, void *s, cJSON **spec,
                      char *err, size_t errlen);
 /* value (NULL: the number x) at path in doc, a copy of sc->doc (codec_path_set with sc->full):
- * 0, or -1 with codec_path_set's message. */
+ * 0, or -1 with codec_path_set's message and doc deleted. */
 int codec_spec_put(cJSON *doc, const SpecScenario *sc, const char *path, const cJSON *value, double x, char *err,
                    size_t errlen);
 /* doc (deleted here; NULL: out of memory) read by sc's form into def, or with def NULL checked
  * and, with full, written back whole into *full (the caller's to delete): 0, or -1 with the
  * reader's message. */
 int codec_spec_read(const SpecScenario *sc, cJSON *doc, void *def, cJSON **full, char *err, size_t errlen);
+/* The message in err after "<where>: ", where the text of the printf format fmt; returns -1. */
+int codec_spec_where(char *err, size_t errlen, const char *fmt, ...);
 
 #endif

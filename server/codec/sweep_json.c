@@ -321,36 +321,28 @@ double codec_sweep_draw(const SweepSpec *s, long index, int v) {
 }
 
 cJSON *codec_sweep_run_doc(const SweepSpec *s, long index, int draws, char *err, size_t errlen) {
-  char msg[768];
   cJSON *doc = cJSON_Duplicate(s->sc.doc, 1);
   if (!doc) return codec_errorf(err, errlen, "out of memory"), NULL;
   for (int a = 0; a < s->n_axes; a++)
     if (codec_spec_put(doc, &s->sc, s->axes[a].path, cJSON_GetArrayItem(s->axes[a].values, codec_sweep_axis_k(s, index, a)), 0,
-                       msg, sizeof msg)) {
-      codec_errorf(err, errlen, "run %ld: grid[\"%s\"]: %s", index, s->axes[a].path, msg);
-      goto fail;
-    }
+                       err, errlen))
+      return codec_spec_where(err, errlen, "run %ld: grid[\"%s\"]", index, s->axes[a].path), NULL;
   for (int v = 0; v < s->n_vars && draws; v++) {
     double x = codec_sweep_draw(s, index, v);
     if (!isfinite(x)) {
-      codec_errorf(err, errlen, "run %ld: random.vars[\"%s\"]: the draw is not a finite number (%.17g)", index, s->vars[v].path, x);
-      goto fail;
+      cJSON_Delete(doc);
+      return codec_errorf(err, errlen, "run %ld: random.vars[\"%s\"]: the draw is not a finite number (%.17g)", index,
+                          s->vars[v].path, x), NULL;
     }
-    if (codec_spec_put(doc, &s->sc, s->vars[v].path, NULL, x, msg, sizeof msg)) {
-      codec_errorf(err, errlen, "run %ld: random.vars[\"%s\"]: %s", index, s->vars[v].path, msg);
-      goto fail;
-    }
+    if (codec_spec_put(doc, &s->sc, s->vars[v].path, NULL, x, err, errlen))
+      return codec_spec_where(err, errlen, "run %ld: random.vars[\"%s\"]", index, s->vars[v].path), NULL;
   }
   return doc;
-fail:
-  cJSON_Delete(doc);
-  return NULL;
 }
 
 int codec_sweep_run_def(const SweepSpec *s, long index, void *def, char *err, size_t errlen) {
-  char msg[768];
   cJSON *doc = codec_sweep_run_doc(s, index, def != NULL, err, errlen);
   if (!doc) return -1;
-  if (codec_spec_read(&s->sc, doc, def, NULL, msg, sizeof msg) == 0) return 0;
-  return codec_errorf(err, errlen, "run %ld: the scenario reader refuses its values: %s", index, msg);
+  if (codec_spec_read(&s->sc, doc, def, NULL, err, errlen) == 0) return 0;
+  return codec_spec_where(err, errlen, "run %ld: the scenario reader refuses its values", index);
 }

@@ -5,6 +5,7 @@
 #include "codec/fields.h"
 
 #include <ctype.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -230,13 +231,24 @@ void codec_spec_free(SpecScenario *sc) {
   sc->doc = sc->full = NULL;
 }
 
+int codec_spec_where(char *err, size_t errlen, const char *fmt, ...) {
+  char where[512], msg[1024];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(where, sizeof where, fmt, ap);
+  va_end(ap);
+  snprintf(msg, sizeof msg, "%s", err);
+  return codec_errorf(err, errlen, "%s: %s", where, msg);
+}
+
 int codec_spec_put(cJSON *doc, const SpecScenario *sc, const char *path, const cJSON *value, double x, char *err,
                    size_t errlen) {
   int created;
   cJSON *num = value ? NULL : cJSON_CreateNumber(x);
-  if (!value && !num) return codec_errorf(err, errlen, "out of memory");
-  int rc = codec_path_set(doc, sc->full, path, value ? value : num, &created, err, errlen);
+  int rc = !value && !num ? codec_errorf(err, errlen, "out of memory")
+                          : codec_path_set(doc, sc->full, path, value ? value : num, &created, err, errlen);
   cJSON_Delete(num);
+  if (rc) cJSON_Delete(doc);
   return rc;
 }
 

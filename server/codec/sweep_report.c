@@ -39,11 +39,10 @@ int codec_sweep_axis_number(const SweepSpec *s, int a, int k, double *v) {
 }
 
 char *codec_sweep_run_scenario_text(const SweepSpec *s, long index, char *err, size_t errlen) {
-  char msg[768];
   cJSON *full = NULL, *doc = codec_sweep_run_doc(s, index, 1, err, errlen);
   if (!doc) return NULL;
-  if (codec_spec_read(&s->sc, doc, NULL, &full, msg, sizeof msg))
-    return codec_errorf(err, errlen, "run %ld: the scenario reader refuses its values: %s", index, msg), NULL;
+  if (codec_spec_read(&s->sc, doc, NULL, &full, err, errlen))
+    return codec_spec_where(err, errlen, "run %ld: the scenario reader refuses its values", index), NULL;
   /* every number exact (cJSON's 15 digits read back only within an epsilon): `mmsim run` on the
    * printed scenario runs exactly the sweep's run */
   char *text = codec_exact_numbers(full->child) == 0 ? cJSON_Print(full) : NULL;

@@ -164,30 +164,21 @@ void codec_tune_free(TuneSpec *s) {
 }
 
 cJSON *codec_tune_doc(const TuneSpec *s, const double *values, int c, char *err, size_t errlen) {
-  char msg[768];
   cJSON *doc = cJSON_Duplicate(s->sc.doc, 1);
   if (!doc) return codec_errorf(err, errlen, "out of memory"), NULL;
   const cJSON *cs = c >= 0 ? s->cases[c] : NULL;
   for (const cJSON *v = cs ? cs->child : NULL; v; v = v->next)
-    if (codec_spec_put(doc, &s->sc, v->string, v, 0, msg, sizeof msg)) {
-      codec_errorf(err, errlen, "cases.each[%d][\"%s\"]: %s", c, v->string, msg);
-      goto fail;
-    }
+    if (codec_spec_put(doc, &s->sc, v->string, v, 0, err, errlen))
+      return codec_spec_where(err, errlen, "cases.each[%d][\"%s\"]", c, v->string), NULL;
   for (int p = 0; values && p < s->n_params; p++)
-    if (codec_spec_put(doc, &s->sc, s->params[p].path, NULL, values[p], msg, sizeof msg)) {
-      codec_errorf(err, errlen, "parameters[\"%s\"]: %s", s->params[p].path, msg);
-      goto fail;
-    }
+    if (codec_spec_put(doc, &s->sc, s->params[p].path, NULL, values[p], err, errlen))
+      return codec_spec_where(err, errlen, "parameters[\"%s\"]", s->params[p].path), NULL;
   return doc;
-fail:
-  cJSON_Delete(doc);
-  return NULL;
 }
 
 int codec_tune_def(const TuneSpec *s, const double *values, int c, void *def, char *err, size_t errlen) {
-  char msg[768];
   cJSON *doc = codec_tune_doc(s, values, c, err, errlen);
   if (!doc) return -1;
-  if (codec_spec_read(&s->sc, doc, def, NULL, msg, sizeof msg) == 0) return 0;
-  return codec_errorf(err, errlen, "the scenario reader refuses the values: %s", msg);
+  if (codec_spec_read(&s->sc, doc, def, NULL, err, errlen) == 0) return 0;
+  return codec_spec_where(err, errlen, "the scenario reader refuses the values");
 }
