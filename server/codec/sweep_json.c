@@ -119,6 +119,19 @@ static const Field var_fields[] = {
   PAIR("lognormal", a, "[median > 0, sigma of the log >= 0]: median * exp(sigma * z)"),
   PAIR("truncated", lo, "with normal: [lo, hi], draws outside are drawn again (the interval must hold >= 0.1 % of the normal)"),
 };
+/* each distribution's rule on its [a, b], in SweepDist's order, and what its message wants */
+typedef struct DistRule {
+  int a_pos, b_nonneg, ordered, integers;    /* a > 0; b >= 0; a <= b; both integers within +-2^53 */
+  const char *want;
+} DistRule;
+static const DistRule dist_rules[] = {
+  {0, 0, 1, 0, "expected a <= b"},
+  {0, 1, 0, 0, "the standard deviation must be >= 0"},
+  {1, 0, 1, 0, "expected 0 < a <= b"},
+  {0, 0, 1, 1, "expected integers lo <= hi within +-2^53"},
+  {1, 1, 0, 0, "expected [median > 0, sigma of the log >= 0]"},
+};
+
 /* one Monte-Carlo variable (var_fields): exactly one distribution, its numbers in range,
  * "truncated" with a normal only and holding a fair share of it; the path not swept twice and
  * judged by the reader on the distribution's middle (a draw the reader refuses makes that run a
@@ -134,26 +147,11 @@ static int var_check(const cJSON *item, const char *where, void *p, FieldsCtx *c
   const cJSON *d = item->child == tr ? tr->next : item->child;
   for (int k = 0; k < 5; k++)   /* the distributions: var_fields' first five, in SweepDist's order */
     if (strcmp(d->string, var_fields[k].key) == 0) v->dist = (SweepDist)k;
-  codec_errorf(f, sizeof f, "%s.%s", where, d->string);
+  const DistRule *r = &dist_rules[v->dist];
   double a = v->a, b = v->b;
-  switch (v->dist) {
-  case SWEEP_NORMAL:
-    if (!(b >= 0)) return codec_errorf(err, errlen, "%s: the standard deviation must be >= 0", f);
-    break;
-  case SWEEP_LOGNORMAL:
-    if (!(a > 0 && b >= 0)) return codec_errorf(err, errlen, "%s: expected [median > 0, sigma of the log >= 0]", f);
-    break;
-  case SWEEP_LOGUNIFORM:
-    if (!(a > 0 && b >= a)) return codec_errorf(err, errlen, "%s: expected 0 < a <= b", f);
-    break;
-  case SWEEP_INT:
-    if (a != floor(a) || b != floor(b) || !(b >= a) || fabs(a) > MAX_SEED || fabs(b) > MAX_SEED)
-      return codec_errorf(err, errlen, "%s: expected integers lo <= hi within +-2^53", f);
-    break;
-  case SWEEP_UNIFORM:
-    if (!(b >= a)) return codec_errorf(err, errlen, "%s: expected a <= b", f);
-    break;
-  }
+  if ((r->a_pos && !(a > 0)) || (r->b_nonneg && !(b >= 0)) || (r->ordered && !(b >= a)) ||
+      (r->integers && (a != floor(a) || b != floor(b) || fabs(a) > MAX_SEED || fabs(b) > MAX_SEED)))
+    return codec_errorf(err, errlen, "%s.%s: %s", where, d->string, r->want);
   if (tr) {
     codec_errorf(f, sizeof f, "%s.truncated", where);
     if (!(v->hi >= v->lo)) return codec_errorf(err, errlen, "%s: expected lo <= hi", f);
