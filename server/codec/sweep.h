@@ -202,6 +202,6 @@ int codec_spec_put(cJSON *doc, const SpecScenario *sc, const char *path, const c
  * reader's message. */
 int codec_spec_read(const SpecScenario *sc, cJSON *doc, void *def, cJSON **full, char *err, size_t errlen);
 /* The message in err after "<where>: ", where the text of the printf format fmt; returns -1. */
-int codec_spec_where(char *err, size_t errlen, const char *fmt, ...);
+int codec_spec_prefix(char *err, size_t errlen, const char *fmt, ...);
 
 #endif

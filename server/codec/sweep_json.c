@@ -324,7 +324,7 @@ cJSON *codec_sweep_run_doc(const SweepSpec *s, long index, int draws, char *err,
   for (int a = 0; a < s->n_axes; a++)
     if (codec_spec_put(doc, &s->sc, s->axes[a].path, cJSON_GetArrayItem(s->axes[a].values, codec_sweep_axis_k(s, index, a)), 0,
                        err, errlen))
-      return codec_spec_where(err, errlen, "run %ld: grid[\"%s\"]", index, s->axes[a].path), NULL;
+      return codec_spec_prefix(err, errlen, "run %ld: grid[\"%s\"]", index, s->axes[a].path), NULL;
   for (int v = 0; v < s->n_vars && draws; v++) {
     double x = codec_sweep_draw(s, index, v);
     if (!isfinite(x)) {
@@ -333,7 +333,7 @@ cJSON *codec_sweep_run_doc(const SweepSpec *s, long index, int draws, char *err,
                           s->vars[v].path, x), NULL;
     }
     if (codec_spec_put(doc, &s->sc, s->vars[v].path, NULL, x, err, errlen))
-      return codec_spec_where(err, errlen, "run %ld: random.vars[\"%s\"]", index, s->vars[v].path), NULL;
+      return codec_spec_prefix(err, errlen, "run %ld: random.vars[\"%s\"]", index, s->vars[v].path), NULL;
   }
   return doc;
 }
@@ -342,5 +342,5 @@ int codec_sweep_run_def(const SweepSpec *s, long index, void *def, char *err, si
   cJSON *doc = codec_sweep_run_doc(s, index, def != NULL, err, errlen);
   if (!doc) return -1;
   if (codec_spec_read(&s->sc, doc, def, NULL, err, errlen) == 0) return 0;
-  return codec_spec_where(err, errlen, "run %ld: the scenario reader refuses its values", index);
+  return codec_spec_prefix(err, errlen, "run %ld: the scenario reader refuses its values", index);
 }

@@ -231,7 +231,7 @@ void codec_spec_free(SpecScenario *sc) {
   sc->doc = sc->full = NULL;
 }
 
-int codec_spec_where(char *err, size_t errlen, const char *fmt, ...) {
+int codec_spec_prefix(char *err, size_t errlen, const char *fmt, ...) {
   char where[512], msg[1024];
   va_list ap;
   va_start(ap, fmt);

@@ -42,7 +42,7 @@ char *codec_sweep_run_scenario_text(const SweepSpec *s, long index, char *err, s
   cJSON *full = NULL, *doc = codec_sweep_run_doc(s, index, 1, err, errlen);
   if (!doc) return NULL;
   if (codec_spec_read(&s->sc, doc, NULL, &full, err, errlen))
-    return codec_spec_where(err, errlen, "run %ld: the scenario reader refuses its values", index), NULL;
+    return codec_spec_prefix(err, errlen, "run %ld: the scenario reader refuses its values", index), NULL;
   /* every number exact (cJSON's 15 digits read back only within an epsilon): `mmsim run` on the
    * printed scenario runs exactly the sweep's run */
   char *text = codec_exact_numbers(full->child) == 0 ? cJSON_Print(full) : NULL;

@@ -169,10 +169,10 @@ cJSON *codec_tune_doc(const TuneSpec *s, const double *values, int c, char *err,
   const cJSON *cs = c >= 0 ? s->cases[c] : NULL;
   for (const cJSON *v = cs ? cs->child : NULL; v; v = v->next)
     if (codec_spec_put(doc, &s->sc, v->string, v, 0, err, errlen))
-      return codec_spec_where(err, errlen, "cases.each[%d][\"%s\"]", c, v->string), NULL;
+      return codec_spec_prefix(err, errlen, "cases.each[%d][\"%s\"]", c, v->string), NULL;
   for (int p = 0; values && p < s->n_params; p++)
     if (codec_spec_put(doc, &s->sc, s->params[p].path, NULL, values[p], err, errlen))
-      return codec_spec_where(err, errlen, "parameters[\"%s\"]", s->params[p].path), NULL;
+      return codec_spec_prefix(err, errlen, "parameters[\"%s\"]", s->params[p].path), NULL;
   return doc;
 }
 
@@ -180,5 +180,5 @@ int codec_tune_def(const TuneSpec *s, const double *values, int c, void *def, ch
   cJSON *doc = codec_tune_doc(s, values, c, err, errlen);
   if (!doc) return -1;
   if (codec_spec_read(&s->sc, doc, def, NULL, err, errlen) == 0) return 0;
-  return codec_spec_where(err, errlen, "the scenario reader refuses the values");
+  return codec_spec_prefix(err, errlen, "the scenario reader refuses the values");
 }
