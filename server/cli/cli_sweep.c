@@ -227,7 +227,7 @@ int cli_sweep(int argc, char **argv) {
     goto done;
   }
 
-  char *text = codec_spec_text(s.spec, s.sc.doc);
+  char *text = codec_spec_text(s.sc.spec, s.sc.doc);
   SweepJobs jobs = {.prog = "mmsim sweep", .unit = "runs", .spec_file = "sweep.spec.json", .journal_file = "sweep.journal",
                     .spec_text = text, .n = s.n_runs, .compute = compute_row, .row_failed = row_failed, .user = &s,
                     .row_max = SWEEP_ROW_MAX};

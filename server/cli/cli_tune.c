@@ -230,7 +230,7 @@ static int cut_journal(const char *path) {
 
 /* the folder, the spec record and the journal; 0 ok, 2 with err (rank 0) */
 static int open_out(const TuneOpts *o, const TuneSpec *s, char *err, size_t errlen) {
-  char path[4200], *text = codec_spec_text(s->spec, s->sc.doc), *old = NULL, msg[512];
+  char path[4200], *text = codec_spec_text(s->sc.spec, s->sc.doc), *old = NULL, msg[512];
   size_t old_len = 0;
   int rc = 2;
   if (!text) return snprintf(err, errlen, "out of memory"), 2;

@@ -47,9 +47,10 @@ typedef struct SweepVar {
   double lo, hi;
 } SweepVar;
 
-/* A spec's "scenario" (sweep, tune and workspace specs): a file path relative to the spec's
+/* A spec (sweep, tune and workspace specs) and its "scenario": a file path relative to the spec's
  * folder, or a scenario object inline. */
 typedef struct SpecScenario {
+  cJSON *spec;                       /* the spec document as given, owned */
   cJSON *doc;                        /* the scenario document (inline or the file's), owned */
   cJSON *full;                       /* the same with every field explicit, owned */
   int spatial;                       /* 1: read into a SpatialDef (codec_scenario_doc_is_spatial), else a SimDef */
@@ -57,8 +58,7 @@ typedef struct SpecScenario {
 } SpecScenario;
 
 typedef struct SweepSpec {
-  cJSON *spec;                       /* the spec document as given, owned */
-  SpecScenario sc;                   /* the base scenario */
+  SpecScenario sc;                   /* the spec document and its base scenario */
   int n_axes;
   SweepAxis axes[SWEEP_MAX_AXES];    /* axis 0 varies slowest */
   long samples;                      /* Monte-Carlo draws per grid point; 1 without "random" */
@@ -187,11 +187,11 @@ extern const FieldHook codec_spec_scenario_hook;
   {.key = "description", .type = FT_HOOK, .hook = &fields_text_hook},                                                 \
   {.key = "scenario", .type = FT_HOOK, .off = offsetof(T, m), .flags = FIELD_REQ, .hook = &codec_spec_scenario_hook, \
    .doc = text}
-void codec_spec_free(SpecScenario *sc);
+void codec_spec_free(SpecScenario *sc);   /* the spec and its scenario */
 /* text (len bytes) parsed and read by a spec's table t into s (zeroed first), a relative
- * scenario file taken from spec_path's folder ("-" or NULL: the working directory); *spec the
- * document (the caller's to delete, on error too). 0, or -1 with err naming the field. */
-int codec_spec_parse(const char *text, size_t len, const char *spec_path, const FieldTable *t, void *s, cJSON **spec,
+ * scenario file taken from spec_path's folder ("-" or NULL: the working directory); sc (s's own)
+ * holds the document, on error too (codec_spec_free). 0, or -1 with err naming the field. */
+int codec_spec_parse(const char *text, size_t len, const char *spec_path, const FieldTable *t, void *s, SpecScenario *sc,
                      char *err, size_t errlen);
 /* value (NULL: the number x) at path in doc, a copy of sc->doc (codec_path_set with sc->full):
  * 0, or -1 with codec_path_set's message and doc deleted. */

@@ -262,7 +262,7 @@ _Static_assert(sizeof(long) == 8 && sizeof(uint64_t) == 8, "samples and seed are
 
 int codec_sweep_parse(const char *text, size_t len, const char *spec_path, SweepSpec *out,
                       char *err, size_t errlen) {
-  if (codec_spec_parse(text, len, spec_path, &codec_sweep_table, out, &out->spec, err, errlen) == 0) return 0;
+  if (codec_spec_parse(text, len, spec_path, &codec_sweep_table, out, &out->sc, err, errlen) == 0) return 0;
   codec_sweep_free(out);
   return -1;
 }
@@ -271,7 +271,6 @@ void codec_sweep_free(SweepSpec *s) {
   if (!s) return;
   for (int a = 0; a < s->n_axes; a++) cJSON_Delete(s->axes[a].values);
   if (s->n_axes < SWEEP_MAX_AXES) cJSON_Delete(s->axes[s->n_axes].values);   /* one read half-way */
-  cJSON_Delete(s->spec);
   codec_spec_free(&s->sc);
   memset(s, 0, sizeof *s);
 }

@@ -215,20 +215,21 @@ static int scenario_read(const cJSON *it, const char *path, void *slot, FieldsCt
 const FieldHook codec_spec_scenario_hook = {
   scenario_read, NULL, "{\"oneOf\": [{\"type\": \"string\", \"minLength\": 1}, {\"type\": \"object\"}]}"};
 
-int codec_spec_parse(const char *text, size_t len, const char *spec_path, const FieldTable *t, void *s, cJSON **spec,
+int codec_spec_parse(const char *text, size_t len, const char *spec_path, const FieldTable *t, void *s, SpecScenario *sc,
                      char *err, size_t errlen) {
   char dir[4096];
   FieldsCtx ctx = {.dim = 3, .root = s, .user = dir};
   memset(s, 0, t->size);
   codec_dir_of(spec_path, dir, sizeof dir);
-  if (codec_parse(text, len, "spec", spec, err, errlen)) return -1;
-  return fields_read(*spec, "", t, s, &ctx, err, errlen);
+  if (codec_parse(text, len, "spec", &sc->spec, err, errlen)) return -1;
+  return fields_read(sc->spec, "", t, s, &ctx, err, errlen);
 }
 
 void codec_spec_free(SpecScenario *sc) {
+  cJSON_Delete(sc->spec);
   cJSON_Delete(sc->doc);
   cJSON_Delete(sc->full);
-  sc->doc = sc->full = NULL;
+  sc->spec = sc->doc = sc->full = NULL;
 }
 
 int codec_spec_prefix(char *err, size_t errlen, const char *fmt, ...) {

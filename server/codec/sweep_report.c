@@ -87,7 +87,7 @@ static cJSON *run_values(const SweepSpec *s, long index) {
 
 int codec_sweep_write_report(const SweepSpec *s, const SweepReport *r, const char *path,
                              char *err, size_t errlen) {
-  char *spec_text = codec_spec_text(s->spec, s->sc.doc);
+  char *spec_text = codec_spec_text(s->sc.spec, s->sc.doc);
   cJSON *root = cJSON_CreateObject(), *spec = spec_text ? cJSON_Parse(spec_text) : NULL;
   free(spec_text);
   if (!root || !spec) {

@@ -35,8 +35,7 @@ typedef struct TuneTerm {
 } TuneTerm;
 
 typedef struct TuneSpec {
-  SpecScenario sc;                   /* the scenario */
-  cJSON *spec;                       /* the tune spec as given, owned */
+  SpecScenario sc;                   /* the tune spec as given and its scenario */
   int n_params;
   TuneParam params[TUNE_MAX_PARAMS];
   int n_terms;

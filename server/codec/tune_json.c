@@ -151,7 +151,7 @@ static int spec_check(const cJSON *obj, const char *path, void *p, FieldsCtx *ct
 }
 
 int codec_tune_parse(const char *text, size_t len, const char *spec_path, TuneSpec *out, char *err, size_t errlen) {
-  if (codec_spec_parse(text, len, spec_path, &codec_tune_table, out, &out->spec, err, errlen) == 0) return 0;
+  if (codec_spec_parse(text, len, spec_path, &codec_tune_table, out, &out->sc, err, errlen) == 0) return 0;
   codec_tune_free(out);
   return -1;
 }
@@ -159,7 +159,6 @@ int codec_tune_parse(const char *text, size_t len, const char *spec_path, TuneSp
 void codec_tune_free(TuneSpec *s) {
   if (!s) return;
   codec_spec_free(&s->sc);
-  cJSON_Delete(s->spec);
   memset(s, 0, sizeof *s);
 }
 

@@ -21,7 +21,7 @@ typedef struct WorkspaceAxis {
 } WorkspaceAxis;
 
 typedef struct WorkspaceSpec {
-  SpecScenario sc;              /* the scenario as given */
+  SpecScenario sc;              /* the spec and its scenario as given */
   SpatialDef *def;              /* the scenario (a planar scenario of the paper's robot is read
                                    into its robot-file form); owned */
   char body_name[32];           /* the mapped body, as given */

@@ -138,14 +138,13 @@ const FieldTable codec_workspace_table = {
 
 int codec_workspace_parse(const char *text, size_t len, const char *spec_path, WorkspaceSpec *out, char *err,
                           size_t errlen) {
-  cJSON *root = NULL, *full = NULL;
+  cJSON *full = NULL;
   WorkspaceSpec s;
-  int rc = codec_spec_parse(text, len, spec_path, &codec_workspace_table, &s, &root, err, errlen);
+  int rc = codec_spec_parse(text, len, spec_path, &codec_workspace_table, &s, &s.sc, err, errlen);
   /* the spec as run: the scenario written whole, the rest as given */
-  if (rc == 0 && (!(full = codec_spatial_scenario_to_json(s.def)) || !(s.text = codec_spec_text(root, full))))
+  if (rc == 0 && (!(full = codec_spatial_scenario_to_json(s.def)) || !(s.text = codec_spec_text(s.sc.spec, full))))
     rc = codec_errorf(err, errlen, "out of memory");
   cJSON_Delete(full);
-  cJSON_Delete(root);
   if (rc) codec_workspace_free(&s);
   else *out = s;
   return rc;

@@ -38,7 +38,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   char err[1024], text[SWEEP_MAX_VALUE_TEXT + 8];
   if (too_many_values(data, size)) return 0;
   if (codec_sweep_parse((const char *)data, size, "/nonexistent-mmsim-fuzz/spec.json", &s, err, sizeof err) != 0) return 0;
-  free(codec_spec_text(s.spec, s.sc.doc));
+  free(codec_spec_text(s.sc.spec, s.sc.doc));
   long last = s.n_runs - 1;
   for (long i = 0; i <= last; i += last > 0 ? last : 1) {
     for (int a = 0; a < s.n_axes; a++) (void)codec_sweep_axis_text(&s, a, codec_sweep_axis_k(&s, i, a), text, sizeof text);
