@@ -104,10 +104,7 @@ int codec_sweep_write_report(const SweepSpec *s, const SweepReport *r, const cha
   cJSON *ranks = cJSON_AddArrayToObject(root, "ranks");
   for (int k = 0; ranks && k < r->processes; k++) {
     cJSON *o = cJSON_CreateObject();
-    if (!o || !cJSON_AddItemToArray(ranks, o)) {
-      cJSON_Delete(o);
-      break;
-    }
+    if (!cJSON_AddItemToArray(ranks, o)) break;   /* o is NULL: out of memory */
     cJSON_AddNumberToObject(o, "rank", k);
     cJSON_AddNumberToObject(o, "runs", (double)r->rank_runs[k]);
     cJSON_AddNumberToObject(o, "busy_s", r->rank_busy_s[k]);
