@@ -119,6 +119,19 @@ static const Field var_fields[] = {
   PAIR("lognormal", a, "[median > 0, sigma of the log >= 0]: median * exp(sigma * z)"),
   PAIR("truncated", lo, "with normal: [lo, hi], draws outside are drawn again (the interval must hold >= 0.1 % of the normal)"),
 };
+/* each distribution's rule on its [a, b], in SweepDist's order, and what its message wants */
+typedef struct DistRule {
+  int a_pos, b_nonneg, ordered, integers;    /* a > 0; b >= 0; a <= b; both integers within +-2^53 */
+  const char *want;
+} DistRule;
+static const DistRule dist_rules[] = {
+  {0, 0, 1, 0, "expected a <= b"},
+  {0, 1, 0, 0, "the standard deviation must be >= 0"},
+  {1, 0, 1, 0, "expected 0 < a <= b"},
+  {0, 0, 1, 1, "expected integers lo <= hi within +-2^53"},
+  {1, 1, 0, 0, "expected [median > 0, sigma of the log >= 0]"},
+};
+
 /* one Monte-Carlo variable (var_fields): exactly one distribution, its numbers in range,
  * "truncated" with a normal only and holding a fair share of it; the path not swept twice and
  * judged by the reader on the distribution's middle (a draw the reader refuses makes that run a
@@ -134,26 +147,11 @@ static int var_check(const cJSON *item, const char *where, void *p, FieldsCtx *c
   const cJSON *d = item->child == tr ? tr->next : item->child;
   for (int k = 0; k < 5; k++)   /* the distributions: var_fields' first five, in SweepDist's order */
     if (strcmp(d->string, var_fields[k].key) == 0) v->dist = (SweepDist)k;
-  codec_errorf(f, sizeof f, "%s.%s", where, d->string);
+  const DistRule *r = &dist_rules[v->dist];
   double a = v->a, b = v->b;
-  switch (v->dist) {
-  case SWEEP_NORMAL:
-    if (!(b >= 0)) return codec_errorf(err, errlen, "%s: the standard deviation must be >= 0", f);
-    break;
-  case SWEEP_LOGNORMAL:
-    if (!(a > 0 && b >= 0)) return codec_errorf(err, errlen, "%s: expected [median > 0, sigma of the log >= 0]", f);
-    break;
-  case SWEEP_LOGUNIFORM:
-    if (!(a > 0 && b >= a)) return codec_errorf(err, errlen, "%s: expected 0 < a <= b", f);
-    break;
-  case SWEEP_INT:
-    if (a != floor(a) || b != floor(b) || !(b >= a) || fabs(a) > MAX_SEED || fabs(b) > MAX_SEED)
-      return codec_errorf(err, errlen, "%s: expected integers lo <= hi within +-2^53", f);
-    break;
-  case SWEEP_UNIFORM:
-    if (!(b >= a)) return codec_errorf(err, errlen, "%s: expected a <= b", f);
-    break;
-  }
+  if ((r->a_pos && !(a > 0)) || (r->b_nonneg && !(b >= 0)) || (r->ordered && !(b >= a)) ||
+      (r->integers && (a != floor(a) || b != floor(b) || fabs(a) > MAX_SEED || fabs(b) > MAX_SEED)))
+    return codec_errorf(err, errlen, "%s.%s: %s", where, d->string, r->want);
   if (tr) {
     codec_errorf(f, sizeof f, "%s.truncated", where);
     if (!(v->hi >= v->lo)) return codec_errorf(err, errlen, "%s: expected lo <= hi", f);
@@ -239,9 +237,8 @@ static int spec_check(const cJSON *obj, const char *path, void *p, FieldsCtx *ct
 }
 
 static const Field spec_fields[] = {
-  {.key = "description", .type = FT_HOOK, .hook = &fields_text_hook},
-  {.key = "scenario", .type = FT_HOOK, .off = offsetof(SweepSpec, sc), .flags = FIELD_REQ, .hook = &codec_spec_scenario_hook,
-   .doc = "the base scenario: a file path (relative to the spec's folder) or an inline scenario object (docs/scenario.md)"},
+  CODEC_SPEC_FIELDS(SweepSpec, sc, "the base scenario: a file path (relative to the spec's folder) or an inline scenario "
+                                   "object (docs/scenario.md)"),
   {.key = "run_timeout_s", .type = FT_NUM, .off = offsetof(SweepSpec, run_timeout_s), .flags = FIELD_GT, .hi = INFINITY,
    .doc = "wall-time limit per run: a timeout row past it"},
   {.key = "objective", .type = FT_OBJ, .sub = &objective_table},
@@ -265,7 +262,7 @@ _Static_assert(sizeof(long) == 8 && sizeof(uint64_t) == 8, "samples and seed are
 
 int codec_sweep_parse(const char *text, size_t len, const char *spec_path, SweepSpec *out,
                       char *err, size_t errlen) {
-  if (codec_spec_parse(text, len, spec_path, &codec_sweep_table, out, &out->spec, err, errlen) == 0) return 0;
+  if (codec_spec_parse(text, len, spec_path, &codec_sweep_table, out, &out->sc, err, errlen) == 0) return 0;
   codec_sweep_free(out);
   return -1;
 }
@@ -274,7 +271,6 @@ void codec_sweep_free(SweepSpec *s) {
   if (!s) return;
   for (int a = 0; a < s->n_axes; a++) cJSON_Delete(s->axes[a].values);
   if (s->n_axes < SWEEP_MAX_AXES) cJSON_Delete(s->axes[s->n_axes].values);   /* one read half-way */
-  cJSON_Delete(s->spec);
   codec_spec_free(&s->sc);
   memset(s, 0, sizeof *s);
 }
@@ -322,36 +318,28 @@ double codec_sweep_draw(const SweepSpec *s, long index, int v) {
 }
 
 cJSON *codec_sweep_run_doc(const SweepSpec *s, long index, int draws, char *err, size_t errlen) {
-  char msg[768];
   cJSON *doc = cJSON_Duplicate(s->sc.doc, 1);
   if (!doc) return codec_errorf(err, errlen, "out of memory"), NULL;
   for (int a = 0; a < s->n_axes; a++)
     if (codec_spec_put(doc, &s->sc, s->axes[a].path, cJSON_GetArrayItem(s->axes[a].values, codec_sweep_axis_k(s, index, a)), 0,
-                       msg, sizeof msg)) {
-      codec_errorf(err, errlen, "run %ld: grid[\"%s\"]: %s", index, s->axes[a].path, msg);
-      goto fail;
-    }
+                       err, errlen))
+      return codec_spec_prefix(err, errlen, "run %ld: grid[\"%s\"]", index, s->axes[a].path), NULL;
   for (int v = 0; v < s->n_vars && draws; v++) {
     double x = codec_sweep_draw(s, index, v);
     if (!isfinite(x)) {
-      codec_errorf(err, errlen, "run %ld: random.vars[\"%s\"]: the draw is not a finite number (%.17g)", index, s->vars[v].path, x);
-      goto fail;
+      cJSON_Delete(doc);
+      return codec_errorf(err, errlen, "run %ld: random.vars[\"%s\"]: the draw is not a finite number (%.17g)", index,
+                          s->vars[v].path, x), NULL;
     }
-    if (codec_spec_put(doc, &s->sc, s->vars[v].path, NULL, x, msg, sizeof msg)) {
-      codec_errorf(err, errlen, "run %ld: random.vars[\"%s\"]: %s", index, s->vars[v].path, msg);
-      goto fail;
-    }
+    if (codec_spec_put(doc, &s->sc, s->vars[v].path, NULL, x, err, errlen))
+      return codec_spec_prefix(err, errlen, "run %ld: random.vars[\"%s\"]", index, s->vars[v].path), NULL;
   }
   return doc;
-fail:
-  cJSON_Delete(doc);
-  return NULL;
 }
 
 int codec_sweep_run_def(const SweepSpec *s, long index, void *def, char *err, size_t errlen) {
-  char msg[768];
   cJSON *doc = codec_sweep_run_doc(s, index, def != NULL, err, errlen);
   if (!doc) return -1;
-  if (codec_spec_read(&s->sc, doc, def, NULL, msg, sizeof msg) == 0) return 0;
-  return codec_errorf(err, errlen, "run %ld: the scenario reader refuses its values: %s", index, msg);
+  if (codec_spec_read(&s->sc, doc, def, NULL, err, errlen) == 0) return 0;
+  return codec_spec_prefix(err, errlen, "run %ld: the scenario reader refuses its values", index);
 }

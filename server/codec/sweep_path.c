@@ -5,6 +5,7 @@
 #include "codec/fields.h"
 
 #include <ctype.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -214,29 +215,41 @@ static int scenario_read(const cJSON *it, const char *path, void *slot, FieldsCt
 const FieldHook codec_spec_scenario_hook = {
   scenario_read, NULL, "{\"oneOf\": [{\"type\": \"string\", \"minLength\": 1}, {\"type\": \"object\"}]}"};
 
-int codec_spec_parse(const char *text, size_t len, const char *spec_path, const FieldTable *t, void *s, cJSON **spec,
+int codec_spec_parse(const char *text, size_t len, const char *spec_path, const FieldTable *t, void *s, SpecScenario *sc,
                      char *err, size_t errlen) {
   char dir[4096];
   FieldsCtx ctx = {.dim = 3, .root = s, .user = dir};
   memset(s, 0, t->size);
   codec_dir_of(spec_path, dir, sizeof dir);
-  if (codec_parse(text, len, "spec", spec, err, errlen)) return -1;
-  return fields_read(*spec, "", t, s, &ctx, err, errlen);
+  if (codec_parse(text, len, "spec", &sc->spec, err, errlen)) return -1;
+  return fields_read(sc->spec, "", t, s, &ctx, err, errlen);
 }
 
 void codec_spec_free(SpecScenario *sc) {
+  cJSON_Delete(sc->spec);
   cJSON_Delete(sc->doc);
   cJSON_Delete(sc->full);
-  sc->doc = sc->full = NULL;
+  sc->spec = sc->doc = sc->full = NULL;
+}
+
+int codec_spec_prefix(char *err, size_t errlen, const char *fmt, ...) {
+  char where[512], msg[1024];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(where, sizeof where, fmt, ap);
+  va_end(ap);
+  snprintf(msg, sizeof msg, "%s", err);
+  return codec_errorf(err, errlen, "%s: %s", where, msg);
 }
 
 int codec_spec_put(cJSON *doc, const SpecScenario *sc, const char *path, const cJSON *value, double x, char *err,
                    size_t errlen) {
   int created;
   cJSON *num = value ? NULL : cJSON_CreateNumber(x);
-  if (!value && !num) return codec_errorf(err, errlen, "out of memory");
-  int rc = codec_path_set(doc, sc->full, path, value ? value : num, &created, err, errlen);
+  int rc = !value && !num ? codec_errorf(err, errlen, "out of memory")
+                          : codec_path_set(doc, sc->full, path, value ? value : num, &created, err, errlen);
   cJSON_Delete(num);
+  if (rc) cJSON_Delete(doc);
   return rc;
 }
 

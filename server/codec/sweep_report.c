@@ -39,11 +39,10 @@ int codec_sweep_axis_number(const SweepSpec *s, int a, int k, double *v) {
 }
 
 char *codec_sweep_run_scenario_text(const SweepSpec *s, long index, char *err, size_t errlen) {
-  char msg[768];
   cJSON *full = NULL, *doc = codec_sweep_run_doc(s, index, 1, err, errlen);
   if (!doc) return NULL;
-  if (codec_spec_read(&s->sc, doc, NULL, &full, msg, sizeof msg))
-    return codec_errorf(err, errlen, "run %ld: the scenario reader refuses its values: %s", index, msg), NULL;
+  if (codec_spec_read(&s->sc, doc, NULL, &full, err, errlen))
+    return codec_spec_prefix(err, errlen, "run %ld: the scenario reader refuses its values", index), NULL;
   /* every number exact (cJSON's 15 digits read back only within an epsilon): `mmsim run` on the
    * printed scenario runs exactly the sweep's run */
   char *text = codec_exact_numbers(full->child) == 0 ? cJSON_Print(full) : NULL;
@@ -88,7 +87,7 @@ static cJSON *run_values(const SweepSpec *s, long index) {
 
 int codec_sweep_write_report(const SweepSpec *s, const SweepReport *r, const char *path,
                              char *err, size_t errlen) {
-  char *spec_text = codec_spec_text(s->spec, s->sc.doc);
+  char *spec_text = codec_spec_text(s->sc.spec, s->sc.doc);
   cJSON *root = cJSON_CreateObject(), *spec = spec_text ? cJSON_Parse(spec_text) : NULL;
   free(spec_text);
   if (!root || !spec) {
@@ -105,10 +104,7 @@ int codec_sweep_write_report(const SweepSpec *s, const SweepReport *r, const cha
   cJSON *ranks = cJSON_AddArrayToObject(root, "ranks");
   for (int k = 0; ranks && k < r->processes; k++) {
     cJSON *o = cJSON_CreateObject();
-    if (!o || !cJSON_AddItemToArray(ranks, o)) {
-      cJSON_Delete(o);
-      break;
-    }
+    if (!cJSON_AddItemToArray(ranks, o)) break;   /* o is NULL: out of memory */
     cJSON_AddNumberToObject(o, "rank", k);
     cJSON_AddNumberToObject(o, "runs", (double)r->rank_runs[k]);
     cJSON_AddNumberToObject(o, "busy_s", r->rank_busy_s[k]);

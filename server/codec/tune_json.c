@@ -101,9 +101,8 @@ static const FieldTable cases_table = {
 static int spec_check(const cJSON *obj, const char *path, void *p, FieldsCtx *ctx, char *err, size_t errlen);
 
 static const Field spec_fields[] = {
-  {.key = "description", .type = FT_HOOK, .hook = &fields_text_hook},
-  {.key = "scenario", .type = FT_HOOK, .off = offsetof(TuneSpec, sc), .flags = FIELD_REQ, .hook = &codec_spec_scenario_hook,
-   .doc = "a file path (relative to the spec's folder) or an inline scenario object (docs/scenario.md)"},
+  CODEC_SPEC_FIELDS(TuneSpec, sc,
+                    "a file path (relative to the spec's folder) or an inline scenario object (docs/scenario.md)"),
   {.key = "parameters", .type = FT_MAP, .off = offsetof(TuneSpec, params), .n = TUNE_MAX_PARAMS, .flags = FIELD_REQ,
    .lo = 1, .sub = &param_table, .count_off = offsetof(TuneSpec, n_params), .key_off = offsetof(TuneParam, path),
    .key_n = SWEEP_MAX_PATH, .key_schema = CODEC_PATH_SCHEMA,
@@ -152,7 +151,7 @@ static int spec_check(const cJSON *obj, const char *path, void *p, FieldsCtx *ct
 }
 
 int codec_tune_parse(const char *text, size_t len, const char *spec_path, TuneSpec *out, char *err, size_t errlen) {
-  if (codec_spec_parse(text, len, spec_path, &codec_tune_table, out, &out->spec, err, errlen) == 0) return 0;
+  if (codec_spec_parse(text, len, spec_path, &codec_tune_table, out, &out->sc, err, errlen) == 0) return 0;
   codec_tune_free(out);
   return -1;
 }
@@ -160,35 +159,25 @@ int codec_tune_parse(const char *text, size_t len, const char *spec_path, TuneSp
 void codec_tune_free(TuneSpec *s) {
   if (!s) return;
   codec_spec_free(&s->sc);
-  cJSON_Delete(s->spec);
   memset(s, 0, sizeof *s);
 }
 
 cJSON *codec_tune_doc(const TuneSpec *s, const double *values, int c, char *err, size_t errlen) {
-  char msg[768];
   cJSON *doc = cJSON_Duplicate(s->sc.doc, 1);
   if (!doc) return codec_errorf(err, errlen, "out of memory"), NULL;
   const cJSON *cs = c >= 0 ? s->cases[c] : NULL;
   for (const cJSON *v = cs ? cs->child : NULL; v; v = v->next)
-    if (codec_spec_put(doc, &s->sc, v->string, v, 0, msg, sizeof msg)) {
-      codec_errorf(err, errlen, "cases.each[%d][\"%s\"]: %s", c, v->string, msg);
-      goto fail;
-    }
+    if (codec_spec_put(doc, &s->sc, v->string, v, 0, err, errlen))
+      return codec_spec_prefix(err, errlen, "cases.each[%d][\"%s\"]", c, v->string), NULL;
   for (int p = 0; values && p < s->n_params; p++)
-    if (codec_spec_put(doc, &s->sc, s->params[p].path, NULL, values[p], msg, sizeof msg)) {
-      codec_errorf(err, errlen, "parameters[\"%s\"]: %s", s->params[p].path, msg);
-      goto fail;
-    }
+    if (codec_spec_put(doc, &s->sc, s->params[p].path, NULL, values[p], err, errlen))
+      return codec_spec_prefix(err, errlen, "parameters[\"%s\"]", s->params[p].path), NULL;
   return doc;
-fail:
-  cJSON_Delete(doc);
-  return NULL;
 }
 
 int codec_tune_def(const TuneSpec *s, const double *values, int c, void *def, char *err, size_t errlen) {
-  char msg[768];
   cJSON *doc = codec_tune_doc(s, values, c, err, errlen);
   if (!doc) return -1;
-  if (codec_spec_read(&s->sc, doc, def, NULL, msg, sizeof msg) == 0) return 0;
-  return codec_errorf(err, errlen, "the scenario reader refuses the values: %s", msg);
+  if (codec_spec_read(&s->sc, doc, def, NULL, err, errlen) == 0) return 0;
+  return codec_spec_prefix(err, errlen, "the scenario reader refuses the values");
 }
