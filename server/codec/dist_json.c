@@ -327,6 +327,12 @@ typedef struct DistList {
 #define LIST_AT(T) (offsetof(T, dist) - offsetof(T, n_dist) == offsetof(DistList, dist))
 _Static_assert(LIST_AT(SimDef) && LIST_AT(SpatialDef), "n_dist, dist[] laid out as a DistList");
 
+void codec_dists_free(void *def, size_t off) {
+  DistList *l = def ? (DistList *)((char *)def + off) : NULL;
+  for (int k = 0; l && k < l->n && k < SIM_MAX_DIST; k++) dist_free(&l->dist[k]);
+  if (l) l->n = 0;
+}
+
 static int dists_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
   CodecScenarioUser u = *(const CodecScenarioUser *)ctx->user;
   DistList *l = slot;
@@ -334,8 +340,7 @@ static int dists_read(const cJSON *it, const char *path, void *slot, FieldsCtx *
   if (!it) return 0;
   if (!cJSON_IsArray(it) || cJSON_GetArraySize(it) > SIM_MAX_DIST)
     return codec_errorf(err, errlen, "%s: expected an array of at most %d disturbances", path, SIM_MAX_DIST);
-  for (int k = 0; k < l->n; k++) dist_free(&l->dist[k]);
-  l->n = 0;
+  codec_dists_free(l, 0);
   for (const cJSON *c = it->child; c; c = c->next, i++) {
     DistDoc *doc = calloc(1, sizeof *doc);
     FieldsCtx dc = {.items = 1, .user = &u};

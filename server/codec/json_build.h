@@ -47,6 +47,9 @@ extern const FieldTable codec_dist_table;   /* one disturbance, for the schema *
 #define CODEC_DISTS_FIELD(T) \
   {.key = "disturbances", .type = FT_HOOK, .off = offsetof(T, n_dist), .hook = &codec_dists_hook, .sub = &codec_dist_table, \
    .n = SIM_MAX_DIST}
+/* the csv rows of the disturbances at def + off (n_dist, dist[] of SimDef or SpatialDef) freed,
+ * none left; NULL-safe */
+void codec_dists_free(void *def, size_t off);
 /* "name": a string of at most 63 characters (absent: the struct's) */
 extern const FieldHook codec_name_hook;
 

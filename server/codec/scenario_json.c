@@ -1,5 +1,6 @@
-/* Scenario files <-> SimDef (format: docs/scenario.md): reading on top of sim_default_def()
- * with messages that name the JSON field path, writing every field back explicitly. */
+/* The short form of scenarios <-> SimDef (format: docs/scenario.md): its table, read over
+ * sim_default_def() with messages that name the JSON field path and written back whole by the
+ * reader and writer of both forms (spatial_scenario_json.c). */
 #include "codec/codec.h"
 #include "codec/json_build.h"
 
@@ -120,6 +121,13 @@ static const Field tau_fields[] = {
 };
 static const FieldTable tau_table = {tau_fields, 2, 2 * sizeof(double), NULL, NULL, NULL, NULL};
 
+/* what sim_check_def refuses, with the field renamed to its JSON path */
+static int short_check(const cJSON *obj, const char *path, void *s, FieldsCtx *ctx, char *err, size_t errlen) {
+  char msg[512];
+  (void)obj, (void)path, (void)ctx;
+  return sim_check_def(s, msg, sizeof msg) ? codec_renamed(err, errlen, "", sim_renames, msg) : 0;
+}
+
 /* the short form (docs/scenario.md), read over sim_default_def(): what is absent stays the paper's */
 static const Field scenario_fields[] = {
   {.key = "name", .type = FT_HOOK, .off = offsetof(SimDef, name), .hook = &codec_name_hook},
@@ -136,35 +144,4 @@ static const Field scenario_fields[] = {
 const FieldTable codec_short_scenario_table = {
   scenario_fields, FIELDS_N(scenario_fields), sizeof(SimDef),
   "the short form of a scenario for the paper's robot (params, macro/micro waypoints X, x), translated at load into the "
-  "body-named form; every key has the paper scenario's value when absent", NULL, NULL, NULL};
-
-int codec_scenario_from_json(const cJSON *obj, SimDef *out, const char *base_dir, char *err,
-                             size_t errlen) {
-  SimDef def = sim_default_def();
-  CodecScenarioUser u = {base_dir, obj, NULL};
-  FieldsCtx ctx = {.keep = 1, .items = 1, .user = &u};
-  char msg[512];
-
-  if (!cJSON_IsObject(obj)) return codec_errorf(err, errlen, "scenario: expected an object");
-  if (fields_read(obj, "", &codec_short_scenario_table, &def, &ctx, err, errlen)) goto fail;
-  if (sim_check_def(&def, msg, sizeof msg)) {
-    codec_renamed(err, errlen, "", sim_renames, msg);
-    goto fail;
-  }
-  *out = def;
-  return 0;
-fail:
-  codec_scenario_free(&def);
-  return -1;
-}
-
-cJSON *codec_scenario_to_json(const SimDef *def) {
-  CodecScenarioUser u = {0};
-  FieldsCtx ctx = {.user = &u};
-  return fields_write(&codec_short_scenario_table, def, &ctx);
-}
-
-void codec_scenario_free(SimDef *def) {
-  if (!def) return;
-  for (int i = 0; i < def->n_dist && i < SIM_MAX_DIST; i++) dist_free(&def->dist[i]);
-}
+  "body-named form; every key has the paper scenario's value when absent", NULL, short_check, NULL};

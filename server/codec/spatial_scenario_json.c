@@ -5,6 +5,7 @@
 #include "codec/fields.h"
 #include "codec/json_build.h"
 #include "codec/command.h"
+#include "codec/schema.h"
 #include "sim/robot_sanity.h"
 
 #include <math.h>
@@ -99,11 +100,6 @@ static int move_read(const cJSON *obj, const char *path, void *slot, FieldsCtx *
 static cJSON *move_write(const void *slot, const FieldsCtx *ctx);
 static const FieldHook move_hook = {move_read, move_write, "{\"type\": \"object\"}"};
 
-void codec_spatial_scenario_free(SpatialDef *def) {
-  for (int i = 0; def && i < def->n_dist; i++) dist_free(&def->dist[i]);
-  if (def) def->n_dist = 0;
-}
-
 /* ---- the document's table: hooks for what names bodies ---------------------------------- */
 
 static int robot_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
@@ -188,6 +184,12 @@ static int scenario_omit(const void *s, const Field *f, const FieldsCtx *ctx) {
          !(def->robot.dim == 2 && codec_robot_params(&def->robot, &p, msg, sizeof msg) == 0);
 }
 
+/* the simulator's own checks of the definition and of its start state */
+static int scenario_check(const cJSON *obj, const char *path, void *s, FieldsCtx *ctx, char *err, size_t errlen) {
+  (void)obj, (void)path, (void)ctx;
+  return ssim_check_def(s, err, errlen) || ssim_check_start(s, err, errlen) ? -1 : 0;
+}
+
 static const Field scenario_fields[] = {
   {.key = "name", .type = FT_HOOK, .off = offsetof(SpatialDef, name), .hook = &codec_name_hook},
   {.key = "description", .type = FT_HOOK, .hook = &fields_text_hook},
@@ -202,25 +204,8 @@ static const Field scenario_fields[] = {
 };
 const FieldTable codec_scenario_table = {
   scenario_fields, FIELDS_N(scenario_fields), sizeof(SpatialDef),
-  "a scenario (docs/scenario.md): a robot, its trajectory, gains and disturbances by body name, the run's settings", NULL, NULL,
-  scenario_omit};
-
-int codec_spatial_scenario_from_json(const cJSON *obj, SpatialDef *out, const char *base_dir, char *err, size_t errlen) {
-  SpatialDef *def = calloc(1, sizeof *def);
-  CodecScenarioUser u = {base_dir, obj, NULL};
-  FieldsCtx ctx = {.user = &u};
-  int rc = -1;
-  if (!def) return codec_errorf(err, errlen, "scenario: out of memory");
-  if (fields_read(obj, "", &codec_scenario_table, def, &ctx, err, errlen) == 0 && ssim_check_def(def, err, errlen) == 0 &&
-      ssim_check_start(def, err, errlen) == 0) {
-    *out = *def;
-    def->n_dist = 0;   /* the csv rows now belong to *out */
-    rc = 0;
-  }
-  codec_spatial_scenario_free(def);
-  free(def);
-  return rc;
-}
+  "a scenario (docs/scenario.md): a robot, its trajectory, gains and disturbances by body name, the run's settings", NULL,
+  scenario_check, scenario_omit};
 
 /* a scenario file of either form, relative files next to it; messages start with the path */
 static int load_file(const char *path, int spatial, void *out, char *err, size_t errlen) {
@@ -268,19 +253,56 @@ int codec_scenario_is_spatial(const char *path) {
   return spatial;
 }
 
-int codec_scenario_read(const cJSON *doc, const char *base_dir, int spatial, void *def, char *err, size_t errlen) {
-  return spatial ? codec_spatial_scenario_from_json(doc, def, base_dir, err, errlen) : codec_scenario_from_json(doc, def, base_dir, err, errlen);
+/* ---- both forms: the body-named one (SpatialDef) and the short one (SimDef), each a table read
+ * over its defaults and checked by the table's check hook ----------------------------------- */
+
+static const FieldTable *const form_table[] = {&codec_short_scenario_table, &codec_scenario_table};
+
+static const size_t form_dists[] = {offsetof(SimDef, n_dist), offsetof(SpatialDef, n_dist)};
+void codec_scenario_free(SimDef *def) { codec_dists_free(def, form_dists[0]); }
+void codec_spatial_scenario_free(SpatialDef *def) { codec_dists_free(def, form_dists[1]); }
+
+int codec_scenario_read(const cJSON *doc, const char *base_dir, int spatial, void *out, char *err, size_t errlen) {
+  size_t size = form_table[spatial]->size;
+  CodecScenarioUser u = {base_dir, doc, NULL};
+  FieldsCtx ctx = {.keep = 1, .items = 1, .user = &u};
+  if (!spatial && !cJSON_IsObject(doc)) return codec_errorf(err, errlen, "scenario: expected an object");
+  void *def = calloc(1, size);
+  if (!def) return codec_errorf(err, errlen, "scenario: out of memory");
+  /* what is absent: the table's defaults; in the short form the paper's (sim_default_def) */
+  if (spatial) fields_defaults(form_table[1], def);
+  else *(SimDef *)def = sim_default_def();
+  int rc = fields_read(doc, "", form_table[spatial], def, &ctx, err, errlen);
+  if (rc == 0) memcpy(out, def, size);   /* the csv rows now belong to *out */
+  else codec_dists_free(def, form_dists[spatial]);
+  free(def);
+  return rc;
 }
 
+int codec_scenario_from_json(const cJSON *obj, SimDef *out, const char *base_dir, char *err, size_t errlen) {
+  return codec_scenario_read(obj, base_dir, 0, out, err, errlen);
+}
+int codec_spatial_scenario_from_json(const cJSON *obj, SpatialDef *out, const char *base_dir, char *err, size_t errlen) {
+  return codec_scenario_read(obj, base_dir, 1, out, err, errlen);
+}
+
+/* every field written by its form's table, a body-named one's robot inline */
+static cJSON *write_form(const void *def, int spatial) {
+  const Robot *r = spatial ? &((const SpatialDef *)def)->robot : NULL;
+  CodecScenarioUser u = {NULL, NULL, r};
+  FieldsCtx ctx = {.dim = r ? r->dim : 0, .user = &u};
+  return fields_write(form_table[spatial], def, &ctx);
+}
+cJSON *codec_scenario_to_json(const SimDef *def) { return write_form(def, 0); }
+cJSON *codec_spatial_scenario_to_json(const SpatialDef *def) { return write_form(def, 1); }
+
 int codec_scenario_probe(const cJSON *doc, const char *base_dir, int spatial, cJSON **full, char *err, size_t errlen) {
-  void *def = calloc(1, spatial ? sizeof(SpatialDef) : sizeof(SimDef));
+  void *def = calloc(1, form_table[spatial]->size);
   int rc;
   if (!def) return codec_errorf(err, errlen, "out of memory");
   rc = codec_scenario_read(doc, base_dir, spatial, def, err, errlen);
-  if (rc == 0 && full && !(*full = spatial ? codec_spatial_scenario_to_json(def) : codec_scenario_to_json(def)))
-    rc = codec_errorf(err, errlen, "out of memory");
-  if (spatial) codec_spatial_scenario_free(def);
-  else codec_scenario_free(def);
+  if (rc == 0 && full && !(*full = write_form(def, spatial))) rc = codec_errorf(err, errlen, "out of memory");
+  codec_dists_free(def, form_dists[spatial]);
   free(def);
   return rc;
 }
@@ -333,11 +355,4 @@ static cJSON *move_write(const void *slot, const FieldsCtx *ctx) {
   }
   if (!ok) cJSON_Delete(traj);
   return ok ? traj : NULL;
-}
-
-cJSON *codec_spatial_scenario_to_json(const SpatialDef *def) {
-  FieldsCtx ctx = {.dim = def->robot.dim};
-  CodecScenarioUser u = {NULL, NULL, &def->robot};
-  ctx.user = &u;
-  return fields_write(&codec_scenario_table, def, &ctx);
 }
