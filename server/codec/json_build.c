@@ -29,6 +29,18 @@ void codec_push(cJSON *arr, cJSON *item, int *ok) {
   }
 }
 
+cJSON *codec_arrays(cJSON *obj, const CodecArray *a, int n) {
+  for (int k = 0; obj && k < n; k++) {
+    cJSON *v = a[k].m ? codec_rows(a[k].v, a[k].n, a[k].m) : cJSON_CreateDoubleArray(a[k].v, a[k].n);
+    if (!v || !cJSON_AddItemToObject(obj, a[k].key, v)) {
+      cJSON_Delete(v);
+      cJSON_Delete(obj);
+      return NULL;
+    }
+  }
+  return obj;
+}
+
 const char *const codec_run_resolvers[] = {"pinv", "feasible", NULL}, *const codec_run_ends[] = {"hold", "restart", NULL};
 
 /* solver {rtol, atol, max_step, max_steps, method, dt}: at the offset of rtol in SimDef and

@@ -15,6 +15,14 @@ cJSON *codec_add(cJSON *obj, const char *key, cJSON *item, int *ok);
 void codec_add_num(cJSON *obj, const char *key, double v, int *ok);
 void codec_add_nums(cJSON *obj, const char *key, const double *v, int n, int *ok);
 void codec_push(cJSON *arr, cJSON *item, int *ok);
+/* A writer's named array: n rows of m numbers, or n numbers (m = 0), row-major at v. */
+typedef struct CodecArray {
+  const char *key;
+  const double *v;
+  int n, m;
+} CodecArray;
+/* obj with the n arrays of a added in order (codec_rows for rows); NULL (obj deleted) if out of memory */
+cJSON *codec_arrays(cJSON *obj, const CodecArray *a, int n);
 
 /* The run keys both scenario forms have (docs/scenario.md), in the field tables of SimDef and
  * SpatialDef, whose tails from resolver on are laid out alike: resolver, solver {rtol, atol,

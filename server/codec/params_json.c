@@ -223,20 +223,14 @@ int codec_model_state_parse(const char *text, size_t len, CodecModelState *out, 
 }
 
 cJSON *codec_model_eval_to_json(const CodecModelEval *ev) {
-  static const char *const keys[] = {"L", "alpha", "l", "beta", "Ld", "alphad", "ld", "betad", "Ldd", "alphadd", "ldd", "betadd"};
   const ModelData *d = ev->d;
-  const double *vecs[] = {d->L,  ev->alpha, d->l,   ev->beta, d->Ld,      d->alphad,
-                          d->ld, d->betad,  d->Ldd, d->alphadd, d->ldd, d->betadd};
-  cJSON *obj = cJSON_CreateObject();
-  int ok = 1;
-  for (int k = 0; k < 12; k++) codec_add_nums(obj, keys[k], vecs[k], MODEL_NC, &ok);
-  codec_add(obj, "J_M", codec_rows(&d->J_M[0][0], MODEL_NC, 3), &ok);
-  codec_add(obj, "J_m", codec_rows(&d->J_m[0][0], MODEL_NC, 3), &ok);
-  codec_add(obj, "J_Mm", codec_rows(&d->J_Mm[0][0], MODEL_NC, 3), &ok);
-  codec_add(obj, "J_t", codec_rows(ev->J_t, MODEL_NT, MODEL_NQ), &ok);
-  codec_add_nums(obj, "residual", ev->residual, MODEL_NQ, &ok);
-  codec_add(obj, "mass_matrix", codec_rows(ev->mass, MODEL_NQ, MODEL_NQ), &ok);
-  codec_add_nums(obj, "bias", ev->bias, MODEL_NQ, &ok);
-  if (!ok) cJSON_Delete(obj);
-  return ok ? obj : NULL;
+  const CodecArray a[] = {
+    {"L", d->L, MODEL_NC, 0}, {"alpha", ev->alpha, MODEL_NC, 0}, {"l", d->l, MODEL_NC, 0}, {"beta", ev->beta, MODEL_NC, 0},
+    {"Ld", d->Ld, MODEL_NC, 0}, {"alphad", d->alphad, MODEL_NC, 0}, {"ld", d->ld, MODEL_NC, 0}, {"betad", d->betad, MODEL_NC, 0},
+    {"Ldd", d->Ldd, MODEL_NC, 0}, {"alphadd", d->alphadd, MODEL_NC, 0}, {"ldd", d->ldd, MODEL_NC, 0},
+    {"betadd", d->betadd, MODEL_NC, 0}, {"J_M", &d->J_M[0][0], MODEL_NC, 3}, {"J_m", &d->J_m[0][0], MODEL_NC, 3},
+    {"J_Mm", &d->J_Mm[0][0], MODEL_NC, 3}, {"J_t", ev->J_t, MODEL_NT, MODEL_NQ}, {"residual", ev->residual, MODEL_NQ, 0},
+    {"mass_matrix", ev->mass, MODEL_NQ, MODEL_NQ}, {"bias", ev->bias, MODEL_NQ, 0},
+  };
+  return codec_arrays(cJSON_CreateObject(), a, FIELDS_N(a));
 }

@@ -4,6 +4,7 @@
  * lumped line's results by a table (issue 21, 22). */
 #include "codec/codec.h"
 #include "codec/fields.h"
+#include "codec/json_build.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -142,15 +143,11 @@ cJSON *codec_spatial_eval_to_json(const Robot *r, const CodecCableEval *cab, con
     for (int b = 0; b < n; b++) Mr[a * n + b] = M[at[a] * N + at[b]];
   }
   FieldsCtx ctx = {.dim = r->dim};
+  const CodecArray rows[] = {
+    {"residual", rr, r->n_bodies, n / r->n_bodies}, {"W", Wr, n, nc}, {"mass_matrix", Mr, n, n}, {"bias", hr, n, 0}};
   cJSON *o = cJSON_CreateObject(), *cables = cJSON_AddArrayToObject(o, "cables");
-  int ok = cables != NULL;
-  for (int i = 0; ok && i < nc; i++) ok = cJSON_AddItemToArray(cables, fields_write(&cable_table, &cab[i], &ctx));
-  ok = ok && cJSON_AddItemToObject(o, "residual", codec_rows(rr, r->n_bodies, n / r->n_bodies)) &&
-       cJSON_AddItemToObject(o, "W", codec_rows(Wr, n, nc)) && cJSON_AddItemToObject(o, "mass_matrix", codec_rows(Mr, n, n)) &&
-       cJSON_AddItemToObject(o, "bias", cJSON_CreateDoubleArray(hr, n));
-  if (!ok) {
-    cJSON_Delete(o);
-    return NULL;
-  }
-  return o;
+  for (int i = 0; cables && i < nc; i++)
+    if (!cJSON_AddItemToArray(cables, fields_write(&cable_table, &cab[i], &ctx))) cables = NULL;
+  if (!cables) cJSON_Delete(o);
+  return cables ? codec_arrays(o, rows, FIELDS_N(rows)) : NULL;
 }
