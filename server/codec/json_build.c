@@ -7,28 +7,6 @@
 #include <string.h>
 #include "sim/spatial_sim.h"
 
-cJSON *codec_add(cJSON *obj, const char *key, cJSON *item, int *ok) {
-  if (!item || !obj || !cJSON_AddItemToObject(obj, key, item)) {
-    cJSON_Delete(item);
-    *ok = 0;
-    return NULL;
-  }
-  return item;
-}
-
-void codec_add_num(cJSON *obj, const char *key, double v, int *ok) { codec_add(obj, key, cJSON_CreateNumber(v), ok); }
-
-void codec_add_nums(cJSON *obj, const char *key, const double *v, int n, int *ok) {
-  codec_add(obj, key, cJSON_CreateDoubleArray(v, n), ok);
-}
-
-void codec_push(cJSON *arr, cJSON *item, int *ok) {
-  if (!item || !arr || !cJSON_AddItemToArray(arr, item)) {
-    cJSON_Delete(item);
-    *ok = 0;
-  }
-}
-
 cJSON *codec_arrays(cJSON *obj, const CodecArray *a, int n) {
   for (int k = 0; obj && k < n; k++) {
     cJSON *v = a[k].m ? codec_rows(a[k].v, a[k].n, a[k].m) : cJSON_CreateDoubleArray(a[k].v, a[k].n);
@@ -112,10 +90,15 @@ int codec_body_map_read(const cJSON *obj, const char *path, const Robot *r, cons
 
 cJSON *codec_body_map_write(const Robot *r, CodecBodyWrite write, const void *slot) {
   cJSON *o = cJSON_CreateObject();
-  int ok = 1;
-  for (int j = 0; j < r->n_bodies; j++) codec_add(o, r->body[j].name, write(r, j, slot), &ok);
-  if (!ok) cJSON_Delete(o);
-  return ok ? o : NULL;
+  for (int j = 0; o && j < r->n_bodies; j++) {
+    cJSON *v = write(r, j, slot);
+    if (!cJSON_AddItemToObject(o, r->body[j].name, v)) {
+      cJSON_Delete(v);
+      cJSON_Delete(o);
+      o = NULL;
+    }
+  }
+  return o;
 }
 
 int codec_renamed(char *err, size_t errlen, const char *prefix, const CodecRename *table, const char *msg) {

@@ -1,6 +1,5 @@
 /* What the scenario tables share (scenario_json.c, spatial_scenario_json.c, dist_json.c), and the
- * builders of the JSON their hooks emit:
- * each remembers a failed allocation in *ok, so a writer checks once at the end. */
+ * writers of the JSON their hooks emit beside the tables (named arrays, objects keyed by body names). */
 #ifndef MMSIM_CODEC_JSON_BUILD_H
 #define MMSIM_CODEC_JSON_BUILD_H
 
@@ -10,11 +9,6 @@
 #include "sim/sim.h"
 #include "model/spatial.h"
 
-/* item added to obj under key (item NULL, or a failed add: *ok = 0, item freed, NULL back) */
-cJSON *codec_add(cJSON *obj, const char *key, cJSON *item, int *ok);
-void codec_add_num(cJSON *obj, const char *key, double v, int *ok);
-void codec_add_nums(cJSON *obj, const char *key, const double *v, int n, int *ok);
-void codec_push(cJSON *arr, cJSON *item, int *ok);
 /* A writer's named array: n rows of m numbers, or n numbers (m = 0), row-major at v. */
 typedef struct CodecArray {
   const char *key;

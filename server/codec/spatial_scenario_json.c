@@ -47,25 +47,43 @@ int codec_robot_path(const char *file, const char *base_dir, char *out, size_t n
 
 static const cJSON *item_of(const cJSON *obj, const char *key) { return cJSON_GetObjectItemCaseSensitive(obj, key); }
 
-/* one body of the short form's segment: from, to (dim numbers), rotation_deg (3 numbers in 3-D,
- * one angle about z in 2-D), below 180 degrees */
+/* one body's pose in a trajectory, declared once for the reader and the writer: a segment's
+ * {from, to, rotation_deg} (the short form's one segment; to: from when absent) or a waypoint's
+ * {p, rotation_deg} (written; read by codec_body_traj_read): dim numbers (m, world), and one
+ * angle about z in 2-D or a rotation vector in 3-D (deg), below 180 degrees */
+typedef struct BodyMove {
+  double from[3], to[3], deg[3];
+} BodyMove;
+static int segment_check(const cJSON *obj, const char *path, void *s, FieldsCtx *ctx, char *err, size_t errlen) {
+  BodyMove *b = s;
+  (void)ctx;
+  if (!item_of(obj, "to")) memcpy(b->to, b->from, sizeof b->to);
+  if (sqrt(b->deg[0] * b->deg[0] + b->deg[1] * b->deg[1] + b->deg[2] * b->deg[2]) >= 180.0)
+    return codec_errorf(err, errlen, "%s.rotation_deg: the rotation must be below 180 degrees", path);
+  return 0;
+}
+#define MOVE_VEC(k, m) {.key = k, .type = FT_VEC, .off = offsetof(BodyMove, m), .n = FIELD_DIM}
+#define MOVE_ROT2 {.key = "rotation_deg", .type = FT_NUM, .off = offsetof(BodyMove, deg[2])}
+#define MOVE_ROT3 {.key = "rotation_deg", .type = FT_VEC, .off = offsetof(BodyMove, deg), .n = 3}
+static const Field seg2[] = {MOVE_VEC("from", from), MOVE_VEC("to", to), MOVE_ROT2},
+                   seg3[] = {MOVE_VEC("from", from), MOVE_VEC("to", to), MOVE_ROT3},
+                   wp2[] = {MOVE_VEC("p", from), MOVE_ROT2}, wp3[] = {MOVE_VEC("p", from), MOVE_ROT3};
+static const FieldTable move_tables[2][2] = {   /* [a waypoint's][dim 3] */
+  {{seg2, 3, sizeof(BodyMove), NULL, NULL, segment_check, NULL}, {seg3, 3, sizeof(BodyMove), NULL, NULL, segment_check, NULL}},
+  {{wp2, 2, sizeof(BodyMove), NULL, NULL, NULL, NULL}, {wp3, 2, sizeof(BodyMove), NULL, NULL, NULL, NULL}},
+};
+
+/* the short form's segment, every body's: from (the home position when absent), to, rotation (rad) */
 typedef struct Segment { double from[ROBOT_MAX_BODIES][3], to[ROBOT_MAX_BODIES][3], rot[ROBOT_MAX_BODIES][3]; } Segment;
 static int segment_read(const cJSON *c, const char *path, int j, void *slot, const Robot *r, char *err, size_t errlen) {
-  static const char *const keys[] = {"from", "to", "rotation_deg", NULL};
-  const cJSON *f = item_of(c, "from"), *t = item_of(c, "to"), *rd = item_of(c, "rotation_deg");
   Segment *sg = slot;
-  char fp[3][128];
-  double deg[3] = {0, 0, 0};
-  for (int k = 0; k < 3; k++) snprintf(fp[k], sizeof fp[k], "%s.%s", path, keys[k]);
-  if (codec_check_keys(c, path, keys, err, errlen) || (f && codec_read_numbers(f, fp[0], sg->from[j], r->dim, err, errlen)))
-    return -1;
-  memcpy(sg->to[j], sg->from[j], sizeof sg->to[j]);
-  if (t && codec_read_numbers(t, fp[1], sg->to[j], r->dim, err, errlen)) return -1;
-  if (rd && r->dim == 2 && codec_read_number(rd, fp[2], &deg[2], err, errlen)) return -1;
-  if (rd && r->dim == 3 && codec_read_numbers(rd, fp[2], deg, 3, err, errlen)) return -1;
-  for (int k = 0; k < 3; k++) sg->rot[j][k] = deg[k] * (PI / 180.0);
-  if (sqrt(deg[0] * deg[0] + deg[1] * deg[1] + deg[2] * deg[2]) >= 180.0)
-    return codec_errorf(err, errlen, "%s: the rotation must be below 180 degrees", fp[2]);
+  BodyMove b = {0};
+  FieldsCtx ctx = {.dim = r->dim, .keep = 1, .items = 1};
+  memcpy(b.from, sg->from[j], sizeof b.from);
+  if (fields_read(c, path, &move_tables[0][r->dim == 3], &b, &ctx, err, errlen)) return -1;
+  memcpy(sg->from[j], b.from, sizeof b.from);
+  memcpy(sg->to[j], b.to, sizeof b.to);
+  for (int k = 0; k < 3; k++) sg->rot[j][k] = b.deg[k] * (PI / 180.0);
   return 0;
 }
 
@@ -115,19 +133,27 @@ static cJSON *robot_write(const void *slot, const FieldsCtx *ctx) {
 }
 static const FieldHook robot_hook = {robot_read, robot_write, "{\"type\": [\"string\", \"object\"]}"};
 
-/* every body's gains {kp, kd}, each >= 0 (codec_body_axes_read) */
-static int body_gains_read(const cJSON *g, const char *path, int j, void *slot, const Robot *r, char *err, size_t errlen) {
-  static const char *const keys[] = {"kp", "kd", NULL};
-  SpatialGains *gj = (SpatialGains *)slot + j;
-  char fp[2][80];
-  for (int k = 0; k < 2; k++) snprintf(fp[k], sizeof fp[k], "%s.%s", path, keys[k]);
-  if (codec_check_keys(g, path, keys, err, errlen) ||
-      codec_body_axes_read(item_of(g, "kp"), fp[0], r->dim, 0, gj->kp, err, errlen) ||
-      codec_body_axes_read(item_of(g, "kd"), fp[1], r->dim, 0, gj->kd, err, errlen))
-    return -1;
+/* every body's gains {kp, kd}, each >= 0: one body's axes (codec_body_axes_read) */
+static int axes_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
+  return codec_body_axes_read(it, path, ctx->dim, 0, slot, err, errlen);
+}
+static cJSON *axes_write(const void *slot, const FieldsCtx *ctx) { return codec_body_axes_json(slot, ctx->dim); }
+static const FieldHook axes_hook = {axes_read, axes_write, NULL};
+static int body_gains_check(const cJSON *obj, const char *path, void *s, FieldsCtx *ctx, char *err, size_t errlen) {
+  const SpatialGains *g = s;
+  (void)obj, (void)ctx;
   for (int k = 0; k < 6; k++)
-    if (gj->kp[k] < 0 || gj->kd[k] < 0) return codec_errorf(err, errlen, "%s: gains must be >= 0", path);
+    if (g->kp[k] < 0 || g->kd[k] < 0) return codec_errorf(err, errlen, "%s: gains must be >= 0", path);
   return 0;
+}
+static const Field body_gains_fields[] = {
+  {.key = "kp", .type = FT_HOOK, .off = offsetof(SpatialGains, kp), .hook = &axes_hook},
+  {.key = "kd", .type = FT_HOOK, .off = offsetof(SpatialGains, kd), .hook = &axes_hook},
+};
+static const FieldTable body_gains_table = {body_gains_fields, 2, sizeof(SpatialGains), NULL, NULL, body_gains_check, NULL};
+static int body_gains_read(const cJSON *g, const char *path, int j, void *slot, const Robot *r, char *err, size_t errlen) {
+  FieldsCtx ctx = {.dim = r->dim};
+  return fields_read(g, path, &body_gains_table, (SpatialGains *)slot + j, &ctx, err, errlen);
 }
 static int gains_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
   if (!it) return codec_errorf(err, errlen, "%s: missing (an object keyed by body names)", path);
@@ -135,13 +161,8 @@ static int gains_read(const cJSON *it, const char *path, void *slot, FieldsCtx *
   return codec_body_map_read(it, path, r, "every body needs its gains", body_gains_read, slot, err, errlen);
 }
 static cJSON *body_gains_write(const Robot *r, int j, const void *slot) {
-  const SpatialGains *g = (const SpatialGains *)slot + j;
-  cJSON *o = cJSON_CreateObject();
-  int ok = 1;
-  codec_add(o, "kp", codec_body_axes_json(g->kp, r->dim), &ok);
-  codec_add(o, "kd", codec_body_axes_json(g->kd, r->dim), &ok);
-  if (!ok) cJSON_Delete(o);
-  return ok ? o : NULL;
+  FieldsCtx ctx = {.dim = r->dim};
+  return fields_write(&body_gains_table, (const SpatialGains *)slot + j, &ctx);
 }
 static cJSON *gains_write(const void *slot, const FieldsCtx *ctx) {
   return codec_body_map_write(&((const SpatialDef *)ctx->root)->robot, body_gains_write, slot);
@@ -322,36 +343,39 @@ static double deg_of(double rad) {
   return deg;
 }
 
-/* trajectory: the short form's one segment {duration, bodies {from, to, rotation_deg}} when it
- * holds it (out of the home orientation), else the waypoints */
+/* body j of the segment (i < 0) or of waypoint i, by its form's table */
+typedef struct MoveAt {
+  const SpatialMove *mv;
+  int i;
+} MoveAt;
+static cJSON *body_move_write(const Robot *r, int j, const void *slot) {
+  const MoveAt *at = slot;
+  int i = at->i < 0 ? 0 : at->i;
+  BodyMove b;
+  FieldsCtx ctx = {.dim = r->dim};
+  memcpy(b.from, at->mv->p[i][j], sizeof b.from);
+  memcpy(b.to, at->mv->p[1][j], sizeof b.to);
+  for (int k = 0; k < 3; k++) b.deg[k] = deg_of(at->mv->rot[at->i < 0 ? 1 : i][j][k]);
+  return fields_write(&move_tables[at->i >= 0][r->dim == 3], &b, &ctx);
+}
+
+/* trajectory: the short form's one segment {duration, bodies} when it holds it (out of the home
+ * orientation), else the waypoints [{t, bodies}] */
 static cJSON *move_write(const void *slot, const FieldsCtx *ctx) {
   const SpatialMove *mv = slot;
   const Robot *r = &((const SpatialDef *)ctx->root)->robot;
-  cJSON *traj = cJSON_CreateObject(), *bodies;
-  int ok = traj != NULL;
   int segment = mv->n == 2 && mv->t[0] == 0;
   for (int j = 0; segment && j < r->n_bodies; j++)
     segment = mv->rot[0][j][0] == 0 && mv->rot[0][j][1] == 0 && mv->rot[0][j][2] == 0;
-  if (segment) codec_add_num(traj, "duration", mv->t[1], &ok);
-  cJSON *wps = segment ? NULL : codec_add(traj, "waypoints", cJSON_CreateArray(), &ok);
-  for (int i = 0; i < (segment ? 1 : mv->n) && (segment || wps); i++) {
-    cJSON *w = NULL;
-    if (!segment) {
-      w = cJSON_CreateObject();
-      codec_push(wps, w, &ok);
-      if (!ok) break;
-      codec_add_num(w, "t", mv->t[i], &ok);
-    }
-    bodies = codec_add(segment ? traj : w, "bodies", cJSON_CreateObject(), &ok);
-    for (int j = 0; j < r->n_bodies && bodies; j++) {
-      cJSON *b = codec_add(bodies, r->body[j].name, cJSON_CreateObject(), &ok);
-      const double *rv = mv->rot[segment ? 1 : i][j];
-      double deg[3] = {deg_of(rv[0]), deg_of(rv[1]), deg_of(rv[2])};
-      codec_add_nums(b, segment ? "from" : "p", mv->p[i][j], r->dim, &ok);
-      if (segment) codec_add_nums(b, "to", mv->p[1][j], r->dim, &ok);
-      if (r->dim == 2) codec_add_num(b, "rotation_deg", deg[2], &ok);
-      else codec_add_nums(b, "rotation_deg", deg, 3, &ok);
-    }
+  cJSON *traj = cJSON_CreateObject(), *wps = NULL;
+  int ok = segment ? cJSON_AddNumberToObject(traj, "duration", mv->t[1]) != NULL
+                   : (wps = cJSON_AddArrayToObject(traj, "waypoints")) != NULL;
+  for (int i = segment ? -1 : 0; ok && i < (segment ? 0 : mv->n); i++) {
+    MoveAt at = {mv, i};
+    cJSON *w = segment ? traj : cJSON_CreateObject(), *bodies = codec_body_map_write(r, body_move_write, &at);
+    ok = (segment || (cJSON_AddItemToArray(wps, w) && cJSON_AddNumberToObject(w, "t", mv->t[i]))) &&
+         cJSON_AddItemToObject(w, "bodies", bodies);
+    if (!ok) cJSON_Delete(bodies);
   }
   if (!ok) cJSON_Delete(traj);
   return ok ? traj : NULL;
