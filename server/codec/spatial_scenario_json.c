@@ -47,47 +47,45 @@ int codec_robot_path(const char *file, const char *base_dir, char *out, size_t n
 
 static const cJSON *item_of(const cJSON *obj, const char *key) { return cJSON_GetObjectItemCaseSensitive(obj, key); }
 
-/* one body's pose in a trajectory, declared once for the reader and the writer: a segment's
- * {from, to, rotation_deg} (the short form's one segment; to: from when absent) or a waypoint's
- * {p, rotation_deg} (written; read by codec_body_traj_read): dim numbers (m, world), and one
- * angle about z in 2-D or a rotation vector in 3-D (deg), below 180 degrees */
-typedef struct BodyMove {
-  double from[3], to[3], deg[3];
-} BodyMove;
-static int segment_check(const cJSON *obj, const char *path, void *s, FieldsCtx *ctx, char *err, size_t errlen) {
-  BodyMove *b = s;
+/* the bodies' poses of the short form's one segment, {from, to, rotation_deg} (to: from when
+ * absent), or of a waypoint, {p, rotation_deg} (written; read by codec_body_traj_read): dim
+ * numbers (m, world) and one angle about z in 2-D or a rotation vector in 3-D (deg), below 180
+ * degrees. Declared once for the reader and the writer by the tables below, whose struct is
+ * body j's row of the arrays (ROW: they are one pose apart). */
+typedef struct Poses {
+  double from[ROBOT_MAX_BODIES][3], to[ROBOT_MAX_BODIES][3], deg[ROBOT_MAX_BODIES][3];
+  int waypoint;
+} Poses;
+#define ROW(s, j) ((double *)(s) + 3 * (j))
+#define AT(row, m) ((double *)((char *)(row) + offsetof(Poses, m)))
+static int segment_check(const cJSON *obj, const char *path, void *row, FieldsCtx *ctx, char *err, size_t errlen) {
+  const double *deg = AT(row, deg);
   (void)ctx;
-  if (!item_of(obj, "to")) memcpy(b->to, b->from, sizeof b->to);
-  if (sqrt(b->deg[0] * b->deg[0] + b->deg[1] * b->deg[1] + b->deg[2] * b->deg[2]) >= 180.0)
+  if (!item_of(obj, "to")) memcpy(AT(row, to), AT(row, from), 3 * sizeof(double));
+  if (sqrt(deg[0] * deg[0] + deg[1] * deg[1] + deg[2] * deg[2]) >= 180.0)
     return codec_errorf(err, errlen, "%s.rotation_deg: the rotation must be below 180 degrees", path);
   return 0;
 }
-#define MOVE_VEC(k, m) {.key = k, .type = FT_VEC, .off = offsetof(BodyMove, m), .n = FIELD_DIM}
-#define MOVE_ROT2 {.key = "rotation_deg", .type = FT_NUM, .off = offsetof(BodyMove, deg[2])}
-#define MOVE_ROT3 {.key = "rotation_deg", .type = FT_VEC, .off = offsetof(BodyMove, deg), .n = 3}
+#define MOVE_VEC(k, m) {.key = k, .type = FT_VEC, .off = offsetof(Poses, m), .n = FIELD_DIM}
+#define MOVE_ROT2 {.key = "rotation_deg", .type = FT_NUM, .off = offsetof(Poses, deg[0][2])}
+#define MOVE_ROT3 {.key = "rotation_deg", .type = FT_VEC, .off = offsetof(Poses, deg), .n = 3}
 static const Field seg2[] = {MOVE_VEC("from", from), MOVE_VEC("to", to), MOVE_ROT2},
                    seg3[] = {MOVE_VEC("from", from), MOVE_VEC("to", to), MOVE_ROT3},
                    wp2[] = {MOVE_VEC("p", from), MOVE_ROT2}, wp3[] = {MOVE_VEC("p", from), MOVE_ROT3};
 static const FieldTable move_tables[2][2] = {   /* [a waypoint's][dim 3] */
-  {{seg2, 3, sizeof(BodyMove), NULL, NULL, segment_check, NULL}, {seg3, 3, sizeof(BodyMove), NULL, NULL, segment_check, NULL}},
-  {{wp2, 2, sizeof(BodyMove), NULL, NULL, NULL, NULL}, {wp3, 2, sizeof(BodyMove), NULL, NULL, NULL, NULL}},
+  {{seg2, 3, sizeof(Poses), NULL, NULL, segment_check, NULL}, {seg3, 3, sizeof(Poses), NULL, NULL, segment_check, NULL}},
+  {{wp2, 2, sizeof(Poses), NULL, NULL, NULL, NULL}, {wp3, 2, sizeof(Poses), NULL, NULL, NULL, NULL}},
 };
-
-/* the short form's segment, every body's: from (the home position when absent), to, rotation (rad) */
-typedef struct Segment { double from[ROBOT_MAX_BODIES][3], to[ROBOT_MAX_BODIES][3], rot[ROBOT_MAX_BODIES][3]; } Segment;
-static int segment_read(const cJSON *c, const char *path, int j, void *slot, const Robot *r, char *err, size_t errlen) {
-  Segment *sg = slot;
-  BodyMove b = {0};
-  FieldsCtx ctx = {.dim = r->dim, .keep = 1, .items = 1};
-  memcpy(b.from, sg->from[j], sizeof b.from);
-  if (fields_read(c, path, &move_tables[0][r->dim == 3], &b, &ctx, err, errlen)) return -1;
-  memcpy(sg->from[j], b.from, sizeof b.from);
-  memcpy(sg->to[j], b.to, sizeof b.to);
-  for (int k = 0; k < 3; k++) sg->rot[j][k] = b.deg[k] * (PI / 180.0);
-  return 0;
+static int body_move_read(const cJSON *c, const char *path, int j, void *slot, const Robot *r, char *err, size_t errlen) {
+  FieldsCtx ctx = {.dim = r->dim, .keep = 1, .items = 1};   /* over the home position */
+  return fields_read(c, path, &move_tables[0][r->dim == 3], ROW(slot, j), &ctx, err, errlen);
+}
+static cJSON *body_move_write(const Robot *r, int j, const void *slot) {
+  FieldsCtx ctx = {.dim = r->dim};
+  return fields_write(&move_tables[((const Poses *)slot)->waypoint][r->dim == 3], ROW(slot, j), &ctx);
 }
 
-/* trajectory: the one segment of the short form, duration and bodies {NAME: segment_read's}; or
+/* trajectory: the one segment of the short form, duration and bodies {NAME: body_move_read's}; or
  * the body-named waypoints (codec_body_traj_read, the form of set_trajectory: a body a waypoint
  * does not name holds its pose of the waypoint before, at the first its home pose). Absent: the
  * home poses held for 10 s */
@@ -95,8 +93,8 @@ static int move_read(const cJSON *obj, const char *path, void *slot, FieldsCtx *
   static const char *const keys[] = {"duration", "bodies", "waypoints", NULL};
   static BodyTraj bt;   /* 9 kB, off the stack; scenarios are read by one thread */
   const Robot *r = &((const SpatialDef *)ctx->root)->robot;
-  double T = 10;
-  Segment sg = {0};
+  double T = 10, rot[ROBOT_MAX_BODIES][3] = {{0}};
+  Poses sg = {0};
   const cJSON *w = item_of(obj, "waypoints"), *b = item_of(obj, "bodies"), *d = item_of(obj, "duration");
   CommandError e;
   if (obj && codec_check_keys(obj, path, keys, err, errlen)) return -1;
@@ -106,13 +104,15 @@ static int move_read(const cJSON *obj, const char *path, void *slot, FieldsCtx *
     memcpy(sg.to[j], sg.from[j], sizeof sg.to[j]);
   }
   if (w && (codec_body_traj_read(w, &bt, &e) ||
-            codec_body_traj_resolve(&bt, r, (const double(*)[3])sg.from, (const double(*)[3])sg.rot, 0.0, slot, &e)))
+            codec_body_traj_resolve(&bt, r, (const double(*)[3])sg.from, (const double(*)[3])rot, 0.0, slot, &e)))
     return codec_errorf(err, errlen, "trajectory.%s", e.message);
   if (w) return 0;
   if (d && codec_read_number(d, "trajectory.duration", &T, err, errlen)) return -1;
   if (!(T > 0)) return codec_errorf(err, errlen, "trajectory.duration: must be > 0 (got %s)", sim_num(T).s);
-  if (b && codec_body_map_read(b, "trajectory.bodies", r, NULL, segment_read, &sg, err, errlen)) return -1;
-  ssim_move_segment(slot, r->n_bodies, T, (const double(*)[3])sg.from, (const double(*)[3])sg.to, (const double(*)[3])sg.rot);
+  if (b && codec_body_map_read(b, "trajectory.bodies", r, NULL, body_move_read, &sg, err, errlen)) return -1;
+  for (int j = 0; j < r->n_bodies; j++)
+    for (int k = 0; k < 3; k++) rot[j][k] = sg.deg[j][k] * (PI / 180.0);
+  ssim_move_segment(slot, r->n_bodies, T, (const double(*)[3])sg.from, (const double(*)[3])sg.to, (const double(*)[3])rot);
   return 0;
 }
 static cJSON *move_write(const void *slot, const FieldsCtx *ctx);
@@ -343,22 +343,6 @@ static double deg_of(double rad) {
   return deg;
 }
 
-/* body j of the segment (i < 0) or of waypoint i, by its form's table */
-typedef struct MoveAt {
-  const SpatialMove *mv;
-  int i;
-} MoveAt;
-static cJSON *body_move_write(const Robot *r, int j, const void *slot) {
-  const MoveAt *at = slot;
-  int i = at->i < 0 ? 0 : at->i;
-  BodyMove b;
-  FieldsCtx ctx = {.dim = r->dim};
-  memcpy(b.from, at->mv->p[i][j], sizeof b.from);
-  memcpy(b.to, at->mv->p[1][j], sizeof b.to);
-  for (int k = 0; k < 3; k++) b.deg[k] = deg_of(at->mv->rot[at->i < 0 ? 1 : i][j][k]);
-  return fields_write(&move_tables[at->i >= 0][r->dim == 3], &b, &ctx);
-}
-
 /* trajectory: the short form's one segment {duration, bodies} when it holds it (out of the home
  * orientation), else the waypoints [{t, bodies}] */
 static cJSON *move_write(const void *slot, const FieldsCtx *ctx) {
@@ -370,9 +354,15 @@ static cJSON *move_write(const void *slot, const FieldsCtx *ctx) {
   cJSON *traj = cJSON_CreateObject(), *wps = NULL;
   int ok = segment ? cJSON_AddNumberToObject(traj, "duration", mv->t[1]) != NULL
                    : (wps = cJSON_AddArrayToObject(traj, "waypoints")) != NULL;
-  for (int i = segment ? -1 : 0; ok && i < (segment ? 0 : mv->n); i++) {
-    MoveAt at = {mv, i};
-    cJSON *w = segment ? traj : cJSON_CreateObject(), *bodies = codec_body_map_write(r, body_move_write, &at);
+  Poses sg = {0};
+  sg.waypoint = !segment;
+  for (int i = 0; ok && i < (segment ? 1 : mv->n); i++) {
+    for (int j = 0; j < r->n_bodies; j++) {
+      memcpy(sg.from[j], mv->p[i][j], sizeof sg.from[j]);
+      memcpy(sg.to[j], mv->p[1][j], sizeof sg.to[j]);
+      for (int k = 0; k < 3; k++) sg.deg[j][k] = deg_of(mv->rot[segment ? 1 : i][j][k]);
+    }
+    cJSON *w = segment ? traj : cJSON_CreateObject(), *bodies = codec_body_map_write(r, body_move_write, &sg);
     ok = (segment || (cJSON_AddItemToArray(wps, w) && cJSON_AddNumberToObject(w, "t", mv->t[i]))) &&
          cJSON_AddItemToObject(w, "bodies", bodies);
     if (!ok) cJSON_Delete(bodies);
