@@ -63,19 +63,16 @@ static const FieldHook target_hook = {target_read, target_write, "{\"type\": \"s
 
 /* a wrench: [fx, fy, tau], in 3-D the full [fx, fy, fz, mx, my, mz] (a 3-number one refused, not
  * read as [fx, fy, mz]); F is required, mean and sigma are not */
-static int wrench(const cJSON *it, const char *path, double *out, FieldsCtx *ctx, char *err, size_t errlen) {
+static int force_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
   const Disturbance *d = &((const DistDoc *)ctx->root)->d;
   int wind = d->kind == DIST_WIND;   /* its velocity: 3 numbers */
   if (!wind && d->six && cJSON_IsArray(it) && cJSON_GetArraySize(it) != 6)
     return codec_errorf(err, errlen, "%s: a 3-D robot takes the full wrench of 6 numbers [fx, fy, fz, mx, my, mz] "
                         "(N, N*m; got %d numbers)", path, cJSON_GetArraySize(it));
-  return codec_read_numbers(it, path, out, wind ? 3 : dist_axes(d), err, errlen);
-}
-static int force_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
-  return wrench(it, path, slot, ctx, err, errlen);
+  return codec_read_numbers(it, path, slot, wind ? 3 : dist_axes(d), err, errlen);
 }
 static int wrench_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
-  return it ? wrench(it, path, slot, ctx, err, errlen) : 0;
+  return it ? force_read(it, path, slot, ctx, err, errlen) : 0;
 }
 static cJSON *wrench_write(const void *slot, const FieldsCtx *ctx) {
   return cJSON_CreateDoubleArray(slot, dist_axes(&((const DistDoc *)ctx->root)->d));
