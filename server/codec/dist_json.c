@@ -104,12 +104,13 @@ static const FieldTable axis_table = {axis_fields, 3, sizeof(GustAxis), "F_j(t) 
 /* {AXIS: {f_hz, amp, phase}, ...}: a gust's components (x, y, tau or x, y, z, mx, my, mz) or a
  * wind's (x, y, z) */
 static const char *const *axes_of(const Disturbance *d) {
-  static const char *const planar[] = {"x", "y", "tau", NULL}, *const six[] = {"x", "y", "z", "mx", "my", "mz", NULL};
-  return d->kind == DIST_WIND || d->six ? six : planar;
+  static const char *const planar[] = {"x", "y", "tau", NULL}, *const six[] = {"x", "y", "z", "mx", "my", "mz", NULL},
+                           *const wind[] = {"x", "y", "z", NULL};
+  return d->kind == DIST_WIND ? wind : d->six ? six : planar;
 }
 static int axes_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
   const Disturbance *d = &((const DistDoc *)ctx->root)->d;
-  const char *const all[] = {"x", "y", "z", NULL}, *const *axes = d->kind == DIST_WIND ? all : axes_of(d);
+  const char *const *axes = axes_of(d);
   Gust *g = slot;
   GustAxis a;
   if (!it) return 0;
@@ -129,11 +130,10 @@ static int axes_read(const cJSON *it, const char *path, void *slot, FieldsCtx *c
   return 0;
 }
 static cJSON *axes_write(const void *slot, const FieldsCtx *ctx) {
-  const Disturbance *d = &((const DistDoc *)ctx->root)->d;
-  const char *const *axes = axes_of(d);
+  const char *const *axes = axes_of(&((const DistDoc *)ctx->root)->d);
   const Gust *g = slot;
   cJSON *o = cJSON_CreateObject();
-  for (int j = 0; o && j < (d->kind == DIST_WIND ? 3 : dist_axes(d)); j++) {
+  for (int j = 0; o && axes[j]; j++) {
     GustAxis a = {g->n[j], g->n[j], g->n[j], {0}, {0}, {0}};
     if (g->n[j] <= 0) continue;
     memcpy(a.f, g->f[j], sizeof a.f), memcpy(a.amp, g->amp[j], sizeof a.amp), memcpy(a.phase, g->phase[j], sizeof a.phase);
