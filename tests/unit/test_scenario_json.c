@@ -342,6 +342,41 @@ static void test_csv_rows_and_file(void **state) {
   rmdir(dir);
 }
 
+/* both forms go through one reader (codec_scenario_read): an error after a csv record was read
+ * frees its rows (LeakSanitizer would tell) and leaves *out as it was; a free empties the list,
+ * so that a second one is harmless */
+static void test_one_reader_both_forms(void **state) {
+  (void)state;
+  const char *rows = "\"disturbances\": [{\"kind\": \"csv\", \"rows\": [[0, 1, 2, 3], [1, 2, 3, 4]]}]";
+  char text[512], err[512] = "";
+  SimDef s, before;
+  SpatialDef *sd = calloc(2, sizeof *sd);
+  cJSON *doc;
+  assert_non_null(sd);
+  memset(&s, 0x5a, sizeof s);
+  before = s;
+  snprintf(text, sizeof text, "{%s, \"gains\": {\"macro\": {\"kp\": [1]}}}", rows);
+  assert_int_equal(scenario_from_text(text, &s, NULL, err, sizeof err), -1);
+  assert_string_equal(err, "gains.macro.kp: expected an array of 3 numbers (got 1 element)");
+  assert_memory_equal(&s, &before, sizeof s);
+
+  snprintf(text, sizeof text, "{\"robot\": \"robots/planar-2x6.json\", %s, \"gains\": {\"macro\": 1}}", rows);
+  assert_int_equal(codec_parse(text, strlen(text), "scenario", &doc, err, sizeof err), 0);
+  assert_int_equal(codec_spatial_scenario_from_json(doc, &sd[0], ".", err, sizeof err), -1);
+  assert_string_equal(err, "gains.macro: expected an object (got a number)");
+  assert_memory_equal(&sd[0], &sd[1], sizeof *sd);
+  cJSON_Delete(doc);
+  free(sd);
+
+  snprintf(text, sizeof text, "{%s}", rows);
+  assert_int_equal(scenario_from_text(text, &s, NULL, err, sizeof err), 0);
+  assert_int_equal(s.n_dist, 1);
+  assert_int_equal(s.dist[0].csv.n, 2);
+  codec_scenario_free(&s);
+  assert_int_equal(s.n_dist, 0);
+  codec_scenario_free(&s);
+}
+
 static void test_gust_synthesis_matches_gust_synthesize(void **state) {
   (void)state;
   const double mean[3] = {800, 400, 0}, sigma[3] = {300, 300, 0};
@@ -417,6 +452,7 @@ int main(void) {
     cmocka_unit_test(test_trajectory_degrees_and_micro_default),
     cmocka_unit_test(test_bad_scenarios_name_the_field),
     cmocka_unit_test(test_csv_rows_and_file),
+    cmocka_unit_test(test_one_reader_both_forms),
     cmocka_unit_test(test_gust_synthesis_matches_gust_synthesize),
     cmocka_unit_test(test_round_trip),
     cmocka_unit_test(test_load_errors_name_the_file),
