@@ -115,7 +115,46 @@ static int move_read(const cJSON *obj, const char *path, void *slot, FieldsCtx *
   ssim_move_segment(slot, r->n_bodies, T, (const double(*)[3])sg.from, (const double(*)[3])sg.to, (const double(*)[3])rot);
   return 0;
 }
-static cJSON *move_write(const void *slot, const FieldsCtx *ctx);
+
+/* degrees that the reader turns back into exactly rad (deg * pi / 180) */
+static double deg_of(double rad) {
+  double deg = rad * (180.0 / PI);
+  for (int prec = 15; prec <= 17; prec++) {
+    char buf[40];
+    snprintf(buf, sizeof buf, "%.*g", prec, deg);
+    double v = strtod(buf, NULL);
+    if (v * (PI / 180.0) == rad) return v;
+  }
+  return deg;
+}
+
+/* trajectory: the short form's one segment {duration, bodies} when it holds it (out of the home
+ * orientation), else the waypoints [{t, bodies}] */
+static cJSON *move_write(const void *slot, const FieldsCtx *ctx) {
+  const SpatialMove *mv = slot;
+  const Robot *r = &((const SpatialDef *)ctx->root)->robot;
+  int segment = mv->n == 2 && mv->t[0] == 0;
+  for (int j = 0; segment && j < r->n_bodies; j++)
+    segment = mv->rot[0][j][0] == 0 && mv->rot[0][j][1] == 0 && mv->rot[0][j][2] == 0;
+  cJSON *traj = cJSON_CreateObject(), *wps = NULL;
+  int ok = segment ? cJSON_AddNumberToObject(traj, "duration", mv->t[1]) != NULL
+                   : (wps = cJSON_AddArrayToObject(traj, "waypoints")) != NULL;
+  Poses sg = {0};
+  sg.waypoint = !segment;
+  for (int i = 0; ok && i < (segment ? 1 : mv->n); i++) {
+    for (int j = 0; j < r->n_bodies; j++) {
+      memcpy(sg.from[j], mv->p[i][j], sizeof sg.from[j]);
+      memcpy(sg.to[j], mv->p[1][j], sizeof sg.to[j]);
+      for (int k = 0; k < 3; k++) sg.deg[j][k] = deg_of(mv->rot[segment ? 1 : i][j][k]);
+    }
+    cJSON *w = segment ? traj : cJSON_CreateObject(), *bodies = codec_body_map_write(r, body_move_write, &sg);
+    ok = (segment || (cJSON_AddItemToArray(wps, w) && cJSON_AddNumberToObject(w, "t", mv->t[i]))) &&
+         cJSON_AddItemToObject(w, "bodies", bodies);
+    if (!ok) cJSON_Delete(bodies);
+  }
+  if (!ok) cJSON_Delete(traj);
+  return ok ? traj : NULL;
+}
 static const FieldHook move_hook = {move_read, move_write, "{\"type\": \"object\"}"};
 
 /* ---- the document's table: hooks for what names bodies ---------------------------------- */
@@ -326,47 +365,4 @@ int codec_scenario_probe(const cJSON *doc, const char *base_dir, int spatial, cJ
   codec_dists_free(def, form_dists[spatial]);
   free(def);
   return rc;
-}
-
-/* ---- writing ---------------------------------------------------------------------------- */
-
-
-/* degrees that the reader turns back into exactly rad (deg * pi / 180) */
-static double deg_of(double rad) {
-  double deg = rad * (180.0 / PI);
-  for (int prec = 15; prec <= 17; prec++) {
-    char buf[40];
-    snprintf(buf, sizeof buf, "%.*g", prec, deg);
-    double v = strtod(buf, NULL);
-    if (v * (PI / 180.0) == rad) return v;
-  }
-  return deg;
-}
-
-/* trajectory: the short form's one segment {duration, bodies} when it holds it (out of the home
- * orientation), else the waypoints [{t, bodies}] */
-static cJSON *move_write(const void *slot, const FieldsCtx *ctx) {
-  const SpatialMove *mv = slot;
-  const Robot *r = &((const SpatialDef *)ctx->root)->robot;
-  int segment = mv->n == 2 && mv->t[0] == 0;
-  for (int j = 0; segment && j < r->n_bodies; j++)
-    segment = mv->rot[0][j][0] == 0 && mv->rot[0][j][1] == 0 && mv->rot[0][j][2] == 0;
-  cJSON *traj = cJSON_CreateObject(), *wps = NULL;
-  int ok = segment ? cJSON_AddNumberToObject(traj, "duration", mv->t[1]) != NULL
-                   : (wps = cJSON_AddArrayToObject(traj, "waypoints")) != NULL;
-  Poses sg = {0};
-  sg.waypoint = !segment;
-  for (int i = 0; ok && i < (segment ? 1 : mv->n); i++) {
-    for (int j = 0; j < r->n_bodies; j++) {
-      memcpy(sg.from[j], mv->p[i][j], sizeof sg.from[j]);
-      memcpy(sg.to[j], mv->p[1][j], sizeof sg.to[j]);
-      for (int k = 0; k < 3; k++) sg.deg[j][k] = deg_of(mv->rot[segment ? 1 : i][j][k]);
-    }
-    cJSON *w = segment ? traj : cJSON_CreateObject(), *bodies = codec_body_map_write(r, body_move_write, &sg);
-    ok = (segment || (cJSON_AddItemToArray(wps, w) && cJSON_AddNumberToObject(w, "t", mv->t[i]))) &&
-         cJSON_AddItemToObject(w, "bodies", bodies);
-    if (!ok) cJSON_Delete(bodies);
-  }
-  if (!ok) cJSON_Delete(traj);
-  return ok ? traj : NULL;
 }
