@@ -63,19 +63,16 @@ static const FieldHook target_hook = {target_read, target_write, "{\"type\": \"s
 
 /* a wrench: [fx, fy, tau], in 3-D the full [fx, fy, fz, mx, my, mz] (a 3-number one refused, not
  * read as [fx, fy, mz]); F is required, mean and sigma are not */
-static int wrench(const cJSON *it, const char *path, double *out, FieldsCtx *ctx, char *err, size_t errlen) {
+static int force_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
   const Disturbance *d = &((const DistDoc *)ctx->root)->d;
   int wind = d->kind == DIST_WIND;   /* its velocity: 3 numbers */
   if (!wind && d->six && cJSON_IsArray(it) && cJSON_GetArraySize(it) != 6)
     return codec_errorf(err, errlen, "%s: a 3-D robot takes the full wrench of 6 numbers [fx, fy, fz, mx, my, mz] "
                         "(N, N*m; got %d numbers)", path, cJSON_GetArraySize(it));
-  return codec_read_numbers(it, path, out, wind ? 3 : dist_axes(d), err, errlen);
-}
-static int force_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
-  return wrench(it, path, slot, ctx, err, errlen);
+  return codec_read_numbers(it, path, slot, wind ? 3 : dist_axes(d), err, errlen);
 }
 static int wrench_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
-  return it ? wrench(it, path, slot, ctx, err, errlen) : 0;
+  return it ? force_read(it, path, slot, ctx, err, errlen) : 0;
 }
 static cJSON *wrench_write(const void *slot, const FieldsCtx *ctx) {
   return cJSON_CreateDoubleArray(slot, dist_axes(&((const DistDoc *)ctx->root)->d));
@@ -107,12 +104,13 @@ static const FieldTable axis_table = {axis_fields, 3, sizeof(GustAxis), "F_j(t) 
 /* {AXIS: {f_hz, amp, phase}, ...}: a gust's components (x, y, tau or x, y, z, mx, my, mz) or a
  * wind's (x, y, z) */
 static const char *const *axes_of(const Disturbance *d) {
-  static const char *const planar[] = {"x", "y", "tau", NULL}, *const six[] = {"x", "y", "z", "mx", "my", "mz", NULL};
-  return d->kind == DIST_WIND || d->six ? six : planar;
+  static const char *const planar[] = {"x", "y", "tau", NULL}, *const six[] = {"x", "y", "z", "mx", "my", "mz", NULL},
+                           *const wind[] = {"x", "y", "z", NULL};
+  return d->kind == DIST_WIND ? wind : d->six ? six : planar;
 }
 static int axes_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
   const Disturbance *d = &((const DistDoc *)ctx->root)->d;
-  const char *const all[] = {"x", "y", "z", NULL}, *const *axes = d->kind == DIST_WIND ? all : axes_of(d);
+  const char *const *axes = axes_of(d);
   Gust *g = slot;
   GustAxis a;
   if (!it) return 0;
@@ -132,11 +130,10 @@ static int axes_read(const cJSON *it, const char *path, void *slot, FieldsCtx *c
   return 0;
 }
 static cJSON *axes_write(const void *slot, const FieldsCtx *ctx) {
-  const Disturbance *d = &((const DistDoc *)ctx->root)->d;
-  const char *const *axes = axes_of(d);
+  const char *const *axes = axes_of(&((const DistDoc *)ctx->root)->d);
   const Gust *g = slot;
   cJSON *o = cJSON_CreateObject();
-  for (int j = 0; o && j < (d->kind == DIST_WIND ? 3 : dist_axes(d)); j++) {
+  for (int j = 0; o && axes[j]; j++) {
     GustAxis a = {g->n[j], g->n[j], g->n[j], {0}, {0}, {0}};
     if (g->n[j] <= 0) continue;
     memcpy(a.f, g->f[j], sizeof a.f), memcpy(a.amp, g->amp[j], sizeof a.amp), memcpy(a.phase, g->phase[j], sizeof a.phase);
@@ -327,6 +324,12 @@ typedef struct DistList {
 #define LIST_AT(T) (offsetof(T, dist) - offsetof(T, n_dist) == offsetof(DistList, dist))
 _Static_assert(LIST_AT(SimDef) && LIST_AT(SpatialDef), "n_dist, dist[] laid out as a DistList");
 
+void codec_dists_free(void *def, size_t off) {
+  DistList *l = def ? (DistList *)((char *)def + off) : NULL;
+  for (int k = 0; l && k < l->n && k < SIM_MAX_DIST; k++) dist_free(&l->dist[k]);
+  if (l) l->n = 0;
+}
+
 static int dists_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
   CodecScenarioUser u = *(const CodecScenarioUser *)ctx->user;
   DistList *l = slot;
@@ -334,8 +337,7 @@ static int dists_read(const cJSON *it, const char *path, void *slot, FieldsCtx *
   if (!it) return 0;
   if (!cJSON_IsArray(it) || cJSON_GetArraySize(it) > SIM_MAX_DIST)
     return codec_errorf(err, errlen, "%s: expected an array of at most %d disturbances", path, SIM_MAX_DIST);
-  for (int k = 0; k < l->n; k++) dist_free(&l->dist[k]);
-  l->n = 0;
+  codec_dists_free(l, 0);
   for (const cJSON *c = it->child; c; c = c->next, i++) {
     DistDoc *doc = calloc(1, sizeof *doc);
     FieldsCtx dc = {.items = 1, .user = &u};

@@ -1,6 +1,5 @@
 /* What the scenario tables share (scenario_json.c, spatial_scenario_json.c, dist_json.c), and the
- * builders of the JSON their hooks emit:
- * each remembers a failed allocation in *ok, so a writer checks once at the end. */
+ * writers of the JSON their hooks emit beside the tables (named arrays, objects keyed by body names). */
 #ifndef MMSIM_CODEC_JSON_BUILD_H
 #define MMSIM_CODEC_JSON_BUILD_H
 
@@ -10,11 +9,14 @@
 #include "sim/sim.h"
 #include "model/spatial.h"
 
-/* item added to obj under key (item NULL, or a failed add: *ok = 0, item freed, NULL back) */
-cJSON *codec_add(cJSON *obj, const char *key, cJSON *item, int *ok);
-void codec_add_num(cJSON *obj, const char *key, double v, int *ok);
-void codec_add_nums(cJSON *obj, const char *key, const double *v, int n, int *ok);
-void codec_push(cJSON *arr, cJSON *item, int *ok);
+/* A writer's named array: n rows of m numbers, or n numbers (m = 0), row-major at v. */
+typedef struct CodecArray {
+  const char *key;
+  const double *v;
+  int n, m;
+} CodecArray;
+/* obj with the n arrays of a added in order (codec_rows for rows); NULL (obj deleted) if out of memory */
+cJSON *codec_arrays(cJSON *obj, const CodecArray *a, int n);
 
 /* The run keys both scenario forms have (docs/scenario.md), in the field tables of SimDef and
  * SpatialDef, whose tails from resolver on are laid out alike: resolver, solver {rtol, atol,
@@ -47,6 +49,9 @@ extern const FieldTable codec_dist_table;   /* one disturbance, for the schema *
 #define CODEC_DISTS_FIELD(T) \
   {.key = "disturbances", .type = FT_HOOK, .off = offsetof(T, n_dist), .hook = &codec_dists_hook, .sub = &codec_dist_table, \
    .n = SIM_MAX_DIST}
+/* the csv rows of the disturbances at def + off (n_dist, dist[] of SimDef or SpatialDef) freed,
+ * none left; NULL-safe */
+void codec_dists_free(void *def, size_t off);
 /* "name": a string of at most 63 characters (absent: the struct's) */
 extern const FieldHook codec_name_hook;
 

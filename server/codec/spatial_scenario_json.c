@@ -5,6 +5,7 @@
 #include "codec/fields.h"
 #include "codec/json_build.h"
 #include "codec/command.h"
+#include "codec/schema.h"
 #include "sim/robot_sanity.h"
 
 #include <math.h>
@@ -46,29 +47,45 @@ int codec_robot_path(const char *file, const char *base_dir, char *out, size_t n
 
 static const cJSON *item_of(const cJSON *obj, const char *key) { return cJSON_GetObjectItemCaseSensitive(obj, key); }
 
-/* one body of the short form's segment: from, to (dim numbers), rotation_deg (3 numbers in 3-D,
- * one angle about z in 2-D), below 180 degrees */
-typedef struct Segment { double from[ROBOT_MAX_BODIES][3], to[ROBOT_MAX_BODIES][3], rot[ROBOT_MAX_BODIES][3]; } Segment;
-static int segment_read(const cJSON *c, const char *path, int j, void *slot, const Robot *r, char *err, size_t errlen) {
-  static const char *const keys[] = {"from", "to", "rotation_deg", NULL};
-  const cJSON *f = item_of(c, "from"), *t = item_of(c, "to"), *rd = item_of(c, "rotation_deg");
-  Segment *sg = slot;
-  char fp[3][128];
-  double deg[3] = {0, 0, 0};
-  for (int k = 0; k < 3; k++) snprintf(fp[k], sizeof fp[k], "%s.%s", path, keys[k]);
-  if (codec_check_keys(c, path, keys, err, errlen) || (f && codec_read_numbers(f, fp[0], sg->from[j], r->dim, err, errlen)))
-    return -1;
-  memcpy(sg->to[j], sg->from[j], sizeof sg->to[j]);
-  if (t && codec_read_numbers(t, fp[1], sg->to[j], r->dim, err, errlen)) return -1;
-  if (rd && r->dim == 2 && codec_read_number(rd, fp[2], &deg[2], err, errlen)) return -1;
-  if (rd && r->dim == 3 && codec_read_numbers(rd, fp[2], deg, 3, err, errlen)) return -1;
-  for (int k = 0; k < 3; k++) sg->rot[j][k] = deg[k] * (PI / 180.0);
+/* the bodies' poses of the short form's one segment, {from, to, rotation_deg} (to: from when
+ * absent), or of a waypoint, {p, rotation_deg} (written; read by codec_body_traj_read): dim
+ * numbers (m, world) and one angle about z in 2-D or a rotation vector in 3-D (deg), below 180
+ * degrees. Declared once for the reader and the writer by the tables below, whose struct is
+ * body j's row of the arrays (ROW: they are one pose apart). */
+typedef struct Poses {
+  double from[ROBOT_MAX_BODIES][3], to[ROBOT_MAX_BODIES][3], deg[ROBOT_MAX_BODIES][3];
+  int waypoint;
+} Poses;
+#define ROW(s, j) ((double *)(s) + 3 * (j))
+#define AT(row, m) ((double *)((char *)(row) + offsetof(Poses, m)))
+static int segment_check(const cJSON *obj, const char *path, void *row, FieldsCtx *ctx, char *err, size_t errlen) {
+  const double *deg = AT(row, deg);
+  (void)ctx;
+  if (!item_of(obj, "to")) memcpy(AT(row, to), AT(row, from), 3 * sizeof(double));
   if (sqrt(deg[0] * deg[0] + deg[1] * deg[1] + deg[2] * deg[2]) >= 180.0)
-    return codec_errorf(err, errlen, "%s: the rotation must be below 180 degrees", fp[2]);
+    return codec_errorf(err, errlen, "%s.rotation_deg: the rotation must be below 180 degrees", path);
   return 0;
 }
+#define MOVE_VEC(k, m) {.key = k, .type = FT_VEC, .off = offsetof(Poses, m), .n = FIELD_DIM}
+#define MOVE_ROT2 {.key = "rotation_deg", .type = FT_NUM, .off = offsetof(Poses, deg[0][2])}
+#define MOVE_ROT3 {.key = "rotation_deg", .type = FT_VEC, .off = offsetof(Poses, deg), .n = 3}
+static const Field seg2[] = {MOVE_VEC("from", from), MOVE_VEC("to", to), MOVE_ROT2},
+                   seg3[] = {MOVE_VEC("from", from), MOVE_VEC("to", to), MOVE_ROT3},
+                   wp2[] = {MOVE_VEC("p", from), MOVE_ROT2}, wp3[] = {MOVE_VEC("p", from), MOVE_ROT3};
+static const FieldTable move_tables[2][2] = {   /* [a waypoint's][dim 3] */
+  {{seg2, 3, sizeof(Poses), NULL, NULL, segment_check, NULL}, {seg3, 3, sizeof(Poses), NULL, NULL, segment_check, NULL}},
+  {{wp2, 2, sizeof(Poses), NULL, NULL, NULL, NULL}, {wp3, 2, sizeof(Poses), NULL, NULL, NULL, NULL}},
+};
+static int body_move_read(const cJSON *c, const char *path, int j, void *slot, const Robot *r, char *err, size_t errlen) {
+  FieldsCtx ctx = {.dim = r->dim, .keep = 1, .items = 1};   /* over the home position */
+  return fields_read(c, path, &move_tables[0][r->dim == 3], ROW(slot, j), &ctx, err, errlen);
+}
+static cJSON *body_move_write(const Robot *r, int j, const void *slot) {
+  FieldsCtx ctx = {.dim = r->dim};
+  return fields_write(&move_tables[((const Poses *)slot)->waypoint][r->dim == 3], ROW(slot, j), &ctx);
+}
 
-/* trajectory: the one segment of the short form, duration and bodies {NAME: segment_read's}; or
+/* trajectory: the one segment of the short form, duration and bodies {NAME: body_move_read's}; or
  * the body-named waypoints (codec_body_traj_read, the form of set_trajectory: a body a waypoint
  * does not name holds its pose of the waypoint before, at the first its home pose). Absent: the
  * home poses held for 10 s */
@@ -76,8 +93,8 @@ static int move_read(const cJSON *obj, const char *path, void *slot, FieldsCtx *
   static const char *const keys[] = {"duration", "bodies", "waypoints", NULL};
   static BodyTraj bt;   /* 9 kB, off the stack; scenarios are read by one thread */
   const Robot *r = &((const SpatialDef *)ctx->root)->robot;
-  double T = 10;
-  Segment sg = {0};
+  double T = 10, rot[ROBOT_MAX_BODIES][3] = {{0}};
+  Poses sg = {0};
   const cJSON *w = item_of(obj, "waypoints"), *b = item_of(obj, "bodies"), *d = item_of(obj, "duration");
   CommandError e;
   if (obj && codec_check_keys(obj, path, keys, err, errlen)) return -1;
@@ -87,22 +104,58 @@ static int move_read(const cJSON *obj, const char *path, void *slot, FieldsCtx *
     memcpy(sg.to[j], sg.from[j], sizeof sg.to[j]);
   }
   if (w && (codec_body_traj_read(w, &bt, &e) ||
-            codec_body_traj_resolve(&bt, r, (const double(*)[3])sg.from, (const double(*)[3])sg.rot, 0.0, slot, &e)))
+            codec_body_traj_resolve(&bt, r, (const double(*)[3])sg.from, (const double(*)[3])rot, 0.0, slot, &e)))
     return codec_errorf(err, errlen, "trajectory.%s", e.message);
   if (w) return 0;
   if (d && codec_read_number(d, "trajectory.duration", &T, err, errlen)) return -1;
   if (!(T > 0)) return codec_errorf(err, errlen, "trajectory.duration: must be > 0 (got %s)", sim_num(T).s);
-  if (b && codec_body_map_read(b, "trajectory.bodies", r, NULL, segment_read, &sg, err, errlen)) return -1;
-  ssim_move_segment(slot, r->n_bodies, T, (const double(*)[3])sg.from, (const double(*)[3])sg.to, (const double(*)[3])sg.rot);
+  if (b && codec_body_map_read(b, "trajectory.bodies", r, NULL, body_move_read, &sg, err, errlen)) return -1;
+  for (int j = 0; j < r->n_bodies; j++)
+    for (int k = 0; k < 3; k++) rot[j][k] = sg.deg[j][k] * (PI / 180.0);
+  ssim_move_segment(slot, r->n_bodies, T, (const double(*)[3])sg.from, (const double(*)[3])sg.to, (const double(*)[3])rot);
   return 0;
 }
-static cJSON *move_write(const void *slot, const FieldsCtx *ctx);
-static const FieldHook move_hook = {move_read, move_write, "{\"type\": \"object\"}"};
 
-void codec_spatial_scenario_free(SpatialDef *def) {
-  for (int i = 0; def && i < def->n_dist; i++) dist_free(&def->dist[i]);
-  if (def) def->n_dist = 0;
+/* degrees that the reader turns back into exactly rad (deg * pi / 180) */
+static double deg_of(double rad) {
+  double deg = rad * (180.0 / PI);
+  for (int prec = 15; prec <= 17; prec++) {
+    char buf[40];
+    snprintf(buf, sizeof buf, "%.*g", prec, deg);
+    double v = strtod(buf, NULL);
+    if (v * (PI / 180.0) == rad) return v;
+  }
+  return deg;
 }
+
+/* trajectory: the short form's one segment {duration, bodies} when it holds it (out of the home
+ * orientation), else the waypoints [{t, bodies}] */
+static cJSON *move_write(const void *slot, const FieldsCtx *ctx) {
+  const SpatialMove *mv = slot;
+  const Robot *r = &((const SpatialDef *)ctx->root)->robot;
+  int segment = mv->n == 2 && mv->t[0] == 0;
+  for (int j = 0; segment && j < r->n_bodies; j++)
+    segment = mv->rot[0][j][0] == 0 && mv->rot[0][j][1] == 0 && mv->rot[0][j][2] == 0;
+  cJSON *traj = cJSON_CreateObject(), *wps = NULL;
+  int ok = segment ? cJSON_AddNumberToObject(traj, "duration", mv->t[1]) != NULL
+                   : (wps = cJSON_AddArrayToObject(traj, "waypoints")) != NULL;
+  Poses sg = {0};
+  sg.waypoint = !segment;
+  for (int i = 0; ok && i < (segment ? 1 : mv->n); i++) {
+    for (int j = 0; j < r->n_bodies; j++) {
+      memcpy(sg.from[j], mv->p[i][j], sizeof sg.from[j]);
+      memcpy(sg.to[j], mv->p[1][j], sizeof sg.to[j]);
+      for (int k = 0; k < 3; k++) sg.deg[j][k] = deg_of(mv->rot[segment ? 1 : i][j][k]);
+    }
+    cJSON *w = segment ? traj : cJSON_CreateObject(), *bodies = codec_body_map_write(r, body_move_write, &sg);
+    ok = (segment || (cJSON_AddItemToArray(wps, w) && cJSON_AddNumberToObject(w, "t", mv->t[i]))) &&
+         cJSON_AddItemToObject(w, "bodies", bodies);
+    if (!ok) cJSON_Delete(bodies);
+  }
+  if (!ok) cJSON_Delete(traj);
+  return ok ? traj : NULL;
+}
+static const FieldHook move_hook = {move_read, move_write, "{\"type\": \"object\"}"};
 
 /* ---- the document's table: hooks for what names bodies ---------------------------------- */
 
@@ -119,19 +172,27 @@ static cJSON *robot_write(const void *slot, const FieldsCtx *ctx) {
 }
 static const FieldHook robot_hook = {robot_read, robot_write, "{\"type\": [\"string\", \"object\"]}"};
 
-/* every body's gains {kp, kd}, each >= 0 (codec_body_axes_read) */
-static int body_gains_read(const cJSON *g, const char *path, int j, void *slot, const Robot *r, char *err, size_t errlen) {
-  static const char *const keys[] = {"kp", "kd", NULL};
-  SpatialGains *gj = (SpatialGains *)slot + j;
-  char fp[2][80];
-  for (int k = 0; k < 2; k++) snprintf(fp[k], sizeof fp[k], "%s.%s", path, keys[k]);
-  if (codec_check_keys(g, path, keys, err, errlen) ||
-      codec_body_axes_read(item_of(g, "kp"), fp[0], r->dim, 0, gj->kp, err, errlen) ||
-      codec_body_axes_read(item_of(g, "kd"), fp[1], r->dim, 0, gj->kd, err, errlen))
-    return -1;
+/* every body's gains {kp, kd}, each >= 0: one body's axes (codec_body_axes_read) */
+static int axes_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
+  return codec_body_axes_read(it, path, ctx->dim, 0, slot, err, errlen);
+}
+static cJSON *axes_write(const void *slot, const FieldsCtx *ctx) { return codec_body_axes_json(slot, ctx->dim); }
+static const FieldHook axes_hook = {axes_read, axes_write, NULL};
+static int body_gains_check(const cJSON *obj, const char *path, void *s, FieldsCtx *ctx, char *err, size_t errlen) {
+  const SpatialGains *g = s;
+  (void)obj, (void)ctx;
   for (int k = 0; k < 6; k++)
-    if (gj->kp[k] < 0 || gj->kd[k] < 0) return codec_errorf(err, errlen, "%s: gains must be >= 0", path);
+    if (g->kp[k] < 0 || g->kd[k] < 0) return codec_errorf(err, errlen, "%s: gains must be >= 0", path);
   return 0;
+}
+static const Field body_gains_fields[] = {
+  {.key = "kp", .type = FT_HOOK, .off = offsetof(SpatialGains, kp), .hook = &axes_hook},
+  {.key = "kd", .type = FT_HOOK, .off = offsetof(SpatialGains, kd), .hook = &axes_hook},
+};
+static const FieldTable body_gains_table = {body_gains_fields, 2, sizeof(SpatialGains), NULL, NULL, body_gains_check, NULL};
+static int body_gains_read(const cJSON *g, const char *path, int j, void *slot, const Robot *r, char *err, size_t errlen) {
+  FieldsCtx ctx = {.dim = r->dim};
+  return fields_read(g, path, &body_gains_table, (SpatialGains *)slot + j, &ctx, err, errlen);
 }
 static int gains_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
   if (!it) return codec_errorf(err, errlen, "%s: missing (an object keyed by body names)", path);
@@ -139,13 +200,8 @@ static int gains_read(const cJSON *it, const char *path, void *slot, FieldsCtx *
   return codec_body_map_read(it, path, r, "every body needs its gains", body_gains_read, slot, err, errlen);
 }
 static cJSON *body_gains_write(const Robot *r, int j, const void *slot) {
-  const SpatialGains *g = (const SpatialGains *)slot + j;
-  cJSON *o = cJSON_CreateObject();
-  int ok = 1;
-  codec_add(o, "kp", codec_body_axes_json(g->kp, r->dim), &ok);
-  codec_add(o, "kd", codec_body_axes_json(g->kd, r->dim), &ok);
-  if (!ok) cJSON_Delete(o);
-  return ok ? o : NULL;
+  FieldsCtx ctx = {.dim = r->dim};
+  return fields_write(&body_gains_table, (const SpatialGains *)slot + j, &ctx);
 }
 static cJSON *gains_write(const void *slot, const FieldsCtx *ctx) {
   return codec_body_map_write(&((const SpatialDef *)ctx->root)->robot, body_gains_write, slot);
@@ -188,6 +244,12 @@ static int scenario_omit(const void *s, const Field *f, const FieldsCtx *ctx) {
          !(def->robot.dim == 2 && codec_robot_params(&def->robot, &p, msg, sizeof msg) == 0);
 }
 
+/* the simulator's own checks of the definition and of its start state */
+static int scenario_check(const cJSON *obj, const char *path, void *s, FieldsCtx *ctx, char *err, size_t errlen) {
+  (void)obj, (void)path, (void)ctx;
+  return ssim_check_def(s, err, errlen) || ssim_check_start(s, err, errlen) ? -1 : 0;
+}
+
 static const Field scenario_fields[] = {
   {.key = "name", .type = FT_HOOK, .off = offsetof(SpatialDef, name), .hook = &codec_name_hook},
   {.key = "description", .type = FT_HOOK, .hook = &fields_text_hook},
@@ -202,25 +264,8 @@ static const Field scenario_fields[] = {
 };
 const FieldTable codec_scenario_table = {
   scenario_fields, FIELDS_N(scenario_fields), sizeof(SpatialDef),
-  "a scenario (docs/scenario.md): a robot, its trajectory, gains and disturbances by body name, the run's settings", NULL, NULL,
-  scenario_omit};
-
-int codec_spatial_scenario_from_json(const cJSON *obj, SpatialDef *out, const char *base_dir, char *err, size_t errlen) {
-  SpatialDef *def = calloc(1, sizeof *def);
-  CodecScenarioUser u = {base_dir, obj, NULL};
-  FieldsCtx ctx = {.user = &u};
-  int rc = -1;
-  if (!def) return codec_errorf(err, errlen, "scenario: out of memory");
-  if (fields_read(obj, "", &codec_scenario_table, def, &ctx, err, errlen) == 0 && ssim_check_def(def, err, errlen) == 0 &&
-      ssim_check_start(def, err, errlen) == 0) {
-    *out = *def;
-    def->n_dist = 0;   /* the csv rows now belong to *out */
-    rc = 0;
-  }
-  codec_spatial_scenario_free(def);
-  free(def);
-  return rc;
-}
+  "a scenario (docs/scenario.md): a robot, its trajectory, gains and disturbances by body name, the run's settings", NULL,
+  scenario_check, scenario_omit};
 
 /* a scenario file of either form, relative files next to it; messages start with the path */
 static int load_file(const char *path, int spatial, void *out, char *err, size_t errlen) {
@@ -268,76 +313,56 @@ int codec_scenario_is_spatial(const char *path) {
   return spatial;
 }
 
-int codec_scenario_read(const cJSON *doc, const char *base_dir, int spatial, void *def, char *err, size_t errlen) {
-  return spatial ? codec_spatial_scenario_from_json(doc, def, base_dir, err, errlen) : codec_scenario_from_json(doc, def, base_dir, err, errlen);
-}
+/* ---- both forms: the body-named one (SpatialDef) and the short one (SimDef), each a table read
+ * over its defaults and checked by the table's check hook ----------------------------------- */
 
-int codec_scenario_probe(const cJSON *doc, const char *base_dir, int spatial, cJSON **full, char *err, size_t errlen) {
-  void *def = calloc(1, spatial ? sizeof(SpatialDef) : sizeof(SimDef));
-  int rc;
-  if (!def) return codec_errorf(err, errlen, "out of memory");
-  rc = codec_scenario_read(doc, base_dir, spatial, def, err, errlen);
-  if (rc == 0 && full && !(*full = spatial ? codec_spatial_scenario_to_json(def) : codec_scenario_to_json(def)))
-    rc = codec_errorf(err, errlen, "out of memory");
-  if (spatial) codec_spatial_scenario_free(def);
-  else codec_scenario_free(def);
+static const FieldTable *const form_table[] = {&codec_short_scenario_table, &codec_scenario_table};
+
+static const size_t form_dists[] = {offsetof(SimDef, n_dist), offsetof(SpatialDef, n_dist)};
+void codec_scenario_free(SimDef *def) { codec_dists_free(def, form_dists[0]); }
+void codec_spatial_scenario_free(SpatialDef *def) { codec_dists_free(def, form_dists[1]); }
+
+int codec_scenario_read(const cJSON *doc, const char *base_dir, int spatial, void *out, char *err, size_t errlen) {
+  size_t size = form_table[spatial]->size;
+  CodecScenarioUser u = {base_dir, doc, NULL};
+  FieldsCtx ctx = {.keep = 1, .items = 1, .user = &u};
+  if (!spatial && !cJSON_IsObject(doc)) return codec_errorf(err, errlen, "scenario: expected an object");
+  void *def = calloc(1, size);
+  if (!def) return codec_errorf(err, errlen, "scenario: out of memory");
+  /* what is absent: the table's defaults; in the short form the paper's (sim_default_def) */
+  if (spatial) fields_defaults(form_table[1], def);
+  else *(SimDef *)def = sim_default_def();
+  int rc = fields_read(doc, "", form_table[spatial], def, &ctx, err, errlen);
+  if (rc == 0) memcpy(out, def, size);   /* the csv rows now belong to *out */
+  else codec_dists_free(def, form_dists[spatial]);
   free(def);
   return rc;
 }
 
-/* ---- writing ---------------------------------------------------------------------------- */
-
-
-/* degrees that the reader turns back into exactly rad (deg * pi / 180) */
-static double deg_of(double rad) {
-  double deg = rad * (180.0 / PI);
-  for (int prec = 15; prec <= 17; prec++) {
-    char buf[40];
-    snprintf(buf, sizeof buf, "%.*g", prec, deg);
-    double v = strtod(buf, NULL);
-    if (v * (PI / 180.0) == rad) return v;
-  }
-  return deg;
+int codec_scenario_from_json(const cJSON *obj, SimDef *out, const char *base_dir, char *err, size_t errlen) {
+  return codec_scenario_read(obj, base_dir, 0, out, err, errlen);
+}
+int codec_spatial_scenario_from_json(const cJSON *obj, SpatialDef *out, const char *base_dir, char *err, size_t errlen) {
+  return codec_scenario_read(obj, base_dir, 1, out, err, errlen);
 }
 
-/* trajectory: the short form's one segment {duration, bodies {from, to, rotation_deg}} when it
- * holds it (out of the home orientation), else the waypoints */
-static cJSON *move_write(const void *slot, const FieldsCtx *ctx) {
-  const SpatialMove *mv = slot;
-  const Robot *r = &((const SpatialDef *)ctx->root)->robot;
-  cJSON *traj = cJSON_CreateObject(), *bodies;
-  int ok = traj != NULL;
-  int segment = mv->n == 2 && mv->t[0] == 0;
-  for (int j = 0; segment && j < r->n_bodies; j++)
-    segment = mv->rot[0][j][0] == 0 && mv->rot[0][j][1] == 0 && mv->rot[0][j][2] == 0;
-  if (segment) codec_add_num(traj, "duration", mv->t[1], &ok);
-  cJSON *wps = segment ? NULL : codec_add(traj, "waypoints", cJSON_CreateArray(), &ok);
-  for (int i = 0; i < (segment ? 1 : mv->n) && (segment || wps); i++) {
-    cJSON *w = NULL;
-    if (!segment) {
-      w = cJSON_CreateObject();
-      codec_push(wps, w, &ok);
-      if (!ok) break;
-      codec_add_num(w, "t", mv->t[i], &ok);
-    }
-    bodies = codec_add(segment ? traj : w, "bodies", cJSON_CreateObject(), &ok);
-    for (int j = 0; j < r->n_bodies && bodies; j++) {
-      cJSON *b = codec_add(bodies, r->body[j].name, cJSON_CreateObject(), &ok);
-      const double *rv = mv->rot[segment ? 1 : i][j];
-      double deg[3] = {deg_of(rv[0]), deg_of(rv[1]), deg_of(rv[2])};
-      codec_add_nums(b, segment ? "from" : "p", mv->p[i][j], r->dim, &ok);
-      if (segment) codec_add_nums(b, "to", mv->p[1][j], r->dim, &ok);
-      if (r->dim == 2) codec_add_num(b, "rotation_deg", deg[2], &ok);
-      else codec_add_nums(b, "rotation_deg", deg, 3, &ok);
-    }
-  }
-  if (!ok) cJSON_Delete(traj);
-  return ok ? traj : NULL;
+/* every field written by its form's table, a body-named one's robot inline */
+static cJSON *write_form(const void *def, int spatial) {
+  const Robot *r = spatial ? &((const SpatialDef *)def)->robot : NULL;
+  CodecScenarioUser u = {NULL, NULL, r};
+  FieldsCtx ctx = {.dim = r ? r->dim : 0, .user = &u};
+  return fields_write(form_table[spatial], def, &ctx);
 }
+cJSON *codec_scenario_to_json(const SimDef *def) { return write_form(def, 0); }
+cJSON *codec_spatial_scenario_to_json(const SpatialDef *def) { return write_form(def, 1); }
 
-cJSON *codec_spatial_scenario_to_json(const SpatialDef *def) {
-  FieldsCtx ctx = {.dim = def->robot.dim};
-  CodecScenarioUser u = {NULL, NULL, &def->robot};
-  ctx.user = &u;
-  return fields_write(&codec_scenario_table, def, &ctx);
+int codec_scenario_probe(const cJSON *doc, const char *base_dir, int spatial, cJSON **full, char *err, size_t errlen) {
+  void *def = calloc(1, form_table[spatial]->size);
+  int rc;
+  if (!def) return codec_errorf(err, errlen, "out of memory");
+  rc = codec_scenario_read(doc, base_dir, spatial, def, err, errlen);
+  if (rc == 0 && full && !(*full = write_form(def, spatial))) rc = codec_errorf(err, errlen, "out of memory");
+  codec_dists_free(def, form_dists[spatial]);
+  free(def);
+  return rc;
 }
