@@ -24,12 +24,10 @@ static int read_scenario(const char *line, ssize_t len, SpatialDef *sd, int *sho
   char msg[1024];
   CommandLimits lim = codec_command_limits(1e300);
   if (len <= 0) return snprintf(err, errlen, "line 1: empty file (expected the scenario line)"), 2;
-  *short_form = !codec_record_is_spatial(line, (size_t)len);
-  if (!*short_form)
-    return codec_record_parse_spatial_scenario(line, (size_t)len, sd, msg, sizeof msg) ? snprintf(err, errlen, "line 1: %s", msg), 2 : 0;
-  if (codec_record_parse(line, (size_t)len, &lim, &rl, &def, msg, sizeof msg))
+  if (codec_record_parse(line, (size_t)len, &lim, &rl, &def, sd, msg, sizeof msg))
     return snprintf(err, errlen, "line 1: %s", msg), 2;
   if (rl.kind != REC_SCENARIO) return snprintf(err, errlen, "line 1: expected the scenario line"), 2;
+  if (!(*short_form = !rl.spatial)) return 0;
   int rc = ssim_def_from_planar(&def, sd, msg, sizeof msg) ? snprintf(err, errlen, "solver failure: %s", msg), 3 : 0;
   codec_scenario_free(&def);
   return rc;
@@ -80,7 +78,7 @@ int cli_run_replay(const RunOpts *o) {
     CommandError e;
     lineno++;
     if (len == 1 && line[0] == '\n') continue;
-    if (codec_record_parse(line, (size_t)len, &lim, &rl, NULL, err, sizeof err) != 0) {
+    if (codec_record_parse(line, (size_t)len, &lim, &rl, NULL, NULL, err, sizeof err) != 0) {
       fprintf(stderr, "mmsim run: --replay '%s': line %ld: %s\n", o->replay, lineno, err);
       goto done;
     }

@@ -26,7 +26,7 @@ static void release_def(void *def, int spatial) {
   else codec_scenario_free(def);
 }
 
-static char *record_line(const void *def, int spatial, void *canon, char *err, size_t errlen) {
+char *codec_record_scenario(const void *def, int spatial, void *canon, char *err, size_t errlen) {
   /* cJSON prints 15 digits when they read back within an ulp (and degrees of rotations read
    * back within an ulp): print, read, print again until the text reads back into a definition
    * that prints as the same text (at most one more round) */
@@ -64,25 +64,6 @@ fail:
   if (have) release_def(canon, spatial);
   free(text);
   return NULL;
-}
-
-char *codec_record_scenario(const SimDef *def, SimDef *canon, char *err, size_t errlen) {
-  return record_line(def, 0, canon, err, errlen);
-}
-
-/* the spatial scenario's line; canon: what a reader of it gets, printed again to the same text */
-char *codec_record_spatial_scenario(const SpatialDef *def, SpatialDef *canon, char *err, size_t errlen) {
-  return record_line(def, 1, canon, err, errlen);
-}
-
-int codec_record_is_spatial(const char *line, size_t len) {
-  cJSON *root = NULL;
-  char err[64];
-  if (codec_parse(line, len, "line", &root, err, sizeof err) != 0) return 0;
-  const cJSON *sc = cJSON_GetObjectItemCaseSensitive(root, "scenario");
-  int spatial = cJSON_IsObject(sc) && codec_scenario_doc_is_spatial(sc, NULL);
-  cJSON_Delete(root);
-  return spatial;
 }
 
 /* v as the shortest %.*g text that reads back as v; of the fewest digits that do, the shorter
@@ -144,9 +125,10 @@ int codec_exact_numbers(cJSON *item) {
   return 0;
 }
 
-/* the reply around sc (owned); the id as the client wrote it */
-static char *scenario_reply(cJSON *sc, const char *room, double t, const char *id_json, char *err, size_t errlen) {
-  cJSON *msg = cJSON_CreateObject();
+/* the reply around def's scenario; the id as the client wrote it */
+char *codec_encode_scenario_reply(const void *def, int spatial, const char *room, double t, const char *id_json, char *err,
+                                  size_t errlen) {
+  cJSON *msg = cJSON_CreateObject(), *sc = spatial ? codec_spatial_scenario_to_json(def) : codec_scenario_to_json(def);
   char *out = NULL;
   if (msg && sc && cJSON_AddStringToObject(msg, "type", "scenario") && (!id_json || cJSON_AddRawToObject(msg, "id", id_json)) &&
       cJSON_AddStringToObject(msg, "room", room ? room : "") && cJSON_AddNumberToObject(msg, "t", t) &&
@@ -158,16 +140,6 @@ static char *scenario_reply(cJSON *sc, const char *room, double t, const char *i
   cJSON_Delete(msg);
   if (!out) snprintf(err, errlen, "out of memory");
   return out;
-}
-
-char *codec_encode_scenario_reply(const SimDef *def, const char *room, double t,
-                                  const char *id_json, char *err, size_t errlen) {
-  return scenario_reply(codec_scenario_to_json(def), room, t, id_json, err, errlen);
-}
-
-char *codec_encode_spatial_scenario_reply(const SpatialDef *def, const char *room, double t,
-                                          const char *id_json, char *err, size_t errlen) {
-  return scenario_reply(codec_spatial_scenario_to_json(def), room, t, id_json, err, errlen);
 }
 
 /* c by its table (command_fields.c), the counts from six and planar gains from g (a command the
@@ -231,25 +203,16 @@ int codec_record_restart(char *buf, size_t cap, double t) {
   return finish(snprintf(buf, cap, "{\"type\":\"restart\",\"t\":%.17g}\n", t), cap);
 }
 
-/* the scenario of a scenario line into def (the short form) or sdef (the body-named one) */
-static int scenario_line(const cJSON *root, SimDef *def, SpatialDef *sdef, char *err, size_t errlen) {
+/* the scenario of a scenario line into def (the short form) or, when it is the body-named form
+ * (or def is NULL), sdef */
+static int scenario_line(const cJSON *root, SimDef *def, SpatialDef *sdef, int *spatial, char *err, size_t errlen) {
   static const char *const keys[] = {"type", "scenario", NULL};
   const cJSON *s = cJSON_GetObjectItemCaseSensitive(root, "scenario");
   if (!def && !sdef) return codec_errorf(err, errlen, "scenario: only the first line may be one");
   if (codec_check_keys(root, "", keys, err, errlen)) return -1;
   if (!cJSON_IsObject(s)) return codec_errorf(err, errlen, "scenario: expected an object");
-  return codec_scenario_read(s, NULL, sdef != NULL, sdef ? (void *)sdef : def, err, errlen);
-}
-
-int codec_record_parse_spatial_scenario(const char *line, size_t len, SpatialDef *def, char *err, size_t errlen) {
-  cJSON *root = NULL;
-  int rc = -1;
-  if (codec_parse(line, len, "line", &root, err, errlen) != 0) return -1;
-  const cJSON *type = cJSON_GetObjectItemCaseSensitive(root, "type");
-  if (!cJSON_IsString(type) || strcmp(type->valuestring, "scenario") != 0) snprintf(err, errlen, "type: expected the scenario line");
-  else rc = scenario_line(root, NULL, def, err, errlen);
-  cJSON_Delete(root);
-  return rc;
+  *spatial = sdef && (!def || codec_scenario_doc_is_spatial(s, NULL));
+  return codec_scenario_read(s, NULL, *spatial, *spatial ? (void *)sdef : def, err, errlen);
 }
 
 /* "t": a finite number >= 0 */
@@ -264,7 +227,7 @@ static int read_t(const cJSON *root, double *t, char *err, size_t errlen) {
 }
 
 int codec_record_parse(const char *line, size_t len, const CommandLimits *lim, RecordLine *out,
-                       SimDef *def, char *err, size_t errlen) {
+                       SimDef *def, SpatialDef *sdef, char *err, size_t errlen) {
   static const char *const kinds[] = {"scenario", "command", "restart", "failure", "end", NULL};   /* RecordKind */
   static const char *const keys[][5] = {{NULL}, {"type", "t", "command", "source", NULL}, {"type", "t", NULL},
                                         {"type", "t", "message", NULL}, {"type", "t", NULL}};
@@ -272,14 +235,14 @@ int codec_record_parse(const char *line, size_t len, const CommandLimits *lim, R
   CommandError e;
   int rc = -1, k = 0;
   memset(out, 0, offsetof(RecordLine, cmd));
-  out->end_of_run = 0;
+  out->end_of_run = out->spatial = 0;
   if (codec_parse(line, len, "line", &root, err, errlen) != 0) return -1;
   const cJSON *type = cJSON_GetObjectItemCaseSensitive(root, "type"), *src = cJSON_GetObjectItemCaseSensitive(root, "source");
   while (cJSON_IsString(type) && kinds[k] && strcmp(type->valuestring, kinds[k]) != 0) k++;
   out->kind = kinds[k] ? (RecordKind)k : REC_SCENARIO;   /* on error: unspecified, as end_of_run */
   if (!cJSON_IsObject(root) || !cJSON_IsString(type)) snprintf(err, errlen, "type: expected an object with a \"type\" string");
   else if (!kinds[k]) snprintf(err, errlen, "type: unknown line type \"%.40s\"", type->valuestring);
-  else if (k == REC_SCENARIO) rc = scenario_line(root, def, NULL, err, errlen);
+  else if (k == REC_SCENARIO) rc = scenario_line(root, def, sdef, &out->spatial, err, errlen);
   else if (codec_check_keys(root, "", keys[k], err, errlen) || read_t(root, &out->t, err, errlen)) rc = -1;
   else if (k == REC_FAILURE) {
     const cJSON *m = cJSON_GetObjectItemCaseSensitive(root, "message");

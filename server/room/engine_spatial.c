@@ -128,7 +128,7 @@ static void hello(const void *s, HelloInfo *h) {
 }
 
 static char *scenario_reply(const void *s, const char *room, const char *id_json, char *err, size_t errlen) {
-  return codec_encode_spatial_scenario_reply(ssim_def(SIM(s)), room, ssim_frame(SIM(s))->t, id_json, err, errlen);
+  return codec_encode_scenario_reply(ssim_def(SIM(s)), 1, room, ssim_frame(SIM(s))->t, id_json, err, errlen);
 }
 
 static const EngineOps ops = {destroy, error, t, failed, steps, duration, output_rate, force_limit, end_mode,
@@ -162,7 +162,7 @@ static void view_hello(const void *s, HelloInfo *h) {
 }
 
 static char *view_scenario_reply(const void *s, const char *room, const char *id_json, char *err, size_t errlen) {
-  return codec_encode_scenario_reply(view_of(s), room, ssim_frame(SIM(s))->t, id_json, err, errlen);
+  return codec_encode_scenario_reply(view_of(s), 0, room, ssim_frame(SIM(s))->t, id_json, err, errlen);
 }
 
 static const EngineOps view_ops = {destroy, error, t, failed, steps, duration, output_rate, force_limit, end_mode,

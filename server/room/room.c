@@ -56,23 +56,21 @@ static void room_begin(Room *r, double now) {
 typedef int (*RowFn)(void *user, const SpatialFrame *f);
 typedef struct ScenarioForm {
   size_t size;
-  char *(*record)(const void *def, void *canon, char *err, size_t errlen);
+  int spatial;                        /* codec_record_scenario's form */
   int (*engine)(Engine *e, const void *def, RowFn row, void *user, char *err, size_t errlen);
   void (*release)(void *canon);
 } ScenarioForm;
 
-static char *short_record(const void *d, void *c, char *err, size_t n) { return codec_record_scenario(d, c, err, n); }
 static int short_engine(Engine *e, const void *d, RowFn row, void *u, char *err, size_t n) {
   return engine_short(e, d, row, u, err, n);
 }
 static void short_release(void *c) { codec_scenario_free(c); }
-static char *body_record(const void *d, void *c, char *err, size_t n) { return codec_record_spatial_scenario(d, c, err, n); }
 static int body_engine(Engine *e, const void *d, RowFn row, void *u, char *err, size_t n) {
   return engine_spatial(e, d, row, u, err, n);
 }
 static void body_release(void *c) { codec_spatial_scenario_free(c); }
-static const ScenarioForm short_form = {sizeof(SimDef), short_record, short_engine, short_release};
-static const ScenarioForm body_form = {sizeof(SpatialDef), body_record, body_engine, body_release};
+static const ScenarioForm short_form = {sizeof(SimDef), 0, short_engine, short_release};
+static const ScenarioForm body_form = {sizeof(SpatialDef), 1, body_engine, body_release};
 
 static Room *room_create_form(const RoomConfig *cfg, const ScenarioForm *form, const void *def, const RoomHost *host,
                               double now, char *err, size_t errlen) {
@@ -84,7 +82,7 @@ static Room *room_create_form(const RoomConfig *cfg, const ScenarioForm *form, c
     /* the recording starts with the scenario as a replay will read it back: run exactly that */
     char msg[512];
     canon = malloc(form->size);
-    line = canon ? form->record(def, canon, msg, sizeof msg) : NULL;
+    line = canon ? codec_record_scenario(def, form->spatial, canon, msg, sizeof msg) : NULL;
     if (!line) {
       snprintf(err, errlen, "--record: %s", canon ? msg : "out of memory");
       free(canon);

@@ -91,7 +91,7 @@ void room_count_steps(Room *r);
 
 /* room_record.c: each is a no-op without a recording and after a write failed */
 /* the recording starts with the scenario line of the room's running definition (which
- * room_create made canonical: codec_record_scenario, codec_record_spatial_scenario) */
+ * room_create made canonical: codec_record_scenario) */
 int room_record_open(Room *r, const char *path, const char *scenario_line, char *err, size_t errlen);
 void room_record_command(Room *r, double t, const Command *c);
 void room_record_restart(Room *r, double t);

@@ -14,7 +14,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   RecordLine line;
   SimDef def;
   char err[512];
-  if (codec_record_parse((const char *)data, size, &lim, &line, &def, err, sizeof err) != 0) return 0;
+  if (codec_record_parse((const char *)data, size, &lim, &line, &def, NULL, err, sizeof err) != 0) return 0;
   if (line.kind == REC_SCENARIO) {
     codec_scenario_free(&def);
   } else if (line.kind == REC_COMMAND) {

@@ -205,7 +205,7 @@ static void record_lines_round_trip(void **state) {
   int n = codec_record_command(line, sizeof line, t, &c, 0);
   assert_true(n > 0 && line[n - 1] == '\n');
   assert_null(strstr(line, "\"id\""));
-  assert_int_equal(codec_record_parse(line, (size_t)n, &l, &rl, NULL, err, sizeof err), 0);
+  assert_int_equal(codec_record_parse(line, (size_t)n, &l, &rl, NULL, NULL, err, sizeof err), 0);
   assert_int_equal(rl.kind, REC_COMMAND);
   assert_true(rl.t == t);
   assert_false(rl.end_of_run);
@@ -214,15 +214,15 @@ static void record_lines_round_trip(void **state) {
   assert_int_equal(parse_text("{\"type\":\"reset\"}", &c), 0);
   n = codec_record_command(line, sizeof line, 15.0, &c, 1);
   assert_string_equal(line, "{\"type\":\"command\",\"t\":15,\"command\":{\"type\":\"reset\"},\"source\":\"end_of_run\"}\n");
-  assert_int_equal(codec_record_parse(line, (size_t)n, &l, &rl, NULL, err, sizeof err), 0);
+  assert_int_equal(codec_record_parse(line, (size_t)n, &l, &rl, NULL, NULL, err, sizeof err), 0);
   assert_true(rl.end_of_run && rl.cmd.type == CMD_RESET && rl.t == 15.0);
 
   n = codec_record_failure(line, sizeof line, 0.1 + 0.2, "IDA \"failed\"\n at t");
-  assert_int_equal(codec_record_parse(line, (size_t)n, &l, &rl, NULL, err, sizeof err), 0);
+  assert_int_equal(codec_record_parse(line, (size_t)n, &l, &rl, NULL, NULL, err, sizeof err), 0);
   assert_true(rl.kind == REC_FAILURE && rl.t == 0.1 + 0.2);
   assert_string_equal(rl.message, "IDA \"failed\"\n at t");   /* the message back, for the replay's summary */
   n = codec_record_end(line, sizeof line, 1.0 / 3.0);
-  assert_int_equal(codec_record_parse(line, (size_t)n, &l, &rl, NULL, err, sizeof err), 0);
+  assert_int_equal(codec_record_parse(line, (size_t)n, &l, &rl, NULL, NULL, err, sizeof err), 0);
   assert_true(rl.kind == REC_END && rl.t == 1.0 / 3.0);
 
   /* what a replay must refuse, with the member named */
@@ -240,7 +240,7 @@ static void record_lines_round_trip(void **state) {
     {"{\"type\":\"end\",\"t\":1", "line"},
   };
   for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
-    if (codec_record_parse(bad[i][0], strlen(bad[i][0]), &l, &rl, NULL, err, sizeof err) == 0)
+    if (codec_record_parse(bad[i][0], strlen(bad[i][0]), &l, &rl, NULL, NULL, err, sizeof err) == 0)
       fail_msg("accepted %s", bad[i][0]);
     if (!strstr(err, bad[i][1])) fail_msg("%s: message '%s' does not name %s", bad[i][0], err, bad[i][1]);
   }
@@ -257,12 +257,12 @@ static void scenario_line_is_canonical(void **state) {
   def.traj.w[1].X[2] = -5.0 * (3.14159265358979323846 / 180.0) * (1 + 3e-16);
   def.traj.w[1].x[2] = def.traj.w[1].X[2];
   def.params.theta_A[0] *= 1 + 2e-16;
-  char *line = codec_record_scenario(&def, &canon, err, sizeof err);
+  char *line = codec_record_scenario(&def, 0, &canon, err, sizeof err);
   assert_non_null(line);
   size_t n = strlen(line);
   assert_true(n > 100 && line[n - 1] == '\n');
   assert_int_equal(strncmp(line, "{\"type\":\"scenario\",\"scenario\":{", 31), 0);
-  assert_int_equal(codec_record_parse(line, n, &l, &rl, &back, err, sizeof err), 0);
+  assert_int_equal(codec_record_parse(line, n, &l, &rl, &back, NULL, err, sizeof err), 0);
   assert_int_equal(rl.kind, REC_SCENARIO);
   assert_memory_equal(&back.params, &canon.params, sizeof back.params);
   assert_int_equal(back.traj.n, canon.traj.n);
@@ -277,12 +277,28 @@ static void scenario_line_is_canonical(void **state) {
   same_doubles(&back.duration, &canon.duration, 1, "duration");
   /* and the canonical definition writes the same line again */
   static SimDef canon2;
-  char *again = codec_record_scenario(&canon, &canon2, err, sizeof err);
+  char *again = codec_record_scenario(&canon, 0, &canon2, err, sizeof err);
   assert_non_null(again);
   assert_string_equal(again, line);
   free(again);
-  free(line);
   codec_scenario_free(&canon2);
+  /* given both forms' definitions, a short-form line fills the SimDef */
+  static SpatialDef sdef, scanon, sback;
+  assert_int_equal(codec_record_parse(line, n, &l, &rl, &canon2, &sback, err, sizeof err), 0);
+  assert_int_equal(rl.spatial, 0);
+  codec_scenario_free(&canon2);
+  free(line);
+  /* and a body-named one the SpatialDef, read back as its canonical definition */
+  assert_int_equal(codec_load_spatial_scenario_file("scenarios/lar-spatial.json", &sdef, err, sizeof err), 0);
+  sdef.robot.body[0].mass = nextafter(sdef.robot.body[0].mass, 0);
+  assert_non_null(line = codec_record_scenario(&sdef, 1, &scanon, err, sizeof err));
+  assert_int_equal(codec_record_parse(line, strlen(line), &l, &rl, &canon2, &sback, err, sizeof err), 0);
+  assert_int_equal(rl.spatial, 1);
+  same_doubles(&sback.robot.body[0].mass, &scanon.robot.body[0].mass, 1, "LCM mass");
+  free(line);
+  codec_spatial_scenario_free(&sback);
+  codec_spatial_scenario_free(&scanon);
+  codec_spatial_scenario_free(&sdef);
   codec_scenario_free(&back);
   codec_scenario_free(&canon);
   codec_scenario_free(&def);
@@ -311,7 +327,7 @@ static void scenario_reply_is_exact(void **state) {
   assert_int_equal(codec_load_scenario_file("scenarios/paper.json", &def, err, sizeof err), 0);
   def.dist[0].gust.amp[0][3] = nextafter(def.dist[0].gust.amp[0][3], 1e9);
   def.gains[SIM_MICRO].kp[1] *= 1 + 3e-16;
-  char *text = codec_encode_scenario_reply(&def, "r7", 2.5, "\"gs-1\"", err, sizeof err);
+  char *text = codec_encode_scenario_reply(&def, 0, "r7", 2.5, "\"gs-1\"", err, sizeof err);
   assert_non_null(text);
   cJSON *sc = reply_scenario(text, "r7");
   assert_int_equal(codec_scenario_from_json(sc, &back, NULL, err, sizeof err), 0);
@@ -324,7 +340,7 @@ static void scenario_reply_is_exact(void **state) {
   assert_int_equal(codec_load_spatial_scenario_file("scenarios/lar-spatial.json", &sdef, err, sizeof err), 0);
   sdef.gains[1].kd[4] *= 1 + 3e-16;
   sdef.robot.body[0].mass = nextafter(sdef.robot.body[0].mass, 0);
-  text = codec_encode_spatial_scenario_reply(&sdef, "main", 2.5, "\"gs-1\"", err, sizeof err);
+  text = codec_encode_scenario_reply(&sdef, 1, "main", 2.5, "\"gs-1\"", err, sizeof err);
   assert_non_null(text);
   sc = reply_scenario(text, "main");
   assert_int_equal(codec_spatial_scenario_from_json(sc, &sback, NULL, err, sizeof err), 0);

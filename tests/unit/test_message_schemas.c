@@ -284,9 +284,9 @@ static void replies(void) {
   valid("rooms", codec_encode_rooms(buf, sizeof buf, list, 2, 1, "\"l\""));
   valid("rooms", codec_encode_rooms(buf, sizeof buf, list, 1, 1, "8"));
   for (int i = 0; i < 8; i += 3) {
-    char *text = rooms[i].short_view ? codec_encode_scenario_reply(&rooms[i].view, "main", 2.5, "5", err, sizeof err)
-                                     : codec_encode_spatial_scenario_reply(&rooms[i].def, "r1", 2.5, i == 6 ? "\"g\"" : NULL, err,
-                                                                           sizeof err);
+    char *text = rooms[i].short_view ? codec_encode_scenario_reply(&rooms[i].view, 0, "main", 2.5, "5", err, sizeof err)
+                                     : codec_encode_scenario_reply(&rooms[i].def, 1, "r1", 2.5, i == 6 ? "\"g\"" : NULL, err,
+                                                                   sizeof err);
     if (!text) fail_msg("%s", err);
     size_t n = strlen(text);
     assert_true(n < sizeof buf);

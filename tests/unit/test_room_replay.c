@@ -141,7 +141,7 @@ static void replay(const Live *lv, Rows *out) {
   FILE *in = fopen(lv->path, "r");
   assert_non_null(in);
   ssize_t len = getline(&line, &cap, in);
-  if (codec_record_parse(line, (size_t)len, &lim, &rl, &def, err, sizeof err) || rl.kind != REC_SCENARIO)
+  if (codec_record_parse(line, (size_t)len, &lim, &rl, &def, NULL, err, sizeof err) || rl.kind != REC_SCENARIO)
     fail_msg("line 1: %s", err);
   lim = codec_command_limits(def.force_limit);
   if (ssim_def_from_planar(&def, &sd, err, sizeof err)) fail_msg("%s", err);
@@ -155,7 +155,7 @@ static void replay(const Live *lv, Rows *out) {
   while (!ended && (len = getline(&line, &cap, in)) > 0) {
     CommandError e;
     lineno++;
-    if (codec_record_parse(line, (size_t)len, &lim, &rl, NULL, err, sizeof err)) fail_msg("line %ld: %s", lineno, err);
+    if (codec_record_parse(line, (size_t)len, &lim, &rl, NULL, NULL, err, sizeof err)) fail_msg("line %ld: %s", lineno, err);
     if (rl.t < ssim_frame(sim)->t) fail_msg("line %ld: t = %.17g before the replay's %.17g", lineno, rl.t, ssim_frame(sim)->t);
     ended = rl.kind == REC_END;
     if (room_replay_line_spatial(sim, &smp, &rl, def.output_rate, &lim, 1, &e))
