@@ -97,9 +97,10 @@ typedef struct Command {
   char id[CMD_ID_JSON_MAX];           /* it, as JSON text ready to echo: "\"p-1\"" or "12" */
   union {
     struct { double rate_hz; unsigned fields; } subscribe;     /* fields: FRAME_F_* mask */
-    /* planar: stage and g (kp, kd of 3); spatial rooms (six = 1): kp, kd of 6 in sg, for the
-     * stage (macro = body 0, micro = body 1) or, with body[0] != 0, the body of that name */
-    struct { SimStage stage; Gains g; int six; SpatialGains sg; char body[32]; int nkp, nkd; } gains;
+    /* kp, kd in sg: 3 each (nkp = 3, planar: x, y, angle in sg.kp[0..2]) or, for spatial rooms
+     * (six = 1), 6; for the stage (macro = body 0, micro = body 1) or, with body[0] != 0, the body
+     * of that name */
+    struct { SimStage stage; int six; SpatialGains sg; char body[32]; int nkp, nkd; } gains;
     DistSpec dist;
     struct { long n; double dt; } step;                        /* exactly one is > 0 */
     double time_scale;

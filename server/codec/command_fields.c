@@ -96,10 +96,6 @@ static int gains_check(const cJSON *obj, const char *path, void *s, FieldsCtx *c
   if (c->u.gains.nkd != c->u.gains.nkp)
     return fields_fail(ctx, FERR_BAD, "kd", err, errlen, "expected %d numbers, as kp", c->u.gains.nkp);
   c->u.gains.six = c->u.gains.nkp == 6;
-  if (!c->u.gains.six) {
-    memcpy(c->u.gains.g.kp, c->u.gains.sg.kp, sizeof c->u.gains.g.kp);
-    memcpy(c->u.gains.g.kd, c->u.gains.sg.kd, sizeof c->u.gains.g.kd);
-  }
   return 0;
 }
 static int gains_omit(const void *s, const Field *f, const FieldsCtx *ctx) {
@@ -122,8 +118,24 @@ static const Field gains_fields[] = {
 /* ---- disturbance: oneOf by kind ------------------------------------------------------------ */
 
 #define WRENCH_DOC "[fx, fy, tau] (N, N, N*m); in a room of a 3-D robot the full wrench [fx, fy, fz, mx, my, mz] (N, N*m)"
-/* the body's name into body; dist_rules makes macro and micro bodies 0 and 1 */
-#define TARGET {.key = "target", .type = FT_STR, .off = D(body), .n = sizeof ((DistSpec *)0)->body, .flags = FIELD_REQ, \
+/* the body's name (as a string field's): macro and micro are bodies 0 and 1 (body ""), another name is kept in body for
+ * the room to resolve (target -1) */
+static const Field target_name = {.key = "target", .type = FT_STR, .off = offsetof(DistSpec, body),
+                                  .n = sizeof ((DistSpec *)0)->body, .flags = FIELD_REQ};
+static int target_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
+  DistSpec *d = slot;
+  if (fields_read_value(it, path, &target_name, d, ctx, err, errlen)) return -1;
+  d->target = strcmp(d->body, "macro") == 0 ? DIST_MACRO : strcmp(d->body, "micro") == 0 ? DIST_MICRO : -1;
+  if (d->target >= 0) d->body[0] = '\0';
+  return 0;
+}
+static cJSON *target_write(const void *slot, const FieldsCtx *ctx) {
+  const DistSpec *d = slot;
+  (void)ctx;
+  return cJSON_CreateString(d->body[0] ? d->body : codec_stage_names[d->target == DIST_MICRO]);
+}
+static const FieldHook target_hook = {target_read, target_write, "{\"type\": \"string\", \"minLength\": 1, \"maxLength\": 31}"};
+#define TARGET {.key = "target", .type = FT_HOOK, .off = D(target), .flags = FIELD_REQ, .hook = &target_hook, \
                 .doc = "the body: macro, micro (bodies 0 and 1) or, in a spatial room, any body's name"}
 #define DELAY {.key = "delay", .type = FT_NUM, .off = D(delay), .hi = 1e6, .unit = "s", .doc = "s after the command takes effect"}
 #define DURATION {.key = "duration", .type = FT_NUM, .off = D(duration), .hi = 1e6, .unit = "s", .doc = "s; 0: forever"}
@@ -225,8 +237,7 @@ static int dist_rules(const cJSON *obj, const char *path, void *s, FieldsCtx *ct
   char msg[200];
   int wind = d->kind == DIST_WIND, gust = d->kind == DIST_GUST || wind;
   d->six = d->n_F == 6;
-  d->target = wind ? DIST_MACRO : strcmp(d->body, "macro") == 0 ? DIST_MACRO : strcmp(d->body, "micro") == 0 ? DIST_MICRO : -1;
-  if (d->target >= 0) d->body[0] = '\0';   /* a body by name is the room's to resolve */
+  if (wind) d->target = DIST_MACRO;   /* no target: every body with drag */
   if (gust && !wind && d->n_sigma != d->n_F)
     return fields_fail(ctx, FERR_BAD, "sigma", err, errlen, "expected %d numbers, as mean", d->n_F);
   if (gust && !(d->f_min_hz < d->f_max_hz))

@@ -142,29 +142,12 @@ char *codec_encode_scenario_reply(const void *def, int spatial, const char *room
   return out;
 }
 
-/* c by its table (command_fields.c), the counts from six and planar gains from g (a command the
- * room built may not have them), macro and micro as targets, numbers as the shortest text that reads back; never auth (a
+/* c by its table (command_fields.c), numbers as the shortest text that reads back; never auth (a
  * token is a secret: never written anywhere) */
 int codec_command_to_json(const Command *c, char *buf, size_t cap) {
   const FieldTable *t = codec_command_table(c->type);
-  Command *w = t && c->type != CMD_AUTH ? malloc(sizeof *w) : NULL;   /* 9 kB: not on the stack */
   FieldsCtx ctx = {.items = 1};
-  if (!w) return -1;
-  *w = *c;
-  if (w->type == CMD_SET_GAINS) {
-    w->u.gains.nkp = w->u.gains.nkd = w->u.gains.six ? 6 : 3;
-    if (!w->u.gains.six) {
-      memcpy(w->u.gains.sg.kp, w->u.gains.g.kp, sizeof w->u.gains.g.kp);
-      memcpy(w->u.gains.sg.kd, w->u.gains.g.kd, sizeof w->u.gains.g.kd);
-    }
-  }
-  if (w->type == CMD_DISTURBANCE) {
-    DistSpec *d = &w->u.dist;
-    d->n_F = d->n_sigma = d->six ? 6 : 3;
-    if (!d->body[0]) snprintf(d->body, sizeof d->body, "%s", d->target == DIST_MICRO ? "micro" : "macro");
-  }
-  cJSON *o = fields_write(t, w, &ctx);
-  free(w);
+  cJSON *o = t && c->type != CMD_AUTH ? fields_write(t, c, &ctx) : NULL;
   char *text = o && codec_exact_numbers(o) == 0 ? cJSON_PrintUnformatted(o) : NULL;
   cJSON_Delete(o);
   size_t n = text ? strlen(text) : cap;

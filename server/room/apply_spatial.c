@@ -231,8 +231,8 @@ int room_apply_short(SpatialSim *s, SpatialSampler *smp, const Command *c, doubl
       g = *c;   /* kp, kd of x, y and the angle: the generic rows x, y and about z */
       memset(&g.u.gains.sg, 0, sizeof g.u.gains.sg);
       for (int k = 0; k < 3; k++) {
-        g.u.gains.sg.kp[k < 2 ? k : 5] = c->u.gains.g.kp[k];
-        g.u.gains.sg.kd[k < 2 ? k : 5] = c->u.gains.g.kd[k];
+        g.u.gains.sg.kp[k < 2 ? k : 5] = c->u.gains.sg.kp[k];
+        g.u.gains.sg.kd[k < 2 ? k : 5] = c->u.gains.sg.kd[k];
       }
       g.u.gains.six = 1;
       return room_apply_spatial(s, smp, &g, rate_hz, lim, out, e);

@@ -101,8 +101,8 @@ static void test_members_land(void **state) {
   assert_int_equal(c.has_id, 1);
   assert_string_equal(c.id, "\"a\\\"b\"");
   assert_int_equal(c.u.gains.stage, SIM_MICRO);
-  assert_close(c.u.gains.g.kp[1], 2.0, 0);
-  assert_close(c.u.gains.g.kd[2], 6e7, 0);
+  assert_close(c.u.gains.sg.kp[1], 2.0, 0);
+  assert_close(c.u.gains.sg.kd[2], 6e7, 0);
 
   assert_int_equal(parse("{\"type\":\"subscribe\",\"rate_hz\":60,\"fields\":[\"cables\",\"macro\"],\"id\":-12}", &c, &e), 0);
   assert_string_equal(c.id, "-12");

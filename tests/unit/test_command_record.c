@@ -40,8 +40,8 @@ static void same_command(const Command *a, const Command *b) {
   switch (a->type) {
     case CMD_SET_GAINS:
       assert_int_equal(a->u.gains.stage, b->u.gains.stage);
-      same_doubles(a->u.gains.g.kp, b->u.gains.g.kp, 3, "kp");
-      same_doubles(a->u.gains.g.kd, b->u.gains.g.kd, 3, "kd");
+      same_doubles(a->u.gains.sg.kp, b->u.gains.sg.kp, 3, "kp");
+      same_doubles(a->u.gains.sg.kd, b->u.gains.sg.kd, 3, "kd");
       break;
     case CMD_DISTURBANCE: {
       const DistSpec *x = &a->u.dist, *y = &b->u.dist;
