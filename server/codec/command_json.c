@@ -19,24 +19,16 @@ static const char *const error_names[CERR_COUNT] = {
   "too_large", "not_paused", "solver_failed", "internal", "forbidden", "rate_limited",
   "not_found", "limit_reached", "wrong_clock", "end_of_run", "unsupported"};
 
-const char *codec_command_name(CommandType t) {
-  return (t >= 0 && t < CMD_COUNT) ? command_names[t] : NULL;
-}
-const char *codec_error_name(CommandErrorCode c) {
-  return (c >= 0 && c < CERR_COUNT) ? error_names[c] : NULL;
-}
-const char *codec_stage_name(int stage) { return (stage == 0 || stage == 1) ? codec_stage_names[stage] : NULL; }
+/* names[i] of a list of n, or NULL */
+static const char *name_of(const char *const *names, int n, int i) { return i >= 0 && i < n ? names[i] : NULL; }
+const char *codec_command_name(CommandType t) { return name_of(command_names, CMD_COUNT, (int)t); }
+const char *codec_error_name(CommandErrorCode c) { return name_of(error_names, CERR_COUNT, (int)c); }
+const char *codec_stage_name(int stage) { return name_of(codec_stage_names, 2, stage); }
 const char *codec_dist_kind_name(DistKind k) {
-  if (k == DIST_CSV) return "csv";
-  if (k == DIST_WIND) return "wind";
-  return (k >= DIST_STEP && k <= DIST_GUST) ? codec_kind_names[k] : NULL;
+  return k == DIST_CSV ? "csv" : k == DIST_WIND ? "wind" : name_of(codec_kind_names, DIST_GUST + 1, (int)k);
 }
-const char *codec_resolver_name(SimResolver r) {
-  return (r == SIM_RESOLVER_PINV || r == SIM_RESOLVER_FEASIBLE) ? codec_resolver_names[r] : NULL;
-}
-const char *codec_field_name(int bit) {
-  return (bit >= 0 && bit < FRAME_F_COUNT) ? codec_frame_fields[bit] : NULL;
-}
+const char *codec_resolver_name(SimResolver r) { return name_of(codec_resolver_names, 2, (int)r); }
+const char *codec_field_name(int bit) { return name_of(codec_frame_fields, FRAME_F_COUNT, bit); }
 
 CommandLimits codec_command_limits(double force_limit) {
   CommandLimits l = {1.0, 120.0, 1e10, force_limit, 100.0, 10000, 60.0, NULL};

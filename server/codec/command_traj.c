@@ -8,6 +8,7 @@
 #include <cjson/cJSON.h>
 #include "codec/command.h"
 #include "codec/command_internal.h"
+#include "codec/json_build.h"
 
 #define DEG (3.14159265358979323846 / 180.0)
 #define POSE_MAX_M 1000.0               /* |x|, |y| of a planar waypoint (R_A is 900 m) */
@@ -125,10 +126,7 @@ int codec_body_traj_resolve(const BodyTraj *bt, const Robot *r, const double (*h
   int body[ROBOT_MAX_BODIES];
   char field[160], text[200];
   for (int k = 0; k < bt->n_names; k++) {
-    body[k] = -1;
-    for (int j = 0; j < r->n_bodies; j++)
-      if (!strcmp(r->body[j].name, bt->names[k])) body[k] = j;
-    if (body[k] < 0) {
+    if ((body[k] = codec_body_index(r, bt->names[k])) < 0) {
       int at = 0;
       while (at < bt->n_poses && bt->pose[at].name != k) at++;
       snprintf(field, sizeof field, "waypoints[%d].bodies.%s", bt->pose[at].wp, bt->names[k]);

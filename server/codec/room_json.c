@@ -110,16 +110,12 @@ const FieldTable codec_room_table = {room_fields, FIELDS_N(room_fields), sizeof(
 
 void codec_command_release(Command *c) {
   if (!c || c->type != CMD_CREATE_ROOM) return;
-  if (c->u.room.scenario) {
-    codec_scenario_free(c->u.room.scenario);
-    free(c->u.room.scenario);
-    c->u.room.scenario = NULL;
-  }
-  if (c->u.room.spatial) {
-    codec_spatial_scenario_free(c->u.room.spatial);
-    free(c->u.room.spatial);
-    c->u.room.spatial = NULL;
-  }
+  codec_scenario_free(c->u.room.scenario);
+  if (c->u.room.spatial) codec_spatial_scenario_free(c->u.room.spatial);
+  free(c->u.room.scenario);
+  free(c->u.room.spatial);
+  c->u.room.scenario = NULL;
+  c->u.room.spatial = NULL;
 }
 
 int codec_command_is_room_request(CommandType t) { return t >= CMD_CREATE_ROOM && t <= CMD_CLOSE_ROOM; }
