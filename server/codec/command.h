@@ -188,13 +188,11 @@ int codec_command_to_json(const Command *c, char *buf, size_t cap);
 int codec_dist_build(const DistSpec *spec, double t_now, Disturbance *out, char *err,
                      size_t errlen);
 
-/* Wire names: "set_gains", "out_of_range", "macro", "step", "pinv", "cables"...
+/* Wire names: "set_gains", "out_of_range", "step", "cables"...
  * NULL for values out of range. */
 const char *codec_command_name(CommandType t);
 const char *codec_error_name(CommandErrorCode c);
-const char *codec_stage_name(int stage);
 const char *codec_dist_kind_name(DistKind k);
-const char *codec_resolver_name(SimResolver r);
 const char *codec_field_name(int bit);              /* bit index 0..FRAME_F_COUNT-1 */
 
 #endif

@@ -55,10 +55,10 @@ static const Field time_scale_fields[] = {
    .doc = "simulated seconds per wall second; 0 holds the clock"},
 };
 
-const char *const codec_resolver_names[] = {"pinv", "feasible", NULL};
+static const char *const resolver_names[] = {"pinv", "feasible", NULL};
 static const Field resolver_fields[] = {
   CMD_HEAD,
-  {.key = "resolver", .type = FT_ENUM, .off = U(resolver), .flags = FIELD_REQ, .names = codec_resolver_names},
+  {.key = "resolver", .type = FT_ENUM, .off = U(resolver), .flags = FIELD_REQ, .names = resolver_names},
 };
 
 static const Field auth_fields[] = {
@@ -85,7 +85,7 @@ static const Field step_fields[] = {
 
 /* ---- set_gains: a stage or a body, 3 gains (planar) or 6 (spatial rooms) ------------------- */
 
-const char *const codec_stage_names[] = {"macro", "micro", NULL};
+static const char *const stage_names[] = {"macro", "micro", NULL};
 static int gains_check(const cJSON *obj, const char *path, void *s, FieldsCtx *ctx, char *err, size_t errlen) {
   (void)path;
   Command *c = s;
@@ -105,7 +105,7 @@ static int gains_omit(const void *s, const Field *f, const FieldsCtx *ctx) {
 #define GAIN_DOC "3 (planar: x, y, angle) or 6 (spatial rooms: x, y, z, about x, y, z), SI per radian"
 static const Field gains_fields[] = {
   CMD_HEAD,
-  {.key = "stage", .type = FT_ENUM, .off = U(gains.stage), .names = codec_stage_names,
+  {.key = "stage", .type = FT_ENUM, .off = U(gains.stage), .names = stage_names,
    .doc = "planar and spatial rooms; in a spatial room macro is body 0 and micro body 1"},
   {.key = "body", .type = FT_STR, .off = U(gains.body), .n = sizeof ((Command *)0)->u.gains.body,
    .flags = FIELD_OMIT0 | FIELD_BADNAME, .doc = "spatial rooms: the body by its name in the robot file (instead of stage)"},
@@ -132,7 +132,7 @@ static int target_read(const cJSON *it, const char *path, void *slot, FieldsCtx 
 static cJSON *target_write(const void *slot, const FieldsCtx *ctx) {
   const DistSpec *d = slot;
   (void)ctx;
-  return cJSON_CreateString(d->body[0] ? d->body : codec_stage_names[d->target == DIST_MICRO]);
+  return cJSON_CreateString(d->body[0] ? d->body : stage_names[d->target == DIST_MICRO]);
 }
 static const FieldHook target_hook = {target_read, target_write, "{\"type\": \"string\", \"minLength\": 1, \"maxLength\": 31}"};
 #define TARGET {.key = "target", .type = FT_HOOK, .off = D(target), .flags = FIELD_REQ, .hook = &target_hook, \

@@ -28,10 +28,9 @@ extern const FieldTable codec_create_room_table, codec_room_table;
 enum { CMD_R_RATE = 1, CMD_R_GAIN, CMD_R_FORCE, CMD_R_FORCE_RMS, CMD_R_TIME_SCALE, CMD_R_STEP_N, CMD_R_STEP_DT };
 #define CMD_R_COUNT 7
 
-/* The wire names (NULL-terminated): the state's groups by bit, resolvers, stages and the
- * disturbance kinds a client may send (DistKind order, then "wind"). */
-extern const char *const codec_frame_fields[], *const codec_resolver_names[], *const codec_stage_names[],
-    *const codec_kind_names[];
+/* The wire names (NULL-terminated): the state's groups by bit and the disturbance kinds a client
+ * may send (DistKind order, then "wind"). */
+extern const char *const codec_frame_fields[], *const codec_kind_names[];
 void codec_command_ranges(const CommandLimits *lim, double range[CMD_R_COUNT][2]);
 
 /* codec_parse_command after the JSON text has been parsed: root is the message. */

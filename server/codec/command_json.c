@@ -23,11 +23,9 @@ static const char *const error_names[CERR_COUNT] = {
 static const char *name_of(const char *const *names, int n, int i) { return i >= 0 && i < n ? names[i] : NULL; }
 const char *codec_command_name(CommandType t) { return name_of(command_names, CMD_COUNT, (int)t); }
 const char *codec_error_name(CommandErrorCode c) { return name_of(error_names, CERR_COUNT, (int)c); }
-const char *codec_stage_name(int stage) { return name_of(codec_stage_names, 2, stage); }
 const char *codec_dist_kind_name(DistKind k) {
   return k == DIST_CSV ? "csv" : k == DIST_WIND ? "wind" : name_of(codec_kind_names, DIST_GUST + 1, (int)k);
 }
-const char *codec_resolver_name(SimResolver r) { return name_of(codec_resolver_names, 2, (int)r); }
 const char *codec_field_name(int bit) { return name_of(codec_frame_fields, FRAME_F_COUNT, bit); }
 
 CommandLimits codec_command_limits(double force_limit) {
