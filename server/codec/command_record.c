@@ -199,15 +199,7 @@ static int scenario_line(const cJSON *root, SimDef *def, SpatialDef *sdef, int *
 }
 
 /* "t": a finite number >= 0 */
-static int read_t(const cJSON *root, double *t, char *err, size_t errlen) {
-  const cJSON *it = cJSON_GetObjectItemCaseSensitive(root, "t");
-  if (codec_read_number(it, "t", t, err, errlen)) return -1;
-  if (!(*t >= 0)) {
-    snprintf(err, errlen, "t: must be >= 0 (got %s)", sim_num(*t).s);
-    return -1;
-  }
-  return 0;
-}
+static const Field t_field = {.key = "t", .type = FT_NUM, .flags = FIELD_REQ, .hi = INFINITY};
 
 int codec_record_parse(const char *line, size_t len, const CommandLimits *lim, RecordLine *out,
                        SimDef *def, SpatialDef *sdef, char *err, size_t errlen) {
@@ -216,6 +208,7 @@ int codec_record_parse(const char *line, size_t len, const CommandLimits *lim, R
                                         {"type", "t", "message", NULL}, {"type", "t", NULL}};
   cJSON *root = NULL;
   CommandError e;
+  FieldsCtx ctx = {0};
   int rc = -1, k = 0;
   memset(out, 0, offsetof(RecordLine, cmd));
   out->end_of_run = out->spatial = 0;
@@ -226,7 +219,9 @@ int codec_record_parse(const char *line, size_t len, const CommandLimits *lim, R
   if (!cJSON_IsObject(root) || !cJSON_IsString(type)) snprintf(err, errlen, "type: expected an object with a \"type\" string");
   else if (!kinds[k]) snprintf(err, errlen, "type: unknown line type \"%.40s\"", type->valuestring);
   else if (k == REC_SCENARIO) rc = scenario_line(root, def, sdef, &out->spatial, err, errlen);
-  else if (codec_check_keys(root, "", keys[k], err, errlen) || read_t(root, &out->t, err, errlen)) rc = -1;
+  else if (fields_check_keys(root, "", keys[k], &ctx, err, errlen) ||
+           fields_read_value(cJSON_GetObjectItemCaseSensitive(root, "t"), "t", &t_field, &out->t, &ctx, err, errlen))
+    rc = -1;
   else if (k == REC_FAILURE) {
     const cJSON *m = cJSON_GetObjectItemCaseSensitive(root, "message");
     if (m && !cJSON_IsString(m)) snprintf(err, errlen, "message: expected a string");
