@@ -176,7 +176,8 @@ int codec_json_check(const char *buf, size_t len, CommandError *err);
  * clients that presented it may send these. */
 int codec_command_changes_sim(CommandType t);
 
-/* c as one line of compact JSON without its id (and without a newline), which
+/* c (as codec_parse_command made it: written by its table, counts such as gains.nkp and
+ * dist.n_F included) as one line of compact JSON without its id (and without a newline), which
  * codec_parse_command reads back into the same Command bit for bit (numbers as the shortest
  * text that reads back to the same double, angles as the degrees that convert back to the same
  * radians). Returns the length, or -1 if cap is
