@@ -91,16 +91,13 @@ static void exact_text(double v, char buf[32]) {
     }
     return;
   }
-  /* k significant digits, x the decimal exponent */
+  /* x the decimal exponent and k the significant digits where they matter: %.kg writes an
+   * exponent form for x >= k, which a positional text allows only as an integer with trailing
+   * zeros (any other has x < k: x = -1 here) */
   const char *e = strchr(buf, 'e'), *m = buf + (buf[0] == '-');
-  int k = 0, zeros = 0, lead = 1, x = e ? atoi(e + 1) : m[0] == '0' ? -1 : (int)strcspn(m, ".") - 1;
-  for (const char *p = m; *p && p != e; p++) {
-    if (*p < '0' || *p > '9' || (*p == '0' && lead)) continue;
-    lead = 0;
-    if (*p == '0') zeros++;
-    else k += zeros + 1, zeros = 0;
-  }
-  if (k == 0) k = 1;
+  int k = (int)strlen(m), x = e ? atoi(e + 1) : -1;
+  if (!e && !strchr(m, '.') && m[0] != '0')
+    for (x = k - 1; k > 1 && m[k - 1] == '0'; k--) continue;
   if (e ? x >= 15 && x <= 16 : x >= k) {
     snprintf(cand, sizeof cand, g[e ? x + 1 : k], v);
     if (e ? strlen(cand) < strlen(buf) && strtod(cand, NULL) == v : strlen(cand) <= strlen(buf)) memcpy(buf, cand, sizeof cand);
