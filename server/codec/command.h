@@ -97,9 +97,10 @@ typedef struct Command {
   char id[CMD_ID_JSON_MAX];           /* it, as JSON text ready to echo: "\"p-1\"" or "12" */
   union {
     struct { double rate_hz; unsigned fields; } subscribe;     /* fields: FRAME_F_* mask */
-    /* planar: stage and g (kp, kd of 3); spatial rooms (six = 1): kp, kd of 6 in sg, for the
-     * stage (macro = body 0, micro = body 1) or, with body[0] != 0, the body of that name */
-    struct { SimStage stage; Gains g; int six; SpatialGains sg; char body[32]; int nkp, nkd; } gains;
+    /* kp, kd in sg: 3 each (nkp = 3, planar: x, y, angle in sg.kp[0..2]) or, for spatial rooms
+     * (six = 1), 6; for the stage (macro = body 0, micro = body 1) or, with body[0] != 0, the body
+     * of that name */
+    struct { SimStage stage; int six; SpatialGains sg; char body[32]; int nkp, nkd; } gains;
     DistSpec dist;
     struct { long n; double dt; } step;                        /* exactly one is > 0 */
     double time_scale;
@@ -175,7 +176,8 @@ int codec_json_check(const char *buf, size_t len, CommandError *err);
  * clients that presented it may send these. */
 int codec_command_changes_sim(CommandType t);
 
-/* c as one line of compact JSON without its id (and without a newline), which
+/* c (as codec_parse_command made it: written by its table, counts such as gains.nkp and
+ * dist.n_F included) as one line of compact JSON without its id (and without a newline), which
  * codec_parse_command reads back into the same Command bit for bit (numbers as the shortest
  * text that reads back to the same double, angles as the degrees that convert back to the same
  * radians). Returns the length, or -1 if cap is
@@ -187,13 +189,11 @@ int codec_command_to_json(const Command *c, char *buf, size_t cap);
 int codec_dist_build(const DistSpec *spec, double t_now, Disturbance *out, char *err,
                      size_t errlen);
 
-/* Wire names: "set_gains", "out_of_range", "macro", "step", "pinv", "cables"...
+/* Wire names: "set_gains", "out_of_range", "step", "cables"...
  * NULL for values out of range. */
 const char *codec_command_name(CommandType t);
 const char *codec_error_name(CommandErrorCode c);
-const char *codec_stage_name(int stage);
 const char *codec_dist_kind_name(DistKind k);
-const char *codec_resolver_name(SimResolver r);
 const char *codec_field_name(int bit);              /* bit index 0..FRAME_F_COUNT-1 */
 
 #endif

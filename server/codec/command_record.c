@@ -26,7 +26,7 @@ static void release_def(void *def, int spatial) {
   else codec_scenario_free(def);
 }
 
-static char *record_line(const void *def, int spatial, void *canon, char *err, size_t errlen) {
+char *codec_record_scenario(const void *def, int spatial, void *canon, char *err, size_t errlen) {
   /* cJSON prints 15 digits when they read back within an ulp (and degrees of rotations read
    * back within an ulp): print, read, print again until the text reads back into a definition
    * that prints as the same text (at most one more round) */
@@ -66,25 +66,6 @@ fail:
   return NULL;
 }
 
-char *codec_record_scenario(const SimDef *def, SimDef *canon, char *err, size_t errlen) {
-  return record_line(def, 0, canon, err, errlen);
-}
-
-/* the spatial scenario's line; canon: what a reader of it gets, printed again to the same text */
-char *codec_record_spatial_scenario(const SpatialDef *def, SpatialDef *canon, char *err, size_t errlen) {
-  return record_line(def, 1, canon, err, errlen);
-}
-
-int codec_record_is_spatial(const char *line, size_t len) {
-  cJSON *root = NULL;
-  char err[64];
-  if (codec_parse(line, len, "line", &root, err, sizeof err) != 0) return 0;
-  const cJSON *sc = cJSON_GetObjectItemCaseSensitive(root, "scenario");
-  int spatial = cJSON_IsObject(sc) && codec_scenario_doc_is_spatial(sc, NULL);
-  cJSON_Delete(root);
-  return spatial;
-}
-
 /* v as the shortest %.*g text that reads back as v; of the fewest digits that do, the shorter
  * text: 20, not 2e+01 (%.2g against %.1g) — the text of trying every precision from 1 to 17, with
  * two printf calls for most numbers. A normal double whose %.15g reads back has no shorter text
@@ -110,16 +91,13 @@ static void exact_text(double v, char buf[32]) {
     }
     return;
   }
-  /* k significant digits, x the decimal exponent */
+  /* x the decimal exponent and k the significant digits where they matter: %.kg writes an
+   * exponent form for x >= k, which a positional text allows only as an integer with trailing
+   * zeros (any other has x < k: x = -1 here) */
   const char *e = strchr(buf, 'e'), *m = buf + (buf[0] == '-');
-  int k = 0, zeros = 0, lead = 1, x = e ? atoi(e + 1) : m[0] == '0' ? -1 : (int)strcspn(m, ".") - 1;
-  for (const char *p = m; *p && p != e; p++) {
-    if (*p < '0' || *p > '9' || (*p == '0' && lead)) continue;
-    lead = 0;
-    if (*p == '0') zeros++;
-    else k += zeros + 1, zeros = 0;
-  }
-  if (k == 0) k = 1;
+  int k = (int)strlen(m), x = e ? atoi(e + 1) : -1;
+  if (!e && !strchr(m, '.') && m[0] != '0')
+    for (x = k - 1; k > 1 && m[k - 1] == '0'; k--) continue;
   if (e ? x >= 15 && x <= 16 : x >= k) {
     snprintf(cand, sizeof cand, g[e ? x + 1 : k], v);
     if (e ? strlen(cand) < strlen(buf) && strtod(cand, NULL) == v : strlen(cand) <= strlen(buf)) memcpy(buf, cand, sizeof cand);
@@ -144,9 +122,10 @@ int codec_exact_numbers(cJSON *item) {
   return 0;
 }
 
-/* the reply around sc (owned); the id as the client wrote it */
-static char *scenario_reply(cJSON *sc, const char *room, double t, const char *id_json, char *err, size_t errlen) {
-  cJSON *msg = cJSON_CreateObject();
+/* the reply around def's scenario; the id as the client wrote it */
+char *codec_encode_scenario_reply(const void *def, int spatial, const char *room, double t, const char *id_json, char *err,
+                                  size_t errlen) {
+  cJSON *msg = cJSON_CreateObject(), *sc = spatial ? codec_spatial_scenario_to_json(def) : codec_scenario_to_json(def);
   char *out = NULL;
   if (msg && sc && cJSON_AddStringToObject(msg, "type", "scenario") && (!id_json || cJSON_AddRawToObject(msg, "id", id_json)) &&
       cJSON_AddStringToObject(msg, "room", room ? room : "") && cJSON_AddNumberToObject(msg, "t", t) &&
@@ -160,39 +139,12 @@ static char *scenario_reply(cJSON *sc, const char *room, double t, const char *i
   return out;
 }
 
-char *codec_encode_scenario_reply(const SimDef *def, const char *room, double t,
-                                  const char *id_json, char *err, size_t errlen) {
-  return scenario_reply(codec_scenario_to_json(def), room, t, id_json, err, errlen);
-}
-
-char *codec_encode_spatial_scenario_reply(const SpatialDef *def, const char *room, double t,
-                                          const char *id_json, char *err, size_t errlen) {
-  return scenario_reply(codec_spatial_scenario_to_json(def), room, t, id_json, err, errlen);
-}
-
-/* c by its table (command_fields.c), the counts from six and planar gains from g (a command the
- * room built may not have them), macro and micro as targets, numbers as the shortest text that reads back; never auth (a
+/* c by its table (command_fields.c), numbers as the shortest text that reads back; never auth (a
  * token is a secret: never written anywhere) */
 int codec_command_to_json(const Command *c, char *buf, size_t cap) {
   const FieldTable *t = codec_command_table(c->type);
-  Command *w = t && c->type != CMD_AUTH ? malloc(sizeof *w) : NULL;   /* 9 kB: not on the stack */
   FieldsCtx ctx = {.items = 1};
-  if (!w) return -1;
-  *w = *c;
-  if (w->type == CMD_SET_GAINS) {
-    w->u.gains.nkp = w->u.gains.nkd = w->u.gains.six ? 6 : 3;
-    if (!w->u.gains.six) {
-      memcpy(w->u.gains.sg.kp, w->u.gains.g.kp, sizeof w->u.gains.g.kp);
-      memcpy(w->u.gains.sg.kd, w->u.gains.g.kd, sizeof w->u.gains.g.kd);
-    }
-  }
-  if (w->type == CMD_DISTURBANCE) {
-    DistSpec *d = &w->u.dist;
-    d->n_F = d->n_sigma = d->six ? 6 : 3;
-    if (!d->body[0]) snprintf(d->body, sizeof d->body, "%s", d->target == DIST_MICRO ? "micro" : "macro");
-  }
-  cJSON *o = fields_write(t, w, &ctx);
-  free(w);
+  cJSON *o = t && c->type != CMD_AUTH ? fields_write(t, c, &ctx) : NULL;
   char *text = o && codec_exact_numbers(o) == 0 ? cJSON_PrintUnformatted(o) : NULL;
   cJSON_Delete(o);
   size_t n = text ? strlen(text) : cap;
@@ -231,56 +183,42 @@ int codec_record_restart(char *buf, size_t cap, double t) {
   return finish(snprintf(buf, cap, "{\"type\":\"restart\",\"t\":%.17g}\n", t), cap);
 }
 
-/* the scenario of a scenario line into def (the short form) or sdef (the body-named one) */
-static int scenario_line(const cJSON *root, SimDef *def, SpatialDef *sdef, char *err, size_t errlen) {
+/* the scenario of a scenario line into def (the short form) or, when it is the body-named form
+ * (or def is NULL), sdef */
+static int scenario_line(const cJSON *root, SimDef *def, SpatialDef *sdef, int *spatial, char *err, size_t errlen) {
   static const char *const keys[] = {"type", "scenario", NULL};
   const cJSON *s = cJSON_GetObjectItemCaseSensitive(root, "scenario");
   if (!def && !sdef) return codec_errorf(err, errlen, "scenario: only the first line may be one");
   if (codec_check_keys(root, "", keys, err, errlen)) return -1;
   if (!cJSON_IsObject(s)) return codec_errorf(err, errlen, "scenario: expected an object");
-  return codec_scenario_read(s, NULL, sdef != NULL, sdef ? (void *)sdef : def, err, errlen);
-}
-
-int codec_record_parse_spatial_scenario(const char *line, size_t len, SpatialDef *def, char *err, size_t errlen) {
-  cJSON *root = NULL;
-  int rc = -1;
-  if (codec_parse(line, len, "line", &root, err, errlen) != 0) return -1;
-  const cJSON *type = cJSON_GetObjectItemCaseSensitive(root, "type");
-  if (!cJSON_IsString(type) || strcmp(type->valuestring, "scenario") != 0) snprintf(err, errlen, "type: expected the scenario line");
-  else rc = scenario_line(root, NULL, def, err, errlen);
-  cJSON_Delete(root);
-  return rc;
+  *spatial = sdef && (!def || codec_scenario_doc_is_spatial(s, NULL));
+  return codec_scenario_read(s, NULL, *spatial, *spatial ? (void *)sdef : def, err, errlen);
 }
 
 /* "t": a finite number >= 0 */
-static int read_t(const cJSON *root, double *t, char *err, size_t errlen) {
-  const cJSON *it = cJSON_GetObjectItemCaseSensitive(root, "t");
-  if (codec_read_number(it, "t", t, err, errlen)) return -1;
-  if (!(*t >= 0)) {
-    snprintf(err, errlen, "t: must be >= 0 (got %s)", sim_num(*t).s);
-    return -1;
-  }
-  return 0;
-}
+static const Field t_field = {.key = "t", .type = FT_NUM, .flags = FIELD_REQ, .hi = INFINITY};
 
 int codec_record_parse(const char *line, size_t len, const CommandLimits *lim, RecordLine *out,
-                       SimDef *def, char *err, size_t errlen) {
+                       SimDef *def, SpatialDef *sdef, char *err, size_t errlen) {
   static const char *const kinds[] = {"scenario", "command", "restart", "failure", "end", NULL};   /* RecordKind */
   static const char *const keys[][5] = {{NULL}, {"type", "t", "command", "source", NULL}, {"type", "t", NULL},
                                         {"type", "t", "message", NULL}, {"type", "t", NULL}};
   cJSON *root = NULL;
   CommandError e;
+  FieldsCtx ctx = {0};
   int rc = -1, k = 0;
   memset(out, 0, offsetof(RecordLine, cmd));
-  out->end_of_run = 0;
+  out->end_of_run = out->spatial = 0;
   if (codec_parse(line, len, "line", &root, err, errlen) != 0) return -1;
   const cJSON *type = cJSON_GetObjectItemCaseSensitive(root, "type"), *src = cJSON_GetObjectItemCaseSensitive(root, "source");
   while (cJSON_IsString(type) && kinds[k] && strcmp(type->valuestring, kinds[k]) != 0) k++;
   out->kind = kinds[k] ? (RecordKind)k : REC_SCENARIO;   /* on error: unspecified, as end_of_run */
   if (!cJSON_IsObject(root) || !cJSON_IsString(type)) snprintf(err, errlen, "type: expected an object with a \"type\" string");
   else if (!kinds[k]) snprintf(err, errlen, "type: unknown line type \"%.40s\"", type->valuestring);
-  else if (k == REC_SCENARIO) rc = scenario_line(root, def, NULL, err, errlen);
-  else if (codec_check_keys(root, "", keys[k], err, errlen) || read_t(root, &out->t, err, errlen)) rc = -1;
+  else if (k == REC_SCENARIO) rc = scenario_line(root, def, sdef, &out->spatial, err, errlen);
+  else if (fields_check_keys(root, "", keys[k], &ctx, err, errlen) ||
+           fields_read_value(cJSON_GetObjectItemCaseSensitive(root, "t"), "t", &t_field, &out->t, &ctx, err, errlen))
+    rc = -1;
   else if (k == REC_FAILURE) {
     const cJSON *m = cJSON_GetObjectItemCaseSensitive(root, "message");
     if (m && !cJSON_IsString(m)) snprintf(err, errlen, "message: expected a string");
