@@ -35,21 +35,22 @@ cJSON *codec_body_axes_json(const double k[6], int dim) {
 }
 
 /* omega_n or zeta: one body's axes for every body, or an object of every body's */
-static int body_set_read(const cJSON *it, const char *path, int j, void *slot, const Robot *r, char *err, size_t errlen) {
-  return codec_body_axes_read(it, path, r->dim, 1, ((double(*)[6])slot)[j], err, errlen);
+static int axes_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
+  return codec_body_axes_read(it, path, ctx->dim, 1, slot, err, errlen);
 }
+static cJSON *axes_write(const void *slot, const FieldsCtx *ctx) { return codec_body_axes_json(slot, ctx->dim); }
+static const FieldHook axes_hook = {axes_read, axes_write, NULL};
+static const Field axes_fields[] = {{.key = FIELDS_ITEM, .type = FT_HOOK, .hook = &axes_hook}};
+static const FieldTable axes_table = {axes_fields, 1, sizeof(double[6]), NULL, NULL, NULL, NULL};
+static const Field per_body = {.key = "", .type = FT_BODIES, .sub = &axes_table, .need = "every body needs its own"};
 static int set_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
-  const Robot *r = ctx->user;
   if (!it) return codec_errorf(err, errlen, "%s: missing (ctc needs omega_n and zeta)", path);
-  if (cJSON_IsObject(it)) return codec_body_map_read(it, path, r, "every body needs its own", body_set_read, slot, err, errlen);
-  for (int j = 0; j < r->n_bodies; j++)
-    if (body_set_read(it, path, j, slot, r, err, errlen)) return -1;
+  if (cJSON_IsObject(it)) return fields_read_value(it, path, &per_body, slot, ctx, err, errlen);
+  for (int j = 0; j < ctx->n_bodies; j++)
+    if (axes_read(it, path, (double(*)[6])slot + j, ctx, err, errlen)) return -1;
   return 0;
 }
-static cJSON *body_set_write(const Robot *r, int j, const void *slot) {
-  return codec_body_axes_json(((const double(*)[6])slot)[j], r->dim);
-}
-static cJSON *set_write(const void *slot, const FieldsCtx *ctx) { return codec_body_map_write(ctx->user, body_set_write, slot); }
+static cJSON *set_write(const void *slot, const FieldsCtx *ctx) { return fields_write_value(&per_body, slot, ctx); }
 static const FieldHook set_hook = {set_read, set_write, "{}"};
 
 /* the sim's message names controller.*; say it with this path */
@@ -80,6 +81,7 @@ int codec_controller_from_json(const cJSON *obj, const char *path, const Robot *
                                size_t errlen) {
   SpatialController c = {0};
   FieldsCtx ctx = {.user = (void *)r};
+  codec_ctx_robot(&ctx, r);
   if (fields_read(obj, path, &controller_table, &c, &ctx, err, errlen)) return -1;
   *out = c;
   return 0;
@@ -87,6 +89,7 @@ int codec_controller_from_json(const cJSON *obj, const char *path, const Robot *
 
 cJSON *codec_controller_to_json(const Robot *r, const SpatialController *c) {
   FieldsCtx ctx = {.user = (void *)r};
+  codec_ctx_robot(&ctx, r);
   return fields_write(&controller_table, c, &ctx);
 }
 

@@ -264,12 +264,23 @@ int fields_check_keys(const cJSON *obj, const char *path, const char *const keys
 static const char *wanted(const Field *f) {
   static const char *const text[] = {
     [FT_NUM] = " (a number)", [FT_INT] = " (an integer)", [FT_STR] = " (a string)", [FT_BOOL] = " (true or false)",
-    [FT_VEC] = " (an array of numbers)", [FT_OBJ] = " (an object)", [FT_MAP] = " (an object)", [FT_LIST] = " (a list)"};
+    [FT_VEC] = " (an array of numbers)", [FT_OBJ] = " (an object)", [FT_MAP] = " (an object)", [FT_LIST] = " (a list)",
+    [FT_BODIES] = " (an object keyed by body names)"};
   return (int)f->type < FIELDS_N(text) && text[f->type] ? text[f->type] : "";
 }
 
 static int read_field(const cJSON *it, const char *path, const Field *f, void *s, FieldsCtx *ctx, char *err,
                       size_t errlen);
+static int read_object(const cJSON *obj, const char *path, const FieldTable *t, void *s, int over, FieldsCtx *ctx, char *err,
+                       size_t errlen);
+
+/* an item of a list or a map: an object (over: read over what it holds), or the value of an item
+ * table's one field, then the table's check */
+static int read_item(const cJSON *c, const char *path, const FieldTable *t, void *item, int over, FieldsCtx *ctx, char *err,
+                     size_t errlen) {
+  if (t->n != 1 || t->f[0].key) return read_object(c, path, t, item, over, ctx, err, errlen);
+  return read_field(c, path, t->f, item, ctx, err, errlen) || (t->check && t->check(c, path, item, ctx, err, errlen)) ? -1 : 0;
+}
 
 /* a list [item, ...] or a map {KEY: item, ...} of f->sub structs (or values); a map's keys are kept in the items */
 static int read_items(const cJSON *it, const char *path, const Field *f, void *s, FieldsCtx *ctx, char *err,
@@ -291,15 +302,37 @@ static int read_items(const cJSON *it, const char *path, const Field *f, void *s
         if (strcmp(d->string, c->string) == 0) return fields_fail(ctx, FERR_BAD, p, err, errlen, "given twice");
       memcpy(item + f->key_off, c->string, strlen(c->string) + 1);
     }
-    int scalar = f->sub->n == 1 && !f->sub->f[0].key;
-    if (scalar ? read_field(c, p, f->sub->f, item, ctx, err, errlen) : fields_read(c, p, f->sub, item, ctx, err, errlen))
-      return -1;
-    if (scalar && f->sub->check && f->sub->check(c, p, item, ctx, err, errlen)) return -1;
+    if (read_item(c, p, f->sub, item, 0, ctx, err, errlen)) return -1;
     *count_of(s, f) = k + 1;   /* the items read so far resolve (names of bodies) */
   }
   for (int j = 0; map && f->names && f->names[j]; j++)   /* the keys a map must have */
     if (!cJSON_GetObjectItemCaseSensitive(it, f->names[j]))
       return fields_fail(ctx, FERR_BAD, path, err, errlen, "missing the key \"%s\"", f->names[j]);
+  return 0;
+}
+
+static const char *body_name(const FieldsCtx *ctx, int j) { return ctx->bodies + (size_t)j * ctx->body_stride; }
+
+/* an object keyed by the robot's body names (each key a body, at most once), body j's item at j,
+ * read in body order */
+static int read_bodies(const cJSON *it, const char *path, const Field *f, void *s, FieldsCtx *ctx, char *err, size_t errlen) {
+  char p[256];
+  if (!cJSON_IsObject(it)) return fields_fail(ctx, FERR_BAD, path, err, errlen, "expected an object keyed by body names");
+  for (const cJSON *c = it->child; c; c = c->next) {
+    int j = 0;
+    join(p, sizeof p, path, c->string);
+    while (j < ctx->n_bodies && strcmp(body_name(ctx, j), c->string) != 0) j++;
+    if (j == ctx->n_bodies) return fields_fail(ctx, FERR_RANGE, p, err, errlen, "no body of that name in the robot");
+    for (const cJSON *d = it->child; d != c; d = d->next)
+      if (strcmp(d->string, c->string) == 0) return fields_fail(ctx, FERR_BAD, p, err, errlen, "duplicate key");
+  }
+  for (int j = 0; j < ctx->n_bodies; j++) {
+    const cJSON *c = cJSON_GetObjectItemCaseSensitive(it, body_name(ctx, j));
+    char *item = (char *)slot_of(s, f) + (size_t)j * f->sub->size;
+    join(p, sizeof p, path, body_name(ctx, j));
+    if (!c && f->need) return fields_fail(ctx, FERR_BAD, p, err, errlen, "missing (%s)", f->need);
+    if (c && read_item(c, p, f->sub, item, (f->flags & FIELD_OVER) != 0, ctx, err, errlen)) return -1;
+  }
   return 0;
 }
 
@@ -358,6 +391,7 @@ static int read_field(const cJSON *it, const char *path, const Field *f, void *s
   case FT_OBJ: return fields_read(it, path, f->sub, p, ctx, err, errlen);
   case FT_LIST:
   case FT_MAP: return read_items(it, path, f, s, ctx, err, errlen);
+  case FT_BODIES: return read_bodies(it, path, f, s, ctx, err, errlen);
   case FT_HOOK: break;
   }
   return 0;
@@ -393,12 +427,12 @@ const Field *fields_tag(const FieldTable *t) {
 }
 
 
-int fields_read(const cJSON *obj, const char *path, const FieldTable *t, void *s, FieldsCtx *ctx, char *err,
-                size_t errlen) {
+/* obj into s, over what s holds or (over 0) over its fields' defaults */
+static int read_object(const cJSON *obj, const char *path, const FieldTable *t, void *s, int over, FieldsCtx *ctx, char *err,
+                       size_t errlen) {
   const FieldTable *v = NULL;
   const Field *tf = fields_tag(t);
   int tag = 0;
-  if (!ctx->root) ctx->root = s;
   if (tf && cJSON_IsObject(obj)) {   /* the discriminator first: it says which keys belong */
     char p[256];
     join(p, sizeof p, path, tf->key);
@@ -407,7 +441,7 @@ int fields_read(const cJSON *obj, const char *path, const FieldTable *t, void *s
     v = tf->variants[tag_index(tf, s)];
   }
   if (check_keys(obj, path, t, v, ctx, err, errlen)) return -1;
-  if (!ctx->keep || s != ctx->root) fields_defaults(t, s);
+  if (!over) fields_defaults(t, s);
   if (v) {
     fields_defaults(v, s);
     *(int *)slot_of(s, tf) = tag;
@@ -416,6 +450,12 @@ int fields_read(const cJSON *obj, const char *path, const FieldTable *t, void *s
   if (v && (read_fields(obj, path, v, s, ctx, err, errlen) || (v->check && v->check(obj, path, s, ctx, err, errlen))))
     return -1;
   return t->check ? t->check(obj, path, s, ctx, err, errlen) : 0;
+}
+
+int fields_read(const cJSON *obj, const char *path, const FieldTable *t, void *s, FieldsCtx *ctx, char *err,
+                size_t errlen) {
+  if (!ctx->root) ctx->root = s;
+  return read_object(obj, path, t, s, ctx->keep && s == ctx->root, ctx, err, errlen);
 }
 
 /* "description" and the like: a string, not kept (the writer leaves it out) */
@@ -483,12 +523,15 @@ static cJSON *write_field(const Field *f, const void *s, FieldsCtx *ctx) {
   case FT_VEC: return cJSON_CreateDoubleArray(p, f->n2 ? ccount_of(s, f) : vec_n(f, ctx));
   case FT_OBJ: return fields_write(f->sub, p, ctx);
   case FT_LIST:
-  case FT_MAP: {   /* a map's items under their keys */
-    cJSON *o = f->type == FT_MAP ? cJSON_CreateObject() : cJSON_CreateArray();
-    for (int k = 0; o && k < ccount_of(s, f); k++) {
+  case FT_MAP:
+  case FT_BODIES: {   /* a map's items under their keys, every body's under its name */
+    int list = f->type == FT_LIST, n = f->type == FT_BODIES ? ctx->n_bodies : ccount_of(s, f);
+    cJSON *o = list ? cJSON_CreateArray() : cJSON_CreateObject();
+    for (int k = 0; o && k < n; k++) {
       const char *item = (const char *)p + (size_t)k * f->sub->size;
+      const char *key = f->type == FT_BODIES ? body_name(ctx, k) : item + f->key_off;
       cJSON *v = write_item(f->sub, item, ctx);
-      if (!(f->type == FT_MAP ? cJSON_AddItemToObject(o, item + f->key_off, v) : cJSON_AddItemToArray(o, v))) {
+      if (!(list ? cJSON_AddItemToArray(o, v) : cJSON_AddItemToObject(o, key, v))) {
         cJSON_Delete(o);
         return NULL;
       }
@@ -498,6 +541,11 @@ static cJSON *write_field(const Field *f, const void *s, FieldsCtx *ctx) {
   case FT_HOOK: return f->hook->write(p, ctx);
   }
   return NULL;
+}
+
+cJSON *fields_write_value(const Field *f, const void *s, const FieldsCtx *ctx) {
+  FieldsCtx c = *ctx;   /* a hook's context is const; the writer's may take a root */
+  return write_field(f, s, &c);
 }
 
 static int omitted(const FieldTable *t, const Field *f, const void *s, const FieldsCtx *ctx) {

@@ -2,9 +2,10 @@
  * tables and libwebsockets' lws_struct maps do: key, type, range, default, offset and doc. One
  * generic reader (cJSON -> struct, errors naming the full field path, "cables[3].density: must
  * be in [0, 100000] kg/m (got -1)"), one writer (struct -> cJSON, exact doubles) and one JSON
- * Schema emitter (docs/ *.schema.json, protocol/schema/) come from each table. What a table
- * cannot say (cross-field rules, names that resolve to indices) is a struct's check hook or a
- * field's hook, in hand code next to the table. */
+ * Schema emitter (docs/ *.schema.json, protocol/schema/) come from each table; maps keyed by the
+ * robot's body names are a type (FT_BODIES). What a table cannot say (cross-field rules, other
+ * names that resolve to indices) is a struct's check hook or a field's hook, in hand code next
+ * to the table. */
 #ifndef MMSIM_CODEC_FIELDS_H
 #define MMSIM_CODEC_FIELDS_H
 
@@ -29,6 +30,9 @@ typedef enum FieldType {
   FT_FLAGS,   /* unsigned: a bit mask from a list of names (bit k: names[k]), each at most once; def when absent;
                  lo > 0: at least lo names */
   FT_HOOK,    /* read, written and described by hook (what the table cannot say) */
+  FT_BODIES,  /* an object {NAME: sub item} keyed by the robot's body names (FieldsCtx.bodies), each at most once:
+                 body j's item at the slot + j * sub->size (FIELDS_ITEM tables too), read in body order; with
+                 need, every body must be given; written for every body */
 } FieldType;
 
 #define FIELD_REQ 1u    /* required */
@@ -43,6 +47,8 @@ typedef enum FieldType {
 #define FIELD_PRINT 256u   /* FT_STR: no control characters */
 #define FIELD_UPTO 512     /* FT_VEC with n2: n (0 or more) to n2 numbers (any count, in the int at count_off) */
 #define FIELD_NULL 1024    /* null is a value too, read as absent ("or null" in the schema) */
+#define FIELD_OVER 2048    /* FT_BODIES: each item is read over what it holds (no defaults first: a pose over its
+                              home pose) */
 #define FIELD_DIM (-1)  /* FT_VEC: as many numbers as the document's dim */
 
 /* What kind of refusal an error is (command_json.c maps them to the protocol's error codes). */
@@ -65,6 +71,9 @@ typedef struct FieldsCtx {
                                  at read time; the table's lo, hi are their documented defaults) */
   FieldsErr code;       /* with an error: its kind (fields_fail) */
   char field[128];      /* with an error: the path it names */
+  const char *bodies;   /* FT_BODIES: the n_bodies names, body_stride bytes apart (a Robot's body[].name) */
+  size_t body_stride;
+  int n_bodies;
 } FieldsCtx;
 
 typedef struct Field Field;
@@ -128,6 +137,7 @@ struct Field {
   int n_alts;
   int (*pick)(const cJSON *item); /* FT_ONEOF: the index of the alternative for item */
   const FieldItem *items;         /* FT_VEC: a tuple, item k in items[k]'s range (an error names the item); NULL */
+  const char *need;               /* FT_BODIES: every body must be given, else "PATH.NAME: missing (need)"; NULL: any */
 };
 
 #define FIELDS_N(a) ((int)(sizeof(a) / sizeof((a)[0])))
@@ -159,6 +169,9 @@ int fields_check_keys(const cJSON *obj, const char *path, const char *const keys
  * reads it: what a hook or a hand reader reads with a field's rules. 0 ok, -1 with err. */
 int fields_read_value(const cJSON *item, const char *path, const Field *f, void *s, FieldsCtx *ctx, char *err,
                       size_t errlen);
+/* The value of field f of s (at s + f->off), as the table's writer writes it: what a hook or a hand
+ * writer writes with a field's rules (fields_read_value's mirror). NULL if out of memory. */
+cJSON *fields_write_value(const Field *f, const void *s, const FieldsCtx *ctx);
 /* s as an object, every field in table order (less the omitted ones). NULL if out of memory. */
 cJSON *fields_write(const FieldTable *t, const void *s, FieldsCtx *ctx);
 /* The number of names of a NULL-terminated list; t's discriminator (the FT_ENUM field with

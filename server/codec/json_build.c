@@ -69,36 +69,11 @@ int codec_body_index(const Robot *r, const char *name) {
   return -1;
 }
 
-int codec_body_map_read(const cJSON *obj, const char *path, const Robot *r, const char *need, CodecBodyRead read, void *slot,
-                        char *err, size_t errlen) {
-  char p[128];
-  if (!cJSON_IsObject(obj)) return codec_errorf(err, errlen, "%s: expected an object keyed by body names", path);
-  for (const cJSON *c = obj->child; c; c = c->next) {
-    if (codec_body_index(r, c->string) < 0)
-      return codec_errorf(err, errlen, "%s.%s: no body of that name in the robot", path, c->string);
-    for (const cJSON *d = obj->child; d != c; d = d->next)
-      if (strcmp(d->string, c->string) == 0) return codec_errorf(err, errlen, "%s.%s: duplicate key", path, c->string);
-  }
-  for (int j = 0; j < r->n_bodies; j++) {
-    const cJSON *c = cJSON_GetObjectItemCaseSensitive(obj, r->body[j].name);
-    snprintf(p, sizeof p, "%s.%s", path, r->body[j].name);
-    if (!c && need) return codec_errorf(err, errlen, "%s: missing (%s)", p, need);
-    if (c && read(c, p, j, slot, r, err, errlen)) return -1;
-  }
-  return 0;
-}
-
-cJSON *codec_body_map_write(const Robot *r, CodecBodyWrite write, const void *slot) {
-  cJSON *o = cJSON_CreateObject();
-  for (int j = 0; o && j < r->n_bodies; j++) {
-    cJSON *v = write(r, j, slot);
-    if (!cJSON_AddItemToObject(o, r->body[j].name, v)) {
-      cJSON_Delete(v);
-      cJSON_Delete(o);
-      o = NULL;
-    }
-  }
-  return o;
+void codec_ctx_robot(FieldsCtx *ctx, const Robot *r) {
+  ctx->dim = r->dim;
+  ctx->bodies = r->body[0].name;
+  ctx->body_stride = sizeof r->body[0];
+  ctx->n_bodies = r->n_bodies;
 }
 
 int codec_renamed(char *err, size_t errlen, const char *prefix, const CodecRename *table, const char *msg) {

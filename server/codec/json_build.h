@@ -57,14 +57,8 @@ extern const FieldHook codec_name_hook;
 
 /* the index of r's body of that name, or -1 */
 int codec_body_index(const Robot *r, const char *name);
-/* An object keyed by r's body names (each key a body, at most once): read(item, "path.NAME", j,
- * slot, ...) for each body j it gives, in body order; with need, a body it does not give is an
- * error "path.NAME: missing (need)". And the object of write(r, j, slot) for every body. */
-typedef int (*CodecBodyRead)(const cJSON *it, const char *path, int j, void *slot, const Robot *r, char *err, size_t errlen);
-typedef cJSON *(*CodecBodyWrite)(const Robot *r, int j, const void *slot);
-int codec_body_map_read(const cJSON *obj, const char *path, const Robot *r, const char *need, CodecBodyRead read, void *slot,
-                        char *err, size_t errlen);
-cJSON *codec_body_map_write(const Robot *r, CodecBodyWrite write, const void *slot);
+/* ctx's dim and body names (FT_BODIES) those of r */
+void codec_ctx_robot(FieldsCtx *ctx, const Robot *r);
 
 /* err = prefix + msg with msg's leading field renamed by the first entry of table (NULL-ended)
  * that matches it: sim/ names struct fields, the user wrote JSON paths. Returns -1. */

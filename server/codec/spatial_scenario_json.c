@@ -51,12 +51,11 @@ static const cJSON *item_of(const cJSON *obj, const char *key) { return cJSON_Ge
  * absent), or of a waypoint, {p, rotation_deg} (written; read by codec_body_traj_read): dim
  * numbers (m, world) and one angle about z in 2-D or a rotation vector in 3-D (deg), below 180
  * degrees. Declared once for the reader and the writer by the tables below, whose struct is
- * body j's row of the arrays (ROW: they are one pose apart). */
+ * body j's row of the arrays (ROW_SIZE: they are one pose apart, the stride of FT_BODIES). */
 typedef struct Poses {
   double from[ROBOT_MAX_BODIES][3], to[ROBOT_MAX_BODIES][3], deg[ROBOT_MAX_BODIES][3];
-  int waypoint;
 } Poses;
-#define ROW(s, j) ((double *)(s) + 3 * (j))
+#define ROW_SIZE (3 * sizeof(double))
 #define AT(row, m) ((double *)((char *)(row) + offsetof(Poses, m)))
 static int segment_check(const cJSON *obj, const char *path, void *row, FieldsCtx *ctx, char *err, size_t errlen) {
   const double *deg = AT(row, deg);
@@ -73,17 +72,12 @@ static const Field seg2[] = {MOVE_VEC("from", from), MOVE_VEC("to", to), MOVE_RO
                    seg3[] = {MOVE_VEC("from", from), MOVE_VEC("to", to), MOVE_ROT3},
                    wp2[] = {MOVE_VEC("p", from), MOVE_ROT2}, wp3[] = {MOVE_VEC("p", from), MOVE_ROT3};
 static const FieldTable move_tables[2][2] = {   /* [a waypoint's][dim 3] */
-  {{seg2, 3, sizeof(Poses), NULL, NULL, segment_check, NULL}, {seg3, 3, sizeof(Poses), NULL, NULL, segment_check, NULL}},
-  {{wp2, 2, sizeof(Poses), NULL, NULL, NULL, NULL}, {wp3, 2, sizeof(Poses), NULL, NULL, NULL, NULL}},
+  {{seg2, 3, ROW_SIZE, NULL, NULL, segment_check, NULL}, {seg3, 3, ROW_SIZE, NULL, NULL, segment_check, NULL}},
+  {{wp2, 2, ROW_SIZE, NULL, NULL, NULL, NULL}, {wp3, 2, ROW_SIZE, NULL, NULL, NULL, NULL}},
 };
-static int body_move_read(const cJSON *c, const char *path, int j, void *slot, const Robot *r, char *err, size_t errlen) {
-  FieldsCtx ctx = {.dim = r->dim, .keep = 1, .items = 1};   /* over the home position */
-  return fields_read(c, path, &move_tables[0][r->dim == 3], ROW(slot, j), &ctx, err, errlen);
-}
-static cJSON *body_move_write(const Robot *r, int j, const void *slot) {
-  FieldsCtx ctx = {.dim = r->dim};
-  return fields_write(&move_tables[((const Poses *)slot)->waypoint][r->dim == 3], ROW(slot, j), &ctx);
-}
+/* {NAME: pose} of the bodies, each read over its home position */
+#define MOVE_BODIES(w, d) {.key = "bodies", .type = FT_BODIES, .sub = &move_tables[w][d], .flags = FIELD_OVER}
+static const Field move_bodies[2][2] = {{MOVE_BODIES(0, 0), MOVE_BODIES(0, 1)}, {MOVE_BODIES(1, 0), MOVE_BODIES(1, 1)}};
 
 /* trajectory: the one segment of the short form, duration and bodies {NAME: body_move_read's}; or
  * the body-named waypoints (codec_body_traj_read, the form of set_trajectory: a body a waypoint
@@ -109,7 +103,7 @@ static int move_read(const cJSON *obj, const char *path, void *slot, FieldsCtx *
   if (w) return 0;
   if (d && codec_read_number(d, "trajectory.duration", &T, err, errlen)) return -1;
   if (!(T > 0)) return codec_errorf(err, errlen, "trajectory.duration: must be > 0 (got %s)", sim_num(T).s);
-  if (b && codec_body_map_read(b, "trajectory.bodies", r, NULL, body_move_read, &sg, err, errlen)) return -1;
+  if (fields_read_value(b, "trajectory.bodies", &move_bodies[0][r->dim == 3], &sg, ctx, err, errlen)) return -1;
   for (int j = 0; j < r->n_bodies; j++)
     for (int k = 0; k < 3; k++) rot[j][k] = sg.deg[j][k] * (PI / 180.0);
   ssim_move_segment(slot, r->n_bodies, T, (const double(*)[3])sg.from, (const double(*)[3])sg.to, (const double(*)[3])rot);
@@ -140,14 +134,14 @@ static cJSON *move_write(const void *slot, const FieldsCtx *ctx) {
   int ok = segment ? cJSON_AddNumberToObject(traj, "duration", mv->t[1]) != NULL
                    : (wps = cJSON_AddArrayToObject(traj, "waypoints")) != NULL;
   Poses sg = {0};
-  sg.waypoint = !segment;
   for (int i = 0; ok && i < (segment ? 1 : mv->n); i++) {
     for (int j = 0; j < r->n_bodies; j++) {
       memcpy(sg.from[j], mv->p[i][j], sizeof sg.from[j]);
       memcpy(sg.to[j], mv->p[1][j], sizeof sg.to[j]);
       for (int k = 0; k < 3; k++) sg.deg[j][k] = deg_of(mv->rot[segment ? 1 : i][j][k]);
     }
-    cJSON *w = segment ? traj : cJSON_CreateObject(), *bodies = codec_body_map_write(r, body_move_write, &sg);
+    cJSON *w = segment ? traj : cJSON_CreateObject();
+    cJSON *bodies = fields_write_value(&move_bodies[!segment][r->dim == 3], &sg, ctx);
     ok = (segment || (cJSON_AddItemToArray(wps, w) && cJSON_AddNumberToObject(w, "t", mv->t[i]))) &&
          cJSON_AddItemToObject(w, "bodies", bodies);
     if (!ok) cJSON_Delete(bodies);
@@ -164,7 +158,9 @@ static int robot_read(const cJSON *it, const char *path, void *slot, FieldsCtx *
   (void)path;
   if (!it) return codec_errorf(err, errlen, "robot: missing (a robot file or a robot object)");
   u->robot = slot;
-  return codec_scenario_robot(it, u->base_dir, slot, err, errlen);
+  if (codec_scenario_robot(it, u->base_dir, slot, err, errlen)) return -1;
+  codec_ctx_robot(ctx, slot);   /* the fields after it name its bodies */
+  return 0;
 }
 static cJSON *robot_write(const void *slot, const FieldsCtx *ctx) {
   (void)ctx;
@@ -190,23 +186,6 @@ static const Field body_gains_fields[] = {
   {.key = "kd", .type = FT_HOOK, .off = offsetof(SpatialGains, kd), .hook = &axes_hook},
 };
 static const FieldTable body_gains_table = {body_gains_fields, 2, sizeof(SpatialGains), NULL, NULL, body_gains_check, NULL};
-static int body_gains_read(const cJSON *g, const char *path, int j, void *slot, const Robot *r, char *err, size_t errlen) {
-  FieldsCtx ctx = {.dim = r->dim};
-  return fields_read(g, path, &body_gains_table, (SpatialGains *)slot + j, &ctx, err, errlen);
-}
-static int gains_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
-  if (!it) return codec_errorf(err, errlen, "%s: missing (an object keyed by body names)", path);
-  const Robot *r = &((const SpatialDef *)ctx->root)->robot;
-  return codec_body_map_read(it, path, r, "every body needs its gains", body_gains_read, slot, err, errlen);
-}
-static cJSON *body_gains_write(const Robot *r, int j, const void *slot) {
-  FieldsCtx ctx = {.dim = r->dim};
-  return fields_write(&body_gains_table, (const SpatialGains *)slot + j, &ctx);
-}
-static cJSON *gains_write(const void *slot, const FieldsCtx *ctx) {
-  return codec_body_map_write(&((const SpatialDef *)ctx->root)->robot, body_gains_write, slot);
-}
-static const FieldHook gains_hook = {gains_read, gains_write, "{\"type\": \"object\"}"};
 
 static int ctrl_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
   return it ? codec_controller_from_json(it, path, &((const SpatialDef *)ctx->root)->robot, slot, err, errlen) : 0;
@@ -217,21 +196,8 @@ static cJSON *ctrl_write(const void *slot, const FieldsCtx *ctx) {
 static const FieldHook ctrl_hook = {ctrl_read, ctrl_write, "{\"type\": \"object\"}"};
 
 /* tau_min: {NAME: N} */
-static int body_tau_read(const cJSON *c, const char *path, int j, void *slot, const Robot *r, char *err, size_t errlen) {
-  (void)r;
-  return codec_read_number(c, path, (double *)slot + j, err, errlen);
-}
-static int tau_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
-  return it ? codec_body_map_read(it, path, &((const SpatialDef *)ctx->root)->robot, NULL, body_tau_read, slot, err, errlen) : 0;
-}
-static cJSON *body_tau_write(const Robot *r, int j, const void *slot) {
-  (void)r;
-  return cJSON_CreateNumber(((const double *)slot)[j]);
-}
-static cJSON *tau_write(const void *slot, const FieldsCtx *ctx) {
-  return codec_body_map_write(&((const SpatialDef *)ctx->root)->robot, body_tau_write, slot);
-}
-static const FieldHook tau_hook = {tau_read, tau_write, "{\"type\": \"object\"}"};
+static const Field tau_fields[] = {{.key = FIELDS_ITEM, .type = FT_NUM, .flags = FIELD_REQ}};
+static const FieldTable tau_table = {tau_fields, 1, sizeof(double), NULL, NULL, NULL, NULL};
 
 /* the controller is written when it is not the default one, and always for the paper's shape,
  * so that it reads back onto this model */
@@ -256,10 +222,11 @@ static const Field scenario_fields[] = {
   {.key = "robot", .type = FT_HOOK, .off = offsetof(SpatialDef, robot), .hook = &robot_hook, .flags = FIELD_REQ},
   {.key = "trajectory", .type = FT_HOOK, .off = offsetof(SpatialDef, move), .hook = &move_hook},
   CODEC_DISTS_FIELD(SpatialDef),
-  {.key = "gains", .type = FT_HOOK, .off = offsetof(SpatialDef, gains), .hook = &gains_hook, .flags = FIELD_REQ},
+  {.key = "gains", .type = FT_BODIES, .off = offsetof(SpatialDef, gains), .sub = &body_gains_table, .flags = FIELD_REQ,
+   .need = "every body needs its gains"},
   {.key = "controller", .type = FT_HOOK, .off = offsetof(SpatialDef, ctrl), .hook = &ctrl_hook},
   CODEC_RESOLVER_FIELD(SpatialDef),
-  {.key = "tau_min", .type = FT_HOOK, .off = offsetof(SpatialDef, tau_pre), .hook = &tau_hook},
+  {.key = "tau_min", .type = FT_BODIES, .off = offsetof(SpatialDef, tau_pre), .sub = &tau_table},
   CODEC_RUN_FIELDS(SpatialDef),
 };
 const FieldTable codec_scenario_table = {
@@ -350,7 +317,8 @@ int codec_spatial_scenario_from_json(const cJSON *obj, SpatialDef *out, const ch
 static cJSON *write_form(const void *def, int spatial) {
   const Robot *r = spatial ? &((const SpatialDef *)def)->robot : NULL;
   CodecScenarioUser u = {NULL, NULL, r};
-  FieldsCtx ctx = {.dim = r ? r->dim : 0, .user = &u};
+  FieldsCtx ctx = {.user = &u};
+  if (r) codec_ctx_robot(&ctx, r);
   return fields_write(form_table[spatial], def, &ctx);
 }
 cJSON *codec_scenario_to_json(const SimDef *def) { return write_form(def, 0); }

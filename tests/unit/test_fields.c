@@ -394,6 +394,65 @@ static void ranges_of_counts_required_keys_and_null(void **state) {
   cJSON_Delete(d);
 }
 
+/* FT_BODIES: an object keyed by the body names of the context, body j's item at j, read in body
+ * order (with need, every body given; FIELD_OVER: over what the item holds), written for every
+ * body, described as an object; fields_write_value writes one field as the table's writer does */
+static void bodies_read_at_their_index(void **state) {
+  (void)state;
+  typedef struct Body { char name[4]; int pad; } Body;
+  typedef struct Pose { double p[2]; } Pose;
+  typedef struct Crew { double tau[3]; Pose pose[3]; } Crew;
+  static const Body bodies[3] = {{"a", 0}, {"b", 0}, {"c", 0}};
+  static const Field tau_f[] = {{.key = FIELDS_ITEM, .type = FT_NUM, .flags = FIELD_REQ, .lo = 0, .hi = 9}};
+  static const FieldTable tau_t = {tau_f, 1, sizeof(double), NULL, NULL, NULL, NULL};
+  static const Field pose_f[] = {{.key = "p", .type = FT_VEC, .off = offsetof(Pose, p), .n = 2}};
+  static const FieldTable pose_t = {pose_f, 1, sizeof(Pose), NULL, NULL, NULL, NULL};
+  static const Field f[] = {
+    {.key = "tau", .type = FT_BODIES, .off = offsetof(Crew, tau), .sub = &tau_t, .flags = FIELD_REQ, .need = "all of them"},
+    {.key = "pose", .type = FT_BODIES, .off = offsetof(Crew, pose), .sub = &pose_t, .flags = FIELD_OVER}};
+  static const FieldTable t = {f, 2, sizeof(Crew), NULL, NULL, NULL, NULL};
+  static const struct { const char *text, *want; } cases[] = {
+    {"{\"tau\": {\"c\": 3, \"a\": 1, \"b\": 2}, \"pose\": {\"b\": {\"p\": [5, 6]}, \"c\": {}}}", NULL},
+    {"{\"pose\": {}}", "tau: missing (an object keyed by body names)"},
+    {"{\"tau\": [1, 2, 3]}", "tau: expected an object keyed by body names"},
+    {"{\"tau\": {\"a\": 1, \"d\": 2}}", "tau.d: no body of that name in the robot"},
+    {"{\"tau\": {\"a\": 1, \"a\": 2}}", "tau.a: duplicate key"},
+    {"{\"tau\": {\"c\": 1, \"a\": 2}}", "tau.b: missing (all of them)"},
+    {"{\"tau\": {\"c\": 10, \"a\": 1, \"b\": 2}}", "tau.c: must be in [0, 9] (got 10)"},
+    {"{\"tau\": {\"c\": 1, \"a\": 1, \"b\": 2}, \"pose\": {\"a\": {\"q\": 1}}}", "pose.a.q: unknown key (the keys here: p)"}};
+  for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+    Crew x = {.pose = {{{7, 8}}, {{7, 8}}, {{7, 8}}}};
+    FieldsCtx ctx = {.bodies = bodies[0].name, .body_stride = sizeof bodies[0], .n_bodies = 3};
+    char err[256] = "";
+    cJSON *o = cJSON_Parse(cases[k].text);
+    int rc = fields_read(o, "", &t, &x, &ctx, err, sizeof err);
+    cJSON_Delete(o);
+    if (cases[k].want && (rc == 0 || strcmp(err, cases[k].want) != 0)) fail_msg("case %zu: got '%s'", k, err);
+    if (cases[k].want) continue;
+    if (rc) fail_msg("case %zu: %s", k, err);
+    assert_true(x.tau[0] == 1 && x.tau[1] == 2 && x.tau[2] == 3);     /* at the body's index, not the key's place */
+    assert_true(x.pose[0].p[0] == 7 && x.pose[1].p[0] == 5 && x.pose[1].p[1] == 6 && x.pose[2].p[1] == 8);   /* over */
+    o = fields_write(&t, &x, &ctx);
+    char *s = cJSON_PrintUnformatted(o), *v = cJSON_PrintUnformatted(cJSON_GetObjectItem(o, "tau"));
+    assert_string_equal(s, "{\"tau\":{\"a\":1,\"b\":2,\"c\":3},"
+                           "\"pose\":{\"a\":{\"p\":[7,8]},\"b\":{\"p\":[5,6]},\"c\":{\"p\":[7,8]}}}");
+    cJSON *one = fields_write_value(&f[0], &x, &ctx);   /* the one field, as the table writes it */
+    char *w = cJSON_PrintUnformatted(one);
+    assert_string_equal(w, v);
+    free(s), free(v), free(w);
+    cJSON_Delete(one);
+    cJSON_Delete(o);
+  }
+  /* the names are the robot's, known when read: the schema says an object */
+  cJSON *sc = fields_schema(&t), *props = cJSON_GetObjectItem(sc, "properties");
+  char *tau = cJSON_PrintUnformatted(cJSON_GetObjectItem(props, "tau"));
+  char *req = cJSON_PrintUnformatted(cJSON_GetObjectItem(sc, "required"));
+  assert_string_equal(tau, "{\"type\":\"object\"}");
+  assert_string_equal(req, "[\"tau\"]");
+  free(tau), free(req);
+  cJSON_Delete(sc);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(reads_defaults_and_writes_back),
@@ -403,6 +462,7 @@ int main(void) {
     cmocka_unit_test(items_can_be_values),
     cmocka_unit_test(long_name_lists_read_and_refuse),
     cmocka_unit_test(ranges_of_counts_required_keys_and_null),
+    cmocka_unit_test(bodies_read_at_their_index),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
