@@ -4,7 +4,7 @@
  * one body (x, y, angle in 2-D; x, y, z, about x, y, z in 3-D; every body) or an object keyed
  * by body names of such numbers or arrays; every law takes "cable_model": "rigid" (the default)
  * or "robot" (the tension distribution on the robot's own cable models). A field table, a oneOf
- * by law; the hooks resolve body names against the robot (FieldsCtx.user). */
+ * by law; the per-body values are keyed by the robot's body names (FT_BODIES, FieldsCtx.robot). */
 #include "codec/codec.h"
 #include "codec/fields.h"
 #include "codec/json_build.h"
@@ -46,7 +46,7 @@ static const Field per_body = {.key = "", .type = FT_BODIES, .sub = &axes_table,
 static int set_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
   if (!it) return codec_errorf(err, errlen, "%s: missing (ctc needs omega_n and zeta)", path);
   if (cJSON_IsObject(it)) return fields_read_value(it, path, &per_body, slot, ctx, err, errlen);
-  for (int j = 0; j < ctx->n_bodies; j++)
+  for (int j = 0; j < ctx->robot->n_bodies; j++)
     if (axes_read(it, path, (double(*)[6])slot + j, ctx, err, errlen)) return -1;
   return 0;
 }
@@ -57,7 +57,7 @@ static const FieldHook set_hook = {set_read, set_write, "{}"};
 static int ctc_check(const cJSON *obj, const char *path, void *s, FieldsCtx *ctx, char *err, size_t errlen) {
   char msg[512];
   (void)obj;
-  if (!ssim_check_controller(ctx->user, s, msg, sizeof msg)) return 0;
+  if (!ssim_check_controller(ctx->robot, s, msg, sizeof msg)) return 0;
   return codec_errorf(err, errlen, "%s%s", path, strncmp(msg, "controller", 10) == 0 ? msg + 10 : msg);
 }
 static const Field ctc_fields[] = {
@@ -80,16 +80,14 @@ static const FieldTable controller_table = {controller_fields, 2, sizeof(Spatial
 int codec_controller_from_json(const cJSON *obj, const char *path, const Robot *r, SpatialController *out, char *err,
                                size_t errlen) {
   SpatialController c = {0};
-  FieldsCtx ctx = {.user = (void *)r};
-  codec_ctx_robot(&ctx, r);
+  FieldsCtx ctx = {.dim = r->dim, .robot = r};
   if (fields_read(obj, path, &controller_table, &c, &ctx, err, errlen)) return -1;
   *out = c;
   return 0;
 }
 
 cJSON *codec_controller_to_json(const Robot *r, const SpatialController *c) {
-  FieldsCtx ctx = {.user = (void *)r};
-  codec_ctx_robot(&ctx, r);
+  FieldsCtx ctx = {.dim = r->dim, .robot = r};
   return fields_write(&controller_table, c, &ctx);
 }
 

@@ -43,7 +43,7 @@ static int renamed(char *err, size_t errlen, const char *path, const char *msg) 
 
 /* macro or micro; with a robot any body's name (macro, micro: bodies 0, 1) */
 static int target_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
-  const Robot *r = ((const CodecScenarioUser *)ctx->user)->robot;
+  const Robot *r = ctx->robot;
   int *target = slot;
   if (!it) return 0;
   if (!cJSON_IsString(it)) return codec_errorf(err, errlen, "%s: expected a string", path);
@@ -55,7 +55,7 @@ static int target_read(const cJSON *it, const char *path, void *slot, FieldsCtx 
                       it->valuestring);
 }
 static cJSON *target_write(const void *slot, const FieldsCtx *ctx) {
-  const Robot *r = ((const CodecScenarioUser *)ctx->user)->robot;
+  const Robot *r = ctx->robot;
   int j = *(const int *)slot;
   return cJSON_CreateString(r && j < r->n_bodies ? r->body[j].name : stage_names[j == DIST_MICRO]);
 }
@@ -340,12 +340,12 @@ static int dists_read(const cJSON *it, const char *path, void *slot, FieldsCtx *
   codec_dists_free(l, 0);
   for (const cJSON *c = it->child; c; c = c->next, i++) {
     DistDoc *doc = calloc(1, sizeof *doc);
-    FieldsCtx dc = {.items = 1, .user = &u};
+    FieldsCtx dc = {.items = 1, .user = &u, .robot = ctx->robot};
     char p[64];
     if (!doc) return codec_errorf(err, errlen, "%s: out of memory", path);
     snprintf(p, sizeof p, "%s[%d]", path, i);
     u.doc = c;
-    doc->d.six = u.robot && u.robot->dim == 3;
+    doc->d.six = ctx->robot && ctx->robot->dim == 3;
     doc->d.scale = 1.0;
     int rc = fields_read(c, p, &codec_dist_table, doc, &dc, err, errlen);
     if (rc) dist_free(&doc->d);
@@ -361,7 +361,7 @@ static cJSON *dists_write(const void *slot, const FieldsCtx *ctx) {
   DistDoc *doc = calloc(1, sizeof *doc);
   cJSON *a = doc ? cJSON_CreateArray() : NULL;
   for (int i = 0; a && i < l->n; i++) {
-    FieldsCtx dc = {.user = ctx->user};
+    FieldsCtx dc = {.user = ctx->user, .robot = ctx->robot};
     doc->d = l->dist[i];
     if (!cJSON_AddItemToArray(a, fields_write(&codec_dist_table, doc, &dc))) cJSON_Delete(a), a = NULL;
   }

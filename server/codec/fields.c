@@ -311,7 +311,8 @@ static int read_items(const cJSON *it, const char *path, const Field *f, void *s
   return 0;
 }
 
-static const char *body_name(const FieldsCtx *ctx, int j) { return ctx->bodies + (size_t)j * ctx->body_stride; }
+static const char *body_name(const FieldsCtx *ctx, int j) { return ctx->robot->body[j].name; }
+static int n_bodies(const FieldsCtx *ctx) { return ctx->robot ? ctx->robot->n_bodies : 0; }
 
 /* an object keyed by the robot's body names (each key a body, at most once), body j's item at j,
  * read in body order */
@@ -321,12 +322,12 @@ static int read_bodies(const cJSON *it, const char *path, const Field *f, void *
   for (const cJSON *c = it->child; c; c = c->next) {
     int j = 0;
     join(p, sizeof p, path, c->string);
-    while (j < ctx->n_bodies && strcmp(body_name(ctx, j), c->string) != 0) j++;
-    if (j == ctx->n_bodies) return fields_fail(ctx, FERR_RANGE, p, err, errlen, "no body of that name in the robot");
+    while (j < n_bodies(ctx) && strcmp(body_name(ctx, j), c->string) != 0) j++;
+    if (j == n_bodies(ctx)) return fields_fail(ctx, FERR_RANGE, p, err, errlen, "no body of that name in the robot");
     for (const cJSON *d = it->child; d != c; d = d->next)
       if (strcmp(d->string, c->string) == 0) return fields_fail(ctx, FERR_BAD, p, err, errlen, "duplicate key");
   }
-  for (int j = 0; j < ctx->n_bodies; j++) {
+  for (int j = 0; j < n_bodies(ctx); j++) {
     const cJSON *c = cJSON_GetObjectItemCaseSensitive(it, body_name(ctx, j));
     char *item = (char *)slot_of(s, f) + (size_t)j * f->sub->size;
     join(p, sizeof p, path, body_name(ctx, j));
@@ -525,7 +526,7 @@ static cJSON *write_field(const Field *f, const void *s, FieldsCtx *ctx) {
   case FT_LIST:
   case FT_MAP:
   case FT_BODIES: {   /* a map's items under their keys, every body's under its name */
-    int list = f->type == FT_LIST, n = f->type == FT_BODIES ? ctx->n_bodies : ccount_of(s, f);
+    int list = f->type == FT_LIST, n = f->type == FT_BODIES ? n_bodies(ctx) : ccount_of(s, f);
     cJSON *o = list ? cJSON_CreateArray() : cJSON_CreateObject();
     for (int k = 0; o && k < n; k++) {
       const char *item = (const char *)p + (size_t)k * f->sub->size;

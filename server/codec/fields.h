@@ -30,7 +30,7 @@ typedef enum FieldType {
   FT_FLAGS,   /* unsigned: a bit mask from a list of names (bit k: names[k]), each at most once; def when absent;
                  lo > 0: at least lo names */
   FT_HOOK,    /* read, written and described by hook (what the table cannot say) */
-  FT_BODIES,  /* an object {NAME: sub item} keyed by the robot's body names (FieldsCtx.bodies), each at most once:
+  FT_BODIES,  /* an object {NAME: sub item} keyed by the robot's body names (FieldsCtx.robot), each at most once:
                  body j's item at the slot + j * sub->size (FIELDS_ITEM tables too), read in body order; with
                  need, every body must be given; written for every body */
 } FieldType;
@@ -71,9 +71,7 @@ typedef struct FieldsCtx {
                                  at read time; the table's lo, hi are their documented defaults) */
   FieldsErr code;       /* with an error: its kind (fields_fail) */
   char field[128];      /* with an error: the path it names */
-  const char *bodies;   /* FT_BODIES: the n_bodies names, body_stride bytes apart (a Robot's body[].name) */
-  size_t body_stride;
-  int n_bodies;
+  const struct Robot *robot;   /* FT_BODIES: the robot whose body names are the keys (model/spatial.h); NULL: none */
 } FieldsCtx;
 
 typedef struct Field Field;

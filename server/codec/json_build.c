@@ -69,13 +69,6 @@ int codec_body_index(const Robot *r, const char *name) {
   return -1;
 }
 
-void codec_ctx_robot(FieldsCtx *ctx, const Robot *r) {
-  ctx->dim = r->dim;
-  ctx->bodies = r->body[0].name;
-  ctx->body_stride = sizeof r->body[0];
-  ctx->n_bodies = r->n_bodies;
-}
-
 int codec_renamed(char *err, size_t errlen, const char *prefix, const CodecRename *table, const char *msg) {
   for (int i = 0; table[i].from; i++) {
     size_t n = strlen(table[i].from);

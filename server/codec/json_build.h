@@ -41,7 +41,6 @@ extern const char *const codec_run_resolvers[], *const codec_run_ends[];
 typedef struct CodecScenarioUser {
   const char *base_dir;
   const cJSON *doc;
-  const Robot *robot;   /* the body-named form's, once read (disturbance targets by name); NULL: macro, micro */
 } CodecScenarioUser;
 /* "disturbances": n_dist and dist[] of SimDef or SpatialDef (dist_json.c) */
 extern const FieldHook codec_dists_hook;
@@ -57,8 +56,6 @@ extern const FieldHook codec_name_hook;
 
 /* the index of r's body of that name, or -1 */
 int codec_body_index(const Robot *r, const char *name);
-/* ctx's dim and body names (FT_BODIES) those of r */
-void codec_ctx_robot(FieldsCtx *ctx, const Robot *r);
 
 /* err = prefix + msg with msg's leading field renamed by the first entry of table (NULL-ended)
  * that matches it: sim/ names struct fields, the user wrote JSON paths. Returns -1. */

@@ -157,9 +157,9 @@ static int robot_read(const cJSON *it, const char *path, void *slot, FieldsCtx *
   CodecScenarioUser *u = ctx->user;
   (void)path;
   if (!it) return codec_errorf(err, errlen, "robot: missing (a robot file or a robot object)");
-  u->robot = slot;
   if (codec_scenario_robot(it, u->base_dir, slot, err, errlen)) return -1;
-  codec_ctx_robot(ctx, slot);   /* the fields after it name its bodies */
+  ctx->robot = slot;   /* the fields after it name its bodies (disturbance targets; NULL in the short form: macro, micro) */
+  ctx->dim = ctx->robot->dim;
   return 0;
 }
 static cJSON *robot_write(const void *slot, const FieldsCtx *ctx) {
@@ -291,7 +291,7 @@ void codec_spatial_scenario_free(SpatialDef *def) { codec_dists_free(def, form_d
 
 int codec_scenario_read(const cJSON *doc, const char *base_dir, int spatial, void *out, char *err, size_t errlen) {
   size_t size = form_table[spatial]->size;
-  CodecScenarioUser u = {base_dir, doc, NULL};
+  CodecScenarioUser u = {base_dir, doc};
   FieldsCtx ctx = {.keep = 1, .items = 1, .user = &u};
   if (!spatial && !cJSON_IsObject(doc)) return codec_errorf(err, errlen, "scenario: expected an object");
   void *def = calloc(1, size);
@@ -316,9 +316,8 @@ int codec_spatial_scenario_from_json(const cJSON *obj, SpatialDef *out, const ch
 /* every field written by its form's table, a body-named one's robot inline */
 static cJSON *write_form(const void *def, int spatial) {
   const Robot *r = spatial ? &((const SpatialDef *)def)->robot : NULL;
-  CodecScenarioUser u = {NULL, NULL, r};
-  FieldsCtx ctx = {.user = &u};
-  if (r) codec_ctx_robot(&ctx, r);
+  CodecScenarioUser u = {NULL, NULL};
+  FieldsCtx ctx = {.dim = r ? r->dim : 0, .user = &u, .robot = r};
   return fields_write(form_table[spatial], def, &ctx);
 }
 cJSON *codec_scenario_to_json(const SimDef *def) { return write_form(def, 0); }

@@ -399,10 +399,9 @@ static void ranges_of_counts_required_keys_and_null(void **state) {
  * body, described as an object; fields_write_value writes one field as the table's writer does */
 static void bodies_read_at_their_index(void **state) {
   (void)state;
-  typedef struct Body { char name[4]; int pad; } Body;
   typedef struct Pose { double p[2]; } Pose;
   typedef struct Crew { double tau[3]; Pose pose[3]; } Crew;
-  static const Body bodies[3] = {{"a", 0}, {"b", 0}, {"c", 0}};
+  static Robot r = {.n_bodies = 3, .body = {{.name = "a"}, {.name = "b"}, {.name = "c"}}};
   static const Field tau_f[] = {{.key = FIELDS_ITEM, .type = FT_NUM, .flags = FIELD_REQ, .lo = 0, .hi = 9}};
   static const FieldTable tau_t = {tau_f, 1, sizeof(double), NULL, NULL, NULL, NULL};
   static const Field pose_f[] = {{.key = "p", .type = FT_VEC, .off = offsetof(Pose, p), .n = 2}};
@@ -422,7 +421,7 @@ static void bodies_read_at_their_index(void **state) {
     {"{\"tau\": {\"c\": 1, \"a\": 1, \"b\": 2}, \"pose\": {\"a\": {\"q\": 1}}}", "pose.a.q: unknown key (the keys here: p)"}};
   for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
     Crew x = {.pose = {{{7, 8}}, {{7, 8}}, {{7, 8}}}};
-    FieldsCtx ctx = {.bodies = bodies[0].name, .body_stride = sizeof bodies[0], .n_bodies = 3};
+    FieldsCtx ctx = {.robot = &r};
     char err[256] = "";
     cJSON *o = cJSON_Parse(cases[k].text);
     int rc = fields_read(o, "", &t, &x, &ctx, err, sizeof err);
