@@ -337,10 +337,26 @@ static int read_bodies(const cJSON *it, const char *path, const Field *f, void *
   return 0;
 }
 
+/* a body's name into its index (or another name's value); a missing required one says what it expects */
+static int read_body(const cJSON *it, const char *path, const Field *f, int *out, FieldsCtx *ctx, char *err, size_t errlen) {
+  char also[128] = "";
+  size_t len = 0;
+  if (!it && !(f->flags & FIELD_REQ)) return 0;
+  for (int k = 0; f->names && f->names[k] && len < sizeof also; k++)
+    len += (size_t)snprintf(also + len, sizeof also - len, "\"%s\" or ", f->names[k]);
+  if (!cJSON_IsString(it)) return fields_fail(ctx, FERR_BAD, path, err, errlen, "expected %sthe name of a body", also);
+  for (int k = 0; f->names && f->names[k]; k++)
+    if (strcmp(it->valuestring, f->names[k]) == 0) return *out = f->values ? f->values[k] : k, 0;
+  for (int j = 0; j < n_bodies(ctx); j++)
+    if (strcmp(it->valuestring, body_name(ctx, j)) == 0) return *out = j, 0;
+  return fields_fail(ctx, FERR_RANGE, path, err, errlen, "no body named '%.32s'", it->valuestring);
+}
+
 static int read_field(const cJSON *it, const char *path, const Field *f, void *s, FieldsCtx *ctx, char *err,
                       size_t errlen) {
   void *p = slot_of(s, f);
   if (f->type == FT_HOOK) return f->hook->read(it, path, p, ctx, err, errlen);
+  if (f->type == FT_BODY) return read_body(it, path, f, p, ctx, err, errlen);
   if (f->type == FT_ONEOF && it) {
     int k = f->pick(it);
     *count_of(s, f) = k;
@@ -393,6 +409,7 @@ static int read_field(const cJSON *it, const char *path, const Field *f, void *s
   case FT_LIST:
   case FT_MAP: return read_items(it, path, f, s, ctx, err, errlen);
   case FT_BODIES: return read_bodies(it, path, f, s, ctx, err, errlen);
+  case FT_BODY:
   case FT_HOOK: break;
   }
   return 0;
@@ -539,6 +556,10 @@ static cJSON *write_field(const Field *f, const void *s, FieldsCtx *ctx) {
     }
     return o;
   }
+  case FT_BODY:
+    for (int k = 0; f->names && f->names[k]; k++)
+      if ((f->values ? f->values[k] : k) == *(const int *)p) return cJSON_CreateString(f->names[k]);
+    return cJSON_CreateString(body_name(ctx, *(const int *)p));
   case FT_HOOK: return f->hook->write(p, ctx);
   }
   return NULL;

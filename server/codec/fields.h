@@ -33,6 +33,8 @@ typedef enum FieldType {
   FT_BODIES,  /* an object {NAME: sub item} keyed by the robot's body names (FieldsCtx.robot), each at most once:
                  body j's item at the slot + j * sub->size (FIELDS_ITEM tables too), read in body order; with
                  need, every body must be given; written for every body */
+  FT_BODY,    /* int: the index of the robot's body of that name (FieldsCtx.robot; while a robot is read, a body read
+                 before), or values[k] for the name names[k] (other names, "ground"; NULL: none) */
 } FieldType;
 
 #define FIELD_REQ 1u    /* required */
@@ -71,7 +73,8 @@ typedef struct FieldsCtx {
                                  at read time; the table's lo, hi are their documented defaults) */
   FieldsErr code;       /* with an error: its kind (fields_fail) */
   char field[128];      /* with an error: the path it names */
-  const struct Robot *robot;   /* FT_BODIES: the robot whose body names are the keys (model/spatial.h); NULL: none */
+  const struct Robot *robot;   /* FT_BODIES, FT_BODY: the robot whose body names are the keys or the values
+                                  (model/spatial.h); NULL: none */
 } FieldsCtx;
 
 typedef struct Field Field;
@@ -112,9 +115,9 @@ struct Field {
   double lo, hi;                  /* FT_NUM, FT_INT, FT_VEC items; FT_LIST least items (lo) */
   double def;                     /* FT_NUM, FT_INT, FT_ENUM (index) and every FT_VEC item */
   const double *defv;             /* FT_VEC: the default of each item instead, or NULL */
-  const char *const *names;       /* FT_ENUM, FT_FLAGS, NULL-terminated */
+  const char *const *names;       /* FT_ENUM, FT_FLAGS, FT_BODY, NULL-terminated */
   const char *chars;              /* FT_STR: the characters allowed, as a regex class body ("A-Za-z0-9_-"); NULL: any */
-  const int *values;              /* FT_ENUM: the value stored for each name; NULL: its index */
+  const int *values;              /* FT_ENUM, FT_BODY: the value stored for each name; NULL: its index */
   int range;                      /* k > 0: the range is ctx->range[k - 1] (FieldsCtx) */
   const FieldTable *sub;          /* FT_OBJ, FT_LIST; FT_HOOK: the table whose schema is the field's
                                      (a value the hook checks with it and keeps in another form;

@@ -103,6 +103,7 @@ static cJSON *field_schema(const Field *f) {
     break;
   case FT_OBJ: o = fields_schema(f->sub); break;
   case FT_BODIES: o = typed("object"); break;   /* its keys are the robot's body names, known only when read */
+  case FT_BODY: o = typed("string"); break;
   case FT_HOOK:   /* with sub and n: a list of at most n of sub's objects, as FT_LIST */
     if (!f->sub || !f->n) {
       o = f->sub ? fields_schema(f->sub) : cJSON_Parse(f->hook->schema);

@@ -1,8 +1,8 @@
 /* JSON <-> Robot: robot files (docs/robot.md), declared once in field tables (codec/fields.h)
  * from which the reader, the writer and docs/robot.schema.json come. Every message names the
  * field ("cables[3].density: must be in [0, 100000] kg/m (got -1)"); file loads prefix the
- * path. Hand code only for what a table cannot say: the inertia's two forms, body names that
- * resolve to indices, and the cross-field rules in the check hooks. */
+ * path. Hand code only for what a table cannot say: the inertia's two forms and the cross-field
+ * rules in the check hooks. */
 #include "codec/codec.h"
 #include "codec/fields.h"
 #include "codec/json_build.h"
@@ -63,30 +63,6 @@ static const FieldHook inertia_hook = {
   "{\"oneOf\": [{\"type\": \"number\", \"exclusiveMinimum\": 0, \"maximum\": 1e15},"
   " {\"type\": \"array\", \"minItems\": 3, \"maxItems\": 3, \"items\": {\"type\": \"array\", \"minItems\": 3,"
   " \"maxItems\": 3, \"items\": {\"type\": \"number\", \"minimum\": -1e15, \"maximum\": 1e15}}}]}"};
-
-/* a body's name (or "ground" where ground_ok) into its index among the bodies read before */
-static int body_ref(const cJSON *item, const char *path, int *out, const Robot *r, int ground_ok, char *err,
-                    size_t errlen) {
-  if (!cJSON_IsString(item))
-    return codec_errorf(err, errlen, "%s: expected %sthe name of a body", path, ground_ok ? "\"ground\" or " : "");
-  if (ground_ok && strcmp(item->valuestring, "ground") == 0) return *out = ROBOT_GROUND, 0;
-  if ((*out = codec_body_index(r, item->valuestring)) >= 0) return 0;
-  return codec_errorf(err, errlen, "%s: no body named '%.32s'", path, item->valuestring);
-}
-
-static int anchor_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
-  return body_ref(it, path, slot, ctx->root, 1, err, errlen);
-}
-static int body_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
-  return body_ref(it, path, slot, ctx->root, 0, err, errlen);
-}
-static cJSON *body_write(const void *slot, const FieldsCtx *ctx) {
-  const Robot *r = ctx->root;
-  int j = *(const int *)slot;
-  return cJSON_CreateString(j == ROBOT_GROUND ? "ground" : r->body[j].name);
-}
-static const FieldHook anchor_hook = {anchor_read, body_write, "{\"type\": \"string\"}"};
-static const FieldHook body_hook = {body_read, body_write, "{\"type\": \"string\"}"};
 
 /* ---- the tables ------------------------------------------------------------------------- */
 
@@ -181,15 +157,17 @@ static int cable_omit(const void *s, const Field *f, const FieldsCtx *ctx) {
   return f->off == offsetof(RobotCable, cd) && !(c->diameter > 0);
 }
 
+static const char *const ground[] = {"ground", NULL};
+static const int GROUND[] = {ROBOT_GROUND};
 static const Field cable_fields[] = {
   {.key = "name", .type = FT_STR, .off = offsetof(RobotCable, name), .n = ROBOT_CABLE_NAME, .flags = FIELD_OMIT0,
    .doc = "the cable's name in frames, summaries and the dashboard; default: its body's initial and a count per body "
           "(L1..L8, C1..C8), unique"},
-  {.key = "anchor", .type = FT_HOOK, .off = offsetof(RobotCable, anchor), .flags = FIELD_REQ, .hook = &anchor_hook,
+  {.key = "anchor", .type = FT_BODY, .off = offsetof(RobotCable, anchor), .flags = FIELD_REQ, .names = ground, .values = GROUND,
    .doc = "\"ground\" or the name of an earlier body: where the winch is"},
   POINT("anchor_point", RobotCable, A0, FIELD_REQ,
         "winch point A in the anchor's frame (the world for the ground), m, " VEC_DOC ", each within +-1e5"),
-  {.key = "body", .type = FT_HOOK, .off = offsetof(RobotCable, body), .flags = FIELD_REQ, .hook = &body_hook,
+  {.key = "body", .type = FT_BODY, .off = offsetof(RobotCable, body), .flags = FIELD_REQ,
    .doc = "the body the cable is attached to"},
   POINT("point", RobotCable, B0, FIELD_REQ, "attachment point B in that body's frame, m, " VEC_DOC ", each within +-1e5"),
   {.key = "density", .type = FT_NUM, .off = offsetof(RobotCable, rho), .flags = FIELD_REQ, .hi = ROBOT_DENSITY_MAX,
@@ -229,7 +207,7 @@ static const FieldTable cable_table = {
   cable_check, cable_omit};
 
 static const Field load_fields[] = {
-  {.key = "body", .type = FT_HOOK, .off = offsetof(RobotLoad, body), .flags = FIELD_REQ, .hook = &body_hook},
+  {.key = "body", .type = FT_BODY, .off = offsetof(RobotLoad, body), .flags = FIELD_REQ},
   POINT("point", RobotLoad, point, FIELD_REQ, "m, body frame, " VEC_DOC ", each within +-1e5"),
   {.key = "force", .type = FT_VEC, .off = offsetof(RobotLoad, force), .n = FIELD_DIM, .flags = FIELD_REQ,
    .lo = -ROBOT_FORCE_MAX, .hi = ROBOT_FORCE_MAX, .unit = "N",
@@ -313,7 +291,7 @@ static int robot_check_all(const cJSON *obj, const char *path, void *s, FieldsCt
 
 int codec_robot_from_json(const cJSON *obj, Robot *out, char *err, size_t errlen) {
   Robot *r = calloc(1, sizeof *r);
-  FieldsCtx ctx = {.dim = 3, .root = NULL};
+  FieldsCtx ctx = {.dim = 3, .robot = r};   /* cables name the bodies read before them */
   if (!r) return codec_errorf(err, errlen, "robot: out of memory");
   int rc = fields_read(obj, "", &codec_robot_table, r, &ctx, err, errlen);
   if (rc == 0) *out = *r;
@@ -372,6 +350,6 @@ int codec_scenario_robot(const cJSON *it, const char *base_dir, Robot *out, char
 
 
 cJSON *codec_robot_to_json(const Robot *r) {
-  FieldsCtx ctx = {.dim = r->dim, .root = (void *)r};
+  FieldsCtx ctx = {.dim = r->dim, .root = (void *)r, .robot = r};
   return fields_write(&codec_robot_table, r, &ctx);
 }

@@ -452,6 +452,50 @@ static void bodies_read_at_their_index(void **state) {
   cJSON_Delete(sc);
 }
 
+/* FT_BODY: a body's name read as its index among the robot's bodies, or another name's value
+ * ("ground"); the value written back as the name; a string in the schema */
+static void body_names_resolve_to_indices(void **state) {
+  (void)state;
+  typedef struct Link { int at, on; } Link;
+  static Robot r = {.n_bodies = 2, .body = {{.name = "a"}, {.name = "b"}}};
+  static const char *const ground[] = {"ground", NULL};
+  static const int minus1[] = {-1};
+  static const Field f[] = {
+    {.key = "at", .type = FT_BODY, .off = offsetof(Link, at), .flags = FIELD_REQ, .names = ground, .values = minus1},
+    {.key = "on", .type = FT_BODY, .off = offsetof(Link, on)}};
+  static const FieldTable t = {f, 2, sizeof(Link), NULL, NULL, NULL, NULL};
+  static const struct { const char *text, *want; int at, on; } cases[] = {
+    {"{\"at\": \"ground\", \"on\": \"b\"}", NULL, -1, 1},
+    {"{\"at\": \"b\"}", NULL, 1, 7},                                   /* on: absent, as it was */
+    {"{\"on\": \"a\"}", "at: expected \"ground\" or the name of a body", 0, 0},
+    {"{\"at\": 1}", "at: expected \"ground\" or the name of a body", 0, 0},
+    {"{\"at\": \"c\"}", "at: no body named 'c'", 0, 0},
+    {"{\"at\": \"a\", \"on\": \"ground\"}", "on: no body named 'ground'", 0, 0},
+    {"{\"at\": \"a\", \"on\": null}", "on: expected the name of a body", 0, 0}};
+  for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+    Link x = {0, 7};
+    FieldsCtx ctx = {.robot = &r};
+    char err[256] = "";
+    cJSON *o = cJSON_Parse(cases[k].text);
+    int rc = fields_read(o, "", &t, &x, &ctx, err, sizeof err);
+    cJSON_Delete(o);
+    if (cases[k].want && (rc == 0 || strcmp(err, cases[k].want) != 0)) fail_msg("case %zu: got '%s'", k, err);
+    if (cases[k].want) continue;
+    if (rc) fail_msg("case %zu: %s", k, err);
+    assert_true(x.at == cases[k].at && x.on == cases[k].on);
+  }
+  Link x = {-1, 1};
+  FieldsCtx ctx = {.robot = &r};
+  cJSON *o = fields_write(&t, &x, &ctx), *sc = fields_schema(&t);
+  char *s = cJSON_PrintUnformatted(o);
+  char *at = cJSON_PrintUnformatted(cJSON_GetObjectItem(cJSON_GetObjectItem(sc, "properties"), "at"));
+  assert_string_equal(s, "{\"at\":\"ground\",\"on\":\"b\"}");
+  assert_string_equal(at, "{\"type\":\"string\"}");
+  free(s), free(at);
+  cJSON_Delete(o);
+  cJSON_Delete(sc);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(reads_defaults_and_writes_back),
@@ -462,6 +506,7 @@ int main(void) {
     cmocka_unit_test(long_name_lists_read_and_refuse),
     cmocka_unit_test(ranges_of_counts_required_keys_and_null),
     cmocka_unit_test(bodies_read_at_their_index),
+    cmocka_unit_test(body_names_resolve_to_indices),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
