@@ -62,23 +62,20 @@ static cJSON *target_write(const void *slot, const FieldsCtx *ctx) {
 static const FieldHook target_hook = {target_read, target_write, "{\"type\": \"string\", \"minLength\": 1, \"maxLength\": 31}"};
 
 /* a wrench: [fx, fy, tau], in 3-D the full [fx, fy, fz, mx, my, mz] (a 3-number one refused, not
- * read as [fx, fy, mz]); F is required, mean and sigma are not */
-static int force_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
+ * read as [fx, fy, mz]); F is required (FIELD_REQ), mean and sigma are not */
+static int wrench_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
   const Disturbance *d = &((const DistDoc *)ctx->root)->d;
   int wind = d->kind == DIST_WIND;   /* its velocity: 3 numbers */
+  if (!it && !(ctx->hook_field->flags & FIELD_REQ)) return 0;
   if (!wind && d->six && cJSON_IsArray(it) && cJSON_GetArraySize(it) != 6)
     return codec_errorf(err, errlen, "%s: a 3-D robot takes the full wrench of 6 numbers [fx, fy, fz, mx, my, mz] "
                         "(N, N*m; got %d numbers)", path, cJSON_GetArraySize(it));
   return codec_read_numbers(it, path, slot, wind ? 3 : dist_axes(d), err, errlen);
 }
-static int wrench_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
-  return it ? force_read(it, path, slot, ctx, err, errlen) : 0;
-}
 static cJSON *wrench_write(const void *slot, const FieldsCtx *ctx) {
   return cJSON_CreateDoubleArray(slot, dist_axes(&((const DistDoc *)ctx->root)->d));
 }
 #define WRENCH_SCHEMA "{\"type\": \"array\", \"items\": {\"type\": \"number\"}, \"minItems\": 3, \"maxItems\": 6}"
-static const FieldHook force_hook = {force_read, wrench_write, WRENCH_SCHEMA};
 static const FieldHook wrench_hook = {wrench_read, wrench_write, WRENCH_SCHEMA};
 
 /* one axis of a gust: three arrays of one length */
@@ -207,7 +204,7 @@ static const FieldHook rows_hook = {rows_read, rows_write, "{\"type\": \"array\"
 #define TARGET {.key = "target", .type = FT_HOOK, .off = D(target), .hook = &target_hook, .doc = "macro (default), micro or a body's name"}
 #define START {.key = "start", .type = FT_NUM, .off = D(start), .unit = "s"}
 #define DURATION {.key = "duration", .type = FT_NUM, .off = D(duration), .unit = "s", .doc = "s; <= 0: forever (a pulse's length, a ramp's rise time)"}
-#define FORCE {.key = "F", .type = FT_HOOK, .off = D(F), .hook = &force_hook, .flags = FIELD_REQ}
+#define FORCE {.key = "F", .type = FT_HOOK, .off = D(F), .hook = &wrench_hook, .flags = FIELD_REQ}
 #define DIST_TABLE(f, check) {f, FIELDS_N(f), sizeof(DistDoc), NULL, NULL, check, NULL}
 
 static int pulse_check(const cJSON *obj, const char *path, void *s, FieldsCtx *ctx, char *err, size_t errlen) {
@@ -263,7 +260,7 @@ _Static_assert(offsetof(Disturbance, shear_alpha) == offsetof(Disturbance, shear
 static const FieldTable shear_table = {shear_fields, 2, 2 * sizeof(double), "U(z) = U (z / z_ref)^alpha", NULL, NULL, NULL};
 static const Field wind_fields[] = {
   START, DURATION,
-  {.key = "velocity", .type = FT_HOOK, .off = D(gust.mean), .hook = &force_hook, .flags = FIELD_REQ, .doc = "m/s: the mean, world"},
+  {.key = "velocity", .type = FT_HOOK, .off = D(gust.mean), .hook = &wrench_hook, .flags = FIELD_REQ, .doc = "m/s: the mean, world"},
   {.key = "gust", .type = FT_HOOK, .off = D(gust), .hook = &axes_hook, .doc = "the gusts' components per axis x, y, z (m/s)"},
   {.key = "shear", .type = FT_OBJ, .off = D(shear_z_ref), .flags = FIELD_OMIT0, .sub = &shear_table},
 };

@@ -355,7 +355,7 @@ static int read_body(const cJSON *it, const char *path, const Field *f, int *out
 static int read_field(const cJSON *it, const char *path, const Field *f, void *s, FieldsCtx *ctx, char *err,
                       size_t errlen) {
   void *p = slot_of(s, f);
-  if (f->type == FT_HOOK) return f->hook->read(it, path, p, ctx, err, errlen);
+  if (f->type == FT_HOOK) return ctx->hook_field = f, f->hook->read(it, path, p, ctx, err, errlen);
   if (f->type == FT_BODY) return read_body(it, path, f, p, ctx, err, errlen);
   if (f->type == FT_ONEOF && it) {
     int k = f->pick(it);
@@ -560,7 +560,7 @@ static cJSON *write_field(const Field *f, const void *s, FieldsCtx *ctx) {
     for (int k = 0; f->names && f->names[k]; k++)
       if ((f->values ? f->values[k] : k) == *(const int *)p) return cJSON_CreateString(f->names[k]);
     return cJSON_CreateString(body_name(ctx, *(const int *)p));
-  case FT_HOOK: return f->hook->write(p, ctx);
+  case FT_HOOK: return ctx->hook_field = f, f->hook->write(p, ctx);
   }
   return NULL;
 }

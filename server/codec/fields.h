@@ -62,6 +62,8 @@ typedef enum FieldsErr {
   FERR_RANGE,       /* outside its range, a name not in the list, too many or too few items: out_of_range */
 } FieldsErr;
 
+typedef struct Field Field;
+
 typedef struct FieldsCtx {
   int dim;              /* set by the field named "dim" when a table has one (2 or 3) */
   void *root;           /* the outermost struct being read or written (for names that resolve) */
@@ -75,9 +77,9 @@ typedef struct FieldsCtx {
   char field[128];      /* with an error: the path it names */
   const struct Robot *robot;   /* FT_BODIES, FT_BODY: the robot whose body names are the keys or the values
                                   (model/spatial.h); NULL: none */
+  const Field *hook_field;     /* FT_HOOK: the field whose hook is called (one hook for several keys; FIELD_REQ
+                                  says whether it is required); read it on entry, a nested read changes it */
 } FieldsCtx;
-
-typedef struct Field Field;
 
 /* One item of an FT_VEC tuple: its own range, and whether it is an integer ([from, to, count]). */
 typedef struct FieldItem {

@@ -496,6 +496,41 @@ static void body_names_resolve_to_indices(void **state) {
   cJSON_Delete(sc);
 }
 
+/* a hook is told its field (FieldsCtx.hook_field): one hook for two keys, one of them required */
+static int twice_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
+  if (!it) return (ctx->hook_field->flags & FIELD_REQ) ? fields_fail(ctx, FERR_BAD, path, err, errlen, "missing (a number)") : 0;
+  if (!cJSON_IsNumber(it)) return fields_fail(ctx, FERR_BAD, path, err, errlen, "expected a number");
+  *(double *)slot = 2 * it->valuedouble;
+  return 0;
+}
+static cJSON *twice_write(const void *slot, const FieldsCtx *ctx) {
+  (void)slot;
+  return cJSON_CreateString(ctx->hook_field->key);   /* the key it writes, to see that it is told */
+}
+static void hooks_know_their_field(void **state) {
+  (void)state;
+  typedef struct Two { double a, b; } Two;
+  static const FieldHook twice = {twice_read, twice_write, "{\"type\": \"number\"}"};
+  static const Field f[] = {{.key = "a", .type = FT_HOOK, .off = offsetof(Two, a), .hook = &twice, .flags = FIELD_REQ},
+                            {.key = "b", .type = FT_HOOK, .off = offsetof(Two, b), .hook = &twice}};
+  static const FieldTable t = {f, 2, sizeof(Two), NULL, NULL, NULL, NULL};
+  Two x = {0, 5};
+  FieldsCtx ctx = {0};
+  char err[128] = "";
+  cJSON *ok = cJSON_Parse("{\"a\": 1}"), *bad = cJSON_Parse("{\"b\": 1}");
+  assert_int_equal(fields_read(ok, "", &t, &x, &ctx, err, sizeof err), 0);
+  assert_true(x.a == 2 && x.b == 5);                                 /* b: absent, not required */
+  assert_int_equal(fields_read(bad, "", &t, &x, &ctx, err, sizeof err), -1);
+  assert_string_equal(err, "a: missing (a number)");
+  cJSON *o = fields_write(&t, &x, &ctx);
+  char *s = cJSON_PrintUnformatted(o);
+  assert_string_equal(s, "{\"a\":\"a\",\"b\":\"b\"}");
+  free(s);
+  cJSON_Delete(o);
+  cJSON_Delete(ok);
+  cJSON_Delete(bad);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(reads_defaults_and_writes_back),
@@ -507,6 +542,7 @@ int main(void) {
     cmocka_unit_test(ranges_of_counts_required_keys_and_null),
     cmocka_unit_test(bodies_read_at_their_index),
     cmocka_unit_test(body_names_resolve_to_indices),
+    cmocka_unit_test(hooks_know_their_field),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
