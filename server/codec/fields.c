@@ -358,8 +358,8 @@ static int read_field(const cJSON *it, const char *path, const Field *f, void *s
   if (f->type == FT_HOOK) return ctx->hook_field = f, f->hook->read(it, path, p, ctx, err, errlen);
   if (f->type == FT_BODY) return read_body(it, path, f, p, ctx, err, errlen);
   if (f->type == FT_ONEOF && it) {
-    int k = f->pick(it);
-    *count_of(s, f) = k;
+    int k = f->pick ? f->pick(it) : ctx->dim == 3;
+    if (f->pick) *count_of(s, f) = k;
     return read_field(it, path, &f->alts[k], s, ctx, err, errlen);
   }
   if (!it) return (f->flags & FIELD_REQ) ? fields_fail(ctx, FERR_BAD, path, err, errlen, "missing%s", wanted(f)) : 0;
@@ -525,7 +525,7 @@ static cJSON *write_field(const Field *f, const void *s, FieldsCtx *ctx) {
   switch (f->type) {
   case FT_NUM: return cJSON_CreateNumber(f->scale ? unscale(*(const double *)p, f->scale) : *(const double *)p);
   case FT_BOOL: return cJSON_CreateBool(*(const int *)p);
-  case FT_ONEOF: return write_field(&f->alts[ccount_of(s, f)], s, ctx);
+  case FT_ONEOF: return write_field(&f->alts[f->pick ? ccount_of(s, f) : ctx->dim == 3], s, ctx);
   case FT_INT: return cJSON_CreateNumber(scalar_of(f, s));
   case FT_STR: return cJSON_CreateString(p);
   case FT_ENUM: return cJSON_CreateString(f->names[tag_index(f, s)]);

@@ -26,7 +26,7 @@ typedef enum FieldType {
                  that field's value (a list of strings, a map of numbers), then sub->check */
   FT_BOOL,    /* int: 0 or 1 from false or true */
   FT_ONEOF,   /* one of the fields alts[] under this key: pick chooses it from the value, its index in
-                 the int at count_off */
+                 the int at count_off (without pick: the document's dim chooses) */
   FT_FLAGS,   /* unsigned: a bit mask from a list of names (bit k: names[k]), each at most once; def when absent;
                  lo > 0: at least lo names */
   FT_HOOK,    /* read, written and described by hook (what the table cannot say) */
@@ -138,7 +138,8 @@ struct Field {
                                      read as radians; the writer gives back the exact number); 0: 1 */
   const Field *alts;              /* FT_ONEOF: the alternatives (their key unused) */
   int n_alts;
-  int (*pick)(const cJSON *item); /* FT_ONEOF: the index of the alternative for item */
+  int (*pick)(const cJSON *item); /* FT_ONEOF: the index of the alternative for item; NULL: chosen by the
+                                     document's dim, alts[0] in dim 2 and alts[1] in dim 3 (no index kept) */
   const FieldItem *items;         /* FT_VEC: a tuple, item k in items[k]'s range (an error names the item); NULL */
   const char *need;               /* FT_BODIES: every body must be given, else "PATH.NAME: missing (need)"; NULL: any */
 };

@@ -66,20 +66,17 @@ static int segment_check(const cJSON *obj, const char *path, void *row, FieldsCt
   return 0;
 }
 #define MOVE_VEC(k, m) {.key = k, .type = FT_VEC, .off = offsetof(Poses, m), .n = FIELD_DIM}
-#define MOVE_ROT2 {.key = "rotation_deg", .type = FT_NUM, .off = offsetof(Poses, deg[0][2])}
-#define MOVE_ROT3 {.key = "rotation_deg", .type = FT_VEC, .off = offsetof(Poses, deg), .n = 3}
-static const Field seg2[] = {MOVE_VEC("from", from), MOVE_VEC("to", to), MOVE_ROT2},
-                   seg3[] = {MOVE_VEC("from", from), MOVE_VEC("to", to), MOVE_ROT3},
-                   wp2[] = {MOVE_VEC("p", from), MOVE_ROT2}, wp3[] = {MOVE_VEC("p", from), MOVE_ROT3};
-static const FieldTable move_tables[2][2] = {   /* [a waypoint's][dim 3] */
-  {{seg2, 3, ROW_SIZE, NULL, NULL, segment_check, NULL}, {seg3, 3, ROW_SIZE, NULL, NULL, segment_check, NULL}},
-  {{wp2, 2, ROW_SIZE, NULL, NULL, NULL, NULL}, {wp3, 2, ROW_SIZE, NULL, NULL, NULL, NULL}},
-};
+static const Field rotations[] = {   /* by dim: an angle about z, a rotation vector */
+  {.type = FT_NUM, .off = offsetof(Poses, deg[0][2])}, {.type = FT_VEC, .off = offsetof(Poses, deg), .n = 3}};
+#define MOVE_ROT {.key = "rotation_deg", .type = FT_ONEOF, .alts = rotations, .n_alts = 2}
+static const Field seg[] = {MOVE_VEC("from", from), MOVE_VEC("to", to), MOVE_ROT}, wp[] = {MOVE_VEC("p", from), MOVE_ROT};
+static const FieldTable move_tables[2] = {   /* [a waypoint's] */
+  {seg, 3, ROW_SIZE, NULL, NULL, segment_check, NULL}, {wp, 2, ROW_SIZE, NULL, NULL, NULL, NULL}};
 /* {NAME: pose} of the bodies, each read over its home position */
-#define MOVE_BODIES(w, d) {.key = "bodies", .type = FT_BODIES, .sub = &move_tables[w][d], .flags = FIELD_OVER}
-static const Field move_bodies[2][2] = {{MOVE_BODIES(0, 0), MOVE_BODIES(0, 1)}, {MOVE_BODIES(1, 0), MOVE_BODIES(1, 1)}};
+#define MOVE_BODIES(w) {.key = "bodies", .type = FT_BODIES, .sub = &move_tables[w], .flags = FIELD_OVER}
+static const Field move_bodies[2] = {MOVE_BODIES(0), MOVE_BODIES(1)};
 
-/* trajectory: the one segment of the short form, duration and bodies {NAME: body_move_read's}; or
+/* trajectory: the one segment of the short form, duration and bodies {NAME: pose} (move_bodies); or
  * the body-named waypoints (codec_body_traj_read, the form of set_trajectory: a body a waypoint
  * does not name holds its pose of the waypoint before, at the first its home pose). Absent: the
  * home poses held for 10 s */
@@ -103,7 +100,7 @@ static int move_read(const cJSON *obj, const char *path, void *slot, FieldsCtx *
   if (w) return 0;
   if (d && codec_read_number(d, "trajectory.duration", &T, err, errlen)) return -1;
   if (!(T > 0)) return codec_errorf(err, errlen, "trajectory.duration: must be > 0 (got %s)", sim_num(T).s);
-  if (fields_read_value(b, "trajectory.bodies", &move_bodies[0][r->dim == 3], &sg, ctx, err, errlen)) return -1;
+  if (fields_read_value(b, "trajectory.bodies", &move_bodies[0], &sg, ctx, err, errlen)) return -1;
   for (int j = 0; j < r->n_bodies; j++)
     for (int k = 0; k < 3; k++) rot[j][k] = sg.deg[j][k] * (PI / 180.0);
   ssim_move_segment(slot, r->n_bodies, T, (const double(*)[3])sg.from, (const double(*)[3])sg.to, (const double(*)[3])rot);
@@ -141,7 +138,7 @@ static cJSON *move_write(const void *slot, const FieldsCtx *ctx) {
       for (int k = 0; k < 3; k++) sg.deg[j][k] = deg_of(mv->rot[segment ? 1 : i][j][k]);
     }
     cJSON *w = segment ? traj : cJSON_CreateObject();
-    cJSON *bodies = fields_write_value(&move_bodies[!segment][r->dim == 3], &sg, ctx);
+    cJSON *bodies = fields_write_value(&move_bodies[!segment], &sg, ctx);
     ok = (segment || (cJSON_AddItemToArray(wps, w) && cJSON_AddNumberToObject(w, "t", mv->t[i]))) &&
          cJSON_AddItemToObject(w, "bodies", bodies);
     if (!ok) cJSON_Delete(bodies);

@@ -531,6 +531,40 @@ static void hooks_know_their_field(void **state) {
   cJSON_Delete(bad);
 }
 
+/* FT_ONEOF without pick: the document's dim chooses (a number in 2-D, three in 3-D), for the
+ * reader and the writer; the schema is the oneOf of both */
+static void oneof_by_dim(void **state) {
+  (void)state;
+  typedef struct Rot { double v[3]; } Rot;
+  static const Field alts[] = {{.type = FT_NUM, .off = offsetof(Rot, v[2])}, {.type = FT_VEC, .off = offsetof(Rot, v), .n = 3}};
+  static const Field f[] = {{.key = "r", .type = FT_ONEOF, .alts = alts, .n_alts = 2}};
+  static const FieldTable t = {f, 1, sizeof(Rot), NULL, NULL, NULL, NULL};
+  static const struct { int dim; const char *text, *want; } cases[] = {
+    {2, "{\"r\":5}", NULL}, {3, "{\"r\":[1,2,3]}", NULL},
+    {2, "{\"r\":[1,2,3]}", "r: expected a number (got an array)"},
+    {3, "{\"r\":5}", "r: expected an array of 3 numbers (got a number)"}};
+  for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+    Rot x = {{0}};
+    FieldsCtx ctx = {.dim = cases[k].dim};
+    char err[128] = "";
+    cJSON *o = cJSON_Parse(cases[k].text);
+    int rc = fields_read(o, "", &t, &x, &ctx, err, sizeof err);
+    cJSON_Delete(o);
+    if (cases[k].want && (rc == 0 || strcmp(err, cases[k].want) != 0)) fail_msg("case %zu: got '%s'", k, err);
+    if (cases[k].want) continue;
+    if (rc) fail_msg("case %zu: %s", k, err);
+    assert_true(x.v[2] == (cases[k].dim == 2 ? 5 : 3));
+    o = fields_write(&t, &x, &ctx);
+    char *w = cJSON_PrintUnformatted(o);
+    assert_string_equal(w, cases[k].text);   /* written back in its dim's form */
+    free(w);
+    cJSON_Delete(o);
+  }
+  cJSON *sc = fields_schema(&t);
+  assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(cJSON_GetObjectItem(cJSON_GetObjectItem(sc, "properties"), "r"), "oneOf")), 2);
+  cJSON_Delete(sc);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(reads_defaults_and_writes_back),
@@ -543,6 +577,7 @@ int main(void) {
     cmocka_unit_test(bodies_read_at_their_index),
     cmocka_unit_test(body_names_resolve_to_indices),
     cmocka_unit_test(hooks_know_their_field),
+    cmocka_unit_test(oneof_by_dim),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
