@@ -264,12 +264,23 @@ int fields_check_keys(const cJSON *obj, const char *path, const char *const keys
 static const char *wanted(const Field *f) {
   static const char *const text[] = {
     [FT_NUM] = " (a number)", [FT_INT] = " (an integer)", [FT_STR] = " (a string)", [FT_BOOL] = " (true or false)",
-    [FT_VEC] = " (an array of numbers)", [FT_OBJ] = " (an object)", [FT_MAP] = " (an object)", [FT_LIST] = " (a list)"};
+    [FT_VEC] = " (an array of numbers)", [FT_OBJ] = " (an object)", [FT_MAP] = " (an object)", [FT_LIST] = " (a list)",
+    [FT_BODIES] = " (an object keyed by body names)"};
   return (int)f->type < FIELDS_N(text) && text[f->type] ? text[f->type] : "";
 }
 
 static int read_field(const cJSON *it, const char *path, const Field *f, void *s, FieldsCtx *ctx, char *err,
                       size_t errlen);
+static int read_object(const cJSON *obj, const char *path, const FieldTable *t, void *s, int over, FieldsCtx *ctx, char *err,
+                       size_t errlen);
+
+/* an item of a list or a map: an object (over: read over what it holds), or the value of an item
+ * table's one field, then the table's check */
+static int read_item(const cJSON *c, const char *path, const FieldTable *t, void *item, int over, FieldsCtx *ctx, char *err,
+                     size_t errlen) {
+  if (t->n != 1 || t->f[0].key) return read_object(c, path, t, item, over, ctx, err, errlen);
+  return read_field(c, path, t->f, item, ctx, err, errlen) || (t->check && t->check(c, path, item, ctx, err, errlen)) ? -1 : 0;
+}
 
 /* a list [item, ...] or a map {KEY: item, ...} of f->sub structs (or values); a map's keys are kept in the items */
 static int read_items(const cJSON *it, const char *path, const Field *f, void *s, FieldsCtx *ctx, char *err,
@@ -291,10 +302,7 @@ static int read_items(const cJSON *it, const char *path, const Field *f, void *s
         if (strcmp(d->string, c->string) == 0) return fields_fail(ctx, FERR_BAD, p, err, errlen, "given twice");
       memcpy(item + f->key_off, c->string, strlen(c->string) + 1);
     }
-    int scalar = f->sub->n == 1 && !f->sub->f[0].key;
-    if (scalar ? read_field(c, p, f->sub->f, item, ctx, err, errlen) : fields_read(c, p, f->sub, item, ctx, err, errlen))
-      return -1;
-    if (scalar && f->sub->check && f->sub->check(c, p, item, ctx, err, errlen)) return -1;
+    if (read_item(c, p, f->sub, item, 0, ctx, err, errlen)) return -1;
     *count_of(s, f) = k + 1;   /* the items read so far resolve (names of bodies) */
   }
   for (int j = 0; map && f->names && f->names[j]; j++)   /* the keys a map must have */
@@ -303,13 +311,55 @@ static int read_items(const cJSON *it, const char *path, const Field *f, void *s
   return 0;
 }
 
+static const char *body_name(const FieldsCtx *ctx, int j) { return ctx->robot->body[j].name; }
+static int n_bodies(const FieldsCtx *ctx) { return ctx->robot ? ctx->robot->n_bodies : 0; }
+
+/* an object keyed by the robot's body names (each key a body, at most once), body j's item at j,
+ * read in body order */
+static int read_bodies(const cJSON *it, const char *path, const Field *f, void *s, FieldsCtx *ctx, char *err, size_t errlen) {
+  char p[256];
+  if (!cJSON_IsObject(it)) return fields_fail(ctx, FERR_BAD, path, err, errlen, "expected an object keyed by body names");
+  for (const cJSON *c = it->child; c; c = c->next) {
+    int j = 0;
+    join(p, sizeof p, path, c->string);
+    while (j < n_bodies(ctx) && strcmp(body_name(ctx, j), c->string) != 0) j++;
+    if (j == n_bodies(ctx)) return fields_fail(ctx, FERR_RANGE, p, err, errlen, "no body of that name in the robot");
+    for (const cJSON *d = it->child; d != c; d = d->next)
+      if (strcmp(d->string, c->string) == 0) return fields_fail(ctx, FERR_BAD, p, err, errlen, "duplicate key");
+  }
+  for (int j = 0; j < n_bodies(ctx); j++) {
+    const cJSON *c = cJSON_GetObjectItemCaseSensitive(it, body_name(ctx, j));
+    char *item = (char *)slot_of(s, f) + (size_t)j * f->sub->size;
+    join(p, sizeof p, path, body_name(ctx, j));
+    if (!c && f->need) return fields_fail(ctx, FERR_BAD, p, err, errlen, "missing (%s)", f->need);
+    if (c && read_item(c, p, f->sub, item, (f->flags & FIELD_OVER) != 0, ctx, err, errlen)) return -1;
+  }
+  return 0;
+}
+
+/* a body's name into its index (or another name's value); a missing required one says what it expects */
+static int read_body(const cJSON *it, const char *path, const Field *f, int *out, FieldsCtx *ctx, char *err, size_t errlen) {
+  char also[128] = "";
+  size_t len = 0;
+  if (!it && !(f->flags & FIELD_REQ)) return 0;
+  for (int k = 0; f->names && f->names[k] && len < sizeof also; k++)
+    len += (size_t)snprintf(also + len, sizeof also - len, "\"%s\" or ", f->names[k]);
+  if (!cJSON_IsString(it)) return fields_fail(ctx, FERR_BAD, path, err, errlen, "expected %sthe name of a body", also);
+  for (int k = 0; f->names && f->names[k]; k++)
+    if (strcmp(it->valuestring, f->names[k]) == 0) return *out = f->values ? f->values[k] : k, 0;
+  for (int j = 0; j < n_bodies(ctx); j++)
+    if (strcmp(it->valuestring, body_name(ctx, j)) == 0) return *out = j, 0;
+  return fields_fail(ctx, FERR_RANGE, path, err, errlen, "no body named '%.32s'", it->valuestring);
+}
+
 static int read_field(const cJSON *it, const char *path, const Field *f, void *s, FieldsCtx *ctx, char *err,
                       size_t errlen) {
   void *p = slot_of(s, f);
-  if (f->type == FT_HOOK) return f->hook->read(it, path, p, ctx, err, errlen);
+  if (f->type == FT_HOOK) return ctx->hook_field = f, f->hook->read(it, path, p, ctx, err, errlen);
+  if (f->type == FT_BODY) return read_body(it, path, f, p, ctx, err, errlen);
   if (f->type == FT_ONEOF && it) {
-    int k = f->pick(it);
-    *count_of(s, f) = k;
+    int k = f->pick ? f->pick(it) : ctx->dim == 3;
+    if (f->pick) *count_of(s, f) = k;
     return read_field(it, path, &f->alts[k], s, ctx, err, errlen);
   }
   if (!it) return (f->flags & FIELD_REQ) ? fields_fail(ctx, FERR_BAD, path, err, errlen, "missing%s", wanted(f)) : 0;
@@ -358,6 +408,8 @@ static int read_field(const cJSON *it, const char *path, const Field *f, void *s
   case FT_OBJ: return fields_read(it, path, f->sub, p, ctx, err, errlen);
   case FT_LIST:
   case FT_MAP: return read_items(it, path, f, s, ctx, err, errlen);
+  case FT_BODIES: return read_bodies(it, path, f, s, ctx, err, errlen);
+  case FT_BODY:
   case FT_HOOK: break;
   }
   return 0;
@@ -393,12 +445,12 @@ const Field *fields_tag(const FieldTable *t) {
 }
 
 
-int fields_read(const cJSON *obj, const char *path, const FieldTable *t, void *s, FieldsCtx *ctx, char *err,
-                size_t errlen) {
+/* obj into s, over what s holds or (over 0) over its fields' defaults */
+static int read_object(const cJSON *obj, const char *path, const FieldTable *t, void *s, int over, FieldsCtx *ctx, char *err,
+                       size_t errlen) {
   const FieldTable *v = NULL;
   const Field *tf = fields_tag(t);
   int tag = 0;
-  if (!ctx->root) ctx->root = s;
   if (tf && cJSON_IsObject(obj)) {   /* the discriminator first: it says which keys belong */
     char p[256];
     join(p, sizeof p, path, tf->key);
@@ -407,7 +459,7 @@ int fields_read(const cJSON *obj, const char *path, const FieldTable *t, void *s
     v = tf->variants[tag_index(tf, s)];
   }
   if (check_keys(obj, path, t, v, ctx, err, errlen)) return -1;
-  if (!ctx->keep || s != ctx->root) fields_defaults(t, s);
+  if (!over) fields_defaults(t, s);
   if (v) {
     fields_defaults(v, s);
     *(int *)slot_of(s, tf) = tag;
@@ -416,6 +468,12 @@ int fields_read(const cJSON *obj, const char *path, const FieldTable *t, void *s
   if (v && (read_fields(obj, path, v, s, ctx, err, errlen) || (v->check && v->check(obj, path, s, ctx, err, errlen))))
     return -1;
   return t->check ? t->check(obj, path, s, ctx, err, errlen) : 0;
+}
+
+int fields_read(const cJSON *obj, const char *path, const FieldTable *t, void *s, FieldsCtx *ctx, char *err,
+                size_t errlen) {
+  if (!ctx->root) ctx->root = s;
+  return read_object(obj, path, t, s, ctx->keep && s == ctx->root, ctx, err, errlen);
 }
 
 /* "description" and the like: a string, not kept (the writer leaves it out) */
@@ -467,7 +525,7 @@ static cJSON *write_field(const Field *f, const void *s, FieldsCtx *ctx) {
   switch (f->type) {
   case FT_NUM: return cJSON_CreateNumber(f->scale ? unscale(*(const double *)p, f->scale) : *(const double *)p);
   case FT_BOOL: return cJSON_CreateBool(*(const int *)p);
-  case FT_ONEOF: return write_field(&f->alts[ccount_of(s, f)], s, ctx);
+  case FT_ONEOF: return write_field(&f->alts[f->pick ? ccount_of(s, f) : ctx->dim == 3], s, ctx);
   case FT_INT: return cJSON_CreateNumber(scalar_of(f, s));
   case FT_STR: return cJSON_CreateString(p);
   case FT_ENUM: return cJSON_CreateString(f->names[tag_index(f, s)]);
@@ -483,21 +541,33 @@ static cJSON *write_field(const Field *f, const void *s, FieldsCtx *ctx) {
   case FT_VEC: return cJSON_CreateDoubleArray(p, f->n2 ? ccount_of(s, f) : vec_n(f, ctx));
   case FT_OBJ: return fields_write(f->sub, p, ctx);
   case FT_LIST:
-  case FT_MAP: {   /* a map's items under their keys */
-    cJSON *o = f->type == FT_MAP ? cJSON_CreateObject() : cJSON_CreateArray();
-    for (int k = 0; o && k < ccount_of(s, f); k++) {
+  case FT_MAP:
+  case FT_BODIES: {   /* a map's items under their keys, every body's under its name */
+    int list = f->type == FT_LIST, n = f->type == FT_BODIES ? n_bodies(ctx) : ccount_of(s, f);
+    cJSON *o = list ? cJSON_CreateArray() : cJSON_CreateObject();
+    for (int k = 0; o && k < n; k++) {
       const char *item = (const char *)p + (size_t)k * f->sub->size;
+      const char *key = f->type == FT_BODIES ? body_name(ctx, k) : item + f->key_off;
       cJSON *v = write_item(f->sub, item, ctx);
-      if (!(f->type == FT_MAP ? cJSON_AddItemToObject(o, item + f->key_off, v) : cJSON_AddItemToArray(o, v))) {
+      if (!(list ? cJSON_AddItemToArray(o, v) : cJSON_AddItemToObject(o, key, v))) {
         cJSON_Delete(o);
         return NULL;
       }
     }
     return o;
   }
-  case FT_HOOK: return f->hook->write(p, ctx);
+  case FT_BODY:
+    for (int k = 0; f->names && f->names[k]; k++)
+      if ((f->values ? f->values[k] : k) == *(const int *)p) return cJSON_CreateString(f->names[k]);
+    return cJSON_CreateString(body_name(ctx, *(const int *)p));
+  case FT_HOOK: return ctx->hook_field = f, f->hook->write(p, ctx);
   }
   return NULL;
+}
+
+cJSON *fields_write_value(const Field *f, const void *s, const FieldsCtx *ctx) {
+  FieldsCtx c = *ctx;   /* a hook's context is const; the writer's may take a root */
+  return write_field(f, s, &c);
 }
 
 static int omitted(const FieldTable *t, const Field *f, const void *s, const FieldsCtx *ctx) {

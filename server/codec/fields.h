@@ -2,9 +2,10 @@
  * tables and libwebsockets' lws_struct maps do: key, type, range, default, offset and doc. One
  * generic reader (cJSON -> struct, errors naming the full field path, "cables[3].density: must
  * be in [0, 100000] kg/m (got -1)"), one writer (struct -> cJSON, exact doubles) and one JSON
- * Schema emitter (docs/ *.schema.json, protocol/schema/) come from each table. What a table
- * cannot say (cross-field rules, names that resolve to indices) is a struct's check hook or a
- * field's hook, in hand code next to the table. */
+ * Schema emitter (docs/ *.schema.json, protocol/schema/) come from each table; maps keyed by the
+ * robot's body names are a type (FT_BODIES). What a table cannot say (cross-field rules, other
+ * names that resolve to indices) is a struct's check hook or a field's hook, in hand code next
+ * to the table. */
 #ifndef MMSIM_CODEC_FIELDS_H
 #define MMSIM_CODEC_FIELDS_H
 
@@ -25,10 +26,15 @@ typedef enum FieldType {
                  that field's value (a list of strings, a map of numbers), then sub->check */
   FT_BOOL,    /* int: 0 or 1 from false or true */
   FT_ONEOF,   /* one of the fields alts[] under this key: pick chooses it from the value, its index in
-                 the int at count_off */
+                 the int at count_off (without pick: the document's dim chooses) */
   FT_FLAGS,   /* unsigned: a bit mask from a list of names (bit k: names[k]), each at most once; def when absent;
                  lo > 0: at least lo names */
   FT_HOOK,    /* read, written and described by hook (what the table cannot say) */
+  FT_BODIES,  /* an object {NAME: sub item} keyed by the robot's body names (FieldsCtx.robot), each at most once:
+                 body j's item at the slot + j * sub->size (FIELDS_ITEM tables too), read in body order; with
+                 need, every body must be given; written for every body */
+  FT_BODY,    /* int: the index of the robot's body of that name (FieldsCtx.robot; while a robot is read, a body read
+                 before), or values[k] for the name names[k] (other names, "ground"; NULL: none) */
 } FieldType;
 
 #define FIELD_REQ 1u    /* required */
@@ -43,6 +49,8 @@ typedef enum FieldType {
 #define FIELD_PRINT 256u   /* FT_STR: no control characters */
 #define FIELD_UPTO 512     /* FT_VEC with n2: n (0 or more) to n2 numbers (any count, in the int at count_off) */
 #define FIELD_NULL 1024    /* null is a value too, read as absent ("or null" in the schema) */
+#define FIELD_OVER 2048    /* FT_BODIES: each item is read over what it holds (no defaults first: a pose over its
+                              home pose) */
 #define FIELD_DIM (-1)  /* FT_VEC: as many numbers as the document's dim */
 
 /* What kind of refusal an error is (command_json.c maps them to the protocol's error codes). */
@@ -53,6 +61,8 @@ typedef enum FieldsErr {
   FERR_NOT_FINITE,  /* NaN, an infinity or a number too large for a double: not_finite */
   FERR_RANGE,       /* outside its range, a name not in the list, too many or too few items: out_of_range */
 } FieldsErr;
+
+typedef struct Field Field;
 
 typedef struct FieldsCtx {
   int dim;              /* set by the field named "dim" when a table has one (2 or 3) */
@@ -65,9 +75,11 @@ typedef struct FieldsCtx {
                                  at read time; the table's lo, hi are their documented defaults) */
   FieldsErr code;       /* with an error: its kind (fields_fail) */
   char field[128];      /* with an error: the path it names */
+  const struct Robot *robot;   /* FT_BODIES, FT_BODY: the robot whose body names are the keys or the values
+                                  (model/spatial.h); NULL: none */
+  const Field *hook_field;     /* FT_HOOK: the field whose hook is called (one hook for several keys; FIELD_REQ
+                                  says whether it is required); read it on entry, a nested read changes it */
 } FieldsCtx;
-
-typedef struct Field Field;
 
 /* One item of an FT_VEC tuple: its own range, and whether it is an integer ([from, to, count]). */
 typedef struct FieldItem {
@@ -105,9 +117,9 @@ struct Field {
   double lo, hi;                  /* FT_NUM, FT_INT, FT_VEC items; FT_LIST least items (lo) */
   double def;                     /* FT_NUM, FT_INT, FT_ENUM (index) and every FT_VEC item */
   const double *defv;             /* FT_VEC: the default of each item instead, or NULL */
-  const char *const *names;       /* FT_ENUM, FT_FLAGS, NULL-terminated */
+  const char *const *names;       /* FT_ENUM, FT_FLAGS, FT_BODY, NULL-terminated */
   const char *chars;              /* FT_STR: the characters allowed, as a regex class body ("A-Za-z0-9_-"); NULL: any */
-  const int *values;              /* FT_ENUM: the value stored for each name; NULL: its index */
+  const int *values;              /* FT_ENUM, FT_BODY: the value stored for each name; NULL: its index */
   int range;                      /* k > 0: the range is ctx->range[k - 1] (FieldsCtx) */
   const FieldTable *sub;          /* FT_OBJ, FT_LIST; FT_HOOK: the table whose schema is the field's
                                      (a value the hook checks with it and keeps in another form;
@@ -126,8 +138,10 @@ struct Field {
                                      read as radians; the writer gives back the exact number); 0: 1 */
   const Field *alts;              /* FT_ONEOF: the alternatives (their key unused) */
   int n_alts;
-  int (*pick)(const cJSON *item); /* FT_ONEOF: the index of the alternative for item */
+  int (*pick)(const cJSON *item); /* FT_ONEOF: the index of the alternative for item; NULL: chosen by the
+                                     document's dim, alts[0] in dim 2 and alts[1] in dim 3 (no index kept) */
   const FieldItem *items;         /* FT_VEC: a tuple, item k in items[k]'s range (an error names the item); NULL */
+  const char *need;               /* FT_BODIES: every body must be given, else "PATH.NAME: missing (need)"; NULL: any */
 };
 
 #define FIELDS_N(a) ((int)(sizeof(a) / sizeof((a)[0])))
@@ -159,6 +173,9 @@ int fields_check_keys(const cJSON *obj, const char *path, const char *const keys
  * reads it: what a hook or a hand reader reads with a field's rules. 0 ok, -1 with err. */
 int fields_read_value(const cJSON *item, const char *path, const Field *f, void *s, FieldsCtx *ctx, char *err,
                       size_t errlen);
+/* The value of field f of s (at s + f->off), as the table's writer writes it: what a hook or a hand
+ * writer writes with a field's rules (fields_read_value's mirror). NULL if out of memory. */
+cJSON *fields_write_value(const Field *f, const void *s, const FieldsCtx *ctx);
 /* s as an object, every field in table order (less the omitted ones). NULL if out of memory. */
 cJSON *fields_write(const FieldTable *t, const void *s, FieldsCtx *ctx);
 /* The number of names of a NULL-terminated list; t's discriminator (the FT_ENUM field with

@@ -394,6 +394,177 @@ static void ranges_of_counts_required_keys_and_null(void **state) {
   cJSON_Delete(d);
 }
 
+/* FT_BODIES: an object keyed by the body names of the context, body j's item at j, read in body
+ * order (with need, every body given; FIELD_OVER: over what the item holds), written for every
+ * body, described as an object; fields_write_value writes one field as the table's writer does */
+static void bodies_read_at_their_index(void **state) {
+  (void)state;
+  typedef struct Pose { double p[2]; } Pose;
+  typedef struct Crew { double tau[3]; Pose pose[3]; } Crew;
+  static Robot r = {.n_bodies = 3, .body = {{.name = "a"}, {.name = "b"}, {.name = "c"}}};
+  static const Field tau_f[] = {{.key = FIELDS_ITEM, .type = FT_NUM, .flags = FIELD_REQ, .lo = 0, .hi = 9}};
+  static const FieldTable tau_t = {tau_f, 1, sizeof(double), NULL, NULL, NULL, NULL};
+  static const Field pose_f[] = {{.key = "p", .type = FT_VEC, .off = offsetof(Pose, p), .n = 2}};
+  static const FieldTable pose_t = {pose_f, 1, sizeof(Pose), NULL, NULL, NULL, NULL};
+  static const Field f[] = {
+    {.key = "tau", .type = FT_BODIES, .off = offsetof(Crew, tau), .sub = &tau_t, .flags = FIELD_REQ, .need = "all of them"},
+    {.key = "pose", .type = FT_BODIES, .off = offsetof(Crew, pose), .sub = &pose_t, .flags = FIELD_OVER}};
+  static const FieldTable t = {f, 2, sizeof(Crew), NULL, NULL, NULL, NULL};
+  static const struct { const char *text, *want; } cases[] = {
+    {"{\"tau\": {\"c\": 3, \"a\": 1, \"b\": 2}, \"pose\": {\"b\": {\"p\": [5, 6]}, \"c\": {}}}", NULL},
+    {"{\"pose\": {}}", "tau: missing (an object keyed by body names)"},
+    {"{\"tau\": [1, 2, 3]}", "tau: expected an object keyed by body names"},
+    {"{\"tau\": {\"a\": 1, \"d\": 2}}", "tau.d: no body of that name in the robot"},
+    {"{\"tau\": {\"a\": 1, \"a\": 2}}", "tau.a: duplicate key"},
+    {"{\"tau\": {\"c\": 1, \"a\": 2}}", "tau.b: missing (all of them)"},
+    {"{\"tau\": {\"c\": 10, \"a\": 1, \"b\": 2}}", "tau.c: must be in [0, 9] (got 10)"},
+    {"{\"tau\": {\"c\": 1, \"a\": 1, \"b\": 2}, \"pose\": {\"a\": {\"q\": 1}}}", "pose.a.q: unknown key (the keys here: p)"}};
+  for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+    Crew x = {.pose = {{{7, 8}}, {{7, 8}}, {{7, 8}}}};
+    FieldsCtx ctx = {.robot = &r};
+    char err[256] = "";
+    cJSON *o = cJSON_Parse(cases[k].text);
+    int rc = fields_read(o, "", &t, &x, &ctx, err, sizeof err);
+    cJSON_Delete(o);
+    if (cases[k].want && (rc == 0 || strcmp(err, cases[k].want) != 0)) fail_msg("case %zu: got '%s'", k, err);
+    if (cases[k].want) continue;
+    if (rc) fail_msg("case %zu: %s", k, err);
+    assert_true(x.tau[0] == 1 && x.tau[1] == 2 && x.tau[2] == 3);     /* at the body's index, not the key's place */
+    assert_true(x.pose[0].p[0] == 7 && x.pose[1].p[0] == 5 && x.pose[1].p[1] == 6 && x.pose[2].p[1] == 8);   /* over */
+    o = fields_write(&t, &x, &ctx);
+    char *s = cJSON_PrintUnformatted(o), *v = cJSON_PrintUnformatted(cJSON_GetObjectItem(o, "tau"));
+    assert_string_equal(s, "{\"tau\":{\"a\":1,\"b\":2,\"c\":3},"
+                           "\"pose\":{\"a\":{\"p\":[7,8]},\"b\":{\"p\":[5,6]},\"c\":{\"p\":[7,8]}}}");
+    cJSON *one = fields_write_value(&f[0], &x, &ctx);   /* the one field, as the table writes it */
+    char *w = cJSON_PrintUnformatted(one);
+    assert_string_equal(w, v);
+    free(s), free(v), free(w);
+    cJSON_Delete(one);
+    cJSON_Delete(o);
+  }
+  /* the names are the robot's, known when read: the schema says an object */
+  cJSON *sc = fields_schema(&t), *props = cJSON_GetObjectItem(sc, "properties");
+  char *tau = cJSON_PrintUnformatted(cJSON_GetObjectItem(props, "tau"));
+  char *req = cJSON_PrintUnformatted(cJSON_GetObjectItem(sc, "required"));
+  assert_string_equal(tau, "{\"type\":\"object\"}");
+  assert_string_equal(req, "[\"tau\"]");
+  free(tau), free(req);
+  cJSON_Delete(sc);
+}
+
+/* FT_BODY: a body's name read as its index among the robot's bodies, or another name's value
+ * ("ground"); the value written back as the name; a string in the schema */
+static void body_names_resolve_to_indices(void **state) {
+  (void)state;
+  typedef struct Link { int at, on; } Link;
+  static Robot r = {.n_bodies = 2, .body = {{.name = "a"}, {.name = "b"}}};
+  static const char *const ground[] = {"ground", NULL};
+  static const int minus1[] = {-1};
+  static const Field f[] = {
+    {.key = "at", .type = FT_BODY, .off = offsetof(Link, at), .flags = FIELD_REQ, .names = ground, .values = minus1},
+    {.key = "on", .type = FT_BODY, .off = offsetof(Link, on)}};
+  static const FieldTable t = {f, 2, sizeof(Link), NULL, NULL, NULL, NULL};
+  static const struct { const char *text, *want; int at, on; } cases[] = {
+    {"{\"at\": \"ground\", \"on\": \"b\"}", NULL, -1, 1},
+    {"{\"at\": \"b\"}", NULL, 1, 7},                                   /* on: absent, as it was */
+    {"{\"on\": \"a\"}", "at: expected \"ground\" or the name of a body", 0, 0},
+    {"{\"at\": 1}", "at: expected \"ground\" or the name of a body", 0, 0},
+    {"{\"at\": \"c\"}", "at: no body named 'c'", 0, 0},
+    {"{\"at\": \"a\", \"on\": \"ground\"}", "on: no body named 'ground'", 0, 0},
+    {"{\"at\": \"a\", \"on\": null}", "on: expected the name of a body", 0, 0}};
+  for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+    Link x = {0, 7};
+    FieldsCtx ctx = {.robot = &r};
+    char err[256] = "";
+    cJSON *o = cJSON_Parse(cases[k].text);
+    int rc = fields_read(o, "", &t, &x, &ctx, err, sizeof err);
+    cJSON_Delete(o);
+    if (cases[k].want && (rc == 0 || strcmp(err, cases[k].want) != 0)) fail_msg("case %zu: got '%s'", k, err);
+    if (cases[k].want) continue;
+    if (rc) fail_msg("case %zu: %s", k, err);
+    assert_true(x.at == cases[k].at && x.on == cases[k].on);
+  }
+  Link x = {-1, 1};
+  FieldsCtx ctx = {.robot = &r};
+  cJSON *o = fields_write(&t, &x, &ctx), *sc = fields_schema(&t);
+  char *s = cJSON_PrintUnformatted(o);
+  char *at = cJSON_PrintUnformatted(cJSON_GetObjectItem(cJSON_GetObjectItem(sc, "properties"), "at"));
+  assert_string_equal(s, "{\"at\":\"ground\",\"on\":\"b\"}");
+  assert_string_equal(at, "{\"type\":\"string\"}");
+  free(s), free(at);
+  cJSON_Delete(o);
+  cJSON_Delete(sc);
+}
+
+/* a hook is told its field (FieldsCtx.hook_field): one hook for two keys, one of them required */
+static int twice_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
+  if (!it) return (ctx->hook_field->flags & FIELD_REQ) ? fields_fail(ctx, FERR_BAD, path, err, errlen, "missing (a number)") : 0;
+  if (!cJSON_IsNumber(it)) return fields_fail(ctx, FERR_BAD, path, err, errlen, "expected a number");
+  *(double *)slot = 2 * it->valuedouble;
+  return 0;
+}
+static cJSON *twice_write(const void *slot, const FieldsCtx *ctx) {
+  (void)slot;
+  return cJSON_CreateString(ctx->hook_field->key);   /* the key it writes, to see that it is told */
+}
+static void hooks_know_their_field(void **state) {
+  (void)state;
+  typedef struct Two { double a, b; } Two;
+  static const FieldHook twice = {twice_read, twice_write, "{\"type\": \"number\"}"};
+  static const Field f[] = {{.key = "a", .type = FT_HOOK, .off = offsetof(Two, a), .hook = &twice, .flags = FIELD_REQ},
+                            {.key = "b", .type = FT_HOOK, .off = offsetof(Two, b), .hook = &twice}};
+  static const FieldTable t = {f, 2, sizeof(Two), NULL, NULL, NULL, NULL};
+  Two x = {0, 5};
+  FieldsCtx ctx = {0};
+  char err[128] = "";
+  cJSON *ok = cJSON_Parse("{\"a\": 1}"), *bad = cJSON_Parse("{\"b\": 1}");
+  assert_int_equal(fields_read(ok, "", &t, &x, &ctx, err, sizeof err), 0);
+  assert_true(x.a == 2 && x.b == 5);                                 /* b: absent, not required */
+  assert_int_equal(fields_read(bad, "", &t, &x, &ctx, err, sizeof err), -1);
+  assert_string_equal(err, "a: missing (a number)");
+  cJSON *o = fields_write(&t, &x, &ctx);
+  char *s = cJSON_PrintUnformatted(o);
+  assert_string_equal(s, "{\"a\":\"a\",\"b\":\"b\"}");
+  free(s);
+  cJSON_Delete(o);
+  cJSON_Delete(ok);
+  cJSON_Delete(bad);
+}
+
+/* FT_ONEOF without pick: the document's dim chooses (a number in 2-D, three in 3-D), for the
+ * reader and the writer; the schema is the oneOf of both */
+static void oneof_by_dim(void **state) {
+  (void)state;
+  typedef struct Rot { double v[3]; } Rot;
+  static const Field alts[] = {{.type = FT_NUM, .off = offsetof(Rot, v[2])}, {.type = FT_VEC, .off = offsetof(Rot, v), .n = 3}};
+  static const Field f[] = {{.key = "r", .type = FT_ONEOF, .alts = alts, .n_alts = 2}};
+  static const FieldTable t = {f, 1, sizeof(Rot), NULL, NULL, NULL, NULL};
+  static const struct { int dim; const char *text, *want; } cases[] = {
+    {2, "{\"r\":5}", NULL}, {3, "{\"r\":[1,2,3]}", NULL},
+    {2, "{\"r\":[1,2,3]}", "r: expected a number (got an array)"},
+    {3, "{\"r\":5}", "r: expected an array of 3 numbers (got a number)"}};
+  for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+    Rot x = {{0}};
+    FieldsCtx ctx = {.dim = cases[k].dim};
+    char err[128] = "";
+    cJSON *o = cJSON_Parse(cases[k].text);
+    int rc = fields_read(o, "", &t, &x, &ctx, err, sizeof err);
+    cJSON_Delete(o);
+    if (cases[k].want && (rc == 0 || strcmp(err, cases[k].want) != 0)) fail_msg("case %zu: got '%s'", k, err);
+    if (cases[k].want) continue;
+    if (rc) fail_msg("case %zu: %s", k, err);
+    assert_true(x.v[2] == (cases[k].dim == 2 ? 5 : 3));
+    o = fields_write(&t, &x, &ctx);
+    char *w = cJSON_PrintUnformatted(o);
+    assert_string_equal(w, cases[k].text);   /* written back in its dim's form */
+    free(w);
+    cJSON_Delete(o);
+  }
+  cJSON *sc = fields_schema(&t);
+  assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(cJSON_GetObjectItem(cJSON_GetObjectItem(sc, "properties"), "r"), "oneOf")), 2);
+  cJSON_Delete(sc);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(reads_defaults_and_writes_back),
@@ -403,6 +574,10 @@ int main(void) {
     cmocka_unit_test(items_can_be_values),
     cmocka_unit_test(long_name_lists_read_and_refuse),
     cmocka_unit_test(ranges_of_counts_required_keys_and_null),
+    cmocka_unit_test(bodies_read_at_their_index),
+    cmocka_unit_test(body_names_resolve_to_indices),
+    cmocka_unit_test(hooks_know_their_field),
+    cmocka_unit_test(oneof_by_dim),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
