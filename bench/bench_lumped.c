@@ -2,7 +2,7 @@
  * lines of 20 segments) against the same runs on rigid and catenary tethers, sampled as `mmsim
  * run` does: the LAR scenario (scenarios/lar-spatial.json, 15 s; on lumped tethers with IDA, rk2
  * and rk4 at the automatic step) and the 10 m/s design wind (scenarios/lar-wind.json, all 60 s)
- * on lumped and catenary tethers with each integrator (solver.method: IDA in KLU, the fixed-step
+ * on lumped (rk2/rk4 at scenarios/lar-wind-rk2.json's 6 ms) and catenary tethers with each integrator (solver.method: IDA in KLU, the fixed-step
  * rk2 and rk4; docs/sim.md). CPU and wall time of create + every advance, best of RUNS; steps,
  * residuals (rates for rk2/rk4), Jacobians, error-test and Newton failures and the CPU time a
  * step; for the wind the largest LCM and CPM position differences from the IDA run over the
@@ -26,6 +26,8 @@
 #define RUNS 3
 #define CMP_S 10.0           /* s: the LAR holds in the wind this long (the runs can be compared) */
 #define CAT_DT 0.02          /* s: rk2/rk4's step on catenary tethers (the automatic one, the closed loop's, is 0.25 s) */
+#define LUMP_WIND_DT 0.006   /* s: on lumped tethers in the wind, scenarios/lar-wind-rk2.json's (0.8 x the lines' bound:
+                                the automatic 0.9 x blew a line at t = 46.8 s with OpenBLAS's SkylakeX kernels) */
 #define MAX_SAMPLES 2000     /* 60 s at lar-wind's 20 Hz, and the start */
 
 static const char *const method_names[3] = {"ida", "rk2", "rk4"};
@@ -134,7 +136,7 @@ int main(void) {
   }
   other = wind;
   other.robot = robots[2];
-  if (!rc) rc = methods("lar-wind on lumped", &other, 0.0, 120.0);
+  if (!rc) rc = methods("lar-wind on lumped", &other, LUMP_WIND_DT, 120.0);
   other.robot = robots[1];
   if (!rc) rc = methods("lar-wind on catenary", &other, CAT_DT, 500.0);
   for (int i = 0; i < robots[2].n_cables && !rc; i++) {

@@ -537,7 +537,7 @@ cat >>"$out.tmp" <<'MD'
   (the lost aerostat is chaotic). Both
   targets (lumped ≥ 120×, catenary ≥ 500×) are met with rk2. `scenarios/lar-wind.json` keeps IDA
   and its bytes (it runs on rigid tethers by default, where IDA takes what it needs);
-  `scenarios/lar-wind-rk2.json` is the design wind on `lar-lumped` with rk2 at the automatic step.
+  `scenarios/lar-wind-rk2.json` is the design wind on `lar-lumped` with rk2 at a 6 ms step (0.8 × the lines' bound; the automatic 0.9 × blew a line late in the run on one machine, docs/sim.md).
 - **The design wind.** The printed gains do not hold the LCM in 10 m/s with tether drag on
   either flexible model: both lose it within the first seconds (pushes asked in every sample),
   so the comparison with the published "a few cm over ~20 s" for the feed cannot be made on
