@@ -194,6 +194,9 @@ int codec_dist_build(const DistSpec *spec, double t_now, Disturbance *out, char 
 const char *codec_command_name(CommandType t);
 const char *codec_error_name(CommandErrorCode c);
 const char *codec_dist_kind_name(DistKind k);
+/* the disturbance kinds by DistKind ("step" ... "gust", "csv", "wind"), NULL-terminated: a scenario's
+ * (dist_json.c), codec_dist_kind_name's and the server messages' */
+extern const char *const codec_dist_kinds[];
 const char *codec_field_name(int bit);              /* bit index 0..FRAME_F_COUNT-1 */
 
 #endif

@@ -33,6 +33,8 @@ enum { CMD_R_RATE = 1, CMD_R_GAIN, CMD_R_FORCE, CMD_R_FORCE_RMS, CMD_R_TIME_SCAL
  * tables use them too. */
 extern const char *const codec_frame_fields[], *const codec_resolver_names[], *const codec_stage_names[],
     *const codec_kind_names[];
+/* the error codes by CommandErrorCode, "none" first (the error message's codes: + 1) */
+extern const char *const codec_error_names[];
 void codec_command_ranges(const CommandLimits *lim, double range[CMD_R_COUNT][2]);
 
 /* codec_parse_command after the JSON text has been parsed: root is the message. */

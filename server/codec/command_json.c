@@ -14,18 +14,16 @@ static const char *const command_names[CMD_COUNT] = {
   "subscribe", "set_gains", "disturbance", "clear_disturbances", "pause", "resume", "reset",
   "step", "set_time_scale", "set_trajectory", "set_resolver", "get_state", "ping", "auth",
   "create_room", "join_room", "leave_room", "list_rooms", "close_room", "get_scenario", "set_controller"};
-static const char *const error_names[CERR_COUNT] = {
+const char *const codec_error_names[CERR_COUNT + 1] = {
   "none", "bad_json", "bad_type", "unknown_field", "bad_field", "not_finite", "out_of_range",
   "too_large", "not_paused", "solver_failed", "internal", "forbidden", "rate_limited",
-  "not_found", "limit_reached", "wrong_clock", "end_of_run", "unsupported"};
+  "not_found", "limit_reached", "wrong_clock", "end_of_run", "unsupported", NULL};
 
 /* names[i] of a list of n, or NULL */
 static const char *name_of(const char *const *names, int n, int i) { return i >= 0 && i < n ? names[i] : NULL; }
 const char *codec_command_name(CommandType t) { return name_of(command_names, CMD_COUNT, (int)t); }
-const char *codec_error_name(CommandErrorCode c) { return name_of(error_names, CERR_COUNT, (int)c); }
-const char *codec_dist_kind_name(DistKind k) {
-  return k == DIST_CSV ? "csv" : k == DIST_WIND ? "wind" : name_of(codec_kind_names, DIST_GUST + 1, (int)k);
-}
+const char *codec_error_name(CommandErrorCode c) { return name_of(codec_error_names, CERR_COUNT, (int)c); }
+const char *codec_dist_kind_name(DistKind k) { return name_of(codec_dist_kinds, DIST_WIND + 1, (int)k); }
 const char *codec_field_name(int bit) { return name_of(codec_frame_fields, FRAME_F_COUNT, bit); }
 
 CommandLimits codec_command_limits(double force_limit) {

@@ -296,7 +296,7 @@ static const FieldTable force_table = DIST_TABLE(force_fields, NULL), pulse_tabl
                         sine_table = DIST_TABLE(sine_fields, NULL), wind_table = DIST_TABLE(wind_fields, NULL),
                         csv_table = DIST_TABLE(csv_fields, csv_check);
 static const FieldTable gust_table = {gust_fields, FIELDS_N(gust_fields), sizeof(DistDoc), NULL, NULL, gust_check, gust_omit};
-static const char *const kind_names[] = {"step", "pulse", "ramp", "sine", "gust", "csv", "wind", NULL};
+const char *const codec_dist_kinds[] = {"step", "pulse", "ramp", "sine", "gust", "csv", "wind", NULL};
 static const FieldTable *const kind_tables[] = {&force_table, &pulse_table, &pulse_table, &sine_table, &gust_table, &csv_table, &wind_table};
 
 /* what the simulator would refuse, refused here with its message, the field renamed */
@@ -308,7 +308,7 @@ static int dist_rules(const cJSON *obj, const char *path, void *s, FieldsCtx *ct
   return dist_check(d, msg, sizeof msg) ? renamed(err, errlen, path, msg) : 0;
 }
 static const Field dist_fields[] = {
-  {.key = "kind", .type = FT_ENUM, .off = D(kind), .flags = FIELD_REQ, .names = kind_names, .variants = kind_tables},
+  {.key = "kind", .type = FT_ENUM, .off = D(kind), .flags = FIELD_REQ, .names = codec_dist_kinds, .variants = kind_tables},
 };
 const FieldTable codec_dist_table = {dist_fields, 1, sizeof(DistDoc), "a force or torque (a wrench) on a body over time, or a wind", NULL, dist_rules, NULL};
 

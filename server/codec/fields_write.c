@@ -71,6 +71,7 @@ static cJSON *write_field(const Field *f, const void *s, FieldsCtx *ctx) {
       const char *key = f->type == FT_BODIES ? body_name(ctx, k) : item + f->key_off;
       cJSON *v = write_item(f->sub, item, ctx);
       if (!(list ? cJSON_AddItemToArray(o, v) : cJSON_AddItemToObject(o, key, v))) {
+        cJSON_Delete(v);   /* not added: still the caller's */
         cJSON_Delete(o);
         return NULL;
       }

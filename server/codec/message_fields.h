@@ -55,9 +55,9 @@ extern const FieldTable codec_msg_planar_wp;
 /* a room's id, name, clock, t, clients, failed, run_state, failure, lap and kind (the room list's; hello's
  * room is the first three) */
 extern const Field codec_msg_room_f[];
-/* (resolvers, stages and the kinds a client sends are command_internal.h's names) */
-extern const char *const codec_msg_clocks[], *const codec_msg_run_states[], *const codec_msg_pause_reasons[],
-    *const codec_msg_dist_kinds[];
+/* (resolvers, stages and the kinds a client sends are command_internal.h's names, a scenario's
+ * disturbance kinds codec.h's codec_dist_kinds) */
+extern const char *const codec_msg_clocks[], *const codec_msg_run_states[], *const codec_msg_pause_reasons[];
 #define M_RUN_STATE_DOC "realtime: running, paused, ended (held at the end) or failed; lock-step: ready, stepping (a long " \
                         "step in progress), ended or failed"
 #define M_GAIN3_DOC "3 (planar: x, y, angle)"

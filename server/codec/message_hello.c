@@ -14,7 +14,7 @@ static const FieldTable params = M_FIELDS("Table 1 (SI, angles in degrees); the 
   M_NUM("m", MR, NULL), M_NUM("I_m", MR, NULL), M_NUM("rho_m", MR, NULL), M_NUM("tau_A_max", MR, NULL),
   M_NUM("tau_a_max", MR, NULL));
 
-#define DIST_TAIL M_ENUM("kind", MR, codec_msg_dist_kinds, NULL), M_NUM("start", MR, "s"), \
+#define DIST_TAIL M_ENUM("kind", MR, codec_dist_kinds, NULL), M_NUM("start", MR, "s"), \
                   M_NUM("duration", MR, "s, 0 = forever")
 static const FieldTable planar_dist = M_FIELDS(NULL, M_ENUM("target", MR, codec_stage_names, NULL), DIST_TAIL),
                         body_dist = M_FIELDS(NULL, M_STR("target", MR, 32, "macro, micro, or the name of a body past them"),

@@ -21,8 +21,7 @@ const FieldTable codec_msg_bool_item = M_FIELDS(NULL, {.key = FIELDS_ITEM, .type
 const FieldTable codec_msg_macro_pose = M_FIELDS(NULL, POSE("phi")), codec_msg_micro_pose = M_FIELDS(NULL, POSE("psi"));
 const char *const codec_msg_clocks[] = {"realtime", "lockstep", NULL},
                   *const codec_msg_run_states[] = {"running", "paused", "ended", "failed", "ready", "stepping", NULL},
-                  *const codec_msg_pause_reasons[] = {"command", "solver_failed", "end_of_run", NULL},
-                  *const codec_msg_dist_kinds[] = {"step", "pulse", "ramp", "sine", "gust", "csv", "wind", NULL};
+                  *const codec_msg_pause_reasons[] = {"command", "solver_failed", "end_of_run", NULL};
 const FieldTable codec_msg_planar_wp = M_FIELDS(NULL, M_NUM("t", MR, "s"), M_OBJ("macro", MR, codec_msg_macro_pose, NULL),
                                                 M_OBJ("micro", MR, codec_msg_micro_pose, NULL));
 
@@ -133,7 +132,7 @@ static const Field ev_gains_f[] = {
 static const FieldTable ev_none = {NULL, 0, 0, NULL, NULL, NULL, NULL},
                         ev_added = M_FIELDS(NULL, M_OBJ("disturbance", MR, added, NULL)),
                         ev_edge = M_FIELDS(NULL, M_NAT("index", MR, 0, "in the simulation's list of disturbances"),
-                                           M_STR("target", MR, 32, TARGET_DOC), M_ENUM("kind", MR, codec_msg_dist_kinds, NULL)),
+                                           M_STR("target", MR, 32, TARGET_DOC), M_ENUM("kind", MR, codec_dist_kinds, NULL)),
                         ev_gains = {ev_gains_f, FIELDS_N(ev_gains_f), 0, NULL,
                                     "{\"anyOf\": [{\"required\": [\"stage\"]}, {\"required\": [\"body\"]}]}", NULL, NULL},
                         ev_traj = M_FIELDS(NULL, M_LIST("waypoints", MR, 1, 64, wp, "trajectory_changed: the trajectory in "
@@ -180,10 +179,7 @@ const FieldTable codec_ack_msg = M_FIELDS(NULL,
   M_TYPE("ack"), M_ID, {.key = "command", .type = FT_ENUM, .flags = MR, .names = acked, .variants = ack_variants},
   M_NUM("t", MR, "s, the room's simulation time"));
 
-static const char *const codes[] = {"bad_json", "bad_type", "unknown_field", "bad_field", "not_finite", "out_of_range",
-                                    "too_large", "not_paused", "solver_failed", "internal", "forbidden", "rate_limited",
-                                    "not_found", "limit_reached", "wrong_clock", "end_of_run", "unsupported", NULL};
-const FieldTable codec_error_msg = M_FIELDS(NULL, M_TYPE("error"), M_ID, M_ENUM("code", MR, codes, NULL),
+const FieldTable codec_error_msg = M_FIELDS(NULL, M_TYPE("error"), M_ID, M_ENUM("code", MR, codec_error_names + 1, NULL),
                                             M_TEXT("field", 0, "the field that was wrong, as a path"),
                                             M_TEXT("message", MR, NULL));
 
