@@ -159,18 +159,25 @@ static const char *run_one(const SweepSpec *s, long index, SweepManager *m, Summ
   return status;
 }
 
+/* what the engine's callbacks are given: the spec and its columns, found once */
+typedef struct SweepRun {
+  const SweepSpec *s;
+  SweepColumns cols;
+} SweepRun;
+
 /* run index into its CSV row (the engine's compute); its length */
 static int compute_row(void *user, long index, SweepManager *m, char *row, size_t cap) {
-  const SweepSpec *s = user;
+  const SweepRun *r = user;
+  const SweepSpec *s = r->s;
   Summary sum;
   double t0 = now_s();
   const char *status = run_one(s, index, m, &sum);
-  int len = sweep_csv_row(s, index, status, &sum, now_s() - t0, row, cap);
+  int len = sweep_csv_row(s, &r->cols, index, status, &sum, now_s() - t0, row, cap);
   if (len < 0) {
     /* SWEEP_ROW_MAX holds any row the spec allows; should that fail, the row says so */
     summary_init(&sum, "");
     snprintf(sum.message, sizeof sum.message, "the row did not fit in %d bytes", SWEEP_ROW_MAX);
-    len = sweep_csv_row(s, index, "row_failed", &sum, now_s() - t0, row, cap);
+    len = sweep_csv_row(s, &r->cols, index, "row_failed", &sum, now_s() - t0, row, cap);
   }
   assert(len > 0);
   return len;
@@ -178,10 +185,19 @@ static int compute_row(void *user, long index, SweepManager *m, char *row, size_
 
 /* the engine's row_failed: status other than ok, and the row's wall seconds */
 static int row_failed(void *user, const char *row, double *wall_s) {
+  const SweepRun *r = user;
   SweepRowValues v;
-  if (sweep_row_parse(user, row, &v) != 0) return 1;
+  if (sweep_row_parse(r->s, &r->cols, row, &v) != 0) return 1;
   *wall_s = v.wall_s;
   return strcmp(v.status, "ok") != 0;
+}
+
+/* the engine's row_readable: a journal row of this sweep's columns (an older build wrote a
+ * body-named sweep's rows without the bodies' columns) */
+static int row_readable(void *user, const char *row) {
+  const SweepRun *r = user;
+  SweepRowValues v;
+  return sweep_row_parse(r->s, &r->cols, row, &v) == 0;
 }
 
 /* ---- the output folder ------------------------------------------------------------------- */
@@ -242,9 +258,11 @@ int cli_sweep(int argc, char **argv) {
   }
 
   char *text = codec_spec_text(s.sc.spec, s.sc.doc);
+  SweepRun run = {.s = &s};
+  sweep_columns(&s, &run.cols);
   SweepJobs jobs = {.prog = "mmsim sweep", .unit = "runs", .spec_file = "sweep.spec.json", .journal_file = "sweep.journal",
-                    .spec_text = text, .n = s.n_runs, .compute = compute_row, .row_failed = row_failed, .user = &s,
-                    .row_max = SWEEP_ROW_MAX};
+                    .spec_text = text, .n = s.n_runs, .compute = compute_row, .row_failed = row_failed,
+                    .row_readable = row_readable, .user = &run, .row_max = SWEEP_ROW_MAX};
   SweepResult res = {0};
   rc = text ? 0 : 1;
   if (!text) fprintf(stderr, "mmsim sweep: out of memory\n");

@@ -45,20 +45,23 @@ void sweep_column_title(const SweepSpec *s, const SweepColumns *c, int id, char 
 int sweep_csv_header(const SweepSpec *s, char *buf, size_t cap);
 
 /* The row of run index (with its newline): status name, the summary (values left empty
- * unless the run took samples and did not time out), wall seconds. Its length, or -1. */
-int sweep_csv_row(const SweepSpec *s, long index, const char *status, const Summary *sum,
+ * unless the run took samples and did not time out), wall seconds; cols is sweep_columns(s),
+ * found once per spec. Its length, or -1. */
+int sweep_csv_row(const SweepSpec *s, const SweepColumns *cols, long index, const char *status, const Summary *sum,
                   double wall_s, char *buf, size_t cap);
 
 /* The index a row starts with; -1 if it does not start with one followed by ','. */
 long sweep_row_index(const char *row);
 
-/* One row read back: status and the summary values (NaN where empty). 0 ok, -1 malformed. */
+/* One row read back (cols: sweep_columns(s)): status and the summary values (NaN where empty).
+ * 0 ok, -1 malformed or of another layout (more or fewer cells than the header: a journal row
+ * written by a build with other columns). */
 typedef struct SweepRowValues {
   char status[32];
   double value[SWEEP_MAX_COLUMNS];   /* by column id */
   double wall_s;
 } SweepRowValues;
-int sweep_row_parse(const SweepSpec *s, const char *row, SweepRowValues *out);
+int sweep_row_parse(const SweepSpec *s, const SweepColumns *cols, const char *row, SweepRowValues *out);
 
 /* What one start of a sweep did: per rank, the runs and their wall seconds. */
 typedef struct SweepStart {

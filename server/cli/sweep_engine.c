@@ -29,6 +29,7 @@ struct SweepManager {
   long *queue, n_queue, next;       /* indices still to run, ascending */
   int *in_flight;                   /* per rank */
   long done;                        /* this start's jobs */
+  long unreadable;                  /* journal rows of another layout, run again */
   int tty, last_decile, io_error;
   double t0, last_draw, last_serve;
 };
@@ -144,7 +145,8 @@ static void worker_run(const SweepJobs *j, const ParWorld *w, char *row) {
 }
 
 /* read the rows of an earlier start from the journal (fd, locked), drop a line a kill cut
- * short; 0 ok */
+ * short; a row the jobs' row_readable refuses leaves its job to run again (counted in
+ * m->unreadable when no later row of the job is read); 0 ok */
 static int read_journal(SweepManager *m, int fd, char *err, size_t errlen) {
   int dup_fd = dup(fd);
   FILE *f = dup_fd >= 0 ? fdopen(dup_fd, "r") : NULL;
@@ -152,7 +154,9 @@ static int read_journal(SweepManager *m, int fd, char *err, size_t errlen) {
   size_t cap = 0;
   ssize_t len;
   off_t good = 0;
+  unsigned char *stale = m->j->row_readable ? calloc((size_t)m->j->n, 1) : NULL;   /* jobs with a row of another layout */
   if (!f) {
+    free(stale);
     if (dup_fd >= 0) close(dup_fd);
     return snprintf(err, errlen, "cannot read the journal: %s", strerror(errno)), -1;
   }
@@ -162,13 +166,21 @@ static int read_journal(SweepManager *m, int fd, char *err, size_t errlen) {
     if (line[len - 1] != '\n') break;
     if (i < 0 || i >= m->j->n) {
       snprintf(err, errlen, "the journal has a line with no index of this job list: %.60s", line);
+      free(stale);
       free(line);
       fclose(f);
       return -1;
     }
     good += len;
-    if (!m->res->rows[i] && !(m->res->rows[i] = strdup(line))) break;
+    if (m->res->rows[i]) continue;
+    if (m->j->row_readable && !m->j->row_readable(m->j->user, line)) {
+      if (stale) stale[i] = 1;
+    } else if (!(m->res->rows[i] = strdup(line))) {
+      break;
+    }
   }
+  for (long i = 0; stale && i < m->j->n; i++) m->unreadable += stale[i] && !m->res->rows[i];
+  free(stale);
   free(line);
   fclose(f);
   return ftruncate(fd, good) == 0 ? 0 : (snprintf(err, errlen, "cannot truncate the journal: %s", strerror(errno)), -1);
@@ -274,6 +286,9 @@ int sweep_engine_run(const SweepJobs *j, const ParWorld *w, const char *out_dir,
   m.t0 = now_s();
   if (resume)
     fprintf(stderr, "%s: resuming: %ld of %ld %s done, %ld to go\n", j->prog, j->n - m.n_queue, j->n, j->unit, m.n_queue);
+  if (m.unreadable)
+    fprintf(stderr, "%s: %ld row%s of the journal %s another layout (written by another mmsim build), run again\n",
+            j->prog, m.unreadable, m.unreadable == 1 ? "" : "s", m.unreadable == 1 ? "is of" : "are of");
   if (res->total == 0) m.last_decile = 10;
   manager_run(&m, row);
   res->wall_s = now_s() - m.t0;

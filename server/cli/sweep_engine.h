@@ -26,6 +26,9 @@ typedef struct SweepJobs {
   int (*compute)(void *user, long index, SweepManager *m, char *row, size_t cap);
   /* of a finished row: 1 if it did not succeed, and its wall seconds (0 if unknown) */
   int (*row_failed)(void *user, const char *row, double *wall_s);
+  /* of a journal row on --resume: 1 if this build reads it, 0 if it is of another layout (a
+   * build with other columns wrote it: the job runs again). May be NULL: every row is read. */
+  int (*row_readable)(void *user, const char *row);
   void *user;
   size_t row_max;                   /* bytes a row may take */
   int bar;                          /* 1: the progress bar even when stderr is not a terminal */

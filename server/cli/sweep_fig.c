@@ -391,7 +391,7 @@ int sweep_write_figures(const SweepSpec *s, char *const *rows, const char *dir, 
   long best = -1;
   if (!rv) return snprintf(err, errlen, "out of memory for the figures"), -1;
   for (long i = 0; i < s->n_runs; i++) {
-    if (sweep_row_parse(s, rows[i], &rv[i])) {
+    if (sweep_row_parse(s, &c, rows[i], &rv[i])) {
       free(rv);
       return snprintf(err, errlen, "run %ld: malformed row", i), -1;
     }

@@ -62,12 +62,10 @@ int sweep_csv_header(const SweepSpec *s, char *buf, size_t cap) {
   return b.over ? -1 : (int)b.len;
 }
 
-int sweep_csv_row(const SweepSpec *s, long index, const char *status, const Summary *sum,
+int sweep_csv_row(const SweepSpec *s, const SweepColumns *cols, long index, const char *status, const Summary *sum,
                   double wall_s, char *buf, size_t cap) {
   Buf b = {buf, cap, 0, 0};
   int timed_out = strcmp(status, "timeout") == 0;
-  SweepColumns cols;
-  sweep_columns(s, &cols);
   put(&b, "%ld", index);
   for (int a = 0; a < s->n_axes; a++) {
     put(&b, ",");
@@ -85,8 +83,8 @@ int sweep_csv_row(const SweepSpec *s, long index, const char *status, const Summ
     summary_warnings_text(sum, warn, sizeof warn);
     put_cell(&b, warn);
   }
-  for (int c = 0; c < cols.n_csv; c++) {
-    double v = sweep_column_value(&cols, cols.csv[c], sum);
+  for (int c = 0; c < cols->n_csv; c++) {
+    double v = sweep_column_value(cols, cols->csv[c], sum);
     /* a run cut by the wall clock stopped at a time that depends on the machine */
     if (isfinite(v) && !timed_out) put(&b, ",%.9g", v);
     else put(&b, ",");
@@ -122,11 +120,9 @@ static int next_cell(const char **p, char *cell, size_t cap) {
   return 0;
 }
 
-int sweep_row_parse(const SweepSpec *s, const char *row, SweepRowValues *out) {
+int sweep_row_parse(const SweepSpec *s, const SweepColumns *cols, const char *row, SweepRowValues *out) {
   static char cell[SWEEP_ROW_MAX];
   const char *p = row;
-  SweepColumns cols;
-  sweep_columns(s, &cols);
   int skip = 1 + s->n_axes + s->n_vars;
   for (int i = 0; i < skip; i++)
     if (next_cell(&p, cell, sizeof cell)) return -1;
@@ -135,13 +131,13 @@ int sweep_row_parse(const SweepSpec *s, const char *row, SweepRowValues *out) {
   if (next_cell(&p, cell, sizeof cell)) return -1;   /* message */
   if (next_cell(&p, cell, sizeof cell)) return -1;   /* warnings */
   for (int k = 0; k < SWEEP_MAX_COLUMNS; k++) out->value[k] = NAN;
-  for (int c = 0; c < cols.n_csv; c++) {
+  for (int c = 0; c < cols->n_csv; c++) {
     if (next_cell(&p, cell, sizeof cell)) return -1;
-    out->value[cols.csv[c]] = cell[0] ? strtod(cell, NULL) : NAN;
+    out->value[cols->csv[c]] = cell[0] ? strtod(cell, NULL) : NAN;
   }
   if (next_cell(&p, cell, sizeof cell)) return -1;
   out->wall_s = strtod(cell, NULL);
-  return 0;
+  return *p == '\0' || *p == '\n' ? 0 : -1;   /* no cell left: a row of this layout */
 }
 
 static int cmp_double(const void *a, const void *b) {
@@ -173,7 +169,7 @@ int sweep_write_json(const SweepSpec *s, char *const *rows, const SweepStart *st
   }
   for (int st = 0; st < RUNNER_N_STATUS; st++) r.status[r.n_status++] = runner_status_name((RunnerStatus)st);
   for (long i = 0; i < n; i++) {
-    if (sweep_row_parse(s, rows[i], &v)) {
+    if (sweep_row_parse(s, &cols, rows[i], &v)) {
       snprintf(err, errlen, "run %ld: malformed row", i);
       goto done;
     }

@@ -262,6 +262,30 @@ PY
 else
   fail "the chain sweep exited non-zero: $(cat "$tmp/chain.err")"
 fi
+# --resume of a journal an older build wrote: its rows lack the bodies' columns; such a row's run
+# runs again, the others are kept, and sweep.csv is the one of the sweep run once
+cp -r "$tmp/chain" "$tmp/chain-old"
+rm -f "$tmp/chain-old/sweep.csv" "$tmp/chain-old/sweep.json" "$tmp/chain-old"/*.svg
+"$py" - "$tmp" <<'PY'
+import csv, io, sys
+tmp = sys.argv[1]
+head = next(csv.reader(open(tmp + "/chain/sweep.csv")))
+first = head.index("bodies.pos_err_max_mm[0]")
+rows = {r[0]: r for r in csv.reader(open(tmp + "/chain/sweep.journal"))}
+out = io.StringIO()
+w = csv.writer(out, lineterminator="\n")
+w.writerow(rows["0"][:first] + rows["0"][first + 21:])   # run 0 as the older build wrote it
+w.writerow(rows["1"])                                     # run 1 of this build's layout
+open(tmp + "/chain-old/sweep.journal", "w").write(out.getvalue())
+PY
+if "$mmsim" sweep "$tmp/chain-sweep.json" --out "$tmp/chain-old" --resume >/dev/null 2>"$tmp/chain-old.err" &&
+  grep -q "resuming: 1 of 3 runs done, 2 to go" "$tmp/chain-old.err" &&
+  grep -q "1 row of the journal is of another layout (written by another mmsim build), run again" "$tmp/chain-old.err" &&
+  cmp -s <(det "$tmp/chain/sweep.csv") <(det "$tmp/chain-old/sweep.csv"); then
+  pass "--resume of an older build's journal: its row of another layout runs again; the same sweep.csv"
+else
+  fail "--resume of an older layout: $(cat "$tmp/chain-old.err"; diff <(det "$tmp/chain/sweep.csv") <(det "$tmp/chain-old/sweep.csv") | head -4)"
+fi
 sed 's/pos_err_max_mm\[2\]", "goal"/pos_err_max_mm[3]", "goal"/' "$tmp/chain-sweep.json" >"$tmp/chain-bad.json"
 "$mmsim" sweep "$tmp/chain-bad.json" --out "$tmp/chain-bad" >/dev/null 2>"$tmp/chain-bad.err"
 rc=$?
