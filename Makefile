@@ -60,12 +60,12 @@ MMSIM := $(BUILD)/mmsim
 .SECONDARY:
 .PHONY: all deps build test unit integration integration-asan webtest screenshot bench run report sanitize fuzz fuzz-run check-layers clean
 
-# libFuzzer targets (tests/fuzz/fuzz_*.c) over the model, sim and codec layers and the socket-free
-# part of the net layer (net/wire.c), and the workspace grid's poses (cli/workspace_grid.c), built
-# with clang
+# libFuzzer targets (tests/fuzz/fuzz_*.c) over the model, sim, codec and room layers and the
+# socket-free part of the net layer (net/wire.c), and the workspace grid's poses
+# (cli/workspace_grid.c), built with clang; MMSIM_TREE is this tree (fuzz_room reads its scenarios)
 FUZZ_SECONDS ?= 30
 FUZZ_DIR := $(BUILD)/fuzz
-FUZZ_LIB_SRC := $(foreach l,model sim codec,$(wildcard server/$(l)/*.c)) server/net/wire.c server/cli/workspace_grid.c
+FUZZ_LIB_SRC := $(foreach l,model sim codec room,$(wildcard server/$(l)/*.c)) server/net/wire.c server/cli/workspace_grid.c
 FUZZ_FLAGS := -std=c11 -g -O1 -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined \
   -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -Iserver
 FUZZ_OBJ := $(FUZZ_LIB_SRC:%.c=$(FUZZ_DIR)/%.o)
@@ -200,7 +200,7 @@ $(FUZZ_DIR)/%.o: %.c
 	clang $(FUZZ_FLAGS) $(KLU_CFLAGS) $(PKG_CFLAGS) -MMD -MP -c $< -o $@
 
 $(FUZZ_DIR)/fuzz_%: tests/fuzz/fuzz_%.c $(FUZZ_OBJ)
-	clang $(FUZZ_FLAGS) -fsanitize=fuzzer $(PKG_CFLAGS) -o $@ $< $(FUZZ_OBJ) $(SUNDIALS_LIBS) $(GLPK_LIBS) $(PKG_LIBS) -lm
+	clang $(FUZZ_FLAGS) -fsanitize=fuzzer -DMMSIM_TREE='"$(CURDIR)"' $(PKG_CFLAGS) -o $@ $< $(FUZZ_OBJ) $(SUNDIALS_LIBS) $(GLPK_LIBS) $(PKG_LIBS) -lm
 
 # each target runs FUZZ_SECONDS from its seed corpus (copied, so the repo's corpus stays as is);
 # a crash, leak, UB report or hang (> 5 s per input) fails the run
