@@ -16,6 +16,8 @@
 #include "model/lumped.h"
 
 #define RK_SAFETY 0.9   /* the automatic step: this times the smallest stability bound */
+#define TEXT_OF(x) TEXT_OF_(x)
+#define TEXT_OF_(x) #x
 #define RK_DT_MIN 1e-7  /* s, the smallest automatic step (1e7 steps a second: an explicit method is no use) */
 
 static double wall_now(void) {
@@ -227,9 +229,15 @@ static int fail(SpatialSim *s, double t, const double *y) {
     snprintf(what, sizeof what, "no rates at the state (%.300s)",
              s->ws_msg[0] ? s->ws_msg : "a cable of zero length, a singular mass matrix or a resolver failure");
   }
+  /* a state that blew up: the fixed step was unstable at this motion (its bound was found at the start) */
+  char hint[200] = "";
+  if (strncmp(what, "no rates", 8) != 0)
+    snprintf(hint, sizeof hint, "; %s has no margin once the motion grows violent: %s solver.dt, or solver.method \"ida\"",
+             s->def.dt > 0 ? "a fixed step" : "the automatic step (" TEXT_OF(RK_SAFETY) " x the stability bound at the start)",
+             s->def.dt > 0 ? "a smaller" : "give a smaller");
   s->failed = s->frame.failed = 1;
-  snprintf(s->err, sizeof s->err, "%s failed at t = %.9g s (dt %.6g s): %s; last good state at t = %.9g s",
-           method_name(s->rk.order), t, s->rk.dt, what, s->rk.ta);
+  snprintf(s->err, sizeof s->err, "%s failed at t = %.9g s (dt %.6g s): %s; last good state at t = %.9g s%s",
+           method_name(s->rk.order), t, s->rk.dt, what, s->rk.ta, hint);
   return -1;
 }
 

@@ -299,8 +299,9 @@ static void slack_segments_under_rk2(void **state) {
 }
 
 /* a state that is not finite stops the run with a message naming the method, the time and the
- * lumped line whose nodes went bad: a wind of 1e120 m/s from 0.1 s (the drag on a node, ~0.5 u^2
- * N on 11 kg, outruns the LCM's, ~95 u^2 N on its mass) */
+ * lumped line whose nodes went bad, and what to do (the automatic step was stable only at the
+ * start's motion): a wind of 1e120 m/s from 0.1 s (the drag on a node, ~0.5 u^2 N on 11 kg,
+ * outruns the LCM's, ~95 u^2 N on its mass) */
 static void a_blown_line_is_named(void **state) {
   (void)state;
   static SpatialDef def;
@@ -314,6 +315,8 @@ static void a_blown_line_is_named(void **state) {
   assert_true(strncmp(ssim_error(s), "rk2 failed at t = ", 18) == 0);
   assert_non_null(strstr(ssim_error(s), "lumped line"));
   assert_non_null(strstr(ssim_error(s), "cables["));
+  assert_non_null(strstr(ssim_error(s), "the automatic step (0.9 x the stability bound at the start) has no margin"));
+  assert_non_null(strstr(ssim_error(s), "solver.dt, or solver.method \"ida\""));
   assert_true(ssim_frame(s)->failed);
   assert_int_equal(ssim_advance(s, 2.0), -1);   /* failed until a restart */
   ssim_destroy(s);
