@@ -154,9 +154,10 @@ int codec_command_to_json(const Command *c, char *buf, size_t cap) {
 }
 
 static int finish(int n, size_t cap) { return n < 0 || (size_t)n >= cap ? -1 : n; }
+static const char *const kinds[] = {"scenario", "command", "restart", "failure", "end", NULL};   /* by RecordKind */
 
 int codec_record_command(char *buf, size_t cap, double t, const Command *c, int end_of_run) {
-  int head = snprintf(buf, cap, "{\"type\":\"command\",\"t\":%.17g,\"command\":", t);
+  int head = snprintf(buf, cap, "{\"type\":\"%s\",\"t\":%.17g,\"command\":", kinds[REC_COMMAND], t);
   if (finish(head, cap) < 0) return -1;
   int body = codec_command_to_json(c, buf + head, cap - (size_t)head);
   if (body < 0) return -1;
@@ -170,18 +171,17 @@ int codec_record_failure(char *buf, size_t cap, double t, const char *message) {
   char *m = s ? cJSON_PrintUnformatted(s) : NULL;   /* the message, quoted and escaped */
   cJSON_Delete(s);
   if (!m) return -1;
-  int n = snprintf(buf, cap, "{\"type\":\"failure\",\"t\":%.17g,\"message\":%s}\n", t, m);
+  int n = snprintf(buf, cap, "{\"type\":\"%s\",\"t\":%.17g,\"message\":%s}\n", kinds[REC_FAILURE], t, m);
   free(m);
   return finish(n, cap);
 }
 
-int codec_record_end(char *buf, size_t cap, double t) {
-  return finish(snprintf(buf, cap, "{\"type\":\"end\",\"t\":%.17g}\n", t), cap);
+/* a line of no members but its type and time: the end of a run, the server's stop */
+static int time_line(char *buf, size_t cap, RecordKind k, double t) {
+  return finish(snprintf(buf, cap, "{\"type\":\"%s\",\"t\":%.17g}\n", kinds[k], t), cap);
 }
-
-int codec_record_restart(char *buf, size_t cap, double t) {
-  return finish(snprintf(buf, cap, "{\"type\":\"restart\",\"t\":%.17g}\n", t), cap);
-}
+int codec_record_end(char *buf, size_t cap, double t) { return time_line(buf, cap, REC_END, t); }
+int codec_record_restart(char *buf, size_t cap, double t) { return time_line(buf, cap, REC_RESTART, t); }
 
 /* the scenario of a scenario line into def (the short form) or, when it is the body-named form
  * (or def is NULL), sdef */
@@ -200,7 +200,6 @@ static const Field t_field = {.key = "t", .type = FT_NUM, .flags = FIELD_REQ, .h
 
 int codec_record_parse(const char *line, size_t len, const CommandLimits *lim, RecordLine *out,
                        SimDef *def, SpatialDef *sdef, char *err, size_t errlen) {
-  static const char *const kinds[] = {"scenario", "command", "restart", "failure", "end", NULL};   /* RecordKind */
   static const char *const keys[][5] = {{NULL}, {"type", "t", "command", "source", NULL}, {"type", "t", NULL},
                                         {"type", "t", "message", NULL}, {"type", "t", NULL}};
   cJSON *root = NULL;

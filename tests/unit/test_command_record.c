@@ -224,6 +224,11 @@ static void record_lines_round_trip(void **state) {
   n = codec_record_end(line, sizeof line, 1.0 / 3.0);
   assert_int_equal(codec_record_parse(line, (size_t)n, &l, &rl, NULL, NULL, err, sizeof err), 0);
   assert_true(rl.kind == REC_END && rl.t == 1.0 / 3.0);
+  n = codec_record_restart(line, sizeof line, 0.1);
+  assert_string_equal(line, "{\"type\":\"restart\",\"t\":0.10000000000000001}\n");
+  assert_int_equal(codec_record_parse(line, (size_t)n, &l, &rl, NULL, NULL, err, sizeof err), 0);
+  assert_true(rl.kind == REC_RESTART && rl.t == 0.1);
+  assert_int_equal(codec_record_end(line, 10, 0.1), -1);   /* cap too small */
 
   /* what a replay must refuse, with the member named */
   static const char *const bad[][2] = {
