@@ -10,6 +10,7 @@
 #include "codec/command.h"
 #include "codec/command_internal.h"
 #include "codec/fields.h"
+#include "codec/json_build.h"
 
 /* a scenario object may not reach for the server's files: no "file" in its disturbances */
 static int names_a_file(const cJSON *scenario) {
@@ -78,22 +79,20 @@ static const FieldHook scenario_hook = {
   "no files\"}, {\"type\": \"string\", \"pattern\": \"^[A-Za-z0-9_-][A-Za-z0-9_.-]{0,126}$\", \"description\": \"a file in "
   "the server's scenario folder (--scenario-dir), .json optional\"}]}"};
 
-/* "duration" and "end" absent: -1, the scenario's */
+/* "end" absent: -1, the scenario's (as "duration", whose default says so) */
 static int create_rules(const cJSON *obj, const char *path, void *s, FieldsCtx *ctx, char *err, size_t errlen) {
   (void)path, (void)ctx, (void)err, (void)errlen;
-  Command *c = s;
-  if (!cJSON_GetObjectItemCaseSensitive(obj, "duration")) c->u.room.duration = -1.0;
-  if (!cJSON_GetObjectItemCaseSensitive(obj, "end")) c->u.room.end = -1;
+  if (!cJSON_GetObjectItemCaseSensitive(obj, "end")) ((Command *)s)->u.room.end = -1;
   return 0;
 }
-static const char *const clocks[] = {"realtime", "lockstep", NULL}, *const ends[] = {"hold", "restart", NULL};
-static const int end_values[] = {SIM_END_HOLD, SIM_END_RESTART};
+static const char *const clocks[] = {"realtime", "lockstep", NULL};
+static const int end_values[] = {SIM_END_HOLD, SIM_END_RESTART};   /* of codec_run_ends, the scenario's "end" */
 #define R(m) offsetof(Command, u.room.m)
 static const Field create_fields[] = {
   CMD_HEAD,
-  {.key = "duration", .type = FT_NUM, .off = R(duration), .hi = 1e9, .unit = "s",
+  {.key = "duration", .type = FT_NUM, .off = R(duration), .hi = 1e9, .def = -1, .unit = "s",   /* absent: the scenario's */
    .doc = "replaces the scenario's duration (s); 0 = the run never ends (a lock-step room steps on past the scenario's end)"},
-  {.key = "end", .type = FT_ENUM, .off = R(end), .flags = FIELD_BADNAME, .names = ends, .values = end_values,
+  {.key = "end", .type = FT_ENUM, .off = R(end), .flags = FIELD_BADNAME, .names = codec_run_ends, .values = end_values,
    .doc = "replaces the scenario's end: what happens at the end of the run"},
   {.key = "clock", .type = FT_ENUM, .off = R(lockstep), .flags = FIELD_BADNAME | FIELD_DEF, .names = clocks},
   {.key = "name", .type = FT_STR, .off = R(name), .n = CMD_ROOM_NAME_MAX, .flags = FIELD_PRINT},
