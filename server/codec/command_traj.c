@@ -195,26 +195,29 @@ static const Field waypoint_fields[] = {
 static const FieldTable waypoint_table = {waypoint_fields, 3, sizeof(Waypoint), "planar waypoint (the paper's stages)", NULL,
                                           waypoint_check, NULL};
 
-/* the body-named form */
+/* the body-named form: a pose's p and rotation_deg written by the fields that read them; NULL if out of memory */
+static int member(cJSON *o, const char *key, cJSON *v) {   /* v added to o (an array's item without key), or deleted */
+  if (v && (key ? cJSON_AddItemToObject(o, key, v) : cJSON_AddItemToArray(o, v))) return 1;
+  cJSON_Delete(v);
+  return 0;
+}
 static cJSON *bodies_write(const void *slot, const FieldsCtx *ctx) {
-  (void)ctx;
   const BodyTraj *bt = slot;
-  cJSON *a = cJSON_CreateArray();
-  for (int i = 0, at = 0; a && i < bt->n; i++) {
-    cJSON *w = cJSON_CreateObject(), *b = cJSON_CreateObject();
-    cJSON_AddItemToArray(a, w);
-    cJSON_AddNumberToObject(w, "t", bt->t[i]);
-    cJSON_AddItemToObject(w, "bodies", b);
-    for (; at < bt->n_poses && bt->pose[at].wp == i; at++) {
+  cJSON *a = cJSON_CreateArray(), *b = NULL;
+  int ok = a != NULL;
+  for (int i = 0, at = 0; ok && i < bt->n; i++) {
+    cJSON *w = cJSON_CreateObject();
+    ok = member(a, NULL, w) && cJSON_AddNumberToObject(w, "t", bt->t[i]) && (b = cJSON_AddObjectToObject(w, "bodies"));
+    for (; ok && at < bt->n_poses && bt->pose[at].wp == i; at++) {
       const BodyPose *ps = &bt->pose[at];
-      cJSON *o = cJSON_CreateObject();
-      cJSON_AddItemToObject(b, bt->names[ps->name], o);
-      if (ps->np) cJSON_AddItemToObject(o, "p", cJSON_CreateDoubleArray(ps->p, ps->np));
-      if (ps->nrot == 1) cJSON_AddNumberToObject(o, "rotation_deg", ps->rot_deg[0]);
-      if (ps->nrot == 3) cJSON_AddItemToObject(o, "rotation_deg", cJSON_CreateDoubleArray(ps->rot_deg, 3));
+      cJSON *o = cJSON_AddObjectToObject(b, bt->names[ps->name]);
+      ok = o && (!ps->np || member(o, "p", fields_write_value(&pose_fields[0], ps, ctx))) &&
+           (!ps->nrot || member(o, "rotation_deg", fields_write_value(&rotation_alts[ps->nrot == 3], ps, ctx)));
     }
   }
-  return a;
+  if (ok) return a;
+  cJSON_Delete(a);
+  return NULL;
 }
 static const FieldHook bodies_hook = {
   bodies_read, bodies_write,

@@ -192,6 +192,41 @@ static void auth_is_never_written(void **state) {
   assert_int_equal(codec_record_command(buf, 40, 1.0, &c, 0), -1);
 }
 
+/* cJSON's allocations, the k-th of which fails (0: none) */
+static long alloc_count, alloc_fail_at;
+static void *failing_malloc(size_t n) { return ++alloc_count == alloc_fail_at ? NULL : malloc(n); }
+
+/* out of memory anywhere in the writer: the command is refused (-1), never written in part (a
+ * recording that lost a waypoint or a pose would replay another motion) */
+static void out_of_memory_is_refused(void **state) {
+  (void)state;
+  static Command c;
+  static char full[4096], buf[4096];
+  static const char *const texts[] = {
+    "{\"type\":\"set_trajectory\",\"relative\":true,\"waypoints\":[{\"t\":0,\"bodies\":{\"LCM\":{\"p\":[0,0,500],"
+    "\"rotation_deg\":[0,0,1]},\"CPM\":{\"rotation_deg\":2}}},{\"t\":5,\"bodies\":{}},{\"t\":6,\"bodies\":{\"LCM\":"
+    "{\"p\":[5,0]}}}]}",
+    "{\"type\":\"set_trajectory\",\"waypoints\":[{\"t\":0,\"macro\":{\"x\":1,\"y\":2,\"phi_deg\":-5}}]}",
+    "{\"type\":\"set_gains\",\"body\":\"LCM\",\"kp\":[1,2,3,4,5,6],\"kd\":[1,2,3,4,5,6]}",
+  };
+  cJSON_Hooks hooks = {failing_malloc, free}, plain = {malloc, free};
+  for (int i = 0; i < 3; i++) {
+    assert_int_equal(parse_text(texts[i], &c), 0);
+    int n = codec_command_to_json(&c, full, sizeof full), refused = 0;
+    assert_true(n > 0);
+    for (long k = 1; k < 100000; k++) {
+      alloc_count = 0, alloc_fail_at = k;
+      cJSON_InitHooks(&hooks);
+      int m = codec_command_to_json(&c, buf, sizeof buf);
+      cJSON_InitHooks(&plain);
+      if (alloc_count < k) break;   /* every allocation has failed once */
+      refused += m < 0;
+      if (m >= 0) assert_string_equal(buf, full);
+    }
+    assert_true(refused > 0);
+  }
+}
+
 static void record_lines_round_trip(void **state) {
   (void)state;
   static Command c;
@@ -416,6 +451,7 @@ int main(void) {
     cmocka_unit_test(examples_round_trip),
     cmocka_unit_test(random_commands_round_trip),
     cmocka_unit_test(auth_is_never_written),
+    cmocka_unit_test(out_of_memory_is_refused),
     cmocka_unit_test(record_lines_round_trip),
     cmocka_unit_test(scenario_line_is_canonical),
     cmocka_unit_test(scenario_reply_is_exact),
