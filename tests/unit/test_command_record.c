@@ -208,9 +208,11 @@ static void out_of_memory_is_refused(void **state) {
     "{\"p\":[5,0]}}}]}",
     "{\"type\":\"set_trajectory\",\"waypoints\":[{\"t\":0,\"macro\":{\"x\":1,\"y\":2,\"phi_deg\":-5}}]}",
     "{\"type\":\"set_gains\",\"body\":\"LCM\",\"kp\":[1,2,3,4,5,6],\"kd\":[1,2,3,4,5,6]}",
+    "{\"type\":\"set_controller\",\"controller\":{\"law\":\"ctc\",\"omega_n\":{\"LCM\":[1,2,3,4,5,6]},\"zeta\":0.5}}",
+    "{\"type\":\"disturbance\",\"target\":\"micro\",\"kind\":\"gust\",\"mean\":[1,2,3],\"sigma\":[1,1,1]}",
   };
   cJSON_Hooks hooks = {failing_malloc, free}, plain = {malloc, free};
-  for (int i = 0; i < 3; i++) {
+  for (size_t i = 0; i < sizeof texts / sizeof texts[0]; i++) {
     assert_int_equal(parse_text(texts[i], &c), 0);
     int n = codec_command_to_json(&c, full, sizeof full), refused = 0;
     assert_true(n > 0);
