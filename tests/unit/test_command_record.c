@@ -192,6 +192,43 @@ static void auth_is_never_written(void **state) {
   assert_int_equal(codec_record_command(buf, 40, 1.0, &c, 0), -1);
 }
 
+/* cJSON's allocations, the k-th of which fails (0: none) */
+static long alloc_count, alloc_fail_at;
+static void *failing_malloc(size_t n) { return ++alloc_count == alloc_fail_at ? NULL : malloc(n); }
+
+/* out of memory anywhere in the writer: the command is refused (-1), never written in part (a
+ * recording that lost a waypoint or a pose would replay another motion) */
+static void out_of_memory_is_refused(void **state) {
+  (void)state;
+  static Command c;
+  static char full[4096], buf[4096];
+  static const char *const texts[] = {
+    "{\"type\":\"set_trajectory\",\"relative\":true,\"waypoints\":[{\"t\":0,\"bodies\":{\"LCM\":{\"p\":[0,0,500],"
+    "\"rotation_deg\":[0,0,1]},\"CPM\":{\"rotation_deg\":2}}},{\"t\":5,\"bodies\":{}},{\"t\":6,\"bodies\":{\"LCM\":"
+    "{\"p\":[5,0]}}}]}",
+    "{\"type\":\"set_trajectory\",\"waypoints\":[{\"t\":0,\"macro\":{\"x\":1,\"y\":2,\"phi_deg\":-5}}]}",
+    "{\"type\":\"set_gains\",\"body\":\"LCM\",\"kp\":[1,2,3,4,5,6],\"kd\":[1,2,3,4,5,6]}",
+    "{\"type\":\"set_controller\",\"controller\":{\"law\":\"ctc\",\"omega_n\":{\"LCM\":[1,2,3,4,5,6]},\"zeta\":0.5}}",
+    "{\"type\":\"disturbance\",\"target\":\"micro\",\"kind\":\"gust\",\"mean\":[1,2,3],\"sigma\":[1,1,1]}",
+  };
+  cJSON_Hooks hooks = {failing_malloc, free}, plain = {malloc, free};
+  for (size_t i = 0; i < sizeof texts / sizeof texts[0]; i++) {
+    assert_int_equal(parse_text(texts[i], &c), 0);
+    int n = codec_command_to_json(&c, full, sizeof full), refused = 0;
+    assert_true(n > 0);
+    for (long k = 1; k < 100000; k++) {
+      alloc_count = 0, alloc_fail_at = k;
+      cJSON_InitHooks(&hooks);
+      int m = codec_command_to_json(&c, buf, sizeof buf);
+      cJSON_InitHooks(&plain);
+      if (alloc_count < k) break;   /* every allocation has failed once */
+      refused += m < 0;
+      if (m >= 0) assert_string_equal(buf, full);
+    }
+    assert_true(refused > 0);
+  }
+}
+
 static void record_lines_round_trip(void **state) {
   (void)state;
   static Command c;
@@ -224,6 +261,11 @@ static void record_lines_round_trip(void **state) {
   n = codec_record_end(line, sizeof line, 1.0 / 3.0);
   assert_int_equal(codec_record_parse(line, (size_t)n, &l, &rl, NULL, NULL, err, sizeof err), 0);
   assert_true(rl.kind == REC_END && rl.t == 1.0 / 3.0);
+  n = codec_record_restart(line, sizeof line, 0.1);
+  assert_string_equal(line, "{\"type\":\"restart\",\"t\":0.10000000000000001}\n");
+  assert_int_equal(codec_record_parse(line, (size_t)n, &l, &rl, NULL, NULL, err, sizeof err), 0);
+  assert_true(rl.kind == REC_RESTART && rl.t == 0.1);
+  assert_int_equal(codec_record_end(line, 10, 0.1), -1);   /* cap too small */
 
   /* what a replay must refuse, with the member named */
   static const char *const bad[][2] = {
@@ -411,6 +453,7 @@ int main(void) {
     cmocka_unit_test(examples_round_trip),
     cmocka_unit_test(random_commands_round_trip),
     cmocka_unit_test(auth_is_never_written),
+    cmocka_unit_test(out_of_memory_is_refused),
     cmocka_unit_test(record_lines_round_trip),
     cmocka_unit_test(scenario_line_is_canonical),
     cmocka_unit_test(scenario_reply_is_exact),
