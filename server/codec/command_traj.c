@@ -85,9 +85,12 @@ static int bodies_read(const cJSON *w, const char *path, void *slot, FieldsCtx *
     snprintf(wp, sizeof wp, "%s[%d]", path, i);
     if (fields_read(c, wp, &body_wp_table, &bt->t[i], ctx, err, errlen)) return -1;
     if (i > 0 && !(bt->t[i] > bt->t[i - 1])) return t_not_after(i, bt->t[i - 1], bt->t[i], ctx, err, errlen);
-    for (const cJSON *b = cJSON_GetObjectItemCaseSensitive(c, "bodies")->child; b; b = b->next) {
+    const cJSON *bodies = cJSON_GetObjectItemCaseSensitive(c, "bodies");
+    for (const cJSON *b = bodies->child; b; b = b->next) {
       snprintf(field, sizeof field, "%s.bodies.%.40s", wp, b->string);
       if (strlen(b->string) >= sizeof bt->names[0] || !b->string[0]) return fields_fail(ctx, FERR_BAD, field, err, errlen, "not a body name");
+      for (const cJSON *d = bodies->child; d != b; d = d->next)
+        if (strcmp(d->string, b->string) == 0) return fields_fail(ctx, FERR_BAD, field, err, errlen, "duplicate key");
       if (bt->n_poses >= CMD_TRAJ_MAX_POSES)
         return fields_fail(ctx, FERR_RANGE, path, err, errlen, "at most %d body poses in all the waypoints", CMD_TRAJ_MAX_POSES);
       int k = 0;

@@ -277,6 +277,7 @@ static const Bad bad[] = {
   {"{\"type\":\"set_trajectory\",\"waypoints\":[{\"t\":0,\"bodies\":{\"LCM\":{\"rotation_deg\":[1,2]}}}]}", CERR_BAD_FIELD, "waypoints[0].bodies.LCM.rotation_deg"},
   {"{\"type\":\"set_trajectory\",\"waypoints\":[{\"t\":0,\"bodies\":{\"LCM\":{\"p\":[0,\"a\",0]}}}]}", CERR_BAD_FIELD, "waypoints[0].bodies.LCM.p[1]"},
   {"{\"type\":\"set_trajectory\",\"waypoints\":[{\"t\":0,\"bodies\":{\"LCM\":[0,0,1]}}]}", CERR_BAD_FIELD, "waypoints[0].bodies.LCM"},
+  {"{\"type\":\"set_trajectory\",\"waypoints\":[{\"t\":0,\"bodies\":{\"LCM\":{\"p\":[0,0,1]},\"LCM\":{\"p\":[0,0,2]}}}]}", CERR_BAD_FIELD, "waypoints[0].bodies.LCM"},
   {"{\"type\":\"set_trajectory\",\"waypoints\":[{\"t\":0,\"bodies\":{}},{\"t\":1,\"macro\":{\"x\":0,\"y\":0,\"phi_deg\":0}}]}", CERR_UNKNOWN_FIELD, "waypoints[1].macro"},
   {"{\"type\":\"set_trajectory\",\"waypoints\":[{\"t\":0,\"bodies\":{\"a\":{},\"b\":{},\"c\":{},\"d\":{},\"e\":{},\"f\":{},\"g\":{},\"h\":{},\"i\":{}}}]}", CERR_BAD_FIELD, "waypoints[0].bodies.i"},
   {"{\"type\":\"set_trajectory\",\"waypoints\":{}}", CERR_BAD_FIELD, "waypoints"},
