@@ -32,7 +32,7 @@ typedef enum FieldType {
   FT_HOOK,    /* read, written and described by hook (what the table cannot say) */
   FT_BODIES,  /* an object {NAME: sub item} keyed by the robot's body names (FieldsCtx.robot), each at most once:
                  body j's item at the slot + j * sub->size (FIELDS_ITEM tables too), read in body order; with
-                 need, every body must be given; written for every body */
+                 need, every body must be given; written for every body; in the schema an object of sub items */
   FT_BODY,    /* int: the index of the robot's body of that name (FieldsCtx.robot; while a robot is read, a body read
                  before), or values[k] for the name names[k] (other names, "ground"; NULL: none) */
 } FieldType;

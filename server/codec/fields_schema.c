@@ -102,7 +102,10 @@ static cJSON *field_schema(const Field *f) {
     cJSON_AddItemToObject(cJSON_AddObjectToObject(o, "items"), "enum", cJSON_CreateStringArray(f->names, fields_n_names(f->names)));
     break;
   case FT_OBJ: o = fields_schema(f->sub); break;
-  case FT_BODIES: o = typed("object"); break;   /* its keys are the robot's body names, known only when read */
+  case FT_BODIES:   /* its keys are the robot's body names, known only when read; each value is an item */
+    o = typed("object");
+    cJSON_AddItemToObject(o, "additionalProperties", item_schema(f->sub));
+    break;
   case FT_BODY: o = typed("string"); break;
   case FT_HOOK:   /* with sub and n: a list of at most n of sub's objects, as FT_LIST */
     if (!f->sub || !f->n) {

@@ -165,12 +165,16 @@ static cJSON *robot_write(const void *slot, const FieldsCtx *ctx) {
 }
 static const FieldHook robot_hook = {robot_read, robot_write, "{\"type\": [\"string\", \"object\"]}"};
 
-/* every body's gains {kp, kd}, each >= 0: one body's axes (codec_body_axes_read) */
+/* every body's gains {kp, kd}, both required (the hook reads an absent one as missing), each >= 0: one body's axes
+ * (codec_body_axes_read) */
 static int axes_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
   return codec_body_axes_read(it, path, ctx->dim, 0, slot, err, errlen);
 }
 static cJSON *axes_write(const void *slot, const FieldsCtx *ctx) { return codec_body_axes_json(slot, ctx->dim); }
-static const FieldHook axes_hook = {axes_read, axes_write, NULL};
+static const FieldHook axes_hook = {
+  axes_read, axes_write,
+  "{\"type\": \"array\", \"minItems\": 3, \"maxItems\": 6, \"anyOf\": [{\"minItems\": 3, \"maxItems\": 3}, "
+  "{\"minItems\": 6, \"maxItems\": 6}], \"items\": {\"type\": \"number\", \"minimum\": 0}}"};
 static int body_gains_check(const cJSON *obj, const char *path, void *s, FieldsCtx *ctx, char *err, size_t errlen) {
   const SpatialGains *g = s;
   (void)obj, (void)ctx;
@@ -179,8 +183,10 @@ static int body_gains_check(const cJSON *obj, const char *path, void *s, FieldsC
   return 0;
 }
 static const Field body_gains_fields[] = {
-  {.key = "kp", .type = FT_HOOK, .off = offsetof(SpatialGains, kp), .hook = &axes_hook},
-  {.key = "kd", .type = FT_HOOK, .off = offsetof(SpatialGains, kd), .hook = &axes_hook},
+  {.key = "kp", .type = FT_HOOK, .off = offsetof(SpatialGains, kp), .hook = &axes_hook, .flags = FIELD_REQ,
+   .doc = "per axis, each >= 0: x, y, angle (dim 2) or x, y, z, about x, y, z (dim 3); N/m, N*m/rad"},
+  {.key = "kd", .type = FT_HOOK, .off = offsetof(SpatialGains, kd), .hook = &axes_hook, .flags = FIELD_REQ,
+   .doc = "as kp; N*s/m, N*m*s/rad"},
 };
 static const FieldTable body_gains_table = {body_gains_fields, 2, sizeof(SpatialGains), NULL, NULL, body_gains_check, NULL};
 

@@ -396,7 +396,7 @@ static void ranges_of_counts_required_keys_and_null(void **state) {
 
 /* FT_BODIES: an object keyed by the body names of the context, body j's item at j, read in body
  * order (with need, every body given; FIELD_OVER: over what the item holds), written for every
- * body, described as an object; fields_write_value writes one field as the table's writer does */
+ * body, described as an object of items; fields_write_value writes one field as the table's writer does */
 static void bodies_read_at_their_index(void **state) {
   (void)state;
   typedef struct Pose { double p[2]; } Pose;
@@ -442,13 +442,18 @@ static void bodies_read_at_their_index(void **state) {
     cJSON_Delete(one);
     cJSON_Delete(o);
   }
-  /* the names are the robot's, known when read: the schema says an object */
+  /* the names are the robot's, known when read: the schema says an object whose values are items */
   cJSON *sc = fields_schema(&t), *props = cJSON_GetObjectItem(sc, "properties");
   char *tau = cJSON_PrintUnformatted(cJSON_GetObjectItem(props, "tau"));
+  char *pose = cJSON_PrintUnformatted(cJSON_GetObjectItem(props, "pose"));
   char *req = cJSON_PrintUnformatted(cJSON_GetObjectItem(sc, "required"));
-  assert_string_equal(tau, "{\"type\":\"object\"}");
+  assert_string_equal(tau, "{\"type\":\"object\",\"additionalProperties\":{\"type\":\"number\",\"minimum\":0,"
+                           "\"maximum\":9}}");
+  assert_string_equal(pose, "{\"type\":\"object\",\"additionalProperties\":{\"type\":\"object\","
+                            "\"additionalProperties\":false,\"properties\":{\"p\":{\"type\":\"array\",\"minItems\":2,"
+                            "\"maxItems\":2,\"items\":{\"type\":\"number\"}}}}}");
   assert_string_equal(req, "[\"tau\"]");
-  free(tau), free(req);
+  free(tau), free(pose), free(req);
   cJSON_Delete(sc);
 }
 
