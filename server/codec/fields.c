@@ -171,7 +171,7 @@ static int read_flags(const cJSON *it, const char *path, const Field *f, unsigne
   return 0;
 }
 
-/* n (or n2) finite numbers, each in range; an item's error names the item with ctx->items */
+/* n (or n2) finite numbers, each in range (then scaled); an item's error names the item with ctx->items */
 static int read_vec(const cJSON *it, const char *path, const Field *f, void *s, FieldsCtx *ctx, char *err, size_t errlen) {
   int n = vec_n(f, ctx), got = cJSON_IsArray(it) ? cJSON_GetArraySize(it) : -1, k = 0;
   char want[64], p[256];
@@ -195,6 +195,8 @@ static int read_vec(const cJSON *it, const char *path, const Field *f, void *s, 
                          t->integer ? "an integer" : "a number", t->lo, t->hi, sim_num(v[k]).s);
     if (!t && check_range(f, at, v[k], !ctx->items, ctx, err, errlen)) return -1;
   }
+  for (k = 0; f->scales && k < got; k++)
+    if (f->scales[k]) v[k] *= f->scales[k];
   memcpy(slot_of(s, f), v, sizeof v[0] * (size_t)got);
   if (f->n2) *count_of(s, f) = got;
   return 0;

@@ -52,6 +52,7 @@ typedef enum FieldType {
 #define FIELD_OVER 2048    /* FT_BODIES: each item is read over what it holds (no defaults first: a pose over its
                               home pose) */
 #define FIELD_DIM (-1)  /* FT_VEC: as many numbers as the document's dim */
+#define FIELD_DEG (3.14159265358979323846 / 180.0)   /* a scale: degrees read as radians */
 
 /* What kind of refusal an error is (command_json.c maps them to the protocol's error codes). */
 typedef enum FieldsErr {
@@ -136,6 +137,8 @@ struct Field {
   const FieldHook *hook;          /* FT_HOOK */
   double scale;                   /* FT_NUM: the value stored is the one given times scale (degrees
                                      read as radians; the writer gives back the exact number); 0: 1 */
+  const double *scales;           /* FT_VEC: item k is stored as given times scales[k] (0: as given), the range
+                                     checked on the number given; the writer gives back fields_descale's */
   const Field *alts;              /* FT_ONEOF: the alternatives (their key unused) */
   int n_alts;
   int (*pick)(const cJSON *item); /* FT_ONEOF: the index of the alternative for item; NULL: chosen by the
@@ -176,6 +179,9 @@ int fields_read_value(const cJSON *item, const char *path, const Field *f, void 
 /* The value of field f of s (at s + f->off), as the table's writer writes it: what a hook or a hand
  * writer writes with a field's rules (fields_read_value's mirror). NULL if out of memory. */
 cJSON *fields_write_value(const Field *f, const void *s, const FieldsCtx *ctx);
+/* The shortest decimal (at most 15 digits) that, times scale, is x within 4 ulps: the number an FT_VEC
+ * item of that scale is written as (-135 degrees, not -135.00000000000003); else x times 1 / scale. */
+double fields_descale(double x, double scale);
 /* s as an object, every field in table order (less the omitted ones). NULL if out of memory. */
 cJSON *fields_write(const FieldTable *t, const void *s, FieldsCtx *ctx);
 /* The number of names of a NULL-terminated list; t's discriminator (the FT_ENUM field with

@@ -3,8 +3,11 @@
 #include "codec/fields.h"
 #include "codec/fields_internal.h"
 
+#include <float.h>
 #include <math.h>
 #include <stddef.h>
+#include <stdio.h>
+#include <stdlib.h>
 
 static int all_zero(const void *p, size_t n) {
   const unsigned char *b = p;
@@ -35,6 +38,26 @@ static double unscale(double x, double scale) {
   return d;   /* not reached for numbers that came through the reader */
 }
 
+double fields_descale(double x, double scale) {
+  double d = x * (1.0 / scale);
+  /* a few ulps of slack: the defaults may have been converted in another order */
+  for (int prec = 1; prec <= 15; prec++) {
+    char buf[40];
+    snprintf(buf, sizeof buf, "%.*g", prec, d);
+    double v = strtod(buf, NULL);
+    if (fabs(v * scale - x) <= 4 * DBL_EPSILON * fabs(x)) return v;
+  }
+  return d;
+}
+
+/* a vector's n numbers, each item of a scale given back as fields_descale's */
+static cJSON *write_vec(const Field *f, const double *p, int n) {
+  double v[64];
+  if (!f->scales) return cJSON_CreateDoubleArray(p, n);
+  for (int k = 0; k < n && k < 64; k++) v[k] = f->scales[k] ? fields_descale(p[k], f->scales[k]) : p[k];
+  return cJSON_CreateDoubleArray(v, n < 64 ? n : 64);
+}
+
 static cJSON *write_field(const Field *f, const void *s, FieldsCtx *ctx);
 /* an item of a list or a map: an object, or the value of an item table's one field */
 static cJSON *write_item(const FieldTable *t, const void *item, FieldsCtx *ctx) {
@@ -59,7 +82,7 @@ static cJSON *write_field(const Field *f, const void *s, FieldsCtx *ctx) {
       }
     return a;
   }
-  case FT_VEC: return cJSON_CreateDoubleArray(p, f->n2 ? ccount_of(s, f) : vec_n(f, ctx));
+  case FT_VEC: return write_vec(f, p, f->n2 ? ccount_of(s, f) : vec_n(f, ctx));
   case FT_OBJ: return fields_write(f->sub, p, ctx);
   case FT_LIST:
   case FT_MAP:

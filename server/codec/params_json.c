@@ -6,14 +6,12 @@
 #include "codec/json_build.h"
 
 #include <errno.h>
-#include <float.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-static const double PI = 3.14159265358979323846;
 #define MAX_FILE_BYTES (64L * 1024 * 1024)
 
 int codec_errorf(char *buf, size_t n, const char *format, ...) {
@@ -104,44 +102,19 @@ int codec_write_file(const char *path, const cJSON *obj, char *err, size_t errle
 
 /* ---- angles ----------------------------------------------------------------------------- */
 
-double codec_rad_from_deg(double deg) { return deg * (PI / 180.0); }
+double codec_rad_from_deg(double deg) { return deg * FIELD_DEG; }
 
-double codec_deg_from_rad(double rad) {
-  double deg = rad * (180.0 / PI);
-  /* a few ulps of slack: the defaults may have been converted in another order */
-  for (int prec = 1; prec <= 15; prec++) {
-    char buf[40];
-    double v;
-    codec_errorf(buf, sizeof buf, "%.*g", prec, deg);
-    v = strtod(buf, NULL);
-    if (fabs(codec_rad_from_deg(v) - rad) <= 4 * DBL_EPSILON * fabs(rad)) return v;
-  }
-  return deg;
-}
+double codec_deg_from_rad(double rad) { return fields_descale(rad, FIELD_DEG); }
 
 /* ---- model parameters: a field table (fields.h) read over the values the struct holds ---- */
 
-/* theta_*_deg: MODEL_NC angles in degrees, kept in radians */
-static int angles_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
-  double deg[MODEL_NC];
-  (void)ctx;
-  if (!it) return 0;
-  if (codec_read_numbers(it, path, deg, MODEL_NC, err, errlen)) return -1;
-  for (int k = 0; k < MODEL_NC; k++) ((double *)slot)[k] = codec_rad_from_deg(deg[k]);
-  return 0;
-}
-static cJSON *angles_write(const void *slot, const FieldsCtx *ctx) {
-  double deg[MODEL_NC];
-  (void)ctx;
-  for (int k = 0; k < MODEL_NC; k++) deg[k] = codec_deg_from_rad(((const double *)slot)[k]);
-  return cJSON_CreateDoubleArray(deg, MODEL_NC);
-}
-static const FieldHook angles_hook = {angles_read, angles_write,
-                                      "{\"type\": \"array\", \"items\": {\"type\": \"number\"}, \"minItems\": 4, \"maxItems\": 4}"};
+_Static_assert(MODEL_NC == 4, "a scale per cable");
+static const double DEG[MODEL_NC] = {FIELD_DEG, FIELD_DEG, FIELD_DEG, FIELD_DEG};   /* theta_*_deg, kept in radians */
 
 #define P(k, m, fl) {.key = k, .type = FT_NUM, .off = offsetof(ModelParams, m), .flags = fl, .hi = INFINITY}
 #define POS(k, m) P(k, m, FIELD_GT)
-#define ANG(k, m) {.key = k, .type = FT_HOOK, .off = offsetof(ModelParams, m), .hook = &angles_hook, .doc = "deg, one per cable"}
+#define ANG(k, m) \
+  {.key = k, .type = FT_VEC, .off = offsetof(ModelParams, m), .n = MODEL_NC, .scales = DEG, .doc = "deg, one per cable"}
 static const Field param_fields[] = {
   POS("R_A", R_A), POS("R_B", R_B), POS("R_a", R_a), POS("R_b", R_b),
   ANG("theta_A_deg", theta_A), ANG("theta_B_deg", theta_B), ANG("theta_a_deg", theta_a), ANG("theta_b_deg", theta_b),
@@ -152,7 +125,7 @@ static const FieldTable param_table = {param_fields, FIELDS_N(param_fields), siz
 
 int codec_params_update(const cJSON *obj, ModelParams *p, char *err, size_t errlen) {
   ModelParams tmp = *p;
-  FieldsCtx ctx = {.keep = 1};
+  FieldsCtx ctx = {.keep = 1, .items = 1};   /* an angle's error names the angle: theta_A_deg[2] */
   char msg[256];
   if (fields_read(obj, "params", &param_table, &tmp, &ctx, err, errlen)) return -1;
   /* model_check_params names the field without the "params." of the JSON path */

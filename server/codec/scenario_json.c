@@ -24,23 +24,7 @@ static const cJSON *item_of(const cJSON *obj, const char *key) { return cJSON_Ge
 
 /* ---- trajectory: waypoints {t, X, x} with the angles in degrees ---------------------------- */
 
-/* [x, y, angle_deg], kept with the angle in radians */
-static int pose_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
-  double *X = slot;
-  (void)ctx;
-  if (!it) return 0;
-  if (codec_read_numbers(it, path, X, 3, err, errlen)) return -1;
-  X[2] = codec_rad_from_deg(X[2]);
-  return 0;
-}
-static cJSON *pose_write(const void *slot, const FieldsCtx *ctx) {
-  const double *X = slot;
-  double v[3] = {X[0], X[1], codec_deg_from_rad(X[2])};
-  (void)ctx;
-  return cJSON_CreateDoubleArray(v, 3);
-}
-static const FieldHook pose_hook = {pose_read, pose_write, "{\"type\": \"array\", \"items\": {\"type\": \"number\"}, "
-                                    "\"minItems\": 3, \"maxItems\": 3}"};
+static const double POSE_SCALES[3] = {0, 0, FIELD_DEG};   /* [x, y, angle_deg], kept with the angle in radians */
 /* X is required; x defaults to X */
 static int waypoint_check(const cJSON *obj, const char *path, void *s, FieldsCtx *ctx, char *err, size_t errlen) {
   Waypoint *w = s;
@@ -57,8 +41,10 @@ static int waypoint_omit(const void *s, const Field *f, const FieldsCtx *ctx) {
 }
 static const Field waypoint_fields[] = {
   {.key = "t", .type = FT_NUM, .off = offsetof(Waypoint, t), .flags = FIELD_REQ, .unit = "s"},
-  {.key = "X", .type = FT_HOOK, .off = offsetof(Waypoint, X), .hook = &pose_hook, .doc = "macro [x, y (m), phi (deg)]"},
-  {.key = "x", .type = FT_HOOK, .off = offsetof(Waypoint, x), .hook = &pose_hook, .doc = "micro [x, y (m), psi (deg)]; absent: X"},
+  {.key = "X", .type = FT_VEC, .off = offsetof(Waypoint, X), .n = 3, .scales = POSE_SCALES,
+   .doc = "macro [x, y (m), phi (deg)]"},
+  {.key = "x", .type = FT_VEC, .off = offsetof(Waypoint, x), .n = 3, .scales = POSE_SCALES,
+   .doc = "micro [x, y (m), psi (deg)]; absent: X"},
 };
 static const FieldTable waypoint_table = {waypoint_fields, FIELDS_N(waypoint_fields), sizeof(Waypoint), NULL, NULL,
                                           waypoint_check, waypoint_omit};

@@ -570,6 +570,46 @@ static void oneof_by_dim(void **state) {
   cJSON_Delete(sc);
 }
 
+/* FT_VEC scales: an item of a scale is stored as given times it (degrees as radians), its range
+ * checked on the number given, and written back as the shortest decimal that gives it again
+ * within a few ulps (fields_descale); the others as they are; the schema is the vector's */
+static void vector_items_scaled(void **state) {
+  (void)state;
+  typedef struct Pose { double p[3]; } Pose;
+  static const double scales[3] = {0, 0, FIELD_DEG};
+  static const Field f[] = {
+    {.key = "p", .type = FT_VEC, .off = offsetof(Pose, p), .n = 3, .lo = -360, .hi = 360, .scales = scales}};
+  static const FieldTable t = {f, 1, sizeof(Pose), NULL, NULL, NULL, NULL};
+  Pose x = {{0}};
+  FieldsCtx ctx = {.items = 1};
+  char err[128] = "";
+  cJSON *ok = cJSON_Parse("{\"p\": [0.5, 2, -135]}"), *bad = cJSON_Parse("{\"p\": [0, 0, 400]}");
+  assert_int_equal(fields_read(ok, "", &t, &x, &ctx, err, sizeof err), 0);
+  assert_true(x.p[0] == 0.5 && x.p[1] == 2 && x.p[2] == -135 * FIELD_DEG);
+  cJSON *o = fields_write(&t, &x, &ctx);
+  char *w = cJSON_PrintUnformatted(o);
+  assert_string_equal(w, "{\"p\":[0.5,2,-135]}");
+  free(w);
+  cJSON_Delete(o);
+  x.p[2] = nextafter(x.p[2], 0);   /* an ulp off, as a sum of angles may be: still -135 */
+  o = fields_write(&t, &x, &ctx);
+  w = cJSON_PrintUnformatted(o);
+  assert_string_equal(w, "{\"p\":[0.5,2,-135]}");
+  free(w);
+  cJSON_Delete(o);
+  assert_true(fields_descale(0.1 * FIELD_DEG, FIELD_DEG) == 0.1 && fields_descale(0, FIELD_DEG) == 0);
+  assert_int_equal(fields_read(bad, "", &t, &x, &ctx, err, sizeof err), -1);
+  assert_string_equal(err, "p[2]: must be in [-360, 360] (got 400)");   /* the number given */
+  cJSON *sc = fields_schema(&t);
+  char *p = cJSON_PrintUnformatted(cJSON_GetObjectItem(cJSON_GetObjectItem(sc, "properties"), "p"));
+  assert_string_equal(p, "{\"type\":\"array\",\"minItems\":3,\"maxItems\":3,\"items\":{\"type\":\"number\","
+                         "\"minimum\":-360,\"maximum\":360}}");
+  free(p);
+  cJSON_Delete(sc);
+  cJSON_Delete(ok);
+  cJSON_Delete(bad);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(reads_defaults_and_writes_back),
@@ -583,6 +623,7 @@ int main(void) {
     cmocka_unit_test(body_names_resolve_to_indices),
     cmocka_unit_test(hooks_know_their_field),
     cmocka_unit_test(oneof_by_dim),
+    cmocka_unit_test(vector_items_scaled),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
