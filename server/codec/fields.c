@@ -334,7 +334,7 @@ static int read_field(const cJSON *it, const char *path, const Field *f, void *s
   void *p = slot_of(s, f);
   if (f->type == FT_HOOK) return ctx->hook_field = f, f->hook->read(it, path, p, ctx, err, errlen);
   if (f->type == FT_BODY) return read_body(it, path, f, p, ctx, err, errlen);
-  if (f->type == FT_ONEOF && it) {
+  if (f->type == FT_ONEOF && (it || !f->pick)) {   /* by dim, the alternative says what a missing one should be */
     int k = f->pick ? f->pick(it) : ctx->dim == 3;
     if (f->pick) *count_of(s, f) = k;
     return read_field(it, path, &f->alts[k], s, ctx, err, errlen);

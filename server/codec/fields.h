@@ -26,7 +26,8 @@ typedef enum FieldType {
                  that field's value (a list of strings, a map of numbers), then sub->check */
   FT_BOOL,    /* int: 0 or 1 from false or true */
   FT_ONEOF,   /* one of the fields alts[] under this key: pick chooses it from the value, its index in
-                 the int at count_off (without pick: the document's dim chooses) */
+                 the int at count_off (without pick: the document's dim chooses, the key given or not, and
+                 the alternative's FIELD_REQ says whether a missing one is an error) */
   FT_FLAGS,   /* unsigned: a bit mask from a list of names (bit k: names[k]), each at most once; def when absent;
                  lo > 0: at least lo names */
   FT_HOOK,    /* read, written and described by hook (what the table cannot say) */

@@ -1,8 +1,8 @@
 /* JSON <-> Robot: robot files (docs/robot.md), declared once in field tables (codec/fields.h)
  * from which the reader, the writer and docs/robot.schema.json come. Every message names the
  * field ("cables[3].density: must be in [0, 100000] kg/m (got -1)"); file loads prefix the
- * path. Hand code only for what a table cannot say: the inertia's two forms and the cross-field
- * rules in the check hooks. */
+ * path. Hand code only for what a table cannot say: the inertia's tensor form (its number form, a
+ * dim-2 one, is the table's) and the cross-field rules in the check hooks. */
 #include "codec/codec.h"
 #include "codec/fields.h"
 #include "codec/json_build.h"
@@ -19,16 +19,10 @@
 
 /* ---- hooks: what a table cannot say ------------------------------------------------------ */
 
-/* dim 2: a number (kg m^2 about z); dim 3: a 3x3 tensor as 3 rows */
+/* dim 3: a 3x3 tensor as 3 rows (dim 2: a number, the table's inertias[0]) */
 static int inertia_read(const cJSON *in, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
   double *I = slot;
-  const Field num = {.key = "", .type = FT_NUM, .flags = FIELD_REQ | FIELD_GT, .hi = ROBOT_INERTIA_MAX, .unit = "kg m^2"},
-              row = {.key = "", .type = FT_VEC, .n = 3};
-  if (ctx->dim == 2) {
-    if (fields_read_value(in, path, &num, I, ctx, err, errlen)) return -1;
-    I[4] = I[8] = I[0];
-    return 0;
-  }
+  const Field row = {.key = "", .type = FT_VEC, .n = 3};
   if (!cJSON_IsArray(in) || cJSON_GetArraySize(in) != 3)
     return codec_errorf(err, errlen, "%s: %s (a 3x3 tensor as 3 rows)", path, in ? "expected an array of 3 rows" : "missing");
   for (int i = 0; i < 3; i++) {
@@ -54,15 +48,19 @@ cJSON *codec_rows(const double *M, int n, int m) {
 }
 
 static cJSON *inertia_write(const void *slot, const FieldsCtx *ctx) {
-  const double *I = slot;
-  return ctx->dim == 2 ? cJSON_CreateNumber(I[8]) : codec_rows(I, 3, 3);
+  (void)ctx;
+  return codec_rows(slot, 3, 3);
 }
 
 static const FieldHook inertia_hook = {
   inertia_read, inertia_write,
-  "{\"oneOf\": [{\"type\": \"number\", \"exclusiveMinimum\": 0, \"maximum\": 1e15},"
-  " {\"type\": \"array\", \"minItems\": 3, \"maxItems\": 3, \"items\": {\"type\": \"array\", \"minItems\": 3,"
-  " \"maxItems\": 3, \"items\": {\"type\": \"number\", \"minimum\": -1e15, \"maximum\": 1e15}}}]}"};
+  "{\"type\": \"array\", \"minItems\": 3, \"maxItems\": 3, \"items\": {\"type\": \"array\", \"minItems\": 3,"
+  " \"maxItems\": 3, \"items\": {\"type\": \"number\", \"minimum\": -1e15, \"maximum\": 1e15}}}"};
+/* by dim: kg m^2 about z (the diagonal's other two equal it: body_check), or the tensor */
+static const Field inertias[] = {
+  {.type = FT_NUM, .off = offsetof(RobotBody, inertia[8]), .flags = FIELD_REQ | FIELD_GT, .hi = ROBOT_INERTIA_MAX,
+   .unit = "kg m^2"},
+  {.type = FT_HOOK, .off = offsetof(RobotBody, inertia), .hook = &inertia_hook}};
 
 /* ---- the tables ------------------------------------------------------------------------- */
 
@@ -84,9 +82,12 @@ const FieldTable codec_robot_drag_table = {drag_fields, FIELDS_N(drag_fields), s
 
 static const double Q_HOME[4] = {1, 0, 0, 0}, CD_DEFAULT[2] = {1.2, 0.008};   /* MoorDyn's usual C_dn, C_dt */
 
+/* "ground" is reserved; a dim-2 body's inertia about z is the diagonal of its tensor */
 static int body_check(const cJSON *obj, const char *path, void *s, FieldsCtx *ctx, char *err, size_t errlen) {
-  (void)obj, (void)ctx;
-  if (strcmp(((RobotBody *)s)->name, "ground") == 0) return codec_errorf(err, errlen, "%s.name: \"ground\" is reserved", path);
+  RobotBody *b = s;
+  (void)obj;
+  if (ctx->dim == 2) b->inertia[0] = b->inertia[4] = b->inertia[8];
+  if (strcmp(b->name, "ground") == 0) return codec_errorf(err, errlen, "%s.name: \"ground\" is reserved", path);
   return 0;
 }
 
@@ -95,7 +96,7 @@ static const Field body_fields[] = {
    .doc = "unique; not \"ground\""},
   {.key = "mass", .type = FT_NUM, .off = offsetof(RobotBody, mass), .flags = FIELD_REQ, .lo = ROBOT_MASS_MIN,
    .hi = ROBOT_MASS_MAX, .unit = "kg", .doc = "kg, 1e-6 to 1e9"},
-  {.key = "inertia", .type = FT_HOOK, .off = offsetof(RobotBody, inertia), .flags = FIELD_REQ, .hook = &inertia_hook,
+  {.key = "inertia", .type = FT_ONEOF, .flags = FIELD_REQ, .alts = inertias, .n_alts = 2,
    .doc = "about the CoM in the body frame: kg m^2 about z (dim 2), or a symmetric positive definite 3x3 tensor as 3 "
           "rows (dim 3), each entry within +-1e15"},
   POINT("position", RobotBody, p0, 0, "home position of the CoM (m, world), " VEC_DOC ", each within +-1e5; default the origin"),

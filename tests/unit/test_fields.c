@@ -537,7 +537,7 @@ static void hooks_know_their_field(void **state) {
 }
 
 /* FT_ONEOF without pick: the document's dim chooses (a number in 2-D, three in 3-D), for the
- * reader and the writer; the schema is the oneOf of both */
+ * reader and the writer, the key given or not; the schema is the oneOf of both */
 static void oneof_by_dim(void **state) {
   (void)state;
   typedef struct Rot { double v[3]; } Rot;
@@ -568,6 +568,22 @@ static void oneof_by_dim(void **state) {
   cJSON *sc = fields_schema(&t);
   assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(cJSON_GetObjectItem(cJSON_GetObjectItem(sc, "properties"), "r"), "oneOf")), 2);
   cJSON_Delete(sc);
+  /* absent: the alternative of the dim says whether it is missing, and what it should have been */
+  static const Field need[] = {{.type = FT_NUM, .off = offsetof(Rot, v[2]), .flags = FIELD_REQ},
+                               {.type = FT_VEC, .off = offsetof(Rot, v), .n = 3}};
+  static const Field g[] = {{.key = "r", .type = FT_ONEOF, .flags = FIELD_REQ, .alts = need, .n_alts = 2}};
+  static const FieldTable u = {g, 1, sizeof(Rot), NULL, NULL, NULL, NULL};
+  cJSON *none = cJSON_Parse("{}");
+  for (int dim = 2; dim <= 3; dim++) {
+    Rot x = {{1, 2, 3}};
+    FieldsCtx ctx = {.dim = dim};
+    char err[128] = "";
+    assert_int_equal(fields_read(none, "", &t, &x, &ctx, err, sizeof err), 0);   /* not required in either dim */
+    assert_int_equal(fields_read(none, "", &u, &x, &ctx, err, sizeof err), dim == 2 ? -1 : 0);
+    assert_string_equal(err, dim == 2 ? "r: missing (a number)" : "");
+    assert_true(x.v[0] == 1 && x.v[2] == 3);
+  }
+  cJSON_Delete(none);
 }
 
 /* FT_VEC scales: an item of a scale is stored as given times it (degrees as radians), its range
