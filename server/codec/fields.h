@@ -26,13 +26,14 @@ typedef enum FieldType {
                  that field's value (a list of strings, a map of numbers), then sub->check */
   FT_BOOL,    /* int: 0 or 1 from false or true */
   FT_ONEOF,   /* one of the fields alts[] under this key: pick chooses it from the value, its index in
-                 the int at count_off (without pick: the document's dim chooses) */
+                 the int at count_off (without pick: the document's dim chooses, the key given or not, and
+                 the alternative's FIELD_REQ says whether a missing one is an error) */
   FT_FLAGS,   /* unsigned: a bit mask from a list of names (bit k: names[k]), each at most once; def when absent;
                  lo > 0: at least lo names */
   FT_HOOK,    /* read, written and described by hook (what the table cannot say) */
   FT_BODIES,  /* an object {NAME: sub item} keyed by the robot's body names (FieldsCtx.robot), each at most once:
                  body j's item at the slot + j * sub->size (FIELDS_ITEM tables too), read in body order; with
-                 need, every body must be given; written for every body */
+                 need, every body must be given; written for every body; in the schema an object of sub items */
   FT_BODY,    /* int: the index of the robot's body of that name (FieldsCtx.robot; while a robot is read, a body read
                  before), or values[k] for the name names[k] (other names, "ground"; NULL: none) */
 } FieldType;
@@ -52,6 +53,7 @@ typedef enum FieldType {
 #define FIELD_OVER 2048    /* FT_BODIES: each item is read over what it holds (no defaults first: a pose over its
                               home pose) */
 #define FIELD_DIM (-1)  /* FT_VEC: as many numbers as the document's dim */
+#define FIELD_DEG (3.14159265358979323846 / 180.0)   /* a scale: degrees read as radians */
 
 /* What kind of refusal an error is (command_json.c maps them to the protocol's error codes). */
 typedef enum FieldsErr {
@@ -136,6 +138,8 @@ struct Field {
   const FieldHook *hook;          /* FT_HOOK */
   double scale;                   /* FT_NUM: the value stored is the one given times scale (degrees
                                      read as radians; the writer gives back the exact number); 0: 1 */
+  const double *scales;           /* FT_VEC: item k is stored as given times scales[k] (0: as given), the range
+                                     checked on the number given; the writer gives back fields_descale's */
   const Field *alts;              /* FT_ONEOF: the alternatives (their key unused) */
   int n_alts;
   int (*pick)(const cJSON *item); /* FT_ONEOF: the index of the alternative for item; NULL: chosen by the
@@ -176,6 +180,9 @@ int fields_read_value(const cJSON *item, const char *path, const Field *f, void 
 /* The value of field f of s (at s + f->off), as the table's writer writes it: what a hook or a hand
  * writer writes with a field's rules (fields_read_value's mirror). NULL if out of memory. */
 cJSON *fields_write_value(const Field *f, const void *s, const FieldsCtx *ctx);
+/* The shortest decimal (at most 15 digits) that, times scale, is x within 4 ulps: the number an FT_VEC
+ * item of that scale is written as (-135 degrees, not -135.00000000000003); else x times 1 / scale. */
+double fields_descale(double x, double scale);
 /* s as an object, every field in table order (less the omitted ones). NULL if out of memory. */
 cJSON *fields_write(const FieldTable *t, const void *s, FieldsCtx *ctx);
 /* The number of names of a NULL-terminated list; t's discriminator (the FT_ENUM field with

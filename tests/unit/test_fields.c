@@ -396,7 +396,7 @@ static void ranges_of_counts_required_keys_and_null(void **state) {
 
 /* FT_BODIES: an object keyed by the body names of the context, body j's item at j, read in body
  * order (with need, every body given; FIELD_OVER: over what the item holds), written for every
- * body, described as an object; fields_write_value writes one field as the table's writer does */
+ * body, described as an object of items; fields_write_value writes one field as the table's writer does */
 static void bodies_read_at_their_index(void **state) {
   (void)state;
   typedef struct Pose { double p[2]; } Pose;
@@ -442,13 +442,18 @@ static void bodies_read_at_their_index(void **state) {
     cJSON_Delete(one);
     cJSON_Delete(o);
   }
-  /* the names are the robot's, known when read: the schema says an object */
+  /* the names are the robot's, known when read: the schema says an object whose values are items */
   cJSON *sc = fields_schema(&t), *props = cJSON_GetObjectItem(sc, "properties");
   char *tau = cJSON_PrintUnformatted(cJSON_GetObjectItem(props, "tau"));
+  char *pose = cJSON_PrintUnformatted(cJSON_GetObjectItem(props, "pose"));
   char *req = cJSON_PrintUnformatted(cJSON_GetObjectItem(sc, "required"));
-  assert_string_equal(tau, "{\"type\":\"object\"}");
+  assert_string_equal(tau, "{\"type\":\"object\",\"additionalProperties\":{\"type\":\"number\",\"minimum\":0,"
+                           "\"maximum\":9}}");
+  assert_string_equal(pose, "{\"type\":\"object\",\"additionalProperties\":{\"type\":\"object\","
+                            "\"additionalProperties\":false,\"properties\":{\"p\":{\"type\":\"array\",\"minItems\":2,"
+                            "\"maxItems\":2,\"items\":{\"type\":\"number\"}}}}}");
   assert_string_equal(req, "[\"tau\"]");
-  free(tau), free(req);
+  free(tau), free(pose), free(req);
   cJSON_Delete(sc);
 }
 
@@ -532,7 +537,7 @@ static void hooks_know_their_field(void **state) {
 }
 
 /* FT_ONEOF without pick: the document's dim chooses (a number in 2-D, three in 3-D), for the
- * reader and the writer; the schema is the oneOf of both */
+ * reader and the writer, the key given or not; the schema is the oneOf of both */
 static void oneof_by_dim(void **state) {
   (void)state;
   typedef struct Rot { double v[3]; } Rot;
@@ -563,6 +568,62 @@ static void oneof_by_dim(void **state) {
   cJSON *sc = fields_schema(&t);
   assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(cJSON_GetObjectItem(cJSON_GetObjectItem(sc, "properties"), "r"), "oneOf")), 2);
   cJSON_Delete(sc);
+  /* absent: the alternative of the dim says whether it is missing, and what it should have been */
+  static const Field need[] = {{.type = FT_NUM, .off = offsetof(Rot, v[2]), .flags = FIELD_REQ},
+                               {.type = FT_VEC, .off = offsetof(Rot, v), .n = 3}};
+  static const Field g[] = {{.key = "r", .type = FT_ONEOF, .flags = FIELD_REQ, .alts = need, .n_alts = 2}};
+  static const FieldTable u = {g, 1, sizeof(Rot), NULL, NULL, NULL, NULL};
+  cJSON *none = cJSON_Parse("{}");
+  for (int dim = 2; dim <= 3; dim++) {
+    Rot x = {{1, 2, 3}};
+    FieldsCtx ctx = {.dim = dim};
+    char err[128] = "";
+    assert_int_equal(fields_read(none, "", &t, &x, &ctx, err, sizeof err), 0);   /* not required in either dim */
+    assert_int_equal(fields_read(none, "", &u, &x, &ctx, err, sizeof err), dim == 2 ? -1 : 0);
+    assert_string_equal(err, dim == 2 ? "r: missing (a number)" : "");
+    assert_true(x.v[0] == 1 && x.v[2] == 3);
+  }
+  cJSON_Delete(none);
+}
+
+/* FT_VEC scales: an item of a scale is stored as given times it (degrees as radians), its range
+ * checked on the number given, and written back as the shortest decimal that gives it again
+ * within a few ulps (fields_descale); the others as they are; the schema is the vector's */
+static void vector_items_scaled(void **state) {
+  (void)state;
+  typedef struct Pose { double p[3]; } Pose;
+  static const double scales[3] = {0, 0, FIELD_DEG};
+  static const Field f[] = {
+    {.key = "p", .type = FT_VEC, .off = offsetof(Pose, p), .n = 3, .lo = -360, .hi = 360, .scales = scales}};
+  static const FieldTable t = {f, 1, sizeof(Pose), NULL, NULL, NULL, NULL};
+  Pose x = {{0}};
+  FieldsCtx ctx = {.items = 1};
+  char err[128] = "";
+  cJSON *ok = cJSON_Parse("{\"p\": [0.5, 2, -135]}"), *bad = cJSON_Parse("{\"p\": [0, 0, 400]}");
+  assert_int_equal(fields_read(ok, "", &t, &x, &ctx, err, sizeof err), 0);
+  assert_true(x.p[0] == 0.5 && x.p[1] == 2 && x.p[2] == -135 * FIELD_DEG);
+  cJSON *o = fields_write(&t, &x, &ctx);
+  char *w = cJSON_PrintUnformatted(o);
+  assert_string_equal(w, "{\"p\":[0.5,2,-135]}");
+  free(w);
+  cJSON_Delete(o);
+  x.p[2] = nextafter(x.p[2], 0);   /* an ulp off, as a sum of angles may be: still -135 */
+  o = fields_write(&t, &x, &ctx);
+  w = cJSON_PrintUnformatted(o);
+  assert_string_equal(w, "{\"p\":[0.5,2,-135]}");
+  free(w);
+  cJSON_Delete(o);
+  assert_true(fields_descale(0.1 * FIELD_DEG, FIELD_DEG) == 0.1 && fields_descale(0, FIELD_DEG) == 0);
+  assert_int_equal(fields_read(bad, "", &t, &x, &ctx, err, sizeof err), -1);
+  assert_string_equal(err, "p[2]: must be in [-360, 360] (got 400)");   /* the number given */
+  cJSON *sc = fields_schema(&t);
+  char *p = cJSON_PrintUnformatted(cJSON_GetObjectItem(cJSON_GetObjectItem(sc, "properties"), "p"));
+  assert_string_equal(p, "{\"type\":\"array\",\"minItems\":3,\"maxItems\":3,\"items\":{\"type\":\"number\","
+                         "\"minimum\":-360,\"maximum\":360}}");
+  free(p);
+  cJSON_Delete(sc);
+  cJSON_Delete(ok);
+  cJSON_Delete(bad);
 }
 
 int main(void) {
@@ -578,6 +639,7 @@ int main(void) {
     cmocka_unit_test(body_names_resolve_to_indices),
     cmocka_unit_test(hooks_know_their_field),
     cmocka_unit_test(oneof_by_dim),
+    cmocka_unit_test(vector_items_scaled),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
