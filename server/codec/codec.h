@@ -239,6 +239,9 @@ int codec_scenario_doc_is_spatial(const cJSON *doc, const char *base_dir);
  * And k written back the same way. */
 int codec_body_axes_read(const cJSON *it, const char *path, int dim, int scalar_ok, double k[6], char *err, size_t errlen);
 cJSON *codec_body_axes_json(const double k[6], int dim);
+/* The names of a controller's "law" (SpatialController.law) and "cable_model", NULL-terminated,
+ * for the scenario's reader and set_controller's. */
+extern const char *const codec_controller_laws[], *const codec_cable_models[];
 /* A scenario's "controller" or a set_controller command's (path "controller" or the command's
  * field), controller_json.c: -1 with err naming the field, *out unchanged. */
 int codec_controller_from_json(const cJSON *obj, const char *path, const Robot *r, SpatialController *out, char *err,

@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <cjson/cJSON.h>
+#include "codec/codec.h"
 #include "codec/command_internal.h"
 
 /* a number, an array of at most 6 numbers, or an object of at most ROBOT_MAX_BODIES of those */
@@ -46,14 +47,14 @@ static const FieldHook set_hook = {set_read, NULL, SET_SCHEMA(ONE_SET)};
 
 /* the controller's members, checked into a scratch struct */
 typedef struct Shape { int law, cable_model; } Shape;
-static const char *const laws[] = {"pd", "pd_ff", "ctc", NULL}, *const cable_models[] = {"rigid", "robot", NULL};
 #define SET_DOC "rad/s (omega_n) or 1 (zeta): one number for every body and axis, the axes of one body for every body " \
                 "(x, y, angle in 2-D; x, y, z, about x, y, z in 3-D), or an object keyed by body names of those"
 static const Field shape_fields[] = {
-  {.key = "law", .type = FT_ENUM, .off = offsetof(Shape, law), .flags = FIELD_REQ | FIELD_BADNAME, .names = laws},
+  {.key = "law", .type = FT_ENUM, .off = offsetof(Shape, law), .flags = FIELD_REQ | FIELD_BADNAME,
+   .names = codec_controller_laws},
   {.key = "omega_n", .type = FT_HOOK, .hook = &set_hook, .doc = SET_DOC},
   {.key = "zeta", .type = FT_HOOK, .hook = &set_hook, .doc = SET_DOC},
-  {.key = "cable_model", .type = FT_ENUM, .off = offsetof(Shape, cable_model), .flags = FIELD_BADNAME, .names = cable_models,
+  {.key = "cable_model", .type = FT_ENUM, .off = offsetof(Shape, cable_model), .flags = FIELD_BADNAME, .names = codec_cable_models,
    .doc = "the cables the tension distribution assumes: rigid (the default: straight rods, W) or robot (each cable by its own "
           "model: a catenary robot's winch tensions whose catenary end forces deliver the wrench)"},
 };

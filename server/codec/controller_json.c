@@ -67,13 +67,14 @@ static const Field ctc_fields[] = {
 static const FieldTable pd_table = {NULL, 0, sizeof(SpatialController), NULL, NULL, NULL, NULL},
                         ctc_table = {ctc_fields, 2, sizeof(SpatialController), NULL, NULL, ctc_check, NULL};
 static const FieldTable *const law_tables[] = {&pd_table, &pd_table, &ctc_table};
-static const char *const laws[] = {"pd", "pd_ff", "ctc", NULL}, *const cable_models[] = {"rigid", "robot", NULL};
+const char *const codec_controller_laws[] = {"pd", "pd_ff", "ctc", NULL};
+const char *const codec_cable_models[] = {"rigid", "robot", NULL};
 static const Field controller_fields[] = {
-  {.key = "law", .type = FT_ENUM, .off = offsetof(SpatialController, law), .flags = FIELD_REQ, .names = laws,
+  {.key = "law", .type = FT_ENUM, .off = offsetof(SpatialController, law), .flags = FIELD_REQ, .names = codec_controller_laws,
    .variants = law_tables},
   /* the default (rigid) is left out, so that a controller without the key writes as before */
   {.key = "cable_model", .type = FT_ENUM, .off = offsetof(SpatialController, cable_model), .flags = FIELD_DEF,
-   .names = cable_models},
+   .names = codec_cable_models},
 };
 static const FieldTable controller_table = {controller_fields, 2, sizeof(SpatialController), NULL, NULL, NULL, NULL};
 
