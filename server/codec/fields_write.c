@@ -21,7 +21,7 @@ static int at_defaults(const FieldTable *t, const void *s) {
   for (int i = 0; i < t->n; i++) {
     const Field *f = &t->f[i];
     if (f->type != FT_NUM && f->type != FT_ENUM && f->type != FT_INT) return 0;
-    if (!(f->type == FT_INT && f->n == 8) && !(scalar_of(f, s) == f->def)) return 0;   /* an int64_t is not compared */
+    if (!(scalar_of(f, s) == f->def)) return 0;
   }
   return 1;
 }

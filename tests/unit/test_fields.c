@@ -86,6 +86,35 @@ static void reads_defaults_and_writes_back(void **state) {
   assert_memory_equal(&d, &back, sizeof d);
 }
 
+/* an object whose numbers are all at their defaults is left out, but not when only its 64-bit
+ * integer (a seed) differs from its default */
+typedef struct Seeded { double f; int64_t seed; } Seeded;
+typedef struct Holder { Seeded s; } Holder;
+static void an_int64_off_its_default_keeps_its_object(void **state) {
+  (void)state;
+  static const Field seeded_fields[] = {
+    {.key = "f", .type = FT_NUM, .off = offsetof(Seeded, f), .flags = FIELD_DEF, .def = 0.5},
+    {.key = "seed", .type = FT_INT, .off = offsetof(Seeded, seed), .n = 8, .flags = FIELD_DEF, .hi = 1e15, .def = 1},
+  };
+  static const FieldTable seeded = {seeded_fields, 2, sizeof(Seeded), NULL, NULL, NULL, NULL};
+  static const Field holder_fields[] = {
+    {.key = "s", .type = FT_OBJ, .off = offsetof(Holder, s), .flags = FIELD_OMIT0, .sub = &seeded}};
+  static const FieldTable holder = {holder_fields, 1, sizeof(Holder), NULL, NULL, NULL, NULL};
+  FieldsCtx ctx = {.dim = 3};
+  Holder h = {{0.5, 1}};
+  cJSON *o = fields_write(&holder, &h, &ctx);
+  char *t = cJSON_PrintUnformatted(o);
+  assert_string_equal(t, "{}");                      /* at its defaults: left out */
+  free(t);
+  cJSON_Delete(o);
+  h.s.seed = 7;
+  o = fields_write(&holder, &h, &ctx);
+  t = cJSON_PrintUnformatted(o);
+  assert_string_equal(t, "{\"s\":{\"seed\":7}}");
+  free(t);
+  cJSON_Delete(o);
+}
+
 static void errors_name_the_full_path(void **state) {
   (void)state;
   static const struct { const char *text, *want; } cases[] = {
@@ -629,6 +658,7 @@ static void vector_items_scaled(void **state) {
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(reads_defaults_and_writes_back),
+    cmocka_unit_test(an_int64_off_its_default_keeps_its_object),
     cmocka_unit_test(errors_name_the_full_path),
     cmocka_unit_test(schema_says_what_the_table_says),
     cmocka_unit_test(commands_kinds_variants_and_items),
