@@ -9,6 +9,7 @@
 #include <cjson/cJSON.h>
 #include "codec/codec.h"
 #include "codec/command_internal.h"
+#include "codec/schema.h"
 
 /* a number, an array of at most 6 numbers, or an object of at most ROBOT_MAX_BODIES of those */
 static int check_set(const cJSON *it, const char *path, int depth, FieldsCtx *ctx, char *err, size_t errlen) {
@@ -86,7 +87,8 @@ static const FieldHook controller_hook = {controller_read, controller_write, NUL
 
 static const Field fields[] = {
   CMD_HEAD,
+  /* described by the table that reads it when the command is applied (codec_controller_from_json) */
   {.key = "controller", .type = FT_HOOK, .off = offsetof(Command, u.controller), .flags = FIELD_REQ, .hook = &controller_hook,
-   .sub = &codec_controller_shape_table},
+   .sub = &codec_spatial_controller_table},
 };
 const FieldTable codec_controller_table = {fields, FIELDS_N(fields), sizeof(Command), NULL, NULL, NULL, NULL};

@@ -32,23 +32,31 @@ static int pose_rules(const cJSON *obj, const char *path, void *s, FieldsCtx *ct
 }
 static const Field pose_fields[] = {
   {.key = "p", .type = FT_VEC, .off = offsetof(BodyPose, p), .n = 2, .n2 = 3, .count_off = offsetof(BodyPose, np),
-   .lo = -BODY_MAX_M, .hi = BODY_MAX_M, .unit = "m"},
+   .lo = -BODY_MAX_M, .hi = BODY_MAX_M, .unit = "m", .doc = "m, world frame: [x, y, z] in 3-D, [x, y] in 2-D"},
   {.key = "rotation_deg", .type = FT_ONEOF, .alts = rotation_alts, .n_alts = 2, .pick = pick_rotation,
-   .count_off = offsetof(BodyPose, nrot)},
+   .count_off = offsetof(BodyPose, nrot),
+   .doc = "deg: the world-frame rotation vector from the home orientation [rx, ry, rz] in 3-D, one angle about z in 2-D"},
 };
 static const FieldTable pose_table = {pose_fields, 2, sizeof(BodyPose), NULL, NULL, pose_rules, NULL};
+/* the schema of a waypoint's bodies: {NAME: pose} of at most a robot's bodies, read by bodies_read */
+static const Field poses_fields[] = {{.key = FIELDS_ITEM, .type = FT_BODIES, .n = ROBOT_MAX_BODIES, .sub = &pose_table}};
+static const FieldTable poses_table = {poses_fields, 1, sizeof(BodyPose), NULL, NULL, NULL, NULL};
 
 /* a waypoint's t and its bodies' object (the poses are read one by one into the flat list) */
 static int bodies_object(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
   (void)slot;
   return cJSON_IsObject(it) ? 0 : fields_fail(ctx, FERR_BAD, path, err, errlen, "expected an object keyed by body names");
 }
-static const FieldHook bodies_object_hook = {bodies_object, NULL, "{\"type\": \"object\"}"};
+static const FieldHook bodies_object_hook = {bodies_object, NULL, NULL};
 static const Field body_wp_fields[] = {
-  {.key = "t", .type = FT_NUM, .flags = FIELD_REQ, .lo = -TIME_MAX_S, .hi = TIME_MAX_S, .unit = "s"},
-  {.key = "bodies", .type = FT_HOOK, .hook = &bodies_object_hook},
+  {.key = "t", .type = FT_NUM, .flags = FIELD_REQ, .lo = -TIME_MAX_S, .hi = TIME_MAX_S, .unit = "s", .doc = "s"},
+  /* required: the hook refuses an absent one */
+  {.key = "bodies", .type = FT_HOOK, .flags = FIELD_REQ, .hook = &bodies_object_hook, .sub = &poses_table,
+   .doc = "poses by body name (the robot's bodies)"},
 };
-static const FieldTable body_wp_table = {body_wp_fields, 2, sizeof(double), NULL, NULL, NULL, NULL};
+const FieldTable codec_body_waypoint_table = {
+  body_wp_fields, 2, sizeof(double),
+  "body-named waypoint (any robot): a body not named holds its pose of the waypoint before", NULL, NULL, NULL};
 
 /* waypoint i's t is not greater than the one before it (either form) */
 static int t_not_after(int i, double before, double t, FieldsCtx *ctx, char *err, size_t errlen) {
@@ -83,7 +91,7 @@ static int bodies_read(const cJSON *w, const char *path, void *slot, FieldsCtx *
     return fields_fail(ctx, FERR_RANGE, path, err, errlen, "must hold 1..%d waypoints (got %d)", TRAJ_MAX_WAYPOINTS, bt->n);
   for (const cJSON *c = w->child; c; c = c->next, i++) {
     snprintf(wp, sizeof wp, "%s[%d]", path, i);
-    if (fields_read(c, wp, &body_wp_table, &bt->t[i], ctx, err, errlen)) return -1;
+    if (fields_read(c, wp, &codec_body_waypoint_table, &bt->t[i], ctx, err, errlen)) return -1;
     if (i > 0 && !(bt->t[i] > bt->t[i - 1])) return t_not_after(i, bt->t[i - 1], bt->t[i], ctx, err, errlen);
     const cJSON *bodies = cJSON_GetObjectItemCaseSensitive(c, "bodies");
     for (const cJSON *b = bodies->child; b; b = b->next) {
@@ -222,17 +230,7 @@ static cJSON *bodies_write(const void *slot, const FieldsCtx *ctx) {
   cJSON_Delete(a);
   return NULL;
 }
-static const FieldHook bodies_hook = {
-  bodies_read, bodies_write,
-  "{\"type\": \"array\", \"minItems\": 1, \"maxItems\": 64, \"items\": {\"type\": \"object\", \"description\": \"body-named "
-  "waypoint (any robot): a body not named holds its pose of the waypoint before\", \"properties\": {\"t\": {\"type\": "
-  "\"number\", \"description\": \"s\"}, \"bodies\": {\"type\": \"object\", \"description\": \"poses by body name (the "
-  "robot's bodies)\", \"additionalProperties\": {\"type\": \"object\", \"properties\": {\"p\": {\"type\": \"array\", "
-  "\"items\": {\"type\": \"number\"}, \"minItems\": 2, \"maxItems\": 3, \"description\": \"m, world frame: [x, y, z] in "
-  "3-D, [x, y] in 2-D\"}, \"rotation_deg\": {\"description\": \"deg: the world-frame rotation vector from the home "
-  "orientation [rx, ry, rz] in 3-D, one angle about z in 2-D\", \"oneOf\": [{\"type\": \"number\"}, {\"type\": "
-  "\"array\", \"items\": {\"type\": \"number\"}, \"minItems\": 3, \"maxItems\": 3}]}}, \"additionalProperties\": false}, "
-  "\"maxProperties\": 8}}, \"additionalProperties\": false, \"required\": [\"t\", \"bodies\"]}}"};
+static const FieldHook bodies_hook = {bodies_read, bodies_write, NULL};   /* described by its field's sub */
 
 /* the first waypoint's members say the form */
 static int pick_form(const cJSON *w) {
@@ -241,7 +239,8 @@ static int pick_form(const cJSON *w) {
 static const Field form_alts[] = {
   {.type = FT_LIST, .off = offsetof(Command, u.traj.tr.w), .n = TRAJ_MAX_WAYPOINTS, .lo = 1, .sub = &waypoint_table,
    .count_off = offsetof(Command, u.traj.tr.n)},
-  {.type = FT_HOOK, .off = offsetof(Command, u.traj.bt), .hook = &bodies_hook},
+  {.type = FT_HOOK, .off = offsetof(Command, u.traj.bt), .n = TRAJ_MAX_WAYPOINTS, .lo = 1, .hook = &bodies_hook,
+   .sub = &codec_body_waypoint_table},
 };
 
 /* the planar waypoints' t increase, and the trajectory is one the simulator takes */

@@ -8,7 +8,9 @@
 #include "codec/codec.h"
 #include "codec/fields.h"
 #include "codec/json_build.h"
+#include "codec/schema.h"
 
+#include <math.h>
 #include <string.h>
 
 int codec_body_axes_read(const cJSON *it, const char *path, int dim, int scalar_ok, double k[6], char *err, size_t errlen) {
@@ -51,7 +53,23 @@ static int set_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ct
   return 0;
 }
 static cJSON *set_write(const void *slot, const FieldsCtx *ctx) { return fields_write_value(&per_body, slot, ctx); }
-static const FieldHook set_hook = {set_read, set_write, "{}"};
+static const FieldHook set_hook = {set_read, set_write, NULL};   /* described by its field's sub */
+
+/* the schema of omega_n (> 0) or zeta (>= 0), what set_read reads and ctc_check bounds: one number, one body's
+ * axes (3 in 2-D, 6 in 3-D) or {NAME: either} of every body */
+#define AXES(lo_, gt) {.type = FT_NUM, .lo = lo_, .hi = INFINITY, .flags = gt}, \
+                      {.type = FT_VEC, .n = 3, .n2 = 6, .lo = lo_, .hi = INFINITY, .flags = gt}
+static const Field omega_axes[] = {AXES(0, FIELD_GT)}, zeta_axes[] = {AXES(0, 0)};
+static const Field omega_one[] = {{.key = FIELDS_ITEM, .type = FT_ONEOF, .alts = omega_axes, .n_alts = 2}},
+                   zeta_one[] = {{.key = FIELDS_ITEM, .type = FT_ONEOF, .alts = zeta_axes, .n_alts = 2}};
+static const FieldTable omega_body = {omega_one, 1, sizeof(double[6]), NULL, NULL, NULL, NULL},
+                        zeta_body = {zeta_one, 1, sizeof(double[6]), NULL, NULL, NULL, NULL};
+static const Field omega_sets[] = {AXES(0, FIELD_GT), {.type = FT_BODIES, .n = ROBOT_MAX_BODIES, .sub = &omega_body}},
+                   zeta_sets[] = {AXES(0, 0), {.type = FT_BODIES, .n = ROBOT_MAX_BODIES, .sub = &zeta_body}};
+static const Field omega_set[] = {{.key = FIELDS_ITEM, .type = FT_ONEOF, .alts = omega_sets, .n_alts = 3}},
+                   zeta_set[] = {{.key = FIELDS_ITEM, .type = FT_ONEOF, .alts = zeta_sets, .n_alts = 3}};
+static const FieldTable omega_table = {omega_set, 1, sizeof(SpatialController), NULL, NULL, NULL, NULL},
+                        zeta_table = {zeta_set, 1, sizeof(SpatialController), NULL, NULL, NULL, NULL};
 
 /* the sim's message names controller.*; say it with this path */
 static int ctc_check(const cJSON *obj, const char *path, void *s, FieldsCtx *ctx, char *err, size_t errlen) {
@@ -60,9 +78,14 @@ static int ctc_check(const cJSON *obj, const char *path, void *s, FieldsCtx *ctx
   if (!ssim_check_controller(ctx->robot, s, msg, sizeof msg)) return 0;
   return codec_errorf(err, errlen, "%s%s", path, strncmp(msg, "controller", 10) == 0 ? msg + 10 : msg);
 }
+#define SET_DOC "one number for every body and axis, the axes of one body for every body (x, y, angle in 2-D; x, y, z, " \
+                "about x, y, z in 3-D), or an object keyed by body names of those"
+/* required: set_read refuses an absent one */
 static const Field ctc_fields[] = {
-  {.key = "omega_n", .type = FT_HOOK, .off = offsetof(SpatialController, omega_n), .hook = &set_hook},
-  {.key = "zeta", .type = FT_HOOK, .off = offsetof(SpatialController, zeta), .hook = &set_hook},
+  {.key = "omega_n", .type = FT_HOOK, .off = offsetof(SpatialController, omega_n), .flags = FIELD_REQ, .hook = &set_hook,
+   .sub = &omega_table, .doc = "rad/s, each > 0: " SET_DOC},
+  {.key = "zeta", .type = FT_HOOK, .off = offsetof(SpatialController, zeta), .flags = FIELD_REQ, .hook = &set_hook,
+   .sub = &zeta_table, .doc = "1, each >= 0: " SET_DOC},
 };
 static const FieldTable pd_table = {NULL, 0, sizeof(SpatialController), NULL, NULL, NULL, NULL},
                         ctc_table = {ctc_fields, 2, sizeof(SpatialController), NULL, NULL, ctc_check, NULL};
@@ -74,22 +97,25 @@ static const Field controller_fields[] = {
    .variants = law_tables},
   /* the default (rigid) is left out, so that a controller without the key writes as before */
   {.key = "cable_model", .type = FT_ENUM, .off = offsetof(SpatialController, cable_model), .flags = FIELD_DEF,
-   .names = codec_cable_models},
+   .names = codec_cable_models,
+   .doc = "the cables the tension distribution assumes: rigid (the default: straight rods, W) or robot (each cable by its own "
+          "model: a catenary robot's winch tensions whose catenary end forces deliver the wrench)"},
 };
-static const FieldTable controller_table = {controller_fields, 2, sizeof(SpatialController), NULL, NULL, NULL, NULL};
+const FieldTable codec_spatial_controller_table = {
+  controller_fields, 2, sizeof(SpatialController), "the control law (docs/scenario.md, \"Control laws\")", NULL, NULL, NULL};
 
 int codec_controller_from_json(const cJSON *obj, const char *path, const Robot *r, SpatialController *out, char *err,
                                size_t errlen) {
   SpatialController c = {0};
   FieldsCtx ctx = {.dim = r->dim, .robot = r};
-  if (fields_read(obj, path, &controller_table, &c, &ctx, err, errlen)) return -1;
+  if (fields_read(obj, path, &codec_spatial_controller_table, &c, &ctx, err, errlen)) return -1;
   *out = c;
   return 0;
 }
 
 cJSON *codec_controller_to_json(const Robot *r, const SpatialController *c) {
   FieldsCtx ctx = {.dim = r->dim, .robot = r};
-  return fields_write(&controller_table, c, &ctx);
+  return fields_write(&codec_spatial_controller_table, c, &ctx);
 }
 
 int codec_controller_parse(const char *text, const Robot *r, SpatialController *out, char *err, size_t errlen) {

@@ -33,7 +33,8 @@ typedef enum FieldType {
   FT_HOOK,    /* read, written and described by hook (what the table cannot say) */
   FT_BODIES,  /* an object {NAME: sub item} keyed by the robot's body names (FieldsCtx.robot), each at most once:
                  body j's item at the slot + j * sub->size (FIELDS_ITEM tables too), read in body order; with
-                 need, every body must be given; written for every body; in the schema an object of sub items */
+                 need, every body must be given; written for every body; in the schema an object of sub items
+                 (n > 0: of at most n, where the keys are names the reader resolves later) */
   FT_BODY,    /* int: the index of the robot's body of that name (FieldsCtx.robot; while a robot is read, a body read
                  before), or values[k] for the name names[k] (other names, "ground"; NULL: none) */
 } FieldType;
@@ -125,7 +126,8 @@ struct Field {
   int range;                      /* k > 0: the range is ctx->range[k - 1] (FieldsCtx) */
   const FieldTable *sub;          /* FT_OBJ, FT_LIST; FT_HOOK: the table whose schema is the field's
                                      (a value the hook checks with it and keeps in another form;
-                                     with n, a list of at most n of them) */
+                                     an item table: its one field's; with n, a list of at most n
+                                     of them, lo at least) */
   /* FT_ENUM: a oneOf by this discriminator (at most one such field per table): it is read first,
    * and the object's other keys are the table's and those of variants[index of its name] */
   const FieldTable *const *variants;

@@ -104,12 +104,13 @@ static cJSON *field_schema(const Field *f) {
   case FT_OBJ: o = fields_schema(f->sub); break;
   case FT_BODIES:   /* its keys are the robot's body names, known only when read; each value is an item */
     o = typed("object");
+    if (f->n > 0) cJSON_AddNumberToObject(o, "maxProperties", f->n);
     cJSON_AddItemToObject(o, "additionalProperties", item_schema(f->sub));
     break;
   case FT_BODY: o = typed("string"); break;
   case FT_HOOK:   /* with sub and n: a list of at most n of sub's objects, as FT_LIST */
     if (!f->sub || !f->n) {
-      o = f->sub ? fields_schema(f->sub) : cJSON_Parse(f->hook->schema);
+      o = f->sub ? item_schema(f->sub) : cJSON_Parse(f->hook->schema);
       break;
     }
     /* fall through */

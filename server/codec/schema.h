@@ -14,6 +14,9 @@ extern const FieldTable codec_sweep_table;       /* sweep_json.c */
 extern const FieldTable codec_scenario_table;    /* spatial_scenario_json.c: the body-named form */
 extern const FieldTable codec_short_scenario_table;   /* scenario_json.c: the short form */
 extern const FieldTable codec_robot_drag_table, codec_robot_winch_table;   /* robot_json.c: a body's drag, a winch */
+/* command_traj.c: a body-named waypoint {t, bodies} (set_trajectory's, a scenario's trajectory.waypoints);
+ * controller_json.c: a controller {law, ...} of the generic model (a scenario's, set_controller's) */
+extern const FieldTable codec_body_waypoint_table, codec_spatial_controller_table;
 /* the server's messages (message_schema.c, message_hello.c): declared for their schemas; frame_json.c
  * writes them (tests/unit/test_message_schemas.c proves the two agree) */
 extern const FieldTable codec_state_msg, codec_hello_msg, codec_event_msg, codec_ack_msg, codec_error_msg,

@@ -72,11 +72,26 @@ static const Field rotations[] = {   /* by dim: an angle about z, a rotation vec
 static const Field seg[] = {MOVE_VEC("from", from), MOVE_VEC("to", to), MOVE_ROT}, wp[] = {MOVE_VEC("p", from), MOVE_ROT};
 static const FieldTable move_tables[2] = {   /* [a waypoint's] */
   {seg, 3, ROW_SIZE, NULL, NULL, segment_check, NULL}, {wp, 2, ROW_SIZE, NULL, NULL, NULL, NULL}};
-/* {NAME: pose} of the bodies, each read over its home position */
-#define MOVE_BODIES(w) {.key = "bodies", .type = FT_BODIES, .sub = &move_tables[w], .flags = FIELD_OVER}
-static const Field move_bodies[2] = {MOVE_BODIES(0), MOVE_BODIES(1)};
+/* {NAME: pose} of the bodies, each read over its home position (a waypoint's: written only) */
+#define MOVE_BODIES(w) \
+  {.key = "bodies", .type = FT_BODIES, .n = ROBOT_MAX_BODIES, .sub = &move_tables[w], .flags = FIELD_OVER}
+static const Field wp_bodies = MOVE_BODIES(1);
+/* the trajectory's members: the segment's duration and bodies (read by these fields), or the waypoints
+ * (read by codec_body_traj_read, each by codec_body_waypoint_table); declared for the schema, which says the
+ * two forms exclude each other */
+static const Field move_fields[] = {
+  {.key = "duration", .type = FT_NUM, .flags = FIELD_GT | FIELD_DEF, .lo = 0, .hi = INFINITY, .def = 10,
+   .doc = "s, of the one segment from the home poses (or from) to the bodies' to"},
+  MOVE_BODIES(0),
+  {.key = "waypoints", .type = FT_LIST, .n = TRAJ_MAX_WAYPOINTS, .lo = 1, .sub = &codec_body_waypoint_table,
+   .doc = "body-named waypoints (set_trajectory's): instead of duration and bodies"},
+};
+static const FieldTable move_table = {
+  move_fields, FIELDS_N(move_fields), sizeof(SpatialMove), "absent: the home poses held for 10 s",
+  "{\"not\": {\"required\": [\"waypoints\"], \"anyOf\": [{\"required\": [\"duration\"]}, {\"required\": [\"bodies\"]}]}}",
+  NULL, NULL};
 
-/* trajectory: the one segment of the short form, duration and bodies {NAME: pose} (move_bodies); or
+/* trajectory: the one segment of the short form, duration and bodies {NAME: pose} (move_fields); or
  * the body-named waypoints (codec_body_traj_read, the form of set_trajectory: a body a waypoint
  * does not name holds its pose of the waypoint before, at the first its home pose). Absent: the
  * home poses held for 10 s */
@@ -98,9 +113,9 @@ static int move_read(const cJSON *obj, const char *path, void *slot, FieldsCtx *
             codec_body_traj_resolve(&bt, r, (const double(*)[3])sg.from, (const double(*)[3])rot, 0.0, slot, &e)))
     return codec_errorf(err, errlen, "trajectory.%s", e.message);
   if (w) return 0;
-  if (d && codec_read_number(d, "trajectory.duration", &T, err, errlen)) return -1;
-  if (!(T > 0)) return codec_errorf(err, errlen, "trajectory.duration: must be > 0 (got %s)", sim_num(T).s);
-  if (fields_read_value(b, "trajectory.bodies", &move_bodies[0], &sg, ctx, err, errlen)) return -1;
+  if (fields_read_value(d, "trajectory.duration", &move_fields[0], &T, ctx, err, errlen) ||
+      fields_read_value(b, "trajectory.bodies", &move_fields[1], &sg, ctx, err, errlen))
+    return -1;
   for (int j = 0; j < r->n_bodies; j++)
     for (int k = 0; k < 3; k++) rot[j][k] = sg.deg[j][k] * (PI / 180.0);
   ssim_move_segment(slot, r->n_bodies, T, (const double(*)[3])sg.from, (const double(*)[3])sg.to, (const double(*)[3])rot);
@@ -138,7 +153,7 @@ static cJSON *move_write(const void *slot, const FieldsCtx *ctx) {
       for (int k = 0; k < 3; k++) sg.deg[j][k] = deg_of(mv->rot[segment ? 1 : i][j][k]);
     }
     cJSON *w = segment ? traj : cJSON_CreateObject();
-    cJSON *bodies = fields_write_value(&move_bodies[!segment], &sg, ctx);
+    cJSON *bodies = fields_write_value(segment ? &move_fields[1] : &wp_bodies, &sg, ctx);
     ok = (segment || (cJSON_AddItemToArray(wps, w) && cJSON_AddNumberToObject(w, "t", mv->t[i]))) &&
          cJSON_AddItemToObject(w, "bodies", bodies);
     if (!ok) cJSON_Delete(bodies);
@@ -146,7 +161,7 @@ static cJSON *move_write(const void *slot, const FieldsCtx *ctx) {
   if (!ok) cJSON_Delete(traj);
   return ok ? traj : NULL;
 }
-static const FieldHook move_hook = {move_read, move_write, "{\"type\": \"object\"}"};
+static const FieldHook move_hook = {move_read, move_write, NULL};   /* described by move_table */
 
 /* ---- the document's table: hooks for what names bodies ---------------------------------- */
 
@@ -196,7 +211,7 @@ static int ctrl_read(const cJSON *it, const char *path, void *slot, FieldsCtx *c
 static cJSON *ctrl_write(const void *slot, const FieldsCtx *ctx) {
   return codec_controller_to_json(&((const SpatialDef *)ctx->root)->robot, slot);
 }
-static const FieldHook ctrl_hook = {ctrl_read, ctrl_write, "{\"type\": \"object\"}"};
+static const FieldHook ctrl_hook = {ctrl_read, ctrl_write, NULL};   /* described by codec_spatial_controller_table */
 
 /* tau_min: {NAME: N} */
 static const Field tau_fields[] = {{.key = FIELDS_ITEM, .type = FT_NUM, .flags = FIELD_REQ}};
@@ -223,11 +238,12 @@ static const Field scenario_fields[] = {
   {.key = "name", .type = FT_HOOK, .off = offsetof(SpatialDef, name), .hook = &codec_name_hook},
   {.key = "description", .type = FT_HOOK, .hook = &fields_text_hook},
   {.key = "robot", .type = FT_HOOK, .off = offsetof(SpatialDef, robot), .hook = &robot_hook, .flags = FIELD_REQ},
-  {.key = "trajectory", .type = FT_HOOK, .off = offsetof(SpatialDef, move), .hook = &move_hook},
+  {.key = "trajectory", .type = FT_HOOK, .off = offsetof(SpatialDef, move), .hook = &move_hook, .sub = &move_table},
   CODEC_DISTS_FIELD(SpatialDef),
   {.key = "gains", .type = FT_BODIES, .off = offsetof(SpatialDef, gains), .sub = &body_gains_table, .flags = FIELD_REQ,
    .need = "every body needs its gains"},
-  {.key = "controller", .type = FT_HOOK, .off = offsetof(SpatialDef, ctrl), .hook = &ctrl_hook},
+  {.key = "controller", .type = FT_HOOK, .off = offsetof(SpatialDef, ctrl), .hook = &ctrl_hook,
+   .sub = &codec_spatial_controller_table},
   CODEC_RESOLVER_FIELD(SpatialDef),
   {.key = "tau_min", .type = FT_BODIES, .off = offsetof(SpatialDef, tau_pre), .sub = &tau_table},
   CODEC_RUN_FIELDS(SpatialDef),
