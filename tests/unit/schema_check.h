@@ -109,8 +109,14 @@ static int sc_valid(SchemaCheck *c, const cJSON *v, const cJSON *s, const char *
       if (kw[1] == 'i' ? n < k->valueint : n > k->valueint) return sc_fail(c, path, kw);
     } else if (!strcmp(kw, "pattern")) {
       regex_t re;
+      char pat[512];
       if (!cJSON_IsString(v)) continue;
-      if (regcomp(&re, k->valuestring, REG_EXTENDED | REG_NOSUB)) return sc_fail(c, path, "a pattern regcomp does not take");
+      /* the control characters of FIELD_PRINT, in ECMA escapes that POSIX does not know: [:cntrl:] (0-31, 127) */
+      static const char esc[] = "\\u0000-\\u001f\\u007f";
+      const char *ctl = strstr(k->valuestring, esc);
+      if (ctl) sc_print(pat, sizeof pat, "%.*s[:cntrl:]%s", (int)(ctl - k->valuestring), k->valuestring, ctl + strlen(esc));
+      else sc_print(pat, sizeof pat, "%s", k->valuestring);
+      if (regcomp(&re, pat, REG_EXTENDED | REG_NOSUB)) return sc_fail(c, path, "a pattern regcomp does not take");
       int no = regexec(&re, v->valuestring, 0, NULL, 0);
       regfree(&re);
       if (no) return sc_fail(c, path, "does not match the pattern");
@@ -195,7 +201,7 @@ static int sc_was_seen(const SchemaCheck *c, const cJSON *s) {
 
 /* the first property or branch of schema (outside if and not) that no valid document used, its
  * path into out; 0 if every one was used */
-static int schema_uncovered(const SchemaCheck *c, const cJSON *s, const char *path, char *out, size_t cap) {
+static inline int schema_uncovered(const SchemaCheck *c, const cJSON *s, const char *path, char *out, size_t cap) {
   char p[512];
   if (!cJSON_IsObject(s)) return 0;
   for (const cJSON *k = s->child; k; k = k->next) {
