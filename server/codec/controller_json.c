@@ -57,15 +57,14 @@ static const FieldHook set_hook = {set_read, set_write, NULL};   /* described by
 
 /* the schema of omega_n (> 0) or zeta (>= 0), what set_read reads and ctc_check bounds: one number, one body's
  * axes (3 in 2-D, 6 in 3-D) or {NAME: either} of every body */
-#define AXES(lo_, gt) {.type = FT_NUM, .lo = lo_, .hi = INFINITY, .flags = gt}, \
-                      {.type = FT_VEC, .n = 3, .n2 = 6, .lo = lo_, .hi = INFINITY, .flags = gt}
-static const Field omega_axes[] = {AXES(0, FIELD_GT)}, zeta_axes[] = {AXES(0, 0)};
+#define AXES(gt) {.type = FT_NUM, .hi = INFINITY, .flags = gt}, {.type = FT_VEC, .n = 3, .n2 = 6, .hi = INFINITY, .flags = gt}
+static const Field omega_axes[] = {AXES(FIELD_GT)}, zeta_axes[] = {AXES(0)};
 static const Field omega_one[] = {{.key = FIELDS_ITEM, .type = FT_ONEOF, .alts = omega_axes, .n_alts = 2}},
                    zeta_one[] = {{.key = FIELDS_ITEM, .type = FT_ONEOF, .alts = zeta_axes, .n_alts = 2}};
 static const FieldTable omega_body = {omega_one, 1, sizeof(double[6]), NULL, NULL, NULL, NULL},
                         zeta_body = {zeta_one, 1, sizeof(double[6]), NULL, NULL, NULL, NULL};
-static const Field omega_sets[] = {AXES(0, FIELD_GT), {.type = FT_BODIES, .n = ROBOT_MAX_BODIES, .sub = &omega_body}},
-                   zeta_sets[] = {AXES(0, 0), {.type = FT_BODIES, .n = ROBOT_MAX_BODIES, .sub = &zeta_body}};
+static const Field omega_sets[] = {AXES(FIELD_GT), {.type = FT_BODIES, .n = ROBOT_MAX_BODIES, .sub = &omega_body}},
+                   zeta_sets[] = {AXES(0), {.type = FT_BODIES, .n = ROBOT_MAX_BODIES, .sub = &zeta_body}};
 static const Field omega_set[] = {{.key = FIELDS_ITEM, .type = FT_ONEOF, .alts = omega_sets, .n_alts = 3}},
                    zeta_set[] = {{.key = FIELDS_ITEM, .type = FT_ONEOF, .alts = zeta_sets, .n_alts = 3}};
 static const FieldTable omega_table = {omega_set, 1, sizeof(SpatialController), NULL, NULL, NULL, NULL},
