@@ -242,6 +242,10 @@ cJSON *codec_body_axes_json(const double k[6], int dim);
 /* The names of a controller's "law" (SpatialController.law) and "cable_model", NULL-terminated,
  * for the scenario's reader and set_controller's. */
 extern const char *const codec_controller_laws[], *const codec_cable_models[];
+/* what "cable_model" means, said in both of its schemas */
+#define CODEC_CABLE_MODEL_DOC                                                                                        \
+  "the cables the tension distribution assumes: rigid (the default: straight rods, W) or robot (each cable by its own " \
+  "model: a catenary robot's winch tensions whose catenary end forces deliver the wrench)"
 /* A scenario's "controller" or a set_controller command's (path "controller" or the command's
  * field), controller_json.c: -1 with err naming the field, *out unchanged. */
 int codec_controller_from_json(const cJSON *obj, const char *path, const Robot *r, SpatialController *out, char *err,

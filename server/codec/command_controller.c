@@ -56,8 +56,7 @@ static const Field shape_fields[] = {
   {.key = "omega_n", .type = FT_HOOK, .hook = &set_hook, .doc = SET_DOC},
   {.key = "zeta", .type = FT_HOOK, .hook = &set_hook, .doc = SET_DOC},
   {.key = "cable_model", .type = FT_ENUM, .off = offsetof(Shape, cable_model), .flags = FIELD_BADNAME, .names = codec_cable_models,
-   .doc = "the cables the tension distribution assumes: rigid (the default: straight rods, W) or robot (each cable by its own "
-          "model: a catenary robot's winch tensions whose catenary end forces deliver the wrench)"},
+   .doc = CODEC_CABLE_MODEL_DOC},
 };
 const FieldTable codec_controller_shape_table = {
   shape_fields, FIELDS_N(shape_fields), sizeof(Shape), NULL,

@@ -97,8 +97,7 @@ static const Field controller_fields[] = {
   /* the default (rigid) is left out, so that a controller without the key writes as before */
   {.key = "cable_model", .type = FT_ENUM, .off = offsetof(SpatialController, cable_model), .flags = FIELD_DEF,
    .names = codec_cable_models,
-   .doc = "the cables the tension distribution assumes: rigid (the default: straight rods, W) or robot (each cable by its own "
-          "model: a catenary robot's winch tensions whose catenary end forces deliver the wrench)"},
+   .doc = CODEC_CABLE_MODEL_DOC},
 };
 const FieldTable codec_spatial_controller_table = {
   controller_fields, 2, sizeof(SpatialController), "the control law (docs/scenario.md, \"Control laws\")", NULL, NULL, NULL};
