@@ -22,7 +22,7 @@
 static int pick_rotation(const cJSON *it) { return !cJSON_IsNumber(it); }
 static const Field rotation_alts[] = {
   {.type = FT_NUM, .off = offsetof(BodyPose, rot_deg), .lo = -180, .hi = 180, .unit = "deg"},
-  {.type = FT_VEC, .off = offsetof(BodyPose, rot_deg), .n = 3, .lo = -180, .hi = 180},
+  {.type = FT_VEC, .off = offsetof(BodyPose, rot_deg), .n = 3, .lo = -180, .hi = 180, .unit = "deg"},
 };
 static int pose_rules(const cJSON *obj, const char *path, void *s, FieldsCtx *ctx, char *err, size_t errlen) {
   (void)path, (void)ctx, (void)err, (void)errlen;

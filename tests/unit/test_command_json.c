@@ -362,12 +362,13 @@ static void test_rotation_forms_named(void **state) {
     assert_non_null(strstr(e.message, "one number (the angle about z, dim 2) or an array of 3 numbers"));
     assert_non_null(strstr(e.message, bad[i][1]));
   }
-  /* an entry out of range still names the entry */
+  /* an entry out of range still names the entry, and says its unit as the 2-D angle does */
   Command c;
   CommandError e;
   assert_int_equal(parse("{\"type\":\"set_trajectory\",\"waypoints\":[{\"t\":0,\"bodies\":{\"LCM\":{\"rotation_deg\":[0,500,0]}}}]}",
                          &c, &e), -1);
   assert_string_equal(e.field, "waypoints[0].bodies.LCM.rotation_deg[1]");
+  assert_string_equal(e.message, "waypoints[0].bodies.LCM.rotation_deg[1]: must be in [-180, 180] deg (got 500)");
 }
 
 int main(void) {
