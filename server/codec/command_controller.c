@@ -42,33 +42,26 @@ static int set_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ct
   (void)slot;
   return it ? check_set(it, path, 0, ctx, err, errlen) : 0;
 }
-#define SET_SCHEMA(one) "{\"oneOf\": [" one ", {\"type\": \"object\", \"maxProperties\": 8, \"additionalProperties\": {\"oneOf\": [" one "]}}]}"
-#define ONE_SET "{\"type\": \"number\"}, {\"type\": \"array\", \"items\": {\"type\": \"number\"}, \"minItems\": 1, \"maxItems\": 6}"
-static const FieldHook set_hook = {set_read, NULL, SET_SCHEMA(ONE_SET)};
+static const FieldHook set_hook = {set_read, NULL, NULL};
 
-/* the controller's members, checked into a scratch struct */
+/* the controller's members, checked into a scratch struct at parse time; the schema of
+ * set_controller and of controller_changed is the table that reads the controller when it is
+ * applied (codec_spatial_controller_table) */
 typedef struct Shape { int law, cable_model; } Shape;
-#define SET_DOC "rad/s (omega_n) or 1 (zeta): one number for every body and axis, the axes of one body for every body " \
-                "(x, y, angle in 2-D; x, y, z, about x, y, z in 3-D), or an object keyed by body names of those"
 static const Field shape_fields[] = {
   {.key = "law", .type = FT_ENUM, .off = offsetof(Shape, law), .flags = FIELD_REQ | FIELD_BADNAME,
    .names = codec_controller_laws},
-  {.key = "omega_n", .type = FT_HOOK, .hook = &set_hook, .doc = SET_DOC},
-  {.key = "zeta", .type = FT_HOOK, .hook = &set_hook, .doc = SET_DOC},
-  {.key = "cable_model", .type = FT_ENUM, .off = offsetof(Shape, cable_model), .flags = FIELD_BADNAME, .names = codec_cable_models,
-   .doc = CODEC_CABLE_MODEL_DOC},
+  {.key = "omega_n", .type = FT_HOOK, .hook = &set_hook},
+  {.key = "zeta", .type = FT_HOOK, .hook = &set_hook},
+  {.key = "cable_model", .type = FT_ENUM, .off = offsetof(Shape, cable_model), .flags = FIELD_BADNAME, .names = codec_cable_models},
 };
-const FieldTable codec_controller_shape_table = {
-  shape_fields, FIELDS_N(shape_fields), sizeof(Shape), NULL,
-  "{\"if\": {\"properties\": {\"law\": {\"const\": \"ctc\"}}}, \"then\": {\"required\": [\"law\", \"omega_n\", \"zeta\"]}, "
-  "\"else\": {\"not\": {\"anyOf\": [{\"required\": [\"omega_n\"]}, {\"required\": [\"zeta\"]}]}}}",
-  NULL, NULL};
+static const FieldTable shape_table = {shape_fields, FIELDS_N(shape_fields), sizeof(Shape), NULL, NULL, NULL, NULL};
 
 /* the object checked by its shape, then kept as compact JSON text */
 static int controller_read(const cJSON *it, const char *path, void *slot, FieldsCtx *ctx, char *err, size_t errlen) {
   Shape sh = {0};
   if (!it) return fields_fail(ctx, FERR_BAD, path, err, errlen, "missing ({\"law\": \"pd\" | \"pd_ff\" | \"ctc\", ...})");
-  if (fields_read(it, path, &codec_controller_shape_table, &sh, ctx, err, errlen)) return -1;
+  if (fields_read(it, path, &shape_table, &sh, ctx, err, errlen)) return -1;
   char *text = cJSON_PrintUnformatted(it);
   if (!text) return fields_fail(ctx, FERR_BAD, path, err, errlen, "out of memory");
   size_t n = strlen(text);

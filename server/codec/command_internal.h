@@ -19,8 +19,6 @@ extern const FieldHook codec_type_hook, codec_id_hook;
   {.key = "id", .type = FT_HOOK, .off = offsetof(Command, id), .hook = &codec_id_hook, .doc = "request id, echoed by the reply"}
 /* set_trajectory, either form (command_traj.c); set_controller (command_controller.c). */
 extern const FieldTable codec_traj_table, codec_controller_table;
-/* the controller object itself (its law and settings): set_controller's and controller_changed's */
-extern const FieldTable codec_controller_shape_table;
 /* create_room; join_room and close_room (room_json.c); their hooks read ctx->user as the CommandLimits. */
 extern const FieldTable codec_create_room_table, codec_room_table;
 

@@ -5,6 +5,7 @@
  * the rooms of the list (M_AT); tests/unit/test_message_schemas.c proves the writer and these
  * tables agree. */
 #include "codec/message_fields.h"
+#include "codec/schema.h"
 #include "codec/frame.h"
 
 #define EV(m) offsetof(Event, m)
@@ -153,7 +154,7 @@ static const FieldTable ev_paused = M_FIELDS(NULL, M_ENUM(M_AT("reason", EV(reas
   ev_progress = M_FIELDS(NULL, M_NUM(M_AT("target", EV(step_target)), MR, "step_progress: s the step goes to")),
   ev_closing = M_FIELDS(NULL, M_ROOM(M_AT("room", EV(room)), MR, "a room id: main, r1, r2, ..."),
                         M_ENUM(M_AT("reason", EV(reason)), MR, M_NAMES("closed", "idle", "abandoned"), NULL)),
-  ev_controller = M_FIELDS(NULL, M_OBJ(M_AT("controller", EV(controller)), MR, codec_controller_shape_table,
+  ev_controller = M_FIELDS(NULL, M_OBJ(M_AT("controller", EV(controller)), MR, codec_spatial_controller_table,
                                        "controller_changed: the law set, the object set_controller carried "
                                        "(set_controller.json)"));
 static const FieldTable *const ev_variants[] = {

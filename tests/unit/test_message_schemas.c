@@ -258,8 +258,10 @@ static void events(void) {
   const char *laws[] = {"{\"law\":\"pd\"}", "{\"law\":\"pd_ff\",\"cable_model\":\"robot\"}",
                         "{\"law\":\"ctc\",\"omega_n\":2,\"zeta\":[1,1,1]}",
                         "{\"law\":\"ctc\",\"omega_n\":{\"LCM\":3,\"CPM\":[4,4,4,4,4,4]},\"zeta\":1}",
-                        "{\"law\":\"ctc\",\"omega_n\":[2,2,2],\"zeta\":{\"LCM\":[1,1,1,1,1,1],\"CPM\":0.9}}"};
-  for (int k = 0; k < 5; k++) event(&(Event){.kind = EV_CONTROLLER_CHANGED, .controller = laws[k]});
+                        "{\"law\":\"ctc\",\"omega_n\":[2,2,2],\"zeta\":{\"LCM\":[1,1,1,1,1,1],\"CPM\":0.9}}",
+                        "{\"law\":\"ctc\",\"omega_n\":[2,2,2,2,2,2],\"zeta\":[1,1,1,1,1,1],\"cable_model\":\"robot\"}",
+                        "{\"law\":\"ctc\",\"omega_n\":{\"macro\":[3,3,3],\"micro\":4},\"zeta\":{\"macro\":[1,1,1],\"micro\":1}}"};
+  for (int k = 0; k < 7; k++) event(&(Event){.kind = EV_CONTROLLER_CHANGED, .controller = laws[k]});
 }
 
 /* acks of every command that has one, room acks, errors of every code, the room list, get_scenario's reply */
