@@ -47,6 +47,18 @@ static const Field doc_fields[] = {
 };
 static const FieldTable doc_table = {doc_fields, FIELDS_N(doc_fields), sizeof(Doc), "a doc", NULL, NULL, NULL};
 
+/* case k: text read by t into x; with want it must be refused with exactly that message (1: the
+ * caller goes on to its next case), without it read (0: the caller checks x) */
+static int read_case(size_t k, const char *text, const char *want, const FieldTable *t, void *x, FieldsCtx *ctx) {
+  char err[256] = "";
+  cJSON *o = cJSON_Parse(text);
+  int rc = fields_read(o, "", t, x, ctx, err, sizeof err);
+  cJSON_Delete(o);
+  if (want && (rc == 0 || strcmp(err, want) != 0)) fail_msg("case %zu: got '%s'", k, err);
+  if (!want && rc) fail_msg("case %zu: %s", k, err);
+  return want != NULL;
+}
+
 static int read_text(const char *text, Doc *d, char *err, size_t n) {
   cJSON *o = cJSON_Parse(text);
   FieldsCtx ctx = {.dim = 3};
@@ -396,13 +408,8 @@ static void ranges_of_counts_required_keys_and_null(void **state) {
   for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
     Some x = {0};
     FieldsCtx ctx = {0};
-    char err[256] = "";
-    cJSON *o = cJSON_Parse(cases[k].text);
-    int rc = fields_read(o, "", &t, &x, &ctx, err, sizeof err);
-    cJSON_Delete(o);
-    if (!cases[k].want && rc) fail_msg("case %zu: %s", k, err);
-    if (!cases[k].want) assert_true(x.n_v == 3 && x.mode == 1 && x.n_w == 1);   /* null: as absent, the default */
-    if (cases[k].want && (rc == 0 || strcmp(err, cases[k].want) != 0)) fail_msg("case %zu: got '%s'", k, err);
+    if (!read_case(k, cases[k].text, cases[k].want, &t, &x, &ctx))
+      assert_true(x.n_v == 3 && x.mode == 1 && x.n_w == 1);   /* null: as absent, the default */
   }
   cJSON *sc = fields_schema(&t), *props = cJSON_GetObjectItem(sc, "properties");
   char *v = cJSON_PrintUnformatted(cJSON_GetObjectItem(props, "v")), *m = cJSON_PrintUnformatted(cJSON_GetObjectItem(props, "mode"));
@@ -451,16 +458,10 @@ static void bodies_read_at_their_index(void **state) {
   for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
     Crew x = {.pose = {{{7, 8}}, {{7, 8}}, {{7, 8}}}};
     FieldsCtx ctx = {.robot = &r};
-    char err[256] = "";
-    cJSON *o = cJSON_Parse(cases[k].text);
-    int rc = fields_read(o, "", &t, &x, &ctx, err, sizeof err);
-    cJSON_Delete(o);
-    if (cases[k].want && (rc == 0 || strcmp(err, cases[k].want) != 0)) fail_msg("case %zu: got '%s'", k, err);
-    if (cases[k].want) continue;
-    if (rc) fail_msg("case %zu: %s", k, err);
+    if (read_case(k, cases[k].text, cases[k].want, &t, &x, &ctx)) continue;
     assert_true(x.tau[0] == 1 && x.tau[1] == 2 && x.tau[2] == 3);     /* at the body's index, not the key's place */
     assert_true(x.pose[0].p[0] == 7 && x.pose[1].p[0] == 5 && x.pose[1].p[1] == 6 && x.pose[2].p[1] == 8);   /* over */
-    o = fields_write(&t, &x, &ctx);
+    cJSON *o = fields_write(&t, &x, &ctx);
     char *s = cJSON_PrintUnformatted(o), *v = cJSON_PrintUnformatted(cJSON_GetObjectItem(o, "tau"));
     assert_string_equal(s, "{\"tau\":{\"a\":1,\"b\":2,\"c\":3},"
                            "\"pose\":{\"a\":{\"p\":[7,8]},\"b\":{\"p\":[5,6]},\"c\":{\"p\":[7,8]}}}");
@@ -509,13 +510,7 @@ static void body_names_resolve_to_indices(void **state) {
   for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
     Link x = {0, 7};
     FieldsCtx ctx = {.robot = &r};
-    char err[256] = "";
-    cJSON *o = cJSON_Parse(cases[k].text);
-    int rc = fields_read(o, "", &t, &x, &ctx, err, sizeof err);
-    cJSON_Delete(o);
-    if (cases[k].want && (rc == 0 || strcmp(err, cases[k].want) != 0)) fail_msg("case %zu: got '%s'", k, err);
-    if (cases[k].want) continue;
-    if (rc) fail_msg("case %zu: %s", k, err);
+    if (read_case(k, cases[k].text, cases[k].want, &t, &x, &ctx)) continue;
     assert_true(x.at == cases[k].at && x.on == cases[k].on);
   }
   Link x = {-1, 1};
@@ -580,15 +575,9 @@ static void oneof_by_dim(void **state) {
   for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
     Rot x = {{0}};
     FieldsCtx ctx = {.dim = cases[k].dim};
-    char err[128] = "";
-    cJSON *o = cJSON_Parse(cases[k].text);
-    int rc = fields_read(o, "", &t, &x, &ctx, err, sizeof err);
-    cJSON_Delete(o);
-    if (cases[k].want && (rc == 0 || strcmp(err, cases[k].want) != 0)) fail_msg("case %zu: got '%s'", k, err);
-    if (cases[k].want) continue;
-    if (rc) fail_msg("case %zu: %s", k, err);
+    if (read_case(k, cases[k].text, cases[k].want, &t, &x, &ctx)) continue;
     assert_true(x.v[2] == (cases[k].dim == 2 ? 5 : 3));
-    o = fields_write(&t, &x, &ctx);
+    cJSON *o = fields_write(&t, &x, &ctx);
     char *w = cJSON_PrintUnformatted(o);
     assert_string_equal(w, cases[k].text);   /* written back in its dim's form */
     free(w);
